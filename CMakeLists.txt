@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(softplan VERSION 0.1.0 LANGUAGES C CXX)
+
+# Layers and their one-way dependencies (docs/architecture.md):
+#   app -> plan/follow -> sim -> scene -> geometry -> base;  render -> scene/geometry only.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SOFTPLAN_WERROR "Treat warnings as errors" OFF)
+option(SOFTPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOFTPLAN_BUILD_TESTS "Build the unit tests" ON)
+option(SOFTPLAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(cmake/Warnings.cmake)
+include(cmake/Dependencies.cmake)
+
+# Deterministic floating point: no fused multiply-add contraction, no -march=native.
+add_compile_options(-ffp-contract=off)
+if(SOFTPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src/geometry)
+add_subdirectory(src/scene)
+add_subdirectory(src/sim)
+add_subdirectory(src/plan)
+add_subdirectory(src/follow)
+add_subdirectory(render)
+add_subdirectory(src/app)
+
+if(SOFTPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SOFTPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

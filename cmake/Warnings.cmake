@@ -1,0 +1,10 @@
+# softplan_warnings: an INTERFACE target every project target links privately.
+add_library(softplan_warnings INTERFACE)
+target_compile_options(softplan_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  -Wformat=2 -Wimplicit-fallthrough -Wmisleading-indentation -Wduplicated-cond
+  -Wlogical-op)
+if(SOFTPLAN_WERROR)
+  target_compile_options(softplan_warnings INTERFACE -Werror)
+endif()

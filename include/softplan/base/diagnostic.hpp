@@ -1,0 +1,34 @@
+#pragma once
+// A located message about the input: what the user must fix, and where. Produced by loaders and
+// validators, returned inside a Result, printed by the CLI. Never thrown.
+
+#include <string>
+#include <vector>
+
+namespace softplan {
+
+enum class Severity { kError, kNotice };
+
+// 1-based line and column; 0 means "not known" (e.g. an error about a whole file).
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+struct Diagnostic {
+  Severity severity = Severity::kError;
+  SourceLocation where;
+  std::string key;      // dotted path of the offending key ("body.stiffness"), may be empty
+  std::string message;  // what was expected / what is wrong
+
+  // "file:line:col: error: key: message" (parts that are unknown are left out).
+  [[nodiscard]] std::string to_string() const;
+};
+
+Diagnostic make_error(SourceLocation where, std::string key, std::string message);
+Diagnostic make_notice(SourceLocation where, std::string key, std::string message);
+
+[[nodiscard]] bool has_errors(const std::vector<Diagnostic>& diagnostics);
+
+}  // namespace softplan

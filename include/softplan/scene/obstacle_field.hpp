@@ -1,0 +1,66 @@
+#pragma once
+// ObstacleField: every obstacle of a scene behind one query interface. Planes, boxes and spheres
+// are exact analytic shapes; mesh triangles are binned in one TriangleGrid. The simulator's
+// contacts and the planner's clearance checks both use it, so they agree on what is solid.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "softplan/geometry/triangle_grid.hpp"
+#include "softplan/scene/scene.hpp"
+
+namespace softplan {
+
+struct ObstacleHit {
+  double signed_distance = 0.0;  // m, negative inside a solid (planes, boxes, spheres; mesh: see below)
+  Vec3 point;                    // closest point on the obstacle surface
+  Vec3 normal;                   // unit, pointing out of the obstacle toward the query point
+  std::int32_t obstacle = -1;    // index into Scene::obstacles
+  std::int32_t triangle = -1;    // mesh obstacles: triangle index in the combined triangle list
+};
+
+class ObstacleField {
+ public:
+  ObstacleField() = default;
+  explicit ObstacleField(const std::vector<Obstacle>& obstacles);
+
+  // The nearest obstacle surface within max_distance of p (the search radius bounds the grid
+  // query), or nullopt. Mesh obstacles are treated as thin shells: distance ≥ 0, normal from the
+  // closest point toward p (or the face normal when p lies on the surface).
+  [[nodiscard]] std::optional<ObstacleHit> nearest(const Vec3& p, double max_distance) const;
+
+  // All obstacles whose surface is within `margin` of p (or which contain p), one hit each (the
+  // closest triangle of each mesh obstacle). Appends to `out`.
+  void contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const;
+
+  // True when p is at least `clearance` from every obstacle and outside every solid.
+  [[nodiscard]] bool is_clear(const Vec3& p, double clearance) const;
+
+  // First contact of the swept point p0 -> p1 with any obstacle surface (parameter t in [0, 1]
+  // and the surface normal there), or nullopt.
+  struct SweepHit {
+    double t = 0.0;
+    Vec3 normal;
+    std::int32_t obstacle = -1;
+  };
+  [[nodiscard]] std::optional<SweepHit> sweep(const Vec3& p0, const Vec3& p1) const;
+
+  // Combined triangles in world coordinates of every mesh obstacle *and every box* (boxes as 12
+  // triangles), and the grid over them: edge-edge contact and sweeps use these, so a box edge is
+  // an obstacle edge. Vertex contacts against boxes use the exact analytic box.
+  [[nodiscard]] const std::vector<Vec3>& mesh_vertices() const { return mesh_vertices_; }
+  [[nodiscard]] const std::vector<Face>& mesh_faces() const { return mesh_faces_; }
+  [[nodiscard]] const std::vector<std::int32_t>& mesh_face_obstacle() const { return face_obstacle_; }
+  [[nodiscard]] const TriangleGrid& grid() const { return grid_; }
+  [[nodiscard]] const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+
+ private:
+  std::vector<Obstacle> obstacles_;
+  std::vector<Vec3> mesh_vertices_;
+  std::vector<Face> mesh_faces_;
+  std::vector<std::int32_t> face_obstacle_;
+  TriangleGrid grid_;
+};
+
+}  // namespace softplan

@@ -1,0 +1,63 @@
+#pragma once
+// Simulator: the one interface both backends (native, bullet) implement. Followers and the
+// planning loop see only this. No backend header leaks through it.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/sim_state.hpp"
+#include "softplan/sim/soft_body_model.hpp"
+#include "softplan/sim/step_stats.hpp"
+
+namespace softplan {
+
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+  Simulator() = default;
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  [[nodiscard]] virtual std::string_view backend_name() const = 0;
+  [[nodiscard]] virtual const SoftBodyModel& model() const = 0;
+
+  // Advances by dt seconds (one step). Returns the status after the step; an unstable simulator
+  // does nothing and returns its status again.
+  virtual const SimStatus& step(double dt) = 0;
+
+  [[nodiscard]] virtual std::span<const Vec3> positions() const = 0;   // #V
+  [[nodiscard]] virtual std::span<const Vec3> velocities() const = 0;  // #V
+  [[nodiscard]] virtual double time() const = 0;
+  [[nodiscard]] virtual std::int64_t step_count() const = 0;
+
+  // Per-node external forces (N) applied during the next step only; #V entries. Followers call
+  // this before every step.
+  virtual void set_external_forces(std::span<const Vec3> forces) = 0;
+
+  // Drives `node` kinematically: from the next step on its position follows `target` (m) with
+  // velocity `velocity` (m/s) until released or driven elsewhere. The drag follower's lever.
+  virtual void drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) = 0;
+  virtual void release_driven_node() = 0;
+
+  [[nodiscard]] virtual SimSnapshot snapshot() const = 0;
+  // Restores a snapshot taken from this simulator; clears an unstable status.
+  virtual void restore(const SimSnapshot& snapshot) = 0;
+
+  [[nodiscard]] virtual const StepStats& last_stats() const = 0;
+  [[nodiscard]] virtual const SimStatus& status() const = 0;
+};
+
+// The backends this build knows, by name ("native", "bullet").
+std::span<const std::string_view> simulator_backend_names();
+
+// Makes a backend by name for the scene (its obstacles, simulation settings) and model.
+// An unknown name is an error listing the known ones.
+Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
+                                                  SoftBodyModel model);
+
+}  // namespace softplan

@@ -1,0 +1,49 @@
+#pragma once
+// SoftBodyModel: the constant part of a pressure soft body, built once and shared by every
+// backend (MuJoCo's mjModel / mjData split). Arrays are indexed by node (#V), face (#F) or
+// spring (#S). SI units.
+
+#include <cstdint>
+#include <vector>
+
+#include "softplan/base/result.hpp"
+#include "softplan/geometry/tri_mesh.hpp"
+#include "softplan/scene/scene.hpp"
+
+namespace softplan {
+
+struct Spring {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+  double rest_length = 0.0;  // m
+  double stiffness = 0.0;    // N/m
+  double damping = 0.0;      // N·s/m, along the spring axis
+};
+
+struct SoftBodyModel {
+  std::vector<Vec3> rest_positions;  // #V, world frame at t = 0 (centroid at body.position)
+  std::vector<Face> faces;           // #F, outward CCW
+  std::vector<Spring> springs;       // structural, one per unique mesh edge
+  std::vector<Spring> bending_springs;  // across each interior edge; empty when bending is off
+  std::vector<double> masses;        // #V, kg (lumped)
+  std::vector<double> inverse_masses;  // #V
+  std::vector<std::int32_t> incident_face_count;  // #V
+  double total_mass = 0.0;           // kg
+  double rest_volume = 0.0;          // m³, by the model's volume method at rest
+  double gas_amount = 0.0;           // nRT, J: P = nRT / V
+  VolumeMethod volume_method = VolumeMethod::kExact;
+  PressureDistribution pressure_distribution = PressureDistribution::kThirds;
+  double friction = 0.5;
+  double restitution = 0.0;
+  double bounding_radius = 0.0;      // m, max distance of a rest node from the rest centroid
+
+  [[nodiscard]] std::size_t node_count() const { return rest_positions.size(); }
+};
+
+// Builds the model from scene.body (its validated mesh, moved to body.position).
+Result<SoftBodyModel> build_soft_body_model(const Scene& scene);
+
+// Same from an explicit mesh (centred anywhere) for tests and benchmarks: the mesh is used as is.
+SoftBodyModel build_soft_body_model(const TriMesh& rest_mesh, const BodySettings& body);
+
+}  // namespace softplan

@@ -1,0 +1,10 @@
+# app: the CLI. Each command is one file registering itself with CLI11 (command_*.cpp).
+add_library(softplan_app STATIC
+  cli_support.cpp
+  command_validate.cpp
+)
+target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
+target_include_directories(softplan_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(softplan main.cpp)
+target_link_libraries(softplan PRIVATE softplan_app softplan_warnings)

@@ -1,0 +1,36 @@
+// `softplan validate SCENE...`: loads each scene strictly and reports every error, located.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cli_support.hpp"
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan::app {
+
+void register_validate_command(CLI::App& app, CommandContext& context) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand("validate", "Check scene files; exit 2 if any is invalid");
+  cmd->add_option("scenes", *files, "Scene YAML files")->required();
+  cmd->callback([files, &context] {
+    int invalid = 0;
+    for (const std::string& path : *files) {
+      Result<Scene> scene = load_scene(path);
+      print_diagnostics(scene.diagnostics());
+      if (scene.ok()) {
+        std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
+                    scene->obstacles.size(), scene->body.mesh.vertices.size(),
+                    scene->task ? ", with task" : "");
+      } else {
+        ++invalid;
+        std::printf("%s: INVALID\n", path.c_str());
+      }
+    }
+    if (invalid > 0) context.exit_code = to_int(ExitCode::kBadInput);
+  });
+}
+
+}  // namespace softplan::app

@@ -1,0 +1,19 @@
+# base: header-only vocabulary (Diagnostic, Result, exit codes). geometry: free-function kernel.
+add_library(softplan_base INTERFACE)
+target_include_directories(softplan_base INTERFACE ${PROJECT_SOURCE_DIR}/include)
+
+add_library(softplan_geometry STATIC
+  diagnostic.cpp
+  tri_mesh.cpp
+  mat3.cpp
+  generators.cpp
+  obj_io.cpp
+  mesh_validation.cpp
+  topology.cpp
+  measures.cpp
+  closest_point.cpp
+  triangle_grid.cpp
+)
+target_link_libraries(softplan_geometry PUBLIC softplan_base
+  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double)
+target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE)

@@ -1,0 +1,1 @@
+# Filled by the issue that builds this layer.

@@ -1,0 +1,10 @@
+softplan_add_test(geometry_tests
+  SOURCES
+    generators_test.cpp
+    measures_test.cpp
+    mesh_validation_test.cpp
+    topology_test.cpp
+    obj_io_test.cpp
+    closest_point_test.cpp
+    triangle_grid_test.cpp
+  LIBS softplan_geometry)
