@@ -1,0 +1,34 @@
+# drop_low_pressure: a soft ball with little gas (nRT = 5 J) dropped from 1 m onto a floor.
+# Demonstrates the pressure model: the under-inflated ball lands softly and sags under its own
+# weight. Compare with drop_high_pressure.yaml, identical except for gas_amount. No task: this
+# scene is simulated (`softplan simulate`), not planned.
+softplan: 1
+
+world:
+  bounds: {min: [-2.0, -0.5, -2.0], max: [2.0, 3.0, 2.0]}
+  gravity: [0.0, -9.81, 0.0]
+
+obstacles:
+  - type: plane
+    name: floor
+    normal: [0, 1, 0]
+    offset: 0.0
+    friction: 0.5
+
+body:
+  mesh: {type: icosphere, level: 3, radius: 0.5}  # 642 nodes
+  position: [0.0, 1.5, 0.0]  # lowest point 1.0 m above the floor
+  mass: 1.0
+  stiffness: 100.0
+  damping: 0.05
+  gas_amount: 5.0
+  friction: 0.5
+  restitution: 0.0
+
+simulation:
+  # Semi-implicit Euler is stable below about 0.8*sqrt((M/N)/k) = 3.1e-3 s here.
+  dt: 1.0e-3
+  max_time: 3.0
+
+render:
+  camera: {position: [3.0, 2.0, 4.0], target: [0.0, 0.6, 0.0]}
