@@ -24,8 +24,8 @@ constexpr Mat3 operator*(const Mat3& a, const Mat3& b) {
   const Mat3 bt = b.transposed();
   Mat3 r;
   for (int i = 0; i < 3; ++i) {
-    r.rows[i] = Vec3{dot(a.rows[i], bt.rows[0]), dot(a.rows[i], bt.rows[1]),
-                     dot(a.rows[i], bt.rows[2])};
+    r.rows[i] =
+        Vec3{dot(a.rows[i], bt.rows[0]), dot(a.rows[i], bt.rows[1]), dot(a.rows[i], bt.rows[2])};
   }
   return r;
 }

@@ -37,7 +37,9 @@ class TriangleGrid {
 
   [[nodiscard]] bool empty() const { return cell_items_.empty(); }
   [[nodiscard]] double cell_size() const { return cell_size_; }
-  [[nodiscard]] std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+  [[nodiscard]] std::size_t cell_count() const {
+    return cell_start_.empty() ? 0 : cell_start_.size() - 1;
+  }
   [[nodiscard]] std::size_t binned_entries() const { return cell_items_.size(); }
 
  private:

@@ -13,11 +13,12 @@
 namespace softplan {
 
 struct ObstacleHit {
-  double signed_distance = 0.0;  // m, negative inside a solid (planes, boxes, spheres; mesh: see below)
-  Vec3 point;                    // closest point on the obstacle surface
-  Vec3 normal;                   // unit, pointing out of the obstacle toward the query point
-  std::int32_t obstacle = -1;    // index into Scene::obstacles
-  std::int32_t triangle = -1;    // mesh obstacles: triangle index in the combined triangle list
+  double signed_distance =
+      0.0;      // m, negative inside a solid (planes, boxes, spheres; mesh: see below)
+  Vec3 point;   // closest point on the obstacle surface
+  Vec3 normal;  // unit, pointing out of the obstacle toward the query point
+  std::int32_t obstacle = -1;  // index into Scene::obstacles
+  std::int32_t triangle = -1;  // mesh obstacles: triangle index in the combined triangle list
 };
 
 class ObstacleField {
@@ -26,19 +27,21 @@ class ObstacleField {
   explicit ObstacleField(const std::vector<Obstacle>& obstacles);
 
   // The nearest obstacle surface within max_distance of p (the search radius bounds the grid
-  // query), or nullopt. Mesh obstacles are treated as thin shells: distance ≥ 0, normal from the
-  // closest point toward p (or the face normal when p lies on the surface).
+  // query), or nullopt; a point inside a plane, box or sphere is always found (distance < 0).
+  // Mesh obstacles are one-sided: the solid lies behind the faces (against the CCW normal), so the
+  // distance is negative when p is behind its closest triangle.
   [[nodiscard]] std::optional<ObstacleHit> nearest(const Vec3& p, double max_distance) const;
 
   // All obstacles whose surface is within `margin` of p (or which contain p), one hit each (the
   // closest triangle of each mesh obstacle). Appends to `out`.
   void contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const;
 
-  // True when p is at least `clearance` from every obstacle and outside every solid.
+  // True when p is at least `clearance` from every obstacle and outside every solid (closed mesh
+  // obstacles included: a point deep inside one is found by ray parity).
   [[nodiscard]] bool is_clear(const Vec3& p, double clearance) const;
 
-  // First contact of the swept point p0 -> p1 with any obstacle surface (parameter t in [0, 1]
-  // and the surface normal there), or nullopt.
+  // First time the swept point p0 -> p1 enters an obstacle (crosses a surface from outside to
+  // inside): parameter t in [0, 1] and the outward normal there; nullopt if it does not.
   struct SweepHit {
     double t = 0.0;
     Vec3 normal;
@@ -51,12 +54,26 @@ class ObstacleField {
   // an obstacle edge. Vertex contacts against boxes use the exact analytic box.
   [[nodiscard]] const std::vector<Vec3>& mesh_vertices() const { return mesh_vertices_; }
   [[nodiscard]] const std::vector<Face>& mesh_faces() const { return mesh_faces_; }
-  [[nodiscard]] const std::vector<std::int32_t>& mesh_face_obstacle() const { return face_obstacle_; }
+  [[nodiscard]] const std::vector<std::int32_t>& mesh_face_obstacle() const {
+    return face_obstacle_;
+  }
   [[nodiscard]] const TriangleGrid& grid() const { return grid_; }
   [[nodiscard]] const std::vector<Obstacle>& obstacles() const { return obstacles_; }
 
  private:
+  struct MeshRange {
+    std::int32_t obstacle;
+    std::int32_t first_face;
+    std::int32_t end_face;
+    Aabb box;
+    bool closed;
+  };
+  [[nodiscard]] bool inside_closed_mesh(const MeshRange& range, const Vec3& p) const;
+  template <class Visit>
+  void for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const;
+
   std::vector<Obstacle> obstacles_;
+  std::vector<MeshRange> mesh_ranges_;  // mesh obstacles only (boxes use the exact box)
   std::vector<Vec3> mesh_vertices_;
   std::vector<Face> mesh_faces_;
   std::vector<std::int32_t> face_obstacle_;

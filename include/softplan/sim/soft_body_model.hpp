@@ -21,21 +21,21 @@ struct Spring {
 };
 
 struct SoftBodyModel {
-  std::vector<Vec3> rest_positions;  // #V, world frame at t = 0 (centroid at body.position)
-  std::vector<Face> faces;           // #F, outward CCW
-  std::vector<Spring> springs;       // structural, one per unique mesh edge
+  std::vector<Vec3> rest_positions;     // #V, world frame at t = 0 (centroid at body.position)
+  std::vector<Face> faces;              // #F, outward CCW
+  std::vector<Spring> springs;          // structural, one per unique mesh edge
   std::vector<Spring> bending_springs;  // across each interior edge; empty when bending is off
-  std::vector<double> masses;        // #V, kg (lumped)
-  std::vector<double> inverse_masses;  // #V
+  std::vector<double> masses;           // #V, kg (lumped)
+  std::vector<double> inverse_masses;   // #V
   std::vector<std::int32_t> incident_face_count;  // #V
-  double total_mass = 0.0;           // kg
-  double rest_volume = 0.0;          // m³, by the model's volume method at rest
-  double gas_amount = 0.0;           // nRT, J: P = nRT / V
+  double total_mass = 0.0;                        // kg
+  double rest_volume = 0.0;                       // m³, by the model's volume method at rest
+  double gas_amount = 0.0;                        // nRT, J: P = nRT / V
   VolumeMethod volume_method = VolumeMethod::kExact;
   PressureDistribution pressure_distribution = PressureDistribution::kThirds;
   double friction = 0.5;
   double restitution = 0.0;
-  double bounding_radius = 0.0;      // m, max distance of a rest node from the rest centroid
+  double bounding_radius = 0.0;  // m, max distance of a rest node from the rest centroid
 
   [[nodiscard]] std::size_t node_count() const { return rest_positions.size(); }
 };

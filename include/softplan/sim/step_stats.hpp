@@ -14,15 +14,15 @@ struct StageTime {
 };
 
 struct StepStats {
-  double volume = 0.0;             // m³, by the model's volume method
-  double volume_ratio = 1.0;       // V / V0
-  double pressure = 0.0;           // Pa, nRT / V
-  double max_spring_strain = 0.0;  // max over structural springs of (L − L0)/L0
-  double kinetic_energy = 0.0;     // J
-  std::int32_t contact_count = 0;  // node-obstacle contacts this step
+  double volume = 0.0;                  // m³, by the model's volume method
+  double volume_ratio = 1.0;            // V / V0
+  double pressure = 0.0;                // Pa, nRT / V
+  double max_spring_strain = 0.0;       // max over structural springs of (L − L0)/L0
+  double kinetic_energy = 0.0;          // J
+  std::int32_t contact_count = 0;       // node-obstacle contacts this step
   std::int32_t edge_contact_count = 0;  // edge-edge contacts this step
-  double max_penetration = 0.0;    // m, deepest node inside an obstacle after the step
-  std::vector<StageTime> stages;   // in execution order
+  double max_penetration = 0.0;         // m, deepest node inside an obstacle after the step
+  std::vector<StageTime> stages;        // in execution order
 };
 
 enum class SimStatusCode { kOk, kUnstable };
@@ -31,11 +31,11 @@ enum class SimStatusCode { kOk, kUnstable };
 // and refuses further steps until restore().
 struct SimStatus {
   SimStatusCode code = SimStatusCode::kOk;
-  std::int64_t step = 0;     // the step in which it was detected
-  std::int32_t node = -1;    // the worst node, -1 if not node-specific
-  std::string quantity;      // "position", "velocity", "speed", "volume_ratio", "energy"
-  double value = 0.0;        // the offending value (may be NaN/inf)
-  std::string message;       // one human-readable sentence
+  std::int64_t step = 0;   // the step in which it was detected
+  std::int32_t node = -1;  // the worst node, -1 if not node-specific
+  std::string quantity;    // "position", "velocity", "speed", "volume_ratio", "energy"
+  double value = 0.0;      // the offending value (may be NaN/inf)
+  std::string message;     // one human-readable sentence
 
   [[nodiscard]] bool ok() const { return code == SimStatusCode::kOk; }
 };

@@ -1,0 +1,56 @@
+#include "softplan/geometry/obj_io.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace softplan {
+
+Result<TriMesh> load_obj(const std::string& path) {
+  const SourceLocation where{path, 0, 0};
+  {
+    std::ifstream probe(path);
+    if (!probe) return make_error(where, "", "cannot open OBJ file (missing or unreadable)");
+  }
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    std::string why = reader.Error();
+    while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
+    return make_error(where, "", "cannot parse OBJ: " + (why.empty() ? "unknown error" : why));
+  }
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  TriMesh mesh;
+  const std::size_t nv = attrib.vertices.size() / 3;
+  mesh.vertices.reserve(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    const Vec3 v{static_cast<double>(attrib.vertices[3 * i]),
+                 static_cast<double>(attrib.vertices[3 * i + 1]),
+                 static_cast<double>(attrib.vertices[3 * i + 2])};
+    if (!is_finite(v))
+      return make_error(where, "", "vertex " + std::to_string(i) + " has a non-finite coordinate");
+    mesh.vertices.push_back(v);
+  }
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    const auto& idx = shape.mesh.indices;
+    for (std::size_t f = 0; f + 2 < idx.size(); f += 3) {
+      Face face{idx[f].vertex_index, idx[f + 1].vertex_index, idx[f + 2].vertex_index};
+      for (std::int32_t v : face) {
+        if (v < 0 || static_cast<std::size_t>(v) >= nv) {
+          return make_error(where, "",
+                            "face " + std::to_string(mesh.faces.size()) + " uses vertex " +
+                                std::to_string(v) + " but the file has " + std::to_string(nv) +
+                                " vertices");
+        }
+      }
+      mesh.faces.push_back(face);
+    }
+  }
+  if (mesh.faces.empty()) return make_error(where, "", "OBJ file has no faces");
+  return mesh;
+}
+
+}  // namespace softplan

@@ -1,0 +1,243 @@
+#include "softplan/scene/obstacle_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "softplan/geometry/closest_point.hpp"
+#include "softplan/geometry/generators.hpp"
+#include "softplan/geometry/measures.hpp"
+#include "softplan/geometry/topology.hpp"
+
+namespace softplan {
+namespace {
+
+bool is_closed(const TriMesh& mesh) {
+  // Closed when every edge has two faces: edges·2 == faces·3 and no edge is used once or thrice.
+  std::vector<Edge> half;
+  half.reserve(mesh.faces.size() * 3);
+  for (const Face& f : mesh.faces)
+    for (int k = 0; k < 3; ++k)
+      half.push_back({std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])});
+  std::sort(half.begin(), half.end());
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i + 1;
+    while (j < half.size() && half[j] == half[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
+  return !half.empty();
+}
+
+ObstacleHit analytic_hit(const Obstacle& o, const Vec3& p) {
+  ObstacleHit hit;
+  switch (o.kind) {
+    case ObstacleKind::kPlane: {
+      hit.signed_distance = dot(o.normal, p) - o.offset;
+      hit.point = p - o.normal * hit.signed_distance;
+      hit.normal = o.normal;
+      break;
+    }
+    case ObstacleKind::kBox: {
+      const SurfacePoint s = closest_point_on_box(p, {o.center, o.half_extents, o.rotation});
+      hit.signed_distance = s.signed_distance;
+      hit.point = s.point;
+      hit.normal = s.normal;
+      break;
+    }
+    case ObstacleKind::kSphere: {
+      const Vec3 d = p - o.center;
+      const double len = norm(d);
+      hit.normal = len > 0.0 ? d / len : Vec3{0, 1, 0};
+      hit.signed_distance = len - o.radius;
+      hit.point = o.center + hit.normal * o.radius;
+      break;
+    }
+    case ObstacleKind::kMesh:
+      hit.signed_distance = std::numeric_limits<double>::infinity();
+      break;
+  }
+  return hit;
+}
+
+}  // namespace
+
+ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles) : obstacles_(obstacles) {
+  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
+    const Obstacle& o = obstacles_[oi];
+    TriMesh tris;
+    if (o.kind == ObstacleKind::kMesh) {
+      tris = o.mesh;
+    } else if (o.kind == ObstacleKind::kBox) {
+      tris = make_box(o.half_extents);
+      transform_mesh(tris, o.rotation, 1.0, o.center);
+    } else {
+      continue;
+    }
+    const auto base = static_cast<std::int32_t>(mesh_vertices_.size());
+    const auto first_face = static_cast<std::int32_t>(mesh_faces_.size());
+    mesh_vertices_.insert(mesh_vertices_.end(), tris.vertices.begin(), tris.vertices.end());
+    for (const Face& f : tris.faces) {
+      mesh_faces_.push_back({f[0] + base, f[1] + base, f[2] + base});
+      face_obstacle_.push_back(static_cast<std::int32_t>(oi));
+    }
+    if (o.kind == ObstacleKind::kMesh) {
+      mesh_ranges_.push_back({static_cast<std::int32_t>(oi), first_face,
+                              static_cast<std::int32_t>(mesh_faces_.size()),
+                              bounding_box(tris.vertices), is_closed(tris)});
+    }
+  }
+  grid_ = TriangleGrid(mesh_vertices_, mesh_faces_);
+}
+
+template <class Visit>
+void ObstacleField::for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const {
+  if (mesh_ranges_.empty()) return;
+  const Vec3 r{radius, radius, radius};
+  grid_.for_each_candidate(p - r, p + r, [&](std::int32_t t) {
+    if (obstacles_[face_obstacle_[t]].kind == ObstacleKind::kMesh) visit(t);
+  });
+}
+
+// One-sided distance to triangle t: negative behind the face.
+static ObstacleHit triangle_hit(const std::vector<Vec3>& v, const Face& f, const Vec3& p) {
+  ObstacleHit hit;
+  hit.point = closest_point_on_triangle(p, v[f[0]], v[f[1]], v[f[2]]);
+  const Vec3 n = triangle_normal(v[f[0]], v[f[1]], v[f[2]]);
+  const Vec3 d = p - hit.point;
+  const double len = norm(d);
+  const double side = dot(d, n);
+  hit.signed_distance = side < 0.0 ? -len : len;
+  hit.normal = n;  // the face normal: pushes back to the outside even from behind
+  return hit;
+}
+
+std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_distance) const {
+  std::optional<ObstacleHit> best;
+  auto consider = [&](const ObstacleHit& h) {
+    if (h.signed_distance > max_distance) return;
+    if (!best || h.signed_distance < best->signed_distance) best = h;
+  };
+  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
+    if (obstacles_[oi].kind == ObstacleKind::kMesh) continue;
+    ObstacleHit h = analytic_hit(obstacles_[oi], p);
+    h.obstacle = static_cast<std::int32_t>(oi);
+    consider(h);
+  }
+  // For meshes, the nearest triangle by unsigned distance decides (then its side gives the sign).
+  double best_abs = std::numeric_limits<double>::infinity();
+  std::optional<ObstacleHit> mesh_best;
+  for_each_mesh_triangle_near(p, max_distance, [&](std::int32_t t) {
+    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], p);
+    const double a = std::abs(h.signed_distance);
+    if (a < best_abs) {
+      best_abs = a;
+      h.obstacle = face_obstacle_[t];
+      h.triangle = t;
+      mesh_best = h;
+    }
+  });
+  if (mesh_best) consider(*mesh_best);
+  return best;
+}
+
+void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const {
+  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
+    if (obstacles_[oi].kind == ObstacleKind::kMesh) continue;
+    ObstacleHit h = analytic_hit(obstacles_[oi], p);
+    if (h.signed_distance < margin) {
+      h.obstacle = static_cast<std::int32_t>(oi);
+      out.push_back(h);
+    }
+  }
+  if (mesh_ranges_.empty()) return;
+  // Closest triangle per mesh obstacle, within the margin.
+  const std::size_t first = out.size();
+  for_each_mesh_triangle_near(p, std::max(margin, 0.0), [&](std::int32_t t) {
+    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], p);
+    if (h.signed_distance >= margin) return;
+    h.obstacle = face_obstacle_[t];
+    h.triangle = t;
+    for (std::size_t i = first; i < out.size(); ++i) {
+      if (out[i].obstacle == h.obstacle) {
+        if (std::abs(h.signed_distance) < std::abs(out[i].signed_distance)) out[i] = h;
+        return;
+      }
+    }
+    out.push_back(h);
+  });
+}
+
+bool ObstacleField::inside_closed_mesh(const MeshRange& range, const Vec3& p) const {
+  if (!range.closed) return false;
+  const Aabb& b = range.box;
+  if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y ||
+      p.z > b.max.z) {
+    return false;
+  }
+  // Ray parity along a fixed, irrational-ish direction (avoids grazing axis-aligned edges).
+  const Vec3 dir = normalized(Vec3{0.5773, 0.5774, 0.5775}) * (2.0 * norm(b.max - b.min) + 1.0);
+  int crossings = 0;
+  for (std::int32_t t = range.first_face; t < range.end_face; ++t) {
+    const Face& f = mesh_faces_[t];
+    if (segment_triangle_intersection(p, p + dir, mesh_vertices_[f[0]], mesh_vertices_[f[1]],
+                                      mesh_vertices_[f[2]])) {
+      ++crossings;
+    }
+  }
+  return (crossings % 2) == 1;
+}
+
+bool ObstacleField::is_clear(const Vec3& p, double clearance) const {
+  const std::optional<ObstacleHit> hit = nearest(p, clearance);
+  if (hit && hit->signed_distance < clearance) return false;
+  return std::none_of(mesh_ranges_.begin(), mesh_ranges_.end(),
+                      [&](const MeshRange& r) { return inside_closed_mesh(r, p); });
+}
+
+std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, const Vec3& p1) const {
+  std::optional<SweepHit> best;
+  auto consider = [&](double t, const Vec3& n, std::int32_t obstacle) {
+    if (!best || t < best->t) best = SweepHit{t, n, obstacle};
+  };
+  const Vec3 d = p1 - p0;
+  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
+    const Obstacle& o = obstacles_[oi];
+    if (o.kind == ObstacleKind::kPlane) {
+      const double s0 = dot(o.normal, p0) - o.offset;
+      const double s1 = dot(o.normal, p1) - o.offset;
+      if (s0 >= 0.0 && s1 < 0.0) consider(s0 / (s0 - s1), o.normal, static_cast<std::int32_t>(oi));
+    } else if (o.kind == ObstacleKind::kSphere) {
+      // |p0 + t d − c|² = r², entering root.
+      const Vec3 m = p0 - o.center;
+      const double a = dot(d, d);
+      const double b = dot(m, d);
+      const double c = dot(m, m) - o.radius * o.radius;
+      if (c < 0.0 || a <= 0.0) continue;  // starts inside (contacts handle it) or no motion
+      const double disc = b * b - a * c;
+      if (disc < 0.0 || b >= 0.0) continue;
+      const double t = (-b - std::sqrt(disc)) / a;
+      if (t >= 0.0 && t <= 1.0) {
+        consider(t, normalized(m + d * t), static_cast<std::int32_t>(oi));
+      }
+    }
+  }
+  if (!grid_.empty()) {
+    const Vec3 lo = component_min(p0, p1);
+    const Vec3 hi = component_max(p0, p1);
+    grid_.for_each_candidate(lo, hi, [&](std::int32_t t) {
+      const Face& f = mesh_faces_[t];
+      const Vec3& a = mesh_vertices_[f[0]];
+      const Vec3& b = mesh_vertices_[f[1]];
+      const Vec3& c = mesh_vertices_[f[2]];
+      const Vec3 n = triangle_normal(a, b, c);
+      if (dot(d, n) >= 0.0) return;  // leaving or grazing: not an entry
+      if (const std::optional<double> hit = segment_triangle_intersection(p0, p1, a, b, c)) {
+        consider(*hit, n, face_obstacle_[t]);
+      }
+    });
+  }
+  return best;
+}
+
+}  // namespace softplan

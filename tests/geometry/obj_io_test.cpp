@@ -1,0 +1,55 @@
+#include "softplan/geometry/obj_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "softplan/geometry/measures.hpp"
+#include "softplan/geometry/mesh_validation.hpp"
+
+namespace softplan {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("softplan_obj_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+constexpr const char* kCubeQuads =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+
+TEST(ObjIo, LoadsAndTriangulatesQuads) {
+  const Result<TriMesh> r = load_obj(write_temp("cube.obj", kCubeQuads));
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].to_string();
+  EXPECT_EQ(r->vertices.size(), 8u);
+  EXPECT_EQ(r->faces.size(), 12u);
+  EXPECT_NEAR(signed_volume(r.value()), 1.0, 1e-12);
+  EXPECT_TRUE(validate_soft_body_mesh(r.value(), "cube.obj").ok());
+}
+
+TEST(ObjIo, MissingFileIsALocatedError) {
+  const Result<TriMesh> r = load_obj("/nonexistent/dir/ball.obj");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].where.file, "/nonexistent/dir/ball.obj");
+  EXPECT_NE(r.diagnostics()[0].message.find("cannot open"), std::string::npos);
+}
+
+TEST(ObjIo, FileWithoutFacesIsAnError) {
+  const Result<TriMesh> r = load_obj(write_temp("points.obj", "v 0 0 0\nv 1 0 0\n"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics()[0].message.find("no faces"), std::string::npos);
+}
+
+TEST(ObjIo, EmptyFileIsAnError) { EXPECT_FALSE(load_obj(write_temp("empty.obj", "")).ok()); }
+
+TEST(ObjIo, OutOfRangeIndexIsAnError) {
+  const Result<TriMesh> r =
+      load_obj(write_temp("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"));
+  EXPECT_FALSE(r.ok());
+}
+
+}  // namespace
+}  // namespace softplan
