@@ -1,8 +1,8 @@
-# detour: a wall with two openings. The short route goes through a 0.24 m slot in the middle of
-# the wall: the point robot fits (clearance 0.1 m), but a 0.50 m ball would have to flatten to
-# half its diameter and break the strain limit. The long route goes round the end of the wall
-# (a 1.0 m opening at z in [1, 2]). Demonstrates replanning after a segment breaks a constraint:
-# the run should end at the goal via the long route.
+# detour: a wall with two openings. The short route goes through a small window in the middle
+# of the wall (0.24 m tall in z, 0.60 m wide in y): the point robot fits (clearance 0.1 m), but
+# a 0.50 m ball would have to flatten to half its diameter and break the strain limit. The long
+# route goes round the end of the wall (a 1.0 m opening at z in [1, 2]). Demonstrates replanning
+# after a segment breaks a constraint: the run should end at the goal via the long route.
 softplan: 1
 
 world:
@@ -15,9 +15,17 @@ obstacles:
     center: [0.0, 0.0, -1.31]
     half_extents: [0.1, 1.5, 1.19]
   - type: box
-    name: wall_right         # z from 0.12 to 1.0; the slot is z in (-0.12, 0.12)
+    name: wall_right         # z from 0.12 to 1.0
     center: [0.0, 0.0, 0.56]
     half_extents: [0.1, 1.5, 0.44]
+  - type: box
+    name: window_top         # closes the slot z in (-0.12, 0.12) above y = 0.3
+    center: [0.0, 0.9, 0.0]
+    half_extents: [0.1, 0.6, 0.12]
+  - type: box
+    name: window_bottom      # ... and below y = -0.3: the window is |y| < 0.3
+    center: [0.0, -0.9, 0.0]
+    half_extents: [0.1, 0.6, 0.12]
 
 body:
   mesh: {type: icosphere, level: 3, radius: 0.25}

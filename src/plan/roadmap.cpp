@@ -1,0 +1,513 @@
+// The only translation unit that includes OMPL (ompl.md: one OMPL TU costs ~4 s / 400 MB to
+// compile). A thin subclass of ompl::geometric::PRM exposes the protected graph so that the loop
+// can query by milestone id and remove edges without rebuilding anything.
+
+#include "softplan/plan/roadmap.hpp"
+
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <set>
+#include <string>
+#include <unordered_set>
+#include <utility>
+
+namespace softplan {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+Vec3 to_vec(const ob::State* s) {
+  const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+  return {rv->values[0], rv->values[1], rv->values[2]};
+}
+
+void set_state(ob::State* s, const Vec3& p) {
+  auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+  rv->values[0] = p.x;
+  rv->values[1] = p.y;
+  rv->values[2] = p.z;
+}
+
+// Closest distance from c to the segment p -> q.
+double segment_point_distance(const Vec3& p, const Vec3& q, const Vec3& c) {
+  const Vec3 d = q - p;
+  const double dd = squared_norm(d);
+  const double t = dd > 0.0 ? std::clamp(dot(c - p, d) / dd, 0.0, 1.0) : 0.0;
+  return norm(p + t * d - c);
+}
+
+// First parameter t in [0, 1] at which p + t(q − p) is inside the ball, or nullopt.
+std::optional<double> segment_ball_entry(const Vec3& p, const Vec3& q, const BlockedRegion& ball) {
+  const Vec3 d = q - p;
+  const Vec3 f = p - ball.center;
+  const double r2 = ball.radius * ball.radius;
+  if (squared_norm(f) < r2) return 0.0;
+  const double a = squared_norm(d);
+  if (a <= 0.0) return std::nullopt;
+  // |f + t d|² = r²  (quadratic in t), smallest root.
+  const double b = dot(f, d);
+  const double disc = b * b - a * (squared_norm(f) - r2);
+  if (disc <= 0.0) return std::nullopt;
+  const double t = (-b - std::sqrt(disc)) / a;
+  if (t < 0.0 || t > 1.0) return std::nullopt;
+  return t;
+}
+
+// What validity and motion checks share; owned by Roadmap::Impl, referenced by the OMPL checkers.
+struct CheckContext {
+  PointValidity validity;
+  Aabb bounds;
+  std::vector<BlockedRegion> blocked;
+  bool accept_all_motions = false;  // lazy growth: edges go in unchecked
+
+  [[nodiscard]] bool in_bounds(const Vec3& p) const {
+    return p.x >= bounds.min.x && p.y >= bounds.min.y && p.z >= bounds.min.z &&
+           p.x <= bounds.max.x && p.y <= bounds.max.y && p.z <= bounds.max.z;
+  }
+  [[nodiscard]] bool point_valid(const Vec3& p) const {
+    if (!is_finite(p) || !in_bounds(p)) return false;
+    for (const BlockedRegion& b : blocked)
+      if (squared_norm(p - b.center) < b.radius * b.radius) return false;
+    return validity(p);
+  }
+  [[nodiscard]] std::optional<double> first_blocked(const Vec3& p, const Vec3& q) const {
+    std::optional<double> first;
+    for (const BlockedRegion& b : blocked) {
+      const std::optional<double> t = segment_ball_entry(p, q, b);
+      if (t && (!first || *t < *first)) first = t;
+    }
+    return first;
+  }
+};
+
+class PointValidityChecker : public ob::StateValidityChecker {
+ public:
+  PointValidityChecker(ob::SpaceInformation* si, const CheckContext* context)
+      : ob::StateValidityChecker(si), context_(context) {}
+  bool isValid(const ob::State* state) const override {
+    return context_->point_valid(to_vec(state));
+  }
+
+ private:
+  const CheckContext* context_;
+};
+
+// The discrete straight-line check plus the blocked balls (and the lazy-growth switch).
+class BlockingMotionValidator : public ob::MotionValidator {
+ public:
+  BlockingMotionValidator(ob::SpaceInformation* si, const CheckContext* context)
+      : ob::MotionValidator(si), discrete_(si), context_(context) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    if (context_->accept_all_motions) return true;
+    const bool ok =
+        !context_->first_blocked(to_vec(s1), to_vec(s2)) && discrete_.checkMotion(s1, s2);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    if (context_->accept_all_motions) return true;
+    std::pair<ob::State*, double> discrete_last{last_valid.first, 1.0};
+    const bool discrete_ok = discrete_.checkMotion(s1, s2, discrete_last);
+    double t_fail = discrete_ok ? 2.0 : discrete_last.second;
+    if (const std::optional<double> t_block = context_->first_blocked(to_vec(s1), to_vec(s2)))
+      t_fail = std::min(t_fail, *t_block);
+    if (t_fail > 1.0) {
+      ++valid_;
+      return true;
+    }
+    ++invalid_;
+    last_valid.second = t_fail;
+    if (last_valid.first != nullptr)
+      si_->getStateSpace()->interpolate(s1, s2, t_fail, last_valid.first);
+    return false;
+  }
+
+ private:
+  ob::DiscreteMotionValidator discrete_;
+  const CheckContext* context_;
+};
+
+// PRM with its protected graph made reachable (ompl.md, "What worked").
+class RoadmapPrm : public og::PRM {
+ public:
+  RoadmapPrm(const ob::SpaceInformationPtr& si, bool star) : og::PRM(si, star) {}
+
+  Vertex add_connected(ob::State* state) { return addMilestone(state); }
+
+  // A milestone without connection attempts (RRTConnect chains): the bookkeeping of
+  // PRM::addMilestone minus the connection loop.
+  Vertex add_unconnected(ob::State* state) {
+    const Vertex m = boost::add_vertex(g_);
+    stateProperty_[m] = state;
+    totalConnectionAttemptsProperty_[m] = 1;
+    successfulConnectionAttemptsProperty_[m] = 0;
+    disjointSets_.make_set(m);
+    nn_->add(m);
+    return m;
+  }
+
+  void add_edge(Vertex a, Vertex b) {
+    const ob::Cost weight = opt_->motionCost(stateProperty_[a], stateProperty_[b]);
+    boost::add_edge(a, b, Graph::edge_property_type(weight), g_);
+  }
+
+  bool remove_edge(Vertex a, Vertex b) {
+    if (!boost::edge(a, b, g_).second) return false;
+    boost::remove_edge(a, b, g_);
+    return true;
+  }
+
+  [[nodiscard]] const Graph& graph() const { return g_; }
+  [[nodiscard]] const ob::State* state(Vertex v) const { return stateProperty_[v]; }
+  [[nodiscard]] double weight(const Edge& e) const { return weightProperty_[e].value(); }
+};
+
+using Vertex = RoadmapPrm::Vertex;
+
+std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32U) |
+         static_cast<std::uint32_t>(b);
+}
+
+// OMPL's generator refuses 0.
+std::uint_fast32_t ompl_seed(unsigned seed) { return seed == 0U ? 0x9e3779b9U : seed; }
+
+}  // namespace
+
+struct Roadmap::Impl {
+  RoadmapConfig config;
+  CheckContext context;
+  std::shared_ptr<ob::RealVectorStateSpace> space;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  std::shared_ptr<RoadmapPrm> prm;
+  std::shared_ptr<og::RRTConnect> rrt;
+  ob::StateSamplerPtr sampler;
+  std::set<std::uint64_t> removed;              // edges that must never come back
+  std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
+
+  Impl(const RoadmapConfig& cfg, PointValidity validity) : config(cfg) {
+    context.validity = std::move(validity);
+    context.bounds = cfg.bounds;
+
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // re-seeding below logs an error otherwise
+    ompl::RNG::setSeed(ompl_seed(cfg.seed));
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+
+    space = std::make_shared<ob::RealVectorStateSpace>(3);
+    ob::RealVectorBounds b(3);
+    for (int i = 0; i < 3; ++i) {
+      b.setLow(static_cast<unsigned>(i), cfg.bounds.min[i]);
+      b.setHigh(static_cast<unsigned>(i), cfg.bounds.max[i]);
+    }
+    space->setBounds(b);
+    si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(std::make_shared<PointValidityChecker>(si.get(), &context));
+    si->setMotionValidator(std::make_shared<BlockingMotionValidator>(si.get(), &context));
+    // The resolution is a fraction of the space's maximum extent (ompl.md).
+    si->setStateValidityCheckingResolution(
+        std::clamp(cfg.motion_resolution / space->getMaximumExtent(), 1e-9, 1.0));
+    si->setup();
+
+    pdef = std::make_shared<ob::ProblemDefinition>(si);
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(objective->infiniteCost());
+    pdef->setOptimizationObjective(objective);
+
+    prm = std::make_shared<RoadmapPrm>(si, cfg.kind == PlannerKind::kPrmStar);
+    prm->setProblemDefinition(pdef);
+    if (cfg.kind != PlannerKind::kPrmStar)
+      prm->setMaxNearestNeighbors(static_cast<unsigned>(std::max(1, cfg.k_nearest)));
+    if (!prm->isSetup()) prm->setup();
+    if (cfg.kind == PlannerKind::kRrtConnect) rrt = std::make_shared<og::RRTConnect>(si);
+    sampler = si->allocStateSampler();
+  }
+
+  [[nodiscard]] bool lazy() const { return config.kind == PlannerKind::kLazyPrm; }
+  [[nodiscard]] MilestoneId count() const {
+    return static_cast<MilestoneId>(boost::num_vertices(prm->graph()));
+  }
+  [[nodiscard]] bool valid_id(MilestoneId id) const { return id >= 0 && id < count(); }
+  [[nodiscard]] Vec3 position(MilestoneId id) const {
+    return to_vec(prm->state(static_cast<Vertex>(id)));
+  }
+
+  // Adds a milestone connected by the kind's strategy; lazy edges are recorded as unchecked.
+  MilestoneId add_connected(ob::State* state) {
+    context.accept_all_motions = lazy();
+    const Vertex m = prm->add_connected(state);
+    context.accept_all_motions = false;
+    if (lazy()) {
+      const auto [begin, end] = boost::out_edges(m, prm->graph());
+      for (auto e = begin; e != end; ++e)
+        unchecked.insert(edge_key(static_cast<MilestoneId>(m),
+                                  static_cast<MilestoneId>(boost::target(*e, prm->graph()))));
+    }
+    // PRM connects to every near neighbour; a removed edge must not come back that way.
+    for (const std::uint64_t key : removed) {
+      const auto a = static_cast<MilestoneId>(key >> 32U);
+      const auto b = static_cast<MilestoneId>(key & 0xffffffffU);
+      if (a == static_cast<MilestoneId>(m) || b == static_cast<MilestoneId>(m))
+        prm->remove_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
+    }
+    return static_cast<MilestoneId>(m);
+  }
+
+  MilestoneId add_unconnected(const Vec3& p) {
+    ob::State* s = si->allocState();
+    set_state(s, p);
+    return static_cast<MilestoneId>(prm->add_unconnected(s));
+  }
+
+  void add_checked_edge(MilestoneId a, MilestoneId b) {
+    if (!boost::edge(static_cast<Vertex>(a), static_cast<Vertex>(b), prm->graph()).second)
+      prm->add_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
+  }
+
+  [[nodiscard]] bool motion_valid(const Vec3& p, const Vec3& q) const {
+    ob::State* a = si->allocState();
+    ob::State* b = si->allocState();
+    set_state(a, p);
+    set_state(b, q);
+    const bool ok = si->isValid(a) && si->isValid(b) && si->checkMotion(a, b);
+    si->freeState(a);
+    si->freeState(b);
+    return ok;
+  }
+
+  // A* over the graph, Euclidean edge weights and the straight-line heuristic (admissible).
+  // Ties break on the lower vertex id, so the result is deterministic.
+  [[nodiscard]] std::vector<MilestoneId> astar(MilestoneId from, MilestoneId to) const {
+    const auto& g = prm->graph();
+    const std::size_t n = boost::num_vertices(g);
+    const Vec3 goal = position(to);
+    std::vector<double> cost(n, std::numeric_limits<double>::infinity());
+    std::vector<MilestoneId> parent(n, -1);
+    std::vector<char> closed(n, 0);
+    using Entry = std::pair<double, MilestoneId>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    cost[static_cast<std::size_t>(from)] = 0.0;
+    open.emplace(norm(position(from) - goal), from);
+    while (!open.empty()) {
+      const MilestoneId u = open.top().second;
+      open.pop();
+      if (closed[static_cast<std::size_t>(u)] != 0) continue;
+      closed[static_cast<std::size_t>(u)] = 1;
+      if (u == to) break;
+      const auto [begin, end] = boost::out_edges(static_cast<Vertex>(u), g);
+      for (auto e = begin; e != end; ++e) {
+        const auto v = static_cast<MilestoneId>(boost::target(*e, g));
+        const double c = cost[static_cast<std::size_t>(u)] + prm->weight(*e);
+        if (c < cost[static_cast<std::size_t>(v)]) {
+          cost[static_cast<std::size_t>(v)] = c;
+          parent[static_cast<std::size_t>(v)] = u;
+          open.emplace(c + norm(position(v) - goal), v);
+        }
+      }
+    }
+    if (from != to && parent[static_cast<std::size_t>(to)] < 0) return {};
+    std::vector<MilestoneId> path{to};
+    while (path.back() != from) path.push_back(parent[static_cast<std::size_t>(path.back())]);
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  // kLazyPrm: validate the candidate's unchecked edges; false (and the bad edge dropped) when one
+  // fails.
+  bool validate_lazy(const std::vector<MilestoneId>& path) {
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const std::uint64_t key = edge_key(path[i], path[i + 1]);
+      if (unchecked.count(key) == 0) continue;
+      unchecked.erase(key);
+      if (!motion_valid(position(path[i]), position(path[i + 1]))) {
+        prm->remove_edge(static_cast<Vertex>(path[i]), static_cast<Vertex>(path[i + 1]));
+        return false;
+      }
+    }
+    return true;
+  }
+
+  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to) {
+    pdef->clearStartStates();
+    pdef->clearGoal();
+    pdef->clearSolutionPaths();
+    pdef->setStartAndGoalStates(prm->state(static_cast<Vertex>(from)),
+                                prm->state(static_cast<Vertex>(to)), 1e-9);
+    rrt->clear();
+    rrt->setProblemDefinition(pdef);
+    int iterations = 0;
+    const int limit = std::max(1, config.rrt_max_iterations);
+    // Bounded by iterations (evaluations of the condition), not time: deterministic.
+    const ob::PlannerTerminationCondition ptc([&] { return ++iterations > limit; });
+    ob::PlannerStatus status;
+    try {
+      status = rrt->solve(ptc);
+    } catch (const ompl::Exception&) {
+      return {};
+    }
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) return {};
+    const auto& states = pdef->getSolutionPath()->as<og::PathGeometric>()->getStates();
+    std::vector<MilestoneId> path{from};
+    for (std::size_t i = 1; i + 1 < states.size(); ++i) {
+      const MilestoneId id = add_unconnected(to_vec(states[i]));
+      add_checked_edge(path.back(), id);
+      path.push_back(id);
+    }
+    add_checked_edge(path.back(), to);
+    path.push_back(to);
+    return path;
+  }
+
+  // Greedy: from each kept milestone jump to the farthest later one reachable in a straight
+  // valid line (that edge is added to the roadmap, a removed one never).
+  std::vector<MilestoneId> shortcut(const std::vector<MilestoneId>& path) {
+    if (path.size() < 3) return path;
+    std::vector<MilestoneId> out{path.front()};
+    std::size_t i = 0;
+    while (i + 1 < path.size()) {
+      std::size_t next = i + 1;
+      for (std::size_t j = path.size() - 1; j > i + 1; --j) {
+        if (removed.count(edge_key(path[i], path[j])) != 0) continue;
+        if (motion_valid(position(path[i]), position(path[j]))) {
+          next = j;
+          break;
+        }
+      }
+      if (next > i + 1) add_checked_edge(path[i], path[next]);
+      out.push_back(path[next]);
+      i = next;
+    }
+    return out;
+  }
+};
+
+Roadmap::Roadmap(const RoadmapConfig& config, PointValidity validity)
+    : impl_(std::make_unique<Impl>(config, std::move(validity))) {}
+Roadmap::~Roadmap() = default;
+Roadmap::Roadmap(Roadmap&&) noexcept = default;
+Roadmap& Roadmap::operator=(Roadmap&&) noexcept = default;
+
+const RoadmapConfig& Roadmap::config() const { return impl_->config; }
+
+int Roadmap::grow(int count) {
+  if (count <= 0 || impl_->config.kind == PlannerKind::kRrtConnect) return 0;
+  const std::int64_t max_samples = 1000LL * count + 10000;
+  ob::State* work = impl_->si->allocState();
+  int added = 0;
+  for (std::int64_t s = 0; s < max_samples && added < count; ++s) {
+    impl_->sampler->sampleUniform(work);
+    if (!impl_->si->isValid(work)) continue;
+    impl_->add_connected(impl_->si->cloneState(work));
+    ++added;
+  }
+  impl_->si->freeState(work);
+  return added;
+}
+
+Result<MilestoneId> Roadmap::attach(const Vec3& p) {
+  for (MilestoneId id = 0; id < impl_->count(); ++id)
+    if (impl_->position(id) == p) return id;
+  if (!impl_->context.in_bounds(p))
+    return make_error({}, "", "position is outside the world bounds");
+  if (!impl_->context.point_valid(p))
+    return make_error({}, "", "position is not clear of the obstacles by the planner clearance");
+  ob::State* s = impl_->si->allocState();
+  set_state(s, p);
+  if (impl_->config.kind == PlannerKind::kRrtConnect)
+    return static_cast<MilestoneId>(impl_->prm->add_unconnected(s));
+  return impl_->add_connected(s);
+}
+
+std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to) {
+  if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
+  std::vector<MilestoneId> path;
+  for (;;) {
+    path = impl_->astar(from, to);
+    if (path.empty() || !impl_->lazy() || impl_->validate_lazy(path)) break;
+  }
+  if (path.empty() && impl_->config.kind == PlannerKind::kRrtConnect)
+    path = impl_->rrt_query(from, to);
+  if (impl_->config.shortcut) path = impl_->shortcut(path);
+  return path;
+}
+
+bool Roadmap::remove_edge(MilestoneId a, MilestoneId b) {
+  if (!impl_->valid_id(a) || !impl_->valid_id(b)) return false;
+  impl_->removed.insert(edge_key(a, b));
+  impl_->unchecked.erase(edge_key(a, b));
+  return impl_->prm->remove_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
+}
+
+int Roadmap::block_region(const Vec3& center, double radius) {
+  if (!(radius > 0.0) || !is_finite(center)) return 0;
+  impl_->context.blocked.push_back({center, radius});
+  int removed_count = 0;
+  for (const RoadmapEdge& e : edges()) {
+    if (segment_point_distance(milestone(e.a), milestone(e.b), center) < radius) {
+      remove_edge(e.a, e.b);
+      ++removed_count;
+    }
+  }
+  return removed_count;
+}
+
+bool Roadmap::motion_valid(const Vec3& p, const Vec3& q) const { return impl_->motion_valid(p, q); }
+
+std::size_t Roadmap::milestone_count() const { return static_cast<std::size_t>(impl_->count()); }
+std::size_t Roadmap::edge_count() const { return boost::num_edges(impl_->prm->graph()); }
+Vec3 Roadmap::milestone(MilestoneId id) const {
+  return impl_->valid_id(id) ? impl_->position(id) : Vec3{};
+}
+
+std::vector<Vec3> Roadmap::milestones() const {
+  std::vector<Vec3> out;
+  out.reserve(milestone_count());
+  for (MilestoneId id = 0; id < impl_->count(); ++id) out.push_back(impl_->position(id));
+  return out;
+}
+
+std::vector<RoadmapEdge> Roadmap::edges() const {
+  const auto& g = impl_->prm->graph();
+  std::vector<RoadmapEdge> out;
+  out.reserve(boost::num_edges(g));
+  const auto [begin, end] = boost::edges(g);
+  for (auto e = begin; e != end; ++e) {
+    auto a = static_cast<MilestoneId>(boost::source(*e, g));
+    auto b = static_cast<MilestoneId>(boost::target(*e, g));
+    if (a > b) std::swap(a, b);
+    out.push_back({a, b});
+  }
+  std::sort(out.begin(), out.end(), [](const RoadmapEdge& l, const RoadmapEdge& r) {
+    return l.a != r.a ? l.a < r.a : l.b < r.b;
+  });
+  return out;
+}
+
+bool Roadmap::has_edge(MilestoneId a, MilestoneId b) const {
+  if (!impl_->valid_id(a) || !impl_->valid_id(b)) return false;
+  return boost::edge(static_cast<Vertex>(a), static_cast<Vertex>(b), impl_->prm->graph()).second;
+}
+
+std::span<const BlockedRegion> Roadmap::blocked_regions() const { return impl_->context.blocked; }
+
+}  // namespace softplan
