@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds softplan (Release, warnings as errors) and runs the whole test
+# suite; then does the same under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh [--no-asan]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/install-deps.sh
+
+run_suite() {
+  local preset=$1
+  cmake --preset "$preset"
+  cmake --build --preset "$preset"
+  ctest --preset "$preset" -j2 --timeout 900
+}
+
+run_suite ci
+if [ "${1:-}" != "--no-asan" ]; then
+  # halt_on_error keeps a first report from being buried; detect_leaks stays on.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}
+  run_suite ci-asan
+fi
