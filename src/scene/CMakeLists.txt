@@ -1,5 +1,9 @@
+# scene: the in-memory scene, its strict YAML loader and the ObstacleField query structure.
 add_library(softplan_scene STATIC
   obstacle_field.cpp
   scene_loader.cpp
+  yaml_reader.cpp
+  did_you_mean.cpp
 )
 target_link_libraries(softplan_scene PUBLIC softplan_geometry PRIVATE softplan_warnings yaml-cpp)
+target_include_directories(softplan_scene PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,720 @@
+// The scene format, version 1 (docs/scene-format.md). Reading is strict and exhaustive: every
+// section is read even after an error so that one run lists all of a file's mistakes, each with
+// file, line, column and dotted key. yaml-cpp exceptions are caught here and become diagnostics.
+
+#include "softplan/scene/scene_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "scene/yaml_reader.hpp"
+#include "softplan/geometry/generators.hpp"
+#include "softplan/geometry/mat3.hpp"
+#include "softplan/geometry/mesh_validation.hpp"
+#include "softplan/geometry/obj_io.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+
+namespace softplan {
+namespace {
+
+using scene_detail::DiagnosticSink;
+using scene_detail::format_number;
+using scene_detail::MapReader;
+using scene_detail::NumberRule;
+
+constexpr int kFormatVersion = 1;
+// A forwarded mesh validator can report one error per edge; beyond this many only a count.
+constexpr std::size_t kMaxMeshDiagnostics = 8;
+
+using Names = std::span<const std::string_view>;
+
+constexpr std::array<std::string_view, 11> kTopKeys{
+    "softplan", "name",     "world",      "obstacles",   "body",  "task",
+    "planner",  "follower", "simulation", "constraints", "render"};
+constexpr std::array<std::string_view, 2> kWorldKeys{"bounds", "gravity"};
+constexpr std::array<std::string_view, 2> kBoundsKeys{"min", "max"};
+
+constexpr std::array<std::string_view, 4> kObstacleTypes{"plane", "box", "sphere", "mesh"};
+constexpr std::array<ObstacleKind, 4> kObstacleKinds{ObstacleKind::kPlane, ObstacleKind::kBox,
+                                                     ObstacleKind::kSphere, ObstacleKind::kMesh};
+constexpr std::array<std::string_view, 6> kPlaneKeys{"type",   "name",   "friction",
+                                                     "normal", "offset", "point"};
+constexpr std::array<std::string_view, 6> kBoxKeys{"type",   "name",         "friction",
+                                                   "center", "half_extents", "rotation_deg"};
+constexpr std::array<std::string_view, 5> kSphereKeys{"type", "name", "friction", "center",
+                                                      "radius"};
+constexpr std::array<std::string_view, 7> kMeshObstacleKeys{
+    "type", "name", "friction", "path", "translation", "rotation_deg", "scale"};
+constexpr std::array<std::string_view, 12> kAnyObstacleKeys{
+    "type",   "name",         "friction",     "normal", "offset",      "point",
+    "center", "half_extents", "rotation_deg", "radius", "translation", "path"};
+// kAnyObstacleKeys without `scale` would not tell a misplaced `scale` from an unknown key.
+constexpr std::array<std::string_view, 13> kAllObstacleKeys{
+    "type",         "name",         "friction", "normal",      "offset", "point", "center",
+    "half_extents", "rotation_deg", "radius",   "translation", "path",   "scale"};
+
+constexpr std::array<std::string_view, 12> kBodyKeys{
+    "mesh",     "position",          "velocity",   "mass",          "stiffness",
+    "damping",  "bending_stiffness", "gas_amount", "volume_method", "pressure_distribution",
+    "friction", "restitution"};
+// Mesh keys written directly under `body` get a pointed message instead of a suggestion.
+constexpr std::array<std::string_view, 5> kBodyMeshMisplaced{"type", "level", "radius", "radii",
+                                                             "path"};
+
+constexpr std::array<std::string_view, 3> kBodyMeshTypes{"icosphere", "ellipsoid", "obj"};
+constexpr std::array<BodyMeshKind, 3> kBodyMeshKinds{BodyMeshKind::kIcosphere,
+                                                     BodyMeshKind::kEllipsoid, BodyMeshKind::kObj};
+constexpr std::array<std::string_view, 3> kIcosphereKeys{"type", "level", "radius"};
+constexpr std::array<std::string_view, 3> kEllipsoidKeys{"type", "level", "radii"};
+constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
+constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
+                                                           "radii", "path",  "scale"};
+
+constexpr std::array<std::string_view, 2> kVolumeMethods{"exact", "ellipsoid"};
+constexpr std::array<VolumeMethod, 2> kVolumeMethodValues{VolumeMethod::kExact,
+                                                          VolumeMethod::kBoundingEllipsoid};
+constexpr std::array<std::string_view, 2> kPressureDistributions{"thirds", "valence"};
+constexpr std::array<PressureDistribution, 2> kPressureDistributionValues{
+    PressureDistribution::kThirds, PressureDistribution::kValence};
+
+constexpr std::array<std::string_view, 4> kTaskKeys{"start", "goal", "goal_tolerance", "goal_test"};
+constexpr std::array<std::string_view, 2> kGoalTests{"centroid", "any_node"};
+constexpr std::array<GoalTest, 2> kGoalTestValues{GoalTest::kCentroid, GoalTest::kAnyNode};
+
+constexpr std::array<std::string_view, 9> kPlannerKeys{
+    "type",           "clearance",   "initial_milestones",
+    "max_milestones", "k_nearest",   "motion_resolution",
+    "shortcut",       "max_replans", "seed"};
+constexpr std::array<std::string_view, 4> kPlannerTypes{"prm", "lazy_prm", "prm_star",
+                                                        "rrt_connect"};
+constexpr std::array<PlannerKind, 4> kPlannerKinds{PlannerKind::kPrm, PlannerKind::kLazyPrm,
+                                                   PlannerKind::kPrmStar, PlannerKind::kRrtConnect};
+
+constexpr std::array<std::string_view, 7> kFollowerKeys{
+    "type",       "speed",         "force", "constraint_stiffness", "activation_radius",
+    "stall_time", "stall_distance"};
+constexpr std::array<std::string_view, 4> kFollowerTypes{"drag", "soft_constraint", "attractor",
+                                                         "hybrid"};
+constexpr std::array<FollowerKind, 4> kFollowerKinds{
+    FollowerKind::kDrag, FollowerKind::kSoftConstraint, FollowerKind::kAttractor,
+    FollowerKind::kHybrid};
+
+constexpr std::array<std::string_view, 15> kSimulationKeys{"backend",
+                                                           "dt",
+                                                           "integrator",
+                                                           "max_time",
+                                                           "drag",
+                                                           "contact_mode",
+                                                           "contact_margin",
+                                                           "repulsion_stiffness",
+                                                           "edge_contacts",
+                                                           "continuous_contacts",
+                                                           "max_speed",
+                                                           "max_volume_ratio",
+                                                           "cg_iterations",
+                                                           "cg_tolerance",
+                                                           "seed"};
+constexpr std::array<std::string_view, 2> kBackends{"native", "bullet"};
+constexpr std::array<std::string_view, 3> kIntegrators{"semi_implicit_euler", "rk4",
+                                                       "implicit_euler"};
+constexpr std::array<Integrator, 3> kIntegratorValues{Integrator::kSemiImplicitEuler,
+                                                      Integrator::kRk4, Integrator::kImplicitEuler};
+constexpr std::array<std::string_view, 2> kContactModes{"contact", "repulsion"};
+constexpr std::array<ContactMode, 2> kContactModeValues{ContactMode::kContact,
+                                                        ContactMode::kRepulsion};
+
+constexpr std::array<std::string_view, 2> kConstraintKeys{"max_spring_strain", "min_volume_ratio"};
+constexpr std::array<std::string_view, 4> kRenderKeys{"camera", "width", "height", "fps"};
+constexpr std::array<std::string_view, 4> kCameraKeys{"automatic", "position", "target", "fov_deg"};
+
+constexpr int kMaxIcosphereLevel = 8;  // make_icosphere's range
+constexpr int kMaxImageSide = 16384;
+constexpr int kMaxCount = 100'000'000;
+
+std::string vec_text(const Vec3& v) {
+  return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
+}
+
+bool inside(const Aabb& box, const Vec3& p) {
+  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x &&
+         p.y <= box.max.y && p.z <= box.max.z;
+}
+
+// Paths in a scene are relative to the scene file's folder.
+std::string resolve_path(const std::string& scene_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(scene_file).parent_path() / p).lexically_normal().string();
+}
+
+// Re-locates a geometry diagnostic (about an OBJ file) at the scene key that named the file.
+void forward_mesh_diagnostics(DiagnosticSink& sink, const std::vector<Diagnostic>& diagnostics,
+                              const SourceLocation& where, const std::string& key) {
+  std::size_t errors = 0;
+  for (const Diagnostic& d : diagnostics) {
+    if (d.severity == Severity::kError && ++errors > kMaxMeshDiagnostics) continue;
+    std::string message = d.message;
+    if (!d.where.file.empty()) {
+      std::string origin = d.where.file;
+      if (d.where.line > 0) origin += ":" + std::to_string(d.where.line);
+      message = origin + ": " + message;
+    }
+    if (d.severity == Severity::kError) {
+      sink.error(where, key, std::move(message));
+    } else {
+      sink.notice(where, key, std::move(message));
+    }
+  }
+  if (errors > kMaxMeshDiagnostics) {
+    sink.error(where, key,
+               "... and " + std::to_string(errors - kMaxMeshDiagnostics) + " more mesh errors");
+  }
+}
+
+class SceneParser {
+ public:
+  SceneParser(DiagnosticSink& sink, Scene& scene) : sink_(sink), scene_(scene) {}
+
+  void parse(const YAML::Node& root) {
+    MapReader top(sink_, root, "", kTopKeys);
+    if (!top.is_map()) return;
+    read_version(top);
+    top.read_string("name", scene_.name);
+    read_world(MapReader(sink_, top.value("world"), "world", kWorldKeys));
+    read_obstacles(top);
+    read_task(top);
+    read_body(top);
+    read_planner(MapReader(sink_, top.value("planner"), "planner", kPlannerKeys));
+    read_follower(MapReader(sink_, top.value("follower"), "follower", kFollowerKeys));
+    read_simulation(MapReader(sink_, top.value("simulation"), "simulation", kSimulationKeys));
+    read_constraints(MapReader(sink_, top.value("constraints"), "constraints", kConstraintKeys));
+    read_render(MapReader(sink_, top.value("render"), "render", kRenderKeys));
+    check_placement();
+  }
+
+ private:
+  void read_version(const MapReader& top) {
+    if (!top.has("softplan")) {
+      sink_.error(top.location(), "softplan",
+                  "missing required key `softplan` (the format version): start the file with "
+                  "`softplan: " +
+                      std::to_string(kFormatVersion) + "`");
+      return;
+    }
+    std::int64_t version = 0;
+    if (!scene_detail::parse_integer(top.value("softplan"), version)) {
+      top.error("softplan", "expected the format version, an integer (`softplan: " +
+                                std::to_string(kFormatVersion) + "`), got " +
+                                scene_detail::describe_node(top.value("softplan")));
+      return;
+    }
+    if (version != kFormatVersion) {
+      top.error("softplan", "unsupported format version " + std::to_string(version) +
+                                "; this build reads version " + std::to_string(kFormatVersion));
+    }
+  }
+
+  void read_world(const MapReader world) {
+    if (world.has("bounds")) {
+      MapReader bounds(sink_, world.value("bounds"), "world.bounds", kBoundsKeys);
+      Aabb box = scene_.world.bounds;
+      const bool has_min = bounds.require("min") && bounds.read_vec3("min", box.min);
+      const bool has_max = bounds.require("max") && bounds.read_vec3("max", box.max);
+      if (has_min && has_max) {
+        if (box.min.x < box.max.x && box.min.y < box.max.y && box.min.z < box.max.z) {
+          scene_.world.bounds = box;
+        } else {
+          bounds.error("max", "expected max > min in every coordinate, got min " +
+                                  vec_text(box.min) + " and max " + vec_text(box.max));
+        }
+      }
+    }
+    world.read_vec3("gravity", scene_.world.gravity);
+  }
+
+  void read_obstacles(const MapReader& top) {
+    if (!top.has("obstacles")) return;
+    const YAML::Node list = top.value("obstacles");
+    if (!list.IsSequence()) {
+      top.error("obstacles", "expected a list of obstacles (`- type: box ...`), got " +
+                                 scene_detail::describe_node(list));
+      return;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "obstacles[" + std::to_string(i) + "]";
+      Obstacle obstacle;
+      obstacle.name = path;
+      const std::size_t errors_before = sink_.error_count();
+      read_obstacle(list[i], path, obstacle);
+      check_unique_name(list[i], path, obstacle.name);
+      if (sink_.error_count() == errors_before) {
+        scene_.obstacles.push_back(std::move(obstacle));
+      } else {
+        obstacle_errors_ = true;
+      }
+    }
+  }
+
+  void check_unique_name(const YAML::Node& node, const std::string& path, const std::string& name) {
+    const auto it = std::find(obstacle_names_.begin(), obstacle_names_.end(), name);
+    if (it != obstacle_names_.end()) {
+      const YAML::Node name_node = node.IsMap() ? node["name"] : YAML::Node();
+      sink_.error(sink_.at(name_node.IsDefined() ? name_node : node), path + ".name",
+                  "duplicate obstacle name `" + name + "` (also obstacles[" +
+                      std::to_string(it - obstacle_names_.begin()) + "])");
+    }
+    obstacle_names_.push_back(name);
+  }
+
+  void read_obstacle(const YAML::Node& node, const std::string& path, Obstacle& obstacle) {
+    // The type decides which keys are allowed, so it is looked up before the strict read.
+    std::optional<std::size_t> type_index;
+    if (node.IsMap() && node["type"].IsDefined() && node["type"].IsScalar()) {
+      const auto it =
+          std::find(kObstacleTypes.begin(), kObstacleTypes.end(), node["type"].Scalar());
+      if (it != kObstacleTypes.end()) {
+        type_index = static_cast<std::size_t>(it - kObstacleTypes.begin());
+      }
+    }
+    if (!type_index) {
+      // Unknown type: accept every obstacle key, so that only the type is reported.
+      MapReader reader(sink_, node, path, kAllObstacleKeys);
+      if (!reader.is_map()) return;
+      if (reader.require("type")) {
+        std::size_t ignored = 0;
+        reader.read_choice("type", kObstacleTypes, ignored);
+      }
+      return;
+    }
+    obstacle.kind = kObstacleKinds[*type_index];
+    Names allowed;
+    switch (obstacle.kind) {
+      case ObstacleKind::kPlane:
+        allowed = kPlaneKeys;
+        break;
+      case ObstacleKind::kBox:
+        allowed = kBoxKeys;
+        break;
+      case ObstacleKind::kSphere:
+        allowed = kSphereKeys;
+        break;
+      case ObstacleKind::kMesh:
+        allowed = kMeshObstacleKeys;
+        break;
+    }
+    const std::string type_name(kObstacleTypes[*type_index]);
+    const MapReader o(sink_, node, path, allowed, kAllObstacleKeys,
+                      "does not apply to a " + type_name +
+                          " obstacle (its keys: " + scene_detail::join_names(allowed) + ")");
+    o.read_string("name", obstacle.name);
+    o.read_number("friction", obstacle.friction, NumberRule::non_negative());
+    switch (obstacle.kind) {
+      case ObstacleKind::kPlane:
+        read_plane(o, obstacle);
+        break;
+      case ObstacleKind::kBox: {
+        o.require("center") && o.read_vec3("center", obstacle.center);
+        if (o.require("half_extents") && o.read_vec3("half_extents", obstacle.half_extents) &&
+            !(obstacle.half_extents.x > 0 && obstacle.half_extents.y > 0 &&
+              obstacle.half_extents.z > 0)) {
+          o.error("half_extents",
+                  "expected three numbers > 0, got " + vec_text(obstacle.half_extents));
+        }
+        Vec3 rotation_deg;
+        if (o.read_vec3("rotation_deg", rotation_deg)) {
+          obstacle.rotation = rotation_from_euler_deg(rotation_deg);
+        }
+        break;
+      }
+      case ObstacleKind::kSphere:
+        o.require("center") && o.read_vec3("center", obstacle.center);
+        o.require("radius") && o.read_number("radius", obstacle.radius, NumberRule::positive());
+        break;
+      case ObstacleKind::kMesh:
+        read_mesh_obstacle(o, obstacle);
+        break;
+    }
+  }
+
+  void read_plane(const MapReader& o, Obstacle& obstacle) {
+    Vec3 normal;
+    if (o.require("normal") && o.read_vec3("normal", normal)) {
+      // Unit length is the contract of Obstacle::normal; a zero vector has no direction.
+      if (!(norm(normal) > 1e-12)) {
+        o.error("normal", "expected a non-zero vector, got " + vec_text(normal));
+        return;
+      }
+      obstacle.normal = normalized(normal);
+    }
+    if (o.has("offset") && o.has("point")) {
+      o.error("point", "give either `offset` or `point` for a plane, not both");
+      return;
+    }
+    o.read_number("offset", obstacle.offset, NumberRule::any());
+    Vec3 point;
+    if (o.read_vec3("point", point)) obstacle.offset = dot(obstacle.normal, point);
+  }
+
+  void read_mesh_obstacle(const MapReader& o, Obstacle& obstacle) {
+    Vec3 translation;
+    Vec3 rotation_deg;
+    double scale = 1.0;
+    o.read_vec3("translation", translation);
+    o.read_vec3("rotation_deg", rotation_deg);
+    o.read_number("scale", scale, NumberRule::positive());
+    if (!o.require("path") || !o.read_string("path", obstacle.mesh_path)) return;
+    const std::string resolved = resolve_path(sink_.file(), obstacle.mesh_path);
+    Result<TriMesh> loaded = load_obj(resolved);
+    if (!loaded) {
+      forward_mesh_diagnostics(sink_, loaded.diagnostics(), o.location_of("path"),
+                               o.key_path("path"));
+      return;
+    }
+    TriMesh mesh = std::move(loaded).value();
+    transform_mesh(mesh, rotation_from_euler_deg(rotation_deg), scale, translation);
+    Result<TriMesh> valid = validate_obstacle_mesh(std::move(mesh), obstacle.mesh_path);
+    forward_mesh_diagnostics(sink_, valid.diagnostics(), o.location_of("path"), o.key_path("path"));
+    if (valid) obstacle.mesh = std::move(valid).value();
+    obstacle.mesh_path = resolved;
+  }
+
+  void read_task(const MapReader& top) {
+    if (!top.has("task")) return;
+    const MapReader t(sink_, top.value("task"), "task", kTaskKeys);
+    if (!t.is_map()) return;
+    TaskSettings task;
+    const bool start_ok = t.require("start") && t.read_vec3("start", task.start);
+    const bool goal_ok = t.require("goal") && t.read_vec3("goal", task.goal);
+    t.read_number("goal_tolerance", task.goal_tolerance, NumberRule::positive());
+    t.read_enum<GoalTest>("goal_test", task.goal_test, kGoalTests, kGoalTestValues);
+    task_start_ = start_ok ? t.location_of("start") : t.location();
+    task_goal_ = goal_ok ? t.location_of("goal") : t.location();
+    task_start_ok_ = start_ok;
+    task_goal_ok_ = goal_ok;
+    scene_.task = task;
+  }
+
+  void read_body(const MapReader& top) {
+    const MapReader b(sink_, top.value("body"), "body", kBodyKeys, kBodyMeshMisplaced,
+                      "belongs in the `body.mesh` map (`mesh: {type: icosphere, level: 3, "
+                      "radius: 0.5}`)");
+    BodySettings& body = scene_.body;
+    read_body_mesh(b);
+    if (b.has("position")) {
+      if (scene_.task) {
+        sink_.error(b.key_location_of("position"), "body.position",
+                    "body.position is not allowed with a task: the body starts at task.start "
+                    "(remove body.position or set task.start)");
+      } else {
+        b.read_vec3("position", body.position);
+      }
+    }
+    if (scene_.task) body.position = scene_.task->start;
+    body_position_where_ = scene_.task ? task_start_ : b.location_of("position");
+    body_position_key_ = scene_.task ? "task.start" : "body.position";
+    b.read_vec3("velocity", body.velocity);
+    b.read_number("mass", body.mass, NumberRule::positive());
+    b.read_number("stiffness", body.stiffness, NumberRule::non_negative());
+    b.read_number("damping", body.damping, NumberRule::non_negative());
+    b.read_number("bending_stiffness", body.bending_stiffness, NumberRule::non_negative());
+    b.read_number("gas_amount", body.gas_amount, NumberRule::non_negative());
+    b.read_enum<VolumeMethod>("volume_method", body.volume_method, kVolumeMethods,
+                              kVolumeMethodValues);
+    b.read_enum<PressureDistribution>("pressure_distribution", body.pressure_distribution,
+                                      kPressureDistributions, kPressureDistributionValues);
+    b.read_number("friction", body.friction, NumberRule::non_negative());
+    b.read_number("restitution", body.restitution, NumberRule::closed(0.0, 1.0));
+  }
+
+  void read_body_mesh(const MapReader& b) {
+    BodySettings& body = scene_.body;
+    const YAML::Node node = b.value("mesh");
+    std::optional<std::size_t> type_index = 0;  // icosphere unless said otherwise
+    if (node.IsMap() && node["type"].IsDefined()) {
+      type_index.reset();
+      if (node["type"].IsScalar()) {
+        const auto it =
+            std::find(kBodyMeshTypes.begin(), kBodyMeshTypes.end(), node["type"].Scalar());
+        if (it != kBodyMeshTypes.end()) {
+          type_index = static_cast<std::size_t>(it - kBodyMeshTypes.begin());
+        }
+      }
+    }
+    if (!type_index) {
+      const MapReader m(sink_, node, "body.mesh", kAllBodyMeshKeys);
+      std::size_t ignored = 0;
+      m.read_choice("type", kBodyMeshTypes, ignored);
+      return;
+    }
+    body.mesh_kind = kBodyMeshKinds[*type_index];
+    Names allowed;
+    switch (body.mesh_kind) {
+      case BodyMeshKind::kIcosphere:
+        allowed = kIcosphereKeys;
+        break;
+      case BodyMeshKind::kEllipsoid:
+        allowed = kEllipsoidKeys;
+        break;
+      case BodyMeshKind::kObj:
+        allowed = kObjMeshKeys;
+        break;
+    }
+    const std::string type_name(kBodyMeshTypes[*type_index]);
+    const MapReader m(sink_, node, "body.mesh", allowed, kAllBodyMeshKeys,
+                      "does not apply to mesh type " + type_name +
+                          " (its keys: " + scene_detail::join_names(allowed) + ")");
+    const bool absent = node.IsNull() && node.Mark().is_null();
+    if (!absent && !m.is_map()) return;  // reported by the reader
+    const std::size_t errors_before = sink_.error_count();
+    TriMesh mesh;
+    switch (body.mesh_kind) {
+      case BodyMeshKind::kIcosphere:
+        m.read_int("level", body.subdivision_level, 0, kMaxIcosphereLevel);
+        m.read_number("radius", body.radius, NumberRule::positive());
+        if (sink_.error_count() != errors_before) return;
+        mesh = make_icosphere(body.subdivision_level, body.radius);
+        break;
+      case BodyMeshKind::kEllipsoid:
+        m.read_int("level", body.subdivision_level, 0, kMaxIcosphereLevel);
+        if (m.read_vec3("radii", body.radii) &&
+            !(body.radii.x > 0 && body.radii.y > 0 && body.radii.z > 0)) {
+          m.error("radii", "expected three numbers > 0, got " + vec_text(body.radii));
+        }
+        if (sink_.error_count() != errors_before) return;
+        mesh = make_ellipsoid(body.subdivision_level, body.radii);
+        break;
+      case BodyMeshKind::kObj: {
+        m.read_number("scale", body.mesh_scale, NumberRule::positive());
+        if (!m.require("path") || !m.read_string("path", body.mesh_path)) return;
+        const std::string given = body.mesh_path;
+        body.mesh_path = resolve_path(sink_.file(), given);
+        Result<TriMesh> loaded = load_obj(body.mesh_path);
+        if (!loaded) {
+          forward_mesh_diagnostics(sink_, loaded.diagnostics(), m.location_of("path"),
+                                   m.key_path("path"));
+          return;
+        }
+        mesh = std::move(loaded).value();
+        transform_mesh(mesh, Mat3::identity(), body.mesh_scale, Vec3{});
+        Result<TriMesh> valid = validate_soft_body_mesh(std::move(mesh), given);
+        forward_mesh_diagnostics(sink_, valid.diagnostics(), m.location_of("path"),
+                                 m.key_path("path"));
+        if (!valid) return;
+        mesh = std::move(valid).value();
+        break;
+      }
+    }
+    // The rest mesh is stored centred; BodySettings::position places its vertex centroid.
+    translate_mesh(mesh, -vertex_centroid(mesh.vertices));
+    body.mesh = std::move(mesh);
+    body_mesh_ok_ = true;
+  }
+
+  void read_planner(const MapReader p) {
+    PlannerSettings& s = scene_.planner;
+    p.read_enum<PlannerKind>("type", s.kind, kPlannerTypes, kPlannerKinds);
+    p.read_number("clearance", s.clearance, NumberRule::non_negative());
+    p.read_int("initial_milestones", s.initial_milestones, 2, kMaxCount);
+    const bool max_given = p.read_int("max_milestones", s.max_milestones, 2, kMaxCount);
+    if (s.max_milestones < s.initial_milestones) {
+      p.error(max_given ? "max_milestones" : "initial_milestones",
+              "max_milestones (" + std::to_string(s.max_milestones) +
+                  ") must be >= initial_milestones (" + std::to_string(s.initial_milestones) + ")");
+    }
+    p.read_int("k_nearest", s.k_nearest, 1, 1000);
+    p.read_number("motion_resolution", s.motion_resolution, NumberRule::positive());
+    p.read_bool("shortcut", s.shortcut);
+    p.read_int("max_replans", s.max_replans, 0, 1'000'000);
+    p.read_unsigned("seed", s.seed);
+  }
+
+  void read_follower(const MapReader f) {
+    FollowerSettings& s = scene_.follower;
+    f.read_enum<FollowerKind>("type", s.kind, kFollowerTypes, kFollowerKinds);
+    f.read_number("speed", s.speed, NumberRule::positive());
+    f.read_number("force", s.force, NumberRule::non_negative());
+    f.read_number("constraint_stiffness", s.constraint_stiffness, NumberRule::non_negative());
+    f.read_number("activation_radius", s.activation_radius, NumberRule::positive());
+    f.read_number("stall_time", s.stall_time, NumberRule::positive());
+    f.read_number("stall_distance", s.stall_distance, NumberRule::non_negative());
+  }
+
+  void read_simulation(const MapReader m) {
+    SimulationSettings& s = scene_.simulation;
+    std::size_t backend = 0;
+    if (m.read_choice("backend", kBackends, backend)) s.backend = std::string(kBackends[backend]);
+    const bool dt_given = m.read_number("dt", s.dt, NumberRule::positive());
+    m.read_enum<Integrator>("integrator", s.integrator, kIntegrators, kIntegratorValues);
+    const bool max_time_given = m.read_number("max_time", s.max_time, NumberRule::positive());
+    if ((dt_given || max_time_given) && s.dt > s.max_time) {
+      m.error(dt_given ? "dt" : "max_time", "dt (" + format_number(s.dt) +
+                                                " s) must not exceed max_time (" +
+                                                format_number(s.max_time) + " s)");
+    }
+    m.read_number("drag", s.drag, NumberRule::non_negative());
+    m.read_enum<ContactMode>("contact_mode", s.contact_mode, kContactModes, kContactModeValues);
+    m.read_number("contact_margin", s.contact_margin, NumberRule::non_negative());
+    m.read_number("repulsion_stiffness", s.repulsion_stiffness, NumberRule::non_negative());
+    m.read_bool("edge_contacts", s.edge_contacts);
+    m.read_bool("continuous_contacts", s.continuous_contacts);
+    m.read_number("max_speed", s.max_speed, NumberRule::positive());
+    m.read_number("max_volume_ratio", s.max_volume_ratio, NumberRule::greater_than(1.0));
+    m.read_int("cg_iterations", s.cg_iterations, 1, 1'000'000);
+    m.read_number("cg_tolerance", s.cg_tolerance, NumberRule::open(0.0, 1.0));
+    m.read_unsigned("seed", s.seed);
+  }
+
+  void read_constraints(const MapReader c) {
+    ConstraintSettings& s = scene_.constraints;
+    c.read_number("max_spring_strain", s.max_spring_strain, NumberRule::positive());
+    c.read_number("min_volume_ratio", s.min_volume_ratio, NumberRule::open_closed(0.0, 1.0));
+  }
+
+  void read_render(const MapReader r) {
+    RenderSettings& s = scene_.render;
+    if (r.has("camera")) {
+      const MapReader c(sink_, r.value("camera"), "render.camera", kCameraKeys);
+      const bool position = c.read_vec3("position", s.camera.position);
+      const bool target = c.read_vec3("target", s.camera.target);
+      // An explicit camera placement means "use it", unless `automatic` says otherwise.
+      if (c.has("position") || c.has("target")) s.camera.automatic = false;
+      c.read_bool("automatic", s.camera.automatic);
+      c.read_number("fov_deg", s.camera.fov_deg, NumberRule::open(0.0, 180.0));
+      if (position && target && !s.camera.automatic &&
+          !(norm(s.camera.position - s.camera.target) > 0.0)) {
+        c.error("target",
+                "the camera target must differ from its position " + vec_text(s.camera.position));
+      }
+    }
+    r.read_int("width", s.width, 1, kMaxImageSide);
+    r.read_int("height", s.height, 1, kMaxImageSide);
+    r.read_number("fps", s.fps, NumberRule::positive());
+  }
+
+  // Start, goal and body against the world bounds and the obstacles.
+  void check_placement() {
+    const Aabb& bounds = scene_.world.bounds;
+    const std::string bounds_text =
+        "world.bounds [" + vec_text(bounds.min) + ", " + vec_text(bounds.max) + "]";
+    bool start_inside = true;
+    if (scene_.task) {
+      if (task_start_ok_ && !inside(bounds, scene_.task->start)) {
+        sink_.error(task_start_, "task.start",
+                    "start " + vec_text(scene_.task->start) + " is outside " + bounds_text);
+        start_inside = false;
+      }
+      if (task_goal_ok_ && !inside(bounds, scene_.task->goal)) {
+        sink_.error(task_goal_, "task.goal",
+                    "goal " + vec_text(scene_.task->goal) + " is outside " + bounds_text);
+      }
+      // With a broken obstacle the field would be incomplete: those errors come first.
+      if (!obstacle_errors_ && !scene_.obstacles.empty()) {
+        const ObstacleField field(scene_.obstacles);
+        if (task_start_ok_) check_clear(field, scene_.task->start, task_start_, "task.start");
+        if (task_goal_ok_) check_clear(field, scene_.task->goal, task_goal_, "task.goal");
+      }
+    }
+    // A start outside the bounds is reported once, not again as a body that does not fit.
+    const bool position_ok = scene_.task ? task_start_ok_ && start_inside : true;
+    if (body_mesh_ok_ && position_ok) {
+      const Aabb body = bounding_box(scene_.body.mesh.vertices);
+      const Vec3 lo = body.min + scene_.body.position;
+      const Vec3 hi = body.max + scene_.body.position;
+      if (!inside(bounds, lo) || !inside(bounds, hi)) {
+        sink_.error(body_position_where_, body_position_key_,
+                    "the body at " + vec_text(scene_.body.position) + " spans [" + vec_text(lo) +
+                        ", " + vec_text(hi) + "], which does not fit inside " + bounds_text);
+      }
+    }
+  }
+
+  void check_clear(const ObstacleField& field, const Vec3& p, const SourceLocation& where,
+                   const std::string& key) {
+    if (field.is_clear(p, 0.0)) return;
+    std::string which = "an obstacle";
+    if (const auto hit = field.nearest(p, 1e-6);
+        hit && hit->obstacle >= 0 &&
+        static_cast<std::size_t>(hit->obstacle) < scene_.obstacles.size()) {
+      which = "obstacle `" + scene_.obstacles[static_cast<std::size_t>(hit->obstacle)].name + "`";
+    }
+    sink_.error(where, key, vec_text(p) + " is inside " + which);
+  }
+
+  DiagnosticSink& sink_;
+  Scene& scene_;
+  std::vector<std::string> obstacle_names_;  // every obstacle's, in file order
+  bool obstacle_errors_ = false;
+  bool body_mesh_ok_ = false;
+  bool task_start_ok_ = false;
+  bool task_goal_ok_ = false;
+  SourceLocation task_start_;
+  SourceLocation task_goal_;
+  SourceLocation body_position_where_;
+  std::string body_position_key_;
+};
+
+}  // namespace
+
+Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
+  std::vector<Diagnostic> diagnostics;
+  DiagnosticSink sink(source_name, diagnostics);
+  Scene scene;
+  scene.source_path = source_name;
+  scene.name = std::filesystem::path(source_name).stem().string();
+  try {
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (documents.empty() || (documents.size() == 1 && documents[0].IsNull())) {
+      sink.error(SourceLocation{source_name, 0, 0}, "",
+                 "the scene is empty; a scene file starts with `softplan: 1`");
+    } else if (documents.size() > 1) {
+      sink.error(sink.at(documents[1]), "",
+                 "expected one YAML document, found " + std::to_string(documents.size()));
+    } else {
+      SceneParser parser(sink, scene);
+      parser.parse(documents[0]);
+    }
+  } catch (const YAML::Exception& e) {
+    sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);
+  } catch (const std::exception& e) {
+    sink.error(SourceLocation{source_name, 0, 0}, "",
+               std::string("cannot load scene: ") + e.what());
+  }
+  // File order reads best; diagnostics without a line (about the whole file) come first.
+  std::stable_sort(diagnostics.begin(), diagnostics.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) {
+                     if (a.where.line != b.where.line) return a.where.line < b.where.line;
+                     return a.where.column < b.where.column;
+                   });
+  if (has_errors(diagnostics)) return Result<Scene>::failure(std::move(diagnostics));
+  return Result<Scene>(std::move(scene), std::move(diagnostics));
+}
+
+Result<Scene> load_scene(const std::string& path) {
+  try {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      return make_error(SourceLocation{path, 0, 0}, "", "is a directory, not a scene file");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      return make_error(SourceLocation{path, 0, 0}, "",
+                        "cannot open scene file (missing or unreadable)");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) return make_error(SourceLocation{path, 0, 0}, "", "cannot read scene file");
+    return load_scene_from_string(text.str(), path);
+  } catch (const std::exception& e) {
+    return make_error(SourceLocation{path, 0, 0}, "",
+                      std::string("cannot load scene: ") + e.what());
+  }
+}
+
+}  // namespace softplan
