@@ -1,0 +1,509 @@
+// The GL 3.3 core-profile renderer. One program for lit triangles (Blinn-Phong, two-sided, with an
+// optional per-instance offset and scale for the milestone spheres) and one for unlit lines.
+
+#include "softplan/render/renderer.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gl_includes.hpp"
+#include "scene_geometry.hpp"
+
+namespace softplan::render {
+namespace {
+
+using detail::LineVertex;
+using detail::LitVertex;
+
+constexpr const char* kLitVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_colour;
+layout(location = 3) in vec4 a_instance;  // xyz: offset (m), w: scale
+uniform mat4 u_view;
+uniform mat4 u_projection;
+out vec3 v_normal;
+out vec3 v_colour;
+out vec3 v_eye;
+void main() {
+  vec4 eye = u_view * vec4(a_position * a_instance.w + a_instance.xyz, 1.0);
+  v_eye = eye.xyz;
+  v_normal = mat3(u_view) * a_normal;  // the view is a rigid motion
+  v_colour = a_colour;
+  gl_Position = u_projection * eye;
+}
+)";
+
+// Blinn-Phong with a light above and left of the camera, lit from both sides (open obstacle
+// meshes, and a body seen through a gap are still shaded).
+constexpr const char* kLitFragmentShader = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_colour;
+in vec3 v_eye;
+uniform vec3 u_light;  // eye space, unit, towards the light
+out vec4 frag_colour;
+void main() {
+  vec3 view = normalize(-v_eye);
+  float len = length(v_normal);
+  vec3 n = len > 1e-20 ? v_normal / len : view;
+  if (dot(n, view) < 0.0) n = -n;
+  float diffuse = max(dot(n, u_light), 0.0);
+  float specular = pow(max(dot(n, normalize(u_light + view)), 0.0), 48.0);
+  frag_colour = vec4(v_colour * (0.30 + 0.70 * diffuse) + vec3(0.20 * specular), 1.0);
+}
+)";
+
+constexpr const char* kLineVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec4 a_colour;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+out vec4 v_colour;
+void main() {
+  v_colour = a_colour;
+  gl_Position = u_projection * u_view * vec4(a_position, 1.0);
+}
+)";
+
+constexpr const char* kLineFragmentShader = R"(#version 330 core
+in vec4 v_colour;
+out vec4 frag_colour;
+void main() { frag_colour = v_colour; }
+)";
+
+Diagnostic gl_error(std::string message) {
+  return make_error(SourceLocation{"<gl>", 0, 0}, "", std::move(message));
+}
+
+const void* byte_offset(std::size_t bytes) {
+  return reinterpret_cast<const void*>(static_cast<std::uintptr_t>(bytes));
+}
+
+GLsizei count_of(std::size_t n) { return static_cast<GLsizei>(n); }
+
+bool compile(GLenum type, const char* source, GLuint& shader, std::string& log) {
+  shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok == 0) {
+    char text[2048] = {0};
+    glGetShaderInfoLog(shader, sizeof text, nullptr, text);
+    log = text;
+  }
+  return ok != 0;
+}
+
+Result<GLuint> link_program(const char* vertex, const char* fragment, const char* name) {
+  std::string log;
+  GLuint vs = 0;
+  GLuint fs = 0;
+  if (!compile(GL_VERTEX_SHADER, vertex, vs, log) ||
+      !compile(GL_FRAGMENT_SHADER, fragment, fs, log)) {
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    return gl_error(std::string(name) + " shader does not compile: " + log);
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok == 0) {
+    char text[2048] = {0};
+    glGetProgramInfoLog(program, sizeof text, nullptr, text);
+    glDeleteProgram(program);
+    return gl_error(std::string(name) + " program does not link: " + text);
+  }
+  return program;
+}
+
+// A vertex array with one vertex buffer (and optionally an index buffer and an instance buffer).
+struct Mesh {
+  GLuint vao = 0;
+  GLuint vbo = 0;
+  GLuint ebo = 0;
+  GLuint instances = 0;
+  GLsizei vertex_count = 0;
+  GLsizei index_count = 0;
+  GLsizei instance_count = 0;
+};
+
+void setup_lit_layout() {
+  const auto stride = static_cast<GLsizei>(sizeof(LitVertex));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                        byte_offset(offsetof(LitVertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, normal)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, colour)));
+}
+
+void setup_line_layout() {
+  const auto stride = static_cast<GLsizei>(sizeof(LineVertex));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                        byte_offset(offsetof(LineVertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
+                        byte_offset(offsetof(LineVertex, colour)));
+}
+
+template <class Vertex>
+void upload(GLuint vbo, const std::vector<Vertex>& vertices, GLenum usage) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+               vertices.empty() ? nullptr : vertices.data(), usage);
+}
+
+Mesh make_lit_mesh(const std::vector<LitVertex>& vertices, GLenum usage) {
+  Mesh m;
+  glGenVertexArrays(1, &m.vao);
+  glGenBuffers(1, &m.vbo);
+  glBindVertexArray(m.vao);
+  upload(m.vbo, vertices, usage);
+  setup_lit_layout();
+  m.vertex_count = count_of(vertices.size());
+  return m;
+}
+
+Mesh make_line_mesh(const std::vector<LineVertex>& vertices, GLenum usage) {
+  Mesh m;
+  glGenVertexArrays(1, &m.vao);
+  glGenBuffers(1, &m.vbo);
+  glBindVertexArray(m.vao);
+  upload(m.vbo, vertices, usage);
+  setup_line_layout();
+  m.vertex_count = count_of(vertices.size());
+  return m;
+}
+
+void destroy(Mesh& m) {
+  if (m.vao != 0) glDeleteVertexArrays(1, &m.vao);
+  const GLuint buffers[] = {m.vbo, m.ebo, m.instances};
+  for (const GLuint b : buffers) {
+    if (b != 0) glDeleteBuffers(1, &b);
+  }
+  m = Mesh{};
+}
+
+detail::LineVertex line_vertex(const Vec3& p, const Rgb& c) {
+  LineVertex v{};
+  detail::set3(v.position, p);
+  v.colour[0] = c.r;
+  v.colour[1] = c.g;
+  v.colour[2] = c.b;
+  v.colour[3] = 1.0F;
+  return v;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  GlContext* context = nullptr;
+  RenderOptions options;
+  Camera camera;
+  double strain_limit = 0.5;
+  double milestone_radius = 0.01;
+  GLuint lit_program = 0;
+  GLuint line_program = 0;
+  GLint lit_view = -1;
+  GLint lit_projection = -1;
+  GLint lit_light = -1;
+  GLint line_view = -1;
+  GLint line_projection = -1;
+  Mesh planes;
+  Mesh solids;
+  Mesh grid;
+  Mesh bounds;
+  Mesh body;
+  Mesh milestones;  // instanced unit sphere
+  Mesh overlay_lines;
+  GLsizei link_vertices = 0;
+  GLsizei removed_vertices = 0;
+  GLsizei path_vertices = 0;
+  float max_line_width = 1.0F;
+  std::vector<Face> body_faces;  // the faces in the index buffer
+  std::vector<LitVertex> body_vertices;
+  std::vector<LineVertex> line_scratch;
+  std::vector<float> instance_scratch;
+
+  ~Impl() {
+    for (Mesh* m : {&planes, &solids, &grid, &bounds, &body, &milestones, &overlay_lines})
+      destroy(*m);
+    if (lit_program != 0) glDeleteProgram(lit_program);
+    if (line_program != 0) glDeleteProgram(line_program);
+  }
+
+  void set_matrices(GLint view_location, GLint projection_location) const {
+    const double aspect = static_cast<double>(context->width()) / context->height();
+    const Mat4 view = view_matrix(camera);
+    const Mat4 projection = projection_matrix(camera, aspect);
+    glUniformMatrix4fv(view_location, 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(projection_location, 1, GL_FALSE, projection.data());
+  }
+
+  void upload_body(const BodyView& view) {
+    detail::build_body_vertices(view.positions, view.faces, view.node_strain, strain_limit,
+                                body_vertices);
+    glBindVertexArray(body.vao);
+    upload(body.vbo, body_vertices, GL_STREAM_DRAW);
+    body.vertex_count = count_of(body_vertices.size());
+    const bool same_faces = body_faces.size() == view.faces.size() &&
+                            std::equal(body_faces.begin(), body_faces.end(), view.faces.begin());
+    if (!same_faces) {
+      body_faces.clear();
+      const std::size_t n = view.positions.size();
+      // Faces with an out-of-range index are dropped rather than read out of bounds.
+      std::vector<std::uint32_t> indices;
+      indices.reserve(view.faces.size() * 3);
+      for (const Face& f : view.faces) {
+        if (std::any_of(f.begin(), f.end(), [n](std::int32_t i) {
+              return i < 0 || static_cast<std::size_t>(i) >= n;
+            })) {
+          continue;
+        }
+        for (const std::int32_t i : f) indices.push_back(static_cast<std::uint32_t>(i));
+      }
+      body_faces.assign(view.faces.begin(), view.faces.end());
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                   indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
+      body.index_count = count_of(indices.size());
+    }
+    if (body.vertex_count == 0) body.index_count = 0;
+  }
+
+  void upload_overlay(const RoadmapOverlay& overlay) {
+    line_scratch.clear();
+    const std::size_t m = overlay.milestones.size();
+    auto add_links = [&](const std::vector<Edge>& links, const Rgb& colour) {
+      const std::size_t before = line_scratch.size();
+      for (const Edge& e : links) {
+        if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(e[0]) >= m ||
+            static_cast<std::size_t>(e[1]) >= m) {
+          continue;
+        }
+        line_scratch.push_back(line_vertex(overlay.milestones[e[0]], colour));
+        line_scratch.push_back(line_vertex(overlay.milestones[e[1]], colour));
+      }
+      return count_of(line_scratch.size() - before);
+    };
+    link_vertices = add_links(overlay.links, Palette::kLink);
+    removed_vertices = add_links(overlay.removed_links, Palette::kRemovedLink);
+    const std::size_t before = line_scratch.size();
+    for (std::size_t i = 1; i < overlay.path.size(); ++i) {
+      line_scratch.push_back(line_vertex(overlay.path[i - 1], Palette::kPath));
+      line_scratch.push_back(line_vertex(overlay.path[i], Palette::kPath));
+    }
+    path_vertices = count_of(line_scratch.size() - before);
+    glBindVertexArray(overlay_lines.vao);
+    upload(overlay_lines.vbo, line_scratch, GL_STREAM_DRAW);
+
+    instance_scratch.clear();
+    const auto r = static_cast<float>(milestone_radius);
+    for (const Vec3& p : overlay.milestones) {
+      instance_scratch.insert(
+          instance_scratch.end(),
+          {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), r});
+    }
+    glBindVertexArray(milestones.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, milestones.instances);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
+                 instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
+    milestones.instance_count = count_of(overlay.milestones.size());
+  }
+
+  void draw_lit(const Mesh& mesh) const {
+    if (mesh.vertex_count == 0) return;
+    glBindVertexArray(mesh.vao);
+    glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);  // no instancing: offset 0, scale 1
+    glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
+  }
+
+  void draw_lines(const Mesh& mesh, GLint first, GLsizei count, float width) const {
+    if (count == 0) return;
+    glBindVertexArray(mesh.vao);
+    glLineWidth(std::min(width, max_line_width));
+    glDrawArrays(GL_LINES, first, count);
+  }
+
+  void draw(const BodyView& view, const RoadmapOverlay* overlay) {
+    const Rgb& bg = options.background;
+    glViewport(0, 0, context->width(), context->height());
+    glClearColor(bg.r, bg.g, bg.b, 1.0F);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+
+    upload_body(view);
+    const bool with_overlay = overlay != nullptr && options.draw_overlay;
+    if (with_overlay) upload_overlay(*overlay);
+
+    glUseProgram(lit_program);
+    set_matrices(lit_view, lit_projection);
+    // Above-left of the viewer, in eye space.
+    glUniform3f(lit_light, -0.30F, 0.55F, 0.78F);
+    // Planes are pushed back a little so the grid lines on them win the depth test.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0F, 1.0F);
+    draw_lit(planes);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    draw_lit(solids);
+    if (body.index_count > 0) {
+      glBindVertexArray(body.vao);
+      glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
+      glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    if (with_overlay) {
+      glBindVertexArray(milestones.vao);
+      glVertexAttrib3f(2, Palette::kMilestone.r, Palette::kMilestone.g, Palette::kMilestone.b);
+      if (milestones.instance_count > 0) {
+        glDrawElementsInstanced(GL_TRIANGLES, milestones.index_count, GL_UNSIGNED_INT, nullptr,
+                                milestones.instance_count);
+      }
+      if (overlay->active) {
+        // The active milestone: the same sphere, twice the size, yellow, without an instance
+        // buffer.
+        glDisableVertexAttribArray(3);
+        const Vec3& a = *overlay->active;
+        glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y),
+                         static_cast<float>(a.z), static_cast<float>(2.0 * milestone_radius));
+        glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
+        glDrawElements(GL_TRIANGLES, milestones.index_count, GL_UNSIGNED_INT, nullptr);
+        glEnableVertexAttribArray(3);
+      }
+    }
+
+    glUseProgram(line_program);
+    set_matrices(line_view, line_projection);
+    glEnable(GL_BLEND);
+    // Blend colour only: the picture stays opaque (alpha 255) wherever faint lines cross it.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    if (options.draw_grid) draw_lines(grid, 0, grid.vertex_count, 1.0F);
+    if (options.draw_bounds) draw_lines(bounds, 0, bounds.vertex_count, 1.0F);
+    if (with_overlay) {
+      draw_lines(overlay_lines, 0, link_vertices, 1.0F);
+      draw_lines(overlay_lines, link_vertices, removed_vertices, 2.0F);
+      // The path stays visible through the body and obstacles it passes behind.
+      glDisable(GL_DEPTH_TEST);
+      draw_lines(overlay_lines, link_vertices + removed_vertices, path_vertices, 3.0F);
+      glEnable(GL_DEPTH_TEST);
+    }
+    glDisable(GL_BLEND);
+    glBindVertexArray(0);
+  }
+};
+
+Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, RenderOptions options) {
+  auto impl = std::make_unique<Impl>();
+  impl->context = &context;
+  impl->options = options;
+  const double aspect = static_cast<double>(context.width()) / context.height();
+  impl->camera = options.camera ? *options.camera : scene_camera(scene, aspect);
+  impl->strain_limit = scene.constraints.max_spring_strain;
+  const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
+  impl->milestone_radius =
+      options.milestone_radius > 0.0 ? options.milestone_radius : 0.008 * diagonal;
+
+  Result<GLuint> lit = link_program(kLitVertexShader, kLitFragmentShader, "lit");
+  if (!lit.ok()) return Result<Renderer>::failure(lit.diagnostics());
+  impl->lit_program = lit.value();
+  Result<GLuint> line = link_program(kLineVertexShader, kLineFragmentShader, "line");
+  if (!line.ok()) return Result<Renderer>::failure(line.diagnostics());
+  impl->line_program = line.value();
+  impl->lit_view = glGetUniformLocation(impl->lit_program, "u_view");
+  impl->lit_projection = glGetUniformLocation(impl->lit_program, "u_projection");
+  impl->lit_light = glGetUniformLocation(impl->lit_program, "u_light");
+  impl->line_view = glGetUniformLocation(impl->line_program, "u_view");
+  impl->line_projection = glGetUniformLocation(impl->line_program, "u_projection");
+
+  GLfloat widths[2] = {1.0F, 1.0F};
+  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, widths);
+  impl->max_line_width = std::max(widths[1], 1.0F);
+
+  const detail::StaticScene geometry = detail::build_static_scene(scene);
+  impl->planes = make_lit_mesh(geometry.plane_triangles, GL_STATIC_DRAW);
+  impl->solids = make_lit_mesh(geometry.solid_triangles, GL_STATIC_DRAW);
+  impl->grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
+  impl->bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
+  impl->body = make_lit_mesh({}, GL_STREAM_DRAW);
+  glGenBuffers(1, &impl->body.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl->body.ebo);  // recorded in the body's VAO
+  impl->overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
+
+  // Milestones: a unit sphere (position = normal) drawn once per instance (offset, radius).
+  const detail::UnitSphere sphere = detail::make_unit_sphere(8, 12);
+  Mesh& ms = impl->milestones;
+  glGenVertexArrays(1, &ms.vao);
+  glGenBuffers(1, &ms.vbo);
+  glGenBuffers(1, &ms.ebo);
+  glGenBuffers(1, &ms.instances);
+  glBindVertexArray(ms.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sphere.positions.size() * sizeof(float)),
+               sphere.positions.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(sphere.indices.size() * sizeof(std::uint32_t)),
+               sphere.indices.data(), GL_STATIC_DRAW);
+  ms.index_count = count_of(sphere.indices.size());
+  glBindBuffer(GL_ARRAY_BUFFER, ms.instances);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  glVertexAttribDivisor(3, 1);
+  glBindVertexArray(0);
+
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR) {
+    return gl_error("GL error 0x" + [error] {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "%04X", error);
+      return std::string(hex);
+    }() + " while uploading the scene");
+  }
+  return Renderer(std::move(impl));
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+Renderer::~Renderer() = default;
+
+void Renderer::render_into(const BodyView& body, const RoadmapOverlay* overlay, Image& out) {
+  impl_->draw(body, overlay);
+  const std::span<const std::uint8_t> pixels = impl_->context->finish();
+  out.width = impl_->context->width();
+  out.height = impl_->context->height();
+  out.rgba.assign(pixels.begin(), pixels.end());
+}
+
+Image Renderer::render(const BodyView& body, const RoadmapOverlay* overlay) {
+  Image image;
+  render_into(body, overlay, image);
+  return image;
+}
+
+const Camera& Renderer::camera() const { return impl_->camera; }
+void Renderer::set_camera(const Camera& camera) { impl_->camera = camera; }
+int Renderer::width() const { return impl_->context->width(); }
+int Renderer::height() const { return impl_->context->height(); }
+double Renderer::strain_limit() const { return impl_->strain_limit; }
+
+}  // namespace softplan::render
