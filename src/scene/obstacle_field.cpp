@@ -62,7 +62,8 @@ ObstacleHit analytic_hit(const Obstacle& o, const Vec3& p) {
 
 }  // namespace
 
-ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles) : obstacles_(obstacles) {
+ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase broadphase)
+    : obstacles_(obstacles), broadphase_(broadphase) {
   for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
     const Obstacle& o = obstacles_[oi];
     TriMesh tris;
@@ -91,10 +92,19 @@ ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles) : obstacles
 }
 
 template <class Visit>
+void ObstacleField::for_each_triangle_in(const Vec3& lo, const Vec3& hi, Visit&& visit) const {
+  if (broadphase_ == Broadphase::kTriangleGrid) {
+    grid_.for_each_candidate(lo, hi, visit);
+    return;
+  }
+  for (std::int32_t t = 0; t < static_cast<std::int32_t>(mesh_faces_.size()); ++t) visit(t);
+}
+
+template <class Visit>
 void ObstacleField::for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const {
   if (mesh_ranges_.empty()) return;
   const Vec3 r{radius, radius, radius};
-  grid_.for_each_candidate(p - r, p + r, [&](std::int32_t t) {
+  for_each_triangle_in(p - r, p + r, [&](std::int32_t t) {
     if (obstacles_[face_obstacle_[t]].kind == ObstacleKind::kMesh) visit(t);
   });
 }
@@ -225,7 +235,7 @@ std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, cons
   if (!grid_.empty()) {
     const Vec3 lo = component_min(p0, p1);
     const Vec3 hi = component_max(p0, p1);
-    grid_.for_each_candidate(lo, hi, [&](std::int32_t t) {
+    for_each_triangle_in(lo, hi, [&](std::int32_t t) {
       const Face& f = mesh_faces_[t];
       const Vec3& a = mesh_vertices_[f[0]];
       const Vec3& b = mesh_vertices_[f[1]];

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "softplan/geometry/generators.hpp"
 
 namespace softplan {
@@ -108,6 +110,31 @@ TEST(ObstacleField, BoxesAreTriangulatedForEdgeQueries) {
   EXPECT_EQ(field.mesh_faces().size(), 12u);
   EXPECT_EQ(field.mesh_face_obstacle().front(), 0);
   EXPECT_FALSE(field.grid().empty());
+}
+
+TEST(ObstacleField, GridAndBruteForceAgree) {
+  TriMesh bumpy = make_icosphere(3, 1.0);
+  for (std::size_t i = 0; i < bumpy.vertices.size(); ++i)
+    bumpy.vertices[i] *= 1.0 + 0.05 * static_cast<double>(i % 3);
+  const std::vector<Obstacle> obstacles{mesh_of(bumpy)};
+  const ObstacleField grid(obstacles, Broadphase::kTriangleGrid);
+  const ObstacleField brute(obstacles, Broadphase::kBruteForce);
+  for (int i = 0; i < 200; ++i) {
+    const double a = 0.1 * i;
+    const Vec3 p{1.2 * std::cos(a), 0.9 * std::sin(1.3 * a), 1.1 * std::sin(a)};
+    const auto g = grid.nearest(p, 0.3);
+    const auto b = brute.nearest(p, 0.3);
+    ASSERT_EQ(g.has_value(), b.has_value()) << i;
+    if (g) {
+      EXPECT_EQ(g->signed_distance, b->signed_distance);
+    }
+    const auto gs = grid.sweep(p, p * 0.5);
+    const auto bs = brute.sweep(p, p * 0.5);
+    ASSERT_EQ(gs.has_value(), bs.has_value()) << i;
+    if (gs) {
+      EXPECT_EQ(gs->t, bs->t);
+    }
+  }
 }
 
 }  // namespace

@@ -21,10 +21,15 @@ struct ObstacleHit {
   std::int32_t triangle = -1;  // mesh obstacles: triangle index in the combined triangle list
 };
 
+// How mesh triangles are pruned. kBruteForce visits every triangle: kept only so benchmarks can
+// measure what the grid saves.
+enum class Broadphase { kTriangleGrid, kBruteForce };
+
 class ObstacleField {
  public:
   ObstacleField() = default;
-  explicit ObstacleField(const std::vector<Obstacle>& obstacles);
+  explicit ObstacleField(const std::vector<Obstacle>& obstacles,
+                         Broadphase broadphase = Broadphase::kTriangleGrid);
 
   // The nearest obstacle surface within max_distance of p (the search radius bounds the grid
   // query), or nullopt; a point inside a plane, box or sphere is always found (distance < 0).
@@ -73,7 +78,11 @@ class ObstacleField {
   void for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const;
 
   std::vector<Obstacle> obstacles_;
+  template <class Visit>
+  void for_each_triangle_in(const Vec3& lo, const Vec3& hi, Visit&& visit) const;
+
   std::vector<MeshRange> mesh_ranges_;  // mesh obstacles only (boxes use the exact box)
+  Broadphase broadphase_ = Broadphase::kTriangleGrid;
   std::vector<Vec3> mesh_vertices_;
   std::vector<Face> mesh_faces_;
   std::vector<std::int32_t> face_obstacle_;

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang-14 (ASan + UBSan) and runs each for a bounded time on a
+# seed corpus made from the shipped scenes and meshes. Usage: scripts/fuzz.sh [seconds-per-target]
+# A crash leaves its input in build-fuzz/crashes/: add it to tests/scene/bad/ as a corpus case.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-30}
+
+cmake -S . -B build-fuzz -G Ninja -DSOFTPLAN_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DSOFTPLAN_WERROR=ON
+cmake --build build-fuzz -j2 --target fuzz_scene_loader fuzz_obj
+
+corpus=build-fuzz/corpus
+mkdir -p "$corpus/scene" "$corpus/obj" build-fuzz/crashes
+cp scenes/*.yaml "$corpus/scene/"
+cp tests/scene/bad/*.yaml "$corpus/scene/" 2>/dev/null || true
+find scenes tests -name '*.obj' -exec cp {} "$corpus/obj/" \;
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+for target in scene obj; do
+  fuzzer=build-fuzz/bin/fuzz_${target/scene/scene_loader}
+  echo "fuzz: $fuzzer for ${seconds}s"
+  "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    -artifact_prefix=build-fuzz/crashes/ "$corpus/$target" 2>&1 | tail -n 3
+done
+echo "fuzz: no crash in $seconds s per target"
