@@ -1,1 +1,7 @@
-# Filled by the issue that builds this layer.
+# follow: path followers (drag, soft constraint, attractor, hybrid) and the stepping loop that
+# watches the material constraints. Sees only the Simulator interface.
+add_library(softplan_follow STATIC
+  followers.cpp
+  follow_segment.cpp
+)
+target_link_libraries(softplan_follow PUBLIC softplan_sim_core PRIVATE softplan_warnings)

@@ -1,0 +1,137 @@
+#pragma once
+// Path followers: how the planner's point path becomes forces on a simulated soft body (the
+// seed's "Path Following"). Each follower is a small class behind one interface; it only decides
+// the per-node external forces (or the driven node) for the next step. follow_segment() runs
+// the simulation, watches the material constraints and the goal, and detects stalls — the same
+// for every follower.
+//
+// A path is followed one segment at a time (milestone `from` -> milestone `to`), so the
+// planning loop can tell which roadmap edge broke a constraint.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/material_monitor.hpp"
+#include "softplan/sim/simulator.hpp"
+
+namespace softplan {
+
+struct PathSegment {
+  Vec3 from;             // m, the milestone the segment starts at
+  Vec3 to;               // m, the milestone it ends at
+  bool is_last = false;  // `to` is the goal: the segment ends with the goal test, not on arrival
+};
+
+// Per-step view the followers get: the centroid and its velocity are mass-weighted.
+struct BodyView {
+  std::span<const Vec3> positions;   // #V, m
+  std::span<const Vec3> velocities;  // #V, m/s
+  std::span<const double> masses;    // #V, kg
+  double total_mass = 0.0;           // kg
+  Vec3 centroid;                     // m
+  Vec3 centroid_velocity;            // m/s
+};
+
+class Follower {
+ public:
+  virtual ~Follower() = default;
+  Follower() = default;
+  Follower(const Follower&) = delete;
+  Follower& operator=(const Follower&) = delete;
+
+  [[nodiscard]] virtual FollowerKind kind() const = 0;
+
+  // Starts a segment. Called with the simulator so that the drag follower can pick its node.
+  virtual void begin_segment(Simulator& sim, const PathSegment& segment) = 0;
+
+  // Writes this step's external forces (N, #V entries, zeroed by the caller) and/or drives a
+  // node through `sim`. dt is the step about to be taken (s).
+  virtual void compute(Simulator& sim, const BodyView& body, double dt, std::span<Vec3> forces) = 0;
+
+  // True when an intermediate segment is done (the next milestone may take over). The drag
+  // follower is done when its driven point has reached `to`; the force followers when the
+  // centroid is within the activation radius of `to` or has passed it.
+  [[nodiscard]] virtual bool segment_done(const BodyView& body) const = 0;
+
+  // Stops driving anything (the drag follower releases its node).
+  virtual void end_segment(Simulator& sim) = 0;
+};
+
+std::unique_ptr<Follower> make_follower(const FollowerSettings& settings);
+
+[[nodiscard]] std::string_view follower_kind_name(FollowerKind kind);  // scene-file names
+[[nodiscard]] std::optional<FollowerKind> parse_follower_kind(std::string_view name);
+[[nodiscard]] std::span<const std::string_view> follower_kind_names();
+
+// Ends a follower that makes no progress: progress is a distance that should shrink (to the
+// segment's end, or to the goal); when it has not shrunk by `distance` within `time` seconds,
+// the follower is stalled.
+class StallDetector {
+ public:
+  StallDetector(double time, double distance) : time_(time), distance_(distance) {}
+  void reset() { started_ = false; }
+  // Returns true when stalled.
+  bool update(double now, double remaining);
+
+ private:
+  double time_;
+  double distance_;
+  bool started_ = false;
+  double ref_time_ = 0.0;
+  double ref_remaining_ = 0.0;
+};
+
+enum class SegmentOutcome {
+  kArrived,      // intermediate segment done
+  kGoalReached,  // the goal test passed (any segment may reach it)
+  kViolated,     // a material constraint broke
+  kStalled,      // no progress within the stall time
+  kUnstable,     // the simulator reported numerical trouble
+  kTimeUp,       // simulated time reached the limit
+};
+
+[[nodiscard]] std::string_view segment_outcome_name(SegmentOutcome outcome);
+
+struct FollowLimits {
+  MaterialLimits material;
+  bool check_material = true;     // false while driving back to a milestone
+  double max_time = 5.0;          // s, absolute simulated time at which following stops
+  double stall_time = 3.0;        // s
+  double stall_distance = 0.01;   // m
+  double arrive_tolerance = 0.0;  // m; > 0: a segment also ends when the centroid is this close
+                                  // to `to` (used when driving back to a milestone)
+};
+
+struct GoalSpec {
+  Vec3 goal;
+  double tolerance = 0.1;  // m
+  GoalTest test = GoalTest::kCentroid;
+};
+
+[[nodiscard]] bool goal_reached(const GoalSpec& goal, std::span<const Vec3> positions,
+                                const Vec3& centroid);
+
+struct SegmentResult {
+  SegmentOutcome outcome = SegmentOutcome::kArrived;
+  MaterialViolation violation = MaterialViolation::kNone;
+  MaterialReading reading;  // at the end (at the violation when kViolated)
+  Vec3 centroid;            // m, at the end
+  std::int64_t steps = 0;   // steps taken in this segment
+};
+
+// Called after every step with the reading of that step (trajectory output, progress line).
+using StepObserver = std::function<void(const Simulator&, const MaterialReading&)>;
+
+// Steps `sim` with `follower` on `segment` until one of the SegmentOutcome conditions. The
+// material reading is measure_material() on the backend's positions every step.
+SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegment& segment,
+                             const GoalSpec& goal, const FollowLimits& limits, double dt,
+                             const StepObserver& observer = {});
+
+}  // namespace softplan

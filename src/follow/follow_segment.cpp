@@ -1,0 +1,120 @@
+// The stepping loop shared by every follower: forces, step, material check, goal, stall.
+
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+#include "softplan/follow/follower.hpp"
+
+namespace softplan {
+namespace {
+
+Vec3 mass_mean(std::span<const Vec3> values, std::span<const double> masses, double total) {
+  Vec3 sum;
+  for (std::size_t i = 0; i < values.size(); ++i) sum += values[i] * masses[i];
+  return total > 0.0 ? sum / total : Vec3{};
+}
+
+BodyView view(const Simulator& sim) {
+  const SoftBodyModel& model = sim.model();
+  BodyView body;
+  body.positions = sim.positions();
+  body.velocities = sim.velocities();
+  body.masses = model.masses;
+  body.total_mass = model.total_mass;
+  body.centroid = mass_mean(body.positions, body.masses, body.total_mass);
+  body.centroid_velocity = mass_mean(body.velocities, body.masses, body.total_mass);
+  return body;
+}
+
+}  // namespace
+
+bool StallDetector::update(double now, double remaining) {
+  if (!started_ || remaining < ref_remaining_ - distance_) {
+    started_ = true;
+    ref_time_ = now;
+    ref_remaining_ = remaining;
+    return false;
+  }
+  return now - ref_time_ > time_;
+}
+
+std::string_view segment_outcome_name(SegmentOutcome outcome) {
+  switch (outcome) {
+    case SegmentOutcome::kArrived:
+      return "arrived";
+    case SegmentOutcome::kGoalReached:
+      return "goal_reached";
+    case SegmentOutcome::kViolated:
+      return "violated";
+    case SegmentOutcome::kStalled:
+      return "stalled";
+    case SegmentOutcome::kUnstable:
+      return "unstable";
+    case SegmentOutcome::kTimeUp:
+      return "time_up";
+  }
+  return "unknown";
+}
+
+bool goal_reached(const GoalSpec& goal, std::span<const Vec3> positions, const Vec3& centroid) {
+  if (goal.test == GoalTest::kCentroid) return norm(centroid - goal.goal) <= goal.tolerance;
+  return std::any_of(positions.begin(), positions.end(),
+                     [&](const Vec3& p) { return norm(p - goal.goal) <= goal.tolerance; });
+}
+
+SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegment& segment,
+                             const GoalSpec& goal, const FollowLimits& limits, double dt,
+                             const StepObserver& observer) {
+  SegmentResult result;
+  follower.begin_segment(sim, segment);
+  StallDetector stall(limits.stall_time, limits.stall_distance);
+  std::vector<Vec3> forces(sim.model().node_count());
+  result.reading = measure_material(sim.model(), sim.positions());
+  for (;;) {
+    const BodyView body = view(sim);
+    if (goal_reached(goal, body.positions, body.centroid)) {
+      result.outcome = SegmentOutcome::kGoalReached;
+      break;
+    }
+    if (!segment.is_last && (follower.segment_done(body) ||
+                             (limits.arrive_tolerance > 0.0 &&
+                              norm(body.centroid - segment.to) <= limits.arrive_tolerance))) {
+      result.outcome = SegmentOutcome::kArrived;
+      break;
+    }
+    if (sim.time() >= limits.max_time) {
+      result.outcome = SegmentOutcome::kTimeUp;
+      break;
+    }
+    const double remaining =
+        segment.is_last ? norm(body.centroid - goal.goal) : norm(body.centroid - segment.to);
+    if (stall.update(sim.time(), remaining)) {
+      result.outcome = SegmentOutcome::kStalled;
+      break;
+    }
+    std::fill(forces.begin(), forces.end(), Vec3{});
+    follower.compute(sim, body, dt, forces);
+    sim.set_external_forces(forces);
+    const SimStatus& status = sim.step(dt);
+    ++result.steps;
+    if (!status.ok()) {
+      result.outcome = SegmentOutcome::kUnstable;
+      break;
+    }
+    result.reading = measure_material(sim.model(), sim.positions());
+    if (observer) observer(sim, result.reading);
+    if (limits.check_material) {
+      result.violation = check_material(result.reading, limits.material);
+      if (result.violation != MaterialViolation::kNone) {
+        result.outcome = SegmentOutcome::kViolated;
+        break;
+      }
+    }
+  }
+  follower.end_segment(sim);
+  result.centroid = view(sim).centroid;
+  return result;
+}
+
+}  // namespace softplan
