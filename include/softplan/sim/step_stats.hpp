@@ -22,6 +22,7 @@ struct StepStats {
   std::int32_t contact_count = 0;       // node-obstacle contacts this step
   std::int32_t edge_contact_count = 0;  // edge-edge contacts this step
   double max_penetration = 0.0;         // m, deepest node inside an obstacle after the step
+  std::int32_t solver_iterations = 0;   // implicit integrator: linear-solver (CG) iterations
   std::vector<StageTime> stages;        // in execution order
 };
 

@@ -1,0 +1,230 @@
+#include "sim/native/contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "softplan/geometry/closest_point.hpp"
+
+namespace softplan::native {
+namespace {
+
+// Velocity response at a contact with unit normal n (out of the obstacle): the approaching normal
+// velocity is reversed times the restitution e, the tangential velocity loses up to μ·Δv_n
+// (Coulomb: it stops entirely when |v_t| ≤ μ·Δv_n, static friction).
+void respond(Vec3& v, const Vec3& n, double restitution, double friction) {
+  const double vn = dot(v, n);
+  if (vn >= 0.0) return;
+  const Vec3 vt = v - n * vn;
+  const double normal_change = -(1.0 + restitution) * vn;
+  const double vt_norm = norm(vt);
+  const double friction_change = friction * normal_change;
+  const Vec3 new_vt = vt_norm <= friction_change ? Vec3{} : vt * (1.0 - friction_change / vt_norm);
+  v = new_vt - n * (restitution * vn);
+}
+
+bool boxes_overlap(const Vec3& lo, const Vec3& hi, const Aabb& box) {
+  return lo.x <= box.max.x && hi.x >= box.min.x && lo.y <= box.max.y && hi.y >= box.min.y &&
+         lo.z <= box.max.z && hi.z >= box.min.z;
+}
+
+}  // namespace
+
+ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel& model,
+                                 const ContactSettings& settings)
+    : field_(&field), model_(&model), settings_(settings) {
+  hits_.reserve(16);
+  const std::vector<Face>& faces = field.mesh_faces();
+  if (faces.empty()) return;
+  mesh_bounds_ = bounding_box(field.mesh_vertices());
+  // Unique undirected edges and each triangle's three edge indices.
+  struct Entry {
+    Edge edge;
+    std::int32_t face;
+    std::int32_t slot;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(faces.size() * 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t a = faces[f][k];
+      const std::int32_t b = faces[f][(k + 1) % 3];
+      entries.push_back({{std::min(a, b), std::max(a, b)}, static_cast<std::int32_t>(f), k});
+    }
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& l, const Entry& r) { return l.edge < r.edge; });
+  face_edges_.assign(faces.size(), {0, 0, 0});
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    if (e == 0 || entries[e].edge != entries[e - 1].edge) {
+      obstacle_edges_.push_back(entries[e].edge);
+    }
+    face_edges_[entries[e].face][entries[e].slot] =
+        static_cast<std::int32_t>(obstacle_edges_.size() - 1);
+  }
+  edge_stamp_.assign(obstacle_edges_.size(), 0);
+}
+
+double ContactResolver::combined_friction(std::int32_t obstacle) const {
+  const std::vector<Obstacle>& obstacles = field_->obstacles();
+  const double obstacle_friction =
+      obstacle >= 0 && static_cast<std::size_t>(obstacle) < obstacles.size()
+          ? obstacles[obstacle].friction
+          : 1.0;
+  return model_->friction * obstacle_friction;
+}
+
+ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
+                                       std::span<Vec3> positions, std::span<Vec3> velocities,
+                                       std::int32_t driven_node) {
+  ContactCounts counts;
+  if (!has_obstacles()) return counts;
+  const double margin = settings_.margin;
+  const double restitution = model_->restitution;
+  const std::vector<Obstacle>& obstacles = field_->obstacles();
+  const auto n = static_cast<std::int32_t>(positions.size());
+  for (std::int32_t i = 0; i < n; ++i) {
+    if (i == driven_node) continue;
+    Vec3& x = positions[i];
+    Vec3& v = velocities[i];
+    if (settings_.continuous) {
+      const Vec3& x0 = start_positions[i];
+      if (const auto hit = field_->sweep(x0, x)) {
+        Vec3 normal = hit->normal;
+        const Vec3 motion = x - x0;
+        const bool shell =
+            hit->obstacle >= 0 && obstacles[hit->obstacle].kind == ObstacleKind::kMesh;
+        // A thin shell has no inside: face the normal toward where the node came from. A solid's
+        // outward normal along the motion means the node is leaving it; the discrete pass below
+        // pushes such a node out, so the sweep must not pull it back in.
+        if (shell && dot(normal, motion) > 0.0) normal = -normal;
+        if (shell || dot(normal, motion) < 0.0) {
+          x = x0 + motion * hit->t + normal * margin;
+          respond(v, normal, restitution, combined_friction(hit->obstacle));
+          ++counts.vertex_contacts;
+        }
+      }
+    }
+    hits_.clear();
+    field_->contacts(x, margin, hits_);
+    bool touched = false;
+    for (const ObstacleHit& hit : hits_) {
+      if (!(hit.signed_distance < margin)) continue;
+      x += hit.normal * (margin - hit.signed_distance);
+      respond(v, hit.normal, restitution, combined_friction(hit.obstacle));
+      touched = true;
+    }
+    if (!touched) continue;
+    ++counts.vertex_contacts;
+    // Residual depth behind each contact's tangent plane after all projections (several
+    // obstacles may push against each other).
+    for (const ObstacleHit& hit : hits_) {
+      const double depth = -dot(x - hit.point, hit.normal);
+      counts.max_penetration = std::max(counts.max_penetration, depth);
+    }
+  }
+  if (settings_.edge_contacts && !obstacle_edges_.empty()) {
+    resolve_edges(start_positions, positions, velocities, driven_node, counts);
+  }
+  return counts;
+}
+
+void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
+                                    std::span<Vec3> positions, std::span<Vec3> velocities,
+                                    std::int32_t driven_node, ContactCounts& counts) {
+  const double margin = settings_.margin;
+  const std::vector<Vec3>& ov = field_->mesh_vertices();
+  const std::vector<std::int32_t>& face_obstacle = field_->mesh_face_obstacle();
+  // Interior parameters only: a closest point at a body vertex is the vertex pass's business.
+  constexpr double kInterior = 1e-9;
+  for (const Spring& spring : model_->springs) {
+    if (spring.i == driven_node || spring.j == driven_node) continue;
+    const Vec3 margin_vec{margin, margin, margin};
+    const Vec3 lo =
+        component_min(component_min(positions[spring.i], positions[spring.j]),
+                      component_min(start_positions[spring.i], start_positions[spring.j])) -
+        margin_vec;
+    const Vec3 hi =
+        component_max(component_max(positions[spring.i], positions[spring.j]),
+                      component_max(start_positions[spring.i], start_positions[spring.j])) +
+        margin_vec;
+    if (!boxes_overlap(lo, hi, mesh_bounds_)) continue;
+    if (++stamp_ == 0) {  // wrapped: clear the stamps once every 2^32 edges
+      std::fill(edge_stamp_.begin(), edge_stamp_.end(), 0U);
+      stamp_ = 1;
+    }
+    bool registered = false;
+    field_->grid().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
+      for (const std::int32_t e : face_edges_[triangle]) {
+        if (edge_stamp_[e] == stamp_) continue;
+        edge_stamp_[e] = stamp_;
+        const Vec3& q0 = ov[obstacle_edges_[e][0]];
+        const Vec3& q1 = ov[obstacle_edges_[e][1]];
+        Vec3& a = positions[spring.i];
+        Vec3& b = positions[spring.j];
+        const SegmentPair now = closest_points_between_segments(a, b, q0, q1);
+        if (now.s <= kInterior || now.s >= 1.0 - kInterior || now.t <= kInterior ||
+            now.t >= 1.0 - kInterior) {
+          continue;
+        }
+        // The side the body edge was on at the start of the step decides the normal, so an edge
+        // that crossed the obstacle edge during the step is pushed back, not through.
+        const SegmentPair before = closest_points_between_segments(
+            start_positions[spring.i], start_positions[spring.j], q0, q1);
+        Vec3 normal = normalized(before.on_first - before.on_second);
+        if (squared_norm(normal) == 0.0) normal = normalized(now.on_first - now.on_second);
+        if (squared_norm(normal) == 0.0) continue;
+        const double separation = dot(now.on_first - now.on_second, normal);
+        if (!(separation < margin)) continue;
+        // Move the closest point by (margin − separation) along the normal with the least
+        // weighted motion of the end points: Δx_a = w_a·δ/(w_a² + w_b²), w = (1 − s, s).
+        const double wa = 1.0 - now.s;
+        const double wb = now.s;
+        const double scale = (margin - separation) / (wa * wa + wb * wb);
+        a += normal * (wa * scale);
+        b += normal * (wb * scale);
+        Vec3& va = velocities[spring.i];
+        Vec3& vb = velocities[spring.j];
+        const Vec3 v_point = va * wa + vb * wb;
+        const double vn = dot(v_point, normal);
+        if (vn < 0.0) {
+          // Remove the approaching normal velocity of the contact point, and scale its
+          // tangential part by Coulomb friction, distributed like the position correction.
+          const Vec3 vt = v_point - normal * vn;
+          const double vt_norm = norm(vt);
+          const double mu = combined_friction(face_obstacle[triangle]);
+          const double friction_change = mu * (-vn);
+          const Vec3 dvt = vt_norm <= friction_change ? -vt : vt * (-friction_change / vt_norm);
+          const Vec3 dv = (normal * (-vn) + dvt) * (1.0 / (wa * wa + wb * wb));
+          va += dv * wa;
+          vb += dv * wb;
+        }
+        registered = true;
+      }
+    });
+    if (registered) ++counts.edge_contacts;
+  }
+}
+
+ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,
+                                             std::span<Vec3> forces, std::int32_t driven_node) {
+  ContactCounts counts;
+  if (!has_obstacles()) return counts;
+  const double margin = settings_.margin;
+  const auto n = static_cast<std::int32_t>(positions.size());
+  for (std::int32_t i = 0; i < n; ++i) {
+    if (i == driven_node) continue;
+    hits_.clear();
+    field_->contacts(positions[i], margin, hits_);
+    bool touched = false;
+    for (const ObstacleHit& hit : hits_) {
+      if (!(hit.signed_distance < margin)) continue;
+      forces[i] += hit.normal * (settings_.repulsion_stiffness * (margin - hit.signed_distance));
+      counts.max_penetration = std::max(counts.max_penetration, -hit.signed_distance);
+      touched = true;
+    }
+    if (touched) ++counts.vertex_contacts;
+  }
+  return counts;
+}
+
+}  // namespace softplan::native

@@ -1,0 +1,440 @@
+#include "sim/native/native_simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "sim/native/force_kernels.hpp"
+#include "sim/native/native_factory.hpp"
+
+namespace softplan {
+namespace native {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// What a snapshot carries beside the state: the controls that shape the next step.
+struct SnapshotExtra {
+  std::int32_t driven_node = -1;
+  Vec3 driven_position;
+  Vec3 driven_velocity;
+  bool external_pending = false;
+  std::vector<Vec3> external;
+};
+
+std::string format_vec(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
+
+NativeSettings NativeSettings::from_scene(const Scene& scene) {
+  const SimulationSettings& sim = scene.simulation;
+  NativeSettings s;
+  s.gravity = scene.world.gravity;
+  s.drag = sim.drag;
+  s.integrator = sim.integrator;
+  s.contact_mode = sim.contact_mode;
+  s.contacts.margin = sim.contact_margin;
+  s.contacts.repulsion_stiffness = sim.repulsion_stiffness;
+  s.contacts.edge_contacts = sim.edge_contacts;
+  s.contacts.continuous = sim.continuous_contacts;
+  s.max_speed = sim.max_speed;
+  s.max_volume_ratio = sim.max_volume_ratio;
+  s.cg_iterations = sim.cg_iterations;
+  s.cg_tolerance = sim.cg_tolerance;
+  s.initial_velocity = scene.body.velocity;
+  return s;
+}
+
+NativeSimulator::NativeSimulator(SoftBodyModel model, const NativeSettings& settings,
+                                 const std::vector<Obstacle>& obstacles)
+    : model_(std::move(model)),
+      settings_(settings),
+      field_(std::make_unique<ObstacleField>(obstacles)),
+      contacts_(*field_, model_, settings.contacts),
+      implicit_(model_) {
+  const std::size_t n = model_.node_count();
+  state_.positions = model_.rest_positions;
+  state_.velocities.assign(n, settings_.initial_velocity);
+  next_positions_.resize(n);
+  next_velocities_.resize(n);
+  forces_.resize(n);
+  external_.resize(n);
+  if (settings_.integrator == Integrator::kRk4) {
+    stage_positions_.resize(n);
+    stage_velocities_.resize(n);
+    stage_forces_.resize(n);
+  }
+  inverse_rest_length_sq_.reserve(model_.springs.size());
+  for (const Spring& s : model_.springs) {
+    inverse_rest_length_sq_.push_back(s.rest_length > 0.0 ? 1.0 / (s.rest_length * s.rest_length)
+                                                          : 0.0);
+  }
+  stats_.stages.reserve(kStageCount);
+  for (const std::string_view name : kStageNames) stats_.stages.push_back({name, 0.0});
+  refresh_stats();
+}
+
+void NativeSimulator::set_external_forces(std::span<const Vec3> forces) {
+  // Extra entries are ignored, missing ones are zero: the span is meant to be #V long.
+  const std::size_t n = std::min(forces.size(), external_.size());
+  std::copy_n(forces.begin(), n, external_.begin());
+  std::fill(external_.begin() + static_cast<std::ptrdiff_t>(n), external_.end(), Vec3{});
+  external_pending_ = true;
+}
+
+void NativeSimulator::drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) {
+  if (node < 0 || static_cast<std::size_t>(node) >= model_.node_count()) return;
+  driven_ = {node, target, velocity};
+}
+
+void NativeSimulator::release_driven_node() { driven_ = Driven{}; }
+
+SimSnapshot NativeSimulator::snapshot() const {
+  auto extra = std::make_shared<SnapshotExtra>();
+  extra->driven_node = driven_.node;
+  extra->driven_position = driven_.position;
+  extra->driven_velocity = driven_.velocity;
+  extra->external_pending = external_pending_;
+  if (external_pending_) extra->external = external_;
+  return SimSnapshot{state_, std::shared_ptr<const void>(std::move(extra))};
+}
+
+void NativeSimulator::restore(const SimSnapshot& snapshot) {
+  if (snapshot.state.positions.size() != model_.node_count() ||
+      snapshot.state.velocities.size() != model_.node_count()) {
+    return;  // not a snapshot of this body
+  }
+  state_ = snapshot.state;
+  driven_ = Driven{};
+  external_pending_ = false;
+  if (const auto* extra = static_cast<const SnapshotExtra*>(snapshot.backend_data.get())) {
+    driven_ = {extra->driven_node, extra->driven_position, extra->driven_velocity};
+    external_pending_ = extra->external_pending;
+    if (external_pending_) external_ = extra->external;
+  }
+  volume_valid_ = false;
+  status_ = SimStatus{};
+  refresh_stats();
+}
+
+void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const Vec3> v,
+                                      std::span<Vec3> forces) {
+  std::fill(forces.begin(), forces.end(), Vec3{});
+  if (external_pending_) {
+    for (std::size_t i = 0; i < forces.size(); ++i) forces[i] += external_[i];
+  }
+  if (settings_.contact_mode == ContactMode::kRepulsion) {
+    contacts_.add_repulsion(x, forces, driven_.node);
+  }
+  add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces);
+  add_spring_forces(model_.springs, x, v, forces);
+  add_spring_forces(model_.bending_springs, x, v, forces);
+  if (model_.gas_amount != 0.0) {
+    const double volume = model_volume(model_, x);
+    add_pressure_forces(model_, model_.gas_amount / volume, x, forces);
+  }
+}
+
+const SimStatus& NativeSimulator::step(double dt) {
+  if (!status_.ok()) return status_;
+  const std::int64_t step_number = state_.step + 1;
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    mark_unstable(step_number, -1, "dt", dt, "the time step must be positive and finite");
+    return status_;
+  }
+  std::array<Clock::time_point, kStageCount + 1> marks;
+  const Driven driven_at_start = driven_;
+  if (driven_.node >= 0) {
+    // The kinematic node starts the step where its trajectory says.
+    state_.positions[driven_.node] = driven_.position;
+    state_.velocities[driven_.node] = driven_.velocity;
+    volume_valid_ = false;
+  }
+  const std::span<const Vec3> x = state_.positions;
+  const std::span<const Vec3> v = state_.velocities;
+
+  marks[kClearForces] = Clock::now();
+  std::fill(forces_.begin(), forces_.end(), Vec3{});
+
+  marks[kExternal] = Clock::now();
+  ContactCounts repulsion;
+  if (external_pending_) {
+    for (std::size_t i = 0; i < forces_.size(); ++i) forces_[i] += external_[i];
+  }
+  if (settings_.contact_mode == ContactMode::kRepulsion) {
+    repulsion = contacts_.add_repulsion(x, forces_, driven_.node);
+  }
+
+  marks[kGravity] = Clock::now();
+  add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_);
+
+  marks[kSprings] = Clock::now();
+  add_spring_forces(model_.springs, x, v, forces_);
+
+  marks[kBending] = Clock::now();
+  add_spring_forces(model_.bending_springs, x, v, forces_);
+
+  marks[kPressure] = Clock::now();
+  if (model_.gas_amount != 0.0) {
+    if (!volume_valid_) cached_volume_ = model_volume(model_, x);
+    add_pressure_forces(model_, model_.gas_amount / cached_volume_, x, forces_);
+  }
+
+  marks[kIntegrate] = Clock::now();
+  stats_.solver_iterations = 0;
+  switch (settings_.integrator) {
+    case Integrator::kSemiImplicitEuler:
+      integrate_semi_implicit(dt);
+      break;
+    case Integrator::kRk4:
+      integrate_rk4(dt);
+      break;
+    case Integrator::kImplicitEuler:
+      integrate_implicit(dt);
+      break;
+  }
+  if (driven_.node >= 0) driven_.position = next_positions_[driven_.node];
+  // next_* now hold the integrated state; make it current and keep the start of the step.
+  std::swap(state_.positions, next_positions_);
+  std::swap(state_.velocities, next_velocities_);
+
+  marks[kContacts] = Clock::now();
+  ContactCounts counts = repulsion;
+  if (settings_.contact_mode == ContactMode::kContact) {
+    counts = contacts_.resolve(next_positions_, state_.positions, state_.velocities, driven_.node);
+  }
+  stats_.contact_count = counts.vertex_contacts;
+  stats_.edge_contact_count = counts.edge_contacts;
+  stats_.max_penetration = counts.max_penetration;
+
+  marks[kGuard] = Clock::now();
+  const bool healthy = guard(step_number);
+  marks[kStageCount] = Clock::now();
+  for (int s = 0; s < kStageCount; ++s) {
+    stats_.stages[s].seconds = seconds_between(marks[s], marks[s + 1]);
+  }
+  if (!healthy) {
+    // Roll back to the start of the step: the state stays finite and restorable.
+    std::swap(state_.positions, next_positions_);
+    std::swap(state_.velocities, next_velocities_);
+    driven_ = driven_at_start;
+    volume_valid_ = false;
+    return status_;
+  }
+  external_pending_ = false;
+  state_.time += dt;
+  state_.step = step_number;
+  return status_;
+}
+
+void NativeSimulator::integrate_semi_implicit(double dt) {
+  // v' = v + dt·F/m, x' = x + dt·v' (symplectic: conserves angular momentum exactly for central
+  // forces, and its free fall is y0 − g·dt²·n(n+1)/2).
+  const std::size_t n = forces_.size();
+  const Vec3* x = state_.positions.data();
+  const Vec3* v = state_.velocities.data();
+  const Vec3* f = forces_.data();
+  const double* inv_m = model_.inverse_masses.data();
+  Vec3* x1 = next_positions_.data();
+  Vec3* v1 = next_velocities_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 vi = v[i] + f[i] * (dt * inv_m[i]);
+    v1[i] = vi;
+    x1[i] = x[i] + vi * dt;
+  }
+  if (driven_.node >= 0) {
+    v1[driven_.node] = driven_.velocity;
+    x1[driven_.node] = x[driven_.node] + driven_.velocity * dt;
+  }
+}
+
+void NativeSimulator::integrate_rk4(double dt) {
+  // Classic RK4 on (x, v): k = (v, F(x, v)/m). next_* accumulate k1 + 2k2 + 2k3 + k4.
+  const std::size_t n = forces_.size();
+  const std::span<const Vec3> x0 = state_.positions;
+  const std::span<const Vec3> v0 = state_.velocities;
+  const std::int32_t d = driven_.node;
+  const double* inv_m = model_.inverse_masses.data();
+  const auto acceleration = [&](std::span<const Vec3> f, std::size_t i) {
+    return static_cast<std::int32_t>(i) == d ? Vec3{} : f[i] * inv_m[i];
+  };
+  // Stage 1 from the stage forces already accumulated in forces_.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 a = acceleration(forces_, i);
+    next_positions_[i] = v0[i];
+    next_velocities_[i] = a;
+    stage_positions_[i] = x0[i] + v0[i] * (0.5 * dt);
+    stage_velocities_[i] = v0[i] + a * (0.5 * dt);
+  }
+  constexpr std::array<double, 3> kWeights{2.0, 2.0, 1.0};
+  constexpr std::array<double, 3> kNextFraction{0.5, 1.0, 0.0};
+  for (int stage = 0; stage < 3; ++stage) {
+    evaluate_forces(stage_positions_, stage_velocities_, stage_forces_);
+    const double w = kWeights[stage];
+    const double h = kNextFraction[stage] * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 kx = stage_velocities_[i];
+      const Vec3 kv = acceleration(stage_forces_, i);
+      next_positions_[i] += kx * w;
+      next_velocities_[i] += kv * w;
+      if (stage < 2) {
+        stage_positions_[i] = x0[i] + kx * h;
+        stage_velocities_[i] = v0[i] + kv * h;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    next_positions_[i] = x0[i] + next_positions_[i] * (dt / 6.0);
+    next_velocities_[i] = v0[i] + next_velocities_[i] * (dt / 6.0);
+  }
+}
+
+void NativeSimulator::integrate_implicit(double dt) {
+  const ImplicitSettings implicit_settings{settings_.gravity, settings_.drag,
+                                           settings_.cg_iterations, settings_.cg_tolerance};
+  stats_.solver_iterations =
+      implicit_.step(model_, implicit_settings, dt, state_.positions, state_.velocities, forces_,
+                     driven_.node, next_positions_, next_velocities_);
+}
+
+bool NativeSimulator::guard(std::int64_t step_number) {
+  const std::size_t n = state_.positions.size();
+  const Vec3* x = state_.positions.data();
+  const Vec3* v = state_.velocities.data();
+  const double* m = model_.masses.data();
+  double kinetic = 0.0;
+  double max_speed_sq = 0.0;
+  std::int32_t fastest = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double speed_sq = dot(v[i], v[i]);
+    kinetic += m[i] * speed_sq;
+    if (!(speed_sq <= max_speed_sq)) {  // also catches NaN
+      max_speed_sq = speed_sq;
+      fastest = static_cast<std::int32_t>(i);
+    }
+  }
+  // Non-finite values are rare: look for the culprit only when a sum says there is one.
+  if (!std::isfinite(kinetic) || !std::isfinite(max_speed_sq)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!is_finite(v[i])) {
+        mark_unstable(step_number, static_cast<std::int32_t>(i), "velocity", norm(v[i]),
+                      "non-finite velocity");
+        return false;
+      }
+    }
+  }
+  const double limit = settings_.max_speed;
+  if (max_speed_sq > limit * limit) {
+    const double speed = std::sqrt(max_speed_sq);
+    mark_unstable(step_number, fastest, "speed", speed,
+                  "node speed " + format_vec(speed) + " m/s exceeds simulation.max_speed " +
+                      format_vec(limit) + " m/s");
+    return false;
+  }
+  double position_check = 0.0;
+  for (std::size_t i = 0; i < n; ++i) position_check += x[i].x + x[i].y + x[i].z;
+  if (!std::isfinite(position_check)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!is_finite(x[i])) {
+        mark_unstable(step_number, static_cast<std::int32_t>(i), "position", norm(x[i]),
+                      "non-finite position");
+        return false;
+      }
+    }
+  }
+  const double volume = model_volume(model_, state_.positions);
+  const double ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
+  if (!(ratio > 0.0) || !(ratio <= settings_.max_volume_ratio)) {
+    mark_unstable(step_number, -1, "volume_ratio", ratio,
+                  "volume ratio V/V0 = " + format_vec(ratio) + " is outside (0, " +
+                      format_vec(settings_.max_volume_ratio) + "]");
+    return false;
+  }
+  cached_volume_ = volume;
+  volume_valid_ = true;
+  stats_.volume = volume;
+  stats_.volume_ratio = ratio;
+  stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
+  stats_.kinetic_energy = 0.5 * kinetic;
+  // Max strain through max L²/L0² (no square root per spring).
+  double max_ratio_sq = 0.0;
+  const Spring* springs = model_.springs.data();
+  const double* inv_sq = inverse_rest_length_sq_.data();
+  for (std::size_t s = 0; s < model_.springs.size(); ++s) {
+    const Vec3 d = x[springs[s].i] - x[springs[s].j];
+    max_ratio_sq = std::max(max_ratio_sq, dot(d, d) * inv_sq[s]);
+  }
+  stats_.max_spring_strain = model_.springs.empty() ? 0.0 : std::sqrt(max_ratio_sq) - 1.0;
+  return true;
+}
+
+void NativeSimulator::refresh_stats() {
+  const std::span<const Vec3> x = state_.positions;
+  const double volume = model_volume(model_, x);
+  stats_.volume = volume;
+  stats_.volume_ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
+  stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
+  double kinetic = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    kinetic += model_.masses[i] * squared_norm(state_.velocities[i]);
+  }
+  stats_.kinetic_energy = 0.5 * kinetic;
+  double max_ratio_sq = 0.0;
+  for (std::size_t s = 0; s < model_.springs.size(); ++s) {
+    const Vec3 d = x[model_.springs[s].i] - x[model_.springs[s].j];
+    max_ratio_sq = std::max(max_ratio_sq, dot(d, d) * inverse_rest_length_sq_[s]);
+  }
+  stats_.max_spring_strain = model_.springs.empty() ? 0.0 : std::sqrt(max_ratio_sq) - 1.0;
+  stats_.contact_count = 0;
+  stats_.edge_contact_count = 0;
+  stats_.max_penetration = 0.0;
+  stats_.solver_iterations = 0;
+  for (StageTime& stage : stats_.stages) stage.seconds = 0.0;
+}
+
+void NativeSimulator::mark_unstable(std::int64_t step_number, std::int32_t node,
+                                    std::string quantity, double value, std::string message) {
+  status_.code = SimStatusCode::kUnstable;
+  status_.step = step_number;
+  status_.node = node;
+  status_.quantity = std::move(quantity);
+  status_.value = value;
+  status_.message = "step " + std::to_string(step_number) +
+                    (node >= 0 ? ", node " + std::to_string(node) : std::string()) + ": " +
+                    std::move(message);
+}
+
+}  // namespace native
+
+Result<std::unique_ptr<Simulator>> make_native_simulator(const Scene& scene, SoftBodyModel model) {
+  const SourceLocation where{scene.source_path, 0, 0};
+  const std::size_t n = model.node_count();
+  if (n == 0 || model.faces.empty()) return make_error(where, "body.mesh", "the body has no nodes");
+  if (model.masses.size() != n || model.inverse_masses.size() != n ||
+      model.incident_face_count.size() != n) {
+    return make_error(where, "body",
+                      "inconsistent soft-body model (per-node arrays differ in size)");
+  }
+  for (const Vec3& p : model.rest_positions) {
+    if (!is_finite(p)) return make_error(where, "body.mesh", "a body node is not finite");
+  }
+  if (model.gas_amount != 0.0 && !(model.rest_volume > 0.0)) {
+    return make_error(where, "body.mesh", "a pressurised body needs a positive rest volume");
+  }
+  const native::NativeSettings settings = native::NativeSettings::from_scene(scene);
+  return std::unique_ptr<Simulator>(
+      std::make_unique<native::NativeSimulator>(std::move(model), settings, scene.obstacles));
+}
+
+}  // namespace softplan

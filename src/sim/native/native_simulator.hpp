@@ -1,0 +1,121 @@
+#pragma once
+// The native backend: a data-oriented pressure soft body (Matyka 2003; physics.md). State is a
+// handful of flat #V arrays; one step is a fixed list of named stages, each timed into StepStats:
+//   clear_forces → external → gravity → springs → bending → pressure → integrate → contacts →
+//   guard.
+// Integrators: semi-implicit (symplectic) Euler, classic RK4, linearised backward Euler. RK4 and
+// backward Euler evaluate further forces inside the `integrate` stage. Nothing allocates per step.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "sim/native/contacts.hpp"
+#include "sim/native/implicit_euler.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+#include "softplan/sim/simulator.hpp"
+
+namespace softplan::native {
+
+// What the native backend takes from a scene.
+struct NativeSettings {
+  Vec3 gravity{0.0, -9.81, 0.0};  // m/s²
+  double drag = 0.0;              // 1/s
+  Integrator integrator = Integrator::kSemiImplicitEuler;
+  ContactMode contact_mode = ContactMode::kContact;
+  ContactSettings contacts;
+  double max_speed = 200.0;  // m/s
+  double max_volume_ratio = 100.0;
+  int cg_iterations = 100;
+  double cg_tolerance = 1e-8;
+  Vec3 initial_velocity;  // m/s, every node
+
+  static NativeSettings from_scene(const Scene& scene);
+};
+
+class NativeSimulator final : public Simulator {
+ public:
+  NativeSimulator(SoftBodyModel model, const NativeSettings& settings,
+                  const std::vector<Obstacle>& obstacles);
+
+  [[nodiscard]] std::string_view backend_name() const override { return "native"; }
+  [[nodiscard]] const SoftBodyModel& model() const override { return model_; }
+  const SimStatus& step(double dt) override;
+  [[nodiscard]] std::span<const Vec3> positions() const override { return state_.positions; }
+  [[nodiscard]] std::span<const Vec3> velocities() const override { return state_.velocities; }
+  [[nodiscard]] double time() const override { return state_.time; }
+  [[nodiscard]] std::int64_t step_count() const override { return state_.step; }
+  void set_external_forces(std::span<const Vec3> forces) override;
+  void drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) override;
+  void release_driven_node() override;
+  [[nodiscard]] SimSnapshot snapshot() const override;
+  void restore(const SimSnapshot& snapshot) override;
+  [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
+  [[nodiscard]] const SimStatus& status() const override { return status_; }
+
+  [[nodiscard]] const NativeSettings& settings() const { return settings_; }
+
+ private:
+  enum Stage : int {
+    kClearForces,
+    kExternal,
+    kGravity,
+    kSprings,
+    kBending,
+    kPressure,
+    kIntegrate,
+    kContacts,
+    kGuard,
+    kStageCount
+  };
+  static constexpr std::array<std::string_view, kStageCount> kStageNames{
+      "clear_forces", "external",  "gravity",  "springs", "bending",
+      "pressure",     "integrate", "contacts", "guard"};
+
+  struct Driven {
+    std::int32_t node = -1;
+    Vec3 position;  // where the node is at the start of the next step, m
+    Vec3 velocity;  // m/s
+  };
+
+  // All forces F(x, v) into `forces` (used by the RK4 stages; the step itself runs the same
+  // kernels stage by stage).
+  void evaluate_forces(std::span<const Vec3> x, std::span<const Vec3> v, std::span<Vec3> forces);
+  void integrate_semi_implicit(double dt);
+  void integrate_rk4(double dt);
+  void integrate_implicit(double dt);
+  // Checks the integrated state in next_*; fills stats_. False (and status_ set) on trouble.
+  bool guard(std::int64_t step_number);
+  void refresh_stats();
+  void mark_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
+                     double value, std::string message);
+
+  SoftBodyModel model_;
+  NativeSettings settings_;
+  std::unique_ptr<ObstacleField> field_;  // stable address: the resolver points into it
+  ContactResolver contacts_;
+  ImplicitEulerSolver implicit_;
+  SimState state_;
+  // The integrator writes next_*; after the step they are swapped with state_, so next_* hold the
+  // start-of-step state (continuous contacts sweep from it; the guard rolls back to it).
+  std::vector<Vec3> next_positions_;
+  std::vector<Vec3> next_velocities_;
+  std::vector<Vec3> forces_;
+  std::vector<Vec3> external_;
+  bool external_pending_ = false;
+  Driven driven_;
+  // Volume of state_.positions, valid until the positions change outside a step (restore, drive).
+  double cached_volume_ = 0.0;
+  bool volume_valid_ = false;
+  std::vector<double> inverse_rest_length_sq_;  // #S, 1/L0² for the strain statistic
+  // RK4 scratch: stage state, stage forces.
+  std::vector<Vec3> stage_positions_;
+  std::vector<Vec3> stage_velocities_;
+  std::vector<Vec3> stage_forces_;
+  StepStats stats_;
+  SimStatus status_;
+};
+
+}  // namespace softplan::native

@@ -1,0 +1,86 @@
+// Builds the constant model of a pressure soft body (physics.md: springs, masses, rest volume).
+
+#include "softplan/sim/soft_body_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "softplan/geometry/measures.hpp"
+#include "softplan/geometry/topology.hpp"
+
+namespace softplan {
+namespace {
+
+double model_volume(const SoftBodyModel& model, const std::vector<Vec3>& positions) {
+  return model.volume_method == VolumeMethod::kExact ? signed_volume(positions, model.faces)
+                                                     : bounding_ellipsoid_volume(positions);
+}
+
+std::vector<Spring> make_springs(const std::vector<Edge>& pairs, const std::vector<Vec3>& x,
+                                 double stiffness, double damping) {
+  std::vector<Spring> springs;
+  springs.reserve(pairs.size());
+  for (const Edge& e : pairs) {
+    springs.push_back({e[0], e[1], norm(x[e[0]] - x[e[1]]), stiffness, damping});
+  }
+  return springs;
+}
+
+}  // namespace
+
+SoftBodyModel build_soft_body_model(const TriMesh& rest_mesh, const BodySettings& body) {
+  SoftBodyModel model;
+  model.rest_positions = rest_mesh.vertices;
+  model.faces = rest_mesh.faces;
+  const MeshTopology topology = build_topology(rest_mesh);
+  model.springs = make_springs(topology.edges, model.rest_positions, body.stiffness, body.damping);
+  if (body.bending_stiffness > 0.0) {
+    model.bending_springs = make_springs(topology.bending_pairs, model.rest_positions,
+                                         body.bending_stiffness, body.damping);
+  }
+  const std::size_t n = model.rest_positions.size();
+  // "Spread evenly over the nodes" (scene-format): equal lumped masses, which also keeps the
+  // implicit solver's momentum balance exact (native/implicit_euler.cpp).
+  const double node_mass = n > 0 ? body.mass / static_cast<double>(n) : 0.0;
+  model.masses.assign(n, node_mass);
+  model.inverse_masses.assign(n, node_mass > 0.0 ? 1.0 / node_mass : 0.0);
+  model.total_mass = node_mass * static_cast<double>(n);
+  model.incident_face_count = topology.incident_face_count;
+  model.gas_amount = body.gas_amount;
+  model.volume_method = body.volume_method;
+  model.pressure_distribution = body.pressure_distribution;
+  model.friction = body.friction;
+  model.restitution = body.restitution;
+  model.rest_volume = model_volume(model, model.rest_positions);
+  const Vec3 centre = vertex_centroid(model.rest_positions);
+  for (const Vec3& p : model.rest_positions) {
+    model.bounding_radius = std::max(model.bounding_radius, norm(p - centre));
+  }
+  return model;
+}
+
+Result<SoftBodyModel> build_soft_body_model(const Scene& scene) {
+  const BodySettings& body = scene.body;
+  const SourceLocation where{scene.source_path, 0, 0};
+  if (body.mesh.vertices.empty() || body.mesh.faces.empty()) {
+    return make_error(where, "body.mesh", "the body mesh is empty");
+  }
+  if (!(body.mass > 0.0) || !std::isfinite(body.mass)) {
+    return make_error(where, "body.mass", "must be a positive finite mass in kg");
+  }
+  if (!(body.stiffness >= 0.0) || !std::isfinite(body.stiffness)) {
+    return make_error(where, "body.stiffness", "must be a finite stiffness >= 0 N/m");
+  }
+  TriMesh mesh = body.mesh;
+  translate_mesh(mesh, body.position);
+  SoftBodyModel model = build_soft_body_model(mesh, body);
+  if (!(model.rest_volume > 0.0)) {
+    return make_error(where, "body.mesh",
+                      "the body mesh encloses no positive volume (" +
+                          std::to_string(model.rest_volume) + " m^3); is it wound inward?");
+  }
+  return model;
+}
+
+}  // namespace softplan

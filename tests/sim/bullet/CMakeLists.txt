@@ -1,0 +1,2 @@
+softplan_add_test(sim_bullet_tests SOURCES bullet_parameters_test.cpp bullet_simulator_test.cpp LIBS
+                      softplan_sim_bullet)

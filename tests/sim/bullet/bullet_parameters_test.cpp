@@ -1,0 +1,97 @@
+#include "sim/bullet/bullet_parameters.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/bullet/bullet_test_support.hpp"
+
+namespace softplan::bullet {
+namespace {
+
+TEST(LinkMapping, ReachesTheSceneStiffnessWithinTheLimits) {
+  for (const double k : {1.0, 100.0, 1000.0, 3000.0}) {
+    for (const std::size_t n : {162u, 642u, 2562u}) {
+      for (const double dt : {1e-3, 1.0 / 600.0}) {
+        const double node_mass = 1.0 / static_cast<double>(n);
+        const LinkMapping m = map_spring_stiffness(k, node_mass, n, dt);
+        SCOPED_TRACE(::testing::Message() << "k " << k << " N " << n << " dt " << dt);
+        ASSERT_FALSE(m.saturated);
+        EXPECT_GT(m.link_stiffness, 0.0);
+        EXPECT_LE(m.link_stiffness, kMaxLinkStiffness);
+        EXPECT_NEAR(m.achieved_stiffness, k, 1e-9 * k);
+        EXPECT_NEAR(equivalent_link_stiffness(m.link_stiffness, m.iterations, node_mass, n, dt), k,
+                    1e-9 * k);
+        if (m.iterations > 1) {
+          // Minimal: one iteration fewer cannot reach k even at its largest allowed kLST.
+          const int fewer = m.iterations - 1;
+          const double a_fewer =
+              LinkCalibration{}.a0 +
+              (LinkCalibration{}.b0 + LinkCalibration{}.b1 * (fewer - 1)) / static_cast<double>(n);
+          const double best = std::min(kMaxLinkStiffness, kMaxCompounding / a_fewer);
+          EXPECT_LT(equivalent_link_stiffness(best, fewer, node_mass, n, dt), k);
+        }
+      }
+    }
+  }
+}
+
+TEST(LinkMapping, SmallStiffnessIsOneIterationAndLinearInK) {
+  // Drop scenes: k = 100 N/m, 642 nodes of 1/642 kg, dt = 1 ms.
+  const double node_mass = 1.0 / 642.0;
+  const LinkMapping a = map_spring_stiffness(50.0, node_mass, 642, 1e-3);
+  const LinkMapping b = map_spring_stiffness(100.0, node_mass, 642, 1e-3);
+  EXPECT_EQ(a.iterations, 1);
+  EXPECT_EQ(b.iterations, 1);
+  // Small-kLST limit: k = C0 · kLST · m / (2 dt²) → kLST ≈ 2 dt² k / (C0 m) = 0.1324 at 100 N/m,
+  // less the compounding correction kLST/(1 − a·kLST).
+  const double linear = 2e-6 * 100.0 / (LinkCalibration{}.c0 * node_mass);
+  EXPECT_LT(b.link_stiffness, linear);
+  EXPECT_GT(b.link_stiffness, 0.85 * linear);
+  EXPECT_GT(b.link_stiffness, a.link_stiffness * 1.9);
+}
+
+TEST(LinkMapping, StiffSpringsNeedMoreIterationsAndSaturate) {
+  const double node_mass = 1.0 / 642.0;
+  const LinkMapping soft = map_spring_stiffness(1000.0, node_mass, 642, 1.0 / 600.0);
+  const LinkMapping stiff = map_spring_stiffness(1e4, node_mass, 642, 1.0 / 600.0);
+  EXPECT_GT(stiff.iterations, soft.iterations);
+  const LinkMapping impossible = map_spring_stiffness(1e9, node_mass, 642, 1.0 / 600.0);
+  EXPECT_TRUE(impossible.saturated);
+  EXPECT_EQ(impossible.iterations, kMaxPositionIterations);
+  EXPECT_LT(impossible.achieved_stiffness, 1e9);
+}
+
+TEST(Damping, KdpIsTheExactDecayOfTheDragOverOneStep) {
+  EXPECT_EQ(damping_coefficient(0.0, 1e-3), 0.0);
+  const double dt = 1.0 / 600.0;
+  const double kdp = damping_coefficient(5.0, dt);
+  // Over 1 s of steps the velocity decays by exp(−drag · 1 s).
+  EXPECT_NEAR(std::pow(1.0 - kdp, 600.0), std::exp(-5.0), 1e-12);
+}
+
+TEST(MapParameters, CarriesPressureFrictionMarginAndNotices) {
+  Scene scene = testing::empty_scene(2);
+  scene.body.gas_amount = 42.0;
+  scene.body.friction = 0.3;
+  scene.simulation.contact_margin = 0.007;
+  scene.simulation.drag = 2.0;
+  SoftBodyModel model = testing::model_for(scene);
+  BulletParameters p = map_parameters(scene, model);
+  EXPECT_EQ(p.pressure, 42.0);  // kPR is nRT exactly (btSoftBody::applyForces)
+  EXPECT_EQ(p.body_friction, 0.3);
+  EXPECT_EQ(p.collision_margin, 0.007);
+  EXPECT_NEAR(p.damping, 1.0 - std::exp(-2.0 * scene.simulation.dt), 1e-15);
+  EXPECT_NEAR(p.node_mass, 1.0 / 162.0, 1e-15);
+  EXPECT_NEAR(p.links.achieved_stiffness, 1000.0, 1e-9);
+  EXPECT_TRUE(p.notices.empty());
+
+  scene.body.volume_method = VolumeMethod::kBoundingEllipsoid;
+  scene.simulation.integrator = Integrator::kRk4;
+  model = testing::model_for(scene);
+  p = map_parameters(scene, model);
+  EXPECT_EQ(p.notices.size(), 2u);
+}
+
+}  // namespace
+}  // namespace softplan::bullet
