@@ -52,6 +52,13 @@ std::optional<std::string> nearest_candidate(std::string_view word,
       best = std::string(candidate);
     }
   }
+  if (best) return best;
+  // A truncated key ("fov" for "fov_deg") is far by edit distance but plainly meant.
+  if (word.size() >= 3) {
+    for (const std::string_view candidate : candidates) {
+      if (candidate.substr(0, word.size()) == word) return std::string(candidate);
+    }
+  }
   return best;
 }
 

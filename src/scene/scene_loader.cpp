@@ -187,15 +187,15 @@ class SceneParser {
     if (!top.is_map()) return;
     read_version(top);
     top.read_string("name", scene_.name);
-    read_world(MapReader(sink_, top.value("world"), "world", kWorldKeys));
+    read_world(top.child("world", kWorldKeys));
     read_obstacles(top);
     read_task(top);
     read_body(top);
-    read_planner(MapReader(sink_, top.value("planner"), "planner", kPlannerKeys));
-    read_follower(MapReader(sink_, top.value("follower"), "follower", kFollowerKeys));
-    read_simulation(MapReader(sink_, top.value("simulation"), "simulation", kSimulationKeys));
-    read_constraints(MapReader(sink_, top.value("constraints"), "constraints", kConstraintKeys));
-    read_render(MapReader(sink_, top.value("render"), "render", kRenderKeys));
+    read_planner(top.child("planner", kPlannerKeys));
+    read_follower(top.child("follower", kFollowerKeys));
+    read_simulation(top.child("simulation", kSimulationKeys));
+    read_constraints(top.child("constraints", kConstraintKeys));
+    read_render(top.child("render", kRenderKeys));
     check_placement();
   }
 
@@ -223,7 +223,7 @@ class SceneParser {
 
   void read_world(const MapReader world) {
     if (world.has("bounds")) {
-      MapReader bounds(sink_, world.value("bounds"), "world.bounds", kBoundsKeys);
+      const MapReader bounds = world.child("bounds", kBoundsKeys);
       Aabb box = scene_.world.bounds;
       const bool has_min = bounds.require("min") && bounds.read_vec3("min", box.min);
       const bool has_max = bounds.require("max") && bounds.read_vec3("max", box.max);
@@ -387,7 +387,7 @@ class SceneParser {
 
   void read_task(const MapReader& top) {
     if (!top.has("task")) return;
-    const MapReader t(sink_, top.value("task"), "task", kTaskKeys);
+    const MapReader t = top.child("task", kTaskKeys);
     if (!t.is_map()) return;
     TaskSettings task;
     const bool start_ok = t.require("start") && t.read_vec3("start", task.start);
@@ -402,9 +402,10 @@ class SceneParser {
   }
 
   void read_body(const MapReader& top) {
-    const MapReader b(sink_, top.value("body"), "body", kBodyKeys, kBodyMeshMisplaced,
-                      "belongs in the `body.mesh` map (`mesh: {type: icosphere, level: 3, "
-                      "radius: 0.5}`)");
+    const MapReader b =
+        top.child("body", kBodyKeys, kBodyMeshMisplaced,
+                  "belongs in the `body.mesh` map (`mesh: {type: icosphere, level: 3, "
+                  "radius: 0.5}`)");
     BodySettings& body = scene_.body;
     read_body_mesh(b);
     if (b.has("position")) {
@@ -448,7 +449,7 @@ class SceneParser {
       }
     }
     if (!type_index) {
-      const MapReader m(sink_, node, "body.mesh", kAllBodyMeshKeys);
+      const MapReader m = b.child("mesh", kAllBodyMeshKeys);
       std::size_t ignored = 0;
       m.read_choice("type", kBodyMeshTypes, ignored);
       return;
@@ -467,9 +468,9 @@ class SceneParser {
         break;
     }
     const std::string type_name(kBodyMeshTypes[*type_index]);
-    const MapReader m(sink_, node, "body.mesh", allowed, kAllBodyMeshKeys,
-                      "does not apply to mesh type " + type_name +
-                          " (its keys: " + scene_detail::join_names(allowed) + ")");
+    const MapReader m = b.child("mesh", allowed, kAllBodyMeshKeys,
+                                "does not apply to mesh type " + type_name +
+                                    " (its keys: " + scene_detail::join_names(allowed) + ")");
     const bool absent = node.IsNull() && node.Mark().is_null();
     if (!absent && !m.is_map()) return;  // reported by the reader
     const std::size_t errors_before = sink_.error_count();
@@ -580,7 +581,7 @@ class SceneParser {
   void read_render(const MapReader r) {
     RenderSettings& s = scene_.render;
     if (r.has("camera")) {
-      const MapReader c(sink_, r.value("camera"), "render.camera", kCameraKeys);
+      const MapReader c = r.child("camera", kCameraKeys);
       const bool position = c.read_vec3("position", s.camera.position);
       const bool target = c.read_vec3("target", s.camera.target);
       // An explicit camera placement means "use it", unless `automatic` says otherwise.

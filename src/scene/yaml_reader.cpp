@@ -172,12 +172,16 @@ bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::str
 
 MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
                      std::span<const std::string_view> allowed,
-                     std::span<const std::string_view> misplaced, std::string misplaced_note)
+                     std::span<const std::string_view> misplaced, std::string misplaced_note,
+                     SourceLocation empty_value_at)
     : sink_(sink), node_(node), path_(std::move(path)) {
   // A default-constructed node (no mark) stands for an absent optional section.
   if (node.IsNull() && node.Mark().is_null()) return;
   if (!node.IsMap()) {
-    sink_.error(sink_.at(node), path_, "expected a map of keys, got " + describe_node(node));
+    // An empty value's mark points past its key, often onto the next line.
+    const SourceLocation where =
+        node.IsNull() && empty_value_at.line > 0 ? empty_value_at : sink_.at(node);
+    sink_.error(where, path_, "expected a map of keys, got " + describe_node(node));
     return;
   }
   is_map_ = true;
@@ -212,6 +216,13 @@ MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string p
     }
     entries_.push_back(Entry{name, key, value});
   }
+}
+
+MapReader MapReader::child(std::string_view key, std::span<const std::string_view> allowed,
+                           std::span<const std::string_view> misplaced,
+                           std::string misplaced_note) const {
+  return MapReader(sink_, value(key), key_path(key), allowed, misplaced, std::move(misplaced_note),
+                   key_location_of(key));
 }
 
 const MapReader::Entry* MapReader::find(std::string_view key) const {

@@ -87,7 +87,13 @@ class MapReader {
 
   MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
             std::span<const std::string_view> allowed,
-            std::span<const std::string_view> misplaced = {}, std::string misplaced_note = {});
+            std::span<const std::string_view> misplaced = {}, std::string misplaced_note = {},
+            SourceLocation empty_value_at = {});
+
+  // The map under `key` (absent = an absent optional section), path "<path>.<key>".
+  [[nodiscard]] MapReader child(std::string_view key, std::span<const std::string_view> allowed,
+                                std::span<const std::string_view> misplaced = {},
+                                std::string misplaced_note = {}) const;
 
   // True when the node is a map (possibly empty); false when absent or not a map (reported).
   [[nodiscard]] bool is_map() const { return is_map_; }

@@ -1,0 +1,4 @@
+# Runs the built CLI (its path is the SOFTPLAN_CLI definition) over the bad-scene manifest and the
+# shipped scenes.
+softplan_add_test(app_cli_tests SOURCES validate_cli_test.cpp LIBS softplan_base)
+add_dependencies(app_cli_tests softplan)

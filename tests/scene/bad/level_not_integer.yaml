@@ -1,0 +1,3 @@
+softplan: 1
+body:
+  mesh: {type: icosphere, level: 2.5}

@@ -1,0 +1,6 @@
+softplan: 1
+obstacles:
+  - type: box
+    center: [0, 0, 0]
+    half_extents: [1, 1, 1]
+    radius: 0.5

@@ -1,0 +1,5 @@
+softplan: 1
+obstacles:
+  - type: box
+    name: crate
+    center: [0, 0, 0]

@@ -1,0 +1,3 @@
+softplan: 1
+simulaton:
+  dt: 0.001

@@ -1,0 +1,3 @@
+softplan: 1
+body:
+  mesh: {type: icosphere, radius: -0.5}

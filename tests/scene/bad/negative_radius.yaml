@@ -1,0 +1,5 @@
+softplan: 1
+obstacles:
+  - type: sphere
+    center: [0, 0, 0]
+    radius: -1

@@ -1,0 +1,3 @@
+softplan: 1
+body:
+  restitution: 1.5

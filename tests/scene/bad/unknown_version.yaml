@@ -1,0 +1,1 @@
+softplan: 2

@@ -1,0 +1,2 @@
+softplan: 1
+planner: prm

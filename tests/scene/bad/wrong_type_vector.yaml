@@ -1,0 +1,3 @@
+softplan: 1
+world:
+  gravity: -9.81

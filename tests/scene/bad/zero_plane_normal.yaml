@@ -1,0 +1,4 @@
+softplan: 1
+obstacles:
+  - type: plane
+    normal: [0, 0, 0]

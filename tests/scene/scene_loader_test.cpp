@@ -1,0 +1,600 @@
+// The strict scene loader: shipped scenes load, every broken scene of the manifest fails with the
+// located message it promises, and the values read are the ones written (or the documented
+// defaults).
+
+#include "softplan/scene/scene_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/bad_cases.hpp"
+#include "scene/did_you_mean.hpp"
+#include "softplan/geometry/generators.hpp"
+#include "softplan/geometry/measures.hpp"
+
+namespace softplan {
+namespace {
+
+using testing::BadCase;
+
+const std::string kSceneDir = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes";
+
+std::string all_messages(const std::vector<Diagnostic>& diagnostics) {
+  std::string out;
+  for (const Diagnostic& d : diagnostics) out += d.to_string() + "\n";
+  return out;
+}
+
+std::size_t count_errors(const std::vector<Diagnostic>& diagnostics) {
+  return static_cast<std::size_t>(
+      std::count_if(diagnostics.begin(), diagnostics.end(),
+                    [](const Diagnostic& d) { return d.severity == Severity::kError; }));
+}
+
+Result<Scene> load_text(const std::string& text, const std::string& name = "test.yaml") {
+  return load_scene_from_string(text, name);
+}
+
+// The single error of a text that must fail, or a failed expectation.
+Diagnostic only_error(const std::string& text) {
+  const Result<Scene> r = load_text(text);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(count_errors(r.diagnostics()), 1u) << all_messages(r.diagnostics());
+  for (const Diagnostic& d : r.diagnostics()) {
+    if (d.severity == Severity::kError) return d;
+  }
+  return {};
+}
+
+// --- shipped scenes ----------------------------------------------------------------------------
+
+TEST(ShippedScenes, EveryShippedSceneLoadsWithoutErrorsOrNotices) {
+  const std::vector<std::string> required{
+      "drop_low_pressure", "drop_high_pressure", "narrow_gap", "jumble", "no_path", "detour"};
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Result<Scene> scene = load_scene(entry.path().string());
+    EXPECT_TRUE(scene.ok()) << all_messages(scene.diagnostics());
+    EXPECT_TRUE(scene.diagnostics().empty()) << all_messages(scene.diagnostics());
+    found.push_back(entry.path().stem().string());
+  }
+  for (const std::string& name : required) {
+    EXPECT_NE(std::find(found.begin(), found.end(), name), found.end()) << name << ".yaml";
+  }
+}
+
+TEST(ShippedScenes, DropScenesDifferOnlyInGas) {
+  const Result<Scene> low = load_scene(kSceneDir + "/drop_low_pressure.yaml");
+  const Result<Scene> high = load_scene(kSceneDir + "/drop_high_pressure.yaml");
+  ASSERT_TRUE(low.ok() && high.ok());
+  EXPECT_EQ(low->name, "drop_low_pressure");
+  EXPECT_FALSE(low->task.has_value());
+  EXPECT_LT(low->body.gas_amount, high->body.gas_amount);
+  EXPECT_EQ(low->body.mesh.vertices.size(), icosphere_vertex_count(3));
+  EXPECT_EQ(low->body.radius, 0.5);
+  EXPECT_EQ(low->body.mass, high->body.mass);
+  EXPECT_EQ(low->body.stiffness, high->body.stiffness);
+  ASSERT_EQ(low->obstacles.size(), 1u);
+  EXPECT_EQ(low->obstacles[0].kind, ObstacleKind::kPlane);
+  EXPECT_EQ(low->obstacles[0].name, "floor");
+  // Dropped from ~1 m: the lowest node starts 1.0 m above the floor plane y = 0.
+  EXPECT_NEAR(low->body.position.y - 0.5, 1.0, 1e-12);
+  EXPECT_FALSE(low->render.camera.automatic);
+}
+
+// The stability bound the scene comments promise: dt below 0.8·sqrt((M/N)/k)
+// (docs/scene-format.md, notes/physics.md).
+TEST(ShippedScenes, TimeStepsAreBelowTheExplicitStabilityLimit) {
+  for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Result<Scene> s = load_scene(entry.path().string());
+    ASSERT_TRUE(s.ok());
+    const double node_mass = s->body.mass / static_cast<double>(s->body.mesh.vertices.size());
+    const double limit = 0.8 * std::sqrt(node_mass / s->body.stiffness);
+    EXPECT_LT(s->simulation.dt, limit) << entry.path();
+  }
+}
+
+TEST(ShippedScenes, NarrowGapIsNarrowerThanTheBall) {
+  const Result<Scene> s = load_scene(kSceneDir + "/narrow_gap.yaml");
+  ASSERT_TRUE(s.ok()) << all_messages(s.diagnostics());
+  ASSERT_TRUE(s->task.has_value());
+  EXPECT_EQ(s->body.position, s->task->start);
+  ASSERT_EQ(s->obstacles.size(), 2u);
+  const Obstacle& lower = s->obstacles[0];
+  const Obstacle& upper = s->obstacles[1];
+  const double gap =
+      (upper.center.y - upper.half_extents.y) - (lower.center.y + lower.half_extents.y);
+  EXPECT_NEAR(gap, 0.36, 1e-12);
+  EXPECT_LT(gap, 2.0 * s->body.radius);
+  // The slabs reach past the world bounds, so the gap is the only way through.
+  EXPECT_LE(lower.center.y - lower.half_extents.y, s->world.bounds.min.y);
+  EXPECT_GE(upper.center.y + upper.half_extents.y, s->world.bounds.max.y);
+  EXPECT_LT(s->task->start.x, lower.center.x - lower.half_extents.x);
+  EXPECT_GT(s->task->goal.x, lower.center.x + lower.half_extents.x);
+}
+
+TEST(ShippedScenes, JumbleMeshObstacleIsInWorldCoordinates) {
+  const Result<Scene> s = load_scene(kSceneDir + "/jumble.yaml");
+  ASSERT_TRUE(s.ok()) << all_messages(s.diagnostics());
+  const auto torus = std::find_if(s->obstacles.begin(), s->obstacles.end(),
+                                  [](const Obstacle& o) { return o.kind == ObstacleKind::kMesh; });
+  ASSERT_NE(torus, s->obstacles.end());
+  EXPECT_GE(s->obstacles.size(), 11u);
+  EXPECT_EQ(torus->mesh.vertices.size(), 16u * 8u);
+  // The file's torus has its axis along +y; rotation_deg [0, 0, 90] turns the axis onto x, so
+  // every vertex lies within the minor radius 0.2 m of the plane x = 0.
+  double max_abs_x = 0.0;
+  double max_abs_y = 0.0;
+  for (const Vec3& v : torus->mesh.vertices) {
+    max_abs_x = std::max(max_abs_x, std::abs(v.x));
+    max_abs_y = std::max(max_abs_y, std::abs(v.y));
+  }
+  EXPECT_LE(max_abs_x, 0.2 + 1e-9);
+  EXPECT_NEAR(max_abs_y, 0.7, 1e-6);  // major + minor radius
+  EXPECT_TRUE(std::filesystem::exists(torus->mesh_path)) << torus->mesh_path;
+}
+
+TEST(ShippedScenes, NoPathWallSpansTheWorld) {
+  const Result<Scene> s = load_scene(kSceneDir + "/no_path.yaml");
+  ASSERT_TRUE(s.ok()) << all_messages(s.diagnostics());
+  ASSERT_EQ(s->obstacles.size(), 1u);
+  const Obstacle& wall = s->obstacles[0];
+  for (int axis = 1; axis < 3; ++axis) {
+    EXPECT_LE(wall.center[axis] - wall.half_extents[axis], s->world.bounds.min[axis]);
+    EXPECT_GE(wall.center[axis] + wall.half_extents[axis], s->world.bounds.max[axis]);
+  }
+  ASSERT_TRUE(s->task.has_value());
+  EXPECT_LT(s->task->start.x, wall.center.x - wall.half_extents.x);
+  EXPECT_GT(s->task->goal.x, wall.center.x + wall.half_extents.x);
+}
+
+// --- the manifest of broken scenes ------------------------------------------------------------
+
+class BadScene : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScene, FailsWithTheLocatedMessage) {
+  const BadCase& c = GetParam();
+  ASSERT_TRUE(c.exit_code == 0 || c.exit_code == 2) << c.file;
+  const Result<Scene> scene = load_scene(testing::bad_scene_dir() + "/" + c.file);
+  EXPECT_EQ(scene.ok(), c.exit_code == 0) << all_messages(scene.diagnostics());
+  const std::string messages = all_messages(scene.diagnostics());
+  EXPECT_NE(messages.find(c.fragment), std::string::npos)
+      << "expected fragment: " << c.fragment << "\ngot:\n"
+      << messages;
+  // Every diagnostic about the scene file itself is located (line > 0) unless it concerns the
+  // whole file (empty, unreadable, duplicate documents).
+  for (const Diagnostic& d : scene.diagnostics()) {
+    EXPECT_FALSE(d.message.empty());
+    EXPECT_FALSE(d.where.file.empty());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Manifest, BadScene, ::testing::ValuesIn(testing::read_bad_cases()),
+                         [](const ::testing::TestParamInfo<BadCase>& param_info) {
+                           return testing::case_name(param_info.param);
+                         });
+
+TEST(BadSceneManifest, CoversAtLeast25FilesAndEveryFileInTheFolder) {
+  const std::vector<BadCase> cases = testing::read_bad_cases();
+  std::vector<std::string> listed;
+  for (const BadCase& c : cases) {
+    EXPECT_TRUE(c.exit_code == 0 || c.exit_code == 2) << c.file;
+    listed.push_back(c.file);
+  }
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::bad_scene_dir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string name = entry.path().filename().string();
+    EXPECT_NE(std::find(listed.begin(), listed.end(), name), listed.end())
+        << name << " is not in cases.txt";
+  }
+  EXPECT_GE(files, 25u);
+}
+
+TEST(BadScenes, AllErrorsOfAFileAreReportedInFileOrder) {
+  const Result<Scene> r = load_scene(testing::bad_scene_dir() + "/several_errors.yaml");
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(count_errors(r.diagnostics()), 5u) << all_messages(r.diagnostics());
+  const std::vector<int> lines{3, 4, 6, 7, 9};
+  const std::vector<std::string> keys{"body.mass", "body.stiffnes", "simulation.dt",
+                                      "simulation.integrator", "render.width"};
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(r.diagnostics()[i].where.line, lines[i]);
+    EXPECT_EQ(r.diagnostics()[i].key, keys[i]);
+  }
+}
+
+// --- exact locations --------------------------------------------------------------------------
+
+TEST(Locations, LineAndColumnAreOneBasedAndPointAtTheValue) {
+  const Diagnostic d = only_error("softplan: 1\nbody:\n  mass: 1\n  stiffness: -3\n");
+  EXPECT_EQ(d.where.file, "test.yaml");
+  EXPECT_EQ(d.where.line, 4);
+  EXPECT_EQ(d.where.column, 14);
+  EXPECT_EQ(d.key, "body.stiffness");
+  EXPECT_EQ(d.message, "expected a number >= 0, got -3");
+}
+
+TEST(Locations, UnknownKeyPointsAtTheKey) {
+  const Diagnostic d = only_error("softplan: 1\nrender:\n  camera:\n    fov: 30\n");
+  EXPECT_EQ(d.where.line, 4);
+  EXPECT_EQ(d.where.column, 5);
+  EXPECT_EQ(d.key, "render.camera.fov");
+  EXPECT_NE(d.message.find("did you mean `fov_deg`?"), std::string::npos) << d.message;
+}
+
+TEST(Locations, ListElementsAreIndexedInTheKey) {
+  const Diagnostic d = only_error(
+      "softplan: 1\nobstacles:\n  - {type: sphere, center: [0, 0, 0], radius: 1}\n"
+      "  - {type: box, center: [0, 0, 0], half_extents: [1, 1, 1], frictoin: 0.2}\n");
+  EXPECT_EQ(d.key, "obstacles[1].frictoin");
+  EXPECT_EQ(d.where.line, 4);
+  EXPECT_NE(d.message.find("did you mean `friction`?"), std::string::npos) << d.message;
+}
+
+TEST(Locations, VectorComponentIsLocated) {
+  const Diagnostic d = only_error("softplan: 1\nworld:\n  gravity: [0, x, 0]\n");
+  EXPECT_EQ(d.key, "world.gravity[1]");
+  EXPECT_EQ(d.where.line, 3);
+  EXPECT_EQ(d.where.column, 16);
+}
+
+TEST(Locations, SyntaxErrorIsLocated) {
+  const Result<Scene> r = load_text("softplan: 1\nbody: {mass: 1\n");
+  ASSERT_FALSE(r.ok());
+  ASSERT_FALSE(r.diagnostics().empty());
+  EXPECT_GT(r.diagnostics()[0].where.line, 0);
+  EXPECT_NE(r.diagnostics()[0].message.find("YAML syntax error"), std::string::npos);
+}
+
+// --- values and defaults ----------------------------------------------------------------------
+
+TEST(Values, MinimalSceneHasTheDocumentedDefaults) {
+  const Result<Scene> r = load_text("softplan: 1\n", "dir/minimal.yaml");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  const Scene defaults;
+  EXPECT_EQ(r->name, "minimal");
+  EXPECT_EQ(r->source_path, "dir/minimal.yaml");
+  EXPECT_EQ(r->world.gravity, defaults.world.gravity);
+  EXPECT_EQ(r->world.bounds.min, defaults.world.bounds.min);
+  EXPECT_TRUE(r->obstacles.empty());
+  EXPECT_FALSE(r->task.has_value());
+  EXPECT_EQ(r->body.mesh_kind, BodyMeshKind::kIcosphere);
+  EXPECT_EQ(r->body.mesh.vertices.size(), icosphere_vertex_count(defaults.body.subdivision_level));
+  EXPECT_EQ(r->body.position, Vec3{});
+  EXPECT_EQ(r->body.mass, defaults.body.mass);
+  EXPECT_EQ(r->body.gas_amount, defaults.body.gas_amount);
+  EXPECT_EQ(r->simulation.dt, defaults.simulation.dt);
+  EXPECT_EQ(r->simulation.backend, "native");
+  EXPECT_EQ(r->planner.initial_milestones, defaults.planner.initial_milestones);
+  EXPECT_EQ(r->follower.kind, defaults.follower.kind);
+  EXPECT_EQ(r->constraints.max_spring_strain, defaults.constraints.max_spring_strain);
+  EXPECT_TRUE(r->render.camera.automatic);
+  EXPECT_EQ(r->render.width, defaults.render.width);
+}
+
+TEST(Values, EverySettingIsRead) {
+  const Result<Scene> r = load_text(R"(softplan: 1
+name: everything
+world:
+  bounds: {min: [-1, -2, -3], max: [4, 5, 6]}
+  gravity: [0, 0, -1.5]
+body:
+  mesh: {type: ellipsoid, level: 2, radii: [0.3, 0.2, 0.1]}
+  velocity: [1, 0, 0]
+  mass: 2
+  stiffness: 300
+  damping: 0.5
+  bending_stiffness: 7
+  gas_amount: 12.5
+  volume_method: ellipsoid
+  pressure_distribution: valence
+  friction: 0.25
+  restitution: 0.5
+task: {start: [0, 0, 1], goal: [1, 1, 1], goal_tolerance: 0.2, goal_test: any_node}
+planner:
+  type: rrt_connect
+  clearance: 0.05
+  initial_milestones: 100
+  max_milestones: 200
+  k_nearest: 7
+  motion_resolution: 0.01
+  shortcut: true
+  max_replans: 3
+  seed: 4294967295
+follower:
+  type: soft_constraint
+  speed: 0.25
+  force: 5
+  constraint_stiffness: 9
+  activation_radius: 0.3
+  stall_time: 2
+  stall_distance: 0.02
+simulation:
+  backend: bullet
+  dt: 1e-4
+  integrator: implicit_euler
+  max_time: 2
+  drag: 1.5
+  contact_mode: repulsion
+  contact_margin: 0.01
+  repulsion_stiffness: 500
+  edge_contacts: false
+  continuous_contacts: False
+  max_speed: 50
+  max_volume_ratio: 10
+  cg_iterations: 40
+  cg_tolerance: 1e-6
+  seed: 9
+constraints: {max_spring_strain: 0.3, min_volume_ratio: 0.7}
+render:
+  camera: {position: [1, 2, 3], target: [0, 0, 0], fov_deg: 60}
+  width: 320
+  height: 200
+  fps: 24
+)");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  const Scene& s = r.value();
+  EXPECT_EQ(s.name, "everything");
+  EXPECT_EQ(s.world.bounds.max, (Vec3{4, 5, 6}));
+  EXPECT_EQ(s.world.gravity, (Vec3{0, 0, -1.5}));
+  EXPECT_EQ(s.body.mesh_kind, BodyMeshKind::kEllipsoid);
+  EXPECT_EQ(s.body.mesh.vertices.size(), icosphere_vertex_count(2));
+  const Aabb box = bounding_box(s.body.mesh.vertices);
+  EXPECT_NEAR(box.max.x - box.min.x, 0.6, 1e-9);
+  EXPECT_NEAR(box.max.z - box.min.z, 0.2, 1e-9);
+  EXPECT_EQ(s.body.position, (Vec3{0, 0, 1}));  // task.start
+  EXPECT_EQ(s.body.velocity, (Vec3{1, 0, 0}));
+  EXPECT_EQ(s.body.mass, 2.0);
+  EXPECT_EQ(s.body.stiffness, 300.0);
+  EXPECT_EQ(s.body.damping, 0.5);
+  EXPECT_EQ(s.body.bending_stiffness, 7.0);
+  EXPECT_EQ(s.body.gas_amount, 12.5);
+  EXPECT_EQ(s.body.volume_method, VolumeMethod::kBoundingEllipsoid);
+  EXPECT_EQ(s.body.pressure_distribution, PressureDistribution::kValence);
+  EXPECT_EQ(s.body.friction, 0.25);
+  EXPECT_EQ(s.body.restitution, 0.5);
+  ASSERT_TRUE(s.task.has_value());
+  EXPECT_EQ(s.task->goal, (Vec3{1, 1, 1}));
+  EXPECT_EQ(s.task->goal_tolerance, 0.2);
+  EXPECT_EQ(s.task->goal_test, GoalTest::kAnyNode);
+  EXPECT_EQ(s.planner.kind, PlannerKind::kRrtConnect);
+  EXPECT_EQ(s.planner.clearance, 0.05);
+  EXPECT_EQ(s.planner.initial_milestones, 100);
+  EXPECT_EQ(s.planner.max_milestones, 200);
+  EXPECT_EQ(s.planner.k_nearest, 7);
+  EXPECT_EQ(s.planner.motion_resolution, 0.01);
+  EXPECT_TRUE(s.planner.shortcut);
+  EXPECT_EQ(s.planner.max_replans, 3);
+  EXPECT_EQ(s.planner.seed, 4294967295u);
+  EXPECT_EQ(s.follower.kind, FollowerKind::kSoftConstraint);
+  EXPECT_EQ(s.follower.speed, 0.25);
+  EXPECT_EQ(s.follower.force, 5.0);
+  EXPECT_EQ(s.follower.constraint_stiffness, 9.0);
+  EXPECT_EQ(s.follower.activation_radius, 0.3);
+  EXPECT_EQ(s.follower.stall_time, 2.0);
+  EXPECT_EQ(s.follower.stall_distance, 0.02);
+  EXPECT_EQ(s.simulation.backend, "bullet");
+  EXPECT_EQ(s.simulation.dt, 1e-4);
+  EXPECT_EQ(s.simulation.integrator, Integrator::kImplicitEuler);
+  EXPECT_EQ(s.simulation.max_time, 2.0);
+  EXPECT_EQ(s.simulation.drag, 1.5);
+  EXPECT_EQ(s.simulation.contact_mode, ContactMode::kRepulsion);
+  EXPECT_EQ(s.simulation.contact_margin, 0.01);
+  EXPECT_EQ(s.simulation.repulsion_stiffness, 500.0);
+  EXPECT_FALSE(s.simulation.edge_contacts);
+  EXPECT_FALSE(s.simulation.continuous_contacts);
+  EXPECT_EQ(s.simulation.max_speed, 50.0);
+  EXPECT_EQ(s.simulation.max_volume_ratio, 10.0);
+  EXPECT_EQ(s.simulation.cg_iterations, 40);
+  EXPECT_EQ(s.simulation.cg_tolerance, 1e-6);
+  EXPECT_EQ(s.simulation.seed, 9u);
+  EXPECT_EQ(s.constraints.max_spring_strain, 0.3);
+  EXPECT_EQ(s.constraints.min_volume_ratio, 0.7);
+  EXPECT_FALSE(s.render.camera.automatic);
+  EXPECT_EQ(s.render.camera.position, (Vec3{1, 2, 3}));
+  EXPECT_EQ(s.render.camera.fov_deg, 60.0);
+  EXPECT_EQ(s.render.width, 320);
+  EXPECT_EQ(s.render.height, 200);
+  EXPECT_EQ(s.render.fps, 24.0);
+}
+
+TEST(Values, EnumSpellingsMapOneToOne) {
+  const std::vector<std::pair<std::string, PlannerKind>> planners{
+      {"prm", PlannerKind::kPrm},
+      {"lazy_prm", PlannerKind::kLazyPrm},
+      {"prm_star", PlannerKind::kPrmStar},
+      {"rrt_connect", PlannerKind::kRrtConnect}};
+  for (const auto& [name, kind] : planners) {
+    const Result<Scene> r = load_text("softplan: 1\nplanner: {type: " + name + "}\n");
+    ASSERT_TRUE(r.ok()) << name;
+    EXPECT_EQ(r->planner.kind, kind) << name;
+  }
+  const std::vector<std::pair<std::string, FollowerKind>> followers{
+      {"drag", FollowerKind::kDrag},
+      {"soft_constraint", FollowerKind::kSoftConstraint},
+      {"attractor", FollowerKind::kAttractor},
+      {"hybrid", FollowerKind::kHybrid}};
+  for (const auto& [name, kind] : followers) {
+    const Result<Scene> r = load_text("softplan: 1\nfollower: {type: " + name + "}\n");
+    ASSERT_TRUE(r.ok()) << name;
+    EXPECT_EQ(r->follower.kind, kind) << name;
+  }
+  const std::vector<std::pair<std::string, Integrator>> integrators{
+      {"semi_implicit_euler", Integrator::kSemiImplicitEuler},
+      {"rk4", Integrator::kRk4},
+      {"implicit_euler", Integrator::kImplicitEuler}};
+  for (const auto& [name, kind] : integrators) {
+    const Result<Scene> r = load_text("softplan: 1\nsimulation: {integrator: " + name + "}\n");
+    ASSERT_TRUE(r.ok()) << name;
+    EXPECT_EQ(r->simulation.integrator, kind) << name;
+  }
+}
+
+TEST(Values, PlaneNormalIsNormalisedAndPointGivesTheOffset) {
+  const Result<Scene> r = load_text(
+      "softplan: 1\nobstacles:\n  - {type: plane, normal: [0, 2, 0], point: [5, 1.5, -2]}\n");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r->obstacles.size(), 1u);
+  EXPECT_EQ(r->obstacles[0].normal, (Vec3{0, 1, 0}));
+  EXPECT_EQ(r->obstacles[0].offset, 1.5);
+  EXPECT_EQ(r->obstacles[0].name, "obstacles[0]");
+}
+
+TEST(Values, BoxRotationFollowsTheEulerConvention) {
+  const Result<Scene> r = load_text(
+      "softplan: 1\nobstacles:\n  - {type: box, center: [0, 0, 0], half_extents: [1, 1, 1],"
+      " rotation_deg: [0, 0, 90]}\n");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  // Rz(90°) takes the box's x axis onto world y.
+  const Vec3 x_axis = r->obstacles[0].rotation * Vec3{1, 0, 0};
+  EXPECT_NEAR(x_axis.x, 0.0, 1e-12);
+  EXPECT_NEAR(x_axis.y, 1.0, 1e-12);
+}
+
+TEST(Values, CameraPlacementTurnsAutomaticOffUnlessSaidOtherwise) {
+  const Result<Scene> placed = load_text("softplan: 1\nrender: {camera: {target: [0, 1, 0]}}\n");
+  ASSERT_TRUE(placed.ok());
+  EXPECT_FALSE(placed->render.camera.automatic);
+  const Result<Scene> explicit_auto =
+      load_text("softplan: 1\nrender: {camera: {position: [1, 1, 1], automatic: true}}\n");
+  ASSERT_TRUE(explicit_auto.ok());
+  EXPECT_TRUE(explicit_auto->render.camera.automatic);
+}
+
+TEST(Values, ObjBodyIsScaledValidatedAndCentred) {
+  // The inward tetrahedron of the bad-scene folder: flipped with a notice, scaled, centred.
+  const Result<Scene> r = load_scene_from_string(
+      "softplan: 1\nbody:\n  mesh: {type: obj, path: meshes/inward_tetrahedron.obj, scale: 2}\n"
+      "  position: [0.5, 0, 0]\n",
+      testing::bad_scene_dir() + "/inline.yaml");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r.diagnostics().size(), 1u);
+  EXPECT_EQ(r.diagnostics()[0].severity, Severity::kNotice);
+  EXPECT_EQ(r.diagnostics()[0].where.line, 3);
+  EXPECT_EQ(r->body.mesh_kind, BodyMeshKind::kObj);
+  EXPECT_EQ(r->body.mesh.vertices.size(), 4u);
+  const Vec3 c = vertex_centroid(r->body.mesh.vertices);
+  EXPECT_NEAR(norm(c), 0.0, 1e-15);
+  // Unit right tetrahedron scaled by 2: volume (1/6)·2³, positive after the flip.
+  EXPECT_NEAR(signed_volume(r->body.mesh), 8.0 / 6.0, 1e-12);
+  EXPECT_EQ(r->body.position, (Vec3{0.5, 0, 0}));
+  EXPECT_TRUE(std::filesystem::path(r->body.mesh_path).is_absolute() ||
+              std::filesystem::exists(r->body.mesh_path));
+}
+
+TEST(Values, NumbersInEveryYamlSpellingAreAccepted) {
+  const Result<Scene> r =
+      load_text("softplan: 1\nbody: {mass: +2, stiffness: 1e3, damping: .5, friction: 0}\n");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->body.mass, 2.0);
+  EXPECT_EQ(r->body.stiffness, 1000.0);
+  EXPECT_EQ(r->body.damping, 0.5);
+}
+
+TEST(Values, TopLevelNameOverridesTheFileStem) {
+  const Result<Scene> r = load_text("softplan: 1\nname: demo\n", "a/b/file.yaml");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->name, "demo");
+}
+
+// --- strictness ------------------------------------------------------------------------------
+
+TEST(Strict, TrailingGarbageIsNotANumber) {
+  EXPECT_EQ(only_error("softplan: 1\nbody: {mass: 1.5kg}\n").message,
+            "expected a number > 0, got 1.5kg");
+  EXPECT_EQ(only_error("softplan: 1\nbody: {mass: 0x10}\n").message,
+            "expected a number > 0, got 0x10");
+}
+
+TEST(Strict, InfinityIsRejectedEvenWhereAnyNumberIsAllowed) {
+  const Diagnostic d =
+      only_error("softplan: 1\nobstacles:\n  - {type: plane, normal: [0, 1, 0], offset: .inf}\n");
+  EXPECT_EQ(d.key, "obstacles[0].offset");
+  EXPECT_NE(d.message.find("finite"), std::string::npos);
+}
+
+TEST(Strict, SeedMustBeAnUnsigned32BitInteger) {
+  EXPECT_EQ(only_error("softplan: 1\nplanner: {seed: -1}\n").key, "planner.seed");
+  EXPECT_EQ(only_error("softplan: 1\nplanner: {seed: 4294967296}\n").key, "planner.seed");
+}
+
+TEST(Strict, DtLargerThanMaxTimeIsAnError) {
+  EXPECT_EQ(only_error("softplan: 1\nsimulation: {dt: 2, max_time: 1}\n").key, "simulation.dt");
+}
+
+TEST(Strict, ANullSectionIsAnError) {
+  const Diagnostic d = only_error("softplan: 1\nrender:\n");
+  EXPECT_EQ(d.key, "render");
+  EXPECT_EQ(d.where.line, 2);
+}
+
+TEST(Strict, ErrorsInOneObstacleDoNotHideTheNext) {
+  const Result<Scene> r = load_text(
+      "softplan: 1\nobstacles:\n  - {type: sphere, center: [0, 0, 0], radius: -1}\n"
+      "  - {type: box, center: [0, 0, 0], half_extents: [1, 0, 1]}\n"
+      "  - {type: plane}\n");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(count_errors(r.diagnostics()), 3u) << all_messages(r.diagnostics());
+}
+
+TEST(Strict, NeverThrowsOnGarbage) {
+  const std::vector<std::string> inputs{std::string("\0\x01\x02\xff", 4),
+                                        "[[[[[[",
+                                        "{a: b",
+                                        "softplan: 1\n\tbody: {}\n",
+                                        "softplan: [1]\n",
+                                        "softplan: 1\nobstacles: {a: 1}\n",
+                                        "softplan: 1\nbody: [1, 2]\n",
+                                        "softplan: 1\n? [a, b]\n: c\n",
+                                        "softplan: 1\nobstacles:\n  - 3\n  - null\n  - []\n",
+                                        "softplan: 1\nbody:\n  mesh: {type: [obj]}\n",
+                                        "&a [*a]",
+                                        "softplan: *undefined\n"};
+  for (const std::string& text : inputs) {
+    Result<Scene> r = Result<Scene>::failure({});
+    EXPECT_NO_THROW(r = load_text(text)) << text;
+    EXPECT_FALSE(r.ok()) << text;
+    EXPECT_TRUE(has_errors(r.diagnostics())) << text;
+  }
+}
+
+TEST(Strict, MissingSceneFileIsAnErrorAtTheFile) {
+  const Result<Scene> r = load_scene("/nonexistent/dir/scene.yaml");
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics().size(), 1u);
+  EXPECT_EQ(r.diagnostics()[0].where.file, "/nonexistent/dir/scene.yaml");
+  EXPECT_EQ(r.diagnostics()[0].where.line, 0);
+}
+
+// --- did you mean ---------------------------------------------------------------------------
+
+TEST(DidYouMean, EditDistanceCountsTranspositionsAsOne) {
+  using scene_detail::edit_distance;
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("stiffnes", "stiffness"), 1u);
+  EXPECT_EQ(edit_distance("dampnig", "damping"), 1u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("same", "same"), 0u);
+}
+
+TEST(DidYouMean, SuggestsOnlyPlausibleTypos) {
+  using scene_detail::nearest_candidate;
+  const std::vector<std::string_view> keys{"mass", "stiffness", "damping", "gas_amount"};
+  EXPECT_EQ(nearest_candidate("stifness", keys).value_or(""), "stiffness");
+  EXPECT_EQ(nearest_candidate("MASS", keys).value_or(""), "mass");
+  EXPECT_EQ(nearest_candidate("gasamount", keys).value_or(""), "gas_amount");
+  EXPECT_FALSE(nearest_candidate("colour", keys).has_value());
+  EXPECT_FALSE(nearest_candidate("x", keys).has_value());
+}
+
+}  // namespace
+}  // namespace softplan
