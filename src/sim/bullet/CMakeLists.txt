@@ -1,1 +1,8 @@
-# Filled by the issue that builds this layer.
+# sim_bullet: the btSoftBody backend. Every Bullet header stays inside this folder: the library
+# links Bullet PRIVATE (its include dirs enter as SYSTEM through the imported target).
+add_library(softplan_sim_bullet STATIC
+  bullet_parameters.cpp
+  bullet_simulator.cpp
+)
+target_link_libraries(softplan_sim_bullet PUBLIC softplan_sim_core
+  PRIVATE softplan_warnings PkgConfig::BULLET)

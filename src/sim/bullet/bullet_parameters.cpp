@@ -1,0 +1,116 @@
+#include "sim/bullet/bullet_parameters.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace softplan::bullet {
+
+namespace {
+
+double compounding(int iterations, std::size_t node_count, const LinkCalibration& c) {
+  return c.a0 + (c.b0 + c.b1 * static_cast<double>(iterations - 1)) /
+                    static_cast<double>(std::max<std::size_t>(1, node_count));
+}
+
+// kLST/(1 − a·kLST) = 2 dt² k / (C0 · n · m_node): the calibration law solved for kLST.
+double solve_link_stiffness(double stiffness, int iterations, double node_mass, double dt, double a,
+                            const LinkCalibration& c) {
+  const double target =
+      2.0 * dt * dt * stiffness / (c.c0 * static_cast<double>(iterations) * node_mass);
+  return target / (1.0 + a * target);
+}
+
+}  // namespace
+
+double equivalent_link_stiffness(double link_stiffness, int iterations, double node_mass,
+                                 std::size_t node_count, double dt,
+                                 const LinkCalibration& calibration) {
+  const double a = compounding(iterations, node_count, calibration);
+  return calibration.c0 / (1.0 - a * link_stiffness) * static_cast<double>(iterations) *
+         link_stiffness * node_mass / (2.0 * dt * dt);
+}
+
+double link_stiffness_for_iterations(double stiffness, int iterations, double node_mass,
+                                     std::size_t node_count, double dt,
+                                     const LinkCalibration& calibration) {
+  const double a = compounding(iterations, node_count, calibration);
+  return std::clamp(solve_link_stiffness(stiffness, iterations, node_mass, dt, a, calibration), 0.0,
+                    kMaxLinkStiffness);
+}
+
+LinkMapping map_spring_stiffness(double stiffness, double node_mass, std::size_t node_count,
+                                 double dt, const LinkCalibration& calibration) {
+  LinkMapping mapping;
+  mapping.saturated = true;
+  for (int n = 1; n <= kMaxPositionIterations; ++n) {
+    const double a = compounding(n, node_count, calibration);
+    const double link = solve_link_stiffness(stiffness, n, node_mass, dt, a, calibration);
+    mapping.iterations = n;
+    if (link <= kMaxLinkStiffness && a * link <= kMaxCompounding) {
+      mapping.link_stiffness = link;
+      mapping.saturated = false;
+      break;
+    }
+    mapping.link_stiffness = std::min(kMaxLinkStiffness, kMaxCompounding / a);
+  }
+  mapping.achieved_stiffness = equivalent_link_stiffness(mapping.link_stiffness, mapping.iterations,
+                                                         node_mass, node_count, dt, calibration);
+  return mapping;
+}
+
+double damping_coefficient(double drag, double dt) {
+  return drag > 0.0 ? -std::expm1(-drag * dt) : 0.0;
+}
+
+BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) {
+  const SimulationSettings& sim = scene.simulation;
+  BulletParameters p;
+  const double node_count = static_cast<double>(std::max<std::size_t>(1, model.node_count()));
+  p.node_mass = model.total_mass / node_count;
+
+  // The model's springs carry the scene's stiffness; Bullet has one material per link class, so
+  // the mean is used (all structural springs share body.stiffness).
+  double structural = 0.0;
+  for (const Spring& s : model.springs) structural += s.stiffness;
+  structural /= static_cast<double>(std::max<std::size_t>(1, model.springs.size()));
+  p.links = map_spring_stiffness(structural, p.node_mass, model.node_count(), sim.dt);
+  if (p.links.saturated) {
+    p.notices.push_back("body.stiffness " + std::to_string(structural) + " N/m needs more than " +
+                        std::to_string(kMaxPositionIterations) +
+                        " Bullet position iterations at this dt; the Bullet body is softer (" +
+                        std::to_string(p.links.achieved_stiffness) + " N/m)");
+  }
+  if (!model.bending_springs.empty()) {
+    double bending = 0.0;
+    for (const Spring& s : model.bending_springs) bending += s.stiffness;
+    bending /= static_cast<double>(model.bending_springs.size());
+    p.bending_link_stiffness = link_stiffness_for_iterations(
+        bending, p.links.iterations, p.node_mass, model.node_count(), sim.dt);
+  }
+  p.damping = damping_coefficient(sim.drag, sim.dt);
+  p.pressure = model.gas_amount;
+  p.body_friction = std::clamp(model.friction, 0.0, 1.0);
+  // Bullet bodies rest at their margin above a surface; the scene's contact margin plays the
+  // same role natively. A zero margin makes Bullet's SDF contact miss nodes entirely.
+  p.collision_margin = std::max(sim.contact_margin, 1e-4);
+
+  if (model.volume_method != VolumeMethod::kExact) {
+    p.notices.emplace_back(
+        "body.volume_method: Bullet's pressure always uses the exact enclosed volume");
+  }
+  if (sim.integrator != Integrator::kSemiImplicitEuler) {
+    p.notices.emplace_back(
+        "simulation.integrator: Bullet integrates with its own symplectic Euler and "
+        "position-based links");
+  }
+  if (sim.contact_mode == ContactMode::kRepulsion) {
+    p.notices.emplace_back(
+        "simulation.contact_mode: Bullet resolves contacts by projection, not by repulsion");
+  }
+  if (model.restitution > 0.0) {
+    p.notices.emplace_back("body.restitution: Bullet's soft contacts are inelastic");
+  }
+  return p;
+}
+
+}  // namespace softplan::bullet

@@ -1,0 +1,80 @@
+#pragma once
+// Internal: how the scene's physical parameters become btSoftBody parameters (docs/backends.md
+// derives every formula). No Bullet header here, so the mapping is unit-testable on its own.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/soft_body_model.hpp"
+
+namespace softplan::bullet {
+
+// Bullet's links are position-based: each of `piterations` Gauss–Seidel passes removes the
+// fraction kLST of every link's length error. Measured on icospheres in zero gravity (docs/
+// backends.md, "Calibration": 162 to 2 562 nodes, 1 to 32 iterations, dt 1/600 and 1/1000), a
+// settled pressurized body behaves as if its links were Hooke springs of stiffness
+//   k_eff = C · n · kLST · m_node / (2 dt²),   C = C0 / (1 − a·kLST),
+//   a = a0 + (b0 + b1·(n − 1)) / N,            n = piterations, N = node count,
+// within ±3% while a·kLST ≤ 1/2. C0·n·kLST is the small-kLST limit (one pass removes kLST of the
+// error); a·kLST is Gauss–Seidel compounding corrections within a pass (a0) and across passes
+// (b1/N: on a coarse mesh a few passes already converge the slow, global inflation mode).
+struct LinkCalibration {
+  double c0 = 0.97;  // dimensionless
+  double a0 = 0.47;  // dimensionless
+  double b0 = 16.0;  // nodes
+  double b1 = 10.0;  // nodes per extra iteration
+};
+
+// Largest kLST the mapping uses; larger values jitter on coarse meshes (bullet.md: kLST = 1 on
+// a 162-node mesh oscillates by ±2.5% of the radius).
+inline constexpr double kMaxLinkStiffness = 0.8;
+// Largest a·kLST the mapping uses: the fit above was measured up to 0.5.
+inline constexpr double kMaxCompounding = 0.5;
+// Cap on position iterations; a spring stiffer than this can express saturates (reported).
+inline constexpr int kMaxPositionIterations = 64;
+
+// k_eff (N/m) of links with stiffness kLST visited `iterations` times per step of dt seconds
+// between nodes of mass node_mass (kg) on a body of node_count nodes.
+double equivalent_link_stiffness(double link_stiffness, int iterations, double node_mass,
+                                 std::size_t node_count, double dt,
+                                 const LinkCalibration& calibration = {});
+
+struct LinkMapping {
+  double link_stiffness = 0.0;      // kLST in (0, kMaxLinkStiffness]
+  int iterations = 1;               // piterations
+  double achieved_stiffness = 0.0;  // N/m, equivalent_link_stiffness of the two above
+  bool saturated = false;           // the target needs more than kMaxPositionIterations
+};
+
+// Inverse of equivalent_link_stiffness: the fewest iterations n for which a kLST within the
+// limits above reaches `stiffness` (N/m), and that kLST. stiffness ≥ 0; node_mass, dt > 0.
+LinkMapping map_spring_stiffness(double stiffness, double node_mass, std::size_t node_count,
+                                 double dt, const LinkCalibration& calibration = {});
+
+// The kLST reaching `stiffness` at a given iteration count (bending links share the body's
+// iterations), clamped to [0, kMaxLinkStiffness].
+double link_stiffness_for_iterations(double stiffness, int iterations, double node_mass,
+                                     std::size_t node_count, double dt,
+                                     const LinkCalibration& calibration = {});
+
+// kDP from the scene's global drag (1/s): Bullet multiplies velocities by (1 − kDP) once per
+// step, the exact solution of dv/dt = −drag·v over dt gives exp(−drag·dt).
+double damping_coefficient(double drag, double dt);
+
+struct BulletParameters {
+  LinkMapping links;                    // structural springs
+  double bending_link_stiffness = 0.0;  // kLST of the bending links (0: none)
+  double damping = 0.0;                 // kDP
+  double pressure = 0.0;                // kPR = nRT, J
+  double body_friction = 0.5;           // kDF, multiplied by each obstacle's friction
+  double collision_margin = 0.005;      // m, the soft body's collision shape margin
+  double node_mass = 0.0;               // kg, mean node mass used by the mapping
+  std::vector<std::string> notices;     // what this scene asks for that Bullet cannot do
+};
+
+// Every Bullet parameter for the scene and model. Pure function.
+BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model);
+
+}  // namespace softplan::bullet

@@ -1,0 +1,557 @@
+// The Bullet backend: one btSoftBody with pressure (kPR) in a btSoftRigidDynamicsWorld with the
+// classic solver, built node by node from the SoftBodyModel. Bullet's pipeline per step
+// (btSoftBody.cpp @3.24): v += g·dt; f += pressure; q = x; v += f·w·dt; x += v·dt; detect
+// contacts; `piterations` Gauss–Seidel passes over contacts and links; v = (x − q)/dt·(1 − kDP);
+// refresh normals. See docs/backends.md.
+
+// Copying btSoftBody::RContact (sorting contacts below) trips -Wmaybe-uninitialized on members
+// Bullet leaves unset (t1, t2, unused by the classic solver). GCC judges the pragma state at the
+// header line the warning points to, so the suppression wraps the includes.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <BulletSoftBody/btDefaultSoftBodySolver.h>
+#include <BulletSoftBody/btSoftBody.h>
+#include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <btBulletDynamicsCommon.h>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/bullet/bullet_factory.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
+#include "softplan/geometry/measures.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+#include "softplan/sim/material_monitor.hpp"
+
+namespace softplan {
+namespace {
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "the Bullet backend needs bullet-float64 (BT_USE_DOUBLE_PRECISION)");
+
+btVector3 to_bt(const Vec3& v) { return {v.x, v.y, v.z}; }
+Vec3 from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btMatrix3x3 to_bt(const Mat3& m) {
+  return {m.rows[0].x, m.rows[0].y, m.rows[0].z, m.rows[1].x, m.rows[1].y,
+          m.rows[1].z, m.rows[2].x, m.rows[2].y, m.rows[2].z};
+}
+
+// Rotation taking the local +y axis onto the unit vector n (Rodrigues about y × n).
+btMatrix3x3 rotation_from_y_to(const Vec3& n) {
+  const Vec3 y{0, 1, 0};
+  const Vec3 axis = cross(y, n);
+  const double s = norm(axis);
+  const double c = dot(y, n);
+  if (s < 1e-12) {
+    return c > 0 ? btMatrix3x3::getIdentity() : btMatrix3x3(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  }
+  btQuaternion q(to_bt(axis / s), std::atan2(s, c));
+  return btMatrix3x3(q);
+}
+
+// Contacts are found by walking Bullet's node tree, whose shape depends on the history of the
+// body; sorting them by node makes the Gauss–Seidel order, and so the result, depend on the state
+// alone (a restored snapshot continues bit-exactly).
+class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
+ public:
+  explicit OrderedSoftBodySolver(btSoftBody** body) : body_(body) {}
+  void solveConstraints(btScalar solverdt) override {
+    if (*body_ != nullptr) sort_contacts(**body_);
+    btDefaultSoftBodySolver::solveConstraints(solverdt);
+  }
+
+ private:
+  static void sort_contacts(btSoftBody& body) {
+    {
+      btSoftBody::Node* base = &body.m_nodes[0];
+      body.m_rcontacts.quickSort(
+          [base](const btSoftBody::RContact& a, const btSoftBody::RContact& b) {
+            const auto ia = a.m_node - base;
+            const auto ib = b.m_node - base;
+            if (ia != ib) return ia < ib;
+            return a.m_cti.m_colObj < b.m_cti.m_colObj;
+          });
+    }
+  }
+
+  btSoftBody** body_;
+};
+
+// What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals.
+struct BulletSnapshotData {
+  std::vector<btVector3> previous;  // m_q
+  std::vector<btVector3> normals;   // m_n
+};
+
+constexpr std::string_view kStageSolve = "bullet_step";
+constexpr std::string_view kStageReadback = "readback";
+constexpr std::string_view kStageMonitor = "monitor";
+
+class BulletSimulator final : public Simulator {
+ public:
+  BulletSimulator(const Scene& scene, SoftBodyModel model, bullet::BulletParameters params)
+      : model_(std::move(model)),
+        params_(std::move(params)),
+        settings_(scene.simulation),
+        obstacles_(scene.obstacles) {
+    build_world(scene);
+    build_body(scene);
+    read_back();
+    update_stats(std::chrono::steady_clock::duration{}, 0);
+  }
+
+  ~BulletSimulator() override {
+    // Bullet's teardown order: soft body, rigid bodies, shapes, world, solvers, broadphase,
+    // dispatcher, configuration.
+    if (body_ != nullptr) {
+      world_->removeSoftBody(body_);
+      delete body_;
+      body_ = nullptr;
+    }
+    for (auto& rigid : statics_) world_->removeRigidBody(rigid.get());
+    statics_.clear();
+    shapes_.clear();
+    meshes_.clear();
+    world_.reset();
+    soft_solver_.reset();
+    solver_.reset();
+    broadphase_.reset();
+    dispatcher_.reset();
+    configuration_.reset();
+  }
+
+  [[nodiscard]] std::string_view backend_name() const override { return "bullet"; }
+  [[nodiscard]] const SoftBodyModel& model() const override { return model_; }
+
+  const SimStatus& step(double dt) override {
+    if (!status_.ok()) return status_;
+    const auto start = std::chrono::steady_clock::now();
+    // Pressure from the current face areas (Bullet keeps the rest areas otherwise), so that the
+    // force is P·A like the native backend's.
+    body_->updateArea();
+    for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
+      if (body_->m_nodes[static_cast<int>(i)].m_im > 0) {
+        body_->addForce(to_bt(pending_forces_[i]), static_cast<int>(i));
+      }
+    }
+    pending_forces_.clear();
+    if (driven_node_ >= 0) {
+      // The driven node has zero inverse mass: Bullet's integration moves it by v·dt and nothing
+      // else does, so it ends the step exactly on its target.
+      btSoftBody::Node& n = body_->m_nodes[driven_node_];
+      drive_target_ += drive_velocity_ * (drive_fresh_ ? 0.0 : dt);
+      drive_fresh_ = false;
+      n.m_v = to_bt(drive_velocity_);
+      n.m_x = to_bt(drive_target_ - drive_velocity_ * dt);
+    }
+    world_->stepSimulation(dt, 0, dt);
+    world_->getWorldInfo().m_sparsesdf.GarbageCollect();
+    if (driven_node_ >= 0) {
+      btSoftBody::Node& n = body_->m_nodes[driven_node_];
+      n.m_x = to_bt(drive_target_);
+      n.m_v = to_bt(drive_velocity_);
+    }
+    const auto solved = std::chrono::steady_clock::now();
+    time_ += dt;
+    ++step_count_;
+    read_back();
+    update_stats(solved - start, static_cast<std::int32_t>(body_->m_rcontacts.size()));
+    check_stability();
+    return status_;
+  }
+
+  [[nodiscard]] std::span<const Vec3> positions() const override { return positions_; }
+  [[nodiscard]] std::span<const Vec3> velocities() const override { return velocities_; }
+  [[nodiscard]] double time() const override { return time_; }
+  [[nodiscard]] std::int64_t step_count() const override { return step_count_; }
+
+  void set_external_forces(std::span<const Vec3> forces) override {
+    pending_forces_.assign(forces.begin(), forces.end());
+    pending_forces_.resize(std::min(pending_forces_.size(), model_.node_count()));
+  }
+
+  void drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) override {
+    if (node < 0 || static_cast<std::size_t>(node) >= model_.node_count()) return;
+    if (driven_node_ != node) {
+      release_driven_node();
+      driven_node_ = node;
+      set_inverse_mass(node, 0.0);
+    }
+    drive_target_ = target;
+    drive_velocity_ = velocity;
+    drive_fresh_ = true;
+  }
+
+  void release_driven_node() override {
+    if (driven_node_ < 0) return;
+    set_inverse_mass(driven_node_, model_.inverse_masses[static_cast<std::size_t>(driven_node_)]);
+    driven_node_ = -1;
+  }
+
+  [[nodiscard]] SimSnapshot snapshot() const override {
+    auto data = std::make_shared<BulletSnapshotData>();
+    const int n = body_->m_nodes.size();
+    data->previous.resize(static_cast<std::size_t>(n));
+    data->normals.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      data->previous[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_q;
+      data->normals[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_n;
+    }
+    SimSnapshot snap;
+    snap.state.positions = positions_;
+    snap.state.velocities = velocities_;
+    snap.state.time = time_;
+    snap.state.step = step_count_;
+    snap.backend_data = std::move(data);
+    return snap;
+  }
+
+  void restore(const SimSnapshot& snap) override {
+    const std::size_t n = model_.node_count();
+    if (snap.state.positions.size() != n || snap.state.velocities.size() != n) return;
+    const auto* data = static_cast<const BulletSnapshotData*>(snap.backend_data.get());
+    for (std::size_t i = 0; i < n; ++i) {
+      btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
+      node.m_x = to_bt(snap.state.positions[i]);
+      node.m_v = to_bt(snap.state.velocities[i]);
+      node.m_f.setZero();
+      if (data != nullptr && data->previous.size() == n) {
+        node.m_q = data->previous[i];
+        node.m_n = data->normals[i];
+      } else {
+        node.m_q = node.m_x;
+      }
+    }
+    if (data == nullptr) body_->updateNormals();
+    body_->updateBounds();
+    body_->m_rcontacts.resize(0);
+    time_ = snap.state.time;
+    step_count_ = snap.state.step;
+    pending_forces_.clear();
+    status_ = SimStatus{};
+    read_back();
+    update_stats(std::chrono::steady_clock::duration{}, 0);
+  }
+
+  [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
+  [[nodiscard]] const SimStatus& status() const override { return status_; }
+
+ private:
+  void build_world(const Scene& scene) {
+    configuration_ = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
+    dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
+    broadphase_ = std::make_unique<btDbvtBroadphase>();
+    solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+    soft_solver_ = std::make_unique<OrderedSoftBodySolver>(&body_);
+    world_ = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                        solver_.get(), configuration_.get(),
+                                                        soft_solver_.get());
+    // Gravity lives in two places: the world moves rigid bodies, the world info soft bodies.
+    world_->setGravity(to_bt(scene.world.gravity));
+    btSoftBodyWorldInfo& info = world_->getWorldInfo();
+    info.m_gravity = to_bt(scene.world.gravity);
+    info.air_density = 0;
+    info.water_density = 0;
+    // Contacts read a sparse signed-distance field sampled on a voxel grid (0.25 m by default)
+    // and interpolated trilinearly; on curved obstacles that error is ~h²/(8R) into the surface.
+    // A voxel a fifth of the body's radius keeps it below 1% of the radius.
+    info.m_sparsesdf.setDefaultVoxelsz(std::clamp(model_.bounding_radius / 5.0, 0.02, 0.25));
+    info.m_sparsesdf.Reset();
+
+    const Aabb& bounds = scene.world.bounds;
+    const double world_size = norm(bounds.max - bounds.min) + 10.0;
+    for (const Obstacle& obstacle : scene.obstacles) add_obstacle(obstacle, world_size);
+  }
+
+  void add_obstacle(const Obstacle& obstacle, double world_size) {
+    btTransform transform;
+    transform.setIdentity();
+    std::unique_ptr<btCollisionShape> shape;
+    switch (obstacle.kind) {
+      case ObstacleKind::kPlane: {
+        // A large static box whose top face is the plane: Bullet's soft bodies sink through
+        // btStaticPlaneShape (bullet3#129).
+        const double thickness = 0.5 * world_size;
+        shape = std::make_unique<btBoxShape>(btVector3(world_size, thickness, world_size));
+        const Vec3 n = normalized(obstacle.normal);
+        transform.setBasis(rotation_from_y_to(n));
+        transform.setOrigin(to_bt(n * (obstacle.offset - thickness)));
+        break;
+      }
+      case ObstacleKind::kBox:
+        shape = std::make_unique<btBoxShape>(to_bt(obstacle.half_extents));
+        transform.setBasis(to_bt(obstacle.rotation));
+        transform.setOrigin(to_bt(obstacle.center));
+        break;
+      case ObstacleKind::kSphere:
+        shape = std::make_unique<btSphereShape>(obstacle.radius);
+        transform.setOrigin(to_bt(obstacle.center));
+        break;
+      case ObstacleKind::kMesh: {
+        auto mesh = std::make_unique<btTriangleMesh>(true, false);
+        for (const Face& f : obstacle.mesh.faces) {
+          mesh->addTriangle(to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[0])]),
+                            to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[1])]),
+                            to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[2])]), false);
+        }
+        if (mesh->getNumTriangles() == 0) return;
+        shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true);
+        meshes_.push_back(std::move(mesh));
+        break;
+      }
+    }
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+    info.m_startWorldTransform = transform;
+    info.m_friction = obstacle.friction;
+    auto rigid = std::make_unique<btRigidBody>(info);
+    world_->addRigidBody(rigid.get());
+    shapes_.push_back(std::move(shape));
+    statics_.push_back(std::move(rigid));
+  }
+
+  void build_body(const Scene& scene) {
+    const std::size_t n = model_.node_count();
+    std::vector<btVector3> x(n);
+    std::vector<btScalar> m(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = to_bt(model_.rest_positions[i]);
+      m[i] = model_.masses[i];
+    }
+    body_ = new btSoftBody(&world_->getWorldInfo(), static_cast<int>(n), x.data(), m.data());
+    btSoftBody::Material* structural = body_->m_materials[0];
+    structural->m_kLST = params_.links.link_stiffness;
+    structural->m_kAST = 0;
+    structural->m_kVST = 0;
+    // Bullet's pressure points along its face normals: faces must be wound so that the volume is
+    // positive (an inward mesh collapses). The model promises outward faces; check anyway.
+    const bool flip = signed_volume(model_.rest_positions, model_.faces) < 0.0;
+    for (const Spring& s : model_.springs) body_->appendLink(s.i, s.j, structural, false);
+    if (!model_.bending_springs.empty() && params_.bending_link_stiffness > 0.0) {
+      btSoftBody::Material* bending = body_->appendMaterial();
+      bending->m_kLST = params_.bending_link_stiffness;
+      bending->m_kAST = 0;
+      bending->m_kVST = 0;
+      for (const Spring& s : model_.bending_springs) body_->appendLink(s.i, s.j, bending, false);
+    }
+    for (const Face& f : model_.faces) {
+      if (flip) {
+        body_->appendFace(f[0], f[2], f[1], structural);
+      } else {
+        body_->appendFace(f[0], f[1], f[2], structural);
+      }
+    }
+    btSoftBody::Config& cfg = body_->m_cfg;
+    cfg.piterations = params_.links.iterations;
+    cfg.viterations = 0;
+    cfg.diterations = 0;
+    cfg.citerations = 0;
+    cfg.kDP = params_.damping;
+    cfg.kPR = params_.pressure;
+    cfg.kVC = 0;
+    cfg.kDF = params_.body_friction;
+    cfg.kMT = 0;
+    cfg.kCHR = 1;
+    cfg.kKHR = 1;
+    cfg.collisions = btSoftBody::fCollision::SDF_RS;
+    body_->getCollisionShape()->setMargin(params_.collision_margin);
+    body_->setActivationState(DISABLE_DEACTIVATION);
+
+    // Freeze the constants now (rest lengths from the model, not from wherever the body is when
+    // Bullet would capture them lazily) so that a restored state continues the same physics.
+    body_->updateConstants();
+    body_->m_bUpdateRtCst = false;
+    for (int i = 0; i < body_->m_links.size(); ++i) {
+      btSoftBody::Link& link = body_->m_links[i];
+      const std::size_t s = static_cast<std::size_t>(i);
+      const Spring& spring = s < model_.springs.size()
+                                 ? model_.springs[s]
+                                 : model_.bending_springs[s - model_.springs.size()];
+      link.m_rl = spring.rest_length;
+      link.m_c1 = spring.rest_length * spring.rest_length;
+    }
+    // Normals are otherwise zero until the end of the first step: no pressure in step 1.
+    body_->updateNormals();
+    for (std::size_t i = 0; i < n; ++i)
+      body_->m_nodes[static_cast<int>(i)].m_v = to_bt(scene.body.velocity);
+    world_->addSoftBody(body_);
+
+    node_links_.assign(n, {});
+    for (int i = 0; i < body_->m_links.size(); ++i) {
+      const btSoftBody::Link& link = body_->m_links[i];
+      node_links_[static_cast<std::size_t>(link.m_n[0] - &body_->m_nodes[0])].push_back(i);
+      node_links_[static_cast<std::size_t>(link.m_n[1] - &body_->m_nodes[0])].push_back(i);
+    }
+    positions_.resize(n);
+    velocities_.resize(n);
+  }
+
+  void set_inverse_mass(std::int32_t node, double inverse_mass) {
+    body_->m_nodes[node].m_im = inverse_mass;
+    // Link constants hold (w_a + w_b)/kLST (btSoftBody::updateLinkConstants); refresh only the
+    // links of this node: updateConstants would also re-capture every rest length.
+    for (int li : node_links_[static_cast<std::size_t>(node)]) {
+      btSoftBody::Link& link = body_->m_links[li];
+      link.m_c0 = (link.m_n[0]->m_im + link.m_n[1]->m_im) / link.m_material->m_kLST;
+    }
+  }
+
+  void read_back() {
+    const std::size_t n = model_.node_count();
+    for (std::size_t i = 0; i < n; ++i) {
+      const btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
+      positions_[i] = from_bt(node.m_x);
+      velocities_[i] = from_bt(node.m_v);
+    }
+  }
+
+  void update_stats(std::chrono::steady_clock::duration solve_time, std::int32_t contacts) {
+    const auto start = std::chrono::steady_clock::now();
+    StepStats stats;
+    const MaterialReading reading = measure_material(model_, positions_);
+    stats.volume = reading.volume;
+    stats.volume_ratio = reading.volume_ratio;
+    stats.max_spring_strain = reading.max_spring_strain;
+    stats.pressure = std::fabs(reading.volume) > 0 ? model_.gas_amount / std::fabs(reading.volume)
+                                                   : std::numeric_limits<double>::infinity();
+    double kinetic = 0.0;
+    for (std::size_t i = 0; i < positions_.size(); ++i) {
+      kinetic += 0.5 * model_.masses[i] * squared_norm(velocities_[i]);
+    }
+    stats.kinetic_energy = kinetic;
+    stats.contact_count = contacts;
+    stats.edge_contact_count = 0;
+    stats.max_penetration = max_penetration();
+    const auto end = std::chrono::steady_clock::now();
+    const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    stats.stages = {{kStageSolve, seconds(solve_time)}, {kStageMonitor, seconds(end - start)}};
+    stats_ = std::move(stats);
+  }
+
+  // Deepest node inside an obstacle, measured by the same ObstacleField the native backend uses:
+  // the nearest surface decides (for a mesh, its nearest triangle's side).
+  double max_penetration() const {
+    double deepest = 0.0;
+    if (obstacles_.obstacles().empty()) return deepest;
+    for (const Vec3& p : positions_) {
+      if (!is_finite(p)) continue;
+      const std::optional<ObstacleHit> hit = obstacles_.nearest(p, 0.0);
+      if (hit) deepest = std::max(deepest, -hit->signed_distance);
+    }
+    return deepest;
+  }
+
+  void check_stability() {
+    std::int32_t worst = -1;
+    double fastest = 0.0;
+    for (std::size_t i = 0; i < positions_.size(); ++i) {
+      if (!is_finite(positions_[i])) {
+        flag_unstable(static_cast<std::int32_t>(i), "position", positions_[i].x,
+                      "a node position became NaN or infinite");
+        return;
+      }
+      if (!is_finite(velocities_[i])) {
+        flag_unstable(static_cast<std::int32_t>(i), "velocity", velocities_[i].x,
+                      "a node velocity became NaN or infinite");
+        return;
+      }
+      const double speed = norm(velocities_[i]);
+      if (speed > fastest) {
+        fastest = speed;
+        worst = static_cast<std::int32_t>(i);
+      }
+    }
+    if (fastest > settings_.max_speed) {
+      flag_unstable(worst, "speed", fastest,
+                    "a node moved faster than simulation.max_speed (" +
+                        std::to_string(settings_.max_speed) + " m/s)");
+      return;
+    }
+    if (!std::isfinite(stats_.volume_ratio) || stats_.volume_ratio > settings_.max_volume_ratio ||
+        stats_.volume_ratio <= 0.0) {
+      flag_unstable(-1, "volume_ratio", stats_.volume_ratio,
+                    "the volume ratio left (0, simulation.max_volume_ratio = " +
+                        std::to_string(settings_.max_volume_ratio) + "]");
+    }
+  }
+
+  void flag_unstable(std::int32_t node, std::string quantity, double value,
+                     const std::string& what) {
+    status_.code = SimStatusCode::kUnstable;
+    status_.step = step_count_;
+    status_.node = node;
+    status_.quantity = std::move(quantity);
+    status_.value = value;
+    status_.message = "Bullet backend unstable at step " + std::to_string(step_count_) +
+                      " (t = " + std::to_string(time_) + " s): " + what +
+                      (node >= 0 ? " (node " + std::to_string(node) + ")" : "") +
+                      "; try a smaller simulation.dt or a lower body.gas_amount";
+  }
+
+  SoftBodyModel model_;
+  bullet::BulletParameters params_;
+  SimulationSettings settings_;
+  ObstacleField obstacles_;
+
+  std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> configuration_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<OrderedSoftBodySolver> soft_solver_;
+  std::unique_ptr<btSoftRigidDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> statics_;
+  btSoftBody* body_ = nullptr;  // owned; deleted in the destructor after leaving the world
+  std::vector<std::vector<int>> node_links_;  // #V lists of link indices
+
+  std::vector<Vec3> positions_;
+  std::vector<Vec3> velocities_;
+  std::vector<Vec3> pending_forces_;
+  std::int32_t driven_node_ = -1;
+  Vec3 drive_target_;
+  Vec3 drive_velocity_;
+  bool drive_fresh_ = false;
+  double time_ = 0.0;
+  std::int64_t step_count_ = 0;
+  StepStats stats_;
+  SimStatus status_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene, SoftBodyModel model) {
+  const SourceLocation where{scene.source_path, 0, 0};
+  const std::size_t n = model.node_count();
+  if (n < 4 || model.faces.empty() || model.masses.size() != n ||
+      model.inverse_masses.size() != n) {
+    return make_error(where, "body", "the Bullet backend needs a closed mesh with node masses");
+  }
+  if (!(scene.simulation.dt > 0.0) || !std::isfinite(scene.simulation.dt)) {
+    return make_error(where, "simulation.dt", "must be a positive number of seconds");
+  }
+  for (const double mass : model.masses) {
+    if (!(mass > 0.0)) return make_error(where, "body.mass", "every node needs a positive mass");
+  }
+  if (std::fabs(signed_volume(model.rest_positions, model.faces)) <= 0.0) {
+    return make_error(where, "body", "the body mesh encloses no volume");
+  }
+  bullet::BulletParameters params = bullet::map_parameters(scene, model);
+  std::vector<Diagnostic> notices;
+  for (const std::string& text : params.notices) {
+    notices.push_back(make_notice(where, "simulation.backend", "bullet: " + text));
+  }
+  std::unique_ptr<Simulator> sim =
+      std::make_unique<BulletSimulator>(scene, std::move(model), std::move(params));
+  return Result<std::unique_ptr<Simulator>>(std::move(sim), std::move(notices));
+}
+
+}  // namespace softplan
