@@ -3,10 +3,13 @@
 add_library(softplan_render STATIC
   src/camera.cpp
   src/colormap.cpp
+  src/frame_log.cpp
+  src/frame_recorder.cpp
   src/osmesa_context.cpp
   src/png_io.cpp
   src/renderer.cpp
   src/scene_geometry.cpp
+  src/video.cpp
 )
 target_include_directories(softplan_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -6,11 +6,10 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
+#include "file_bytes.hpp"
 #include "softplan/render/image.hpp"
 
 namespace softplan::render {
@@ -161,11 +160,9 @@ Result<Image> decode_png(std::span<const std::uint8_t> png) {
 }
 
 Result<Image> read_png(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return png_error_at(path, "cannot open for reading");
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
-  Result<Image> image = decode_png(bytes);
+  const std::optional<std::vector<std::uint8_t>> bytes = detail::read_file_bytes(path);
+  if (!bytes) return png_error_at(path, "cannot open for reading");
+  Result<Image> image = decode_png(*bytes);
   if (!image.ok()) {
     for (Diagnostic& d : image.diagnostics()) d.where.file = path;
   }

@@ -1,0 +1,112 @@
+#pragma once
+// The frame log: what a run writes so that `softplan render RUN_DIR` can draw its frames again —
+// with another camera, size or overlay — without simulating again. One file, RUN_DIR/frames.bin:
+//
+//   header   "SPFRAMES" (8 bytes), u32 version (= 1), u32 n + n bytes: the scene file's path,
+//            f64 fps, f64 strain limit, u32 #V, u32 #F, #F × 3 u32 faces
+//   records  u8 tag, u32 payload bytes, payload — so a reader can skip tags it does not know:
+//     'F' frame:   f64 time (s), #V × 3 f32 positions (m), #V f32 node strain
+//     'O' overlay: u32 M, M × 3 f32 milestones; u32 L, L × 2 u32 links; u32 R, R × 2 u32 removed
+//                  links; u32 P, P × 3 f32 path; u8 has_active, 3 f32 active. It applies to every
+//                  later frame until the next 'O' (written only when the overlay changes).
+//
+// All little-endian. Positions are stored as float32: 0.1 µm resolution at 1 m, far below a
+// pixel, for 16 bytes per node per frame (a 642-node body at 30 frames/s: 0.3 MB per simulated
+// second). A log cut short by a crash reads up to its last complete record.
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "softplan/base/result.hpp"
+#include "softplan/geometry/tri_mesh.hpp"
+#include "softplan/render/renderer.hpp"
+
+namespace softplan::render {
+
+inline constexpr const char* kFrameLogFileName = "frames.bin";
+
+struct FrameLogHeader {
+  std::string scene_path;     // as given to the run (made absolute by the writer)
+  double fps = 30.0;          // frames per simulated second
+  double strain_limit = 0.5;  // the scene's constraints.max_spring_strain
+  std::uint32_t node_count = 0;
+  std::vector<Face> faces;  // #F by 3, the body's
+};
+
+struct LoggedFrame {
+  double time = 0.0;                              // simulated s
+  std::vector<Vec3> positions;                    // #V
+  std::vector<double> node_strain;                // #V
+  std::shared_ptr<const RoadmapOverlay> overlay;  // the latest overlay, or null
+};
+
+class FrameLogWriter {
+ public:
+  // Creates (truncates) `path` and writes the header. Error located at the path.
+  static Result<FrameLogWriter> create(const std::string& path, FrameLogHeader header);
+
+  FrameLogWriter(FrameLogWriter&& other) noexcept;
+  FrameLogWriter& operator=(FrameLogWriter&& other) noexcept;
+  FrameLogWriter(const FrameLogWriter&) = delete;
+  FrameLogWriter& operator=(const FrameLogWriter&) = delete;
+  ~FrameLogWriter();
+
+  // Writes an 'O' record when `overlay` differs from the last one written (null = no overlay;
+  // written as an empty overlay if one was active before).
+  void write_overlay(const RoadmapOverlay* overlay);
+  // positions: #V (= header.node_count); node_strain: #V, or empty for all zero. A wrong size is
+  // an error (the log stays readable up to the previous frame).
+  bool write_frame(double time, std::span<const Vec3> positions,
+                   std::span<const double> node_strain);
+  // Flushes and closes; the first write error if any happened.
+  Result<std::size_t> close();
+
+  [[nodiscard]] const FrameLogHeader& header() const { return header_; }
+  [[nodiscard]] std::size_t frames_written() const { return frames_; }
+
+ private:
+  FrameLogWriter(std::FILE* file, std::string path, FrameLogHeader header);
+  void put(const void* data, std::size_t bytes);
+  void fail(std::string message);
+
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  FrameLogHeader header_;
+  std::vector<std::uint8_t> buffer_;
+  RoadmapOverlay last_overlay_;
+  bool overlay_written_ = false;
+  std::size_t frames_ = 0;
+  std::size_t bytes_ = 0;
+  std::string error_;
+};
+
+class FrameLogReader {
+ public:
+  // Opens and reads the header: errors for a missing file, a wrong magic or version, a header
+  // that is cut short or whose faces index past #V.
+  static Result<FrameLogReader> open(const std::string& path);
+
+  [[nodiscard]] const FrameLogHeader& header() const { return header_; }
+  // The next frame into `frame` (its vectors reused); false at the end of the log (or at a record
+  // cut short, with truncated() set). Errors only for a malformed record.
+  Result<bool> next(LoggedFrame& frame);
+  [[nodiscard]] bool truncated() const { return truncated_; }
+
+  FrameLogReader(FrameLogReader&&) noexcept = default;
+  FrameLogReader& operator=(FrameLogReader&&) noexcept = default;
+
+ private:
+  FrameLogReader() = default;
+  std::string path_;
+  std::vector<std::uint8_t> bytes_;  // the whole file (tens of MB at most for long runs)
+  std::size_t offset_ = 0;
+  FrameLogHeader header_;
+  std::shared_ptr<const RoadmapOverlay> overlay_;
+  bool truncated_ = false;
+};
+
+}  // namespace softplan::render

@@ -1,0 +1,129 @@
+#pragma once
+// FrameRecorder: takes frames of a running simulation at the scene's frame rate of SIMULATED
+// time, renders them on the calling (simulation) thread and hands PNG encoding and all file
+// writing to one worker thread through a bounded queue.
+//
+// Use from the run loop:
+//
+//   Result<std::unique_ptr<FrameRecorder>> rec =
+//       FrameRecorder::create(scene, body_faces, node_count, &renderer, options);
+//   for (each step) {
+//     ...advance the simulation to time t...
+//     if (rec.value()->wants(t)) rec.value()->record(t, positions, node_strain, &overlay);
+//   }
+//   Result<RecordingSummary> done = rec.value()->finish();   // joins the worker; errors surface
+//   here
+//
+// Frame k is taken at the first call with t ≥ k / fps (k = 0, 1, …; call it at t = 0 for the
+// initial state). A step longer than a frame gives one frame, not duplicates. When the queue is
+// full, record() waits for the worker (the simulation is slowed, no frame is dropped), so the
+// output is the same however fast the disk is. The renderer's GL context must be current on the
+// thread that calls record().
+//
+// Output, under options.output_dir:  frames.bin (the frame log, when write_log) and
+// frames/frame_00000.png, frame_00001.png, … (when a renderer is given and write_png).
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "softplan/base/result.hpp"
+#include "softplan/render/frame_log.hpp"
+#include "softplan/render/image.hpp"
+#include "softplan/render/renderer.hpp"
+
+namespace softplan::render {
+
+struct RecorderOptions {
+  std::string output_dir;             // the run folder; created if missing
+  std::string png_subdir = "frames";  // PNGs go to output_dir/png_subdir
+  bool write_log = true;              // output_dir/frames.bin
+  bool write_png = true;              // needs a renderer
+  double fps = 0.0;                   // frames per simulated second; 0 = scene.render.fps
+  std::size_t queue_capacity = 8;     // frames waiting for the worker (≈ 1.2 MB each at 640×480)
+};
+
+struct RecordingSummary {
+  std::size_t frames = 0;     // frames recorded
+  std::size_t png_files = 0;  // PNG files written
+  std::size_t png_bytes = 0;
+  std::size_t log_bytes = 0;
+  std::string png_dir;   // where the PNGs are ("" when none were written)
+  std::string log_path;  // the frame log ("" when none)
+};
+
+// The PNG name of frame `index`: "frame_00042.png".
+std::string frame_file_name(std::size_t index);
+
+class FrameRecorder {
+ public:
+  // faces: the body's #F by 3 (constant over the run); node_count: #V. renderer may be null (log
+  // only). Errors: the output folder or the log cannot be created, fps not positive.
+  static Result<std::unique_ptr<FrameRecorder>> create(const Scene& scene,
+                                                       std::span<const Face> faces,
+                                                       std::size_t node_count, Renderer* renderer,
+                                                       RecorderOptions options);
+  FrameRecorder(const FrameRecorder&) = delete;
+  FrameRecorder& operator=(const FrameRecorder&) = delete;
+  ~FrameRecorder();  // finishes (joins the worker) if finish() was not called
+
+  // True when simulated time t has reached the next frame time.
+  [[nodiscard]] bool wants(double time) const;
+  // Takes a frame if wants(time), else does nothing. positions: #V; node_strain: #V or empty;
+  // overlay: the roadmap picture now, or null. Returns false once the worker has failed (disk
+  // full, …): the run can go on, finish() reports the error.
+  bool record(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
+              const RoadmapOverlay* overlay = nullptr);
+  // Takes a frame unconditionally (replaying a log, whose frames are already at the frame rate).
+  bool record_now(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
+                  const RoadmapOverlay* overlay = nullptr);
+
+  // Waits for every queued frame to be written, closes the files, stops the worker. Idempotent.
+  Result<RecordingSummary> finish();
+
+  [[nodiscard]] double fps() const { return fps_; }
+  [[nodiscard]] std::size_t frames_taken() const { return next_index_; }
+
+ private:
+  struct Job {
+    std::size_t index = 0;
+    double time = 0.0;
+    std::vector<Vec3> positions;
+    std::vector<double> node_strain;
+    std::shared_ptr<const RoadmapOverlay> overlay;  // written to the log (may be null)
+    Image image;                                    // empty: no PNG
+  };
+
+  FrameRecorder() = default;
+  void worker_loop();
+  void run_job(Job& job);
+
+  Renderer* renderer_ = nullptr;
+  RecorderOptions options_;
+  double fps_ = 30.0;
+  std::size_t node_count_ = 0;
+  std::vector<Face> faces_;
+  std::size_t next_index_ = 0;  // the next frame's number
+  std::optional<FrameLogWriter> log_;
+  std::string png_dir_;
+  std::shared_ptr<const RoadmapOverlay> last_overlay_;
+  std::vector<Image> free_images_;  // returned by the worker for reuse (under mutex_)
+
+  std::mutex mutex_;
+  std::condition_variable queue_changed_;
+  std::deque<Job> queue_;
+  bool stopping_ = false;
+  bool finished_ = false;
+  std::string error_;  // the worker's first error (under mutex_)
+  RecordingSummary summary_;
+  std::thread worker_;
+};
+
+}  // namespace softplan::render

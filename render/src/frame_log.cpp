@@ -1,0 +1,347 @@
+#include "softplan/render/frame_log.hpp"
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <iterator>
+#include <utility>
+
+#include "file_bytes.hpp"
+
+namespace softplan::render {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the frame log is written in the host's byte order, which must be little-endian");
+
+constexpr char kMagic[8] = {'S', 'P', 'F', 'R', 'A', 'M', 'E', 'S'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint8_t kFrameTag = 'F';
+constexpr std::uint8_t kOverlayTag = 'O';
+// Sanity limits a corrupt header could otherwise turn into huge allocations.
+constexpr std::uint32_t kMaxNodes = 50'000'000;
+constexpr std::uint32_t kMaxPathBytes = 1 << 16;
+
+Diagnostic log_error(const std::string& path, std::string message) {
+  return make_error(SourceLocation{path, 0, 0}, "", std::move(message));
+}
+
+// resize + memcpy rather than insert: GCC 12 reports false overflows for small inserts at -O3.
+void append_bytes(std::vector<std::uint8_t>& out, const void* data, std::size_t n) {
+  const std::size_t at = out.size();
+  out.resize(at + n);
+  std::memcpy(out.data() + at, data, n);
+}
+template <class T>
+void append(std::vector<std::uint8_t>& out, const T& value) {
+  append_bytes(out, &value, sizeof(T));
+}
+void append_u32(std::vector<std::uint8_t>& out, std::size_t v) {
+  append(out, static_cast<std::uint32_t>(v));
+}
+void append_vec3f(std::vector<std::uint8_t>& out, const Vec3& v) {
+  append(out, static_cast<float>(v.x));
+  append(out, static_cast<float>(v.y));
+  append(out, static_cast<float>(v.z));
+}
+void append_edges(std::vector<std::uint8_t>& out, const std::vector<Edge>& edges) {
+  append_u32(out, edges.size());
+  for (const Edge& e : edges) {
+    append(out, static_cast<std::uint32_t>(e[0]));
+    append(out, static_cast<std::uint32_t>(e[1]));
+  }
+}
+
+// Bounds-checked reading of a byte range.
+class Cursor {
+ public:
+  Cursor(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  template <class T>
+  bool read(T& value) {
+    if (size_ - offset_ < sizeof(T)) return false;
+    std::memcpy(&value, data_ + offset_, sizeof(T));
+    offset_ += sizeof(T);
+    return true;
+  }
+  bool read_vec3f(Vec3& v) {
+    float xyz[3];
+    if (!read(xyz)) return false;
+    v = {xyz[0], xyz[1], xyz[2]};
+    return true;
+  }
+  bool read_bytes(std::string& s, std::size_t n) {
+    if (size_ - offset_ < n) return false;
+    s.assign(reinterpret_cast<const char*>(data_ + offset_), n);
+    offset_ += n;
+    return true;
+  }
+  [[nodiscard]] std::size_t remaining() const { return size_ - offset_; }
+  [[nodiscard]] std::size_t offset() const { return offset_; }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t offset_ = 0;
+};
+
+bool read_edges(Cursor& c, std::vector<Edge>& edges) {
+  std::uint32_t n = 0;
+  if (!c.read(n) || c.remaining() / 8 < n) return false;
+  edges.resize(n);
+  for (Edge& e : edges) {
+    std::uint32_t a = 0;
+    std::uint32_t b = 0;
+    c.read(a);
+    c.read(b);
+    e = {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b)};
+  }
+  return true;
+}
+
+bool read_points(Cursor& c, std::vector<Vec3>& points) {
+  std::uint32_t n = 0;
+  if (!c.read(n) || c.remaining() / 12 < n) return false;
+  points.resize(n);
+  for (Vec3& p : points) c.read_vec3f(p);
+  return true;
+}
+
+}  // namespace
+
+// ---- writer ----
+
+Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogHeader header) {
+  std::error_code ec;
+  if (!header.scene_path.empty()) {
+    const std::filesystem::path absolute = std::filesystem::absolute(header.scene_path, ec);
+    if (!ec) header.scene_path = absolute.lexically_normal().string();
+  }
+  for (const Face& f : header.faces) {
+    for (const std::int32_t i : f) {
+      if (i < 0 || static_cast<std::uint32_t>(i) >= header.node_count) {
+        return log_error(path, "face index " + std::to_string(i) + " is outside the " +
+                                   std::to_string(header.node_count) + " nodes");
+      }
+    }
+  }
+  if (header.scene_path.size() > kMaxPathBytes) return log_error(path, "scene path too long");
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (file == nullptr) {
+    return log_error(path, std::string("cannot create the frame log: ") + std::strerror(errno));
+  }
+  FrameLogWriter writer(file, path, std::move(header));
+  std::vector<std::uint8_t>& out = writer.buffer_;
+  append_bytes(out, kMagic, sizeof kMagic);
+  append(out, kVersion);
+  append_u32(out, writer.header_.scene_path.size());
+  append_bytes(out, writer.header_.scene_path.data(), writer.header_.scene_path.size());
+  append(out, writer.header_.fps);
+  append(out, writer.header_.strain_limit);
+  append(out, writer.header_.node_count);
+  append_u32(out, writer.header_.faces.size());
+  for (const Face& f : writer.header_.faces) {
+    for (const std::int32_t i : f) append(out, static_cast<std::uint32_t>(i));
+  }
+  writer.put(out.data(), out.size());
+  if (!writer.error_.empty()) return log_error(path, writer.error_);
+  return writer;
+}
+
+FrameLogWriter::FrameLogWriter(std::FILE* file, std::string path, FrameLogHeader header)
+    : file_(file), path_(std::move(path)), header_(std::move(header)) {}
+
+FrameLogWriter::FrameLogWriter(FrameLogWriter&& other) noexcept
+    : file_(std::exchange(other.file_, nullptr)),
+      path_(std::move(other.path_)),
+      header_(std::move(other.header_)),
+      buffer_(std::move(other.buffer_)),
+      last_overlay_(std::move(other.last_overlay_)),
+      overlay_written_(other.overlay_written_),
+      frames_(other.frames_),
+      bytes_(other.bytes_),
+      error_(std::move(other.error_)) {}
+
+FrameLogWriter& FrameLogWriter::operator=(FrameLogWriter&& other) noexcept {
+  if (this != &other) {
+    if (file_ != nullptr) std::fclose(file_);
+    file_ = std::exchange(other.file_, nullptr);
+    path_ = std::move(other.path_);
+    header_ = std::move(other.header_);
+    buffer_ = std::move(other.buffer_);
+    last_overlay_ = std::move(other.last_overlay_);
+    overlay_written_ = other.overlay_written_;
+    frames_ = other.frames_;
+    bytes_ = other.bytes_;
+    error_ = std::move(other.error_);
+  }
+  return *this;
+}
+
+FrameLogWriter::~FrameLogWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void FrameLogWriter::put(const void* data, std::size_t bytes) {
+  if (file_ == nullptr || !error_.empty()) return;
+  if (std::fwrite(data, 1, bytes, file_) != bytes) {
+    fail(std::string("write failed: ") + std::strerror(errno));
+    return;
+  }
+  bytes_ += bytes;
+}
+
+void FrameLogWriter::fail(std::string message) {
+  if (error_.empty()) error_ = std::move(message);
+}
+
+void FrameLogWriter::write_overlay(const RoadmapOverlay* overlay) {
+  static const RoadmapOverlay kNone;
+  const RoadmapOverlay& o = overlay != nullptr ? *overlay : kNone;
+  if (overlay_written_ ? o == last_overlay_ : o == kNone) return;
+  buffer_.clear();
+  append(buffer_, kOverlayTag);
+  append(buffer_, std::uint32_t{0});  // payload size, patched below
+  append_u32(buffer_, o.milestones.size());
+  for (const Vec3& p : o.milestones) append_vec3f(buffer_, p);
+  append_edges(buffer_, o.links);
+  append_edges(buffer_, o.removed_links);
+  append_u32(buffer_, o.path.size());
+  for (const Vec3& p : o.path) append_vec3f(buffer_, p);
+  append(buffer_, static_cast<std::uint8_t>(o.active ? 1 : 0));
+  append_vec3f(buffer_, o.active.value_or(Vec3{}));
+  const auto payload = static_cast<std::uint32_t>(buffer_.size() - 5);
+  std::memcpy(buffer_.data() + 1, &payload, sizeof payload);
+  put(buffer_.data(), buffer_.size());
+  last_overlay_ = o;
+  overlay_written_ = true;
+}
+
+bool FrameLogWriter::write_frame(double time, std::span<const Vec3> positions,
+                                 std::span<const double> node_strain) {
+  const std::size_t n = header_.node_count;
+  if (positions.size() != n || (!node_strain.empty() && node_strain.size() != n)) {
+    fail("frame at t = " + std::to_string(time) + " s has " + std::to_string(positions.size()) +
+         " positions and " + std::to_string(node_strain.size()) + " strains for " +
+         std::to_string(n) + " nodes");
+    return false;
+  }
+  buffer_.clear();
+  buffer_.reserve(5 + 8 + 16 * n);
+  append(buffer_, kFrameTag);
+  append_u32(buffer_, 8 + 16 * n);
+  append(buffer_, time);
+  for (const Vec3& p : positions) append_vec3f(buffer_, p);
+  for (std::size_t i = 0; i < n; ++i) {
+    append(buffer_, static_cast<float>(node_strain.empty() ? 0.0 : node_strain[i]));
+  }
+  put(buffer_.data(), buffer_.size());
+  if (error_.empty()) ++frames_;
+  return error_.empty();
+}
+
+Result<std::size_t> FrameLogWriter::close() {
+  if (file_ != nullptr) {
+    if (std::fclose(file_) != 0) fail(std::string("close failed: ") + std::strerror(errno));
+    file_ = nullptr;
+  }
+  if (!error_.empty()) return log_error(path_, error_);
+  return bytes_;
+}
+
+// ---- reader ----
+
+Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
+  std::optional<std::vector<std::uint8_t>> bytes = detail::read_file_bytes(path);
+  if (!bytes) return log_error(path, "cannot read the frame log (was the run made with --frames?)");
+  FrameLogReader reader;
+  reader.path_ = path;
+  reader.bytes_ = std::move(*bytes);
+  Cursor c(reader.bytes_.data(), reader.bytes_.size());
+  char magic[8] = {0};
+  std::uint32_t version = 0;
+  if (!c.read(magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
+    return log_error(path, "not a softplan frame log (bad magic)");
+  }
+  if (!c.read(version) || version != kVersion) {
+    return log_error(path, "frame log version " + std::to_string(version) +
+                               " is not supported (this build reads version 1)");
+  }
+  FrameLogHeader& h = reader.header_;
+  std::uint32_t path_bytes = 0;
+  std::uint32_t face_count = 0;
+  const bool ok = c.read(path_bytes) && path_bytes <= kMaxPathBytes &&
+                  c.read_bytes(h.scene_path, path_bytes) && c.read(h.fps) &&
+                  c.read(h.strain_limit) && c.read(h.node_count) && h.node_count <= kMaxNodes &&
+                  c.read(face_count) && c.remaining() / 12 >= face_count;
+  if (!ok) return log_error(path, "frame log header is cut short or corrupt");
+  h.faces.resize(face_count);
+  for (Face& f : h.faces) {
+    for (std::int32_t& i : f) {
+      std::uint32_t v = 0;
+      c.read(v);
+      if (v >= h.node_count) {
+        return log_error(path, "frame log face index " + std::to_string(v) + " is outside the " +
+                                   std::to_string(h.node_count) + " nodes");
+      }
+      i = static_cast<std::int32_t>(v);
+    }
+  }
+  if (!(h.fps > 0.0) || !std::isfinite(h.fps)) {
+    return log_error(path, "frame log fps " + std::to_string(h.fps) + " is not positive");
+  }
+  reader.offset_ = c.offset();
+  return reader;
+}
+
+Result<bool> FrameLogReader::next(LoggedFrame& frame) {
+  while (true) {
+    Cursor c(bytes_.data() + offset_, bytes_.size() - offset_);
+    if (c.remaining() == 0) return false;
+    std::uint8_t tag = 0;
+    std::uint32_t payload = 0;
+    if (!c.read(tag) || !c.read(payload) || c.remaining() < payload) {
+      truncated_ = true;
+      return false;
+    }
+    const std::size_t record_offset = offset_;
+    offset_ += 5 + std::size_t{payload};
+    Cursor body(bytes_.data() + record_offset + 5, payload);
+    auto malformed = [&](const char* what) {
+      return Result<bool>(log_error(path_, std::string("malformed ") + what + " record at byte " +
+                                               std::to_string(record_offset)));
+    };
+    if (tag == kFrameTag) {
+      const std::size_t n = header_.node_count;
+      if (payload != 8 + 16 * n) return malformed("frame");
+      body.read(frame.time);
+      frame.positions.resize(n);
+      for (Vec3& p : frame.positions) body.read_vec3f(p);
+      frame.node_strain.resize(n);
+      for (double& s : frame.node_strain) {
+        float v = 0.0F;
+        body.read(v);
+        s = v;
+      }
+      frame.overlay = overlay_;
+      return true;
+    }
+    if (tag == kOverlayTag) {
+      auto overlay = std::make_shared<RoadmapOverlay>();
+      std::uint8_t has_active = 0;
+      Vec3 active;
+      if (!read_points(body, overlay->milestones) || !read_edges(body, overlay->links) ||
+          !read_edges(body, overlay->removed_links) || !read_points(body, overlay->path) ||
+          !body.read(has_active) || !body.read_vec3f(active)) {
+        return malformed("overlay");
+      }
+      if (has_active != 0) overlay->active = active;
+      const bool empty = overlay->milestones.empty() && overlay->path.empty() && !overlay->active;
+      overlay_ = empty ? nullptr : std::shared_ptr<const RoadmapOverlay>(std::move(overlay));
+    }
+    // Unknown tags are skipped: a newer writer may add record kinds.
+  }
+}
+
+}  // namespace softplan::render
