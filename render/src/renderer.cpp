@@ -39,22 +39,24 @@ void main() {
 }
 )";
 
-// Blinn-Phong with a light above and left of the camera, lit from both sides (open obstacle
+// Blinn-Phong with a key light above-left of the viewer and a weaker fill light from the right, so
+// that faces turned either way from the camera stay readable; lit from both sides (open obstacle
 // meshes, and a body seen through a gap are still shaded).
 constexpr const char* kLitFragmentShader = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_colour;
 in vec3 v_eye;
-uniform vec3 u_light;  // eye space, unit, towards the light
+uniform vec3 u_key;   // eye space, unit, towards the light
+uniform vec3 u_fill;
 out vec4 frag_colour;
 void main() {
   vec3 view = normalize(-v_eye);
   float len = length(v_normal);
   vec3 n = len > 1e-20 ? v_normal / len : view;
   if (dot(n, view) < 0.0) n = -n;
-  float diffuse = max(dot(n, u_light), 0.0);
-  float specular = pow(max(dot(n, normalize(u_light + view)), 0.0), 48.0);
-  frag_colour = vec4(v_colour * (0.30 + 0.70 * diffuse) + vec3(0.20 * specular), 1.0);
+  float diffuse = 0.60 * max(dot(n, u_key), 0.0) + 0.30 * max(dot(n, u_fill), 0.0);
+  float specular = pow(max(dot(n, normalize(u_key + view)), 0.0), 48.0);
+  frag_colour = vec4(v_colour * (0.28 + diffuse) + vec3(0.20 * specular), 1.0);
 }
 )";
 
@@ -219,7 +221,8 @@ struct Renderer::Impl {
   GLuint line_program = 0;
   GLint lit_view = -1;
   GLint lit_projection = -1;
-  GLint lit_light = -1;
+  GLint lit_key = -1;
+  GLint lit_fill = -1;
   GLint line_view = -1;
   GLint line_projection = -1;
   Mesh planes;
@@ -354,8 +357,10 @@ struct Renderer::Impl {
 
     glUseProgram(lit_program);
     set_matrices(lit_view, lit_projection);
-    // Above-left of the viewer, in eye space.
-    glUniform3f(lit_light, -0.30F, 0.55F, 0.78F);
+    // Eye-space unit directions: key above-left of the viewer, fill from the right and a little
+    // below.
+    glUniform3f(lit_key, -0.30F, 0.55F, 0.78F);
+    glUniform3f(lit_fill, 0.70F, -0.10F, 0.71F);
     // Planes are pushed back a little so the grid lines on them win the depth test.
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0F, 1.0F);
@@ -426,7 +431,8 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   impl->line_program = line.value();
   impl->lit_view = glGetUniformLocation(impl->lit_program, "u_view");
   impl->lit_projection = glGetUniformLocation(impl->lit_program, "u_projection");
-  impl->lit_light = glGetUniformLocation(impl->lit_program, "u_light");
+  impl->lit_key = glGetUniformLocation(impl->lit_program, "u_key");
+  impl->lit_fill = glGetUniformLocation(impl->lit_program, "u_fill");
   impl->line_view = glGetUniformLocation(impl->line_program, "u_view");
   impl->line_projection = glGetUniformLocation(impl->line_program, "u_projection");
 

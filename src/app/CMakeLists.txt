@@ -2,9 +2,11 @@
 add_library(softplan_app STATIC
   cli_support.cpp
   command_validate.cpp
+  command_render.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(softplan_app PRIVATE softplan_render)
 
 add_executable(softplan main.cpp)
 target_link_libraries(softplan PRIVATE softplan_app softplan_warnings)

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app::CommandContext context;
   app::register_validate_command(app, context);
+  app::register_render_command(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

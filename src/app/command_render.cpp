@@ -1,0 +1,168 @@
+// `softplan render RUN_DIR`: draws a finished run again from its frame log (RUN_DIR/frames.bin,
+// written by `softplan run --frames`), so that camera, size or overlays can change without
+// simulating again. PNGs are encoded on a worker thread (FrameRecorder); --video hands them to
+// ffmpeg when it is on PATH.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli_support.hpp"
+#include "softplan/render/frame_log.hpp"
+#include "softplan/render/frame_recorder.hpp"
+#include "softplan/render/gl_context.hpp"
+#include "softplan/render/renderer.hpp"
+#include "softplan/render/video.hpp"
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan::app {
+namespace {
+
+struct RenderArgs {
+  std::string run_dir;
+  std::string out_dir;     // default RUN_DIR/frames
+  std::string scene_path;  // default: the path the log records
+  int width = 0;           // 0: the scene's render.width
+  int height = 0;
+  std::vector<double> camera;  // x,y,z
+  std::vector<double> target;
+  double fov_deg = 0.0;
+  bool auto_camera = false;
+  bool roadmap = false;
+  bool no_grid = false;
+  bool no_bounds = false;
+  bool video = false;
+};
+
+Vec3 to_vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+int fail(ExitCode code, const std::vector<Diagnostic>& diagnostics) {
+  print_diagnostics(diagnostics);
+  return to_int(code);
+}
+
+int run_render(const RenderArgs& args) {
+  namespace fs = std::filesystem;
+  const std::string log_path = (fs::path(args.run_dir) / render::kFrameLogFileName).string();
+  Result<render::FrameLogReader> log = render::FrameLogReader::open(log_path);
+  if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
+  const render::FrameLogHeader& header = log->header();
+
+  const std::string scene_path = args.scene_path.empty() ? header.scene_path : args.scene_path;
+  Result<Scene> loaded = load_scene(scene_path);
+  if (!loaded.ok()) {
+    print_diagnostics(loaded.diagnostics());
+    std::fprintf(stderr,
+                 "softplan render: the run's scene %s could not be loaded; pass it with --scene\n",
+                 scene_path.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  Scene& scene = loaded.value();
+  // Colours follow the limit the run was made with, even if the scene file changed since.
+  scene.constraints.max_spring_strain = header.strain_limit;
+  if (args.width > 0) scene.render.width = args.width;
+  if (args.height > 0) scene.render.height = args.height;
+  CameraSettings& camera = scene.render.camera;
+  if (!args.camera.empty()) {
+    camera.position = to_vec3(args.camera);
+    camera.automatic = false;
+  }
+  if (!args.target.empty()) {
+    camera.target = to_vec3(args.target);
+    camera.automatic = false;
+  }
+  if (args.fov_deg > 0.0) camera.fov_deg = args.fov_deg;
+  if (args.auto_camera) camera.automatic = true;
+
+  Result<std::unique_ptr<render::GlContext>> gl =
+      render::create_offscreen_context(scene.render.width, scene.render.height);
+  if (!gl.ok()) return fail(ExitCode::kInternalError, gl.diagnostics());
+  render::RenderOptions options;
+  options.draw_overlay = args.roadmap;
+  options.draw_grid = !args.no_grid;
+  options.draw_bounds = !args.no_bounds;
+  Result<render::Renderer> renderer = render::Renderer::create(*gl.value(), scene, options);
+  if (!renderer.ok()) return fail(ExitCode::kInternalError, renderer.diagnostics());
+
+  const std::string out_dir =
+      args.out_dir.empty() ? (fs::path(args.run_dir) / "frames").string() : args.out_dir;
+  render::RecorderOptions recorder_options;
+  recorder_options.output_dir = out_dir;
+  recorder_options.png_subdir = "";
+  recorder_options.write_log = false;
+  recorder_options.fps = header.fps;
+  Result<std::unique_ptr<render::FrameRecorder>> recorder = render::FrameRecorder::create(
+      scene, header.faces, header.node_count, &renderer.value(), recorder_options);
+  if (!recorder.ok()) return fail(ExitCode::kInternalError, recorder.diagnostics());
+
+  const auto start = std::chrono::steady_clock::now();
+  render::LoggedFrame frame;
+  while (true) {
+    Result<bool> next = log->next(frame);
+    if (!next.ok()) return fail(ExitCode::kBadInput, next.diagnostics());
+    if (!next.value()) break;
+    if (!recorder.value()->record_now(frame.time, frame.positions, frame.node_strain,
+                                      frame.overlay.get())) {
+      break;  // the worker failed; finish() says why
+    }
+  }
+  Result<render::RecordingSummary> summary = recorder.value()->finish();
+  if (!summary.ok()) return fail(ExitCode::kInternalError, summary.diagnostics());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (log->truncated()) {
+    std::fprintf(stderr,
+                 "softplan render: notice: %s ends in a partial record (the run was cut "
+                 "short); rendered the complete frames\n",
+                 log_path.c_str());
+  }
+  std::printf("rendered %zu frames (%dx%d) to %s in %.2f s (%.1f frames/s)\n", summary->png_files,
+              scene.render.width, scene.render.height, out_dir.c_str(), seconds,
+              seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
+
+  if (args.video) {
+    const std::string mp4 = (fs::path(out_dir) / "video.mp4").string();
+    Result<std::string> video = render::encode_video(out_dir, header.fps, mp4);
+    if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
+    std::printf("wrote %s\n", video->c_str());
+  }
+  return to_int(ExitCode::kSuccess);
+}
+
+}  // namespace
+
+void register_render_command(CLI::App& app, CommandContext& context) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Draw a finished run again from RUN_DIR/frames.bin (PNG sequence, optional MP4)");
+  cmd->add_option("run_dir", args->run_dir, "Output folder of `softplan run --frames`")->required();
+  cmd->add_option("--out", args->out_dir,
+                  "Folder for frame_00000.png ... (default RUN_DIR/frames)");
+  cmd->add_option("--scene", args->scene_path, "Scene file (default: the one the run used)");
+  cmd->add_option("--width", args->width, "Image width in pixels (default: the scene's)")
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "Image height in pixels (default: the scene's)")
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--camera", args->camera, "Camera position X,Y,Z in m")
+      ->expected(3)
+      ->delimiter(',');
+  cmd->add_option("--target", args->target, "Point looked at X,Y,Z in m")
+      ->expected(3)
+      ->delimiter(',');
+  cmd->add_option("--fov", args->fov_deg, "Vertical field of view in degrees")
+      ->check(CLI::Range(1.0, 179.0));
+  cmd->add_flag("--auto-camera", args->auto_camera, "Frame the world bounds automatically");
+  cmd->add_flag("--roadmap", args->roadmap,
+                "Draw the roadmap, planned path, active milestone and removed edges");
+  cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
+  cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
+  cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
+  cmd->callback([args, &context] { context.exit_code = run_render(*args); });
+}
+
+}  // namespace softplan::app
