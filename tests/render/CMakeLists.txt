@@ -8,3 +8,9 @@ softplan_add_test(render_tests
     renderer_test.cpp
     video_test.cpp
   LIBS softplan_render)
+
+# The CLI end to end (needs the softplan binary built first).
+softplan_add_test(render_cli_tests
+  SOURCES render_cli_test.cpp
+  LIBS softplan_render)
+add_dependencies(render_cli_tests softplan)
