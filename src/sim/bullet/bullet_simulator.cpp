@@ -20,8 +20,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,10 +86,15 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
   btSoftBody** body_;
 };
 
-// What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals.
+// What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
+// the levers in force (as the native backend does): the driven node and pending forces.
 struct BulletSnapshotData {
   std::vector<btVector3> previous;  // m_q
   std::vector<btVector3> normals;   // m_n
+  std::int32_t driven_node = -1;
+  Vec3 drive_position;
+  Vec3 drive_velocity;
+  std::vector<Vec3> pending_forces;
 };
 
 constexpr std::string_view kStageSolve = "bullet_step";
@@ -145,19 +150,19 @@ class BulletSimulator final : public Simulator {
     }
     pending_forces_.clear();
     if (driven_node_ >= 0) {
-      // The driven node has zero inverse mass: Bullet's integration moves it by v·dt and nothing
-      // else does, so it ends the step exactly on its target.
+      // The driven node has zero inverse mass: it starts the step on its trajectory and Bullet's
+      // integration moves it by v·dt; links and contacts leave it alone (as natively).
       btSoftBody::Node& n = body_->m_nodes[driven_node_];
-      drive_target_ += drive_velocity_ * (drive_fresh_ ? 0.0 : dt);
-      drive_fresh_ = false;
+      n.m_x = to_bt(drive_position_);
       n.m_v = to_bt(drive_velocity_);
-      n.m_x = to_bt(drive_target_ - drive_velocity_ * dt);
     }
     world_->stepSimulation(dt, 0, dt);
     world_->getWorldInfo().m_sparsesdf.GarbageCollect();
     if (driven_node_ >= 0) {
+      // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.
+      drive_position_ += drive_velocity_ * dt;
       btSoftBody::Node& n = body_->m_nodes[driven_node_];
-      n.m_x = to_bt(drive_target_);
+      n.m_x = to_bt(drive_position_);
       n.m_v = to_bt(drive_velocity_);
     }
     const auto solved = std::chrono::steady_clock::now();
@@ -186,9 +191,8 @@ class BulletSimulator final : public Simulator {
       driven_node_ = node;
       set_inverse_mass(node, 0.0);
     }
-    drive_target_ = target;
+    drive_position_ = target;
     drive_velocity_ = velocity;
-    drive_fresh_ = true;
   }
 
   void release_driven_node() override {
@@ -206,6 +210,10 @@ class BulletSimulator final : public Simulator {
       data->previous[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_q;
       data->normals[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_n;
     }
+    data->driven_node = driven_node_;
+    data->drive_position = drive_position_;
+    data->drive_velocity = drive_velocity_;
+    data->pending_forces = pending_forces_;
     SimSnapshot snap;
     snap.state.positions = positions_;
     snap.state.velocities = velocities_;
@@ -237,6 +245,13 @@ class BulletSimulator final : public Simulator {
     time_ = snap.state.time;
     step_count_ = snap.state.step;
     pending_forces_.clear();
+    release_driven_node();
+    if (data != nullptr) {
+      pending_forces_ = data->pending_forces;
+      if (data->driven_node >= 0) {
+        drive_node(data->driven_node, data->drive_position, data->drive_velocity);
+      }
+    }
     status_ = SimStatus{};
     read_back();
     update_stats(std::chrono::steady_clock::duration{}, 0);
@@ -517,9 +532,8 @@ class BulletSimulator final : public Simulator {
   std::vector<Vec3> velocities_;
   std::vector<Vec3> pending_forces_;
   std::int32_t driven_node_ = -1;
-  Vec3 drive_target_;
+  Vec3 drive_position_;  // where the driven node starts the next step, m
   Vec3 drive_velocity_;
-  bool drive_fresh_ = false;
   double time_ = 0.0;
   std::int64_t step_count_ = 0;
   StepStats stats_;

@@ -153,7 +153,8 @@ TEST(BulletBackend, DrivenNodeFollowsItsTargetAndDragsTheBody) {
   sim->drive_node(0, start, velocity);
   for (int i = 1; i <= 300; ++i) {
     sim->step(dt);
-    const Vec3 target = start + velocity * (dt * (i - 1));
+    // As natively: the node starts each step on its trajectory and ends it v·dt further.
+    const Vec3 target = start + velocity * (dt * i);
     ASSERT_NEAR(norm(sim->positions()[0] - target), 0.0, 1e-12) << "step " << i;
     ASSERT_NEAR(norm(sim->velocities()[0] - velocity), 0.0, 1e-12);
   }
