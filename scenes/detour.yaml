@@ -1,31 +1,24 @@
-# detour: a wall with two openings. The short route goes through a small window in the middle
-# of the wall (0.24 m tall in z, 0.60 m wide in y): the point robot fits (clearance 0.1 m), but
-# a 0.50 m ball would have to flatten to half its diameter and break the strain limit. The long
-# route goes round the end of the wall (a 1.0 m opening at z in [1, 2]). Demonstrates replanning
-# after a segment breaks a constraint: the run should end at the goal via the long route.
+# detour: a thin wall with two openings. The short route goes through a slot in the middle of the
+# wall, 0.20 m tall (z in (-0.1, 0.1)) across the whole world: the point robot fits (clearance
+# 0.05 m), but the 0.50 m ball would have to flatten to 40% of its diameter and breaks the strain
+# limit. The long route goes round the end of the wall (a 1.0 m opening at z in [1, 2]).
+# Demonstrates replanning after a segment breaks a constraint: the run removes the failing
+# edges, replans and ends at the goal via the long route.
 softplan: 1
 
 world:
-  bounds: {min: [-2.0, -1.0, -2.0], max: [2.0, 1.0, 2.0]}
+  bounds: {min: [-2.0, -0.6, -2.0], max: [2.0, 0.6, 2.0]}
   gravity: [0.0, 0.0, 0.0]
 
 obstacles:
   - type: box
-    name: wall_left          # z from -2.5 to -0.12
-    center: [0.0, 0.0, -1.31]
-    half_extents: [0.1, 1.5, 1.19]
+    name: wall_low           # z from -2.5 to -0.1
+    center: [0.0, 0.0, -1.3]
+    half_extents: [0.05, 1.5, 1.2]
   - type: box
-    name: wall_right         # z from 0.12 to 1.0
-    center: [0.0, 0.0, 0.56]
-    half_extents: [0.1, 1.5, 0.44]
-  - type: box
-    name: window_top         # closes the slot z in (-0.12, 0.12) above y = 0.3
-    center: [0.0, 0.9, 0.0]
-    half_extents: [0.1, 0.6, 0.12]
-  - type: box
-    name: window_bottom      # ... and below y = -0.3: the window is |y| < 0.3
-    center: [0.0, -0.9, 0.0]
-    half_extents: [0.1, 0.6, 0.12]
+    name: wall_high          # z from 0.1 to 1.0; the slot is z in (-0.1, 0.1)
+    center: [0.0, 0.0, 0.55]
+    half_extents: [0.05, 1.5, 0.45]
 
 body:
   mesh: {type: icosphere, level: 3, radius: 0.25}
@@ -41,7 +34,8 @@ task:
 
 planner:
   type: prm
-  clearance: 0.1
+  clearance: 0.05
+  initial_milestones: 3000
   max_replans: 20
 
 follower:
@@ -53,5 +47,7 @@ simulation:
   max_time: 30.0
 
 constraints:
-  max_spring_strain: 0.5
-  min_volume_ratio: 0.5
+  # Measured with the native backend: the free route stays below 2% strain and loses no volume;
+  # squeezing through the slot reaches ~18% strain and V/V0 ~0.65.
+  max_spring_strain: 0.12
+  min_volume_ratio: 0.8
