@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -153,6 +154,34 @@ TEST(ShippedScenes, NoPathWallSpansTheWorld) {
   ASSERT_TRUE(s->task.has_value());
   EXPECT_LT(s->task->start.x, wall.center.x - wall.half_extents.x);
   EXPECT_GT(s->task->goal.x, wall.center.x + wall.half_extents.x);
+}
+
+// The complete example of docs/scene-format.md is a valid scene (resolved as if it lived in
+// scenes/, where its torus mesh is).
+TEST(Documentation, CompleteExampleIsValid) {
+  std::ifstream in(std::string(SOFTPLAN_SOURCE_DIR) + "/docs/scene-format.md");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  std::string yaml;
+  bool in_example = false;
+  bool seen_heading = false;
+  while (std::getline(in, line)) {
+    if (line == "## A complete example") seen_heading = true;
+    if (seen_heading && !in_example && line == "```yaml") {
+      in_example = true;
+    } else if (in_example && line == "```") {
+      break;
+    } else if (in_example) {
+      yaml += line + "\n";
+    }
+  }
+  ASSERT_FALSE(yaml.empty());
+  const Result<Scene> r = load_scene_from_string(yaml, kSceneDir + "/doc_example.yaml");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_TRUE(r.diagnostics().empty()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->name, "slit_demo");
+  EXPECT_EQ(r->obstacles.size(), 5u);
+  EXPECT_TRUE(r->task.has_value());
 }
 
 // --- the manifest of broken scenes ------------------------------------------------------------
