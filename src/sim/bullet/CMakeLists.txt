@@ -6,3 +6,8 @@ add_library(softplan_sim_bullet STATIC
 )
 target_link_libraries(softplan_sim_bullet PUBLIC softplan_sim_core
   PRIVATE softplan_warnings PkgConfig::BULLET)
+
+# The calibration behind the link-stiffness mapping (docs/backends.md); built on request only.
+add_executable(bullet_calibrate_links EXCLUDE_FROM_ALL calibrate_links.cpp)
+target_link_libraries(bullet_calibrate_links PRIVATE softplan_sim_bullet softplan_warnings
+  PkgConfig::BULLET)
