@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -85,6 +86,8 @@ TEST(Parity, FreeFallMatchesHalfGTSquaredOnBothBackends) {
     const RunSummary run = simulate(backend, scene, 1.0);
     const double drop = run.start_centroid.y - run.centroid.y;
     // Issue: within 0.5% of ½gt² after 1 s (semi-implicit Euler's own error is dt/t = 0.1%).
+    std::printf("[ measured ] %s free-fall drop after 1 s: %.6f m (½gt² = %.6f)\n", backend, drop,
+                0.5 * g);
     EXPECT_NEAR(drop, 0.5 * g, 0.005 * 0.5 * g) << backend;
     // Bullet's pressure rule pushes the body sideways by a few µm (see sim_bullet_tests).
     EXPECT_NEAR(run.centroid.x, run.start_centroid.x, 1e-4) << backend;
@@ -118,6 +121,8 @@ TEST(Parity, ZeroGravityInflationAgreesOnTheShippedPressures) {
   for (const Scene* scene : {&low, &high}) {
     const double native = settled_volume_ratio("native", *scene, scene->body.gas_amount);
     const double bullet = settled_volume_ratio("bullet", *scene, scene->body.gas_amount);
+    std::printf("[ measured ] %s zero-g V/V0: native %.5f bullet %.5f\n", scene->name.c_str(),
+                native, bullet);
     // Issue: with the documented mapping the equilibria agree within 5%.
     EXPECT_NEAR(bullet, native, 0.05 * native)
         << scene->name << ": native " << native << " bullet " << bullet;
@@ -161,9 +166,11 @@ TEST(Parity, DropOnThePlaneRestsAtTheSameHeight) {
       SCOPED_TRACE(std::string(name) + " bullet");
       expect_at_rest_above_the_plane(bullet, radius, false);
     }
+    std::printf("[ measured ] %s resting centroid height: native %.4f bullet %.4f m\n", name,
+                native.centroid.y, bullet.centroid.y);
     // Issue: resting centroid heights within 5% of the radius of each other. With friction the
     // resting shape depends on how the contact patch stuck while landing (static friction has no
-    // unique equilibrium): measured 3.4% of R apart at low pressure, 0.1% at high pressure.
+    // unique equilibrium): measured 3.4% of R apart at low pressure, 0.4% at high pressure.
     EXPECT_NEAR(bullet.centroid.y, native.centroid.y, 0.05 * radius)
         << name << ": native " << native.centroid.y << " bullet " << bullet.centroid.y;
   }
@@ -171,12 +178,14 @@ TEST(Parity, DropOnThePlaneRestsAtTheSameHeight) {
 
 TEST(Parity, FrictionlessDropRestsAtTheSameHeightToOnePercent) {
   // Without friction the resting shape is the unique equilibrium of gas, springs and weight:
-  // measured 0.2% of R apart at low pressure, < 0.1% at high pressure.
+  // measured 0.02% of R apart at low pressure, 0.5% at high pressure.
   for (const char* name : {"drop_low_pressure.yaml", "drop_high_pressure.yaml"}) {
     const Scene scene = shipped(name);
     const double radius = scene.body.radius;
     const auto [native, bullet] = drop_both(scene, 0.0);
     SCOPED_TRACE(name);
+    std::printf("[ measured ] %s frictionless resting height: native %.4f bullet %.4f m\n", name,
+                native.centroid.y, bullet.centroid.y);
     expect_at_rest_above_the_plane(native, radius, true);
     expect_at_rest_above_the_plane(bullet, radius, true);
     EXPECT_NEAR(bullet.centroid.y, native.centroid.y, 0.01 * radius);
