@@ -1,8 +1,8 @@
 # drop_high_pressure: a soft ball with much gas (nRT = 60 J) dropped from 1 m onto a floor.
-# Demonstrates the pressure model: the inflated ball rests visibly larger (the uniform-scaling
-# estimate s(s-1) = 3nRT/(k sum L0^2) gives ~14% in radius) and keeps its shape on landing.
-# Compare with drop_low_pressure.yaml. No task: this
-# scene is simulated (`softplan simulate`), not planned.
+# Demonstrates the pressure model: the inflated ball rests visibly larger and keeps its shape on
+# landing. Gravity-free uniform-scaling estimate s(s-1) = 3nRT/(k sum L0^2), sum L0^2 = 10.95 m^2
+# for this mesh: s = 1.144 here against 1.014 for drop_low_pressure.yaml (identical but for
+# gas_amount). No task: this scene is simulated, not planned.
 softplan: 1
 
 world:

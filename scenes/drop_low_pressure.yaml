@@ -1,7 +1,7 @@
 # drop_low_pressure: a soft ball with little gas (nRT = 5 J) dropped from 1 m onto a floor.
 # Demonstrates the pressure model: the under-inflated ball lands softly and sags under its own
 # weight. Compare with drop_high_pressure.yaml, identical except for gas_amount. No task: this
-# scene is simulated (`softplan simulate`), not planned.
+# scene is simulated, not planned.
 softplan: 1
 
 world:

@@ -17,6 +17,7 @@
 #include "scene/did_you_mean.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/measures.hpp"
+#include "softplan/scene/obstacle_field.hpp"
 
 namespace softplan {
 namespace {
@@ -182,6 +183,26 @@ TEST(Documentation, CompleteExampleIsValid) {
   EXPECT_EQ(r->name, "slit_demo");
   EXPECT_EQ(r->obstacles.size(), 5u);
   EXPECT_TRUE(r->task.has_value());
+}
+
+// The planner needs start and goal clear of the obstacles by its clearance, and the body must not
+// start inside anything: every task scene keeps the body's bounding radius plus the clearance.
+TEST(ShippedScenes, StartAndGoalLeaveRoomForTheBody) {
+  for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Result<Scene> s = load_scene(entry.path().string());
+    ASSERT_TRUE(s.ok());
+    double body_radius = 0.0;
+    for (const Vec3& v : s->body.mesh.vertices) body_radius = std::max(body_radius, norm(v));
+    const ObstacleField field(s->obstacles);
+    if (!s->task) {
+      EXPECT_TRUE(field.is_clear(s->body.position, body_radius)) << entry.path();
+      continue;
+    }
+    const double room = body_radius + s->planner.clearance;
+    EXPECT_TRUE(field.is_clear(s->task->start, room)) << entry.path();
+    EXPECT_TRUE(field.is_clear(s->task->goal, room)) << entry.path();
+  }
 }
 
 // --- the manifest of broken scenes ------------------------------------------------------------
