@@ -52,10 +52,7 @@ constexpr std::array<std::string_view, 5> kSphereKeys{"type", "name", "friction"
                                                       "radius"};
 constexpr std::array<std::string_view, 7> kMeshObstacleKeys{
     "type", "name", "friction", "path", "translation", "rotation_deg", "scale"};
-constexpr std::array<std::string_view, 12> kAnyObstacleKeys{
-    "type",   "name",         "friction",     "normal", "offset",      "point",
-    "center", "half_extents", "rotation_deg", "radius", "translation", "path"};
-// kAnyObstacleKeys without `scale` would not tell a misplaced `scale` from an unknown key.
+// Every key of every obstacle type: one of another type is "misplaced", not unknown.
 constexpr std::array<std::string_view, 13> kAllObstacleKeys{
     "type",         "name",         "friction", "normal",      "offset", "point", "center",
     "half_extents", "rotation_deg", "radius",   "translation", "path",   "scale"};
