@@ -1,5 +1,9 @@
 softplan_add_test(sim_native_tests
   SOURCES
+    sim_core_test.cpp
     native_physics_test.cpp
     native_contact_test.cpp
+    native_stiffness_test.cpp
+    native_edge_test.cpp
+    native_control_test.cpp
   LIBS softplan_sim_native)

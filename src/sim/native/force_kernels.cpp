@@ -7,10 +7,21 @@
 namespace softplan::native {
 
 double exact_volume(std::span<const Vec3> positions, std::span<const Face> faces) {
+  // Four interleaved partial sums: the same fixed order every call (deterministic), and four
+  // independent add chains instead of one latency-bound chain.
   const Vec3* x = positions.data();
-  double six_volume = 0.0;
-  for (const Face& f : faces) six_volume += dot(x[f[0]], cross(x[f[1]], x[f[2]]));
-  return six_volume / 6.0;
+  const std::size_t n = faces.size();
+  const Face* f = faces.data();
+  double sum[4] = {0.0, 0.0, 0.0, 0.0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    for (std::size_t lane = 0; lane < 4; ++lane) {
+      const Face& face = f[k + lane];
+      sum[lane] += dot(x[face[0]], cross(x[face[1]], x[face[2]]));
+    }
+  }
+  for (; k < n; ++k) sum[0] += dot(x[f[k][0]], cross(x[f[k][1]], x[f[k][2]]));
+  return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / 6.0;
 }
 
 double model_volume(const SoftBodyModel& model, std::span<const Vec3> positions) {
@@ -18,23 +29,95 @@ double model_volume(const SoftBodyModel& model, std::span<const Vec3> positions)
                                                      : bounding_ellipsoid_volume(positions);
 }
 
-void add_spring_forces(std::span<const Spring> springs, std::span<const Vec3> positions,
-                       std::span<const Vec3> velocities, std::span<Vec3> forces) {
-  const Vec3* x = positions.data();
-  const Vec3* v = velocities.data();
-  Vec3* f = forces.data();
+SpringArrays SpringArrays::from(std::span<const Spring> springs) {
+  SpringArrays out;
+  out.pairs.reserve(springs.size());
+  out.rest_lengths.reserve(springs.size());
+  bool uniform = true;
   for (const Spring& s : springs) {
-    const Vec3 d = x[s.i] - x[s.j];
+    out.pairs.push_back({s.i, s.j});
+    out.rest_lengths.push_back(s.rest_length);
+    uniform =
+        uniform && s.stiffness == springs.front().stiffness && s.damping == springs.front().damping;
+  }
+  if (!springs.empty()) {
+    out.uniform_stiffness = springs.front().stiffness;
+    out.uniform_damping = springs.front().damping;
+  }
+  if (!uniform) {
+    for (const Spring& s : springs) {
+      out.stiffness.push_back(s.stiffness);
+      out.damping.push_back(s.damping);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Structural springs come sorted by their first node, so runs of springs share node i: its force
+// is summed in a register and stored once per run, instead of a read-modify-write of f[i] per
+// spring (a store-to-load chain that dominated the loop). Any order stays correct: the run simply
+// ends whenever i changes, and j ≠ i inside a run.
+template <bool kUniform>
+void spring_loop(const SpringArrays& springs, const Vec3* x, const Vec3* v, Vec3* f) {
+  const std::size_t count = springs.size();
+  const Edge* pairs = springs.pairs.data();
+  const double* rest = springs.rest_lengths.data();
+  const double* k_each = springs.stiffness.data();
+  const double* c_each = springs.damping.data();
+  std::int32_t current = pairs[0][0];
+  Vec3 current_force;
+  for (std::size_t s = 0; s < count; ++s) {
+    const std::int32_t i = pairs[s][0];
+    const std::int32_t j = pairs[s][1];
+    if (i != current) {
+      f[current] += current_force;
+      current = i;
+      current_force = Vec3{};
+    }
+    const Vec3 d = x[i] - x[j];
     const double length_sq = dot(d, d);
     if (!(length_sq > 0.0)) continue;  // coincident nodes: no axis, no force
     const double length = std::sqrt(length_sq);
-    const Vec3 axis = d * (1.0 / length);
-    const double magnitude =
-        s.stiffness * (length - s.rest_length) + s.damping * dot(v[s.i] - v[s.j], axis);
-    const Vec3 force = axis * magnitude;
-    f[s.i] -= force;
-    f[s.j] += force;
+    const double inverse_length = 1.0 / length;
+    const double k = kUniform ? springs.uniform_stiffness : k_each[s];
+    const double c = kUniform ? springs.uniform_damping : c_each[s];
+    // k (L − L0) + c (v_i − v_j)·û, then F_i = −magnitude·û = −(magnitude/L)·d.
+    const double magnitude = k * (length - rest[s]) + c * dot(v[i] - v[j], d) * inverse_length;
+    const Vec3 force = d * (magnitude * inverse_length);
+    current_force -= force;
+    f[j] += force;
   }
+  f[current] += current_force;
+}
+
+}  // namespace
+
+void add_spring_forces(const SpringArrays& springs, std::span<const Vec3> positions,
+                       std::span<const Vec3> velocities, std::span<Vec3> forces) {
+  if (springs.size() == 0) return;
+  if (springs.uniform()) {
+    spring_loop<true>(springs, positions.data(), velocities.data(), forces.data());
+  } else {
+    spring_loop<false>(springs, positions.data(), velocities.data(), forces.data());
+  }
+}
+
+double max_spring_strain(const SpringArrays& springs, std::span<const Vec3> positions) {
+  if (springs.size() == 0) return 0.0;
+  // Track the largest (L/L0)² by comparison; the division runs only when the maximum moves.
+  const Vec3* x = positions.data();
+  const Edge* pairs = springs.pairs.data();
+  const double* rest = springs.rest_lengths.data();
+  double best = 0.0;
+  for (std::size_t s = 0; s < springs.size(); ++s) {
+    const Vec3 d = x[pairs[s][0]] - x[pairs[s][1]];
+    const double length_sq = dot(d, d);
+    const double rest_sq = rest[s] * rest[s];
+    if (length_sq > best * rest_sq && rest_sq > 0.0) best = length_sq / rest_sq;
+  }
+  return std::sqrt(best) - 1.0;
 }
 
 void add_pressure_forces(const SoftBodyModel& model, double pressure,

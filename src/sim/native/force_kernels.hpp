@@ -3,6 +3,7 @@
 // *adds* into `forces` (#V by 3, N); positions (m) and velocities (m/s) are #V by 3.
 
 #include <span>
+#include <vector>
 
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -14,9 +15,28 @@ double exact_volume(std::span<const Vec3> positions, std::span<const Face> faces
 // The volume by the model's method (exact, or the seed's bounding ellipsoid), m³.
 double model_volume(const SoftBodyModel& model, std::span<const Vec3> positions);
 
+// Springs as flat arrays for the hot loops: index pairs and rest lengths (16 bytes a spring);
+// stiffness and damping as one scalar each when every spring shares them (one material, the usual
+// case), else per spring. Built once from the model's springs, in the same order.
+struct SpringArrays {
+  std::vector<Edge> pairs;           // #S by 2
+  std::vector<double> rest_lengths;  // #S, m
+  std::vector<double> stiffness;     // #S, N/m; empty when uniform
+  std::vector<double> damping;       // #S, N·s/m; empty when uniform
+  double uniform_stiffness = 0.0;
+  double uniform_damping = 0.0;
+
+  static SpringArrays from(std::span<const Spring> springs);
+  [[nodiscard]] bool uniform() const { return stiffness.empty(); }
+  [[nodiscard]] std::size_t size() const { return pairs.size(); }
+};
+
 // Hooke plus axial damping: F_i = −[k (L − L0) + c (v_i − v_j)·û] û, F_j = −F_i.
-void add_spring_forces(std::span<const Spring> springs, std::span<const Vec3> positions,
+void add_spring_forces(const SpringArrays& springs, std::span<const Vec3> positions,
                        std::span<const Vec3> velocities, std::span<Vec3> forces);
+
+// max over springs of (L − L0)/L0 (0 without springs).
+double max_spring_strain(const SpringArrays& springs, std::span<const Vec3> positions);
 
 // Face force P·A·n̂ distributed by the model's rule: kThirds gives each vertex a third (the exact
 // gradient P ∂V/∂x_i, momentum conserving); kValence gives vertex i F_f / valence_i (the seed's

@@ -62,7 +62,9 @@ NativeSimulator::NativeSimulator(SoftBodyModel model, const NativeSettings& sett
       settings_(settings),
       field_(std::make_unique<ObstacleField>(obstacles)),
       contacts_(*field_, model_, settings.contacts),
-      implicit_(model_) {
+      implicit_(model_),
+      springs_(SpringArrays::from(model_.springs)),
+      bending_springs_(SpringArrays::from(model_.bending_springs)) {
   const std::size_t n = model_.node_count();
   state_.positions = model_.rest_positions;
   state_.velocities.assign(n, settings_.initial_velocity);
@@ -74,11 +76,6 @@ NativeSimulator::NativeSimulator(SoftBodyModel model, const NativeSettings& sett
     stage_positions_.resize(n);
     stage_velocities_.resize(n);
     stage_forces_.resize(n);
-  }
-  inverse_rest_length_sq_.reserve(model_.springs.size());
-  for (const Spring& s : model_.springs) {
-    inverse_rest_length_sq_.push_back(s.rest_length > 0.0 ? 1.0 / (s.rest_length * s.rest_length)
-                                                          : 0.0);
   }
   stats_.stages.reserve(kStageCount);
   for (const std::string_view name : kStageNames) stats_.stages.push_back({name, 0.0});
@@ -138,8 +135,8 @@ void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const V
     contacts_.add_repulsion(x, forces, driven_.node);
   }
   add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces);
-  add_spring_forces(model_.springs, x, v, forces);
-  add_spring_forces(model_.bending_springs, x, v, forces);
+  add_spring_forces(springs_, x, v, forces);
+  add_spring_forces(bending_springs_, x, v, forces);
   if (model_.gas_amount != 0.0) {
     const double volume = model_volume(model_, x);
     add_pressure_forces(model_, model_.gas_amount / volume, x, forces);
@@ -180,10 +177,10 @@ const SimStatus& NativeSimulator::step(double dt) {
   add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_);
 
   marks[kSprings] = Clock::now();
-  add_spring_forces(model_.springs, x, v, forces_);
+  add_spring_forces(springs_, x, v, forces_);
 
   marks[kBending] = Clock::now();
-  add_spring_forces(model_.bending_springs, x, v, forces_);
+  add_spring_forces(bending_springs_, x, v, forces_);
 
   marks[kPressure] = Clock::now();
   if (model_.gas_amount != 0.0) {
@@ -315,10 +312,12 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   const double* m = model_.masses.data();
   double kinetic = 0.0;
   double max_speed_sq = 0.0;
+  double position_check = 0.0;  // finite exactly when every coordinate is (short of overflow)
   std::int32_t fastest = -1;
   for (std::size_t i = 0; i < n; ++i) {
     const double speed_sq = dot(v[i], v[i]);
     kinetic += m[i] * speed_sq;
+    position_check += (x[i].x + x[i].y) + x[i].z;
     if (!(speed_sq <= max_speed_sq)) {  // also catches NaN
       max_speed_sq = speed_sq;
       fastest = static_cast<std::int32_t>(i);
@@ -342,8 +341,6 @@ bool NativeSimulator::guard(std::int64_t step_number) {
                       format_vec(limit) + " m/s");
     return false;
   }
-  double position_check = 0.0;
-  for (std::size_t i = 0; i < n; ++i) position_check += x[i].x + x[i].y + x[i].z;
   if (!std::isfinite(position_check)) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!is_finite(x[i])) {
@@ -353,9 +350,12 @@ bool NativeSimulator::guard(std::int64_t step_number) {
       }
     }
   }
+  // The cached volume must equal what the pressure stage would compute: the same function.
   const double volume = model_volume(model_, state_.positions);
   const double ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
-  if (!(ratio > 0.0) || !(ratio <= settings_.max_volume_ratio)) {
+  // A pressurised body turned inside out (V ≤ 0) would be sucked flat by negative pressure.
+  const bool inverted = model_.gas_amount != 0.0 && !(ratio > 0.0);
+  if (inverted || !(ratio <= settings_.max_volume_ratio)) {
     mark_unstable(step_number, -1, "volume_ratio", ratio,
                   "volume ratio V/V0 = " + format_vec(ratio) + " is outside (0, " +
                       format_vec(settings_.max_volume_ratio) + "]");
@@ -367,15 +367,7 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   stats_.volume_ratio = ratio;
   stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
   stats_.kinetic_energy = 0.5 * kinetic;
-  // Max strain through max L²/L0² (no square root per spring).
-  double max_ratio_sq = 0.0;
-  const Spring* springs = model_.springs.data();
-  const double* inv_sq = inverse_rest_length_sq_.data();
-  for (std::size_t s = 0; s < model_.springs.size(); ++s) {
-    const Vec3 d = x[springs[s].i] - x[springs[s].j];
-    max_ratio_sq = std::max(max_ratio_sq, dot(d, d) * inv_sq[s]);
-  }
-  stats_.max_spring_strain = model_.springs.empty() ? 0.0 : std::sqrt(max_ratio_sq) - 1.0;
+  stats_.max_spring_strain = max_spring_strain(springs_, state_.positions);
   return true;
 }
 
@@ -390,12 +382,7 @@ void NativeSimulator::refresh_stats() {
     kinetic += model_.masses[i] * squared_norm(state_.velocities[i]);
   }
   stats_.kinetic_energy = 0.5 * kinetic;
-  double max_ratio_sq = 0.0;
-  for (std::size_t s = 0; s < model_.springs.size(); ++s) {
-    const Vec3 d = x[model_.springs[s].i] - x[model_.springs[s].j];
-    max_ratio_sq = std::max(max_ratio_sq, dot(d, d) * inverse_rest_length_sq_[s]);
-  }
-  stats_.max_spring_strain = model_.springs.empty() ? 0.0 : std::sqrt(max_ratio_sq) - 1.0;
+  stats_.max_spring_strain = max_spring_strain(springs_, x);
   stats_.contact_count = 0;
   stats_.edge_contact_count = 0;
   stats_.max_penetration = 0.0;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/native/contacts.hpp"
+#include "sim/native/force_kernels.hpp"
 #include "sim/native/implicit_euler.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/simulator.hpp"
@@ -97,6 +98,8 @@ class NativeSimulator final : public Simulator {
   std::unique_ptr<ObstacleField> field_;  // stable address: the resolver points into it
   ContactResolver contacts_;
   ImplicitEulerSolver implicit_;
+  SpringArrays springs_;          // model_.springs as flat arrays
+  SpringArrays bending_springs_;  // model_.bending_springs as flat arrays
   SimState state_;
   // The integrator writes next_*; after the step they are swapped with state_, so next_* hold the
   // start-of-step state (continuous contacts sweep from it; the guard rolls back to it).
@@ -109,7 +112,6 @@ class NativeSimulator final : public Simulator {
   // Volume of state_.positions, valid until the positions change outside a step (restore, drive).
   double cached_volume_ = 0.0;
   bool volume_valid_ = false;
-  std::vector<double> inverse_rest_length_sq_;  // #S, 1/L0² for the strain statistic
   // RK4 scratch: stage state, stage forces.
   std::vector<Vec3> stage_positions_;
   std::vector<Vec3> stage_velocities_;
