@@ -1,8 +1,9 @@
 softplan_add_test(sim_bullet_tests SOURCES bullet_parameters_test.cpp bullet_simulator_test.cpp LIBS
                       softplan_sim_bullet)
 
-# Both backends through the factory on the shipped scenes.
+# Both backends through the factory on the shipped scenes (the narrow-gap check runs the
+# planning loop of the app layer).
 softplan_add_test(sim_parity_tests
   SOURCES
     parity_test.cpp
-  LIBS softplan_sim)
+  LIBS softplan_sim softplan_app)
