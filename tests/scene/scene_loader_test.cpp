@@ -625,6 +625,48 @@ TEST(Strict, MissingSceneFileIsAnErrorAtTheFile) {
   EXPECT_EQ(r.diagnostics()[0].where.line, 0);
 }
 
+// Every shipped scene with one line deleted, and cut short at every 16th byte: the loader never
+// throws, and each diagnostic points into the text it was given (line within the file, or 0 for a
+// whole-file message).
+TEST(Strict, DamagedShippedScenesAreHandled) {
+  std::size_t loads = 0;
+  std::size_t failures = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::vector<std::string> variants;
+    for (std::size_t skip = 0; skip < lines.size(); ++skip) {
+      std::string text;
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (i != skip) text += lines[i] + "\n";
+      }
+      variants.push_back(text);
+    }
+    std::string whole;
+    for (const std::string& line : lines) whole += line + "\n";
+    for (std::size_t cut = 0; cut < whole.size(); cut += 16)
+      variants.push_back(whole.substr(0, cut));
+    // Same folder, so that mesh paths still resolve.
+    const std::string name = (entry.path().parent_path() / "damaged.yaml").string();
+    for (const std::string& text : variants) {
+      Result<Scene> r = Result<Scene>::failure({});
+      ASSERT_NO_THROW(r = load_scene_from_string(text, name));
+      ++loads;
+      if (!r.ok()) ++failures;
+      const int line_count = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1;
+      for (const Diagnostic& d : r.diagnostics()) {
+        EXPECT_EQ(d.where.file, name);
+        EXPECT_GE(d.where.line, 0);
+        EXPECT_LE(d.where.line, line_count) << d.to_string();
+      }
+    }
+  }
+  EXPECT_GT(loads, 100u);
+  EXPECT_GT(failures, 0u);  // some damage must be caught (a cut-off version key at least)
+}
+
 // --- did you mean ---------------------------------------------------------------------------
 
 TEST(DidYouMean, EditDistanceCountsTranspositionsAsOne) {
