@@ -2,7 +2,9 @@
 
 #include "softplan/sim/material_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "softplan/geometry/measures.hpp"
 
@@ -36,6 +38,17 @@ MaterialViolation check_material(const MaterialReading& reading, const MaterialL
   }
   if (!(reading.volume_ratio >= limits.min_volume_ratio)) return MaterialViolation::kVolumeLoss;
   return MaterialViolation::kNone;
+}
+
+double max_penetration(const ObstacleField& field, std::span<const Vec3> positions) {
+  double deepest = 0.0;
+  std::vector<ObstacleHit> hits;
+  for (const Vec3& p : positions) {
+    hits.clear();
+    field.contacts(p, 0.0, hits);
+    for (const ObstacleHit& hit : hits) deepest = std::max(deepest, -hit.signed_distance);
+  }
+  return deepest;
 }
 
 Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions) {

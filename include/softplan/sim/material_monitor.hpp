@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
 namespace softplan {
@@ -26,6 +27,10 @@ struct MaterialLimits {
 enum class MaterialViolation { kNone, kSpringStrain, kVolumeLoss };
 
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits);
+
+// Deepest node inside an obstacle (m, ≥ 0): max over nodes of −signed_distance for every obstacle
+// that contains it (solids; one-sided meshes: behind a face). The same measure for every backend.
+double max_penetration(const ObstacleField& field, std::span<const Vec3> positions);
 
 // Mass-weighted centroid, kg-weighted mean of positions (m).
 Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions);
