@@ -11,8 +11,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <span>
 #include <sstream>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/yaml_reader.hpp"
 #include "softplan/geometry/generators.hpp"
