@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -43,17 +44,37 @@ Setup make_setup(int level, Integrator integrator, std::vector<Obstacle> obstacl
   return s;
 }
 
+// Steps only: the figure the target is about.
 void run_steps(benchmark::State& state, Setup& s) {
-  const std::size_t n = s.sim->model().node_count();
-  std::vector<double> stage_seconds(s.sim->last_stats().stages.size(), 0.0);
   for (auto _ : state) {
     if (!s.sim->step(s.dt).ok()) {
       state.SkipWithError(s.sim->status().message.c_str());
       break;
     }
-    const auto& stages = s.sim->last_stats().stages;
-    for (std::size_t k = 0; k < stages.size(); ++k) stage_seconds[k] += stages[k].seconds;
   }
+  state.SetItemsProcessed(state.iterations() *
+                          static_cast<std::int64_t>(s.sim->model().node_count()));
+  state.counters["vertices"] = static_cast<double>(s.sim->model().node_count());
+}
+
+// Steps and reads last_stats() after each one (which evaluates the max strain), adding up the
+// stage times: the counters "%stage" are each stage's share of the step.
+void run_steps_with_stats(benchmark::State& state, Setup& s) {
+  const std::size_t n = s.sim->model().node_count();
+  std::vector<double> stage_seconds(s.sim->last_stats().stages.size(), 0.0);
+  double strain_sum = 0.0;
+  for (auto _ : state) {
+    if (!s.sim->step(s.dt).ok()) {
+      state.SkipWithError(s.sim->status().message.c_str());
+      break;
+    }
+    const StepStats& stats = s.sim->last_stats();
+    strain_sum += stats.max_spring_strain;
+    for (std::size_t k = 0; k < stats.stages.size(); ++k) {
+      stage_seconds[k] += stats.stages[k].seconds;
+    }
+  }
+  benchmark::DoNotOptimize(strain_sum);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
   state.counters["vertices"] = static_cast<double>(n);
   double total = 0.0;
@@ -71,6 +92,16 @@ void BM_NativeStepSemiImplicit(benchmark::State& state) {
 }
 // 642, 2 562, 10 242, 40 962, 163 842 vertices.
 BENCHMARK(BM_NativeStepSemiImplicit)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
+
+void BM_NativeStepSemiImplicitWithStats(benchmark::State& state) {
+  Setup s = make_setup(static_cast<int>(state.range(0)), Integrator::kSemiImplicitEuler);
+  run_steps_with_stats(state, s);
+}
+BENCHMARK(BM_NativeStepSemiImplicitWithStats)
+    ->Arg(3)
+    ->Arg(5)
+    ->Arg(7)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_NativeStepRk4(benchmark::State& state) {
   Setup s = make_setup(static_cast<int>(state.range(0)), Integrator::kRk4);
@@ -94,6 +125,56 @@ void BM_NativeStepOnPlane(benchmark::State& state) {
   run_steps(state, s);
 }
 BENCHMARK(BM_NativeStepOnPlane)->Arg(3)->Arg(5)->Unit(benchmark::kMicrosecond);
+
+// The yardstick: a bare loop over flat arrays with only clear, springs, exact volume, thirds-rule
+// pressure and a semi-implicit update in place (no stages, stats, guard or contacts), the kind of
+// loop the 33 M vertex-steps/s figure was measured with. Run beside the native step so that
+// the ratio of the two comes from the same run on the same (shared, noisy) machine.
+void BM_ReferenceLoop(benchmark::State& state) {
+  Scene scene;
+  scene.body.mass = 1.0;
+  scene.body.stiffness = 1000.0;
+  scene.body.damping = 0.05;
+  scene.body.gas_amount = 10.0;
+  const SoftBodyModel model =
+      build_soft_body_model(make_icosphere(static_cast<int>(state.range(0)), 1.0), scene.body);
+  const std::size_t n = model.node_count();
+  std::vector<Vec3> x = model.rest_positions;
+  std::vector<Vec3> v(n);
+  std::vector<Vec3> f(n);
+  const double dt = 0.27 * std::sqrt(model.masses.front() / scene.body.stiffness);
+  for (auto _ : state) {
+    std::fill(f.begin(), f.end(), Vec3{});
+    for (const Spring& s : model.springs) {
+      const Vec3 d = x[s.i] - x[s.j];
+      const double length = std::sqrt(dot(d, d));
+      const Vec3 u = d / length;
+      const Vec3 force =
+          u * (s.stiffness * (length - s.rest_length) + s.damping * dot(v[s.i] - v[s.j], u));
+      f[s.i] -= force;
+      f[s.j] += force;
+    }
+    double six_volume = 0.0;
+    for (const Face& face : model.faces)
+      six_volume += dot(x[face[0]], cross(x[face[1]], x[face[2]]));
+    const double third = (model.gas_amount / (six_volume / 6.0)) / 6.0;
+    for (const Face& face : model.faces) {
+      const Vec3 share = cross(x[face[1]] - x[face[0]], x[face[2]] - x[face[0]]) * third;
+      f[face[0]] += share;
+      f[face[1]] += share;
+      f[face[2]] += share;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += f[i] * (dt * model.inverse_masses[i]);
+      x[i] += v[i] * dt;
+    }
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+  state.counters["vertices"] = static_cast<double>(n);
+}
+BENCHMARK(BM_ReferenceLoop)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace softplan

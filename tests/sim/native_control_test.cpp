@@ -94,6 +94,28 @@ TEST(Determinism, RestoreContinuesBitExactly) {
   EXPECT_EQ(first_time, sim->time());
 }
 
+// The step's own statistics agree with the backend-independent monitor.
+TEST(Control, StepStatsMatchTheMaterialMonitor) {
+  auto sim = contact_sim();
+  for (int n = 0; n < 200; ++n) {
+    ASSERT_TRUE(sim->step(1e-3).ok());
+    if (n % 50 != 49) continue;
+    const MaterialReading reading = measure_material(sim->model(), sim->positions());
+    const StepStats& stats = sim->last_stats();
+    EXPECT_NEAR(stats.max_spring_strain, reading.max_spring_strain, 1e-12);
+    EXPECT_NEAR(stats.volume_ratio, reading.volume_ratio, 1e-12);
+    EXPECT_NEAR(stats.pressure, sim->model().gas_amount / reading.volume, 1e-9);
+    double kinetic = 0.0;
+    for (std::size_t i = 0; i < sim->velocities().size(); ++i) {
+      kinetic += 0.5 * sim->model().masses[i] * squared_norm(sim->velocities()[i]);
+    }
+    EXPECT_NEAR(stats.kinetic_energy, kinetic, 1e-12);
+    ASSERT_EQ(stats.stages.size(), 9U);
+    EXPECT_EQ(stats.stages.front().name, "clear_forces");
+    EXPECT_EQ(stats.stages.back().name, "guard");
+  }
+}
+
 TEST(Control, ExternalForcesApplyToTheNextStepOnly) {
   Scene scene = empty_scene();
   scene.body.gas_amount = 0.0;

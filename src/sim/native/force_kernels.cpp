@@ -148,11 +148,20 @@ void add_pressure_forces(const SoftBodyModel& model, double pressure,
 }
 
 void add_gravity_and_drag(std::span<const double> masses, const Vec3& gravity, double drag,
-                          std::span<const Vec3> velocities, std::span<Vec3> forces) {
+                          std::span<const Vec3> velocities, std::span<Vec3> forces,
+                          bool overwrite) {
   const std::size_t n = masses.size();
   const double* m = masses.data();
   const Vec3* v = velocities.data();
   Vec3* f = forces.data();
+  if (overwrite) {
+    if (drag == 0.0) {
+      for (std::size_t i = 0; i < n; ++i) f[i] = gravity * m[i];
+    } else {
+      for (std::size_t i = 0; i < n; ++i) f[i] = (gravity - v[i] * drag) * m[i];
+    }
+    return;
+  }
   if (drag == 0.0) {
     for (std::size_t i = 0; i < n; ++i) f[i] += gravity * m[i];
     return;

@@ -44,9 +44,11 @@ double max_spring_strain(const SpringArrays& springs, std::span<const Vec3> posi
 void add_pressure_forces(const SoftBodyModel& model, double pressure,
                          std::span<const Vec3> positions, std::span<Vec3> forces);
 
-// m_i g − drag·m_i v_i (drag in 1/s).
+// m_i g − drag·m_i v_i (drag in 1/s), added into `forces`, or written over it when `overwrite`
+// (the step then skips clearing the forces first).
 void add_gravity_and_drag(std::span<const double> masses, const Vec3& gravity, double drag,
-                          std::span<const Vec3> velocities, std::span<Vec3> forces);
+                          std::span<const Vec3> velocities, std::span<Vec3> forces,
+                          bool overwrite = false);
 
 // ∂V/∂x_i = (1/6) Σ_{f∋i} (x_b − x_a) × (x_c − x_a) (a third of each incident area vector), m².
 // Overwrites `gradient`.

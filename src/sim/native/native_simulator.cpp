@@ -82,6 +82,14 @@ NativeSimulator::NativeSimulator(SoftBodyModel model, const NativeSettings& sett
   refresh_stats();
 }
 
+const StepStats& NativeSimulator::last_stats() const {
+  if (strain_pending_) {
+    stats_.max_spring_strain = max_spring_strain(springs_, state_.positions);
+    strain_pending_ = false;
+  }
+  return stats_;
+}
+
 void NativeSimulator::set_external_forces(std::span<const Vec3> forces) {
   // Extra entries are ignored, missing ones are zero: the span is meant to be #V long.
   const std::size_t n = std::min(forces.size(), external_.size());
@@ -162,7 +170,11 @@ const SimStatus& NativeSimulator::step(double dt) {
   const std::span<const Vec3> v = state_.velocities;
 
   marks[kClearForces] = Clock::now();
-  std::fill(forces_.begin(), forces_.end(), Vec3{});
+  // Without external or repulsion forces the gravity stage writes the forces instead of adding to
+  // them, and clearing is folded into it (one pass over the forces less).
+  const bool forces_start_at_gravity =
+      !external_pending_ && settings_.contact_mode != ContactMode::kRepulsion;
+  if (!forces_start_at_gravity) std::fill(forces_.begin(), forces_.end(), Vec3{});
 
   marks[kExternal] = Clock::now();
   ContactCounts repulsion;
@@ -174,7 +186,8 @@ const SimStatus& NativeSimulator::step(double dt) {
   }
 
   marks[kGravity] = Clock::now();
-  add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_);
+  add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_,
+                       forces_start_at_gravity);
 
   marks[kSprings] = Clock::now();
   add_spring_forces(springs_, x, v, forces_);
@@ -367,7 +380,9 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   stats_.volume_ratio = ratio;
   stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
   stats_.kinetic_energy = 0.5 * kinetic;
-  stats_.max_spring_strain = max_spring_strain(springs_, state_.positions);
+  // The max strain costs a pass over the springs; it is computed when last_stats() is read, so
+  // callers that judge strain with the material monitor do not pay for it twice.
+  strain_pending_ = true;
   return true;
 }
 
@@ -383,6 +398,7 @@ void NativeSimulator::refresh_stats() {
   }
   stats_.kinetic_energy = 0.5 * kinetic;
   stats_.max_spring_strain = max_spring_strain(springs_, x);
+  strain_pending_ = false;
   stats_.contact_count = 0;
   stats_.edge_contact_count = 0;
   stats_.max_penetration = 0.0;

@@ -53,7 +53,9 @@ class NativeSimulator final : public Simulator {
   void release_driven_node() override;
   [[nodiscard]] SimSnapshot snapshot() const override;
   void restore(const SimSnapshot& snapshot) override;
-  [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
+  // The stats of the last step; max_spring_strain is evaluated here, on first read after a step
+  // (the same value as eager evaluation; not safe for concurrent readers).
+  [[nodiscard]] const StepStats& last_stats() const override;
   [[nodiscard]] const SimStatus& status() const override { return status_; }
 
   [[nodiscard]] const NativeSettings& settings() const { return settings_; }
@@ -116,7 +118,8 @@ class NativeSimulator final : public Simulator {
   std::vector<Vec3> stage_positions_;
   std::vector<Vec3> stage_velocities_;
   std::vector<Vec3> stage_forces_;
-  StepStats stats_;
+  mutable StepStats stats_;
+  mutable bool strain_pending_ = false;  // stats_.max_spring_strain is not yet of this state
   SimStatus status_;
 };
 
