@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -140,6 +141,12 @@ class BulletSimulator final : public Simulator {
   const SimStatus& step(double dt) override {
     if (!status_.ok()) return status_;
     const auto start = std::chrono::steady_clock::now();
+    const std::int64_t step_number = step_count_ + 1;
+    if (!(dt > 0.0) || !std::isfinite(dt)) {
+      flag_unstable(step_number, -1, "dt", dt, "the time step must be positive and finite");
+      return status_;
+    }
+    save_rollback();
     // Pressure from the current face areas (Bullet keeps the rest areas otherwise), so that the
     // force is P·A like the native backend's.
     body_->updateArea();
@@ -148,7 +155,6 @@ class BulletSimulator final : public Simulator {
         body_->addForce(to_bt(pending_forces_[i]), static_cast<int>(i));
       }
     }
-    pending_forces_.clear();
     if (driven_node_ >= 0) {
       // The driven node has zero inverse mass: it starts the step on its trajectory and Bullet's
       // integration moves it by v·dt; links and contacts leave it alone (as natively).
@@ -160,17 +166,23 @@ class BulletSimulator final : public Simulator {
     world_->getWorldInfo().m_sparsesdf.GarbageCollect();
     if (driven_node_ >= 0) {
       // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.
-      drive_position_ += drive_velocity_ * dt;
       btSoftBody::Node& n = body_->m_nodes[driven_node_];
-      n.m_x = to_bt(drive_position_);
+      n.m_x = to_bt(drive_position_ + drive_velocity_ * dt);
       n.m_v = to_bt(drive_velocity_);
     }
     const auto solved = std::chrono::steady_clock::now();
-    time_ += dt;
-    ++step_count_;
     read_back();
     update_stats(solved - start, static_cast<std::int32_t>(body_->m_rcontacts.size()));
-    check_stability();
+    if (!check_stability(step_number)) {
+      // As natively: the failed step is rolled back, so the state stays finite and restorable
+      // and time does not advance; the status keeps the offending values.
+      undo_step();
+      return status_;
+    }
+    if (driven_node_ >= 0) drive_position_ += drive_velocity_ * dt;
+    pending_forces_.clear();
+    time_ += dt;
+    step_count_ = step_number;
     return status_;
   }
 
@@ -464,51 +476,87 @@ class BulletSimulator final : public Simulator {
     return deepest;
   }
 
-  void check_stability() {
+  // Bullet reports no trouble: judge the step from the state it left. False when unstable.
+  bool check_stability(std::int64_t step_number) {
     std::int32_t worst = -1;
     double fastest = 0.0;
     for (std::size_t i = 0; i < positions_.size(); ++i) {
+      const auto node = static_cast<std::int32_t>(i);
       if (!is_finite(positions_[i])) {
-        flag_unstable(static_cast<std::int32_t>(i), "position", positions_[i].x,
-                      "a node position became NaN or infinite");
-        return;
+        flag_unstable(step_number, node, "position", norm(positions_[i]), "non-finite position");
+        return false;
       }
       if (!is_finite(velocities_[i])) {
-        flag_unstable(static_cast<std::int32_t>(i), "velocity", velocities_[i].x,
-                      "a node velocity became NaN or infinite");
-        return;
+        flag_unstable(step_number, node, "velocity", norm(velocities_[i]), "non-finite velocity");
+        return false;
       }
       const double speed = norm(velocities_[i]);
       if (speed > fastest) {
         fastest = speed;
-        worst = static_cast<std::int32_t>(i);
+        worst = node;
       }
     }
     if (fastest > settings_.max_speed) {
-      flag_unstable(worst, "speed", fastest,
-                    "a node moved faster than simulation.max_speed (" +
-                        std::to_string(settings_.max_speed) + " m/s)");
-      return;
+      flag_unstable(step_number, worst, "speed", fastest,
+                    "node speed " + format(fastest) + " m/s exceeds simulation.max_speed " +
+                        format(settings_.max_speed) + " m/s");
+      return false;
     }
-    if (!std::isfinite(stats_.volume_ratio) || stats_.volume_ratio > settings_.max_volume_ratio ||
-        stats_.volume_ratio <= 0.0) {
-      flag_unstable(-1, "volume_ratio", stats_.volume_ratio,
-                    "the volume ratio left (0, simulation.max_volume_ratio = " +
-                        std::to_string(settings_.max_volume_ratio) + "]");
+    const double ratio = stats_.volume_ratio;
+    if (!std::isfinite(ratio) || ratio > settings_.max_volume_ratio || ratio <= 0.0) {
+      flag_unstable(step_number, -1, "volume_ratio", ratio,
+                    "volume ratio V/V0 = " + format(ratio) + " is outside (0, " +
+                        format(settings_.max_volume_ratio) + "]");
+      return false;
     }
+    return true;
   }
 
-  void flag_unstable(std::int32_t node, std::string quantity, double value,
-                     const std::string& what) {
+  static std::string format(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+  }
+
+  void flag_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
+                     double value, const std::string& what) {
     status_.code = SimStatusCode::kUnstable;
-    status_.step = step_count_;
+    status_.step = step_number;
     status_.node = node;
     status_.quantity = std::move(quantity);
     status_.value = value;
-    status_.message = "Bullet backend unstable at step " + std::to_string(step_count_) +
-                      " (t = " + std::to_string(time_) + " s): " + what +
-                      (node >= 0 ? " (node " + std::to_string(node) + ")" : "") +
-                      "; try a smaller simulation.dt or a lower body.gas_amount";
+    status_.message = "step " + std::to_string(step_number) +
+                      (node >= 0 ? ", node " + std::to_string(node) : std::string()) + ": " + what +
+                      " (Bullet backend)";
+  }
+
+  // The node state a step may have to be undone to (preallocated: no allocation per step).
+  void save_rollback() {
+    const int n = body_->m_nodes.size();
+    rollback_.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const btSoftBody::Node& node = body_->m_nodes[i];
+      rollback_[static_cast<std::size_t>(i)] = {node.m_x, node.m_v, node.m_q, node.m_n};
+    }
+  }
+
+  void undo_step() {
+    const int n = body_->m_nodes.size();
+    for (int i = 0; i < n; ++i) {
+      btSoftBody::Node& node = body_->m_nodes[i];
+      const NodeState& saved = rollback_[static_cast<std::size_t>(i)];
+      node.m_x = saved.x;
+      node.m_v = saved.v;
+      node.m_q = saved.q;
+      node.m_n = saved.n;
+      node.m_f.setZero();
+    }
+    body_->updateBounds();
+    body_->m_rcontacts.resize(0);
+    read_back();
+    const StepStats failed = stats_;
+    update_stats(std::chrono::steady_clock::duration{}, 0);
+    stats_.stages = failed.stages;
   }
 
   SoftBodyModel model_;
@@ -528,6 +576,10 @@ class BulletSimulator final : public Simulator {
   btSoftBody* body_ = nullptr;  // owned; deleted in the destructor after leaving the world
   std::vector<std::vector<int>> node_links_;  // #V lists of link indices
 
+  struct NodeState {
+    btVector3 x, v, q, n;
+  };
+  std::vector<NodeState> rollback_;  // #V, the state before the current step
   std::vector<Vec3> positions_;
   std::vector<Vec3> velocities_;
   std::vector<Vec3> pending_forces_;

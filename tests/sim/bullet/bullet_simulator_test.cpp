@@ -330,7 +330,11 @@ TEST(BulletBackend, BlowUpIsReportedAndRestoreClearsIt) {
   EXPECT_TRUE(status.quantity == "position" || status.quantity == "velocity" ||
               status.quantity == "speed" || status.quantity == "volume_ratio")
       << status.quantity;
-  EXPECT_EQ(status.step, sim->step_count());
+  // The failed step is rolled back (as natively): the state stays finite, time does not advance.
+  EXPECT_EQ(status.step, sim->step_count() + 1);
+  EXPECT_NEAR(sim->time(), static_cast<double>(sim->step_count()) * scene.simulation.dt, 1e-12);
+  for (const Vec3& p : sim->positions()) ASSERT_TRUE(is_finite(p));
+  EXPECT_TRUE(std::isfinite(sim->last_stats().volume_ratio));
   // Refuses further steps.
   const std::int64_t steps = sim->step_count();
   sim->step(scene.simulation.dt);
