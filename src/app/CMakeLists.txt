@@ -7,6 +7,7 @@ add_library(softplan_app STATIC
   run_report.cpp
   free_run.cpp
   command_run.cpp
+  command_compare.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
