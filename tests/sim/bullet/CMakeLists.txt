@@ -7,3 +7,10 @@ softplan_add_test(sim_parity_tests
   SOURCES
     parity_test.cpp
   LIBS softplan_sim softplan_app)
+
+# `softplan compare` end to end (runs the CLI).
+softplan_add_test(compare_cli_tests
+  SOURCES
+    compare_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(compare_cli_tests softplan)

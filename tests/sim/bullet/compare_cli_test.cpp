@@ -1,0 +1,184 @@
+// `softplan compare` end to end: exit codes, the table, compare.json, an unstable backend reported
+// in its column, and a planning scene's path length and replans.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace softplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+CommandResult run_cli(const std::string& arguments) {
+  const std::string command = shell_quote(SOFTPLAN_CLI) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    result.output.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  return result;
+}
+
+class CompareCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("softplan_compare_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A shipped scene with some of its text replaced, written into the test's folder.
+  std::string edited_scene(const std::string& name,
+                           const std::vector<std::pair<std::string, std::string>>& edits) {
+    std::ifstream in(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    for (const auto& [from, to] : edits) {
+      const std::size_t at = yaml.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) yaml.replace(at, from.size(), to);
+    }
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << yaml;
+    return path.string();
+  }
+
+  nlohmann::json read_compare_json() const {
+    std::ifstream in(dir_ / "out" / "compare.json");
+    return nlohmann::json::parse(in, nullptr, false);
+  }
+
+  std::string out_arg() const { return " --out " + shell_quote((dir_ / "out").string()); }
+
+  fs::path dir_;
+};
+
+TEST_F(CompareCli, FreeRunOnBothBackends) {
+  // drop_low_pressure for 0.2 s (200 steps of 1 ms).
+  const std::string scene =
+      edited_scene("drop_low_pressure.yaml", {{"max_time: 3.0", "max_time: 0.2"}});
+  const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* row : {"outcome", "simulated time (s)", "wall time (s)", "steps per second",
+                          "final V/V0", "min V/V0", "max spring strain", "max penetration (m)"}) {
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
+  }
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("outcome +completed +completed"))) << r.output;
+  const nlohmann::json j = read_compare_json();
+  ASSERT_TRUE(j.is_object());
+  EXPECT_FALSE(j["planning"].get<bool>());
+  ASSERT_EQ(j["backends"].size(), 2u);
+  EXPECT_EQ(j["backends"][0]["backend"], "native");
+  EXPECT_EQ(j["backends"][1]["backend"], "bullet");
+  for (const nlohmann::json& b : j["backends"]) {
+    EXPECT_EQ(b["outcome"], "completed");
+    EXPECT_EQ(b["steps"].get<int>(), 200);
+    EXPECT_NEAR(b["simulated_seconds"].get<double>(), 0.2, 1e-9);
+    EXPECT_GT(b["steps_per_second"].get<double>(), 0.0);
+    EXPECT_GT(b["final_volume_ratio"].get<double>(), 0.9);  // still falling: barely deformed
+    EXPECT_LE(b["min_volume_ratio"].get<double>(), b["final_volume_ratio"].get<double>());
+    EXPECT_FALSE(b.contains("path_length"));
+  }
+  // Each backend's own run report lies beside it.
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "native" / "report.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "bullet" / "report.json"));
+}
+
+TEST_F(CompareCli, OneBackendOnly) {
+  const std::string scene =
+      edited_scene("drop_low_pressure.yaml", {{"max_time: 3.0", "max_time: 0.05"}});
+  const CommandResult r =
+      run_cli("compare " + shell_quote(scene) + " --backends bullet" + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = read_compare_json();
+  ASSERT_EQ(j["backends"].size(), 1u);
+  EXPECT_EQ(j["backends"][0]["backend"], "bullet");
+}
+
+TEST_F(CompareCli, UnstableBackendIsAColumnNotACrash) {
+  // 1e5 J of gas at dt = 20 ms blows both bodies up in their first step.
+  const std::string scene =
+      edited_scene("drop_low_pressure.yaml",
+                   {{"gas_amount: 5.0", "gas_amount: 100000.0"}, {"dt: 1.0e-3", "dt: 0.02"}});
+  const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("outcome +unstable +unstable"))) << r.output;
+  EXPECT_NE(r.output.find("bullet: step 1"), std::string::npos) << r.output;
+  const nlohmann::json j = read_compare_json();
+  ASSERT_TRUE(j.is_object());
+  for (const nlohmann::json& b : j["backends"]) {
+    EXPECT_EQ(b["outcome"], "unstable");
+    EXPECT_NE(b["message"].get<std::string>().find("exceeds simulation.max_speed"),
+              std::string::npos);
+  }
+}
+
+TEST_F(CompareCli, BadInputExitsTwoWithTheLocatedError) {
+  const CommandResult missing = run_cli("compare " + shell_quote((dir_ / "none.yaml").string()));
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("none.yaml"), std::string::npos) << missing.output;
+
+  const std::string broken =
+      edited_scene("drop_low_pressure.yaml", {{"stiffness: 100.0", "stiffnes: 100.0"}});
+  const CommandResult typo = run_cli("compare " + shell_quote(broken) + out_arg());
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_TRUE(std::regex_search(typo.output, std::regex("drop_low_pressure\\.yaml:[0-9]+:[0-9]+")))
+      << typo.output;
+
+  const std::string scene = edited_scene("drop_low_pressure.yaml", {});
+  const CommandResult unknown =
+      run_cli("compare " + shell_quote(scene) + " --backends native,physx" + out_arg());
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("unknown backend `physx`"), std::string::npos) << unknown.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "compare.json"));  // nothing ran
+}
+
+TEST_F(CompareCli, PlanningSceneReportsPathLengthAndReplans) {
+  // narrow_gap with a 162-node body.
+  const std::string scene = edited_scene("narrow_gap.yaml", {{"level: 3", "level: 2"}});
+  const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("path length (m)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("replans"), std::string::npos) << r.output;
+  const nlohmann::json j = read_compare_json();
+  ASSERT_TRUE(j.is_object());
+  EXPECT_TRUE(j["planning"].get<bool>());
+  for (const nlohmann::json& b : j["backends"]) {
+    EXPECT_EQ(b["outcome"], "success") << b.dump();
+    // Start (-1.2, 0, 0) to goal (1.2, 0, 0): at least the straight 2.4 m.
+    EXPECT_GE(b["path_length"].get<double>(), 2.4 - 1e-9);
+    EXPECT_GE(b["replans"].get<int>(), 0);
+  }
+}
+
+}  // namespace
+}  // namespace softplan
