@@ -12,6 +12,7 @@ packages=(
   libosmesa6-dev libpng-dev
   nlohmann-json3-dev
   clang-14 libclang-rt-14-dev
+  gnuplot-nox
 )
 
 missing=()

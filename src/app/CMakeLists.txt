@@ -2,6 +2,8 @@
 add_library(softplan_app STATIC
   cli_support.cpp
   command_validate.cpp
+  command_bench.cpp
+  bench_suite.cpp
   command_render.cpp
   planning_run.cpp
   run_report.cpp
@@ -17,3 +19,4 @@ target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_j
 
 add_executable(softplan main.cpp)
 target_link_libraries(softplan PRIVATE softplan_app softplan_warnings)
+target_compile_definitions(softplan_app PRIVATE SOFTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

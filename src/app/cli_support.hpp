@@ -28,6 +28,7 @@ struct CommandContext {
 void register_validate_command(CLI::App& app, CommandContext& context);
 void register_render_command(CLI::App& app, CommandContext& context);
 void register_run_command(CLI::App& app, CommandContext& context);
+void register_bench_command(CLI::App& app, CommandContext& context);
 void register_compare_command(CLI::App& app, CommandContext& context);
 
 }  // namespace softplan::app

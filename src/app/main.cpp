@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app::register_validate_command(app, context);
   app::register_render_command(app, context);
   app::register_run_command(app, context);
+  app::register_bench_command(app, context);
   app::register_compare_command(app, context);
   try {
     app.parse(argc, argv);

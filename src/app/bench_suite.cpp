@@ -1,0 +1,456 @@
+#include "app/bench_suite.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include "softplan/geometry/generators.hpp"
+#include "softplan/plan/roadmap.hpp"
+#include "softplan/render/gl_context.hpp"
+#include "softplan/render/image.hpp"
+#include "softplan/render/renderer.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/material_monitor.hpp"
+#include "softplan/sim/simulator.hpp"
+
+namespace softplan::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr double kRadius = 0.5;  // m, every benchmark body
+constexpr double kMass = 1.0;    // kg
+
+// A ball of the given subdivision level at `height` above a box floor (or in free flight), with
+// a stiffness that keeps semi-implicit Euler stable at dt whatever the node count:
+// ω_max² ≈ 12 k / m_node (physics.md), so k = 0.1 m_node / dt² gives ω_max·dt ≈ 1.1 < 2.
+Scene bench_scene(int level, double dt, bool floor, Integrator integrator) {
+  Scene s;
+  s.name = "bench";
+  s.world.bounds = {{-5, -5, -5}, {5, 5, 5}};
+  s.body.mesh = make_icosphere(level, kRadius);
+  s.body.mass = kMass;
+  const double node_mass = kMass / static_cast<double>(s.body.mesh.vertices.size());
+  s.body.stiffness = 0.1 * node_mass / (dt * dt);
+  s.body.damping = 0.0;
+  s.body.gas_amount = 10.0;
+  s.simulation.dt = dt;
+  s.simulation.integrator = integrator;
+  if (floor) {
+    Obstacle ground;
+    ground.kind = ObstacleKind::kBox;
+    ground.name = "floor";
+    ground.center = {0, -0.5, 0};
+    ground.half_extents = {4.5, 0.5, 4.5};
+    s.obstacles.push_back(ground);
+    s.body.position = {0, kRadius + 0.002, 0};
+  }
+  return s;
+}
+
+std::unique_ptr<Simulator> make_sim(const std::string& backend, const Scene& scene,
+                                    std::string& error) {
+  Result<SoftBodyModel> model = build_soft_body_model(scene);
+  if (!model) {
+    error = model.diagnostics().front().to_string();
+    return nullptr;
+  }
+  Result<std::unique_ptr<Simulator>> sim = make_simulator(backend, scene, std::move(model).value());
+  if (!sim) {
+    error = sim.diagnostics().front().to_string();
+    return nullptr;
+  }
+  return std::move(sim).value();
+}
+
+struct StepTiming {
+  double seconds_per_step = 0.0;
+  bool stable = true;
+};
+
+// Steps until at least `budget` seconds of wall time (and at least 5 steps) have passed.
+StepTiming time_steps(Simulator& sim, double dt, double budget) {
+  StepTiming t;
+  int steps = 0;
+  const Clock::time_point start = Clock::now();
+  double elapsed = 0.0;
+  while (steps < 5 || elapsed < budget) {
+    if (!sim.step(dt).ok()) {
+      t.stable = false;
+      break;
+    }
+    ++steps;
+    elapsed = seconds_since(start);
+  }
+  t.seconds_per_step = steps > 0 ? elapsed / steps : 0.0;
+  return t;
+}
+
+class Bench {
+ public:
+  explicit Bench(const BenchOptions& options) : options_(options) {}
+
+  void add(BenchRow row) {
+    std::printf("  %-10s %-7s %-30s %12.6g %14.6g %-12s %s\n", row.section.c_str(),
+                row.backend.c_str(), row.config.c_str(), row.x, row.value, row.unit.c_str(),
+                row.note.c_str());
+    std::fflush(stdout);
+    rows_.push_back(std::move(row));
+  }
+
+  std::vector<BenchRow>& rows() { return rows_; }
+  [[nodiscard]] const BenchOptions& options() const { return options_; }
+  [[nodiscard]] double budget() const { return options_.quick ? 0.05 : 0.4; }
+
+ private:
+  BenchOptions options_;
+  std::vector<BenchRow> rows_;
+};
+
+// Step rate against vertex count, both backends, free flight and resting on a box floor. Same
+// mesh, dt and stiffness on both backends (the Bullet backend maps k to its link parameters).
+void step_scaling(Bench& bench) {
+  std::printf("step rate against vertex count (vertex-steps per second)\n");
+  const int max_level = bench.options().quick ? 4 : 7;
+  const double dt = 1.0 / 600.0;
+  for (int level = 2; level <= max_level; ++level) {
+    for (const std::string backend : {"native", "bullet"}) {
+      if (backend == "bullet" && level > 6) continue;  // > 1 s per step: not informative
+      for (const bool floor : {false, true}) {
+        std::string error;
+        const Scene scene = bench_scene(level, dt, floor, Integrator::kSemiImplicitEuler);
+        std::unique_ptr<Simulator> sim = make_sim(backend, scene, error);
+        if (!sim) {
+          bench.add({"step", backend, "error", 0, 0, "", error});
+          continue;
+        }
+        if (floor) {  // let it settle into resting contact first
+          for (int i = 0; i < 30 && sim->status().ok(); ++i) sim->step(dt);
+        }
+        const StepTiming t = time_steps(*sim, dt, bench.budget());
+        const auto n = static_cast<double>(sim->model().node_count());
+        bench.add({"step", backend, floor ? "resting" : "free", n,
+                   t.seconds_per_step > 0 ? n / t.seconds_per_step : 0.0, "vertex-steps/s",
+                   t.stable ? "" : "went unstable"});
+      }
+    }
+  }
+  // Integrators of the native backend at one size.
+  const int level = bench.options().quick ? 3 : 5;
+  for (const Integrator integrator : {Integrator::kRk4, Integrator::kImplicitEuler}) {
+    std::string error;
+    const Scene scene = bench_scene(level, dt, false, integrator);
+    std::unique_ptr<Simulator> sim = make_sim("native", scene, error);
+    if (!sim) continue;
+    const StepTiming t = time_steps(*sim, dt, bench.budget());
+    const auto n = static_cast<double>(sim->model().node_count());
+    bench.add({"step", "native", integrator == Integrator::kRk4 ? "free rk4" : "free implicit", n,
+               n / t.seconds_per_step, "vertex-steps/s", t.stable ? "" : "went unstable"});
+  }
+}
+
+// Ratio native / bullet per vertex count, from the rows just measured.
+void step_ratios(Bench& bench) {
+  std::vector<BenchRow> ratios;
+  for (const BenchRow& a : bench.rows()) {
+    if (a.section != "step" || a.backend != "native" || a.config != "free") continue;
+    for (const BenchRow& b : bench.rows()) {
+      if (b.section == "step" && b.backend == "bullet" && b.config == "free" && b.x == a.x &&
+          b.value > 0) {
+        ratios.push_back({"ratio", "both", "native/bullet free", a.x, a.value / b.value, "x", ""});
+      }
+    }
+  }
+  for (BenchRow& r : ratios) bench.add(std::move(r));
+}
+
+// Largest stable dt at a fixed stiffness (k = 1000 N/m, 642 nodes, 1 kg, nRT 10, zero g) by
+// bisection in log dt, with the instability guard plus sanity bounds on the settled shape.
+bool stable_at(const std::string& backend, Integrator integrator, double dt, double sim_time) {
+  Scene scene = bench_scene(3, dt, false, integrator);
+  scene.world.gravity = {0, 0, 0};
+  scene.body.stiffness = 1000.0;
+  scene.body.damping = 0.05;
+  std::string error;
+  std::unique_ptr<Simulator> sim = make_sim(backend, scene, error);
+  if (!sim) return false;
+  const int steps = std::min(20000, static_cast<int>(std::ceil(sim_time / dt)));
+  for (int i = 0; i < steps; ++i) {
+    if (!sim->step(dt).ok()) return false;
+    const MaterialReading m = measure_material(sim->model(), sim->positions());
+    if (m.volume_ratio < 0.5 || m.volume_ratio > 3.0 || m.max_spring_strain > 1.0) return false;
+  }
+  return true;
+}
+
+void stable_dt(Bench& bench) {
+  std::printf("largest stable dt at k = 1000 N/m, 642 nodes, 1 kg\n");
+  const double sim_time = bench.options().quick ? 0.1 : 0.5;
+  const int iterations = bench.options().quick ? 6 : 12;
+  struct Case {
+    std::string backend;
+    Integrator integrator;
+    const char* name;
+  };
+  const Case cases[] = {{"native", Integrator::kSemiImplicitEuler, "semi_implicit"},
+                        {"native", Integrator::kRk4, "rk4"},
+                        {"native", Integrator::kImplicitEuler, "implicit"},
+                        {"bullet", Integrator::kSemiImplicitEuler, "bullet (pbd links)"}};
+  std::optional<double> semi;
+  for (const Case& c : cases) {
+    double lo = 1e-5;
+    double hi = 0.05;
+    std::string note;
+    if (stable_at(c.backend, c.integrator, hi, sim_time)) {
+      lo = hi;
+      note = "stable at the largest dt tried";
+    } else if (!stable_at(c.backend, c.integrator, lo, sim_time)) {
+      bench.add({"stable_dt", c.backend, c.name, 642, 0, "s", "unstable even at 1e-5 s"});
+      continue;
+    } else {
+      for (int i = 0; i < iterations; ++i) {
+        const double mid = std::sqrt(lo * hi);
+        (stable_at(c.backend, c.integrator, mid, sim_time) ? lo : hi) = mid;
+      }
+    }
+    bench.add({"stable_dt", c.backend, c.name, 642, lo, "s", note});
+    if (c.integrator == Integrator::kSemiImplicitEuler && c.backend == "native") semi = lo;
+    if (semi && c.backend == "native" && c.integrator != Integrator::kSemiImplicitEuler) {
+      bench.add({"stable_dt", c.backend, std::string(c.name) + "/semi_implicit", 642, lo / *semi,
+                 "x", ""});
+    }
+    // Simulated seconds per wall second at 90% of that dt.
+    Scene scene = bench_scene(3, 0.9 * lo, false, c.integrator);
+    scene.world.gravity = {0, 0, 0};
+    scene.body.stiffness = 1000.0;
+    scene.body.damping = 0.05;
+    std::string error;
+    if (std::unique_ptr<Simulator> sim = make_sim(c.backend, scene, error)) {
+      const StepTiming t = time_steps(*sim, 0.9 * lo, bench.budget());
+      bench.add({"sim_rate", c.backend, c.name, 642, 0.9 * lo / t.seconds_per_step,
+                 "sim s / wall s", t.stable ? "" : "went unstable"});
+    }
+  }
+}
+
+// A flat floor of about `triangles` triangles (a square grid, two per cell) under a resting ball.
+Obstacle floor_mesh(int triangles) {
+  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / 2.0))));
+  Obstacle o;
+  o.kind = ObstacleKind::kMesh;
+  o.name = "floor";
+  const double half = 4.0;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      o.mesh.vertices.push_back({-half + 2 * half * i / n, 0.0, -half + 2 * half * j / n});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::int32_t a = j * (n + 1) + i;
+      const std::int32_t b = a + 1;
+      const std::int32_t c = a + (n + 1);
+      const std::int32_t d = c + 1;
+      o.mesh.faces.push_back({a, c, b});  // CCW seen from +y
+      o.mesh.faces.push_back({b, c, d});
+    }
+  return o;
+}
+
+// Contact cost against obstacle triangle count: the ObstacleField queries the native contact
+// stage makes for every node, with the triangle grid and by brute force.
+void contact_cost(Bench& bench) {
+  std::printf("contact queries against obstacle triangles (642 nodes resting on a mesh floor)\n");
+  const TriMesh ball = make_icosphere(3, kRadius);
+  std::vector<int> sizes{1000, 10000, 100000};
+  if (bench.options().quick) sizes = {1000, 10000};
+  for (const int triangles : sizes) {
+    const std::vector<Obstacle> obstacles{floor_mesh(triangles)};
+    for (const Broadphase mode : {Broadphase::kTriangleGrid, Broadphase::kBruteForce}) {
+      const bool brute = mode == Broadphase::kBruteForce;
+      if (brute && triangles > 10000 && bench.options().quick) continue;
+      const ObstacleField field(obstacles, mode);
+      std::vector<ObstacleHit> hits;
+      int passes = 0;
+      std::size_t found = 0;
+      const Clock::time_point start = Clock::now();
+      double elapsed = 0.0;
+      while (passes < 2 || elapsed < bench.budget()) {
+        for (const Vec3& v : ball.vertices) {
+          hits.clear();
+          // The ball rests on the floor: nodes at y in [0.002, 1.002].
+          field.contacts(v + Vec3{0, kRadius + 0.002, 0}, 0.005, hits);
+          found += hits.size();
+          (void)field.sweep(v + Vec3{0, kRadius + 0.01, 0}, v + Vec3{0, kRadius - 0.01, 0});
+        }
+        ++passes;
+        elapsed = seconds_since(start);
+      }
+      const double per_pass = elapsed / passes;
+      bench.add({"contact", "native", brute ? "brute force" : "triangle grid",
+                 static_cast<double>(obstacles[0].mesh.faces.size()), per_pass * 1e3,
+                 "ms / 642 nodes", found == 0 ? "no contact found" : ""});
+    }
+  }
+}
+
+void planner(Bench& bench) {
+  std::printf("planner (scenes/jumble.yaml)\n");
+  Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/jumble.yaml");
+  if (!scene) {
+    bench.add({"planner", "-", "error", 0, 0, "", scene.diagnostics().front().to_string()});
+    return;
+  }
+  const ObstacleField field(scene->obstacles);
+  std::vector<int> counts{500, 1000, 2000, 5000};
+  if (bench.options().quick) counts = {250, 500};
+  for (const int count : counts) {
+    Roadmap roadmap = make_scene_roadmap(scene.value(), field);
+    Clock::time_point start = Clock::now();
+    roadmap.grow(count);
+    bench.add({"planner", "prm", "grow", static_cast<double>(count), seconds_since(start) * 1e3,
+               "ms", std::to_string(roadmap.edge_count()) + " edges"});
+    const Result<MilestoneId> from = roadmap.attach(scene->task->start);
+    const Result<MilestoneId> to = roadmap.attach(scene->task->goal);
+    if (!from || !to) continue;
+    start = Clock::now();
+    std::vector<MilestoneId> path = roadmap.shortest_path(from.value(), to.value());
+    bench.add({"planner", "prm", "query", static_cast<double>(count), seconds_since(start) * 1e3,
+               "ms", path.empty() ? "no path" : std::to_string(path.size()) + " milestones"});
+    if (path.size() >= 2) {
+      start = Clock::now();
+      roadmap.remove_edge(path[0], path[1]);
+      path = roadmap.shortest_path(from.value(), to.value());
+      bench.add({"planner", "prm", "replan (remove edge + query)", static_cast<double>(count),
+                 seconds_since(start) * 1e3, "ms", path.empty() ? "no path" : ""});
+    }
+  }
+}
+
+// Renderer frame rate and PNG cost, and the seed's split of simulation against render time per
+// frame as the face count grows (at the scene's 30 frames per simulated second, dt = 1/600).
+void renderer(Bench& bench) {
+  std::printf("renderer (640x480, llvmpipe) and the sim/render split per frame\n");
+  Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(640, 480);
+  if (!gl) {
+    bench.add({"render", "-", "no GL context", 0, 0, "", gl.diagnostics().front().to_string()});
+    return;
+  }
+  const double dt = 1.0 / 600.0;
+  const int steps_per_frame = 20;  // 30 fps of simulated time
+  const int max_level = bench.options().quick ? 4 : 6;
+  for (int level = 2; level <= max_level; ++level) {
+    const Scene scene = bench_scene(level, dt, true, Integrator::kSemiImplicitEuler);
+    Result<render::Renderer> r = render::Renderer::create(*gl.value(), scene, {});
+    std::string error;
+    std::unique_ptr<Simulator> sim = make_sim("native", scene, error);
+    if (!r || !sim) continue;
+    const auto faces = static_cast<double>(sim->model().faces.size());
+    render::Image image;
+    int frames = 0;
+    double draw = 0.0;
+    double png = 0.0;
+    double simulate = 0.0;
+    while (frames < 3 || draw + png + simulate < 4 * bench.budget()) {
+      Clock::time_point start = Clock::now();
+      for (int i = 0; i < steps_per_frame; ++i) sim->step(dt);
+      simulate += seconds_since(start);
+      start = Clock::now();
+      r->render_into({sim->positions(), sim->model().faces, {}}, nullptr, image);
+      draw += seconds_since(start);
+      start = Clock::now();
+      (void)render::encode_png(image);
+      png += seconds_since(start);
+      ++frames;
+    }
+    bench.add({"render", "-", "draw", faces, frames / draw, "frames/s", ""});
+    bench.add({"render", "-", "png encode", faces, png / frames * 1e3, "ms/frame", ""});
+    bench.add({"split", "native", "simulate", faces, simulate / frames * 1e3, "ms/frame",
+               std::to_string(steps_per_frame) + " steps"});
+    bench.add({"split", "native", "render", faces, (draw + png) / frames * 1e3, "ms/frame",
+               "draw + png"});
+  }
+}
+
+void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& path) {
+  std::ofstream out(path);
+  out << "section,backend,config,x,value,unit,note\n";
+  for (const BenchRow& r : rows) {
+    out << r.section << ',' << r.backend << ',' << r.config << ',' << r.x << ',' << r.value << ','
+        << r.unit << ',' << r.note << '\n';
+  }
+}
+
+// Writes the data files and a gnuplot script, and runs gnuplot when it is on PATH.
+void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path& dir) {
+  auto series = [&](const std::string& file, auto&& keep) {
+    std::ofstream out(dir / file);
+    for (const BenchRow& r : rows)
+      if (keep(r)) out << r.x << ' ' << r.value << '\n';
+  };
+  for (const std::string backend : {"native", "bullet"}) {
+    series("step_" + backend + ".dat", [&](const BenchRow& r) {
+      return r.section == "step" && r.backend == backend && r.config == "free" && r.value > 0;
+    });
+  }
+  series("split_simulate.dat",
+         [](const BenchRow& r) { return r.section == "split" && r.config == "simulate"; });
+  series("split_render.dat",
+         [](const BenchRow& r) { return r.section == "split" && r.config == "render"; });
+  std::ofstream gp(dir / "plots.gp");
+  gp << "set terminal pngcairo size 800,560\nset grid\nset key top left\n"
+        "set output 'step_time.png'\nset logscale xy\n"
+        "set title 'Step time against vertex count (free flight, dt 1/600 s)'\n"
+        "set xlabel 'vertices'\nset ylabel 'vertex-steps per second'\n"
+        "plot 'step_native.dat' w lp t 'native', 'step_bullet.dat' w lp t 'bullet'\n"
+        "set output 'sim_render_split.png'\n"
+        "set title 'Per frame: simulation (20 steps) against rendering (draw + PNG)'\n"
+        "set xlabel 'faces'\nset ylabel 'ms per frame'\n"
+        "plot 'split_simulate.dat' w lp t 'simulate', 'split_render.dat' w lp t 'render'\n";
+  gp.close();
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::printf("gnuplot not found: wrote %s/plots.gp and the .dat files, no PNG plots\n",
+                dir.string().c_str());
+    return;
+  }
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp";
+  if (std::system(cmd.c_str()) != 0) std::printf("gnuplot failed; see %s/plots.gp\n", dir.c_str());
+}
+
+}  // namespace
+
+BenchReport run_bench_suite(const BenchOptions& options) {
+  BenchReport report;
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) {
+    report.error = "cannot create output folder " + options.out_dir + ": " + ec.message();
+    return report;
+  }
+  Bench bench(options);
+  std::printf("  %-10s %-7s %-30s %12s %14s %-12s %s\n", "section", "backend", "config", "x",
+              "value", "unit", "note");
+  step_scaling(bench);
+  step_ratios(bench);
+  stable_dt(bench);
+  contact_cost(bench);
+  planner(bench);
+  renderer(bench);
+  const std::filesystem::path dir(options.out_dir);
+  write_csv(bench.rows(), dir / "bench.csv");
+  if (options.plots) write_plots(bench.rows(), dir);
+  std::printf("wrote %s\n", (dir / "bench.csv").string().c_str());
+  report.rows = std::move(bench.rows());
+  return report;
+}
+
+}  // namespace softplan::app

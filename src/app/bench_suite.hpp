@@ -1,0 +1,39 @@
+#pragma once
+// `softplan bench`: the whole-run figures of docs/performance.md (the seed's timing analysis,
+// both backends). Micro-benchmarks live in bench/ (Google Benchmark); this measures what a user
+// sees: step rate against vertex count, the largest stable dt, contact cost against obstacle
+// triangles, planner, renderer and the sim-vs-render split. Every figure is a wall-clock
+// measurement taken in this run; ratios are formed only between figures of the same run.
+
+#include <string>
+#include <vector>
+
+namespace softplan::app {
+
+struct BenchOptions {
+  bool quick = false;  // small sizes only: finishes in under a minute (CI checks it runs)
+  std::string out_dir = "out/bench";
+  bool plots = true;  // PNG plots with gnuplot when it is on PATH
+};
+
+// One measured figure: section ("step", "stable_dt", "contact", ...), the configuration, the
+// x value it was measured at (vertices, triangles, milestones, ...) and the value with its unit.
+struct BenchRow {
+  std::string section;
+  std::string backend;
+  std::string config;
+  double x = 0.0;
+  double value = 0.0;
+  std::string unit;
+  std::string note;
+};
+
+// Runs every section, prints the table to stdout, writes DIR/bench.csv (and plots). Returns the
+// rows; an empty `error` means success.
+struct BenchReport {
+  std::vector<BenchRow> rows;
+  std::string error;
+};
+BenchReport run_bench_suite(const BenchOptions& options);
+
+}  // namespace softplan::app
