@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace softplan::bullet {
 
@@ -75,10 +76,12 @@ BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) 
   structural /= static_cast<double>(std::max<std::size_t>(1, model.springs.size()));
   p.links = map_spring_stiffness(structural, p.node_mass, model.node_count(), sim.dt);
   if (p.links.saturated) {
-    p.notices.push_back("body.stiffness " + std::to_string(structural) + " N/m needs more than " +
-                        std::to_string(kMaxPositionIterations) +
-                        " Bullet position iterations at this dt; the Bullet body is softer (" +
-                        std::to_string(p.links.achieved_stiffness) + " N/m)");
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "body.stiffness %g N/m needs more than %d Bullet position iterations at this "
+                  "dt; the Bullet body is softer (%.3g N/m)",
+                  structural, kMaxPositionIterations, p.links.achieved_stiffness);
+    p.notices.emplace_back(text);
   }
   if (!model.bending_springs.empty()) {
     double bending = 0.0;

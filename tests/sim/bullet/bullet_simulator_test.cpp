@@ -315,6 +315,37 @@ TEST(BulletBackend, SnapshotRestoreContinuesBitExactlyInContact) {
   }
 }
 
+TEST(BulletBackend, SnapshotKeepsTheDrivenNodeAndPendingForces) {
+  Scene scene = empty_scene(2);
+  scene.simulation.drag = 1.0;
+  auto sim = make_bullet(scene);
+  const double dt = scene.simulation.dt;
+  sim->drive_node(5, sim->positions()[5], {0.0, 0.3, 0.0});
+  run(*sim, 50, dt);
+  const std::vector<Vec3> push(sim->model().node_count(), Vec3{0.01, 0.0, 0.0});
+  sim->set_external_forces(push);
+  const SimSnapshot snap = sim->snapshot();
+  run(*sim, 100, dt);
+  const std::vector<Vec3> first(sim->positions().begin(), sim->positions().end());
+  sim->release_driven_node();
+  run(*sim, 10, dt);   // diverge: the node is free now
+  sim->restore(snap);  // brings back the drive and the forces pending at the snapshot
+  run(*sim, 100, dt);
+  for (std::size_t i = 0; i < first.size(); ++i) ASSERT_EQ(sim->positions()[i], first[i]) << i;
+}
+
+TEST(BulletBackend, StiffnessBeyondTheIterationCapIsANotice) {
+  Scene scene = empty_scene(2);
+  scene.body.stiffness = 1e9;
+  auto sim = make_bullet_simulator(scene, model_for(scene));
+  ASSERT_TRUE(sim.ok());
+  ASSERT_EQ(sim.diagnostics().size(), 1u);
+  EXPECT_EQ(sim.diagnostics().front().severity, Severity::kNotice);
+  EXPECT_NE(sim.diagnostics().front().message.find("position iterations"), std::string::npos);
+  scene.body.stiffness = 1000.0;
+  EXPECT_TRUE(make_bullet_simulator(scene, model_for(scene)).diagnostics().empty());
+}
+
 TEST(BulletBackend, BlowUpIsReportedAndRestoreClearsIt) {
   Scene scene = empty_scene(2);
   scene.body.gas_amount = 1e5;
