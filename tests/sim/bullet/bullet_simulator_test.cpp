@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sim/bullet/bullet_test_support.hpp"
 #include "softplan/geometry/measures.hpp"
@@ -224,6 +225,26 @@ TEST(BulletBackend, DropOnPlaneRestsAboveIt) {
   EXPECT_LT(r.centroid_y, 1.05 * radius);
   EXPECT_LT(r.speed, 0.02);
   EXPECT_GT(r.contacts, 0);
+}
+
+TEST(BulletBackend, BendingLinksResistTheSag) {
+  // A soft, under-inflated ball sags on the floor; bending links (across each interior edge)
+  // stiffen it against flattening, so it rests higher.
+  Scene scene = empty_scene(2);
+  Obstacle floor;
+  floor.kind = ObstacleKind::kPlane;
+  scene.obstacles.push_back(floor);
+  scene.body.position = {0, 0.6, 0};
+  scene.body.stiffness = 200.0;
+  scene.body.gas_amount = 2.0;
+  const DropResult plain = drop_onto(scene, 2.0);
+  scene.body.bending_stiffness = 200.0;
+  const DropResult bent = drop_onto(scene, 2.0);
+  std::printf("[ measured ] resting centroid height: %.4f m plain, %.4f m with bending links\n",
+              plain.centroid_y, bent.centroid_y);
+  EXPECT_GT(bent.centroid_y, plain.centroid_y + 0.01 * scene.body.radius)
+      << plain.centroid_y << " vs " << bent.centroid_y;
+  EXPECT_LT(bent.penetration, 0.02 * scene.body.radius);
 }
 
 TEST(BulletBackend, TiltedPlaneWithoutFrictionLetsTheBodySlide) {
