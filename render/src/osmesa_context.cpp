@@ -123,3 +123,10 @@ Result<std::unique_ptr<GlContext>> create_offscreen_context(int width, int heigh
 }
 
 }  // namespace softplan::render
+
+// LeakSanitizer reads this hook at start-up (it is inert without -fsanitize=address). Mesa's
+// OSMesaMakeCurrent allocates a framebuffer per colour/depth format that OSMesaDestroyContext
+// never frees (~0.5 KB, once per format and size); that is Mesa's, not ours, so leaks whose
+// allocation happened inside libOSMesa are not reported. Leaks in our code still are.
+extern "C" const char* __lsan_default_suppressions();  // NOLINT(bugprone-reserved-identifier)
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
