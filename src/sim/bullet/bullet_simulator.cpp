@@ -98,6 +98,8 @@ struct BulletSnapshotData {
   std::vector<Vec3> pending_forces;
 };
 
+constexpr double kBoxMargin = 0.005;  // m
+
 constexpr std::string_view kStageSolve = "bullet_step";
 constexpr std::string_view kStageReadback = "readback";
 constexpr std::string_view kStageMonitor = "monitor";
@@ -314,11 +316,17 @@ class BulletSimulator final : public Simulator {
         transform.setOrigin(to_bt(n * (obstacle.offset - thickness)));
         break;
       }
-      case ObstacleKind::kBox:
-        shape = std::make_unique<btBoxShape>(to_bt(obstacle.half_extents));
+      case ObstacleKind::kBox: {
+        auto box = std::make_unique<btBoxShape>(to_bt(obstacle.half_extents));
+        // A box's collision margin rounds its edges and corners (0.04 m by default) inside the
+        // same outer size; 5 mm keeps edges nearly as sharp as the native backend's exact box.
+        const Vec3& h = obstacle.half_extents;
+        box->setMargin(std::min(kBoxMargin, 0.5 * std::min({h.x, h.y, h.z})));
+        shape = std::move(box);
         transform.setBasis(to_bt(obstacle.rotation));
         transform.setOrigin(to_bt(obstacle.center));
         break;
+      }
       case ObstacleKind::kSphere:
         shape = std::make_unique<btSphereShape>(obstacle.radius);
         transform.setOrigin(to_bt(obstacle.center));

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "sim/bullet/bullet_test_support.hpp"
+#include "softplan/geometry/mat3.hpp"
 #include "softplan/geometry/measures.hpp"
 
 namespace softplan {
@@ -365,6 +366,26 @@ TEST(BulletBackend, StiffnessBeyondTheIterationCapIsANotice) {
   EXPECT_NE(sim.diagnostics().front().message.find("position iterations"), std::string::npos);
   scene.body.stiffness = 1000.0;
   EXPECT_TRUE(make_bullet_simulator(scene, model_for(scene)).diagnostics().empty());
+}
+
+TEST(BulletBackend, SameSceneGivesBitIdenticalRuns) {
+  Scene scene = empty_scene(2);
+  scene.world.gravity = {0, -9.81, 0};
+  Obstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = {0.1, -0.25, 0};
+  box.half_extents = {0.5, 0.25, 0.5};
+  box.rotation = rotation_from_euler_deg({0, 0, 10});
+  scene.obstacles.push_back(box);
+  scene.body.position = {0, 0.7, 0};
+  auto a = make_bullet(scene);
+  auto b = make_bullet(scene);
+  run(*a, 400, scene.simulation.dt);
+  run(*b, 400, scene.simulation.dt);
+  ASSERT_GT(a->last_stats().contact_count, 0);
+  for (std::size_t i = 0; i < a->positions().size(); ++i) {
+    ASSERT_EQ(a->positions()[i], b->positions()[i]) << i;
+  }
 }
 
 TEST(BulletBackend, BlowUpIsReportedAndRestoreClearsIt) {
