@@ -186,5 +186,35 @@ TEST(Contact, FastBallDoesNotTunnelThroughAThinSlab) {
   }
 }
 
+// The same throw at a mesh wall, a single quad facing the ball: a one-sided mesh has no thickness
+// at all, so only the sweep can stop a node that crosses it within one step.
+TEST(Contact, FastBallDoesNotTunnelThroughAMeshWall) {
+  Scene scene = empty_scene();
+  Obstacle wall;
+  wall.kind = ObstacleKind::kMesh;
+  wall.name = "wall";
+  wall.mesh.vertices = {{0.5, -1.0, -1.0}, {0.5, 1.0, -1.0}, {0.5, 1.0, 1.0}, {0.5, -1.0, 1.0}};
+  // CCW seen from −x: the normal points back toward the ball.
+  wall.mesh.faces = {{0, 2, 1}, {0, 3, 2}};
+  ASSERT_LT(cross(wall.mesh.vertices[2] - wall.mesh.vertices[0],
+                  wall.mesh.vertices[1] - wall.mesh.vertices[0])
+                .x,
+            0.0);
+  scene.obstacles = {wall};
+  scene.body.velocity = {50.0, 0.0, 0.0};
+  scene.body.stiffness = 100.0;
+  scene.body.gas_amount = 1.0;
+  auto sim = make_native(scene, icosphere_model(scene, 2, 0.1, {0.0, 0.0, 0.0}));
+  double furthest = -std::numeric_limits<double>::infinity();
+  int contacts = 0;
+  for (int n = 0; n < 60; ++n) {
+    ASSERT_TRUE(sim->step(1.0 / 600.0).ok()) << sim->status().message;
+    contacts += sim->last_stats().contact_count;
+    for (const Vec3& p : sim->positions()) furthest = std::max(furthest, p.x);
+  }
+  EXPECT_GT(contacts, 0);
+  EXPECT_LT(furthest, 0.5);
+}
+
 }  // namespace
 }  // namespace softplan::test
