@@ -29,7 +29,7 @@ struct SnapshotExtra {
   std::vector<Vec3> external;
 };
 
-std::string format_vec(double value) {
+std::string format_number(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.6g", value);
   return buffer;
@@ -350,8 +350,8 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   if (max_speed_sq > limit * limit) {
     const double speed = std::sqrt(max_speed_sq);
     mark_unstable(step_number, fastest, "speed", speed,
-                  "node speed " + format_vec(speed) + " m/s exceeds simulation.max_speed " +
-                      format_vec(limit) + " m/s");
+                  "node speed " + format_number(speed) + " m/s exceeds simulation.max_speed " +
+                      format_number(limit) + " m/s");
     return false;
   }
   if (!std::isfinite(position_check)) {
@@ -370,8 +370,8 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   const bool inverted = model_.gas_amount != 0.0 && !(ratio > 0.0);
   if (inverted || !(ratio <= settings_.max_volume_ratio)) {
     mark_unstable(step_number, -1, "volume_ratio", ratio,
-                  "volume ratio V/V0 = " + format_vec(ratio) + " is outside (0, " +
-                      format_vec(settings_.max_volume_ratio) + "]");
+                  "volume ratio V/V0 = " + format_number(ratio) + " is outside (0, " +
+                      format_number(settings_.max_volume_ratio) + "]");
     return false;
   }
   cached_volume_ = volume;
