@@ -24,6 +24,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sim/bullet/bullet_factory.hpp"
@@ -71,17 +72,20 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
   }
 
  private:
+  // By node, then obstacle (its index, kept in the rigid body's user index: pointers differ from
+  // run to run), then the contact plane (a node can touch several triangles of one mesh); the
+  // sort is not stable, so the key must be total.
   static void sort_contacts(btSoftBody& body) {
-    {
-      btSoftBody::Node* base = &body.m_nodes[0];
-      body.m_rcontacts.quickSort(
-          [base](const btSoftBody::RContact& a, const btSoftBody::RContact& b) {
-            const auto ia = a.m_node - base;
-            const auto ib = b.m_node - base;
-            if (ia != ib) return ia < ib;
-            return a.m_cti.m_colObj < b.m_cti.m_colObj;
-          });
-    }
+    const btSoftBody::Node* base = &body.m_nodes[0];
+    body.m_rcontacts.quickSort(
+        [base](const btSoftBody::RContact& a, const btSoftBody::RContact& b) {
+          const auto key = [base](const btSoftBody::RContact& c) {
+            const btVector3& n = c.m_cti.m_normal;
+            return std::make_tuple(c.m_node - base, c.m_cti.m_colObj->getUserIndex(), n.x(), n.y(),
+                                   n.z(), c.m_cti.m_offset);
+          };
+          return key(a) < key(b);
+        });
   }
 
   btSoftBody** body_;
@@ -101,7 +105,6 @@ struct BulletSnapshotData {
 constexpr double kBoxMargin = 0.005;  // m
 
 constexpr std::string_view kStageSolve = "bullet_step";
-constexpr std::string_view kStageReadback = "readback";
 constexpr std::string_view kStageMonitor = "monitor";
 
 class BulletSimulator final : public Simulator {
@@ -348,6 +351,7 @@ class BulletSimulator final : public Simulator {
     info.m_startWorldTransform = transform;
     info.m_friction = obstacle.friction;
     auto rigid = std::make_unique<btRigidBody>(info);
+    rigid->setUserIndex(static_cast<int>(statics_.size()));
     world_->addRigidBody(rigid.get());
     shapes_.push_back(std::move(shape));
     statics_.push_back(std::move(rigid));
