@@ -204,13 +204,19 @@ StaticScene build_static_scene(const Scene& scene) {
   const double hi1 = dot(centre, t1) + half1;
   const double lo2 = dot(centre, t2) - half2;
   const double hi2 = dot(centre, t2) + half2;
-  for (double s = std::ceil(lo1 / spacing) * spacing; s <= hi1 + 1e-9 * spacing; s += spacing) {
+  // Lines at integer multiples of the spacing (counted, not accumulated, so none drifts).
+  constexpr float kGridAlpha = 0.6F;
+  for (auto i = static_cast<long>(std::ceil(lo1 / spacing));
+       static_cast<double>(i) * spacing <= hi1 + 1e-9 * spacing; ++i) {
+    const double s = static_cast<double>(i) * spacing;
     add_segment(out.grid_lines, base + s * t1 + lo2 * t2, base + s * t1 + hi2 * t2, Palette::kGrid,
-                0.8F);
+                kGridAlpha);
   }
-  for (double s = std::ceil(lo2 / spacing) * spacing; s <= hi2 + 1e-9 * spacing; s += spacing) {
+  for (auto i = static_cast<long>(std::ceil(lo2 / spacing));
+       static_cast<double>(i) * spacing <= hi2 + 1e-9 * spacing; ++i) {
+    const double s = static_cast<double>(i) * spacing;
     add_segment(out.grid_lines, base + lo1 * t1 + s * t2, base + hi1 * t1 + s * t2, Palette::kGrid,
-                0.8F);
+                kGridAlpha);
   }
 
   // Bounds: the 12 edges of the box, faint.

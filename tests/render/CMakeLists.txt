@@ -6,8 +6,11 @@ softplan_add_test(render_tests
     frame_recorder_test.cpp
     png_test.cpp
     renderer_test.cpp
+    scene_geometry_test.cpp
     video_test.cpp
   LIBS softplan_render)
+# The renderer's GL-free internals (scene_geometry.hpp) are tested directly.
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 # The CLI end to end (needs the softplan binary built first).
 softplan_add_test(render_cli_tests

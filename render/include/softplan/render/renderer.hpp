@@ -63,7 +63,7 @@ struct Palette {
   static constexpr Rgb kBox{0.62F, 0.50F, 0.38F};
   static constexpr Rgb kSphere{0.45F, 0.62F, 0.45F};
   static constexpr Rgb kMesh{0.60F, 0.60F, 0.66F};
-  static constexpr Rgb kGrid{0.55F, 0.55F, 0.58F};
+  static constexpr Rgb kGrid{0.32F, 0.32F, 0.36F};
   static constexpr Rgb kBounds{0.35F, 0.35F, 0.45F};
   static constexpr Rgb kMilestone{0.10F, 0.75F, 0.20F};
   static constexpr Rgb kLink{0.35F, 0.60F, 0.40F};
