@@ -39,7 +39,7 @@ GlContext* context() {
 
 // ~10 k triangles: a level-4 icosphere body (5 120) and a level-4 icosphere mesh obstacle
 // (5 120), a floor plane, a box and a sphere (drawn as 2 256), a roadmap overlay of 200
-// milestones.
+// milestones (BM_Draw: 0, 200 and 2 000).
 struct BenchScene {
   Scene scene;
   TriMesh body;
@@ -71,14 +71,28 @@ struct BenchScene {
     positions = body.vertices;
     strain.assign(positions.size(), 0.0);
     triangles = body.faces.size() + mesh.mesh.faces.size() + 2 + 12 + 2256;
-    for (int i = 0; i < 200; ++i) {
-      overlay.milestones.push_back({-1.8 + 3.6 * ((i * 37) % 200) / 200.0,
-                                    0.1 + 1.8 * ((i * 13) % 200) / 200.0,
-                                    -1.8 + 3.6 * ((i * 71) % 200) / 200.0});
-      if (i > 0) overlay.links.push_back({i - 1, i});
-    }
+    set_milestones(200);
     overlay.path = {{-1.5, 0.5, 1.5}, {0, 1.5, 0}, {1.5, 0.5, 1.5}};
     overlay.active = overlay.path[1];
+  }
+
+  // A roadmap of n milestones on a jittered lattice filling the bounds, each linked to its lattice
+  // neighbours in x and z (short links, as a k-nearest roadmap has).
+  void set_milestones(int n) {
+    overlay.milestones.clear();
+    overlay.links.clear();
+    const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+    for (int i = 0; i < n; ++i) {
+      const int ix = i % side;
+      const int iz = (i / side) % side;
+      const int iy = i / (side * side);
+      const double jitter = 0.3 * std::sin(12.9898 * i);
+      overlay.milestones.push_back({-1.8 + 3.6 * (ix + 0.5 + jitter) / side,
+                                    0.1 + 1.8 * (iy + 0.5 - jitter) / side,
+                                    -1.8 + 3.6 * (iz + 0.5 + jitter) / side});
+      if (ix > 0) overlay.links.push_back({i - 1, i});
+      if (iz > 0) overlay.links.push_back({i - side, i});
+    }
   }
 
   // A different body shape and strain every frame, as in a run.
@@ -93,6 +107,7 @@ struct BenchScene {
   }
 };
 
+// state.range(0): milestones in the overlay (0 = no overlay).
 void BM_Draw(benchmark::State& state) {
   GlContext* gl = context();
   if (gl == nullptr) {
@@ -105,17 +120,20 @@ void BM_Draw(benchmark::State& state) {
     state.SkipWithError("renderer");
     return;
   }
+  const bool with_overlay = state.range(0) > 0;
+  s.set_milestones(static_cast<int>(state.range(0)));
   Image image;
   int frame = 0;
   for (auto _ : state) {
     s.animate(frame++);
-    renderer->render_into(BodyView{s.positions, s.body.faces, s.strain}, &s.overlay, image);
+    renderer->render_into(BodyView{s.positions, s.body.faces, s.strain},
+                          with_overlay ? &s.overlay : nullptr, image);
     benchmark::DoNotOptimize(image.rgba.data());
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["triangles"] = static_cast<double>(s.triangles);
 }
-BENCHMARK(BM_Draw)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Draw)->Arg(0)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_EncodePng(benchmark::State& state) {
   GlContext* gl = context();

@@ -1,5 +1,6 @@
-// The GL 3.3 core-profile renderer. One program for lit triangles (Blinn-Phong, two-sided, with an
-// optional per-instance offset and scale for the milestone spheres) and one for unlit lines.
+// The GL 3.3 core-profile renderer. Three programs: lit triangles (Blinn-Phong, two-sided, with a
+// constant offset and scale for the active-milestone sphere), sphere impostors for milestones,
+// and unlit lines.
 
 #include "softplan/render/renderer.hpp"
 
@@ -20,11 +21,16 @@ namespace {
 using detail::LineVertex;
 using detail::LitVertex;
 
+// Eye-space unit directions towards the lights: key above-left of the viewer, fill from the right
+// and a little below.
+constexpr float kKeyLight[3] = {-0.30F, 0.55F, 0.78F};
+constexpr float kFillLight[3] = {0.70F, -0.10F, 0.71F};
+
 constexpr const char* kLitVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_colour;
-layout(location = 3) in vec4 a_instance;  // xyz: offset (m), w: scale
+layout(location = 3) in vec4 a_instance;  // xyz: offset (m), w: scale (a constant attribute)
 uniform mat4 u_view;
 uniform mat4 u_projection;
 out vec3 v_normal;
@@ -57,6 +63,50 @@ void main() {
   float diffuse = 0.60 * max(dot(n, u_key), 0.0) + 0.30 * max(dot(n, u_fill), 0.0);
   float specular = pow(max(dot(n, normalize(u_key + view)), 0.0), 48.0);
   frag_colour = vec4(v_colour * (0.28 + diffuse) + vec3(0.20 * specular), 1.0);
+}
+)";
+
+// Milestones as sphere impostors: one point sprite each, sized to the sphere's projection, shaded
+// and depth-corrected per fragment as the sphere's front half (drawn as it would be seen head-on;
+// at the few pixels a milestone covers the difference from a true perspective sphere is
+// invisible). A roadmap of thousands of milestones then costs thousands of vertices, not ~10⁵
+// triangles.
+constexpr const char* kSpriteVertexShader = R"(#version 330 core
+layout(location = 0) in vec4 a_sphere;  // xyz: centre (m), w: radius (m)
+uniform mat4 u_view;
+uniform mat4 u_projection;
+uniform float u_half_height;  // viewport height / 2, pixels
+out vec3 v_centre;
+out float v_radius;
+void main() {
+  vec4 eye = u_view * vec4(a_sphere.xyz, 1.0);
+  v_centre = eye.xyz;
+  v_radius = a_sphere.w;
+  gl_Position = u_projection * eye;
+  float diameter = 2.0 * a_sphere.w * u_projection[1][1] * u_half_height / max(-eye.z, 1e-6);
+  gl_PointSize = clamp(diameter, 2.0, 255.0);
+}
+)";
+
+constexpr const char* kSpriteFragmentShader = R"(#version 330 core
+in vec3 v_centre;
+in float v_radius;
+uniform mat4 u_projection;
+uniform vec3 u_colour;
+uniform vec3 u_key;
+uniform vec3 u_fill;
+out vec4 frag_colour;
+void main() {
+  vec2 p = gl_PointCoord * 2.0 - 1.0;
+  p.y = -p.y;
+  float r2 = dot(p, p);
+  if (r2 > 1.0) discard;
+  vec3 n = vec3(p, sqrt(1.0 - r2));
+  vec4 clip = u_projection * vec4(v_centre + v_radius * n, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  float diffuse = 0.60 * max(dot(n, u_key), 0.0) + 0.30 * max(dot(n, u_fill), 0.0);
+  float specular = pow(max(dot(n, normalize(u_key + vec3(0.0, 0.0, 1.0))), 0.0), 48.0);
+  frag_colour = vec4(u_colour * (0.28 + diffuse) + vec3(0.20 * specular), 1.0);
 }
 )";
 
@@ -129,15 +179,13 @@ Result<GLuint> link_program(const char* vertex, const char* fragment, const char
   return program;
 }
 
-// A vertex array with one vertex buffer (and optionally an index buffer and an instance buffer).
+// A vertex array with one vertex buffer and optionally an index buffer.
 struct Mesh {
   GLuint vao = 0;
   GLuint vbo = 0;
   GLuint ebo = 0;
-  GLuint instances = 0;
   GLsizei vertex_count = 0;
   GLsizei index_count = 0;
-  GLsizei instance_count = 0;
 };
 
 void setup_lit_layout() {
@@ -192,7 +240,7 @@ Mesh make_line_mesh(const std::vector<LineVertex>& vertices, GLenum usage) {
 
 void destroy(Mesh& m) {
   if (m.vao != 0) glDeleteVertexArrays(1, &m.vao);
-  const GLuint buffers[] = {m.vbo, m.ebo, m.instances};
+  const GLuint buffers[] = {m.vbo, m.ebo};
   for (const GLuint b : buffers) {
     if (b != 0) glDeleteBuffers(1, &b);
   }
@@ -219,6 +267,13 @@ struct Renderer::Impl {
   double milestone_radius = 0.01;
   GLuint lit_program = 0;
   GLuint line_program = 0;
+  GLuint sprite_program = 0;
+  GLint sprite_view = -1;
+  GLint sprite_projection = -1;
+  GLint sprite_half_height = -1;
+  GLint sprite_colour = -1;
+  GLint sprite_key = -1;
+  GLint sprite_fill = -1;
   GLint lit_view = -1;
   GLint lit_projection = -1;
   GLint lit_key = -1;
@@ -230,7 +285,8 @@ struct Renderer::Impl {
   Mesh grid;
   Mesh bounds;
   Mesh body;
-  Mesh milestones;  // instanced unit sphere
+  Mesh milestones;  // point sprites: one vec4 (centre, radius) per milestone
+  Mesh sphere;      // unit sphere mesh, for the active milestone
   Mesh overlay_lines;
   GLsizei link_vertices = 0;
   GLsizei removed_vertices = 0;
@@ -242,10 +298,11 @@ struct Renderer::Impl {
   std::vector<float> instance_scratch;
 
   ~Impl() {
-    for (Mesh* m : {&planes, &solids, &grid, &bounds, &body, &milestones, &overlay_lines})
+    for (Mesh* m : {&planes, &solids, &grid, &bounds, &body, &milestones, &sphere, &overlay_lines})
       destroy(*m);
     if (lit_program != 0) glDeleteProgram(lit_program);
     if (line_program != 0) glDeleteProgram(line_program);
+    if (sprite_program != 0) glDeleteProgram(sprite_program);
   }
 
   void set_matrices(GLint view_location, GLint projection_location) const {
@@ -322,16 +379,16 @@ struct Renderer::Impl {
           {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), r});
     }
     glBindVertexArray(milestones.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, milestones.instances);
+    glBindBuffer(GL_ARRAY_BUFFER, milestones.vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
                  instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
-    milestones.instance_count = count_of(overlay.milestones.size());
+    milestones.vertex_count = count_of(overlay.milestones.size());
   }
 
   void draw_lit(const Mesh& mesh) const {
     if (mesh.vertex_count == 0) return;
     glBindVertexArray(mesh.vao);
-    glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);  // no instancing: offset 0, scale 1
+    glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);  // offset 0, scale 1
     glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
   }
 
@@ -357,10 +414,8 @@ struct Renderer::Impl {
 
     glUseProgram(lit_program);
     set_matrices(lit_view, lit_projection);
-    // Eye-space unit directions: key above-left of the viewer, fill from the right and a little
-    // below.
-    glUniform3f(lit_key, -0.30F, 0.55F, 0.78F);
-    glUniform3f(lit_fill, 0.70F, -0.10F, 0.71F);
+    glUniform3fv(lit_key, 1, kKeyLight);
+    glUniform3fv(lit_fill, 1, kFillLight);
     // Planes are pushed back a little so the grid lines on them win the depth test.
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0F, 1.0F);
@@ -372,24 +427,27 @@ struct Renderer::Impl {
       glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
       glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
     }
-    if (with_overlay) {
+    if (with_overlay && overlay->active) {
+      // The active milestone: a real sphere, twice a milestone's size, yellow.
+      glBindVertexArray(sphere.vao);
+      const Vec3& a = *overlay->active;
+      glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z),
+                       static_cast<float>(2.0 * milestone_radius));
+      glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
+      glDrawElements(GL_TRIANGLES, sphere.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    if (with_overlay && milestones.vertex_count > 0) {
+      glUseProgram(sprite_program);
+      set_matrices(sprite_view, sprite_projection);
+      glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
+      glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
+                  Palette::kMilestone.b);
+      glUniform3fv(sprite_key, 1, kKeyLight);
+      glUniform3fv(sprite_fill, 1, kFillLight);
+      glEnable(GL_PROGRAM_POINT_SIZE);
       glBindVertexArray(milestones.vao);
-      glVertexAttrib3f(2, Palette::kMilestone.r, Palette::kMilestone.g, Palette::kMilestone.b);
-      if (milestones.instance_count > 0) {
-        glDrawElementsInstanced(GL_TRIANGLES, milestones.index_count, GL_UNSIGNED_INT, nullptr,
-                                milestones.instance_count);
-      }
-      if (overlay->active) {
-        // The active milestone: the same sphere, twice the size, yellow, without an instance
-        // buffer.
-        glDisableVertexAttribArray(3);
-        const Vec3& a = *overlay->active;
-        glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y),
-                         static_cast<float>(a.z), static_cast<float>(2.0 * milestone_radius));
-        glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
-        glDrawElements(GL_TRIANGLES, milestones.index_count, GL_UNSIGNED_INT, nullptr);
-        glEnableVertexAttribArray(3);
-      }
+      glDrawArrays(GL_POINTS, 0, milestones.vertex_count);
+      glDisable(GL_PROGRAM_POINT_SIZE);
     }
 
     glUseProgram(line_program);
@@ -450,30 +508,43 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl->body.ebo);  // recorded in the body's VAO
   impl->overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
 
-  // Milestones: a unit sphere (position = normal) drawn once per instance (offset, radius).
-  const detail::UnitSphere sphere = detail::make_unit_sphere(8, 12);
-  Mesh& ms = impl->milestones;
+  Result<GLuint> sprite = link_program(kSpriteVertexShader, kSpriteFragmentShader, "sprite");
+  if (!sprite.ok()) return Result<Renderer>::failure(sprite.diagnostics());
+  impl->sprite_program = sprite.value();
+  impl->sprite_view = glGetUniformLocation(impl->sprite_program, "u_view");
+  impl->sprite_projection = glGetUniformLocation(impl->sprite_program, "u_projection");
+  impl->sprite_half_height = glGetUniformLocation(impl->sprite_program, "u_half_height");
+  impl->sprite_colour = glGetUniformLocation(impl->sprite_program, "u_colour");
+  impl->sprite_key = glGetUniformLocation(impl->sprite_program, "u_key");
+  impl->sprite_fill = glGetUniformLocation(impl->sprite_program, "u_fill");
+  Mesh& points = impl->milestones;
+  glGenVertexArrays(1, &points.vao);
+  glGenBuffers(1, &points.vbo);
+  glBindVertexArray(points.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, points.vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+
+  // The active milestone's sphere: position = normal on the unit sphere; offset and scale come in
+  // through the constant attribute 3.
+  const detail::UnitSphere unit = detail::make_unit_sphere(8, 12);
+  Mesh& ms = impl->sphere;
   glGenVertexArrays(1, &ms.vao);
   glGenBuffers(1, &ms.vbo);
   glGenBuffers(1, &ms.ebo);
-  glGenBuffers(1, &ms.instances);
   glBindVertexArray(ms.vao);
   glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sphere.positions.size() * sizeof(float)),
-               sphere.positions.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
+               unit.positions.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(sphere.indices.size() * sizeof(std::uint32_t)),
-               sphere.indices.data(), GL_STATIC_DRAW);
-  ms.index_count = count_of(sphere.indices.size());
-  glBindBuffer(GL_ARRAY_BUFFER, ms.instances);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-  glVertexAttribDivisor(3, 1);
+               static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
+               unit.indices.data(), GL_STATIC_DRAW);
+  ms.index_count = count_of(unit.indices.size());
   glBindVertexArray(0);
 
   const GLenum error = glGetError();
