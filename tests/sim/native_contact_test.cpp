@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "sim_test_support.hpp"
@@ -214,6 +215,55 @@ TEST(Contact, FastBallDoesNotTunnelThroughAMeshWall) {
   }
   EXPECT_GT(contacts, 0);
   EXPECT_LT(furthest, 0.5);
+}
+
+// Coulomb friction on a 15° incline (tan 15° = 0.27): a flat body with μ = 1 stays put (static
+// friction), with μ = 0 it slides as a frictionless block, s = ½ g sin θ t².
+TEST(Contact, CoulombFrictionOnAnIncline) {
+  const double theta = 15.0 * std::numbers::pi / 180.0;
+  const Vec3 normal{-std::sin(theta), std::cos(theta), 0.0};  // the plane y = x·tan θ
+  const Vec3 downhill{-std::cos(theta), -std::sin(theta), 0.0};
+  double slid[2] = {0.0, 0.0};        // over 0.5 s
+  double late_slide[2] = {0.0, 0.0};  // from 0.25 s to 0.5 s, after landing and settling
+  int k = 0;
+  for (const double mu : {1.0, 0.0}) {
+    Obstacle incline;
+    incline.kind = ObstacleKind::kPlane;
+    incline.normal = normal;
+    incline.offset = 0.0;
+    incline.friction = 1.0;
+    Scene scene = empty_scene();
+    scene.world.gravity = {0.0, -9.81, 0.0};
+    scene.obstacles = {incline};
+    scene.body.friction = mu;
+    scene.body.gas_amount = 1.0;
+    scene.body.damping = 0.5;
+    // A flat disc-like ellipsoid with its flat side 1 mm above the incline.
+    TriMesh mesh = make_ellipsoid(2, {0.4, 0.05, 0.4});
+    const Mat3 tilt = rotation_from_euler_deg({0.0, 0.0, 15.0});
+    transform_mesh(mesh, tilt, 1.0, normal * 0.056);
+    auto sim = make_native(scene, build_soft_body_model(mesh, scene.body));
+    const Vec3 start = mass_centroid(sim->model(), sim->positions());
+    double at_quarter = 0.0;
+    for (int n = 1; n <= 500; ++n) {
+      ASSERT_TRUE(sim->step(1e-3).ok()) << sim->status().message;
+      if (n == 250)
+        at_quarter = dot(mass_centroid(sim->model(), sim->positions()) - start, downhill);
+    }
+    slid[k] = dot(mass_centroid(sim->model(), sim->positions()) - start, downhill);
+    late_slide[k] = slid[k] - at_quarter;
+    ++k;
+  }
+  const double frictionless = 0.5 * 9.81 * std::sin(theta) * 0.25;  // t = 0.5 s
+  std::printf(
+      "incline: slid %.4f m with mu 1 (%.4f m after 0.25 s), %.4f m with mu 0 (block: %.4f m)\n",
+      slid[0], late_slide[0], slid[1], frictionless);
+  // Static: only the settling of the soft body on landing, then (almost) no creep.
+  EXPECT_LT(std::abs(slid[0]), 0.01);
+  EXPECT_LT(std::abs(late_slide[0]), 0.002);
+  // Frictionless: the block formula within 2%, and still accelerating late.
+  EXPECT_NEAR(slid[1], frictionless, 0.02 * frictionless);
+  EXPECT_GT(late_slide[1], 0.5 * frictionless);
 }
 
 }  // namespace
