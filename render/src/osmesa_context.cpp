@@ -15,7 +15,7 @@
 namespace softplan::render {
 namespace {
 
-constexpr int kMaxSize = 8192;
+constexpr int kMaxSize = 16384;  // llvmpipe's largest framebuffer; the scene format's limit
 
 class OsMesaContext final : public GlContext {
  public:

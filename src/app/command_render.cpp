@@ -145,9 +145,9 @@ void register_render_command(CLI::App& app, CommandContext& context) {
                   "Folder for frame_00000.png ... (default RUN_DIR/frames)");
   cmd->add_option("--scene", args->scene_path, "Scene file (default: the one the run used)");
   cmd->add_option("--width", args->width, "Image width in pixels (default: the scene's)")
-      ->check(CLI::Range(1, 8192));
+      ->check(CLI::Range(1, 16384));
   cmd->add_option("--height", args->height, "Image height in pixels (default: the scene's)")
-      ->check(CLI::Range(1, 8192));
+      ->check(CLI::Range(1, 16384));
   cmd->add_option("--camera", args->camera, "Camera position X,Y,Z in m")
       ->expected(3)
       ->delimiter(',');

@@ -29,7 +29,7 @@ class GlContext {
   // Unbinds it from the calling thread, so another thread may make it current.
   virtual void release() = 0;
 
-  // Changes the framebuffer size (pixels in [1, 8192]) and makes the context current; GL objects
+  // Changes the framebuffer size (pixels in [1, 16384]) and makes the context current; GL objects
   // survive. False if the size is out of range or the backend refuses.
   virtual bool resize(int width, int height) = 0;
 
@@ -48,7 +48,7 @@ class GlContext {
 // calling thread. Also raises glibc's heap trim threshold (mallopt), because llvmpipe allocates
 // and frees its large per-frame buffers and trimming them back to the kernel every frame makes it
 // 2–6× slower (docs/rendering.md). Fails with a message (never crashes) when no context can be
-// made; sizes must be in [1, 8192].
+// made; sizes must be in [1, 16384].
 Result<std::unique_ptr<GlContext>> create_offscreen_context(int width, int height);
 
 }  // namespace softplan::render
