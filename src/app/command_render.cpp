@@ -32,6 +32,7 @@ struct RenderArgs {
   std::vector<double> camera;  // x,y,z
   std::vector<double> target;
   double fov_deg = 0.0;
+  double fps = 0.0;  // 0: every logged frame
   bool auto_camera = false;
   bool roadmap = false;
   bool no_grid = false;
@@ -95,7 +96,16 @@ int run_render(const RenderArgs& args) {
   recorder_options.output_dir = out_dir;
   recorder_options.png_subdir = "";
   recorder_options.write_log = false;
-  recorder_options.fps = header.fps;
+  // A lower frame rate than the log's takes the first logged frame at or after each k / fps; a
+  // higher one cannot invent frames and is capped.
+  double fps = header.fps;
+  if (args.fps > 0.0 && args.fps < header.fps) fps = args.fps;
+  if (args.fps > header.fps) {
+    std::fprintf(stderr,
+                 "softplan render: notice: --fps %g is above the log's %g frames/s; using %g\n",
+                 args.fps, header.fps, header.fps);
+  }
+  recorder_options.fps = fps;
   Result<std::unique_ptr<render::FrameRecorder>> recorder = render::FrameRecorder::create(
       scene, header.faces, header.node_count, &renderer.value(), recorder_options);
   if (!recorder.ok()) return fail(ExitCode::kInternalError, recorder.diagnostics());
@@ -106,8 +116,8 @@ int run_render(const RenderArgs& args) {
     Result<bool> next = log->next(frame);
     if (!next.ok()) return fail(ExitCode::kBadInput, next.diagnostics());
     if (!next.value()) break;
-    if (!recorder.value()->record_now(frame.time, frame.positions, frame.node_strain,
-                                      frame.overlay.get())) {
+    if (!recorder.value()->record(frame.time, frame.positions, frame.node_strain,
+                                  frame.overlay.get())) {
       break;  // the worker failed; finish() says why
     }
   }
@@ -127,7 +137,7 @@ int run_render(const RenderArgs& args) {
 
   if (args.video) {
     const std::string mp4 = (fs::path(out_dir) / "video.mp4").string();
-    Result<std::string> video = render::encode_video(out_dir, header.fps, mp4);
+    Result<std::string> video = render::encode_video(out_dir, fps, mp4);
     if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
     std::printf("wrote %s\n", video->c_str());
   }
@@ -156,6 +166,8 @@ void register_render_command(CLI::App& app, CommandContext& context) {
       ->delimiter(',');
   cmd->add_option("--fov", args->fov_deg, "Vertical field of view in degrees")
       ->check(CLI::Range(1.0, 179.0));
+  cmd->add_option("--fps", args->fps, "Frames per simulated second, at most the log's (default)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--auto-camera", args->auto_camera, "Frame the world bounds automatically");
   cmd->add_flag("--roadmap", args->roadmap,
                 "Draw the roadmap, planned path, active milestone and removed edges");

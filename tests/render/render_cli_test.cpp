@@ -87,6 +87,17 @@ TEST_F(RenderCommand, DrawsEveryLoggedFrameAtTheRequestedSize) {
   EXPECT_FALSE(fs::exists(dir_ / "frames" / frame_file_name(3)));
 }
 
+TEST_F(RenderCommand, LowerFrameRateTakesEveryOtherLoggedFrame) {
+  SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, 16, 16);
+  // Logged at 10 frames/s (t = 0, 0.1, 0.2); at 5 frames/s the frames at t = 0 and 0.2 remain.
+  const fs::path out = dir_ / "five";
+  const CliRun run =
+      run_cli("render " + dir_.string() + " --width 32 --height 24 --fps 5 --out " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out / frame_file_name(1)));
+  EXPECT_FALSE(fs::exists(out / frame_file_name(2)));
+}
+
 TEST_F(RenderCommand, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
   SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, 16, 16);
   const fs::path out = dir_ / "video_frames";

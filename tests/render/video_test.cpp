@@ -1,9 +1,11 @@
 #include "softplan/render/video.hpp"
 
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace softplan::render {
 namespace {
@@ -32,6 +34,39 @@ TEST(Video, FindOnPathFindsExecutablesOnly) {
   EXPECT_FALSE(find_on_path("plainfile", list).has_value());
   EXPECT_FALSE(find_on_path("mytool", "").has_value());
   EXPECT_TRUE(find_on_path("sh", "/usr/bin:/bin").has_value());
+  std::filesystem::remove_all(dir);
+}
+
+// A stand-in ffmpeg (a shell script) checks the spawn path: the argument vector reaches it and its
+// exit status is honoured.
+TEST(Video, RunsFfmpegFromPathAndReportsItsFailure) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("softplan_fakeffmpeg_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fake = dir / "ffmpeg";
+  const auto mp4 = dir / "out dir with spaces.mp4";
+  // Writes its arguments into the last one (the output path), or fails when asked to.
+  std::ofstream(fake) << "#!/bin/sh\n"
+                         "for last; do :; done\n"
+                         "[ -e \"$FAKE_FFMPEG_FAIL\" ] && exit 3\n"
+                         "echo \"$@\" > \"$last\"\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  Result<std::string> ok = encode_video("/frames", 24.0, mp4.string(), dir.string());
+  ASSERT_TRUE(ok.ok()) << ok.diagnostics().front().to_string();
+  EXPECT_EQ(ok.value(), mp4.string());
+  std::ifstream written(mp4);
+  std::string args;
+  std::getline(written, args);
+  EXPECT_NE(args.find("-framerate 24 -i /frames/frame_%05d.png"), std::string::npos) << args;
+
+  const auto flag = dir / "fail";
+  std::ofstream(flag) << "x";
+  ::setenv("FAKE_FFMPEG_FAIL", flag.c_str(), 1);
+  Result<std::string> failed = encode_video("/frames", 24.0, mp4.string(), dir.string());
+  ::unsetenv("FAKE_FFMPEG_FAIL");
+  ASSERT_FALSE(failed.ok());
+  EXPECT_NE(failed.diagnostics().front().message.find("status 3"), std::string::npos)
+      << failed.diagnostics().front().message;
   std::filesystem::remove_all(dir);
 }
 
