@@ -4,6 +4,9 @@
 
 #include "softplan/scene/scene_loader.hpp"
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/emitterstyle.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -662,6 +665,40 @@ class SceneParser {
   std::string body_position_key_;
 };
 
+// Counts documents without building nodes, stopping at the second: yaml-cpp 0.7's LoadAll can
+// loop forever on malformed input (found by fuzz_scene_loader), so documents are never loaded in
+// a loop. Records where the second document starts.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents = 0;
+  YAML::Mark second;
+};
+
+int count_documents(const std::string& text, YAML::Mark& second) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+  }
+  second = counter.second;
+  return counter.documents;
+}
+
 }  // namespace
 
 Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
@@ -671,16 +708,17 @@ Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::st
   scene.source_path = source_name;
   scene.name = std::filesystem::path(source_name).stem().string();
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-    if (documents.empty() || (documents.size() == 1 && documents[0].IsNull())) {
+    YAML::Mark second;
+    const int documents = count_documents(yaml_text, second);
+    const YAML::Node root = documents == 1 ? YAML::Load(yaml_text) : YAML::Node();
+    if (documents == 0 || (documents == 1 && root.IsNull())) {
       sink.error(SourceLocation{source_name, 0, 0}, "",
                  "the scene is empty; a scene file starts with `softplan: 1`");
-    } else if (documents.size() > 1) {
-      sink.error(sink.at(documents[1]), "",
-                 "expected one YAML document, found " + std::to_string(documents.size()));
+    } else if (documents > 1) {
+      sink.error(sink.at(second), "", "expected one YAML document, found 2 or more");
     } else {
       SceneParser parser(sink, scene);
-      parser.parse(documents[0]);
+      parser.parse(root);
     }
   } catch (const YAML::Exception& e) {
     sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);
