@@ -76,7 +76,12 @@ TEST(Renderer, BodyPixelsLieInsideItsProjectionAndBackgroundElsewhere) {
   const Vec3 centre{0.8, 0.4, 0.0};
   const double radius = 0.5;
   const Body body = ball(centre, radius);
-  const Image image = renderer->render(view_of(body));
+  // Through PNG and back: the pixels checked are those a user gets in the file.
+  Result<std::vector<std::uint8_t>> png = encode_png(renderer->render(view_of(body)));
+  ASSERT_TRUE(png.ok());
+  Result<Image> decoded = decode_png(png.value());
+  ASSERT_TRUE(decoded.ok());
+  const Image& image = decoded.value();
   ASSERT_EQ(image.width, kWidth);
   ASSERT_EQ(image.height, kHeight);
 
