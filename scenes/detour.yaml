@@ -47,7 +47,8 @@ simulation:
   max_time: 30.0
 
 constraints:
-  # Measured with the native backend: the free route stays below 2% strain and loses no volume;
-  # squeezing through the slot reaches ~18% strain and V/V0 ~0.65.
-  max_spring_strain: 0.12
+  # Measured with the native backend: the free route keeps V/V0 above 0.99 (strain below 2% with
+  # the force followers, ~20% when one node is dragged); squeezing through the slot takes V/V0
+  # down to ~0.65, so the volume limit is the one the slot breaks.
+  max_spring_strain: 0.3
   min_volume_ratio: 0.8

@@ -1,14 +1,22 @@
-// `softplan run SCENE [--backend native|bullet] [--out DIR]`: simulates a scene. A scene without
-// a task (the drop scenes) runs freely to simulation.max_time (free_run.hpp).
+// `softplan run SCENE [--backend native|bullet] [--planner P] [--follower F] [--seed N]
+// [--return drive|restore] [--out DIR]`: simulates a scene. A scene without a task (the drop
+// scenes) runs freely to simulation.max_time (free_run.hpp); a scene with a task runs the
+// deformable-PRM loop (planning_run.hpp).
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "app/cli_support.hpp"
 #include "app/free_run.hpp"
+#include "app/planning_run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -19,6 +27,12 @@ struct RunArgs {
   std::string scene_path;
   std::string backend;  // "" = the scene's simulation.backend
   std::string out_dir;  // "" = runs/<scene file stem>
+  // Planning runs only (scenes with a task); "" / unset = the scene's value.
+  std::string planner;
+  std::string follower;
+  std::optional<unsigned> seed;
+  std::string return_mode = "drive";
+  double block_radius = -1.0;
 };
 
 int run_command(const RunArgs& args) {
@@ -32,9 +46,17 @@ int run_command(const RunArgs& args) {
           ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
           : args.out_dir;
   if (scene->task) {
-    std::fprintf(stderr, "softplan: %s has a task: planning runs are not available yet\n",
-                 args.scene_path.c_str());
-    return to_int(ExitCode::kInternalError);
+    PlanningRunArgs planning;
+    planning.backend = args.backend;
+    planning.out_dir = options.out_dir;
+    if (!args.planner.empty()) planning.planner = parse_planner_kind(args.planner);
+    if (!args.follower.empty()) planning.follower = parse_follower_kind(args.follower);
+    planning.seed = args.seed;
+    planning.options.return_mode =
+        args.return_mode == "restore" ? ReturnMode::kRestore : ReturnMode::kDrive;
+    planning.options.block_radius = args.block_radius;
+    planning.progress = isatty(fileno(stderr)) != 0;
+    return planning_run(scene.value(), planning);
   }
   return free_run(scene.value(), options);
 }
@@ -54,6 +76,24 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--backend", args->backend,
                   "Simulator backend (" + backends + "); default: the scene's simulation.backend");
   cmd->add_option("--out", args->out_dir, "Output directory (default: runs/<scene name>)");
+  auto names = [](std::span<const std::string_view> list) {
+    std::vector<std::string> out(list.begin(), list.end());
+    return out;
+  };
+  cmd->add_option("--planner", args->planner,
+                  "Planner for scenes with a task (default: planner.type)")
+      ->check(CLI::IsMember(names(planner_kind_names())));
+  cmd->add_option("--follower", args->follower,
+                  "Path follower for scenes with a task (default: follower.type)")
+      ->check(CLI::IsMember(names(follower_kind_names())));
+  cmd->add_option("--seed", args->seed, "Planner seed (default: planner.seed)");
+  cmd->add_option("--return", args->return_mode,
+                  "After a broken segment: drive the body back to the last valid milestone, or "
+                  "restore the snapshot taken there")
+      ->check(CLI::IsMember({"drive", "restore"}));
+  cmd->add_option("--block-radius", args->block_radius,
+                  "m, ball blocked around the place a segment broke (<0: the body's rest "
+                  "radius; 0: remove only the failing edge)");
   cmd->callback([args, &context] { context.exit_code = run_command(*args); });
 }
 

@@ -49,12 +49,14 @@ enum class PlanningOutcome {
 [[nodiscard]] ExitCode planning_exit_code(PlanningOutcome outcome);
 
 struct RemovedEdge {
-  MilestoneId a = -1;  // the segment's start milestone (where the body went back to)
+  MilestoneId a = -1;  // the segment's start milestone
   MilestoneId b = -1;
-  Vec3 from;               // m
-  Vec3 to;                 // m
-  std::string constraint;  // "max_spring_strain" | "min_volume_ratio"
-  double value = 0.0;      // the reading that broke it (strain, or V/V0)
+  MilestoneId returned_to = -1;  // where the body went back to: a, or an earlier milestone on
+                                 // its way when `a` lies within one body radius of `where`
+  Vec3 from;                     // m
+  Vec3 to;                       // m
+  std::string constraint;        // "max_spring_strain" | "min_volume_ratio"
+  double value = 0.0;            // the reading that broke it (strain, or V/V0)
   double limit = 0.0;
   Vec3 where;                 // m, centroid at the violating step
   double sim_time = 0.0;      // s, cumulative simulated time at the violation
@@ -84,12 +86,46 @@ struct PlanningResult {
   std::optional<SimStatus> unstable;  // when kUnstable
 };
 
-// Per step: cumulative simulated time and the material reading (trajectory output).
-using PlanningObserver =
-    std::function<void(double sim_seconds, const Simulator& sim, const MaterialReading& reading)>;
+// What the loop is doing at one step (trajectory rows, the progress line, frame recording).
+struct PlanningStep {
+  double sim_seconds = 0.0;  // cumulative simulated time, s
+  const Simulator* sim = nullptr;
+  const MaterialReading* reading = nullptr;
+  MilestoneId from = -1;  // the segment being followed (or driven back along)
+  MilestoneId to = -1;
+  bool returning = false;  // driving back to a milestone after a broken segment
+  int replans = 0;
+};
+using PlanningObserver = std::function<void(const PlanningStep& step)>;
 
 // Runs the loop on `sim` (made for `scene`, body at task.start). scene.task must be set.
 PlanningResult run_planning(const Scene& scene, Simulator& sim, const PlanningOptions& options,
                             const PlanningObserver& observer = {});
+
+// The same with a plain per-step observer: (cumulative simulated seconds, simulator, reading).
+using PlanningReadingObserver =
+    std::function<void(double sim_seconds, const Simulator& sim, const MaterialReading& reading)>;
+PlanningResult run_planning(const Scene& scene, Simulator& sim, const PlanningOptions& options,
+                            const PlanningReadingObserver& observer);
+
+// `softplan run` for a scene with a task.
+struct PlanningRunArgs {
+  std::string backend;                   // "" = scene.simulation.backend
+  std::string out_dir;                   // report.json and trajectory.csv go here (created)
+  std::optional<PlannerKind> planner;    // overrides planner.type
+  std::optional<FollowerKind> follower;  // overrides follower.type
+  std::optional<unsigned> seed;          // overrides planner.seed (and simulation.seed)
+  PlanningOptions options;
+  bool quiet = false;     // no summary line on stdout
+  bool progress = false;  // a progress line on stderr (the CLI sets it when stderr is a TTY)
+  std::function<void(const Simulator&)> on_step;  // after the initial state and every step
+};
+
+// Runs the loop and writes DIR/report.json (report_json's fields plus: outcome, success,
+// message, planner, follower, seed, path, removed_edges, replans, distance_to_goal, ...) and
+// DIR/trajectory.csv (every step; extra columns segment_from, segment_to, returning). Returns the
+// exit code of planning_exit_code(outcome), 2 for a scene the backend cannot take, 1 when the
+// output cannot be written.
+int planning_run(const Scene& scene, const PlanningRunArgs& args);
 
 }  // namespace softplan::app

@@ -81,7 +81,8 @@ TEST(SceneRoadmapTest, DetourHasARouteAfterTheSlotIsBlocked) {
     roadmap.grow(scene.planner.initial_milestones);
     const MilestoneId s = roadmap.attach(scene.task->start).value();
     const MilestoneId g = roadmap.attach(scene.task->goal).value();
-    roadmap.block_region({0.0, 0.0, 0.0}, 0.3);
+    // The slot spans the world in y: block all of it with a row of balls.
+    for (double y = -0.6; y <= 0.6 + 1e-9; y += 0.1) roadmap.block_region({0.0, y, 0.0}, 0.15);
     const PathQuery q = find_path(roadmap, s, g, scene.planner.max_milestones);
     if (q.path.empty()) continue;
     ++solved;

@@ -1,0 +1,135 @@
+// `softplan run` end to end on scenes with a task: the exit code, report.json and trajectory.csv.
+// The shipped scene is copied with a level-2 icosphere (162 nodes) to keep the run short.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace softplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+CommandResult run_cli(const std::string& args) {
+  const std::string command = shell_quote(SOFTPLAN_CLI) + " " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The shipped scene with `level: 3` replaced by `level: 2`, written next to the output.
+fs::path small_copy(const std::string& scene, const fs::path& dir) {
+  std::string text = read_file(fs::path(SOFTPLAN_SOURCE_DIR) / "scenes" / scene);
+  const std::size_t at = text.find("level: 3");
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) text.replace(at, 8, "level: 2");
+  fs::create_directories(dir);
+  const fs::path out = dir / scene;
+  std::ofstream(out) << text;
+  return out;
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("softplan_run_cli_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(RunCliTest, NarrowGapReachesTheGoalAndReportsIt) {
+  const fs::path dir = temp_dir("narrow_gap");
+  const fs::path scene = small_copy("narrow_gap.yaml", dir);
+  const fs::path out = dir / "out";
+  const CommandResult r = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                                  shell_quote(out.string()) + " --seed 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json report = nlohmann::json::parse(read_file(out / "report.json"));
+  EXPECT_EQ(report["outcome"], "success");
+  EXPECT_EQ(report["success"], true);
+  EXPECT_EQ(report["exit_code"], 0);
+  EXPECT_EQ(report["backend"], "native");
+  EXPECT_EQ(report["planner"], "prm");
+  EXPECT_EQ(report["follower"], "hybrid");
+  EXPECT_EQ(report["seed"], 1);
+  EXPECT_EQ(report["nodes"], 162);
+  EXPECT_LE(report["distance_to_goal"].get<double>(), report["goal_tolerance"].get<double>());
+  EXPECT_LE(report["max_strain"].get<double>(), 0.5);
+  EXPECT_GE(report["min_volume_ratio"].get<double>(), 0.5);
+  EXPECT_EQ(report["replans"], 0);
+  EXPECT_TRUE(report["removed_edges"].empty());
+  const nlohmann::json& path = report["path"];
+  ASSERT_GE(path.size(), 2U);
+  EXPECT_EQ(path.front()["position"], nlohmann::json({-1.2, 0.0, 0.0}));
+  EXPECT_EQ(path.back()["position"], nlohmann::json({1.2, 0.0, 0.0}));
+  // Final centroid vs the reported distance.
+  const nlohmann::json& c = report["final_centroid"];
+  const double dx = c[0].get<double>() - 1.2;
+  const double dy = c[1].get<double>();
+  const double dz = c[2].get<double>();
+  EXPECT_NEAR(std::sqrt(dx * dx + dy * dy + dz * dz), report["distance_to_goal"].get<double>(),
+              1e-12);
+  // The body crossed the slab at x = 0: the trajectory has a row per step plus the initial one.
+  const std::string csv = read_file(out / "trajectory.csv");
+  std::size_t rows = 0;
+  for (const char ch : csv) rows += ch == '\n' ? 1 : 0;
+  EXPECT_EQ(rows, 1 + 1 + report["steps"].get<std::size_t>());  // header, t = 0, every step
+  EXPECT_NE(csv.find("segment_from,segment_to,returning"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(RunCliTest, NoPathSceneExitsWithNoSafePath) {
+  const fs::path dir = temp_dir("no_path");
+  const fs::path scene = small_copy("no_path.yaml", dir);
+  const fs::path out = dir / "out";
+  const CommandResult r =
+      run_cli("run " + shell_quote(scene.string()) + " --out " + shell_quote(out.string()));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("no_safe_path"), std::string::npos) << r.output;
+  const nlohmann::json report = nlohmann::json::parse(read_file(out / "report.json"));
+  EXPECT_EQ(report["outcome"], "no_safe_path");
+  EXPECT_EQ(report["success"], false);
+  EXPECT_EQ(report["exit_code"], 3);
+  EXPECT_EQ(report["steps"], 0);
+  fs::remove_all(dir);
+}
+
+TEST(RunCliTest, UnknownFollowerIsBadInput) {
+  const CommandResult r =
+      run_cli("run " + shell_quote(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml") +
+              " --follower magnet --out /nonexistent");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace softplan
