@@ -5,13 +5,14 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace softplan {
 namespace {
@@ -42,6 +43,37 @@ CommandResult run_cli(const std::string& arguments) {
   const int status = pclose(pipe);
   if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   return result;
+}
+
+// The table row that starts with `label`, split into its cells after the label.
+std::vector<std::string> table_row(const std::string& output, const std::string& label) {
+  std::istringstream lines(output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind(label, 0) != 0) continue;
+    std::istringstream cells(line.substr(label.size()));
+    std::vector<std::string> out;
+    std::string cell;
+    while (cells >> cell) out.push_back(cell);
+    return out;
+  }
+  return {};
+}
+
+// "NAME:LINE:COL" somewhere in the text, LINE and COL positive numbers.
+bool has_location(const std::string& text, const std::string& name) {
+  for (std::size_t at = text.find(name + ":"); at != std::string::npos;
+       at = text.find(name + ":", at + 1)) {
+    std::size_t i = at + name.size() + 1;
+    int numbers = 0;
+    while (numbers < 2 && i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) {
+      while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+      ++numbers;
+      if (numbers < 2 && i < text.size() && text[i] == ':') ++i;
+    }
+    if (numbers == 2) return true;
+  }
+  return false;
 }
 
 class CompareCli : public ::testing::Test {
@@ -92,7 +124,8 @@ TEST_F(CompareCli, FreeRunOnBothBackends) {
                           "final V/V0", "min V/V0", "max spring strain", "max penetration (m)"}) {
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   }
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("outcome +completed +completed"))) << r.output;
+  EXPECT_EQ(table_row(r.output, "outcome"), (std::vector<std::string>{"completed", "completed"}))
+      << r.output;
   const nlohmann::json j = read_compare_json();
   ASSERT_TRUE(j.is_object());
   EXPECT_FALSE(j["planning"].get<bool>());
@@ -131,7 +164,8 @@ TEST_F(CompareCli, UnstableBackendIsAColumnNotACrash) {
                    {{"gas_amount: 5.0", "gas_amount: 100000.0"}, {"dt: 1.0e-3", "dt: 0.02"}});
   const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("outcome +unstable +unstable"))) << r.output;
+  EXPECT_EQ(table_row(r.output, "outcome"), (std::vector<std::string>{"unstable", "unstable"}))
+      << r.output;
   EXPECT_NE(r.output.find("bullet: step 1"), std::string::npos) << r.output;
   const nlohmann::json j = read_compare_json();
   ASSERT_TRUE(j.is_object());
@@ -151,8 +185,7 @@ TEST_F(CompareCli, BadInputExitsTwoWithTheLocatedError) {
       edited_scene("drop_low_pressure.yaml", {{"stiffness: 100.0", "stiffnes: 100.0"}});
   const CommandResult typo = run_cli("compare " + shell_quote(broken) + out_arg());
   EXPECT_EQ(typo.exit_code, 2) << typo.output;
-  EXPECT_TRUE(std::regex_search(typo.output, std::regex("drop_low_pressure\\.yaml:[0-9]+:[0-9]+")))
-      << typo.output;
+  EXPECT_TRUE(has_location(typo.output, "drop_low_pressure.yaml")) << typo.output;
 
   const std::string scene = edited_scene("drop_low_pressure.yaml", {});
   const CommandResult unknown =
