@@ -88,6 +88,14 @@ ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase 
                               bounding_box(tris.vertices), is_closed(tris)});
     }
   }
+  face_normals_.reserve(mesh_faces_.size());
+  face_offsets_.reserve(mesh_faces_.size());
+  for (const Face& f : mesh_faces_) {
+    const Vec3 n =
+        triangle_normal(mesh_vertices_[f[0]], mesh_vertices_[f[1]], mesh_vertices_[f[2]]);
+    face_normals_.push_back(n);
+    face_offsets_.push_back(dot(n, mesh_vertices_[f[0]]));
+  }
   grid_ = TriangleGrid(mesh_vertices_, mesh_faces_);
 }
 
@@ -109,11 +117,11 @@ void ObstacleField::for_each_mesh_triangle_near(const Vec3& p, double radius, Vi
   });
 }
 
-// One-sided distance to triangle t: negative behind the face.
-static ObstacleHit triangle_hit(const std::vector<Vec3>& v, const Face& f, const Vec3& p) {
+// One-sided distance to triangle t (unit normal n): negative behind the face.
+static ObstacleHit triangle_hit(const std::vector<Vec3>& v, const Face& f, const Vec3& n,
+                                const Vec3& p) {
   ObstacleHit hit;
   hit.point = closest_point_on_triangle(p, v[f[0]], v[f[1]], v[f[2]]);
-  const Vec3 n = triangle_normal(v[f[0]], v[f[1]], v[f[2]]);
   const Vec3 d = p - hit.point;
   const double len = norm(d);
   const double side = dot(d, n);
@@ -138,7 +146,7 @@ std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_dist
   double best_abs = std::numeric_limits<double>::infinity();
   std::optional<ObstacleHit> mesh_best;
   for_each_mesh_triangle_near(p, max_distance, [&](std::int32_t t) {
-    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], p);
+    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
     const double a = std::abs(h.signed_distance);
     if (a < best_abs) {
       best_abs = a;
@@ -164,7 +172,7 @@ void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleH
   // Closest triangle per mesh obstacle, within the margin.
   const std::size_t first = out.size();
   for_each_mesh_triangle_near(p, std::max(margin, 0.0), [&](std::int32_t t) {
-    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], p);
+    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
     if (h.signed_distance >= margin) return;
     h.obstacle = face_obstacle_[t];
     h.triangle = t;
@@ -236,12 +244,15 @@ std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, cons
     const Vec3 lo = component_min(p0, p1);
     const Vec3 hi = component_max(p0, p1);
     for_each_triangle_in(lo, hi, [&](std::int32_t t) {
+      const Vec3& n = face_normals_[t];
+      if (dot(d, n) >= 0.0) return;  // leaving or grazing: not an entry
+      // An entry goes from the front of the face's plane to behind it within the step; most
+      // candidates (a node resting above a floor) stay in front and are rejected here.
+      if (dot(n, p0) < face_offsets_[t] || dot(n, p1) > face_offsets_[t]) return;
       const Face& f = mesh_faces_[t];
       const Vec3& a = mesh_vertices_[f[0]];
       const Vec3& b = mesh_vertices_[f[1]];
       const Vec3& c = mesh_vertices_[f[2]];
-      const Vec3 n = triangle_normal(a, b, c);
-      if (dot(d, n) >= 0.0) return;  // leaving or grazing: not an entry
       if (const std::optional<double> hit = segment_triangle_intersection(p0, p1, a, b, c)) {
         consider(*hit, n, face_obstacle_[t]);
       }

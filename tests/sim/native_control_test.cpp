@@ -77,7 +77,7 @@ TEST(Determinism, TwoRunsAreBitwiseEqualAndMatchTheGoldenHash) {
               static_cast<unsigned long long>(hash));
   // Golden value of this build's arithmetic (x86-64, -ffp-contract=off). A change here means the
   // numerics changed: intended changes update it, with the reason in the commit.
-  EXPECT_EQ(hash, 0x15d8ff60c5b94653ULL);
+  EXPECT_EQ(hash, 0x31fa942cc7c28b0cULL);
 }
 
 TEST(Determinism, RestoreContinuesBitExactly) {

@@ -86,6 +86,8 @@ class ObstacleField {
   std::vector<Vec3> mesh_vertices_;
   std::vector<Face> mesh_faces_;
   std::vector<std::int32_t> face_obstacle_;
+  std::vector<Vec3> face_normals_;    // unit, per mesh face: sweeps and one-sided distances
+  std::vector<double> face_offsets_;  // dot(normal, first vertex): the face's plane
   TriangleGrid grid_;
 };
 

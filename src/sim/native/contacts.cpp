@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "softplan/geometry/closest_point.hpp"
+#include "softplan/geometry/measures.hpp"
 
 namespace softplan::native {
 namespace {
@@ -53,13 +54,28 @@ ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel
   }
   std::sort(entries.begin(), entries.end(),
             [](const Entry& l, const Entry& r) { return l.edge < r.edge; });
-  face_edges_.assign(faces.size(), {0, 0, 0});
-  for (std::size_t e = 0; e < entries.size(); ++e) {
-    if (e == 0 || entries[e].edge != entries[e - 1].edge) {
+  // Only feature edges take part: an edge between two coplanar faces (the diagonal of a
+  // triangulated box face, the interior of a flat floor mesh) is no edge of the solid, and a body
+  // edge near it is already handled by the vertex contacts against the faces. Slot -1 = none.
+  const std::vector<Vec3>& v = field.mesh_vertices();
+  auto normal_of = [&](std::int32_t f) {
+    const Face& t = faces[f];
+    return triangle_normal(v[t[0]], v[t[1]], v[t[2]]);
+  };
+  face_edges_.assign(faces.size(), {-1, -1, -1});
+  for (std::size_t e = 0; e < entries.size();) {
+    std::size_t end = e + 1;
+    while (end < entries.size() && entries[end].edge == entries[e].edge) ++end;
+    const bool flat = end - e == 2 &&
+                      dot(normal_of(entries[e].face), normal_of(entries[e + 1].face)) > 1.0 - 1e-9;
+    if (!flat) {
       obstacle_edges_.push_back(entries[e].edge);
+      for (std::size_t k = e; k < end; ++k) {
+        face_edges_[entries[k].face][entries[k].slot] =
+            static_cast<std::int32_t>(obstacle_edges_.size() - 1);
+      }
     }
-    face_edges_[entries[e].face][entries[e].slot] =
-        static_cast<std::int32_t>(obstacle_edges_.size() - 1);
+    e = end;
   }
   edge_stamp_.assign(obstacle_edges_.size(), 0);
 }
@@ -155,10 +171,11 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     bool registered = false;
     field_->grid().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
       for (const std::int32_t e : face_edges_[triangle]) {
-        if (edge_stamp_[e] == stamp_) continue;
+        if (e < 0 || edge_stamp_[e] == stamp_) continue;
         edge_stamp_[e] = stamp_;
         const Vec3& q0 = ov[obstacle_edges_[e][0]];
         const Vec3& q1 = ov[obstacle_edges_[e][1]];
+        if (!boxes_overlap(lo, hi, {component_min(q0, q1), component_max(q0, q1)})) continue;
         Vec3& a = positions[spring.i];
         Vec3& b = positions[spring.j];
         const SegmentPair now = closest_points_between_segments(a, b, q0, q1);
