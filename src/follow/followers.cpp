@@ -79,7 +79,12 @@ class DragFollower final : public Follower {
       }
     }
     start_ = x[static_cast<std::size_t>(node_)];
-    end_ = segment.to + (start_ - c);
+    // The node's offset from the centroid at *rest* (along its current direction): a body that
+    // is stretched behind the node now relaxes on arrival, and its centroid then sits at `to`.
+    const std::span<const Vec3> rest = model.rest_positions;
+    const double rest_offset =
+        norm(rest[static_cast<std::size_t>(node_)] - mass_centroid(model, rest));
+    end_ = segment.to + normalized(start_ - c) * rest_offset;
     travelled_ = 0.0;
   }
 
