@@ -13,7 +13,7 @@ function(softplan_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-foreach(layer geometry scene sim sim/bullet plan follow render app)
+foreach(layer geometry scene sim sim/bullet plan follow render app reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
