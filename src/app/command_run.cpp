@@ -17,6 +17,7 @@
 #include "app/cli_support.hpp"
 #include "app/free_run.hpp"
 #include "app/planning_run.hpp"
+#include "app/run_frames.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -33,6 +34,8 @@ struct RunArgs {
   std::optional<unsigned> seed;
   std::string return_mode = "drive";
   double block_radius = -1.0;
+  bool frames = false;
+  FrameOptions frame_options;
 };
 
 int run_command(const RunArgs& args) {
@@ -45,8 +48,33 @@ int run_command(const RunArgs& args) {
       args.out_dir.empty()
           ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
           : args.out_dir;
+  std::unique_ptr<RunFrames> frames;
+  if (args.frames) {
+    Result<std::unique_ptr<RunFrames>> made =
+        RunFrames::create(scene.value(), options.out_dir, args.frame_options);
+    print_diagnostics(made.diagnostics());
+    if (!made) return to_int(ExitCode::kInternalError);
+    frames = std::move(made).value();
+  }
+  auto on_step = [&frames](const Simulator& sim) {
+    if (frames) frames->on_step(sim);
+  };
+  // The run's own exit code stands; a frame-writing failure after it is reported and turns a
+  // success into an internal error (the requested output is missing).
+  auto finish_frames = [&frames](int code) {
+    if (!frames) return code;
+    Result<std::string> done = frames->finish();
+    if (done) {
+      std::printf("frames: %s\n", done.value().c_str());
+      return code;
+    }
+    print_diagnostics(done.diagnostics());
+    return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
+  };
+  options.on_step = on_step;
   if (scene->task) {
     PlanningRunArgs planning;
+    planning.on_step = on_step;
     planning.backend = args.backend;
     planning.out_dir = options.out_dir;
     if (!args.planner.empty()) planning.planner = parse_planner_kind(args.planner);
@@ -56,9 +84,9 @@ int run_command(const RunArgs& args) {
         args.return_mode == "restore" ? ReturnMode::kRestore : ReturnMode::kDrive;
     planning.options.block_radius = args.block_radius;
     planning.progress = isatty(fileno(stderr)) != 0;
-    return planning_run(scene.value(), planning);
+    return finish_frames(planning_run(scene.value(), planning));
   }
-  return free_run(scene.value(), options);
+  return finish_frames(free_run(scene.value(), options));
 }
 
 }  // namespace
@@ -94,6 +122,20 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--block-radius", args->block_radius,
                   "m, ball blocked around the place a segment broke (<0: the body's rest "
                   "radius; 0: remove only the failing edge)");
+  cmd->add_flag("--frames", args->frames,
+                "Render PNG frames at the scene's frame rate of simulated time to DIR/frames/ "
+                "and write DIR/frames.bin for `softplan render`");
+  cmd->add_option("--width", args->frame_options.width,
+                  "Frame width in pixels (default: render.width)")
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->frame_options.height,
+                  "Frame height in pixels (default: render.height)")
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--fps", args->frame_options.fps,
+                  "Frames per simulated second (default: render.fps)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--video", args->frame_options.video,
+                "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
   cmd->callback([args, &context] { context.exit_code = run_command(*args); });
 }
 
