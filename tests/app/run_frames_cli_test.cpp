@@ -1,0 +1,82 @@
+// `softplan run --frames` end to end: PNG frames at the scene's frame rate of simulated time, the
+// frame log, and `softplan render` replaying that log at another size.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "reliability/cli_runner.hpp"
+
+namespace softplan {
+namespace {
+
+namespace fs = std::filesystem;
+using reliability::fresh_out_dir;
+using reliability::run_cli;
+using reliability::shell_quote;
+
+// A short drop: 0.5 s simulated at 10 frames/s gives frames at t = 0, 0.1, …, 0.5.
+constexpr const char* kScene = R"(softplan: 1
+world:
+  bounds: {min: [-1, -1, -1], max: [1, 1.5, 1]}
+obstacles:
+  - {type: plane, name: ground, normal: [0, 1, 0], offset: 0}
+body:
+  mesh: {type: icosphere, level: 2, radius: 0.25}
+  position: [0, 0.6, 0]
+  stiffness: 100
+simulation:
+  dt: 0.002
+  max_time: 0.5
+render:
+  width: 80
+  height: 60
+  fps: 10
+)";
+
+std::size_t count_png(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) n += entry.path().extension() == ".png";
+  return n;
+}
+
+TEST(RunFrames, WritesFramesAtTheSceneRateAndALogThatRenderReplays) {
+  const fs::path dir = fresh_out_dir("run_frames");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  const fs::path out = dir / "run";
+  const auto run = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                           shell_quote(out.string()) + " --frames");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+  ASSERT_TRUE(fs::exists(out / "frames.bin")) << run.output;
+  // 0.5 s at 10 frames/s: frames 0..5 (the accumulated clock may land just short of 0.5 s).
+  const std::size_t frames = count_png(out / "frames");
+  EXPECT_GE(frames, 5u);
+  EXPECT_LE(frames, 6u);
+  EXPECT_NE(run.output.find("frames: "), std::string::npos) << run.output;
+
+  const auto replay = run_cli("render " + shell_quote(out.string()) + " --out " +
+                              shell_quote((dir / "replay").string()) + " --width 40 --height 30");
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(count_png(dir / "replay"), frames);
+}
+
+TEST(RunFrames, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
+  const fs::path dir = fresh_out_dir("run_video");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  const fs::path out = dir / "run";
+  const auto run = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                           shell_quote(out.string()) + " --frames --video");
+  if (run.output.find("ffmpeg") == std::string::npos) {
+    GTEST_SKIP() << "ffmpeg is on PATH here: the MP4 path is exercised instead";
+  }
+  EXPECT_EQ(run.exit_code, 1) << "the requested video is missing: " << run.output;
+  EXPECT_GE(count_png(out / "frames"), 5u);
+}
+
+}  // namespace
+}  // namespace softplan
