@@ -199,4 +199,34 @@ Result<RecordingSummary> FrameRecorder::finish() {
   return summary_;
 }
 
+Result<std::unique_ptr<RunRecording>> RunRecording::start(const Scene& scene,
+                                                          std::span<const Face> faces,
+                                                          std::size_t node_count,
+                                                          const std::string& run_dir, bool pngs,
+                                                          RenderOptions options) {
+  using Out = Result<std::unique_ptr<RunRecording>>;
+  std::unique_ptr<RunRecording> rec(new RunRecording());
+  if (pngs) {
+    Result<std::unique_ptr<GlContext>> gl =
+        create_offscreen_context(scene.render.width, scene.render.height);
+    if (!gl.ok()) return Out::failure(gl.diagnostics());
+    rec->context_ = std::move(gl.value());
+    Result<Renderer> renderer = Renderer::create(*rec->context_, scene, std::move(options));
+    if (!renderer.ok()) return Out::failure(renderer.diagnostics());
+    rec->renderer_.emplace(std::move(renderer.value()));
+  }
+  RecorderOptions recorder_options;
+  recorder_options.output_dir = run_dir;
+  recorder_options.write_png = pngs;
+  Result<std::unique_ptr<FrameRecorder>> recorder = FrameRecorder::create(
+      scene, faces, node_count, rec->renderer_ ? &*rec->renderer_ : nullptr, recorder_options);
+  if (!recorder.ok()) return Out::failure(recorder.diagnostics());
+  rec->recorder_ = std::move(recorder.value());
+  return rec;
+}
+
+std::string RunRecording::gl_description() const {
+  return context_ != nullptr ? context_->description() : std::string();
+}
+
 }  // namespace softplan::render

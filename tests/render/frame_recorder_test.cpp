@@ -105,6 +105,40 @@ TEST(FrameRecorder, WritesValidPngsOfTheContextSizeOffTheCallingThread) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RunRecording, WritesTheLogAndThePngsOfARun) {
+  SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, 16, 16);  // skip cleanly where GL is missing
+  // RunRecording makes its own context, as `softplan run` will (a second one in this process:
+  // slower, not wrong).
+  const auto dir = temp_dir("run");
+  Scene scene = testing::empty_scene();
+  scene.render.width = 96;
+  scene.render.height = 64;
+  scene.render.fps = 20.0;
+  const TriMesh mesh = make_icosphere(1, 0.4);
+  for (const bool pngs : {false, true}) {
+    Result<std::unique_ptr<RunRecording>> rec = RunRecording::start(
+        scene, mesh.faces, mesh.vertices.size(), (dir / (pngs ? "a" : "b")).string(), pngs);
+    ASSERT_TRUE(rec.ok()) << rec.diagnostics().front().to_string();
+    EXPECT_EQ(rec.value()->gl_description().empty(), !pngs);
+    for (int step = 0; step <= 10; ++step) {  // 0.1 s at dt = 0.01: frames at 0, 0.05, 0.1
+      rec.value()->recorder().record(0.01 * step, mesh.vertices, {});
+    }
+    Result<RecordingSummary> summary = rec.value()->finish();
+    ASSERT_TRUE(summary.ok());
+    EXPECT_EQ(summary->frames, 3U);
+    EXPECT_EQ(summary->png_files, pngs ? 3U : 0U);
+    EXPECT_TRUE(std::filesystem::exists(summary->log_path));
+    if (pngs) {
+      Result<Image> last =
+          read_png((std::filesystem::path(summary->png_dir) / frame_file_name(2)).string());
+      ASSERT_TRUE(last.ok());
+      EXPECT_EQ(last->width, 96);
+      EXPECT_EQ(last->height, 64);
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(FrameRecorder, UnwritableOutputIsAnErrorAtCreate) {
   Scene scene = testing::empty_scene();
   RecorderOptions options;

@@ -36,6 +36,7 @@
 
 #include "softplan/base/result.hpp"
 #include "softplan/render/frame_log.hpp"
+#include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
 
@@ -124,6 +125,35 @@ class FrameRecorder {
   std::string error_;  // the worker's first error (under mutex_)
   RecordingSummary summary_;
   std::thread worker_;
+};
+
+// Everything a run needs to record its frames, owned together and torn down in the right order
+// (recorder, then renderer, then GL context): the one call for `softplan run --frames`.
+//
+//   Result<std::unique_ptr<RunRecording>> rec =
+//       RunRecording::start(scene, body_faces, node_count, run_dir, /*pngs=*/true);
+//   ...  if (rec.value()->recorder().wants(t)) rec.value()->recorder().record(t, x, strain, &o);
+//   Result<RecordingSummary> summary = rec.value()->finish();
+//
+// pngs = false writes only the frame log (no GL context is made). The context is made current on
+// the calling thread, which must be the one that calls record().
+class RunRecording {
+ public:
+  static Result<std::unique_ptr<RunRecording>> start(const Scene& scene,
+                                                     std::span<const Face> faces,
+                                                     std::size_t node_count,
+                                                     const std::string& run_dir, bool pngs,
+                                                     RenderOptions options = {});
+  FrameRecorder& recorder() { return *recorder_; }
+  Result<RecordingSummary> finish() { return recorder_->finish(); }
+  // "OSMesa: llvmpipe …", or "" when recording without PNGs.
+  [[nodiscard]] std::string gl_description() const;
+
+ private:
+  RunRecording() = default;
+  std::unique_ptr<GlContext> context_;
+  std::optional<Renderer> renderer_;
+  std::unique_ptr<FrameRecorder> recorder_;
 };
 
 }  // namespace softplan::render
