@@ -1,5 +1,6 @@
 #include "softplan/render/frame_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -92,9 +93,10 @@ bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
   job.index = next_index_;
   // The next frame is the first k / fps after this time (one frame per call, even after a long
   // step).
-  const double frames_passed = std::floor(time * fps_ + kFrameTolerance);
+  const double frames_passed =
+      std::isfinite(time) ? std::floor(time * fps_ + kFrameTolerance) : 0.0;
   next_index_ =
-      std::max(next_index_ + 1, static_cast<std::size_t>(std::max(frames_passed, 0.0)) + 1);
+      std::max(next_index_ + 1, static_cast<std::size_t>(std::clamp(frames_passed, 0.0, 1e15)) + 1);
   job.time = time;
   if (log_) {
     job.positions.assign(positions.begin(), positions.end());
