@@ -4,6 +4,8 @@
 # Output: out/narrow_gap/{report.json,trajectory.csv,frames/*.png,frames.bin}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache hits across clones: paths under the checkout are hashed relative to it.
+export CCACHE_BASEDIR="$PWD"
 
 bash scripts/install-deps.sh
 cmake --preset release

@@ -4,6 +4,8 @@
 # Usage: scripts/test.sh [--no-asan]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache hits across clones: paths under the checkout are hashed relative to it.
+export CCACHE_BASEDIR="$PWD"
 
 bash scripts/install-deps.sh
 
