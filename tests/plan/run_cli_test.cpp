@@ -108,6 +108,32 @@ TEST(RunCliTest, NarrowGapReachesTheGoalAndReportsIt) {
   fs::remove_all(dir);
 }
 
+// Same scene + seed = the same run, across two processes: the roadmap, the path and every
+// recorded step (trajectory.csv byte for byte); a different seed plans a different roadmap.
+TEST(RunCliTest, SameSeedGivesABitIdenticalRunAcrossProcesses) {
+  const fs::path dir = temp_dir("determinism");
+  const fs::path scene = small_copy("narrow_gap.yaml", dir);
+  auto run_seed = [&](const std::string& name, int seed) {
+    const fs::path out = dir / name;
+    const CommandResult r = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                                    shell_quote(out.string()) + " --seed " + std::to_string(seed));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return out;
+  };
+  const fs::path a = run_seed("a", 3);
+  const fs::path b = run_seed("b", 3);
+  const fs::path c = run_seed("c", 4);
+  EXPECT_EQ(read_file(a / "trajectory.csv"), read_file(b / "trajectory.csv"));
+  const nlohmann::json ra = nlohmann::json::parse(read_file(a / "report.json"));
+  const nlohmann::json rb = nlohmann::json::parse(read_file(b / "report.json"));
+  const nlohmann::json rc = nlohmann::json::parse(read_file(c / "report.json"));
+  EXPECT_EQ(ra["path"], rb["path"]);
+  EXPECT_EQ(ra["final_centroid"], rb["final_centroid"]);
+  EXPECT_EQ(ra["steps"], rb["steps"]);
+  EXPECT_NE(ra["path"], rc["path"]);
+  fs::remove_all(dir);
+}
+
 TEST(RunCliTest, NoPathSceneExitsWithNoSafePath) {
   const fs::path dir = temp_dir("no_path");
   const fs::path scene = small_copy("no_path.yaml", dir);
