@@ -130,6 +130,16 @@ static ObstacleHit triangle_hit(const std::vector<Vec3>& v, const Face& f, const
   return hit;
 }
 
+// Nearer by unsigned distance; on a tie (the closest point on an edge or vertex shared by
+// several faces) the face that has p in front wins, so a point just outside a convex edge is not
+// taken for one behind the other face.
+static bool nearer_triangle(const ObstacleHit& a, const ObstacleHit& b) {
+  const double da = std::abs(a.signed_distance);
+  const double db = std::abs(b.signed_distance);
+  if (std::abs(da - db) <= 1e-12 * std::max(1.0, db)) return a.signed_distance > b.signed_distance;
+  return da < db;
+}
+
 std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_distance) const {
   std::optional<ObstacleHit> best;
   auto consider = [&](const ObstacleHit& h) {
@@ -143,15 +153,15 @@ std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_dist
     consider(h);
   }
   // For meshes, the nearest triangle by unsigned distance decides (then its side gives the sign).
-  double best_abs = std::numeric_limits<double>::infinity();
+  double best_abs = std::max(max_distance, 0.0);  // a mesh hit farther than this is none
   std::optional<ObstacleHit> mesh_best;
   for_each_mesh_triangle_near(p, max_distance, [&](std::int32_t t) {
     ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
-    const double a = std::abs(h.signed_distance);
-    if (a < best_abs) {
-      best_abs = a;
-      h.obstacle = face_obstacle_[t];
-      h.triangle = t;
+    if (std::abs(h.signed_distance) > best_abs) return;
+    h.obstacle = face_obstacle_[t];
+    h.triangle = t;
+    if (!mesh_best || nearer_triangle(h, *mesh_best)) {
+      best_abs = std::abs(h.signed_distance);
       mesh_best = h;
     }
   });
@@ -169,21 +179,28 @@ void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleH
     }
   }
   if (mesh_ranges_.empty()) return;
-  // Closest triangle per mesh obstacle, within the margin.
+  // Per mesh obstacle, its nearest triangle by unsigned distance decides, and only if it is
+  // near: a far triangle that merely has p behind its plane (the far side of a torus' tube) is no
+  // contact. Legitimate depth is bounded by the margin plus one step's travel, which CCD keeps
+  // below the margin, hence the search radius of twice the margin.
+  const double radius = 2.0 * std::max(margin, 0.0);
   const std::size_t first = out.size();
-  for_each_mesh_triangle_near(p, std::max(margin, 0.0), [&](std::int32_t t) {
+  for_each_mesh_triangle_near(p, radius, [&](std::int32_t t) {
     ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
-    if (h.signed_distance >= margin) return;
+    if (std::abs(h.signed_distance) > radius) return;
     h.obstacle = face_obstacle_[t];
     h.triangle = t;
     for (std::size_t i = first; i < out.size(); ++i) {
       if (out[i].obstacle == h.obstacle) {
-        if (std::abs(h.signed_distance) < std::abs(out[i].signed_distance)) out[i] = h;
+        if (nearer_triangle(h, out[i])) out[i] = h;
         return;
       }
     }
     out.push_back(h);
   });
+  out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                           [margin](const ObstacleHit& h) { return h.signed_distance >= margin; }),
+            out.end());
 }
 
 bool ObstacleField::inside_closed_mesh(const MeshRange& range, const Vec3& p) const {

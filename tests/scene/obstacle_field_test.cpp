@@ -78,6 +78,23 @@ TEST(ObstacleField, MeshFloorIsOneSidedAndUsesTheGrid) {
   EXPECT_TRUE(field.is_clear({0.2, 0.5, 0.3}, 0.1));
 }
 
+// A triangle far away that merely has the point behind its plane is no contact (the far side of
+// a torus' tube pushed nodes 0.4 m in one step before this was bounded).
+TEST(ObstacleField, AFarTriangleWithThePointBehindItIsNoContact) {
+  TriMesh sheets;
+  sheets.vertices = {{-1, 0, -1},   {1, 0, -1},   {1, 0, 1},   {-1, 0, 1},
+                     {-1, 0.3, -1}, {1, 0.3, -1}, {1, 0.3, 1}, {-1, 0.3, 1}};
+  sheets.faces = {{0, 2, 1}, {0, 3, 2}, {4, 6, 5}, {4, 7, 6}};  // both facing +y
+  const ObstacleField field({mesh_of(sheets)});
+  std::vector<ObstacleHit> hits;
+  field.contacts({0.1, 0.2, 0.1}, 0.005, hits);
+  EXPECT_TRUE(hits.empty()) << "depth " << hits.front().signed_distance;
+  EXPECT_FALSE(field.nearest({0.1, 0.2, 0.1}, 0.05));
+  field.contacts({0.1, 0.301, 0.1}, 0.005, hits);
+  ASSERT_EQ(hits.size(), 1u);
+  EXPECT_NEAR(hits[0].signed_distance, 0.001, 1e-12);
+}
+
 TEST(ObstacleField, ClosedMeshInteriorIsNotClear) {
   TriMesh ball = make_icosphere(2, 1.0);
   translate_mesh(ball, {5, 5, 5});
