@@ -38,6 +38,23 @@ struct RunArgs {
   FrameOptions frame_options;
 };
 
+// The seed's picture of the planner: milestones and links, the planned path, the segment's target
+// milestone, and the edges removed after a broken constraint.
+render::RoadmapOverlay roadmap_overlay(const PlanningStep& step) {
+  render::RoadmapOverlay overlay;
+  if (step.roadmap == nullptr) return overlay;
+  overlay.milestones = step.roadmap->milestones();
+  for (const RoadmapEdge& e : step.roadmap->edges()) overlay.links.push_back({e.a, e.b});
+  if (step.removed_edges != nullptr) {
+    for (const RemovedEdge& e : *step.removed_edges) overlay.removed_links.push_back({e.a, e.b});
+  }
+  if (step.path != nullptr) {
+    for (const MilestoneId id : *step.path) overlay.path.push_back(step.roadmap->milestone(id));
+  }
+  if (step.to >= 0) overlay.active = step.roadmap->milestone(step.to);
+  return overlay;
+}
+
 int run_command(const RunArgs& args) {
   Result<Scene> scene = load_scene(args.scene_path);
   print_diagnostics(scene.diagnostics());
@@ -74,7 +91,13 @@ int run_command(const RunArgs& args) {
   options.on_step = on_step;
   if (scene->task) {
     PlanningRunArgs planning;
-    planning.on_step = on_step;
+    // Frame 0 is the body before planning; every later frame carries the roadmap overlay.
+    planning.on_step = [&on_step](const Simulator& sim) {
+      if (sim.step_count() == 0) on_step(sim);
+    };
+    planning.on_planning_step = [&frames](const PlanningStep& step) {
+      if (frames) frames->on_step(*step.sim, [&step] { return roadmap_overlay(step); });
+    };
     planning.backend = args.backend;
     planning.out_dir = options.out_dir;
     if (!args.planner.empty()) planning.planner = parse_planner_kind(args.planner);
@@ -134,6 +157,9 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--fps", args->frame_options.fps,
                   "Frames per simulated second (default: render.fps)")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--roadmap", args->frame_options.roadmap,
+                "With --frames: draw milestones, links, the path and removed edges (the frame log "
+                "keeps them either way, for `softplan render --roadmap`)");
   cmd->add_flag("--video", args->frame_options.video,
                 "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
   cmd->callback([args, &context] { context.exit_code = run_command(*args); });

@@ -114,6 +114,9 @@ PlanningResult run_planning(const Scene& scene, Simulator& sim, const PlanningOp
       step_info.sim = &s;
       step_info.reading = &reading;
       step_info.replans = result.replans;
+      step_info.roadmap = &roadmap;
+      step_info.path = &result.path;
+      step_info.removed_edges = &result.removed_edges;
       observer(step_info);
     }
   };
@@ -362,6 +365,7 @@ int planning_run(const Scene& input_scene, const PlanningRunArgs& args) {
     summary.final_kinetic_energy = sample.kinetic_energy;
     progress.update(step, scene.task->goal);
     if (args.on_step) args.on_step(*step.sim);
+    if (args.on_planning_step) args.on_planning_step(step);
   };
   const PlanningResult result = run_planning(scene, sim, args.options, observer);
   progress.finish();

@@ -95,6 +95,10 @@ struct PlanningStep {
   MilestoneId to = -1;
   bool returning = false;  // driving back to a milestone after a broken segment
   int replans = 0;
+  // The planner's state at this step, for drawing the roadmap overlay.
+  const Roadmap* roadmap = nullptr;
+  const std::vector<MilestoneId>* path = nullptr;           // the current planned path
+  const std::vector<RemovedEdge>* removed_edges = nullptr;  // so far
 };
 using PlanningObserver = std::function<void(const PlanningStep& step)>;
 
@@ -119,6 +123,8 @@ struct PlanningRunArgs {
   bool quiet = false;     // no summary line on stdout
   bool progress = false;  // a progress line on stderr (the CLI sets it when stderr is a TTY)
   std::function<void(const Simulator&)> on_step;  // after the initial state and every step
+  // After every step with the planner's state (the roadmap overlay of `--frames`).
+  std::function<void(const PlanningStep&)> on_planning_step;
 };
 
 // Runs the loop and writes DIR/report.json (report_json's fields plus: outcome, success,

@@ -18,8 +18,10 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const Scene& scene, const s
   Result<SoftBodyModel> model = build_soft_body_model(framed);
   if (!model) return Out::failure(model.diagnostics());
   std::unique_ptr<RunFrames> frames(new RunFrames());
+  render::RenderOptions render_options;
+  render_options.draw_overlay = options.roadmap;
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(
-      framed, model->faces, model->node_count(), out_dir, /*pngs=*/true);
+      framed, model->faces, model->node_count(), out_dir, /*pngs=*/true, render_options);
   if (!recording) return Out::failure(recording.diagnostics());
   frames->recording_ = std::move(recording).value();
   frames->out_dir_ = out_dir;
@@ -43,6 +45,13 @@ void RunFrames::on_step(const Simulator& sim, const render::RoadmapOverlay* over
   const std::vector<double> node_strain =
       render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
   failed_ = !recorder.record(sim.time(), x, node_strain, overlay);
+}
+
+void RunFrames::on_step(const Simulator& sim,
+                        const std::function<render::RoadmapOverlay()>& overlay) {
+  if (failed_ || !recording_->recorder().wants(sim.time())) return;
+  const render::RoadmapOverlay picture = overlay();
+  on_step(sim, &picture);
 }
 
 Result<std::string> RunFrames::finish() {

@@ -4,6 +4,7 @@
 // `softplan render` replays. Rendering happens on the simulation thread (the GL context is bound
 // there); PNG encoding and file writing run on the recorder's worker thread (RunRecording).
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,10 +17,11 @@
 namespace softplan::app {
 
 struct FrameOptions {
-  int width = 0;       // pixels; 0 = scene.render.width
-  int height = 0;      // pixels; 0 = scene.render.height
-  double fps = 0.0;    // frames per simulated second; 0 = scene.render.fps
-  bool video = false;  // also DIR/run.mp4 when ffmpeg is on PATH
+  int width = 0;         // pixels; 0 = scene.render.width
+  int height = 0;        // pixels; 0 = scene.render.height
+  double fps = 0.0;      // frames per simulated second; 0 = scene.render.fps
+  bool video = false;    // also DIR/run.mp4 when ffmpeg is on PATH
+  bool roadmap = false;  // draw the roadmap overlay in the PNGs (the frame log always keeps it)
 };
 
 class RunFrames {
@@ -32,6 +34,8 @@ class RunFrames {
   // Call after the initial state and after every step; takes a frame when its time has come.
   // `overlay` (may be null) is the roadmap picture at this step.
   void on_step(const Simulator& sim, const render::RoadmapOverlay* overlay = nullptr);
+  // Same, building the overlay only when a frame is due.
+  void on_step(const Simulator& sim, const std::function<render::RoadmapOverlay()>& overlay);
 
   // Waits for the worker and, with --video, encodes the MP4. Returns a one-line summary, or the
   // error (the run itself has already been reported).
