@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds softplan (Release, warnings as errors) and runs the whole test
-# suite; then does the same under AddressSanitizer + UndefinedBehaviorSanitizer.
+# suite; then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
+# clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then runs the suite again under
+# AddressSanitizer + UndefinedBehaviorSanitizer.
 # Usage: scripts/test.sh [--no-asan]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +19,10 @@ run_suite() {
 }
 
 run_suite ci
+fuzz_seconds=${SOFTPLAN_FUZZ_SECONDS:-30}
+if [ "$fuzz_seconds" != "0" ]; then
+  bash scripts/fuzz.sh "$fuzz_seconds"
+fi
 if [ "${1:-}" != "--no-asan" ]; then
   # halt_on_error keeps a first report from being buried; detect_leaks stays on.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}

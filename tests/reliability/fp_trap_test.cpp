@@ -124,7 +124,9 @@ Obstacle mesh_obstacle() {
   return o;
 }
 
-// A closed box mesh (12 triangles) 0.35 m below the body.
+// A closed box mesh (12 triangles) below the body. Until f389a1b the contact query took a far
+// face of a closed mesh that had the node behind its plane for a deep contact and threw the body
+// through the box in its first step (V/V0 < 0).
 Obstacle closed_mesh_obstacle() {
   Obstacle o;
   o.kind = ObstacleKind::kMesh;
@@ -191,8 +193,8 @@ TEST_P(FpTrapIntegrator, InflationFromRest) {
 }
 
 TEST_P(FpTrapIntegrator, DropOnEveryObstacleKind) {
-  for (const Obstacle& obstacle :
-       {plane_obstacle(), box_obstacle(), sphere_obstacle(), mesh_obstacle()}) {
+  for (const Obstacle& obstacle : {plane_obstacle(), box_obstacle(), sphere_obstacle(),
+                                   mesh_obstacle(), closed_mesh_obstacle()}) {
     SCOPED_TRACE(obstacle.name);
     Scene scene = base_scene();
     scene.obstacles = {obstacle};
@@ -204,23 +206,6 @@ TEST_P(FpTrapIntegrator, DropOnEveryObstacleKind) {
     ASSERT_TRUE(sim);
     EXPECT_GT(run_stable(*sim, 500, scene.simulation.dt), 0);  // it landed
   }
-}
-
-// Disabled: a known defect outside the native backend, kept here as its reproduction.
-// ObstacleField::contacts (src/scene/obstacle_field.cpp) takes, per mesh obstacle, the nearest
-// triangle among those *within the margin by signed distance*, so a node above a closed mesh is
-// "behind" the far faces that share its triangle-grid cells: at (0, 0.5, 0) over a box mesh of
-// half extents (0.4, 0.2, 0.4) it reports a contact at depth 0.5 with the back face (z = -0.4),
-// while ObstacleField::nearest gives +0.3. The body is projected through the box in step 1 (V/V0
-// < 0, exit 5). Enable when the contact query uses the nearest triangle by unsigned distance
-// (or the closed-mesh parity test) to decide the side.
-TEST_P(FpTrapIntegrator, DISABLED_DropOnAClosedMesh) {
-  Scene scene = base_scene();
-  scene.obstacles = {closed_mesh_obstacle()};
-  scene.simulation.integrator = GetParam();
-  auto sim = make_sim(scene, 2, 0.25, {0.03, 0.45, 0});
-  ASSERT_TRUE(sim);
-  EXPECT_GT(run_stable(*sim, 500, scene.simulation.dt), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, FpTrapIntegrator,

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -230,16 +229,54 @@ TEST(OutputChecks, FindHiddenNanInReportsAndTrajectories) {
   std::filesystem::remove_all(dir, ec);
 }
 
-// code -> meaning, from `  N  meaning` lines (--help) or `| N | meaning |` rows (README).
-std::map<int, std::string> exit_code_table(const std::string& text, const std::regex& row) {
+// code -> meaning, from `  N  meaning` lines (--help: indented, a single digit, two spaces) or
+// `| N | meaning |` rows (README). (No std::regex: GCC 12 warns inside it under ASan.)
+std::map<int, std::string> help_exit_codes(const std::string& text) {
   std::map<int, std::string> table;
   std::stringstream lines(text);
   std::string line;
-  std::smatch m;
   while (std::getline(lines, line)) {
-    if (std::regex_match(line, m, row)) table[std::stoi(m[1].str())] = trim(m[2].str());
+    const auto digit = line.find_first_not_of(' ');
+    if (digit == 0 || digit == std::string::npos || line.size() < digit + 4) continue;
+    if (std::isdigit(static_cast<unsigned char>(line[digit])) == 0) continue;
+    if (line.compare(digit + 1, 2, "  ") != 0) continue;
+    table[line[digit] - '0'] = trim(line.substr(digit + 3));
   }
   return table;
+}
+
+std::map<int, std::string> readme_exit_codes(const std::string& text) {
+  std::map<int, std::string> table;
+  std::stringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("| ", 0) != 0) continue;
+    const auto bar = line.find('|', 2);
+    if (bar == std::string::npos || line.back() != '|') continue;
+    const std::string code = trim(line.substr(1, bar - 1));
+    if (code.size() != 1 || std::isdigit(static_cast<unsigned char>(code[0])) == 0) continue;
+    table[code[0] - '0'] = trim(line.substr(bar + 1, line.size() - bar - 2));
+  }
+  return table;
+}
+
+// The values of `kName = N,` enumerators.
+std::set<int> enumerator_values(const std::string& text) {
+  std::set<int> values;
+  std::stringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const std::string t = trim(line);
+    const auto equals = t.find(" = ");
+    if (t.empty() || t[0] != 'k' || equals == std::string::npos) continue;
+    const auto comma = t.find(',', equals);
+    if (comma == std::string::npos) continue;
+    const std::string number = t.substr(equals + 3, comma - equals - 3);
+    if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) {
+      values.insert(std::stoi(number));
+    }
+  }
+  return values;
 }
 
 std::string read_text(const std::string& path) {
@@ -252,19 +289,14 @@ std::string read_text(const std::string& path) {
 
 TEST(ExitCodes, HelpAndReadmeAgreeWithTheEnum) {
   const std::string header = read_text(source_path("include/softplan/base/exit_codes.hpp"));
-  std::set<int> enumerated;
-  const std::regex enumerator(R"(\bk[A-Za-z]+ = (\d+),)");
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), enumerator);
-       it != std::sregex_iterator(); ++it) {
-    enumerated.insert(std::stoi((*it)[1].str()));
-  }
+  const std::set<int> enumerated = enumerator_values(header);
   ASSERT_EQ(enumerated.size(), 7u) << header;
 
   const CommandResult help = run_cli("--help");
   EXPECT_EQ(help.exit_code, 0) << help.output;
-  const auto help_table = exit_code_table(help.output, std::regex(R"(\s+(\d)\s\s+(.+))"));
+  const auto help_table = help_exit_codes(help.output);
   const std::string readme = read_text(source_path("README.md"));
-  const auto readme_table = exit_code_table(readme, std::regex(R"(\|\s*(\d)\s*\|(.+)\|\s*)"));
+  const auto readme_table = readme_exit_codes(readme);
   for (const int code : enumerated) {
     ASSERT_EQ(help_table.count(code), 1u) << "--help lacks exit code " << code << "\n"
                                           << help.output;
