@@ -47,6 +47,9 @@ Scene bench_scene(int level, double dt, bool floor, Integrator integrator) {
   s.body.gas_amount = 10.0;
   s.simulation.dt = dt;
   s.simulation.integrator = integrator;
+  // Free flight without gravity: a long benchmark run would otherwise fall faster than the
+  // guard's speed limit and end as "unstable"; gravity costs the step the same either way.
+  if (!floor) s.world.gravity = {0, 0, 0};
   if (floor) {
     Obstacle ground;
     ground.kind = ObstacleKind::kBox;
