@@ -176,6 +176,29 @@ void step_ratios(Bench& bench) {
     }
   }
   for (BenchRow& r : ratios) bench.add(std::move(r));
+  // Log-log slope of step time against vertex count between the smallest 642-vertex figure and
+  // the largest one measured, per backend: 1 is linear.
+  for (const std::string backend : {"native", "bullet"}) {
+    const BenchRow* lo = nullptr;
+    const BenchRow* hi = nullptr;
+    for (const BenchRow& r : bench.rows()) {
+      if (r.section != "step" || r.backend != backend || r.config != "free" || r.value <= 0)
+        continue;
+      if (r.x == 642) lo = &r;
+      if (hi == nullptr || r.x > hi->x) hi = &r;
+    }
+    if (lo == nullptr || hi == nullptr || hi->x <= lo->x) continue;
+    const double t_lo = lo->x / lo->value;
+    const double t_hi = hi->x / hi->value;
+    const BenchRow slope{"slope",
+                         backend,
+                         "step time vs vertices (642 to max)",
+                         hi->x,
+                         std::log(t_hi / t_lo) / std::log(hi->x / lo->x),
+                         "",
+                         ""};
+    bench.add(slope);
+  }
 }
 
 // Largest stable dt at a fixed stiffness (k = 1000 N/m, 642 nodes, 1 kg, nRT 10, zero g) by
@@ -400,10 +423,13 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
     for (const BenchRow& r : rows)
       if (keep(r)) out << r.x << ' ' << r.value << '\n';
   };
-  for (const std::string backend : {"native", "bullet"}) {
-    series("step_" + backend + ".dat", [&](const BenchRow& r) {
-      return r.section == "step" && r.backend == backend && r.config == "free" && r.value > 0;
-    });
+  for (const std::string backend : {"native", "bullet"}) {  // seconds per step
+    std::ofstream out(dir / ("step_" + backend + ".dat"));
+    for (const BenchRow& r : rows) {
+      if (r.section == "step" && r.backend == backend && r.config == "free" && r.value > 0) {
+        out << r.x << ' ' << r.x / r.value << '\n';
+      }
+    }
   }
   series("split_simulate.dat",
          [](const BenchRow& r) { return r.section == "split" && r.config == "simulate"; });
@@ -412,8 +438,8 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
   std::ofstream gp(dir / "plots.gp");
   gp << "set terminal pngcairo size 800,560\nset grid\nset key top left\n"
         "set output 'step_time.png'\nset logscale xy\n"
-        "set title 'Step time against vertex count (free flight, dt 1/600 s)'\n"
-        "set xlabel 'vertices'\nset ylabel 'vertex-steps per second'\n"
+        "set title 'Step time against vertex count (free flight, dt 1/600 s, one thread)'\n"
+        "set xlabel 'vertices'\nset ylabel 'seconds per step'\n"
         "plot 'step_native.dat' w lp t 'native', 'step_bullet.dat' w lp t 'bullet'\n"
         "set output 'sim_render_split.png'\n"
         "set title 'Per frame: simulation (20 steps) against rendering (draw + PNG)'\n"
