@@ -407,6 +407,31 @@ void renderer(Bench& bench) {
   }
 }
 
+// The narrow-gap demo end to end, exactly as a user runs it: this executable's own `run`
+// command (plan + follow + report), with frames off and on. Wall time of the whole command.
+void end_to_end(Bench& bench) {
+  std::printf("end to end: softplan run scenes/narrow_gap.yaml\n");
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) {
+    bench.add({"e2e", "native", "error", 0, 0, "", "cannot find this executable"});
+    return;
+  }
+  const std::string scene = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml";
+  for (const bool frames : {false, true}) {
+    const std::filesystem::path out =
+        std::filesystem::path(bench.options().out_dir) / (frames ? "e2e_frames" : "e2e");
+    const std::string command = "'" + self.string() + "' run '" + scene + "' --out '" +
+                                out.string() + "'" + (frames ? " --frames" : "") +
+                                " > /dev/null 2>&1";
+    const Clock::time_point start = Clock::now();
+    const int status = std::system(command.c_str());
+    const double seconds = seconds_since(start);
+    bench.add({"e2e", "native", frames ? "narrow_gap, frames on" : "narrow_gap, frames off", 0,
+               seconds, "s wall", status == 0 ? "" : "run failed"});
+  }
+}
+
 void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& path) {
   std::ofstream out(path);
   out << "section,backend,config,x,value,unit,note\n";
@@ -474,6 +499,7 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   contact_cost(bench);
   planner(bench);
   renderer(bench);
+  end_to_end(bench);
   const std::filesystem::path dir(options.out_dir);
   write_csv(bench.rows(), dir / "bench.csv");
   if (options.plots) write_plots(bench.rows(), dir);
