@@ -11,36 +11,18 @@
 #include <vector>
 
 #include "scene/bad_cases.hpp"
+#include "support/cli.hpp"
 
 namespace softplan {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using test_support::CommandResult;
+using test_support::shell_quote;
 
 CommandResult run_validate(const std::vector<std::string>& files) {
-  std::string command = shell_quote(SOFTPLAN_CLI) + " validate";
-  for (const std::string& f : files) command += " " + shell_quote(f);
-  command += " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
-    result.output.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  return result;
+  std::string args = "validate";
+  for (const std::string& f : files) args += " " + shell_quote(f);
+  return test_support::run_cli(args);
 }
 
 class ValidateCli : public ::testing::TestWithParam<testing::BadCase> {};

@@ -18,34 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
+
 namespace softplan::reliability {
 
-struct CommandResult {
-  int exit_code = -1;  // -1: did not exit normally (a signal: a crash is never an exit code)
-  std::string output;  // stdout and stderr together
-};
-
-inline std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Runs `softplan ARGS` where ARGS is already shell-quoted where needed.
-inline CommandResult run_cli(const std::string& args) {
-  const std::string command = shell_quote(SOFTPLAN_CLI) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
-    result.output.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  return result;
-}
+using test_support::CommandResult;
+using test_support::run_cli;
+using test_support::shell_quote;
 
 inline std::string source_path(const std::string& relative) {
   return std::string(SOFTPLAN_SOURCE_DIR) + "/" + relative;

@@ -14,36 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
+
 namespace softplan {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-CommandResult run_cli(const std::string& arguments) {
-  const std::string command = shell_quote(SOFTPLAN_CLI) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
-    result.output.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  return result;
-}
+using test_support::CommandResult;
+using test_support::run_cli;
+using test_support::shell_quote;
 
 // The table row that starts with `label`, split into its cells after the label.
 std::vector<std::string> table_row(const std::string& output, const std::string& label) {
