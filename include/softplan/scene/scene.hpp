@@ -15,15 +15,16 @@
 namespace softplan {
 
 struct WorldSettings {
-  Aabb bounds{{-5, -5, -5}, {5, 5, 5}};  // m; the planner samples inside, the body must start inside
-  Vec3 gravity{0.0, -9.81, 0.0};          // m/s²
+  Aabb bounds{{-5, -5, -5},
+              {5, 5, 5}};         // m; the planner samples inside, the body must start inside
+  Vec3 gravity{0.0, -9.81, 0.0};  // m/s²
 };
 
 enum class ObstacleKind { kPlane, kBox, kSphere, kMesh };
 
 struct Obstacle {
   ObstacleKind kind = ObstacleKind::kBox;
-  std::string name;  // from the file, or "obstacles[i]"
+  std::string name;       // from the file, or "obstacles[i]"
   double friction = 0.5;  // Coulomb coefficient; a contact uses the product with the body's
   // kPlane: the half-space dot(normal, x) < offset is solid; normal is unit length.
   Vec3 normal{0, 1, 0};
@@ -45,23 +46,23 @@ enum class PressureDistribution { kThirds, kValence };
 
 struct BodySettings {
   BodyMeshKind mesh_kind = BodyMeshKind::kIcosphere;
-  int subdivision_level = 3;     // icosphere / ellipsoid
-  double radius = 0.5;           // icosphere, m
-  Vec3 radii{0.5, 0.5, 0.5};     // ellipsoid, m
-  std::string mesh_path;         // obj (resolved relative to the scene file)
-  double mesh_scale = 1.0;       // obj
-  TriMesh mesh;                  // the validated rest mesh, centred at the origin (vertex centroid)
-  Vec3 position;                 // initial centroid, m (task.start when there is a task)
-  Vec3 velocity;                 // initial velocity of every node, m/s
-  double mass = 1.0;             // total, kg, spread evenly over the nodes
-  double stiffness = 1000.0;     // structural spring constant, N/m
-  double damping = 0.05;         // spring damping along the axis, N·s/m
+  int subdivision_level = 3;  // icosphere / ellipsoid
+  double radius = 0.5;        // icosphere, m
+  Vec3 radii{0.5, 0.5, 0.5};  // ellipsoid, m
+  std::string mesh_path;      // obj (resolved relative to the scene file)
+  double mesh_scale = 1.0;    // obj
+  TriMesh mesh;               // the validated rest mesh, centred at the origin (vertex centroid)
+  Vec3 position;              // initial centroid, m (task.start when there is a task)
+  Vec3 velocity;              // initial velocity of every node, m/s
+  double mass = 1.0;          // total, kg, spread evenly over the nodes
+  double stiffness = 1000.0;  // structural spring constant, N/m
+  double damping = 0.05;      // spring damping along the axis, N·s/m
   double bending_stiffness = 0.0;  // N/m; 0 = no bending springs
-  double gas_amount = 10.0;      // nRT, J (= Pa·m³): P = nRT / V
+  double gas_amount = 10.0;        // nRT, J (= Pa·m³): P = nRT / V
   VolumeMethod volume_method = VolumeMethod::kExact;
   PressureDistribution pressure_distribution = PressureDistribution::kThirds;
-  double friction = 0.5;         // Coulomb coefficient
-  double restitution = 0.0;      // normal velocity kept after a contact, [0, 1]
+  double friction = 0.5;     // Coulomb coefficient
+  double restitution = 0.0;  // normal velocity kept after a contact, [0, 1]
 };
 
 enum class GoalTest { kCentroid, kAnyNode };
@@ -77,9 +78,9 @@ enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect };
 
 struct PlannerSettings {
   PlannerKind kind = PlannerKind::kPrm;
-  double clearance = 0.1;      // m, the point robot keeps this distance from obstacles
+  double clearance = 0.1;  // m, the point robot keeps this distance from obstacles
   int initial_milestones = 500;
-  int max_milestones = 5000;   // growth budget when start and goal are not connected
+  int max_milestones = 5000;  // growth budget when start and goal are not connected
   int k_nearest = 10;
   double motion_resolution = 0.02;  // m, step of the straight-line edge check
   bool shortcut = false;
@@ -91,12 +92,12 @@ enum class FollowerKind { kDrag, kSoftConstraint, kAttractor, kHybrid };
 
 struct FollowerSettings {
   FollowerKind kind = FollowerKind::kHybrid;
-  double speed = 0.5;              // m/s, drag speed / desired speed along the path
-  double force = 20.0;             // N, total attraction (spread over the nodes)
+  double speed = 0.5;                  // m/s, drag speed / desired speed along the path
+  double force = 20.0;                 // N, total attraction (spread over the nodes)
   double constraint_stiffness = 20.0;  // N/m per kg, pull back toward the segment
   double activation_radius = 0.15;     // m, next milestone activates within this distance
-  double stall_time = 3.0;         // s without progress ends the follower
-  double stall_distance = 0.01;    // m, progress below this over stall_time is a stall
+  double stall_time = 3.0;             // s without progress ends the follower
+  double stall_distance = 0.01;        // m, progress below this over stall_time is a stall
 };
 
 enum class Integrator { kSemiImplicitEuler, kRk4, kImplicitEuler };
@@ -106,17 +107,17 @@ struct SimulationSettings {
   std::string backend = "native";  // native | bullet
   double dt = 1.0 / 600.0;         // s
   Integrator integrator = Integrator::kSemiImplicitEuler;
-  double max_time = 5.0;           // s of simulated time
-  double drag = 0.0;               // 1/s, global velocity drag −drag·m·v (does not move equilibria)
+  double max_time = 5.0;  // s of simulated time
+  double drag = 0.0;      // 1/s, global velocity drag −drag·m·v (does not move equilibria)
   ContactMode contact_mode = ContactMode::kContact;
-  double contact_margin = 0.005;   // m, thickness kept between nodes and obstacles
+  double contact_margin = 0.005;        // m, thickness kept between nodes and obstacles
   double repulsion_stiffness = 2000.0;  // N/m, repulsion-field stiffness inside the margin
-  bool edge_contacts = true;       // body edges vs obstacle mesh edges
-  bool continuous_contacts = true; // swept node motion against obstacles (no tunnelling)
-  double max_speed = 200.0;        // m/s, guard: a faster node means the step blew up
-  double max_volume_ratio = 100.0; // guard: V/V0 above this is a blow-up
-  int cg_iterations = 100;         // implicit integrator
-  double cg_tolerance = 1e-8;      // relative residual
+  bool edge_contacts = true;            // body edges vs obstacle mesh edges
+  bool continuous_contacts = true;      // swept node motion against obstacles (no tunnelling)
+  double max_speed = 200.0;             // m/s, guard: a faster node means the step blew up
+  double max_volume_ratio = 100.0;      // guard: V/V0 above this is a blow-up
+  int cg_iterations = 100;              // implicit integrator
+  double cg_tolerance = 1e-8;           // relative residual
   unsigned seed = 1;
 };
 
