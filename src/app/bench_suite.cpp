@@ -64,12 +64,7 @@ Scene bench_scene(int level, double dt, bool floor, Integrator integrator) {
 
 std::unique_ptr<Simulator> make_sim(const std::string& backend, const Scene& scene,
                                     std::string& error) {
-  Result<SoftBodyModel> model = build_soft_body_model(scene);
-  if (!model) {
-    error = model.diagnostics().front().to_string();
-    return nullptr;
-  }
-  Result<std::unique_ptr<Simulator>> sim = make_simulator(backend, scene, std::move(model).value());
+  Result<std::unique_ptr<Simulator>> sim = make_scene_simulator(backend, scene);
   if (!sim) {
     error = sim.diagnostics().front().to_string();
     return nullptr;

@@ -15,13 +15,7 @@ namespace softplan::app {
 int free_run(const Scene& scene, const FreeRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string backend = options.backend.empty() ? scene.simulation.backend : options.backend;
-  Result<SoftBodyModel> model = build_soft_body_model(scene);
-  if (!model.ok()) {
-    print_diagnostics(model.diagnostics());
-    return to_int(ExitCode::kBadInput);
-  }
-  Result<std::unique_ptr<Simulator>> made =
-      make_simulator(backend, scene, std::move(model).value());
+  Result<std::unique_ptr<Simulator>> made = make_scene_simulator(backend, scene);
   print_diagnostics(made.diagnostics());
   if (!made.ok()) return to_int(ExitCode::kBadInput);
   Simulator& sim = *made.value();

@@ -319,13 +319,7 @@ int planning_run(const Scene& input_scene, const PlanningRunArgs& args) {
     scene.simulation.seed = *args.seed;
   }
   const std::string backend = args.backend.empty() ? scene.simulation.backend : args.backend;
-  Result<SoftBodyModel> model = build_soft_body_model(scene);
-  if (!model.ok()) {
-    print_diagnostics(model.diagnostics());
-    return to_int(ExitCode::kBadInput);
-  }
-  Result<std::unique_ptr<Simulator>> made =
-      make_simulator(backend, scene, std::move(model).value());
+  Result<std::unique_ptr<Simulator>> made = make_scene_simulator(backend, scene);
   print_diagnostics(made.diagnostics());
   if (!made.ok()) return to_int(ExitCode::kBadInput);
   Simulator& sim = *made.value();

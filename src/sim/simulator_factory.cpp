@@ -42,4 +42,14 @@ Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, cons
                     "unknown backend `" + std::string(backend) + "`; expected one of: " + known);
 }
 
+Result<std::unique_ptr<Simulator>> make_scene_simulator(std::string_view backend,
+                                                        const Scene& scene) {
+  Result<SoftBodyModel> model = build_soft_body_model(scene);
+  if (!model.ok()) return Result<std::unique_ptr<Simulator>>::failure(model.diagnostics());
+  std::vector<Diagnostic> notices = model.diagnostics();
+  Result<std::unique_ptr<Simulator>> sim = make_simulator(backend, scene, std::move(model).value());
+  sim.diagnostics().insert(sim.diagnostics().begin(), notices.begin(), notices.end());
+  return sim;
+}
+
 }  // namespace softplan

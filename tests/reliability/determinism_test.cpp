@@ -31,6 +31,7 @@
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/soft_body_model.hpp"
+#include "support/state_hash.hpp"
 
 namespace softplan::reliability {
 namespace {
@@ -45,20 +46,7 @@ const char* const kShippedScenes[] = {
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }
 
-// FNV-1a (64 bit) over the bytes of positions then velocities: any change of any bit shows.
-std::uint64_t state_hash(const Simulator& sim) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto mix = [&](std::span<const Vec3> values) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-    for (std::size_t b = 0; b < values.size_bytes(); ++b) {
-      h ^= bytes[b];
-      h *= 1099511628211ULL;
-    }
-  };
-  mix(sim.positions());
-  mix(sim.velocities());
-  return h;
-}
+using test_support::state_hash;
 
 struct FixedRun {
   std::vector<Vec3> positions;

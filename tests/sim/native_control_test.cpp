@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim_test_support.hpp"
+#include "support/state_hash.hpp"
 
 namespace softplan::test {
 namespace {
@@ -41,20 +42,7 @@ std::unique_ptr<Simulator> contact_sim() {
   return make_native(scene, icosphere_model(scene, 2, 0.4, {0.0, 0.5, 0.0}));
 }
 
-// FNV-1a over the bytes of positions and velocities.
-std::uint64_t state_hash(const Simulator& sim) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto mix = [&](std::span<const Vec3> values) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-    for (std::size_t b = 0; b < values.size_bytes(); ++b) {
-      h ^= bytes[b];
-      h *= 1099511628211ULL;
-    }
-  };
-  mix(sim.positions());
-  mix(sim.velocities());
-  return h;
-}
+using test_support::state_hash;
 
 bool bitwise_equal(std::span<const Vec3> a, std::span<const Vec3> b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;

@@ -60,4 +60,9 @@ std::span<const std::string_view> simulator_backend_names();
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   SoftBodyModel model);
 
+// build_soft_body_model(scene) then make_simulator: the body of scene.body at its start. The
+// model's notices (a flipped mesh) come first among the diagnostics.
+Result<std::unique_ptr<Simulator>> make_scene_simulator(std::string_view backend,
+                                                        const Scene& scene);
+
 }  // namespace softplan
