@@ -13,8 +13,7 @@ function(softplan_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
+# tests/fuzz is built separately (clang, scripts/fuzz.sh); tests/support holds shared headers.
 foreach(layer geometry scene sim sim/bullet plan follow render app reliability)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
-    add_subdirectory(${layer})
-  endif()
+  add_subdirectory(${layer})
 endforeach()
