@@ -90,11 +90,17 @@ ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase 
   }
   face_normals_.reserve(mesh_faces_.size());
   face_offsets_.reserve(mesh_faces_.size());
+  face_boxes_.reserve(mesh_faces_.size());
   for (const Face& f : mesh_faces_) {
     const Vec3 n =
         triangle_normal(mesh_vertices_[f[0]], mesh_vertices_[f[1]], mesh_vertices_[f[2]]);
     face_normals_.push_back(n);
     face_offsets_.push_back(dot(n, mesh_vertices_[f[0]]));
+    const Vec3& a = mesh_vertices_[f[0]];
+    const Vec3& b = mesh_vertices_[f[1]];
+    const Vec3& c = mesh_vertices_[f[2]];
+    face_boxes_.push_back(
+        {component_min(a, component_min(b, c)), component_max(a, component_max(b, c))});
   }
   grid_ = TriangleGrid(mesh_vertices_, mesh_faces_);
 }
@@ -112,7 +118,15 @@ template <class Visit>
 void ObstacleField::for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const {
   if (mesh_ranges_.empty()) return;
   const Vec3 r{radius, radius, radius};
-  for_each_triangle_in(p - r, p + r, [&](std::int32_t t) {
+  const Vec3 lo = p - r;
+  const Vec3 hi = p + r;
+  for_each_triangle_in(lo, hi, [&](std::int32_t t) {
+    // A triangle whose box misses the query box is farther than `radius`: skip the exact test.
+    const Aabb& box = face_boxes_[t];
+    if (box.min.x > hi.x || box.max.x < lo.x || box.min.y > hi.y || box.max.y < lo.y ||
+        box.min.z > hi.z || box.max.z < lo.z) {
+      return;
+    }
     if (obstacles_[face_obstacle_[t]].kind == ObstacleKind::kMesh) visit(t);
   });
 }

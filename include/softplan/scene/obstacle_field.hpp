@@ -88,6 +88,7 @@ class ObstacleField {
   std::vector<std::int32_t> face_obstacle_;
   std::vector<Vec3> face_normals_;    // unit, per mesh face: sweeps and one-sided distances
   std::vector<double> face_offsets_;  // dot(normal, first vertex): the face's plane
+  std::vector<Aabb> face_boxes_;      // per mesh face: rejects grid candidates before exact tests
   TriangleGrid grid_;
 };
 
