@@ -20,13 +20,7 @@ int free_run(const Scene& scene, const FreeRunOptions& options) {
   if (!made.ok()) return to_int(ExitCode::kBadInput);
   Simulator& sim = *made.value();
 
-  RunSummary summary;
-  summary.scene_path = scene.source_path;
-  summary.scene_name = scene.name;
-  summary.backend = std::string(sim.backend_name());
-  summary.integrator = integrator_name(scene.simulation.integrator);
-  summary.dt = scene.simulation.dt;
-  summary.nodes = sim.model().node_count();
+  RunSummary summary = start_summary(scene, sim);
 
   std::string error;
   TrajectoryWriter trajectory;

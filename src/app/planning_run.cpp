@@ -331,13 +331,7 @@ int planning_run(const Scene& input_scene, const PlanningRunArgs& args) {
     return to_int(ExitCode::kInternalError);
   }
   const ObstacleField field(scene.obstacles);
-  RunSummary summary;
-  summary.scene_path = scene.source_path;
-  summary.scene_name = scene.name;
-  summary.backend = std::string(sim.backend_name());
-  summary.integrator = integrator_name(scene.simulation.integrator);
-  summary.dt = scene.simulation.dt;
-  summary.nodes = sim.model().node_count();
+  RunSummary summary = start_summary(scene, sim);
   {
     MaterialReading reading;
     const TrajectorySample sample = sample_simulator(sim, 0.0, &reading);

@@ -31,6 +31,17 @@ bool ensure_directory(const std::string& dir, std::string& error) {
 
 }  // namespace
 
+RunSummary start_summary(const Scene& scene, const Simulator& sim) {
+  RunSummary summary;
+  summary.scene_path = scene.source_path;
+  summary.scene_name = scene.name;
+  summary.backend = std::string(sim.backend_name());
+  summary.integrator = integrator_name(scene.simulation.integrator);
+  summary.dt = scene.simulation.dt;
+  summary.nodes = sim.model().node_count();
+  return summary;
+}
+
 const char* integrator_name(Integrator integrator) {
   switch (integrator) {
     case Integrator::kSemiImplicitEuler:

@@ -48,6 +48,10 @@ struct RunSummary {
 
 const char* integrator_name(Integrator integrator);
 
+// The summary's fields that describe the run before it starts: scene, backend, integrator, dt,
+// nodes. Shared by free runs and planning runs.
+RunSummary start_summary(const Scene& scene, const Simulator& sim);
+
 // A finite number, or null.
 nlohmann::json finite_or_null(double value);
 nlohmann::json vec3_json(const Vec3& v);
