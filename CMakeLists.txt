@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(softplan VERSION 0.1.0 LANGUAGES C CXX)
 
 # Layers and their one-way dependencies (docs/architecture.md):
-#   app -> plan/follow -> sim -> scene -> geometry -> base;  render -> scene/geometry only.
+#   app -> run -> plan/follow -> sim -> scene -> geometry -> base;  render -> scene/geometry only.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -49,6 +49,7 @@ add_subdirectory(src/scene)
 add_subdirectory(src/sim)
 add_subdirectory(src/plan)
 add_subdirectory(src/follow)
+add_subdirectory(src/run)
 add_subdirectory(render)
 add_subdirectory(src/app)
 

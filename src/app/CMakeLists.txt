@@ -6,16 +6,15 @@ add_library(softplan_app STATIC
   bench_suite.cpp
   run_frames.cpp
   command_render.cpp
-  planning_run.cpp
-  run_report.cpp
-  free_run.cpp
+  run_outputs.cpp
+  progress_line.cpp
   command_run.cpp
   command_compare.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(softplan_app PRIVATE softplan_render)
-target_link_libraries(softplan_app PUBLIC softplan_plan softplan_follow)
+target_link_libraries(softplan_app PUBLIC softplan_run)
 target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_json)
 
 add_executable(softplan main.cpp)

@@ -1,8 +1,8 @@
 // `softplan compare SCENE [--backends native,bullet] [--out DIR]`: runs one scene on each backend
-// and prints a side-by-side table (outcome, simulated and wall time, steps per second, final and
-// minimum V/V0, max spring strain, max penetration; path length and replans for a planning
-// scene), and writes the same to DIR/compare.json. A scene without a task is a free run per
-// backend (free_run.hpp), whose report and trajectory land in DIR/<backend>/. A backend that goes
+// through the run layer and prints a side-by-side table (outcome, simulated and wall time, steps
+// per second, final and minimum V/V0, max spring strain, max penetration; path length and replans
+// for a planning scene), and writes the same to DIR/compare.json (docs/compare.schema.json). Each
+// backend's run directory (report.json, trajectory.csv) is DIR/<backend>/. A backend that goes
 // unstable is a column that says so, not a crash; bad input exits 2 with the located error.
 
 #include <CLI/CLI.hpp>
@@ -10,25 +10,24 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "app/free_run.hpp"
-#include "app/planning_run.hpp"
-#include "app/run_report.hpp"
+#include "app/run_outputs.hpp"
+#include "softplan/base/version.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
 
 namespace softplan::app {
 namespace {
+
+// Bumped on any change of compare.json's keys or their meaning.
+constexpr int kCompareSchemaVersion = 1;
 
 struct CompareArgs {
   std::string scene_path;
@@ -36,24 +35,21 @@ struct CompareArgs {
   std::string out_dir = "out/compare";
 };
 
-// One column of the table.
+// One column of the table: a backend's run.
 struct BackendColumn {
   std::string backend;
-  std::string outcome;  // planning outcome name, or "completed" / "unstable" for a free run
-  std::string message;  // why it ended (the unstable status's sentence, the planner's reason)
-  double sim_seconds = 0.0;
-  double wall_seconds = 0.0;
-  std::int64_t steps = 0;
-  double final_volume_ratio = 1.0;
-  double min_volume_ratio = 1.0;
-  double max_strain = 0.0;
-  double max_penetration = 0.0;
-  bool planning = false;
-  double path_length = 0.0;  // m, the last planned path's polyline
-  int replans = 0;
+  run::RunResult result;
 
   [[nodiscard]] double steps_per_second() const {
-    return wall_seconds > 0.0 ? static_cast<double>(steps) / wall_seconds : 0.0;
+    const run::RunStats& s = result.stats;
+    return s.wall_seconds > 0.0 ? static_cast<double>(s.steps) / s.wall_seconds : 0.0;
+  }
+  [[nodiscard]] std::string outcome() const {
+    return std::string(run::kRunOutcomes.name(result.outcome));
+  }
+  // Why it ended: the unstable status's sentence, the planner's reason.
+  [[nodiscard]] std::string message() const {
+    return result.instability ? result.instability->message : result.message;
   }
 };
 
@@ -69,73 +65,8 @@ std::vector<std::string> split_backends(const std::string& list) {
   return names;
 }
 
-// Per-step extremes, from the stats every backend reports.
-struct Extremes {
-  double min_volume_ratio = std::numeric_limits<double>::infinity();
-  double max_strain = 0.0;
-  double max_penetration = 0.0;
-  void add(const Simulator& sim) {
-    const StepStats& stats = sim.last_stats();
-    min_volume_ratio = std::min(min_volume_ratio, stats.volume_ratio);
-    max_strain = std::max(max_strain, stats.max_spring_strain);
-    max_penetration = std::max(max_penetration, stats.max_penetration);
-  }
-};
-
-// A scene without a task: free_run on this backend into DIR/<backend>/ (report.json,
-// trajectory.csv); the column is read back from its report. Returns free_run's exit code.
-int run_free(const Scene& scene, const std::string& out_dir, BackendColumn& column) {
-  FreeRunOptions options;
-  options.backend = column.backend;
-  options.out_dir = (std::filesystem::path(out_dir) / column.backend).string();
-  options.quiet = true;
-  const int code = free_run(scene, options);
-  if (code != to_int(ExitCode::kSuccess) && code != to_int(ExitCode::kUnstable)) return code;
-  std::ifstream in(std::filesystem::path(options.out_dir) / kReportFileName);
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-  if (report.is_discarded() || !report.is_object()) {
-    std::fprintf(stderr, "%s/%s: error: unreadable run report\n", options.out_dir.c_str(),
-                 kReportFileName);
-    return to_int(ExitCode::kInternalError);
-  }
-  const auto get = [&report](const char* key) {
-    const nlohmann::json& v = report.value(key, nlohmann::json());
-    return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
-  };
-  const bool unstable = code == to_int(ExitCode::kUnstable);
-  column.outcome = unstable ? "unstable" : "completed";
-  column.message = "ran for simulation.max_time";
-  if (unstable && report.contains("instability") && report["instability"].is_object()) {
-    column.message = report["instability"].value("message", std::string("unstable"));
-  }
-  column.sim_seconds = get("simulated_seconds");
-  column.wall_seconds = get("wall_seconds");
-  column.steps = report.value("steps", std::int64_t{0});
-  column.final_volume_ratio = get("final_volume_ratio");
-  column.min_volume_ratio = get("min_volume_ratio");
-  column.max_strain = get("max_spring_strain");
-  column.max_penetration = get("max_penetration");
-  return code;
-}
-
-void run_task(const Scene& scene, Simulator& sim, BackendColumn& column) {
-  Extremes extremes;
-  const PlanningResult result = run_planning(
-      scene, sim, PlanningOptions{},
-      [&extremes](double, const Simulator& s, const MaterialReading&) { extremes.add(s); });
-  column.planning = true;
-  column.outcome = planning_outcome_name(result.outcome);
-  column.message = result.unstable ? result.unstable->message : result.message;
-  column.sim_seconds = result.sim_seconds;
-  column.wall_seconds = result.wall_seconds;
-  column.steps = result.steps;
-  column.min_volume_ratio = result.min_volume_ratio;
-  column.max_strain = result.max_strain;
-  column.max_penetration = extremes.max_penetration;
-  column.replans = result.replans;
-  for (std::size_t i = 1; i < result.path_positions.size(); ++i) {
-    column.path_length += norm(result.path_positions[i] - result.path_positions[i - 1]);
-  }
+nlohmann::json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
 std::string number(double value, int decimals) {
@@ -161,17 +92,18 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
   }
   for (const BackendColumn& c : columns) {
     std::size_t r = 0;
-    rows[r++].cells.push_back(c.outcome);
-    rows[r++].cells.push_back(number(c.sim_seconds, 3));
-    rows[r++].cells.push_back(number(c.wall_seconds, 3));
+    const run::RunStats& s = c.result.stats;
+    rows[r++].cells.push_back(c.outcome());
+    rows[r++].cells.push_back(number(s.sim_seconds, 3));
+    rows[r++].cells.push_back(number(s.wall_seconds, 3));
     rows[r++].cells.push_back(number(c.steps_per_second(), 0));
-    rows[r++].cells.push_back(number(c.final_volume_ratio, 4));
-    rows[r++].cells.push_back(number(c.min_volume_ratio, 4));
-    rows[r++].cells.push_back(number(c.max_strain, 4));
-    rows[r++].cells.push_back(number(c.max_penetration, 5));
-    if (planning) {
-      rows[r++].cells.push_back(number(c.path_length, 3));
-      rows[r++].cells.push_back(std::to_string(c.replans));
+    rows[r++].cells.push_back(number(s.final_volume_ratio, 4));
+    rows[r++].cells.push_back(number(s.min_volume_ratio, 4));
+    rows[r++].cells.push_back(number(s.max_spring_strain, 4));
+    rows[r++].cells.push_back(number(s.max_penetration, 5));
+    if (c.result.planning) {
+      rows[r++].cells.push_back(number(c.result.planning->path_length(), 3));
+      rows[r++].cells.push_back(std::to_string(c.result.planning->replans));
     }
   }
   std::size_t label_width = 0;
@@ -196,8 +128,8 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
     std::printf("\n");
   }
   for (const BackendColumn& c : columns) {
-    if (c.outcome != "completed" && c.outcome != "success") {
-      std::printf("%s: %s\n", c.backend.c_str(), c.message.c_str());
+    if (!c.result.success()) {
+      std::printf("%s: %s\n", c.backend.c_str(), c.message().c_str());
     }
   }
 }
@@ -205,24 +137,27 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
 nlohmann::json to_json(const Scene& scene, const std::vector<BackendColumn>& columns) {
   nlohmann::json backends = nlohmann::json::array();
   for (const BackendColumn& c : columns) {
+    const run::RunStats& s = c.result.stats;
     nlohmann::json b = {{"backend", c.backend},
-                        {"outcome", c.outcome},
-                        {"message", c.message},
-                        {"simulated_seconds", finite_or_null(c.sim_seconds)},
-                        {"wall_seconds", finite_or_null(c.wall_seconds)},
-                        {"steps", c.steps},
+                        {"outcome", c.outcome()},
+                        {"message", c.message()},
+                        {"simulated_seconds", finite_or_null(s.sim_seconds)},
+                        {"wall_seconds", finite_or_null(s.wall_seconds)},
+                        {"steps", s.steps},
                         {"steps_per_second", finite_or_null(c.steps_per_second())},
-                        {"final_volume_ratio", finite_or_null(c.final_volume_ratio)},
-                        {"min_volume_ratio", finite_or_null(c.min_volume_ratio)},
-                        {"max_spring_strain", finite_or_null(c.max_strain)},
-                        {"max_penetration", finite_or_null(c.max_penetration)}};
-    if (c.planning) {
-      b["path_length"] = finite_or_null(c.path_length);
-      b["replans"] = c.replans;
+                        {"final_volume_ratio", finite_or_null(s.final_volume_ratio)},
+                        {"min_volume_ratio", finite_or_null(s.min_volume_ratio)},
+                        {"max_spring_strain", finite_or_null(s.max_spring_strain)},
+                        {"max_penetration", finite_or_null(s.max_penetration)}};
+    if (c.result.planning) {
+      b["path_length"] = finite_or_null(c.result.planning->path_length());
+      b["replans"] = c.result.planning->replans;
     }
     backends.push_back(std::move(b));
   }
-  return {{"scene", scene.source_path},
+  return {{"schema_version", kCompareSchemaVersion},
+          {"softplan_version", std::string(softplan_version())},
+          {"scene", scene.source_path},
           {"scene_name", scene.name},
           {"planning", scene.task.has_value()},
           {"backends", std::move(backends)}};
@@ -236,22 +171,17 @@ int run_compare(const CompareArgs& args) {
 
   // Every backend name is checked before anything runs.
   const std::vector<std::string> backends = split_backends(args.backends);
-  const auto known = simulator_backend_names();
   std::vector<Diagnostic> errors;
   if (backends.empty()) {
     errors.push_back(make_error({}, "--backends", "no backend given (e.g. native,bullet)"));
   }
   for (const std::string& name : backends) {
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      std::string list;
-      for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      errors.push_back(
-          make_error({}, "--backends", "unknown backend `" + name + "`; expected one of: " + list));
-    }
+    if (std::optional<Diagnostic> bad = check_backend_name(name, {}, "--backends"))
+      errors.push_back(std::move(*bad));
   }
-  Result<SoftBodyModel> model = build_soft_body_model(scene);
-  if (!model.ok()) {
-    errors.insert(errors.end(), model.diagnostics().begin(), model.diagnostics().end());
+  if (errors.empty()) {
+    const std::vector<Diagnostic> body = run::check_runnable(scene);
+    errors.insert(errors.end(), body.begin(), body.end());
   }
   if (!errors.empty()) {
     print_diagnostics(errors);
@@ -262,37 +192,35 @@ int run_compare(const CompareArgs& args) {
   for (const std::string& name : backends) {
     BackendColumn column;
     column.backend = name;
-    if (!scene.task) {
-      const int code = run_free(scene, args.out_dir, column);
-      if (code != to_int(ExitCode::kSuccess) && code != to_int(ExitCode::kUnstable)) return code;
-      columns.push_back(std::move(column));
-      continue;
+    run::RunOverrides overrides;
+    overrides.backend = name;
+    Result<run::RunContext> context = run::RunContext::create(scene, overrides);
+    print_diagnostics(context.diagnostics());
+    if (!context.ok()) return to_int(ExitCode::kBadInput);
+    std::string error;
+    const std::string dir = (std::filesystem::path(args.out_dir) / name).string();
+    if (!run_into_directory(context.value(), {}, dir, {}, column.result, error)) {
+      std::fprintf(stderr, "softplan: %s\n", error.c_str());
+      return to_int(ExitCode::kInternalError);
     }
-    Result<std::unique_ptr<Simulator>> sim = make_simulator(name, scene, model.value());
-    print_diagnostics(sim.diagnostics());
-    if (!sim.ok()) return to_int(ExitCode::kBadInput);
-    run_task(scene, *sim.value(), column);
-    column.final_volume_ratio = sim.value()->last_stats().volume_ratio;
-    if (column.outcome == planning_outcome_name(PlanningOutcome::kBadInput)) {
+    if (column.result.outcome == run::RunOutcome::kBadInput) {
       // The task's start or goal is not clear of the obstacles: the scene is at fault.
       std::fprintf(stderr, "%s: error: task: %s\n", scene.source_path.c_str(),
-                   column.message.c_str());
+                   column.result.message.c_str());
       return to_int(ExitCode::kBadInput);
     }
     columns.push_back(std::move(column));
   }
 
   print_table(scene, columns);
-  std::error_code ec;
-  std::filesystem::create_directories(args.out_dir, ec);
-  const std::filesystem::path path = std::filesystem::path(args.out_dir) / "compare.json";
-  std::ofstream out(path);
-  out << to_json(scene, columns).dump(2) << "\n";
-  if (ec || !out.good()) {
-    std::fprintf(stderr, "%s: error: cannot write the comparison\n", path.string().c_str());
+  std::string error;
+  const std::string text =
+      to_json(scene, columns).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  if (!write_text_file(args.out_dir, "compare.json", text, error)) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
-  std::printf("wrote %s\n", path.string().c_str());
+  std::printf("wrote %s\n", (std::filesystem::path(args.out_dir) / "compare.json").string().c_str());
   return to_int(ExitCode::kSuccess);
 }
 

@@ -1,7 +1,7 @@
 // `softplan run SCENE [--backend native|bullet] [--planner P] [--follower F] [--seed N]
-// [--return drive|restore] [--out DIR]`: simulates a scene. A scene without a task (the drop
-// scenes) runs freely to simulation.max_time (free_run.hpp); a scene with a task runs the
-// deformable-PRM loop (planning_run.hpp).
+// [--return drive|restore] [--out DIR] [--frames ...]`: runs a scene through the run layer
+// (softplan/run/run.hpp) — a free run for a scene without a task, the deformable-PRM loop for a
+// scene with one — and writes its directory (run_outputs.hpp). Only arguments and files here.
 
 #include <unistd.h>
 
@@ -10,106 +10,120 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "app/free_run.hpp"
-#include "app/planning_run.hpp"
+#include "app/progress_line.hpp"
 #include "app/run_frames.hpp"
+#include "app/run_outputs.hpp"
+#include "softplan/run/run.hpp"
+#include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/simulator.hpp"
 
 namespace softplan::app {
 namespace {
 
 struct RunArgs {
   std::string scene_path;
-  std::string backend;  // "" = the scene's simulation.backend
   std::string out_dir;  // "" = runs/<scene file stem>
-  // Planning runs only (scenes with a task); "" / unset = the scene's value.
+  run::RunOverrides overrides;
+  // Planning runs only (scenes with a task); "" = the scene's value.
   std::string planner;
   std::string follower;
-  std::optional<unsigned> seed;
   std::string return_mode = "drive";
   double block_radius = -1.0;
   bool frames = false;
   FrameOptions frame_options;
 };
 
-// The seed's picture of the planner: milestones and links, the planned path, the segment's target
-// milestone, and the edges removed after a broken constraint.
-render::RoadmapOverlay roadmap_overlay(const PlanningStep& step) {
-  render::RoadmapOverlay overlay;
-  if (step.roadmap == nullptr) return overlay;
-  overlay.milestones = step.roadmap->milestones();
-  for (const RoadmapEdge& e : step.roadmap->edges()) overlay.links.push_back({e.a, e.b});
-  if (step.removed_edges != nullptr) {
-    for (const RemovedEdge& e : *step.removed_edges) overlay.removed_links.push_back({e.a, e.b});
+void print_summary(const run::RunResult& r, const std::string& out_dir) {
+  const run::RunStats& s = r.stats;
+  if (!r.planning) {
+    std::printf(
+        "%s: %s on %s (%s), %lld steps, %.3g s simulated in %.3g s; V/V0 final %.4f, "
+        "min %.4f; max strain %.4f; report in %s\n",
+        r.scene_path.c_str(), r.instability ? "unstable" : "ok", r.backend.c_str(),
+        std::string(kIntegrators.name(r.integrator)).c_str(), static_cast<long long>(s.steps),
+        s.sim_seconds, s.wall_seconds, s.final_volume_ratio, s.min_volume_ratio,
+        s.max_spring_strain, out_dir.c_str());
+    return;
   }
-  if (step.path != nullptr) {
-    for (const MilestoneId id : *step.path) overlay.path.push_back(step.roadmap->milestone(id));
+  const run::PlanningReport& p = *r.planning;
+  std::printf(
+      "%s: %s (%s) — %s/%s/%s seed %u, %d replans, %lld steps, %.3g s simulated in %.3g s; "
+      "max strain %.4f, min V/V0 %.4f; %.3f m from the goal; report in %s\n",
+      r.scene_path.c_str(), std::string(run::kRunOutcomes.name(r.outcome)).c_str(),
+      r.message.c_str(), r.backend.c_str(), std::string(kPlannerKinds.name(p.planner)).c_str(),
+      std::string(kFollowerKinds.name(p.follower)).c_str(), r.seed, p.replans,
+      static_cast<long long>(s.steps), s.sim_seconds, s.wall_seconds, s.max_spring_strain,
+      s.min_volume_ratio, p.distance_to_goal, out_dir.c_str());
+}
+
+void print_ending(const run::RunResult& r) {
+  if (r.instability && !r.planning) {
+    std::fprintf(stderr, "softplan: simulation unstable: %s (quantity %s)\n",
+                 r.instability->message.c_str(), r.instability->quantity.c_str());
+  } else if (!r.success()) {
+    std::fprintf(stderr, "softplan: %s: %s\n",
+                 std::string(run::kRunOutcomes.name(r.outcome)).c_str(), r.message.c_str());
   }
-  if (step.to >= 0) overlay.active = step.roadmap->milestone(step.to);
-  return overlay;
+}
+
+// The run's own exit code stands; a frame-writing failure after it is reported and turns a
+// success into an internal error (the requested output is missing).
+int finish_frames(RunFrames* frames, int code) {
+  if (frames == nullptr) return code;
+  Result<std::string> done = frames->finish();
+  if (done) {
+    std::printf("frames: %s\n", done.value().c_str());
+    return code;
+  }
+  print_diagnostics(done.diagnostics());
+  return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
 }
 
 int run_command(const RunArgs& args) {
   Result<Scene> scene = load_scene(args.scene_path);
   print_diagnostics(scene.diagnostics());
   if (!scene.ok()) return to_int(ExitCode::kBadInput);
-  FreeRunOptions options;
-  options.backend = args.backend;
-  options.out_dir =
+  run::RunOverrides overrides = args.overrides;
+  if (!args.planner.empty()) overrides.planner = kPlannerKinds.parse(args.planner);
+  if (!args.follower.empty()) overrides.follower = kFollowerKinds.parse(args.follower);
+  Result<run::RunContext> context = run::RunContext::create(std::move(scene).value(), overrides);
+  print_diagnostics(context.diagnostics());
+  if (!context.ok()) return to_int(ExitCode::kBadInput);
+
+  const std::string out_dir =
       args.out_dir.empty()
           ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
           : args.out_dir;
+  std::vector<run::RunObserver*> observers;
   std::unique_ptr<RunFrames> frames;
   if (args.frames) {
     Result<std::unique_ptr<RunFrames>> made =
-        RunFrames::create(scene.value(), options.out_dir, args.frame_options);
+        RunFrames::create(context.value(), out_dir, args.frame_options);
     print_diagnostics(made.diagnostics());
     if (!made) return to_int(ExitCode::kInternalError);
     frames = std::move(made).value();
+    observers.push_back(frames.get());
   }
-  auto on_step = [&frames](const Simulator& sim) {
-    if (frames) frames->on_step(sim);
-  };
-  // The run's own exit code stands; a frame-writing failure after it is reported and turns a
-  // success into an internal error (the requested output is missing).
-  auto finish_frames = [&frames](int code) {
-    if (!frames) return code;
-    Result<std::string> done = frames->finish();
-    if (done) {
-      std::printf("frames: %s\n", done.value().c_str());
-      return code;
-    }
-    print_diagnostics(done.diagnostics());
-    return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
-  };
-  options.on_step = on_step;
-  if (scene->task) {
-    PlanningRunArgs planning;
-    // Frame 0 is the body before planning; every later frame carries the roadmap overlay.
-    planning.on_step = [&on_step](const Simulator& sim) {
-      if (sim.step_count() == 0) on_step(sim);
-    };
-    planning.on_planning_step = [&frames](const PlanningStep& step) {
-      if (frames) frames->on_step(*step.sim, [&step] { return roadmap_overlay(step); });
-    };
-    planning.backend = args.backend;
-    planning.out_dir = options.out_dir;
-    if (!args.planner.empty()) planning.planner = parse_planner_kind(args.planner);
-    if (!args.follower.empty()) planning.follower = parse_follower_kind(args.follower);
-    planning.seed = args.seed;
-    planning.options.return_mode =
-        args.return_mode == "restore" ? ReturnMode::kRestore : ReturnMode::kDrive;
-    planning.options.block_radius = args.block_radius;
-    planning.progress = isatty(fileno(stderr)) != 0;
-    return finish_frames(planning_run(scene.value(), planning));
+  const std::optional<TaskSettings>& task = context->scene().task;
+  std::optional<ProgressLine> progress;
+  if (task && isatty(fileno(stderr)) != 0) observers.push_back(&progress.emplace(task->goal));
+
+  run::PlanningOptions options;
+  options.return_mode = *run::kReturnModes.parse(args.return_mode);
+  options.block_radius = args.block_radius;
+  run::RunResult result;
+  std::string error;
+  if (!run_into_directory(context.value(), options, out_dir, observers, result, error)) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
+    return finish_frames(frames.get(), to_int(ExitCode::kInternalError));
   }
-  return finish_frames(free_run(scene.value(), options));
+  print_summary(result, out_dir);
+  print_ending(result);
+  return finish_frames(frames.get(), to_int(run::exit_code(result.outcome)));
 }
 
 }  // namespace
@@ -124,24 +138,23 @@ void register_run_command(CLI::App& app, CommandContext& context) {
     if (!backends.empty()) backends += "|";
     backends += name;
   }
-  cmd->add_option("--backend", args->backend,
+  cmd->add_option("--backend", args->overrides.backend,
                   "Simulator backend (" + backends + "); default: the scene's simulation.backend");
   cmd->add_option("--out", args->out_dir, "Output directory (default: runs/<scene name>)");
-  auto names = [](std::span<const std::string_view> list) {
-    std::vector<std::string> out(list.begin(), list.end());
-    return out;
+  auto names = [](const std::vector<std::string_view>& list) {
+    return std::vector<std::string>(list.begin(), list.end());
   };
   cmd->add_option("--planner", args->planner,
                   "Planner for scenes with a task (default: planner.type)")
-      ->check(CLI::IsMember(names(planner_kind_names())));
+      ->check(CLI::IsMember(names(kPlannerKinds.names())));
   cmd->add_option("--follower", args->follower,
                   "Path follower for scenes with a task (default: follower.type)")
-      ->check(CLI::IsMember(names(follower_kind_names())));
-  cmd->add_option("--seed", args->seed, "Planner seed (default: planner.seed)");
+      ->check(CLI::IsMember(names(kFollowerKinds.names())));
+  cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)");
   cmd->add_option("--return", args->return_mode,
                   "After a broken segment: drive the body back to the last valid milestone, or "
                   "restore the snapshot taken there")
-      ->check(CLI::IsMember({"drive", "restore"}));
+      ->check(CLI::IsMember(names(run::kReturnModes.names())));
   cmd->add_option("--block-radius", args->block_radius,
                   "m, ball blocked around the place a segment broke (<0: the body's rest "
                   "radius; 0: remove only the failing edge)");

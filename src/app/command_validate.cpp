@@ -1,4 +1,6 @@
-// `softplan validate SCENE...`: loads each scene strictly and reports every error, located.
+// `softplan validate SCENE...`: loads each scene strictly and makes every check a run makes
+// before it starts (run::check_runnable: the backend name, the body model), reporting every
+// error, located.
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -7,6 +9,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
@@ -21,6 +24,13 @@ void register_validate_command(CLI::App& app, CommandContext& context) {
       Result<Scene> scene = load_scene(path);
       print_diagnostics(scene.diagnostics());
       if (scene.ok()) {
+        const std::vector<Diagnostic> problems = run::check_runnable(scene.value());
+        print_diagnostics(problems);
+        if (has_errors(problems)) {
+          ++invalid;
+          std::printf("%s: INVALID\n", path.c_str());
+          continue;
+        }
         std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
                     scene->obstacles.size(), scene->body.mesh.vertices.size(),
                     scene->task ? ", with task" : "");

@@ -4,20 +4,41 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "app/cli_support.hpp"
+#include "softplan/base/version.hpp"
+
+namespace {
+
+// `softplan frobnicate`: say which commands exist (CLI11 alone says "A subcommand is required").
+bool reject_unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  std::string known;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return false;
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+  }
+  std::fprintf(stderr, "softplan: unknown command `%s`; expected one of: %s (see --help)\n",
+               argv[1], known.c_str());
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace softplan;
   CLI::App app{"softplan — motion planning for physically simulated soft bodies"};
   app.footer(app::exit_code_help());
   app.require_subcommand(1);
+  app.set_version_flag("--version", "softplan " + std::string(softplan_version()));
   app::CommandContext context;
   app::register_validate_command(app, context);
   app::register_render_command(app, context);
   app::register_run_command(app, context);
   app::register_bench_command(app, context);
   app::register_compare_command(app, context);
+  if (reject_unknown_command(app, argc, argv)) return to_int(ExitCode::kBadInput);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,36 +6,67 @@
 #include "softplan/render/video.hpp"
 
 namespace softplan::app {
+namespace {
 
-Result<std::unique_ptr<RunFrames>> RunFrames::create(const Scene& scene, const std::string& out_dir,
+// The original report's picture of the planner: milestones and links, the planned path, the
+// segment's target milestone, and the edges removed after a broken constraint.
+render::RoadmapOverlay roadmap_overlay(const run::StepRecord& record) {
+  render::RoadmapOverlay overlay;
+  const run::PlanView& plan = record.plan;
+  if (plan.roadmap == nullptr) return overlay;
+  overlay.milestones = plan.roadmap->milestones();
+  for (const RoadmapEdge& e : plan.roadmap->edges()) overlay.links.push_back({e.a, e.b});
+  if (plan.removed_edges != nullptr) {
+    for (const run::RemovedEdge& e : *plan.removed_edges)
+      overlay.removed_links.push_back({e.a, e.b});
+  }
+  if (plan.path != nullptr) {
+    for (const MilestoneId id : *plan.path) overlay.path.push_back(plan.roadmap->milestone(id));
+  }
+  if (record.segment_to >= 0) overlay.active = plan.roadmap->milestone(record.segment_to);
+  return overlay;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& context,
+                                                     const std::string& out_dir,
                                                      const FrameOptions& options) {
   using Out = Result<std::unique_ptr<RunFrames>>;
-  Scene framed = scene;
+  Scene framed = context.scene();
   if (options.width > 0) framed.render.width = options.width;
   if (options.height > 0) framed.render.height = options.height;
   if (options.fps > 0.0) framed.render.fps = options.fps;
-  // The same builder the backends use, so faces and node count match the simulated body.
-  Result<SoftBodyModel> model = build_soft_body_model(framed);
-  if (!model) return Out::failure(model.diagnostics());
+  const SoftBodyModel& model = context.model();
   std::unique_ptr<RunFrames> frames(new RunFrames());
   render::RenderOptions render_options;
   render_options.draw_overlay = options.roadmap;
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(
-      framed, model->faces, model->node_count(), out_dir, /*pngs=*/true, render_options);
+      framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, render_options);
   if (!recording) return Out::failure(recording.diagnostics());
   frames->recording_ = std::move(recording).value();
   frames->out_dir_ = out_dir;
   frames->fps_ = framed.render.fps;
   frames->video_ = options.video;
-  for (const Spring& s : model->springs) frames->springs_.push_back({s.i, s.j});
-  frames->spring_strain_.resize(model->springs.size());
+  for (const Spring& s : model.springs) frames->springs_.push_back({s.i, s.j});
+  frames->spring_strain_.resize(model.springs.size());
   return frames;
 }
 
-void RunFrames::on_step(const Simulator& sim, const render::RoadmapOverlay* overlay) {
-  render::FrameRecorder& recorder = recording_->recorder();
-  if (failed_ || !recorder.wants(sim.time())) return;
+void RunFrames::on_step(const run::StepRecord& record) {
+  if (failed_ || !recording_->recorder().wants(record.time)) return;
+  if (record.plan.roadmap == nullptr) {
+    record_frame(record, nullptr);  // a free run, or the body before planning
+    return;
+  }
+  const render::RoadmapOverlay overlay = roadmap_overlay(record);
+  record_frame(record, &overlay);
+}
+
+void RunFrames::record_frame(const run::StepRecord& record,
+                             const render::RoadmapOverlay* overlay) {
   // Strain (L − L0)/L0 per spring, the measure the material monitor judges.
+  const Simulator& sim = *record.sim;
   const std::span<const Vec3> x = sim.positions();
   const std::vector<Spring>& springs = sim.model().springs;
   for (std::size_t k = 0; k < springs.size(); ++k) {
@@ -44,14 +75,7 @@ void RunFrames::on_step(const Simulator& sim, const render::RoadmapOverlay* over
   }
   const std::vector<double> node_strain =
       render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
-  failed_ = !recorder.record(sim.time(), x, node_strain, overlay);
-}
-
-void RunFrames::on_step(const Simulator& sim,
-                        const std::function<render::RoadmapOverlay()>& overlay) {
-  if (failed_ || !recording_->recorder().wants(sim.time())) return;
-  const render::RoadmapOverlay picture = overlay();
-  on_step(sim, &picture);
+  failed_ = !recording_->recorder().record(record.time, x, node_strain, overlay);
 }
 
 Result<std::string> RunFrames::finish() {

@@ -4,15 +4,14 @@
 // `softplan render` replays. Rendering happens on the simulation thread (the GL context is bound
 // there); PNG encoding and file writing run on the recorder's worker thread (RunRecording).
 
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "softplan/base/result.hpp"
 #include "softplan/render/frame_recorder.hpp"
-#include "softplan/scene/scene.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "softplan/run/run_context.hpp"
+#include "softplan/run/run_observer.hpp"
 
 namespace softplan::app {
 
@@ -24,18 +23,19 @@ struct FrameOptions {
   bool roadmap = false;  // draw the roadmap overlay in the PNGs (the frame log always keeps it)
 };
 
-class RunFrames {
+// An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot
+// restore does not rewind) reaches the next multiple of 1/fps, so a run of T simulated seconds
+// has floor(T·fps) + 1 frames whatever the planner did.
+class RunFrames final : public run::RunObserver {
  public:
-  // Makes the GL context, renderer and recorder for the scene's body. Errors: the body cannot be
-  // built, no GL context, a shader failure, the output folder cannot be made.
-  static Result<std::unique_ptr<RunFrames>> create(const Scene& scene, const std::string& out_dir,
+  // Makes the GL context, renderer and recorder for the run's body (the context's model). Errors:
+  // no GL context, a shader failure, the output folder cannot be made.
+  static Result<std::unique_ptr<RunFrames>> create(const run::RunContext& context,
+                                                   const std::string& out_dir,
                                                    const FrameOptions& options);
 
-  // Call after the initial state and after every step; takes a frame when its time has come.
-  // `overlay` (may be null) is the roadmap picture at this step.
-  void on_step(const Simulator& sim, const render::RoadmapOverlay* overlay = nullptr);
-  // Same, building the overlay only when a frame is due.
-  void on_step(const Simulator& sim, const std::function<render::RoadmapOverlay()>& overlay);
+  // Takes a frame when its time has come; planning records carry the roadmap overlay.
+  void on_step(const run::StepRecord& record) override;
 
   // Waits for the worker and, with --video, encodes the MP4. Returns a one-line summary, or the
   // error (the run itself has already been reported).
@@ -43,6 +43,7 @@ class RunFrames {
 
  private:
   RunFrames() = default;
+  void record_frame(const run::StepRecord& record, const render::RoadmapOverlay* overlay);
 
   std::string out_dir_;
   double fps_ = 0.0;

@@ -39,24 +39,6 @@ bool StallDetector::update(double now, double remaining) {
   return now - ref_time_ > time_;
 }
 
-std::string_view segment_outcome_name(SegmentOutcome outcome) {
-  switch (outcome) {
-    case SegmentOutcome::kArrived:
-      return "arrived";
-    case SegmentOutcome::kGoalReached:
-      return "goal_reached";
-    case SegmentOutcome::kViolated:
-      return "violated";
-    case SegmentOutcome::kStalled:
-      return "stalled";
-    case SegmentOutcome::kUnstable:
-      return "unstable";
-    case SegmentOutcome::kTimeUp:
-      return "time_up";
-  }
-  return "unknown";
-}
-
 bool goal_reached(const GoalSpec& goal, std::span<const Vec3> positions, const Vec3& centroid) {
   if (goal.test == GoalTest::kCentroid) return norm(centroid - goal.goal) <= goal.tolerance;
   return std::any_of(positions.begin(), positions.end(),

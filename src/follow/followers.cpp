@@ -12,12 +12,6 @@
 namespace softplan {
 namespace {
 
-constexpr std::array<std::string_view, 4> kFollowerNames = {"drag", "soft_constraint", "attractor",
-                                                            "hybrid"};
-constexpr std::array<FollowerKind, 4> kFollowerKinds = {
-    FollowerKind::kDrag, FollowerKind::kSoftConstraint, FollowerKind::kAttractor,
-    FollowerKind::kHybrid};
-
 // Spreads a total force over the nodes by mass.
 void add_uniform(const BodyView& body, const Vec3& total, std::span<Vec3> forces) {
   if (!(body.total_mass > 0.0)) return;
@@ -237,19 +231,5 @@ std::unique_ptr<Follower> make_follower(const FollowerSettings& settings) {
   }
   return std::make_unique<HybridFollower>(settings);
 }
-
-std::string_view follower_kind_name(FollowerKind kind) {
-  for (std::size_t i = 0; i < kFollowerKinds.size(); ++i)
-    if (kFollowerKinds[i] == kind) return kFollowerNames[i];
-  return "unknown";
-}
-
-std::optional<FollowerKind> parse_follower_kind(std::string_view name) {
-  for (std::size_t i = 0; i < kFollowerNames.size(); ++i)
-    if (kFollowerNames[i] == name) return kFollowerKinds[i];
-  return std::nullopt;
-}
-
-std::span<const std::string_view> follower_kind_names() { return kFollowerNames; }
 
 }  // namespace softplan

@@ -4,6 +4,7 @@ target_include_directories(softplan_base INTERFACE ${PROJECT_SOURCE_DIR}/include
 
 add_library(softplan_geometry STATIC
   diagnostic.cpp
+  version.cpp
   tri_mesh.cpp
   mat3.cpp
   generators.cpp
@@ -16,4 +17,5 @@ add_library(softplan_geometry STATIC
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base
   PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double)
-target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE)
+target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE
+  SOFTPLAN_VERSION="${PROJECT_VERSION}")

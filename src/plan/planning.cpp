@@ -1,20 +1,11 @@
 // Scene glue and the growing query; no OMPL here.
 
-#include <array>
+#include <algorithm>
 
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 
 namespace softplan {
-namespace {
-
-constexpr std::array<std::string_view, 4> kPlannerNames = {"prm", "lazy_prm", "prm_star",
-                                                           "rrt_connect"};
-constexpr std::array<PlannerKind, 4> kPlannerKinds = {
-    PlannerKind::kPrm, PlannerKind::kLazyPrm, PlannerKind::kPrmStar, PlannerKind::kRrtConnect};
-
-}  // namespace
-
 RoadmapConfig roadmap_config(const Scene& scene) {
   RoadmapConfig config;
   config.kind = scene.planner.kind;
@@ -47,19 +38,5 @@ PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_
     if (added == 0) return query;  // no free space left to sample
   }
 }
-
-std::string_view planner_kind_name(PlannerKind kind) {
-  for (std::size_t i = 0; i < kPlannerKinds.size(); ++i)
-    if (kPlannerKinds[i] == kind) return kPlannerNames[i];
-  return "unknown";
-}
-
-std::optional<PlannerKind> parse_planner_kind(std::string_view name) {
-  for (std::size_t i = 0; i < kPlannerNames.size(); ++i)
-    if (kPlannerNames[i] == name) return kPlannerKinds[i];
-  return std::nullopt;
-}
-
-std::span<const std::string_view> planner_kind_names() { return kPlannerNames; }
 
 }  // namespace softplan

@@ -27,6 +27,7 @@
 #include "softplan/geometry/mesh_validation.hpp"
 #include "softplan/geometry/obj_io.hpp"
 #include "softplan/scene/obstacle_field.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {
@@ -48,9 +49,7 @@ constexpr std::array<std::string_view, 11> kTopKeys{
 constexpr std::array<std::string_view, 2> kWorldKeys{"bounds", "gravity"};
 constexpr std::array<std::string_view, 2> kBoundsKeys{"min", "max"};
 
-constexpr std::array<std::string_view, 4> kObstacleTypes{"plane", "box", "sphere", "mesh"};
-constexpr std::array<ObstacleKind, 4> kObstacleKinds{ObstacleKind::kPlane, ObstacleKind::kBox,
-                                                     ObstacleKind::kSphere, ObstacleKind::kMesh};
+const std::vector<std::string_view> kObstacleTypes = kObstacleKinds.names();
 constexpr std::array<std::string_view, 6> kPlaneKeys{"type",   "name",   "friction",
                                                      "normal", "offset", "point"};
 constexpr std::array<std::string_view, 6> kBoxKeys{"type",   "name",         "friction",
@@ -72,43 +71,24 @@ constexpr std::array<std::string_view, 12> kBodyKeys{
 constexpr std::array<std::string_view, 5> kBodyMeshMisplaced{"type", "level", "radius", "radii",
                                                              "path"};
 
-constexpr std::array<std::string_view, 3> kBodyMeshTypes{"icosphere", "ellipsoid", "obj"};
-constexpr std::array<BodyMeshKind, 3> kBodyMeshKinds{BodyMeshKind::kIcosphere,
-                                                     BodyMeshKind::kEllipsoid, BodyMeshKind::kObj};
+const std::vector<std::string_view> kBodyMeshTypes = kBodyMeshKinds.names();
 constexpr std::array<std::string_view, 3> kIcosphereKeys{"type", "level", "radius"};
 constexpr std::array<std::string_view, 3> kEllipsoidKeys{"type", "level", "radii"};
 constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
 constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
                                                            "radii", "path",  "scale"};
 
-constexpr std::array<std::string_view, 2> kVolumeMethods{"exact", "ellipsoid"};
-constexpr std::array<VolumeMethod, 2> kVolumeMethodValues{VolumeMethod::kExact,
-                                                          VolumeMethod::kBoundingEllipsoid};
-constexpr std::array<std::string_view, 2> kPressureDistributions{"thirds", "valence"};
-constexpr std::array<PressureDistribution, 2> kPressureDistributionValues{
-    PressureDistribution::kThirds, PressureDistribution::kValence};
 
 constexpr std::array<std::string_view, 4> kTaskKeys{"start", "goal", "goal_tolerance", "goal_test"};
-constexpr std::array<std::string_view, 2> kGoalTests{"centroid", "any_node"};
-constexpr std::array<GoalTest, 2> kGoalTestValues{GoalTest::kCentroid, GoalTest::kAnyNode};
 
 constexpr std::array<std::string_view, 9> kPlannerKeys{
     "type",           "clearance",   "initial_milestones",
     "max_milestones", "k_nearest",   "motion_resolution",
     "shortcut",       "max_replans", "seed"};
-constexpr std::array<std::string_view, 4> kPlannerTypes{"prm", "lazy_prm", "prm_star",
-                                                        "rrt_connect"};
-constexpr std::array<PlannerKind, 4> kPlannerKinds{PlannerKind::kPrm, PlannerKind::kLazyPrm,
-                                                   PlannerKind::kPrmStar, PlannerKind::kRrtConnect};
 
 constexpr std::array<std::string_view, 7> kFollowerKeys{
     "type",       "speed",         "force", "constraint_stiffness", "activation_radius",
     "stall_time", "stall_distance"};
-constexpr std::array<std::string_view, 4> kFollowerTypes{"drag", "soft_constraint", "attractor",
-                                                         "hybrid"};
-constexpr std::array<FollowerKind, 4> kFollowerKinds{
-    FollowerKind::kDrag, FollowerKind::kSoftConstraint, FollowerKind::kAttractor,
-    FollowerKind::kHybrid};
 
 constexpr std::array<std::string_view, 15> kSimulationKeys{"backend",
                                                            "dt",
@@ -125,14 +105,6 @@ constexpr std::array<std::string_view, 15> kSimulationKeys{"backend",
                                                            "cg_iterations",
                                                            "cg_tolerance",
                                                            "seed"};
-constexpr std::array<std::string_view, 2> kBackends{"native", "bullet"};
-constexpr std::array<std::string_view, 3> kIntegrators{"semi_implicit_euler", "rk4",
-                                                       "implicit_euler"};
-constexpr std::array<Integrator, 3> kIntegratorValues{Integrator::kSemiImplicitEuler,
-                                                      Integrator::kRk4, Integrator::kImplicitEuler};
-constexpr std::array<std::string_view, 2> kContactModes{"contact", "repulsion"};
-constexpr std::array<ContactMode, 2> kContactModeValues{ContactMode::kContact,
-                                                        ContactMode::kRepulsion};
 
 constexpr std::array<std::string_view, 2> kConstraintKeys{"max_spring_strain", "min_volume_ratio"};
 constexpr std::array<std::string_view, 4> kRenderKeys{"camera", "width", "height", "fps"};
@@ -297,7 +269,7 @@ class SceneParser {
       }
       return;
     }
-    obstacle.kind = kObstacleKinds[*type_index];
+    obstacle.kind = kObstacleKinds.entries()[*type_index].value;
     Names allowed;
     switch (obstacle.kind) {
       case ObstacleKind::kPlane:
@@ -397,7 +369,7 @@ class SceneParser {
     const bool start_ok = t.require("start") && t.read_vec3("start", task.start);
     const bool goal_ok = t.require("goal") && t.read_vec3("goal", task.goal);
     t.read_number("goal_tolerance", task.goal_tolerance, NumberRule::positive());
-    t.read_enum<GoalTest>("goal_test", task.goal_test, kGoalTests, kGoalTestValues);
+    t.read_enum("goal_test", task.goal_test, kGoalTests);
     task_start_ = start_ok ? t.location_of("start") : t.location();
     task_goal_ = goal_ok ? t.location_of("goal") : t.location();
     task_start_ok_ = start_ok;
@@ -430,10 +402,8 @@ class SceneParser {
     b.read_number("damping", body.damping, NumberRule::non_negative());
     b.read_number("bending_stiffness", body.bending_stiffness, NumberRule::non_negative());
     b.read_number("gas_amount", body.gas_amount, NumberRule::non_negative());
-    b.read_enum<VolumeMethod>("volume_method", body.volume_method, kVolumeMethods,
-                              kVolumeMethodValues);
-    b.read_enum<PressureDistribution>("pressure_distribution", body.pressure_distribution,
-                                      kPressureDistributions, kPressureDistributionValues);
+    b.read_enum("volume_method", body.volume_method, kVolumeMethods);
+    b.read_enum("pressure_distribution", body.pressure_distribution, kPressureDistributions);
     b.read_number("friction", body.friction, NumberRule::non_negative());
     b.read_number("restitution", body.restitution, NumberRule::closed(0.0, 1.0));
   }
@@ -458,7 +428,7 @@ class SceneParser {
       m.read_choice("type", kBodyMeshTypes, ignored);
       return;
     }
-    body.mesh_kind = kBodyMeshKinds[*type_index];
+    body.mesh_kind = kBodyMeshKinds.entries()[*type_index].value;
     Names allowed;
     switch (body.mesh_kind) {
       case BodyMeshKind::kIcosphere:
@@ -524,7 +494,7 @@ class SceneParser {
 
   void read_planner(const MapReader p) {
     PlannerSettings& s = scene_.planner;
-    p.read_enum<PlannerKind>("type", s.kind, kPlannerTypes, kPlannerKinds);
+    p.read_enum("type", s.kind, kPlannerKinds);
     p.read_number("clearance", s.clearance, NumberRule::non_negative());
     p.read_int("initial_milestones", s.initial_milestones, 2, kMaxCount);
     const bool max_given = p.read_int("max_milestones", s.max_milestones, 2, kMaxCount);
@@ -542,7 +512,7 @@ class SceneParser {
 
   void read_follower(const MapReader f) {
     FollowerSettings& s = scene_.follower;
-    f.read_enum<FollowerKind>("type", s.kind, kFollowerTypes, kFollowerKinds);
+    f.read_enum("type", s.kind, kFollowerKinds);
     f.read_number("speed", s.speed, NumberRule::positive());
     f.read_number("force", s.force, NumberRule::non_negative());
     f.read_number("constraint_stiffness", s.constraint_stiffness, NumberRule::non_negative());
@@ -553,10 +523,11 @@ class SceneParser {
 
   void read_simulation(const MapReader m) {
     SimulationSettings& s = scene_.simulation;
-    std::size_t backend = 0;
-    if (m.read_choice("backend", kBackends, backend)) s.backend = std::string(kBackends[backend]);
+    // Any name is read here; check_backend_name judges it against the backend registry (sim
+    // layer) before anything runs, at this location.
+    if (m.read_string("backend", s.backend)) s.backend_location = m.location_of("backend");
     const bool dt_given = m.read_number("dt", s.dt, NumberRule::positive());
-    m.read_enum<Integrator>("integrator", s.integrator, kIntegrators, kIntegratorValues);
+    m.read_enum("integrator", s.integrator, kIntegrators);
     const bool max_time_given = m.read_number("max_time", s.max_time, NumberRule::positive());
     if ((dt_given || max_time_given) && s.dt > s.max_time) {
       m.error(dt_given ? "dt" : "max_time", "dt (" + format_number(s.dt) +
@@ -564,7 +535,7 @@ class SceneParser {
                                                 format_number(s.max_time) + " s)");
     }
     m.read_number("drag", s.drag, NumberRule::non_negative());
-    m.read_enum<ContactMode>("contact_mode", s.contact_mode, kContactModes, kContactModeValues);
+    m.read_enum("contact_mode", s.contact_mode, kContactModes);
     m.read_number("contact_margin", s.contact_margin, NumberRule::non_negative());
     m.read_number("repulsion_stiffness", s.repulsion_stiffness, NumberRule::non_negative());
     m.read_bool("edge_contacts", s.edge_contacts);
@@ -706,6 +677,7 @@ Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::st
   DiagnosticSink sink(source_name, diagnostics);
   Scene scene;
   scene.source_path = source_name;
+  scene.simulation.backend_location = SourceLocation{source_name, 0, 0};
   scene.name = std::filesystem::path(source_name).stem().string();
   try {
     YAML::Mark second;

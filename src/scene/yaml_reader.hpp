@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "scene/did_you_mean.hpp"
+#include "softplan/scene/enum_table.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/vec3.hpp"
 
@@ -123,13 +124,11 @@ class MapReader {
   bool read_bool(std::string_view key, bool& out) const;
   bool read_string(std::string_view key, std::string& out) const;  // non-empty
   bool read_vec3(std::string_view key, Vec3& out) const;
-  // `names` and `values` are parallel arrays.
   template <class E>
-  bool read_enum(std::string_view key, E& out, std::span<const std::string_view> names,
-                 std::span<const E> values) const {
+  bool read_enum(std::string_view key, E& out, const EnumTable<E>& table) const {
     std::size_t index = 0;
-    if (!read_choice(key, names, index)) return false;
-    out = values[index];
+    if (!read_choice(key, table.names(), index)) return false;
+    out = table.entries()[index].value;
     return true;
   }
   bool read_choice(std::string_view key, std::span<const std::string_view> names,

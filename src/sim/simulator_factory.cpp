@@ -1,3 +1,5 @@
+// The backend registry.
+
 #include <array>
 #include <string>
 
@@ -8,38 +10,60 @@
 namespace softplan {
 namespace {
 
-using Maker = Result<std::unique_ptr<Simulator>> (*)(const Scene&, SoftBodyModel);
+using Maker = Result<std::unique_ptr<Simulator>> (*)(const Scene&,
+                                                      std::shared_ptr<const SoftBodyModel>,
+                                                      std::shared_ptr<const ObstacleField>);
 
 struct BackendEntry {
   std::string_view name;
   Maker make;
 };
 
-// Registration: a new backend is one line here plus its library in src/sim/CMakeLists.txt.
+// Registration: a new backend is its library (src/sim/<name>/, linked in src/sim/CMakeLists.txt)
+// plus one line here. The scene loader accepts any name; check_backend_name (run by `validate`
+// and by every run before anything is built) is the one place that judges it, against this list.
 constexpr std::array<BackendEntry, 2> kBackends{{
     {"native", &make_native_simulator},
     {"bullet", &make_bullet_simulator},
 }};
 
-constexpr std::array<std::string_view, kBackends.size()> kBackendNames{kBackends[0].name,
-                                                                       kBackends[1].name};
+constexpr auto kBackendNames = [] {
+  std::array<std::string_view, kBackends.size()> names{};
+  for (std::size_t i = 0; i < kBackends.size(); ++i) names[i] = kBackends[i].name;
+  return names;
+}();
 
 }  // namespace
 
 std::span<const std::string_view> simulator_backend_names() { return kBackendNames; }
 
-Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
-                                                  SoftBodyModel model) {
-  for (const BackendEntry& entry : kBackends) {
-    if (entry.name == backend) return entry.make(scene, std::move(model));
+std::optional<Diagnostic> check_backend_name(std::string_view backend, const SourceLocation& where,
+                                             const std::string& key) {
+  for (const std::string_view name : kBackendNames) {
+    if (name == backend) return std::nullopt;
   }
   std::string known;
-  for (const BackendEntry& entry : kBackends) {
+  for (const std::string_view name : kBackendNames) {
     if (!known.empty()) known += ", ";
-    known += entry.name;
+    known += name;
   }
-  return make_error({scene.source_path, 0, 0}, "simulation.backend",
+  return make_error(where, key,
                     "unknown backend `" + std::string(backend) + "`; expected one of: " + known);
+}
+
+Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
+                                                  std::shared_ptr<const SoftBodyModel> model,
+                                                  std::shared_ptr<const ObstacleField> field) {
+  for (const BackendEntry& entry : kBackends) {
+    if (entry.name == backend) return entry.make(scene, std::move(model), std::move(field));
+  }
+  return *check_backend_name(backend, scene.simulation.backend_location, "simulation.backend");
+}
+
+Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
+                                                  SoftBodyModel model) {
+  return make_simulator(backend, scene, std::make_shared<const SoftBodyModel>(std::move(model)),
+                        std::make_shared<const ObstacleField>(scene.obstacles));
 }
 
 Result<std::unique_ptr<Simulator>> make_scene_simulator(std::string_view backend,

@@ -3,6 +3,8 @@
 #include "softplan/sim/soft_body_model.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <cmath>
 #include <string>
 
@@ -81,6 +83,63 @@ Result<SoftBodyModel> build_soft_body_model(const Scene& scene) {
                           std::to_string(model.rest_volume) + " m^3); is it wound inward?");
   }
   return model;
+}
+
+}  // namespace softplan
+
+namespace softplan {
+namespace {
+
+// FNV-1a, 64 bit, over the object representation of each value.
+class Fnv1a {
+ public:
+  template <class T>
+  void add(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (const unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ULL;
+  }
+  void add(const Vec3& v) {
+    add(v.x);
+    add(v.y);
+    add(v.z);
+  }
+  void add(const Spring& s) {
+    add(s.i);
+    add(s.j);
+    add(s.rest_length);
+    add(s.stiffness);
+    add(s.damping);
+  }
+  template <class T>
+  void add_all(const std::vector<T>& values) {
+    add(values.size());
+    for (const T& v : values) add(v);
+  }
+  [[nodiscard]] std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+}  // namespace
+
+std::uint64_t model_fingerprint(const SoftBodyModel& model) {
+  Fnv1a h;
+  h.add_all(model.rest_positions);
+  h.add(model.faces.size());
+  for (const Face& f : model.faces) h.add(f);
+  h.add_all(model.springs);
+  h.add_all(model.bending_springs);
+  h.add_all(model.masses);
+  h.add(model.gas_amount);
+  h.add(model.rest_volume);
+  h.add(static_cast<int>(model.volume_method));
+  h.add(static_cast<int>(model.pressure_distribution));
+  h.add(model.friction);
+  h.add(model.restitution);
+  return h.value();
 }
 
 }  // namespace softplan

@@ -6,3 +6,6 @@ add_dependencies(app_cli_tests softplan)
 # `softplan run --frames` and its replay by `softplan render`.
 softplan_add_test(app_frames_tests SOURCES run_frames_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_frames_tests softplan)
+
+# The run directory's files (trajectory.csv, report.json) written from records and results.
+softplan_add_test(app_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_app)

@@ -2,6 +2,7 @@
 // along a two-segment path, the material monitor, stall, instability and the time limit.
 
 #include "softplan/follow/follower.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 #include <gtest/gtest.h>
 
@@ -104,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ForceFollowerTest,
                          ::testing::Values(FollowerKind::kSoftConstraint, FollowerKind::kAttractor,
                                            FollowerKind::kHybrid),
                          [](const auto& param_info) {
-                           return std::string(follower_kind_name(param_info.param));
+                           return std::string(kFollowerKinds.name(param_info.param));
                          });
 
 // The seed's observation, reproduced: with no damping and the default 20 N the body overshoots
@@ -137,7 +138,7 @@ TEST(FollowerTest, ConstraintFollowersStayNearThePath) {
     std::unique_ptr<Follower> follower = make_follower(settings_for(kind));
     const PathRun run =
         run_path(sim, *follower, {kPath.back(), 0.1, GoalTest::kCentroid}, loose_limits());
-    EXPECT_LT(run.max_deviation, 0.15) << follower_kind_name(kind);
+    EXPECT_LT(run.max_deviation, 0.15) << kFollowerKinds.name(kind);
   }
 }
 
@@ -274,14 +275,10 @@ TEST(FollowerTest, GoalTestsCentroidAndAnyNode) {
   EXPECT_FALSE(goal_reached({{1, 0, 0}, 0.05, GoalTest::kAnyNode}, nodes, centroid));
 }
 
-TEST(FollowerTest, FollowerNamesRoundTrip) {
-  for (std::string_view name : follower_kind_names()) {
-    const std::optional<FollowerKind> kind = parse_follower_kind(name);
-    ASSERT_TRUE(kind.has_value());
-    EXPECT_EQ(follower_kind_name(*kind), name);
-    EXPECT_EQ(make_follower(FollowerSettings{*kind})->kind(), *kind);
-  }
-  EXPECT_FALSE(parse_follower_kind("magnet").has_value());
+// Every follower of the name table can be made, and is the one asked for.
+TEST(FollowerTest, EveryTableEntryMakesItsFollower) {
+  for (const EnumName<FollowerKind>& entry : kFollowerKinds.entries())
+    EXPECT_EQ(make_follower(FollowerSettings{entry.value})->kind(), entry.value) << entry.name;
 }
 
 }  // namespace

@@ -79,11 +79,15 @@ class SpringCloudSimulator final : public Simulator {
     driven_velocity_ = velocity;
   }
   void release_driven_node() override { driven_ = -1; }
-  [[nodiscard]] SimSnapshot snapshot() const override { return {state_, nullptr}; }
-  void restore(const SimSnapshot& snapshot) override {
+  [[nodiscard]] SimSnapshot snapshot() const override {
+    return {std::string(backend_name()), 0, state_, nullptr};
+  }
+  [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override {
+    if (snapshot.backend != backend_name()) return {"not a spring-cloud snapshot"};
     state_ = snapshot.state;
     status_ = SimStatus{};
     driven_ = -1;
+    return {};
   }
   [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
   [[nodiscard]] const SimStatus& status() const override { return status_; }

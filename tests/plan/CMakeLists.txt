@@ -4,11 +4,6 @@ softplan_add_test(plan_tests
     scene_roadmap_test.cpp
   LIBS softplan_plan)
 
-softplan_add_test(planning_run_tests
-  SOURCES
-    planning_run_test.cpp
-  LIBS softplan_app softplan_sim)
-
 # `softplan run` end to end (runs the built CLI).
 softplan_add_test(run_cli_tests SOURCES run_cli_test.cpp LIBS softplan_base nlohmann_json::nlohmann_json)
 add_dependencies(run_cli_tests softplan)

@@ -2,6 +2,7 @@
 // seeds with a stated minimum success rate, never on one lucky seed.
 
 #include "softplan/plan/roadmap.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 #include <gtest/gtest.h>
 
@@ -183,14 +184,14 @@ TEST_P(PlannerKindTest, SolvesTheWallWithAHoleOverSeeds) {
           << "seed " << seed << " segment " << i;
     }
   }
-  EXPECT_GE(solved, 19) << planner_kind_name(GetParam());
+  EXPECT_GE(solved, 19) << kPlannerKinds.name(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, PlannerKindTest,
                          ::testing::Values(PlannerKind::kPrm, PlannerKind::kLazyPrm,
                                            PlannerKind::kPrmStar, PlannerKind::kRrtConnect),
                          [](const auto& param_info) {
-                           return std::string(planner_kind_name(param_info.param));
+                           return std::string(kPlannerKinds.name(param_info.param));
                          });
 
 // A* returns the shortest roadmap path: compared with a textbook Dijkstra over edges().
@@ -321,15 +322,6 @@ TEST(RoadmapTest, ShortcutPathsAreNoLongerAndStayOnRoadmapEdges) {
     }
   }
   EXPECT_GE(shorter, 5);  // a roadmap path zig-zags; shortcutting straightens most of them
-}
-
-TEST(RoadmapTest, PlannerNamesRoundTrip) {
-  for (std::string_view name : planner_kind_names()) {
-    const std::optional<PlannerKind> kind = parse_planner_kind(name);
-    ASSERT_TRUE(kind.has_value());
-    EXPECT_EQ(planner_kind_name(*kind), name);
-  }
-  EXPECT_FALSE(parse_planner_kind("rrt*").has_value());
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ TEST(RunCliTest, NarrowGapReachesTheGoalAndReportsIt) {
   EXPECT_EQ(report["seed"], 1);
   EXPECT_EQ(report["nodes"], 162);
   EXPECT_LE(report["distance_to_goal"].get<double>(), report["goal_tolerance"].get<double>());
-  EXPECT_LE(report["max_strain"].get<double>(), 0.5);
+  EXPECT_LE(report["max_spring_strain"].get<double>(), 0.5);
   EXPECT_GE(report["min_volume_ratio"].get<double>(), 0.5);
   EXPECT_EQ(report["replans"], 0);
   EXPECT_TRUE(report["removed_edges"].empty());

@@ -281,7 +281,7 @@ TEST_F(FpTrap, ExternalForcesDrivenNodeAndSnapshots) {
     contacts += run_stable(*sim, 1, scene.simulation.dt);
   }
   EXPECT_GT(contacts, 0);
-  sim->restore(start);
+  ASSERT_TRUE(sim->restore(start).ok());
   for (int n = 0; n < 300; ++n) {
     const double t = n * scene.simulation.dt;
     sim->drive_node(0, {0.2 + 0.5 * t, 0.0, 0.0}, {0.5, 0.0, 0.0});

@@ -8,12 +8,5 @@ softplan_add_test(sim_native_tests
     native_control_test.cpp
   LIBS softplan_sim_native)
 
-# The free run and its report files, compiled from src/app directly so that this test does not
-# depend on the rest of the CLI.
-softplan_add_test(sim_run_tests
-  SOURCES
-    run_report_test.cpp
-    ${PROJECT_SOURCE_DIR}/src/app/run_report.cpp
-    ${PROJECT_SOURCE_DIR}/src/app/free_run.cpp
-    ${PROJECT_SOURCE_DIR}/src/app/cli_support.cpp
-  LIBS softplan_sim nlohmann_json::nlohmann_json)
+# Typed snapshots on both backends (through the factory).
+softplan_add_test(sim_snapshot_tests SOURCES snapshot_test.cpp LIBS softplan_sim)

@@ -75,7 +75,7 @@ TEST(Determinism, RestoreContinuesBitExactly) {
   for (int n = 0; n < 150; ++n) ASSERT_TRUE(sim->step(1e-3).ok());
   const std::vector<Vec3> first(sim->positions().begin(), sim->positions().end());
   const double first_time = sim->time();
-  sim->restore(snap);
+  ASSERT_TRUE(sim->restore(snap).ok());
   EXPECT_EQ(sim->step_count(), 150);
   for (int n = 0; n < 150; ++n) ASSERT_TRUE(sim->step(1e-3).ok());
   EXPECT_TRUE(bitwise_equal(first, sim->positions()));
@@ -158,7 +158,7 @@ TEST(Guard, NanForceIsReportedWithStepNodeAndQuantity) {
   for (const Vec3& p : sim->positions()) ASSERT_TRUE(is_finite(p));
   for (const Vec3& v : sim->velocities()) ASSERT_TRUE(is_finite(v));
   // Restoring clears the status and the simulation goes on.
-  sim->restore(good);
+  ASSERT_TRUE(sim->restore(good).ok());
   EXPECT_TRUE(sim->status().ok());
   EXPECT_TRUE(sim->step(1e-3).ok());
 }

@@ -65,10 +65,6 @@ class Follower {
 
 std::unique_ptr<Follower> make_follower(const FollowerSettings& settings);
 
-[[nodiscard]] std::string_view follower_kind_name(FollowerKind kind);  // scene-file names
-[[nodiscard]] std::optional<FollowerKind> parse_follower_kind(std::string_view name);
-[[nodiscard]] std::span<const std::string_view> follower_kind_names();
-
 // Ends a follower that makes no progress: progress is a distance that should shrink (to the
 // segment's end, or to the goal); when it has not shrunk by `distance` within `time` seconds,
 // the follower is stalled.
@@ -95,8 +91,6 @@ enum class SegmentOutcome {
   kUnstable,     // the simulator reported numerical trouble
   kTimeUp,       // simulated time reached the limit
 };
-
-[[nodiscard]] std::string_view segment_outcome_name(SegmentOutcome outcome);
 
 struct FollowLimits {
   MaterialLimits material;

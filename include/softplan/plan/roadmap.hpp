@@ -143,9 +143,5 @@ struct PathQuery {
 PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_milestones,
                     int growth_step = 250);
 
-[[nodiscard]] std::string_view planner_kind_name(
-    PlannerKind kind);  // "prm", "lazy_prm", "prm_star", "rrt_connect" (the scene file names)
-[[nodiscard]] std::optional<PlannerKind> parse_planner_kind(std::string_view name);
-[[nodiscard]] std::span<const std::string_view> planner_kind_names();
 
 }  // namespace softplan

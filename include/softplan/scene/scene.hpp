@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/mat3.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
@@ -104,7 +105,8 @@ enum class Integrator { kSemiImplicitEuler, kRk4, kImplicitEuler };
 enum class ContactMode { kContact, kRepulsion };
 
 struct SimulationSettings {
-  std::string backend = "native";  // native | bullet
+  std::string backend = "native";  // a name of simulator_backend_names() (check_backend_name)
+  SourceLocation backend_location;  // where the file set it (the file alone when it did not)
   double dt = 1.0 / 600.0;         // s
   Integrator integrator = Integrator::kSemiImplicitEuler;
   double max_time = 5.0;  // s of simulated time

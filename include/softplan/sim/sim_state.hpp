@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "softplan/geometry/vec3.hpp"
@@ -17,11 +18,21 @@ struct SimState {
   std::int64_t step = 0;
 };
 
-// Everything needed to continue a simulation bit-exactly from this point: the state plus whatever
-// a backend keeps beside it (Bullet: previous positions, normals, forces). Opaque to callers.
+// What a backend keeps beside SimState to continue bit-exactly (Bullet: previous positions,
+// normals; both: the pending controls). Each backend derives its own type; restore() checks it.
+class SnapshotPayload {
+ public:
+  virtual ~SnapshotPayload() = default;
+};
+
+// Everything needed to continue a simulation bit-exactly from this point, tagged with what it
+// belongs to: the backend that took it and the model it was taken of (model_fingerprint). A
+// snapshot restores into any simulator of the same backend and model; anything else is refused.
 struct SimSnapshot {
+  std::string backend;                  // Simulator::backend_name() of the simulator that took it
+  std::uint64_t model_fingerprint = 0;  // model_fingerprint() of its model
   SimState state;
-  std::shared_ptr<const void> backend_data;
+  std::shared_ptr<const SnapshotPayload> backend_data;
 };
 
 }  // namespace softplan

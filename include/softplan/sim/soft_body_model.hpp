@@ -40,6 +40,10 @@ struct SoftBodyModel {
   [[nodiscard]] std::size_t node_count() const { return rest_positions.size(); }
 };
 
+// A 64-bit FNV-1a hash of everything in the model (the bits of every number): equal models give
+// equal fingerprints, so a snapshot can say which model it was taken of.
+[[nodiscard]] std::uint64_t model_fingerprint(const SoftBodyModel& model);
+
 // Builds the model from scene.body (its validated mesh, moved to body.position).
 Result<SoftBodyModel> build_soft_body_model(const Scene& scene);
 

@@ -93,7 +93,7 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
 
 // What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
 // the levers in force (as the native backend does): the driven node and pending forces.
-struct BulletSnapshotData {
+struct BulletSnapshotData final : SnapshotPayload {
   std::vector<btVector3> previous;  // m_q
   std::vector<btVector3> normals;   // m_n
   std::int32_t driven_node = -1;
@@ -109,11 +109,15 @@ constexpr std::string_view kStageMonitor = "monitor";
 
 class BulletSimulator final : public Simulator {
  public:
-  BulletSimulator(const Scene& scene, SoftBodyModel model, bullet::BulletParameters params)
-      : model_(std::move(model)),
+  BulletSimulator(const Scene& scene, std::shared_ptr<const SoftBodyModel> model,
+                  std::shared_ptr<const ObstacleField> field, bullet::BulletParameters params)
+      : shared_model_(std::move(model)),
+        model_(*shared_model_),
+        model_fingerprint_(model_fingerprint(model_)),
         params_(std::move(params)),
         settings_(scene.simulation),
-        obstacles_(scene.obstacles) {
+        field_(std::move(field)),
+        obstacles_(*field_) {
     build_world(scene);
     build_body(scene);
     read_back();
@@ -232,6 +236,8 @@ class BulletSimulator final : public Simulator {
     data->drive_velocity = drive_velocity_;
     data->pending_forces = pending_forces_;
     SimSnapshot snap;
+    snap.backend = std::string(backend_name());
+    snap.model_fingerprint = model_fingerprint_;
     snap.state.positions = positions_;
     snap.state.velocities = velocities_;
     snap.state.time = time_;
@@ -240,38 +246,36 @@ class BulletSimulator final : public Simulator {
     return snap;
   }
 
-  void restore(const SimSnapshot& snap) override {
+  [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snap) override {
     const std::size_t n = model_.node_count();
-    if (snap.state.positions.size() != n || snap.state.velocities.size() != n) return;
-    const auto* data = static_cast<const BulletSnapshotData*>(snap.backend_data.get());
+    SnapshotCheck check = check_snapshot(snap, backend_name(), model_fingerprint_, n);
+    if (!check.ok()) return check;
+    const auto* data = dynamic_cast<const BulletSnapshotData*>(snap.backend_data.get());
+    if (data == nullptr || data->previous.size() != n || data->normals.size() != n ||
+        data->pending_forces.size() > n)
+      return {"the snapshot's bullet payload is missing or malformed"};
     for (std::size_t i = 0; i < n; ++i) {
       btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
       node.m_x = to_bt(snap.state.positions[i]);
       node.m_v = to_bt(snap.state.velocities[i]);
       node.m_f.setZero();
-      if (data != nullptr && data->previous.size() == n) {
-        node.m_q = data->previous[i];
-        node.m_n = data->normals[i];
-      } else {
-        node.m_q = node.m_x;
-      }
+      node.m_q = data->previous[i];
+      node.m_n = data->normals[i];
     }
-    if (data == nullptr) body_->updateNormals();
     body_->updateBounds();
     body_->m_rcontacts.resize(0);
     time_ = snap.state.time;
     step_count_ = snap.state.step;
     pending_forces_.clear();
     release_driven_node();
-    if (data != nullptr) {
-      pending_forces_ = data->pending_forces;
-      if (data->driven_node >= 0) {
-        drive_node(data->driven_node, data->drive_position, data->drive_velocity);
-      }
+    pending_forces_ = data->pending_forces;
+    if (data->driven_node >= 0) {
+      drive_node(data->driven_node, data->drive_position, data->drive_velocity);
     }
     status_ = SimStatus{};
     read_back();
     update_stats(std::chrono::steady_clock::duration{}, 0);
+    return check;
   }
 
   [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
@@ -571,10 +575,13 @@ class BulletSimulator final : public Simulator {
     stats_.stages = failed.stages;
   }
 
-  SoftBodyModel model_;
+  std::shared_ptr<const SoftBodyModel> shared_model_;  // the run's constant model, not a copy
+  const SoftBodyModel& model_;
+  std::uint64_t model_fingerprint_;
   bullet::BulletParameters params_;
   SimulationSettings settings_;
-  ObstacleField obstacles_;
+  std::shared_ptr<const ObstacleField> field_;  // the run's one field (monitor)
+  const ObstacleField& obstacles_;
 
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> configuration_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
@@ -606,7 +613,10 @@ class BulletSimulator final : public Simulator {
 
 }  // namespace
 
-Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene, SoftBodyModel model) {
+Result<std::unique_ptr<Simulator>> make_bullet_simulator(
+    const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
+    std::shared_ptr<const ObstacleField> field) {
+  const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();
   if (n < 4 || model.faces.empty() || model.masses.size() != n ||
@@ -628,7 +638,8 @@ Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene, Sof
     notices.push_back(make_notice(where, "simulation.backend", "bullet: " + text));
   }
   std::unique_ptr<Simulator> sim =
-      std::make_unique<BulletSimulator>(scene, std::move(model), std::move(params));
+      std::make_unique<BulletSimulator>(scene, std::move(shared_model), std::move(field),
+                                        std::move(params));
   return Result<std::unique_ptr<Simulator>>(std::move(sim), std::move(notices));
 }
 

@@ -21,7 +21,7 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 }
 
 // What a snapshot carries beside the state: the controls that shape the next step.
-struct SnapshotExtra {
+struct SnapshotExtra final : SnapshotPayload {
   std::int32_t driven_node = -1;
   Vec3 driven_position;
   Vec3 driven_velocity;
@@ -56,11 +56,14 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   return s;
 }
 
-NativeSimulator::NativeSimulator(SoftBodyModel model, const NativeSettings& settings,
-                                 const std::vector<Obstacle>& obstacles)
-    : model_(std::move(model)),
+NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
+                                 const NativeSettings& settings,
+                                 std::shared_ptr<const ObstacleField> field)
+    : shared_model_(std::move(model)),
+      model_(*shared_model_),
+      model_fingerprint_(model_fingerprint(model_)),
       settings_(settings),
-      field_(std::make_unique<ObstacleField>(obstacles)),
+      field_(std::move(field)),
       contacts_(*field_, model_, settings.contacts),
       implicit_(model_),
       springs_(SpringArrays::from(model_.springs)),
@@ -112,25 +115,24 @@ SimSnapshot NativeSimulator::snapshot() const {
   extra->driven_velocity = driven_.velocity;
   extra->external_pending = external_pending_;
   if (external_pending_) extra->external = external_;
-  return SimSnapshot{state_, std::shared_ptr<const void>(std::move(extra))};
+  return SimSnapshot{std::string(backend_name()), model_fingerprint_, state_, std::move(extra)};
 }
 
-void NativeSimulator::restore(const SimSnapshot& snapshot) {
-  if (snapshot.state.positions.size() != model_.node_count() ||
-      snapshot.state.velocities.size() != model_.node_count()) {
-    return;  // not a snapshot of this body
-  }
+SnapshotCheck NativeSimulator::restore(const SimSnapshot& snapshot) {
+  SnapshotCheck check =
+      check_snapshot(snapshot, backend_name(), model_fingerprint_, model_.node_count());
+  if (!check.ok()) return check;
+  const auto* extra = dynamic_cast<const SnapshotExtra*>(snapshot.backend_data.get());
+  if (extra == nullptr || (extra->external_pending && extra->external.size() != external_.size()))
+    return {"the snapshot's native payload is missing or malformed"};
   state_ = snapshot.state;
-  driven_ = Driven{};
-  external_pending_ = false;
-  if (const auto* extra = static_cast<const SnapshotExtra*>(snapshot.backend_data.get())) {
-    driven_ = {extra->driven_node, extra->driven_position, extra->driven_velocity};
-    external_pending_ = extra->external_pending;
-    if (external_pending_) external_ = extra->external;
-  }
+  driven_ = {extra->driven_node, extra->driven_position, extra->driven_velocity};
+  external_pending_ = extra->external_pending;
+  if (external_pending_) external_ = extra->external;
   volume_valid_ = false;
   status_ = SimStatus{};
   refresh_stats();
+  return check;
 }
 
 void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const Vec3> v,
@@ -420,7 +422,10 @@ void NativeSimulator::mark_unstable(std::int64_t step_number, std::int32_t node,
 
 }  // namespace native
 
-Result<std::unique_ptr<Simulator>> make_native_simulator(const Scene& scene, SoftBodyModel model) {
+Result<std::unique_ptr<Simulator>> make_native_simulator(
+    const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
+    std::shared_ptr<const ObstacleField> field) {
+  const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();
   if (n == 0 || model.faces.empty()) return make_error(where, "body.mesh", "the body has no nodes");
@@ -437,7 +442,7 @@ Result<std::unique_ptr<Simulator>> make_native_simulator(const Scene& scene, Sof
   }
   const native::NativeSettings settings = native::NativeSettings::from_scene(scene);
   return std::unique_ptr<Simulator>(
-      std::make_unique<native::NativeSimulator>(std::move(model), settings, scene.obstacles));
+      std::make_unique<native::NativeSimulator>(std::move(shared_model), settings, std::move(field)));
 }
 
 }  // namespace softplan

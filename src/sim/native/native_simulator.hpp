@@ -38,8 +38,8 @@ struct NativeSettings {
 
 class NativeSimulator final : public Simulator {
  public:
-  NativeSimulator(SoftBodyModel model, const NativeSettings& settings,
-                  const std::vector<Obstacle>& obstacles);
+  NativeSimulator(std::shared_ptr<const SoftBodyModel> model, const NativeSettings& settings,
+                  std::shared_ptr<const ObstacleField> field);
 
   [[nodiscard]] std::string_view backend_name() const override { return "native"; }
   [[nodiscard]] const SoftBodyModel& model() const override { return model_; }
@@ -52,7 +52,7 @@ class NativeSimulator final : public Simulator {
   void drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) override;
   void release_driven_node() override;
   [[nodiscard]] SimSnapshot snapshot() const override;
-  void restore(const SimSnapshot& snapshot) override;
+  [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override;
   // The stats of the last step; max_spring_strain is evaluated here, on first read after a step
   // (the same value as eager evaluation; not safe for concurrent readers).
   [[nodiscard]] const StepStats& last_stats() const override;
@@ -95,9 +95,11 @@ class NativeSimulator final : public Simulator {
   void mark_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
                      double value, std::string message);
 
-  SoftBodyModel model_;
+  std::shared_ptr<const SoftBodyModel> shared_model_;  // the run's constant model, not a copy
+  const SoftBodyModel& model_;
+  std::uint64_t model_fingerprint_;
   NativeSettings settings_;
-  std::unique_ptr<ObstacleField> field_;  // stable address: the resolver points into it
+  std::shared_ptr<const ObstacleField> field_;  // the run's one field; the resolver points into it
   ContactResolver contacts_;
   ImplicitEulerSolver implicit_;
   SpringArrays springs_;          // model_.springs as flat arrays

@@ -2,11 +2,11 @@ softplan_add_test(sim_bullet_tests SOURCES bullet_parameters_test.cpp bullet_sim
                       softplan_sim_bullet)
 
 # Both backends through the factory on the shipped scenes (the narrow-gap check runs the
-# planning loop of the app layer).
+# planning loop of the run layer).
 softplan_add_test(sim_parity_tests
   SOURCES
     parity_test.cpp
-  LIBS softplan_sim softplan_app)
+  LIBS softplan_sim softplan_run)
 
 # `softplan compare` end to end (runs the CLI).
 softplan_add_test(compare_cli_tests

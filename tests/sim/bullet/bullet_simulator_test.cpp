@@ -324,7 +324,7 @@ TEST(BulletBackend, SnapshotRestoreContinuesBitExactlyInContact) {
   const std::vector<Vec3> first(sim->positions().begin(), sim->positions().end());
   const std::vector<Vec3> first_v(sim->velocities().begin(), sim->velocities().end());
   const double first_time = sim->time();
-  sim->restore(snap);
+  ASSERT_TRUE(sim->restore(snap).ok());
   EXPECT_EQ(sim->step_count(), 150);
   EXPECT_EQ(sim->time(), snap.state.time);
   EXPECT_TRUE(std::equal(snap.state.positions.begin(), snap.state.positions.end(),
@@ -351,7 +351,8 @@ TEST(BulletBackend, SnapshotKeepsTheDrivenNodeAndPendingForces) {
   const std::vector<Vec3> first(sim->positions().begin(), sim->positions().end());
   sim->release_driven_node();
   run(*sim, 10, dt);   // diverge: the node is free now
-  sim->restore(snap);  // brings back the drive and the forces pending at the snapshot
+  // Brings back the drive and the forces pending at the snapshot.
+  ASSERT_TRUE(sim->restore(snap).ok());
   run(*sim, 100, dt);
   for (std::size_t i = 0; i < first.size(); ++i) ASSERT_EQ(sim->positions()[i], first[i]) << i;
 }
@@ -412,7 +413,7 @@ TEST(BulletBackend, BlowUpIsReportedAndRestoreClearsIt) {
   const std::int64_t steps = sim->step_count();
   sim->step(scene.simulation.dt);
   EXPECT_EQ(sim->step_count(), steps);
-  sim->restore(start);
+  ASSERT_TRUE(sim->restore(start).ok());
   EXPECT_TRUE(sim->status().ok());
   EXPECT_EQ(sim->step_count(), 0);
 }

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "app/planning_run.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
@@ -197,18 +197,21 @@ TEST(Parity, NarrowGapReachesTheGoalOnBothBackends) {
   // The shipped scene as is: the 0.50 m ball squeezes through the 0.36 m slit.
   const Scene scene = shipped("narrow_gap.yaml");
   for (const char* backend : {"native", "bullet"}) {
-    auto sim = make(backend, scene);
-    ASSERT_NE(sim, nullptr);
-    const app::PlanningResult r = app::run_planning(scene, *sim, app::PlanningOptions{});
+    run::RunOverrides overrides;
+    overrides.backend = backend;
+    Result<run::RunContext> context = run::RunContext::create(scene, overrides);
+    ASSERT_TRUE(context.ok()) << backend;
+    const run::RunResult r = run::run_planning(context.value());
+    const run::RunStats& s = r.stats;
     std::printf(
         "[ measured ] narrow_gap %s: %s, %.2f s simulated, %d replans, max strain %.3f, "
         "min V/V0 %.3f\n",
-        backend, app::planning_outcome_name(r.outcome), r.sim_seconds, r.replans, r.max_strain,
-        r.min_volume_ratio);
-    EXPECT_EQ(r.outcome, app::PlanningOutcome::kSuccess) << backend << ": " << r.message;
-    EXPECT_LE(r.distance_to_goal, scene.task->goal_tolerance + 1e-12) << backend;
-    EXPECT_LE(r.max_strain, scene.constraints.max_spring_strain) << backend;
-    EXPECT_GE(r.min_volume_ratio, scene.constraints.min_volume_ratio) << backend;
+        backend, std::string(run::kRunOutcomes.name(r.outcome)).c_str(), s.sim_seconds,
+        r.planning->replans, s.max_spring_strain, s.min_volume_ratio);
+    EXPECT_EQ(r.outcome, run::RunOutcome::kSuccess) << backend << ": " << r.message;
+    EXPECT_LE(r.planning->distance_to_goal, scene.task->goal_tolerance + 1e-12) << backend;
+    EXPECT_LE(s.max_spring_strain, scene.constraints.max_spring_strain) << backend;
+    EXPECT_GE(s.min_volume_ratio, scene.constraints.min_volume_ratio) << backend;
   }
 }
 

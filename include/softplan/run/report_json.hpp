@@ -1,0 +1,17 @@
+#pragma once
+// report.json: the serialisation of a RunResult, described by docs/report.schema.json. Every
+// key appears once; non-finite numbers are written as null.
+
+#include <string>
+
+#include "softplan/run/run_result.hpp"
+
+namespace softplan::run {
+
+// Bumped on any change of the report's keys or their meaning.
+inline constexpr int kReportSchemaVersion = 1;
+
+// The report as pretty-printed JSON text (2-space indent, trailing newline).
+[[nodiscard]] std::string report_json(const RunResult& result);
+
+}  // namespace softplan::run

@@ -1,0 +1,73 @@
+#pragma once
+// RunContext: what one run shares, built once: the scene (with the caller's overrides applied),
+// the constant body model and the one ObstacleField (both shared with the simulator, the planner
+// and the monitor, never copied), the simulator, the run clock and the seed.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "softplan/base/result.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
+#include "softplan/sim/soft_body_model.hpp"
+
+namespace softplan::run {
+
+// What a caller (the CLI's flags, a sweep, a test) changes of a loaded scene.
+struct RunOverrides {
+  std::string backend;                   // "" = scene.simulation.backend
+  std::optional<PlannerKind> planner;    // planner.type
+  std::optional<FollowerKind> follower;  // follower.type
+  std::optional<unsigned> seed;          // planner.seed and simulation.seed
+};
+
+// The scene with the overrides applied.
+[[nodiscard]] Scene apply_overrides(Scene scene, const RunOverrides& overrides);
+
+// Every check a run makes on a scene before it builds anything: the backend name (located at
+// simulation.backend, or at `backend_key` for a name from elsewhere) and the body model. The one
+// validation path of `validate` and `run`.
+[[nodiscard]] std::vector<Diagnostic> check_runnable(const Scene& scene,
+                                                     const std::string& backend_key = {});
+
+// The cumulative clock of a run: simulated seconds advance with every step taken and never
+// rewind (a snapshot restore rewinds only the simulator's own clock).
+struct RunClock {
+  double time = 0.0;       // s
+  std::int64_t steps = 0;  // steps taken
+  void advance(double dt) {
+    time += dt;
+    ++steps;
+  }
+};
+
+class RunContext {
+ public:
+  // Builds the model, the field and the simulator for `scene` with `overrides`. Errors: an
+  // unknown backend, a body the backend cannot take. Notices (a flipped mesh, Bullet's mapping)
+  // come with the value.
+  static Result<RunContext> create(Scene scene, const RunOverrides& overrides = {});
+
+  [[nodiscard]] const Scene& scene() const { return scene_; }
+  [[nodiscard]] const SoftBodyModel& model() const { return *model_; }
+  [[nodiscard]] const std::shared_ptr<const SoftBodyModel>& shared_model() const { return model_; }
+  [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
+  [[nodiscard]] Simulator& simulator() { return *sim_; }
+  [[nodiscard]] const Simulator& simulator() const { return *sim_; }
+  [[nodiscard]] RunClock& clock() { return clock_; }
+  [[nodiscard]] const RunClock& clock() const { return clock_; }
+  [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
+
+ private:
+  RunContext() = default;
+
+  Scene scene_;
+  std::shared_ptr<const SoftBodyModel> model_;
+  std::shared_ptr<const ObstacleField> field_;
+  std::unique_ptr<Simulator> sim_;
+  RunClock clock_;
+};
+
+}  // namespace softplan::run

@@ -1,0 +1,59 @@
+#pragma once
+// The name tables of the scene's enumerations (enum_table.hpp): the scene-file spelling of each
+// value. Adding a value is one row here (plus its implementation in its layer).
+
+#include "softplan/scene/enum_table.hpp"
+#include "softplan/scene/scene.hpp"
+
+namespace softplan {
+
+inline constexpr EnumName<ObstacleKind> kObstacleKindNames[] = {{"plane", ObstacleKind::kPlane},
+                                                                 {"box", ObstacleKind::kBox},
+                                                                 {"sphere", ObstacleKind::kSphere},
+                                                                 {"mesh", ObstacleKind::kMesh}};
+inline constexpr EnumTable<ObstacleKind> kObstacleKinds{kObstacleKindNames};
+
+inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
+    {"icosphere", BodyMeshKind::kIcosphere},
+    {"ellipsoid", BodyMeshKind::kEllipsoid},
+    {"obj", BodyMeshKind::kObj}};
+inline constexpr EnumTable<BodyMeshKind> kBodyMeshKinds{kBodyMeshKindNames};
+
+inline constexpr EnumName<VolumeMethod> kVolumeMethodNames[] = {
+    {"exact", VolumeMethod::kExact}, {"ellipsoid", VolumeMethod::kBoundingEllipsoid}};
+inline constexpr EnumTable<VolumeMethod> kVolumeMethods{kVolumeMethodNames};
+
+inline constexpr EnumName<PressureDistribution> kPressureDistributionNames[] = {
+    {"thirds", PressureDistribution::kThirds}, {"valence", PressureDistribution::kValence}};
+inline constexpr EnumTable<PressureDistribution> kPressureDistributions{
+    kPressureDistributionNames};
+
+inline constexpr EnumName<GoalTest> kGoalTestNames[] = {{"centroid", GoalTest::kCentroid},
+                                                         {"any_node", GoalTest::kAnyNode}};
+inline constexpr EnumTable<GoalTest> kGoalTests{kGoalTestNames};
+
+inline constexpr EnumName<PlannerKind> kPlannerKindNames[] = {
+    {"prm", PlannerKind::kPrm},
+    {"lazy_prm", PlannerKind::kLazyPrm},
+    {"prm_star", PlannerKind::kPrmStar},
+    {"rrt_connect", PlannerKind::kRrtConnect}};
+inline constexpr EnumTable<PlannerKind> kPlannerKinds{kPlannerKindNames};
+
+inline constexpr EnumName<FollowerKind> kFollowerKindNames[] = {
+    {"drag", FollowerKind::kDrag},
+    {"soft_constraint", FollowerKind::kSoftConstraint},
+    {"attractor", FollowerKind::kAttractor},
+    {"hybrid", FollowerKind::kHybrid}};
+inline constexpr EnumTable<FollowerKind> kFollowerKinds{kFollowerKindNames};
+
+inline constexpr EnumName<Integrator> kIntegratorNames[] = {
+    {"semi_implicit_euler", Integrator::kSemiImplicitEuler},
+    {"rk4", Integrator::kRk4},
+    {"implicit_euler", Integrator::kImplicitEuler}};
+inline constexpr EnumTable<Integrator> kIntegrators{kIntegratorNames};
+
+inline constexpr EnumName<ContactMode> kContactModeNames[] = {
+    {"contact", ContactMode::kContact}, {"repulsion", ContactMode::kRepulsion}};
+inline constexpr EnumTable<ContactMode> kContactModes{kContactModeNames};
+
+}  // namespace softplan

@@ -1,0 +1,116 @@
+#include "app/run_outputs.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <vector>
+
+#include "softplan/run/report_json.hpp"
+#include "softplan/run/run.hpp"
+
+namespace softplan::app {
+namespace {
+
+// Shortest text that reads back to the same double (17 significant digits at most).
+void write_number(std::FILE* file, double value) {
+  if (!std::isfinite(value)) return;  // empty cell; simulators never hand out non-finite states
+  char buffer[32];
+  for (int precision = 9; precision <= 17; precision += 8) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
+    if (precision == 17 || std::strtod(buffer, nullptr) == value) break;
+  }
+  std::fputs(buffer, file);
+}
+
+}  // namespace
+
+bool ensure_directory(const std::string& dir, std::string& error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    error = "cannot create output directory `" + dir + "`: " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+bool write_text_file(const std::string& dir, const std::string& name, const std::string& text,
+                     std::string& error) {
+  if (!ensure_directory(dir, error)) return false;
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    error = "cannot write `" + path + "`";
+    return false;
+  }
+  out << text;
+  out.close();
+  if (!out) {
+    error = "writing `" + path + "` failed";
+    return false;
+  }
+  return true;
+}
+
+TrajectoryFile::~TrajectoryFile() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+bool TrajectoryFile::open(const std::string& dir, bool planning, std::string& error) {
+  if (!ensure_directory(dir, error)) return false;
+  path_ = (std::filesystem::path(dir) / kTrajectoryFileName).string();
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (file_ == nullptr) {
+    error = "cannot write `" + path_ + "`";
+    return false;
+  }
+  planning_ = planning;
+  std::fputs(
+      "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,kinetic_energy",
+      file_);
+  if (planning_) std::fputs(",segment_from,segment_to,returning", file_);
+  std::fputc('\n', file_);
+  return true;
+}
+
+void TrajectoryFile::on_step(const run::StepRecord& r) {
+  if (file_ == nullptr) return;
+  const double values[] = {r.time,       r.centroid.x,   r.centroid.y,
+                           r.centroid.z, r.volume_ratio, r.max_spring_strain};
+  for (std::size_t k = 0; k < std::size(values); ++k) {
+    if (k > 0) std::fputc(',', file_);
+    write_number(file_, values[k]);
+  }
+  std::fprintf(file_, ",%d,", static_cast<int>(r.contacts));
+  write_number(file_, r.kinetic_energy);
+  if (planning_) std::fprintf(file_, ",%d,%d,%d", r.segment_from, r.segment_to, r.returning ? 1 : 0);
+  if (std::fputc('\n', file_) == EOF) failed_ = true;
+}
+
+bool TrajectoryFile::close(std::string& error) {
+  if (file_ == nullptr) return !failed_;
+  const bool flushed = std::fflush(file_) == 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (failed_ || !flushed || !closed) {
+    error = "writing `" + path_ + "` failed";
+    return false;
+  }
+  return true;
+}
+
+bool run_into_directory(run::RunContext& context, const run::PlanningOptions& options,
+                        const std::string& dir, run::Observers extra_observers,
+                        run::RunResult& result, std::string& error) {
+  TrajectoryFile trajectory;
+  if (!trajectory.open(dir, context.scene().task.has_value(), error)) return false;
+  std::vector<run::RunObserver*> observers{&trajectory};
+  observers.insert(observers.end(), extra_observers.begin(), extra_observers.end());
+  result = run::run_scene(context, options, observers);
+  if (!trajectory.close(error)) return false;
+  return write_text_file(dir, kReportFileName, run::report_json(result), error);
+}
+
+}  // namespace softplan::app

@@ -1,0 +1,13 @@
+# run: the run layer between plan/follow and the CLI (docs/architecture.md): a run context, the
+# free and planning drivers, step records for observers, the in-memory result and its report.
+add_library(softplan_run STATIC
+  run_context.cpp
+  run_result.cpp
+  step_recorder.cpp
+  free_run.cpp
+  planning_run.cpp
+  report_json.cpp
+)
+target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim
+  PRIVATE softplan_warnings nlohmann_json::nlohmann_json)
+target_include_directories(softplan_run PRIVATE ${PROJECT_SOURCE_DIR}/src)

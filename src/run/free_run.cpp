@@ -1,0 +1,47 @@
+// The free run: a scene without a task simulated to simulation.max_time.
+
+#include <chrono>
+#include <cmath>
+
+#include "run/start_result.hpp"
+#include "run/step_recorder.hpp"
+#include "softplan/run/run.hpp"
+
+namespace softplan::run {
+
+RunResult run_free(RunContext& context, Observers observers) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult result = start_result(context);
+  StepRecorder recorder(context, observers, result.stats);
+  Simulator& sim = context.simulator();
+  recorder.record();
+
+  const double dt = context.scene().simulation.dt;
+  // Whole steps up to max_time (a last step that would overshoot by more than half is not taken).
+  const auto steps =
+      static_cast<std::int64_t>(std::llround(context.scene().simulation.max_time / dt));
+  for (std::int64_t n = 0; n < steps; ++n) {
+    if (!sim.step(dt).ok()) break;
+    context.clock().advance(dt);
+    recorder.record();
+  }
+  if (sim.status().ok()) {
+    result.outcome = RunOutcome::kCompleted;
+    result.message = "ran for simulation.max_time";
+  } else {
+    result.outcome = RunOutcome::kUnstable;
+    result.instability = sim.status();
+    result.message = "simulation unstable: " + sim.status().message;
+  }
+  result.stats.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  recorder.finish(result);
+  return result;
+}
+
+RunResult run_scene(RunContext& context, const PlanningOptions& options, Observers observers) {
+  return context.scene().task ? run_planning(context, options, observers)
+                              : run_free(context, observers);
+}
+
+}  // namespace softplan::run

@@ -1,0 +1,107 @@
+// report.json (docs/report.schema.json): one key per fact, nulls for non-finite numbers.
+
+#include "softplan/run/report_json.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "softplan/base/version.hpp"
+#include "softplan/scene/scene_enums.hpp"
+
+namespace softplan::run {
+namespace {
+
+using nlohmann::json;
+
+json finite_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+json vec3_json(const Vec3& v) {
+  return json::array({finite_or_null(v.x), finite_or_null(v.y), finite_or_null(v.z)});
+}
+
+json instability_json(const std::optional<SimStatus>& status) {
+  if (!status) return nullptr;
+  return {{"step", status->step},
+          {"node", status->node},
+          {"quantity", status->quantity},
+          {"value", finite_or_null(status->value)},
+          {"message", status->message}};
+}
+
+json removed_edge_json(const RemovedEdge& e) {
+  return {{"from_milestone", e.a},
+          {"to_milestone", e.b},
+          {"from", vec3_json(e.from)},
+          {"to", vec3_json(e.to)},
+          {"constraint", e.constraint},
+          {"value", finite_or_null(e.value)},
+          {"limit", finite_or_null(e.limit)},
+          {"where", vec3_json(e.where)},
+          {"sim_time", finite_or_null(e.sim_time)},
+          {"returned_to_milestone", e.returned_to},
+          {"block_radius", finite_or_null(e.block_radius)},
+          {"edges_removed", e.edges_blocked}};
+}
+
+void add_planning(const PlanningReport& p, json& j) {
+  j["planner"] = kPlannerKinds.name(p.planner);
+  j["follower"] = kFollowerKinds.name(p.follower);
+  j["return_mode"] = kReturnModes.name(p.return_mode);
+  j["start"] = vec3_json(p.task.start);
+  j["goal"] = vec3_json(p.task.goal);
+  j["goal_tolerance"] = finite_or_null(p.task.goal_tolerance);
+  j["goal_test"] = kGoalTests.name(p.task.goal_test);
+  j["distance_to_goal"] = finite_or_null(p.distance_to_goal);
+  j["limits"] = {{"max_spring_strain", finite_or_null(p.limits.max_spring_strain)},
+                 {"min_volume_ratio", finite_or_null(p.limits.min_volume_ratio)}};
+  json path = json::array();
+  for (std::size_t i = 0; i < p.path.size(); ++i)
+    path.push_back({{"milestone", p.path[i]}, {"position", vec3_json(p.path_positions[i])}});
+  j["path"] = std::move(path);
+  j["path_length"] = finite_or_null(p.path_length());
+  j["visited_milestones"] = p.visited;
+  json removed = json::array();
+  for (const RemovedEdge& e : p.removed_edges) removed.push_back(removed_edge_json(e));
+  j["removed_edges"] = std::move(removed);
+  j["replans"] = p.replans;
+  j["returns_restored"] = p.returns_restored;
+  j["roadmap"] = {{"milestones", p.milestones},
+                  {"edges", p.roadmap_edges},
+                  {"plan_seconds", finite_or_null(p.plan_seconds)}};
+}
+
+}  // namespace
+
+std::string report_json(const RunResult& r) {
+  json j;
+  j["schema_version"] = kReportSchemaVersion;
+  j["softplan_version"] = std::string(softplan_version());
+  j["kind"] = r.planning ? "planning" : "free";
+  j["outcome"] = kRunOutcomes.name(r.outcome);
+  j["success"] = r.success();
+  j["exit_code"] = static_cast<int>(exit_code(r.outcome));
+  j["message"] = r.message;
+  j["status"] = r.instability ? "unstable" : "ok";
+  j["scene"] = r.scene_path;
+  j["scene_name"] = r.scene_name;
+  j["backend"] = r.backend;
+  j["integrator"] = kIntegrators.name(r.integrator);
+  j["seed"] = r.seed;
+  j["steps"] = r.stats.steps;
+  j["dt"] = finite_or_null(r.dt);
+  j["nodes"] = r.nodes;
+  j["simulated_seconds"] = finite_or_null(r.stats.sim_seconds);
+  j["wall_seconds"] = finite_or_null(r.stats.wall_seconds);
+  j["final_volume_ratio"] = finite_or_null(r.stats.final_volume_ratio);
+  j["min_volume_ratio"] = finite_or_null(r.stats.min_volume_ratio);
+  j["max_spring_strain"] = finite_or_null(r.stats.max_spring_strain);
+  j["max_penetration"] = finite_or_null(r.stats.max_penetration);
+  j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
+  j["final_centroid"] = vec3_json(r.stats.final_centroid);
+  j["instability"] = instability_json(r.instability);
+  if (r.planning) add_planning(*r.planning, j);
+  // Names come from files and may hold any bytes: invalid UTF-8 is replaced, never thrown.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace softplan::run

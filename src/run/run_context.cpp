@@ -1,0 +1,57 @@
+#include "softplan/run/run_context.hpp"
+
+namespace softplan::run {
+namespace {
+
+// The backend name judged against the registry; located at the scene's key, or at the flag that
+// named it (`backend_key`, e.g. "--backend").
+std::optional<Diagnostic> check_backend(const Scene& scene, const std::string& backend_key) {
+  const bool from_scene = backend_key.empty();
+  return check_backend_name(scene.simulation.backend,
+                            from_scene ? scene.simulation.backend_location : SourceLocation{},
+                            from_scene ? "simulation.backend" : backend_key);
+}
+
+}  // namespace
+
+Scene apply_overrides(Scene scene, const RunOverrides& overrides) {
+  if (!overrides.backend.empty()) scene.simulation.backend = overrides.backend;
+  if (overrides.planner) scene.planner.kind = *overrides.planner;
+  if (overrides.follower) scene.follower.kind = *overrides.follower;
+  if (overrides.seed) {
+    scene.planner.seed = *overrides.seed;
+    scene.simulation.seed = *overrides.seed;
+  }
+  return scene;
+}
+
+std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& backend_key) {
+  std::vector<Diagnostic> diagnostics;
+  if (std::optional<Diagnostic> bad = check_backend(scene, backend_key))
+    diagnostics.push_back(std::move(*bad));
+  Result<SoftBodyModel> model = build_soft_body_model(scene);
+  if (!model.ok())
+    diagnostics.insert(diagnostics.end(), model.diagnostics().begin(), model.diagnostics().end());
+  return diagnostics;
+}
+
+Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides) {
+  RunContext context;
+  context.scene_ = apply_overrides(std::move(scene), overrides);
+  const Scene& s = context.scene_;
+  if (std::optional<Diagnostic> bad = check_backend(s, overrides.backend.empty() ? "" : "--backend"))
+    return *bad;
+  Result<SoftBodyModel> model = build_soft_body_model(s);
+  if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());
+  std::vector<Diagnostic> notices = model.diagnostics();
+  context.model_ = std::make_shared<const SoftBodyModel>(std::move(model).value());
+  context.field_ = std::make_shared<const ObstacleField>(s.obstacles);
+  Result<std::unique_ptr<Simulator>> sim =
+      make_simulator(s.simulation.backend, s, context.model_, context.field_);
+  notices.insert(notices.end(), sim.diagnostics().begin(), sim.diagnostics().end());
+  if (!sim.ok()) return Result<RunContext>::failure(std::move(notices));
+  context.sim_ = std::move(sim).value();
+  return Result<RunContext>(std::move(context), std::move(notices));
+}
+
+}  // namespace softplan::run

@@ -1,0 +1,46 @@
+#include "softplan/run/run_result.hpp"
+
+#include "run/start_result.hpp"
+
+namespace softplan::run {
+
+ExitCode exit_code(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::kCompleted:
+    case RunOutcome::kSuccess:
+      return ExitCode::kSuccess;
+    case RunOutcome::kNoSafePath:
+      return ExitCode::kNoSafePath;
+    case RunOutcome::kReplanBudget:
+      return ExitCode::kReplanBudget;
+    case RunOutcome::kUnstable:
+      return ExitCode::kUnstable;
+    case RunOutcome::kGoalNotReached:
+      return ExitCode::kGoalNotReached;
+    case RunOutcome::kBadInput:
+      return ExitCode::kBadInput;
+  }
+  return ExitCode::kInternalError;
+}
+
+double PlanningReport::path_length() const {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path_positions.size(); ++i)
+    length += norm(path_positions[i] - path_positions[i - 1]);
+  return length;
+}
+
+RunResult start_result(const RunContext& context) {
+  const Scene& scene = context.scene();
+  RunResult result;
+  result.scene_path = scene.source_path;
+  result.scene_name = scene.name;
+  result.backend = std::string(context.simulator().backend_name());
+  result.integrator = scene.simulation.integrator;
+  result.dt = scene.simulation.dt;
+  result.nodes = context.model().node_count();
+  result.seed = context.seed();
+  return result;
+}
+
+}  // namespace softplan::run

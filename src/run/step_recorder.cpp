@@ -1,0 +1,53 @@
+#include "run/step_recorder.hpp"
+
+#include <algorithm>
+
+namespace softplan::run {
+
+void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& segment,
+                          const PlanView& plan) {
+  const Simulator& sim = context_.simulator();
+  const StepStats& last = sim.last_stats();
+  StepRecord r;
+  r.index = context_.clock().steps;
+  r.time = context_.clock().time;
+  r.centroid = mass_centroid(sim.model(), sim.positions());
+  r.volume_ratio = reading.volume_ratio;
+  r.max_spring_strain = reading.max_spring_strain;
+  r.contacts = last.contact_count + last.edge_contact_count;
+  r.kinetic_energy = last.kinetic_energy;
+  r.max_penetration = max_penetration(context_.obstacles(), sim.positions());
+  r.segment_from = segment.from;
+  r.segment_to = segment.to;
+  r.returning = segment.returning;
+  r.replans = segment.replans;
+  r.sim = &sim;
+  r.plan = plan;
+
+  if (r.index == 0) {
+    stats_.min_volume_ratio = r.volume_ratio;
+    stats_.max_spring_strain = r.max_spring_strain;
+    stats_.max_penetration = r.max_penetration;
+  } else {
+    stats_.min_volume_ratio = std::min(stats_.min_volume_ratio, r.volume_ratio);
+    stats_.max_spring_strain = std::max(stats_.max_spring_strain, r.max_spring_strain);
+    stats_.max_penetration = std::max(stats_.max_penetration, r.max_penetration);
+  }
+  stats_.steps = r.index;
+  stats_.sim_seconds = r.time;
+  stats_.final_volume_ratio = r.volume_ratio;
+  stats_.final_kinetic_energy = r.kinetic_energy;
+  stats_.final_centroid = r.centroid;
+  for (RunObserver* observer : observers_) observer->on_step(r);
+}
+
+void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
+  const Simulator& sim = context_.simulator();
+  record(measure_material(sim.model(), sim.positions()), segment, plan);
+}
+
+void StepRecorder::finish(const RunResult& result) {
+  for (RunObserver* observer : observers_) observer->on_finish(result);
+}
+
+}  // namespace softplan::run

@@ -1,0 +1,76 @@
+// The run directory's trajectory.csv from records: columns, exact numbers.
+
+#include "app/run_outputs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace softplan::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> lines_of(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(TrajectoryFile, PlanningColumnsAndExactNumbers) {
+  const fs::path dir = fs::temp_directory_path() / "softplan_outputs_test";
+  fs::remove_all(dir);
+  TrajectoryFile file;
+  std::string error;
+  ASSERT_TRUE(file.open(dir.string(), /*planning=*/true, error)) << error;
+  run::StepRecord r;
+  r.time = 0.1;
+  r.centroid = {1.0 / 3.0, -2.0, 0.0};
+  r.contacts = 4;
+  r.segment_from = 3;
+  r.segment_to = 7;
+  r.returning = true;
+  file.on_step(r);
+  ASSERT_TRUE(file.close(error)) << error;
+  const std::vector<std::string> rows = lines_of(dir / kTrajectoryFileName);
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[0],
+            "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,"
+            "kinetic_energy,segment_from,segment_to,returning");
+  EXPECT_EQ(rows[1], "0.1,0.33333333333333331,-2,0,1,0,4,0,3,7,1");
+  EXPECT_EQ(std::strtod("0.33333333333333331", nullptr), 1.0 / 3.0);  // reads back exactly
+  fs::remove_all(dir);
+}
+
+TEST(TrajectoryFile, FreeRunHasNoSegmentColumns) {
+  const fs::path dir = fs::temp_directory_path() / "softplan_outputs_test_free";
+  fs::remove_all(dir);
+  TrajectoryFile file;
+  std::string error;
+  ASSERT_TRUE(file.open(dir.string(), /*planning=*/false, error)) << error;
+  file.on_step(run::StepRecord{});
+  ASSERT_TRUE(file.close(error)) << error;
+  const std::vector<std::string> rows = lines_of(dir / kTrajectoryFileName);
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[1], "0,0,0,0,1,0,0,0");
+  fs::remove_all(dir);
+}
+
+TEST(WriteTextFile, NamesTheFileWhenTheFolderCannotBeMade) {
+  const fs::path blocker = fs::temp_directory_path() / "softplan_outputs_blocker";
+  fs::remove_all(blocker);
+  std::ofstream(blocker) << "a file where a folder should be";
+  std::string error;
+  EXPECT_FALSE(write_text_file((blocker / "sub").string(), "report.json", "{}", error));
+  EXPECT_NE(error.find("softplan_outputs_blocker"), std::string::npos) << error;
+  fs::remove_all(blocker);
+}
+
+}  // namespace
+}  // namespace softplan::app

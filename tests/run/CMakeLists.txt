@@ -1,0 +1,11 @@
+# The run layer through its API alone: free and planning drivers, records, results, reports.
+softplan_add_test(run_tests
+  SOURCES
+    free_run_test.cpp
+    planning_run_test.cpp
+    report_json_test.cpp
+  LIBS softplan_run nlohmann_json::nlohmann_json)
+
+# The run API against `softplan run` (runs the built CLI): the same trajectory, bit for bit.
+softplan_add_test(run_cli_parity_tests SOURCES run_api_matches_cli_test.cpp LIBS softplan_run)
+add_dependencies(run_cli_parity_tests softplan)

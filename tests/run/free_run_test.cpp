@@ -1,0 +1,111 @@
+// The free run through the run API: records, result, no files.
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "run/run_test_support.hpp"
+
+namespace softplan::run {
+namespace {
+
+using test::drop_scene;
+using test::make_context;
+
+TEST(FreeRun, RecordsEveryStateAndSummarisesThem) {
+  RunContext context = make_context(drop_scene(1e-3, 0.5));
+  std::vector<StepRecord> records;
+  StepCallback collect([&](const StepRecord& r) { records.push_back(r); });
+  RunObserver* observers[] = {&collect};
+  const RunResult r = run_free(context, observers);
+
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted);
+  EXPECT_TRUE(r.success());
+  EXPECT_EQ(exit_code(r.outcome), ExitCode::kSuccess);
+  EXPECT_FALSE(r.planning.has_value());
+  EXPECT_EQ(r.backend, "native");
+  EXPECT_EQ(r.nodes, 162U);
+  EXPECT_EQ(r.stats.steps, 500);
+  EXPECT_NEAR(r.stats.sim_seconds, 0.5, 1e-9);
+  ASSERT_EQ(records.size(), 501U);  // t = 0 and 500 steps
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(records[i].index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(records[i].segment_from, -1);
+    EXPECT_EQ(records[i].plan.roadmap, nullptr);
+  }
+  EXPECT_EQ(records.front().time, 0.0);
+  EXPECT_EQ(records.back().time, r.stats.sim_seconds);
+  // The result's extremes are the records' extremes, exactly.
+  double min_v = records[0].volume_ratio;
+  double max_s = records[0].max_spring_strain;
+  bool contact = false;
+  for (const StepRecord& rec : records) {
+    min_v = std::min(min_v, rec.volume_ratio);
+    max_s = std::max(max_s, rec.max_spring_strain);
+    contact = contact || rec.contacts > 0;
+  }
+  EXPECT_EQ(r.stats.min_volume_ratio, min_v);
+  EXPECT_EQ(r.stats.max_spring_strain, max_s);
+  EXPECT_EQ(r.stats.final_volume_ratio, records.back().volume_ratio);
+  EXPECT_EQ(r.stats.final_centroid, records.back().centroid);
+  EXPECT_TRUE(contact);
+  // Dropped from 0.2 m above the floor: after 0.5 s it has landed and sits above the floor.
+  EXPECT_GT(r.stats.final_centroid.y, 0.25);
+  EXPECT_LT(r.stats.final_centroid.y, 0.7);
+  EXPECT_LT(r.stats.max_penetration, 0.005);
+}
+
+TEST(FreeRun, UnstableRunSaysWhere) {
+  Scene scene = drop_scene(0.05, 2.0);  // far beyond the stability limit
+  scene.body.stiffness = 5000.0;
+  RunContext context = make_context(scene);
+  const RunResult r = run_free(context);
+  EXPECT_EQ(r.outcome, RunOutcome::kUnstable);
+  EXPECT_EQ(exit_code(r.outcome), ExitCode::kUnstable);
+  ASSERT_TRUE(r.instability.has_value());
+  EXPECT_GE(r.instability->step, 1);
+  EXPECT_EQ(r.instability->step, r.stats.steps + 1);  // the step that failed was rolled back
+  EXPECT_FALSE(r.instability->quantity.empty());
+  EXPECT_TRUE(std::isfinite(r.stats.final_volume_ratio));
+}
+
+TEST(RunContext, UnknownBackendIsALocatedError) {
+  RunOverrides overrides;
+  overrides.backend = "no_such_backend";
+  Result<RunContext> context = RunContext::create(drop_scene(1e-3, 0.01), overrides);
+  ASSERT_FALSE(context.ok());
+  EXPECT_EQ(context.diagnostics()[0].key, "--backend");
+  EXPECT_NE(context.diagnostics()[0].message.find("expected one of: native, bullet"),
+            std::string::npos);
+  Scene scene = drop_scene(1e-3, 0.01);
+  scene.simulation.backend = "physx";
+  scene.simulation.backend_location = {"scene.yaml", 7, 12};
+  const std::vector<Diagnostic> problems = check_runnable(scene);
+  ASSERT_EQ(problems.size(), 1U);
+  EXPECT_EQ(problems[0].to_string(),
+            "scene.yaml:7:12: error: simulation.backend: unknown backend `physx`; expected one "
+            "of: native, bullet");
+}
+
+// One model and one field per run, shared by the simulator (not copied).
+TEST(RunContext, SimulatorSharesTheContextsModel) {
+  RunContext context = make_context(drop_scene(1e-3, 0.01));
+  EXPECT_EQ(&context.simulator().model(), &context.model());
+  EXPECT_EQ(context.shared_model().use_count(), 2);  // the context and the simulator
+}
+
+TEST(RunContext, OverridesApply) {
+  Scene scene = test::load_small("narrow_gap.yaml");
+  RunOverrides overrides;
+  overrides.planner = PlannerKind::kLazyPrm;
+  overrides.follower = FollowerKind::kDrag;
+  overrides.seed = 7;
+  const Scene s = apply_overrides(scene, overrides);
+  EXPECT_EQ(s.planner.kind, PlannerKind::kLazyPrm);
+  EXPECT_EQ(s.follower.kind, FollowerKind::kDrag);
+  EXPECT_EQ(s.planner.seed, 7U);
+  EXPECT_EQ(s.simulation.seed, 7U);
+}
+
+}  // namespace
+}  // namespace softplan::run

@@ -1,0 +1,85 @@
+// report.json from a RunResult: versioned, one key per fact, nulls for non-finite numbers, any
+// bytes in names survive.
+
+#include "softplan/run/report_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "softplan/base/version.hpp"
+
+namespace softplan::run {
+namespace {
+
+RunResult planning_result() {
+  RunResult r;
+  r.outcome = RunOutcome::kSuccess;
+  r.planning.emplace();
+  r.planning->path = {0, 3};
+  r.planning->path_positions = {{0, 0, 0}, {3, 4, 0}};
+  return r;
+}
+
+TEST(ReportJson, CarriesSchemaAndSoftplanVersions) {
+  const nlohmann::json j = nlohmann::json::parse(report_json(RunResult{}));
+  EXPECT_EQ(j["schema_version"], kReportSchemaVersion);
+  EXPECT_EQ(j["softplan_version"], std::string(softplan_version()));
+  EXPECT_EQ(j["kind"], "free");
+  EXPECT_EQ(j["outcome"], "completed");
+  EXPECT_FALSE(j.contains("planner"));
+}
+
+TEST(ReportJson, PlanningReportHasEachFactOnce) {
+  const std::string text = report_json(planning_result());
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["kind"], "planning");
+  EXPECT_EQ(j["success"], true);
+  EXPECT_EQ(j["exit_code"], 0);
+  EXPECT_DOUBLE_EQ(j["path_length"].get<double>(), 5.0);
+  // The duplicates of earlier reports are gone: one name per quantity.
+  for (const char* gone : {"max_strain", "min_volume_ratio_observed"}) EXPECT_FALSE(j.contains(gone));
+  // No key written twice at the top level (nlohmann keeps the last one, so count in the text).
+  std::set<std::string> seen;
+  for (const auto& [key, value] : j.items()) {
+    const std::string quoted = "\n  \"" + key + "\":";
+    const std::size_t first = text.find(quoted);
+    ASSERT_NE(first, std::string::npos) << key;
+    EXPECT_EQ(text.find(quoted, first + 1), std::string::npos) << key << " twice";
+  }
+}
+
+TEST(ReportJson, NonFiniteNumbersBecomeNull) {
+  RunResult r;
+  r.stats.final_volume_ratio = std::numeric_limits<double>::quiet_NaN();
+  r.stats.final_centroid.x = std::numeric_limits<double>::infinity();
+  const nlohmann::json j = nlohmann::json::parse(report_json(r));
+  EXPECT_TRUE(j["final_volume_ratio"].is_null());
+  EXPECT_TRUE(j["final_centroid"][0].is_null());
+}
+
+TEST(ReportJson, InvalidUtf8InNamesIsReplacedNotThrown) {
+  RunResult r;
+  r.scene_name = std::string("bad\xff\xfe name");
+  std::string text;
+  ASSERT_NO_THROW(text = report_json(r));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_NE(j["scene_name"].get<std::string>().find("name"), std::string::npos);
+}
+
+TEST(RunOutcomes, EveryOutcomeHasANameAndAnExitCode) {
+  for (const auto& entry : kRunOutcomes.entries()) {
+    EXPECT_EQ(kRunOutcomes.parse(entry.name), entry.value);
+    EXPECT_NE(exit_code(entry.value), ExitCode::kInternalError) << entry.name;
+  }
+  EXPECT_EQ(exit_code(RunOutcome::kNoSafePath), ExitCode::kNoSafePath);
+  EXPECT_EQ(exit_code(RunOutcome::kReplanBudget), ExitCode::kReplanBudget);
+  EXPECT_EQ(exit_code(RunOutcome::kGoalNotReached), ExitCode::kGoalNotReached);
+  EXPECT_EQ(exit_code(RunOutcome::kBadInput), ExitCode::kBadInput);
+}
+
+}  // namespace
+}  // namespace softplan::run
