@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev
   clang-14 libclang-rt-14-dev
   gnuplot-nox
+  python3 python3-jsonschema
 )
 
 missing=()

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -62,6 +63,25 @@ TEST(RunFrames, WritesFramesAtTheSceneRateAndALogThatRenderReplays) {
                               shell_quote((dir / "replay").string()) + " --width 40 --height 30");
   ASSERT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_EQ(count_png(dir / "replay"), frames);
+}
+
+// Frames follow the run clock, which a snapshot restore does not rewind: detour breaks a segment
+// and restores the milestone's snapshot, and still gets one frame per 1/fps of simulated time.
+TEST(RunFrames, RestoreModeKeepsTheFrameRate) {
+  const fs::path out = fresh_out_dir("run_frames_restore");
+  const double fps = 10.0;
+  const auto run = run_cli("run " + shell_quote(std::string(SOFTPLAN_SOURCE_DIR) +
+                                                "/scenes/detour.yaml") +
+                           " --return restore --frames --fps 10 --width 32 --height 24 --out " +
+                           shell_quote(out.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json report = reliability::read_json(out / "report.json");
+  ASSERT_GE(report["replans"].get<int>(), 1);  // a segment broke: a restore happened
+  const double t = report["simulated_seconds"].get<double>();
+  const auto due = static_cast<std::size_t>(std::floor(t * fps + 1e-6)) + 1;
+  EXPECT_EQ(count_png(out / "frames"), due) << t << " s simulated";
+  EXPECT_EQ(test_support::json_schema_errors(out.string()), "");
+  fs::remove_all(out);
 }
 
 TEST(RunFrames, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/json_schema.hpp"
 
 namespace softplan {
 namespace {
@@ -86,6 +87,7 @@ TEST(RunCliTest, NarrowGapReachesTheGoalAndReportsIt) {
   for (const char ch : csv) rows += ch == '\n' ? 1 : 0;
   EXPECT_EQ(rows, 1 + 1 + report["steps"].get<std::size_t>());  // header, t = 0, every step
   EXPECT_NE(csv.find("segment_from,segment_to,returning"), std::string::npos);
+  EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
   fs::remove_all(dir);
 }
 
@@ -112,6 +114,7 @@ TEST(RunCliTest, SameSeedGivesABitIdenticalRunAcrossProcesses) {
   EXPECT_EQ(ra["final_centroid"], rb["final_centroid"]);
   EXPECT_EQ(ra["steps"], rb["steps"]);
   EXPECT_NE(ra["path"], rc["path"]);
+  EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
   fs::remove_all(dir);
 }
 
@@ -128,6 +131,7 @@ TEST(RunCliTest, NoPathSceneExitsWithNoSafePath) {
   EXPECT_EQ(report["success"], false);
   EXPECT_EQ(report["exit_code"], 3);
   EXPECT_EQ(report["steps"], 0);
+  EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
   fs::remove_all(dir);
 }
 

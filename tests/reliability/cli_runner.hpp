@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/json_schema.hpp"
 
 namespace softplan::reliability {
 
@@ -141,6 +142,16 @@ inline int check_run_outputs(const std::filesystem::path& dir, std::vector<std::
     }
   }
   return checked;
+}
+
+// Whether `dir` holds a report.json or compare.json anywhere below it.
+inline bool has_json_outputs(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "report.json" || name == "compare.json") return true;
+  }
+  return false;
 }
 
 }  // namespace softplan::reliability

@@ -253,6 +253,7 @@ TEST_P(TwoProcesses, SameSceneWritesIdenticalFiles) {
   ASSERT_FALSE(report_a.is_discarded());
   EXPECT_EQ(without_wall_times(report_a), without_wall_times(read_json(second / "report.json")));
   std::error_code ec;
+  EXPECT_EQ(test_support::json_schema_errors(first.string()), "");
   std::filesystem::remove_all(first, ec);
   std::filesystem::remove_all(second, ec);
 }

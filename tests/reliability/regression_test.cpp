@@ -116,6 +116,7 @@ TEST_P(ShippedSceneOutcome, MatchesTheRecordedOutcome) {
   std::vector<std::string> problems;
   EXPECT_GE(check_run_outputs(out, problems), 2);  // report.json and trajectory.csv
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  EXPECT_EQ(test_support::json_schema_errors(out.string()), "");
   if (updating()) {
     record(name, r.exit_code, report);
     GTEST_SKIP() << "SOFTPLAN_UPDATE_GOLDEN=1: recorded " << name << " in " << expected_file();

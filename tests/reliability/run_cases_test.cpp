@@ -177,6 +177,9 @@ TEST_P(RunCases, ExitCodeMessageAndOutputs) {
   std::vector<std::string> problems;
   check_run_outputs(out, problems);
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  if (has_json_outputs(out)) {
+    EXPECT_EQ(test_support::json_schema_errors(out.string()), "");
+  }
   check_unstable_reports_are_located(out);
   std::error_code ec;
   std::filesystem::remove_all(out, ec);
@@ -225,6 +228,21 @@ TEST(OutputChecks, FindHiddenNanInReportsAndTrajectories) {
   problems.clear();
   EXPECT_EQ(check_run_outputs(dir, problems), 2);
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+// The schema check fails on a report that breaks its schema (an extra key, a wrong type, a
+// planning key in a free run's report), and names the key.
+TEST(OutputChecks, SchemaRejectsWhatTheSchemaDoesNotDescribe) {
+  const std::filesystem::path dir = fresh_out_dir("schema");
+  std::ofstream(dir / "report.json") << R"({"schema_version": 1, "max_strain": 0.1})";
+  const std::string errors = test_support::json_schema_errors(dir.string());
+  EXPECT_NE(errors.find("'max_strain' was unexpected"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("'softplan_version' is a required property"), std::string::npos) << errors;
+  std::ofstream(dir / "compare.json") << R"({"schema_version": 1, "backends": []})";
+  EXPECT_NE(test_support::json_schema_errors((dir / "compare.json").string()).find("backends"),
+            std::string::npos);
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
 }

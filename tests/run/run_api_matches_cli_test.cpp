@@ -15,6 +15,7 @@
 #include "run/run_test_support.hpp"
 #include "softplan/run/report_json.hpp"
 #include "support/cli.hpp"
+#include "support/json_schema.hpp"
 
 namespace softplan::run {
 namespace {
@@ -86,6 +87,7 @@ void expect_api_matches_cli(const std::string& scene_name, ReturnMode mode) {
   std::ifstream report_file(out / "report.json");
   const nlohmann::json cli_report = nlohmann::json::parse(report_file);
   EXPECT_EQ(without_timings(cli_report), without_timings(nlohmann::json::parse(report_json(result))));
+  EXPECT_EQ(test_support::json_schema_errors(out.string(), true), "");
   fs::remove_all(out);
 }
 

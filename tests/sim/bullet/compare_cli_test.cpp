@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/json_schema.hpp"
 
 namespace softplan {
 namespace {
@@ -65,7 +66,10 @@ class CompareCli : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    EXPECT_EQ(test_support::json_schema_errors(dir_.string(), true), "");
+    fs::remove_all(dir_);
+  }
 
   // A shipped scene with some of its text replaced, written into the test's folder.
   std::string edited_scene(const std::string& name,
