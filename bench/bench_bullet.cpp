@@ -22,9 +22,10 @@ namespace {
 
 constexpr double kDt = 1.0 / 600.0;
 
-// bullet.md's reference body: R = 1 m, M = 1 kg, kPR = nRT = 50 J, dt = 1/600 s. The stiffness
-// is the one the mapping turns into kLST = 0.5 with one position iteration at this node count,
-// so every size measures the same Bullet work per node (bullet.md's speed table).
+// Bullet's reference body (docs/backends.md, "Reference figures of raw Bullet"): R = 1 m,
+// M = 1 kg, kPR = nRT = 50 J, dt = 1/600 s. The stiffness is the one the mapping turns into
+// kLST = 0.5 with one position iteration at this node count, so every size measures the same
+// Bullet work per node (the speed table there).
 Scene reference_scene(int level, bool resting) {
   Scene scene;
   scene.simulation.dt = kDt;

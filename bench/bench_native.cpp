@@ -23,8 +23,9 @@ struct Setup {
   double dt = 0.0;
 };
 
-// Icosphere R = 1 m, M = 1 kg, k = 1000 N/m, c = 0.05, nRT = 10 J (physics.md's reference
-// body), no obstacles, no gravity; dt a third of the explicit stability limit ≈ 0.8 √(m/k).
+// Icosphere R = 1 m, M = 1 kg, k = 1000 N/m, c = 0.05, nRT = 10 J (the reference body of
+// docs/simulator.md, "Reference derivations and figures"), no obstacles, no gravity; dt a third
+// of the explicit stability limit ≈ 0.8 √(m/k).
 Setup make_setup(int level, Integrator integrator, std::vector<Obstacle> obstacles = {},
                  Vec3 gravity = {}) {
   Scene scene;

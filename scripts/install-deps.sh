@@ -11,7 +11,7 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libosmesa6-dev libpng-dev
   nlohmann-json3-dev
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-tidy-14
   gnuplot-nox
   python3 python3-jsonschema
 )

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds softplan (Release, warnings as errors) and runs the whole test
-# suite; then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
+# suite; then runs clang-tidy with the checks of .clang-tidy as errors (scripts/tidy.sh,
+# SOFTPLAN_TIDY=0 skips); then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
 # clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then runs the suite again under
 # AddressSanitizer + UndefinedBehaviorSanitizer.
 # Usage: scripts/test.sh [--no-asan]
@@ -19,6 +20,9 @@ run_suite() {
 }
 
 run_suite ci
+if [ "${SOFTPLAN_TIDY:-1}" != "0" ]; then
+  bash scripts/tidy.sh build
+fi
 fuzz_seconds=${SOFTPLAN_FUZZ_SECONDS:-30}
 if [ "$fuzz_seconds" != "0" ]; then
   bash scripts/fuzz.sh "$fuzz_seconds"

@@ -159,7 +159,6 @@ FrameLogWriter::FrameLogWriter(FrameLogWriter&& other) noexcept
       buffer_(std::move(other.buffer_)),
       last_overlay_(std::move(other.last_overlay_)),
       overlay_written_(other.overlay_written_),
-      frames_(other.frames_),
       bytes_(other.bytes_),
       error_(std::move(other.error_)) {}
 
@@ -172,7 +171,6 @@ FrameLogWriter& FrameLogWriter::operator=(FrameLogWriter&& other) noexcept {
     buffer_ = std::move(other.buffer_);
     last_overlay_ = std::move(other.last_overlay_);
     overlay_written_ = other.overlay_written_;
-    frames_ = other.frames_;
     bytes_ = other.bytes_;
     error_ = std::move(other.error_);
   }
@@ -237,7 +235,6 @@ bool FrameLogWriter::write_frame(double time, std::span<const Vec3> positions,
     append(buffer_, static_cast<float>(node_strain.empty() ? 0.0 : node_strain[i]));
   }
   put(buffer_.data(), buffer_.size());
-  if (error_.empty()) ++frames_;
   return error_.empty();
 }
 

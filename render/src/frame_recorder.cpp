@@ -213,7 +213,7 @@ Result<std::unique_ptr<RunRecording>> RunRecording::start(const Scene& scene,
         create_offscreen_context(scene.render.width, scene.render.height);
     if (!gl.ok()) return Out::failure(gl.diagnostics());
     rec->context_ = std::move(gl.value());
-    Result<Renderer> renderer = Renderer::create(*rec->context_, scene, std::move(options));
+    Result<Renderer> renderer = Renderer::create(*rec->context_, scene, options);
     if (!renderer.ok()) return Out::failure(renderer.diagnostics());
     rec->renderer_.emplace(std::move(renderer.value()));
   }

@@ -133,7 +133,9 @@ Diagnostic gl_error(std::string message) {
 }
 
 const void* byte_offset(std::size_t bytes) {
-  return reinterpret_cast<const void*>(static_cast<std::uintptr_t>(bytes));
+  // GL takes buffer offsets as pointers (glVertexAttribPointer): the cast is the API.
+  return reinterpret_cast<const void*>(  // NOLINT(performance-no-int-to-ptr)
+      static_cast<std::uintptr_t>(bytes));
 }
 
 GLsizei count_of(std::size_t n) { return static_cast<GLsizei>(n); }

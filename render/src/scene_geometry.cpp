@@ -95,7 +95,8 @@ void add_box(std::vector<LitVertex>& out, const Obstacle& box) {
 
 void add_sphere(std::vector<LitVertex>& out, const Obstacle& sphere, const UnitSphere& unit) {
   for (const std::uint32_t i : unit.indices) {
-    const Vec3 n{unit.positions[3 * i], unit.positions[3 * i + 1], unit.positions[3 * i + 2]};
+    const std::size_t k = 3 * static_cast<std::size_t>(i);
+    const Vec3 n{unit.positions[k], unit.positions[k + 1], unit.positions[k + 2]};
     out.push_back(lit(sphere.center + sphere.radius * n, n, Palette::kSphere));
   }
 }

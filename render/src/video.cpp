@@ -69,6 +69,7 @@ Result<std::string> encode_video(const std::string& frames_dir, double fps,
       fps_text(fps), "-i",      pattern,     "-vf",     "pad=ceil(iw/2)*2:ceil(ih/2)*2",
       "-c:v",        "libx264", "-pix_fmt",  "yuv420p", mp4_path};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;

@@ -34,7 +34,8 @@ constexpr double kMass = 1.0;    // kg
 
 // A ball of the given subdivision level at `height` above a box floor (or in free flight), with
 // a stiffness that keeps semi-implicit Euler stable at dt whatever the node count:
-// ω_max² ≈ 12 k / m_node (physics.md), so k = 0.1 m_node / dt² gives ω_max·dt ≈ 1.1 < 2.
+// ω_max² ≈ 12 k / m_node, a safe bound for an icosphere node (docs/simulator.md, "Reference
+// derivations and figures"), so k = 0.1 m_node / dt² gives ω_max·dt ≈ 1.1 < 2.
 Scene bench_scene(int level, double dt, bool floor, Integrator integrator) {
   Scene s;
   s.name = "bench";
@@ -357,8 +358,9 @@ void planner(Bench& bench) {
   }
 }
 
-// Renderer frame rate and PNG cost, and the seed's split of simulation against render time per
-// frame as the face count grows (at the scene's 30 frames per simulated second, dt = 1/600).
+// Renderer frame rate and PNG cost, and the original report's split of simulation against render
+// time per frame as the face count grows (at the scene's 30 frames per simulated second,
+// dt = 1/600).
 void renderer(Bench& bench) {
   std::printf("renderer (640x480, llvmpipe) and the sim/render split per frame\n");
   Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(640, 480);

@@ -1,7 +1,7 @@
 #pragma once
-// `softplan bench`: the whole-run figures of docs/performance.md (the seed's timing analysis,
-// both backends). Micro-benchmarks live in bench/ (Google Benchmark); this measures what a user
-// sees: step rate against vertex count, the largest stable dt, contact cost against obstacle
+// `softplan bench`: the whole-run figures of docs/performance.md (the original report's timing
+// analysis, both backends). Micro-benchmarks live in bench/ (Google Benchmark); this measures what
+// a user sees: step rate against vertex count, the largest stable dt, contact cost against obstacle
 // triangles, planner, renderer and the sim-vs-render split. Every figure is a wall-clock
 // measurement taken in this run; ratios are formed only between figures of the same run.
 

@@ -220,7 +220,8 @@ int run_compare(const CompareArgs& args) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
-  std::printf("wrote %s\n", (std::filesystem::path(args.out_dir) / "compare.json").string().c_str());
+  std::printf("wrote %s\n",
+              (std::filesystem::path(args.out_dir) / "compare.json").string().c_str());
   return to_int(ExitCode::kSuccess);
 }
 

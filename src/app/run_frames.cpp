@@ -63,8 +63,7 @@ void RunFrames::on_step(const run::StepRecord& record) {
   record_frame(record, &overlay);
 }
 
-void RunFrames::record_frame(const run::StepRecord& record,
-                             const render::RoadmapOverlay* overlay) {
+void RunFrames::record_frame(const run::StepRecord& record, const render::RoadmapOverlay* overlay) {
   // Strain (L − L0)/L0 per spring, the measure the material monitor judges.
   const Simulator& sim = *record.sim;
   const std::span<const Vec3> x = sim.positions();

@@ -85,7 +85,8 @@ void TrajectoryFile::on_step(const run::StepRecord& r) {
   }
   std::fprintf(file_, ",%d,", static_cast<int>(r.contacts));
   write_number(file_, r.kinetic_energy);
-  if (planning_) std::fprintf(file_, ",%d,%d,%d", r.segment_from, r.segment_to, r.returning ? 1 : 0);
+  if (planning_)
+    std::fprintf(file_, ",%d,%d,%d", r.segment_from, r.segment_to, r.returning ? 1 : 0);
   if (std::fputc('\n', file_) == EOF) failed_ = true;
 }
 

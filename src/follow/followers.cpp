@@ -1,7 +1,7 @@
 // The four followers. Forces that should move the body without deforming it are spread over the
 // nodes in proportion to mass (F_i = m_i / M · F): every node gets the same acceleration, so the
-// follower itself never stretches a spring. Only the seed's attractor pulls each node toward the
-// attractor point, as the seed describes (and with the implosion it reports).
+// follower itself never stretches a spring. Only the original report's attractor pulls each node
+// toward the attractor point, as that report describes (and with the implosion it reports).
 
 #include <algorithm>
 #include <array>
@@ -151,8 +151,8 @@ class AttractorFollower final : public Follower {
     segment_ = segment;
   }
 
-  // The seed's attractor: a fixed force of `force` N in total, each node pulled toward the
-  // attractor point (so a body that encloses the attractor is squeezed toward it).
+  // The original report's attractor: a fixed force of `force` N in total, each node pulled
+  // toward the attractor point (so a body that encloses the attractor is squeezed toward it).
   void compute(Simulator& /*sim*/, const BodyView& body, double /*dt*/,
                std::span<Vec3> forces) override {
     if (!(body.total_mass > 0.0)) return;
@@ -161,8 +161,8 @@ class AttractorFollower final : public Follower {
                    (settings_.force * body.masses[i] / body.total_mass);
   }
 
-  // The next attractor activates within the activation radius (no "passed it" rule: the seed's
-  // attractors are points, not segments).
+  // The next attractor activates within the activation radius (no "passed it" rule: the original
+  // report's attractors are points, not segments).
   [[nodiscard]] bool segment_done(const BodyView& body) const override {
     return norm(body.centroid - segment_.to) <= settings_.activation_radius;
   }
@@ -173,10 +173,10 @@ class AttractorFollower final : public Follower {
   PathSegment segment_;
 };
 
-// The seed's proposal: attraction toward the next milestone plus the constraint's pull back to
-// the segment; the attraction is a PI speed controller — it weakens as the body moves at the set
-// speed (and near the goal) and grows, up to kMaxBoost × force, while the body is held back
-// (pushing it through a squeeze).
+// The original report's proposal: attraction toward the next milestone plus the constraint's
+// pull back to the segment; the attraction is a PI speed controller — it weakens as the body
+// moves at the set speed (and near the goal) and grows, up to kMaxBoost × force, while the body
+// is held back (pushing it through a squeeze).
 class HybridFollower final : public Follower {
  public:
   static constexpr double kMaxBoost = 4.0;

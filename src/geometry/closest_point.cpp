@@ -32,14 +32,6 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = squared_norm(ab);
-  if (len2 <= 0.0) return a;
-  const double t = std::clamp(dot(p - a, ab) / len2, 0.0, 1.0);
-  return a + ab * t;
-}
-
 SegmentPair closest_points_between_segments(const Vec3& p0, const Vec3& p1, const Vec3& q0,
                                             const Vec3& q1) {
   // Ericson 5.1.9, with the degenerate (point) cases handled first.

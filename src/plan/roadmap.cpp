@@ -1,6 +1,7 @@
-// The only translation unit that includes OMPL (ompl.md: one OMPL TU costs ~4 s / 400 MB to
-// compile). A thin subclass of ompl::geometric::PRM exposes the protected graph so that the loop
-// can query by milestone id and remove edges without rebuilding anything.
+// The only translation unit that includes OMPL (one OMPL TU costs ~4 s / 400 MB to compile:
+// docs/planning.md, "OMPL facts this code relies on"). A thin subclass of ompl::geometric::PRM
+// exposes the protected graph so that the loop can query by milestone id and remove edges
+// without rebuilding anything.
 
 #include "softplan/plan/roadmap.hpp"
 
@@ -146,7 +147,8 @@ class BlockingMotionValidator : public ob::MotionValidator {
   const CheckContext* context_;
 };
 
-// PRM with its protected graph made reachable (ompl.md, "What worked").
+// PRM with its protected graph made reachable (docs/planning.md, "OMPL facts this code relies
+// on").
 class RoadmapPrm : public og::PRM {
  public:
   RoadmapPrm(const ob::SpaceInformationPtr& si, bool star) : og::PRM(si, star) {}
@@ -224,7 +226,8 @@ struct Roadmap::Impl {
     si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<PointValidityChecker>(si.get(), &context));
     si->setMotionValidator(std::make_shared<BlockingMotionValidator>(si.get(), &context));
-    // The resolution is a fraction of the space's maximum extent (ompl.md).
+    // OMPL takes the resolution as a fraction of the space's maximum extent, not in metres
+    // (docs/planning.md, "OMPL facts this code relies on").
     si->setStateValidityCheckingResolution(
         std::clamp(cfg.motion_resolution / space->getMaximumExtent(), 1e-9, 1.0));
     si->setup();

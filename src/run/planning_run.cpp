@@ -90,10 +90,10 @@ class PlanningLoop {
                                       options_.growth_step);
     report_.plan_seconds += seconds_since(tp);
     if (query.path.empty())
-      return Ending{RunOutcome::kNoSafePath,
-                    "no route from milestone " + std::to_string(current_) +
-                        " to the goal in a roadmap of " +
-                        std::to_string(roadmap_.milestone_count()) + " milestones"};
+      return Ending{RunOutcome::kNoSafePath, "no route from milestone " + std::to_string(current_) +
+                                                 " to the goal in a roadmap of " +
+                                                 std::to_string(roadmap_.milestone_count()) +
+                                                 " milestones"};
     report_.path = query.path;
     report_.path_positions.clear();
     for (MilestoneId id : query.path) report_.path_positions.push_back(roadmap_.milestone(id));
@@ -168,9 +168,9 @@ class PlanningLoop {
     report_.removed_edges.push_back(removed);
     ++report_.replans;
     if (report_.replans > scene_.planner.max_replans)
-      return Ending{RunOutcome::kReplanBudget,
-                    "planner.max_replans (" + std::to_string(scene_.planner.max_replans) +
-                        ") segments broke a material constraint"};
+      return Ending{RunOutcome::kReplanBudget, "planner.max_replans (" +
+                                                   std::to_string(scene_.planner.max_replans) +
+                                                   ") segments broke a material constraint"};
     return go_back(back_to, r.centroid);
   }
 
@@ -236,7 +236,8 @@ class PlanningLoop {
     result_.message = std::move(ending.message);
     // The body as it ends, which a last snapshot restore may have moved since the last record.
     result_.stats.final_centroid = mass_centroid(sim_.model(), sim_.positions());
-    result_.stats.final_volume_ratio = measure_material(sim_.model(), sim_.positions()).volume_ratio;
+    result_.stats.final_volume_ratio =
+        measure_material(sim_.model(), sim_.positions()).volume_ratio;
     report_.distance_to_goal = norm(result_.stats.final_centroid - task_.goal);
     report_.milestones = roadmap_.milestone_count();
     report_.roadmap_edges = roadmap_.edge_count();
@@ -261,7 +262,7 @@ class PlanningLoop {
   MilestoneId goal_id_ = -1;
   MilestoneId current_ = -1;
   std::map<MilestoneId, SimSnapshot> snapshots_;  // taken when the body arrived at each
-  std::vector<MilestoneId> chain_;  // milestones from the start to the body's one
+  std::vector<MilestoneId> chain_;                // milestones from the start to the body's one
 };
 
 }  // namespace

@@ -39,7 +39,8 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   RunContext context;
   context.scene_ = apply_overrides(std::move(scene), overrides);
   const Scene& s = context.scene_;
-  if (std::optional<Diagnostic> bad = check_backend(s, overrides.backend.empty() ? "" : "--backend"))
+  if (std::optional<Diagnostic> bad =
+          check_backend(s, overrides.backend.empty() ? "" : "--backend"))
     return *bad;
   Result<SoftBodyModel> model = build_soft_body_model(s);
   if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());

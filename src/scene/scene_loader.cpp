@@ -78,7 +78,6 @@ constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
 constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
                                                            "radii", "path",  "scale"};
 
-
 constexpr std::array<std::string_view, 4> kTaskKeys{"start", "goal", "goal_tolerance", "goal_test"};
 
 constexpr std::array<std::string_view, 9> kPlannerKeys{
@@ -197,7 +196,7 @@ class SceneParser {
     }
   }
 
-  void read_world(const MapReader world) {
+  void read_world(const MapReader& world) {
     if (world.has("bounds")) {
       const MapReader bounds = world.child("bounds", kBoundsKeys);
       Aabb box = scene_.world.bounds;
@@ -492,7 +491,7 @@ class SceneParser {
     body_mesh_ok_ = true;
   }
 
-  void read_planner(const MapReader p) {
+  void read_planner(const MapReader& p) {
     PlannerSettings& s = scene_.planner;
     p.read_enum("type", s.kind, kPlannerKinds);
     p.read_number("clearance", s.clearance, NumberRule::non_negative());
@@ -510,7 +509,7 @@ class SceneParser {
     p.read_unsigned("seed", s.seed);
   }
 
-  void read_follower(const MapReader f) {
+  void read_follower(const MapReader& f) {
     FollowerSettings& s = scene_.follower;
     f.read_enum("type", s.kind, kFollowerKinds);
     f.read_number("speed", s.speed, NumberRule::positive());
@@ -521,7 +520,7 @@ class SceneParser {
     f.read_number("stall_distance", s.stall_distance, NumberRule::non_negative());
   }
 
-  void read_simulation(const MapReader m) {
+  void read_simulation(const MapReader& m) {
     SimulationSettings& s = scene_.simulation;
     // Any name is read here; check_backend_name judges it against the backend registry (sim
     // layer) before anything runs, at this location.
@@ -547,13 +546,13 @@ class SceneParser {
     m.read_unsigned("seed", s.seed);
   }
 
-  void read_constraints(const MapReader c) {
+  void read_constraints(const MapReader& c) {
     ConstraintSettings& s = scene_.constraints;
     c.read_number("max_spring_strain", s.max_spring_strain, NumberRule::positive());
     c.read_number("min_volume_ratio", s.min_volume_ratio, NumberRule::open_closed(0.0, 1.0));
   }
 
-  void read_render(const MapReader r) {
+  void read_render(const MapReader& r) {
     RenderSettings& s = scene_.render;
     if (r.has("camera")) {
       const MapReader c = r.child("camera", kCameraKeys);

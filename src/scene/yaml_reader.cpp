@@ -172,8 +172,8 @@ bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::str
 
 MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
                      std::span<const std::string_view> allowed,
-                     std::span<const std::string_view> misplaced, std::string misplaced_note,
-                     SourceLocation empty_value_at)
+                     std::span<const std::string_view> misplaced,
+                     const std::string& misplaced_note, const SourceLocation& empty_value_at)
     : sink_(sink), node_(node), path_(std::move(path)) {
   // A default-constructed node (no mark) stands for an absent optional section.
   if (node.IsNull() && node.Mark().is_null()) return;
@@ -192,7 +192,7 @@ MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string p
       sink_.error(sink_.at(key), path_, "keys must be plain names, got " + describe_node(key));
       continue;
     }
-    const std::string name = key.Scalar();
+    const std::string& name = key.Scalar();
     const std::string dotted = key_path(name);
     if (const Entry* first = find(name); first != nullptr) {
       sink_.error(sink_.at(key), dotted,
@@ -220,8 +220,8 @@ MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string p
 
 MapReader MapReader::child(std::string_view key, std::span<const std::string_view> allowed,
                            std::span<const std::string_view> misplaced,
-                           std::string misplaced_note) const {
-  return MapReader(sink_, value(key), key_path(key), allowed, misplaced, std::move(misplaced_note),
+                           const std::string& misplaced_note) const {
+  return MapReader(sink_, value(key), key_path(key), allowed, misplaced, misplaced_note,
                    key_location_of(key));
 }
 

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "scene/did_you_mean.hpp"
-#include "softplan/scene/enum_table.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/vec3.hpp"
+#include "softplan/scene/enum_table.hpp"
 
 namespace softplan::scene_detail {
 
@@ -53,7 +53,6 @@ struct NumberRule {
   static NumberRule any() { return {}; }
   static NumberRule positive() { return {0.0, 0.0, false, true, true, false}; }
   static NumberRule non_negative() { return {0.0, 0.0, true, true, true, false}; }
-  static NumberRule at_least(double lo) { return {lo, 0.0, true, true, true, false}; }
   static NumberRule greater_than(double lo) { return {lo, 0.0, false, true, true, false}; }
   static NumberRule closed(double lo, double hi) { return {lo, hi, true, true, true, true}; }
   static NumberRule open_closed(double lo, double hi) { return {lo, hi, false, true, true, true}; }
@@ -88,17 +87,16 @@ class MapReader {
 
   MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
             std::span<const std::string_view> allowed,
-            std::span<const std::string_view> misplaced = {}, std::string misplaced_note = {},
-            SourceLocation empty_value_at = {});
+            std::span<const std::string_view> misplaced = {}, const std::string& misplaced_note = {},
+            const SourceLocation& empty_value_at = {});
 
   // The map under `key` (absent = an absent optional section), path "<path>.<key>".
   [[nodiscard]] MapReader child(std::string_view key, std::span<const std::string_view> allowed,
                                 std::span<const std::string_view> misplaced = {},
-                                std::string misplaced_note = {}) const;
+                                const std::string& misplaced_note = {}) const;
 
   // True when the node is a map (possibly empty); false when absent or not a map (reported).
   [[nodiscard]] bool is_map() const { return is_map_; }
-  [[nodiscard]] bool present() const { return node_.IsDefined() && !node_.IsNull(); }
   [[nodiscard]] bool has(std::string_view key) const { return find(key) != nullptr; }
   [[nodiscard]] YAML::Node value(std::string_view key) const;
   [[nodiscard]] const std::string& path() const { return path_; }

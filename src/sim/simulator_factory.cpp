@@ -11,8 +11,8 @@ namespace softplan {
 namespace {
 
 using Maker = Result<std::unique_ptr<Simulator>> (*)(const Scene&,
-                                                      std::shared_ptr<const SoftBodyModel>,
-                                                      std::shared_ptr<const ObstacleField>);
+                                                     std::shared_ptr<const SoftBodyModel>,
+                                                     std::shared_ptr<const ObstacleField>);
 
 struct BackendEntry {
   std::string_view name;

@@ -1,12 +1,12 @@
-// Builds the constant model of a pressure soft body (physics.md: springs, masses, rest volume).
+// Builds the constant model of a pressure soft body (docs/simulator.md, "Model and state").
 
 #include "softplan/sim/soft_body_model.hpp"
 
 #include <algorithm>
-#include <cstring>
-#include <type_traits>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "softplan/geometry/measures.hpp"
 #include "softplan/geometry/topology.hpp"

@@ -70,10 +70,10 @@ TEST(RunFrames, WritesFramesAtTheSceneRateAndALogThatRenderReplays) {
 TEST(RunFrames, RestoreModeKeepsTheFrameRate) {
   const fs::path out = fresh_out_dir("run_frames_restore");
   const double fps = 10.0;
-  const auto run = run_cli("run " + shell_quote(std::string(SOFTPLAN_SOURCE_DIR) +
-                                                "/scenes/detour.yaml") +
-                           " --return restore --frames --fps 10 --width 32 --height 24 --out " +
-                           shell_quote(out.string()));
+  const auto run =
+      run_cli("run " + shell_quote(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/detour.yaml") +
+              " --return restore --frames --fps 10 --width 32 --height 24 --out " +
+              shell_quote(out.string()));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json report = reliability::read_json(out / "report.json");
   ASSERT_GE(report["replans"].get<int>(), 1);  // a segment broke: a restore happened

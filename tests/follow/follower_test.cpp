@@ -2,7 +2,6 @@
 // along a two-segment path, the material monitor, stall, instability and the time limit.
 
 #include "softplan/follow/follower.hpp"
-#include "softplan/scene/scene_enums.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +11,7 @@
 
 #include "follow/spring_cloud_simulator.hpp"
 #include "softplan/geometry/generators.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {
@@ -85,8 +85,8 @@ TEST_P(ForceFollowerTest, ReachesTheGoalAlongTwoSegments) {
   testing::SpringCloudSimulator sim(ball());
   FollowerSettings s = settings_for(GetParam());
   if (GetParam() == FollowerKind::kAttractor) {
-    // The seed's attractor has no damping of its own: it needs a damped world (here a global
-    // drag of 4 /s) and a gentler pull (2 N: terminal speed 2 N / (0.5 kg · 4 /s) = 1 m/s).
+    // The original report's attractor has no damping of its own: it needs a damped world (here a
+    // global drag of 4 /s) and a gentler pull (2 N: terminal speed 2 N / (0.5 kg · 4 /s) = 1 m/s).
     // Undamped, it orbits the goal: see AttractorOrbitsWithoutDamping.
     sim.drag = 4.0;
     s.force = 2.0;
@@ -108,9 +108,9 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ForceFollowerTest,
                            return std::string(kFollowerKinds.name(param_info.param));
                          });
 
-// The seed's observation, reproduced: with no damping and the default 20 N the body overshoots
-// the corner attractor and then circles the goal attractor instead of reaching it, until the
-// stall detector ends the follower.
+// The original report's observation, reproduced: with no damping and the default 20 N the body
+// overshoots the corner attractor and then circles the goal attractor instead of reaching it, until
+// the stall detector ends the follower.
 TEST(FollowerTest, AttractorOrbitsWithoutDamping) {
   testing::SpringCloudSimulator sim(ball());
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kAttractor));
@@ -130,8 +130,8 @@ TEST(FollowerTest, AttractorOrbitsWithoutDamping) {
 }
 
 // The constraint's pull keeps soft-constraint and hybrid within 0.15 m of the path (the corner
-// is cut by at most the activation radius); the seed's attractor has no such pull and swings
-// wider at the corner — measured, not asserted tighter than that.
+// is cut by at most the activation radius); the original report's attractor has no such pull and
+// swings wider at the corner — measured, not asserted tighter than that.
 TEST(FollowerTest, ConstraintFollowersStayNearThePath) {
   for (FollowerKind kind : {FollowerKind::kSoftConstraint, FollowerKind::kHybrid}) {
     testing::SpringCloudSimulator sim(ball());

@@ -57,8 +57,8 @@ TEST(Ellipsoid, VolumeApproachesTheAnalyticValue) {
   const TriMesh m = make_ellipsoid(6, radii);
   const double exact = 4.0 / 3.0 * std::numbers::pi * radii.x * radii.y * radii.z;
   EXPECT_NEAR(signed_volume(m) / exact, 1.0, 1e-3);
-  // The seed's bounding ellipsoid is exact for an axis-aligned ellipsoid (up to the mesh's
-  // vertices touching the extremes, which the icosphere's do).
+  // The original report's bounding ellipsoid is exact for an axis-aligned ellipsoid (up to the
+  // mesh's vertices touching the extremes, which the icosphere's do).
   EXPECT_NEAR(bounding_ellipsoid_volume(m.vertices) / exact, 1.0, 1e-12);
 }
 

@@ -2,7 +2,6 @@
 // seeds with a stated minimum success rate, never on one lucky seed.
 
 #include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/scene_enums.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +13,8 @@
 #include <set>
 #include <utility>
 #include <vector>
+
+#include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {

@@ -35,8 +35,8 @@ PlanningResult run(const Scene& scene, const PlanningOptions& options = {}) {
   return out;
 }
 
-// The seed's flagship: the 0.50 m ball squeezes through the 0.36 m slit and reaches the goal
-// within the material limits.
+// The original report's flagship: the 0.50 m ball squeezes through the 0.36 m slit and reaches the
+// goal within the material limits.
 TEST(PlanningRunTest, NarrowGapReachesTheGoal) {
   const Scene scene = load_small("narrow_gap.yaml");
   const PlanningResult r = run(scene);

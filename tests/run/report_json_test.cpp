@@ -41,7 +41,8 @@ TEST(ReportJson, PlanningReportHasEachFactOnce) {
   EXPECT_EQ(j["exit_code"], 0);
   EXPECT_DOUBLE_EQ(j["path_length"].get<double>(), 5.0);
   // The duplicates of earlier reports are gone: one name per quantity.
-  for (const char* gone : {"max_strain", "min_volume_ratio_observed"}) EXPECT_FALSE(j.contains(gone));
+  for (const char* gone : {"max_strain", "min_volume_ratio_observed"})
+    EXPECT_FALSE(j.contains(gone));
   // No key written twice at the top level (nlohmann keeps the last one, so count in the text).
   std::set<std::string> seen;
   for (const auto& [key, value] : j.items()) {

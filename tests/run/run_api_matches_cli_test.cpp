@@ -47,7 +47,8 @@ std::vector<std::vector<double>> read_csv(const fs::path& path) {
   while (std::getline(in, line)) {
     std::vector<double> row;
     std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+    for (std::string cell; std::getline(cells, cell, ',');)
+      row.push_back(std::strtod(cell.c_str(), nullptr));
     rows.push_back(row);
   }
   return rows;
@@ -75,8 +76,8 @@ void expect_api_matches_cli(const std::string& scene_name, ReturnMode mode) {
   const fs::path out = fs::temp_directory_path() / ("softplan_api_cli_" + scene_name);
   fs::remove_all(out);
   const test_support::CommandResult cli =
-      run_cli("run " + shell_quote(path) + " --return " +
-              std::string(kReturnModes.name(mode)) + " --out " + shell_quote(out.string()));
+      run_cli("run " + shell_quote(path) + " --return " + std::string(kReturnModes.name(mode)) +
+              " --out " + shell_quote(out.string()));
   ASSERT_EQ(cli.exit_code, static_cast<int>(exit_code(result.outcome))) << cli.output;
 
   const std::vector<std::vector<double>> cli_rows = read_csv(out / "trajectory.csv");
@@ -86,7 +87,8 @@ void expect_api_matches_cli(const std::string& scene_name, ReturnMode mode) {
   }
   std::ifstream report_file(out / "report.json");
   const nlohmann::json cli_report = nlohmann::json::parse(report_file);
-  EXPECT_EQ(without_timings(cli_report), without_timings(nlohmann::json::parse(report_json(result))));
+  EXPECT_EQ(without_timings(cli_report),
+            without_timings(nlohmann::json::parse(report_json(result))));
   EXPECT_EQ(test_support::json_schema_errors(out.string(), true), "");
   fs::remove_all(out);
 }

@@ -91,7 +91,7 @@ TEST(ShippedScenes, DropScenesDifferOnlyInGas) {
 }
 
 // The stability bound the scene comments promise: dt below 0.8·sqrt((M/N)/k)
-// (docs/scene-format.md, notes/physics.md).
+// (docs/scene-format.md; docs/simulator.md, "Reference derivations and figures").
 TEST(ShippedScenes, TimeStepsAreBelowTheExplicitStabilityLimit) {
   for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
     if (entry.path().extension() != ".yaml") continue;

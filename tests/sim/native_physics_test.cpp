@@ -1,5 +1,6 @@
 // Analytic checks of the native backend without obstacles: free fall, conservation of momentum,
-// and the equilibrium of an inflated body (physics.md, "Equilibrium checks").
+// and the equilibrium of an inflated body (docs/simulator.md, "Reference derivations and
+// figures").
 
 #include <gtest/gtest.h>
 
@@ -71,7 +72,7 @@ std::unique_ptr<Simulator> tumbling_body(PressureDistribution rule, Integrator i
   scene.body.bending_stiffness = 50.0;
   scene.body.pressure_distribution = rule;
   scene.simulation.integrator = integrator;
-  // An irregular (but valid) rest shape: a perfectly symmetric icosphere would hide the seed
+  // An irregular (but valid) rest shape: a perfectly symmetric icosphere would hide the valence
   // rule's imbalance, which cancels between its twelve symmetric valence-5 vertices.
   TriMesh mesh = make_icosphere(2, 1.0);
   UnitNoise shape_noise(3);
@@ -123,10 +124,10 @@ TEST(Momentum, Rk4AndImplicitConserveLinearMomentum) {
   }
 }
 
-// The seed's rule scales each face force by 1/valence: on an icosphere (valence 5 and 6) the
-// pressure forces no longer sum to zero and the body pushes itself. A body drifting at 1 m/s
-// with nRT = 1000: the seed's rule changes its momentum by a visible fraction, the thirds rule by
-// rounding only.
+// The original report's rule scales each face force by 1/valence: on an icosphere (valence 5
+// and 6) the pressure forces no longer sum to zero and the body pushes itself. A body drifting at
+// 1 m/s with nRT = 1000: the valence rule changes its momentum by a visible fraction, the thirds
+// rule by rounding only.
 TEST(Momentum, SeedValenceRuleVisiblyDrifts) {
   const Vec3 drift{1.0, 0.0, 0.0};
   double relative[2] = {0.0, 0.0};
@@ -140,7 +141,7 @@ TEST(Momentum, SeedValenceRuleVisiblyDrifts) {
   }
   std::printf("|dP|/|P0|: thirds %.3g, seed valence rule %.3g\n", relative[0], relative[1]);
   EXPECT_LT(relative[0], 1e-12);
-  EXPECT_GT(relative[1], 1e-3);  // physics.md's reference loop: 0.15% to 7%
+  EXPECT_GT(relative[1], 1e-3);  // the reference loop: 0.15% to 7% (docs/simulator.md)
 }
 
 // ---- Inflation at rest ----
@@ -160,8 +161,8 @@ double uniform_scaling_ratio(const SoftBodyModel& model) {
   return s * s * s;
 }
 
-// Settles a damped, weightless body (spring damping 0.05 plus a drag of 50/s: physics.md's
-// recipe) until the virial residual is below `target` or `max_steps` pass.
+// Settles a damped, weightless body (spring damping 0.05 plus a drag of 50/s: the reference loop's
+// recipe, docs/simulator.md) until the virial residual is below `target` or `max_steps` pass.
 Settled settle(const Scene& scene, SoftBodyModel model, double dt, double target, int max_steps) {
   auto sim = make_native(scene, std::move(model));
   const double three_nrt = 3.0 * sim->model().gas_amount;
@@ -189,7 +190,8 @@ Scene inflation_scene(double gas_amount) {
   return scene;
 }
 
-// dt = 0.35 · 2/ω_max with ω_max² ≈ 12 k N / M (physics.md).
+// dt = 0.35 · 2/ω_max with the safe bound ω_max² ≈ 12 k N / M (docs/simulator.md, "Reference
+// derivations and figures").
 double settling_dt(const SoftBodyModel& model) {
   const double k = model.springs.front().stiffness;
   return 0.7 / std::sqrt(12.0 * k * static_cast<double>(model.node_count()) / model.total_mass);
@@ -210,7 +212,7 @@ TEST(Inflation, VirialIdentityAndUniformScalingEstimate) {
     // Within 1% of s³ for settled ratios up to about 1.5 (the icosphere's edges are not all
     // equal, so the equilibrium is not exactly a uniform scaling), 1.5% at extreme inflation.
     EXPECT_NEAR(s.volume_ratio / s.predicted_ratio, 1.0, s.predicted_ratio < 1.7 ? 0.01 : 0.015);
-    // More gas, larger body: the seed's low/high-pressure demo.
+    // More gas, larger body: the original report's low/high-pressure demo.
     EXPECT_GT(s.volume_ratio, previous_ratio);
     previous_ratio = s.volume_ratio;
   }

@@ -1,5 +1,5 @@
-// Stiff springs: the seed's "painful parameter hunt". At a step where semi-implicit Euler is
-// reported unstable, backward Euler stays bounded and reaches the same equilibrium.
+// Stiff springs: the original report's "painful parameter hunt". At a step where semi-implicit
+// Euler is reported unstable, backward Euler stays bounded and reaches the same equilibrium.
 
 #include <gtest/gtest.h>
 

@@ -88,7 +88,7 @@ class UnitNoise {
 };
 
 // Σ_s k (L − L0) L over structural and bending springs: equals 3·nRT at a static equilibrium of
-// the exact-volume, thirds-rule pressure body (the virial identity, physics.md).
+// the exact-volume, thirds-rule pressure body (the virial identity, docs/simulator.md).
 inline double spring_virial(const SoftBodyModel& model, std::span<const Vec3> x) {
   double sum = 0.0;
   for (const auto* springs : {&model.springs, &model.bending_springs}) {

@@ -16,16 +16,17 @@ namespace softplan::test_support {
 // schema; otherwise the validator's lines (one per violation), or why nothing was checked. A
 // folder without any such file passes only with `allow_none`.
 inline std::string json_schema_errors(const std::string& path, bool allow_none = false) {
-  const std::string command = "python3 " +
-                              shell_quote(std::string(SOFTPLAN_SOURCE_DIR) +
-                                          "/tests/support/check_json_schema.py") +
-                              (allow_none ? " --allow-none " : " ") + shell_quote(path) + " 2>&1";
+  const std::string command =
+      "python3 " +
+      shell_quote(std::string(SOFTPLAN_SOURCE_DIR) + "/tests/support/check_json_schema.py") +
+      (allow_none ? " --allow-none " : " ") + shell_quote(path) + " 2>&1";
   std::string output;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return "cannot run python3";
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    output.append(buffer.data(), n);
   const int status = pclose(pipe);
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return output.empty() ? "schema check failed" : output;

@@ -18,9 +18,7 @@ class Result {
       : value_(std::move(value)), diagnostics_(std::move(notices)) {}
   Result(Diagnostic error) { diagnostics_.push_back(std::move(error)); }  // NOLINT
   static Result failure(std::vector<Diagnostic> diagnostics) {
-    Result r;
-    r.diagnostics_ = std::move(diagnostics);
-    return r;
+    return Result(FailureTag{}, std::move(diagnostics));
   }
 
   [[nodiscard]] bool ok() const { return value_.has_value(); }
@@ -36,7 +34,9 @@ class Result {
   std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
 
  private:
-  Result() = default;
+  struct FailureTag {};
+  Result(FailureTag /*tag*/, std::vector<Diagnostic> diagnostics)
+      : diagnostics_(std::move(diagnostics)) {}
   std::optional<T> value_;
   std::vector<Diagnostic> diagnostics_;
 };

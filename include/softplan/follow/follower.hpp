@@ -1,7 +1,8 @@
 #pragma once
 // Path followers: how the planner's point path becomes forces on a simulated soft body (the
-// seed's "Path Following"). Each follower is a small class behind one interface; it only decides
-// the per-node external forces (or the driven node) for the next step. follow_segment() runs
+// original report's "Path Following"). Each follower is a small class behind one interface; it
+// only decides the per-node external forces (or the driven node) for the next step.
+// follow_segment() runs
 // the simulation, watches the material constraints and the goal, and detects stalls — the same
 // for every follower.
 //

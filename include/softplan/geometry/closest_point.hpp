@@ -12,9 +12,6 @@ namespace softplan {
 // Closest point to p on triangle (a, b, c).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
-// Closest point to p on segment [a, b].
-Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b);
-
 struct SegmentPair {
   double s = 0.0;  // parameter on the first segment, [0, 1]
   double t = 0.0;  // parameter on the second segment, [0, 1]

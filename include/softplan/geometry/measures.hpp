@@ -12,9 +12,9 @@ namespace softplan {
 double signed_volume(std::span<const Vec3> vertices, std::span<const Face> faces);
 inline double signed_volume(const TriMesh& m) { return signed_volume(m.vertices, m.faces); }
 
-// The seed's cheap volume: the axis-aligned ellipsoid inscribed in the vertices' bounding box
-// (semi-axes = half the box extents), (4/3)·π·a·b·c. Exact for an axis-aligned ellipsoid; blind to
-// dents and wrong for non-convex bodies.
+// The original report's cheap volume: the axis-aligned ellipsoid inscribed in the vertices'
+// bounding box (semi-axes = half the box extents), (4/3)·π·a·b·c. Exact for an axis-aligned
+// ellipsoid; blind to dents and wrong for non-convex bodies.
 double bounding_ellipsoid_volume(std::span<const Vec3> vertices);
 
 // Triangle area ½|(b − a) × (c − a)|: the reference.

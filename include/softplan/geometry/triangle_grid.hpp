@@ -40,7 +40,6 @@ class TriangleGrid {
   [[nodiscard]] std::size_t cell_count() const {
     return cell_start_.empty() ? 0 : cell_start_.size() - 1;
   }
-  [[nodiscard]] std::size_t binned_entries() const { return cell_items_.size(); }
 
  private:
   void cell_range(const Vec3& lo, const Vec3& hi, int* ilo, int* ihi) const;

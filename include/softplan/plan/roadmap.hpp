@@ -137,11 +137,10 @@ struct PathQuery {
   int searches = 0;               // shortest-path searches run
 };
 
-// The query of the seed's loop: the shortest path from `from` to `to`; while there is none,
-// grows `growth_step` more milestones and searches again, until the roadmap holds
+// The query of the original report's loop: the shortest path from `from` to `to`; while there is
+// none, grows `growth_step` more milestones and searches again, until the roadmap holds
 // `max_milestones` (then the path is empty: "no path" within the budget).
 PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_milestones,
                     int growth_step = 250);
-
 
 }  // namespace softplan

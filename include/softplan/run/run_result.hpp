@@ -44,7 +44,7 @@ enum class ReturnMode {
   kRestore,  // restore the simulator snapshot taken when the body arrived at the milestone
 };
 inline constexpr EnumName<ReturnMode> kReturnModeNames[] = {{"drive", ReturnMode::kDrive},
-                                                             {"restore", ReturnMode::kRestore}};
+                                                            {"restore", ReturnMode::kRestore}};
 inline constexpr EnumTable<ReturnMode> kReturnModes{kReturnModeNames};
 
 // Extremes and final values over every recorded state (the initial one and each step).
@@ -88,7 +88,7 @@ struct PlanningReport {
   std::vector<MilestoneId> visited;  // milestones the body arrived at, in order
   std::vector<RemovedEdge> removed_edges;
   int replans = 0;
-  int returns_restored = 0;  // drive-back returns that fell back to a snapshot
+  int returns_restored = 0;       // drive-back returns that fell back to a snapshot
   double distance_to_goal = 0.0;  // m, final centroid to the goal
   std::size_t milestones = 0;
   std::size_t roadmap_edges = 0;

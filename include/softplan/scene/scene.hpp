@@ -105,9 +105,9 @@ enum class Integrator { kSemiImplicitEuler, kRk4, kImplicitEuler };
 enum class ContactMode { kContact, kRepulsion };
 
 struct SimulationSettings {
-  std::string backend = "native";  // a name of simulator_backend_names() (check_backend_name)
+  std::string backend = "native";   // a name of simulator_backend_names() (check_backend_name)
   SourceLocation backend_location;  // where the file set it (the file alone when it did not)
-  double dt = 1.0 / 600.0;         // s
+  double dt = 1.0 / 600.0;          // s
   Integrator integrator = Integrator::kSemiImplicitEuler;
   double max_time = 5.0;  // s of simulated time
   double drag = 0.0;      // 1/s, global velocity drag −drag·m·v (does not move equilibria)

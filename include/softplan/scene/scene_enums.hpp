@@ -8,9 +8,9 @@
 namespace softplan {
 
 inline constexpr EnumName<ObstacleKind> kObstacleKindNames[] = {{"plane", ObstacleKind::kPlane},
-                                                                 {"box", ObstacleKind::kBox},
-                                                                 {"sphere", ObstacleKind::kSphere},
-                                                                 {"mesh", ObstacleKind::kMesh}};
+                                                                {"box", ObstacleKind::kBox},
+                                                                {"sphere", ObstacleKind::kSphere},
+                                                                {"mesh", ObstacleKind::kMesh}};
 inline constexpr EnumTable<ObstacleKind> kObstacleKinds{kObstacleKindNames};
 
 inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
@@ -25,11 +25,10 @@ inline constexpr EnumTable<VolumeMethod> kVolumeMethods{kVolumeMethodNames};
 
 inline constexpr EnumName<PressureDistribution> kPressureDistributionNames[] = {
     {"thirds", PressureDistribution::kThirds}, {"valence", PressureDistribution::kValence}};
-inline constexpr EnumTable<PressureDistribution> kPressureDistributions{
-    kPressureDistributionNames};
+inline constexpr EnumTable<PressureDistribution> kPressureDistributions{kPressureDistributionNames};
 
 inline constexpr EnumName<GoalTest> kGoalTestNames[] = {{"centroid", GoalTest::kCentroid},
-                                                         {"any_node", GoalTest::kAnyNode}};
+                                                        {"any_node", GoalTest::kAnyNode}};
 inline constexpr EnumTable<GoalTest> kGoalTests{kGoalTestNames};
 
 inline constexpr EnumName<PlannerKind> kPlannerKindNames[] = {

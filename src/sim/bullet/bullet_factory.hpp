@@ -9,12 +9,13 @@
 namespace softplan {
 
 // `model` and `field` are the run's shared constant model and obstacle field.
-Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene,
-                                                      std::shared_ptr<const SoftBodyModel> model,
-                                                      std::shared_ptr<const ObstacleField> field);
+Result<std::unique_ptr<Simulator>> make_bullet_simulator(
+    const Scene& scene, std::shared_ptr<const SoftBodyModel> model,
+    std::shared_ptr<const ObstacleField> field);
 
 // The same with a model of its own and the scene's obstacles (tests, benchmarks).
-inline Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene, SoftBodyModel model) {
+inline Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene,
+                                                                SoftBodyModel model) {
   return make_bullet_simulator(scene, std::make_shared<const SoftBodyModel>(std::move(model)),
                                std::make_shared<const ObstacleField>(scene.obstacles));
 }

@@ -27,8 +27,8 @@ struct LinkCalibration {
   double b1 = 10.0;  // nodes per extra iteration
 };
 
-// Largest kLST the mapping uses; larger values jitter on coarse meshes (bullet.md: kLST = 1 on
-// a 162-node mesh oscillates by ±2.5% of the radius).
+// Largest kLST the mapping uses; larger values jitter on coarse meshes (kLST = 1 on a 162-node
+// mesh oscillates by ±2.5% of the radius: docs/backends.md, "Reference figures of raw Bullet").
 inline constexpr double kMaxLinkStiffness = 0.8;
 // Largest a·kLST the mapping uses: the fit above was measured up to 0.5.
 inline constexpr double kMaxCompounding = 0.5;

@@ -637,9 +637,8 @@ Result<std::unique_ptr<Simulator>> make_bullet_simulator(
   for (const std::string& text : params.notices) {
     notices.push_back(make_notice(where, "simulation.backend", "bullet: " + text));
   }
-  std::unique_ptr<Simulator> sim =
-      std::make_unique<BulletSimulator>(scene, std::move(shared_model), std::move(field),
-                                        std::move(params));
+  std::unique_ptr<Simulator> sim = std::make_unique<BulletSimulator>(
+      scene, std::move(shared_model), std::move(field), std::move(params));
   return Result<std::unique_ptr<Simulator>>(std::move(sim), std::move(notices));
 }
 

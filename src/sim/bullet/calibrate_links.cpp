@@ -3,8 +3,9 @@
 //   cmake --build build --target bullet_calibrate_links && build/bin/bullet_calibrate_links
 // For each icosphere (R = 1 m, M = 1 kg), kLST and piterations it inflates the body in zero
 // gravity with kPR chosen for a ~2% volume rise, lets it settle (kDP 0.04), and inverts the
-// uniform-scaling equilibrium s(s − 1) = 3 nRT / (k Σ L0²) for k_eff (physics.md). Bullet is
-// driven exactly as the backend drives it: links from the mesh edges, current-area pressure.
+// uniform-scaling equilibrium s(s − 1) = 3 nRT / (k Σ L0²) for k_eff (docs/simulator.md,
+// "Reference derivations and figures"). Bullet is driven exactly as the backend drives it: links
+// from the mesh edges, current-area pressure.
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"

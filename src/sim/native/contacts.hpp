@@ -1,5 +1,6 @@
 #pragma once
-// Contact handling of the native backend against an ObstacleField (physics.md, "Contact"):
+// Contact handling of the native backend against an ObstacleField (docs/simulator.md,
+// "Contacts"):
 //   - continuous: each node's motion over the step is swept against the obstacles first, so a
 //     node that moves farther than an obstacle's thickness in one step cannot tunnel;
 //   - discrete: the exact closest point on every obstacle within the margin (plane, box, sphere,

@@ -1,6 +1,6 @@
 #pragma once
-// Stateless force kernels of the native backend over flat arrays (physics.md). Every function
-// *adds* into `forces` (#V by 3, N); positions (m) and velocities (m/s) are #V by 3.
+// Stateless force kernels of the native backend over flat arrays (docs/simulator.md). Every
+// function *adds* into `forces` (#V by 3, N); positions (m) and velocities (m/s) are #V by 3.
 
 #include <span>
 #include <vector>
@@ -12,7 +12,7 @@ namespace softplan::native {
 // V = (1/6) Σ_f x_a · (x_b × x_c), m³ (divergence theorem; positive for outward winding).
 double exact_volume(std::span<const Vec3> positions, std::span<const Face> faces);
 
-// The volume by the model's method (exact, or the seed's bounding ellipsoid), m³.
+// The volume by the model's method (exact, or the original report's bounding ellipsoid), m³.
 double model_volume(const SoftBodyModel& model, std::span<const Vec3> positions);
 
 // Springs as flat arrays for the hot loops: index pairs and rest lengths (16 bytes a spring);
@@ -39,8 +39,8 @@ void add_spring_forces(const SpringArrays& springs, std::span<const Vec3> positi
 double max_spring_strain(const SpringArrays& springs, std::span<const Vec3> positions);
 
 // Face force P·A·n̂ distributed by the model's rule: kThirds gives each vertex a third (the exact
-// gradient P ∂V/∂x_i, momentum conserving); kValence gives vertex i F_f / valence_i (the seed's
-// rule, which does not sum to zero on a mixed-valence mesh). pressure in Pa.
+// gradient P ∂V/∂x_i, momentum conserving); kValence gives vertex i F_f / valence_i (the
+// original report's rule, which does not sum to zero on a mixed-valence mesh). pressure in Pa.
 void add_pressure_forces(const SoftBodyModel& model, double pressure,
                          std::span<const Vec3> positions, std::span<Vec3> forces);
 

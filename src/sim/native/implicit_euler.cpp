@@ -43,8 +43,8 @@ void ImplicitEulerSolver::prepare(const SoftBodyModel& model, std::span<const Ve
   frames_of(model.springs, spring_frames_);
   frames_of(model.bending_springs, bending_frames_);
   volume_gradient(x, model.faces, gradient_);
-  // The Jacobian of the exact-volume gas law; for the seed's ellipsoid volume or valence rule it
-  // is an approximation, which changes the step's accuracy, not its fixed points.
+  // The Jacobian of the exact-volume gas law; for the original report's ellipsoid volume or valence
+  // rule it is an approximation, which changes the step's accuracy, not its fixed points.
   const double volume = exact_volume(x, model.faces);
   pressure_ = volume != 0.0 ? model.gas_amount / volume : 0.0;
   pressure_slope_ = volume != 0.0 ? -pressure_ / volume : 0.0;

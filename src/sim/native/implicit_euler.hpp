@@ -1,5 +1,5 @@
 #pragma once
-// Linearised backward Euler (Baraff & Witkin 1998; physics.md, "Stiffness"):
+// Linearised backward Euler (Baraff & Witkin 1998; docs/simulator.md, "Integrators"):
 //   (M − dt² ∂F/∂x − dt ∂F/∂v) Δv = dt (F + dt ∂F/∂x v),  v += Δv,  x += dt v,
 // solved matrix-free by conjugate gradients. ∂F/∂x holds the springs' 3×3 blocks (transverse term
 // clamped at zero for compressed springs, so the blocks stay definite) and the exact-volume

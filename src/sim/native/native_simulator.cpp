@@ -441,8 +441,8 @@ Result<std::unique_ptr<Simulator>> make_native_simulator(
     return make_error(where, "body.mesh", "a pressurised body needs a positive rest volume");
   }
   const native::NativeSettings settings = native::NativeSettings::from_scene(scene);
-  return std::unique_ptr<Simulator>(
-      std::make_unique<native::NativeSimulator>(std::move(shared_model), settings, std::move(field)));
+  return std::unique_ptr<Simulator>(std::make_unique<native::NativeSimulator>(
+      std::move(shared_model), settings, std::move(field)));
 }
 
 }  // namespace softplan

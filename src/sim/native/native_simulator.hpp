@@ -1,6 +1,7 @@
 #pragma once
-// The native backend: a data-oriented pressure soft body (Matyka 2003; physics.md). State is a
-// handful of flat #V arrays; one step is a fixed list of named stages, each timed into StepStats:
+// The native backend: a data-oriented pressure soft body (Matyka 2003; docs/simulator.md). State
+// is a handful of flat #V arrays; one step is a fixed list of named stages, each timed into
+// StepStats:
 //   clear_forces → external → gravity → springs → bending → pressure → integrate → contacts →
 //   guard.
 // Integrators: semi-implicit (symplectic) Euler, classic RK4, linearised backward Euler. RK4 and

@@ -44,9 +44,10 @@ TEST(BulletBackend, FreeFallFollowsSymplecticEuler) {
   const double drop = c0.y - centroid(*sim).y;
   // Issue: within 0.5% of ½gt² after 1 s.
   EXPECT_NEAR(drop, 0.5 * 9.81 * 1.0, 0.005 * 0.5 * 9.81);
-  // Bullet's v += g·dt, x += v·dt after n steps gives g·dt²·n(n+1)/2 (physics.md). Bullet's
-  // pressure rule (n̂_i · mean incident area, not a third of each face's area vector) does not
-  // sum to zero once Gauss–Seidel breaks the mesh's symmetry: measured 1.4e-5 of the drop.
+  // Bullet's v += g·dt, x += v·dt after n steps gives g·dt²·n(n+1)/2 (docs/simulator.md).
+  // Bullet's pressure rule (n̂_i · mean incident area, not a third of each face's area vector)
+  // does not sum to zero once Gauss–Seidel breaks the mesh's symmetry: measured 1.4e-5 of the
+  // drop.
   const double n = steps;
   const double discrete = 9.81 * dt * dt * n * (n + 1) / 2;
   EXPECT_NEAR(drop, discrete, 5e-5 * discrete);
@@ -350,7 +351,7 @@ TEST(BulletBackend, SnapshotKeepsTheDrivenNodeAndPendingForces) {
   run(*sim, 100, dt);
   const std::vector<Vec3> first(sim->positions().begin(), sim->positions().end());
   sim->release_driven_node();
-  run(*sim, 10, dt);   // diverge: the node is free now
+  run(*sim, 10, dt);  // diverge: the node is free now
   // Brings back the drive and the forces pending at the snapshot.
   ASSERT_TRUE(sim->restore(snap).ok());
   run(*sim, 100, dt);

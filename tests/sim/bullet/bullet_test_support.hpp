@@ -45,8 +45,8 @@ inline Vec3 centroid_of(const std::vector<Vec3>& points, const Simulator& sim) {
   return mass_centroid(sim.model(), points);
 }
 
-// Σ L0² over the structural springs: the uniform-scaling estimate (physics.md) of the settled
-// inflation is s(s − 1) = 3 nRT / (k Σ L0²), V/V0 ≈ s³.
+// Σ L0² over the structural springs: the uniform-scaling estimate (docs/simulator.md) of the
+// settled inflation is s(s − 1) = 3 nRT / (k Σ L0²), V/V0 ≈ s³.
 inline double uniform_scaling_volume_ratio(const SoftBodyModel& model, double stiffness) {
   double sum = 0.0;
   for (const Spring& s : model.springs) sum += s.rest_length * s.rest_length;

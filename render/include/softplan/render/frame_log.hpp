@@ -66,7 +66,6 @@ class FrameLogWriter {
   Result<std::size_t> close();
 
   [[nodiscard]] const FrameLogHeader& header() const { return header_; }
-  [[nodiscard]] std::size_t frames_written() const { return frames_; }
 
  private:
   FrameLogWriter(std::FILE* file, std::string path, FrameLogHeader header);
@@ -79,7 +78,6 @@ class FrameLogWriter {
   std::vector<std::uint8_t> buffer_;
   RoadmapOverlay last_overlay_;
   bool overlay_written_ = false;
-  std::size_t frames_ = 0;
   std::size_t bytes_ = 0;
   std::string error_;
 };

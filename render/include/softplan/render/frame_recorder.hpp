@@ -90,7 +90,6 @@ class FrameRecorder {
   Result<RecordingSummary> finish();
 
   [[nodiscard]] double fps() const { return fps_; }
-  [[nodiscard]] std::size_t frames_taken() const { return next_index_; }
 
  private:
   struct Job {

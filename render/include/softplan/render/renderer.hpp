@@ -36,7 +36,8 @@ struct BodyView {
                                         // or empty: drawn at rest colour
 };
 
-// The planner's picture (the seed's screenshots): what the follower is doing on the roadmap.
+// The planner's picture (the original report's screenshots): what the follower is doing on the
+// roadmap.
 struct RoadmapOverlay {
   std::vector<Vec3> milestones;     // #M, m: small green spheres
   std::vector<Edge> links;          // indices into milestones: grey-green lines
