@@ -15,6 +15,7 @@
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/material_monitor.hpp"
@@ -429,6 +430,29 @@ void end_to_end(Bench& bench) {
   }
 }
 
+// The same run through the run API in this process, its result read in memory (no files, no
+// process): what an embedding program pays. The ratio to the CLI's frames-off row is the cost of
+// the process, the scene load and the files.
+void run_api(Bench& bench) {
+  std::printf("end to end: run::run_scene(narrow_gap) in process\n");
+  Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml");
+  const Clock::time_point start = Clock::now();
+  Result<run::RunContext> context =
+      scene ? run::RunContext::create(scene.value()) : Result<run::RunContext>::failure({});
+  if (!context) {
+    bench.add({"e2e", "native", "error", 0, 0, "", "narrow_gap does not load"});
+    return;
+  }
+  const run::RunResult result = run::run_scene(context.value());
+  const double seconds = seconds_since(start);
+  const std::string note = result.success() ? "" : "run failed";
+  bench.add({"e2e", "native", "narrow_gap, run API", 0, seconds, "s wall", note});
+  bench.add({"e2e", "native", "narrow_gap, run API planning", 0, result.planning->plan_seconds,
+             "s wall", "roadmap growth and queries"});
+  bench.add({"e2e", "native", "narrow_gap, run API steps", 0,
+             static_cast<double>(result.stats.steps) / seconds, "steps/s", note});
+}
+
 void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& path) {
   std::ofstream out(path);
   out << "section,backend,config,x,value,unit,note\n";
@@ -497,6 +521,7 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   planner(bench);
   renderer(bench);
   end_to_end(bench);
+  run_api(bench);
   const std::filesystem::path dir(options.out_dir);
   write_csv(bench.rows(), dir / "bench.csv");
   if (options.plots) write_plots(bench.rows(), dir);
