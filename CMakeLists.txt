@@ -11,11 +11,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(SOFTPLAN_WERROR "Treat warnings as errors" OFF)
 option(SOFTPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOFTPLAN_BUILD_TESTS "Build the unit tests" ON)
 option(SOFTPLAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+# The Python bindings (pybind11) are built by default; not under the sanitizers, whose runtime a
+# Python interpreter does not load (docs/python.md).
+option(SOFTPLAN_BUILD_PYTHON "Build the Python bindings" ON)
+if(SOFTPLAN_SANITIZE)
+  set(SOFTPLAN_BUILD_PYTHON OFF)
+endif()
+# The interpreter the bindings are built for and the Python tests run with: Debian's, whose
+# packages (python3-numpy, python3-pytest, python3-jsonschema) scripts/install-deps.sh installs,
+# whatever other python3 comes first on PATH.
+set(SOFTPLAN_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter for bindings and tests")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -52,6 +65,8 @@ add_subdirectory(src/follow)
 add_subdirectory(src/run)
 add_subdirectory(render)
 add_subdirectory(src/app)
+add_subdirectory(src/python)
+include(cmake/Package.cmake)
 
 if(SOFTPLAN_BUILD_TESTS)
   enable_testing()

@@ -11,7 +11,9 @@ add_library(softplan_render STATIC
   src/scene_geometry.cpp
   src/video.cpp
 )
-target_include_directories(softplan_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(softplan_render
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(softplan_render
   PUBLIC softplan_scene softplan_geometry

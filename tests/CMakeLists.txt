@@ -17,3 +17,20 @@ endfunction()
 foreach(layer geometry scene sim sim/bullet plan follow run render app reliability)
   add_subdirectory(${layer})
 endforeach()
+
+# The installed package: find_package(softplan) and pkg-config consumers (not under the
+# sanitizers, whose libraries a plain consumer does not link).
+if(NOT SOFTPLAN_SANITIZE)
+  add_test(NAME package_consumer
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/consumer_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_consumer)
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+endif()
+
+# The Python bindings (pytest, Debian's interpreter and packages).
+if(SOFTPLAN_BUILD_PYTHON)
+  add_test(NAME python_bindings
+    COMMAND ${SOFTPLAN_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_bindings PROPERTIES LABELS python TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOFTPLAN_CLI=$<TARGET_FILE:softplan>;SOFTPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

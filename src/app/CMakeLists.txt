@@ -12,7 +12,7 @@ add_library(softplan_app STATIC
   command_compare.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
-target_include_directories(softplan_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(softplan_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(softplan_app PRIVATE softplan_render)
 target_link_libraries(softplan_app PUBLIC softplan_run)
 target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_json)

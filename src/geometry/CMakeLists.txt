@@ -1,6 +1,9 @@
 # base: header-only vocabulary (Diagnostic, Result, exit codes). geometry: free-function kernel.
 add_library(softplan_base INTERFACE)
-target_include_directories(softplan_base INTERFACE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(softplan_base INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The public headers use C++20 (std::span, designated initialisers): consumers get it too.
+target_compile_features(softplan_base INTERFACE cxx_std_20)
 
 add_library(softplan_geometry STATIC
   diagnostic.cpp

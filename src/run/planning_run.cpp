@@ -241,6 +241,8 @@ class PlanningLoop {
     report_.distance_to_goal = norm(result_.stats.final_centroid - task_.goal);
     report_.milestones = roadmap_.milestone_count();
     report_.roadmap_edges = roadmap_.edge_count();
+    report_.final_milestones = roadmap_.milestones();
+    report_.final_edges = roadmap_.edges();
     result_.stats.wall_seconds = seconds_since(t0_);
     recorder_.finish(result_);
     return std::move(result_);

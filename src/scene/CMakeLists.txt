@@ -2,6 +2,7 @@
 add_library(softplan_scene STATIC
   obstacle_field.cpp
   scene_loader.cpp
+  scene_overrides.cpp
   yaml_reader.cpp
   did_you_mean.cpp
 )

@@ -707,7 +707,7 @@ Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::st
   return Result<Scene>(std::move(scene), std::move(diagnostics));
 }
 
-Result<Scene> load_scene(const std::string& path) {
+Result<std::string> read_scene_file(const std::string& path) {
   try {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
@@ -721,11 +721,17 @@ Result<Scene> load_scene(const std::string& path) {
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) return make_error(SourceLocation{path, 0, 0}, "", "cannot read scene file");
-    return load_scene_from_string(text.str(), path);
+    return text.str();
   } catch (const std::exception& e) {
     return make_error(SourceLocation{path, 0, 0}, "",
                       std::string("cannot load scene: ") + e.what());
   }
+}
+
+Result<Scene> load_scene(const std::string& path) {
+  Result<std::string> text = read_scene_file(path);
+  if (!text.ok()) return Result<Scene>::failure(text.diagnostics());
+  return load_scene_from_string(text.value(), path);
 }
 
 }  // namespace softplan

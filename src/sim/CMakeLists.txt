@@ -6,7 +6,7 @@ add_library(softplan_sim_core STATIC
   snapshot_check.cpp
 )
 target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
-target_include_directories(softplan_sim_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 
 add_subdirectory(native)
 add_subdirectory(bullet)

@@ -1,0 +1,32 @@
+#pragma once
+// Internal to the Python module: the wrapped types shared by the binding files.
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+#include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan::python {
+
+namespace py = pybind11;
+
+// A loaded scene and what it was loaded from, so that overrides re-validate the whole file.
+struct PyScene {
+  std::string path;
+  std::string text;
+  std::vector<SceneOverride> overrides;
+  Scene scene;
+  std::vector<std::string> notices;
+};
+
+// Raises softplan.SceneError carrying the located messages.
+[[noreturn]] void raise_scene_error(const std::vector<Diagnostic>& diagnostics);
+
+void bind_scene(py::module_& m);
+void bind_simulator(py::module_& m);
+void bind_run(py::module_& m);
+
+}  // namespace softplan::python

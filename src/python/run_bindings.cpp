@@ -1,0 +1,176 @@
+// softplan.run: a whole run (free or planning) through the run API, the GIL released while it
+// simulates and plans; a step callback gets the GIL back for each record.
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "python/bindings.hpp"
+#include "softplan/run/report_json.hpp"
+#include "softplan/run/run.hpp"
+#include "softplan/scene/scene_enums.hpp"
+
+namespace softplan::python {
+namespace {
+
+// The records as columns, and the user's callback.
+class Collector final : public run::RunObserver {
+ public:
+  explicit Collector(py::object on_step) : on_step_(std::move(on_step)) {}
+
+  void on_step(const run::StepRecord& r) override {
+    time.push_back(r.time);
+    centroid.push_back(r.centroid);
+    volume_ratio.push_back(r.volume_ratio);
+    max_strain.push_back(r.max_spring_strain);
+    contacts.push_back(r.contacts);
+    kinetic_energy.push_back(r.kinetic_energy);
+    max_penetration.push_back(r.max_penetration);
+    segment_from.push_back(r.segment_from);
+    segment_to.push_back(r.segment_to);
+    returning.push_back(r.returning ? 1 : 0);
+    if (on_step_.is_none() || error_) return;
+    py::gil_scoped_acquire gil;
+    try {
+      on_step_(record_dict(r));
+    } catch (py::error_already_set& e) {
+      // The run cannot be stopped from here: the callback is not called again, and its error is
+      // raised when the run returns.
+      error_.emplace(std::move(e));
+    }
+  }
+
+  void rethrow() {
+    if (error_) {
+      py::error_already_set e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+  }
+
+  std::vector<double> time, volume_ratio, max_strain, kinetic_energy, max_penetration;
+  std::vector<Vec3> centroid;
+  std::vector<std::int32_t> contacts, segment_from, segment_to, returning;
+
+ private:
+  static py::dict record_dict(const run::StepRecord& r) {
+    py::dict d;
+    d["index"] = r.index;
+    d["time"] = r.time;
+    d["centroid"] = py::make_tuple(r.centroid.x, r.centroid.y, r.centroid.z);
+    d["volume_ratio"] = r.volume_ratio;
+    d["max_spring_strain"] = r.max_spring_strain;
+    d["contacts"] = r.contacts;
+    d["kinetic_energy"] = r.kinetic_energy;
+    d["max_penetration"] = r.max_penetration;
+    d["segment_from"] = r.segment_from;
+    d["segment_to"] = r.segment_to;
+    d["returning"] = r.returning;
+    d["replans"] = r.replans;
+    return d;
+  }
+
+  py::object on_step_;
+  std::optional<py::error_already_set> error_;
+};
+
+template <class T>
+py::array_t<T> column(const std::vector<T>& values) {
+  py::array_t<T> out(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> points(const std::vector<Vec3>& values) {
+  py::array_t<double> out({static_cast<py::ssize_t>(values.size()), py::ssize_t{3}});
+  double* p = out.mutable_data();
+  for (const Vec3& v : values) {
+    *p++ = v.x;
+    *p++ = v.y;
+    *p++ = v.z;
+  }
+  return out;
+}
+
+py::dict trajectory_dict(const Collector& c) {
+  py::dict d;
+  d["time"] = column(c.time);
+  d["centroid"] = points(c.centroid);
+  d["volume_ratio"] = column(c.volume_ratio);
+  d["max_strain"] = column(c.max_strain);
+  d["contacts"] = column(c.contacts);
+  d["kinetic_energy"] = column(c.kinetic_energy);
+  d["max_penetration"] = column(c.max_penetration);
+  d["segment_from"] = column(c.segment_from);
+  d["segment_to"] = column(c.segment_to);
+  d["returning"] = column(c.returning);
+  return d;
+}
+
+py::object roadmap_dict(const run::RunResult& result) {
+  if (!result.planning) return py::none();
+  const run::PlanningReport& p = *result.planning;
+  py::array_t<std::int32_t> edges({static_cast<py::ssize_t>(p.final_edges.size()), py::ssize_t{2}});
+  std::int32_t* e = edges.mutable_data();
+  for (const RoadmapEdge& edge : p.final_edges) {
+    *e++ = edge.a;
+    *e++ = edge.b;
+  }
+  py::dict d;
+  d["milestones"] = points(p.final_milestones);
+  d["edges"] = edges;
+  d["path"] = column(p.path);
+  d["path_positions"] = points(p.path_positions);
+  return d;
+}
+
+template <class E>
+std::optional<E> parse_option(const EnumTable<E>& table, const std::optional<std::string>& name,
+                              const char* what) {
+  if (!name) return std::nullopt;
+  const std::optional<E> value = table.parse(*name);
+  if (!value)
+    throw py::value_error(std::string("unknown ") + what + " `" + *name + "`; expected one of: " +
+                          table.joined(", "));
+  return value;
+}
+
+py::dict run_scene(const PyScene& scene, const std::string& backend,
+                   const std::optional<std::string>& planner,
+                   const std::optional<std::string>& follower, std::optional<unsigned> seed,
+                   const std::string& return_mode, const py::object& on_step) {
+  run::RunOverrides overrides;
+  overrides.backend = backend;
+  overrides.planner = parse_option(kPlannerKinds, planner, "planner");
+  overrides.follower = parse_option(kFollowerKinds, follower, "follower");
+  overrides.seed = seed;
+  run::PlanningOptions options;
+  options.return_mode = *parse_option(run::kReturnModes, return_mode, "return mode");
+  Result<run::RunContext> context = run::RunContext::create(scene.scene, overrides);
+  if (!context.ok()) raise_scene_error(context.diagnostics());
+  Collector collector(on_step);
+  run::RunObserver* observers[] = {&collector};
+  run::RunResult result;
+  {
+    py::gil_scoped_release release;
+    result = run::run_scene(context.value(), options, observers);
+  }
+  collector.rethrow();
+  py::dict out;
+  out["report_json"] = run::report_json(result);
+  out["trajectory"] = trajectory_dict(collector);
+  out["roadmap"] = roadmap_dict(result);
+  return out;
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  m.def("_run", &run_scene, py::arg("scene"), py::arg("backend") = "",
+        py::arg("planner") = py::none(), py::arg("follower") = py::none(),
+        py::arg("seed") = py::none(), py::arg("return_mode") = "drive",
+        py::arg("on_step") = py::none());
+}
+
+}  // namespace softplan::python

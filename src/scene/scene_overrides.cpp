@@ -1,0 +1,110 @@
+// Scene overrides (scene_loader.hpp): edit the YAML tree, then load the edited text as a file.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan {
+namespace {
+
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+// A list index ("0", "12"), or -1.
+long index_of(const std::string& part) {
+  if (part.empty() || part.size() > 9) return -1;
+  for (const char c : part)
+    if (c < '0' || c > '9') return -1;
+  return std::strtol(part.c_str(), nullptr, 10);
+}
+
+// Sets `root`'s node at the dotted `key` to `value`; "" or the reason it cannot.
+std::string set_at(YAML::Node root, const std::string& key, const YAML::Node& value) {
+  const std::vector<std::string> parts = split_key(key);
+  YAML::Node node = root;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    if (part.empty()) return "empty part in the key";
+    const bool last = i + 1 == parts.size();
+    if (node.IsSequence()) {
+      const long index = index_of(part);
+      if (index < 0 || static_cast<std::size_t>(index) >= node.size())
+        return "`" + part + "` is not an index of the list (it has " +
+               std::to_string(node.size()) + " entries)";
+      if (last) {
+        node[static_cast<std::size_t>(index)] = value;
+        return "";
+      }
+      node.reset(node[static_cast<std::size_t>(index)]);
+      continue;
+    }
+    if (!node.IsMap() && node.IsDefined() && !node.IsNull())
+      return "`" + part + "` is below a value that is not a map";
+    if (last) {
+      node[part] = value;
+      return "";
+    }
+    YAML::Node child = node[part];
+    if (!child.IsDefined() || child.IsNull()) node[part] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[part]);
+  }
+  return "";
+}
+
+bool starts_with_key(const std::string& key, const std::string& prefix) {
+  return key == prefix || (key.size() > prefix.size() && key.compare(0, prefix.size(), prefix) == 0 &&
+                           key[prefix.size()] == '.');
+}
+
+}  // namespace
+
+Result<Scene> load_scene_with_overrides(const std::string& yaml_text,
+                                        const std::string& source_name,
+                                        std::span<const SceneOverride> overrides) {
+  if (overrides.empty()) return load_scene_from_string(yaml_text, source_name);
+  std::vector<Diagnostic> errors;
+  std::string edited;
+  try {
+    YAML::Node root = YAML::Load(yaml_text);
+    for (const SceneOverride& o : overrides) {
+      const SourceLocation where{"<override " + o.key + ">", 0, 0};
+      YAML::Node value;
+      try {
+        value = YAML::Load(o.yaml_value);
+      } catch (const YAML::Exception& e) {
+        errors.push_back(make_error(where, o.key, "the value is not YAML: " + e.msg));
+        continue;
+      }
+      const std::string problem = set_at(root, o.key, value);
+      if (!problem.empty()) errors.push_back(make_error(where, o.key, problem));
+    }
+    YAML::Emitter out;
+    out << root;
+    edited = out.c_str();
+  } catch (const YAML::Exception& e) {
+    return make_error(SourceLocation{source_name, 0, 0}, "", "YAML syntax error: " + e.msg);
+  }
+  if (!errors.empty()) return Result<Scene>::failure(std::move(errors));
+  Result<Scene> scene = load_scene_from_string(edited, source_name);
+  // Lines of the edited text mean nothing to the caller: locate at the override instead.
+  for (Diagnostic& d : scene.diagnostics()) {
+    for (const SceneOverride& o : overrides) {
+      if (starts_with_key(d.key, o.key)) d.where = SourceLocation{"<override " + o.key + ">", 0, 0};
+    }
+  }
+  return scene;
+}
+
+}  // namespace softplan

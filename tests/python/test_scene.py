@@ -1,0 +1,64 @@
+"""softplan.load_scene, Scene, overrides and SceneError."""
+import pytest
+
+import softplan
+
+
+def test_load_reads_the_settings(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    assert scene.name == "narrow_gap"
+    assert scene.has_task
+    assert scene.task["start"] == (-1.2, 0.0, 0.0)
+    assert scene.task["goal"] == (1.2, 0.0, 0.0)
+    assert scene.backend == "native"
+    assert scene.planner == "prm"
+    assert scene.body_nodes == 642
+    assert [o["type"] for o in scene.obstacles] == ["box", "box"]
+    assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5}
+
+
+def test_free_scene_has_no_task(scenes):
+    scene = softplan.load_scene(scenes / "drop_low_pressure.yaml")
+    assert not scene.has_task
+    assert scene.task == {}
+
+
+def test_overrides_give_a_new_validated_scene(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    stiffer = scene.with_overrides({"body.stiffness": 2500, "planner.type": "lazy_prm",
+                                    "task.goal": [1.0, 0.0, 0.0]})
+    assert stiffer.body_stiffness == 2500
+    assert stiffer.planner == "lazy_prm"
+    assert stiffer.task["goal"] == (1.0, 0.0, 0.0)
+    assert scene.body_stiffness != 2500  # the original is unchanged
+    assert ("body.stiffness", "2500") in stiffer.overrides
+
+
+@pytest.mark.parametrize("key, value, fragment", [
+    ("body.stiffness", -5, "expected a number >= 0"),
+    ("planner.type", "rrt_star", "planner.type"),
+    ("simulation.dt", "fast", "simulation.dt"),
+    ("body.no_such_key", 1, "no_such_key"),
+    ("obstacles.7.friction", 0.1, "not an index"),
+    ("simulation.backend", "physx", "unknown backend `physx`"),
+])
+def test_bad_override_raises_a_located_scene_error(scenes, key, value, fragment):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    with pytest.raises(softplan.SceneError) as info:
+        scene.with_overrides({key: value})
+    assert any(fragment in d for d in info.value.diagnostics), info.value.diagnostics
+    assert isinstance(info.value, ValueError)
+
+
+def test_bad_file_raises_with_file_line_and_column(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("softplan: 1\nbody:\n  stiffness: -1\n")
+    with pytest.raises(softplan.SceneError) as info:
+        softplan.load_scene(bad)
+    assert any(d.startswith(f"{bad}:3:") for d in info.value.diagnostics), info.value.diagnostics
+
+
+def test_missing_file_raises(tmp_path):
+    with pytest.raises(softplan.SceneError) as info:
+        softplan.load_scene(tmp_path / "absent.yaml")
+    assert "cannot open scene file" in str(info.value)
