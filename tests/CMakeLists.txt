@@ -23,7 +23,8 @@ endforeach()
 if(NOT SOFTPLAN_SANITIZE)
   add_test(NAME package_consumer
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/consumer_test.sh ${CMAKE_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_consumer)
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_consumer
+            $<$<BOOL:${SOFTPLAN_BUILD_PYTHON}>:${SOFTPLAN_PYTHON}>)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
 endif()
 

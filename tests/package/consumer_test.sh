@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs the build into a fresh prefix, then builds tests/package/consumer.cpp against it twice
 # — a CMake project using find_package(softplan), and a plain compiler line using pkg-config —
-# and runs both on a shipped scene. Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
+# and runs both on a shipped scene; with PYTHON given, also imports the installed Python package
+# and runs the scene from it. Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR [PYTHON]
 set -euo pipefail
 build=$1
 source=$2
 work=$3
+python=${4:-}
 rm -rf "$work"
 mkdir -p "$work"
 prefix="$work/prefix"
@@ -29,4 +31,16 @@ pkg-config --exists --print-errors softplan
 c++ -O2 -o "$work/consumer-pc" "$source/tests/package/consumer.cpp" \
   $(pkg-config --cflags softplan) $(pkg-config --static --libs softplan)
 "$work/consumer-pc" "$scene"
-echo "consumer_test: both consumers built against the installed prefix and ran"
+
+if [ -n "$python" ]; then
+  echo "== import softplan from $prefix"
+  package=$(find "$prefix" -path '*/softplan/__init__.py' | head -1)
+  test -n "$package"
+  PYTHONPATH=$(dirname "$(dirname "$package")") "$python" -c "
+import softplan, sys
+assert softplan.__file__.startswith('$prefix'), softplan.__file__
+r = softplan.run(softplan.load_scene('$scene'))
+print(f'python: {r.outcome} after {r.report[\"steps\"]} steps')
+sys.exit(0 if r.success else 1)"
+fi
+echo "consumer_test: the consumers built against the installed prefix and ran"
