@@ -1,8 +1,10 @@
 #pragma once
 // Internal to the Python module: the wrapped types shared by the binding files.
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct PyScene {
   Scene scene;
   std::vector<std::string> notices;
 };
+
+// #V by 3 (or any list of points), a NumPy copy.
+py::array_t<double> vec3_array(std::span<const Vec3> values);
 
 // Raises softplan.SceneError carrying the located messages.
 [[noreturn]] void raise_scene_error(const std::vector<Diagnostic>& diagnostics);

@@ -82,21 +82,10 @@ py::array_t<T> column(const std::vector<T>& values) {
   return out;
 }
 
-py::array_t<double> points(const std::vector<Vec3>& values) {
-  py::array_t<double> out({static_cast<py::ssize_t>(values.size()), py::ssize_t{3}});
-  double* p = out.mutable_data();
-  for (const Vec3& v : values) {
-    *p++ = v.x;
-    *p++ = v.y;
-    *p++ = v.z;
-  }
-  return out;
-}
-
 py::dict trajectory_dict(const Collector& c) {
   py::dict d;
   d["time"] = column(c.time);
-  d["centroid"] = points(c.centroid);
+  d["centroid"] = vec3_array(c.centroid);
   d["volume_ratio"] = column(c.volume_ratio);
   d["max_strain"] = column(c.max_strain);
   d["contacts"] = column(c.contacts);
@@ -118,10 +107,10 @@ py::object roadmap_dict(const run::RunResult& result) {
     *e++ = edge.b;
   }
   py::dict d;
-  d["milestones"] = points(p.final_milestones);
+  d["milestones"] = vec3_array(p.final_milestones);
   d["edges"] = edges;
   d["path"] = column(p.path);
-  d["path_positions"] = points(p.path_positions);
+  d["path_positions"] = vec3_array(p.path_positions);
   return d;
 }
 
@@ -131,8 +120,8 @@ std::optional<E> parse_option(const EnumTable<E>& table, const std::optional<std
   if (!name) return std::nullopt;
   const std::optional<E> value = table.parse(*name);
   if (!value)
-    throw py::value_error(std::string("unknown ") + what + " `" + *name + "`; expected one of: " +
-                          table.joined(", "));
+    throw py::value_error(std::string("unknown ") + what + " `" + *name +
+                          "`; expected one of: " + table.joined(", "));
   return value;
 }
 

@@ -42,7 +42,8 @@ PyScene load_file(const std::string& path) {
 }
 
 // A new scene: this one's overrides, then `more` (each (key, YAML text)).
-PyScene with_overrides(const PyScene& self, const std::vector<std::pair<std::string, std::string>>& more) {
+PyScene with_overrides(const PyScene& self,
+                       const std::vector<std::pair<std::string, std::string>>& more) {
   std::vector<SceneOverride> all = self.overrides;
   for (const auto& [key, value] : more) all.push_back({key, value});
   return load(self.path, self.text, std::move(all));
@@ -77,48 +78,57 @@ void bind_scene(py::module_& m) {
       PyExc_ValueError, nullptr);
   m.attr("SceneError") = py::handle(g_scene_error);
 
-  py::class_<PyScene>(m, "Scene", "A validated scene (load_scene); read-only, overrides give new scenes.")
+  py::class_<PyScene>(m, "Scene",
+                      "A validated scene (load_scene); read-only, overrides give new scenes.")
       .def_property_readonly("path", [](const PyScene& s) { return s.path; })
       .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
       .def_property_readonly("has_task", [](const PyScene& s) { return s.scene.task.has_value(); })
       .def_property_readonly("task", [](const PyScene& s) { return task_dict(s.scene); })
       .def_property_readonly("backend", [](const PyScene& s) { return s.scene.simulation.backend; })
       .def_property_readonly("dt", [](const PyScene& s) { return s.scene.simulation.dt; })
-      .def_property_readonly("max_time", [](const PyScene& s) { return s.scene.simulation.max_time; })
-      .def_property_readonly("integrator", [](const PyScene& s) {
-        return std::string(kIntegrators.name(s.scene.simulation.integrator));
-      })
-      .def_property_readonly("planner", [](const PyScene& s) {
-        return std::string(kPlannerKinds.name(s.scene.planner.kind));
-      })
-      .def_property_readonly("follower", [](const PyScene& s) {
-        return std::string(kFollowerKinds.name(s.scene.follower.kind));
-      })
+      .def_property_readonly("max_time",
+                             [](const PyScene& s) { return s.scene.simulation.max_time; })
+      .def_property_readonly("integrator",
+                             [](const PyScene& s) {
+                               return std::string(kIntegrators.name(s.scene.simulation.integrator));
+                             })
+      .def_property_readonly(
+          "planner",
+          [](const PyScene& s) { return std::string(kPlannerKinds.name(s.scene.planner.kind)); })
+      .def_property_readonly(
+          "follower",
+          [](const PyScene& s) { return std::string(kFollowerKinds.name(s.scene.follower.kind)); })
       .def_property_readonly("seed", [](const PyScene& s) { return s.scene.planner.seed; })
-      .def_property_readonly("body_nodes", [](const PyScene& s) { return s.scene.body.mesh.vertices.size(); })
-      .def_property_readonly("body_stiffness", [](const PyScene& s) { return s.scene.body.stiffness; })
+      .def_property_readonly("body_nodes",
+                             [](const PyScene& s) { return s.scene.body.mesh.vertices.size(); })
+      .def_property_readonly("body_stiffness",
+                             [](const PyScene& s) { return s.scene.body.stiffness; })
       .def_property_readonly("gas_amount", [](const PyScene& s) { return s.scene.body.gas_amount; })
-      .def_property_readonly("obstacles", [](const PyScene& s) {
-        std::vector<py::dict> out;
-        for (const Obstacle& o : s.scene.obstacles) {
-          py::dict d;
-          d["name"] = o.name;
-          d["type"] = std::string(kObstacleKinds.name(o.kind));
-          out.push_back(d);
-        }
-        return out;
-      })
-      .def_property_readonly("limits", [](const PyScene& s) {
-        py::dict d;
-        d["max_spring_strain"] = s.scene.constraints.max_spring_strain;
-        d["min_volume_ratio"] = s.scene.constraints.min_volume_ratio;
-        return d;
-      })
-      .def_property_readonly("overrides", [](const PyScene& s) {
-        std::vector<std::pair<std::string, std::string>> out;
-        for (const SceneOverride& o : s.overrides) out.emplace_back(o.key, o.yaml_value);
-        return out;
-      })
+      .def_property_readonly("obstacles",
+                             [](const PyScene& s) {
+                               std::vector<py::dict> out;
+                               for (const Obstacle& o : s.scene.obstacles) {
+                                 py::dict d;
+                                 d["name"] = o.name;
+                                 d["type"] = std::string(kObstacleKinds.name(o.kind));
+                                 out.push_back(d);
+                               }
+                               return out;
+                             })
+      .def_property_readonly("limits",
+                             [](const PyScene& s) {
+                               py::dict d;
+                               d["max_spring_strain"] = s.scene.constraints.max_spring_strain;
+                               d["min_volume_ratio"] = s.scene.constraints.min_volume_ratio;
+                               return d;
+                             })
+      .def_property_readonly("overrides",
+                             [](const PyScene& s) {
+                               std::vector<std::pair<std::string, std::string>> out;
+                               for (const SceneOverride& o : s.overrides)
+                                 out.emplace_back(o.key, o.yaml_value);
+                               return out;
+                             })
       .def_property_readonly("notices", [](const PyScene& s) { return s.notices; })
       .def("_with_overrides", &with_overrides, py::arg("overrides"))
       .def("__repr__", [](const PyScene& s) {

@@ -31,19 +31,6 @@ PySimulator make(const PyScene& scene, const std::string& backend) {
   return PySimulator{std::make_unique<run::RunContext>(std::move(context).value())};
 }
 
-// #V by 3, a copy (the simulator's arrays change with every step).
-py::array_t<double> nodes_array(std::span<const Vec3> values) {
-  py::array_t<double> out({static_cast<py::ssize_t>(values.size()), py::ssize_t{3}});
-  auto a = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const auto r = static_cast<py::ssize_t>(i);
-    a(r, 0) = values[i].x;
-    a(r, 1) = values[i].y;
-    a(r, 2) = values[i].z;
-  }
-  return out;
-}
-
 py::dict status_dict(const SimStatus& s) {
   py::dict d;
   d["ok"] = s.ok();
@@ -84,8 +71,8 @@ std::int64_t step(PySimulator& self, std::int64_t n, std::optional<double> dt) {
   return taken;
 }
 
-void set_external_forces(PySimulator& self, const py::array_t<double, py::array::c_style |
-                                                                     py::array::forcecast>& f) {
+void set_external_forces(PySimulator& self,
+                         const py::array_t<double, py::array::c_style | py::array::forcecast>& f) {
   const std::size_t n = self.sim().model().node_count();
   if (f.ndim() != 2 || f.shape(0) != static_cast<py::ssize_t>(n) || f.shape(1) != 3)
     throw py::value_error("forces must be an array of shape (" + std::to_string(n) + ", 3)");
@@ -121,43 +108,55 @@ void bind_simulator(py::module_& m) {
   py::class_<PySnapshot>(m, "Snapshot", "A simulator state, tagged with its backend and model.")
       .def_property_readonly("backend", [](const PySnapshot& s) { return s.snapshot.backend; })
       .def_property_readonly("time", [](const PySnapshot& s) { return s.snapshot.state.time; })
-      .def_property_readonly("step_count", [](const PySnapshot& s) { return s.snapshot.state.step; });
+      .def_property_readonly("step_count",
+                             [](const PySnapshot& s) { return s.snapshot.state.step; });
 
   py::class_<PySimulator>(m, "Simulator", "A scene's soft body on one backend (SI units).")
       .def(py::init(&make), py::arg("scene"), py::arg("backend") = "")
       .def("step", &step, py::arg("n") = 1, py::arg("dt") = py::none(),
            "Advance n steps (dt: the scene's by default) with the GIL released; stops early when "
            "the simulation goes unstable (see .status). Returns the steps taken.")
-      .def_property_readonly("backend", [](const PySimulator& s) {
-        return std::string(s.sim().backend_name());
-      })
-      .def_property_readonly("node_count", [](const PySimulator& s) { return s.sim().model().node_count(); })
+      .def_property_readonly(
+          "backend", [](const PySimulator& s) { return std::string(s.sim().backend_name()); })
+      .def_property_readonly("node_count",
+                             [](const PySimulator& s) { return s.sim().model().node_count(); })
       .def_property_readonly("time", [](const PySimulator& s) { return s.sim().time(); })
-      .def_property_readonly("step_count", [](const PySimulator& s) { return s.sim().step_count(); })
-      .def_property_readonly("positions", [](const PySimulator& s) { return nodes_array(s.sim().positions()); })
-      .def_property_readonly("velocities", [](const PySimulator& s) { return nodes_array(s.sim().velocities()); })
-      .def_property_readonly("faces", [](const PySimulator& s) {
-        const std::vector<Face>& faces = s.sim().model().faces;
-        py::array_t<std::int32_t> out({static_cast<py::ssize_t>(faces.size()), py::ssize_t{3}});
-        auto a = out.mutable_unchecked<2>();
-        for (std::size_t f = 0; f < faces.size(); ++f)
-          for (int k = 0; k < 3; ++k) a(static_cast<py::ssize_t>(f), k) = faces[f][static_cast<std::size_t>(k)];
-        return out;
-      })
-      .def_property_readonly("centroid", [](const PySimulator& s) {
-        const Vec3 c = mass_centroid(s.sim().model(), s.sim().positions());
-        return py::make_tuple(c.x, c.y, c.z);
-      })
-      .def_property_readonly("material", [](const PySimulator& s) {
-        const MaterialReading r = measure_material(s.sim().model(), s.sim().positions());
-        py::dict d;
-        d["max_spring_strain"] = r.max_spring_strain;
-        d["volume"] = r.volume;
-        d["volume_ratio"] = r.volume_ratio;
-        return d;
-      })
-      .def_property_readonly("stats", [](const PySimulator& s) { return stats_dict(s.sim().last_stats()); })
-      .def_property_readonly("status", [](const PySimulator& s) { return status_dict(s.sim().status()); })
+      .def_property_readonly("step_count",
+                             [](const PySimulator& s) { return s.sim().step_count(); })
+      .def_property_readonly("positions",
+                             [](const PySimulator& s) { return vec3_array(s.sim().positions()); })
+      .def_property_readonly("velocities",
+                             [](const PySimulator& s) { return vec3_array(s.sim().velocities()); })
+      .def_property_readonly(
+          "faces",
+          [](const PySimulator& s) {
+            const std::vector<Face>& faces = s.sim().model().faces;
+            py::array_t<std::int32_t> out({static_cast<py::ssize_t>(faces.size()), py::ssize_t{3}});
+            auto a = out.mutable_unchecked<2>();
+            for (std::size_t f = 0; f < faces.size(); ++f)
+              for (int k = 0; k < 3; ++k)
+                a(static_cast<py::ssize_t>(f), k) = faces[f][static_cast<std::size_t>(k)];
+            return out;
+          })
+      .def_property_readonly("centroid",
+                             [](const PySimulator& s) {
+                               const Vec3 c = mass_centroid(s.sim().model(), s.sim().positions());
+                               return py::make_tuple(c.x, c.y, c.z);
+                             })
+      .def_property_readonly("material",
+                             [](const PySimulator& s) {
+                               const MaterialReading r =
+                                   measure_material(s.sim().model(), s.sim().positions());
+                               py::dict d;
+                               d["max_spring_strain"] = r.max_spring_strain;
+                               d["volume"] = r.volume;
+                               d["volume_ratio"] = r.volume_ratio;
+                               return d;
+                             })
+      .def_property_readonly("stats",
+                             [](const PySimulator& s) { return stats_dict(s.sim().last_stats()); })
+      .def_property_readonly("status",
+                             [](const PySimulator& s) { return status_dict(s.sim().status()); })
       .def("set_external_forces", &set_external_forces, py::arg("forces"),
            "Per-node forces (N), shape (node_count, 3), applied during the next step only.")
       .def("snapshot", [](const PySimulator& s) { return PySnapshot{s.sim().snapshot()}; })

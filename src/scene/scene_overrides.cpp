@@ -30,8 +30,9 @@ long index_of(const std::string& part) {
   return std::strtol(part.c_str(), nullptr, 10);
 }
 
-// Sets `root`'s node at the dotted `key` to `value`; "" or the reason it cannot.
-std::string set_at(YAML::Node root, const std::string& key, const YAML::Node& value) {
+// Sets the node at the dotted `key` of the tree `root` is a handle to (yaml-cpp nodes are
+// shared handles: edits through a copy change the tree) to `value`; "" or why it cannot.
+std::string set_at(const YAML::Node& root, const std::string& key, const YAML::Node& value) {
   const std::vector<std::string> parts = split_key(key);
   YAML::Node node = root;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -41,8 +42,8 @@ std::string set_at(YAML::Node root, const std::string& key, const YAML::Node& va
     if (node.IsSequence()) {
       const long index = index_of(part);
       if (index < 0 || static_cast<std::size_t>(index) >= node.size())
-        return "`" + part + "` is not an index of the list (it has " +
-               std::to_string(node.size()) + " entries)";
+        return "`" + part + "` is not an index of the list (it has " + std::to_string(node.size()) +
+               " entries)";
       if (last) {
         node[static_cast<std::size_t>(index)] = value;
         return "";
@@ -64,8 +65,8 @@ std::string set_at(YAML::Node root, const std::string& key, const YAML::Node& va
 }
 
 bool starts_with_key(const std::string& key, const std::string& prefix) {
-  return key == prefix || (key.size() > prefix.size() && key.compare(0, prefix.size(), prefix) == 0 &&
-                           key[prefix.size()] == '.');
+  return key == prefix || (key.size() > prefix.size() &&
+                           key.compare(0, prefix.size(), prefix) == 0 && key[prefix.size()] == '.');
 }
 
 }  // namespace

@@ -94,8 +94,8 @@ struct PlanningReport {
   std::size_t roadmap_edges = 0;
   double plan_seconds = 0.0;  // wall time in roadmap growth and queries
   // The roadmap as the run left it (for plots and the Python API; not in report.json).
-  std::vector<Vec3> final_milestones;         // #milestones, indexed by MilestoneId, m
-  std::vector<RoadmapEdge> final_edges;       // sorted by (a, b); removed edges are gone
+  std::vector<Vec3> final_milestones;    // #milestones, indexed by MilestoneId, m
+  std::vector<RoadmapEdge> final_edges;  // sorted by (a, b); removed edges are gone
 
   [[nodiscard]] double path_length() const;  // m, the last path's polyline
 };
