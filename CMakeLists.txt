@@ -41,6 +41,9 @@ include(cmake/Dependencies.cmake)
 
 # Deterministic floating point: no fused multiply-add contraction, no -march=native.
 add_compile_options(-ffp-contract=off)
+# Position-independent code (above) must not cost inlining: nothing here is interposed at run
+# time, so GCC may inline and devirtualise across functions as in a non-PIC build.
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 if(SOFTPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
