@@ -59,6 +59,76 @@ py::dict task_dict(const Scene& s) {
   return d;
 }
 
+// The scene's settings under their file keys (defaults filled in), SI units.
+py::dict settings_dict(const Scene& s) {
+  py::dict world, body, planner, follower, simulation, constraints, render;
+  world["bounds"] = py::dict(py::arg("min") = vec3(s.world.bounds.min),
+                             py::arg("max") = vec3(s.world.bounds.max));
+  world["gravity"] = vec3(s.world.gravity);
+  const BodySettings& b = s.body;
+  body["position"] = vec3(b.position);
+  body["velocity"] = vec3(b.velocity);
+  body["mass"] = b.mass;
+  body["stiffness"] = b.stiffness;
+  body["damping"] = b.damping;
+  body["bending_stiffness"] = b.bending_stiffness;
+  body["gas_amount"] = b.gas_amount;
+  body["volume_method"] = std::string(kVolumeMethods.name(b.volume_method));
+  body["pressure_distribution"] = std::string(kPressureDistributions.name(b.pressure_distribution));
+  body["friction"] = b.friction;
+  body["restitution"] = b.restitution;
+  const PlannerSettings& p = s.planner;
+  planner["type"] = std::string(kPlannerKinds.name(p.kind));
+  planner["clearance"] = p.clearance;
+  planner["initial_milestones"] = p.initial_milestones;
+  planner["max_milestones"] = p.max_milestones;
+  planner["k_nearest"] = p.k_nearest;
+  planner["motion_resolution"] = p.motion_resolution;
+  planner["shortcut"] = p.shortcut;
+  planner["max_replans"] = p.max_replans;
+  planner["seed"] = p.seed;
+  const FollowerSettings& f = s.follower;
+  follower["type"] = std::string(kFollowerKinds.name(f.kind));
+  follower["speed"] = f.speed;
+  follower["force"] = f.force;
+  follower["constraint_stiffness"] = f.constraint_stiffness;
+  follower["activation_radius"] = f.activation_radius;
+  follower["stall_time"] = f.stall_time;
+  follower["stall_distance"] = f.stall_distance;
+  const SimulationSettings& m = s.simulation;
+  simulation["backend"] = m.backend;
+  simulation["dt"] = m.dt;
+  simulation["integrator"] = std::string(kIntegrators.name(m.integrator));
+  simulation["max_time"] = m.max_time;
+  simulation["drag"] = m.drag;
+  simulation["contact_mode"] = std::string(kContactModes.name(m.contact_mode));
+  simulation["contact_margin"] = m.contact_margin;
+  simulation["repulsion_stiffness"] = m.repulsion_stiffness;
+  simulation["edge_contacts"] = m.edge_contacts;
+  simulation["continuous_contacts"] = m.continuous_contacts;
+  simulation["max_speed"] = m.max_speed;
+  simulation["max_volume_ratio"] = m.max_volume_ratio;
+  simulation["cg_iterations"] = m.cg_iterations;
+  simulation["cg_tolerance"] = m.cg_tolerance;
+  simulation["seed"] = m.seed;
+  constraints["max_spring_strain"] = s.constraints.max_spring_strain;
+  constraints["min_volume_ratio"] = s.constraints.min_volume_ratio;
+  render["width"] = s.render.width;
+  render["height"] = s.render.height;
+  render["fps"] = s.render.fps;
+  py::dict d;
+  d["name"] = s.name;
+  d["world"] = world;
+  d["body"] = body;
+  d["task"] = task_dict(s);
+  d["planner"] = planner;
+  d["follower"] = follower;
+  d["simulation"] = simulation;
+  d["constraints"] = constraints;
+  d["render"] = render;
+  return d;
+}
+
 }  // namespace
 
 void raise_scene_error(const std::vector<Diagnostic>& diagnostics) {
@@ -130,6 +200,9 @@ void bind_scene(py::module_& m) {
                                return out;
                              })
       .def_property_readonly("notices", [](const PyScene& s) { return s.notices; })
+      .def_property_readonly(
+          "settings", [](const PyScene& s) { return settings_dict(s.scene); },
+          "Every setting under its scene-file key (defaults filled in), as nested dicts.")
       .def("_with_overrides", &with_overrides, py::arg("overrides"))
       .def("__repr__", [](const PyScene& s) {
         return "<softplan.Scene " + s.scene.name + " (" + s.path + ")>";

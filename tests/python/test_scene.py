@@ -17,6 +17,18 @@ def test_load_reads_the_settings(scenes):
     assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5}
 
 
+def test_settings_mirror_the_file_keys_with_defaults(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    s = scene.settings
+    assert s["planner"]["type"] == scene.planner
+    assert s["simulation"]["dt"] == scene.dt
+    assert s["body"]["stiffness"] == scene.body_stiffness
+    assert s["constraints"] == scene.limits
+    assert s["follower"]["stall_time"] == 3.0  # a default the file does not set
+    changed = scene.with_overrides({"follower.stall_time": 1.5}).settings
+    assert changed["follower"]["stall_time"] == 1.5
+
+
 def test_free_scene_has_no_task(scenes):
     scene = softplan.load_scene(scenes / "drop_low_pressure.yaml")
     assert not scene.has_task
