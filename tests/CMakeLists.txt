@@ -9,7 +9,8 @@ function(softplan_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     SOFTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SOFTPLAN_CLI="$<TARGET_FILE:softplan>")
+    SOFTPLAN_CLI="$<TARGET_FILE:softplan>"
+    SOFTPLAN_PYTHON="${SOFTPLAN_PYTHON}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 

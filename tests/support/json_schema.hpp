@@ -1,6 +1,7 @@
 #pragma once
 // Validating what the CLI wrote against docs/schemas/ (report.schema.json, compare.schema.json)
-// with python3-jsonschema, through tests/support/check_json_schema.py.
+// with python3-jsonschema, through tests/support/check_json_schema.py, run by the interpreter
+// SOFTPLAN_PYTHON (Debian's, which the setup gives the package).
 
 #include <sys/wait.h>
 
@@ -17,12 +18,12 @@ namespace softplan::test_support {
 // folder without any such file passes only with `allow_none`.
 inline std::string json_schema_errors(const std::string& path, bool allow_none = false) {
   const std::string command =
-      "python3 " +
+      shell_quote(SOFTPLAN_PYTHON) + " " +
       shell_quote(std::string(SOFTPLAN_SOURCE_DIR) + "/tests/support/check_json_schema.py") +
       (allow_none ? " --allow-none " : " ") + shell_quote(path) + " 2>&1";
   std::string output;
   FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return "cannot run python3";
+  if (pipe == nullptr) return "cannot run " + std::string(SOFTPLAN_PYTHON);
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
   while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
