@@ -172,8 +172,8 @@ bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::str
 
 MapReader::MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
                      std::span<const std::string_view> allowed,
-                     std::span<const std::string_view> misplaced,
-                     const std::string& misplaced_note, const SourceLocation& empty_value_at)
+                     std::span<const std::string_view> misplaced, const std::string& misplaced_note,
+                     const SourceLocation& empty_value_at)
     : sink_(sink), node_(node), path_(std::move(path)) {
   // A default-constructed node (no mark) stands for an absent optional section.
   if (node.IsNull() && node.Mark().is_null()) return;

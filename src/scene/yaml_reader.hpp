@@ -87,8 +87,8 @@ class MapReader {
 
   MapReader(DiagnosticSink& sink, const YAML::Node& node, std::string path,
             std::span<const std::string_view> allowed,
-            std::span<const std::string_view> misplaced = {}, const std::string& misplaced_note = {},
-            const SourceLocation& empty_value_at = {});
+            std::span<const std::string_view> misplaced = {},
+            const std::string& misplaced_note = {}, const SourceLocation& empty_value_at = {});
 
   // The map under `key` (absent = an absent optional section), path "<path>.<key>".
   [[nodiscard]] MapReader child(std::string_view key, std::span<const std::string_view> allowed,

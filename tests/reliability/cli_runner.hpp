@@ -79,8 +79,8 @@ inline void find_hidden_nan(const nlohmann::json& j, const std::string& where,
   }
 }
 
-// The columns every trajectory.csv starts with (src/app/run_outputs.hpp); they must always hold a finite
-// number. Columns after them (the planner's) may be empty but never non-finite.
+// The columns every trajectory.csv starts with (src/app/run_outputs.hpp); they must always hold a
+// finite number. Columns after them (the planner's) may be empty but never non-finite.
 inline constexpr int kTrajectoryCoreColumns = 8;
 
 // Checks a trajectory.csv: a header, at least one row, every cell a finite number.
