@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config
-  libyaml-cpp-dev libtinyobjloader-dev libcli11-dev libeigen3-dev
+  libyaml-cpp-dev libtinyobjloader-dev libassimp-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev

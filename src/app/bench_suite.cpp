@@ -298,7 +298,7 @@ void contact_cost(Bench& bench) {
   if (bench.options().quick) sizes = {1000, 10000};
   for (const int triangles : sizes) {
     const std::vector<Obstacle> obstacles{floor_mesh(triangles)};
-    for (const Broadphase mode : {Broadphase::kTriangleGrid, Broadphase::kBruteForce}) {
+    for (const Broadphase mode : {Broadphase::kBvh, Broadphase::kBruteForce}) {
       const bool brute = mode == Broadphase::kBruteForce;
       if (brute && triangles > 10000 && bench.options().quick) continue;
       const ObstacleField field(obstacles, mode);
@@ -319,7 +319,7 @@ void contact_cost(Bench& bench) {
         elapsed = seconds_since(start);
       }
       const double per_pass = elapsed / passes;
-      bench.add({"contact", "native", brute ? "brute force" : "triangle grid",
+      bench.add({"contact", "native", brute ? "brute force" : "bvh",
                  static_cast<double>(obstacles[0].mesh.faces.size()), per_pass * 1e3,
                  "ms / 642 nodes", found == 0 ? "no contact found" : ""});
     }

@@ -12,13 +12,18 @@ add_library(softplan_geometry STATIC
   mat3.cpp
   generators.cpp
   obj_io.cpp
+  mesh_import.cpp
+  mesh_text_check.cpp
+  mesh_repair.cpp
   mesh_validation.cpp
   topology.cpp
   measures.cpp
   closest_point.cpp
   triangle_grid.cpp
+  triangle_bvh.cpp
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base
-  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double)
+  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp)
+target_include_directories(softplan_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE
   SOFTPLAN_VERSION="${PROJECT_VERSION}")

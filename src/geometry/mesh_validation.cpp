@@ -55,6 +55,59 @@ std::int32_t find_root(std::vector<std::int32_t>& parent, std::int32_t v) {
   return v;
 }
 
+// On a closed 2-manifold every vertex's faces must form one fan: two solids touching at a single
+// vertex (two tetrahedra sharing a tip) pass every edge test yet pinch the body at that node.
+// Corners (face, vertex) are joined across each edge both faces share; a vertex whose corners
+// fall into more than one group is non-manifold.
+void check_vertex_fans(const TriMesh& mesh, const SourceLocation& where, std::size_t max_reported,
+                       std::vector<Diagnostic>& errors) {
+  const std::size_t corners = mesh.faces.size() * 3;
+  std::vector<std::int32_t> parent;
+  parent.reserve(corners);
+  for (std::size_t c = 0; c < corners; ++c) parent.push_back(static_cast<std::int32_t>(c));
+  struct EdgeCorner {
+    Edge edge;
+    std::int32_t corner_lo;  // corner of edge[0] in this face
+    std::int32_t corner_hi;  // corner of edge[1]
+  };
+  std::vector<EdgeCorner> entries(corners);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t a = mesh.faces[f][k];
+      const std::int32_t b = mesh.faces[f][(k + 1) % 3];
+      const auto ca = static_cast<std::int32_t>(3 * f) + k;
+      const auto cb = static_cast<std::int32_t>(3 * f) + (k + 1) % 3;
+      entries[static_cast<std::size_t>(ca)] =
+          a < b ? EdgeCorner{{a, b}, ca, cb} : EdgeCorner{{b, a}, cb, ca};
+    }
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const EdgeCorner& l, const EdgeCorner& r) { return l.edge < r.edge; });
+  for (std::size_t i = 0; i + 1 < entries.size(); ++i) {
+    if (entries[i].edge != entries[i + 1].edge) continue;
+    parent[find_root(parent, entries[i].corner_lo)] = find_root(parent, entries[i + 1].corner_lo);
+    parent[find_root(parent, entries[i].corner_hi)] = find_root(parent, entries[i + 1].corner_hi);
+  }
+  std::vector<std::int32_t> first_root(mesh.vertices.size(), -1);
+  std::vector<char> reported(mesh.vertices.size(), 0);
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < corners; ++c) {
+    const std::int32_t v = mesh.faces[c / 3][c % 3];
+    const std::int32_t r = find_root(parent, static_cast<std::int32_t>(c));
+    if (first_root[v] < 0) {
+      first_root[v] = r;
+    } else if (first_root[v] != r && !reported[v]) {
+      reported[v] = 1;
+      if (count++ < max_reported) {
+        errors.push_back(make_error(where, "",
+                                    "vertex " + std::to_string(v) +
+                                        " joins separate fans of faces (non-manifold vertex: "
+                                        "two pieces touch at one point)"));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Result<TriMesh> validate_obstacle_mesh(TriMesh mesh, const std::string& name) {
@@ -130,6 +183,7 @@ Result<TriMesh> validate_soft_body_mesh(TriMesh mesh, const std::string& name) {
       }
       i = j;
     }
+    if (errors.empty()) check_vertex_fans(mesh, where, kMaxReported, errors);
   }
 
   // Every vertex used, one connected component.

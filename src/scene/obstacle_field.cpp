@@ -1,33 +1,16 @@
 #include "softplan/scene/obstacle_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "softplan/geometry/closest_point.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/topology.hpp"
 
 namespace softplan {
 namespace {
-
-bool is_closed(const TriMesh& mesh) {
-  // Closed when every edge has two faces: edges·2 == faces·3 and no edge is used once or thrice.
-  std::vector<Edge> half;
-  half.reserve(mesh.faces.size() * 3);
-  for (const Face& f : mesh.faces)
-    for (int k = 0; k < 3; ++k)
-      half.push_back({std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])});
-  std::sort(half.begin(), half.end());
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i + 1;
-    while (j < half.size() && half[j] == half[i]) ++j;
-    if (j - i != 2) return false;
-    i = j;
-  }
-  return !half.empty();
-}
 
 ObstacleHit analytic_hit(const Obstacle& o, const Vec3& p) {
   ObstacleHit hit;
@@ -60,98 +43,190 @@ ObstacleHit analytic_hit(const Obstacle& o, const Vec3& p) {
   return hit;
 }
 
-}  // namespace
-
-ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase broadphase)
-    : obstacles_(obstacles), broadphase_(broadphase) {
-  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
-    const Obstacle& o = obstacles_[oi];
-    TriMesh tris;
-    if (o.kind == ObstacleKind::kMesh) {
-      tris = o.mesh;
-    } else if (o.kind == ObstacleKind::kBox) {
-      tris = make_box(o.half_extents);
-      transform_mesh(tris, o.rotation, 1.0, o.center);
-    } else {
-      continue;
+// Whether an analytic obstacle's surface or inside can reach the box [lo, hi].
+bool analytic_reaches(const Obstacle& o, const Vec3& lo, const Vec3& hi) {
+  switch (o.kind) {
+    case ObstacleKind::kPlane: {
+      // The corner farthest against the normal has the least signed distance.
+      const Vec3 corner{o.normal.x >= 0 ? lo.x : hi.x, o.normal.y >= 0 ? lo.y : hi.y,
+                        o.normal.z >= 0 ? lo.z : hi.z};
+      return dot(o.normal, corner) - o.offset <= 0.0;
     }
-    const auto base = static_cast<std::int32_t>(mesh_vertices_.size());
-    const auto first_face = static_cast<std::int32_t>(mesh_faces_.size());
-    mesh_vertices_.insert(mesh_vertices_.end(), tris.vertices.begin(), tris.vertices.end());
-    for (const Face& f : tris.faces) {
-      mesh_faces_.push_back({f[0] + base, f[1] + base, f[2] + base});
-      face_obstacle_.push_back(static_cast<std::int32_t>(oi));
+    case ObstacleKind::kSphere: {
+      const Vec3 q = component_max(lo, component_min(o.center, hi));
+      return squared_norm(q - o.center) <= o.radius * o.radius;
     }
-    if (o.kind == ObstacleKind::kMesh) {
-      mesh_ranges_.push_back({static_cast<std::int32_t>(oi), first_face,
-                              static_cast<std::int32_t>(mesh_faces_.size()),
-                              bounding_box(tris.vertices), is_closed(tris)});
+    case ObstacleKind::kBox: {
+      // The rotated box's world bounds: centre ± |R|·h, row by row.
+      const auto extent = [&](const Vec3& row) {
+        return std::abs(row.x) * o.half_extents.x + std::abs(row.y) * o.half_extents.y +
+               std::abs(row.z) * o.half_extents.z;
+      };
+      const Vec3 reach{extent(o.rotation.rows[0]), extent(o.rotation.rows[1]),
+                       extent(o.rotation.rows[2])};
+      const Vec3 bmin = o.center - reach;
+      const Vec3 bmax = o.center + reach;
+      return bmin.x <= hi.x && bmax.x >= lo.x && bmin.y <= hi.y && bmax.y >= lo.y &&
+             bmin.z <= hi.z && bmax.z >= lo.z;
     }
+    case ObstacleKind::kMesh:
+      return false;
   }
-  face_normals_.reserve(mesh_faces_.size());
-  face_offsets_.reserve(mesh_faces_.size());
-  face_boxes_.reserve(mesh_faces_.size());
-  for (const Face& f : mesh_faces_) {
-    const Vec3 n =
-        triangle_normal(mesh_vertices_[f[0]], mesh_vertices_[f[1]], mesh_vertices_[f[2]]);
-    face_normals_.push_back(n);
-    face_offsets_.push_back(dot(n, mesh_vertices_[f[0]]));
-    const Vec3& a = mesh_vertices_[f[0]];
-    const Vec3& b = mesh_vertices_[f[1]];
-    const Vec3& c = mesh_vertices_[f[2]];
-    face_boxes_.push_back(
-        {component_min(a, component_min(b, c)), component_max(a, component_max(b, c))});
-  }
-  grid_ = TriangleGrid(mesh_vertices_, mesh_faces_);
-}
-
-template <class Visit>
-void ObstacleField::for_each_triangle_in(const Vec3& lo, const Vec3& hi, Visit&& visit) const {
-  if (broadphase_ == Broadphase::kTriangleGrid) {
-    grid_.for_each_candidate(lo, hi, visit);
-    return;
-  }
-  for (std::int32_t t = 0; t < static_cast<std::int32_t>(mesh_faces_.size()); ++t) visit(t);
-}
-
-template <class Visit>
-void ObstacleField::for_each_mesh_triangle_near(const Vec3& p, double radius, Visit&& visit) const {
-  if (mesh_ranges_.empty()) return;
-  const Vec3 r{radius, radius, radius};
-  const Vec3 lo = p - r;
-  const Vec3 hi = p + r;
-  for_each_triangle_in(lo, hi, [&](std::int32_t t) {
-    // A triangle whose box misses the query box is farther than `radius`: skip the exact test.
-    const Aabb& box = face_boxes_[t];
-    if (box.min.x > hi.x || box.max.x < lo.x || box.min.y > hi.y || box.max.y < lo.y ||
-        box.min.z > hi.z || box.max.z < lo.z) {
-      return;
-    }
-    if (obstacles_[face_obstacle_[t]].kind == ObstacleKind::kMesh) visit(t);
-  });
-}
-
-// One-sided distance to triangle t (unit normal n): negative behind the face.
-static ObstacleHit triangle_hit(const std::vector<Vec3>& v, const Face& f, const Vec3& n,
-                                const Vec3& p) {
-  ObstacleHit hit;
-  hit.point = closest_point_on_triangle(p, v[f[0]], v[f[1]], v[f[2]]);
-  const Vec3 d = p - hit.point;
-  const double len = norm(d);
-  const double side = dot(d, n);
-  hit.signed_distance = side < 0.0 ? -len : len;
-  hit.normal = n;  // the face normal: pushes back to the outside even from behind
-  return hit;
+  return false;
 }
 
 // Nearer by unsigned distance; on a tie (the closest point on an edge or vertex shared by
 // several faces) the face that has p in front wins, so a point just outside a convex edge is not
 // taken for one behind the other face.
-static bool nearer_triangle(const ObstacleHit& a, const ObstacleHit& b) {
+bool nearer_triangle(const ObstacleHit& a, const ObstacleHit& b) {
   const double da = std::abs(a.signed_distance);
   const double db = std::abs(b.signed_distance);
   if (std::abs(da - db) <= 1e-12 * std::max(1.0, db)) return a.signed_distance > b.signed_distance;
   return da < db;
+}
+
+// Ray–triangle crossing for the parity test (Möller–Trumbore). `degenerate` is set when the
+// answer could flip under rounding: the ray grazes an edge or vertex, runs in the triangle's
+// plane, or starts on it; the caller then tries another direction.
+bool ray_crosses(const Vec3& origin, const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c,
+                 bool& degenerate) {
+  constexpr double kEdge = 1e-9;
+  const Vec3 e1 = b - a;
+  const Vec3 e2 = c - a;
+  const Vec3 pv = cross(dir, e2);
+  const double det = dot(e1, pv);
+  const double scale = norm(e1) * norm(e2) * norm(dir);
+  if (std::abs(det) <= 1e-12 * scale) {
+    // In-plane: crossing only if the ray touches the triangle, which is ambiguous anyway.
+    const Vec3 n = cross(e1, e2);
+    if (std::abs(dot(origin - a, n)) <= 1e-12 * norm(n) * (norm(e1) + norm(e2))) degenerate = true;
+    return false;
+  }
+  const double inv = 1.0 / det;
+  const Vec3 tv = origin - a;
+  const double u = dot(tv, pv) * inv;
+  if (u < -kEdge || u > 1.0 + kEdge) return false;
+  const Vec3 qv = cross(tv, e1);
+  const double v = dot(dir, qv) * inv;
+  if (v < -kEdge || u + v > 1.0 + kEdge) return false;
+  const double t = dot(e2, qv) * inv;
+  if (t < -kEdge || t > 1.0 + kEdge) return false;
+  if (u < kEdge || v < kEdge || u + v > 1.0 - kEdge || t < kEdge || t > 1.0 - kEdge) {
+    degenerate = true;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase broadphase)
+    : obstacles_(obstacles), broadphase_(broadphase) {
+  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
+    Obstacle& o = obstacles_[oi];
+    const auto index = static_cast<std::int32_t>(oi);
+    if (o.kind == ObstacleKind::kMesh) {
+      if (o.mesh_parts.empty() && !o.mesh.faces.empty()) {
+        // Built in code rather than loaded: classify here (auto never fails).
+        TriMesh mesh = o.mesh;
+        RepairSummary ignored;
+        Result<std::vector<MeshPart>> parts = classify_parts(mesh, o.sides, ignored, o.name);
+        if (parts) add_triangles(mesh, index, true, parts.value());
+      } else {
+        add_triangles(o.mesh, index, true, o.mesh_parts);
+      }
+      o.mesh = TriMesh{};  // the combined arrays hold it once
+      o.mesh_parts.clear();
+      o.mesh_parts.shrink_to_fit();
+    } else if (o.kind == ObstacleKind::kBox) {
+      all_analytic_.push_back(index);
+      TriMesh tris = make_box(o.half_extents);
+      transform_mesh(tris, o.rotation, 1.0, o.center);
+      add_triangles(tris, index, false, {});
+    } else {
+      all_analytic_.push_back(index);
+    }
+  }
+  face_normals_.reserve(mesh_faces_.size());
+  for (const Face& f : mesh_faces_) {
+    face_normals_.push_back(triangle_normal(mesh_vertices_[static_cast<std::size_t>(f[0])],
+                                            mesh_vertices_[static_cast<std::size_t>(f[1])],
+                                            mesh_vertices_[static_cast<std::size_t>(f[2])]));
+  }
+  bvh_ = TriangleBvh(mesh_vertices_, mesh_faces_);
+}
+
+void ObstacleField::add_triangles(const TriMesh& tris, std::int32_t obstacle, bool mesh_obstacle,
+                                  std::span<const MeshPart> parts) {
+  const auto base = static_cast<std::int32_t>(mesh_vertices_.size());
+  const auto first_face = static_cast<std::int32_t>(mesh_faces_.size());
+  mesh_vertices_.insert(mesh_vertices_.end(), tris.vertices.begin(), tris.vertices.end());
+  for (const Face& f : tris.faces) {
+    mesh_faces_.push_back({f[0] + base, f[1] + base, f[2] + base});
+    face_obstacle_.push_back(obstacle);
+    face_is_mesh_.push_back(mesh_obstacle ? 1 : 0);
+    face_two_sided_.push_back(mesh_obstacle ? 1 : 0);  // parts below mark their solids
+  }
+  for (const MeshPart& part : parts) {
+    if (!part.solid) continue;
+    const SolidPart solid{first_face + part.first_face, first_face + part.end_face, {}};
+    std::vector<Vec3> corners;
+    for (std::int32_t t = solid.first_face; t < solid.end_face; ++t) {
+      face_two_sided_[static_cast<std::size_t>(t)] = 0;
+      for (const std::int32_t v : mesh_faces_[static_cast<std::size_t>(t)]) {
+        corners.push_back(mesh_vertices_[static_cast<std::size_t>(v)]);
+      }
+    }
+    solids_.push_back({solid.first_face, solid.end_face, bounding_box(corners)});
+  }
+}
+
+template <class Visit>
+void ObstacleField::for_each_triangle_in(const Vec3& lo, const Vec3& hi, Visit&& visit) const {
+  // The exact double-precision box test after the hierarchy's conservative one, so both
+  // broadphases hand the kernels the same triangles.
+  auto exact = [&](std::int32_t t) {
+    const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+    const Vec3& a = mesh_vertices_[static_cast<std::size_t>(f[0])];
+    const Vec3& b = mesh_vertices_[static_cast<std::size_t>(f[1])];
+    const Vec3& c = mesh_vertices_[static_cast<std::size_t>(f[2])];
+    const Vec3 tmin = component_min(a, component_min(b, c));
+    const Vec3 tmax = component_max(a, component_max(b, c));
+    if (tmin.x > hi.x || tmax.x < lo.x || tmin.y > hi.y || tmax.y < lo.y || tmin.z > hi.z ||
+        tmax.z < lo.z) {
+      return;
+    }
+    visit(t);
+  };
+  if (broadphase_ == Broadphase::kBvh) {
+    bvh_.for_each_candidate(lo, hi, exact);
+    return;
+  }
+  for (std::int32_t t = 0; t < static_cast<std::int32_t>(mesh_faces_.size()); ++t) exact(t);
+}
+
+ObstacleHit ObstacleField::triangle_hit(std::int32_t t, const Vec3& p) const {
+  const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+  const Vec3& n = face_normals_[static_cast<std::size_t>(t)];
+  ObstacleHit hit;
+  hit.point = closest_point_on_triangle(p, mesh_vertices_[static_cast<std::size_t>(f[0])],
+                                        mesh_vertices_[static_cast<std::size_t>(f[1])],
+                                        mesh_vertices_[static_cast<std::size_t>(f[2])]);
+  const Vec3 d = p - hit.point;
+  const double len = norm(d);
+  const bool in_front = dot(d, n) >= 0.0;
+  if (face_two_sided_[static_cast<std::size_t>(t)] != 0) {
+    // A sheet: unsigned distance, pushed back to whichever side p is on.
+    hit.signed_distance = len;
+    hit.normal = in_front ? n : -n;
+  } else {
+    // A solid's face: negative behind it; the normal pushes back out even from behind.
+    hit.signed_distance = in_front ? len : -len;
+    hit.normal = n;
+  }
+  hit.obstacle = face_obstacle_[static_cast<std::size_t>(t)];
+  hit.triangle = t;
+  return hit;
 }
 
 std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_distance) const {
@@ -160,20 +235,20 @@ std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_dist
     if (h.signed_distance > max_distance) return;
     if (!best || h.signed_distance < best->signed_distance) best = h;
   };
-  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
-    if (obstacles_[oi].kind == ObstacleKind::kMesh) continue;
-    ObstacleHit h = analytic_hit(obstacles_[oi], p);
-    h.obstacle = static_cast<std::int32_t>(oi);
+  for (const std::int32_t oi : all_analytic_) {
+    ObstacleHit h = analytic_hit(obstacles_[static_cast<std::size_t>(oi)], p);
+    h.obstacle = oi;
     consider(h);
   }
   // For meshes, the nearest triangle by unsigned distance decides (then its side gives the sign).
-  double best_abs = std::max(max_distance, 0.0);  // a mesh hit farther than this is none
+  const double radius = std::max(max_distance, 0.0);
+  double best_abs = radius;  // a mesh hit farther than this is none
   std::optional<ObstacleHit> mesh_best;
-  for_each_mesh_triangle_near(p, max_distance, [&](std::int32_t t) {
-    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
+  const Vec3 r{radius, radius, radius};
+  for_each_triangle_in(p - r, p + r, [&](std::int32_t t) {
+    if (!is_mesh_face(t)) return;
+    const ObstacleHit h = triangle_hit(t, p);
     if (std::abs(h.signed_distance) > best_abs) return;
-    h.obstacle = face_obstacle_[t];
-    h.triangle = t;
     if (!mesh_best || nearer_triangle(h, *mesh_best)) {
       best_abs = std::abs(h.signed_distance);
       mesh_best = h;
@@ -183,27 +258,28 @@ std::optional<ObstacleHit> ObstacleField::nearest(const Vec3& p, double max_dist
   return best;
 }
 
-void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const {
-  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
-    if (obstacles_[oi].kind == ObstacleKind::kMesh) continue;
-    ObstacleHit h = analytic_hit(obstacles_[oi], p);
+template <class ForEachTriangle>
+void ObstacleField::collect_contacts(const Vec3& p, double margin,
+                                     std::span<const std::int32_t> analytic,
+                                     ForEachTriangle&& for_each_triangle,
+                                     std::vector<ObstacleHit>& out) const {
+  for (const std::int32_t oi : analytic) {
+    ObstacleHit h = analytic_hit(obstacles_[static_cast<std::size_t>(oi)], p);
     if (h.signed_distance < margin) {
-      h.obstacle = static_cast<std::int32_t>(oi);
+      h.obstacle = oi;
       out.push_back(h);
     }
   }
-  if (mesh_ranges_.empty()) return;
   // Per mesh obstacle, its nearest triangle by unsigned distance decides, and only if it is
   // near: a far triangle that merely has p behind its plane (the far side of a torus' tube) is no
   // contact. Legitimate depth is bounded by the margin plus one step's travel, which CCD keeps
   // below the margin, hence the search radius of twice the margin.
   const double radius = 2.0 * std::max(margin, 0.0);
   const std::size_t first = out.size();
-  for_each_mesh_triangle_near(p, radius, [&](std::int32_t t) {
-    ObstacleHit h = triangle_hit(mesh_vertices_, mesh_faces_[t], face_normals_[t], p);
+  for_each_triangle(radius, [&](std::int32_t t) {
+    if (!is_mesh_face(t)) return;
+    const ObstacleHit h = triangle_hit(t, p);
     if (std::abs(h.signed_distance) > radius) return;
-    h.obstacle = face_obstacle_[t];
-    h.triangle = t;
     for (std::size_t i = first; i < out.size(); ++i) {
       if (out[i].obstacle == h.obstacle) {
         if (nearer_triangle(h, out[i])) out[i] = h;
@@ -217,45 +293,98 @@ void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleH
             out.end());
 }
 
-bool ObstacleField::inside_closed_mesh(const MeshRange& range, const Vec3& p) const {
-  if (!range.closed) return false;
-  const Aabb& b = range.box;
+void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const {
+  collect_contacts(p, margin, all_analytic_,
+                   [&](double radius, auto&& visit) {
+                     const Vec3 r{radius, radius, radius};
+                     for_each_triangle_in(p - r, p + r, visit);
+                   },
+                   out);
+}
+
+void ObstacleField::contacts_among(const Vec3& p, double margin, const FieldCandidates& candidates,
+                                   std::vector<ObstacleHit>& out) const {
+  collect_contacts(p, margin, candidates.analytic,
+                   [&](double /*radius*/, auto&& visit) {
+                     for (const std::int32_t t : candidates.triangles) visit(t);
+                   },
+                   out);
+}
+
+void ObstacleField::gather(const Vec3& lo, const Vec3& hi, FieldCandidates& out) const {
+  out.clear();
+  for (const std::int32_t oi : all_analytic_) {
+    if (analytic_reaches(obstacles_[static_cast<std::size_t>(oi)], lo, hi)) {
+      out.analytic.push_back(oi);
+    }
+  }
+  for_each_triangle_in(lo, hi, [&](std::int32_t t) { out.triangles.push_back(t); });
+}
+
+bool ObstacleField::inside_part(const SolidPart& part, const Vec3& p) const {
+  const Aabb& b = part.box;
   if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y ||
       p.z > b.max.z) {
     return false;
   }
-  // Ray parity along a fixed, irrational-ish direction (avoids grazing axis-aligned edges).
-  const Vec3 dir = normalized(Vec3{0.5773, 0.5774, 0.5775}) * (2.0 * norm(b.max - b.min) + 1.0);
-  int crossings = 0;
-  for (std::int32_t t = range.first_face; t < range.end_face; ++t) {
-    const Face& f = mesh_faces_[t];
-    if (segment_triangle_intersection(p, p + dir, mesh_vertices_[f[0]], mesh_vertices_[f[1]],
-                                      mesh_vertices_[f[2]])) {
-      ++crossings;
+  // Ray parity, robust by retrying: a ray that grazes an edge or vertex, or lies in a face's
+  // plane, could be counted wrongly, so another direction is tried; when all three are
+  // ambiguous (p on the surface itself) the majority decides.
+  static constexpr std::array<Vec3, 3> kDirections{
+      Vec3{0.5773, 0.5774, 0.5775}, Vec3{-0.6172, 0.3083, 0.7238}, Vec3{0.2673, -0.8018, 0.5345}};
+  const double length = 2.0 * norm(b.max - b.min) + 1.0;
+  int inside_votes = 0;
+  for (const Vec3& direction : kDirections) {
+    const Vec3 dir = normalized(direction) * length;
+    bool degenerate = false;
+    int crossings = 0;
+    auto test = [&](std::int32_t t) {
+      if (t < part.first_face || t >= part.end_face) return;
+      const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+      if (ray_crosses(p, dir, mesh_vertices_[static_cast<std::size_t>(f[0])],
+                      mesh_vertices_[static_cast<std::size_t>(f[1])],
+                      mesh_vertices_[static_cast<std::size_t>(f[2])], degenerate)) {
+        ++crossings;
+      }
+    };
+    if (broadphase_ == Broadphase::kBvh) {
+      bvh_.for_each_on_segment(p, p + dir, test);
+    } else {
+      for (std::int32_t t = part.first_face; t < part.end_face; ++t) test(t);
     }
+    const bool inside = (crossings % 2) == 1;
+    if (!degenerate) return inside;
+    inside_votes += inside ? 1 : 0;
   }
-  return (crossings % 2) == 1;
+  return inside_votes >= 2;
+}
+
+bool ObstacleField::inside_mesh_solid(const Vec3& p) const {
+  return std::any_of(solids_.begin(), solids_.end(),
+                     [&](const SolidPart& s) { return inside_part(s, p); });
 }
 
 bool ObstacleField::is_clear(const Vec3& p, double clearance) const {
   const std::optional<ObstacleHit> hit = nearest(p, clearance);
   if (hit && hit->signed_distance < clearance) return false;
-  return std::none_of(mesh_ranges_.begin(), mesh_ranges_.end(),
-                      [&](const MeshRange& r) { return inside_closed_mesh(r, p); });
+  return !inside_mesh_solid(p);
 }
 
-std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, const Vec3& p1) const {
+template <class ForEachTriangle>
+std::optional<ObstacleField::SweepHit> ObstacleField::sweep_over(
+    const Vec3& p0, const Vec3& p1, std::span<const std::int32_t> analytic,
+    ForEachTriangle&& for_each_triangle) const {
   std::optional<SweepHit> best;
   auto consider = [&](double t, const Vec3& n, std::int32_t obstacle) {
     if (!best || t < best->t) best = SweepHit{t, n, obstacle};
   };
   const Vec3 d = p1 - p0;
-  for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
-    const Obstacle& o = obstacles_[oi];
+  for (const std::int32_t oi : analytic) {
+    const Obstacle& o = obstacles_[static_cast<std::size_t>(oi)];
     if (o.kind == ObstacleKind::kPlane) {
       const double s0 = dot(o.normal, p0) - o.offset;
       const double s1 = dot(o.normal, p1) - o.offset;
-      if (s0 >= 0.0 && s1 < 0.0) consider(s0 / (s0 - s1), o.normal, static_cast<std::int32_t>(oi));
+      if (s0 >= 0.0 && s1 < 0.0) consider(s0 / (s0 - s1), o.normal, oi);
     } else if (o.kind == ObstacleKind::kSphere) {
       // |p0 + t d − c|² = r², entering root.
       const Vec3 m = p0 - o.center;
@@ -266,30 +395,53 @@ std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, cons
       const double disc = b * b - a * c;
       if (disc < 0.0 || b >= 0.0) continue;
       const double t = (-b - std::sqrt(disc)) / a;
-      if (t >= 0.0 && t <= 1.0) {
-        consider(t, normalized(m + d * t), static_cast<std::int32_t>(oi));
-      }
+      if (t >= 0.0 && t <= 1.0) consider(t, normalized(m + d * t), oi);
     }
   }
-  if (!grid_.empty()) {
-    const Vec3 lo = component_min(p0, p1);
-    const Vec3 hi = component_max(p0, p1);
-    for_each_triangle_in(lo, hi, [&](std::int32_t t) {
-      const Vec3& n = face_normals_[t];
-      if (dot(d, n) >= 0.0) return;  // leaving or grazing: not an entry
-      // An entry goes from the front of the face's plane to behind it within the step; most
-      // candidates (a node resting above a floor) stay in front and are rejected here.
-      if (dot(n, p0) < face_offsets_[t] || dot(n, p1) > face_offsets_[t]) return;
-      const Face& f = mesh_faces_[t];
-      const Vec3& a = mesh_vertices_[f[0]];
-      const Vec3& b = mesh_vertices_[f[1]];
-      const Vec3& c = mesh_vertices_[f[2]];
-      if (const std::optional<double> hit = segment_triangle_intersection(p0, p1, a, b, c)) {
-        consider(*hit, n, face_obstacle_[t]);
-      }
-    });
-  }
+  for_each_triangle([&](std::int32_t t) {
+    const Vec3& n = face_normals_[static_cast<std::size_t>(t)];
+    const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+    const Vec3& a = mesh_vertices_[static_cast<std::size_t>(f[0])];
+    const double s0 = dot(n, p0 - a);
+    const double s1 = dot(n, p1 - a);
+    // An entry goes from the front of the face's plane to behind it within the step (a sheet:
+    // from either side to the other); most candidates (a node resting above a floor) stay on one
+    // side and are rejected here.
+    Vec3 facing = n;
+    if (face_two_sided_[static_cast<std::size_t>(t)] != 0) {
+      if (!((s0 > 0.0 && s1 < 0.0) || (s0 < 0.0 && s1 > 0.0))) return;
+      if (s0 < 0.0) facing = -n;
+    } else if (!(s0 >= 0.0 && s1 < 0.0)) {
+      return;
+    }
+    const Vec3& b = mesh_vertices_[static_cast<std::size_t>(f[1])];
+    const Vec3& c = mesh_vertices_[static_cast<std::size_t>(f[2])];
+    if (const std::optional<double> hit = segment_triangle_intersection(p0, p1, a, b, c)) {
+      consider(*hit, facing, face_obstacle_[static_cast<std::size_t>(t)]);
+    }
+  });
   return best;
+}
+
+std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, const Vec3& p1) const {
+  return sweep_over(p0, p1, all_analytic_, [&](auto&& visit) {
+    if (mesh_faces_.empty()) return;
+    for_each_triangle_in(component_min(p0, p1), component_max(p0, p1), visit);
+  });
+}
+
+std::optional<ObstacleField::SweepHit> ObstacleField::sweep_among(
+    const Vec3& p0, const Vec3& p1, const FieldCandidates& candidates) const {
+  return sweep_over(p0, p1, candidates.analytic, [&](auto&& visit) {
+    for (const std::int32_t t : candidates.triangles) visit(t);
+  });
+}
+
+std::size_t ObstacleField::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(mesh_vertices_) + bytes(mesh_faces_) + bytes(face_obstacle_) + bytes(face_normals_) +
+         bytes(face_two_sided_) + bytes(face_is_mesh_) + bytes(solids_) + bytes(all_analytic_) +
+         bvh_.memory_bytes();
 }
 
 }  // namespace softplan

@@ -24,8 +24,9 @@
 #include "scene/yaml_reader.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mat3.hpp"
+#include "softplan/geometry/mesh_import.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/geometry/mesh_validation.hpp"
-#include "softplan/geometry/obj_io.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
@@ -56,12 +57,12 @@ constexpr std::array<std::string_view, 6> kBoxKeys{"type",   "name",         "fr
                                                    "center", "half_extents", "rotation_deg"};
 constexpr std::array<std::string_view, 5> kSphereKeys{"type", "name", "friction", "center",
                                                       "radius"};
-constexpr std::array<std::string_view, 7> kMeshObstacleKeys{
-    "type", "name", "friction", "path", "translation", "rotation_deg", "scale"};
+constexpr std::array<std::string_view, 8> kMeshObstacleKeys{
+    "type", "name", "friction", "path", "translation", "rotation_deg", "scale", "sides"};
 // Every key of every obstacle type: one of another type is "misplaced", not unknown.
-constexpr std::array<std::string_view, 13> kAllObstacleKeys{
+constexpr std::array<std::string_view, 14> kAllObstacleKeys{
     "type",         "name",         "friction", "normal",      "offset", "point", "center",
-    "half_extents", "rotation_deg", "radius",   "translation", "path",   "scale"};
+    "half_extents", "rotation_deg", "radius",   "translation", "path",   "scale", "sides"};
 
 constexpr std::array<std::string_view, 12> kBodyKeys{
     "mesh",     "position",          "velocity",   "mass",          "stiffness",
@@ -344,19 +345,24 @@ class SceneParser {
     o.read_vec3("translation", translation);
     o.read_vec3("rotation_deg", rotation_deg);
     o.read_number("scale", scale, NumberRule::positive());
+    o.read_enum("sides", obstacle.sides, kMeshSidesTable);
     if (!o.require("path") || !o.read_string("path", obstacle.mesh_path)) return;
     const std::string resolved = resolve_path(sink_.file(), obstacle.mesh_path);
-    Result<TriMesh> loaded = load_obj(resolved);
-    if (!loaded) {
-      forward_mesh_diagnostics(sink_, loaded.diagnostics(), o.location_of("path"),
-                               o.key_path("path"));
-      return;
-    }
+    Result<TriMesh> loaded = import_mesh(resolved);
+    forward_mesh_diagnostics(sink_, loaded.diagnostics(), o.location_of("path"),
+                             o.key_path("path"));
+    if (!loaded) return;
     TriMesh mesh = std::move(loaded).value();
     transform_mesh(mesh, rotation_from_euler_deg(rotation_deg), scale, translation);
-    Result<TriMesh> valid = validate_obstacle_mesh(std::move(mesh), obstacle.mesh_path);
-    forward_mesh_diagnostics(sink_, valid.diagnostics(), o.location_of("path"), o.key_path("path"));
-    if (valid) obstacle.mesh = std::move(valid).value();
+    Result<RepairedMesh> repaired =
+        repair_obstacle_mesh(std::move(mesh), obstacle.sides, obstacle.mesh_path);
+    forward_mesh_diagnostics(sink_, repaired.diagnostics(), o.location_of("path"),
+                             o.key_path("path"));
+    if (repaired) {
+      obstacle.mesh = std::move(repaired->mesh);
+      obstacle.mesh_parts = std::move(repaired->parts);
+      obstacle.mesh_repairs = repaired->summary;
+    }
     obstacle.mesh_path = resolved;
   }
 
@@ -437,6 +443,7 @@ class SceneParser {
         allowed = kEllipsoidKeys;
         break;
       case BodyMeshKind::kObj:
+      case BodyMeshKind::kFile:
         allowed = kObjMeshKeys;
         break;
     }
@@ -464,19 +471,23 @@ class SceneParser {
         if (sink_.error_count() != errors_before) return;
         mesh = make_ellipsoid(body.subdivision_level, body.radii);
         break;
-      case BodyMeshKind::kObj: {
+      case BodyMeshKind::kObj:
+      case BodyMeshKind::kFile: {
         m.read_number("scale", body.mesh_scale, NumberRule::positive());
         if (!m.require("path") || !m.read_string("path", body.mesh_path)) return;
         const std::string given = body.mesh_path;
         body.mesh_path = resolve_path(sink_.file(), given);
-        Result<TriMesh> loaded = load_obj(body.mesh_path);
-        if (!loaded) {
-          forward_mesh_diagnostics(sink_, loaded.diagnostics(), m.location_of("path"),
-                                   m.key_path("path"));
-          return;
-        }
+        Result<TriMesh> loaded = import_mesh(body.mesh_path);
+        forward_mesh_diagnostics(sink_, loaded.diagnostics(), m.location_of("path"),
+                                 m.key_path("path"));
+        if (!loaded) return;
         mesh = std::move(loaded).value();
         transform_mesh(mesh, Mat3::identity(), body.mesh_scale, Vec3{});
+        // Exporters write soups; a body's nodes are its welded vertices.
+        if (const std::size_t welded = weld_vertices(mesh, default_weld_tolerance(mesh))) {
+          sink_.notice(m.location_of("path"), m.key_path("path"),
+                       given + ": welded " + std::to_string(welded) + " coincident vertices");
+        }
         Result<TriMesh> valid = validate_soft_body_mesh(std::move(mesh), given);
         forward_mesh_diagnostics(sink_, valid.diagnostics(), m.location_of("path"),
                                  m.key_path("path"));

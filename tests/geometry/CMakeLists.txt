@@ -7,4 +7,5 @@ softplan_add_test(geometry_tests
     obj_io_test.cpp
     closest_point_test.cpp
     triangle_grid_test.cpp
+    triangle_bvh_test.cpp
   LIBS softplan_geometry)

@@ -58,8 +58,8 @@ TEST(ObstacleField, NearestPicksTheClosestSurfaceWithSign) {
   EXPECT_FALSE(field.nearest({0, 3, 3}, 0.5));
 }
 
-TEST(ObstacleField, MeshFloorIsOneSidedAndUsesTheGrid) {
-  // A 2×2 floor of two triangles facing +y.
+TEST(ObstacleField, OpenMeshIsATwoSidedSheet) {
+  // A 2×2 floor of two triangles facing +y: open, so a sheet with no inside.
   TriMesh floor;
   floor.vertices = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
   floor.faces = {{0, 2, 1}, {0, 3, 2}};
@@ -70,7 +70,17 @@ TEST(ObstacleField, MeshFloorIsOneSidedAndUsesTheGrid) {
   EXPECT_NEAR(above->normal.y, 1.0, 1e-15);
   const auto below = field.nearest({0.2, -0.05, 0.3}, 0.5);
   ASSERT_TRUE(below);
-  EXPECT_NEAR(below->signed_distance, -0.05, 1e-15);
+  EXPECT_NEAR(below->signed_distance, 0.05, 1e-15) << "unsigned: below a sheet is outside too";
+  EXPECT_NEAR(below->normal.y, -1.0, 1e-15) << "pushed back to the side it is on";
+  // Sweeps through the sheet from either side are entries, facing the start side.
+  const auto down = field.sweep({0.2, 0.1, 0.3}, {0.2, -0.1, 0.3});
+  ASSERT_TRUE(down);
+  EXPECT_NEAR(down->t, 0.5, 1e-12);
+  EXPECT_NEAR(down->normal.y, 1.0, 1e-15);
+  const auto up = field.sweep({0.2, -0.1, 0.3}, {0.2, 0.1, 0.3});
+  ASSERT_TRUE(up);
+  EXPECT_NEAR(up->normal.y, -1.0, 1e-15);
+  EXPECT_TRUE(field.is_clear({0.2, -0.5, 0.3}, 0.1)) << "no inside below a sheet";
   std::vector<ObstacleHit> hits;
   field.contacts({0.2, 0.001, 0.3}, 0.01, hits);
   ASSERT_EQ(hits.size(), 1u) << "one hit per mesh obstacle, not one per triangle";
@@ -126,7 +136,7 @@ TEST(ObstacleField, BoxesAreTriangulatedForEdgeQueries) {
   const ObstacleField field({box_at({0, 0, 0}, {1, 1, 1}), sphere_at({4, 0, 0}, 1)});
   EXPECT_EQ(field.mesh_faces().size(), 12u);
   EXPECT_EQ(field.mesh_face_obstacle().front(), 0);
-  EXPECT_FALSE(field.grid().empty());
+  EXPECT_FALSE(field.bvh().empty());
 }
 
 TEST(ObstacleField, GridAndBruteForceAgree) {
@@ -134,7 +144,7 @@ TEST(ObstacleField, GridAndBruteForceAgree) {
   for (std::size_t i = 0; i < bumpy.vertices.size(); ++i)
     bumpy.vertices[i] *= 1.0 + 0.05 * static_cast<double>(i % 3);
   const std::vector<Obstacle> obstacles{mesh_of(bumpy)};
-  const ObstacleField grid(obstacles, Broadphase::kTriangleGrid);
+  const ObstacleField grid(obstacles, Broadphase::kBvh);
   const ObstacleField brute(obstacles, Broadphase::kBruteForce);
   for (int i = 0; i < 200; ++i) {
     const double a = 0.1 * i;

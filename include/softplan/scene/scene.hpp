@@ -10,6 +10,7 @@
 
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/mat3.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
 
@@ -36,12 +37,16 @@ struct Obstacle {
   Mat3 rotation;
   // kSphere: centre (above) and radius.
   double radius = 0.5;
-  // kMesh: the triangles in world coordinates (already transformed), and the source path.
+  // kMesh: the triangles in world coordinates (already transformed and repaired, faces grouped
+  // by part), the source path, how sides are treated (`sides`), the parts and what was repaired.
   std::string mesh_path;
   TriMesh mesh;
+  MeshSides sides = MeshSides::kAuto;
+  std::vector<MeshPart> mesh_parts;
+  RepairSummary mesh_repairs;
 };
 
-enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj };
+enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile };
 enum class VolumeMethod { kExact, kBoundingEllipsoid };
 enum class PressureDistribution { kThirds, kValence };
 
@@ -50,8 +55,8 @@ struct BodySettings {
   int subdivision_level = 3;  // icosphere / ellipsoid
   double radius = 0.5;        // icosphere, m
   Vec3 radii{0.5, 0.5, 0.5};  // ellipsoid, m
-  std::string mesh_path;      // obj (resolved relative to the scene file)
-  double mesh_scale = 1.0;    // obj
+  std::string mesh_path;      // obj / file (resolved relative to the scene file)
+  double mesh_scale = 1.0;    // obj / file
   TriMesh mesh;               // the validated rest mesh, centred at the origin (vertex centroid)
   Vec3 position;              // initial centroid, m (task.start when there is a task)
   Vec3 velocity;              // initial velocity of every node, m/s

@@ -16,8 +16,14 @@ inline constexpr EnumTable<ObstacleKind> kObstacleKinds{kObstacleKindNames};
 inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
     {"icosphere", BodyMeshKind::kIcosphere},
     {"ellipsoid", BodyMeshKind::kEllipsoid},
-    {"obj", BodyMeshKind::kObj}};
+    {"obj", BodyMeshKind::kObj},
+    {"file", BodyMeshKind::kFile}};
 inline constexpr EnumTable<BodyMeshKind> kBodyMeshKinds{kBodyMeshKindNames};
+
+inline constexpr EnumName<MeshSides> kMeshSidesNames[] = {{"auto", MeshSides::kAuto},
+                                                          {"solid", MeshSides::kSolid},
+                                                          {"two_sided", MeshSides::kTwoSided}};
+inline constexpr EnumTable<MeshSides> kMeshSidesTable{kMeshSidesNames};
 
 inline constexpr EnumName<VolumeMethod> kVolumeMethodNames[] = {
     {"exact", VolumeMethod::kExact}, {"ellipsoid", VolumeMethod::kBoundingEllipsoid}};

@@ -96,7 +96,6 @@ ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
   if (!has_obstacles()) return counts;
   const double margin = settings_.margin;
   const double restitution = model_->restitution;
-  const std::vector<Obstacle>& obstacles = field_->obstacles();
   const auto n = static_cast<std::int32_t>(positions.size());
   for (std::int32_t i = 0; i < n; ++i) {
     if (i == driven_node) continue;
@@ -105,15 +104,10 @@ ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
     if (settings_.continuous) {
       const Vec3& x0 = start_positions[i];
       if (const auto hit = field_->sweep(x0, x)) {
-        Vec3 normal = hit->normal;
+        // The field reports entries only, its normal facing the side the node came from.
+        const Vec3& normal = hit->normal;
         const Vec3 motion = x - x0;
-        const bool shell =
-            hit->obstacle >= 0 && obstacles[hit->obstacle].kind == ObstacleKind::kMesh;
-        // A thin shell has no inside: face the normal toward where the node came from. A solid's
-        // outward normal along the motion means the node is leaving it; the discrete pass below
-        // pushes such a node out, so the sweep must not pull it back in.
-        if (shell && dot(normal, motion) > 0.0) normal = -normal;
-        if (shell || dot(normal, motion) < 0.0) {
+        if (dot(normal, motion) < 0.0) {
           x = x0 + motion * hit->t + normal * margin;
           respond(v, normal, restitution, combined_friction(hit->obstacle));
           ++counts.vertex_contacts;
@@ -169,7 +163,7 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
       stamp_ = 1;
     }
     bool registered = false;
-    field_->grid().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
+    field_->bvh().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
       for (const std::int32_t e : face_edges_[triangle]) {
         if (e < 0 || edge_stamp_[e] == stamp_) continue;
         edge_stamp_[e] = stamp_;

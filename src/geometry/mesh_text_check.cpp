@@ -1,0 +1,285 @@
+#include "geometry/mesh_text_check.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string_view>
+#include <vector>
+
+namespace softplan::detail {
+namespace {
+
+// Coordinates beyond this (m, before the scene's scale) are taken for garbage: their squares
+// would still be finite, but no planning scene spans 10^15 m.
+constexpr double kMaxCoordinate = 1e15;
+
+struct Token {
+  std::string_view text;
+  int column = 0;  // 1-based
+};
+
+std::vector<Token> split(std::string_view line) {
+  std::vector<Token> tokens;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i >= line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    tokens.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
+  }
+  return tokens;
+}
+
+// The whole token must be a decimal number; a word, "nan", "inf" or an overflow is refused.
+std::optional<std::string> bad_number(std::string_view text, double& value) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
+  const auto [end, error] = std::from_chars(first, last, value);
+  if (error == std::errc::result_out_of_range) return "overflows a double";
+  if (error != std::errc() || end != last) return "is not a number";
+  if (!std::isfinite(value)) return "is not finite";
+  if (std::abs(value) > kMaxCoordinate) return "exceeds 1e15 in magnitude";
+  return std::nullopt;
+}
+
+class Scanner {
+ public:
+  explicit Scanner(const std::string& path) : path_(path), in_(path) {}
+  [[nodiscard]] bool open() const { return static_cast<bool>(in_); }
+  bool next_line() {
+    if (!std::getline(in_, line_)) return false;
+    ++line_number_;
+    tokens_ = split(line_);
+    return true;
+  }
+  [[nodiscard]] const std::vector<Token>& tokens() const { return tokens_; }
+  [[nodiscard]] int line_number() const { return line_number_; }
+
+  Diagnostic error_at(int column, const std::string& message) const {
+    return make_error({path_, line_number_, column}, "", message);
+  }
+  // Checks tokens [first, first + count) as numbers; fewer tokens than count is an error too.
+  std::optional<Diagnostic> numbers(std::size_t first, std::size_t count, const char* what,
+                                    double* out = nullptr) const {
+    if (tokens_.size() < first + count) {
+      return error_at(0, std::string(what) + " needs " + std::to_string(count) + " numbers, has " +
+                             std::to_string(tokens_.size() > first ? tokens_.size() - first : 0));
+    }
+    for (std::size_t k = first; k < first + count; ++k) {
+      double value = 0.0;
+      if (auto why = bad_number(tokens_[k].text, value)) {
+        return error_at(tokens_[k].column,
+                        std::string(what) + ": '" + std::string(tokens_[k].text) + "' " + *why);
+      }
+      if (out != nullptr) out[k - first] = value;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::string line_;
+  std::vector<Token> tokens_;
+  int line_number_ = 0;
+};
+
+// An OBJ face corner is v, v/vt, v//vn or v/vt/vn with non-zero integers (negative = relative).
+bool is_face_corner(std::string_view text) {
+  const std::size_t slash = text.find('/');
+  const std::string_view index = text.substr(0, slash);
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), value);
+  return error == std::errc() && end == index.data() + index.size() && value != 0;
+}
+
+std::optional<Diagnostic> check_obj(Scanner& s) {
+  while (s.next_line()) {
+    const auto& t = s.tokens();
+    if (t.empty()) continue;
+    if (t[0].text == "v") {
+      if (auto bad = s.numbers(1, 3, "vertex")) return bad;
+    } else if (t[0].text == "f") {
+      if (t.size() < 4) {
+        return s.error_at(t[0].column, "face has " + std::to_string(t.size() - 1) +
+                                           " vertices; a face needs at least 3");
+      }
+      for (std::size_t k = 1; k < t.size(); ++k) {
+        if (!is_face_corner(t[k].text)) {
+          return s.error_at(t[k].column,
+                            "face: '" + std::string(t[k].text) + "' is not a vertex index");
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
+  while (s.next_line()) {
+    const auto& t = s.tokens();
+    if (t.empty()) continue;
+    if (t[0].text == "facet") {
+      if (t.size() < 2 || t[1].text != "normal") return s.error_at(t[0].column, "expected 'facet normal'");
+      if (auto bad = s.numbers(2, 3, "facet normal")) return bad;
+    } else if (t[0].text == "vertex") {
+      if (auto bad = s.numbers(1, 3, "vertex")) return bad;
+    }
+  }
+  return std::nullopt;
+}
+
+// Reads the next line that is neither empty nor a comment.
+bool next_content_line(Scanner& s) {
+  while (s.next_line()) {
+    if (!s.tokens().empty() && s.tokens()[0].text[0] != '#') return true;
+  }
+  return false;
+}
+
+std::optional<Diagnostic> check_off(Scanner& s) {
+  if (!next_content_line(s)) return s.error_at(0, "empty OFF file");
+  std::size_t first = 0;
+  if (s.tokens()[0].text == "OFF") {
+    if (s.tokens().size() == 1 && !next_content_line(s)) {
+      return s.error_at(0, "OFF file ends before its counts");
+    }
+    first = s.tokens()[0].text == "OFF" ? 1 : 0;
+  }
+  double counts[3] = {0, 0, 0};
+  if (auto bad = s.numbers(first, 2, "OFF counts", counts)) return bad;
+  if (counts[0] < 0 || counts[1] < 0 || counts[0] != std::floor(counts[0]) ||
+      counts[1] != std::floor(counts[1])) {
+    return s.error_at(0, "OFF counts must be non-negative integers");
+  }
+  const auto vertices = static_cast<std::size_t>(counts[0]);
+  const auto faces = static_cast<std::size_t>(counts[1]);
+  for (std::size_t v = 0; v < vertices; ++v) {
+    if (!next_content_line(s)) return s.error_at(0, "OFF file ends inside its vertex list");
+    if (auto bad = s.numbers(0, 3, "vertex")) return bad;
+  }
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (!next_content_line(s)) return s.error_at(0, "OFF file ends inside its face list");
+    double n = 0.0;
+    if (auto bad = s.numbers(0, 1, "face size", &n)) return bad;
+    if (n < 3 || n != std::floor(n)) {
+      return s.error_at(s.tokens()[0].column, "face has " + std::string(s.tokens()[0].text) +
+                                                  " vertices; a face needs at least 3");
+    }
+    if (auto bad = s.numbers(1, static_cast<std::size_t>(n), "face")) return bad;
+  }
+  return std::nullopt;
+}
+
+struct PlyProperty {
+  bool list = false;
+  std::string name;
+};
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+std::optional<Diagnostic> read_ply_header(Scanner& s, std::vector<PlyElement>& elements) {
+  while (s.next_line()) {
+    const auto& t = s.tokens();
+    if (t.empty()) continue;
+    if (t[0].text == "end_header") return std::nullopt;
+    if (t[0].text == "element" && t.size() >= 3) {
+      double count = 0.0;
+      if (auto bad = s.numbers(2, 1, "element count", &count)) return bad;
+      if (count < 0 || count != std::floor(count)) return s.error_at(t[2].column, "bad element count");
+      elements.push_back({std::string(t[1].text), static_cast<std::size_t>(count), {}});
+    } else if (t[0].text == "property" && !elements.empty() && t.size() >= 3) {
+      const bool list = t[1].text == "list";
+      elements.back().properties.push_back({list, std::string(t.back().text)});
+    }
+  }
+  return s.error_at(0, "PLY header has no end_header");
+}
+
+std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& element) {
+  const auto& t = s.tokens();
+  std::size_t k = 0;
+  for (const PlyProperty& p : element.properties) {
+    double value = 0.0;
+    if (auto bad = s.numbers(k, 1, element.name.c_str(), &value)) return bad;
+    if (!p.list) {
+      ++k;
+      continue;
+    }
+    if (element.name == "face" && value < 3) {
+      return s.error_at(t[k].column, "face has " + std::string(t[k].text) +
+                                         " vertices; a face needs at least 3");
+    }
+    if (value < 0 || value != std::floor(value)) return s.error_at(t[k].column, "bad list size");
+    const auto n = static_cast<std::size_t>(value);
+    if (auto bad = s.numbers(k + 1, n, element.name.c_str())) return bad;
+    k += n + 1;
+  }
+  return std::nullopt;
+}
+
+std::optional<Diagnostic> check_ply_ascii(Scanner& s) {
+  std::vector<PlyElement> elements;
+  if (auto bad = read_ply_header(s, elements)) return bad;
+  for (const PlyElement& element : elements) {
+    for (std::size_t row = 0; row < element.count; ++row) {
+      if (!next_content_line(s)) {
+        return s.error_at(0, "PLY file ends inside element '" + element.name + "'");
+      }
+      if (auto bad = check_ply_row(s, element)) return bad;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string first_bytes(const std::string& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text(n, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(n));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+}  // namespace
+
+std::optional<Diagnostic> check_mesh_numbers(const std::string& path, TextMeshFormat format) {
+  Scanner scanner(path);
+  if (!scanner.open()) return make_error({path, 0, 0}, "", "cannot open mesh file");
+  switch (format) {
+    case TextMeshFormat::kObj:
+      return check_obj(scanner);
+    case TextMeshFormat::kStlAscii:
+      return check_stl_ascii(scanner);
+    case TextMeshFormat::kOff:
+      return check_off(scanner);
+    case TextMeshFormat::kPlyAscii:
+      return check_ply_ascii(scanner);
+  }
+  return std::nullopt;
+}
+
+bool is_ascii_stl(const std::string& path) {
+  const std::string head = first_bytes(path, 84);
+  if (head.rfind("solid", 0) != 0) return false;
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || head.size() < 84) return true;
+  std::uint32_t count = 0;
+  for (int k = 3; k >= 0; --k) {
+    count = (count << 8U) | static_cast<unsigned char>(head[80 + static_cast<std::size_t>(k)]);
+  }
+  return size != 84 + 50 * static_cast<std::uintmax_t>(count);
+}
+
+bool is_ascii_ply(const std::string& path) {
+  return first_bytes(path, 256).find("format ascii") != std::string::npos;
+}
+
+}  // namespace softplan::detail
