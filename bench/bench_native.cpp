@@ -127,6 +127,20 @@ void BM_NativeStepOnPlane(benchmark::State& state) {
 }
 BENCHMARK(BM_NativeStepOnPlane)->Arg(3)->Arg(5)->Unit(benchmark::kMicrosecond);
 
+// Resting on a box floor (the analytic box plus its 12 triangles for sweeps and edge contacts):
+// the contact case every real scene has. Settled for 200 steps before timing.
+void BM_NativeStepOnBox(benchmark::State& state) {
+  Obstacle floor;
+  floor.kind = ObstacleKind::kBox;
+  floor.center = {0, -1.5, 0};
+  floor.half_extents = {4.5, 0.5, 4.5};
+  Setup s = make_setup(static_cast<int>(state.range(0)), Integrator::kSemiImplicitEuler, {floor},
+                       {0.0, -9.81, 0.0});
+  for (int i = 0; i < 200; ++i) (void)s.sim->step(s.dt);
+  run_steps(state, s);
+}
+BENCHMARK(BM_NativeStepOnBox)->Arg(3)->Arg(5)->Unit(benchmark::kMicrosecond);
+
 // The yardstick: a bare loop over flat arrays with only clear, springs, exact volume, thirds-rule
 // pressure and a semi-implicit update in place (no stages, stats, guard or contacts), the kind of
 // loop the 33 M vertex-steps/s figure was measured with. Run beside the native step so that

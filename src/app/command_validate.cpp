@@ -2,6 +2,7 @@
 // before it starts (run::check_runnable: the backend name, the body model), reporting every
 // error, located.
 
+#include "softplan/geometry/mesh_repair.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
@@ -34,6 +35,12 @@ void register_validate_command(CLI::App& app, CommandContext& context) {
         std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
                     scene->obstacles.size(), scene->body.mesh.vertices.size(),
                     scene->task ? ", with task" : "");
+        // What each mesh obstacle turned out to be, and what was repaired on the way.
+        for (const Obstacle& o : scene->obstacles) {
+          if (o.kind != ObstacleKind::kMesh) continue;
+          std::printf("  %s (%s): %zu triangles; %s\n", o.name.c_str(), o.mesh_path.c_str(),
+                      o.mesh.faces.size(), describe_repairs(o.mesh_repairs).c_str());
+        }
       } else {
         ++invalid;
         std::printf("%s: INVALID\n", path.c_str());

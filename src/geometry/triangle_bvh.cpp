@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cassert>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace softplan {
 namespace {
 
-// Binned SAH: 16 bins along the longest centroid axis are as good as a full sweep for obstacle
-// meshes and keep the build a few linear passes per level.
+// Binned SAH (Wald 2007): 16 bins along the longest centroid axis lose little against a full
+// sweep and keep the build at two linear passes per level.
 constexpr std::size_t kBins = 16;
 constexpr int kLastBin = static_cast<int>(kBins) - 1;
 // From this depth on every split is a median split. Halving fewer than 2^31 triangles reaches
@@ -41,8 +39,8 @@ float fmax(float a, float b) { return a < b ? b : a; }
 struct FloatBox {
   std::array<float, 3> lo{kInf, kInf, kInf};
   std::array<float, 3> hi{-kInf, -kInf, -kInf};
-  // Written out per axis: the build spends most of its time here, and the loop form is left
-  // rolled at -O2.
+  // Written out per axis: the build spends much of its time here, and GCC 12 at -O2 kept the
+  // loop form rolled.
   void grow(const FloatBox& b) {
     lo = {fmin(lo[0], b.lo[0]), fmin(lo[1], b.lo[1]), fmin(lo[2], b.lo[2])};
     hi = {fmax(hi[0], b.hi[0]), fmax(hi[1], b.hi[1]), fmax(hi[2], b.hi[2])};
@@ -63,7 +61,8 @@ struct FloatBox {
 // Leaves are filled up to kMaxLeafSize, so a side costs by the leaves it needs, not by its
 // triangles: the SAH then prefers full leaves and the tree needs about #F / 2 nodes.
 double leaf_blocks(std::size_t n) {
-  return static_cast<double>((n + TriangleBvh::kMaxLeafSize - 1) / TriangleBvh::kMaxLeafSize);
+  const std::size_t blocks = (n + TriangleBvh::kMaxLeafSize - 1) / TriangleBvh::kMaxLeafSize;
+  return static_cast<double>(blocks);
 }
 
 struct Task {
@@ -77,7 +76,7 @@ struct Task {
 
 // A triangle during the build. The records themselves are partitioned (not indices into them), so
 // every pass over a node's range reads memory sequentially: at a million triangles an indirection
-// costs a cache miss per triangle per level, which was most of the build time.
+// costs a cache miss per triangle per level.
 struct Record {
   FloatBox box;
   std::int32_t triangle;

@@ -302,11 +302,13 @@ void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleH
                    out);
 }
 
-void ObstacleField::contacts_among(const Vec3& p, double margin, const FieldCandidates& candidates,
+void ObstacleField::contacts_among(const Vec3& p, double margin,
+                                   std::span<const std::int32_t> analytic,
+                                   std::span<const std::int32_t> triangles,
                                    std::vector<ObstacleHit>& out) const {
-  collect_contacts(p, margin, candidates.analytic,
+  collect_contacts(p, margin, analytic,
                    [&](double /*radius*/, auto&& visit) {
-                     for (const std::int32_t t : candidates.triangles) visit(t);
+                     for (const std::int32_t t : triangles) visit(t);
                    },
                    out);
 }
@@ -431,9 +433,10 @@ std::optional<ObstacleField::SweepHit> ObstacleField::sweep(const Vec3& p0, cons
 }
 
 std::optional<ObstacleField::SweepHit> ObstacleField::sweep_among(
-    const Vec3& p0, const Vec3& p1, const FieldCandidates& candidates) const {
-  return sweep_over(p0, p1, candidates.analytic, [&](auto&& visit) {
-    for (const std::int32_t t : candidates.triangles) visit(t);
+    const Vec3& p0, const Vec3& p1, std::span<const std::int32_t> analytic,
+    std::span<const std::int32_t> triangles) const {
+  return sweep_over(p0, p1, analytic, [&](auto&& visit) {
+    for (const std::int32_t t : triangles) visit(t);
   });
 }
 

@@ -5,6 +5,8 @@ softplan_add_test(geometry_tests
     mesh_validation_test.cpp
     topology_test.cpp
     obj_io_test.cpp
+    mesh_import_test.cpp
+    mesh_repair_test.cpp
     closest_point_test.cpp
     triangle_grid_test.cpp
     triangle_bvh_test.cpp

@@ -173,8 +173,10 @@ TEST(TriangleBvh, ClosedBoxesIncludeTouchingTriangles) {
   EXPECT_EQ(hits({-1, 4, 4}, {0.1, 6, 6}), (std::set<std::int32_t>{2}));
   EXPECT_EQ(hits({0.7, 4, 4}, {1, 6, 6}), (std::set<std::int32_t>{2}));
   EXPECT_EQ(hits({0.2, 5.5, 4}, {0.3, 6, 6}), (std::set<std::int32_t>{2}));
-  // Inverted boxes are empty.
+  // Inverted boxes are empty, even inside a triangle's box (where lo <= max && hi >= min holds).
   EXPECT_EQ(hits({1, 1, 1}, {-1, -1, -1}), (std::set<std::int32_t>{}));
+  EXPECT_EQ(hits({0.6, 0.6, 0}, {0.4, 0.7, 0}), (std::set<std::int32_t>{}));
+  EXPECT_EQ(hits({0.4, 0.6, 0}, {0.6, 0.7, 0}), (std::set<std::int32_t>{0}));
 }
 
 void expect_segment_query(const TriangleBvh& bvh, const Soup& s, const Vec3& p0, const Vec3& p1,
@@ -332,7 +334,8 @@ TEST(TriangleBvh, IdenticalTrianglesKeepDepthBounded) {
 // here. The forced median splits must keep the depth within the traversal stack.
 TEST(TriangleBvh, SkewedSizesKeepDepthBounded) {
   Soup s;
-  for (double x = 1e-30; x < 1e36; x *= 1.02) {
+  for (int i = 0; i < 7700; ++i) {
+    const double x = 1e-30 * std::pow(1.02, i);
     const double r = 0.1 * x;
     s.add({x, 0, 0}, {x + r, 0, 0}, {x, r, r});
   }
@@ -340,6 +343,8 @@ TEST(TriangleBvh, SkewedSizesKeepDepthBounded) {
   const TriangleBvh bvh(s.v, s.f);
   EXPECT_LE(bvh.depth(), TriangleBvh::kMaxDepth);
   EXPECT_GT(bvh.depth(), 32);  // the forced medians did take over
+  // Even peeling, no split leaves a lone triangle: leaves hold >= 2, so #nodes < #F.
+  EXPECT_LT(bvh.node_count(), s.f.size());
   std::size_t exact = 0;
   std::size_t visited = 0;
   for (std::size_t t = 0; t < s.f.size(); t += 37) {
@@ -444,6 +449,7 @@ TEST(TriangleBvh, DeterministicAndSafeToQueryConcurrently) {
   EXPECT_EQ(a.depth(), b.depth());
   EXPECT_EQ(a.memory_bytes(), b.memory_bytes());
   std::vector<Vec3> centers;
+  centers.reserve(200);
   std::uniform_real_distribution<double> pos(-5.0, 5.0);
   for (int q = 0; q < 200; ++q) centers.push_back({pos(rng), pos(rng), pos(rng)});
   auto run = [&](const TriangleBvh& bvh, std::vector<std::int32_t>& out) {

@@ -1,7 +1,7 @@
 #pragma once
 // TriangleBvh: a bounding-volume hierarchy (binary AABB tree) over individual triangles, built once
 // for static obstacles. Unlike a uniform grid, every triangle is stored exactly once whatever the
-// mix of sizes, so memory is O(#F) (about 32 bytes per triangle) and nothing is copied per cell.
+// mix of sizes, so memory is O(#F): about 33-35 bytes per triangle, nothing copied per cell.
 //
 // Layout (flat arrays, no pointers, so the tree copies and moves like a value):
 //   nodes_:  #nodes Node records of 32 bytes; the root is node 0, the two children of an inner
@@ -9,7 +9,9 @@
 //            when the whole tree has one).
 //   order_:  #F triangle indices (into the faces given to the constructor), permuted so that each
 //            leaf owns a contiguous range.
-//   boxes_:  #F per-triangle boxes, parallel to order_, quantised to 16 bits in their leaf's box.
+//   boxes_:  #F per-triangle boxes, parallel to order_, quantised to 16 bits in their leaf's box
+//            (12 bytes instead of 24 as floats): a leaf's triangles are tested one by one, so a
+//            query reports a triangle only when its own box is hit, not every triangle of a leaf.
 // Queries are const, allocation-free and safe to run concurrently from several threads.
 
 #include <array>
@@ -33,16 +35,18 @@ class TriangleBvh {
   TriangleBvh() = default;
   // vertices: #V points (m); faces: #F index triples into vertices. Precondition: #F < 2^31 and
   // every index in [0, #V) (the caller enforces both with an error). The spans are not retained.
-  // Vertices are expected finite; a triangle with a NaN or infinite coordinate gets a box that
-  // reaches the float range (about ±3.4e38 m) on that axis, so it is a candidate everywhere there
-  // rather than silently lost (its leaf-mates, at most 3, inherit that coarseness on that axis).
+  // Vertices are expected finite and within the float range (about ±3.4e38 m, beyond it they are
+  // clamped); a triangle with a NaN or infinite coordinate gets a box spanning that range on that
+  // axis, so it is a candidate everywhere there rather than silently lost (its leaf-mates, at
+  // most 3, inherit that coarseness on that axis).
   TriangleBvh(std::span<const Vec3> vertices, std::span<const Face> faces);
 
   // Calls visit(std::int32_t triangle) exactly once for every triangle whose bounding box
   // overlaps the closed box [lo, hi] (m). No false negatives. False positives come only from the
   // conservative stored bounds: node boxes are floats rounded outward (about 1e-7 relative to the
   // coordinates) and triangle boxes are quantised outward to at most 2/65535 of their leaf's
-  // extent per side. An inverted box (lo > hi on some axis) visits nothing.
+  // extent per side. A box inverted on some axis (lo > hi) is empty and visits nothing, as does
+  // one with a NaN coordinate.
   template <class Visit>
   void for_each_candidate(const Vec3& lo, const Vec3& hi, Visit&& visit) const;
 
@@ -177,6 +181,8 @@ void TriangleBvh::walk(Accept&& accept, Leaf&& leaf) const {
 
 template <class Visit>
 void TriangleBvh::for_each_candidate(const Vec3& lo, const Vec3& hi, Visit&& visit) const {
+  // Without this, an inverted box would still hit triangles spanning its inverted interval.
+  if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) return;
   walk([&](const Node& n) { return overlaps(n, lo, hi); },
        [&](const Node& n) {
          const LeafFrame f = leaf_frame(n);

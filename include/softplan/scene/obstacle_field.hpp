@@ -79,10 +79,12 @@ class ObstacleField {
   void gather(const Vec3& lo, const Vec3& hi, FieldCandidates& out) const;
   // contacts() and sweep() restricted to gathered candidates: the same answers whenever the
   // candidates were gathered over a box containing the query's reach (p ± 2·margin; the segment).
-  void contacts_among(const Vec3& p, double margin, const FieldCandidates& candidates,
+  void contacts_among(const Vec3& p, double margin, std::span<const std::int32_t> analytic,
+                      std::span<const std::int32_t> triangles,
                       std::vector<ObstacleHit>& out) const;
   [[nodiscard]] std::optional<SweepHit> sweep_among(const Vec3& p0, const Vec3& p1,
-                                                    const FieldCandidates& candidates) const;
+                                                    std::span<const std::int32_t> analytic,
+                                                    std::span<const std::int32_t> triangles) const;
 
   // Combined triangles in world coordinates of every mesh obstacle *and every box* (boxes as 12
   // triangles), and the hierarchy over them: edge-edge contact uses these, so a box edge is an

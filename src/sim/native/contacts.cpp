@@ -34,6 +34,10 @@ ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel
                                  const ContactSettings& settings)
     : field_(&field), model_(&model), settings_(settings) {
   hits_.reserve(16);
+  const double skin = settings_.skin > 0.0 ? settings_.skin : std::max(4.0 * settings_.margin, 1e-3);
+  half_skin_ = 0.5 * skin;
+  node_lists_.assign(model.masses.size(), CandidateList{});
+  spring_lists_.assign(model.springs.size(), CandidateList{});
   const std::vector<Face>& faces = field.mesh_faces();
   if (faces.empty()) return;
   mesh_bounds_ = bounding_box(field.mesh_vertices());
@@ -89,48 +93,89 @@ double ContactResolver::combined_friction(std::int32_t obstacle) const {
   return model_->friction * obstacle_friction;
 }
 
+const ContactResolver::Candidates& ContactResolver::covering(CandidateList& list, const Vec3& lo,
+                                                             const Vec3& hi, bool triangles_only) {
+  if (lo.x >= list.lo.x && lo.y >= list.lo.y && lo.z >= list.lo.z && hi.x <= list.hi.x &&
+      hi.y <= list.hi.y && hi.z <= list.hi.z) {
+    return list.candidates;
+  }
+  const Vec3 grow{half_skin_, half_skin_, half_skin_};
+  list.lo = lo - grow;
+  list.hi = hi + grow;
+  field_->gather(list.lo, list.hi, gathered_);
+  Candidates& c = list.candidates;
+  const std::size_t analytic = triangles_only ? 0 : gathered_.analytic.size();
+  c.overflow = analytic + gathered_.triangles.size() > static_cast<std::size_t>(kCapacity);
+  if (c.overflow) {
+    c.analytic = 0;
+    c.total = 0;
+    return c;
+  }
+  std::copy_n(gathered_.analytic.begin(), analytic, c.items);
+  std::copy(gathered_.triangles.begin(), gathered_.triangles.end(), c.items + analytic);
+  c.analytic = static_cast<std::int8_t>(analytic);
+  c.total = static_cast<std::int8_t>(analytic + gathered_.triangles.size());
+  return c;
+}
+
+void ContactResolver::resolve_node(std::int32_t i, const Vec3& x0, Vec3& x, Vec3& v,
+                                   ContactCounts& counts) {
+  const double margin = settings_.margin;
+  // Everything this node's queries can reach: the swept segment, a sweep correction of up to
+  // one margin off it, and the contact search radius of two margins around that.
+  const Vec3 reach{3.0 * margin, 3.0 * margin, 3.0 * margin};
+  const Candidates& c = covering(node_lists_[static_cast<std::size_t>(i)],
+                                 component_min(x0, x) - reach, component_max(x0, x) + reach, false);
+  if (!c.overflow && c.total == 0) return;  // nothing within reach: the common case
+  const double restitution = model_->restitution;
+  if (settings_.continuous) {
+    const auto hit = c.overflow ? field_->sweep(x0, x)
+                                : field_->sweep_among(x0, x, c.analytic_span(), c.triangle_span());
+    if (hit) {
+      // The field reports entries only, its normal facing the side the node came from.
+      const Vec3& normal = hit->normal;
+      const Vec3 motion = x - x0;
+      if (dot(normal, motion) < 0.0) {
+        x = x0 + motion * hit->t + normal * margin;
+        respond(v, normal, restitution, combined_friction(hit->obstacle));
+        ++counts.vertex_contacts;
+      }
+    }
+  }
+  hits_.clear();
+  if (c.overflow) {
+    field_->contacts(x, margin, hits_);
+  } else {
+    field_->contacts_among(x, margin, c.analytic_span(), c.triangle_span(), hits_);
+  }
+  bool touched = false;
+  for (const ObstacleHit& hit : hits_) {
+    if (!(hit.signed_distance < margin)) continue;
+    x += hit.normal * (margin - hit.signed_distance);
+    respond(v, hit.normal, restitution, combined_friction(hit.obstacle));
+    touched = true;
+  }
+  if (!touched) return;
+  ++counts.vertex_contacts;
+  // Residual depth behind each contact's tangent plane after all projections (several
+  // obstacles may push against each other).
+  for (const ObstacleHit& hit : hits_) {
+    const double depth = -dot(x - hit.point, hit.normal);
+    counts.max_penetration = std::max(counts.max_penetration, depth);
+  }
+}
+
 ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
                                        std::span<Vec3> positions, std::span<Vec3> velocities,
                                        std::int32_t driven_node) {
   ContactCounts counts;
   if (!has_obstacles()) return counts;
-  const double margin = settings_.margin;
-  const double restitution = model_->restitution;
   const auto n = static_cast<std::int32_t>(positions.size());
   for (std::int32_t i = 0; i < n; ++i) {
     if (i == driven_node) continue;
-    Vec3& x = positions[i];
-    Vec3& v = velocities[i];
-    if (settings_.continuous) {
-      const Vec3& x0 = start_positions[i];
-      if (const auto hit = field_->sweep(x0, x)) {
-        // The field reports entries only, its normal facing the side the node came from.
-        const Vec3& normal = hit->normal;
-        const Vec3 motion = x - x0;
-        if (dot(normal, motion) < 0.0) {
-          x = x0 + motion * hit->t + normal * margin;
-          respond(v, normal, restitution, combined_friction(hit->obstacle));
-          ++counts.vertex_contacts;
-        }
-      }
-    }
-    hits_.clear();
-    field_->contacts(x, margin, hits_);
-    bool touched = false;
-    for (const ObstacleHit& hit : hits_) {
-      if (!(hit.signed_distance < margin)) continue;
-      x += hit.normal * (margin - hit.signed_distance);
-      respond(v, hit.normal, restitution, combined_friction(hit.obstacle));
-      touched = true;
-    }
-    if (!touched) continue;
-    ++counts.vertex_contacts;
-    // Residual depth behind each contact's tangent plane after all projections (several
-    // obstacles may push against each other).
-    for (const ObstacleHit& hit : hits_) {
-      const double depth = -dot(x - hit.point, hit.normal);
-      counts.max_penetration = std::max(counts.max_penetration, depth);
-    }
+    resolve_node(i, start_positions[static_cast<std::size_t>(i)],
+                 positions[static_cast<std::size_t>(i)], velocities[static_cast<std::size_t>(i)],
+                 counts);
   }
   if (settings_.edge_contacts && !obstacle_edges_.empty()) {
     resolve_edges(start_positions, positions, velocities, driven_node, counts);
@@ -142,78 +187,99 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
                                     std::span<Vec3> positions, std::span<Vec3> velocities,
                                     std::int32_t driven_node, ContactCounts& counts) {
   const double margin = settings_.margin;
-  const std::vector<Vec3>& ov = field_->mesh_vertices();
-  const std::vector<std::int32_t>& face_obstacle = field_->mesh_face_obstacle();
-  // Interior parameters only: a closest point at a body vertex is the vertex pass's business.
-  constexpr double kInterior = 1e-9;
-  for (const Spring& spring : model_->springs) {
+  const Vec3 margin_vec{margin, margin, margin};
+  for (std::size_t s = 0; s < model_->springs.size(); ++s) {
+    const Spring& spring = model_->springs[s];
     if (spring.i == driven_node || spring.j == driven_node) continue;
-    const Vec3 margin_vec{margin, margin, margin};
-    const Vec3 lo =
-        component_min(component_min(positions[spring.i], positions[spring.j]),
-                      component_min(start_positions[spring.i], start_positions[spring.j])) -
-        margin_vec;
-    const Vec3 hi =
-        component_max(component_max(positions[spring.i], positions[spring.j]),
-                      component_max(start_positions[spring.i], start_positions[spring.j])) +
-        margin_vec;
+    const Vec3& a = positions[static_cast<std::size_t>(spring.i)];
+    const Vec3& b = positions[static_cast<std::size_t>(spring.j)];
+    const Vec3& a0 = start_positions[static_cast<std::size_t>(spring.i)];
+    const Vec3& b0 = start_positions[static_cast<std::size_t>(spring.j)];
+    const Vec3 lo = component_min(component_min(a, b), component_min(a0, b0)) - margin_vec;
+    const Vec3 hi = component_max(component_max(a, b), component_max(a0, b0)) + margin_vec;
     if (!boxes_overlap(lo, hi, mesh_bounds_)) continue;
+    const Candidates& c = covering(spring_lists_[s], lo, hi, true);
+    if (!c.overflow && c.total == 0) continue;
     if (++stamp_ == 0) {  // wrapped: clear the stamps once every 2^32 edges
       std::fill(edge_stamp_.begin(), edge_stamp_.end(), 0U);
       stamp_ = 1;
     }
     bool registered = false;
-    field_->bvh().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
-      for (const std::int32_t e : face_edges_[triangle]) {
-        if (e < 0 || edge_stamp_[e] == stamp_) continue;
-        edge_stamp_[e] = stamp_;
-        const Vec3& q0 = ov[obstacle_edges_[e][0]];
-        const Vec3& q1 = ov[obstacle_edges_[e][1]];
-        if (!boxes_overlap(lo, hi, {component_min(q0, q1), component_max(q0, q1)})) continue;
-        Vec3& a = positions[spring.i];
-        Vec3& b = positions[spring.j];
-        const SegmentPair now = closest_points_between_segments(a, b, q0, q1);
-        if (now.s <= kInterior || now.s >= 1.0 - kInterior || now.t <= kInterior ||
-            now.t >= 1.0 - kInterior) {
-          continue;
-        }
-        // The side the body edge was on at the start of the step decides the normal, so an edge
-        // that crossed the obstacle edge during the step is pushed back, not through.
-        const SegmentPair before = closest_points_between_segments(
-            start_positions[spring.i], start_positions[spring.j], q0, q1);
-        Vec3 normal = normalized(before.on_first - before.on_second);
-        if (squared_norm(normal) == 0.0) normal = normalized(now.on_first - now.on_second);
-        if (squared_norm(normal) == 0.0) continue;
-        const double separation = dot(now.on_first - now.on_second, normal);
-        if (!(separation < margin)) continue;
-        // Move the closest point by (margin − separation) along the normal with the least
-        // weighted motion of the end points: Δx_a = w_a·δ/(w_a² + w_b²), w = (1 − s, s).
-        const double wa = 1.0 - now.s;
-        const double wb = now.s;
-        const double scale = (margin - separation) / (wa * wa + wb * wb);
-        a += normal * (wa * scale);
-        b += normal * (wb * scale);
-        Vec3& va = velocities[spring.i];
-        Vec3& vb = velocities[spring.j];
-        const Vec3 v_point = va * wa + vb * wb;
-        const double vn = dot(v_point, normal);
-        if (vn < 0.0) {
-          // Remove the approaching normal velocity of the contact point, and scale its
-          // tangential part by Coulomb friction, distributed like the position correction.
-          const Vec3 vt = v_point - normal * vn;
-          const double vt_norm = norm(vt);
-          const double mu = combined_friction(face_obstacle[triangle]);
-          const double friction_change = mu * (-vn);
-          const Vec3 dvt = vt_norm <= friction_change ? -vt : vt * (-friction_change / vt_norm);
-          const Vec3 dv = (normal * (-vn) + dvt) * (1.0 / (wa * wa + wb * wb));
-          va += dv * wa;
-          vb += dv * wb;
-        }
-        registered = true;
-      }
-    });
+    auto visit = [&](std::int32_t triangle) {
+      registered = resolve_edge_pair(spring, triangle, start_positions, positions, velocities, lo,
+                                     hi) ||
+                   registered;
+    };
+    if (c.overflow) {
+      field_->bvh().for_each_candidate(lo, hi, visit);
+    } else {
+      for (const std::int32_t t : c.triangle_span()) visit(t);
+    }
     if (registered) ++counts.edge_contacts;
   }
+}
+
+// The body edge `spring` against the feature edges of `triangle` not yet seen for this spring;
+// true when one was within the margin and resolved.
+bool ContactResolver::resolve_edge_pair(const Spring& spring, std::int32_t triangle,
+                                        std::span<const Vec3> start_positions,
+                                        std::span<Vec3> positions, std::span<Vec3> velocities,
+                                        const Vec3& lo, const Vec3& hi) {
+  const double margin = settings_.margin;
+  const std::vector<Vec3>& ov = field_->mesh_vertices();
+  // Interior parameters only: a closest point at a body vertex is the vertex pass's business.
+  constexpr double kInterior = 1e-9;
+  bool registered = false;
+  for (const std::int32_t e : face_edges_[static_cast<std::size_t>(triangle)]) {
+    if (e < 0 || edge_stamp_[static_cast<std::size_t>(e)] == stamp_) continue;
+    edge_stamp_[static_cast<std::size_t>(e)] = stamp_;
+    const Vec3& q0 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][0])];
+    const Vec3& q1 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][1])];
+    if (!boxes_overlap(lo, hi, {component_min(q0, q1), component_max(q0, q1)})) continue;
+    Vec3& a = positions[static_cast<std::size_t>(spring.i)];
+    Vec3& b = positions[static_cast<std::size_t>(spring.j)];
+    const SegmentPair now = closest_points_between_segments(a, b, q0, q1);
+    if (now.s <= kInterior || now.s >= 1.0 - kInterior || now.t <= kInterior ||
+        now.t >= 1.0 - kInterior) {
+      continue;
+    }
+    // The side the body edge was on at the start of the step decides the normal, so an edge
+    // that crossed the obstacle edge during the step is pushed back, not through.
+    const SegmentPair before = closest_points_between_segments(
+        start_positions[static_cast<std::size_t>(spring.i)],
+        start_positions[static_cast<std::size_t>(spring.j)], q0, q1);
+    Vec3 normal = normalized(before.on_first - before.on_second);
+    if (squared_norm(normal) == 0.0) normal = normalized(now.on_first - now.on_second);
+    if (squared_norm(normal) == 0.0) continue;
+    const double separation = dot(now.on_first - now.on_second, normal);
+    if (!(separation < margin)) continue;
+    // Move the closest point by (margin − separation) along the normal with the least
+    // weighted motion of the end points: Δx_a = w_a·δ/(w_a² + w_b²), w = (1 − s, s).
+    const double wa = 1.0 - now.s;
+    const double wb = now.s;
+    const double scale = (margin - separation) / (wa * wa + wb * wb);
+    a += normal * (wa * scale);
+    b += normal * (wb * scale);
+    Vec3& va = velocities[static_cast<std::size_t>(spring.i)];
+    Vec3& vb = velocities[static_cast<std::size_t>(spring.j)];
+    const Vec3 v_point = va * wa + vb * wb;
+    const double vn = dot(v_point, normal);
+    if (vn < 0.0) {
+      // Remove the approaching normal velocity of the contact point, and scale its tangential
+      // part by Coulomb friction, distributed like the position correction.
+      const Vec3 vt = v_point - normal * vn;
+      const double vt_norm = norm(vt);
+      const double mu =
+          combined_friction(field_->mesh_face_obstacle()[static_cast<std::size_t>(triangle)]);
+      const double friction_change = mu * (-vn);
+      const Vec3 dvt = vt_norm <= friction_change ? -vt : vt * (-friction_change / vt_norm);
+      const Vec3 dv = (normal * (-vn) + dvt) * (1.0 / (wa * wa + wb * wb));
+      va += dv * wa;
+      vb += dv * wb;
+    }
+    registered = true;
+  }
+  return registered;
 }
 
 ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,

@@ -9,6 +9,11 @@
 //   - edge-edge: body edges against obstacle-mesh edges (boxes count as meshes there), for the
 //     stretched body whose edge slides over a box edge no vertex touches;
 //   - repulsion (contact-free mode): a force k·(margin − d)·n̂ inside the margin instead.
+// Candidate lists (Verlet-list style, docs/simulator.md "Contact candidate lists"): each node and
+// each spring keeps the obstacles and triangles within reach of where it was when the list was
+// built (its anchor), reused while it moves less than half a skin distance from there. A node far
+// from every obstacle then costs one distance check per step. The lists hold exactly what a
+// direct query could need, so the answers are those of querying the field every step.
 // All scratch memory is owned here and reused: no allocation per step once warm.
 
 #include <cstdint>
@@ -22,6 +27,7 @@ namespace softplan::native {
 
 struct ContactSettings {
   double margin = 0.005;                // m
+  double skin = 0.0;                    // m, candidate-list skin; <= 0: max(4·margin, 1 mm)
   double repulsion_stiffness = 2000.0;  // N/m
   bool edge_contacts = true;
   bool continuous = true;
@@ -51,8 +57,38 @@ class ContactResolver {
                               std::int32_t driven_node);
 
  private:
+  // A fixed-capacity candidate list: analytic obstacles first, then triangles. `overflow` means
+  // more than fit: the owner queries the field directly instead.
+  static constexpr int kCapacity = 12;
+  struct Candidates {
+    std::int32_t items[kCapacity];
+    std::int8_t analytic = 0;
+    std::int8_t total = 0;
+    bool overflow = false;
+    [[nodiscard]] std::span<const std::int32_t> analytic_span() const {
+      return {items, static_cast<std::size_t>(analytic)};
+    }
+    [[nodiscard]] std::span<const std::int32_t> triangle_span() const {
+      return {items + analytic, static_cast<std::size_t>(total - analytic)};
+    }
+  };
+  // The box a list was gathered over: it answers any query whose reach lies inside it.
+  struct CandidateList {
+    Vec3 lo{1, 1, 1};
+    Vec3 hi{-1, -1, -1};  // empty until first built
+    Candidates candidates;
+  };
+
+  // Makes `list` cover [lo, hi] (rebuilding it over that box grown by half a skin if it does
+  // not already); returns the list.
+  const Candidates& covering(CandidateList& list, const Vec3& lo, const Vec3& hi,
+                             bool triangles_only);
+  void resolve_node(std::int32_t i, const Vec3& x0, Vec3& x, Vec3& v, ContactCounts& counts);
   void resolve_edges(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                      std::span<Vec3> velocities, std::int32_t driven_node, ContactCounts& counts);
+  bool resolve_edge_pair(const Spring& spring, std::int32_t triangle,
+                         std::span<const Vec3> start_positions, std::span<Vec3> positions,
+                         std::span<Vec3> velocities, const Vec3& lo, const Vec3& hi);
   [[nodiscard]] double combined_friction(std::int32_t obstacle) const;
 
   const ObstacleField* field_;
@@ -66,6 +102,10 @@ class ContactResolver {
   std::vector<std::uint32_t> edge_stamp_;
   std::uint32_t stamp_ = 0;
   Aabb mesh_bounds_;
+  double half_skin_ = 0.0;
+  std::vector<CandidateList> node_lists_;
+  std::vector<CandidateList> spring_lists_;
+  FieldCandidates gathered_;
 };
 
 }  // namespace softplan::native

@@ -1,0 +1,510 @@
+// import_mesh: every supported format loads the same 1 m cube to the same triangles, and every
+// broken file is an error located at the file (and at line:column for the line-based formats).
+
+#include "softplan/geometry/mesh_import.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <unistd.h>
+
+#include "softplan/geometry/measures.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
+
+namespace softplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fixture(const std::string& name) {
+  return std::string(SOFTPLAN_SOURCE_DIR) + "/tests/geometry/data/" + name;
+}
+
+// One scratch folder per process, so parallel test runs (ctest -j) never share files.
+const fs::path& scratch_dir() {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("softplan_mesh_import_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string write_file(const std::string& name, const std::string& bytes) {
+  const fs::path path = scratch_dir() / name;
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return path.string();
+}
+
+std::string all_messages(const std::vector<Diagnostic>& diagnostics) {
+  std::string text;
+  for (const Diagnostic& d : diagnostics) text += d.to_string() + "\n";
+  return text;
+}
+
+// The first error of a failed import, with its location; fails the test if the import worked.
+Diagnostic expect_error(const Result<TriMesh>& r) {
+  EXPECT_FALSE(r.ok()) << "expected an error";
+  for (const Diagnostic& d : r.diagnostics()) {
+    if (d.severity == Severity::kError) return d;
+  }
+  ADD_FAILURE() << "no error among: " << all_messages(r.diagnostics());
+  return {};
+}
+
+void expect_error_at(const Result<TriMesh>& r, const std::string& path, int line, int column,
+                     const std::string& fragment) {
+  const Diagnostic d = expect_error(r);
+  EXPECT_EQ(d.where.file, path) << d.to_string();
+  EXPECT_EQ(d.where.line, line) << d.to_string();
+  EXPECT_EQ(d.where.column, column) << d.to_string();
+  EXPECT_NE(d.message.find(fragment), std::string::npos)
+      << "message: " << d.message << "\nwanted: " << fragment;
+}
+
+// A triangle as a set element: its three corners rounded to 1e-6 m and sorted, plus the sign of
+// a·(b×c) (its orientation about the origin; the cube is centred there, so never zero).
+using Corner = std::array<std::int64_t, 3>;
+using TriangleKey = std::tuple<Corner, Corner, Corner, int>;
+
+Corner rounded(const Vec3& p) {
+  return {std::llround(p.x * 1e6), std::llround(p.y * 1e6), std::llround(p.z * 1e6)};
+}
+
+std::multiset<TriangleKey> triangle_set(const TriMesh& mesh) {
+  std::multiset<TriangleKey> out;
+  for (const Face& f : mesh.faces) {
+    const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+    const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
+    const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
+    std::array<Corner, 3> corners{rounded(a), rounded(b), rounded(c)};
+    std::sort(corners.begin(), corners.end());
+    const double orientation = dot(a, cross(b, c));
+    out.insert({corners[0], corners[1], corners[2], orientation > 0 ? 1 : (orientation < 0 ? -1 : 0)});
+  }
+  return out;
+}
+
+// The cube as the OBJ fixture writes it, built here so the reference does not depend on a loader.
+std::multiset<TriangleKey> reference_cube() {
+  TriMesh cube;
+  cube.vertices = {{-0.5, -0.5, -0.5}, {0.5, -0.5, -0.5}, {0.5, 0.5, -0.5}, {-0.5, 0.5, -0.5},
+                   {-0.5, -0.5, 0.5},  {0.5, -0.5, 0.5},  {0.5, 0.5, 0.5},  {-0.5, 0.5, 0.5}};
+  cube.faces = {{0, 3, 2}, {0, 2, 1}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                {3, 7, 6}, {3, 6, 2}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}};
+  return triangle_set(cube);
+}
+
+void expect_unit_cube(const std::string& file) {
+  SCOPED_TRACE(file);
+  Result<TriMesh> r = import_mesh(fixture(file));
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  TriMesh mesh = std::move(r).value();
+  ASSERT_EQ(mesh.faces.size(), 12u);
+  const std::size_t before = mesh.vertices.size();
+  const std::size_t welded = weld_vertices(mesh, default_weld_tolerance(mesh));
+  EXPECT_EQ(before - welded, mesh.vertices.size()) << "welded count = vertices removed";
+  EXPECT_EQ(mesh.vertices.size(), 8u);
+  EXPECT_EQ(mesh.faces.size(), 12u);
+  EXPECT_NEAR(signed_volume(mesh), 1.0, 1e-6);
+  const Aabb box = bounding_box(mesh.vertices);
+  for (const double lo : {box.min.x, box.min.y, box.min.z}) EXPECT_NEAR(lo, -0.5, 1e-6);
+  for (const double hi : {box.max.x, box.max.y, box.max.z}) EXPECT_NEAR(hi, 0.5, 1e-6);
+  const std::multiset<TriangleKey> got = triangle_set(mesh);
+  EXPECT_EQ(got, reference_cube());
+  EXPECT_EQ(got.size(), 12u);
+  for (const TriangleKey& key : got) EXPECT_EQ(std::get<3>(key), 1) << "every face wound outward";
+}
+
+TEST(MeshImport, SupportedExtensionsAreTheDocumentedOnes) {
+  const auto supported = supported_mesh_extensions();
+  const std::vector<std::string_view> got(supported.begin(), supported.end());
+  EXPECT_EQ(got, (std::vector<std::string_view>{".obj", ".stl", ".ply", ".off", ".dae", ".gltf",
+                                                 ".glb"}));
+}
+
+TEST(MeshImport, ReferenceCubeIsTwelveOutwardTriangles) {
+  const std::multiset<TriangleKey> cube = reference_cube();
+  EXPECT_EQ(cube.size(), 12u);
+  EXPECT_EQ(std::set<TriangleKey>(cube.begin(), cube.end()).size(), 12u);
+  for (const TriangleKey& key : cube) EXPECT_EQ(std::get<3>(key), 1);
+}
+
+TEST(MeshImport, ObjCube) { expect_unit_cube("cube.obj"); }
+TEST(MeshImport, AsciiStlCube) { expect_unit_cube("cube_ascii.stl"); }
+TEST(MeshImport, BinaryStlCube) { expect_unit_cube("cube_binary.stl"); }
+TEST(MeshImport, PlyCube) { expect_unit_cube("cube.ply"); }
+TEST(MeshImport, OffCube) { expect_unit_cube("cube.off"); }
+TEST(MeshImport, ColladaCube) { expect_unit_cube("cube.dae"); }
+TEST(MeshImport, GltfCube) { expect_unit_cube("cube.gltf"); }
+TEST(MeshImport, GlbCube) { expect_unit_cube("cube.glb"); }
+TEST(MeshImport, CentimetreZUpColladaCube) { expect_unit_cube("cube_cm_zup.dae"); }
+
+TEST(MeshImport, ObjKeepsTheFileNumberingAndHasNoNotice) {
+  const Result<TriMesh> r = import_mesh(fixture("cube.obj"));
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.diagnostics().empty()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r->vertices.size(), 8u);
+  EXPECT_EQ(r->vertices[0].x, -0.5);
+  EXPECT_EQ(r->vertices[6].z, 0.5);
+  EXPECT_EQ(r->faces[0], (Face{0, 3, 2}));
+  EXPECT_EQ(r->faces[11], (Face{1, 6, 5}));
+}
+
+TEST(MeshImport, StlSoupIsNotWeldedByTheImporter) {
+  // "Nothing is welded or repaired here": 12 facets = 36 corners.
+  for (const char* file : {"cube_ascii.stl", "cube_binary.stl"}) {
+    const Result<TriMesh> r = import_mesh(fixture(file));
+    ASSERT_TRUE(r.ok()) << file;
+    EXPECT_EQ(r->vertices.size(), 36u) << file;
+  }
+}
+
+TEST(MeshImport, UnitAndUpAxisOfColladaAreReportedAsANotice) {
+  const std::string path = fixture("cube_cm_zup.dae");
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r.diagnostics().size(), 1u) << all_messages(r.diagnostics());
+  const Diagnostic& notice = r.diagnostics()[0];
+  EXPECT_EQ(notice.severity, Severity::kNotice);
+  EXPECT_EQ(notice.where.file, path);
+  EXPECT_NE(notice.message.find("root transform"), std::string::npos) << notice.message;
+  EXPECT_NE(notice.message.find("scales by 0.01"), std::string::npos) << notice.message;
+  EXPECT_NE(notice.message.find("up axis to +y"), std::string::npos) << notice.message;
+  // The metre cube.dae needs no transform: no notice.
+  const Result<TriMesh> plain = import_mesh(fixture("cube.dae"));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_TRUE(plain.diagnostics().empty()) << all_messages(plain.diagnostics());
+}
+
+TEST(MeshImport, ExtensionIsCaseInsensitive) {
+  const std::string path = (scratch_dir() / "UPPER.OBJ").string();
+  fs::copy_file(fixture("cube.obj"), path, fs::copy_options::overwrite_existing);
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->faces.size(), 12u);
+}
+
+// ---- errors -------------------------------------------------------------------------------
+
+TEST(MeshImport, MissingFile) {
+  const std::string path = (scratch_dir() / "does_not_exist.stl").string();
+  expect_error_at(import_mesh(path), path, 0, 0, "cannot open mesh file (missing or unreadable)");
+}
+
+TEST(MeshImport, UnknownExtensionListsTheSupportedOnes) {
+  const std::string path = write_file("points.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  expect_error_at(import_mesh(path), path, 0, 0,
+                  "unknown mesh format '.xyz' (supported: .obj, .stl, .ply, .off, .dae, .gltf, "
+                  ".glb)");
+}
+
+TEST(MeshImport, FileWithoutExtension) {
+  const std::string path = write_file("no_extension", "v 0 0 0\n");
+  expect_error_at(import_mesh(path), path, 0, 0, "unknown mesh format '' (supported: .obj");
+}
+
+constexpr const char* kTriangleObjHead = "v 0 0 0\n";
+
+TEST(MeshImport, ObjNanCoordinateAtLineAndColumn) {
+  const std::string path = write_file("nan.obj", std::string(kTriangleObjHead) +
+                                                     "v 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 2, 5, "vertex: 'nan' is not finite");
+}
+
+TEST(MeshImport, ObjInfinityAtLineAndColumn) {
+  const std::string path =
+      write_file("inf.obj", "# comment\nv 0 0 0\nv 1 0 0\nv 0 1 -inf\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 4, 7, "vertex: '-inf' is not finite");
+}
+
+TEST(MeshImport, ObjWordCoordinateAtLineAndColumn) {
+  const std::string path = write_file("word.obj", std::string(kTriangleObjHead) +
+                                                      "v 0 abc 0\nv 0 1 0\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 2, 5, "vertex: 'abc' is not a number");
+}
+
+TEST(MeshImport, ObjNumberWithTrailingGarbage) {
+  // A parser reading a prefix would take 1.5 and carry on; the strict scan refuses the token.
+  const std::string path =
+      write_file("trailing.obj", "v 0 0 0\nv 1.5x 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 2, 3, "vertex: '1.5x' is not a number");
+}
+
+TEST(MeshImport, ObjOverflowingCoordinate) {
+  const std::string path = write_file("overflow.obj", std::string(kTriangleObjHead) +
+                                                          "v 1e400 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 2, 3, "vertex: '1e400' overflows a double");
+}
+
+TEST(MeshImport, ObjHugeCoordinate) {
+  const std::string path = write_file("huge.obj", std::string(kTriangleObjHead) +
+                                                      "v 0 0 2e15\nv 0 1 0\nf 1 2 3\n");
+  expect_error_at(import_mesh(path), path, 2, 7, "vertex: '2e15' exceeds 1e15 in magnitude");
+}
+
+TEST(MeshImport, ObjUnderflowingCoordinateIsZeroNotAnOverflow) {
+  // 1e-400 is below the smallest subnormal: it rounds to 0, a perfectly finite coordinate.
+  // Rejecting it as "overflows a double" would be wrong (and misleading).
+  const std::string path = write_file("underflow.obj", "v 0 0 0\nv 1 1e-400 0\nv 0 1 0\nf 1 2 3\n");
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->vertices[1].y, 0.0);
+}
+
+TEST(MeshImport, ObjTooFewCoordinates) {
+  const std::string path = write_file("short_vertex.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_EQ(d.where.line, 2);
+  EXPECT_NE(d.message.find("vertex needs 3 numbers, has 2"), std::string::npos) << d.message;
+}
+
+TEST(MeshImport, ObjFaceWithTwoVertices) {
+  const std::string path =
+      write_file("line_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n");
+  expect_error_at(import_mesh(path), path, 5, 1, "face has 2 vertices; a face needs at least 3");
+}
+
+TEST(MeshImport, ObjFaceWithAWordIndex) {
+  const std::string path = write_file("word_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 two 3\n");
+  expect_error_at(import_mesh(path), path, 4, 5, "face: 'two' is not a vertex index");
+}
+
+TEST(MeshImport, ObjFaceWithIndexZero) {
+  const std::string path = write_file("zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 4, 3, "face: '0' is not a vertex index");
+}
+
+TEST(MeshImport, ObjIndexOutOfRangeIsAnErrorAtTheFile) {
+  const std::string path =
+      write_file("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_NE(d.message.find("face 1 uses vertex 8 but the file has 3 vertices"), std::string::npos)
+      << d.message;
+}
+
+TEST(MeshImport, ObjIndexOutOfRangeIsLocatedAtItsLineAndColumn) {
+  // docs/scene-format.md, "Meshes from files": for OBJ, ASCII STL, OFF and ASCII PLY the errors
+  // (the list includes "an index out of range") are located at the line and column.
+  const std::string path =
+      write_file("bad_index_located.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_EQ(d.where.line, 5) << d.to_string();
+  EXPECT_EQ(d.where.column, 7) << d.to_string();
+}
+
+TEST(MeshImport, ObjWithoutFaces) {
+  const std::string path = write_file("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  expect_error_at(import_mesh(path), path, 0, 0, "no faces");
+}
+
+TEST(MeshImport, EmptyObj) {
+  const std::string path = write_file("empty.obj", "");
+  expect_error_at(import_mesh(path), path, 0, 0, "no faces");
+}
+
+TEST(MeshImport, AsciiStlWordInAVertex) {
+  const std::string path = write_file("word.stl",
+                                      "solid broken\n"
+                                      "  facet normal 0 0 1\n"
+                                      "    outer loop\n"
+                                      "      vertex 0 0 0\n"
+                                      "      vertex 1 zero 0\n"
+                                      "      vertex 0 1 0\n"
+                                      "    endloop\n"
+                                      "  endfacet\n"
+                                      "endsolid broken\n");
+  expect_error_at(import_mesh(path), path, 5, 16, "vertex: 'zero' is not a number");
+}
+
+TEST(MeshImport, AsciiStlNanInANormal) {
+  const std::string path = write_file("nan_normal.stl",
+                                      "solid broken\n"
+                                      "facet normal 0 nan 1\n"
+                                      "outer loop\n"
+                                      "vertex 0 0 0\n"
+                                      "vertex 1 0 0\n"
+                                      "vertex 0 1 0\n"
+                                      "endloop\n"
+                                      "endfacet\n"
+                                      "endsolid broken\n");
+  expect_error_at(import_mesh(path), path, 2, 16, "facet normal: 'nan' is not finite");
+}
+
+TEST(MeshImport, OffFaceWithTwoVertices) {
+  const std::string path = write_file("line_face.off",
+                                      "OFF\n"
+                                      "3 2 0\n"
+                                      "0 0 0\n"
+                                      "1 0 0\n"
+                                      "0 1 0\n"
+                                      "3 0 1 2\n"
+                                      "2 0 1\n");
+  expect_error_at(import_mesh(path), path, 7, 1, "face has 2 vertices; a face needs at least 3");
+}
+
+TEST(MeshImport, OffWordCoordinate) {
+  const std::string path = write_file("word.off",
+                                      "OFF\n"
+                                      "# a comment line is skipped, but counted\n"
+                                      "3 1 0\n"
+                                      "0 0 0\n"
+                                      "1 0 x\n"
+                                      "0 1 0\n"
+                                      "3 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 5, 5, "vertex: 'x' is not a number");
+}
+
+TEST(MeshImport, OffCountsOnTheHeaderLine) {
+  const std::string path = write_file("inline_counts.off",
+                                      "OFF 3 1 0\n"
+                                      "0 0 0\n"
+                                      "1 0 0\n"
+                                      "0 1 nan\n"
+                                      "3 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 4, 5, "vertex: 'nan' is not finite");
+}
+
+TEST(MeshImport, OffEndsInsideItsVertexList) {
+  const std::string path = write_file("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_NE(d.message.find("OFF file ends inside its vertex list"), std::string::npos)
+      << d.message;
+}
+
+TEST(MeshImport, AsciiPlyNanInAVertex) {
+  const std::string path = write_file("nan.ply",
+                                      "ply\n"
+                                      "format ascii 1.0\n"
+                                      "element vertex 3\n"
+                                      "property float x\n"
+                                      "property float y\n"
+                                      "property float z\n"
+                                      "element face 1\n"
+                                      "property list uchar int vertex_indices\n"
+                                      "end_header\n"
+                                      "0 0 0\n"
+                                      "1 0 0\n"
+                                      "0 nan 0\n"
+                                      "3 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 12, 3, "vertex: 'nan' is not finite");
+}
+
+TEST(MeshImport, AsciiPlyFaceWithTwoVertices) {
+  const std::string path = write_file("line_face.ply",
+                                      "ply\n"
+                                      "format ascii 1.0\n"
+                                      "element vertex 3\n"
+                                      "property float x\n"
+                                      "property float y\n"
+                                      "property float z\n"
+                                      "element face 1\n"
+                                      "property list uchar int vertex_indices\n"
+                                      "end_header\n"
+                                      "0 0 0\n"
+                                      "1 0 0\n"
+                                      "0 1 0\n"
+                                      "2 0 1\n");
+  expect_error_at(import_mesh(path), path, 13, 1, "face has 2 vertices; a face needs at least 3");
+}
+
+// Binary STL: 80-byte header (not starting with "solid"), uint32 count, then per facet a normal,
+// three vertices (12 little-endian float32) and a 2-byte attribute.
+std::string binary_stl(const std::vector<std::array<float, 12>>& facets) {
+  std::string bytes(80, '\0');
+  std::memcpy(bytes.data(), "binary test file", 16);
+  const auto count = static_cast<std::uint32_t>(facets.size());
+  for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((count >> (8 * k)) & 0xffU));
+  for (const auto& facet : facets) {
+    for (const float value : facet) {
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &value, sizeof bits);
+      for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((bits >> (8 * k)) & 0xffU));
+    }
+    bytes.append(2, '\0');
+  }
+  return bytes;
+}
+
+TEST(MeshImport, BinaryStlTriangleLoads) {
+  // The writer above is right: a clean facet loads as one triangle at the given corners.
+  const std::string path =
+      write_file("one_facet.stl", binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}}));
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r->faces.size(), 1u);
+  ASSERT_EQ(r->vertices.size(), 3u);
+  EXPECT_EQ(r->vertices[1].x, 1.0);
+  EXPECT_EQ(r->vertices[2].y, 1.0);
+}
+
+TEST(MeshImport, BinaryStlNanCoordinate) {
+  const float nan = std::nanf("");
+  const std::string path = write_file(
+      "nan_binary.stl", binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0},
+                                    {0, 0, 1, 0, 0, 0, 1, nan, 0, 0, 1, 0}}));
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_NE(d.message.find("vertex 4 has a non-finite coordinate"), std::string::npos)
+      << d.message;
+}
+
+TEST(MeshImport, BinaryStlStartingWithSolidIsStillBinary) {
+  // Some exporters put "solid" in the binary header; the size (84 + 50·count) tells them apart.
+  std::string bytes = binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}});
+  std::memcpy(bytes.data(), "solid exported", 14);
+  const std::string path = write_file("solid_binary.stl", bytes);
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->faces.size(), 1u);
+}
+
+TEST(MeshImport, TruncatedBinaryStl) {
+  std::string bytes = binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0},
+                                  {0, 0, 1, 0, 0, 0, 1, 1, 0, 0, 1, 0}});
+  bytes.resize(84 + 50 + 20);  // the second facet cut short
+  const std::string path = write_file("truncated.stl", bytes);
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_FALSE(d.message.empty());
+}
+
+TEST(MeshImport, AsciiStlWithoutFacets) {
+  const std::string path = write_file("no_facets.stl", "solid nothing\nendsolid nothing\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_EQ(d.where.line, 0);
+}
+
+TEST(MeshImport, OffWithoutFaces) {
+  const std::string path = write_file("no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+}
+
+TEST(MeshImport, GarbageColladaIsAParseError) {
+  const std::string path = write_file("garbage.dae", "<COLLADA><unclosed");
+  const Diagnostic d = expect_error(import_mesh(path));
+  EXPECT_EQ(d.where.file, path);
+  EXPECT_NE(d.message.find("cannot parse mesh"), std::string::npos) << d.message;
+}
+
+}  // namespace
+}  // namespace softplan
