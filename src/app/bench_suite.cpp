@@ -1,6 +1,7 @@
 #include "app/bench_suite.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <optional>
 
 #include "softplan/geometry/generators.hpp"
+#include "softplan/geometry/mesh_import.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
@@ -172,6 +175,17 @@ void step_ratios(Bench& bench) {
       }
     }
   }
+  // Resting on a box against free flight, native, per vertex count (target >= 0.5).
+  for (const BenchRow& a : bench.rows()) {
+    if (a.section != "step" || a.backend != "native" || a.config != "resting") continue;
+    for (const BenchRow& b : bench.rows()) {
+      if (b.section == "step" && b.backend == "native" && b.config == "free" && b.x == a.x &&
+          b.value > 0) {
+        ratios.push_back({"ratio", "native", "resting/free", a.x, a.value / b.value, "x",
+                          "target >= 0.5"});
+      }
+    }
+  }
   for (BenchRow& r : ratios) bench.add(std::move(r));
   // Log-log slope of step time against vertex count between the smallest 642-vertex figure and
   // the largest one measured, per backend: 1 is linear.
@@ -289,40 +303,175 @@ Obstacle floor_mesh(int triangles) {
   return o;
 }
 
-// Contact cost against obstacle triangle count: the ObstacleField queries the native contact
-// stage makes for every node, with the triangle grid and by brute force.
+// Resident set size of this process (bytes), from /proc/self/statm; 0 where unreadable.
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0.0;
+  double resident = 0.0;
+  statm >> pages >> resident;
+  return resident * 4096.0;
+}
+
+// Per-node contact queries (contacts within the margin plus the step's sweep) of a 642-node
+// ball resting on `obstacle`, in ns per node; `found` counts the contacts (0 = nothing tested).
+double contact_query_ns(const ObstacleField& field, double budget, std::size_t& found) {
+  const TriMesh ball = make_icosphere(3, kRadius);
+  std::vector<ObstacleHit> hits;
+  int passes = 0;
+  const Clock::time_point start = Clock::now();
+  double elapsed = 0.0;
+  while (passes < 2 || elapsed < budget) {
+    for (const Vec3& v : ball.vertices) {
+      hits.clear();
+      // The ball rests on the floor: nodes at y in [0.002, 1.002].
+      field.contacts(v + Vec3{0, kRadius + 0.002, 0}, 0.005, hits);
+      found += hits.size();
+      (void)field.sweep(v + Vec3{0, kRadius + 0.01, 0}, v + Vec3{0, kRadius - 0.01, 0});
+    }
+    ++passes;
+    elapsed = seconds_since(start);
+  }
+  return elapsed / passes / static_cast<double>(ball.vertices.size()) * 1e9;
+}
+
+// Contact query cost and memory against obstacle triangle count (BVH; brute force at small
+// sizes for scale), floors of 1 k to 1 M triangles and the mixed-size clutter floor (2 huge
+// triangles + 100 000 small ones, scenes/meshes/clutter_floor.stl). Target: within 1.5x from 1 k
+// to 1 M, and <= 300 B per obstacle triangle.
 void contact_cost(Bench& bench) {
   std::printf("contact queries against obstacle triangles (642 nodes resting on a mesh floor)\n");
-  const TriMesh ball = make_icosphere(3, kRadius);
-  std::vector<int> sizes{1000, 10000, 100000};
-  if (bench.options().quick) sizes = {1000, 10000};
+  std::vector<int> sizes{1000, 10000, 100000, 1000000};
+  if (bench.options().quick) sizes = {1000, 10000, 100000};
+  double smallest = 0.0;
+  double largest = 0.0;
   for (const int triangles : sizes) {
+    const double rss_before = resident_bytes();
     const std::vector<Obstacle> obstacles{floor_mesh(triangles)};
+    const auto faces = static_cast<double>(obstacles[0].mesh.faces.size());
     for (const Broadphase mode : {Broadphase::kBvh, Broadphase::kBruteForce}) {
       const bool brute = mode == Broadphase::kBruteForce;
-      if (brute && triangles > 10000 && bench.options().quick) continue;
+      if (brute && triangles > 10000) continue;
       const ObstacleField field(obstacles, mode);
-      std::vector<ObstacleHit> hits;
-      int passes = 0;
       std::size_t found = 0;
-      const Clock::time_point start = Clock::now();
-      double elapsed = 0.0;
-      while (passes < 2 || elapsed < bench.budget()) {
-        for (const Vec3& v : ball.vertices) {
-          hits.clear();
-          // The ball rests on the floor: nodes at y in [0.002, 1.002].
-          field.contacts(v + Vec3{0, kRadius + 0.002, 0}, 0.005, hits);
-          found += hits.size();
-          (void)field.sweep(v + Vec3{0, kRadius + 0.01, 0}, v + Vec3{0, kRadius - 0.01, 0});
-        }
-        ++passes;
-        elapsed = seconds_since(start);
+      const double ns = contact_query_ns(field, bench.budget(), found);
+      bench.add({"contact", "native", brute ? "brute force" : "bvh", faces, ns, "ns / node",
+                 found == 0 ? "no contact found" : ""});
+      if (!brute) {
+        if (smallest == 0.0) smallest = ns;
+        largest = ns;
+        const double rss = resident_bytes() - rss_before;
+        bench.add({"memory", "native", "obstacle field", faces,
+                   static_cast<double>(field.memory_bytes()) / faces, "B / triangle", ""});
+        bench.add({"memory", "native", "mesh + field, RSS growth", faces, rss / faces,
+                   "B / triangle", "scene mesh copy included"});
       }
-      const double per_pass = elapsed / passes;
-      bench.add({"contact", "native", brute ? "brute force" : "bvh",
-                 static_cast<double>(obstacles[0].mesh.faces.size()), per_pass * 1e3,
-                 "ms / 642 nodes", found == 0 ? "no contact found" : ""});
     }
+  }
+  if (smallest > 0.0) {
+    bench.add({"ratio", "native", "contact query, largest/smallest mesh",
+               static_cast<double>(sizes.back()),
+               largest / smallest, "x", "target <= 1.5"});
+  }
+  const std::string clutter = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/clutter_floor.yaml";
+  Result<Scene> scene = load_scene(clutter);
+  if (!scene) {
+    bench.add({"contact", "native", "clutter floor", 0, 0, "", "scene does not load"});
+    return;
+  }
+  std::vector<Obstacle> mixed = scene->obstacles;
+  const ObstacleField field(mixed);
+  std::size_t found = 0;
+  const double ns = contact_query_ns(field, bench.budget(), found);
+  const auto faces = static_cast<double>(field.mesh_faces().size());
+  bench.add({"contact", "native", "bvh, mixed sizes (clutter)", faces, ns, "ns / node",
+             found == 0 ? "no contact found" : ""});
+  bench.add({"memory", "native", "obstacle field, mixed sizes", faces,
+             static_cast<double>(field.memory_bytes()) / faces, "B / triangle", ""});
+}
+
+// Writes a binary STL soup of about `triangles` triangles (a bumpy square grid, every triangle
+// with its own vertices, as exporters write it).
+bool write_grid_stl(const std::filesystem::path& path, int triangles) {
+  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / 2.0))));
+  std::ofstream out(path, std::ios::binary);
+  char header[80] = "softplan bench grid";
+  out.write(header, sizeof header);
+  const auto count = static_cast<std::uint32_t>(2 * n * n);
+  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  auto corner = [&](int i, int j) {
+    const double x = -4.0 + 8.0 * i / n;
+    const double z = -4.0 + 8.0 * j / n;
+    return std::array<float, 3>{static_cast<float>(x),
+                                static_cast<float>(0.05 * std::sin(3.0 * x) * std::cos(2.0 * z)),
+                                static_cast<float>(z)};
+  };
+  auto triangle = [&](const std::array<float, 3>& a, const std::array<float, 3>& b,
+                      const std::array<float, 3>& c) {
+    const float normal[3] = {0, 1, 0};
+    out.write(reinterpret_cast<const char*>(normal), sizeof normal);
+    for (const auto* p : {&a, &b, &c}) out.write(reinterpret_cast<const char*>(p->data()), 12);
+    const std::uint16_t attributes = 0;
+    out.write(reinterpret_cast<const char*>(&attributes), sizeof attributes);
+  };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      triangle(corner(i, j), corner(i, j + 1), corner(i + 1, j));
+      triangle(corner(i + 1, j), corner(i, j + 1), corner(i + 1, j + 1));
+    }
+  return static_cast<bool>(out);
+}
+
+// Import, weld and classify a binary STL soup of 1 M triangles (target <= 2 s).
+void mesh_loading(Bench& bench) {
+  std::printf("mesh import: binary STL soup, weld and classify\n");
+  const int triangles = bench.options().quick ? 100000 : 1000000;
+  const std::filesystem::path path = std::filesystem::path(bench.options().out_dir) / "grid.stl";
+  if (!write_grid_stl(path, triangles)) {
+    bench.add({"import", "native", "binary STL", 0, 0, "", "cannot write " + path.string()});
+    return;
+  }
+  const Clock::time_point start = Clock::now();
+  Result<TriMesh> mesh = import_mesh(path.string());
+  const double read = seconds_since(start);
+  if (!mesh) {
+    bench.add({"import", "native", "binary STL", 0, 0, "", "import failed"});
+    return;
+  }
+  const auto faces = static_cast<double>(mesh->faces.size());
+  Result<RepairedMesh> repaired = repair_obstacle_mesh(std::move(mesh).value(), MeshSides::kAuto,
+                                                       path.string());
+  const double total = seconds_since(start);
+  bench.add({"import", "native", "binary STL read", faces, read, "s wall", ""});
+  bench.add({"import", "native", "binary STL read + weld + classify", faces, total, "s wall",
+             repaired ? "target <= 2 s at 1 M" : "repair failed"});
+  std::filesystem::remove(path);
+}
+
+// Native step rate of a planning run on a third-party mesh scene against a box-slab scene with
+// the same ball, gap and follower: simulated steps per second of run time outside the roadmap.
+void mesh_scene_rates(Bench& bench) {
+  std::printf("native step rate in a run: plate_hole (COLLADA soup) against narrow_gap (boxes)\n");
+  double rates[2] = {0.0, 0.0};
+  const char* names[2] = {"narrow_gap", "plate_hole"};
+  for (int k = 0; k < 2; ++k) {
+    Result<Scene> scene =
+        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + names[k] + ".yaml");
+    Result<run::RunContext> context =
+        scene ? run::RunContext::create(scene.value()) : Result<run::RunContext>::failure({});
+    if (!context) {
+      bench.add({"scene", "native", names[k], 0, 0, "", "does not load"});
+      continue;
+    }
+    const Clock::time_point start = Clock::now();
+    const run::RunResult result = run::run_scene(context.value());
+    const double seconds = seconds_since(start) - result.planning->plan_seconds;
+    rates[k] = static_cast<double>(result.stats.steps) / seconds;
+    bench.add({"scene", "native", std::string(names[k]) + " run", 642, rates[k], "steps/s",
+               result.success() ? "" : "run failed"});
+  }
+  if (rates[0] > 0.0) {
+    bench.add({"ratio", "native", "plate_hole/narrow_gap steps/s", 642, rates[1] / rates[0], "x",
+               "target >= 0.5"});
   }
 }
 
@@ -518,6 +667,8 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   step_ratios(bench);
   stable_dt(bench);
   contact_cost(bench);
+  mesh_loading(bench);
+  mesh_scene_rates(bench);
   planner(bench);
   renderer(bench);
   end_to_end(bench);

@@ -134,7 +134,8 @@ TEST(MeshRepair, WeldMergesIntoTheFirstRepresentativeAndIsNotTransitive) {
 // Pairs of points `distance` apart in each of 26 directions, the first point at many positions
 // within its hash cell (cells are 2·tol wide from the box corner, which an anchor at the origin
 // pins): near each cell face, at the cell's middle (where the near-side choice flips) and
-// between. Pairs sit 8 cells apart, so only the two points of a pair can weld.
+// between. Pairs sit 8 cells apart, so only the two points of a pair can weld. (Laid out in 3-D:
+// a row along x alone is slow, see the report on CellTable's hash.)
 TriMesh straddling_pairs(double tol, double distance, std::size_t& pairs) {
   const double cell = 2.0 * tol;
   const std::array<double, 9> fractions{0.0, 1e-9, 0.1, 0.25, 0.4999999, 0.5, 0.5000001, 0.75,
@@ -155,8 +156,13 @@ TriMesh straddling_pairs(double tol, double distance, std::size_t& pairs) {
     for (const double fy : fractions) {
       for (const double fz : fractions) {
         for (const Vec3& d : directions) {
-          const double base = 8.0 * cell * (2 + slot++);
-          const Vec3 p{base + fx * cell, 16.0 * cell + fy * cell, 16.0 * cell + fz * cell};
+          // Slots on a 3-D lattice, 8 cells apart on each axis.
+          const int i = slot % 28;
+          const int j = (slot / 28) % 28;
+          const int k = slot / (28 * 28);
+          ++slot;
+          const Vec3 p{8.0 * cell * (2 + i) + fx * cell, 8.0 * cell * (2 + j) + fy * cell,
+                       8.0 * cell * (2 + k) + fz * cell};
           m.vertices.push_back(p);
           m.vertices.push_back(p + d * distance);
           ++pairs;
