@@ -36,8 +36,8 @@ ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel
   hits_.reserve(16);
   const double skin = settings_.skin > 0.0 ? settings_.skin : std::max(4.0 * settings_.margin, 1e-3);
   half_skin_ = 0.5 * skin;
-  node_lists_.assign(model.masses.size(), CandidateList{});
-  spring_lists_.assign(model.springs.size(), CandidateList{});
+  node_lists_.assign(model.masses.size());
+  spring_lists_.assign(model.springs.size());
   const std::vector<Face>& faces = field.mesh_faces();
   if (faces.empty()) return;
   mesh_bounds_ = bounding_box(field.mesh_vertices());
@@ -93,17 +93,14 @@ double ContactResolver::combined_friction(std::int32_t obstacle) const {
   return model_->friction * obstacle_friction;
 }
 
-const ContactResolver::Candidates& ContactResolver::covering(CandidateList& list, const Vec3& lo,
-                                                             const Vec3& hi, bool triangles_only) {
-  if (lo.x >= list.lo.x && lo.y >= list.lo.y && lo.z >= list.lo.z && hi.x <= list.hi.x &&
-      hi.y <= list.hi.y && hi.z <= list.hi.z) {
-    return list.candidates;
-  }
+const ContactResolver::Candidates& ContactResolver::rebuild(ListSet& set, std::size_t k,
+                                                            const Vec3& lo, const Vec3& hi,
+                                                            bool triangles_only) {
   const Vec3 grow{half_skin_, half_skin_, half_skin_};
-  list.lo = lo - grow;
-  list.hi = hi + grow;
-  field_->gather(list.lo, list.hi, gathered_);
-  Candidates& c = list.candidates;
+  Aabb& box = set.boxes[k];
+  box = {lo - grow, hi + grow};
+  field_->gather(box.min, box.max, gathered_);
+  Candidates& c = set.candidates[k];
   const std::size_t analytic = triangles_only ? 0 : gathered_.analytic.size();
   c.overflow = analytic + gathered_.triangles.size() > static_cast<std::size_t>(kCapacity);
   if (c.overflow) {
@@ -118,15 +115,9 @@ const ContactResolver::Candidates& ContactResolver::covering(CandidateList& list
   return c;
 }
 
-void ContactResolver::resolve_node(std::int32_t i, const Vec3& x0, Vec3& x, Vec3& v,
+void ContactResolver::resolve_node(const Candidates& c, const Vec3& x0, Vec3& x, Vec3& v,
                                    ContactCounts& counts) {
   const double margin = settings_.margin;
-  // Everything this node's queries can reach: the swept segment, a sweep correction of up to
-  // one margin off it, and the contact search radius of two margins around that.
-  const Vec3 reach{3.0 * margin, 3.0 * margin, 3.0 * margin};
-  const Candidates& c = covering(node_lists_[static_cast<std::size_t>(i)],
-                                 component_min(x0, x) - reach, component_max(x0, x) + reach, false);
-  if (!c.overflow && c.total == 0) return;  // nothing within reach: the common case
   const double restitution = model_->restitution;
   if (settings_.continuous) {
     const auto hit = c.overflow ? field_->sweep(x0, x)
@@ -170,12 +161,18 @@ ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
                                        std::int32_t driven_node) {
   ContactCounts counts;
   if (!has_obstacles()) return counts;
-  const auto n = static_cast<std::int32_t>(positions.size());
-  for (std::int32_t i = 0; i < n; ++i) {
-    if (i == driven_node) continue;
-    resolve_node(i, start_positions[static_cast<std::size_t>(i)],
-                 positions[static_cast<std::size_t>(i)], velocities[static_cast<std::size_t>(i)],
-                 counts);
+  // Everything a node's queries can reach: the swept segment, a sweep correction of up to one
+  // margin off it, and the contact search radius of two margins around that.
+  const double r = 3.0 * settings_.margin;
+  const Vec3 reach{r, r, r};
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (static_cast<std::int32_t>(i) == driven_node) continue;
+    const Vec3& x0 = start_positions[i];
+    Vec3& x = positions[i];
+    const Candidates& c =
+        covering(node_lists_, i, component_min(x0, x) - reach, component_max(x0, x) + reach, false);
+    if (!c.overflow && c.total == 0) continue;  // nothing within reach: the common case
+    resolve_node(c, x0, x, velocities[i], counts);
   }
   if (settings_.edge_contacts && !obstacle_edges_.empty()) {
     resolve_edges(start_positions, positions, velocities, driven_node, counts);
@@ -188,6 +185,16 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
                                     std::int32_t driven_node, ContactCounts& counts) {
   const double margin = settings_.margin;
   const Vec3 margin_vec{margin, margin, margin};
+  // Most steps no obstacle edge is anywhere near the body (a ball on a floor is far from the
+  // floor's rim): one query with the body's swept bounds then replaces the per-spring loop.
+  if (positions.empty()) return;
+  Vec3 body_lo = positions[0];
+  Vec3 body_hi = positions[0];
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    body_lo = component_min(body_lo, component_min(positions[i], start_positions[i]));
+    body_hi = component_max(body_hi, component_max(positions[i], start_positions[i]));
+  }
+  if (!feature_edge_within(body_lo - margin_vec, body_hi + margin_vec)) return;
   for (std::size_t s = 0; s < model_->springs.size(); ++s) {
     const Spring& spring = model_->springs[s];
     if (spring.i == driven_node || spring.j == driven_node) continue;
@@ -198,7 +205,7 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     const Vec3 lo = component_min(component_min(a, b), component_min(a0, b0)) - margin_vec;
     const Vec3 hi = component_max(component_max(a, b), component_max(a0, b0)) + margin_vec;
     if (!boxes_overlap(lo, hi, mesh_bounds_)) continue;
-    const Candidates& c = covering(spring_lists_[s], lo, hi, true);
+    const Candidates& c = covering(spring_lists_, s, lo, hi, true);
     if (!c.overflow && c.total == 0) continue;
     if (++stamp_ == 0) {  // wrapped: clear the stamps once every 2^32 edges
       std::fill(edge_stamp_.begin(), edge_stamp_.end(), 0U);
@@ -217,6 +224,22 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     }
     if (registered) ++counts.edge_contacts;
   }
+}
+
+bool ContactResolver::feature_edge_within(const Vec3& lo, const Vec3& hi) const {
+  if (!boxes_overlap(lo, hi, mesh_bounds_)) return false;
+  const std::vector<Vec3>& ov = field_->mesh_vertices();
+  bool found = false;
+  field_->bvh().for_each_candidate(lo, hi, [&](std::int32_t triangle) {
+    if (found) return;
+    for (const std::int32_t e : face_edges_[static_cast<std::size_t>(triangle)]) {
+      if (e < 0) continue;
+      const Vec3& q0 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][0])];
+      const Vec3& q1 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][1])];
+      if (boxes_overlap(lo, hi, {component_min(q0, q1), component_max(q0, q1)})) found = true;
+    }
+  });
+  return found;
 }
 
 // The body edge `spring` against the feature edges of `triangle` not yet seen for this spring;

@@ -72,20 +72,37 @@ class ContactResolver {
       return {items + analytic, static_cast<std::size_t>(total - analytic)};
     }
   };
-  // The box a list was gathered over: it answers any query whose reach lies inside it.
-  struct CandidateList {
-    Vec3 lo{1, 1, 1};
-    Vec3 hi{-1, -1, -1};  // empty until first built
-    Candidates candidates;
+  // Lists in two flat arrays: the box each was gathered over (it answers any query whose reach
+  // lies inside it; empty until first built), checked every step, and the candidates, read
+  // only when the list is not empty.
+  struct ListSet {
+    std::vector<Aabb> boxes;
+    std::vector<Candidates> candidates;
+    void assign(std::size_t n) {
+      boxes.assign(n, Aabb{{1, 1, 1}, {-1, -1, -1}});
+      candidates.assign(n, Candidates{});
+    }
   };
 
-  // Makes `list` cover [lo, hi] (rebuilding it over that box grown by half a skin if it does
-  // not already); returns the list.
-  const Candidates& covering(CandidateList& list, const Vec3& lo, const Vec3& hi,
-                             bool triangles_only);
-  void resolve_node(std::int32_t i, const Vec3& x0, Vec3& x, Vec3& v, ContactCounts& counts);
+  // The candidates of list `k` of `set`, for queries within [lo, hi]: reused when the list's box
+  // contains that, else gathered again over it grown by half a skin.
+  const Candidates& covering(ListSet& set, std::size_t k, const Vec3& lo, const Vec3& hi,
+                             bool triangles_only) {
+    const Aabb& box = set.boxes[k];
+    if (lo.x >= box.min.x && lo.y >= box.min.y && lo.z >= box.min.z && hi.x <= box.max.x &&
+        hi.y <= box.max.y && hi.z <= box.max.z) {
+      return set.candidates[k];
+    }
+    return rebuild(set, k, lo, hi, triangles_only);
+  }
+  const Candidates& rebuild(ListSet& set, std::size_t k, const Vec3& lo, const Vec3& hi,
+                            bool triangles_only);
+  void resolve_node(const Candidates& candidates, const Vec3& x0, Vec3& x, Vec3& v,
+                    ContactCounts& counts);
   void resolve_edges(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                      std::span<Vec3> velocities, std::int32_t driven_node, ContactCounts& counts);
+  // Whether any obstacle feature edge's bounds overlap [lo, hi].
+  [[nodiscard]] bool feature_edge_within(const Vec3& lo, const Vec3& hi) const;
   bool resolve_edge_pair(const Spring& spring, std::int32_t triangle,
                          std::span<const Vec3> start_positions, std::span<Vec3> positions,
                          std::span<Vec3> velocities, const Vec3& lo, const Vec3& hi);
@@ -103,8 +120,8 @@ class ContactResolver {
   std::uint32_t stamp_ = 0;
   Aabb mesh_bounds_;
   double half_skin_ = 0.0;
-  std::vector<CandidateList> node_lists_;
-  std::vector<CandidateList> spring_lists_;
+  ListSet node_lists_;
+  ListSet spring_lists_;
   FieldCandidates gathered_;
 };
 
