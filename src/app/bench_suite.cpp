@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <malloc.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -303,8 +304,11 @@ Obstacle floor_mesh(int triangles) {
   return o;
 }
 
-// Resident set size of this process (bytes), from /proc/self/statm; 0 where unreadable.
+// Resident set size of this process (bytes), from /proc/self/statm; 0 where unreadable. Free
+// heap is handed back to the system first, so a growth measured across an allocation is that
+// allocation's, not memory an earlier section freed and this one reused.
 double resident_bytes() {
+  malloc_trim(0);
   std::ifstream statm("/proc/self/statm");
   double pages = 0.0;
   double resident = 0.0;
@@ -363,7 +367,7 @@ void contact_cost(Bench& bench) {
         bench.add({"memory", "native", "obstacle field", faces,
                    static_cast<double>(field.memory_bytes()) / faces, "B / triangle", ""});
         bench.add({"memory", "native", "mesh + field, RSS growth", faces, rss / faces,
-                   "B / triangle", "scene mesh copy included"});
+                   "B / triangle", "scene mesh + field + list"});
       }
     }
   }

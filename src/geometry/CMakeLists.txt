@@ -19,7 +19,6 @@ add_library(softplan_geometry STATIC
   topology.cpp
   measures.cpp
   closest_point.cpp
-  triangle_grid.cpp
   triangle_bvh.cpp
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base

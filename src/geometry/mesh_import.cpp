@@ -22,9 +22,9 @@ namespace {
 
 constexpr std::array<std::string_view, 7> kExtensions{".obj", ".stl", ".ply", ".off",
                                                       ".dae", ".gltf", ".glb"};
-// Beyond this many triangles the indices of the combined obstacle list would not fit in 32 bits
-// with room to spare; the limit is documented in docs/scene-format.md.
-constexpr std::size_t kMaxTriangles = std::size_t{1} << 30U;
+// Vertex and triangle indices are 32-bit: a soup of this many triangles has 3·2^28 < 2^31
+// vertices before welding. Documented in docs/scene-format.md; a scene's total is capped too.
+constexpr std::size_t kMaxTriangles = kMaxMeshTriangles;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -136,8 +136,9 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
                            static_cast<std::int32_t>(base + face.mIndices[k]),
                            static_cast<std::int32_t>(base + face.mIndices[k + 1])});
     }
-    if (out.faces.size() > kMaxTriangles) {
-      return make_error(where, "", "more than " + std::to_string(kMaxTriangles) + " triangles");
+    if (out.faces.size() > kMaxTriangles || out.vertices.size() > 3 * kMaxTriangles) {
+      return make_error(where, "", "more than " + std::to_string(kMaxTriangles) +
+                                       " triangles (the limit of one scene)");
     }
   }
   return std::nullopt;

@@ -230,6 +230,14 @@ class SceneParser {
       const std::size_t errors_before = sink_.error_count();
       read_obstacle(list[i], path, obstacle);
       check_unique_name(list[i], path, obstacle.name);
+      // Every obstacle's triangles share one 32-bit index space in the ObstacleField.
+      total_triangles_ += obstacle.kind == ObstacleKind::kBox ? 12 : obstacle.mesh.faces.size();
+      if (total_triangles_ > kMaxMeshTriangles && !triangle_limit_reported_) {
+        triangle_limit_reported_ = true;
+        sink_.error(sink_.at(list[i]), path,
+                    "the scene's meshes hold more than " + std::to_string(kMaxMeshTriangles) +
+                        " triangles together (the limit of one scene)");
+      }
       if (sink_.error_count() == errors_before) {
         scene_.obstacles.push_back(std::move(obstacle));
       } else {
@@ -638,6 +646,8 @@ class SceneParser {
   std::vector<std::string> obstacle_names_;  // every obstacle's, in file order
   bool obstacle_errors_ = false;
   bool body_mesh_ok_ = false;
+  std::size_t total_triangles_ = 0;  // of every obstacle so far (boxes count 12)
+  bool triangle_limit_reported_ = false;
   bool task_start_ok_ = false;
   bool task_goal_ok_ = false;
   SourceLocation task_start_;

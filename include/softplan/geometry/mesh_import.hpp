@@ -16,6 +16,7 @@
 // the parser, which would read a word as 0). What was applied from the file (node transforms,
 // unit, up axis) is reported as notices.
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
@@ -24,6 +25,10 @@
 #include "softplan/geometry/tri_mesh.hpp"
 
 namespace softplan {
+
+// The most triangles one scene's meshes may hold in total (2^28): indices are 32-bit and a soup
+// of this many has 3·2^28 < 2^31 vertices.
+inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 28U;
 
 // The lower-case extensions import_mesh accepts, with the dot (".obj", ".stl", ...).
 std::span<const std::string_view> supported_mesh_extensions();

@@ -4,7 +4,7 @@
 //   - continuous: each node's motion over the step is swept against the obstacles first, so a
 //     node that moves farther than an obstacle's thickness in one step cannot tunnel;
 //   - discrete: the exact closest point on every obstacle within the margin (plane, box, sphere,
-//     mesh triangle through the field's triangle grid), resolved by projection to the margin,
+//     mesh triangle through the field's hierarchy), resolved by projection to the margin,
 //     restitution on the normal velocity and Coulomb friction on the tangential one;
 //   - edge-edge: body edges against obstacle-mesh edges (boxes count as meshes there), for the
 //     stretched body whose edge slides over a box edge no vertex touches;
