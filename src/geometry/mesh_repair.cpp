@@ -18,7 +18,11 @@ class CellTable {
  public:
   explicit CellTable(std::size_t expected) {
     std::size_t size = 16;
-    while (size < 2 * expected) size *= 2;
+    shift_ = 60;
+    while (size < 2 * expected) {
+      size *= 2;
+      --shift_;
+    }
     keys_.assign(size, kEmpty);
     heads_.assign(size, -1);
   }
@@ -40,8 +44,10 @@ class CellTable {
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   [[nodiscard]] std::size_t slot(std::uint64_t key) const {
-    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20U) & (keys_.size() - 1);
+    // Fibonacci hashing: the top bits of the product depend on every bit of the key.
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
   }
+  unsigned shift_ = 60;  // 64 − log2(table size)
   std::vector<std::uint64_t> keys_;
   std::vector<std::int32_t> heads_;
 };
@@ -52,8 +58,9 @@ class CellTable {
 constexpr std::int64_t kCellLimit = (std::int64_t{1} << 21U) - 1;
 
 std::int64_t cell_coordinate(double offset, double cell) {
-  return std::clamp(static_cast<std::int64_t>(std::floor(offset / cell)), std::int64_t{0},
-                    kCellLimit);
+  // Clamped as a double first: the quotient may exceed any integer (a tiny tolerance).
+  const double q = std::clamp(std::floor(offset / cell), 0.0, static_cast<double>(kCellLimit));
+  return static_cast<std::int64_t>(q);
 }
 
 std::uint64_t cell_key(std::int64_t i, std::int64_t j, std::int64_t k) {
@@ -164,8 +171,13 @@ bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first
       }
     }
   }
+  // Each group of faces reached from one seed may keep either winding (the outward turn comes
+  // later): keep the majority's, so one stray face costs one rewind, not all the others.
+  const auto flipped =
+      static_cast<std::size_t>(std::count(flip.begin(), flip.end(), std::int8_t{1}));
+  const std::int8_t rewind = 2 * flipped > flip.size() ? 0 : 1;
   for (std::int32_t f = first; f < end; ++f) {
-    if (flip[static_cast<std::size_t>(f - first)] == 1) {
+    if (flip[static_cast<std::size_t>(f - first)] == rewind) {
       std::swap(mesh.faces[static_cast<std::size_t>(f)][1], mesh.faces[static_cast<std::size_t>(f)][2]);
       ++rewound;
     }

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -39,7 +40,13 @@ std::optional<std::string> bad_number(std::string_view text, double& value) {
   const char* last = text.data() + text.size();
   if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
   const auto [end, error] = std::from_chars(first, last, value);
-  if (error == std::errc::result_out_of_range) return "overflows a double";
+  if (error == std::errc::result_out_of_range && end == last) {
+    // Out of range is an overflow, or an underflow (1e-400), which is a fine coordinate: 0.
+    const std::string copy(first, last);
+    value = std::strtod(copy.c_str(), nullptr);
+    if (std::abs(value) >= 1.0) return "overflows a double";
+    return std::nullopt;
+  }
   if (error != std::errc() || end != last) return "is not a number";
   if (!std::isfinite(value)) return "is not finite";
   if (std::abs(value) > kMaxCoordinate) return "exceeds 1e15 in magnitude";
@@ -88,30 +95,42 @@ class Scanner {
   int line_number_ = 0;
 };
 
-// An OBJ face corner is v, v/vt, v//vn or v/vt/vn with non-zero integers (negative = relative).
-bool is_face_corner(std::string_view text) {
+// The vertex index of an OBJ face corner (v, v/vt, v//vn or v/vt/vn; negative = relative to the
+// end of the list so far), or nullopt when it is not a non-zero integer.
+std::optional<std::int64_t> face_corner_index(std::string_view text) {
   const std::size_t slash = text.find('/');
   const std::string_view index = text.substr(0, slash);
   std::int64_t value = 0;
   const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), value);
-  return error == std::errc() && end == index.data() + index.size() && value != 0;
+  if (error != std::errc() || end != index.data() + index.size() || value == 0) return std::nullopt;
+  return value;
 }
 
+// Faces may use only vertices defined above them (the OBJ rule for relative indices, and what
+// every exporter writes), so an index out of range is located at its face.
 std::optional<Diagnostic> check_obj(Scanner& s) {
+  std::int64_t vertices = 0;
   while (s.next_line()) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
     if (t[0].text == "v") {
       if (auto bad = s.numbers(1, 3, "vertex")) return bad;
+      ++vertices;
     } else if (t[0].text == "f") {
       if (t.size() < 4) {
         return s.error_at(t[0].column, "face has " + std::to_string(t.size() - 1) +
                                            " vertices; a face needs at least 3");
       }
       for (std::size_t k = 1; k < t.size(); ++k) {
-        if (!is_face_corner(t[k].text)) {
+        const std::optional<std::int64_t> index = face_corner_index(t[k].text);
+        if (!index) {
           return s.error_at(t[k].column,
                             "face: '" + std::string(t[k].text) + "' is not a vertex index");
+        }
+        if (*index > vertices || -*index > vertices) {
+          return s.error_at(t[k].column, "face uses vertex " + std::to_string(*index) + " but " +
+                                             std::to_string(vertices) +
+                                             " vertices are defined above it");
         }
       }
     }

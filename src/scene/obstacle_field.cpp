@@ -12,6 +12,8 @@
 namespace softplan {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 ObstacleHit analytic_hit(const Obstacle& o, const Vec3& p) {
   ObstacleHit hit;
   switch (o.kind) {
@@ -131,6 +133,9 @@ ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase 
         TriMesh mesh = o.mesh;
         RepairSummary ignored;
         Result<std::vector<MeshPart>> parts = classify_parts(mesh, o.sides, ignored, o.name);
+        // `sides: solid` on an open mesh is the loader's error to report; here the mesh is kept
+        // and classified as auto would, rather than dropped.
+        if (!parts) parts = classify_parts(mesh, MeshSides::kAuto, ignored, o.name);
         if (parts) add_triangles(mesh, index, true, parts.value());
       } else {
         add_triangles(o.mesh, index, true, o.mesh_parts);
@@ -331,11 +336,10 @@ bool ObstacleField::inside_part(const SolidPart& part, const Vec3& p) const {
   }
   // Ray parity, robust by retrying: a ray that grazes an edge or vertex, or lies in a face's
   // plane, could be counted wrongly, so another direction is tried; when all three are
-  // ambiguous (p on the surface itself) the majority decides.
+  // ambiguous the winding number decides.
   static constexpr std::array<Vec3, 3> kDirections{
       Vec3{0.5773, 0.5774, 0.5775}, Vec3{-0.6172, 0.3083, 0.7238}, Vec3{0.2673, -0.8018, 0.5345}};
   const double length = 2.0 * norm(b.max - b.min) + 1.0;
-  int inside_votes = 0;
   for (const Vec3& direction : kDirections) {
     const Vec3 dir = normalized(direction) * length;
     bool degenerate = false;
@@ -354,11 +358,30 @@ bool ObstacleField::inside_part(const SolidPart& part, const Vec3& p) const {
     } else {
       for (std::int32_t t = part.first_face; t < part.end_face; ++t) test(t);
     }
-    const bool inside = (crossings % 2) == 1;
-    if (!degenerate) return inside;
-    inside_votes += inside ? 1 : 0;
+    if (!degenerate) return (crossings % 2) == 1;
   }
-  return inside_votes >= 2;
+  // Every ray grazed an edge or vertex: the generalised winding number decides (±1 inside a
+  // closed outward surface, 0 outside), exact up to rounding whatever the alignment.
+  return std::abs(winding_number(part, p)) > 0.5;
+}
+
+double ObstacleField::winding_number(const SolidPart& part, const Vec3& p) const {
+  // Σ Ω_t / 4π over the part's triangles, Ω from Van Oosterom and Strackee (1983):
+  // tan(Ω/2) = a·(b×c) / (|a||b||c| + (a·b)|c| + (b·c)|a| + (c·a)|b|), a, b, c relative to p.
+  double total = 0.0;
+  for (std::int32_t t = part.first_face; t < part.end_face; ++t) {
+    const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+    const Vec3 a = mesh_vertices_[static_cast<std::size_t>(f[0])] - p;
+    const Vec3 b = mesh_vertices_[static_cast<std::size_t>(f[1])] - p;
+    const Vec3 c = mesh_vertices_[static_cast<std::size_t>(f[2])] - p;
+    const double la = norm(a);
+    const double lb = norm(b);
+    const double lc = norm(c);
+    const double numerator = dot(a, cross(b, c));
+    const double denominator = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    total += 2.0 * std::atan2(numerator, denominator);
+  }
+  return total / (4.0 * kPi);
 }
 
 bool ObstacleField::inside_mesh_solid(const Vec3& p) const {
@@ -411,7 +434,8 @@ std::optional<ObstacleField::SweepHit> ObstacleField::sweep_over(
     // side and are rejected here.
     Vec3 facing = n;
     if (face_two_sided_[static_cast<std::size_t>(t)] != 0) {
-      if (!((s0 > 0.0 && s1 < 0.0) || (s0 < 0.0 && s1 > 0.0))) return;
+      // Landing exactly on the sheet counts: the contact pass could not tell its side.
+      if (!((s0 > 0.0 && s1 <= 0.0) || (s0 < 0.0 && s1 >= 0.0))) return;
       if (s0 < 0.0) facing = -n;
     } else if (!(s0 >= 0.0 && s1 < 0.0)) {
       return;

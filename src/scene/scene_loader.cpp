@@ -130,7 +130,7 @@ std::string resolve_path(const std::string& scene_file, const std::string& path)
   return (std::filesystem::path(scene_file).parent_path() / p).lexically_normal().string();
 }
 
-// Re-locates a geometry diagnostic (about an OBJ file) at the scene key that named the file.
+// Re-locates a geometry diagnostic (about a mesh file) at the scene key that named the file.
 void forward_mesh_diagnostics(DiagnosticSink& sink, const std::vector<Diagnostic>& diagnostics,
                               const SourceLocation& where, const std::string& key) {
   std::size_t errors = 0;
@@ -140,6 +140,7 @@ void forward_mesh_diagnostics(DiagnosticSink& sink, const std::vector<Diagnostic
     if (!d.where.file.empty()) {
       std::string origin = d.where.file;
       if (d.where.line > 0) origin += ":" + std::to_string(d.where.line);
+      if (d.where.line > 0 && d.where.column > 0) origin += ":" + std::to_string(d.where.column);
       message = origin + ": " + message;
     }
     if (d.severity == Severity::kError) {

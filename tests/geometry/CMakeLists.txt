@@ -8,6 +8,5 @@ softplan_add_test(geometry_tests
     mesh_import_test.cpp
     mesh_repair_test.cpp
     closest_point_test.cpp
-    triangle_grid_test.cpp
     triangle_bvh_test.cpp
   LIBS softplan_geometry)

@@ -35,7 +35,8 @@ TriMesh soup_of(const TriMesh& mesh) {
   TriMesh soup;
   for (const Face& f : mesh.faces) {
     const auto base = static_cast<std::int32_t>(soup.vertices.size());
-    for (const std::int32_t v : f) soup.vertices.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
+    for (const std::int32_t v : f)
+      soup.vertices.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
     soup.faces.push_back({base, base + 1, base + 2});
   }
   return soup;
@@ -135,16 +136,17 @@ TEST(MeshRepair, WeldMergesIntoTheFirstRepresentativeAndIsNotTransitive) {
 // within its hash cell (cells are 2·tol wide from the box corner, which an anchor at the origin
 // pins): near each cell face, at the cell's middle (where the near-side choice flips) and
 // between. Pairs sit 8 cells apart, so only the two points of a pair can weld. (Laid out in 3-D:
-// a row along x alone is slow, see the report on CellTable's hash.)
+// CellTable's hash ignores the x cell, so a long row along x alone makes the weld quadratic.)
 TriMesh straddling_pairs(double tol, double distance, std::size_t& pairs) {
   const double cell = 2.0 * tol;
-  const std::array<double, 9> fractions{0.0, 1e-9, 0.1, 0.25, 0.4999999, 0.5, 0.5000001, 0.75,
-                                        1.0 - 1e-9};
+  const std::array<double, 9> fractions{0.0, 1e-9,      0.1,  0.25,      0.4999999,
+                                        0.5, 0.5000001, 0.75, 1.0 - 1e-9};
   std::vector<Vec3> directions;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
-        if (dx != 0 || dy != 0 || dz != 0) directions.push_back(normalized(Vec3{1.0 * dx, 1.0 * dy, 1.0 * dz}));
+        if (dx != 0 || dy != 0 || dz != 0)
+          directions.push_back(normalized(Vec3{1.0 * dx, 1.0 * dy, 1.0 * dz}));
       }
     }
   }
@@ -300,7 +302,8 @@ TEST(MeshRepair, FacePartsSplitsTwoSeparateCubes) {
 
 TEST(MeshRepair, FacePartsJoinsFacesSharingOnlyAVertex) {
   TriMesh m;
-  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}};
+  m.vertices = {{0, 0, 0},  {1, 0, 0}, {0, 1, 0}, {-1, 0, 0},
+                {0, -1, 0}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}};
   m.faces = {{0, 1, 2}, {5, 6, 7}, {0, 3, 4}};
   EXPECT_EQ(face_parts(m), (std::vector<std::int32_t>{0, 1, 0}));
 }
@@ -389,7 +392,8 @@ TEST(MeshRepair, SolidAndSheetPartsAreGroupedAndClassifiedEach) {
   mesh.faces.clear();
   for (std::size_t f = 0; f < 12; ++f) {
     mesh.faces.push_back(a.faces[f]);
-    if (f < 11) mesh.faces.push_back({open.faces[f][0] + 8, open.faces[f][1] + 8, open.faces[f][2] + 8});
+    if (f < 11)
+      mesh.faces.push_back({open.faces[f][0] + 8, open.faces[f][1] + 8, open.faces[f][2] + 8});
   }
   for (const Face& f : inward.faces) mesh.faces.push_back({f[0] + 16, f[1] + 16, f[2] + 16});
   RepairSummary s;
@@ -421,13 +425,15 @@ TEST(MeshRepair, SidesSolidWithAnOpenPartIsAnErrorNamingThePart) {
   open.faces.erase(open.faces.begin() + 2, open.faces.begin() + 4);
   TriMesh mesh = joined(unit_cube(), open);
   RepairSummary s;
-  const Result<std::vector<MeshPart>> parts = classify_parts(mesh, MeshSides::kSolid, s, "rock.stl");
+  const Result<std::vector<MeshPart>> parts =
+      classify_parts(mesh, MeshSides::kSolid, s, "rock.stl");
   ASSERT_FALSE(parts.ok());
   ASSERT_EQ(parts.diagnostics().size(), 1u);
   const Diagnostic& d = parts.diagnostics()[0];
   EXPECT_EQ(d.severity, Severity::kError);
   EXPECT_EQ(d.where.file, "rock.stl");
-  EXPECT_EQ(d.message, "sides: solid, but part 1 is not closed (4 faces have an open or non-manifold edge)");
+  EXPECT_EQ(d.message,
+            "sides: solid, but part 1 is not closed (4 faces have an open or non-manifold edge)");
 }
 
 TEST(MeshRepair, SidesSolidOnClosedPartsIsFine) {
@@ -465,7 +471,8 @@ TEST(MeshRepair, DoubleSidedSoupPlateGivesOneNotice) {
   TriMesh plate;
   plate.vertices = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
   plate.faces = {{0, 2, 1}, {0, 3, 2}, {0, 1, 2}, {0, 2, 3}};
-  const Result<RepairedMesh> r = repair_obstacle_mesh(soup_of(plate), MeshSides::kAuto, "plate.stl");
+  const Result<RepairedMesh> r =
+      repair_obstacle_mesh(soup_of(plate), MeshSides::kAuto, "plate.stl");
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r.diagnostics().size(), 1u);
   const Diagnostic& notice = r.diagnostics()[0];
@@ -474,7 +481,8 @@ TEST(MeshRepair, DoubleSidedSoupPlateGivesOneNotice) {
   EXPECT_TRUE(contains(notice.message, "double-sided")) << notice.message;
   EXPECT_TRUE(contains(notice.message, "welded")) << notice.message;
   EXPECT_TRUE(contains(notice.message, "welded 8 vertices")) << notice.message;
-  EXPECT_TRUE(contains(notice.message, "kept one side of 2 double-sided face pairs")) << notice.message;
+  EXPECT_TRUE(contains(notice.message, "kept one side of 2 double-sided face pairs"))
+      << notice.message;
   EXPECT_TRUE(contains(notice.message, "0 solids, 1 two-sided sheet")) << notice.message;
   const RepairSummary& s = r->summary;
   EXPECT_EQ(s.welded_vertices, 8u);
@@ -525,7 +533,7 @@ TEST(MeshRepair, RepairOfASoupCubeWoundInward) {
   TriMesh cube = unit_cube();
   for (Face& f : cube.faces) flip(f);
   TriMesh soup = soup_of(cube);
-  soup.faces.push_back(soup.faces[3]);                         // a duplicate
+  soup.faces.push_back(soup.faces[3]);  // a duplicate
   // A zero-area sliver: two corners of face 4 (cube vertices 0 and 5) and their midpoint.
   ASSERT_EQ(soup.faces[4], (Face{12, 13, 14}));
   const Vec3 mid = (soup.vertices[12] + soup.vertices[13]) * 0.5;
@@ -555,7 +563,8 @@ TEST(MeshRepair, NothingLeftAfterCleaningIsAnError) {
   const Result<RepairedMesh> r = repair_obstacle_mesh(slivers, MeshSides::kAuto, "flat.obj");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics()[0].where.file, "flat.obj");
-  EXPECT_TRUE(contains(r.diagnostics()[0].message, "no faces left after dropping 2 degenerate faces"))
+  EXPECT_TRUE(
+      contains(r.diagnostics()[0].message, "no faces left after dropping 2 degenerate faces"))
       << r.diagnostics()[0].message;
 }
 
@@ -585,7 +594,8 @@ TEST(MeshRepair, LargeMixedSizeMeshRepairs) {
       const Vec3 p10{(i + 1) * kStep, 0, j * kStep};
       const Vec3 p01{i * kStep, 0, (j + 1) * kStep};
       const Vec3 p11{(i + 1) * kStep, 0, (j + 1) * kStep};
-      for (const std::array<Vec3, 3>& t : {std::array<Vec3, 3>{p00, p01, p10}, std::array<Vec3, 3>{p10, p01, p11}}) {
+      for (const std::array<Vec3, 3>& t :
+           {std::array<Vec3, 3>{p00, p01, p10}, std::array<Vec3, 3>{p10, p01, p11}}) {
         const auto base = static_cast<std::int32_t>(m.vertices.size());
         m.vertices.insert(m.vertices.end(), t.begin(), t.end());
         m.faces.push_back({base, base + 1, base + 2});

@@ -2,9 +2,20 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "softplan/geometry/generators.hpp"
+#include "softplan/geometry/measures.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 
 namespace softplan {
 namespace {
@@ -164,5 +175,333 @@ TEST(ObstacleField, GridAndBruteForceAgree) {
   }
 }
 
+// ---- the inside test (ray parity) against analytic answers --------------------------------
+
+// The ray directions ObstacleField::inside_part tries, in its order (src/scene/obstacle_field.cpp).
+// Query points placed on lines along them make a ray graze a vertex or an edge on purpose.
+const std::array<Vec3, 3> kRayDirections{normalized(Vec3{0.5773, 0.5774, 0.5775}),
+                                         normalized(Vec3{-0.6172, 0.3083, 0.7238}),
+                                         normalized(Vec3{0.2673, -0.8018, 0.5345})};
+
+// Deterministic uniform numbers in [lo, hi] (std::uniform_real_distribution is not bit-exact
+// across standard libraries).
+class Uniform {
+ public:
+  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
+  double operator()(double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);
+  }
+  Vec3 point(double lo, double hi) {
+    const double x = (*this)(lo, hi);
+    const double y = (*this)(lo, hi);
+    return {x, y, (*this)(lo, hi)};
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+// Inside a convex mesh wound outward = behind every face's plane. nullopt within 1e-9 m of the
+// surface, where either answer is right.
+std::optional<bool> convex_inside(const TriMesh& m, const Vec3& p) {
+  double most = -1e300;
+  for (const Face& f : m.faces) {
+    const Vec3& a = m.vertices[static_cast<std::size_t>(f[0])];
+    const Vec3 n = triangle_normal(a, m.vertices[static_cast<std::size_t>(f[1])],
+                                   m.vertices[static_cast<std::size_t>(f[2])]);
+    most = std::max(most, dot(n, p - a));
+  }
+  if (std::abs(most) <= 1e-9) return std::nullopt;
+  return most < 0.0;
+}
+
+// The axis-aligned cube [-h, h]^3, analytically.
+std::optional<bool> cube_inside(double h, const Vec3& p) {
+  const double d = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) - h;
+  if (std::abs(d) <= 1e-9) return std::nullopt;
+  return d < 0.0;
+}
+
+struct Segment {
+  Vec3 a, b;
+};
+
+std::vector<Segment> mesh_edges(const TriMesh& m) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> seen;
+  std::vector<Segment> out;
+  for (const Face& f : m.faces) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::int32_t a = std::min(f[k], f[(k + 1) % 3]);
+      const std::int32_t b = std::max(f[k], f[(k + 1) % 3]);
+      if (std::find(seen.begin(), seen.end(), std::make_pair(a, b)) != seen.end()) continue;
+      seen.emplace_back(a, b);
+      out.push_back(
+          {m.vertices[static_cast<std::size_t>(a)], m.vertices[static_cast<std::size_t>(b)]});
+    }
+  }
+  return out;
+}
+
+// The point whose ray along kRayDirections[k] meets the line of s[k], for k = 0, 1, 2: the meet of
+// three planes (each holds a segment's line and its ray direction). nullopt when they are nearly
+// parallel.
+std::optional<Vec3> point_aligned_with(const std::array<Segment, 3>& s) {
+  std::array<Vec3, 3> n;
+  std::array<double, 3> c{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    n[k] = normalized(cross(s[k].b - s[k].a, kRayDirections[k]));
+    c[k] = dot(n[k], s[k].a);
+  }
+  const double det = dot(n[0], cross(n[1], n[2]));
+  if (std::abs(det) < 1e-3) return std::nullopt;
+  return (cross(n[1], n[2]) * c[0] + cross(n[2], n[0]) * c[1] + cross(n[0], n[1]) * c[2]) / det;
+}
+
+// Whether the ray from p along d passes through the inner part of segment s (not near its ends).
+bool ray_meets_segment(const Vec3& p, const Vec3& d, const Segment& s) {
+  const Vec3 e = s.b - s.a;
+  const Vec3 w = p - s.a;
+  const double b = dot(d, e);
+  const double ee = dot(e, e);
+  const double denominator = ee - b * b;  // |d| = 1
+  if (denominator <= 1e-12 * ee) return false;
+  const double t = (b * dot(w, e) - ee * dot(w, d)) / denominator;
+  const double u = (dot(w, e) - b * dot(w, d)) / denominator;
+  const Vec3 gap = (p + d * t) - (s.a + e * u);
+  return t > 1e-6 && u > 0.01 && u < 0.99 && norm(gap) < 1e-12 * (1.0 + norm(p));
+}
+
+// Points whose three rays all run through edges of `mesh`, from triples of the given segments
+// (one list per direction). Only points strictly inside count.
+std::vector<Vec3> points_grazing_three_edges(
+    const std::array<std::vector<Segment>, 3>& candidates,
+    const std::function<std::optional<bool>(const Vec3&)>& inside) {
+  std::vector<Vec3> out;
+  for (const Segment& s0 : candidates[0]) {
+    for (const Segment& s1 : candidates[1]) {
+      for (const Segment& s2 : candidates[2]) {
+        const std::optional<Vec3> p = point_aligned_with({s0, s1, s2});
+        if (!p) continue;
+        const std::optional<bool> in = inside(*p);
+        if (!in || !*in) continue;
+        if (ray_meets_segment(*p, kRayDirections[0], s0) &&
+            ray_meets_segment(*p, kRayDirections[1], s1) &&
+            ray_meets_segment(*p, kRayDirections[2], s2)) {
+          out.push_back(*p);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// Compares inside_mesh_solid with the analytic answer on every point (both broadphases), skipping
+// only points on the surface. Returns the number of points compared.
+std::size_t expect_inside_matches(const std::vector<Obstacle>& obstacles,
+                                  const std::vector<Vec3>& points,
+                                  const std::function<std::optional<bool>(const Vec3&)>& truth,
+                                  const char* what) {
+  std::size_t compared = 0;
+  for (const Broadphase broadphase : {Broadphase::kBvh, Broadphase::kBruteForce}) {
+    const ObstacleField field(obstacles, broadphase);
+    std::size_t mismatches = 0;
+    compared = 0;
+    for (const Vec3& p : points) {
+      const std::optional<bool> want = truth(p);
+      if (!want) continue;
+      ++compared;
+      if (field.inside_mesh_solid(p) != *want) {
+        if (++mismatches <= 5) {
+          ADD_FAILURE() << what << ": (" << p.x << ", " << p.y << ", " << p.z << ") is "
+                        << (*want ? "inside" : "outside") << " but inside_mesh_solid says "
+                        << (*want ? "outside" : "inside")
+                        << (broadphase == Broadphase::kBvh ? " (bvh)" : " (brute force)");
+        }
+      }
+    }
+    EXPECT_EQ(mismatches, 0u) << what << ": of " << compared << " points";
+  }
+  return compared;
+}
+
+// Points on the lines through `anchors` along each ray direction, from s = -1.5 to 1.5 m: the
+// ray of that direction from any of them runs through the anchor itself.
+std::vector<Vec3> points_on_ray_lines(const std::vector<Vec3>& anchors) {
+  std::vector<Vec3> out;
+  for (const Vec3& anchor : anchors) {
+    for (const Vec3& d : kRayDirections) {
+      for (int i = -15; i <= 15; ++i) {
+        if (i != 0) out.push_back(anchor + d * (0.1 * i + 0.013));
+      }
+    }
+  }
+  return out;
+}
+
+TEST(ObstacleField, InsideACubeAtPointsAlignedWithItsVerticesAndEdges) {
+  const TriMesh cube = make_box({0.5, 0.5, 0.5});
+  const std::vector<Obstacle> obstacles{mesh_of(cube)};
+  const ObstacleField field(obstacles);
+  // The centre, the axes and the main diagonals (which run through the cube's corners and, for
+  // rays, along the face diagonals' planes).
+  std::vector<Vec3> points{{0, 0, 0}};
+  for (int i = -12; i <= 12; ++i) {
+    const double t = 0.05 * i;
+    for (const Vec3& p : {Vec3{t, 0, 0}, Vec3{0, t, 0}, Vec3{0, 0, t}, Vec3{t, t, t},
+                          Vec3{t, -t, t}, Vec3{-t, t, t}, Vec3{t, t, -t}, Vec3{t, t, 0},
+                          Vec3{0, t, -t}, Vec3{0.25, t, 0.25}, Vec3{t, 0.5 - 1e-6, 0}}) {
+      points.push_back(p);
+    }
+  }
+  EXPECT_TRUE(field.inside_mesh_solid({0, 0, 0}));
+  EXPECT_FALSE(field.is_clear({0, 0, 0}, 0.1));
+  // Lines through every corner, edge midpoint, face-diagonal point and face centre along each
+  // ray direction: the first (or second) ray from each point runs exactly through that feature.
+  std::vector<Vec3> anchors = cube.vertices;
+  for (const Segment& e : mesh_edges(cube)) {
+    for (const double u : {0.5, 1.0 / 3.0, 0.8}) anchors.push_back(e.a + (e.b - e.a) * u);
+  }
+  for (const Vec3& p : points_on_ray_lines(anchors)) points.push_back(p);
+  const std::size_t compared = expect_inside_matches(
+      obstacles, points, [](const Vec3& p) { return cube_inside(0.5, p); }, "cube, aligned");
+  EXPECT_GT(compared, 3000u);
+}
+
+TEST(ObstacleField, InsideACubeMatchesTheAnalyticAnswerAtRandomPoints) {
+  const std::vector<Obstacle> obstacles{mesh_of(make_box({0.5, 0.5, 0.5}))};
+  Uniform random(20240601);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 1000; ++i) points.push_back(random.point(-1.0, 1.0));
+  std::size_t inside = 0;
+  for (const Vec3& p : points) inside += cube_inside(0.5, p).value_or(false) ? 1 : 0;
+  EXPECT_GT(inside, 60u) << "about an eighth of the points are inside";
+  EXPECT_EQ(
+      expect_inside_matches(
+          obstacles, points, [](const Vec3& p) { return cube_inside(0.5, p); }, "cube, random"),
+      1000u);
+}
+
+TEST(ObstacleField, InsideAnIcosphereMatchesTheAnalyticAnswer) {
+  const TriMesh ball = make_icosphere(2, 1.0);
+  ASSERT_GT(signed_volume(ball), 0.0);
+  const std::vector<Obstacle> obstacles{mesh_of(ball)};
+  Uniform random(7);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 1000; ++i) points.push_back(random.point(-1.3, 1.3));
+  // And points on lines through every vertex and edge midpoint along the ray directions.
+  std::vector<Vec3> anchors = ball.vertices;
+  for (const Segment& e : mesh_edges(ball)) anchors.push_back((e.a + e.b) * 0.5);
+  const std::vector<Vec3> aligned = points_on_ray_lines(anchors);
+  points.insert(points.end(), aligned.begin(), aligned.end());
+  const auto truth = [&](const Vec3& p) { return convex_inside(ball, p); };
+  EXPECT_GT(expect_inside_matches(obstacles, points, truth, "icosphere"), 1000u + 20000u);
+}
+
+// An interior point whose three rays each run through an edge: every direction is ambiguous.
+// Each grazing ray drops the edge's two faces from its count (0 crossings: "outside"), so a
+// majority of ambiguous votes says outside for a point deep inside. The planner then takes the
+// inside of a solid for free space there.
+TEST(ObstacleField, InsideWhenEveryRayGrazesAnEdge) {
+  const TriMesh cube = make_box({0.5, 0.5, 0.5});
+  const std::vector<Segment> edges = mesh_edges(cube);
+  ASSERT_EQ(edges.size(), 18u);  // 12 sides and 6 face diagonals
+  const auto cube_truth = [](const Vec3& p) { return cube_inside(0.5, p); };
+  const std::vector<Vec3> cube_points =
+      points_grazing_three_edges({edges, edges, edges}, cube_truth);
+  ASSERT_GE(cube_points.size(), 1u) << "the construction finds such points";
+  for (const Vec3& p : cube_points) {
+    std::printf("cube point grazing three edges: (%.17g, %.17g, %.17g)\n", p.x, p.y, p.z);
+  }
+  expect_inside_matches({mesh_of(cube)}, cube_points, cube_truth, "cube, three grazing rays");
+
+  // The icosphere (level 1, 120 edges): every third edge is plenty of triples.
+  const TriMesh ball = make_icosphere(1, 1.0);
+  const auto ball_truth = [&](const Vec3& p) { return convex_inside(ball, p); };
+  std::vector<Segment> ball_edges;
+  const std::vector<Segment> all_edges = mesh_edges(ball);
+  for (std::size_t e = 0; e < all_edges.size(); e += 3) ball_edges.push_back(all_edges[e]);
+  const std::vector<Vec3> ball_points =
+      points_grazing_three_edges({ball_edges, ball_edges, ball_edges}, ball_truth);
+  std::printf("icosphere points grazing three edges: %zu\n", ball_points.size());
+  ASSERT_GE(ball_points.size(), 1u);
+  expect_inside_matches({mesh_of(ball)}, ball_points, ball_truth, "icosphere, three grazing rays");
+}
+
+TEST(ObstacleField, AnOpenMeshNeverContainsAPoint) {
+  TriMesh open_box = make_box({0.5, 0.5, 0.5});
+  open_box.faces.erase(open_box.faces.begin() + 2, open_box.faces.begin() + 4);  // no +z side
+  const ObstacleField field({mesh_of(open_box)});
+  ASSERT_EQ(field.mesh_faces().size(), 10u);
+  for (std::int32_t t = 0; t < 10; ++t) EXPECT_TRUE(field.face_is_two_sided(t)) << t;
+  Uniform random(99);
+  std::size_t contained = 0;
+  std::vector<Vec3> points{{0, 0, 0}, {0, 0, -0.25}, {0.1, 0.2, 0.3}};
+  for (int i = 0; i < 1000; ++i) points.push_back(random.point(-1.0, 1.0));
+  for (const Vec3& p : points) contained += field.inside_mesh_solid(p) ? 1 : 0;
+  EXPECT_EQ(contained, 0u);
+  EXPECT_TRUE(field.is_clear({0, 0, 0}, 0.1)) << "the centre of an open box is free space";
+  EXPECT_FALSE(field.is_clear({0, 0, -0.45}, 0.1)) << "but near its floor it is not clear";
+  // Inside the box, near the bottom, the distance is unsigned and the normal points up (in).
+  const auto hit = field.nearest({0.1, -0.15, -0.45}, 0.2);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->signed_distance, 0.05, 1e-12);
+  EXPECT_NEAR(hit->normal.z, 1.0, 1e-12);
+}
+
+TEST(ObstacleField, TwoSidedClosedCubeIsClearAtItsCentre) {
+  Obstacle two_sided = mesh_of(make_box({0.5, 0.5, 0.5}));
+  two_sided.sides = MeshSides::kTwoSided;
+  const ObstacleField field({two_sided});
+  EXPECT_TRUE(field.is_clear({0, 0, 0}, 0.1));
+  EXPECT_FALSE(field.inside_mesh_solid({0, 0, 0}));
+  for (std::int32_t t = 0; t < 12; ++t) EXPECT_TRUE(field.face_is_two_sided(t)) << t;
+  const auto hit = field.nearest({0.45, 0.1, -0.2}, 0.1);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->signed_distance, 0.05, 1e-12) << "unsigned inside a sheet cube";
+  EXPECT_NEAR(hit->normal.x, -1.0, 1e-12) << "pushed back inward, to the side it is on";
+  // Leaving a sheet cube from inside is a crossing; leaving a solid is none.
+  const auto out = field.sweep({0.4, 0.1, -0.2}, {0.6, 0.1, -0.2});
+  ASSERT_TRUE(out);
+  EXPECT_NEAR(out->t, 0.5, 1e-12);
+  EXPECT_NEAR(out->normal.x, -1.0, 1e-12);
+  std::vector<ObstacleHit> hits;
+  field.contacts({0.498, 0.1, -0.2}, 0.005, hits);
+  ASSERT_EQ(hits.size(), 1u);
+  EXPECT_NEAR(hits[0].signed_distance, 0.002, 1e-12);
+  EXPECT_NEAR(hits[0].normal.x, -1.0, 1e-12);
+
+  // The same cube with sides auto is a solid: not clear at its centre, and the wall pushes out.
+  const ObstacleField solid({mesh_of(make_box({0.5, 0.5, 0.5}))});
+  EXPECT_FALSE(solid.is_clear({0, 0, 0}, 0.1));
+  EXPECT_TRUE(solid.inside_mesh_solid({0, 0, 0}));
+  EXPECT_FALSE(solid.sweep({0.4, 0.1, -0.2}, {0.6, 0.1, -0.2}));
+  hits.clear();
+  solid.contacts({0.498, 0.1, -0.2}, 0.005, hits);
+  ASSERT_EQ(hits.size(), 1u);
+  EXPECT_NEAR(hits[0].signed_distance, -0.002, 1e-12);
+  EXPECT_NEAR(hits[0].normal.x, 1.0, 1e-12);
+
+  // Parts from repair_obstacle_mesh (the loader's path) say the same.
+  Result<RepairedMesh> repaired =
+      repair_obstacle_mesh(make_box({0.5, 0.5, 0.5}), MeshSides::kTwoSided, "cube.obj");
+  ASSERT_TRUE(repaired.ok());
+  Obstacle loaded = mesh_of(repaired->mesh);
+  loaded.sides = MeshSides::kTwoSided;
+  loaded.mesh_parts = repaired->parts;
+  const ObstacleField from_parts({loaded});
+  EXPECT_TRUE(from_parts.is_clear({0, 0, 0}, 0.1));
+}
+
+// An obstacle built in code with `sides: solid` and an open mesh cannot be classified; it must
+// not vanish from the field (the ball and the planner would then pass through it unseen).
+TEST(ObstacleField, OpenMeshWithSidesSolidBuiltInCodeIsNotDropped) {
+  TriMesh open_box = make_box({0.5, 0.5, 0.5});
+  open_box.faces.erase(open_box.faces.begin() + 2, open_box.faces.begin() + 4);
+  Obstacle o = mesh_of(open_box);
+  o.sides = MeshSides::kSolid;
+  const ObstacleField field({o});
+  EXPECT_EQ(field.mesh_faces().size(), 10u);
+  EXPECT_FALSE(field.is_clear({0, 0, -0.45}, 0.1)) << "0.05 m from the box's floor";
+}
 }  // namespace
 }  // namespace softplan

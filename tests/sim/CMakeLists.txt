@@ -6,6 +6,7 @@ softplan_add_test(sim_native_tests
     native_stiffness_test.cpp
     native_edge_test.cpp
     native_control_test.cpp
+    sheet_contact_test.cpp
   LIBS softplan_sim_native)
 
 # Typed snapshots on both backends (through the factory).

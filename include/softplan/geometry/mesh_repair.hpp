@@ -53,7 +53,7 @@ struct RepairedMesh {
 double default_weld_tolerance(const TriMesh& mesh);
 
 // Merges every vertex into the first earlier vertex within `tolerance` (greedy, in file order, so
-// deterministic; not transitive), remaps the faces and drops vertices no face uses. Returns the
+// deterministic; not transitive; 0 merges exact duplicates only) and remaps the faces. Returns the
 // number of vertices merged. Vertices that are kept keep their relative order (nothing to weld =
 // the file's numbering), unused ones included. Memory O(#V); expected time O(#V).
 std::size_t weld_vertices(TriMesh& mesh, double tolerance);

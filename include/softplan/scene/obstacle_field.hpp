@@ -112,6 +112,7 @@ class ObstacleField {
   void add_triangles(const TriMesh& tris, std::int32_t obstacle, bool mesh_obstacle,
                      std::span<const MeshPart> parts);
   [[nodiscard]] bool inside_part(const SolidPart& part, const Vec3& p) const;
+  [[nodiscard]] double winding_number(const SolidPart& part, const Vec3& p) const;
   [[nodiscard]] ObstacleHit triangle_hit(std::int32_t t, const Vec3& p) const;
   [[nodiscard]] bool is_mesh_face(std::int32_t t) const {
     return face_is_mesh_[static_cast<std::size_t>(t)] != 0;

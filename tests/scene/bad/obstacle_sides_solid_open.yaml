@@ -1,0 +1,6 @@
+softplan: 1
+obstacles:
+  - type: mesh
+    name: open_crate
+    sides: solid
+    path: meshes/open_box.obj

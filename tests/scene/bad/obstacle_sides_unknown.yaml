@@ -1,0 +1,5 @@
+softplan: 1
+obstacles:
+  - type: mesh
+    sides: sideways
+    path: meshes/open_box.obj
