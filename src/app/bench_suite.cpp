@@ -1,10 +1,11 @@
 #include "app/bench_suite.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <malloc.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -182,8 +183,8 @@ void step_ratios(Bench& bench) {
     for (const BenchRow& b : bench.rows()) {
       if (b.section == "step" && b.backend == "native" && b.config == "free" && b.x == a.x &&
           b.value > 0) {
-        ratios.push_back({"ratio", "native", "resting/free", a.x, a.value / b.value, "x",
-                          "target >= 0.5"});
+        ratios.push_back(
+            {"ratio", "native", "resting/free", a.x, a.value / b.value, "x", "target >= 0.5"});
       }
     }
   }
@@ -373,8 +374,7 @@ void contact_cost(Bench& bench) {
   }
   if (smallest > 0.0) {
     bench.add({"ratio", "native", "contact query, largest/smallest mesh",
-               static_cast<double>(sizes.back()),
-               largest / smallest, "x", "target <= 1.5"});
+               static_cast<double>(sizes.back()), largest / smallest, "x", "target <= 1.5"});
   }
   const std::string clutter = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/clutter_floor.yaml";
   Result<Scene> scene = load_scene(clutter);
@@ -442,8 +442,8 @@ void mesh_loading(Bench& bench) {
     return;
   }
   const auto faces = static_cast<double>(mesh->faces.size());
-  Result<RepairedMesh> repaired = repair_obstacle_mesh(std::move(mesh).value(), MeshSides::kAuto,
-                                                       path.string());
+  Result<RepairedMesh> repaired =
+      repair_obstacle_mesh(std::move(mesh).value(), MeshSides::kAuto, path.string());
   const double total = seconds_since(start);
   bench.add({"import", "native", "binary STL read", faces, read, "s wall", ""});
   bench.add({"import", "native", "binary STL read + weld + classify", faces, total, "s wall",

@@ -2,7 +2,6 @@
 // before it starts (run::check_runnable: the backend name, the body model), reporting every
 // error, located.
 
-#include "softplan/geometry/mesh_repair.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
 

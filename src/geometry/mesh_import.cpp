@@ -1,11 +1,11 @@
 #include "softplan/geometry/mesh_import.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
 #include <array>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -20,7 +20,7 @@
 namespace softplan {
 namespace {
 
-constexpr std::array<std::string_view, 7> kExtensions{".obj", ".stl", ".ply", ".off",
+constexpr std::array<std::string_view, 7> kExtensions{".obj", ".stl",  ".ply", ".off",
                                                       ".dae", ".gltf", ".glb"};
 // Vertex and triangle indices are 32-bit: a soup of this many triangles has 3·2^28 < 2^31
 // vertices before welding. Documented in docs/scene-format.md; a scene's total is capped too.
@@ -42,13 +42,11 @@ Affine to_affine(const aiMatrix4x4& m) {
 
 Affine compose(const Affine& outer, const Affine& inner) {
   Affine r{};
-  for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 4; ++col) {
-      double sum = col == 3 ? outer[static_cast<std::size_t>(row * 4 + 3)] : 0.0;
-      for (int k = 0; k < 3; ++k) {
-        sum += outer[static_cast<std::size_t>(row * 4 + k)] * inner[static_cast<std::size_t>(k * 4 + col)];
-      }
-      r[static_cast<std::size_t>(row * 4 + col)] = sum;
+  for (std::size_t row = 0; row < 3; ++row) {
+    for (std::size_t col = 0; col < 4; ++col) {
+      double sum = col == 3 ? outer[row * 4 + 3] : 0.0;
+      for (std::size_t k = 0; k < 3; ++k) sum += outer[row * 4 + k] * inner[k * 4 + col];
+      r[row * 4 + col] = sum;
     }
   }
   return r;
@@ -90,7 +88,8 @@ std::vector<Placement> placements(const aiScene& scene) {
     const auto [node, transform] = stack.back();
     stack.pop_back();
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      if (node->mMeshes[k] < scene.mNumMeshes) out.push_back({scene.mMeshes[node->mMeshes[k]], transform});
+      if (node->mMeshes[k] < scene.mNumMeshes)
+        out.push_back({scene.mMeshes[node->mMeshes[k]], transform});
     }
     for (unsigned c = node->mNumChildren; c-- > 0;) {
       const aiNode* child = node->mChildren[c];
@@ -108,27 +107,32 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
   for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
     const aiVector3D& raw = mesh.mVertices[i];
     if (!std::isfinite(raw.x) || !std::isfinite(raw.y) || !std::isfinite(raw.z)) {
-      return make_error(where, "", "vertex " + std::to_string(base + i) + " has a non-finite coordinate");
+      return make_error(where, "",
+                        "vertex " + std::to_string(base + i) + " has a non-finite coordinate");
     }
     const Vec3 p = apply(placed.transform, raw);
     if (!is_finite(p) || std::abs(p.x) > 1e15 || std::abs(p.y) > 1e15 || std::abs(p.z) > 1e15) {
-      return make_error(where, "", "vertex " + std::to_string(base + i) + " overflows after the file's transforms");
+      return make_error(
+          where, "",
+          "vertex " + std::to_string(base + i) + " overflows after the file's transforms");
     }
     out.vertices.push_back(p);
   }
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
     const aiFace& face = mesh.mFaces[f];
     if (face.mNumIndices < 3) {
-      return make_error(where, "", "face " + std::to_string(out.faces.size()) + " has " +
-                                       std::to_string(face.mNumIndices) +
-                                       " vertices (a point or line); a face needs at least 3");
+      return make_error(where, "",
+                        "face " + std::to_string(out.faces.size()) + " has " +
+                            std::to_string(face.mNumIndices) +
+                            " vertices (a point or line); a face needs at least 3");
     }
     // Triangulate already split polygons; a fan covers any it left (convex by construction).
     for (unsigned k = 0; k < face.mNumIndices; ++k) {
       if (face.mIndices[k] >= mesh.mNumVertices) {
-        return make_error(where, "", "face " + std::to_string(out.faces.size()) + " uses vertex " +
-                                         std::to_string(face.mIndices[k]) + " of a mesh with " +
-                                         std::to_string(mesh.mNumVertices));
+        return make_error(where, "",
+                          "face " + std::to_string(out.faces.size()) + " uses vertex " +
+                              std::to_string(face.mIndices[k]) + " of a mesh with " +
+                              std::to_string(mesh.mNumVertices));
       }
     }
     for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
@@ -137,8 +141,9 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
                            static_cast<std::int32_t>(base + face.mIndices[k + 1])});
     }
     if (out.faces.size() > kMaxTriangles || out.vertices.size() > 3 * kMaxTriangles) {
-      return make_error(where, "", "more than " + std::to_string(kMaxTriangles) +
-                                       " triangles (the limit of one scene)");
+      return make_error(
+          where, "",
+          "more than " + std::to_string(kMaxTriangles) + " triangles (the limit of one scene)");
     }
   }
   return std::nullopt;
@@ -181,7 +186,8 @@ Result<TriMesh> import_with_assimp(const std::string& path, const SourceLocation
     if (!is_identity(root)) {
       what += "; the root transform (the file's unit and up axis) scales by " +
               std::to_string(scale_of(root));
-      if (std::abs(root[5] / std::max(scale_of(root), 1e-300) - 1.0) > 1e-9) what += " and turns its up axis to +y";
+      if (std::abs(root[5] / std::max(scale_of(root), 1e-300) - 1.0) > 1e-9)
+        what += " and turns its up axis to +y";
     }
     notices.push_back(make_notice(where, "", what));
   }
@@ -191,9 +197,7 @@ Result<TriMesh> import_with_assimp(const std::string& path, const SourceLocation
 
 }  // namespace
 
-std::span<const std::string_view> supported_mesh_extensions() {
-  return kExtensions;
-}
+std::span<const std::string_view> supported_mesh_extensions() { return kExtensions; }
 
 Result<TriMesh> import_mesh(const std::string& path) {
   const SourceLocation where{path, 0, 0};

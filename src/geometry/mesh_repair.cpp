@@ -124,12 +124,17 @@ Adjacency build_adjacency(const TriMesh& mesh) {
       const HalfEdge& a = half[i];
       const HalfEdge& b = half[i + 1];
       const bool same = a.forward == b.forward;
-      adj.neighbour[static_cast<std::size_t>(3 * a.face + a.slot)] = b.face;
-      adj.neighbour[static_cast<std::size_t>(3 * b.face + b.slot)] = a.face;
-      adj.same_direction[static_cast<std::size_t>(3 * a.face + a.slot)] = same ? 1 : 0;
-      adj.same_direction[static_cast<std::size_t>(3 * b.face + b.slot)] = same ? 1 : 0;
+      const std::size_t corner_a =
+          3 * static_cast<std::size_t>(a.face) + static_cast<std::size_t>(a.slot);
+      const std::size_t corner_b =
+          3 * static_cast<std::size_t>(b.face) + static_cast<std::size_t>(b.slot);
+      adj.neighbour[corner_a] = b.face;
+      adj.neighbour[corner_b] = a.face;
+      adj.same_direction[corner_a] = same ? 1 : 0;
+      adj.same_direction[corner_b] = same ? 1 : 0;
     } else {
-      for (std::size_t k = i; k < j; ++k) adj.face_has_open_edge[static_cast<std::size_t>(half[k].face)] = 1;
+      for (std::size_t k = i; k < j; ++k)
+        adj.face_has_open_edge[static_cast<std::size_t>(half[k].face)] = 1;
     }
     i = j;
   }
@@ -144,8 +149,8 @@ struct PartClass {
 
 // Flips faces of the part [first, end) so neighbours agree; false if no consistent winding
 // exists (a Möbius-like part). Faces flipped are counted into `rewound`.
-bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first,
-                         std::int32_t end, std::size_t& rewound) {
+bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first, std::int32_t end,
+                         std::size_t& rewound) {
   std::vector<std::int8_t> flip(static_cast<std::size_t>(end - first), -1);
   std::queue<std::int32_t> queue;
   for (std::int32_t seed = first; seed < end; ++seed) {
@@ -160,7 +165,8 @@ bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first
         const std::int32_t g = adj.neighbour[static_cast<std::size_t>(3 * f) + k];
         if (g < 0) continue;
         // Consistent neighbours run the shared edge in opposite directions.
-        const auto want = static_cast<std::int8_t>(mine ^ adj.same_direction[static_cast<std::size_t>(3 * f) + k]);
+        const auto want = static_cast<std::int8_t>(
+            mine ^ adj.same_direction[static_cast<std::size_t>(3 * f) + k]);
         std::int8_t& theirs = flip[static_cast<std::size_t>(g - first)];
         if (theirs < 0) {
           theirs = want;
@@ -178,7 +184,8 @@ bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first
   const std::int8_t rewind = 2 * flipped > flip.size() ? 0 : 1;
   for (std::int32_t f = first; f < end; ++f) {
     if (flip[static_cast<std::size_t>(f - first)] == rewind) {
-      std::swap(mesh.faces[static_cast<std::size_t>(f)][1], mesh.faces[static_cast<std::size_t>(f)][2]);
+      std::swap(mesh.faces[static_cast<std::size_t>(f)][1],
+                mesh.faces[static_cast<std::size_t>(f)][2]);
       ++rewound;
     }
   }
@@ -187,7 +194,8 @@ bool orient_consistently(TriMesh& mesh, const Adjacency& adj, std::int32_t first
 
 double part_signed_volume(const TriMesh& mesh, const MeshPart& part) {
   // Divergence theorem, eq. (V = 1/6 Σ a·(b×c)), about the part's first vertex for precision.
-  const Vec3 origin = mesh.vertices[static_cast<std::size_t>(mesh.faces[static_cast<std::size_t>(part.first_face)][0])];
+  const Vec3 origin = mesh.vertices[static_cast<std::size_t>(
+      mesh.faces[static_cast<std::size_t>(part.first_face)][0])];
   double six_v = 0.0;
   for (std::int32_t f = part.first_face; f < part.end_face; ++f) {
     const Face& t = mesh.faces[static_cast<std::size_t>(f)];
@@ -260,7 +268,8 @@ std::size_t weld_vertices(TriMesh& mesh, double tolerance) {
       const std::int64_t i = (corner & 1) != 0 ? near[0] : c[0];
       const std::int64_t j = (corner & 2) != 0 ? near[1] : c[1];
       const std::int64_t k = (corner & 4) != 0 ? near[2] : c[2];
-      for (std::int32_t r = table.head(cell_key(i, j, k)); r >= 0; r = next_in_cell[static_cast<std::size_t>(r)]) {
+      for (std::int32_t r = table.head(cell_key(i, j, k)); r >= 0;
+           r = next_in_cell[static_cast<std::size_t>(r)]) {
         if (squared_norm(mesh.vertices[static_cast<std::size_t>(r)] - p) <= tol2) {
           found = found < 0 ? r : std::min(found, r);
         }
@@ -327,7 +336,8 @@ DuplicateCounts remove_duplicate_faces(TriMesh& mesh) {
     std::sort(s.begin(), s.end());
     // Rotations of (a,b,c) with a smallest keep the winding; the sorted order is one of them
     // exactly when the successor of the smallest vertex is the middle one.
-    const std::size_t m = static_cast<std::size_t>(std::min_element(t.begin(), t.end()) - t.begin());
+    const std::size_t m =
+        static_cast<std::size_t>(std::min_element(t.begin(), t.end()) - t.begin());
     keys.push_back({s, t[(m + 1) % 3] == s[1], static_cast<std::int32_t>(f)});
   }
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
@@ -384,8 +394,8 @@ std::vector<std::int32_t> face_parts(const TriMesh& mesh) {
   return part;
 }
 
-Result<std::vector<MeshPart>> classify_parts(TriMesh& mesh, MeshSides sides,
-                                             RepairSummary& s, const std::string& name) {
+Result<std::vector<MeshPart>> classify_parts(TriMesh& mesh, MeshSides sides, RepairSummary& s,
+                                             const std::string& name) {
   const SourceLocation where{name, 0, 0};
   std::vector<MeshPart> parts = group_by_part(mesh);
   const Adjacency adj = build_adjacency(mesh);
@@ -434,9 +444,10 @@ Result<RepairedMesh> repair_obstacle_mesh(TriMesh mesh, MeshSides sides, const s
   s.double_sided_pairs = dup.opposite_winding;
   s.unused_vertices = remove_unused_vertices(mesh);
   if (mesh.faces.empty()) {
-    return make_error(where, "", "no faces left after dropping " +
-                                     count_of(s.degenerate_faces, "degenerate face", "degenerate faces") +
-                                     " and duplicates");
+    return make_error(where, "",
+                      "no faces left after dropping " +
+                          count_of(s.degenerate_faces, "degenerate face", "degenerate faces") +
+                          " and duplicates");
   }
   Result<std::vector<MeshPart>> parts = classify_parts(mesh, sides, s, name);
   if (!parts) return Result<RepairedMesh>::failure(std::move(parts.diagnostics()));
@@ -458,13 +469,27 @@ std::string describe_repairs(const RepairSummary& s) {
   std::string text = count_of(s.solids, "solid", "solids") + ", " +
                      count_of(s.sheets, "two-sided sheet", "two-sided sheets");
   std::vector<std::string> changes;
-  if (s.welded_vertices > 0) changes.push_back("welded " + count_of(s.welded_vertices, "vertex", "vertices"));
-  if (s.degenerate_faces > 0) changes.push_back("dropped " + count_of(s.degenerate_faces, "zero-area face", "zero-area faces"));
-  if (s.duplicate_faces > 0) changes.push_back("dropped " + count_of(s.duplicate_faces, "duplicate face", "duplicate faces"));
-  if (s.double_sided_pairs > 0) changes.push_back("kept one side of " + count_of(s.double_sided_pairs, "double-sided face pair", "double-sided face pairs"));
-  if (s.unused_vertices > 0) changes.push_back("dropped " + count_of(s.unused_vertices, "vertex no face uses", "vertices no face uses"));
-  if (s.rewound_faces > 0) changes.push_back("rewound " + count_of(s.rewound_faces, "face", "faces") + " for a consistent winding");
-  if (s.flipped_solids > 0) changes.push_back("turned " + count_of(s.flipped_solids, "inward-wound solid", "inward-wound solids") + " outward");
+  if (s.welded_vertices > 0)
+    changes.push_back("welded " + count_of(s.welded_vertices, "vertex", "vertices"));
+  if (s.degenerate_faces > 0)
+    changes.push_back("dropped " +
+                      count_of(s.degenerate_faces, "zero-area face", "zero-area faces"));
+  if (s.duplicate_faces > 0)
+    changes.push_back("dropped " +
+                      count_of(s.duplicate_faces, "duplicate face", "duplicate faces"));
+  if (s.double_sided_pairs > 0)
+    changes.push_back("kept one side of " + count_of(s.double_sided_pairs, "double-sided face pair",
+                                                     "double-sided face pairs"));
+  if (s.unused_vertices > 0)
+    changes.push_back("dropped " +
+                      count_of(s.unused_vertices, "vertex no face uses", "vertices no face uses"));
+  if (s.rewound_faces > 0)
+    changes.push_back("rewound " + count_of(s.rewound_faces, "face", "faces") +
+                      " for a consistent winding");
+  if (s.flipped_solids > 0)
+    changes.push_back("turned " +
+                      count_of(s.flipped_solids, "inward-wound solid", "inward-wound solids") +
+                      " outward");
   if (changes.empty()) return text + "; no repairs needed";
   text += "; ";
   for (std::size_t i = 0; i < changes.size(); ++i) text += (i == 0 ? "" : ", ") + changes[i];

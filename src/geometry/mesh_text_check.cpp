@@ -143,7 +143,8 @@ std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
     if (t[0].text == "facet") {
-      if (t.size() < 2 || t[1].text != "normal") return s.error_at(t[0].column, "expected 'facet normal'");
+      if (t.size() < 2 || t[1].text != "normal")
+        return s.error_at(t[0].column, "expected 'facet normal'");
       if (auto bad = s.numbers(2, 3, "facet normal")) return bad;
     } else if (t[0].text == "vertex") {
       if (auto bad = s.numbers(1, 3, "vertex")) return bad;
@@ -212,7 +213,8 @@ std::optional<Diagnostic> read_ply_header(Scanner& s, std::vector<PlyElement>& e
     if (t[0].text == "element" && t.size() >= 3) {
       double count = 0.0;
       if (auto bad = s.numbers(2, 1, "element count", &count)) return bad;
-      if (count < 0 || count != std::floor(count)) return s.error_at(t[2].column, "bad element count");
+      if (count < 0 || count != std::floor(count))
+        return s.error_at(t[2].column, "bad element count");
       elements.push_back({std::string(t[1].text), static_cast<std::size_t>(count), {}});
     } else if (t[0].text == "property" && !elements.empty() && t.size() >= 3) {
       const bool list = t[1].text == "list";
@@ -233,8 +235,8 @@ std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& elem
       continue;
     }
     if (element.name == "face" && value < 3) {
-      return s.error_at(t[k].column, "face has " + std::string(t[k].text) +
-                                         " vertices; a face needs at least 3");
+      return s.error_at(
+          t[k].column, "face has " + std::string(t[k].text) + " vertices; a face needs at least 3");
     }
     if (value < 0 || value != std::floor(value)) return s.error_at(t[k].column, "bad list size");
     const auto n = static_cast<std::size_t>(value);

@@ -299,23 +299,25 @@ void ObstacleField::collect_contacts(const Vec3& p, double margin,
 }
 
 void ObstacleField::contacts(const Vec3& p, double margin, std::vector<ObstacleHit>& out) const {
-  collect_contacts(p, margin, all_analytic_,
-                   [&](double radius, auto&& visit) {
-                     const Vec3 r{radius, radius, radius};
-                     for_each_triangle_in(p - r, p + r, visit);
-                   },
-                   out);
+  collect_contacts(
+      p, margin, all_analytic_,
+      [&](double radius, auto&& visit) {
+        const Vec3 r{radius, radius, radius};
+        for_each_triangle_in(p - r, p + r, visit);
+      },
+      out);
 }
 
 void ObstacleField::contacts_among(const Vec3& p, double margin,
                                    std::span<const std::int32_t> analytic,
                                    std::span<const std::int32_t> triangles,
                                    std::vector<ObstacleHit>& out) const {
-  collect_contacts(p, margin, analytic,
-                   [&](double /*radius*/, auto&& visit) {
-                     for (const std::int32_t t : triangles) visit(t);
-                   },
-                   out);
+  collect_contacts(
+      p, margin, analytic,
+      [&](double /*radius*/, auto&& visit) {
+        for (const std::int32_t t : triangles) visit(t);
+      },
+      out);
 }
 
 void ObstacleField::gather(const Vec3& lo, const Vec3& hi, FieldCandidates& out) const {

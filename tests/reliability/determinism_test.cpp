@@ -41,7 +41,7 @@ constexpr int kBulletSteps = 600;  // Bullet twice per scene; enough to land a d
 constexpr double kPushNewtons = 4.0;
 
 const char* const kShippedScenes[] = {
-    "drop_low_pressure", "drop_high_pressure", "narrow_gap", "detour",       "jumble",
+    "drop_low_pressure", "drop_high_pressure", "narrow_gap", "detour",      "jumble",
     "no_path",           "plate_hole",         "bug_trap",   "office_maze", "clutter_floor"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }

@@ -505,3 +505,46 @@ TEST(ObstacleField, OpenMeshWithSidesSolidBuiltInCodeIsNotDropped) {
 }
 }  // namespace
 }  // namespace softplan
+
+namespace softplan {
+namespace {
+
+// The case that needed 4 GB with the uniform grid (60 000 small + 300 large triangles, the grid's
+// cells sized from the mean triangle and every large one copied into each cell it touched):
+// memory now stays O(triangles), and queries still find what is there.
+TEST(ObstacleField, MixedSizeSoupStaysLinearInMemory) {
+  TriMesh soup;
+  std::uint32_t state = 12345;
+  auto uniform = [&] {  // a small LCG: deterministic, no <random> distribution differences
+    state = state * 1664525U + 1013904223U;
+    return static_cast<double>(state >> 8U) / static_cast<double>(1U << 24U);
+  };
+  auto add = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const auto base = static_cast<std::int32_t>(soup.vertices.size());
+    soup.vertices.insert(soup.vertices.end(), {a, b, c});
+    soup.faces.push_back({base, base + 1, base + 2});
+  };
+  for (int i = 0; i < 60000; ++i) {
+    const Vec3 c{20 * uniform() - 10, uniform(), 20 * uniform() - 10};
+    add(c, c + Vec3{0.01, 0, 0}, c + Vec3{0, 0.01, 0.01});
+  }
+  for (int i = 0; i < 300; ++i) {
+    const double y = -1.0 - 0.01 * i;
+    add({-50, y, -50}, {50, y, 50}, {50, y, -50});
+  }
+  Obstacle o;
+  o.kind = ObstacleKind::kMesh;
+  o.mesh = soup;
+  const ObstacleField field({o});
+  const double per_triangle =
+      static_cast<double>(field.memory_bytes()) / static_cast<double>(soup.faces.size());
+  EXPECT_LE(per_triangle, 300.0) << "bytes per triangle (issue 12 target)";
+  // A point just above the top large sheet finds it; one far from all finds nothing.
+  const auto hit = field.nearest({0.3, -0.995, 0.2}, 0.01);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->signed_distance, 0.005, 1e-9);
+  EXPECT_FALSE(field.nearest({0, 30, 0}, 1.0));
+}
+
+}  // namespace
+}  // namespace softplan

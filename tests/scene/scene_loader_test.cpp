@@ -57,12 +57,11 @@ Diagnostic only_error(const std::string& text) {
 
 TEST(ShippedScenes, EveryShippedSceneLoadsWithoutErrorsOrNotices) {
   const std::vector<std::string> required{
-      "drop_low_pressure", "drop_high_pressure", "narrow_gap", "jumble",        "no_path",
-      "detour",            "plate_hole",         "bug_trap",   "office_maze", "clutter_floor"};
+      "drop_low_pressure", "drop_high_pressure", "narrow_gap",  "jumble",       "no_path", "detour",
+      "plate_hole",        "bug_trap",           "office_maze", "clutter_floor"};
   // These stand for meshes exported by modelling tools (scripts/make_mesh_scenes.py): their only
   // notices are the repairs, one per mesh, and each says what it changed.
-  const std::vector<std::string> exported{"plate_hole", "bug_trap", "office_maze",
-                                          "clutter_floor"};
+  const std::vector<std::string> exported{"plate_hole", "bug_trap", "office_maze", "clutter_floor"};
   std::vector<std::string> found;
   for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
     if (entry.path().extension() != ".yaml") continue;
@@ -72,7 +71,8 @@ TEST(ShippedScenes, EveryShippedSceneLoadsWithoutErrorsOrNotices) {
     if (std::find(exported.begin(), exported.end(), stem) == exported.end()) {
       EXPECT_TRUE(scene.diagnostics().empty()) << all_messages(scene.diagnostics());
     } else {
-      ASSERT_EQ(scene.diagnostics().size(), 1u) << stem << ": " << all_messages(scene.diagnostics());
+      ASSERT_EQ(scene.diagnostics().size(), 1u)
+          << stem << ": " << all_messages(scene.diagnostics());
       EXPECT_NE(scene.diagnostics()[0].message.find("welded"), std::string::npos) << stem;
     }
     found.push_back(stem);

@@ -30,14 +30,14 @@ struct MeshPart {
 };
 
 struct RepairSummary {
-  double weld_tolerance = 0.0;          // m
-  std::size_t welded_vertices = 0;      // merged into a vertex within the tolerance
-  std::size_t degenerate_faces = 0;     // zero area or a repeated vertex, dropped
-  std::size_t duplicate_faces = 0;      // the same vertices wound the same way, dropped
-  std::size_t double_sided_pairs = 0;   // the same vertices wound both ways: one side kept
-  std::size_t unused_vertices = 0;      // used by no face, dropped
-  std::size_t rewound_faces = 0;        // flipped so that a closed part winds consistently
-  std::size_t flipped_solids = 0;       // closed parts wound inward, turned outward
+  double weld_tolerance = 0.0;         // m
+  std::size_t welded_vertices = 0;     // merged into a vertex within the tolerance
+  std::size_t degenerate_faces = 0;    // zero area or a repeated vertex, dropped
+  std::size_t duplicate_faces = 0;     // the same vertices wound the same way, dropped
+  std::size_t double_sided_pairs = 0;  // the same vertices wound both ways: one side kept
+  std::size_t unused_vertices = 0;     // used by no face, dropped
+  std::size_t rewound_faces = 0;       // flipped so that a closed part winds consistently
+  std::size_t flipped_solids = 0;      // closed parts wound inward, turned outward
   std::size_t solids = 0;
   std::size_t sheets = 0;
 };
@@ -79,8 +79,8 @@ std::vector<std::int32_t> face_parts(const TriMesh& mesh);
 // kTwoSided = solid), winds solids consistently and outward, and counts that into `summary`.
 // Error: sides == kSolid with an open part. Used by repair_obstacle_mesh and by ObstacleField for
 // meshes that arrive without parts (built in code rather than loaded).
-Result<std::vector<MeshPart>> classify_parts(TriMesh& mesh, MeshSides sides,
-                                             RepairSummary& summary, const std::string& name);
+Result<std::vector<MeshPart>> classify_parts(TriMesh& mesh, MeshSides sides, RepairSummary& summary,
+                                             const std::string& name);
 
 // Welds, cleans, splits into parts, classifies each part and orients solids outward. Errors:
 // nothing left after cleaning; sides == kSolid with an open part (located by part and count of

@@ -80,8 +80,7 @@ class ObstacleField {
   // contacts() and sweep() restricted to gathered candidates: the same answers whenever the
   // candidates were gathered over a box containing the query's reach (p ± 2·margin; the segment).
   void contacts_among(const Vec3& p, double margin, std::span<const std::int32_t> analytic,
-                      std::span<const std::int32_t> triangles,
-                      std::vector<ObstacleHit>& out) const;
+                      std::span<const std::int32_t> triangles, std::vector<ObstacleHit>& out) const;
   [[nodiscard]] std::optional<SweepHit> sweep_among(const Vec3& p0, const Vec3& p1,
                                                     std::span<const std::int32_t> analytic,
                                                     std::span<const std::int32_t> triangles) const;
@@ -134,9 +133,9 @@ class ObstacleField {
   std::vector<Vec3> mesh_vertices_;
   std::vector<Face> mesh_faces_;
   std::vector<std::int32_t> face_obstacle_;
-  std::vector<Vec3> face_normals_;             // unit, per face: sweeps and one-sided distances
-  std::vector<std::uint8_t> face_two_sided_;   // per face: a sheet's face
-  std::vector<std::uint8_t> face_is_mesh_;     // per face: a mesh obstacle's (not a box's)
+  std::vector<Vec3> face_normals_;            // unit, per face: sweeps and one-sided distances
+  std::vector<std::uint8_t> face_two_sided_;  // per face: a sheet's face
+  std::vector<std::uint8_t> face_is_mesh_;    // per face: a mesh obstacle's (not a box's)
   TriangleBvh bvh_;
 };
 

@@ -20,9 +20,8 @@ inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
     {"file", BodyMeshKind::kFile}};
 inline constexpr EnumTable<BodyMeshKind> kBodyMeshKinds{kBodyMeshKindNames};
 
-inline constexpr EnumName<MeshSides> kMeshSidesNames[] = {{"auto", MeshSides::kAuto},
-                                                          {"solid", MeshSides::kSolid},
-                                                          {"two_sided", MeshSides::kTwoSided}};
+inline constexpr EnumName<MeshSides> kMeshSidesNames[] = {
+    {"auto", MeshSides::kAuto}, {"solid", MeshSides::kSolid}, {"two_sided", MeshSides::kTwoSided}};
 inline constexpr EnumTable<MeshSides> kMeshSidesTable{kMeshSidesNames};
 
 inline constexpr EnumName<VolumeMethod> kVolumeMethodNames[] = {

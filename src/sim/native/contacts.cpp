@@ -34,7 +34,8 @@ ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel
                                  const ContactSettings& settings)
     : field_(&field), model_(&model), settings_(settings) {
   hits_.reserve(16);
-  const double skin = settings_.skin > 0.0 ? settings_.skin : std::max(4.0 * settings_.margin, 1e-3);
+  const double skin =
+      settings_.skin > 0.0 ? settings_.skin : std::max(4.0 * settings_.margin, 1e-3);
   half_skin_ = 0.5 * skin;
   node_lists_.assign(model.masses.size());
   spring_lists_.assign(model.springs.size());
@@ -213,9 +214,9 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     }
     bool registered = false;
     auto visit = [&](std::int32_t triangle) {
-      registered = resolve_edge_pair(spring, triangle, start_positions, positions, velocities, lo,
-                                     hi) ||
-                   registered;
+      registered =
+          resolve_edge_pair(spring, triangle, start_positions, positions, velocities, lo, hi) ||
+          registered;
     };
     if (c.overflow) {
       field_->bvh().for_each_candidate(lo, hi, visit);
@@ -234,8 +235,10 @@ bool ContactResolver::feature_edge_within(const Vec3& lo, const Vec3& hi) const 
     if (found) return;
     for (const std::int32_t e : face_edges_[static_cast<std::size_t>(triangle)]) {
       if (e < 0) continue;
-      const Vec3& q0 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][0])];
-      const Vec3& q1 = ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][1])];
+      const Vec3& q0 =
+          ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][0])];
+      const Vec3& q1 =
+          ov[static_cast<std::size_t>(obstacle_edges_[static_cast<std::size_t>(e)][1])];
       if (boxes_overlap(lo, hi, {component_min(q0, q1), component_max(q0, q1)})) found = true;
     }
   });
