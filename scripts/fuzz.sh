@@ -14,9 +14,21 @@ corpus=build-fuzz/corpus
 mkdir -p "$corpus/scene" "$corpus/obj" build-fuzz/crashes
 cp scenes/*.yaml "$corpus/scene/"
 cp tests/scene/bad/*.yaml "$corpus/scene/" 2>/dev/null || true
-find scenes tests -name '*.obj' -exec cp {} "$corpus/obj/" \;
+# The mesh fuzzer reads a format byte first (0 obj, 1 stl, 2 off, 3 ply, as in fuzz_obj.cpp);
+# seeds are the small meshes of the repository with that byte in front.
+seed_meshes() {
+  local ext=$1 byte=$2
+  find scenes tests -name "*.$ext" -size -200k | while read -r mesh; do
+    { printf "\\$byte"; cat "$mesh"; } > "$corpus/obj/$(basename "$mesh").seed"
+  done
+}
+seed_meshes obj 000
+seed_meshes stl 001
+seed_meshes off 002
+seed_meshes ply 003
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}
 for target in scene obj; do
   fuzzer=build-fuzz/bin/fuzz_${target/scene/scene_loader}
   echo "fuzz: $fuzzer for ${seconds}s"

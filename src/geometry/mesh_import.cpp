@@ -37,7 +37,9 @@ std::string lower_extension(const std::string& path) {
 using Affine = std::array<double, 12>;
 
 Affine to_affine(const aiMatrix4x4& m) {
-  return {m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4};
+  auto d = [](float v) { return static_cast<double>(v); };
+  return {d(m.a1), d(m.a2), d(m.a3), d(m.a4), d(m.b1), d(m.b2),
+          d(m.b3), d(m.b4), d(m.c1), d(m.c2), d(m.c3), d(m.c4)};
 }
 
 Affine compose(const Affine& outer, const Affine& inner) {
@@ -53,9 +55,9 @@ Affine compose(const Affine& outer, const Affine& inner) {
 }
 
 Vec3 apply(const Affine& m, const aiVector3D& p) {
-  const double x = p.x;
-  const double y = p.y;
-  const double z = p.z;
+  const auto x = static_cast<double>(p.x);
+  const auto y = static_cast<double>(p.y);
+  const auto z = static_cast<double>(p.z);
   return {m[0] * x + m[1] * y + m[2] * z + m[3], m[4] * x + m[5] * y + m[6] * z + m[7],
           m[8] * x + m[9] * y + m[10] * z + m[11]};
 }

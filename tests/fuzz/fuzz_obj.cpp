@@ -1,24 +1,32 @@
-// Fuzzes the OBJ path: tinyobjloader parsing, then soft-body and obstacle validation.
+// Fuzzes the mesh-file path: the first byte picks the format (OBJ, ASCII or binary STL, OFF,
+// PLY), the rest is the file; then import (the strict number scan, tinyobjloader or Assimp),
+// obstacle repair and classification, and soft-body validation. Every failure must come back as
+// a located error, never a crash, a hang or an error without a message.
 #include <unistd.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
+#include "softplan/geometry/mesh_import.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/geometry/mesh_validation.hpp"
-#include "softplan/geometry/obj_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string path = "/tmp/softplan_fuzz_" + std::to_string(getpid()) + ".obj";
+  if (size == 0) return 0;
+  constexpr std::array<const char*, 4> kExtensions{".obj", ".stl", ".off", ".ply"};
+  const std::string path = "/tmp/softplan_fuzz_" + std::to_string(getpid()) +
+                           kExtensions[static_cast<std::size_t>(data[0]) % kExtensions.size()];
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return 0;
-  std::fwrite(data, 1, size, f);
+  std::fwrite(data + 1, 1, size - 1, f);
   std::fclose(f);
-  softplan::Result<softplan::TriMesh> mesh = softplan::load_obj(path);
+  softplan::Result<softplan::TriMesh> mesh = softplan::import_mesh(path);
   if (mesh.ok()) {
     (void)softplan::validate_soft_body_mesh(mesh.value(), path);
-    (void)softplan::validate_obstacle_mesh(mesh.value(), path);
+    (void)softplan::repair_obstacle_mesh(mesh.value(), softplan::MeshSides::kAuto, path);
   } else if (mesh.diagnostics().empty()) {
     __builtin_trap();
   }
