@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "python/bindings.hpp"
+#include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
@@ -181,6 +182,15 @@ void bind_scene(py::module_& m) {
                                  py::dict d;
                                  d["name"] = o.name;
                                  d["type"] = std::string(kObstacleKinds.name(o.kind));
+                                 if (o.kind == ObstacleKind::kMesh) {
+                                   // What the mesh turned out to be (docs/scene-format.md).
+                                   d["path"] = o.mesh_path;
+                                   d["sides"] = std::string(kMeshSidesTable.name(o.sides));
+                                   d["triangles"] = o.mesh.faces.size();
+                                   d["solids"] = o.mesh_repairs.solids;
+                                   d["sheets"] = o.mesh_repairs.sheets;
+                                   d["repairs"] = describe_repairs(o.mesh_repairs);
+                                 }
                                  out.push_back(d);
                                }
                                return out;

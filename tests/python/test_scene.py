@@ -17,6 +17,17 @@ def test_load_reads_the_settings(scenes):
     assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5}
 
 
+def test_mesh_obstacles_say_what_they_turned_out_to_be(scenes):
+    # plate_hole.dae is a double-sided soup: one sheet, one side of each pair kept.
+    (plate,) = softplan.load_scene(scenes / "plate_hole.yaml").obstacles
+    assert plate["type"] == "mesh" and plate["sides"] == "auto"
+    assert (plate["solids"], plate["sheets"]) == (0, 1)
+    assert plate["triangles"] == 88
+    assert "kept one side of 88 double-sided face pairs" in plate["repairs"]
+    (trap,) = softplan.load_scene(scenes / "bug_trap.yaml").obstacles
+    assert (trap["solids"], trap["sheets"]) == (1, 0)
+
+
 def test_settings_mirror_the_file_keys_with_defaults(scenes):
     scene = softplan.load_scene(scenes / "narrow_gap.yaml")
     s = scene.settings
