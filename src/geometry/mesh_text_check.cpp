@@ -1,5 +1,6 @@
 #include "geometry/mesh_text_check.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -205,20 +206,41 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
+// The vertex element must carry x, y and z (as scalars) for the file to hold positions at all.
+std::optional<Diagnostic> check_ply_vertex_layout(const Scanner& s,
+                                                  const std::vector<PlyElement>& elements) {
+  for (const PlyElement& e : elements) {
+    if (e.name != "vertex") continue;
+    for (const char* axis : {"x", "y", "z"}) {
+      const bool found = std::any_of(e.properties.begin(), e.properties.end(),
+                                     [&](const PlyProperty& p) { return !p.list && p.name == axis; });
+      if (!found) return s.error_at(0, std::string("PLY vertex element has no property ") + axis);
+    }
+  }
+  return std::nullopt;
+}
+
+// The header must be what the PLY format allows, word for word: a garbled line (a property the
+// parser skips) would leave Assimp reading the body with the wrong layout.
 std::optional<Diagnostic> read_ply_header(Scanner& s, std::vector<PlyElement>& elements) {
   while (s.next_line()) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
-    if (t[0].text == "end_header") return std::nullopt;
-    if (t[0].text == "element" && t.size() >= 3) {
+    const std::string_view word = t[0].text;
+    if (word == "end_header") return check_ply_vertex_layout(s, elements);
+    if (word == "ply" || word == "format" || word == "comment" || word == "obj_info") continue;
+    if (word == "element" && t.size() == 3) {
       double count = 0.0;
       if (auto bad = s.numbers(2, 1, "element count", &count)) return bad;
-      if (count < 0 || count != std::floor(count))
+      if (count < 0 || count != std::floor(count)) {
         return s.error_at(t[2].column, "bad element count");
+      }
       elements.push_back({std::string(t[1].text), static_cast<std::size_t>(count), {}});
-    } else if (t[0].text == "property" && !elements.empty() && t.size() >= 3) {
-      const bool list = t[1].text == "list";
-      elements.back().properties.push_back({list, std::string(t.back().text)});
+    } else if (word == "property" && !elements.empty() &&
+               (t.size() == 3 || (t.size() == 5 && t[1].text == "list"))) {
+      elements.back().properties.push_back({t.size() == 5, std::string(t.back().text)});
+    } else {
+      return s.error_at(t[0].column, "unexpected PLY header line '" + std::string(word) + "...'");
     }
   }
   return s.error_at(0, "PLY header has no end_header");
@@ -242,6 +264,11 @@ std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& elem
     const auto n = static_cast<std::size_t>(value);
     if (auto bad = s.numbers(k + 1, n, element.name.c_str())) return bad;
     k += n + 1;
+  }
+  if (t.size() != k) {
+    return s.error_at(t[k < t.size() ? k : 0].column,
+                      element.name + " row has " + std::to_string(t.size()) +
+                          " numbers; the header describes " + std::to_string(k));
   }
   return std::nullopt;
 }
