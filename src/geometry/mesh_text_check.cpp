@@ -212,8 +212,9 @@ std::optional<Diagnostic> check_ply_vertex_layout(const Scanner& s,
   for (const PlyElement& e : elements) {
     if (e.name != "vertex") continue;
     for (const char* axis : {"x", "y", "z"}) {
-      const bool found = std::any_of(e.properties.begin(), e.properties.end(),
-                                     [&](const PlyProperty& p) { return !p.list && p.name == axis; });
+      const bool found =
+          std::any_of(e.properties.begin(), e.properties.end(),
+                      [&](const PlyProperty& p) { return !p.list && p.name == axis; });
       if (!found) return s.error_at(0, std::string("PLY vertex element has no property ") + axis);
     }
   }

@@ -450,6 +450,45 @@ TEST(MeshImport, AsciiPlyNanInAVertex) {
   expect_error_at(import_mesh(path), path, 12, 3, "vertex: 'nan' is not finite");
 }
 
+// Found by fuzz_obj: a garbled property line made Assimp read the body with two coordinates a
+// vertex and abort inside its triangulation (an ai_assert). The header is checked first now.
+TEST(MeshImport, AsciiPlyGarbledHeaderLineIsLocated) {
+  const std::string path = write_file("garbled.ply",
+                                      "ply\n"
+                                      "format ascii 1.0\n"
+                                      "element vertex 3\n"
+                                      "property float x\n"
+                                      "propexty float y\n"
+                                      "property float z\n"
+                                      "element face 1\n"
+                                      "property list uchar int vertex_indices\n"
+                                      "end_header\n"
+                                      "0 0 0\n"
+                                      "1 0 0\n"
+                                      "0 1 0\n"
+                                      "3 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 5, 1, "unexpected PLY header line 'propexty...'");
+}
+
+TEST(MeshImport, AsciiPlyRowLongerThanItsHeaderSays) {
+  const std::string path = write_file("long_row.ply",
+                                      "ply\n"
+                                      "format ascii 1.0\n"
+                                      "element vertex 3\n"
+                                      "property float x\n"
+                                      "property float y\n"
+                                      "property float z\n"
+                                      "element face 1\n"
+                                      "property list uchar int vertex_indices\n"
+                                      "end_header\n"
+                                      "0 0 0\n"
+                                      "1 0 0 7\n"
+                                      "0 1 0\n"
+                                      "3 0 1 2\n");
+  expect_error_at(import_mesh(path), path, 11, 7,
+                  "vertex row has 4 numbers; the header describes 3");
+}
+
 TEST(MeshImport, AsciiPlyFaceWithTwoVertices) {
   const std::string path = write_file("line_face.ply",
                                       "ply\n"
