@@ -287,23 +287,13 @@ std::size_t weld_vertices(TriMesh& mesh, double tolerance) {
 }
 
 std::size_t remove_unused_vertices(TriMesh& mesh) {
-  std::vector<std::int32_t> used(mesh.vertices.size(), 0);
+  // An unused vertex targets nothing (-1): no face asks for it, and it is not kept.
+  std::vector<std::int32_t> target(mesh.vertices.size(), -1);
   for (const Face& f : mesh.faces) {
-    for (const std::int32_t v : f) used[static_cast<std::size_t>(v)] = 1;
+    for (const std::int32_t v : f) target[static_cast<std::size_t>(v)] = v;
   }
-  const auto removed = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
-  if (removed == 0) return 0;
-  std::vector<std::int32_t> new_index(mesh.vertices.size(), -1);
-  std::size_t kept = 0;
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    if (used[v] == 0) continue;
-    new_index[v] = static_cast<std::int32_t>(kept);
-    mesh.vertices[kept++] = mesh.vertices[v];
-  }
-  mesh.vertices.resize(kept);
-  for (Face& f : mesh.faces) {
-    for (std::int32_t& v : f) v = new_index[static_cast<std::size_t>(v)];
-  }
+  const auto removed = static_cast<std::size_t>(std::count(target.begin(), target.end(), -1));
+  if (removed > 0) remap_to_representatives(mesh, target);
   return removed;
 }
 

@@ -110,13 +110,6 @@ void check_vertex_fans(const TriMesh& mesh, const SourceLocation& where, std::si
 
 }  // namespace
 
-Result<TriMesh> validate_obstacle_mesh(TriMesh mesh, const std::string& name) {
-  std::vector<Diagnostic> errors;
-  check_basic(mesh, name, errors);
-  if (!errors.empty()) return Result<TriMesh>::failure(std::move(errors));
-  return mesh;
-}
-
 Result<TriMesh> validate_soft_body_mesh(TriMesh mesh, const std::string& name) {
   std::vector<Diagnostic> errors;
   const SourceLocation where{name, 0, 0};

@@ -94,13 +94,5 @@ TEST(SoftBodyValidation, RejectsOutOfRangeIndices) {
   EXPECT_FALSE(validate_soft_body_mesh(m, "idx").ok());
 }
 
-TEST(ObstacleValidation, AcceptsAnOpenMeshButNotADegenerateOne) {
-  TriMesh m = make_box({1, 1, 1});
-  m.faces.pop_back();
-  EXPECT_TRUE(validate_obstacle_mesh(m, "floor").ok());
-  m.faces[0] = {1, 1, 2};
-  EXPECT_FALSE(validate_obstacle_mesh(m, "floor").ok());
-}
-
 }  // namespace
 }  // namespace softplan

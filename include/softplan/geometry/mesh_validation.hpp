@@ -16,8 +16,4 @@ namespace softplan {
 // Returns the mesh (flipped outward if its signed volume was negative, with a notice).
 Result<TriMesh> validate_soft_body_mesh(TriMesh mesh, const std::string& name);
 
-// An obstacle mesh may be open, but indices must be in range, coordinates finite and no face
-// degenerate.
-Result<TriMesh> validate_obstacle_mesh(TriMesh mesh, const std::string& name);
-
 }  // namespace softplan
