@@ -146,6 +146,24 @@ SCENES = {
         start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
         bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
         route=[(-1.2, 0.0, 0.0), (1.2, 0.0, 0.0)]),
+    # The plate_hole variants of issue 13's narrow-passage targets: the same plate, start, goal
+    # and clearance, another ball (or the hole closed).
+    "plate_hole_fits": dict(
+        start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
+        bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
+        route=[(-1.2, 0.0, 0.0), (1.2, 0.0, 0.0)]),
+    "plate_hole_squeeze": dict(
+        start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
+        bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
+        route=[(-1.2, 0.0, 0.0), (1.2, 0.0, 0.0)]),
+    "plate_hole_too_big": dict(
+        start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
+        bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
+        route=[(-1.2, 0.0, 0.0), (1.2, 0.0, 0.0)]),
+    "plate_hole_sealed": dict(
+        start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
+        bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
+        route=[]),
     "bug_trap": dict(
         start=(-0.3, -0.3, 0.3), goal=(1.4, 0.0, 0.0),
         bounds=((-1.0, -1.0, -1.0), (1.8, 1.0, 1.0)), clearance=0.1,
@@ -700,7 +718,12 @@ CONSTRAINTS = """constraints:
 """
 
 
-def scene_text(name, header, obstacles, gravity, planner_extra, max_time):
+def body_text(radius, note):
+    return BODY.replace("radius: 0.25}   # 642 nodes, rest diameter 0.5 m",
+                        "radius: %s}   # 642 nodes, %s" % (fmt(radius), note))
+
+
+def scene_text(name, header, obstacles, gravity, planner_extra, max_time, body=BODY):
     s = SCENES[name]
     lo, hi = s["bounds"]
     head = ["# %s: %s" % (name, header[0])] + ["# " + line if line else "#" for line in header[1:]]
@@ -709,7 +732,7 @@ def scene_text(name, header, obstacles, gravity, planner_extra, max_time):
     parts = ["\n".join(head) + "\n", "softplan: 1\n",
              "world:\n  bounds: {min: %s, max: %s}\n  gravity: %s\n"
              % (fmt_vec(lo), fmt_vec(hi), fmt_vec(gravity)),
-             "obstacles:\n" + obstacles, BODY,
+             "obstacles:\n" + obstacles, body,
              "task:\n  start: %s\n  goal: %s\n  goal_tolerance: 0.1\n"
              % (fmt_vec(s["start"]), fmt_vec(s["goal"])),
              "planner:\n  type: prm\n  clearance: %s\n%s" % (fmt(s["clearance"]), planner_extra),
@@ -738,6 +761,39 @@ def scene_files():
                       "reaches past the bounds (|y|, |z| <= 1): the hole is the only way through"),
         (0.0, 0.0, 0.0),
         "  # the hole leaves the point robot |y|, |z| <= 0.08 with 0.1 m clearance\n", "20.0")
+    plate = mesh_obstacle("plate", "meshes/plate_hole.dae",
+                          "reaches past the bounds (|y|, |z| <= 1): the hole is the only way through")
+    files["plate_hole_fits.yaml"] = scene_text(
+        "plate_hole_fits",
+        ["plate_hole.yaml with a ball that fits the hole: rest diameter 0.30 m against the",
+         "0.36 m square hole. Issue 13's first narrow-passage target: 20 of 20 seeds reach the",
+         "goal (the straight start-goal segment is itself valid for the point robot)."],
+        plate, (0.0, 0.0, 0.0), "", "20.0",
+        body_text(0.15, "rest diameter 0.30 m (the hole: 0.36 m)"))
+    files["plate_hole_squeeze.yaml"] = scene_text(
+        "plate_hole_squeeze",
+        ["plate_hole.yaml with a ball 20% larger than the hole: rest diameter 0.432 m",
+         "against the 0.36 m square hole, so it must flatten to pass. Issue 13's target: 20 of",
+         "20 seeds reach the goal on the native backend."],
+        plate, (0.0, 0.0, 0.0), "", "20.0",
+        body_text(0.216, "rest diameter 0.432 m = 1.2 x the 0.36 m hole"))
+    files["plate_hole_too_big.yaml"] = scene_text(
+        "plate_hole_too_big",
+        ["plate_hole.yaml with a ball far too big for the hole: rest diameter 0.90 m, 2.5",
+         "times the 0.36 m hole, which is the only way through. Every attempt at the hole",
+         "breaks a material limit or stalls; after planner.passage_attempts failures there the",
+         "hole is sealed and the run ends no_safe_path (exit 3), never goal-not-reached."],
+        plate, (0.0, 0.0, 0.0), "", "60.0",
+        body_text(0.45, "rest diameter 0.90 m = 2.5 x the 0.36 m hole"))
+    files["plate_hole_sealed.yaml"] = scene_text(
+        "plate_hole_sealed",
+        ["plate_hole.yaml with its hole closed by a lid",
+         "(a box 4 cm thick over the hole): no route joins start and goal, for any body. The",
+         "planner grows its roadmap to planner.max_milestones and the run ends roadmap_budget",
+         "(exit 7) within seconds."],
+        plate + "  # the lid over the hole\n"
+        "  - {type: box, name: lid, center: [0.0, 0.0, 0.0], half_extents: [0.02, 0.25, 0.25]}\n",
+        (0.0, 0.0, 0.0), "", "20.0")
     files["bug_trap.yaml"] = scene_text(
         "bug_trap",
         ["the ball starts inside a closed cubic room (outer [-0.8, 0.8]^3, walls 0.1 m,",

@@ -4,11 +4,13 @@ add_library(softplan_app STATIC
   command_validate.cpp
   command_bench.cpp
   bench_suite.cpp
+  planning_matrix.cpp
   run_frames.cpp
   command_render.cpp
   run_outputs.cpp
   progress_line.cpp
   command_run.cpp
+  interrupt_guard.cpp
   command_compare.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)

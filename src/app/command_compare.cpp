@@ -27,7 +27,7 @@ namespace softplan::app {
 namespace {
 
 // Bumped on any change of compare.json's keys or their meaning.
-constexpr int kCompareSchemaVersion = 1;
+constexpr int kCompareSchemaVersion = 2;  // 2: the outcome names of the failure taxonomy
 
 struct CompareArgs {
   std::string scene_path;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/interrupt_guard.hpp"
 #include "app/progress_line.hpp"
 #include "app/run_frames.hpp"
 #include "app/run_outputs.hpp"
@@ -33,6 +34,7 @@ struct RunArgs {
   std::string follower;
   std::string return_mode = "drive";
   double block_radius = -1.0;
+  std::string roadmap_cache;
   bool frames = false;
   FrameOptions frame_options;
 };
@@ -115,15 +117,21 @@ int run_command(const RunArgs& args) {
   run::PlanningOptions options;
   options.return_mode = *run::kReturnModes.parse(args.return_mode);
   options.block_radius = args.block_radius;
+  options.roadmap_cache_dir = args.roadmap_cache;
   run::RunResult result;
   std::string error;
+  const InterruptGuard interrupt;
+  context->set_interrupt(interrupt.flag());
   if (!run_into_directory(context.value(), options, out_dir, observers, result, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return finish_frames(frames.get(), to_int(ExitCode::kInternalError));
   }
   print_summary(result, out_dir);
   print_ending(result);
-  return finish_frames(frames.get(), to_int(run::exit_code(result.outcome)));
+  if (result.planning && !result.planning->trace.cache_note.empty())
+    std::fprintf(stderr, "softplan: roadmap cache %s: %s\n", result.planning->trace.cache.c_str(),
+                 result.planning->trace.cache_note.c_str());
+  return finish_frames(frames.get(), result.exit_status());
 }
 
 }  // namespace
@@ -156,8 +164,16 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                   "restore the snapshot taken there")
       ->check(CLI::IsMember(names(run::kReturnModes.names())));
   cmd->add_option("--block-radius", args->block_radius,
-                  "m, ball blocked around the place a segment broke (<0: the body's rest "
-                  "radius; 0: remove only the failing edge)");
+                  "m, ball blocked around a place where planner.passage_attempts segments "
+                  "failed (<0: the body's rest radius + planner.clearance; 0: never block, "
+                  "remove only failing edges)");
+  cmd->add_option("--max-wall", args->overrides.max_wall_seconds,
+                  "s of wall-clock time for the run (default: simulation.max_wall_seconds; 0: "
+                  "no limit); when it runs out the run ends with a complete report, exit 6")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--roadmap-cache", args->roadmap_cache,
+                  "Folder of grown initial roadmaps, reused by runs with the same obstacles, "
+                  "bounds, clearance, planner settings and seed");
   cmd->add_flag("--frames", args->frames,
                 "Render PNG frames at the scene's frame rate of simulated time to DIR/frames/ "
                 "and write DIR/frames.bin for `softplan render`");

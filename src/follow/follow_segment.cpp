@@ -69,6 +69,10 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
       result.outcome = SegmentOutcome::kTimeUp;
       break;
     }
+    if (limits.stop && limits.stop()) {
+      result.outcome = SegmentOutcome::kStopped;
+      break;
+    }
     const double remaining =
         segment.is_last ? norm(body.centroid - goal.goal) : norm(body.centroid - segment.to);
     if (stall.update(sim.time(), remaining)) {

@@ -1,6 +1,7 @@
 // Scene glue and the growing query; no OMPL here.
 
 #include <algorithm>
+#include <optional>
 
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/scene/obstacle_field.hpp"
@@ -9,6 +10,15 @@ namespace softplan {
 RoadmapConfig roadmap_config(const Scene& scene) {
   RoadmapConfig config;
   config.kind = scene.planner.kind;
+  config.sampler = scene.planner.sampler;
+  // Narrow passages are about as wide as the clearance band they lie between (docs/planning.md,
+  // "Samplers": the spread measured best on the shipped scenes).
+  config.sampler_std_dev =
+      scene.planner.sampler_std_dev > 0.0
+          ? scene.planner.sampler_std_dev
+          : std::max(2.0 * scene.planner.clearance, 4.0 * scene.planner.motion_resolution);
+  config.rrt_range = scene.planner.rrt_range;
+  config.rrt_max_iterations = scene.planner.rrt_max_iterations;
   config.bounds = scene.world.bounds;
   config.k_nearest = scene.planner.k_nearest;
   config.motion_resolution = scene.planner.motion_resolution;
@@ -19,23 +29,52 @@ RoadmapConfig roadmap_config(const Scene& scene) {
 
 Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field) {
   const double clearance = scene.planner.clearance;
-  return Roadmap(roadmap_config(scene),
+  RoadmapConfig config = roadmap_config(scene);
+  // How far beyond the planner clearance the max_clearance sampler looks for a better sample.
+  const double horizon = clearance + norm(scene.world.bounds.max - scene.world.bounds.min);
+  config.clearance = [&field, horizon](const Vec3& p) {
+    const std::optional<ObstacleHit> hit = field.nearest(p, horizon);
+    return hit ? hit->signed_distance : horizon;
+  };
+  return Roadmap(config,
                  [&field, clearance](const Vec3& p) { return field.is_clear(p, clearance); });
 }
 
 PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_milestones,
-                    int growth_step) {
+                    int growth_step, const PlanningStop& stop) {
   PathQuery query;
   const int step = growth_step > 0 ? growth_step : 250;
+  const auto stopped = [&] {
+    const StopReason why = stop.due();
+    if (why == StopReason::kNone) return false;
+    query.end = why == StopReason::kInterrupted ? QueryEnd::kInterrupted : QueryEnd::kDeadline;
+    return true;
+  };
   for (;;) {
-    query.path = roadmap.shortest_path(from, to);
+    query.path = roadmap.shortest_path(from, to, stop);
     ++query.searches;
-    if (!query.path.empty()) return query;
+    if (!query.path.empty()) {
+      query.end = QueryEnd::kFound;
+      return query;
+    }
+    if (stopped()) return query;
+    if (roadmap.config().kind == PlannerKind::kRrtConnect) {
+      query.end = QueryEnd::kPlannerGaveUp;
+      return query;
+    }
     const auto have = static_cast<int>(roadmap.milestone_count());
-    if (have >= max_milestones || roadmap.config().kind == PlannerKind::kRrtConnect) return query;
-    const int added = roadmap.grow(std::min(step, max_milestones - have));
+    if (have >= max_milestones) {
+      query.end = QueryEnd::kMilestoneBudget;
+      return query;
+    }
+    const int added = roadmap.grow(std::min(step, max_milestones - have), stop);
+    ++query.rounds;
     query.milestones_added += added;
-    if (added == 0) return query;  // no free space left to sample
+    if (stopped()) return query;
+    if (added == 0) {
+      query.end = QueryEnd::kNoFreeSpace;
+      return query;
+    }
   }
 }
 

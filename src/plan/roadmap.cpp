@@ -9,6 +9,11 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/BridgeTestValidStateSampler.h>
+#include <ompl/base/samplers/GaussianValidStateSampler.h>
+#include <ompl/base/samplers/MaximizeClearanceValidStateSampler.h>
+#include <ompl/base/samplers/ObstacleBasedValidStateSampler.h>
+#include <ompl/base/samplers/UniformValidStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/prm/PRM.h>
@@ -73,9 +78,11 @@ std::optional<double> segment_ball_entry(const Vec3& p, const Vec3& q, const Blo
 // What validity and motion checks share; owned by Roadmap::Impl, referenced by the OMPL checkers.
 struct CheckContext {
   PointValidity validity;
+  PointClearance clearance;
   Aabb bounds;
   std::vector<BlockedRegion> blocked;
   bool accept_all_motions = false;  // lazy growth: edges go in unchecked
+  mutable std::int64_t motion_checks = 0;
 
   [[nodiscard]] bool in_bounds(const Vec3& p) const {
     return p.x >= bounds.min.x && p.y >= bounds.min.y && p.z >= bounds.min.z &&
@@ -104,6 +111,9 @@ class PointValidityChecker : public ob::StateValidityChecker {
   bool isValid(const ob::State* state) const override {
     return context_->point_valid(to_vec(state));
   }
+  double clearance(const ob::State* state) const override {
+    return context_->clearance ? context_->clearance(to_vec(state)) : 0.0;
+  }
 
  private:
   const CheckContext* context_;
@@ -117,6 +127,7 @@ class BlockingMotionValidator : public ob::MotionValidator {
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     if (context_->accept_all_motions) return true;
+    ++context_->motion_checks;
     const bool ok =
         !context_->first_blocked(to_vec(s1), to_vec(s2)) && discrete_.checkMotion(s1, s2);
     ok ? ++valid_ : ++invalid_;
@@ -126,6 +137,7 @@ class BlockingMotionValidator : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     if (context_->accept_all_motions) return true;
+    ++context_->motion_checks;
     std::pair<ob::State*, double> discrete_last{last_valid.first, 1.0};
     const bool discrete_ok = discrete_.checkMotion(s1, s2, discrete_last);
     double t_fail = discrete_ok ? 2.0 : discrete_last.second;
@@ -194,6 +206,44 @@ std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
 // OMPL's generator refuses 0.
 std::uint_fast32_t ompl_seed(unsigned seed) { return seed == 0U ? 0x9e3779b9U : seed; }
 
+// Seeds OMPL's process-wide seed sequence: every sampler, planner and nearest-neighbour structure
+// constructed after this draws its seed from it (docs/planning.md, "OMPL facts").
+void seed_ompl(unsigned seed) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // re-seeding logs an error otherwise
+  ompl::RNG::setSeed(ompl_seed(seed));
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+// The Gaussian and bridge-test samplers draw their second state at this standard deviation
+// from the first (OMPL's default is 10% of the bounds' diagonal).
+double pair_std_dev(const RoadmapConfig& config) {
+  const double extent = norm(config.bounds.max - config.bounds.min);
+  return config.sampler_std_dev > 0.0 ? config.sampler_std_dev : 0.1 * extent;
+}
+
+ob::ValidStateSamplerPtr make_valid_sampler(const RoadmapConfig& config,
+                                            const ob::SpaceInformation* si) {
+  switch (config.sampler) {
+    case SamplerKind::kGaussian: {
+      auto s = std::make_shared<ob::GaussianValidStateSampler>(si);
+      s->setStdDev(pair_std_dev(config));
+      return s;
+    }
+    case SamplerKind::kObstacleBased:
+      return std::make_shared<ob::ObstacleBasedValidStateSampler>(si);
+    case SamplerKind::kBridgeTest: {
+      auto s = std::make_shared<ob::BridgeTestValidStateSampler>(si);
+      s->setStdDev(pair_std_dev(config));
+      return s;
+    }
+    case SamplerKind::kMaxClearance:
+      return std::make_shared<ob::MaximizeClearanceValidStateSampler>(si);
+    case SamplerKind::kUniform:
+      break;
+  }
+  return std::make_shared<ob::UniformValidStateSampler>(si);
+}
+
 }  // namespace
 
 struct Roadmap::Impl {
@@ -204,17 +254,16 @@ struct Roadmap::Impl {
   ob::ProblemDefinitionPtr pdef;
   std::shared_ptr<RoadmapPrm> prm;
   std::shared_ptr<og::RRTConnect> rrt;
-  ob::StateSamplerPtr sampler;
+  ob::ValidStateSamplerPtr sampler;
+  RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
   std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
 
   Impl(const RoadmapConfig& cfg, PointValidity validity) : config(cfg) {
     context.validity = std::move(validity);
+    context.clearance = cfg.clearance;
     context.bounds = cfg.bounds;
-
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // re-seeding below logs an error otherwise
-    ompl::RNG::setSeed(ompl_seed(cfg.seed));
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    seed_ompl(cfg.seed);
 
     space = std::make_shared<ob::RealVectorStateSpace>(3);
     ob::RealVectorBounds b(3);
@@ -242,8 +291,11 @@ struct Roadmap::Impl {
     if (cfg.kind != PlannerKind::kPrmStar)
       prm->setMaxNearestNeighbors(static_cast<unsigned>(std::max(1, cfg.k_nearest)));
     if (!prm->isSetup()) prm->setup();
-    if (cfg.kind == PlannerKind::kRrtConnect) rrt = std::make_shared<og::RRTConnect>(si);
-    sampler = si->allocStateSampler();
+    if (cfg.kind == PlannerKind::kRrtConnect) {
+      rrt = std::make_shared<og::RRTConnect>(si);
+      if (cfg.rrt_range > 0.0) rrt->setRange(cfg.rrt_range);
+    }
+    sampler = make_valid_sampler(cfg, si.get());
   }
 
   [[nodiscard]] bool lazy() const { return config.kind == PlannerKind::kLazyPrm; }
@@ -350,7 +402,8 @@ struct Roadmap::Impl {
     return true;
   }
 
-  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to) {
+  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to, const PlanningStop& stop) {
+    ++counters.rrt_queries;
     pdef->clearStartStates();
     pdef->clearGoal();
     pdef->clearSolutionPaths();
@@ -360,8 +413,10 @@ struct Roadmap::Impl {
     rrt->setProblemDefinition(pdef);
     int iterations = 0;
     const int limit = std::max(1, config.rrt_max_iterations);
-    // Bounded by iterations (evaluations of the condition), not time: deterministic.
-    const ob::PlannerTerminationCondition ptc([&] { return ++iterations > limit; });
+    // Bounded by iterations (evaluations of the condition), not time: deterministic unless the
+    // stop ends it first.
+    const ob::PlannerTerminationCondition ptc(
+        [&] { return ++iterations > limit || stop.due() != StopReason::kNone; });
     ob::PlannerStatus status;
     try {
       status = rrt->solve(ptc);
@@ -412,19 +467,82 @@ Roadmap& Roadmap::operator=(Roadmap&&) noexcept = default;
 
 const RoadmapConfig& Roadmap::config() const { return impl_->config; }
 
-int Roadmap::grow(int count) {
+StopReason PlanningStop::due() const {
+  if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed) != 0)
+    return StopReason::kInterrupted;
+  if (deadline != std::chrono::steady_clock::time_point::max() &&
+      std::chrono::steady_clock::now() >= deadline)
+    return StopReason::kDeadline;
+  return StopReason::kNone;
+}
+
+int Roadmap::grow(int count, const PlanningStop& stop) {
   if (count <= 0 || impl_->config.kind == PlannerKind::kRrtConnect) return 0;
-  const std::int64_t max_samples = 1000LL * count + 10000;
+  // Each sampler call makes up to getNrAttempts() raw attempts.
+  const std::int64_t max_calls =
+      (1000LL * count + 10000) / std::max(1U, impl_->sampler->getNrAttempts()) + 1;
   ob::State* work = impl_->si->allocState();
   int added = 0;
-  for (std::int64_t s = 0; s < max_samples && added < count; ++s) {
-    impl_->sampler->sampleUniform(work);
-    if (!impl_->si->isValid(work)) continue;
+  for (std::int64_t s = 0; s < max_calls && added < count; ++s) {
+    if ((s & 15) == 0 && stop.due() != StopReason::kNone) break;
+    ++impl_->counters.sampler_calls;
+    if (!impl_->sampler->sample(work) || !impl_->si->isValid(work)) continue;
     impl_->add_connected(impl_->si->cloneState(work));
     ++added;
   }
   impl_->si->freeState(work);
+  impl_->counters.milestones_grown += added;
   return added;
+}
+
+bool Roadmap::connect(MilestoneId a, MilestoneId b) {
+  if (!impl_->valid_id(a) || !impl_->valid_id(b) || a == b) return false;
+  if (has_edge(a, b)) return true;
+  if (impl_->removed.count(edge_key(a, b)) != 0) return false;
+  if (!impl_->motion_valid(impl_->position(a), impl_->position(b))) return false;
+  impl_->add_checked_edge(a, b);
+  return true;
+}
+
+void Roadmap::reseed(unsigned seed) {
+  seed_ompl(seed);
+  impl_->sampler = make_valid_sampler(impl_->config, impl_->si.get());
+}
+
+RoadmapGraph Roadmap::graph() const {
+  RoadmapGraph g;
+  g.milestones = milestones();
+  g.edges = edges();
+  for (const std::uint64_t key : impl_->unchecked)
+    g.unchecked.push_back(
+        {static_cast<MilestoneId>(key >> 32U), static_cast<MilestoneId>(key & 0xffffffffU)});
+  std::sort(g.unchecked.begin(), g.unchecked.end(), [](const RoadmapEdge& l, const RoadmapEdge& r) {
+    return l.a != r.a ? l.a < r.a : l.b < r.b;
+  });
+  return g;
+}
+
+Result<bool> Roadmap::import_graph(const RoadmapGraph& graph) {
+  if (impl_->count() != 0) return make_error({}, "", "the roadmap is not empty");
+  const auto n = static_cast<MilestoneId>(graph.milestones.size());
+  const auto bad = [n](const RoadmapEdge& e) {
+    return e.a < 0 || e.b < 0 || e.a >= n || e.b >= n || e.a == e.b;
+  };
+  for (const RoadmapEdge& e : graph.edges)
+    if (bad(e)) return make_error({}, "", "an edge names a milestone that does not exist");
+  for (const RoadmapEdge& e : graph.unchecked)
+    if (bad(e)) return make_error({}, "", "an edge names a milestone that does not exist");
+  // PRM's bookkeeping for each vertex, edges added like grown ones (same weights).
+  for (const Vec3& p : graph.milestones) impl_->add_unconnected(p);
+  for (const RoadmapEdge& e : graph.edges) impl_->add_checked_edge(e.a, e.b);
+  for (const RoadmapEdge& e : graph.unchecked) impl_->unchecked.insert(edge_key(e.a, e.b));
+  return true;
+}
+
+RoadmapCounters Roadmap::counters() const {
+  RoadmapCounters c = impl_->counters;
+  c.motion_checks = impl_->context.motion_checks;
+  return c;
 }
 
 Result<MilestoneId> Roadmap::attach(const Vec3& p) {
@@ -441,7 +559,8 @@ Result<MilestoneId> Roadmap::attach(const Vec3& p) {
   return impl_->add_connected(s);
 }
 
-std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to) {
+std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to,
+                                                const PlanningStop& stop) {
   if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
   std::vector<MilestoneId> path;
   for (;;) {
@@ -449,7 +568,7 @@ std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to
     if (path.empty() || !impl_->lazy() || impl_->validate_lazy(path)) break;
   }
   if (path.empty() && impl_->config.kind == PlannerKind::kRrtConnect)
-    path = impl_->rrt_query(from, to);
+    path = impl_->rrt_query(from, to, stop);
   if (impl_->config.shortcut) path = impl_->shortcut(path);
   return path;
 }

@@ -20,12 +20,24 @@ RunResult run_free(RunContext& context, Observers observers) {
   // Whole steps up to max_time (a last step that would overshoot by more than half is not taken).
   const auto steps =
       static_cast<std::int64_t>(std::llround(context.scene().simulation.max_time / dt));
+  const auto deadline = context.wall_deadline(t0);
+  bool stopped = false;
   for (std::int64_t n = 0; n < steps; ++n) {
+    if (context.interrupted() || std::chrono::steady_clock::now() >= deadline) {
+      stopped = true;
+      break;
+    }
     if (!sim.step(dt).ok()) break;
     context.clock().advance(dt);
     recorder.record();
   }
-  if (sim.status().ok()) {
+  if (stopped) {
+    result.outcome = context.interrupted() ? RunOutcome::kInterrupted : RunOutcome::kTimeBudget;
+    result.interrupt_signal = context.interrupt_signal();
+    result.message = context.interrupted()
+                         ? "interrupted"
+                         : "the wall-clock budget ran out (simulation.max_wall_seconds)";
+  } else if (sim.status().ok()) {
     result.outcome = RunOutcome::kCompleted;
     result.message = "ran for simulation.max_time";
   } else {

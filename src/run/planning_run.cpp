@@ -1,13 +1,17 @@
-// The deformable-PRM loop (run.hpp): plan, follow segment by segment, on a broken material
-// constraint remove the edge and block the place, go back, replan.
+// The deformable-PRM loop (run.hpp): plan, follow segment by segment; a segment that breaks a
+// material constraint or stalls the follower is a failed edge: count it against the edge and
+// the place, remove the edge (and, after repeated failures there, seal the place), go back,
+// replan. docs/planning.md ("What a failed segment proves") gives the reasoning.
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <map>
 
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
 #include "softplan/follow/follower.hpp"
+#include "softplan/plan/roadmap_cache.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
@@ -20,14 +24,40 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-const char* violation_name(MaterialViolation v) {
+Clock::time_point after_seconds(Clock::time_point t0, double seconds) {
+  if (!(seconds > 0.0) || seconds > 1e9) return Clock::time_point::max();
+  return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+const char* failure_name(SegmentOutcome outcome, MaterialViolation v) {
+  if (outcome == SegmentOutcome::kStalled) return "stall";
   return v == MaterialViolation::kSpringStrain ? "max_spring_strain" : "min_volume_ratio";
+}
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", s);
+  return buf;
+}
+
+std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32U) |
+         static_cast<std::uint32_t>(b);
 }
 
 // An ending of the loop: the outcome and its sentence.
 struct Ending {
   RunOutcome outcome;
   std::string message;
+  std::string budget;  // the setting that ran out, if any
+};
+
+// A place where segments failed: the body's centroid at the first failure there.
+struct FailurePlace {
+  Vec3 center;
+  int failures = 0;
+  bool sealed = false;
 };
 
 class PlanningLoop {
@@ -49,13 +79,17 @@ class PlanningLoop {
     report_.return_mode = options.return_mode;
     report_.task = task_;
     report_.limits = scene_.constraints;
+    report_.trace.sampler = scene_.planner.sampler;
     limits_.material = {scene_.constraints.max_spring_strain, scene_.constraints.min_volume_ratio};
     limits_.stall_time = scene_.follower.stall_time;
     limits_.stall_distance = scene_.follower.stall_distance;
+    limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
   }
 
   RunResult run() {
     t0_ = Clock::now();
+    stop_.deadline = context_.wall_deadline(t0_);
+    stop_.interrupt = context_.interrupt();
     recorder_.record();  // the body before planning
     std::optional<Ending> ending = start();
     while (!ending) ending = follow_path();
@@ -63,17 +97,24 @@ class PlanningLoop {
   }
 
  private:
-  // Grows the first roadmap and attaches start and goal.
+  // The initial roadmap (grown, or loaded from the cache), start and goal attached, the direct
+  // start–goal segment tried. A body that starts within the goal tolerance has arrived.
   std::optional<Ending> start() {
+    const Simulator& sim = sim_;
+    if (goal_reached(goal_, sim.positions(), mass_centroid(sim.model(), sim.positions())))
+      return Ending{RunOutcome::kSuccess, "the body starts within the goal tolerance", ""};
     const Clock::time_point tp = Clock::now();
-    roadmap_.grow(scene_.planner.initial_milestones);
+    initial_roadmap();
     const Result<MilestoneId> start = roadmap_.attach(task_.start);
     const Result<MilestoneId> goal = roadmap_.attach(task_.goal);
+    if (start.ok() && goal.ok())
+      report_.trace.direct_connection = roadmap_.connect(start.value(), goal.value());
     report_.plan_seconds += seconds_since(tp);
     if (!start.ok())
-      return Ending{RunOutcome::kBadInput, "task.start: " + start.diagnostics()[0].message};
+      return Ending{RunOutcome::kBadInput, "task.start: " + start.diagnostics()[0].message, ""};
     if (!goal.ok())
-      return Ending{RunOutcome::kBadInput, "task.goal: " + goal.diagnostics()[0].message};
+      return Ending{RunOutcome::kBadInput, "task.goal: " + goal.diagnostics()[0].message, ""};
+    if (std::optional<Ending> stopped = stop_ending()) return stopped;
     goal_id_ = goal.value();
     current_ = start.value();
     snapshots_.emplace(current_, sim_.snapshot());
@@ -82,18 +123,71 @@ class PlanningLoop {
     return std::nullopt;
   }
 
+  // planner.initial_milestones, from the cache when it holds them; then the sampler is reseeded
+  // so that later growth is the same either way.
+  void initial_roadmap() {
+    const bool cacheable =
+        !options_.roadmap_cache_dir.empty() && scene_.planner.kind != PlannerKind::kRrtConnect;
+    std::optional<RoadmapCacheEntry> entry;
+    if (cacheable) {
+      entry = roadmap_cache_entry(options_.roadmap_cache_dir, scene_, context_.obstacles());
+      CachedRoadmap cached = load_cached_roadmap(*entry, scene_.world.bounds);
+      report_.trace.cache_note = cached.note;
+      if (cached.status == CacheLookup::kHit && roadmap_.import_graph(cached.graph).ok()) {
+        report_.trace.cache = "hit";
+        roadmap_.reseed(scene_.planner.seed);
+        return;
+      }
+      report_.trace.cache = cached.status == CacheLookup::kStale      ? "stale"
+                            : cached.status == CacheLookup::kUnusable ? "unusable"
+                                                                      : "miss";
+    }
+    const int wanted = scene_.planner.initial_milestones;
+    const bool complete = roadmap_.grow(wanted, planner_stop()) == wanted;
+    // A roadmap cut short by a deadline or an interrupt is not the one the key describes.
+    if (entry && complete) {
+      Result<bool> stored = store_cached_roadmap(*entry, roadmap_.graph(), scene_.world.bounds);
+      if (!stored.ok()) report_.trace.cache_note = stored.diagnostics()[0].to_string();
+    }
+    roadmap_.reseed(scene_.planner.seed);
+  }
+
+  // The run's stop, with the planner's own time budget as an earlier deadline.
+  [[nodiscard]] PlanningStop planner_stop() const {
+    PlanningStop stop = stop_;
+    const double left = scene_.planner.max_seconds - report_.plan_seconds;
+    if (scene_.planner.max_seconds > 0.0)
+      stop.deadline = std::min(stop.deadline, after_seconds(Clock::now(), std::max(left, 0.0)));
+    return stop;
+  }
+
+  // When the run's stop is due: interrupted, or the wall-clock budget.
+  [[nodiscard]] std::optional<Ending> stop_ending() const {
+    switch (stop_.due()) {
+      case StopReason::kInterrupted:
+        return Ending{RunOutcome::kInterrupted, "interrupted", ""};
+      case StopReason::kDeadline:
+        return Ending{RunOutcome::kTimeBudget,
+                      "the wall-clock budget ran out (simulation.max_wall_seconds = " +
+                          seconds_text(scene_.simulation.max_wall_seconds) + ")",
+                      "simulation.max_wall_seconds"};
+      case StopReason::kNone:
+        break;
+    }
+    return std::nullopt;
+  }
+
   // Plans from the current milestone and follows the path until it ends the run or a segment
-  // breaks (then nullopt: replan).
+  // fails (then nullopt: replan).
   std::optional<Ending> follow_path() {
     const Clock::time_point tp = Clock::now();
     const PathQuery query = find_path(roadmap_, current_, goal_id_, scene_.planner.max_milestones,
-                                      options_.growth_step);
+                                      scene_.planner.growth_step, planner_stop());
     report_.plan_seconds += seconds_since(tp);
-    if (query.path.empty())
-      return Ending{RunOutcome::kNoSafePath, "no route from milestone " + std::to_string(current_) +
-                                                 " to the goal in a roadmap of " +
-                                                 std::to_string(roadmap_.milestone_count()) +
-                                                 " milestones"};
+    report_.trace.rounds += query.rounds;
+    report_.trace.searches += query.searches;
+    if (query.path.empty()) return no_path(query);
+    ++report_.trace.routes_found;
     report_.path = query.path;
     report_.path_positions.clear();
     for (MilestoneId id : query.path) report_.path_positions.push_back(roadmap_.milestone(id));
@@ -114,98 +208,166 @@ class PlanningLoop {
           chain_.push_back(current_);
           break;
         case SegmentOutcome::kGoalReached:
-          return Ending{RunOutcome::kSuccess, "the goal test passed"};
+          return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
         case SegmentOutcome::kUnstable:
           return unstable("simulation unstable: ");
-        case SegmentOutcome::kStalled:
-          return Ending{RunOutcome::kGoalNotReached,
-                        "the " + std::string(kFollowerKinds.name(scene_.follower.kind)) +
-                            " follower stalled on the segment from milestone " + std::to_string(a) +
-                            " to " + std::to_string(b)};
         case SegmentOutcome::kTimeUp:
-          return Ending{RunOutcome::kGoalNotReached,
-                        "simulated time ran out (simulation.max_time)"};
+          return sim_time_up("");
+        case SegmentOutcome::kStopped:
+          return stop_ending();
+        case SegmentOutcome::kStalled:
         case SegmentOutcome::kViolated:
-          return handle_violation(a, b, segment, r);
+          return handle_failure(a, b, segment, r);
       }
     }
     // The last segment ends with the goal test or a failure, never kArrived.
-    return Ending{RunOutcome::kGoalNotReached, "the path ended short of the goal"};
+    return Ending{RunOutcome::kUnstable, "internal: the path ended short of the goal", ""};
   }
 
-  // Removes the broken edge, blocks the place, goes back. nullopt: replan from current_.
-  std::optional<Ending> handle_violation(MilestoneId a, MilestoneId b, const PathSegment& segment,
-                                         const SegmentResult& r) {
-    RemovedEdge removed;
-    removed.a = a;
-    removed.b = b;
-    removed.from = segment.from;
-    removed.to = segment.to;
-    removed.constraint = violation_name(r.violation);
-    const bool strain = r.violation == MaterialViolation::kSpringStrain;
-    removed.value = strain ? r.reading.max_spring_strain : r.reading.volume_ratio;
-    removed.limit = strain ? limits_.material.max_spring_strain : limits_.material.min_volume_ratio;
-    removed.where = r.centroid;
-    removed.sim_time = context_.clock().time;
-    removed.edges_blocked = roadmap_.remove_edge(a, b) ? 1 : 0;
+  // No path from the current milestone: why, in the taxonomy's words.
+  std::optional<Ending> no_path(const PathQuery& query) {
+    if (query.end == QueryEnd::kInterrupted || (query.end == QueryEnd::kDeadline && stop_ending()))
+      return stop_ending();
+    const std::string size = std::to_string(roadmap_.milestone_count()) + " milestones";
+    std::string budget = "planner.max_milestones";
+    std::string why = "within planner.max_milestones (" + size + ")";
+    if (query.end == QueryEnd::kDeadline) {
+      budget = "planner.max_seconds";
+      why = "within planner.max_seconds (" + size + ")";
+    } else if (query.end == QueryEnd::kPlannerGaveUp) {
+      budget = "planner.rrt_max_iterations";
+      why = "within planner.rrt_max_iterations of RRTConnect";
+    } else if (query.end == QueryEnd::kNoFreeSpace) {
+      budget = "planner.max_milestones";
+      why = "before the sampler stopped finding free space (" + size + ")";
+    }
+    if (report_.trace.routes_found == 0)
+      return Ending{RunOutcome::kRoadmapBudget,
+                    "start and goal were never connected " + why +
+                        ": add milestones or change planner.sampler",
+                    budget};
+    return Ending{RunOutcome::kNoSafePath,
+                  "every route found (" + std::to_string(report_.trace.routes_found) +
+                      ") failed, and none is left from milestone " + std::to_string(current_) +
+                      " " + why,
+                  budget};
+  }
+
+  // A failed segment: counts against its edge and its place, removes the edge when it has no
+  // attempts left and seals the place when that has none; goes back. nullopt: replan.
+  std::optional<Ending> handle_failure(MilestoneId a, MilestoneId b, const PathSegment& segment,
+                                       const SegmentResult& r) {
+    RemovedEdge failed = describe_failure(a, b, segment, r);
+    if (++edge_failures_[edge_key(a, b)] >= scene_.planner.edge_attempts) {
+      failed.edge_removed = roadmap_.remove_edge(a, b);
+      failed.edges_blocked = failed.edge_removed ? 1 : 0;
+    }
     // The body goes back to the latest milestone on its chain that the failing place does not
-    // touch: a milestone within one body radius of where the segment broke is itself part of the
-    // squeeze (the body arrived there still compressed), so step back past it.
+    // touch: a milestone within one body radius of where the segment failed is itself part of
+    // the squeeze (the body arrived there still compressed), so step back past it.
     const double body_radius = context_.model().bounding_radius;
     std::size_t back_to = chain_.size() - 1;
     while (back_to > 0 && norm(r.centroid - roadmap_.milestone(chain_[back_to])) < body_radius)
       --back_to;
-    const MilestoneId target = chain_[back_to];
-    removed.returned_to = target;
-    // The ball never reaches the milestone the body goes back to, nor the goal.
-    double radius = options_.block_radius < 0.0 ? body_radius : options_.block_radius;
-    radius = std::min({radius, 0.9 * norm(r.centroid - roadmap_.milestone(target)),
-                       0.9 * norm(r.centroid - task_.goal)});
-    if (radius > 0.0) {
-      removed.block_radius = radius;
-      removed.edges_blocked += roadmap_.block_region(r.centroid, radius);
+    failed.returned_to = chain_[back_to];
+    FailurePlace& place = place_of(r.centroid, body_radius);
+    failed.failures_here = ++place.failures;
+    if (!place.sealed && place.failures >= scene_.planner.passage_attempts) {
+      seal(place, failed, body_radius);
+      place.sealed = failed.block_radius > 0.0;
     }
-    report_.removed_edges.push_back(removed);
+    report_.removed_edges.push_back(failed);
     ++report_.replans;
     if (report_.replans > scene_.planner.max_replans)
-      return Ending{RunOutcome::kReplanBudget, "planner.max_replans (" +
-                                                   std::to_string(scene_.planner.max_replans) +
-                                                   ") segments broke a material constraint"};
+      return Ending{RunOutcome::kReplanBudget,
+                    "planner.max_replans (" + std::to_string(scene_.planner.max_replans) +
+                        ") segments failed",
+                    "planner.max_replans"};
     return go_back(back_to, r.centroid);
+  }
+
+  RemovedEdge describe_failure(MilestoneId a, MilestoneId b, const PathSegment& segment,
+                               const SegmentResult& r) const {
+    RemovedEdge failed;
+    failed.a = a;
+    failed.b = b;
+    failed.from = segment.from;
+    failed.to = segment.to;
+    failed.constraint = failure_name(r.outcome, r.violation);
+    if (r.outcome == SegmentOutcome::kStalled) {
+      failed.value = norm(r.centroid - (segment.is_last ? task_.goal : segment.to));
+      failed.limit = limits_.stall_distance;
+    } else {
+      const bool strain = r.violation == MaterialViolation::kSpringStrain;
+      failed.value = strain ? r.reading.max_spring_strain : r.reading.volume_ratio;
+      failed.limit =
+          strain ? limits_.material.max_spring_strain : limits_.material.min_volume_ratio;
+    }
+    failed.where = r.centroid;
+    failed.sim_time = context_.clock().time;
+    return failed;
+  }
+
+  FailurePlace& place_of(const Vec3& where, double body_radius) {
+    for (FailurePlace& p : places_)
+      if (norm(p.center - where) < body_radius) return p;
+    places_.push_back({where, 0, false});
+    return places_.back();
+  }
+
+  // Blocks a ball around the place: every edge through it goes, no milestone is sampled in it.
+  // Default radius: the body's radius plus the planner clearance, since the body touched what
+  // stopped it within its radius and the point robot keeps the clearance from that; capped
+  // below the distance to the milestone the body returns to and to the goal.
+  void seal(const FailurePlace& place, RemovedEdge& failed, double body_radius) {
+    double radius = options_.block_radius < 0.0 ? body_radius + scene_.planner.clearance
+                                                : options_.block_radius;
+    radius = std::min({radius, 0.9 * norm(place.center - roadmap_.milestone(failed.returned_to)),
+                       0.9 * norm(place.center - task_.goal)});
+    if (!(radius > 0.0)) return;
+    failed.block_radius = radius;
+    failed.edges_blocked += roadmap_.block_region(place.center, radius);
   }
 
   // Back along the chain to chain_[back_to], milestone by milestone, material checks off; or
   // the snapshot taken there (restore mode, or a stalled drive).
-  std::optional<Ending> go_back(std::size_t back_to, const Vec3& broke_at) {
+  std::optional<Ending> go_back(std::size_t back_to, const Vec3& failed_at) {
     const MilestoneId target = chain_[back_to];
     bool restore = options_.return_mode == ReturnMode::kRestore;
-    Vec3 from = broke_at;
+    Vec3 from = failed_at;
     for (std::size_t k = chain_.size(); !restore && k-- > back_to;) {
       limits_.check_material = false;
       limits_.arrive_tolerance = scene_.follower.activation_radius;
       const Vec3 to = roadmap_.milestone(chain_[k]);
-      // from = -1 on the first leg: it starts where the segment broke.
+      // from = -1 on the first leg: it starts where the segment failed.
       const SegmentInfo leg{k + 1 < chain_.size() ? chain_[k + 1] : -1, chain_[k], true,
                             report_.replans};
       const SegmentResult back = follow(leg, {from, to, false});
       from = to;
-      if (back.outcome == SegmentOutcome::kUnstable)
-        return unstable("simulation unstable while returning: ");
-      if (back.outcome == SegmentOutcome::kTimeUp)
-        return Ending{RunOutcome::kGoalNotReached,
-                      "simulated time ran out (simulation.max_time) while returning"};
-      if (back.outcome == SegmentOutcome::kGoalReached)
-        return Ending{RunOutcome::kSuccess, "the goal test passed"};
-      if (back.outcome == SegmentOutcome::kStalled) {
-        restore = true;
-        ++report_.returns_restored;
+      switch (back.outcome) {
+        case SegmentOutcome::kUnstable:
+          return unstable("simulation unstable while returning: ");
+        case SegmentOutcome::kTimeUp:
+          return sim_time_up(" while returning");
+        case SegmentOutcome::kStopped:
+          return stop_ending();
+        case SegmentOutcome::kGoalReached:
+          return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
+        case SegmentOutcome::kStalled:
+          restore = true;
+          ++report_.returns_restored;
+          break;
+        case SegmentOutcome::kArrived:
+        case SegmentOutcome::kViolated:
+          break;
       }
     }
     if (restore) {
       const SnapshotCheck restored = sim_.restore(snapshots_.at(target));
       if (!restored.ok())  // a snapshot this loop took of this simulator: a bug if it happens
-        return Ending{RunOutcome::kUnstable, "restoring milestone " + std::to_string(target) +
-                                                 " failed: " + restored.message};
+        return Ending{
+            RunOutcome::kUnstable,
+            "restoring milestone " + std::to_string(target) + " failed: " + restored.message, ""};
     }
     chain_.resize(back_to + 1);
     current_ = target;
@@ -228,12 +390,60 @@ class PlanningLoop {
 
   Ending unstable(const std::string& prefix) {
     result_.instability = sim_.status();
-    return Ending{RunOutcome::kUnstable, prefix + sim_.status().message};
+    return Ending{RunOutcome::kUnstable, prefix + sim_.status().message, ""};
   }
 
-  RunResult finish(Ending ending) {
+  [[nodiscard]] Ending sim_time_up(const std::string& where) const {
+    return Ending{RunOutcome::kTimeBudget,
+                  "simulated time ran out" + where +
+                      " (simulation.max_time = " + seconds_text(scene_.simulation.max_time) + ")",
+                  "simulation.max_time"};
+  }
+
+  [[nodiscard]] FailureReport failure_report(const Ending& ending) const {
+    FailureReport f;
+    f.budget = ending.budget;
+    f.replans_used = report_.replans;
+    f.max_replans = scene_.planner.max_replans;
+    for (const RemovedEdge& e : report_.removed_edges) {
+      if (e.constraint == "stall") ++f.removed_stall;
+      if (e.constraint == "max_spring_strain") ++f.removed_strain;
+      if (e.constraint == "min_volume_ratio") ++f.removed_volume;
+      if (e.block_radius > 0.0) ++f.regions_blocked;
+    }
+    f.routes_found = report_.trace.routes_found;
+    f.milestones = roadmap_.milestone_count();
+    f.max_milestones = scene_.planner.max_milestones;
+    f.hint = failure_hint(ending.outcome);
+    return f;
+  }
+
+  [[nodiscard]] static std::string failure_hint(RunOutcome outcome) {
+    switch (outcome) {
+      case RunOutcome::kRoadmapBudget:
+        return "add milestones (planner.max_milestones, planner.max_seconds) or change "
+               "planner.sampler";
+      case RunOutcome::kNoSafePath:
+        return "this body cannot take any route the roadmap holds: a smaller or softer body, "
+               "looser constraints, or more planner.passage_attempts";
+      case RunOutcome::kReplanBudget:
+        return "raise planner.max_replans";
+      case RunOutcome::kTimeBudget:
+        return "raise the budget named above";
+      case RunOutcome::kUnstable:
+        return "a smaller simulation.dt, or the implicit integrator";
+      default:
+        return "";
+    }
+  }
+
+  RunResult finish(const Ending& ending) {
     result_.outcome = ending.outcome;
-    result_.message = std::move(ending.message);
+    result_.message = ending.message;
+    if (ending.outcome == RunOutcome::kInterrupted)
+      result_.interrupt_signal = context_.interrupt_signal();
+    if (!result_.success() && ending.outcome != RunOutcome::kBadInput)
+      result_.failure = failure_report(ending);
     // The body as it ends, which a last snapshot restore may have moved since the last record.
     result_.stats.final_centroid = mass_centroid(sim_.model(), sim_.positions());
     result_.stats.final_volume_ratio =
@@ -243,6 +453,7 @@ class PlanningLoop {
     report_.roadmap_edges = roadmap_.edge_count();
     report_.final_milestones = roadmap_.milestones();
     report_.final_edges = roadmap_.edges();
+    report_.trace.counters = roadmap_.counters();
     result_.stats.wall_seconds = seconds_since(t0_);
     recorder_.finish(result_);
     return std::move(result_);
@@ -260,11 +471,14 @@ class PlanningLoop {
   std::unique_ptr<Follower> follower_;
   GoalSpec goal_;
   FollowLimits limits_;
+  PlanningStop stop_;  // the run's: wall-clock budget and interrupt
   Clock::time_point t0_;
   MilestoneId goal_id_ = -1;
   MilestoneId current_ = -1;
   std::map<MilestoneId, SimSnapshot> snapshots_;  // taken when the body arrived at each
   std::vector<MilestoneId> chain_;                // milestones from the start to the body's one
+  std::map<std::uint64_t, int> edge_failures_;
+  std::vector<FailurePlace> places_;
 };
 
 }  // namespace

@@ -40,7 +40,43 @@ json removed_edge_json(const RemovedEdge& e) {
           {"sim_time", finite_or_null(e.sim_time)},
           {"returned_to_milestone", e.returned_to},
           {"block_radius", finite_or_null(e.block_radius)},
+          {"edge_removed", e.edge_removed},
+          {"failures_here", e.failures_here},
           {"edges_removed", e.edges_blocked}};
+}
+
+json planner_json(const PlanningReport& p) {
+  const PlannerTrace& t = p.trace;
+  return {{"type", kPlannerKinds.name(p.planner)},
+          {"sampler", kSamplerKinds.name(t.sampler)},
+          {"milestones", p.milestones},
+          {"edges", p.roadmap_edges},
+          {"sampler_calls", t.counters.sampler_calls},
+          {"milestones_grown", t.counters.milestones_grown},
+          {"motion_checks", t.counters.motion_checks},
+          {"rrt_queries", t.counters.rrt_queries},
+          {"growth_rounds", t.rounds},
+          {"searches", t.searches},
+          {"routes_found", t.routes_found},
+          {"direct_connection", t.direct_connection},
+          {"cache", t.cache}};
+}
+
+json failure_json(const RunResult& r) {
+  const FailureReport& f = *r.failure;
+  return {{"kind", kRunOutcomes.name(r.outcome)},
+          {"budget", f.budget},  // "" when no budget ran out
+          {"hint", f.hint},
+          {"replans_used", f.replans_used},
+          {"max_replans", f.max_replans},
+          {"edges_removed",
+           {{"max_spring_strain", f.removed_strain},
+            {"min_volume_ratio", f.removed_volume},
+            {"stall", f.removed_stall}}},
+          {"regions_blocked", f.regions_blocked},
+          {"routes_found", f.routes_found},
+          {"milestones", f.milestones},
+          {"max_milestones", f.max_milestones}};
 }
 
 void add_planning(const PlanningReport& p, json& j) {
@@ -68,6 +104,7 @@ void add_planning(const PlanningReport& p, json& j) {
   j["roadmap"] = {{"milestones", p.milestones},
                   {"edges", p.roadmap_edges},
                   {"plan_seconds", finite_or_null(p.plan_seconds)}};
+  j["planner_trace"] = planner_json(p);  // its seconds: roadmap.plan_seconds
 }
 
 }  // namespace
@@ -79,7 +116,7 @@ std::string report_json(const RunResult& r) {
   j["kind"] = r.planning ? "planning" : "free";
   j["outcome"] = kRunOutcomes.name(r.outcome);
   j["success"] = r.success();
-  j["exit_code"] = static_cast<int>(exit_code(r.outcome));
+  j["exit_code"] = r.exit_status();
   j["message"] = r.message;
   j["status"] = r.instability ? "unstable" : "ok";
   j["scene"] = r.scene_path;
@@ -99,7 +136,10 @@ std::string report_json(const RunResult& r) {
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);
   j["instability"] = instability_json(r.instability);
-  if (r.planning) add_planning(*r.planning, j);
+  if (r.planning) {
+    add_planning(*r.planning, j);
+    if (r.failure) j["failure"] = failure_json(r);  // only a run that did not succeed
+  }
   // Names come from files and may hold any bytes: invalid UTF-8 is replaced, never thrown.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }

@@ -22,7 +22,17 @@ Scene apply_overrides(Scene scene, const RunOverrides& overrides) {
     scene.planner.seed = *overrides.seed;
     scene.simulation.seed = *overrides.seed;
   }
+  if (overrides.max_wall_seconds) scene.simulation.max_wall_seconds = *overrides.max_wall_seconds;
   return scene;
+}
+
+std::chrono::steady_clock::time_point RunContext::wall_deadline(
+    std::chrono::steady_clock::time_point start) const {
+  const double budget = scene_.simulation.max_wall_seconds;
+  // Beyond ~30 years the budget is no limit (and the duration below would overflow).
+  if (!(budget > 0.0) || budget > 1e9) return std::chrono::steady_clock::time_point::max();
+  return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(budget));
 }
 
 std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& backend_key) {

@@ -15,12 +15,22 @@ ExitCode exit_code(RunOutcome outcome) {
       return ExitCode::kReplanBudget;
     case RunOutcome::kUnstable:
       return ExitCode::kUnstable;
-    case RunOutcome::kGoalNotReached:
-      return ExitCode::kGoalNotReached;
+    case RunOutcome::kRoadmapBudget:
+      return ExitCode::kRoadmapBudget;
+    case RunOutcome::kTimeBudget:
+      return ExitCode::kTimeBudget;
+    case RunOutcome::kInterrupted:
+      return ExitCode::kInterrupted;
     case RunOutcome::kBadInput:
       return ExitCode::kBadInput;
   }
   return ExitCode::kInternalError;
+}
+
+int RunResult::exit_status() const {
+  if (outcome != RunOutcome::kInterrupted) return to_int(exit_code(outcome));
+  return interrupt_signal > 0 && interrupt_signal < 64 ? 128 + interrupt_signal
+                                                       : to_int(ExitCode::kInterrupted);
 }
 
 double PlanningReport::path_length() const {

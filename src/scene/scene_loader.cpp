@@ -81,19 +81,33 @@ constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "ra
 
 constexpr std::array<std::string_view, 4> kTaskKeys{"start", "goal", "goal_tolerance", "goal_test"};
 
-constexpr std::array<std::string_view, 9> kPlannerKeys{
-    "type",           "clearance",   "initial_milestones",
-    "max_milestones", "k_nearest",   "motion_resolution",
-    "shortcut",       "max_replans", "seed"};
+constexpr std::array<std::string_view, 17> kPlannerKeys{"type",
+                                                        "sampler",
+                                                        "sampler_std_dev",
+                                                        "clearance",
+                                                        "initial_milestones",
+                                                        "max_milestones",
+                                                        "max_seconds",
+                                                        "k_nearest",
+                                                        "motion_resolution",
+                                                        "shortcut",
+                                                        "max_replans",
+                                                        "edge_attempts",
+                                                        "passage_attempts",
+                                                        "rrt_range",
+                                                        "rrt_max_iterations",
+                                                        "seed",
+                                                        "growth_step"};
 
 constexpr std::array<std::string_view, 7> kFollowerKeys{
     "type",       "speed",         "force", "constraint_stiffness", "activation_radius",
     "stall_time", "stall_distance"};
 
-constexpr std::array<std::string_view, 15> kSimulationKeys{"backend",
+constexpr std::array<std::string_view, 16> kSimulationKeys{"backend",
                                                            "dt",
                                                            "integrator",
                                                            "max_time",
+                                                           "max_wall_seconds",
                                                            "drag",
                                                            "contact_mode",
                                                            "contact_margin",
@@ -514,6 +528,8 @@ class SceneParser {
   void read_planner(const MapReader& p) {
     PlannerSettings& s = scene_.planner;
     p.read_enum("type", s.kind, kPlannerKinds);
+    p.read_enum("sampler", s.sampler, kSamplerKinds);
+    p.read_number("sampler_std_dev", s.sampler_std_dev, NumberRule::non_negative());
     p.read_number("clearance", s.clearance, NumberRule::non_negative());
     p.read_int("initial_milestones", s.initial_milestones, 2, kMaxCount);
     const bool max_given = p.read_int("max_milestones", s.max_milestones, 2, kMaxCount);
@@ -522,10 +538,19 @@ class SceneParser {
               "max_milestones (" + std::to_string(s.max_milestones) +
                   ") must be >= initial_milestones (" + std::to_string(s.initial_milestones) + ")");
     }
-    p.read_int("k_nearest", s.k_nearest, 1, 1000);
+    p.read_int("growth_step", s.growth_step, 1, kMaxCount);
+    p.read_number("max_seconds", s.max_seconds, NumberRule::non_negative());
+    if (p.read_int("k_nearest", s.k_nearest, 1, 1000) && s.kind == PlannerKind::kPrmStar)
+      p.sink().notice(p.location_of("k_nearest"), p.key_path("k_nearest"),
+                      "planner.k_nearest has no effect with prm_star (it connects to "
+                      "k = e(1 + 1/3) log n neighbours)");
     p.read_number("motion_resolution", s.motion_resolution, NumberRule::positive());
     p.read_bool("shortcut", s.shortcut);
     p.read_int("max_replans", s.max_replans, 0, 1'000'000);
+    p.read_int("edge_attempts", s.edge_attempts, 1, 1000);
+    p.read_int("passage_attempts", s.passage_attempts, 1, 1000);
+    p.read_number("rrt_range", s.rrt_range, NumberRule::non_negative());
+    p.read_int("rrt_max_iterations", s.rrt_max_iterations, 1, 100'000'000);
     p.read_unsigned("seed", s.seed);
   }
 
@@ -553,6 +578,7 @@ class SceneParser {
                                                 " s) must not exceed max_time (" +
                                                 format_number(s.max_time) + " s)");
     }
+    m.read_number("max_wall_seconds", s.max_wall_seconds, NumberRule::non_negative());
     m.read_number("drag", s.drag, NumberRule::non_negative());
     m.read_enum("contact_mode", s.contact_mode, kContactModes);
     m.read_number("contact_margin", s.contact_margin, NumberRule::non_negative());

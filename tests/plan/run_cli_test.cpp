@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -113,27 +114,93 @@ TEST(RunCliTest, SameSeedGivesABitIdenticalRunAcrossProcesses) {
   EXPECT_EQ(ra["path"], rb["path"]);
   EXPECT_EQ(ra["final_centroid"], rb["final_centroid"]);
   EXPECT_EQ(ra["steps"], rb["steps"]);
-  EXPECT_NE(ra["path"], rc["path"]);
+  // narrow_gap's straight start-goal segment is valid, so every seed follows it; the roadmaps
+  // behind it differ.
+  EXPECT_EQ(ra["planner_trace"], rb["planner_trace"]);
+  EXPECT_NE(ra["planner_trace"], rc["planner_trace"]);
   EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
   fs::remove_all(dir);
 }
 
-TEST(RunCliTest, NoPathSceneExitsWithNoSafePath) {
+TEST(RunCliTest, NoPathSceneExitsWithRoadmapBudget) {
   const fs::path dir = temp_dir("no_path");
   const fs::path scene = small_copy("no_path.yaml", dir);
   const fs::path out = dir / "out";
   const CommandResult r =
       run_cli("run " + shell_quote(scene.string()) + " --out " + shell_quote(out.string()));
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("no_safe_path"), std::string::npos) << r.output;
+  // Start and goal are never connected: roadmap_budget, not no_safe_path (no route was tried).
+  EXPECT_EQ(r.exit_code, 7) << r.output;
+  EXPECT_NE(r.output.find("roadmap_budget"), std::string::npos) << r.output;
   const nlohmann::json report = nlohmann::json::parse(read_file(out / "report.json"));
-  EXPECT_EQ(report["outcome"], "no_safe_path");
+  EXPECT_EQ(report["outcome"], "roadmap_budget");
   EXPECT_EQ(report["success"], false);
-  EXPECT_EQ(report["exit_code"], 3);
+  EXPECT_EQ(report["exit_code"], 7);
+  EXPECT_EQ(report["failure"]["kind"], "roadmap_budget");
+  EXPECT_EQ(report["failure"]["routes_found"], 0);
   EXPECT_EQ(report["steps"], 0);
   EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
   fs::remove_all(dir);
 }
+
+// A planning run that would go on for minutes of wall time (a slow follower, a long time budget),
+// stopped by a signal once it is under way: it ends at its next step with a complete report,
+// outcome `interrupted`, and exits 128 + the signal.
+struct SignalCase {
+  const char* name;
+  int exit_code;
+};
+
+class RunCliSignal : public testing::TestWithParam<SignalCase> {};
+
+TEST_P(RunCliSignal, EndsTheRunWithACompleteReport) {
+  const fs::path dir = temp_dir(std::string("signal_") + GetParam().name);
+  fs::create_directories(dir);
+  const fs::path scene = dir / "slow.yaml";
+  std::ofstream(scene)
+      << "softplan: 1\n"
+         "world: {bounds: {min: [-1, -1, -1], max: [1, 1, 1]}, gravity: [0, 0, 0]}\n"
+         "body: {mesh: {type: icosphere, level: 1, radius: 0.1}, mass: 0.2}\n"
+         "task: {start: [-0.6, 0, 0], goal: [0.6, 0, 0]}\n"
+         "planner: {initial_milestones: 50}\n"
+         "follower: {speed: 1.0e-4, force: 1.0e-3, stall_time: 1.0e6}\n"
+         "simulation: {dt: 1.0e-3, max_time: 1.0e6}\n";
+  const fs::path out = dir / "out";
+  // Wait until the run has opened its trajectory (its handlers are installed by then), let it
+  // step a little, then signal it.
+  const std::string script =
+      shell_quote(SOFTPLAN_CLI) + " run " + shell_quote(scene.string()) + " --out " +
+      shell_quote(out.string()) + " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -f " +
+      shell_quote((out / "trajectory.csv").string()) +
+      " ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; sleep 0.3; kill -" +
+      GetParam().name + " $pid; wait $pid; echo exit=$?";
+  FILE* pipe = popen(("sh -c " + shell_quote(script)).c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::array<char, 256> buffer{};
+  std::string output;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  pclose(pipe);
+  EXPECT_NE(output.find("exit=" + std::to_string(GetParam().exit_code)), std::string::npos)
+      << output;
+  const nlohmann::json report = nlohmann::json::parse(read_file(out / "report.json"));
+  EXPECT_EQ(report["outcome"], "interrupted");
+  EXPECT_EQ(report["exit_code"], GetParam().exit_code);
+  EXPECT_EQ(report["failure"]["kind"], "interrupted");
+  EXPECT_GT(report["steps"].get<int>(), 0);
+  // The trajectory holds one complete row per recorded state: the header, the initial state and
+  // every step.
+  const std::string csv = read_file(out / "trajectory.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), report["steps"].get<long>() + 2);
+  EXPECT_EQ(test_support::json_schema_errors(dir.string(), true), "");
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, RunCliSignal,
+                         testing::Values(SignalCase{"INT", 130}, SignalCase{"TERM", 143}),
+                         [](const testing::TestParamInfo<SignalCase>& param) {
+                           return std::string(param.param.name);
+                         });
 
 TEST(RunCliTest, UnknownFollowerIsBadInput) {
   const CommandResult r =

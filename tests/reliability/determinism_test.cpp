@@ -40,9 +40,20 @@ constexpr int kPlanningSteps = 1000;
 constexpr int kBulletSteps = 600;  // Bullet twice per scene; enough to land a drop scene
 constexpr double kPushNewtons = 4.0;
 
-const char* const kShippedScenes[] = {
-    "drop_low_pressure", "drop_high_pressure", "narrow_gap", "detour",      "jumble",
-    "no_path",           "plate_hole",         "bug_trap",   "office_maze", "clutter_floor"};
+const char* const kShippedScenes[] = {"drop_low_pressure",
+                                      "drop_high_pressure",
+                                      "narrow_gap",
+                                      "detour",
+                                      "jumble",
+                                      "no_path",
+                                      "plate_hole",
+                                      "bug_trap",
+                                      "office_maze",
+                                      "clutter_floor",
+                                      "plate_hole_fits",
+                                      "plate_hole_squeeze",
+                                      "plate_hole_too_big",
+                                      "plate_hole_sealed"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }

@@ -201,7 +201,8 @@ INSTANTIATE_TEST_SUITE_P(Manifest, RunCases, ::testing::ValuesIn(read_run_cases(
 TEST(RunCasesManifest, CoversEveryExitCodeOfARun) {
   std::set<int> codes;
   for (const RunCase& c : read_run_cases()) codes.insert(c.exit_code);
-  for (const int code : {0, 1, 2, 3, 4, 5, 6}) {
+  // 130 and 143 (a signal) cannot be sent from a manifest line: run_cli_test.cpp checks them.
+  for (const int code : {0, 1, 2, 3, 4, 5, 6, 7}) {
     EXPECT_EQ(codes.count(code), 1u) << "no case exits " << code;
   }
 }
@@ -255,10 +256,11 @@ std::map<int, std::string> help_exit_codes(const std::string& text) {
   std::string line;
   while (std::getline(lines, line)) {
     const auto digit = line.find_first_not_of(' ');
-    if (digit == 0 || digit == std::string::npos || line.size() < digit + 4) continue;
-    if (std::isdigit(static_cast<unsigned char>(line[digit])) == 0) continue;
-    if (line.compare(digit + 1, 2, "  ") != 0) continue;
-    table[line[digit] - '0'] = trim(line.substr(digit + 3));
+    if (digit == 0 || digit == std::string::npos) continue;
+    const auto end = line.find_first_not_of("0123456789", digit);
+    if (end == digit || end == std::string::npos || end - digit > 3) continue;
+    if (line.compare(end, 2, "  ") != 0) continue;
+    table[std::stoi(line.substr(digit, end - digit))] = trim(line.substr(end + 2));
   }
   return table;
 }
@@ -272,8 +274,10 @@ std::map<int, std::string> readme_exit_codes(const std::string& text) {
     const auto bar = line.find('|', 2);
     if (bar == std::string::npos || line.back() != '|') continue;
     const std::string code = trim(line.substr(1, bar - 1));
-    if (code.size() != 1 || std::isdigit(static_cast<unsigned char>(code[0])) == 0) continue;
-    table[code[0] - '0'] = trim(line.substr(bar + 1, line.size() - bar - 2));
+    if (code.empty() || code.size() > 3 ||
+        code.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    table[std::stoi(code)] = trim(line.substr(bar + 1, line.size() - bar - 2));
   }
   return table;
 }
@@ -308,7 +312,7 @@ std::string read_text(const std::string& path) {
 TEST(ExitCodes, HelpAndReadmeAgreeWithTheEnum) {
   const std::string header = read_text(source_path("include/softplan/base/exit_codes.hpp"));
   const std::set<int> enumerated = enumerator_values(header);
-  ASSERT_EQ(enumerated.size(), 7u) << header;
+  ASSERT_EQ(enumerated.size(), 10u) << header;
 
   const CommandResult help = run_cli("--help");
   EXPECT_EQ(help.exit_code, 0) << help.output;

@@ -102,11 +102,14 @@ TEST(PlanningRunTest, ReplanBudgetIsReported) {
   EXPECT_EQ(r.plan.removed_edges.size(), 1U);
 }
 
-TEST(PlanningRunTest, NoPathSceneIsNoSafePath) {
+TEST(PlanningRunTest, NoPathSceneIsRoadmapBudget) {
   const Scene scene = load_small("no_path.yaml");
   const PlanningResult r = run(scene);
-  EXPECT_EQ(r.run.outcome, RunOutcome::kNoSafePath) << r.run.message;
-  EXPECT_EQ(exit_code(r.run.outcome), ExitCode::kNoSafePath);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kRoadmapBudget) << r.run.message;
+  EXPECT_EQ(exit_code(r.run.outcome), ExitCode::kRoadmapBudget);
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.failure->budget, "planner.max_milestones");
+  EXPECT_EQ(r.run.failure->routes_found, 0);
   EXPECT_EQ(r.plan.milestones, static_cast<std::size_t>(scene.planner.max_milestones));
   EXPECT_EQ(r.run.stats.steps, 0);
 }

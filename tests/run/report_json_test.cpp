@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "softplan/base/version.hpp"
 
@@ -78,8 +80,37 @@ TEST(RunOutcomes, EveryOutcomeHasANameAndAnExitCode) {
   }
   EXPECT_EQ(exit_code(RunOutcome::kNoSafePath), ExitCode::kNoSafePath);
   EXPECT_EQ(exit_code(RunOutcome::kReplanBudget), ExitCode::kReplanBudget);
-  EXPECT_EQ(exit_code(RunOutcome::kGoalNotReached), ExitCode::kGoalNotReached);
+  EXPECT_EQ(exit_code(RunOutcome::kTimeBudget), ExitCode::kTimeBudget);
+  EXPECT_EQ(exit_code(RunOutcome::kRoadmapBudget), ExitCode::kRoadmapBudget);
+  EXPECT_EQ(exit_code(RunOutcome::kInterrupted), ExitCode::kInterrupted);
   EXPECT_EQ(exit_code(RunOutcome::kBadInput), ExitCode::kBadInput);
+  // Today's meanings of 0, 1, 2 and 5 are kept (docs/planning.md, "Exit codes").
+  EXPECT_EQ(to_int(ExitCode::kSuccess), 0);
+  EXPECT_EQ(to_int(ExitCode::kInternalError), 1);
+  EXPECT_EQ(to_int(ExitCode::kBadInput), 2);
+  EXPECT_EQ(to_int(ExitCode::kUnstable), 5);
+}
+
+TEST(RunOutcomes, EveryFailureHasItsOwnExitCode) {
+  std::vector<int> codes;
+  for (const auto& entry : kRunOutcomes.entries())
+    if (entry.value != RunOutcome::kCompleted && entry.value != RunOutcome::kSuccess)
+      codes.push_back(to_int(exit_code(entry.value)));
+  std::sort(codes.begin(), codes.end());
+  EXPECT_EQ(std::adjacent_find(codes.begin(), codes.end()), codes.end());
+}
+
+TEST(RunOutcomes, AnInterruptedRunExitsWith128PlusItsSignal) {
+  RunResult r;
+  r.outcome = RunOutcome::kInterrupted;
+  r.interrupt_signal = 15;
+  EXPECT_EQ(r.exit_status(), 143);
+  r.interrupt_signal = 2;
+  EXPECT_EQ(r.exit_status(), 130);
+  r.interrupt_signal = 0;  // set programmatically, no signal named
+  EXPECT_EQ(r.exit_status(), 130);
+  r.outcome = RunOutcome::kTimeBudget;
+  EXPECT_EQ(r.exit_status(), 6);
 }
 
 }  // namespace

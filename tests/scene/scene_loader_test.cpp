@@ -61,7 +61,9 @@ TEST(ShippedScenes, EveryShippedSceneLoadsWithoutErrorsOrNotices) {
       "plate_hole",        "bug_trap",           "office_maze", "clutter_floor"};
   // These stand for meshes exported by modelling tools (scripts/make_mesh_scenes.py): their only
   // notices are the repairs, one per mesh, and each says what it changed.
-  const std::vector<std::string> exported{"plate_hole", "bug_trap", "office_maze", "clutter_floor"};
+  const std::vector<std::string> exported{
+      "plate_hole",        "plate_hole_fits", "plate_hole_squeeze", "plate_hole_too_big",
+      "plate_hole_sealed", "bug_trap",        "office_maze",        "clutter_floor"};
   std::vector<std::string> found;
   for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
     if (entry.path().extension() != ".yaml") continue;

@@ -91,6 +91,7 @@ enum class SegmentOutcome {
   kStalled,      // no progress within the stall time
   kUnstable,     // the simulator reported numerical trouble
   kTimeUp,       // simulated time reached the limit
+  kStopped,      // FollowLimits::stop said so (wall-clock budget, interrupt)
 };
 
 struct FollowLimits {
@@ -101,6 +102,7 @@ struct FollowLimits {
   double stall_distance = 0.01;   // m
   double arrive_tolerance = 0.0;  // m; > 0: a segment also ends when the centroid is this close
                                   // to `to` (used when driving back to a milestone)
+  std::function<bool()> stop;     // polled before every step; true ends the segment (kStopped)
 };
 
 struct GoalSpec {

@@ -17,11 +17,16 @@
 //              graph as a chain of milestones. Removing an edge therefore removes a segment of a
 //              previous solution; the next RRTConnect query avoids it only through the blocked
 //              regions (block_region), since a fresh tree has no memory of the edge itself.
-// Growth is bounded by milestone *count*, never by wall-clock time, so a fixed seed gives the
-// same roadmap on every run (see `seed` below for the one process-wide caveat).
+// Milestones come from one of OMPL's valid-state samplers (RoadmapConfig::sampler): uniform, or
+// one that concentrates samples near obstacles and in narrow passages (docs/planning.md,
+// "Samplers"). Growth is bounded by milestone *count*, so a fixed seed gives the same roadmap on
+// every run (see `seed` below for the one process-wide caveat); a PlanningStop (a wall-clock
+// deadline, an interrupt flag) can end it early, which is the one non-deterministic exit.
 //
 // Removing edges never rebuilds the roadmap. OMPL headers stay in src/plan.
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -55,12 +60,48 @@ struct BlockedRegion {
 
 // True when the point robot may occupy p (m).
 using PointValidity = std::function<bool(const Vec3& p)>;
+// Distance (m) from p to the nearest obstacle surface (negative inside), for the max_clearance
+// sampler. Optional: without it that sampler sees every valid point as equally clear.
+using PointClearance = std::function<double(const Vec3& p)>;
+
+// Why long planning work stopped early.
+enum class StopReason { kNone, kDeadline, kInterrupted };
+
+// Ends long planning work early: growth and RRTConnect queries poll it between samples.
+// The default never stops.
+struct PlanningStop {
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  // Non-zero once set (by a signal handler with the signal's number, by another thread).
+  const std::atomic<int>* interrupt = nullptr;
+
+  [[nodiscard]] StopReason due() const;
+};
+
+// What the planner has tried so far (report.json's planning.planner).
+struct RoadmapCounters {
+  std::int64_t sampler_calls = 0;     // valid-state sampler calls (each up to its own attempts)
+  std::int64_t milestones_grown = 0;  // milestones added by grow()
+  std::int64_t motion_checks = 0;     // straight-line edge checks
+  std::int64_t rrt_queries = 0;       // kRrtConnect queries run
+};
+
+// A roadmap as plain arrays, for the cache (roadmap_cache.hpp) and tests.
+struct RoadmapGraph {
+  std::vector<Vec3> milestones;        // #milestones, indexed by MilestoneId, m
+  std::vector<RoadmapEdge> edges;      // sorted by (a, b)
+  std::vector<RoadmapEdge> unchecked;  // kLazyPrm: edges not validated yet, sorted
+};
 
 struct RoadmapConfig {
   PlannerKind kind = PlannerKind::kPrm;
   Aabb bounds{{-5, -5, -5}, {5, 5, 5}};  // m, sampling region
-  int k_nearest = 10;                    // kPrm / kLazyPrm connections per new milestone
-  double motion_resolution = 0.02;       // m, step of the straight-line edge check
+  SamplerKind sampler = SamplerKind::kUniform;
+  PointClearance clearance;  // used by SamplerKind::kMaxClearance
+  // m, kGaussian / kBridgeTest: how far from its first state the sampler draws the second;
+  // 0: OMPL's default, 10% of the bounds' diagonal.
+  double sampler_std_dev = 0.0;
+  int k_nearest = 10;               // kPrm / kLazyPrm connections per new milestone
+  double motion_resolution = 0.02;  // m, step of the straight-line edge check
   bool shortcut = false;  // shortest paths are shortcut to a subsequence of their milestones
   // Seeds OMPL's process-wide generator when the roadmap is constructed. OMPL derives the seed of
   // every sampler / nearest-neighbour structure / planner from one global sequence in
@@ -68,8 +109,10 @@ struct RoadmapConfig {
   // same seed are identical only because the constructor re-seeds that sequence first; roadmaps
   // built concurrently (other threads) are not deterministic.
   unsigned seed = 1;
-  // kRrtConnect: planner iterations one query may take before it reports "no path".
-  int rrt_max_iterations = 20000;
+  // kRrtConnect: planner iterations one query may take before it reports "no path", and the
+  // longest extension of its trees (m; 0: OMPL's default, 20% of the bounds' diagonal).
+  int rrt_max_iterations = 200'000;
+  double rrt_range = 0.0;
 };
 
 RoadmapConfig roadmap_config(const Scene& scene);
@@ -85,11 +128,27 @@ class Roadmap {
 
   [[nodiscard]] const RoadmapConfig& config() const;
 
-  // Samples until `count` more milestones are added (uniform in the bounds, rejected where
-  // invalid), connecting each by the kind's strategy. Gives up after 1000·count + 10000 samples
-  // (a space with almost no free volume) and returns the number actually added. kRrtConnect
-  // grows nothing (returns 0).
-  int grow(int count);
+  // Samples until `count` more milestones are added (config.sampler, only valid states),
+  // connecting each by the kind's strategy. Gives up after about 1000·count + 10000 raw samples
+  // (a space with almost no free volume) or when `stop` is due, and returns the number actually
+  // added. kRrtConnect grows nothing (returns 0).
+  int grow(int count, const PlanningStop& stop = {});
+
+  // Adds the straight edge a–b when the motion is valid and the edge was never removed; true
+  // when the edge exists afterwards. The loop's direct start–goal attempt.
+  bool connect(MilestoneId a, MilestoneId b);
+
+  // Replaces the sampler by a fresh one seeded from `seed`, so that growth from here on does not
+  // depend on how the roadmap got to this point (grown, or loaded from a cache).
+  void reseed(unsigned seed);
+
+  // The whole graph, and its inverse on an empty roadmap of the same config (an error when the
+  // roadmap is not empty or an edge names a milestone that does not exist). Imported milestones
+  // and edges are taken as they are: the cache checks that they belong to this config.
+  [[nodiscard]] RoadmapGraph graph() const;
+  Result<bool> import_graph(const RoadmapGraph& graph);
+
+  [[nodiscard]] RoadmapCounters counters() const;
 
   // The milestone at p: an existing one at exactly p, else a new milestone connected like a
   // sampled one. An error when p is outside the bounds or invalid.
@@ -100,7 +159,8 @@ class Roadmap {
   // of the candidate and drops invalid ones; kRrtConnect falls back to an RRTConnect query.
   // With config.shortcut the result is greedily shortcut: consecutive milestones of the result
   // are joined by straight valid edges (added to the graph), never re-adding a removed edge.
-  std::vector<MilestoneId> shortest_path(MilestoneId from, MilestoneId to);
+  std::vector<MilestoneId> shortest_path(MilestoneId from, MilestoneId to,
+                                         const PlanningStop& stop = {});
 
   // Removes the edge a–b (either order). It is never re-created (a shortcut or a new milestone
   // cannot add it back). False when there was no such edge.
@@ -131,16 +191,28 @@ class Roadmap {
 // planner.clearance). `field` must outlive the roadmap.
 Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field);
 
-struct PathQuery {
-  std::vector<MilestoneId> path;  // empty when no path
-  int milestones_added = 0;       // by growth during this query
-  int searches = 0;               // shortest-path searches run
+// Why find_path returned.
+enum class QueryEnd {
+  kFound,            // a path
+  kMilestoneBudget,  // the roadmap holds max_milestones and has no path
+  kNoFreeSpace,      // growth found no valid sample (the free space is all but empty)
+  kPlannerGaveUp,    // kRrtConnect: a query used its iterations without a path
+  kDeadline,         // the stop's deadline passed
+  kInterrupted,      // the stop's interrupt flag was set
 };
 
-// The query of the original report's loop: the shortest path from `from` to `to`; while there is
-// none, grows `growth_step` more milestones and searches again, until the roadmap holds
-// `max_milestones` (then the path is empty: "no path" within the budget).
+struct PathQuery {
+  std::vector<MilestoneId> path;  // empty when no path
+  QueryEnd end = QueryEnd::kFound;
+  int milestones_added = 0;  // by growth during this query
+  int searches = 0;          // shortest-path searches run
+  int rounds = 0;            // growth rounds run
+};
+
+// The query of the original report's loop, grown in rounds: the shortest path from `from` to
+// `to`; while there is none, grows `growth_step` more milestones and searches again, until the
+// roadmap holds `max_milestones` or `stop` is due (then the path is empty and `end` says why).
 PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_milestones,
-                    int growth_step = 250);
+                    int growth_step = 250, const PlanningStop& stop = {});
 
 }  // namespace softplan

@@ -9,7 +9,7 @@
 namespace softplan::run {
 
 // Bumped on any change of the report's keys or their meaning.
-inline constexpr int kReportSchemaVersion = 1;
+inline constexpr int kReportSchemaVersion = 2;
 
 // The report as pretty-printed JSON text (2-space indent, trailing newline).
 [[nodiscard]] std::string report_json(const RunResult& result);

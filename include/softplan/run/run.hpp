@@ -4,6 +4,9 @@
 // disk here (the CLI serialises the result: report_json.hpp).
 //
 //   run_free      a scene without a task (the drop scenes): simulation.max_time of free motion.
+//
+// Both end early, with a complete result, when simulation.max_wall_seconds has passed
+// (kTimeBudget) or the context's interrupt flag is set (kInterrupted).
 //   run_planning  the deformable-PRM loop (the original report, "PRM for Deformables"): plan a
 //                 point-robot path, follow it segment by segment while the material monitor
 //                 watches every step; when a segment breaks a constraint, remove that roadmap
@@ -18,12 +21,13 @@ namespace softplan::run {
 
 struct PlanningOptions {
   ReturnMode return_mode = ReturnMode::kDrive;
-  // Radius (m) of the ball blocked around the centroid where a segment broke, so that every
-  // edge through the failing place goes at once (one replan per edge otherwise: docs/planning.md).
-  // < 0: the body's rest bounding radius; 0: remove only the failing edge. Always capped below
-  // the distance to the milestone the body returns to and to the goal.
+  // Radius (m) of the ball blocked around a place where planner.passage_attempts segments
+  // failed, so that every edge through it goes at once (docs/planning.md). < 0: the body's rest
+  // bounding radius plus planner.clearance; 0: never seal a place, remove only failing edges.
+  // Always capped below the distance to the milestone the body returns to and to the goal.
   double block_radius = -1.0;
-  int growth_step = 250;  // milestones added per round while start and goal are unconnected
+  // A folder for the roadmap cache (roadmap_cache.hpp); empty: no cache.
+  std::string roadmap_cache_dir;
 };
 
 RunResult run_free(RunContext& context, Observers observers = {});

@@ -3,6 +3,8 @@
 // the constant body model and the one ObstacleField (both shared with the simulator, the planner
 // and the monitor, never copied), the simulator, the run clock and the seed.
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,10 +19,11 @@ namespace softplan::run {
 
 // What a caller (the CLI's flags, a sweep, a test) changes of a loaded scene.
 struct RunOverrides {
-  std::string backend;                   // "" = scene.simulation.backend
-  std::optional<PlannerKind> planner;    // planner.type
-  std::optional<FollowerKind> follower;  // follower.type
-  std::optional<unsigned> seed;          // planner.seed and simulation.seed
+  std::string backend;                     // "" = scene.simulation.backend
+  std::optional<PlannerKind> planner;      // planner.type
+  std::optional<FollowerKind> follower;    // follower.type
+  std::optional<unsigned> seed;            // planner.seed and simulation.seed
+  std::optional<double> max_wall_seconds;  // simulation.max_wall_seconds (s, 0: no limit)
 };
 
 // The scene with the overrides applied.
@@ -60,6 +63,22 @@ class RunContext {
   [[nodiscard]] const RunClock& clock() const { return clock_; }
   [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
 
+  // A flag that, once non-zero (a signal handler stores the signal's number; another thread any
+  // value), ends the run at its next step or planner sample with outcome kInterrupted and a
+  // complete result. Must outlive the run.
+  void set_interrupt(const std::atomic<int>* flag) { interrupt_ = flag; }
+  [[nodiscard]] const std::atomic<int>* interrupt() const { return interrupt_; }
+  [[nodiscard]] int interrupt_signal() const {
+    return interrupt_ != nullptr ? interrupt_->load(std::memory_order_relaxed) : 0;
+  }
+  [[nodiscard]] bool interrupted() const {
+    return interrupt_ != nullptr && interrupt_->load(std::memory_order_relaxed) != 0;
+  }
+
+  // The run's wall-clock deadline: simulation.max_wall_seconds after `start`, or never.
+  [[nodiscard]] std::chrono::steady_clock::time_point wall_deadline(
+      std::chrono::steady_clock::time_point start) const;
+
  private:
   RunContext() = default;
 
@@ -68,6 +87,7 @@ class RunContext {
   std::shared_ptr<const ObstacleField> field_;
   std::unique_ptr<Simulator> sim_;
   RunClock clock_;
+  const std::atomic<int>* interrupt_ = nullptr;
 };
 
 }  // namespace softplan::run

@@ -15,23 +15,25 @@
 
 namespace softplan::run {
 
+// How a run ended: success, or the failure taxonomy of docs/planning.md ("Why a run failed"),
+// each with its own exit code (exit_code()).
 enum class RunOutcome {
-  kCompleted,       // a free run reached simulation.max_time
-  kSuccess,         // a planning run reached its goal
-  kNoSafePath,      // no route left in the roadmap within the milestone budget
-  kReplanBudget,    // planner.max_replans segments broke a material constraint
-  kUnstable,        // the simulator reported numerical trouble
-  kGoalNotReached,  // the follower stalled or simulated time ran out short of the goal
-  kBadInput,        // the task's start or goal is not clear of the obstacles
+  kCompleted,      // a free run reached simulation.max_time
+  kSuccess,        // a planning run reached its goal (or started within its tolerance)
+  kNoSafePath,     // routes existed; every one broke a material limit or stalled the body
+  kRoadmapBudget,  // start and goal never connected within planner.max_milestones/max_seconds
+  kReplanBudget,   // planner.max_replans failed segments
+  kUnstable,       // the simulator reported numerical trouble
+  kTimeBudget,     // simulation.max_time or simulation.max_wall_seconds ran out
+  kInterrupted,    // SIGINT/SIGTERM (RunContext::set_interrupt)
+  kBadInput,       // the task's start or goal is not clear of the obstacles
 };
 
 inline constexpr EnumName<RunOutcome> kRunOutcomeNames[] = {
-    {"completed", RunOutcome::kCompleted},
-    {"success", RunOutcome::kSuccess},
-    {"no_safe_path", RunOutcome::kNoSafePath},
-    {"replan_budget_exhausted", RunOutcome::kReplanBudget},
-    {"unstable", RunOutcome::kUnstable},
-    {"goal_not_reached", RunOutcome::kGoalNotReached},
+    {"completed", RunOutcome::kCompleted},        {"success", RunOutcome::kSuccess},
+    {"no_safe_path", RunOutcome::kNoSafePath},    {"roadmap_budget", RunOutcome::kRoadmapBudget},
+    {"replan_budget", RunOutcome::kReplanBudget}, {"unstable", RunOutcome::kUnstable},
+    {"time_budget", RunOutcome::kTimeBudget},     {"interrupted", RunOutcome::kInterrupted},
     {"bad_input", RunOutcome::kBadInput}};
 inline constexpr EnumTable<RunOutcome> kRunOutcomes{kRunOutcomeNames};
 
@@ -67,13 +69,43 @@ struct RemovedEdge {
                                  // its way when `a` lies within one body radius of `where`
   Vec3 from;                     // m
   Vec3 to;                       // m
-  std::string constraint;        // "max_spring_strain" | "min_volume_ratio"
-  double value = 0.0;            // the reading that broke it (strain, or V/V0)
-  double limit = 0.0;
+  std::string constraint;        // "max_spring_strain" | "min_volume_ratio" | "stall"
+  double value = 0.0;  // the reading that broke it (strain, V/V0, or for a stall the distance
+                       // (m) still to go)
+  double limit = 0.0;  // the limit (for a stall: follower.stall_distance)
+  bool edge_removed = false;  // false while the edge has planner.edge_attempts left
+  int failures_here = 0;      // failures so far at this place (counting this one)
   Vec3 where;                 // m, centroid at the violating step
   double sim_time = 0.0;      // s, run clock at the violation
-  double block_radius = 0.0;  // m, ball blocked around `where`
+  double block_radius = 0.0;  // m, ball blocked around `where` (0: the place is not sealed yet)
   int edges_blocked = 0;      // edges removed with it (the failing one included)
+};
+
+// What the point-robot planner tried (report.json: planning.planner).
+struct PlannerTrace {
+  SamplerKind sampler = SamplerKind::kUniform;
+  RoadmapCounters counters;
+  int rounds = 0;                  // growth rounds while start and goal were unconnected
+  int searches = 0;                // shortest-path searches
+  int routes_found = 0;            // paths planned (the first and every replan's)
+  bool direct_connection = false;  // the straight start–goal segment was valid for the point
+  std::string cache = "off";       // roadmap cache: off | hit | miss | stale | unusable
+  std::string cache_note;          // why a cache entry was not used or not written
+};
+
+// Why a run that did not succeed ended, with the counts behind the verdict.
+struct FailureReport {
+  std::string budget;  // the setting that ran out ("planner.max_milestones", ...), or ""
+  std::string hint;    // what the user might change
+  int replans_used = 0;
+  int max_replans = 0;
+  int removed_strain = 0;  // edges removed for max_spring_strain
+  int removed_volume = 0;  // ... for min_volume_ratio
+  int removed_stall = 0;   // ... for a stalled follower
+  int regions_blocked = 0;
+  int routes_found = 0;
+  std::size_t milestones = 0;
+  int max_milestones = 0;
 };
 
 // What a planning run adds.
@@ -93,6 +125,7 @@ struct PlanningReport {
   std::size_t milestones = 0;
   std::size_t roadmap_edges = 0;
   double plan_seconds = 0.0;  // wall time in roadmap growth and queries
+  PlannerTrace trace;
   // The roadmap as the run left it (for plots and the Python API; not in report.json).
   std::vector<Vec3> final_milestones;    // #milestones, indexed by MilestoneId, m
   std::vector<RoadmapEdge> final_edges;  // sorted by (a, b); removed edges are gone
@@ -113,6 +146,12 @@ struct RunResult {
   RunStats stats;
   std::optional<SimStatus> instability;    // when kUnstable: step, node, quantity
   std::optional<PlanningReport> planning;  // scenes with a task
+  std::optional<FailureReport> failure;    // planning runs that did not succeed
+  int interrupt_signal = 0;                // kInterrupted: the flag's value (the signal's number)
+
+  // The process exit status for this result: exit_code(outcome), except that an interrupted
+  // run exits 128 + the signal's number (130 SIGINT, 143 SIGTERM; 130 when no signal is named).
+  [[nodiscard]] int exit_status() const;
 
   [[nodiscard]] bool success() const {
     return outcome == RunOutcome::kSuccess || outcome == RunOutcome::kCompleted;

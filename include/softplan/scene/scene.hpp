@@ -82,15 +82,31 @@ struct TaskSettings {
 
 enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect };
 
+// Where new milestones are sampled (OMPL's valid-state samplers; docs/planning.md, "Samplers").
+enum class SamplerKind { kUniform, kGaussian, kObstacleBased, kBridgeTest, kMaxClearance };
+
 struct PlannerSettings {
   PlannerKind kind = PlannerKind::kPrm;
+  SamplerKind sampler = SamplerKind::kUniform;
+  // m, gaussian / bridge_test: spread of a sample pair; 0: derived from the clearance
+  // (roadmap_config).
+  double sampler_std_dev = 0.0;
   double clearance = 0.1;  // m, the point robot keeps this distance from obstacles
   int initial_milestones = 500;
   int max_milestones = 5000;  // growth budget when start and goal are not connected
-  int k_nearest = 10;
+  double max_seconds = 0.0;   // s of planning wall time in one run; 0: no limit (deterministic)
+  int growth_step = 250;      // milestones added per round while start and goal are unconnected
+  int k_nearest = 10;         // prm, lazy_prm (prm_star chooses its own k)
   double motion_resolution = 0.02;  // m, step of the straight-line edge check
   bool shortcut = false;
   int max_replans = 20;
+  // A failed segment removes its edge after `edge_attempts` failures; a place (a ball of the
+  // body's radius around where it failed) is blocked after `passage_attempts` failures in it,
+  // so a passage is tried along other edges before it is sealed (docs/planning.md).
+  int edge_attempts = 1;
+  int passage_attempts = 3;
+  double rrt_range = 0.0;            // m, RRTConnect's longest extension; 0: OMPL's default
+  int rrt_max_iterations = 200'000;  // per RRTConnect query
   unsigned seed = 1;
 };
 
@@ -114,8 +130,9 @@ struct SimulationSettings {
   SourceLocation backend_location;  // where the file set it (the file alone when it did not)
   double dt = 1.0 / 600.0;          // s
   Integrator integrator = Integrator::kSemiImplicitEuler;
-  double max_time = 5.0;  // s of simulated time
-  double drag = 0.0;      // 1/s, global velocity drag −drag·m·v (does not move equilibria)
+  double max_time = 5.0;          // s of simulated time
+  double max_wall_seconds = 0.0;  // s of wall time for the whole run; 0: no limit
+  double drag = 0.0;  // 1/s, global velocity drag −drag·m·v (does not move equilibria)
   ContactMode contact_mode = ContactMode::kContact;
   double contact_margin = 0.005;        // m, thickness kept between nodes and obstacles
   double repulsion_stiffness = 2000.0;  // N/m, repulsion-field stiffness inside the margin

@@ -43,6 +43,14 @@ inline constexpr EnumName<PlannerKind> kPlannerKindNames[] = {
     {"rrt_connect", PlannerKind::kRrtConnect}};
 inline constexpr EnumTable<PlannerKind> kPlannerKinds{kPlannerKindNames};
 
+inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {
+    {"uniform", SamplerKind::kUniform},
+    {"gaussian", SamplerKind::kGaussian},
+    {"obstacle_based", SamplerKind::kObstacleBased},
+    {"bridge_test", SamplerKind::kBridgeTest},
+    {"max_clearance", SamplerKind::kMaxClearance}};
+inline constexpr EnumTable<SamplerKind> kSamplerKinds{kSamplerKindNames};
+
 inline constexpr EnumName<FollowerKind> kFollowerKindNames[] = {
     {"drag", FollowerKind::kDrag},
     {"soft_constraint", FollowerKind::kSoftConstraint},

@@ -1,5 +1,5 @@
 # The route is free but simulation.max_time (0.1 s) is far too short to follow it at
-# follower.speed 0.5 m/s over 1.2 m: the run must end with exit 6, goal not reached.
+# follower.speed 0.5 m/s over 1.2 m: the run must end with exit 6, time_budget.
 softplan: 1
 world:
   bounds: {min: [-1, -1, -1], max: [1, 1, 1]}

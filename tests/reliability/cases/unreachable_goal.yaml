@@ -1,6 +1,7 @@
 # A goal unreachable by construction: a wall reaches past every side of the world bounds, so no
 # roadmap of any size joins start and goal. The planner must give up when its milestone budget
-# is spent (kept small here so that the case is quick) and `softplan run` must exit 3.
+# is spent (kept small here so that the case is quick) and `softplan run` must exit 7
+# (roadmap_budget: start and goal never connected).
 softplan: 1
 world:
   bounds: {min: [-1, -1, -1], max: [1, 1, 1]}

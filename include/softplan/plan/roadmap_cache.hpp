@@ -1,0 +1,59 @@
+#pragma once
+// A cache of initial roadmaps on disk (`softplan run --roadmap-cache DIR`). Growing the first
+// roadmap is the planner's largest cost on narrow-passage scenes; a later run with the same
+// obstacles, bounds, clearance, planner settings and seed loads it instead.
+//
+// Each entry is two files in DIR, named by a 64-bit hash of its key:
+//   roadmap-<hash>.ompl  the milestones and edges, stored by OMPL's PlannerDataStorage;
+//   roadmap-<hash>.key   the key text in full, then what PlannerData cannot hold (lazy PRM's
+//                        unchecked edges) and the counts the .ompl file must match.
+// The key text lists exactly what the initial roadmap depends on (roadmap_cache_key); an entry
+// whose key text differs from the run's, or whose files disagree, is stale and never used. Both
+// files are written to temporaries and renamed into place.
+//
+// A loaded roadmap is identical to a grown one, and the loop reseeds the sampler after the
+// initial roadmap (Roadmap::reseed) either way, so a run gives the same result with or without
+// the cache.
+
+#include <optional>
+#include <string>
+
+#include "softplan/base/result.hpp"
+#include "softplan/plan/roadmap.hpp"
+#include "softplan/scene/obstacle_field.hpp"
+#include "softplan/scene/scene.hpp"
+
+namespace softplan {
+
+struct RoadmapCacheEntry {
+  std::string key;         // the key text
+  std::string hash;        // 16 hex digits of FNV-1a 64 over `key`
+  std::string graph_path;  // DIR/roadmap-<hash>.ompl
+  std::string key_path;    // DIR/roadmap-<hash>.key
+};
+
+// What the initial roadmap of `scene` depends on, as text: the cache format, OMPL's version,
+// planner type, sampler and its spread, k, motion resolution, initial milestones, seed,
+// clearance, the bounds (every number as a hexadecimal float) and a hash of the obstacle field
+// as the planner sees it (every obstacle's parameters, every mesh vertex, face and side).
+std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field);
+
+RoadmapCacheEntry roadmap_cache_entry(const std::string& dir, const Scene& scene,
+                                      const ObstacleField& field);
+
+enum class CacheLookup { kHit, kMiss, kStale, kUnusable };
+
+struct CachedRoadmap {
+  CacheLookup status = CacheLookup::kMiss;
+  RoadmapGraph graph;  // when kHit
+  std::string note;    // why not kHit (a stale key, an unreadable file)
+};
+
+// The entry's roadmap when its key text equals entry.key and its files agree.
+CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bounds);
+
+// Writes the entry (creating DIR). An error names the file and the reason.
+Result<bool> store_cached_roadmap(const RoadmapCacheEntry& entry, const RoadmapGraph& graph,
+                                  const Aabb& bounds);
+
+}  // namespace softplan

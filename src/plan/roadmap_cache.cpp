@@ -1,0 +1,292 @@
+// The roadmap cache (roadmap_cache.hpp). The second translation unit with OMPL in it: only for
+// PlannerDataStorage.
+
+#include "softplan/plan/roadmap_cache.hpp"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/PlannerDataStorage.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/config.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+#include "softplan/scene/scene_enums.hpp"
+
+namespace softplan {
+namespace {
+
+namespace ob = ompl::base;
+
+constexpr const char* kFormat = "softplan roadmap cache 1";
+
+// FNV-1a, 64 bit.
+class Fnv {
+ public:
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      hash_ ^= p[i];
+      hash_ *= 0x100000001b3ULL;
+    }
+  }
+  void number(double v) { bytes(&v, sizeof v); }
+  void vec(const Vec3& v) {
+    number(v.x);
+    number(v.y);
+    number(v.z);
+  }
+  [[nodiscard]] std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
+  return buf;
+}
+
+std::string hexfloat(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+std::string hexvec(const Vec3& v) {
+  return hexfloat(v.x) + " " + hexfloat(v.y) + " " + hexfloat(v.z);
+}
+
+// The obstacle field as the planner's validity test sees it.
+std::uint64_t field_hash(const ObstacleField& field) {
+  Fnv h;
+  for (const Obstacle& o : field.obstacles()) {
+    const int kind = static_cast<int>(o.kind);
+    h.bytes(&kind, sizeof kind);
+    h.vec(o.normal);
+    h.number(o.offset);
+    h.vec(o.center);
+    h.vec(o.half_extents);
+    for (const Vec3& row : o.rotation.rows) h.vec(row);
+    h.number(o.radius);
+  }
+  for (const Vec3& v : field.mesh_vertices()) h.vec(v);
+  for (const Face& f : field.mesh_faces()) h.bytes(f.data(), sizeof(Face));
+  for (std::size_t t = 0; t < field.mesh_faces().size(); ++t) {
+    const char two = field.face_is_two_sided(static_cast<std::int32_t>(t)) ? 1 : 0;
+    h.bytes(&two, 1);
+  }
+  for (const std::int32_t o : field.mesh_face_obstacle()) h.bytes(&o, sizeof o);
+  return h.value();
+}
+
+ob::SpaceInformationPtr space_information(const Aabb& bounds) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds b(3);
+  for (unsigned i = 0; i < 3; ++i) {
+    b.setLow(i, bounds.min[static_cast<int>(i)]);
+    b.setHigh(i, bounds.max[static_cast<int>(i)]);
+  }
+  space->setBounds(b);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State*) { return true; });
+  si->setup();
+  return si;
+}
+
+Vec3 to_vec(const ob::State* s) {
+  const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+  return {rv->values[0], rv->values[1], rv->values[2]};
+}
+
+// Writes `text` to `path` through a temporary in the same folder and a rename.
+Result<bool> write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out)
+      return make_error({path, 0, 0}, "", "cannot write: " + std::string(std::strerror(errno)));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return make_error({path, 0, 0}, "", "cannot rename into place: " + ec.message());
+  return true;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The part of the .key file after the key text: unchecked edges and the counts.
+std::string graph_trailer(const RoadmapGraph& graph) {
+  std::string t = "---\nmilestones " + std::to_string(graph.milestones.size()) + "\nedges " +
+                  std::to_string(graph.edges.size()) + "\nunchecked " +
+                  std::to_string(graph.unchecked.size()) + "\n";
+  for (const RoadmapEdge& e : graph.unchecked)
+    t += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
+  return t;
+}
+
+struct Trailer {
+  std::size_t milestones = 0;
+  std::size_t edges = 0;
+  std::vector<RoadmapEdge> unchecked;
+};
+
+bool parse_trailer(const std::string& text, Trailer& out) {
+  std::istringstream in(text);
+  std::string word;
+  std::size_t unchecked = 0;
+  if (!(in >> word) || word != "milestones" || !(in >> out.milestones)) return false;
+  if (!(in >> word) || word != "edges" || !(in >> out.edges)) return false;
+  if (!(in >> word) || word != "unchecked" || !(in >> unchecked)) return false;
+  if (unchecked > out.edges) return false;
+  for (std::size_t i = 0; i < unchecked; ++i) {
+    RoadmapEdge e;
+    if (!(in >> e.a >> e.b)) return false;
+    out.unchecked.push_back(e);
+  }
+  return !(in >> word);
+}
+
+// The .ompl file into `graph`; false when it cannot be read or disagrees with the trailer.
+bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trailer,
+                RoadmapGraph& graph, std::string& note) {
+  const ob::SpaceInformationPtr si = space_information(bounds);
+  ob::PlannerData data(si);
+  try {
+    ob::PlannerDataStorage().load(path.c_str(), data);
+  } catch (const std::exception& e) {
+    note = path + ": " + e.what();
+    return false;
+  }
+  if (data.numVertices() != trailer.milestones || data.numEdges() != trailer.edges) {
+    note = path + ": holds " + std::to_string(data.numVertices()) + " milestones and " +
+           std::to_string(data.numEdges()) + " edges, the key file says " +
+           std::to_string(trailer.milestones) + " and " + std::to_string(trailer.edges);
+    return false;
+  }
+  for (unsigned i = 0; i < data.numVertices(); ++i)
+    graph.milestones.push_back(to_vec(data.getVertex(i).getState()));
+  std::vector<unsigned> targets;
+  for (unsigned i = 0; i < data.numVertices(); ++i) {
+    data.getEdges(i, targets);
+    for (const unsigned j : targets)
+      graph.edges.push_back({static_cast<MilestoneId>(i), static_cast<MilestoneId>(j)});
+  }
+  graph.unchecked = trailer.unchecked;
+  return true;
+}
+
+}  // namespace
+
+std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field) {
+  const RoadmapConfig config = roadmap_config(scene);
+  std::string k = std::string(kFormat) + "\n";
+  k += "ompl " + std::to_string(OMPL_VERSION_VALUE) + "\n";
+  k += "planner " + std::string(kPlannerKinds.name(config.kind)) + "\n";
+  k += "sampler " + std::string(kSamplerKinds.name(config.sampler)) + " " +
+       hexfloat(config.sampler_std_dev) + "\n";
+  k += "k_nearest " + std::to_string(config.k_nearest) + "\n";
+  k += "motion_resolution " + hexfloat(config.motion_resolution) + "\n";
+  k += "initial_milestones " + std::to_string(scene.planner.initial_milestones) + "\n";
+  k += "seed " + std::to_string(config.seed) + "\n";
+  k += "clearance " + hexfloat(scene.planner.clearance) + "\n";
+  k += "bounds " + hexvec(config.bounds.min) + " " + hexvec(config.bounds.max) + "\n";
+  k += "obstacles " + std::to_string(field.obstacles().size()) + " triangles " +
+       std::to_string(field.mesh_faces().size()) + " fnv1a64 " + hex(field_hash(field)) + "\n";
+  return k;
+}
+
+RoadmapCacheEntry roadmap_cache_entry(const std::string& dir, const Scene& scene,
+                                      const ObstacleField& field) {
+  RoadmapCacheEntry e;
+  e.key = roadmap_cache_key(scene, field);
+  Fnv h;
+  h.bytes(e.key.data(), e.key.size());
+  e.hash = hex(h.value());
+  const std::filesystem::path base(dir);
+  e.graph_path = (base / ("roadmap-" + e.hash + ".ompl")).string();
+  e.key_path = (base / ("roadmap-" + e.hash + ".key")).string();
+  return e;
+}
+
+CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bounds) {
+  CachedRoadmap out;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(entry.key_path, ec) ||
+      !std::filesystem::is_regular_file(entry.graph_path, ec))
+    return out;  // kMiss
+  const std::string text = read_all(entry.key_path);
+  if (text.compare(0, entry.key.size(), entry.key) != 0) {
+    out.status = CacheLookup::kStale;
+    out.note = entry.key_path + ": the key differs from this run's";
+    return out;
+  }
+  Trailer trailer;
+  const std::string rest = text.substr(entry.key.size());
+  if (rest.rfind("---\n", 0) != 0 || !parse_trailer(rest.substr(4), trailer)) {
+    out.status = CacheLookup::kUnusable;
+    out.note = entry.key_path + ": not a roadmap cache key file";
+    return out;
+  }
+  if (!load_graph(entry.graph_path, bounds, trailer, out.graph, out.note)) {
+    out.status = CacheLookup::kUnusable;
+    out.graph = {};
+    return out;
+  }
+  out.status = CacheLookup::kHit;
+  return out;
+}
+
+Result<bool> store_cached_roadmap(const RoadmapCacheEntry& entry, const RoadmapGraph& graph,
+                                  const Aabb& bounds) {
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::path(entry.key_path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+  if (ec) return make_error({dir.string(), 0, 0}, "", "cannot create the folder: " + ec.message());
+
+  const ob::SpaceInformationPtr si = space_information(bounds);
+  std::vector<ob::State*> states;
+  ob::PlannerData data(si);
+  for (const Vec3& p : graph.milestones) {
+    ob::State* s = si->allocState();
+    auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+    rv->values[0] = p.x;
+    rv->values[1] = p.y;
+    rv->values[2] = p.z;
+    states.push_back(s);
+    data.addVertex(ob::PlannerDataVertex(s));
+  }
+  for (const RoadmapEdge& e : graph.edges)
+    data.addEdge(static_cast<unsigned>(e.a), static_cast<unsigned>(e.b));
+  std::ostringstream bytes;
+  bool stored = true;
+  try {
+    ob::PlannerDataStorage().store(data, bytes);
+  } catch (const std::exception&) {
+    stored = false;
+  }
+  for (ob::State* s : states) si->freeState(s);
+  if (!stored) return make_error({entry.graph_path, 0, 0}, "", "cannot serialise the roadmap");
+  // The graph first: a key file never names a graph that is not complete.
+  Result<bool> written = write_atomically(entry.graph_path, bytes.str());
+  if (!written) return written;
+  return write_atomically(entry.key_path, entry.key + graph_trailer(graph));
+}
+
+}  // namespace softplan
