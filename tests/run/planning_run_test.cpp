@@ -2,7 +2,12 @@
 // Small bodies (icosphere level 2, 162 nodes) keep each run to a few seconds.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -120,6 +125,179 @@ TEST(PlanningRunTest, StartInsideAnObstacleIsBadInput) {
   const PlanningResult r = run(scene);
   EXPECT_EQ(r.run.outcome, RunOutcome::kBadInput);
   EXPECT_NE(r.run.message.find("task.goal"), std::string::npos);
+}
+
+// --- issue 13: failure taxonomy, stalls, budgets, the cache --------------------------------------
+
+// plate_hole_too_big with limits no squeeze can break: the ball is pushed into the hole until
+// the follower stalls, and a stall is a failed edge like a broken limit.
+Scene stalling_scene() {
+  Scene scene = load_small("plate_hole_too_big.yaml");
+  scene.constraints.max_spring_strain = 10.0;
+  scene.constraints.min_volume_ratio = 0.01;
+  return scene;
+}
+
+TEST(PlanningRunTest, AStallIsAFailedEdgeAndABodyThatFitsNoPassageHasNoSafePath) {
+  const Scene scene = stalling_scene();
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kNoSafePath) << r.run.message;
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.failure->removed_stall, scene.planner.passage_attempts);
+  EXPECT_EQ(r.run.failure->regions_blocked, 1);
+  ASSERT_EQ(r.plan.removed_edges.size(), static_cast<std::size_t>(scene.planner.passage_attempts));
+  for (std::size_t i = 0; i < r.plan.removed_edges.size(); ++i) {
+    const RemovedEdge& e = r.plan.removed_edges[i];
+    EXPECT_EQ(e.constraint, "stall");
+    EXPECT_TRUE(e.edge_removed);
+    EXPECT_EQ(e.failures_here, static_cast<int>(i) + 1);
+    // The place is sealed only at its last attempt: before that the hole is tried along other
+    // edges.
+    const bool last = i + 1 == r.plan.removed_edges.size();
+    EXPECT_EQ(e.block_radius > 0.0, last) << i;
+  }
+}
+
+TEST(PlanningRunTest, OnePassageAttemptSealsThePlaceAtTheFirstFailure) {
+  Scene scene = stalling_scene();
+  scene.planner.passage_attempts = 1;
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kNoSafePath) << r.run.message;
+  ASSERT_EQ(r.plan.removed_edges.size(), 1U);
+  EXPECT_GT(r.plan.removed_edges[0].block_radius, 0.0);
+}
+
+TEST(PlanningRunTest, AnEdgeWithAttemptsLeftStaysInTheRoadmap) {
+  Scene scene = stalling_scene();
+  scene.planner.edge_attempts = 2;
+  scene.planner.max_replans = 1;
+  const PlanningResult r = run(scene);
+  ASSERT_GE(r.plan.removed_edges.size(), 1U);
+  EXPECT_FALSE(r.plan.removed_edges[0].edge_removed);
+  EXPECT_EQ(r.plan.removed_edges[0].edges_blocked, 0);
+}
+
+TEST(PlanningRunTest, AStartWithinTheGoalToleranceSucceedsAtOnce) {
+  Scene scene = load_small("narrow_gap.yaml");
+  scene.task->goal = scene.task->start;
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kSuccess) << r.run.message;
+  EXPECT_EQ(r.run.stats.steps, 0);
+  EXPECT_FALSE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.exit_status(), 0);
+}
+
+TEST(PlanningRunTest, TheWallClockBudgetEndsTheRunWithACompleteResult) {
+  Scene scene = load_small("narrow_gap.yaml");
+  scene.simulation.max_wall_seconds = 1e-3;
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kTimeBudget) << r.run.message;
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.failure->budget, "simulation.max_wall_seconds");
+  EXPECT_EQ(exit_code(r.run.outcome), ExitCode::kTimeBudget);
+  ASSERT_EQ(r.records.size(), static_cast<std::size_t>(r.run.stats.steps) + 1);
+  EXPECT_GT(r.plan.distance_to_goal, scene.task->goal_tolerance);
+}
+
+TEST(PlanningRunTest, SimulatedTimeRunningOutIsATimeBudget) {
+  Scene scene = load_small("narrow_gap.yaml");
+  scene.simulation.max_time = 0.05;
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kTimeBudget) << r.run.message;
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.failure->budget, "simulation.max_time");
+}
+
+TEST(PlanningRunTest, AnInterruptFlagEndsTheRunAsInterrupted) {
+  const Scene scene = load_small("narrow_gap.yaml");
+  RunContext context = test::make_context(scene);
+  std::atomic<int> flag{15};  // as the CLI's SIGTERM handler leaves it
+  context.set_interrupt(&flag);
+  const RunResult r = run_planning(context);
+  EXPECT_EQ(r.outcome, RunOutcome::kInterrupted) << r.message;
+  EXPECT_EQ(r.exit_status(), 143);
+  ASSERT_TRUE(r.failure.has_value());
+  EXPECT_EQ(r.stats.steps, 0);
+}
+
+TEST(PlanningRunTest, ThePlannerTimeBudgetIsARoadmapBudget) {
+  Scene scene = load_small("plate_hole_sealed.yaml");
+  scene.planner.max_milestones = 1'000'000;
+  scene.planner.max_seconds = 0.05;
+  const PlanningResult r = run(scene);
+  EXPECT_EQ(r.run.outcome, RunOutcome::kRoadmapBudget) << r.run.message;
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_EQ(r.run.failure->budget, "planner.max_seconds");
+  EXPECT_LT(r.plan.milestones, 1'000'000U);
+}
+
+// A fresh folder per test, removed afterwards.
+struct CacheDir {
+  std::filesystem::path path;
+  explicit CacheDir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() /
+             ("softplan_cache_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+  }
+  ~CacheDir() { std::filesystem::remove_all(path); }
+  CacheDir(const CacheDir&) = delete;
+  CacheDir& operator=(const CacheDir&) = delete;
+};
+
+void expect_same_run(const PlanningResult& a, const PlanningResult& b) {
+  EXPECT_EQ(a.run.outcome, b.run.outcome);
+  EXPECT_EQ(a.plan.path, b.plan.path);
+  EXPECT_EQ(a.plan.visited, b.plan.visited);
+  EXPECT_EQ(a.plan.removed_edges.size(), b.plan.removed_edges.size());
+  EXPECT_EQ(a.plan.final_milestones, b.plan.final_milestones);
+  EXPECT_EQ(a.run.stats.steps, b.run.stats.steps);
+  EXPECT_EQ(a.run.stats.final_centroid, b.run.stats.final_centroid);  // bitwise
+}
+
+// detour replans (the slot breaks a limit) and grows its roadmap again: the cached run must
+// match the fresh one step for step, since the loop reseeds after the initial roadmap either way.
+TEST(PlanningRunTest, ACachedRoadmapGivesTheSameRunAsAGrownOne) {
+  const Scene scene = load_small("detour.yaml");
+  const CacheDir dir("same_run");
+  const PlanningResult fresh = run(scene);
+  PlanningOptions options;
+  options.roadmap_cache_dir = dir.path.string();
+  const PlanningResult first = run(scene, options);
+  EXPECT_EQ(first.plan.trace.cache, "miss");
+  const PlanningResult second = run(scene, options);
+  EXPECT_EQ(second.plan.trace.cache, "hit") << second.plan.trace.cache_note;
+  expect_same_run(fresh, first);
+  expect_same_run(fresh, second);
+  EXPECT_LT(second.plan.trace.counters.milestones_grown,
+            first.plan.trace.counters.milestones_grown);
+}
+
+TEST(PlanningRunTest, AStaleCacheEntryIsNeverUsed) {
+  const Scene scene = load_small("narrow_gap.yaml");
+  const CacheDir dir("stale");
+  PlanningOptions options;
+  options.roadmap_cache_dir = dir.path.string();
+  const PlanningResult fresh = run(scene, options);
+  ASSERT_EQ(fresh.plan.trace.cache, "miss");
+  // The same file name with another key inside (as a hash collision or a hand edit would leave).
+  std::filesystem::path key_file;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path))
+    if (entry.path().extension() == ".key") key_file = entry.path();
+  ASSERT_FALSE(key_file.empty());
+  std::stringstream buffer;
+  buffer << std::ifstream(key_file).rdbuf();
+  std::string text = buffer.str();
+  const std::size_t at = text.find("seed ");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 5, "9");
+  std::ofstream(key_file) << text;
+  const PlanningResult again = run(scene, options);
+  EXPECT_EQ(again.plan.trace.cache, "stale");
+  expect_same_run(fresh, again);
+  // A changed obstacle is another key, so another entry: a miss, not a hit.
+  Scene moved = scene;
+  moved.obstacles[0].center.y += 0.01;
+  EXPECT_EQ(run(moved, options).plan.trace.cache, "miss");
 }
 
 }  // namespace
