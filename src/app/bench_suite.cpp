@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
@@ -512,6 +513,31 @@ void planner(Bench& bench) {
   }
 }
 
+// Planning seconds per narrow-passage scene (issue 13): the first query of a run with each
+// scene's own planner, sampler and budgets, point robot only, over seeds 1..N.
+void narrow_passages(Bench& bench) {
+  std::printf("planning per scene (point robot, the scene's own settings)\n");
+  const int seeds = bench.options().quick ? 3 : 20;
+  for (const char* name : {"plate_hole", "plate_hole_sealed", "bug_trap", "office_maze"}) {
+    Result<Scene> scene =
+        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name + ".yaml");
+    if (!scene) {
+      bench.add({"passage", "-", name, 0, 0, "", "does not load"});
+      continue;
+    }
+    const PlanningCell c =
+        plan_cell(scene.value(), scene->planner.kind, scene->planner.sampler, seeds);
+    const std::string connected = std::to_string(c.connected) + "/" + std::to_string(c.seeds) +
+                                  " connected, median " +
+                                  std::to_string(static_cast<long>(c.median_milestones)) +
+                                  " milestones";
+    bench.add({"passage", "-", std::string(name) + " median plan", static_cast<double>(seeds),
+               c.median_seconds, "s wall", connected});
+    bench.add({"passage", "-", std::string(name) + " max plan", static_cast<double>(seeds),
+               c.max_seconds, "s wall", ""});
+  }
+}
+
 // Renderer frame rate and PNG cost, and the original report's split of simulation against render
 // time per frame as the face count grows (at the scene's 30 frames per simulated second,
 // dt = 1/600).
@@ -674,6 +700,7 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   mesh_loading(bench);
   mesh_scene_rates(bench);
   planner(bench);
+  narrow_passages(bench);
   renderer(bench);
   end_to_end(bench);
   run_api(bench);

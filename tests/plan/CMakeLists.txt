@@ -1,6 +1,7 @@
 softplan_add_test(plan_tests
   SOURCES
     roadmap_test.cpp
+    roadmap_sampler_test.cpp
     scene_roadmap_test.cpp
   LIBS softplan_plan)
 
