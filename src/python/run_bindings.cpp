@@ -1,9 +1,13 @@
 // softplan.run: a whole run (free or planning) through the run API, the GIL released while it
-// simulates and plans; a step callback gets the GIL back for each record.
+// simulates and plans; a step callback gets the GIL back for each record. An exception from the
+// callback, or Ctrl-C (Python's pending SIGINT, checked every kSignalCheckSteps records), stops
+// the run at its next step through the run's interrupt flag; the exception is raised when the
+// run returns.
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <optional>
 
 #include "python/bindings.hpp"
@@ -15,9 +19,13 @@ namespace softplan::python {
 namespace {
 
 // The records as columns, and the user's callback.
+constexpr std::size_t kSignalCheckSteps = 1000;
+
 class Collector final : public run::RunObserver {
  public:
   explicit Collector(py::object on_step) : on_step_(std::move(on_step)) {}
+
+  [[nodiscard]] const std::atomic<int>* interrupt() const { return &interrupt_; }
 
   void on_step(const run::StepRecord& r) override {
     time.push_back(r.time);
@@ -30,14 +38,17 @@ class Collector final : public run::RunObserver {
     segment_from.push_back(r.segment_from);
     segment_to.push_back(r.segment_to);
     returning.push_back(r.returning ? 1 : 0);
-    if (on_step_.is_none() || error_) return;
+    if (error_) return;
+    const bool check_signals = time.size() % kSignalCheckSteps == 0;
+    if (on_step_.is_none() && !check_signals) return;
     py::gil_scoped_acquire gil;
     try {
-      on_step_(record_dict(r));
+      if (check_signals && PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!on_step_.is_none()) on_step_(record_dict(r));
     } catch (py::error_already_set& e) {
-      // The run cannot be stopped from here: the callback is not called again, and its error is
-      // raised when the run returns.
+      // Not called again; the run stops at its next step and the error is raised when it returns.
       error_.emplace(std::move(e));
+      interrupt_.store(1, std::memory_order_relaxed);
     }
   }
 
@@ -73,6 +84,7 @@ class Collector final : public run::RunObserver {
 
   py::object on_step_;
   std::optional<py::error_already_set> error_;
+  std::atomic<int> interrupt_{0};
 };
 
 template <class T>
@@ -128,17 +140,23 @@ std::optional<E> parse_option(const EnumTable<E>& table, const std::optional<std
 py::dict run_scene(const PyScene& scene, const std::string& backend,
                    const std::optional<std::string>& planner,
                    const std::optional<std::string>& follower, std::optional<unsigned> seed,
-                   const std::string& return_mode, const py::object& on_step) {
+                   const std::string& return_mode, const py::object& on_step,
+                   std::optional<double> max_wall_seconds, const std::string& roadmap_cache) {
   run::RunOverrides overrides;
   overrides.backend = backend;
   overrides.planner = parse_option(kPlannerKinds, planner, "planner");
   overrides.follower = parse_option(kFollowerKinds, follower, "follower");
   overrides.seed = seed;
+  if (max_wall_seconds && !(*max_wall_seconds >= 0.0))
+    throw py::value_error("max_wall_seconds must be a number >= 0");
+  overrides.max_wall_seconds = max_wall_seconds;
   run::PlanningOptions options;
   options.return_mode = *parse_option(run::kReturnModes, return_mode, "return mode");
+  options.roadmap_cache_dir = roadmap_cache;
   Result<run::RunContext> context = run::RunContext::create(scene.scene, overrides);
   if (!context.ok()) raise_scene_error(context.diagnostics());
   Collector collector(on_step);
+  context->set_interrupt(collector.interrupt());
   run::RunObserver* observers[] = {&collector};
   run::RunResult result;
   {
@@ -159,7 +177,8 @@ void bind_run(py::module_& m) {
   m.def("_run", &run_scene, py::arg("scene"), py::arg("backend") = "",
         py::arg("planner") = py::none(), py::arg("follower") = py::none(),
         py::arg("seed") = py::none(), py::arg("return_mode") = "drive",
-        py::arg("on_step") = py::none());
+        py::arg("on_step") = py::none(), py::arg("max_wall_seconds") = py::none(),
+        py::arg("roadmap_cache") = "");
 }
 
 }  // namespace softplan::python

@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <queue>
@@ -323,6 +327,430 @@ TEST(RoadmapTest, ShortcutPathsAreNoLongerAndStayOnRoadmapEdges) {
     }
   }
   EXPECT_GE(shorter, 5);  // a roadmap path zig-zags; shortcutting straightens most of them
+}
+
+// ---------------------------------------------------------------------------------------------
+// connect, reseed, graph()/import_graph, PlanningStop, find_path's QueryEnd, counters().
+
+// Equal as bit patterns (== would call -0.0 and 0.0 equal).
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      if (std::bit_cast<std::uint64_t>(a[i][c]) != std::bit_cast<std::uint64_t>(b[i][c]))
+        return false;
+  return true;
+}
+
+bool same_edges(const std::vector<RoadmapEdge>& a, const std::vector<RoadmapEdge>& b) {
+  return std::equal(
+      a.begin(), a.end(), b.begin(), b.end(),
+      [](const RoadmapEdge& l, const RoadmapEdge& r) { return l.a == r.a && l.b == r.b; });
+}
+
+void expect_same_graph(const RoadmapGraph& a, const RoadmapGraph& b) {
+  EXPECT_EQ(a.milestones.size(), b.milestones.size());
+  EXPECT_TRUE(same_bits(a.milestones, b.milestones));
+  EXPECT_EQ(a.edges.size(), b.edges.size());
+  EXPECT_TRUE(same_edges(a.edges, b.edges));
+  EXPECT_EQ(a.unchecked.size(), b.unchecked.size());
+  EXPECT_TRUE(same_edges(a.unchecked, b.unchecked));
+}
+
+// A roadmap holding exactly these milestones and edges, nothing grown.
+Roadmap imported(const RoadmapConfig& config, const WallWorld& world,
+                 const std::vector<Vec3>& milestones, const std::vector<RoadmapEdge>& edges = {},
+                 const std::vector<RoadmapEdge>& unchecked = {}) {
+  Roadmap roadmap(config, world.validity());
+  const Result<bool> ok = roadmap.import_graph({milestones, edges, unchecked});
+  EXPECT_TRUE(ok.ok());
+  return roadmap;
+}
+
+// Two milestones on the same side of the wall (a clear segment) and one behind the wall whose
+// segment from the first crosses the solid part (y = z = 0.65 at x = 0, outside the hole).
+const std::vector<Vec3> kThree{{-0.8, 0.5, 0.5}, {-0.8, -0.5, -0.5}, {0.8, 0.8, 0.8}};
+
+TEST(RoadmapConnectTest, AddsAValidEdgeAndRefusesAnInvalidOne) {
+  WallWorld world;
+  ASSERT_TRUE(segment_clear(world, kThree[0], kThree[1]));
+  ASSERT_FALSE(segment_clear(world, kThree[0], kThree[2]));
+  Roadmap roadmap = imported(wall_config(PlannerKind::kPrm, 1), world, kThree);
+  ASSERT_EQ(roadmap.edge_count(), 0U);
+  const std::int64_t checks = roadmap.counters().motion_checks;
+  EXPECT_TRUE(roadmap.connect(0, 1));
+  EXPECT_TRUE(roadmap.has_edge(1, 0));
+  EXPECT_EQ(roadmap.edge_count(), 1U);
+  EXPECT_GT(roadmap.counters().motion_checks, checks);  // the edge was checked, not assumed
+  EXPECT_FALSE(roadmap.connect(0, 2));
+  EXPECT_FALSE(roadmap.connect(2, 0));
+  EXPECT_FALSE(roadmap.has_edge(0, 2));
+  EXPECT_EQ(roadmap.edge_count(), 1U);
+  // Nonsense ids and a self loop are refused, not a crash.
+  EXPECT_FALSE(roadmap.connect(0, 0));
+  EXPECT_FALSE(roadmap.connect(0, 3));
+  EXPECT_FALSE(roadmap.connect(-1, 0));
+  EXPECT_EQ(roadmap.edge_count(), 1U);
+}
+
+// An existing edge: true (either order) and nothing is added twice.
+TEST(RoadmapConnectTest, ReturnsTrueForAnExistingEdge) {
+  WallWorld world;
+  Roadmap roadmap = imported(wall_config(PlannerKind::kPrm, 1), world, kThree, {{0, 1}});
+  EXPECT_TRUE(roadmap.connect(0, 1));
+  EXPECT_TRUE(roadmap.connect(1, 0));
+  EXPECT_EQ(roadmap.edge_count(), 1U);
+}
+
+// A removed edge stays removed: connect refuses it although its motion is valid, and a shortcut
+// that would jump along it keeps the detour instead.
+TEST(RoadmapConnectTest, NeverReAddsARemovedEdge) {
+  WallWorld world;
+  RoadmapConfig config = wall_config(PlannerKind::kPrm, 1);
+  config.shortcut = true;
+  // 0 and 1 see each other; 2 is a detour between them.
+  const std::vector<Vec3> m{{-0.8, -0.2, 0.0}, {-0.8, 0.2, 0.0}, {-0.6, 0.0, 0.0}};
+  Roadmap roadmap = imported(config, world, m, {{0, 1}, {0, 2}, {1, 2}});
+  ASSERT_TRUE(roadmap.motion_valid(m[0], m[1]));
+  ASSERT_TRUE(roadmap.remove_edge(1, 0));
+  EXPECT_FALSE(roadmap.connect(0, 1));
+  EXPECT_FALSE(roadmap.connect(1, 0));
+  EXPECT_FALSE(roadmap.has_edge(0, 1));
+  const std::vector<MilestoneId> path = roadmap.shortest_path(0, 1);
+  EXPECT_EQ(path, (std::vector<MilestoneId>{0, 2, 1}));
+  EXPECT_FALSE(roadmap.has_edge(0, 1));
+  EXPECT_EQ(roadmap.edge_count(), 2U);
+}
+
+// kLazyPrm: an unchecked edge exists in the graph, so connect reports it as present. The loop
+// records connect()'s answer as report.trace.direct_connection; here the edge crosses the wall,
+// and the first query that uses it drops it. (See the report: connect does not validate an
+// existing unchecked edge.)
+TEST(RoadmapConnectTest, LazyUncheckedInvalidEdgeIsDroppedByTheQuery) {
+  WallWorld world;
+  Roadmap roadmap = imported(wall_config(PlannerKind::kLazyPrm, 1), world, {kThree[0], kThree[2]},
+                             {{0, 1}}, {{0, 1}});
+  ASSERT_TRUE(roadmap.has_edge(0, 1));
+  EXPECT_TRUE(roadmap.shortest_path(0, 1).empty());
+  EXPECT_FALSE(roadmap.has_edge(0, 1));
+  EXPECT_FALSE(roadmap.connect(0, 1));
+  // The same edge imported as checked is trusted as it is (the cache's contract).
+  Roadmap trusted =
+      imported(wall_config(PlannerKind::kLazyPrm, 1), world, {kThree[0], kThree[2]}, {{0, 1}});
+  EXPECT_EQ(trusted.shortest_path(0, 1), (std::vector<MilestoneId>{0, 1}));
+}
+
+// Disabled: fails on the current implementation (reported). connect() is "the loop's direct
+// start–goal attempt" and its answer becomes report.trace.direct_connection, but on kLazyPrm
+// attach() already links start and goal by an *unchecked* edge when they are near neighbours,
+// and connect() returns true for any existing edge without validating it, so a segment through
+// the wall is reported as a direct connection.
+TEST(RoadmapConnectTest, DISABLED_LazyConnectValidatesAnExistingUncheckedEdge) {
+  WallWorld world;
+  world.has_hole = false;
+  Roadmap roadmap(wall_config(PlannerKind::kLazyPrm, 1), world.validity());
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  ASSERT_TRUE(roadmap.has_edge(s, g));  // unchecked, through the wall
+  ASSERT_FALSE(roadmap.motion_valid(kStart, kGoal));
+  EXPECT_FALSE(roadmap.connect(s, g));
+  EXPECT_FALSE(roadmap.has_edge(s, g));
+}
+
+// Reseeding two roadmaps that were grown alike and growing them on gives identical roadmaps; so
+// does reseeding a roadmap rebuilt by import_graph(graph()) of the first: the property that makes
+// a run with the roadmap cache equal to one without.
+class ReseedTest : public ::testing::TestWithParam<PlannerKind> {};
+
+TEST_P(ReseedTest, ImportedAndGrownRoadmapsGrowAlikeAfterReseed) {
+  WallWorld world;
+  const RoadmapConfig config = wall_config(GetParam(), 4);
+  Roadmap original(config, world.validity());
+  ASSERT_EQ(original.grow(150), 150);
+  const RoadmapGraph initial = original.graph();
+  Roadmap twin(config, world.validity());
+  ASSERT_EQ(twin.grow(150), 150);
+  Roadmap copy(config, world.validity());
+  ASSERT_TRUE(copy.import_graph(initial).ok());
+  expect_same_graph(copy.graph(), initial);
+
+  original.reseed(11);
+  original.grow(100);
+  twin.reseed(11);
+  twin.grow(100);
+  copy.reseed(11);
+  copy.grow(100);
+  const RoadmapGraph grown = original.graph();
+  ASSERT_EQ(grown.milestones.size(), 250U);
+  expect_same_graph(twin.graph(), grown);
+  expect_same_graph(copy.graph(), grown);
+
+  // Start and goal attach alike and the query answers alike.
+  const std::vector<MilestoneId> pa =
+      original.shortest_path(original.attach(kStart).value(), original.attach(kGoal).value());
+  const std::vector<MilestoneId> pc =
+      copy.shortest_path(copy.attach(kStart).value(), copy.attach(kGoal).value());
+  EXPECT_EQ(pa, pc);
+  expect_same_graph(copy.graph(), original.graph());
+
+  // A different reseed gives different growth (so the comparison above is not vacuous).
+  Roadmap other(config, world.validity());
+  ASSERT_TRUE(other.import_graph(initial).ok());
+  other.reseed(12);
+  other.grow(100);
+  EXPECT_FALSE(same_bits(other.milestones(), grown.milestones));
+}
+
+INSTANTIATE_TEST_SUITE_P(RoadmapKinds, ReseedTest,
+                         ::testing::Values(PlannerKind::kPrm, PlannerKind::kLazyPrm,
+                                           PlannerKind::kPrmStar),
+                         [](const auto& param_info) {
+                           return std::string(kPlannerKinds.name(param_info.param));
+                         });
+
+// kLazyPrm: growth adds every edge unchecked; graph() exports them and import_graph restores
+// them, so the copy still validates them before it trusts them.
+TEST(RoadmapGraphTest, LazyUncheckedEdgesSurviveGraphAndImport) {
+  WallWorld world;
+  const RoadmapConfig config = wall_config(PlannerKind::kLazyPrm, 2);
+  Roadmap original(config, world.validity());
+  original.grow(200);
+  const RoadmapGraph grown = original.graph();
+  ASSERT_FALSE(grown.edges.empty());
+  EXPECT_TRUE(same_edges(grown.unchecked, grown.edges));  // nothing validated yet
+  EXPECT_TRUE(std::is_sorted(grown.unchecked.begin(), grown.unchecked.end(),
+                             [](const RoadmapEdge& l, const RoadmapEdge& r) {
+                               return l.a != r.a ? l.a < r.a : l.b < r.b;
+                             }));
+  // A query validates (and drops) some of them.
+  const MilestoneId s = original.attach(kStart).value();
+  const MilestoneId g = original.attach(kGoal).value();
+  const std::vector<MilestoneId> path = original.shortest_path(s, g);
+  const RoadmapGraph queried = original.graph();
+  EXPECT_LT(queried.unchecked.size(), queried.edges.size());
+  ASSERT_FALSE(queried.unchecked.empty());
+
+  Roadmap copy(config, world.validity());
+  ASSERT_TRUE(copy.import_graph(queried).ok());
+  expect_same_graph(copy.graph(), queried);
+  // The same query again on both: the same answer and the same edges validated or dropped.
+  EXPECT_EQ(copy.shortest_path(s, g), original.shortest_path(s, g));
+  expect_same_graph(copy.graph(), original.graph());
+  // Every edge of a returned lazy path is valid: the restored unchecked edges were checked.
+  const std::vector<MilestoneId> again = copy.shortest_path(s, g);
+  for (std::size_t i = 0; i + 1 < again.size(); ++i)
+    EXPECT_TRUE(segment_clear(world, copy.milestone(again[i]), copy.milestone(again[i + 1])));
+}
+
+TEST(RoadmapGraphTest, ImportRefusesANonEmptyRoadmapAndMissingMilestones) {
+  WallWorld world;
+  const RoadmapConfig config = wall_config(PlannerKind::kLazyPrm, 1);
+  const std::vector<Vec3> two{kThree[0], kThree[1]};
+  {
+    Roadmap roadmap(config, world.validity());
+    ASSERT_TRUE(roadmap.attach(kStart).ok());
+    EXPECT_FALSE(roadmap.import_graph({two, {{0, 1}}, {}}).ok());
+    EXPECT_EQ(roadmap.milestone_count(), 1U);
+  }
+  const std::vector<RoadmapGraph> bad{
+      {two, {{0, 2}}, {}},        // edge to a missing milestone
+      {two, {{-1, 0}}, {}},       // negative id
+      {two, {{1, 1}}, {}},        // self loop
+      {two, {{0, 1}}, {{0, 7}}},  // unchecked edge to a missing milestone
+      {{}, {{0, 1}}, {}},         // edges without milestones
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    Roadmap roadmap(config, world.validity());
+    const Result<bool> r = roadmap.import_graph(bad[i]);
+    EXPECT_FALSE(r.ok()) << "case " << i;
+    EXPECT_FALSE(r.diagnostics().empty()) << "case " << i;
+    // Refused as a whole: nothing half-imported, and a good graph still goes in afterwards.
+    EXPECT_EQ(roadmap.milestone_count(), 0U) << "case " << i;
+    EXPECT_EQ(roadmap.edge_count(), 0U) << "case " << i;
+    EXPECT_TRUE(roadmap.import_graph({two, {{0, 1}}, {}}).ok()) << "case " << i;
+    EXPECT_EQ(roadmap.edge_count(), 1U) << "case " << i;
+  }
+}
+
+// --- PlanningStop ---
+
+TEST(PlanningStopTest, TheDefaultStopNeverStops) {
+  const PlanningStop none;
+  EXPECT_EQ(none.due(), StopReason::kNone);
+  std::atomic<int> flag{0};
+  PlanningStop clear;
+  clear.interrupt = &flag;
+  clear.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  EXPECT_EQ(clear.due(), StopReason::kNone);
+  WallWorld world;
+  world.has_hole = false;
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  EXPECT_EQ(roadmap.grow(300, none), 300);
+  EXPECT_EQ(roadmap.grow(100, clear), 100);
+}
+
+// A deadline already past: grow() polls before its first sample (and every 16 sampler calls),
+// find_path stops after its first search.
+TEST(PlanningStopTest, APastDeadlineStopsGrowthAndTheQuery) {
+  WallWorld world;
+  world.has_hole = false;
+  PlanningStop stop;
+  stop.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  EXPECT_EQ(stop.due(), StopReason::kDeadline);
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  EXPECT_LE(roadmap.grow(500, stop), 16);
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const std::size_t before = roadmap.milestone_count();
+  const PathQuery q = find_path(roadmap, s, g, 2000, 200, stop);
+  EXPECT_EQ(q.end, QueryEnd::kDeadline);
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_LE(q.milestones_added, 16);
+  EXPECT_LE(roadmap.milestone_count(), before + 16);
+}
+
+// The interrupt flag (what a SIGINT handler stores: the signal's number).
+TEST(PlanningStopTest, AnInterruptFlagStopsGrowthAndTheQuery) {
+  WallWorld world;
+  world.has_hole = false;
+  std::atomic<int> flag{2};
+  PlanningStop stop;
+  stop.interrupt = &flag;
+  EXPECT_EQ(stop.due(), StopReason::kInterrupted);
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  EXPECT_LE(roadmap.grow(500, stop), 16);
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 2000, 200, stop);
+  EXPECT_EQ(q.end, QueryEnd::kInterrupted);
+  EXPECT_TRUE(q.path.empty());
+}
+
+// The flag raised while growth runs (here by the validity predicate itself, after 400 calls):
+// growth ends within one polling interval instead of running to its count.
+TEST(PlanningStopTest, AnInterruptDuringGrowthEndsItEarly) {
+  WallWorld world;
+  world.has_hole = false;
+  std::atomic<int> flag{0};
+  int calls = 0;
+  const PointValidity validity = [&](const Vec3& p) {
+    if (++calls == 400) flag.store(2);
+    return world.valid(p);
+  };
+  PlanningStop stop;
+  stop.interrupt = &flag;
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), validity);
+  const int added = roadmap.grow(5000, stop);
+  EXPECT_GT(added, 0);
+  EXPECT_LT(added, 1000);
+  EXPECT_EQ(stop.due(), StopReason::kInterrupted);
+}
+
+// kRrtConnect polls the stop inside its query too; the stop wins over "gave up".
+TEST(PlanningStopTest, RrtConnectQueryStopsAtThePastDeadline) {
+  WallWorld world;
+  world.has_hole = false;
+  PlanningStop stop;
+  stop.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  Roadmap roadmap(wall_config(PlannerKind::kRrtConnect, 1), world.validity());
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 2000, 200, stop);
+  EXPECT_EQ(q.end, QueryEnd::kDeadline);
+  EXPECT_TRUE(q.path.empty());
+}
+
+// --- find_path's QueryEnd and the counters ---
+
+TEST(QueryEndTest, FoundThroughTheHole) {
+  WallWorld world;
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  roadmap.grow(300);
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 3000, 300);
+  EXPECT_EQ(q.end, QueryEnd::kFound);
+  ASSERT_FALSE(q.path.empty());
+  EXPECT_EQ(q.path.front(), s);
+  EXPECT_EQ(q.path.back(), g);
+  EXPECT_GE(q.searches, 1);
+}
+
+// The wall spans the whole bounds: growth runs to max_milestones in growth_step rounds
+// (102 -> 202 -> 302 -> 400), then the query reports the budget.
+TEST(QueryEndTest, MilestoneBudgetOnABlockedWorld) {
+  WallWorld world;
+  world.has_hole = false;
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  roadmap.grow(100);
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 400, 100);
+  EXPECT_EQ(q.end, QueryEnd::kMilestoneBudget);
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_EQ(roadmap.milestone_count(), 400U);
+  EXPECT_EQ(q.milestones_added, 298);
+  EXPECT_EQ(q.rounds, 3);
+  EXPECT_EQ(q.searches, 4);
+}
+
+// One RRTConnect iteration cannot cross a wall that has no hole: the planner gives up, and no
+// roadmap growth is tried for kRrtConnect.
+TEST(QueryEndTest, RrtConnectGivesUpOnABlockedWorld) {
+  WallWorld world;
+  world.has_hole = false;
+  RoadmapConfig config = wall_config(PlannerKind::kRrtConnect, 1);
+  config.rrt_max_iterations = 1;
+  Roadmap roadmap(config, world.validity());
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 2000, 200);
+  EXPECT_EQ(q.end, QueryEnd::kPlannerGaveUp);
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_EQ(q.rounds, 0);
+  EXPECT_EQ(roadmap.counters().rrt_queries, 1);
+  EXPECT_EQ(roadmap.milestone_count(), 2U);
+}
+
+// Free space is two tiny balls round start and goal, with a wall between them: no sample ever
+// lands there, so growth adds nothing and the query says so.
+TEST(QueryEndTest, NoFreeSpaceWhenNothingCanBeSampled) {
+  WallWorld world;
+  world.has_hole = false;
+  const PointValidity validity = [world](const Vec3& p) {
+    return world.valid(p) && (norm(p - kStart) < 1e-4 || norm(p - kGoal) < 1e-4);
+  };
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), validity);
+  const MilestoneId s = roadmap.attach(kStart).value();
+  const MilestoneId g = roadmap.attach(kGoal).value();
+  const PathQuery q = find_path(roadmap, s, g, 1000, 50);
+  EXPECT_EQ(q.end, QueryEnd::kNoFreeSpace);
+  EXPECT_EQ(q.milestones_added, 0);
+  EXPECT_EQ(q.rounds, 1);
+  const RoadmapCounters c = roadmap.counters();
+  EXPECT_EQ(c.milestones_grown, 0);
+  EXPECT_GT(c.sampler_calls, 0);
+}
+
+TEST(QueryEndTest, CountersFollowGrowth) {
+  WallWorld world;
+  Roadmap roadmap(wall_config(PlannerKind::kPrm, 1), world.validity());
+  const RoadmapCounters zero = roadmap.counters();
+  EXPECT_EQ(zero.sampler_calls, 0);
+  EXPECT_EQ(zero.milestones_grown, 0);
+  EXPECT_EQ(zero.motion_checks, 0);
+  EXPECT_EQ(roadmap.grow(200), 200);
+  const RoadmapCounters c = roadmap.counters();
+  EXPECT_EQ(c.milestones_grown, 200);
+  EXPECT_GE(c.sampler_calls, c.milestones_grown);
+  EXPECT_GT(c.motion_checks, 0);
+  EXPECT_EQ(c.rrt_queries, 0);
+  // attach is not growth; a second grow adds to the totals.
+  roadmap.attach(kStart).value();
+  EXPECT_EQ(roadmap.counters().milestones_grown, 200);
+  roadmap.grow(50);
+  EXPECT_EQ(roadmap.counters().milestones_grown, 250);
+  EXPECT_GE(roadmap.counters().sampler_calls, 250);
 }
 
 }  // namespace

@@ -93,3 +93,35 @@ def test_seeds_and_planners(scenes):
     assert np.array_equal(a.trajectory["centroid"], b.trajectory["centroid"])
     with pytest.raises(ValueError, match="unknown planner"):
         softplan.run(scene, planner="rrt_star")
+
+
+def test_callback_error_stops_a_long_run_at_its_next_step(scenes):
+    # 10 000 s of simulated time would take minutes: the run must end right after the error.
+    scene = softplan.load_scene(scenes / "drop_low_pressure.yaml").with_overrides(
+        {"simulation.max_time": 10000.0})
+
+    def stop(record):
+        if record["index"] == 5:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        softplan.run(scene, on_step=stop)
+
+
+def test_wall_clock_budget_and_failure_taxonomy(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    result = softplan.run(scene, max_wall_seconds=0.001)
+    assert result.outcome == "time_budget" and result.exit_code == 6
+    assert result.report["failure"]["budget"] == "simulation.max_wall_seconds"
+    with pytest.raises(ValueError, match="max_wall_seconds"):
+        softplan.run(scene, max_wall_seconds=-1.0)
+
+
+def test_roadmap_cache_reuses_the_initial_roadmap(scenes, tmp_path):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml").with_overrides(
+        {"body.mesh": {"type": "icosphere", "level": 2, "radius": 0.25}})
+    first = softplan.run(scene, roadmap_cache=str(tmp_path))
+    second = softplan.run(scene, roadmap_cache=str(tmp_path))
+    assert first.report["planner_trace"]["cache"] == "miss"
+    assert second.report["planner_trace"]["cache"] == "hit"
+    assert np.array_equal(first.trajectory["centroid"], second.trajectory["centroid"])

@@ -70,10 +70,12 @@ class RunResult:
 
 
 def run(scene, backend=None, planner=None, follower=None, seed=None, return_mode="drive",
-        on_step=None):
+        on_step=None, max_wall_seconds=None, roadmap_cache=None):
     """Runs a scene as `softplan run` does (the same trajectory, bit for bit) and returns a
     RunResult. on_step(record) is called with a dict per recorded state (time, centroid,
-    volume_ratio, max_spring_strain, contacts, segment_from, ...); an exception it raises stops
-    further calls and is raised when the run returns."""
+    volume_ratio, max_spring_strain, contacts, segment_from, ...); an exception it raises (or
+    Ctrl-C) stops the run at its next step and is raised when the run returns.
+    max_wall_seconds overrides simulation.max_wall_seconds (outcome "time_budget" when it runs
+    out); roadmap_cache is a folder for `--roadmap-cache`'s initial roadmaps."""
     return RunResult(_softplan._run(scene, backend or "", planner, follower, seed, return_mode,
-                                    on_step))
+                                    on_step, max_wall_seconds, roadmap_cache or ""))
