@@ -1,5 +1,6 @@
 softplan_add_test(plan_tests
   SOURCES
+    roadmap_cache_test.cpp
     roadmap_test.cpp
     roadmap_sampler_test.cpp
     scene_roadmap_test.cpp
