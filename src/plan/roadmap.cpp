@@ -318,13 +318,6 @@ struct Roadmap::Impl {
         unchecked.insert(edge_key(static_cast<MilestoneId>(m),
                                   static_cast<MilestoneId>(boost::target(*e, prm->graph()))));
     }
-    // PRM connects to every near neighbour; a removed edge must not come back that way.
-    for (const std::uint64_t key : removed) {
-      const auto a = static_cast<MilestoneId>(key >> 32U);
-      const auto b = static_cast<MilestoneId>(key & 0xffffffffU);
-      if (a == static_cast<MilestoneId>(m) || b == static_cast<MilestoneId>(m))
-        prm->remove_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
-    }
     return static_cast<MilestoneId>(m);
   }
 
@@ -425,6 +418,8 @@ struct Roadmap::Impl {
     }
     if (status != ob::PlannerStatus::EXACT_SOLUTION) return {};
     const auto& states = pdef->getSolutionPath()->as<og::PathGeometric>()->getStates();
+    // A two-state solution is the straight from–to edge: never re-add it once removed.
+    if (states.size() == 2 && removed.count(edge_key(from, to)) != 0) return {};
     std::vector<MilestoneId> path{from};
     for (std::size_t i = 1; i + 1 < states.size(); ++i) {
       const MilestoneId id = add_unconnected(to_vec(states[i]));
@@ -497,7 +492,13 @@ int Roadmap::grow(int count, const PlanningStop& stop) {
 
 bool Roadmap::connect(MilestoneId a, MilestoneId b) {
   if (!impl_->valid_id(a) || !impl_->valid_id(b) || a == b) return false;
-  if (has_edge(a, b)) return true;
+  if (has_edge(a, b)) {
+    // kLazyPrm: an edge attach() added unchecked is validated now, so that "connected" is true.
+    if (impl_->unchecked.erase(edge_key(a, b)) == 0) return true;
+    if (impl_->motion_valid(impl_->position(a), impl_->position(b))) return true;
+    impl_->prm->remove_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
+    return false;
+  }
   if (impl_->removed.count(edge_key(a, b)) != 0) return false;
   if (!impl_->motion_valid(impl_->position(a), impl_->position(b))) return false;
   impl_->add_checked_edge(a, b);

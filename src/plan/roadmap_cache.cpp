@@ -8,7 +8,10 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/config.h>
+#include <ompl/util/Console.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -168,12 +171,16 @@ bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trai
                 RoadmapGraph& graph, std::string& note) {
   const ob::SpaceInformationPtr si = space_information(bounds);
   ob::PlannerData data(si);
+  // OMPL logs its own error for a damaged file; the note below says it once, located.
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   try {
     ob::PlannerDataStorage().load(path.c_str(), data);
   } catch (const std::exception& e) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     note = path + ": " + e.what();
     return false;
   }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   if (data.numVertices() != trailer.milestones || data.numEdges() != trailer.edges) {
     note = path + ": holds " + std::to_string(data.numVertices()) + " milestones and " +
            std::to_string(data.numEdges()) + " edges, the key file says " +
@@ -187,6 +194,21 @@ bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trai
     data.getEdges(i, targets);
     for (const unsigned j : targets)
       graph.edges.push_back({static_cast<MilestoneId>(i), static_cast<MilestoneId>(j)});
+  }
+  // Lazy PRM's unchecked edges must be edges of the graph.
+  std::vector<RoadmapEdge> sorted = graph.edges;
+  for (RoadmapEdge& e : sorted)
+    if (e.a > e.b) std::swap(e.a, e.b);
+  const auto less = [](const RoadmapEdge& l, const RoadmapEdge& r) {
+    return l.a != r.a ? l.a < r.a : l.b < r.b;
+  };
+  std::sort(sorted.begin(), sorted.end(), less);
+  for (RoadmapEdge e : trailer.unchecked) {
+    if (e.a > e.b) std::swap(e.a, e.b);
+    if (!std::binary_search(sorted.begin(), sorted.end(), e, less)) {
+      note = path + ": an unchecked edge of the key file is not an edge of the roadmap";
+      return false;
+    }
   }
   graph.unchecked = trailer.unchecked;
   return true;

@@ -1,8 +1,8 @@
 softplan_add_test(plan_tests
   SOURCES
     roadmap_cache_test.cpp
-    roadmap_test.cpp
     roadmap_sampler_test.cpp
+    roadmap_test.cpp
     scene_roadmap_test.cpp
   LIBS softplan_plan)
 

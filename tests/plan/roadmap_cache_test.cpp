@@ -414,12 +414,9 @@ TEST(RoadmapCacheTest, DamagedFilesAreUnusable) {
   expect_unusable("fewer unchecked edges than the count");
 }
 
-// Disabled: fails on the current implementation (reported). The trailer's unchecked edges are
-// not checked against the graph, so a key file whose unchecked edge names a milestone that does
-// not exist is a kHit; Roadmap::import_graph then refuses the graph, and the run reports the
-// entry as a plain "miss" with no note, although the header promises that an entry whose files
-// disagree is never used.
-TEST(RoadmapCacheTest, DISABLED_AnUncheckedEdgeNamingAMissingMilestoneIsUnusable) {
+// The trailer's unchecked edges must be edges of the graph: one naming a milestone that does not
+// exist makes the entry unusable (it used to load as a hit that import_graph then refused).
+TEST(RoadmapCacheTest, AnUncheckedEdgeNamingAMissingMilestoneIsUnusable) {
   const TempDir dir;
   const Scene scene = box_scene(PlannerKind::kLazyPrm);
   const ObstacleField field(scene.obstacles);

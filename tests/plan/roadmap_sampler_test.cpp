@@ -95,8 +95,8 @@ bool same_edges(const std::vector<RoadmapEdge>& a, const std::vector<RoadmapEdge
 class SamplerTest : public ::testing::TestWithParam<SamplerKind> {};
 
 // Whatever the sampler proposes, grow() keeps only states the predicate accepts, inside the
-// (non-cubic) bounds. The bridge test finds few bridges in 1601 sampler calls here (about 12 of
-// the 150 asked for: it gives up at the call budget), so only "some" is asserted for it.
+// (non-cubic) bounds. The bridge test finds few bridges within its budget of 1601 sampler calls
+// (15 of the 150 asked for with seed 2), so only "some" is asserted for it.
 TEST_P(SamplerTest, MilestonesAreValidAndInsideTheBounds) {
   const HoleSlab slab;
   Roadmap roadmap = slab_roadmap(GetParam(), 2);

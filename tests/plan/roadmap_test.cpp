@@ -422,10 +422,8 @@ TEST(RoadmapConnectTest, NeverReAddsARemovedEdge) {
   EXPECT_EQ(roadmap.edge_count(), 2U);
 }
 
-// kLazyPrm: an unchecked edge exists in the graph, so connect reports it as present. The loop
-// records connect()'s answer as report.trace.direct_connection; here the edge crosses the wall,
-// and the first query that uses it drops it. (See the report: connect does not validate an
-// existing unchecked edge.)
+// kLazyPrm: an imported unchecked edge that crosses the wall is validated by the first query
+// that uses it and dropped; afterwards connect refuses it like any invalid edge.
 TEST(RoadmapConnectTest, LazyUncheckedInvalidEdgeIsDroppedByTheQuery) {
   WallWorld world;
   Roadmap roadmap = imported(wall_config(PlannerKind::kLazyPrm, 1), world, {kThree[0], kThree[2]},
@@ -440,12 +438,10 @@ TEST(RoadmapConnectTest, LazyUncheckedInvalidEdgeIsDroppedByTheQuery) {
   EXPECT_EQ(trusted.shortest_path(0, 1), (std::vector<MilestoneId>{0, 1}));
 }
 
-// Disabled: fails on the current implementation (reported). connect() is "the loop's direct
-// start–goal attempt" and its answer becomes report.trace.direct_connection, but on kLazyPrm
-// attach() already links start and goal by an *unchecked* edge when they are near neighbours,
-// and connect() returns true for any existing edge without validating it, so a segment through
-// the wall is reported as a direct connection.
-TEST(RoadmapConnectTest, DISABLED_LazyConnectValidatesAnExistingUncheckedEdge) {
+// connect() is the loop's direct start–goal attempt and its answer becomes
+// report.trace.direct_connection. On kLazyPrm attach() may already have linked start and goal by
+// an *unchecked* edge; connect() validates it (it used to return true for any existing edge).
+TEST(RoadmapConnectTest, LazyConnectValidatesAnExistingUncheckedEdge) {
   WallWorld world;
   world.has_hole = false;
   Roadmap roadmap(wall_config(PlannerKind::kLazyPrm, 1), world.validity());
