@@ -8,6 +8,7 @@ add_library(softplan_app STATIC
   run_frames.cpp
   command_render.cpp
   run_outputs.cpp
+  run_directory.cpp
   progress_line.cpp
   command_run.cpp
   interrupt_guard.cpp

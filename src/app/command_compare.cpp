@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/run_directory.hpp"
 #include "app/run_outputs.hpp"
 #include "softplan/base/version.hpp"
 #include "softplan/run/run.hpp"
@@ -188,6 +189,13 @@ int run_compare(const CompareArgs& args) {
     return to_int(ExitCode::kBadInput);
   }
 
+  // The folder is this comparison's alone; an earlier run's files go to previous/.
+  RunDirectory directory;
+  std::string claim_error;
+  if (!directory.claim(args.out_dir, run_output_names(), claim_error)) {
+    std::fprintf(stderr, "softplan: %s\n", claim_error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
   std::vector<BackendColumn> columns;
   for (const std::string& name : backends) {
     BackendColumn column;

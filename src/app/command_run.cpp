@@ -16,6 +16,7 @@
 #include "app/cli_support.hpp"
 #include "app/interrupt_guard.hpp"
 #include "app/progress_line.hpp"
+#include "app/run_directory.hpp"
 #include "app/run_frames.hpp"
 #include "app/run_outputs.hpp"
 #include "softplan/run/run.hpp"
@@ -100,6 +101,13 @@ int run_command(const RunArgs& args) {
       args.out_dir.empty()
           ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
           : args.out_dir;
+  // The folder is this run's alone from here on; an earlier run's files go to previous/.
+  RunDirectory directory;
+  std::string claim_error;
+  if (!directory.claim(out_dir, run_output_names(), claim_error)) {
+    std::fprintf(stderr, "softplan: %s\n", claim_error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
   std::vector<run::RunObserver*> observers;
   std::unique_ptr<RunFrames> frames;
   if (args.frames) {

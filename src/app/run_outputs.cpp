@@ -1,12 +1,15 @@
 #include "app/run_outputs.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
 #include <vector>
 
+#include "app/run_directory.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 
@@ -39,19 +42,7 @@ bool ensure_directory(const std::string& dir, std::string& error) {
 bool write_text_file(const std::string& dir, const std::string& name, const std::string& text,
                      std::string& error) {
   if (!ensure_directory(dir, error)) return false;
-  const std::string path = (std::filesystem::path(dir) / name).string();
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    error = "cannot write `" + path + "`";
-    return false;
-  }
-  out << text;
-  out.close();
-  if (!out) {
-    error = "writing `" + path + "` failed";
-    return false;
-  }
-  return true;
+  return write_file_atomically((std::filesystem::path(dir) / name).string(), text, error);
 }
 
 TrajectoryFile::~TrajectoryFile() {
@@ -61,9 +52,10 @@ TrajectoryFile::~TrajectoryFile() {
 bool TrajectoryFile::open(const std::string& dir, bool planning, std::string& error) {
   if (!ensure_directory(dir, error)) return false;
   path_ = (std::filesystem::path(dir) / kTrajectoryFileName).string();
-  file_ = std::fopen(path_.c_str(), "wb");
+  partial_ = path_ + ".partial";
+  file_ = std::fopen(partial_.c_str(), "wb");
   if (file_ == nullptr) {
-    error = "cannot write `" + path_ + "`";
+    error = "cannot write `" + partial_ + "`: " + std::strerror(errno);
     return false;
   }
   planning_ = planning;
@@ -87,16 +79,26 @@ void TrajectoryFile::on_step(const run::StepRecord& r) {
   write_number(file_, r.kinetic_energy);
   if (planning_)
     std::fprintf(file_, ",%d,%d,%d", r.segment_from, r.segment_to, r.returning ? 1 : 0);
-  if (std::fputc('\n', file_) == EOF) failed_ = true;
+  if (std::fputc('\n', file_) == EOF && !failed_) {
+    failed_ = true;
+    failure_ = std::strerror(errno);
+  }
 }
 
 bool TrajectoryFile::close(std::string& error) {
   if (file_ == nullptr) return !failed_;
   const bool flushed = std::fflush(file_) == 0;
+  if (!flushed && !failed_) failure_ = std::strerror(errno);
   const bool closed = std::fclose(file_) == 0;
+  if (!closed && !failed_ && flushed) failure_ = std::strerror(errno);
   file_ = nullptr;
   if (failed_ || !flushed || !closed) {
-    error = "writing `" + path_ + "` failed";
+    error = "writing `" + partial_ + "` failed: " + failure_;
+    return false;
+  }
+  // Complete: only now does the folder hold a trajectory.csv.
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    error = "cannot rename `" + partial_ + "` to `" + path_ + "`: " + std::strerror(errno);
     return false;
   }
   return true;

@@ -19,7 +19,8 @@ inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
 // Creates `dir` (and its parents). False with `error` set on failure.
 bool ensure_directory(const std::string& dir, std::string& error);
 
-// Writes `text` to DIR/NAME. False with `error` set on failure (naming the file).
+// Writes `text` to DIR/NAME through DIR/NAME.partial and a rename. False with `error` set on
+// failure (naming the file and the reason).
 bool write_text_file(const std::string& dir, const std::string& name, const std::string& text,
                      std::string& error);
 
@@ -28,16 +29,19 @@ class TrajectoryFile final : public run::RunObserver {
   TrajectoryFile() = default;
   ~TrajectoryFile() override;
 
-  // Opens (truncates) DIR/trajectory.csv and writes the header; `planning` adds the segment
-  // columns.
+  // Opens (truncates) DIR/trajectory.csv.partial and writes the header; `planning` adds the
+  // segment columns.
   bool open(const std::string& dir, bool planning, std::string& error);
   void on_step(const run::StepRecord& record) override;
-  // Flushes and closes; false if any write failed.
+  // Flushes, closes and renames the file to DIR/trajectory.csv; false (the error naming the file
+  // and the OS's reason) if any write failed.
   bool close(std::string& error);
 
  private:
   std::FILE* file_ = nullptr;
   std::string path_;
+  std::string partial_;
+  std::string failure_;  // the first write error's reason
   bool planning_ = false;
   bool failed_ = false;
 };

@@ -9,3 +9,6 @@ add_dependencies(app_frames_tests softplan)
 
 # The run directory's files (trajectory.csv, report.json) written from records and results.
 softplan_add_test(app_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_app)
+
+# The run folder: its lock, earlier outputs moved aside, atomic files, write errors with reasons.
+softplan_add_test(app_run_directory_tests SOURCES run_directory_test.cpp LIBS softplan_app)
