@@ -7,6 +7,7 @@ target_compile_features(softplan_base INTERFACE cxx_std_20)
 
 add_library(softplan_geometry STATIC
   diagnostic.cpp
+  input_file.cpp
   version.cpp
   tri_mesh.cpp
   mat3.cpp
