@@ -484,6 +484,7 @@ int Roadmap::grow(int count, const PlanningStop& stop) {
     if (!impl_->sampler->sample(work) || !impl_->si->isValid(work)) continue;
     impl_->add_connected(impl_->si->cloneState(work));
     ++added;
+    if (stop.heartbeat && added % 256 == 0) stop.heartbeat(milestone_count());
   }
   impl_->si->freeState(work);
   impl_->counters.milestones_grown += added;

@@ -90,6 +90,7 @@ class PlanningLoop {
     t0_ = Clock::now();
     stop_.deadline = context_.wall_deadline(t0_);
     stop_.interrupt = context_.interrupt();
+    stop_.heartbeat = [this](std::size_t milestones) { recorder_.planning(milestones); };
     recorder_.record();  // the body before planning
     std::optional<Ending> ending = start();
     while (!ending) ending = follow_path();

@@ -1,5 +1,11 @@
 #include "softplan/run/run_context.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 namespace softplan::run {
 namespace {
 
@@ -12,7 +18,56 @@ std::optional<Diagnostic> check_backend(const Scene& scene, const std::string& b
                             from_scene ? "simulation.backend" : backend_key);
 }
 
+// Physical memory of this machine, bytes (0 when unknown).
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string gigabytes(double bytes) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g GB", bytes / 1e9);
+  return buffer;
+}
+
 }  // namespace
+
+double roadmap_bytes_estimate(const PlannerSettings& planner) {
+  const double n = planner.max_milestones;
+  // PRM* connects to k = e(1 + 1/3) ln n neighbours (OMPL's PRM*).
+  const double k = planner.kind == PlannerKind::kPrmStar
+                       ? std::ceil(std::exp(1.0) * (4.0 / 3.0) * std::log(std::max(n, 2.0)))
+                       : static_cast<double>(planner.k_nearest);
+  // Measured with OMPL 1.5 PRM on plate_hole, 20 000 milestones: 441 B at k = 2, 1 285 B at
+  // k = 10, 3 512 B at k = 30 per milestone (resident memory): 300 B + 110 B per neighbour.
+  return n * (300.0 + 110.0 * k);
+}
+
+std::vector<Diagnostic> check_bounded_work(const Scene& scene) {
+  std::vector<Diagnostic> out;
+  if (!scene.task) return out;
+  const SourceLocation where{scene.source_path, 0, 0};
+  const double need = roadmap_bytes_estimate(scene.planner);
+  const double have = physical_memory_bytes();
+  if (have > 0.0 && need > 0.8 * have) {
+    out.push_back(make_error(where, "planner.max_milestones",
+                             std::to_string(scene.planner.max_milestones) +
+                                 " milestones need about " + gigabytes(need) +
+                                 " for the roadmap; this machine has " + gigabytes(have)));
+  }
+  const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
+  const double states = diagonal / scene.planner.motion_resolution;
+  if (states > kMaxStatesPerEdgeCheck) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g", states);
+    out.push_back(make_error(where, "planner.motion_resolution",
+                             "a straight-line check across the bounds would test " +
+                                 std::string(text) +
+                                 " states (more than 1e7): raise planner.motion_resolution"));
+  }
+  return out;
+}
 
 Scene apply_overrides(Scene scene, const RunOverrides& overrides) {
   if (!overrides.backend.empty()) scene.simulation.backend = overrides.backend;
@@ -36,7 +91,7 @@ std::chrono::steady_clock::time_point RunContext::wall_deadline(
 }
 
 std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& backend_key) {
-  std::vector<Diagnostic> diagnostics;
+  std::vector<Diagnostic> diagnostics = check_bounded_work(scene);
   if (std::optional<Diagnostic> bad = check_backend(scene, backend_key))
     diagnostics.push_back(std::move(*bad));
   Result<SoftBodyModel> model = build_soft_body_model(scene);
@@ -52,6 +107,8 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   if (std::optional<Diagnostic> bad =
           check_backend(s, overrides.backend.empty() ? "" : "--backend"))
     return *bad;
+  if (std::vector<Diagnostic> unbounded = check_bounded_work(s); !unbounded.empty())
+    return Result<RunContext>::failure(std::move(unbounded));
   Result<SoftBodyModel> model = build_soft_body_model(s);
   if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());
   std::vector<Diagnostic> notices = model.diagnostics();

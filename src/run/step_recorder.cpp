@@ -46,6 +46,10 @@ void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
   record(measure_material(sim.model(), sim.positions()), segment, plan);
 }
 
+void StepRecorder::planning(std::size_t milestones) {
+  for (RunObserver* observer : observers_) observer->on_planning(milestones);
+}
+
 void StepRecorder::finish(const RunResult& result) {
   for (RunObserver* observer : observers_) observer->on_finish(result);
 }

@@ -28,6 +28,9 @@ class StepRecorder {
   // Same, measuring the material state here.
   void record(const SegmentInfo& segment = {}, const PlanView& plan = {});
 
+  // The roadmap's size while it grows, to every observer.
+  void planning(std::size_t milestones);
+
   void finish(const RunResult& result);
 
  private:

@@ -165,12 +165,13 @@ TEST_P(RunCliSignal, EndsTheRunWithACompleteReport) {
          "follower: {speed: 1.0e-4, force: 1.0e-3, stall_time: 1.0e6}\n"
          "simulation: {dt: 1.0e-3, max_time: 1.0e6}\n";
   const fs::path out = dir / "out";
-  // Wait until the run has opened its trajectory (its handlers are installed by then), let it
+  // Wait until the run has opened its trajectory (trajectory.csv.partial until the run ends; its
+  // handlers are installed by then), let it
   // step a little, then signal it.
   const std::string script =
       shell_quote(SOFTPLAN_CLI) + " run " + shell_quote(scene.string()) + " --out " +
       shell_quote(out.string()) + " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -f " +
-      shell_quote((out / "trajectory.csv").string()) +
+      shell_quote((out / "trajectory.csv.partial").string()) +
       " ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; sleep 0.3; kill -" +
       GetParam().name + " $pid; wait $pid; echo exit=$?";
   FILE* pipe = popen(("sh -c " + shell_quote(script)).c_str(), "r");

@@ -4,6 +4,10 @@
 softplan_add_test(reliability_cli_tests SOURCES run_cases_test.cpp
   LIBS softplan_base nlohmann_json::nlohmann_json)
 add_dependencies(reliability_cli_tests softplan)
+if(SOFTPLAN_SANITIZE)
+  # ASan reserves terabytes of address space: no `ulimit -v` cap on the sanitized build.
+  target_compile_definitions(reliability_cli_tests PRIVATE SOFTPLAN_CASE_MEMORY_KB=0)
+endif()
 
 # Floating-point exceptions trapped around the native backend (feenableexcept in a fixture).
 softplan_add_test(reliability_fp_trap_tests SOURCES fp_trap_test.cpp LIBS softplan_sim)

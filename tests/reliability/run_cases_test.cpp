@@ -1,6 +1,12 @@
-// Run-level bad input through the CLI: every case of tests/reliability/run_cases.txt (exit code,
-// message fragment, checks on the files written), no hidden NaN in any output, and the exit-code
-// table that `softplan --help` and the README print agreeing with softplan/base/exit_codes.hpp.
+// Run-level bad input through the CLI: every case of tests/reliability/run_cases.txt and of the
+// hostile corpus tests/reliability/hostile_cases.txt (exit code, message fragment, checks on the
+// files written), no hidden NaN in any output, and the exit-code table that `softplan --help`
+// and the README print agreeing with softplan/base/exit_codes.hpp.
+//
+// Each case runs under a wall-clock limit (a hang fails it: exit 124 from timeout(1)) and, on
+// the release build, a 4 GiB address-space cap (unbounded memory fails it: the process dies or
+// exits 1 with bad_alloc, never the expected code); a crash (a signal) never matches an exit code.
+// The sanitizer build skips the cap (ASan reserves terabytes of address space).
 
 #include <gtest/gtest.h>
 
@@ -18,8 +24,15 @@
 namespace softplan::reliability {
 namespace {
 
+#ifndef SOFTPLAN_CASE_MEMORY_KB
+#define SOFTPLAN_CASE_MEMORY_KB 4194304
+#endif
+constexpr int kCaseTimeoutSeconds = 120;
+
 struct RunCase {
-  std::string arguments;  // after `softplan`, with {cases} {bad} {scenes} {out} unexpanded
+  std::string manifest;   // file name under tests/reliability/
+  std::string arguments;  // after `softplan`, with {cases} {bad} {scenes} {out} unexpanded; or
+                          // after `sh:`, a whole shell command with {softplan} for the CLI
   int exit_code = -1;     // -1: a malformed manifest line, which fails its test
   std::string fragment;
   std::vector<std::string> checks;
@@ -44,22 +57,25 @@ std::vector<std::string> split_fields(const std::string& line) {
   }
 }
 
-std::vector<RunCase> read_run_cases() {
-  std::vector<RunCase> cases;
-  std::ifstream in(source_path("tests/reliability/run_cases.txt"));
+std::string replace_all(std::string text, const std::string& from, const std::string& to);
+
+void read_manifest(const std::string& name, std::vector<RunCase>& cases) {
+  std::ifstream in(source_path("tests/reliability/" + name));
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     RunCase c;
+    c.manifest = name;
     c.manifest_line = number;
     const std::vector<std::string> fields = split_fields(line);
     if (fields.size() == 3 || fields.size() == 4) {
       c.arguments = fields[0];
       const std::string& code = fields[1];
-      if (code.size() == 1 && std::isdigit(static_cast<unsigned char>(code[0])) != 0) {
-        c.exit_code = code[0] - '0';
+      if (!code.empty() && code.size() <= 3 &&
+          code.find_first_not_of("0123456789") == std::string::npos) {
+        c.exit_code = std::stoi(code);
       }
       c.fragment = fields[2];
       if (fields.size() == 4) {
@@ -71,7 +87,37 @@ std::vector<RunCase> read_run_cases() {
     if (c.exit_code < 0) c.arguments = "malformed manifest line " + std::to_string(number);
     cases.push_back(c);
   }
+}
+
+std::vector<RunCase> read_run_cases() {
+  std::vector<RunCase> cases;
+  read_manifest("run_cases.txt", cases);
+  read_manifest("hostile_cases.txt", cases);
   return cases;
+}
+
+// The case's command under its time limit and memory cap, output captured.
+CommandResult run_case(const std::string& expanded) {
+  const bool shell = expanded.rfind("sh:", 0) == 0;
+  const std::string command =
+      shell ? replace_all(expanded.substr(3), "{softplan}", shell_quote(SOFTPLAN_CLI))
+            : shell_quote(SOFTPLAN_CLI) + " " + expanded;
+  std::string limits;
+  if (SOFTPLAN_CASE_MEMORY_KB > 0)
+    limits = "ulimit -v " + std::to_string(SOFTPLAN_CASE_MEMORY_KB) + "; ";
+  const std::string script = limits + command;
+  const std::string wrapped = "timeout -k 5 " + std::to_string(kCaseTimeoutSeconds) + " sh -c " +
+                              shell_quote(script) + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(wrapped.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  return result;
 }
 
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
@@ -118,6 +164,9 @@ std::string as_text(const nlohmann::json& j) {
 std::string apply_check(const std::string& check, const std::filesystem::path& out) {
   if (check[0] == '!') {
     return std::filesystem::exists(out / check.substr(1)) ? check.substr(1) + " exists" : "";
+  }
+  if (check[0] == '?') {
+    return std::filesystem::exists(out / check.substr(1)) ? "" : check.substr(1) + " is missing";
   }
   std::string file = "report.json";
   std::string expression = check;
@@ -166,8 +215,12 @@ TEST_P(RunCases, ExitCodeMessageAndOutputs) {
   ASSERT_GE(c.exit_code, 0) << c.arguments;
   const std::filesystem::path out = fresh_out_dir("case" + std::to_string(c.manifest_line));
   const std::string arguments = expand(c.arguments, out);
-  const CommandResult r = run_cli(arguments);
-  EXPECT_EQ(r.exit_code, c.exit_code) << "softplan " << arguments << "\n" << r.output;
+  const CommandResult r = run_case(arguments);
+  EXPECT_NE(r.exit_code, 124) << "hung (killed after " << kCaseTimeoutSeconds
+                              << " s): " << arguments;
+  EXPECT_EQ(r.exit_code, c.exit_code)
+      << c.manifest << ":" << c.manifest_line << ": softplan " << arguments << "\n"
+      << r.output;
   EXPECT_NE(r.output.find(c.fragment), std::string::npos)
       << "expected fragment: " << c.fragment << "\ngot:\n"
       << r.output;
@@ -188,7 +241,10 @@ TEST_P(RunCases, ExitCodeMessageAndOutputs) {
 INSTANTIATE_TEST_SUITE_P(Manifest, RunCases, ::testing::ValuesIn(read_run_cases()),
                          [](const ::testing::TestParamInfo<RunCase>& param_info) {
                            std::string name =
-                               "line" + std::to_string(param_info.param.manifest_line) + "_";
+                               std::string(param_info.param.manifest.rfind("hostile", 0) == 0
+                                               ? "hostile"
+                                               : "line") +
+                               std::to_string(param_info.param.manifest_line) + "_";
                            const std::string& a = param_info.param.arguments;
                            for (std::size_t i = 0; i < a.size() && i < 40; ++i) {
                              const char ch = a[i];

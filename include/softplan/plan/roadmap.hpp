@@ -73,6 +73,8 @@ struct PlanningStop {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   // Non-zero once set (by a signal handler with the signal's number, by another thread).
   const std::atomic<int>* interrupt = nullptr;
+  // Called with the roadmap's size every 256 milestones grow() adds (a progress line).
+  std::function<void(std::size_t milestones)> heartbeat;
 
   [[nodiscard]] StopReason due() const;
 };

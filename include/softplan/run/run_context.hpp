@@ -29,9 +29,17 @@ struct RunOverrides {
 // The scene with the overrides applied.
 [[nodiscard]] Scene apply_overrides(Scene scene, const RunOverrides& overrides);
 
-// Every check a run makes on a scene before it builds anything: the backend name (located at
-// simulation.backend, or at `backend_key` for a name from elsewhere) and the body model. The one
-// validation path of `validate` and `run`.
+// The work a scene implies, refused up front when it cannot finish (docs/reliability.md,
+// "Bounded work"): a roadmap of planner.max_milestones that would not fit in this machine's
+// memory (roadmap_bytes_estimate), a motion resolution that makes one edge check test more
+// than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
+inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
+[[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner);  // bytes
+[[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene);
+
+// Every check a run makes on a scene before it builds anything: check_bounded_work, the backend
+// name (located at simulation.backend, or at `backend_key` for a name from elsewhere) and the body
+// model. The one validation path of `validate` and `run`.
 [[nodiscard]] std::vector<Diagnostic> check_runnable(const Scene& scene,
                                                      const std::string& backend_key = {});
 

@@ -1,6 +1,7 @@
 #pragma once
 // Observers of a run: told of each recorded state, in order, on the simulation thread.
 
+#include <cstddef>
 #include <functional>
 #include <span>
 
@@ -16,6 +17,8 @@ class RunObserver {
   RunObserver& operator=(const RunObserver&) = delete;
 
   virtual void on_step(const StepRecord& record) = 0;
+  // While the roadmap grows (every few hundred milestones): long growth is not silent.
+  virtual void on_planning(std::size_t /*milestones*/) {}
   // After the last record, with the result (the report is not written yet).
   virtual void on_finish(const RunResult& /*result*/) {}
 };
