@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace softplan::render {
@@ -34,6 +35,20 @@ std::array<Vec3, 8> corners(const Aabb& box) {
             (i & 4) != 0 ? box.max.z : box.min.z};
   }
   return c;
+}
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::string number_text(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%g", v + 0.0);  // + 0.0: no "-0"
+  return buffer;
+}
+
+std::string vec_text(const Vec3& v) {
+  return "[" + number_text(v.x) + ", " + number_text(v.y) + ", " + number_text(v.z) + "]";
 }
 
 }  // namespace
@@ -84,6 +99,69 @@ Camera scene_camera(const Scene& scene, double aspect) {
     camera.fov_deg = settings.fov_deg;
   }
   fit_clip_planes(camera, scene.world.bounds);
+  return camera;
+}
+
+std::optional<std::string> camera_problem(const Camera& camera) {
+  if (!finite(camera.position))
+    return "the camera position " + vec_text(camera.position) + " is not finite";
+  if (!finite(camera.target))
+    return "the camera target " + vec_text(camera.target) + " is not finite";
+  if (!finite(camera.up) || !(squared_norm(camera.up) > 0.0))
+    return "the up vector " + vec_text(camera.up) + " is zero or not finite";
+  if (!(camera.fov_deg > 0.0 && camera.fov_deg < 180.0))
+    return "the field of view " + number_text(camera.fov_deg) + " degrees is not in (0, 180)";
+  const Vec3 view = camera.target - camera.position;
+  if (!(norm(view) > 0.0)) {
+    return "the camera position " + vec_text(camera.position) +
+           " equals its target: there is no view direction";
+  }
+  if (!std::isfinite(norm(view))) {
+    return "the camera position " + vec_text(camera.position) + " and target " +
+           vec_text(camera.target) + " are too far apart";
+  }
+  // A view along the up vector (a top-down view) is allowed: camera_basis picks a fixed
+  // perpendicular as the picture's up, the same on every run.
+  for (const float v : view_matrix(camera)) {
+    if (!std::isfinite(v)) {
+      return "the camera position " + vec_text(camera.position) +
+             " is beyond the renderer's single precision";
+    }
+  }
+  if (!(camera.near_plane > 0.0) || !(camera.far_plane > camera.near_plane) ||
+      !std::isfinite(camera.far_plane)) {
+    return "the clip planes (near " + number_text(camera.near_plane) + " m, far " +
+           number_text(camera.far_plane) + " m) are not 0 < near < far";
+  }
+  return std::nullopt;
+}
+
+Result<Camera> checked_scene_camera(const Scene& scene, double aspect) {
+  auto error = [&scene](std::string message) {
+    return Result<Camera>(
+        make_error(SourceLocation{scene.source_path, 0, 0}, "render.camera", std::move(message)));
+  };
+  const CameraSettings& settings = scene.render.camera;
+  if (!finite(settings.position))
+    return error("position " + vec_text(settings.position) + " is not finite");
+  if (!finite(settings.target))
+    return error("target " + vec_text(settings.target) + " is not finite");
+  if (!(settings.fov_deg > 0.0 && settings.fov_deg < 180.0))
+    return error("fov_deg " + number_text(settings.fov_deg) + " is not in (0, 180)");
+  if (!(norm(settings.position - settings.target) > 0.0)) {
+    return error("the camera position " + vec_text(settings.position) +
+                 (settings.automatic
+                      ? " equals its target: there is no direction to frame the world bounds from"
+                      : " equals its target: there is no view direction"));
+  }
+  if (!(aspect > 0.0) || !std::isfinite(aspect)) {
+    return error("the image aspect ratio " + number_text(aspect) + " is not a positive number");
+  }
+  const Camera camera = scene_camera(scene, aspect);
+  if (std::optional<std::string> problem = camera_problem(camera)) {
+    const char* framing = settings.automatic ? " (framing the world bounds automatically)" : "";
+    return error(*problem + framing);
+  }
   return camera;
 }
 

@@ -1,5 +1,9 @@
 #include "softplan/render/frame_log.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -8,7 +12,7 @@
 #include <iterator>
 #include <utility>
 
-#include "file_bytes.hpp"
+#include "softplan/base/input_file.hpp"
 
 namespace softplan::render {
 namespace {
@@ -71,14 +75,7 @@ class Cursor {
     v = {xyz[0], xyz[1], xyz[2]};
     return true;
   }
-  bool read_bytes(std::string& s, std::size_t n) {
-    if (size_ - offset_ < n) return false;
-    s.assign(reinterpret_cast<const char*>(data_ + offset_), n);
-    offset_ += n;
-    return true;
-  }
   [[nodiscard]] std::size_t remaining() const { return size_ - offset_; }
-  [[nodiscard]] std::size_t offset() const { return offset_; }
 
  private:
   const std::uint8_t* data_;
@@ -249,69 +246,154 @@ Result<std::size_t> FrameLogWriter::close() {
 
 // ---- reader ----
 
+void FrameLogReader::FileCloser::operator()(std::FILE* file) const {
+  if (file != nullptr) std::fclose(file);
+}
+
+bool FrameLogReader::read_exact(void* data, std::size_t bytes) {
+  if (remaining() < bytes) return false;
+  if (bytes > 0 && std::fread(data, 1, bytes, file_.get()) != bytes) {
+    // The file shrank since it was opened: what is left is cut short.
+    file_size_ = offset_;
+    return false;
+  }
+  offset_ += bytes;
+  return true;
+}
+
+bool FrameLogReader::skip(std::size_t bytes) {
+  if (remaining() < bytes) return false;
+  if (bytes > 0 && std::fseek(file_.get(), static_cast<long>(bytes), SEEK_CUR) != 0) return false;
+  offset_ += bytes;
+  return true;
+}
+
 Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
-  std::optional<std::vector<std::uint8_t>> bytes = detail::read_file_bytes(path);
-  if (!bytes) return log_error(path, "cannot read the frame log (was the run made with --frames?)");
+  // A FIFO would block, /dev/zero never ends, a folder is no log, a huge file is refused: say so
+  // before opening anything.
+  if (std::optional<std::string> problem = check_input_file(path, InputKind::kFrameLog)) {
+    const bool missing = *problem == "does not exist";
+    return log_error(
+        path, "the frame log " + *problem + (missing ? " (was the run made with --frames?)" : ""));
+  }
   FrameLogReader reader;
   reader.path_ = path;
-  reader.bytes_ = std::move(*bytes);
-  Cursor c(reader.bytes_.data(), reader.bytes_.size());
+  // Opened without blocking and judged by the descriptor itself: a FIFO put in the log's place
+  // after the check above still cannot hang the reader.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return log_error(path, "the frame log is not a regular file");
+  }
+  reader.file_.reset(::fdopen(fd, "rb"));
+  if (reader.file_ == nullptr) {
+    const int error = errno;
+    ::close(fd);
+    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(error));
+  }
+  reader.file_size_ = static_cast<std::uint64_t>(st.st_size);
+
   char magic[8] = {0};
   std::uint32_t version = 0;
-  if (!c.read(magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
+  if (!reader.read_exact(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
     return log_error(path, "not a softplan frame log (bad magic)");
   }
-  if (!c.read(version) || version != kVersion) {
+  if (!reader.read_exact(&version, sizeof version) || version != kVersion) {
     return log_error(path, "frame log version " + std::to_string(version) +
                                " is not supported (this build reads version 1)");
   }
   FrameLogHeader& h = reader.header_;
+  const auto cut_short = [&path] { return log_error(path, "frame log header is cut short"); };
   std::uint32_t path_bytes = 0;
+  if (!reader.read_exact(&path_bytes, sizeof path_bytes)) return cut_short();
+  if (path_bytes > kMaxPathBytes) {
+    return log_error(path, "frame log header is corrupt: a scene path of " +
+                               std::to_string(path_bytes) + " bytes (at most " +
+                               std::to_string(kMaxPathBytes) + ")");
+  }
+  h.scene_path.resize(path_bytes);
   std::uint32_t face_count = 0;
-  const bool ok = c.read(path_bytes) && path_bytes <= kMaxPathBytes &&
-                  c.read_bytes(h.scene_path, path_bytes) && c.read(h.fps) &&
-                  c.read(h.strain_limit) && c.read(h.node_count) && h.node_count <= kMaxNodes &&
-                  c.read(face_count) && c.remaining() / 12 >= face_count;
-  if (!ok) return log_error(path, "frame log header is cut short or corrupt");
+  if (!reader.read_exact(h.scene_path.data(), path_bytes) ||
+      !reader.read_exact(&h.fps, sizeof h.fps) ||
+      !reader.read_exact(&h.strain_limit, sizeof h.strain_limit) ||
+      !reader.read_exact(&h.node_count, sizeof h.node_count) ||
+      !reader.read_exact(&face_count, sizeof face_count)) {
+    return cut_short();
+  }
+  if (h.node_count > kMaxNodes) {
+    return log_error(path, "frame log header is corrupt: " + std::to_string(h.node_count) +
+                               " nodes (at most " + std::to_string(kMaxNodes) + ")");
+  }
+  // The counts are judged against the file before anything is allocated for them.
+  if (std::uint64_t{face_count} * 12 > reader.remaining()) {
+    return log_error(path,
+                     "frame log header is corrupt or cut short: " + std::to_string(face_count) +
+                         " faces need " + std::to_string(std::uint64_t{face_count} * 12) +
+                         " bytes, but only " + std::to_string(reader.remaining()) + " follow");
+  }
+  std::vector<std::uint32_t> indices(std::size_t{face_count} * 3);
+  if (!reader.read_exact(indices.data(), indices.size() * sizeof(std::uint32_t))) {
+    return cut_short();
+  }
   h.faces.resize(face_count);
-  for (Face& f : h.faces) {
-    for (std::int32_t& i : f) {
-      std::uint32_t v = 0;
-      c.read(v);
-      if (v >= h.node_count) {
-        return log_error(path, "frame log face index " + std::to_string(v) + " is outside the " +
-                                   std::to_string(h.node_count) + " nodes");
-      }
-      i = static_cast<std::int32_t>(v);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const std::uint32_t v = indices[k];
+    if (v >= h.node_count) {
+      return log_error(path, "frame log face index " + std::to_string(v) + " is outside the " +
+                                 std::to_string(h.node_count) + " nodes");
     }
+    h.faces[k / 3][k % 3] = static_cast<std::int32_t>(v);
   }
   if (!(h.fps > 0.0) || !std::isfinite(h.fps)) {
     return log_error(path, "frame log fps " + std::to_string(h.fps) + " is not positive");
   }
-  reader.offset_ = c.offset();
+  if (!(h.strain_limit > 0.0) || !std::isfinite(h.strain_limit)) {
+    return log_error(path, "frame log strain limit " + std::to_string(h.strain_limit) +
+                               " is not a positive number");
+  }
   return reader;
 }
 
 Result<bool> FrameLogReader::next(LoggedFrame& frame) {
   while (true) {
-    Cursor c(bytes_.data() + offset_, bytes_.size() - offset_);
-    if (c.remaining() == 0) return false;
+    if (remaining() == 0) return false;
+    const std::uint64_t record_offset = offset_;
     std::uint8_t tag = 0;
     std::uint32_t payload = 0;
-    if (!c.read(tag) || !c.read(payload) || c.remaining() < payload) {
+    // A record cut short (a run that crashed mid-write) ends the log; its size is checked against
+    // what the file still holds before a byte is allocated for it.
+    if (!read_exact(&tag, sizeof tag) || !read_exact(&payload, sizeof payload) ||
+        remaining() < payload) {
       truncated_ = true;
       return false;
     }
-    const std::size_t record_offset = offset_;
-    offset_ += 5 + std::size_t{payload};
-    Cursor body(bytes_.data() + record_offset + 5, payload);
     auto malformed = [&](const char* what) {
       return Result<bool>(log_error(path_, std::string("malformed ") + what + " record at byte " +
                                                std::to_string(record_offset)));
     };
+    if (tag != kFrameTag && tag != kOverlayTag) {
+      // Unknown tags are skipped: a newer writer may add record kinds.
+      if (!skip(payload)) {
+        truncated_ = true;
+        return false;
+      }
+      continue;
+    }
+    if (tag == kFrameTag && payload != 8 + 16 * std::uint64_t{header_.node_count}) {
+      return malformed("frame");
+    }
+    record_.resize(payload);
+    if (!read_exact(record_.data(), payload)) {
+      truncated_ = true;
+      return false;
+    }
+    Cursor body(record_.data(), record_.size());
     if (tag == kFrameTag) {
       const std::size_t n = header_.node_count;
-      if (payload != 8 + 16 * n) return malformed("frame");
       body.read(frame.time);
       frame.positions.resize(n);
       for (Vec3& p : frame.positions) body.read_vec3f(p);
@@ -324,20 +406,17 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
       frame.overlay = overlay_;
       return true;
     }
-    if (tag == kOverlayTag) {
-      auto overlay = std::make_shared<RoadmapOverlay>();
-      std::uint8_t has_active = 0;
-      Vec3 active;
-      if (!read_points(body, overlay->milestones) || !read_edges(body, overlay->links) ||
-          !read_edges(body, overlay->removed_links) || !read_points(body, overlay->path) ||
-          !body.read(has_active) || !body.read_vec3f(active)) {
-        return malformed("overlay");
-      }
-      if (has_active != 0) overlay->active = active;
-      const bool empty = overlay->milestones.empty() && overlay->path.empty() && !overlay->active;
-      overlay_ = empty ? nullptr : std::shared_ptr<const RoadmapOverlay>(std::move(overlay));
+    auto overlay = std::make_shared<RoadmapOverlay>();
+    std::uint8_t has_active = 0;
+    Vec3 active;
+    if (!read_points(body, overlay->milestones) || !read_edges(body, overlay->links) ||
+        !read_edges(body, overlay->removed_links) || !read_points(body, overlay->path) ||
+        !body.read(has_active) || !body.read_vec3f(active)) {
+      return malformed("overlay");
     }
-    // Unknown tags are skipped: a newer writer may add record kinds.
+    if (has_active != 0) overlay->active = active;
+    const bool empty = overlay->milestones.empty() && overlay->path.empty() && !overlay->active;
+    overlay_ = empty ? nullptr : std::shared_ptr<const RoadmapOverlay>(std::move(overlay));
   }
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -477,7 +478,17 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   impl->context = &context;
   impl->options = options;
   const double aspect = static_cast<double>(context.width()) / context.height();
-  impl->camera = options.camera ? *options.camera : scene_camera(scene, aspect);
+  // A camera that cannot show anything is an error here, never a blank picture.
+  if (options.camera) {
+    if (std::optional<std::string> problem = camera_problem(*options.camera)) {
+      return make_error(SourceLocation{scene.source_path, 0, 0}, "render.camera", *problem);
+    }
+    impl->camera = *options.camera;
+  } else {
+    Result<Camera> camera = checked_scene_camera(scene, aspect);
+    if (!camera.ok()) return Result<Renderer>::failure(camera.diagnostics());
+    impl->camera = camera.value();
+  }
   impl->strain_limit = scene.constraints.max_spring_strain;
   const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
   impl->milestone_radius =

@@ -1,11 +1,37 @@
 #include "app/cli_support.hpp"
 
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 
 namespace softplan::app {
+namespace {
+
+// The way a user writes a number, without trailing zeros ("-3", "0.5", "1e-05").
+std::string number_text(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+// What a value looked like, for "got ...": the text itself, or a word for an empty one.
+std::string given_text(const std::string& text) {
+  return text.empty() ? std::string("an empty value") : text;
+}
+
+}  // namespace
 
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
   for (const Diagnostic& d : diagnostics) std::fprintf(stderr, "%s\n", d.to_string().c_str());
+}
+
+void print_flag_notice(const std::string& command, const std::string& flag,
+                       const std::string& message) {
+  std::fprintf(stderr, "softplan %s: notice: %s: %s\n", command.c_str(), flag.c_str(),
+               message.c_str());
 }
 
 std::string exit_code_help() {
@@ -21,6 +47,77 @@ std::string exit_code_help() {
          "  7  roadmap_budget: start and goal never connected within the planner's budget\n"
          "  130  interrupted: SIGINT (the report is complete up to the interruption)\n"
          "  143  interrupted: SIGTERM (the report is complete up to the interruption)\n";
+}
+
+// ---- numeric flags ----
+
+bool NumberBounds::accepts(double value) const {
+  if (!std::isfinite(value)) return false;
+  if (min && (min_open ? !(value > *min) : !(value >= *min))) return false;
+  if (max && (max_open ? !(value < *max) : !(value <= *max))) return false;
+  return true;
+}
+
+std::string NumberBounds::describe() const {
+  if (min && max) {
+    return "a finite number in " + std::string(min_open ? "(" : "[") + number_text(*min) + ", " +
+           number_text(*max) + (max_open ? ")" : "]");
+  }
+  if (min) return "a finite number " + std::string(min_open ? "> " : ">= ") + number_text(*min);
+  if (max) return "a finite number " + std::string(max_open ? "< " : "<= ") + number_text(*max);
+  return "a finite number";
+}
+
+std::string check_finite_number(const std::string& text, const NumberBounds& bounds) {
+  const std::string expected = "expected " + bounds.describe() + ", got ";
+  if (text.empty()) return expected + given_text(text);
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0') return expected + "`" + text + "`";
+  // strtod reads "nan", "inf" and an overflow such as "1e400" (as inf): none is a value.
+  if (!std::isfinite(value)) return expected + text + " (not finite)";
+  if (!bounds.accepts(value)) return expected + text;
+  return "";
+}
+
+std::string check_whole_number(std::string& text, std::int64_t min, std::int64_t max) {
+  const std::string expected =
+      "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "], got ";
+  std::size_t i = 0;
+  bool negative = false;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) negative = text[i++] == '-';
+  if (i == text.size()) return expected + given_text(text);
+  // Magnitudes up to 2^63 fit; anything with more digits than that is out of range anyway.
+  constexpr std::uint64_t kLimit = std::uint64_t{1} << 63U;
+  std::uint64_t magnitude = 0;
+  bool too_big = false;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c < '0' || c > '9') return expected + "`" + text + "`";
+    const auto digit = static_cast<std::uint64_t>(c - '0');
+    if (magnitude > (kLimit - digit) / 10) too_big = true;
+    if (!too_big) magnitude = magnitude * 10 + digit;
+  }
+  if (too_big || (!negative && magnitude == kLimit)) return expected + text;
+  const std::int64_t value = negative
+                                 ? (magnitude == kLimit ? std::numeric_limits<std::int64_t>::min()
+                                                        : -static_cast<std::int64_t>(magnitude))
+                                 : static_cast<std::int64_t>(magnitude);
+  if (value < min || value > max) return expected + text;
+  text = std::to_string(value);
+  return "";
+}
+
+CLI::Validator finite_number(const NumberBounds& bounds) {
+  std::string description = bounds.describe();
+  description.erase(0, std::string("a ").size());  // "finite number > 0"
+  return {[bounds](std::string& text) { return check_finite_number(text, bounds); }, description};
+}
+
+CLI::Validator whole_number(std::int64_t min, std::int64_t max) {
+  return {[min, max](std::string& text) { return check_whole_number(text, min, max); },
+          "whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]"};
 }
 
 }  // namespace softplan::app

@@ -1,7 +1,9 @@
 #pragma once
-// Shared pieces of the CLI commands: printing diagnostics, the exit-code table, and the
-// CommandOutcome each command's handler returns to main().
+// Shared pieces of the CLI commands: printing diagnostics, the exit-code table, the CommandOutcome
+// each command's handler returns to main(), and the validators of numeric flags.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,15 +12,60 @@
 
 namespace CLI {
 class App;
-}
+class Validator;
+}  // namespace CLI
 
 namespace softplan::app {
 
 // Writes every diagnostic to stderr, one per line (errors and notices).
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
 
+// "softplan COMMAND: notice: FLAG: MESSAGE" on stderr: a flag that has no effect in this
+// combination says so, and the command goes on.
+void print_flag_notice(const std::string& command, const std::string& flag,
+                       const std::string& message);
+
 // The exit-code table as text, for --help and the README.
 std::string exit_code_help();
+
+// ---- numeric flags (issue 17): checked like scene keys ----
+// Every floating-point flag takes a finite number within its bounds (CLI11's own PositiveNumber
+// and Range let NaN through, and strtold reads "inf" and "1e400"); every integer flag a whole
+// number in decimal within its range (CLI11 alone would read "010" as octal 8 and say only
+// "Could not convert" for "-1"). A bad value is a ValidationError naming the flag
+// ("--fps: expected a finite number > 0, got nan"): exit 2, before anything runs.
+
+// The bounds of a floating-point flag; an absent end is unbounded (the value is finite anyway).
+struct NumberBounds {
+  std::optional<double> min;
+  std::optional<double> max;
+  bool min_open = false;  // min excluded
+  bool max_open = false;  // max excluded
+
+  static NumberBounds any() { return {}; }
+  static NumberBounds positive() { return {0.0, std::nullopt, true, false}; }
+  static NumberBounds non_negative() { return {0.0, std::nullopt, false, false}; }
+  static NumberBounds closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static NumberBounds open(double lo, double hi) { return {lo, hi, true, true}; }
+
+  [[nodiscard]] bool accepts(double value) const;
+  // "a finite number > 0", "a finite number in [1, 179]", "a finite number".
+  [[nodiscard]] std::string describe() const;
+};
+
+// "" when `text` is a finite number within `bounds`, else what was expected and what came
+// ("expected a finite number > 0, got nan").
+std::string check_finite_number(const std::string& text, const NumberBounds& bounds);
+// "" when `text` is a whole number in decimal (an optional sign, digits) within [min, max], else
+// the message; on success `text` is rewritten without sign or leading zeros, so that CLI11's
+// conversion (which reads "010" as octal) takes the decimal value.
+std::string check_whole_number(std::string& text, std::int64_t min, std::int64_t max);
+
+// The CLI11 validators of the two checks: `->check(finite_number(NumberBounds::positive()))`,
+// `->transform(whole_number(1, 8192))` (transform, not check: CLI11 would otherwise discard the
+// rewritten text and read "010" as 8).
+CLI::Validator finite_number(const NumberBounds& bounds = NumberBounds::any());
+CLI::Validator whole_number(std::int64_t min, std::int64_t max);
 
 // Each command registers a subcommand on `app` and sets `exit_code` when it runs.
 struct CommandContext {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -176,9 +177,15 @@ int run_compare(const CompareArgs& args) {
   if (backends.empty()) {
     errors.push_back(make_error({}, "--backends", "no backend given (e.g. native,bullet)"));
   }
-  for (const std::string& name : backends) {
-    if (std::optional<Diagnostic> bad = check_backend_name(name, {}, "--backends"))
+  for (std::size_t k = 0; k < backends.size(); ++k) {
+    const std::string& name = backends[k];
+    if (std::optional<Diagnostic> bad = check_backend_name(name, {}, "--backends")) {
       errors.push_back(std::move(*bad));
+    } else if (std::find(backends.begin(), backends.begin() + static_cast<std::ptrdiff_t>(k),
+                         name) != backends.begin() + static_cast<std::ptrdiff_t>(k)) {
+      // Both columns would be written to the same DIR/<backend>/.
+      errors.push_back(make_error({}, "--backends", "backend `" + name + "` is listed twice"));
+    }
   }
   if (errors.empty()) {
     const std::vector<Diagnostic> body = run::check_runnable(scene);

@@ -4,6 +4,7 @@
 // ffmpeg when it is on PATH.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/render/frame_recorder.hpp"
 #include "softplan/render/gl_context.hpp"
@@ -38,6 +40,11 @@ struct RenderArgs {
   bool no_grid = false;
   bool no_bounds = false;
   bool video = false;
+  std::vector<std::string> given;  // the flags on the command line
+
+  [[nodiscard]] bool has(const std::string& flag) const {
+    return std::find(given.begin(), given.end(), flag) != given.end();
+  }
 };
 
 Vec3 to_vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
@@ -47,8 +54,38 @@ int fail(ExitCode code, const std::vector<Diagnostic>& diagnostics) {
   return to_int(code);
 }
 
+// A renderer error about the camera is bad input (render.camera); any other is the environment's.
+ExitCode renderer_failure_code(const std::vector<Diagnostic>& diagnostics) {
+  for (const Diagnostic& d : diagnostics) {
+    if (d.key.rfind("render.camera", 0) == 0) return ExitCode::kBadInput;
+  }
+  return ExitCode::kInternalError;
+}
+
+// RUN_DIR must be a folder (the frame log inside it is checked by FrameLogReader::open): a file or
+// a device given in its place is named as such.
+std::optional<Diagnostic> check_run_dir(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(run_dir, ec);
+  if (ec || !fs::exists(status) || fs::is_directory(status)) return std::nullopt;
+  const char* what = fs::is_regular_file(status)     ? "a file"
+                     : fs::is_character_file(status) ? "a character device"
+                     : fs::is_block_file(status)     ? "a block device"
+                     : fs::is_fifo(status)           ? "a FIFO"
+                     : fs::is_socket(status)         ? "a socket"
+                                                     : "not a folder";
+  return make_error(SourceLocation{run_dir, 0, 0}, "",
+                    std::string("is ") + what +
+                        ", not a run folder (expected the --out folder of `softplan run "
+                        "--frames`, which holds frames.bin)");
+}
+
 int run_render(const RenderArgs& args) {
   namespace fs = std::filesystem;
+  if (std::optional<Diagnostic> bad = check_run_dir(args.run_dir)) {
+    return fail(ExitCode::kBadInput, {*bad});
+  }
   const std::string log_path = (fs::path(args.run_dir) / render::kFrameLogFileName).string();
   Result<render::FrameLogReader> log = render::FrameLogReader::open(log_path);
   if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
@@ -78,7 +115,27 @@ int run_render(const RenderArgs& args) {
     camera.automatic = false;
   }
   if (args.fov_deg > 0.0) camera.fov_deg = args.fov_deg;
-  if (args.auto_camera) camera.automatic = true;
+  if (args.auto_camera) {
+    camera.automatic = true;
+    for (const char* flag : {"--camera", "--target"}) {
+      if (args.has(flag)) {
+        print_flag_notice("render", flag,
+                          "with --auto-camera only the direction from the target to the camera "
+                          "is used; the world bounds are framed automatically");
+      }
+    }
+  }
+  // The camera is checked before the first frame: one at its target, one looking along the up
+  // direction, or anything not finite is bad input, not a blank picture.
+  Result<render::Camera> checked = render::checked_scene_camera(
+      scene, static_cast<double>(scene.render.width) / scene.render.height);
+  if (!checked.ok()) {
+    std::vector<Diagnostic> errors = checked.diagnostics();
+    if (args.has("--camera") || args.has("--target")) {
+      for (Diagnostic& d : errors) d.message += " (from --camera/--target)";
+    }
+    return fail(ExitCode::kBadInput, errors);
+  }
 
   Result<std::unique_ptr<render::GlContext>> gl =
       render::create_offscreen_context(scene.render.width, scene.render.height);
@@ -88,7 +145,9 @@ int run_render(const RenderArgs& args) {
   options.draw_grid = !args.no_grid;
   options.draw_bounds = !args.no_bounds;
   Result<render::Renderer> renderer = render::Renderer::create(*gl.value(), scene, options);
-  if (!renderer.ok()) return fail(ExitCode::kInternalError, renderer.diagnostics());
+  if (!renderer.ok()) {
+    return fail(renderer_failure_code(renderer.diagnostics()), renderer.diagnostics());
+  }
 
   const std::string out_dir =
       args.out_dir.empty() ? (fs::path(args.run_dir) / "frames").string() : args.out_dir;
@@ -155,26 +214,34 @@ void register_render_command(CLI::App& app, CommandContext& context) {
                   "Folder for frame_00000.png ... (default RUN_DIR/frames)");
   cmd->add_option("--scene", args->scene_path, "Scene file (default: the one the run used)");
   cmd->add_option("--width", args->width, "Image width in pixels (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->transform(whole_number(1, 16384));
   cmd->add_option("--height", args->height, "Image height in pixels (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->transform(whole_number(1, 16384));
   cmd->add_option("--camera", args->camera, "Camera position X,Y,Z in m")
       ->expected(3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_number());
   cmd->add_option("--target", args->target, "Point looked at X,Y,Z in m")
       ->expected(3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_number());
   cmd->add_option("--fov", args->fov_deg, "Vertical field of view in degrees")
-      ->check(CLI::Range(1.0, 179.0));
+      ->check(finite_number(NumberBounds::closed(1.0, 179.0)));
   cmd->add_option("--fps", args->fps, "Frames per simulated second, at most the log's (default)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberBounds::positive()));
   cmd->add_flag("--auto-camera", args->auto_camera, "Frame the world bounds automatically");
   cmd->add_flag("--roadmap", args->roadmap,
                 "Draw the roadmap, planned path, active milestone and removed edges");
   cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
   cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
   cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
-  cmd->callback([args, &context] { context.exit_code = run_render(*args); });
+  cmd->callback([args, cmd, &context] {
+    args->given.clear();
+    for (const CLI::Option* option : cmd->get_options()) {
+      if (option->count() > 0) args->given.push_back(option->get_name());
+    }
+    context.exit_code = run_render(*args);
+  });
 }
 
 }  // namespace softplan::app

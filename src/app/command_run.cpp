@@ -6,8 +6,11 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +22,7 @@
 #include "app/run_directory.hpp"
 #include "app/run_frames.hpp"
 #include "app/run_outputs.hpp"
+#include "softplan/render/camera.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
@@ -38,7 +42,54 @@ struct RunArgs {
   std::string roadmap_cache;
   bool frames = false;
   FrameOptions frame_options;
+  std::vector<std::string> given;  // the flags on the command line (for the notices below)
+
+  [[nodiscard]] bool has(const std::string& flag) const {
+    return std::find(given.begin(), given.end(), flag) != given.end();
+  }
 };
+
+// Flags that only matter with --frames, and flags that only matter for a scene with a task.
+constexpr std::array<const char*, 5> kFrameFlags{"--roadmap", "--video", "--width", "--height",
+                                                 "--fps"};
+constexpr std::array<const char*, 5> kPlanningFlags{"--planner", "--follower", "--return",
+                                                    "--block-radius", "--roadmap-cache"};
+
+// A flag that does nothing in this combination says so (the run goes on).
+void print_ignored_flags(const RunArgs& args, const Scene& scene) {
+  if (!args.frames) {
+    for (const char* flag : kFrameFlags) {
+      if (args.has(flag)) print_flag_notice("run", flag, "has no effect without --frames; ignored");
+    }
+  }
+  if (!scene.task) {
+    for (const char* flag : kPlanningFlags) {
+      if (args.has(flag)) {
+        print_flag_notice("run", flag,
+                          "has no effect on a scene without a task (a free run); ignored");
+      }
+    }
+  }
+}
+
+// The camera `--frames` will render with, checked before the first frame: a camera at its target,
+// one looking along the up direction or anything not finite is bad input (render.camera), never a
+// blank frame.
+std::optional<Diagnostic> check_frames_camera(const Scene& scene, const FrameOptions& options) {
+  const int width = options.width > 0 ? options.width : scene.render.width;
+  const int height = options.height > 0 ? options.height : scene.render.height;
+  Result<render::Camera> camera =
+      render::checked_scene_camera(scene, static_cast<double>(width) / height);
+  if (camera.ok()) return std::nullopt;
+  return camera.diagnostics().front();
+}
+
+// A renderer error about the camera is the scene's fault; any other is the environment's.
+bool is_camera_error(const std::vector<Diagnostic>& diagnostics) {
+  return std::any_of(diagnostics.begin(), diagnostics.end(), [](const Diagnostic& d) {
+    return d.severity == Severity::kError && d.key.rfind("render.camera", 0) == 0;
+  });
+}
 
 void print_summary(const run::RunResult& r, const std::string& out_dir) {
   const run::RunStats& s = r.stats;
@@ -90,12 +141,19 @@ int run_command(const RunArgs& args) {
   Result<Scene> scene = load_scene(args.scene_path);
   print_diagnostics(scene.diagnostics());
   if (!scene.ok()) return to_int(ExitCode::kBadInput);
+  print_ignored_flags(args, scene.value());
   run::RunOverrides overrides = args.overrides;
   if (!args.planner.empty()) overrides.planner = kPlannerKinds.parse(args.planner);
   if (!args.follower.empty()) overrides.follower = kFollowerKinds.parse(args.follower);
   Result<run::RunContext> context = run::RunContext::create(std::move(scene).value(), overrides);
   print_diagnostics(context.diagnostics());
   if (!context.ok()) return to_int(ExitCode::kBadInput);
+  if (args.frames) {
+    if (std::optional<Diagnostic> bad = check_frames_camera(context->scene(), args.frame_options)) {
+      print_diagnostics({*bad});
+      return to_int(ExitCode::kBadInput);
+    }
+  }
 
   const std::string out_dir =
       args.out_dir.empty()
@@ -114,13 +172,21 @@ int run_command(const RunArgs& args) {
     Result<std::unique_ptr<RunFrames>> made =
         RunFrames::create(context.value(), out_dir, args.frame_options);
     print_diagnostics(made.diagnostics());
-    if (!made) return to_int(ExitCode::kInternalError);
+    if (!made) {
+      return to_int(is_camera_error(made.diagnostics()) ? ExitCode::kBadInput
+                                                        : ExitCode::kInternalError);
+    }
     frames = std::move(made).value();
     observers.push_back(frames.get());
   }
   const std::optional<TaskSettings>& task = context->scene().task;
   std::optional<ProgressLine> progress;
-  if (task && isatty(fileno(stderr)) != 0) observers.push_back(&progress.emplace(task->goal));
+  ProgressLog progress_log;  // not a terminal: a plain line every 5 s
+  if (isatty(fileno(stderr)) == 0) {
+    observers.push_back(&progress_log);
+  } else if (task) {
+    observers.push_back(&progress.emplace(task->goal));
+  }
 
   run::PlanningOptions options;
   options.return_mode = *run::kReturnModes.parse(args.return_mode);
@@ -166,7 +232,8 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--follower", args->follower,
                   "Path follower for scenes with a task (default: follower.type)")
       ->check(CLI::IsMember(names(kFollowerKinds.names())));
-  cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)");
+  cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)")
+      ->transform(whole_number(0, std::numeric_limits<unsigned>::max()));
   cmd->add_option("--return", args->return_mode,
                   "After a broken segment: drive the body back to the last valid milestone, or "
                   "restore the snapshot taken there")
@@ -174,11 +241,12 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--block-radius", args->block_radius,
                   "m, ball blocked around a place where planner.passage_attempts segments "
                   "failed (<0: the body's rest radius + planner.clearance; 0: never block, "
-                  "remove only failing edges)");
+                  "remove only failing edges)")
+      ->check(finite_number());
   cmd->add_option("--max-wall", args->overrides.max_wall_seconds,
                   "s of wall-clock time for the run (default: simulation.max_wall_seconds; 0: "
                   "no limit); when it runs out the run ends with a complete report, exit 6")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberBounds::non_negative()));
   cmd->add_option("--roadmap-cache", args->roadmap_cache,
                   "Folder of grown initial roadmaps, reused by runs with the same obstacles, "
                   "bounds, clearance, planner settings and seed");
@@ -187,19 +255,25 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "and write DIR/frames.bin for `softplan render`");
   cmd->add_option("--width", args->frame_options.width,
                   "Frame width in pixels (default: render.width)")
-      ->check(CLI::Range(1, 8192));
+      ->transform(whole_number(1, 8192));
   cmd->add_option("--height", args->frame_options.height,
                   "Frame height in pixels (default: render.height)")
-      ->check(CLI::Range(1, 8192));
+      ->transform(whole_number(1, 8192));
   cmd->add_option("--fps", args->frame_options.fps,
                   "Frames per simulated second (default: render.fps)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberBounds::positive()));
   cmd->add_flag("--roadmap", args->frame_options.roadmap,
                 "With --frames: draw milestones, links, the path and removed edges (the frame log "
                 "keeps them either way, for `softplan render --roadmap`)");
   cmd->add_flag("--video", args->frame_options.video,
                 "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
-  cmd->callback([args, &context] { context.exit_code = run_command(*args); });
+  cmd->callback([args, cmd, &context] {
+    args->given.clear();
+    for (const CLI::Option* option : cmd->get_options()) {
+      if (option->count() > 0) args->given.push_back(option->get_name());
+    }
+    context.exit_code = run_command(*args);
+  });
 }
 
 }  // namespace softplan::app

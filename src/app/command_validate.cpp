@@ -1,6 +1,7 @@
 // `softplan validate SCENE...`: loads each scene strictly and makes every check a run makes
 // before it starts (run::check_runnable: the backend name, the body model), reporting every
-// error, located.
+// error, located. A camera that cannot render (render.camera) is a notice: the scene runs, but
+// `softplan run --frames` and `softplan render` refuse it.
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -10,10 +11,28 @@
 
 #include "app/cli_support.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
+#include "softplan/render/camera.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
+namespace {
+
+// The camera check of `run --frames` and `render`, as notices.
+std::vector<Diagnostic> camera_notices(const Scene& scene) {
+  Result<render::Camera> camera = render::checked_scene_camera(
+      scene, static_cast<double>(scene.render.width) / scene.render.height);
+  std::vector<Diagnostic> notices;
+  if (camera.ok()) return notices;
+  for (Diagnostic d : camera.diagnostics()) {
+    d.severity = Severity::kNotice;
+    d.message += " (`softplan run --frames` and `softplan render` refuse this camera)";
+    notices.push_back(std::move(d));
+  }
+  return notices;
+}
+
+}  // namespace
 
 void register_validate_command(CLI::App& app, CommandContext& context) {
   auto files = std::make_shared<std::vector<std::string>>();
@@ -32,6 +51,7 @@ void register_validate_command(CLI::App& app, CommandContext& context) {
           std::printf("%s: INVALID\n", path.c_str());
           continue;
         }
+        print_diagnostics(camera_notices(scene.value()));
         std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
                     scene->obstacles.size(), scene->body.mesh.vertices.size(),
                     scene->task ? ", with task" : "");

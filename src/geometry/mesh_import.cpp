@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "geometry/mesh_text_check.hpp"
+#include "softplan/base/input_file.hpp"
 #include "softplan/geometry/obj_io.hpp"
 
 namespace softplan {
@@ -151,9 +152,9 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
   return std::nullopt;
 }
 
+// (OBJ files are checked by load_obj.)
 std::optional<Diagnostic> check_text(const std::string& path, const std::string& ext) {
   using detail::TextMeshFormat;
-  if (ext == ".obj") return detail::check_mesh_numbers(path, TextMeshFormat::kObj);
   if (ext == ".off") return detail::check_mesh_numbers(path, TextMeshFormat::kOff);
   if (ext == ".stl" && detail::is_ascii_stl(path)) {
     return detail::check_mesh_numbers(path, TextMeshFormat::kStlAscii);
@@ -203,6 +204,14 @@ std::span<const std::string_view> supported_mesh_extensions() { return kExtensio
 
 Result<TriMesh> import_mesh(const std::string& path) {
   const SourceLocation where{path, 0, 0};
+  // Before anything opens the file: opening a FIFO blocks, /dev/zero never ends, and a directory
+  // or an oversize file is refused here (the limit: SOFTPLAN_MAX_MESH_BYTES).
+  if (const std::optional<std::string> problem = check_input_file(path, InputKind::kMesh)) {
+    if (*problem == "does not exist") {
+      return make_error(where, "", "cannot open mesh file (missing or unreadable)");
+    }
+    return make_error(where, "", *problem);
+  }
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) return make_error(where, "", "cannot open mesh file (missing or unreadable)");
@@ -214,8 +223,8 @@ Result<TriMesh> import_mesh(const std::string& path) {
     for (const std::string_view e : supported) list += (list.empty() ? "" : ", ") + std::string(e);
     return make_error(where, "", "unknown mesh format '" + ext + "' (supported: " + list + ")");
   }
-  if (auto bad = check_text(path, ext)) return *bad;
   if (ext == ".obj") return load_obj(path);
+  if (auto bad = check_text(path, ext)) return *bad;
   return import_with_assimp(path, where);
 }
 

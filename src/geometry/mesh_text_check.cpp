@@ -4,9 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -16,6 +19,8 @@ namespace {
 // Coordinates beyond this (m, before the scene's scale) are taken for garbage: their squares
 // would still be finite, but no planning scene spans 10^15 m.
 constexpr double kMaxCoordinate = 1e15;
+// Vertex indices are 32-bit signed (Face): an index beyond this would wrap.
+constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
 
 struct Token {
   std::string_view text;
@@ -96,61 +101,117 @@ class Scanner {
   int line_number_ = 0;
 };
 
-// The vertex index of an OBJ face corner (v, v/vt, v//vn or v/vt/vn; negative = relative to the
-// end of the list so far), or nullopt when it is not a non-zero integer.
-std::optional<std::int64_t> face_corner_index(std::string_view text) {
-  const std::size_t slash = text.find('/');
-  const std::string_view index = text.substr(0, slash);
+// A whole token as a 64-bit integer; `overflow` is set when it is all digits but too long.
+std::optional<std::int64_t> parse_index(std::string_view text, bool& overflow) {
   std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), value);
-  if (error != std::errc() || end != index.data() + index.size() || value == 0) return std::nullopt;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  overflow = error == std::errc::result_out_of_range && end == text.data() + text.size();
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return value;
+}
+
+// One OBJ face corner: v, v/vt, v//vn or v/vt/vn, each index a non-zero integer (negative =
+// relative to the end of the list so far) within 32 bits and among those defined above it.
+struct ObjCounts {
+  std::int64_t vertices = 0;
+  std::int64_t texcoords = 0;
+  std::int64_t normals = 0;
+};
+
+std::optional<Diagnostic> check_face_corner(const Scanner& s, const Token& token,
+                                            const ObjCounts& counts) {
+  const std::string text(token.text);
+  std::vector<std::string_view> parts;
+  std::string_view rest = token.text;
+  for (;;) {
+    const std::size_t slash = rest.find('/');
+    parts.push_back(rest.substr(0, slash));
+    if (slash == std::string_view::npos) break;
+    rest.remove_prefix(slash + 1);
+  }
+  if (parts.size() > 3) {
+    return s.error_at(token.column, "face: '" + text + "' is not a vertex index");
+  }
+  static constexpr const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
+  static constexpr const char* kWhatPlural[3] = {"vertices", "texture coordinates", "normals"};
+  const std::int64_t defined[3] = {counts.vertices, counts.texcoords, counts.normals};
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    if (k == 1 && parts[k].empty() && parts.size() == 3) continue;  // v//vn
+    bool overflow = false;
+    const std::optional<std::int64_t> index = parse_index(parts[k], overflow);
+    if (overflow || (index && (*index > kMaxIndex || *index < -kMaxIndex))) {
+      return s.error_at(token.column, "face: '" + text + "' holds an index beyond the 32-bit " +
+                                          "range (at most " + std::to_string(kMaxIndex) + ")");
+    }
+    if (!index || *index == 0) {
+      return s.error_at(token.column, "face: '" + text + "' is not a vertex index");
+    }
+    if (*index > defined[k] || -*index > defined[k]) {
+      return s.error_at(token.column, std::string("face uses ") + kWhat[k] + " " +
+                                          std::to_string(*index) + " but " +
+                                          std::to_string(defined[k]) + " " +
+                                          (defined[k] == 1 ? std::string(kWhat[k]) + " is"
+                                                           : std::string(kWhatPlural[k]) + " are") +
+                                          " defined above it");
+    }
+  }
+  return std::nullopt;
 }
 
 // Faces may use only vertices defined above them (the OBJ rule for relative indices, and what
 // every exporter writes), so an index out of range is located at its face.
 std::optional<Diagnostic> check_obj(Scanner& s) {
-  std::int64_t vertices = 0;
+  ObjCounts counts;
   while (s.next_line()) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
     if (t[0].text == "v") {
       if (auto bad = s.numbers(1, 3, "vertex")) return bad;
-      ++vertices;
+      ++counts.vertices;
+    } else if (t[0].text == "vt") {
+      ++counts.texcoords;
+    } else if (t[0].text == "vn") {
+      ++counts.normals;
     } else if (t[0].text == "f") {
       if (t.size() < 4) {
         return s.error_at(t[0].column, "face has " + std::to_string(t.size() - 1) +
                                            " vertices; a face needs at least 3");
       }
       for (std::size_t k = 1; k < t.size(); ++k) {
-        const std::optional<std::int64_t> index = face_corner_index(t[k].text);
-        if (!index) {
-          return s.error_at(t[k].column,
-                            "face: '" + std::string(t[k].text) + "' is not a vertex index");
-        }
-        if (*index > vertices || -*index > vertices) {
-          return s.error_at(t[k].column, "face uses vertex " + std::to_string(*index) + " but " +
-                                             std::to_string(vertices) +
-                                             " vertices are defined above it");
-        }
+        if (auto bad = check_face_corner(s, t[k], counts)) return bad;
       }
     }
   }
   return std::nullopt;
 }
 
+// Every facet holds exactly three vertices: the parser reads the vertices as one list, so a facet
+// with four would shift every triangle after it.
 std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
+  int vertices = -1;  // of the open facet; -1 outside one
+  const auto facet_size = [&s](int n, int column) {
+    return s.error_at(column,
+                      "facet has " + std::to_string(n) + " vertices; an STL facet needs exactly 3");
+  };
   while (s.next_line()) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
     if (t[0].text == "facet") {
+      if (vertices >= 0 && vertices != 3) return facet_size(vertices, t[0].column);
       if (t.size() < 2 || t[1].text != "normal")
         return s.error_at(t[0].column, "expected 'facet normal'");
       if (auto bad = s.numbers(2, 3, "facet normal")) return bad;
+      vertices = 0;
     } else if (t[0].text == "vertex") {
       if (auto bad = s.numbers(1, 3, "vertex")) return bad;
+      if (vertices < 0) return s.error_at(t[0].column, "vertex outside a facet");
+      ++vertices;
+    } else if (t[0].text == "endfacet") {
+      if (vertices != 3) return facet_size(std::max(vertices, 0), t[0].column);
+      vertices = -1;
     }
   }
+  if (vertices >= 0 && vertices != 3) return facet_size(vertices, 0);
   return std::nullopt;
 }
 
@@ -160,6 +221,36 @@ bool next_content_line(Scanner& s) {
     if (!s.tokens().empty() && s.tokens()[0].text[0] != '#') return true;
   }
   return false;
+}
+
+std::string format_count(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.0f", v);
+  return buffer;
+}
+
+// Tokens [first, first + count), already checked as numbers, as vertex indices: integers in
+// [0, vertices) (OFF and PLY count from 0).
+std::optional<Diagnostic> check_indices(const Scanner& s, std::size_t first, std::size_t count,
+                                        std::size_t vertices) {
+  const auto& t = s.tokens();
+  for (std::size_t k = first; k < first + count && k < t.size(); ++k) {
+    std::string_view text = t[k].text;
+    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+    bool overflow = false;
+    const std::optional<std::int64_t> index = parse_index(text, overflow);
+    if (!index) {
+      return s.error_at(t[k].column,
+                        "face: '" + std::string(t[k].text) + "' is not a vertex index" +
+                            (overflow ? " (beyond the 64-bit range)" : " (an integer)"));
+    }
+    if (*index < 0 || static_cast<std::uint64_t>(*index) >= vertices) {
+      return s.error_at(t[k].column, "face uses vertex " + std::to_string(*index) + " but " +
+                                         std::to_string(vertices) +
+                                         " vertices are defined (indices count from 0)");
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<Diagnostic> check_off(Scanner& s) {
@@ -177,6 +268,10 @@ std::optional<Diagnostic> check_off(Scanner& s) {
       counts[1] != std::floor(counts[1])) {
     return s.error_at(0, "OFF counts must be non-negative integers");
   }
+  if (counts[0] > static_cast<double>(kMaxIndex)) {
+    return s.error_at(
+        0, "OFF vertex count " + format_count(counts[0]) + " is beyond the 32-bit index range");
+  }
   const auto vertices = static_cast<std::size_t>(counts[0]);
   const auto faces = static_cast<std::size_t>(counts[1]);
   for (std::size_t v = 0; v < vertices; ++v) {
@@ -192,6 +287,8 @@ std::optional<Diagnostic> check_off(Scanner& s) {
                                                   " vertices; a face needs at least 3");
     }
     if (auto bad = s.numbers(1, static_cast<std::size_t>(n), "face")) return bad;
+    // The parser clamps an index out of range to the last vertex: a wrong face, silently.
+    if (auto bad = check_indices(s, 1, static_cast<std::size_t>(n), vertices)) return bad;
   }
   return std::nullopt;
 }
@@ -247,7 +344,9 @@ std::optional<Diagnostic> read_ply_header(Scanner& s, std::vector<PlyElement>& e
   return s.error_at(0, "PLY header has no end_header");
 }
 
-std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& element) {
+// `vertices`: the vertex element's count, the range of a face's vertex indices.
+std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& element,
+                                        std::size_t vertices) {
   const auto& t = s.tokens();
   std::size_t k = 0;
   for (const PlyProperty& p : element.properties) {
@@ -264,6 +363,10 @@ std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& elem
     if (value < 0 || value != std::floor(value)) return s.error_at(t[k].column, "bad list size");
     const auto n = static_cast<std::size_t>(value);
     if (auto bad = s.numbers(k + 1, n, element.name.c_str())) return bad;
+    // Assimp reads an index as an unsigned integer: -1 or 4294967298 wraps, 3.5 truncates.
+    if (element.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index")) {
+      if (auto bad = check_indices(s, k + 1, n, vertices)) return bad;
+    }
     k += n + 1;
   }
   if (t.size() != k) {
@@ -277,12 +380,16 @@ std::optional<Diagnostic> check_ply_row(const Scanner& s, const PlyElement& elem
 std::optional<Diagnostic> check_ply_ascii(Scanner& s) {
   std::vector<PlyElement> elements;
   if (auto bad = read_ply_header(s, elements)) return bad;
+  std::size_t vertices = 0;
+  for (const PlyElement& element : elements) {
+    if (element.name == "vertex") vertices = element.count;
+  }
   for (const PlyElement& element : elements) {
     for (std::size_t row = 0; row < element.count; ++row) {
       if (!next_content_line(s)) {
         return s.error_at(0, "PLY file ends inside element '" + element.name + "'");
       }
-      if (auto bad = check_ply_row(s, element)) return bad;
+      if (auto bad = check_ply_row(s, element, vertices)) return bad;
     }
   }
   return std::nullopt;
@@ -316,7 +423,9 @@ std::optional<Diagnostic> check_mesh_numbers(const std::string& path, TextMeshFo
 
 bool is_ascii_stl(const std::string& path) {
   const std::string head = first_bytes(path, 84);
-  if (head.rfind("solid", 0) != 0) return false;
+  // Assimp skips leading blanks before `solid`; so does this test.
+  const std::size_t start = head.find_first_not_of(" \t\r\n");
+  if (start == std::string::npos || head.compare(start, 5, "solid") != 0) return false;
   std::error_code error;
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (error || head.size() < 84) return true;
@@ -328,7 +437,15 @@ bool is_ascii_stl(const std::string& path) {
 }
 
 bool is_ascii_ply(const std::string& path) {
-  return first_bytes(path, 256).find("format ascii") != std::string::npos;
+  // The `format` line of the header, however it is spaced (a header is short; 64 KiB is plenty).
+  std::istringstream header(first_bytes(path, 1 << 16));
+  for (std::string line; std::getline(header, line);) {
+    const std::vector<Token> t = split(line);
+    if (t.empty()) continue;
+    if (t[0].text == "end_header") break;
+    if (t[0].text == "format") return t.size() >= 2 && t[1].text == "ascii";
+  }
+  return false;
 }
 
 }  // namespace softplan::detail

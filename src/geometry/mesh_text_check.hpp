@@ -15,15 +15,18 @@ enum class TextMeshFormat { kObj, kStlAscii, kOff, kPlyAscii };
 
 // nullopt when every checked field is a finite number in range and every face has at least three
 // vertices; otherwise the first problem, located at path:line:column.
-// Checked: OBJ `v` coordinates and `f` index fields; ASCII STL `facet normal` and `vertex`
-// triples; OFF counts, coordinates and face sizes; ASCII PLY vertex coordinates and face sizes.
+// Checked: OBJ `v` coordinates and `f` index fields (vertex, texture and normal indices non-zero
+// integers within 32 bits, among those defined above); ASCII STL `facet normal` and `vertex`
+// triples, exactly three vertices a facet; OFF counts, coordinates, face sizes and vertex indices
+// (integers in [0, vertex count), which the parser would clamp); ASCII PLY vertex coordinates,
+// face sizes and vertex indices (which the parser would wrap or truncate).
 std::optional<Diagnostic> check_mesh_numbers(const std::string& path, TextMeshFormat format);
 
-// True when the file starts with `solid` and its size is not that of a binary STL with the count
-// in its header (binary files may start with `solid` too).
+// True when the file starts with `solid` (after blanks, as Assimp reads it) and its size is not
+// that of a binary STL with the count in its header (binary files may start with `solid` too).
 bool is_ascii_stl(const std::string& path);
 
-// True when the file is a PLY whose header says `format ascii`.
+// True when the file is a PLY whose header's `format` line says `ascii` (however spaced).
 bool is_ascii_ply(const std::string& path);
 
 }  // namespace softplan::detail

@@ -4,15 +4,30 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
+
+#include "geometry/mesh_text_check.hpp"
+#include "softplan/base/input_file.hpp"
+#include "softplan/geometry/mesh_import.hpp"
 
 namespace softplan {
 
 Result<TriMesh> load_obj(const std::string& path) {
   const SourceLocation where{path, 0, 0};
+  // Before anything opens the file (a FIFO would block, /dev/zero never ends).
+  if (const std::optional<std::string> problem = check_input_file(path, InputKind::kMesh)) {
+    if (*problem == "does not exist") {
+      return make_error(where, "", "cannot open OBJ file (missing or unreadable)");
+    }
+    return make_error(where, "", *problem);
+  }
   {
     std::ifstream probe(path);
     if (!probe) return make_error(where, "", "cannot open OBJ file (missing or unreadable)");
   }
+  // tinyobjloader reads a word as 0, wraps an index past 2^31 and drops a face with two
+  // vertices: the numbers are checked first, each problem located at its line and column.
+  if (auto bad = detail::check_mesh_numbers(path, detail::TextMeshFormat::kObj)) return *bad;
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
@@ -47,6 +62,11 @@ Result<TriMesh> load_obj(const std::string& path) {
         }
       }
       mesh.faces.push_back(face);
+    }
+    if (mesh.faces.size() > kMaxMeshTriangles) {
+      return make_error(
+          where, "",
+          "more than " + std::to_string(kMaxMeshTriangles) + " triangles (the limit of one scene)");
     }
   }
   if (mesh.faces.empty()) return make_error(where, "", "OBJ file has no faces");

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -19,9 +21,11 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "scene/yaml_reader.hpp"
+#include "softplan/base/input_file.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mat3.hpp"
 #include "softplan/geometry/mesh_import.hpp"
@@ -127,6 +131,14 @@ constexpr std::array<std::string_view, 4> kCameraKeys{"automatic", "position", "
 constexpr int kMaxIcosphereLevel = 8;  // make_icosphere's range
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxCount = 100'000'000;
+// Bounds of the expanded scene (issue 17, "input bounds"; docs/scene-format.md). YAML aliases let
+// a few bytes name one obstacle many times, so these count obstacles after expansion.
+constexpr std::size_t kMaxObstacles = 1'000'000;
+// World coordinates beyond this (m) are refused: the planner's state space and the simulator's
+// grids work with squared distances and extents, which overflow long before 1e308.
+constexpr double kMaxWorldCoordinate = 1e9;
+// simulation.max_time / dt: the step counter is 64-bit and a run that long never ends anyway.
+constexpr double kMaxSimulationSteps = 1e12;
 
 std::string vec_text(const Vec3& v) {
   return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
@@ -135,6 +147,21 @@ std::string vec_text(const Vec3& v) {
 bool inside(const Aabb& box, const Vec3& p) {
   return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x &&
          p.y <= box.max.y && p.z <= box.max.z;
+}
+
+bool within(const Vec3& v, double limit) {
+  return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
+}
+
+// The exact bits of a double, for a cache key: equal keys mean equal inputs.
+std::string bits_of(double v) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return std::to_string(b);
+}
+
+std::string bits_of(const Vec3& v) {
+  return bits_of(v.x) + "," + bits_of(v.y) + "," + bits_of(v.z);
 }
 
 // Paths in a scene are relative to the scene file's folder.
@@ -216,10 +243,13 @@ class SceneParser {
     if (world.has("bounds")) {
       const MapReader bounds = world.child("bounds", kBoundsKeys);
       Aabb box = scene_.world.bounds;
-      const bool has_min = bounds.require("min") && bounds.read_vec3("min", box.min);
-      const bool has_max = bounds.require("max") && bounds.read_vec3("max", box.max);
+      const bool has_min = bounds.require("min") && bounds.read_vec3("min", box.min) &&
+                           check_world_coordinates(bounds, "min", box.min);
+      const bool has_max = bounds.require("max") && bounds.read_vec3("max", box.max) &&
+                           check_world_coordinates(bounds, "max", box.max);
       if (has_min && has_max) {
-        if (box.min.x < box.max.x && box.min.y < box.max.y && box.min.z < box.max.z) {
+        const Vec3 extent = box.max - box.min;
+        if (is_finite(extent) && extent.x > 0 && extent.y > 0 && extent.z > 0) {
           scene_.world.bounds = box;
         } else {
           bounds.error("max", "expected max > min in every coordinate, got min " +
@@ -230,6 +260,13 @@ class SceneParser {
     world.read_vec3("gravity", scene_.world.gravity);
   }
 
+  static bool check_world_coordinates(const MapReader& bounds, std::string_view key,
+                                      const Vec3& v) {
+    if (within(v, kMaxWorldCoordinate)) return true;
+    bounds.error(key, "expected every coordinate within [-1e9, 1e9] m, got " + vec_text(v));
+    return false;
+  }
+
   void read_obstacles(const MapReader& top) {
     if (!top.has("obstacles")) return;
     const YAML::Node list = top.value("obstacles");
@@ -238,18 +275,31 @@ class SceneParser {
                                  scene_detail::describe_node(list));
       return;
     }
-    for (std::size_t i = 0; i < list.size(); ++i) {
+    // Counted after YAML aliases are expanded: `- *rock` is one more obstacle.
+    const std::size_t count = list.size();
+    if (count > kMaxObstacles) {
+      top.error("obstacles", "the scene has " + std::to_string(count) +
+                                 " obstacles, more than the limit of " +
+                                 std::to_string(kMaxObstacles));
+      obstacle_errors_ = true;
+      return;
+    }
+    count_triangles(list);
+    obstacle_names_.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const YAML::Node node = list[i];
       const std::string path = "obstacles[" + std::to_string(i) + "]";
       Obstacle obstacle;
       obstacle.name = path;
       const std::size_t errors_before = sink_.error_count();
-      read_obstacle(list[i], path, obstacle);
-      check_unique_name(list[i], path, obstacle.name);
-      // Every obstacle's triangles share one 32-bit index space in the ObstacleField.
+      read_obstacle(node, path, obstacle);
+      check_unique_name(node, path, obstacle.name, i);
+      // Every obstacle's triangles share one 32-bit index space in the ObstacleField (counted
+      // before building by count_triangles; this is the count after repair).
       total_triangles_ += obstacle.kind == ObstacleKind::kBox ? 12 : obstacle.mesh.faces.size();
       if (total_triangles_ > kMaxMeshTriangles && !triangle_limit_reported_) {
         triangle_limit_reported_ = true;
-        sink_.error(sink_.at(list[i]), path,
+        sink_.error(sink_.at(node), path,
                     "the scene's meshes hold more than " + std::to_string(kMaxMeshTriangles) +
                         " triangles together (the limit of one scene)");
       }
@@ -261,16 +311,93 @@ class SceneParser {
     }
   }
 
-  void check_unique_name(const YAML::Node& node, const std::string& path, const std::string& name) {
-    const auto it = std::find(obstacle_names_.begin(), obstacle_names_.end(), name);
-    if (it != obstacle_names_.end()) {
+  // The triangles of every obstacle, each instance counted (a mesh named by 10 000 aliases counts
+  // 10 000 times), before any obstacle is built: a scene over the limit is refused up front, at
+  // the obstacle that crosses it, and no mesh is then transformed or repaired. Each mesh file is
+  // imported here once (the cache), and importing stops at the limit.
+  void count_triangles(const YAML::Node& list) {
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node node = list[i];
+      if (!node.IsMap()) continue;
+      const YAML::Node type = node["type"];
+      if (!type.IsDefined() || !type.IsScalar()) continue;
+      const std::string path = "obstacles[" + std::to_string(i) + "]";
+      if (type.Scalar() == "box") {
+        total += 12;
+      } else if (type.Scalar() == "mesh") {
+        const YAML::Node file = node["path"];
+        if (!file.IsDefined() || !file.IsScalar() || file.Scalar().empty()) continue;
+        const ImportedMesh& mesh =
+            import_cached(resolve_path(sink_.file(), file.Scalar()), path + ".path");
+        if (mesh.result.ok()) total += mesh.result->faces.size();
+      }
+      if (total > kMaxMeshTriangles) {
+        triangle_limit_reported_ = true;
+        skip_mesh_builds_ = true;
+        sink_.error(sink_.at(node), path,
+                    "the scene's meshes hold more than " + std::to_string(kMaxMeshTriangles) +
+                        " triangles together (the limit of one scene): obstacles[0] to " + path +
+                        " already hold " + std::to_string(total) +
+                        " (every obstacle counts, also one that repeats a mesh through a YAML "
+                        "alias)");
+        return;
+      }
+    }
+  }
+
+  // Linear in the number of obstacles (a hash map, not a search of the names so far).
+  void check_unique_name(const YAML::Node& node, const std::string& path, const std::string& name,
+                         std::size_t index) {
+    const auto [it, inserted] = obstacle_names_.emplace(name, index);
+    if (!inserted) {
       const YAML::Node name_node = node.IsMap() ? node["name"] : YAML::Node();
       sink_.error(sink_.at(name_node.IsDefined() ? name_node : node), path + ".name",
                   "duplicate obstacle name `" + name + "` (also obstacles[" +
-                      std::to_string(it - obstacle_names_.begin()) + "])");
+                      std::to_string(it->second) + "])");
     }
-    obstacle_names_.push_back(name);
   }
+
+  // One import per mesh file and load, however many obstacles (or YAML aliases of one) name it.
+  struct ImportedMesh {
+    Result<TriMesh> result;
+    std::string first_key;  // the key that named the file first ("obstacles[0].path")
+    bool reported = false;  // its diagnostics were forwarded (at first_key)
+  };
+
+  const ImportedMesh& import_cached(const std::string& resolved, const std::string& key) {
+    auto it = imported_.find(resolved);
+    if (it == imported_.end()) {
+      it = imported_.emplace(resolved, ImportedMesh{import_mesh(resolved), key}).first;
+    }
+    return it->second;
+  }
+
+  // The import's diagnostics, at the first key that names the file; a later one that names a
+  // file that failed gets one line pointing there, not the errors again.
+  bool forward_import(const std::string& resolved, const std::string& given,
+                      const SourceLocation& where, const std::string& key) {
+    auto it = imported_.find(resolved);
+    if (it == imported_.end()) return false;
+    ImportedMesh& mesh = it->second;
+    if (!mesh.reported) {
+      mesh.reported = true;
+      mesh.first_key = key;
+      forward_mesh_diagnostics(sink_, mesh.result.diagnostics(), where, key);
+    } else if (!mesh.result.ok()) {
+      sink_.error(where, key,
+                  given + ": the mesh file cannot be used (its errors are reported at " +
+                      mesh.first_key + ")");
+    }
+    return mesh.result.ok();
+  }
+
+  // A mesh obstacle as built from (file, transform, sides): YAML aliases repeat the same inputs,
+  // which are then transformed and repaired once.
+  struct BuiltObstacleMesh {
+    std::optional<RepairedMesh> repaired;
+    std::string first_key;
+  };
 
   void read_obstacle(const YAML::Node& node, const std::string& path, Obstacle& obstacle) {
     // The type decides which keys are allowed, so it is looked up before the strict read.
@@ -345,12 +472,16 @@ class SceneParser {
   void read_plane(const MapReader& o, Obstacle& obstacle) {
     Vec3 normal;
     if (o.require("normal") && o.read_vec3("normal", normal)) {
-      // Unit length is the contract of Obstacle::normal; a zero vector has no direction.
-      if (!(norm(normal) > 1e-12)) {
+      // Unit length is the contract of Obstacle::normal; a zero vector has no direction. Scaled
+      // by its largest component first: the norm of [1e308, 1e308, 0] overflows, that of
+      // [1e-200, 0, 0] underflows.
+      const double largest = std::max({std::abs(normal.x), std::abs(normal.y), std::abs(normal.z)});
+      const Vec3 unit = largest > 0.0 ? normalized(normal / largest) : Vec3{};
+      if (!(largest > 0.0) || !is_finite(unit) || !(std::abs(norm(unit) - 1.0) < 1e-12)) {
         o.error("normal", "expected a non-zero vector, got " + vec_text(normal));
         return;
       }
-      obstacle.normal = normalized(normal);
+      obstacle.normal = unit;
     }
     if (o.has("offset") && o.has("point")) {
       o.error("point", "give either `offset` or `point` for a plane, not both");
@@ -358,7 +489,13 @@ class SceneParser {
     }
     o.read_number("offset", obstacle.offset, NumberRule::any());
     Vec3 point;
-    if (o.read_vec3("point", point)) obstacle.offset = dot(obstacle.normal, point);
+    if (o.read_vec3("point", point)) {
+      obstacle.offset = dot(obstacle.normal, point);
+      if (!std::isfinite(obstacle.offset)) {
+        o.error("point",
+                "the plane's offset dot(normal, point) overflows for point " + vec_text(point));
+      }
+    }
   }
 
   void read_mesh_obstacle(const MapReader& o, Obstacle& obstacle) {
@@ -370,23 +507,42 @@ class SceneParser {
     o.read_number("scale", scale, NumberRule::positive());
     o.read_enum("sides", obstacle.sides, kMeshSidesTable);
     if (!o.require("path") || !o.read_string("path", obstacle.mesh_path)) return;
-    const std::string resolved = resolve_path(sink_.file(), obstacle.mesh_path);
-    Result<TriMesh> loaded = import_mesh(resolved);
-    forward_mesh_diagnostics(sink_, loaded.diagnostics(), o.location_of("path"),
-                             o.key_path("path"));
-    if (!loaded) return;
-    TriMesh mesh = std::move(loaded).value();
-    transform_mesh(mesh, rotation_from_euler_deg(rotation_deg), scale, translation);
-    Result<RepairedMesh> repaired =
-        repair_obstacle_mesh(std::move(mesh), obstacle.sides, obstacle.mesh_path);
-    forward_mesh_diagnostics(sink_, repaired.diagnostics(), o.location_of("path"),
-                             o.key_path("path"));
-    if (repaired) {
-      obstacle.mesh = std::move(repaired->mesh);
-      obstacle.mesh_parts = std::move(repaired->parts);
-      obstacle.mesh_repairs = repaired->summary;
-    }
+    const std::string given = obstacle.mesh_path;
+    const std::string resolved = resolve_path(sink_.file(), given);
     obstacle.mesh_path = resolved;
+    const SourceLocation where = o.location_of("path");
+    const std::string key = o.key_path("path");
+    // Over the scene's triangle limit (reported by count_triangles) nothing more is imported or
+    // built; what was imported still reports its errors.
+    if (!skip_mesh_builds_) import_cached(resolved, key);
+    if (!forward_import(resolved, given, where, key) || skip_mesh_builds_) return;
+    const std::string build_key =
+        resolved + '\n' + std::to_string(static_cast<int>(obstacle.sides)) + '\n' +
+        bits_of(rotation_deg) + '\n' + bits_of(scale) + '\n' + bits_of(translation);
+    if (const auto built = built_.find(build_key); built != built_.end()) {
+      if (!built->second.repaired) {
+        sink_.error(where, key,
+                    given + ": the mesh cannot be used (its errors are reported at " +
+                        built->second.first_key + ")");
+        return;
+      }
+      obstacle.mesh = built->second.repaired->mesh;
+      obstacle.mesh_parts = built->second.repaired->parts;
+      obstacle.mesh_repairs = built->second.repaired->summary;
+      return;
+    }
+    TriMesh mesh = imported_.at(resolved).result.value();
+    transform_mesh(mesh, rotation_from_euler_deg(rotation_deg), scale, translation);
+    Result<RepairedMesh> repaired = repair_obstacle_mesh(std::move(mesh), obstacle.sides, given);
+    forward_mesh_diagnostics(sink_, repaired.diagnostics(), where, key);
+    BuiltObstacleMesh& entry = built_[build_key];
+    entry.first_key = key;
+    if (repaired) {
+      obstacle.mesh = repaired->mesh;
+      obstacle.mesh_parts = repaired->parts;
+      obstacle.mesh_repairs = repaired->summary;
+      entry.repaired = std::move(repaired).value();
+    }
   }
 
   void read_task(const MapReader& top) {
@@ -500,11 +656,11 @@ class SceneParser {
         if (!m.require("path") || !m.read_string("path", body.mesh_path)) return;
         const std::string given = body.mesh_path;
         body.mesh_path = resolve_path(sink_.file(), given);
-        Result<TriMesh> loaded = import_mesh(body.mesh_path);
-        forward_mesh_diagnostics(sink_, loaded.diagnostics(), m.location_of("path"),
-                                 m.key_path("path"));
-        if (!loaded) return;
-        mesh = std::move(loaded).value();
+        import_cached(body.mesh_path, m.key_path("path"));
+        if (!forward_import(body.mesh_path, given, m.location_of("path"), m.key_path("path"))) {
+          return;
+        }
+        mesh = imported_.at(body.mesh_path).result.value();
         transform_mesh(mesh, Mat3::identity(), body.mesh_scale, Vec3{});
         // Exporters write soups; a body's nodes are its welded vertices.
         if (const std::size_t welded = weld_vertices(mesh, default_weld_tolerance(mesh))) {
@@ -577,6 +733,15 @@ class SceneParser {
       m.error(dt_given ? "dt" : "max_time", "dt (" + format_number(s.dt) +
                                                 " s) must not exceed max_time (" +
                                                 format_number(s.max_time) + " s)");
+    } else if (dt_given || max_time_given) {
+      // At least one step (dt <= max_time, above) and at most kMaxSimulationSteps.
+      const double steps = s.max_time / s.dt;
+      if (!(steps <= kMaxSimulationSteps)) {
+        m.error(dt_given ? "dt" : "max_time",
+                "max_time / dt = " + format_number(s.max_time) + " s / " + format_number(s.dt) +
+                    " s gives " + format_number(steps) +
+                    " steps, more than the limit of 1e12 (raise dt or lower max_time)");
+      }
     }
     m.read_number("max_wall_seconds", s.max_wall_seconds, NumberRule::non_negative());
     m.read_number("drag", s.drag, NumberRule::non_negative());
@@ -638,8 +803,14 @@ class SceneParser {
       // With a broken obstacle the field would be incomplete: those errors come first.
       if (!obstacle_errors_ && !scene_.obstacles.empty()) {
         const ObstacleField field(scene_.obstacles);
-        if (task_start_ok_) check_clear(field, scene_.task->start, task_start_, "task.start");
-        if (task_goal_ok_) check_clear(field, scene_.task->goal, task_goal_, "task.goal");
+        if (task_start_ok_) {
+          check_clear(field, scene_.task->start, task_start_, "task.start");
+          check_planner_clearance(field, scene_.task->start, task_start_, "task.start");
+        }
+        if (task_goal_ok_) {
+          check_clear(field, scene_.task->goal, task_goal_, "task.goal");
+          check_planner_clearance(field, scene_.task->goal, task_goal_, "task.goal");
+        }
       }
     }
     // A start outside the bounds is reported once, not again as a body that does not fit.
@@ -668,9 +839,29 @@ class SceneParser {
     sink_.error(where, key, vec_text(p) + " is inside " + which);
   }
 
+  // The planner's point robot must be able to stand there: the run would refuse it otherwise
+  // (validate and run reject the same scenes, here, located).
+  void check_planner_clearance(const ObstacleField& field, const Vec3& p,
+                               const SourceLocation& where, const std::string& key) {
+    const double clearance = scene_.planner.clearance;
+    if (!field.is_clear(p, 0.0) || field.is_clear(p, clearance)) return;
+    std::string which = "an obstacle";
+    if (const auto hit = field.nearest(p, clearance);
+        hit && hit->obstacle >= 0 &&
+        static_cast<std::size_t>(hit->obstacle) < scene_.obstacles.size()) {
+      which = "obstacle `" + scene_.obstacles[static_cast<std::size_t>(hit->obstacle)].name + "`";
+    }
+    sink_.error(where, key,
+                vec_text(p) + " is within planner.clearance (" + format_number(clearance) +
+                    " m) of " + which + ": the planner cannot start or end there");
+  }
+
   DiagnosticSink& sink_;
   Scene& scene_;
-  std::vector<std::string> obstacle_names_;  // every obstacle's, in file order
+  std::unordered_map<std::string, std::size_t> obstacle_names_;  // name -> first obstacle's index
+  std::unordered_map<std::string, ImportedMesh> imported_;       // by resolved path
+  std::unordered_map<std::string, BuiltObstacleMesh> built_;     // by file, transform and sides
+  bool skip_mesh_builds_ = false;  // the scene is over its triangle limit
   bool obstacle_errors_ = false;
   bool body_mesh_ok_ = false;
   std::size_t total_triangles_ = 0;  // of every obstacle so far (boxes count 12)
@@ -719,7 +910,10 @@ int count_documents(const std::string& text, YAML::Mark& second) {
 
 }  // namespace
 
-Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
+namespace scene_detail {
+
+Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& source_name,
+                              const TreeEdit& edit) {
   std::vector<Diagnostic> diagnostics;
   DiagnosticSink sink(source_name, diagnostics);
   Scene scene;
@@ -729,7 +923,12 @@ Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::st
   try {
     YAML::Mark second;
     const int documents = count_documents(yaml_text, second);
-    const YAML::Node root = documents == 1 ? YAML::Load(yaml_text) : YAML::Node();
+    YAML::Node root = documents == 1 ? YAML::Load(yaml_text) : YAML::Node();
+    if (edit && documents <= 1) {
+      std::vector<Diagnostic> problems;
+      edit(root, problems);
+      if (!problems.empty()) return Result<Scene>::failure(std::move(problems));
+    }
     if (documents == 0 || (documents == 1 && root.IsNull())) {
       sink.error(SourceLocation{source_name, 0, 0}, "",
                  "the scene is empty; a scene file starts with `softplan: 1`");
@@ -755,21 +954,41 @@ Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::st
   return Result<Scene>(std::move(scene), std::move(diagnostics));
 }
 
+}  // namespace scene_detail
+
+Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
+  return scene_detail::load_scene_tree(yaml_text, source_name, {});
+}
+
 Result<std::string> read_scene_file(const std::string& path) {
+  const SourceLocation where{path, 0, 0};
   try {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-      return make_error(SourceLocation{path, 0, 0}, "", "is a directory, not a scene file");
+    // Before anything opens it: opening a FIFO blocks, a device never ends, a directory is no
+    // file, and an oversize file is refused before it is read.
+    if (const std::optional<std::string> problem = check_input_file(path, InputKind::kScene)) {
+      if (*problem == "does not exist") {
+        return make_error(where, "", "cannot open scene file (missing or unreadable)");
+      }
+      return make_error(where, "", *problem);
     }
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      return make_error(SourceLocation{path, 0, 0}, "",
-                        "cannot open scene file (missing or unreadable)");
+    if (!in) return make_error(where, "", "cannot open scene file (missing or unreadable)");
+    // Read in chunks up to the limit: the file may have grown since it was checked.
+    const std::uint64_t limit = input_byte_limit(InputKind::kScene);
+    std::string text;
+    std::array<char, 1 << 16> chunk{};
+    while (in) {
+      in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+      if (text.size() > limit) {
+        return make_error(where, "",
+                          "grew past the " + std::to_string(limit) +
+                              "-byte limit for a scene while being read (set "
+                              "SOFTPLAN_MAX_SCENE_BYTES to raise it)");
+      }
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) return make_error(SourceLocation{path, 0, 0}, "", "cannot read scene file");
-    return text.str();
+    if (in.bad()) return make_error(where, "", "cannot read scene file");
+    return text;
   } catch (const std::exception& e) {
     return make_error(SourceLocation{path, 0, 0}, "",
                       std::string("cannot load scene: ") + e.what());

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/yaml_reader.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan {
@@ -64,7 +65,22 @@ std::string set_at(const YAML::Node& root, const std::string& key, const YAML::N
   return "";
 }
 
-bool starts_with_key(const std::string& key, const std::string& prefix) {
+// A diagnostic's key spells list entries "obstacles[1].name"; an override's "obstacles.1.name".
+std::string dotted(const std::string& key) {
+  std::string out;
+  out.reserve(key.size());
+  for (const char c : key) {
+    if (c == '[') {
+      out += '.';
+    } else if (c != ']') {
+      out += c;
+    }
+  }
+  return out;
+}
+
+bool starts_with_key(const std::string& diagnostic_key, const std::string& prefix) {
+  const std::string key = dotted(diagnostic_key);
   return key == prefix || (key.size() > prefix.size() &&
                            key.compare(0, prefix.size(), prefix) == 0 && key[prefix.size()] == '.');
 }
@@ -75,34 +91,40 @@ Result<Scene> load_scene_with_overrides(const std::string& yaml_text,
                                         const std::string& source_name,
                                         std::span<const SceneOverride> overrides) {
   if (overrides.empty()) return load_scene_from_string(yaml_text, source_name);
-  std::vector<Diagnostic> errors;
-  std::string edited;
-  try {
-    YAML::Node root = YAML::Load(yaml_text);
+  // The edited tree is read directly (not emitted as text and parsed again, which would turn a
+  // quoted "5" into the number 5 and move every location): the file's values keep their
+  // locations, the overridden ones are located at the override below.
+  const auto edit = [&overrides](YAML::Node& root, std::vector<Diagnostic>& problems) {
     for (const SceneOverride& o : overrides) {
       const SourceLocation where{"<override " + o.key + ">", 0, 0};
       YAML::Node value;
       try {
         value = YAML::Load(o.yaml_value);
       } catch (const YAML::Exception& e) {
-        errors.push_back(make_error(where, o.key, "the value is not YAML: " + e.msg));
+        problems.push_back(make_error(where, o.key, "the value is not YAML: " + e.msg));
         continue;
       }
-      const std::string problem = set_at(root, o.key, value);
-      if (!problem.empty()) errors.push_back(make_error(where, o.key, problem));
+      try {
+        const std::string problem = set_at(root, o.key, value);
+        if (!problem.empty()) problems.push_back(make_error(where, o.key, problem));
+      } catch (const YAML::Exception& e) {
+        problems.push_back(make_error(where, o.key, "cannot apply the override: " + e.msg));
+      }
     }
-    YAML::Emitter out;
-    out << root;
-    edited = out.c_str();
-  } catch (const YAML::Exception& e) {
-    return make_error(SourceLocation{source_name, 0, 0}, "", "YAML syntax error: " + e.msg);
-  }
-  if (!errors.empty()) return Result<Scene>::failure(std::move(errors));
-  Result<Scene> scene = load_scene_from_string(edited, source_name);
-  // Lines of the edited text mean nothing to the caller: locate at the override instead.
+  };
+  Result<Scene> scene = scene_detail::load_scene_tree(yaml_text, source_name, edit);
+  // Locations in an override's value text mean nothing to the caller: locate at the override.
   for (Diagnostic& d : scene.diagnostics()) {
     for (const SceneOverride& o : overrides) {
       if (starts_with_key(d.key, o.key)) d.where = SourceLocation{"<override " + o.key + ">", 0, 0};
+    }
+  }
+  // The backend name is judged after loading (run::check_runnable), at the location kept here.
+  if (scene.ok()) {
+    for (const SceneOverride& o : overrides) {
+      if (starts_with_key("simulation.backend", o.key)) {
+        scene->simulation.backend_location = SourceLocation{"<override " + o.key + ">", 0, 0};
+      }
     }
   }
   return scene;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <system_error>
 
@@ -50,10 +51,30 @@ std::string format_number(double v) {
 
 namespace {
 
-// yaml-cpp tags plain scalars "?" and quoted ones "!": a quoted "5" is a string.
-bool is_quoted(const YAML::Node& node) { return node.Tag() == "!"; }
+// yaml-cpp tags plain scalars "?" and quoted ones "!"; an explicit tag is kept as written
+// (`!!str 5` has the tag "tag:yaml.org,2002:str"). A quoted "5" and a `!!str 5` are strings.
+constexpr std::string_view kCoreTagPrefix = "tag:yaml.org,2002:";
+constexpr std::string_view kStrTag = "tag:yaml.org,2002:str";
+constexpr std::string_view kIntTag = "tag:yaml.org,2002:int";
+constexpr std::string_view kFloatTag = "tag:yaml.org,2002:float";
+constexpr std::string_view kBoolTag = "tag:yaml.org,2002:bool";
 
-bool is_plain_scalar(const YAML::Node& node) { return node.IsScalar() && !is_quoted(node); }
+bool is_string(const YAML::Node& node) { return node.Tag() == "!" || node.Tag() == kStrTag; }
+
+// A scalar that may be read as a number (or boolean): untagged plain, or tagged with one of
+// `allowed` (!!int for an integer; !!int or !!float for a number; !!bool for a boolean).
+bool is_plain_scalar(const YAML::Node& node, std::initializer_list<std::string_view> allowed) {
+  if (!node.IsScalar()) return false;
+  const std::string& tag = node.Tag();
+  if (tag == "?" || tag.empty()) return true;  // untagged (empty: a node built in code)
+  return std::find(allowed.begin(), allowed.end(), tag) != allowed.end();
+}
+
+// "!!bool" for a core-schema tag, else the tag as written.
+std::string short_tag(const std::string& tag) {
+  if (tag.rfind(kCoreTagPrefix, 0) == 0) return "!!" + tag.substr(kCoreTagPrefix.size());
+  return tag;
+}
 
 std::string where_in(const std::string& path) {
   return path.empty() ? std::string("at the top level") : "in " + path;
@@ -67,7 +88,10 @@ std::string describe_node(const YAML::Node& node) {
     case YAML::NodeType::Null:
       return "nothing (an empty value)";
     case YAML::NodeType::Scalar:
-      if (is_quoted(node)) return "the string \"" + node.Scalar() + "\"";
+      if (is_string(node)) return "the string \"" + node.Scalar() + "\"";
+      if (node.Tag() != "?" && !node.Tag().empty()) {
+        return short_tag(node.Tag()) + " " + node.Scalar();
+      }
       return node.Scalar();
     case YAML::NodeType::Sequence:
       return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
@@ -78,7 +102,7 @@ std::string describe_node(const YAML::Node& node) {
 }
 
 bool parse_double(const YAML::Node& node, double& out) {
-  if (!is_plain_scalar(node)) return false;
+  if (!is_plain_scalar(node, {kIntTag, kFloatTag})) return false;
   const std::string& text = node.Scalar();
   // YAML 1.2 core schema spellings of the IEEE specials.
   static constexpr std::array<std::string_view, 3> kInf{".inf", ".Inf", ".INF"};
@@ -113,7 +137,7 @@ bool parse_double(const YAML::Node& node, double& out) {
 }
 
 bool parse_integer(const YAML::Node& node, std::int64_t& out) {
-  if (!is_plain_scalar(node)) return false;
+  if (!is_plain_scalar(node, {kIntTag})) return false;
   std::string_view digits = node.Scalar();
   if (!digits.empty() && digits.front() == '+') {
     digits.remove_prefix(1);
@@ -128,7 +152,7 @@ bool parse_integer(const YAML::Node& node, std::int64_t& out) {
 }
 
 bool parse_bool(const YAML::Node& node, bool& out) {
-  if (!is_plain_scalar(node)) return false;
+  if (!is_plain_scalar(node, {kBoolTag})) return false;
   const std::string& text = node.Scalar();
   // The YAML 1.2 core schema only; yes/no/on/off are YAML 1.1 and ambiguous.
   if (text == "true" || text == "True" || text == "TRUE") {

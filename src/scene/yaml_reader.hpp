@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,8 +16,10 @@
 
 #include "scene/did_you_mean.hpp"
 #include "softplan/base/diagnostic.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/scene/enum_table.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::scene_detail {
 
@@ -67,7 +70,9 @@ std::string describe_node(const YAML::Node& node);
 // Formats a double the way a user wrote it, without trailing zeros ("-3", "0.5", "1e-05").
 std::string format_number(double v);
 
-// Scalar conversions. Quoted scalars ("5") are strings, never numbers or booleans.
+// Scalar conversions. Quoted scalars ("5") and `!!str 5` are strings, never numbers or booleans;
+// a number may carry !!int (or !!float, where any number is allowed), a boolean !!bool, and any
+// other tag makes the scalar something else. Integers are 64-bit: a longer one does not parse.
 // YAML's .inf/.nan and C's inf/nan parse but are reported as non-finite by the readers.
 bool parse_double(const YAML::Node& node, double& out);
 bool parse_integer(const YAML::Node& node, std::int64_t& out);
@@ -145,5 +150,13 @@ class MapReader {
 // Reads a 3-vector from a node (a sequence of three finite numbers); reports under `key`.
 bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::string& key,
                     Vec3& out);
+
+// The loader behind load_scene_from_string (scene_loader.cpp), with a hook for the overrides
+// (scene_overrides.cpp): `edit` may change the parsed tree before it is read, and the problems it
+// reports stop the load. The tree is read as parsed, never written back out as text and parsed
+// again (that would lose which scalars were quoted, and the locations of the file's values).
+using TreeEdit = std::function<void(YAML::Node& root, std::vector<Diagnostic>& problems)>;
+Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& source_name,
+                              const TreeEdit& edit);
 
 }  // namespace softplan::scene_detail

@@ -12,3 +12,10 @@ softplan_add_test(app_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_a
 
 # The run folder: its lock, earlier outputs moved aside, atomic files, write errors with reasons.
 softplan_add_test(app_run_directory_tests SOURCES run_directory_test.cpp LIBS softplan_app)
+
+# The validators of numeric flags (cli_support.hpp): finite numbers in range, whole numbers.
+softplan_add_test(app_cli_support_tests SOURCES cli_support_test.cpp LIBS softplan_app)
+
+# `softplan render` with a frames.bin that is a FIFO, a device, a folder or too large (issue 17).
+softplan_add_test(app_render_input_tests SOURCES render_input_cli_test.cpp LIBS softplan_base)
+add_dependencies(app_render_input_tests softplan)

@@ -3,19 +3,26 @@
 
 #include "softplan/geometry/mesh_import.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <set>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -578,6 +585,118 @@ TEST(MeshImport, OffWithoutFaces) {
   const std::string path = write_file("no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
   const Diagnostic d = expect_error(import_mesh(path));
   EXPECT_EQ(d.where.file, path);
+}
+
+// ---- input bounds (issue 17): files that are no regular file, indices that would wrap -------
+
+// import_mesh on another thread, at most 20 s; a call blocked in opening the FIFO `fifo` is
+// released (its write end opened) and fails the test, one still stuck ends the program.
+Result<TriMesh> import_promptly(const std::string& path, const std::string& fifo = {}) {
+  std::packaged_task<Result<TriMesh>()> task([path] { return import_mesh(path); });
+  std::future<Result<TriMesh>> future = task.get_future();
+  std::thread(std::move(task)).detach();
+  if (future.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+    ADD_FAILURE() << "import_mesh(" << path << ") did not return within 20 s";
+    if (!fifo.empty()) {
+      const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) ::close(fd);
+    }
+    if (future.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
+      std::fprintf(stderr, "import_mesh is stuck; ending the test program\n");
+      std::_Exit(1);
+    }
+  }
+  return future.get();
+}
+
+TEST(MeshImport, FifoIsRefusedWithoutOpeningIt) {
+  for (const std::string name : {"fifo.obj", "fifo.stl", "fifo.ply", "fifo.xyz"}) {
+    const std::string path = (scratch_dir() / name).string();
+    ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0) << path;
+    expect_error_at(import_promptly(path, path), path, 0, 0, "is a FIFO, not a regular file");
+  }
+}
+
+TEST(MeshImport, DevicesAndDirectoriesAreRefused) {
+  expect_error_at(import_promptly("/dev/zero"), "/dev/zero", 0, 0,
+                  "is a character device, not a regular file");
+  expect_error_at(import_promptly("/dev/urandom"), "/dev/urandom", 0, 0,
+                  "is a character device, not a regular file");
+  const std::string dir = (scratch_dir() / "folder.obj").string();
+  fs::create_directories(dir);
+  expect_error_at(import_promptly(dir), dir, 0, 0, "is a directory, not a regular file");
+}
+
+TEST(MeshImport, OversizeFileIsRefused) {
+  const std::string path = write_file("over_limit.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  ::setenv("SOFTPLAN_MAX_MESH_BYTES", "16", 1);
+  const Result<TriMesh> r = import_mesh(path);
+  ::unsetenv("SOFTPLAN_MAX_MESH_BYTES");
+  expect_error_at(r, path, 0, 0, "more than the 16 bytes limit for a mesh");
+}
+
+TEST(MeshImport, ObjIndexBeyond32BitsIsAnErrorNotAWrap) {
+  // 2^32 + 1 wraps to 1 in 32 bits; 2^31 to a negative index.
+  for (const std::string index :
+       {"4294967297", "2147483648", "-2147483649", "99999999999999999999"}) {
+    const std::string path =
+        write_file("wrap.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 " + index + "\n");
+    expect_error_at(import_mesh(path), path, 4, 7, "holds an index beyond the 32-bit range");
+  }
+}
+
+TEST(MeshImport, ObjTextureAndNormalIndicesAreChecked) {
+  const std::string path =
+      write_file("normal_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n");
+  expect_error_at(import_mesh(path), path, 5, 13, "face uses normal 2 but 1 normal is defined");
+  const std::string word = write_file("vt_word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/x 2 3\n");
+  expect_error_at(import_mesh(word), word, 4, 3, "face: '1/x' is not a vertex index");
+}
+
+TEST(MeshImport, OffIndexOutOfRangeIsAnErrorNotClamped) {
+  const std::string path =
+      write_file("off_index.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  expect_error_at(import_mesh(path), path, 7, 7,
+                  "face uses vertex 3 but 3 vertices are defined (indices count from 0)");
+  const std::string negative =
+      write_file("off_negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n");
+  expect_error_at(import_mesh(negative), negative, 6, 5, "face uses vertex -1");
+}
+
+TEST(MeshImport, PlyIndexThatWouldWrapOrTruncate) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  const std::string wraps = write_file("wraps.ply", head + "3 0 1 4294967298\n");
+  expect_error_at(import_mesh(wraps), wraps, 13, 7, "face uses vertex 4294967298");
+  const std::string fraction = write_file("fraction.ply", head + "3 0 1 1.5\n");
+  expect_error_at(import_mesh(fraction), fraction, 13, 7, "face: '1.5' is not a vertex index");
+  // However the format line is spaced, the file is checked as ASCII.
+  std::string spaced = head;
+  spaced.replace(spaced.find("format ascii"), 12, "format\tascii");
+  const std::string nan_path =
+      write_file("spaced.ply", spaced.substr(0, spaced.size() - 6) + "0 nan 0\n3 0 1 2\n");
+  expect_error_at(import_mesh(nan_path), nan_path, 12, 3, "vertex: 'nan' is not finite");
+}
+
+TEST(MeshImport, AsciiStlFacetWithoutThreeVertices) {
+  const std::string path = write_file("four.stl",
+                                      "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                      "vertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\nendloop\n"
+                                      "endfacet\nendsolid s\n");
+  expect_error_at(import_mesh(path), path, 9, 1,
+                  "facet has 4 vertices; an STL facet needs exactly 3");
+}
+
+TEST(MeshImport, IndentedAsciiStlIsCheckedToo) {
+  // Assimp skips blanks before `solid`: such a file is ASCII, and its words are errors at their
+  // line and column.
+  const std::string path = write_file("indented.stl",
+                                      "   solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                      "vertex 1 0 0\nvertex 0 one 0\nendloop\nendfacet\n"
+                                      "endsolid s\n");
+  expect_error_at(import_mesh(path), path, 6, 10, "vertex: 'one' is not a number");
 }
 
 TEST(MeshImport, GarbageColladaIsAParseError) {

@@ -51,5 +51,31 @@ TEST(ObjIo, OutOfRangeIndexIsAnError) {
   EXPECT_FALSE(r.ok());
 }
 
+// load_obj itself is strict (not only import_mesh): tinyobjloader would drop the line face and
+// wrap the index.
+TEST(ObjIo, FaceWithTwoVerticesIsALocatedError) {
+  const std::string path =
+      write_temp("line_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n");
+  const Result<TriMesh> r = load_obj(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].where.line, 5);
+  EXPECT_EQ(r.diagnostics()[0].where.column, 1);
+  EXPECT_NE(r.diagnostics()[0].message.find("face has 2 vertices"), std::string::npos);
+}
+
+TEST(ObjIo, IndexThatWouldWrapIsALocatedError) {
+  const std::string path = write_temp("wrap.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n");
+  const Result<TriMesh> r = load_obj(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].where.line, 4);
+  EXPECT_NE(r.diagnostics()[0].message.find("beyond the 32-bit range"), std::string::npos);
+}
+
+TEST(ObjIo, DeviceIsRefused) {
+  const Result<TriMesh> r = load_obj("/dev/zero");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].message, "is a character device, not a regular file");
+}
+
 }  // namespace
 }  // namespace softplan

@@ -4,13 +4,23 @@
 
 #include "softplan/scene/scene_loader.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "scene/bad_cases.hpp"
@@ -681,6 +691,352 @@ TEST(Strict, DamagedShippedScenesAreHandled) {
   }
   EXPECT_GT(loads, 100u);
   EXPECT_GT(failures, 0u);  // some damage must be caught (a cut-off version key at least)
+}
+
+// --- input bounds (issue 17) ------------------------------------------------------------------
+// Files that are no regular file, scenes expanded by YAML aliases, tags, overflowing numbers: each
+// is a located error, returned promptly. (The cases that fit in a file are in bad/cases.txt.)
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A scratch folder per test and process (ctest runs tests in parallel), removed afterwards.
+class InputBounds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("softplan_input_bounds_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return path(name);
+  }
+  std::string make_fifo(const std::string& name) {
+    const std::string p = path(name);
+    EXPECT_EQ(::mkfifo(p.c_str(), 0600), 0) << p;
+    fifos_.push_back(p);
+    return p;
+  }
+
+  // Runs `load` on another thread and waits at most `limit` seconds. A load blocked in opening a
+  // FIFO is released (by opening the FIFO's write end) and the test fails; one that still does
+  // not return (reading a device forever) ends the test program.
+  Result<Scene> load_promptly(const std::function<Result<Scene>()>& load, int limit = 20) {
+    std::packaged_task<Result<Scene>()> task(load);
+    std::future<Result<Scene>> future = task.get_future();
+    std::thread(std::move(task)).detach();
+    if (future.wait_for(std::chrono::seconds(limit)) != std::future_status::ready) {
+      ADD_FAILURE() << "the load did not return within " << limit << " s";
+      for (const std::string& fifo : fifos_) {
+        const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd >= 0) ::close(fd);
+      }
+      if (future.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
+        std::fprintf(stderr, "the load is stuck; ending the test program\n");
+        std::_Exit(1);
+      }
+    }
+    return future.get();
+  }
+
+  fs::path dir_;
+  std::vector<std::string> fifos_;
+};
+
+// The one error of a failed load (a failed expectation when there is not exactly one).
+Diagnostic the_error(const Result<Scene>& r) {
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(count_errors(r.diagnostics()), 1u) << all_messages(r.diagnostics());
+  for (const Diagnostic& d : r.diagnostics()) {
+    if (d.severity == Severity::kError) return d;
+  }
+  return {};
+}
+
+// Sets an environment variable for the scope of one test.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+TEST_F(InputBounds, SceneFileThatIsAFifoIsRefusedWithoutOpeningIt) {
+  const std::string fifo = make_fifo("scene.yaml");
+  const Result<Scene> r = load_promptly([&] { return load_scene(fifo); });
+  const Diagnostic d = the_error(r);
+  EXPECT_EQ(d.where.file, fifo);
+  EXPECT_EQ(d.where.line, 0);
+  EXPECT_EQ(d.message, "is a FIFO, not a regular file");
+}
+
+TEST_F(InputBounds, SceneFileThatIsADirectory) {
+  const std::string dir = path("scenes.yaml");
+  fs::create_directories(dir);
+  const Diagnostic d = the_error(load_promptly([&] { return load_scene(dir); }));
+  EXPECT_EQ(d.where.file, dir);
+  EXPECT_EQ(d.message, "is a directory, not a regular file");
+}
+
+TEST_F(InputBounds, ObstacleMeshThatIsAFifoIsALocatedError) {
+  make_fifo("rock.obj");
+  const std::string scene =
+      write("scene.yaml", "softplan: 1\nobstacles:\n  - type: mesh\n    path: rock.obj\n");
+  const Diagnostic d = the_error(load_promptly([&] { return load_scene(scene); }));
+  EXPECT_EQ(d.where.file, scene);
+  EXPECT_EQ(d.where.line, 4);
+  EXPECT_EQ(d.where.column, 11);
+  EXPECT_EQ(d.key, "obstacles[0].path");
+  EXPECT_EQ(d.message, path("rock.obj") + ": is a FIFO, not a regular file");
+}
+
+TEST_F(InputBounds, BodyMeshThatIsAFifoIsALocatedError) {
+  make_fifo("body.stl");
+  const std::string scene =
+      write("scene.yaml", "softplan: 1\nbody:\n  mesh: {type: file, path: body.stl}\n");
+  const Diagnostic d = the_error(load_promptly([&] { return load_scene(scene); }));
+  EXPECT_EQ(d.where.line, 3);
+  EXPECT_EQ(d.key, "body.mesh.path");
+  EXPECT_NE(d.message.find("body.stl: is a FIFO, not a regular file"), std::string::npos)
+      << d.message;
+}
+
+TEST_F(InputBounds, MeshPathsThatAreDevicesAreLocatedErrors) {
+  const std::string scene = write("scene.yaml",
+                                  "softplan: 1\nobstacles:\n"
+                                  "  - {type: mesh, path: /dev/zero}\n"
+                                  "  - {type: mesh, path: /dev/urandom.obj}\n"
+                                  "  - {type: mesh, path: /dev/urandom}\n"
+                                  "body:\n  mesh: {type: obj, path: /dev/null}\n");
+  const Result<Scene> r = load_promptly([&] { return load_scene(scene); });
+  ASSERT_FALSE(r.ok());
+  const std::string text = all_messages(r.diagnostics());
+  EXPECT_NE(text.find(scene + ":3:24: error: obstacles[0].path: /dev/zero: is a character device, "
+                              "not a regular file"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("obstacles[1].path: /dev/urandom.obj: cannot open mesh file"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(scene + ":5:24: error: obstacles[2].path: /dev/urandom: is a character "
+                              "device, not a regular file"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(scene + ":7:27: error: body.mesh.path: /dev/null: is a character device"),
+            std::string::npos)
+      << text;
+}
+
+TEST_F(InputBounds, OversizeSceneFileIsRefusedBeforeItIsRead) {
+  const ScopedEnv limit("SOFTPLAN_MAX_SCENE_BYTES", "64");
+  const std::string scene =
+      write("big.yaml", "softplan: 1\n# " + std::string(100, 'x') + "\nbody: {mass: 1}\n");
+  const Diagnostic d = the_error(load_scene(scene));
+  EXPECT_EQ(d.where.file, scene);
+  EXPECT_NE(d.message.find("more than the 64 bytes limit for a scene (set "
+                           "SOFTPLAN_MAX_SCENE_BYTES to raise it)"),
+            std::string::npos)
+      << d.message;
+}
+
+TEST_F(InputBounds, OversizeMeshFileIsALocatedError) {
+  const ScopedEnv limit("SOFTPLAN_MAX_MESH_BYTES", "32");
+  fs::copy_file(testing::bad_scene_dir() + "/meshes/tetrahedron.obj", path("tetrahedron.obj"));
+  const std::string scene =
+      write("scene.yaml", "softplan: 1\nobstacles:\n  - {type: mesh, path: tetrahedron.obj}\n");
+  const Diagnostic d = the_error(load_scene(scene));
+  EXPECT_EQ(d.where.line, 3);
+  EXPECT_EQ(d.key, "obstacles[0].path");
+  EXPECT_NE(d.message.find("more than the 32 bytes limit for a mesh (set SOFTPLAN_MAX_MESH_BYTES"),
+            std::string::npos)
+      << d.message;
+}
+
+TEST_F(InputBounds, MoreThanAMillionObstaclesIsALocatedError) {
+  // 4 MB of YAML: one obstacle and a million aliases of it.
+  std::string text = "softplan: 1\nobstacles: [&a {type: sphere, center: [0, 0, 0], radius: 1}";
+  for (int i = 0; i < 1'000'000; ++i) text += ", *a";
+  text += "]\n";
+  const auto start = Clock::now();
+  const Diagnostic d = the_error(load_text(text));
+  EXPECT_LT(seconds_since(start), 30.0);
+  EXPECT_EQ(d.key, "obstacles");
+  EXPECT_EQ(d.where.line, 2);
+  EXPECT_EQ(d.message, "the scene has 1000001 obstacles, more than the limit of 1000000");
+}
+
+TEST_F(InputBounds, AliasesOverTheTriangleLimitAreRefusedUpFront) {
+  // 81 920 triangles, named by 10 000 aliases: 8.2e8 triangles, over the 2^28 limit. Refused
+  // before any obstacle is built (building them would take tens of GB).
+  const TriMesh sphere = make_icosphere(6, 1.0);
+  ASSERT_EQ(sphere.faces.size(), 81920u);
+  {
+    std::ofstream out(path("sphere.obj"));
+    for (const Vec3& v : sphere.vertices) out << "v " << v.x << ' ' << v.y << ' ' << v.z << '\n';
+    for (const Face& f : sphere.faces)
+      out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+  }
+  std::string text = "softplan: 1\nobstacles:\n  - &s {type: mesh, path: sphere.obj}\n";
+  for (int i = 0; i < 10'000; ++i) text += "  - *s\n";
+  const std::string scene = write("aliases.yaml", text);
+  const auto start = Clock::now();
+  const Diagnostic d = the_error(load_scene(scene));
+  EXPECT_LT(seconds_since(start), 30.0);
+  // 3277 · 81 920 = 268 451 840 > 2^28 = 268 435 456.
+  EXPECT_EQ(d.key, "obstacles[3276]");
+  EXPECT_EQ(d.where.line, 3);  // an alias is located at its anchor
+  EXPECT_NE(d.message.find("more than 268435456 triangles together"), std::string::npos)
+      << d.message;
+  EXPECT_NE(d.message.find("already hold 268451840"), std::string::npos) << d.message;
+}
+
+TEST_F(InputBounds, AliasesOfOneMeshImportAndRepairItOnce) {
+  // An inward-wound tetrahedron: its repair says so in a notice, once for the file however many
+  // aliases name it (it would be said 2001 times if it was imported and repaired each time).
+  std::string text =
+      "softplan: 1\nobstacles:\n  - &t {type: mesh, path: meshes/inward_tetrahedron.obj}\n";
+  for (int i = 0; i < 2000; ++i) text += "  - *t\n";
+  const auto start = Clock::now();
+  const Result<Scene> r = load_scene_from_string(text, testing::bad_scene_dir() + "/aliases.yaml");
+  EXPECT_LT(seconds_since(start), 30.0);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r.diagnostics().size(), 1u) << all_messages(r.diagnostics());
+  EXPECT_NE(r.diagnostics()[0].message.find("inward"), std::string::npos);
+  ASSERT_EQ(r->obstacles.size(), 2001u);
+  for (const Obstacle& o : r->obstacles) {
+    EXPECT_EQ(o.mesh.vertices, r->obstacles[0].mesh.vertices);
+    EXPECT_EQ(o.mesh.faces, r->obstacles[0].mesh.faces);
+    EXPECT_EQ(o.mesh_path, r->obstacles[0].mesh_path);
+  }
+  EXPECT_GT(signed_volume(r->obstacles[2000].mesh), 0.0);
+}
+
+TEST_F(InputBounds, DistinctTransformsOfOneMeshAreBuiltEach) {
+  const Result<Scene> r = load_scene_from_string(
+      "softplan: 1\nobstacles:\n"
+      "  - {type: mesh, path: meshes/tetrahedron.obj}\n"
+      "  - {type: mesh, path: meshes/tetrahedron.obj, translation: [2, 0, 0]}\n"
+      "  - {type: mesh, path: meshes/tetrahedron.obj, scale: 2}\n",
+      testing::bad_scene_dir() + "/inline.yaml");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r->obstacles.size(), 3u);
+  const Aabb a = bounding_box(r->obstacles[0].mesh.vertices);
+  const Aabb b = bounding_box(r->obstacles[1].mesh.vertices);
+  const Aabb c = bounding_box(r->obstacles[2].mesh.vertices);
+  EXPECT_EQ(b.min.x - a.min.x, 2.0);
+  EXPECT_EQ(c.max.y, 2.0);
+}
+
+TEST_F(InputBounds, DuplicateNamesAmong150000ObstaclesAreFoundInLinearTime) {
+  std::string text =
+      "softplan: 1\nworld: {bounds: {min: [-1e3, -1e3, -1e3], max: [1e3, 1e3, 1e3]}}\n"
+      "obstacles:\n";
+  for (int i = 0; i < 150'000; ++i) {
+    text += "  - {type: sphere, name: s" + std::to_string(i) + ", center: [0, 0, " +
+            std::to_string(i % 1000) + "], radius: 0.1}\n";
+  }
+  text += "  - {type: sphere, name: s5, center: [0, 0, 0], radius: 0.1}\n";
+  const auto start = Clock::now();
+  const Diagnostic d = the_error(load_text(text));
+  // The quadratic search this replaced took ~20 s here in a release build; a hash set ~5 s,
+  // most of it yaml-cpp's parse.
+  EXPECT_LT(seconds_since(start), 60.0);
+  EXPECT_EQ(d.key, "obstacles[150000].name");
+  EXPECT_EQ(d.where.line, 150'004);
+  EXPECT_EQ(d.message, "duplicate obstacle name `s5` (also obstacles[5])");
+}
+
+TEST(Values, PlaneNormalIsScaledBeforeItsNorm) {
+  // |[1e308, 1e308, 0]| overflows and |[1e-300, 0, 1e-300]| underflows; both have a direction.
+  const Result<Scene> r = load_text(
+      "softplan: 1\nobstacles:\n  - {type: plane, normal: [1e308, 1e308, 0]}\n"
+      "  - {type: plane, normal: [1e-300, 0, -1e-300]}\n  - {type: plane, normal: [0, -7e307, "
+      "0]}\n");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  const double h = std::sqrt(0.5);
+  EXPECT_NEAR(r->obstacles[0].normal.x, h, 1e-15);
+  EXPECT_NEAR(r->obstacles[0].normal.y, h, 1e-15);
+  EXPECT_EQ(r->obstacles[0].normal.z, 0.0);
+  EXPECT_NEAR(r->obstacles[1].normal.x, h, 1e-15);
+  EXPECT_NEAR(r->obstacles[1].normal.z, -h, 1e-15);
+  EXPECT_EQ(r->obstacles[2].normal, (Vec3{0, -1, 0}));
+}
+
+TEST(Values, WorldBoundsUpToABillionMetresAndTheStepLimit) {
+  const Result<Scene> r = load_text(
+      "softplan: 1\nworld: {bounds: {min: [-1e9, -1e9, -1e9], max: [1e9, 1e9, 1e9]}}\n"
+      "simulation: {dt: 1e-3, max_time: 1e8}\n");  // 1e11 steps
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->world.bounds.max.x, 1e9);
+  const Diagnostic d = only_error(
+      "softplan: 1\nworld: {bounds: {min: [-1e9, -1e9, -1e9], "
+      "max: [1, 1, 1.0000001e9]}}\n");
+  EXPECT_EQ(d.key, "world.bounds.max");
+  EXPECT_EQ(only_error("softplan: 1\nsimulation: {dt: 1e-4, max_time: 2e8}\n").key,
+            "simulation.dt");
+}
+
+TEST(Strict, TaggedScalarsAreWhatTheTagSays) {
+  EXPECT_EQ(only_error("softplan: 1\nbody: {mass: !!str 5}\n").message,
+            "expected a number > 0, got the string \"5\"");
+  EXPECT_EQ(only_error("softplan: 1\nrender: {height: !!str 200}\n").message,
+            "expected an integer in [1, 16384], got the string \"200\"");
+  EXPECT_EQ(only_error("softplan: !!str 1\n").key, "softplan");
+  // The core-schema tags of numbers and booleans are what an untagged value is.
+  const Result<Scene> r = load_text(
+      "softplan: !!int 1\nbody: {mass: !!float 2, stiffness: !!int 300}\n"
+      "render: {width: !!int 320}\nplanner: {shortcut: !!bool false}\n");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  EXPECT_EQ(r->body.mass, 2.0);
+  EXPECT_EQ(r->body.stiffness, 300.0);
+  EXPECT_EQ(r->render.width, 320);
+  EXPECT_FALSE(r->planner.shortcut);
+}
+
+TEST(Strict, IntegerOverflowIsAnErrorForEveryIntegerKey) {
+  const std::string big = "99999999999999999999";
+  const std::vector<std::string> values{big, "-" + big, "9223372036854775808", "4294967296"};
+  const std::vector<std::string> keys{"planner: {initial_milestones: ",
+                                      "planner: {max_milestones: ",
+                                      "planner: {k_nearest: ",
+                                      "planner: {max_replans: ",
+                                      "planner: {edge_attempts: ",
+                                      "planner: {passage_attempts: ",
+                                      "planner: {rrt_max_iterations: ",
+                                      "planner: {growth_step: ",
+                                      "planner: {seed: ",
+                                      "simulation: {cg_iterations: ",
+                                      "simulation: {seed: ",
+                                      "render: {width: ",
+                                      "render: {height: ",
+                                      "body: {mesh: {type: icosphere, level: "};
+  for (const std::string& key : keys) {
+    for (const std::string& value : values) {
+      const std::string closing = key.find("mesh") != std::string::npos ? "}}\n" : "}\n";
+      const Result<Scene> r = load_text("softplan: 1\n" + key + value + closing);
+      EXPECT_FALSE(r.ok()) << key << value;
+      EXPECT_NE(all_messages(r.diagnostics()).find("expected an integer in ["), std::string::npos)
+          << key << value << "\n"
+          << all_messages(r.diagnostics());
+    }
+  }
 }
 
 // --- did you mean ---------------------------------------------------------------------------

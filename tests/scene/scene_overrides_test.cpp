@@ -67,5 +67,46 @@ TEST(SceneOverrides, BadPathsAndValues) {
   EXPECT_NE(errors(load({{"body..mass", "1"}})).find("empty part"), std::string::npos);
 }
 
+TEST(SceneOverrides, QuotedValuesOfTheFileStayStrings) {
+  // The edited tree is read as parsed: a quoted "2" in the file is still a string, not the number
+  // the text would become if the tree were written out and read again.
+  const Result<Scene> r = load_scene_with_overrides("softplan: 1\nbody: {mass: \"2\"}\n",
+                                                    "test.yaml", {{{"body.stiffness", "500"}}});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(errors(r).find("test.yaml:2:14: error: body.mass: expected a number > 0, got the "
+                           "string \"2\""),
+            std::string::npos)
+      << errors(r);
+  const Result<Scene> tagged = load({{"body.stiffness", "!!str 2500"}});
+  EXPECT_NE(errors(tagged).find("<override body.stiffness>: error: body.stiffness: expected a "
+                                "number >= 0, got the string \"2500\""),
+            std::string::npos)
+      << errors(tagged);
+}
+
+TEST(SceneOverrides, ErrorsInAListEntryAreLocatedAtTheOverride) {
+  // Diagnostic keys spell list entries obstacles[1]; the override obstacles.1.
+  const Result<Scene> r = load({{"obstacles.1.half_extents", "[1, -1, 1]"}});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(errors(r).find("<override obstacles.1.half_extents>: error: "
+                           "obstacles[1].half_extents: expected three numbers > 0"),
+            std::string::npos)
+      << errors(r);
+}
+
+TEST(SceneOverrides, AnOverriddenBackendIsLocatedAtTheOverride) {
+  // The backend name is judged after loading, at the location the scene keeps for it.
+  const Result<Scene> r = load({{"simulation.backend", "physx"}});
+  ASSERT_TRUE(r.ok()) << errors(r);
+  EXPECT_EQ(r->simulation.backend_location.file, "<override simulation.backend>");
+}
+
+TEST(SceneOverrides, TheFileKeepsItsLocations) {
+  const Result<Scene> r = load_scene_with_overrides("softplan: 1\nbody:\n  mass: -1\n", "test.yaml",
+                                                    {{{"body.stiffness", "10"}}});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(errors(r).find("test.yaml:3:9: error: body.mass"), std::string::npos) << errors(r);
+}
+
 }  // namespace
 }  // namespace softplan

@@ -3,7 +3,10 @@
 // view. Positions in metres, angles in degrees.
 
 #include <array>
+#include <optional>
+#include <string>
 
+#include "softplan/base/result.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/scene/scene.hpp"
@@ -32,6 +35,19 @@ Camera frame_box(const Aabb& box, const Vec3& direction, const Vec3& up, double 
 // the world bounds framed from the direction of the default camera position (6, 4, 8) (the
 // configured position's direction when one is given).
 Camera scene_camera(const Scene& scene, double aspect);
+
+// Why `camera` cannot render a picture (issue 17), or nullopt when it can: a position, target or
+// up vector that is not finite, a position equal to its target (no view direction), an up vector
+// that is zero or parallel to the view direction (no orientation: view_matrix would pick an
+// arbitrary one), a field of view outside (0, 180), clip planes that are not 0 < near < far, or
+// coordinates beyond the single precision of the view matrix. The sentence names the values.
+[[nodiscard]] std::optional<std::string> camera_problem(const Camera& camera);
+
+// scene_camera, checked: the scene's render.camera settings (finite, position != target, fov in
+// (0, 180)) and the camera made from them (camera_problem). An error is located at the scene file,
+// key render.camera; the renderer and the commands call this before the first frame, so that a
+// degenerate camera is bad input rather than a blank picture.
+[[nodiscard]] Result<Camera> checked_scene_camera(const Scene& scene, double aspect);
 
 // Near and far clip planes that contain `box` (the whole scene) as seen from the camera.
 void fit_clip_planes(Camera& camera, const Aabb& box);

@@ -84,13 +84,17 @@ class FrameLogWriter {
 
 class FrameLogReader {
  public:
-  // Opens and reads the header: errors for a missing file, a wrong magic or version, a header
-  // that is cut short or whose faces index past #V.
+  // Checks the file first (check_input_file, InputKind::kFrameLog: a FIFO, a device, a folder or
+  // a file over SOFTPLAN_MAX_FRAME_LOG_BYTES is an error naming it, never a read that blocks or
+  // never ends), then reads the header: errors for a missing file, a wrong magic or version, a
+  // header that is cut short, whose counts claim more bytes than the file holds, or whose faces
+  // index past #V. The records are read one at a time by next(), so memory stays at one record.
   static Result<FrameLogReader> open(const std::string& path);
 
   [[nodiscard]] const FrameLogHeader& header() const { return header_; }
   // The next frame into `frame` (its vectors reused); false at the end of the log (or at a record
-  // cut short, with truncated() set). Errors only for a malformed record.
+  // cut short, with truncated() set). Errors only for a malformed record. A record's size is
+  // checked against the bytes left in the file before anything is allocated for it.
   Result<bool> next(LoggedFrame& frame);
   [[nodiscard]] bool truncated() const { return truncated_; }
 
@@ -98,10 +102,20 @@ class FrameLogReader {
   FrameLogReader& operator=(FrameLogReader&&) noexcept = default;
 
  private:
+  struct FileCloser {
+    void operator()(std::FILE* file) const;
+  };
   FrameLogReader() = default;
+  // Reads exactly `bytes` at the current offset; false when the file ends first.
+  bool read_exact(void* data, std::size_t bytes);
+  bool skip(std::size_t bytes);
+  [[nodiscard]] std::uint64_t remaining() const { return file_size_ - offset_; }
+
   std::string path_;
-  std::vector<std::uint8_t> bytes_;  // the whole file (tens of MB at most for long runs)
-  std::size_t offset_ = 0;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::uint64_t file_size_ = 0;  // as the log was opened; a record past it is cut short
+  std::uint64_t offset_ = 0;
+  std::vector<std::uint8_t> record_;  // the current record's payload, reused
   FrameLogHeader header_;
   std::shared_ptr<const RoadmapOverlay> overlay_;
   bool truncated_ = false;

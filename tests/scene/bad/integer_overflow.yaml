@@ -1,0 +1,8 @@
+softplan: 1
+planner:
+  seed: 18446744073709551617
+  max_replans: -99999999999999999999
+simulation:
+  cg_iterations: 9223372036854775808
+render:
+  width: 99999999999999999999

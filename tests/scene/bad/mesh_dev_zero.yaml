@@ -1,0 +1,3 @@
+softplan: 1
+body:
+  mesh: {type: file, path: /dev/zero}

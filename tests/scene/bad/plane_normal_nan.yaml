@@ -1,0 +1,3 @@
+softplan: 1
+obstacles:
+  - {type: plane, normal: [.nan, 1, 0]}

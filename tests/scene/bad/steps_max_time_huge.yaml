@@ -1,0 +1,3 @@
+softplan: 1
+simulation:
+  max_time: 1e300
