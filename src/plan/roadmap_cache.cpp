@@ -134,11 +134,20 @@ std::string read_all(const std::string& path) {
   return ss.str();
 }
 
-// The part of the .key file after the key text: unchecked edges and the counts.
-std::string graph_trailer(const RoadmapGraph& graph) {
+std::uint64_t bytes_hash(const std::string& bytes) {
+  Fnv h;
+  h.bytes(bytes.data(), bytes.size());
+  return h.value();
+}
+
+// The part of the .key file after the key text: the counts, the .ompl file's size and hash (boost
+// is only ever handed the exact bytes this code wrote: a damaged archive can ask it for
+// exabyte-sized strings), and the unchecked edges.
+std::string graph_trailer(const RoadmapGraph& graph, const std::string& graph_bytes) {
   std::string t = "---\nmilestones " + std::to_string(graph.milestones.size()) + "\nedges " +
-                  std::to_string(graph.edges.size()) + "\nunchecked " +
-                  std::to_string(graph.unchecked.size()) + "\n";
+                  std::to_string(graph.edges.size()) + "\ngraph " +
+                  std::to_string(graph_bytes.size()) + " " + hex(bytes_hash(graph_bytes)) +
+                  "\nunchecked " + std::to_string(graph.unchecked.size()) + "\n";
   for (const RoadmapEdge& e : graph.unchecked)
     t += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
   return t;
@@ -147,6 +156,8 @@ std::string graph_trailer(const RoadmapGraph& graph) {
 struct Trailer {
   std::size_t milestones = 0;
   std::size_t edges = 0;
+  std::size_t graph_bytes = 0;
+  std::string graph_hash;
   std::vector<RoadmapEdge> unchecked;
 };
 
@@ -156,6 +167,7 @@ bool parse_trailer(const std::string& text, Trailer& out) {
   std::size_t unchecked = 0;
   if (!(in >> word) || word != "milestones" || !(in >> out.milestones)) return false;
   if (!(in >> word) || word != "edges" || !(in >> out.edges)) return false;
+  if (!(in >> word) || word != "graph" || !(in >> out.graph_bytes >> out.graph_hash)) return false;
   if (!(in >> word) || word != "unchecked" || !(in >> unchecked)) return false;
   if (unchecked > out.edges) return false;
   for (std::size_t i = 0; i < unchecked; ++i) {
@@ -169,12 +181,24 @@ bool parse_trailer(const std::string& text, Trailer& out) {
 // The .ompl file into `graph`; false when it cannot be read or disagrees with the trailer.
 bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trailer,
                 RoadmapGraph& graph, std::string& note) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size != trailer.graph_bytes) {
+    note = path + ": its size differs from the key file's";
+    return false;
+  }
+  const std::string bytes = read_all(path);
+  if (bytes.size() != trailer.graph_bytes || hex(bytes_hash(bytes)) != trailer.graph_hash) {
+    note = path + ": its bytes differ from what the key file records (damaged or replaced)";
+    return false;
+  }
   const ob::SpaceInformationPtr si = space_information(bounds);
   ob::PlannerData data(si);
   // OMPL logs its own error for a damaged file; the note below says it once, located.
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   try {
-    ob::PlannerDataStorage().load(path.c_str(), data);
+    std::istringstream archive(bytes);
+    ob::PlannerDataStorage().load(archive, data);
   } catch (const std::exception& e) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     note = path + ": " + e.what();
@@ -308,7 +332,7 @@ Result<bool> store_cached_roadmap(const RoadmapCacheEntry& entry, const RoadmapG
   // The graph first: a key file never names a graph that is not complete.
   Result<bool> written = write_atomically(entry.graph_path, bytes.str());
   if (!written) return written;
-  return write_atomically(entry.key_path, entry.key + graph_trailer(graph));
+  return write_atomically(entry.key_path, entry.key + graph_trailer(graph, bytes.str()));
 }
 
 }  // namespace softplan

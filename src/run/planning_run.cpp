@@ -157,8 +157,11 @@ class PlanningLoop {
   [[nodiscard]] PlanningStop planner_stop() const {
     PlanningStop stop = stop_;
     const double left = scene_.planner.max_seconds - report_.plan_seconds;
-    if (scene_.planner.max_seconds > 0.0)
-      stop.deadline = std::min(stop.deadline, after_seconds(Clock::now(), std::max(left, 0.0)));
+    if (scene_.planner.max_seconds > 0.0) {
+      // A budget already spent is due now (after_seconds reads 0 as "no limit").
+      const Clock::time_point now = Clock::now();
+      stop.deadline = std::min(stop.deadline, left > 0.0 ? after_seconds(now, left) : now);
+    }
     return stop;
   }
 

@@ -360,8 +360,13 @@ TEST(RoadmapCacheTest, DamagedFilesAreUnusable) {
   const std::string key_file = read_file(entry.key_path);
   ASSERT_GT(ompl.size(), 100U);
   const std::string counts = "---\nmilestones " + std::to_string(graph.milestones.size()) +
-                             "\nedges " + std::to_string(graph.edges.size()) + "\nunchecked ";
+                             "\nedges " + std::to_string(graph.edges.size()) + "\ngraph " +
+                             std::to_string(ompl.size()) + " ";
   ASSERT_EQ(key_file.compare(entry.key.size(), counts.size(), counts), 0);
+  // The "graph SIZE HASH" line, reused by the hand-made trailers below.
+  const std::size_t graph_at = key_file.find("\ngraph ", entry.key.size());
+  const std::string graph_line =
+      key_file.substr(graph_at + 1, key_file.find('\n', graph_at + 1) - graph_at);
   const auto restore = [&] {
     write_file(entry.graph_path, ompl);
     write_file(entry.key_path, key_file);
@@ -387,6 +392,10 @@ TEST(RoadmapCacheTest, DamagedFilesAreUnusable) {
   expect_unusable("0xff .ompl");
   write_file(entry.graph_path, "");
   expect_unusable("empty .ompl");
+  std::string flipped = ompl;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x40);
+  write_file(entry.graph_path, flipped);
+  expect_unusable(".ompl of the right size with one byte changed (never parsed)");
 
   // The key file's trailer.
   const std::string key = entry.key;
@@ -394,7 +403,7 @@ TEST(RoadmapCacheTest, DamagedFilesAreUnusable) {
   const std::size_t e = graph.edges.size();
   const auto trailer = [&](std::size_t milestones, std::size_t edges) {
     return "---\nmilestones " + std::to_string(milestones) + "\nedges " + std::to_string(edges) +
-           "\nunchecked 0\n";
+           "\n" + graph_line + "unchecked 0\n";
   };
   write_file(entry.key_path, key + trailer(m + 1, e));
   expect_unusable("one milestone too many");
@@ -407,10 +416,11 @@ TEST(RoadmapCacheTest, DamagedFilesAreUnusable) {
   write_file(entry.key_path, key_file + "trailing words\n");
   expect_unusable("words after the trailer");
   write_file(entry.key_path, key + "---\nmilestones " + std::to_string(m) + "\nedges " +
-                                 std::to_string(e) + "\nunchecked " + std::to_string(e + 1) + "\n");
+                                 std::to_string(e) + "\n" + graph_line + "unchecked " +
+                                 std::to_string(e + 1) + "\n");
   expect_unusable("more unchecked edges than edges");
   write_file(entry.key_path, key + "---\nmilestones " + std::to_string(m) + "\nedges " +
-                                 std::to_string(e) + "\nunchecked 2\n0 1\n");
+                                 std::to_string(e) + "\n" + graph_line + "unchecked 2\n0 1\n");
   expect_unusable("fewer unchecked edges than the count");
 }
 
@@ -422,10 +432,15 @@ TEST(RoadmapCacheTest, AnUncheckedEdgeNamingAMissingMilestoneIsUnusable) {
   const ObstacleField field(scene.obstacles);
   RoadmapGraph graph;
   const RoadmapCacheEntry entry = stored_entry(dir, scene, field, &graph);
-  write_file(entry.key_path, entry.key + "---\nmilestones " +
-                                 std::to_string(graph.milestones.size()) + "\nedges " +
-                                 std::to_string(graph.edges.size()) + "\nunchecked 1\n0 " +
-                                 std::to_string(graph.milestones.size() + 100) + "\n");
+  const std::string key_file = read_file(entry.key_path);
+  const std::size_t graph_at = key_file.find("\ngraph ", entry.key.size());
+  ASSERT_NE(graph_at, std::string::npos);
+  const std::string graph_line =
+      key_file.substr(graph_at + 1, key_file.find('\n', graph_at + 1) - graph_at);
+  write_file(entry.key_path,
+             entry.key + "---\nmilestones " + std::to_string(graph.milestones.size()) + "\nedges " +
+                 std::to_string(graph.edges.size()) + "\n" + graph_line + "unchecked 1\n0 " +
+                 std::to_string(graph.milestones.size() + 100) + "\n");
   const CachedRoadmap c = load_cached_roadmap(entry, scene.world.bounds);
   EXPECT_EQ(c.status, CacheLookup::kUnusable);
 }
