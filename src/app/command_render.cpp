@@ -125,8 +125,8 @@ int run_render(const RenderArgs& args) {
       }
     }
   }
-  // The camera is checked before the first frame: one at its target, one looking along the up
-  // direction, or anything not finite is bad input, not a blank picture.
+  // The camera is checked before the first frame: one at its target or anything not finite is
+  // bad input, not a blank picture.
   Result<render::Camera> checked = render::checked_scene_camera(
       scene, static_cast<double>(scene.render.width) / scene.render.height);
   if (!checked.ok()) {

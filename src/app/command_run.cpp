@@ -72,9 +72,8 @@ void print_ignored_flags(const RunArgs& args, const Scene& scene) {
   }
 }
 
-// The camera `--frames` will render with, checked before the first frame: a camera at its target,
-// one looking along the up direction or anything not finite is bad input (render.camera), never a
-// blank frame.
+// The camera `--frames` will render with, checked before the first frame: a camera at its target
+// or anything not finite is bad input (render.camera), never a blank frame.
 std::optional<Diagnostic> check_frames_camera(const Scene& scene, const FrameOptions& options) {
   const int width = options.width > 0 ? options.width : scene.render.width;
   const int height = options.height > 0 ? options.height : scene.render.height;

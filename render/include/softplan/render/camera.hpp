@@ -37,10 +37,11 @@ Camera frame_box(const Aabb& box, const Vec3& direction, const Vec3& up, double 
 Camera scene_camera(const Scene& scene, double aspect);
 
 // Why `camera` cannot render a picture (issue 17), or nullopt when it can: a position, target or
-// up vector that is not finite, a position equal to its target (no view direction), an up vector
-// that is zero or parallel to the view direction (no orientation: view_matrix would pick an
-// arbitrary one), a field of view outside (0, 180), clip planes that are not 0 < near < far, or
-// coordinates beyond the single precision of the view matrix. The sentence names the values.
+// up vector that is not finite, a position equal to its target (no view direction), a zero up
+// vector, a field of view outside (0, 180), clip planes that are not 0 < near < far, or
+// coordinates beyond the single precision of the view matrix. The sentence names the values. An
+// up vector parallel to the view direction (a top-down view) is allowed: view_matrix picks a
+// fixed perpendicular as the picture's up.
 [[nodiscard]] std::optional<std::string> camera_problem(const Camera& camera);
 
 // scene_camera, checked: the scene's render.camera settings (finite, position != target, fov in
