@@ -527,10 +527,9 @@ void narrow_passages(Bench& bench) {
     }
     const PlanningCell c =
         plan_cell(scene.value(), scene->planner.kind, scene->planner.sampler, seeds);
-    const std::string connected = std::to_string(c.connected) + "/" + std::to_string(c.seeds) +
-                                  " connected, median " +
-                                  std::to_string(static_cast<long>(c.median_milestones)) +
-                                  " milestones";
+    const std::string connected =
+        std::to_string(c.connected) + "/" + std::to_string(c.seeds) + " connected, median " +
+        std::to_string(static_cast<long>(c.median_milestones)) + " milestones";
     bench.add({"passage", "-", std::string(name) + " median plan", static_cast<double>(seeds),
                c.median_seconds, "s wall", connected});
     bench.add({"passage", "-", std::string(name) + " max plan", static_cast<double>(seeds),
