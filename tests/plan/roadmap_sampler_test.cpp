@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "plan/roadmap_test_support.hpp"
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
@@ -76,21 +77,8 @@ Roadmap slab_roadmap(SamplerKind sampler, unsigned seed) {
   return Roadmap(slab_config(sampler, seed), [slab](const Vec3& p) { return slab.valid(p); });
 }
 
-// Equal as bit patterns (== would call -0.0 and 0.0 equal).
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (int c = 0; c < 3; ++c)
-      if (std::bit_cast<std::uint64_t>(a[i][c]) != std::bit_cast<std::uint64_t>(b[i][c]))
-        return false;
-  return true;
-}
-
-bool same_edges(const std::vector<RoadmapEdge>& a, const std::vector<RoadmapEdge>& b) {
-  return std::equal(
-      a.begin(), a.end(), b.begin(), b.end(),
-      [](const RoadmapEdge& l, const RoadmapEdge& r) { return l.a == r.a && l.b == r.b; });
-}
+using test::same_bits;
+using test::same_edges;
 
 class SamplerTest : public ::testing::TestWithParam<SamplerKind> {};
 
