@@ -271,7 +271,7 @@ TEST(RoadmapCacheTest, TheKeyFollowsWhatTheInitialRoadmapDependsOn) {
 // The files of the scene's entry, stored; returns the entry.
 RoadmapCacheEntry stored_entry(const TempDir& dir, const Scene& scene, const ObstacleField& field,
                                RoadmapGraph* graph_out = nullptr) {
-  const RoadmapCacheEntry entry = roadmap_cache_entry(dir.str(), scene, field);
+  RoadmapCacheEntry entry = roadmap_cache_entry(dir.str(), scene, field);
   const RoadmapGraph graph = initial_graph(scene, field);
   const Result<bool> stored = store_cached_roadmap(entry, graph, scene.world.bounds);
   EXPECT_TRUE(stored.ok());
