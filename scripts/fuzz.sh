@@ -29,10 +29,24 @@ seed_meshes ply 003
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}
+# A fixed seed by default, so that a given commit explores the same inputs wherever it runs (how
+# far it gets depends on the machine's speed); SOFTPLAN_FUZZ_SEED=0 draws a new seed each run.
+seed=${SOFTPLAN_FUZZ_SEED:-1}
 for target in scene obj; do
   fuzzer=build-fuzz/bin/fuzz_${target/scene/scene_loader}
-  echo "fuzz: $fuzzer for ${seconds}s"
-  "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
-    -artifact_prefix=build-fuzz/crashes/ "$corpus/$target" 2>&1 | tail -n 3
+  echo "fuzz: $fuzzer for ${seconds}s, seed $seed"
+  log=build-fuzz/fuzz_$target.log
+  touch build-fuzz/started
+  if ! "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -seed="$seed" \
+    -artifact_prefix=build-fuzz/crashes/ "$corpus/$target" > "$log" 2>&1; then
+    # The finding, where in the code, and the input itself: enough to reproduce it from CI's log.
+    grep -E "^==|ERROR|SUMMARY|ALARM|^ +#[0-9]+ .*(softplan|src/|tests/)" "$log" | head -n 40
+    find build-fuzz/crashes -type f -newer build-fuzz/started | while read -r artifact; do
+      echo "fuzz: input $artifact ($(wc -c < "$artifact") bytes):"
+      od -A d -c "$artifact" | head -n 24
+    done
+    exit 1
+  fi
+  grep -E "^Done [0-9]+ runs" "$log" || tail -n 2 "$log"
 done
 echo "fuzz: no crash in $seconds s per target"

@@ -15,6 +15,7 @@ add_library(softplan_geometry STATIC
   obj_io.cpp
   mesh_import.cpp
   mesh_text_check.cpp
+  ply_check.cpp
   mesh_repair.cpp
   mesh_validation.cpp
   topology.cpp

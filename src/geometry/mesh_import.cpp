@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "geometry/mesh_text_check.hpp"
+#include "geometry/ply_check.hpp"
 #include "softplan/base/input_file.hpp"
 #include "softplan/geometry/obj_io.hpp"
 
@@ -224,6 +225,9 @@ Result<TriMesh> import_mesh(const std::string& path) {
     return make_error(where, "", "unknown mesh format '" + ext + "' (supported: " + list + ")");
   }
   if (ext == ".obj") return load_obj(path);
+  if (ext == ".ply") {
+    if (auto bad = detail::check_ply(path)) return *bad;
+  }
   if (auto bad = check_text(path, ext)) return *bad;
   return import_with_assimp(path, where);
 }

@@ -706,5 +706,143 @@ TEST(MeshImport, GarbageColladaIsAParseError) {
   EXPECT_NE(d.message.find("cannot parse mesh"), std::string::npos) << d.message;
 }
 
+// ---- PLY held to its format before Assimp reads it (ply_check.hpp) --------------------------
+
+// A tetrahedron as binary PLY: float32 x y z per vertex (plus a double and a uchar Assimp must
+// step over), uchar count and int32 indices per face, in the given byte order.
+constexpr std::array<std::array<float, 3>, 4> kTetraVertices{
+    {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+constexpr std::array<std::array<std::int32_t, 3>, 4> kTetraFaces{
+    {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}};
+
+void append_bytes(std::string& out, std::uint64_t bits, int size, bool big_endian) {
+  for (int k = 0; k < size; ++k) {
+    const int shift = 8 * (big_endian ? size - 1 - k : k);
+    out.push_back(static_cast<char>((bits >> shift) & 0xffU));
+  }
+}
+
+std::string binary_ply(bool big_endian,
+                       const std::array<std::array<std::int32_t, 3>, 4>& faces = kTetraFaces) {
+  std::string out = std::string("ply\nformat ") +
+                    (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nproperty double quality\nproperty uchar red\n"
+                    "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : kTetraVertices) {
+    for (const float c : v) {
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &c, sizeof bits);
+      append_bytes(out, bits, 4, big_endian);
+    }
+    append_bytes(out, 0x3ff0000000000000U, 8, big_endian);  // quality 1.0
+    out.push_back('\x7f');
+  }
+  for (const auto& f : faces) {
+    out.push_back('\x03');
+    for (const std::int32_t i : f) append_bytes(out, static_cast<std::uint32_t>(i), 4, big_endian);
+  }
+  return out;
+}
+
+TEST(MeshImport, BinaryPlyLoadsInBothByteOrders) {
+  for (const bool big : {false, true}) {
+    const std::string path = write_file(big ? "big.ply" : "little.ply", binary_ply(big));
+    const Result<TriMesh> r = import_mesh(path);
+    ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+    ASSERT_EQ(r->faces.size(), 4u);
+    ASSERT_EQ(r->vertices.size(), 4u);
+    EXPECT_EQ(r->vertices[3].z, 1.0);
+    EXPECT_NEAR(signed_volume(r.value()), 1.0 / 6.0, 1e-12);
+  }
+}
+
+TEST(MeshImport, BinaryPlyWithWindowsLineEndsInItsHeader) {
+  std::string bytes = binary_ply(false);
+  const std::size_t body = bytes.find("end_header\n") + 11;
+  std::string header = bytes.substr(0, body);
+  for (std::size_t at = header.find('\n'); at != std::string::npos; at = header.find('\n', at + 2))
+    header.insert(at, "\r");
+  const std::string path = write_file("crlf_binary.ply", header + bytes.substr(body));
+  const Result<TriMesh> r = import_mesh(path);
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  ASSERT_EQ(r->vertices.size(), 4u);
+  EXPECT_EQ(r->vertices[3].z, 1.0);
+  EXPECT_NEAR(signed_volume(r.value()), 1.0 / 6.0, 1e-12);
+}
+
+TEST(MeshImport, TruncatedBinaryPlyNamesTheRow) {
+  std::string bytes = binary_ply(false);
+  bytes.resize(bytes.size() - 7);  // the last face loses its last index and part of another
+  const std::string path = write_file("cut.ply", bytes);
+  const std::size_t last_face = bytes.find("end_header\n") + 11 + 4 * 21 + 3 * 13;
+  expect_error_at(import_mesh(path), path, 0, 0,
+                  "binary PLY element 'face' row 3 of 4 (from byte " + std::to_string(last_face) +
+                      "): the file ends inside this row");
+}
+
+TEST(MeshImport, BinaryPlyIndexPastTheVertexList) {
+  auto faces = kTetraFaces;
+  faces[2][1] = 7;
+  const std::string path = write_file("wild.ply", binary_ply(true, faces));
+  expect_error_at(import_mesh(path), path, 0, 0, "face uses vertex 7 of a file with 4");
+  faces[2][1] = -1;
+  const std::string negative = write_file("negative.ply", binary_ply(false, faces));
+  expect_error_at(import_mesh(negative), negative, 0, 0, "face uses vertex -1 of a file with 4");
+}
+
+TEST(MeshImport, BinaryPlyNonFiniteCoordinate) {
+  std::string bytes = binary_ply(false);
+  const std::size_t body = bytes.find("end_header\n") + 11;
+  const std::size_t vertex_2 = body + 2 * 21;  // 21 bytes a vertex
+  for (std::size_t k = 0; k < 4; ++k) bytes[vertex_2 + 4 + k] = "\x00\x00\xc0\x7f"[k];  // y: NaN
+  const std::string path = write_file("nan_binary.ply", bytes);
+  expect_error_at(import_mesh(path), path, 0, 0,
+                  "element 'vertex' row 2 of 4 (from byte " + std::to_string(vertex_2) +
+                      "): coordinate y is not finite or exceeds 1e15");
+}
+
+// Found by fuzz_obj (scripts/fuzz.sh): a NUL inside the format line sent Assimp 5.2's PLY reader
+// into an endless loop. The bytes are the fuzzer's, less its format byte.
+TEST(MeshImport, PlyHeaderWithAControlByteIsRefusedPromptly) {
+  using namespace std::string_literals;
+  const std::string bytes = "ply\nformat ascii\0 1.0\nelement vertex 4\nproperty float x\n"s +
+                            "property float y\nproperty float z\nelement face 1\n";
+  const std::string path = write_file("nul.ply", bytes);
+  expect_error_at(import_promptly(path), path, 2, 13,
+                  "PLY header holds the byte 0x00, which is not text");
+}
+
+TEST(MeshImport, PlyHeaderProblemsAreLocated) {
+  const std::string start = "ply\nformat binary_little_endian 1.0\n";
+  struct Case {
+    std::string text;
+    int line;
+    int column;
+    std::string fragment;
+  };
+  const std::vector<Case> cases{
+      {"plyx\n", 1, 1, "a PLY file starts with a line 'ply'"},
+      {"ply\nformat utf8 1.0\nend_header\n", 2, 8, "unknown PLY encoding 'utf8'"},
+      {"ply\nformat ascii 2.0\nend_header\n", 2, 14, "PLY version '2.0' (only 1.0 exists)"},
+      {"ply\nelement vertex 0\nend_header\n", 3, 1, "PLY header has no format line"},
+      {start + "property float x\n", 3, 1, "a PLY property line before any element line"},
+      {start + "element vertex -4\n", 3, 16, "bad element count '-4'"},
+      {start + "element vertex 3000000000\n", 3, 16, "bad element count '3000000000'"},
+      {start + "element vertex 1\nproperty real x\n", 4, 10, "unknown PLY type 'real'"},
+      {start + "element face 1\nproperty list float int vertex_indices\n", 4, 15,
+       "a PLY list count needs an integer type, not 'float'"},
+      {start + "element vertex 1\nproperty float x\n", 4, 0,
+       "PLY header has no end_header line in its first 64 KiB"},
+      {start + "element vertex 1\nproperty float x\nend_header\n", 0, 0,
+       "PLY vertex element has no property y"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string path = write_file("header_" + std::to_string(k) + ".ply", cases[k].text);
+    SCOPED_TRACE(cases[k].text);
+    expect_error_at(import_mesh(path), path, cases[k].line, cases[k].column, cases[k].fragment);
+  }
+}
+
 }  // namespace
 }  // namespace softplan
