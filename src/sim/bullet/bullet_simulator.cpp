@@ -29,6 +29,7 @@
 
 #include "sim/bullet/bullet_factory.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
+#include "sim/bullet/mesh_contacts.hpp"
 #include "softplan/geometry/measures.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/material_monitor.hpp"
@@ -62,12 +63,17 @@ btMatrix3x3 rotation_from_y_to(const Vec3& n) {
 
 // Contacts are found by walking Bullet's node tree, whose shape depends on the history of the
 // body; sorting them by node makes the Gauss–Seidel order, and so the result, depend on the state
-// alone (a restored snapshot continues bit-exactly).
+// alone (a restored snapshot continues bit-exactly). Mesh obstacles' contacts are added here,
+// after Bullet's own detection (mesh_contacts.hpp says why Bullet's are not used).
 class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
  public:
   explicit OrderedSoftBodySolver(btSoftBody** body) : body_(body) {}
+  void set_mesh_contacts(const bullet::MeshContacts* contacts) { mesh_contacts_ = contacts; }
   void solveConstraints(btScalar solverdt) override {
-    if (*body_ != nullptr) sort_contacts(**body_);
+    if (*body_ != nullptr) {
+      if (mesh_contacts_ != nullptr) mesh_contacts_->add_contacts(**body_);
+      sort_contacts(**body_);
+    }
     btDefaultSoftBodySolver::solveConstraints(solverdt);
   }
 
@@ -89,6 +95,7 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
   }
 
   btSoftBody** body_;
+  const bullet::MeshContacts* mesh_contacts_ = nullptr;
 };
 
 // What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
@@ -132,10 +139,12 @@ class BulletSimulator final : public Simulator {
       delete body_;
       body_ = nullptr;
     }
-    for (auto& rigid : statics_) world_->removeRigidBody(rigid.get());
+    for (auto& rigid : statics_) {
+      if (rigid->getBroadphaseHandle() != nullptr) world_->removeRigidBody(rigid.get());
+    }
     statics_.clear();
     shapes_.clear();
-    meshes_.clear();
+    mesh_contacts_.reset();
     world_.reset();
     soft_solver_.reset();
     solver_.reset();
@@ -305,10 +314,17 @@ class BulletSimulator final : public Simulator {
 
     const Aabb& bounds = scene.world.bounds;
     const double world_size = norm(bounds.max - bounds.min) + 10.0;
-    for (const Obstacle& obstacle : scene.obstacles) add_obstacle(obstacle, world_size);
+    std::vector<const btCollisionObject*> mesh_objects;
+    for (const Obstacle& obstacle : scene.obstacles) {
+      mesh_objects.push_back(add_obstacle(obstacle, world_size));
+    }
+    mesh_contacts_ = std::make_unique<bullet::MeshContacts>(obstacles_, std::move(mesh_objects));
+    soft_solver_->set_mesh_contacts(mesh_contacts_->empty() ? nullptr : mesh_contacts_.get());
   }
 
-  void add_obstacle(const Obstacle& obstacle, double world_size) {
+  // The static body standing for the obstacle; a mesh obstacle's is returned (its contacts come
+  // from MeshContacts, so it stays out of the world), nullptr for the others.
+  const btCollisionObject* add_obstacle(const Obstacle& obstacle, double world_size) {
     btTransform transform;
     transform.setIdentity();
     std::unique_ptr<btCollisionShape> shape;
@@ -338,27 +354,21 @@ class BulletSimulator final : public Simulator {
         shape = std::make_unique<btSphereShape>(obstacle.radius);
         transform.setOrigin(to_bt(obstacle.center));
         break;
-      case ObstacleKind::kMesh: {
-        auto mesh = std::make_unique<btTriangleMesh>(true, false);
-        for (const Face& f : obstacle.mesh.faces) {
-          mesh->addTriangle(to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[0])]),
-                            to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[1])]),
-                            to_bt(obstacle.mesh.vertices[static_cast<std::size_t>(f[2])]), false);
-        }
-        if (mesh->getNumTriangles() == 0) return;
-        shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true);
-        meshes_.push_back(std::move(mesh));
+      case ObstacleKind::kMesh:
+        shape = std::make_unique<btEmptyShape>();
         break;
-      }
     }
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
     info.m_startWorldTransform = transform;
     info.m_friction = obstacle.friction;
     auto rigid = std::make_unique<btRigidBody>(info);
     rigid->setUserIndex(static_cast<int>(statics_.size()));
-    world_->addRigidBody(rigid.get());
+    const bool own_contacts = obstacle.kind == ObstacleKind::kMesh;
+    if (!own_contacts) world_->addRigidBody(rigid.get());
+    const btCollisionObject* object = rigid.get();
     shapes_.push_back(std::move(shape));
     statics_.push_back(std::move(rigid));
+    return own_contacts ? object : nullptr;
   }
 
   void build_body(const Scene& scene) {
@@ -589,7 +599,7 @@ class BulletSimulator final : public Simulator {
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   std::unique_ptr<OrderedSoftBodySolver> soft_solver_;
   std::unique_ptr<btSoftRigidDynamicsWorld> world_;
-  std::vector<std::unique_ptr<btTriangleMesh>> meshes_;
+  std::unique_ptr<bullet::MeshContacts> mesh_contacts_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> statics_;
   btSoftBody* body_ = nullptr;  // owned; deleted in the destructor after leaving the world

@@ -6,6 +6,7 @@ softplan_add_test(sim_bullet_tests SOURCES bullet_parameters_test.cpp bullet_sim
 softplan_add_test(sim_parity_tests
   SOURCES
     parity_test.cpp
+    mesh_contact_test.cpp
   LIBS softplan_sim softplan_run)
 
 # `softplan compare` end to end (runs the CLI).

@@ -1,0 +1,97 @@
+#include "sim/bullet/mesh_contacts.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <span>
+#include <utility>
+
+namespace softplan::bullet {
+namespace {
+
+btVector3 to_bt(const Vec3& v) { return {v.x, v.y, v.z}; }
+Vec3 from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+MeshContacts::MeshContacts(const ObstacleField& field,
+                           std::vector<const btCollisionObject*> objects)
+    : field_(field), objects_(std::move(objects)) {
+  any_mesh_ = std::any_of(objects_.begin(), objects_.end(),
+                          [](const btCollisionObject* o) { return o != nullptr; });
+}
+
+void MeshContacts::add_contacts(btSoftBody& body) const {
+  if (!any_mesh_ || body.m_nodes.size() == 0) return;
+  const double margin = body.getCollisionShape()->getMargin();
+  // The whole step of the body first: far from every mesh, that one query is all it costs.
+  btVector3 lo = body.m_nodes[0].m_x;
+  btVector3 hi = lo;
+  for (int i = 0; i < body.m_nodes.size(); ++i) {
+    const btSoftBody::Node& n = body.m_nodes[i];
+    lo.setMin(n.m_x);
+    lo.setMin(n.m_q);
+    hi.setMax(n.m_x);
+    hi.setMax(n.m_q);
+  }
+  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
+  field_.gather(from_bt(lo) - reach, from_bt(hi) + reach, candidates_);
+  if (candidates_.triangles.empty()) return;
+
+  const std::span<const std::int32_t> no_analytic;  // Bullet collides with those itself
+  for (int i = 0; i < body.m_nodes.size(); ++i) {
+    btSoftBody::Node& node = body.m_nodes[i];
+    if (node.m_im <= 0) continue;
+    const Vec3 start = from_bt(node.m_q);
+    const Vec3 end = from_bt(node.m_x);
+    // Per node, only the triangles near its own step (gathered over a box holding its reach).
+    field_.gather(component_min(start, end) - reach, component_max(start, end) + reach,
+                  candidates_);
+    const std::vector<std::int32_t>& near = candidates_.triangles;
+    if (near.empty()) continue;
+    // A step that crosses a surface: the contact plane is the one crossed, facing where the node
+    // came from, however fast it moved.
+    if (const std::optional<ObstacleField::SweepHit> crossed =
+            field_.sweep_among(start, end, no_analytic, near)) {
+      const auto& object = objects_[static_cast<std::size_t>(crossed->obstacle)];
+      if (object != nullptr) {
+        add_contact(body, node, to_bt(crossed->normal), to_bt(start + (end - start) * crossed->t),
+                    *object);
+        continue;
+      }
+    }
+    hits_.clear();
+    field_.contacts_among(end, margin, no_analytic, near, hits_);
+    for (const ObstacleHit& hit : hits_) {
+      const auto& object = objects_[static_cast<std::size_t>(hit.obstacle)];
+      if (object == nullptr || !(hit.signed_distance < margin)) continue;
+      add_contact(body, node, to_bt(hit.normal), to_bt(hit.point), *object);
+    }
+  }
+}
+
+// As CollideSDF_RS::DoNode (btSoftBodyInternals.h @3.24) builds a contact with a static object:
+// the plane n·x + offset = 0 one margin off the surface; impulse matrix (1/(dt·w))·I, the static
+// case of ImpulseMatrix; friction switch c3; hardness kKHR.
+void MeshContacts::add_contact(btSoftBody& body, btSoftBody::Node& node, const btVector3& normal,
+                               const btVector3& surface_point,
+                               const btCollisionObject& object) const {
+  const double margin = body.getCollisionShape()->getMargin();
+  const double dt = body.m_sst.sdt;
+  btSoftBody::RContact c;
+  c.m_cti.m_colObj = &object;
+  c.m_cti.m_normal = normal;
+  c.m_cti.m_offset = -normal.dot(surface_point) - margin;
+  c.m_node = &node;
+  c.m_c0 = btMatrix3x3::getIdentity() * (1.0 / (dt * node.m_im));
+  c.m_c1 = node.m_x - object.getWorldTransform().getOrigin();
+  c.m_c2 = node.m_im * dt;
+  const btVector3 travel = node.m_x - node.m_q;
+  const double dn = travel.dot(normal);
+  const btVector3 tangential = travel - normal * dn;
+  const double friction = body.m_cfg.kDF * object.getFriction();
+  c.m_c3 = tangential.length2() < dn * friction * dn * friction ? 0.0 : 1.0 - friction;
+  c.m_c4 = body.m_cfg.kKHR;
+  body.m_rcontacts.push_back(c);
+}
+
+}  // namespace softplan::bullet

@@ -1,0 +1,53 @@
+#pragma once
+// Contacts between the Bullet body's nodes and mesh obstacles, found in softplan's ObstacleField
+// instead of by Bullet. Bullet 3.24 collides a soft body with a concave shape triangle by
+// triangle (btSoftBodyConcaveCollisionAlgorithm::processTriangle): each triangle becomes a convex
+// hull extruded ±0.06 m along its normal (BT_SOFTBODY_TRIANGLE_EXTRUSION) that keeps the hull's
+// default 0.04 m margin, so the contact surface lies ~0.10 m off the triangle on both sides; the
+// mesh's broadphase bounds (margin 0) find it only once nodes are ~3 cm inside that slab, and
+// PSolve_RContacts then removes the whole depth in one step: v = (x − q)/dt flings the front of
+// the body back at 10–20 m/s and the body is crushed (docs/backends.md, "Mesh obstacles").
+// The contacts made here are the ones Bullet's SDF path makes for a convex shape (CollideSDF_RS),
+// on the exact surface: a plane one margin off the triangle a node's step crossed (swept, so no
+// speed tunnels), or off the nearest triangle within the margin.
+//
+// Copying btSoftBody::RContact trips -Wmaybe-uninitialized on members Bullet leaves unset; the
+// suppression wraps the includes (GCC judges it at the header line).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <BulletSoftBody/btSoftBody.h>
+#pragma GCC diagnostic pop
+
+#include <cstdint>
+#include <vector>
+
+#include "softplan/scene/obstacle_field.hpp"
+
+namespace softplan::bullet {
+
+class MeshContacts {
+ public:
+  // `objects`: per obstacle index of the field, the static btCollisionObject standing for that
+  // mesh obstacle in contacts (its friction and user index are read), or nullptr for obstacles
+  // Bullet collides with itself (planes, boxes, spheres). Both outlive this object.
+  MeshContacts(const ObstacleField& field, std::vector<const btCollisionObject*> objects);
+
+  [[nodiscard]] bool empty() const { return !any_mesh_; }
+
+  // Appends to body.m_rcontacts the contacts of this step, between Bullet's collision detection
+  // and its constraint solve: m_q holds each node's position at the start of the step, m_x the
+  // predicted one. Nodes with zero inverse mass (driven) are skipped, as Bullet does.
+  void add_contacts(btSoftBody& body) const;
+
+ private:
+  void add_contact(btSoftBody& body, btSoftBody::Node& node, const btVector3& normal,
+                   const btVector3& surface_point, const btCollisionObject& object) const;
+
+  const ObstacleField& field_;
+  std::vector<const btCollisionObject*> objects_;
+  bool any_mesh_ = false;
+  mutable FieldCandidates candidates_;
+  mutable std::vector<ObstacleHit> hits_;
+};
+
+}  // namespace softplan::bullet
