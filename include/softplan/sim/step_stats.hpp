@@ -23,6 +23,7 @@ struct StepStats {
   std::int32_t edge_contact_count = 0;  // edge-edge contacts this step
   double max_penetration = 0.0;         // m, deepest node inside an obstacle after the step
   std::int32_t solver_iterations = 0;   // implicit integrator: linear-solver (CG) iterations
+  std::int32_t substeps = 1;            // sub-steps the backend took for this step (Bullet)
   std::vector<StageTime> stages;        // in execution order
 };
 

@@ -63,8 +63,16 @@ double damping_coefficient(double drag, double dt) {
   return drag > 0.0 ? -std::expm1(-drag * dt) : 0.0;
 }
 
-BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) {
-  const SimulationSettings& sim = scene.simulation;
+int substeps_for(double dt, double fastest_speed, double acceleration, double max_travel,
+                 int max_substeps) {
+  if (!(max_travel > 0.0) || !std::isfinite(max_travel)) return 1;
+  const double travel = fastest_speed * dt + 0.5 * acceleration * dt * dt;
+  if (!(travel > max_travel)) return 1;
+  if (!std::isfinite(travel)) return max_substeps;
+  return static_cast<int>(std::min<double>(max_substeps, std::ceil(travel / max_travel)));
+}
+
+BulletParameters map_parameters(const SimulationSettings& sim, const SoftBodyModel& model) {
   BulletParameters p;
   const double node_count = static_cast<double>(std::max<std::size_t>(1, model.node_count()));
   p.node_mass = model.total_mass / node_count;

@@ -34,6 +34,8 @@ inline constexpr double kMaxLinkStiffness = 0.8;
 inline constexpr double kMaxCompounding = 0.5;
 // Cap on position iterations; a spring stiffer than this can express saturates (reported).
 inline constexpr int kMaxPositionIterations = 64;
+// Cap on the sub-steps of one step (substeps_for); a step needing more is reported.
+inline constexpr int kMaxSubsteps = 64;
 
 // k_eff (N/m) of links with stiffness kLST visited `iterations` times per step of dt seconds
 // between nodes of mass node_mass (kg) on a body of node_count nodes.
@@ -74,7 +76,16 @@ struct BulletParameters {
   std::vector<std::string> notices;     // what this scene asks for that Bullet cannot do
 };
 
-// Every Bullet parameter for the scene and model. Pure function.
-BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model);
+// Every Bullet parameter for the simulation settings (their dt) and model. Pure function.
+BulletParameters map_parameters(const SimulationSettings& settings, const SoftBodyModel& model);
+inline BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) {
+  return map_parameters(scene.simulation, model);
+}
+
+// Sub-steps for one step of dt: the fewest n for which no node moves more than `max_travel` (m)
+// in dt/n, given the fastest node speed (m/s) and the acceleration bound (m/s²) at the start of
+// the step; at most max_substeps. max_travel ≤ 0 or infinite: 1.
+int substeps_for(double dt, double fastest_speed, double acceleration, double max_travel,
+                 int max_substeps);
 
 }  // namespace softplan::bullet

@@ -165,23 +165,28 @@ class BulletSimulator final : public Simulator {
       return status_;
     }
     save_rollback();
-    // Pressure from the current face areas (Bullet keeps the rest areas otherwise), so that the
-    // force is P·A like the native backend's.
-    body_->updateArea();
-    for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
-      if (body_->m_nodes[static_cast<int>(i)].m_im > 0) {
-        body_->addForce(to_bt(pending_forces_[i]), static_cast<int>(i));
+    const int substeps = choose_substeps(dt);
+    use_parameters_for(dt, substeps);
+    const double h = dt / substeps;
+    for (int k = 0; k < substeps; ++k) {
+      // Pressure from the current face areas (Bullet keeps the rest areas otherwise), so that
+      // the force is P·A like the native backend's.
+      body_->updateArea();
+      for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
+        if (body_->m_nodes[static_cast<int>(i)].m_im > 0) {
+          body_->addForce(to_bt(pending_forces_[i]), static_cast<int>(i));
+        }
       }
+      if (driven_node_ >= 0) {
+        // The driven node has zero inverse mass: it starts the (sub-)step on its trajectory and
+        // Bullet's integration moves it by v·h; links and contacts leave it alone (as natively).
+        btSoftBody::Node& n = body_->m_nodes[driven_node_];
+        n.m_x = to_bt(drive_position_ + drive_velocity_ * (h * k));
+        n.m_v = to_bt(drive_velocity_);
+      }
+      world_->stepSimulation(h, 0, h);
+      world_->getWorldInfo().m_sparsesdf.GarbageCollect();
     }
-    if (driven_node_ >= 0) {
-      // The driven node has zero inverse mass: it starts the step on its trajectory and Bullet's
-      // integration moves it by v·dt; links and contacts leave it alone (as natively).
-      btSoftBody::Node& n = body_->m_nodes[driven_node_];
-      n.m_x = to_bt(drive_position_);
-      n.m_v = to_bt(drive_velocity_);
-    }
-    world_->stepSimulation(dt, 0, dt);
-    world_->getWorldInfo().m_sparsesdf.GarbageCollect();
     if (driven_node_ >= 0) {
       // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.
       btSoftBody::Node& n = body_->m_nodes[driven_node_];
@@ -191,6 +196,7 @@ class BulletSimulator final : public Simulator {
     const auto solved = std::chrono::steady_clock::now();
     read_back();
     update_stats(solved - start, static_cast<std::int32_t>(body_->m_rcontacts.size()));
+    stats_.substeps = substeps;
     if (!check_stability(step_number)) {
       // As natively: the failed step is rolled back, so the state stays finite and restorable
       // and time does not advance; the status keeps the offending values.
@@ -291,6 +297,44 @@ class BulletSimulator final : public Simulator {
   [[nodiscard]] const SimStatus& status() const override { return status_; }
 
  private:
+  // Bullet finds a contact with a plane, box or sphere only while the node is within its margin
+  // or inside the shape: a node that crosses a 2 cm box in one step is never seen (at 50 m/s and
+  // dt 1/600 every node went through). Sub-steps keep each node's travel within half the
+  // thinnest such obstacle. (Mesh obstacles need none: their contacts are swept.)
+  int choose_substeps(double dt) const {
+    if (!std::isfinite(max_travel_)) return 1;
+    double fastest = 0.0;
+    for (const Vec3& v : velocities_) fastest = std::max(fastest, norm(v));
+    double acceleration = norm(settings_gravity_);
+    for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
+      acceleration = std::max(acceleration, norm(settings_gravity_) + norm(pending_forces_[i]) *
+                                                                          model_.inverse_masses[i]);
+    }
+    return bullet::substeps_for(dt, fastest, acceleration, max_travel_, bullet::kMaxSubsteps);
+  }
+
+  // Bullet's links and damping are mapped for one step length (k_eff ∝ kLST/dt², kDP per step:
+  // bullet_parameters.hpp); a sub-step of dt/n needs its own mapping to keep the same physics.
+  // A whole step keeps the scene's mapping, so runs without sub-steps are unchanged.
+  void use_parameters_for(double dt, int substeps) {
+    if (substeps == applied_substeps_ && (substeps == 1 || dt == applied_dt_)) return;
+    bullet::BulletParameters mapped = params_;
+    if (substeps > 1) {
+      SimulationSettings sub = settings_;
+      sub.dt = dt / substeps;
+      mapped = bullet::map_parameters(sub, model_);
+    }
+    body_->m_materials[0]->m_kLST = mapped.links.link_stiffness;
+    if (body_->m_materials.size() > 1) {
+      body_->m_materials[1]->m_kLST = mapped.bending_link_stiffness;
+    }
+    body_->m_cfg.piterations = mapped.links.iterations;
+    body_->m_cfg.kDP = mapped.damping;
+    body_->updateLinkConstants();
+    applied_substeps_ = substeps;
+    applied_dt_ = dt;
+  }
+
   void build_world(const Scene& scene) {
     configuration_ = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
@@ -304,6 +348,7 @@ class BulletSimulator final : public Simulator {
     world_->setGravity(to_bt(scene.world.gravity));
     btSoftBodyWorldInfo& info = world_->getWorldInfo();
     info.m_gravity = to_bt(scene.world.gravity);
+    settings_gravity_ = scene.world.gravity;
     info.air_density = 0;
     info.water_density = 0;
     // Contacts read a sparse signed-distance field sampled on a voxel grid (0.25 m by default)
@@ -345,6 +390,7 @@ class BulletSimulator final : public Simulator {
         // same outer size; 5 mm keeps edges nearly as sharp as the native backend's exact box.
         const Vec3& h = obstacle.half_extents;
         box->setMargin(std::min(kBoxMargin, 0.5 * std::min({h.x, h.y, h.z})));
+        max_travel_ = std::min(max_travel_, std::min({h.x, h.y, h.z}));
         shape = std::move(box);
         transform.setBasis(to_bt(obstacle.rotation));
         transform.setOrigin(to_bt(obstacle.center));
@@ -352,6 +398,7 @@ class BulletSimulator final : public Simulator {
       }
       case ObstacleKind::kSphere:
         shape = std::make_unique<btSphereShape>(obstacle.radius);
+        max_travel_ = std::min(max_travel_, obstacle.radius);
         transform.setOrigin(to_bt(obstacle.center));
         break;
       case ObstacleKind::kMesh:
@@ -600,6 +647,10 @@ class BulletSimulator final : public Simulator {
   std::unique_ptr<OrderedSoftBodySolver> soft_solver_;
   std::unique_ptr<btSoftRigidDynamicsWorld> world_;
   std::unique_ptr<bullet::MeshContacts> mesh_contacts_;
+  Vec3 settings_gravity_;                                        // m/s², the world's
+  double max_travel_ = std::numeric_limits<double>::infinity();  // m per sub-step
+  int applied_substeps_ = 1;  // the sub-step count whose link mapping the body holds
+  double applied_dt_ = 0.0;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> statics_;
   btSoftBody* body_ = nullptr;  // owned; deleted in the destructor after leaving the world

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bullet_test_support.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -110,6 +111,44 @@ TEST(MeshContact, ThrowProbeAgreesOnBoxMeshAndSheet) {
     EXPECT_GT(bullet.deepest, kPlateFront - 1e-3);
   }
   EXPECT_NEAR(bullet_box.min_volume_ratio / native_box.min_volume_ratio, 1.0, 0.05);
+}
+
+// Bullet sees a box only while a node is within its margin or inside it: at 50 m/s a node
+// travels 8.3 cm in a step of 1/600 s, four times the box's thickness, and every node used to come
+// out the far side. Sub-steps keep each node's travel within half the box's thickness.
+TEST(Tunnelling, BallAt50MetresASecondStaysInFrontOfA2cmBox) {
+  Scene scene = empty_scene(3, kBallRadius);
+  scene.body.stiffness = 20000.0;
+  scene.body.gas_amount = 100.0;
+  scene.obstacles = {plate(Plate::kBox)};
+  scene.body.position = {kPlateFront + 0.3, 0.05, -0.03};
+  scene.body.velocity = {-50.0, 0.0, 0.0};
+  Result<std::unique_ptr<Simulator>> made = make_simulator("bullet", scene, model_for(scene));
+  ASSERT_TRUE(made.ok());
+  Simulator& sim = *made.value();
+  const double dt = scene.simulation.dt;
+  int most_substeps = 1;
+  std::size_t behind = 0;
+  for (int n = 0; n < 60 && sim.step(dt).ok(); ++n) {
+    most_substeps = std::max(most_substeps, sim.last_stats().substeps);
+    behind = std::max<std::size_t>(
+        behind, std::count_if(sim.positions().begin(), sim.positions().end(),
+                              [](const Vec3& p) { return p.x < kPlateFront - kPlateThickness; }));
+  }
+  ASSERT_TRUE(sim.status().ok()) << sim.status().message;
+  EXPECT_EQ(behind, 0u) << "nodes came out behind the box";
+  // 50 m/s · (1/600 s) / 1 cm = 8.3: nine sub-steps.
+  EXPECT_EQ(most_substeps, 9);
+  EXPECT_GT(centroid(sim).x, kPlateFront);
+}
+
+TEST(Tunnelling, SlowStepsTakeNoSubsteps) {
+  // The sub-step rule itself: travel within the limit → 1; 8.3 cm against 1 cm → 9; capped.
+  EXPECT_EQ(bullet::substeps_for(1.0 / 600.0, 2.0, 9.81, 0.01, 64), 1);
+  EXPECT_EQ(bullet::substeps_for(1.0 / 600.0, 50.0, 0.0, 0.01, 64), 9);
+  EXPECT_EQ(bullet::substeps_for(1.0 / 600.0, 5000.0, 0.0, 0.01, 64), 64);
+  EXPECT_EQ(
+      bullet::substeps_for(1.0 / 600.0, 50.0, 0.0, std::numeric_limits<double>::infinity(), 64), 1);
 }
 
 }  // namespace
