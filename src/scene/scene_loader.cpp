@@ -48,9 +48,10 @@ constexpr std::size_t kMaxMeshDiagnostics = 8;
 
 using Names = std::span<const std::string_view>;
 
-constexpr std::array<std::string_view, 11> kTopKeys{
-    "softplan", "name",     "world",      "obstacles",   "body",  "task",
-    "planner",  "follower", "simulation", "constraints", "render"};
+constexpr std::array<std::string_view, 12> kTopKeys{
+    "softplan", "name",     "world",      "obstacles", "body",        "task",
+    "planner",  "follower", "simulation", "bullet",    "constraints", "render"};
+constexpr std::array<std::string_view, 1> kBulletKeys{"pressure"};
 constexpr std::array<std::string_view, 2> kWorldKeys{"bounds", "gravity"};
 constexpr std::array<std::string_view, 2> kBoundsKeys{"min", "max"};
 
@@ -212,6 +213,8 @@ class SceneParser {
     read_planner(top.child("planner", kPlannerKeys));
     read_follower(top.child("follower", kFollowerKeys));
     read_simulation(top.child("simulation", kSimulationKeys));
+    top.child("bullet", kBulletKeys)
+        .read_enum("pressure", scene_.bullet.pressure, kBulletPressures);
     read_constraints(top.child("constraints", kConstraintKeys));
     read_render(top.child("render", kRenderKeys));
     check_placement();

@@ -59,6 +59,7 @@ TEST(EnumTables, EachMatchesItsEnumAndTheReference) {
   expect_consistent(kFollowerKinds, 4, "type");
   expect_consistent(kIntegrators, 3, "integrator");
   expect_consistent(kContactModes, 2, "contact_mode");
+  expect_consistent(kBulletPressures, 2, "pressure");
 }
 
 TEST(EnumTables, BodyMeshTypesAreTheReferenceRows) {

@@ -145,6 +145,16 @@ struct SimulationSettings {
   unsigned seed = 1;
 };
 
+// How the Bullet backend applies the gas pressure (docs/backends.md, "Pressure").
+enum class BulletPressure {
+  kKpr,     // Bullet's own btSoftBody kPR: n̂_i·A_i·nRT/V per node (normals and areas per node)
+  kThirds,  // the exact volume gradient, P·A_f·n̂_f/3 to each corner of each face, via addForce
+};
+
+struct BulletSettings {
+  BulletPressure pressure = BulletPressure::kKpr;
+};
+
 struct ConstraintSettings {
   double max_spring_strain = 0.5;  // (L − L0)/L0 above this breaks the segment
   double min_volume_ratio = 0.5;   // V/V0 below this breaks the segment
@@ -174,6 +184,7 @@ struct Scene {
   PlannerSettings planner;
   FollowerSettings follower;
   SimulationSettings simulation;
+  BulletSettings bullet;
   ConstraintSettings constraints;
   RenderSettings render;
 };

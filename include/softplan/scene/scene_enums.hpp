@@ -64,6 +64,10 @@ inline constexpr EnumName<Integrator> kIntegratorNames[] = {
     {"implicit_euler", Integrator::kImplicitEuler}};
 inline constexpr EnumTable<Integrator> kIntegrators{kIntegratorNames};
 
+inline constexpr EnumName<BulletPressure> kBulletPressureNames[] = {
+    {"kpr", BulletPressure::kKpr}, {"thirds", BulletPressure::kThirds}};
+inline constexpr EnumTable<BulletPressure> kBulletPressures{kBulletPressureNames};
+
 inline constexpr EnumName<ContactMode> kContactModeNames[] = {
     {"contact", ContactMode::kContact}, {"repulsion", ContactMode::kRepulsion}};
 inline constexpr EnumTable<ContactMode> kContactModes{kContactModeNames};

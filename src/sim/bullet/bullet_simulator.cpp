@@ -169,9 +169,13 @@ class BulletSimulator final : public Simulator {
     use_parameters_for(dt, substeps);
     const double h = dt / substeps;
     for (int k = 0; k < substeps; ++k) {
-      // Pressure from the current face areas (Bullet keeps the rest areas otherwise), so that
-      // the force is P·A like the native backend's.
-      body_->updateArea();
+      if (thirds_pressure_) {
+        add_thirds_pressure();
+      } else {
+        // kPR from the current face areas (Bullet keeps the rest areas otherwise), so that the
+        // force is P·A like the native backend's.
+        body_->updateArea();
+      }
       for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
         if (body_->m_nodes[static_cast<int>(i)].m_im > 0) {
           body_->addForce(to_bt(pending_forces_[i]), static_cast<int>(i));
@@ -335,6 +339,28 @@ class BulletSimulator final : public Simulator {
     applied_dt_ = dt;
   }
 
+  // `bullet.pressure: thirds`: f_i += (P/3)·Σ_{f ∋ i} A_f n̂_f with P = nRT/V, the exact gradient
+  // P·∂V/∂x_i of the enclosed volume (docs/simulator.md, "Pressure"). Over a closed surface the
+  // face area vectors sum to zero and V is invariant under rotation, so the forces carry no net
+  // force or torque: momentum is conserved to rounding, which kPR's per-node normals are not.
+  void add_thirds_pressure() {
+    const btSoftBody::tNodeArray& nodes = body_->m_nodes;
+    double six_volume = 0.0;
+    for (const Face& f : model_.faces) {
+      const btVector3& a = nodes[f[0]].m_x;
+      six_volume += a.dot((nodes[f[1]].m_x - a).cross(nodes[f[2]].m_x - a));
+    }
+    if (!(std::fabs(six_volume) > 0.0)) return;
+    // P/6 per face corner of (b − a)×(c − a) = P·A·n̂/3; the sign follows the winding, so an
+    // inward-wound model still pushes outward.
+    const double scale = model_.gas_amount / (six_volume / 6.0) / 6.0;
+    for (const Face& f : model_.faces) {
+      const btVector3& a = nodes[f[0]].m_x;
+      const btVector3 share = (nodes[f[1]].m_x - a).cross(nodes[f[2]].m_x - a) * scale;
+      for (const std::int32_t corner : f) body_->addForce(share, corner);
+    }
+  }
+
   void build_world(const Scene& scene) {
     configuration_ = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
@@ -455,7 +481,9 @@ class BulletSimulator final : public Simulator {
     cfg.diterations = 0;
     cfg.citerations = 0;
     cfg.kDP = params_.damping;
-    cfg.kPR = params_.pressure;
+    // Both laws are Matyka's nRT/V; `thirds` applies it itself (add_thirds_pressure).
+    thirds_pressure_ = scene.bullet.pressure == BulletPressure::kThirds;
+    cfg.kPR = thirds_pressure_ ? 0.0 : params_.pressure;
     cfg.kVC = 0;
     cfg.kDF = params_.body_friction;
     cfg.kMT = 0;
@@ -649,6 +677,7 @@ class BulletSimulator final : public Simulator {
   std::unique_ptr<bullet::MeshContacts> mesh_contacts_;
   Vec3 settings_gravity_;                                        // m/s², the world's
   double max_travel_ = std::numeric_limits<double>::infinity();  // m per sub-step
+  bool thirds_pressure_ = false;
   int applied_substeps_ = 1;  // the sub-step count whose link mapping the body holds
   double applied_dt_ = 0.0;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
