@@ -14,7 +14,17 @@ std::string Diagnostic::to_string() const {
     }
     out += ": ";
   }
-  out += severity == Severity::kError ? "error: " : "notice: ";
+  switch (severity) {
+    case Severity::kError:
+      out += "error: ";
+      break;
+    case Severity::kNotice:
+      out += "notice: ";
+      break;
+    case Severity::kWarning:
+      out += "warning: ";
+      break;
+  }
   if (!key.empty()) out += key + ": ";
   out += message;
   return out;
@@ -26,6 +36,10 @@ Diagnostic make_error(SourceLocation where, std::string key, std::string message
 
 Diagnostic make_notice(SourceLocation where, std::string key, std::string message) {
   return Diagnostic{Severity::kNotice, std::move(where), std::move(key), std::move(message)};
+}
+
+Diagnostic make_warning(SourceLocation where, std::string key, std::string message) {
+  return Diagnostic{Severity::kWarning, std::move(where), std::move(key), std::move(message)};
 }
 
 bool has_errors(const std::vector<Diagnostic>& diagnostics) {

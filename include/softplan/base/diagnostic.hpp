@@ -7,7 +7,9 @@
 
 namespace softplan {
 
-enum class Severity { kError, kNotice };
+// kWarning: the input is valid but will be carried out only approximately (a backend cannot do
+// what it asks); reports list warnings and `--strict` turns them into exit 2.
+enum class Severity { kError, kNotice, kWarning };
 
 // 1-based line and column; 0 means "not known" (e.g. an error about a whole file).
 struct SourceLocation {
@@ -28,6 +30,7 @@ struct Diagnostic {
 
 Diagnostic make_error(SourceLocation where, std::string key, std::string message);
 Diagnostic make_notice(SourceLocation where, std::string key, std::string message);
+Diagnostic make_warning(SourceLocation where, std::string key, std::string message);
 
 [[nodiscard]] bool has_errors(const std::vector<Diagnostic>& diagnostics);
 

@@ -63,6 +63,16 @@ double damping_coefficient(double drag, double dt) {
   return drag > 0.0 ? -std::expm1(-drag * dt) : 0.0;
 }
 
+double predicted_inflation(const SoftBodyModel& model) {
+  double stiffness_moment = 0.0;  // Σ k L0², N·m
+  for (const Spring& s : model.springs)
+    stiffness_moment += s.stiffness * s.rest_length * s.rest_length;
+  if (!(stiffness_moment > 0.0) || !(model.gas_amount > 0.0)) return 1.0;
+  const double c = 3.0 * model.gas_amount / stiffness_moment;
+  const double s = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * c));
+  return s * s * s;
+}
+
 int substeps_for(double dt, double fastest_speed, double acceleration, double max_travel,
                  int max_substeps) {
   if (!(max_travel > 0.0) || !std::isfinite(max_travel)) return 1;
@@ -117,6 +127,16 @@ BulletParameters map_parameters(const SimulationSettings& sim, const SoftBodyMod
   if (sim.contact_mode == ContactMode::kRepulsion) {
     p.notices.emplace_back(
         "simulation.contact_mode: Bullet resolves contacts by projection, not by repulsion");
+  }
+  const double inflation = predicted_inflation(model);
+  if (inflation > kCalibratedInflation) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the body is predicted to inflate to V/V0 %.2f; beyond %.1f Bullet's settled "
+                  "inflation falls short of the native backend's by more than 2%% (-10%% at 3.0; "
+                  "docs/backends.md)",
+                  inflation, kCalibratedInflation);
+    p.notices.emplace_back(text);
   }
   if (model.restitution > 0.0) {
     p.notices.emplace_back("body.restitution: Bullet's soft contacts are inelastic");

@@ -65,6 +65,13 @@ double link_stiffness_for_iterations(double stiffness, int iterations, double no
 // step, the exact solution of dv/dt = −drag·v over dt gives exp(−drag·dt).
 double damping_coefficient(double drag, double dt);
 
+// Settled V/V0 of the body in zero gravity by uniform scaling (docs/simulator.md):
+// s(s − 1) = 3 nRT / (k Σ L0²) over the structural springs, V/V0 = s³. 1 without gas or springs.
+double predicted_inflation(const SoftBodyModel& model);
+// Up to this V/V0 the Bullet body's settled inflation is within 2% of native's (measured at 162
+// and 642 nodes: docs/backends.md, "Inflation beyond the calibrated range").
+inline constexpr double kCalibratedInflation = 1.3;
+
 struct BulletParameters {
   LinkMapping links;                    // structural springs
   double bending_link_stiffness = 0.0;  // kLST of the bending links (0: none)
@@ -73,7 +80,7 @@ struct BulletParameters {
   double body_friction = 0.5;           // kDF, multiplied by each obstacle's friction
   double collision_margin = 0.005;      // m, the soft body's collision shape margin
   double node_mass = 0.0;               // kg, mean node mass used by the mapping
-  std::vector<std::string> notices;     // what this scene asks for that Bullet cannot do
+  std::vector<std::string> notices;     // what this scene asks for that Bullet does only roughly
 };
 
 // Every Bullet parameter for the simulation settings (their dt) and model. Pure function.

@@ -723,9 +723,10 @@ Result<std::unique_ptr<Simulator>> make_bullet_simulator(
     return make_error(where, "body", "the body mesh encloses no volume");
   }
   bullet::BulletParameters params = bullet::map_parameters(scene, model);
+  // Each is something the scene asks for that the Bullet body does only approximately.
   std::vector<Diagnostic> notices;
   for (const std::string& text : params.notices) {
-    notices.push_back(make_notice(where, "simulation.backend", "bullet: " + text));
+    notices.push_back(make_warning(where, "simulation.backend", "bullet: " + text));
   }
   std::unique_ptr<Simulator> sim = std::make_unique<BulletSimulator>(
       scene, std::move(shared_model), std::move(field), std::move(params));

@@ -93,5 +93,24 @@ TEST(MapParameters, CarriesPressureFrictionMarginAndNotices) {
   EXPECT_EQ(p.notices.size(), 2u);
 }
 
+TEST(MapParameters, InflationBeyondTheCalibratedRangeIsSaid) {
+  // 162 nodes, k 1000 N/m: uniform scaling gives s(s − 1) = 3 nRT / (k Σ L0²).
+  Scene scene = testing::empty_scene(2);
+  scene.body.gas_amount = 10.0;
+  SoftBodyModel model = testing::model_for(scene);
+  EXPECT_NEAR(predicted_inflation(model), testing::uniform_scaling_volume_ratio(model, 1000.0),
+              1e-12);
+  EXPECT_LT(predicted_inflation(model), kCalibratedInflation);
+  EXPECT_TRUE(map_parameters(scene, model).notices.empty());
+  scene.body.gas_amount = 2000.0;
+  model = testing::model_for(scene);
+  ASSERT_GT(predicted_inflation(model), kCalibratedInflation);
+  const BulletParameters p = map_parameters(scene, model);
+  ASSERT_EQ(p.notices.size(), 1u);
+  EXPECT_NE(p.notices[0].find("predicted to inflate to V/V0"), std::string::npos) << p.notices[0];
+  scene.body.gas_amount = 0.0;
+  EXPECT_EQ(predicted_inflation(testing::model_for(scene)), 1.0);
+}
+
 }  // namespace
 }  // namespace softplan::bullet

@@ -358,13 +358,13 @@ TEST(BulletBackend, SnapshotKeepsTheDrivenNodeAndPendingForces) {
   for (std::size_t i = 0; i < first.size(); ++i) ASSERT_EQ(sim->positions()[i], first[i]) << i;
 }
 
-TEST(BulletBackend, StiffnessBeyondTheIterationCapIsANotice) {
+TEST(BulletBackend, StiffnessBeyondTheIterationCapIsAWarning) {
   Scene scene = empty_scene(2);
   scene.body.stiffness = 1e9;
   auto sim = make_bullet_simulator(scene, model_for(scene));
   ASSERT_TRUE(sim.ok());
   ASSERT_EQ(sim.diagnostics().size(), 1u);
-  EXPECT_EQ(sim.diagnostics().front().severity, Severity::kNotice);
+  EXPECT_EQ(sim.diagnostics().front().severity, Severity::kWarning);
   EXPECT_NE(sim.diagnostics().front().message.find("position iterations"), std::string::npos);
   scene.body.stiffness = 1000.0;
   EXPECT_TRUE(make_bullet_simulator(scene, model_for(scene)).diagnostics().empty());
