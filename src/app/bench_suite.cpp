@@ -12,6 +12,9 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
@@ -394,6 +397,97 @@ void contact_cost(Bench& bench) {
              static_cast<double>(field.memory_bytes()) / faces, "B / triangle", ""});
 }
 
+// Seconds per step of `sim`: alone, with the blind depth-only measure the run layer had before
+// issue 14 (max_penetration) and with the penetration monitor (measure_penetration, after a copy
+// of the positions before the step). Blocks of `block` steps of the three alternate on the same
+// simulator, at least `min_blocks` rounds and `budget` seconds; each figure is its mode's fastest
+// block, the one least disturbed by other work on the machine.
+struct MonitorTiming {
+  double seconds[3] = {1e300, 1e300, 1e300};
+  double deepest = 0.0;       // m, max_penetration's largest reading
+  std::size_t tunnelled = 0;  // node-steps the monitor counted as tunnelled
+};
+MonitorTiming time_monitor(Simulator& sim, const ObstacleField& field, double dt, double margin,
+                           int block, int min_blocks, double budget) {
+  MonitorTiming t;
+  std::vector<Vec3> before;
+  PenetrationReading reading;
+  PenetrationScratch scratch;
+  double total = 0.0;
+  for (int blocks = 0; (blocks < min_blocks || total < budget) && sim.status().ok(); ++blocks) {
+    for (int mode = 0; mode < 3; ++mode) {
+      const Clock::time_point start = Clock::now();
+      for (int i = 0; i < block; ++i) {
+        if (mode == 2) {
+          const std::span<const Vec3> now = sim.positions();
+          before.assign(now.begin(), now.end());
+        }
+        sim.step(dt);
+        if (mode == 1) t.deepest = std::max(t.deepest, max_penetration(field, sim.positions()));
+        if (mode == 2) {
+          measure_penetration(field, before, sim.positions(), margin, reading, scratch);
+          t.tunnelled += reading.tunnelled.size();
+        }
+      }
+      const double seconds = seconds_since(start);
+      t.seconds[mode] = std::min(t.seconds[mode], seconds / block);
+      total += seconds;
+    }
+  }
+  return t;
+}
+
+// What the backend-independent penetration monitor costs per step (material_monitor.hpp) on
+// shipped scenes, native backend, each scene's own body and dt: drop_low_pressure's ball in
+// flight (1 m above its floor plane: the candidate gather rejects everything) and resting on the
+// plane after 2 s, and clutter_floor's ball resting on its mesh floor (100 002 triangles).
+void monitor_cost(Bench& bench) {
+  std::printf("penetration monitor per step (native): step alone, + max_penetration, + monitor\n");
+  struct Case {
+    std::string scene;
+    std::string config;
+    double settle;  // s simulated before timing
+    int block;      // steps per timed block
+    int min_blocks;
+    double budget;  // s
+  };
+  const Case cases[] = {
+      {"drop_low_pressure", "in flight", 0.0, 10, 10, 0.0},
+      {"drop_low_pressure", "resting on a plane", 2.0, 50, 10, 3 * bench.budget()},
+      {"clutter_floor", "resting on a mesh floor", 2.0, 50, 10, 3 * bench.budget()}};
+  for (const Case& c : cases) {
+    const std::string config = c.scene + ", " + c.config;
+    Result<Scene> scene =
+        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + c.scene + ".yaml");
+    std::string error = scene ? "" : "does not load";
+    std::unique_ptr<Simulator> sim = scene ? make_sim("native", scene.value(), error) : nullptr;
+    if (!sim) {
+      bench.add({"monitor", "native", config, 0, 0, "", error});
+      continue;
+    }
+    const ObstacleField field(scene->obstacles);
+    const double dt = scene->simulation.dt;
+    for (int i = 0; i < std::lround(c.settle / dt) && sim->status().ok(); ++i) sim->step(dt);
+    const MonitorTiming t = time_monitor(*sim, field, dt, scene->simulation.contact_margin, c.block,
+                                         c.min_blocks, c.budget);
+    const auto n = static_cast<double>(sim->model().node_count());
+    const double step_us = t.seconds[0] * 1e6;
+    const double old_us = t.seconds[1] * 1e6;
+    const double new_us = t.seconds[2] * 1e6;
+    const std::string note = std::to_string(sim->last_stats().contact_count) + " contacts" +
+                             (t.tunnelled > 0 ? ", nodes tunnelled" : "") +
+                             (sim->status().ok() ? "" : ", went unstable");
+    bench.add({"monitor", "native", config + ": step", n, step_us, "us/step", note});
+    char deepest[64];
+    std::snprintf(deepest, sizeof deepest, "depth only (before issue 14), max %.3g m", t.deepest);
+    bench.add({"monitor", "native", config + ": + max_penetration", n, old_us, "us/step", deepest});
+    bench.add({"monitor", "native", config + ": + measure_penetration", n, new_us, "us/step",
+               "swept segments"});
+    bench.add(
+        {"ratio", "native", config + ": (step + monitor)/step", n, new_us / step_us, "x", ""});
+  }
+}
+
 // Writes a binary STL soup of about `triangles` triangles (a bumpy square grid, every triangle
 // with its own vertices, as exporters write it).
 bool write_grid_stl(const std::filesystem::path& path, int triangles) {
@@ -696,6 +790,7 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   step_ratios(bench);
   stable_dt(bench);
   contact_cost(bench);
+  monitor_cost(bench);
   mesh_loading(bench);
   mesh_scene_rates(bench);
   planner(bench);

@@ -45,6 +45,7 @@ std::string exit_code_help() {
          "  5  unstable: NaN/inf, runaway speed or energy (the report says where)\n"
          "  6  time_budget: simulation.max_time or the wall-clock budget ran out\n"
          "  7  roadmap_budget: start and goal never connected within the planner's budget\n"
+         "  8  tunnelled: body nodes passed through an obstacle in a free run (tunnelled_nodes)\n"
          "  130  interrupted: SIGINT (the report is complete up to the interruption)\n"
          "  143  interrupted: SIGTERM (the report is complete up to the interruption)\n";
 }

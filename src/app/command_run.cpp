@@ -96,10 +96,13 @@ void print_summary(const run::RunResult& r, const std::string& out_dir) {
     std::printf(
         "%s: %s on %s (%s), %lld steps, %.3g s simulated in %.3g s; V/V0 final %.4f, "
         "min %.4f; max strain %.4f; report in %s\n",
-        r.scene_path.c_str(), r.instability ? "unstable" : "ok", r.backend.c_str(),
-        std::string(kIntegrators.name(r.integrator)).c_str(), static_cast<long long>(s.steps),
-        s.sim_seconds, s.wall_seconds, s.final_volume_ratio, s.min_volume_ratio,
-        s.max_spring_strain, out_dir.c_str());
+        r.scene_path.c_str(),
+        r.instability                              ? "unstable"
+        : r.outcome == run::RunOutcome::kTunnelled ? "tunnelled"
+                                                   : "ok",
+        r.backend.c_str(), std::string(kIntegrators.name(r.integrator)).c_str(),
+        static_cast<long long>(s.steps), s.sim_seconds, s.wall_seconds, s.final_volume_ratio,
+        s.min_volume_ratio, s.max_spring_strain, out_dir.c_str());
     return;
   }
   const run::PlanningReport& p = *r.planning;

@@ -60,7 +60,8 @@ bool TrajectoryFile::open(const std::string& dir, bool planning, std::string& er
   }
   planning_ = planning;
   std::fputs(
-      "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,kinetic_energy",
+      "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,kinetic_energy,"
+      "tunnelled_nodes",
       file_);
   if (planning_) std::fputs(",segment_from,segment_to,returning", file_);
   std::fputc('\n', file_);
@@ -77,6 +78,7 @@ void TrajectoryFile::on_step(const run::StepRecord& r) {
   }
   std::fprintf(file_, ",%d,", static_cast<int>(r.contacts));
   write_number(file_, r.kinetic_energy);
+  std::fprintf(file_, ",%d", static_cast<int>(r.tunnelled_nodes));
   if (planning_)
     std::fprintf(file_, ",%d,%d,%d", r.segment_from, r.segment_to, r.returning ? 1 : 0);
   if (std::fputc('\n', file_) == EOF && !failed_) {

@@ -52,6 +52,8 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
   follower.begin_segment(sim, segment);
   StallDetector stall(limits.stall_time, limits.stall_distance);
   std::vector<Vec3> forces(sim.model().node_count());
+  std::vector<Vec3> before;  // the positions before a step, when penetration is measured
+  PenetrationScratch scratch;
   result.reading = measure_material(sim.model(), sim.positions());
   for (;;) {
     const BodyView body = view(sim);
@@ -82,6 +84,10 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
     std::fill(forces.begin(), forces.end(), Vec3{});
     follower.compute(sim, body, dt, forces);
     sim.set_external_forces(forces);
+    if (limits.obstacles != nullptr) {
+      const std::span<const Vec3> now = sim.positions();
+      before.assign(now.begin(), now.end());
+    }
     const SimStatus& status = sim.step(dt);
     ++result.steps;
     if (!status.ok()) {
@@ -89,13 +95,19 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
       break;
     }
     result.reading = measure_material(sim.model(), sim.positions());
+    if (limits.obstacles != nullptr) {
+      measure_penetration(*limits.obstacles, before, sim.positions(), limits.penetration_margin,
+                          result.reading.penetration, scratch);
+    }
     if (observer) observer(sim, result.reading);
     if (limits.check_material) {
       result.violation = check_material(result.reading, limits.material);
-      if (result.violation != MaterialViolation::kNone) {
-        result.outcome = SegmentOutcome::kViolated;
-        break;
-      }
+    } else if (!result.reading.penetration.tunnelled.empty()) {
+      result.violation = MaterialViolation::kTunnelled;
+    }
+    if (result.violation != MaterialViolation::kNone) {
+      result.outcome = SegmentOutcome::kViolated;
+      break;
     }
   }
   follower.end_segment(sim);

@@ -35,6 +35,7 @@ class Collector final : public run::RunObserver {
     contacts.push_back(r.contacts);
     kinetic_energy.push_back(r.kinetic_energy);
     max_penetration.push_back(r.max_penetration);
+    tunnelled_nodes.push_back(r.tunnelled_nodes);
     segment_from.push_back(r.segment_from);
     segment_to.push_back(r.segment_to);
     returning.push_back(r.returning ? 1 : 0);
@@ -62,7 +63,7 @@ class Collector final : public run::RunObserver {
 
   std::vector<double> time, volume_ratio, max_strain, kinetic_energy, max_penetration;
   std::vector<Vec3> centroid;
-  std::vector<std::int32_t> contacts, segment_from, segment_to, returning;
+  std::vector<std::int32_t> contacts, tunnelled_nodes, segment_from, segment_to, returning;
 
  private:
   static py::dict record_dict(const run::StepRecord& r) {
@@ -75,6 +76,7 @@ class Collector final : public run::RunObserver {
     d["contacts"] = r.contacts;
     d["kinetic_energy"] = r.kinetic_energy;
     d["max_penetration"] = r.max_penetration;
+    d["tunnelled_nodes"] = r.tunnelled_nodes;
     d["segment_from"] = r.segment_from;
     d["segment_to"] = r.segment_to;
     d["returning"] = r.returning;
@@ -103,6 +105,7 @@ py::dict trajectory_dict(const Collector& c) {
   d["contacts"] = column(c.contacts);
   d["kinetic_energy"] = column(c.kinetic_energy);
   d["max_penetration"] = column(c.max_penetration);
+  d["tunnelled_nodes"] = column(c.tunnelled_nodes);
   d["segment_from"] = column(c.segment_from);
   d["segment_to"] = column(c.segment_to);
   d["returning"] = column(c.returning);

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
@@ -37,6 +39,16 @@ RunResult run_free(RunContext& context, Observers observers) {
     result.message = context.interrupted()
                          ? "interrupted"
                          : "the wall-clock budget ran out (simulation.max_wall_seconds)";
+  } else if (sim.status().ok() && result.stats.tunnelled_nodes > 0) {
+    // Ran to the end, but through an obstacle: not a result to trust (material_monitor.hpp).
+    char first[48];
+    std::snprintf(first, sizeof first, "%g s", result.stats.first_tunnel_time);
+    result.outcome = RunOutcome::kTunnelled;
+    result.message = std::to_string(result.stats.tunnelled_nodes) + " of " +
+                     std::to_string(result.nodes) +
+                     " body nodes passed through an obstacle (the first at t = " + first +
+                     "): the trajectory is not physical; a smaller simulation.dt resolves "
+                     "faster motion";
   } else if (sim.status().ok()) {
     result.outcome = RunOutcome::kCompleted;
     result.message = "ran for simulation.max_time";

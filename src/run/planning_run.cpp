@@ -31,7 +31,16 @@ Clock::time_point after_seconds(Clock::time_point t0, double seconds) {
 
 const char* failure_name(SegmentOutcome outcome, MaterialViolation v) {
   if (outcome == SegmentOutcome::kStalled) return "stall";
-  return v == MaterialViolation::kSpringStrain ? "max_spring_strain" : "min_volume_ratio";
+  switch (v) {
+    case MaterialViolation::kSpringStrain:
+      return "max_spring_strain";
+    case MaterialViolation::kTunnelled:
+      return "tunnelled";
+    case MaterialViolation::kVolumeLoss:
+    case MaterialViolation::kNone:
+      break;
+  }
+  return "min_volume_ratio";
 }
 
 std::string seconds_text(double s) {
@@ -83,6 +92,8 @@ class PlanningLoop {
     limits_.material = {scene_.constraints.max_spring_strain, scene_.constraints.min_volume_ratio};
     limits_.stall_time = scene_.follower.stall_time;
     limits_.stall_distance = scene_.follower.stall_distance;
+    limits_.obstacles = &context.obstacles();
+    limits_.penetration_margin = scene_.simulation.contact_margin;
     limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
   }
 
@@ -301,6 +312,9 @@ class PlanningLoop {
     if (r.outcome == SegmentOutcome::kStalled) {
       failed.value = norm(r.centroid - (segment.is_last ? task_.goal : segment.to));
       failed.limit = limits_.stall_distance;
+    } else if (r.violation == MaterialViolation::kTunnelled) {
+      failed.value = static_cast<double>(r.reading.penetration.tunnelled.size());
+      failed.limit = 0.0;
     } else {
       const bool strain = r.violation == MaterialViolation::kSpringStrain;
       failed.value = strain ? r.reading.max_spring_strain : r.reading.volume_ratio;
@@ -358,11 +372,11 @@ class PlanningLoop {
         case SegmentOutcome::kGoalReached:
           return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
         case SegmentOutcome::kStalled:
+        case SegmentOutcome::kViolated:  // checks are off: a node tunnelled on the way back
           restore = true;
           ++report_.returns_restored;
           break;
         case SegmentOutcome::kArrived:
-        case SegmentOutcome::kViolated:
           break;
       }
     }
@@ -413,6 +427,7 @@ class PlanningLoop {
       if (e.constraint == "stall") ++f.removed_stall;
       if (e.constraint == "max_spring_strain") ++f.removed_strain;
       if (e.constraint == "min_volume_ratio") ++f.removed_volume;
+      if (e.constraint == "tunnelled") ++f.removed_tunnelled;
       if (e.block_radius > 0.0) ++f.regions_blocked;
     }
     f.routes_found = report_.trace.routes_found;

@@ -72,7 +72,8 @@ json failure_json(const RunResult& r) {
           {"edges_removed",
            {{"max_spring_strain", f.removed_strain},
             {"min_volume_ratio", f.removed_volume},
-            {"stall", f.removed_stall}}},
+            {"stall", f.removed_stall},
+            {"tunnelled", f.removed_tunnelled}}},
           {"regions_blocked", f.regions_blocked},
           {"routes_found", f.routes_found},
           {"milestones", f.milestones},
@@ -133,6 +134,7 @@ std::string report_json(const RunResult& r) {
   j["min_volume_ratio"] = finite_or_null(r.stats.min_volume_ratio);
   j["max_spring_strain"] = finite_or_null(r.stats.max_spring_strain);
   j["max_penetration"] = finite_or_null(r.stats.max_penetration);
+  j["tunnelled_nodes"] = r.stats.tunnelled_nodes;
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);
   j["instability"] = instability_json(r.instability);

@@ -23,6 +23,8 @@ ExitCode exit_code(RunOutcome outcome) {
       return ExitCode::kInterrupted;
     case RunOutcome::kBadInput:
       return ExitCode::kBadInput;
+    case RunOutcome::kTunnelled:
+      return ExitCode::kTunnelled;
   }
   return ExitCode::kInternalError;
 }

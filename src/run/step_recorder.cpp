@@ -1,6 +1,7 @@
 #include "run/step_recorder.hpp"
 
 #include <algorithm>
+#include <span>
 
 namespace softplan::run {
 
@@ -16,7 +17,8 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
   r.max_spring_strain = reading.max_spring_strain;
   r.contacts = last.contact_count + last.edge_contact_count;
   r.kinetic_energy = last.kinetic_energy;
-  r.max_penetration = max_penetration(context_.obstacles(), sim.positions());
+  r.max_penetration = reading.penetration.max_penetration;
+  r.tunnelled_nodes = static_cast<std::int32_t>(reading.penetration.tunnelled.size());
   r.segment_from = segment.from;
   r.segment_to = segment.to;
   r.returning = segment.returning;
@@ -33,6 +35,15 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
     stats_.max_spring_strain = std::max(stats_.max_spring_strain, r.max_spring_strain);
     stats_.max_penetration = std::max(stats_.max_penetration, r.max_penetration);
   }
+  if (!reading.penetration.tunnelled.empty()) {
+    if (stats_.first_tunnel_time < 0.0) stats_.first_tunnel_time = r.time;
+    tunnelled_.resize(sim.model().node_count(), 0);
+    for (const std::int32_t node : reading.penetration.tunnelled) {
+      std::uint8_t& flag = tunnelled_[static_cast<std::size_t>(node)];
+      stats_.tunnelled_nodes += flag == 0 ? 1 : 0;
+      flag = 1;
+    }
+  }
   stats_.steps = r.index;
   stats_.sim_seconds = r.time;
   stats_.final_volume_ratio = r.volume_ratio;
@@ -43,7 +54,15 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
 
 void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
   const Simulator& sim = context_.simulator();
-  record(measure_material(sim.model(), sim.positions()), segment, plan);
+  const std::span<const Vec3> now = sim.positions();
+  MaterialReading reading = measure_material(sim.model(), now);
+  const bool one_step = previous_step_ >= 0 && sim.step_count() == previous_step_ + 1 &&
+                        previous_.size() == now.size();
+  measure_penetration(context_.obstacles(), one_step ? std::span<const Vec3>(previous_) : now, now,
+                      context_.scene().simulation.contact_margin, reading.penetration, scratch_);
+  previous_.assign(now.begin(), now.end());
+  previous_step_ = sim.step_count();
+  record(reading, segment, plan);
 }
 
 void StepRecorder::planning(std::size_t milestones) {

@@ -2,6 +2,9 @@
 // Internal to the run layer: turns the simulator's state into a StepRecord once per step,
 // keeps the run's extremes and hands the record to the observers.
 
+#include <cstdint>
+#include <vector>
+
 #include "softplan/run/run_context.hpp"
 #include "softplan/run/run_observer.hpp"
 #include "softplan/sim/material_monitor.hpp"
@@ -22,10 +25,13 @@ class StepRecorder {
       : context_(context), observers_(observers), stats_(stats) {}
 
   // Records the simulator's current state at the run clock; `reading` is the material monitor's
-  // measure of these positions (taken once by whoever stepped).
+  // measure of these positions, its penetration that of the step just taken (measured once by
+  // whoever stepped: follow_segment with FollowLimits::obstacles).
   void record(const MaterialReading& reading, const SegmentInfo& segment = {},
               const PlanView& plan = {});
-  // Same, measuring the material state here.
+  // Same, measuring here: the material state, and the penetration of the step from the positions
+  // of the previous record() call when the simulator took exactly one step since (a free run);
+  // of the state alone otherwise (the first record, a restored snapshot).
   void record(const SegmentInfo& segment = {}, const PlanView& plan = {});
 
   // The roadmap's size while it grows, to every observer.
@@ -37,6 +43,10 @@ class StepRecorder {
   RunContext& context_;
   Observers observers_;
   RunStats& stats_;
+  std::vector<Vec3> previous_;           // positions at the last record() call
+  std::int64_t previous_step_ = -1;      // the simulator's step count then
+  std::vector<std::uint8_t> tunnelled_;  // per node: tunnelled at least once in the run
+  PenetrationScratch scratch_;
 };
 
 }  // namespace softplan::run

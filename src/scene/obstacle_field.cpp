@@ -391,6 +391,16 @@ bool ObstacleField::inside_mesh_solid(const Vec3& p) const {
                      [&](const SolidPart& s) { return inside_part(s, p); });
 }
 
+bool ObstacleField::inside(std::int32_t obstacle, const Vec3& p) const {
+  if (obstacle < 0 || static_cast<std::size_t>(obstacle) >= obstacles_.size()) return false;
+  const Obstacle& o = obstacles_[static_cast<std::size_t>(obstacle)];
+  if (o.kind != ObstacleKind::kMesh) return analytic_hit(o, p).signed_distance < 0.0;
+  return std::any_of(solids_.begin(), solids_.end(), [&](const SolidPart& s) {
+    return s.first_face < s.end_face &&
+           face_obstacle_[static_cast<std::size_t>(s.first_face)] == obstacle && inside_part(s, p);
+  });
+}
+
 bool ObstacleField::is_clear(const Vec3& p, double clearance) const {
   const std::optional<ObstacleHit> hit = nearest(p, clearance);
   if (hit && hit->signed_distance < clearance) return false;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "softplan/geometry/measures.hpp"
@@ -33,6 +34,7 @@ MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec
 }
 
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits) {
+  if (!reading.penetration.tunnelled.empty()) return MaterialViolation::kTunnelled;
   if (!(reading.max_spring_strain <= limits.max_spring_strain)) {
     return MaterialViolation::kSpringStrain;
   }
@@ -49,6 +51,141 @@ double max_penetration(const ObstacleField& field, std::span<const Vec3> positio
     for (const ObstacleHit& hit : hits) deepest = std::max(deepest, -hit.signed_distance);
   }
   return deepest;
+}
+
+namespace {
+
+// Up to this many gathered triangles, each node tests the candidates whose bounds reach its own
+// segment; beyond it, each node queries the hierarchy.
+constexpr std::size_t kDirectTriangles = 64;
+
+bool boxes_overlap(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b) {
+  return lo_a.x <= hi_b.x && hi_a.x >= lo_b.x && lo_a.y <= hi_b.y && hi_a.y >= lo_b.y &&
+         lo_a.z <= hi_b.z && hi_a.z >= lo_b.z;
+}
+
+}  // namespace
+
+void measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
+                         std::span<const Vec3> after, double margin, PenetrationReading& out,
+                         PenetrationScratch& scratch) {
+  out.max_penetration = 0.0;
+  out.deepest_node = -1;
+  out.tunnelled.clear();
+  out.tunnelled_through = -1;
+  const std::size_t n = std::min(before.size(), after.size());
+  if (n == 0) return;
+  margin = std::max(margin, 0.0);
+  // The body's swept box, grown by contacts()'s reach: nothing outside it can matter.
+  Vec3 lo = after[0];
+  Vec3 hi = after[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = component_min(lo, component_min(before[i], after[i]));
+    hi = component_max(hi, component_max(before[i], after[i]));
+  }
+  const Vec3 reach{2.0 * margin, 2.0 * margin, 2.0 * margin};
+  FieldCandidates& candidates = scratch.candidates;
+  field.gather(lo - reach, hi + reach, candidates);
+  if (candidates.analytic.empty() && candidates.triangles.empty()) return;
+
+  // Only a solid mesh part's triangles can hold a node inside (a sheet's distance is unsigned,
+  // a box's depth is its analytic one): without one near, the depth needs no triangle at all.
+  const std::vector<Vec3>& vertices = field.mesh_vertices();
+  const std::vector<Face>& faces = field.mesh_faces();
+  const std::vector<Obstacle>& obstacles = field.obstacles();
+  auto solid_mesh_face = [&](std::int32_t t) {
+    const auto o =
+        static_cast<std::size_t>(field.mesh_face_obstacle()[static_cast<std::size_t>(t)]);
+    return obstacles[o].kind == ObstacleKind::kMesh && !field.face_is_two_sided(t);
+  };
+  const bool solid_near =
+      std::any_of(candidates.triangles.begin(), candidates.triangles.end(), solid_mesh_face);
+  const bool direct = candidates.triangles.size() <= kDirectTriangles;
+  std::vector<Vec3>& bounds = scratch.bounds;  // lo, hi per candidate triangle (direct only)
+  bounds.clear();
+  if (direct) {
+    for (const std::int32_t t : candidates.triangles) {
+      const Face& f = faces[static_cast<std::size_t>(t)];
+      const Vec3& a = vertices[static_cast<std::size_t>(f[0])];
+      const Vec3& b = vertices[static_cast<std::size_t>(f[1])];
+      const Vec3& c = vertices[static_cast<std::size_t>(f[2])];
+      bounds.push_back(component_min(a, component_min(b, c)));
+      bounds.push_back(component_max(a, component_max(b, c)));
+    }
+  }
+  const std::span<const std::int32_t> no_triangles;
+
+  std::vector<ObstacleHit>& hits = scratch.hits;
+  std::vector<std::int32_t>& near = scratch.near;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p0 = before[i];
+    const Vec3& p1 = after[i];
+    // This node's candidates: the triangles whose bounds reach its segment and p1 ± 2·margin.
+    std::span<const std::int32_t> triangles = no_triangles;
+    bool solid = solid_near;
+    if (direct && !candidates.triangles.empty()) {
+      const Vec3 node_lo = component_min(p0, p1 - reach);
+      const Vec3 node_hi = component_max(p0, p1 + reach);
+      near.clear();
+      solid = false;
+      for (std::size_t k = 0; k < candidates.triangles.size(); ++k) {
+        if (!boxes_overlap(node_lo, node_hi, bounds[2 * k], bounds[2 * k + 1])) continue;
+        near.push_back(candidates.triangles[k]);
+        solid = solid || solid_mesh_face(candidates.triangles[k]);
+      }
+      triangles = near;
+    }
+    hits.clear();
+    if (!solid) {
+      field.contacts_among(p1, 0.0, candidates.analytic, no_triangles, hits);
+    } else if (direct) {
+      field.contacts_among(p1, margin, candidates.analytic, triangles, hits);
+    } else {
+      field.contacts(p1, margin, hits);
+    }
+    // `!(a <= b)` so that a NaN depth is reported rather than hidden.
+    double depth = 0.0;
+    for (const ObstacleHit& hit : hits) {
+      if (!(-hit.signed_distance <= depth)) depth = -hit.signed_distance;
+    }
+    if (p0 != p1) {
+      const std::optional<ObstacleField::SweepHit> entered =
+          direct ? field.sweep_among(p0, p1, candidates.analytic, triangles) : field.sweep(p0, p1);
+      if (entered) {
+        const Vec3 entry = p0 + (p1 - p0) * entered->t;
+        // The normal faces p0's side: the end point is behind the entry face by -behind.
+        const double behind = dot(entered->normal, p1 - entry);
+        if (behind < -kTunnelSlack) {
+          const double travelled = norm(p1 - entry);
+          if (!field.inside(entered->obstacle, p1)) {
+            if (out.tunnelled.empty()) out.tunnelled_through = entered->obstacle;
+            out.tunnelled.push_back(static_cast<std::int32_t>(i));
+            depth = std::max(depth, travelled);
+          } else if (obstacles[static_cast<std::size_t>(entered->obstacle)].kind ==
+                     ObstacleKind::kMesh) {
+            // Entered a solid mesh part this step and still inside: its surface is within the
+            // distance back to the entry point, deeper than contacts() may reach.
+            const std::optional<ObstacleHit> nearest =
+                field.nearest(p1, travelled * (1.0 + 1e-9) + 1e-12);
+            if (nearest && nearest->signed_distance < 0.0)
+              depth = std::max(depth, -nearest->signed_distance);
+          }
+        }
+      }
+    }
+    if (!(depth <= out.max_penetration)) {
+      out.max_penetration = depth;
+      out.deepest_node = static_cast<std::int32_t>(i);
+    }
+  }
+}
+
+PenetrationReading measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
+                                       std::span<const Vec3> after, double margin) {
+  PenetrationReading out;
+  PenetrationScratch scratch;
+  measure_penetration(field, before, after, margin, out, scratch);
+  return out;
 }
 
 Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions) {

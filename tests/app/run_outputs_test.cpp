@@ -33,6 +33,7 @@ TEST(TrajectoryFile, PlanningColumnsAndExactNumbers) {
   r.time = 0.1;
   r.centroid = {1.0 / 3.0, -2.0, 0.0};
   r.contacts = 4;
+  r.tunnelled_nodes = 2;
   r.segment_from = 3;
   r.segment_to = 7;
   r.returning = true;
@@ -42,8 +43,8 @@ TEST(TrajectoryFile, PlanningColumnsAndExactNumbers) {
   ASSERT_EQ(rows.size(), 2U);
   EXPECT_EQ(rows[0],
             "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,"
-            "kinetic_energy,segment_from,segment_to,returning");
-  EXPECT_EQ(rows[1], "0.1,0.33333333333333331,-2,0,1,0,4,0,3,7,1");
+            "kinetic_energy,tunnelled_nodes,segment_from,segment_to,returning");
+  EXPECT_EQ(rows[1], "0.1,0.33333333333333331,-2,0,1,0,4,0,2,3,7,1");
   EXPECT_EQ(std::strtod("0.33333333333333331", nullptr), 1.0 / 3.0);  // reads back exactly
   fs::remove_all(dir);
 }
@@ -58,7 +59,10 @@ TEST(TrajectoryFile, FreeRunHasNoSegmentColumns) {
   ASSERT_TRUE(file.close(error)) << error;
   const std::vector<std::string> rows = lines_of(dir / kTrajectoryFileName);
   ASSERT_EQ(rows.size(), 2U);
-  EXPECT_EQ(rows[1], "0,0,0,0,1,0,0,0");
+  EXPECT_EQ(rows[0],
+            "time,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,contacts,"
+            "kinetic_energy,tunnelled_nodes");
+  EXPECT_EQ(rows[1], "0,0,0,0,1,0,0,0,0");
   fs::remove_all(dir);
 }
 

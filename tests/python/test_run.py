@@ -33,8 +33,8 @@ def test_narrow_gap_matches_the_cli_bit_for_bit(scenes, cli, tmp_path):
     assert result.success and result.outcome == "success"
     t = result.trajectory
     mine = np.column_stack([t["time"], t["centroid"], t["volume_ratio"], t["max_strain"],
-                            t["contacts"], t["kinetic_energy"], t["segment_from"],
-                            t["segment_to"], t["returning"]])
+                            t["contacts"], t["kinetic_energy"], t["tunnelled_nodes"],
+                            t["segment_from"], t["segment_to"], t["returning"]])
     assert mine.shape == rows.shape
     assert np.array_equal(mine, rows)  # exact: the CSV holds round-trip decimal text
     assert without_timings(result.report) == without_timings(report)
@@ -59,6 +59,21 @@ def test_free_run_and_overrides(scenes):
     assert result.outcome == "completed" and result.roadmap is None
     assert result.report["backend"] == "bullet"
     assert len(result.trajectory["time"]) == result.report["steps"] + 1
+
+
+def test_a_body_through_an_obstacle_is_tunnelled_not_completed(scenes):
+    path = scenes.parent / "tests" / "reliability" / "cases" / "tunnel_through_slab.yaml"
+    seen = []
+    result = softplan.run(softplan.load_scene(path), on_step=seen.append)
+    assert result.outcome == "tunnelled" and result.exit_code == 8 and not result.success
+    assert result.report["tunnelled_nodes"] == 162
+    per_step = result.trajectory["tunnelled_nodes"]
+    assert per_step.sum() >= 162 and per_step[0] == 0
+    assert [r["tunnelled_nodes"] for r in seen] == list(per_step)
+    # With the backend's swept contacts the same throw stops at the slab.
+    swept = softplan.run(softplan.load_scene(path).with_overrides(
+        {"simulation.continuous_contacts": True}))
+    assert swept.outcome == "completed" and swept.report["tunnelled_nodes"] == 0
 
 
 def test_callback_sees_every_record_in_order(scenes):

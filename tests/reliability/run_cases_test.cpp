@@ -258,7 +258,7 @@ TEST(RunCasesManifest, CoversEveryExitCodeOfARun) {
   std::set<int> codes;
   for (const RunCase& c : read_run_cases()) codes.insert(c.exit_code);
   // 130 and 143 (a signal) cannot be sent from a manifest line: run_cli_test.cpp checks them.
-  for (const int code : {0, 1, 2, 3, 4, 5, 6, 7}) {
+  for (const int code : {0, 1, 2, 3, 4, 5, 6, 7, 8}) {
     EXPECT_EQ(codes.count(code), 1u) << "no case exits " << code;
   }
 }
@@ -368,7 +368,7 @@ std::string read_text(const std::string& path) {
 TEST(ExitCodes, HelpAndReadmeAgreeWithTheEnum) {
   const std::string header = read_text(source_path("include/softplan/base/exit_codes.hpp"));
   const std::set<int> enumerated = enumerator_values(header);
-  ASSERT_EQ(enumerated.size(), 10u) << header;
+  ASSERT_EQ(enumerated.size(), 11u) << header;
 
   const CommandResult help = run_cli("--help");
   EXPECT_EQ(help.exit_code, 0) << help.output;

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "run/run_test_support.hpp"
+#include "softplan/run/report_json.hpp"
 
 namespace softplan::run {
 namespace {
@@ -67,6 +71,54 @@ TEST(FreeRun, UnstableRunSaysWhere) {
   EXPECT_EQ(r.instability->step, r.stats.steps + 1);  // the step that failed was rolled back
   EXPECT_FALSE(r.instability->quantity.empty());
   EXPECT_TRUE(std::isfinite(r.stats.final_volume_ratio));
+}
+
+// Issue 14: a body thrown through a 2 cm slab without swept contacts tunnels. The run is not
+// `completed`: it ends `tunnelled` (exit 8), every node counted once, the penetration honest.
+TEST(FreeRun, ABodyThroughAnObstacleEndsTunnelledNotCompleted) {
+  RunContext context = make_context(test::slab_throw_scene(50.0, /*continuous_contacts=*/false));
+  std::vector<StepRecord> records;
+  StepCallback collect([&](const StepRecord& r) { records.push_back(r); });
+  RunObserver* observers[] = {&collect};
+  const RunResult r = run_free(context, observers);
+  EXPECT_EQ(r.outcome, RunOutcome::kTunnelled) << r.message;
+  EXPECT_FALSE(r.success());
+  EXPECT_EQ(r.exit_status(), 8);
+  EXPECT_EQ(exit_code(r.outcome), ExitCode::kTunnelled);
+  EXPECT_EQ(r.stats.tunnelled_nodes, 162);  // every node went through
+  EXPECT_GT(r.stats.final_centroid.x, 0.5) << "the body is on the far side";
+  EXPECT_NE(r.message.find("162 of 162 body nodes passed through an obstacle"), std::string::npos)
+      << r.message;
+  // Per step: the counts add up to at least the distinct nodes, and the first one is dated.
+  int per_step = 0;
+  double deepest = 0.0;
+  double first = -1.0;
+  for (const StepRecord& rec : records) {
+    per_step += rec.tunnelled_nodes;
+    deepest = std::max(deepest, rec.max_penetration);
+    if (rec.tunnelled_nodes > 0 && first < 0.0) first = rec.time;
+  }
+  EXPECT_GE(per_step, 162);
+  EXPECT_GT(first, 0.0);
+  EXPECT_EQ(r.stats.first_tunnel_time, first);
+  EXPECT_EQ(r.stats.max_penetration, deepest);
+  // At 50/600 m per step a node that came out behind the 2 cm slab is well past its entry face.
+  EXPECT_GT(r.stats.max_penetration, 0.02);
+  const nlohmann::json j = nlohmann::json::parse(report_json(r));
+  EXPECT_EQ(j["outcome"], "tunnelled");
+  EXPECT_EQ(j["exit_code"], 8);
+  EXPECT_EQ(j["tunnelled_nodes"], 162);
+  EXPECT_EQ(j["success"], false);
+}
+
+// The same throw with the native backend's swept contacts: stopped at the slab, nothing through.
+TEST(FreeRun, SweptContactsStopTheThrowAndTheRunCompletes) {
+  RunContext context = make_context(test::slab_throw_scene(50.0, /*continuous_contacts=*/true));
+  const RunResult r = run_free(context);
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted) << r.message;
+  EXPECT_EQ(r.stats.tunnelled_nodes, 0);
+  EXPECT_LT(r.stats.final_centroid.x, 0.0);
+  EXPECT_LT(r.stats.max_penetration, 0.005);
 }
 
 TEST(RunContext, UnknownBackendIsALocatedError) {

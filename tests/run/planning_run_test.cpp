@@ -127,6 +127,39 @@ TEST(PlanningRunTest, StartInsideAnObstacleIsBadInput) {
   EXPECT_NE(r.run.message.find("task.goal"), std::string::npos);
 }
 
+// Issue 14: a step in which a node tunnelled fails the segment like a broken limit. The ball
+// starts flying down at 50 m/s at a 4 mm floor slab (no swept contacts), off the planned path:
+// it goes through in the first steps of the first segment.
+TEST(PlanningRunTest, ATunnelledStepIsAFailedEdge) {
+  Scene scene = load_small("narrow_gap.yaml");
+  Obstacle slab;
+  slab.kind = ObstacleKind::kBox;
+  slab.name = "thin_floor";
+  slab.center = {0.0, -0.45, 0.0};
+  slab.half_extents = {2.5, 0.002, 1.5};
+  scene.obstacles = {slab};
+  scene.body.velocity = {0.0, -50.0, 0.0};
+  scene.simulation.dt = 1e-3;
+  scene.simulation.continuous_contacts = false;
+  scene.simulation.max_time = 2.0;
+  scene.planner.max_replans = 1;
+  const PlanningResult r = run(scene);
+  EXPECT_NE(r.run.outcome, RunOutcome::kSuccess) << r.run.message;
+  EXPECT_FALSE(r.run.success());
+  ASSERT_FALSE(r.plan.removed_edges.empty()) << r.run.message;
+  const RemovedEdge& first = r.plan.removed_edges[0];
+  EXPECT_EQ(first.constraint, "tunnelled");
+  EXPECT_GE(first.value, 1.0);  // nodes through in the failing step
+  EXPECT_EQ(first.limit, 0.0);
+  EXPECT_GT(r.run.stats.tunnelled_nodes, 0);
+  ASSERT_TRUE(r.run.failure.has_value());
+  EXPECT_GE(r.run.failure->removed_tunnelled, 1);
+  // The segment ended at the step that tunnelled: its record says so.
+  bool seen = false;
+  for (const StepRecord& rec : r.records) seen = seen || rec.tunnelled_nodes > 0;
+  EXPECT_TRUE(seen);
+}
+
 // --- issue 13: failure taxonomy, stalls, budgets, the cache --------------------------------------
 
 // plate_hole_too_big with limits no squeeze can break: the ball is pushed into the hole until

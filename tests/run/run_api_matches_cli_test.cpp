@@ -34,6 +34,7 @@ std::vector<double> row_of(const StepRecord& r) {
           r.max_spring_strain,
           static_cast<double>(r.contacts),
           r.kinetic_energy,
+          static_cast<double>(r.tunnelled_nodes),
           static_cast<double>(r.segment_from),
           static_cast<double>(r.segment_to),
           r.returning ? 1.0 : 0.0};

@@ -39,6 +39,31 @@ inline Scene drop_scene(double dt, double max_time) {
   return scene;
 }
 
+// A 162-node ball of radius 0.17 m thrown at `speed` (m/s, along +x) at a 2 cm slab 0.5 m ahead
+// (the tunnelling probe of issue 14), no gravity, dt 1/600 s, for 0.05 s.
+inline Scene slab_throw_scene(double speed, bool continuous_contacts) {
+  Scene scene;
+  scene.source_path = "<test slab throw>";
+  scene.name = "test_slab_throw";
+  scene.world.bounds = {{-2, -2, -2}, {2, 2, 2}};
+  scene.world.gravity = {0.0, 0.0, 0.0};
+  scene.body.mesh = make_icosphere(2, 0.17);
+  scene.body.position = {-0.5, 0.0, 0.0};
+  scene.body.velocity = {speed, 0.0, 0.0};
+  scene.body.stiffness = 100.0;
+  scene.body.gas_amount = 10.0;
+  Obstacle slab;
+  slab.kind = ObstacleKind::kBox;
+  slab.name = "slab";
+  slab.half_extents = {0.01, 0.5, 0.5};
+  scene.obstacles = {slab};
+  scene.simulation.dt = 1.0 / 600.0;
+  scene.simulation.max_time = 0.05;
+  scene.simulation.max_speed = 1000.0;
+  scene.simulation.continuous_contacts = continuous_contacts;
+  return scene;
+}
+
 inline RunContext make_context(const Scene& scene, const RunOverrides& overrides = {}) {
   Result<RunContext> context = RunContext::create(scene, overrides);
   if (!context.ok()) {

@@ -143,6 +143,30 @@ TEST(ObstacleField, SweepCatchesAThinSlabCrossedInOneStep) {
   EXPECT_NEAR(through_sphere->t, (2.0 - 0.5) / 4.0, 1e-12);
 }
 
+// inside(obstacle, p) answers for that obstacle alone: analytic shapes by their signed distance,
+// a mesh by its own solid parts, a sheet never.
+TEST(ObstacleField, InsideNamesOneObstacle) {
+  TriMesh cube = make_box({0.5, 0.5, 0.5});
+  translate_mesh(cube, {3, 0, 0});
+  TriMesh sheet;
+  sheet.vertices = {{-1, 5, -1}, {1, 5, -1}, {1, 5, 1}, {-1, 5, 1}};
+  sheet.faces = {{0, 2, 1}, {0, 3, 2}};
+  const ObstacleField field({plane_y0(), box_at({0, 1, 0}, {0.5, 0.5, 0.5}),
+                             sphere_at({-3, 1, 0}, 0.5), mesh_of(cube), mesh_of(sheet)});
+  EXPECT_TRUE(field.inside(0, {0, -0.1, 0}));
+  EXPECT_FALSE(field.inside(0, {0, 0.1, 0}));
+  EXPECT_TRUE(field.inside(1, {0.2, 1.2, 0}));
+  EXPECT_FALSE(field.inside(1, {0.2, 1.6, 0}));
+  EXPECT_FALSE(field.inside(2, {0.2, 1.2, 0})) << "inside the box, not the sphere";
+  EXPECT_TRUE(field.inside(2, {-3, 1.2, 0.1}));
+  EXPECT_TRUE(field.inside(3, {3.1, 0.2, -0.3}));
+  EXPECT_FALSE(field.inside(3, {0.2, 1.2, 0})) << "the cube mesh does not contain the box";
+  EXPECT_FALSE(field.inside(3, {3.6, 0, 0}));
+  EXPECT_FALSE(field.inside(4, {0, 5, 0})) << "a sheet has no inside";
+  EXPECT_FALSE(field.inside(5, {0, -1, 0})) << "no such obstacle";
+  EXPECT_FALSE(field.inside(-1, {0, -1, 0}));
+}
+
 TEST(ObstacleField, BoxesAreTriangulatedForEdgeQueries) {
   const ObstacleField field({box_at({0, 0, 0}, {1, 1, 1}), sphere_at({4, 0, 0}, 1)});
   EXPECT_EQ(field.mesh_faces().size(), 12u);

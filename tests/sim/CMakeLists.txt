@@ -1,6 +1,7 @@
 softplan_add_test(sim_native_tests
   SOURCES
     sim_core_test.cpp
+    material_monitor_test.cpp
     native_physics_test.cpp
     native_contact_test.cpp
     native_stiffness_test.cpp

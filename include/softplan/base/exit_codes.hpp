@@ -12,6 +12,7 @@ enum class ExitCode : int {
   kUnstable = 5,       // the simulation went unstable (NaN/inf, runaway speed or energy)
   kTimeBudget = 6,     // simulated or wall-clock time ran out short of the goal
   kRoadmapBudget = 7,  // start and goal never connected within the roadmap's budget
+  kTunnelled = 8,      // a free run's body passed through an obstacle (report: tunnelled_nodes)
   kInterrupted = 130,  // SIGINT (128 + 2); the report is complete up to the interruption
   kTerminated = 143,   // SIGTERM (128 + 15)
 };

@@ -87,7 +87,7 @@ class StallDetector {
 enum class SegmentOutcome {
   kArrived,      // intermediate segment done
   kGoalReached,  // the goal test passed (any segment may reach it)
-  kViolated,     // a material constraint broke
+  kViolated,     // a material constraint broke, or a node tunnelled (SegmentResult::violation)
   kStalled,      // no progress within the stall time
   kUnstable,     // the simulator reported numerical trouble
   kTimeUp,       // simulated time reached the limit
@@ -96,13 +96,19 @@ enum class SegmentOutcome {
 
 struct FollowLimits {
   MaterialLimits material;
-  bool check_material = true;     // false while driving back to a milestone
-  double max_time = 5.0;          // s, absolute simulated time at which following stops
-  double stall_time = 3.0;        // s
-  double stall_distance = 0.01;   // m
-  double arrive_tolerance = 0.0;  // m; > 0: a segment also ends when the centroid is this close
-                                  // to `to` (used when driving back to a milestone)
-  std::function<bool()> stop;     // polled before every step; true ends the segment (kStopped)
+  bool check_material = true;  // false while driving back to a milestone (a step in which a
+                               // node tunnelled still ends the segment: kViolated, kTunnelled)
+  // When set, every step's node segments are swept against these obstacles
+  // (measure_penetration, `penetration_margin` its margin) into SegmentResult::reading.penetration,
+  // and a node that tunnelled is a violation (kTunnelled). Null: no penetration is measured.
+  const ObstacleField* obstacles = nullptr;
+  double penetration_margin = 0.0;  // m
+  double max_time = 5.0;            // s, absolute simulated time at which following stops
+  double stall_time = 3.0;          // s
+  double stall_distance = 0.01;     // m
+  double arrive_tolerance = 0.0;    // m; > 0: a segment also ends when the centroid is this close
+                                    // to `to` (used when driving back to a milestone)
+  std::function<bool()> stop;       // polled before every step; true ends the segment (kStopped)
 };
 
 struct GoalSpec {
@@ -126,7 +132,8 @@ struct SegmentResult {
 using StepObserver = std::function<void(const Simulator&, const MaterialReading&)>;
 
 // Steps `sim` with `follower` on `segment` until one of the SegmentOutcome conditions. The
-// material reading is measure_material() on the backend's positions every step.
+// material reading is measure_material() on the backend's positions every step, with the step's
+// measure_penetration() when FollowLimits::obstacles is set.
 SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegment& segment,
                              const GoalSpec& goal, const FollowLimits& limits, double dt,
                              const StepObserver& observer = {});

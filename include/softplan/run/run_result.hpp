@@ -27,6 +27,8 @@ enum class RunOutcome {
   kTimeBudget,     // simulation.max_time or simulation.max_wall_seconds ran out
   kInterrupted,    // SIGINT/SIGTERM (RunContext::set_interrupt)
   kBadInput,       // the task's start or goal is not clear of the obstacles
+  kTunnelled,      // a free run reached simulation.max_time, but body nodes passed through an
+                   // obstacle on the way (RunStats::tunnelled_nodes)
 };
 
 inline constexpr EnumName<RunOutcome> kRunOutcomeNames[] = {
@@ -34,7 +36,7 @@ inline constexpr EnumName<RunOutcome> kRunOutcomeNames[] = {
     {"no_safe_path", RunOutcome::kNoSafePath},    {"roadmap_budget", RunOutcome::kRoadmapBudget},
     {"replan_budget", RunOutcome::kReplanBudget}, {"unstable", RunOutcome::kUnstable},
     {"time_budget", RunOutcome::kTimeBudget},     {"interrupted", RunOutcome::kInterrupted},
-    {"bad_input", RunOutcome::kBadInput}};
+    {"bad_input", RunOutcome::kBadInput},         {"tunnelled", RunOutcome::kTunnelled}};
 inline constexpr EnumTable<RunOutcome> kRunOutcomes{kRunOutcomeNames};
 
 [[nodiscard]] ExitCode exit_code(RunOutcome outcome);
@@ -56,7 +58,9 @@ struct RunStats {
   double wall_seconds = 0.0;  // s
   double min_volume_ratio = 1.0;
   double max_spring_strain = 0.0;
-  double max_penetration = 0.0;  // m (material_monitor's measure)
+  double max_penetration = 0.0;      // m (material_monitor's measure_penetration, every step)
+  std::int32_t tunnelled_nodes = 0;  // distinct nodes that tunnelled at least once in the run
+  double first_tunnel_time = -1.0;   // s, run clock of the first step with one; -1: none
   double final_volume_ratio = 1.0;
   double final_kinetic_energy = 0.0;  // J
   Vec3 final_centroid;                // m
@@ -69,10 +73,10 @@ struct RemovedEdge {
                                  // its way when `a` lies within one body radius of `where`
   Vec3 from;                     // m
   Vec3 to;                       // m
-  std::string constraint;        // "max_spring_strain" | "min_volume_ratio" | "stall"
-  double value = 0.0;  // the reading that broke it (strain, V/V0, or for a stall the distance
-                       // (m) still to go)
-  double limit = 0.0;  // the limit (for a stall: follower.stall_distance)
+  std::string constraint;        // "max_spring_strain" | "min_volume_ratio" | "stall" | "tunnelled"
+  double value = 0.0;  // the reading that broke it (strain, V/V0, for a stall the distance (m)
+                       // still to go, for tunnelling the nodes that tunnelled in the step)
+  double limit = 0.0;  // the limit (for a stall: follower.stall_distance; tunnelling: 0)
   bool edge_removed = false;  // false while the edge has planner.edge_attempts left
   int failures_here = 0;      // failures so far at this place (counting this one)
   Vec3 where;                 // m, centroid at the violating step
@@ -99,9 +103,10 @@ struct FailureReport {
   std::string hint;    // what the user might change
   int replans_used = 0;
   int max_replans = 0;
-  int removed_strain = 0;  // edges removed for max_spring_strain
-  int removed_volume = 0;  // ... for min_volume_ratio
-  int removed_stall = 0;   // ... for a stalled follower
+  int removed_strain = 0;     // edges removed for max_spring_strain
+  int removed_volume = 0;     // ... for min_volume_ratio
+  int removed_stall = 0;      // ... for a stalled follower
+  int removed_tunnelled = 0;  // ... for a step in which a node tunnelled
   int regions_blocked = 0;
   int routes_found = 0;
   std::size_t milestones = 0;

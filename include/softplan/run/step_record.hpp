@@ -25,9 +25,11 @@ struct StepRecord {
   Vec3 centroid;           // m, mass-weighted
   double volume_ratio = 1.0;
   double max_spring_strain = 0.0;
-  std::int32_t contacts = 0;     // vertex + edge contacts of the last step
-  double kinetic_energy = 0.0;   // J
-  double max_penetration = 0.0;  // m, deepest node inside an obstacle
+  std::int32_t contacts = 0;         // vertex + edge contacts of the last step
+  double kinetic_energy = 0.0;       // J
+  double max_penetration = 0.0;      // m, the step's honest penetration (measure_penetration): the
+                                     // deepest node inside an obstacle, or past the face it entered
+  std::int32_t tunnelled_nodes = 0;  // nodes that tunnelled through an obstacle in this step
   // Planning runs: the segment being followed (or driven back along); -1 when none.
   MilestoneId segment_from = -1;
   MilestoneId segment_to = -1;

@@ -64,6 +64,11 @@ class ObstacleField {
   // True when p is inside a solid mesh part (not boxes, spheres or planes: see nearest).
   [[nodiscard]] bool inside_mesh_solid(const Vec3& p) const;
 
+  // True when p is inside obstacle `obstacle` (an index into Scene::obstacles): behind a plane,
+  // inside a box or sphere (signed distance < 0), inside one of a mesh obstacle's solid parts
+  // (the ray-parity test of inside_mesh_solid). A two-sided sheet has no inside.
+  [[nodiscard]] bool inside(std::int32_t obstacle, const Vec3& p) const;
+
   // First time the swept point p0 -> p1 enters an obstacle: crosses a solid's surface from
   // outside to inside, or a sheet from either side. t in [0, 1], the normal facing p0's side.
   struct SweepHit {

@@ -4,17 +4,29 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
 namespace softplan {
 
+// One step of the body against the obstacles (measure_penetration below).
+struct PenetrationReading {
+  double max_penetration = 0.0;         // m, ≥ 0: the deepest node's penetration
+  std::int32_t deepest_node = -1;       // -1 when no node penetrates
+  std::vector<std::int32_t> tunnelled;  // the nodes that tunnelled in the step, ascending
+  std::int32_t tunnelled_through = -1;  // the obstacle the first of them went through
+};
+
 struct MaterialReading {
   double max_spring_strain = 0.0;  // max over structural springs of (L − L0)/L0 (tension > 0)
   std::int32_t worst_spring = -1;  // index into model.springs
   double volume = 0.0;             // m³, by the model's volume method
   double volume_ratio = 1.0;       // V / V0
+  // The step against the obstacles. measure_material leaves it empty; whoever has the step's
+  // segments fills it (follow_segment with FollowLimits::obstacles, the run's step recorder).
+  PenetrationReading penetration;
 };
 
 MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec3> positions);
@@ -24,12 +36,56 @@ struct MaterialLimits {
   double min_volume_ratio = 0.5;
 };
 
-enum class MaterialViolation { kNone, kSpringStrain, kVolumeLoss };
+// kTunnelled: a node passed through an obstacle in the step (reading.penetration.tunnelled).
+enum class MaterialViolation { kNone, kSpringStrain, kVolumeLoss, kTunnelled };
 
+// The first limit the reading breaks: tunnelling first (a body through a wall makes its strain
+// and volume meaningless), then strain, then volume.
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits);
 
+// The honest penetration of one step, from each node's step segment: `before` and `after` are
+// the positions before and after the step (#V each; the same span twice for a state without a
+// step). The same measure for every backend, trusting none of them (a backend's own sweeps or
+// contact response may have failed). Definitions:
+//
+// - A node *tunnelled* when its segment entered an obstacle (ObstacleField::sweep: the first
+//   crossing of a solid's surface from outside, or of a two-sided sheet from either side) and its
+//   end point is not inside that obstacle (ObstacleField::inside): it came out on the far side of
+//   a solid, or ended on the other side of a sheet (for a sheet every crossing counts). The end
+//   point must lie more than kTunnelSlack behind the entry face's plane, so a node that slides
+//   along a face or lands exactly on a sheet is not counted.
+// - A node's *penetration*: for a tunnelled node, the distance from its entry point to its end
+//   point (it is at least that far on the wrong side); otherwise its depth inside the obstacles
+//   that contain it (−signed distance of contacts(after, margin)): planes, boxes and spheres at
+//   any depth, solid mesh parts when their surface is within 2·margin (contacts()'s reach), or
+//   at any depth when the node entered the part in this step. A node resting within the margin
+//   outside a surface penetrates nothing.
+//
+// `margin` (m): the run layer passes simulation.contact_margin. Cost (docs/performance.md,
+// "Penetration monitor"): one bounds pass over the nodes and one gather() over the body's swept
+// box; a body far from every obstacle costs nothing more. Otherwise per node one contacts and one
+// sweep query, against the gathered candidates whose bounds reach its segment when they are few,
+// through the hierarchy when not; triangles enter the depth query only where a solid mesh part is
+// near (a sheet holds no inside); the inside test only for a node whose segment entered
+// something. `scratch` keeps buffers between calls (nothing is allocated once they have grown).
+inline constexpr double kTunnelSlack = 1e-9;  // m
+struct PenetrationScratch {
+  FieldCandidates candidates;
+  std::vector<Vec3> bounds;
+  std::vector<std::int32_t> near;
+  std::vector<ObstacleHit> hits;
+};
+void measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
+                         std::span<const Vec3> after, double margin, PenetrationReading& out,
+                         PenetrationScratch& scratch);
+[[nodiscard]] PenetrationReading measure_penetration(const ObstacleField& field,
+                                                     std::span<const Vec3> before,
+                                                     std::span<const Vec3> after,
+                                                     double margin = 0.0);
+
 // Deepest node inside an obstacle (m, ≥ 0): max over nodes of −signed_distance for every obstacle
-// that contains it (solids; one-sided meshes: behind a face). The same measure for every backend.
+// that contains it (solids; one-sided meshes: behind a face). Blind to a node that went through
+// an obstacle (it reads as outside): the run layer uses measure_penetration.
 double max_penetration(const ObstacleField& field, std::span<const Vec3> positions);
 
 // Mass-weighted centroid, kg-weighted mean of positions (m).

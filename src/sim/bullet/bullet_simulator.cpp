@@ -190,6 +190,7 @@ class BulletSimulator final : public Simulator {
       }
       world_->stepSimulation(h, 0, h);
       world_->getWorldInfo().m_sparsesdf.GarbageCollect();
+      if (!mesh_contacts_->empty()) mesh_contacts_->undo_crossings(*body_, h);
     }
     if (driven_node_ >= 0) {
       // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.

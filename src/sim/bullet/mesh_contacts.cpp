@@ -20,9 +20,8 @@ MeshContacts::MeshContacts(const ObstacleField& field,
                           [](const btCollisionObject* o) { return o != nullptr; });
 }
 
-void MeshContacts::add_contacts(btSoftBody& body) const {
-  if (!any_mesh_ || body.m_nodes.size() == 0) return;
-  const double margin = body.getCollisionShape()->getMargin();
+bool MeshContacts::gather_near_body(const btSoftBody& body, double margin) const {
+  if (!any_mesh_ || body.m_nodes.size() == 0) return false;
   // The whole step of the body first: far from every mesh, that one query is all it costs.
   btVector3 lo = body.m_nodes[0].m_x;
   btVector3 hi = lo;
@@ -35,8 +34,38 @@ void MeshContacts::add_contacts(btSoftBody& body) const {
   }
   const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
   field_.gather(from_bt(lo) - reach, from_bt(hi) + reach, candidates_);
-  if (candidates_.triangles.empty()) return;
+  return !candidates_.triangles.empty();
+}
 
+int MeshContacts::undo_crossings(btSoftBody& body, double dt) const {
+  const double margin = body.getCollisionShape()->getMargin();
+  if (!gather_near_body(body, margin)) return 0;
+  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
+  const std::span<const std::int32_t> no_analytic;
+  int moved = 0;
+  for (int i = 0; i < body.m_nodes.size(); ++i) {
+    btSoftBody::Node& node = body.m_nodes[i];
+    if (node.m_im <= 0) continue;
+    const Vec3 start = from_bt(node.m_q);
+    const Vec3 end = from_bt(node.m_x);
+    field_.gather(component_min(start, end) - reach, component_max(start, end) + reach,
+                  candidates_);
+    if (candidates_.triangles.empty()) continue;
+    const std::optional<ObstacleField::SweepHit> crossed =
+        field_.sweep_among(start, end, no_analytic, candidates_.triangles);
+    if (!crossed || objects_[static_cast<std::size_t>(crossed->obstacle)] == nullptr) continue;
+    const Vec3 back = start + (end - start) * crossed->t + crossed->normal * (0.5 * margin);
+    node.m_x = to_bt(back);
+    node.m_v = (node.m_x - node.m_q) / dt;
+    ++moved;
+  }
+  return moved;
+}
+
+void MeshContacts::add_contacts(btSoftBody& body) const {
+  const double margin = body.getCollisionShape()->getMargin();
+  if (!gather_near_body(body, margin)) return;
+  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
   const std::span<const std::int32_t> no_analytic;  // Bullet collides with those itself
   for (int i = 0; i < body.m_nodes.size(); ++i) {
     btSoftBody::Node& node = body.m_nodes[i];

@@ -39,7 +39,16 @@ class MeshContacts {
   // predicted one. Nodes with zero inverse mass (driven) are skipped, as Bullet does.
   void add_contacts(btSoftBody& body) const;
 
+  // After Bullet's solve of a (sub-)step of `dt` seconds: a node whose step q → x still crosses a
+  // mesh surface — the link passes that follow the contacts in each Gauss–Seidel sweep can pull a
+  // node at a hole's rim back across a sheet by a millimetre — is put back on its own side, half a
+  // margin off the surface, with Bullet's velocity rule v = (x − q)/dt. Returns how many.
+  int undo_crossings(btSoftBody& body, double dt) const;
+
  private:
+  // Gathers into candidates_ the mesh triangles near the whole step of the body; false if none.
+  bool gather_near_body(const btSoftBody& body, double margin) const;
+
   void add_contact(btSoftBody& body, btSoftBody::Node& node, const btVector3& normal,
                    const btVector3& surface_point, const btCollisionObject& object) const;
 
