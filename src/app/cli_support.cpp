@@ -34,6 +34,13 @@ void print_flag_notice(const std::string& command, const std::string& flag,
                message.c_str());
 }
 
+int strict_exit(bool strict, const std::vector<std::string>& warnings, int code) {
+  if (!strict || warnings.empty()) return code;
+  std::fprintf(stderr, "softplan: --strict: %zu warning(s) make this an error (exit 2)\n",
+               warnings.size());
+  return to_int(ExitCode::kBadInput);
+}
+
 std::string exit_code_help() {
   return "Exit codes:\n"
          "  0  success (a run reached its goal)\n"

@@ -25,6 +25,10 @@ void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
 void print_flag_notice(const std::string& command, const std::string& flag,
                        const std::string& message);
 
+// `--strict`: with warnings (RunResult::warnings), says on stderr that they fail the command and
+// returns 2 (bad input: the scene asks for what the run can only approximate); otherwise `code`.
+int strict_exit(bool strict, const std::vector<std::string>& warnings, int code);
+
 // The exit-code table as text, for --help and the README.
 std::string exit_code_help();
 

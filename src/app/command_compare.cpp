@@ -29,12 +29,15 @@ namespace softplan::app {
 namespace {
 
 // Bumped on any change of compare.json's keys or their meaning.
-constexpr int kCompareSchemaVersion = 2;  // 2: the outcome names of the failure taxonomy
+// 2: the outcome names of the failure taxonomy; 3: `tunnelled`, the swept max_penetration,
+// tunnelled_nodes and warnings per backend.
+constexpr int kCompareSchemaVersion = 3;
 
 struct CompareArgs {
   std::string scene_path;
   std::string backends = "native,bullet";
   std::string out_dir = "out/compare";
+  bool strict = false;
 };
 
 // One column of the table: a backend's run.
@@ -150,7 +153,9 @@ nlohmann::json to_json(const Scene& scene, const std::vector<BackendColumn>& col
                         {"final_volume_ratio", finite_or_null(s.final_volume_ratio)},
                         {"min_volume_ratio", finite_or_null(s.min_volume_ratio)},
                         {"max_spring_strain", finite_or_null(s.max_spring_strain)},
-                        {"max_penetration", finite_or_null(s.max_penetration)}};
+                        {"max_penetration", finite_or_null(s.max_penetration)},
+                        {"tunnelled_nodes", s.tunnelled_nodes},
+                        {"warnings", c.result.warnings}};
     if (c.result.planning) {
       b["path_length"] = finite_or_null(c.result.planning->path_length());
       b["replans"] = c.result.planning->replans;
@@ -237,7 +242,11 @@ int run_compare(const CompareArgs& args) {
   }
   std::printf("wrote %s\n",
               (std::filesystem::path(args.out_dir) / "compare.json").string().c_str());
-  return to_int(ExitCode::kSuccess);
+  std::vector<std::string> warnings;
+  for (const BackendColumn& c : columns) {
+    for (const std::string& w : c.result.warnings) warnings.push_back(c.backend + ": " + w);
+  }
+  return strict_exit(args.strict, warnings, to_int(ExitCode::kSuccess));
 }
 
 }  // namespace
@@ -249,6 +258,8 @@ void register_compare_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("scene", args->scene_path, "Scene YAML file")->required();
   cmd->add_option("--backends", args->backends, "Comma-separated backends (default native,bullet)");
   cmd->add_option("--out", args->out_dir, "Folder for compare.json (default out/compare)");
+  cmd->add_flag("--strict", args->strict,
+                "Exit 2 when any backend's run had warnings (compare.json lists them)");
   cmd->callback([args, &context] { context.exit_code = run_compare(*args); });
 }
 

@@ -41,6 +41,7 @@ struct RunArgs {
   double block_radius = -1.0;
   std::string roadmap_cache;
   bool frames = false;
+  bool strict = false;
   FrameOptions frame_options;
   std::vector<std::string> given;  // the flags on the command line (for the notices below)
 
@@ -150,6 +151,10 @@ int run_command(const RunArgs& args) {
   Result<run::RunContext> context = run::RunContext::create(std::move(scene).value(), overrides);
   print_diagnostics(context.diagnostics());
   if (!context.ok()) return to_int(ExitCode::kBadInput);
+  // The warnings printed above are known before the run: strict refuses to start it.
+  if (args.strict && !context->warnings().empty()) {
+    return strict_exit(true, context->warnings(), to_int(ExitCode::kSuccess));
+  }
   if (args.frames) {
     if (std::optional<Diagnostic> bad = check_frames_camera(context->scene(), args.frame_options)) {
       print_diagnostics({*bad});
@@ -204,10 +209,14 @@ int run_command(const RunArgs& args) {
   }
   print_summary(result, out_dir);
   print_ending(result);
+  for (std::size_t k = context->warnings().size(); k < result.warnings.size(); ++k) {
+    std::fprintf(stderr, "softplan: warning: %s\n", result.warnings[k].c_str());
+  }
   if (result.planning && !result.planning->trace.cache_note.empty())
     std::fprintf(stderr, "softplan: roadmap cache %s: %s\n", result.planning->trace.cache.c_str(),
                  result.planning->trace.cache_note.c_str());
-  return finish_frames(frames.get(), result.exit_status());
+  return strict_exit(args.strict, result.warnings,
+                     finish_frames(frames.get(), result.exit_status()));
 }
 
 }  // namespace
@@ -269,6 +278,10 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "keeps them either way, for `softplan render --roadmap`)");
   cmd->add_flag("--video", args->frame_options.video,
                 "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
+  cmd->add_flag("--strict", args->strict,
+                "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
+                "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "
+                "stop it before it starts");
   cmd->callback([args, cmd, &context] {
     args->given.clear();
     for (const CLI::Option* option : cmd->get_options()) {

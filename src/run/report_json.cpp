@@ -135,6 +135,9 @@ std::string report_json(const RunResult& r) {
   j["max_spring_strain"] = finite_or_null(r.stats.max_spring_strain);
   j["max_penetration"] = finite_or_null(r.stats.max_penetration);
   j["tunnelled_nodes"] = r.stats.tunnelled_nodes;
+  j["substepped_steps"] = r.stats.substepped_steps;
+  j["max_substeps"] = r.stats.max_substeps;
+  j["warnings"] = r.warnings;
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);
   j["instability"] = instability_json(r.instability);

@@ -119,6 +119,10 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   notices.insert(notices.end(), sim.diagnostics().begin(), sim.diagnostics().end());
   if (!sim.ok()) return Result<RunContext>::failure(std::move(notices));
   context.sim_ = std::move(sim).value();
+  for (const Diagnostic& d : notices) {
+    if (d.severity == Severity::kWarning)
+      context.warnings_.push_back(d.key.empty() ? d.message : d.key + ": " + d.message);
+  }
   return Result<RunContext>(std::move(context), std::move(notices));
 }
 

@@ -52,6 +52,7 @@ RunResult start_result(const RunContext& context) {
   result.dt = scene.simulation.dt;
   result.nodes = context.model().node_count();
   result.seed = context.seed();
+  result.warnings = context.warnings();
   return result;
 }
 

@@ -45,6 +45,10 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
     }
   }
   stats_.steps = r.index;
+  if (last.substeps > 1) {
+    ++stats_.substepped_steps;
+    stats_.max_substeps = std::max(stats_.max_substeps, last.substeps);
+  }
   stats_.sim_seconds = r.time;
   stats_.final_volume_ratio = r.volume_ratio;
   stats_.final_kinetic_energy = r.kinetic_energy;
@@ -69,7 +73,15 @@ void StepRecorder::planning(std::size_t milestones) {
   for (RunObserver* observer : observers_) observer->on_planning(milestones);
 }
 
-void StepRecorder::finish(const RunResult& result) {
+void StepRecorder::finish(RunResult& result) {
+  if (stats_.substepped_steps > 0) {
+    result.warnings.push_back(
+        "simulation.dt: " + std::to_string(stats_.substepped_steps) + " of " +
+        std::to_string(stats_.steps) + " steps were split into sub-steps (up to " +
+        std::to_string(stats_.max_substeps) +
+        ") to keep nodes from passing through thin obstacles; a smaller dt does the same "
+        "everywhere");
+  }
   for (RunObserver* observer : observers_) observer->on_finish(result);
 }
 

@@ -37,7 +37,8 @@ class StepRecorder {
   // The roadmap's size while it grows, to every observer.
   void planning(std::size_t milestones);
 
-  void finish(const RunResult& result);
+  // Adds the warnings only the whole run shows (sub-stepping), then tells the observers.
+  void finish(RunResult& result);
 
  private:
   RunContext& context_;

@@ -70,6 +70,8 @@ class RunContext {
   [[nodiscard]] RunClock& clock() { return clock_; }
   [[nodiscard]] const RunClock& clock() const { return clock_; }
   [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
+  // The warnings among create()'s diagnostics, as "key: message" (RunResult::warnings).
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
   // A flag that, once non-zero (a signal handler stores the signal's number; another thread any
   // value), ends the run at its next step or planner sample with outcome kInterrupted and a
@@ -96,6 +98,7 @@ class RunContext {
   std::unique_ptr<Simulator> sim_;
   RunClock clock_;
   const std::atomic<int>* interrupt_ = nullptr;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace softplan::run

@@ -58,9 +58,11 @@ struct RunStats {
   double wall_seconds = 0.0;  // s
   double min_volume_ratio = 1.0;
   double max_spring_strain = 0.0;
-  double max_penetration = 0.0;      // m (material_monitor's measure_penetration, every step)
-  std::int32_t tunnelled_nodes = 0;  // distinct nodes that tunnelled at least once in the run
-  double first_tunnel_time = -1.0;   // s, run clock of the first step with one; -1: none
+  double max_penetration = 0.0;       // m (material_monitor's measure_penetration, every step)
+  std::int32_t tunnelled_nodes = 0;   // distinct nodes that tunnelled at least once in the run
+  double first_tunnel_time = -1.0;    // s, run clock of the first step with one; -1: none
+  std::int64_t substepped_steps = 0;  // steps the backend split into sub-steps (Bullet)
+  std::int32_t max_substeps = 1;      // the most sub-steps of one step
   double final_volume_ratio = 1.0;
   double final_kinetic_energy = 0.0;  // J
   Vec3 final_centroid;                // m
@@ -153,6 +155,10 @@ struct RunResult {
   std::optional<PlanningReport> planning;  // scenes with a task
   std::optional<FailureReport> failure;    // planning runs that did not succeed
   int interrupt_signal = 0;                // kInterrupted: the flag's value (the signal's number)
+  // What this run did only approximately ("key: message"): the backend's warnings at setup
+  // (Bullet's capped stiffness, inflation beyond its calibrated range, …) and sub-stepping.
+  // `--strict` exits 2 when there are any.
+  std::vector<std::string> warnings;
 
   // The process exit status for this result: exit_code(outcome), except that an interrupted
   // run exits 128 + the signal's number (130 SIGINT, 143 SIGTERM; 130 when no signal is named).
