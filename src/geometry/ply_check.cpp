@@ -281,9 +281,15 @@ double decode(const ScalarType& type, const std::uint8_t* bytes, bool big_endian
     return d;
   }
   if (!type.is_signed) return static_cast<double>(raw);
-  const unsigned bits = 8U * type.bytes;
-  const std::uint64_t sign = std::uint64_t{1} << (bits - 1U);
-  return raw >= sign ? -static_cast<double>((sign << 1U) - raw) : static_cast<double>(raw);
+  // Two's complement (C++20 defines the narrowing conversion modulo 2^N).
+  switch (type.bytes) {
+    case 1:
+      return static_cast<std::int8_t>(static_cast<std::uint8_t>(raw));
+    case 2:
+      return static_cast<std::int16_t>(static_cast<std::uint16_t>(raw));
+    default:
+      return static_cast<std::int32_t>(static_cast<std::uint32_t>(raw));
+  }
 }
 
 // A value as the file holds it: an integer without decimals, anything else with what it has.
