@@ -108,6 +108,9 @@ class HeaderParser {
       if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
       if (w[0] == "end_header") {
         if (!have_format) return error(1, "PLY header has no format line");
+        if (!header.elements.empty() && header.elements.back().properties.empty()) {
+          return error(1, "PLY element '" + header.elements.back().name + "' has no properties");
+        }
         header.body_offset = pos;
         return std::nullopt;
       }
@@ -180,6 +183,20 @@ class HeaderParser {
     if (problem != std::errc() || end != w[2].data() + w[2].size() || count > kMaxCount) {
       return error(column_of(line, w[2]),
                    "bad element count '" + std::string(w[2]) + "' (a whole number up to 2^31 - 1)");
+    }
+    // Assimp sizes its arrays from the first vertex and face element and writes every later
+    // one's rows into them; it reads tristrips' indices unchecked. One of each, no strips. An
+    // element without properties costs the file no bytes but Assimp one loop pass per row.
+    for (const Element& e : header.elements) {
+      if (e.name == w[1] && (e.name == "vertex" || e.name == "face")) {
+        return error(column_of(line, w[1]), "a second PLY element '" + e.name + "'");
+      }
+    }
+    if (w[1] == "tristrips") {
+      return error(column_of(line, w[1]), "PLY triangle strips are not supported (use faces)");
+    }
+    if (!header.elements.empty() && header.elements.back().properties.empty()) {
+      return error(1, "PLY element '" + header.elements.back().name + "' has no properties");
     }
     header.elements.push_back({std::string(w[1]), count, {}});
     return std::nullopt;

@@ -836,6 +836,14 @@ TEST(MeshImport, PlyHeaderProblemsAreLocated) {
        "PLY header has no end_header line in its first 64 KiB"},
       {start + "element vertex 1\nproperty float x\nend_header\n", 0, 0,
        "PLY vertex element has no property y"},
+      // Assimp would write the second vertex element past the array sized by the first.
+      {start + "element vertex 1\nproperty float x\nelement vertex 9\n", 5, 9,
+       "a second PLY element 'vertex'"},
+      {start + "element tristrips 1\n", 3, 9, "PLY triangle strips are not supported"},
+      // 2^31 − 1 rows of nothing: free for the file, a long loop for the reader.
+      {start + "element pad 2147483647\nelement vertex 1\n", 4, 1,
+       "PLY element 'pad' has no properties"},
+      {start + "element pad 5\nend_header\n", 4, 1, "PLY element 'pad' has no properties"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string path = write_file("header_" + std::to_string(k) + ".ply", cases[k].text);

@@ -34,7 +34,8 @@ inline constexpr double kMaxLinkStiffness = 0.8;
 inline constexpr double kMaxCompounding = 0.5;
 // Cap on position iterations; a spring stiffer than this can express saturates (reported).
 inline constexpr int kMaxPositionIterations = 64;
-// Cap on the sub-steps of one step (substeps_for); a step needing more is reported.
+// Cap on the sub-steps of one step (substeps_for); a step at the cap says so in its statistics
+// (substeps 64) and the run's sub-stepping warning.
 inline constexpr int kMaxSubsteps = 64;
 
 // k_eff (N/m) of links with stiffness kLST visited `iterations` times per step of dt seconds

@@ -168,6 +168,7 @@ class BulletSimulator final : public Simulator {
     const int substeps = choose_substeps(dt);
     use_parameters_for(dt, substeps);
     const double h = dt / substeps;
+    int most_contacts = 0;  // over the sub-steps: the impact may fall in any of them
     for (int k = 0; k < substeps; ++k) {
       if (thirds_pressure_) {
         add_thirds_pressure();
@@ -190,6 +191,7 @@ class BulletSimulator final : public Simulator {
       }
       world_->stepSimulation(h, 0, h);
       world_->getWorldInfo().m_sparsesdf.GarbageCollect();
+      most_contacts = std::max(most_contacts, body_->m_rcontacts.size());
       if (!mesh_contacts_->empty()) mesh_contacts_->undo_crossings(*body_, h);
     }
     if (driven_node_ >= 0) {
@@ -200,7 +202,7 @@ class BulletSimulator final : public Simulator {
     }
     const auto solved = std::chrono::steady_clock::now();
     read_back();
-    update_stats(solved - start, static_cast<std::int32_t>(body_->m_rcontacts.size()));
+    update_stats(solved - start, most_contacts);
     stats_.substeps = substeps;
     if (!check_stability(step_number)) {
       // As natively: the failed step is rolled back, so the state stays finite and restorable

@@ -53,10 +53,10 @@ int MeshContacts::undo_crossings(btSoftBody& body, double dt) const {
     if (candidates_.triangles.empty()) continue;
     const std::optional<ObstacleField::SweepHit> crossed =
         field_.sweep_among(start, end, no_analytic, candidates_.triangles);
-    if (!crossed || objects_[static_cast<std::size_t>(crossed->obstacle)] == nullptr) continue;
+    if (!crossed || object_for(crossed->obstacle) == nullptr) continue;
     const Vec3 back = start + (end - start) * crossed->t + crossed->normal * (0.5 * margin);
     node.m_x = to_bt(back);
-    node.m_v = (node.m_x - node.m_q) / dt;
+    node.m_v = (node.m_x - node.m_q) * ((1.0 - body.m_cfg.kDP) / dt);
     ++moved;
   }
   return moved;
@@ -81,7 +81,7 @@ void MeshContacts::add_contacts(btSoftBody& body) const {
     // came from, however fast it moved.
     if (const std::optional<ObstacleField::SweepHit> crossed =
             field_.sweep_among(start, end, no_analytic, near)) {
-      const auto& object = objects_[static_cast<std::size_t>(crossed->obstacle)];
+      const btCollisionObject* object = object_for(crossed->obstacle);
       if (object != nullptr) {
         add_contact(body, node, to_bt(crossed->normal), to_bt(start + (end - start) * crossed->t),
                     *object);
@@ -91,7 +91,7 @@ void MeshContacts::add_contacts(btSoftBody& body) const {
     hits_.clear();
     field_.contacts_among(end, margin, no_analytic, near, hits_);
     for (const ObstacleHit& hit : hits_) {
-      const auto& object = objects_[static_cast<std::size_t>(hit.obstacle)];
+      const btCollisionObject* object = object_for(hit.obstacle);
       if (object == nullptr || !(hit.signed_distance < margin)) continue;
       add_contact(body, node, to_bt(hit.normal), to_bt(hit.point), *object);
     }

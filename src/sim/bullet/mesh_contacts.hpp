@@ -42,10 +42,15 @@ class MeshContacts {
   // After Bullet's solve of a (sub-)step of `dt` seconds: a node whose step q → x still crosses a
   // mesh surface — the link passes that follow the contacts in each Gauss–Seidel sweep can pull a
   // node at a hole's rim back across a sheet by a millimetre — is put back on its own side, half a
-  // margin off the surface, with Bullet's velocity rule v = (x − q)/dt. Returns how many.
+  // margin off the surface, with Bullet's velocity rule v = (x − q)/dt·(1 − kDP). Returns how
+  // many.
   int undo_crossings(btSoftBody& body, double dt) const;
 
  private:
+  [[nodiscard]] const btCollisionObject* object_for(std::int32_t obstacle) const {
+    const auto k = static_cast<std::size_t>(obstacle);
+    return obstacle >= 0 && k < objects_.size() ? objects_[k] : nullptr;
+  }
   // Gathers into candidates_ the mesh triangles near the whole step of the body; false if none.
   bool gather_near_body(const btSoftBody& body, double margin) const;
 

@@ -118,8 +118,8 @@ TEST(MeshContact, ThrowProbeAgreesOnBoxMeshAndSheet) {
 // out the far side. Sub-steps keep each node's travel within half the box's thickness.
 TEST(Tunnelling, BallAt50MetresASecondStaysInFrontOfA2cmBox) {
   Scene scene = empty_scene(3, kBallRadius);
-  scene.body.stiffness = 20000.0;
-  scene.body.gas_amount = 100.0;
+  scene.body.stiffness = 5000.0;  // N/m and J: firm enough not to turn inside out at 50 m/s
+  scene.body.gas_amount = 40.0;
   scene.obstacles = {plate(Plate::kBox)};
   scene.body.position = {kPlateFront + 0.3, 0.05, -0.03};
   scene.body.velocity = {-50.0, 0.0, 0.0};
