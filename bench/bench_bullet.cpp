@@ -91,6 +91,24 @@ void BM_BulletStepResting(benchmark::State& state) {
 }
 BENCHMARK(BM_BulletStepResting)->DenseRange(3, 6)->Unit(benchmark::kMicrosecond);
 
+// The same resting body on a floor that is a two-triangle mesh sheet instead of a plane: its
+// contacts come from softplan's ObstacleField (src/sim/bullet/mesh_contacts.hpp), not from
+// Bullet's SDF. Compare with BM_BulletStepResting of the same run.
+void BM_BulletStepRestingOnMesh(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  Scene scene = reference_scene(level, true);
+  Obstacle floor;
+  floor.kind = ObstacleKind::kMesh;
+  const double y = scene.obstacles[0].offset;
+  floor.mesh.vertices = {{-5, y, -5}, {5, y, -5}, {5, y, 5}, {-5, y, 5}};
+  floor.mesh.faces = {{0, 2, 1}, {0, 3, 2}};  // normal +y
+  scene.obstacles = {floor};
+  auto sim = make(scene, level);
+  for (int i = 0; i < 300 && sim->status().ok(); ++i) sim->step(kDt);
+  run_steps(state, *sim);
+}
+BENCHMARK(BM_BulletStepRestingOnMesh)->DenseRange(3, 4)->Unit(benchmark::kMicrosecond);
+
 // The scene's physical stiffness (k = 1000 N/m) instead: the mapping raises piterations as the
 // node mass falls (docs/backends.md), which is what a real scene pays.
 void BM_BulletStepMappedStiffness(benchmark::State& state) {
