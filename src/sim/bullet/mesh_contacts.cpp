@@ -37,23 +37,34 @@ bool MeshContacts::gather_near_body(const btSoftBody& body, double margin) const
   return !candidates_.triangles.empty();
 }
 
+bool MeshContacts::gather_near_step(const btSoftBody::Node& node, double margin) const {
+  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
+  const Vec3 start = from_bt(node.m_q);
+  const Vec3 end = from_bt(node.m_x);
+  field_.gather(component_min(start, end) - reach, component_max(start, end) + reach, candidates_);
+  return !candidates_.triangles.empty();
+}
+
+std::optional<ObstacleField::SweepHit> MeshContacts::mesh_crossing(
+    const btSoftBody::Node& node) const {
+  const std::span<const std::int32_t> no_analytic;  // Bullet collides with those itself
+  std::optional<ObstacleField::SweepHit> crossed =
+      field_.sweep_among(from_bt(node.m_q), from_bt(node.m_x), no_analytic, candidates_.triangles);
+  if (crossed && object_for(crossed->obstacle) == nullptr) return std::nullopt;
+  return crossed;
+}
+
 int MeshContacts::undo_crossings(btSoftBody& body, double dt) const {
   const double margin = body.getCollisionShape()->getMargin();
   if (!gather_near_body(body, margin)) return 0;
-  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
-  const std::span<const std::int32_t> no_analytic;
   int moved = 0;
   for (int i = 0; i < body.m_nodes.size(); ++i) {
     btSoftBody::Node& node = body.m_nodes[i];
-    if (node.m_im <= 0) continue;
+    if (node.m_im <= 0 || !gather_near_step(node, margin)) continue;
+    const std::optional<ObstacleField::SweepHit> crossed = mesh_crossing(node);
+    if (!crossed) continue;
     const Vec3 start = from_bt(node.m_q);
     const Vec3 end = from_bt(node.m_x);
-    field_.gather(component_min(start, end) - reach, component_max(start, end) + reach,
-                  candidates_);
-    if (candidates_.triangles.empty()) continue;
-    const std::optional<ObstacleField::SweepHit> crossed =
-        field_.sweep_among(start, end, no_analytic, candidates_.triangles);
-    if (!crossed || object_for(crossed->obstacle) == nullptr) continue;
     const Vec3 back = start + (end - start) * crossed->t + crossed->normal * (0.5 * margin);
     node.m_x = to_bt(back);
     node.m_v = (node.m_x - node.m_q) * ((1.0 - body.m_cfg.kDP) / dt);
@@ -65,31 +76,22 @@ int MeshContacts::undo_crossings(btSoftBody& body, double dt) const {
 void MeshContacts::add_contacts(btSoftBody& body) const {
   const double margin = body.getCollisionShape()->getMargin();
   if (!gather_near_body(body, margin)) return;
-  const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
   const std::span<const std::int32_t> no_analytic;  // Bullet collides with those itself
   for (int i = 0; i < body.m_nodes.size(); ++i) {
     btSoftBody::Node& node = body.m_nodes[i];
-    if (node.m_im <= 0) continue;
+    // Per node, only the triangles near its own step.
+    if (node.m_im <= 0 || !gather_near_step(node, margin)) continue;
     const Vec3 start = from_bt(node.m_q);
     const Vec3 end = from_bt(node.m_x);
-    // Per node, only the triangles near its own step (gathered over a box holding its reach).
-    field_.gather(component_min(start, end) - reach, component_max(start, end) + reach,
-                  candidates_);
-    const std::vector<std::int32_t>& near = candidates_.triangles;
-    if (near.empty()) continue;
     // A step that crosses a surface: the contact plane is the one crossed, facing where the node
     // came from, however fast it moved.
-    if (const std::optional<ObstacleField::SweepHit> crossed =
-            field_.sweep_among(start, end, no_analytic, near)) {
-      const btCollisionObject* object = object_for(crossed->obstacle);
-      if (object != nullptr) {
-        add_contact(body, node, to_bt(crossed->normal), to_bt(start + (end - start) * crossed->t),
-                    *object);
-        continue;
-      }
+    if (const std::optional<ObstacleField::SweepHit> crossed = mesh_crossing(node)) {
+      add_contact(body, node, to_bt(crossed->normal), to_bt(start + (end - start) * crossed->t),
+                  *object_for(crossed->obstacle));
+      continue;
     }
     hits_.clear();
-    field_.contacts_among(end, margin, no_analytic, near, hits_);
+    field_.contacts_among(end, margin, no_analytic, candidates_.triangles, hits_);
     for (const ObstacleHit& hit : hits_) {
       const btCollisionObject* object = object_for(hit.obstacle);
       if (object == nullptr || !(hit.signed_distance < margin)) continue;

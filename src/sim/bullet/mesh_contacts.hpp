@@ -19,6 +19,7 @@
 #pragma GCC diagnostic pop
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "softplan/scene/obstacle_field.hpp"
@@ -53,6 +54,11 @@ class MeshContacts {
   }
   // Gathers into candidates_ the mesh triangles near the whole step of the body; false if none.
   bool gather_near_body(const btSoftBody& body, double margin) const;
+  // The same near one node's step q → x (a box holding its reach, ±2 margins).
+  bool gather_near_step(const btSoftBody::Node& node, double margin) const;
+  // The mesh surface that node's step q → x crosses, among candidates_, if any.
+  [[nodiscard]] std::optional<ObstacleField::SweepHit> mesh_crossing(
+      const btSoftBody::Node& node) const;
 
   void add_contact(btSoftBody& body, btSoftBody::Node& node, const btVector3& normal,
                    const btVector3& surface_point, const btCollisionObject& object) const;
