@@ -4,6 +4,7 @@ add_library(softplan_app STATIC
   command_validate.cpp
   command_bench.cpp
   bench_suite.cpp
+  bench_implicit.cpp
   planning_matrix.cpp
   run_frames.cpp
   command_render.cpp

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/bench_implicit.hpp"
 #include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
@@ -773,7 +774,38 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
   if (std::system(cmd.c_str()) != 0) std::printf("gnuplot failed; see %s/plots.gp\n", dir.c_str());
 }
 
+void implicit_section(Bench& bench) {
+  bench_implicit(bench.options().quick, bench.budget(), [&](BenchRow row) { bench.add(row); });
+}
+
+using Section = std::pair<std::string, void (*)(Bench&)>;
+const std::vector<Section>& sections() {
+  static const std::vector<Section> all{{"step", step_scaling},
+                                        {"ratios", step_ratios},
+                                        {"stable_dt", stable_dt},
+                                        {"implicit", implicit_section},
+                                        {"contact", contact_cost},
+                                        {"monitor", monitor_cost},
+                                        {"mesh_loading", mesh_loading},
+                                        {"mesh_scenes", mesh_scene_rates},
+                                        {"planner", planner},
+                                        {"narrow_passages", narrow_passages},
+                                        {"renderer", renderer},
+                                        {"end_to_end", end_to_end},
+                                        {"run_api", run_api}};
+  return all;
+}
+
 }  // namespace
+
+const std::vector<std::string>& bench_section_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const Section& s : sections()) out.push_back(s.first);
+    return out;
+  }();
+  return names;
+}
 
 BenchReport run_bench_suite(const BenchOptions& options) {
   BenchReport report;
@@ -786,18 +818,12 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   Bench bench(options);
   std::printf("  %-10s %-7s %-30s %12s %14s %-12s %s\n", "section", "backend", "config", "x",
               "value", "unit", "note");
-  step_scaling(bench);
-  step_ratios(bench);
-  stable_dt(bench);
-  contact_cost(bench);
-  monitor_cost(bench);
-  mesh_loading(bench);
-  mesh_scene_rates(bench);
-  planner(bench);
-  narrow_passages(bench);
-  renderer(bench);
-  end_to_end(bench);
-  run_api(bench);
+  for (const auto& [name, run] : sections()) {
+    if (options.sections.empty() || std::find(options.sections.begin(), options.sections.end(),
+                                              name) != options.sections.end()) {
+      run(bench);
+    }
+  }
   const std::filesystem::path dir(options.out_dir);
   write_csv(bench.rows(), dir / "bench.csv");
   if (options.plots) write_plots(bench.rows(), dir);

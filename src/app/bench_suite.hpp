@@ -13,8 +13,12 @@ namespace softplan::app {
 struct BenchOptions {
   bool quick = false;  // small sizes only: finishes in under a minute (CI checks it runs)
   std::string out_dir = "out/bench";
-  bool plots = true;  // PNG plots with gnuplot when it is on PATH
+  bool plots = true;                  // PNG plots with gnuplot when it is on PATH
+  std::vector<std::string> sections;  // only these (bench_section_names()); empty: all
 };
+
+// The sections `--section` takes, in the order they run.
+[[nodiscard]] const std::vector<std::string>& bench_section_names();
 
 // One measured figure: section ("step", "stable_dt", "contact", ...), the configuration, the
 // x value it was measured at (vertices, triangles, milestones, ...) and the value with its unit.

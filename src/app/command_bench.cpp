@@ -48,6 +48,8 @@ void register_bench_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--out", options->out_dir, "Output folder for bench.csv and plots")
       ->capture_default_str();
   cmd->add_flag("!--no-plots", options->plots, "Skip the gnuplot PNGs");
+  cmd->add_option("--section", options->sections, "Only these sections (repeatable)")
+      ->check(CLI::IsMember(bench_section_names()));
   auto matrix = std::make_shared<std::vector<std::string>>();
   auto seeds = std::make_shared<int>(20);
   cmd->add_option("--planning-matrix", *matrix,

@@ -108,6 +108,20 @@ void add_planning(const PlanningReport& p, json& j) {
   j["planner_trace"] = planner_json(p);  // its seconds: roadmap.plan_seconds
 }
 
+// The implicit integrator's Newton and linear-solver work; null for the explicit integrators.
+json solver_json(const RunResult& r) {
+  if (r.integrator != Integrator::kImplicitEuler || r.backend != "native") return nullptr;
+  const RunStats& s = r.stats;
+  const double steps = s.steps > 0 ? static_cast<double>(s.steps) : 1.0;
+  json j;
+  j["newton_iterations_max"] = s.max_newton_iterations;
+  j["newton_iterations_mean"] = finite_or_null(static_cast<double>(s.newton_iterations) / steps);
+  j["linear_iterations_total"] = s.linear_iterations;
+  j["linear_iterations_max"] = s.max_linear_iterations;
+  j["max_residual"] = finite_or_null(s.max_solver_residual);
+  return j;
+}
+
 }  // namespace
 
 std::string report_json(const RunResult& r) {
@@ -127,6 +141,11 @@ std::string report_json(const RunResult& r) {
   j["seed"] = r.seed;
   j["steps"] = r.stats.steps;
   j["dt"] = finite_or_null(r.dt);
+  j["dt_auto"] = r.dt_auto;
+  // The estimate behind dt: auto; null when dt was given (stable_dt is null for backward Euler,
+  // which has no stability limit).
+  j["stable_dt"] = r.dt_auto ? finite_or_null(r.stable_dt) : json(nullptr);
+  j["omega_max"] = r.dt_auto ? finite_or_null(r.omega_max) : json(nullptr);
   j["nodes"] = r.nodes;
   j["simulated_seconds"] = finite_or_null(r.stats.sim_seconds);
   j["wall_seconds"] = finite_or_null(r.stats.wall_seconds);
@@ -137,6 +156,8 @@ std::string report_json(const RunResult& r) {
   j["tunnelled_nodes"] = r.stats.tunnelled_nodes;
   j["substepped_steps"] = r.stats.substepped_steps;
   j["max_substeps"] = r.stats.max_substeps;
+  j["retried_steps"] = r.stats.retried_steps;
+  j["solver"] = solver_json(r);
   j["warnings"] = r.warnings;
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);

@@ -50,6 +50,11 @@ RunResult start_result(const RunContext& context) {
   result.backend = std::string(context.simulator().backend_name());
   result.integrator = scene.simulation.integrator;
   result.dt = scene.simulation.dt;
+  result.dt_auto = scene.simulation.dt_auto;
+  if (const std::optional<StableStepEstimate>& e = context.stable_step()) {
+    result.stable_dt = e->stable_dt;
+    result.omega_max = e->omega_max;
+  }
   result.nodes = context.model().node_count();
   result.seed = context.seed();
   result.warnings = context.warnings();

@@ -49,6 +49,14 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
     ++stats_.substepped_steps;
     stats_.max_substeps = std::max(stats_.max_substeps, last.substeps);
   }
+  if (r.index > 0) {
+    stats_.retried_steps += last.retries > 0 ? 1 : 0;
+    stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, last.newton_iterations);
+    stats_.newton_iterations += last.newton_iterations;
+    stats_.linear_iterations += last.solver_iterations;
+    stats_.max_linear_iterations = std::max(stats_.max_linear_iterations, last.solver_iterations);
+    stats_.max_solver_residual = std::max(stats_.max_solver_residual, last.solver_residual);
+  }
   stats_.sim_seconds = r.time;
   stats_.final_volume_ratio = r.volume_ratio;
   stats_.final_kinetic_energy = r.kinetic_energy;
@@ -74,7 +82,14 @@ void StepRecorder::planning(std::size_t milestones) {
 }
 
 void StepRecorder::finish(RunResult& result) {
-  if (stats_.substepped_steps > 0) {
+  if (stats_.retried_steps > 0) {
+    result.warnings.push_back(
+        "simulation: " + std::to_string(stats_.retried_steps) + " of " +
+        std::to_string(stats_.steps) +
+        " steps failed at first (an unconverged implicit solve, or a guard trip with "
+        "simulation.recovery_halvings) and were retried from their start in smaller sub-steps");
+  }
+  if (stats_.substepped_steps > 0 && result.backend == "bullet") {
     result.warnings.push_back(
         "simulation.dt: " + std::to_string(stats_.substepped_steps) + " of " +
         std::to_string(stats_.steps) + " steps were split into sub-steps (up to " +

@@ -108,8 +108,13 @@ constexpr std::array<std::string_view, 7> kFollowerKeys{
     "type",       "speed",         "force", "constraint_stiffness", "activation_radius",
     "stall_time", "stall_distance"};
 
-constexpr std::array<std::string_view, 16> kSimulationKeys{"backend",
+constexpr std::array<std::string_view, 22> kSimulationKeys{"backend",
                                                            "dt",
+                                                           "dt_safety",
+                                                           "newton_iterations",
+                                                           "newton_tolerance",
+                                                           "linear_solver",
+                                                           "recovery_halvings",
                                                            "integrator",
                                                            "max_time",
                                                            "max_wall_seconds",
@@ -138,8 +143,8 @@ constexpr std::size_t kMaxObstacles = 1'000'000;
 // World coordinates beyond this (m) are refused: the planner's state space and the simulator's
 // grids work with squared distances and extents, which overflow long before 1e308.
 constexpr double kMaxWorldCoordinate = 1e9;
-// simulation.max_time / dt: the step counter is 64-bit and a run that long never ends anyway.
-constexpr double kMaxSimulationSteps = 1e12;
+// simulation.max_time / dt is bounded by kMaxSimulationSteps (scene.hpp): the step counter is
+// 64-bit and a run that long never ends anyway.
 
 std::string vec_text(const Vec3& v) {
   return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
@@ -729,7 +734,12 @@ class SceneParser {
     // Any name is read here; check_backend_name judges it against the backend registry (sim
     // layer) before anything runs, at this location.
     if (m.read_string("backend", s.backend)) s.backend_location = m.location_of("backend");
-    const bool dt_given = m.read_number("dt", s.dt, NumberRule::positive());
+    // `dt: auto` (the stable step estimated from the model once it is built) or seconds.
+    const bool dt_auto =
+        m.has("dt") && m.value("dt").IsScalar() && m.value("dt").Scalar() == "auto";
+    if (dt_auto) s.dt_auto = true;
+    const bool dt_given = !dt_auto && m.read_number("dt", s.dt, NumberRule::positive());
+    m.read_number("dt_safety", s.dt_safety, NumberRule::open_closed(0.0, 1.0));
     m.read_enum("integrator", s.integrator, kIntegrators);
     const bool max_time_given = m.read_number("max_time", s.max_time, NumberRule::positive());
     if ((dt_given || max_time_given) && s.dt > s.max_time) {
@@ -755,6 +765,10 @@ class SceneParser {
     m.read_bool("continuous_contacts", s.continuous_contacts);
     m.read_number("max_speed", s.max_speed, NumberRule::positive());
     m.read_number("max_volume_ratio", s.max_volume_ratio, NumberRule::greater_than(1.0));
+    m.read_int("newton_iterations", s.newton_iterations, 1, 1000);
+    m.read_number("newton_tolerance", s.newton_tolerance, NumberRule::positive());
+    m.read_enum("linear_solver", s.linear_solver, kLinearSolvers);
+    m.read_int("recovery_halvings", s.recovery_halvings, 0, 10);
     m.read_int("cg_iterations", s.cg_iterations, 1, 1'000'000);
     m.read_number("cg_tolerance", s.cg_tolerance, NumberRule::open(0.0, 1.0));
     m.read_unsigned("seed", s.seed);

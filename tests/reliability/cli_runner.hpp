@@ -47,10 +47,13 @@ inline nlohmann::json read_json(const std::filesystem::path& file) {
 }
 
 // JSON members allowed to be null: an absent instability, and the offending value of one (a
-// NaN or inf reading is written as null on purpose). Anywhere else a null is a number that was
-// not finite, i.e. a NaN that the writer hid.
+// NaN or inf reading is written as null on purpose); the dt: auto estimate of a run whose dt was
+// given (and backward Euler's stable_dt, which is infinite); the solver figures of an explicit
+// integrator. Anywhere else a null is a number that was not finite, i.e. a NaN that the writer
+// hid.
 inline bool null_allowed(const std::string& key) {
-  static const std::set<std::string> allowed = {"instability", "unstable", "value"};
+  static const std::set<std::string> allowed = {"instability", "unstable",  "value",
+                                                "stable_dt",   "omega_max", "solver"};
   return allowed.count(key) != 0;
 }
 

@@ -57,15 +57,25 @@ TEST(Stiffness, ImplicitEulerStaysBoundedAndReachesTheVirialEquilibrium) {
   const double three_nrt = 3.0 * scene.body.gas_amount;
   double residual = 1.0;
   int steps = 0;
+  int newton = 0;
+  int linear = 0;
   for (; steps < 2000 && residual > 1e-8; ++steps) {
     ASSERT_TRUE(sim->step(kDt).ok()) << sim->status().message;
     ASSERT_LT(sim->last_stats().volume_ratio, 2.0);  // bounded
+    // Every step's Newton solve converged to the tolerance (an unconverged one is retried).
+    ASSERT_LE(sim->last_stats().solver_residual, scene.simulation.newton_tolerance);
+    ASSERT_EQ(sim->last_stats().retries, 0);
+    newton += sim->last_stats().newton_iterations;
+    linear += sim->last_stats().solver_iterations;
     residual = std::abs(spring_virial(sim->model(), sim->positions()) - three_nrt) / three_nrt;
   }
-  std::printf("implicit: virial residual %.3g after %d steps, V/V0 %.5f, %d CG iterations\n",
-              residual, steps, sim->last_stats().volume_ratio, sim->last_stats().solver_iterations);
+  std::printf(
+      "implicit: virial residual %.3g after %d steps, V/V0 %.5f, %d Newton and %d CG "
+      "iterations\n",
+      residual, steps, sim->last_stats().volume_ratio, newton, linear);
   EXPECT_LT(residual, 1e-6) << "after " << steps << " steps";
-  EXPECT_GT(sim->last_stats().solver_iterations, 0);
+  EXPECT_GT(newton, 0);
+  EXPECT_GE(linear, newton);
 }
 
 }  // namespace

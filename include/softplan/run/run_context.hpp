@@ -14,6 +14,7 @@
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/soft_body_model.hpp"
+#include "softplan/sim/stable_step.hpp"
 
 namespace softplan::run {
 
@@ -70,6 +71,10 @@ class RunContext {
   [[nodiscard]] RunClock& clock() { return clock_; }
   [[nodiscard]] const RunClock& clock() const { return clock_; }
   [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
+  // `simulation.dt: auto`: the estimate scene().simulation.dt was resolved from (else empty).
+  [[nodiscard]] const std::optional<StableStepEstimate>& stable_step() const {
+    return stable_step_;
+  }
   // The warnings among create()'s diagnostics, as "key: message" (RunResult::warnings).
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
@@ -99,6 +104,7 @@ class RunContext {
   RunClock clock_;
   const std::atomic<int>* interrupt_ = nullptr;
   std::vector<std::string> warnings_;
+  std::optional<StableStepEstimate> stable_step_;
 };
 
 }  // namespace softplan::run

@@ -61,8 +61,15 @@ struct RunStats {
   double max_penetration = 0.0;       // m (material_monitor's measure_penetration, every step)
   std::int32_t tunnelled_nodes = 0;   // distinct nodes that tunnelled at least once in the run
   double first_tunnel_time = -1.0;    // s, run clock of the first step with one; -1: none
-  std::int64_t substepped_steps = 0;  // steps the backend split into sub-steps (Bullet)
+  std::int64_t substepped_steps = 0;  // steps the backend split into sub-steps
   std::int32_t max_substeps = 1;      // the most sub-steps of one step
+  std::int64_t retried_steps = 0;     // steps retried in more sub-steps (StepStats::retries)
+  // The implicit integrator's solver, over all steps (zero for the explicit ones).
+  std::int32_t max_newton_iterations = 0;
+  std::int64_t newton_iterations = 0;  // summed
+  std::int64_t linear_iterations = 0;  // summed
+  std::int32_t max_linear_iterations = 0;
+  double max_solver_residual = 0.0;  // m/s, the largest final velocity residual of a step
   double final_volume_ratio = 1.0;
   double final_kinetic_energy = 0.0;  // J
   Vec3 final_centroid;                // m
@@ -148,6 +155,11 @@ struct RunResult {
   std::string backend;
   Integrator integrator = Integrator::kSemiImplicitEuler;
   double dt = 0.0;  // s
+  // `dt: auto`: the estimate dt came from (stable_dt: the integrator's limit, infinity for
+  // backward Euler; omega_max: the fastest mode, rad/s).
+  bool dt_auto = false;
+  double stable_dt = 0.0;
+  double omega_max = 0.0;
   std::size_t nodes = 0;
   unsigned seed = 1;  // planner.seed (= simulation.seed)
   RunStats stats;

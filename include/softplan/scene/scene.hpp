@@ -123,12 +123,21 @@ struct FollowerSettings {
 };
 
 enum class Integrator { kSemiImplicitEuler, kRk4, kImplicitEuler };
+// The implicit integrator's linear solver (docs/simulator.md, "Integrators"): conjugate gradients
+// preconditioned by the diagonal, an incomplete Cholesky factor, or a kept sparse Cholesky
+// factor; kAuto picks by node count.
+enum class LinearSolverKind { kAuto, kJacobi, kIncompleteCholesky, kCholesky };
 enum class ContactMode { kContact, kRepulsion };
+
+// The most steps max_time / dt may ask for (checked at load, and again when dt: auto resolves).
+inline constexpr double kMaxSimulationSteps = 1e12;
 
 struct SimulationSettings {
   std::string backend = "native";   // a name of simulator_backend_names() (check_backend_name)
   SourceLocation backend_location;  // where the file set it (the file alone when it did not)
-  double dt = 1.0 / 600.0;          // s
+  double dt = 1.0 / 600.0;          // s; with dt_auto, resolved from the model (run::RunContext)
+  bool dt_auto = false;             // `dt: auto`: the stable step estimated from the model
+  double dt_safety = 0.7;           // dt: auto takes this fraction of the estimated stable step
   Integrator integrator = Integrator::kSemiImplicitEuler;
   double max_time = 5.0;          // s of simulated time
   double max_wall_seconds = 0.0;  // s of wall time for the whole run; 0: no limit
@@ -140,8 +149,16 @@ struct SimulationSettings {
   bool continuous_contacts = true;      // swept node motion against obstacles (no tunnelling)
   double max_speed = 200.0;             // m/s, guard: a faster node means the step blew up
   double max_volume_ratio = 100.0;      // guard: V/V0 above this is a blow-up
-  int cg_iterations = 100;              // implicit integrator
-  double cg_tolerance = 1e-8;           // relative residual
+  // Implicit integrator: Newton iterations per step and the velocity residual (m/s) they must
+  // reach; conjugate-gradient iterations per Newton iteration and their relative residual.
+  int newton_iterations = 50;
+  double newton_tolerance = 1e-5;
+  LinearSolverKind linear_solver = LinearSolverKind::kAuto;
+  int cg_iterations = 500;
+  double cg_tolerance = 1e-3;
+  // Adaptive recovery: a guard trip retries the step from its start in 2, 4, … sub-steps, at
+  // most this many halvings (0: off; an unconverged implicit solve is always retried, up to 4).
+  int recovery_halvings = 0;
   unsigned seed = 1;
 };
 

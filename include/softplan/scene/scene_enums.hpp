@@ -64,6 +64,13 @@ inline constexpr EnumName<Integrator> kIntegratorNames[] = {
     {"implicit_euler", Integrator::kImplicitEuler}};
 inline constexpr EnumTable<Integrator> kIntegrators{kIntegratorNames};
 
+inline constexpr EnumName<LinearSolverKind> kLinearSolverNames[] = {
+    {"auto", LinearSolverKind::kAuto},
+    {"jacobi", LinearSolverKind::kJacobi},
+    {"incomplete_cholesky", LinearSolverKind::kIncompleteCholesky},
+    {"cholesky", LinearSolverKind::kCholesky}};
+inline constexpr EnumTable<LinearSolverKind> kLinearSolvers{kLinearSolverNames};
+
 inline constexpr EnumName<BulletPressure> kBulletPressureNames[] = {
     {"kpr", BulletPressure::kKpr}, {"thirds", BulletPressure::kThirds}};
 inline constexpr EnumTable<BulletPressure> kBulletPressures{kBulletPressureNames};

@@ -22,9 +22,20 @@ struct StepStats {
   std::int32_t contact_count = 0;       // node-obstacle contacts this step
   std::int32_t edge_contact_count = 0;  // edge-edge contacts this step
   double max_penetration = 0.0;         // m, deepest node inside an obstacle after the step
-  std::int32_t solver_iterations = 0;   // implicit integrator: linear-solver (CG) iterations
-  std::int32_t substeps = 1;            // sub-steps the backend took for this step (Bullet)
-  std::vector<StageTime> stages;        // in execution order
+  // Implicit integrator: linear-solver (CG) iterations summed over the step's Newton iterations,
+  // the Newton iterations, the final velocity residual (m/s) and the largest relative residual a
+  // linear solve ended with.
+  std::int32_t solver_iterations = 0;
+  std::int32_t newton_iterations = 0;
+  double solver_residual = 0.0;
+  double linear_residual = 0.0;
+  // Sub-steps the backend took for this step (Bullet's travel bound; native: dt: auto's
+  // re-estimate or a retry), and the retries (an unconverged solve or, with
+  // simulation.recovery_halvings, a guard trip, each retried from the step's start in twice the
+  // sub-steps).
+  std::int32_t substeps = 1;
+  std::int32_t retries = 0;
+  std::vector<StageTime> stages;  // in execution order
 };
 
 enum class SimStatusCode { kOk, kUnstable };

@@ -1,8 +1,12 @@
 # The native pressure soft-body backend (docs/simulator.md).
 add_library(softplan_sim_native STATIC
   force_kernels.cpp
+  block_hessian.cpp
+  linear_solver.cpp
   implicit_euler.cpp
+  stable_step.cpp
   contacts.cpp
   native_simulator.cpp
 )
-target_link_libraries(softplan_sim_native PUBLIC softplan_sim_core PRIVATE softplan_warnings)
+target_link_libraries(softplan_sim_native PUBLIC softplan_sim_core
+  PRIVATE softplan_warnings Eigen3::Eigen)

@@ -309,8 +309,10 @@ bool ContactResolver::resolve_edge_pair(const Spring& spring, std::int32_t trian
 }
 
 ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,
-                                             std::span<Vec3> forces, std::int32_t driven_node) {
+                                             std::span<Vec3> forces, std::int32_t driven_node,
+                                             std::vector<RepulsionTerm>* terms, double* energy) {
   ContactCounts counts;
+  if (terms != nullptr) terms->clear();
   if (!has_obstacles()) return counts;
   const double margin = settings_.margin;
   const auto n = static_cast<std::int32_t>(positions.size());
@@ -321,13 +323,36 @@ ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,
     bool touched = false;
     for (const ObstacleHit& hit : hits_) {
       if (!(hit.signed_distance < margin)) continue;
-      forces[i] += hit.normal * (settings_.repulsion_stiffness * (margin - hit.signed_distance));
+      const double depth = margin - hit.signed_distance;
+      forces[i] += hit.normal * (settings_.repulsion_stiffness * depth);
+      if (terms != nullptr) terms->push_back({i, hit.normal});
+      if (energy != nullptr) *energy += 0.5 * settings_.repulsion_stiffness * depth * depth;
       counts.max_penetration = std::max(counts.max_penetration, -hit.signed_distance);
       touched = true;
     }
     if (touched) ++counts.vertex_contacts;
   }
   return counts;
+}
+
+void ContactResolver::contact_planes(std::span<const Vec3> x0, std::span<const Vec3> v0, double dt,
+                                     const Vec3& gravity, std::int32_t driven_node,
+                                     std::vector<ContactPlane>& out) {
+  out.clear();
+  if (!has_obstacles()) return;
+  const double margin = settings_.margin;
+  const double fall = dt * dt * norm(gravity);
+  const auto n = static_cast<std::int32_t>(x0.size());
+  for (std::int32_t i = 0; i < n; ++i) {
+    if (i == driven_node) continue;
+    const double reach = 2.0 * margin + dt * norm(v0[i]) + fall;
+    hits_.clear();
+    field_->contacts(x0[i], reach, hits_);
+    for (const ObstacleHit& hit : hits_) {
+      if (!(hit.signed_distance < reach)) continue;
+      out.push_back({i, hit.normal, dot(hit.normal, hit.point) + margin});
+    }
+  }
 }
 
 }  // namespace softplan::native

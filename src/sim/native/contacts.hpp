@@ -52,9 +52,32 @@ class ContactResolver {
   ContactCounts resolve(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                         std::span<Vec3> velocities, std::int32_t driven_node);
 
-  // Contact-free mode: adds the repulsion field's force at `positions` into `forces`.
+  // One active repulsion term: node `node` within the margin of an obstacle with outward normal
+  // `normal` (its potential ½ k (margin − d)², stiffness k n̂n̂ᵀ).
+  struct RepulsionTerm {
+    std::int32_t node = 0;
+    Vec3 normal;
+  };
+  // Contact-free mode: adds the repulsion field's force at `positions` into `forces`. With
+  // `terms` it also lists the active terms (for the implicit integrator's Jacobian) and adds their
+  // potential energy (J) into `*energy`.
   ContactCounts add_repulsion(std::span<const Vec3> positions, std::span<Vec3> forces,
-                              std::int32_t driven_node);
+                              std::int32_t driven_node, std::vector<RepulsionTerm>* terms = nullptr,
+                              double* energy = nullptr);
+  [[nodiscard]] double repulsion_stiffness() const { return settings_.repulsion_stiffness; }
+
+  // An obstacle linearised for the implicit solve: node `node` is to keep n̂·x ≥ offset (m).
+  struct ContactPlane {
+    std::int32_t node = 0;
+    Vec3 normal;
+    double offset = 0.0;
+  };
+  // The planes of every node but the driven one that the step can bring into contact: each
+  // obstacle within 2·margin + dt·|v0| + dt²·|g| of the node at the step's start gives the
+  // tangent plane at its nearest point, moved out by the margin. Replaces `out`.
+  void contact_planes(std::span<const Vec3> x0, std::span<const Vec3> v0, double dt,
+                      const Vec3& gravity, std::int32_t driven_node,
+                      std::vector<ContactPlane>& out);
 
  private:
   // A fixed-capacity candidate list: analytic obstacles first, then triangles. `overflow` means

@@ -2,163 +2,354 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/native/force_kernels.hpp"
 
 namespace softplan::native {
 namespace {
 
-double dot_all(std::span<const Vec3> a, std::span<const Vec3> b) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) sum += dot(a[i], b[i]);
-  return sum;
+constexpr double kArmijo = 1e-4;      // sufficient decrease of the line search
+constexpr int kLineSearchSteps = 30;  // halvings before a search gives up
+// Φ resolves a decrease above this fraction of |Φ| (a few hundred ulps).
+constexpr double kEnergyResolution = 1e-13;
+
+Vec3 vec_at(const Eigen::VectorXd& v, std::size_t i) {
+  const auto k = static_cast<Eigen::Index>(3 * i);
+  return {v[k], v[k + 1], v[k + 2]};
+}
+void set_at(Eigen::VectorXd& v, std::size_t i, const Vec3& value) {
+  const auto k = static_cast<Eigen::Index>(3 * i);
+  v[k] = value.x;
+  v[k + 1] = value.y;
+  v[k + 2] = value.z;
+}
+Eigen::Vector3d eigen(const Vec3& v) { return {v.x, v.y, v.z}; }
+Block3 cross_matrix(const Vec3& w) {
+  Block3 m;
+  m << 0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0;
+  return m;
 }
 
 }  // namespace
 
-ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model) {
+// The step's constants.
+struct ImplicitEulerSolver::Problem {
+  const SoftBodyModel& model;
+  const ImplicitSettings& settings;
+  double dt = 0.0;
+  std::span<const Vec3> x0;
+  std::span<const Vec3> v0;
+  std::span<const Vec3> external;
+  ContactResolver* repulsion = nullptr;
+  std::span<const ContactResolver::ContactPlane> planes;
+  std::int32_t driven_node = -1;
+  // The force is the gradient of U (the thirds rule on the exact volume): line search on Φ.
+  bool conservative = true;
+};
+
+ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner)
+    : hessian_(model), linear_(preconditioner, hessian_.matrix()) {
   const std::size_t n = model.node_count();
-  spring_frames_.resize(model.springs.size());
-  bending_frames_.resize(model.bending_springs.size());
-  gradient_.resize(n);
-  rhs_.resize(n);
-  solution_.resize(n);
-  residual_.resize(n);
-  direction_.resize(n);
-  product_.resize(n);
-}
-
-void ImplicitEulerSolver::prepare(const SoftBodyModel& model, std::span<const Vec3> x) {
-  const auto frames_of = [&](const std::vector<Spring>& springs, std::vector<SpringFrame>& out) {
-    for (std::size_t s = 0; s < springs.size(); ++s) {
-      const Vec3 d = x[springs[s].i] - x[springs[s].j];
-      const double length = norm(d);
-      if (!(length > 0.0)) {
-        out[s] = {Vec3{}, 0.0};
-        continue;
-      }
-      out[s] = {d * (1.0 / length), std::max(0.0, 1.0 - springs[s].rest_length / length)};
-    }
-  };
-  frames_of(model.springs, spring_frames_);
-  frames_of(model.bending_springs, bending_frames_);
-  volume_gradient(x, model.faces, gradient_);
-  // The Jacobian of the exact-volume gas law; for the original report's ellipsoid volume or valence
-  // rule it is an approximation, which changes the step's accuracy, not its fixed points.
-  const double volume = exact_volume(x, model.faces);
-  pressure_ = volume != 0.0 ? model.gas_amount / volume : 0.0;
-  pressure_slope_ = volume != 0.0 ? -pressure_ / volume : 0.0;
-}
-
-void ImplicitEulerSolver::add_stiffness_product(const SoftBodyModel& model, std::span<const Vec3> x,
-                                                std::span<const Vec3> p, double scale,
-                                                std::span<Vec3> out) const {
-  // Springs: (K p)_i = −k [û(û·δ) + τ(δ − û(û·δ))] with δ = p_i − p_j, and −(K p)_i at j.
-  const auto springs_of = [&](const std::vector<Spring>& springs,
-                              const std::vector<SpringFrame>& frames) {
-    for (std::size_t s = 0; s < springs.size(); ++s) {
-      const Spring& spring = springs[s];
-      const Vec3 delta = p[spring.i] - p[spring.j];
-      const Vec3& u = frames[s].axis;
-      const Vec3 axial = u * dot(u, delta);
-      const Vec3 term =
-          (axial + (delta - axial) * frames[s].transverse) * (-spring.stiffness * scale);
-      out[spring.i] += term;
-      out[spring.j] -= term;
-    }
-  };
-  springs_of(model.springs, spring_frames_);
-  springs_of(model.bending_springs, bending_frames_);
-  if (model.gas_amount == 0.0) return;
-  // Pressure F_i = P(V) ∇_i V: (K p)_i = P'(V) ∇_i V (∇V·p) + P (∂²V/∂x² p)_i.
-  const double coupling = scale * pressure_slope_ * dot_all(gradient_, p);
-  for (std::size_t i = 0; i < p.size(); ++i) out[i] += gradient_[i] * coupling;
-  // The Hessian part per face: the derivative of volume_gradient's face term (1/6)(b − a) × (c − a)
-  // along p, given to each of the face's vertices.
-  const double face_scale = scale * pressure_ / 6.0;
-  for (const Face& f : model.faces) {
-    const Vec3& a = x[f[0]];
-    const Vec3& pa = p[f[0]];
-    const Vec3 term =
-        (cross(p[f[1]] - pa, x[f[2]] - a) + cross(x[f[1]] - a, p[f[2]] - pa)) * face_scale;
-    out[f[0]] += term;
-    out[f[1]] += term;
-    out[f[2]] += term;
+  axes_.resize(model.springs.size() + model.bending_springs.size());
+  positions_.resize(n);
+  forces_.resize(n);
+  volume_gradient_.resize(n);
+  const auto size = static_cast<Eigen::Index>(3 * n);
+  for (Eigen::VectorXd* v :
+       {&gradient_, &trial_gradient_, &x_, &trial_, &delta_, &volume_gradient_flat_, &rhs_}) {
+    v->setZero(size);
   }
 }
 
-void ImplicitEulerSolver::apply(const SoftBodyModel& model, const ImplicitSettings& settings,
-                                double dt, std::span<const Vec3> x, std::span<const Vec3> p,
-                                std::int32_t driven_node, std::span<Vec3> out) const {
-  // A p = (1 + dt·drag) M p − dt² K p − dt D p, with D p = −c û(û·δ) per spring.
-  const std::size_t n = p.size();
-  const double diagonal_scale = 1.0 + dt * settings.drag;
-  for (std::size_t i = 0; i < n; ++i) out[i] = p[i] * (model.masses[i] * diagonal_scale);
-  add_stiffness_product(model, x, p, -dt * dt, out);
-  const auto damping_of = [&](const std::vector<Spring>& springs,
-                              const std::vector<SpringFrame>& frames) {
+double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
+                                     bool with_gradient) {
+  const SoftBodyModel& model = p.model;
+  const std::size_t n = model.node_count();
+  const double dt = p.dt;
+  for (std::size_t i = 0; i < n; ++i) positions_[i] = vec_at(x, i);
+  std::fill(forces_.begin(), forces_.end(), Vec3{});
+  double potential = 0.0;  // U(x), J, relative to the rest lengths and V0
+  const auto elastic = [&](const std::vector<Spring>& springs) {
+    for (const Spring& s : springs) {
+      const Vec3 d = positions_[s.i] - positions_[s.j];
+      const double length = norm(d);
+      const double stretch = length - s.rest_length;
+      potential += 0.5 * s.stiffness * stretch * stretch;
+      if (!(length > 0.0)) continue;
+      const Vec3 force = d * (-s.stiffness * stretch / length);
+      forces_[s.i] += force;
+      forces_[s.j] -= force;
+    }
+  };
+  elastic(model.springs);
+  elastic(model.bending_springs);
+  if (model.gas_amount != 0.0) {
+    volume_ = model_volume(model, positions_);
+    if (!(volume_ > 0.0)) return std::numeric_limits<double>::infinity();
+    pressure_ = model.gas_amount / volume_;
+    add_pressure_forces(model, pressure_, positions_, forces_);
+    potential -= model.gas_amount * std::log(volume_ / model.rest_volume);
+  }
+  if (p.repulsion != nullptr) {
+    p.repulsion->add_repulsion(positions_, forces_, p.driven_node, &repulsion_terms_, &potential);
+  }
+  // The contact planes' penalty, scaled so that dt²·k_c = kContactPenalty·m_i.
+  for (const ContactResolver::ContactPlane& plane : p.planes) {
+    const double gap = plane.offset - dot(plane.normal, positions_[plane.node]);
+    if (!(gap > 0.0)) continue;
+    const double k = kContactPenalty * model.masses[plane.node] / (dt * dt);
+    potential += 0.5 * k * gap * gap;
+    forces_[plane.node] += plane.normal * (k * gap);
+  }
+  // Inertia, drag, the constant forces' work (from x0, to keep the sum small) and U.
+  double phi = 0.0;
+  double work = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = positions_[i];
+    const Vec3 inertial = xi - (p.x0[i] + p.v0[i] * dt);
+    const Vec3 moved = xi - p.x0[i];
+    const double m = model.masses[i];
+    phi += 0.5 * m * (dot(inertial, inertial) + dt * p.settings.drag * dot(moved, moved));
+    Vec3 constant = p.settings.gravity * m;
+    if (!p.external.empty()) constant += p.external[i];
+    work += dot(constant, moved);
+    if (with_gradient) {
+      const Vec3 g =
+          inertial * m + moved * (dt * p.settings.drag * m) - (forces_[i] + constant) * (dt * dt);
+      set_at(trial_gradient_, i, g);
+    }
+  }
+  phi += dt * dt * (potential - work);
+  // Damping along the step's start axes: ½ dt Σ c (û·(Δx_i − Δx_j))².
+  const auto damping = [&](const std::vector<Spring>& springs, std::size_t axis_offset) {
     for (std::size_t s = 0; s < springs.size(); ++s) {
       const Spring& spring = springs[s];
       if (spring.damping == 0.0) continue;
-      const Vec3& u = frames[s].axis;
-      const Vec3 term = u * (dt * spring.damping * dot(u, p[spring.i] - p[spring.j]));
-      out[spring.i] += term;
-      out[spring.j] -= term;
+      const Vec3& u = axes_[axis_offset + s];
+      const double along =
+          dot(u, (positions_[spring.i] - p.x0[spring.i]) - (positions_[spring.j] - p.x0[spring.j]));
+      phi += 0.5 * dt * spring.damping * along * along;
+      if (!with_gradient) continue;
+      const Vec3 g = u * (dt * spring.damping * along);
+      set_at(trial_gradient_, spring.i, vec_at(trial_gradient_, spring.i) + g);
+      set_at(trial_gradient_, spring.j, vec_at(trial_gradient_, spring.j) - g);
     }
   };
-  damping_of(model.springs, spring_frames_);
-  damping_of(model.bending_springs, bending_frames_);
-  if (driven_node >= 0) out[driven_node] = Vec3{};
+  damping(model.springs, 0);
+  damping(model.bending_springs, model.springs.size());
+  if (with_gradient && p.driven_node >= 0) {
+    set_at(trial_gradient_, static_cast<std::size_t>(p.driven_node), Vec3{});
+  }
+  return phi;
 }
 
-int ImplicitEulerSolver::step(const SoftBodyModel& model, const ImplicitSettings& settings,
-                              double dt, std::span<const Vec3> x0, std::span<const Vec3> v0,
-                              std::span<const Vec3> f0, std::int32_t driven_node,
-                              std::span<Vec3> x1, std::span<Vec3> v1) {
-  const std::size_t n = x0.size();
-  prepare(model, x0);
-  // rhs = dt (F − M g) + dt² K v0 (gravity is solved analytically below).
+void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
+                                   bool volume_hessian) {
+  const SoftBodyModel& model = p.model;
+  const double dt = p.dt;
+  const std::size_t n = model.node_count();
+  for (std::size_t i = 0; i < n; ++i) positions_[i] = vec_at(x, i);
+  hessian_.set_zero();
+  const double inertia = 1.0 + dt * p.settings.drag;
   for (std::size_t i = 0; i < n; ++i) {
-    rhs_[i] = (f0[i] - settings.gravity * model.masses[i]) * dt;
+    hessian_.add_diagonal(static_cast<std::int32_t>(i),
+                          Block3::Identity() * (model.masses[i] * inertia));
   }
-  add_stiffness_product(model, x0, v0, dt * dt, rhs_);
-  if (driven_node >= 0) rhs_[driven_node] = Vec3{};
-
-  // Conjugate gradients from Δv = 0.
-  for (std::size_t i = 0; i < n; ++i) {
-    solution_[i] = Vec3{};
-    residual_[i] = rhs_[i];
-    direction_[i] = rhs_[i];
-  }
-  double rr = dot_all(residual_, residual_);
-  const double threshold = settings.cg_tolerance * settings.cg_tolerance * rr;
-  int iterations = 0;
-  while (rr > threshold && iterations < settings.cg_iterations) {
-    apply(model, settings, dt, x0, direction_, driven_node, product_);
-    const double curvature = dot_all(direction_, product_);
-    if (!(curvature > 0.0)) break;  // not definite along p: keep the last iterate
-    const double alpha = rr / curvature;
-    for (std::size_t i = 0; i < n; ++i) {
-      solution_[i] += direction_[i] * alpha;
-      residual_[i] -= product_[i] * alpha;
+  // Springs: dt² k [ûûᵀ + max(0, 1 − L0/L)(I − ûûᵀ)] + dt c û0û0ᵀ.
+  const auto springs_of = [&](const std::vector<Spring>& springs, std::size_t axis_offset,
+                              bool bending) {
+    for (std::size_t s = 0; s < springs.size(); ++s) {
+      const Spring& spring = springs[s];
+      const Vec3 d = positions_[spring.i] - positions_[spring.j];
+      const double length = norm(d);
+      Block3 k = Block3::Zero();
+      if (length > 0.0) {
+        const Eigen::Vector3d u = eigen(d * (1.0 / length));
+        const double transverse = std::max(0.0, 1.0 - spring.rest_length / length);
+        const Block3 axial = u * u.transpose();
+        k = (axial + transverse * (Block3::Identity() - axial)) * (dt * dt * spring.stiffness);
+      }
+      if (spring.damping != 0.0) {
+        const Eigen::Vector3d u0 = eigen(axes_[axis_offset + s]);
+        k += (u0 * u0.transpose()) * (dt * spring.damping);
+      }
+      hessian_.add_coupling(bending ? hessian_.bending_pair(s) : hessian_.spring_pair(s), k);
     }
-    const double rr_next = dot_all(residual_, residual_);
-    const double beta = rr_next / rr;
-    rr = rr_next;
-    for (std::size_t i = 0; i < n; ++i) direction_[i] = residual_[i] + direction_[i] * beta;
-    ++iterations;
+  };
+  springs_of(model.springs, 0, false);
+  springs_of(model.bending_springs, model.springs.size(), true);
+  // The gas law's −P ∂²V/∂x²: per face, ∂²V/∂x_a∂x_b = −(1/6)[x_c]× for each corner pair (a, b)
+  // with c the third corner.
+  if (model.gas_amount != 0.0 && volume_hessian) {
+    const double scale = dt * dt * pressure_ / 6.0;
+    for (std::size_t f = 0; f < model.faces.size(); ++f) {
+      const Face& face = model.faces[f];
+      for (int k = 0; k < 3; ++k) {
+        const BlockHessian::FacePair& pair = hessian_.face_pairs(f)[static_cast<std::size_t>(k)];
+        const Vec3& opposite = positions_[face[(k + 2) % 3]];
+        hessian_.add_off_diagonal(pair.pair, pair.forward, cross_matrix(opposite) * scale);
+      }
+    }
   }
+  const double repulsion_scale =
+      p.repulsion != nullptr ? dt * dt * p.repulsion->repulsion_stiffness() : 0.0;
+  for (const ContactResolver::RepulsionTerm& term : repulsion_terms_) {
+    const Eigen::Vector3d normal = eigen(term.normal);
+    hessian_.add_diagonal(term.node, (normal * normal.transpose()) * repulsion_scale);
+  }
+  for (const ContactResolver::ContactPlane& plane : p.planes) {
+    if (!(plane.offset - dot(plane.normal, positions_[plane.node]) > 0.0)) continue;
+    const Eigen::Vector3d normal = eigen(plane.normal);
+    hessian_.add_diagonal(
+        plane.node, (normal * normal.transpose()) * (kContactPenalty * model.masses[plane.node]));
+  }
+  if (p.driven_node >= 0) {
+    hessian_.pin(p.driven_node, model.masses[static_cast<std::size_t>(p.driven_node)] * inertia);
+  }
+}
 
-  const Vec3 gravity_change = settings.gravity * (dt / (1.0 + dt * settings.drag));
-  for (std::size_t i = 0; i < n; ++i) {
-    v1[i] = v0[i] + solution_[i] + gravity_change;
-    x1[i] = x0[i] + v1[i] * dt;
+double ImplicitEulerSolver::velocity_residual(const Problem& p) const {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.model.node_count(); ++i) {
+    const double r = norm(vec_at(gradient_, i)) / (p.model.masses[i] * p.dt);
+    if (!(r <= worst)) worst = r;  // NaN propagates
+  }
+  return worst;
+}
+
+ImplicitStepStats ImplicitEulerSolver::step(
+    const SoftBodyModel& model, const ImplicitSettings& settings, double dt,
+    std::span<const Vec3> x0, std::span<const Vec3> v0, std::span<const Vec3> external,
+    ContactResolver* repulsion, std::span<const ContactResolver::ContactPlane> planes,
+    std::int32_t driven_node, const Vec3& driven_velocity, std::span<Vec3> x1, std::span<Vec3> v1) {
+  const std::size_t n = model.node_count();
+  Problem p{model,
+            settings,
+            dt,
+            x0,
+            v0,
+            external,
+            repulsion,
+            planes,
+            driven_node,
+            model.pressure_distribution == PressureDistribution::kThirds &&
+                model.volume_method == VolumeMethod::kExact};
+  const auto axes_of = [&](const std::vector<Spring>& springs, std::size_t offset) {
+    for (std::size_t s = 0; s < springs.size(); ++s) {
+      const Vec3 d = x0[springs[s].i] - x0[springs[s].j];
+      const double length = norm(d);
+      axes_[offset + s] = length > 0.0 ? d * (1.0 / length) : Vec3{};
+    }
+  };
+  axes_of(model.springs, 0);
+  axes_of(model.bending_springs, model.springs.size());
+
+  // Start from the inertial prediction plus gravity's exact uniform part, dt²g/(1 + dt·drag):
+  // translations are in the null space of every internal force, so a body in free flight starts
+  // at its answer.
+  const Vec3 fall = settings.gravity * (dt * dt / (1.0 + dt * settings.drag));
+  for (std::size_t i = 0; i < n; ++i) set_at(x_, i, x0[i] + v0[i] * dt + fall);
+  for (const ContactResolver::ContactPlane& plane : planes) {
+    const auto i = static_cast<std::size_t>(plane.node);
+    set_at(x_, i, x0[i] + v0[i] * dt);  // resting on something: not falling
   }
   if (driven_node >= 0) {
-    v1[driven_node] = v0[driven_node];
-    x1[driven_node] = x0[driven_node] + v0[driven_node] * dt;
+    const auto d = static_cast<std::size_t>(driven_node);
+    set_at(x_, d, x0[d] + driven_velocity * dt);
   }
-  return iterations;
+
+  ImplicitStepStats stats;
+  double phi = evaluate(p, x_, true);
+  gradient_.swap(trial_gradient_);
+  for (;;) {
+    stats.residual =
+        std::isfinite(phi) ? velocity_residual(p) : std::numeric_limits<double>::infinity();
+    if (stats.residual <= settings.newton_tolerance) {
+      stats.converged = true;
+      break;
+    }
+    if (!std::isfinite(stats.residual) || stats.newton_iterations >= settings.newton_iterations)
+      break;
+    ++stats.newton_iterations;
+    double sigma = 0.0;
+    if (model.gas_amount != 0.0) {
+      volume_gradient(positions_, model.faces, volume_gradient_);
+      for (std::size_t i = 0; i < n; ++i) set_at(volume_gradient_flat_, i, volume_gradient_[i]);
+      if (driven_node >= 0)
+        set_at(volume_gradient_flat_, static_cast<std::size_t>(driven_node), {});
+      sigma = dt * dt * model.gas_amount / (volume_ * volume_);
+    }
+    assemble(p, x_, volume_hessian_);
+    rhs_ = -gradient_;
+    LinearSolveStats solve =
+        linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
+                      settings.linear_tolerance, settings.linear_iterations, delta_);
+    if (!solve.definite && volume_hessian_) {
+      // −P ∂²V/∂x² made the system indefinite: drop it (the rest is definite) and solve again.
+      stats.linear_iterations += solve.iterations;
+      stats.factorizations += solve.refactored ? 1 : 0;
+      volume_hessian_ = false;
+      linear_.invalidate();
+      assemble(p, x_, volume_hessian_);
+      solve = linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
+                            settings.linear_tolerance, settings.linear_iterations, delta_);
+    }
+    stats.linear_iterations += solve.iterations;
+    stats.factorizations += solve.refactored ? 1 : 0;
+    stats.linear_residual = std::max(stats.linear_residual, solve.residual);
+    const double slope = gradient_.dot(delta_);
+    if (!solve.definite || !(slope < 0.0)) break;  // no descent direction: unconverged
+    // Backtracking on Φ when the force is its gradient and the decrease the step promises is
+    // above Φ's rounding; else (the valence rule, the ellipsoid volume, or the last iterations of
+    // a converging solve, where Φ no longer resolves the change) on ‖∇Φ‖.
+    const bool on_energy = p.conservative && -slope > kEnergyResolution * std::abs(phi);
+    const double merit = on_energy ? phi : gradient_.squaredNorm();
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < kLineSearchSteps; ++k, alpha *= 0.5) {
+      trial_ = x_ + alpha * delta_;
+      const double trial_phi = evaluate(p, trial_, true);
+      if (!std::isfinite(trial_phi)) continue;
+      const double trial_merit = on_energy ? trial_phi : trial_gradient_.squaredNorm();
+      const double allowed = on_energy ? merit + kArmijo * alpha * slope : merit;
+      if (trial_merit <= allowed) {
+        x_.swap(trial_);
+        gradient_.swap(trial_gradient_);
+        phi = trial_phi;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+  }
+  // evaluate() leaves positions_ at its last argument; the iterate is x_.
+  for (std::size_t i = 0; i < n; ++i) {
+    x1[i] = vec_at(x_, i);
+    v1[i] = (x1[i] - x0[i]) * (1.0 / dt);
+  }
+  if (driven_node >= 0) {
+    const auto d = static_cast<std::size_t>(driven_node);
+    v1[d] = driven_velocity;
+    x1[d] = x0[d] + driven_velocity * dt;
+  } else if (p.conservative && repulsion_terms_.empty() && planes.empty()) {
+    // Internal forces sum to zero, so the exact step changes the momentum by
+    // dt (M g + Σ f − drag P1): put the solver's small error in it back uniformly (a translation,
+    // which changes no internal force).
+    Vec3 p0{}, p1{}, applied = settings.gravity * model.total_mass;
+    for (std::size_t i = 0; i < n; ++i) {
+      p0 += v0[i] * model.masses[i];
+      p1 += v1[i] * model.masses[i];
+      if (!external.empty()) applied += external[i];
+    }
+    const Vec3 exact = (p0 + applied * dt) * (1.0 / (1.0 + dt * settings.drag));
+    const Vec3 shift = (exact - p1) * (1.0 / model.total_mass);
+    for (std::size_t i = 0; i < n; ++i) {
+      v1[i] += shift;
+      x1[i] = x0[i] + v1[i] * dt;
+    }
+  }
+  return stats;
 }
 
 }  // namespace softplan::native

@@ -1,66 +1,93 @@
 #pragma once
-// Linearised backward Euler (Baraff & Witkin 1998; docs/simulator.md, "Integrators"):
-//   (M − dt² ∂F/∂x − dt ∂F/∂v) Δv = dt (F + dt ∂F/∂x v),  v += Δv,  x += dt v,
-// solved matrix-free by conjugate gradients. ∂F/∂x holds the springs' 3×3 blocks (transverse term
-// clamped at zero for compressed springs, so the blocks stay definite) and the exact-volume
-// pressure Jacobian: P ∂²V/∂x² (local, per face) plus the rank-one P'(V) ∇V ∇Vᵀ (applied in O(n)).
-// ∂F/∂v holds the spring damping −c ûûᵀ and the global drag −drag·M.
+// Backward Euler by Newton's method on the step's incremental potential (docs/simulator.md,
+// "Integrators"). With y = x0 + dt·v0 and the unknown end positions x (v1 = (x − x0)/dt), one step
+// minimises, in units of dt²·J,
+//   Φ(x) = ½ Σ m_i |x_i − y_i|² + ½ dt·drag Σ m_i |x_i − x0_i|²
+//          + dt² [U(x) − Σ (f_i + m_i g)·x_i] + ½ dt Σ_s c_s (û_s·(Δx_i − Δx_j))²,
+// U = springs' ½k(L − L0)² + gas −nRT ln V + the repulsion field's ½k(margin − d)², f the
+// followers' external forces, Δx = x − x0 and û_s each spring's axis at x0 (the damping is
+// linear in the velocity with the axes of the step's start, as in Baraff & Witkin 1998). ∇Φ = 0
+// is exactly M(v1 − v0) = dt·F(x, v1). Each Newton iteration solves H δ = −∇Φ with
+//   H = (1 + dt·drag) M + dt² K(x) + dt D,
+// K the springs' stiffness with the transverse term clamped for compressed springs (definite), the
+// gas law's Jacobian (its rank-one part nRT/V² ∇V∇Vᵀ applied exactly, its P ∂²V/∂x² part kept
+// while the factor stays definite), and the repulsion's k n̂n̂ᵀ; then a backtracking line search
+// on Φ. For the original report's valence rule or ellipsoid volume the force is not a gradient:
+// the same Jacobian is an approximation and the line search is on ‖∇Φ‖ instead.
 //
-// Gravity is split off analytically: translations are in the null space of both Jacobians, so
-// the uniform part of the right-hand side, dt·M·g, has the exact solution dt·g / (1 + dt·drag).
-// CG then only sees internal and external forces; with equal masses its iterates keep Σ Δv = 0
-// in exact arithmetic, so momentum is conserved to rounding (not to the CG tolerance).
+// Converged when every node's velocity residual |∇Φ_i| / (m_i dt) (m/s: the error of v1) is at
+// most the tolerance. The step reports Newton and linear-solver iterations, the residual, and
+// whether it converged; an unconverged step is the caller's to retry or fail, never silent.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "sim/native/block_hessian.hpp"
+#include "sim/native/contacts.hpp"
+#include "sim/native/linear_solver.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
 namespace softplan::native {
 
 struct ImplicitSettings {
   Vec3 gravity;
-  double drag = 0.0;
-  int cg_iterations = 100;
-  double cg_tolerance = 1e-8;
+  double drag = 0.0;               // 1/s
+  int newton_iterations = 50;      // cap per step
+  double newton_tolerance = 1e-5;  // m/s, velocity residual
+  int linear_iterations = 500;     // CG cap per Newton iteration
+  double linear_tolerance = 1e-3;  // relative residual of each linear solve (inexact Newton)
+};
+
+struct ImplicitStepStats {
+  int newton_iterations = 0;
+  int linear_iterations = 0;     // summed over the Newton iterations
+  double residual = 0.0;         // m/s, the final velocity residual
+  double linear_residual = 0.0;  // the largest relative residual a linear solve ended with
+  int factorizations = 0;        // Cholesky factorisations this step
+  bool converged = false;
 };
 
 class ImplicitEulerSolver {
  public:
-  explicit ImplicitEulerSolver(const SoftBodyModel& model);
+  ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner);
 
-  // One step from (x0, v0) with forces f0 = F(x0, v0) (N, gravity included) into (x1, v1).
-  // `driven_node` (or −1) keeps its velocity v0 (its row is filtered out of the system).
-  // Returns the number of CG iterations used.
-  int step(const SoftBodyModel& model, const ImplicitSettings& settings, double dt,
-           std::span<const Vec3> x0, std::span<const Vec3> v0, std::span<const Vec3> f0,
-           std::int32_t driven_node, std::span<Vec3> x1, std::span<Vec3> v1);
+  // One step from (x0, v0) into (x1, v1). `external` (#V, N, or empty) acts over the whole step;
+  // `repulsion` (or null) is the contact-free field; `planes` the obstacles the step can reach,
+  // linearised (contact mode; each a one-sided penalty ½ k_c max(0, offset − n̂·x)² with
+  // k_c = kContactPenalty·m_i/dt², so the solve does not drive nodes through what the contact
+  // stage would push them back out of); `driven_node` (or −1) moves with `driven_velocity` (its
+  // unknowns are pinned).
+  static constexpr double kContactPenalty = 1e4;
+  ImplicitStepStats step(const SoftBodyModel& model, const ImplicitSettings& settings, double dt,
+                         std::span<const Vec3> x0, std::span<const Vec3> v0,
+                         std::span<const Vec3> external, ContactResolver* repulsion,
+                         std::span<const ContactResolver::ContactPlane> planes,
+                         std::int32_t driven_node, const Vec3& driven_velocity, std::span<Vec3> x1,
+                         std::span<Vec3> v1);
+
+  [[nodiscard]] Preconditioner preconditioner() const { return linear_.preconditioner(); }
 
  private:
-  struct SpringFrame {
-    Vec3 axis;          // û
-    double transverse;  // max(0, 1 − L0/L)
-  };
-  void prepare(const SoftBodyModel& model, std::span<const Vec3> x);
-  // out = A p (the system matrix applied to p), driven node filtered.
-  void apply(const SoftBodyModel& model, const ImplicitSettings& settings, double dt,
-             std::span<const Vec3> x, std::span<const Vec3> p, std::int32_t driven_node,
-             std::span<Vec3> out) const;
-  // out += scale · (∂F/∂x) p, the springs' and pressure's stiffness.
-  void add_stiffness_product(const SoftBodyModel& model, std::span<const Vec3> x,
-                             std::span<const Vec3> p, double scale, std::span<Vec3> out) const;
+  struct Problem;  // the step's constants (implicit_euler.cpp)
+  // Φ(x) and, when `gradient`, ∇Φ(x) (3#V) into gradient_; +inf where V ≤ 0.
+  double evaluate(const Problem& problem, const Eigen::VectorXd& x, bool gradient);
+  void assemble(const Problem& problem, const Eigen::VectorXd& x, bool volume_hessian);
+  [[nodiscard]] double velocity_residual(const Problem& problem) const;
 
-  std::vector<SpringFrame> spring_frames_;
-  std::vector<SpringFrame> bending_frames_;
-  std::vector<Vec3> gradient_;  // ∇V
-  std::vector<Vec3> rhs_;
-  std::vector<Vec3> solution_;
-  std::vector<Vec3> residual_;
-  std::vector<Vec3> direction_;
-  std::vector<Vec3> product_;
-  double pressure_ = 0.0;
-  double pressure_slope_ = 0.0;  // dP/dV, Pa/m³
+  // −P ∂²V/∂x² is in the Jacobian until a solve finds it indefinite; then it stays out.
+  bool volume_hessian_ = true;
+  BlockHessian hessian_;
+  LinearSolver linear_;
+  std::vector<Vec3> axes_;       // #S + #B: spring axes at x0 (the damping's)
+  std::vector<Vec3> positions_;  // #V scratch: x as Vec3
+  std::vector<Vec3> forces_;     // #V scratch
+  std::vector<Vec3> volume_gradient_;
+  std::vector<ContactResolver::RepulsionTerm> repulsion_terms_;
+  Eigen::VectorXd gradient_, trial_gradient_, x_, trial_, delta_, volume_gradient_flat_, rhs_;
+  double pressure_ = 0.0;  // Pa at the last evaluation
+  double volume_ = 0.0;    // m³ at the last evaluation
 };
 
 }  // namespace softplan::native

@@ -9,6 +9,7 @@
 
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
+#include "softplan/sim/stable_step.hpp"
 
 namespace softplan {
 namespace native {
@@ -50,10 +51,47 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.contacts.continuous = sim.continuous_contacts;
   s.max_speed = sim.max_speed;
   s.max_volume_ratio = sim.max_volume_ratio;
+  s.newton_iterations = sim.newton_iterations;
+  s.newton_tolerance = sim.newton_tolerance;
+  s.linear_solver = sim.linear_solver;
   s.cg_iterations = sim.cg_iterations;
   s.cg_tolerance = sim.cg_tolerance;
+  s.recovery_halvings = sim.recovery_halvings;
+  s.dt_auto = sim.dt_auto;
+  s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
   return s;
+}
+
+double implicit_stiffness_ratio(const SoftBodyModel& model, double dt) {
+  std::vector<double> stiffness(model.node_count(), 0.0);
+  for (const std::vector<Spring>* springs : {&model.springs, &model.bending_springs}) {
+    for (const Spring& s : *springs) {
+      stiffness[static_cast<std::size_t>(s.i)] += s.stiffness;
+      stiffness[static_cast<std::size_t>(s.j)] += s.stiffness;
+    }
+  }
+  double ratio = 0.0;
+  for (std::size_t i = 0; i < stiffness.size(); ++i) {
+    ratio = std::max(ratio, 2.0 * dt * dt * stiffness[i] * model.inverse_masses[i]);
+  }
+  return ratio;
+}
+
+Preconditioner preconditioner_for(LinearSolverKind kind, const SoftBodyModel& model, double dt) {
+  switch (kind) {
+    case LinearSolverKind::kJacobi:
+      return Preconditioner::kJacobi;
+    case LinearSolverKind::kIncompleteCholesky:
+      return Preconditioner::kIncompleteCholesky;
+    case LinearSolverKind::kCholesky:
+      return Preconditioner::kCholesky;
+    case LinearSolverKind::kAuto:
+      break;
+  }
+  const bool stiff = implicit_stiffness_ratio(model, dt) > kJacobiMaxStiffnessRatio;
+  return stiff && model.node_count() <= kCholeskyMaxNodes ? Preconditioner::kCholesky
+                                                          : Preconditioner::kJacobi;
 }
 
 NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
@@ -65,7 +103,6 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
       settings_(settings),
       field_(std::move(field)),
       contacts_(*field_, model_, settings.contacts),
-      implicit_(model_),
       springs_(SpringArrays::from(model_.springs)),
       bending_springs_(SpringArrays::from(model_.bending_springs)) {
   const std::size_t n = model_.node_count();
@@ -75,6 +112,7 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
   next_velocities_.resize(n);
   forces_.resize(n);
   external_.resize(n);
+  if (settings_.dt_auto) mode_.resize(n);
   if (settings_.integrator == Integrator::kRk4) {
     stage_positions_.resize(n);
     stage_velocities_.resize(n);
@@ -160,6 +198,70 @@ const SimStatus& NativeSimulator::step(double dt) {
     mark_unstable(step_number, -1, "dt", dt, "the time step must be positive and finite");
     return status_;
   }
+  int substeps = planned_substeps(dt);
+  int retries = 0;
+  const Driven driven_at_start = driven_;
+  const double start_time = state_.time;
+  for (;;) {
+    stats_.solver_iterations = 0;
+    stats_.newton_iterations = 0;
+    stats_.solver_residual = 0.0;
+    stats_.linear_residual = 0.0;
+    for (StageTime& stage : stats_.stages) stage.seconds = 0.0;
+    // One step rolls itself back on trouble; a step in sub-steps needs its start kept.
+    if (substeps > 1) {
+      start_positions_ = state_.positions;
+      start_velocities_ = state_.velocities;
+    }
+    const double h = dt / substeps;
+    bool healthy = true;
+    for (int k = 0; k < substeps && healthy; ++k) healthy = advance(h, step_number);
+    if (healthy) break;
+    if (substeps > 1) {
+      state_.positions = start_positions_;
+      state_.velocities = start_velocities_;
+      volume_valid_ = false;
+    }
+    driven_ = driven_at_start;
+    if (!may_retry(substeps, retries)) return status_;
+    status_ = SimStatus{};
+    substeps *= 2;
+    ++retries;
+  }
+  stats_.substeps = substeps;
+  stats_.retries = retries;
+  external_pending_ = false;
+  state_.time = start_time + dt;
+  state_.step = step_number;
+  return status_;
+}
+
+bool NativeSimulator::may_retry(int substeps, int retries) const {
+  if (2 * substeps > kMaxSubsteps) return false;
+  return retries < (solver_failed_ ? kSolverHalvings : settings_.recovery_halvings);
+}
+
+int NativeSimulator::planned_substeps(double dt) {
+  if (!settings_.dt_auto || settings_.integrator == Integrator::kImplicitEuler) return 1;
+  // Re-estimated every kReestimateSteps steps, or sooner when the volume moved by more than
+  // kReestimateVolumeChange of V0 (pressure and stretch shift ω_max).
+  const bool stale =
+      state_.step - estimate_step_ >= kReestimateSteps ||
+      std::abs(stats_.volume_ratio - estimate_volume_ratio_) > kReestimateVolumeChange;
+  if (stale || !(stable_dt_ > 0.0)) {
+    const int iterations = stable_dt_ > 0.0 ? kWarmIterations : kColdIterations;
+    stable_dt_ =
+        estimate_stable_step(model_, settings_.simulation, state_.positions, mode_, iterations)
+            .stable_dt;
+    estimate_step_ = state_.step;
+    estimate_volume_ratio_ = stats_.volume_ratio;
+  }
+  if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_)) return 1;
+  const double needed = std::ceil(dt / (kSubstepFraction * stable_dt_) - 1e-9);
+  return static_cast<int>(std::clamp(needed, 1.0, static_cast<double>(kMaxAutoSubsteps)));
+}
+
+bool NativeSimulator::advance(double h, std::int64_t step_number) {
   std::array<Clock::time_point, kStageCount + 1> marks;
   const Driven driven_at_start = driven_;
   if (driven_.node >= 0) {
@@ -170,6 +272,8 @@ const SimStatus& NativeSimulator::step(double dt) {
   }
   const std::span<const Vec3> x = state_.positions;
   const std::span<const Vec3> v = state_.velocities;
+  // Backward Euler evaluates its own forces at its iterates: the force stages have nothing to do.
+  const bool explicit_forces = settings_.integrator != Integrator::kImplicitEuler;
 
   marks[kClearForces] = Clock::now();
   // Without external or repulsion forces the gravity stage writes the forces instead of adding to
@@ -180,7 +284,7 @@ const SimStatus& NativeSimulator::step(double dt) {
 
   marks[kExternal] = Clock::now();
   ContactCounts repulsion;
-  if (external_pending_) {
+  if (external_pending_ && explicit_forces) {
     for (std::size_t i = 0; i < forces_.size(); ++i) forces_[i] += external_[i];
   }
   if (settings_.contact_mode == ContactMode::kRepulsion) {
@@ -188,32 +292,37 @@ const SimStatus& NativeSimulator::step(double dt) {
   }
 
   marks[kGravity] = Clock::now();
-  add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_,
-                       forces_start_at_gravity);
+  if (explicit_forces) {
+    add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_,
+                         forces_start_at_gravity);
+  }
 
   marks[kSprings] = Clock::now();
-  add_spring_forces(springs_, x, v, forces_);
+  if (explicit_forces) add_spring_forces(springs_, x, v, forces_);
 
   marks[kBending] = Clock::now();
-  add_spring_forces(bending_springs_, x, v, forces_);
+  if (explicit_forces) add_spring_forces(bending_springs_, x, v, forces_);
 
   marks[kPressure] = Clock::now();
-  if (model_.gas_amount != 0.0) {
+  if (model_.gas_amount != 0.0 && explicit_forces) {
     if (!volume_valid_) cached_volume_ = model_volume(model_, x);
     add_pressure_forces(model_, model_.gas_amount / cached_volume_, x, forces_);
   }
 
   marks[kIntegrate] = Clock::now();
-  stats_.solver_iterations = 0;
   switch (settings_.integrator) {
     case Integrator::kSemiImplicitEuler:
-      integrate_semi_implicit(dt);
+      integrate_semi_implicit(h);
       break;
     case Integrator::kRk4:
-      integrate_rk4(dt);
+      integrate_rk4(h);
       break;
     case Integrator::kImplicitEuler:
-      integrate_implicit(dt);
+      if (!integrate_implicit(h, step_number)) {
+        driven_ = driven_at_start;
+        volume_valid_ = false;
+        return false;
+      }
       break;
   }
   if (driven_.node >= 0) driven_.position = next_positions_[driven_.node];
@@ -234,7 +343,7 @@ const SimStatus& NativeSimulator::step(double dt) {
   const bool healthy = guard(step_number);
   marks[kStageCount] = Clock::now();
   for (int s = 0; s < kStageCount; ++s) {
-    stats_.stages[s].seconds = seconds_between(marks[s], marks[s + 1]);
+    stats_.stages[s].seconds += seconds_between(marks[s], marks[s + 1]);
   }
   if (!healthy) {
     // Roll back to the start of the step: the state stays finite and restorable.
@@ -242,12 +351,10 @@ const SimStatus& NativeSimulator::step(double dt) {
     std::swap(state_.velocities, next_velocities_);
     driven_ = driven_at_start;
     volume_valid_ = false;
-    return status_;
+    solver_failed_ = false;
+    return false;
   }
-  external_pending_ = false;
-  state_.time += dt;
-  state_.step = step_number;
-  return status_;
+  return true;
 }
 
 void NativeSimulator::integrate_semi_implicit(double dt) {
@@ -312,12 +419,41 @@ void NativeSimulator::integrate_rk4(double dt) {
   }
 }
 
-void NativeSimulator::integrate_implicit(double dt) {
-  const ImplicitSettings implicit_settings{settings_.gravity, settings_.drag,
-                                           settings_.cg_iterations, settings_.cg_tolerance};
-  stats_.solver_iterations =
-      implicit_.step(model_, implicit_settings, dt, state_.positions, state_.velocities, forces_,
-                     driven_.node, next_positions_, next_velocities_);
+bool NativeSimulator::integrate_implicit(double dt, std::int64_t step_number) {
+  const ImplicitSettings implicit_settings{settings_.gravity,           settings_.drag,
+                                           settings_.newton_iterations, settings_.newton_tolerance,
+                                           settings_.cg_iterations,     settings_.cg_tolerance};
+  const std::span<const Vec3> external =
+      external_pending_ ? std::span<const Vec3>(external_) : std::span<const Vec3>();
+  ContactResolver* repulsion =
+      settings_.contact_mode == ContactMode::kRepulsion && contacts_.has_obstacles() ? &contacts_
+                                                                                     : nullptr;
+  if (!implicit_) {
+    // Built at the first step: the automatic choice depends on dt.
+    implicit_ = std::make_unique<ImplicitEulerSolver>(
+        model_, preconditioner_for(settings_.linear_solver, model_, dt));
+  }
+  if (settings_.contact_mode == ContactMode::kContact) {
+    contacts_.contact_planes(state_.positions, state_.velocities, dt, settings_.gravity,
+                             driven_.node, contact_planes_);
+  }
+  const ImplicitStepStats result = implicit_->step(
+      model_, implicit_settings, dt, state_.positions, state_.velocities, external, repulsion,
+      contact_planes_, driven_.node, driven_.velocity, next_positions_, next_velocities_);
+  stats_.solver_iterations += result.linear_iterations;
+  stats_.newton_iterations += result.newton_iterations;
+  stats_.solver_residual = std::max(stats_.solver_residual, result.residual);
+  stats_.linear_residual = std::max(stats_.linear_residual, result.linear_residual);
+  if (result.converged) return true;
+  solver_failed_ = true;
+  mark_unstable(step_number, -1, "solver", result.residual,
+                "the implicit solve did not converge: velocity residual " +
+                    format_number(result.residual) + " m/s after " +
+                    std::to_string(result.newton_iterations) +
+                    " Newton iterations (simulation.newton_tolerance " +
+                    format_number(settings_.newton_tolerance) + " m/s; worst linear residual " +
+                    format_number(result.linear_residual) + ")");
+  return false;
 }
 
 bool NativeSimulator::guard(std::int64_t step_number) {
@@ -405,6 +541,11 @@ void NativeSimulator::refresh_stats() {
   stats_.edge_contact_count = 0;
   stats_.max_penetration = 0.0;
   stats_.solver_iterations = 0;
+  stats_.newton_iterations = 0;
+  stats_.solver_residual = 0.0;
+  stats_.linear_residual = 0.0;
+  stats_.substeps = 1;
+  stats_.retries = 0;
   for (StageTime& stage : stats_.stages) stage.seconds = 0.0;
 }
 

@@ -30,12 +30,35 @@ struct NativeSettings {
   ContactSettings contacts;
   double max_speed = 200.0;  // m/s
   double max_volume_ratio = 100.0;
-  int cg_iterations = 100;
-  double cg_tolerance = 1e-8;
-  Vec3 initial_velocity;  // m/s, every node
+  int newton_iterations = 50;
+  double newton_tolerance = 1e-5;  // m/s
+  LinearSolverKind linear_solver = LinearSolverKind::kAuto;
+  int cg_iterations = 500;
+  double cg_tolerance = 1e-3;
+  int recovery_halvings = 0;  // guard trips retried in 2, 4, … sub-steps (0: off)
+  // dt: auto: the stable step is re-estimated as the body deforms and a step that the current
+  // estimate does not allow is taken in sub-steps (docs/simulator.md, "dt: auto").
+  bool dt_auto = false;
+  SimulationSettings simulation;  // for the re-estimate (damping, drag, contact stiffness)
+  Vec3 initial_velocity;          // m/s, every node
 
   static NativeSettings from_scene(const Scene& scene);
 };
+
+// The preconditioner `kind` means for a body of `nodes` nodes (kAuto: by size, docs/performance.md
+// "Implicit Euler").
+// kAuto: conjugate gradients with the Jacobi preconditioner while the system is only moderately
+// stiff (the ratio below at most kJacobiMaxStiffnessRatio: it then converges in tens of
+// iterations, each far cheaper than a factorisation), else the kept Cholesky factor up to
+// kCholeskyMaxNodes nodes (above that its fill and factorisation time grow too large); figures in
+// docs/performance.md, "Implicit Euler".
+inline constexpr std::size_t kCholeskyMaxNodes = 4000;
+inline constexpr double kJacobiMaxStiffnessRatio = 2000.0;
+// max over nodes of dt²·(2 Σ k of its springs)/m: how far the stiffness outweighs the inertia in
+// the system matrix (its Gershgorin bound relative to the mass).
+[[nodiscard]] double implicit_stiffness_ratio(const SoftBodyModel& model, double dt);
+[[nodiscard]] Preconditioner preconditioner_for(LinearSolverKind kind, const SoftBodyModel& model,
+                                                double dt);
 
 class NativeSimulator final : public Simulator {
  public:
@@ -78,6 +101,15 @@ class NativeSimulator final : public Simulator {
       "clear_forces", "external",  "gravity",  "springs", "bending",
       "pressure",     "integrate", "contacts", "guard"};
 
+  static constexpr int kMaxSubsteps = 1024;        // per step, retries included
+  static constexpr int kMaxAutoSubsteps = 64;      // dt: auto's re-estimate alone
+  static constexpr int kSolverHalvings = 4;        // retries of an unconverged implicit solve
+  static constexpr double kSubstepFraction = 0.9;  // of the current stable step, at most
+  static constexpr std::int64_t kReestimateSteps = 100;
+  static constexpr double kReestimateVolumeChange = 0.05;  // of V0
+  static constexpr int kColdIterations = 60;               // power iterations of the first estimate
+  static constexpr int kWarmIterations = 8;                // of a re-estimate (warm-started)
+
   struct Driven {
     std::int32_t node = -1;
     Vec3 position;  // where the node is at the start of the next step, m
@@ -89,7 +121,15 @@ class NativeSimulator final : public Simulator {
   void evaluate_forces(std::span<const Vec3> x, std::span<const Vec3> v, std::span<Vec3> forces);
   void integrate_semi_implicit(double dt);
   void integrate_rk4(double dt);
-  void integrate_implicit(double dt);
+  // False (status_ set, next_* unusable) when the Newton solve did not converge.
+  bool integrate_implicit(double dt, std::int64_t step_number);
+  // One step of h through every stage; false (status_ set, the state rolled back to its start)
+  // on trouble.
+  bool advance(double h, std::int64_t step_number);
+  // Sub-steps the current stable-step estimate asks of a step of dt (dt: auto; else 1).
+  int planned_substeps(double dt);
+  // Whether a failure of this kind may be retried in more sub-steps, `substeps` taken now.
+  [[nodiscard]] bool may_retry(int substeps, int retries) const;
   // Checks the integrated state in next_*; fills stats_. False (and status_ set) on trouble.
   bool guard(std::int64_t step_number);
   void refresh_stats();
@@ -102,9 +142,9 @@ class NativeSimulator final : public Simulator {
   NativeSettings settings_;
   std::shared_ptr<const ObstacleField> field_;  // the run's one field; the resolver points into it
   ContactResolver contacts_;
-  ImplicitEulerSolver implicit_;
-  SpringArrays springs_;          // model_.springs as flat arrays
-  SpringArrays bending_springs_;  // model_.bending_springs as flat arrays
+  std::unique_ptr<ImplicitEulerSolver> implicit_;  // the implicit integrator only
+  SpringArrays springs_;                           // model_.springs as flat arrays
+  SpringArrays bending_springs_;                   // model_.bending_springs as flat arrays
   SimState state_;
   // The integrator writes next_*; after the step they are swapped with state_, so next_* hold the
   // start-of-step state (continuous contacts sweep from it; the guard rolls back to it).
@@ -121,6 +161,18 @@ class NativeSimulator final : public Simulator {
   std::vector<Vec3> stage_positions_;
   std::vector<Vec3> stage_velocities_;
   std::vector<Vec3> stage_forces_;
+  // dt: auto's re-estimate: the power iteration's warm start, the current stable step and the
+  // state it was estimated at.
+  std::vector<Vec3> mode_;
+  double stable_dt_ = 0.0;
+  double estimate_volume_ratio_ = 1.0;
+  std::int64_t estimate_step_ = 0;
+  // The start of a step taken in sub-steps (a retry starts from it).
+  std::vector<Vec3> start_positions_;
+  std::vector<Vec3> start_velocities_;
+  bool solver_failed_ = false;
+  std::vector<ContactResolver::ContactPlane>
+      contact_planes_;  // implicit, contact mode  // the last failure was an unconverged solve
   mutable StepStats stats_;
   mutable bool strain_pending_ = false;  // stats_.max_spring_strain is not yet of this state
   SimStatus status_;

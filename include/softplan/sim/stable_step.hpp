@@ -1,0 +1,55 @@
+#pragma once
+// The stable time step of a body, estimated from its model (docs/simulator.md, "dt: auto").
+// An explicit integrator is stable while dt·ω_max stays inside its stability region, ω_max² the
+// largest eigenvalue of M⁻¹K: K is the stiffness of the springs (the transverse term of stretched
+// springs included), of the gas (nRT/V² ∇V∇Vᵀ − P ∂²V/∂x²) and of the repulsion field (its
+// stiffness at every node, since any node may enter it). ω_max comes from power iterations on
+// M^(−1/2) K M^(−1/2). The damped limits for the mode x'' + γx' + ω²x = 0, with
+// γ = ω² max_s(c_s/k_s) + drag and ζ = γ/(2ω):
+//   semi-implicit Euler (and Bullet, whose links are stepped the same way): 2(√(ζ² + 1) − ζ)/ω;
+//   RK4: 2√2 (√(ζ² + 1) − ζ)/ω (its imaginary-axis limit, damped the same way: an approximation);
+//   backward Euler: none; `dt: auto` takes min(kImplicitMaxDt, kImplicitExplicitRatio × the
+//   semi-implicit limit), a resolution choice (modes with ω·dt ≫ 1 are damped away), not a
+//   stability bound.
+// Units: SI (positions m, ω rad/s, dt s).
+
+#include <limits>
+#include <span>
+
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/soft_body_model.hpp"
+
+namespace softplan {
+
+inline constexpr double kImplicitMaxDt = 0.01;          // s
+inline constexpr double kImplicitExplicitRatio = 25.0;  // × the semi-implicit limit
+
+struct StableStepEstimate {
+  double omega_max = 0.0;     // rad/s
+  double damping_rate = 0.0;  // γ, 1/s, of that mode
+  // s: the integrator's limit for that mode (infinity for backward Euler).
+  double stable_dt = std::numeric_limits<double>::infinity();
+  double semi_implicit_dt = std::numeric_limits<double>::infinity();  // s, for reference
+  double dt = 0.0;  // s, what `dt: auto` takes (safety × stable_dt, or the implicit rule)
+  int iterations = 0;
+};
+
+// ω_max² (1/s²) at positions `x` (#V by 3) by `iterations` power iterations from `vector` (#V;
+// all zero: a fixed alternating start), which is left holding the last iterate (a warm start for
+// the next call). `contact_stiffness` (N/m) is added at every node.
+[[nodiscard]] double largest_stiffness_eigenvalue(const SoftBodyModel& model,
+                                                  std::span<const Vec3> x, double contact_stiffness,
+                                                  std::span<Vec3> vector, int iterations);
+
+// The damped stability limits for a mode of ω (rad/s) and damping rate γ (1/s).
+[[nodiscard]] double semi_implicit_limit(double omega, double gamma);
+[[nodiscard]] double rk4_limit(double omega, double gamma);
+
+// The estimate for `integrator` at positions x with the scene's damping, drag, contact mode and
+// dt_safety.
+[[nodiscard]] StableStepEstimate estimate_stable_step(const SoftBodyModel& model,
+                                                      const SimulationSettings& simulation,
+                                                      std::span<const Vec3> x,
+                                                      std::span<Vec3> vector, int iterations);
+
+}  // namespace softplan
