@@ -18,21 +18,42 @@ RunResult run_free(RunContext& context, Observers observers) {
   Simulator& sim = context.simulator();
   recorder.record();
 
-  const double dt = context.scene().simulation.dt;
+  const SimulationSettings& settings = context.scene().simulation;
+  double dt = settings.dt;
   // Whole steps up to max_time (a last step that would overshoot by more than half is not taken).
-  const auto steps =
-      static_cast<std::int64_t>(std::llround(context.scene().simulation.max_time / dt));
+  auto remaining = static_cast<std::int64_t>(std::llround(settings.max_time / dt));
   const auto deadline = context.wall_deadline(t0);
   bool stopped = false;
-  for (std::int64_t n = 0; n < steps; ++n) {
+  // simulation.recovery_halvings: a checkpoint every kRecoveryCheckpointSteps steps; a guard
+  // trip restores it and goes on at half the step.
+  const bool recovering = settings.recovery_halvings > 0;
+  SimSnapshot checkpoint;
+  std::int64_t since_checkpoint = kRecoveryCheckpointSteps;
+  while (remaining > 0) {
     if (context.interrupted() || std::chrono::steady_clock::now() >= deadline) {
       stopped = true;
       break;
     }
-    if (!sim.step(dt).ok()) break;
+    if (recovering && since_checkpoint >= kRecoveryCheckpointSteps) {
+      checkpoint = sim.snapshot();
+      since_checkpoint = 0;
+    }
+    if (!sim.step(dt).ok()) {
+      if (!recovering || result.stats.recoveries >= settings.recovery_halvings ||
+          !sim.restore(checkpoint).ok())
+        break;
+      dt *= 0.5;
+      ++result.stats.recoveries;
+      remaining = std::llround((settings.max_time - sim.time()) / dt);
+      since_checkpoint = 0;
+      continue;
+    }
     context.clock().advance(dt);
     recorder.record();
+    --remaining;
+    ++since_checkpoint;
   }
+  result.stats.final_dt = dt;
   if (stopped) {
     result.outcome = context.interrupted() ? RunOutcome::kInterrupted : RunOutcome::kTimeBudget;
     result.interrupt_signal = context.interrupt_signal();

@@ -95,6 +95,7 @@ class PlanningLoop {
     limits_.obstacles = &context.obstacles();
     limits_.penetration_margin = scene_.simulation.contact_margin;
     limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
+    dt_ = scene_.simulation.dt;
   }
 
   RunResult run() {
@@ -225,6 +226,10 @@ class PlanningLoop {
         case SegmentOutcome::kGoalReached:
           return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
         case SegmentOutcome::kUnstable:
+          if (recover(a)) {
+            --i;  // the same segment again, from its start milestone, at half the step
+            continue;
+          }
           return unstable("simulation unstable: ");
         case SegmentOutcome::kTimeUp:
           return sim_time_up("");
@@ -397,13 +402,25 @@ class PlanningLoop {
     // Simulated time left, expressed on the simulator's clock.
     limits_.max_time =
         sim_.time() + std::max(0.0, scene_.simulation.max_time - context_.clock().time);
-    const double dt = scene_.simulation.dt;
+    const double dt = dt_;
     const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
     return follow_segment(sim_, *follower_, segment, goal_, limits_, dt,
                           [&](const Simulator&, const MaterialReading& reading) {
                             context_.clock().advance(dt);
                             recorder_.record(reading, info, plan);
                           });
+  }
+
+  // simulation.recovery_halvings: back to the segment's start milestone (its snapshot), half the
+  // step from now on. False when the recoveries are used up (or none are allowed).
+  bool recover(MilestoneId start) {
+    if (result_.stats.recoveries >= scene_.simulation.recovery_halvings) return false;
+    const auto found = snapshots_.find(start);
+    if (found == snapshots_.end() || !sim_.restore(found->second).ok()) return false;
+    dt_ *= 0.5;
+    ++result_.stats.recoveries;
+    result_.stats.final_dt = dt_;
+    return true;
   }
 
   Ending unstable(const std::string& prefix) {
@@ -494,6 +511,7 @@ class PlanningLoop {
   Clock::time_point t0_;
   MilestoneId goal_id_ = -1;
   MilestoneId current_ = -1;
+  double dt_ = 0.0;                               // s: simulation.dt, halved by each recovery
   std::map<MilestoneId, SimSnapshot> snapshots_;  // taken when the body arrived at each
   std::vector<MilestoneId> chain_;                // milestones from the start to the body's one
   std::map<std::uint64_t, int> edge_failures_;

@@ -157,6 +157,8 @@ std::string report_json(const RunResult& r) {
   j["substepped_steps"] = r.stats.substepped_steps;
   j["max_substeps"] = r.stats.max_substeps;
   j["retried_steps"] = r.stats.retried_steps;
+  j["recoveries"] = r.stats.recoveries;
+  j["final_dt"] = finite_or_null(r.stats.final_dt);
   j["solver"] = solver_json(r);
   j["warnings"] = r.warnings;
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);

@@ -51,6 +51,7 @@ RunResult start_result(const RunContext& context) {
   result.integrator = scene.simulation.integrator;
   result.dt = scene.simulation.dt;
   result.dt_auto = scene.simulation.dt_auto;
+  result.stats.final_dt = scene.simulation.dt;
   if (const std::optional<StableStepEstimate>& e = context.stable_step()) {
     result.stable_dt = e->stable_dt;
     result.omega_max = e->omega_max;

@@ -1,6 +1,7 @@
 #include "run/step_recorder.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <span>
 
 namespace softplan::run {
@@ -82,6 +83,15 @@ void StepRecorder::planning(std::size_t milestones) {
 }
 
 void StepRecorder::finish(RunResult& result) {
+  if (result.stats.recoveries > 0) {
+    char dt[32];
+    std::snprintf(dt, sizeof dt, "%g s", result.stats.final_dt);
+    result.warnings.push_back("simulation.recovery_halvings: the simulation went unstable " +
+                              std::to_string(result.stats.recoveries) +
+                              " time(s) and went on from the last snapshot at half the step "
+                              "(dt at the end " +
+                              dt + "); the trajectory repeats from there");
+  }
   if (stats_.retried_steps > 0) {
     result.warnings.push_back(
         "simulation: " + std::to_string(stats_.retried_steps) + " of " +

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -71,6 +73,27 @@ TEST(FreeRun, UnstableRunSaysWhere) {
   EXPECT_EQ(r.instability->step, r.stats.steps + 1);  // the step that failed was rolled back
   EXPECT_FALSE(r.instability->quantity.empty());
   EXPECT_TRUE(std::isfinite(r.stats.final_volume_ratio));
+}
+
+// simulation.recovery_halvings: at twice its stable step the drop blows up; with recovery the run
+// goes back to its last checkpoint at half the step, finishes max_time, and says so.
+TEST(FreeRun, RecoveryHalvesTheStepFromTheLastCheckpoint) {
+  Scene scene = drop_scene(1e-3, 1.0);
+  scene.body.stiffness = 2000.0;  // semi-implicit Euler's limit ≈ 9e-4 s on this body
+  scene.simulation.dt = 1.8e-3;
+  const RunResult plain = run_free(*std::make_unique<RunContext>(make_context(scene)));
+  EXPECT_EQ(plain.outcome, RunOutcome::kUnstable);
+  EXPECT_EQ(plain.stats.recoveries, 0);
+  scene.simulation.recovery_halvings = 3;
+  RunContext context = make_context(scene);
+  const RunResult r = run_free(context);
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted) << r.message;
+  EXPECT_GE(r.stats.recoveries, 1);
+  EXPECT_LE(r.stats.recoveries, 3);
+  EXPECT_EQ(r.stats.final_dt, 1.8e-3 / std::pow(2.0, r.stats.recoveries));
+  EXPECT_NEAR(context.simulator().time(), 1.0, r.stats.final_dt);  // max_time, on its own clock
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("recovery_halvings"), std::string::npos);
 }
 
 // Issue 14: a body thrown through a 2 cm slab without swept contacts tunnels. The run is not

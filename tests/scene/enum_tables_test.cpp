@@ -60,6 +60,7 @@ TEST(EnumTables, EachMatchesItsEnumAndTheReference) {
   expect_consistent(kIntegrators, 3, "integrator");
   expect_consistent(kContactModes, 2, "contact_mode");
   expect_consistent(kBulletPressures, 2, "pressure");
+  expect_consistent(kLinearSolvers, 4, "linear_solver");
 }
 
 TEST(EnumTables, BodyMeshTypesAreTheReferenceRows) {

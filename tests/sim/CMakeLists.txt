@@ -5,10 +5,12 @@ softplan_add_test(sim_native_tests
     native_physics_test.cpp
     native_contact_test.cpp
     native_stiffness_test.cpp
+    native_implicit_test.cpp
+    stable_step_test.cpp
     native_edge_test.cpp
     native_control_test.cpp
     sheet_contact_test.cpp
-  LIBS softplan_sim_native)
+  LIBS softplan_sim_native Eigen3::Eigen)
 
 # Typed snapshots on both backends (through the factory).
 softplan_add_test(sim_snapshot_tests SOURCES snapshot_test.cpp LIBS softplan_sim)

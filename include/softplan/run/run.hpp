@@ -19,6 +19,10 @@
 
 namespace softplan::run {
 
+// simulation.recovery_halvings in a free run: the checkpoint a guard trip restores is at most
+// this many steps old.
+inline constexpr std::int64_t kRecoveryCheckpointSteps = 100;
+
 struct PlanningOptions {
   ReturnMode return_mode = ReturnMode::kDrive;
   // Radius (m) of the ball blocked around a place where planner.passage_attempts segments

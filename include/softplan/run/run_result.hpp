@@ -64,6 +64,8 @@ struct RunStats {
   std::int64_t substepped_steps = 0;  // steps the backend split into sub-steps
   std::int32_t max_substeps = 1;      // the most sub-steps of one step
   std::int64_t retried_steps = 0;     // steps retried in more sub-steps (StepStats::retries)
+  std::int32_t recoveries = 0;        // guard trips recovered (simulation.recovery_halvings)
+  double final_dt = 0.0;              // s, dt at the end (halved once per recovery)
   // The implicit integrator's solver, over all steps (zero for the explicit ones).
   std::int32_t max_newton_iterations = 0;
   std::int64_t newton_iterations = 0;  // summed

@@ -156,8 +156,10 @@ struct SimulationSettings {
   LinearSolverKind linear_solver = LinearSolverKind::kAuto;
   int cg_iterations = 500;
   double cg_tolerance = 1e-3;
-  // Adaptive recovery: a guard trip retries the step from its start in 2, 4, … sub-steps, at
-  // most this many halvings (0: off; an unconverged implicit solve is always retried, up to 4).
+  // Adaptive recovery (run layer, both backends): a guard trip restores the last snapshot (the
+  // last milestone; in a free run the checkpoint taken every kRecoveryCheckpointSteps steps),
+  // halves dt for the rest of the run and goes on, at most this many times (0: off). An
+  // unconverged implicit solve is retried inside the step regardless (StepStats::retries).
   int recovery_halvings = 0;
   unsigned seed = 1;
 };

@@ -30,9 +30,8 @@ struct StepStats {
   double solver_residual = 0.0;
   double linear_residual = 0.0;
   // Sub-steps the backend took for this step (Bullet's travel bound; native: dt: auto's
-  // re-estimate or a retry), and the retries (an unconverged solve or, with
-  // simulation.recovery_halvings, a guard trip, each retried from the step's start in twice the
-  // sub-steps).
+  // re-estimate or a retry), and the retries (native: an unconverged implicit solve, retried from
+  // the step's start in twice the sub-steps, at most 4 times).
   std::int32_t substeps = 1;
   std::int32_t retries = 0;
   std::vector<StageTime> stages;  // in execution order

@@ -56,7 +56,6 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.linear_solver = sim.linear_solver;
   s.cg_iterations = sim.cg_iterations;
   s.cg_tolerance = sim.cg_tolerance;
-  s.recovery_halvings = sim.recovery_halvings;
   s.dt_auto = sim.dt_auto;
   s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
@@ -237,8 +236,10 @@ const SimStatus& NativeSimulator::step(double dt) {
 }
 
 bool NativeSimulator::may_retry(int substeps, int retries) const {
-  if (2 * substeps > kMaxSubsteps) return false;
-  return retries < (solver_failed_ ? kSolverHalvings : settings_.recovery_halvings);
+  // Only an unconverged solve: a guard trip means an instability that has usually grown over
+  // many steps, which splitting the last one does not undo (simulation.recovery_halvings
+  // restores an earlier snapshot instead, in the run layer).
+  return solver_failed_ && 2 * substeps <= kMaxSubsteps && retries < kSolverHalvings;
 }
 
 int NativeSimulator::planned_substeps(double dt) {
@@ -257,7 +258,10 @@ int NativeSimulator::planned_substeps(double dt) {
     estimate_volume_ratio_ = stats_.volume_ratio;
   }
   if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_)) return 1;
-  const double needed = std::ceil(dt / (kSubstepFraction * stable_dt_) - 1e-9);
+  // Never more than kSubstepFraction of the current estimate (or dt_safety, when the user chose
+  // more): at the rest shape dt: auto's own step is taken whole.
+  const double fraction = std::max(kSubstepFraction, settings_.simulation.dt_safety);
+  const double needed = std::ceil(dt / (fraction * stable_dt_) - 1e-9);
   return static_cast<int>(std::clamp(needed, 1.0, static_cast<double>(kMaxAutoSubsteps)));
 }
 

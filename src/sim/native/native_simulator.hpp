@@ -35,7 +35,6 @@ struct NativeSettings {
   LinearSolverKind linear_solver = LinearSolverKind::kAuto;
   int cg_iterations = 500;
   double cg_tolerance = 1e-3;
-  int recovery_halvings = 0;  // guard trips retried in 2, 4, … sub-steps (0: off)
   // dt: auto: the stable step is re-estimated as the body deforms and a step that the current
   // estimate does not allow is taken in sub-steps (docs/simulator.md, "dt: auto").
   bool dt_auto = false;
@@ -128,7 +127,7 @@ class NativeSimulator final : public Simulator {
   bool advance(double h, std::int64_t step_number);
   // Sub-steps the current stable-step estimate asks of a step of dt (dt: auto; else 1).
   int planned_substeps(double dt);
-  // Whether a failure of this kind may be retried in more sub-steps, `substeps` taken now.
+  // Whether the failure just seen may be retried in twice the sub-steps (`substeps` now).
   [[nodiscard]] bool may_retry(int substeps, int retries) const;
   // Checks the integrated state in next_*; fills stats_. False (and status_ set) on trouble.
   bool guard(std::int64_t step_number);

@@ -1,0 +1,238 @@
+// The implicit integrator's parts and its promises (docs/simulator.md, "Integrators"): the block
+// pattern, the three linear solvers against a dense solve, Newton's fixed point being backward
+// Euler's, the preconditioners agreeing, an unconverged solve retried and then reported, and the
+// contact planes keeping a dropped ball out of the floor.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/native/block_hessian.hpp"
+#include "sim/native/force_kernels.hpp"
+#include "sim/native/linear_solver.hpp"
+#include "sim_test_support.hpp"
+
+namespace softplan::test {
+namespace {
+
+using native::Block3;
+using native::BlockHessian;
+using native::LinearSolver;
+using native::Preconditioner;
+
+Eigen::MatrixXd dense(const Eigen::SparseMatrix<double>& m) { return Eigen::MatrixXd(m); }
+
+// Every block the pattern promises is where add_coupling / add_off_diagonal / pin write it.
+TEST(BlockHessianTest, BlocksLandWhereTheyBelong) {
+  const Scene scene = empty_scene();
+  const SoftBodyModel model = icosphere_model(scene, 0, 1.0);  // 12 nodes, 30 springs
+  BlockHessian h(model);
+  const auto n = static_cast<Eigen::Index>(3 * model.node_count());
+  ASSERT_EQ(h.matrix().rows(), n);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(n, n);
+  Block3 k;
+  k << 2, 1, 0, 1, 3, 1, 0, 1, 4;
+  const Spring& s = model.springs[5];
+  h.add_coupling(h.spring_pair(5), k);
+  expected.block<3, 3>(3 * s.i, 3 * s.i) += k;
+  expected.block<3, 3>(3 * s.j, 3 * s.j) += k;
+  expected.block<3, 3>(3 * s.i, 3 * s.j) -= k;
+  expected.block<3, 3>(3 * s.j, 3 * s.i) -= k;
+  Block3 b;
+  b << 0, -1, 2, 1, 0, -3, -2, 3, 0;  // not symmetric: the transpose goes to the mirror block
+  const Face& f = model.faces[3];
+  const BlockHessian::FacePair& pair = h.face_pairs(3)[0];  // corners (f[0], f[1])
+  h.add_off_diagonal(pair.pair, pair.forward, b);
+  expected.block<3, 3>(3 * f[0], 3 * f[1]) += b;
+  expected.block<3, 3>(3 * f[1], 3 * f[0]) += b.transpose();
+  h.add_diagonal(7, Block3::Identity() * 5.0);
+  expected.block<3, 3>(21, 21) += Block3::Identity() * 5.0;
+  EXPECT_LT((dense(h.matrix()) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  // Pinning a node leaves only its diagonal in its rows and columns.
+  h.pin(s.i, 9.0);
+  expected.middleRows(3 * s.i, 3).setZero();
+  expected.middleCols(3 * s.i, 3).setZero();
+  expected.block<3, 3>(3 * s.i, 3 * s.i) = Block3::Identity() * 9.0;
+  EXPECT_LT((dense(h.matrix()) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  h.set_zero();
+  EXPECT_EQ(dense(h.matrix()).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// (A + σuuᵀ)x = b on a spring-network matrix: every preconditioner reaches the dense solution,
+// and a kept Cholesky factor solves the next, slightly different matrix too.
+TEST(LinearSolverTest, EveryPreconditionerMatchesADenseSolve) {
+  const Scene scene = empty_scene();
+  const SoftBodyModel model = icosphere_model(scene, 1, 1.0);  // 42 nodes
+  BlockHessian h(model);
+  const auto build = [&](double stiffness) {
+    h.set_zero();
+    for (std::size_t i = 0; i < model.node_count(); ++i)
+      h.add_diagonal(static_cast<std::int32_t>(i), Block3::Identity() * model.masses[i]);
+    for (std::size_t s = 0; s < model.springs.size(); ++s) {
+      const Vec3 d =
+          model.rest_positions[model.springs[s].i] - model.rest_positions[model.springs[s].j];
+      const Eigen::Vector3d u = Eigen::Vector3d(d.x, d.y, d.z).normalized();
+      h.add_coupling(h.spring_pair(s), (u * u.transpose()) * stiffness);
+    }
+  };
+  const Eigen::Index n = h.matrix().rows();
+  UnitNoise noise(7);
+  Eigen::VectorXd u(n);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    u[i] = noise();
+    b[i] = noise();
+  }
+  const double sigma = 0.3;
+  for (const Preconditioner p :
+       {Preconditioner::kJacobi, Preconditioner::kIncompleteCholesky, Preconditioner::kCholesky}) {
+    LinearSolver solver(p, h.matrix());
+    for (const double stiffness : {2.0, 2.2}) {  // the second reuses a Cholesky factor
+      build(stiffness);
+      const Eigen::MatrixXd a = dense(h.matrix()) + sigma * u * u.transpose();
+      const Eigen::VectorXd exact = a.ldlt().solve(b);
+      Eigen::VectorXd x;
+      const native::LinearSolveStats stats = solver.solve(h.matrix(), sigma, u, b, 1e-12, 2000, x);
+      EXPECT_TRUE(stats.converged) << static_cast<int>(p);
+      EXPECT_TRUE(stats.definite);
+      EXPECT_LE(stats.residual, 1e-12);
+      EXPECT_LT((x - exact).norm() / exact.norm(), 1e-9) << static_cast<int>(p);
+    }
+  }
+}
+
+// An indefinite matrix is reported, not solved.
+TEST(LinearSolverTest, AnIndefiniteMatrixIsReported) {
+  const Scene scene = empty_scene();
+  const SoftBodyModel model = icosphere_model(scene, 0, 1.0);
+  BlockHessian h(model);
+  for (std::size_t i = 0; i < model.node_count(); ++i)
+    h.add_diagonal(static_cast<std::int32_t>(i), Block3::Identity() * (i == 4 ? -1.0 : 1.0));
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(h.matrix().rows());
+  for (const Preconditioner p : {Preconditioner::kJacobi, Preconditioner::kCholesky}) {
+    LinearSolver solver(p, h.matrix());
+    Eigen::VectorXd x;
+    const native::LinearSolveStats stats =
+        solver.solve(h.matrix(), 0.0, Eigen::VectorXd(), b, 1e-10, 100, x);
+    EXPECT_FALSE(stats.definite) << static_cast<int>(p);
+    EXPECT_FALSE(stats.converged);
+  }
+}
+
+Scene implicit_scene(LinearSolverKind solver) {
+  Scene scene = empty_scene();
+  scene.body.damping = 0.0;  // F(x) alone: the fixed point below is checkable exactly
+  scene.body.stiffness = 2e4;
+  scene.body.gas_amount = 200.0;
+  scene.world.gravity = {0.0, -9.81, 0.0};
+  scene.simulation.integrator = Integrator::kImplicitEuler;
+  scene.simulation.linear_solver = solver;
+  scene.simulation.newton_tolerance = 1e-9;
+  scene.body.velocity = {0.3, 0.0, -0.2};
+  return scene;
+}
+
+// What Newton converged to is backward Euler's step: M (v1 − v0) = dt F(x1) with x1 = x0 + dt v1,
+// to the tolerance, at a dt 8× semi-implicit Euler's limit.
+TEST(ImplicitNewton, TheConvergedStepIsBackwardEuler) {
+  const Scene scene = implicit_scene(LinearSolverKind::kAuto);
+  auto sim = make_native(scene, icosphere_model(scene, 2, 0.5));
+  const SoftBodyModel& model = sim->model();
+  const double dt = 4e-3;
+  std::vector<Vec3> x0;
+  std::vector<Vec3> v0;
+  std::vector<Vec3> force(model.node_count());
+  const std::vector<Vec3> zero(model.node_count());
+  const native::SpringArrays springs = native::SpringArrays::from(model.springs);
+  for (int step = 0; step < 10; ++step) {
+    x0.assign(sim->positions().begin(), sim->positions().end());
+    v0.assign(sim->velocities().begin(), sim->velocities().end());
+    ASSERT_TRUE(sim->step(dt).ok()) << sim->status().message;
+    const std::span<const Vec3> x1 = sim->positions();
+    const std::span<const Vec3> v1 = sim->velocities();
+    std::fill(force.begin(), force.end(), Vec3{});
+    native::add_gravity_and_drag(model.masses, scene.world.gravity, 0.0, zero, force);
+    native::add_spring_forces(springs, x1, zero, force);
+    native::add_pressure_forces(model, model.gas_amount / native::exact_volume(x1, model.faces), x1,
+                                force);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < model.node_count(); ++i) {
+      ASSERT_LT(norm(x1[i] - (x0[i] + v1[i] * dt)), 1e-12);
+      worst = std::max(worst, norm(v1[i] - v0[i] - force[i] * (dt / model.masses[i])));
+    }
+    // The momentum correction moves every velocity by the same tiny amount: a few tolerances.
+    EXPECT_LT(worst, 10 * scene.simulation.newton_tolerance) << "step " << step;
+    EXPECT_LE(sim->last_stats().solver_residual, scene.simulation.newton_tolerance);
+    if (step == 0) {
+      EXPECT_GT(sim->last_stats().newton_iterations, 0);
+    }
+  }
+}
+
+// The three preconditioners solve the same Newton systems: the same trajectory to the tolerance.
+TEST(ImplicitNewton, PreconditionersAgree) {
+  std::vector<std::vector<Vec3>> ends;
+  for (const LinearSolverKind solver :
+       {LinearSolverKind::kJacobi, LinearSolverKind::kIncompleteCholesky,
+        LinearSolverKind::kCholesky}) {
+    const Scene scene = implicit_scene(solver);
+    auto sim = make_native(scene, icosphere_model(scene, 2, 0.5));
+    for (int step = 0; step < 20; ++step)
+      ASSERT_TRUE(sim->step(1e-2).ok()) << sim->status().message;
+    ends.emplace_back(sim->positions().begin(), sim->positions().end());
+  }
+  for (std::size_t k = 1; k < ends.size(); ++k) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < ends[0].size(); ++i)
+      worst = std::max(worst, norm(ends[k][i] - ends[0][i]));
+    EXPECT_LT(worst, 1e-8) << "solver " << k;  // 20 steps of 1e-2 s at a 1e-9 m/s residual
+  }
+}
+
+// A solve that cannot converge is retried in 2, 4, 8, 16 sub-steps and then reported as a status
+// ("solver"), the state rolled back to the start of the step.
+TEST(ImplicitNewton, AnUnconvergedSolveIsRetriedThenReported) {
+  Scene scene = implicit_scene(LinearSolverKind::kAuto);
+  scene.simulation.newton_iterations = 1;
+  scene.simulation.newton_tolerance = 1e-14;  // below what one iteration reaches
+  auto sim = make_native(scene, icosphere_model(scene, 2, 0.5));
+  const std::vector<Vec3> before(sim->positions().begin(), sim->positions().end());
+  const SimStatus& status = sim->step(1e-2);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.quantity, "solver");
+  EXPECT_NE(status.message.find("did not converge"), std::string::npos) << status.message;
+  EXPECT_EQ(sim->step_count(), 0);
+  for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(sim->positions()[i], before[i]);
+  // A reachable tolerance converges in one iteration of the same kind once the step is split.
+  scene.simulation.newton_iterations = 2;
+  scene.simulation.newton_tolerance = 1e-3;
+  auto retried = make_native(scene, icosphere_model(scene, 2, 0.5));
+  ASSERT_TRUE(retried->step(0.05).ok()) << retried->status().message;
+  EXPECT_LE(retried->last_stats().solver_residual, 1e-3);
+}
+
+// Backward Euler at 0.045 s (45× semi-implicit Euler's limit for this body) drops a ball onto a
+// box floor: the contact planes keep the solve from driving nodes through it; it comes to rest.
+TEST(ImplicitNewton, ADroppedBallRestsOnTheFloorAtALargeStep) {
+  Scene scene = empty_scene();
+  scene.world.gravity = {0.0, -9.81, 0.0};
+  scene.simulation.integrator = Integrator::kImplicitEuler;
+  Obstacle floor;
+  floor.kind = ObstacleKind::kBox;
+  floor.name = "floor";
+  floor.center = {0, -0.5, 0};
+  floor.half_extents = {4.5, 0.5, 4.5};
+  scene.obstacles.push_back(floor);
+  auto sim = make_native(scene, icosphere_model(scene, 3, 0.5, {0, 0.52, 0}));
+  for (int step = 0; step < 60; ++step) ASSERT_TRUE(sim->step(0.045).ok()) << sim->status().message;
+  double lowest = 1e9;
+  for (const Vec3& p : sim->positions()) lowest = std::min(lowest, p.y);
+  EXPECT_GT(lowest, -1e-3);  // never more than 1 mm into the floor
+  EXPECT_LT(sim->last_stats().kinetic_energy, 1e-3);
+  EXPECT_GT(sim->last_stats().volume_ratio, 0.9);
+}
+
+}  // namespace
+}  // namespace softplan::test
