@@ -42,8 +42,9 @@ follower:
   speed: 0.5
 
 simulation:
-  # 0.8*sqrt((0.5/642)/500) = 1.0e-3 s is the stability limit; keep a factor of two.
-  dt: 5.0e-4
+  # auto: 0.7 of the stable step estimated from the body (9.28e-4 s), i.e. 6.5e-4 s; bisection
+  # finds it stable up to 9.4e-4 s (tests/sim/stable_step_test.cpp).
+  dt: auto
   max_time: 20.0
 
 constraints:

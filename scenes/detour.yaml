@@ -43,7 +43,9 @@ follower:
   speed: 0.5
 
 simulation:
-  dt: 5.0e-4
+  # auto: 0.7 of the stable step estimated from the body (9.28e-4 s), i.e. 6.5e-4 s; bisection
+  # finds it stable up to 9.4e-4 s (tests/sim/stable_step_test.cpp).
+  dt: auto
   max_time: 30.0
 
 constraints:

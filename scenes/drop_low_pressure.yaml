@@ -26,8 +26,10 @@ body:
   restitution: 0.0
 
 simulation:
-  # Semi-implicit Euler is stable below about 0.8*sqrt((M/N)/k) = 3.1e-3 s here.
-  dt: 1.0e-3
+  # auto: 0.7 of the stable step estimated from the body (2.77e-3 s, springs, gas and damping
+  # included), i.e. 1.94e-3 s; bisection finds it stable up to 2.8e-3 s
+  # (tests/sim/stable_step_test.cpp; docs/simulator.md, "dt: auto").
+  dt: auto
   max_time: 3.0
 
 render:

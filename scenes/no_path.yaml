@@ -29,5 +29,7 @@ planner:
   max_milestones: 2000
 
 simulation:
-  dt: 5.0e-4
+  # auto: 0.7 of the stable step estimated from the body (9.28e-4 s), i.e. 6.5e-4 s; bisection
+  # finds it stable up to 9.4e-4 s (tests/sim/stable_step_test.cpp).
+  dt: auto
   max_time: 10.0

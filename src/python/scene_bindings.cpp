@@ -98,7 +98,13 @@ py::dict settings_dict(const Scene& s) {
   follower["stall_distance"] = f.stall_distance;
   const SimulationSettings& m = s.simulation;
   simulation["backend"] = m.backend;
-  simulation["dt"] = m.dt;
+  // dt: auto is resolved when a run builds the body's model (Simulator.dt); here it is "auto".
+  if (m.dt_auto) {
+    simulation["dt"] = "auto";
+  } else {
+    simulation["dt"] = m.dt;
+  }
+  simulation["dt_safety"] = m.dt_safety;
   simulation["integrator"] = std::string(kIntegrators.name(m.integrator));
   simulation["max_time"] = m.max_time;
   simulation["drag"] = m.drag;
@@ -109,6 +115,10 @@ py::dict settings_dict(const Scene& s) {
   simulation["continuous_contacts"] = m.continuous_contacts;
   simulation["max_speed"] = m.max_speed;
   simulation["max_volume_ratio"] = m.max_volume_ratio;
+  simulation["newton_iterations"] = m.newton_iterations;
+  simulation["newton_tolerance"] = m.newton_tolerance;
+  simulation["linear_solver"] = std::string(kLinearSolvers.name(m.linear_solver));
+  simulation["recovery_halvings"] = m.recovery_halvings;
   simulation["cg_iterations"] = m.cg_iterations;
   simulation["cg_tolerance"] = m.cg_tolerance;
   simulation["seed"] = m.seed;
@@ -156,7 +166,13 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("has_task", [](const PyScene& s) { return s.scene.task.has_value(); })
       .def_property_readonly("task", [](const PyScene& s) { return task_dict(s.scene); })
       .def_property_readonly("backend", [](const PyScene& s) { return s.scene.simulation.backend; })
-      .def_property_readonly("dt", [](const PyScene& s) { return s.scene.simulation.dt; })
+      .def_property_readonly(
+          "dt",
+          [](const PyScene& s) -> py::object {
+            if (s.scene.simulation.dt_auto) return py::str("auto");
+            return py::float_(s.scene.simulation.dt);
+          },
+          "simulation.dt in s, or \"auto\" (resolved by Simulator.dt once the body is built)")
       .def_property_readonly("max_time",
                              [](const PyScene& s) { return s.scene.simulation.max_time; })
       .def_property_readonly("integrator",

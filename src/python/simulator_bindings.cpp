@@ -53,6 +53,11 @@ py::dict stats_dict(const StepStats& s) {
   d["edge_contact_count"] = s.edge_contact_count;
   d["max_penetration"] = s.max_penetration;
   d["solver_iterations"] = s.solver_iterations;
+  d["newton_iterations"] = s.newton_iterations;
+  d["solver_residual"] = s.solver_residual;
+  d["linear_residual"] = s.linear_residual;
+  d["substeps"] = s.substeps;
+  d["retries"] = s.retries;
   py::dict stages;
   for (const StageTime& t : s.stages) stages[py::str(std::string(t.name))] = t.seconds;
   d["stage_seconds"] = stages;
@@ -95,7 +100,7 @@ void restore(PySimulator& self, const PySnapshot& snapshot) {
 // the baseline of the Python step benchmark (bench/bench_python.py).
 double time_steps_in_cpp(const PyScene& scene, const std::string& backend, std::int64_t n) {
   PySimulator sim = make(scene, backend);
-  const double dt = scene.scene.simulation.dt;
+  const double dt = sim.context->scene().simulation.dt;  // dt: auto resolved
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < n; ++i) sim.sim().step(dt);
@@ -121,6 +126,9 @@ void bind_simulator(py::module_& m) {
       .def_property_readonly("node_count",
                              [](const PySimulator& s) { return s.sim().model().node_count(); })
       .def_property_readonly("time", [](const PySimulator& s) { return s.sim().time(); })
+      .def_property_readonly(
+          "dt", [](const PySimulator& s) { return s.context->scene().simulation.dt; },
+          "The step step() takes by default (s): simulation.dt, with dt: auto resolved")
       .def_property_readonly("step_count",
                              [](const PySimulator& s) { return s.sim().step_count(); })
       .def_property_readonly("positions",

@@ -100,46 +100,6 @@ std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& ba
   return diagnostics;
 }
 
-namespace {
-
-// `simulation.dt: auto`: dt from the model's estimate (stable_step.hpp) at the rest shape, cold
-// power iterations; an error when it would make more than kMaxSimulationSteps steps.
-constexpr int kAutoDtIterations = 60;
-
-std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& model,
-                                          std::vector<Diagnostic>& notices,
-                                          std::optional<StableStepEstimate>& estimate) {
-  SimulationSettings& sim = scene.simulation;
-  std::vector<Vec3> mode(model.node_count());
-  estimate = estimate_stable_step(model, sim, model.rest_positions, mode, kAutoDtIterations);
-  const SourceLocation where{scene.source_path, 0, 0};
-  const double dt = std::min(estimate->dt, sim.max_time);
-  char text[256];
-  if (!(dt > 0.0) || !(sim.max_time / dt <= kMaxSimulationSteps)) {
-    std::snprintf(text, sizeof text,
-                  "dt: auto estimated %g s, which makes more than 1e12 steps of max_time %g s "
-                  "(the body is too stiff for its mass: lower body.stiffness or max_time)",
-                  dt, sim.max_time);
-    return make_error(where, "simulation.dt", text);
-  }
-  sim.dt = dt;
-  if (std::isfinite(estimate->stable_dt)) {
-    std::snprintf(text, sizeof text,
-                  "dt: auto took %.4g s, %g of the estimated stable step %.4g s (fastest mode "
-                  "%.4g rad/s)",
-                  dt, sim.dt_safety, estimate->stable_dt, estimate->omega_max);
-  } else {
-    std::snprintf(text, sizeof text,
-                  "dt: auto took %.4g s for backward Euler (min(%g s, %g x the semi-implicit "
-                  "limit %.4g s))",
-                  dt, kImplicitMaxDt, kImplicitExplicitRatio, estimate->semi_implicit_dt);
-  }
-  notices.push_back(make_notice(where, "simulation.dt", text));
-  return std::nullopt;
-}
-
-}  // namespace
-
 Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides) {
   RunContext context;
   context.scene_ = apply_overrides(std::move(scene), overrides);

@@ -18,7 +18,8 @@ def test_free_fall_then_landing(drop, backend):
     assert x0.shape == (sim.node_count, 3) and x0.dtype == np.float64
     assert sim.step(100) == 100
     assert sim.step_count == 100
-    assert sim.time == pytest.approx(100 * drop.dt)
+    assert drop.dt == "auto" and 0.0 < sim.dt < 3e-3  # resolved from the body
+    assert sim.time == pytest.approx(100 * sim.dt)
     # Falling: every node moved down, velocities point down.
     assert np.all(sim.positions[:, 1] < x0[:, 1])
     assert np.all(sim.velocities[:, 1] < 0)

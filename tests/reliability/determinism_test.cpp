@@ -31,6 +31,7 @@
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/soft_body_model.hpp"
+#include "softplan/sim/stable_step.hpp"
 #include "support/state_hash.hpp"
 
 namespace softplan::reliability {
@@ -77,6 +78,11 @@ FixedRun fixed_run(const std::string& name, const std::string& backend, int max_
   Result<SoftBodyModel> model = build_soft_body_model(scene.value());
   EXPECT_TRUE(model.ok()) << name;
   if (!model.ok()) return run;
+  if (scene->simulation.dt_auto) {  // as a run resolves it (run::RunContext::create)
+    std::vector<Diagnostic> notices;
+    std::optional<StableStepEstimate> estimate;
+    EXPECT_FALSE(resolve_auto_dt(scene.value(), model.value(), notices, estimate).has_value());
+  }
   Result<std::unique_ptr<Simulator>> made =
       make_simulator(backend, scene.value(), std::move(model).value());
   EXPECT_TRUE(made.ok()) << name << " " << backend;

@@ -54,8 +54,7 @@ TEST(PlanningRunTest, NarrowGapReachesTheGoal) {
   ASSERT_GE(r.plan.path_positions.size(), 2U);
   EXPECT_EQ(r.plan.path_positions.front(), scene.task->start);
   EXPECT_EQ(r.plan.path_positions.back(), scene.task->goal);
-  EXPECT_NEAR(r.run.stats.sim_seconds, static_cast<double>(r.run.stats.steps) * scene.simulation.dt,
-              1e-9);
+  EXPECT_NEAR(r.run.stats.sim_seconds, static_cast<double>(r.run.stats.steps) * r.run.dt, 1e-9);
   ASSERT_EQ(r.records.size(), static_cast<std::size_t>(r.run.stats.steps) + 1);
   EXPECT_EQ(r.records.back().time, r.run.stats.sim_seconds);
 }

@@ -113,13 +113,17 @@ TEST(ShippedScenes, DropScenesDifferOnlyInGas) {
   EXPECT_FALSE(low->render.camera.automatic);
 }
 
-// The stability bound the scene comments promise: dt below 0.8·sqrt((M/N)/k)
-// (docs/scene-format.md; docs/simulator.md, "Reference derivations and figures").
-TEST(ShippedScenes, TimeStepsAreBelowTheExplicitStabilityLimit) {
+// Every shipped scene takes dt: auto (checked against bisection in
+// tests/sim/stable_step_test.cpp); one that fixes dt keeps it below the bound the scene comments
+// promise, 0.8·sqrt((M/N)/k) (docs/scene-format.md; docs/simulator.md, "Reference derivations
+// and figures").
+TEST(ShippedScenes, TimeStepsAreAutomaticOrBelowTheExplicitStabilityLimit) {
   for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
     if (entry.path().extension() != ".yaml") continue;
     const Result<Scene> s = load_scene(entry.path().string());
     ASSERT_TRUE(s.ok());
+    EXPECT_TRUE(s->simulation.dt_auto) << entry.path();
+    if (s->simulation.dt_auto) continue;
     // The implicit integrator has no such bound; RK4's is wider than semi-implicit Euler's.
     if (s->simulation.integrator != Integrator::kSemiImplicitEuler) continue;
     const double node_mass = s->body.mass / static_cast<double>(s->body.mesh.vertices.size());

@@ -132,6 +132,7 @@ TEST(StableStep, AutoIsStableAndWithinTwiceTheBisectedLimitOnEveryShippedScene) 
     ASSERT_TRUE(loaded.ok()) << entry.path();
     Scene scene = loaded.value();
     if (scene.simulation.integrator == Integrator::kImplicitEuler) continue;
+    scene.simulation.dt_auto = false;  // bisect fixed steps: no re-estimate, no sub-steps
     Result<SoftBodyModel> model = build_soft_body_model(scene);
     ASSERT_TRUE(model.ok());
     std::vector<Vec3> mode(model->node_count());

@@ -14,8 +14,11 @@
 // Units: SI (positions m, ω rad/s, dt s).
 
 #include <limits>
+#include <optional>
 #include <span>
+#include <vector>
 
+#include "softplan/base/diagnostic.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -51,5 +54,15 @@ struct StableStepEstimate {
                                                       const SimulationSettings& simulation,
                                                       std::span<const Vec3> x,
                                                       std::span<Vec3> vector, int iterations);
+
+// `simulation.dt: auto`: sets scene.simulation.dt to the estimate at the model's rest shape
+// (kAutoDtIterations cold power iterations), at most max_time, keeps the estimate in `estimate`
+// and adds a notice saying what it chose. An error, located at simulation.dt, when that step
+// makes more than kMaxSimulationSteps steps of max_time. Every path that runs a scene with
+// dt: auto calls this once its model is built (run::RunContext::create does).
+inline constexpr int kAutoDtIterations = 60;
+[[nodiscard]] std::optional<Diagnostic> resolve_auto_dt(
+    Scene& scene, const SoftBodyModel& model, std::vector<Diagnostic>& notices,
+    std::optional<StableStepEstimate>& estimate);
 
 }  // namespace softplan

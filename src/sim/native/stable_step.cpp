@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "sim/native/force_kernels.hpp"
@@ -146,6 +147,38 @@ StableStepEstimate estimate_stable_step(const SoftBodyModel& model,
   // A body without stiffness (no springs, no gas): any step is stable; take the implicit cap.
   if (!std::isfinite(e.dt)) e.dt = kImplicitMaxDt;
   return e;
+}
+
+std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& model,
+                                          std::vector<Diagnostic>& notices,
+                                          std::optional<StableStepEstimate>& estimate) {
+  SimulationSettings& sim = scene.simulation;
+  std::vector<Vec3> mode(model.node_count());
+  estimate = estimate_stable_step(model, sim, model.rest_positions, mode, kAutoDtIterations);
+  const SourceLocation where{scene.source_path, 0, 0};
+  const double dt = std::min(estimate->dt, sim.max_time);
+  char text[256];
+  if (!(dt > 0.0) || !(sim.max_time / dt <= kMaxSimulationSteps)) {
+    std::snprintf(text, sizeof text,
+                  "dt: auto estimated %g s, which makes more than 1e12 steps of max_time %g s "
+                  "(the body is too stiff for its mass: lower body.stiffness or max_time)",
+                  dt, sim.max_time);
+    return make_error(where, "simulation.dt", text);
+  }
+  sim.dt = dt;
+  if (std::isfinite(estimate->stable_dt)) {
+    std::snprintf(text, sizeof text,
+                  "dt: auto took %.4g s, %g of the estimated stable step %.4g s (fastest mode "
+                  "%.4g rad/s)",
+                  dt, sim.dt_safety, estimate->stable_dt, estimate->omega_max);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "dt: auto took %.4g s for backward Euler (min(%g s, %g x the semi-implicit "
+                  "limit %.4g s))",
+                  dt, kImplicitMaxDt, kImplicitExplicitRatio, estimate->semi_implicit_dt);
+  }
+  notices.push_back(make_notice(where, "simulation.dt", text));
+  return std::nullopt;
 }
 
 }  // namespace softplan

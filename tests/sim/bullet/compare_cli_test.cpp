@@ -101,7 +101,8 @@ class CompareCli : public ::testing::Test {
 TEST_F(CompareCli, FreeRunOnBothBackends) {
   // drop_low_pressure for 0.2 s (200 steps of 1 ms).
   const std::string scene =
-      edited_scene("drop_low_pressure.yaml", {{"max_time: 3.0", "max_time: 0.2"}});
+      edited_scene("drop_low_pressure.yaml",
+                   {{"max_time: 3.0", "max_time: 0.2"}, {"\n  dt: auto", "\n  dt: 1.0e-3"}});
   const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* row : {"outcome", "simulated time (s)", "wall time (s)", "steps per second",
@@ -145,7 +146,7 @@ TEST_F(CompareCli, UnstableBackendIsAColumnNotACrash) {
   // 1e5 J of gas at dt = 20 ms blows both bodies up in their first step.
   const std::string scene =
       edited_scene("drop_low_pressure.yaml",
-                   {{"gas_amount: 5.0", "gas_amount: 100000.0"}, {"dt: 1.0e-3", "dt: 0.02"}});
+                   {{"gas_amount: 5.0", "gas_amount: 100000.0"}, {"\n  dt: auto", "\n  dt: 0.02"}});
   const CommandResult r = run_cli("compare " + shell_quote(scene) + out_arg());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(table_row(r.output, "outcome"), (std::vector<std::string>{"unstable", "unstable"}))

@@ -14,14 +14,24 @@
 #include "softplan/sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/soft_body_model.hpp"
+#include "softplan/sim/stable_step.hpp"
 
 namespace softplan {
 namespace {
 
+// The shipped scene with its dt: auto resolved as a run resolves it.
 Scene shipped(const std::string& name) {
   Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name);
   EXPECT_TRUE(scene.ok()) << name;
-  return scene.ok() ? scene.value() : Scene{};
+  if (!scene.ok()) return Scene{};
+  Scene s = scene.value();
+  if (s.simulation.dt_auto) {
+    Result<SoftBodyModel> model = build_soft_body_model(s);
+    std::vector<Diagnostic> notices;
+    std::optional<StableStepEstimate> estimate;
+    EXPECT_TRUE(model.ok() && !resolve_auto_dt(s, model.value(), notices, estimate)) << name;
+  }
+  return s;
 }
 
 std::unique_ptr<Simulator> make(const std::string& backend, const Scene& scene) {
@@ -154,9 +164,19 @@ void expect_at_rest_above_the_plane(const RunSummary& run, double radius, bool f
   EXPECT_GT(run.centroid.y, 0.3 * radius);
 }
 
+// The drop parity figures are of dt = 1 ms (the scenes' dt: auto takes 1.94 ms, where the
+// low-pressure ball with friction rests 6.7% of R apart: static friction's path dependence grows
+// with the step).
+Scene drop_at_1ms(const char* name) {
+  Scene scene = shipped(name);
+  scene.simulation.dt = 1e-3;
+  scene.simulation.dt_auto = false;
+  return scene;
+}
+
 TEST(Parity, DropOnThePlaneRestsAtTheSameHeight) {
   for (const char* name : {"drop_low_pressure.yaml", "drop_high_pressure.yaml"}) {
-    const Scene scene = shipped(name);
+    const Scene scene = drop_at_1ms(name);
     const double radius = scene.body.radius;
     const auto [native, bullet] = drop_both(scene, 1.0);
     {
@@ -181,7 +201,7 @@ TEST(Parity, FrictionlessDropRestsAtTheSameHeightToOnePercent) {
   // Without friction the resting shape is the unique equilibrium of gas, springs and weight:
   // measured 0.02% of R apart at low pressure, 0.5% at high pressure.
   for (const char* name : {"drop_low_pressure.yaml", "drop_high_pressure.yaml"}) {
-    const Scene scene = shipped(name);
+    const Scene scene = drop_at_1ms(name);
     const double radius = scene.body.radius;
     const auto [native, bullet] = drop_both(scene, 0.0);
     SCOPED_TRACE(name);
