@@ -96,8 +96,8 @@ void StepRecorder::finish(RunResult& result) {
     result.warnings.push_back(
         "simulation: " + std::to_string(stats_.retried_steps) + " of " +
         std::to_string(stats_.steps) +
-        " steps failed at first (an unconverged implicit solve, or a guard trip with "
-        "simulation.recovery_halvings) and were retried from their start in smaller sub-steps");
+        " steps did not converge at first (the implicit solve) and were retried from their "
+        "start in smaller sub-steps");
   }
   if (stats_.substepped_steps > 0 && result.backend == "bullet") {
     result.warnings.push_back(

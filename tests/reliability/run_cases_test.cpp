@@ -182,6 +182,10 @@ std::string apply_check(const std::string& check, const std::filesystem::path& o
   const nlohmann::json j = read_json(out / file);
   if (j.is_discarded()) return file + " is not valid JSON";
   const nlohmann::json* value = lookup(j, key);
+  if (expected == "null") {
+    return value != nullptr && value->is_null() ? ""
+                                                : file + ": " + key + " is missing or not null";
+  }
   if (value == nullptr || value->is_null()) return file + ": " + key + " is missing or null";
   if (expected != "*" && as_text(*value) != expected) {
     return file + ": " + key + " is " + as_text(*value) + ", expected " + expected;

@@ -160,7 +160,7 @@ std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& mod
   char text[256];
   if (!(dt > 0.0) || !(sim.max_time / dt <= kMaxSimulationSteps)) {
     std::snprintf(text, sizeof text,
-                  "dt: auto estimated %g s, which makes more than 1e12 steps of max_time %g s "
+                  "auto estimated %g s, which makes more than 1e12 steps of max_time %g s "
                   "(the body is too stiff for its mass: lower body.stiffness or max_time)",
                   dt, sim.max_time);
     return make_error(where, "simulation.dt", text);
@@ -168,13 +168,13 @@ std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& mod
   sim.dt = dt;
   if (std::isfinite(estimate->stable_dt)) {
     std::snprintf(text, sizeof text,
-                  "dt: auto took %.4g s, %g of the estimated stable step %.4g s (fastest mode "
-                  "%.4g rad/s)",
+                  "auto: %.4g s, %g of the estimated stable step %.4g s (fastest mode %.4g "
+                  "rad/s)",
                   dt, sim.dt_safety, estimate->stable_dt, estimate->omega_max);
   } else {
     std::snprintf(text, sizeof text,
-                  "dt: auto took %.4g s for backward Euler (min(%g s, %g x the semi-implicit "
-                  "limit %.4g s))",
+                  "auto: %.4g s for backward Euler (min(%g s, %g x the semi-implicit limit "
+                  "%.4g s))",
                   dt, kImplicitMaxDt, kImplicitExplicitRatio, estimate->semi_implicit_dt);
   }
   notices.push_back(make_notice(where, "simulation.dt", text));

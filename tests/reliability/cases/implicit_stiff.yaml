@@ -1,0 +1,17 @@
+# explode_dt.yaml's stiff body at its 0.01 s step with backward Euler: 160x semi-implicit
+# Euler's limit. Newton converges every step; report.json has the solver's counts.
+softplan: 1
+world:
+  bounds: {min: [-2, -0.5, -2], max: [2, 3, 2]}
+obstacles:
+  - {type: plane, name: floor, normal: [0, 1, 0], offset: 0.0}
+body:
+  mesh: {type: icosphere, level: 2, radius: 0.3}
+  position: [0, 1, 0]
+  mass: 0.1
+  stiffness: 1.0e5
+  gas_amount: 5.0
+simulation:
+  integrator: implicit_euler
+  dt: 0.01
+  max_time: 1.0
