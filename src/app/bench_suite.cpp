@@ -14,6 +14,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/bench_implicit.hpp"
@@ -30,6 +31,7 @@
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "softplan/sim/stable_step.hpp"
 
 namespace softplan::app {
 namespace {
@@ -458,8 +460,9 @@ void monitor_cost(Bench& bench) {
       {"clutter_floor", "resting on a mesh floor", 2.0, 50, 10, 3 * bench.budget()}};
   for (const Case& c : cases) {
     const std::string config = c.scene + ", " + c.config;
-    Result<Scene> scene =
+    Result<Scene> loaded =
         load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + c.scene + ".yaml");
+    Result<Scene> scene = loaded ? resolve_scene_dt(loaded.value()) : loaded;  // dt: auto
     std::string error = scene ? "" : "does not load";
     std::unique_ptr<Simulator> sim = scene ? make_sim("native", scene.value(), error) : nullptr;
     if (!sim) {
@@ -775,7 +778,8 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
 }
 
 void implicit_section(Bench& bench) {
-  bench_implicit(bench.options().quick, bench.budget(), [&](BenchRow row) { bench.add(row); });
+  bench_implicit(bench.options().quick, bench.budget(),
+                 [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
 using Section = std::pair<std::string, void (*)(Bench&)>;

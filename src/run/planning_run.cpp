@@ -215,7 +215,10 @@ class PlanningLoop {
                                 i + 2 == query.path.size()};
       limits_.check_material = true;
       limits_.arrive_tolerance = 0.0;
-      const SegmentResult r = follow({a, b, false, report_.replans}, segment);
+      SegmentResult r = follow({a, b, false, report_.replans}, segment);
+      // A recovered instability: the same segment again from its start milestone, at half the step.
+      while (r.outcome == SegmentOutcome::kUnstable && recover(a))
+        r = follow({a, b, false, report_.replans}, segment);
       switch (r.outcome) {
         case SegmentOutcome::kArrived:
           current_ = b;
@@ -226,10 +229,6 @@ class PlanningLoop {
         case SegmentOutcome::kGoalReached:
           return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
         case SegmentOutcome::kUnstable:
-          if (recover(a)) {
-            --i;  // the same segment again, from its start milestone, at half the step
-            continue;
-          }
           return unstable("simulation unstable: ");
         case SegmentOutcome::kTimeUp:
           return sim_time_up("");

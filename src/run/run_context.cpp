@@ -95,8 +95,16 @@ std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& ba
   if (std::optional<Diagnostic> bad = check_backend(scene, backend_key))
     diagnostics.push_back(std::move(*bad));
   Result<SoftBodyModel> model = build_soft_body_model(scene);
-  if (!model.ok())
+  if (!model.ok()) {
     diagnostics.insert(diagnostics.end(), model.diagnostics().begin(), model.diagnostics().end());
+  } else if (scene.simulation.dt_auto) {
+    // The same resolution a run makes: a dt: auto that would need too many steps is refused here.
+    Scene resolved = scene;
+    std::vector<Diagnostic> notices;
+    std::optional<StableStepEstimate> estimate;
+    if (std::optional<Diagnostic> bad = resolve_auto_dt(resolved, model.value(), notices, estimate))
+      diagnostics.push_back(std::move(*bad));
+  }
   return diagnostics;
 }
 

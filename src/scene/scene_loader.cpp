@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -145,6 +146,14 @@ constexpr std::size_t kMaxObstacles = 1'000'000;
 constexpr double kMaxWorldCoordinate = 1e9;
 // simulation.max_time / dt is bounded by kMaxSimulationSteps (scene.hpp): the step counter is
 // 64-bit and a run that long never ends anyway.
+
+// Whether YAML scalar text reads as a number (what read_number would try to parse).
+bool is_number_text(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  (void)std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() || text == ".inf" || text == "-.inf" || text == ".nan";
+}
 
 std::string vec_text(const Vec3& v) {
   return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
@@ -737,12 +746,24 @@ class SceneParser {
     // `dt: auto` (the stable step estimated from the model once it is built) or seconds.
     const bool dt_auto =
         m.has("dt") && m.value("dt").IsScalar() && m.value("dt").Scalar() == "auto";
-    if (dt_auto) s.dt_auto = true;
-    const bool dt_given = !dt_auto && m.read_number("dt", s.dt, NumberRule::positive());
+    if (dt_auto) {
+      s.dt_auto = true;
+      s.dt_location = m.location_of("dt");
+    }
+    bool dt_given = false;
+    if (!dt_auto && m.has("dt") && m.value("dt").IsScalar() &&
+        !is_number_text(m.value("dt").Scalar())) {
+      m.error("dt",
+              "expected a number of seconds > 0 or `auto`, got `" + m.value("dt").Scalar() + "`");
+    } else if (!dt_auto) {
+      dt_given = m.read_number("dt", s.dt, NumberRule::positive());
+    }
     m.read_number("dt_safety", s.dt_safety, NumberRule::open_closed(0.0, 1.0));
     m.read_enum("integrator", s.integrator, kIntegrators);
     const bool max_time_given = m.read_number("max_time", s.max_time, NumberRule::positive());
-    if ((dt_given || max_time_given) && s.dt > s.max_time) {
+    // With dt: auto, dt is not known yet: resolve_auto_dt makes these checks once it is.
+    if (s.dt_auto) {
+    } else if ((dt_given || max_time_given) && s.dt > s.max_time) {
       m.error(dt_given ? "dt" : "max_time", "dt (" + format_number(s.dt) +
                                                 " s) must not exceed max_time (" +
                                                 format_number(s.max_time) + " s)");

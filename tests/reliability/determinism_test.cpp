@@ -72,17 +72,15 @@ struct FixedRun {
 // The fixed run of `name` on `backend`; `max_steps` caps it (0: the scene's own length).
 FixedRun fixed_run(const std::string& name, const std::string& backend, int max_steps) {
   FixedRun run;
-  Result<Scene> scene = load_scene(scene_file(name));
+  Result<Scene> loaded = load_scene(scene_file(name));
+  EXPECT_TRUE(loaded.ok()) << name;
+  if (!loaded.ok()) return run;
+  Result<Scene> scene = resolve_scene_dt(loaded.value());  // dt: auto, as a run resolves it
   EXPECT_TRUE(scene.ok()) << name;
   if (!scene.ok()) return run;
   Result<SoftBodyModel> model = build_soft_body_model(scene.value());
   EXPECT_TRUE(model.ok()) << name;
   if (!model.ok()) return run;
-  if (scene->simulation.dt_auto) {  // as a run resolves it (run::RunContext::create)
-    std::vector<Diagnostic> notices;
-    std::optional<StableStepEstimate> estimate;
-    EXPECT_FALSE(resolve_auto_dt(scene.value(), model.value(), notices, estimate).has_value());
-  }
   Result<std::unique_ptr<Simulator>> made =
       make_simulator(backend, scene.value(), std::move(model).value());
   EXPECT_TRUE(made.ok()) << name << " " << backend;

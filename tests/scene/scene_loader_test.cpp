@@ -113,23 +113,48 @@ TEST(ShippedScenes, DropScenesDifferOnlyInGas) {
   EXPECT_FALSE(low->render.camera.automatic);
 }
 
-// Every shipped scene takes dt: auto (checked against bisection in
-// tests/sim/stable_step_test.cpp); one that fixes dt keeps it below the bound the scene comments
-// promise, 0.8·sqrt((M/N)/k) (docs/scene-format.md; docs/simulator.md, "Reference derivations
-// and figures").
-TEST(ShippedScenes, TimeStepsAreAutomaticOrBelowTheExplicitStabilityLimit) {
+// Every shipped scene takes dt: auto; tests/sim/stable_step_test.cpp checks what it resolves to
+// against bisection on each (docs/simulator.md, "dt: auto").
+TEST(ShippedScenes, TimeStepsAreAutomatic) {
+  int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kSceneDir)) {
     if (entry.path().extension() != ".yaml") continue;
     const Result<Scene> s = load_scene(entry.path().string());
     ASSERT_TRUE(s.ok());
     EXPECT_TRUE(s->simulation.dt_auto) << entry.path();
-    if (s->simulation.dt_auto) continue;
-    // The implicit integrator has no such bound; RK4's is wider than semi-implicit Euler's.
-    if (s->simulation.integrator != Integrator::kSemiImplicitEuler) continue;
-    const double node_mass = s->body.mass / static_cast<double>(s->body.mesh.vertices.size());
-    const double limit = 0.8 * std::sqrt(node_mass / s->body.stiffness);
-    EXPECT_LT(s->simulation.dt, limit) << entry.path();
+    ++scenes;
   }
+  EXPECT_GE(scenes, 10);
+}
+
+// dt: auto is read as such; the dt/max_time checks wait until it is resolved.
+TEST(SceneLoader, DtAutoAndTheImplicitSolverKeys) {
+  const Result<Scene> r = load_text(R"(softplan: 1
+simulation:
+  dt: auto
+  dt_safety: 0.5
+  max_time: 0.001
+  integrator: implicit_euler
+  newton_iterations: 7
+  newton_tolerance: 1e-4
+  linear_solver: incomplete_cholesky
+  recovery_halvings: 2
+)");
+  ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  const SimulationSettings& s = r->simulation;
+  EXPECT_TRUE(s.dt_auto);
+  EXPECT_EQ(s.dt_location.line, 3);
+  EXPECT_EQ(s.dt_safety, 0.5);
+  EXPECT_EQ(s.newton_iterations, 7);
+  EXPECT_EQ(s.newton_tolerance, 1e-4);
+  EXPECT_EQ(s.linear_solver, LinearSolverKind::kIncompleteCholesky);
+  EXPECT_EQ(s.recovery_halvings, 2);
+  EXPECT_NE(only_error("softplan: 1\nsimulation: {dt: automatic}\n").message.find("or `auto`"),
+            std::string::npos);
+  EXPECT_NE(only_error("softplan: 1\nsimulation: {dt_safety: 1.5}\n").message.find("(0, 1]"),
+            std::string::npos);
+  EXPECT_NE(only_error("softplan: 1\nsimulation: {linear_solver: lu}\n").message.find("cholesky"),
+            std::string::npos);
 }
 
 TEST(ShippedScenes, NarrowGapIsNarrowerThanTheBall) {

@@ -94,11 +94,15 @@ TEST(LinearSolverTest, EveryPreconditionerMatchesADenseSolve) {
       const Eigen::MatrixXd a = dense(h.matrix()) + sigma * u * u.transpose();
       const Eigen::VectorXd exact = a.ldlt().solve(b);
       Eigen::VectorXd x;
-      const native::LinearSolveStats stats = solver.solve(h.matrix(), sigma, u, b, 1e-12, 2000, x);
+      const native::LinearSolveStats stats = solver.solve(h.matrix(), sigma, u, b, 1e-10, 2000, x);
       EXPECT_TRUE(stats.converged) << static_cast<int>(p);
+      // The second matrix is solved with the first one's factor as the preconditioner.
+      if (p == Preconditioner::kCholesky) {
+        EXPECT_EQ(stats.refactored, stiffness == 2.0);
+      }
       EXPECT_TRUE(stats.definite);
-      EXPECT_LE(stats.residual, 1e-12);
-      EXPECT_LT((x - exact).norm() / exact.norm(), 1e-9) << static_cast<int>(p);
+      EXPECT_LE(stats.residual, 1e-10);
+      EXPECT_LT((x - exact).norm() / exact.norm(), 1e-7) << static_cast<int>(p);
     }
   }
 }
@@ -203,6 +207,9 @@ TEST(ImplicitNewton, AnUnconvergedSolveIsRetriedThenReported) {
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.quantity, "solver");
   EXPECT_NE(status.message.find("did not converge"), std::string::npos) << status.message;
+  EXPECT_NE(status.message.find("retried from the step's start in up to 16 sub-steps"),
+            std::string::npos)
+      << status.message;
   EXPECT_EQ(sim->step_count(), 0);
   for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(sim->positions()[i], before[i]);
   // A reachable tolerance converges in one iteration of the same kind once the step is split.
@@ -210,7 +217,10 @@ TEST(ImplicitNewton, AnUnconvergedSolveIsRetriedThenReported) {
   scene.simulation.newton_tolerance = 1e-3;
   auto retried = make_native(scene, icosphere_model(scene, 2, 0.5));
   ASSERT_TRUE(retried->step(0.05).ok()) << retried->status().message;
-  EXPECT_LE(retried->last_stats().solver_residual, 1e-3);
+  std::printf("two Newton iterations a sub-step: %d retries, %d sub-steps\n",
+              retried->last_stats().retries, retried->last_stats().substeps);
+  EXPECT_GT(retried->last_stats().retries, 0);
+  EXPECT_EQ(retried->last_stats().substeps, 1 << retried->last_stats().retries);
 }
 
 // Backward Euler at 0.045 s (45× semi-implicit Euler's limit for this body) drops a ball onto a

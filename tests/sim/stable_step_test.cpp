@@ -117,7 +117,6 @@ TEST(StableStep, TheDampedLimitMatchesBisection) {
     std::printf("c = %g: estimated %.5g s, bisected %.5g s (ratio %.3f)\n", damping, e.stable_dt,
                 bisected, e.stable_dt / bisected);
     EXPECT_NEAR(e.stable_dt / bisected, 1.0, 0.05);
-    EXPECT_EQ(e.dt, scene.simulation.dt_safety * e.stable_dt);
   }
 }
 

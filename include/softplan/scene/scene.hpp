@@ -137,6 +137,7 @@ struct SimulationSettings {
   SourceLocation backend_location;  // where the file set it (the file alone when it did not)
   double dt = 1.0 / 600.0;          // s; with dt_auto, resolved from the model (run::RunContext)
   bool dt_auto = false;             // `dt: auto`: the stable step estimated from the model
+  SourceLocation dt_location;       // where `dt: auto` was written (errors of its resolution)
   double dt_safety = 0.7;           // dt: auto takes this fraction of the estimated stable step
   Integrator integrator = Integrator::kSemiImplicitEuler;
   double max_time = 5.0;          // s of simulated time

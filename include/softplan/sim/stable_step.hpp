@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "softplan/base/diagnostic.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -64,5 +65,9 @@ inline constexpr int kAutoDtIterations = 60;
 [[nodiscard]] std::optional<Diagnostic> resolve_auto_dt(
     Scene& scene, const SoftBodyModel& model, std::vector<Diagnostic>& notices,
     std::optional<StableStepEstimate>& estimate);
+
+// The scene with dt: auto resolved (its own model built for the estimate); unchanged when dt was
+// given. For callers that build a simulator from a scene without a run::RunContext.
+[[nodiscard]] Result<Scene> resolve_scene_dt(Scene scene);
 
 }  // namespace softplan

@@ -56,7 +56,8 @@ BlockHessian::BlockHessian(const SoftBodyModel& model) {
     add_block_pattern(p[0], p[1]);
     add_block_pattern(p[1], p[0]);
   }
-  matrix_.resize(3 * n, 3 * n);
+  const Eigen::Index size = Eigen::Index{3} * n;
+  matrix_.resize(size, size);
   matrix_.setFromTriplets(entries.begin(), entries.end());
   matrix_.makeCompressed();
 

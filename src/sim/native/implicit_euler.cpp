@@ -187,6 +187,7 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
       const Face& face = model.faces[f];
       for (int k = 0; k < 3; ++k) {
         const BlockHessian::FacePair& pair = hessian_.face_pairs(f)[static_cast<std::size_t>(k)];
+        if (pair.pair < 0) continue;  // a degenerate face (two equal corners)
         const Vec3& opposite = positions_[face[(k + 2) % 3]];
         hessian_.add_off_diagonal(pair.pair, pair.forward, cross_matrix(opposite) * scale);
       }
@@ -259,6 +260,7 @@ ImplicitStepStats ImplicitEulerSolver::step(
     set_at(x_, d, x0[d] + driven_velocity * dt);
   }
 
+  repulsion_terms_.clear();
   ImplicitStepStats stats;
   double phi = evaluate(p, x_, true);
   gradient_.swap(trial_gradient_);

@@ -76,7 +76,9 @@ class ImplicitEulerSolver {
   void assemble(const Problem& problem, const Eigen::VectorXd& x, bool volume_hessian);
   [[nodiscard]] double velocity_residual(const Problem& problem) const;
 
-  // −P ∂²V/∂x² is in the Jacobian until a solve finds it indefinite; then it stays out.
+  // −P ∂²V/∂x² is in the Jacobian until a solve finds it indefinite; then it stays out for the
+  // rest of the run (or until reset()): trying it again every step would cost a second
+  // factorisation each time.
   bool volume_hessian_ = true;
   BlockHessian hessian_;
   LinearSolver linear_;

@@ -168,6 +168,12 @@ SnapshotCheck NativeSimulator::restore(const SimSnapshot& snapshot) {
   if (external_pending_) external_ = extra->external;
   volume_valid_ = false;
   status_ = SimStatus{};
+  // What the integrator kept from the steps before (the re-estimated stable step, the implicit
+  // solver's factor and Jacobian form) starts afresh: a restored state continues the same way
+  // whichever simulator it is restored into.
+  stable_dt_ = 0.0;
+  estimate_step_ = state_.step;
+  implicit_.reset();
   refresh_stats();
   return check;
 }
@@ -222,7 +228,14 @@ const SimStatus& NativeSimulator::step(double dt) {
       volume_valid_ = false;
     }
     driven_ = driven_at_start;
-    if (!may_retry(substeps, retries)) return status_;
+    if (!may_retry(substeps, retries)) {
+      if (retries > 0) {
+        status_.message +=
+            " (retried from the step's start in up to " + std::to_string(substeps) + " sub-steps)";
+      }
+      if (substeps > 1) refresh_stats();  // of the state handed back, not of a sub-step
+      return status_;
+    }
     status_ = SimStatus{};
     substeps *= 2;
     ++retries;

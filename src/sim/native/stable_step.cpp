@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "sim/native/force_kernels.hpp"
@@ -130,7 +131,10 @@ StableStepEstimate estimate_stable_step(const SoftBodyModel& model,
   ratio_of(model.bending_springs);
   e.damping_rate = lambda * damping_per_stiffness + simulation.drag;
   e.semi_implicit_dt = semi_implicit_limit(e.omega_max, e.damping_rate);
-  switch (simulation.integrator) {
+  // Bullet steps its links like semi-implicit Euler whatever `integrator` says.
+  const Integrator integrator =
+      simulation.backend == "bullet" ? Integrator::kSemiImplicitEuler : simulation.integrator;
+  switch (integrator) {
     case Integrator::kSemiImplicitEuler:
       e.stable_dt = e.semi_implicit_dt;
       e.dt = simulation.dt_safety * e.stable_dt;
@@ -155,7 +159,8 @@ std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& mod
   SimulationSettings& sim = scene.simulation;
   std::vector<Vec3> mode(model.node_count());
   estimate = estimate_stable_step(model, sim, model.rest_positions, mode, kAutoDtIterations);
-  const SourceLocation where{scene.source_path, 0, 0};
+  const SourceLocation where =
+      sim.dt_location.file.empty() ? SourceLocation{scene.source_path, 0, 0} : sim.dt_location;
   const double dt = std::min(estimate->dt, sim.max_time);
   char text[256];
   if (!(dt > 0.0) || !(sim.max_time / dt <= kMaxSimulationSteps)) {
@@ -179,6 +184,17 @@ std::optional<Diagnostic> resolve_auto_dt(Scene& scene, const SoftBodyModel& mod
   }
   notices.push_back(make_notice(where, "simulation.dt", text));
   return std::nullopt;
+}
+
+Result<Scene> resolve_scene_dt(Scene scene) {
+  if (!scene.simulation.dt_auto) return scene;
+  Result<SoftBodyModel> model = build_soft_body_model(scene);
+  if (!model.ok()) return Result<Scene>::failure(model.diagnostics());
+  std::vector<Diagnostic> notices;
+  std::optional<StableStepEstimate> estimate;
+  if (std::optional<Diagnostic> bad = resolve_auto_dt(scene, model.value(), notices, estimate))
+    return *bad;
+  return Result<Scene>(std::move(scene), std::move(notices));
 }
 
 }  // namespace softplan

@@ -24,14 +24,9 @@ Scene shipped(const std::string& name) {
   Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name);
   EXPECT_TRUE(scene.ok()) << name;
   if (!scene.ok()) return Scene{};
-  Scene s = scene.value();
-  if (s.simulation.dt_auto) {
-    Result<SoftBodyModel> model = build_soft_body_model(s);
-    std::vector<Diagnostic> notices;
-    std::optional<StableStepEstimate> estimate;
-    EXPECT_TRUE(model.ok() && !resolve_auto_dt(s, model.value(), notices, estimate)) << name;
-  }
-  return s;
+  Result<Scene> resolved = resolve_scene_dt(scene.value());
+  EXPECT_TRUE(resolved.ok()) << name;
+  return resolved.ok() ? resolved.value() : Scene{};
 }
 
 std::unique_ptr<Simulator> make(const std::string& backend, const Scene& scene) {
