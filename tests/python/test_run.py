@@ -140,3 +140,31 @@ def test_roadmap_cache_reuses_the_initial_roadmap(scenes, tmp_path):
     assert first.report["planner_trace"]["cache"] == "miss"
     assert second.report["planner_trace"]["cache"] == "hit"
     assert np.array_equal(first.trajectory["centroid"], second.trajectory["centroid"])
+
+
+def test_dt_auto_and_the_implicit_solver_are_reported(scenes):
+    scene = softplan.load_scene(scenes / "drop_low_pressure.yaml").with_overrides(
+        {"simulation.max_time": 0.5})
+    explicit = softplan.run(scene).report
+    assert explicit["dt_auto"] and explicit["solver"] is None
+    assert explicit["dt"] == pytest.approx(0.7 * explicit["stable_dt"])
+    implicit = softplan.run(scene.with_overrides(
+        {"simulation.integrator": "implicit_euler", "simulation.dt": 0.01})).report
+    assert not implicit["dt_auto"] and implicit["stable_dt"] is None
+    solver = implicit["solver"]
+    assert solver["newton_iterations_max"] >= 1
+    assert solver["max_residual"] <= 1e-5  # every step converged (an unconverged one is retried)
+    assert solver["linear_iterations_total"] >= solver["newton_iterations_max"]
+
+
+def test_step_stats_carry_the_solver_figures(scenes):
+    scene = softplan.load_scene(scenes / "drop_low_pressure.yaml").with_overrides(
+        {"simulation.integrator": "implicit_euler", "simulation.dt": 0.02})
+    sim = softplan.Simulator(scene)
+    assert sim.dt == 0.02
+    sim.step(3)
+    stats = sim.stats
+    for key in ("newton_iterations", "solver_iterations", "solver_residual", "linear_residual",
+                "substeps", "retries"):
+        assert key in stats
+    assert stats["solver_residual"] <= 1e-5
