@@ -54,6 +54,7 @@ ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditio
   axes_.resize(model.springs.size() + model.bending_springs.size());
   positions_.resize(n);
   forces_.resize(n);
+  previous_acceleration_.resize(n);
   volume_gradient_.resize(n);
   const auto size = static_cast<Eigen::Index>(3 * n);
   for (Eigen::VectorXd* v :
@@ -246,14 +247,19 @@ ImplicitStepStats ImplicitEulerSolver::step(
   axes_of(model.springs, 0);
   axes_of(model.bending_springs, model.springs.size());
 
-  // Start from the inertial prediction plus gravity's exact uniform part, dt²g/(1 + dt·drag):
-  // translations are in the null space of every internal force, so a body in free flight starts
-  // at its answer.
-  const Vec3 fall = settings.gravity * (dt * dt / (1.0 + dt * settings.drag));
-  for (std::size_t i = 0; i < n; ++i) set_at(x_, i, x0[i] + v0[i] * dt + fall);
-  for (const ContactResolver::ContactPlane& plane : planes) {
-    const auto i = static_cast<std::size_t>(plane.node);
-    set_at(x_, i, x0[i] + v0[i] * dt);  // resting on something: not falling
+  // Start at x0 + dt·v0 + dt²·a. Away from obstacles a = g/(1 + dt·drag), gravity's exact
+  // uniform part (translations are in the null space of every internal force, so a body in free
+  // flight starts at its answer; the acceleration of an oscillating body's last step would be a
+  // worse guess). Within reach of an obstacle a is the acceleration the previous converged solve
+  // found, (v1 − v0)/dt before the contact stage's response: a body resting on the floor starts at
+  // the sag it had the step before instead of re-finding it (measured: 6.8 instead of 21 Newton
+  // iterations a step over a 4 s drop, docs/performance.md).
+  if (planes.empty() || !has_previous_acceleration_) {
+    std::fill(previous_acceleration_.begin(), previous_acceleration_.end(),
+              settings.gravity * (1.0 / (1.0 + dt * settings.drag)));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    set_at(x_, i, x0[i] + (v0[i] + previous_acceleration_[i] * dt) * dt);
   }
   if (driven_node >= 0) {
     const auto d = static_cast<std::size_t>(driven_node);
@@ -329,7 +335,9 @@ ImplicitStepStats ImplicitEulerSolver::step(
   for (std::size_t i = 0; i < n; ++i) {
     x1[i] = vec_at(x_, i);
     v1[i] = (x1[i] - x0[i]) * (1.0 / dt);
+    if (stats.converged) previous_acceleration_[i] = (v1[i] - v0[i]) * (1.0 / dt);
   }
+  has_previous_acceleration_ = has_previous_acceleration_ || stats.converged;
   if (driven_node >= 0) {
     const auto d = static_cast<std::size_t>(driven_node);
     v1[d] = driven_velocity;

@@ -86,6 +86,8 @@ class ImplicitEulerSolver {
   std::vector<Vec3> positions_;  // #V scratch: x as Vec3
   std::vector<Vec3> forces_;     // #V scratch
   std::vector<Vec3> volume_gradient_;
+  std::vector<Vec3> previous_acceleration_;  // #V, m/s²: the last converged step's (v1 − v0)/dt
+  bool has_previous_acceleration_ = false;
   std::vector<ContactResolver::RepulsionTerm> repulsion_terms_;
   Eigen::VectorXd gradient_, trial_gradient_, x_, trial_, delta_, volume_gradient_flat_, rhs_;
   double pressure_ = 0.0;  // Pa at the last evaluation
