@@ -247,29 +247,36 @@ ImplicitStepStats ImplicitEulerSolver::step(
   axes_of(model.springs, 0);
   axes_of(model.bending_springs, model.springs.size());
 
-  // Start at x0 + dt·v0 + dt²·a. Away from obstacles a = g/(1 + dt·drag), gravity's exact
-  // uniform part (translations are in the null space of every internal force, so a body in free
-  // flight starts at its answer; the acceleration of an oscillating body's last step would be a
-  // worse guess). Within reach of an obstacle a is the acceleration the previous converged solve
-  // found, (v1 − v0)/dt before the contact stage's response: a body resting on the floor starts at
-  // the sag it had the step before instead of re-finding it (measured: 6.8 instead of 21 Newton
-  // iterations a step over a 4 s drop, docs/performance.md).
-  if (planes.empty() || !has_previous_acceleration_) {
-    std::fill(previous_acceleration_.begin(), previous_acceleration_.end(),
-              settings.gravity * (1.0 / (1.0 + dt * settings.drag)));
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    set_at(x_, i, x0[i] + (v0[i] + previous_acceleration_[i] * dt) * dt);
-  }
-  if (driven_node >= 0) {
-    const auto d = static_cast<std::size_t>(driven_node);
-    set_at(x_, d, x0[d] + driven_velocity * dt);
-  }
-
-  repulsion_terms_.clear();
+  // Start at x0 + dt·v0 + dt²·a with a = g/(1 + dt·drag), gravity's exact uniform part
+  // (translations are in the null space of every internal force, so a body in free flight starts
+  // at its answer). Within reach of an obstacle the acceleration the previous converged solve
+  // found, (v1 − v0)/dt before the contact stage's response, is tried too and kept when its
+  // residual is smaller: a body resting on the floor then starts at the sag it had the step before
+  // instead of re-finding it (6.8 instead of 21 Newton iterations a step over a 4 s drop), while at
+  // an impact, where the last step's acceleration is no guide, gravity's guess wins.
+  const Vec3 uniform = settings.gravity * (1.0 / (1.0 + dt * settings.drag));
+  const auto start_at = [&](bool extrapolate) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 a = extrapolate ? previous_acceleration_[i] : uniform;
+      set_at(x_, i, x0[i] + (v0[i] + a * dt) * dt);
+    }
+    if (driven_node >= 0) {
+      const auto d = static_cast<std::size_t>(driven_node);
+      set_at(x_, d, x0[d] + driven_velocity * dt);
+    }
+    repulsion_terms_.clear();
+    const double value = evaluate(p, x_, true);
+    gradient_.swap(trial_gradient_);
+    return value;
+  };
   ImplicitStepStats stats;
-  double phi = evaluate(p, x_, true);
-  gradient_.swap(trial_gradient_);
+  double phi = start_at(false);
+  if (!planes.empty() && has_previous_acceleration_) {
+    const double gravity_residual = velocity_residual(p);
+    phi = start_at(true);
+    // Back to gravity's guess, evaluated again: evaluate() keeps the point's volume and terms.
+    if (!(velocity_residual(p) < gravity_residual)) phi = start_at(false);
+  }
   for (;;) {
     stats.residual =
         std::isfinite(phi) ? velocity_residual(p) : std::numeric_limits<double>::infinity();
