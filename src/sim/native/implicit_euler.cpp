@@ -252,8 +252,9 @@ ImplicitStepStats ImplicitEulerSolver::step(
   // at its answer). Within reach of an obstacle the acceleration the previous converged solve
   // found, (v1 − v0)/dt before the contact stage's response, is tried too and kept when its
   // residual is smaller: a body resting on the floor then starts at the sag it had the step before
-  // instead of re-finding it (6.8 instead of 21 Newton iterations a step over a 4 s drop), while at
-  // an impact, where the last step's acceleration is no guide, gravity's guess wins.
+  // instead of re-finding it (15.6 instead of 21 Newton iterations a step over the first second of
+  // a drop), while at an impact, where the last step's acceleration is no guide, gravity's guess
+  // wins.
   const Vec3 uniform = settings.gravity * (1.0 / (1.0 + dt * settings.drag));
   const auto start_at = [&](bool extrapolate) {
     for (std::size_t i = 0; i < n; ++i) {
