@@ -160,7 +160,8 @@ void stiff_ball(bool quick, double budget, const std::function<void(BenchRow)>& 
   }
   add({"implicit", "bullet", "bullet k 1e5, dt 1/600", nodes, bullet.sim_per_wall, "sim s / wall s",
        cap.empty() ? "no stiffness cap reported" : cap});
-  for (const LinearSolverKind solver : {LinearSolverKind::kAuto, LinearSolverKind::kJacobi}) {
+  for (const LinearSolverKind solver :
+       {LinearSolverKind::kAuto, LinearSolverKind::kJacobi, LinearSolverKind::kCholesky}) {
     if (quick && solver != LinearSolverKind::kAuto) continue;
     const Rate r = measure("native", with_solver(base, Integrator::kImplicitEuler, solver), 1e-2,
                            budget, 5, 20);
@@ -169,9 +170,9 @@ void stiff_ball(bool quick, double budget, const std::function<void(BenchRow)>& 
          r.stable ? "newton/step " + std::to_string(r.newton_per_step) + ", cg/step " +
                         std::to_string(r.linear_per_step)
                   : "went unstable: " + r.error});
-    if (solver == LinearSolverKind::kAuto && bullet.sim_per_wall > 0.0) {
-      add({"implicit", "both", "implicit/bullet k 1e5", nodes, r.sim_per_wall / bullet.sim_per_wall,
-           "x", "target >= 10"});
+    if (solver != LinearSolverKind::kJacobi && bullet.sim_per_wall > 0.0) {
+      add({"implicit", "both", "implicit " + solver_name(solver) + "/bullet k 1e5", nodes,
+           r.sim_per_wall / bullet.sim_per_wall, "x", "target >= 10"});
     }
   }
 }
