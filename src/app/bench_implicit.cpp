@@ -108,8 +108,9 @@ void soft_ball(bool quick, double budget, const std::function<void(BenchRow)>& a
     double warmup_seconds;  // simulated before the timing starts
     const char* name;
   };
-  for (const Case c : {Case{false, 1.0, "free settled"}, Case{false, 0.0, "free from rest"},
-                       Case{true, 0.0, "dropped on floor"}, Case{true, 3.0, "resting on floor"}}) {
+  for (const Case c : {Case{false, 5.0, "free at rest"}, Case{false, 1.0, "free settled"},
+                       Case{false, 0.0, "free from rest"}, Case{true, 0.0, "dropped on floor"},
+                       Case{true, 3.0, "resting on floor"}}) {
     const Scene base = ball_scene(3, 1000.0, 10.0, c.floor);
     const std::string where = c.name;
     Result<SoftBodyModel> model = build_soft_body_model(base);
