@@ -33,12 +33,7 @@ Scene ball_scene(int level, double stiffness, double gas, bool floor) {
     s.world.gravity = {0, 0, 0};
     return s;
   }
-  Obstacle ground;
-  ground.kind = ObstacleKind::kBox;
-  ground.name = "floor";
-  ground.center = {0, -0.5, 0};
-  ground.half_extents = {4.5, 0.5, 4.5};
-  s.obstacles.push_back(ground);
+  s.obstacles.push_back(bench_box_floor());
   s.body.position = {0, 0.5 + 0.002, 0};
   return s;
 }

@@ -65,12 +65,7 @@ Scene bench_scene(int level, double dt, bool floor, Integrator integrator) {
   // guard's speed limit and end as "unstable"; gravity costs the step the same either way.
   if (!floor) s.world.gravity = {0, 0, 0};
   if (floor) {
-    Obstacle ground;
-    ground.kind = ObstacleKind::kBox;
-    ground.name = "floor";
-    ground.center = {0, -0.5, 0};
-    ground.half_extents = {4.5, 0.5, 4.5};
-    s.obstacles.push_back(ground);
+    s.obstacles.push_back(bench_box_floor());
     s.body.position = {0, kRadius + 0.002, 0};
   }
   return s;
@@ -801,6 +796,15 @@ const std::vector<Section>& sections() {
 }
 
 }  // namespace
+
+Obstacle bench_box_floor() {
+  Obstacle ground;
+  ground.kind = ObstacleKind::kBox;
+  ground.name = "floor";
+  ground.center = {0, -0.5, 0};
+  ground.half_extents = {4.5, 0.5, 4.5};
+  return ground;
+}
 
 const std::vector<std::string>& bench_section_names() {
   static const std::vector<std::string> names = [] {

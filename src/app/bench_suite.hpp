@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "softplan/scene/scene.hpp"
+
 namespace softplan::app {
 
 struct BenchOptions {
@@ -16,6 +18,9 @@ struct BenchOptions {
   bool plots = true;                  // PNG plots with gnuplot when it is on PATH
   std::vector<std::string> sections;  // only these (bench_section_names()); empty: all
 };
+
+// The floor every benchmark body rests on: a 9 × 1 × 9 m box whose top face is y = 0.
+[[nodiscard]] Obstacle bench_box_floor();
 
 // The sections `--section` takes, in the order they run.
 [[nodiscard]] const std::vector<std::string>& bench_section_names();
