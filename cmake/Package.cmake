@@ -1,17 +1,18 @@
 # Installation and the CMake package (docs/embedding.md):
 #   find_package(softplan) -> softplan::softplan (everything a program embedding a run needs) and
 #   the per-layer targets softplan::base, ::geometry, ::scene, ::sim, ::plan, ::follow, ::run,
-#   ::render; a softplan.pc for pkg-config (static libraries: `pkg-config --static`). The build
+#   ::sweep, ::render; a softplan.pc for pkg-config (static libraries: `pkg-config --static`). The build
 #   tree offers the same softplan:: names for add_subdirectory users.
 include(CMakePackageConfigHelpers)
 
 # The umbrella target.
 add_library(softplan_all INTERFACE)
-target_link_libraries(softplan_all INTERFACE softplan_run softplan_render)
+target_link_libraries(softplan_all INTERFACE softplan_sweep softplan_run softplan_render)
 
 set(_softplan_exported
   softplan_base softplan_geometry softplan_scene softplan_sim_core softplan_sim_native
-  softplan_sim_bullet softplan_sim softplan_plan softplan_follow softplan_run softplan_render
+  softplan_sim_bullet softplan_sim softplan_plan softplan_follow softplan_run softplan_sweep
+  softplan_render
   softplan_all)
 foreach(_target IN LISTS _softplan_exported)
   string(REPLACE "softplan_" "" _name "${_target}")

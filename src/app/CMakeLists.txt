@@ -14,11 +14,16 @@ add_library(softplan_app STATIC
   command_run.cpp
   interrupt_guard.cpp
   command_compare.cpp
+  process_pool.cpp
+  sweep_runner.cpp
+  sweep_outputs.cpp
+  slurm_script.cpp
+  command_sweep.cpp
 )
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(softplan_app PRIVATE softplan_render)
-target_link_libraries(softplan_app PUBLIC softplan_run)
+target_link_libraries(softplan_app PUBLIC softplan_run softplan_sweep)
 target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_json)
 
 add_executable(softplan main.cpp)

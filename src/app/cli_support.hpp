@@ -81,5 +81,6 @@ void register_render_command(CLI::App& app, CommandContext& context);
 void register_run_command(CLI::App& app, CommandContext& context);
 void register_bench_command(CLI::App& app, CommandContext& context);
 void register_compare_command(CLI::App& app, CommandContext& context);
+void register_sweep_command(CLI::App& app, CommandContext& context);
 
 }  // namespace softplan::app

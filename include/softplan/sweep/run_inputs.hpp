@@ -1,0 +1,47 @@
+#pragma once
+// What one run of a sweep is: a scene file and the values the sweep sets in it. Every axis is a
+// scene key set as an override (scene_loader.hpp), so that a sweep's run is exactly the run
+// `softplan run` makes of a scene file with those keys edited:
+//   backend -> simulation.backend, planner -> planner.type, sampler -> planner.sampler,
+//   follower -> follower.type, any other axis -> its own dotted key;
+// and the seed as `softplan run --seed` sets it (planner.seed and simulation.seed).
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "softplan/base/result.hpp"
+#include "softplan/run/run_context.hpp"
+#include "softplan/scene/scene.hpp"
+#include "softplan/sweep/sweep_plan.hpp"
+#include "softplan/sweep/sweep_spec.hpp"
+
+namespace softplan::sweep {
+
+struct RunInputs {
+  std::string scene_path;  // opens from the working folder
+  std::vector<std::pair<std::string, std::string>> axis_values;  // (axis key, YAML text)
+  std::optional<unsigned> seed;
+  std::optional<double> max_wall_seconds;
+};
+
+// The scene key an axis sets ("simulation.backend" for "backend"; an override's own key).
+[[nodiscard]] std::string axis_scene_key(const Axis& axis);
+[[nodiscard]] std::string axis_scene_key(const std::string& axis_key);
+
+// The inputs of a planned run.
+[[nodiscard]] RunInputs run_inputs(const PlannedRun& run, const SweepLimits& limits);
+
+// The scene of `scene_text` (the bytes of inputs.scene_path) with the axis values set, checked as
+// `softplan run` checks a scene before it starts (check_runnable); errors about a value are
+// located at "<override KEY>".
+Result<Scene> load_run_scene(const std::string& scene_text, const RunInputs& inputs);
+
+// The seed and wall-clock limit, as RunContext::create takes them.
+[[nodiscard]] run::RunOverrides run_overrides(const RunInputs& inputs);
+
+// inputs.json in a run's folder: what produced it, readable by a person.
+[[nodiscard]] std::string run_inputs_json(const PlannedRun& run, const RunInputs& inputs);
+
+}  // namespace softplan::sweep

@@ -1,0 +1,86 @@
+#pragma once
+// What a sweep's folder holds, read back: each planned run's status and report (also while the
+// sweep is partial), and the tables written from them:
+//   sweep.csv     one row per planned run: its inputs, its state, and every scalar of its
+//                 report.json (nested objects flattened to dotted names: roadmap.milestones);
+//   summary.csv   one row per scene x configuration (summarize);
+//   summary.md    the same as a Markdown table.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "softplan/sweep/run_status.hpp"
+#include "softplan/sweep/statistics.hpp"
+#include "softplan/sweep/sweep_plan.hpp"
+
+namespace softplan::sweep {
+
+inline constexpr const char* kPlanFileName = "sweep.json";
+inline constexpr const char* kRunsDirName = "runs";
+
+// DIR/runs/<id>.
+[[nodiscard]] std::string run_folder(const std::string& dir, const PlannedRun& run);
+
+// One scalar of a report: its CSV text ("" for null) and its value when it is a number or a
+// boolean (1/0).
+struct ReportValue {
+  std::string text;
+  std::optional<double> number;
+};
+
+struct RunRecord {
+  const PlannedRun* run = nullptr;
+  RunStatus status;
+  bool has_report = false;
+  std::vector<std::pair<std::string, ReportValue>> fields;  // in report order
+
+  [[nodiscard]] const ReportValue* field(std::string_view key) const;
+  [[nodiscard]] std::optional<double> number(std::string_view key) const;
+  [[nodiscard]] bool finished() const { return status.state == RunState::kFinished; }
+  [[nodiscard]] bool success() const;  // finished and the report says success
+};
+
+struct SweepResults {
+  std::vector<RunRecord> records;  // one per planned run, in plan order
+  std::size_t finished = 0;
+  std::size_t pending = 0;     // never started
+  std::size_t unfinished = 0;  // failed, crashed, killed or interrupted
+};
+
+// Reads DIR/runs/<id>/status.json and report.json of every run of `plan` (pointers into it).
+[[nodiscard]] SweepResults collect_results(const SweepPlan& plan, const std::string& dir);
+
+[[nodiscard]] std::string sweep_csv(const SweepPlan& plan, const SweepResults& results);
+
+// The report keys that change from one execution of the same run to the next (wall-clock
+// timings); everything else in sweep.csv is a pure function of the run's inputs.
+[[nodiscard]] bool is_timing_column(std::string_view column);
+
+struct ConfigurationSummary {
+  std::string scene_name;
+  std::string configuration;
+  int planned = 0;
+  int finished = 0;
+  int successes = 0;      // of the finished runs
+  Interval success_95;    // Wilson, over the finished runs
+  Quartiles wall_seconds;        // s, over the finished runs
+  Quartiles simulated_seconds;   // s
+  Quartiles replans;             // planning runs only
+  Quartiles max_spring_strain;   // (l - l0) / l0
+  [[nodiscard]] double success_rate() const {
+    return finished > 0 ? static_cast<double>(successes) / finished : 0.0;
+  }
+};
+
+// One row per scene x configuration, in plan order.
+[[nodiscard]] std::vector<ConfigurationSummary> summarize(const SweepResults& results);
+[[nodiscard]] std::string summary_csv(const std::vector<ConfigurationSummary>& rows);
+[[nodiscard]] std::string summary_markdown(const std::vector<ConfigurationSummary>& rows);
+
+// A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
+[[nodiscard]] std::string csv_field(std::string_view text);
+
+}  // namespace softplan::sweep

@@ -1,0 +1,223 @@
+// Running a sweep's runs on the process pool (sweep_runner.hpp).
+
+#include "app/sweep_runner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "app/process_pool.hpp"
+#include "app/run_directory.hpp"
+#include "app/run_outputs.hpp"
+#include "softplan/run/run.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sweep/run_inputs.hpp"
+#include "softplan/sweep/run_status.hpp"
+#include "softplan/sweep/sweep_results.hpp"
+
+namespace softplan::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// "12/20 done (1 failed), 2 running, ETA 0:42" as a bar on a terminal or a periodic line.
+class SweepProgress {
+ public:
+  SweepProgress(std::string name, std::size_t total, bool quiet)
+      : name_(std::move(name)), total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+
+  void ended(bool ok) { ok ? ++ok_ : ++failed_; }
+  void started() { ++running_; }
+  void reaped() { --running_; }
+
+  void tick(bool final_line = false) {
+    if (quiet_ || total_ == 0) return;
+    const Clock::time_point now = Clock::now();
+    if (!tty_ && !final_line && now - last_ < std::chrono::seconds(10)) return;
+    last_ = now;
+    const std::size_t done = ok_ + failed_;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    std::string eta = "-";
+    if (done > 0 && done < total_) eta = clock_text(elapsed / static_cast<double>(done) *
+                                                    static_cast<double>(total_ - done));
+    char line[256];
+    if (tty_) {
+      constexpr int kWidth = 24;
+      const int filled = static_cast<int>(kWidth * done / total_);
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(kWidth, '.');
+      std::snprintf(line, sizeof line, "\r%s [%s] %zu/%zu done, %zu failed, %zu running, ETA %s ",
+                    name_.c_str(), bar.c_str(), done, total_, failed_, running_, eta.c_str());
+      std::fputs(line, stderr);
+      if (final_line) std::fputc('\n', stderr);
+    } else {
+      std::snprintf(line, sizeof line, "%s: %zu/%zu done (%zu failed), %zu running, %s elapsed, "
+                    "ETA %s\n", name_.c_str(), done, total_, failed_, running_,
+                    clock_text(elapsed).c_str(), eta.c_str());
+      std::fputs(line, stderr);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  static std::string clock_text(double seconds) {
+    const auto s = static_cast<long long>(seconds + 0.5);
+    char text[32];
+    if (s >= 3600) {
+      std::snprintf(text, sizeof text, "%lld:%02lld:%02lld", s / 3600, s / 60 % 60, s % 60);
+    } else {
+      std::snprintf(text, sizeof text, "%lld:%02lld", s / 60, s % 60);
+    }
+    return text;
+  }
+
+  std::string name_;
+  std::size_t total_;
+  bool quiet_;
+  bool tty_;
+  std::size_t ok_ = 0, failed_ = 0, running_ = 0;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_ = Clock::now();
+};
+
+std::string signal_name(int signal) {
+  const char* name = sigabbrev_np(signal);
+  return name != nullptr ? std::string("SIG") + name : "signal " + std::to_string(signal);
+}
+
+std::string end_detail(const JobEnd& end, sweep::RunState state, double kill_after) {
+  char text[160];
+  switch (state) {
+    case sweep::RunState::kKilled:
+      std::snprintf(text, sizeof text, "killed after %.0f s (limits.kill_after_seconds)",
+                    kill_after);
+      return text;
+    case sweep::RunState::kCrashed:
+      return "died of " + signal_name(end.signal) + " (see log.txt)";
+    case sweep::RunState::kFailed:
+      return end.exit_code ? "exited " + std::to_string(*end.exit_code) + " (see log.txt)"
+                           : "no report";
+    case sweep::RunState::kInterrupted:
+      return "interrupted";
+    default:
+      return "";
+  }
+}
+
+bool report_present(const std::string& folder) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(std::filesystem::path(folder) / kReportFileName, ec);
+}
+
+// A run to do: finished ones (with their report) are skipped.
+bool needs_run(const std::string& folder) {
+  return sweep::read_run_status(folder).state != sweep::RunState::kFinished ||
+         !report_present(folder);
+}
+
+}  // namespace
+
+int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
+                const std::string& folder, const std::atomic<int>* interrupt) {
+  const sweep::RunInputs inputs = sweep::run_inputs(run, limits);
+  Result<std::string> text = read_scene_file(inputs.scene_path);
+  if (!text.ok()) {
+    for (const Diagnostic& d : text.diagnostics()) std::fprintf(stderr, "%s\n", d.to_string().c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  Result<Scene> scene = sweep::load_run_scene(text.value(), inputs);
+  for (const Diagnostic& d : scene.diagnostics()) std::fprintf(stderr, "%s\n", d.to_string().c_str());
+  if (!scene.ok()) return to_int(ExitCode::kBadInput);
+  Result<run::RunContext> context =
+      run::RunContext::create(std::move(scene).value(), sweep::run_overrides(inputs));
+  for (const Diagnostic& d : context.diagnostics())
+    std::fprintf(stderr, "%s\n", d.to_string().c_str());
+  if (!context.ok()) return to_int(ExitCode::kBadInput);
+  RunDirectory directory;
+  std::string error;
+  if (!directory.claim(folder, run_output_names(), error) ||
+      !write_file_atomically((std::filesystem::path(folder) / "inputs.json").string(),
+                             sweep::run_inputs_json(run, inputs), error)) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
+  if (interrupt != nullptr) context->set_interrupt(interrupt);
+  run::RunResult result;
+  if (!run_into_directory(context.value(), {}, folder, {}, result, error)) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
+  std::printf("%s %s seed %u: %s (%s), %.3g s simulated in %.3g s\n", run.scene.c_str(),
+              run.configuration.c_str(), result.seed,
+              std::string(run::kRunOutcomes.name(result.outcome)).c_str(), result.message.c_str(),
+              result.stats.sim_seconds, result.stats.wall_seconds);
+  return result.exit_status();
+}
+
+SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
+                            const std::vector<const sweep::PlannedRun*>& runs,
+                            const std::string& dir, const SweepRunOptions& options) {
+  SweepRunCounts counts;
+  std::vector<const sweep::PlannedRun*> todo;
+  for (const sweep::PlannedRun* run : runs) {
+    if (needs_run(sweep::run_folder(dir, *run))) {
+      todo.push_back(run);
+    } else {
+      ++counts.skipped;
+    }
+  }
+  SweepProgress progress(plan.name, todo.size(), options.quiet);
+  const double kill_after = plan.limits.kill_deadline();
+  std::map<std::size_t, int> attempts;  // job -> attempts before this one
+  PoolCallbacks callbacks;
+  callbacks.make_job = [&](std::size_t i) {
+    const sweep::PlannedRun& run = *todo[i];
+    const std::string folder = sweep::run_folder(dir, run);
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    attempts[i] = sweep::read_run_status(folder).attempts;
+    progress.started();
+    PoolJob job;
+    job.body = [&run, &plan, folder, interrupt = options.interrupt] {
+      return run_planned(run, plan.limits, folder, interrupt);
+    };
+    job.log_path = (std::filesystem::path(folder) / "log.txt").string();
+    job.kill_after_seconds = kill_after;
+    return job;
+  };
+  callbacks.on_end = [&](const JobEnd& end) {
+    const std::string folder = sweep::run_folder(dir, *todo[end.job]);
+    sweep::RunStatus status;
+    status.state = sweep::classify_exit(end.exit_code, end.signal, end.killed,
+                                        report_present(folder));
+    status.exit_code = end.exit_code.value_or(-1);
+    status.signal = end.signal;
+    status.attempts = attempts[end.job] + 1;
+    status.wall_seconds = end.wall_seconds;
+    status.detail = end_detail(end, status.state, kill_after);
+    std::string error;
+    if (!write_file_atomically((std::filesystem::path(folder) / sweep::kRunStatusFileName).string(),
+                               sweep::run_status_json(status), error))
+      std::fprintf(stderr, "softplan sweep: %s\n", error.c_str());
+    switch (status.state) {
+      case sweep::RunState::kFinished: ++counts.finished; break;
+      case sweep::RunState::kInterrupted: ++counts.interrupted; break;
+      default: ++counts.unfinished; break;
+    }
+    progress.reaped();
+    progress.ended(status.state == sweep::RunState::kFinished);
+    progress.tick();
+  };
+  callbacks.on_tick = [&] { progress.tick(); };
+  const PoolSummary summary = run_pool(todo.size(), options.jobs, callbacks, options.interrupt);
+  counts.stopped = summary.interrupted;
+  progress.tick(/*final_line=*/true);
+  return counts;
+}
+
+}  // namespace softplan::app

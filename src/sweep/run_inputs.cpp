@@ -1,0 +1,65 @@
+// One sweep run's scene and overrides (run_inputs.hpp).
+
+#include "softplan/sweep/run_inputs.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan::sweep {
+
+std::string axis_scene_key(const std::string& axis_key) {
+  if (axis_key == "backend") return "simulation.backend";
+  if (axis_key == "planner") return "planner.type";
+  if (axis_key == "sampler") return "planner.sampler";
+  if (axis_key == "follower") return "follower.type";
+  return axis_key;
+}
+
+std::string axis_scene_key(const Axis& axis) {
+  return axis.is_override ? axis.key : axis_scene_key(axis.key);
+}
+
+RunInputs run_inputs(const PlannedRun& run, const SweepLimits& limits) {
+  RunInputs inputs;
+  inputs.scene_path = run.scene_path;
+  inputs.axis_values = run.axis_values;
+  inputs.seed = run.seed;
+  inputs.max_wall_seconds = limits.max_wall_seconds;
+  return inputs;
+}
+
+run::RunOverrides run_overrides(const RunInputs& inputs) {
+  run::RunOverrides overrides;
+  overrides.seed = inputs.seed;
+  overrides.max_wall_seconds = inputs.max_wall_seconds;
+  return overrides;
+}
+
+Result<Scene> load_run_scene(const std::string& scene_text, const RunInputs& inputs) {
+  std::vector<SceneOverride> overrides;
+  for (const auto& [key, value] : inputs.axis_values)
+    overrides.push_back(SceneOverride{axis_scene_key(key), value});
+  Result<Scene> scene = load_scene_with_overrides(scene_text, inputs.scene_path, overrides);
+  if (!scene.ok()) return scene;
+  Scene applied = run::apply_overrides(std::move(scene).value(), run_overrides(inputs));
+  std::vector<Diagnostic> problems = run::check_runnable(applied);
+  if (has_errors(problems)) return Result<Scene>::failure(std::move(problems));
+  return Result<Scene>(std::move(applied), scene.diagnostics());
+}
+
+std::string run_inputs_json(const PlannedRun& run, const RunInputs& inputs) {
+  nlohmann::json axes = nlohmann::json::object();
+  for (const auto& [key, value] : inputs.axis_values) axes[axis_scene_key(key)] = value;
+  const nlohmann::json j = {
+      {"id", run.id},
+      {"scene", run.scene},
+      {"configuration", run.configuration},
+      {"overrides", std::move(axes)},
+      {"seed", inputs.seed ? nlohmann::json(*inputs.seed) : nlohmann::json(nullptr)},
+      {"max_wall_seconds", inputs.max_wall_seconds ? nlohmann::json(*inputs.max_wall_seconds)
+                                                   : nlohmann::json(nullptr)}};
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace softplan::sweep
