@@ -238,10 +238,7 @@ void read_limits(const MapReader& top, SweepSpec& spec) {
 
 void read_version(const MapReader& top) {
   if (!top.has("softplan_sweep")) {
-    top.error("softplan_sweep",
-              top.has("softplan") ? "this is a scene file, not a sweep spec (a spec starts with "
-                                    "`softplan_sweep: 1`; docs/sweeps.md)"
-                                  : "missing `softplan_sweep: 1` (the spec format version)");
+    top.error("softplan_sweep", "missing `softplan_sweep: 1` (the spec format version)");
     return;
   }
   std::int64_t version = 0;
@@ -262,6 +259,12 @@ void check_size(const MapReader& top, const SweepSpec& spec) {
 // The whole file, `top` its root map (the two keys that are only in a scene, softplan and
 // world, get a specific message).
 void parse_spec(const YAML::Node& root, DiagnosticSink& sink, SweepSpec& spec) {
+  if (root.IsMap() && root["softplan"] && !root["softplan_sweep"]) {
+    sink.error(sink.at(root), "",
+               "this is a scene file, not a sweep spec (a spec starts with `softplan_sweep: 1` "
+               "and names scenes under `scenes:`; docs/sweeps.md)");
+    return;
+  }
   constexpr std::array<std::string_view, 8> kSceneKeys{
       "softplan", "world", "obstacles", "body", "task", "simulation", "planner", "follower"};
   const MapReader top(sink, root, "", kTopKeys, kSceneKeys,

@@ -1,0 +1,202 @@
+// The statistics, tables and OMPL logs of a sweep (statistics.hpp, sweep_results.hpp,
+// ompl_log.hpp), on run folders written by the test.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "softplan/sweep/ompl_log.hpp"
+#include "softplan/sweep/statistics.hpp"
+#include "softplan/sweep/sweep_results.hpp"
+
+namespace softplan::sweep {
+namespace {
+
+// Wilson 95 % intervals as R's prop.test(correct = FALSE) / statsmodels' proportion_confint
+// (method = "wilson") give them, to 4 decimals.
+TEST(Statistics, WilsonIntervalMatchesReferenceValues) {
+  struct Case {
+    int s, n;
+    double low, high;
+  };
+  for (const Case c : {Case{5, 5, 0.5655, 1.0}, Case{0, 10, 0.0, 0.2775},
+                       Case{8, 10, 0.4902, 0.9433}, Case{1, 2, 0.0945, 0.9055},
+                       Case{50, 100, 0.4038, 0.5962}}) {
+    const Interval i = wilson_interval(c.s, c.n);
+    EXPECT_NEAR(i.low, c.low, 5e-5) << c.s << "/" << c.n;
+    EXPECT_NEAR(i.high, c.high, 5e-5) << c.s << "/" << c.n;
+  }
+  const Interval none = wilson_interval(0, 0);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_EQ(none.high, 1.0);
+}
+
+// numpy.quantile's default (linear, type 7) on the same data.
+TEST(Statistics, QuantilesInterpolateLikeType7) {
+  const std::vector<double> v{4.0, 1.0, 3.0, 2.0};
+  EXPECT_DOUBLE_EQ(quantile(v, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(quantile(v, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(quantile(v, 0.75), 3.25);
+  EXPECT_DOUBLE_EQ(quantile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(quantile(v, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(quantile({7.0}, 0.9), 7.0);
+  EXPECT_TRUE(std::isnan(quantile({}, 0.5)));
+  const Quartiles q = quartiles({1, 2, 3, 4, 5, 6, 7, 8, 9, 10});
+  EXPECT_DOUBLE_EQ(q.median, 5.5);
+  EXPECT_DOUBLE_EQ(q.q1, 3.25);
+  EXPECT_DOUBLE_EQ(q.q3, 7.75);
+  EXPECT_EQ(q.count, 10);
+}
+
+TEST(SweepTables, CsvFieldsAreQuotedOnlyWhenNeeded) {
+  EXPECT_EQ(csv_field("prm"), "prm");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two\nlines\"");
+}
+
+// A plan of two configurations x three seeds on one scene, with folders written by hand.
+class SweepFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("softplan-sweep-results-" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir_);
+    plan_.name = "t";
+    plan_.axis_keys = {"planner"};
+    plan_.has_seeds = true;
+    for (const char* planner : {"prm", "rrt"}) {
+      for (unsigned seed = 1; seed <= 3; ++seed) {
+        PlannedRun run;
+        run.index = plan_.runs.size();
+        run.id = std::string(planner) + "-" + std::to_string(seed);
+        run.scene = "../gap.yaml";
+        run.scene_name = "gap";
+        run.configuration = planner;
+        run.axis_values = {{"planner", planner}};
+        run.seed = seed;
+        plan_.runs.push_back(run);
+      }
+    }
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  void write_run(std::size_t index, RunState state, bool success, double wall, int replans) {
+    const std::filesystem::path folder = run_folder(dir_.string(), plan_.runs[index]);
+    std::filesystem::create_directories(folder);
+    RunStatus status;
+    status.state = state;
+    status.exit_code = success ? 0 : 3;
+    status.attempts = 1;
+    status.wall_seconds = wall + 0.01;
+    std::ofstream(folder / kRunStatusFileName) << run_status_json(status);
+    if (state != RunState::kFinished) return;
+    std::ofstream(folder / "report.json")
+        << "{\"outcome\": \"" << (success ? "success" : "no_safe_path") << "\", \"success\": "
+        << (success ? "true" : "false") << ", \"wall_seconds\": " << wall
+        << ", \"simulated_seconds\": 2.5, \"replans\": " << replans
+        << ", \"max_spring_strain\": 0.1, \"message\": \"a, b\", \"seed\": "
+        << *plan_.runs[index].seed << ", \"scene\": \"/abs/gap.yaml\", "
+        << "\"roadmap\": {\"milestones\": 40, \"plan_seconds\": 0.5}, \"path\": [1, 2]}";
+  }
+
+  std::filesystem::path dir_;
+  SweepPlan plan_;
+};
+
+TEST_F(SweepFolder, PartialSweepIsCollectedAndSummarised) {
+  write_run(0, RunState::kFinished, true, 1.0, 0);
+  write_run(1, RunState::kFinished, true, 2.0, 1);
+  write_run(2, RunState::kFinished, false, 4.0, 5);
+  write_run(3, RunState::kFinished, true, 0.5, 0);
+  write_run(4, RunState::kCrashed, false, 0.0, 0);
+  // run 5: never started
+  const SweepResults results = collect_results(plan_, dir_.string());
+  EXPECT_EQ(results.finished, 4U);
+  EXPECT_EQ(results.unfinished, 1U);
+  EXPECT_EQ(results.pending, 1U);
+  const std::vector<ConfigurationSummary> rows = summarize(results);
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[0].configuration, "prm");
+  EXPECT_EQ(rows[0].finished, 3);
+  EXPECT_EQ(rows[0].successes, 2);
+  EXPECT_NEAR(rows[0].success_95.low, wilson_interval(2, 3).low, 1e-12);
+  EXPECT_DOUBLE_EQ(rows[0].wall_seconds.median, 2.0);
+  EXPECT_DOUBLE_EQ(rows[0].wall_seconds.q1, 1.5);
+  EXPECT_DOUBLE_EQ(rows[0].replans.q3, 3.0);
+  EXPECT_EQ(rows[1].planned, 3);
+  EXPECT_EQ(rows[1].finished, 1);
+
+  const std::string csv = sweep_csv(plan_, results);
+  std::istringstream lines(csv);
+  std::string header;
+  std::getline(lines, header);
+  EXPECT_EQ(header.rfind("run_id,index,scene,scene_name,configuration,axis.planner,sweep_seed,"
+                         "run_state,run_attempts,run_exit_code,run_wall_seconds,",
+                         0),
+            0U)
+      << header;
+  EXPECT_NE(header.find("roadmap.milestones"), std::string::npos);
+  EXPECT_EQ(header.find(",path"), std::string::npos) << "arrays are not columns";
+  EXPECT_EQ(header.find(",scene,", 30), std::string::npos)
+      << "the report's own scene path is left out";
+  std::string row;
+  int rows_seen = 0;
+  while (std::getline(lines, row)) ++rows_seen;
+  EXPECT_EQ(rows_seen, 6) << "one row per planned run, also unfinished ones";
+  EXPECT_NE(csv.find("\"a, b\""), std::string::npos);
+  EXPECT_NE(csv.find(",crashed,"), std::string::npos);
+  EXPECT_NE(csv.find(",pending,"), std::string::npos);
+  EXPECT_NE(summary_markdown(rows).find("2/3 = 67 %"), std::string::npos)
+      << summary_markdown(rows);
+}
+
+TEST_F(SweepFolder, OmplLogHasTheLayoutTheStatisticsScriptReads) {
+  write_run(0, RunState::kFinished, true, 1.0, 0);
+  write_run(1, RunState::kFinished, false, 2.0, 1);
+  write_run(3, RunState::kKilled, false, 0.0, 0);
+  const SweepResults results = collect_results(plan_, dir_.string());
+  const std::vector<OmplLog> logs =
+      ompl_benchmark_logs(plan_, results, OmplLogHeader{"my host", "2026-01-02T03:04:05", "", 9.5});
+  ASSERT_EQ(logs.size(), 1U);
+  EXPECT_EQ(logs[0].file_name, "gap.log");
+  std::istringstream in(logs[0].text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), 20U);
+  EXPECT_EQ(lines[0].rfind("softplan version ", 0), 0U);
+  EXPECT_EQ(lines[1], "Experiment gap");
+  EXPECT_EQ(lines[2], "Running on my_host");
+  EXPECT_EQ(lines[3], "Starting at 2026-01-02T03:04:05");
+  const auto at = [&](const std::string& text) {
+    return std::find(lines.begin(), lines.end(), text) - lines.begin();
+  };
+  EXPECT_LT(at("2 planners"), static_cast<long>(lines.size()));
+  EXPECT_LT(at("1 enum type"), at("2 planners"));
+  const long prm = at("prm");
+  ASSERT_LT(prm, static_cast<long>(lines.size()));
+  EXPECT_EQ(lines[prm + 1], "1 common properties");
+  EXPECT_EQ(lines[prm + 2], "planner = prm");
+  EXPECT_EQ(lines[prm + 3], "16 properties for each run");
+  EXPECT_EQ(lines[prm + 4], "time REAL");
+  EXPECT_EQ(lines[prm + 20], "2 runs");
+  const std::string& first = lines[prm + 21];
+  EXPECT_EQ(first.rfind("1; 1; 1; 1; 2.5; 0; ", 0), 0U) << first;  // time, solved, success, seed
+  EXPECT_EQ(first.substr(first.size() - 2), "; ");
+  EXPECT_EQ(lines[prm + 23], ".");
+  // The killed rrt run is an entry that did not solve, its outcome the state's enum value.
+  const std::vector<std::string> outcomes = ompl_outcome_names();
+  const long killed = std::find(outcomes.begin(), outcomes.end(), "killed") - outcomes.begin();
+  const long rrt = at("rrt");
+  EXPECT_EQ(lines[rrt + 20], "1 runs");
+  EXPECT_NE(lines[rrt + 21].find("; 0; " + std::to_string(killed) + "; "), std::string::npos)
+      << lines[rrt + 21];
+}
+
+}  // namespace
+}  // namespace softplan::sweep

@@ -1,0 +1,200 @@
+// The sweep spec loader and its expansion into runs (sweep_spec.hpp, sweep_plan.hpp).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "softplan/sweep/sweep_plan.hpp"
+#include "softplan/sweep/sweep_spec.hpp"
+
+namespace softplan::sweep {
+namespace {
+
+const std::string kScenes = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes";
+
+std::string spec_text(const std::string& body) { return "softplan_sweep: 1\n" + body; }
+
+Result<SweepSpec> load(const std::string& body) {
+  return load_sweep_spec_from_string(spec_text(body), kScenes + "/sweeps/test.yaml");
+}
+
+// The first error's "file:line:col: error: key: message".
+std::string first_error(const Result<SweepSpec>& r) {
+  for (const Diagnostic& d : r.diagnostics())
+    if (d.severity == Severity::kError) return d.to_string();
+  return "";
+}
+
+TEST(SweepSpec, AxesAndSeedsMultiplyIntoRunCount) {
+  const Result<SweepSpec> spec = load(
+      "scenes: [../narrow_gap.yaml, ../plate_hole_fits.yaml]\nplanners: [prm, rrt_connect]\n"
+      "backends: [native, bullet]\nseeds: {from: 3, to: 7}\n"
+      "overrides:\n  body.stiffness: [100, 500, 1000]\n");
+  ASSERT_TRUE(spec.ok()) << first_error(spec);
+  EXPECT_EQ(spec->name, "test");
+  ASSERT_EQ(spec->scenes.size(), 2U);
+  EXPECT_EQ(spec->scenes[0].relative, "../narrow_gap.yaml");
+  ASSERT_EQ(spec->axes.size(), 3U);  // backend, planner, then the override
+  EXPECT_EQ(spec->axes[0].key, "backend");
+  EXPECT_EQ(spec->axes[1].key, "planner");
+  EXPECT_TRUE(spec->axes[2].is_override);
+  EXPECT_EQ(spec->axes[2].values[1].text, "500");
+  EXPECT_EQ(spec->seeds, (std::vector<unsigned>{3, 4, 5, 6, 7}));
+  EXPECT_EQ(run_count(spec.value()), 2U * 2U * 2U * 3U * 5U);
+}
+
+TEST(SweepSpec, GlobsExpandSortedAndOnce) {
+  const Result<SweepSpec> spec =
+      load("scenes: [\"../plate_hole*.yaml\", ../plate_hole_fits.yaml]\n");
+  ASSERT_TRUE(spec.ok()) << first_error(spec);
+  std::vector<std::string> names;
+  for (const auto& s : spec->scenes) names.push_back(s.relative);
+  EXPECT_EQ(names, (std::vector<std::string>{"../plate_hole.yaml", "../plate_hole_fits.yaml",
+                                             "../plate_hole_sealed.yaml",
+                                             "../plate_hole_squeeze.yaml",
+                                             "../plate_hole_too_big.yaml"}));
+}
+
+TEST(SweepSpec, ErrorsAreLocatedAndAllReported) {
+  const Result<SweepSpec> spec = load(
+      "scenes: [../nowhere_*.yaml]\nplaners: [prm]\nfollowers: [hybrid, teleport]\n"
+      "seeds: {from: 5, to: 2}\n");
+  ASSERT_FALSE(spec.ok());
+  std::vector<std::string> errors;
+  for (const Diagnostic& d : spec.diagnostics()) errors.push_back(d.to_string());
+  ASSERT_EQ(errors.size(), 4U);
+  EXPECT_NE(errors[0].find("test.yaml:2:"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find("matches no file"), std::string::npos);
+  EXPECT_NE(errors[1].find("test.yaml:3:1"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[1].find("did you mean `planners`"), std::string::npos);
+  EXPECT_NE(errors[2].find("test.yaml:4:21"), std::string::npos) << errors[2];
+  EXPECT_NE(errors[2].find("unknown follower `teleport`"), std::string::npos);
+  EXPECT_NE(errors[3].find("ends before it starts"), std::string::npos) << errors[3];
+}
+
+TEST(SweepSpec, ASceneFileIsNotASpec) {
+  const Result<SweepSpec> spec = load_sweep_spec(kScenes + "/narrow_gap.yaml");
+  ASSERT_FALSE(spec.ok());
+  EXPECT_NE(first_error(spec).find("this is a scene file, not a sweep spec"), std::string::npos)
+      << first_error(spec);
+}
+
+TEST(SweepSpec, RepeatedValuesAndHugeSweepsAreRefused) {
+  EXPECT_NE(first_error(load("scenes: [../narrow_gap.yaml]\nplanners: [prm, prm]\n"))
+                .find("listed twice"),
+            std::string::npos);
+  EXPECT_NE(first_error(load("scenes: [../narrow_gap.yaml]\nseeds: [1, 2, 1]\n"))
+                .find("seed 1 is listed twice"),
+            std::string::npos);
+  const Result<SweepSpec> huge = load(
+      "scenes: [../narrow_gap.yaml]\nseeds: {from: 0, to: 99999}\n"
+      "overrides:\n  body.stiffness: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]\n");
+  EXPECT_NE(first_error(huge).find("at most 1000000"), std::string::npos) << first_error(huge);
+}
+
+TEST(SweepPlan, OrderIsSceneThenAxesThenSeeds) {
+  const Result<SweepSpec> spec = load(
+      "scenes: [../narrow_gap.yaml, ../no_path.yaml]\nplanners: [prm, rrt_connect]\n"
+      "seeds: [1, 2]\n");
+  ASSERT_TRUE(spec.ok()) << first_error(spec);
+  const Result<SweepPlan> plan = plan_sweep(spec.value());
+  ASSERT_TRUE(plan.ok());
+  ASSERT_EQ(plan->runs.size(), 8U);
+  EXPECT_EQ(plan->runs[0].scene_name, "narrow_gap");
+  EXPECT_EQ(plan->runs[0].configuration, "prm");
+  EXPECT_EQ(plan->runs[1].seed, 2U);
+  EXPECT_EQ(plan->runs[2].configuration, "rrt_connect");
+  EXPECT_EQ(plan->runs[4].scene_name, "no_path");
+  std::set<std::string> ids;
+  for (const PlannedRun& run : plan->runs) {
+    EXPECT_EQ(run.id.size(), 16U);
+    ids.insert(run.id);
+  }
+  EXPECT_EQ(ids.size(), 8U) << "every run has its own folder";
+}
+
+TEST(SweepPlan, IdsDependOnEveryInputAndNothingElse) {
+  const std::string body = "scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [4]\n";
+  const Result<SweepPlan> a = plan_sweep(load(body).value());
+  const Result<SweepPlan> b = plan_sweep(load(body).value());
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->runs[0].id, b->runs[0].id);
+  const Result<SweepPlan> other_seed =
+      plan_sweep(load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [5]\n").value());
+  const Result<SweepPlan> other_planner =
+      plan_sweep(load("scenes: [../narrow_gap.yaml]\nplanners: [lazy_prm]\nseeds: [4]\n").value());
+  const Result<SweepPlan> other_limit = plan_sweep(
+      load(body + "limits: {max_wall_seconds: 30}\n").value());
+  ASSERT_TRUE(other_seed.ok() && other_planner.ok() && other_limit.ok());
+  EXPECT_NE(a->runs[0].id, other_seed->runs[0].id);
+  EXPECT_NE(a->runs[0].id, other_planner->runs[0].id);
+  EXPECT_NE(a->runs[0].id, other_limit->runs[0].id);
+  // The scene's bytes are an input: a copy of the scene with one more comment is another run.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("softplan-sweep-ids-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kScenes + "/narrow_gap.yaml", dir / "narrow_gap.yaml");
+  const std::string local = "softplan_sweep: 1\nscenes: [narrow_gap.yaml]\nplanners: [prm]\nseeds: [4]\n";
+  const std::string before =
+      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())
+          ->runs[0].id;
+  std::ofstream(dir / "narrow_gap.yaml", std::ios::app) << "# edited\n";
+  const std::string after =
+      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())
+          ->runs[0].id;
+  EXPECT_NE(before, after);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SweepPlan, AnOverrideNoSceneAcceptsIsLocatedAtTheSpec) {
+  const Result<SweepSpec> spec = load(
+      "scenes: [../narrow_gap.yaml]\noverrides:\n  body.stiffness: [100, -5]\n");
+  ASSERT_TRUE(spec.ok());
+  const Result<SweepPlan> plan = plan_sweep(spec.value());
+  ASSERT_FALSE(plan.ok());
+  const std::string error = plan.diagnostics().front().to_string();
+  EXPECT_NE(error.find("test.yaml:4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("body.stiffness = -5"), std::string::npos) << error;
+}
+
+TEST(SweepPlan, ChunksCoverThePlanOnce) {
+  const Result<SweepPlan> plan = plan_sweep(
+      load("scenes: [../narrow_gap.yaml]\nseeds: {from: 1, to: 7}\n").value());
+  ASSERT_TRUE(plan.ok());
+  EXPECT_EQ(chunk_count(plan.value(), 3), 3U);
+  std::vector<std::size_t> seen;
+  for (std::size_t task = 0; task < 3; ++task)
+    for (const PlannedRun* run : chunk_runs(plan.value(), task, 3)) seen.push_back(run->index);
+  EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_TRUE(chunk_runs(plan.value(), 3, 3).empty());
+}
+
+TEST(SweepPlan, JsonRoundTrip) {
+  const Result<SweepPlan> plan = plan_sweep(
+      load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [2, 9]\n"
+           "overrides:\n  body.gas_amount: [4.5]\nlimits: {max_wall_seconds: 60}\n")
+          .value());
+  ASSERT_TRUE(plan.ok()) << plan.diagnostics().front().to_string();
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("softplan-plan-" + std::to_string(getpid()) + ".json");
+  std::ofstream(file) << plan_json(plan.value());
+  const Result<SweepPlan> back = read_plan_json(file.string());
+  ASSERT_TRUE(back.ok()) << back.diagnostics().front().to_string();
+  EXPECT_EQ(back->spec_hash, plan->spec_hash);
+  EXPECT_EQ(back->axis_keys, plan->axis_keys);
+  ASSERT_EQ(back->runs.size(), 2U);
+  EXPECT_EQ(back->runs[1].id, plan->runs[1].id);
+  EXPECT_EQ(back->runs[1].seed, 9U);
+  EXPECT_EQ(back->runs[1].axis_values, plan->runs[1].axis_values);
+  EXPECT_EQ(back->limits.max_wall_seconds, 60.0);
+  std::ofstream(file) << "{\"format\": \"something else\"}";
+  EXPECT_FALSE(read_plan_json(file.string()).ok());
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace softplan::sweep
