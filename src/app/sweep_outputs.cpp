@@ -132,7 +132,22 @@ void print_sweep_summary(const sweep::SweepPlan& plan, const sweep::SweepResults
     std::printf("; %zu failed, crashed, killed or interrupted (run the sweep again to retry)",
                 results.unfinished);
   if (results.pending > 0) std::printf("; %zu not run yet", results.pending);
-  std::printf("\n\n%s\nresults in %s (sweep.csv, summary.md, ompl/*.log, plots/)\n",
+  std::printf("\n");
+  // What is missing, a few lines of it: enough to find the folders.
+  constexpr std::size_t kListed = 10;
+  std::size_t listed = 0;
+  for (const sweep::RunRecord& r : results.records) {
+    if (r.finished()) continue;
+    if (listed++ == 0) std::printf("missing:\n");
+    if (listed > kListed) continue;
+    std::printf("  runs/%s  %s, %s, seed %s: %s%s%s\n", r.run->id.c_str(), r.run->scene.c_str(),
+                r.run->configuration.c_str(),
+                r.run->seed ? std::to_string(*r.run->seed).c_str() : "of the scene",
+                std::string(sweep::kRunStates.name(r.status.state)).c_str(),
+                r.status.detail.empty() ? "" : " — ", r.status.detail.c_str());
+  }
+  if (listed > kListed) std::printf("  ... and %zu more (sweep.csv lists them all)\n", listed - kListed);
+  std::printf("\n%s\nresults in %s (sweep.csv, summary.md, ompl/*.log, plots/)\n",
               sweep::summary_markdown(sweep::summarize(results)).c_str(), dir.c_str());
 }
 

@@ -19,3 +19,10 @@ softplan_add_test(app_cli_support_tests SOURCES cli_support_test.cpp LIBS softpl
 # `softplan render` with a frames.bin that is a FIFO, a device, a folder or too large (issue 17).
 softplan_add_test(app_render_input_tests SOURCES render_input_cli_test.cpp LIBS softplan_base)
 add_dependencies(app_render_input_tests softplan)
+
+# The worker pool of `softplan sweep`: exit codes, crashes, deadlines, concurrency, logs.
+softplan_add_test(app_process_pool_tests SOURCES process_pool_test.cpp LIBS softplan_app)
+
+# `softplan sweep` on the built CLI: the folder, resuming, kill deadlines, SIGTERM, collect.
+softplan_add_test(app_sweep_cli_tests SOURCES sweep_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_sweep_cli_tests softplan)
