@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev
   clang-14 libclang-rt-14-dev clang-tidy-14
   gnuplot-nox
+  ompl-demos slurm-wlm munge
   python3 python3-jsonschema python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
 )
 

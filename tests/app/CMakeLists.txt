@@ -26,3 +26,16 @@ softplan_add_test(app_process_pool_tests SOURCES process_pool_test.cpp LIBS soft
 # `softplan sweep` on the built CLI: the folder, resuming, kill deadlines, SIGTERM, collect.
 softplan_add_test(app_sweep_cli_tests SOURCES sweep_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_sweep_cli_tests softplan)
+
+# A sweep's OMPL benchmark logs through the real ompl_benchmark_statistics (ompl-demos).
+add_test(NAME app_sweep_ompl_statistics
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_ompl_test.sh $<TARGET_FILE:softplan>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(app_sweep_ompl_statistics PROPERTIES LABELS sweep TIMEOUT 600)
+
+# `softplan sweep --slurm` on a single-node Slurm cluster the test starts (as root); it fails,
+# never skips, when the cluster cannot start.
+add_test(NAME app_sweep_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:softplan>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(app_sweep_slurm PROPERTIES LABELS "sweep;slurm" TIMEOUT 900)
