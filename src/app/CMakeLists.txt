@@ -5,6 +5,7 @@ add_library(softplan_app STATIC
   command_bench.cpp
   bench_suite.cpp
   bench_implicit.cpp
+  bench_sweep.cpp
   planning_matrix.cpp
   run_frames.cpp
   command_render.cpp

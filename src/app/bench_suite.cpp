@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "app/bench_implicit.hpp"
+#include "app/bench_sweep.hpp"
+#include "softplan/sweep/sweep_results.hpp"
 #include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
@@ -728,8 +730,8 @@ void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& p
   std::ofstream out(path);
   out << "section,backend,config,x,value,unit,note\n";
   for (const BenchRow& r : rows) {
-    out << r.section << ',' << r.backend << ',' << r.config << ',' << r.x << ',' << r.value << ','
-        << r.unit << ',' << r.note << '\n';
+    out << r.section << ',' << r.backend << ',' << sweep::csv_field(r.config) << ',' << r.x << ','
+        << r.value << ',' << r.unit << ',' << sweep::csv_field(r.note) << '\n';
   }
 }
 
@@ -772,6 +774,11 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
   if (std::system(cmd.c_str()) != 0) std::printf("gnuplot failed; see %s/plots.gp\n", dir.c_str());
 }
 
+void sweep_section(Bench& bench) {
+  bench_sweep(bench.options().quick, bench.options().out_dir,
+              [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 void implicit_section(Bench& bench) {
   bench_implicit(bench.options().quick, bench.budget(),
                  [&](BenchRow row) { bench.add(std::move(row)); });
@@ -791,7 +798,8 @@ const std::vector<Section>& sections() {
                                         {"narrow_passages", narrow_passages},
                                         {"renderer", renderer},
                                         {"end_to_end", end_to_end},
-                                        {"run_api", run_api}};
+                                        {"run_api", run_api},
+                                        {"sweep", sweep_section}};
   return all;
 }
 
@@ -834,7 +842,10 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   }
   const std::filesystem::path dir(options.out_dir);
   write_csv(bench.rows(), dir / "bench.csv");
-  if (options.plots) write_plots(bench.rows(), dir);
+  // The plots are of the step and split sections; without them there is nothing to draw.
+  const bool plotted = std::any_of(bench.rows().begin(), bench.rows().end(),
+                                   [](const BenchRow& r) { return r.section == "step"; });
+  if (options.plots && plotted) write_plots(bench.rows(), dir);
   std::printf("wrote %s\n", (dir / "bench.csv").string().c_str());
   report.rows = std::move(bench.rows());
   return report;
