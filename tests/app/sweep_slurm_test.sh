@@ -2,7 +2,8 @@
 # `softplan sweep --slurm` against a real single-node Slurm cluster (slurm_cluster.sh starts it in
 # a scratch folder): a small sweep is submitted as an array job, runs to completion, and `sweep
 # collect` gives the same sweep.csv as the local pool (timing columns aside). Fails, never skips,
-# when the cluster cannot start. Needs root, slurm-wlm and munge (scripts/install-deps.sh).
+# when the cluster cannot start. Needs root (or password-less sudo), slurm-wlm and munge
+# (scripts/install-deps.sh).
 # Usage: sweep_slurm_test.sh SOFTPLAN SOURCE_DIR
 set -euo pipefail
 softplan=$1
@@ -11,13 +12,17 @@ here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 cluster=$work/cluster
 mkdir -p "$cluster"
+# The daemons need root; a developer who is not root but may sudo without a password gets them
+# through sudo (the sweep itself and sbatch run as the developer).
+as_root=()
+if [ "$(id -u)" -ne 0 ] && sudo -n true 2>/dev/null; then as_root=(sudo -n); fi
 cleanup() {
-  bash "$here/slurm_cluster.sh" stop "$cluster" || true
-  rm -rf "$work"
+  "${as_root[@]}" bash "$here/slurm_cluster.sh" stop "$cluster" || true
+  "${as_root[@]}" rm -rf "$work"
 }
 trap cleanup EXIT
 
-eval "$(bash "$here/slurm_cluster.sh" start "$cluster")"
+eval "$("${as_root[@]}" bash "$here/slurm_cluster.sh" start "$cluster")"
 echo "cluster up: $(sinfo -h -o '%P %D %T %c CPUs')"
 
 cat > "$work/spec.yaml" <<SPEC
