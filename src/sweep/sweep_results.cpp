@@ -136,12 +136,6 @@ SweepResults collect_results(const SweepPlan& plan, const std::string& dir) {
   return results;
 }
 
-bool is_timing_column(std::string_view column) {
-  constexpr std::array<std::string_view, 3> kTimings{"wall_seconds", "roadmap.plan_seconds",
-                                                     "run_wall_seconds"};
-  return std::find(kTimings.begin(), kTimings.end(), column) != kTimings.end();
-}
-
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
   std::string out = "\"";

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <limits>
 #include <filesystem>
 #include <set>
 #include <string_view>
@@ -138,11 +140,27 @@ void read_scenes(const MapReader& top, const std::string& source_name, SweepSpec
   }
 }
 
+// A name that is safe as a folder name (it is the default --out) and as one word in logs.
+void read_name(const MapReader& top, SweepSpec& spec) {
+  std::string name;
+  if (!top.read_string("name", name)) return;
+  const bool safe = name != "." && name != ".." &&
+                    std::all_of(name.begin(), name.end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' ||
+                             c == '-' || c == '.';
+                    });
+  if (!safe) {
+    top.error("name", "expected a name of letters, digits, _ - and . (it names the output "
+                      "folder), got \"" + name + "\"");
+    return;
+  }
+  spec.name = std::move(name);
+}
+
 // `seeds: [1, 2, 7]` or `seeds: {from: 1, to: 5}` (inclusive).
 void read_seeds(const MapReader& top, SweepSpec& spec) {
   if (!top.has("seeds")) return;
   DiagnosticSink& sink = top.sink();
-  spec.seeds_at = top.location_of("seeds");
   const YAML::Node node = top.value("seeds");
   constexpr std::int64_t kMaxSeed = std::numeric_limits<unsigned>::max();
   if (node.IsMap()) {
@@ -272,7 +290,7 @@ void parse_spec(const YAML::Node& root, DiagnosticSink& sink, SweepSpec& spec) {
                       "`overrides: {KEY: [values]}`)");
   if (!top.is_map()) return;
   read_version(top);
-  top.read_string("name", spec.name);
+  read_name(top, spec);
   read_scenes(top, spec.path, spec);
   read_name_axis(top, "backends", "backend", backend_names(), spec);
   read_name_axis(top, "planners", "planner", kPlannerKinds.names(), spec);

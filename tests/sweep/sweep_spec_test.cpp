@@ -96,6 +96,32 @@ TEST(SweepSpec, RepeatedValuesAndHugeSweepsAreRefused) {
   EXPECT_NE(first_error(huge).find("at most 1000000"), std::string::npos) << first_error(huge);
 }
 
+TEST(SweepSpec, UnsafeNamesAreRefused) {
+  for (const char* name : {"../up", "a/b", "..", "two words"}) {
+    const Result<SweepSpec> spec =
+        load("name: \"" + std::string(name) + "\"\nscenes: [../narrow_gap.yaml]\n");
+    EXPECT_NE(first_error(spec).find("names the output folder"), std::string::npos) << name;
+  }
+}
+
+// Whatever the bytes, the loader answers with errors (never a crash, an exception or a hang).
+TEST(SweepSpec, MalformedInputIsAnErrorNotACrash) {
+  const std::vector<std::string> inputs = {
+      "", "\t\tscenes: [", "softplan_sweep: 1\nscenes: {a: b}\n",
+      "softplan_sweep: [1]\n", "softplan_sweep: 1\nscenes: [&a x, *a]\nseeds: *a\n",
+      "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\noverrides: [1, 2]\n",
+      "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\noverrides: {body.mass: }\n",
+      "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\nseeds: {from: -1, to: 1e3}\n",
+      "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\nlimits: {max_wall_seconds: .nan}\n",
+      "softplan_sweep: 1\n---\nsoftplan_sweep: 1\n", std::string("softplan_sweep: 1\0\xff", 19),
+      "softplan_sweep: 1\nscenes: [[[[[[[[[[]]]]]]]]]]\n"};
+  for (const std::string& text : inputs) {
+    const Result<SweepSpec> spec = load_sweep_spec_from_string(text, kScenes + "/sweeps/x.yaml");
+    EXPECT_FALSE(spec.ok()) << text;
+    EXPECT_FALSE(first_error(spec).empty()) << text;
+  }
+}
+
 TEST(SweepPlan, OrderIsSceneThenAxesThenSeeds) {
   const Result<SweepSpec> spec = load(
       "scenes: [../narrow_gap.yaml, ../no_path.yaml]\nplanners: [prm, rrt_connect]\n"

@@ -55,10 +55,6 @@ struct SweepResults {
 
 [[nodiscard]] std::string sweep_csv(const SweepPlan& plan, const SweepResults& results);
 
-// The report keys that change from one execution of the same run to the next (wall-clock
-// timings); everything else in sweep.csv is a pure function of the run's inputs.
-[[nodiscard]] bool is_timing_column(std::string_view column);
-
 struct ConfigurationSummary {
   std::string scene_name;
   std::string configuration;

@@ -3,7 +3,8 @@
 // runs. Read as strictly as a scene: every error at once, each with file, line, column and key,
 // unknown keys with the nearest known one.
 //
-//   name: example                      # optional; default: the spec file's stem
+//   name: example                      # optional; default: the spec file's stem (letters,
+//                                      # digits, _ - .: it names the default output folder)
 //   scenes: [../detour.yaml, "../plate_hole*.yaml"]   # files or globs, relative to the spec
 //   backends: [native, bullet]         # each axis optional; absent: the scene's own value
 //   planners: [prm, rrt_connect]
@@ -60,7 +61,6 @@ struct SweepSpec {
   std::vector<SceneFile> scenes;
   std::vector<Axis> axes;  // backend, planner, sampler, follower, then overrides in spec order
   std::vector<unsigned> seeds;  // empty: each scene's planner.seed
-  SourceLocation seeds_at;
   SweepLimits limits;
 };
 
