@@ -43,6 +43,21 @@ std::string sweep_dir(const SweepArgs& args, const sweep::SweepPlan& plan) {
                               : args.out_dir;
 }
 
+// Slurm refuses array indices past MaxArraySize - 1; 1001 is its default.
+constexpr std::size_t kMaxArrayTasks = 1000;
+
+// A folder a sweep may write into: absent, empty, or a sweep's own (it has sweep.json); the
+// tables it writes would replace a stranger's files of the same names.
+std::string check_out_dir(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec)) return "";
+  if (!std::filesystem::is_directory(dir, ec)) return dir + " exists and is not a folder";
+  if (std::filesystem::exists(std::filesystem::path(dir) / sweep::kPlanFileName, ec)) return "";
+  if (std::filesystem::is_empty(dir, ec)) return "";
+  return dir + " holds files but is not a sweep's folder (no " +
+         std::string(sweep::kPlanFileName) + "); give another --out";
+}
+
 int exit_for(const SweepRunCounts& counts) {
   if (counts.stopped || counts.interrupted > 0) return to_int(ExitCode::kInterrupted);
   return counts.unfinished > 0 ? to_int(ExitCode::kInternalError) : to_int(ExitCode::kSuccess);
@@ -105,10 +120,27 @@ int submit_slurm(const SweepArgs& args, const sweep::SweepPlan& plan, const std:
   job.tasks = sweep::chunk_count(plan, static_cast<std::size_t>(args.slurm_options.chunk));
   SlurmOptions options = args.slurm_options;
   if (args.jobs > 0) options.cpus_per_task = args.jobs;
+  // sbatch reads `#SBATCH --output=PATH` up to the first blank and expands % in it.
+  if (job.out_dir.find_first_of(" \t\n%") != std::string::npos) {
+    std::fprintf(stderr, "softplan sweep: --slurm: the output folder %s holds a blank or %%, which "
+                         "sbatch cannot take in --output; give another --out\n",
+                 job.out_dir.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  if (job.tasks > kMaxArrayTasks) {
+    std::fprintf(stderr, "softplan sweep: --slurm: %zu array tasks are more than Slurm's default "
+                         "MaxArraySize allows (%zu); use --chunk %zu or more\n",
+                 job.tasks, kMaxArrayTasks, (job.runs + kMaxArrayTasks - 1) / kMaxArrayTasks);
+    return to_int(ExitCode::kBadInput);
+  }
   const std::string script = sbatch_script(job, options);
   if (args.dry_run) {
     std::fputs(script.c_str(), stdout);
     return to_int(ExitCode::kSuccess);
+  }
+  if (const std::string bad = check_out_dir(out.string()); !bad.empty()) {
+    std::fprintf(stderr, "softplan sweep: %s\n", bad.c_str());
+    return to_int(ExitCode::kBadInput);
   }
   std::string error;
   const std::string script_path = (out / "sweep.sbatch").string();
@@ -131,6 +163,10 @@ int submit_slurm(const SweepArgs& args, const sweep::SweepPlan& plan, const std:
 }
 
 int run_local(const SweepArgs& args, const sweep::SweepPlan& plan, const std::string& dir) {
+  if (const std::string bad = check_out_dir(dir); !bad.empty()) {
+    std::fprintf(stderr, "softplan sweep: %s\n", bad.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
   RunDirectory lock;  // one local sweep per folder at a time (the runs' own folders lock too)
   std::string error;
   if (!lock.claim(dir, {}, error) || !write_plan(plan, dir, error)) {
@@ -176,6 +212,14 @@ int collect_command(const SweepArgs& args) {
       (std::filesystem::path(args.collect_dir) / sweep::kPlanFileName).string());
   print_diagnostics(plan.diagnostics());
   if (!plan.ok()) return to_int(ExitCode::kBadInput);
+  // The folder's lock: two writers of the tables at once would tear them. A local sweep holds it
+  // until it has aggregated; a cluster's tasks never take it.
+  RunDirectory lock;
+  std::string error;
+  if (!lock.claim(args.collect_dir, {}, error)) {
+    std::fprintf(stderr, "softplan sweep collect: %s\n", error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
   return aggregate(plan.value(), args.collect_dir, args.plots);
 }
 

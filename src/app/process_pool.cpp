@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,17 +33,11 @@ struct Child {
 
 // In the child: point stdout and stderr at the job's log, run it, leave without running the
 // parent's atexit handlers or destructors (they belong to the parent's copy of the state).
-[[noreturn]] void run_child(const PoolJob& job) {
-  if (!job.log_path.empty()) {
-    const int fd = ::open(job.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      std::fflush(stdout);
-      std::fflush(stderr);
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
-    }
-  }
+[[noreturn]] void run_child(const PoolJob& job, pid_t parent) {
+  // The parent may have died between fork() and prctl(): then nobody would send the signal.
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(128 + SIGTERM);
+  if (!job.log_path.empty()) redirect_output(job.log_path);
   int code = 1;
   try {
     code = job.body();
@@ -56,22 +51,29 @@ struct Child {
   ::_exit(code);
 }
 
-bool start(std::size_t index, const PoolCallbacks& callbacks, std::vector<Child>& running) {
+enum class Started { kYes, kLater, kFailed };
+
+// Starts job `index`. A fork refused for want of resources (EAGAIN, ENOMEM) while other children
+// run is tried again once one of them ends; with none running, the job fails.
+Started start(std::size_t index, const PoolCallbacks& callbacks, std::vector<Child>& running) {
   const PoolJob job = callbacks.make_job(index);
   std::fflush(stdout);  // the child must not write the parent's buffered output again
   std::fflush(stderr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid == 0) run_child(job);
+  if (pid == 0) run_child(job, parent);
   if (pid < 0) {
-    std::fprintf(stderr, "softplan sweep: cannot start a run: fork: %s\n", std::strerror(errno));
+    const int error = errno;
+    if ((error == EAGAIN || error == ENOMEM) && !running.empty()) return Started::kLater;
+    std::fprintf(stderr, "softplan sweep: cannot start a run: fork: %s\n", std::strerror(error));
     JobEnd end;
     end.job = index;
     end.exit_code = 1;
     if (callbacks.on_end) callbacks.on_end(end);
-    return false;
+    return Started::kFailed;
   }
   running.push_back(Child{pid, index, Clock::now(), job.kill_after_seconds, false});
-  return true;
+  return Started::kYes;
 }
 
 void kill_overdue(std::vector<Child>& running) {
@@ -98,7 +100,9 @@ bool reap(std::vector<Child>& running, const PoolCallbacks& callbacks) {
       end.job = running[i].job;
       if (WIFEXITED(status)) end.exit_code = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) end.signal = WTERMSIG(status);
-      end.killed = running[i].killed;
+      // A child that ended by itself just before its deadline was not killed, though the pool
+      // may have sent the signal before reaping it.
+      end.killed = running[i].killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
       end.wall_seconds =
           std::chrono::duration<double>(Clock::now() - running[i].started).count();
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -110,6 +114,17 @@ bool reap(std::vector<Child>& running, const PoolCallbacks& callbacks) {
 }
 
 }  // namespace
+
+bool redirect_output(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::dup2(fd, STDOUT_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  ::close(fd);
+  return true;
+}
 
 int available_cores() {
   cpu_set_t set;
@@ -130,7 +145,9 @@ PoolSummary run_pool(std::size_t count, int workers, const PoolCallbacks& callba
   while (next < count || !running.empty()) {
     while (!stop_requested() && next < count &&
            running.size() < static_cast<std::size_t>(std::max(1, workers))) {
-      if (start(next, callbacks, running)) ++summary.started;
+      const Started started = start(next, callbacks, running);
+      if (started == Started::kLater) break;
+      if (started == Started::kYes) ++summary.started;
       ++next;
     }
     if (stop_requested()) {
@@ -142,13 +159,14 @@ PoolSummary run_pool(std::size_t count, int workers, const PoolCallbacks& callba
         forwarded = true;
       }
     }
-    if (reap(running, callbacks)) continue;
+    const bool reaped = reap(running, callbacks);
+    // Deadlines and progress every pass: a stream of short jobs must not starve them.
     kill_overdue(running);
     if (callbacks.on_tick && Clock::now() - tick > std::chrono::milliseconds(50)) {
       callbacks.on_tick();
       tick = Clock::now();
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    if (!reaped) std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   return summary;
 }

@@ -2,7 +2,9 @@
 // A pool of worker processes for `softplan sweep`: each job runs in a child made by fork() (no
 // exec: the child already holds the loaded program, so a trivial job costs a fork, not a program
 // start), with its stdout and stderr in a log file. A child that crashes, exits with an error or
-// outlives its deadline ends only its own job; the pool records how and goes on.
+// outlives its deadline ends only its own job; the pool records how and goes on. A child gets
+// SIGTERM when the pool's process dies, so that no orphan keeps running (or holds a folder's
+// lock) after a killed sweep.
 //
 // POSIX only. The caller must be single-threaded when it calls run_pool (fork copies one thread).
 
@@ -16,7 +18,7 @@ namespace softplan::app {
 
 struct PoolJob {
   std::function<int()> body;  // runs in the child; its return value is the exit status
-  std::string log_path;       // the child's stdout and stderr ("" : inherit the parent's)
+  std::string log_path;       // the child's stdout and stderr ("" : the parent's, or the job's own)
   double kill_after_seconds = 0.0;  // SIGKILL after this long (0: never)
 };
 
@@ -49,5 +51,10 @@ PoolSummary run_pool(std::size_t count, int workers, const PoolCallbacks& callba
 
 // The number of processors this process may run on (the default -j).
 int available_cores();
+
+// Points this process's stdout and stderr at `path` (created or truncated); false when it cannot
+// be opened (the streams are left as they were). For a job that opens its log itself, once it
+// owns its folder.
+bool redirect_output(const std::string& path);
 
 }  // namespace softplan::app

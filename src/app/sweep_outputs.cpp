@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "app/run_directory.hpp"
+#include "app/slurm_script.hpp"
 #include "softplan/sweep/ompl_log.hpp"
 
 namespace softplan::app {
@@ -55,8 +56,16 @@ std::string quoted_label(std::string text) {
   return "\"" + text + "\"";
 }
 
+// Text inside a gnuplot '...' string, where a quote is written twice.
+std::string gnuplot_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out;
+}
+
 bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::ConfigurationSummary>& rows,
                  const std::filesystem::path& dir, std::string& error) {
+  const std::string name = gnuplot_text(plan.name);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   std::string data = "# index label success low95 high95 wall_median wall_q1 wall_q3\n";
@@ -72,12 +81,12 @@ bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::Configur
   const std::string script =
       "set terminal pngcairo size 960,600\nset grid ytics\nset xtics rotate by -30 noenhanced\n"
       "set bmargin 9\nset xrange [-0.6:" + std::to_string(rows.size()) + "-0.4]\n"
-      "set output 'success_rate.png'\nset title noenhanced '" + plan.name +
+      "set output 'success_rate.png'\nset title noenhanced '" + name +
       ": success rate per scene and configuration'\nset ylabel 'success rate (95 % Wilson "
       "interval)'\nset yrange [0:1.05]\nset style fill solid 0.5\nset boxwidth 0.6\n"
       "plot 'summary.dat' using 1:3:xtic(2) with boxes notitle, '' using 1:3:4:5 with "
       "yerrorbars lc rgb 'black' pt 0 notitle\n"
-      "set output 'wall_time.png'\nset title noenhanced '" + plan.name +
+      "set output 'wall_time.png'\nset title noenhanced '" + name +
       ": wall time per run (median and interquartile range)'\nset ylabel 's'\n"
       "set autoscale y\nset logscale y\nplot 'summary.dat' using 1:6:7:8:xtic(2) with "
       "yerrorbars pt 7 notitle\n";
@@ -89,7 +98,7 @@ bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::Configur
                 dir.c_str());
     return true;
   }
-  const std::string command = "cd '" + dir.string() + "' && gnuplot plots.gp 2>gnuplot.log";
+  const std::string command = "cd " + shell_quoted(dir.string()) + " && gnuplot plots.gp 2>gnuplot.log";
   if (std::system(command.c_str()) != 0)
     std::printf("gnuplot failed; see %s/gnuplot.log\n", dir.c_str());
   return true;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -122,26 +123,58 @@ bool needs_run(const std::string& folder) {
 
 }  // namespace
 
+namespace {
+
+void print_all(const std::vector<Diagnostic>& diagnostics) {
+  for (const Diagnostic& d : diagnostics) std::fprintf(stderr, "%s\n", d.to_string().c_str());
+}
+
+// The run's folder, owned by this process: an earlier attempt's files (its log and status too)
+// moved to previous/, then this attempt's log opened. False with the reason on stderr.
+bool claim_folder(const std::string& folder, RunDirectory& directory) {
+  std::vector<std::string> outputs = run_output_names();
+  outputs.insert(outputs.end(), {kRunLogName, kInputsName, sweep::kRunStatusFileName});
+  std::string error;
+  if (!directory.claim(folder, outputs, error)) {
+    std::fprintf(stderr, "softplan sweep: %s\n", error.c_str());
+    return false;
+  }
+  const std::string log = (std::filesystem::path(folder) / kRunLogName).string();
+  if (!redirect_output(log)) {
+    std::fprintf(stderr, "softplan sweep: cannot write %s: %s\n", log.c_str(), std::strerror(errno));
+    return false;
+  }
+  return true;
+}
+
+// The scene as it was planned: a scene file edited since would give results under an id that
+// names other inputs.
+Result<Scene> planned_scene(const sweep::PlannedRun& run, const sweep::RunInputs& inputs) {
+  Result<std::string> text = read_scene_file(inputs.scene_path);
+  if (!text.ok()) return Result<Scene>::failure(text.diagnostics());
+  if (sweep::content_hash(text.value()) != run.scene_hash)
+    return make_error(SourceLocation{inputs.scene_path, 0, 0}, "",
+                      "the scene file changed since the sweep was planned; run the sweep again "
+                      "to plan it anew (the edited scene gets runs of its own)");
+  return sweep::load_run_scene(text.value(), inputs);
+}
+
+}  // namespace
+
 int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
                 const std::string& folder, const std::atomic<int>* interrupt) {
+  RunDirectory directory;
+  if (!claim_folder(folder, directory)) return to_int(ExitCode::kInternalError);
   const sweep::RunInputs inputs = sweep::run_inputs(run, limits);
-  Result<std::string> text = read_scene_file(inputs.scene_path);
-  if (!text.ok()) {
-    for (const Diagnostic& d : text.diagnostics()) std::fprintf(stderr, "%s\n", d.to_string().c_str());
-    return to_int(ExitCode::kBadInput);
-  }
-  Result<Scene> scene = sweep::load_run_scene(text.value(), inputs);
-  for (const Diagnostic& d : scene.diagnostics()) std::fprintf(stderr, "%s\n", d.to_string().c_str());
+  Result<Scene> scene = planned_scene(run, inputs);
+  print_all(scene.diagnostics());
   if (!scene.ok()) return to_int(ExitCode::kBadInput);
   Result<run::RunContext> context =
       run::RunContext::create(std::move(scene).value(), sweep::run_overrides(inputs));
-  for (const Diagnostic& d : context.diagnostics())
-    std::fprintf(stderr, "%s\n", d.to_string().c_str());
+  print_all(context.diagnostics());
   if (!context.ok()) return to_int(ExitCode::kBadInput);
-  RunDirectory directory;
   std::string error;
-  if (!directory.claim(folder, run_output_names(), error) ||
-      !write_file_atomically((std::filesystem::path(folder) / "inputs.json").string(),
+  if (!write_file_atomically((std::filesystem::path(folder) / kInputsName).string(),
                              sweep::run_inputs_json(run, inputs), error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
@@ -182,11 +215,10 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
     std::filesystem::create_directories(folder, ec);
     attempts[i] = sweep::read_run_status(folder).attempts;
     progress.started();
-    PoolJob job;
+    PoolJob job;  // the job opens its log once it owns the folder (run_planned)
     job.body = [&run, &plan, folder, interrupt = options.interrupt] {
       return run_planned(run, plan.limits, folder, interrupt);
     };
-    job.log_path = (std::filesystem::path(folder) / "log.txt").string();
     job.kill_after_seconds = kill_after;
     return job;
   };

@@ -13,6 +13,9 @@
 
 namespace softplan::app {
 
+inline constexpr const char* kRunLogName = "log.txt";
+inline constexpr const char* kInputsName = "inputs.json";
+
 struct SweepRunOptions {
   int jobs = 1;
   bool quiet = false;  // no progress output

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -22,6 +23,13 @@ std::string one_word(std::string text) {
   for (char& c : text)
     if (c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
   return text.empty() ? std::string("unnamed") : text;
+}
+
+// A file name from a scene's name, which may hold anything ("../../x" must not leave ompl/).
+std::string file_stem(std::string text) {
+  for (char& c : text)
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '_' && c != '-') c = '_';
+  return text;
 }
 
 // A value for a "; "-separated run line: no separator, no line break.
@@ -157,7 +165,7 @@ std::vector<OmplLog> ompl_benchmark_logs(const SweepPlan& plan, const SweepResul
   std::set<std::string> names;
   for (const auto& [scene, planners] : scenes) {
     const std::string experiment = one_word(planners.front().second.front()->run->scene_name);
-    std::string file = experiment;
+    std::string file = file_stem(experiment);
     for (int k = 2; !names.insert(file).second; ++k) file = experiment + "-" + std::to_string(k);
     logs.push_back({experiment, file + ".log",
                     experiment_text(plan, experiment, scene, planners, header)});

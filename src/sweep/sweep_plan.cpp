@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "softplan/run/run_context.hpp"
@@ -145,6 +146,7 @@ void add_scene_runs(const SweepSpec& spec, const SweepSpec::SceneFile& scene,
       run.id = run_id(spec, scene, *bytes, c, seed);
       run.scene = scene.relative;
       run.scene_path = scene.path;
+      run.scene_hash = content_hash(*bytes);
       run.scene_name = *name;
       run.configuration = configuration_label(spec.axes, c);
       run.axis_values = inputs_for(spec, scene, c).axis_values;
@@ -152,6 +154,12 @@ void add_scene_runs(const SweepSpec& spec, const SweepSpec::SceneFile& scene,
       plan.runs.push_back(std::move(run));
     }
   }
+}
+
+bool is_run_id(const std::string& id) {
+  return id.size() == 16 && std::all_of(id.begin(), id.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
 }
 
 std::string plan_hash(const SweepPlan& plan) {
@@ -173,6 +181,7 @@ json run_json(const PlannedRun& run) {
   j["id"] = run.id;
   j["scene"] = run.scene;
   j["scene_path"] = run.scene_path;
+  j["scene_hash"] = run.scene_hash;
   j["scene_name"] = run.scene_name;
   j["configuration"] = run.configuration;
   j["axes"] = std::move(axes);
@@ -187,6 +196,7 @@ PlannedRun run_from_json(const json& j) {
   run.id = j.at("id").get<std::string>();
   run.scene = j.at("scene").get<std::string>();
   run.scene_path = j.at("scene_path").get<std::string>();
+  run.scene_hash = j.at("scene_hash").get<std::string>();
   run.scene_name = j.at("scene_name").get<std::string>();
   run.configuration = j.at("configuration").get<std::string>();
   for (const json& pair : j.at("axes"))
@@ -220,6 +230,15 @@ Result<SweepPlan> plan_sweep(const SweepSpec& spec) {
   for (const SweepSpec::SceneFile& scene : spec.scenes)
     add_scene_runs(spec, scene, configs, plan, problems);
   if (!problems.empty()) return Result<SweepPlan>::failure(std::move(problems));
+  // Distinct inputs hash to distinct ids (the spec refuses repeated values); two runs with one id
+  // would share a folder, so a collision is refused, never run.
+  std::set<std::string> ids;
+  for (const PlannedRun& run : plan.runs) {
+    if (!ids.insert(run.id).second)
+      return make_error(SourceLocation{spec.path, 0, 0}, "",
+                        "two runs of the sweep have the same id " + run.id + " (" + run.scene +
+                            ", " + run.configuration + "); make their inputs differ");
+  }
   plan.spec_hash = plan_hash(plan);
   return plan;
 }
@@ -282,7 +301,15 @@ Result<SweepPlan> read_plan_json(const std::string& path) {
       plan.limits.max_wall_seconds = limits.at("max_wall_seconds").get<double>();
     if (limits.contains("kill_after_seconds"))
       plan.limits.kill_after_seconds = limits.at("kill_after_seconds").get<double>();
-    for (const json& run : j.at("runs")) plan.runs.push_back(run_from_json(run));
+    for (const json& run : j.at("runs")) {
+      plan.runs.push_back(run_from_json(run));
+      // A hand-edited plan must not name folders outside runs/ or misalign the CSV's columns.
+      const PlannedRun& added = plan.runs.back();
+      if (!is_run_id(added.id) || added.axis_values.size() != plan.axis_keys.size() ||
+          added.index + 1 != plan.runs.size())
+        return make_error(where, "runs." + std::to_string(plan.runs.size() - 1),
+                          "malformed sweep plan: a run's id, index or axes do not fit the plan");
+    }
     return plan;
   } catch (const json::exception& e) {
     return make_error(where, "", std::string("malformed sweep plan: ") + e.what());

@@ -49,9 +49,10 @@ ReportValue scalar_value(const json& value) {
   return {"", std::nullopt};  // null
 }
 
-// The report's key `scene` is the path as this process opened it (it differs between a local
-// pool and a cluster's tasks); the CSV's own `scene` column is the spec's name for it.
-bool kept_report_key(const std::string& key) { return key != "scene"; }
+// The report's `scene` is the path as the run's process opened it (it differs between a local
+// pool and a cluster's tasks) and its `scene_name` repeats the plan's: the CSV's own `scene` and
+// `scene_name` columns say both.
+bool kept_report_key(const std::string& key) { return key != "scene" && key != "scene_name"; }
 
 void flatten(const json& object, const std::string& prefix,
              std::vector<std::pair<std::string, ReportValue>>& out) {

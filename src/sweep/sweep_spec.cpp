@@ -234,12 +234,21 @@ void read_overrides(const MapReader& top, SweepSpec& spec) {
       continue;
     }
     Axis axis{key.Scalar(), true, {}};
-    for (const YAML::Node& value : values) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
       YAML::Emitter out;
       out.SetSeqFormat(YAML::Flow);
       out.SetMapFormat(YAML::Flow);
-      out << value;
-      axis.values.push_back(AxisValue{out.c_str(), sink.at(value)});
+      out << values[i];
+      const std::string text = out.c_str();
+      // Two equal values would be two runs with one id, racing for one folder.
+      const bool repeated = std::any_of(axis.values.begin(), axis.values.end(),
+                                        [&](const AxisValue& v) { return v.text == text; });
+      if (repeated) {
+        sink.error(sink.at(values[i]), path + "." + std::to_string(i),
+                   "the value " + text + " is listed twice");
+        continue;
+      }
+      axis.values.push_back(AxisValue{text, sink.at(values[i])});
     }
     spec.axes.push_back(std::move(axis));
   }
@@ -266,12 +275,49 @@ void read_version(const MapReader& top) {
                                     " (this softplan reads version 1)");
 }
 
+// An override of a key another part of the spec already sets would run one thing under the
+// label of another (planners: [prm] with planner.type: [rrt_connect] runs RRT-Connect as "prm").
+void check_conflicts(const MapReader& top, const SweepSpec& spec) {
+  struct Owner {
+    const char* key;
+    const char* owner;
+    bool present;
+  };
+  const auto has_axis = [&](const char* name) {
+    return std::any_of(spec.axes.begin(), spec.axes.end(),
+                       [&](const Axis& a) { return !a.is_override && a.key == name; });
+  };
+  const std::array<Owner, 7> owners{{
+      {"simulation.backend", "backends", has_axis("backend")},
+      {"planner.type", "planners", has_axis("planner")},
+      {"planner.sampler", "samplers", has_axis("sampler")},
+      {"follower.type", "followers", has_axis("follower")},
+      {"planner.seed", "seeds", !spec.seeds.empty()},
+      {"simulation.seed", "seeds", !spec.seeds.empty()},
+      {"simulation.max_wall_seconds", "limits.max_wall_seconds",
+       spec.limits.max_wall_seconds.has_value()},
+  }};
+  for (const Axis& axis : spec.axes) {
+    if (!axis.is_override) continue;
+    for (const Owner& o : owners) {
+      if (o.present && axis.key == o.key)
+        top.sink().error(axis.values.front().where, "overrides." + axis.key,
+                         "`" + axis.key + "` is already set by `" + o.owner +
+                             "`; give its values there");
+    }
+  }
+  const SweepLimits& l = spec.limits;
+  if (l.kill_after_seconds && l.max_wall_seconds && *l.kill_after_seconds <= *l.max_wall_seconds)
+    top.error("limits", "kill_after_seconds must exceed max_wall_seconds (a run ends by itself "
+                        "at max_wall_seconds; the kill is for one that does not)");
+}
+
 void check_size(const MapReader& top, const SweepSpec& spec) {
   if (spec.scenes.empty()) return;
   const std::uint64_t runs = run_count(spec);
   if (runs > kMaxSweepRuns)
-    top.error("", "the spec expands to " + std::to_string(runs) + " runs; at most " +
-                      std::to_string(kMaxSweepRuns) + " per sweep");
+    top.error("", "the spec expands to more than " + std::to_string(kMaxSweepRuns) +
+                      " runs, the most one sweep may have");
 }
 
 // The whole file, `top` its root map (the two keys that are only in a scene, softplan and
@@ -299,6 +345,7 @@ void parse_spec(const YAML::Node& root, DiagnosticSink& sink, SweepSpec& spec) {
   read_seeds(top, spec);
   read_overrides(top, spec);
   read_limits(top, spec);
+  check_conflicts(top, spec);
   check_size(top, spec);
 }
 
@@ -310,9 +357,15 @@ double SweepLimits::kill_deadline() const {
 }
 
 std::uint64_t run_count(const SweepSpec& spec) {
-  std::uint64_t runs = spec.scenes.size();
-  for (const Axis& axis : spec.axes) runs *= axis.values.size();
-  return runs * std::max<std::uint64_t>(1, spec.seeds.size());
+  // Saturating at kMaxSweepRuns + 1: 64 axes of two values must not wrap to 0 and pass the check.
+  constexpr std::uint64_t kCap = kMaxSweepRuns + 1;
+  std::uint64_t runs = std::min<std::uint64_t>(spec.scenes.size(), kCap);
+  auto times = [&](std::uint64_t factor) {
+    runs = factor != 0 && runs > kCap / factor ? kCap : std::min(kCap, runs * factor);
+  };
+  for (const Axis& axis : spec.axes) times(axis.values.size());
+  times(std::max<std::uint64_t>(1, spec.seeds.size()));
+  return runs;
 }
 
 Result<SweepSpec> load_sweep_spec_from_string(const std::string& yaml_text,
@@ -321,7 +374,11 @@ Result<SweepSpec> load_sweep_spec_from_string(const std::string& yaml_text,
   DiagnosticSink sink(source_name, diagnostics);
   SweepSpec spec;
   spec.path = source_name;
+  // The default name is the file's stem, made safe the way an explicit name must be.
   spec.name = std::filesystem::path(source_name).stem().string();
+  for (char& c : spec.name)
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '_' && c != '-' && c != '.') c = '_';
+  if (spec.name.empty() || spec.name == "." || spec.name == "..") spec.name = "sweep";
   try {
     const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
     if (documents.size() != 1 || documents.front().IsNull()) {

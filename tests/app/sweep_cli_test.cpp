@@ -116,14 +116,19 @@ TEST(SweepCli, ResumingRunsOnlyWhatIsNotFinished) {
     EXPECT_EQ(status.at("attempts"), id == crashed ? 2 : 1) << id;
   }
   // The first attempt's outputs were moved aside, not deleted.
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / crashed / "previous" / "report.json"));
+  for (const char* file : {"report.json", "log.txt", "status.json", "inputs.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / crashed / "previous" / file)) << file;
 }
+
+// A drop of 1000 s of simulated time (about 30 s of wall time here, far more under the
+// sanitizers) is killed at 2 s; the 0.01 s drop beside it takes milliseconds.
+const std::string kLongAndShort = "scenes: [" + kScenes +
+                                  "drop_low_pressure.yaml]\noverrides:\n  simulation.max_time: "
+                                  "[1000, 0.01]\n";
 
 TEST(SweepCli, ARunPastItsKillDeadlineIsRecordedAndRetried) {
   const std::filesystem::path dir = scratch("kill");
-  const std::string spec = write_spec(
-      dir, "scenes: [" + kScenes + "detour.yaml, " + kScenes +
-               "no_path.yaml]\nlimits: {kill_after_seconds: 0.4}\n");
+  const std::string spec = write_spec(dir, kLongAndShort + "limits: {kill_after_seconds: 2}\n");
   const std::string args = "sweep " + shell_quote(spec) + " --out " +
                            shell_quote((dir / "out").string()) + " -j 1 --no-plots";
   const auto r = run_cli(args);
@@ -141,12 +146,16 @@ TEST(SweepCli, ARunPastItsKillDeadlineIsRecordedAndRetried) {
 
 TEST(SweepCli, SigtermEndsTheSweepWithItsRunsRecorded) {
   const std::filesystem::path dir = scratch("term");
-  const std::string spec = write_spec(dir, "scenes: [" + kScenes + "detour.yaml]\nseeds: [1, 2, 3]\n");
+  const std::string spec = write_spec(dir, kLongAndShort);
   const std::filesystem::path out = dir / "out";
+  // SIGTERM once the first (long) run has its log, i.e. is running.
   const std::string command = shell_quote(SOFTPLAN_CLI) + " sweep " + shell_quote(spec) +
                               " --out " + shell_quote(out.string()) +
                               " -j 1 --no-plots > " + shell_quote((dir / "log").string()) +
-                              " 2>&1 & pid=$!; sleep 1; kill -TERM $pid; wait $pid; echo $?";
+                              " 2>&1 & pid=$!; for i in $(seq 600); do ls " +
+                              shell_quote(out.string()) + "/runs/*/log.txt >/dev/null 2>&1 && "
+                              "break; sleep 0.05; done; sleep 0.3; kill -TERM $pid; wait $pid; "
+                              "echo $?";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   char text[64] = {};
@@ -154,11 +163,58 @@ TEST(SweepCli, SigtermEndsTheSweepWithItsRunsRecorded) {
   pclose(pipe);
   EXPECT_EQ(std::atoi(text), 130);
   const std::vector<std::string> rows = csv_lines(out / "sweep.csv");
-  ASSERT_EQ(rows.size(), 4U);
+  ASSERT_EQ(rows.size(), 3U);
   EXPECT_NE(rows[1].find(",interrupted,1,"), std::string::npos) << rows[1];
-  EXPECT_NE(rows[2].find(",pending,0,"), std::string::npos) << rows[2];
+  EXPECT_NE(rows[2].find(",pending,0,"), std::string::npos) << "nothing starts after SIGTERM\n"
+                                                             << rows[2];
   EXPECT_TRUE(std::filesystem::exists(out / "runs" / statuses(out).begin()->first / "report.json"))
       << "the interrupted run still wrote a complete report";
+}
+
+TEST(SweepCli, AnEditedSceneIsNotRunUnderItsOldId) {
+  const std::filesystem::path dir = scratch("edited");
+  std::filesystem::copy_file(kScenes + "no_path.yaml", dir / "scene.yaml");
+  const std::string spec = write_spec(dir, "scenes: [scene.yaml]\nseeds: [1]\n");
+  const std::filesystem::path out = dir / "out";
+  ASSERT_EQ(run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
+                    " --no-plots -q").exit_code, 0);
+  // The plan in sweep.json still names the old bytes; a task of it must refuse the new ones.
+  std::ofstream(dir / "scene.yaml", std::ios::app) << "# edited\n";
+  const auto task = run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
+                            " --array-task 0 --chunk 1");
+  EXPECT_EQ(task.exit_code, 2) << task.output;
+  EXPECT_NE(task.output.find("changed since the sweep was submitted"), std::string::npos)
+      << task.output;
+  // Run again locally, the edited scene is a new run in a folder of its own.
+  ASSERT_EQ(run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
+                    " --no-plots -q").exit_code, 0);
+  EXPECT_EQ(statuses(out).size(), 2U);
+}
+
+TEST(SweepCli, AFolderThatIsNotASweepsIsLeftAlone) {
+  const std::filesystem::path dir = scratch("stranger");
+  std::filesystem::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "summary.md") << "my notes\n";
+  const std::string spec = write_spec(dir, kFastSweep);
+  const auto r = run_cli("sweep " + shell_quote(spec) + " --out " +
+                         shell_quote((dir / "out").string()) + " -q");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not a sweep's folder"), std::string::npos) << r.output;
+  std::ifstream in(dir / "out" / "summary.md");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "my notes");
+}
+
+TEST(SweepCli, AwkwardFolderNamesStillGetPlots) {
+  const std::filesystem::path dir = scratch("it's here");
+  const std::string spec = write_spec(dir, "scenes: [" + kScenes + "no_path.yaml]\n");
+  const auto r = run_cli("sweep " + shell_quote(spec) + " --out " +
+                         shell_quote((dir / "o'ut").string()) + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "o'ut" / "plots" / "success_rate.png")) << r.output;
+  }
 }
 
 TEST(SweepCli, CollectSaysWhatIsMissing) {

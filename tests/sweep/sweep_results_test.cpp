@@ -101,7 +101,7 @@ class SweepFolder : public ::testing::Test {
         << (success ? "true" : "false") << ", \"wall_seconds\": " << wall
         << ", \"simulated_seconds\": 2.5, \"replans\": " << replans
         << ", \"max_spring_strain\": 0.1, \"message\": \"a, b\", \"seed\": "
-        << *plan_.runs[index].seed << ", \"scene\": \"/abs/gap.yaml\", "
+        << *plan_.runs[index].seed << ", \"scene\": \"/abs/gap.yaml\", \"scene_name\": \"gap\", "
         << "\"roadmap\": {\"milestones\": 40, \"plan_seconds\": 0.5}, \"path\": [1, 2]}";
   }
 
@@ -145,6 +145,7 @@ TEST_F(SweepFolder, PartialSweepIsCollectedAndSummarised) {
   EXPECT_EQ(header.find(",path"), std::string::npos) << "arrays are not columns";
   EXPECT_EQ(header.find(",scene,", 30), std::string::npos)
       << "the report's own scene path is left out";
+  EXPECT_EQ(header.find(",scene_name,", 30), std::string::npos) << "one scene_name column";
   std::string row;
   int rows_seen = 0;
   while (std::getline(lines, row)) ++rows_seen;
@@ -154,6 +155,16 @@ TEST_F(SweepFolder, PartialSweepIsCollectedAndSummarised) {
   EXPECT_NE(csv.find(",pending,"), std::string::npos);
   EXPECT_NE(summary_markdown(rows).find("2/3 = 67 %"), std::string::npos)
       << summary_markdown(rows);
+}
+
+TEST_F(SweepFolder, AScenesNameCannotPutItsLogOutsideTheFolder) {
+  for (PlannedRun& run : plan_.runs) run.scene_name = "../../up/there";
+  write_run(0, RunState::kFinished, true, 1.0, 0);
+  const std::vector<OmplLog> logs =
+      ompl_benchmark_logs(plan_, collect_results(plan_, dir_.string()), OmplLogHeader{});
+  ASSERT_EQ(logs.size(), 1U);
+  EXPECT_EQ(logs[0].file_name, "______up_there.log");
+  EXPECT_EQ(logs[0].experiment, "../../up/there") << "the experiment keeps its name";
 }
 
 TEST_F(SweepFolder, OmplLogHasTheLayoutTheStatisticsScriptReads) {

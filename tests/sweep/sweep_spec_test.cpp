@@ -93,7 +93,43 @@ TEST(SweepSpec, RepeatedValuesAndHugeSweepsAreRefused) {
   const Result<SweepSpec> huge = load(
       "scenes: [../narrow_gap.yaml]\nseeds: {from: 0, to: 99999}\n"
       "overrides:\n  body.stiffness: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]\n");
-  EXPECT_NE(first_error(huge).find("at most 1000000"), std::string::npos) << first_error(huge);
+  EXPECT_NE(first_error(huge).find("more than 1000000 runs"), std::string::npos)
+      << first_error(huge);
+  // 64 axes of two values: 2^64 runs, which a plain product would wrap to 0.
+  std::string wide = "scenes: [../narrow_gap.yaml]\noverrides:\n";
+  for (int i = 0; i < 64; ++i) wide += "  obstacles.0.k" + std::to_string(i) + ": [1, 2]\n";
+  const Result<SweepSpec> overflow = load(wide);
+  EXPECT_NE(first_error(overflow).find("more than 1000000 runs"), std::string::npos)
+      << first_error(overflow);
+  EXPECT_NE(first_error(load("scenes: [../narrow_gap.yaml]\noverrides:\n"
+                             "  simulation.max_time: [0.5, 0.50, 0.5]\n"))
+                .find("overrides.simulation.max_time.2: the value 0.5 is listed twice"),
+            std::string::npos);
+}
+
+// An override of a key an axis, the seeds or the limits set would run one thing under the label
+// of another.
+TEST(SweepSpec, OverridesMayNotSetWhatAnAxisSets) {
+  const Result<SweepSpec> spec =
+      load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [1]\n"
+           "limits: {max_wall_seconds: 10}\noverrides:\n  planner.type: [rrt_connect]\n"
+           "  planner.seed: [5, 6]\n  simulation.max_wall_seconds: [3]\n  body.mass: [1]\n");
+  ASSERT_FALSE(spec.ok());
+  std::vector<std::string> errors;
+  for (const Diagnostic& d : spec.diagnostics()) errors.push_back(d.to_string());
+  ASSERT_EQ(errors.size(), 3U);
+  EXPECT_NE(errors[0].find("test.yaml:7:18: error: overrides.planner.type: `planner.type` is "
+                           "already set by `planners`"),
+            std::string::npos)
+      << errors[0];
+  EXPECT_NE(errors[1].find("already set by `seeds`"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find("already set by `limits.max_wall_seconds`"), std::string::npos);
+  EXPECT_TRUE(load("scenes: [../narrow_gap.yaml]\noverrides:\n  planner.type: [prm]\n").ok())
+      << "without a planners axis, planner.type is an ordinary key";
+  EXPECT_NE(first_error(load("scenes: [../narrow_gap.yaml]\n"
+                             "limits: {max_wall_seconds: 10, kill_after_seconds: 5}\n"))
+                .find("kill_after_seconds must exceed max_wall_seconds"),
+            std::string::npos);
 }
 
 TEST(SweepSpec, UnsafeNamesAreRefused) {
@@ -102,6 +138,11 @@ TEST(SweepSpec, UnsafeNamesAreRefused) {
         load("name: \"" + std::string(name) + "\"\nscenes: [../narrow_gap.yaml]\n");
     EXPECT_NE(first_error(spec).find("names the output folder"), std::string::npos) << name;
   }
+  // A default name from an awkward file name is made safe instead.
+  const Result<SweepSpec> stem = load_sweep_spec_from_string(
+      "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\n", kScenes + "/sweeps/it's a test.yaml");
+  ASSERT_TRUE(stem.ok()) << first_error(stem);
+  EXPECT_EQ(stem->name, "it_s_a_test");
 }
 
 // Whatever the bytes, the loader answers with errors (never a crash, an exception or a hang).

@@ -21,7 +21,8 @@ struct PlannedRun {
   std::string id;             // 16 hex digits; the folder is runs/<id>
   std::string scene;          // the scene file as the spec names it (relative to the spec)
   std::string scene_path;     // the scene file as it opens from the working folder
-  std::string scene_name;     // the scene's file stem: the OMPL experiment
+  std::string scene_hash;     // content_hash of the scene file's bytes when it was planned
+  std::string scene_name;     // the scene's `name` (default: its file stem): the OMPL experiment
   std::string configuration;  // the axis values but scene and seed: "prm", "bullet / gaussian"
   // Each axis of the spec with this run's value (key, value text), in spec order.
   std::vector<std::pair<std::string, std::string>> axis_values;
