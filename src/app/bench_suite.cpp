@@ -19,7 +19,6 @@
 
 #include "app/bench_implicit.hpp"
 #include "app/bench_sweep.hpp"
-#include "softplan/sweep/sweep_results.hpp"
 #include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
@@ -34,6 +33,7 @@
 #include "softplan/sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/stable_step.hpp"
+#include "softplan/sweep/sweep_results.hpp"
 
 namespace softplan::app {
 namespace {
@@ -786,20 +786,14 @@ void implicit_section(Bench& bench) {
 
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
-  static const std::vector<Section> all{{"step", step_scaling},
-                                        {"ratios", step_ratios},
-                                        {"stable_dt", stable_dt},
-                                        {"implicit", implicit_section},
-                                        {"contact", contact_cost},
-                                        {"monitor", monitor_cost},
-                                        {"mesh_loading", mesh_loading},
-                                        {"mesh_scenes", mesh_scene_rates},
-                                        {"planner", planner},
-                                        {"narrow_passages", narrow_passages},
-                                        {"renderer", renderer},
-                                        {"end_to_end", end_to_end},
-                                        {"run_api", run_api},
-                                        {"sweep", sweep_section}};
+  static const std::vector<Section> all{
+      {"step", step_scaling},         {"ratios", step_ratios},
+      {"stable_dt", stable_dt},       {"implicit", implicit_section},
+      {"contact", contact_cost},      {"monitor", monitor_cost},
+      {"mesh_loading", mesh_loading}, {"mesh_scenes", mesh_scene_rates},
+      {"planner", planner},           {"narrow_passages", narrow_passages},
+      {"renderer", renderer},         {"end_to_end", end_to_end},
+      {"run_api", run_api},           {"sweep", sweep_section}};
   return all;
 }
 

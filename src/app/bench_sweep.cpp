@@ -18,14 +18,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string scene(const char* name) {
-  return std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name;
-}
+std::string scene(const char* name) { return std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name; }
 
 std::filesystem::path write_spec(const std::filesystem::path& dir, const std::string& name,
                                  const std::string& body) {
   std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / (name + ".yaml");
+  std::filesystem::path path = dir / (name + ".yaml");
   std::ofstream(path) << "softplan_sweep: 1\nname: " << name << "\n" << body;
   return path;
 }
@@ -35,9 +33,8 @@ double time_sweep(const std::filesystem::path& spec, const std::filesystem::path
                   bool fresh) {
   if (fresh) std::filesystem::remove_all(out);
   const std::string command = shell_quoted(this_executable()) + " sweep " +
-                              shell_quoted(spec.string()) + " --out " +
-                              shell_quoted(out.string()) + " -j " + std::to_string(jobs) +
-                              " -q --no-plots > /dev/null 2>&1";
+                              shell_quoted(spec.string()) + " --out " + shell_quoted(out.string()) +
+                              " -j " + std::to_string(jobs) + " -q --no-plots > /dev/null 2>&1";
   const Clock::time_point start = Clock::now();
   const int status = std::system(command.c_str());
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -59,8 +56,9 @@ void throughput(bool quick, const std::filesystem::path& dir,
                 const std::function<void(BenchRow)>& add) {
   const int seeds = quick ? 4 : 16;
   const std::filesystem::path spec =
-      write_spec(dir, "cpu_bound", "scenes: [" + scene("plate_hole_fits.yaml") +
-                                       "]\nseeds: {from: 1, to: " + std::to_string(seeds) + "}\n");
+      write_spec(dir, "cpu_bound",
+                 "scenes: [" + scene("plate_hole_fits.yaml") +
+                     "]\nseeds: {from: 1, to: " + std::to_string(seeds) + "}\n");
   double best[3] = {1e300, 1e300, 1e300};
   for (int rep = 0; rep < (quick ? 1 : 3); ++rep) {
     for (const int jobs : {1, 2}) {
@@ -83,10 +81,11 @@ void overhead_and_resume(bool quick, const std::filesystem::path& dir,
                          const std::function<void(BenchRow)>& add) {
   const int runs = quick ? 100 : 1000;
   // One step of a small free body: the run itself is about 2 ms, the rest is the sweep's.
-  const std::filesystem::path spec = write_spec(
-      dir, "trivial", "scenes: [" + scene("drop_low_pressure.yaml") +
-                          "]\noverrides:\n  simulation.max_time: [0.002]\nseeds: {from: 1, to: " +
-                          std::to_string(runs) + "}\n");
+  const std::filesystem::path spec =
+      write_spec(dir, "trivial",
+                 "scenes: [" + scene("drop_low_pressure.yaml") +
+                     "]\noverrides:\n  simulation.max_time: [0.002]\nseeds: {from: 1, to: " +
+                     std::to_string(runs) + "}\n");
   const std::filesystem::path out = dir / "trivial";
   const double total = time_sweep(spec, out, 1, true);
   if (total < 0) {
@@ -107,8 +106,7 @@ void overhead_and_resume(bool quick, const std::filesystem::path& dir,
 
 }  // namespace
 
-void bench_sweep(bool quick, const std::string& out_dir,
-                 const std::function<void(BenchRow)>& add) {
+void bench_sweep(bool quick, const std::string& out_dir, const std::function<void(BenchRow)>& add) {
   std::printf("sweep: softplan sweep -j 1 / -j 2, trivial runs, resume\n");
   const std::filesystem::path dir = std::filesystem::path(out_dir) / "sweep";
   throughput(quick, dir, add);

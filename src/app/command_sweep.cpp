@@ -54,8 +54,8 @@ std::string check_out_dir(const std::string& dir) {
   if (!std::filesystem::is_directory(dir, ec)) return dir + " exists and is not a folder";
   if (std::filesystem::exists(std::filesystem::path(dir) / sweep::kPlanFileName, ec)) return "";
   if (std::filesystem::is_empty(dir, ec)) return "";
-  return dir + " holds files but is not a sweep's folder (no " +
-         std::string(sweep::kPlanFileName) + "); give another --out";
+  return dir + " holds files but is not a sweep's folder (no " + std::string(sweep::kPlanFileName) +
+         "); give another --out";
 }
 
 int exit_for(const SweepRunCounts& counts) {
@@ -122,14 +122,16 @@ int submit_slurm(const SweepArgs& args, const sweep::SweepPlan& plan, const std:
   if (args.jobs > 0) options.cpus_per_task = args.jobs;
   // sbatch reads `#SBATCH --output=PATH` up to the first blank and expands % in it.
   if (job.out_dir.find_first_of(" \t\n%") != std::string::npos) {
-    std::fprintf(stderr, "softplan sweep: --slurm: the output folder %s holds a blank or %%, which "
-                         "sbatch cannot take in --output; give another --out\n",
+    std::fprintf(stderr,
+                 "softplan sweep: --slurm: the output folder %s holds a blank or %%, which "
+                 "sbatch cannot take in --output; give another --out\n",
                  job.out_dir.c_str());
     return to_int(ExitCode::kBadInput);
   }
   if (job.tasks > kMaxArrayTasks) {
-    std::fprintf(stderr, "softplan sweep: --slurm: %zu array tasks are more than Slurm's default "
-                         "MaxArraySize allows (%zu); use --chunk %zu or more\n",
+    std::fprintf(stderr,
+                 "softplan sweep: --slurm: %zu array tasks are more than Slurm's default "
+                 "MaxArraySize allows (%zu); use --chunk %zu or more\n",
                  job.tasks, kMaxArrayTasks, (job.runs + kMaxArrayTasks - 1) / kMaxArrayTasks);
     return to_int(ExitCode::kBadInput);
   }
@@ -144,7 +146,8 @@ int submit_slurm(const SweepArgs& args, const sweep::SweepPlan& plan, const std:
   }
   std::string error;
   const std::string script_path = (out / "sweep.sbatch").string();
-  if (!write_plan(plan, out.string(), error) || !ensure_directory((out / "slurm").string(), error) ||
+  if (!write_plan(plan, out.string(), error) ||
+      !ensure_directory((out / "slurm").string(), error) ||
       !write_file_atomically(script_path, script, error)) {
     std::fprintf(stderr, "softplan sweep: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
@@ -156,9 +159,10 @@ int submit_slurm(const SweepArgs& args, const sweep::SweepPlan& plan, const std:
     return to_int(ExitCode::kInternalError);
   }
   write_file_atomically((out / "slurm" / "job_id").string(), *id + "\n", error);
-  std::printf("submitted job %s: %zu runs in %zu array tasks; when they are done: softplan "
-              "sweep collect %s\n",
-              id->c_str(), job.runs, job.tasks, shell_quoted(out.string()).c_str());
+  std::printf(
+      "submitted job %s: %zu runs in %zu array tasks; when they are done: softplan "
+      "sweep collect %s\n",
+      id->c_str(), job.runs, job.tasks, shell_quoted(out.string()).c_str());
   return to_int(ExitCode::kSuccess);
 }
 
@@ -176,14 +180,16 @@ int run_local(const SweepArgs& args, const sweep::SweepPlan& plan, const std::st
   const InterruptGuard interrupt;
   SweepRunOptions options{args.jobs > 0 ? args.jobs : available_cores(), args.quiet,
                           interrupt.flag()};
-  const SweepRunCounts counts = execute_runs(plan, [&] {
-    std::vector<const sweep::PlannedRun*> all;
-    for (const sweep::PlannedRun& run : plan.runs) all.push_back(&run);
-    return all;
-  }(), dir, options);
+  const SweepRunCounts counts = execute_runs(
+      plan,
+      [&] {
+        std::vector<const sweep::PlannedRun*> all;
+        for (const sweep::PlannedRun& run : plan.runs) all.push_back(&run);
+        return all;
+      }(),
+      dir, options);
   if (counts.skipped > 0)
-    std::printf("%zu of %zu runs were already finished (kept)\n", counts.skipped,
-                plan.runs.size());
+    std::printf("%zu of %zu runs were already finished (kept)\n", counts.skipped, plan.runs.size());
   const int aggregated = aggregate(plan, dir, args.plots);
   const int code = exit_for(counts);
   return code != to_int(ExitCode::kSuccess) ? code : aggregated;
@@ -191,8 +197,9 @@ int run_local(const SweepArgs& args, const sweep::SweepPlan& plan, const std::st
 
 int sweep_command(const SweepArgs& args) {
   if (args.spec_path.empty()) {
-    std::fprintf(stderr, "softplan sweep: expected a sweep spec (softplan sweep SPEC.yaml) or "
-                         "`softplan sweep collect DIR`\n");
+    std::fprintf(stderr,
+                 "softplan sweep: expected a sweep spec (softplan sweep SPEC.yaml) or "
+                 "`softplan sweep collect DIR`\n");
     return to_int(ExitCode::kBadInput);
   }
   Result<sweep::SweepSpec> spec = sweep::load_sweep_spec(args.spec_path);

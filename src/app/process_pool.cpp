@@ -103,8 +103,7 @@ bool reap(std::vector<Child>& running, const PoolCallbacks& callbacks) {
       // A child that ended by itself just before its deadline was not killed, though the pool
       // may have sent the signal before reaping it.
       end.killed = running[i].killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
-      end.wall_seconds =
-          std::chrono::duration<double>(Clock::now() - running[i].started).count();
+      end.wall_seconds = std::chrono::duration<double>(Clock::now() - running[i].started).count();
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
       if (callbacks.on_end) callbacks.on_end(end);
       any = true;

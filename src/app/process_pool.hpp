@@ -26,7 +26,7 @@ struct JobEnd {
   std::size_t job = 0;
   std::optional<int> exit_code;  // absent when a signal ended the child
   int signal = 0;
-  bool killed = false;       // by the pool, past kill_after_seconds
+  bool killed = false;        // by the pool, past kill_after_seconds
   double wall_seconds = 0.0;  // from fork to reaped
 };
 

@@ -28,8 +28,8 @@ bool clock_parts(const std::string& s, std::size_t max_parts) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t colon = s.find(':', start);
-    if (!all_digits(s.substr(start, colon == std::string::npos ? std::string::npos
-                                                               : colon - start)))
+    if (!all_digits(
+            s.substr(start, colon == std::string::npos ? std::string::npos : colon - start)))
       return false;
     ++parts;
     if (colon == std::string::npos) return parts <= max_parts;
@@ -44,8 +44,9 @@ std::string check_slurm_time(const std::string& time) {
   const bool ok = dash == std::string::npos
                       ? clock_parts(time, 3)
                       : all_digits(time.substr(0, dash)) && clock_parts(time.substr(dash + 1), 3);
-  return ok ? "" : "expected a Slurm time limit (minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S), got `" +
-                       time + "`";
+  return ok ? ""
+            : "expected a Slurm time limit (minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S), got `" +
+                  time + "`";
 }
 
 std::string check_slurm_partition(const std::string& partition) {
@@ -121,9 +122,8 @@ std::optional<std::string> submit_sbatch(const std::string& script_path, std::st
     return std::nullopt;
   }
   // --parsable prints "jobid" or "jobid;cluster".
-  const std::string id = output.substr(output.rfind('\n') == std::string::npos
-                                           ? 0
-                                           : output.rfind('\n') + 1);
+  const std::string id =
+      output.substr(output.rfind('\n') == std::string::npos ? 0 : output.rfind('\n') + 1);
   return id.substr(0, id.find(';'));
 }
 

@@ -73,20 +73,24 @@ bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::Configur
     const sweep::ConfigurationSummary& r = rows[i];
     char numbers[256];
     std::snprintf(numbers, sizeof numbers, " %.6g %.6g %.6g %.6g %.6g %.6g", r.success_rate(),
-                  r.success_95.low, r.success_95.high, r.wall_seconds.median,
-                  r.wall_seconds.q1, r.wall_seconds.q3);
+                  r.success_95.low, r.success_95.high, r.wall_seconds.median, r.wall_seconds.q1,
+                  r.wall_seconds.q3);
     data += std::to_string(i) + " " + quoted_label(r.scene_name + ": " + r.configuration) +
             (r.wall_seconds.count > 0 ? numbers : " 0 0 1 NaN NaN NaN") + "\n";
   }
   const std::string script =
       "set terminal pngcairo size 960,600\nset grid ytics\nset xtics rotate by -30 noenhanced\n"
-      "set bmargin 9\nset xrange [-0.6:" + std::to_string(rows.size()) + "-0.4]\n"
-      "set output 'success_rate.png'\nset title noenhanced '" + name +
+      "set bmargin 9\nset xrange [-0.6:" +
+      std::to_string(rows.size()) +
+      "-0.4]\n"
+      "set output 'success_rate.png'\nset title noenhanced '" +
+      name +
       ": success rate per scene and configuration'\nset ylabel 'success rate (95 % Wilson "
       "interval)'\nset yrange [0:1.05]\nset style fill solid 0.5\nset boxwidth 0.6\n"
       "plot 'summary.dat' using 1:3:xtic(2) with boxes notitle, '' using 1:3:4:5 with "
       "yerrorbars lc rgb 'black' pt 0 notitle\n"
-      "set output 'wall_time.png'\nset title noenhanced '" + name +
+      "set output 'wall_time.png'\nset title noenhanced '" +
+      name +
       ": wall time per run (median and interquartile range)'\nset ylabel 's'\n"
       "set autoscale y\nset logscale y\nplot 'summary.dat' using 1:6:7:8:xtic(2) with "
       "yerrorbars pt 7 notitle\n";
@@ -98,7 +102,8 @@ bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::Configur
                 dir.c_str());
     return true;
   }
-  const std::string command = "cd " + shell_quoted(dir.string()) + " && gnuplot plots.gp 2>gnuplot.log";
+  const std::string command =
+      "cd " + shell_quoted(dir.string()) + " && gnuplot plots.gp 2>gnuplot.log";
   if (std::system(command.c_str()) != 0)
     std::printf("gnuplot failed; see %s/gnuplot.log\n", dir.c_str());
   return true;
@@ -115,8 +120,7 @@ bool write_sweep_outputs(const sweep::SweepPlan& plan, const std::string& dir,
   if (!write_file_atomically((root / "sweep.csv").string(), sweep::sweep_csv(plan, results),
                              error) ||
       !write_file_atomically((root / "summary.csv").string(), sweep::summary_csv(rows), error) ||
-      !write_file_atomically((root / "summary.md").string(), sweep::summary_markdown(rows),
-                             error))
+      !write_file_atomically((root / "summary.md").string(), sweep::summary_markdown(rows), error))
     return false;
   sweep::OmplLogHeader header;
   header.host = host_name();
@@ -155,7 +159,8 @@ void print_sweep_summary(const sweep::SweepPlan& plan, const sweep::SweepResults
                 std::string(sweep::kRunStates.name(r.status.state)).c_str(),
                 r.status.detail.empty() ? "" : " — ", r.status.detail.c_str());
   }
-  if (listed > kListed) std::printf("  ... and %zu more (sweep.csv lists them all)\n", listed - kListed);
+  if (listed > kListed)
+    std::printf("  ... and %zu more (sweep.csv lists them all)\n", listed - kListed);
   std::printf("\n%s\nresults in %s (sweep.csv, summary.md, ompl/*.log, plots/)\n",
               sweep::summary_markdown(sweep::summarize(results)).c_str(), dir.c_str());
 }

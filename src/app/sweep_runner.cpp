@@ -4,10 +4,11 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -44,8 +45,8 @@ class SweepProgress {
     const std::size_t done = ok_ + failed_;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     std::string eta = "-";
-    if (done > 0 && done < total_) eta = clock_text(elapsed / static_cast<double>(done) *
-                                                    static_cast<double>(total_ - done));
+    if (done > 0 && done < total_)
+      eta = clock_text(elapsed / static_cast<double>(done) * static_cast<double>(total_ - done));
     char line[256];
     if (tty_) {
       constexpr int kWidth = 24;
@@ -57,9 +58,11 @@ class SweepProgress {
       std::fputs(line, stderr);
       if (final_line) std::fputc('\n', stderr);
     } else {
-      std::snprintf(line, sizeof line, "%s: %zu/%zu done (%zu failed), %zu running, %s elapsed, "
-                    "ETA %s\n", name_.c_str(), done, total_, failed_, running_,
-                    clock_text(elapsed).c_str(), eta.c_str());
+      std::snprintf(line, sizeof line,
+                    "%s: %zu/%zu done (%zu failed), %zu running, %s elapsed, "
+                    "ETA %s\n",
+                    name_.c_str(), done, total_, failed_, running_, clock_text(elapsed).c_str(),
+                    eta.c_str());
       std::fputs(line, stderr);
     }
     std::fflush(stderr);
@@ -67,7 +70,7 @@ class SweepProgress {
 
  private:
   static std::string clock_text(double seconds) {
-    const auto s = static_cast<long long>(seconds + 0.5);
+    const long long s = std::llround(seconds);
     char text[32];
     if (s >= 3600) {
       std::snprintf(text, sizeof text, "%lld:%02lld:%02lld", s / 3600, s / 60 % 60, s % 60);
@@ -141,7 +144,8 @@ bool claim_folder(const std::string& folder, RunDirectory& directory) {
   }
   const std::string log = (std::filesystem::path(folder) / kRunLogName).string();
   if (!redirect_output(log)) {
-    std::fprintf(stderr, "softplan sweep: cannot write %s: %s\n", log.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "softplan sweep: cannot write %s: %s\n", log.c_str(),
+                 std::strerror(errno));
     return false;
   }
   return true;
@@ -225,8 +229,8 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
   callbacks.on_end = [&](const JobEnd& end) {
     const std::string folder = sweep::run_folder(dir, *todo[end.job]);
     sweep::RunStatus status;
-    status.state = sweep::classify_exit(end.exit_code, end.signal, end.killed,
-                                        report_present(folder));
+    status.state =
+        sweep::classify_exit(end.exit_code, end.signal, end.killed, report_present(folder));
     status.exit_code = end.exit_code.value_or(-1);
     status.signal = end.signal;
     status.attempts = attempts[end.job] + 1;
@@ -237,9 +241,15 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
                                sweep::run_status_json(status), error))
       std::fprintf(stderr, "softplan sweep: %s\n", error.c_str());
     switch (status.state) {
-      case sweep::RunState::kFinished: ++counts.finished; break;
-      case sweep::RunState::kInterrupted: ++counts.interrupted; break;
-      default: ++counts.unfinished; break;
+      case sweep::RunState::kFinished:
+        ++counts.finished;
+        break;
+      case sweep::RunState::kInterrupted:
+        ++counts.interrupted;
+        break;
+      default:
+        ++counts.unfinished;
+        break;
     }
     progress.reaped();
     progress.ended(status.state == sweep::RunState::kFinished);

@@ -73,13 +73,14 @@ int outcome_index(const RunRecord& r) {
 std::string run_line(const RunRecord& r) {
   std::ostringstream line;
   char number[32];
-  const double time = r.finished() && r.number("wall_seconds") ? *r.number("wall_seconds")
-                                                               : r.status.wall_seconds;
+  const double time =
+      r.finished() && r.number("wall_seconds") ? *r.number("wall_seconds") : r.status.wall_seconds;
   std::snprintf(number, sizeof number, "%.9g", time);
   line << number << "; " << (r.success() ? 1 : 0) << "; " << outcome_index(r) << "; ";
   for (const Property& p : kReportProperties) {
     const ReportValue* value = r.field(p.report_key);
-    if (value != nullptr && value->number && std::isfinite(*value->number)) line << cell(value->text);
+    if (value != nullptr && value->number && std::isfinite(*value->number))
+      line << cell(value->text);
     line << "; ";
   }
   return line.str();
@@ -102,11 +103,10 @@ void write_planner(std::ostringstream& out, const std::string& configuration,
   out << ".\n";
 }
 
-std::string experiment_text(const SweepPlan& plan, const std::string& experiment,
-                            const std::string& scene,
-                            const std::vector<std::pair<std::string, std::vector<const RunRecord*>>>&
-                                planners,
-                            const OmplLogHeader& header) {
+std::string experiment_text(
+    const SweepPlan& plan, const std::string& experiment, const std::string& scene,
+    const std::vector<std::pair<std::string, std::vector<const RunRecord*>>>& planners,
+    const OmplLogHeader& header) {
   std::ostringstream out;
   std::size_t most_runs = 0;
   for (const auto& [name, runs] : planners) most_runs = std::max(most_runs, runs.size());
@@ -117,8 +117,8 @@ std::string experiment_text(const SweepPlan& plan, const std::string& experiment
   out << "Experiment " << experiment << "\n";
   out << "Running on " << one_word(header.host) << "\n";
   out << "Starting at " << header.start_time << "\n";
-  out << "<<<|\nsoftplan sweep " << plan.name << ": scene " << scene << ", "
-      << planners.size() << " configurations\n|>>>\n";
+  out << "<<<|\nsoftplan sweep " << plan.name << ": scene " << scene << ", " << planners.size()
+      << " configurations\n|>>>\n";
   if (!header.cpu_info.empty()) out << "<<<|\n" << header.cpu_info << "\n|>>>\n";
   out << first_seed << " is the random seed\n";
   out << plan.limits.max_wall_seconds.value_or(0.0) << " seconds per run\n";
@@ -147,7 +147,8 @@ std::vector<std::string> ompl_outcome_names() {
 std::vector<OmplLog> ompl_benchmark_logs(const SweepPlan& plan, const SweepResults& results,
                                          const OmplLogHeader& header) {
   // scene -> configuration -> started runs, all in plan order.
-  std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::vector<const RunRecord*>>>>>
+  std::vector<
+      std::pair<std::string, std::vector<std::pair<std::string, std::vector<const RunRecord*>>>>>
       scenes;
   for (const RunRecord& r : results.records) {
     if (r.status.state == RunState::kPending) continue;
@@ -167,8 +168,8 @@ std::vector<OmplLog> ompl_benchmark_logs(const SweepPlan& plan, const SweepResul
     const std::string experiment = one_word(planners.front().second.front()->run->scene_name);
     std::string file = file_stem(experiment);
     for (int k = 2; !names.insert(file).second; ++k) file = experiment + "-" + std::to_string(k);
-    logs.push_back({experiment, file + ".log",
-                    experiment_text(plan, experiment, scene, planners, header)});
+    logs.push_back(
+        {experiment, file + ".log", experiment_text(plan, experiment, scene, planners, header)});
   }
   return logs;
 }

@@ -42,10 +42,11 @@ Result<Scene> load_run_scene(const std::string& scene_text, const RunInputs& inp
     overrides.push_back(SceneOverride{axis_scene_key(key), value});
   Result<Scene> scene = load_scene_with_overrides(scene_text, inputs.scene_path, overrides);
   if (!scene.ok()) return scene;
+  std::vector<Diagnostic> notices = scene.diagnostics();
   Scene applied = run::apply_overrides(std::move(scene).value(), run_overrides(inputs));
   std::vector<Diagnostic> problems = run::check_runnable(applied);
   if (has_errors(problems)) return Result<Scene>::failure(std::move(problems));
-  return Result<Scene>(std::move(applied), scene.diagnostics());
+  return Result<Scene>(std::move(applied), std::move(notices));
 }
 
 std::string run_inputs_json(const PlannedRun& run, const RunInputs& inputs) {

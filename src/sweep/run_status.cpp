@@ -7,16 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "softplan/base/exit_codes.hpp"
-
 #include "sweep/json_file.hpp"
 
 namespace softplan::sweep {
 
-RunState classify_exit(std::optional<int> exit_code, int signal, bool killed,
-                       bool report_written) {
+RunState classify_exit(std::optional<int> exit_code, int signal, bool killed, bool report_written) {
   if (killed) return RunState::kKilled;
-  if (!exit_code) return signal == SIGINT || signal == SIGTERM ? RunState::kInterrupted
-                                                               : RunState::kCrashed;
+  if (!exit_code)
+    return signal == SIGINT || signal == SIGTERM ? RunState::kInterrupted : RunState::kCrashed;
   switch (static_cast<ExitCode>(*exit_code)) {
     case ExitCode::kInterrupted:
     case ExitCode::kTerminated:

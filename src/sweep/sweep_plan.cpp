@@ -12,7 +12,6 @@
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sweep/run_inputs.hpp"
-
 #include "sweep/json_file.hpp"
 
 namespace softplan::sweep {
@@ -57,8 +56,7 @@ Diagnostic relocate(Diagnostic d, const std::vector<Axis>& axes, const Configura
     const std::string scene_key = axis_scene_key(axes[a]);
     if (d.where.file == "<override " + scene_key + ">" || d.key == scene_key) {
       d.where = value.where;
-      d.message = "scene " + scene + " with " + axes[a].key + " = " + value.text + ": " +
-                  d.message;
+      d.message = "scene " + scene + " with " + axes[a].key + " = " + value.text + ": " + d.message;
       return d;
     }
   }

@@ -245,15 +245,14 @@ std::string summary_markdown(const std::vector<ConfigurationSummary>& rows) {
       "simulated s | replans | max strain |\n|---|---|---|---|---|---|---|---|\n";
   for (const ConfigurationSummary& r : rows) {
     char success[96];
-    std::snprintf(success, sizeof success, "%d/%d = %.0f %% [%.0f, %.0f]", r.successes,
-                  r.finished, 100.0 * r.success_rate(), 100.0 * r.success_95.low,
-                  100.0 * r.success_95.high);
+    std::snprintf(success, sizeof success, "%d/%d = %.0f %% [%.0f, %.0f]", r.successes, r.finished,
+                  100.0 * r.success_rate(), 100.0 * r.success_95.low, 100.0 * r.success_95.high);
     std::string runs = std::to_string(r.finished);
     if (r.finished != r.planned) runs += " of " + std::to_string(r.planned);
-    out += "| " + r.scene_name + " | " + r.configuration + " | " + runs + " | " + success +
-           " | " + quartile_text(r.wall_seconds, 2) + " | " +
-           quartile_text(r.simulated_seconds, 2) + " | " + quartile_text(r.replans, 1) + " | " +
-           quartile_text(r.max_spring_strain, 3) + " |\n";
+    out += "| " + r.scene_name + " | " + r.configuration + " | " + runs + " | " + success + " | " +
+           quartile_text(r.wall_seconds, 2) + " | " + quartile_text(r.simulated_seconds, 2) +
+           " | " + quartile_text(r.replans, 1) + " | " + quartile_text(r.max_spring_strain, 3) +
+           " |\n";
   }
   return out;
 }

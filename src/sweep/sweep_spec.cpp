@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <string_view>
 
@@ -26,7 +26,7 @@ using scene_detail::MapReader;
 
 constexpr int kSpecFormatVersion = 1;
 constexpr std::array<std::string_view, 10> kTopKeys{
-    "softplan_sweep", "name",  "scenes", "backends",  "planners",
+    "softplan_sweep", "name",  "scenes",    "backends",  "planners",
     "samplers",       "seeds", "followers", "overrides", "limits"};
 constexpr std::array<std::string_view, 2> kLimitKeys{"max_wall_seconds", "kill_after_seconds"};
 constexpr std::array<std::string_view, 2> kSeedRangeKeys{"from", "to"};
@@ -144,14 +144,15 @@ void read_scenes(const MapReader& top, const std::string& source_name, SweepSpec
 void read_name(const MapReader& top, SweepSpec& spec) {
   std::string name;
   if (!top.read_string("name", name)) return;
-  const bool safe = name != "." && name != ".." &&
-                    std::all_of(name.begin(), name.end(), [](char c) {
-                      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' ||
-                             c == '-' || c == '.';
-                    });
+  const bool safe =
+      name != "." && name != ".." && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
+      });
   if (!safe) {
-    top.error("name", "expected a name of letters, digits, _ - and . (it names the output "
-                      "folder), got \"" + name + "\"");
+    top.error("name",
+              "expected a name of letters, digits, _ - and . (it names the output "
+              "folder), got \"" +
+                  name + "\"");
     return;
   }
   spec.name = std::move(name);
@@ -172,13 +173,13 @@ void read_seeds(const MapReader& top, SweepSpec& spec) {
                     range.read_integer("to", to, 0, kMaxSeed);
     if (!ok) return;
     if (to < from) {
-      range.error("to", "the range ends before it starts (from " + std::to_string(from) +
-                            ", to " + std::to_string(to) + ")");
+      range.error("to", "the range ends before it starts (from " + std::to_string(from) + ", to " +
+                            std::to_string(to) + ")");
       return;
     }
     if (to - from + 1 > kMaxSeeds) {
-      range.error("to", "the range holds " + std::to_string(to - from + 1) +
-                            " seeds; at most " + std::to_string(kMaxSeeds) + " per sweep");
+      range.error("to", "the range holds " + std::to_string(to - from + 1) + " seeds; at most " +
+                            std::to_string(kMaxSeeds) + " per sweep");
       return;
     }
     for (std::int64_t s = from; s <= to; ++s) spec.seeds.push_back(static_cast<unsigned>(s));
@@ -190,8 +191,8 @@ void read_seeds(const MapReader& top, SweepSpec& spec) {
     std::int64_t seed = 0;
     if (!scene_detail::parse_integer(items[i], seed) || seed < 0 || seed > kMaxSeed) {
       sink.error(sink.at(items[i]), dotted("seeds", i),
-                 "expected a seed, a whole number in [0, " + std::to_string(kMaxSeed) +
-                     "], got " + scene_detail::describe_node(items[i]));
+                 "expected a seed, a whole number in [0, " + std::to_string(kMaxSeed) + "], got " +
+                     scene_detail::describe_node(items[i]));
       continue;
     }
     if (!seen.insert(static_cast<unsigned>(seed)).second) {
@@ -218,8 +219,8 @@ void read_overrides(const MapReader& top, SweepSpec& spec) {
     const YAML::Node key = it->first;
     const YAML::Node values = it->second;
     if (!key.IsScalar() || key.Scalar().empty()) {
-      sink.error(sink.at(key), "overrides", "expected a dotted scene key, got " +
-                                                scene_detail::describe_node(key));
+      sink.error(sink.at(key), "overrides",
+                 "expected a dotted scene key, got " + scene_detail::describe_node(key));
       continue;
     }
     const std::string path = "overrides." + key.Scalar();
@@ -229,8 +230,7 @@ void read_overrides(const MapReader& top, SweepSpec& spec) {
     }
     if (!values.IsSequence() || values.size() == 0) {
       sink.error(sink.at(values.IsNull() ? key : values), path,
-                 "expected a non-empty list of values, got " +
-                     scene_detail::describe_node(values));
+                 "expected a non-empty list of values, got " + scene_detail::describe_node(values));
       continue;
     }
     Axis axis{key.Scalar(), true, {}};
@@ -301,15 +301,16 @@ void check_conflicts(const MapReader& top, const SweepSpec& spec) {
     if (!axis.is_override) continue;
     for (const Owner& o : owners) {
       if (o.present && axis.key == o.key)
-        top.sink().error(axis.values.front().where, "overrides." + axis.key,
-                         "`" + axis.key + "` is already set by `" + o.owner +
-                             "`; give its values there");
+        top.sink().error(
+            axis.values.front().where, "overrides." + axis.key,
+            "`" + axis.key + "` is already set by `" + o.owner + "`; give its values there");
     }
   }
   const SweepLimits& l = spec.limits;
   if (l.kill_after_seconds && l.max_wall_seconds && *l.kill_after_seconds <= *l.max_wall_seconds)
-    top.error("limits", "kill_after_seconds must exceed max_wall_seconds (a run ends by itself "
-                        "at max_wall_seconds; the kill is for one that does not)");
+    top.error("limits",
+              "kill_after_seconds must exceed max_wall_seconds (a run ends by itself "
+              "at max_wall_seconds; the kill is for one that does not)");
 }
 
 void check_size(const MapReader& top, const SweepSpec& spec) {
@@ -377,7 +378,8 @@ Result<SweepSpec> load_sweep_spec_from_string(const std::string& yaml_text,
   // The default name is the file's stem, made safe the way an explicit name must be.
   spec.name = std::filesystem::path(source_name).stem().string();
   for (char& c : spec.name)
-    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '_' && c != '-' && c != '.') c = '_';
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '_' && c != '-' && c != '.')
+      c = '_';
   if (spec.name.empty() || spec.name == "." || spec.name == "..") spec.name = "sweep";
   try {
     const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);

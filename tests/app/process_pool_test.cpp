@@ -21,8 +21,8 @@ namespace softplan::app {
 namespace {
 
 std::filesystem::path scratch(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("softplan-pool-" + std::to_string(getpid())) / name;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("softplan-pool-" + std::to_string(getpid())) / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

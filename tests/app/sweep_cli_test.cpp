@@ -70,8 +70,8 @@ const std::string kFastSweep = "scenes: [" + kScenes + "no_path.yaml, " + kScene
 TEST(SweepCli, LocalSweepWritesEveryRunAndTheTables) {
   const std::filesystem::path dir = scratch("local");
   const std::string spec = write_spec(dir, kFastSweep);
-  const auto r = run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote((dir / "out").string()) +
-                         " -j 2 --no-plots");
+  const auto r = run_cli("sweep " + shell_quote(spec) + " --out " +
+                         shell_quote((dir / "out").string()) + " -j 2 --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("8 of 8 runs finished"), std::string::npos) << r.output;
   const std::vector<std::string> rows = csv_lines(dir / "out" / "sweep.csv");
@@ -117,7 +117,8 @@ TEST(SweepCli, ResumingRunsOnlyWhatIsNotFinished) {
   }
   // The first attempt's outputs were moved aside, not deleted.
   for (const char* file : {"report.json", "log.txt", "status.json", "inputs.json"})
-    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / crashed / "previous" / file)) << file;
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / crashed / "previous" / file))
+        << file;
 }
 
 // A drop of 1000 s of simulated time (about 30 s of wall time here, far more under the
@@ -149,13 +150,13 @@ TEST(SweepCli, SigtermEndsTheSweepWithItsRunsRecorded) {
   const std::string spec = write_spec(dir, kLongAndShort);
   const std::filesystem::path out = dir / "out";
   // SIGTERM once the first (long) run has its log, i.e. is running.
-  const std::string command = shell_quote(SOFTPLAN_CLI) + " sweep " + shell_quote(spec) +
-                              " --out " + shell_quote(out.string()) +
-                              " -j 1 --no-plots > " + shell_quote((dir / "log").string()) +
-                              " 2>&1 & pid=$!; for i in $(seq 600); do ls " +
-                              shell_quote(out.string()) + "/runs/*/log.txt >/dev/null 2>&1 && "
-                              "break; sleep 0.05; done; sleep 0.3; kill -TERM $pid; wait $pid; "
-                              "echo $?";
+  const std::string command =
+      shell_quote(SOFTPLAN_CLI) + " sweep " + shell_quote(spec) + " --out " +
+      shell_quote(out.string()) + " -j 1 --no-plots > " + shell_quote((dir / "log").string()) +
+      " 2>&1 & pid=$!; for i in $(seq 600); do ls " + shell_quote(out.string()) +
+      "/runs/*/log.txt >/dev/null 2>&1 && "
+      "break; sleep 0.05; done; sleep 0.3; kill -TERM $pid; wait $pid; "
+      "echo $?";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   char text[64] = {};
@@ -166,7 +167,7 @@ TEST(SweepCli, SigtermEndsTheSweepWithItsRunsRecorded) {
   ASSERT_EQ(rows.size(), 3U);
   EXPECT_NE(rows[1].find(",interrupted,1,"), std::string::npos) << rows[1];
   EXPECT_NE(rows[2].find(",pending,0,"), std::string::npos) << "nothing starts after SIGTERM\n"
-                                                             << rows[2];
+                                                            << rows[2];
   EXPECT_TRUE(std::filesystem::exists(out / "runs" / statuses(out).begin()->first / "report.json"))
       << "the interrupted run still wrote a complete report";
 }
@@ -177,7 +178,9 @@ TEST(SweepCli, AnEditedSceneIsNotRunUnderItsOldId) {
   const std::string spec = write_spec(dir, "scenes: [scene.yaml]\nseeds: [1]\n");
   const std::filesystem::path out = dir / "out";
   ASSERT_EQ(run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
-                    " --no-plots -q").exit_code, 0);
+                    " --no-plots -q")
+                .exit_code,
+            0);
   // The plan in sweep.json still names the old bytes; a task of it must refuse the new ones.
   std::ofstream(dir / "scene.yaml", std::ios::app) << "# edited\n";
   const auto task = run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
@@ -187,7 +190,9 @@ TEST(SweepCli, AnEditedSceneIsNotRunUnderItsOldId) {
       << task.output;
   // Run again locally, the edited scene is a new run in a folder of its own.
   ASSERT_EQ(run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
-                    " --no-plots -q").exit_code, 0);
+                    " --no-plots -q")
+                .exit_code,
+            0);
   EXPECT_EQ(statuses(out).size(), 2U);
 }
 
@@ -222,7 +227,9 @@ TEST(SweepCli, CollectSaysWhatIsMissing) {
   const std::string spec = write_spec(dir, kFastSweep);
   const std::filesystem::path out = dir / "out";
   ASSERT_EQ(run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) +
-                    " --no-plots -q").exit_code, 0);
+                    " --no-plots -q")
+                .exit_code,
+            0);
   std::filesystem::remove_all(out / "runs" / statuses(out).begin()->first);
   const auto r = run_cli("sweep collect " + shell_quote(out.string()) + " --no-plots");
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -237,7 +244,8 @@ TEST(SweepCli, BadSpecsAreLocatedErrors) {
   const std::filesystem::path dir = scratch("bad");
   const std::string spec =
       write_spec(dir, "scenes: [" + kScenes + "narrow_gap.yaml]\nplanners: [prm, rtt]\n");
-  const auto r = run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote((dir / "out").string()));
+  const auto r =
+      run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote((dir / "out").string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("spec.yaml:4:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("unknown planner `rtt`"), std::string::npos) << r.output;
@@ -253,8 +261,10 @@ TEST(SweepCli, BadSpecsAreLocatedErrors) {
 TEST(SweepCli, SlurmDryRunPrintsAnArrayScript) {
   const std::filesystem::path dir = scratch("dry");
   const std::string spec = write_spec(dir, kFastSweep);
-  const auto r = run_cli("sweep " + shell_quote(spec) + " --slurm --chunk 3 --partition batch "
-                         "--time 0:30:00 --dry-run --out " + shell_quote((dir / "out").string()));
+  const auto r = run_cli("sweep " + shell_quote(spec) +
+                         " --slurm --chunk 3 --partition batch "
+                         "--time 0:30:00 --dry-run --out " +
+                         shell_quote((dir / "out").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("#SBATCH --array=0-2\n"), std::string::npos) << r.output;  // 8 runs / 3
   EXPECT_NE(r.output.find("#SBATCH --partition=batch\n"), std::string::npos);

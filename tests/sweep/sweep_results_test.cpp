@@ -1,6 +1,8 @@
 // The statistics, tables and OMPL logs of a sweep (statistics.hpp, sweep_results.hpp,
 // ompl_log.hpp), on run folders written by the test.
 
+#include "softplan/sweep/sweep_results.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,7 +14,6 @@
 
 #include "softplan/sweep/ompl_log.hpp"
 #include "softplan/sweep/statistics.hpp"
-#include "softplan/sweep/sweep_results.hpp"
 
 namespace softplan::sweep {
 namespace {
@@ -24,9 +25,9 @@ TEST(Statistics, WilsonIntervalMatchesReferenceValues) {
     int s, n;
     double low, high;
   };
-  for (const Case c : {Case{5, 5, 0.5655, 1.0}, Case{0, 10, 0.0, 0.2775},
-                       Case{8, 10, 0.4902, 0.9433}, Case{1, 2, 0.0945, 0.9055},
-                       Case{50, 100, 0.4038, 0.5962}}) {
+  for (const Case c :
+       {Case{5, 5, 0.5655, 1.0}, Case{0, 10, 0.0, 0.2775}, Case{8, 10, 0.4902, 0.9433},
+        Case{1, 2, 0.0945, 0.9055}, Case{50, 100, 0.4038, 0.5962}}) {
     const Interval i = wilson_interval(c.s, c.n);
     EXPECT_NEAR(i.low, c.low, 5e-5) << c.s << "/" << c.n;
     EXPECT_NEAR(i.high, c.high, 5e-5) << c.s << "/" << c.n;
@@ -97,8 +98,8 @@ class SweepFolder : public ::testing::Test {
     std::ofstream(folder / kRunStatusFileName) << run_status_json(status);
     if (state != RunState::kFinished) return;
     std::ofstream(folder / "report.json")
-        << "{\"outcome\": \"" << (success ? "success" : "no_safe_path") << "\", \"success\": "
-        << (success ? "true" : "false") << ", \"wall_seconds\": " << wall
+        << "{\"outcome\": \"" << (success ? "success" : "no_safe_path")
+        << "\", \"success\": " << (success ? "true" : "false") << ", \"wall_seconds\": " << wall
         << ", \"simulated_seconds\": 2.5, \"replans\": " << replans
         << ", \"max_spring_strain\": 0.1, \"message\": \"a, b\", \"seed\": "
         << *plan_.runs[index].seed << ", \"scene\": \"/abs/gap.yaml\", \"scene_name\": \"gap\", "
@@ -153,8 +154,7 @@ TEST_F(SweepFolder, PartialSweepIsCollectedAndSummarised) {
   EXPECT_NE(csv.find("\"a, b\""), std::string::npos);
   EXPECT_NE(csv.find(",crashed,"), std::string::npos);
   EXPECT_NE(csv.find(",pending,"), std::string::npos);
-  EXPECT_NE(summary_markdown(rows).find("2/3 = 67 %"), std::string::npos)
-      << summary_markdown(rows);
+  EXPECT_NE(summary_markdown(rows).find("2/3 = 67 %"), std::string::npos) << summary_markdown(rows);
 }
 
 TEST_F(SweepFolder, AScenesNameCannotPutItsLogOutsideTheFolder) {

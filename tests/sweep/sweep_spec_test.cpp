@@ -1,5 +1,7 @@
 // The sweep spec loader and its expansion into runs (sweep_spec.hpp, sweep_plan.hpp).
 
+#include "softplan/sweep/sweep_spec.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "softplan/sweep/sweep_plan.hpp"
-#include "softplan/sweep/sweep_spec.hpp"
 
 namespace softplan::sweep {
 namespace {
@@ -53,10 +54,9 @@ TEST(SweepSpec, GlobsExpandSortedAndOnce) {
   ASSERT_TRUE(spec.ok()) << first_error(spec);
   std::vector<std::string> names;
   for (const auto& s : spec->scenes) names.push_back(s.relative);
-  EXPECT_EQ(names, (std::vector<std::string>{"../plate_hole.yaml", "../plate_hole_fits.yaml",
-                                             "../plate_hole_sealed.yaml",
-                                             "../plate_hole_squeeze.yaml",
-                                             "../plate_hole_too_big.yaml"}));
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "../plate_hole.yaml", "../plate_hole_fits.yaml", "../plate_hole_sealed.yaml",
+                       "../plate_hole_squeeze.yaml", "../plate_hole_too_big.yaml"}));
 }
 
 TEST(SweepSpec, ErrorsAreLocatedAndAllReported) {
@@ -110,10 +110,10 @@ TEST(SweepSpec, RepeatedValuesAndHugeSweepsAreRefused) {
 // An override of a key an axis, the seeds or the limits set would run one thing under the label
 // of another.
 TEST(SweepSpec, OverridesMayNotSetWhatAnAxisSets) {
-  const Result<SweepSpec> spec =
-      load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [1]\n"
-           "limits: {max_wall_seconds: 10}\noverrides:\n  planner.type: [rrt_connect]\n"
-           "  planner.seed: [5, 6]\n  simulation.max_wall_seconds: [3]\n  body.mass: [1]\n");
+  const Result<SweepSpec> spec = load(
+      "scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [1]\n"
+      "limits: {max_wall_seconds: 10}\noverrides:\n  planner.type: [rrt_connect]\n"
+      "  planner.seed: [5, 6]\n  simulation.max_wall_seconds: [3]\n  body.mass: [1]\n");
   ASSERT_FALSE(spec.ok());
   std::vector<std::string> errors;
   for (const Diagnostic& d : spec.diagnostics()) errors.push_back(d.to_string());
@@ -148,13 +148,17 @@ TEST(SweepSpec, UnsafeNamesAreRefused) {
 // Whatever the bytes, the loader answers with errors (never a crash, an exception or a hang).
 TEST(SweepSpec, MalformedInputIsAnErrorNotACrash) {
   const std::vector<std::string> inputs = {
-      "", "\t\tscenes: [", "softplan_sweep: 1\nscenes: {a: b}\n",
-      "softplan_sweep: [1]\n", "softplan_sweep: 1\nscenes: [&a x, *a]\nseeds: *a\n",
+      "",
+      "\t\tscenes: [",
+      "softplan_sweep: 1\nscenes: {a: b}\n",
+      "softplan_sweep: [1]\n",
+      "softplan_sweep: 1\nscenes: [&a x, *a]\nseeds: *a\n",
       "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\noverrides: [1, 2]\n",
       "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\noverrides: {body.mass: }\n",
       "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\nseeds: {from: -1, to: 1e3}\n",
       "softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\nlimits: {max_wall_seconds: .nan}\n",
-      "softplan_sweep: 1\n---\nsoftplan_sweep: 1\n", std::string("softplan_sweep: 1\0\xff", 19),
+      "softplan_sweep: 1\n---\nsoftplan_sweep: 1\n",
+      std::string("softplan_sweep: 1\0\xff", 19),
       "softplan_sweep: 1\nscenes: [[[[[[[[[[]]]]]]]]]]\n"};
   for (const std::string& text : inputs) {
     const Result<SweepSpec> spec = load_sweep_spec_from_string(text, kScenes + "/sweeps/x.yaml");
@@ -194,8 +198,8 @@ TEST(SweepPlan, IdsDependOnEveryInputAndNothingElse) {
       plan_sweep(load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [5]\n").value());
   const Result<SweepPlan> other_planner =
       plan_sweep(load("scenes: [../narrow_gap.yaml]\nplanners: [lazy_prm]\nseeds: [4]\n").value());
-  const Result<SweepPlan> other_limit = plan_sweep(
-      load(body + "limits: {max_wall_seconds: 30}\n").value());
+  const Result<SweepPlan> other_limit =
+      plan_sweep(load(body + "limits: {max_wall_seconds: 30}\n").value());
   ASSERT_TRUE(other_seed.ok() && other_planner.ok() && other_limit.ok());
   EXPECT_NE(a->runs[0].id, other_seed->runs[0].id);
   EXPECT_NE(a->runs[0].id, other_planner->runs[0].id);
@@ -205,21 +209,20 @@ TEST(SweepPlan, IdsDependOnEveryInputAndNothingElse) {
       std::filesystem::temp_directory_path() / ("softplan-sweep-ids-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::filesystem::copy_file(kScenes + "/narrow_gap.yaml", dir / "narrow_gap.yaml");
-  const std::string local = "softplan_sweep: 1\nscenes: [narrow_gap.yaml]\nplanners: [prm]\nseeds: [4]\n";
+  const std::string local =
+      "softplan_sweep: 1\nscenes: [narrow_gap.yaml]\nplanners: [prm]\nseeds: [4]\n";
   const std::string before =
-      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())
-          ->runs[0].id;
+      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())->runs[0].id;
   std::ofstream(dir / "narrow_gap.yaml", std::ios::app) << "# edited\n";
   const std::string after =
-      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())
-          ->runs[0].id;
+      plan_sweep(load_sweep_spec_from_string(local, (dir / "s.yaml").string()).value())->runs[0].id;
   EXPECT_NE(before, after);
   std::filesystem::remove_all(dir);
 }
 
 TEST(SweepPlan, AnOverrideNoSceneAcceptsIsLocatedAtTheSpec) {
-  const Result<SweepSpec> spec = load(
-      "scenes: [../narrow_gap.yaml]\noverrides:\n  body.stiffness: [100, -5]\n");
+  const Result<SweepSpec> spec =
+      load("scenes: [../narrow_gap.yaml]\noverrides:\n  body.stiffness: [100, -5]\n");
   ASSERT_TRUE(spec.ok());
   const Result<SweepPlan> plan = plan_sweep(spec.value());
   ASSERT_FALSE(plan.ok());
@@ -229,8 +232,8 @@ TEST(SweepPlan, AnOverrideNoSceneAcceptsIsLocatedAtTheSpec) {
 }
 
 TEST(SweepPlan, ChunksCoverThePlanOnce) {
-  const Result<SweepPlan> plan = plan_sweep(
-      load("scenes: [../narrow_gap.yaml]\nseeds: {from: 1, to: 7}\n").value());
+  const Result<SweepPlan> plan =
+      plan_sweep(load("scenes: [../narrow_gap.yaml]\nseeds: {from: 1, to: 7}\n").value());
   ASSERT_TRUE(plan.ok());
   EXPECT_EQ(chunk_count(plan.value(), 3), 3U);
   std::vector<std::size_t> seen;
@@ -241,10 +244,10 @@ TEST(SweepPlan, ChunksCoverThePlanOnce) {
 }
 
 TEST(SweepPlan, JsonRoundTrip) {
-  const Result<SweepPlan> plan = plan_sweep(
-      load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [2, 9]\n"
-           "overrides:\n  body.gas_amount: [4.5]\nlimits: {max_wall_seconds: 60}\n")
-          .value());
+  const Result<SweepPlan> plan =
+      plan_sweep(load("scenes: [../narrow_gap.yaml]\nplanners: [prm]\nseeds: [2, 9]\n"
+                      "overrides:\n  body.gas_amount: [4.5]\nlimits: {max_wall_seconds: 60}\n")
+                     .value());
   ASSERT_TRUE(plan.ok()) << plan.diagnostics().front().to_string();
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
                                      ("softplan-plan-" + std::to_string(getpid()) + ".json");

@@ -20,7 +20,7 @@
 namespace softplan::sweep {
 
 struct RunInputs {
-  std::string scene_path;  // opens from the working folder
+  std::string scene_path;                                        // opens from the working folder
   std::vector<std::pair<std::string, std::string>> axis_values;  // (axis key, YAML text)
   std::optional<unsigned> seed;
   std::optional<double> max_wall_seconds;

@@ -60,12 +60,12 @@ struct ConfigurationSummary {
   std::string configuration;
   int planned = 0;
   int finished = 0;
-  int successes = 0;      // of the finished runs
-  Interval success_95;    // Wilson, over the finished runs
-  Quartiles wall_seconds;        // s, over the finished runs
-  Quartiles simulated_seconds;   // s
-  Quartiles replans;             // planning runs only
-  Quartiles max_spring_strain;   // (l - l0) / l0
+  int successes = 0;            // of the finished runs
+  Interval success_95;          // Wilson, over the finished runs
+  Quartiles wall_seconds;       // s, over the finished runs
+  Quartiles simulated_seconds;  // s
+  Quartiles replans;            // planning runs only
+  Quartiles max_spring_strain;  // (l - l0) / l0
   [[nodiscard]] double success_rate() const {
     return finished > 0 ? static_cast<double>(successes) / finished : 0.0;
   }

@@ -59,7 +59,7 @@ struct SweepSpec {
     std::string path;
   };
   std::vector<SceneFile> scenes;
-  std::vector<Axis> axes;  // backend, planner, sampler, follower, then overrides in spec order
+  std::vector<Axis> axes;       // backend, planner, sampler, follower, then overrides in spec order
   std::vector<unsigned> seeds;  // empty: each scene's planner.seed
   SweepLimits limits;
 };
