@@ -982,12 +982,7 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
     sink.error(SourceLocation{source_name, 0, 0}, "",
                std::string("cannot load scene: ") + e.what());
   }
-  // File order reads best; diagnostics without a line (about the whole file) come first.
-  std::stable_sort(diagnostics.begin(), diagnostics.end(),
-                   [](const Diagnostic& a, const Diagnostic& b) {
-                     if (a.where.line != b.where.line) return a.where.line < b.where.line;
-                     return a.where.column < b.where.column;
-                   });
+  scene_detail::sort_in_file_order(diagnostics);
   if (has_errors(diagnostics)) return Result<Scene>::failure(std::move(diagnostics));
   return Result<Scene>(std::move(scene), std::move(diagnostics));
 }

@@ -65,6 +65,10 @@ struct NumberRule {
   [[nodiscard]] std::string describe() const;  // "a number > 0", "a number in [0, 1]"
 };
 
+// File order reads best: diagnostics by line, then column; those without a line (about the
+// whole file) first. Stable, so that one place's messages keep the order they were found in.
+void sort_in_file_order(std::vector<Diagnostic>& diagnostics);
+
 // A short description of what a node holds, for "got ..." in messages.
 std::string describe_node(const YAML::Node& node);
 // Formats a double the way a user wrote it, without trailing zeros ("-3", "0.5", "1e-05").

@@ -394,11 +394,7 @@ Result<SweepSpec> load_sweep_spec_from_string(const std::string& yaml_text,
   } catch (const YAML::Exception& e) {
     sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);
   }
-  std::stable_sort(diagnostics.begin(), diagnostics.end(),
-                   [](const Diagnostic& a, const Diagnostic& b) {
-                     if (a.where.line != b.where.line) return a.where.line < b.where.line;
-                     return a.where.column < b.where.column;
-                   });
+  scene_detail::sort_in_file_order(diagnostics);
   if (has_errors(diagnostics)) return Result<SweepSpec>::failure(std::move(diagnostics));
   return Result<SweepSpec>(std::move(spec), std::move(diagnostics));
 }

@@ -268,3 +268,27 @@ TEST(SweepPlan, JsonRoundTrip) {
 
 }  // namespace
 }  // namespace softplan::sweep
+
+namespace softplan::sweep {
+namespace {
+
+// scenes/sweeps/example.yaml, the spec docs/sweeps.md starts from: 2 scenes x 2 planners x 5
+// seeds, every one of which loads.
+TEST(SweepPlan, TheShippedExampleIsTwentyRuns) {
+  const Result<SweepSpec> spec = load_sweep_spec(kScenes + "/sweeps/example.yaml");
+  ASSERT_TRUE(spec.ok()) << first_error(spec);
+  const Result<SweepPlan> plan = plan_sweep(spec.value());
+  ASSERT_TRUE(plan.ok()) << plan.diagnostics().front().to_string();
+  EXPECT_EQ(plan->runs.size(), 20U);
+  std::set<std::string> scenes;
+  std::set<std::string> configurations;
+  for (const PlannedRun& run : plan->runs) {
+    scenes.insert(run.scene_name);
+    configurations.insert(run.configuration);
+  }
+  EXPECT_EQ(scenes.size(), 2U);
+  EXPECT_EQ(configurations, (std::set<std::string>{"prm", "rrt_connect"}));
+}
+
+}  // namespace
+}  // namespace softplan::sweep
