@@ -22,7 +22,34 @@ std::string fps_text(double fps) {
   return s.str();
 }
 
+// The encoder's arguments after the program: one list for the spawn and the printed command.
+std::vector<std::string> ffmpeg_arguments(const std::string& pattern, double fps,
+                                          const std::string& mp4_path) {
+  // pad: H.264 in yuv420p needs an even width and height.
+  return {"-y",      "-loglevel", "error",   "-framerate", fps_text(fps), "-i",
+          pattern,   "-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2",        "-c:v",
+          "libx264", "-pix_fmt",  "yuv420p", mp4_path};
+}
+
 }  // namespace
+
+std::string shell_command(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& word : words) {
+    if (!out.empty()) out += ' ';
+    const bool plain = !word.empty() && word.find_first_not_of(
+                                            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789_-./=:,+%@") == std::string::npos;
+    if (plain) {
+      out += word;
+      continue;
+    }
+    out += '\'';
+    for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
 
 std::optional<std::string> find_on_path(const std::string& program, const std::string& path_list) {
   std::size_t start = 0;
@@ -54,20 +81,19 @@ Result<std::string> encode_video(const std::string& frames_dir, double fps,
   }
   const std::string pattern = frames_dir + "/frame_%05d.png";
   const std::optional<std::string> ffmpeg = find_on_path("ffmpeg", *path_list);
+  std::vector<std::string> args = ffmpeg_arguments(pattern, fps, mp4_path);
   if (!ffmpeg) {
+    // The command by hand, quoted for a POSIX shell (the filter's parentheses and any blank in a
+    // path would otherwise break it when pasted).
+    args.insert(args.begin(), "ffmpeg");
     return make_error(where, "--video",
                       "ffmpeg was not found on PATH, so no video was made; the PNG frames are in " +
                           frames_dir +
-                          ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: "
-                          "ffmpeg -framerate " +
-                          fps_text(fps) + " -i " + pattern +
-                          " -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -pix_fmt yuv420p " + mp4_path);
+                          ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: " +
+                          shell_command(args));
   }
   // Argument vector, no shell: paths with spaces or quotes pass unharmed.
-  std::vector<std::string> args = {
-      *ffmpeg,       "-y",      "-loglevel", "error",   "-framerate",
-      fps_text(fps), "-i",      pattern,     "-vf",     "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-      "-c:v",        "libx264", "-pix_fmt",  "yuv420p", mp4_path};
+  args.insert(args.begin(), *ffmpeg);
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());

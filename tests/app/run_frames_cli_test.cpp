@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -84,18 +87,48 @@ TEST(RunFrames, RestoreModeKeepsTheFrameRate) {
   fs::remove_all(out);
 }
 
+// Output and exit status of a shell command line.
+reliability::CommandResult shell(const std::string& command) {
+  reliability::CommandResult result;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  return result;
+}
+
 TEST(RunFrames, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
   const fs::path dir = fresh_out_dir("run_video");
   const fs::path scene = dir / "drop.yaml";
   std::ofstream(scene) << kScene;
   const fs::path out = dir / "run";
+  // An empty PATH: no ffmpeg, whatever this machine has installed.
+  const auto run = shell("PATH= " + shell_quote(SOFTPLAN_CLI) + " run " +
+                         shell_quote(scene.string()) + " --out " + shell_quote(out.string()) +
+                         " --frames --video");
+  EXPECT_EQ(run.exit_code, 1) << "the requested video is missing: " << run.output;
+  EXPECT_NE(run.output.find("ffmpeg was not found on PATH"), std::string::npos) << run.output;
+  EXPECT_GE(count_png(out / "frames"), 5u);
+}
+
+// With Debian's ffmpeg (scripts/install-deps.sh installs it): run.mp4 holds every PNG frame.
+TEST(RunFrames, VideoHasEveryFrame) {
+  const fs::path dir = fresh_out_dir("run_video_real");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  const fs::path out = dir / "run";
   const auto run = run_cli("run " + shell_quote(scene.string()) + " --out " +
                            shell_quote(out.string()) + " --frames --video");
-  if (run.output.find("ffmpeg") == std::string::npos) {
-    GTEST_SKIP() << "ffmpeg is on PATH here: the MP4 path is exercised instead";
-  }
-  EXPECT_EQ(run.exit_code, 1) << "the requested video is missing: " << run.output;
-  EXPECT_GE(count_png(out / "frames"), 5u);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_TRUE(fs::exists(out / "run.mp4")) << run.output;
+  const auto probe = shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=nb_read_frames -of csv=p=0 " +
+                           shell_quote((out / "run.mp4").string()));
+  ASSERT_EQ(probe.exit_code, 0) << probe.output;
+  EXPECT_EQ(std::stoul(probe.output), count_png(out / "frames")) << probe.output;
 }
 
 }  // namespace

@@ -3,9 +3,15 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
+
+#include "softplan/render/image.hpp"
 
 namespace softplan::render {
 namespace {
@@ -17,6 +23,73 @@ TEST(Video, WithoutFfmpegOnPathTheMessageSaysWhatToDo) {
   EXPECT_NE(message.find("ffmpeg was not found on PATH"), std::string::npos) << message;
   EXPECT_NE(message.find("/tmp/run/frames"), std::string::npos) << message;  // where the PNGs are
   EXPECT_NE(message.find("-framerate 30"), std::string::npos) << message;    // the command by hand
+  // The filter's parentheses are quoted: the command pastes into a shell as it is printed.
+  EXPECT_NE(message.find("'pad=ceil(iw/2)*2:ceil(ih/2)*2'"), std::string::npos) << message;
+}
+
+// stdout of `sh -c COMMAND`.
+std::string shell_output(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  pclose(pipe);
+  return out;
+}
+
+TEST(Video, ShellCommandsReadBackAsTheirWords) {
+  const std::vector<std::string> words = {"printf", "[%s]\\n",  "plain", "two words", "it's",
+                                          "pad=ceil(iw/2)*2", "$HOME", "", "a\"b"};
+  EXPECT_EQ(shell_output(shell_command(words)),
+            "[plain]\n[two words]\n[it's]\n[pad=ceil(iw/2)*2]\n[$HOME]\n[]\n[a\"b]\n");
+  EXPECT_EQ(shell_command({"ffmpeg", "-i", "/runs/x/frame_%05d.png"}),
+            "ffmpeg -i /runs/x/frame_%05d.png");
+}
+
+// The real encoder (Debian's ffmpeg, installed by scripts/install-deps.sh): 12 frames of an odd
+// size at 24 fps give an MP4 that ffprobe reads as 12 frames of the padded, even size, 0.5 s long.
+TEST(Video, RealFfmpegEncodesEveryFrame) {
+  ASSERT_TRUE(find_on_path("ffmpeg", std::getenv("PATH")).has_value())
+      << "ffmpeg is not installed (scripts/install-deps.sh installs it)";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("softplan_realffmpeg_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "frames");
+  for (int f = 0; f < 12; ++f) {
+    Image image;
+    image.width = 65;
+    image.height = 49;
+    image.rgba.assign(static_cast<std::size_t>(image.width * image.height * 4), 255);
+    for (int y = 0; y < image.height; ++y)  // a bar that moves: frames differ
+      image.rgba[(static_cast<std::size_t>(y) * image.width + f * 5) * 4] = 0;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", f);
+    ASSERT_TRUE(write_png((dir / "frames" / name).string(), image).ok());
+  }
+  const auto mp4 = dir / "run with spaces.mp4";
+  Result<std::string> video = encode_video((dir / "frames").string(), 24.0, mp4.string());
+  ASSERT_TRUE(video.ok()) << video.diagnostics().front().to_string();
+  const std::string probe = shell_output(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames,width,height,codec_name:format=duration -of default=nw=1 " +
+      shell_command({mp4.string()}));
+  std::map<std::string, std::string> fields;
+  std::size_t start = 0;
+  while (start < probe.size()) {
+    const std::size_t end = probe.find('\n', start);
+    const std::string line = probe.substr(start, end - start);
+    if (const std::size_t eq = line.find('='); eq != std::string::npos)
+      fields[line.substr(0, eq)] = line.substr(eq + 1);
+    start = end == std::string::npos ? probe.size() : end + 1;
+  }
+  EXPECT_EQ(fields["codec_name"], "h264") << probe;
+  EXPECT_EQ(fields["nb_read_frames"], "12") << probe;
+  EXPECT_EQ(fields["width"], "66") << probe;
+  EXPECT_EQ(fields["height"], "50") << probe;
+  EXPECT_NEAR(std::stod(fields["duration"].empty() ? "0" : fields["duration"]), 0.5, 0.05)
+      << probe;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Video, FindOnPathFindsExecutablesOnly) {
