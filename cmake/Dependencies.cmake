@@ -14,8 +14,10 @@ find_package(nlohmann_json 3 REQUIRED)
 # BulletConfig.cmake holds relative paths, so pkg-config it is.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
-# OSMesa: never -lGL alongside it (GLVND would swallow every call).
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# EGL (GLVND's libEGL) is linked; libOSMesa is loaded at run time (render/src/osmesa_context.cpp)
+# and no GL library is linked at all: every GL call goes through the context's own proc-address
+# lookup (render/src/gl_api.hpp).
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 
 # OMPL gives variables only; wrap them in an INTERFACE target with SYSTEM includes and drop
 # library entries that do not exist (Debian lists boost dev symlinks it does not depend on).

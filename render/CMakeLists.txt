@@ -1,11 +1,14 @@
-# render: the headless renderer (OSMesa behind GlContext), PNG output, the frame log and the
+# render: the headless renderer (OSMesa or surfaceless EGL behind GlContext), PNG output, the frame log and the
 # asynchronous frame recorder. Depends on scene and geometry only (docs/rendering.md).
 add_library(softplan_render STATIC
   src/camera.cpp
   src/colormap.cpp
   src/frame_log.cpp
   src/frame_recorder.cpp
+  src/gl_api.cpp
+  src/gl_context.cpp
   src/osmesa_context.cpp
+  src/egl_context.cpp
   src/png_io.cpp
   src/renderer.cpp
   src/scene_geometry.cpp
@@ -17,6 +20,7 @@ target_include_directories(softplan_render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(softplan_render
   PUBLIC softplan_scene softplan_geometry
-  PRIVATE softplan_warnings PkgConfig::OSMESA PNG::PNG Threads::Threads)
-# libOSMesa exports the GL 3.3 core entry points itself; never link libGL next to it.
+  PRIVATE softplan_warnings PkgConfig::EGL PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+# GL is called only through the table of gl_api.hpp, filled by the context's own proc-address
+# lookup; libOSMesa is loaded with dlopen. The prototypes give the table's types.
 target_compile_definitions(softplan_render PRIVATE GL_GLEXT_PROTOTYPES)

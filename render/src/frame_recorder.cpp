@@ -205,12 +205,13 @@ Result<std::unique_ptr<RunRecording>> RunRecording::start(const Scene& scene,
                                                           std::span<const Face> faces,
                                                           std::size_t node_count,
                                                           const std::string& run_dir, bool pngs,
-                                                          RenderOptions options) {
+                                                          RenderOptions options,
+                                                          GlBackend backend) {
   using Out = Result<std::unique_ptr<RunRecording>>;
   std::unique_ptr<RunRecording> rec(new RunRecording());
   if (pngs) {
     Result<std::unique_ptr<GlContext>> gl =
-        create_offscreen_context(scene.render.width, scene.render.height);
+        create_offscreen_context(scene.render.width, scene.render.height, backend);
     if (!gl.ok()) return Out::failure(gl.diagnostics());
     rec->context_ = std::move(gl.value());
     Result<Renderer> renderer = Renderer::create(*rec->context_, scene, options);

@@ -13,10 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "gl_includes.hpp"
+#include "gl_api.hpp"
 #include "scene_geometry.hpp"
 
 namespace softplan::render {
+
+using detail::gl;
 namespace {
 
 using detail::LineVertex;
@@ -142,14 +144,14 @@ const void* byte_offset(std::size_t bytes) {
 GLsizei count_of(std::size_t n) { return static_cast<GLsizei>(n); }
 
 bool compile(GLenum type, const char* source, GLuint& shader, std::string& log) {
-  shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
+  shader = gl().glCreateShader(type);
+  gl().glShaderSource(shader, 1, &source, nullptr);
+  gl().glCompileShader(shader);
   GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  gl().glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (ok == 0) {
     char text[2048] = {0};
-    glGetShaderInfoLog(shader, sizeof text, nullptr, text);
+    gl().glGetShaderInfoLog(shader, sizeof text, nullptr, text);
     log = text;
   }
   return ok != 0;
@@ -161,22 +163,22 @@ Result<GLuint> link_program(const char* vertex, const char* fragment, const char
   GLuint fs = 0;
   if (!compile(GL_VERTEX_SHADER, vertex, vs, log) ||
       !compile(GL_FRAGMENT_SHADER, fragment, fs, log)) {
-    glDeleteShader(vs);
-    glDeleteShader(fs);
+    gl().glDeleteShader(vs);
+    gl().glDeleteShader(fs);
     return gl_error(std::string(name) + " shader does not compile: " + log);
   }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  const GLuint program = gl().glCreateProgram();
+  gl().glAttachShader(program, vs);
+  gl().glAttachShader(program, fs);
+  gl().glLinkProgram(program);
+  gl().glDeleteShader(vs);
+  gl().glDeleteShader(fs);
   GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  gl().glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (ok == 0) {
     char text[2048] = {0};
-    glGetProgramInfoLog(program, sizeof text, nullptr, text);
-    glDeleteProgram(program);
+    gl().glGetProgramInfoLog(program, sizeof text, nullptr, text);
+    gl().glDeleteProgram(program);
     return gl_error(std::string(name) + " program does not link: " + text);
   }
   return program;
@@ -193,37 +195,37 @@ struct Mesh {
 
 void setup_lit_layout() {
   const auto stride = static_cast<GLsizei>(sizeof(LitVertex));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+  gl().glEnableVertexAttribArray(0);
+  gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
                         byte_offset(offsetof(LitVertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, normal)));
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, colour)));
+  gl().glEnableVertexAttribArray(1);
+  gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, normal)));
+  gl().glEnableVertexAttribArray(2);
+  gl().glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, colour)));
 }
 
 void setup_line_layout() {
   const auto stride = static_cast<GLsizei>(sizeof(LineVertex));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+  gl().glEnableVertexAttribArray(0);
+  gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
                         byte_offset(offsetof(LineVertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
+  gl().glEnableVertexAttribArray(1);
+  gl().glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
                         byte_offset(offsetof(LineVertex, colour)));
 }
 
 template <class Vertex>
 void upload(GLuint vbo, const std::vector<Vertex>& vertices, GLenum usage) {
-  glBindBuffer(GL_ARRAY_BUFFER, vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+  gl().glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
                vertices.empty() ? nullptr : vertices.data(), usage);
 }
 
 Mesh make_lit_mesh(const std::vector<LitVertex>& vertices, GLenum usage) {
   Mesh m;
-  glGenVertexArrays(1, &m.vao);
-  glGenBuffers(1, &m.vbo);
-  glBindVertexArray(m.vao);
+  gl().glGenVertexArrays(1, &m.vao);
+  gl().glGenBuffers(1, &m.vbo);
+  gl().glBindVertexArray(m.vao);
   upload(m.vbo, vertices, usage);
   setup_lit_layout();
   m.vertex_count = count_of(vertices.size());
@@ -232,9 +234,9 @@ Mesh make_lit_mesh(const std::vector<LitVertex>& vertices, GLenum usage) {
 
 Mesh make_line_mesh(const std::vector<LineVertex>& vertices, GLenum usage) {
   Mesh m;
-  glGenVertexArrays(1, &m.vao);
-  glGenBuffers(1, &m.vbo);
-  glBindVertexArray(m.vao);
+  gl().glGenVertexArrays(1, &m.vao);
+  gl().glGenBuffers(1, &m.vbo);
+  gl().glBindVertexArray(m.vao);
   upload(m.vbo, vertices, usage);
   setup_line_layout();
   m.vertex_count = count_of(vertices.size());
@@ -242,10 +244,10 @@ Mesh make_line_mesh(const std::vector<LineVertex>& vertices, GLenum usage) {
 }
 
 void destroy(Mesh& m) {
-  if (m.vao != 0) glDeleteVertexArrays(1, &m.vao);
+  if (m.vao != 0) gl().glDeleteVertexArrays(1, &m.vao);
   const GLuint buffers[] = {m.vbo, m.ebo};
   for (const GLuint b : buffers) {
-    if (b != 0) glDeleteBuffers(1, &b);
+    if (b != 0) gl().glDeleteBuffers(1, &b);
   }
   m = Mesh{};
 }
@@ -303,23 +305,23 @@ struct Renderer::Impl {
   ~Impl() {
     for (Mesh* m : {&planes, &solids, &grid, &bounds, &body, &milestones, &sphere, &overlay_lines})
       destroy(*m);
-    if (lit_program != 0) glDeleteProgram(lit_program);
-    if (line_program != 0) glDeleteProgram(line_program);
-    if (sprite_program != 0) glDeleteProgram(sprite_program);
+    if (lit_program != 0) gl().glDeleteProgram(lit_program);
+    if (line_program != 0) gl().glDeleteProgram(line_program);
+    if (sprite_program != 0) gl().glDeleteProgram(sprite_program);
   }
 
   void set_matrices(GLint view_location, GLint projection_location) const {
     const double aspect = static_cast<double>(context->width()) / context->height();
     const Mat4 view = view_matrix(camera);
     const Mat4 projection = projection_matrix(camera, aspect);
-    glUniformMatrix4fv(view_location, 1, GL_FALSE, view.data());
-    glUniformMatrix4fv(projection_location, 1, GL_FALSE, projection.data());
+    gl().glUniformMatrix4fv(view_location, 1, GL_FALSE, view.data());
+    gl().glUniformMatrix4fv(projection_location, 1, GL_FALSE, projection.data());
   }
 
   void upload_body(const BodyView& view) {
     detail::build_body_vertices(view.positions, view.faces, view.node_strain, strain_limit,
                                 body_vertices);
-    glBindVertexArray(body.vao);
+    gl().glBindVertexArray(body.vao);
     upload(body.vbo, body_vertices, GL_STREAM_DRAW);
     body.vertex_count = count_of(body_vertices.size());
     const bool same_faces = body_faces.size() == view.faces.size() &&
@@ -339,8 +341,8 @@ struct Renderer::Impl {
         for (const std::int32_t i : f) indices.push_back(static_cast<std::uint32_t>(i));
       }
       body_faces.assign(view.faces.begin(), view.faces.end());
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+      gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);
+      gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                    static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
                    indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
       body.index_count = count_of(indices.size());
@@ -371,7 +373,7 @@ struct Renderer::Impl {
       line_scratch.push_back(line_vertex(overlay.path[i], Palette::kPath));
     }
     path_vertices = count_of(line_scratch.size() - before);
-    glBindVertexArray(overlay_lines.vao);
+    gl().glBindVertexArray(overlay_lines.vao);
     upload(overlay_lines.vbo, line_scratch, GL_STREAM_DRAW);
 
     instance_scratch.clear();
@@ -381,95 +383,95 @@ struct Renderer::Impl {
           instance_scratch.end(),
           {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), r});
     }
-    glBindVertexArray(milestones.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, milestones.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
+    gl().glBindVertexArray(milestones.vao);
+    gl().glBindBuffer(GL_ARRAY_BUFFER, milestones.vbo);
+    gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
                  instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
     milestones.vertex_count = count_of(overlay.milestones.size());
   }
 
   void draw_lit(const Mesh& mesh) const {
     if (mesh.vertex_count == 0) return;
-    glBindVertexArray(mesh.vao);
-    glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);  // offset 0, scale 1
-    glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
+    gl().glBindVertexArray(mesh.vao);
+    gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);  // offset 0, scale 1
+    gl().glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
   }
 
   void draw_lines(const Mesh& mesh, GLint first, GLsizei count, float width) const {
     if (count == 0) return;
-    glBindVertexArray(mesh.vao);
-    glLineWidth(std::min(width, max_line_width));
-    glDrawArrays(GL_LINES, first, count);
+    gl().glBindVertexArray(mesh.vao);
+    gl().glLineWidth(std::min(width, max_line_width));
+    gl().glDrawArrays(GL_LINES, first, count);
   }
 
   void draw(const BodyView& view, const RoadmapOverlay* overlay) {
     const Rgb& bg = options.background;
-    glViewport(0, 0, context->width(), context->height());
-    glClearColor(bg.r, bg.g, bg.b, 1.0F);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
+    gl().glViewport(0, 0, context->width(), context->height());
+    gl().glClearColor(bg.r, bg.g, bg.b, 1.0F);
+    gl().glClearDepth(1.0);
+    gl().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl().glEnable(GL_DEPTH_TEST);
+    gl().glDepthFunc(GL_LEQUAL);
 
     upload_body(view);
     const bool with_overlay = overlay != nullptr && options.draw_overlay;
     if (with_overlay) upload_overlay(*overlay);
 
-    glUseProgram(lit_program);
+    gl().glUseProgram(lit_program);
     set_matrices(lit_view, lit_projection);
-    glUniform3fv(lit_key, 1, kKeyLight);
-    glUniform3fv(lit_fill, 1, kFillLight);
+    gl().glUniform3fv(lit_key, 1, kKeyLight);
+    gl().glUniform3fv(lit_fill, 1, kFillLight);
     // Planes are pushed back a little so the grid lines on them win the depth test.
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0F, 1.0F);
+    gl().glEnable(GL_POLYGON_OFFSET_FILL);
+    gl().glPolygonOffset(1.0F, 1.0F);
     draw_lit(planes);
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    gl().glDisable(GL_POLYGON_OFFSET_FILL);
     draw_lit(solids);
     if (body.index_count > 0) {
-      glBindVertexArray(body.vao);
-      glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
-      glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
+      gl().glBindVertexArray(body.vao);
+      gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
+      gl().glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
     }
     if (with_overlay && overlay->active) {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
-      glBindVertexArray(sphere.vao);
+      gl().glBindVertexArray(sphere.vao);
       const Vec3& a = *overlay->active;
-      glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z),
+      gl().glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z),
                        static_cast<float>(2.0 * milestone_radius));
-      glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
-      glDrawElements(GL_TRIANGLES, sphere.index_count, GL_UNSIGNED_INT, nullptr);
+      gl().glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
+      gl().glDrawElements(GL_TRIANGLES, sphere.index_count, GL_UNSIGNED_INT, nullptr);
     }
     if (with_overlay && milestones.vertex_count > 0) {
-      glUseProgram(sprite_program);
+      gl().glUseProgram(sprite_program);
       set_matrices(sprite_view, sprite_projection);
-      glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
-      glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
+      gl().glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
+      gl().glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
                   Palette::kMilestone.b);
-      glUniform3fv(sprite_key, 1, kKeyLight);
-      glUniform3fv(sprite_fill, 1, kFillLight);
-      glEnable(GL_PROGRAM_POINT_SIZE);
-      glBindVertexArray(milestones.vao);
-      glDrawArrays(GL_POINTS, 0, milestones.vertex_count);
-      glDisable(GL_PROGRAM_POINT_SIZE);
+      gl().glUniform3fv(sprite_key, 1, kKeyLight);
+      gl().glUniform3fv(sprite_fill, 1, kFillLight);
+      gl().glEnable(GL_PROGRAM_POINT_SIZE);
+      gl().glBindVertexArray(milestones.vao);
+      gl().glDrawArrays(GL_POINTS, 0, milestones.vertex_count);
+      gl().glDisable(GL_PROGRAM_POINT_SIZE);
     }
 
-    glUseProgram(line_program);
+    gl().glUseProgram(line_program);
     set_matrices(line_view, line_projection);
-    glEnable(GL_BLEND);
+    gl().glEnable(GL_BLEND);
     // Blend colour only: the picture stays opaque (alpha 255) wherever faint lines cross it.
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
     if (options.draw_grid) draw_lines(grid, 0, grid.vertex_count, 1.0F);
     if (options.draw_bounds) draw_lines(bounds, 0, bounds.vertex_count, 1.0F);
     if (with_overlay) {
       draw_lines(overlay_lines, 0, link_vertices, 1.0F);
       draw_lines(overlay_lines, link_vertices, removed_vertices, 2.0F);
       // The path stays visible through the body and obstacles it passes behind.
-      glDisable(GL_DEPTH_TEST);
+      gl().glDisable(GL_DEPTH_TEST);
       draw_lines(overlay_lines, link_vertices + removed_vertices, path_vertices, 3.0F);
-      glEnable(GL_DEPTH_TEST);
+      gl().glEnable(GL_DEPTH_TEST);
     }
-    glDisable(GL_BLEND);
-    glBindVertexArray(0);
+    gl().glDisable(GL_BLEND);
+    gl().glBindVertexArray(0);
   }
 };
 
@@ -500,15 +502,15 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   Result<GLuint> line = link_program(kLineVertexShader, kLineFragmentShader, "line");
   if (!line.ok()) return Result<Renderer>::failure(line.diagnostics());
   impl->line_program = line.value();
-  impl->lit_view = glGetUniformLocation(impl->lit_program, "u_view");
-  impl->lit_projection = glGetUniformLocation(impl->lit_program, "u_projection");
-  impl->lit_key = glGetUniformLocation(impl->lit_program, "u_key");
-  impl->lit_fill = glGetUniformLocation(impl->lit_program, "u_fill");
-  impl->line_view = glGetUniformLocation(impl->line_program, "u_view");
-  impl->line_projection = glGetUniformLocation(impl->line_program, "u_projection");
+  impl->lit_view = gl().glGetUniformLocation(impl->lit_program, "u_view");
+  impl->lit_projection = gl().glGetUniformLocation(impl->lit_program, "u_projection");
+  impl->lit_key = gl().glGetUniformLocation(impl->lit_program, "u_key");
+  impl->lit_fill = gl().glGetUniformLocation(impl->lit_program, "u_fill");
+  impl->line_view = gl().glGetUniformLocation(impl->line_program, "u_view");
+  impl->line_projection = gl().glGetUniformLocation(impl->line_program, "u_projection");
 
   GLfloat widths[2] = {1.0F, 1.0F};
-  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, widths);
+  gl().glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, widths);
   impl->max_line_width = std::max(widths[1], 1.0F);
 
   const detail::StaticScene geometry = detail::build_static_scene(scene);
@@ -517,50 +519,50 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   impl->grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
   impl->bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
   impl->body = make_lit_mesh({}, GL_STREAM_DRAW);
-  glGenBuffers(1, &impl->body.ebo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl->body.ebo);  // recorded in the body's VAO
+  gl().glGenBuffers(1, &impl->body.ebo);
+  gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl->body.ebo);  // recorded in the body's VAO
   impl->overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
 
   Result<GLuint> sprite = link_program(kSpriteVertexShader, kSpriteFragmentShader, "sprite");
   if (!sprite.ok()) return Result<Renderer>::failure(sprite.diagnostics());
   impl->sprite_program = sprite.value();
-  impl->sprite_view = glGetUniformLocation(impl->sprite_program, "u_view");
-  impl->sprite_projection = glGetUniformLocation(impl->sprite_program, "u_projection");
-  impl->sprite_half_height = glGetUniformLocation(impl->sprite_program, "u_half_height");
-  impl->sprite_colour = glGetUniformLocation(impl->sprite_program, "u_colour");
-  impl->sprite_key = glGetUniformLocation(impl->sprite_program, "u_key");
-  impl->sprite_fill = glGetUniformLocation(impl->sprite_program, "u_fill");
+  impl->sprite_view = gl().glGetUniformLocation(impl->sprite_program, "u_view");
+  impl->sprite_projection = gl().glGetUniformLocation(impl->sprite_program, "u_projection");
+  impl->sprite_half_height = gl().glGetUniformLocation(impl->sprite_program, "u_half_height");
+  impl->sprite_colour = gl().glGetUniformLocation(impl->sprite_program, "u_colour");
+  impl->sprite_key = gl().glGetUniformLocation(impl->sprite_program, "u_key");
+  impl->sprite_fill = gl().glGetUniformLocation(impl->sprite_program, "u_fill");
   Mesh& points = impl->milestones;
-  glGenVertexArrays(1, &points.vao);
-  glGenBuffers(1, &points.vbo);
-  glBindVertexArray(points.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, points.vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  gl().glGenVertexArrays(1, &points.vao);
+  gl().glGenBuffers(1, &points.vbo);
+  gl().glBindVertexArray(points.vao);
+  gl().glBindBuffer(GL_ARRAY_BUFFER, points.vbo);
+  gl().glEnableVertexAttribArray(0);
+  gl().glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
 
   // The active milestone's sphere: position = normal on the unit sphere; offset and scale come in
   // through the constant attribute 3.
   const detail::UnitSphere unit = detail::make_unit_sphere(8, 12);
   Mesh& ms = impl->sphere;
-  glGenVertexArrays(1, &ms.vao);
-  glGenBuffers(1, &ms.vbo);
-  glGenBuffers(1, &ms.ebo);
-  glBindVertexArray(ms.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
+  gl().glGenVertexArrays(1, &ms.vao);
+  gl().glGenBuffers(1, &ms.vbo);
+  gl().glGenBuffers(1, &ms.ebo);
+  gl().glBindVertexArray(ms.vao);
+  gl().glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
+  gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
                unit.positions.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+  gl().glEnableVertexAttribArray(0);
+  gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  gl().glEnableVertexAttribArray(1);
+  gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
+  gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
                unit.indices.data(), GL_STATIC_DRAW);
   ms.index_count = count_of(unit.indices.size());
-  glBindVertexArray(0);
+  gl().glBindVertexArray(0);
 
-  const GLenum error = glGetError();
+  const GLenum error = gl().glGetError();
   if (error != GL_NO_ERROR) {
     return gl_error("GL error 0x" + [error] {
       char hex[16];

@@ -40,6 +40,7 @@ struct RenderArgs {
   bool no_grid = false;
   bool no_bounds = false;
   bool video = false;
+  std::string gl = "auto";
   std::vector<std::string> given;  // the flags on the command line
 
   [[nodiscard]] bool has(const std::string& flag) const {
@@ -138,7 +139,8 @@ int run_render(const RenderArgs& args) {
   }
 
   Result<std::unique_ptr<render::GlContext>> gl =
-      render::create_offscreen_context(scene.render.width, scene.render.height);
+      render::create_offscreen_context(scene.render.width, scene.render.height,
+                                       *render::kGlBackends.parse(args.gl));
   if (!gl.ok()) return fail(ExitCode::kInternalError, gl.diagnostics());
   render::RenderOptions options;
   options.draw_overlay = args.roadmap;
@@ -235,6 +237,12 @@ void register_render_command(CLI::App& app, CommandContext& context) {
   cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
   cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
   cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
+  std::vector<std::string> gl_names;
+  for (const std::string_view name : render::kGlBackends.names()) gl_names.emplace_back(name);
+  cmd->add_option("--gl", args->gl,
+                  "The OpenGL context: osmesa or egl (surfaceless); auto: OSMesa when it loads, "
+                  "else EGL")
+      ->check(CLI::IsMember(gl_names));
   cmd->callback([args, cmd, &context] {
     args->given.clear();
     for (const CLI::Option* option : cmd->get_options()) {

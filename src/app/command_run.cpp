@@ -42,6 +42,7 @@ struct RunArgs {
   std::string roadmap_cache;
   bool frames = false;
   bool strict = false;
+  std::string gl = "auto";
   FrameOptions frame_options;
   std::vector<std::string> given;  // the flags on the command line (for the notices below)
 
@@ -51,8 +52,8 @@ struct RunArgs {
 };
 
 // Flags that only matter with --frames, and flags that only matter for a scene with a task.
-constexpr std::array<const char*, 5> kFrameFlags{"--roadmap", "--video", "--width", "--height",
-                                                 "--fps"};
+constexpr std::array<const char*, 6> kFrameFlags{"--roadmap", "--video", "--width", "--height",
+                                                 "--fps",     "--gl"};
 constexpr std::array<const char*, 5> kPlanningFlags{"--planner", "--follower", "--return",
                                                     "--block-radius", "--roadmap-cache"};
 
@@ -176,8 +177,10 @@ int run_command(const RunArgs& args) {
   std::vector<run::RunObserver*> observers;
   std::unique_ptr<RunFrames> frames;
   if (args.frames) {
+    FrameOptions frame_options = args.frame_options;
+    frame_options.gl = *render::kGlBackends.parse(args.gl);
     Result<std::unique_ptr<RunFrames>> made =
-        RunFrames::create(context.value(), out_dir, args.frame_options);
+        RunFrames::create(context.value(), out_dir, frame_options);
     print_diagnostics(made.diagnostics());
     if (!made) {
       return to_int(is_camera_error(made.diagnostics()) ? ExitCode::kBadInput
@@ -278,6 +281,10 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "keeps them either way, for `softplan render --roadmap`)");
   cmd->add_flag("--video", args->frame_options.video,
                 "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
+  cmd->add_option("--gl", args->gl,
+                  "With --frames: the OpenGL context, osmesa or egl (surfaceless); auto: OSMesa "
+                  "when it loads, else EGL")
+      ->check(CLI::IsMember(names(render::kGlBackends.names())));
   cmd->add_flag("--strict", args->strict,
                 "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
                 "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "

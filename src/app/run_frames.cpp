@@ -42,7 +42,8 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
   render::RenderOptions render_options;
   render_options.draw_overlay = options.roadmap;
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(
-      framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, render_options);
+      framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, render_options,
+      options.gl);
   if (!recording) return Out::failure(recording.diagnostics());
   frames->recording_ = std::move(recording).value();
   frames->out_dir_ = out_dir;

@@ -21,6 +21,7 @@ struct FrameOptions {
   double fps = 0.0;      // frames per simulated second; 0 = scene.render.fps
   bool video = false;    // also DIR/run.mp4 when ffmpeg is on PATH
   bool roadmap = false;  // draw the roadmap overlay in the PNGs (the frame log always keeps it)
+  render::GlBackend gl = render::GlBackend::kAuto;  // --gl
 };
 
 // An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot

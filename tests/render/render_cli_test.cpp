@@ -87,6 +87,32 @@ TEST_F(RenderCommand, DrawsEveryLoggedFrameAtTheRequestedSize) {
   EXPECT_FALSE(fs::exists(dir_ / "frames" / frame_file_name(3)));
 }
 
+// --gl egl renders through the surfaceless EGL context; its frames match OSMesa's (the pixel
+// comparison is gl_backend_test.cpp's; here: the flag reaches the context, and a bad name is
+// bad input).
+TEST_F(RenderCommand, EglFramesMatchOsMesaFrames) {
+  for (const char* gl : {"osmesa", "egl"}) {
+    const CliRun run = run_cli("render " + dir_.string() + " --width 64 --height 48 --gl " + gl +
+                               " --out " + (dir_ / gl).string());
+    ASSERT_EQ(run.exit_code, 0) << gl << ": " << run.output;
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    Result<Image> a = read_png((dir_ / "osmesa" / frame_file_name(k)).string());
+    Result<Image> b = read_png((dir_ / "egl" / frame_file_name(k)).string());
+    ASSERT_TRUE(a.ok() && b.ok()) << k;
+    int differing = 0;
+    for (std::size_t i = 0; i < a->rgba.size(); i += 4)
+      for (std::size_t c = 0; c < 3; ++c)
+        if (std::abs(int{a->rgba[i + c]} - int{b->rgba[i + c]}) > 8) {
+          ++differing;
+          break;
+        }
+    EXPECT_LE(differing, 64 * 48 / 100) << "frame " << k;
+  }
+  const CliRun bad = run_cli("render " + dir_.string() + " --gl vulkan");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+}
+
 TEST_F(RenderCommand, LowerFrameRateTakesEveryOtherLoggedFrame) {
   SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, 16, 16);
   // Logged at 10 frames/s (t = 0, 0.1, 0.2); at 5 frames/s the frames at t = 0 and 0.2 remain.

@@ -142,7 +142,8 @@ class RunRecording {
                                                      std::span<const Face> faces,
                                                      std::size_t node_count,
                                                      const std::string& run_dir, bool pngs,
-                                                     RenderOptions options = {});
+                                                     RenderOptions options = {},
+                                                     GlBackend backend = GlBackend::kAuto);
   FrameRecorder& recorder() { return *recorder_; }
   Result<RecordingSummary> finish() { return recorder_->finish(); }
   // "OSMesa: llvmpipe …", or "" when recording without PNGs.
