@@ -18,6 +18,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # and no GL library is linked at all: every GL call goes through the context's own proc-address
 # lookup (render/src/gl_api.hpp).
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# FreeType: the text on frames (render/src/annotation.cpp).
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 
 # OMPL gives variables only; wrap them in an INTERFACE target with SYSTEM includes and drop
 # library entries that do not exist (Debian lists boost dev symlinks it does not depend on).

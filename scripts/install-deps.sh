@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  libosmesa6-dev libegl-dev libegl-mesa0 libpng-dev
+  libosmesa6-dev libegl-dev libegl-mesa0 libpng-dev libfreetype-dev fonts-dejavu-core
   nlohmann-json3-dev
   clang-14 libclang-rt-14-dev clang-tidy-14
   gnuplot-nox

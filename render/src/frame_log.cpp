@@ -24,6 +24,8 @@ constexpr char kMagic[8] = {'S', 'P', 'F', 'R', 'A', 'M', 'E', 'S'};
 constexpr std::uint32_t kVersion = 1;
 constexpr std::uint8_t kFrameTag = 'F';
 constexpr std::uint8_t kOverlayTag = 'O';
+constexpr std::uint8_t kStatusTag = 'S';
+constexpr std::uint32_t kStatusPayload = 8 + 8 + 4 + 4 + 4 + 1;
 // Sanity limits a corrupt header could otherwise turn into huge allocations.
 constexpr std::uint32_t kMaxNodes = 50'000'000;
 constexpr std::uint32_t kMaxPathBytes = 1 << 16;
@@ -213,6 +215,19 @@ void FrameLogWriter::write_overlay(const RoadmapOverlay* overlay) {
   overlay_written_ = true;
 }
 
+void FrameLogWriter::write_status(const FrameStatus& status) {
+  buffer_.clear();
+  append(buffer_, kStatusTag);
+  append_u32(buffer_, kStatusPayload);
+  append(buffer_, status.volume_ratio);
+  append(buffer_, status.max_strain);
+  append(buffer_, static_cast<std::int32_t>(status.replans));
+  append(buffer_, static_cast<std::int32_t>(status.segment_from));
+  append(buffer_, static_cast<std::int32_t>(status.segment_to));
+  append(buffer_, static_cast<std::uint8_t>(status.returning ? 1 : 0));
+  put(buffer_.data(), buffer_.size());
+}
+
 bool FrameLogWriter::write_frame(double time, std::span<const Vec3> positions,
                                  std::span<const double> node_strain) {
   const std::size_t n = header_.node_count;
@@ -375,6 +390,31 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
       return Result<bool>(log_error(path_, std::string("malformed ") + what + " record at byte " +
                                                std::to_string(record_offset)));
     };
+    if (tag == kStatusTag && payload == kStatusPayload) {
+      record_.resize(payload);
+      if (!read_exact(record_.data(), payload)) {
+        truncated_ = true;
+        return false;
+      }
+      Cursor body(record_.data(), record_.size());
+      FrameStatus status;
+      std::int32_t replans = 0;
+      std::int32_t from = 0;
+      std::int32_t to = 0;
+      std::uint8_t returning = 0;
+      body.read(status.volume_ratio);
+      body.read(status.max_strain);
+      body.read(replans);
+      body.read(from);
+      body.read(to);
+      body.read(returning);
+      status.replans = replans;
+      status.segment_from = from;
+      status.segment_to = to;
+      status.returning = returning != 0;
+      pending_status_ = status;
+      continue;
+    }
     if (tag != kFrameTag && tag != kOverlayTag) {
       // Unknown tags are skipped: a newer writer may add record kinds.
       if (!skip(payload)) {
@@ -404,6 +444,8 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
         s = v;
       }
       frame.overlay = overlay_;
+      frame.status = pending_status_;
+      pending_status_.reset();
       return true;
     }
     auto overlay = std::make_shared<RoadmapOverlay>();

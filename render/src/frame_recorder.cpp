@@ -51,6 +51,11 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
     }
     rec->png_dir_ = png_dir.string();
     rec->summary_.png_dir = rec->png_dir_;
+    if (options.annotate) {
+      rec->annotator_ = std::make_unique<FrameAnnotator>(scene.constraints.max_spring_strain,
+                                                         renderer->height(), options.font_path);
+      rec->summary_.note = rec->annotator_->note();
+    }
   }
   if (options.write_log) {
     FrameLogHeader header;
@@ -78,19 +83,25 @@ bool FrameRecorder::wants(double time) const {
 }
 
 bool FrameRecorder::record(double time, std::span<const Vec3> positions,
-                           std::span<const double> node_strain, const RoadmapOverlay* overlay) {
+                           std::span<const double> node_strain, const RoadmapOverlay* overlay,
+                           const FrameStatus* status) {
   if (!wants(time)) {
     std::lock_guard lock(mutex_);
     return error_.empty();
   }
-  return record_now(time, positions, node_strain, overlay);
+  return record_now(time, positions, node_strain, overlay, status);
 }
 
 bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
-                               std::span<const double> node_strain, const RoadmapOverlay* overlay) {
+                               std::span<const double> node_strain, const RoadmapOverlay* overlay,
+                               const FrameStatus* status) {
   if (finished_) return false;
   Job job;
   job.index = next_index_;
+  job.status_given = status != nullptr;
+  if (status != nullptr) job.status = *status;
+  if (!std::isfinite(job.status.max_strain) && !node_strain.empty())
+    job.status.max_strain = *std::max_element(node_strain.begin(), node_strain.end());
   // The next frame is the first k / fps after this time (one frame per call, even after a long
   // step).
   const double frames_passed =
@@ -151,6 +162,7 @@ void FrameRecorder::run_job(Job& job) {
   std::string failure;
   if (log_) {
     log_->write_overlay(job.overlay.get());
+    if (job.status_given) log_->write_status(job.status);
     if (!log_->write_frame(job.time, job.positions, job.node_strain)) {
       failure = "the frame log could not be written";
     }
@@ -160,6 +172,7 @@ void FrameRecorder::run_job(Job& job) {
   if (renderer_ != nullptr && failure.empty()) {
     const std::string path =
         (std::filesystem::path(png_dir_) / frame_file_name(job.index)).string();
+    if (annotator_) annotator_->annotate(job.image, job.time, job.status);
     Result<std::size_t> written = write_png(path, job.image);
     if (written.ok()) {
       png_bytes = written.value();
@@ -205,22 +218,22 @@ Result<std::unique_ptr<RunRecording>> RunRecording::start(const Scene& scene,
                                                           std::span<const Face> faces,
                                                           std::size_t node_count,
                                                           const std::string& run_dir, bool pngs,
-                                                          RenderOptions options,
-                                                          GlBackend backend) {
+                                                          const RecordingOptions& options) {
   using Out = Result<std::unique_ptr<RunRecording>>;
   std::unique_ptr<RunRecording> rec(new RunRecording());
   if (pngs) {
     Result<std::unique_ptr<GlContext>> gl =
-        create_offscreen_context(scene.render.width, scene.render.height, backend);
+        create_offscreen_context(scene.render.width, scene.render.height, options.gl);
     if (!gl.ok()) return Out::failure(gl.diagnostics());
     rec->context_ = std::move(gl.value());
-    Result<Renderer> renderer = Renderer::create(*rec->context_, scene, options);
+    Result<Renderer> renderer = Renderer::create(*rec->context_, scene, options.render);
     if (!renderer.ok()) return Out::failure(renderer.diagnostics());
     rec->renderer_.emplace(std::move(renderer.value()));
   }
   RecorderOptions recorder_options;
   recorder_options.output_dir = run_dir;
   recorder_options.write_png = pngs;
+  recorder_options.annotate = options.annotate;
   Result<std::unique_ptr<FrameRecorder>> recorder = FrameRecorder::create(
       scene, faces, node_count, rec->renderer_ ? &*rec->renderer_ : nullptr, recorder_options);
   if (!recorder.ok()) return Out::failure(recorder.diagnostics());

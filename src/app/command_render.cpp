@@ -40,6 +40,7 @@ struct RenderArgs {
   bool no_grid = false;
   bool no_bounds = false;
   bool video = false;
+  bool no_hud = false;
   std::string gl = "auto";
   std::vector<std::string> given;  // the flags on the command line
 
@@ -167,6 +168,7 @@ int run_render(const RenderArgs& args) {
                  args.fps, header.fps, header.fps);
   }
   recorder_options.fps = fps;
+  recorder_options.annotate = !args.no_hud;
   Result<std::unique_ptr<render::FrameRecorder>> recorder = render::FrameRecorder::create(
       scene, header.faces, header.node_count, &renderer.value(), recorder_options);
   if (!recorder.ok()) return fail(ExitCode::kInternalError, recorder.diagnostics());
@@ -178,7 +180,7 @@ int run_render(const RenderArgs& args) {
     if (!next.ok()) return fail(ExitCode::kBadInput, next.diagnostics());
     if (!next.value()) break;
     if (!recorder.value()->record(frame.time, frame.positions, frame.node_strain,
-                                  frame.overlay.get())) {
+                                  frame.overlay.get(), frame.status ? &*frame.status : nullptr)) {
       break;  // the worker failed; finish() says why
     }
   }
@@ -186,6 +188,8 @@ int run_render(const RenderArgs& args) {
   if (!summary.ok()) return fail(ExitCode::kInternalError, summary.diagnostics());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!summary->note.empty())
+    std::fprintf(stderr, "softplan render: notice: %s\n", summary->note.c_str());
   if (log->truncated()) {
     std::fprintf(stderr,
                  "softplan render: notice: %s ends in a partial record (the run was cut "
@@ -237,6 +241,9 @@ void register_render_command(CLI::App& app, CommandContext& context) {
   cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
   cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
   cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
+  cmd->add_flag("--no-hud", args->no_hud,
+                "Leave out the strain colour bar and the heads-up line (time, V/V0, strain, "
+                "replans, segment)");
   std::vector<std::string> gl_names;
   for (const std::string_view name : render::kGlBackends.names()) gl_names.emplace_back(name);
   cmd->add_option("--gl", args->gl,

@@ -1,5 +1,6 @@
 #include "app/run_frames.hpp"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "softplan/render/colormap.hpp"
@@ -39,11 +40,12 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
   if (options.fps > 0.0) framed.render.fps = options.fps;
   const SoftBodyModel& model = context.model();
   std::unique_ptr<RunFrames> frames(new RunFrames());
-  render::RenderOptions render_options;
-  render_options.draw_overlay = options.roadmap;
+  render::RecordingOptions recording_options;
+  recording_options.render.draw_overlay = options.roadmap;
+  recording_options.gl = options.gl;
+  recording_options.annotate = options.hud;
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(
-      framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, render_options,
-      options.gl);
+      framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, recording_options);
   if (!recording) return Out::failure(recording.diagnostics());
   frames->recording_ = std::move(recording).value();
   frames->out_dir_ = out_dir;
@@ -75,7 +77,16 @@ void RunFrames::record_frame(const run::StepRecord& record, const render::Roadma
   }
   const std::vector<double> node_strain =
       render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
-  failed_ = !recording_->recorder().record(record.time, x, node_strain, overlay);
+  render::FrameStatus status;
+  status.volume_ratio = record.volume_ratio;
+  status.max_strain = record.max_spring_strain;
+  if (record.plan.roadmap != nullptr) {  // a planning run, once it has planned
+    status.replans = record.replans;
+    status.segment_from = record.segment_from;
+    status.segment_to = record.segment_to;
+    status.returning = record.returning;
+  }
+  failed_ = !recording_->recorder().record(record.time, x, node_strain, overlay, &status);
 }
 
 Result<std::string> RunFrames::finish() {
@@ -83,6 +94,7 @@ Result<std::string> RunFrames::finish() {
   if (!summary) return Result<std::string>::failure(summary.diagnostics());
   std::string line = std::to_string(summary->png_files) + " frames in " + summary->png_dir +
                      ", frame log " + summary->log_path;
+  if (!summary->note.empty()) std::fprintf(stderr, "softplan: notice: %s\n", summary->note.c_str());
   if (video_) {
     Result<std::string> mp4 = render::encode_video(
         summary->png_dir, fps_, (std::filesystem::path(out_dir_) / "run.mp4").string());

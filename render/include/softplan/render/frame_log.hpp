@@ -9,6 +9,10 @@
 //     'O' overlay: u32 M, M × 3 f32 milestones; u32 L, L × 2 u32 links; u32 R, R × 2 u32 removed
 //                  links; u32 P, P × 3 f32 path; u8 has_active, 3 f32 active. It applies to every
 //                  later frame until the next 'O' (written only when the overlay changes).
+//     'S' status:  f64 V/V0, f64 max strain, i32 replans, i32 segment from, i32 segment to,
+//                  u8 returning — what the heads-up line shows (annotation.hpp) for the next
+//                  frame only. Logs written before it existed have none: their frames' status is
+//                  unknown, and older readers skip it.
 //
 // All little-endian. Positions are stored as float32: 0.1 µm resolution at 1 m, far below a
 // pixel, for 16 bytes per node per frame (a 642-node body at 30 frames/s: 0.3 MB per simulated
@@ -17,12 +21,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "softplan/base/result.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
+#include "softplan/render/annotation.hpp"
 #include "softplan/render/renderer.hpp"
 
 namespace softplan::render {
@@ -42,6 +48,7 @@ struct LoggedFrame {
   std::vector<Vec3> positions;                    // #V
   std::vector<double> node_strain;                // #V
   std::shared_ptr<const RoadmapOverlay> overlay;  // the latest overlay, or null
+  std::optional<FrameStatus> status;              // the 'S' record just before it, if any
 };
 
 class FrameLogWriter {
@@ -58,6 +65,8 @@ class FrameLogWriter {
   // Writes an 'O' record when `overlay` differs from the last one written (null = no overlay;
   // written as an empty overlay if one was active before).
   void write_overlay(const RoadmapOverlay* overlay);
+  // An 'S' record for the frame written next.
+  void write_status(const FrameStatus& status);
   // positions: #V (= header.node_count); node_strain: #V, or empty for all zero. A wrong size is
   // an error (the log stays readable up to the previous frame).
   bool write_frame(double time, std::span<const Vec3> positions,
@@ -115,6 +124,7 @@ class FrameLogReader {
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::uint64_t file_size_ = 0;  // as the log was opened; a record past it is cut short
   std::uint64_t offset_ = 0;
+  std::optional<FrameStatus> pending_status_;  // read, for the next frame
   std::vector<std::uint8_t> record_;  // the current record's payload, reused
   FrameLogHeader header_;
   std::shared_ptr<const RoadmapOverlay> overlay_;

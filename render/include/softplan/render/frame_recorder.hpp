@@ -36,6 +36,7 @@
 
 #include "softplan/base/result.hpp"
 #include "softplan/render/frame_log.hpp"
+#include "softplan/render/annotation.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
@@ -49,6 +50,8 @@ struct RecorderOptions {
   bool write_png = true;              // needs a renderer
   double fps = 0.0;                   // frames per simulated second; 0 = scene.render.fps
   std::size_t queue_capacity = 8;     // frames waiting for the worker (≈ 1.2 MB each at 640×480)
+  bool annotate = true;               // the colour bar and heads-up line on each PNG
+  std::string font_path;              // "" = default_font_path()
 };
 
 struct RecordingSummary {
@@ -58,6 +61,7 @@ struct RecordingSummary {
   std::size_t log_bytes = 0;
   std::string png_dir;   // where the PNGs are ("" when none were written)
   std::string log_path;  // the frame log ("" when none)
+  std::string note;      // why frames lack something asked for ("" when nothing: the font)
 };
 
 // The PNG name of frame `index`: "frame_00042.png".
@@ -80,11 +84,13 @@ class FrameRecorder {
   // Takes a frame if wants(time), else does nothing. positions: #V; node_strain: #V or empty;
   // overlay: the roadmap picture now, or null. Returns false once the worker has failed (disk
   // full, …): the run can go on, finish() reports the error.
+  // status: what the heads-up line says (and the log keeps); null: only the largest node strain,
+  // taken from node_strain.
   bool record(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
-              const RoadmapOverlay* overlay = nullptr);
+              const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr);
   // Takes a frame unconditionally (replaying a log, whose frames are already at the frame rate).
   bool record_now(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
-                  const RoadmapOverlay* overlay = nullptr);
+                  const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr);
 
   // Waits for every queued frame to be written, closes the files, stops the worker. Idempotent.
   Result<RecordingSummary> finish();
@@ -98,7 +104,9 @@ class FrameRecorder {
     std::vector<Vec3> positions;
     std::vector<double> node_strain;
     std::shared_ptr<const RoadmapOverlay> overlay;  // written to the log (may be null)
-    Image image;                                    // empty: no PNG
+    FrameStatus status;
+    bool status_given = false;  // logged only when the caller gave it
+    Image image;                // empty: no PNG
   };
 
   FrameRecorder() = default;
@@ -114,6 +122,7 @@ class FrameRecorder {
   std::optional<FrameLogWriter> log_;
   std::string png_dir_;
   std::shared_ptr<const RoadmapOverlay> last_overlay_;
+  std::unique_ptr<FrameAnnotator> annotator_;  // used by the worker only
   std::vector<Image> free_images_;  // returned by the worker for reuse (under mutex_)
 
   std::mutex mutex_;
@@ -136,14 +145,19 @@ class FrameRecorder {
 //
 // pngs = false writes only the frame log (no GL context is made). The context is made current on
 // the calling thread, which must be the one that calls record().
+struct RecordingOptions {
+  RenderOptions render;                // the picture
+  GlBackend gl = GlBackend::kAuto;     // the context that draws it
+  bool annotate = true;                // RecorderOptions::annotate
+};
+
 class RunRecording {
  public:
   static Result<std::unique_ptr<RunRecording>> start(const Scene& scene,
                                                      std::span<const Face> faces,
                                                      std::size_t node_count,
                                                      const std::string& run_dir, bool pngs,
-                                                     RenderOptions options = {},
-                                                     GlBackend backend = GlBackend::kAuto);
+                                                     const RecordingOptions& options = {});
   FrameRecorder& recorder() { return *recorder_; }
   Result<RecordingSummary> finish() { return recorder_->finish(); }
   // "OSMesa: llvmpipe …", or "" when recording without PNGs.
