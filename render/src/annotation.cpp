@@ -20,14 +20,19 @@ std::vector<char32_t> code_points(std::string_view utf8) {
   std::vector<char32_t> out;
   for (std::size_t i = 0; i < utf8.size();) {
     const auto c = static_cast<unsigned char>(utf8[i]);
-    const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 1;
+    const int length = c < 0x80           ? 1
+                       : (c >> 5) == 0x6  ? 2
+                       : (c >> 4) == 0xE  ? 3
+                       : (c >> 3) == 0x1E ? 4
+                                          : 1;
     if (length == 1 || i + length > utf8.size()) {
       out.push_back(c);
       ++i;
       continue;
     }
     char32_t cp = c & (0xFF >> (length + 1));
-    for (int k = 1; k < length; ++k) cp = (cp << 6) | (static_cast<unsigned char>(utf8[i + k]) & 0x3F);
+    for (int k = 1; k < length; ++k)
+      cp = (cp << 6) | (static_cast<unsigned char>(utf8[i + k]) & 0x3F);
     out.push_back(cp);
     i += static_cast<std::size_t>(length);
   }
@@ -48,7 +53,8 @@ void blend(Image& image, int x, int y, Rgb colour, float alpha) {
 
 void fill(Image& image, int x0, int y0, int x1, int y1, Rgb colour, float alpha) {
   for (int y = std::max(0, y0); y < std::min(image.height, y1); ++y)
-    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x) blend(image, x, y, colour, alpha);
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x)
+      blend(image, x, y, colour, alpha);
 }
 
 // `value` with `decimals` after the point ("%.*f"), or in the shortest of 3 significant digits.
@@ -96,7 +102,8 @@ Result<TextFace> TextFace::load(int pixel_height, const std::string& path) {
     return make_error(where, "",
                       "cannot load the font (Debian: apt-get install fonts-dejavu-core, or set "
                       "SOFTPLAN_FONT to a .ttf file)");
-  if (FT_Set_Pixel_Sizes(impl->face, 0, static_cast<FT_UInt>(std::clamp(pixel_height, 4, 512))) != 0)
+  if (FT_Set_Pixel_Sizes(impl->face, 0, static_cast<FT_UInt>(std::clamp(pixel_height, 4, 512))) !=
+      0)
     return make_error(where, "", "the font has no size of " + std::to_string(pixel_height) + " px");
   return TextFace(std::move(impl));
 }
@@ -124,7 +131,8 @@ void TextFace::draw(Image& image, int x, int baseline, std::string_view utf8, Rg
     const int top = baseline - glyph->bitmap_top;
     for (unsigned row = 0; row < bitmap.rows; ++row) {
       for (unsigned column = 0; column < bitmap.width; ++column) {
-        const std::uint8_t coverage = bitmap.buffer[row * static_cast<unsigned>(bitmap.pitch) + column];
+        const std::uint8_t coverage =
+            bitmap.buffer[row * static_cast<unsigned>(bitmap.pitch) + column];
         blend(image, left + static_cast<int>(column), top + static_cast<int>(row), colour,
               static_cast<float>(coverage) / 255.0F);
       }
@@ -151,7 +159,8 @@ void draw_colour_bar(Image& image, double strain_limit, double current_strain,
   for (int y = box.y_top; y < bottom; ++y) {
     // Row `bottom - 1` is strain 0, row `box.y_top` the limit.
     const double s = static_cast<double>(bottom - 1 - y) / std::max(1, box.height - 1);
-    fill(image, box.x, y, box.x + box.width, y + 1, strain_colour(s * strain_limit, strain_limit), 1.0F);
+    fill(image, box.x, y, box.x + box.width, y + 1, strain_colour(s * strain_limit, strain_limit),
+         1.0F);
   }
   if (std::isfinite(current_strain)) {
     const double s = std::clamp(current_strain / strain_limit, 0.0, 1.0);
@@ -170,8 +179,8 @@ void draw_colour_bar(Image& image, double strain_limit, double current_strain,
   tick(0.5, short_number(0.5 * strain_limit));
   tick(1.0, short_number(strain_limit));
   const std::string title = "strain";
-  text->draw(image, box.x + box.width / 2 - text->advance(title) / 2, box.y_top - text->descent() - 4,
-             title, kInk);
+  text->draw(image, box.x + box.width / 2 - text->advance(title) / 2,
+             box.y_top - text->descent() - 4, title, kInk);
 }
 
 std::string hud_text(double time, const FrameStatus& status, double strain_limit) {

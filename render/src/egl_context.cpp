@@ -17,9 +17,7 @@
 namespace softplan::render::detail {
 namespace {
 
-void* egl_proc(const char* name) {
-  return reinterpret_cast<void*>(eglGetProcAddress(name));
-}
+void* egl_proc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
 std::string egl_error(const char* what) {
   char code[16];
@@ -116,16 +114,18 @@ class EglGlContext final : public GlContext {
 // The surfaceless display, initialised; EGL_NO_DISPLAY with `error` set when there is none.
 EGLDisplay surfaceless_display(std::string& error) {
   const char* extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (extensions == nullptr || std::strstr(extensions, "EGL_MESA_platform_surfaceless") == nullptr) {
-    error = "this EGL has no surfaceless platform (EGL_MESA_platform_surfaceless; Debian: "
-            "apt-get install libegl-mesa0)";
+  if (extensions == nullptr ||
+      std::strstr(extensions, "EGL_MESA_platform_surfaceless") == nullptr) {
+    error =
+        "this EGL has no surfaceless platform (EGL_MESA_platform_surfaceless; Debian: "
+        "apt-get install libegl-mesa0)";
     return EGL_NO_DISPLAY;
   }
   auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  EGLDisplay display = get_display != nullptr
-                           ? get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)
-                           : EGL_NO_DISPLAY;
+  EGLDisplay display = get_display != nullptr ? get_display(EGL_PLATFORM_SURFACELESS_MESA,
+                                                            EGL_DEFAULT_DISPLAY, nullptr)
+                                              : EGL_NO_DISPLAY;
   EGLint major = 0;
   EGLint minor = 0;
   if (display == EGL_NO_DISPLAY || eglInitialize(display, &major, &minor) == EGL_FALSE) {
@@ -141,7 +141,8 @@ Result<std::unique_ptr<GlContext>> create_egl_context(int width, int height) {
   std::string error;
   const EGLDisplay display = surfaceless_display(error);
   if (display == EGL_NO_DISPLAY) return context_error(error);
-  if (eglBindAPI(EGL_OPENGL_API) == EGL_FALSE) return context_error(egl_error("eglBindAPI(OpenGL)"));
+  if (eglBindAPI(EGL_OPENGL_API) == EGL_FALSE)
+    return context_error(egl_error("eglBindAPI(OpenGL)"));
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
                                3,
                                EGL_CONTEXT_MINOR_VERSION,
@@ -150,8 +151,7 @@ Result<std::unique_ptr<GlContext>> create_egl_context(int width, int height) {
                                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                EGL_NONE};
   // No config: the context draws only into its own framebuffer object (EGL_KHR_no_config_context).
-  const EGLContext raw =
-      eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
+  const EGLContext raw = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
   if (raw == EGL_NO_CONTEXT)
     return context_error(egl_error("eglCreateContext (OpenGL 3.3 core, no config)"));
   auto context = std::make_unique<EglGlContext>(display, raw);

@@ -14,11 +14,11 @@ thread_local const GlApi* t_current = nullptr;
 }  // namespace
 
 bool load_gl_api(GlApi& api, GlProcLookup lookup, std::string& missing) {
-#define SOFTPLAN_GL_LOAD(name)                                        \
-  api.name = reinterpret_cast<decltype(api.name)>(lookup(#name));     \
-  if (api.name == nullptr) {                                          \
-    missing = #name;                                                  \
-    return false;                                                     \
+#define SOFTPLAN_GL_LOAD(name)                                    \
+  api.name = reinterpret_cast<decltype(api.name)>(lookup(#name)); \
+  if (api.name == nullptr) {                                      \
+    missing = #name;                                              \
+    return false;                                                 \
   }
   SOFTPLAN_GL_FUNCTIONS(SOFTPLAN_GL_LOAD)
 #undef SOFTPLAN_GL_LOAD

@@ -42,9 +42,9 @@ Result<std::unique_ptr<GlContext>> create_offscreen_context(int width, int heigh
   if (osmesa.ok()) return osmesa;
   Result<std::unique_ptr<GlContext>> egl = detail::create_egl_context(width, height);
   if (egl.ok()) return egl;
-  return detail::context_error("no OpenGL context: OSMesa: " +
-                               osmesa.diagnostics().front().message +
-                               "; EGL: " + egl.diagnostics().front().message);
+  return detail::context_error(
+      "no OpenGL context: OSMesa: " + osmesa.diagnostics().front().message +
+      "; EGL: " + egl.diagnostics().front().message);
 }
 
 }  // namespace softplan::render

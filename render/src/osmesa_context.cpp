@@ -61,8 +61,9 @@ const OsMesaLibrary* library(std::string& error) {
     return lib;
   }();
   if (loaded.handle == nullptr) {
-    error = "libOSMesa is not installed (Debian 12: apt-get install libosmesa6; Mesa 25.1 and "
-            "later no longer ship it: use --gl egl)";
+    error =
+        "libOSMesa is not installed (Debian 12: apt-get install libosmesa6; Mesa 25.1 and "
+        "later no longer ship it: use --gl egl)";
     return nullptr;
   }
   if (loaded.create == nullptr || loaded.make_current == nullptr || loaded.pixel_store == nullptr ||
@@ -137,13 +138,20 @@ Result<std::unique_ptr<GlContext>> create_osmesa_context(int width, int height) 
   const OsMesaLibrary* lib = library(error);
   if (lib == nullptr) return context_error(error);
   // Without OSMESA_DEPTH_BITS there is no depth buffer and depth testing silently does nothing.
-  const int attributes[] = {kOsMesaFormat,       0x1908 /* GL_RGBA */,
-                            kOsMesaDepthBits,    24,
-                            kOsMesaStencilBits,  8,
-                            kOsMesaAccumBits,    0,
-                            kOsMesaProfile,      kOsMesaCoreProfile,
-                            kOsMesaMajorVersion, 3,
-                            kOsMesaMinorVersion, 3,
+  const int attributes[] = {kOsMesaFormat,
+                            0x1908 /* GL_RGBA */,
+                            kOsMesaDepthBits,
+                            24,
+                            kOsMesaStencilBits,
+                            8,
+                            kOsMesaAccumBits,
+                            0,
+                            kOsMesaProfile,
+                            kOsMesaCoreProfile,
+                            kOsMesaMajorVersion,
+                            3,
+                            kOsMesaMinorVersion,
+                            3,
                             0};
   OSMesaContext raw = lib->create(attributes, nullptr);
   if (raw == nullptr) {

@@ -197,28 +197,30 @@ void setup_lit_layout() {
   const auto stride = static_cast<GLsizei>(sizeof(LitVertex));
   gl().glEnableVertexAttribArray(0);
   gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                        byte_offset(offsetof(LitVertex, position)));
+                             byte_offset(offsetof(LitVertex, position)));
   gl().glEnableVertexAttribArray(1);
-  gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, normal)));
+  gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                             byte_offset(offsetof(LitVertex, normal)));
   gl().glEnableVertexAttribArray(2);
-  gl().glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(LitVertex, colour)));
+  gl().glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
+                             byte_offset(offsetof(LitVertex, colour)));
 }
 
 void setup_line_layout() {
   const auto stride = static_cast<GLsizei>(sizeof(LineVertex));
   gl().glEnableVertexAttribArray(0);
   gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                        byte_offset(offsetof(LineVertex, position)));
+                             byte_offset(offsetof(LineVertex, position)));
   gl().glEnableVertexAttribArray(1);
   gl().glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
-                        byte_offset(offsetof(LineVertex, colour)));
+                             byte_offset(offsetof(LineVertex, colour)));
 }
 
 template <class Vertex>
 void upload(GLuint vbo, const std::vector<Vertex>& vertices, GLenum usage) {
   gl().glBindBuffer(GL_ARRAY_BUFFER, vbo);
   gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
-               vertices.empty() ? nullptr : vertices.data(), usage);
+                    vertices.empty() ? nullptr : vertices.data(), usage);
 }
 
 Mesh make_lit_mesh(const std::vector<LitVertex>& vertices, GLenum usage) {
@@ -343,8 +345,8 @@ struct Renderer::Impl {
       body_faces.assign(view.faces.begin(), view.faces.end());
       gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);
       gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                   static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
-                   indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
+                        static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                        indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
       body.index_count = count_of(indices.size());
     }
     if (body.vertex_count == 0) body.index_count = 0;
@@ -385,8 +387,9 @@ struct Renderer::Impl {
     }
     gl().glBindVertexArray(milestones.vao);
     gl().glBindBuffer(GL_ARRAY_BUFFER, milestones.vbo);
-    gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
-                 instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
+    gl().glBufferData(GL_ARRAY_BUFFER,
+                      static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
+                      instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
     milestones.vertex_count = count_of(overlay.milestones.size());
   }
 
@@ -436,8 +439,8 @@ struct Renderer::Impl {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
       gl().glBindVertexArray(sphere.vao);
       const Vec3& a = *overlay->active;
-      gl().glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z),
-                       static_cast<float>(2.0 * milestone_radius));
+      gl().glVertexAttrib4f(3, static_cast<float>(a.x), static_cast<float>(a.y),
+                            static_cast<float>(a.z), static_cast<float>(2.0 * milestone_radius));
       gl().glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
       gl().glDrawElements(GL_TRIANGLES, sphere.index_count, GL_UNSIGNED_INT, nullptr);
     }
@@ -446,7 +449,7 @@ struct Renderer::Impl {
       set_matrices(sprite_view, sprite_projection);
       gl().glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
       gl().glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
-                  Palette::kMilestone.b);
+                       Palette::kMilestone.b);
       gl().glUniform3fv(sprite_key, 1, kKeyLight);
       gl().glUniform3fv(sprite_fill, 1, kFillLight);
       gl().glEnable(GL_PROGRAM_POINT_SIZE);
@@ -550,15 +553,15 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   gl().glBindVertexArray(ms.vao);
   gl().glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
   gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
-               unit.positions.data(), GL_STATIC_DRAW);
+                    unit.positions.data(), GL_STATIC_DRAW);
   gl().glEnableVertexAttribArray(0);
   gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   gl().glEnableVertexAttribArray(1);
   gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
   gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
-               unit.indices.data(), GL_STATIC_DRAW);
+                    static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
+                    unit.indices.data(), GL_STATIC_DRAW);
   ms.index_count = count_of(unit.indices.size());
   gl().glBindVertexArray(0);
 

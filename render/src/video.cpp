@@ -26,9 +26,11 @@ std::string fps_text(double fps) {
 std::vector<std::string> ffmpeg_arguments(const std::string& pattern, double fps,
                                           const std::string& mp4_path) {
   // pad: H.264 in yuv420p needs an even width and height.
-  return {"-y",      "-loglevel", "error",   "-framerate", fps_text(fps), "-i",
-          pattern,   "-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2",        "-c:v",
-          "libx264", "-pix_fmt",  "yuv420p", mp4_path};
+  return {"-y",         "-loglevel",   "error",
+          "-framerate", fps_text(fps), "-i",
+          pattern,      "-vf",         "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+          "-c:v",       "libx264",     "-pix_fmt",
+          "yuv420p",    mp4_path};
 }
 
 }  // namespace
@@ -86,11 +88,10 @@ Result<std::string> encode_video(const std::string& frames_dir, double fps,
     // The command by hand, quoted for a POSIX shell (the filter's parentheses and any blank in a
     // path would otherwise break it when pasted).
     args.insert(args.begin(), "ffmpeg");
-    return make_error(where, "--video",
-                      "ffmpeg was not found on PATH, so no video was made; the PNG frames are in " +
-                          frames_dir +
-                          ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: " +
-                          shell_command(args));
+    return make_error(
+        where, "--video",
+        "ffmpeg was not found on PATH, so no video was made; the PNG frames are in " + frames_dir +
+            ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: " + shell_command(args));
   }
   // Argument vector, no shell: paths with spaces or quotes pass unharmed.
   args.insert(args.begin(), *ffmpeg);

@@ -139,9 +139,8 @@ int run_render(const RenderArgs& args) {
     return fail(ExitCode::kBadInput, errors);
   }
 
-  Result<std::unique_ptr<render::GlContext>> gl =
-      render::create_offscreen_context(scene.render.width, scene.render.height,
-                                       *render::kGlBackends.parse(args.gl));
+  Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(
+      scene.render.width, scene.render.height, *render::kGlBackends.parse(args.gl));
   if (!gl.ok()) return fail(ExitCode::kInternalError, gl.diagnostics());
   render::RenderOptions options;
   options.draw_overlay = args.roadmap;

@@ -4,7 +4,8 @@ softplan_add_test(app_cli_tests SOURCES validate_cli_test.cpp LIBS softplan_base
 add_dependencies(app_cli_tests softplan)
 
 # `softplan run --frames` and its replay by `softplan render`.
-softplan_add_test(app_frames_tests SOURCES run_frames_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+softplan_add_test(app_frames_tests SOURCES run_frames_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render)
 add_dependencies(app_frames_tests softplan)
 
 # The run directory's files (trajectory.csv, report.json) written from records and results.

@@ -2,7 +2,6 @@
 // frame log, and `softplan render` replaying that log at another size.
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cmath>
@@ -12,6 +11,8 @@
 #include <string>
 
 #include "reliability/cli_runner.hpp"
+#include "softplan/render/annotation.hpp"
+#include "softplan/render/image.hpp"
 
 namespace softplan {
 namespace {
@@ -106,12 +107,38 @@ TEST(RunFrames, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
   std::ofstream(scene) << kScene;
   const fs::path out = dir / "run";
   // An empty PATH: no ffmpeg, whatever this machine has installed.
-  const auto run = shell("PATH= " + shell_quote(SOFTPLAN_CLI) + " run " +
-                         shell_quote(scene.string()) + " --out " + shell_quote(out.string()) +
-                         " --frames --video");
+  const auto run =
+      shell("PATH= " + shell_quote(SOFTPLAN_CLI) + " run " + shell_quote(scene.string()) +
+            " --out " + shell_quote(out.string()) + " --frames --video");
   EXPECT_EQ(run.exit_code, 1) << "the requested video is missing: " << run.output;
   EXPECT_NE(run.output.find("ffmpeg was not found on PATH"), std::string::npos) << run.output;
   EXPECT_GE(count_png(out / "frames"), 5u);
+}
+
+// Frames carry the strain colour bar by default; --no-hud leaves it (and the heads-up line) out.
+TEST(RunFrames, TheColourBarIsOnUnlessAskedOff) {
+  const fs::path dir = fresh_out_dir("run_hud");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  for (const bool hud : {true, false}) {
+    const fs::path out = dir / (hud ? "hud" : "plain");
+    const auto run =
+        run_cli("run " + shell_quote(scene.string()) + " --out " + shell_quote(out.string()) +
+                " --frames --width 320 --height 240" + (hud ? "" : " --no-hud"));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  }
+  Result<render::Image> with =
+      render::read_png((dir / "hud" / "frames" / "frame_00000.png").string());
+  Result<render::Image> without =
+      render::read_png((dir / "plain" / "frames" / "frame_00000.png").string());
+  ASSERT_TRUE(with.ok() && without.ok());
+  const render::ColourBarBox box = render::colour_bar_box(with->width, with->height);
+  const render::Rgba8 top = with->at(box.x + box.width - 2, box.y_top);
+  const render::Rgb limit = render::strain_colour(1.0, 1.0);
+  EXPECT_NEAR(top.r, limit.r * 255.0F, 2.0F) << "the bar's top is the limit colour";
+  EXPECT_NEAR(top.g, limit.g * 255.0F, 2.0F);
+  const render::Rgba8 plain = without->at(box.x + box.width - 2, box.y_top);
+  EXPECT_FALSE(plain.r == top.r && plain.g == top.g && plain.b == top.b);
 }
 
 // With Debian's ffmpeg (scripts/install-deps.sh installs it): run.mp4 holds every PNG frame.
@@ -124,9 +151,10 @@ TEST(RunFrames, VideoHasEveryFrame) {
                            shell_quote(out.string()) + " --frames --video");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_TRUE(fs::exists(out / "run.mp4")) << run.output;
-  const auto probe = shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                           "stream=nb_read_frames -of csv=p=0 " +
-                           shell_quote((out / "run.mp4").string()));
+  const auto probe = shell(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 " +
+      shell_quote((out / "run.mp4").string()));
   ASSERT_EQ(probe.exit_code, 0) << probe.output;
   EXPECT_EQ(std::stoul(probe.output), count_png(out / "frames")) << probe.output;
 }

@@ -11,6 +11,7 @@ softplan_add_test(render_tests
     scene_geometry_test.cpp
     video_test.cpp
     gl_backend_test.cpp
+    annotation_test.cpp
   LIBS softplan_render)
 # The renderer's GL-free internals (scene_geometry.hpp) are tested directly.
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)

@@ -104,6 +104,41 @@ TEST(FrameLog, RoundTripKeepsHeaderFramesAndOverlayChanges) {
   std::filesystem::remove_all(dir);
 }
 
+// A status record belongs to the frame after it only; frames without one have none.
+TEST(FrameLog, StatusRecordsReachTheirFrameOnly) {
+  const auto dir = temp_dir("status");
+  const std::string path = (dir / kFrameLogFileName).string();
+  const TriMesh mesh = make_icosphere(1, 0.5);
+  {
+    Result<FrameLogWriter> writer = FrameLogWriter::create(path, header_for(mesh));
+    ASSERT_TRUE(writer.ok());
+    FrameStatus status;
+    status.volume_ratio = 0.93;
+    status.max_strain = 0.21;
+    status.replans = 2;
+    status.segment_from = 7;
+    status.segment_to = 12;
+    status.returning = true;
+    writer->write_status(status);
+    ASSERT_TRUE(writer->write_frame(0.0, mesh.vertices, {}));
+    ASSERT_TRUE(writer->write_frame(0.1, mesh.vertices, {}));
+    ASSERT_TRUE(writer->close().ok());
+  }
+  Result<FrameLogReader> reader = FrameLogReader::open(path);
+  ASSERT_TRUE(reader.ok());
+  LoggedFrame frame;
+  ASSERT_TRUE(reader->next(frame).value());
+  ASSERT_TRUE(frame.status.has_value());
+  EXPECT_EQ(frame.status->volume_ratio, 0.93);
+  EXPECT_EQ(frame.status->max_strain, 0.21);
+  EXPECT_EQ(frame.status->replans, 2);
+  EXPECT_EQ(frame.status->segment_from, 7);
+  EXPECT_EQ(frame.status->segment_to, 12);
+  EXPECT_TRUE(frame.status->returning);
+  ASSERT_TRUE(reader->next(frame).value());
+  EXPECT_FALSE(frame.status.has_value());
+}
+
 TEST(FrameLog, LogCutShortReadsUpToTheLastCompleteFrame) {
   const auto dir = temp_dir("cut");
   const std::string path = (dir / kFrameLogFileName).string();

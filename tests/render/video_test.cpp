@@ -40,8 +40,8 @@ std::string shell_output(const std::string& command) {
 }
 
 TEST(Video, ShellCommandsReadBackAsTheirWords) {
-  const std::vector<std::string> words = {"printf", "[%s]\\n",  "plain", "two words", "it's",
-                                          "pad=ceil(iw/2)*2", "$HOME", "", "a\"b"};
+  const std::vector<std::string> words = {
+      "printf", "[%s]\\n", "plain", "two words", "it's", "pad=ceil(iw/2)*2", "$HOME", "", "a\"b"};
   EXPECT_EQ(shell_output(shell_command(words)),
             "[plain]\n[two words]\n[it's]\n[pad=ceil(iw/2)*2]\n[$HOME]\n[]\n[a\"b]\n");
   EXPECT_EQ(shell_command({"ffmpeg", "-i", "/runs/x/frame_%05d.png"}),
@@ -87,8 +87,7 @@ TEST(Video, RealFfmpegEncodesEveryFrame) {
   EXPECT_EQ(fields["nb_read_frames"], "12") << probe;
   EXPECT_EQ(fields["width"], "66") << probe;
   EXPECT_EQ(fields["height"], "50") << probe;
-  EXPECT_NEAR(std::stod(fields["duration"].empty() ? "0" : fields["duration"]), 0.5, 0.05)
-      << probe;
+  EXPECT_NEAR(std::stod(fields["duration"].empty() ? "0" : fields["duration"]), 0.5, 0.05) << probe;
   std::filesystem::remove_all(dir);
 }
 

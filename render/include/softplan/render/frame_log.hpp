@@ -125,7 +125,7 @@ class FrameLogReader {
   std::uint64_t file_size_ = 0;  // as the log was opened; a record past it is cut short
   std::uint64_t offset_ = 0;
   std::optional<FrameStatus> pending_status_;  // read, for the next frame
-  std::vector<std::uint8_t> record_;  // the current record's payload, reused
+  std::vector<std::uint8_t> record_;           // the current record's payload, reused
   FrameLogHeader header_;
   std::shared_ptr<const RoadmapOverlay> overlay_;
   bool truncated_ = false;

@@ -35,8 +35,8 @@
 #include <vector>
 
 #include "softplan/base/result.hpp"
-#include "softplan/render/frame_log.hpp"
 #include "softplan/render/annotation.hpp"
+#include "softplan/render/frame_log.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
@@ -123,7 +123,7 @@ class FrameRecorder {
   std::string png_dir_;
   std::shared_ptr<const RoadmapOverlay> last_overlay_;
   std::unique_ptr<FrameAnnotator> annotator_;  // used by the worker only
-  std::vector<Image> free_images_;  // returned by the worker for reuse (under mutex_)
+  std::vector<Image> free_images_;             // returned by the worker for reuse (under mutex_)
 
   std::mutex mutex_;
   std::condition_variable queue_changed_;
@@ -146,9 +146,9 @@ class FrameRecorder {
 // pngs = false writes only the frame log (no GL context is made). The context is made current on
 // the calling thread, which must be the one that calls record().
 struct RecordingOptions {
-  RenderOptions render;                // the picture
-  GlBackend gl = GlBackend::kAuto;     // the context that draws it
-  bool annotate = true;                // RecorderOptions::annotate
+  RenderOptions render;             // the picture
+  GlBackend gl = GlBackend::kAuto;  // the context that draws it
+  bool annotate = true;             // RecorderOptions::annotate
 };
 
 class RunRecording {
