@@ -14,11 +14,12 @@ namespace softplan::render::detail {
 // X(name) for every function; keep sorted.
 #define SOFTPLAN_GL_FUNCTIONS(X)                                                                  \
   X(glAttachShader)                                                                               \
-  X(glBindBuffer) X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(              \
-      glBlendFuncSeparate) X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) \
-      X(glClearDepth) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers)  \
-          X(glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader)   \
-              X(glDeleteVertexArrays) X(glDepthFunc) X(glDisable) X(glDrawArrays)                 \
+  X(glBindBuffer)                                                                                 \
+  X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate)          \
+      X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glClearDepth)      \
+          X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(           \
+              glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) \
+              X(glDeleteVertexArrays) X(glDepthFunc) X(glDepthMask) X(glDisable) X(glDrawArrays)  \
                   X(glDrawElements) X(glEnable) X(glEnableVertexAttribArray) X(glFinish)          \
                       X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers)           \
                           X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetFloatv) \

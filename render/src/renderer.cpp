@@ -27,6 +27,8 @@ using detail::LitVertex;
 // Eye-space unit directions towards the lights: key above-left of the viewer, fill from the right
 // and a little below.
 constexpr float kKeyLight[3] = {-0.30F, 0.55F, 0.78F};
+// Opacity of obstacles with RenderOptions::translucent_obstacles.
+constexpr float kTranslucentAlpha = 0.35F;
 constexpr float kFillLight[3] = {0.70F, -0.10F, 0.71F};
 
 constexpr const char* kLitVertexShader = R"(#version 330 core
@@ -57,6 +59,7 @@ in vec3 v_colour;
 in vec3 v_eye;
 uniform vec3 u_key;   // eye space, unit, towards the light
 uniform vec3 u_fill;
+uniform float u_alpha;  // < 1: translucent obstacles, blended over what is behind them
 out vec4 frag_colour;
 void main() {
   vec3 view = normalize(-v_eye);
@@ -65,7 +68,7 @@ void main() {
   if (dot(n, view) < 0.0) n = -n;
   float diffuse = 0.60 * max(dot(n, u_key), 0.0) + 0.30 * max(dot(n, u_fill), 0.0);
   float specular = pow(max(dot(n, normalize(u_key + view)), 0.0), 48.0);
-  frag_colour = vec4(v_colour * (0.28 + diffuse) + vec3(0.20 * specular), 1.0);
+  frag_colour = vec4(v_colour * (0.28 + diffuse) + vec3(0.20 * specular), u_alpha);
 }
 )";
 
@@ -254,15 +257,19 @@ void destroy(Mesh& m) {
   m = Mesh{};
 }
 
-detail::LineVertex line_vertex(const Vec3& p, const Rgb& c) {
+detail::LineVertex line_vertex(const Vec3& p, const Rgb& c, float alpha = 1.0F) {
   LineVertex v{};
   detail::set3(v.position, p);
   v.colour[0] = c.r;
   v.colour[1] = c.g;
   v.colour[2] = c.b;
-  v.colour[3] = 1.0F;
+  v.colour[3] = alpha;
   return v;
 }
+
+// Links of the roadmap are context: faded, so that the path, the active segment and the removed
+// links read first.
+constexpr float kLinkAlpha = 0.45F;
 
 }  // namespace
 
@@ -285,6 +292,7 @@ struct Renderer::Impl {
   GLint lit_projection = -1;
   GLint lit_key = -1;
   GLint lit_fill = -1;
+  GLint lit_alpha = -1;
   GLint line_view = -1;
   GLint line_projection = -1;
   Mesh planes;
@@ -298,6 +306,8 @@ struct Renderer::Impl {
   GLsizei link_vertices = 0;
   GLsizei removed_vertices = 0;
   GLsizei path_vertices = 0;
+  GLsizei active_vertices = 0;
+  double overlay_radius = -1.0;  // m; < 0: draw the whole roadmap
   float max_line_width = 1.0F;
   std::vector<Face> body_faces;  // the faces in the index buffer
   std::vector<LitVertex> body_vertices;
@@ -354,33 +364,43 @@ struct Renderer::Impl {
 
   void upload_overlay(const RoadmapOverlay& overlay) {
     line_scratch.clear();
+    const detail::OverlaySelection shown = detail::select_overlay(overlay, overlay_radius);
     const std::size_t m = overlay.milestones.size();
-    auto add_links = [&](const std::vector<Edge>& links, const Rgb& colour) {
+    auto add_links = [&](const std::vector<Edge>& links, const Rgb& colour, float alpha) {
       const std::size_t before = line_scratch.size();
       for (const Edge& e : links) {
         if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(e[0]) >= m ||
             static_cast<std::size_t>(e[1]) >= m) {
           continue;
         }
-        line_scratch.push_back(line_vertex(overlay.milestones[e[0]], colour));
-        line_scratch.push_back(line_vertex(overlay.milestones[e[1]], colour));
+        line_scratch.push_back(line_vertex(overlay.milestones[e[0]], colour, alpha));
+        line_scratch.push_back(line_vertex(overlay.milestones[e[1]], colour, alpha));
       }
       return count_of(line_scratch.size() - before);
     };
-    link_vertices = add_links(overlay.links, Palette::kLink);
-    removed_vertices = add_links(overlay.removed_links, Palette::kRemovedLink);
-    const std::size_t before = line_scratch.size();
+    link_vertices = add_links(shown.links, Palette::kLink, kLinkAlpha);
+    removed_vertices = add_links(overlay.removed_links, Palette::kRemovedLink, 1.0F);
+    std::size_t before = line_scratch.size();
     for (std::size_t i = 1; i < overlay.path.size(); ++i) {
       line_scratch.push_back(line_vertex(overlay.path[i - 1], Palette::kPath));
       line_scratch.push_back(line_vertex(overlay.path[i], Palette::kPath));
     }
     path_vertices = count_of(line_scratch.size() - before);
+    before = line_scratch.size();
+    if (shown.active_segment > 0) {
+      const auto i = static_cast<std::size_t>(shown.active_segment);
+      line_scratch.push_back(line_vertex(overlay.path[i - 1], Palette::kActive));
+      line_scratch.push_back(line_vertex(overlay.path[i], Palette::kActive));
+    }
+    active_vertices = count_of(line_scratch.size() - before);
     gl().glBindVertexArray(overlay_lines.vao);
     upload(overlay_lines.vbo, line_scratch, GL_STREAM_DRAW);
 
     instance_scratch.clear();
     const auto r = static_cast<float>(milestone_radius);
-    for (const Vec3& p : overlay.milestones) {
+    for (std::size_t i = 0; i < m; ++i) {
+      if (!shown.milestone_shown[i]) continue;
+      const Vec3& p = overlay.milestones[i];
       instance_scratch.insert(
           instance_scratch.end(),
           {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), r});
@@ -390,7 +410,7 @@ struct Renderer::Impl {
     gl().glBufferData(GL_ARRAY_BUFFER,
                       static_cast<GLsizeiptr>(instance_scratch.size() * sizeof(float)),
                       instance_scratch.empty() ? nullptr : instance_scratch.data(), GL_STREAM_DRAW);
-    milestones.vertex_count = count_of(overlay.milestones.size());
+    milestones.vertex_count = count_of(instance_scratch.size() / 4);
   }
 
   void draw_lit(const Mesh& mesh) const {
@@ -424,16 +444,29 @@ struct Renderer::Impl {
     set_matrices(lit_view, lit_projection);
     gl().glUniform3fv(lit_key, 1, kKeyLight);
     gl().glUniform3fv(lit_fill, 1, kFillLight);
+    gl().glUniform1f(lit_alpha, 1.0F);
     // Planes are pushed back a little so the grid lines on them win the depth test.
     gl().glEnable(GL_POLYGON_OFFSET_FILL);
     gl().glPolygonOffset(1.0F, 1.0F);
     draw_lit(planes);
     gl().glDisable(GL_POLYGON_OFFSET_FILL);
-    draw_lit(solids);
+    if (!options.translucent_obstacles) draw_lit(solids);
     if (body.index_count > 0) {
       gl().glBindVertexArray(body.vao);
       gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
       gl().glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    if (options.translucent_obstacles) {
+      // After the body, blended and without writing depth: the body shows through a wall in
+      // front of it, the wall still reads as a wall.
+      gl().glEnable(GL_BLEND);
+      gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+      gl().glDepthMask(GL_FALSE);
+      gl().glUniform1f(lit_alpha, kTranslucentAlpha);
+      draw_lit(solids);
+      gl().glUniform1f(lit_alpha, 1.0F);
+      gl().glDepthMask(GL_TRUE);
+      gl().glDisable(GL_BLEND);
     }
     if (with_overlay && overlay->active) {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
@@ -471,6 +504,8 @@ struct Renderer::Impl {
       // The path stays visible through the body and obstacles it passes behind.
       gl().glDisable(GL_DEPTH_TEST);
       draw_lines(overlay_lines, link_vertices + removed_vertices, path_vertices, 3.0F);
+      draw_lines(overlay_lines, link_vertices + removed_vertices + path_vertices, active_vertices,
+                 5.0F);
       gl().glEnable(GL_DEPTH_TEST);
     }
     gl().glDisable(GL_BLEND);
@@ -498,6 +533,7 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
   impl->milestone_radius =
       options.milestone_radius > 0.0 ? options.milestone_radius : 0.008 * diagonal;
+  impl->overlay_radius = options.overlay_radius == 0.0 ? 0.06 * diagonal : options.overlay_radius;
 
   Result<GLuint> lit = link_program(kLitVertexShader, kLitFragmentShader, "lit");
   if (!lit.ok()) return Result<Renderer>::failure(lit.diagnostics());
@@ -509,6 +545,7 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   impl->lit_projection = gl().glGetUniformLocation(impl->lit_program, "u_projection");
   impl->lit_key = gl().glGetUniformLocation(impl->lit_program, "u_key");
   impl->lit_fill = gl().glGetUniformLocation(impl->lit_program, "u_fill");
+  impl->lit_alpha = gl().glGetUniformLocation(impl->lit_program, "u_alpha");
   impl->line_view = gl().glGetUniformLocation(impl->line_program, "u_view");
   impl->line_projection = gl().glGetUniformLocation(impl->line_program, "u_projection");
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "softplan/render/camera.hpp"
@@ -257,6 +258,45 @@ void build_body_vertices(std::span<const Vec3> positions, std::span<const Face> 
     const Rgb c = has_strain ? strain_colour(node_strain[i], strain_limit) : rest;
     out[i] = lit(positions[i], normalized(normals[i]), c);
   }
+}
+
+namespace {
+
+double distance_to_polyline(const Vec3& p, const std::vector<Vec3>& path) {
+  if (path.size() == 1) return norm(p - path.front());
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Vec3 d = path[i] - path[i - 1];
+    const double length2 = dot(d, d);
+    const double t = length2 > 0.0 ? std::clamp(dot(p - path[i - 1], d) / length2, 0.0, 1.0) : 0.0;
+    best = std::min(best, norm(p - (path[i - 1] + t * d)));
+  }
+  return best;
+}
+
+}  // namespace
+
+OverlaySelection select_overlay(const RoadmapOverlay& overlay, double radius) {
+  OverlaySelection out;
+  const std::size_t m = overlay.milestones.size();
+  const bool everything = overlay.path.empty() || radius < 0.0;
+  out.milestone_shown.assign(m, everything);
+  if (!everything) {
+    for (std::size_t i = 0; i < m; ++i)
+      out.milestone_shown[i] = distance_to_polyline(overlay.milestones[i], overlay.path) <= radius;
+  }
+  for (const Edge& e : overlay.links) {
+    const bool valid = e[0] >= 0 && e[1] >= 0 && static_cast<std::size_t>(e[0]) < m &&
+                       static_cast<std::size_t>(e[1]) < m;
+    if (valid && out.milestone_shown[static_cast<std::size_t>(e[0])] &&
+        out.milestone_shown[static_cast<std::size_t>(e[1])])
+      out.links.push_back(e);
+  }
+  if (overlay.active) {
+    for (std::size_t i = 1; i < overlay.path.size(); ++i)
+      if (norm(overlay.path[i] - *overlay.active) < 1e-9) out.active_segment = static_cast<int>(i);
+  }
+  return out;
 }
 
 }  // namespace softplan::render::detail

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "softplan/render/colormap.hpp"
+#include "softplan/render/renderer.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan::render::detail {
@@ -48,6 +49,17 @@ void build_body_vertices(std::span<const Vec3> positions, std::span<const Face> 
 
 // A "nice" grid spacing (1, 2 or 5 × 10^k) giving about `target_lines` lines over `extent`.
 double grid_spacing(double extent, int target_lines);
+
+// The parts of a roadmap overlay worth drawing: with a path, the milestones within `radius` (m)
+// of it and the links between two of them, so that a roadmap of thousands of milestones does not
+// cover the picture; every removed link (why the path is where it is); and which path segment
+// ends at the active milestone (drawn boldest). Without a path, or with radius < 0, everything.
+struct OverlaySelection {
+  std::vector<bool> milestone_shown;  // #M
+  std::vector<Edge> links;            // the shown links
+  int active_segment = -1;            // i: the segment path[i-1] -> path[i]; -1 none
+};
+OverlaySelection select_overlay(const RoadmapOverlay& overlay, double radius);
 
 inline void set3(float* dst, const Vec3& v) {
   dst[0] = static_cast<float>(v.x);

@@ -41,6 +41,7 @@ struct RenderArgs {
   bool no_bounds = false;
   bool video = false;
   bool no_hud = false;
+  bool translucent = false;
   std::string gl = "auto";
   std::vector<std::string> given;  // the flags on the command line
 
@@ -145,6 +146,7 @@ int run_render(const RenderArgs& args) {
   render::RenderOptions options;
   options.draw_overlay = args.roadmap;
   options.draw_grid = !args.no_grid;
+  options.translucent_obstacles = args.translucent;
   options.draw_bounds = !args.no_bounds;
   Result<render::Renderer> renderer = render::Renderer::create(*gl.value(), scene, options);
   if (!renderer.ok()) {
@@ -240,6 +242,9 @@ void register_render_command(CLI::App& app, CommandContext& context) {
   cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
   cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
   cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
+  cmd->add_flag("--translucent", args->translucent,
+                "Draw obstacles at 35 % opacity over the body (a wall in front of it hides "
+                "nothing)");
   cmd->add_flag("--no-hud", args->no_hud,
                 "Leave out the strain colour bar and the heads-up line (time, V/V0, strain, "
                 "replans, segment)");

@@ -52,8 +52,8 @@ struct RunArgs {
 };
 
 // Flags that only matter with --frames, and flags that only matter for a scene with a task.
-constexpr std::array<const char*, 7> kFrameFlags{"--roadmap", "--video", "--width", "--height",
-                                                 "--fps",     "--gl",    "--no-hud"};
+constexpr std::array<const char*, 8> kFrameFlags{
+    "--roadmap", "--video", "--width", "--height", "--fps", "--gl", "--no-hud", "--translucent"};
 constexpr std::array<const char*, 5> kPlanningFlags{"--planner", "--follower", "--return",
                                                     "--block-radius", "--roadmap-cache"};
 
@@ -281,6 +281,8 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "keeps them either way, for `softplan render --roadmap`)");
   cmd->add_flag("--video", args->frame_options.video,
                 "With --frames: also DIR/run.mp4 (needs ffmpeg on PATH)");
+  cmd->add_flag("--translucent", args->frame_options.translucent,
+                "With --frames: obstacles at 35 % opacity over the body");
   cmd->add_flag("!--no-hud", args->frame_options.hud,
                 "With --frames: leave out the strain colour bar and the heads-up line");
   cmd->add_option("--gl", args->gl,

@@ -42,6 +42,7 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
   std::unique_ptr<RunFrames> frames(new RunFrames());
   render::RecordingOptions recording_options;
   recording_options.render.draw_overlay = options.roadmap;
+  recording_options.render.translucent_obstacles = options.translucent;
   recording_options.gl = options.gl;
   recording_options.annotate = options.hud;
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(

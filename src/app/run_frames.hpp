@@ -22,7 +22,8 @@ struct FrameOptions {
   bool video = false;    // also DIR/run.mp4 when ffmpeg is on PATH
   bool roadmap = false;  // draw the roadmap overlay in the PNGs (the frame log always keeps it)
   render::GlBackend gl = render::GlBackend::kAuto;  // --gl
-  bool hud = true;  // the strain colour bar and heads-up line (--no-hud)
+  bool hud = true;           // the strain colour bar and heads-up line (--no-hud)
+  bool translucent = false;  // obstacles at 35 % opacity over the body (--translucent)
 };
 
 // An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot

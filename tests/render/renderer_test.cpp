@@ -228,14 +228,16 @@ TEST(Renderer, OverlayDrawsMilestonesPathAndActiveSphere) {
   Scene scene = empty_scene();
   RenderOptions options = bare_options();
   options.milestone_radius = 0.15;
+  options.overlay_radius =
+      -1.0;  // the whole roadmap (the default keeps only what is near the path)
   Result<Renderer> renderer = Renderer::create(*gl, scene, options);
   ASSERT_TRUE(renderer.ok());
   RoadmapOverlay overlay;
   overlay.milestones = {{-1.2, -0.8, 0}, {1.2, -0.8, 0}, {0, 1.0, 0}};
   overlay.links = {{0, 1}, {1, 2}};
   overlay.removed_links = {{0, 2}};
-  overlay.path = {{-1.2, -0.8, 0}, {1.2, -0.8, 0}};
-  overlay.active = Vec3{1.2, -0.8, 0};
+  overlay.path = {{-1.2, -0.8, 0}, {1.2, -0.8, 0}, {1.2, 1.0, 0}};
+  overlay.active = Vec3{1.2, -0.8, 0};  // the body follows the segment path[0] -> path[1]
   const Image with = renderer->render(BodyView{}, &overlay);
   auto pixel_at = [&](const Image& img, const Vec3& p) {
     const PixelPosition q = project_to_pixel(renderer->camera(), kWidth, kHeight, p);
@@ -248,17 +250,67 @@ TEST(Renderer, OverlayDrawsMilestonesPathAndActiveSphere) {
   EXPECT_NEAR(hue_deg(m0.r, m0.g, m0.b), green, 10.0);
   const Rgba8 m2 = pixel_at(with, overlay.milestones[2]);
   EXPECT_NEAR(hue_deg(m2.r, m2.g, m2.b), green, 10.0);
-  const Rgba8 active = pixel_at(with, *overlay.active + Vec3{0, 0.15, 0});
+  const Rgba8 active = pixel_at(with, *overlay.active + Vec3{0.15, -0.05, 0});
   EXPECT_NEAR(hue_deg(active.r, active.g, active.b), yellow, 10.0);
   // The removed link's midpoint is red, the path's midpoint orange, and both vanish without the
   // overlay.
   const Rgba8 removed = pixel_at(with, {-0.6, 0.1, 0});
   EXPECT_GT(removed.r, removed.g + 80);
-  const Rgba8 path = pixel_at(with, {0, -0.8, 0});
+  // The active segment is the boldest line, in the active milestone's yellow; the rest of the
+  // path orange.
+  const Rgba8 segment = pixel_at(with, {0, -0.8, 0});
+  EXPECT_NEAR(hue_deg(segment.r, segment.g, segment.b), yellow, 10.0);
+  const Rgba8 path = pixel_at(with, {1.2, 0.1, 0});
   EXPECT_NEAR(hue_deg(path.r, path.g, path.b), hue_deg(1.0, 0.5, 0.0), 10.0);
   const Image without = renderer->render(BodyView{}, nullptr);
   EXPECT_TRUE(is_background(pixel_at(without, {0, -0.8, 0}), options.background));
   EXPECT_TRUE(is_background(pixel_at(without, overlay.milestones[0]), options.background));
+}
+
+// By default only the roadmap near the path is drawn: a milestone far from it is left out.
+TEST(Renderer, TheRoadmapFarFromThePathIsLeftOut) {
+  SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, kWidth, kHeight);
+  Scene scene = empty_scene();
+  RenderOptions options = bare_options();
+  options.milestone_radius = 0.15;
+  Result<Renderer> renderer = Renderer::create(*gl, scene, options);
+  ASSERT_TRUE(renderer.ok());
+  RoadmapOverlay overlay;
+  overlay.milestones = {{-1.2, -0.8, 0}, {1.2, -0.8, 0}, {0, 1.0, 0}};
+  overlay.path = {{-1.2, -0.8, 0}, {1.2, -0.8, 0}};
+  const Image image = renderer->render(BodyView{}, &overlay);
+  const PixelPosition far = project_to_pixel(renderer->camera(), kWidth, kHeight, {0, 1.0, 0});
+  EXPECT_TRUE(is_background(image.at(static_cast<int>(far.x), static_cast<int>(far.y)),
+                            options.background));
+  const PixelPosition near =
+      project_to_pixel(renderer->camera(), kWidth, kHeight, {-1.2, -0.8 + 0.08, 0});
+  EXPECT_FALSE(is_background(image.at(static_cast<int>(near.x), static_cast<int>(near.y)),
+                             options.background));
+}
+
+// Translucent obstacles let the body show through a wall in front of it.
+TEST(Renderer, TranslucentObstaclesShowTheBodyBehindThem) {
+  SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, kWidth, kHeight);
+  Scene scene = empty_scene();
+  scene.obstacles = {box_at({0, 0, 1.5}, 0.6)};  // between the camera (z = 5) and the ball
+  const Body body = ball({0, 0, 0}, 0.5, 0.0);
+  auto centre = [&](bool translucent) {
+    RenderOptions options = bare_options();
+    options.translucent_obstacles = translucent;
+    Result<Renderer> renderer = Renderer::create(*gl, scene, options);
+    EXPECT_TRUE(renderer.ok());
+    const Image image = renderer->render(view_of(body));
+    return image.at(kWidth / 2, kHeight / 2);
+  };
+  const Rgba8 opaque = centre(false);
+  const Rgba8 seen_through = centre(true);
+  const Rgb rest = strain_colour(0.0, 0.5);  // the ball's blue
+  EXPECT_NEAR(hue_deg(opaque.r, opaque.g, opaque.b),
+              hue_deg(Palette::kBox.r, Palette::kBox.g, Palette::kBox.b), 10.0);
+  EXPECT_GT(seen_through.b, opaque.b + 30) << "the blue ball shows through";
+  EXPECT_LT(std::abs(hue_deg(seen_through.r, seen_through.g, seen_through.b) -
+                     hue_deg(rest.r, rest.g, rest.b)),
+            std::abs(hue_deg(opaque.r, opaque.g, opaque.b) - hue_deg(rest.r, rest.g, rest.b)));
 }
 
 TEST(Renderer, ResizedContextGivesTheRequestedSize) {

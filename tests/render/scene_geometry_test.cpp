@@ -74,5 +74,24 @@ TEST(SceneGeometry, BodyNormalsPointOutOfAClosedBody) {
   }
 }
 
+TEST(OverlaySelection, KeepsWhatIsNearThePathAndEveryRemovedLink) {
+  RoadmapOverlay overlay;
+  overlay.milestones = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1, 5, 0}, {1, 0.2, 0}};
+  overlay.links = {{0, 1}, {1, 2}, {1, 3}, {3, 4}, {1, 4}, {9, 1}};
+  overlay.path = {{0, 0, 0}, {2, 0, 0}};
+  overlay.active = Vec3{2, 0, 0};
+  const OverlaySelection near = select_overlay(overlay, 0.5);
+  EXPECT_EQ(near.milestone_shown, (std::vector<bool>{true, true, true, false, true}));
+  EXPECT_EQ(near.links, (std::vector<Edge>{{0, 1}, {1, 2}, {1, 4}}))
+      << "links to a hidden milestone, and invalid ones, are left out";
+  EXPECT_EQ(near.active_segment, 1);
+  const OverlaySelection all = select_overlay(overlay, -1.0);
+  EXPECT_EQ(all.milestone_shown, std::vector<bool>(5, true));
+  EXPECT_EQ(all.links.size(), 5U);
+  overlay.path.clear();
+  EXPECT_EQ(select_overlay(overlay, 0.5).milestone_shown, std::vector<bool>(5, true))
+      << "without a path there is nothing to be near: everything";
+}
+
 }  // namespace
 }  // namespace softplan::render::detail

@@ -50,10 +50,15 @@ struct RoadmapOverlay {
 
 struct RenderOptions {
   // The picture has the context's size (create_offscreen_context(width, height)).
-  std::optional<Camera> camera;   // default: scene_camera(scene, aspect)
-  bool draw_grid = true;          // on the lowest up-facing plane, or the bottom of the bounds
-  bool draw_bounds = true;        // the world bounds as a faint wire box
-  bool draw_overlay = true;       // the RoadmapOverlay passed to render(), when there is one
+  std::optional<Camera> camera;  // default: scene_camera(scene, aspect)
+  bool draw_grid = true;         // on the lowest up-facing plane, or the bottom of the bounds
+  bool draw_bounds = true;       // the world bounds as a faint wire box
+  bool draw_overlay = true;      // the RoadmapOverlay passed to render(), when there is one
+  // Obstacles drawn at 35 % opacity over the body, so that a wall in front of it hides nothing.
+  bool translucent_obstacles = false;
+  // m: with a path, only milestones and links this close to it are drawn (removed links always):
+  // the rest of a 2 800-milestone roadmap is clutter. 0: 6 % of the world's diagonal; < 0: all.
+  double overlay_radius = 0.0;
   double milestone_radius = 0.0;  // m; 0 = 0.8 % of the bounds' diagonal
   Rgb background{0.96F, 0.96F, 0.97F};
 };
