@@ -277,6 +277,11 @@ struct Renderer::Impl {
   GlContext* context = nullptr;
   RenderOptions options;
   Camera camera;
+  // render.camera: follow — the camera of the first frame, moved by the body's displacement.
+  bool follow = false;
+  std::optional<Vec3> follow_origin;  // the body's centroid at the first frame
+  Camera follow_base;
+  Aabb scene_box;  // what the clip planes must contain
   double strain_limit = 0.5;
   double milestone_radius = 0.01;
   GLuint lit_program = 0;
@@ -427,7 +432,36 @@ struct Renderer::Impl {
     gl().glDrawArrays(GL_LINES, first, count);
   }
 
+  // The mean of the body's nodes: a centroid for framing (the masses do not matter for a view).
+  static std::optional<Vec3> mean_position(std::span<const Vec3> positions) {
+    if (positions.empty()) return std::nullopt;
+    Vec3 sum;
+    for (const Vec3& p : positions) sum = sum + p;
+    const Vec3 mean = sum / static_cast<double>(positions.size());
+    if (!std::isfinite(mean.x) || !std::isfinite(mean.y) || !std::isfinite(mean.z)) return std::nullopt;
+    return mean;
+  }
+
+  void follow_body(const BodyView& view) {
+    const std::optional<Vec3> centre = mean_position(view.positions);
+    if (!follow || !centre) return;
+    if (!follow_origin) {
+      follow_origin = centre;
+      follow_base = camera;
+    }
+    const Vec3 shift = *centre - *follow_origin;
+    camera.position = follow_base.position + shift;
+    camera.target = follow_base.target + shift;
+    Aabb box = scene_box;
+    box.min = {std::min(box.min.x, camera.position.x), std::min(box.min.y, camera.position.y),
+               std::min(box.min.z, camera.position.z)};
+    box.max = {std::max(box.max.x, camera.position.x), std::max(box.max.y, camera.position.y),
+               std::max(box.max.z, camera.position.z)};
+    fit_clip_planes(camera, box);
+  }
+
   void draw(const BodyView& view, const RoadmapOverlay* overlay) {
+    follow_body(view);
     const Rgb& bg = options.background;
     gl().glViewport(0, 0, context->width(), context->height());
     gl().glClearColor(bg.r, bg.g, bg.b, 1.0F);
@@ -528,8 +562,10 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
     Result<Camera> camera = checked_scene_camera(scene, aspect);
     if (!camera.ok()) return Result<Renderer>::failure(camera.diagnostics());
     impl->camera = camera.value();
+    impl->follow = scene.render.camera.follow;
   }
   impl->strain_limit = scene.constraints.max_spring_strain;
+  impl->scene_box = scene.world.bounds;
   const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
   impl->milestone_radius =
       options.milestone_radius > 0.0 ? options.milestone_radius : 0.008 * diagonal;

@@ -133,7 +133,8 @@ constexpr std::array<std::string_view, 22> kSimulationKeys{"backend",
 
 constexpr std::array<std::string_view, 2> kConstraintKeys{"max_spring_strain", "min_volume_ratio"};
 constexpr std::array<std::string_view, 4> kRenderKeys{"camera", "width", "height", "fps"};
-constexpr std::array<std::string_view, 4> kCameraKeys{"automatic", "position", "target", "fov_deg"};
+constexpr std::array<std::string_view, 5> kCameraKeys{"automatic", "position", "target", "fov_deg",
+                                                      "follow"};
 
 constexpr int kMaxIcosphereLevel = 8;  // make_icosphere's range
 constexpr int kMaxImageSide = 16384;
@@ -803,8 +804,19 @@ class SceneParser {
 
   void read_render(const MapReader& r) {
     RenderSettings& s = scene_.render;
-    if (r.has("camera")) {
+    if (r.has("camera") && r.value("camera").IsScalar()) {
+      // The presets: `auto` frames the world bounds, `follow` also moves with the body.
+      const std::string preset = r.value("camera").Scalar();
+      if (preset == "auto" || preset == "follow") {
+        s.camera.automatic = true;
+        s.camera.follow = preset == "follow";
+      } else {
+        r.error("camera", "expected auto, follow or a map {position, target, fov_deg, follow}, "
+                          "got " + scene_detail::describe_node(r.value("camera")));
+      }
+    } else if (r.has("camera")) {
       const MapReader c = r.child("camera", kCameraKeys);
+      c.read_bool("follow", s.camera.follow);
       const bool position = c.read_vec3("position", s.camera.position);
       const bool target = c.read_vec3("target", s.camera.target);
       // An explicit camera placement means "use it", unless `automatic` says otherwise.

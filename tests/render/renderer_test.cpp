@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -311,6 +313,45 @@ TEST(Renderer, TranslucentObstaclesShowTheBodyBehindThem) {
   EXPECT_LT(std::abs(hue_deg(seen_through.r, seen_through.g, seen_through.b) -
                      hue_deg(rest.r, rest.g, rest.b)),
             std::abs(hue_deg(opaque.r, opaque.g, opaque.b) - hue_deg(rest.r, rest.g, rest.b)));
+}
+
+// render.camera: follow keeps the body where it was in the picture as it moves; the fixed
+// camera sees it move.
+TEST(Renderer, AFollowingCameraKeepsTheBodyInPlace) {
+  SOFTPLAN_GL_CONTEXT_OR_SKIP(gl, kWidth, kHeight);
+  // Where the body's centre lands in the picture: the mean column and row of its blue pixels.
+  auto body_centre_px = [](const Image& image) {
+    double sx = 0.0;
+    double sy = 0.0;
+    int n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const Rgba8 p = image.at(x, y);
+        if (p.b > p.r + 60 && p.b > p.g + 40) {
+          sx += x;
+          sy += y;
+          ++n;
+        }
+      }
+    return std::array<double, 3>{n > 0 ? sx / n : -1.0, n > 0 ? sy / n : -1.0, double(n)};
+  };
+  for (const bool follow : {false, true}) {
+    Scene scene = empty_scene(3.0);
+    scene.render.camera.automatic = true;
+    scene.render.camera.follow = follow;
+    Result<Renderer> renderer = Renderer::create(*gl, scene, bare_options());
+    ASSERT_TRUE(renderer.ok());
+    const auto first = body_centre_px(renderer->render(view_of(ball({-1.0, 0, 0}, 0.4))));
+    const auto moved = body_centre_px(renderer->render(view_of(ball({1.0, 0.5, 0}, 0.4))));
+    ASSERT_GT(first[2], 50.0);
+    ASSERT_GT(moved[2], 50.0);
+    const double shift = std::hypot(moved[0] - first[0], moved[1] - first[1]);
+    if (follow) {
+      EXPECT_LT(shift, 1.5) << "the camera moved with the body";
+    } else {
+      EXPECT_GT(shift, 20.0) << "a fixed camera sees the body move";
+    }
+  }
 }
 
 TEST(Renderer, ResizedContextGivesTheRequestedSize) {

@@ -336,6 +336,25 @@ TEST(Locations, UnknownKeyPointsAtTheKey) {
   EXPECT_NE(d.message.find("did you mean `fov_deg`?"), std::string::npos) << d.message;
 }
 
+TEST(Values, CameraPresetsAutoAndFollow) {
+  const Result<Scene> follow = load_text("softplan: 1\nrender:\n  camera: follow\n");
+  ASSERT_TRUE(follow.ok());
+  EXPECT_TRUE(follow->render.camera.automatic);
+  EXPECT_TRUE(follow->render.camera.follow);
+  const Result<Scene> automatic = load_text("softplan: 1\nrender:\n  camera: auto\n");
+  ASSERT_TRUE(automatic.ok());
+  EXPECT_FALSE(automatic->render.camera.follow);
+  const Result<Scene> fixed_follow = load_text(
+      "softplan: 1\nrender:\n  camera: {position: [3, 2, 4], target: [0, 0, 0], follow: true}\n");
+  ASSERT_TRUE(fixed_follow.ok());
+  EXPECT_FALSE(fixed_follow->render.camera.automatic);
+  EXPECT_TRUE(fixed_follow->render.camera.follow);
+  const Diagnostic d = only_error("softplan: 1\nrender:\n  camera: orbit\n");
+  EXPECT_EQ(d.key, "render.camera");
+  EXPECT_EQ(d.where.line, 3);
+  EXPECT_NE(d.message.find("expected auto, follow or a map"), std::string::npos) << d.message;
+}
+
 TEST(Locations, ListElementsAreIndexedInTheKey) {
   const Diagnostic d = only_error(
       "softplan: 1\nobstacles:\n  - {type: sphere, center: [0, 0, 0], radius: 1}\n"

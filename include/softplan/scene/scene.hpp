@@ -182,6 +182,9 @@ struct ConstraintSettings {
 
 struct CameraSettings {
   bool automatic = true;  // frame the world bounds
+  // Keep the body in view: the camera moves with the body's centroid, keeping the direction and
+  // distance it has at the start (`render.camera: follow`).
+  bool follow = false;
   Vec3 position{6, 4, 8};
   Vec3 target{0, 0, 0};
   double fov_deg = 45.0;
