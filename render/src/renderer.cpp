@@ -438,7 +438,8 @@ struct Renderer::Impl {
     Vec3 sum;
     for (const Vec3& p : positions) sum = sum + p;
     const Vec3 mean = sum / static_cast<double>(positions.size());
-    if (!std::isfinite(mean.x) || !std::isfinite(mean.y) || !std::isfinite(mean.z)) return std::nullopt;
+    if (!std::isfinite(mean.x) || !std::isfinite(mean.y) || !std::isfinite(mean.z))
+      return std::nullopt;
     return mean;
   }
 

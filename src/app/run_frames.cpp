@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "softplan/render/colormap.hpp"
 #include "softplan/render/video.hpp"
@@ -52,6 +53,8 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
   frames->out_dir_ = out_dir;
   frames->fps_ = framed.render.fps;
   frames->video_ = options.video;
+  frames->wait_for_plan_ = context.scene().task.has_value();
+  frames->context_ = &context;
   for (const Spring& s : model.springs) frames->springs_.push_back({s.i, s.j});
   frames->spring_strain_.resize(model.springs.size());
   return frames;
@@ -60,7 +63,8 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
 void RunFrames::on_step(const run::StepRecord& record) {
   if (failed_ || !recording_->recorder().wants(record.time)) return;
   if (record.plan.roadmap == nullptr) {
-    record_frame(record, nullptr);  // a free run, or the body before planning
+    if (wait_for_plan_) return;     // the first frame shows the first plan
+    record_frame(record, nullptr);  // a free run
     return;
   }
   const render::RoadmapOverlay overlay = roadmap_overlay(record);
@@ -78,6 +82,7 @@ void RunFrames::record_frame(const run::StepRecord& record, const render::Roadma
   }
   const std::vector<double> node_strain =
       render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
+  taken_ = true;
   render::FrameStatus status;
   status.volume_ratio = record.volume_ratio;
   status.max_strain = record.max_spring_strain;
@@ -91,6 +96,15 @@ void RunFrames::record_frame(const run::StepRecord& record, const render::Roadma
 }
 
 Result<std::string> RunFrames::finish() {
+  if (!taken_ && !failed_ && context_ != nullptr) {
+    // A planning run that ended before its first plan (no route, bad start): one frame of the
+    // body as it is, so that the run still has a picture.
+    run::StepRecord record;
+    record.sim = &context_->simulator();
+    record.volume_ratio = std::numeric_limits<double>::quiet_NaN();
+    record.max_spring_strain = std::numeric_limits<double>::quiet_NaN();
+    record_frame(record, nullptr);
+  }
   Result<render::RecordingSummary> summary = recording_->finish();
   if (!summary) return Result<std::string>::failure(summary.diagnostics());
   std::string line = std::to_string(summary->png_files) + " frames in " + summary->png_dir +

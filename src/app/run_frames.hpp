@@ -28,7 +28,9 @@ struct FrameOptions {
 
 // An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot
 // restore does not rewind) reaches the next multiple of 1/fps, so a run of T simulated seconds
-// has floor(T·fps) + 1 frames whatever the planner did.
+// has floor(T·fps) + 1 frames whatever the planner did. In a planning run the first frame waits for
+// the first plan (a step later), so that every frame shows the roadmap; a run that never plans
+// gets its one frame at finish().
 class RunFrames final : public run::RunObserver {
  public:
   // Makes the GL context, renderer and recorder for the run's body (the context's model). Errors:
@@ -55,6 +57,9 @@ class RunFrames final : public run::RunObserver {
   std::vector<Edge> springs_;
   std::vector<double> spring_strain_;
   bool failed_ = false;
+  bool wait_for_plan_ = false;  // a planning run: frames start with the first roadmap
+  bool taken_ = false;          // a frame has been recorded
+  const run::RunContext* context_ = nullptr;
 };
 
 }  // namespace softplan::app

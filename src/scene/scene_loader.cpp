@@ -811,8 +811,10 @@ class SceneParser {
         s.camera.automatic = true;
         s.camera.follow = preset == "follow";
       } else {
-        r.error("camera", "expected auto, follow or a map {position, target, fov_deg, follow}, "
-                          "got " + scene_detail::describe_node(r.value("camera")));
+        r.error("camera",
+                "expected auto, follow or a map {position, target, fov_deg, follow}, "
+                "got " +
+                    scene_detail::describe_node(r.value("camera")));
       }
     } else if (r.has("camera")) {
       const MapReader c = r.child("camera", kCameraKeys);

@@ -12,6 +12,7 @@
 
 #include "reliability/cli_runner.hpp"
 #include "softplan/render/annotation.hpp"
+#include "softplan/render/frame_log.hpp"
 #include "softplan/render/image.hpp"
 
 namespace softplan {
@@ -139,6 +140,35 @@ TEST(RunFrames, TheColourBarIsOnUnlessAskedOff) {
   EXPECT_NEAR(top.g, limit.g * 255.0F, 2.0F);
   const render::Rgba8 plain = without->at(box.x + box.width - 2, box.y_top);
   EXPECT_FALSE(plain.r == top.r && plain.g == top.g && plain.b == top.b);
+}
+
+// In a planning run every frame shows the roadmap, the first one too; a run that never plans
+// still gets one frame.
+TEST(RunFrames, PlanningFramesCarryTheRoadmapFromTheFirst) {
+  const fs::path dir = fresh_out_dir("run_plan_frames");
+  const fs::path out = dir / "run";
+  const auto run =
+      run_cli("run " + shell_quote(reliability::source_path("scenes/plate_hole_fits.yaml")) +
+              " --out " + shell_quote(out.string()) + " --frames --fps 4 --width 160 --height 120");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  Result<render::FrameLogReader> log =
+      render::FrameLogReader::open((out / render::kFrameLogFileName).string());
+  ASSERT_TRUE(log.ok());
+  render::LoggedFrame frame;
+  int frames = 0;
+  while (log->next(frame).value()) {
+    ++frames;
+    EXPECT_NE(frame.overlay, nullptr) << "frame " << frames - 1 << " at t = " << frame.time;
+    ASSERT_TRUE(frame.status.has_value());
+    EXPECT_GE(frame.status->replans, 0);
+  }
+  EXPECT_GT(frames, 10);
+
+  const fs::path none = dir / "no_path";
+  const auto never = run_cli("run " + shell_quote(reliability::source_path("scenes/no_path.yaml")) +
+                             " --out " + shell_quote(none.string()) + " --frames");
+  EXPECT_EQ(never.exit_code, 7) << never.output;
+  EXPECT_EQ(count_png(none / "frames"), 1u) << never.output;
 }
 
 // With Debian's ffmpeg (scripts/install-deps.sh installs it): run.mp4 holds every PNG frame.
