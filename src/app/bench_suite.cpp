@@ -26,6 +26,7 @@
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
+#include "softplan/render/annotation.hpp"
 #include "softplan/render/renderer.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/obstacle_field.hpp"
@@ -635,6 +636,42 @@ void narrow_passages(Bench& bench) {
 // Renderer frame rate and PNG cost, and the original report's split of simulation against render
 // time per frame as the face count grows (at the scene's 30 frames per simulated second,
 // dt = 1/600).
+// Frames per second of what `softplan run --frames --roadmap` draws on the simulation thread and
+// its worker annotates: the body, a 500-milestone roadmap with links and a path, the colour bar
+// and the heads-up line (PNG encoding excluded, as in the "draw" row).
+double annotated_frame_rate(render::Renderer& renderer, const Simulator& sim, const Scene& scene,
+                            double budget) {
+  render::RoadmapOverlay overlay;
+  const Aabb& box = scene.world.bounds;
+  for (int i = 0; i < 500; ++i) {  // a fixed lattice-like spread through the bounds
+    const double u = std::fmod(0.618034 * i, 1.0);
+    const double v = std::fmod(0.754878 * i, 1.0);
+    const double w = std::fmod(0.569840 * i, 1.0);
+    overlay.milestones.push_back({box.min.x + u * (box.max.x - box.min.x),
+                                  box.min.y + v * (box.max.y - box.min.y),
+                                  box.min.z + w * (box.max.z - box.min.z)});
+    if (i > 0) overlay.links.push_back({i - 1, i});
+  }
+  overlay.path = {overlay.milestones[0], overlay.milestones[1], overlay.milestones[2]};
+  overlay.active = overlay.milestones[1];
+  const render::FrameAnnotator annotator(scene.constraints.max_spring_strain, 480);
+  render::FrameStatus status;
+  status.volume_ratio = 0.98;
+  status.max_strain = 0.12;
+  status.replans = 1;
+  status.segment_from = 3;
+  status.segment_to = 4;
+  render::Image image;
+  int frames = 0;
+  const Clock::time_point start = Clock::now();
+  while (frames < 3 || seconds_since(start) < budget) {
+    renderer.render_into({sim.positions(), sim.model().faces, {}}, &overlay, image);
+    annotator.annotate(image, 0.1 * frames, status);
+    ++frames;
+  }
+  return frames / seconds_since(start);
+}
+
 void renderer(Bench& bench) {
   std::printf("renderer (640x480, llvmpipe) and the sim/render split per frame\n");
   Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(640, 480);
@@ -671,6 +708,9 @@ void renderer(Bench& bench) {
     }
     bench.add({"render", "-", "draw", faces, frames / draw, "frames/s", ""});
     bench.add({"render", "-", "png encode", faces, png / frames * 1e3, "ms/frame", ""});
+    bench.add({"render", "-", "draw + roadmap + colour bar + HUD", faces,
+               annotated_frame_rate(r.value(), *sim, scene, bench.budget()), "frames/s",
+               "500 milestones, target >= 60 at 10 k triangles"});
     bench.add({"split", "native", "simulate", faces, simulate / frames * 1e3, "ms/frame",
                std::to_string(steps_per_frame) + " steps"});
     bench.add({"split", "native", "render", faces, (draw + png) / frames * 1e3, "ms/frame",
