@@ -18,6 +18,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # and no GL library is linked at all: every GL call goes through the context's own proc-address
 # lookup (render/src/gl_api.hpp).
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# tinygltf (Debian builds it as a shared library): the GLB of `softplan view`.
+find_package(TinyGLTF REQUIRED)
 # FreeType: the text on frames (render/src/annotation.cpp).
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 

@@ -7,6 +7,7 @@ add_library(softplan_render STATIC
   src/frame_log.cpp
   src/frame_recorder.cpp
   src/gl_api.cpp
+  src/gltf_export.cpp
   src/gl_context.cpp
   src/osmesa_context.cpp
   src/egl_context.cpp
@@ -21,7 +22,7 @@ target_include_directories(softplan_render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(softplan_render
   PUBLIC softplan_scene softplan_geometry
-  PRIVATE softplan_warnings PkgConfig::EGL PkgConfig::FREETYPE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE softplan_warnings PkgConfig::EGL PkgConfig::FREETYPE TinyGLTF::TinyGLTF PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
 # GL is called only through the table of gl_api.hpp, filled by the context's own proc-address
 # lookup; libOSMesa is loaded with dlopen. The prototypes give the table's types.
 target_compile_definitions(softplan_render PRIVATE GL_GLEXT_PROTOTYPES)

@@ -14,6 +14,7 @@ packages=(
   clang-14 libclang-rt-14-dev clang-tidy-14
   gnuplot-nox
   ompl-demos slurm-wlm munge
+  libjs-three libtinygltf-dev chromium
   ffmpeg
   python3 python3-jsonschema python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
 )

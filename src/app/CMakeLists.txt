@@ -20,7 +20,13 @@ add_library(softplan_app STATIC
   sweep_outputs.cpp
   slurm_script.cpp
   command_sweep.cpp
+  command_view.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp
 )
+# The replay page is compiled in (view_page.hpp); editing it reconfigures.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/view/index.html SOFTPLAN_VIEW_HTML)
+configure_file(view/view_page_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS view/index.html)
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(softplan_app PRIVATE softplan_render)

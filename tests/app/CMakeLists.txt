@@ -40,3 +40,7 @@ add_test(NAME app_sweep_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:softplan>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(app_sweep_slurm PROPERTIES LABELS "sweep;slurm" TIMEOUT 900)
+
+# `softplan view`: the replay page in headless Chromium and its GLB.
+softplan_add_test(app_view_cli_tests SOURCES view_cli_test.cpp LIBS softplan_render)
+add_dependencies(app_view_cli_tests softplan)

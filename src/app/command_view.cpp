@@ -1,0 +1,167 @@
+// `softplan view RUN_DIR [--scene S] [--width W --height H]`: the run's interactive replay page,
+// RUN_DIR/view/index.html (view_page.hpp), from its frame log.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cli_support.hpp"
+#include "app/run_directory.hpp"
+#include "app/run_outputs.hpp"
+#include "app/view_page.hpp"
+#include "softplan/render/camera.hpp"
+#include "softplan/render/frame_log.hpp"
+#include "softplan/render/gltf_export.hpp"
+#include "softplan/scene/scene_loader.hpp"
+
+namespace softplan::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ViewArgs {
+  std::string run_dir;
+  std::string scene_path;  // default: the path the log records
+  int width = 0;           // the camera's aspect; 0: the scene's render size
+  int height = 0;
+};
+
+int fail(ExitCode code, const std::vector<Diagnostic>& diagnostics) {
+  print_diagnostics(diagnostics);
+  return to_int(code);
+}
+
+// Every frame of the log and its last overlay; sampled down to kMaxGltfFrames.
+struct LoadedLog {
+  render::FrameLogHeader header;
+  std::vector<render::LoggedFrame> frames;
+  std::shared_ptr<const render::RoadmapOverlay> overlay;
+};
+
+Result<LoadedLog> read_log(const std::string& run_dir) {
+  Result<render::FrameLogReader> log =
+      render::FrameLogReader::open((fs::path(run_dir) / render::kFrameLogFileName).string());
+  if (!log.ok()) return Result<LoadedLog>::failure(log.diagnostics());
+  LoadedLog out;
+  out.header = log->header();
+  std::vector<render::LoggedFrame> all;
+  render::LoggedFrame frame;
+  for (;;) {
+    Result<bool> next = log->next(frame);
+    if (!next.ok()) return Result<LoadedLog>::failure(next.diagnostics());
+    if (!next.value()) break;
+    if (frame.overlay) out.overlay = frame.overlay;
+    all.push_back(frame);
+  }
+  for (const std::size_t k : render::sample_frames(all.size(), render::kMaxGltfFrames))
+    out.frames.push_back(std::move(all[k]));
+  return out;
+}
+
+bool copy_three(const fs::path& view, std::string& error) {
+  const fs::path dir = three_js_dir();
+  for (const ThreeFile& f : kThreeFiles) {
+    std::error_code ec;
+    fs::copy_file(dir / f.source, view / f.name, fs::copy_options::overwrite_existing, ec);
+    if (ec) {
+      error = "cannot copy " + (dir / f.source).string() + ": " + ec.message() +
+              " (Debian: apt-get install libjs-three, or set SOFTPLAN_THREE_DIR)";
+      return false;
+    }
+  }
+  return true;
+}
+
+int view_command(const ViewArgs& args) {
+  Result<LoadedLog> log = read_log(args.run_dir);
+  if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
+  const std::string scene_path = args.scene_path.empty() ? log->header.scene_path : args.scene_path;
+  Result<Scene> scene = load_scene(scene_path);
+  if (!scene.ok()) {
+    print_diagnostics(scene.diagnostics());
+    std::fprintf(stderr, "softplan view: the run's scene %s could not be loaded; pass it with --scene\n",
+                 scene_path.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  if (log->frames.empty()) {
+    std::fprintf(stderr, "softplan view: %s has no frames (was the run made with --frames?)\n",
+                 args.run_dir.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  const int width = args.width > 0 ? args.width : scene->render.width;
+  const int height = args.height > 0 ? args.height : scene->render.height;
+  const double aspect = static_cast<double>(width) / height;
+  Result<render::Camera> camera = render::checked_scene_camera(scene.value(), aspect);
+  if (!camera.ok()) return fail(ExitCode::kBadInput, camera.diagnostics());
+  Result<std::vector<std::uint8_t>> glb = render::export_run_glb(
+      scene.value(), log->header, log->frames, log->overlay.get(), camera.value(), aspect);
+  if (!glb.ok()) return fail(ExitCode::kInternalError, glb.diagnostics());
+
+  const fs::path view = fs::path(args.run_dir) / "view";
+  std::string error;
+  const std::string glb_text(glb->begin(), glb->end());
+  const bool written =
+      ensure_directory(view.string(), error) &&
+      write_file_atomically((view / "run.glb").string(), glb_text, error) &&
+      write_file_atomically((view / "run_glb.js").string(),
+                            "window.SOFTPLAN_GLB = \"" + base64(glb.value()) + "\";\n", error) &&
+      write_file_atomically((view / "index.html").string(), kViewPageHtml, error) &&
+      copy_three(view, error);
+  if (!written) {
+    std::fprintf(stderr, "softplan view: %s\n", error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
+  std::printf("view: %s (%zu frames, run.glb %.1f MB; open it in a browser, or run.glb in "
+              "Blender)\n",
+              (view / "index.html").string().c_str(), log->frames.size(),
+              static_cast<double>(glb->size()) / 1e6);
+  return to_int(ExitCode::kSuccess);
+}
+
+}  // namespace
+
+std::string three_js_dir() {
+  if (const char* env = std::getenv("SOFTPLAN_THREE_DIR"); env != nullptr && *env != '\0')
+    return env;
+  return "/usr/share/javascript/three";
+}
+
+std::string base64(const std::vector<std::uint8_t>& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t a = bytes[i];
+    const std::uint32_t b = i + 1 < bytes.size() ? bytes[i + 1] : 0;
+    const std::uint32_t c = i + 2 < bytes.size() ? bytes[i + 2] : 0;
+    const std::uint32_t triple = (a << 16) | (b << 8) | c;
+    out += kAlphabet[(triple >> 18) & 63];
+    out += kAlphabet[(triple >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[triple & 63] : '=';
+  }
+  return out;
+}
+
+void register_view_command(CLI::App& app, CommandContext& context) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "view", "Write RUN_DIR/view/index.html: an interactive replay (body, obstacles, roadmap, "
+              "time slider, orbit) that opens from file://, and RUN_DIR/view/run.glb");
+  cmd->add_option("run_dir", args->run_dir, "A run folder made with `softplan run --frames`")
+      ->required();
+  cmd->add_option("--scene", args->scene_path, "The run's scene (default: the path its log records)");
+  cmd->add_option("--width", args->width, "Aspect of the initial view: width (default: render.width)")
+      ->transform(whole_number(1, 16384));
+  cmd->add_option("--height", args->height, "Aspect of the initial view: height")
+      ->transform(whole_number(1, 16384));
+  cmd->callback([args, &context] { context.exit_code = view_command(*args); });
+}
+
+}  // namespace softplan::app
