@@ -18,9 +18,7 @@ namespace {
 // returns the accessor's index.
 class GltfBuilder {
  public:
-  explicit GltfBuilder(tinygltf::Model& model) : model_(model) {
-    model_.buffers.emplace_back();
-  }
+  explicit GltfBuilder(tinygltf::Model& model) : model_(model) { model_.buffers.emplace_back(); }
 
   int accessor(const void* data, std::size_t bytes, std::size_t count, int type, int component,
                int target, bool normalized = false) {
@@ -127,7 +125,8 @@ std::vector<float> flat(std::span<const Vec3> points) {
   std::vector<float> out;
   out.reserve(points.size() * 3);
   for (const Vec3& p : points)
-    out.insert(out.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+    out.insert(out.end(),
+               {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
   return out;
 }
 
@@ -162,9 +161,9 @@ void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& head
   std::vector<std::uint32_t> indices;
   for (const Face& f : header.faces)
     for (const int v : f) indices.push_back(static_cast<std::uint32_t>(v));
-  prim.indices = b.accessor(indices.data(), indices.size() * 4, indices.size(), TINYGLTF_TYPE_SCALAR,
-                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                            TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  prim.indices =
+      b.accessor(indices.data(), indices.size() * 4, indices.size(), TINYGLTF_TYPE_SCALAR,
+                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   tinygltf::Value::Array colour_ids;
   std::vector<float> times;
   for (const LoggedFrame& frame : frames) {
@@ -324,9 +323,9 @@ void add_camera(GltfBuilder& b, tinygltf::Model& model, const Camera& camera, do
   node.translation = {camera.position.x, camera.position.y, camera.position.z};
   node.rotation = {qx, qy, qz, qw};
   tinygltf::Value::Object extras;
-  extras["target"] = tinygltf::Value(tinygltf::Value::Array{
-      tinygltf::Value(camera.target.x), tinygltf::Value(camera.target.y),
-      tinygltf::Value(camera.target.z)});
+  extras["target"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(camera.target.x),
+                                                            tinygltf::Value(camera.target.y),
+                                                            tinygltf::Value(camera.target.z)});
   node.extras = tinygltf::Value(extras);
   b.node(node);
 }

@@ -6,6 +6,7 @@ add_library(softplan_app STATIC
   bench_suite.cpp
   bench_implicit.cpp
   bench_sweep.cpp
+  bench_view.cpp
   planning_matrix.cpp
   run_frames.cpp
   command_render.cpp

@@ -19,14 +19,15 @@
 
 #include "app/bench_implicit.hpp"
 #include "app/bench_sweep.hpp"
+#include "app/bench_view.hpp"
 #include "app/planning_matrix.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/plan/roadmap.hpp"
+#include "softplan/render/annotation.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
-#include "softplan/render/annotation.hpp"
 #include "softplan/render/renderer.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/obstacle_field.hpp"
@@ -814,6 +815,10 @@ void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path&
   if (std::system(cmd.c_str()) != 0) std::printf("gnuplot failed; see %s/plots.gp\n", dir.c_str());
 }
 
+void view_section(Bench& bench) {
+  bench_view(bench.options().out_dir, [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 void sweep_section(Bench& bench) {
   bench_sweep(bench.options().quick, bench.options().out_dir,
               [&](BenchRow row) { bench.add(std::move(row)); });
@@ -833,7 +838,8 @@ const std::vector<Section>& sections() {
       {"mesh_loading", mesh_loading}, {"mesh_scenes", mesh_scene_rates},
       {"planner", planner},           {"narrow_passages", narrow_passages},
       {"renderer", renderer},         {"end_to_end", end_to_end},
-      {"run_api", run_api},           {"sweep", sweep_section}};
+      {"run_api", run_api},           {"sweep", sweep_section},
+      {"view", view_section}};
   return all;
 }
 

@@ -84,7 +84,8 @@ int view_command(const ViewArgs& args) {
   Result<Scene> scene = load_scene(scene_path);
   if (!scene.ok()) {
     print_diagnostics(scene.diagnostics());
-    std::fprintf(stderr, "softplan view: the run's scene %s could not be loaded; pass it with --scene\n",
+    std::fprintf(stderr,
+                 "softplan view: the run's scene %s could not be loaded; pass it with --scene\n",
                  scene_path.c_str());
     return to_int(ExitCode::kBadInput);
   }
@@ -116,10 +117,11 @@ int view_command(const ViewArgs& args) {
     std::fprintf(stderr, "softplan view: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
-  std::printf("view: %s (%zu frames, run.glb %.1f MB; open it in a browser, or run.glb in "
-              "Blender)\n",
-              (view / "index.html").string().c_str(), log->frames.size(),
-              static_cast<double>(glb->size()) / 1e6);
+  std::printf(
+      "view: %s (%zu frames, run.glb %.1f MB; open it in a browser, or run.glb in "
+      "Blender)\n",
+      (view / "index.html").string().c_str(), log->frames.size(),
+      static_cast<double>(glb->size()) / 1e6);
   return to_int(ExitCode::kSuccess);
 }
 
@@ -152,12 +154,15 @@ std::string base64(const std::vector<std::uint8_t>& bytes) {
 void register_view_command(CLI::App& app, CommandContext& context) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "view", "Write RUN_DIR/view/index.html: an interactive replay (body, obstacles, roadmap, "
-              "time slider, orbit) that opens from file://, and RUN_DIR/view/run.glb");
+      "view",
+      "Write RUN_DIR/view/index.html: an interactive replay (body, obstacles, roadmap, "
+      "time slider, orbit) that opens from file://, and RUN_DIR/view/run.glb");
   cmd->add_option("run_dir", args->run_dir, "A run folder made with `softplan run --frames`")
       ->required();
-  cmd->add_option("--scene", args->scene_path, "The run's scene (default: the path its log records)");
-  cmd->add_option("--width", args->width, "Aspect of the initial view: width (default: render.width)")
+  cmd->add_option("--scene", args->scene_path,
+                  "The run's scene (default: the path its log records)");
+  cmd->add_option("--width", args->width,
+                  "Aspect of the initial view: width (default: render.width)")
       ->transform(whole_number(1, 16384));
   cmd->add_option("--height", args->height, "Aspect of the initial view: height")
       ->transform(whole_number(1, 16384));

@@ -40,8 +40,10 @@ std::string chromium(const fs::path& page, const std::string& fragment, const fs
   std::string command =
       "timeout 120 chromium --headless --no-sandbox --use-angle=swiftshader "
       "--enable-unsafe-swiftshader --hide-scrollbars --window-size=320,240 "
-      "--virtual-time-budget=5000 --user-data-dir=" + shell_quote(profile.string());
-  command += screenshot.empty() ? " --dump-dom" : " --screenshot=" + shell_quote(screenshot.string());
+      "--virtual-time-budget=5000 --user-data-dir=" +
+      shell_quote(profile.string());
+  command +=
+      screenshot.empty() ? " --dump-dom" : " --screenshot=" + shell_quote(screenshot.string());
   return shell_output(command + " " + shell_quote("file://" + page.string() + "#" + fragment));
 }
 
@@ -62,9 +64,9 @@ class ViewCommand : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fresh_out_dir("view");
     run_ = dir_ / "run";
-    const auto run = run_cli("run " + shell_quote(reliability::source_path("scenes/plate_hole_fits.yaml")) +
-                             " --out " + shell_quote(run_.string()) +
-                             " --frames --fps 10 --width 320 --height 240");
+    const auto run = run_cli(
+        "run " + shell_quote(reliability::source_path("scenes/plate_hole_fits.yaml")) + " --out " +
+        shell_quote(run_.string()) + " --frames --fps 10 --width 320 --height 240");
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const auto view = run_cli("view " + shell_quote(run_.string()) + " --width 320 --height 240");
     ASSERT_EQ(view.exit_code, 0) << view.output;
@@ -74,8 +76,8 @@ class ViewCommand : public ::testing::Test {
 };
 
 TEST_F(ViewCommand, WritesAPageAndAGlbBesideIt) {
-  for (const char* file : {"index.html", "run.glb", "run_glb.js", "three.min.js", "GLTFLoader.js",
-                           "OrbitControls.js"})
+  for (const char* file :
+       {"index.html", "run.glb", "run_glb.js", "three.min.js", "GLTFLoader.js", "OrbitControls.js"})
     EXPECT_TRUE(fs::exists(run_ / "view" / file)) << file;
   std::ifstream glb(run_ / "view" / "run.glb", std::ios::binary);
   char magic[4] = {};
