@@ -52,8 +52,8 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
     rec->png_dir_ = png_dir.string();
     rec->summary_.png_dir = rec->png_dir_;
     if (options.annotate) {
-      rec->annotator_ = std::make_unique<FrameAnnotator>(scene.constraints.max_spring_strain,
-                                                         renderer->height(), options.font_path);
+      rec->annotator_ = std::make_unique<FrameAnnotator>(
+          scene.constraints.max_spring_strain, rec->renderer_->height(), options.font_path);
       rec->summary_.note = rec->annotator_->note();
     }
   }

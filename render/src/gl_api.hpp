@@ -15,12 +15,13 @@ namespace softplan::render::detail {
 #define SOFTPLAN_GL_FUNCTIONS(X)                                                                  \
   X(glAttachShader)                                                                               \
   X(glBindBuffer)                                                                                 \
-  X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate)          \
-      X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glClearDepth)      \
-          X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(           \
-              glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) \
-              X(glDeleteVertexArrays) X(glDepthFunc) X(glDepthMask) X(glDisable) X(glDrawArrays)  \
-                  X(glDrawElements) X(glEnable) X(glEnableVertexAttribArray) X(glFinish)          \
+  X(glBindFramebuffer)                                                                            \
+  X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate) X(glBufferData)               \
+      X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glClearDepth) X(glCompileShader)   \
+          X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(      \
+              glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) \
+              X(glDepthFunc) X(glDepthMask) X(glDisable) X(glDrawArrays) X(glDrawElements)        \
+                  X(glEnable) X(glEnableVertexAttribArray) X(glFinish)                            \
                       X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers)           \
                           X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetFloatv) \
                               X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog)      \
@@ -35,7 +36,9 @@ namespace softplan::render::detail {
                                                                   X(glViewport)
 
 struct GlApi {
-#define SOFTPLAN_GL_MEMBER(name) decltype(&::name) name = nullptr;
+// The name is both the declared function and the member; it cannot be parenthesised.
+#define SOFTPLAN_GL_MEMBER(name) \
+  decltype(&::name) name = nullptr;  // NOLINT(bugprone-macro-parentheses)
   SOFTPLAN_GL_FUNCTIONS(SOFTPLAN_GL_MEMBER)
 #undef SOFTPLAN_GL_MEMBER
 };
