@@ -20,6 +20,7 @@ add_library(softplan_app STATIC
   sweep_runner.cpp
   sweep_outputs.cpp
   slurm_script.cpp
+  shell_command.cpp
   command_sweep.cpp
   command_view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/slurm_script.hpp"
+#include "app/shell_command.hpp"
 #include "softplan/sweep/sweep_plan.hpp"
 #include "softplan/sweep/sweep_results.hpp"
 

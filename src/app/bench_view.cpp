@@ -8,23 +8,12 @@
 #include <filesystem>
 #include <string>
 
-#include "app/slurm_script.hpp"
+#include "app/shell_command.hpp"
 
 namespace softplan::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string output_of(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  pclose(pipe);
-  return out;
-}
 
 // The number in `name="123"` of the page's <body>, or -1.
 double body_number(const std::string& dom, const std::string& name) {
@@ -57,12 +46,14 @@ void bench_view(const std::string& out_dir, const std::function<void(BenchRow)>&
   double process_best = 1e300;
   for (int i = 0; i < 3; ++i) {
     const Clock::time_point start = Clock::now();
-    const std::string dom = output_of(
-        "timeout 120 chromium --headless --no-sandbox --use-angle=swiftshader "
-        "--enable-unsafe-swiftshader --window-size=640,480 --virtual-time-budget=10000 "
-        "--user-data-dir=" +
-        shell_quoted((run / "chromium").string()) + " --dump-dom " +
-        shell_quoted("file://" + (run / "view" / "index.html").string()));
+    const std::string dom =
+        run_shell(
+            "timeout 120 chromium --headless --no-sandbox --use-angle=swiftshader "
+            "--enable-unsafe-swiftshader --window-size=640,480 --virtual-time-budget=10000 "
+            "--user-data-dir=" +
+            shell_quoted((run / "chromium").string()) + " --dump-dom " +
+            shell_quoted("file://" + (run / "view" / "index.html").string()) + " 2>/dev/null")
+            .output;
     const double process = std::chrono::duration<double>(Clock::now() - start).count();
     const double page = body_number(dom, "data-ready-ms") / 1e3;
     if (page < 0) {

@@ -6,6 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string_view>
+
+#include "softplan/render/gl_context.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
 namespace {
@@ -126,6 +130,28 @@ CLI::Validator finite_number(const NumberBounds& bounds) {
 CLI::Validator whole_number(std::int64_t min, std::int64_t max) {
   return {[min, max](std::string& text) { return check_whole_number(text, min, max); },
           "whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]"};
+}
+
+void add_gl_option(CLI::App& cmd, std::string& value, const std::string& when) {
+  std::vector<std::string> names;
+  for (const std::string_view name : render::kGlBackends.names()) names.emplace_back(name);
+  cmd.add_option("--gl", value,
+                 when +
+                     "the OpenGL context: osmesa or egl (surfaceless); auto: OSMesa when it "
+                     "loads, else EGL")
+      ->check(CLI::IsMember(names));
+}
+
+std::optional<Scene> load_logged_scene(const std::string& logged, const std::string& given,
+                                       const std::string& command) {
+  const std::string path = given.empty() ? logged : given;
+  Result<Scene> scene = load_scene(path);
+  print_diagnostics(scene.diagnostics());
+  if (scene.ok()) return std::move(scene).value();
+  std::fprintf(stderr,
+               "softplan %s: the run's scene %s could not be loaded; pass it with --scene\n",
+               command.c_str(), path.c_str());
+  return std::nullopt;
 }
 
 }  // namespace softplan::app

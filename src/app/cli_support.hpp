@@ -9,6 +9,7 @@
 
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/base/exit_codes.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace CLI {
 class App;
@@ -70,6 +71,15 @@ std::string check_whole_number(std::string& text, std::int64_t min, std::int64_t
 // rewritten text and read "010" as 8).
 CLI::Validator finite_number(const NumberBounds& bounds = NumberBounds::any());
 CLI::Validator whole_number(std::int64_t min, std::int64_t max);
+
+// `--gl osmesa|egl|auto` (render::kGlBackends) on `cmd`; `when` prefixes the help ("With
+// --frames: ").
+void add_gl_option(CLI::App& cmd, std::string& value, const std::string& when = {});
+
+// The scene a frame log names (or `given`, from --scene) for `render` and `view`, its diagnostics
+// printed; when it does not load, the message says to pass it with --scene.
+std::optional<Scene> load_logged_scene(const std::string& logged, const std::string& given,
+                                       const std::string& command);
 
 // Each command registers a subcommand on `app` and sets `exit_code` when it runs.
 struct CommandContext {

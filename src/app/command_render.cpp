@@ -94,16 +94,9 @@ int run_render(const RenderArgs& args) {
   if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
   const render::FrameLogHeader& header = log->header();
 
-  const std::string scene_path = args.scene_path.empty() ? header.scene_path : args.scene_path;
-  Result<Scene> loaded = load_scene(scene_path);
-  if (!loaded.ok()) {
-    print_diagnostics(loaded.diagnostics());
-    std::fprintf(stderr,
-                 "softplan render: the run's scene %s could not be loaded; pass it with --scene\n",
-                 scene_path.c_str());
-    return to_int(ExitCode::kBadInput);
-  }
-  Scene& scene = loaded.value();
+  std::optional<Scene> loaded = load_logged_scene(header.scene_path, args.scene_path, "render");
+  if (!loaded) return to_int(ExitCode::kBadInput);
+  Scene& scene = *loaded;
   // Colours follow the limit the run was made with, even if the scene file changed since.
   scene.constraints.max_spring_strain = header.strain_limit;
   if (args.width > 0) scene.render.width = args.width;
@@ -248,12 +241,7 @@ void register_render_command(CLI::App& app, CommandContext& context) {
   cmd->add_flag("--no-hud", args->no_hud,
                 "Leave out the strain colour bar and the heads-up line (time, V/V0, strain, "
                 "replans, segment)");
-  std::vector<std::string> gl_names;
-  for (const std::string_view name : render::kGlBackends.names()) gl_names.emplace_back(name);
-  cmd->add_option("--gl", args->gl,
-                  "The OpenGL context: osmesa or egl (surfaceless); auto: OSMesa when it loads, "
-                  "else EGL")
-      ->check(CLI::IsMember(gl_names));
+  add_gl_option(*cmd, args->gl);
   cmd->callback([args, cmd, &context] {
     args->given.clear();
     for (const CLI::Option* option : cmd->get_options()) {

@@ -285,10 +285,7 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "With --frames: obstacles at 35 % opacity over the body");
   cmd->add_flag("!--no-hud", args->frame_options.hud,
                 "With --frames: leave out the strain colour bar and the heads-up line");
-  cmd->add_option("--gl", args->gl,
-                  "With --frames: the OpenGL context, osmesa or egl (surfaceless); auto: OSMesa "
-                  "when it loads, else EGL")
-      ->check(CLI::IsMember(names(render::kGlBackends.names())));
+  add_gl_option(*cmd, args->gl, "With --frames: ");
   cmd->add_flag("--strict", args->strict,
                 "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
                 "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "

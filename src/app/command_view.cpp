@@ -80,15 +80,8 @@ bool copy_three(const fs::path& view, std::string& error) {
 int view_command(const ViewArgs& args) {
   Result<LoadedLog> log = read_log(args.run_dir);
   if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
-  const std::string scene_path = args.scene_path.empty() ? log->header.scene_path : args.scene_path;
-  Result<Scene> scene = load_scene(scene_path);
-  if (!scene.ok()) {
-    print_diagnostics(scene.diagnostics());
-    std::fprintf(stderr,
-                 "softplan view: the run's scene %s could not be loaded; pass it with --scene\n",
-                 scene_path.c_str());
-    return to_int(ExitCode::kBadInput);
-  }
+  std::optional<Scene> scene = load_logged_scene(log->header.scene_path, args.scene_path, "view");
+  if (!scene) return to_int(ExitCode::kBadInput);
   if (log->frames.empty()) {
     std::fprintf(stderr, "softplan view: %s has no frames (was the run made with --frames?)\n",
                  args.run_dir.c_str());
@@ -97,10 +90,10 @@ int view_command(const ViewArgs& args) {
   const int width = args.width > 0 ? args.width : scene->render.width;
   const int height = args.height > 0 ? args.height : scene->render.height;
   const double aspect = static_cast<double>(width) / height;
-  Result<render::Camera> camera = render::checked_scene_camera(scene.value(), aspect);
+  Result<render::Camera> camera = render::checked_scene_camera(*scene, aspect);
   if (!camera.ok()) return fail(ExitCode::kBadInput, camera.diagnostics());
   Result<std::vector<std::uint8_t>> glb = render::export_run_glb(
-      scene.value(), log->header, log->frames, log->overlay.get(), camera.value(), aspect);
+      *scene, log->header, log->frames, log->overlay.get(), camera.value(), aspect);
   if (!glb.ok()) return fail(ExitCode::kInternalError, glb.diagnostics());
 
   const fs::path view = fs::path(args.run_dir) / "view";

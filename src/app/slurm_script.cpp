@@ -2,13 +2,8 @@
 
 #include "app/slurm_script.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <array>
 #include <cctype>
 #include <cstdio>
-#include <filesystem>
 
 #include "softplan/base/version.hpp"
 
@@ -59,24 +54,6 @@ std::string check_slurm_partition(const std::string& partition) {
   return partition.empty() ? "expected a partition name" : "";
 }
 
-std::string shell_quoted(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-std::string this_executable() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("softplan") : exe.string();
-}
-
 std::string sbatch_script(const SlurmJob& job, const SlurmOptions& options) {
   const std::string out = job.out_dir;
   std::string s = "#!/bin/bash\n";
@@ -102,28 +79,19 @@ std::string sbatch_script(const SlurmJob& job, const SlurmOptions& options) {
 }
 
 std::optional<std::string> submit_sbatch(const std::string& script_path, std::string& error) {
-  const std::string command = "sbatch --parsable " + shell_quoted(script_path) + " 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    error = "cannot run sbatch";
-    return std::nullopt;
-  }
-  std::string output;
-  std::array<char, 512> chunk{};
-  while (std::fgets(chunk.data(), static_cast<int>(chunk.size()), pipe) != nullptr)
-    output += chunk.data();
-  const int status = ::pclose(pipe);
+  ShellResult sbatch = run_shell("sbatch --parsable " + shell_quoted(script_path) + " 2>&1");
+  std::string output = sbatch.output;
   while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
-  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  if (sbatch.exit_code != 0) {
     error = output.empty() ? "sbatch failed (is Slurm installed and its controller running?)"
                            : "sbatch: " + output;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    if (sbatch.exit_code == 127)
       error = "sbatch not found on PATH (is this a Slurm cluster's login node?)";
     return std::nullopt;
   }
   // --parsable prints "jobid" or "jobid;cluster".
-  const std::string id =
-      output.substr(output.rfind('\n') == std::string::npos ? 0 : output.rfind('\n') + 1);
+  const std::size_t last_line = output.rfind('\n');
+  const std::string id = output.substr(last_line == std::string::npos ? 0 : last_line + 1);
   return id.substr(0, id.find(';'));
 }
 

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "app/shell_command.hpp"
+
 namespace softplan::app {
 
 struct SlurmOptions {
@@ -34,11 +36,5 @@ std::string check_slurm_partition(const std::string& partition);
 
 // Runs `sbatch --parsable SCRIPT`; the job id, or nullopt with `error` (sbatch's own message).
 std::optional<std::string> submit_sbatch(const std::string& script_path, std::string& error);
-
-// The absolute path of the running program (/proc/self/exe).
-std::string this_executable();
-
-// `text` quoted for a POSIX shell.
-std::string shell_quoted(const std::string& text);
 
 }  // namespace softplan::app

@@ -12,7 +12,7 @@
 #include <fstream>
 
 #include "app/run_directory.hpp"
-#include "app/slurm_script.hpp"
+#include "app/shell_command.hpp"
 #include "softplan/sweep/ompl_log.hpp"
 
 namespace softplan::app {

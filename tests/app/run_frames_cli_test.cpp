@@ -14,6 +14,7 @@
 #include "softplan/render/annotation.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/render/image.hpp"
+#include "support/cli.hpp"
 
 namespace softplan {
 namespace {
@@ -89,17 +90,8 @@ TEST(RunFrames, RestoreModeKeepsTheFrameRate) {
   fs::remove_all(out);
 }
 
-// Output and exit status of a shell command line.
 reliability::CommandResult shell(const std::string& command) {
-  reliability::CommandResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  return result;
+  return test_support::run_shell(command + " 2>&1");
 }
 
 TEST(RunFrames, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {

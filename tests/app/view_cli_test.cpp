@@ -14,6 +14,7 @@
 
 #include "reliability/cli_runner.hpp"
 #include "softplan/render/image.hpp"
+#include "support/cli.hpp"
 
 namespace softplan {
 namespace {
@@ -22,17 +23,6 @@ namespace fs = std::filesystem;
 using reliability::fresh_out_dir;
 using reliability::run_cli;
 using reliability::shell_quote;
-
-std::string shell_output(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  pclose(pipe);
-  return out;
-}
 
 // Headless Chromium on the page with `fragment`: --dump-dom when `screenshot` is empty.
 std::string chromium(const fs::path& page, const std::string& fragment, const fs::path& profile,
@@ -44,7 +34,10 @@ std::string chromium(const fs::path& page, const std::string& fragment, const fs
       shell_quote(profile.string());
   command +=
       screenshot.empty() ? " --dump-dom" : " --screenshot=" + shell_quote(screenshot.string());
-  return shell_output(command + " " + shell_quote("file://" + page.string() + "#" + fragment));
+  return test_support::run_shell(command + " " +
+                                 shell_quote("file://" + page.string() + "#" + fragment) +
+                                 " 2>/dev/null")
+      .output;
 }
 
 // Pixels that are not the background: the obstacles and the body.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "softplan/render/image.hpp"
+#include "support/cli.hpp"
 
 namespace softplan::render {
 namespace {
@@ -29,14 +30,7 @@ TEST(Video, WithoutFfmpegOnPathTheMessageSaysWhatToDo) {
 
 // stdout of `sh -c COMMAND`.
 std::string shell_output(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  pclose(pipe);
-  return out;
+  return test_support::run_shell(command).output;
 }
 
 TEST(Video, ShellCommandsReadBackAsTheirWords) {

@@ -21,9 +21,8 @@ inline std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-// Runs `softplan ARGS`; ARGS must already be shell-quoted where needed.
-inline CommandResult run_cli(const std::string& args) {
-  const std::string command = shell_quote(SOFTPLAN_CLI) + " " + args + " 2>&1";
+// Runs a shell command line; `output` is its standard output (redirect stderr in the command).
+inline CommandResult run_shell(const std::string& command) {
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -35,6 +34,11 @@ inline CommandResult run_cli(const std::string& args) {
   const int status = pclose(pipe);
   if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   return result;
+}
+
+// Runs `softplan ARGS`; ARGS must already be shell-quoted where needed.
+inline CommandResult run_cli(const std::string& args) {
+  return run_shell(shell_quote(SOFTPLAN_CLI) + " " + args + " 2>&1");
 }
 
 }  // namespace softplan::test_support
