@@ -124,15 +124,25 @@ int TextFace::advance(std::string_view utf8) const {
 void TextFace::draw(Image& image, int x, int baseline, std::string_view utf8, Rgb colour) const {
   long pen = static_cast<long>(x) << 6;
   for (const char32_t cp : code_points(utf8)) {
-    if (FT_Load_Char(impl_->face, cp, FT_LOAD_RENDER) != 0) continue;
+    // Outlines rendered to 8-bit coverage only: embedded 1-bit or colour bitmaps have other
+    // layouts (a 1-bit row is width/8 bytes), and reading them as grey would read past the row.
+    if (FT_Load_Char(impl_->face, cp, FT_LOAD_RENDER | FT_LOAD_NO_BITMAP | FT_LOAD_TARGET_NORMAL) !=
+        0)
+      continue;
     const FT_GlyphSlot glyph = impl_->face->glyph;
     const FT_Bitmap& bitmap = glyph->bitmap;
+    if (bitmap.pixel_mode != FT_PIXEL_MODE_GRAY || bitmap.buffer == nullptr) {
+      pen += glyph->advance.x;
+      continue;
+    }
+    const auto pitch = static_cast<unsigned>(std::abs(bitmap.pitch));
     const int left = static_cast<int>(pen >> 6) + glyph->bitmap_left;
     const int top = baseline - glyph->bitmap_top;
     for (unsigned row = 0; row < bitmap.rows; ++row) {
+      // A negative pitch stores the rows bottom-up.
+      const unsigned stored = bitmap.pitch < 0 ? bitmap.rows - 1 - row : row;
       for (unsigned column = 0; column < bitmap.width; ++column) {
-        const std::uint8_t coverage =
-            bitmap.buffer[row * static_cast<unsigned>(bitmap.pitch) + column];
+        const std::uint8_t coverage = bitmap.buffer[stored * pitch + column];
         blend(image, left + static_cast<int>(column), top + static_cast<int>(row), colour,
               static_cast<float>(coverage) / 255.0F);
       }

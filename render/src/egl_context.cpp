@@ -29,10 +29,11 @@ class EglGlContext final : public GlContext {
  public:
   EglGlContext(EGLDisplay display, EGLContext context) : display_(display), context_(context) {}
   ~EglGlContext() override {
-    if (make_current()) {
-      api_.glDeleteFramebuffers(1, &framebuffer_);
-      api_.glDeleteRenderbuffers(1, &colour_);
-      api_.glDeleteRenderbuffers(1, &depth_);
+    // Objects exist only once set_up loaded the entry points; a half-loaded table has nulls.
+    if (loaded_ && make_current()) {
+      if (framebuffer_ != 0) api_.glDeleteFramebuffers(1, &framebuffer_);
+      if (colour_ != 0) api_.glDeleteRenderbuffers(1, &colour_);
+      if (depth_ != 0) api_.glDeleteRenderbuffers(1, &depth_);
     }
     release();
     eglDestroyContext(display_, context_);
@@ -43,6 +44,7 @@ class EglGlContext final : public GlContext {
   std::string set_up(int width, int height) {
     std::string missing;
     if (!load_gl_api(api_, egl_proc, missing)) return "EGL does not provide " + missing;
+    loaded_ = true;
     if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_FALSE)
       return egl_error("eglMakeCurrent (surfaceless)");
     set_current_gl_api(&api_);
@@ -54,7 +56,7 @@ class EglGlContext final : public GlContext {
   }
 
   bool make_current() override {
-    if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_FALSE)
+    if (!loaded_ || eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_FALSE)
       return false;
     set_current_gl_api(&api_);
     api_.glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
@@ -75,6 +77,7 @@ class EglGlContext final : public GlContext {
     return api_.glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   }
   void release() override {
+    if (eglGetCurrentContext() != context_) return;  // another context is current: leave it be
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     set_current_gl_api(nullptr);
   }
@@ -103,6 +106,7 @@ class EglGlContext final : public GlContext {
   EGLDisplay display_;
   EGLContext context_;
   GlApi api_;
+  bool loaded_ = false;  // the entry points are all there
   GLuint framebuffer_ = 0;
   GLuint colour_ = 0;
   GLuint depth_ = 0;

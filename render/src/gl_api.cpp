@@ -32,4 +32,6 @@ const GlApi& gl() {
 
 void set_current_gl_api(const GlApi* api) { t_current = api; }
 
+const GlApi* current_gl_api() { return t_current; }
+
 }  // namespace softplan::render::detail

@@ -16,24 +16,26 @@ namespace softplan::render::detail {
   X(glAttachShader)                                                                               \
   X(glBindBuffer)                                                                                 \
   X(glBindFramebuffer)                                                                            \
-  X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate) X(glBufferData)               \
-      X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glClearDepth) X(glCompileShader)   \
-          X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(      \
-              glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) \
-              X(glDepthFunc) X(glDepthMask) X(glDisable) X(glDrawArrays) X(glDrawElements)        \
-                  X(glEnable) X(glEnableVertexAttribArray) X(glFinish)                            \
-                      X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers)           \
-                          X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetFloatv) \
-                              X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog)      \
-                                  X(glGetShaderiv) X(glGetString) X(glGetUniformLocation)         \
-                                      X(glLineWidth) X(glLinkProgram) X(glPixelStorei)            \
-                                          X(glPolygonOffset) X(glReadPixels)                      \
-                                              X(glRenderbufferStorage) X(glShaderSource)          \
-                                                  X(glUniform1f) X(glUniform3f) X(glUniform3fv)   \
-                                                      X(glUniformMatrix4fv) X(glUseProgram)       \
-                                                          X(glVertexAttrib3f) X(glVertexAttrib4f) \
-                                                              X(glVertexAttribPointer)            \
-                                                                  X(glViewport)
+  X(glBindRenderbuffer)                                                                           \
+  X(glBindVertexArray) X(glBlendFuncSeparate) X(glBufferData) X(glCheckFramebufferStatus)         \
+      X(glClear) X(glClearColor) X(glClearDepth) X(glCompileShader) X(glCreateProgram)            \
+          X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(glDeleteProgram)         \
+              X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) X(glDepthFunc)   \
+                  X(glDepthMask) X(glDisable) X(glDrawArrays) X(glDrawElements) X(glEnable)       \
+                      X(glEnableVertexAttribArray) X(glFinish) X(glFramebufferRenderbuffer)       \
+                          X(glGenBuffers) X(glGenFramebuffers) X(glGenRenderbuffers)              \
+                              X(glGenVertexArrays) X(glGetError) X(glGetFloatv)                   \
+                                  X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog)  \
+                                      X(glGetShaderiv) X(glGetString) X(glGetUniformLocation)     \
+                                          X(glLineWidth) X(glLinkProgram) X(glPixelStorei)        \
+                                              X(glPolygonOffset) X(glReadPixels)                  \
+                                                  X(glRenderbufferStorage) X(glShaderSource)      \
+                                                      X(glUniform1f) X(glUniform3f)               \
+                                                          X(glUniform3fv) X(glUniformMatrix4fv)   \
+                                                              X(glUseProgram) X(glVertexAttrib3f) \
+                                                                  X(glVertexAttrib4f)             \
+                                                                      X(glVertexAttribPointer)    \
+                                                                          X(glViewport)
 
 struct GlApi {
 // The name is both the declared function and the member; it cannot be parenthesised.
@@ -52,5 +54,7 @@ bool load_gl_api(GlApi& api, GlProcLookup lookup, std::string& missing);
 // cleared by release); calling through it with no current context is a bug (asserted).
 const GlApi& gl();
 void set_current_gl_api(const GlApi* api);
+// The table current on this thread, or null: a context releases only if it is its own.
+const GlApi* current_gl_api();
 
 }  // namespace softplan::render::detail

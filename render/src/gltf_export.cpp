@@ -59,8 +59,14 @@ class GltfBuilder {
     return index;
   }
 
+  // RGB as VEC4 unsigned bytes (alpha 255): glTF wants every vertex attribute element on a
+  // 4-byte boundary, which packed 3-byte colours are not.
   int colours(const std::vector<std::uint8_t>& rgb) {
-    return accessor(rgb.data(), rgb.size(), rgb.size() / 3, TINYGLTF_TYPE_VEC3,
+    std::vector<std::uint8_t> rgba;
+    rgba.reserve(rgb.size() / 3 * 4);
+    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3)
+      rgba.insert(rgba.end(), {rgb[i], rgb[i + 1], rgb[i + 2], 255});
+    return accessor(rgba.data(), rgba.size(), rgba.size() / 4, TINYGLTF_TYPE_VEC4,
                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TARGET_ARRAY_BUFFER, true);
   }
 
@@ -353,6 +359,14 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   for (const LoggedFrame& f : frames) {
     if (f.positions.size() != header.node_count || f.node_strain.size() != header.node_count)
       return make_error(where, "", "a frame does not match the body's node count");
+    const bool finite = std::all_of(f.positions.begin(), f.positions.end(), [](const Vec3& p) {
+      return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    });
+    if (!finite || !std::isfinite(f.time))
+      return make_error(where, "",
+                        "the frame at t = " + std::to_string(f.time) +
+                            " s has positions that are not finite (a run that went unstable); "
+                            "glTF cannot hold them");
   }
   tinygltf::Model model;
   model.asset.version = "2.0";

@@ -102,12 +102,20 @@ class OsMesaGlContext final : public GlContext {
   }
   bool resize(int width, int height) override {
     if (!size_in_range(width, height)) return false;
+    // The new buffer is bound before the old one is freed: a refused MakeCurrent leaves the
+    // context on its old buffer and size, never on freed memory.
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 4, 0);
+    if (lib_.make_current(context_, pixels.data(), kUnsignedByte, width, height) == 0) {
+      make_current();
+      return false;
+    }
+    pixels_.swap(pixels);
     width_ = width;
     height_ = height;
-    pixels_.assign(static_cast<std::size_t>(width) * height * 4, 0);
     return make_current();
   }
   void release() override {
+    if (current_gl_api() != &api_) return;  // another context is current: leave it be
     lib_.make_current(nullptr, nullptr, 0, 0, 0);
     set_current_gl_api(nullptr);
   }

@@ -491,18 +491,6 @@ struct Renderer::Impl {
       gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
       gl().glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
     }
-    if (options.translucent_obstacles) {
-      // After the body, blended and without writing depth: the body shows through a wall in
-      // front of it, the wall still reads as a wall.
-      gl().glEnable(GL_BLEND);
-      gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-      gl().glDepthMask(GL_FALSE);
-      gl().glUniform1f(lit_alpha, kTranslucentAlpha);
-      draw_lit(solids);
-      gl().glUniform1f(lit_alpha, 1.0F);
-      gl().glDepthMask(GL_TRUE);
-      gl().glDisable(GL_BLEND);
-    }
     if (with_overlay && overlay->active) {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
       gl().glBindVertexArray(sphere.vao);
@@ -544,6 +532,20 @@ struct Renderer::Impl {
       gl().glEnable(GL_DEPTH_TEST);
     }
     gl().glDisable(GL_BLEND);
+    if (options.translucent_obstacles) {
+      // Last, blended and without writing depth: the body, milestones and lines behind a wall show
+      // through it, and the wall still reads as a wall.
+      gl().glUseProgram(lit_program);
+      set_matrices(lit_view, lit_projection);
+      gl().glEnable(GL_BLEND);
+      gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+      gl().glDepthMask(GL_FALSE);
+      gl().glUniform1f(lit_alpha, kTranslucentAlpha);
+      draw_lit(solids);
+      gl().glUniform1f(lit_alpha, 1.0F);
+      gl().glDepthMask(GL_TRUE);
+      gl().glDisable(GL_BLEND);
+    }
     gl().glBindVertexArray(0);
   }
 };

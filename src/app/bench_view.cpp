@@ -15,6 +15,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// file:///abs/path, with the characters a URL path cannot hold as they are percent-encoded.
+std::string file_url(const std::filesystem::path& path) {
+  std::string url = "file://";
+  for (const char c : std::filesystem::absolute(path).lexically_normal().string()) {
+    if (c == ' ' || c == '#' || c == '%' || c == '?') {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
+      url += escaped;
+    } else {
+      url += c;
+    }
+  }
+  return url;
+}
+
 // The number in `name="123"` of the page's <body>, or -1.
 double body_number(const std::string& dom, const std::string& name) {
   const std::string key = name + "=\"";
@@ -52,7 +67,7 @@ void bench_view(const std::string& out_dir, const std::function<void(BenchRow)>&
             "--enable-unsafe-swiftshader --window-size=640,480 --virtual-time-budget=10000 "
             "--user-data-dir=" +
             shell_quoted((run / "chromium").string()) + " --dump-dom " +
-            shell_quoted("file://" + (run / "view" / "index.html").string()) + " 2>/dev/null")
+            shell_quoted(file_url(run / "view" / "index.html")) + " 2>/dev/null")
             .output;
     const double process = std::chrono::duration<double>(Clock::now() - start).count();
     const double page = body_number(dom, "data-ready-ms") / 1e3;

@@ -1,6 +1,12 @@
 // `softplan view RUN_DIR [--scene S] [--width W --height H]`: the run's interactive replay page,
 // RUN_DIR/view/index.html (view_page.hpp), from its frame log.
 
+// GCC 12 reports a null std::function inside CLI11's Validator (moved into a vector by
+// Option::transform) when this file's calls are inlined: a -Wnull-dereference false positive (a
+// validator is never empty; the same calls build warning-free in the other commands). The
+// diagnostic is located in the headers, so it is turned off before they are included.
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -43,23 +49,51 @@ struct LoadedLog {
   std::shared_ptr<const render::RoadmapOverlay> overlay;
 };
 
+// The number of complete frames in the log at `path`.
+Result<std::size_t> count_frames(const std::string& path) {
+  Result<render::FrameLogReader> log = render::FrameLogReader::open(path);
+  if (!log.ok()) return Result<std::size_t>::failure(log.diagnostics());
+  std::size_t total = 0;
+  render::LoggedFrame frame;
+  for (;;) {
+    Result<bool> next = log->next(frame);
+    if (!next.ok()) return Result<std::size_t>::failure(next.diagnostics());
+    if (!next.value()) return total;
+    ++total;
+  }
+}
+
+// Two passes: the first counts the frames, the second keeps only the sampled ones (a long run's
+// frames would not fit in memory at once: 20 kB each for a 642-node body, in doubles).
 Result<LoadedLog> read_log(const std::string& run_dir) {
-  Result<render::FrameLogReader> log =
-      render::FrameLogReader::open((fs::path(run_dir) / render::kFrameLogFileName).string());
+  const std::string path = (fs::path(run_dir) / render::kFrameLogFileName).string();
+  Result<std::size_t> total = count_frames(path);
+  if (!total.ok()) return Result<LoadedLog>::failure(total.diagnostics());
+  const std::vector<std::size_t> keep =
+      render::sample_frames(total.value(), render::kMaxGltfFrames);
+  render::LoggedFrame frame;
+  Result<render::FrameLogReader> log = render::FrameLogReader::open(path);
   if (!log.ok()) return Result<LoadedLog>::failure(log.diagnostics());
   LoadedLog out;
   out.header = log->header();
-  std::vector<render::LoggedFrame> all;
-  render::LoggedFrame frame;
-  for (;;) {
+  std::size_t index = 0;
+  std::size_t wanted = 0;
+  while (wanted < keep.size()) {
     Result<bool> next = log->next(frame);
     if (!next.ok()) return Result<LoadedLog>::failure(next.diagnostics());
     if (!next.value()) break;
     if (frame.overlay) out.overlay = frame.overlay;
-    all.push_back(frame);
+    if (index++ == keep[wanted]) {
+      out.frames.push_back(frame);
+      ++wanted;
+    }
   }
-  for (const std::size_t k : render::sample_frames(all.size(), render::kMaxGltfFrames))
-    out.frames.push_back(std::move(all[k]));
+  // The overlay of the whole run: the last one the log holds.
+  for (;;) {
+    Result<bool> next = log->next(frame);
+    if (!next.ok() || !next.value()) break;
+    if (frame.overlay) out.overlay = frame.overlay;
+  }
   return out;
 }
 
@@ -94,7 +128,8 @@ int view_command(const ViewArgs& args) {
   if (!camera.ok()) return fail(ExitCode::kBadInput, camera.diagnostics());
   Result<std::vector<std::uint8_t>> glb = render::export_run_glb(
       *scene, log->header, log->frames, log->overlay.get(), camera.value(), aspect);
-  if (!glb.ok()) return fail(ExitCode::kInternalError, glb.diagnostics());
+  if (!glb.ok())
+    return fail(ExitCode::kBadInput, glb.diagnostics());  // the log holds what glTF cannot
 
   const fs::path view = fs::path(args.run_dir) / "view";
   std::string error;

@@ -32,8 +32,8 @@ std::string holder_pid(int fd) {
 }  // namespace
 
 std::vector<std::string> run_output_names() {
-  std::vector<std::string> names{"report.json", "trajectory.csv", "compare.json",
-                                 "frames.bin",  "frames",         "run.mp4"};
+  std::vector<std::string> names{"report.json", "trajectory.csv", "compare.json", "frames.bin",
+                                 "frames",      "run.mp4",        "view"};
   for (const std::string_view backend : simulator_backend_names()) names.emplace_back(backend);
   return names;
 }
