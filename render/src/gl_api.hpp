@@ -11,31 +11,67 @@
 
 namespace softplan::render::detail {
 
-// X(name) for every function; keep sorted.
-#define SOFTPLAN_GL_FUNCTIONS(X)                                                                  \
-  X(glAttachShader)                                                                               \
-  X(glBindBuffer)                                                                                 \
-  X(glBindFramebuffer)                                                                            \
-  X(glBindRenderbuffer)                                                                           \
-  X(glBindVertexArray) X(glBlendFuncSeparate) X(glBufferData) X(glCheckFramebufferStatus)         \
-      X(glClear) X(glClearColor) X(glClearDepth) X(glCompileShader) X(glCreateProgram)            \
-          X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(glDeleteProgram)         \
-              X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) X(glDepthFunc)   \
-                  X(glDepthMask) X(glDisable) X(glDrawArrays) X(glDrawElements) X(glEnable)       \
-                      X(glEnableVertexAttribArray) X(glFinish) X(glFramebufferRenderbuffer)       \
-                          X(glGenBuffers) X(glGenFramebuffers) X(glGenRenderbuffers)              \
-                              X(glGenVertexArrays) X(glGetError) X(glGetFloatv)                   \
-                                  X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog)  \
-                                      X(glGetShaderiv) X(glGetString) X(glGetUniformLocation)     \
-                                          X(glLineWidth) X(glLinkProgram) X(glPixelStorei)        \
-                                              X(glPolygonOffset) X(glReadPixels)                  \
-                                                  X(glRenderbufferStorage) X(glShaderSource)      \
-                                                      X(glUniform1f) X(glUniform3f)               \
-                                                          X(glUniform3fv) X(glUniformMatrix4fv)   \
-                                                              X(glUseProgram) X(glVertexAttrib3f) \
-                                                                  X(glVertexAttrib4f)             \
-                                                                      X(glVertexAttribPointer)    \
-                                                                          X(glViewport)
+// X(name) for every function, one per line, sorted (clang-format would fold the list).
+// clang-format off
+#define SOFTPLAN_GL_FUNCTIONS(X) \
+  X(glAttachShader) \
+  X(glBindBuffer) \
+  X(glBindFramebuffer) \
+  X(glBindRenderbuffer) \
+  X(glBindVertexArray) \
+  X(glBlendFuncSeparate) \
+  X(glBufferData) \
+  X(glCheckFramebufferStatus) \
+  X(glClear) \
+  X(glClearColor) \
+  X(glClearDepth) \
+  X(glCompileShader) \
+  X(glCreateProgram) \
+  X(glCreateShader) \
+  X(glDeleteBuffers) \
+  X(glDeleteFramebuffers) \
+  X(glDeleteProgram) \
+  X(glDeleteRenderbuffers) \
+  X(glDeleteShader) \
+  X(glDeleteVertexArrays) \
+  X(glDepthFunc) \
+  X(glDepthMask) \
+  X(glDisable) \
+  X(glDrawArrays) \
+  X(glDrawElements) \
+  X(glEnable) \
+  X(glEnableVertexAttribArray) \
+  X(glFinish) \
+  X(glFramebufferRenderbuffer) \
+  X(glGenBuffers) \
+  X(glGenFramebuffers) \
+  X(glGenRenderbuffers) \
+  X(glGenVertexArrays) \
+  X(glGetError) \
+  X(glGetFloatv) \
+  X(glGetProgramInfoLog) \
+  X(glGetProgramiv) \
+  X(glGetShaderInfoLog) \
+  X(glGetShaderiv) \
+  X(glGetString) \
+  X(glGetUniformLocation) \
+  X(glLineWidth) \
+  X(glLinkProgram) \
+  X(glPixelStorei) \
+  X(glPolygonOffset) \
+  X(glReadPixels) \
+  X(glRenderbufferStorage) \
+  X(glShaderSource) \
+  X(glUniform1f) \
+  X(glUniform3f) \
+  X(glUniform3fv) \
+  X(glUniformMatrix4fv) \
+  X(glUseProgram) \
+  X(glVertexAttrib3f) \
+  X(glVertexAttrib4f) \
+  X(glVertexAttribPointer) \
+  X(glViewport)
+// clang-format on
 
 struct GlApi {
 // The name is both the declared function and the member; it cannot be parenthesised.
