@@ -10,21 +10,16 @@
 #include <vector>
 
 #include "app/run_directory.hpp"
+#include "softplan/base/number_text.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 
 namespace softplan::app {
 namespace {
 
-// Shortest text that reads back to the same double (17 significant digits at most).
+// Empty cell for a non-finite value; simulators never hand out non-finite states.
 void write_number(std::FILE* file, double value) {
-  if (!std::isfinite(value)) return;  // empty cell; simulators never hand out non-finite states
-  char buffer[32];
-  for (int precision = 9; precision <= 17; precision += 8) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (precision == 17 || std::strtod(buffer, nullptr) == value) break;
-  }
-  std::fputs(buffer, file);
+  std::fputs(round_trip_text(value).c_str(), file);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "softplan/base/number_text.hpp"
 #include "sweep/json_file.hpp"
 
 namespace softplan::sweep {
@@ -18,18 +19,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string number_text(double value) {
-  if (!std::isfinite(value)) return "";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  // The shortest text that reads back the same double.
-  for (int digits = 1; digits < 17; ++digits) {
-    char shorter[32];
-    std::snprintf(shorter, sizeof shorter, "%.*g", digits, value);
-    if (std::strtod(shorter, nullptr) == value) return shorter;
-  }
-  return text;
-}
+std::string number_text(double value) { return round_trip_text(value); }
 
 ReportValue scalar_value(const json& value) {
   if (value.is_boolean()) return {value.get<bool>() ? "true" : "false", value.get<bool>() ? 1 : 0};
