@@ -1,10 +1,12 @@
 // The stepping loop shared by every follower: forces, step, material check, goal, stall.
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
 #include "softplan/follow/follower.hpp"
+#include "softplan/sim/body_forces.hpp"
 
 namespace softplan {
 namespace {
@@ -39,10 +41,20 @@ bool StallDetector::update(double now, double remaining) {
   return now - ref_time_ > time_;
 }
 
-bool goal_reached(const GoalSpec& goal, std::span<const Vec3> positions, const Vec3& centroid) {
-  if (goal.test == GoalTest::kCentroid) return norm(centroid - goal.goal) <= goal.tolerance;
-  return std::any_of(positions.begin(), positions.end(),
-                     [&](const Vec3& p) { return norm(p - goal.goal) <= goal.tolerance; });
+Vec3 orientation_torque(const GoalOrientation& orientation, const SoftBodyModel& model,
+                        std::span<const Vec3> positions, std::span<const Vec3> velocities,
+                        const Vec3& centroid, double force) {
+  const Vec3 axis = current_body_axis(orientation, model, positions);
+  Vec3 target = orientation.direction;
+  if (orientation.symmetric && dot(axis, target) < 0.0) target = -target;
+  const double stiffness = force * model.bounding_radius;
+  double inertia = 0.0;
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    inertia += model.masses[i] * squared_norm(positions[i] - centroid);
+  inertia *= 2.0 / 3.0;
+  const double damping = 2.0 * std::sqrt(stiffness * inertia);
+  return stiffness * cross(axis, target) -
+         damping * angular_velocity(model, positions, velocities, centroid);
 }
 
 SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegment& segment,
@@ -57,7 +69,7 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
   result.reading = measure_material(sim.model(), sim.positions());
   for (;;) {
     const BodyView body = view(sim);
-    if (goal_reached(goal, body.positions, body.centroid)) {
+    if (goal_reached(goal, sim.model(), body.positions, body.centroid)) {
       result.outcome = SegmentOutcome::kGoalReached;
       break;
     }
@@ -83,6 +95,12 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
     }
     std::fill(forces.begin(), forces.end(), Vec3{});
     follower.compute(sim, body, dt, forces);
+    if (goal.orientation.enabled && segment.is_last && limits.assist_force > 0.0 &&
+        norm(body.centroid - goal.goal) <= kOrientationAssistRadii * sim.model().bounding_radius)
+      add_torque(sim.model(), body.positions, body.centroid,
+                 orientation_torque(goal.orientation, sim.model(), body.positions,
+                                    body.velocities, body.centroid, limits.assist_force),
+                 forces);
     sim.set_external_forces(forces);
     if (limits.obstacles != nullptr) {
       const std::span<const Vec3> now = sim.positions();

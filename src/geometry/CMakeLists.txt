@@ -22,9 +22,10 @@ add_library(softplan_geometry STATIC
   measures.cpp
   closest_point.cpp
   triangle_bvh.cpp
+  body_rotation.cpp
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base
-  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp)
+  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp Eigen3::Eigen)
 target_include_directories(softplan_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE
   SOFTPLAN_VERSION="${PROJECT_VERSION}")

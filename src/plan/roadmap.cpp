@@ -32,6 +32,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include "plan/ompl_seed.hpp"
+
 namespace softplan {
 namespace {
 
@@ -203,17 +205,6 @@ std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
          static_cast<std::uint32_t>(b);
 }
 
-// OMPL's generator refuses 0.
-std::uint_fast32_t ompl_seed(unsigned seed) { return seed == 0U ? 0x9e3779b9U : seed; }
-
-// Seeds OMPL's process-wide seed sequence: every sampler, planner and nearest-neighbour structure
-// constructed after this draws its seed from it (docs/planning.md, "OMPL facts").
-void seed_ompl(unsigned seed) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // re-seeding logs an error otherwise
-  ompl::RNG::setSeed(ompl_seed(seed));
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-}
-
 // The Gaussian and bridge-test samplers draw their second state at this standard deviation
 // from the first (OMPL's default is 10% of the bounds' diagonal).
 double pair_std_dev(const RoadmapConfig& config) {
@@ -263,7 +254,7 @@ struct Roadmap::Impl {
     context.validity = std::move(validity);
     context.clearance = cfg.clearance;
     context.bounds = cfg.bounds;
-    seed_ompl(cfg.seed);
+    detail::seed_ompl(cfg.seed);
 
     space = std::make_shared<ob::RealVectorStateSpace>(3);
     ob::RealVectorBounds b(3);
@@ -507,7 +498,7 @@ bool Roadmap::connect(MilestoneId a, MilestoneId b) {
 }
 
 void Roadmap::reseed(unsigned seed) {
-  seed_ompl(seed);
+  detail::seed_ompl(seed);
   impl_->sampler = make_valid_sampler(impl_->config, impl_->si.get());
 }
 

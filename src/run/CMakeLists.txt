@@ -6,6 +6,7 @@ add_library(softplan_run STATIC
   step_recorder.cpp
   free_run.cpp
   planning_run.cpp
+  kinodynamic_run.cpp
   report_json.cpp
 )
 target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim

@@ -82,7 +82,7 @@ class PlanningLoop {
         recorder_(context, observers, result_.stats),
         roadmap_(make_scene_roadmap(scene_, context.obstacles())),
         follower_(make_follower(scene_.follower)),
-        goal_{task_.goal, task_.goal_tolerance, task_.goal_test} {
+        goal_(goal_spec(task_)) {
     report_.planner = scene_.planner.kind;
     report_.follower = scene_.follower.kind;
     report_.return_mode = options.return_mode;
@@ -91,6 +91,7 @@ class PlanningLoop {
     report_.trace.sampler = scene_.planner.sampler;
     limits_.material = {scene_.constraints.max_spring_strain, scene_.constraints.min_volume_ratio};
     limits_.stall_time = scene_.follower.stall_time;
+    limits_.assist_force = scene_.follower.force;
     limits_.stall_distance = scene_.follower.stall_distance;
     limits_.obstacles = &context.obstacles();
     limits_.penetration_margin = scene_.simulation.contact_margin;
@@ -114,7 +115,8 @@ class PlanningLoop {
   // start–goal segment tried. A body that starts within the goal tolerance has arrived.
   std::optional<Ending> start() {
     const Simulator& sim = sim_;
-    if (goal_reached(goal_, sim.positions(), mass_centroid(sim.model(), sim.positions())))
+    if (goal_reached(goal_, sim.model(), sim.positions(),
+                     mass_centroid(sim.model(), sim.positions())))
       return Ending{RunOutcome::kSuccess, "the body starts within the goal tolerance", ""};
     const Clock::time_point tp = Clock::now();
     initial_roadmap();
@@ -484,6 +486,8 @@ class PlanningLoop {
     result_.stats.final_volume_ratio =
         measure_material(sim_.model(), sim_.positions()).volume_ratio;
     report_.distance_to_goal = norm(result_.stats.final_centroid - task_.goal);
+    report_.final_goal =
+        measure_goal(goal_, sim_.model(), sim_.positions(), result_.stats.final_centroid);
     report_.milestones = roadmap_.milestone_count();
     report_.roadmap_edges = roadmap_.edge_count();
     report_.final_milestones = roadmap_.milestones();
@@ -520,6 +524,7 @@ class PlanningLoop {
 }  // namespace
 
 RunResult run_planning(RunContext& context, const PlanningOptions& options, Observers observers) {
+  if (is_kinodynamic(context.scene().planner.kind)) return run_kinodynamic(context, observers);
   return PlanningLoop(context, options, observers).run();
 }
 

@@ -80,6 +80,53 @@ json failure_json(const RunResult& r) {
           {"max_milestones", f.max_milestones}};
 }
 
+json control_json(const ControlStep& c, double step_duration) {
+  return {{"force", vec3_json(c.control.force)},
+          {"squeeze", finite_or_null(c.control.squeeze)},
+          {"torque", vec3_json(c.control.torque)},
+          {"steps", c.steps},
+          {"duration", finite_or_null(c.steps * step_duration)}};
+}
+
+json kinodynamic_json(const KinodynamicTrace& k) {
+  json controls = json::array();
+  for (const ControlStep& c : k.controls) controls.push_back(control_json(c, k.step_duration));
+  return {{"end", kKinodynamicEnds.name(k.end)},
+          {"controls", std::move(controls)},
+          {"step_duration", finite_or_null(k.step_duration)},
+          {"sim_steps_per_step", k.sim_steps_per_step},
+          {"plan_goal_distance", finite_or_null(k.plan_goal_distance)},
+          {"propagations", k.propagations},
+          {"invalid_propagations", k.invalid_propagations},
+          {"restores", k.restores},
+          {"planning_sim_steps", k.planning_sim_steps},
+          {"tree_states", k.tree_states},
+          {"peak_snapshots", k.peak_snapshots},
+          {"snapshot_bytes", k.snapshot_bytes},
+          {"replay_matched", k.replay_matched}};
+}
+
+// The goal beyond the point: the region and the orientation, when the task has them.
+void add_goal_extras(const PlanningReport& p, json& j) {
+  const GoalRegion& region = p.task.goal_region;
+  if (region.kind != GoalRegionKind::kNone) {
+    json r = {{"type", kGoalRegionKinds.name(region.kind)}, {"center", vec3_json(region.center)}};
+    if (region.kind == GoalRegionKind::kBox) r["half_extents"] = vec3_json(region.half_extents);
+    if (region.kind == GoalRegionKind::kSphere) r["radius"] = finite_or_null(region.radius);
+    j["goal_region"] = std::move(r);
+    j["distance_to_region"] = finite_or_null(p.final_goal.distance);
+  }
+  const GoalOrientation& o = p.task.goal_orientation;
+  if (o.enabled) {
+    j["goal_orientation"] = {{"body_axis", vec3_json(o.body_axis)},
+                             {"direction", vec3_json(o.direction)},
+                             {"tolerance_deg", finite_or_null(o.tolerance_deg)},
+                             {"symmetric", o.symmetric}};
+    j["orientation_error_deg"] = finite_or_null(p.final_goal.orientation_error_deg);
+  }
+  j["goal_reached"] = p.final_goal.reached();
+}
+
 void add_planning(const PlanningReport& p, json& j) {
   j["planner"] = kPlannerKinds.name(p.planner);
   j["follower"] = kFollowerKinds.name(p.follower);
@@ -106,6 +153,13 @@ void add_planning(const PlanningReport& p, json& j) {
                   {"edges", p.roadmap_edges},
                   {"plan_seconds", finite_or_null(p.plan_seconds)}};
   j["planner_trace"] = planner_json(p);  // its seconds: roadmap.plan_seconds
+  add_goal_extras(p, j);
+  if (p.kinodynamic) {
+    j["kinodynamic"] = kinodynamic_json(*p.kinodynamic);
+    json body_path = json::array();
+    for (const Vec3& v : p.path_positions) body_path.push_back(vec3_json(v));
+    j["kinodynamic"]["centroids"] = std::move(body_path);  // at the start and each control's end
+  }
 }
 
 // The implicit integrator's Newton and linear-solver work; null for the explicit integrators.

@@ -85,9 +85,18 @@ constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
 constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
                                                            "radii", "path",  "scale"};
 
-constexpr std::array<std::string_view, 4> kTaskKeys{"start", "goal", "goal_tolerance", "goal_test"};
+constexpr std::array<std::string_view, 6> kTaskKeys{"start",     "goal",        "goal_tolerance",
+                                                    "goal_test", "goal_region", "goal_orientation"};
+constexpr std::array<std::string_view, 4> kGoalRegionKeys{"type", "center", "half_extents",
+                                                          "radius"};
+constexpr std::array<std::string_view, 4> kGoalOrientationKeys{"body_axis", "direction",
+                                                               "tolerance_deg", "symmetric"};
+constexpr std::array<std::string_view, 10> kKinodynamicKeys{
+    "max_force",        "squeeze_force", "max_torque", "step_duration",   "min_steps",
+    "max_steps",        "max_propagations", "goal_bias", "control_samples", "max_speed"};
 
-constexpr std::array<std::string_view, 17> kPlannerKeys{"type",
+constexpr std::array<std::string_view, 18> kPlannerKeys{"type",
+                                                        "kinodynamic",
                                                         "sampler",
                                                         "sampler_std_dev",
                                                         "clearance",
@@ -569,14 +578,71 @@ class SceneParser {
     if (!t.is_map()) return;
     TaskSettings task;
     const bool start_ok = t.require("start") && t.read_vec3("start", task.start);
-    const bool goal_ok = t.require("goal") && t.read_vec3("goal", task.goal);
+    const bool region_ok = read_goal_region(t, task.goal_region);
+    bool goal_ok = false;
+    if (t.has("goal") || !t.has("goal_region")) {
+      goal_ok = t.require("goal") && t.read_vec3("goal", task.goal);
+    } else if (region_ok) {
+      task.goal = task.goal_region.center;
+      goal_ok = true;
+    }
     t.read_number("goal_tolerance", task.goal_tolerance, NumberRule::positive());
     t.read_enum("goal_test", task.goal_test, kGoalTests);
+    read_goal_orientation(t, task.goal_orientation);
     task_start_ = start_ok ? t.location_of("start") : t.location();
     task_goal_ = goal_ok ? t.location_of("goal") : t.location();
     task_start_ok_ = start_ok;
     task_goal_ok_ = goal_ok;
     scene_.task = task;
+  }
+
+  // task.goal_region: {type: box, center, half_extents} or {type: sphere, center, radius}.
+  bool read_goal_region(const MapReader& t, GoalRegion& region) {
+    if (!t.has("goal_region")) return false;
+    const MapReader any = t.child("goal_region", kGoalRegionKeys);
+    if (!any.is_map() || !any.require("type")) return false;
+    GoalRegionKind kind = GoalRegionKind::kNone;
+    if (!any.read_enum("type", kind, kGoalRegionKinds)) return false;
+    bool ok = any.require("center") && any.read_vec3("center", region.center);
+    if (kind == GoalRegionKind::kBox) {
+      if (any.has("radius")) any.error("radius", "does not apply to a box goal_region (its keys: type, center, half_extents)");
+      ok = any.require("half_extents") && any.read_vec3("half_extents", region.half_extents) && ok;
+      if (ok && !(region.half_extents.x > 0 && region.half_extents.y > 0 &&
+                  region.half_extents.z > 0)) {
+        any.error("half_extents", "expected three numbers > 0, got " + vec_text(region.half_extents));
+        ok = false;
+      }
+    } else {
+      if (any.has("half_extents")) any.error("half_extents", "does not apply to a sphere goal_region (its keys: type, center, radius)");
+      ok = any.require("radius") && any.read_number("radius", region.radius, NumberRule::positive()) && ok;
+    }
+    if (ok) region.kind = kind;
+    return ok;
+  }
+
+  // task.goal_orientation: {body_axis, direction, tolerance_deg, symmetric}.
+  void read_goal_orientation(const MapReader& t, GoalOrientation& orientation) {
+    if (!t.has("goal_orientation")) return;
+    const MapReader o = t.child("goal_orientation", kGoalOrientationKeys);
+    if (!o.is_map()) return;
+    bool ok = read_unit_vec3(o, "body_axis", orientation.body_axis);
+    ok = read_unit_vec3(o, "direction", orientation.direction) && ok;
+    o.read_number("tolerance_deg", orientation.tolerance_deg, NumberRule::open_closed(0.0, 180.0));
+    o.read_bool("symmetric", orientation.symmetric);
+    orientation.enabled = ok;
+  }
+
+  // A required non-zero 3-vector, normalised.
+  static bool read_unit_vec3(const MapReader& m, std::string_view key, Vec3& out) {
+    Vec3 v;
+    if (!m.require(key) || !m.read_vec3(key, v)) return false;
+    const double length = norm(v);
+    if (!(length > 1e-12)) {
+      m.error(key, "expected a non-zero direction, got " + vec_text(v));
+      return false;
+    }
+    out = v / length;
+    return true;
   }
 
   void read_body(const MapReader& top) {
@@ -725,7 +791,25 @@ class SceneParser {
     p.read_int("passage_attempts", s.passage_attempts, 1, 1000);
     p.read_number("rrt_range", s.rrt_range, NumberRule::non_negative());
     p.read_int("rrt_max_iterations", s.rrt_max_iterations, 1, 100'000'000);
+    read_kinodynamic(p.child("kinodynamic", kKinodynamicKeys), s.kinodynamic);
     p.read_unsigned("seed", s.seed);
+  }
+
+  static void read_kinodynamic(const MapReader& k, KinodynamicSettings& s) {
+    k.read_number("max_force", s.max_force, NumberRule::non_negative());
+    k.read_number("squeeze_force", s.squeeze_force, NumberRule::non_negative());
+    k.read_number("max_torque", s.max_torque, NumberRule::non_negative());
+    k.read_number("step_duration", s.step_duration, NumberRule::positive());
+    k.read_int("min_steps", s.min_steps, 1, 100'000);
+    const bool max_given = k.read_int("max_steps", s.max_steps, 1, 100'000);
+    if (s.max_steps < s.min_steps)
+      k.error(max_given ? "max_steps" : "min_steps",
+              "max_steps (" + std::to_string(s.max_steps) + ") must be >= min_steps (" +
+                  std::to_string(s.min_steps) + ")");
+    k.read_int("max_propagations", s.max_propagations, 1, 100'000'000);
+    k.read_number("goal_bias", s.goal_bias, NumberRule::closed(0.0, 1.0));
+    k.read_int("control_samples", s.control_samples, 1, 1000);
+    k.read_number("max_speed", s.max_speed, NumberRule::positive());
   }
 
   void read_follower(const MapReader& f) {

@@ -4,6 +4,8 @@ add_library(softplan_sim_core STATIC
   soft_body_model.cpp
   material_monitor.cpp
   snapshot_check.cpp
+  body_goal.cpp
+  body_forces.cpp
 )
 target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

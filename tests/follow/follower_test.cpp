@@ -16,6 +16,14 @@
 namespace softplan {
 namespace {
 
+GoalSpec point_goal(const Vec3& goal, double tolerance, GoalTest test) {
+  GoalSpec spec;
+  spec.goal = goal;
+  spec.tolerance = tolerance;
+  spec.test = test;
+  return spec;
+}
+
 constexpr double kDt = 1e-3;  // s; the stiffest node oscillates at ω ≈ 410 rad/s, 2/ω ≈ 4.9 ms
 const std::vector<Vec3> kPath = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
 
@@ -92,7 +100,7 @@ TEST_P(ForceFollowerTest, ReachesTheGoalAlongTwoSegments) {
     s.force = 2.0;
   }
   std::unique_ptr<Follower> follower = make_follower(s);
-  const GoalSpec goal{kPath.back(), 0.1, GoalTest::kCentroid};
+  const GoalSpec goal = point_goal(kPath.back(), 0.1, GoalTest::kCentroid);
   const PathRun run = run_path(sim, *follower, goal, loose_limits());
   ASSERT_EQ(run.outcomes.size(), 2U);
   EXPECT_EQ(run.outcomes[0], SegmentOutcome::kArrived);
@@ -118,7 +126,7 @@ TEST(FollowerTest, AttractorOrbitsWithoutDamping) {
   const StepObserver observe = [&](const Simulator& s, const MaterialReading&) {
     closest = std::min(closest, norm(mass_centroid(s.model(), s.positions()) - kPath.back()));
   };
-  const GoalSpec goal{kPath.back(), 0.1, GoalTest::kCentroid};
+  const GoalSpec goal = point_goal(kPath.back(), 0.1, GoalTest::kCentroid);
   const FollowLimits limits = loose_limits();
   const SegmentResult first =
       follow_segment(sim, *follower, {kPath[0], kPath[1], false}, goal, limits, kDt, observe);
@@ -137,7 +145,7 @@ TEST(FollowerTest, ConstraintFollowersStayNearThePath) {
     testing::SpringCloudSimulator sim(ball());
     std::unique_ptr<Follower> follower = make_follower(settings_for(kind));
     const PathRun run =
-        run_path(sim, *follower, {kPath.back(), 0.1, GoalTest::kCentroid}, loose_limits());
+        run_path(sim, *follower, point_goal(kPath.back(), 0.1, GoalTest::kCentroid), loose_limits());
     EXPECT_LT(run.max_deviation, 0.15) << kFollowerKinds.name(kind);
   }
 }
@@ -149,7 +157,7 @@ TEST(FollowerTest, DragPullsTheBodyAlong) {
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kDrag));
   FollowLimits limits = loose_limits();
   limits.stall_time = 1.0;
-  const GoalSpec goal{kPath.back(), 0.1, GoalTest::kAnyNode};
+  const GoalSpec goal = point_goal(kPath.back(), 0.1, GoalTest::kAnyNode);
   const PathRun run = run_path(sim, *follower, goal, limits);
   ASSERT_FALSE(run.outcomes.empty());
   EXPECT_EQ(run.outcomes.back(), SegmentOutcome::kGoalReached);
@@ -164,7 +172,7 @@ TEST(FollowerTest, SpringStrainLimitStopsTheSegment) {
   FollowLimits limits = loose_limits();
   limits.material.max_spring_strain = 0.01;
   const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         {kPath.back(), 0.1, GoalTest::kCentroid}, limits, kDt);
+                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kViolated);
   EXPECT_EQ(r.violation, MaterialViolation::kSpringStrain);
   EXPECT_GT(r.reading.max_spring_strain, 0.01);
@@ -178,7 +186,7 @@ TEST(FollowerTest, VolumeLimitStopsTheSegment) {
   FollowLimits limits = loose_limits();
   limits.material.min_volume_ratio = 1.01;  // the body starts at V/V0 = 1
   const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         {kPath.back(), 0.1, GoalTest::kCentroid}, limits, kDt);
+                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kViolated);
   EXPECT_EQ(r.violation, MaterialViolation::kVolumeLoss);
   EXPECT_EQ(r.steps, 1);
@@ -194,7 +202,7 @@ TEST(FollowerTest, StallDetectorEndsAFollowerWithoutProgress) {
   FollowLimits limits = loose_limits();
   limits.stall_time = 0.5;
   const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         {kPath.back(), 0.1, GoalTest::kCentroid}, limits, kDt);
+                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kStalled);
   EXPECT_GE(sim.time(), 0.5);
   EXPECT_LE(sim.time(), 0.5 + 2 * kDt);
@@ -206,7 +214,7 @@ TEST(FollowerTest, UnstableSimulatorEndsTheSegment) {
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kHybrid));
   const SegmentResult r =
       follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                     {kPath.back(), 0.1, GoalTest::kCentroid}, loose_limits(), kDt);
+                     point_goal(kPath.back(), 0.1, GoalTest::kCentroid), loose_limits(), kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kUnstable);
   EXPECT_EQ(r.steps, 10);
 }
@@ -217,7 +225,7 @@ TEST(FollowerTest, TimeLimitEndsTheSegment) {
   FollowLimits limits = loose_limits();
   limits.max_time = 0.25;
   const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         {kPath.back(), 0.1, GoalTest::kCentroid}, limits, kDt);
+                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kTimeUp);
   EXPECT_GE(sim.time(), 0.25);
   EXPECT_LT(sim.time(), 0.25 + 2 * kDt);
@@ -269,10 +277,11 @@ TEST(FollowerTest, StallDetectorMeasuresProgressOverTheWindow) {
 TEST(FollowerTest, GoalTestsCentroidAndAnyNode) {
   const std::vector<Vec3> nodes = {{0.9, 0, 0}, {1.5, 0, 0}};
   const Vec3 centroid{1.2, 0, 0};
-  EXPECT_FALSE(goal_reached({{1, 0, 0}, 0.15, GoalTest::kCentroid}, nodes, centroid));
-  EXPECT_TRUE(goal_reached({{1, 0, 0}, 0.2, GoalTest::kCentroid}, nodes, centroid));
-  EXPECT_TRUE(goal_reached({{1, 0, 0}, 0.15, GoalTest::kAnyNode}, nodes, centroid));
-  EXPECT_FALSE(goal_reached({{1, 0, 0}, 0.05, GoalTest::kAnyNode}, nodes, centroid));
+  const SoftBodyModel no_model;  // the point tests read the positions only
+  EXPECT_FALSE(goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kCentroid), no_model, nodes, centroid));
+  EXPECT_TRUE(goal_reached(point_goal({1, 0, 0}, 0.2, GoalTest::kCentroid), no_model, nodes, centroid));
+  EXPECT_TRUE(goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kAnyNode), no_model, nodes, centroid));
+  EXPECT_FALSE(goal_reached(point_goal({1, 0, 0}, 0.05, GoalTest::kAnyNode), no_model, nodes, centroid));
 }
 
 // Every follower of the name table can be made, and is the one asked for.

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/body_goal.hpp"
 #include "softplan/sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -95,6 +96,7 @@ enum class SegmentOutcome {
 };
 
 struct FollowLimits {
+  double assist_force = 0.0;  // N, follower.force: the orientation assist's scale (0: none)
   MaterialLimits material;
   bool check_material = true;  // false while driving back to a milestone (a step in which a
                                // node tunnelled still ends the segment: kViolated, kTunnelled)
@@ -111,14 +113,19 @@ struct FollowLimits {
   std::function<bool()> stop;       // polled before every step; true ends the segment (kStopped)
 };
 
-struct GoalSpec {
-  Vec3 goal;
-  double tolerance = 0.1;  // m
-  GoalTest test = GoalTest::kCentroid;
-};
+// The followers' orientation assist (task.goal_orientation): on the last segment, within this
+// many body radii of the goal, a torque turns the body axis toward the goal direction
+// (orientation_torque).
+inline constexpr double kOrientationAssistRadii = 3.0;
 
-[[nodiscard]] bool goal_reached(const GoalSpec& goal, std::span<const Vec3> positions,
-                                const Vec3& centroid);
+// The assist's torque (N·m): a critically damped rotational spring, τ = K (a × t) − C ω with
+// K = force · R (the follower's force at the body's bounding radius R), C = 2 √(K I) for the
+// isotropic I of add_torque, a the current body axis, t the goal direction (flipped toward a for
+// a symmetric axis) and ω the body's angular velocity.
+[[nodiscard]] Vec3 orientation_torque(const GoalOrientation& orientation,
+                                      const SoftBodyModel& model, std::span<const Vec3> positions,
+                                      std::span<const Vec3> velocities, const Vec3& centroid,
+                                      double force);
 
 struct SegmentResult {
   SegmentOutcome outcome = SegmentOutcome::kArrived;

@@ -10,7 +10,7 @@ namespace softplan::run {
 
 // Bumped on any change of the report's keys or their meaning. 3: tunnelled_nodes, the honest
 // max_penetration (material_monitor's measure_penetration), the tunnelled outcome and constraint.
-inline constexpr int kReportSchemaVersion = 4;
+inline constexpr int kReportSchemaVersion = 5;
 
 // The report as pretty-printed JSON text (2-space indent, trailing newline).
 [[nodiscard]] std::string report_json(const RunResult& result);

@@ -7,6 +7,8 @@
 //
 // Both end early, with a complete result, when simulation.max_wall_seconds has passed
 // (kTimeBudget) or the context's interrupt flag is set (kInterrupted).
+//   run_kinodynamic  plans with the simulator itself (OMPL's control planners) and replays the
+//                 control sequence it found.
 //   run_planning  the deformable-PRM loop (the original report, "PRM for Deformables"): plan a
 //                 point-robot path, follow it segment by segment while the material monitor
 //                 watches every step; when a segment breaks a constraint, remove that roadmap
@@ -36,9 +38,14 @@ struct PlanningOptions {
 
 RunResult run_free(RunContext& context, Observers observers = {});
 
-// context.scene().task must be set.
+// context.scene().task must be set. A kinodynamic planner.type (is_kinodynamic) runs
+// run_kinodynamic instead.
 RunResult run_planning(RunContext& context, const PlanningOptions& options = {},
                        Observers observers = {});
+
+// The kinodynamic run: a control sequence planned with the simulator in the loop
+// (plan_kinodynamic), then replayed from the start with every step recorded. Needs a task.
+RunResult run_kinodynamic(RunContext& context, Observers observers = {});
 
 // run_planning for a scene with a task, run_free otherwise.
 RunResult run_scene(RunContext& context, const PlanningOptions& options = {},

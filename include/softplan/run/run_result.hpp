@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "softplan/base/exit_codes.hpp"
+#include "softplan/plan/kinodynamic.hpp"
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
@@ -124,6 +125,32 @@ struct FailureReport {
   int max_milestones = 0;
 };
 
+// What a kinodynamic planner did (report.json: planning.kinodynamic), and the control sequence
+// the run replayed.
+struct KinodynamicTrace {
+  std::vector<ControlStep> controls;  // as replayed, from the start
+  int sim_steps_per_step = 1;
+  double step_duration = 0.0;  // s, one propagation step (sim_steps_per_step · dt)
+  KinodynamicEnd end = KinodynamicEnd::kBudget;
+  double plan_goal_distance = 0.0;  // m, the planner's goal cost at the plan's end
+  std::int64_t propagations = 0;
+  std::int64_t invalid_propagations = 0;
+  std::int64_t restores = 0;
+  std::int64_t planning_sim_steps = 0;
+  std::size_t tree_states = 0;
+  std::size_t peak_snapshots = 0;
+  std::size_t snapshot_bytes = 0;  // of one snapshot's state arrays (positions + velocities)
+  // The replay ended where the plan did: the same goal verdict, no limit broken on the way.
+  bool replay_matched = true;
+};
+
+inline constexpr EnumName<KinodynamicEnd> kKinodynamicEndNames[] = {
+    {"solved", KinodynamicEnd::kSolved},
+    {"max_propagations", KinodynamicEnd::kBudget},
+    {"deadline", KinodynamicEnd::kDeadline},
+    {"interrupted", KinodynamicEnd::kInterrupted}};
+inline constexpr EnumTable<KinodynamicEnd> kKinodynamicEnds{kKinodynamicEndNames};
+
 // What a planning run adds.
 struct PlanningReport {
   PlannerKind planner = PlannerKind::kPrm;
@@ -138,6 +165,10 @@ struct PlanningReport {
   int replans = 0;
   int returns_restored = 0;       // drive-back returns that fell back to a snapshot
   double distance_to_goal = 0.0;  // m, final centroid to the goal
+  // The final body against the whole goal test (measure_goal): with a goal region, how far the
+  // farthest node is outside it; with a goal orientation, the angle (degrees) off the direction.
+  GoalReading final_goal;
+  std::optional<KinodynamicTrace> kinodynamic;  // kinodynamic planners only
   std::size_t milestones = 0;
   std::size_t roadmap_edges = 0;
   double plan_seconds = 0.0;  // wall time in roadmap growth and queries

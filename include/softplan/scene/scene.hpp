@@ -73,14 +73,61 @@ struct BodySettings {
 
 enum class GoalTest { kCentroid, kAnyNode };
 
-struct TaskSettings {
-  Vec3 start;
-  Vec3 goal;
-  double goal_tolerance = 0.1;  // m
-  GoalTest goal_test = GoalTest::kCentroid;
+// `task.goal_region`: a box or sphere the whole body (every node) must end inside.
+enum class GoalRegionKind { kNone, kBox, kSphere };
+struct GoalRegion {
+  GoalRegionKind kind = GoalRegionKind::kNone;
+  Vec3 center;                        // m
+  Vec3 half_extents{0.5, 0.5, 0.5};   // kBox, m (axis-aligned)
+  double radius = 0.5;                // kSphere, m
 };
 
-enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect };
+// `task.goal_orientation`: a body axis (in the rest mesh's frame) that must point along a world
+// direction at the goal, within a tolerance. The body's rotation is the best-fit rotation of its
+// nodes onto the rest mesh (body_rotation, geometry/measures.hpp). `symmetric`: the axis and its
+// opposite count the same (an ellipsoid has no front).
+struct GoalOrientation {
+  bool enabled = false;
+  Vec3 body_axis{1, 0, 0};   // unit, rest frame
+  Vec3 direction{1, 0, 0};   // unit, world
+  double tolerance_deg = 15.0;
+  bool symmetric = true;
+};
+
+struct TaskSettings {
+  Vec3 start;
+  Vec3 goal;  // with a goal_region and no `goal` key: the region's centre
+  double goal_tolerance = 0.1;  // m
+  GoalTest goal_test = GoalTest::kCentroid;
+  GoalRegion goal_region;  // kind kNone: the goal test above alone
+  GoalOrientation goal_orientation;
+};
+
+// kKinodynamicRrt, kSst, kKpiece plan with the simulator itself (OMPL's control planners,
+// docs/planning.md "Physics in the loop"); the others plan a point-robot roadmap first.
+enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt, kSst, kKpiece };
+[[nodiscard]] constexpr bool is_kinodynamic(PlannerKind kind) {
+  return kind == PlannerKind::kKinodynamicRrt || kind == PlannerKind::kSst ||
+         kind == PlannerKind::kKpiece;
+}
+
+// `planner.kinodynamic`: the control space, the propagation step and the budget of the
+// kinodynamic planners. A control is a force pattern held for a whole number of propagation
+// steps: a total attraction force (a 3-vector, at most max_force long), optionally a squeeze
+// (N, compressing the body across the force direction) and, with a goal orientation, a torque
+// (N·m).
+struct KinodynamicSettings {
+  double max_force = 0.0;      // N, total; 0: follower.force
+  double squeeze_force = 0.0;  // N; 0: no squeeze control
+  double max_torque = 0.0;     // N·m; 0: no torque control (used with task.goal_orientation)
+  double step_duration = 0.05;  // s, one propagation step (whole simulation steps)
+  int min_steps = 1;            // a control lasts min_steps..max_steps propagation steps
+  int max_steps = 10;
+  int max_propagations = 20000;  // propagation steps in one plan (deterministic budget)
+  double goal_bias = 0.05;       // chance of steering toward the goal (kinodynamic_rrt, sst)
+  int control_samples = 1;       // controls tried per extension, the closest kept
+  double max_speed = 2.0;        // m/s, the sampled states' centroid speed bound
+};
 
 // Where new milestones are sampled (OMPL's valid-state samplers; docs/planning.md, "Samplers").
 enum class SamplerKind { kUniform, kGaussian, kObstacleBased, kBridgeTest, kMaxClearance };
@@ -107,6 +154,7 @@ struct PlannerSettings {
   int passage_attempts = 3;
   double rrt_range = 0.0;            // m, RRTConnect's longest extension; 0: OMPL's default
   int rrt_max_iterations = 200'000;  // per RRTConnect query
+  KinodynamicSettings kinodynamic;
   unsigned seed = 1;
 };
 

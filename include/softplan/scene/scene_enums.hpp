@@ -36,11 +36,18 @@ inline constexpr EnumName<GoalTest> kGoalTestNames[] = {{"centroid", GoalTest::k
                                                         {"any_node", GoalTest::kAnyNode}};
 inline constexpr EnumTable<GoalTest> kGoalTests{kGoalTestNames};
 
+inline constexpr EnumName<GoalRegionKind> kGoalRegionKindNames[] = {
+    {"box", GoalRegionKind::kBox}, {"sphere", GoalRegionKind::kSphere}};
+inline constexpr EnumTable<GoalRegionKind> kGoalRegionKinds{kGoalRegionKindNames};
+
 inline constexpr EnumName<PlannerKind> kPlannerKindNames[] = {
     {"prm", PlannerKind::kPrm},
     {"lazy_prm", PlannerKind::kLazyPrm},
     {"prm_star", PlannerKind::kPrmStar},
-    {"rrt_connect", PlannerKind::kRrtConnect}};
+    {"rrt_connect", PlannerKind::kRrtConnect},
+    {"kinodynamic_rrt", PlannerKind::kKinodynamicRrt},
+    {"sst", PlannerKind::kSst},
+    {"kpiece", PlannerKind::kKpiece}};
 inline constexpr EnumTable<PlannerKind> kPlannerKinds{kPlannerKindNames};
 
 inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {

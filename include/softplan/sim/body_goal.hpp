@@ -1,0 +1,51 @@
+#pragma once
+// The goal test of a task, judged from the body's nodes (the same for every backend, every
+// follower and the kinodynamic planners): a point with a tolerance (the centroid, or any node),
+// or a region the whole body must be inside; optionally a body axis to align (docs/planning.md,
+// "Goal regions and orientation").
+
+#include <span>
+
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/soft_body_model.hpp"
+
+namespace softplan {
+
+struct GoalSpec {
+  Vec3 goal;               // m
+  double tolerance = 0.1;  // m
+  GoalTest test = GoalTest::kCentroid;
+  GoalRegion region;  // kind kNone: the point test above
+  GoalOrientation orientation;
+};
+
+[[nodiscard]] GoalSpec goal_spec(const TaskSettings& task);
+
+struct GoalReading {
+  // m. Point goal: the centroid's distance to the goal point (any_node: the nearest node's).
+  // Region goal: how far the farthest node is outside the region (0 when all are inside).
+  double distance = 0.0;
+  bool position_reached = false;
+  double orientation_error_deg = 0.0;  // 0 without an orientation goal
+  bool orientation_reached = true;
+  [[nodiscard]] bool reached() const { return position_reached && orientation_reached; }
+};
+
+// `positions` #V (m), `centroid` their mass-weighted mean. The orientation is the best-fit
+// rotation of the nodes onto model.rest_positions (best_fit_rotation).
+[[nodiscard]] GoalReading measure_goal(const GoalSpec& goal, const SoftBodyModel& model,
+                                       std::span<const Vec3> positions, const Vec3& centroid);
+
+[[nodiscard]] inline bool goal_reached(const GoalSpec& goal, const SoftBodyModel& model,
+                                       std::span<const Vec3> positions, const Vec3& centroid) {
+  return measure_goal(goal, model, positions, centroid).reached();
+}
+
+// The body axis of goal.orientation as it points now (unit, world): R · body_axis.
+[[nodiscard]] Vec3 current_body_axis(const GoalOrientation& orientation,
+                                     const SoftBodyModel& model, std::span<const Vec3> positions);
+
+// How far a point is outside the region (m, 0 inside).
+[[nodiscard]] double distance_outside(const GoalRegion& region, const Vec3& p);
+
+}  // namespace softplan
