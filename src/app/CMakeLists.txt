@@ -5,6 +5,7 @@ add_library(softplan_app STATIC
   command_bench.cpp
   bench_suite.cpp
   bench_implicit.cpp
+  bench_kinodynamic.cpp
   bench_sweep.cpp
   bench_view.cpp
   planning_matrix.cpp

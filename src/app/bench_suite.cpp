@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/bench_implicit.hpp"
+#include "app/bench_kinodynamic.hpp"
 #include "app/bench_sweep.hpp"
 #include "app/bench_view.hpp"
 #include "app/planning_matrix.hpp"
@@ -824,6 +825,10 @@ void sweep_section(Bench& bench) {
               [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void kinodynamic_section(Bench& bench) {
+  bench_kinodynamic(bench.options().quick, [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 void implicit_section(Bench& bench) {
   bench_implicit(bench.options().quick, bench.budget(),
                  [&](BenchRow row) { bench.add(std::move(row)); });
@@ -839,7 +844,7 @@ const std::vector<Section>& sections() {
       {"planner", planner},           {"narrow_passages", narrow_passages},
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
-      {"view", view_section}};
+      {"view", view_section},         {"kinodynamic", kinodynamic_section}};
   return all;
 }
 

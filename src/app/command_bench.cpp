@@ -25,6 +25,7 @@ int print_planning_matrix(const std::vector<std::string>& scenes, int seeds) {
       return to_int(ExitCode::kBadInput);
     }
     for (const auto& planner : kPlannerKinds.entries()) {
+      if (is_kinodynamic(planner.value)) continue;  // no point-robot roadmap to measure
       for (const auto& sampler : kSamplerKinds.entries()) {
         if (planner.value == PlannerKind::kRrtConnect && sampler.value != SamplerKind::kUniform)
           continue;  // RRTConnect draws its own states

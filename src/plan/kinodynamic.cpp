@@ -8,6 +8,7 @@
 #include <ompl/base/Goal.h>
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/PlannerData.h>
@@ -449,6 +450,8 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   }
   setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal));
   setup.setPlanner(make_planner(problem, si, body_radius));
+  // What SST optimises (and would otherwise warn that it picked): the length of the state path.
+  setup.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
   const std::int64_t budget = k.max_propagations;
   StopReason stopped = StopReason::kNone;

@@ -9,4 +9,5 @@ softplan_add_test(geometry_tests
     mesh_repair_test.cpp
     closest_point_test.cpp
     triangle_bvh_test.cpp
+    body_rotation_test.cpp
   LIBS softplan_geometry)

@@ -9,3 +9,6 @@ softplan_add_test(plan_tests
 # `softplan run` end to end (runs the built CLI).
 softplan_add_test(run_cli_tests SOURCES run_cli_test.cpp LIBS softplan_base nlohmann_json::nlohmann_json)
 add_dependencies(run_cli_tests softplan)
+
+# The kinodynamic planners over a native body (statistical over fixed seeds).
+softplan_add_test(kinodynamic_tests SOURCES kinodynamic_test.cpp LIBS softplan_plan softplan_sim)

@@ -4,6 +4,7 @@ softplan_add_test(run_tests
     free_run_test.cpp
     planning_run_test.cpp
     report_json_test.cpp
+    kinodynamic_run_test.cpp
   LIBS softplan_run nlohmann_json::nlohmann_json)
 
 # The run API against `softplan run` (runs the built CLI): the same trajectory, bit for bit.

@@ -14,3 +14,6 @@ softplan_add_test(sim_native_tests
 
 # Typed snapshots on both backends (through the factory).
 softplan_add_test(sim_snapshot_tests SOURCES snapshot_test.cpp LIBS softplan_sim)
+
+# The goal test and the whole-body force patterns (sim core, backend-free).
+softplan_add_test(sim_goal_tests SOURCES body_goal_test.cpp LIBS softplan_sim_core)
