@@ -25,7 +25,8 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint8_t kFrameTag = 'F';
 constexpr std::uint8_t kOverlayTag = 'O';
 constexpr std::uint8_t kStatusTag = 'S';
-constexpr std::uint32_t kStatusPayload = 8 + 8 + 4 + 4 + 4 + 1;
+constexpr std::uint32_t kStatusPayloadV1 = 8 + 8 + 4 + 4 + 4 + 1;
+constexpr std::uint32_t kStatusPayload = kStatusPayloadV1 + 8;  // + f64 world time
 // Sanity limits a corrupt header could otherwise turn into huge allocations.
 constexpr std::uint32_t kMaxNodes = 50'000'000;
 constexpr std::uint32_t kMaxPathBytes = 1 << 16;
@@ -225,6 +226,7 @@ void FrameLogWriter::write_status(const FrameStatus& status) {
   append(buffer_, static_cast<std::int32_t>(status.segment_from));
   append(buffer_, static_cast<std::int32_t>(status.segment_to));
   append(buffer_, static_cast<std::uint8_t>(status.returning ? 1 : 0));
+  append(buffer_, status.world_time);
   put(buffer_.data(), buffer_.size());
 }
 
@@ -390,7 +392,7 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
       return Result<bool>(log_error(path_, std::string("malformed ") + what + " record at byte " +
                                                std::to_string(record_offset)));
     };
-    if (tag == kStatusTag && payload == kStatusPayload) {
+    if (tag == kStatusTag && (payload == kStatusPayload || payload == kStatusPayloadV1)) {
       record_.resize(payload);
       if (!read_exact(record_.data(), payload)) {
         truncated_ = true;
@@ -408,6 +410,7 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
       body.read(from);
       body.read(to);
       body.read(returning);
+      if (payload == kStatusPayload) body.read(status.world_time);
       status.replans = replans;
       status.segment_from = from;
       status.segment_to = to;

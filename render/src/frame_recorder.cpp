@@ -130,6 +130,7 @@ bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
     }
   }
   if (renderer_ != nullptr) {
+    renderer_->set_time(job.status.world_time >= 0.0 ? job.status.world_time : time);
     renderer_->render_into(BodyView{positions, faces_, node_strain}, overlay, job.image);
   }
   std::unique_lock lock(mutex_);

@@ -302,6 +302,9 @@ struct Renderer::Impl {
   GLint line_projection = -1;
   Mesh planes;
   Mesh solids;
+  Mesh movers;                     // the moving obstacles at `world_time`
+  std::vector<Obstacle> moving;    // the scene's obstacles with a motion
+  std::vector<LitVertex> mover_vertices;
   Mesh grid;
   Mesh bounds;
   Mesh body;
@@ -320,7 +323,8 @@ struct Renderer::Impl {
   std::vector<float> instance_scratch;
 
   ~Impl() {
-    for (Mesh* m : {&planes, &solids, &grid, &bounds, &body, &milestones, &sphere, &overlay_lines})
+    for (Mesh* m : {&planes, &solids, &movers, &grid, &bounds, &body, &milestones, &sphere,
+                    &overlay_lines})
       destroy(*m);
     if (lit_program != 0) gl().glDeleteProgram(lit_program);
     if (line_program != 0) gl().glDeleteProgram(line_program);
@@ -485,7 +489,10 @@ struct Renderer::Impl {
     gl().glPolygonOffset(1.0F, 1.0F);
     draw_lit(planes);
     gl().glDisable(GL_POLYGON_OFFSET_FILL);
-    if (!options.translucent_obstacles) draw_lit(solids);
+    if (!options.translucent_obstacles) {
+      draw_lit(solids);
+      draw_lit(movers);
+    }
     if (body.index_count > 0) {
       gl().glBindVertexArray(body.vao);
       gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
@@ -542,6 +549,7 @@ struct Renderer::Impl {
       gl().glDepthMask(GL_FALSE);
       gl().glUniform1f(lit_alpha, kTranslucentAlpha);
       draw_lit(solids);
+      draw_lit(movers);
       gl().glUniform1f(lit_alpha, 1.0F);
       gl().glDepthMask(GL_TRUE);
       gl().glDisable(GL_BLEND);
@@ -595,6 +603,10 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   const detail::StaticScene geometry = detail::build_static_scene(scene);
   impl->planes = make_lit_mesh(geometry.plane_triangles, GL_STATIC_DRAW);
   impl->solids = make_lit_mesh(geometry.solid_triangles, GL_STATIC_DRAW);
+  for (const Obstacle& o : scene.obstacles)
+    if (o.motion.moving()) impl->moving.push_back(o);
+  detail::build_moving_triangles(impl->moving, 0.0, impl->mover_vertices);
+  impl->movers = make_lit_mesh(impl->mover_vertices, GL_STREAM_DRAW);
   impl->grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
   impl->bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
   impl->body = make_lit_mesh({}, GL_STREAM_DRAW);
@@ -669,6 +681,13 @@ Image Renderer::render(const BodyView& body, const RoadmapOverlay* overlay) {
   Image image;
   render_into(body, overlay, image);
   return image;
+}
+
+void Renderer::set_time(double time) {
+  if (impl_->moving.empty()) return;
+  detail::build_moving_triangles(impl_->moving, time, impl_->mover_vertices);
+  upload(impl_->movers.vbo, impl_->mover_vertices, GL_STREAM_DRAW);
+  impl_->movers.vertex_count = count_of(impl_->mover_vertices.size());
 }
 
 const Camera& Renderer::camera() const { return impl_->camera; }

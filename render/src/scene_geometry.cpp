@@ -102,7 +102,7 @@ void add_sphere(std::vector<LitVertex>& out, const Obstacle& sphere, const UnitS
   }
 }
 
-void add_mesh(std::vector<LitVertex>& out, const Obstacle& mesh) {
+void add_mesh(std::vector<LitVertex>& out, const Obstacle& mesh, const Vec3& offset = {}) {
   const auto& v = mesh.mesh.vertices;
   for (const Face& f : mesh.mesh.faces) {
     if (std::any_of(f.begin(), f.end(), [&](std::int32_t i) {
@@ -110,7 +110,7 @@ void add_mesh(std::vector<LitVertex>& out, const Obstacle& mesh) {
         })) {
       continue;
     }
-    add_flat_triangle(out, v[f[0]], v[f[1]], v[f[2]], Palette::kMesh);
+    add_flat_triangle(out, v[f[0]] + offset, v[f[1]] + offset, v[f[2]] + offset, Palette::kMesh);
   }
 }
 
@@ -121,6 +121,31 @@ void add_segment(std::vector<LineVertex>& out, const Vec3& a, const Vec3& b, con
 }
 
 }  // namespace
+
+void build_moving_triangles(std::span<const Obstacle> obstacles, double t,
+                            std::vector<LitVertex>& out) {
+  out.clear();
+  static const UnitSphere sphere = make_unit_sphere(24, 48);
+  for (const Obstacle& o : obstacles) {
+    if (!o.motion.moving()) continue;
+    Obstacle moved = o;
+    const Vec3 d = motion_offset(o.motion, t);
+    moved.center += d;
+    switch (o.kind) {
+      case ObstacleKind::kBox:
+        add_box(out, moved);
+        break;
+      case ObstacleKind::kSphere:
+        add_sphere(out, moved, sphere);
+        break;
+      case ObstacleKind::kMesh:
+        add_mesh(out, o, d);
+        break;
+      case ObstacleKind::kPlane:  // never moves (the loader refuses it)
+        break;
+    }
+  }
+}
 
 UnitSphere make_unit_sphere(int rings, int segments) {
   UnitSphere s;
@@ -163,6 +188,7 @@ StaticScene build_static_scene(const Scene& scene) {
   const UnitSphere sphere = make_unit_sphere(24, 48);
   const Obstacle* floor = nullptr;
   for (const Obstacle& o : scene.obstacles) {
+    if (o.motion.moving()) continue;  // build_moving_triangles, every frame
     switch (o.kind) {
       case ObstacleKind::kPlane:
         add_plane(out.plane_triangles, o, bounds);

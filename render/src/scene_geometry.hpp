@@ -38,7 +38,13 @@ struct StaticScene {
   std::vector<LineVertex> grid_lines;
   std::vector<LineVertex> bounds_lines;
 };
+// Everything but the moving obstacles (Obstacle::motion).
 StaticScene build_static_scene(const Scene& scene);
+
+// The moving obstacles among `obstacles` where they are at time t (s, the simulator's clock),
+// as lit triangles; replaces `out`.
+void build_moving_triangles(std::span<const Obstacle> obstacles, double t,
+                            std::vector<LitVertex>& out);
 
 // Area-weighted vertex normals (Σ of the unnormalised normals of the incident faces), #V by 3
 // floats, interleaved into `out` with the positions and strain colours. Faces with an index out of

@@ -86,6 +86,7 @@ void RunFrames::record_frame(const run::StepRecord& record, const render::Roadma
   render::FrameStatus status;
   status.volume_ratio = record.volume_ratio;
   status.max_strain = record.max_spring_strain;
+  if (record.sim != nullptr) status.world_time = record.sim->time();
   if (record.plan.roadmap != nullptr) {  // a planning run, once it has planned
     status.replans = record.replans;
     status.segment_from = record.segment_from;

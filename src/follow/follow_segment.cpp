@@ -106,6 +106,7 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
       const std::span<const Vec3> now = sim.positions();
       before.assign(now.begin(), now.end());
     }
+    const double t0 = sim.time();
     const SimStatus& status = sim.step(dt);
     ++result.steps;
     if (!status.ok()) {
@@ -115,7 +116,7 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
     result.reading = measure_material(sim.model(), sim.positions());
     if (limits.obstacles != nullptr) {
       measure_penetration(*limits.obstacles, before, sim.positions(), limits.penetration_margin,
-                          result.reading.penetration, scratch);
+                          result.reading.penetration, scratch, {limits.moving, t0, sim.time()});
     }
     if (observer) observer(sim, result.reading);
     if (limits.check_material) {

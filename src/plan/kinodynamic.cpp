@@ -234,13 +234,15 @@ class BodyPropagator final : public oc::StatePropagator {
         const std::span<const Vec3> now = sim_.positions();
         before_.assign(now.begin(), now.end());
       }
+      const double t0 = sim_.time();
       const SimStatus& status = sim_.step(problem_.dt);
       ++counters_.sim_steps;
       if (!status.ok()) return false;
       MaterialReading reading = measure_material(model, sim_.positions());
       if (problem_.obstacles != nullptr)
         measure_penetration(*problem_.obstacles, before_, sim_.positions(),
-                            problem_.penetration_margin, reading.penetration, scratch_);
+                            problem_.penetration_margin, reading.penetration, scratch_,
+                            {problem_.moving, t0, sim_.time()});
       if (check_material(reading, problem_.limits) != MaterialViolation::kNone) return false;
     }
     const Vec3 c = mass_centroid(model, sim_.positions());
@@ -451,7 +453,11 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal));
   setup.setPlanner(make_planner(problem, si, body_radius));
   // What SST optimises (and would otherwise warn that it picked): the length of the state path.
-  setup.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,
+  // rather than improving it until the budget is spent.
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+  setup.setOptimizationObjective(objective);
 
   const std::int64_t budget = k.max_propagations;
   StopReason stopped = StopReason::kNone;

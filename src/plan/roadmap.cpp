@@ -573,6 +573,15 @@ bool Roadmap::remove_edge(MilestoneId a, MilestoneId b) {
   return impl_->prm->remove_edge(static_cast<Vertex>(a), static_cast<Vertex>(b));
 }
 
+bool Roadmap::restore_edge(MilestoneId a, MilestoneId b) {
+  if (!impl_->valid_id(a) || !impl_->valid_id(b) || a == b) return false;
+  if (has_edge(a, b)) return true;
+  if (impl_->context.first_blocked(impl_->position(a), impl_->position(b))) return false;
+  impl_->removed.erase(edge_key(a, b));
+  impl_->add_checked_edge(a, b);
+  return true;
+}
+
 int Roadmap::block_region(const Vec3& center, double radius) {
   if (!(radius > 0.0) || !is_finite(center)) return 0;
   impl_->context.blocked.push_back({center, radius});

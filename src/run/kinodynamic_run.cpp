@@ -30,6 +30,7 @@ KinodynamicProblem make_problem(const RunContext& context) {
   p.settings = scene.planner.kinodynamic;
   if (!(p.settings.max_force > 0.0)) p.settings.max_force = scene.follower.force;
   p.obstacles = &context.obstacles();
+  p.moving = &context.moving_obstacles();
   p.goal = goal_spec(*scene.task);
   p.limits = {scene.constraints.max_spring_strain, scene.constraints.min_volume_ratio};
   p.penetration_margin = scene.simulation.contact_margin;
@@ -159,6 +160,7 @@ class KinodynamicRun {
         add_control_forces(model, sim_.positions(), control.control, forces);
         sim_.set_external_forces(forces);
         before.assign(sim_.positions().begin(), sim_.positions().end());
+        const double t0 = sim_.time();
         if (!sim_.step(dt).ok()) {
           replay.failed = true;
           replay.why = sim_.status().message;
@@ -167,7 +169,8 @@ class KinodynamicRun {
         context_.clock().advance(dt);
         MaterialReading reading = measure_material(model, sim_.positions());
         measure_penetration(context_.obstacles(), before, sim_.positions(),
-                            scene_.simulation.contact_margin, reading.penetration, scratch);
+                            scene_.simulation.contact_margin, reading.penetration, scratch,
+                            {&context_.moving_obstacles(), t0, sim_.time()});
         recorder_.record(reading);
         if (check_material(reading, limits) != MaterialViolation::kNone) {
           replay.failed = true;

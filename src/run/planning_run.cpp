@@ -4,6 +4,7 @@
 // replan. docs/planning.md ("What a failed segment proves") gives the reasoning.
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -14,6 +15,7 @@
 #include "softplan/plan/roadmap_cache.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
+#include "softplan/sim/body_forces.hpp"
 
 namespace softplan::run {
 namespace {
@@ -62,6 +64,21 @@ struct Ending {
   std::string budget;  // the setting that ran out, if any
 };
 
+// Moving obstacles (docs/planning.md, "Moving obstacles"): a segment is blocked when a moving
+// obstacle comes within the body's radius plus the planner's clearance of any point of it while
+// the follower would be on it (its length at follower.speed, plus kWaitSlack), sampled every
+// kWaitTimeStep; a waiting body is re-checked every kHoldSeconds.
+constexpr double kWaitSlack = 1.0;       // s
+constexpr double kWaitTimeStep = 0.05;   // s
+constexpr double kHoldSeconds = 0.1;     // s
+
+// An edge out of the roadmap until a time on the simulator's clock (a moving obstacle's block).
+struct TemporaryBlock {
+  MilestoneId a = -1;
+  MilestoneId b = -1;
+  double until = 0.0;  // s
+};
+
 // A place where segments failed: the body's centroid at the first failure there.
 struct FailurePlace {
   Vec3 center;
@@ -89,11 +106,14 @@ class PlanningLoop {
     report_.task = task_;
     report_.limits = scene_.constraints;
     report_.trace.sampler = scene_.planner.sampler;
+    if (!context.moving_obstacles().empty())
+      report_.moving = MovingObstacleTrace{scene_.planner.moving_obstacles};
     limits_.material = {scene_.constraints.max_spring_strain, scene_.constraints.min_volume_ratio};
     limits_.stall_time = scene_.follower.stall_time;
     limits_.assist_force = scene_.follower.force;
     limits_.stall_distance = scene_.follower.stall_distance;
     limits_.obstacles = &context.obstacles();
+    limits_.moving = &context.moving_obstacles();
     limits_.penetration_margin = scene_.simulation.contact_margin;
     limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
     dt_ = scene_.simulation.dt;
@@ -198,12 +218,14 @@ class PlanningLoop {
   // Plans from the current milestone and follows the path until it ends the run or a segment
   // fails (then nullopt: replan).
   std::optional<Ending> follow_path() {
+    restore_expired_blocks();
     const Clock::time_point tp = Clock::now();
     const PathQuery query = find_path(roadmap_, current_, goal_id_, scene_.planner.max_milestones,
                                       scene_.planner.growth_step, planner_stop());
     report_.plan_seconds += seconds_since(tp);
     report_.trace.rounds += query.rounds;
     report_.trace.searches += query.searches;
+    if (query.path.empty() && !temporary_.empty()) return wait_for_a_block();
     if (query.path.empty()) return no_path(query);
     ++report_.trace.routes_found;
     report_.path = query.path;
@@ -215,6 +237,11 @@ class PlanningLoop {
       const MilestoneId b = query.path[i + 1];
       const PathSegment segment{roadmap_.milestone(a), roadmap_.milestone(b),
                                 i + 2 == query.path.size()};
+      if (report_.moving) {
+        bool replan = false;
+        if (std::optional<Ending> ended = clear_the_way(a, b, segment, replan)) return ended;
+        if (replan) return std::nullopt;
+      }
       limits_.check_material = true;
       limits_.arrive_tolerance = 0.0;
       SegmentResult r = follow({a, b, false, report_.replans}, segment);
@@ -243,6 +270,119 @@ class PlanningLoop {
     }
     // The last segment ends with the goal test or a failure, never kArrived.
     return Ending{RunOutcome::kUnstable, "internal: the path ended short of the goal", ""};
+  }
+
+  // Whether a moving obstacle comes in the way of `segment` from time t on: at each time τ of the
+  // traversal (sampled every kWaitTimeStep) the body is expected at follower.speed · (τ − t)
+  // along the segment, give or take kWaitSlack seconds of that speed (a body that starts from rest
+  // lags behind); every point of that stretch must be clear of the moving obstacles at τ by the
+  // body's radius plus the planner's clearance.
+  [[nodiscard]] bool segment_blocked(const PathSegment& segment, double t) const {
+    const MovingObstacles& moving = context_.moving_obstacles();
+    const double length = norm(segment.to - segment.from);
+    const Vec3 dir = length > 0.0 ? (segment.to - segment.from) / length : Vec3{};
+    const double speed = scene_.follower.speed;
+    const double duration = length / speed + kWaitSlack;
+    const double reach = context_.model().bounding_radius + scene_.planner.clearance;
+    const double spacing = 0.5 * reach;
+    for (double tau = t; tau <= t + duration; tau += kWaitTimeStep) {
+      const double expected = speed * (tau - t);
+      const double lo = std::clamp(expected - speed * kWaitSlack, 0.0, length);
+      const double hi = std::clamp(expected + spacing, 0.0, length);
+      for (double s = lo;; s = std::min(s + spacing, hi)) {
+        if (!moving.is_clear(segment.from + dir * s, reach, tau)) return true;
+        if (s >= hi) break;
+      }
+    }
+    return false;
+  }
+
+  // Before a segment: nothing in the way, or wait (planner.moving_obstacles: wait, at most
+  // planner.wait_time), or take the edge out for planner.wait_time and set `replan`.
+  std::optional<Ending> clear_the_way(MilestoneId a, MilestoneId b, const PathSegment& segment,
+                                      bool& replan) {
+    if (!segment_blocked(segment, sim_.time())) return std::nullopt;
+    MovingObstacleTrace& trace = *report_.moving;
+    if (scene_.planner.moving_obstacles == MovingObstaclePolicy::kWait) {
+      ++trace.waits;
+      const double give_up = sim_.time() + scene_.planner.wait_time;
+      while (segment_blocked(segment, sim_.time())) {
+        if (sim_.time() >= give_up) break;
+        if (std::optional<Ending> ended = hold(segment.from, kHoldSeconds)) return ended;
+      }
+      if (!segment_blocked(segment, sim_.time())) return std::nullopt;
+    }
+    roadmap_.remove_edge(a, b);
+    temporary_.push_back({a, b, sim_.time() + scene_.planner.wait_time});
+    ++trace.temporary_blocks;
+    replan = true;
+    return std::nullopt;
+  }
+
+  // Edges whose block has expired go back into the roadmap.
+  void restore_expired_blocks() {
+    const double now = sim_.time();
+    for (auto it = temporary_.begin(); it != temporary_.end();) {
+      if (it->until > now) {
+        ++it;
+        continue;
+      }
+      if (roadmap_.restore_edge(it->a, it->b)) ++report_.moving->edges_restored;
+      it = temporary_.erase(it);
+    }
+  }
+
+  // No route while edges are out for moving obstacles: hold until the first comes back.
+  std::optional<Ending> wait_for_a_block() {
+    double first = temporary_.front().until;
+    for (const TemporaryBlock& b : temporary_) first = std::min(first, b.until);
+    ++report_.moving->waits;
+    const Vec3 anchor = roadmap_.milestone(current_);
+    while (sim_.time() < first)
+      if (std::optional<Ending> ended = hold(anchor, first - sim_.time())) return ended;
+    return std::nullopt;
+  }
+
+  // Holds the body at `anchor` for `seconds` of simulated time: a critically damped pull of the
+  // centroid (follower.constraint_stiffness per kg, damping 2√k), every step recorded. Ends the
+  // run on the usual stops, an unstable step, or a material limit broken while waiting (a moving
+  // obstacle pressing the body).
+  std::optional<Ending> hold(const Vec3& anchor, double seconds) {
+    const SoftBodyModel& model = sim_.model();
+    const double k = scene_.follower.constraint_stiffness;
+    const double until = sim_.time() + seconds;
+    std::vector<Vec3> forces(model.node_count());
+    std::vector<Vec3> before;
+    PenetrationScratch scratch;
+    const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
+    while (sim_.time() < until - 0.5 * dt_) {
+      if (std::optional<Ending> stopped = stop_ending()) return stopped;
+      if (context_.clock().time >= scene_.simulation.max_time) return sim_time_up(" while waiting");
+      const Vec3 c = mass_centroid(model, sim_.positions());
+      Vec3 v;
+      for (std::size_t i = 0; i < model.node_count(); ++i)
+        v += sim_.velocities()[i] * (model.masses[i] / model.total_mass);
+      std::fill(forces.begin(), forces.end(), Vec3{});
+      add_uniform_force(model, -model.total_mass * (k * (c - anchor) + 2.0 * std::sqrt(k) * v),
+                        forces);
+      sim_.set_external_forces(forces);
+      before.assign(sim_.positions().begin(), sim_.positions().end());
+      const double t0 = sim_.time();
+      if (!sim_.step(dt_).ok()) return unstable("simulation unstable while waiting: ");
+      context_.clock().advance(dt_);
+      report_.moving->wait_seconds += dt_;
+      MaterialReading reading = measure_material(model, sim_.positions());
+      measure_penetration(context_.obstacles(), before, sim_.positions(),
+                          scene_.simulation.contact_margin, reading.penetration, scratch,
+                          {&context_.moving_obstacles(), t0, sim_.time()});
+      recorder_.record(reading, {current_, current_, false, report_.replans}, plan);
+      if (check_material(reading, limits_.material) != MaterialViolation::kNone)
+        return Ending{RunOutcome::kNoSafePath,
+                      "a moving obstacle broke a material limit while the body waited at "
+                      "milestone " + std::to_string(current_),
+                      ""};
+    }
+    return std::nullopt;
   }
 
   // No path from the current milestone: why, in the taxonomy's words.
@@ -519,6 +659,7 @@ class PlanningLoop {
   std::vector<MilestoneId> chain_;                // milestones from the start to the body's one
   std::map<std::uint64_t, int> edge_failures_;
   std::vector<FailurePlace> places_;
+  std::vector<TemporaryBlock> temporary_;  // edges out for moving obstacles
 };
 
 }  // namespace

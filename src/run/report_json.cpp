@@ -154,6 +154,13 @@ void add_planning(const PlanningReport& p, json& j) {
                   {"plan_seconds", finite_or_null(p.plan_seconds)}};
   j["planner_trace"] = planner_json(p);  // its seconds: roadmap.plan_seconds
   add_goal_extras(p, j);
+  if (p.moving) {
+    j["moving_obstacles"] = {{"policy", kMovingObstaclePolicies.name(p.moving->policy)},
+                             {"waits", p.moving->waits},
+                             {"wait_seconds", finite_or_null(p.moving->wait_seconds)},
+                             {"temporary_blocks", p.moving->temporary_blocks},
+                             {"edges_restored", p.moving->edges_restored}};
+  }
   if (p.kinodynamic) {
     j["kinodynamic"] = kinodynamic_json(*p.kinodynamic);
     json body_path = json::array();

@@ -127,6 +127,7 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   }
   context.model_ = std::make_shared<const SoftBodyModel>(std::move(model).value());
   context.field_ = std::make_shared<const ObstacleField>(s.obstacles);
+  context.moving_ = std::make_shared<const MovingObstacles>(s.obstacles);
   Result<std::unique_ptr<Simulator>> sim =
       make_simulator(s.simulation.backend, s, context.model_, context.field_);
   notices.insert(notices.end(), sim.diagnostics().begin(), sim.diagnostics().end());

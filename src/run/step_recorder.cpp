@@ -71,10 +71,14 @@ void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
   MaterialReading reading = measure_material(sim.model(), now);
   const bool one_step = previous_step_ >= 0 && sim.step_count() == previous_step_ + 1 &&
                         previous_.size() == now.size();
+  const MovingStep moving{&context_.moving_obstacles(), one_step ? previous_time_ : sim.time(),
+                          sim.time()};
   measure_penetration(context_.obstacles(), one_step ? std::span<const Vec3>(previous_) : now, now,
-                      context_.scene().simulation.contact_margin, reading.penetration, scratch_);
+                      context_.scene().simulation.contact_margin, reading.penetration, scratch_,
+                      moving);
   previous_.assign(now.begin(), now.end());
   previous_step_ = sim.step_count();
+  previous_time_ = sim.time();
   record(reading, segment, plan);
 }
 

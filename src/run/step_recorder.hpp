@@ -46,6 +46,7 @@ class StepRecorder {
   RunStats& stats_;
   std::vector<Vec3> previous_;           // positions at the last record() call
   std::int64_t previous_step_ = -1;      // the simulator's step count then
+  double previous_time_ = 0.0;           // the simulator's clock then (s)
   std::vector<std::uint8_t> tunnelled_;  // per node: tunnelled at least once in the run
   PenetrationScratch scratch_;
 };

@@ -1,6 +1,8 @@
 # scene: the in-memory scene, its strict YAML loader and the ObstacleField query structure.
 add_library(softplan_scene STATIC
   obstacle_field.cpp
+  obstacle_motion.cpp
+  moving_obstacles.cpp
   scene_loader.cpp
   scene_overrides.cpp
   yaml_reader.cpp

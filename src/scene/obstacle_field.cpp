@@ -127,6 +127,11 @@ ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase 
   for (std::size_t oi = 0; oi < obstacles_.size(); ++oi) {
     Obstacle& o = obstacles_[oi];
     const auto index = static_cast<std::int32_t>(oi);
+    if (o.motion.moving()) {  // MovingObstacles' business; kept in obstacles_ for its friction
+      o.mesh = TriMesh{};
+      o.mesh_parts.clear();
+      continue;
+    }
     if (o.kind == ObstacleKind::kMesh) {
       if (o.mesh_parts.empty() && !o.mesh.faces.empty()) {
         // Built in code rather than loaded: classify here (auto never fails).
@@ -394,6 +399,7 @@ bool ObstacleField::inside_mesh_solid(const Vec3& p) const {
 bool ObstacleField::inside(std::int32_t obstacle, const Vec3& p) const {
   if (obstacle < 0 || static_cast<std::size_t>(obstacle) >= obstacles_.size()) return false;
   const Obstacle& o = obstacles_[static_cast<std::size_t>(obstacle)];
+  if (o.motion.moving()) return false;  // not in this field (MovingObstacles::inside)
   if (o.kind != ObstacleKind::kMesh) return analytic_hit(o, p).signed_distance < 0.0;
   return std::any_of(solids_.begin(), solids_.end(), [&](const SolidPart& s) {
     return s.first_face < s.end_face &&

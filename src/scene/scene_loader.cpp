@@ -59,16 +59,27 @@ constexpr std::array<std::string_view, 2> kBoundsKeys{"min", "max"};
 const std::vector<std::string_view> kObstacleTypes = kObstacleKinds.names();
 constexpr std::array<std::string_view, 6> kPlaneKeys{"type",   "name",   "friction",
                                                      "normal", "offset", "point"};
-constexpr std::array<std::string_view, 6> kBoxKeys{"type",   "name",         "friction",
-                                                   "center", "half_extents", "rotation_deg"};
-constexpr std::array<std::string_view, 5> kSphereKeys{"type", "name", "friction", "center",
-                                                      "radius"};
-constexpr std::array<std::string_view, 8> kMeshObstacleKeys{
-    "type", "name", "friction", "path", "translation", "rotation_deg", "scale", "sides"};
+constexpr std::array<std::string_view, 7> kBoxKeys{
+    "type", "name", "friction", "center", "half_extents", "rotation_deg", "motion"};
+constexpr std::array<std::string_view, 6> kSphereKeys{"type",   "name",   "friction",
+                                                      "center", "radius", "motion"};
+constexpr std::array<std::string_view, 9> kMeshObstacleKeys{
+    "type", "name", "friction", "path", "translation", "rotation_deg", "scale", "sides", "motion"};
 // Every key of every obstacle type: one of another type is "misplaced", not unknown.
-constexpr std::array<std::string_view, 14> kAllObstacleKeys{
-    "type",         "name",         "friction", "normal",      "offset", "point", "center",
-    "half_extents", "rotation_deg", "radius",   "translation", "path",   "scale", "sides"};
+constexpr std::array<std::string_view, 15> kAllObstacleKeys{
+    "type",         "name",         "friction", "normal",      "offset", "point",
+    "center",       "half_extents", "rotation_deg", "radius",  "translation", "path",
+    "scale",        "sides",        "motion"};
+// `motion:` (obstacle_motion.hpp), by type.
+constexpr std::array<std::string_view, 9> kAllMotionKeys{
+    "type", "velocity", "start_time", "end_time", "amplitude", "period", "phase_deg", "times",
+    "offsets"};
+constexpr std::array<std::string_view, 4> kLinearMotionKeys{"type", "velocity", "start_time",
+                                                            "end_time"};
+constexpr std::array<std::string_view, 4> kOscillateMotionKeys{"type", "amplitude", "period",
+                                                               "phase_deg"};
+constexpr std::array<std::string_view, 3> kKeyframeMotionKeys{"type", "times", "offsets"};
+constexpr std::array<std::string_view, 3> kMotionTypes{"linear", "oscillate", "keyframes"};
 
 constexpr std::array<std::string_view, 12> kBodyKeys{
     "mesh",     "position",          "velocity",   "mass",          "stiffness",
@@ -95,8 +106,10 @@ constexpr std::array<std::string_view, 10> kKinodynamicKeys{
     "max_force",        "squeeze_force", "max_torque", "step_duration",   "min_steps",
     "max_steps",        "max_propagations", "goal_bias", "control_samples", "max_speed"};
 
-constexpr std::array<std::string_view, 18> kPlannerKeys{"type",
+constexpr std::array<std::string_view, 20> kPlannerKeys{"type",
                                                         "kinodynamic",
+                                                        "moving_obstacles",
+                                                        "wait_time",
                                                         "sampler",
                                                         "sampler_std_dev",
                                                         "clearance",
@@ -494,6 +507,90 @@ class SceneParser {
         read_mesh_obstacle(o, obstacle);
         break;
     }
+    if (o.has("motion")) read_motion(o, obstacle.motion);
+  }
+
+  // obstacles[i].motion: {type: linear | oscillate | keyframes, ...} (obstacle_motion.hpp).
+  void read_motion(const MapReader& o, ObstacleMotion& motion) {
+    const YAML::Node node = o.value("motion");
+    std::size_t type = 0;
+    {
+      const MapReader any = o.child("motion", kAllMotionKeys);
+      if (!any.is_map() || !any.require("type") || !any.read_choice("type", kMotionTypes, type))
+        return;
+    }
+    const std::span<const std::string_view> allowed =
+        type == 0 ? std::span<const std::string_view>(kLinearMotionKeys)
+        : type == 1 ? std::span<const std::string_view>(kOscillateMotionKeys)
+                    : std::span<const std::string_view>(kKeyframeMotionKeys);
+    const std::string type_name(kMotionTypes[type]);
+    const MapReader m(sink_, node, o.key_path("motion"), allowed, kAllMotionKeys,
+                      "does not apply to a " + type_name + " motion (its keys: " +
+                          scene_detail::join_names(allowed) + ")");
+    ObstacleMotion out;
+    bool ok = true;
+    if (type == 0) {
+      out.kind = MotionKind::kLinear;
+      ok = m.require("velocity") && m.read_vec3("velocity", out.velocity);
+      m.read_number("start_time", out.start_time, NumberRule::non_negative());
+      if (m.read_number("end_time", out.end_time, NumberRule::non_negative()) &&
+          out.end_time <= out.start_time) {
+        m.error("end_time", "end_time (" + scene_detail::format_number(out.end_time) +
+                                " s) must be after start_time (" +
+                                scene_detail::format_number(out.start_time) + " s)");
+        ok = false;
+      }
+    } else if (type == 1) {
+      out.kind = MotionKind::kOscillate;
+      ok = m.require("amplitude") && m.read_vec3("amplitude", out.amplitude);
+      ok = m.require("period") && m.read_number("period", out.period, NumberRule::positive()) && ok;
+      m.read_number("phase_deg", out.phase_deg, NumberRule::any());
+    } else {
+      out.kind = MotionKind::kKeyframes;
+      ok = read_keyframes(m, out);
+    }
+    if (ok) motion = std::move(out);
+  }
+
+  // keyframes: `times` (s, strictly increasing, at least two) and as many `offsets` (m).
+  bool read_keyframes(const MapReader& m, ObstacleMotion& out) {
+    if (!m.require("times") || !m.require("offsets")) return false;
+    const YAML::Node times = m.value("times");
+    const YAML::Node offsets = m.value("offsets");
+    if (!times.IsSequence() || times.size() < 2) {
+      m.error("times", "expected a list of at least 2 times (s), got " +
+                           scene_detail::describe_node(times));
+      return false;
+    }
+    bool ok = true;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      double t = 0.0;
+      const std::string key = m.key_path("times") + "[" + std::to_string(i) + "]";
+      if (!scene_detail::parse_double(times[i], t) || !std::isfinite(t)) {
+        sink_.error(sink_.at(times[i]), key,
+                    "expected a finite number, got " + scene_detail::describe_node(times[i]));
+        ok = false;
+      } else if (!out.times.empty() && !(t > out.times.back())) {
+        sink_.error(sink_.at(times[i]), key,
+                    "times must increase: " + scene_detail::format_number(t) + " s after " +
+                        scene_detail::format_number(out.times.back()) + " s");
+        ok = false;
+      }
+      out.times.push_back(t);
+    }
+    if (!offsets.IsSequence() || offsets.size() != times.size()) {
+      m.error("offsets", "expected a list of " + std::to_string(times.size()) +
+                             " offsets [x, y, z] (one per time), got " +
+                             scene_detail::describe_node(offsets));
+      return false;
+    }
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      Vec3 d;
+      ok = scene_detail::read_vec3_node(sink_, offsets[i], m.key_path("offsets") + "[" + std::to_string(i) + "]",
+                          d) && ok;
+      out.offsets.push_back(d);
+    }
+    return ok;
   }
 
   void read_plane(const MapReader& o, Obstacle& obstacle) {
@@ -792,6 +889,8 @@ class SceneParser {
     p.read_number("rrt_range", s.rrt_range, NumberRule::non_negative());
     p.read_int("rrt_max_iterations", s.rrt_max_iterations, 1, 100'000'000);
     read_kinodynamic(p.child("kinodynamic", kKinodynamicKeys), s.kinodynamic);
+    p.read_enum("moving_obstacles", s.moving_obstacles, kMovingObstaclePolicies);
+    p.read_number("wait_time", s.wait_time, NumberRule::positive());
     p.read_unsigned("seed", s.seed);
   }
 

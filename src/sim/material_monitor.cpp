@@ -64,18 +64,11 @@ bool boxes_overlap(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const V
          lo_a.z <= hi_b.z && hi_a.z >= lo_b.z;
 }
 
-}  // namespace
-
-void measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
-                         std::span<const Vec3> after, double margin, PenetrationReading& out,
-                         PenetrationScratch& scratch) {
-  out.max_penetration = 0.0;
-  out.deepest_node = -1;
-  out.tunnelled.clear();
-  out.tunnelled_through = -1;
+// The static obstacles' part of measure_penetration (out was cleared by the caller).
+void static_penetration(const ObstacleField& field, std::span<const Vec3> before,
+                        std::span<const Vec3> after, double margin, PenetrationReading& out,
+                        PenetrationScratch& scratch) {
   const std::size_t n = std::min(before.size(), after.size());
-  if (n == 0) return;
-  margin = std::max(margin, 0.0);
   // The body's swept box, grown by contacts()'s reach: nothing outside it can matter.
   Vec3 lo = after[0];
   Vec3 hi = after[0];
@@ -178,6 +171,67 @@ void measure_penetration(const ObstacleField& field, std::span<const Vec3> befor
       out.deepest_node = static_cast<std::int32_t>(i);
     }
   }
+}
+
+// The moving obstacles' part: every node's step in each obstacle's frame (MovingObstacles).
+void moving_penetration(const MovingStep& step, std::span<const Vec3> before,
+                        std::span<const Vec3> after, double margin, PenetrationReading& out,
+                        std::vector<MovingHit>& hits) {
+  const MovingObstacles& moving = *step.obstacles;
+  const std::size_t n = std::min(before.size(), after.size());
+  const Vec3 reach{2.0 * margin, 2.0 * margin, 2.0 * margin};
+  Vec3 lo = after[0];
+  Vec3 hi = after[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = component_min(lo, component_min(before[i], after[i]));
+    hi = component_max(hi, component_max(before[i], after[i]));
+  }
+  if (!moving.may_reach(lo - reach, hi + reach, step.t0, step.t1)) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p0 = before[i];
+    const Vec3& p1 = after[i];
+    if (!moving.may_reach(component_min(p0, p1) - reach, component_max(p0, p1) + reach, step.t0,
+                          step.t1))
+      continue;
+    double depth = 0.0;
+    hits.clear();
+    moving.contacts(p1, margin, step.t1, hits);
+    for (const MovingHit& h : hits)
+      if (!(-h.hit.signed_distance <= depth)) depth = -h.hit.signed_distance;
+    if (const std::optional<MovingSweepHit> entered = moving.sweep(p0, step.t0, p1, step.t1)) {
+      // In the obstacle's frame at the step's end: the entry point and the normal facing where
+      // the node came from.
+      const double behind = dot(entered->normal, p1 - entered->point);
+      if (behind < -kTunnelSlack && !moving.inside(entered->obstacle, p1, step.t1)) {
+        if (out.tunnelled.empty()) out.tunnelled_through = entered->obstacle;
+        if (std::find(out.tunnelled.begin(), out.tunnelled.end(), static_cast<std::int32_t>(i)) ==
+            out.tunnelled.end())
+          out.tunnelled.push_back(static_cast<std::int32_t>(i));
+        depth = std::max(depth, norm(p1 - entered->point));
+      }
+    }
+    if (!(depth <= out.max_penetration)) {
+      out.max_penetration = depth;
+      out.deepest_node = static_cast<std::int32_t>(i);
+    }
+  }
+  std::sort(out.tunnelled.begin(), out.tunnelled.end());
+}
+
+}  // namespace
+
+void measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
+                         std::span<const Vec3> after, double margin, PenetrationReading& out,
+                         PenetrationScratch& scratch, const MovingStep& moving) {
+  out.max_penetration = 0.0;
+  out.deepest_node = -1;
+  out.tunnelled.clear();
+  out.tunnelled_through = -1;
+  if (std::min(before.size(), after.size()) == 0) return;
+  margin = std::max(margin, 0.0);
+  static_penetration(field, before, after, margin, out, scratch);
+  if (moving.obstacles != nullptr && !moving.obstacles->empty())
+    moving_penetration(moving, before, after, margin, out, scratch.moving_hits);
 }
 
 PenetrationReading measure_penetration(const ObstacleField& field, std::span<const Vec3> before,

@@ -104,7 +104,8 @@ struct FollowLimits {
   // (measure_penetration, `penetration_margin` its margin) into SegmentResult::reading.penetration,
   // and a node that tunnelled is a violation (kTunnelled). Null: no penetration is measured.
   const ObstacleField* obstacles = nullptr;
-  double penetration_margin = 0.0;  // m
+  const MovingObstacles* moving = nullptr;  // with `obstacles`: judged in their frames too
+  double penetration_margin = 0.0;          // m
   double max_time = 5.0;            // s, absolute simulated time at which following stops
   double stall_time = 3.0;          // s
   double stall_distance = 0.01;     // m

@@ -52,6 +52,7 @@ struct KinodynamicProblem {
   PlannerKind kind = PlannerKind::kKinodynamicRrt;  // is_kinodynamic(kind)
   KinodynamicSettings settings;                     // max_force resolved (> 0)
   const ObstacleField* obstacles = nullptr;         // for the penetration measure; may be null
+  const MovingObstacles* moving = nullptr;          // the same for the moving ones; may be null
   GoalSpec goal;
   MaterialLimits limits;
   double penetration_margin = 0.0;  // m, simulation.contact_margin

@@ -167,6 +167,11 @@ class Roadmap {
   // Removes the edge a–b (either order). It is never re-created (a shortcut or a new milestone
   // cannot add it back). False when there was no such edge.
   bool remove_edge(MilestoneId a, MilestoneId b);
+  // Puts back an edge remove_edge took out (a temporary block: a moving obstacle that was in the
+  // way has passed). The edge was valid when it was added, and the static obstacles have not
+  // changed; an edge through a region blocked since (block_region) stays out. True when the edge
+  // exists afterwards.
+  bool restore_edge(MilestoneId a, MilestoneId b);
 
   // Blocks a ball: removes every edge whose segment passes closer than `radius` to `center` and
   // keeps all future samples and connections out of it. Returns the number of edges removed.

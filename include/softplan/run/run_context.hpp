@@ -10,6 +10,7 @@
 #include <string>
 
 #include "softplan/base/result.hpp"
+#include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/simulator.hpp"
@@ -66,6 +67,8 @@ class RunContext {
   [[nodiscard]] const SoftBodyModel& model() const { return *model_; }
   [[nodiscard]] const std::shared_ptr<const SoftBodyModel>& shared_model() const { return model_; }
   [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
+  // The obstacles with a `motion` (empty when none move), on the simulator's clock.
+  [[nodiscard]] const MovingObstacles& moving_obstacles() const { return *moving_; }
   [[nodiscard]] Simulator& simulator() { return *sim_; }
   [[nodiscard]] const Simulator& simulator() const { return *sim_; }
   [[nodiscard]] RunClock& clock() { return clock_; }
@@ -100,6 +103,7 @@ class RunContext {
   Scene scene_;
   std::shared_ptr<const SoftBodyModel> model_;
   std::shared_ptr<const ObstacleField> field_;
+  std::shared_ptr<const MovingObstacles> moving_;
   std::unique_ptr<Simulator> sim_;
   RunClock clock_;
   const std::atomic<int>* interrupt_ = nullptr;

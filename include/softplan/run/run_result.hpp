@@ -151,6 +151,15 @@ inline constexpr EnumName<KinodynamicEnd> kKinodynamicEndNames[] = {
     {"interrupted", KinodynamicEnd::kInterrupted}};
 inline constexpr EnumTable<KinodynamicEnd> kKinodynamicEnds{kKinodynamicEndNames};
 
+// What the point-robot loop did about moving obstacles (report.json: planning "moving_obstacles").
+struct MovingObstacleTrace {
+  MovingObstaclePolicy policy = MovingObstaclePolicy::kWait;
+  int waits = 0;               // times the body was held at a milestone for a moving obstacle
+  double wait_seconds = 0.0;   // s of simulated time spent holding
+  int temporary_blocks = 0;    // edges taken out for planner.wait_time
+  int edges_restored = 0;      // ... and put back once that time had passed
+};
+
 // What a planning run adds.
 struct PlanningReport {
   PlannerKind planner = PlannerKind::kPrm;
@@ -169,6 +178,7 @@ struct PlanningReport {
   // farthest node is outside it; with a goal orientation, the angle (degrees) off the direction.
   GoalReading final_goal;
   std::optional<KinodynamicTrace> kinodynamic;  // kinodynamic planners only
+  std::optional<MovingObstacleTrace> moving;    // scenes with moving obstacles (point robot)
   std::size_t milestones = 0;
   std::size_t roadmap_edges = 0;
   double plan_seconds = 0.0;  // wall time in roadmap growth and queries

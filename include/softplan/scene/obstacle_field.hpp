@@ -9,6 +9,9 @@
 // has an inside, and its distance is negative behind its faces; a two-sided sheet (an open part,
 // or any part of a `sides: two_sided` mesh) has no inside: its distance is unsigned and its normal
 // points to the side the query point is on.
+//
+// Obstacles with a `motion` are left out (they stay in obstacles() for their friction and names):
+// MovingObstacles (moving_obstacles.hpp) answers for them, at a time.
 
 #include <cstdint>
 #include <optional>

@@ -13,6 +13,7 @@
 #include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
+#include "softplan/scene/obstacle_motion.hpp"
 
 namespace softplan {
 
@@ -44,6 +45,9 @@ struct Obstacle {
   MeshSides sides = MeshSides::kAuto;
   std::vector<MeshPart> mesh_parts;
   RepairSummary mesh_repairs;
+  // Boxes, spheres and meshes: a prescribed translation over time (obstacle_motion.hpp). A moving
+  // obstacle is left out of ObstacleField (the static obstacles) and handled by MovingObstacles.
+  ObstacleMotion motion;
 };
 
 enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile };
@@ -132,6 +136,12 @@ struct KinodynamicSettings {
 // Where new milestones are sampled (OMPL's valid-state samplers; docs/planning.md, "Samplers").
 enum class SamplerKind { kUniform, kGaussian, kObstacleBased, kBridgeTest, kMaxClearance };
 
+// What the point-robot loop does when a moving obstacle is predicted in the way of the next
+// segment (docs/planning.md, "Moving obstacles"): hold the body at the segment's start until the
+// way is clear (at most wait_time, then as kReplan), or take the edge out for wait_time and plan
+// around it.
+enum class MovingObstaclePolicy { kWait, kReplan };
+
 struct PlannerSettings {
   PlannerKind kind = PlannerKind::kPrm;
   SamplerKind sampler = SamplerKind::kUniform;
@@ -155,6 +165,8 @@ struct PlannerSettings {
   double rrt_range = 0.0;            // m, RRTConnect's longest extension; 0: OMPL's default
   int rrt_max_iterations = 200'000;  // per RRTConnect query
   KinodynamicSettings kinodynamic;
+  MovingObstaclePolicy moving_obstacles = MovingObstaclePolicy::kWait;
+  double wait_time = 5.0;  // s: the longest wait, and how long an edge stays out (kReplan)
   unsigned seed = 1;
 };
 

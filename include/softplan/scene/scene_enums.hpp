@@ -50,6 +50,11 @@ inline constexpr EnumName<PlannerKind> kPlannerKindNames[] = {
     {"kpiece", PlannerKind::kKpiece}};
 inline constexpr EnumTable<PlannerKind> kPlannerKinds{kPlannerKindNames};
 
+inline constexpr EnumName<MovingObstaclePolicy> kMovingObstaclePolicyNames[] = {
+    {"wait", MovingObstaclePolicy::kWait}, {"replan", MovingObstaclePolicy::kReplan}};
+inline constexpr EnumTable<MovingObstaclePolicy> kMovingObstaclePolicies{
+    kMovingObstaclePolicyNames};
+
 inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {
     {"uniform", SamplerKind::kUniform},
     {"gaussian", SamplerKind::kGaussian},

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -74,10 +75,18 @@ struct PenetrationScratch {
   std::vector<Vec3> bounds;
   std::vector<std::int32_t> near;
   std::vector<ObstacleHit> hits;
+  std::vector<MovingHit> moving_hits;
+};
+// The moving obstacles of the step (may be null) and the step's clock, t0 → t1 (s): each node's
+// segment is judged in each moving obstacle's frame by the same definitions.
+struct MovingStep {
+  const MovingObstacles* obstacles = nullptr;
+  double t0 = 0.0;
+  double t1 = 0.0;
 };
 void measure_penetration(const ObstacleField& field, std::span<const Vec3> before,
                          std::span<const Vec3> after, double margin, PenetrationReading& out,
-                         PenetrationScratch& scratch);
+                         PenetrationScratch& scratch, const MovingStep& moving = {});
 [[nodiscard]] PenetrationReading measure_penetration(const ObstacleField& field,
                                                      std::span<const Vec3> before,
                                                      std::span<const Vec3> after,

@@ -189,6 +189,7 @@ class BulletSimulator final : public Simulator {
         n.m_x = to_bt(drive_position_ + drive_velocity_ * (h * k));
         n.m_v = to_bt(drive_velocity_);
       }
+      place_movers(time_ + h * k, h);
       world_->stepSimulation(h, 0, h);
       world_->getWorldInfo().m_sparsesdf.GarbageCollect();
       most_contacts = std::max(most_contacts, body_->m_rcontacts.size());
@@ -439,12 +440,33 @@ class BulletSimulator final : public Simulator {
     info.m_friction = obstacle.friction;
     auto rigid = std::make_unique<btRigidBody>(info);
     rigid->setUserIndex(static_cast<int>(statics_.size()));
+    if (obstacle.motion.moving() && obstacle.kind != ObstacleKind::kMesh) {
+      // Kinematic: Bullet takes its velocity from the transform change over each step
+      // (btRigidBody::saveKinematicState), and soft-body contacts use that velocity.
+      rigid->setCollisionFlags(rigid->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      rigid->setActivationState(DISABLE_DEACTIVATION);
+      movers_.push_back({rigid.get(), transform, obstacle.motion});
+    }
     const bool own_contacts = obstacle.kind == ObstacleKind::kMesh;
     if (!own_contacts) world_->addRigidBody(rigid.get());
     const btCollisionObject* object = rigid.get();
     shapes_.push_back(std::move(shape));
     statics_.push_back(std::move(rigid));
     return own_contacts ? object : nullptr;
+  }
+
+  // Each moving obstacle where it is at t + h, coming from where it was at t: the interpolation
+  // transform is set too, so the velocity Bullet derives is (offset(t + h) − offset(t)) / h
+  // whatever came before (a restored snapshot continues the same way).
+  void place_movers(double t, double h) {
+    for (const Mover& m : movers_) {
+      btTransform from = m.base;
+      from.setOrigin(m.base.getOrigin() + to_bt(motion_offset(m.motion, t)));
+      btTransform to = m.base;
+      to.setOrigin(m.base.getOrigin() + to_bt(motion_offset(m.motion, t + h)));
+      m.body->setInterpolationWorldTransform(from);
+      m.body->setWorldTransform(to);
+    }
   }
 
   void build_body(const Scene& scene) {
@@ -702,6 +724,12 @@ class BulletSimulator final : public Simulator {
   std::int64_t step_count_ = 0;
   StepStats stats_;
   SimStatus status_;
+  struct Mover {
+    btRigidBody* body;  // owned by statics_
+    btTransform base;   // the file's pose
+    ObstacleMotion motion;
+  };
+  std::vector<Mover> movers_;
 };
 
 }  // namespace
@@ -724,6 +752,13 @@ Result<std::unique_ptr<Simulator>> make_bullet_simulator(
   }
   if (std::fabs(signed_volume(model.rest_positions, model.faces)) <= 0.0) {
     return make_error(where, "body", "the body mesh encloses no volume");
+  }
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    if (o.motion.moving() && o.kind == ObstacleKind::kMesh)
+      return make_error(where, "obstacles[" + std::to_string(i) + "].motion",
+                        "the bullet backend does not move mesh obstacles (its mesh contacts are "
+                        "static); use simulation.backend: native, or a box or sphere");
   }
   bullet::BulletParameters params = bullet::map_parameters(scene, model);
   // Each is something the scene asks for that the Bullet body does only approximately.

@@ -23,6 +23,13 @@ void respond(Vec3& v, const Vec3& n, double restitution, double friction) {
   v = new_vt - n * (restitution * vn);
 }
 
+// The same against an obstacle moving at `u`: in its frame, then back.
+void respond_relative(Vec3& v, const Vec3& n, double restitution, double friction, const Vec3& u) {
+  Vec3 relative = v - u;
+  respond(relative, n, restitution, friction);
+  v = relative + u;
+}
+
 bool boxes_overlap(const Vec3& lo, const Vec3& hi, const Aabb& box) {
   return lo.x <= box.max.x && hi.x >= box.min.x && lo.y <= box.max.y && hi.y >= box.min.y &&
          lo.z <= box.max.z && hi.z >= box.min.z;
@@ -31,8 +38,11 @@ bool boxes_overlap(const Vec3& lo, const Vec3& hi, const Aabb& box) {
 }  // namespace
 
 ContactResolver::ContactResolver(const ObstacleField& field, const SoftBodyModel& model,
-                                 const ContactSettings& settings)
-    : field_(&field), model_(&model), settings_(settings) {
+                                 const ContactSettings& settings, const MovingObstacles* moving)
+    : field_(&field),
+      moving_(moving != nullptr && !moving->empty() ? moving : nullptr),
+      model_(&model),
+      settings_(settings) {
   hits_.reserve(16);
   const double skin =
       settings_.skin > 0.0 ? settings_.skin : std::max(4.0 * settings_.margin, 1e-3);
@@ -157,10 +167,59 @@ void ContactResolver::resolve_node(const Candidates& c, const Vec3& x0, Vec3& x,
   }
 }
 
+void ContactResolver::resolve_moving(std::span<const Vec3> start_positions,
+                                     std::span<Vec3> positions, std::span<Vec3> velocities,
+                                     std::int32_t driven_node, double t0, double t1,
+                                     ContactCounts& counts) {
+  if (positions.empty()) return;
+  const double margin = settings_.margin;
+  const Vec3 reach{3.0 * margin, 3.0 * margin, 3.0 * margin};
+  Vec3 lo = positions[0];
+  Vec3 hi = positions[0];
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    lo = component_min(lo, component_min(positions[i], start_positions[i]));
+    hi = component_max(hi, component_max(positions[i], start_positions[i]));
+  }
+  if (!moving_->may_reach(lo - reach, hi + reach, t0, t1)) return;
+  const double restitution = model_->restitution;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (static_cast<std::int32_t>(i) == driven_node) continue;
+    Vec3& x = positions[i];
+    Vec3& v = velocities[i];
+    const Vec3& x0 = start_positions[i];
+    if (!moving_->may_reach(component_min(x0, x) - reach, component_max(x0, x) + reach, t0, t1))
+      continue;
+    bool touched = false;
+    if (settings_.continuous) {
+      if (const std::optional<MovingSweepHit> hit = moving_->sweep(x0, t0, x, t1)) {
+        x = hit->point + hit->normal * margin;
+        respond_relative(v, hit->normal, restitution, combined_friction(hit->obstacle),
+                         hit->velocity);
+        touched = true;
+      }
+    }
+    moving_hits_.clear();
+    moving_->contacts(x, margin, t1, moving_hits_);
+    for (const MovingHit& m : moving_hits_) {
+      if (!(m.hit.signed_distance < margin)) continue;
+      x += m.hit.normal * (margin - m.hit.signed_distance);
+      respond_relative(v, m.hit.normal, restitution, combined_friction(m.hit.obstacle),
+                       m.velocity);
+      touched = true;
+    }
+    if (!touched) continue;
+    ++counts.vertex_contacts;
+    for (const MovingHit& m : moving_hits_)
+      counts.max_penetration = std::max(counts.max_penetration, -dot(x - m.hit.point, m.hit.normal));
+  }
+}
+
 ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
                                        std::span<Vec3> positions, std::span<Vec3> velocities,
-                                       std::int32_t driven_node) {
+                                       std::int32_t driven_node, double t0, double t1) {
   ContactCounts counts;
+  if (moving_ != nullptr)
+    resolve_moving(start_positions, positions, velocities, driven_node, t0, t1, counts);
   if (!has_obstacles()) return counts;
   // Everything a node's queries can reach: the swept segment, a sweep correction of up to one
   // margin off it, and the contact search radius of two margins around that.
@@ -320,6 +379,11 @@ ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,
     if (i == driven_node) continue;
     hits_.clear();
     field_->contacts(positions[i], margin, hits_);
+    if (moving_ != nullptr) {
+      moving_hits_.clear();
+      moving_->contacts(positions[i], margin, time_, moving_hits_);
+      for (const MovingHit& m : moving_hits_) hits_.push_back(m.hit);
+    }
     bool touched = false;
     for (const ObstacleHit& hit : hits_) {
       if (!(hit.signed_distance < margin)) continue;
@@ -351,6 +415,15 @@ void ContactResolver::contact_planes(std::span<const Vec3> x0, std::span<const V
     for (const ObstacleHit& hit : hits_) {
       if (!(hit.signed_distance < reach)) continue;
       out.push_back({i, hit.normal, dot(hit.normal, hit.point) + margin});
+    }
+    if (moving_ == nullptr) continue;
+    moving_hits_.clear();
+    moving_->contacts(x0[i], reach, time_, moving_hits_);
+    for (const MovingHit& m : moving_hits_) {
+      if (!(m.hit.signed_distance < reach)) continue;
+      // The tangent plane where the obstacle will be at the step's end (its velocity · dt on).
+      const Vec3 point = m.hit.point + m.velocity * dt;
+      out.push_back({i, m.hit.normal, dot(m.hit.normal, point) + margin});
     }
   }
 }

@@ -8,7 +8,11 @@
 //     restitution on the normal velocity and Coulomb friction on the tangential one;
 //   - edge-edge: body edges against obstacle-mesh edges (boxes count as meshes there), for the
 //     stretched body whose edge slides over a box edge no vertex touches;
-//   - repulsion (contact-free mode): a force k·(margin − d)·n̂ inside the margin instead.
+//   - repulsion (contact-free mode): a force k·(margin − d)·n̂ inside the margin instead;
+//   - moving obstacles (MovingObstacles, in their own frame): the sweep and the vertex contacts
+//     of the node's motion relative to the obstacle, restitution and friction on the velocity
+//     relative to the obstacle's, so a moving wall pushes and drags the body along. Moving
+//     obstacles take no part in the edge-edge pass (documented in docs/simulator.md).
 // Candidate lists (Verlet-list style, docs/simulator.md "Contact candidate lists"): each node and
 // each spring keeps the obstacles and triangles within reach of where it was when the list was
 // built (its anchor), reused while it moves less than half a skin distance from there. A node far
@@ -20,6 +24,7 @@
 #include <span>
 #include <vector>
 
+#include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -41,16 +46,18 @@ struct ContactCounts {
 
 class ContactResolver {
  public:
+  // `moving` (may be null) must outlive the resolver.
   ContactResolver(const ObstacleField& field, const SoftBodyModel& model,
-                  const ContactSettings& settings);
+                  const ContactSettings& settings, const MovingObstacles* moving = nullptr);
 
   [[nodiscard]] bool has_obstacles() const { return !field_->obstacles().empty(); }
 
   // Projection response after integration: start_positions are the positions before the step
   // (#V), positions/velocities the integrated ones, corrected in place. `driven_node` (or -1) is
-  // kinematic and left alone.
+  // kinematic and left alone. The step runs from t0 to t1 (s, the moving obstacles' clock).
   ContactCounts resolve(std::span<const Vec3> start_positions, std::span<Vec3> positions,
-                        std::span<Vec3> velocities, std::int32_t driven_node);
+                        std::span<Vec3> velocities, std::int32_t driven_node, double t0 = 0.0,
+                        double t1 = 0.0);
 
   // One active repulsion term: node `node` within the margin of an obstacle with outward normal
   // `normal` (its potential ½ k (margin − d)², stiffness k n̂n̂ᵀ).
@@ -61,9 +68,14 @@ class ContactResolver {
   // Contact-free mode: adds the repulsion field's force at `positions` into `forces`. With
   // `terms` it also lists the active terms (for the implicit integrator's Jacobian) and adds their
   // potential energy (J) into `*energy`.
+  // Moving obstacles repel from where they are at the clock of set_time().
   ContactCounts add_repulsion(std::span<const Vec3> positions, std::span<Vec3> forces,
                               std::int32_t driven_node, std::vector<RepulsionTerm>* terms = nullptr,
                               double* energy = nullptr);
+
+  // The moving obstacles' clock (s) for add_repulsion and contact_planes: the simulator sets it
+  // to the start of each (sub-)step.
+  void set_time(double time) { time_ = time; }
   [[nodiscard]] double repulsion_stiffness() const { return settings_.repulsion_stiffness; }
 
   // An obstacle linearised for the implicit solve: node `node` is to keep n̂·x ≥ offset (m).
@@ -75,6 +87,8 @@ class ContactResolver {
   // The planes of every node but the driven one that the step can bring into contact: each
   // obstacle within 2·margin + dt·|v0| + dt²·|g| of the node at the step's start gives the
   // tangent plane at its nearest point, moved out by the margin. Replaces `out`.
+  // A moving obstacle's plane is found from where it is at the set_time() clock (the step's
+  // start) and moved with it to the step's end.
   void contact_planes(std::span<const Vec3> x0, std::span<const Vec3> v0, double dt,
                       const Vec3& gravity, std::int32_t driven_node,
                       std::vector<ContactPlane>& out);
@@ -122,6 +136,10 @@ class ContactResolver {
                             bool triangles_only);
   void resolve_node(const Candidates& candidates, const Vec3& x0, Vec3& x, Vec3& v,
                     ContactCounts& counts);
+  // The moving obstacles against every node but the driven one, over the step t0 → t1.
+  void resolve_moving(std::span<const Vec3> start_positions, std::span<Vec3> positions,
+                      std::span<Vec3> velocities, std::int32_t driven_node, double t0, double t1,
+                      ContactCounts& counts);
   void resolve_edges(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                      std::span<Vec3> velocities, std::int32_t driven_node, ContactCounts& counts);
   // Whether any obstacle feature edge's bounds overlap [lo, hi].
@@ -132,6 +150,9 @@ class ContactResolver {
   [[nodiscard]] double combined_friction(std::int32_t obstacle) const;
 
   const ObstacleField* field_;
+  const MovingObstacles* moving_;  // null or empty: no moving obstacles
+  std::vector<MovingHit> moving_hits_;
+  double time_ = 0.0;  // s, set_time()
   const SoftBodyModel* model_;
   ContactSettings settings_;
   std::vector<ObstacleHit> hits_;

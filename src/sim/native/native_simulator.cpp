@@ -59,6 +59,8 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.dt_auto = sim.dt_auto;
   s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
+  auto moving = std::make_shared<const MovingObstacles>(scene.obstacles);
+  if (!moving->empty()) s.moving = std::move(moving);
   return s;
 }
 
@@ -101,7 +103,7 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
       model_fingerprint_(model_fingerprint(model_)),
       settings_(settings),
       field_(std::move(field)),
-      contacts_(*field_, model_, settings.contacts),
+      contacts_(*field_, model_, settings.contacts, settings.moving.get()),
       springs_(SpringArrays::from(model_.springs)),
       bending_springs_(SpringArrays::from(model_.bending_springs)) {
   const std::size_t n = model_.node_count();
@@ -220,7 +222,11 @@ const SimStatus& NativeSimulator::step(double dt) {
     }
     const double h = dt / substeps;
     bool healthy = true;
-    for (int k = 0; k < substeps && healthy; ++k) healthy = advance(h, step_number);
+    for (int k = 0; k < substeps && healthy; ++k) {
+      substep_time_ = start_time + k * h;
+      contacts_.set_time(substep_time_);
+      healthy = advance(h, step_number);
+    }
     if (healthy) break;
     if (substeps > 1) {
       state_.positions = start_positions_;
@@ -350,7 +356,8 @@ bool NativeSimulator::advance(double h, std::int64_t step_number) {
   marks[kContacts] = Clock::now();
   ContactCounts counts = repulsion;
   if (settings_.contact_mode == ContactMode::kContact) {
-    counts = contacts_.resolve(next_positions_, state_.positions, state_.velocities, driven_.node);
+    counts = contacts_.resolve(next_positions_, state_.positions, state_.velocities, driven_.node,
+                               substep_time_, substep_time_ + h);
   }
   stats_.contact_count = counts.vertex_contacts;
   stats_.edge_contact_count = counts.edge_contacts;

@@ -40,6 +40,8 @@ struct NativeSettings {
   bool dt_auto = false;
   SimulationSettings simulation;  // for the re-estimate (damping, drag, contact stiffness)
   Vec3 initial_velocity;          // m/s, every node
+  // The scene's moving obstacles (null when none move), on the simulator's clock.
+  std::shared_ptr<const MovingObstacles> moving;
 
   static NativeSettings from_scene(const Scene& scene);
 };
@@ -141,6 +143,7 @@ class NativeSimulator final : public Simulator {
   NativeSettings settings_;
   std::shared_ptr<const ObstacleField> field_;  // the run's one field; the resolver points into it
   ContactResolver contacts_;
+  double substep_time_ = 0.0;  // s, the clock at the start of the sub-step advance() takes
   std::unique_ptr<ImplicitEulerSolver> implicit_;  // the implicit integrator only
   SpringArrays springs_;                           // model_.springs as flat arrays
   SpringArrays bending_springs_;                   // model_.bending_springs as flat arrays

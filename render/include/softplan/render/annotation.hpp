@@ -26,6 +26,9 @@ struct FrameStatus {
   int segment_from = -1;  // milestone ids of the segment being followed
   int segment_to = -1;
   bool returning = false;  // driving back to a milestone after a broken segment
+  // s, the simulator's clock (where moving obstacles are: Renderer::set_time); < 0: unknown,
+  // the frame's run-clock time is used.
+  double world_time = -1.0;
 
   bool operator==(const FrameStatus&) const = default;
 };

@@ -93,6 +93,10 @@ class Renderer {
   // Same, into `out` (resized as needed), so a caller can reuse one buffer per frame.
   void render_into(const BodyView& body, const RoadmapOverlay* overlay, Image& out);
 
+  // The moving obstacles (Obstacle::motion) are drawn where they are at `time` (s, the
+  // simulator's clock) from the next render on; at 0 until called.
+  void set_time(double time);
+
   [[nodiscard]] const Camera& camera() const;
   void set_camera(const Camera& camera);
   [[nodiscard]] int width() const;
