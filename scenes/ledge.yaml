@@ -36,8 +36,8 @@ body:
   friction: 0.6
 
 task:
-  start: [-0.8, 0.21, 0.0]
-  goal: [0.9, 0.66, 0.0]
+  start: [-0.8, 0.26, 0.0]
+  goal: [0.9, 0.71, 0.0]
   goal_tolerance: 0.2
 
 planner:
@@ -55,7 +55,7 @@ follower:
   speed: 0.5
 
 simulation:
-  dt: 0.002
+  dt: auto
   max_time: 20.0
 
 constraints:

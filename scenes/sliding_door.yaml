@@ -52,7 +52,7 @@ follower:
   speed: 0.5
 
 simulation:
-  dt: 0.002
+  dt: auto
   max_time: 20.0
 
 constraints:

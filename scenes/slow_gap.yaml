@@ -45,7 +45,7 @@ follower:
   speed: 2.0
 
 simulation:
-  dt: 0.001
+  dt: auto
   max_time: 20.0
 
 constraints:

@@ -65,9 +65,13 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
     double goal_distance = std::numeric_limits<double>::infinity();  // m (+ orientation term)
   };
 
-  // Velocities enter the distance scaled by `velocity_seconds` (m per m/s).
-  explicit BodyStateSpace(double velocity_seconds)
-      : ob::RealVectorStateSpace(6), velocity_seconds_(velocity_seconds) {
+  // Velocities enter the distance scaled by `velocity_seconds` (m per m/s). `timed`: a 7th
+  // coordinate, the simulator's clock, weighted by `time_speed` (m per s) — with moving
+  // obstacles the same place at another time is another state, and the tree must spread in time.
+  BodyStateSpace(double velocity_seconds, bool timed, double time_speed)
+      : ob::RealVectorStateSpace(timed ? 7 : 6),
+        velocity_seconds_(velocity_seconds),
+        time_speed_(time_speed) {
     setName("body");
   }
 
@@ -94,8 +98,8 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
     const double* x = a->as<StateType>()->values;
     const double* y = b->as<StateType>()->values;
     double sum = 0.0;
-    for (unsigned i = 0; i < 6; ++i) {
-      const double w = i < 3 ? 1.0 : velocity_seconds_;
+    for (unsigned i = 0; i < dimension_; ++i) {
+      const double w = i < 3 ? 1.0 : i < 6 ? velocity_seconds_ : time_speed_;
       sum += w * w * (x[i] - y[i]) * (x[i] - y[i]);
     }
     return std::sqrt(sum);
@@ -103,6 +107,7 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
 
  private:
   double velocity_seconds_;
+  double time_speed_;
 };
 using BodyState = BodyStateSpace::StateType;
 
@@ -211,6 +216,7 @@ class BodyPropagator final : public oc::StatePropagator {
     to->values[3] = v.x;
     to->values[4] = v.y;
     to->values[5] = v.z;
+    if (si_->getStateDimension() > 6) to->values[6] = sim_.time();
     to->valid = true;
     to->at_goal = reading.reached();
     to->goal_distance = goal_cost(reading, problem_.goal, model.bounding_radius);
@@ -252,7 +258,7 @@ class BodyPropagator final : public oc::StatePropagator {
   }
 
   void mark_invalid(const BodyState* from, BodyState* to) const {
-    for (unsigned i = 0; i < 6; ++i) to->values[i] = from->values[i];
+    for (unsigned i = 0; i < si_->getStateDimension(); ++i) to->values[i] = from->values[i];
     to->valid = false;
     to->at_goal = false;
     to->goal_distance = std::numeric_limits<double>::infinity();
@@ -292,8 +298,8 @@ class BodyValidity final : public ob::StateValidityChecker {
 // goal point at rest.
 class BodyGoalRegion final : public ob::GoalSampleableRegion {
  public:
-  BodyGoalRegion(const ob::SpaceInformationPtr& si, const GoalSpec& goal)
-      : ob::GoalSampleableRegion(si), goal_(goal) {
+  BodyGoalRegion(const ob::SpaceInformationPtr& si, const GoalSpec& goal, double goal_time)
+      : ob::GoalSampleableRegion(si), goal_(goal), goal_time_(goal_time) {
     setThreshold(0.0);
   }
   bool isSatisfied(const ob::State* st) const override { return st->as<BodyState>()->at_goal; }
@@ -313,6 +319,8 @@ class BodyGoalRegion final : public ob::GoalSampleableRegion {
     s->values[1] = g.y;
     s->values[2] = g.z;
     s->values[3] = s->values[4] = s->values[5] = 0.0;
+    // Timed: any time will do; the middle of the window keeps the goal near every layer.
+    if (si_->getStateDimension() > 6) s->values[6] = goal_time_;
     s->snapshot.reset();
     s->valid = true;
     s->at_goal = false;
@@ -321,6 +329,7 @@ class BodyGoalRegion final : public ob::GoalSampleableRegion {
 
  private:
   GoalSpec goal_;
+  double goal_time_;
 };
 
 ob::PlannerPtr make_planner(const KinodynamicProblem& problem, const oc::SpaceInformationPtr& si,
@@ -391,8 +400,18 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   const double step_seconds = plan.sim_steps_per_step * problem.dt;
   const double body_radius = std::max(sim.model().bounding_radius, 1e-3);
 
-  auto space = std::make_shared<BodyStateSpace>(step_seconds * 0.5 * (k.min_steps + k.max_steps));
-  ob::RealVectorBounds bounds(6);
+  const bool timed = problem.moving != nullptr && !problem.moving->empty();
+  const double start_time = sim.time();
+  const double horizon = std::max(problem.max_time - start_time, step_seconds);
+  // Time weighted so that the whole horizon counts as much as the world's diagonal.
+  const double time_speed = norm(problem.bounds.max - problem.bounds.min) / horizon;
+  auto space = std::make_shared<BodyStateSpace>(step_seconds * 0.5 * (k.min_steps + k.max_steps),
+                                                timed, time_speed);
+  ob::RealVectorBounds bounds(timed ? 7 : 6);
+  if (timed) {
+    bounds.setLow(6, start_time);
+    bounds.setHigh(6, problem.max_time);
+  }
   const Aabb& b = problem.bounds;
   const Vec3 lo = b.min;
   const Vec3 hi = b.max;
@@ -441,8 +460,8 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     Vec3 v;
     for (std::size_t i = 0; i < model.node_count(); ++i)
       v += sim.velocities()[i] * (model.masses[i] / model.total_mass);
-    const double values[6] = {c.x, c.y, c.z, v.x, v.y, v.z};
-    std::copy(std::begin(values), std::end(values), s->values);
+    const double values[7] = {c.x, c.y, c.z, v.x, v.y, v.z, sim.time()};
+    std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
     const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
     s->at_goal = reading.reached();
     s->goal_distance = goal_cost(reading, problem.goal, body_radius);
@@ -450,7 +469,8 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     counters.at_snapshot = s->snapshot->id;
     setup.setStartState(start);
   }
-  setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal));
+  setup.setGoal(
+      std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
   setup.setPlanner(make_planner(problem, si, body_radius));
   // What SST optimises (and would otherwise warn that it picked): the length of the state path.
   // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,

@@ -525,7 +525,7 @@ class SceneParser {
                     : std::span<const std::string_view>(kKeyframeMotionKeys);
     const std::string type_name(kMotionTypes[type]);
     const MapReader m(sink_, node, o.key_path("motion"), allowed, kAllMotionKeys,
-                      "does not apply to a " + type_name + " motion (its keys: " +
+                      "does not apply to motion type " + type_name + " (its keys: " +
                           scene_detail::join_names(allowed) + ")");
     ObstacleMotion out;
     bool ok = true;

@@ -54,7 +54,10 @@ const char* const kShippedScenes[] = {"drop_low_pressure",
                                       "plate_hole_fits",
                                       "plate_hole_squeeze",
                                       "plate_hole_too_big",
-                                      "plate_hole_sealed"};
+                                      "plate_hole_sealed",
+                                      "ledge",
+                                      "slow_gap",
+                                      "sliding_door"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }

@@ -7,6 +7,7 @@
 
 #include "run/run_test_support.hpp"
 #include "softplan/run/report_json.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 namespace softplan::run {
 namespace {
@@ -25,9 +26,10 @@ RunResult run_with(const Scene& scene, PlannerKind planner, unsigned seed) {
   return run_scene(context);
 }
 
-// The ledge: KPIECE finds a push up the ramp at seed 1 and the replay is the plan.
+// The ledge: the kinodynamic RRT finds a push up the ramp at seed 2 (in about 300 propagations)
+// and the replay is the plan.
 TEST(KinodynamicRunTest, LedgeIsClimbedAndTheReplayIsThePlan) {
-  const RunResult r = run_with(shipped("ledge.yaml"), PlannerKind::kKpiece, 1);
+  const RunResult r = run_with(shipped("ledge.yaml"), PlannerKind::kKinodynamicRrt, 2);
   ASSERT_EQ(r.outcome, RunOutcome::kSuccess) << r.message;
   ASSERT_TRUE(r.planning && r.planning->kinodynamic);
   const KinodynamicTrace& k = *r.planning->kinodynamic;
@@ -35,7 +37,8 @@ TEST(KinodynamicRunTest, LedgeIsClimbedAndTheReplayIsThePlan) {
   EXPECT_TRUE(k.replay_matched);
   EXPECT_FALSE(k.controls.empty());
   EXPECT_GT(k.propagations, 0);
-  EXPECT_EQ(k.sim_steps_per_step, 50);  // 0.1 s at dt 0.002
+  EXPECT_EQ(k.sim_steps_per_step, sim_steps_per_step(shipped("ledge.yaml").planner.kinodynamic,
+                                                    r.dt));  // 0.1 s at the resolved dt
   EXPECT_TRUE(r.planning->final_goal.reached());
   EXPECT_LE(r.planning->distance_to_goal, 0.2);
   EXPECT_LE(r.stats.max_spring_strain, 0.5);
@@ -47,7 +50,7 @@ TEST(KinodynamicRunTest, LedgeIsClimbedAndTheReplayIsThePlan) {
   const nlohmann::json j = nlohmann::json::parse(report_json(r));
   EXPECT_EQ(j["kinodynamic"]["end"], "solved");
   EXPECT_EQ(j["kinodynamic"]["controls"].size(), k.controls.size());
-  EXPECT_EQ(j["planner"], "kpiece");
+  EXPECT_EQ(j["planner"], "kinodynamic_rrt");
   EXPECT_EQ(j["goal_reached"], true);
 }
 
@@ -123,6 +126,43 @@ TEST(KinodynamicRunTest, HybridFollowerEndsAlignedInsideTheRegion) {
   EXPECT_EQ(j["goal_region"]["type"], "box");
   EXPECT_EQ(j["distance_to_region"], 0.0);
   EXPECT_LE(j["orientation_error_deg"].get<double>(), 15.0);
+}
+
+// The sliding door (docs/planning.md, "Moving obstacles"): with `wait` the body holds before
+// the door until it has opened, with `replan` it takes blocked edges out for a while; both get
+// through, and nothing passes through the door.
+TEST(MovingObstacleRunTest, SlidingDoorIsPassedByWaitingOrReplanning) {
+  for (const MovingObstaclePolicy policy :
+       {MovingObstaclePolicy::kWait, MovingObstaclePolicy::kReplan}) {
+    Scene scene = shipped("sliding_door.yaml");
+    scene.planner.moving_obstacles = policy;
+    const RunResult r = run_with(scene, PlannerKind::kPrm, 1);
+    ASSERT_EQ(r.outcome, RunOutcome::kSuccess) << r.message;
+    ASSERT_TRUE(r.planning->moving.has_value());
+    const MovingObstacleTrace& m = *r.planning->moving;
+    EXPECT_EQ(m.policy, policy);
+    if (policy == MovingObstaclePolicy::kWait) {
+      EXPECT_GE(m.waits, 1);
+      EXPECT_GT(m.wait_seconds, 1.0);  // the door opens at 3.5 s; the body is there by ~2 s
+    } else {
+      EXPECT_GE(m.temporary_blocks, 1);
+    }
+    EXPECT_EQ(r.stats.tunnelled_nodes, 0);
+    // It went through after the door opened (3 s), on the simulator's clock.
+    EXPECT_GT(r.stats.sim_seconds, 3.0);
+    const nlohmann::json j = nlohmann::json::parse(report_json(r));
+    EXPECT_EQ(j["moving_obstacles"]["policy"], kMovingObstaclePolicies.name(policy));
+  }
+}
+
+// The kinodynamic RRT plans in time (the clock is a state coordinate when obstacles move): the
+// door is part of the simulation it propagates, and its plan passes once the door is open.
+TEST(MovingObstacleRunTest, KinodynamicRrtWaitsForTheDoorInItsPlan) {
+  const RunResult r = run_with(shipped("sliding_door.yaml"), PlannerKind::kKinodynamicRrt, 3);
+  ASSERT_EQ(r.outcome, RunOutcome::kSuccess) << r.message;
+  EXPECT_TRUE(r.planning->kinodynamic->replay_matched);
+  EXPECT_EQ(r.stats.tunnelled_nodes, 0);
+  EXPECT_GT(r.stats.sim_seconds, 3.0);
 }
 
 }  // namespace

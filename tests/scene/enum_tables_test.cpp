@@ -55,7 +55,9 @@ TEST(EnumTables, EachMatchesItsEnumAndTheReference) {
   expect_consistent(kVolumeMethods, 2, "volume_method");
   expect_consistent(kPressureDistributions, 2, "pressure_distribution");
   expect_consistent(kGoalTests, 2, "goal_test");
-  expect_consistent(kPlannerKinds, 4, "type");
+  expect_consistent(kPlannerKinds, 7, "type");
+  expect_consistent(kGoalRegionKinds, 2, "type");
+  expect_consistent(kMovingObstaclePolicies, 2, "moving_obstacles");
   expect_consistent(kFollowerKinds, 4, "type");
   expect_consistent(kIntegrators, 3, "integrator");
   expect_consistent(kContactModes, 2, "contact_mode");
