@@ -279,6 +279,68 @@ void add_obstacles(GltfBuilder& b, const Scene& scene) {
   add_lines(b, "bounds", bounds, Rgb{0.55F, 0.55F, 0.58F});
 }
 
+// Each moving obstacle: a node "obstacles" with its triangles where it is at the first frame and a
+// translation per frame (relative to that) — a STEP translation channel of the "run" animation
+// for glTF viewers, and the same values as an accessor in the node's extras
+// (softplan_frame_translations) for the replay page, which steps frames itself.
+void add_moving_obstacles(GltfBuilder& b, tinygltf::Model& model, const Scene& scene,
+                          std::span<const LoggedFrame> frames) {
+  std::vector<float> times;
+  std::vector<double> world;
+  for (const LoggedFrame& f : frames) {
+    times.push_back(static_cast<float>(f.time));
+    world.push_back(f.status && f.status->world_time >= 0.0 ? f.status->world_time : f.time);
+  }
+  int times_id = -1;
+  for (const Obstacle& o : scene.obstacles) {
+    if (!o.motion.moving()) continue;
+    std::vector<detail::LitVertex> tris;
+    detail::build_moving_triangles(std::span<const Obstacle>(&o, 1), world.front(), tris);
+    std::vector<float> xyz;
+    std::vector<float> normals;
+    std::vector<std::uint8_t> rgb;
+    for (const detail::LitVertex& v : tris) {
+      xyz.insert(xyz.end(), v.position, v.position + 3);
+      normals.insert(normals.end(), v.normal, v.normal + 3);
+      for (const float c : v.colour)
+        rgb.push_back(static_cast<std::uint8_t>(std::lround(255.0F * std::clamp(c, 0.0F, 1.0F))));
+    }
+    if (xyz.empty()) continue;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = b.vec3(xyz, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    prim.attributes["NORMAL"] = b.vec3(normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.attributes["COLOR_0"] = b.colours(rgb);
+    prim.material = b.matte();
+    tinygltf::Mesh mesh;
+    mesh.name = "moving obstacle " + o.name;
+    mesh.primitives.push_back(prim);
+    std::vector<Vec3> moves;
+    const Vec3 first = motion_offset(o.motion, world.front());
+    for (const double w : world) moves.push_back(motion_offset(o.motion, w) - first);
+    const int moves_id = b.vec3(flat(moves), 0, false);
+    tinygltf::Node node;
+    node.name = "obstacles";
+    node.mesh = b.mesh(mesh);
+    tinygltf::Value::Object extras;
+    extras["softplan_frame_translations"] = tinygltf::Value(moves_id);
+    node.extras = tinygltf::Value(extras);
+    const int index = b.node(node);
+    if (times_id < 0) times_id = b.scalars(times);
+    tinygltf::AnimationSampler sampler;
+    sampler.input = times_id;
+    sampler.output = moves_id;
+    sampler.interpolation = "STEP";
+    tinygltf::Animation& animation = model.animations.front();
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+    channel.target_node = index;
+    channel.target_path = "translation";
+    animation.channels.push_back(channel);
+  }
+}
+
 // The camera node: glTF cameras look along their local −z with +y up.
 void add_camera(GltfBuilder& b, tinygltf::Model& model, const Camera& camera, double aspect) {
   tinygltf::Camera c;
@@ -376,6 +438,7 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   GltfBuilder b(model);
   add_body(b, model, header, frames, header.strain_limit > 0.0 ? header.strain_limit : 0.5);
   add_obstacles(b, scene);
+  add_moving_obstacles(b, model, scene, frames);
   if (overlay != nullptr) {
     // The roadmap near the path, as the frames draw it (RenderOptions::overlay_radius).
     const double radius = 0.06 * norm(scene.world.bounds.max - scene.world.bounds.min);

@@ -302,8 +302,8 @@ struct Renderer::Impl {
   GLint line_projection = -1;
   Mesh planes;
   Mesh solids;
-  Mesh movers;                     // the moving obstacles at `world_time`
-  std::vector<Obstacle> moving;    // the scene's obstacles with a motion
+  Mesh movers;                   // the moving obstacles at `world_time`
+  std::vector<Obstacle> moving;  // the scene's obstacles with a motion
   std::vector<LitVertex> mover_vertices;
   Mesh grid;
   Mesh bounds;
@@ -323,8 +323,8 @@ struct Renderer::Impl {
   std::vector<float> instance_scratch;
 
   ~Impl() {
-    for (Mesh* m : {&planes, &solids, &movers, &grid, &bounds, &body, &milestones, &sphere,
-                    &overlay_lines})
+    for (Mesh* m :
+         {&planes, &solids, &movers, &grid, &bounds, &body, &milestones, &sphere, &overlay_lines})
       destroy(*m);
     if (lit_program != 0) gl().glDeleteProgram(lit_program);
     if (line_program != 0) gl().glDeleteProgram(line_program);

@@ -44,7 +44,8 @@ double mean_seconds(double budget, F&& work) {
   return elapsed / static_cast<double>(reps);
 }
 
-void snapshot_rows(const std::string& backend, int level, const std::function<void(BenchRow)>& add) {
+void snapshot_rows(const std::string& backend, int level,
+                   const std::function<void(BenchRow)>& add) {
   Result<std::unique_ptr<Simulator>> made = make_scene_simulator(backend, ball_scene(level));
   if (!made.ok()) return;
   Simulator& sim = *made.value();
@@ -80,7 +81,8 @@ void propagation_rows(const std::function<void(BenchRow)>& add) {
   const double seconds = r.planning->plan_seconds;
   add({"kinodynamic", "native", "ledge kpiece propagations/s", nodes,
        seconds > 0 ? static_cast<double>(k.propagations) / seconds : 0.0, "1/s",
-       std::to_string(k.propagations) + " propagations, " + std::string(run::kRunOutcomes.name(r.outcome))});
+       std::to_string(k.propagations) + " propagations, " +
+           std::string(run::kRunOutcomes.name(r.outcome))});
   add({"kinodynamic", "native", "ledge kpiece restores/propagation", nodes,
        k.propagations > 0 ? static_cast<double>(k.restores) / static_cast<double>(k.propagations)
                           : 0.0,

@@ -98,8 +98,8 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
     if (goal.orientation.enabled && segment.is_last && limits.assist_force > 0.0 &&
         norm(body.centroid - goal.goal) <= kOrientationAssistRadii * sim.model().bounding_radius)
       add_torque(sim.model(), body.positions, body.centroid,
-                 orientation_torque(goal.orientation, sim.model(), body.positions,
-                                    body.velocities, body.centroid, limits.assist_force),
+                 orientation_torque(goal.orientation, sim.model(), body.positions, body.velocities,
+                                    body.centroid, limits.assist_force),
                  forces);
     sim.set_external_forces(forces);
     if (limits.obstacles != nullptr) {

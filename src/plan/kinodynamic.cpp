@@ -44,7 +44,8 @@ struct SnapshotTally {
 
 // A snapshot in the store: its id tells the propagator whether the simulator is already there.
 struct StoredSnapshot {
-  StoredSnapshot(SimSnapshot s, SnapshotTally& t) : snapshot(std::move(s)), id(t.next_id++), tally(t) {
+  StoredSnapshot(SimSnapshot s, SnapshotTally& t)
+      : snapshot(std::move(s)), id(t.next_id++), tally(t) {
     tally.peak = std::max(tally.peak, ++tally.live);
   }
   ~StoredSnapshot() { --tally.live; }
@@ -154,7 +155,8 @@ struct ControlLayout {
 // goal, the arc the body's bounding radius would sweep to close the angle.
 double goal_cost(const GoalReading& r, const GoalSpec& goal, double body_radius) {
   double cost = r.distance;
-  if (goal.orientation.enabled) cost += body_radius * r.orientation_error_deg * std::numbers::pi / 180.0;
+  if (goal.orientation.enabled)
+    cost += body_radius * r.orientation_error_deg * std::numbers::pi / 180.0;
   return cost;
 }
 
@@ -284,9 +286,8 @@ class BodyValidity final : public ob::StateValidityChecker {
     const auto* s = state->as<BodyState>();
     if (!s->valid) return false;
     const Vec3 c{s->values[0], s->values[1], s->values[2]};
-    return is_finite(c) && c.x >= bounds_.min.x && c.y >= bounds_.min.y &&
-           c.z >= bounds_.min.z && c.x <= bounds_.max.x && c.y <= bounds_.max.y &&
-           c.z <= bounds_.max.z;
+    return is_finite(c) && c.x >= bounds_.min.x && c.y >= bounds_.min.y && c.z >= bounds_.min.z &&
+           c.x <= bounds_.max.x && c.y <= bounds_.max.y && c.z <= bounds_.max.z;
   }
 
  private:
@@ -469,8 +470,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     counters.at_snapshot = s->snapshot->id;
     setup.setStartState(start);
   }
-  setup.setGoal(
-      std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
+  setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
   setup.setPlanner(make_planner(problem, si, body_radius));
   // What SST optimises (and would otherwise warn that it picked): the length of the state path.
   // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,

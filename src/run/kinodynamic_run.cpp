@@ -92,8 +92,7 @@ class KinodynamicRun {
       return finish(RunOutcome::kUnstable,
                     "internal: the replay broke a limit the plan kept (" + replay.why + ")", "");
     }
-    if (replay.matched)
-      return finish(RunOutcome::kSuccess, "the goal test passed", "");
+    if (replay.matched) return finish(RunOutcome::kSuccess, "the goal test passed", "");
     if (plan.end == KinodynamicEnd::kDeadline && context_.wall_deadline(t0_) <= Clock::now())
       return finish(RunOutcome::kTimeBudget,
                     "the wall-clock budget ran out while planning (simulation.max_wall_seconds = " +
@@ -150,7 +149,8 @@ class KinodynamicRun {
     PenetrationScratch scratch;
     report_.path_positions = {centroid()};
     for (const ControlStep& control : trace.controls) {
-      const std::int64_t steps = static_cast<std::int64_t>(control.steps) * trace.sim_steps_per_step;
+      const std::int64_t steps =
+          static_cast<std::int64_t>(control.steps) * trace.sim_steps_per_step;
       for (std::int64_t k = 0; k < steps; ++k) {
         if (context_.interrupted() || Clock::now() >= deadline) {
           replay.stopped = true;
@@ -204,7 +204,8 @@ class KinodynamicRun {
     if (outcome == RunOutcome::kInterrupted) result_.interrupt_signal = context_.interrupt_signal();
     const Vec3 c = centroid();
     result_.stats.final_centroid = c;
-    result_.stats.final_volume_ratio = measure_material(sim_.model(), sim_.positions()).volume_ratio;
+    result_.stats.final_volume_ratio =
+        measure_material(sim_.model(), sim_.positions()).volume_ratio;
     report_.distance_to_goal = norm(c - scene_.task->goal);
     report_.final_goal = measure_goal(goal_, sim_.model(), sim_.positions(), c);
     if (!result_.success() && outcome != RunOutcome::kBadInput) {
@@ -216,8 +217,7 @@ class KinodynamicRun {
                    : "";
       result_.failure = f;
     }
-    result_.stats.wall_seconds =
-        std::chrono::duration<double>(Clock::now() - t0_).count();
+    result_.stats.wall_seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     recorder_.finish(result_);
     return std::move(result_);
   }

@@ -4,8 +4,8 @@
 // replan. docs/planning.md ("What a failed segment proves") gives the reasoning.
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -68,9 +68,9 @@ struct Ending {
 // obstacle comes within the body's radius plus the planner's clearance of any point of it while
 // the follower would be on it (its length at follower.speed, plus kWaitSlack), sampled every
 // kWaitTimeStep; a waiting body is re-checked every kHoldSeconds.
-constexpr double kWaitSlack = 1.0;       // s
-constexpr double kWaitTimeStep = 0.05;   // s
-constexpr double kHoldSeconds = 0.1;     // s
+constexpr double kWaitSlack = 1.0;      // s
+constexpr double kWaitTimeStep = 0.05;  // s
+constexpr double kHoldSeconds = 0.1;    // s
 
 // An edge out of the roadmap until a time on the simulator's clock (a moving obstacle's block).
 struct TemporaryBlock {
@@ -379,7 +379,8 @@ class PlanningLoop {
       if (check_material(reading, limits_.material) != MaterialViolation::kNone)
         return Ending{RunOutcome::kNoSafePath,
                       "a moving obstacle broke a material limit while the body waited at "
-                      "milestone " + std::to_string(current_),
+                      "milestone " +
+                          std::to_string(current_),
                       ""};
     }
     return std::nullopt;

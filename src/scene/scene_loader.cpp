@@ -67,13 +67,12 @@ constexpr std::array<std::string_view, 9> kMeshObstacleKeys{
     "type", "name", "friction", "path", "translation", "rotation_deg", "scale", "sides", "motion"};
 // Every key of every obstacle type: one of another type is "misplaced", not unknown.
 constexpr std::array<std::string_view, 15> kAllObstacleKeys{
-    "type",         "name",         "friction", "normal",      "offset", "point",
-    "center",       "half_extents", "rotation_deg", "radius",  "translation", "path",
-    "scale",        "sides",        "motion"};
+    "type",         "name",   "friction",    "normal", "offset", "point", "center", "half_extents",
+    "rotation_deg", "radius", "translation", "path",   "scale",  "sides", "motion"};
 // `motion:` (obstacle_motion.hpp), by type.
-constexpr std::array<std::string_view, 9> kAllMotionKeys{
-    "type", "velocity", "start_time", "end_time", "amplitude", "period", "phase_deg", "times",
-    "offsets"};
+constexpr std::array<std::string_view, 9> kAllMotionKeys{"type",      "velocity",  "start_time",
+                                                         "end_time",  "amplitude", "period",
+                                                         "phase_deg", "times",     "offsets"};
 constexpr std::array<std::string_view, 4> kLinearMotionKeys{"type", "velocity", "start_time",
                                                             "end_time"};
 constexpr std::array<std::string_view, 4> kOscillateMotionKeys{"type", "amplitude", "period",
@@ -103,8 +102,8 @@ constexpr std::array<std::string_view, 4> kGoalRegionKeys{"type", "center", "hal
 constexpr std::array<std::string_view, 4> kGoalOrientationKeys{"body_axis", "direction",
                                                                "tolerance_deg", "symmetric"};
 constexpr std::array<std::string_view, 10> kKinodynamicKeys{
-    "max_force",        "squeeze_force", "max_torque", "step_duration",   "min_steps",
-    "max_steps",        "max_propagations", "goal_bias", "control_samples", "max_speed"};
+    "max_force", "squeeze_force",    "max_torque", "step_duration",   "min_steps",
+    "max_steps", "max_propagations", "goal_bias",  "control_samples", "max_speed"};
 
 constexpr std::array<std::string_view, 20> kPlannerKeys{"type",
                                                         "kinodynamic",
@@ -520,13 +519,13 @@ class SceneParser {
         return;
     }
     const std::span<const std::string_view> allowed =
-        type == 0 ? std::span<const std::string_view>(kLinearMotionKeys)
+        type == 0   ? std::span<const std::string_view>(kLinearMotionKeys)
         : type == 1 ? std::span<const std::string_view>(kOscillateMotionKeys)
                     : std::span<const std::string_view>(kKeyframeMotionKeys);
     const std::string type_name(kMotionTypes[type]);
     const MapReader m(sink_, node, o.key_path("motion"), allowed, kAllMotionKeys,
-                      "does not apply to motion type " + type_name + " (its keys: " +
-                          scene_detail::join_names(allowed) + ")");
+                      "does not apply to motion type " + type_name +
+                          " (its keys: " + scene_detail::join_names(allowed) + ")");
     ObstacleMotion out;
     bool ok = true;
     if (type == 0) {
@@ -558,8 +557,8 @@ class SceneParser {
     const YAML::Node times = m.value("times");
     const YAML::Node offsets = m.value("offsets");
     if (!times.IsSequence() || times.size() < 2) {
-      m.error("times", "expected a list of at least 2 times (s), got " +
-                           scene_detail::describe_node(times));
+      m.error("times",
+              "expected a list of at least 2 times (s), got " + scene_detail::describe_node(times));
       return false;
     }
     bool ok = true;
@@ -586,8 +585,9 @@ class SceneParser {
     }
     for (std::size_t i = 0; i < offsets.size(); ++i) {
       Vec3 d;
-      ok = scene_detail::read_vec3_node(sink_, offsets[i], m.key_path("offsets") + "[" + std::to_string(i) + "]",
-                          d) && ok;
+      ok = scene_detail::read_vec3_node(sink_, offsets[i],
+                                        m.key_path("offsets") + "[" + std::to_string(i) + "]", d) &&
+           ok;
       out.offsets.push_back(d);
     }
     return ok;
@@ -702,16 +702,22 @@ class SceneParser {
     if (!any.read_enum("type", kind, kGoalRegionKinds)) return false;
     bool ok = any.require("center") && any.read_vec3("center", region.center);
     if (kind == GoalRegionKind::kBox) {
-      if (any.has("radius")) any.error("radius", "does not apply to a box goal_region (its keys: type, center, half_extents)");
+      if (any.has("radius"))
+        any.error("radius",
+                  "does not apply to a box goal_region (its keys: type, center, half_extents)");
       ok = any.require("half_extents") && any.read_vec3("half_extents", region.half_extents) && ok;
-      if (ok && !(region.half_extents.x > 0 && region.half_extents.y > 0 &&
-                  region.half_extents.z > 0)) {
-        any.error("half_extents", "expected three numbers > 0, got " + vec_text(region.half_extents));
+      if (ok &&
+          !(region.half_extents.x > 0 && region.half_extents.y > 0 && region.half_extents.z > 0)) {
+        any.error("half_extents",
+                  "expected three numbers > 0, got " + vec_text(region.half_extents));
         ok = false;
       }
     } else {
-      if (any.has("half_extents")) any.error("half_extents", "does not apply to a sphere goal_region (its keys: type, center, radius)");
-      ok = any.require("radius") && any.read_number("radius", region.radius, NumberRule::positive()) && ok;
+      if (any.has("half_extents"))
+        any.error("half_extents",
+                  "does not apply to a sphere goal_region (its keys: type, center, radius)");
+      ok = any.require("radius") &&
+           any.read_number("radius", region.radius, NumberRule::positive()) && ok;
     }
     if (ok) region.kind = kind;
     return ok;
@@ -902,9 +908,9 @@ class SceneParser {
     k.read_int("min_steps", s.min_steps, 1, 100'000);
     const bool max_given = k.read_int("max_steps", s.max_steps, 1, 100'000);
     if (s.max_steps < s.min_steps)
-      k.error(max_given ? "max_steps" : "min_steps",
-              "max_steps (" + std::to_string(s.max_steps) + ") must be >= min_steps (" +
-                  std::to_string(s.min_steps) + ")");
+      k.error(max_given ? "max_steps" : "min_steps", "max_steps (" + std::to_string(s.max_steps) +
+                                                         ") must be >= min_steps (" +
+                                                         std::to_string(s.min_steps) + ")");
     k.read_int("max_propagations", s.max_propagations, 1, 100'000'000);
     k.read_number("goal_bias", s.goal_bias, NumberRule::closed(0.0, 1.0));
     k.read_int("control_samples", s.control_samples, 1, 1000);

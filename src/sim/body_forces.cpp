@@ -43,8 +43,8 @@ void add_squeeze(const SoftBodyModel& model, std::span<const Vec3> positions, co
   if (!(mean_radius > 0.0)) return;
   for (std::size_t i = 0; i < forces.size(); ++i) {
     const Vec3 r = positions[i] - centroid;
-    forces[i] -= (strength * model.masses[i] / (model.total_mass * mean_radius)) *
-                 (r - dot(r, axis) * axis);
+    forces[i] -=
+        (strength * model.masses[i] / (model.total_mass * mean_radius)) * (r - dot(r, axis) * axis);
   }
 }
 

@@ -37,7 +37,8 @@ GoalReading measure_goal(const GoalSpec& goal, const SoftBodyModel& model,
                          std::span<const Vec3> positions, const Vec3& centroid) {
   GoalReading r;
   if (goal.region.kind != GoalRegionKind::kNone) {
-    for (const Vec3& p : positions) r.distance = std::max(r.distance, distance_outside(goal.region, p));
+    for (const Vec3& p : positions)
+      r.distance = std::max(r.distance, distance_outside(goal.region, p));
     r.position_reached = r.distance <= 0.0 && !positions.empty();
   } else if (goal.test == GoalTest::kCentroid) {
     r.distance = norm(centroid - goal.goal);

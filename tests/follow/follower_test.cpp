@@ -144,8 +144,8 @@ TEST(FollowerTest, ConstraintFollowersStayNearThePath) {
   for (FollowerKind kind : {FollowerKind::kSoftConstraint, FollowerKind::kHybrid}) {
     testing::SpringCloudSimulator sim(ball());
     std::unique_ptr<Follower> follower = make_follower(settings_for(kind));
-    const PathRun run =
-        run_path(sim, *follower, point_goal(kPath.back(), 0.1, GoalTest::kCentroid), loose_limits());
+    const PathRun run = run_path(sim, *follower, point_goal(kPath.back(), 0.1, GoalTest::kCentroid),
+                                 loose_limits());
     EXPECT_LT(run.max_deviation, 0.15) << kFollowerKinds.name(kind);
   }
 }
@@ -171,8 +171,9 @@ TEST(FollowerTest, SpringStrainLimitStopsTheSegment) {
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kDrag));
   FollowLimits limits = loose_limits();
   limits.material.max_spring_strain = 0.01;
-  const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
+  const SegmentResult r =
+      follow_segment(sim, *follower, {kPath[0], kPath[1], false},
+                     point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kViolated);
   EXPECT_EQ(r.violation, MaterialViolation::kSpringStrain);
   EXPECT_GT(r.reading.max_spring_strain, 0.01);
@@ -185,8 +186,9 @@ TEST(FollowerTest, VolumeLimitStopsTheSegment) {
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kHybrid));
   FollowLimits limits = loose_limits();
   limits.material.min_volume_ratio = 1.01;  // the body starts at V/V0 = 1
-  const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
+  const SegmentResult r =
+      follow_segment(sim, *follower, {kPath[0], kPath[1], false},
+                     point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kViolated);
   EXPECT_EQ(r.violation, MaterialViolation::kVolumeLoss);
   EXPECT_EQ(r.steps, 1);
@@ -201,8 +203,9 @@ TEST(FollowerTest, StallDetectorEndsAFollowerWithoutProgress) {
   std::unique_ptr<Follower> follower = make_follower(s);
   FollowLimits limits = loose_limits();
   limits.stall_time = 0.5;
-  const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
+  const SegmentResult r =
+      follow_segment(sim, *follower, {kPath[0], kPath[1], false},
+                     point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kStalled);
   EXPECT_GE(sim.time(), 0.5);
   EXPECT_LE(sim.time(), 0.5 + 2 * kDt);
@@ -224,8 +227,9 @@ TEST(FollowerTest, TimeLimitEndsTheSegment) {
   std::unique_ptr<Follower> follower = make_follower(settings_for(FollowerKind::kHybrid));
   FollowLimits limits = loose_limits();
   limits.max_time = 0.25;
-  const SegmentResult r = follow_segment(sim, *follower, {kPath[0], kPath[1], false},
-                                         point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
+  const SegmentResult r =
+      follow_segment(sim, *follower, {kPath[0], kPath[1], false},
+                     point_goal(kPath.back(), 0.1, GoalTest::kCentroid), limits, kDt);
   EXPECT_EQ(r.outcome, SegmentOutcome::kTimeUp);
   EXPECT_GE(sim.time(), 0.25);
   EXPECT_LT(sim.time(), 0.25 + 2 * kDt);
@@ -278,10 +282,14 @@ TEST(FollowerTest, GoalTestsCentroidAndAnyNode) {
   const std::vector<Vec3> nodes = {{0.9, 0, 0}, {1.5, 0, 0}};
   const Vec3 centroid{1.2, 0, 0};
   const SoftBodyModel no_model;  // the point tests read the positions only
-  EXPECT_FALSE(goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kCentroid), no_model, nodes, centroid));
-  EXPECT_TRUE(goal_reached(point_goal({1, 0, 0}, 0.2, GoalTest::kCentroid), no_model, nodes, centroid));
-  EXPECT_TRUE(goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kAnyNode), no_model, nodes, centroid));
-  EXPECT_FALSE(goal_reached(point_goal({1, 0, 0}, 0.05, GoalTest::kAnyNode), no_model, nodes, centroid));
+  EXPECT_FALSE(
+      goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kCentroid), no_model, nodes, centroid));
+  EXPECT_TRUE(
+      goal_reached(point_goal({1, 0, 0}, 0.2, GoalTest::kCentroid), no_model, nodes, centroid));
+  EXPECT_TRUE(
+      goal_reached(point_goal({1, 0, 0}, 0.15, GoalTest::kAnyNode), no_model, nodes, centroid));
+  EXPECT_FALSE(
+      goal_reached(point_goal({1, 0, 0}, 0.05, GoalTest::kAnyNode), no_model, nodes, centroid));
 }
 
 // Every follower of the name table can be made, and is the one asked for.

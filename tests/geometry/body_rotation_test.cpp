@@ -44,9 +44,9 @@ TEST(BodyRotationTest, IgnoresAStretch) {
   std::vector<Vec3> stretched;
   for (const Vec3& v : mesh.vertices) stretched.push_back({1.4 * v.x, 0.8 * v.y, v.z});
   const std::vector<double> weights(mesh.vertices.size(), 1.0);
-  EXPECT_LT(max_entry_difference(best_fit_rotation(mesh.vertices, stretched, weights),
-                                 Mat3::identity()),
-            1e-12);
+  EXPECT_LT(
+      max_entry_difference(best_fit_rotation(mesh.vertices, stretched, weights), Mat3::identity()),
+      1e-12);
 }
 
 TEST(BodyRotationTest, EmptyOrWeightlessSetsGiveTheIdentity) {

@@ -117,7 +117,9 @@ TEST_P(KinodynamicPlannerTest, IsDeterministicForASeed) {
 INSTANTIATE_TEST_SUITE_P(Planners, KinodynamicPlannerTest,
                          ::testing::Values(PlannerKind::kKinodynamicRrt, PlannerKind::kSst,
                                            PlannerKind::kKpiece),
-                         [](const auto& planner) { return std::string(kPlannerKinds.name(planner.param)); });
+                         [](const auto& planner) {
+                           return std::string(kPlannerKinds.name(planner.param));
+                         });
 
 // A goal out of reach within the budget: the plan ends at the budget, honestly not solved.
 TEST(KinodynamicTest, BudgetEndsPlanning) {
@@ -140,8 +142,7 @@ TEST(KinodynamicTest, InterruptEndsPlanning) {
   std::atomic<int> flag{2};
   PlanningStop stop;
   stop.interrupt = &flag;
-  const KinodynamicPlan plan =
-      plan_kinodynamic(free_problem(PlannerKind::kSst, 1), *sim, stop);
+  const KinodynamicPlan plan = plan_kinodynamic(free_problem(PlannerKind::kSst, 1), *sim, stop);
   EXPECT_EQ(plan.end, KinodynamicEnd::kInterrupted);
   EXPECT_LE(plan.propagations, 6);
 }

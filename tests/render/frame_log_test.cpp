@@ -119,6 +119,7 @@ TEST(FrameLog, StatusRecordsReachTheirFrameOnly) {
     status.segment_from = 7;
     status.segment_to = 12;
     status.returning = true;
+    status.world_time = 4.25;
     writer->write_status(status);
     ASSERT_TRUE(writer->write_frame(0.0, mesh.vertices, {}));
     ASSERT_TRUE(writer->write_frame(0.1, mesh.vertices, {}));
@@ -135,6 +136,7 @@ TEST(FrameLog, StatusRecordsReachTheirFrameOnly) {
   EXPECT_EQ(frame.status->segment_from, 7);
   EXPECT_EQ(frame.status->segment_to, 12);
   EXPECT_TRUE(frame.status->returning);
+  EXPECT_EQ(frame.status->world_time, 4.25);
   ASSERT_TRUE(reader->next(frame).value());
   EXPECT_FALSE(frame.status.has_value());
 }

@@ -38,7 +38,7 @@ TEST(KinodynamicRunTest, LedgeIsClimbedAndTheReplayIsThePlan) {
   EXPECT_FALSE(k.controls.empty());
   EXPECT_GT(k.propagations, 0);
   EXPECT_EQ(k.sim_steps_per_step, sim_steps_per_step(shipped("ledge.yaml").planner.kinodynamic,
-                                                    r.dt));  // 0.1 s at the resolved dt
+                                                     r.dt));  // 0.1 s at the resolved dt
   EXPECT_TRUE(r.planning->final_goal.reached());
   EXPECT_LE(r.planning->distance_to_goal, 0.2);
   EXPECT_LE(r.stats.max_spring_strain, 0.5);

@@ -1,13 +1,14 @@
 // The goal test (body_goal.hpp) and the whole-body force patterns (body_forces.hpp) against
 // hand-computed values and the conservation laws they promise.
 
+#include "softplan/sim/body_goal.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "softplan/geometry/generators.hpp"
 #include "softplan/sim/body_forces.hpp"
-#include "softplan/sim/body_goal.hpp"
 #include "softplan/sim/material_monitor.hpp"
 
 namespace softplan {

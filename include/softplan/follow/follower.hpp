@@ -106,12 +106,12 @@ struct FollowLimits {
   const ObstacleField* obstacles = nullptr;
   const MovingObstacles* moving = nullptr;  // with `obstacles`: judged in their frames too
   double penetration_margin = 0.0;          // m
-  double max_time = 5.0;            // s, absolute simulated time at which following stops
-  double stall_time = 3.0;          // s
-  double stall_distance = 0.01;     // m
-  double arrive_tolerance = 0.0;    // m; > 0: a segment also ends when the centroid is this close
-                                    // to `to` (used when driving back to a milestone)
-  std::function<bool()> stop;       // polled before every step; true ends the segment (kStopped)
+  double max_time = 5.0;                    // s, absolute simulated time at which following stops
+  double stall_time = 3.0;                  // s
+  double stall_distance = 0.01;             // m
+  double arrive_tolerance = 0.0;  // m; > 0: a segment also ends when the centroid is this close
+                                  // to `to` (used when driving back to a milestone)
+  std::function<bool()> stop;     // polled before every step; true ends the segment (kStopped)
 };
 
 // The followers' orientation assist (task.goal_orientation): on the last segment, within this

@@ -79,7 +79,7 @@ struct KinodynamicPlan {
   // m, the planner's goal cost at the end of the plan: GoalReading::distance plus, with an
   // orientation goal, the arc the bounding radius sweeps over the orientation error.
   double goal_distance = 0.0;
-  std::int64_t propagations = 0;       // propagation steps run (each restores or continues)
+  std::int64_t propagations = 0;          // propagation steps run (each restores or continues)
   std::int64_t invalid_propagations = 0;  // ... that ended at a broken limit
   std::int64_t restores = 0;              // snapshot restores (a continued chain needs none)
   std::int64_t sim_steps = 0;             // simulator steps taken while planning

@@ -154,10 +154,10 @@ inline constexpr EnumTable<KinodynamicEnd> kKinodynamicEnds{kKinodynamicEndNames
 // What the point-robot loop did about moving obstacles (report.json: planning "moving_obstacles").
 struct MovingObstacleTrace {
   MovingObstaclePolicy policy = MovingObstaclePolicy::kWait;
-  int waits = 0;               // times the body was held at a milestone for a moving obstacle
-  double wait_seconds = 0.0;   // s of simulated time spent holding
-  int temporary_blocks = 0;    // edges taken out for planner.wait_time
-  int edges_restored = 0;      // ... and put back once that time had passed
+  int waits = 0;              // times the body was held at a milestone for a moving obstacle
+  double wait_seconds = 0.0;  // s of simulated time spent holding
+  int temporary_blocks = 0;   // edges taken out for planner.wait_time
+  int edges_restored = 0;     // ... and put back once that time had passed
 };
 
 // What a planning run adds.

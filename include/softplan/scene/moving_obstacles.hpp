@@ -21,8 +21,8 @@ struct MovingHit {
 };
 
 struct MovingSweepHit {
-  double t = 0.0;  // fraction of the step, [0, 1]
-  Vec3 normal;     // unit, facing the side the node came from
+  double t = 0.0;              // fraction of the step, [0, 1]
+  Vec3 normal;                 // unit, facing the side the node came from
   std::int32_t obstacle = -1;  // scene index
   Vec3 velocity;               // m/s, the obstacle's at the step's end
   Vec3 point;                  // m, where the node meets the surface, at the step's end

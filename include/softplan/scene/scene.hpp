@@ -81,9 +81,9 @@ enum class GoalTest { kCentroid, kAnyNode };
 enum class GoalRegionKind { kNone, kBox, kSphere };
 struct GoalRegion {
   GoalRegionKind kind = GoalRegionKind::kNone;
-  Vec3 center;                        // m
-  Vec3 half_extents{0.5, 0.5, 0.5};   // kBox, m (axis-aligned)
-  double radius = 0.5;                // kSphere, m
+  Vec3 center;                       // m
+  Vec3 half_extents{0.5, 0.5, 0.5};  // kBox, m (axis-aligned)
+  double radius = 0.5;               // kSphere, m
 };
 
 // `task.goal_orientation`: a body axis (in the rest mesh's frame) that must point along a world
@@ -92,15 +92,15 @@ struct GoalRegion {
 // opposite count the same (an ellipsoid has no front).
 struct GoalOrientation {
   bool enabled = false;
-  Vec3 body_axis{1, 0, 0};   // unit, rest frame
-  Vec3 direction{1, 0, 0};   // unit, world
+  Vec3 body_axis{1, 0, 0};  // unit, rest frame
+  Vec3 direction{1, 0, 0};  // unit, world
   double tolerance_deg = 15.0;
   bool symmetric = true;
 };
 
 struct TaskSettings {
   Vec3 start;
-  Vec3 goal;  // with a goal_region and no `goal` key: the region's centre
+  Vec3 goal;                    // with a goal_region and no `goal` key: the region's centre
   double goal_tolerance = 0.1;  // m
   GoalTest goal_test = GoalTest::kCentroid;
   GoalRegion goal_region;  // kind kNone: the goal test above alone
@@ -121,9 +121,9 @@ enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt,
 // (N, compressing the body across the force direction) and, with a goal orientation, a torque
 // (N·m).
 struct KinodynamicSettings {
-  double max_force = 0.0;      // N, total; 0: follower.force
-  double squeeze_force = 0.0;  // N; 0: no squeeze control
-  double max_torque = 0.0;     // N·m; 0: no torque control (used with task.goal_orientation)
+  double max_force = 0.0;       // N, total; 0: follower.force
+  double squeeze_force = 0.0;   // N; 0: no squeeze control
+  double max_torque = 0.0;      // N·m; 0: no torque control (used with task.goal_orientation)
   double step_duration = 0.05;  // s, one propagation step (whole simulation steps)
   int min_steps = 1;            // a control lasts min_steps..max_steps propagation steps
   int max_steps = 10;

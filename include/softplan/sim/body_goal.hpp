@@ -42,8 +42,8 @@ struct GoalReading {
 }
 
 // The body axis of goal.orientation as it points now (unit, world): R · body_axis.
-[[nodiscard]] Vec3 current_body_axis(const GoalOrientation& orientation,
-                                     const SoftBodyModel& model, std::span<const Vec3> positions);
+[[nodiscard]] Vec3 current_body_axis(const GoalOrientation& orientation, const SoftBodyModel& model,
+                                     std::span<const Vec3> positions);
 
 // How far a point is outside the region (m, 0 inside).
 [[nodiscard]] double distance_outside(const GoalRegion& region, const Vec3& p);

@@ -203,14 +203,14 @@ void ContactResolver::resolve_moving(std::span<const Vec3> start_positions,
     for (const MovingHit& m : moving_hits_) {
       if (!(m.hit.signed_distance < margin)) continue;
       x += m.hit.normal * (margin - m.hit.signed_distance);
-      respond_relative(v, m.hit.normal, restitution, combined_friction(m.hit.obstacle),
-                       m.velocity);
+      respond_relative(v, m.hit.normal, restitution, combined_friction(m.hit.obstacle), m.velocity);
       touched = true;
     }
     if (!touched) continue;
     ++counts.vertex_contacts;
     for (const MovingHit& m : moving_hits_)
-      counts.max_penetration = std::max(counts.max_penetration, -dot(x - m.hit.point, m.hit.normal));
+      counts.max_penetration =
+          std::max(counts.max_penetration, -dot(x - m.hit.point, m.hit.normal));
   }
 }
 

@@ -12,8 +12,8 @@
 //     'S' status:  f64 V/V0, f64 max strain, i32 replans, i32 segment from, i32 segment to,
 //                  u8 returning, f64 world time (the simulator's clock, where moving obstacles
 //                  are; absent in logs written before it: 8 bytes shorter) — what the heads-up
-//                  line shows (annotation.hpp) for the next frame only. Logs written before it existed have none: their frames' status is
-//                  unknown, and older readers skip it.
+//                  line shows (annotation.hpp) for the next frame only. Logs written before it
+//                  existed have none: their frames' status is unknown, and older readers skip it.
 //
 // All little-endian. Positions are stored as float32: 0.1 µm resolution at 1 m, far below a
 // pixel, for 16 bytes per node per frame (a 642-node body at 30 frames/s: 0.3 MB per simulated

@@ -6,7 +6,9 @@
 //   - each frame's strain colours as accessors listed in the body mesh's `extras`
 //     (`softplan_frame_colors`, with `softplan_frame_times`): glTF has no animated vertex colours,
 //     the viewer page swaps them itself;
-//   - the obstacles (one mesh, vertex-coloured, as the renderer draws them), the world bounds, and
+//   - the obstacles (one mesh, vertex-coloured, as the renderer draws them); each moving obstacle
+//     its own node (named "obstacles" too) with a translation per frame, as a STEP translation
+//     channel and in the node's extras (`softplan_frame_translations`); the world bounds, and
 //     the last roadmap overlay as line primitives named "roadmap", "path" and "removed";
 //   - the scene's camera as a perspective camera node named "camera".
 // Positions in metres, y up as in glTF when the scene's gravity is along −y (the scenes' usual up).
