@@ -316,6 +316,7 @@ void add_moving_obstacles(GltfBuilder& b, tinygltf::Model& model, const Scene& s
     mesh.name = "moving obstacle " + o.name;
     mesh.primitives.push_back(prim);
     std::vector<Vec3> moves;
+    moves.reserve(world.size());
     const Vec3 first = motion_offset(o.motion, world.front());
     for (const double w : world) moves.push_back(motion_offset(o.motion, w) - first);
     const int moves_id = b.vec3(flat(moves), 0, false);

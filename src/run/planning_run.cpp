@@ -284,14 +284,17 @@ class PlanningLoop {
     const double speed = scene_.follower.speed;
     const double duration = length / speed + kWaitSlack;
     const double reach = context_.model().bounding_radius + scene_.planner.clearance;
-    const double spacing = 0.5 * reach;
-    for (double tau = t; tau <= t + duration; tau += kWaitTimeStep) {
+    const double spacing = std::max(0.5 * reach, 1e-3);
+    const auto times = static_cast<int>(std::ceil(duration / kWaitTimeStep));
+    for (int i = 0; i <= times; ++i) {
+      const double tau = t + i * kWaitTimeStep;
       const double expected = speed * (tau - t);
       const double lo = std::clamp(expected - speed * kWaitSlack, 0.0, length);
       const double hi = std::clamp(expected + spacing, 0.0, length);
-      for (double s = lo;; s = std::min(s + spacing, hi)) {
-        if (!moving.is_clear(segment.from + dir * s, reach, tau)) return true;
-        if (s >= hi) break;
+      const auto points = static_cast<int>(std::ceil((hi - lo) / spacing));
+      for (int k = 0; k <= points; ++k) {
+        const double along = std::min(lo + k * spacing, hi);
+        if (!moving.is_clear(segment.from + dir * along, reach, tau)) return true;
       }
     }
     return false;
