@@ -53,8 +53,14 @@ Vec3 orientation_torque(const GoalOrientation& orientation, const SoftBodyModel&
     inertia += model.masses[i] * squared_norm(positions[i] - centroid);
   inertia *= 2.0 / 3.0;
   const double damping = 2.0 * std::sqrt(stiffness * inertia);
-  return stiffness * cross(axis, target) -
-         damping * angular_velocity(model, positions, velocities, centroid);
+  Vec3 turn = cross(axis, target);
+  if (norm(turn) < 1e-6 && dot(axis, target) < 0.0) {
+    // Exactly reversed (only possible without symmetry): any perpendicular turns it, at full
+    // strength (sin 90°).
+    turn = cross(axis, std::abs(axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0});
+    turn = normalized(turn);
+  }
+  return stiffness * turn - damping * angular_velocity(model, positions, velocities, centroid);
 }
 
 SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegment& segment,

@@ -172,13 +172,15 @@ struct PropagationCounters {
 class BodyPropagator final : public oc::StatePropagator {
  public:
   BodyPropagator(oc::SpaceInformation* si, const KinodynamicProblem& problem, Simulator& sim,
-                 const ControlLayout& layout, SnapshotTally& tally, PropagationCounters& counters)
+                 const ControlLayout& layout, SnapshotTally& tally, PropagationCounters& counters,
+                 const PlanningStop& stop)
       : oc::StatePropagator(si),
         problem_(problem),
         sim_(sim),
         layout_(layout),
         tally_(tally),
         counters_(counters),
+        stop_(stop),
         steps_(sim_steps_per_step(problem.settings, problem.dt)),
         forces_(sim.model().node_count()) {}
 
@@ -186,8 +188,17 @@ class BodyPropagator final : public oc::StatePropagator {
                  ob::State* result) const override {
     const auto* from = state->as<BodyState>();
     auto* to = result->as<BodyState>();
+    // The budget and the stop hold inside a planner iteration too: one extension may ask for
+    // control_samples × max_steps propagations.
+    if (counters_.propagations >= problem_.settings.max_propagations ||
+        stop_.due() != StopReason::kNone) {
+      mark_invalid(from, to);
+      return;
+    }
     ++counters_.propagations;
-    if (!from->snapshot || !from->valid) {
+    // A goal state is not propagated further: the motion ends where the goal test passed (the
+    // planners judge the goal at the ends of motions, the replay at every propagation step).
+    if (!from->snapshot || !from->valid || from->at_goal) {
       mark_invalid(from, to);
       return;
     }
@@ -208,9 +219,7 @@ class BodyPropagator final : public oc::StatePropagator {
     const SoftBodyModel& model = sim_.model();
     const std::span<const Vec3> x = sim_.positions();
     const Vec3 c = mass_centroid(model, x);
-    Vec3 v;
-    const std::span<const Vec3> u = sim_.velocities();
-    for (std::size_t i = 0; i < u.size(); ++i) v += u[i] * (model.masses[i] / model.total_mass);
+    const Vec3 v = mean_velocity(model, sim_.velocities());
     const GoalReading reading = measure_goal(problem_.goal, model, x, c);
     to->values[0] = c.x;
     to->values[1] = c.y;
@@ -272,6 +281,7 @@ class BodyPropagator final : public oc::StatePropagator {
   ControlLayout layout_;
   SnapshotTally& tally_;
   PropagationCounters& counters_;
+  const PlanningStop& stop_;
   int steps_;
   mutable std::vector<Vec3> forces_;
   mutable std::vector<Vec3> before_;
@@ -416,11 +426,15 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   const Aabb& b = problem.bounds;
   const Vec3 lo = b.min;
   const Vec3 hi = b.max;
+  // OMPL drops a start outside the state bounds: a body thrown faster than max_speed widens them.
+  const Vec3 v0 = mean_velocity(sim.model(), sim.velocities());
+  const double speed_bound =
+      std::max({k.max_speed, std::abs(v0.x), std::abs(v0.y), std::abs(v0.z)}) * (1.0 + 1e-9);
   for (int i = 0; i < 3; ++i) {
     bounds.setLow(i, i == 0 ? lo.x : i == 1 ? lo.y : lo.z);
     bounds.setHigh(i, i == 0 ? hi.x : i == 1 ? hi.y : hi.z);
-    bounds.setLow(i + 3, -k.max_speed);
-    bounds.setHigh(i + 3, k.max_speed);
+    bounds.setLow(i + 3, -speed_bound);
+    bounds.setHigh(i + 3, speed_bound);
   }
   space->setBounds(bounds);
   space->registerDefaultProjection(std::make_shared<CentroidProjection>(space.get(), body_radius));
@@ -443,7 +457,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   oc::SimpleSetup setup(controls);
   const oc::SpaceInformationPtr& si = setup.getSpaceInformation();
   setup.setStatePropagator(
-      std::make_shared<BodyPropagator>(si.get(), problem, sim, layout, tally, counters));
+      std::make_shared<BodyPropagator>(si.get(), problem, sim, layout, tally, counters, stop));
   setup.setStateValidityChecker(std::make_shared<BodyValidity>(si.get(), problem.bounds));
   si->setPropagationStepSize(step_seconds);
   si->setMinMaxControlDuration(static_cast<unsigned>(k.min_steps),
@@ -458,14 +472,12 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     auto* s = start.get();
     const SoftBodyModel& model = sim.model();
     const Vec3 c = mass_centroid(model, sim.positions());
-    Vec3 v;
-    for (std::size_t i = 0; i < model.node_count(); ++i)
-      v += sim.velocities()[i] * (model.masses[i] / model.total_mass);
-    const double values[7] = {c.x, c.y, c.z, v.x, v.y, v.z, sim.time()};
+    const double values[7] = {c.x, c.y, c.z, v0.x, v0.y, v0.z, sim.time()};
     std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
     const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
     s->at_goal = reading.reached();
     s->goal_distance = goal_cost(reading, problem.goal, body_radius);
+    plan.goal_distance = s->goal_distance;  // until a path says otherwise
     s->snapshot = std::make_shared<const StoredSnapshot>(sim.snapshot(), tally);
     counters.at_snapshot = s->snapshot->id;
     setup.setStartState(start);

@@ -75,6 +75,9 @@ std::uint64_t field_hash(const ObstacleField& field) {
   for (const Obstacle& o : field.obstacles()) {
     const int kind = static_cast<int>(o.kind);
     h.bytes(&kind, sizeof kind);
+    // A moving obstacle is not in the planner's field: the same shape still is another scene.
+    const int moving = o.motion.moving() ? 1 : 0;
+    h.bytes(&moving, sizeof moving);
     h.vec(o.normal);
     h.number(o.offset);
     h.vec(o.center);

@@ -282,7 +282,10 @@ class PlanningLoop {
     const double length = norm(segment.to - segment.from);
     const Vec3 dir = length > 0.0 ? (segment.to - segment.from) / length : Vec3{};
     const double speed = scene_.follower.speed;
-    const double duration = length / speed + kWaitSlack;
+    // No longer than the run's simulated time left (a crawling follower would ask for years).
+    const double duration =
+        std::min(length / speed + kWaitSlack,
+                 std::max(0.0, scene_.simulation.max_time - context_.clock().time) + kWaitSlack);
     const double reach = context_.model().bounding_radius + scene_.planner.clearance;
     const double spacing = std::max(0.5 * reach, 1e-3);
     const auto times = static_cast<int>(std::ceil(duration / kWaitTimeStep));
@@ -306,11 +309,14 @@ class PlanningLoop {
                                       bool& replan) {
     if (!segment_blocked(segment, sim_.time())) return std::nullopt;
     MovingObstacleTrace& trace = *report_.moving;
-    if (scene_.planner.moving_obstacles == MovingObstaclePolicy::kWait) {
+    // Past planner.max_replans temporary blocks the loop only waits: each block may regrow the
+    // roadmap, and a block costs no simulated time to bound it.
+    const bool may_block = trace.temporary_blocks < scene_.planner.max_replans;
+    if (scene_.planner.moving_obstacles == MovingObstaclePolicy::kWait || !may_block) {
       ++trace.waits;
       const double give_up = sim_.time() + scene_.planner.wait_time;
       while (segment_blocked(segment, sim_.time())) {
-        if (sim_.time() >= give_up) break;
+        if (may_block && sim_.time() >= give_up) break;
         if (std::optional<Ending> ended = hold(segment.from, kHoldSeconds)) return ended;
       }
       if (!segment_blocked(segment, sim_.time())) return std::nullopt;
@@ -341,7 +347,7 @@ class PlanningLoop {
     for (const TemporaryBlock& b : temporary_) first = std::min(first, b.until);
     ++report_.moving->waits;
     const Vec3 anchor = roadmap_.milestone(current_);
-    while (sim_.time() < first)
+    while (sim_.time() < first - 0.5 * dt_)
       if (std::optional<Ending> ended = hold(anchor, first - sim_.time())) return ended;
     return std::nullopt;
   }
@@ -358,13 +364,12 @@ class PlanningLoop {
     std::vector<Vec3> before;
     PenetrationScratch scratch;
     const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
-    while (sim_.time() < until - 0.5 * dt_) {
+    // At least one step, whatever `seconds` is: every caller loops until the clock has moved.
+    do {
       if (std::optional<Ending> stopped = stop_ending()) return stopped;
       if (context_.clock().time >= scene_.simulation.max_time) return sim_time_up(" while waiting");
       const Vec3 c = mass_centroid(model, sim_.positions());
-      Vec3 v;
-      for (std::size_t i = 0; i < model.node_count(); ++i)
-        v += sim_.velocities()[i] * (model.masses[i] / model.total_mass);
+      const Vec3 v = mean_velocity(model, sim_.velocities());
       std::fill(forces.begin(), forces.end(), Vec3{});
       add_uniform_force(model, -model.total_mass * (k * (c - anchor) + 2.0 * std::sqrt(k) * v),
                         forces);
@@ -385,7 +390,7 @@ class PlanningLoop {
                       "milestone " +
                           std::to_string(current_),
                       ""};
-    }
+    } while (sim_.time() < until - 0.5 * dt_);
     return std::nullopt;
   }
 

@@ -2,6 +2,7 @@
 add_library(softplan_scene STATIC
   obstacle_field.cpp
   obstacle_motion.cpp
+  goal_region.cpp
   moving_obstacles.cpp
   scene_loader.cpp
   scene_overrides.cpp

@@ -28,6 +28,12 @@ Aabb still_bounds(const Obstacle& o) {
   return {{-big, -big, -big}, {big, big, big}};
 }
 
+// The obstacle's velocity over [t0, t1]: the mean when the interval is not empty.
+Vec3 step_velocity(const ObstacleMotion& m, double t0, double t1) {
+  if (t1 > t0) return (motion_offset(m, t1) - motion_offset(m, t0)) / (t1 - t0);
+  return motion_velocity(m, t1);
+}
+
 bool overlap(const Vec3& lo, const Vec3& hi, const Vec3& blo, const Vec3& bhi) {
   return lo.x <= bhi.x && hi.x >= blo.x && lo.y <= bhi.y && hi.y >= blo.y && lo.z <= bhi.z &&
          hi.z >= blo.z;
@@ -57,8 +63,8 @@ bool MovingObstacles::may_reach(const Vec3& lo, const Vec3& hi, double t0, doubl
   return false;
 }
 
-void MovingObstacles::contacts(const Vec3& p, double margin, double t,
-                               std::vector<MovingHit>& out) const {
+void MovingObstacles::contacts(const Vec3& p, double margin, double t, std::vector<MovingHit>& out,
+                               double t_before) const {
   std::vector<ObstacleHit> hits;
   for (const Entry& e : entries_) {
     const Vec3 d = motion_offset(e.motion, t);
@@ -68,7 +74,7 @@ void MovingObstacles::contacts(const Vec3& p, double margin, double t,
       h.point += d;
       h.obstacle = e.index;
       h.triangle = -1;  // the entry's own triangle list, meaningless outside it
-      out.push_back({h, motion_velocity(e.motion, t)});
+      out.push_back({h, step_velocity(e.motion, t_before, t)});
     }
   }
 }
@@ -83,7 +89,7 @@ std::optional<MovingSweepHit> MovingObstacles::sweep(const Vec3& p0, double t0, 
     const Vec3 b = p1 - d1;
     const std::optional<ObstacleField::SweepHit> hit = e.field.sweep(a, b);
     if (!hit || (first && hit->t >= first->t)) continue;
-    first = MovingSweepHit{hit->t, hit->normal, e.index, motion_velocity(e.motion, t1),
+    first = MovingSweepHit{hit->t, hit->normal, e.index, step_velocity(e.motion, t0, t1),
                            a + (b - a) * hit->t + d1};
   }
   return first;

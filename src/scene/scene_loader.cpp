@@ -32,6 +32,7 @@
 #include "softplan/geometry/mesh_import.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
 #include "softplan/geometry/mesh_validation.hpp"
+#include "softplan/scene/goal_region.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
@@ -512,11 +513,18 @@ class SceneParser {
   // obstacles[i].motion: {type: linear | oscillate | keyframes, ...} (obstacle_motion.hpp).
   void read_motion(const MapReader& o, ObstacleMotion& motion) {
     const YAML::Node node = o.value("motion");
-    std::size_t type = 0;
-    {
+    // The type picks the keys; without a valid one a reader of every motion key reports why
+    // (once: the typed reader below is built only when the type is known).
+    std::size_t type = kMotionTypes.size();
+    if (node.IsMap() && node["type"] && node["type"].IsScalar()) {
+      const auto it = std::find(kMotionTypes.begin(), kMotionTypes.end(), node["type"].Scalar());
+      type = static_cast<std::size_t>(it - kMotionTypes.begin());
+    }
+    if (type == kMotionTypes.size()) {
       const MapReader any = o.child("motion", kAllMotionKeys);
-      if (!any.is_map() || !any.require("type") || !any.read_choice("type", kMotionTypes, type))
-        return;
+      std::size_t ignored = 0;
+      if (any.is_map() && any.require("type")) any.read_choice("type", kMotionTypes, ignored);
+      return;
     }
     const std::span<const std::string_view> allowed =
         type == 0   ? std::span<const std::string_view>(kLinearMotionKeys)
@@ -686,6 +694,7 @@ class SceneParser {
     t.read_number("goal_tolerance", task.goal_tolerance, NumberRule::positive());
     t.read_enum("goal_test", task.goal_test, kGoalTests);
     read_goal_orientation(t, task.goal_orientation);
+    if (region_ok) check_goal_in_region(t, task, goal_ok);
     task_start_ = start_ok ? t.location_of("start") : t.location();
     task_goal_ = goal_ok ? t.location_of("goal") : t.location();
     task_start_ok_ = start_ok;
@@ -721,6 +730,22 @@ class SceneParser {
     }
     if (ok) region.kind = kind;
     return ok;
+  }
+
+  // With a goal region the point test does not apply, and an explicit goal (the point the
+  // roadmap plans to) must lie inside the region.
+  static void check_goal_in_region(const MapReader& t, const TaskSettings& task, bool goal_ok) {
+    for (const std::string_view key : {"goal_tolerance", "goal_test"}) {
+      if (t.has(key))
+        t.sink().notice(t.location_of(key), t.key_path(key),
+                        "has no effect with task.goal_region (the whole body must end inside "
+                        "the region)");
+    }
+    if (t.has("goal") && goal_ok && distance_outside(task.goal_region, task.goal) > 0.0)
+      t.error("goal", "task.goal " + vec_text(task.goal) +
+                          " is outside task.goal_region: the planner would aim at a point the "
+                          "goal test can never accept there; leave `goal` out to aim at the "
+                          "region's centre");
   }
 
   // task.goal_orientation: {body_axis, direction, tolerance_deg, symmetric}.

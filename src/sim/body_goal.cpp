@@ -11,23 +11,6 @@ GoalSpec goal_spec(const TaskSettings& task) {
   return {task.goal, task.goal_tolerance, task.goal_test, task.goal_region, task.goal_orientation};
 }
 
-double distance_outside(const GoalRegion& region, const Vec3& p) {
-  const Vec3 d = p - region.center;
-  switch (region.kind) {
-    case GoalRegionKind::kBox: {
-      const Vec3 out{std::max(std::abs(d.x) - region.half_extents.x, 0.0),
-                     std::max(std::abs(d.y) - region.half_extents.y, 0.0),
-                     std::max(std::abs(d.z) - region.half_extents.z, 0.0)};
-      return norm(out);
-    }
-    case GoalRegionKind::kSphere:
-      return std::max(norm(d) - region.radius, 0.0);
-    case GoalRegionKind::kNone:
-      break;
-  }
-  return 0.0;
-}
-
 Vec3 current_body_axis(const GoalOrientation& orientation, const SoftBodyModel& model,
                        std::span<const Vec3> positions) {
   return best_fit_rotation(model.rest_positions, positions, model.masses) * orientation.body_axis;

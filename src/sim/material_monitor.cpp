@@ -248,4 +248,8 @@ Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions) 
   return model.total_mass > 0.0 ? sum / model.total_mass : Vec3{};
 }
 
+Vec3 mean_velocity(const SoftBodyModel& model, std::span<const Vec3> velocities) {
+  return mass_centroid(model, velocities);  // the same weighted mean
+}
+
 }  // namespace softplan

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <memory>
 
 #include "softplan/geometry/generators.hpp"
@@ -72,17 +73,18 @@ bool replay_reaches_goal(Simulator& sim, const KinodynamicPlan& plan,
 
 class KinodynamicPlannerTest : public ::testing::TestWithParam<PlannerKind> {};
 
-// Over seeds 1..5, at least 3 plans are exact (KPIECE, which never steers toward the goal, solves
-// 3 of these 5; RRT and SST 5) and every exact plan replays into the goal.
+// Over seeds 1..8, RRT and SST make exact plans for at least 7 (measured: all 8), KPIECE, which
+// never steers toward the goal, for at least 2 (measured: 3); every exact plan replays into the
+// goal. and every exact plan replays into the goal.
 TEST_P(KinodynamicPlannerTest, ReachesAGoalInFreeSpaceAndReplaysExactly) {
   const Scene scene = free_scene();
   int solved = 0;
-  for (unsigned seed = 1; seed <= 5; ++seed) {
+  for (unsigned seed = 1; seed <= 8; ++seed) {
     const std::unique_ptr<Simulator> sim = make_body(scene);
     const SimSnapshot start = sim->snapshot();
     const KinodynamicProblem problem = free_problem(GetParam(), seed);
     const KinodynamicPlan plan = plan_kinodynamic(problem, *sim);
-    EXPECT_LE(plan.propagations, problem.settings.max_propagations + problem.settings.max_steps);
+    EXPECT_LE(plan.propagations, problem.settings.max_propagations);
     EXPECT_GE(plan.peak_snapshots, 1U);
     if (!plan.solved()) continue;
     ++solved;
@@ -95,7 +97,9 @@ TEST_P(KinodynamicPlannerTest, ReachesAGoalInFreeSpaceAndReplaysExactly) {
     ASSERT_TRUE(sim->restore(start).ok());
     EXPECT_TRUE(replay_reaches_goal(*sim, plan, problem)) << "seed " << seed;
   }
-  EXPECT_GE(solved, 3) << kPlannerKinds.name(GetParam());
+  EXPECT_GE(solved, GetParam() == PlannerKind::kKpiece ? 2 : 7) << kPlannerKinds.name(GetParam());
+  std::printf("%s: %d of 8 seeds solved\n", std::string(kPlannerKinds.name(GetParam())).c_str(),
+              solved);
 }
 
 // The same seed plans the same controls, bit for bit.
@@ -131,8 +135,7 @@ TEST(KinodynamicTest, BudgetEndsPlanning) {
   problem.goal.tolerance = 0.01;
   const KinodynamicPlan plan = plan_kinodynamic(problem, *sim);
   EXPECT_EQ(plan.end, KinodynamicEnd::kBudget);
-  EXPECT_GE(plan.propagations, 20);
-  EXPECT_LE(plan.propagations, 20 + problem.settings.max_steps);
+  EXPECT_EQ(plan.propagations, 20);  // checked inside an extension too, not only between them
   EXPECT_GT(plan.goal_distance, 0.01);
 }
 
@@ -144,7 +147,20 @@ TEST(KinodynamicTest, InterruptEndsPlanning) {
   stop.interrupt = &flag;
   const KinodynamicPlan plan = plan_kinodynamic(free_problem(PlannerKind::kSst, 1), *sim, stop);
   EXPECT_EQ(plan.end, KinodynamicEnd::kInterrupted);
-  EXPECT_LE(plan.propagations, 6);
+  EXPECT_EQ(plan.propagations, 0);
+}
+
+// A start faster than kinodynamic.max_speed is still a start (OMPL drops a start outside its
+// state bounds; the bounds widen to hold it).
+TEST(KinodynamicTest, AFastStartIsPlannedFrom) {
+  Scene scene = free_scene();
+  scene.body.velocity = {3.0, 0, 0};  // above max_speed (2 m/s)
+  const std::unique_ptr<Simulator> sim = make_body(scene);
+  KinodynamicProblem problem = free_problem(PlannerKind::kKinodynamicRrt, 1);
+  problem.settings.max_propagations = 50;
+  const KinodynamicPlan plan = plan_kinodynamic(problem, *sim);
+  EXPECT_GT(plan.propagations, 0);
+  EXPECT_GT(plan.tree_states, 1U);
 }
 
 // A strain limit the body breaks under any push: nothing valid is ever propagated.

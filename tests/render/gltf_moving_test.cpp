@@ -7,9 +7,9 @@
 
 #include <cstring>
 
+#include "scene_geometry.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/render/gltf_export.hpp"
-#include "scene_geometry.hpp"
 
 namespace softplan::render {
 namespace {
@@ -63,7 +63,8 @@ TEST(GltfMoving, TheMovingNodeHasATranslationPerFrame) {
     frames[k].status = status;
   }
   Camera camera;
-  Result<std::vector<std::uint8_t>> glb = export_run_glb(scene, header, frames, nullptr, camera, 1.0);
+  Result<std::vector<std::uint8_t>> glb =
+      export_run_glb(scene, header, frames, nullptr, camera, 1.0);
   ASSERT_TRUE(glb.ok());
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -76,15 +77,14 @@ TEST(GltfMoving, TheMovingNodeHasATranslationPerFrame) {
   for (std::size_t n = 0; n < model.nodes.size(); ++n)
     if (model.nodes[n].extras.Has("softplan_frame_translations")) moving = static_cast<int>(n);
   ASSERT_GE(moving, 0);
-  const int accessor =
-      model.nodes[static_cast<std::size_t>(moving)].extras.Get("softplan_frame_translations")
-          .GetNumberAsInt();
+  const int accessor = model.nodes[static_cast<std::size_t>(moving)]
+                           .extras.Get("softplan_frame_translations")
+                           .GetNumberAsInt();
   const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(accessor)];
   ASSERT_EQ(a.count, 3U);
   const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  const unsigned char* data =
-      model.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset +
-      a.byteOffset;
+  const unsigned char* data = model.buffers[static_cast<std::size_t>(view.buffer)].data.data() +
+                              view.byteOffset + a.byteOffset;
   for (std::size_t k = 0; k < 3; ++k) {
     float xyz[3];
     std::memcpy(xyz, data + 12 * k, 12);

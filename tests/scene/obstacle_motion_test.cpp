@@ -73,8 +73,14 @@ TEST(ObstacleMotionTest, RangeContainsTheMotion) {
   keys.times = {0.0, 0.3, 0.6};
   keys.offsets = {{0, 0, 0}, {1, -1, 0}, {0, 0, 0}};
   for (const ObstacleMotion& m : {osc, keys}) {
-    for (const auto& [t0, t1] : {std::pair{0.0, 0.05}, {0.1, 0.2}, {0.2, 0.45}, {0.0, 3.0}}) {
+    // [0.2, 0.3] is shorter than a quarter period and holds the oscillation's extremum at 0.25.
+    for (const auto& [t0, t1] :
+         {std::pair{0.0, 0.05}, {0.1, 0.2}, {0.2, 0.3}, {0.2, 0.45}, {0.0, 3.0}}) {
       const OffsetRange r = motion_range(m, t0, t1);
+      if (m.kind == MotionKind::kOscillate && t0 == 0.2 && t1 == 0.3) {
+        EXPECT_NEAR(r.hi.x, 0.2, 1e-12);  // reached at t = 0.25 only, not at either end
+        EXPECT_NEAR(r.lo.y, -0.4, 1e-12);
+      }
       for (int k = 0; k <= 200; ++k) {
         const Vec3 d = motion_offset(m, t0 + (t1 - t0) * k / 200.0);
         EXPECT_GE(d.x, r.lo.x - 1e-12);

@@ -7,6 +7,7 @@
 // obstacle. The static obstacles stay in the scene's ObstacleField, which leaves these out.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -24,7 +25,7 @@ struct MovingSweepHit {
   double t = 0.0;              // fraction of the step, [0, 1]
   Vec3 normal;                 // unit, facing the side the node came from
   std::int32_t obstacle = -1;  // scene index
-  Vec3 velocity;               // m/s, the obstacle's at the step's end
+  Vec3 velocity;               // m/s, the obstacle's mean over the step
   Vec3 point;                  // m, where the node meets the surface, at the step's end
 };
 
@@ -43,8 +44,11 @@ class MovingObstacles {
   [[nodiscard]] bool may_reach(const Vec3& lo, const Vec3& hi, double t0, double t1) const;
 
   // Every moving obstacle whose surface is within `margin` of p at time t (or that contains p).
-  // Appends to `out`.
-  void contacts(const Vec3& p, double margin, double t, std::vector<MovingHit>& out) const;
+  // Appends to `out`. The velocity is the step's mean, (offset(t) − offset(t_before)) /
+  // (t − t_before), when t_before < t (a step across a keyframe or a linear end_time moves the
+  // obstacle by exactly that), else (no step: NaN) the motion's rate at t.
+  void contacts(const Vec3& p, double margin, double t, std::vector<MovingHit>& out,
+                double t_before = std::numeric_limits<double>::quiet_NaN()) const;
 
   // The first obstacle the node's step p0 (at t0) → p1 (at t1) enters, in the relative frame.
   [[nodiscard]] std::optional<MovingSweepHit> sweep(const Vec3& p0, double t0, const Vec3& p1,

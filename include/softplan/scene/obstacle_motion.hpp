@@ -35,8 +35,8 @@ struct ObstacleMotion {
 [[nodiscard]] Vec3 motion_velocity(const ObstacleMotion& motion, double t);
 
 // The componentwise range of the offset over [t0, t1] (m): lo ≤ offset(t) ≤ hi there. Exact for
-// linear and keyframe motion, the amplitude's box for an oscillation longer than a quarter period
-// (and the sampled range, widened by the largest change one sample step can hide, otherwise).
+// linear and keyframe motion and for an oscillation shorter than a quarter period (its ends and
+// the one extremum it can hold); the amplitude's box for a longer one.
 struct OffsetRange {
   Vec3 lo;
   Vec3 hi;

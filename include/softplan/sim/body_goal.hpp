@@ -6,6 +6,7 @@
 
 #include <span>
 
+#include "softplan/scene/goal_region.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 
@@ -44,8 +45,5 @@ struct GoalReading {
 // The body axis of goal.orientation as it points now (unit, world): R · body_axis.
 [[nodiscard]] Vec3 current_body_axis(const GoalOrientation& orientation, const SoftBodyModel& model,
                                      std::span<const Vec3> positions);
-
-// How far a point is outside the region (m, 0 inside).
-[[nodiscard]] double distance_outside(const GoalRegion& region, const Vec3& p);
 
 }  // namespace softplan

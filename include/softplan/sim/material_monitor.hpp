@@ -99,5 +99,7 @@ double max_penetration(const ObstacleField& field, std::span<const Vec3> positio
 
 // Mass-weighted centroid, kg-weighted mean of positions (m).
 Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions);
+// The centroid's velocity: the kg-weighted mean of `velocities` (#V, m/s).
+Vec3 mean_velocity(const SoftBodyModel& model, std::span<const Vec3> velocities);
 
 }  // namespace softplan

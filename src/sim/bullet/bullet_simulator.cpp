@@ -313,6 +313,13 @@ class BulletSimulator final : public Simulator {
     if (!std::isfinite(max_travel_)) return 1;
     double fastest = 0.0;
     for (const Vec3& v : velocities_) fastest = std::max(fastest, norm(v));
+    // A moving obstacle closes on a node at up to its own speed over the step as well.
+    double mover = 0.0;
+    for (const Mover& m : movers_) {
+      const OffsetRange r = motion_range(m.motion, time_, time_ + dt);
+      mover = std::max(mover, norm(r.hi - r.lo) / dt);
+    }
+    fastest += mover;
     double acceleration = norm(settings_gravity_);
     for (std::size_t i = 0; i < pending_forces_.size(); ++i) {
       acceleration = std::max(acceleration, norm(settings_gravity_) + norm(pending_forces_[i]) *

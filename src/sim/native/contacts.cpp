@@ -199,7 +199,7 @@ void ContactResolver::resolve_moving(std::span<const Vec3> start_positions,
       }
     }
     moving_hits_.clear();
-    moving_->contacts(x, margin, t1, moving_hits_);
+    moving_->contacts(x, margin, t1, moving_hits_, t0);
     for (const MovingHit& m : moving_hits_) {
       if (!(m.hit.signed_distance < margin)) continue;
       x += m.hit.normal * (margin - m.hit.signed_distance);
