@@ -245,29 +245,35 @@ std::vector<Vec3> edge_points(const RoadmapOverlay& o, const std::vector<Edge>& 
   return out;
 }
 
-void add_obstacles(GltfBuilder& b, const Scene& scene) {
-  const detail::StaticScene geometry = detail::build_static_scene(scene);
+// Lit, vertex-coloured triangles (as the renderer draws obstacles) as one glTF primitive.
+tinygltf::Primitive lit_primitive(GltfBuilder& b, const std::vector<detail::LitVertex>& triangles) {
   std::vector<float> xyz;
   std::vector<float> normals;
   std::vector<std::uint8_t> rgb;
-  for (const auto* list : {&geometry.plane_triangles, &geometry.solid_triangles}) {
-    for (const detail::LitVertex& v : *list) {
-      xyz.insert(xyz.end(), v.position, v.position + 3);
-      normals.insert(normals.end(), v.normal, v.normal + 3);
-      for (const float c : v.colour)
-        rgb.push_back(static_cast<std::uint8_t>(std::lround(255.0F * std::clamp(c, 0.0F, 1.0F))));
-    }
+  for (const detail::LitVertex& v : triangles) {
+    xyz.insert(xyz.end(), v.position, v.position + 3);
+    normals.insert(normals.end(), v.normal, v.normal + 3);
+    for (const float c : v.colour)
+      rgb.push_back(static_cast<std::uint8_t>(std::lround(255.0F * std::clamp(c, 0.0F, 1.0F))));
   }
-  if (!xyz.empty()) {
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = b.vec3(xyz, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-    prim.attributes["NORMAL"] = b.vec3(normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-    prim.attributes["COLOR_0"] = b.colours(rgb);
-    prim.material = b.matte();
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = b.vec3(xyz, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["NORMAL"] = b.vec3(normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  prim.attributes["COLOR_0"] = b.colours(rgb);
+  prim.material = b.matte();
+  return prim;
+}
+
+void add_obstacles(GltfBuilder& b, const Scene& scene) {
+  const detail::StaticScene geometry = detail::build_static_scene(scene);
+  std::vector<detail::LitVertex> triangles = geometry.plane_triangles;
+  triangles.insert(triangles.end(), geometry.solid_triangles.begin(),
+                   geometry.solid_triangles.end());
+  if (!triangles.empty()) {
     tinygltf::Mesh mesh;
     mesh.name = "obstacles";
-    mesh.primitives.push_back(prim);
+    mesh.primitives.push_back(lit_primitive(b, triangles));
     tinygltf::Node node;
     node.name = "obstacles";
     node.mesh = b.mesh(mesh);
@@ -296,25 +302,10 @@ void add_moving_obstacles(GltfBuilder& b, tinygltf::Model& model, const Scene& s
     if (!o.motion.moving()) continue;
     std::vector<detail::LitVertex> tris;
     detail::build_moving_triangles(std::span<const Obstacle>(&o, 1), world.front(), tris);
-    std::vector<float> xyz;
-    std::vector<float> normals;
-    std::vector<std::uint8_t> rgb;
-    for (const detail::LitVertex& v : tris) {
-      xyz.insert(xyz.end(), v.position, v.position + 3);
-      normals.insert(normals.end(), v.normal, v.normal + 3);
-      for (const float c : v.colour)
-        rgb.push_back(static_cast<std::uint8_t>(std::lround(255.0F * std::clamp(c, 0.0F, 1.0F))));
-    }
-    if (xyz.empty()) continue;
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = b.vec3(xyz, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-    prim.attributes["NORMAL"] = b.vec3(normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-    prim.attributes["COLOR_0"] = b.colours(rgb);
-    prim.material = b.matte();
+    if (tris.empty()) continue;
     tinygltf::Mesh mesh;
     mesh.name = "moving obstacle " + o.name;
-    mesh.primitives.push_back(prim);
+    mesh.primitives.push_back(lit_primitive(b, tris));
     std::vector<Vec3> moves;
     moves.reserve(world.size());
     const Vec3 first = motion_offset(o.motion, world.front());
