@@ -44,12 +44,30 @@ double roadmap_bytes_estimate(const PlannerSettings& planner) {
   return n * (300.0 + 110.0 * k);
 }
 
+double snapshot_store_bytes_estimate(const Scene& scene) {
+  // Every propagation may leave a tree state (KPIECE keeps intermediate ones), each holding a
+  // snapshot of #V positions and velocities plus the backend's payload (Bullet's previous
+  // positions and normals: about as much again) and ~200 B of OMPL state and tree node.
+  const double nodes = static_cast<double>(scene.body.mesh.vertices.size());
+  return scene.planner.kinodynamic.max_propagations * (nodes * 2.0 * 48.0 + 200.0);
+}
+
 std::vector<Diagnostic> check_bounded_work(const Scene& scene) {
   std::vector<Diagnostic> out;
   if (!scene.task) return out;
   const SourceLocation where{scene.source_path, 0, 0};
-  const double need = roadmap_bytes_estimate(scene.planner);
   const double have = physical_memory_bytes();
+  if (is_kinodynamic(scene.planner.kind)) {
+    const double store = snapshot_store_bytes_estimate(scene);
+    if (have > 0.0 && store > 0.8 * have)
+      out.push_back(make_error(
+          where, "planner.kinodynamic.max_propagations",
+          std::to_string(scene.planner.kinodynamic.max_propagations) + " propagations of a " +
+              std::to_string(scene.body.mesh.vertices.size()) + "-node body may keep about " +
+              gigabytes(store) + " of snapshots; this machine has " + gigabytes(have)));
+    return out;  // no roadmap is grown
+  }
+  const double need = roadmap_bytes_estimate(scene.planner);
   if (have > 0.0 && need > 0.8 * have) {
     out.push_back(make_error(where, "planner.max_milestones",
                              std::to_string(scene.planner.max_milestones) +

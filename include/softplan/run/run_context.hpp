@@ -37,6 +37,9 @@ struct RunOverrides {
 // than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
 inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
 [[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner);  // bytes
+// The kinodynamic planners' snapshot store at planner.kinodynamic.max_propagations (bytes); a
+// kinodynamic scene grows no roadmap, and is refused when this does not fit.
+[[nodiscard]] double snapshot_store_bytes_estimate(const Scene& scene);
 [[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene);
 
 // Every check a run makes on a scene before it builds anything: check_bounded_work, the backend
