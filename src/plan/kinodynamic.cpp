@@ -25,6 +25,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <unordered_set>
 
 #include "plan/ompl_seed.hpp"
 #include "softplan/sim/body_forces.hpp"
@@ -79,12 +80,20 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
   ob::State* allocState() const override {
     auto* s = new StateType();
     s->values = new double[dimension_];
+    live_.insert(s);
     return s;
   }
   void freeState(ob::State* state) const override {
     auto* s = static_cast<StateType*>(state);
+    live_.erase(s);
     delete[] s->values;
     delete s;
+  }
+  // Frees the states nobody freed. OMPL 1.5's SST never frees its witnesses' states (and
+  // controls): they would keep their snapshots alive after the plan. Call once every planner
+  // object of the plan is gone.
+  void free_leaked() const {
+    while (!live_.empty()) freeState(*live_.begin());
   }
   void copyState(ob::State* destination, const ob::State* source) const override {
     ob::RealVectorStateSpace::copyState(destination, source);
@@ -109,8 +118,31 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
  private:
   double velocity_seconds_;
   double time_speed_;
+  mutable std::unordered_set<ob::State*> live_;  // allocated and not freed
 };
 using BodyState = BodyStateSpace::StateType;
+
+// RealVectorControlSpace with the same bookkeeping as BodyStateSpace (free_leaked).
+class BodyControlSpace final : public oc::RealVectorControlSpace {
+ public:
+  BodyControlSpace(const ob::StateSpacePtr& space, unsigned dimension)
+      : oc::RealVectorControlSpace(space, dimension) {}
+  oc::Control* allocControl() const override {
+    oc::Control* c = oc::RealVectorControlSpace::allocControl();
+    live_.insert(c);
+    return c;
+  }
+  void freeControl(oc::Control* control) const override {
+    live_.erase(control);
+    oc::RealVectorControlSpace::freeControl(control);
+  }
+  void free_leaked() const {
+    while (!live_.empty()) freeControl(*live_.begin());
+  }
+
+ private:
+  mutable std::unordered_set<oc::Control*> live_;
+};
 
 // KPIECE's discretisation: the centroid, in cells of `cell` metres.
 class CentroidProjection final : public ob::ProjectionEvaluator {
@@ -441,7 +473,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
 
   const ControlLayout layout{k.max_force, k.squeeze_force,
                              problem.goal.orientation.enabled ? k.max_torque : 0.0};
-  auto controls = std::make_shared<oc::RealVectorControlSpace>(space, layout.dimension());
+  auto controls = std::make_shared<BodyControlSpace>(space, layout.dimension());
   ob::RealVectorBounds control_bounds(layout.dimension());
   for (unsigned i = 0; i < layout.dimension(); ++i) {
     const bool squeeze_dim = layout.squeeze > 0.0 && i == 3;
@@ -454,71 +486,76 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   // Declared before the setup: the states it frees on destruction release their snapshots.
   SnapshotTally tally;
   PropagationCounters counters;
-  oc::SimpleSetup setup(controls);
-  const oc::SpaceInformationPtr& si = setup.getSpaceInformation();
-  setup.setStatePropagator(
-      std::make_shared<BodyPropagator>(si.get(), problem, sim, layout, tally, counters, stop));
-  setup.setStateValidityChecker(std::make_shared<BodyValidity>(si.get(), problem.bounds));
-  si->setPropagationStepSize(step_seconds);
-  si->setMinMaxControlDuration(static_cast<unsigned>(k.min_steps),
-                               static_cast<unsigned>(k.max_steps));
-  const auto samples = static_cast<unsigned>(k.control_samples);
-  si->setDirectedControlSamplerAllocator([samples](const oc::SpaceInformation* s) {
-    return std::make_shared<oc::SimpleDirectedControlSampler>(s, samples);
-  });
+  {  // every OMPL object of the plan lives in this block
+    oc::SimpleSetup setup(controls);
+    const oc::SpaceInformationPtr& si = setup.getSpaceInformation();
+    setup.setStatePropagator(
+        std::make_shared<BodyPropagator>(si.get(), problem, sim, layout, tally, counters, stop));
+    setup.setStateValidityChecker(std::make_shared<BodyValidity>(si.get(), problem.bounds));
+    si->setPropagationStepSize(step_seconds);
+    si->setMinMaxControlDuration(static_cast<unsigned>(k.min_steps),
+                                 static_cast<unsigned>(k.max_steps));
+    const auto samples = static_cast<unsigned>(k.control_samples);
+    si->setDirectedControlSamplerAllocator([samples](const oc::SpaceInformation* s) {
+      return std::make_shared<oc::SimpleDirectedControlSampler>(s, samples);
+    });
 
-  {
-    ob::ScopedState<BodyStateSpace> start(space);
-    auto* s = start.get();
-    const SoftBodyModel& model = sim.model();
-    const Vec3 c = mass_centroid(model, sim.positions());
-    const double values[7] = {c.x, c.y, c.z, v0.x, v0.y, v0.z, sim.time()};
-    std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
-    const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
-    s->at_goal = reading.reached();
-    s->goal_distance = goal_cost(reading, problem.goal, body_radius);
-    plan.goal_distance = s->goal_distance;  // until a path says otherwise
-    s->snapshot = std::make_shared<const StoredSnapshot>(sim.snapshot(), tally);
-    counters.at_snapshot = s->snapshot->id;
-    setup.setStartState(start);
-  }
-  setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
-  setup.setPlanner(make_planner(problem, si, body_radius));
-  // What SST optimises (and would otherwise warn that it picked): the length of the state path.
-  // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,
-  // rather than improving it until the budget is spent.
-  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-  objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-  setup.setOptimizationObjective(objective);
+    {
+      ob::ScopedState<BodyStateSpace> start(space);
+      auto* s = start.get();
+      const SoftBodyModel& model = sim.model();
+      const Vec3 c = mass_centroid(model, sim.positions());
+      const double values[7] = {c.x, c.y, c.z, v0.x, v0.y, v0.z, sim.time()};
+      std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
+      const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
+      s->at_goal = reading.reached();
+      s->goal_distance = goal_cost(reading, problem.goal, body_radius);
+      plan.goal_distance = s->goal_distance;  // until a path says otherwise
+      s->snapshot = std::make_shared<const StoredSnapshot>(sim.snapshot(), tally);
+      counters.at_snapshot = s->snapshot->id;
+      setup.setStartState(start);
+    }
+    setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
+    setup.setPlanner(make_planner(problem, si, body_radius));
+    // What SST optimises (and would otherwise warn that it picked): the length of the state path.
+    // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,
+    // rather than improving it until the budget is spent.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    setup.setOptimizationObjective(objective);
 
-  const std::int64_t budget = k.max_propagations;
-  StopReason stopped = StopReason::kNone;
-  const ob::PlannerTerminationCondition ptc([&] {
-    if (counters.propagations >= budget) return true;
-    stopped = stop.due();
-    return stopped != StopReason::kNone;
-  });
-  // The first exact solution ends planning: SST would go on improving it until the budget ran out,
-  // and a run wants the sequence, not the best one.
-  const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
-      ptc, ob::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
+    const std::int64_t budget = k.max_propagations;
+    StopReason stopped = StopReason::kNone;
+    const ob::PlannerTerminationCondition ptc([&] {
+      if (counters.propagations >= budget) return true;
+      stopped = stop.due();
+      return stopped != StopReason::kNone;
+    });
+    // The first exact solution ends planning: SST would go on improving it until the budget ran
+    // out, and a run wants the sequence, not the best one.
+    const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
+        ptc, ob::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
 
-  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
-    plan.end = KinodynamicEnd::kSolved;
-  } else {
-    plan.end = stopped == StopReason::kInterrupted ? KinodynamicEnd::kInterrupted
-               : stopped == StopReason::kDeadline  ? KinodynamicEnd::kDeadline
-                                                   : KinodynamicEnd::kBudget;
+    if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+      plan.end = KinodynamicEnd::kSolved;
+    } else {
+      plan.end = stopped == StopReason::kInterrupted ? KinodynamicEnd::kInterrupted
+                 : stopped == StopReason::kDeadline  ? KinodynamicEnd::kDeadline
+                                                     : KinodynamicEnd::kBudget;
+    }
+    if (setup.haveSolutionPath()) {
+      oc::PathControl& path = setup.getSolutionPath();
+      read_solution(path, step_seconds, layout, plan);
+      const auto* last = path.getStates().back()->as<BodyState>();
+      plan.goal_distance = last->goal_distance;
+    }
+    oc::PlannerData data(si);
+    setup.getPlannerData(data);
+    plan.tree_states = data.numVertices();
   }
-  if (setup.haveSolutionPath()) {
-    oc::PathControl& path = setup.getSolutionPath();
-    read_solution(path, step_seconds, layout, plan);
-    const auto* last = path.getStates().back()->as<BodyState>();
-    plan.goal_distance = last->goal_distance;
-  }
-  oc::PlannerData data(si);
-  setup.getPlannerData(data);
-  plan.tree_states = data.numVertices();
+  // What is still allocated now leaked inside OMPL (SST's witnesses).
+  space->free_leaked();
+  controls->free_leaked();
   plan.propagations = counters.propagations;
   plan.invalid_propagations = counters.invalid;
   plan.restores = counters.restores;
