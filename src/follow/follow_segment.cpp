@@ -7,6 +7,7 @@
 
 #include "softplan/follow/follower.hpp"
 #include "softplan/sim/body_forces.hpp"
+#include "softplan/sim/measured_step.hpp"
 
 namespace softplan {
 namespace {
@@ -48,10 +49,7 @@ Vec3 orientation_torque(const GoalOrientation& orientation, const SoftBodyModel&
   Vec3 target = orientation.direction;
   if (orientation.symmetric && dot(axis, target) < 0.0) target = -target;
   const double stiffness = force * model.bounding_radius;
-  double inertia = 0.0;
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    inertia += model.masses[i] * squared_norm(positions[i] - centroid);
-  inertia *= 2.0 / 3.0;
+  const double inertia = isotropic_inertia(model, positions, centroid);
   const double damping = 2.0 * std::sqrt(stiffness * inertia);
   Vec3 turn = cross(axis, target);
   if (norm(turn) < 1e-6 && dot(axis, target) < 0.0) {
@@ -70,8 +68,8 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
   follower.begin_segment(sim, segment);
   StallDetector stall(limits.stall_time, limits.stall_distance);
   std::vector<Vec3> forces(sim.model().node_count());
-  std::vector<Vec3> before;  // the positions before a step, when penetration is measured
-  PenetrationScratch scratch;
+  const StepWatch watch{limits.obstacles, limits.moving, limits.penetration_margin};
+  StepScratch scratch;
   result.reading = measure_material(sim.model(), sim.positions());
   for (;;) {
     const BodyView body = view(sim);
@@ -108,21 +106,11 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
                                     body.centroid, limits.assist_force),
                  forces);
     sim.set_external_forces(forces);
-    if (limits.obstacles != nullptr) {
-      const std::span<const Vec3> now = sim.positions();
-      before.assign(now.begin(), now.end());
-    }
-    const double t0 = sim.time();
-    const SimStatus& status = sim.step(dt);
+    const bool stepped = measured_step(sim, dt, watch, result.reading, scratch);
     ++result.steps;
-    if (!status.ok()) {
+    if (!stepped) {
       result.outcome = SegmentOutcome::kUnstable;
       break;
-    }
-    result.reading = measure_material(sim.model(), sim.positions());
-    if (limits.obstacles != nullptr) {
-      measure_penetration(*limits.obstacles, before, sim.positions(), limits.penetration_margin,
-                          result.reading.penetration, scratch, {limits.moving, t0, sim.time()});
     }
     if (observer) observer(sim, result.reading);
     if (limits.check_material) {

@@ -29,6 +29,7 @@
 
 #include "plan/ompl_seed.hpp"
 #include "softplan/sim/body_forces.hpp"
+#include "softplan/sim/measured_step.hpp"
 
 namespace softplan {
 namespace {
@@ -279,25 +280,15 @@ class BodyPropagator final : public oc::StatePropagator {
       std::fill(forces_.begin(), forces_.end(), Vec3{});
       add_control_forces(model, sim_.positions(), control, forces_);
       sim_.set_external_forces(forces_);
-      if (problem_.obstacles != nullptr) {
-        const std::span<const Vec3> now = sim_.positions();
-        before_.assign(now.begin(), now.end());
-      }
-      const double t0 = sim_.time();
-      const SimStatus& status = sim_.step(problem_.dt);
+      MaterialReading reading;
+      const bool stepped = measured_step(
+          sim_, problem_.dt, {problem_.obstacles, problem_.moving, problem_.penetration_margin},
+          reading, scratch_);
       ++counters_.sim_steps;
-      if (!status.ok()) return false;
-      MaterialReading reading = measure_material(model, sim_.positions());
-      if (problem_.obstacles != nullptr)
-        measure_penetration(*problem_.obstacles, before_, sim_.positions(),
-                            problem_.penetration_margin, reading.penetration, scratch_,
-                            {problem_.moving, t0, sim_.time()});
+      if (!stepped) return false;
       if (check_material(reading, problem_.limits) != MaterialViolation::kNone) return false;
     }
-    const Vec3 c = mass_centroid(model, sim_.positions());
-    const Aabb& b = problem_.bounds;
-    return is_finite(c) && c.x >= b.min.x && c.y >= b.min.y && c.z >= b.min.z && c.x <= b.max.x &&
-           c.y <= b.max.y && c.z <= b.max.z;
+    return contains(problem_.bounds, mass_centroid(model, sim_.positions()));
   }
 
   void mark_invalid(const BodyState* from, BodyState* to) const {
@@ -316,8 +307,7 @@ class BodyPropagator final : public oc::StatePropagator {
   const PlanningStop& stop_;
   int steps_;
   mutable std::vector<Vec3> forces_;
-  mutable std::vector<Vec3> before_;
-  mutable PenetrationScratch scratch_;
+  mutable StepScratch scratch_;
 };
 
 class BodyValidity final : public ob::StateValidityChecker {
@@ -327,9 +317,7 @@ class BodyValidity final : public ob::StateValidityChecker {
   bool isValid(const ob::State* state) const override {
     const auto* s = state->as<BodyState>();
     if (!s->valid) return false;
-    const Vec3 c{s->values[0], s->values[1], s->values[2]};
-    return is_finite(c) && c.x >= bounds_.min.x && c.y >= bounds_.min.y && c.z >= bounds_.min.z &&
-           c.x <= bounds_.max.x && c.y <= bounds_.max.y && c.z <= bounds_.max.z;
+    return contains(bounds_, {s->values[0], s->values[1], s->values[2]});
   }
 
  private:

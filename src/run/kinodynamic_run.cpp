@@ -29,11 +29,12 @@ KinodynamicProblem make_problem(const RunContext& context) {
   p.kind = scene.planner.kind;
   p.settings = scene.planner.kinodynamic;
   if (!(p.settings.max_force > 0.0)) p.settings.max_force = scene.follower.force;
-  p.obstacles = &context.obstacles();
-  p.moving = &context.moving_obstacles();
+  const StepWatch watch = context.step_watch();
+  p.obstacles = watch.obstacles;
+  p.moving = watch.moving;
   p.goal = goal_spec(*scene.task);
   p.limits = {scene.constraints.max_spring_strain, scene.constraints.min_volume_ratio};
-  p.penetration_margin = scene.simulation.contact_margin;
+  p.penetration_margin = watch.margin;
   p.bounds = scene.world.bounds;
   p.dt = scene.simulation.dt;
   p.max_time = context.simulator().time() + scene.simulation.max_time;
@@ -145,8 +146,8 @@ class KinodynamicRun {
                                 scene_.constraints.min_volume_ratio};
     const auto deadline = context_.wall_deadline(t0_);
     std::vector<Vec3> forces(model.node_count());
-    std::vector<Vec3> before;
-    PenetrationScratch scratch;
+    const StepWatch watch = context_.step_watch();
+    StepScratch scratch;
     report_.path_positions = {centroid()};
     for (const ControlStep& control : trace.controls) {
       const std::int64_t steps =
@@ -159,18 +160,13 @@ class KinodynamicRun {
         std::fill(forces.begin(), forces.end(), Vec3{});
         add_control_forces(model, sim_.positions(), control.control, forces);
         sim_.set_external_forces(forces);
-        before.assign(sim_.positions().begin(), sim_.positions().end());
-        const double t0 = sim_.time();
-        if (!sim_.step(dt).ok()) {
+        MaterialReading reading;
+        if (!measured_step(sim_, dt, watch, reading, scratch)) {
           replay.failed = true;
           replay.why = sim_.status().message;
           return replay;
         }
         context_.clock().advance(dt);
-        MaterialReading reading = measure_material(model, sim_.positions());
-        measure_penetration(context_.obstacles(), before, sim_.positions(),
-                            scene_.simulation.contact_margin, reading.penetration, scratch,
-                            {&context_.moving_obstacles(), t0, sim_.time()});
         recorder_.record(reading);
         if (check_material(reading, limits) != MaterialViolation::kNone) {
           replay.failed = true;

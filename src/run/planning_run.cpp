@@ -112,9 +112,10 @@ class PlanningLoop {
     limits_.stall_time = scene_.follower.stall_time;
     limits_.assist_force = scene_.follower.force;
     limits_.stall_distance = scene_.follower.stall_distance;
-    limits_.obstacles = &context.obstacles();
-    limits_.moving = &context.moving_obstacles();
-    limits_.penetration_margin = scene_.simulation.contact_margin;
+    const StepWatch watch = context.step_watch();
+    limits_.obstacles = watch.obstacles;
+    limits_.moving = watch.moving;
+    limits_.penetration_margin = watch.margin;
     limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
     dt_ = scene_.simulation.dt;
   }
@@ -361,8 +362,8 @@ class PlanningLoop {
     const double k = scene_.follower.constraint_stiffness;
     const double until = sim_.time() + seconds;
     std::vector<Vec3> forces(model.node_count());
-    std::vector<Vec3> before;
-    PenetrationScratch scratch;
+    const StepWatch watch = context_.step_watch();
+    StepScratch scratch;
     const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
     // At least one step, whatever `seconds` is: every caller loops until the clock has moved.
     do {
@@ -374,15 +375,11 @@ class PlanningLoop {
       add_uniform_force(model, -model.total_mass * (k * (c - anchor) + 2.0 * std::sqrt(k) * v),
                         forces);
       sim_.set_external_forces(forces);
-      before.assign(sim_.positions().begin(), sim_.positions().end());
-      const double t0 = sim_.time();
-      if (!sim_.step(dt_).ok()) return unstable("simulation unstable while waiting: ");
+      MaterialReading reading;
+      if (!measured_step(sim_, dt_, watch, reading, scratch))
+        return unstable("simulation unstable while waiting: ");
       context_.clock().advance(dt_);
       report_.moving->wait_seconds += dt_;
-      MaterialReading reading = measure_material(model, sim_.positions());
-      measure_penetration(context_.obstacles(), before, sim_.positions(),
-                          scene_.simulation.contact_margin, reading.penetration, scratch,
-                          {&context_.moving_obstacles(), t0, sim_.time()});
       recorder_.record(reading, {current_, current_, false, report_.replans}, plan);
       if (check_material(reading, limits_.material) != MaterialViolation::kNone)
         return Ending{RunOutcome::kNoSafePath,

@@ -182,11 +182,6 @@ std::string vec_text(const Vec3& v) {
   return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
 }
 
-bool inside(const Aabb& box, const Vec3& p) {
-  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x &&
-         p.y <= box.max.y && p.z <= box.max.z;
-}
-
 bool within(const Vec3& v, double limit) {
   return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
 }
@@ -1057,12 +1052,12 @@ class SceneParser {
         "world.bounds [" + vec_text(bounds.min) + ", " + vec_text(bounds.max) + "]";
     bool start_inside = true;
     if (scene_.task) {
-      if (task_start_ok_ && !inside(bounds, scene_.task->start)) {
+      if (task_start_ok_ && !contains(bounds, scene_.task->start)) {
         sink_.error(task_start_, "task.start",
                     "start " + vec_text(scene_.task->start) + " is outside " + bounds_text);
         start_inside = false;
       }
-      if (task_goal_ok_ && !inside(bounds, scene_.task->goal)) {
+      if (task_goal_ok_ && !contains(bounds, scene_.task->goal)) {
         sink_.error(task_goal_, "task.goal",
                     "goal " + vec_text(scene_.task->goal) + " is outside " + bounds_text);
       }
@@ -1085,7 +1080,7 @@ class SceneParser {
       const Aabb body = bounding_box(scene_.body.mesh.vertices);
       const Vec3 lo = body.min + scene_.body.position;
       const Vec3 hi = body.max + scene_.body.position;
-      if (!inside(bounds, lo) || !inside(bounds, hi)) {
+      if (!contains(bounds, lo) || !contains(bounds, hi)) {
         sink_.error(body_position_where_, body_position_key_,
                     "the body at " + vec_text(scene_.body.position) + " spans [" + vec_text(lo) +
                         ", " + vec_text(hi) + "], which does not fit inside " + bounds_text);

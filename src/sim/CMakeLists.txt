@@ -6,6 +6,7 @@ add_library(softplan_sim_core STATIC
   snapshot_check.cpp
   body_goal.cpp
   body_forces.cpp
+  measured_step.cpp
 )
 target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

@@ -3,9 +3,6 @@
 #include <cmath>
 
 namespace softplan {
-namespace {
-
-// (2/3) Σ m |r|²: the isotropic moment of inertia of the node cloud about its centroid (kg·m²).
 double isotropic_inertia(const SoftBodyModel& model, std::span<const Vec3> positions,
                          const Vec3& centroid) {
   double sum = 0.0;
@@ -13,8 +10,6 @@ double isotropic_inertia(const SoftBodyModel& model, std::span<const Vec3> posit
     sum += model.masses[i] * squared_norm(positions[i] - centroid);
   return 2.0 / 3.0 * sum;
 }
-
-}  // namespace
 
 void add_uniform_force(const SoftBodyModel& model, const Vec3& total, std::span<Vec3> forces) {
   if (!(model.total_mass > 0.0)) return;

@@ -232,6 +232,12 @@ TEST(RoadmapCacheTest, TheKeyFollowsWhatTheInitialRoadmapDependsOn) {
       {"obstacle size", [](Scene& s) { s.obstacles[0].half_extents.y = 0.61; }},
       {"obstacle position", [](Scene& s) { s.obstacles[0].center.z = 0.01; }},
       {"obstacle kind", [](Scene& s) { s.obstacles[0].kind = ObstacleKind::kSphere; }},
+      // A moving obstacle is out of the planner's field: the same box moving is another scene.
+      {"obstacle moves",
+       [](Scene& s) {
+         s.obstacles[0].motion.kind = MotionKind::kLinear;
+         s.obstacles[0].motion.velocity = {0, 0, 1};
+       }},
       {"another obstacle",
        [](Scene& s) {
          Obstacle ball;

@@ -402,6 +402,26 @@ TEST(RoadmapConnectTest, NeverReAddsARemovedEdge) {
   EXPECT_EQ(roadmap.edge_count(), 2U);
 }
 
+// A temporary block (a moving obstacle in the way) is undone by restore_edge: the edge is back
+// and the next path takes it; an edge through a region blocked since stays out.
+TEST(RoadmapConnectTest, RestoreEdgePutsBackARemovedEdgeUnlessARegionBlocksIt) {
+  WallWorld world;
+  const std::vector<Vec3> m{{-0.8, -0.2, 0.0}, {-0.8, 0.2, 0.0}, {-0.6, 0.0, 0.0}};
+  Roadmap roadmap = imported(wall_config(PlannerKind::kPrm, 1), world, m, {{0, 1}, {0, 2}, {1, 2}});
+  ASSERT_TRUE(roadmap.remove_edge(0, 1));
+  EXPECT_EQ(roadmap.shortest_path(0, 1), (std::vector<MilestoneId>{0, 2, 1}));
+  EXPECT_TRUE(roadmap.restore_edge(1, 0));
+  EXPECT_TRUE(roadmap.has_edge(0, 1));
+  EXPECT_EQ(roadmap.shortest_path(0, 1), (std::vector<MilestoneId>{0, 1}));
+  EXPECT_TRUE(roadmap.restore_edge(0, 1));  // already there
+  ASSERT_TRUE(roadmap.remove_edge(0, 1));
+  roadmap.block_region({-0.8, 0.0, 0.0}, 0.05);  // across the edge, clear of its ends
+  EXPECT_FALSE(roadmap.restore_edge(0, 1));
+  EXPECT_FALSE(roadmap.has_edge(0, 1));
+  EXPECT_FALSE(roadmap.restore_edge(0, 0));
+  EXPECT_FALSE(roadmap.restore_edge(0, 99));
+}
+
 // kLazyPrm: an imported unchecked edge that crosses the wall is validated by the first query
 // that uses it and dropped; afterwards connect refuses it like any invalid edge.
 TEST(RoadmapConnectTest, LazyUncheckedInvalidEdgeIsDroppedByTheQuery) {

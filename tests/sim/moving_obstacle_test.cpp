@@ -12,6 +12,7 @@
 
 #include "softplan/geometry/generators.hpp"
 #include "softplan/sim/material_monitor.hpp"
+#include "softplan/sim/measured_step.hpp"
 #include "softplan/sim/simulator.hpp"
 
 namespace softplan {
@@ -133,6 +134,39 @@ TEST(MovingWallMonitor, SeesANodeTheSlabRanOver) {
   EXPECT_GT(reading.max_penetration, 0.0);
   measure_penetration(field, node, node, 0.0, reading, scratch, {&moving, 0.0, 0.0001});
   EXPECT_TRUE(reading.tunnelled.empty());
+}
+
+// Bullet sub-steps count the obstacle's speed: a 2 cm slab at 30 m/s would cross a node's reach
+// in one 1 ms step, so the step is split although the ball itself is still.
+TEST(MovingWallBullet, FastObstacleSplitsTheStep) {
+  const Scene scene = pushed_ball_scene(30.0, 0.01);
+  const std::unique_ptr<Simulator> sim = make("bullet", scene);
+  ASSERT_TRUE(sim->step(kDt).ok());
+  EXPECT_GT(sim->last_stats().substeps, 1);
+  const Scene slow = pushed_ball_scene(0.1, 0.01);
+  const std::unique_ptr<Simulator> calm = make("bullet", slow);
+  ASSERT_TRUE(calm->step(kDt).ok());
+  EXPECT_EQ(calm->last_stats().substeps, 1);
+}
+
+// measured_step: the reading of a good step (with the moving obstacles' penetration), and an
+// untouched reading when the step fails.
+TEST(MeasuredStep, MeasuresAGoodStepAndLeavesAFailedOneAlone) {
+  const Scene scene = pushed_ball_scene(1.0, 0.05);
+  const std::unique_ptr<Simulator> sim = make("native", scene);
+  const ObstacleField field(scene.obstacles);
+  const MovingObstacles moving(scene.obstacles);
+  StepScratch scratch;
+  MaterialReading reading;
+  reading.volume = -1.0;
+  ASSERT_TRUE(measured_step(*sim, kDt, {&field, &moving, 0.005}, reading, scratch));
+  EXPECT_NEAR(reading.volume_ratio, measure_material(sim->model(), sim->positions()).volume_ratio,
+              0.0);
+  EXPECT_GT(reading.volume, 0.0);
+  EXPECT_EQ(scratch.before.size(), sim->model().node_count());
+  reading.volume = -1.0;
+  EXPECT_FALSE(measured_step(*sim, -1.0, {&field, &moving, 0.005}, reading, scratch));
+  EXPECT_EQ(reading.volume, -1.0);
 }
 
 // A moving mesh is refused by Bullet with a located error naming the obstacle's key.

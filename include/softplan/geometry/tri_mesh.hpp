@@ -25,6 +25,12 @@ struct Aabb {
   Vec3 max;
 };
 
+// Whether p lies in the closed box (false for a NaN coordinate).
+[[nodiscard]] constexpr bool contains(const Aabb& box, const Vec3& p) {
+  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x &&
+         p.y <= box.max.y && p.z <= box.max.z;
+}
+
 // Axis-aligned bounding box of the vertices; {0,0} for an empty mesh.
 Aabb bounding_box(const std::vector<Vec3>& points);
 

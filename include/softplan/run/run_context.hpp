@@ -13,6 +13,7 @@
 #include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/measured_step.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "softplan/sim/soft_body_model.hpp"
 #include "softplan/sim/stable_step.hpp"
@@ -72,6 +73,11 @@ class RunContext {
   [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
   // The obstacles with a `motion` (empty when none move), on the simulator's clock.
   [[nodiscard]] const MovingObstacles& moving_obstacles() const { return *moving_; }
+  // What every stepping loop of the run measures a step against (measured_step): the obstacles,
+  // the moving ones, simulation.contact_margin.
+  [[nodiscard]] StepWatch step_watch() const {
+    return {field_.get(), moving_.get(), scene_.simulation.contact_margin};
+  }
   [[nodiscard]] Simulator& simulator() { return *sim_; }
   [[nodiscard]] const Simulator& simulator() const { return *sim_; }
   [[nodiscard]] RunClock& clock() { return clock_; }

@@ -26,6 +26,10 @@ void add_torque(const SoftBodyModel& model, std::span<const Vec3> positions, con
 void add_squeeze(const SoftBodyModel& model, std::span<const Vec3> positions, const Vec3& centroid,
                  const Vec3& axis, double strength, std::span<Vec3> forces);
 
+// (2/3) Σ m_i |x_i − c|²: the isotropic moment of inertia of the node cloud about c (kg·m²).
+[[nodiscard]] double isotropic_inertia(const SoftBodyModel& model, std::span<const Vec3> positions,
+                                       const Vec3& centroid);
+
 // The body's angular velocity about its centroid (rad/s): I⁻¹ Σ m_i r_i × v_i with the isotropic
 // I of add_torque.
 [[nodiscard]] Vec3 angular_velocity(const SoftBodyModel& model, std::span<const Vec3> positions,
