@@ -49,6 +49,7 @@ if(SOFTPLAN_SANITIZE)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+include(cmake/ThreadSanitizer.cmake)
 
 option(SOFTPLAN_FUZZ "Build only the libFuzzer targets (clang)" OFF)
 if(SOFTPLAN_FUZZ)

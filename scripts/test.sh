@@ -2,7 +2,8 @@
 # Installs dependencies, builds softplan (Release, warnings as errors) and runs the whole test
 # suite; then runs clang-tidy with the checks of .clang-tidy as errors (scripts/tidy.sh,
 # SOFTPLAN_TIDY=0 skips); then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
-# clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then runs the suite again under
+# clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then the thread-determinism
+# tests under ThreadSanitizer (SOFTPLAN_TSAN=0 skips); then runs the suite again under
 # AddressSanitizer + UndefinedBehaviorSanitizer.
 # Usage: scripts/test.sh [--no-asan]
 set -euo pipefail
@@ -26,6 +27,15 @@ fi
 fuzz_seconds=${SOFTPLAN_FUZZ_SECONDS:-30}
 if [ "$fuzz_seconds" != "0" ]; then
   bash scripts/fuzz.sh "$fuzz_seconds"
+fi
+# ThreadSanitizer over the thread-determinism tests only (tests/plan/thread_determinism_test.cpp:
+# runs in threads equal runs in sequence); OMPL and Boost are not instrumented (tests/tsan.supp).
+# A few minutes cold on two cores. SOFTPLAN_TSAN=0 skips.
+if [ "${SOFTPLAN_TSAN:-1}" != "0" ]; then
+  cmake --preset tsan
+  cmake --build --preset tsan
+  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:suppressions=$PWD/tests/tsan.supp} \
+    build-tsan/bin/thread_determinism_tests
 fi
 if [ "${1:-}" != "--no-asan" ]; then
   # halt_on_error keeps a first report from being buried; detect_leaks stays on.

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "softplan/base/input_file.hpp"
+#include "softplan/base/output_file.hpp"
 
 namespace softplan::render {
 namespace {
@@ -127,9 +128,15 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
     }
   }
   if (header.scene_path.size() > kMaxPathBytes) return log_error(path, "scene path too long");
-  std::FILE* file = std::fopen(path.c_str(), "wb");
+  // Written in place (a cut-short log still replays), but always as a new file: a link planted
+  // at its name is refused, never followed (softplan/base/output_file.hpp).
+  std::string create_error;
+  const int fd = create_output_file(path, create_error);
+  std::FILE* file = fd < 0 ? nullptr : ::fdopen(fd, "wb");
   if (file == nullptr) {
-    return log_error(path, std::string("cannot create the frame log: ") + std::strerror(errno));
+    if (fd >= 0) ::close(fd);
+    return log_error(path, "cannot create the frame log: " +
+                               (fd < 0 ? create_error : std::string(std::strerror(errno))));
   }
   FrameLogWriter writer(file, path, std::move(header));
   std::vector<std::uint8_t>& out = writer.buffer_;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "softplan/base/output_file.hpp"
+
 namespace softplan::render {
 namespace {
 
@@ -171,10 +173,16 @@ void FrameRecorder::run_job(Job& job) {
   std::size_t png_bytes = 0;
   bool png_written = false;
   if (renderer_ != nullptr && failure.empty()) {
-    const std::string path =
-        (std::filesystem::path(png_dir_) / frame_file_name(job.index)).string();
+    const std::string name = frame_file_name(job.index);
+    const std::string path = (std::filesystem::path(png_dir_) / name).string();
     if (annotator_) annotator_->annotate(job.image, job.time, job.status);
-    Result<std::size_t> written = write_png(path, job.image);
+    // Listed in the folder's manifest before it is written: the PNG is softplan's to replace or
+    // move aside later, even if the run is killed now (softplan/base/output_file.hpp).
+    std::string listed_error;
+    Result<std::size_t> written =
+        record_output(png_dir_, name, listed_error)
+            ? write_png(path, job.image)
+            : Result<std::size_t>(make_error(SourceLocation{png_dir_, 0, 0}, "", listed_error));
     if (written.ok()) {
       png_bytes = written.value();
       png_written = true;

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "scene_geometry.hpp"
 
@@ -233,6 +235,70 @@ void add_lines(GltfBuilder& b, const std::string& name, const std::vector<Vec3>&
   b.node(node);
 }
 
+// A point glTF can hold: each coordinate finite as a float. A NaN or an infinity in an accessor
+// makes the file invalid, and 1e300 is a finite double but an infinite float.
+bool representable(double v) { return std::abs(v) <= double{std::numeric_limits<float>::max()}; }
+bool representable(const Vec3& p) {
+  return representable(p.x) && representable(p.y) && representable(p.z);
+}
+
+// The overlay as the GLB may draw it: links and path segments that touch a point glTF cannot
+// hold are left out, counted (the overlay comes from a frame log, which a damaged run or a
+// hand-edited file can fill with anything).
+struct DrawableOverlay {
+  RoadmapOverlay overlay;      // no link to a bad milestone; the good path points (selection)
+  std::vector<Vec3> segments;  // the path as line pairs, both ends representable
+  std::size_t bad_points = 0;  // milestones, path points and the active point
+  std::size_t dropped_lines = 0;
+};
+
+std::vector<Edge> links_between(const std::vector<Edge>& links, const std::vector<bool>& good,
+                                std::size_t& dropped) {
+  std::vector<Edge> out;
+  for (const Edge& e : links) {
+    const bool known = e[0] >= 0 && e[1] >= 0 && static_cast<std::size_t>(e[0]) < good.size() &&
+                       static_cast<std::size_t>(e[1]) < good.size();
+    if (known && (!good[static_cast<std::size_t>(e[0])] || !good[static_cast<std::size_t>(e[1])])) {
+      ++dropped;
+      continue;
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+DrawableOverlay drawable_overlay(const RoadmapOverlay& o) {
+  DrawableOverlay d;
+  d.overlay.milestones = o.milestones;  // indices stay; a bad one is never an end of a line
+  std::vector<bool> good(o.milestones.size());
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    good[i] = representable(o.milestones[i]);
+    if (!good[i]) ++d.bad_points;
+  }
+  d.overlay.links = links_between(o.links, good, d.dropped_lines);
+  d.overlay.removed_links = links_between(o.removed_links, good, d.dropped_lines);
+  for (std::size_t i = 0; i < o.path.size(); ++i) {
+    if (!representable(o.path[i])) {
+      ++d.bad_points;
+      continue;
+    }
+    d.overlay.path.push_back(o.path[i]);
+    if (i == 0) continue;
+    if (representable(o.path[i - 1])) {
+      d.segments.push_back(o.path[i - 1]);
+      d.segments.push_back(o.path[i]);
+    }
+  }
+  for (std::size_t i = 1; i < o.path.size(); ++i)
+    if (!representable(o.path[i - 1]) || !representable(o.path[i])) ++d.dropped_lines;
+  if (o.active && !representable(*o.active)) {
+    ++d.bad_points;
+  } else {
+    d.overlay.active = o.active;
+  }
+  return d;
+}
+
 std::vector<Vec3> edge_points(const RoadmapOverlay& o, const std::vector<Edge>& edges) {
   std::vector<Vec3> out;
   for (const Edge& e : edges) {
@@ -295,7 +361,9 @@ void add_moving_obstacles(GltfBuilder& b, tinygltf::Model& model, const Scene& s
   std::vector<double> world;
   for (const LoggedFrame& f : frames) {
     times.push_back(static_cast<float>(f.time));
-    world.push_back(f.status && f.status->world_time >= 0.0 ? f.status->world_time : f.time);
+    const bool has_world = f.status && f.status->world_time >= 0.0 &&
+                           representable(f.status->world_time);  // a damaged log: the run clock
+    world.push_back(has_world ? f.status->world_time : f.time);
   }
   int times_id = -1;
   for (const Obstacle& o : scene.obstacles) {
@@ -413,14 +481,13 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   for (const LoggedFrame& f : frames) {
     if (f.positions.size() != header.node_count || f.node_strain.size() != header.node_count)
       return make_error(where, "", "a frame does not match the body's node count");
-    const bool finite = std::all_of(f.positions.begin(), f.positions.end(), [](const Vec3& p) {
-      return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-    });
-    if (!finite || !std::isfinite(f.time))
+    const bool finite = std::all_of(f.positions.begin(), f.positions.end(),
+                                    [](const Vec3& p) { return representable(p); });
+    if (!finite || !representable(f.time))
       return make_error(where, "",
                         "the frame at t = " + std::to_string(f.time) +
-                            " s has positions that are not finite (a run that went unstable); "
-                            "glTF cannot hold them");
+                            " s has positions that are not finite or beyond float range (a run "
+                            "that went unstable); glTF cannot hold them");
   }
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -431,18 +498,23 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   add_body(b, model, header, frames, header.strain_limit > 0.0 ? header.strain_limit : 0.5);
   add_obstacles(b, scene);
   add_moving_obstacles(b, model, scene, frames);
+  std::vector<Diagnostic> notices;
   if (overlay != nullptr) {
+    const DrawableOverlay drawable = drawable_overlay(*overlay);
+    if (drawable.bad_points > 0)
+      notices.push_back(
+          make_notice(where, "overlay",
+                      "the roadmap overlay holds " + std::to_string(drawable.bad_points) +
+                          " points that are NaN, infinite or beyond float range; they and the " +
+                          std::to_string(drawable.dropped_lines) +
+                          " lines that touch them are left out of the GLB"));
     // The roadmap near the path, as the frames draw it (RenderOptions::overlay_radius).
     const double radius = 0.06 * norm(scene.world.bounds.max - scene.world.bounds.min);
-    const detail::OverlaySelection shown = detail::select_overlay(*overlay, radius);
-    add_lines(b, "roadmap", edge_points(*overlay, shown.links), Palette::kLink);
-    add_lines(b, "removed", edge_points(*overlay, overlay->removed_links), Palette::kRemovedLink);
-    std::vector<Vec3> path;
-    for (std::size_t i = 1; i < overlay->path.size(); ++i) {
-      path.push_back(overlay->path[i - 1]);
-      path.push_back(overlay->path[i]);
-    }
-    add_lines(b, "path", path, Palette::kPath);
+    const RoadmapOverlay& o = drawable.overlay;
+    const detail::OverlaySelection shown = detail::select_overlay(o, radius);
+    add_lines(b, "roadmap", edge_points(o, shown.links), Palette::kLink);
+    add_lines(b, "removed", edge_points(o, o.removed_links), Palette::kRemovedLink);
+    add_lines(b, "path", drawable.segments, Palette::kPath);
   }
   add_camera(b, model, camera, aspect);
   std::ostringstream out;
@@ -450,7 +522,8 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   if (!writer.WriteGltfSceneToStream(&model, out, false, true))
     return make_error(where, "", "tinygltf could not write the GLB");
   const std::string bytes = out.str();
-  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
+  return Result<std::vector<std::uint8_t>>(std::vector<std::uint8_t>(bytes.begin(), bytes.end()),
+                                           std::move(notices));
 }
 
 }  // namespace softplan::render

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "file_bytes.hpp"
+#include "softplan/base/output_file.hpp"
 #include "softplan/render/image.hpp"
 
 namespace softplan::render {
@@ -136,13 +137,14 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image) {
 Result<std::size_t> write_png(const std::string& path, const Image& image) {
   Result<std::vector<std::uint8_t>> png = encode_png(image);
   if (!png.ok()) return Result<std::size_t>::failure(png.diagnostics());
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr)
-    return png_error_at(path, "cannot open for writing: " + std::string(std::strerror(errno)));
-  const std::size_t written = std::fwrite(png->data(), 1, png->size(), file);
-  const bool closed = std::fclose(file) == 0;
-  if (written != png->size() || !closed) return png_error_at(path, "write failed (disk full?)");
-  return written;
+  // Through PATH.partial and a rename: a link planted at the frame's name is replaced, its target
+  // never written, and a killed run never leaves a torn PNG under the final name. Not synced: a
+  // frame is made again by `softplan render`, and a sync per frame cost 40 % of a run's time.
+  std::string error;
+  const std::string_view bytes(reinterpret_cast<const char*>(png->data()), png->size());
+  if (!write_file_atomically(path, bytes, error, Durability::kProcess))
+    return png_error_at(path, error);
+  return png->size();
 }
 
 Result<Image> decode_png(std::span<const std::uint8_t> png) {

@@ -1,5 +1,6 @@
 #include "softplan/render/video.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -8,13 +9,19 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <vector>
+
+#include "softplan/base/output_file.hpp"
 
 extern char** environ;  // POSIX: the environment handed to the child
 
 namespace softplan::render {
 namespace {
+
+constexpr const char* kPattern = "frame_%05d.png";
+constexpr int kOutputFd = 3;
 
 std::string fps_text(double fps) {
   std::ostringstream s;
@@ -22,15 +29,41 @@ std::string fps_text(double fps) {
   return s.str();
 }
 
-// The encoder's arguments after the program: one list for the spawn and the printed command.
-std::vector<std::string> ffmpeg_arguments(const std::string& pattern, double fps,
-                                          const std::string& mp4_path) {
+// The encoder's arguments after the program, run inside the frames folder: the pattern names
+// only the files, so no character of a folder's name (a `%`, a leading `-`) reaches image2, and
+// the MP4 goes to `output` (/dev/fd/3, the temporary softplan made, when spawned).
+std::vector<std::string> ffmpeg_arguments(double fps, const std::string& output) {
   // pad: H.264 in yuv420p needs an even width and height.
-  return {"-y",         "-loglevel",   "error",
-          "-framerate", fps_text(fps), "-i",
-          pattern,      "-vf",         "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-          "-c:v",       "libx264",     "-pix_fmt",
-          "yuv420p",    mp4_path};
+  return {"-nostdin",   "-y",          "-loglevel", "error",
+          "-framerate", fps_text(fps), "-f",        "image2",
+          "-i",         kPattern,      "-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+          "-c:v",       "libx264",     "-pix_fmt",  "yuv420p",
+          "-f",         "mp4",         output};
+}
+
+// Spawns `args` (args[0] the program) in `dir` with `out_fd` as its descriptor 3, and waits.
+// Returns the exit status, or an error text.
+Result<int> spawn_in(const std::string& dir, std::vector<std::string>& args, int out_fd,
+                     const SourceLocation& where) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out_fd, kOutputFd);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    return make_error(where, "--video", "cannot start " + args[0] + ": " + std::strerror(spawned));
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return make_error(where, "--video", "lost track of ffmpeg");
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace
@@ -81,39 +114,45 @@ Result<std::string> encode_video(const std::string& frames_dir, double fps,
     const char* env = std::getenv("PATH");
     path_list = env != nullptr ? env : "";
   }
-  const std::string pattern = frames_dir + "/frame_%05d.png";
   const std::optional<std::string> ffmpeg = find_on_path("ffmpeg", *path_list);
-  std::vector<std::string> args = ffmpeg_arguments(pattern, fps, mp4_path);
   if (!ffmpeg) {
     // The command by hand, quoted for a POSIX shell (the filter's parentheses and any blank in a
-    // path would otherwise break it when pasted).
+    // path would otherwise break it when pasted); `cd --` keeps a folder named `-x` a folder.
+    std::error_code ec;
+    const std::string absolute = std::filesystem::absolute(mp4_path, ec).string();
+    std::vector<std::string> args = ffmpeg_arguments(fps, ec ? mp4_path : absolute);
     args.insert(args.begin(), "ffmpeg");
-    return make_error(
-        where, "--video",
-        "ffmpeg was not found on PATH, so no video was made; the PNG frames are in " + frames_dir +
-            ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: " + shell_command(args));
-  }
-  // Argument vector, no shell: paths with spaces or quotes pass unharmed.
-  args.insert(args.begin(), *ffmpeg);
-  std::vector<char*> argv;
-  argv.reserve(args.size() + 1);
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, ffmpeg->c_str(), nullptr, nullptr, argv.data(), environ);
-  if (spawned != 0) {
-    return make_error(where, "--video", "cannot start " + *ffmpeg + ": " + std::strerror(spawned));
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return make_error(where, "--video", "lost track of ffmpeg");
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     return make_error(where, "--video",
-                      "ffmpeg failed (status " +
-                          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                          ") encoding " + pattern);
+                      "ffmpeg was not found on PATH, so no video was made; the PNG frames are in " +
+                          frames_dir +
+                          ". Install ffmpeg (Debian: apt-get install ffmpeg) or run: " +
+                          shell_command({"cd", "--", frames_dir}) + " && " + shell_command(args));
   }
+  // The MP4 goes to a temporary softplan creates (never through a link), handed to ffmpeg as a
+  // descriptor, and is renamed into place only when ffmpeg succeeded.
+  std::string error;
+  const std::string partial = mp4_path + kPartialSuffix;
+  const int created = create_output_file(partial, error);
+  // Above the standard descriptors, so that the child's dup2 onto 3 is a real copy.
+  const int fd = created < 0 ? -1 : ::fcntl(created, F_DUPFD_CLOEXEC, 10);
+  if (created >= 0) ::close(created);
+  if (fd < 0) return make_error(where, "--video", created < 0 ? error : std::strerror(errno));
+  // Argument vector, no shell: paths with spaces or quotes pass unharmed.
+  std::vector<std::string> args = ffmpeg_arguments(fps, "/dev/fd/" + std::to_string(kOutputFd));
+  // Absolute: the child starts in the frames folder, where a relative PATH entry means another.
+  std::error_code ec;
+  const std::filesystem::path program = std::filesystem::absolute(*ffmpeg, ec);
+  args.insert(args.begin(), ec ? *ffmpeg : program.string());
+  Result<int> status = spawn_in(frames_dir, args, fd, where);
+  if (!status.ok() || status.value() != 0) {
+    ::close(fd);
+    ::unlink(partial.c_str());
+    if (!status.ok()) return Result<std::string>::failure(status.diagnostics());
+    return make_error(where, "--video",
+                      "ffmpeg failed (status " + std::to_string(status.value()) + ") encoding " +
+                          (std::filesystem::path(frames_dir) / kPattern).string());
+  }
+  if (!commit_output_file(fd, partial, mp4_path, error)) return make_error(where, "--video", error);
   return mp4_path;
 }
 

@@ -13,6 +13,7 @@ add_library(softplan_app STATIC
   command_render.cpp
   run_outputs.cpp
   run_directory.cpp
+  output_folder.cpp
   progress_line.cpp
   command_run.cpp
   interrupt_guard.cpp

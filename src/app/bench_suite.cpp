@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,8 @@
 #include "app/bench_sweep.hpp"
 #include "app/bench_view.hpp"
 #include "app/planning_matrix.hpp"
+#include "app/run_directory.hpp"
+#include "app/shell_command.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
@@ -496,7 +499,7 @@ void monitor_cost(Bench& bench) {
 // with its own vertices, as exporters write it).
 bool write_grid_stl(const std::filesystem::path& path, int triangles) {
   const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / 2.0))));
-  std::ofstream out(path, std::ios::binary);
+  std::ostringstream out(std::ios::binary);
   char header[80] = "softplan bench grid";
   out.write(header, sizeof header);
   const auto count = static_cast<std::uint32_t>(2 * n * n);
@@ -521,7 +524,8 @@ bool write_grid_stl(const std::filesystem::path& path, int triangles) {
       triangle(corner(i, j), corner(i, j + 1), corner(i + 1, j));
       triangle(corner(i + 1, j), corner(i, j + 1), corner(i + 1, j + 1));
     }
-  return static_cast<bool>(out);
+  std::string error;  // never through a link (softplan/base/output_file.hpp)
+  return write_file_atomically(path.string(), out.str(), error);
 }
 
 // Import, weld and classify a binary STL soup of 1 M triangles (target <= 2 s).
@@ -768,51 +772,64 @@ void run_api(Bench& bench) {
              static_cast<double>(result.stats.steps) / seconds, "steps/s", note});
 }
 
+// A bench file, written like every output (never through a link); a failure is said, not fatal.
+void write_bench_file(const std::filesystem::path& path, const std::string& text) {
+  std::string error;
+  if (!write_file_atomically(path.string(), text, error))
+    std::fprintf(stderr, "softplan bench: %s\n", error.c_str());
+}
+
 void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& path) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "section,backend,config,x,value,unit,note\n";
   for (const BenchRow& r : rows) {
     out << r.section << ',' << r.backend << ',' << sweep::csv_field(r.config) << ',' << r.x << ','
         << r.value << ',' << r.unit << ',' << sweep::csv_field(r.note) << '\n';
   }
+  write_bench_file(path, out.str());
 }
+
+// The gnuplot script beside the .dat files.
+constexpr const char* kBenchPlotScript =
+    "set terminal pngcairo size 800,560\nset grid\nset key top left\n"
+    "set output 'step_time.png'\nset logscale xy\n"
+    "set title 'Step time against vertex count (free flight, dt 1/600 s, one thread)'\n"
+    "set xlabel 'vertices'\nset ylabel 'seconds per step'\n"
+    "plot 'step_native.dat' w lp t 'native', 'step_bullet.dat' w lp t 'bullet'\n"
+    "set output 'sim_render_split.png'\n"
+    "set title 'Per frame: simulation (20 steps) against rendering (draw + PNG)'\n"
+    "set xlabel 'faces'\nset ylabel 'ms per frame'\n"
+    "plot 'split_simulate.dat' w lp t 'simulate', 'split_render.dat' w lp t 'render'\n";
 
 // Writes the data files and a gnuplot script, and runs gnuplot when it is on PATH.
 void write_plots(const std::vector<BenchRow>& rows, const std::filesystem::path& dir) {
   auto series = [&](const std::string& file, auto&& keep) {
-    std::ofstream out(dir / file);
+    std::ostringstream out;
     for (const BenchRow& r : rows)
       if (keep(r)) out << r.x << ' ' << r.value << '\n';
+    write_bench_file(dir / file, out.str());
   };
   for (const std::string backend : {"native", "bullet"}) {  // seconds per step
-    std::ofstream out(dir / ("step_" + backend + ".dat"));
+    std::ostringstream out;
     for (const BenchRow& r : rows) {
       if (r.section == "step" && r.backend == backend && r.config == "free" && r.value > 0) {
         out << r.x << ' ' << r.x / r.value << '\n';
       }
     }
+    write_bench_file(dir / ("step_" + backend + ".dat"), out.str());
   }
   series("split_simulate.dat",
          [](const BenchRow& r) { return r.section == "split" && r.config == "simulate"; });
   series("split_render.dat",
          [](const BenchRow& r) { return r.section == "split" && r.config == "render"; });
-  std::ofstream gp(dir / "plots.gp");
-  gp << "set terminal pngcairo size 800,560\nset grid\nset key top left\n"
-        "set output 'step_time.png'\nset logscale xy\n"
-        "set title 'Step time against vertex count (free flight, dt 1/600 s, one thread)'\n"
-        "set xlabel 'vertices'\nset ylabel 'seconds per step'\n"
-        "plot 'step_native.dat' w lp t 'native', 'step_bullet.dat' w lp t 'bullet'\n"
-        "set output 'sim_render_split.png'\n"
-        "set title 'Per frame: simulation (20 steps) against rendering (draw + PNG)'\n"
-        "set xlabel 'faces'\nset ylabel 'ms per frame'\n"
-        "plot 'split_simulate.dat' w lp t 'simulate', 'split_render.dat' w lp t 'render'\n";
-  gp.close();
+  write_bench_file(dir / "plots.gp", kBenchPlotScript);
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     std::printf("gnuplot not found: wrote %s/plots.gp and the .dat files, no PNG plots\n",
                 dir.string().c_str());
     return;
   }
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp";
+  // Quoted whatever the folder's name holds (a quote, `$`, a leading `-`).
+  const std::string cmd = "cd -- " + shell_quoted(dir.string()) + " && gnuplot plots.gp";
   if (std::system(cmd.c_str()) != 0) std::printf("gnuplot failed; see %s/plots.gp\n", dir.c_str());
 }
 

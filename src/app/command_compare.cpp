@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/output_folder.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_outputs.hpp"
 #include "softplan/base/version.hpp"
@@ -32,6 +33,7 @@ namespace {
 // 2: the outcome names of the failure taxonomy; 3: `tunnelled`, the swept max_penetration,
 // tunnelled_nodes and warnings per backend.
 constexpr int kCompareSchemaVersion = 3;
+constexpr const char* kCompareFileName = "compare.json";
 
 struct CompareArgs {
   std::string scene_path;
@@ -201,12 +203,15 @@ int run_compare(const CompareArgs& args) {
     return to_int(ExitCode::kBadInput);
   }
 
-  // The folder is this comparison's alone; an earlier run's files go to previous/.
+  // The folder is this comparison's alone; an earlier run's files go to previous/, and a folder
+  // holding anything softplan did not write is refused (bad input).
   RunDirectory directory;
   std::string claim_error;
-  if (!directory.claim(args.out_dir, run_output_names(), claim_error)) {
+  std::vector<std::string> outputs{kCompareFileName};
+  outputs.insert(outputs.end(), backends.begin(), backends.end());
+  if (!directory.claim(args.out_dir, outputs, claim_error)) {
     std::fprintf(stderr, "softplan: %s\n", claim_error.c_str());
-    return to_int(ExitCode::kInternalError);
+    return to_int(directory.refused() ? ExitCode::kBadInput : ExitCode::kInternalError);
   }
   std::vector<BackendColumn> columns;
   for (const std::string& name : backends) {
@@ -219,6 +224,13 @@ int run_compare(const CompareArgs& args) {
     if (!context.ok()) return to_int(ExitCode::kBadInput);
     std::string error;
     const std::string dir = (std::filesystem::path(args.out_dir) / name).string();
+    // A folder of softplan's own inside the comparison's, with its own manifest.
+    const FolderStatus sub =
+        claim_output_folder(dir, /*chosen=*/false, {kReportFileName, kTrajectoryFileName}, error);
+    if (sub != FolderStatus::kOk) {
+      std::fprintf(stderr, "softplan: %s\n", error.c_str());
+      return to_int(sub == FolderStatus::kRefused ? ExitCode::kBadInput : ExitCode::kInternalError);
+    }
     if (!run_into_directory(context.value(), {}, dir, {}, column.result, error)) {
       std::fprintf(stderr, "softplan: %s\n", error.c_str());
       return to_int(ExitCode::kInternalError);
@@ -236,12 +248,12 @@ int run_compare(const CompareArgs& args) {
   std::string error;
   const std::string text =
       to_json(scene, columns).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  if (!write_text_file(args.out_dir, "compare.json", text, error)) {
+  if (!write_text_file(args.out_dir, kCompareFileName, text, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
   std::printf("wrote %s\n",
-              (std::filesystem::path(args.out_dir) / "compare.json").string().c_str());
+              (std::filesystem::path(args.out_dir) / kCompareFileName).string().c_str());
   std::vector<std::string> warnings;
   for (const BackendColumn& c : columns) {
     for (const std::string& w : c.result.warnings) warnings.push_back(c.backend + ": " + w);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/output_folder.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/render/frame_recorder.hpp"
@@ -24,6 +25,8 @@
 
 namespace softplan::app {
 namespace {
+
+constexpr const char* kRenderVideoName = "video.mp4";
 
 struct RenderArgs {
   std::string run_dir;
@@ -148,6 +151,18 @@ int run_render(const RenderArgs& args) {
 
   const std::string out_dir =
       args.out_dir.empty() ? (fs::path(args.run_dir) / "frames").string() : args.out_dir;
+  // OUT must be softplan's: empty, new, or holding only what a render or run wrote there (its
+  // manifest lists each frame before it is written); anything else there is refused, untouched.
+  std::string folder_error;
+  const FolderStatus folder = claim_output_folder(
+      out_dir, /*chosen=*/!args.out_dir.empty(),
+      args.video ? std::vector<std::string>{kRenderVideoName} : std::vector<std::string>{},
+      folder_error);
+  if (folder != FolderStatus::kOk) {
+    std::fprintf(stderr, "softplan render: %s\n", folder_error.c_str());
+    return to_int(folder == FolderStatus::kRefused ? ExitCode::kBadInput
+                                                   : ExitCode::kInternalError);
+  }
   render::RecorderOptions recorder_options;
   recorder_options.output_dir = out_dir;
   recorder_options.png_subdir = "";
@@ -195,7 +210,7 @@ int run_render(const RenderArgs& args) {
               seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
 
   if (args.video) {
-    const std::string mp4 = (fs::path(out_dir) / "video.mp4").string();
+    const std::string mp4 = (fs::path(out_dir) / kRenderVideoName).string();
     Result<std::string> video = render::encode_video(out_dir, fps, mp4);
     if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
     std::printf("wrote %s\n", video->c_str());

@@ -23,6 +23,7 @@
 #include "app/run_frames.hpp"
 #include "app/run_outputs.hpp"
 #include "softplan/render/camera.hpp"
+#include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
@@ -141,6 +142,14 @@ int finish_frames(RunFrames* frames, int code) {
   return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
 }
 
+// What this run writes into its folder (listed there as softplan's before it is written).
+std::vector<std::string> run_outputs(const RunArgs& args) {
+  std::vector<std::string> names{kReportFileName, kTrajectoryFileName};
+  if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
+  if (args.frames && args.frame_options.video) names.emplace_back(kRunVideoName);
+  return names;
+}
+
 int run_command(const RunArgs& args) {
   Result<Scene> scene = load_scene(args.scene_path);
   print_diagnostics(scene.diagnostics());
@@ -167,12 +176,13 @@ int run_command(const RunArgs& args) {
       args.out_dir.empty()
           ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
           : args.out_dir;
-  // The folder is this run's alone from here on; an earlier run's files go to previous/.
+  // The folder is this run's alone from here on; an earlier run's files go to previous/, and a
+  // folder holding anything softplan did not write is refused (bad input).
   RunDirectory directory;
   std::string claim_error;
-  if (!directory.claim(out_dir, run_output_names(), claim_error)) {
+  if (!directory.claim(out_dir, run_outputs(args), claim_error)) {
     std::fprintf(stderr, "softplan: %s\n", claim_error.c_str());
-    return to_int(ExitCode::kInternalError);
+    return to_int(directory.refused() ? ExitCode::kBadInput : ExitCode::kInternalError);
   }
   std::vector<run::RunObserver*> observers;
   std::unique_ptr<RunFrames> frames;

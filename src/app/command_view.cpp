@@ -8,15 +8,19 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/output_folder.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_outputs.hpp"
 #include "app/view_page.hpp"
@@ -97,18 +101,29 @@ Result<LoadedLog> read_log(const std::string& run_dir) {
   return out;
 }
 
+// The libjs-three files, read and written into view/ like any output (a link planted at
+// view/three.min.js is replaced, its target never written).
 bool copy_three(const fs::path& view, std::string& error) {
   const fs::path dir = three_js_dir();
   for (const ThreeFile& f : kThreeFiles) {
-    std::error_code ec;
-    fs::copy_file(dir / f.source, view / f.name, fs::copy_options::overwrite_existing, ec);
-    if (ec) {
-      error = "cannot copy " + (dir / f.source).string() + ": " + ec.message() +
+    std::ifstream in(dir / f.source, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in.is_open()) {
+      error = "cannot copy " + (dir / f.source).string() + ": " + std::strerror(errno) +
               " (Debian: apt-get install libjs-three, or set SOFTPLAN_THREE_DIR)";
       return false;
     }
+    if (!write_file_atomically((view / f.name).string(), bytes.str(), error)) return false;
   }
   return true;
+}
+
+// The names `view` writes into RUN_DIR/view/.
+std::vector<std::string> view_outputs() {
+  std::vector<std::string> names{"run.glb", "run_glb.js", "index.html"};
+  for (const ThreeFile& f : kThreeFiles) names.emplace_back(f.name);
+  return names;
 }
 
 int view_command(const ViewArgs& args) {
@@ -130,12 +145,29 @@ int view_command(const ViewArgs& args) {
       *scene, log->header, log->frames, log->overlay.get(), camera.value(), aspect);
   if (!glb.ok())
     return fail(ExitCode::kBadInput, glb.diagnostics());  // the log holds what glTF cannot
+  // What was left out of it (non-finite overlay points): about the log, not the scene.
+  for (Diagnostic& d : glb.diagnostics())
+    d.where = SourceLocation{(fs::path(args.run_dir) / render::kFrameLogFileName).string(), 0, 0};
+  print_diagnostics(glb.diagnostics());
 
   const fs::path view = fs::path(args.run_dir) / "view";
   std::string error;
+  // RUN_DIR's lock (a run still writing there is not disturbed), then view/, which must be
+  // softplan's: anything else in it, or a link in its place, is refused and left alone.
+  RunDirectory run_lock;
+  if (!run_lock.lock(args.run_dir, error)) {
+    std::fprintf(stderr, "softplan view: %s\n", error.c_str());
+    return to_int(run_lock.refused() ? ExitCode::kBadInput : ExitCode::kInternalError);
+  }
+  const FolderStatus folder =
+      claim_output_folder(view.string(), /*chosen=*/false, view_outputs(), error);
+  if (folder != FolderStatus::kOk) {
+    std::fprintf(stderr, "softplan view: %s\n", error.c_str());
+    return to_int(folder == FolderStatus::kRefused ? ExitCode::kBadInput
+                                                   : ExitCode::kInternalError);
+  }
   const std::string glb_text(glb->begin(), glb->end());
   const bool written =
-      ensure_directory(view.string(), error) &&
       write_file_atomically((view / "run.glb").string(), glb_text, error) &&
       write_file_atomically((view / "run_glb.js").string(),
                             "window.SOFTPLAN_GLB = \"" + base64(glb.value()) + "\";\n", error) &&

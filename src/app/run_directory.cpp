@@ -2,14 +2,15 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
 
+#include "app/output_folder.hpp"
 #include "softplan/sim/simulator.hpp"
 
 namespace softplan::app {
@@ -43,7 +44,11 @@ RunDirectory::~RunDirectory() {
 }
 
 RunDirectory::RunDirectory(RunDirectory&& other) noexcept
-    : dir_(std::move(other.dir_)), lock_fd_(other.lock_fd_), moved_aside_(other.moved_aside_) {
+    : dir_(std::move(other.dir_)),
+      lock_fd_(other.lock_fd_),
+      moved_aside_(other.moved_aside_),
+      refused_(other.refused_),
+      created_lock_(other.created_lock_) {
   other.lock_fd_ = -1;
 }
 
@@ -53,23 +58,36 @@ RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
     dir_ = std::move(other.dir_);
     lock_fd_ = other.lock_fd_;
     moved_aside_ = other.moved_aside_;
+    refused_ = other.refused_;
+    created_lock_ = other.created_lock_;
     other.lock_fd_ = -1;
   }
   return *this;
 }
 
-bool RunDirectory::claim(const std::string& dir, const std::vector<std::string>& outputs,
-                         std::string& error) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    error = "cannot create output directory `" + dir + "`: " + ec.message();
+bool RunDirectory::take_lock(const std::string& dir, std::string& error) {
+  const std::string lock_path = (fs::path(dir) / kLockFileName).string();
+  struct stat info {};
+  const bool existed = ::lstat(lock_path.c_str(), &info) == 0;
+  // O_NOFOLLOW: a link planted at the lock's name is refused, never written through; O_NONBLOCK:
+  // a FIFO there cannot stall the open.
+  const int fd =
+      ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    refused_ = errno == ELOOP;
+    error = refused_ ? "`" + lock_path +
+                           "` is a symbolic link; softplan never writes through one: remove it, "
+                           "or choose another --out"
+                     : "cannot open `" + lock_path + "`: " + os_error();
     return false;
   }
-  const std::string lock_path = (fs::path(dir) / kLockFileName).string();
-  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    error = "cannot open `" + lock_path + "`: " + os_error();
+  // The pid is written into the lock: a hard link would carry it into someone else's file.
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode) || info.st_nlink != 1) {
+    ::close(fd);
+    refused_ = true;
+    error = "`" + lock_path +
+            "` is not a lock file of softplan's (not a regular file of its own): remove it, or "
+            "choose another --out";
     return false;
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -89,37 +107,61 @@ bool RunDirectory::claim(const std::string& dir, const std::vector<std::string>&
   }
   lock_fd_ = fd;
   dir_ = dir;
+  created_lock_ = !existed;
+  return true;
+}
 
-  // Move an earlier run's outputs aside: previous/ holds exactly the last run before this one.
-  // A previous/ that softplan did not make (no marker in it) is the user's: never touched.
-  const fs::path previous = fs::path(dir) / kPreviousDirName;
-  const fs::path marker = previous / kPreviousMarker;
-  bool any = false;
-  for (const std::string& name : outputs) any = any || fs::exists(fs::path(dir) / name, ec);
-  if (!any) return true;
-  if (fs::exists(previous, ec) && !fs::exists(marker, ec)) {
-    error = "`" + previous.string() +
-            "` exists and was not written by softplan: move it, or choose another --out";
-    return false;
+void RunDirectory::release_created_lock() {
+  // A refused folder is left as it was found: the lock this claim made goes too.
+  if (created_lock_) ::unlink((fs::path(dir_) / kLockFileName).c_str());
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
+  created_lock_ = false;
+}
+
+bool RunDirectory::lock(const std::string& dir, std::string& error) {
+  refused_ = false;
+  return take_lock(dir, error);
+}
+
+bool RunDirectory::move_aside(std::string& error) {
+  const fs::path dir(dir_);
+  const fs::path previous = dir / kPreviousDirName;
+  std::set<std::string> moving;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name != kOutputManifestName && name != std::string(kOutputManifestName) + kPartialSuffix &&
+        name != kLockFileName && name != kPreviousDirName)
+      moving.insert(name);  // first_foreign_entry found each to be listed (or a listed .partial)
   }
-  fs::remove_all(previous, ec);
-  if (ec) {
-    error = "cannot clear `" + previous.string() + "`: " + ec.message();
-    return false;
+  if (moving.empty()) return true;
+  // previous/ holds exactly the last run before this one; it is replaced only when it is
+  // softplan's to the bottom (marked, and every file in it listed).
+  if (fs::symlink_status(previous, ec).type() != fs::file_type::not_found) {
+    const std::string foreign = fs::exists(previous / kPreviousMarker, ec)
+                                    ? first_foreign_path(previous.string(), {kPreviousMarker})
+                                    : previous.string();
+    if (!foreign.empty()) {
+      refused_ = true;
+      error = foreign_message(foreign);
+      return false;
+    }
+    if (!remove_output_tree(previous.string(), {kPreviousMarker}, error)) return false;
   }
   fs::create_directory(previous, ec);
-  std::FILE* mark = ec ? nullptr : std::fopen(marker.c_str(), "wb");
-  if (mark == nullptr) {
-    error = "cannot create `" + marker.string() + "`: " + (ec ? ec.message() : os_error());
+  if (ec) {
+    error = "cannot create `" + previous.string() + "`: " + ec.message();
     return false;
   }
-  std::fclose(mark);
-  for (const std::string& name : outputs) {
-    const fs::path from = fs::path(dir) / name;
-    if (!fs::exists(from, ec)) continue;
-    fs::rename(from, previous / name, ec);
+  // Listed before anything moves in: a kill half-way leaves a previous/ that is still softplan's.
+  if (!write_output_manifest(previous.string(), moving, error) ||
+      !write_file_atomically((previous / kPreviousMarker).string(), "", error))
+    return false;
+  for (const std::string& name : moving) {
+    fs::rename(dir / name, previous / name, ec);
     if (ec) {
-      error = "cannot move `" + from.string() + "` aside into `" + previous.string() +
+      error = "cannot move `" + (dir / name).string() + "` aside into `" + previous.string() +
               "`: " + ec.message();
       return false;
     }
@@ -128,32 +170,33 @@ bool RunDirectory::claim(const std::string& dir, const std::vector<std::string>&
   return true;
 }
 
-bool write_file_atomically(const std::string& path, const std::string& text, std::string& error) {
-  const std::string partial = path + ".partial";
-  std::FILE* file = std::fopen(partial.c_str(), "wb");
-  if (file == nullptr) {
-    error = "cannot write `" + partial + "`: " + os_error();
+bool RunDirectory::claim(const std::string& dir, const std::vector<std::string>& outputs,
+                         std::string& error) {
+  refused_ = false;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    error = "cannot create output directory `" + dir + "`: " + ec.message();
     return false;
   }
-  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  const std::string write_error = written ? "" : os_error();
-  const bool flushed = std::fflush(file) == 0;
-  const std::string flush_error = flushed ? "" : os_error();
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !flushed || !closed) {
-    error = "writing `" + partial + "` failed: " +
-            (!written   ? write_error
-             : !flushed ? flush_error
-                        : os_error());
-    std::remove(partial.c_str());
+  if (!take_lock(dir, error)) return false;
+  if (outputs.empty()) return true;  // a lock only (a sweep's folder)
+  std::set<std::string> listed;
+  const FolderStatus read = read_output_manifest(dir, listed, error);
+  std::string foreign;
+  if (read == FolderStatus::kOk)
+    foreign = first_foreign_entry(dir, listed, {kLockFileName, kPreviousDirName});
+  if (read != FolderStatus::kOk || !foreign.empty()) {
+    refused_ = read != FolderStatus::kFailed;
+    if (!foreign.empty()) error = foreign_message(foreign);
+    release_created_lock();
     return false;
   }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    error = "cannot rename `" + partial + "` to `" + path + "`: " + os_error();
-    std::remove(partial.c_str());
+  if (!move_aside(error)) {
+    if (refused_) release_created_lock();
     return false;
   }
-  return true;
+  return write_output_manifest(dir, std::set<std::string>(outputs.begin(), outputs.end()), error);
 }
 
 }  // namespace softplan::app

@@ -113,7 +113,7 @@ Result<std::string> RunFrames::finish() {
   if (!summary->note.empty()) std::fprintf(stderr, "softplan: notice: %s\n", summary->note.c_str());
   if (video_) {
     Result<std::string> mp4 = render::encode_video(
-        summary->png_dir, fps_, (std::filesystem::path(out_dir_) / "run.mp4").string());
+        summary->png_dir, fps_, (std::filesystem::path(out_dir_) / kRunVideoName).string());
     if (!mp4) return Result<std::string>::failure(mp4.diagnostics());
     line += ", video " + mp4.value();
   }

@@ -15,6 +15,9 @@
 
 namespace softplan::app {
 
+// The video `run --frames --video` writes beside frames/.
+inline constexpr const char* kRunVideoName = "run.mp4";
+
 struct FrameOptions {
   int width = 0;         // pixels; 0 = scene.render.width
   int height = 0;        // pixels; 0 = scene.render.height

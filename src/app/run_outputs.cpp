@@ -1,5 +1,7 @@
 #include "app/run_outputs.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +13,7 @@
 
 #include "app/run_directory.hpp"
 #include "softplan/base/number_text.hpp"
+#include "softplan/base/output_file.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 
@@ -47,10 +50,14 @@ TrajectoryFile::~TrajectoryFile() {
 bool TrajectoryFile::open(const std::string& dir, bool planning, std::string& error) {
   if (!ensure_directory(dir, error)) return false;
   path_ = (std::filesystem::path(dir) / kTrajectoryFileName).string();
-  partial_ = path_ + ".partial";
-  file_ = std::fopen(partial_.c_str(), "wb");
+  partial_ = path_ + kPartialSuffix;
+  // A new file, never a link's target (softplan/base/output_file.hpp).
+  const int fd = create_output_file(partial_, error);
+  if (fd < 0) return false;
+  file_ = ::fdopen(fd, "wb");
   if (file_ == nullptr) {
     error = "cannot write `" + partial_ + "`: " + std::strerror(errno);
+    ::close(fd);
     return false;
   }
   planning_ = planning;
@@ -86,14 +93,18 @@ bool TrajectoryFile::close(std::string& error) {
   if (file_ == nullptr) return !failed_;
   const bool flushed = std::fflush(file_) == 0;
   if (!flushed && !failed_) failure_ = std::strerror(errno);
+  // Synced before the rename: after a power cut the name holds a whole file or none.
+  const bool synced = flushed && ::fsync(::fileno(file_)) == 0;
+  if (flushed && !synced && !failed_) failure_ = std::strerror(errno);
   const bool closed = std::fclose(file_) == 0;
-  if (!closed && !failed_ && flushed) failure_ = std::strerror(errno);
+  if (!closed && !failed_ && synced) failure_ = std::strerror(errno);
   file_ = nullptr;
-  if (failed_ || !flushed || !closed) {
+  if (failed_ || !synced || !closed) {
     error = "writing `" + partial_ + "` failed: " + failure_;
     return false;
   }
-  // Complete: only now does the folder hold a trajectory.csv.
+  // Complete: only now does the folder hold a trajectory.csv (a rename replaces a link there
+  // itself, never its target).
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
     error = "cannot rename `" + partial_ + "` to `" + path_ + "`: " + std::strerror(errno);
     return false;

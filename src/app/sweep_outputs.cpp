@@ -50,12 +50,6 @@ std::string cpu_info() {
   return model + " x " + std::to_string(processors);
 }
 
-std::string quoted_label(std::string text) {
-  for (char& c : text)
-    if (c == '"') c = '\'';
-  return "\"" + text + "\"";
-}
-
 // Text inside a gnuplot '...' string, where a quote is written twice.
 std::string gnuplot_text(const std::string& text) {
   std::string out;
@@ -75,7 +69,8 @@ bool write_plots(const sweep::SweepPlan& plan, const std::vector<sweep::Configur
     std::snprintf(numbers, sizeof numbers, " %.6g %.6g %.6g %.6g %.6g %.6g", r.success_rate(),
                   r.success_95.low, r.success_95.high, r.wall_seconds.median, r.wall_seconds.q1,
                   r.wall_seconds.q3);
-    data += std::to_string(i) + " " + quoted_label(r.scene_name + ": " + r.configuration) +
+    data += std::to_string(i) + " " +
+            sweep::gnuplot_data_string(r.scene_name + ": " + r.configuration) +
             (r.wall_seconds.count > 0 ? numbers : " 0 0 1 NaN NaN NaN") + "\n";
   }
   const std::string script =

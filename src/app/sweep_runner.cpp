@@ -113,15 +113,15 @@ std::string end_detail(const JobEnd& end, sweep::RunState state, double kill_aft
   }
 }
 
-bool report_present(const std::string& folder) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(std::filesystem::path(folder) / kReportFileName, ec);
-}
-
-// A run to do: finished ones (with their report) are skipped.
-bool needs_run(const std::string& folder) {
-  return sweep::read_run_status(folder).state != sweep::RunState::kFinished ||
-         !report_present(folder);
+// A run to do: finished ones with a sound report are skipped. A finished run whose report is
+// missing, torn or not a report is done again, and said so (the summary called it failed).
+bool needs_run(const std::string& folder, const sweep::PlannedRun& run) {
+  if (sweep::read_run_status(folder).state != sweep::RunState::kFinished) return true;
+  const std::string problem = sweep::report_problem(folder);
+  if (problem.empty()) return false;
+  std::printf("runs/%s finished, but its %s %s: running it again\n", run.id.c_str(),
+              sweep::kReportName, problem.c_str());
+  return true;
 }
 
 }  // namespace
@@ -202,7 +202,7 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
   SweepRunCounts counts;
   std::vector<const sweep::PlannedRun*> todo;
   for (const sweep::PlannedRun* run : runs) {
-    if (needs_run(sweep::run_folder(dir, *run))) {
+    if (needs_run(sweep::run_folder(dir, *run), *run)) {
       todo.push_back(run);
     } else {
       ++counts.skipped;
@@ -229,13 +229,18 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
   callbacks.on_end = [&](const JobEnd& end) {
     const std::string folder = sweep::run_folder(dir, *todo[end.job]);
     sweep::RunStatus status;
-    status.state =
-        sweep::classify_exit(end.exit_code, end.signal, end.killed, report_present(folder));
+    const std::string report = sweep::report_problem(folder);
+    status.state = sweep::classify_exit(end.exit_code, end.signal, end.killed, report.empty());
     status.exit_code = end.exit_code.value_or(-1);
     status.signal = end.signal;
     status.attempts = attempts[end.job] + 1;
     status.wall_seconds = end.wall_seconds;
     status.detail = end_detail(end, status.state, kill_after);
+    // A run's own exit code without a sound report: say what is wrong with the report.
+    if (status.state == sweep::RunState::kFailed && !report.empty() &&
+        sweep::classify_exit(end.exit_code, end.signal, end.killed, true) ==
+            sweep::RunState::kFinished)
+      status.detail = std::string(sweep::kReportName) + " " + report;
     std::string error;
     if (!write_file_atomically((std::filesystem::path(folder) / sweep::kRunStatusFileName).string(),
                                sweep::run_status_json(status), error))

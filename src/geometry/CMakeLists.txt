@@ -8,6 +8,7 @@ target_compile_features(softplan_base INTERFACE cxx_std_20)
 add_library(softplan_geometry STATIC
   diagnostic.cpp
   input_file.cpp
+  output_file.cpp
   version.cpp
   tri_mesh.cpp
   mat3.cpp
@@ -16,6 +17,16 @@ add_library(softplan_geometry STATIC
   mesh_import.cpp
   mesh_text_check.cpp
   ply_check.cpp
+  stl_check.cpp
+  obj_mtllib_check.cpp
+  collada_check.cpp
+  glb_check.cpp
+  json_depth_check.cpp
+  text_position.cpp
+  gltf_check.cpp
+  gltf_buffers.cpp
+  gltf_primitives.cpp
+  mesh_references.cpp
   mesh_repair.cpp
   mesh_validation.cpp
   topology.cpp
@@ -25,7 +36,8 @@ add_library(softplan_geometry STATIC
   body_rotation.cpp
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base
-  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp Eigen3::Eigen)
+  PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp Eigen3::Eigen
+  nlohmann_json::nlohmann_json)
 target_include_directories(softplan_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE
   SOFTPLAN_VERSION="${PROJECT_VERSION}")

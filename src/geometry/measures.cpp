@@ -7,9 +7,13 @@
 namespace softplan {
 
 double signed_volume(std::span<const Vec3> x, std::span<const Face> faces) {
-  // Divergence theorem with the origin as apex: each face spans a signed tetrahedron.
+  // Divergence theorem: each face spans a signed tetrahedron with a common apex. The apex is a
+  // vertex of the mesh, not the origin: far from the origin (survey or CAD coordinates) the terms
+  // about the origin are |x|² times larger than the volume and cancel to noise.
+  if (faces.empty()) return 0.0;
+  const Vec3 apex = x[faces.front()[0]];
   double six_v = 0.0;
-  for (const Face& f : faces) six_v += dot(x[f[0]], cross(x[f[1]], x[f[2]]));
+  for (const Face& f : faces) six_v += dot(x[f[0]] - apex, cross(x[f[1]] - apex, x[f[2]] - apex));
   return six_v / 6.0;
 }
 

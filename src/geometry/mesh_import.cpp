@@ -14,8 +14,13 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/collada_check.hpp"
+#include "geometry/gltf_check.hpp"
+#include "geometry/mesh_references.hpp"
 #include "geometry/mesh_text_check.hpp"
+#include "geometry/obj_mtllib_check.hpp"
 #include "geometry/ply_check.hpp"
+#include "geometry/stl_check.hpp"
 #include "softplan/base/input_file.hpp"
 #include "softplan/geometry/obj_io.hpp"
 
@@ -81,6 +86,7 @@ double scale_of(const Affine& m) {
 
 struct Placement {
   const aiMesh* mesh;
+  unsigned index;  // in aiScene::mMeshes
   Affine transform;
 };
 
@@ -93,7 +99,7 @@ std::vector<Placement> placements(const aiScene& scene) {
     stack.pop_back();
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       if (node->mMeshes[k] < scene.mNumMeshes)
-        out.push_back({scene.mMeshes[node->mMeshes[k]], transform});
+        out.push_back({scene.mMeshes[node->mMeshes[k]], node->mMeshes[k], transform});
     }
     for (unsigned c = node->mNumChildren; c-- > 0;) {
       const aiNode* child = node->mChildren[c];
@@ -103,39 +109,63 @@ std::vector<Placement> placements(const aiScene& scene) {
   return out;
 }
 
-// Appends one placed mesh in world coordinates; the first problem found, or nullopt.
-std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed,
-                                           const SourceLocation& where) {
+// A mesh as the user can find it in the file: Assimp names it after the file's mesh (COLLADA's
+// geometry, glTF's mesh with "-P" for its primitive P when it has several).
+std::string mesh_name(const Placement& placed) {
+  const std::string name(placed.mesh->mName.C_Str());
+  return "mesh '" + (name.empty() ? std::string("(unnamed)") : name) + "' (mesh " +
+         std::to_string(placed.index) + " of the file)";
+}
+
+// Line and point primitives the import left out (a modeller's drawn edges and markers).
+struct Skipped {
+  std::size_t lines = 0;
+  std::size_t points = 0;
+  std::size_t meshes = 0;
+};
+
+std::optional<Diagnostic> append_vertices(TriMesh& out, const Placement& placed,
+                                          const SourceLocation& where) {
   const aiMesh& mesh = *placed.mesh;
-  const auto base = out.vertices.size();
   for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
     const aiVector3D& raw = mesh.mVertices[i];
     if (!std::isfinite(raw.x) || !std::isfinite(raw.y) || !std::isfinite(raw.z)) {
       return make_error(where, "",
-                        "vertex " + std::to_string(base + i) + " has a non-finite coordinate");
+                        mesh_name(placed) + ": vertex " + std::to_string(i) +
+                            " has a non-finite coordinate");
     }
     const Vec3 p = apply(placed.transform, raw);
     if (!is_finite(p) || std::abs(p.x) > 1e15 || std::abs(p.y) > 1e15 || std::abs(p.z) > 1e15) {
-      return make_error(
-          where, "",
-          "vertex " + std::to_string(base + i) + " overflows after the file's transforms");
+      return make_error(where, "",
+                        mesh_name(placed) + ": vertex " + std::to_string(i) +
+                            " overflows after the file's transforms");
     }
     out.vertices.push_back(p);
   }
+  return std::nullopt;
+}
+
+// Appends one placed mesh in world coordinates, its lines and points counted in `skipped`;
+// the first problem found, or nullopt.
+std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed,
+                                           const SourceLocation& where, Skipped& skipped) {
+  const aiMesh& mesh = *placed.mesh;
+  const auto base = out.vertices.size();
+  if (auto bad = append_vertices(out, placed, where)) return bad;
+  bool skipped_here = false;
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
     const aiFace& face = mesh.mFaces[f];
     if (face.mNumIndices < 3) {
-      return make_error(where, "",
-                        "face " + std::to_string(out.faces.size()) + " has " +
-                            std::to_string(face.mNumIndices) +
-                            " vertices (a point or line); a face needs at least 3");
+      (face.mNumIndices == 2 ? skipped.lines : skipped.points) += 1;
+      skipped_here = true;
+      continue;
     }
     // Triangulate already split polygons; a fan covers any it left (convex by construction).
     for (unsigned k = 0; k < face.mNumIndices; ++k) {
       if (face.mIndices[k] >= mesh.mNumVertices) {
         return make_error(where, "",
-                          "face " + std::to_string(out.faces.size()) + " uses vertex " +
-                              std::to_string(face.mIndices[k]) + " of a mesh with " +
+                          mesh_name(placed) + ": face " + std::to_string(f) + " uses vertex " +
+                              std::to_string(face.mIndices[k]) + " of the mesh's " +
                               std::to_string(mesh.mNumVertices));
       }
     }
@@ -150,6 +180,7 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
           "more than " + std::to_string(kMaxTriangles) + " triangles (the limit of one scene)");
     }
   }
+  if (skipped_here) ++skipped.meshes;
   return std::nullopt;
 }
 
@@ -166,37 +197,89 @@ std::optional<Diagnostic> check_text(const std::string& path, const std::string&
   return std::nullopt;
 }
 
-Result<TriMesh> import_with_assimp(const std::string& path, const SourceLocation& where) {
-  Assimp::Importer importer;
+using Refusal = detail::GuardedIOSystem::Refusal;
+
+// The error for what the guarded IO system refused: any refusal of an existing file (Assimp
+// may have carried on without it), a missing file only when the import failed.
+std::optional<Diagnostic> refusal_error(const std::vector<Refusal>& refused, bool failed,
+                                        const SourceLocation& where) {
+  for (const Refusal& r : refused) {
+    if (!r.missing || failed) {
+      return make_error(where, "", "the mesh refers to '" + r.path + "', which " + r.why);
+    }
+  }
+  return std::nullopt;
+}
+
+// The transform notice: what the file's own node transforms did.
+Diagnostic transform_notice(const aiScene& scene, std::size_t placements,
+                            const SourceLocation& where) {
+  const Affine root = to_affine(scene.mRootNode->mTransformation);
+  std::string what = "applied the file's node transforms to " + std::to_string(placements) +
+                     " mesh placement(s)";
+  if (!is_identity(root)) {
+    what += "; the root transform (the file's unit and up axis) scales by " +
+            std::to_string(scale_of(root));
+    if (std::abs(root[5] / std::max(scale_of(root), 1e-300) - 1.0) > 1e-9)
+      what += " and turns its up axis to +y";
+  }
+  return make_notice(where, "", what);
+}
+
+Result<TriMesh> merge_placements(const aiScene& scene, const SourceLocation& where) {
+  TriMesh mesh;
+  std::vector<Diagnostic> notices;
+  const std::vector<Placement> placed = placements(scene);
+  bool transformed = false;
+  Skipped skipped;
+  for (const Placement& p : placed) {
+    if (auto bad = append_placement(mesh, p, where, skipped)) return *bad;
+    transformed = transformed || !is_identity(p.transform);
+  }
+  const std::string primitives = std::to_string(skipped.lines) + " line and " +
+                                 std::to_string(skipped.points) + " point primitives";
+  if (mesh.faces.empty() && skipped.meshes > 0) {
+    return make_error(where, "", "mesh file has no triangles, only " + primitives);
+  }
+  if (mesh.faces.empty()) return make_error(where, "", "mesh file has no faces");
+  if (transformed) notices.push_back(transform_notice(scene, placed.size(), where));
+  if (skipped.meshes > 0) {
+    notices.push_back(make_notice(where, "",
+                                  "skipped " + primitives + " (a modeller's drawn edges) in " +
+                                      std::to_string(skipped.meshes) +
+                                      (skipped.meshes == 1 ? " mesh" : " meshes")));
+  }
+  return Result<TriMesh>(std::move(mesh), std::move(notices));
+}
+
+Result<TriMesh> import_with_assimp(const std::string& path, const detail::MeshFolder& folder,
+                                   const SourceLocation& where) {
+  std::vector<Refusal> refused;
+  Assimp::Importer importer;  // owns the IO system, destroyed before `refused`
+  importer.SetIOHandler(new detail::GuardedIOSystem(folder, refused));
   // Keep what the file holds: no joining, no cleaning (repair_mesh does that and reports it).
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
+  const bool failed = scene == nullptr || scene->mRootNode == nullptr;
+  if (auto bad = refusal_error(refused, failed, where)) return *bad;
+  if (failed) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown error";
     return make_error(where, "", "cannot parse mesh: " + why);
   }
-  TriMesh mesh;
-  std::vector<Diagnostic> notices;
-  const std::vector<Placement> placed = placements(*scene);
-  bool transformed = false;
-  for (const Placement& p : placed) {
-    if (auto bad = append_placement(mesh, p, where)) return *bad;
-    transformed = transformed || !is_identity(p.transform);
+  return merge_placements(*scene, where);
+}
+
+// The checks of the formats whose readers trust their input, before they read it.
+std::optional<Diagnostic> check_before_reading(const std::string& path, const std::string& ext,
+                                               const detail::MeshFolder& folder) {
+  if (ext == ".obj") return detail::check_obj_mtllibs(path, folder);
+  if (ext == ".ply") {
+    if (auto bad = detail::check_ply(path)) return bad;
   }
-  if (transformed) {
-    const Affine root = to_affine(scene->mRootNode->mTransformation);
-    std::string what = "applied the file's node transforms to " + std::to_string(placed.size()) +
-                       " mesh placement(s)";
-    if (!is_identity(root)) {
-      what += "; the root transform (the file's unit and up axis) scales by " +
-              std::to_string(scale_of(root));
-      if (std::abs(root[5] / std::max(scale_of(root), 1e-300) - 1.0) > 1e-9)
-        what += " and turns its up axis to +y";
-    }
-    notices.push_back(make_notice(where, "", what));
-  }
-  if (mesh.faces.empty()) return make_error(where, "", "mesh file has no faces");
-  return Result<TriMesh>(std::move(mesh), std::move(notices));
+  if (ext == ".stl" && !detail::is_ascii_stl(path)) return detail::check_binary_stl(path);
+  if (ext == ".dae") return detail::check_collada(path);
+  if (ext == ".gltf" || ext == ".glb") return detail::check_gltf(path, ext == ".glb", folder);
+  return check_text(path, ext);
 }
 
 }  // namespace
@@ -224,12 +307,10 @@ Result<TriMesh> import_mesh(const std::string& path) {
     for (const std::string_view e : supported) list += (list.empty() ? "" : ", ") + std::string(e);
     return make_error(where, "", "unknown mesh format '" + ext + "' (supported: " + list + ")");
   }
+  const detail::MeshFolder folder(path);
+  if (auto bad = check_before_reading(path, ext, folder)) return *bad;
   if (ext == ".obj") return load_obj(path);
-  if (ext == ".ply") {
-    if (auto bad = detail::check_ply(path)) return *bad;
-  }
-  if (auto bad = check_text(path, ext)) return *bad;
-  return import_with_assimp(path, where);
+  return import_with_assimp(path, folder, where);
 }
 
 }  // namespace softplan

@@ -27,7 +27,8 @@
 #include <numbers>
 #include <unordered_set>
 
-#include "plan/ompl_seed.hpp"
+#include "plan/ompl_log.hpp"
+#include "plan/ompl_rng.hpp"
 #include "softplan/sim/body_forces.hpp"
 #include "softplan/sim/measured_step.hpp"
 
@@ -58,6 +59,22 @@ struct StoredSnapshot {
   SnapshotTally& tally;
 };
 
+// KPIECE's discretisation: the centroid, in cells of `cell` metres.
+class CentroidProjection final : public ob::ProjectionEvaluator {
+ public:
+  CentroidProjection(const ob::StateSpace* space, double cell)
+      : ob::ProjectionEvaluator(space), cell_(cell) {}
+  [[nodiscard]] unsigned int getDimension() const override { return 3; }
+  void defaultCellSizes() override { cellSizes_.assign(3, cell_); }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    const double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    projection << v[0], v[1], v[2];
+  }
+
+ private:
+  double cell_;
+};
+
 class BodyStateSpace final : public ob::RealVectorStateSpace {
  public:
   class StateType final : public ob::RealVectorStateSpace::StateType {
@@ -71,11 +88,21 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
   // Velocities enter the distance scaled by `velocity_seconds` (m per m/s). `timed`: a 7th
   // coordinate, the simulator's clock, weighted by `time_speed` (m per s) — with moving
   // obstacles the same place at another time is another state, and the tree must spread in time.
-  BodyStateSpace(double velocity_seconds, bool timed, double time_speed)
+  // `cell`: KPIECE's cell size (m) over the centroid.
+  BodyStateSpace(double velocity_seconds, bool timed, double time_speed, double cell)
       : ob::RealVectorStateSpace(timed ? 7 : 6),
         velocity_seconds_(velocity_seconds),
-        time_speed_(time_speed) {
+        time_speed_(time_speed),
+        cell_(cell) {
     setName("body");
+  }
+
+  // StateSpace::setup() replaces a default projection registered from outside that has no cell
+  // sizes set by hand with a RealVectorRandomLinearProjectionEvaluator, whose matrix OMPL draws
+  // from its process-wide seed sequence (and which KPIECE would then discretise instead of the
+  // centroid). Registered here, the centroid is the default projection of every setup.
+  void registerProjections() override {
+    registerDefaultProjection(std::make_shared<CentroidProjection>(this, cell_));
   }
 
   ob::State* allocState() const override {
@@ -119,9 +146,19 @@ class BodyStateSpace final : public ob::RealVectorStateSpace {
  private:
   double velocity_seconds_;
   double time_speed_;
+  double cell_;
   mutable std::unordered_set<ob::State*> live_;  // allocated and not freed
 };
 using BodyState = BodyStateSpace::StateType;
+
+// OMPL's uniform control sampler with a seed of its own (ompl_rng.hpp).
+class SeededControlSampler final : public oc::RealVectorControlUniformSampler {
+ public:
+  SeededControlSampler(const oc::ControlSpace* space, std::uint_fast32_t seed)
+      : oc::RealVectorControlUniformSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
 
 // RealVectorControlSpace with the same bookkeeping as BodyStateSpace (free_leaked).
 class BodyControlSpace final : public oc::RealVectorControlSpace {
@@ -143,22 +180,6 @@ class BodyControlSpace final : public oc::RealVectorControlSpace {
 
  private:
   mutable std::unordered_set<oc::Control*> live_;
-};
-
-// KPIECE's discretisation: the centroid, in cells of `cell` metres.
-class CentroidProjection final : public ob::ProjectionEvaluator {
- public:
-  CentroidProjection(const ob::StateSpace* space, double cell)
-      : ob::ProjectionEvaluator(space), cell_(cell) {}
-  [[nodiscard]] unsigned int getDimension() const override { return 3; }
-  void defaultCellSizes() override { cellSizes_.assign(3, cell_); }
-  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
-    const double* v = state->as<BodyState>()->values;
-    projection << v[0], v[1], v[2];
-  }
-
- private:
-  double cell_;
 };
 
 // The control vector's layout: force (3), then squeeze (1) if enabled, then torque (3) if enabled.
@@ -363,11 +384,42 @@ class BodyGoalRegion final : public ob::GoalSampleableRegion {
   double goal_time_;
 };
 
+// OMPL's control planners with their own generators (goal bias, KPIECE's cell choice) and their
+// trees' nearest-neighbour structures seeded from the plan (ompl_rng.hpp); their state and
+// control samplers come from the spaces. setup() gives the trees their distance.
+class SeededRrt final : public oc::RRT {
+ public:
+  SeededRrt(const oc::SpaceInformationPtr& si, detail::RunSeeds& seeds) : oc::RRT(si) {
+    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
+    nn_ = std::make_shared<detail::SeededGnat<Motion*>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+  }
+};
+
+class SeededSst final : public oc::SST {
+ public:
+  SeededSst(const oc::SpaceInformationPtr& si, detail::RunSeeds& seeds) : oc::SST(si) {
+    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
+    nn_ = std::make_shared<detail::SeededGnat<Motion*>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+    witnesses_ = std::make_shared<detail::SeededGnat<Motion*>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+  }
+};
+
+// KPIECE1 keeps no nearest-neighbour structure (a grid over the projection).
+class SeededKpiece final : public oc::KPIECE1 {
+ public:
+  SeededKpiece(const oc::SpaceInformationPtr& si, detail::RunSeeds& seeds) : oc::KPIECE1(si) {
+    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
+  }
+};
+
 ob::PlannerPtr make_planner(const KinodynamicProblem& problem, const oc::SpaceInformationPtr& si,
-                            double body_radius) {
+                            double body_radius, detail::RunSeeds& seeds) {
   switch (problem.kind) {
     case PlannerKind::kSst: {
-      auto sst = std::make_shared<oc::SST>(si);
+      auto sst = std::make_shared<SeededSst>(si, seeds);
       sst->setGoalBias(problem.settings.goal_bias);
       // A witness per ~half a body radius; OMPL's defaults (0.2, 0.1) assume unit scales.
       sst->setSelectionRadius(0.5 * body_radius);
@@ -375,9 +427,9 @@ ob::PlannerPtr make_planner(const KinodynamicProblem& problem, const oc::SpaceIn
       return sst;
     }
     case PlannerKind::kKpiece:
-      return std::make_shared<oc::KPIECE1>(si);
+      return std::make_shared<SeededKpiece>(si, seeds);
     default: {
-      auto rrt = std::make_shared<oc::RRT>(si);
+      auto rrt = std::make_shared<SeededRrt>(si, seeds);
       rrt->setGoalBias(problem.settings.goal_bias);
       return rrt;
     }
@@ -424,7 +476,8 @@ double KinodynamicPlan::duration(double dt) const {
 KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& sim,
                                  const PlanningStop& stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  detail::seed_ompl(problem.seed);
+  detail::setup_ompl_logging();
+  const auto seeds = std::make_shared<detail::RunSeeds>(problem.seed);
   const KinodynamicSettings& k = problem.settings;
   KinodynamicPlan plan;
   plan.sim_steps_per_step = sim_steps_per_step(k, problem.dt);
@@ -437,7 +490,8 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   // Time weighted so that the whole horizon counts as much as the world's diagonal.
   const double time_speed = norm(problem.bounds.max - problem.bounds.min) / horizon;
   auto space = std::make_shared<BodyStateSpace>(step_seconds * 0.5 * (k.min_steps + k.max_steps),
-                                                timed, time_speed);
+                                                timed, time_speed, body_radius);
+  space->setStateSamplerAllocator(detail::seeded_state_samplers(seeds));
   ob::RealVectorBounds bounds(timed ? 7 : 6);
   if (timed) {
     bounds.setLow(6, start_time);
@@ -457,7 +511,6 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     bounds.setHigh(i + 3, speed_bound);
   }
   space->setBounds(bounds);
-  space->registerDefaultProjection(std::make_shared<CentroidProjection>(space.get(), body_radius));
 
   const ControlLayout layout{k.max_force, k.squeeze_force,
                              problem.goal.orientation.enabled ? k.max_torque : 0.0};
@@ -470,6 +523,9 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     control_bounds.setHigh(i, limit);
   }
   controls->setBounds(control_bounds);
+  controls->setControlSamplerAllocator([seeds](const oc::ControlSpace* s) {
+    return std::make_shared<SeededControlSampler>(s, seeds->next(detail::RngRole::kControlSampler));
+  });
 
   // Declared before the setup: the states it frees on destruction release their snapshots.
   SnapshotTally tally;
@@ -504,7 +560,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
       setup.setStartState(start);
     }
     setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
-    setup.setPlanner(make_planner(problem, si, body_radius));
+    setup.setPlanner(make_planner(problem, si, body_radius, *seeds));
     // What SST optimises (and would otherwise warn that it picked): the length of the state path.
     // Any solution satisfies it (threshold +inf), so SST returns its first one, as RRT does,
     // rather than improving it until the budget is spent.

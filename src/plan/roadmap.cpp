@@ -32,7 +32,8 @@
 #include <unordered_set>
 #include <utility>
 
-#include "plan/ompl_seed.hpp"
+#include "plan/ompl_log.hpp"
+#include "plan/ompl_rng.hpp"
 
 namespace softplan {
 namespace {
@@ -161,11 +162,27 @@ class BlockingMotionValidator : public ob::MotionValidator {
   const CheckContext* context_;
 };
 
+// R³ without OMPL's default projection: PRM and RRTConnect use none, and OMPL's default for
+// three or more dimensions is a random one, drawn from its process-wide seed sequence at every
+// setup (ompl_rng.hpp).
+class PointSpace final : public ob::RealVectorStateSpace {
+ public:
+  PointSpace() : ob::RealVectorStateSpace(3) {}
+  void registerProjections() override {}
+};
+
 // PRM with its protected graph made reachable (docs/planning.md, "OMPL facts this code relies
-// on").
+// on"), and its generators seeded from the plan (ompl_rng.hpp): its own (unused by the calls made
+// here, seeded all the same) and its nearest-neighbour structure's.
 class RoadmapPrm : public og::PRM {
  public:
-  RoadmapPrm(const ob::SpaceInformationPtr& si, bool star) : og::PRM(si, star) {}
+  RoadmapPrm(const ob::SpaceInformationPtr& si, bool star, detail::RunSeeds& seeds)
+      : og::PRM(si, star) {
+    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
+    nn_ = std::make_shared<detail::SeededGnat<Vertex>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+    nn_->setDistanceFunction([this](Vertex a, Vertex b) { return distanceFunction(a, b); });
+  }
 
   Vertex add_connected(ob::State* state) { return addMilestone(state); }
 
@@ -198,6 +215,20 @@ class RoadmapPrm : public og::PRM {
 };
 
 using Vertex = RoadmapPrm::Vertex;
+
+// RRTConnect with its generator and both trees' nearest-neighbour structures seeded from the plan
+// (its samplers come from the space: ompl_rng.hpp). setup() gives the trees their distance.
+class SeededRrtConnect final : public og::RRTConnect {
+ public:
+  SeededRrtConnect(const ob::SpaceInformationPtr& si, detail::RunSeeds& seeds)
+      : og::RRTConnect(si) {
+    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
+    tStart_ = std::make_shared<detail::SeededGnat<Motion*>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+    tGoal_ = std::make_shared<detail::SeededGnat<Motion*>>(
+        seeds.next(detail::RngRole::kNearestNeighbors));
+  }
+};
 
 std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
   if (a > b) std::swap(a, b);
@@ -240,11 +271,13 @@ ob::ValidStateSamplerPtr make_valid_sampler(const RoadmapConfig& config,
 struct Roadmap::Impl {
   RoadmapConfig config;
   CheckContext context;
-  std::shared_ptr<ob::RealVectorStateSpace> space;
+  // Shared with the space's sampler allocator; this plan's alone (ompl_rng.hpp).
+  std::shared_ptr<detail::RunSeeds> seeds;
+  std::shared_ptr<PointSpace> space;
   ob::SpaceInformationPtr si;
   ob::ProblemDefinitionPtr pdef;
   std::shared_ptr<RoadmapPrm> prm;
-  std::shared_ptr<og::RRTConnect> rrt;
+  std::shared_ptr<SeededRrtConnect> rrt;
   ob::ValidStateSamplerPtr sampler;
   RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
@@ -254,9 +287,11 @@ struct Roadmap::Impl {
     context.validity = std::move(validity);
     context.clearance = cfg.clearance;
     context.bounds = cfg.bounds;
-    detail::seed_ompl(cfg.seed);
+    detail::setup_ompl_logging();
+    seeds = std::make_shared<detail::RunSeeds>(cfg.seed);
 
-    space = std::make_shared<ob::RealVectorStateSpace>(3);
+    space = std::make_shared<PointSpace>();
+    space->setStateSamplerAllocator(detail::seeded_state_samplers(seeds));
     ob::RealVectorBounds b(3);
     for (int i = 0; i < 3; ++i) {
       b.setLow(static_cast<unsigned>(i), cfg.bounds.min[i]);
@@ -277,13 +312,13 @@ struct Roadmap::Impl {
     objective->setCostThreshold(objective->infiniteCost());
     pdef->setOptimizationObjective(objective);
 
-    prm = std::make_shared<RoadmapPrm>(si, cfg.kind == PlannerKind::kPrmStar);
+    prm = std::make_shared<RoadmapPrm>(si, cfg.kind == PlannerKind::kPrmStar, *seeds);
     prm->setProblemDefinition(pdef);
     if (cfg.kind != PlannerKind::kPrmStar)
       prm->setMaxNearestNeighbors(static_cast<unsigned>(std::max(1, cfg.k_nearest)));
     if (!prm->isSetup()) prm->setup();
     if (cfg.kind == PlannerKind::kRrtConnect) {
-      rrt = std::make_shared<og::RRTConnect>(si);
+      rrt = std::make_shared<SeededRrtConnect>(si, *seeds);
       if (cfg.rrt_range > 0.0) rrt->setRange(cfg.rrt_range);
     }
     sampler = make_valid_sampler(cfg, si.get());
@@ -498,7 +533,8 @@ bool Roadmap::connect(MilestoneId a, MilestoneId b) {
 }
 
 void Roadmap::reseed(unsigned seed) {
-  detail::seed_ompl(seed);
+  // Generation 1: a reseed with the constructor's seed must not replay the constructor's samples.
+  impl_->seeds->restart(seed, 1U);
   impl_->sampler = make_valid_sampler(impl_->config, impl_->si.get());
 }
 

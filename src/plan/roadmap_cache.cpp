@@ -12,12 +12,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <system_error>
 #include <vector>
@@ -29,7 +32,11 @@ namespace {
 
 namespace ob = ompl::base;
 
-constexpr const char* kFormat = "softplan roadmap cache 1";
+// 2: the key file holds the graph as text (the .ompl file must be its exact serialisation).
+constexpr const char* kFormat = "softplan roadmap cache 2";
+// A key or graph file larger than this is no entry this code wrote (a lazy PRM roadmap of
+// 100 000 milestones, k = 10, is about 40 MB of key file).
+constexpr std::uintmax_t kMaxCacheFileBytes = std::uintmax_t{64} << 20;
 
 // FNV-1a, 64 bit.
 class Fnv {
@@ -130,11 +137,27 @@ Result<bool> write_atomically(const std::string& path, const std::string& text) 
   return true;
 }
 
-std::string read_all(const std::string& path) {
+// The file's bytes, or nothing when it is larger than `limit` (checked before reading, and again
+// while reading: it may grow meanwhile) or unreadable.
+std::optional<std::string> read_bounded(const std::string& path, std::uintmax_t limit) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > limit) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  if (!in) return std::nullopt;
+  std::string text;
+  std::array<char, 1 << 16> chunk{};
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limit) return std::nullopt;
+  }
+  if (in.bad()) return std::nullopt;
+  return text;
+}
+
+std::string read_all(const std::string& path) {
+  return read_bounded(path, kMaxCacheFileBytes).value_or(std::string());
 }
 
 std::uint64_t bytes_hash(const std::string& bytes) {
@@ -153,6 +176,11 @@ std::string graph_trailer(const RoadmapGraph& graph, const std::string& graph_by
                   "\nunchecked " + std::to_string(graph.unchecked.size()) + "\n";
   for (const RoadmapEdge& e : graph.unchecked)
     t += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
+  // The graph itself, as text that is parsed under this code's own bounds: the .ompl file is
+  // only ever compared with its serialisation, never handed to boost unchecked.
+  for (const Vec3& p : graph.milestones) t += "milestone " + hexvec(p) + "\n";
+  for (const RoadmapEdge& e : graph.edges)
+    t += "edge " + std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
   return t;
 }
 
@@ -162,7 +190,38 @@ struct Trailer {
   std::size_t graph_bytes = 0;
   std::string graph_hash;
   std::vector<RoadmapEdge> unchecked;
+  RoadmapGraph graph;  // as the key file spells it
 };
+
+// A hexadecimal float as hexfloat() writes it (any finite or non-finite double parses; the scene
+// check refuses what is not a valid milestone).
+bool parse_hexfloat(const std::string& word, double& out) {
+  if (word.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(word.c_str(), &end);
+  return end == word.c_str() + word.size();
+}
+
+// The milestone and edge lines. Each parsed element consumed bytes of a file of bounded size, so
+// a huge count in the trailer cannot make a huge allocation: the loop stops where the text does.
+bool parse_graph_lines(std::istringstream& in, Trailer& out) {
+  std::string word;
+  for (std::size_t i = 0; i < out.milestones; ++i) {
+    std::string x, y, z;
+    Vec3 p;
+    if (!(in >> word >> x >> y >> z) || word != "milestone" || !parse_hexfloat(x, p.x) ||
+        !parse_hexfloat(y, p.y) || !parse_hexfloat(z, p.z))
+      return false;
+    out.graph.milestones.push_back(p);
+  }
+  for (std::size_t i = 0; i < out.edges; ++i) {
+    RoadmapEdge e;
+    if (!(in >> word >> e.a >> e.b) || word != "edge") return false;
+    out.graph.edges.push_back(e);
+  }
+  out.graph.unchecked = out.unchecked;
+  return true;
+}
 
 bool parse_trailer(const std::string& text, Trailer& out) {
   std::istringstream in(text);
@@ -178,12 +237,42 @@ bool parse_trailer(const std::string& text, Trailer& out) {
     if (!(in >> e.a >> e.b)) return false;
     out.unchecked.push_back(e);
   }
+  if (!parse_graph_lines(in, out)) return false;
   return !(in >> word);
 }
 
+// The graph as PlannerDataStorage stores it: what store_cached_roadmap writes, byte for byte
+// (PlannerData ignores an edge that names no vertex, or is there already).
+std::optional<std::string> serialise(const RoadmapGraph& graph, const Aabb& bounds) {
+  const ob::SpaceInformationPtr si = space_information(bounds);
+  std::vector<ob::State*> states;
+  ob::PlannerData data(si);
+  for (const Vec3& p : graph.milestones) {
+    ob::State* s = si->allocState();
+    auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+    rv->values[0] = p.x;
+    rv->values[1] = p.y;
+    rv->values[2] = p.z;
+    states.push_back(s);
+    data.addVertex(ob::PlannerDataVertex(s));
+  }
+  for (const RoadmapEdge& e : graph.edges)
+    data.addEdge(static_cast<unsigned>(e.a), static_cast<unsigned>(e.b));
+  std::ostringstream bytes;
+  bool stored = true;
+  try {
+    ob::PlannerDataStorage().store(data, bytes);
+  } catch (const std::exception&) {
+    stored = false;
+  }
+  for (ob::State* s : states) si->freeState(s);
+  if (!stored) return std::nullopt;
+  return bytes.str();
+}
+
 // The .ompl file into `graph`; false when it cannot be read or disagrees with the trailer.
-bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trailer,
-                RoadmapGraph& graph, std::string& note) {
+bool load_graph(const std::string& path, const Trailer& trailer, RoadmapGraph& graph,
+                std::string& note) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size != trailer.graph_bytes) {
@@ -195,33 +284,12 @@ bool load_graph(const std::string& path, const Aabb& bounds, const Trailer& trai
     note = path + ": its bytes differ from what the key file records (damaged or replaced)";
     return false;
   }
-  const ob::SpaceInformationPtr si = space_information(bounds);
-  ob::PlannerData data(si);
-  // OMPL logs its own error for a damaged file; the note below says it once, located.
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  try {
-    std::istringstream archive(bytes);
-    ob::PlannerDataStorage().load(archive, data);
-  } catch (const std::exception& e) {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    note = path + ": " + e.what();
-    return false;
-  }
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  if (data.numVertices() != trailer.milestones || data.numEdges() != trailer.edges) {
-    note = path + ": holds " + std::to_string(data.numVertices()) + " milestones and " +
-           std::to_string(data.numEdges()) + " edges, the key file says " +
-           std::to_string(trailer.milestones) + " and " + std::to_string(trailer.edges);
-    return false;
-  }
-  for (unsigned i = 0; i < data.numVertices(); ++i)
-    graph.milestones.push_back(to_vec(data.getVertex(i).getState()));
-  std::vector<unsigned> targets;
-  for (unsigned i = 0; i < data.numVertices(); ++i) {
-    data.getEdges(i, targets);
-    for (const unsigned j : targets)
-      graph.edges.push_back({static_cast<MilestoneId>(i), static_cast<MilestoneId>(j)});
-  }
+  // The roadmap is the key file's text, parsed under this code's own bounds. The .ompl file is
+  // for OMPL's tools and is never parsed here: boost takes sizes from an archive and allocates
+  // them, and a forged one (its hash recomputed in the key file) can ask for any size or point
+  // past a buffer.
+  graph.milestones = trailer.graph.milestones;
+  graph.edges = trailer.graph.edges;
   // Lazy PRM's unchecked edges must be edges of the graph.
   std::vector<RoadmapEdge> sorted = graph.edges;
   for (RoadmapEdge& e : sorted)
@@ -280,7 +348,14 @@ CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bo
   if (!std::filesystem::is_regular_file(entry.key_path, ec) ||
       !std::filesystem::is_regular_file(entry.graph_path, ec))
     return out;  // kMiss
-  const std::string text = read_all(entry.key_path);
+  const std::optional<std::string> key_text = read_bounded(entry.key_path, kMaxCacheFileBytes);
+  if (!key_text) {
+    out.status = CacheLookup::kUnusable;
+    out.note = entry.key_path + ": unreadable, or larger than any key file (" +
+               std::to_string(kMaxCacheFileBytes >> 20) + " MiB)";
+    return out;
+  }
+  const std::string& text = *key_text;
   if (text.compare(0, entry.key.size(), entry.key) != 0) {
     out.status = CacheLookup::kStale;
     out.note = entry.key_path + ": the key differs from this run's";
@@ -293,12 +368,54 @@ CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bo
     out.note = entry.key_path + ": not a roadmap cache key file";
     return out;
   }
-  if (!load_graph(entry.graph_path, bounds, trailer, out.graph, out.note)) {
+  if (!load_graph(entry.graph_path, trailer, out.graph, out.note)) {
     out.status = CacheLookup::kUnusable;
     out.graph = {};
     return out;
   }
   out.status = CacheLookup::kHit;
+  return out;
+}
+
+std::string cached_roadmap_problem(const RoadmapGraph& graph, const Roadmap& scene_roadmap) {
+  const auto n = static_cast<MilestoneId>(graph.milestones.size());
+  for (MilestoneId i = 0; i < n; ++i) {
+    const Vec3& p = graph.milestones[static_cast<std::size_t>(i)];
+    // A zero-length motion is the validity test of its one point (bounds, clearance, finite).
+    if (!scene_roadmap.motion_valid(p, p))
+      return "milestone " + std::to_string(i) +
+             " is outside the bounds or not clear of this scene's obstacles by the clearance";
+  }
+  std::vector<RoadmapEdge> unchecked = graph.unchecked;
+  for (RoadmapEdge& e : unchecked)
+    if (e.a > e.b) std::swap(e.a, e.b);
+  const auto less = [](const RoadmapEdge& l, const RoadmapEdge& r) {
+    return l.a != r.a ? l.a < r.a : l.b < r.b;
+  };
+  std::sort(unchecked.begin(), unchecked.end(), less);
+  for (const RoadmapEdge& e : graph.edges) {
+    if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n || e.a == e.b)
+      return "an edge names a milestone that does not exist";
+    // Lazy PRM's unchecked edges are validated when a path uses them, as when grown.
+    const RoadmapEdge sorted{std::min(e.a, e.b), std::max(e.a, e.b)};
+    if (std::binary_search(unchecked.begin(), unchecked.end(), sorted, less)) continue;
+    if (!scene_roadmap.motion_valid(graph.milestones[static_cast<std::size_t>(e.a)],
+                                    graph.milestones[static_cast<std::size_t>(e.b)]))
+      return "the edge " + std::to_string(e.a) + "-" + std::to_string(e.b) +
+             " crosses this scene's obstacles";
+  }
+  return "";
+}
+
+CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Roadmap& scene_roadmap) {
+  CachedRoadmap out = load_cached_roadmap(entry, scene_roadmap.config().bounds);
+  if (out.status != CacheLookup::kHit) return out;
+  if (const std::string problem = cached_roadmap_problem(out.graph, scene_roadmap);
+      !problem.empty()) {
+    out.status = CacheLookup::kUnusable;
+    out.note = entry.key_path + ": " + problem + " (a key file copied from another scene?)";
+    out.graph = {};
+  }
   return out;
 }
 
@@ -309,33 +426,12 @@ Result<bool> store_cached_roadmap(const RoadmapCacheEntry& entry, const RoadmapG
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
   if (ec) return make_error({dir.string(), 0, 0}, "", "cannot create the folder: " + ec.message());
 
-  const ob::SpaceInformationPtr si = space_information(bounds);
-  std::vector<ob::State*> states;
-  ob::PlannerData data(si);
-  for (const Vec3& p : graph.milestones) {
-    ob::State* s = si->allocState();
-    auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
-    rv->values[0] = p.x;
-    rv->values[1] = p.y;
-    rv->values[2] = p.z;
-    states.push_back(s);
-    data.addVertex(ob::PlannerDataVertex(s));
-  }
-  for (const RoadmapEdge& e : graph.edges)
-    data.addEdge(static_cast<unsigned>(e.a), static_cast<unsigned>(e.b));
-  std::ostringstream bytes;
-  bool stored = true;
-  try {
-    ob::PlannerDataStorage().store(data, bytes);
-  } catch (const std::exception&) {
-    stored = false;
-  }
-  for (ob::State* s : states) si->freeState(s);
-  if (!stored) return make_error({entry.graph_path, 0, 0}, "", "cannot serialise the roadmap");
+  const std::optional<std::string> bytes = serialise(graph, bounds);
+  if (!bytes) return make_error({entry.graph_path, 0, 0}, "", "cannot serialise the roadmap");
   // The graph first: a key file never names a graph that is not complete.
-  Result<bool> written = write_atomically(entry.graph_path, bytes.str());
+  Result<bool> written = write_atomically(entry.graph_path, *bytes);
   if (!written) return written;
-  return write_atomically(entry.key_path, entry.key + graph_trailer(graph, bytes.str()));
+  return write_atomically(entry.key_path, entry.key + graph_trailer(graph, *bytes));
 }
 
 }  // namespace softplan

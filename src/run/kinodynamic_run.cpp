@@ -202,8 +202,12 @@ class KinodynamicRun {
     result_.stats.final_centroid = c;
     result_.stats.final_volume_ratio =
         measure_material(sim_.model(), sim_.positions()).volume_ratio;
-    report_.distance_to_goal = norm(c - scene_.task->goal);
     report_.final_goal = measure_goal(goal_, sim_.model(), sim_.positions(), c);
+    // With a goal region the body's own distance to it (its farthest node), not the centroid's
+    // to the region's centre, which may be 0 while the body sticks out.
+    report_.distance_to_goal = goal_.region.kind != GoalRegionKind::kNone
+                                   ? report_.final_goal.distance
+                                   : norm(c - scene_.task->goal);
     if (!result_.success() && outcome != RunOutcome::kBadInput) {
       FailureReport f;
       f.budget = std::move(budget);

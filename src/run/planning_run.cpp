@@ -167,7 +167,8 @@ class PlanningLoop {
     std::optional<RoadmapCacheEntry> entry;
     if (cacheable) {
       entry = roadmap_cache_entry(options_.roadmap_cache_dir, scene_, context_.obstacles());
-      CachedRoadmap cached = load_cached_roadmap(*entry, scene_.world.bounds);
+      // Checked against this scene: a key can be copied from any other (roadmap_cache.hpp).
+      CachedRoadmap cached = load_cached_roadmap(*entry, roadmap_);
       report_.trace.cache_note = cached.note;
       if (cached.status == CacheLookup::kHit && roadmap_.import_graph(cached.graph).ok()) {
         report_.trace.cache = "hit";
@@ -631,9 +632,13 @@ class PlanningLoop {
     result_.stats.final_centroid = mass_centroid(sim_.model(), sim_.positions());
     result_.stats.final_volume_ratio =
         measure_material(sim_.model(), sim_.positions()).volume_ratio;
-    report_.distance_to_goal = norm(result_.stats.final_centroid - task_.goal);
     report_.final_goal =
         measure_goal(goal_, sim_.model(), sim_.positions(), result_.stats.final_centroid);
+    // With a goal region the body's own distance to it (its farthest node), not the centroid's
+    // to the region's centre, which may be 0 while the body sticks out.
+    report_.distance_to_goal = goal_.region.kind != GoalRegionKind::kNone
+                                   ? report_.final_goal.distance
+                                   : norm(result_.stats.final_centroid - task_.goal);
     report_.milestones = roadmap_.milestone_count();
     report_.roadmap_edges = roadmap_.edge_count();
     report_.final_milestones = roadmap_.milestones();

@@ -4,9 +4,6 @@
 
 #include "softplan/scene/scene_loader.hpp"
 
-#include <yaml-cpp/anchor.h>
-#include <yaml-cpp/emitterstyle.h>
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -19,7 +16,6 @@
 #include <fstream>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -694,6 +690,8 @@ class SceneParser {
     task_goal_ = goal_ok ? t.location_of("goal") : t.location();
     task_start_ok_ = start_ok;
     task_goal_ok_ = goal_ok;
+    task_region_ok_ = region_ok;
+    if (region_ok) task_region_ = t.location_of("goal_region");
     scene_.task = task;
   }
 
@@ -994,6 +992,15 @@ class SceneParser {
     m.read_number("repulsion_stiffness", s.repulsion_stiffness, NumberRule::non_negative());
     m.read_bool("edge_contacts", s.edge_contacts);
     m.read_bool("continuous_contacts", s.continuous_contacts);
+    // Swept contacts stop a node at the surface it crosses; a repulsion force has no such step,
+    // so the key would be ignored there: its default follows the mode and `true` is refused.
+    if (s.contact_mode == ContactMode::kRepulsion) {
+      if (m.has("continuous_contacts") && s.continuous_contacts)
+        m.error("continuous_contacts",
+                "swept contacts apply to contact_mode: contact only; with contact_mode: "
+                "repulsion set it to false or leave it out");
+      s.continuous_contacts = false;
+    }
     m.read_number("max_speed", s.max_speed, NumberRule::positive());
     m.read_number("max_volume_ratio", s.max_volume_ratio, NumberRule::greater_than(1.0));
     m.read_int("newton_iterations", s.newton_iterations, 1, 1000);
@@ -1074,6 +1081,7 @@ class SceneParser {
         }
       }
     }
+    if (scene_.task && task_region_ok_ && body_mesh_ok_) check_region_holds_body();
     // A start outside the bounds is reported once, not again as a body that does not fit.
     const bool position_ok = scene_.task ? task_start_ok_ && start_inside : true;
     if (body_mesh_ok_ && position_ok) {
@@ -1086,6 +1094,46 @@ class SceneParser {
                         ", " + vec_text(hi) + "], which does not fit inside " + bounds_text);
       }
     }
+  }
+
+  // The goal test wants every node inside the region: a region the body at rest cannot fit in
+  // (turned by any multiple of 90° about the axes, or anywhere in a sphere) would burn the whole
+  // budget on a goal no run can reach.
+  void check_region_holds_body() {
+    const GoalRegion& region = scene_.task->goal_region;
+    const std::vector<Vec3>& rest = scene_.body.mesh.vertices;
+    std::string problem;
+    if (region.kind == GoalRegionKind::kBox) {
+      const Aabb body = bounding_box(rest);
+      std::array<double, 3> need{body.max.x - body.min.x, body.max.y - body.min.y,
+                                 body.max.z - body.min.z};
+      std::array<double, 3> room{2.0 * region.half_extents.x, 2.0 * region.half_extents.y,
+                                 2.0 * region.half_extents.z};
+      std::sort(need.begin(), need.end());
+      std::sort(room.begin(), room.end());
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (need[k] > room[k]) {
+          problem = "the body at rest is " + size_text(need) + " m; a box of " + size_text(room) +
+                    " m cannot hold it in any axis-aligned turn";
+          break;
+        }
+      }
+    } else if (region.kind == GoalRegionKind::kSphere) {
+      const Vec3 centre = vertex_centroid(rest);
+      double reach = 0.0;
+      for (const Vec3& v : rest) reach = std::max(reach, norm(v - centre));
+      if (reach > region.radius)
+        problem = "the body at rest reaches " + format_number(reach) +
+                  " m from its centroid; a sphere of radius " + format_number(region.radius) +
+                  " m cannot hold it";
+    }
+    if (!problem.empty())
+      sink_.error(task_region_, "task.goal_region",
+                  problem + " (the goal test wants every node inside the region)");
+  }
+
+  static std::string size_text(const std::array<double, 3>& d) {
+    return format_number(d[0]) + " x " + format_number(d[1]) + " x " + format_number(d[2]);
   }
 
   void check_clear(const ObstacleField& field, const Vec3& p, const SourceLocation& where,
@@ -1129,45 +1177,13 @@ class SceneParser {
   bool triangle_limit_reported_ = false;
   bool task_start_ok_ = false;
   bool task_goal_ok_ = false;
+  bool task_region_ok_ = false;
+  SourceLocation task_region_;
   SourceLocation task_start_;
   SourceLocation task_goal_;
   SourceLocation body_position_where_;
   std::string body_position_key_;
 };
-
-// Counts documents without building nodes, stopping at the second: yaml-cpp 0.7's LoadAll can
-// loop forever on malformed input (found by fuzz_scene_loader), so documents are never loaded in
-// a loop. Records where the second document starts.
-class DocumentCounter final : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++documents == 2) second = mark;
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-
-  int documents = 0;
-  YAML::Mark second;
-};
-
-int count_documents(const std::string& text, YAML::Mark& second) {
-  std::istringstream in(text);
-  YAML::Parser parser(in);
-  DocumentCounter counter;
-  while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
-  }
-  second = counter.second;
-  return counter.documents;
-}
 
 }  // namespace
 
@@ -1182,19 +1198,17 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
   scene.simulation.backend_location = SourceLocation{source_name, 0, 0};
   scene.name = std::filesystem::path(source_name).stem().string();
   try {
-    YAML::Mark second;
-    const int documents = count_documents(yaml_text, second);
-    YAML::Node root = documents == 1 ? YAML::Load(yaml_text) : YAML::Node();
-    if (edit && documents <= 1) {
+    Result<YAML::Node> document = load_one_document(yaml_text, source_name);
+    if (!document.ok()) return Result<Scene>::failure(document.diagnostics());
+    YAML::Node root = document.value();
+    if (edit) {
       std::vector<Diagnostic> problems;
       edit(root, problems);
       if (!problems.empty()) return Result<Scene>::failure(std::move(problems));
     }
-    if (documents == 0 || (documents == 1 && root.IsNull())) {
+    if (root.IsNull()) {
       sink.error(SourceLocation{source_name, 0, 0}, "",
                  "the scene is empty; a scene file starts with `softplan: 1`");
-    } else if (documents > 1) {
-      sink.error(sink.at(second), "", "expected one YAML document, found 2 or more");
     } else {
       SceneParser parser(sink, scene);
       parser.parse(root);

@@ -97,13 +97,18 @@ Result<Scene> load_scene_with_overrides(const std::string& yaml_text,
   const auto edit = [&overrides](YAML::Node& root, std::vector<Diagnostic>& problems) {
     for (const SceneOverride& o : overrides) {
       const SourceLocation where{"<override " + o.key + ">", 0, 0};
-      YAML::Node value;
-      try {
-        value = YAML::Load(o.yaml_value);
-      } catch (const YAML::Exception& e) {
-        problems.push_back(make_error(where, o.key, "the value is not YAML: " + e.msg));
+      // Through the one hardened parser: a value is user text like a scene file.
+      const Result<YAML::Node> parsed = scene_detail::load_one_document(o.yaml_value, where.file);
+      if (!parsed.ok()) {
+        const std::string why = parsed.diagnostics().front().message;
+        const std::string syntax = "YAML syntax error: ";
+        problems.push_back(make_error(where, o.key,
+                                      why.rfind(syntax, 0) == 0
+                                          ? "the value is not YAML: " + why.substr(syntax.size())
+                                          : "the value is not one YAML document: " + why));
         continue;
       }
+      const YAML::Node& value = parsed.value();
       try {
         const std::string problem = set_at(root, o.key, value);
         if (!problem.empty()) problems.push_back(make_error(where, o.key, problem));

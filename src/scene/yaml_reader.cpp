@@ -1,5 +1,9 @@
 #include "scene/yaml_reader.hpp"
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/emitterstyle.h>
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -7,9 +11,53 @@
 #include <cstdio>
 #include <initializer_list>
 #include <limits>
+#include <sstream>
 #include <system_error>
 
 namespace softplan::scene_detail {
+namespace {
+
+// Counts documents without building nodes, stopping at the second; records where it starts.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents = 0;
+  YAML::Mark second;
+};
+
+}  // namespace
+
+Result<YAML::Node> load_one_document(const std::string& text, const std::string& source_name) {
+  std::vector<Diagnostic> diagnostics;
+  DiagnosticSink sink(source_name, diagnostics);
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents == 0) return YAML::Node();
+    if (counter.documents == 1) return YAML::Load(text);
+    sink.error(sink.at(counter.second), "", "expected one YAML document, found 2 or more");
+  } catch (const YAML::Exception& e) {
+    sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);
+  }
+  return Result<YAML::Node>::failure(std::move(diagnostics));
+}
 
 SourceLocation DiagnosticSink::at(const YAML::Mark& mark) const {
   if (mark.is_null()) return SourceLocation{file_, 0, 0};

@@ -151,6 +151,14 @@ class MapReader {
   std::vector<Entry> entries_;
 };
 
+// The one way softplan parses YAML text (scenes, sweep specs, `--set` values): the document of
+// `text`, never more than one. yaml-cpp 0.7's LoadAll can loop forever on malformed input (found
+// by fuzz_scene_loader), so documents are first counted with the event parser, stopping at the
+// second, and only a text of exactly one document is loaded. A text with no document (or only an
+// empty one) gives a null node; two or more documents, or a syntax error, a Diagnostic located in
+// `source_name` (at the second document, or where the parser stopped).
+Result<YAML::Node> load_one_document(const std::string& text, const std::string& source_name);
+
 // Reads a 3-vector from a node (a sequence of three finite numbers); reports under `key`.
 bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::string& key,
                     Vec3& out);

@@ -64,6 +64,40 @@ bool boxes_overlap(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const V
          lo_a.z <= hi_b.z && hi_a.z >= lo_b.z;
 }
 
+// Whether a node that had entered entry.obstacle earlier left it in this step (p0 → p1) through
+// a face turned more than 90° from the entry face: the far side of a thin box or a sphere's far
+// half. A node that leaves by the face it came in, or a side face, does not count. Forgets the
+// entry once the node is out, whichever way it left.
+bool left_through_far_side(const ObstacleField& field, ObstacleEntry& entry, const Vec3& p0,
+                           const Vec3& p1) {
+  if (entry.obstacle < 0 || field.inside(entry.obstacle, p1)) return false;
+  // Swept back from outside, the first face hit is the one the node left by (normal on p1's side).
+  const std::optional<ObstacleField::SweepHit> exit = field.sweep(p1, p0);
+  const bool far_side =
+      exit && exit->obstacle == entry.obstacle && dot(exit->normal, entry.normal) < 0.0;
+  if (!far_side) entry.obstacle = -1;
+  return far_side;
+}
+
+// A node that ends the step inside an obstacle (hits: contacts at p1) it was not inside at p0,
+// without a sweep hit: it started on the surface (a step that ended within rounding of a face),
+// where a sweep from it sees no crossing. Its entry face is the one nearest p1.
+void entry_from_surface(const ObstacleField& field, std::span<const ObstacleHit> hits,
+                        const Vec3& p0, const Vec3& p1, PenetrationScratch& scratch,
+                        ObstacleEntry& entry) {
+  for (const ObstacleHit& hit : hits) {
+    if (!(hit.signed_distance < -kTunnelSlack)) continue;
+    std::vector<ObstacleHit>& at_start = scratch.start_hits;
+    at_start.clear();
+    field.contacts(p0, 0.0, at_start);
+    const bool was_inside = std::any_of(at_start.begin(), at_start.end(), [&](const ObstacleHit& h) {
+      return h.obstacle == hit.obstacle && h.signed_distance < -kTunnelSlack;
+    });
+    if (!was_inside) entry = {hit.obstacle, p0, hit.normal, p1};
+    return;
+  }
+}
+
 // The static obstacles' part of measure_penetration (out was cleared by the caller).
 void static_penetration(const ObstacleField& field, std::span<const Vec3> before,
                         std::span<const Vec3> after, double margin, PenetrationReading& out,
@@ -77,9 +111,14 @@ void static_penetration(const ObstacleField& field, std::span<const Vec3> before
     hi = component_max(hi, component_max(before[i], after[i]));
   }
   const Vec3 reach{2.0 * margin, 2.0 * margin, 2.0 * margin};
+  if (scratch.entries.size() != n) scratch.entries.assign(n, ObstacleEntry{});
   FieldCandidates& candidates = scratch.candidates;
   field.gather(lo - reach, hi + reach, candidates);
-  if (candidates.analytic.empty() && candidates.triangles.empty()) return;
+  if (candidates.analytic.empty() && candidates.triangles.empty()) {
+    // No surface near any segment: no node entered or left anything, the entries carry over.
+    for (std::size_t i = 0; i < n; ++i) scratch.entries[i].last = after[i];
+    return;
+  }
 
   // Only a solid mesh part's triangles can hold a node inside (a sheet's distance is unsigned,
   // a box's depth is its analytic one): without one near, the depth needs no triangle at all.
@@ -113,6 +152,9 @@ void static_penetration(const ObstacleField& field, std::span<const Vec3> before
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p0 = before[i];
     const Vec3& p1 = after[i];
+    ObstacleEntry& entry = scratch.entries[i];
+    if (entry.obstacle >= 0 && !(entry.last == p0)) entry.obstacle = -1;  // not its last step
+    entry.last = p1;
     // This node's candidates: the triangles whose bounds reach its segment and p1 ± 2·margin.
     std::span<const std::int32_t> triangles = no_triangles;
     bool solid = solid_near;
@@ -141,31 +183,44 @@ void static_penetration(const ObstacleField& field, std::span<const Vec3> before
     for (const ObstacleHit& hit : hits) {
       if (!(-hit.signed_distance <= depth)) depth = -hit.signed_distance;
     }
+    bool tunnelled = false;
     if (p0 != p1) {
       const std::optional<ObstacleField::SweepHit> entered =
           direct ? field.sweep_among(p0, p1, candidates.analytic, triangles) : field.sweep(p0, p1);
       if (entered) {
-        const Vec3 entry = p0 + (p1 - p0) * entered->t;
+        const Vec3 entry_point = p0 + (p1 - p0) * entered->t;
         // The normal faces p0's side: the end point is behind the entry face by -behind.
-        const double behind = dot(entered->normal, p1 - entry);
+        const double behind = dot(entered->normal, p1 - entry_point);
         if (behind < -kTunnelSlack) {
-          const double travelled = norm(p1 - entry);
+          const double travelled = norm(p1 - entry_point);
           if (!field.inside(entered->obstacle, p1)) {
+            tunnelled = true;
             if (out.tunnelled.empty()) out.tunnelled_through = entered->obstacle;
-            out.tunnelled.push_back(static_cast<std::int32_t>(i));
             depth = std::max(depth, travelled);
-          } else if (obstacles[static_cast<std::size_t>(entered->obstacle)].kind ==
-                     ObstacleKind::kMesh) {
-            // Entered a solid mesh part this step and still inside: its surface is within the
-            // distance back to the entry point, deeper than contacts() may reach.
-            const std::optional<ObstacleHit> nearest =
-                field.nearest(p1, travelled * (1.0 + 1e-9) + 1e-12);
-            if (nearest && nearest->signed_distance < 0.0)
-              depth = std::max(depth, -nearest->signed_distance);
+            entry.obstacle = -1;
+          } else {
+            entry = {entered->obstacle, entry_point, entered->normal, p1};
+            if (obstacles[static_cast<std::size_t>(entered->obstacle)].kind ==
+                ObstacleKind::kMesh) {
+              // Entered a solid mesh part this step and still inside: its surface is within the
+              // distance back to the entry point, deeper than contacts() may reach.
+              const std::optional<ObstacleHit> nearest =
+                  field.nearest(p1, travelled * (1.0 + 1e-9) + 1e-12);
+              if (nearest && nearest->signed_distance < 0.0)
+                depth = std::max(depth, -nearest->signed_distance);
+            }
           }
         }
       }
     }
+    if (!tunnelled && entry.obstacle < 0) entry_from_surface(field, hits, p0, p1, scratch, entry);
+    if (!tunnelled && left_through_far_side(field, entry, p0, p1)) {
+      tunnelled = true;
+      if (out.tunnelled.empty()) out.tunnelled_through = entry.obstacle;
+      depth = std::max(depth, norm(p1 - entry.point));
+      entry.obstacle = -1;
+    }
+    if (tunnelled) out.tunnelled.push_back(static_cast<std::int32_t>(i));
     if (!(depth <= out.max_penetration)) {
       out.max_penetration = depth;
       out.deepest_node = static_cast<std::int32_t>(i);
@@ -242,14 +297,23 @@ PenetrationReading measure_penetration(const ObstacleField& field, std::span<con
   return out;
 }
 
-Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions) {
+namespace {
+// Σ m_i x_i / M about x_0: far from the origin the sum keeps the body's own digits.
+Vec3 weighted_mean(const SoftBodyModel& model, std::span<const Vec3> x) {
+  if (x.empty() || !(model.total_mass > 0.0)) return {};
+  const Vec3 origin = x[0];
   Vec3 sum;
-  for (std::size_t i = 0; i < positions.size(); ++i) sum += positions[i] * model.masses[i];
-  return model.total_mass > 0.0 ? sum / model.total_mass : Vec3{};
+  for (std::size_t i = 0; i < x.size(); ++i) sum += (x[i] - origin) * model.masses[i];
+  return origin + sum / model.total_mass;
+}
+}  // namespace
+
+Vec3 mass_centroid(const SoftBodyModel& model, std::span<const Vec3> positions) {
+  return weighted_mean(model, positions);
 }
 
 Vec3 mean_velocity(const SoftBodyModel& model, std::span<const Vec3> velocities) {
-  return mass_centroid(model, velocities);  // the same weighted mean
+  return weighted_mean(model, velocities);
 }
 
 }  // namespace softplan

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "softplan/base/number_text.hpp"
+#include "softplan/run/run_result.hpp"
 #include "sweep/json_file.hpp"
 
 namespace softplan::sweep {
@@ -57,18 +58,55 @@ void flatten(const json& object, const std::string& prefix,
   }
 }
 
+// A number the tables could not hold (nlohmann reads 1e999 as inf): anywhere in the report.
+bool all_finite(const json& value) {
+  if (value.is_number_float()) return std::isfinite(value.get<double>());
+  if (value.is_structured()) {
+    for (const json& item : value)
+      if (!all_finite(item)) return false;
+  }
+  return true;
+}
+
+// What every report.json holds (report_json.cpp); "" when `report` has it.
+std::string check_report(const json& report) {
+  if (!report.is_object()) return "is not a JSON object";
+  const auto integer = [&](const char* key) {
+    return report.contains(key) && report[key].is_number_integer();
+  };
+  const auto number_or_null = [&](const char* key) {
+    return report.contains(key) && (report[key].is_number() || report[key].is_null());
+  };
+  if (!integer("schema_version") || !integer("exit_code") || !integer("steps"))
+    return "lacks schema_version, exit_code or steps";
+  if (!report.contains("outcome") || !report["outcome"].is_string() ||
+      !run::kRunOutcomes.parse(report["outcome"].get<std::string>()))
+    return "has no known outcome";
+  if (!report.contains("success") || !report["success"].is_boolean()) return "has no success flag";
+  if (!number_or_null("wall_seconds") || !number_or_null("simulated_seconds"))
+    return "lacks wall_seconds or simulated_seconds";
+  if (!all_finite(report)) return "holds a number that is not finite";
+  return "";
+}
+
+std::string report_path(const std::string& folder) {
+  return (std::filesystem::path(folder) / kReportName).string();
+}
+
 RunRecord read_record(const PlannedRun& run, const std::string& dir) {
   RunRecord record;
   record.run = &run;
   const std::string folder = run_folder(dir, run);
   record.status = read_run_status(folder);
   if (record.status.state != RunState::kFinished) return record;
-  const json report =
-      detail::read_json_file((std::filesystem::path(folder) / "report.json").string());
-  if (!report.is_object()) {
-    // Finished, yet the report is gone or torn: the run must be made again.
+  std::string problem;
+  const json report = detail::read_json_file(report_path(folder), &problem);
+  if (problem.empty()) problem = check_report(report);
+  if (!problem.empty()) {
+    // Finished, yet the report is gone, torn or not a report: the run must be made again (the
+    // runner does, on the next invocation: report_problem).
     record.status.state = RunState::kFailed;
-    record.status.detail = "report.json is missing or unreadable";
+    record.status.detail = std::string(kReportName) + " " + problem;
     return record;
   }
   record.has_report = true;
@@ -90,6 +128,12 @@ std::string quartile_text(const Quartiles& q, int decimals) {
 }
 
 }  // namespace
+
+std::string report_problem(const std::string& folder) {
+  std::string problem;
+  const json report = detail::read_json_file(report_path(folder), &problem);
+  return problem.empty() ? check_report(report) : problem;
+}
 
 std::string run_folder(const std::string& dir, const PlannedRun& run) {
   return (std::filesystem::path(dir) / kRunsDirName / run.id).string();
@@ -133,6 +177,36 @@ std::string csv_field(std::string_view text) {
   for (const char c : text) {
     if (c == '"') out += '"';
     out += c;
+  }
+  return out + "\"";
+}
+
+std::string markdown_cell(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (c == '\\' || c == '|') {
+      out += '\\';  // GitHub's tables: \| is a pipe in a cell, \\ a backslash before one
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += ' ';  // a line break would end the row; other controls have no place in a table
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string gnuplot_data_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') {
+      out += '\'';
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += ' ';
+    } else {
+      out += c;
+    }
   }
   return out + "\"";
 }
@@ -239,10 +313,10 @@ std::string summary_markdown(const std::vector<ConfigurationSummary>& rows) {
                   100.0 * r.success_rate(), 100.0 * r.success_95.low, 100.0 * r.success_95.high);
     std::string runs = std::to_string(r.finished);
     if (r.finished != r.planned) runs += " of " + std::to_string(r.planned);
-    out += "| " + r.scene_name + " | " + r.configuration + " | " + runs + " | " + success + " | " +
-           quartile_text(r.wall_seconds, 2) + " | " + quartile_text(r.simulated_seconds, 2) +
-           " | " + quartile_text(r.replans, 1) + " | " + quartile_text(r.max_spring_strain, 3) +
-           " |\n";
+    out += "| " + markdown_cell(r.scene_name) + " | " + markdown_cell(r.configuration) + " | " +
+           runs + " | " + success + " | " + quartile_text(r.wall_seconds, 2) + " | " +
+           quartile_text(r.simulated_seconds, 2) + " | " + quartile_text(r.replans, 1) + " | " +
+           quartile_text(r.max_spring_strain, 3) + " |\n";
   }
   return out;
 }

@@ -381,15 +381,15 @@ Result<SweepSpec> load_sweep_spec_from_string(const std::string& yaml_text,
     if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '_' && c != '-' && c != '.')
       c = '_';
   if (spec.name.empty() || spec.name == "." || spec.name == "..") spec.name = "sweep";
+  // Never YAML::LoadAll: it can loop forever on malformed input (load_one_document).
+  Result<YAML::Node> document = scene_detail::load_one_document(yaml_text, source_name);
+  if (!document.ok()) return Result<SweepSpec>::failure(document.diagnostics());
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-    if (documents.size() != 1 || documents.front().IsNull()) {
+    if (document->IsNull()) {
       sink.error(SourceLocation{source_name, 0, 0}, "",
-                 documents.empty() || documents.front().IsNull()
-                     ? "the spec is empty; a sweep spec starts with `softplan_sweep: 1`"
-                     : "expected one YAML document, found " + std::to_string(documents.size()));
+                 "the spec is empty; a sweep spec starts with `softplan_sweep: 1`");
     } else {
-      parse_spec(documents.front(), sink, spec);
+      parse_spec(document.value(), sink, spec);
     }
   } catch (const YAML::Exception& e) {
     sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);

@@ -11,8 +11,10 @@ add_dependencies(app_frames_tests softplan)
 # The run directory's files (trajectory.csv, report.json) written from records and results.
 softplan_add_test(app_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_app)
 
-# The run folder: its lock, earlier outputs moved aside, atomic files, write errors with reasons.
-softplan_add_test(app_run_directory_tests SOURCES run_directory_test.cpp LIBS softplan_app)
+# The run folder: its lock, earlier outputs moved aside, a user's files refused, no write through
+# a link, atomic files, write errors with reasons.
+softplan_add_test(app_run_directory_tests SOURCES run_directory_test.cpp output_folder_test.cpp
+  LIBS softplan_app)
 
 # The validators of numeric flags (cli_support.hpp): finite numbers in range, whole numbers.
 softplan_add_test(app_cli_support_tests SOURCES cli_support_test.cpp LIBS softplan_app)

@@ -181,5 +181,51 @@ TEST(RunFrames, VideoHasEveryFrame) {
   EXPECT_EQ(std::stoul(probe.output), count_png(out / "frames")) << probe.output;
 }
 
+// Issue item 8: a `%` in the folder's name once reached ffmpeg's image2 pattern and the video was
+// lost. The folder names below (a `%`, blanks, quotes, `$`, a newline, a leading `-`) each get a
+// video of every frame from the real ffmpeg.
+TEST(RunFrames, VideoInAFolderOfAnyName) {
+  const fs::path dir = fresh_out_dir("run_video_names");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  for (const std::string name : {"100%done", "50% of $HOME \"x\" 'y'", "new\nline %s", "-x%d"}) {
+    const fs::path out = dir / name;
+    const auto run = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                             shell_quote(out.string()) + " --frames --video");
+    ASSERT_EQ(run.exit_code, 0) << name << ": " << run.output;
+    ASSERT_TRUE(fs::exists(out / "run.mp4")) << name << ": " << run.output;
+    EXPECT_FALSE(fs::exists(out / "run.mp4.partial")) << name;
+    const auto probe = shell(
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+        "stream=nb_read_frames -of csv=p=0 " +
+        shell_quote((out / "run.mp4").string()));
+    ASSERT_EQ(probe.exit_code, 0) << probe.output;
+    EXPECT_EQ(std::stoul(probe.output), count_png(out / "frames")) << name;
+  }
+}
+
+// A link planted at the video's name is replaced by the video; the file it pointed at keeps its
+// bytes (ffmpeg writes to a temporary softplan made, never to a path it could follow).
+TEST(RunFrames, VideoNeverWritesThroughALink) {
+  const fs::path dir = fresh_out_dir("run_video_link");
+  const fs::path scene = dir / "drop.yaml";
+  std::ofstream(scene) << kScene;
+  std::ofstream(dir / "target") << "precious";
+  const fs::path out = dir / "run";
+  const auto first = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                             shell_quote(out.string()) + " --frames --video");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  fs::remove(out / "run.mp4");
+  fs::create_symlink(dir / "target", out / "run.mp4");
+  const auto again = run_cli("run " + shell_quote(scene.string()) + " --out " +
+                             shell_quote(out.string()) + " --frames --video");
+  // run.mp4 is a listed name, but a link is never softplan's: the run is refused.
+  EXPECT_EQ(again.exit_code, 2) << again.output;
+  std::ifstream target(dir / "target");
+  std::string text;
+  std::getline(target, text);
+  EXPECT_EQ(text, "precious");
+}
+
 }  // namespace
 }  // namespace softplan

@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -256,6 +257,93 @@ TEST(SweepCli, BadSpecsAreLocatedErrors) {
   const auto time = run_cli("sweep " + shell_quote(spec) + " --slurm --time soon");
   EXPECT_EQ(time.exit_code, 2);
   EXPECT_NE(time.output.find("Slurm time limit"), std::string::npos) << time.output;
+}
+
+// A tiny planning scene whose run ends (time_budget, exit 6: a result) in milliseconds.
+const std::string kTinyScene =
+    std::string(SOFTPLAN_SOURCE_DIR) + "/tests/reliability/cases/time_runs_out.yaml";
+
+// A run whose status says finished but whose report.json is torn, not a report or holds NaN
+// text is not finished: the next invocation says so and runs it again (before, it was skipped as
+// finished while the summary said "run the sweep again to retry").
+TEST(SweepCli, AFinishedRunWithACorruptReportIsRunAgainAndSaysSo) {
+  const std::filesystem::path dir = scratch("corrupt-report");
+  const std::string spec = write_spec(dir, "scenes: [" + kTinyScene + "]\nseeds: [1, 2]\n");
+  const std::filesystem::path out = dir / "out";
+  const std::string args =
+      "sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) + " -j 2 --no-plots";
+  ASSERT_EQ(run_cli(args).exit_code, 0);
+  const std::string id = statuses(out).begin()->first;
+  const std::filesystem::path report = out / "runs" / id / "report.json";
+  std::stringstream sound;
+  sound << std::ifstream(report).rdbuf();
+  int attempts = 1;
+  for (const std::string& broken :
+       {sound.str().substr(0, sound.str().size() / 3), std::string("{}"),
+        std::string("{\"outcome\": \"time_budget\", \"wall_seconds\": NaN}")}) {
+    std::ofstream(report, std::ios::trunc) << broken;
+    const auto collected = run_cli("sweep collect " + shell_quote(out.string()) + " --no-plots");
+    EXPECT_NE(collected.output.find("1 of 2 runs finished; 1 failed"), std::string::npos)
+        << collected.output;
+    const auto again = run_cli(args);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_NE(again.output.find("runs/" + id + " finished, but its report.json"), std::string::npos)
+        << again.output;
+    EXPECT_NE(again.output.find(": running it again"), std::string::npos) << again.output;
+    EXPECT_NE(again.output.find("1 of 2 runs were already finished"), std::string::npos)
+        << again.output;
+    EXPECT_NE(again.output.find("2 of 2 runs finished"), std::string::npos) << again.output;
+    ++attempts;
+    for (const auto& [run, status] : statuses(out)) {
+      EXPECT_EQ(status.at("state"), "finished") << run;
+      EXPECT_EQ(status.at("attempts"), run == id ? attempts : 1) << run;
+    }
+    EXPECT_TRUE(read_json(report).is_object()) << "a sound report again";
+  }
+}
+
+// Count the cell separators of a Markdown row: pipes a backslash does not escape.
+int unescaped_pipes(const std::string& row) {
+  int pipes = 0;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (row[i] == '\\') {
+      ++i;
+    } else if (row[i] == '|') {
+      ++pipes;
+    }
+  }
+  return pipes;
+}
+
+// Scene names (here set by an override of `name`, so also an axis value) with a pipe, quotes, a
+// hash and a line break keep summary.md's rows and plots/summary.dat's columns whole.
+TEST(SweepCli, AwkwardNamesKeepTheTablesWhole) {
+  const std::filesystem::path dir = scratch("awkward");
+  const std::string spec =
+      write_spec(dir, "scenes: [" + kTinyScene +
+                          "]\noverrides:\n  name: [\"a|b \\\"c\\\" #d\", \"e\\nf\\\\|g\"]\n");
+  const std::filesystem::path out = dir / "out";
+  const auto r =
+      run_cli("sweep " + shell_quote(spec) + " --out " + shell_quote(out.string()) + " -j 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> markdown = csv_lines(out / "summary.md");
+  ASSERT_EQ(markdown.size(), 4U);  // header, rule, one row per name
+  for (const std::string& row : markdown) EXPECT_EQ(unescaped_pipes(row), 9) << row;
+  EXPECT_EQ(markdown[2].rfind("| a\\|b \"c\" #d | ", 0), 0U) << markdown[2];
+  EXPECT_EQ(markdown[3].rfind("| e f\\\\\\|g | ", 0), 0U) << markdown[3];
+  const std::vector<std::string> data = csv_lines(out / "plots" / "summary.dat");
+  ASSERT_EQ(data.size(), 3U);  // the comment and one row per configuration
+  for (std::size_t i = 1; i < data.size(); ++i) {
+    const std::string& row = data[i];
+    EXPECT_EQ(std::count(row.begin(), row.end(), '"'), 2) << row;
+    // After the quoted label: the six numbers.
+    std::istringstream numbers(row.substr(row.rfind('"') + 1));
+    int count = 0;
+    for (std::string word; numbers >> word; ++count)
+      EXPECT_NE(word.find_first_of("0123456789N"), std::string::npos) << row;
+    EXPECT_EQ(count, 6) << row;
+  }
+  EXPECT_EQ(csv_lines(out / "summary.csv").size(), 4U) << "the quoted line break adds a line";
 }
 
 TEST(SweepCli, SlurmDryRunPrintsAnArrayScript) {

@@ -6,6 +6,9 @@ softplan_add_test(geometry_tests
     topology_test.cpp
     obj_io_test.cpp
     mesh_import_test.cpp
+    gltf_check_test.cpp
+    collada_check_test.cpp
+    mesh_references_test.cpp
     mesh_repair_test.cpp
     closest_point_test.cpp
     triangle_bvh_test.cpp

@@ -26,6 +26,7 @@
 #include <tuple>
 #include <vector>
 
+#include "geometry/mesh_import_helpers.hpp"
 #include "softplan/geometry/measures.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
 
@@ -33,68 +34,13 @@ namespace softplan {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fixture(const std::string& name) {
-  return std::string(SOFTPLAN_SOURCE_DIR) + "/tests/geometry/data/" + name;
-}
-
-// One scratch folder per process, so parallel test runs (ctest -j) never share files; removed
-// when the process exits.
-class ScratchDir {
- public:
-  ScratchDir()
-      : path_(fs::temp_directory_path() / ("softplan_mesh_import_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-const fs::path& scratch_dir() {
-  static const ScratchDir dir;
-  return dir.path();
-}
-
-std::string write_file(const std::string& name, const std::string& bytes) {
-  const fs::path path = scratch_dir() / name;
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  return path.string();
-}
-
-std::string all_messages(const std::vector<Diagnostic>& diagnostics) {
-  std::string text;
-  for (const Diagnostic& d : diagnostics) text += d.to_string() + "\n";
-  return text;
-}
-
-// The first error of a failed import, with its location; fails the test if the import worked.
-Diagnostic expect_error(const Result<TriMesh>& r) {
-  EXPECT_FALSE(r.ok()) << "expected an error";
-  for (const Diagnostic& d : r.diagnostics()) {
-    if (d.severity == Severity::kError) return d;
-  }
-  ADD_FAILURE() << "no error among: " << all_messages(r.diagnostics());
-  return {};
-}
-
-void expect_error_at(const Result<TriMesh>& r, const std::string& path, int line, int column,
-                     const std::string& fragment) {
-  const Diagnostic d = expect_error(r);
-  EXPECT_EQ(d.where.file, path) << d.to_string();
-  EXPECT_EQ(d.where.line, line) << d.to_string();
-  EXPECT_EQ(d.where.column, column) << d.to_string();
-  EXPECT_NE(d.message.find(fragment), std::string::npos)
-      << "message: " << d.message << "\nwanted: " << fragment;
-}
+using mesh_test::all_messages;
+using mesh_test::expect_error;
+using mesh_test::expect_error_at;
+using mesh_test::fixture;
+using mesh_test::import_promptly;
+using mesh_test::scratch_dir;
+using mesh_test::write_file;
 
 // A triangle as a set element: its three corners rounded to 1e-6 m and sorted, plus the sign of
 // a·(b×c) (its orientation about the origin; the cube is centred there, so never zero).
@@ -569,9 +515,27 @@ TEST(MeshImport, TruncatedBinaryStl) {
       binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1, 0, 0, 0, 1, 1, 0, 0, 1, 0}});
   bytes.resize(84 + 50 + 20);  // the second facet cut short
   const std::string path = write_file("truncated.stl", bytes);
-  const Diagnostic d = expect_error(import_mesh(path));
-  EXPECT_EQ(d.where.file, path);
-  EXPECT_FALSE(d.message.empty());
+  expect_error_at(import_mesh(path), path, 0, 0,
+                  "binary STL header counts 2 triangles, so the file should be 84 + 50·2 = 184 "
+                  "bytes; it is 154 (30 bytes short: truncated?)");
+}
+
+TEST(MeshImport, BinaryStlCountingBillionsOfTrianglesIsRefusedWithoutReadingThem) {
+  std::string bytes = binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}});
+  for (int k = 0; k < 4; ++k) bytes[80 + k] = '\xff';
+  const std::string path = write_file("count_4g.stl", bytes);
+  expect_error_at(import_mesh(path), path, 0, 0,
+                  "counts 4294967295 triangles, so the file should be 84 + 50·4294967295 = "
+                  "214748364834 bytes; it is 134 (214748364700 bytes short");
+}
+
+TEST(MeshImport, BinaryStlWithBytesPastItsTrianglesOrShorterThanItsHeader) {
+  const std::string path =
+      write_file("long.stl", binary_stl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}}) + "junk");
+  expect_error_at(import_mesh(path), path, 0, 0, "it is 138 (4 bytes too many)");
+  const std::string tiny = write_file("tiny.stl", std::string(40, '\0'));
+  expect_error_at(import_mesh(tiny), tiny, 0, 0,
+                  "binary STL is 40 bytes, shorter than its 84-byte header");
 }
 
 TEST(MeshImport, AsciiStlWithoutFacets) {
@@ -588,26 +552,6 @@ TEST(MeshImport, OffWithoutFaces) {
 }
 
 // ---- input bounds (issue 17): files that are no regular file, indices that would wrap -------
-
-// import_mesh on another thread, at most 20 s; a call blocked in opening the FIFO `fifo` is
-// released (its write end opened) and fails the test, one still stuck ends the program.
-Result<TriMesh> import_promptly(const std::string& path, const std::string& fifo = {}) {
-  std::packaged_task<Result<TriMesh>()> task([path] { return import_mesh(path); });
-  std::future<Result<TriMesh>> future = task.get_future();
-  std::thread(std::move(task)).detach();
-  if (future.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
-    ADD_FAILURE() << "import_mesh(" << path << ") did not return within 20 s";
-    if (!fifo.empty()) {
-      const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
-      if (fd >= 0) ::close(fd);
-    }
-    if (future.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
-      std::fprintf(stderr, "import_mesh is stuck; ending the test program\n");
-      std::_Exit(1);
-    }
-  }
-  return future.get();
-}
 
 TEST(MeshImport, FifoIsRefusedWithoutOpeningIt) {
   for (const std::string name : {"fifo.obj", "fifo.stl", "fifo.ply", "fifo.xyz"}) {
@@ -700,9 +644,12 @@ TEST(MeshImport, IndentedAsciiStlIsCheckedToo) {
 }
 
 TEST(MeshImport, GarbageColladaIsAParseError) {
+  // The tag is never closed: the COLLADA scanner (collada_check.hpp) finds it before Assimp.
   const std::string path = write_file("garbage.dae", "<COLLADA><unclosed");
-  const Diagnostic d = expect_error(import_mesh(path));
-  EXPECT_EQ(d.where.file, path);
+  expect_error_at(import_mesh(path), path, 1, 10, "COLLADA: a malformed tag");
+  const std::string unparsable = write_file("unparsable.dae", "<COLLADA><a></b></COLLADA>");
+  const Diagnostic d = expect_error(import_mesh(unparsable));
+  EXPECT_EQ(d.where.file, unparsable);
   EXPECT_NE(d.message.find("cannot parse mesh"), std::string::npos) << d.message;
 }
 

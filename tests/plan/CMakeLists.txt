@@ -12,3 +12,11 @@ add_dependencies(run_cli_tests softplan)
 
 # The kinodynamic planners over a native body (statistical over fixed seeds).
 softplan_add_test(kinodynamic_tests SOURCES kinodynamic_test.cpp LIBS softplan_plan softplan_sim)
+
+# Every plan owns its randomness: K plans in K threads equal the same plans one after another
+# (each planner kind and sampler, the kinodynamic planners, the whole run API), and OMPL's log
+# output is quieted per thread (src/plan/ompl_log.hpp, hence OMPL here). Also the one binary the
+# ThreadSanitizer build runs (scripts/test.sh, preset tsan).
+softplan_add_test(thread_determinism_tests
+  SOURCES thread_determinism_test.cpp run_thread_determinism_test.cpp ompl_log_test.cpp
+  LIBS softplan_run softplan_ompl nlohmann_json::nlohmann_json)

@@ -9,10 +9,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -430,6 +433,165 @@ TEST(RoadmapCacheTest, AnUncheckedEdgeNamingAMissingMilestoneIsUnusable) {
                  std::to_string(graph.milestones.size() + 100) + "\n");
   const CachedRoadmap c = load_cached_roadmap(entry, scene.world.bounds);
   EXPECT_EQ(c.status, CacheLookup::kUnusable);
+}
+
+// Scene B: scene A with one more obstacle, so B's key differs from A's.
+Scene with_ball(const Scene& a, const Vec3& center, double radius) {
+  Scene b = a;
+  Obstacle ball;
+  ball.kind = ObstacleKind::kSphere;
+  ball.name = "ball";
+  ball.center = center;
+  ball.radius = radius;
+  b.obstacles.push_back(ball);
+  return b;
+}
+
+// A's roadmap stored under B's key (the key text copied from B, the trailer and graph from A):
+// the files agree with each other, so only a check against B's scene can tell.
+RoadmapCacheEntry forge(const TempDir& dir, const RoadmapGraph& a_graph, const Scene& b,
+                        const ObstacleField& b_field) {
+  const RoadmapCacheEntry entry = roadmap_cache_entry(dir.str(), b, b_field);
+  EXPECT_TRUE(store_cached_roadmap(entry, a_graph, b.world.bounds).ok());
+  return entry;
+}
+
+// A key forged to match another scene: every milestone inside this scene's obstacles is found.
+TEST(RoadmapCacheTest, AForgedKeyIsCheckedAgainstTheScene) {
+  const TempDir dir;
+  const Scene a = box_scene();
+  const ObstacleField a_field(a.obstacles);
+  const RoadmapGraph a_graph = initial_graph(a, a_field);
+  // A big ball on the start side: many of A's milestones are inside it.
+  const Scene b = with_ball(a, {-0.6, 0.0, 0.0}, 0.35);
+  const ObstacleField b_field(b.obstacles);
+  const RoadmapCacheEntry forged = forge(dir, a_graph, b, b_field);
+  ASSERT_EQ(load_cached_roadmap(forged, b.world.bounds).status, CacheLookup::kHit)
+      << "the files alone cannot tell";
+  const Roadmap b_roadmap = make_scene_roadmap(b, b_field);
+  const CachedRoadmap c = load_cached_roadmap(forged, b_roadmap);
+  EXPECT_EQ(c.status, CacheLookup::kUnusable);
+  EXPECT_TRUE(c.graph.milestones.empty());
+  EXPECT_NE(c.note.find(forged.key_path + ": milestone "), std::string::npos) << c.note;
+  EXPECT_NE(c.note.find("not clear of this scene's obstacles"), std::string::npos) << c.note;
+  // The true scene's own entry is a hit, the same graph bit for bit.
+  const RoadmapCacheEntry own = roadmap_cache_entry(dir.str(), a, a_field);
+  ASSERT_TRUE(store_cached_roadmap(own, a_graph, a.world.bounds).ok());
+  const CachedRoadmap hit = load_cached_roadmap(own, make_scene_roadmap(a, a_field));
+  ASSERT_EQ(hit.status, CacheLookup::kHit) << hit.note;
+  expect_same_graph(hit.graph, a_graph);
+}
+
+// Every milestone clear, but one edge through a small ball of this scene: every checked edge's
+// motion is validated too (not a sample), so the entry is unusable. A milestone moved out of the
+// bounds or to NaN is refused as well.
+TEST(RoadmapCacheTest, AForgedEntryWithOneBadEdgeOrMilestoneIsUnusable) {
+  const TempDir dir;
+  const Scene a = box_scene();
+  const ObstacleField a_field(a.obstacles);
+  const RoadmapGraph a_graph = initial_graph(a, a_field);
+  std::optional<Scene> b;
+  for (const RoadmapEdge& e : a_graph.edges) {
+    const Vec3 p = a_graph.milestones[static_cast<std::size_t>(e.a)];
+    const Vec3 q = a_graph.milestones[static_cast<std::size_t>(e.b)];
+    if (norm(q - p) < 0.2) continue;
+    const Vec3 mid = 0.5 * (p + q);
+    const double radius = 0.02;
+    const bool clear = std::all_of(
+        a_graph.milestones.begin(), a_graph.milestones.end(),
+        [&](const Vec3& m) { return norm(m - mid) > radius + a.planner.clearance + 0.01; });
+    if (clear) {
+      b = with_ball(a, mid, radius);
+      break;
+    }
+  }
+  ASSERT_TRUE(b.has_value()) << "no long edge with clear space around its middle";
+  const ObstacleField b_field(b->obstacles);
+  const RoadmapCacheEntry forged = forge(dir, a_graph, *b, b_field);
+  const Roadmap b_roadmap = make_scene_roadmap(*b, b_field);
+  const CachedRoadmap c = load_cached_roadmap(forged, b_roadmap);
+  EXPECT_EQ(c.status, CacheLookup::kUnusable);
+  EXPECT_NE(c.note.find("crosses this scene's obstacles"), std::string::npos) << c.note;
+
+  const Roadmap a_roadmap = make_scene_roadmap(a, a_field);
+  for (const Vec3& bad : {Vec3{1.5, 0.0, 0.0}, Vec3{std::nan(""), 0.0, 0.0}}) {
+    RoadmapGraph moved = a_graph;
+    moved.milestones[3] = bad;
+    EXPECT_NE(cached_roadmap_problem(moved, a_roadmap).find("milestone 3 "), std::string::npos);
+  }
+  RoadmapGraph dangling = a_graph;
+  dangling.edges.push_back({0, static_cast<MilestoneId>(a_graph.milestones.size())});
+  EXPECT_EQ(cached_roadmap_problem(dangling, a_roadmap),
+            "an edge names a milestone that does not exist");
+  EXPECT_EQ(cached_roadmap_problem(a_graph, a_roadmap), "");
+}
+
+// 64-bit FNV-1a as the cache writes it (the trailer's graph hash).
+std::string fnv_hex(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+// Files that would have boost allocate what they ask: a forged .ompl whose hash and size the key
+// file records (a state vector claiming 16 GiB), counts of 10^15, a key file past 64 MiB. Each is
+// unusable with a note, at once: nothing huge is allocated (this test runs under the 4 GiB
+// address-space cap of the sanitizer jobs too).
+TEST(RoadmapCacheTest, HugeCountsAndForgedArchivesAreNeverParsed) {
+  const TempDir dir;
+  const Scene scene = box_scene();
+  const ObstacleField field(scene.obstacles);
+  RoadmapGraph graph;
+  const RoadmapCacheEntry entry = stored_entry(dir, scene, field, &graph);
+  const std::string ompl = read_file(entry.graph_path);
+  const std::string key_file = read_file(entry.key_path);
+  const auto expect_unusable = [&](const std::string& what) {
+    const CachedRoadmap c = load_cached_roadmap(entry, make_scene_roadmap(scene, field));
+    EXPECT_EQ(c.status, CacheLookup::kUnusable) << what << ": " << c.note;
+    EXPECT_TRUE(c.graph.milestones.empty()) << what;
+    EXPECT_NE(c.note.find(dir.str()), std::string::npos) << what << ": " << c.note;
+    write_file(entry.graph_path, ompl);
+    write_file(entry.key_path, key_file);
+  };
+
+  // The state vector's 8-byte length (24: three doubles) made 2^34, the hash recomputed.
+  std::string length(8, '\0');
+  length[0] = 24;
+  const std::size_t at = ompl.find(length);
+  ASSERT_NE(at, std::string::npos);
+  std::string forged = ompl;
+  forged.replace(at, 8, std::string("\0\0\0\0\4\0\0\0", 8));
+  write_file(entry.graph_path, forged);
+  std::string forged_key = key_file;
+  const std::string old_hash = fnv_hex(ompl);
+  ASSERT_NE(forged_key.find(old_hash), std::string::npos);
+  forged_key.replace(forged_key.find(old_hash), old_hash.size(), fnv_hex(forged));
+  write_file(entry.key_path, forged_key);
+  expect_unusable("a forged length inside the archive, its hash recomputed");
+
+  const auto replace_count = [&](const std::string& line, const std::string& count) {
+    std::string text = key_file;
+    const std::size_t from = text.find("\n" + line + " ", entry.key.size());
+    EXPECT_NE(from, std::string::npos) << line;
+    const std::size_t end = text.find('\n', from + 1);
+    return text.replace(from + 1, end - from - 1, line + " " + count);
+  };
+  write_file(entry.key_path, replace_count("milestones", "1000000000000000"));
+  expect_unusable("10^15 milestones");
+  write_file(entry.key_path, replace_count("edges", "1000000000000000"));
+  expect_unusable("10^15 edges");
+  write_file(entry.key_path, replace_count("unchecked", "1000000000000000"));
+  expect_unusable("10^15 unchecked edges");
+  write_file(entry.key_path, key_file.substr(0, key_file.size() - 20));
+  expect_unusable("a key file cut in its graph lines");
+  write_file(entry.key_path, key_file);
+  fs::resize_file(entry.key_path, (std::uintmax_t{64} << 20) + 1);  // sparse: fast
+  expect_unusable("a key file past 64 MiB");
 }
 
 // A folder that cannot be created: the error names it, and nothing is written.

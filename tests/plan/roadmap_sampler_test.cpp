@@ -124,10 +124,12 @@ TEST_P(SamplerTest, ReseededGrowthDoesNotDependOnTheHistory) {
   b.grow(70);
   const std::size_t na = a.milestone_count();
   const std::size_t nb = b.milestone_count();
+  // 60 asked for: the bridge test finds about 1 in 100 of its sampler calls (grow(30) makes
+  // 401 of them), so fewer could leave nothing to compare for some seeds.
   a.reseed(9);
-  const int added_a = a.grow(30);
+  const int added_a = a.grow(60);
   b.reseed(9);
-  const int added_b = b.grow(30);
+  const int added_b = b.grow(60);
   ASSERT_GT(added_a, 0);
   ASSERT_EQ(added_a, added_b);
   const std::vector<Vec3> ma = a.milestones();

@@ -25,7 +25,9 @@ add_dependencies(reliability_regression_tests softplan)
 
 # The manifests decide which tests exist (one per line / scene): a change to one rebuilds its
 # test, so that gtest_discover_tests lists the new set.
-set_property(SOURCE run_cases_test.cpp APPEND PROPERTY OBJECT_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/run_cases.txt)
+foreach(manifest run_cases hostile_cases hostile_meshes hostile_folders hostile_results)
+  set_property(SOURCE run_cases_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/${manifest}.txt)
+endforeach()
 set_property(SOURCE regression_test.cpp APPEND PROPERTY OBJECT_DEPENDS
   ${PROJECT_SOURCE_DIR}/tests/regression/expected_outcomes.json)

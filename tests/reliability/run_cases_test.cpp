@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -89,10 +90,14 @@ void read_manifest(const std::string& name, std::vector<RunCase>& cases) {
   }
 }
 
+// The hostile corpus, one manifest per class of input (docs/reliability.md, "The hostile corpus").
+constexpr std::array<const char*, 4> kHostileManifests{
+    "hostile_cases.txt", "hostile_meshes.txt", "hostile_folders.txt", "hostile_results.txt"};
+
 std::vector<RunCase> read_run_cases() {
   std::vector<RunCase> cases;
   read_manifest("run_cases.txt", cases);
-  read_manifest("hostile_cases.txt", cases);
+  for (const char* name : kHostileManifests) read_manifest(name, cases);
   return cases;
 }
 
@@ -217,7 +222,9 @@ class RunCases : public ::testing::TestWithParam<RunCase> {};
 TEST_P(RunCases, ExitCodeMessageAndOutputs) {
   const RunCase& c = GetParam();
   ASSERT_GE(c.exit_code, 0) << c.arguments;
-  const std::filesystem::path out = fresh_out_dir("case" + std::to_string(c.manifest_line));
+  // The manifest in the name: cases of two manifests on the same line run side by side.
+  const std::filesystem::path out = fresh_out_dir(
+      "case-" + c.manifest.substr(0, c.manifest.find('.')) + std::to_string(c.manifest_line));
   const std::string arguments = expand(c.arguments, out);
   const CommandResult r = run_case(arguments);
   EXPECT_NE(r.exit_code, 124) << "hung (killed after " << kCaseTimeoutSeconds
@@ -244,11 +251,13 @@ TEST_P(RunCases, ExitCodeMessageAndOutputs) {
 
 INSTANTIATE_TEST_SUITE_P(Manifest, RunCases, ::testing::ValuesIn(read_run_cases()),
                          [](const ::testing::TestParamInfo<RunCase>& param_info) {
+                           // The manifest's stem keeps names unique across manifests.
+                           const std::string& manifest = param_info.param.manifest;
                            std::string name =
-                               std::string(param_info.param.manifest.rfind("hostile", 0) == 0
-                                               ? "hostile"
-                                               : "line") +
-                               std::to_string(param_info.param.manifest_line) + "_";
+                               manifest == "run_cases.txt"
+                                   ? std::string("line")
+                                   : manifest.substr(0, manifest.find('.'));
+                           name += std::to_string(param_info.param.manifest_line) + "_";
                            const std::string& a = param_info.param.arguments;
                            for (std::size_t i = 0; i < a.size() && i < 40; ++i) {
                              const char ch = a[i];

@@ -17,6 +17,11 @@
 namespace softplan::render {
 namespace {
 
+// stdout of `sh -c COMMAND`.
+std::string shell_output(const std::string& command) {
+  return test_support::run_shell(command).output;
+}
+
 TEST(Video, WithoutFfmpegOnPathTheMessageSaysWhatToDo) {
   Result<std::string> video = encode_video("/tmp/run/frames", 30.0, "/tmp/run/run.mp4", "");
   ASSERT_FALSE(video.ok());
@@ -26,11 +31,19 @@ TEST(Video, WithoutFfmpegOnPathTheMessageSaysWhatToDo) {
   EXPECT_NE(message.find("-framerate 30"), std::string::npos) << message;    // the command by hand
   // The filter's parentheses are quoted: the command pastes into a shell as it is printed.
   EXPECT_NE(message.find("'pad=ceil(iw/2)*2:ceil(ih/2)*2'"), std::string::npos) << message;
+  EXPECT_NE(message.find("cd -- /tmp/run/frames && ffmpeg"), std::string::npos) << message;
 }
 
-// stdout of `sh -c COMMAND`.
-std::string shell_output(const std::string& command) {
-  return test_support::run_shell(command).output;
+// The command by hand, pasted into a shell, runs ffmpeg inside a folder whatever its name.
+TEST(Video, TheCommandByHandQuotesAnyFolderName) {
+  const std::string folder = "/tmp/100%done/-x $HOME 'q'\nnew";
+  Result<std::string> video = encode_video(folder, 30.0, "/tmp/o.mp4", "");
+  ASSERT_FALSE(video.ok());
+  const std::string& message = video.diagnostics().front().message;
+  const std::string command = message.substr(message.find("or run: ") + 8);
+  const std::string cd = command.substr(0, command.find(" && "));
+  EXPECT_EQ(shell_output("printf '%s' " + cd.substr(std::string("cd -- ").size())), folder)
+      << command;
 }
 
 TEST(Video, ShellCommandsReadBackAsTheirWords) {
@@ -117,22 +130,63 @@ TEST(Video, RunsFfmpegFromPathAndReportsItsFailure) {
                          "[ -e \"$FAKE_FFMPEG_FAIL\" ] && exit 3\n"
                          "echo \"$@\" > \"$last\"\n";
   std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
-  Result<std::string> ok = encode_video("/frames", 24.0, mp4.string(), dir.string());
+  // ffmpeg runs inside the frames folder and reads a pattern of file names only: no character of
+  // the folder's name reaches image2. The MP4 goes to the temporary softplan made (descriptor 3).
+  const auto frames = dir / "100%done -x";
+  std::filesystem::create_directories(frames);
+  Result<std::string> ok = encode_video(frames.string(), 24.0, mp4.string(), dir.string());
   ASSERT_TRUE(ok.ok()) << ok.diagnostics().front().to_string();
   EXPECT_EQ(ok.value(), mp4.string());
   std::ifstream written(mp4);
   std::string args;
   std::getline(written, args);
-  EXPECT_NE(args.find("-framerate 24 -i /frames/frame_%05d.png"), std::string::npos) << args;
+  EXPECT_NE(args.find("-framerate 24 -f image2 -i frame_%05d.png"), std::string::npos) << args;
+  EXPECT_NE(args.find("-f mp4 /dev/fd/3"), std::string::npos) << args;
+  EXPECT_FALSE(std::filesystem::exists(mp4.string() + ".partial"));
 
   const auto flag = dir / "fail";
   std::ofstream(flag) << "x";
   ::setenv("FAKE_FFMPEG_FAIL", flag.c_str(), 1);
-  Result<std::string> failed = encode_video("/frames", 24.0, mp4.string(), dir.string());
+  Result<std::string> failed = encode_video(frames.string(), 24.0, mp4.string(), dir.string());
   ::unsetenv("FAKE_FFMPEG_FAIL");
   ASSERT_FALSE(failed.ok());
   EXPECT_NE(failed.diagnostics().front().message.find("status 3"), std::string::npos)
       << failed.diagnostics().front().message;
+  // A failed encoding leaves the earlier video and no temporary.
+  std::ifstream kept(mp4);
+  std::getline(kept, args);
+  EXPECT_NE(args.find("-framerate 24"), std::string::npos) << args;
+  EXPECT_FALSE(std::filesystem::exists(mp4.string() + ".partial"));
+  std::filesystem::remove_all(dir);
+}
+
+// Issue item 7: the video never lands in a link's target. A link at the MP4's name is replaced
+// by the video; one at its temporary's name refuses the encoding; the target keeps its bytes.
+TEST(Video, NeverWritesThroughALink) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("softplan_videolink_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "frames");
+  const auto fake = dir / "ffmpeg";
+  std::ofstream(fake) << "#!/bin/sh\nfor last; do :; done\necho video > \"$last\"\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const auto target = dir / "target";
+  std::ofstream(target) << "precious\n";
+  const auto mp4 = dir / "run.mp4";
+  std::filesystem::create_symlink(target, mp4);
+  Result<std::string> ok =
+      encode_video((dir / "frames").string(), 24.0, mp4.string(), dir.string());
+  ASSERT_TRUE(ok.ok()) << ok.diagnostics().front().to_string();
+  EXPECT_FALSE(std::filesystem::is_symlink(mp4));
+  EXPECT_EQ(shell_output("cat " + shell_command({mp4.string()})), "video\n");
+  EXPECT_EQ(shell_output("cat " + shell_command({target.string()})), "precious\n");
+  std::filesystem::create_symlink(target, mp4.string() + ".partial");
+  Result<std::string> refused =
+      encode_video((dir / "frames").string(), 24.0, mp4.string(), dir.string());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.diagnostics().front().message.find("symbolic link"), std::string::npos)
+      << refused.diagnostics().front().message;
+  EXPECT_EQ(shell_output("cat " + shell_command({target.string()})), "precious\n");
   std::filesystem::remove_all(dir);
 }
 

@@ -7,6 +7,10 @@ softplan_add_test(run_tests
     kinodynamic_run_test.cpp
   LIBS softplan_run nlohmann_json::nlohmann_json)
 
+# Shipped scenes moved 1e4 and 1e6 m from the origin against the same scenes at it (issue 28).
+softplan_add_test(run_far_from_origin_tests SOURCES far_from_origin_test.cpp
+  LIBS softplan_run yaml-cpp)
+
 # The run API against `softplan run` (runs the built CLI): the same trajectory, bit for bit.
 softplan_add_test(run_cli_parity_tests SOURCES run_api_matches_cli_test.cpp LIBS softplan_run)
 add_dependencies(run_cli_parity_tests softplan)

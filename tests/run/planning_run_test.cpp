@@ -40,6 +40,22 @@ PlanningResult run(const Scene& scene, const PlanningOptions& options = {}) {
   return out;
 }
 
+// Issue 28, item 10: with a goal region the report's distance is the body's own (its farthest
+// node outside the region), not the centroid's to the region's centre. A region the loader
+// would refuse (too small for the body), made in code, shows the difference: the centroid
+// reaches the centre, the body never fits.
+TEST(PlanningRunTest, DistanceToAGoalRegionIsTheBodysFarthestNode) {
+  Scene scene = load_small("narrow_gap.yaml");
+  scene.task->goal_region.kind = GoalRegionKind::kSphere;
+  scene.task->goal_region.center = scene.task->goal;
+  scene.task->goal_region.radius = 0.15;  // the body's rest radius is 0.25 m
+  scene.simulation.max_time = 8.0;
+  const PlanningResult r = run(scene);
+  EXPECT_NE(r.run.outcome, RunOutcome::kSuccess) << r.run.message;
+  EXPECT_EQ(r.plan.distance_to_goal, r.plan.final_goal.distance);
+  EXPECT_GT(r.plan.distance_to_goal, 0.05);
+}
+
 // The original report's flagship: the 0.50 m ball squeezes through the 0.36 m slit and reaches the
 // goal within the material limits.
 TEST(PlanningRunTest, NarrowGapReachesTheGoal) {

@@ -214,5 +214,95 @@ TEST(PenetrationMonitor, TunnellingIsAViolationBeforeStrainAndVolume) {
   EXPECT_EQ(check_material(reading, limits), MaterialViolation::kTunnelled);
 }
 
+// A node's path in steps through one scratch (the monitor's memory between steps): the tunnelled
+// count of each step.
+std::vector<std::size_t> walk(const ObstacleField& field, const std::vector<Vec3>& path,
+                              PenetrationScratch& scratch) {
+  std::vector<std::size_t> counts;
+  PenetrationReading r;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const std::vector<Vec3> before{path[k - 1]};
+    const std::vector<Vec3> after{path[k]};
+    measure_penetration(field, before, after, 0.0, r, scratch);
+    counts.push_back(r.tunnelled.size());
+  }
+  return counts;
+}
+
+// Issue 28, item 9: a node that sinks into a 2 cm slab over several steps (a penalty contact)
+// and leaves by the far face tunnelled, in the step it left; no single step crosses the slab.
+TEST(PenetrationMonitor, ThroughAThinBoxOverSeveralStepsTunnelledWhenItLeaves) {
+  const ObstacleField field({kSlab});
+  PenetrationScratch scratch;
+  const std::vector<Vec3> path{{-0.05, 0, 0}, {-0.005, 0, 0}, {0.0, 0, 0}, {0.005, 0, 0},
+                               {0.05, 0, 0}};
+  EXPECT_EQ(walk(field, path, scratch), (std::vector<std::size_t>{0, 0, 0, 1}));
+  // Leaving it, the node is forgotten: further steps outside count nothing.
+  EXPECT_EQ(walk(field, {{0.05, 0, 0}, {0.2, 0, 0}}, scratch), (std::vector<std::size_t>{0}));
+}
+
+TEST(PenetrationMonitor, SinkingInAndBackOutTheSameFaceIsNotTunnelling) {
+  const ObstacleField field({kSlab});
+  PenetrationScratch scratch;
+  EXPECT_EQ(walk(field, {{-0.05, 0, 0}, {-0.005, 0, 0}, {-0.002, 0, 0}, {-0.05, 0, 0}}, scratch),
+            (std::vector<std::size_t>{0, 0, 0}));
+}
+
+TEST(PenetrationMonitor, LeavingByASideFaceIsNotTunnelling) {
+  // Entered the slab's -x face near its +y edge, left by the +y face (90° from the entry face).
+  const ObstacleField field({kSlab});
+  PenetrationScratch scratch;
+  EXPECT_EQ(walk(field, {{-0.05, 0.49, 0}, {-0.005, 0.495, 0}, {-0.004, 0.55, 0}}, scratch),
+            (std::vector<std::size_t>{0, 0}));
+}
+
+TEST(PenetrationMonitor, ASphereLeftByItsFarHalfOverStepsTunnelled) {
+  Obstacle ball;
+  ball.kind = ObstacleKind::kSphere;
+  ball.radius = 0.1;
+  const ObstacleField field({ball});
+  PenetrationScratch scratch;
+  EXPECT_EQ(walk(field, {{-0.2, 0, 0}, {-0.05, 0, 0}, {0.05, 0, 0}, {0.2, 0, 0}}, scratch),
+            (std::vector<std::size_t>{0, 0, 1}));
+}
+
+TEST(PenetrationMonitor, AClosedMeshLeftByItsFarFaceOverStepsTunnelled) {
+  const ObstacleField field({mesh_of(make_box({0.05, 0.5, 0.5}))});
+  PenetrationScratch scratch;
+  EXPECT_EQ(walk(field, {{-0.2, 0.1, 0}, {-0.03, 0.1, 0}, {0.03, 0.1, 0}, {0.2, 0.1, 0}},
+                 scratch),
+            (std::vector<std::size_t>{0, 0, 1}));
+}
+
+// A step that does not start where the last one ended (a snapshot restored, a body moved by
+// hand) forgets what the node had entered: it cannot be judged by an entry it never made.
+TEST(PenetrationMonitor, ARestoreBetweenStepsForgetsTheEntry) {
+  const ObstacleField field({kSlab});
+  PenetrationScratch scratch;
+  EXPECT_EQ(walk(field, {{-0.05, 0, 0}, {-0.005, 0, 0}}, scratch), (std::vector<std::size_t>{0}));
+  // Restored to a state inside the slab near its far face, then out of it.
+  EXPECT_EQ(walk(field, {{0.008, 0, 0}, {0.05, 0, 0}}, scratch), (std::vector<std::size_t>{0}));
+}
+
+// Many nodes at once, the reported case: every node of a ball that sinks through the slab in
+// small steps is counted exactly once.
+TEST(PenetrationMonitor, EveryNodeOfABallSinkingThroughASlabCountsOnce) {
+  const ObstacleField field({kSlab});
+  TriMesh ball = make_icosphere(2, 0.1);
+  translate_mesh(ball, {-0.2, 0, 0});
+  std::vector<Vec3> before = ball.vertices;
+  PenetrationScratch scratch;
+  PenetrationReading r;
+  std::vector<int> counted(before.size(), 0);
+  for (int k = 0; k < 100; ++k) {  // 4 mm a step, 0.4 m in all: every node crosses x = ±0.01
+    std::vector<Vec3> after = before;
+    for (Vec3& p : after) p.x += 0.004;
+    measure_penetration(field, before, after, 0.0, r, scratch);
+    for (const std::int32_t node : r.tunnelled) ++counted[static_cast<std::size_t>(node)];
+    before = after;
+  }
+  for (std::size_t i = 0; i < counted.size(); ++i) EXPECT_EQ(counted[i], 1) << "node " << i;
+}
+
 }  // namespace
 }  // namespace softplan

@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "softplan/sweep/ompl_log.hpp"
 #include "softplan/sweep/statistics.hpp"
@@ -98,7 +101,8 @@ class SweepFolder : public ::testing::Test {
     std::ofstream(folder / kRunStatusFileName) << run_status_json(status);
     if (state != RunState::kFinished) return;
     std::ofstream(folder / "report.json")
-        << "{\"outcome\": \"" << (success ? "success" : "no_safe_path")
+        << "{\"schema_version\": 5, \"exit_code\": " << (success ? 0 : 3)
+        << ", \"steps\": 100, \"outcome\": \"" << (success ? "success" : "no_safe_path")
         << "\", \"success\": " << (success ? "true" : "false") << ", \"wall_seconds\": " << wall
         << ", \"simulated_seconds\": 2.5, \"replans\": " << replans
         << ", \"max_spring_strain\": 0.1, \"message\": \"a, b\", \"seed\": "
@@ -155,6 +159,155 @@ TEST_F(SweepFolder, PartialSweepIsCollectedAndSummarised) {
   EXPECT_NE(csv.find(",crashed,"), std::string::npos);
   EXPECT_NE(csv.find(",pending,"), std::string::npos);
   EXPECT_NE(summary_markdown(rows).find("2/3 = 67 %"), std::string::npos) << summary_markdown(rows);
+}
+
+// A run recorded as finished whose report.json is not a sound report (torn by a full disk, edited,
+// replaced) is not finished: the tables say so and the next `softplan sweep` runs it again
+// (report_problem). NaN and Infinity are not JSON; 1e999 is JSON that nlohmann reads as inf.
+TEST_F(SweepFolder, AFinishedRunWithoutASoundReportIsNotFinished) {
+  write_run(0, RunState::kFinished, true, 1.0, 0);
+  const std::filesystem::path folder = run_folder(dir_.string(), plan_.runs[0]);
+  std::stringstream good;
+  good << std::ifstream(folder / "report.json").rdbuf();
+  const std::string sound = good.str();
+  EXPECT_EQ(report_problem(folder.string()), "");
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string text = sound;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {"truncated", sound.substr(0, sound.size() / 2)},
+      {"empty", ""},
+      {"not JSON", "the run ended\n"},
+      {"an array", "[1, 2, 3]"},
+      {"no fields", "{}"},
+      {"no exit code", replaced("\"exit_code\": 0, ", "")},
+      {"unknown outcome", replaced("\"success\"", "\"victory\"")},
+      {"success as text", replaced("\"success\": true", "\"success\": \"true\"")},
+      {"NaN text", replaced("\"wall_seconds\": 1", "\"wall_seconds\": NaN")},
+      {"Infinity text", replaced("\"simulated_seconds\": 2.5", "\"simulated_seconds\": Infinity")},
+      {"NaN as a string", replaced("\"wall_seconds\": 1", "\"wall_seconds\": \"NaN\"")},
+      {"a number past double",
+       replaced("\"max_spring_strain\": 0.1", "\"max_spring_strain\": 1e999")},
+      {"nested inf", replaced("\"plan_seconds\": 0.5", "\"plan_seconds\": -1e400")},
+  };
+  for (const auto& [what, text] : broken) {
+    std::ofstream(folder / "report.json", std::ios::trunc) << text;
+    EXPECT_NE(report_problem(folder.string()), "") << what;
+    const SweepResults results = collect_results(plan_, dir_.string());
+    EXPECT_EQ(results.finished, 0U) << what;
+    EXPECT_EQ(results.unfinished, 1U) << what;
+    const RunRecord& record = results.records[0];
+    EXPECT_EQ(record.status.state, RunState::kFailed) << what;
+    EXPECT_EQ(record.status.detail.rfind("report.json ", 0), 0U)
+        << what << ": " << record.status.detail;
+    EXPECT_TRUE(record.fields.empty()) << what;
+    const std::string csv = sweep_csv(plan_, results);
+    EXPECT_EQ(csv.find("nan"), std::string::npos) << what;
+    EXPECT_EQ(csv.find("inf"), std::string::npos) << what;
+  }
+  std::filesystem::remove(folder / "report.json");
+  EXPECT_EQ(report_problem(folder.string()), "is missing or unreadable");
+}
+
+// Counts the cell separators of a Markdown table row: pipes not escaped by a backslash.
+int unescaped_pipes(const std::string& row) {
+  int pipes = 0;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (row[i] == '\\') {
+      ++i;  // the escaped character
+    } else if (row[i] == '|') {
+      ++pipes;
+    }
+  }
+  return pipes;
+}
+
+// RFC 4180 records: fields split at commas outside quotes, "" a quote, line breaks in quotes kept.
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> records(1);
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      records.back().push_back(field);
+      field.clear();
+    } else if (c == '\n') {
+      records.back().push_back(field);
+      field.clear();
+      records.emplace_back();
+    } else {
+      field += c;
+    }
+  }
+  if (records.back().empty()) records.pop_back();
+  return records;
+}
+
+// Names land in cells: a scene's `name`, an axis value (any YAML text), a report's strings.
+const std::string kAwkward = "a|b \"c\" #d,e\nf\\|g\r";
+
+TEST_F(SweepFolder, AwkwardNamesKeepEveryTableWhole) {
+  for (PlannedRun& run : plan_.runs) {
+    run.scene_name = kAwkward;
+    run.configuration = run.configuration + " / " + kAwkward;
+    run.axis_values = {{"planner", kAwkward}};
+  }
+  write_run(0, RunState::kFinished, true, 1.0, 0);
+  write_run(3, RunState::kFinished, true, 2.0, 0);
+  const SweepResults results = collect_results(plan_, dir_.string());
+
+  const std::string markdown = summary_markdown(summarize(results));
+  std::istringstream lines(markdown);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4U) << markdown;  // header, rule, two configurations
+  for (const std::string& row : rows) EXPECT_EQ(unescaped_pipes(row), 9) << row;
+  EXPECT_NE(rows[2].find("| a\\|b \"c\" #d,e f\\\\\\|g  |"), std::string::npos) << rows[2];
+
+  const std::vector<std::vector<std::string>> csv = parse_csv(sweep_csv(plan_, results));
+  ASSERT_EQ(csv.size(), 7U);
+  for (const std::vector<std::string>& record : csv) EXPECT_EQ(record.size(), csv[0].size());
+  EXPECT_EQ(csv[1][3], kAwkward) << "scene_name, exactly";
+  EXPECT_EQ(csv[1][5], kAwkward) << "axis.planner, exactly";
+
+  const std::vector<std::vector<std::string>> summary = parse_csv(summary_csv(summarize(results)));
+  ASSERT_EQ(summary.size(), 3U);
+  for (const std::vector<std::string>& record : summary)
+    EXPECT_EQ(record.size(), summary[0].size());
+  EXPECT_EQ(summary[1][0], kAwkward);
+}
+
+// gnuplot's data reader ends a "..." column at the next quote, escaped or not (checked with
+// gnuplot 5.4: `0 "a\"b c" 5` loses its row), and a line break ends the row.
+TEST(SweepTables, GnuplotDataStringsAreOneColumn) {
+  const std::string label = gnuplot_data_string(kAwkward);
+  EXPECT_EQ(label, "\"a|b 'c' #d,e f\\|g \"");
+  EXPECT_EQ(std::count(label.begin(), label.end(), '"'), 2);
+  EXPECT_EQ(label.find_first_of("\n\r"), std::string::npos);
+  EXPECT_EQ(gnuplot_data_string(""), "\"\"");
+}
+
+TEST(SweepTables, MarkdownCellsEscapeWhatWouldEndThem) {
+  EXPECT_EQ(markdown_cell("prm"), "prm");
+  EXPECT_EQ(markdown_cell("a|b"), "a\\|b");
+  EXPECT_EQ(markdown_cell("a\\"), "a\\\\");
+  EXPECT_EQ(markdown_cell("two\nlines\r\n"), "two lines  ");
+  EXPECT_EQ(markdown_cell(std::string("nul\0tab\t", 8)), "nul tab ");
 }
 
 TEST_F(SweepFolder, AScenesNameCannotPutItsLogOutsideTheFolder) {

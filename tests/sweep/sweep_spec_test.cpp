@@ -3,13 +3,16 @@
 #include "softplan/sweep/sweep_spec.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
+#include "softplan/sweep/run_inputs.hpp"
 #include "softplan/sweep/sweep_plan.hpp"
 
 namespace softplan::sweep {
@@ -164,6 +167,93 @@ TEST(SweepSpec, MalformedInputIsAnErrorNotACrash) {
     const Result<SweepSpec> spec = load_sweep_spec_from_string(text, kScenes + "/sweeps/x.yaml");
     EXPECT_FALSE(spec.ok()) << text;
     EXPECT_FALSE(first_error(spec).empty()) << text;
+  }
+}
+
+// yaml-cpp 0.7's LoadAll never returns on this 160-byte input (found by fuzz_scene_loader): the
+// spec loader goes through the same hardened parser as scenes (load_one_document).
+TEST(SweepSpec, TheInputThatHangsLoadAllIsAPromptLocatedError) {
+  const std::string path =
+      std::string(SOFTPLAN_SOURCE_DIR) + "/tests/scene/bad/fuzz_loadall_hang.yaml";
+  const Result<SweepSpec> spec = load_sweep_spec(path);
+  ASSERT_FALSE(spec.ok());
+  EXPECT_EQ(first_error(spec).rfind(path + ":1:1: error:", 0), 0U) << first_error(spec);
+}
+
+// A second document is refused where it starts, whatever the first one holds.
+TEST(SweepSpec, ASecondDocumentIsRefusedWhereItStarts) {
+  const std::string source = kScenes + "/sweeps/x.yaml";
+  for (const std::string& text :
+       {std::string("softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\n---\nname: x\n"),
+        std::string("softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\n---\n"),
+        std::string("softplan_sweep: 1\nscenes: [../narrow_gap.yaml]\n--- # two\n{}\n")}) {
+    const Result<SweepSpec> spec = load_sweep_spec_from_string(text, source);
+    ASSERT_FALSE(spec.ok()) << text;
+    EXPECT_EQ(first_error(spec),
+              source + ":3:1: error: expected one YAML document, found 2 or more")
+        << text;
+  }
+  // One document with its explicit start and end markers is one document.
+  const Result<SweepSpec> one = load_sweep_spec_from_string(
+      "---\nsoftplan_sweep: 1\nscenes: [../narrow_gap.yaml]\n...\n", source);
+  EXPECT_TRUE(one.ok()) << first_error(one);
+}
+
+TEST(SweepSpec, AnEmptySpecSaysSo) {
+  for (const char* text : {"", "# nothing here\n", "---\n", "---\n...\n", "\n\n"}) {
+    const Result<SweepSpec> spec = load_sweep_spec_from_string(text, "empty.yaml");
+    ASSERT_FALSE(spec.ok()) << text;
+    EXPECT_NE(first_error(spec).find("the spec is empty"), std::string::npos)
+        << text << ": " << first_error(spec);
+  }
+}
+
+// A folder or a FIFO given as the spec is refused before anything opens it (opening a FIFO
+// would block until a writer comes).
+TEST(SweepSpec, AFolderOrAFifoIsNotASpec) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("softplan-spec-fifo-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Result<SweepSpec> folder = load_sweep_spec(dir.string());
+  ASSERT_FALSE(folder.ok());
+  EXPECT_NE(first_error(folder).find("is a directory, not a regular file"), std::string::npos)
+      << first_error(folder);
+  const std::string fifo = (dir / "spec.yaml").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const Result<SweepSpec> piped = load_sweep_spec(fifo);
+  ASSERT_FALSE(piped.ok());
+  EXPECT_NE(first_error(piped).find("is a FIFO, not a regular file"), std::string::npos)
+      << first_error(piped);
+  std::filesystem::remove_all(dir);
+}
+
+// An override's value is user text like a scene file: one YAML document through the same parser
+// (before, YAML::Load kept the first of two documents and dropped the rest silently).
+TEST(RunInputs, AnOverrideValueMustBeOneYamlDocument) {
+  std::ifstream in(kScenes + "/no_path.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  RunInputs inputs;
+  inputs.scene_path = kScenes + "/no_path.yaml";
+  inputs.axis_values = {{"simulation.max_time", "0.5"}};
+  const Result<Scene> fine = load_run_scene(text.str(), inputs);
+  ASSERT_TRUE(fine.ok()) << fine.diagnostics().front().to_string();
+  EXPECT_EQ(fine->simulation.max_time, 0.5);
+  const std::string prefix =
+      "<override simulation.max_time>: error: simulation.max_time: the value is not ";
+  for (const std::string value : {"0.5\n---\n2\n", "0.5\n--- x\n", "[0.5\n"}) {
+    inputs.axis_values = {{"simulation.max_time", value}};
+    const Result<Scene> scene = load_run_scene(text.str(), inputs);
+    ASSERT_FALSE(scene.ok()) << value;
+    const std::string error = scene.diagnostics().front().to_string();
+    const bool syntax = value[0] == '[';
+    EXPECT_EQ(error.rfind(prefix + (syntax ? "YAML: "
+                                           : "one YAML document: expected one YAML "
+                                             "document, found 2 or more"),
+                          0),
+              0U)
+        << error;
   }
 }
 

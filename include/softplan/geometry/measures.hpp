@@ -8,7 +8,8 @@
 namespace softplan {
 
 // Signed enclosed volume by the divergence theorem, V = (1/6) Σ_f x_a · (x_b × x_c).
-// Positive for an outward-wound closed mesh, translation invariant.
+// Positive for an outward-wound closed mesh, translation invariant: summed about a vertex of the
+// mesh, so its rounding error scales with the mesh's size, not with its distance from the origin.
 double signed_volume(std::span<const Vec3> vertices, std::span<const Face> faces);
 inline double signed_volume(const TriMesh& m) { return signed_volume(m.vertices, m.faces); }
 

@@ -20,8 +20,8 @@
 // Milestones come from one of OMPL's valid-state samplers (RoadmapConfig::sampler): uniform, or
 // one that concentrates samples near obstacles and in narrow passages (docs/planning.md,
 // "Samplers"). Growth is bounded by milestone *count*, so a fixed seed gives the same roadmap on
-// every run (see `seed` below for the one process-wide caveat); a PlanningStop (a wall-clock
-// deadline, an interrupt flag) can end it early, which is the one non-deterministic exit.
+// every run, in any thread (see `seed` below); a PlanningStop (a wall-clock deadline, an
+// interrupt flag) can end it early, which is the one non-deterministic exit.
 //
 // Removing edges never rebuilds the roadmap. OMPL headers stay in src/plan.
 
@@ -105,11 +105,9 @@ struct RoadmapConfig {
   int k_nearest = 10;               // kPrm / kLazyPrm connections per new milestone
   double motion_resolution = 0.02;  // m, step of the straight-line edge check
   bool shortcut = false;  // shortest paths are shortcut to a subsequence of their milestones
-  // Seeds OMPL's process-wide generator when the roadmap is constructed. OMPL derives the seed of
-  // every sampler / nearest-neighbour structure / planner from one global sequence in
-  // construction order, so two roadmaps built one after the other in the same process with the
-  // same seed are identical only because the constructor re-seeds that sequence first; roadmaps
-  // built concurrently (other threads) are not deterministic.
+  // The roadmap's own randomness: every sampler, nearest-neighbour structure and planner of this
+  // roadmap gets a seed derived from this one (OMPL's process-wide seed is not used), so the same
+  // seed gives the same roadmap whatever other roadmaps or threads do meanwhile.
   unsigned seed = 1;
   // kRrtConnect: planner iterations one query may take before it reports "no path", and the
   // longest extension of its trees (m; 0: OMPL's default, 20% of the bounds' diagonal).

@@ -6,10 +6,12 @@
 // Each entry is two files in DIR, named by a 64-bit hash of its key:
 //   roadmap-<hash>.ompl  the milestones and edges, stored by OMPL's PlannerDataStorage;
 //   roadmap-<hash>.key   the key text in full, then what PlannerData cannot hold (lazy PRM's
-//                        unchecked edges) and the counts the .ompl file must match.
+//                        unchecked edges), the counts, and the graph again as text (hexadecimal
+//                        floats): the .ompl file must be its exact serialisation.
 // The key text lists exactly what the initial roadmap depends on (roadmap_cache_key); an entry
-// whose key text differs from the run's, or whose files disagree, is stale and never used. Both
-// files are written to temporaries and renamed into place.
+// whose key text differs from the run's, or whose files disagree, is stale and never used; so is
+// one whose roadmap is not valid in the run's scene (load_cached_roadmap with the scene's
+// roadmap). Both files are written to temporaries and renamed into place.
 //
 // A loaded roadmap is identical to a grown one, and the loop reseeds the sampler after the
 // initial roadmap (Roadmap::reseed) either way, so a run gives the same result with or without
@@ -49,8 +51,26 @@ struct CachedRoadmap {
   std::string note;    // why not kHit (a stale key, an unreadable file)
 };
 
-// The entry's roadmap when its key text equals entry.key and its files agree.
+// The entry's roadmap when its key text equals entry.key and its files agree: the files alone
+// (a run uses the overload below). Neither file can make it allocate more than its own size: a
+// key file over 64 MiB is unusable unread, the graph is parsed from the key file's text under
+// these bounds, and the .ompl file must be that graph's exact serialisation before OMPL's reader
+// (boost, which trusts the sizes in an archive) sees it.
 CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bounds);
+
+// Why `graph` cannot stand for the initial roadmap of the scene `scene_roadmap` plans in ("" when
+// it can): a milestone outside the bounds, not finite or not clear of the obstacles by the
+// clearance, or an edge (all of them but lazy PRM's unchecked ones, which a path validates when
+// it uses them) whose straight motion is not valid, as `scene_roadmap` judges them. Every
+// milestone and every such edge is checked: no sample. Each check counts in the roadmap's
+// motion_checks.
+std::string cached_roadmap_problem(const RoadmapGraph& graph, const Roadmap& scene_roadmap);
+
+// The entry's roadmap checked against the scene it is to stand for (cached_roadmap_problem, with
+// the scene's roadmap, still empty): a key text can be copied from any scene, so a matching key
+// alone does not make a roadmap this scene's. An entry that fails is kUnusable, its note naming
+// the first milestone or edge that fails; the run then grows its roadmap afresh.
+CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Roadmap& scene_roadmap);
 
 // Writes the entry (creating DIR). An error names the file and the reason.
 Result<bool> store_cached_roadmap(const RoadmapCacheEntry& entry, const RoadmapGraph& graph,

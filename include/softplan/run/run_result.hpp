@@ -173,7 +173,7 @@ struct PlanningReport {
   std::vector<RemovedEdge> removed_edges;
   int replans = 0;
   int returns_restored = 0;       // drive-back returns that fell back to a snapshot
-  double distance_to_goal = 0.0;  // m, final centroid to the goal
+  double distance_to_goal = 0.0;  // m, final centroid to the goal (goal region: farthest node out)
   // The final body against the whole goal test (measure_goal): with a goal region, how far the
   // farthest node is outside it; with a goal orientation, the angle (degrees) off the direction.
   GoalReading final_goal;

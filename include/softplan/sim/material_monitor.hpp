@@ -54,7 +54,10 @@ MaterialViolation check_material(const MaterialReading& reading, const MaterialL
 //   end point is not inside that obstacle (ObstacleField::inside): it came out on the far side of
 //   a solid, or ended on the other side of a sheet (for a sheet every crossing counts). The end
 //   point must lie more than kTunnelSlack behind the entry face's plane, so a node that slides
-//   along a face or lands exactly on a sheet is not counted.
+//   along a face or lands exactly on a sheet is not counted. A node that enters a static solid
+//   and stays inside is remembered (PenetrationScratch::entries): when a later step takes it out
+//   through a face whose outward normal is turned more than 90° from its entry face's, it
+//   tunnelled in that step (a penalty contact that lets a body sink through a thin box slowly).
 // - A node's *penetration*: for a tunnelled node, the distance from its entry point to its end
 //   point (it is at least that far on the wrong side); otherwise its depth inside the obstacles
 //   that contain it (−signed distance of contacts(after, margin)): planes, boxes and spheres at
@@ -70,12 +73,26 @@ MaterialViolation check_material(const MaterialReading& reading, const MaterialL
 // near (a sheet holds no inside); the inside test only for a node whose segment entered
 // something. `scratch` keeps buffers between calls (nothing is allocated once they have grown).
 inline constexpr double kTunnelSlack = 1e-9;  // m
+// A node that ended a step inside a static obstacle it entered from outside: where and through
+// which face (outward normal, unit), and where the node was at the end of the last step judged.
+// A node that leaves later through a face turned away from this one by more than 90° (a thin
+// box's far side, a sphere's far half) tunnelled, however many steps it took.
+struct ObstacleEntry {
+  std::int32_t obstacle = -1;  // -1: not inside anything it entered
+  Vec3 point;                  // m, the entry point
+  Vec3 normal;                 // the entry face's outward normal
+  Vec3 last;                   // m, the node at the end of the last judged step
+};
 struct PenetrationScratch {
   FieldCandidates candidates;
   std::vector<Vec3> bounds;
   std::vector<std::int32_t> near;
   std::vector<ObstacleHit> hits;
   std::vector<MovingHit> moving_hits;
+  // Per node, carried from step to step (the multi-step tunnelling test). A step whose `before`
+  // is not where the last one ended (a restore, another body) forgets the node's entry.
+  std::vector<ObstacleEntry> entries;
+  std::vector<ObstacleHit> start_hits;
 };
 // The moving obstacles of the step (may be null) and the step's clock, t0 → t1 (s): each node's
 // segment is judged in each moving obstacle's frame by the same definitions.

@@ -24,6 +24,14 @@ inline constexpr const char* kRunsDirName = "runs";
 // DIR/runs/<id>.
 [[nodiscard]] std::string run_folder(const std::string& dir, const PlannedRun& run);
 
+inline constexpr const char* kReportName = "report.json";
+
+// Why FOLDER/report.json cannot stand for a finished run, "" when it can: it is missing, larger
+// than any report, not JSON (truncated, NaN text), holds a non-finite number, or lacks what
+// every report has (schema_version, outcome, success, exit_code, steps, wall_seconds,
+// simulated_seconds). A finished run whose report has a problem is run again.
+[[nodiscard]] std::string report_problem(const std::string& folder);
+
 // One scalar of a report: its CSV text ("" for null) and its value when it is a number or a
 // boolean (1/0).
 struct ReportValue {
@@ -78,5 +86,16 @@ struct ConfigurationSummary {
 
 // A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
 [[nodiscard]] std::string csv_field(std::string_view text);
+
+// Text as one cell of a Markdown (GitHub) table: `|` and `\` escaped with a backslash, line
+// breaks and other control characters turned into spaces, so that no name can end its cell or
+// its row.
+[[nodiscard]] std::string markdown_cell(std::string_view text);
+
+// Text as one double-quoted column of a gnuplot data file (plots/summary.dat). gnuplot's data
+// reader ends such a string at the next `"` whatever precedes it (`\"` too: it has no escapes
+// there, so a backslash is kept as it is), so a `"` becomes `'` and a line break or other control
+// character a space; a `#` inside the quotes, after the row's first column, starts no comment.
+[[nodiscard]] std::string gnuplot_data_string(std::string_view text);
 
 }  // namespace softplan::sweep

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace softplan::bullet {
 
@@ -19,6 +20,26 @@ double solve_link_stiffness(double stiffness, int iterations, double node_mass, 
   const double target =
       2.0 * dt * dt * stiffness / (c.c0 * static_cast<double>(iterations) * node_mass);
   return target / (1.0 + a * target);
+}
+
+// The fastest a prescribed obstacle motion moves (m/s).
+double peak_speed(const ObstacleMotion& m) {
+  switch (m.kind) {
+    case MotionKind::kNone:
+      return 0.0;
+    case MotionKind::kLinear:
+      return norm(m.velocity);
+    case MotionKind::kOscillate:
+      return m.period > 0.0 ? norm(m.amplitude) * 2.0 * std::numbers::pi / m.period : 0.0;
+    case MotionKind::kKeyframes:
+      break;
+  }
+  double fastest = 0.0;
+  for (std::size_t i = 1; i < m.times.size() && i < m.offsets.size(); ++i) {
+    const double span = m.times[i] - m.times[i - 1];
+    if (span > 0.0) fastest = std::max(fastest, norm(m.offsets[i] - m.offsets[i - 1]) / span);
+  }
+  return fastest;
 }
 
 }  // namespace
@@ -63,14 +84,43 @@ double damping_coefficient(double drag, double dt) {
   return drag > 0.0 ? -std::expm1(-drag * dt) : 0.0;
 }
 
-double predicted_inflation(const SoftBodyModel& model) {
+double predicted_inflation(const SoftBodyModel& model, double stiffness_scale) {
   double stiffness_moment = 0.0;  // Σ k L0², N·m
   for (const Spring& s : model.springs)
     stiffness_moment += s.stiffness * s.rest_length * s.rest_length;
+  stiffness_moment *= stiffness_scale;
   if (!(stiffness_moment > 0.0) || !(model.gas_amount > 0.0)) return 1.0;
   const double c = 3.0 * model.gas_amount / stiffness_moment;
   const double s = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * c));
   return s * s * s;
+}
+
+double impact_ratio(double speed, const SoftBodyModel& model) {
+  if (!(model.gas_amount > 0.0)) return 0.0;
+  return 0.5 * model.total_mass * speed * speed / model.gas_amount;
+}
+
+BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) {
+  BulletParameters p = map_parameters(scene.simulation, model);
+  // The body's own speed plus the fastest obstacle's bound on the closing speed of an impact.
+  double speed = norm(scene.body.velocity);
+  double obstacle_speed = 0.0;
+  for (const Obstacle& o : scene.obstacles) {
+    obstacle_speed = std::max(obstacle_speed, peak_speed(o.motion));
+  }
+  speed += obstacle_speed;
+  const double ratio = impact_ratio(speed, model);
+  if (ratio > kMaxImpactRatio) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "at %.3g m/s the body's kinetic energy is %.0f times its gas's nRT (more than "
+                  "%.0f): a head-on impact crushes it flat, where Bullet's result depends on the "
+                  "step and may turn the body inside out (docs/backends.md, \"Impacts\"); a "
+                  "slower start, more gas or a smaller dt",
+                  speed, ratio, kMaxImpactRatio);
+    p.notices.emplace_back(text);
+  }
+  return p;
 }
 
 int substeps_for(double dt, double fastest_speed, double acceleration, double max_travel,
@@ -128,7 +178,11 @@ BulletParameters map_parameters(const SimulationSettings& sim, const SoftBodyMod
     p.notices.emplace_back(
         "simulation.contact_mode: Bullet resolves contacts by projection, not by repulsion");
   }
-  const double inflation = predicted_inflation(model);
+  // From the stiffness the links reach: a capped body is softer and inflates further than the
+  // scene's stiffness says (1e6 N/m reached as 1.7e3 N/m, nRT 600 J: V/V0 2.90 predicted, 2.56
+  // settled; the scene's stiffness predicts 1.00: docs/backends.md, "Warnings and --strict").
+  const double reached = structural > 0.0 ? p.links.achieved_stiffness / structural : 1.0;
+  const double inflation = predicted_inflation(model, std::min(1.0, reached));
   if (inflation > kCalibratedInflation) {
     char text[320];
     std::snprintf(text, sizeof text,

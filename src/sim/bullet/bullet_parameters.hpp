@@ -67,8 +67,10 @@ double link_stiffness_for_iterations(double stiffness, int iterations, double no
 double damping_coefficient(double drag, double dt);
 
 // Settled V/V0 of the body in zero gravity by uniform scaling (docs/simulator.md):
-// s(s − 1) = 3 nRT / (k Σ L0²) over the structural springs, V/V0 = s³. 1 without gas or springs.
-double predicted_inflation(const SoftBodyModel& model);
+// s(s − 1) = 3 nRT / (k Σ L0²) over the structural springs, each k times stiffness_scale (the
+// share of the requested stiffness the links reach: below 1 when the mapping saturates), V/V0 =
+// s³. 1 without gas or springs.
+double predicted_inflation(const SoftBodyModel& model, double stiffness_scale = 1.0);
 // Up to this V/V0 the Bullet body's settled inflation is within 2% of native's (measured at 162
 // and 642 nodes: docs/backends.md, "Inflation beyond the calibrated range").
 inline constexpr double kCalibratedInflation = 1.3;
@@ -86,9 +88,18 @@ struct BulletParameters {
 
 // Every Bullet parameter for the simulation settings (their dt) and model. Pure function.
 BulletParameters map_parameters(const SimulationSettings& settings, const SoftBodyModel& model);
-inline BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model) {
-  return map_parameters(scene.simulation, model);
-}
+// The same, plus what only the scene tells: an impact the body cannot absorb (impact_ratio).
+BulletParameters map_parameters(const Scene& scene, const SoftBodyModel& model);
+
+// Kinetic energy of the body at `speed` (m/s, relative to the obstacles) over its gas's nRT.
+// Bullet's contacts stop impacting nodes (impact_contacts.hpp), but a head-on impact whose energy
+// is many times nRT crushes the body flat, where the result depends on the step: a 162-node ball
+// (k 100 N/m, nRT 10 J) thrown at a box, plane or mesh survived every obstacle up to 45·nRT
+// (30 m/s, min V/V0 0.01–0.04) and went unstable on the plane and the mesh from 61·nRT (35 m/s;
+// docs/backends.md, "Impacts"). 0 without gas (nothing to compare with).
+double impact_ratio(double speed, const SoftBodyModel& model);
+// The largest impact_ratio a run starts without a warning (the measured limit above).
+inline constexpr double kMaxImpactRatio = 45.0;
 
 // Sub-steps for one step of dt: the fewest n for which no node moves more than `max_travel` (m)
 // in dt/n, given the fastest node speed (m/s) and the acceleration bound (m/s²) at the start of

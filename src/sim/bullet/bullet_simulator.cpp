@@ -23,12 +23,14 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "sim/bullet/bullet_factory.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
+#include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
 #include "softplan/geometry/measures.hpp"
 #include "softplan/scene/obstacle_field.hpp"
@@ -64,18 +66,23 @@ btMatrix3x3 rotation_from_y_to(const Vec3& n) {
 // Contacts are found by walking Bullet's node tree, whose shape depends on the history of the
 // body; sorting them by node makes the Gauss–Seidel order, and so the result, depend on the state
 // alone (a restored snapshot continues bit-exactly). Mesh obstacles' contacts are added here,
-// after Bullet's own detection (mesh_contacts.hpp says why Bullet's are not used).
+// after Bullet's own detection (mesh_contacts.hpp says why Bullet's are not used), and impacts
+// are made inelastic (impact_contacts.hpp says why).
 class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
  public:
   explicit OrderedSoftBodySolver(btSoftBody** body) : body_(body) {}
   void set_mesh_contacts(const bullet::MeshContacts* contacts) { mesh_contacts_ = contacts; }
+  void set_impact_speed(double speed) { impact_speed_ = speed; }
   void solveConstraints(btScalar solverdt) override {
     if (*body_ != nullptr) {
       if (mesh_contacts_ != nullptr) mesh_contacts_->add_contacts(**body_);
       sort_contacts(**body_);
+      bullet::soften_impacts(**body_, impact_speed_, impacts_);
     }
     btDefaultSoftBodySolver::solveConstraints(solverdt);
   }
+  // The contacts of the last solve that soften_impacts changed (indices into m_rcontacts).
+  [[nodiscard]] std::span<const int> impacts() const { return impacts_; }
 
  private:
   // By node, then obstacle (its index, kept in the rigid body's user index: pointers differ from
@@ -96,6 +103,8 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
 
   btSoftBody** body_;
   const bullet::MeshContacts* mesh_contacts_ = nullptr;
+  double impact_speed_ = 0.0;  // m/s
+  std::vector<int> impacts_;
 };
 
 // What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
@@ -193,6 +202,7 @@ class BulletSimulator final : public Simulator {
       world_->stepSimulation(h, 0, h);
       world_->getWorldInfo().m_sparsesdf.GarbageCollect();
       most_contacts = std::max(most_contacts, body_->m_rcontacts.size());
+      bullet::land_impacts(*body_, soft_solver_->impacts());
       if (!mesh_contacts_->empty()) mesh_contacts_->undo_crossings(*body_, h);
     }
     if (driven_node_ >= 0) {
@@ -386,6 +396,8 @@ class BulletSimulator final : public Simulator {
     btSoftBodyWorldInfo& info = world_->getWorldInfo();
     info.m_gravity = to_bt(scene.world.gravity);
     settings_gravity_ = scene.world.gravity;
+    soft_solver_->set_impact_speed(bullet::impact_speed(
+        norm(scene.world.gravity), model_.bounding_radius, model_.gas_amount, model_.total_mass));
     info.air_density = 0;
     info.water_density = 0;
     // Contacts read a sparse signed-distance field sampled on a voxel grid (0.25 m by default)

@@ -12,15 +12,19 @@ double exact_volume(std::span<const Vec3> positions, std::span<const Face> faces
   const Vec3* x = positions.data();
   const std::size_t n = faces.size();
   const Face* f = faces.data();
+  // About a vertex of the body, not the origin (signed_volume: far from the origin the terms
+  // about it cancel to noise).
+  if (n == 0) return 0.0;
+  const Vec3 o = x[f[0][0]];
   double sum[4] = {0.0, 0.0, 0.0, 0.0};
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
     for (std::size_t lane = 0; lane < 4; ++lane) {
       const Face& face = f[k + lane];
-      sum[lane] += dot(x[face[0]], cross(x[face[1]], x[face[2]]));
+      sum[lane] += dot(x[face[0]] - o, cross(x[face[1]] - o, x[face[2]] - o));
     }
   }
-  for (; k < n; ++k) sum[0] += dot(x[f[k][0]], cross(x[f[k][1]], x[f[k][2]]));
+  for (; k < n; ++k) sum[0] += dot(x[f[k][0]] - o, cross(x[f[k][1]] - o, x[f[k][2]] - o));
   return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / 6.0;
 }
 

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "sim/bullet/bullet_test_support.hpp"
 
@@ -110,6 +113,88 @@ TEST(MapParameters, InflationBeyondTheCalibratedRangeIsSaid) {
   EXPECT_NE(p.notices[0].find("predicted to inflate to V/V0"), std::string::npos) << p.notices[0];
   scene.body.gas_amount = 0.0;
   EXPECT_EQ(predicted_inflation(testing::model_for(scene)), 1.0);
+}
+
+// Issue 13b: a stiffness the links cannot reach (more than 64 iterations) leaves a softer body,
+// which inflates further than the scene's stiffness says. 162 nodes, R 0.2 m, k 1e6 N/m capped at
+// 1.7e3 N/m (dt 5 ms), nRT 600 J: predicted from the reached stiffness V/V0 2.90 (settled on
+// Bullet: 2.56), from the requested one 1.00 — which used to be all the warning looked at.
+TEST(MapParameters, CappedStiffnessPredictsInflationFromTheReachedStiffness) {
+  Scene scene = testing::empty_scene(2, 0.2);
+  scene.body.stiffness = 1e6;
+  scene.body.gas_amount = 600.0;
+  scene.simulation.dt = 5e-3;
+  const SoftBodyModel model = testing::model_for(scene);
+  const BulletParameters p = map_parameters(scene, model);
+  ASSERT_TRUE(p.links.saturated);
+  const double reached = p.links.achieved_stiffness / scene.body.stiffness;
+  EXPECT_LT(predicted_inflation(model), 1.01);
+  const double inflation = predicted_inflation(model, reached);
+  EXPECT_NEAR(inflation, testing::uniform_scaling_volume_ratio(model, p.links.achieved_stiffness),
+              1e-9);
+  EXPECT_GT(inflation, 2.5);
+  ASSERT_EQ(p.notices.size(), 2u);
+  EXPECT_NE(p.notices[0].find("the Bullet body is softer"), std::string::npos) << p.notices[0];
+  EXPECT_NE(p.notices[1].find("predicted to inflate to V/V0 2.90"), std::string::npos)
+      << p.notices[1];
+  // Capped but with little gas: still within the calibrated range, no inflation warning.
+  scene.body.gas_amount = 5.0;
+  const BulletParameters little = map_parameters(scene, testing::model_for(scene));
+  ASSERT_EQ(little.notices.size(), 1u);
+  EXPECT_NE(little.notices[0].find("softer"), std::string::npos);
+}
+
+TEST(MapParameters, UncappedStiffnessPredictsFromTheSceneStiffness) {
+  // 162 nodes, k 1000 N/m reached exactly: the prediction is the scene's, as before.
+  Scene scene = testing::empty_scene(2);
+  scene.body.gas_amount = 2000.0;
+  const SoftBodyModel model = testing::model_for(scene);
+  const BulletParameters p = map_parameters(scene, model);
+  ASSERT_FALSE(p.links.saturated);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "inflate to V/V0 %.2f", predicted_inflation(model));
+  ASSERT_EQ(p.notices.size(), 1u);
+  EXPECT_NE(p.notices[0].find(expected), std::string::npos) << p.notices[0];
+}
+
+// Issue 13a: ½Mv² against nRT. The issue's ball (1 kg, nRT 10 J) at 50 m/s: 125; at 30 m/s: 45,
+// the limit, no warning; a moving obstacle's speed adds to the body's.
+TEST(MapParameters, ImpactTheGasCannotAbsorbIsAWarning) {
+  Scene scene = testing::empty_scene(2, 0.17);
+  scene.body.stiffness = 100.0;
+  scene.body.gas_amount = 10.0;
+  const SoftBodyModel model = testing::model_for(scene);
+  EXPECT_DOUBLE_EQ(impact_ratio(50.0, model), 125.0);
+  EXPECT_DOUBLE_EQ(impact_ratio(30.0, model), 45.0);
+  const auto impact_notices = [&](const Scene& s) {
+    const BulletParameters p = map_parameters(s, model);
+    return std::count_if(p.notices.begin(), p.notices.end(), [](const std::string& n) {
+      return n.find("times its gas's nRT") != std::string::npos;
+    });
+  };
+  scene.body.velocity = {30.0, 0.0, 0.0};
+  EXPECT_EQ(impact_notices(scene), 0);
+  scene.body.velocity = {0.0, -50.0, 0.0};
+  EXPECT_EQ(impact_notices(scene), 1);
+  {
+    const BulletParameters p = map_parameters(scene, model);
+    EXPECT_NE(p.notices.back().find("at 50 m/s the body's kinetic energy is 125 times"),
+              std::string::npos)
+        << p.notices.back();
+  }
+  // At rest, hit by a box moving at 50 m/s.
+  scene.body.velocity = {};
+  Obstacle wall;
+  wall.kind = ObstacleKind::kBox;
+  wall.half_extents = {0.01, 0.5, 0.5};
+  wall.center = {1.0, 0.0, 0.0};
+  wall.motion.kind = MotionKind::kLinear;
+  wall.motion.velocity = {-50.0, 0.0, 0.0};
+  scene.obstacles = {wall};
+  EXPECT_EQ(impact_notices(scene), 1);
+  // No gas: nothing to compare with, no warning.
+  scene.body.gas_amount = 0.0;
+  EXPECT_EQ(impact_ratio(50.0, testing::model_for(scene)), 0.0);
 }
 
 }  // namespace

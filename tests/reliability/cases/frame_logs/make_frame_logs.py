@@ -53,3 +53,26 @@ write("nan_fps", header(fps=math.nan) + frame(0.0))
 write("inf_strain_limit", header(strain=math.inf) + frame(0.0))
 # Cut inside the faces.
 write("cut_header", header()[:-6])
+
+
+def overlay(milestones, links, path, active=None):
+    payload = struct.pack("<I", len(milestones))
+    for p in milestones:
+        payload += struct.pack("<3f", *p)
+    for edges in (links, []):  # links, then removed links
+        payload += struct.pack("<I", len(edges))
+        for a, b in edges:
+            payload += struct.pack("<2I", a, b)
+    payload += struct.pack("<I", len(path))
+    for p in path:
+        payload += struct.pack("<3f", *p)
+    payload += struct.pack("<B", 1 if active else 0) + struct.pack("<3f", *(active or (0, 0, 0)))
+    return b"O" + struct.pack("<I", len(payload)) + payload
+
+
+# A roadmap overlay with a NaN milestone, an infinite one and a NaN path point (`softplan view`
+# leaves them out of run.glb with a notice, issue item 12).
+write("nan_overlay", header() + overlay(
+    [(0.0, 0.3, 0.0), (math.nan, 0.3, 0.0), (0.2, 0.3, 0.1), (math.inf, 0.0, 0.0)],
+    [(0, 1), (0, 2), (2, 3)], [(0.0, 0.3, 0.0), (0.1, math.nan, 0.0), (0.2, 0.3, 0.1)],
+    (0.0, 0.3, 0.0)) + frame(0.0) + frame(0.1))

@@ -1,0 +1,3 @@
+softplan: 1
+obstacles:
+  - {type: mesh, path: index_past_vertices.gltf}

@@ -1,0 +1,3 @@
+softplan: 1
+obstacles:
+  - {type: mesh, path: outside_buffer.gltf}

@@ -1,0 +1,4 @@
+# The body itself is the hostile mesh.
+softplan: 1
+body:
+  mesh: {type: file, path: truncated.stl}
