@@ -130,9 +130,9 @@ std::optional<Diagnostic> append_vertices(TriMesh& out, const Placement& placed,
   for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
     const aiVector3D& raw = mesh.mVertices[i];
     if (!std::isfinite(raw.x) || !std::isfinite(raw.y) || !std::isfinite(raw.z)) {
-      return make_error(where, "",
-                        mesh_name(placed) + ": vertex " + std::to_string(i) +
-                            " has a non-finite coordinate");
+      return make_error(
+          where, "",
+          mesh_name(placed) + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
     }
     const Vec3 p = apply(placed.transform, raw);
     if (!is_finite(p) || std::abs(p.x) > 1e15 || std::abs(p.y) > 1e15 || std::abs(p.z) > 1e15) {
@@ -215,8 +215,8 @@ std::optional<Diagnostic> refusal_error(const std::vector<Refusal>& refused, boo
 Diagnostic transform_notice(const aiScene& scene, std::size_t placements,
                             const SourceLocation& where) {
   const Affine root = to_affine(scene.mRootNode->mTransformation);
-  std::string what = "applied the file's node transforms to " + std::to_string(placements) +
-                     " mesh placement(s)";
+  std::string what =
+      "applied the file's node transforms to " + std::to_string(placements) + " mesh placement(s)";
   if (!is_identity(root)) {
     what += "; the root transform (the file's unit and up axis) scales by " +
             std::to_string(scale_of(root));

@@ -23,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "softplan/scene/scene_enums.hpp"
@@ -36,6 +37,8 @@ namespace ob = ompl::base;
 constexpr const char* kFormat = "softplan roadmap cache 2";
 // A key or graph file larger than this is no entry this code wrote (a lazy PRM roadmap of
 // 100 000 milestones, k = 10, is about 40 MB of key file).
+// At most this many edges of a cached roadmap have their motion checked against the scene.
+constexpr std::size_t kCheckedEdgeSample = 4096;
 constexpr std::uintmax_t kMaxCacheFileBytes = std::uintmax_t{64} << 20;
 
 // FNV-1a, 64 bit.
@@ -114,11 +117,6 @@ ob::SpaceInformationPtr space_information(const Aabb& bounds) {
   si->setStateValidityChecker([](const ob::State*) { return true; });
   si->setup();
   return si;
-}
-
-Vec3 to_vec(const ob::State* s) {
-  const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
-  return {rv->values[0], rv->values[1], rv->values[2]};
 }
 
 // Writes `text` to `path` through a temporary in the same folder and a rename.
@@ -309,6 +307,32 @@ bool load_graph(const std::string& path, const Trailer& trailer, RoadmapGraph& g
   return true;
 }
 
+// The edges but lazy PRM's unchecked ones (those a path validates when it uses them), in order.
+std::vector<RoadmapEdge> checked_edges(const RoadmapGraph& graph) {
+  const auto key = [](const RoadmapEdge& e) {
+    return std::make_pair(std::min(e.a, e.b), std::max(e.a, e.b));
+  };
+  std::vector<std::pair<MilestoneId, MilestoneId>> unchecked;
+  for (const RoadmapEdge& e : graph.unchecked) unchecked.push_back(key(e));
+  std::sort(unchecked.begin(), unchecked.end());
+  std::vector<RoadmapEdge> out;
+  for (const RoadmapEdge& e : graph.edges)
+    if (!std::binary_search(unchecked.begin(), unchecked.end(), key(e))) out.push_back(e);
+  return out;
+}
+
+// The first milestone that is not finite or not inside `bounds`.
+std::optional<std::size_t> first_outside(const RoadmapGraph& graph, const Aabb& bounds) {
+  for (std::size_t i = 0; i < graph.milestones.size(); ++i) {
+    const Vec3& p = graph.milestones[i];
+    // Written so that a NaN fails every comparison and so the test.
+    const bool inside = p.x >= bounds.min.x && p.x <= bounds.max.x && p.y >= bounds.min.y &&
+                        p.y <= bounds.max.y && p.z >= bounds.min.z && p.z <= bounds.max.z;
+    if (!inside) return i;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field) {
@@ -373,6 +397,13 @@ CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bo
     out.graph = {};
     return out;
   }
+  if (const std::optional<std::size_t> outside = first_outside(out.graph, bounds)) {
+    out.status = CacheLookup::kUnusable;
+    out.note = entry.key_path + ": milestone " + std::to_string(*outside) +
+               " is not a finite point inside the bounds";
+    out.graph = {};
+    return out;
+  }
   out.status = CacheLookup::kHit;
   return out;
 }
@@ -386,19 +417,15 @@ std::string cached_roadmap_problem(const RoadmapGraph& graph, const Roadmap& sce
       return "milestone " + std::to_string(i) +
              " is outside the bounds or not clear of this scene's obstacles by the clearance";
   }
-  std::vector<RoadmapEdge> unchecked = graph.unchecked;
-  for (RoadmapEdge& e : unchecked)
-    if (e.a > e.b) std::swap(e.a, e.b);
-  const auto less = [](const RoadmapEdge& l, const RoadmapEdge& r) {
-    return l.a != r.a ? l.a < r.a : l.b < r.b;
-  };
-  std::sort(unchecked.begin(), unchecked.end(), less);
-  for (const RoadmapEdge& e : graph.edges) {
+  for (const RoadmapEdge& e : graph.edges)
     if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n || e.a == e.b)
       return "an edge names a milestone that does not exist";
-    // Lazy PRM's unchecked edges are validated when a path uses them, as when grown.
-    const RoadmapEdge sorted{std::min(e.a, e.b), std::max(e.a, e.b)};
-    if (std::binary_search(unchecked.begin(), unchecked.end(), sorted, less)) continue;
+  const std::vector<RoadmapEdge> checked = checked_edges(graph);
+  // Checking every edge's motion would cost most of what growing the roadmap costs (measured on
+  // bug_trap: 100 ms against 180): an even, deterministic sample, all of them when there are few.
+  const std::size_t sample = std::min(checked.size(), kCheckedEdgeSample);
+  for (std::size_t k = 0; k < sample; ++k) {
+    const RoadmapEdge& e = checked[k * checked.size() / sample];
     if (!scene_roadmap.motion_valid(graph.milestones[static_cast<std::size_t>(e.a)],
                                     graph.milestones[static_cast<std::size_t>(e.b)]))
       return "the edge " + std::to_string(e.a) + "-" + std::to_string(e.b) +

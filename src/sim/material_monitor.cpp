@@ -90,9 +90,10 @@ void entry_from_surface(const ObstacleField& field, std::span<const ObstacleHit>
     std::vector<ObstacleHit>& at_start = scratch.start_hits;
     at_start.clear();
     field.contacts(p0, 0.0, at_start);
-    const bool was_inside = std::any_of(at_start.begin(), at_start.end(), [&](const ObstacleHit& h) {
-      return h.obstacle == hit.obstacle && h.signed_distance < -kTunnelSlack;
-    });
+    const bool was_inside =
+        std::any_of(at_start.begin(), at_start.end(), [&](const ObstacleHit& h) {
+          return h.obstacle == hit.obstacle && h.signed_distance < -kTunnelSlack;
+        });
     if (!was_inside) entry = {hit.obstacle, p0, hit.normal, p1};
     return;
   }

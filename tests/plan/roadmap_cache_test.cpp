@@ -538,11 +538,12 @@ std::string fnv_hex(const std::string& bytes) {
   return text;
 }
 
-// Files that would have boost allocate what they ask: a forged .ompl whose hash and size the key
-// file records (a state vector claiming 16 GiB), counts of 10^15, a key file past 64 MiB. Each is
-// unusable with a note, at once: nothing huge is allocated (this test runs under the 4 GiB
-// address-space cap of the sanitizer jobs too).
-TEST(RoadmapCacheTest, HugeCountsAndForgedArchivesAreNeverParsed) {
+// Files that ask for huge allocations: a forged .ompl whose hash the key file records (a state
+// vector claiming 16 GiB: boost would allocate it), counts of 10^15, a key file past 64 MiB.
+// Nothing huge is allocated (this test runs under the 4 GiB address-space cap of the sanitizer
+// jobs too): the .ompl is never parsed (the roadmap is the key file's text), and each of the
+// others is unusable with a note, at once.
+TEST(RoadmapCacheTest, HugeCountsAndForgedArchivesAllocateNothing) {
   const TempDir dir;
   const Scene scene = box_scene();
   const ObstacleField field(scene.obstacles);
@@ -572,7 +573,11 @@ TEST(RoadmapCacheTest, HugeCountsAndForgedArchivesAreNeverParsed) {
   ASSERT_NE(forged_key.find(old_hash), std::string::npos);
   forged_key.replace(forged_key.find(old_hash), old_hash.size(), fnv_hex(forged));
   write_file(entry.key_path, forged_key);
-  expect_unusable("a forged length inside the archive, its hash recomputed");
+  const CachedRoadmap never_parsed = load_cached_roadmap(entry, make_scene_roadmap(scene, field));
+  ASSERT_EQ(never_parsed.status, CacheLookup::kHit) << never_parsed.note;
+  expect_same_graph(never_parsed.graph, graph);
+  write_file(entry.graph_path, ompl);
+  write_file(entry.key_path, key_file);
 
   const auto replace_count = [&](const std::string& line, const std::string& count) {
     std::string text = key_file;

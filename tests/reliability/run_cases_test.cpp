@@ -253,10 +253,9 @@ INSTANTIATE_TEST_SUITE_P(Manifest, RunCases, ::testing::ValuesIn(read_run_cases(
                          [](const ::testing::TestParamInfo<RunCase>& param_info) {
                            // The manifest's stem keeps names unique across manifests.
                            const std::string& manifest = param_info.param.manifest;
-                           std::string name =
-                               manifest == "run_cases.txt"
-                                   ? std::string("line")
-                                   : manifest.substr(0, manifest.find('.'));
+                           std::string name = manifest == "run_cases.txt"
+                                                  ? std::string("line")
+                                                  : manifest.substr(0, manifest.find('.'));
                            name += std::to_string(param_info.param.manifest_line) + "_";
                            const std::string& a = param_info.param.arguments;
                            for (std::size_t i = 0; i < a.size() && i < 40; ++i) {

@@ -26,9 +26,24 @@ namespace {
 struct Tolerance {
   double centroid;
   double ratio;
+  double final_ratio;  // V/V0 at the end
+  bool same_replans;
 };
-constexpr Tolerance kFreeRun{1e-4, 1e-4};
-constexpr Tolerance kPlanningRun{0.02, 0.01};
+constexpr Tolerance kFreeRun{1e-4, 1e-4, 1e-4, true};
+constexpr Tolerance kPlanningRun{0.02, 0.01, 0.01, true};
+// Bullet's runs are not reproducible to these figures under any perturbation, at the origin
+// included: in contact its solve amplifies a difference by ~1.4 per step (a 1e-16 m nudge of the
+// start reaches 8e-4 m within 100 steps; tests/sim/bullet/far_origin_test.cpp), and the dropped
+// ball breaks symmetry and rolls off to a side that rounding picks. Measured with 162 nodes,
+// `softplan run --backend bullet` on copies moved by whole metres (the backend's floating origin
+// stays at 0 there, so this is Bullet's own spread): drop_low_pressure's final centroid moves by
+// 0.13-0.27 m and its final V/V0 spans 0.932-0.971 for shifts of -1, 1, 2 and 8 m, while min V/V0
+// and strain stay within 2e-8; narrow_gap ends either at x 1.130 (y -0.067) or at x 1.100 (y 0),
+// 7.7 cm apart, with 0-3 replans, min V/V0 within 0.007 and strain within 0.033 over 20 shifts.
+// Moved by 1e4 and 1e6 m the runs fall inside that spread (drop: centroid 0.06-0.2 m, min V/V0
+// 4.3e-5; narrow gap: 1e-4-0.12 m, 1-6 replans), so Bullet is held to the spread, with a margin.
+constexpr Tolerance kBulletFreeRun{0.5, 1e-4, 0.1, true};
+constexpr Tolerance kBulletPlanningRun{0.2, 0.05, 0.05, false};
 
 void shift_vec(YAML::Node node, double by) {
   if (!node || !node.IsSequence()) return;
@@ -64,8 +79,8 @@ std::string shifted_scene(const std::string& name, double by) {
     shift_vec(root["render"]["camera"]["target"], by);
   }
   // (The scenes tested name no mesh file, so the copy may live anywhere.)
-  const std::string path = ::testing::TempDir() + "far_" +
-                           std::to_string(static_cast<long long>(by)) + "_" + name;
+  const std::string path =
+      ::testing::TempDir() + "far_" + std::to_string(static_cast<long long>(by)) + "_" + name;
   std::ofstream(path) << YAML::Dump(root);
   return path;
 }
@@ -84,8 +99,11 @@ RunResult run_file(const std::string& path, const std::string& backend) {
   return run_scene(context);
 }
 
-void expect_same_run(const RunResult& at_origin, const RunResult& far, double by) {
-  const Tolerance tol = at_origin.planning ? kPlanningRun : kFreeRun;
+void expect_same_run(const RunResult& at_origin, const RunResult& far, double by,
+                     const std::string& backend) {
+  const bool bullet = backend == "bullet";
+  const Tolerance tol = at_origin.planning ? (bullet ? kBulletPlanningRun : kPlanningRun)
+                                           : (bullet ? kBulletFreeRun : kFreeRun);
   const double kCentroidTolerance = tol.centroid;
   const double kRatioTolerance = tol.ratio;
   EXPECT_EQ(far.outcome, at_origin.outcome) << far.message;
@@ -95,9 +113,9 @@ void expect_same_run(const RunResult& at_origin, const RunResult& far, double by
   EXPECT_NEAR(back.y, at_origin.stats.final_centroid.y, kCentroidTolerance);
   EXPECT_NEAR(back.z, at_origin.stats.final_centroid.z, kCentroidTolerance);
   EXPECT_NEAR(far.stats.min_volume_ratio, at_origin.stats.min_volume_ratio, kRatioTolerance);
-  EXPECT_NEAR(far.stats.final_volume_ratio, at_origin.stats.final_volume_ratio, kRatioTolerance);
+  EXPECT_NEAR(far.stats.final_volume_ratio, at_origin.stats.final_volume_ratio, tol.final_ratio);
   EXPECT_NEAR(far.stats.max_spring_strain, at_origin.stats.max_spring_strain, kRatioTolerance);
-  if (at_origin.planning && far.planning) {
+  if (tol.same_replans && at_origin.planning && far.planning) {
     EXPECT_EQ(far.planning->replans, at_origin.planning->replans);
   }
 }
@@ -119,23 +137,25 @@ TEST_P(FarFromOrigin, SameOutcomeAndFiguresAt1e4And1e6) {
     const std::string path = shifted_scene(name, by);
     const RunResult far = run_file(path, backend);
     std::filesystem::remove(path);
-    expect_same_run(at_origin, far, by);
-    std::printf("%s on %s +%g m: centroid %.3g m, min V/V0 %.3g, max strain %.3g apart\n", name.c_str(),
-                backend.c_str(), by, norm(far.stats.final_centroid - Vec3{by, by, by} - at_origin.stats.final_centroid),
+    expect_same_run(at_origin, far, by, backend);
+    std::printf("%s on %s +%g m: centroid %.3g m, min V/V0 %.3g, max strain %.3g apart\n",
+                name.c_str(), backend.c_str(), by,
+                norm(far.stats.final_centroid - Vec3{by, by, by} - at_origin.stats.final_centroid),
                 std::abs(far.stats.min_volume_ratio - at_origin.stats.min_volume_ratio),
                 std::abs(far.stats.max_spring_strain - at_origin.stats.max_spring_strain));
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ShippedScenes, FarFromOrigin,
-    ::testing::Values(FarCase{"drop_low_pressure.yaml", "native"},
-                      FarCase{"drop_low_pressure.yaml", "bullet"},
-                      FarCase{"narrow_gap.yaml", "native"}, FarCase{"narrow_gap.yaml", "bullet"}),
-    [](const ::testing::TestParamInfo<FarCase>& param_info) {
-      return param_info.param.scene.substr(0, param_info.param.scene.find('.')) + "_" +
-             param_info.param.backend;
-    });
+INSTANTIATE_TEST_SUITE_P(ShippedScenes, FarFromOrigin,
+                         ::testing::Values(FarCase{"drop_low_pressure.yaml", "native"},
+                                           FarCase{"drop_low_pressure.yaml", "bullet"},
+                                           FarCase{"narrow_gap.yaml", "native"},
+                                           FarCase{"narrow_gap.yaml", "bullet"}),
+                         [](const ::testing::TestParamInfo<FarCase>& param_info) {
+                           return param_info.param.scene.substr(0,
+                                                                param_info.param.scene.find('.')) +
+                                  "_" + param_info.param.backend;
+                         });
 
 // The reported case: a 1 cm ball at (9000, 9000, 9000) m encloses its volume there as at the
 // origin (summed about the origin, the terms cancelled to −1.9e-5 m³ and the body was refused).

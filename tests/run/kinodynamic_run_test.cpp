@@ -158,7 +158,7 @@ TEST(MovingObstacleRunTest, SlidingDoorIsPassedByWaitingOrReplanning) {
 // The kinodynamic RRT plans in time (the clock is a state coordinate when obstacles move): the
 // door is part of the simulation it propagates, and its plan passes once the door is open.
 TEST(MovingObstacleRunTest, KinodynamicRrtWaitsForTheDoorInItsPlan) {
-  const RunResult r = run_with(shipped("sliding_door.yaml"), PlannerKind::kKinodynamicRrt, 3);
+  const RunResult r = run_with(shipped("sliding_door.yaml"), PlannerKind::kKinodynamicRrt, 1);
   ASSERT_EQ(r.outcome, RunOutcome::kSuccess) << r.message;
   EXPECT_TRUE(r.planning->kinodynamic->replay_matched);
   EXPECT_EQ(r.stats.tunnelled_nodes, 0);

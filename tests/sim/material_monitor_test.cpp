@@ -234,8 +234,8 @@ std::vector<std::size_t> walk(const ObstacleField& field, const std::vector<Vec3
 TEST(PenetrationMonitor, ThroughAThinBoxOverSeveralStepsTunnelledWhenItLeaves) {
   const ObstacleField field({kSlab});
   PenetrationScratch scratch;
-  const std::vector<Vec3> path{{-0.05, 0, 0}, {-0.005, 0, 0}, {0.0, 0, 0}, {0.005, 0, 0},
-                               {0.05, 0, 0}};
+  const std::vector<Vec3> path{
+      {-0.05, 0, 0}, {-0.005, 0, 0}, {0.0, 0, 0}, {0.005, 0, 0}, {0.05, 0, 0}};
   EXPECT_EQ(walk(field, path, scratch), (std::vector<std::size_t>{0, 0, 0, 1}));
   // Leaving it, the node is forgotten: further steps outside count nothing.
   EXPECT_EQ(walk(field, {{0.05, 0, 0}, {0.2, 0, 0}}, scratch), (std::vector<std::size_t>{0}));
@@ -269,8 +269,7 @@ TEST(PenetrationMonitor, ASphereLeftByItsFarHalfOverStepsTunnelled) {
 TEST(PenetrationMonitor, AClosedMeshLeftByItsFarFaceOverStepsTunnelled) {
   const ObstacleField field({mesh_of(make_box({0.05, 0.5, 0.5}))});
   PenetrationScratch scratch;
-  EXPECT_EQ(walk(field, {{-0.2, 0.1, 0}, {-0.03, 0.1, 0}, {0.03, 0.1, 0}, {0.2, 0.1, 0}},
-                 scratch),
+  EXPECT_EQ(walk(field, {{-0.2, 0.1, 0}, {-0.03, 0.1, 0}, {0.03, 0.1, 0}, {0.2, 0.1, 0}}, scratch),
             (std::vector<std::size_t>{0, 0, 1}));
 }
 

@@ -59,17 +59,19 @@ struct CachedRoadmap {
 CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Aabb& bounds);
 
 // Why `graph` cannot stand for the initial roadmap of the scene `scene_roadmap` plans in ("" when
-// it can): a milestone outside the bounds, not finite or not clear of the obstacles by the
-// clearance, or an edge (all of them but lazy PRM's unchecked ones, which a path validates when
-// it uses them) whose straight motion is not valid, as `scene_roadmap` judges them. Every
-// milestone and every such edge is checked: no sample. Each check counts in the roadmap's
-// motion_checks.
+// it can), as `scene_roadmap` judges it: a milestone outside the bounds, not finite or not clear
+// of the obstacles by the clearance (every milestone is checked), an edge naming no milestone
+// (every edge), or an edge whose straight motion is not valid. Motions are checked on a
+// deterministic sample: of the edges but lazy PRM's unchecked ones (a path validates those when
+// it uses them), all when there are at most 4096, else 4096 spread evenly over their order
+// (checking every edge costs most of what growing the roadmap does). Each check counts in the
+// roadmap's motion_checks.
 std::string cached_roadmap_problem(const RoadmapGraph& graph, const Roadmap& scene_roadmap);
 
 // The entry's roadmap checked against the scene it is to stand for (cached_roadmap_problem, with
 // the scene's roadmap, still empty): a key text can be copied from any scene, so a matching key
 // alone does not make a roadmap this scene's. An entry that fails is kUnusable, its note naming
-// the first milestone or edge that fails; the run then grows its roadmap afresh.
+// the first milestone or edge that fails; the run then grows its roadmap afresh (and stores it).
 CachedRoadmap load_cached_roadmap(const RoadmapCacheEntry& entry, const Roadmap& scene_roadmap);
 
 // Writes the entry (creating DIR). An error names the file and the reason.

@@ -31,6 +31,7 @@
 #include "sim/bullet/bullet_factory.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
 #include "sim/bullet/impact_contacts.hpp"
+#include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
 #include "softplan/geometry/measures.hpp"
 #include "softplan/scene/obstacle_field.hpp"
@@ -110,6 +111,7 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
 // What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
 // the levers in force (as the native backend does): the driven node and pending forces.
 struct BulletSnapshotData final : SnapshotPayload {
+  std::vector<btVector3> current;   // m_x, in Bullet's frame: world − origin rounds
   std::vector<btVector3> previous;  // m_q
   std::vector<btVector3> normals;   // m_n
   std::int32_t driven_node = -1;
@@ -133,7 +135,8 @@ class BulletSimulator final : public Simulator {
         params_(std::move(params)),
         settings_(scene.simulation),
         field_(std::move(field)),
-        obstacles_(*field_) {
+        obstacles_(*field_),
+        frame_(bullet::LocalFrame::for_bounds(scene.world.bounds)) {
     build_world(scene);
     build_body(scene);
     read_back();
@@ -195,7 +198,7 @@ class BulletSimulator final : public Simulator {
         // The driven node has zero inverse mass: it starts the (sub-)step on its trajectory and
         // Bullet's integration moves it by v·h; links and contacts leave it alone (as natively).
         btSoftBody::Node& n = body_->m_nodes[driven_node_];
-        n.m_x = to_bt(drive_position_ + drive_velocity_ * (h * k));
+        n.m_x = in_frame(drive_position_ + drive_velocity_ * (h * k));
         n.m_v = to_bt(drive_velocity_);
       }
       place_movers(time_ + h * k, h);
@@ -208,7 +211,7 @@ class BulletSimulator final : public Simulator {
     if (driven_node_ >= 0) {
       // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.
       btSoftBody::Node& n = body_->m_nodes[driven_node_];
-      n.m_x = to_bt(drive_position_ + drive_velocity_ * dt);
+      n.m_x = in_frame(drive_position_ + drive_velocity_ * dt);
       n.m_v = to_bt(drive_velocity_);
     }
     const auto solved = std::chrono::steady_clock::now();
@@ -258,9 +261,11 @@ class BulletSimulator final : public Simulator {
   [[nodiscard]] SimSnapshot snapshot() const override {
     auto data = std::make_shared<BulletSnapshotData>();
     const int n = body_->m_nodes.size();
+    data->current.resize(static_cast<std::size_t>(n));
     data->previous.resize(static_cast<std::size_t>(n));
     data->normals.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
+      data->current[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_x;
       data->previous[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_q;
       data->normals[static_cast<std::size_t>(i)] = body_->m_nodes[i].m_n;
     }
@@ -284,12 +289,12 @@ class BulletSimulator final : public Simulator {
     SnapshotCheck check = check_snapshot(snap, backend_name(), model_fingerprint_, n);
     if (!check.ok()) return check;
     const auto* data = dynamic_cast<const BulletSnapshotData*>(snap.backend_data.get());
-    if (data == nullptr || data->previous.size() != n || data->normals.size() != n ||
-        data->pending_forces.size() > n)
+    if (data == nullptr || data->current.size() != n || data->previous.size() != n ||
+        data->normals.size() != n || data->pending_forces.size() > n)
       return {"the snapshot's bullet payload is missing or malformed"};
     for (std::size_t i = 0; i < n; ++i) {
       btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
-      node.m_x = to_bt(snap.state.positions[i]);
+      node.m_x = local_position(snap.state.positions[i], data->current[i]);
       node.m_v = to_bt(snap.state.velocities[i]);
       node.m_f.setZero();
       node.m_q = data->previous[i];
@@ -315,6 +320,23 @@ class BulletSimulator final : public Simulator {
   [[nodiscard]] const SimStatus& status() const override { return status_; }
 
  private:
+  // A world point in Bullet's frame, and back (local_frame.hpp).
+  [[nodiscard]] btVector3 in_frame(const Vec3& world) const {
+    return to_bt(frame_.to_local(world));
+  }
+  [[nodiscard]] Vec3 in_world(const btVector3& local) const {
+    return frame_.to_world(from_bt(local));
+  }
+
+  // A snapshot's world position in Bullet's frame: the frame position it was read from when it
+  // is still the same point (world → frame → world rounds off the frame's last bits far from the
+  // origin, and a restored run must continue bit-exactly), else the world one converted.
+  btVector3 local_position(const Vec3& world, const btVector3& saved) const {
+    const Vec3 from_saved = in_world(saved);
+    const bool same = from_saved.x == world.x && from_saved.y == world.y && from_saved.z == world.z;
+    return same ? saved : in_frame(world);
+  }
+
   // Bullet finds a contact with a plane, box or sphere only while the node is within its margin
   // or inside the shape: a node that crosses a 2 cm box in one step is never seen (at 50 m/s and
   // dt 1/600 every node went through). Sub-steps keep each node's travel within half the
@@ -409,16 +431,20 @@ class BulletSimulator final : public Simulator {
     const Aabb& bounds = scene.world.bounds;
     const double world_size = norm(bounds.max - bounds.min) + 10.0;
     std::vector<const btCollisionObject*> mesh_objects;
+    const Vec3 centre = 0.5 * (bounds.min + bounds.max) - frame_.origin();
     for (const Obstacle& obstacle : scene.obstacles) {
-      mesh_objects.push_back(add_obstacle(obstacle, world_size));
+      mesh_objects.push_back(add_obstacle(obstacle, world_size, centre));
     }
-    mesh_contacts_ = std::make_unique<bullet::MeshContacts>(obstacles_, std::move(mesh_objects));
+    mesh_contacts_ =
+        std::make_unique<bullet::MeshContacts>(obstacles_, std::move(mesh_objects), frame_);
     soft_solver_->set_mesh_contacts(mesh_contacts_->empty() ? nullptr : mesh_contacts_.get());
   }
 
   // The static body standing for the obstacle; a mesh obstacle's is returned (its contacts come
-  // from MeshContacts, so it stays out of the world), nullptr for the others.
-  const btCollisionObject* add_obstacle(const Obstacle& obstacle, double world_size) {
+  // from MeshContacts, so it stays out of the world), nullptr for the others. `centre`: the
+  // world bounds' centre in Bullet's frame.
+  const btCollisionObject* add_obstacle(const Obstacle& obstacle, double world_size,
+                                        const Vec3& centre) {
     btTransform transform;
     transform.setIdentity();
     std::unique_ptr<btCollisionShape> shape;
@@ -430,7 +456,8 @@ class BulletSimulator final : public Simulator {
         shape = std::make_unique<btBoxShape>(btVector3(world_size, thickness, world_size));
         const Vec3 n = normalized(obstacle.normal);
         transform.setBasis(rotation_from_y_to(n));
-        transform.setOrigin(to_bt(n * (obstacle.offset - thickness)));
+        transform.setOrigin(
+            to_bt(plane_box_centre(n, frame_.plane_offset(n, obstacle.offset), thickness, centre)));
         break;
       }
       case ObstacleKind::kBox: {
@@ -442,13 +469,13 @@ class BulletSimulator final : public Simulator {
         max_travel_ = std::min(max_travel_, std::min({h.x, h.y, h.z}));
         shape = std::move(box);
         transform.setBasis(to_bt(obstacle.rotation));
-        transform.setOrigin(to_bt(obstacle.center));
+        transform.setOrigin(in_frame(obstacle.center));
         break;
       }
       case ObstacleKind::kSphere:
         shape = std::make_unique<btSphereShape>(obstacle.radius);
         max_travel_ = std::min(max_travel_, obstacle.radius);
-        transform.setOrigin(to_bt(obstacle.center));
+        transform.setOrigin(in_frame(obstacle.center));
         break;
       case ObstacleKind::kMesh:
         shape = std::make_unique<btEmptyShape>();
@@ -474,6 +501,18 @@ class BulletSimulator final : public Simulator {
     return own_contacts ? object : nullptr;
   }
 
+  // The centre of the box standing for the plane n̂·x = offset (Bullet's frame): under the
+  // frame's origin, or under the bounds' centre when that lies so far along the plane that the
+  // box (half-width world_size, the bounds' diagonal + 10 m) would miss part of the bounds — a
+  // scene hundreds of metres out used to fall off the plane's edge. Scenes near the origin keep
+  // the box they always had.
+  static Vec3 plane_box_centre(const Vec3& n, double offset, double thickness, const Vec3& centre) {
+    const Vec3 under = n * (offset - thickness);
+    const Vec3 along = centre - n * dot(n, centre);
+    constexpr double kSlack = 5.0;  // m: half of the 10 m world_size adds to the diagonal
+    return norm(along) <= kSlack ? under : under + along;
+  }
+
   // Each moving obstacle where it is at t + h, coming from where it was at t: the interpolation
   // transform is set too, so the velocity Bullet derives is (offset(t + h) − offset(t)) / h
   // whatever came before (a restored snapshot continues the same way).
@@ -493,7 +532,7 @@ class BulletSimulator final : public Simulator {
     std::vector<btVector3> x(n);
     std::vector<btScalar> m(n);
     for (std::size_t i = 0; i < n; ++i) {
-      x[i] = to_bt(model_.rest_positions[i]);
+      x[i] = in_frame(model_.rest_positions[i]);
       m[i] = model_.masses[i];
     }
     body_ = new btSoftBody(&world_->getWorldInfo(), static_cast<int>(n), x.data(), m.data());
@@ -580,7 +619,7 @@ class BulletSimulator final : public Simulator {
     const std::size_t n = model_.node_count();
     for (std::size_t i = 0; i < n; ++i) {
       const btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
-      positions_[i] = from_bt(node.m_x);
+      positions_[i] = in_world(node.m_x);
       velocities_[i] = from_bt(node.m_v);
     }
   }
@@ -711,6 +750,7 @@ class BulletSimulator final : public Simulator {
   SimulationSettings settings_;
   std::shared_ptr<const ObstacleField> field_;  // the run's one field (monitor)
   const ObstacleField& obstacles_;
+  bullet::LocalFrame frame_;  // Bullet's world is built relative to frame_.origin()
 
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> configuration_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

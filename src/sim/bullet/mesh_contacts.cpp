@@ -9,13 +9,12 @@ namespace softplan::bullet {
 namespace {
 
 btVector3 to_bt(const Vec3& v) { return {v.x, v.y, v.z}; }
-Vec3 from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
 MeshContacts::MeshContacts(const ObstacleField& field,
-                           std::vector<const btCollisionObject*> objects)
-    : field_(field), objects_(std::move(objects)) {
+                           std::vector<const btCollisionObject*> objects, LocalFrame frame)
+    : field_(field), objects_(std::move(objects)), frame_(frame) {
   any_mesh_ = std::any_of(objects_.begin(), objects_.end(),
                           [](const btCollisionObject* o) { return o != nullptr; });
 }
@@ -33,14 +32,14 @@ bool MeshContacts::gather_near_body(const btSoftBody& body, double margin) const
     hi.setMax(n.m_q);
   }
   const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
-  field_.gather(from_bt(lo) - reach, from_bt(hi) + reach, candidates_);
+  field_.gather(in_world(lo) - reach, in_world(hi) + reach, candidates_);
   return !candidates_.triangles.empty();
 }
 
 bool MeshContacts::gather_near_step(const btSoftBody::Node& node, double margin) const {
   const Vec3 reach{2 * margin, 2 * margin, 2 * margin};
-  const Vec3 start = from_bt(node.m_q);
-  const Vec3 end = from_bt(node.m_x);
+  const Vec3 start = in_world(node.m_q);
+  const Vec3 end = in_world(node.m_x);
   field_.gather(component_min(start, end) - reach, component_max(start, end) + reach, candidates_);
   return !candidates_.triangles.empty();
 }
@@ -48,8 +47,8 @@ bool MeshContacts::gather_near_step(const btSoftBody::Node& node, double margin)
 std::optional<ObstacleField::SweepHit> MeshContacts::mesh_crossing(
     const btSoftBody::Node& node) const {
   const std::span<const std::int32_t> no_analytic;  // Bullet collides with those itself
-  std::optional<ObstacleField::SweepHit> crossed =
-      field_.sweep_among(from_bt(node.m_q), from_bt(node.m_x), no_analytic, candidates_.triangles);
+  std::optional<ObstacleField::SweepHit> crossed = field_.sweep_among(
+      in_world(node.m_q), in_world(node.m_x), no_analytic, candidates_.triangles);
   if (crossed && object_for(crossed->obstacle) == nullptr) return std::nullopt;
   return crossed;
 }
@@ -63,10 +62,10 @@ int MeshContacts::undo_crossings(btSoftBody& body, double dt) const {
     if (node.m_im <= 0 || !gather_near_step(node, margin)) continue;
     const std::optional<ObstacleField::SweepHit> crossed = mesh_crossing(node);
     if (!crossed) continue;
-    const Vec3 start = from_bt(node.m_q);
-    const Vec3 end = from_bt(node.m_x);
+    const Vec3 start = in_world(node.m_q);
+    const Vec3 end = in_world(node.m_x);
     const Vec3 back = start + (end - start) * crossed->t + crossed->normal * (0.5 * margin);
-    node.m_x = to_bt(back);
+    node.m_x = in_frame(back);
     node.m_v = (node.m_x - node.m_q) * ((1.0 - body.m_cfg.kDP) / dt);
     ++moved;
   }
@@ -81,12 +80,12 @@ void MeshContacts::add_contacts(btSoftBody& body) const {
     btSoftBody::Node& node = body.m_nodes[i];
     // Per node, only the triangles near its own step.
     if (node.m_im <= 0 || !gather_near_step(node, margin)) continue;
-    const Vec3 start = from_bt(node.m_q);
-    const Vec3 end = from_bt(node.m_x);
+    const Vec3 start = in_world(node.m_q);
+    const Vec3 end = in_world(node.m_x);
     // A step that crosses a surface: the contact plane is the one crossed, facing where the node
     // came from, however fast it moved.
     if (const std::optional<ObstacleField::SweepHit> crossed = mesh_crossing(node)) {
-      add_contact(body, node, to_bt(crossed->normal), to_bt(start + (end - start) * crossed->t),
+      add_contact(body, node, to_bt(crossed->normal), in_frame(start + (end - start) * crossed->t),
                   *object_for(crossed->obstacle));
       continue;
     }
@@ -95,7 +94,7 @@ void MeshContacts::add_contacts(btSoftBody& body) const {
     for (const ObstacleHit& hit : hits_) {
       const btCollisionObject* object = object_for(hit.obstacle);
       if (object == nullptr || !(hit.signed_distance < margin)) continue;
-      add_contact(body, node, to_bt(hit.normal), to_bt(hit.point), *object);
+      add_contact(body, node, to_bt(hit.normal), in_frame(hit.point), *object);
     }
   }
 }

@@ -22,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "sim/bullet/local_frame.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 
 namespace softplan::bullet {
@@ -30,8 +31,10 @@ class MeshContacts {
  public:
   // `objects`: per obstacle index of the field, the static btCollisionObject standing for that
   // mesh obstacle in contacts (its friction and user index are read), or nullptr for obstacles
-  // Bullet collides with itself (planes, boxes, spheres). Both outlive this object.
-  MeshContacts(const ObstacleField& field, std::vector<const btCollisionObject*> objects);
+  // Bullet collides with itself (planes, boxes, spheres). Both outlive this object. The field is
+  // in world coordinates, the body's nodes in `frame`'s.
+  MeshContacts(const ObstacleField& field, std::vector<const btCollisionObject*> objects,
+               LocalFrame frame = {});
 
   [[nodiscard]] bool empty() const { return !any_mesh_; }
 
@@ -48,6 +51,14 @@ class MeshContacts {
   int undo_crossings(btSoftBody& body, double dt) const;
 
  private:
+  // A body position in world coordinates (the field's), and back (local_frame.hpp).
+  [[nodiscard]] Vec3 in_world(const btVector3& local) const {
+    return frame_.to_world({local.x(), local.y(), local.z()});
+  }
+  [[nodiscard]] btVector3 in_frame(const Vec3& world) const {
+    const Vec3 p = frame_.to_local(world);
+    return {p.x, p.y, p.z};
+  }
   [[nodiscard]] const btCollisionObject* object_for(std::int32_t obstacle) const {
     const auto k = static_cast<std::size_t>(obstacle);
     return obstacle >= 0 && k < objects_.size() ? objects_[k] : nullptr;
@@ -65,6 +76,7 @@ class MeshContacts {
 
   const ObstacleField& field_;
   std::vector<const btCollisionObject*> objects_;
+  LocalFrame frame_;
   bool any_mesh_ = false;
   mutable FieldCandidates candidates_;
   mutable std::vector<ObstacleHit> hits_;
