@@ -1,6 +1,6 @@
 #pragma once
 // A run folder owned by one process at a time, never mixing two runs, and never touching what
-// softplan did not write (issue 17, "output integrity"; output_folder.hpp):
+// softplan did not write (output_folder.hpp):
 //   - an advisory lock (flock on DIR/.softplan.lock, opened with O_NOFOLLOW, released when the
 //     process ends however it ends): a second run into a folder in use fails at once and names
 //     the holder's pid;

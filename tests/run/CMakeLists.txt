@@ -7,7 +7,7 @@ softplan_add_test(run_tests
     kinodynamic_run_test.cpp
   LIBS softplan_run nlohmann_json::nlohmann_json)
 
-# Shipped scenes moved 1e4 and 1e6 m from the origin against the same scenes at it (issue 28).
+# Shipped scenes moved 1e4 and 1e6 m from the origin against the same scenes at it.
 softplan_add_test(run_far_from_origin_tests SOURCES far_from_origin_test.cpp
   LIBS softplan_run yaml-cpp)
 

@@ -1,4 +1,4 @@
-// Scenes far from the origin (issue 28, item 14): survey and CAD coordinates put a scene 1e4 to
+// Scenes far from the origin: survey and CAD coordinates put a scene 1e4 to
 // 1e6 m from the origin. A shipped scene moved there in every axis must give the same outcome as
 // at the origin, with its figures within the tolerances below (the shift's own rounding: at
 // 1e6 m a double keeps ~1e-10 m, so the runs are not bitwise equal, only close).

@@ -40,7 +40,7 @@ PlanningResult run(const Scene& scene, const PlanningOptions& options = {}) {
   return out;
 }
 
-// Issue 28, item 10: with a goal region the report's distance is the body's own (its farthest
+// With a goal region the report's distance is the body's own (its farthest
 // node outside the region), not the centroid's to the region's centre. A region the loader
 // would refuse (too small for the body), made in code, shows the difference: the centroid
 // reaches the centre, the body never fits.

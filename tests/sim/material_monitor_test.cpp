@@ -229,7 +229,7 @@ std::vector<std::size_t> walk(const ObstacleField& field, const std::vector<Vec3
   return counts;
 }
 
-// Issue 28, item 9: a node that sinks into a 2 cm slab over several steps (a penalty contact)
+// A node that sinks into a 2 cm slab over several steps (a penalty contact)
 // and leaves by the far face tunnelled, in the step it left; no single step crosses the slab.
 TEST(PenetrationMonitor, ThroughAThinBoxOverSeveralStepsTunnelledWhenItLeaves) {
   const ObstacleField field({kSlab});

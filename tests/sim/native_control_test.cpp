@@ -65,7 +65,7 @@ TEST(Determinism, TwoRunsAreBitwiseEqualAndMatchTheGoldenHash) {
               static_cast<unsigned long long>(hash));
   // Golden value of this build's arithmetic (x86-64, -ffp-contract=off). A change here means the
   // numerics changed: intended changes update it, with the reason in the commit.
-  // Changed by issue 28: volumes are summed about a vertex of the body, not the origin.
+  // Changed when volumes came to be summed about a vertex of the body, not the origin.
   EXPECT_EQ(hash, 0xb79d02fa8ad3eed5ULL);
 }
 

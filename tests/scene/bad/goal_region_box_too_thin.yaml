@@ -1,5 +1,5 @@
 softplan: 1
-# Issue 28, item 10: a box 0.6 x 0.6 x 0.3 m cannot hold a ball 0.5 m across in any turn.
+# A box 0.6 x 0.6 x 0.3 m cannot hold a ball 0.5 m across in any turn.
 body:
   mesh: {type: icosphere, level: 2, radius: 0.25}
 task:

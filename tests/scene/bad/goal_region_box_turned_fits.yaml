@@ -1,5 +1,5 @@
 softplan: 1
-# Issue 28, item 10 (the neighbour that must load): an ellipsoid 1.0 x 0.2 x 0.2 m fits a box
+# The neighbour that must load: an ellipsoid 1.0 x 0.2 x 0.2 m fits a box
 # 0.3 x 1.1 x 0.3 m only turned by 90°, which the check allows. Only the notice of the unused
 # tolerance is said.
 body:

@@ -1,5 +1,5 @@
 softplan: 1
-# Issue 28, item 10: a ball of radius 0.25 m cannot end wholly inside a sphere of radius 0.15 m.
+# A ball of radius 0.25 m cannot end wholly inside a sphere of radius 0.15 m.
 body:
   mesh: {type: icosphere, level: 2, radius: 0.25}
 task:

@@ -115,7 +115,7 @@ TEST(MapParameters, InflationBeyondTheCalibratedRangeIsSaid) {
   EXPECT_EQ(predicted_inflation(testing::model_for(scene)), 1.0);
 }
 
-// Issue 13b: a stiffness the links cannot reach (more than 64 iterations) leaves a softer body,
+// A stiffness the links cannot reach (more than 64 iterations) leaves a softer body,
 // which inflates further than the scene's stiffness says. 162 nodes, R 0.2 m, k 1e6 N/m capped at
 // 1.7e3 N/m (dt 5 ms), nRT 600 J: predicted from the reached stiffness V/V0 2.90 (settled on
 // Bullet: 2.56), from the requested one 1.00 — which used to be all the warning looked at.
@@ -157,7 +157,7 @@ TEST(MapParameters, UncappedStiffnessPredictsFromTheSceneStiffness) {
   EXPECT_NE(p.notices[0].find(expected), std::string::npos) << p.notices[0];
 }
 
-// Issue 13a: ½Mv² against nRT. The issue's ball (1 kg, nRT 10 J) at 50 m/s: 125; at 30 m/s: 45,
+// ½Mv² against nRT. The thrown ball (1 kg, nRT 10 J) at 50 m/s: 125; at 30 m/s: 45,
 // the limit, no warning; a moving obstacle's speed adds to the body's.
 TEST(MapParameters, ImpactTheGasCannotAbsorbIsAWarning) {
   Scene scene = testing::empty_scene(2, 0.17);

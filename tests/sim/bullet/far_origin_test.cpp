@@ -1,4 +1,4 @@
-// The Bullet backend far from the origin (issue 28, item 14): the backend builds its Bullet world
+// The Bullet backend far from the origin: the backend builds its Bullet world
 // relative to a floating origin (src/sim/bullet/local_frame.hpp), so a body dropped onto an
 // obstacle 1e6 m out follows the same trajectory as at the origin, to the rounding of the
 // scene's own coordinates there (a double keeps ~1.2e-10 m at 1e6 m).

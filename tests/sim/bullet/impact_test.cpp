@@ -1,4 +1,4 @@
-// Issue 13a: a ball thrown at 50 m/s at a 2 cm obstacle turned inside out on Bullet on every
+// A ball thrown at 50 m/s at a 2 cm obstacle turned inside out on Bullet on every
 // obstacle kind. Bullet's contact solve bounced the impacting front nodes back at up to the throw
 // speed (restitution 0…1 from node to node), into the oncoming rear; impact_contacts.hpp stops
 // them instead. The ball is the issue's: 162 nodes, R 0.17 m, 1 kg, k 100 N/m, nRT 10 J, zero

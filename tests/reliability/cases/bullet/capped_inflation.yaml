@@ -1,4 +1,4 @@
-# Issue 13b: a stiffness Bullet's links cannot reach at this dt (more than 64 iterations: 1e6 N/m
+# A stiffness Bullet's links cannot reach at this dt (more than 64 iterations: 1e6 N/m
 # capped at 1.72e3 N/m) with much gas. Predicted from the requested stiffness the body would not
 # inflate (V/V0 1.00, no warning: the old behaviour); from the reached one V/V0 2.90 (settled on
 # Bullet, 4 s with this drag: 2.56). Both warnings are given; `--strict` refuses to start.

@@ -1,4 +1,4 @@
-# Issue 13a: a 162-node ball (k 100 N/m, nRT 10 J) thrown at 50 m/s (8 cm a step at dt 1/600 s) at a
+# A 162-node ball (k 100 N/m, nRT 10 J) thrown at 50 m/s (8 cm a step at dt 1/600 s) at a
 # 2 cm box on Bullet. Bullet's contact solve used to throw the front of the body back at up to its
 # own speed, into the oncoming rear: the body turned inside out (unstable, V/V0 < 0 in step 7).
 softplan: 1

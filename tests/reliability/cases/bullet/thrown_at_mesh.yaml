@@ -1,4 +1,4 @@
-# Issue 13a, the same throw at a mesh obstacle: a closed 2 cm slab of 12 triangles (slab_2cm.obj),
+# The same throw at a mesh obstacle: a closed 2 cm slab of 12 triangles (slab_2cm.obj),
 # whose contacts are swept by the backend itself (docs/backends.md, "Mesh obstacles").
 softplan: 1
 world:

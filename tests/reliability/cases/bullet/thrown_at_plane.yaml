@@ -1,4 +1,4 @@
-# Issue 13a, the same throw at a plane (the half-space x > 0 is solid): no sub-steps (a plane has no
+# The same throw at a plane (the half-space x > 0 is solid): no sub-steps (a plane has no
 # thickness to cross), 8 cm a step into it.
 softplan: 1
 world:

@@ -1,4 +1,4 @@
-# Issue 13a, the same throw at a sphere as large as the ball (a sphere much smaller than the ball's
+# The same throw at a sphere as large as the ball (a sphere much smaller than the ball's
 # edges, ~5 cm, slips between its nodes on either backend).
 softplan: 1
 world:

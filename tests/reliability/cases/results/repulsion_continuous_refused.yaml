@@ -1,4 +1,4 @@
-# Issue 28, item 9: swept contacts have no meaning for a repulsion force; asking for both is
+# Swept contacts have no meaning for a repulsion force; asking for both is
 # refused rather than silently ignored.
 softplan: 1
 world:

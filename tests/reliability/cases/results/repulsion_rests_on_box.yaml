@@ -1,4 +1,4 @@
-# Issue 28, item 9 (the neighbour that must NOT count): a ball at rest on a thick box in
+# The neighbour that must not count: a ball at rest on a thick box in
 # contact_mode: repulsion sinks a little into its top face and never leaves through the far side:
 # no node tunnelled, the free run completes.
 softplan: 1

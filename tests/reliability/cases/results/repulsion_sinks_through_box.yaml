@@ -1,4 +1,4 @@
-# Issue 28, item 9: contact_mode: repulsion (a penalty force, no swept contacts) lets a heavy ball
+# `contact_mode: repulsion` (a penalty force, no swept contacts) lets a heavy ball
 # (30 kg) sink through a 2 cm box over several steps: each node ends a step inside the box and leaves
 # through its underside in a later one. No single step carries a node from above the box to
 # below it, so only the multi-step test of the monitor can see it. The free run must end
