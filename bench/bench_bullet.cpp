@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "sim/bullet/bullet_factory.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

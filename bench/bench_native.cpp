@@ -11,9 +11,10 @@
 #include <vector>
 
 #include "sim/native/native_factory.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan {

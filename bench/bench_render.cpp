@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/render/frame_recorder.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"

@@ -32,7 +32,9 @@ install(TARGETS ${_softplan_exported} softplan_warnings softplan_ompl
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT softplanTargets NAMESPACE softplan:: DESTINATION ${SOFTPLAN_CMAKE_DIR})
 install(TARGETS softplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/softplan render/include/softplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public API only (docs/embedding.md): render/ and the internal headers under src/ serve the
+# CLI, Python and the tests in this tree and are not installed.
+install(DIRECTORY include/softplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softplan/scenes)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

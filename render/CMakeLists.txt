@@ -11,7 +11,7 @@ add_library(softplan_render STATIC
   src/gl_context.cpp
   src/osmesa_context.cpp
   src/egl_context.cpp
-  src/png_io.cpp
+  src/image.cpp
   src/renderer.cpp
   src/scene_geometry.cpp
   src/video.cpp

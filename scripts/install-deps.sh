@@ -12,7 +12,7 @@ packages=(
   libosmesa6-dev libegl-dev libegl-mesa0 libpng-dev libfreetype-dev fonts-dejavu-core
   nlohmann-json3-dev
   clang-14 libclang-rt-14-dev clang-tidy-14
-  gnuplot-nox
+  gnuplot-nox doxygen
   ompl-demos slurm-wlm munge
   libjs-three libtinygltf-dev chromium
   ffmpeg

@@ -27,7 +27,25 @@ if(NOT SOFTPLAN_SANITIZE)
             ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_consumer
             $<$<BOOL:${SOFTPLAN_BUILD_PYTHON}>:${SOFTPLAN_PYTHON}>)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+  add_test(NAME package_installed_headers
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/installed_headers_test.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/package_headers)
+  set_tests_properties(package_installed_headers PROPERTIES LABELS package TIMEOUT 600)
 endif()
+
+# The API reference of the installed headers: every public name documented (docs/Doxyfile,
+# warnings are errors).
+find_program(SOFTPLAN_DOXYGEN doxygen REQUIRED)
+add_test(NAME api_reference_doxygen
+  COMMAND ${CMAKE_COMMAND} -E env SOFTPLAN_DOXYGEN_OUT=${CMAKE_BINARY_DIR}/api-reference
+          ${SOFTPLAN_DOXYGEN} docs/Doxyfile
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(api_reference_doxygen PROPERTIES LABELS style TIMEOUT 300)
+
+# Every header that declares functions has a source of the same name (scripts/header_sources.py).
+add_test(NAME header_per_source
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/header_sources.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(header_per_source PROPERTIES LABELS style)
 
 # The Python bindings (pytest, Debian's interpreter and packages).
 if(SOFTPLAN_BUILD_PYTHON)

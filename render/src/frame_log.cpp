@@ -12,8 +12,8 @@
 #include <iterator>
 #include <utility>
 
-#include "softplan/base/input_file.hpp"
-#include "softplan/base/output_file.hpp"
+#include "base/input_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::render {
 namespace {

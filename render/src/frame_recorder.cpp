@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::render {
 namespace {

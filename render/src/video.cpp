@@ -13,7 +13,7 @@
 #include <sstream>
 #include <vector>
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 extern char** environ;  // POSIX: the environment handed to the child
 

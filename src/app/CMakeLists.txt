@@ -25,6 +25,7 @@ add_library(softplan_app STATIC
   shell_command.cpp
   command_sweep.cpp
   command_view.cpp
+  view_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp
 )
 # The replay page is compiled in (view_page.hpp); editing it reconfigures.

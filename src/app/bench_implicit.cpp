@@ -6,12 +6,15 @@
 #include <memory>
 #include <string>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/scene/scene_enums.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
-#include "softplan/sim/stable_step.hpp"
+#include "sim/soft_body_model.hpp"
+#include "sim/native/stable_step.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

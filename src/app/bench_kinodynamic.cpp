@@ -4,11 +4,14 @@
 #include <memory>
 #include <string>
 
-#include "softplan/geometry/generators.hpp"
-#include "softplan/plan/kinodynamic.hpp"
+#include "geometry/generators.hpp"
+#include "plan/kinodynamic.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

@@ -10,8 +10,8 @@
 #include <fstream>
 
 #include "app/shell_command.hpp"
-#include "softplan/sweep/sweep_plan.hpp"
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_results.hpp"
 
 namespace softplan::app {
 namespace {

@@ -25,6 +25,9 @@
 #include "softplan/base/version.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

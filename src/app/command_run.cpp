@@ -27,6 +27,9 @@
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

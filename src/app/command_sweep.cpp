@@ -18,9 +18,9 @@
 #include "app/slurm_script.hpp"
 #include "app/sweep_outputs.hpp"
 #include "app/sweep_runner.hpp"
-#include "softplan/sweep/sweep_plan.hpp"
-#include "softplan/sweep/sweep_results.hpp"
-#include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_results.hpp"
+#include "sweep/sweep_spec.hpp"
 
 namespace softplan::app {
 namespace {

@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/mesh_repair.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::app {
 namespace {

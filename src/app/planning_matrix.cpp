@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
 
 namespace softplan::app {
 namespace {

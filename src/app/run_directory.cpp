@@ -12,6 +12,7 @@
 
 #include "app/output_folder.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
 
 namespace softplan::app {
 namespace {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::app {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "app/run_directory.hpp"
-#include "softplan/base/number_text.hpp"
-#include "softplan/base/output_file.hpp"
+#include "base/number_text.hpp"
+#include "base/output_file.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 

@@ -13,7 +13,7 @@
 
 #include "app/run_directory.hpp"
 #include "app/shell_command.hpp"
-#include "softplan/sweep/ompl_log.hpp"
+#include "sweep/ompl_log.hpp"
 
 namespace softplan::app {
 namespace {

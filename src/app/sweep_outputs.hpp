@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/sweep_results.hpp"
 
 namespace softplan::app {
 

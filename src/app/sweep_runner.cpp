@@ -18,9 +18,11 @@
 #include "app/run_outputs.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sweep/run_inputs.hpp"
-#include "softplan/sweep/run_status.hpp"
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/run_inputs.hpp"
+#include "sweep/run_status.hpp"
+#include "sweep/sweep_results.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
 namespace {

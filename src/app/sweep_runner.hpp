@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/sweep/sweep_plan.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace softplan::app {
 

@@ -5,9 +5,9 @@
 #include <limits>
 #include <vector>
 
-#include "softplan/follow/follower.hpp"
-#include "softplan/sim/body_forces.hpp"
-#include "softplan/sim/measured_step.hpp"
+#include "follow/follower.hpp"
+#include "sim/body_forces.hpp"
+#include "sim/measured_step.hpp"
 
 namespace softplan {
 namespace {

@@ -7,7 +7,7 @@
 #include <array>
 #include <cmath>
 
-#include "softplan/follow/follower.hpp"
+#include "follow/follower.hpp"
 
 namespace softplan {
 namespace {

@@ -1,15 +1,5 @@
-# base: header-only vocabulary (Diagnostic, Result, exit codes). geometry: free-function kernel.
-add_library(softplan_base INTERFACE)
-target_include_directories(softplan_base INTERFACE
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The public headers use C++20 (std::span, designated initialisers): consumers get it too.
-target_compile_features(softplan_base INTERFACE cxx_std_20)
-
+# geometry: free-function kernel.
 add_library(softplan_geometry STATIC
-  diagnostic.cpp
-  input_file.cpp
-  output_file.cpp
-  version.cpp
   tri_mesh.cpp
   mat3.cpp
   generators.cpp
@@ -39,5 +29,4 @@ target_link_libraries(softplan_geometry PUBLIC softplan_base
   PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp Eigen3::Eigen
   nlohmann_json::nlohmann_json)
 target_include_directories(softplan_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE
-  SOFTPLAN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(softplan_geometry PRIVATE TINYOBJLOADER_USE_DOUBLE)

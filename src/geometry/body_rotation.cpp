@@ -1,4 +1,4 @@
-#include "softplan/geometry/body_rotation.hpp"
+#include "geometry/body_rotation.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

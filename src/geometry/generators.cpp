@@ -1,4 +1,4 @@
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "softplan/geometry/mesh_import.hpp"
+#include "geometry/mesh_import.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -21,8 +21,8 @@
 #include "geometry/obj_mtllib_check.hpp"
 #include "geometry/ply_check.hpp"
 #include "geometry/stl_check.hpp"
-#include "softplan/base/input_file.hpp"
-#include "softplan/geometry/obj_io.hpp"
+#include "base/input_file.hpp"
+#include "geometry/obj_io.hpp"
 
 namespace softplan {
 namespace {

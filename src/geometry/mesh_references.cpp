@@ -3,7 +3,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "softplan/base/input_file.hpp"
+#include "base/input_file.hpp"
 
 namespace softplan::detail {
 namespace {

@@ -1,4 +1,4 @@
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/mesh_repair.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <queue>
 #include <utility>
 
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

@@ -1,10 +1,10 @@
-#include "softplan/geometry/mesh_validation.hpp"
+#include "geometry/mesh_validation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

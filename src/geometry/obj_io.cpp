@@ -1,4 +1,4 @@
-#include "softplan/geometry/obj_io.hpp"
+#include "geometry/obj_io.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "geometry/mesh_text_check.hpp"
-#include "softplan/base/input_file.hpp"
-#include "softplan/geometry/mesh_import.hpp"
+#include "base/input_file.hpp"
+#include "geometry/mesh_import.hpp"
 
 namespace softplan {
 

@@ -1,4 +1,4 @@
-#include "softplan/geometry/topology.hpp"
+#include "geometry/topology.hpp"
 
 #include <algorithm>
 

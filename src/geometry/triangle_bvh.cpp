@@ -1,4 +1,4 @@
-#include "softplan/geometry/triangle_bvh.hpp"
+#include "geometry/triangle_bvh.hpp"
 
 #include <algorithm>
 #include <cassert>

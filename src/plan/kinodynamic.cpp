@@ -3,7 +3,7 @@
 // for; OMPL allocates, copies and frees states through the space, so a snapshot lives exactly as
 // long as some state (a tree node, a planner's scratch state) refers to it.
 
-#include "softplan/plan/kinodynamic.hpp"
+#include "plan/kinodynamic.hpp"
 
 #include <ompl/base/Goal.h>
 #include <ompl/base/ProjectionEvaluator.h>
@@ -29,8 +29,8 @@
 
 #include "plan/ompl_log.hpp"
 #include "plan/ompl_rng.hpp"
-#include "softplan/sim/body_forces.hpp"
-#include "softplan/sim/measured_step.hpp"
+#include "sim/body_forces.hpp"
+#include "sim/measured_step.hpp"
 
 namespace softplan {
 namespace {

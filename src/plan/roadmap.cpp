@@ -3,7 +3,7 @@
 // exposes the protected graph so that the loop can query by milestone id and remove edges
 // without rebuilding anything.
 
-#include "softplan/plan/roadmap.hpp"
+#include "plan/roadmap.hpp"
 
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>

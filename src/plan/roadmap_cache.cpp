@@ -1,7 +1,7 @@
 // The roadmap cache (roadmap_cache.hpp). The second translation unit with OMPL in it: only for
 // PlannerDataStorage.
 
-#include "softplan/plan/roadmap_cache.hpp"
+#include "plan/roadmap_cache.hpp"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerDataStorage.h>

@@ -14,6 +14,7 @@
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
+#include "softplan/base/result.hpp"
 
 namespace softplan::python {
 namespace {

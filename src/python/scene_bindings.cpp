@@ -3,9 +3,11 @@
 #include <pybind11/stl.h>
 
 #include "python/bindings.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/mesh_repair.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_enums.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::python {
 namespace {

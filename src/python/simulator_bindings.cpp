@@ -8,7 +8,8 @@
 
 #include "python/bindings.hpp"
 #include "softplan/run/run_context.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
+#include "softplan/base/result.hpp"
 
 namespace softplan::python {
 namespace {

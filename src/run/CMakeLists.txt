@@ -1,6 +1,7 @@
 # run: the run layer between plan/follow and the CLI (docs/architecture.md): a run context, the
 # free and planning drivers, step records for observers, the in-memory result and its report.
 add_library(softplan_run STATIC
+  run.cpp
   run_context.cpp
   run_result.cpp
   step_recorder.cpp

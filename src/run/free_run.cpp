@@ -84,9 +84,4 @@ RunResult run_free(RunContext& context, Observers observers) {
   return result;
 }
 
-RunResult run_scene(RunContext& context, const PlanningOptions& options, Observers observers) {
-  return context.scene().task ? run_planning(context, options, observers)
-                              : run_free(context, observers);
-}
-
 }  // namespace softplan::run

@@ -10,7 +10,13 @@
 
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
+#include "plan/kinodynamic.hpp"
+#include "run/step_watch.hpp"
+#include "sim/body_goal.hpp"
 #include "softplan/run/run.hpp"
+#include "sim/measured_step.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
 namespace {
@@ -29,7 +35,7 @@ KinodynamicProblem make_problem(const RunContext& context) {
   p.kind = scene.planner.kind;
   p.settings = scene.planner.kinodynamic;
   if (!(p.settings.max_force > 0.0)) p.settings.max_force = scene.follower.force;
-  const StepWatch watch = context.step_watch();
+  const StepWatch watch = step_watch(context);
   p.obstacles = watch.obstacles;
   p.moving = watch.moving;
   p.goal = goal_spec(*scene.task);
@@ -146,7 +152,7 @@ class KinodynamicRun {
                                 scene_.constraints.min_volume_ratio};
     const auto deadline = context_.wall_deadline(t0_);
     std::vector<Vec3> forces(model.node_count());
-    const StepWatch watch = context_.step_watch();
+    const StepWatch watch = step_watch(context_);
     StepScratch scratch;
     report_.path_positions = {centroid()};
     for (const ControlStep& control : trace.controls) {

@@ -11,11 +11,18 @@
 
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
-#include "softplan/follow/follower.hpp"
-#include "softplan/plan/roadmap_cache.hpp"
+#include "follow/follower.hpp"
+#include "plan/roadmap_cache.hpp"
+#include "run/step_watch.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_enums.hpp"
-#include "softplan/sim/body_forces.hpp"
+#include "sim/body_forces.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "sim/measured_step.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
 namespace {
@@ -112,7 +119,7 @@ class PlanningLoop {
     limits_.stall_time = scene_.follower.stall_time;
     limits_.assist_force = scene_.follower.force;
     limits_.stall_distance = scene_.follower.stall_distance;
-    const StepWatch watch = context.step_watch();
+    const StepWatch watch = step_watch(context);
     limits_.obstacles = watch.obstacles;
     limits_.moving = watch.moving;
     limits_.penetration_margin = watch.margin;
@@ -363,7 +370,7 @@ class PlanningLoop {
     const double k = scene_.follower.constraint_stiffness;
     const double until = sim_.time() + seconds;
     std::vector<Vec3> forces(model.node_count());
-    const StepWatch watch = context_.step_watch();
+    const StepWatch watch = step_watch(context_);
     StepScratch scratch;
     const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
     // At least one step, whatever `seconds` is: every caller loops until the clock has moved.

@@ -1,4 +1,11 @@
 #include "softplan/run/run_context.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/native/stable_step.hpp"
+#include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 #include <unistd.h>
 
@@ -139,9 +146,11 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());
   std::vector<Diagnostic> notices = model.diagnostics();
   if (context.scene_.simulation.dt_auto) {
+    std::optional<StableStepEstimate> estimate;
     std::optional<Diagnostic> bad =
-        resolve_auto_dt(context.scene_, model.value(), notices, context.stable_step_);
+        resolve_auto_dt(context.scene_, model.value(), notices, estimate);
     if (bad) return *bad;
+    if (estimate) context.stable_step_ = std::make_shared<const StableStepEstimate>(*estimate);
   }
   context.model_ = std::make_shared<const SoftBodyModel>(std::move(model).value());
   context.field_ = std::make_shared<const ObstacleField>(s.obstacles);

@@ -1,6 +1,8 @@
 #include "softplan/run/run_result.hpp"
 
 #include "run/start_result.hpp"
+#include "sim/native/stable_step.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
 
@@ -52,7 +54,7 @@ RunResult start_result(const RunContext& context) {
   result.dt = scene.simulation.dt;
   result.dt_auto = scene.simulation.dt_auto;
   result.stats.final_dt = scene.simulation.dt;
-  if (const std::optional<StableStepEstimate>& e = context.stable_step()) {
+  if (const StableStepEstimate* e = context.stable_step()) {
     result.stable_dt = e->stable_dt;
     result.omega_max = e->omega_max;
   }

@@ -7,7 +7,7 @@
 
 #include "softplan/run/run_context.hpp"
 #include "softplan/run/run_observer.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 
 namespace softplan::run {
 

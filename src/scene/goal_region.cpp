@@ -1,4 +1,4 @@
-#include "softplan/scene/goal_region.hpp"
+#include "scene/goal_region.hpp"
 
 #include <algorithm>
 #include <cmath>

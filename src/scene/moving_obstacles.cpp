@@ -1,9 +1,9 @@
-#include "softplan/scene/moving_obstacles.hpp"
+#include "scene/moving_obstacles.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

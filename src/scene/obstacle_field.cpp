@@ -1,13 +1,14 @@
-#include "softplan/scene/obstacle_field.hpp"
+#include "scene/obstacle_field.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include "softplan/geometry/closest_point.hpp"
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/closest_point.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/mesh_repair.hpp"
 
 namespace softplan {
 namespace {

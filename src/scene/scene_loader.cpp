@@ -22,14 +22,14 @@
 #include <vector>
 
 #include "scene/yaml_reader.hpp"
-#include "softplan/base/input_file.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "base/input_file.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/geometry/mat3.hpp"
-#include "softplan/geometry/mesh_import.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
-#include "softplan/geometry/mesh_validation.hpp"
-#include "softplan/scene/goal_region.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "geometry/mesh_import.hpp"
+#include "geometry/mesh_repair.hpp"
+#include "geometry/mesh_validation.hpp"
+#include "scene/goal_region.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {

@@ -1,4 +1,4 @@
-#include "softplan/sim/body_forces.hpp"
+#include "sim/body_forces.hpp"
 
 #include <cmath>
 

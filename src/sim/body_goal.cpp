@@ -1,9 +1,9 @@
-#include "softplan/sim/body_goal.hpp"
+#include "sim/body_goal.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "softplan/geometry/body_rotation.hpp"
+#include "geometry/body_rotation.hpp"
 
 namespace softplan {
 

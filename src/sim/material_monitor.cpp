@@ -1,13 +1,13 @@
 // The material monitor: the same strain and volume measures for every backend.
 
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <vector>
 
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 

@@ -1,4 +1,4 @@
-#include "softplan/sim/measured_step.hpp"
+#include "sim/measured_step.hpp"
 
 namespace softplan {
 

@@ -3,9 +3,13 @@
 #include <array>
 #include <string>
 
-#include "sim/bullet/bullet_factory.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/native/native_factory.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

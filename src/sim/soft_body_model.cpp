@@ -1,6 +1,6 @@
 // Builds the constant model of a pressure soft body (docs/simulator.md, "Model and state").
 
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <string>
 #include <type_traits>
 
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/topology.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/topology.hpp"
 
 namespace softplan {
 namespace {

@@ -2,7 +2,7 @@
 // ompl::tools::Benchmark::saveResultsToStream writes and ompl_benchmark_statistics parses: the
 // experiment name and host are the last word of their lines, a run's values end with "; ".
 
-#include "softplan/sweep/ompl_log.hpp"
+#include "sweep/ompl_log.hpp"
 
 #include <algorithm>
 #include <array>

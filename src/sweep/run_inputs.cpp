@@ -1,6 +1,6 @@
 // One sweep run's scene and overrides (run_inputs.hpp).
 
-#include "softplan/sweep/run_inputs.hpp"
+#include "sweep/run_inputs.hpp"
 
 #include <nlohmann/json.hpp>
 

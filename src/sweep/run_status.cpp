@@ -1,6 +1,6 @@
 // status.json of a sweep run (run_status.hpp).
 
-#include "softplan/sweep/run_status.hpp"
+#include "sweep/run_status.hpp"
 
 #include <csignal>
 #include <filesystem>

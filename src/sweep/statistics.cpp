@@ -1,6 +1,6 @@
 // Wilson intervals and quantiles (statistics.hpp).
 
-#include "softplan/sweep/statistics.hpp"
+#include "sweep/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>

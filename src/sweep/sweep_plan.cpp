@@ -1,6 +1,6 @@
 // Expanding a sweep spec into its runs (sweep_plan.hpp), and the run inputs they carry.
 
-#include "softplan/sweep/sweep_plan.hpp"
+#include "sweep/sweep_plan.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -11,8 +11,10 @@
 
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sweep/run_inputs.hpp"
+#include "sweep/run_inputs.hpp"
 #include "sweep/json_file.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::sweep {
 namespace {

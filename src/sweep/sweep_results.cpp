@@ -1,6 +1,6 @@
 // Reading a sweep's folder back and the tables made from it (sweep_results.hpp).
 
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/sweep_results.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,7 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "softplan/base/number_text.hpp"
+#include "base/number_text.hpp"
 #include "softplan/run/run_result.hpp"
 #include "sweep/json_file.hpp"
 

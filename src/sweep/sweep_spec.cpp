@@ -1,6 +1,6 @@
 // The sweep spec loader (sweep_spec.hpp), on the scene layer's strict YAML readers.
 
-#include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/sweep_spec.hpp"
 
 #include <glob.h>
 #include <yaml-cpp/yaml.h>
@@ -17,6 +17,8 @@
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
 
 namespace softplan::sweep {
 namespace {

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::app {
 namespace {

@@ -21,7 +21,7 @@
 
 #include "app/output_folder.hpp"
 #include "app/run_outputs.hpp"
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 namespace softplan::app {
 namespace {

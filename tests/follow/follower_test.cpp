@@ -1,7 +1,7 @@
 // Follower tests on a spring-only test double (tests/follow/spring_cloud_simulator.hpp): progress
 // along a two-segment path, the material monitor, stall, instability and the time limit.
 
-#include "softplan/follow/follower.hpp"
+#include "follow/follower.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "follow/spring_cloud_simulator.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {

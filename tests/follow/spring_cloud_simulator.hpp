@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "softplan/sim/simulator.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::testing {
 

@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <string>
 
-#include "softplan/geometry/mesh_import.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
-#include "softplan/geometry/mesh_validation.hpp"
+#include "geometry/mesh_import.hpp"
+#include "geometry/mesh_repair.hpp"
+#include "geometry/mesh_validation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

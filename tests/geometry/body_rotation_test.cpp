@@ -1,12 +1,12 @@
 // best_fit_rotation against known rotations; axis_angle_deg against hand-computed angles.
 
-#include "softplan/geometry/body_rotation.hpp"
+#include "geometry/body_rotation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -1,4 +1,4 @@
-#include "softplan/geometry/closest_point.hpp"
+#include "geometry/closest_point.hpp"
 
 #include <gtest/gtest.h>
 

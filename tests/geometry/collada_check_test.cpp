@@ -11,9 +11,9 @@
 #include <string>
 
 #include "geometry/mesh_import_helpers.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/mesh_import.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/mesh_import.hpp"
+#include "geometry/mesh_repair.hpp"
 
 namespace softplan {
 namespace {

@@ -1,12 +1,12 @@
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/topology.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/topology.hpp"
 
 namespace softplan {
 namespace {

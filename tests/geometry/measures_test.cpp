@@ -1,10 +1,10 @@
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "softplan/geometry/mesh_import.hpp"
+#include "geometry/mesh_import.hpp"
 
 namespace softplan::mesh_test {
 

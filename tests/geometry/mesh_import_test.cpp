@@ -1,7 +1,7 @@
 // import_mesh: every supported format loads the same 1 m cube to the same triangles, and every
 // broken file is an error located at the file (and at line:column for the line-based formats).
 
-#include "softplan/geometry/mesh_import.hpp"
+#include "geometry/mesh_import.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "geometry/mesh_import_helpers.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/mesh_repair.hpp"
 
 namespace softplan {
 namespace {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "geometry/mesh_import_helpers.hpp"
-#include "softplan/geometry/mesh_import.hpp"
+#include "geometry/mesh_import.hpp"
 
 namespace softplan {
 namespace {

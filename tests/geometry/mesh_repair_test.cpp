@@ -1,7 +1,7 @@
 // Mesh repair and classification (mesh_repair.hpp): each step on a small mesh whose answer is
 // known, then the chain (repair_obstacle_mesh) and its one-line report.
 
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/mesh_repair.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <tuple>
 #include <vector>
 
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

@@ -1,9 +1,9 @@
-#include "softplan/geometry/mesh_validation.hpp"
+#include "geometry/mesh_validation.hpp"
 
 #include <gtest/gtest.h>
 
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

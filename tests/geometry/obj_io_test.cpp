@@ -1,12 +1,12 @@
-#include "softplan/geometry/obj_io.hpp"
+#include "geometry/obj_io.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/mesh_validation.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/mesh_validation.hpp"
 
 namespace softplan {
 namespace {

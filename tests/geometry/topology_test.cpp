@@ -1,10 +1,10 @@
-#include "softplan/geometry/topology.hpp"
+#include "geometry/topology.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numeric>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -1,4 +1,4 @@
-#include "softplan/geometry/triangle_bvh.hpp"
+#include "geometry/triangle_bvh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "softplan/geometry/closest_point.hpp"
+#include "geometry/closest_point.hpp"
 
 namespace softplan {
 namespace {

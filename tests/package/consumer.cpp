@@ -4,9 +4,7 @@
 
 #include <cstdio>
 
-#include "softplan/run/report_json.hpp"
-#include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
+#include "softplan/softplan.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -1,7 +1,7 @@
 // The kinodynamic planners (kinodynamic.hpp) on a native body in free space: statistical success
 // over fixed seeds, determinism for a seed, exact replay of the plan, the budget and the interrupt.
 
-#include "softplan/plan/kinodynamic.hpp"
+#include "plan/kinodynamic.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,13 @@
 #include <cstdio>
 #include <memory>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

@@ -2,7 +2,7 @@
 // graph back bit for bit, the key follows exactly what the initial roadmap depends on, and a
 // stale, damaged or unwritable entry is reported, never used and never a crash.
 
-#include "softplan/plan/roadmap_cache.hpp"
+#include "plan/roadmap_cache.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "plan/roadmap_test_support.hpp"
-#include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {

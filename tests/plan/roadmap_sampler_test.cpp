@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "plan/roadmap_test_support.hpp"
-#include "softplan/plan/roadmap.hpp"
+#include "plan/roadmap.hpp"
 #include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {

@@ -1,7 +1,7 @@
 // Roadmap tests. Planner outcomes are statistical: each property is asserted over a fixed set of
 // seeds with a stated minimum success rate, never on one lucky seed.
 
-#include "softplan/plan/roadmap.hpp"
+#include "plan/roadmap.hpp"
 
 #include <gtest/gtest.h>
 

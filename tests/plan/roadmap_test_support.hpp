@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "softplan/plan/roadmap.hpp"
+#include "plan/roadmap.hpp"
 
 namespace softplan::test {
 

@@ -16,6 +16,8 @@
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
 namespace {

@@ -17,11 +17,14 @@
 #include <vector>
 
 #include "plan/roadmap_test_support.hpp"
-#include "softplan/geometry/generators.hpp"
-#include "softplan/plan/kinodynamic.hpp"
-#include "softplan/plan/roadmap.hpp"
+#include "geometry/generators.hpp"
+#include "plan/kinodynamic.hpp"
+#include "plan/roadmap.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

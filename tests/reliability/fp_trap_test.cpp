@@ -19,12 +19,15 @@
 #include <string>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/geometry/mat3.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/render/frame_log.hpp"
 
 namespace softplan::render {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan::render {
 namespace {

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "render/gl_test_support.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan::render {
 namespace {

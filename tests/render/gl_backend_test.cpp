@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/renderer.hpp"
 

@@ -11,11 +11,12 @@
 #include <memory>
 #include <string>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/base/result.hpp"
 
 namespace softplan::render::testing {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan::render {
 namespace {

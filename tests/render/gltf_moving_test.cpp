@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "scene_geometry.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/render/gltf_export.hpp"
 
 namespace softplan::render {

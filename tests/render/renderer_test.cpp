@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "render/gl_test_support.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan::render {
 namespace {

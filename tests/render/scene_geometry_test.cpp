@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan::render::detail {
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "run/run_test_support.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "geometry/measures.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::run::test {
 namespace {

@@ -10,6 +10,7 @@
 
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
 
 namespace softplan {
 namespace {

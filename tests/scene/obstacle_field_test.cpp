@@ -1,4 +1,4 @@
-#include "softplan/scene/obstacle_field.hpp"
+#include "scene/obstacle_field.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/mesh_repair.hpp"
 
 namespace softplan {
 namespace {

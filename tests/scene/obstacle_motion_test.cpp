@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "softplan/scene/moving_obstacles.hpp"
+#include "scene/moving_obstacles.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan {

@@ -25,9 +25,9 @@
 
 #include "scene/bad_cases.hpp"
 #include "scene/did_you_mean.hpp"
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
+#include "scene/obstacle_field.hpp"
 
 namespace softplan {
 namespace {

@@ -1,15 +1,15 @@
 // The goal test (body_goal.hpp) and the whole-body force patterns (body_forces.hpp) against
 // hand-computed values and the conservation laws they promise.
 
-#include "softplan/sim/body_goal.hpp"
+#include "sim/body_goal.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
-#include "softplan/sim/body_forces.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "geometry/generators.hpp"
+#include "sim/body_forces.hpp"
+#include "sim/material_monitor.hpp"
 
 namespace softplan {
 namespace {

@@ -1,14 +1,14 @@
 // The material monitor's penetration measure: tunnelling and honest depth from each node's step
 // segment, with analytic expectations (material_monitor.hpp gives the definitions).
 
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sim_test_support.hpp"
-#include "softplan/geometry/closest_point.hpp"
+#include "geometry/closest_point.hpp"
 #include "softplan/geometry/mat3.hpp"
 
 namespace softplan::test {

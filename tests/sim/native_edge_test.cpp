@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "sim_test_support.hpp"
-#include "softplan/geometry/closest_point.hpp"
+#include "geometry/closest_point.hpp"
 
 namespace softplan::test {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "sim_test_support.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan::test {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sim_test_support.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan::test {
 namespace {

@@ -5,8 +5,12 @@
 
 #include <string>
 
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

@@ -1,9 +1,9 @@
-// dt: auto (include/softplan/sim/stable_step.hpp; docs/simulator.md, "dt: auto"): the power
+// dt: auto (src/sim/native/stable_step.hpp; docs/simulator.md, "dt: auto"): the power
 // iteration against a dense eigen-solve, the damped limit against bisection on the body, every
 // shipped scene's automatic step against the largest stable step found by bisection, and the
 // native re-estimate sub-stepping a body whose stiffness grows as it inflates.
 
-#include "softplan/sim/stable_step.hpp"
+#include "sim/native/stable_step.hpp"
 
 #include <gtest/gtest.h>
 

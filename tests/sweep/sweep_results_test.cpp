@@ -1,7 +1,7 @@
 // The statistics, tables and OMPL logs of a sweep (statistics.hpp, sweep_results.hpp,
 // ompl_log.hpp), on run folders written by the test.
 
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/sweep_results.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,8 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "softplan/sweep/ompl_log.hpp"
-#include "softplan/sweep/statistics.hpp"
+#include "sweep/ompl_log.hpp"
+#include "sweep/statistics.hpp"
 
 namespace softplan::sweep {
 namespace {

@@ -1,6 +1,6 @@
 // The sweep spec loader and its expansion into runs (sweep_spec.hpp, sweep_plan.hpp).
 
-#include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/sweep_spec.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include "softplan/sweep/run_inputs.hpp"
-#include "softplan/sweep/sweep_plan.hpp"
+#include "sweep/run_inputs.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace softplan::sweep {
 namespace {

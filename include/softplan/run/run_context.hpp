@@ -10,13 +10,14 @@
 #include <string>
 
 #include "softplan/base/result.hpp"
-#include "softplan/scene/moving_obstacles.hpp"
-#include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/measured_step.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
-#include "softplan/sim/stable_step.hpp"
+
+namespace softplan {
+class MovingObstacles;
+class ObstacleField;
+struct StableStepEstimate;
+}  // namespace softplan
 
 namespace softplan::run {
 
@@ -73,20 +74,13 @@ class RunContext {
   [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
   // The obstacles with a `motion` (empty when none move), on the simulator's clock.
   [[nodiscard]] const MovingObstacles& moving_obstacles() const { return *moving_; }
-  // What every stepping loop of the run measures a step against (measured_step): the obstacles,
-  // the moving ones, simulation.contact_margin.
-  [[nodiscard]] StepWatch step_watch() const {
-    return {field_.get(), moving_.get(), scene_.simulation.contact_margin};
-  }
   [[nodiscard]] Simulator& simulator() { return *sim_; }
   [[nodiscard]] const Simulator& simulator() const { return *sim_; }
   [[nodiscard]] RunClock& clock() { return clock_; }
   [[nodiscard]] const RunClock& clock() const { return clock_; }
   [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
   // `simulation.dt: auto`: the estimate scene().simulation.dt was resolved from (else empty).
-  [[nodiscard]] const std::optional<StableStepEstimate>& stable_step() const {
-    return stable_step_;
-  }
+  [[nodiscard]] const StableStepEstimate* stable_step() const { return stable_step_.get(); }
   // The warnings among create()'s diagnostics, as "key: message" (RunResult::warnings).
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
@@ -117,7 +111,7 @@ class RunContext {
   RunClock clock_;
   const std::atomic<int>* interrupt_ = nullptr;
   std::vector<std::string> warnings_;
-  std::optional<StableStepEstimate> stable_step_;
+  std::shared_ptr<const StableStepEstimate> stable_step_;
 };
 
 }  // namespace softplan::run

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "softplan/base/exit_codes.hpp"
-#include "softplan/plan/kinodynamic.hpp"
-#include "softplan/plan/roadmap.hpp"
+#include "softplan/plan/plan_records.hpp"
 #include "softplan/scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/goal_reading.hpp"
 #include "softplan/sim/step_stats.hpp"
 
 namespace softplan::run {

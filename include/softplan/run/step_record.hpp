@@ -6,9 +6,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "softplan/plan/roadmap.hpp"
+#include "softplan/plan/plan_records.hpp"
 #include "softplan/run/run_result.hpp"
 #include "softplan/sim/simulator.hpp"
+
+namespace softplan {
+class Roadmap;
+}  // namespace softplan
 
 namespace softplan::run {
 

@@ -10,7 +10,7 @@
 
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/mat3.hpp"
-#include "softplan/geometry/mesh_repair.hpp"
+#include "softplan/geometry/mesh_parts.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/scene/obstacle_motion.hpp"

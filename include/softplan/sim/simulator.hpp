@@ -9,25 +9,19 @@
 #include <string>
 #include <string_view>
 
-#include "softplan/base/result.hpp"
-#include "softplan/scene/obstacle_field.hpp"
-#include "softplan/scene/scene.hpp"
+#include "softplan/geometry/vec3.hpp"
 #include "softplan/sim/sim_state.hpp"
-#include "softplan/sim/soft_body_model.hpp"
 #include "softplan/sim/step_stats.hpp"
 
 namespace softplan {
+
+struct SoftBodyModel;
 
 // Whether a snapshot fits a simulator; `message` says why not.
 struct SnapshotCheck {
   std::string message;  // empty when it fits
   [[nodiscard]] bool ok() const { return message.empty(); }
 };
-
-// The one check every backend's restore() makes first: same backend, same model (fingerprint),
-// #V positions and velocities, a finite clock.
-[[nodiscard]] SnapshotCheck check_snapshot(const SimSnapshot& snapshot, std::string_view backend,
-                                           std::uint64_t model_fingerprint, std::size_t nodes);
 
 class Simulator {
  public:
@@ -65,29 +59,5 @@ class Simulator {
   [[nodiscard]] virtual const StepStats& last_stats() const = 0;
   [[nodiscard]] virtual const SimStatus& status() const = 0;
 };
-
-// The backends this build knows, by name ("native", "bullet").
-std::span<const std::string_view> simulator_backend_names();
-
-// Whether `backend` names a backend of this build; the error lists the known ones, located at
-// `where` (the scene's simulation.backend key, or a command-line flag as `key`).
-[[nodiscard]] std::optional<Diagnostic> check_backend_name(std::string_view backend,
-                                                           const SourceLocation& where,
-                                                           const std::string& key);
-
-// Makes a backend by name for the scene (its simulation settings) and the shared, constant model
-// and obstacle field (built once per run and shared with the planner and the monitor). An
-// unknown name is an error listing the known ones.
-Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
-                                                  std::shared_ptr<const SoftBodyModel> model,
-                                                  std::shared_ptr<const ObstacleField> field);
-// The same, building the field from scene.obstacles (tests, benchmarks).
-Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
-                                                  SoftBodyModel model);
-
-// build_soft_body_model(scene) then make_simulator: the body of scene.body at its start. The
-// model's notices (a flipped mesh) come first among the diagnostics.
-Result<std::unique_ptr<Simulator>> make_scene_simulator(std::string_view backend,
-                                                        const Scene& scene);
 
 }  // namespace softplan

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::bullet {
 

@@ -28,14 +28,18 @@
 #include <tuple>
 #include <vector>
 
-#include "sim/bullet/bullet_factory.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
 #include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/scene/obstacle_field.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "geometry/measures.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/material_monitor.hpp"
+#include "sim/snapshot_check.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

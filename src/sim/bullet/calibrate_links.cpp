@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "sim/bullet/bullet_parameters.hpp"
-#include "softplan/geometry/generators.hpp"
-#include "softplan/geometry/measures.hpp"
-#include "softplan/geometry/topology.hpp"
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/topology.hpp"
 
 namespace {
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "sim/bullet/local_frame.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "scene/obstacle_field.hpp"
 
 namespace softplan::bullet {
 

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::native {
 

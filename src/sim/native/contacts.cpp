@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "softplan/geometry/closest_point.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/closest_point.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan::native {
 namespace {

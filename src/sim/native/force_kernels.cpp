@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan::native {
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::native {
 

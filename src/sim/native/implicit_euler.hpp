@@ -27,7 +27,7 @@
 #include "sim/native/block_hessian.hpp"
 #include "sim/native/contacts.hpp"
 #include "sim/native/linear_solver.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan::native {
 

@@ -16,8 +16,11 @@
 #include "sim/native/contacts.hpp"
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/implicit_euler.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::native {
 

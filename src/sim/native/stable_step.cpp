@@ -1,4 +1,4 @@
-#include "softplan/sim/stable_step.hpp"
+#include "sim/native/stable_step.hpp"
 
 #include <algorithm>
 #include <cmath>

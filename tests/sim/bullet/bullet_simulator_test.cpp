@@ -9,7 +9,7 @@
 
 #include "sim/bullet/bullet_test_support.hpp"
 #include "softplan/geometry/mat3.hpp"
-#include "softplan/geometry/measures.hpp"
+#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

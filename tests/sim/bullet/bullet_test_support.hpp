@@ -6,11 +6,13 @@
 #include <memory>
 #include <utility>
 
-#include "sim/bullet/bullet_factory.hpp"
-#include "softplan/geometry/generators.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
+#include "geometry/generators.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::testing {
 

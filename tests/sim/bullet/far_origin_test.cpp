@@ -12,7 +12,7 @@
 
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/bullet/local_frame.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -13,8 +13,10 @@
 
 #include "bullet_test_support.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::testing {
 namespace {

@@ -13,8 +13,11 @@
 
 #include "bullet_test_support.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
-#include "softplan/geometry/generators.hpp"
+#include "geometry/generators.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::testing {
 namespace {

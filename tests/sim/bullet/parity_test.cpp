@@ -11,10 +11,13 @@
 
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "softplan/sim/soft_body_model.hpp"
-#include "softplan/sim/stable_step.hpp"
+#include "sim/soft_body_model.hpp"
+#include "sim/native/stable_step.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace {

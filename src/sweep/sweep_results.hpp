@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include "softplan/sweep/run_status.hpp"
-#include "softplan/sweep/statistics.hpp"
-#include "softplan/sweep/sweep_plan.hpp"
+#include "sweep/run_status.hpp"
+#include "sweep/statistics.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace softplan::sweep {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "softplan/sweep/sweep_results.hpp"
+#include "sweep/sweep_results.hpp"
 
 namespace softplan::sweep {
 

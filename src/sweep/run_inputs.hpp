@@ -14,8 +14,8 @@
 #include "softplan/base/result.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/sweep/sweep_plan.hpp"
-#include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_spec.hpp"
 
 namespace softplan::sweep {
 

@@ -6,9 +6,9 @@
 #include <span>
 #include <vector>
 
-#include "softplan/scene/moving_obstacles.hpp"
-#include "softplan/scene/obstacle_field.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 

@@ -6,9 +6,10 @@
 
 #include <span>
 
-#include "softplan/scene/goal_region.hpp"
+#include "scene/goal_region.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "softplan/sim/goal_reading.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 
@@ -21,16 +22,6 @@ struct GoalSpec {
 };
 
 [[nodiscard]] GoalSpec goal_spec(const TaskSettings& task);
-
-struct GoalReading {
-  // m. Point goal: the centroid's distance to the goal point (any_node: the nearest node's).
-  // Region goal: how far the farthest node is outside the region (0 when all are inside).
-  double distance = 0.0;
-  bool position_reached = false;
-  double orientation_error_deg = 0.0;  // 0 without an orientation goal
-  bool orientation_reached = true;
-  [[nodiscard]] bool reached() const { return position_reached && orientation_reached; }
-};
 
 // `positions` #V (m), `centroid` their mass-weighted mean. The orientation is the best-fit
 // rotation of the nodes onto model.rest_positions (best_fit_rotation).

@@ -38,18 +38,13 @@
 #include "softplan/base/result.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
+#include "softplan/plan/plan_records.hpp"
 #include "softplan/scene/scene.hpp"
+#include "scene/obstacle_field.hpp"
 
 namespace softplan {
 
 class ObstacleField;
-
-using MilestoneId = std::int32_t;
-
-struct RoadmapEdge {
-  MilestoneId a = -1;  // a < b
-  MilestoneId b = -1;
-};
 
 // A ball (centre m, radius m) the point robot treats as solid from the moment it is blocked:
 // no milestone is sampled inside, no new edge passes through it.
@@ -77,14 +72,6 @@ struct PlanningStop {
   std::function<void(std::size_t milestones)> heartbeat;
 
   [[nodiscard]] StopReason due() const;
-};
-
-// What the planner has tried so far (report.json's planning.planner).
-struct RoadmapCounters {
-  std::int64_t sampler_calls = 0;     // valid-state sampler calls (each up to its own attempts)
-  std::int64_t milestones_grown = 0;  // milestones added by grow()
-  std::int64_t motion_checks = 0;     // straight-line edge checks
-  std::int64_t rrt_queries = 0;       // kRrtConnect queries run
 };
 
 // A roadmap as plain arrays, for the cache (roadmap_cache.hpp) and tests.

@@ -1,4 +1,4 @@
-#include "softplan/base/input_file.hpp"
+#include "base/input_file.hpp"
 
 #include <sys/stat.h>
 

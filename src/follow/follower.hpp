@@ -18,9 +18,12 @@
 #include <vector>
 
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/body_goal.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/body_goal.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "file_bytes.hpp"
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 #include "softplan/render/image.hpp"
 
 namespace softplan::render {

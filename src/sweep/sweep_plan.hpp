@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "softplan/base/result.hpp"
-#include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/sweep_spec.hpp"
 
 namespace softplan::sweep {
 

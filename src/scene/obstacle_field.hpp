@@ -18,7 +18,7 @@
 #include <span>
 #include <vector>
 
-#include "softplan/geometry/triangle_bvh.hpp"
+#include "geometry/triangle_bvh.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {

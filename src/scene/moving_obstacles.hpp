@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "softplan/scene/obstacle_field.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {

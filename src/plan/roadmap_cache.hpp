@@ -21,8 +21,8 @@
 #include <string>
 
 #include "softplan/base/result.hpp"
-#include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {

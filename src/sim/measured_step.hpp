@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "softplan/scene/moving_obstacles.hpp"
-#include "softplan/scene/obstacle_field.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
 
 namespace softplan {

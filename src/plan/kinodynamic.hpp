@@ -20,33 +20,21 @@
 #include <string>
 #include <vector>
 
-#include "softplan/plan/roadmap.hpp"
-#include "softplan/scene/obstacle_field.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
+#include "softplan/plan/plan_records.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/body_goal.hpp"
-#include "softplan/sim/material_monitor.hpp"
+#include "sim/body_goal.hpp"
+#include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "scene/moving_obstacles.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
-
-// One force pattern on the whole body (sim/body_forces.hpp): a total force spread by mass, a
-// squeeze across the force's direction, a torque about the centroid.
-struct BodyControl {
-  Vec3 force;            // N
-  double squeeze = 0.0;  // N, ≥ 0
-  Vec3 torque;           // N·m
-};
 
 // Adds the control's per-node forces for the body at `positions` (#V, m) to `forces` (#V, N).
 void add_control_forces(const SoftBodyModel& model, std::span<const Vec3> positions,
                         const BodyControl& control, std::span<Vec3> forces);
-
-// One control of a plan, held for `steps` propagation steps (steps × sim_steps_per_step
-// simulator steps of dt).
-struct ControlStep {
-  BodyControl control;
-  int steps = 0;
-};
 
 struct KinodynamicProblem {
   PlannerKind kind = PlannerKind::kKinodynamicRrt;  // is_kinodynamic(kind)
@@ -64,13 +52,6 @@ struct KinodynamicProblem {
 
 // Simulator steps in one propagation step: step_duration / dt, rounded, at least 1.
 [[nodiscard]] int sim_steps_per_step(const KinodynamicSettings& settings, double dt);
-
-enum class KinodynamicEnd {
-  kSolved,       // an exact solution: the goal test passed at the end of the last control
-  kBudget,       // planner.kinodynamic.max_propagations ran out; the closest state is returned
-  kDeadline,     // the stop's deadline; the closest state is returned
-  kInterrupted,  // the stop's interrupt flag
-};
 
 struct KinodynamicPlan {
   KinodynamicEnd end = KinodynamicEnd::kBudget;

@@ -1,6 +1,6 @@
 // Output files that never write through a symbolic link (softplan/base/output_file.hpp).
 
-#include "softplan/base/output_file.hpp"
+#include "base/output_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

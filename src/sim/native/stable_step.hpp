@@ -21,7 +21,7 @@
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 

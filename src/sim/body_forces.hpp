@@ -7,7 +7,7 @@
 #include <span>
 
 #include "softplan/geometry/vec3.hpp"
-#include "softplan/sim/soft_body_model.hpp"
+#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 
