@@ -1,6 +1,7 @@
 #pragma once
-// Result<T>: a value, or the errors that prevented it; notices may accompany either. The MuJoCo /
-// Jolt style of reporting input problems as values rather than exceptions.
+/// @file
+/// Result<T>: a value, or the errors that prevented it; notices may accompany either. The MuJoCo /
+/// Jolt style of reporting input problems as values rather than exceptions.
 
 #include <optional>
 #include <utility>
@@ -29,7 +30,7 @@ class Result {
   T* operator->() { return &*value_; }
   const T* operator->() const { return &*value_; }
 
-  // All diagnostics: errors (when !ok()) and notices.
+  /// All diagnostics: errors (when !ok()) and notices.
   [[nodiscard]] const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
   std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
 

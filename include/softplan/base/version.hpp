@@ -1,5 +1,6 @@
 #pragma once
-// The library's version (CMake's project version), as written into every report.
+/// @file
+/// The library's version (CMake's project version), as written into every report.
 
 #include <string_view>
 

@@ -1,5 +1,6 @@
 #pragma once
-// Mat3: a row-major 3x3 matrix, used for rigid rotations of obstacles.
+/// @file
+/// Mat3: a row-major 3x3 matrix, used for rigid rotations of obstacles.
 
 #include <array>
 
@@ -30,8 +31,8 @@ constexpr Mat3 operator*(const Mat3& a, const Mat3& b) {
   return r;
 }
 
-// Rotation from Euler angles in degrees, applied about the fixed x, then y, then z axes:
-// R = Rz(z) * Ry(y) * Rx(x). This is the convention of the scene format's `rotation_deg`.
+/// Rotation from Euler angles in degrees, applied about the fixed x, then y, then z axes:
+/// R = Rz(z) * Ry(y) * Rx(x). This is the convention of the scene format's `rotation_deg`.
 Mat3 rotation_from_euler_deg(const Vec3& angles_deg);
 
 }  // namespace softplan

@@ -1,6 +1,7 @@
 #pragma once
-// Vec3: three doubles, SI units wherever they are positions (m), velocities (m/s) or forces (N).
-// A plain aggregate so that std::vector<Vec3> is one contiguous #V by 3 array of doubles.
+/// @file
+/// Vec3: three doubles, SI units wherever they are positions (m), velocities (m/s) or forces (N).
+/// A plain aggregate so that std::vector<Vec3> is one contiguous #V by 3 array of doubles.
 
 #include <cmath>
 
@@ -48,7 +49,7 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 constexpr double squared_norm(const Vec3& a) { return dot(a, a); }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-// Unit vector along a; the zero vector stays zero (no NaN).
+/// Unit vector along a; the zero vector stays zero (no NaN).
 inline Vec3 normalized(const Vec3& a) {
   const double n = norm(a);
   return n > 0.0 ? a / n : Vec3{};

@@ -1,6 +1,7 @@
 #pragma once
-// report.json: the serialisation of a RunResult, described by docs/report.schema.json. Every
-// key appears once; non-finite numbers are written as null.
+/// @file
+/// report.json: the serialisation of a RunResult, described by docs/report.schema.json. Every
+/// key appears once; non-finite numbers are written as null.
 
 #include <string>
 
@@ -8,11 +9,11 @@
 
 namespace softplan::run {
 
-// Bumped on any change of the report's keys or their meaning. 3: tunnelled_nodes, the honest
-// max_penetration (material_monitor's measure_penetration), the tunnelled outcome and constraint.
+/// Bumped on any change of the report's keys or their meaning. 3: tunnelled_nodes, the honest
+/// max_penetration (material_monitor's measure_penetration), the tunnelled outcome and constraint.
 inline constexpr int kReportSchemaVersion = 5;
 
-// The report as pretty-printed JSON text (2-space indent, trailing newline).
+/// The report as pretty-printed JSON text (2-space indent, trailing newline).
 [[nodiscard]] std::string report_json(const RunResult& result);
 
 }  // namespace softplan::run

@@ -1,5 +1,6 @@
 #pragma once
-// Observers of a run: told of each recorded state, in order, on the simulation thread.
+/// @file
+/// Observers of a run: told of each recorded state, in order, on the simulation thread.
 
 #include <cstddef>
 #include <functional>
@@ -17,13 +18,13 @@ class RunObserver {
   RunObserver& operator=(const RunObserver&) = delete;
 
   virtual void on_step(const StepRecord& record) = 0;
-  // While the roadmap grows (every few hundred milestones): long growth is not silent.
+  /// While the roadmap grows (every few hundred milestones): long growth is not silent.
   virtual void on_planning(std::size_t /*milestones*/) {}
-  // After the last record, with the result (the report is not written yet).
+  /// After the last record, with the result (the report is not written yet).
   virtual void on_finish(const RunResult& /*result*/) {}
 };
 
-// A user callback as an observer.
+/// A user callback as an observer.
 class StepCallback final : public RunObserver {
  public:
   explicit StepCallback(std::function<void(const StepRecord&)> callback)

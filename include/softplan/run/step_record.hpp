@@ -1,7 +1,8 @@
 #pragma once
-// StepRecord: one recorded state of a run, measured once and handed to every observer (the
-// trajectory writer, the frame recorder, the progress line, user callbacks). Record 0 is the
-// state before the first step.
+/// @file
+/// StepRecord: one recorded state of a run, measured once and handed to every observer (the
+/// trajectory writer, the frame recorder, the progress line, user callbacks). Record 0 is the
+/// state before the first step.
 
 #include <cstdint>
 #include <vector>
@@ -12,31 +13,31 @@
 
 namespace softplan::run {
 
-// The planner's state at a step (the roadmap overlay of `--frames`). Valid during the call only.
+/// The planner's state at a step (the roadmap overlay of `--frames`). Valid during the call only.
 struct PlanView {
   const Roadmap* roadmap = nullptr;
-  const std::vector<MilestoneId>* path = nullptr;           // the current planned path
-  const std::vector<RemovedEdge>* removed_edges = nullptr;  // so far
+  const std::vector<MilestoneId>* path = nullptr;           ///< the current planned path
+  const std::vector<RemovedEdge>* removed_edges = nullptr;  ///< so far
 };
 
 struct StepRecord {
-  std::int64_t index = 0;  // 0 = the initial state, then one per step
-  double time = 0.0;       // s, the run clock (cumulative across snapshot restores)
-  Vec3 centroid;           // m, mass-weighted
+  std::int64_t index = 0;  ///< 0 = the initial state, then one per step
+  double time = 0.0;       ///< s, the run clock (cumulative across snapshot restores)
+  Vec3 centroid;           ///< m, mass-weighted
   double volume_ratio = 1.0;
   double max_spring_strain = 0.0;
-  std::int32_t contacts = 0;         // vertex + edge contacts of the last step
-  double kinetic_energy = 0.0;       // J
-  double max_penetration = 0.0;      // m, the step's honest penetration (measure_penetration): the
-                                     // deepest node inside an obstacle, or past the face it entered
-  std::int32_t tunnelled_nodes = 0;  // nodes that tunnelled through an obstacle in this step
-  // Planning runs: the segment being followed (or driven back along); -1 when none.
+  std::int32_t contacts = 0;         ///< vertex + edge contacts of the last step
+  double kinetic_energy = 0.0;       ///< J
+  double max_penetration = 0.0;      ///< m, the step's honest penetration (measure_penetration): the
+                                     ///< deepest node inside an obstacle, or past the face it entered
+  std::int32_t tunnelled_nodes = 0;  ///< nodes that tunnelled through an obstacle in this step
+  /// Planning runs: the segment being followed (or driven back along); -1 when none.
   MilestoneId segment_from = -1;
   MilestoneId segment_to = -1;
-  bool returning = false;  // driving back to a milestone after a broken segment
+  bool returning = false;  ///< driving back to a milestone after a broken segment
   int replans = 0;
-  const Simulator* sim = nullptr;  // the body at this state (positions for frames)
-  PlanView plan;                   // roadmap == nullptr in free runs and in record 0
+  const Simulator* sim = nullptr;  ///< the body at this state (positions for frames)
+  PlanView plan;                   ///< roadmap == nullptr in free runs and in record 0
 };
 
 }  // namespace softplan::run

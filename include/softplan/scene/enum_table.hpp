@@ -1,7 +1,8 @@
 #pragma once
-// EnumTable: the one list of an enumeration's names (name <-> value). The scene loader reads
-// with it, the reports write with it, the CLI offers its names, and the docs are checked
-// against it (tests/scene/enum_tables_test.cpp), so a name is written exactly once.
+/// @file
+/// EnumTable: the one list of an enumeration's names (name <-> value). The scene loader reads
+/// with it, the reports write with it, the CLI offers its names, and the docs are checked
+/// against it (tests/scene/enum_tables_test.cpp), so a name is written exactly once.
 
 #include <optional>
 #include <span>
@@ -22,7 +23,7 @@ class EnumTable {
  public:
   constexpr explicit EnumTable(std::span<const EnumName<E>> entries) : entries_(entries) {}
 
-  // The value's name; every value of E is in its table (checked by the tests).
+  /// The value's name; every value of E is in its table (checked by the tests).
   [[nodiscard]] constexpr std::string_view name(E value) const {
     for (const EnumName<E>& e : entries_)
       if (e.value == value) return e.name;
@@ -39,7 +40,7 @@ class EnumTable {
     for (const EnumName<E>& e : entries_) out.push_back(e.name);
     return out;
   }
-  // "a|b|c" for help texts, "a, b, c" for messages.
+  /// "a|b|c" for help texts, "a, b, c" for messages.
   [[nodiscard]] std::string joined(std::string_view separator) const {
     std::string out;
     for (const EnumName<E>& e : entries_) {

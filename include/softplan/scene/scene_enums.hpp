@@ -1,6 +1,7 @@
 #pragma once
-// The name tables of the scene's enumerations (enum_table.hpp): the scene-file spelling of each
-// value. Adding a value is one row here (plus its implementation in its layer).
+/// @file
+/// The name tables of the scene's enumerations (enum_table.hpp): the scene-file spelling of each
+/// value. Adding a value is one row here (plus its implementation in its layer).
 
 #include "softplan/scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
