@@ -4,6 +4,7 @@
 
 namespace softplan {
 
+/// The exit status of every softplan command (RunResult::exit_status maps a run's outcome to it).
 enum class ExitCode : int {
   kSuccess = 0,        ///< the command did what was asked (a run reached its goal)
   kInternalError = 1,  ///< a bug or an environment failure (cannot write output, no GL context)
@@ -18,6 +19,7 @@ enum class ExitCode : int {
   kTerminated = 143,   ///< SIGTERM (128 + 15)
 };
 
+/// The code as the integer a process exits with (std::exit, main's return value).
 constexpr int to_int(ExitCode code) { return static_cast<int>(code); }
 
 }  // namespace softplan

@@ -6,6 +6,8 @@
 
 namespace softplan {
 
+/// The version string, "MAJOR.MINOR.PATCH" as CMake's project() declares it (report.json
+/// "softplan_version", `softplan --version`).
 [[nodiscard]] std::string_view softplan_version();
 
 }  // namespace softplan

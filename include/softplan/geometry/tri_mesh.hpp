@@ -13,17 +13,20 @@
 
 namespace softplan {
 
+/// One triangle: three indices into TriMesh::vertices, counter-clockwise seen from outside.
 using Face = std::array<std::int32_t, 3>;
-using Edge = std::array<std::int32_t, 2>;  ///< always stored with [0] < [1]
+using Edge = std::array<std::int32_t, 2>;  ///< a mesh edge's vertex indices, always [0] < [1]
 
+/// A triangle mesh as two flat arrays (see the file comment).
 struct TriMesh {
-  std::vector<Vec3> vertices;
-  std::vector<Face> faces;
+  std::vector<Vec3> vertices;  ///< #V positions, m
+  std::vector<Face> faces;     ///< #F triangles, outward normals (counter-clockwise from outside)
 };
 
+/// An axis-aligned box; min ≤ max in every coordinate for a non-empty box.
 struct Aabb {
-  Vec3 min;
-  Vec3 max;
+  Vec3 min;  ///< the lower corner, m
+  Vec3 max;  ///< the upper corner, m
 };
 
 /// Whether p lies in the closed box (false for a NaN coordinate).
@@ -32,14 +35,17 @@ struct Aabb {
          p.y <= box.max.y && p.z <= box.max.z;
 }
 
-/// Axis-aligned bounding box of the vertices; {0,0} for an empty mesh.
+/// Axis-aligned bounding box of the vertices; {0,0} for an empty mesh (both corners at the origin).
 Aabb bounding_box(const std::vector<Vec3>& points);
 
-/// Mean of the vertex positions (the unweighted centroid of the node cloud).
+/// Mean of the vertex positions (the unweighted centroid of the node cloud); the origin for no
+/// points.
 Vec3 vertex_centroid(const std::vector<Vec3>& points);
 
-/// Rigid transform in place: x -> R*(s*x) + t.
+/// Rigid transform in place: x -> R*(s*x) + t (scale s first, then rotation R, then the
+/// translation t in m; a similarity rather than rigid when s ≠ 1). Faces are unchanged.
 void transform_mesh(TriMesh& mesh, const Mat3& rotation, double scale, const Vec3& translation);
+/// Moves every vertex by `translation` (m) in place: x -> x + t.
 void translate_mesh(TriMesh& mesh, const Vec3& translation);
 
 }  // namespace softplan
