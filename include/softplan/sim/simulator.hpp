@@ -22,6 +22,7 @@ namespace softplan {
 /// Whether a snapshot fits a simulator; `message` says why not.
 struct SnapshotCheck {
   std::string message;  ///< empty when it fits
+  /// Whether the snapshot fits (message is empty).
   [[nodiscard]] bool ok() const { return message.empty(); }
 };
 
@@ -30,23 +31,30 @@ struct SnapshotCheck {
 [[nodiscard]] SnapshotCheck check_snapshot(const SimSnapshot& snapshot, std::string_view backend,
                                            std::uint64_t model_fingerprint, std::size_t nodes);
 
+/// A soft-body simulator: one body (a SoftBodyModel) among the scene's obstacles, stepped by a
+/// time step, driven by external forces or a kinematic node, with bit-exact snapshots. Made by
+/// make_simulator; numerical trouble is a status (status()), never an exception.
 class Simulator {
  public:
-  virtual ~Simulator() = default;
-  Simulator() = default;
-  Simulator(const Simulator&) = delete;
-  Simulator& operator=(const Simulator&) = delete;
+  virtual ~Simulator() = default;  ///< releases the backend's resources
+  Simulator() = default;           ///< for the backends' constructors
+  Simulator(const Simulator&) = delete;             ///< not copyable (use snapshot())
+  Simulator& operator=(const Simulator&) = delete;  ///< not copyable (use restore())
 
+  /// The backend's name, as in simulator_backend_names() ("native", "bullet").
   [[nodiscard]] virtual std::string_view backend_name() const = 0;
+  /// The constant body model this simulator steps (shared with the planner and the monitor).
   [[nodiscard]] virtual const SoftBodyModel& model() const = 0;
 
   /// Advances by dt seconds (one step). Returns the status after the step; an unstable simulator
   /// does nothing and returns its status again.
   virtual const SimStatus& step(double dt) = 0;
 
-  [[nodiscard]] virtual std::span<const Vec3> positions() const = 0;   ///< #V
-  [[nodiscard]] virtual std::span<const Vec3> velocities() const = 0;  ///< #V
+  [[nodiscard]] virtual std::span<const Vec3> positions() const = 0;   ///< #V node positions, m
+  [[nodiscard]] virtual std::span<const Vec3> velocities() const = 0;  ///< #V node velocities, m/s
+  /// The simulator's own clock, s (rewound by restore(), unlike the run's RunClock).
   [[nodiscard]] virtual double time() const = 0;
+  /// Steps taken, as of the clock (rewound by restore()).
   [[nodiscard]] virtual std::int64_t step_count() const = 0;
 
   /// Per-node external forces (N) applied during the next step only; #V entries. Followers call
@@ -56,14 +64,18 @@ class Simulator {
   /// Drives `node` kinematically: from the next step on its position follows `target` (m) with
   /// velocity `velocity` (m/s) until released or driven elsewhere. The drag follower's lever.
   virtual void drive_node(std::int32_t node, const Vec3& target, const Vec3& velocity) = 0;
+  /// Ends drive_node(): from the next step on the driven node moves freely again.
   virtual void release_driven_node() = 0;
 
+  /// Everything needed to continue bit-exactly from here, tagged with this backend and model.
   [[nodiscard]] virtual SimSnapshot snapshot() const = 0;
   /// Restores a snapshot of this backend and model (check_snapshot); clears an unstable status.
   /// A foreign or mismatched snapshot changes nothing and comes back as an error.
   [[nodiscard]] virtual SnapshotCheck restore(const SimSnapshot& snapshot) = 0;
 
+  /// What the last step measured (volume, pressure, strain, contacts, solver effort, stages).
   [[nodiscard]] virtual const StepStats& last_stats() const = 0;
+  /// kOk, or the instability detected and where; stays unstable until restore().
   [[nodiscard]] virtual const SimStatus& status() const = 0;
 };
 
