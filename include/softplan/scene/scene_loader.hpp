@@ -12,6 +12,11 @@
 
 namespace softplan {
 
+/// Loads and validates the scene file at `path` (YAML, `softplan: 1`; docs/scene-format.md): the
+/// Scene with SI values and every default filled in, mesh files read and repaired, plus its
+/// notices. Errors (all of them, sorted by line): an unreadable or non-regular file, YAML syntax,
+/// unknown or duplicate keys, wrong types, values out of range, invalid meshes, a start or goal
+/// outside world.bounds or inside an obstacle (the CLI exits 2, kBadInput).
 Result<Scene> load_scene(const std::string& path);
 
 /// Same, from text already in memory; `source_name` is used in messages and to resolve OBJ paths.
@@ -24,8 +29,8 @@ Result<std::string> read_scene_file(const std::string& path);
 /// ("body.stiffness", "obstacles.1.friction", "task.goal") and its value as YAML text ("500",
 /// "[1.2, 0, 0]", "prm").
 struct SceneOverride {
-  std::string key;
-  std::string yaml_value;
+  std::string key;         ///< dotted path ("body.stiffness", "obstacles.1.friction")
+  std::string yaml_value;  ///< the new value as YAML text ("500", "[1.2, 0, 0]", "prm")
 };
 
 /// The scene of `yaml_text` with each override applied (replacing the key, or adding it and the
