@@ -33,15 +33,21 @@ struct RunOverrides {
 /// The scene with the overrides applied.
 [[nodiscard]] Scene apply_overrides(Scene scene, const RunOverrides& overrides);
 
-/// The work a scene implies, refused up front when it cannot finish (docs/reliability.md,
-/// "Bounded work"): a roadmap of planner.max_milestones that would not fit in this machine's
-/// memory (roadmap_bytes_estimate), a motion resolution that makes one edge check test more
-/// than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
+/// The most states one straight-line edge check may test (the bounds' diagonal over
+/// planner.motion_resolution); check_bounded_work refuses a scene that asks for more.
 inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
+/// The memory a roadmap of planner.max_milestones milestones takes: 300 B plus 110 B per
+/// neighbour (k_nearest, or PRM*'s own k) each, as measured with OMPL 1.5.
 [[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner);  ///< bytes
 /// The kinodynamic planners' snapshot store at planner.kinodynamic.max_propagations (bytes); a
 /// kinodynamic scene grows no roadmap, and is refused when this does not fit.
 [[nodiscard]] double snapshot_store_bytes_estimate(const Scene& scene);
+/// The work a scene implies, refused up front when it cannot finish (docs/reliability.md,
+/// "Bounded work"): a roadmap of planner.max_milestones that would not fit in this machine's
+/// memory (roadmap_bytes_estimate), a motion resolution that makes one edge check test more
+/// than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
+/// A store or roadmap is refused above 80% of the physical memory; a scene without a task
+/// (nothing is planned) gets no diagnostics.
 [[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene);
 
 /// Every check a run makes on a scene before it builds anything: check_bounded_work, the backend
@@ -53,14 +59,18 @@ inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
 /// The cumulative clock of a run: simulated seconds advance with every step taken and never
 /// rewind (a snapshot restore rewinds only the simulator's own clock).
 struct RunClock {
-  double time = 0.0;       ///< s
+  double time = 0.0;       ///< s, simulated time summed over every step taken
   std::int64_t steps = 0;  ///< steps taken
+  /// Counts one step of dt seconds.
   void advance(double dt) {
     time += dt;
     ++steps;
   }
 };
 
+/// What one run shares, built once by create(): the scene with its overrides, the constant body
+/// model, the obstacle field, the moving obstacles, the simulator, the run clock and the
+/// interrupt flag (see the file comment). Movable, not copyable; a run drives it.
 class RunContext {
  public:
   /// Builds the model, the field and the simulator for `scene` with `overrides`. Errors: an
@@ -68,9 +78,13 @@ class RunContext {
   /// come with the value.
   static Result<RunContext> create(Scene scene, const RunOverrides& overrides = {});
 
+  /// The scene with the overrides applied (and `dt: auto` resolved into simulation.dt).
   [[nodiscard]] const Scene& scene() const { return scene_; }
+  /// The constant body model (springs, masses, rest shape) built once from scene().body.
   [[nodiscard]] const SoftBodyModel& model() const { return *model_; }
+  /// The same model as a shared pointer, for what outlives or shares it (planners, monitors).
   [[nodiscard]] const std::shared_ptr<const SoftBodyModel>& shared_model() const { return model_; }
+  /// The static obstacles (moving ones are left out), shared with the simulator and planner.
   [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
   /// The obstacles with a `motion` (empty when none move), on the simulator's clock.
   [[nodiscard]] const MovingObstacles& moving_obstacles() const { return *moving_; }
@@ -79,10 +93,15 @@ class RunContext {
   [[nodiscard]] StepWatch step_watch() const {
     return {field_.get(), moving_.get(), scene_.simulation.contact_margin};
   }
+  /// The run's simulator (the backend of RunOverrides::backend or simulation.backend).
   [[nodiscard]] Simulator& simulator() { return *sim_; }
+  /// The run's simulator, read-only.
   [[nodiscard]] const Simulator& simulator() const { return *sim_; }
+  /// The run's cumulative clock, advanced by the drivers with every step.
   [[nodiscard]] RunClock& clock() { return clock_; }
+  /// The run's cumulative clock, read-only.
   [[nodiscard]] const RunClock& clock() const { return clock_; }
+  /// The run's seed: scene().planner.seed (after RunOverrides::seed).
   [[nodiscard]] unsigned seed() const { return scene_.planner.seed; }
   /// `simulation.dt: auto`: the estimate scene().simulation.dt was resolved from (else empty).
   [[nodiscard]] const std::optional<StableStepEstimate>& stable_step() const {
@@ -95,10 +114,13 @@ class RunContext {
   /// value), ends the run at its next step or planner sample with outcome kInterrupted and a
   /// complete result. Must outlive the run.
   void set_interrupt(const std::atomic<int>* flag) { interrupt_ = flag; }
+  /// The flag set_interrupt() installed; nullptr when none.
   [[nodiscard]] const std::atomic<int>* interrupt() const { return interrupt_; }
+  /// The flag's value (the signal's number when a handler set it); 0 when not interrupted.
   [[nodiscard]] int interrupt_signal() const {
     return interrupt_ != nullptr ? interrupt_->load(std::memory_order_relaxed) : 0;
   }
+  /// Whether the flag is set (non-zero): the run should end now with kInterrupted.
   [[nodiscard]] bool interrupted() const {
     return interrupt_ != nullptr && interrupt_->load(std::memory_order_relaxed) != 0;
   }

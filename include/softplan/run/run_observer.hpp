@@ -10,13 +10,17 @@
 
 namespace softplan::run {
 
+/// An observer of a run (trajectory writer, frame recorder, progress line, user callback): the
+/// drivers call it on the simulation thread, in order.
 class RunObserver {
  public:
-  virtual ~RunObserver() = default;
-  RunObserver() = default;
-  RunObserver(const RunObserver&) = delete;
-  RunObserver& operator=(const RunObserver&) = delete;
+  virtual ~RunObserver() = default;  ///< destroys the derived observer
+  RunObserver() = default;           ///< for the derived observers' constructors
+  RunObserver(const RunObserver&) = delete;             ///< not copyable
+  RunObserver& operator=(const RunObserver&) = delete;  ///< not copyable
 
+  /// Each recorded state, record 0 (the initial state) first; the record is valid during the
+  /// call only.
   virtual void on_step(const StepRecord& record) = 0;
   /// While the roadmap grows (every few hundred milestones): long growth is not silent.
   virtual void on_planning(std::size_t /*milestones*/) {}
@@ -27,8 +31,10 @@ class RunObserver {
 /// A user callback as an observer.
 class StepCallback final : public RunObserver {
  public:
+  /// An observer that calls `callback` with every record (an empty function: does nothing).
   explicit StepCallback(std::function<void(const StepRecord&)> callback)
       : callback_(std::move(callback)) {}
+  /// Calls the callback with `record`.
   void on_step(const StepRecord& record) override {
     if (callback_) callback_(record);
   }
@@ -37,6 +43,7 @@ class StepCallback final : public RunObserver {
   std::function<void(const StepRecord&)> callback_;
 };
 
+/// The observers a driver tells of each record, in this order; they must outlive the run.
 using Observers = std::span<RunObserver* const>;
 
 }  // namespace softplan::run
