@@ -33,14 +33,18 @@ enum class RunOutcome {
                    ///< obstacle on the way (RunStats::tunnelled_nodes)
 };
 
+/// The report's spellings of RunOutcome (report.json "outcome").
 inline constexpr EnumName<RunOutcome> kRunOutcomeNames[] = {
     {"completed", RunOutcome::kCompleted},        {"success", RunOutcome::kSuccess},
     {"no_safe_path", RunOutcome::kNoSafePath},    {"roadmap_budget", RunOutcome::kRoadmapBudget},
     {"replan_budget", RunOutcome::kReplanBudget}, {"unstable", RunOutcome::kUnstable},
     {"time_budget", RunOutcome::kTimeBudget},     {"interrupted", RunOutcome::kInterrupted},
     {"bad_input", RunOutcome::kBadInput},         {"tunnelled", RunOutcome::kTunnelled}};
+/// RunOutcome <-> name, over kRunOutcomeNames.
 inline constexpr EnumTable<RunOutcome> kRunOutcomes{kRunOutcomeNames};
 
+/// The process exit code of an outcome: kCompleted and kSuccess 0, each failure its own
+/// (ExitCode; kInterrupted 130 — RunResult::exit_status names the signal).
 [[nodiscard]] ExitCode exit_code(RunOutcome outcome);
 
 /// How the body gets back to the last valid milestone after a broken segment.
@@ -49,17 +53,20 @@ enum class ReturnMode {
              ///< to restoring the milestone's snapshot
   kRestore,  ///< restore the simulator snapshot taken when the body arrived at the milestone
 };
+/// The spellings of ReturnMode (the CLI's return option, report.json "return_mode").
 inline constexpr EnumName<ReturnMode> kReturnModeNames[] = {{"drive", ReturnMode::kDrive},
                                                             {"restore", ReturnMode::kRestore}};
+/// ReturnMode <-> name, over kReturnModeNames.
 inline constexpr EnumTable<ReturnMode> kReturnModes{kReturnModeNames};
 
 /// Extremes and final values over every recorded state (the initial one and each step).
 struct RunStats {
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;     ///< simulator steps taken in the run (RunClock::steps)
   double sim_seconds = 0.0;   ///< the run clock: cumulative, a snapshot restore does not rewind it
-  double wall_seconds = 0.0;  ///< s
-  double min_volume_ratio = 1.0;
-  double max_spring_strain = 0.0;
+                              ///< (s)
+  double wall_seconds = 0.0;  ///< s, wall time of the whole run, planning included
+  double min_volume_ratio = 1.0;   ///< the smallest V / V0 of any recorded state
+  double max_spring_strain = 0.0;  ///< the largest (L − L0)/L0 of any spring in any state
   double max_penetration = 0.0;       ///< m (material_monitor's measure_penetration, every step)
   std::int32_t tunnelled_nodes = 0;   ///< distinct nodes that tunnelled at least once in the run
   double first_tunnel_time = -1.0;    ///< s, run clock of the first step with one; -1: none
@@ -68,25 +75,33 @@ struct RunStats {
   std::int64_t retried_steps = 0;     ///< steps retried in more sub-steps (StepStats::retries)
   std::int32_t recoveries = 0;        ///< guard trips recovered (simulation.recovery_halvings)
   double final_dt = 0.0;              ///< s, dt at the end (halved once per recovery)
+  /// @name Implicit solver
   /// The implicit integrator's solver, over all steps (zero for the explicit ones).
-  std::int32_t max_newton_iterations = 0;
+  /// @{
+  std::int32_t max_newton_iterations = 0;  ///< the most Newton iterations of one step
   std::int64_t newton_iterations = 0;  ///< summed
+                                       ///< (Newton iterations over all steps)
   std::int64_t linear_iterations = 0;  ///< summed
-  std::int32_t max_linear_iterations = 0;
+                                       ///< (conjugate-gradient iterations over all steps)
+  std::int32_t max_linear_iterations = 0;  ///< the most CG iterations of one step
   double max_solver_residual = 0.0;  ///< m/s, the largest final velocity residual of a step
-  double final_volume_ratio = 1.0;
-  double final_kinetic_energy = 0.0;  ///< J
-  Vec3 final_centroid;                ///< m
+  /// @}
+  double final_volume_ratio = 1.0;  ///< V / V0 of the last recorded state
+  double final_kinetic_energy = 0.0;  ///< J, of the last recorded state
+  Vec3 final_centroid;                ///< m, mass-weighted centroid of the last recorded state
 };
 
+/// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
+/// broke, where, and what was taken out of the roadmap.
 struct RemovedEdge {
   MilestoneId a = -1;  ///< the segment's start milestone
-  MilestoneId b = -1;
+  MilestoneId b = -1;  ///< the segment's end milestone
   MilestoneId returned_to = -1;  ///< where the body went back to: a, or an earlier milestone on
                                  ///< its way when `a` lies within one body radius of `where`
-  Vec3 from;                     ///< m
-  Vec3 to;                       ///< m
-  std::string constraint;        ///< "max_spring_strain" | "min_volume_ratio" | "stall" | "tunnelled"
+  Vec3 from;                     ///< m, milestone a's position
+  Vec3 to;                       ///< m, milestone b's position
+  /// The limit broken: "max_spring_strain" | "min_volume_ratio" | "stall" | "tunnelled"
+  std::string constraint;
   double value = 0.0;  ///< the reading that broke it (strain, V/V0, for a stall the distance (m)
                        ///< still to go, for tunnelling the nodes that tunnelled in the step)
   double limit = 0.0;  ///< the limit (for a stall: follower.stall_distance; tunnelling: 0)
@@ -100,8 +115,8 @@ struct RemovedEdge {
 
 /// What the point-robot planner tried (report.json: planning.planner).
 struct PlannerTrace {
-  SamplerKind sampler = SamplerKind::kUniform;
-  RoadmapCounters counters;
+  SamplerKind sampler = SamplerKind::kUniform;  ///< planner.sampler used
+  RoadmapCounters counters;  ///< sampler calls, milestones grown, edge checks, RRT queries
   int rounds = 0;                  ///< growth rounds while start and goal were unconnected
   int searches = 0;                ///< shortest-path searches
   int routes_found = 0;            ///< paths planned (the first and every replan's)
@@ -114,47 +129,52 @@ struct PlannerTrace {
 struct FailureReport {
   std::string budget;  ///< the setting that ran out ("planner.max_milestones", ...), or ""
   std::string hint;    ///< what the user might change
-  int replans_used = 0;
-  int max_replans = 0;
-  int removed_strain = 0;     ///< edges removed for max_spring_strain
+  int replans_used = 0;  ///< failed segments of the run (PlanningReport::replans)
+  int max_replans = 0;   ///< planner.max_replans
+  /// Edges removed for max_spring_strain; like the three below, it counts every failed-segment
+  /// record of that constraint (RemovedEdge), also those that left the edge in place.
+  int removed_strain = 0;
   int removed_volume = 0;     ///< ... for min_volume_ratio
   int removed_stall = 0;      ///< ... for a stalled follower
   int removed_tunnelled = 0;  ///< ... for a step in which a node tunnelled
-  int regions_blocked = 0;
-  int routes_found = 0;
-  std::size_t milestones = 0;
-  int max_milestones = 0;
+  int regions_blocked = 0;    ///< failures that sealed a place (RemovedEdge::block_radius > 0)
+  int routes_found = 0;       ///< paths planned (PlannerTrace::routes_found)
+  std::size_t milestones = 0;  ///< milestones in the roadmap at the end
+  int max_milestones = 0;      ///< planner.max_milestones
 };
 
 /// What a kinodynamic planner did (report.json: planning.kinodynamic), and the control sequence
 /// the run replayed.
 struct KinodynamicTrace {
   std::vector<ControlStep> controls;  ///< as replayed, from the start
-  int sim_steps_per_step = 1;
+  int sim_steps_per_step = 1;  ///< simulator steps in one propagation step (≥ 1)
   double step_duration = 0.0;  ///< s, one propagation step (sim_steps_per_step · dt)
-  KinodynamicEnd end = KinodynamicEnd::kBudget;
+  KinodynamicEnd end = KinodynamicEnd::kBudget;  ///< why planning stopped (solved, budget, ...)
   double plan_goal_distance = 0.0;  ///< m, the planner's goal cost at the plan's end
-  std::int64_t propagations = 0;
-  std::int64_t invalid_propagations = 0;
-  std::int64_t restores = 0;
-  std::int64_t planning_sim_steps = 0;
-  std::size_t tree_states = 0;
-  std::size_t peak_snapshots = 0;
-  std::size_t snapshot_bytes = 0;  ///< of one snapshot's state arrays (positions + velocities)
+  std::int64_t propagations = 0;  ///< propagation steps run (each restores or continues)
+  std::int64_t invalid_propagations = 0;  ///< ... that ended at a broken limit
+  std::int64_t restores = 0;  ///< snapshot restores (a continued chain needs none)
+  std::int64_t planning_sim_steps = 0;  ///< simulator steps taken while planning
+  std::size_t tree_states = 0;          ///< states the planner kept
+  std::size_t peak_snapshots = 0;       ///< snapshots alive at once, at most
+  std::size_t snapshot_bytes = 0;  ///< bytes of one snapshot's state arrays (positions +
+                                   ///< velocities)
   /// The replay ended where the plan did: the same goal verdict, no limit broken on the way.
   bool replay_matched = true;
 };
 
+/// The report's spellings of KinodynamicEnd (report.json planning.kinodynamic "end").
 inline constexpr EnumName<KinodynamicEnd> kKinodynamicEndNames[] = {
     {"solved", KinodynamicEnd::kSolved},
     {"max_propagations", KinodynamicEnd::kBudget},
     {"deadline", KinodynamicEnd::kDeadline},
     {"interrupted", KinodynamicEnd::kInterrupted}};
+/// KinodynamicEnd <-> name, over kKinodynamicEndNames.
 inline constexpr EnumTable<KinodynamicEnd> kKinodynamicEnds{kKinodynamicEndNames};
 
 /// What the point-robot loop did about moving obstacles (report.json: planning "moving_obstacles").
 struct MovingObstacleTrace {
-  MovingObstaclePolicy policy = MovingObstaclePolicy::kWait;
+  MovingObstaclePolicy policy = MovingObstaclePolicy::kWait;  ///< planner.moving_obstacles
   int waits = 0;              ///< times the body was held at a milestone for a moving obstacle
   double wait_seconds = 0.0;  ///< s of simulated time spent holding
   int temporary_blocks = 0;   ///< edges taken out for planner.wait_time
@@ -163,50 +183,60 @@ struct MovingObstacleTrace {
 
 /// What a planning run adds.
 struct PlanningReport {
-  PlannerKind planner = PlannerKind::kPrm;
-  FollowerKind follower = FollowerKind::kHybrid;
-  ReturnMode return_mode = ReturnMode::kDrive;
-  TaskSettings task;
-  ConstraintSettings limits;
+  PlannerKind planner = PlannerKind::kPrm;        ///< planner.type used (after overrides)
+  FollowerKind follower = FollowerKind::kHybrid;  ///< follower.type used (after overrides)
+  ReturnMode return_mode = ReturnMode::kDrive;    ///< PlanningOptions::return_mode used
+  TaskSettings task;                              ///< the scene's task: start, goal and test
+  ConstraintSettings limits;                      ///< the material limits segments were held to
   std::vector<MilestoneId> path;  ///< the last planned path (milestone ids)
-  std::vector<Vec3> path_positions;
+  std::vector<Vec3> path_positions;  ///< m, the positions of `path`'s milestones, in order
   std::vector<MilestoneId> visited;  ///< milestones the body arrived at, in order
-  std::vector<RemovedEdge> removed_edges;
-  int replans = 0;
+  std::vector<RemovedEdge> removed_edges;  ///< every failed segment, in order
+  int replans = 0;  ///< failed segments that led to a replan (at most planner.max_replans)
   int returns_restored = 0;       ///< drive-back returns that fell back to a snapshot
-  double distance_to_goal = 0.0;  ///< m, final centroid to the goal (goal region: farthest node out)
+  /// m, final centroid to the goal (goal region: farthest node out)
+  double distance_to_goal = 0.0;
   /// The final body against the whole goal test (measure_goal): with a goal region, how far the
   /// farthest node is outside it; with a goal orientation, the angle (degrees) off the direction.
   GoalReading final_goal;
   std::optional<KinodynamicTrace> kinodynamic;  ///< kinodynamic planners only
   std::optional<MovingObstacleTrace> moving;    ///< scenes with moving obstacles (point robot)
-  std::size_t milestones = 0;
-  std::size_t roadmap_edges = 0;
+  std::size_t milestones = 0;     ///< milestones in the roadmap at the end
+  std::size_t roadmap_edges = 0;  ///< edges in the roadmap at the end
   double plan_seconds = 0.0;  ///< wall time in roadmap growth and queries
-  PlannerTrace trace;
+                              ///< (s)
+  PlannerTrace trace;         ///< what the point-robot planner tried
+  /// @name Final roadmap
   /// The roadmap as the run left it (for plots and the Python API; not in report.json).
+  /// @{
   std::vector<Vec3> final_milestones;    ///< #milestones, indexed by MilestoneId, m
   std::vector<RoadmapEdge> final_edges;  ///< sorted by (a, b); removed edges are gone
+  /// @}
 
   [[nodiscard]] double path_length() const;  ///< m, the last path's polyline
 };
 
+/// Everything one run produced, in memory (see the file comment); report_json() writes it out.
 struct RunResult {
-  RunOutcome outcome = RunOutcome::kCompleted;
+  RunOutcome outcome = RunOutcome::kCompleted;  ///< how the run ended (exit code: exit_status())
   std::string message;  ///< one sentence: why it ended
-  std::string scene_path;
-  std::string scene_name;
-  std::string backend;
-  Integrator integrator = Integrator::kSemiImplicitEuler;
+  std::string scene_path;  ///< the scene file (Scene::source_path)
+  std::string scene_name;  ///< the scene's name (Scene::name)
+  std::string backend;     ///< the simulator backend that ran ("native", "bullet")
+  Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator used
   double dt = 0.0;  ///< s
+                    ///< (the time step used at the start: simulation.dt, or dt: auto's value)
+  /// @name dt: auto
   /// `dt: auto`: the estimate dt came from (stable_dt: the integrator's limit, infinity for
   /// backward Euler; omega_max: the fastest mode, rad/s).
-  bool dt_auto = false;
-  double stable_dt = 0.0;
-  double omega_max = 0.0;
-  std::size_t nodes = 0;
+  /// @{
+  bool dt_auto = false;     ///< whether the scene asked for `dt: auto`
+  double stable_dt = 0.0;   ///< s, the integrator's estimated stability limit (infinity: none)
+  double omega_max = 0.0;   ///< rad/s, the body's fastest mode
+  /// @}
+  std::size_t nodes = 0;  ///< the body's node count #V
   unsigned seed = 1;  ///< planner.seed (= simulation.seed)
-  RunStats stats;
+  RunStats stats;     ///< extremes and final values over every recorded state
   std::optional<SimStatus> instability;    ///< when kUnstable: step, node, quantity
   std::optional<PlanningReport> planning;  ///< scenes with a task
   std::optional<FailureReport> failure;    ///< planning runs that did not succeed
@@ -220,6 +250,8 @@ struct RunResult {
   /// run exits 128 + the signal's number (130 SIGINT, 143 SIGTERM; 130 when no signal is named).
   [[nodiscard]] int exit_status() const;
 
+  /// Whether the run did what was asked: a planning run reached its goal (kSuccess) or a free
+  /// run completed (kCompleted).
   [[nodiscard]] bool success() const {
     return outcome == RunOutcome::kSuccess || outcome == RunOutcome::kCompleted;
   }
