@@ -25,7 +25,9 @@ namespace softplan::run {
 struct RunOverrides {
   std::string backend;                     ///< "" = scene.simulation.backend
   std::optional<PlannerKind> planner;      ///< planner.type
+                                           ///< (empty: the scene's own)
   std::optional<FollowerKind> follower;    ///< follower.type
+                                           ///< (empty: the scene's own)
   std::optional<unsigned> seed;            ///< planner.seed and simulation.seed
   std::optional<double> max_wall_seconds;  ///< simulation.max_wall_seconds (s, 0: no limit)
 };
@@ -61,6 +63,7 @@ inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
 struct RunClock {
   double time = 0.0;       ///< s, simulated time summed over every step taken
   std::int64_t steps = 0;  ///< steps taken
+                           ///< (summed over the run, never rewound)
   /// Counts one step of dt seconds.
   void advance(double dt) {
     time += dt;

@@ -63,7 +63,7 @@ inline constexpr EnumTable<ReturnMode> kReturnModes{kReturnModeNames};
 struct RunStats {
   std::int64_t steps = 0;     ///< simulator steps taken in the run (RunClock::steps)
   double sim_seconds = 0.0;   ///< the run clock: cumulative, a snapshot restore does not rewind it
-                              ///< (s)
+                              ///< (s, RunClock::time at the end)
   double wall_seconds = 0.0;  ///< s, wall time of the whole run, planning included
   double min_volume_ratio = 1.0;   ///< the smallest V / V0 of any recorded state
   double max_spring_strain = 0.0;  ///< the largest (L − L0)/L0 of any spring in any state
@@ -203,8 +203,7 @@ struct PlanningReport {
   std::optional<MovingObstacleTrace> moving;    ///< scenes with moving obstacles (point robot)
   std::size_t milestones = 0;     ///< milestones in the roadmap at the end
   std::size_t roadmap_edges = 0;  ///< edges in the roadmap at the end
-  double plan_seconds = 0.0;  ///< wall time in roadmap growth and queries
-                              ///< (s)
+  double plan_seconds = 0.0;  ///< wall time in roadmap growth and queries, s
   PlannerTrace trace;         ///< what the point-robot planner tried
   /// @name Final roadmap
   /// The roadmap as the run left it (for plots and the Python API; not in report.json).

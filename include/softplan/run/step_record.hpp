@@ -18,6 +18,7 @@ struct PlanView {
   const Roadmap* roadmap = nullptr;  ///< the roadmap as it stands; nullptr: no planning (free run)
   const std::vector<MilestoneId>* path = nullptr;           ///< the current planned path
   const std::vector<RemovedEdge>* removed_edges = nullptr;  ///< so far
+                                                            ///< (the failed segments)
 };
 
 /// One recorded state of a run (see the file comment), in SI units; valid during the observer's
@@ -29,7 +30,7 @@ struct StepRecord {
   double volume_ratio = 1.0;       ///< V / V0 of the body now
   double max_spring_strain = 0.0;  ///< max over structural springs of (L − L0)/L0
   std::int32_t contacts = 0;         ///< vertex + edge contacts of the last step
-  double kinetic_energy = 0.0;       ///< J
+  double kinetic_energy = 0.0;       ///< J, the whole body's
   double max_penetration = 0.0;      ///< m, the step's honest penetration (measure_penetration):
                                      ///< the deepest node inside an obstacle, or past the face it
                                      ///< entered

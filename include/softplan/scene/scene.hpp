@@ -154,7 +154,7 @@ struct GoalRegion {
   GoalRegionKind kind = GoalRegionKind::kNone;  ///< goal_region.type; kNone: no region
   Vec3 center;                       ///< m, goal_region.center (required)
   Vec3 half_extents{0.5, 0.5, 0.5};  ///< kBox, m (axis-aligned)
-  double radius = 0.5;               ///< kSphere, m
+  double radius = 0.5;               ///< kSphere, m (goal_region.radius > 0)
 };
 
 /// `task.goal_orientation`: a body axis (in the rest mesh's frame) that must point along a world
@@ -164,7 +164,9 @@ struct GoalRegion {
 struct GoalOrientation {
   bool enabled = false;     ///< whether the task has a goal_orientation map (false: no test)
   Vec3 body_axis{1, 0, 0};  ///< unit, rest frame
+                            ///< (goal_orientation.body_axis, normalised; required)
   Vec3 direction{1, 0, 0};  ///< unit, world
+                            ///< (goal_orientation.direction body_axis must point along)
   double tolerance_deg = 15.0;  ///< degrees, the largest angle off `direction`, in (0, 180]
   bool symmetric = true;        ///< whether body_axis and its opposite count the same
 };
@@ -440,14 +442,15 @@ struct RenderSettings {
 /// Everything one scene file describes (see the file comment); made by load_scene.
 struct Scene {
   std::string source_path;  ///< the YAML file
+                            ///< (load_scene's path, or source_name; mesh paths resolve from it)
   std::string name;         ///< the scene's `name` (default: the file stem), used in outputs
   WorldSettings world;      ///< `world`: bounds and gravity
   std::vector<Obstacle> obstacles;  ///< `obstacles`, in file order (empty by default)
   BodySettings body;                ///< `body`: the soft body
   std::optional<TaskSettings> task;  ///< the drop scenes have none
-  PlannerSettings planner;           ///< `planner`
-  FollowerSettings follower;         ///< `follower`
-  SimulationSettings simulation;     ///< `simulation`
+  PlannerSettings planner;           ///< `planner`: the roadmap planner
+  FollowerSettings follower;         ///< `follower`: how the body is driven along the path
+  SimulationSettings simulation;     ///< `simulation`: the simulator
   BulletSettings bullet;             ///< `bullet`: the Bullet backend's own settings
   ConstraintSettings constraints;    ///< `constraints`: the material limits
   RenderSettings render;             ///< `render`: video output
