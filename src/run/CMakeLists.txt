@@ -3,6 +3,7 @@
 add_library(softplan_run STATIC
   run.cpp
   run_context.cpp
+  bounded_work.cpp
   run_result.cpp
   step_recorder.cpp
   free_run.cpp
