@@ -1,4 +1,6 @@
 #include "app/run_frames.hpp"
+#include "plan/roadmap.hpp"
+#include "sim/soft_body_model.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "plan/kinodynamic.hpp"
 #include "run/run_test_support.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/scene/scene_enums.hpp"
