@@ -44,7 +44,7 @@ set_tests_properties(api_reference_doxygen PROPERTIES LABELS style TIMEOUT 300)
 
 # Every header that declares functions has a source of the same name (scripts/header_sources.py).
 add_test(NAME header_per_source
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/header_sources.py ${PROJECT_SOURCE_DIR})
+  COMMAND ${SOFTPLAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/header_sources.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(header_per_source PROPERTIES LABELS style)
 
 # The Python bindings (pytest, Debian's interpreter and packages).

@@ -32,8 +32,8 @@ for h in "${headers[@]}"; do
     echo "$h: includes a third-party header"
     fail=1
   fi
-  if ! c++ -std=c++20 -fsyntax-only -Wall -Wextra -Werror -I "$include" -x c++ "$include/$h" \
-      > "$work/compile.log" 2>&1; then
+  if ! printf '#include "%s"\n' "$h" | c++ -std=c++20 -fsyntax-only -Wall -Wextra -Werror \
+      -I "$include" -x c++ - > "$work/compile.log" 2>&1; then
     echo "$h: does not compile on its own against the installed prefix:"
     head -5 "$work/compile.log"
     fail=1
