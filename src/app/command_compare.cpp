@@ -172,14 +172,9 @@ nlohmann::json to_json(const Scene& scene, const std::vector<BackendColumn>& col
           {"backends", std::move(backends)}};
 }
 
-int run_compare(const CompareArgs& args) {
-  Result<Scene> loaded = load_scene(args.scene_path);
-  print_diagnostics(loaded.diagnostics());
-  if (!loaded.ok()) return to_int(ExitCode::kBadInput);
-  const Scene& scene = loaded.value();
-
-  // Every backend name is checked before anything runs.
-  const std::vector<std::string> backends = split_backends(args.backends);
+// Every backend name is checked (and the scene's runnability) before anything runs.
+std::vector<Diagnostic> check_backends(const std::vector<std::string>& backends,
+                                       const Scene& scene) {
   std::vector<Diagnostic> errors;
   if (backends.empty()) {
     errors.push_back(make_error({}, "--backends", "no backend given (e.g. native,bullet)"));
@@ -198,6 +193,48 @@ int run_compare(const CompareArgs& args) {
     const std::vector<Diagnostic> body = run::check_runnable(scene);
     errors.insert(errors.end(), body.begin(), body.end());
   }
+  return errors;
+}
+
+// One backend's run into DIR/<backend>/; the exit code when it could not be made.
+std::optional<int> run_backend(const Scene& scene, const std::string& name,
+                               const std::string& out_dir, BackendColumn& column) {
+  column.backend = name;
+  run::RunOverrides overrides;
+  overrides.backend = name;
+  Result<run::RunContext> context = run::RunContext::create(scene, overrides);
+  print_diagnostics(context.diagnostics());
+  if (!context.ok()) return to_int(ExitCode::kBadInput);
+  std::string error;
+  const std::string dir = (std::filesystem::path(out_dir) / name).string();
+  // A folder of softplan's own inside the comparison's, with its own manifest.
+  const FolderStatus sub =
+      claim_output_folder(dir, /*chosen=*/false, {kReportFileName, kTrajectoryFileName}, error);
+  if (sub != FolderStatus::kOk) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
+    return to_int(sub == FolderStatus::kRefused ? ExitCode::kBadInput : ExitCode::kInternalError);
+  }
+  if (!run_into_directory(context.value(), {}, dir, {}, column.result, error)) {
+    std::fprintf(stderr, "softplan: %s\n", error.c_str());
+    return to_int(ExitCode::kInternalError);
+  }
+  if (column.result.outcome == run::RunOutcome::kBadInput) {
+    // The task's start or goal is not clear of the obstacles: the scene is at fault.
+    std::fprintf(stderr, "%s: error: task: %s\n", scene.source_path.c_str(),
+                 column.result.message.c_str());
+    return to_int(ExitCode::kBadInput);
+  }
+  return std::nullopt;
+}
+
+int run_compare(const CompareArgs& args) {
+  Result<Scene> loaded = load_scene(args.scene_path);
+  print_diagnostics(loaded.diagnostics());
+  if (!loaded.ok()) return to_int(ExitCode::kBadInput);
+  const Scene& scene = loaded.value();
+
+  const std::vector<std::string> backends = split_backends(args.backends);
+  const std::vector<Diagnostic> errors = check_backends(backends, scene);
   if (!errors.empty()) {
     print_diagnostics(errors);
     return to_int(ExitCode::kBadInput);
@@ -216,31 +253,8 @@ int run_compare(const CompareArgs& args) {
   std::vector<BackendColumn> columns;
   for (const std::string& name : backends) {
     BackendColumn column;
-    column.backend = name;
-    run::RunOverrides overrides;
-    overrides.backend = name;
-    Result<run::RunContext> context = run::RunContext::create(scene, overrides);
-    print_diagnostics(context.diagnostics());
-    if (!context.ok()) return to_int(ExitCode::kBadInput);
-    std::string error;
-    const std::string dir = (std::filesystem::path(args.out_dir) / name).string();
-    // A folder of softplan's own inside the comparison's, with its own manifest.
-    const FolderStatus sub =
-        claim_output_folder(dir, /*chosen=*/false, {kReportFileName, kTrajectoryFileName}, error);
-    if (sub != FolderStatus::kOk) {
-      std::fprintf(stderr, "softplan: %s\n", error.c_str());
-      return to_int(sub == FolderStatus::kRefused ? ExitCode::kBadInput : ExitCode::kInternalError);
-    }
-    if (!run_into_directory(context.value(), {}, dir, {}, column.result, error)) {
-      std::fprintf(stderr, "softplan: %s\n", error.c_str());
-      return to_int(ExitCode::kInternalError);
-    }
-    if (column.result.outcome == run::RunOutcome::kBadInput) {
-      // The task's start or goal is not clear of the obstacles: the scene is at fault.
-      std::fprintf(stderr, "%s: error: task: %s\n", scene.source_path.c_str(),
-                   column.result.message.c_str());
-      return to_int(ExitCode::kBadInput);
-    }
+    if (const std::optional<int> failed = run_backend(scene, name, args.out_dir, column))
+      return *failed;
     columns.push_back(std::move(column));
   }
 

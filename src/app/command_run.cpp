@@ -226,7 +226,8 @@ int run_command(const RunArgs& args) {
     std::fprintf(stderr, "softplan: warning: %s\n", result.warnings[k].c_str());
   }
   if (result.planning && !result.planning->trace.cache_note.empty())
-    std::fprintf(stderr, "softplan: roadmap cache %s: %s\n", result.planning->trace.cache.c_str(),
+    std::fprintf(stderr, "softplan: roadmap cache %s: %s\n",
+                 std::string(run::kRoadmapCacheStates.name(result.planning->trace.cache)).c_str(),
                  result.planning->trace.cache_note.c_str());
   return strict_exit(args.strict, result.warnings,
                      finish_frames(frames.get(), result.exit_status()));

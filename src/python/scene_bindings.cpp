@@ -60,9 +60,37 @@ py::dict task_dict(const Scene& s) {
   return d;
 }
 
+// Each obstacle's name and type; a mesh also says what it turned out to be
+// (docs/scene-format.md).
+std::vector<py::dict> obstacle_dicts(const Scene& s) {
+  std::vector<py::dict> out;
+  for (const Obstacle& o : s.obstacles) {
+    py::dict d;
+    d["name"] = o.name;
+    d["type"] = std::string(kObstacleKinds.name(o.kind));
+    if (o.kind == ObstacleKind::kMesh) {
+      d["path"] = o.mesh_path;
+      d["sides"] = std::string(kMeshSidesTable.name(o.sides));
+      d["triangles"] = o.mesh.faces.size();
+      d["solids"] = o.mesh_repairs.solids;
+      d["sheets"] = o.mesh_repairs.sheets;
+      d["repairs"] = describe_repairs(o.mesh_repairs);
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+py::dict limits_dict(const Scene& s) {
+  py::dict d;
+  d["max_spring_strain"] = s.constraints.max_spring_strain;
+  d["min_volume_ratio"] = s.constraints.min_volume_ratio;
+  return d;
+}
+
 // The scene's settings under their file keys (defaults filled in), SI units.
 py::dict settings_dict(const Scene& s) {
-  py::dict world, body, planner, follower, simulation, constraints, render;
+  py::dict world, body, planner, follower, simulation, render;
   world["bounds"] = py::dict(py::arg("min") = vec3(s.world.bounds.min),
                              py::arg("max") = vec3(s.world.bounds.max));
   world["gravity"] = vec3(s.world.gravity);
@@ -122,8 +150,6 @@ py::dict settings_dict(const Scene& s) {
   simulation["cg_iterations"] = m.cg_iterations;
   simulation["cg_tolerance"] = m.cg_tolerance;
   simulation["seed"] = m.seed;
-  constraints["max_spring_strain"] = s.constraints.max_spring_strain;
-  constraints["min_volume_ratio"] = s.constraints.min_volume_ratio;
   render["width"] = s.render.width;
   render["height"] = s.render.height;
   render["fps"] = s.render.fps;
@@ -135,7 +161,7 @@ py::dict settings_dict(const Scene& s) {
   d["planner"] = planner;
   d["follower"] = follower;
   d["simulation"] = simulation;
-  d["constraints"] = constraints;
+  d["constraints"] = limits_dict(s);
   d["render"] = render;
   return d;
 }
@@ -191,33 +217,8 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("body_stiffness",
                              [](const PyScene& s) { return s.scene.body.stiffness; })
       .def_property_readonly("gas_amount", [](const PyScene& s) { return s.scene.body.gas_amount; })
-      .def_property_readonly("obstacles",
-                             [](const PyScene& s) {
-                               std::vector<py::dict> out;
-                               for (const Obstacle& o : s.scene.obstacles) {
-                                 py::dict d;
-                                 d["name"] = o.name;
-                                 d["type"] = std::string(kObstacleKinds.name(o.kind));
-                                 if (o.kind == ObstacleKind::kMesh) {
-                                   // What the mesh turned out to be (docs/scene-format.md).
-                                   d["path"] = o.mesh_path;
-                                   d["sides"] = std::string(kMeshSidesTable.name(o.sides));
-                                   d["triangles"] = o.mesh.faces.size();
-                                   d["solids"] = o.mesh_repairs.solids;
-                                   d["sheets"] = o.mesh_repairs.sheets;
-                                   d["repairs"] = describe_repairs(o.mesh_repairs);
-                                 }
-                                 out.push_back(d);
-                               }
-                               return out;
-                             })
-      .def_property_readonly("limits",
-                             [](const PyScene& s) {
-                               py::dict d;
-                               d["max_spring_strain"] = s.scene.constraints.max_spring_strain;
-                               d["min_volume_ratio"] = s.scene.constraints.min_volume_ratio;
-                               return d;
-                             })
+      .def_property_readonly("obstacles", [](const PyScene& s) { return obstacle_dicts(s.scene); })
+      .def_property_readonly("limits", [](const PyScene& s) { return limits_dict(s.scene); })
       .def_property_readonly("overrides",
                              [](const PyScene& s) {
                                std::vector<std::pair<std::string, std::string>> out;

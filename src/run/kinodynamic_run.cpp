@@ -76,34 +76,38 @@ class KinodynamicRun {
     recorder_.record();
     const SimSnapshot start = sim_.snapshot();
     if (goal_reached(goal_, sim_.model(), sim_.positions(), centroid()))
-      return finish(RunOutcome::kSuccess, "the body starts at the goal", "");
+      return finish(RunOutcome::kSuccess, "the body starts at the goal", BudgetSetting::kNone);
     const KinodynamicProblem problem = make_problem(context_);
     const KinodynamicPlan plan = plan_kinodynamic(problem, sim_, planner_stop(context_, t0_));
     report_.plan_seconds = plan.seconds;
     KinodynamicTrace& trace = report_.kinodynamic.emplace(trace_of(plan, problem));
     if (!sim_.restore(start).ok())
-      return finish(RunOutcome::kUnstable, "internal: the start snapshot did not restore", "");
+      return finish(RunOutcome::kUnstable, "internal: the start snapshot did not restore",
+                    BudgetSetting::kNone);
     if (plan.end == KinodynamicEnd::kInterrupted)
-      return finish(RunOutcome::kInterrupted, "interrupted", "");
+      return finish(RunOutcome::kInterrupted, "interrupted", BudgetSetting::kNone);
     const Replay replay = replay_plan(trace);
     trace.replay_matched = replay.matched == plan.solved() && !replay.failed;
     if (replay.stopped) return stopped();
     if (replay.failed) {
       result_.instability = sim_.status().ok() ? std::nullopt : std::optional(sim_.status());
       return finish(RunOutcome::kUnstable,
-                    "internal: the replay broke a limit the plan kept (" + replay.why + ")", "");
+                    "internal: the replay broke a limit the plan kept (" + replay.why + ")",
+                    BudgetSetting::kNone);
     }
-    if (replay.matched) return finish(RunOutcome::kSuccess, "the goal test passed", "");
+    if (replay.matched)
+      return finish(RunOutcome::kSuccess, "the goal test passed", BudgetSetting::kNone);
     if (plan.end == KinodynamicEnd::kDeadline && context_.wall_deadline(t0_) <= Clock::now())
       return finish(RunOutcome::kTimeBudget,
                     "the wall-clock budget ran out while planning (simulation.max_wall_seconds = " +
                         number_text(scene_.simulation.max_wall_seconds) + " s)",
-                    "simulation.max_wall_seconds");
+                    BudgetSetting::kMaxWallSeconds);
     const bool deadline = plan.end == KinodynamicEnd::kDeadline;
-    const std::string budget =
-        deadline ? "planner.max_seconds" : "planner.kinodynamic.max_propagations";
+    const BudgetSetting budget =
+        deadline ? BudgetSetting::kMaxSeconds : BudgetSetting::kMaxPropagations;
     return finish(RunOutcome::kRoadmapBudget,
-                  "no control sequence reached the goal within " + budget + " (" +
+                  "no control sequence reached the goal within " +
+                      std::string(kBudgetSettings.name(budget)) + " (" +
                       std::to_string(plan.propagations) +
                       " propagations); the body was driven to the closest state found, " +
                       number_text(plan.goal_distance) + " m from the goal",
@@ -187,14 +191,15 @@ class KinodynamicRun {
   }
 
   RunResult stopped() {
-    if (context_.interrupted()) return finish(RunOutcome::kInterrupted, "interrupted", "");
+    if (context_.interrupted())
+      return finish(RunOutcome::kInterrupted, "interrupted", BudgetSetting::kNone);
     return finish(RunOutcome::kTimeBudget,
                   "the wall-clock budget ran out (simulation.max_wall_seconds = " +
                       number_text(scene_.simulation.max_wall_seconds) + " s)",
-                  "simulation.max_wall_seconds");
+                  BudgetSetting::kMaxWallSeconds);
   }
 
-  RunResult finish(RunOutcome outcome, std::string message, std::string budget) {
+  RunResult finish(RunOutcome outcome, std::string message, BudgetSetting budget) {
     result_.outcome = outcome;
     result_.message = std::move(message);
     if (outcome == RunOutcome::kInterrupted) result_.interrupt_signal = context_.interrupt_signal();
@@ -210,7 +215,7 @@ class KinodynamicRun {
                                    : norm(c - scene_.task->goal);
     if (!result_.success() && outcome != RunOutcome::kBadInput) {
       FailureReport f;
-      f.budget = std::move(budget);
+      f.budget = budget;
       f.hint = outcome == RunOutcome::kRoadmapBudget
                    ? "raise planner.kinodynamic.max_propagations or planner.max_force, or try "
                      "another planner.type"

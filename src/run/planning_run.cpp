@@ -31,18 +31,18 @@ Clock::time_point after_seconds(Clock::time_point t0, double seconds) {
   return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
-const char* failure_name(SegmentOutcome outcome, MaterialViolation v) {
-  if (outcome == SegmentOutcome::kStalled) return "stall";
+BrokenConstraint failure_name(SegmentOutcome outcome, MaterialViolation v) {
+  if (outcome == SegmentOutcome::kStalled) return BrokenConstraint::kStall;
   switch (v) {
     case MaterialViolation::kSpringStrain:
-      return "max_spring_strain";
+      return BrokenConstraint::kMaxSpringStrain;
     case MaterialViolation::kTunnelled:
-      return "tunnelled";
+      return BrokenConstraint::kTunnelled;
     case MaterialViolation::kVolumeLoss:
     case MaterialViolation::kNone:
       break;
   }
-  return "min_volume_ratio";
+  return BrokenConstraint::kMinVolumeRatio;
 }
 
 std::string seconds_text(double s) {
@@ -61,7 +61,7 @@ std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
 struct Ending {
   RunOutcome outcome;
   std::string message;
-  std::string budget;  // the setting that ran out, if any
+  BudgetSetting budget;  // the setting that ran out, if any
 };
 
 // Moving obstacles (docs/planning.md, "Moving obstacles"): a segment is blocked when a moving
@@ -138,7 +138,8 @@ class PlanningLoop {
     const Simulator& sim = sim_;
     if (goal_reached(goal_, sim.model(), sim.positions(),
                      mass_centroid(sim.model(), sim.positions())))
-      return Ending{RunOutcome::kSuccess, "the body starts within the goal tolerance", ""};
+      return Ending{RunOutcome::kSuccess, "the body starts within the goal tolerance",
+                    BudgetSetting::kNone};
     const Clock::time_point tp = Clock::now();
     initial_roadmap();
     const Result<MilestoneId> start = roadmap_.attach(task_.start);
@@ -147,9 +148,11 @@ class PlanningLoop {
       report_.trace.direct_connection = roadmap_.connect(start.value(), goal.value());
     report_.plan_seconds += seconds_since(tp);
     if (!start.ok())
-      return Ending{RunOutcome::kBadInput, "task.start: " + start.diagnostics()[0].message, ""};
+      return Ending{RunOutcome::kBadInput, "task.start: " + start.diagnostics()[0].message,
+                    BudgetSetting::kNone};
     if (!goal.ok())
-      return Ending{RunOutcome::kBadInput, "task.goal: " + goal.diagnostics()[0].message, ""};
+      return Ending{RunOutcome::kBadInput, "task.goal: " + goal.diagnostics()[0].message,
+                    BudgetSetting::kNone};
     if (std::optional<Ending> stopped = stop_ending()) return stopped;
     goal_id_ = goal.value();
     current_ = start.value();
@@ -171,13 +174,13 @@ class PlanningLoop {
       CachedRoadmap cached = load_cached_roadmap(*entry, roadmap_);
       report_.trace.cache_note = cached.note;
       if (cached.status == CacheLookup::kHit && roadmap_.import_graph(cached.graph).ok()) {
-        report_.trace.cache = "hit";
+        report_.trace.cache = RoadmapCacheState::kHit;
         roadmap_.reseed(scene_.planner.seed);
         return;
       }
-      report_.trace.cache = cached.status == CacheLookup::kStale      ? "stale"
-                            : cached.status == CacheLookup::kUnusable ? "unusable"
-                                                                      : "miss";
+      report_.trace.cache = cached.status == CacheLookup::kStale      ? RoadmapCacheState::kStale
+                            : cached.status == CacheLookup::kUnusable ? RoadmapCacheState::kUnusable
+                                                                      : RoadmapCacheState::kMiss;
     }
     const int wanted = scene_.planner.initial_milestones;
     const bool complete = roadmap_.grow(wanted, planner_stop()) == wanted;
@@ -205,12 +208,12 @@ class PlanningLoop {
   [[nodiscard]] std::optional<Ending> stop_ending() const {
     switch (stop_.due()) {
       case StopReason::kInterrupted:
-        return Ending{RunOutcome::kInterrupted, "interrupted", ""};
+        return Ending{RunOutcome::kInterrupted, "interrupted", BudgetSetting::kNone};
       case StopReason::kDeadline:
         return Ending{RunOutcome::kTimeBudget,
                       "the wall-clock budget ran out (simulation.max_wall_seconds = " +
                           seconds_text(scene_.simulation.max_wall_seconds) + ")",
-                      "simulation.max_wall_seconds"};
+                      BudgetSetting::kMaxWallSeconds};
       case StopReason::kNone:
         break;
     }
@@ -258,7 +261,7 @@ class PlanningLoop {
           chain_.push_back(current_);
           break;
         case SegmentOutcome::kGoalReached:
-          return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
+          return Ending{RunOutcome::kSuccess, "the goal test passed", BudgetSetting::kNone};
         case SegmentOutcome::kUnstable:
           return unstable("simulation unstable: ");
         case SegmentOutcome::kTimeUp:
@@ -271,7 +274,8 @@ class PlanningLoop {
       }
     }
     // The last segment ends with the goal test or a failure, never kArrived.
-    return Ending{RunOutcome::kUnstable, "internal: the path ended short of the goal", ""};
+    return Ending{RunOutcome::kUnstable, "internal: the path ended short of the goal",
+                  BudgetSetting::kNone};
   }
 
   // Whether a moving obstacle comes in the way of `segment` from time t on: at each time τ of the
@@ -387,7 +391,7 @@ class PlanningLoop {
                       "a moving obstacle broke a material limit while the body waited at "
                       "milestone " +
                           std::to_string(current_),
-                      ""};
+                      BudgetSetting::kNone};
     } while (sim_.time() < until - 0.5 * dt_);
     return std::nullopt;
   }
@@ -397,16 +401,16 @@ class PlanningLoop {
     if (query.end == QueryEnd::kInterrupted || (query.end == QueryEnd::kDeadline && stop_ending()))
       return stop_ending();
     const std::string size = std::to_string(roadmap_.milestone_count()) + " milestones";
-    std::string budget = "planner.max_milestones";
+    BudgetSetting budget = BudgetSetting::kMaxMilestones;
     std::string why = "within planner.max_milestones (" + size + ")";
     if (query.end == QueryEnd::kDeadline) {
-      budget = "planner.max_seconds";
+      budget = BudgetSetting::kMaxSeconds;
       why = "within planner.max_seconds (" + size + ")";
     } else if (query.end == QueryEnd::kPlannerGaveUp) {
-      budget = "planner.rrt_max_iterations";
+      budget = BudgetSetting::kRrtMaxIterations;
       why = "within planner.rrt_max_iterations of RRTConnect";
     } else if (query.end == QueryEnd::kNoFreeSpace) {
-      budget = "planner.max_milestones";
+      budget = BudgetSetting::kMaxMilestones;
       why = "before the sampler stopped finding free space (" + size + ")";
     }
     if (report_.trace.routes_found == 0)
@@ -450,7 +454,7 @@ class PlanningLoop {
       return Ending{RunOutcome::kReplanBudget,
                     "planner.max_replans (" + std::to_string(scene_.planner.max_replans) +
                         ") segments failed",
-                    "planner.max_replans"};
+                    BudgetSetting::kMaxReplans};
     return go_back(back_to, r.centroid);
   }
 
@@ -523,7 +527,7 @@ class PlanningLoop {
         case SegmentOutcome::kStopped:
           return stop_ending();
         case SegmentOutcome::kGoalReached:
-          return Ending{RunOutcome::kSuccess, "the goal test passed", ""};
+          return Ending{RunOutcome::kSuccess, "the goal test passed", BudgetSetting::kNone};
         case SegmentOutcome::kStalled:
         case SegmentOutcome::kViolated:  // checks are off: a node tunnelled on the way back
           restore = true;
@@ -538,7 +542,8 @@ class PlanningLoop {
       if (!restored.ok())  // a snapshot this loop took of this simulator: a bug if it happens
         return Ending{
             RunOutcome::kUnstable,
-            "restoring milestone " + std::to_string(target) + " failed: " + restored.message, ""};
+            "restoring milestone " + std::to_string(target) + " failed: " + restored.message,
+            BudgetSetting::kNone};
     }
     chain_.resize(back_to + 1);
     current_ = target;
@@ -573,30 +578,27 @@ class PlanningLoop {
 
   Ending unstable(const std::string& prefix) {
     result_.instability = sim_.status();
-    return Ending{RunOutcome::kUnstable, prefix + sim_.status().message, ""};
+    return Ending{RunOutcome::kUnstable, prefix + sim_.status().message, BudgetSetting::kNone};
   }
 
   [[nodiscard]] Ending sim_time_up(const std::string& where) const {
     return Ending{RunOutcome::kTimeBudget,
                   "simulated time ran out" + where +
                       " (simulation.max_time = " + seconds_text(scene_.simulation.max_time) + ")",
-                  "simulation.max_time"};
+                  BudgetSetting::kMaxTime};
   }
 
   [[nodiscard]] FailureReport failure_report(const Ending& ending) const {
     FailureReport f;
     f.budget = ending.budget;
-    f.replans_used = report_.replans;
     f.max_replans = scene_.planner.max_replans;
     for (const RemovedEdge& e : report_.removed_edges) {
-      if (e.constraint == "stall") ++f.removed_stall;
-      if (e.constraint == "max_spring_strain") ++f.removed_strain;
-      if (e.constraint == "min_volume_ratio") ++f.removed_volume;
-      if (e.constraint == "tunnelled") ++f.removed_tunnelled;
+      if (e.constraint == BrokenConstraint::kStall) ++f.removed_stall;
+      if (e.constraint == BrokenConstraint::kMaxSpringStrain) ++f.removed_strain;
+      if (e.constraint == BrokenConstraint::kMinVolumeRatio) ++f.removed_volume;
+      if (e.constraint == BrokenConstraint::kTunnelled) ++f.removed_tunnelled;
       if (e.block_radius > 0.0) ++f.regions_blocked;
     }
-    f.routes_found = report_.trace.routes_found;
-    f.milestones = roadmap_.milestone_count();
     f.max_milestones = scene_.planner.max_milestones;
     f.hint = failure_hint(ending.outcome);
     return f;

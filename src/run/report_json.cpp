@@ -33,7 +33,7 @@ json removed_edge_json(const RemovedEdge& e) {
           {"to_milestone", e.b},
           {"from", vec3_json(e.from)},
           {"to", vec3_json(e.to)},
-          {"constraint", e.constraint},
+          {"constraint", kBrokenConstraints.name(e.constraint)},
           {"value", finite_or_null(e.value)},
           {"limit", finite_or_null(e.limit)},
           {"where", vec3_json(e.where)},
@@ -42,15 +42,12 @@ json removed_edge_json(const RemovedEdge& e) {
           {"block_radius", finite_or_null(e.block_radius)},
           {"edge_removed", e.edge_removed},
           {"failures_here", e.failures_here},
-          {"edges_removed", e.edges_blocked}};
+          {"edges_blocked", e.edges_blocked}};
 }
 
 json planner_json(const PlanningReport& p) {
   const PlannerTrace& t = p.trace;
-  return {{"type", kPlannerKinds.name(p.planner)},
-          {"sampler", kSamplerKinds.name(t.sampler)},
-          {"milestones", p.milestones},
-          {"edges", p.roadmap_edges},
+  return {{"sampler", kSamplerKinds.name(t.sampler)},
           {"sampler_calls", t.counters.sampler_calls},
           {"milestones_grown", t.counters.milestones_grown},
           {"motion_checks", t.counters.motion_checks},
@@ -59,24 +56,20 @@ json planner_json(const PlanningReport& p) {
           {"searches", t.searches},
           {"routes_found", t.routes_found},
           {"direct_connection", t.direct_connection},
-          {"cache", t.cache}};
+          {"cache", kRoadmapCacheStates.name(t.cache)}};
 }
 
-json failure_json(const RunResult& r) {
-  const FailureReport& f = *r.failure;
-  return {{"kind", kRunOutcomes.name(r.outcome)},
-          {"budget", f.budget},  // "" when no budget ran out
+// The outcome, replans, routes found and roadmap size it explains are the report's own keys
+// (outcome, replans, planner_trace.routes_found, roadmap.milestones): not repeated here.
+json failure_json(const FailureReport& f) {
+  json by_constraint = json::object();
+  for (const EnumName<BrokenConstraint>& c : kBrokenConstraints.entries())
+    by_constraint[std::string(c.name)] = f.failures_for(c.value);
+  return {{"budget", kBudgetSettings.name(f.budget)},  // "" when no budget ran out
           {"hint", f.hint},
-          {"replans_used", f.replans_used},
           {"max_replans", f.max_replans},
-          {"edges_removed",
-           {{"max_spring_strain", f.removed_strain},
-            {"min_volume_ratio", f.removed_volume},
-            {"stall", f.removed_stall},
-            {"tunnelled", f.removed_tunnelled}}},
+          {"failures_by_constraint", std::move(by_constraint)},
           {"regions_blocked", f.regions_blocked},
-          {"routes_found", f.routes_found},
-          {"milestones", f.milestones},
           {"max_milestones", f.max_milestones}};
 }
 
@@ -113,8 +106,7 @@ void add_goal_extras(const PlanningReport& p, json& j) {
     json r = {{"type", kGoalRegionKinds.name(region.kind)}, {"center", vec3_json(region.center)}};
     if (region.kind == GoalRegionKind::kBox) r["half_extents"] = vec3_json(region.half_extents);
     if (region.kind == GoalRegionKind::kSphere) r["radius"] = finite_or_null(region.radius);
-    j["goal_region"] = std::move(r);
-    j["distance_to_region"] = finite_or_null(p.final_goal.distance);
+    j["goal_region"] = std::move(r);  // the distance to it: distance_to_goal
   }
   const GoalOrientation& o = p.task.goal_orientation;
   if (o.enabled) {
@@ -189,12 +181,12 @@ std::string report_json(const RunResult& r) {
   json j;
   j["schema_version"] = kReportSchemaVersion;
   j["softplan_version"] = std::string(softplan_version());
-  j["kind"] = r.planning ? "planning" : "free";
+  j["kind"] = kReportKinds.name(r.planning ? ReportKind::kPlanning : ReportKind::kFree);
   j["outcome"] = kRunOutcomes.name(r.outcome);
   j["success"] = r.success();
   j["exit_code"] = r.exit_status();
   j["message"] = r.message;
-  j["status"] = r.instability ? "unstable" : "ok";
+  j["status"] = kReportStatuses.name(r.instability ? ReportStatus::kUnstable : ReportStatus::kOk);
   j["scene"] = r.scene_path;
   j["scene_name"] = r.scene_name;
   j["backend"] = r.backend;
@@ -227,7 +219,7 @@ std::string report_json(const RunResult& r) {
   j["instability"] = instability_json(r.instability);
   if (r.planning) {
     add_planning(*r.planning, j);
-    if (r.failure) j["failure"] = failure_json(r);  // only a run that did not succeed
+    if (r.failure) j["failure"] = failure_json(*r.failure);  // only a run that did not succeed
   }
   // Names come from files and may hold any bytes: invalid UTF-8 is replaced, never thrown.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

@@ -35,6 +35,20 @@ int RunResult::exit_status() const {
                                                        : to_int(ExitCode::kInterrupted);
 }
 
+int FailureReport::failures_for(BrokenConstraint c) const {
+  switch (c) {
+    case BrokenConstraint::kMaxSpringStrain:
+      return removed_strain;
+    case BrokenConstraint::kMinVolumeRatio:
+      return removed_volume;
+    case BrokenConstraint::kStall:
+      return removed_stall;
+    case BrokenConstraint::kTunnelled:
+      return removed_tunnelled;
+  }
+  return 0;
+}
+
 double PlanningReport::path_length() const {
   double length = 0.0;
   for (std::size_t i = 1; i < path_positions.size(); ++i)

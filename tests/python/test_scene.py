@@ -85,3 +85,63 @@ def test_missing_file_raises(tmp_path):
     with pytest.raises(softplan.SceneError) as info:
         softplan.load_scene(tmp_path / "absent.yaml")
     assert "cannot open scene file" in str(info.value)
+
+
+# settings is written by hand from the Scene struct (scene_bindings.cpp). Two checks keep it the
+# scene file's: every key and value it gives is one the loader takes back unchanged, and the
+# loader's own key lists (its "allowed keys" message) hold no key that settings neither gives nor
+# names below as left out on purpose.
+NOT_IN_SETTINGS = {
+    "": {"softplan", "obstacles", "bullet"},
+    "body": {"mesh"},
+    "task": {"goal_region", "goal_orientation"},
+    "planner": {"kinodynamic", "moving_obstacles", "wait_time", "sampler", "sampler_std_dev",
+                "max_seconds", "edge_attempts", "passage_attempts", "rrt_range",
+                "rrt_max_iterations", "growth_step"},
+    "simulation": {"max_wall_seconds"},
+    "render": {"camera"},
+}
+
+
+def _as_overrides(settings):
+    pairs = {}
+    for section, value in settings.items():
+        if isinstance(value, dict):
+            pairs.update({f"{section}.{key}": v for key, v in value.items()})
+        else:
+            pairs[section] = value
+    return pairs
+
+
+def _allowed_keys(scene, section):
+    key = (section + "." if section else "") + "q" * 20
+    with pytest.raises(softplan.SceneError) as info:
+        scene.with_overrides({key: 1})
+    for d in info.value.diagnostics:
+        if "allowed keys: " in d:
+            # An empty name is no key a file can give (the list may end in a spare slot).
+            return set(d.split("allowed keys: ", 1)[1].split(", ")) - {""}
+    pytest.fail(f"no allowed keys for `{section}`: {info.value.diagnostics}")
+
+
+@pytest.mark.parametrize("name", ["narrow_gap.yaml", "drop_low_pressure.yaml"])
+def test_settings_are_keys_and_values_the_loader_takes_back(scenes, name):
+    scene = softplan.load_scene(scenes / name)
+    overrides = _as_overrides(scene.settings)
+    if scene.has_task:
+        # With a task the body starts at task.start, which settings repeats as body.position;
+        # the file may give only one of the two.
+        assert overrides.pop("body.position") == scene.task["start"]
+    again = scene.with_overrides(overrides)
+    assert again.settings == scene.settings
+
+
+def test_settings_cover_the_loaders_keys(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    settings = scene.settings
+    sections = [""] + [k for k, v in settings.items() if isinstance(v, dict)]
+    for section in sections:
+        given = set(settings) if section == "" else set(settings[section])
+        allowed = _allowed_keys(scene, section)
+        assert given <= allowed, (section, given - allowed)
+        assert allowed - given == NOT_IN_SETTINGS.get(section, set()), section

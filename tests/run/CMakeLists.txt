@@ -4,6 +4,7 @@ softplan_add_test(run_tests
     free_run_test.cpp
     planning_run_test.cpp
     report_json_test.cpp
+    report_schema_enums_test.cpp
     kinodynamic_run_test.cpp
   LIBS softplan_run nlohmann_json::nlohmann_json)
 

@@ -67,7 +67,7 @@ TEST(KinodynamicRunTest, SlowGapDefeatsTheDragFollower) {
   const RunResult r = run_with(scene, PlannerKind::kPrm, 1);
   EXPECT_FALSE(r.success()) << r.message;
   ASSERT_FALSE(r.planning->removed_edges.empty());
-  EXPECT_EQ(r.planning->removed_edges.front().constraint, "max_spring_strain");
+  EXPECT_EQ(r.planning->removed_edges.front().constraint, BrokenConstraint::kMaxSpringStrain);
 }
 
 // A budget too small for the ledge: an honest roadmap_budget naming the budget, the body left
@@ -78,7 +78,7 @@ TEST(KinodynamicRunTest, BudgetIsReportedWithTheClosestState) {
   const RunResult r = run_with(scene, PlannerKind::kKinodynamicRrt, 1);
   EXPECT_EQ(r.outcome, RunOutcome::kRoadmapBudget);
   ASSERT_TRUE(r.failure);
-  EXPECT_EQ(r.failure->budget, "planner.kinodynamic.max_propagations");
+  EXPECT_EQ(r.failure->budget, BudgetSetting::kMaxPropagations);
   EXPECT_EQ(r.planning->kinodynamic->end, KinodynamicEnd::kBudget);
   EXPECT_TRUE(r.planning->kinodynamic->replay_matched);
 }
@@ -124,7 +124,8 @@ TEST(KinodynamicRunTest, HybridFollowerEndsAlignedInsideTheRegion) {
   EXPECT_LE(g.orientation_error_deg, 15.0);
   const nlohmann::json j = nlohmann::json::parse(report_json(r));
   EXPECT_EQ(j["goal_region"]["type"], "box");
-  EXPECT_EQ(j["distance_to_region"], 0.0);
+  EXPECT_EQ(j["distance_to_goal"], 0.0);  // to the region: its farthest node
+  EXPECT_FALSE(j.contains("distance_to_region"));
   EXPECT_LE(j["orientation_error_deg"].get<double>(), 15.0);
 }
 

@@ -58,7 +58,6 @@ TEST_P(NarrowPassage, OutcomeOverFixedSeeds) {
       ASSERT_TRUE(r.failure.has_value()) << r.message;
       EXPECT_EQ(r.failure->removed_strain + r.failure->removed_volume + r.failure->removed_stall,
                 static_cast<int>(r.planning->removed_edges.size()));
-      EXPECT_EQ(r.failure->replans_used, r.planning->replans);
     }
   }
   const int needed = (target.min_hits_of_20 * kSeeds + 19) / 20;

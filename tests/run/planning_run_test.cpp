@@ -81,8 +81,9 @@ void expect_detour(const PlanningResult& r, const Scene& scene) {
   ASSERT_GE(r.plan.removed_edges.size(), 1U);
   EXPECT_EQ(r.plan.replans, static_cast<int>(r.plan.removed_edges.size()));
   for (const RemovedEdge& e : r.plan.removed_edges) {
-    EXPECT_TRUE(e.constraint == "max_spring_strain" || e.constraint == "min_volume_ratio");
-    if (e.constraint == "max_spring_strain") {
+    EXPECT_TRUE(e.constraint == BrokenConstraint::kMaxSpringStrain ||
+                e.constraint == BrokenConstraint::kMinVolumeRatio);
+    if (e.constraint == BrokenConstraint::kMaxSpringStrain) {
       EXPECT_GT(e.value, e.limit);
     } else {
       EXPECT_LT(e.value, e.limit);
@@ -128,8 +129,8 @@ TEST(PlanningRunTest, NoPathSceneIsRoadmapBudget) {
   EXPECT_EQ(r.run.outcome, RunOutcome::kRoadmapBudget) << r.run.message;
   EXPECT_EQ(exit_code(r.run.outcome), ExitCode::kRoadmapBudget);
   ASSERT_TRUE(r.run.failure.has_value());
-  EXPECT_EQ(r.run.failure->budget, "planner.max_milestones");
-  EXPECT_EQ(r.run.failure->routes_found, 0);
+  EXPECT_EQ(r.run.failure->budget, BudgetSetting::kMaxMilestones);
+  EXPECT_EQ(r.plan.trace.routes_found, 0);
   EXPECT_EQ(r.plan.milestones, static_cast<std::size_t>(scene.planner.max_milestones));
   EXPECT_EQ(r.run.stats.steps, 0);
 }
@@ -163,7 +164,7 @@ TEST(PlanningRunTest, ATunnelledStepIsAFailedEdge) {
   EXPECT_FALSE(r.run.success());
   ASSERT_FALSE(r.plan.removed_edges.empty()) << r.run.message;
   const RemovedEdge& first = r.plan.removed_edges[0];
-  EXPECT_EQ(first.constraint, "tunnelled");
+  EXPECT_EQ(first.constraint, BrokenConstraint::kTunnelled);
   EXPECT_GE(first.value, 1.0);  // nodes through in the failing step
   EXPECT_EQ(first.limit, 0.0);
   EXPECT_GT(r.run.stats.tunnelled_nodes, 0);
@@ -196,7 +197,7 @@ TEST(PlanningRunTest, AStallIsAFailedEdgeAndABodyThatFitsNoPassageHasNoSafePath)
   ASSERT_EQ(r.plan.removed_edges.size(), static_cast<std::size_t>(scene.planner.passage_attempts));
   for (std::size_t i = 0; i < r.plan.removed_edges.size(); ++i) {
     const RemovedEdge& e = r.plan.removed_edges[i];
-    EXPECT_EQ(e.constraint, "stall");
+    EXPECT_EQ(e.constraint, BrokenConstraint::kStall);
     EXPECT_TRUE(e.edge_removed);
     EXPECT_EQ(e.failures_here, static_cast<int>(i) + 1);
     // The place is sealed only at its last attempt: before that the hole is tried along other
@@ -241,7 +242,7 @@ TEST(PlanningRunTest, TheWallClockBudgetEndsTheRunWithACompleteResult) {
   const PlanningResult r = run(scene);
   EXPECT_EQ(r.run.outcome, RunOutcome::kTimeBudget) << r.run.message;
   ASSERT_TRUE(r.run.failure.has_value());
-  EXPECT_EQ(r.run.failure->budget, "simulation.max_wall_seconds");
+  EXPECT_EQ(r.run.failure->budget, BudgetSetting::kMaxWallSeconds);
   EXPECT_EQ(exit_code(r.run.outcome), ExitCode::kTimeBudget);
   ASSERT_EQ(r.records.size(), static_cast<std::size_t>(r.run.stats.steps) + 1);
   EXPECT_GT(r.plan.distance_to_goal, scene.task->goal_tolerance);
@@ -253,7 +254,7 @@ TEST(PlanningRunTest, SimulatedTimeRunningOutIsATimeBudget) {
   const PlanningResult r = run(scene);
   EXPECT_EQ(r.run.outcome, RunOutcome::kTimeBudget) << r.run.message;
   ASSERT_TRUE(r.run.failure.has_value());
-  EXPECT_EQ(r.run.failure->budget, "simulation.max_time");
+  EXPECT_EQ(r.run.failure->budget, BudgetSetting::kMaxTime);
 }
 
 TEST(PlanningRunTest, AnInterruptFlagEndsTheRunAsInterrupted) {
@@ -275,7 +276,7 @@ TEST(PlanningRunTest, ThePlannerTimeBudgetIsARoadmapBudget) {
   const PlanningResult r = run(scene);
   EXPECT_EQ(r.run.outcome, RunOutcome::kRoadmapBudget) << r.run.message;
   ASSERT_TRUE(r.run.failure.has_value());
-  EXPECT_EQ(r.run.failure->budget, "planner.max_seconds");
+  EXPECT_EQ(r.run.failure->budget, BudgetSetting::kMaxSeconds);
   EXPECT_LT(r.plan.milestones, 1'000'000U);
 }
 
@@ -311,9 +312,9 @@ TEST(PlanningRunTest, ACachedRoadmapGivesTheSameRunAsAGrownOne) {
   PlanningOptions options;
   options.roadmap_cache_dir = dir.path.string();
   const PlanningResult first = run(scene, options);
-  EXPECT_EQ(first.plan.trace.cache, "miss");
+  EXPECT_EQ(first.plan.trace.cache, RoadmapCacheState::kMiss);
   const PlanningResult second = run(scene, options);
-  EXPECT_EQ(second.plan.trace.cache, "hit") << second.plan.trace.cache_note;
+  EXPECT_EQ(second.plan.trace.cache, RoadmapCacheState::kHit) << second.plan.trace.cache_note;
   expect_same_run(fresh, first);
   expect_same_run(fresh, second);
   EXPECT_LT(second.plan.trace.counters.milestones_grown,
@@ -326,7 +327,7 @@ TEST(PlanningRunTest, AStaleCacheEntryIsNeverUsed) {
   PlanningOptions options;
   options.roadmap_cache_dir = dir.path.string();
   const PlanningResult fresh = run(scene, options);
-  ASSERT_EQ(fresh.plan.trace.cache, "miss");
+  ASSERT_EQ(fresh.plan.trace.cache, RoadmapCacheState::kMiss);
   // The same file name with another key inside (as a hash collision or a hand edit would leave).
   std::filesystem::path key_file;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path))
@@ -340,12 +341,12 @@ TEST(PlanningRunTest, AStaleCacheEntryIsNeverUsed) {
   text.insert(at + 5, "9");
   std::ofstream(key_file) << text;
   const PlanningResult again = run(scene, options);
-  EXPECT_EQ(again.plan.trace.cache, "stale");
+  EXPECT_EQ(again.plan.trace.cache, RoadmapCacheState::kStale);
   expect_same_run(fresh, again);
   // A changed obstacle is another key, so another entry: a miss, not a hit.
   Scene moved = scene;
   moved.obstacles[0].center.y += 0.01;
-  EXPECT_EQ(run(moved, options).plan.trace.cache, "miss");
+  EXPECT_EQ(run(moved, options).plan.trace.cache, RoadmapCacheState::kMiss);
 }
 
 }  // namespace

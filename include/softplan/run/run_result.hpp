@@ -78,6 +78,20 @@ struct RunStats {
   Vec3 final_centroid;                // m
 };
 
+// What broke a segment (report.json: removed_edges[].constraint).
+enum class BrokenConstraint {
+  kMaxSpringStrain,  // constraints.max_spring_strain
+  kMinVolumeRatio,   // constraints.min_volume_ratio
+  kStall,            // the follower stalled (follower.stall_time, stall_distance)
+  kTunnelled,        // body nodes passed through an obstacle in one step
+};
+inline constexpr EnumName<BrokenConstraint> kBrokenConstraintNames[] = {
+    {"max_spring_strain", BrokenConstraint::kMaxSpringStrain},
+    {"min_volume_ratio", BrokenConstraint::kMinVolumeRatio},
+    {"stall", BrokenConstraint::kStall},
+    {"tunnelled", BrokenConstraint::kTunnelled}};
+inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstraintNames};
+
 struct RemovedEdge {
   MilestoneId a = -1;  // the segment's start milestone
   MilestoneId b = -1;
@@ -85,7 +99,7 @@ struct RemovedEdge {
                                  // its way when `a` lies within one body radius of `where`
   Vec3 from;                     // m
   Vec3 to;                       // m
-  std::string constraint;        // "max_spring_strain" | "min_volume_ratio" | "stall" | "tunnelled"
+  BrokenConstraint constraint = BrokenConstraint::kMaxSpringStrain;
   double value = 0.0;  // the reading that broke it (strain, V/V0, for a stall the distance (m)
                        // still to go, for tunnelling the nodes that tunnelled in the step)
   double limit = 0.0;  // the limit (for a stall: follower.stall_distance; tunnelling: 0)
@@ -97,7 +111,24 @@ struct RemovedEdge {
   int edges_blocked = 0;      // edges removed with it (the failing one included)
 };
 
-// What the point-robot planner tried (report.json: planning.planner).
+// What became of planner.initial_milestones and the roadmap cache (report.json:
+// planner_trace.cache).
+enum class RoadmapCacheState {
+  kOff,       // no cache used (no --roadmap-cache, or rrt_connect)
+  kHit,       // the initial roadmap came from the cache
+  kMiss,      // no entry: grown (and stored when complete)
+  kStale,     // an entry whose key no longer matches: grown again
+  kUnusable,  // an entry that could not be read: grown again
+};
+inline constexpr EnumName<RoadmapCacheState> kRoadmapCacheStateNames[] = {
+    {"off", RoadmapCacheState::kOff},
+    {"hit", RoadmapCacheState::kHit},
+    {"miss", RoadmapCacheState::kMiss},
+    {"stale", RoadmapCacheState::kStale},
+    {"unusable", RoadmapCacheState::kUnusable}};
+inline constexpr EnumTable<RoadmapCacheState> kRoadmapCacheStates{kRoadmapCacheStateNames};
+
+// What the point-robot planner tried (report.json: planner_trace).
 struct PlannerTrace {
   SamplerKind sampler = SamplerKind::kUniform;
   RoadmapCounters counters;
@@ -105,24 +136,47 @@ struct PlannerTrace {
   int searches = 0;                // shortest-path searches
   int routes_found = 0;            // paths planned (the first and every replan's)
   bool direct_connection = false;  // the straight start–goal segment was valid for the point
-  std::string cache = "off";       // roadmap cache: off | hit | miss | stale | unusable
-  std::string cache_note;          // why a cache entry was not used or not written
+  RoadmapCacheState cache = RoadmapCacheState::kOff;
+  std::string cache_note;  // why a cache entry was not used or not written
 };
 
-// Why a run that did not succeed ended, with the counts behind the verdict.
+// The setting whose budget ran out (report.json: failure.budget, named by its scene key).
+enum class BudgetSetting {
+  kNone,  // no budget ran out (the failure had another cause)
+  kMaxMilestones,
+  kMaxSeconds,
+  kRrtMaxIterations,
+  kMaxReplans,
+  kMaxPropagations,
+  kMaxTime,
+  kMaxWallSeconds,
+};
+inline constexpr EnumName<BudgetSetting> kBudgetSettingNames[] = {
+    {"", BudgetSetting::kNone},
+    {"planner.max_milestones", BudgetSetting::kMaxMilestones},
+    {"planner.max_seconds", BudgetSetting::kMaxSeconds},
+    {"planner.rrt_max_iterations", BudgetSetting::kRrtMaxIterations},
+    {"planner.max_replans", BudgetSetting::kMaxReplans},
+    {"planner.kinodynamic.max_propagations", BudgetSetting::kMaxPropagations},
+    {"simulation.max_time", BudgetSetting::kMaxTime},
+    {"simulation.max_wall_seconds", BudgetSetting::kMaxWallSeconds}};
+inline constexpr EnumTable<BudgetSetting> kBudgetSettings{kBudgetSettingNames};
+
+// Why a run that did not succeed ended, with the counts behind the verdict. The outcome, the
+// replans, the routes found and the roadmap's size are the RunResult's and PlanningReport's.
 struct FailureReport {
-  std::string budget;  // the setting that ran out ("planner.max_milestones", ...), or ""
-  std::string hint;    // what the user might change
-  int replans_used = 0;
+  BudgetSetting budget = BudgetSetting::kNone;
+  std::string hint;  // what the user might change
   int max_replans = 0;
-  int removed_strain = 0;     // edges removed for max_spring_strain
+  int removed_strain = 0;     // failed segments for max_spring_strain
   int removed_volume = 0;     // ... for min_volume_ratio
   int removed_stall = 0;      // ... for a stalled follower
   int removed_tunnelled = 0;  // ... for a step in which a node tunnelled
   int regions_blocked = 0;
-  int routes_found = 0;
-  std::size_t milestones = 0;
   int max_milestones = 0;
+
+  // The failed segments that broke `c` (one of the counts above).
+  [[nodiscard]] int failures_for(BrokenConstraint c) const;
 };
 
 // What a kinodynamic planner did (report.json: planning.kinodynamic), and the control sequence
