@@ -55,6 +55,56 @@ TEST(ReportJson, PlanningReportHasEachFactOnce) {
   }
 }
 
+// A failed planning run: each fact of the roadmap, the planner and the failure under one key,
+// and the enumerated fields written from their tables.
+TEST(ReportJson, FailedPlanningRunKeepsEachFactInOnePlace) {
+  RunResult r = planning_result();
+  r.outcome = RunOutcome::kReplanBudget;
+  PlanningReport& p = *r.planning;
+  p.milestones = 40;
+  p.roadmap_edges = 90;
+  p.replans = 2;
+  p.trace.routes_found = 3;
+  p.trace.cache = RoadmapCacheState::kStale;
+  RemovedEdge e;
+  e.constraint = BrokenConstraint::kTunnelled;
+  e.edges_blocked = 4;
+  p.removed_edges = {e, e};
+  FailureReport f;
+  f.budget = BudgetSetting::kMaxReplans;
+  f.removed_tunnelled = 2;
+  r.failure = f;
+  const nlohmann::json j = nlohmann::json::parse(report_json(r));
+  EXPECT_EQ(j["roadmap"]["milestones"], 40);
+  EXPECT_EQ(j["roadmap"]["edges"], 90);
+  EXPECT_EQ(j["replans"], 2);
+  EXPECT_EQ(j["planner_trace"]["routes_found"], 3);
+  EXPECT_EQ(j["planner_trace"]["cache"], "stale");
+  EXPECT_EQ(j["removed_edges"][0]["constraint"], "tunnelled");
+  EXPECT_EQ(j["removed_edges"][0]["edges_blocked"], 4);
+  EXPECT_EQ(j["failure"]["budget"], "planner.max_replans");
+  EXPECT_EQ(
+      j["failure"]["failures_by_constraint"],
+      nlohmann::json(
+          {{"max_spring_strain", 0}, {"min_volume_ratio", 0}, {"stall", 0}, {"tunnelled", 2}}));
+  // The keys of schema version 5 that repeated these (docs/report-keys.md).
+  for (const char* gone : {"type", "milestones", "edges"})
+    EXPECT_FALSE(j["planner_trace"].contains(gone)) << gone;
+  for (const char* gone : {"kind", "milestones", "routes_found", "replans_used", "edges_removed"})
+    EXPECT_FALSE(j["failure"].contains(gone)) << gone;
+  EXPECT_FALSE(j["removed_edges"][0].contains("edges_removed"));
+  EXPECT_FALSE(j.contains("distance_to_region"));
+}
+
+TEST(ReportJson, NoBudgetIsAnEmptyName) {
+  RunResult r = planning_result();
+  r.outcome = RunOutcome::kUnstable;
+  r.failure.emplace();
+  const nlohmann::json j = nlohmann::json::parse(report_json(r));
+  EXPECT_EQ(j["failure"]["budget"], "");
+  EXPECT_EQ(kBudgetSettings.parse(""), BudgetSetting::kNone);
+}
+
 TEST(ReportJson, NonFiniteNumbersBecomeNull) {
   RunResult r;
   r.stats.final_volume_ratio = std::numeric_limits<double>::quiet_NaN();
