@@ -91,6 +91,22 @@ struct RunStats {
   Vec3 final_centroid;                ///< m, mass-weighted centroid of the last recorded state
 };
 
+/// What broke a segment (report.json: removed_edges[].constraint).
+enum class BrokenConstraint {
+  kMaxSpringStrain,  ///< constraints.max_spring_strain
+  kMinVolumeRatio,   ///< constraints.min_volume_ratio
+  kStall,            ///< the follower stalled (follower.stall_time, stall_distance)
+  kTunnelled,        ///< body nodes passed through an obstacle in one step
+};
+/// The report's name of each BrokenConstraint.
+inline constexpr EnumName<BrokenConstraint> kBrokenConstraintNames[] = {
+    {"max_spring_strain", BrokenConstraint::kMaxSpringStrain},
+    {"min_volume_ratio", BrokenConstraint::kMinVolumeRatio},
+    {"stall", BrokenConstraint::kStall},
+    {"tunnelled", BrokenConstraint::kTunnelled}};
+/// Lookup of kBrokenConstraintNames.
+inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstraintNames};
+
 /// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
 /// broke, where, and what was taken out of the roadmap.
 struct RemovedEdge {
@@ -100,8 +116,7 @@ struct RemovedEdge {
                                  ///< its way when `a` lies within one body radius of `where`
   Vec3 from;                     ///< m, milestone a's position
   Vec3 to;                       ///< m, milestone b's position
-  /// The limit broken: "max_spring_strain" | "min_volume_ratio" | "stall" | "tunnelled"
-  std::string constraint;
+  BrokenConstraint constraint = BrokenConstraint::kMaxSpringStrain;  ///< the limit broken
   double value = 0.0;  ///< the reading that broke it (strain, V/V0, for a stall the distance (m)
                        ///< still to go, for tunnelling the nodes that tunnelled in the step)
   double limit = 0.0;  ///< the limit (for a stall: follower.stall_distance; tunnelling: 0)
@@ -113,7 +128,23 @@ struct RemovedEdge {
   int edges_blocked = 0;      ///< edges removed with it (the failing one included)
 };
 
-/// What the point-robot planner tried (report.json: planning.planner).
+/// What became of planner.initial_milestones and the roadmap cache (planner_trace.cache).
+enum class RoadmapCacheState {
+  kOff,       ///< no cache used (no --roadmap-cache, or rrt_connect)
+  kHit,       ///< the initial roadmap came from the cache
+  kMiss,      ///< no entry: grown (and stored when complete)
+  kStale,     ///< an entry whose key no longer matches: grown again
+  kUnusable,  ///< an entry that could not be read: grown again
+};
+/// The report's name of each RoadmapCacheState.
+inline constexpr EnumName<RoadmapCacheState> kRoadmapCacheStateNames[] = {
+    {"off", RoadmapCacheState::kOff},       {"hit", RoadmapCacheState::kHit},
+    {"miss", RoadmapCacheState::kMiss},     {"stale", RoadmapCacheState::kStale},
+    {"unusable", RoadmapCacheState::kUnusable}};
+/// Lookup of kRoadmapCacheStateNames.
+inline constexpr EnumTable<RoadmapCacheState> kRoadmapCacheStates{kRoadmapCacheStateNames};
+
+/// What the point-robot planner tried (report.json: planner_trace).
 struct PlannerTrace {
   SamplerKind sampler = SamplerKind::kUniform;  ///< planner.sampler used
   RoadmapCounters counters;  ///< sampler calls, milestones grown, edge checks, RRT queries
@@ -121,26 +152,51 @@ struct PlannerTrace {
   int searches = 0;                ///< shortest-path searches
   int routes_found = 0;            ///< paths planned (the first and every replan's)
   bool direct_connection = false;  ///< the straight start–goal segment was valid for the point
-  std::string cache = "off";       ///< roadmap cache: off | hit | miss | stale | unusable
-  std::string cache_note;          ///< why a cache entry was not used or not written
+  RoadmapCacheState cache = RoadmapCacheState::kOff;  ///< what the roadmap cache did
+  std::string cache_note;  ///< why a cache entry was not used or not written
 };
 
-/// Why a run that did not succeed ended, with the counts behind the verdict.
+/// The setting whose budget ran out (report.json: failure.budget, named by its scene key).
+enum class BudgetSetting {
+  kNone,              ///< no budget ran out (the failure had another cause)
+  kMaxMilestones,     ///< planner.max_milestones
+  kMaxSeconds,        ///< planner.max_seconds
+  kRrtMaxIterations,  ///< planner.rrt_max_iterations
+  kMaxReplans,        ///< planner.max_replans
+  kMaxPropagations,   ///< planner.kinodynamic.max_propagations
+  kMaxTime,           ///< simulation.max_time
+  kMaxWallSeconds,    ///< simulation.max_wall_seconds
+};
+/// The report's name of each BudgetSetting: its scene key ("" for none).
+inline constexpr EnumName<BudgetSetting> kBudgetSettingNames[] = {
+    {"", BudgetSetting::kNone},
+    {"planner.max_milestones", BudgetSetting::kMaxMilestones},
+    {"planner.max_seconds", BudgetSetting::kMaxSeconds},
+    {"planner.rrt_max_iterations", BudgetSetting::kRrtMaxIterations},
+    {"planner.max_replans", BudgetSetting::kMaxReplans},
+    {"planner.kinodynamic.max_propagations", BudgetSetting::kMaxPropagations},
+    {"simulation.max_time", BudgetSetting::kMaxTime},
+    {"simulation.max_wall_seconds", BudgetSetting::kMaxWallSeconds}};
+/// Lookup of kBudgetSettingNames.
+inline constexpr EnumTable<BudgetSetting> kBudgetSettings{kBudgetSettingNames};
+
+/// Why a run that did not succeed ended, with the counts behind the verdict. The outcome, the
+/// replans, the routes found and the roadmap's size are the RunResult's and PlanningReport's.
 struct FailureReport {
-  std::string budget;  ///< the setting that ran out ("planner.max_milestones", ...), or ""
-  std::string hint;    ///< what the user might change
-  int replans_used = 0;  ///< failed segments of the run (PlanningReport::replans)
-  int max_replans = 0;   ///< planner.max_replans
-  /// Edges removed for max_spring_strain; like the three below, it counts every failed-segment
+  BudgetSetting budget = BudgetSetting::kNone;  ///< the setting that ran out, if one did
+  std::string hint;  ///< what the user might change
+  int max_replans = 0;  ///< planner.max_replans
+  /// Failed segments for max_spring_strain; like the three below, it counts every failed-segment
   /// record of that constraint (RemovedEdge), also those that left the edge in place.
   int removed_strain = 0;
   int removed_volume = 0;     ///< ... for min_volume_ratio
   int removed_stall = 0;      ///< ... for a stalled follower
   int removed_tunnelled = 0;  ///< ... for a step in which a node tunnelled
   int regions_blocked = 0;    ///< failures that sealed a place (RemovedEdge::block_radius > 0)
-  int routes_found = 0;       ///< paths planned (PlannerTrace::routes_found)
-  std::size_t milestones = 0;  ///< milestones in the roadmap at the end
-  int max_milestones = 0;      ///< planner.max_milestones
+  int max_milestones = 0;     ///< planner.max_milestones
+
+  /// The failed segments that broke `c` (one of the counts above).
+  [[nodiscard]] int failures_for(BrokenConstraint c) const;
 };
 
 /// What a kinodynamic planner did (report.json: planning.kinodynamic), and the control sequence
