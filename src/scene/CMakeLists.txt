@@ -5,6 +5,18 @@ add_library(softplan_scene STATIC
   goal_region.cpp
   moving_obstacles.cpp
   scene_loader.cpp
+  scene_reading.cpp
+  read_world.cpp
+  read_obstacles.cpp
+  read_obstacle_motion.cpp
+  read_task.cpp
+  read_body.cpp
+  read_planner.cpp
+  read_follower.cpp
+  read_simulation.cpp
+  read_constraints.cpp
+  read_render.cpp
+  check_placement.cpp
   scene_overrides.cpp
   yaml_reader.cpp
   did_you_mean.cpp
