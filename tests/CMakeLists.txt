@@ -15,7 +15,7 @@ function(softplan_add_test name)
 endfunction()
 
 # tests/fuzz is built separately (clang, scripts/fuzz.sh); tests/support holds shared headers.
-foreach(layer geometry scene sim sim/bullet plan follow run sweep render app reliability)
+foreach(layer geometry scene sim sim/bullet plan follow run sweep render app reliability style)
   add_subdirectory(${layer})
 endforeach()
 

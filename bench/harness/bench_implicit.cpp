@@ -1,4 +1,4 @@
-#include "app/bench_implicit.hpp"
+#include "harness/bench_implicit.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +13,7 @@
 #include "softplan/sim/soft_body_model.hpp"
 #include "softplan/sim/stable_step.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -226,4 +226,4 @@ void bench_implicit(bool quick, double budget, const std::function<void(BenchRow
   rigid_ball(add);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

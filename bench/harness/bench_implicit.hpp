@@ -5,11 +5,11 @@
 
 #include <functional>
 
-#include "app/bench_suite.hpp"
+#include "harness/bench_suite.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 
 // Adds the section's rows through `add`; `budget` is the wall time per timed figure (s).
 void bench_implicit(bool quick, double budget, const std::function<void(BenchRow)>& add);
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

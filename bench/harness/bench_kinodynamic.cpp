@@ -1,4 +1,4 @@
-#include "app/bench_kinodynamic.hpp"
+#include "harness/bench_kinodynamic.hpp"
 
 #include <chrono>
 #include <memory>
@@ -10,7 +10,7 @@
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -99,4 +99,4 @@ void bench_kinodynamic(bool quick, const std::function<void(BenchRow)>& add) {
   propagation_rows(add);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

@@ -6,10 +6,10 @@
 
 #include <functional>
 
-#include "app/bench_suite.hpp"
+#include "harness/bench_suite.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 
 void bench_kinodynamic(bool quick, const std::function<void(BenchRow)>& add);
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

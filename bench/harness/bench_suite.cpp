@@ -1,4 +1,4 @@
-#include "app/bench_suite.hpp"
+#include "harness/bench_suite.hpp"
 
 #include <malloc.h>
 
@@ -18,13 +18,13 @@
 #include <utility>
 #include <vector>
 
-#include "app/bench_implicit.hpp"
-#include "app/bench_kinodynamic.hpp"
-#include "app/bench_sweep.hpp"
-#include "app/bench_view.hpp"
-#include "app/planning_matrix.hpp"
-#include "app/run_directory.hpp"
 #include "app/shell_command.hpp"
+#include "harness/bench_implicit.hpp"
+#include "harness/bench_kinodynamic.hpp"
+#include "harness/bench_sweep.hpp"
+#include "harness/bench_view.hpp"
+#include "harness/planning_matrix.hpp"
+#include "softplan/base/output_file.hpp"
 #include "softplan/geometry/generators.hpp"
 #include "softplan/geometry/mesh_import.hpp"
 #include "softplan/geometry/mesh_repair.hpp"
@@ -41,7 +41,10 @@
 #include "softplan/sim/stable_step.hpp"
 #include "softplan/sweep/sweep_results.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
+
+using app::shell_quoted;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -913,4 +916,4 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   return report;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

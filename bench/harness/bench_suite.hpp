@@ -10,7 +10,7 @@
 
 #include "softplan/scene/scene.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 
 struct BenchOptions {
   bool quick = false;  // small sizes only: finishes in under a minute (CI checks it runs)
@@ -45,4 +45,4 @@ struct BenchReport {
 };
 BenchReport run_bench_suite(const BenchOptions& options);
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

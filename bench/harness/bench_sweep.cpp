@@ -1,6 +1,6 @@
 // The sweep section of `softplan bench` (bench_sweep.hpp).
 
-#include "app/bench_sweep.hpp"
+#include "harness/bench_sweep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +13,11 @@
 #include "softplan/sweep/sweep_plan.hpp"
 #include "softplan/sweep/sweep_results.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
+
+using app::shell_quoted;
+using app::this_executable;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -113,4 +117,4 @@ void bench_sweep(bool quick, const std::string& out_dir, const std::function<voi
   overhead_and_resume(quick, dir, add);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

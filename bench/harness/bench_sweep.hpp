@@ -7,10 +7,10 @@
 #include <functional>
 #include <string>
 
-#include "app/bench_suite.hpp"
+#include "harness/bench_suite.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 
 void bench_sweep(bool quick, const std::string& out_dir, const std::function<void(BenchRow)>& add);
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

@@ -1,6 +1,6 @@
 // The view section of `softplan bench` (bench_view.hpp).
 
-#include "app/bench_view.hpp"
+#include "harness/bench_view.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -10,7 +10,12 @@
 
 #include "app/shell_command.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
+
+using app::run_shell;
+using app::shell_quoted;
+using app::this_executable;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -83,4 +88,4 @@ void bench_view(const std::string& out_dir, const std::function<void(BenchRow)>&
        "browser start included"});
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

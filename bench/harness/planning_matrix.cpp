@@ -1,12 +1,16 @@
-#include "planning_matrix.hpp"
+#include "harness/planning_matrix.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
+#include "softplan/base/exit_codes.hpp"
 #include "softplan/plan/roadmap.hpp"
 #include "softplan/scene/obstacle_field.hpp"
+#include "softplan/scene/scene_enums.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 namespace {
 
 double median(std::vector<double> v) {
@@ -56,4 +60,29 @@ PlanningCell plan_cell(const Scene& scene, PlannerKind planner, SamplerKind samp
   return cell;
 }
 
-}  // namespace softplan::app
+int print_planning_matrix(const std::vector<std::string>& scenes, int seeds) {
+  std::printf("| scene | planner | sampler | connected | median s | max s | median milestones |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const std::string& path : scenes) {
+    Result<Scene> scene = load_scene(path);
+    if (!scene || !scene->task) {
+      std::fprintf(stderr, "softplan bench: %s: not a scene with a task\n", path.c_str());
+      return to_int(ExitCode::kBadInput);
+    }
+    for (const auto& planner : kPlannerKinds.entries()) {
+      if (is_kinodynamic(planner.value)) continue;  // no point-robot roadmap to measure
+      for (const auto& sampler : kSamplerKinds.entries()) {
+        if (planner.value == PlannerKind::kRrtConnect && sampler.value != SamplerKind::kUniform)
+          continue;  // RRTConnect draws its own states
+        const PlanningCell c = plan_cell(scene.value(), planner.value, sampler.value, seeds);
+        std::printf("| %s | %s | %s | %d/%d | %.3f | %.3f | %.0f |\n", c.scene.c_str(),
+                    std::string(planner.name).c_str(), std::string(sampler.name).c_str(),
+                    c.connected, c.seeds, c.median_seconds, c.max_seconds, c.median_milestones);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace softplan::bench

@@ -11,7 +11,7 @@
 
 #include "softplan/scene/scene.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 
 struct PlanningCell {
   std::string scene;  // scene name
@@ -27,4 +27,9 @@ struct PlanningCell {
 // One cell: seeds 1..seeds of `scene` with the planner and sampler replaced.
 PlanningCell plan_cell(const Scene& scene, PlannerKind planner, SamplerKind sampler, int seeds);
 
-}  // namespace softplan::app
+// `softplan bench --planning-matrix`: the sampler x planner table of docs/planning.md ("Narrow
+// passages, measured") for each scene, on stdout. Returns the exit code (bad input when a scene
+// does not load or has no task).
+int print_planning_matrix(const std::vector<std::string>& scenes, int seeds);
+
+}  // namespace softplan::bench

@@ -109,6 +109,105 @@ bool read_points(Cursor& c, std::vector<Vec3>& points) {
   return true;
 }
 
+// The log at `path` opened without blocking and judged by the descriptor itself: a FIFO put in
+// the log's place after check_input_file still cannot hang the reader. Sets `size`.
+Result<std::FILE*> open_regular_file(const std::string& path, std::uint64_t& size) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return log_error(path, "the frame log is not a regular file");
+  }
+  std::FILE* file = ::fdopen(fd, "rb");
+  if (file == nullptr) {
+    const int error = errno;
+    ::close(fd);
+    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(error));
+  }
+  size = static_cast<std::uint64_t>(st.st_size);
+  return file;
+}
+
+// The header's faces from their corner indices, each checked against the node count.
+std::optional<Diagnostic> faces_from_indices(const std::string& path,
+                                             const std::vector<std::uint32_t>& indices,
+                                             FrameLogHeader& h) {
+  h.faces.resize(indices.size() / 3);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const std::uint32_t v = indices[k];
+    if (v >= h.node_count) {
+      return log_error(path, "frame log face index " + std::to_string(v) + " is outside the " +
+                                 std::to_string(h.node_count) + " nodes");
+    }
+    h.faces[k / 3][k % 3] = static_cast<std::int32_t>(v);
+  }
+  return std::nullopt;
+}
+
+std::optional<Diagnostic> check_rates(const std::string& path, const FrameLogHeader& h) {
+  if (!(h.fps > 0.0) || !std::isfinite(h.fps)) {
+    return log_error(path, "frame log fps " + std::to_string(h.fps) + " is not positive");
+  }
+  if (!(h.strain_limit > 0.0) || !std::isfinite(h.strain_limit)) {
+    return log_error(path, "frame log strain limit " + std::to_string(h.strain_limit) +
+                               " is not a positive number");
+  }
+  return std::nullopt;
+}
+
+// A status record's payload (kStatusPayloadV1 has no world time).
+FrameStatus read_status(Cursor& body, std::uint32_t payload) {
+  FrameStatus status;
+  std::int32_t replans = 0;
+  std::int32_t from = 0;
+  std::int32_t to = 0;
+  std::uint8_t returning = 0;
+  body.read(status.volume_ratio);
+  body.read(status.max_strain);
+  body.read(replans);
+  body.read(from);
+  body.read(to);
+  body.read(returning);
+  if (payload == kStatusPayload) body.read(status.world_time);
+  status.replans = replans;
+  status.segment_from = from;
+  status.segment_to = to;
+  status.returning = returning != 0;
+  return status;
+}
+
+// A frame record's payload: its time, n positions and n strains.
+void read_frame(Cursor& body, std::size_t n, LoggedFrame& frame) {
+  body.read(frame.time);
+  frame.positions.resize(n);
+  for (Vec3& p : frame.positions) body.read_vec3f(p);
+  frame.node_strain.resize(n);
+  for (double& s : frame.node_strain) {
+    float v = 0.0F;
+    body.read(v);
+    s = v;
+  }
+}
+
+// An overlay record's payload into `out` (nothing when it shows nothing); false when malformed.
+bool read_overlay(Cursor& body, std::shared_ptr<const RoadmapOverlay>& out) {
+  auto overlay = std::make_shared<RoadmapOverlay>();
+  std::uint8_t has_active = 0;
+  Vec3 active;
+  if (!read_points(body, overlay->milestones) || !read_edges(body, overlay->links) ||
+      !read_edges(body, overlay->removed_links) || !read_points(body, overlay->path) ||
+      !body.read(has_active) || !body.read_vec3f(active)) {
+    return false;
+  }
+  if (has_active != 0) overlay->active = active;
+  const bool empty = overlay->milestones.empty() && overlay->path.empty() && !overlay->active;
+  out = empty ? nullptr : std::shared_ptr<const RoadmapOverlay>(std::move(overlay));
+  return true;
+}
+
 }  // namespace
 
 // ---- writer ----
@@ -302,24 +401,9 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   }
   FrameLogReader reader;
   reader.path_ = path;
-  // Opened without blocking and judged by the descriptor itself: a FIFO put in the log's place
-  // after the check above still cannot hang the reader.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(errno));
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return log_error(path, "the frame log is not a regular file");
-  }
-  reader.file_.reset(::fdopen(fd, "rb"));
-  if (reader.file_ == nullptr) {
-    const int error = errno;
-    ::close(fd);
-    return log_error(path, std::string("cannot read the frame log: ") + std::strerror(error));
-  }
-  reader.file_size_ = static_cast<std::uint64_t>(st.st_size);
+  Result<std::FILE*> file = open_regular_file(path, reader.file_size_);
+  if (!file.ok()) return Result<FrameLogReader>::failure(file.diagnostics());
+  reader.file_.reset(file.value());
 
   char magic[8] = {0};
   std::uint32_t version = 0;
@@ -363,22 +447,8 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   if (!reader.read_exact(indices.data(), indices.size() * sizeof(std::uint32_t))) {
     return cut_short();
   }
-  h.faces.resize(face_count);
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const std::uint32_t v = indices[k];
-    if (v >= h.node_count) {
-      return log_error(path, "frame log face index " + std::to_string(v) + " is outside the " +
-                                 std::to_string(h.node_count) + " nodes");
-    }
-    h.faces[k / 3][k % 3] = static_cast<std::int32_t>(v);
-  }
-  if (!(h.fps > 0.0) || !std::isfinite(h.fps)) {
-    return log_error(path, "frame log fps " + std::to_string(h.fps) + " is not positive");
-  }
-  if (!(h.strain_limit > 0.0) || !std::isfinite(h.strain_limit)) {
-    return log_error(path, "frame log strain limit " + std::to_string(h.strain_limit) +
-                               " is not a positive number");
-  }
+  if (std::optional<Diagnostic> bad = faces_from_indices(path, indices, h)) return *bad;
+  if (std::optional<Diagnostic> bad = check_rates(path, h)) return *bad;
   return reader;
 }
 
@@ -406,23 +476,7 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
         return false;
       }
       Cursor body(record_.data(), record_.size());
-      FrameStatus status;
-      std::int32_t replans = 0;
-      std::int32_t from = 0;
-      std::int32_t to = 0;
-      std::uint8_t returning = 0;
-      body.read(status.volume_ratio);
-      body.read(status.max_strain);
-      body.read(replans);
-      body.read(from);
-      body.read(to);
-      body.read(returning);
-      if (payload == kStatusPayload) body.read(status.world_time);
-      status.replans = replans;
-      status.segment_from = from;
-      status.segment_to = to;
-      status.returning = returning != 0;
-      pending_status_ = status;
+      pending_status_ = read_status(body, payload);
       continue;
     }
     if (tag != kFrameTag && tag != kOverlayTag) {
@@ -443,32 +497,13 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
     }
     Cursor body(record_.data(), record_.size());
     if (tag == kFrameTag) {
-      const std::size_t n = header_.node_count;
-      body.read(frame.time);
-      frame.positions.resize(n);
-      for (Vec3& p : frame.positions) body.read_vec3f(p);
-      frame.node_strain.resize(n);
-      for (double& s : frame.node_strain) {
-        float v = 0.0F;
-        body.read(v);
-        s = v;
-      }
+      read_frame(body, header_.node_count, frame);
       frame.overlay = overlay_;
       frame.status = pending_status_;
       pending_status_.reset();
       return true;
     }
-    auto overlay = std::make_shared<RoadmapOverlay>();
-    std::uint8_t has_active = 0;
-    Vec3 active;
-    if (!read_points(body, overlay->milestones) || !read_edges(body, overlay->links) ||
-        !read_edges(body, overlay->removed_links) || !read_points(body, overlay->path) ||
-        !body.read(has_active) || !body.read_vec3f(active)) {
-      return malformed("overlay");
-    }
-    if (has_active != 0) overlay->active = active;
-    const bool empty = overlay->milestones.empty() && overlay->path.empty() && !overlay->active;
-    overlay_ = empty ? nullptr : std::shared_ptr<const RoadmapOverlay>(std::move(overlay));
+    if (!read_overlay(body, overlay_)) return malformed("overlay");
   }
 }
 

@@ -465,8 +465,105 @@ struct Renderer::Impl {
     fit_clip_planes(camera, box);
   }
 
-  void draw(const BodyView& view, const RoadmapOverlay* overlay) {
-    follow_body(view);
+  // The options' camera (checked) or the scene's: one that cannot show anything is an error
+  // here, never a blank picture. Empty when it is set.
+  std::vector<Diagnostic> place_camera(const Scene& scene, double aspect) {
+    if (options.camera) {
+      if (std::optional<std::string> problem = camera_problem(*options.camera)) {
+        return {make_error(SourceLocation{scene.source_path, 0, 0}, "render.camera", *problem)};
+      }
+      camera = *options.camera;
+      return {};
+    }
+    Result<Camera> scene_camera = checked_scene_camera(scene, aspect);
+    if (!scene_camera.ok()) return scene_camera.diagnostics();
+    camera = scene_camera.value();
+    follow = scene.render.camera.follow;
+    return {};
+  }
+
+  // The lit and line programs and their uniforms; empty when both link.
+  std::vector<Diagnostic> link_lit_and_line() {
+    Result<GLuint> lit = link_program(kLitVertexShader, kLitFragmentShader, "lit");
+    if (!lit.ok()) return lit.diagnostics();
+    lit_program = lit.value();
+    Result<GLuint> line = link_program(kLineVertexShader, kLineFragmentShader, "line");
+    if (!line.ok()) return line.diagnostics();
+    line_program = line.value();
+    lit_view = gl().glGetUniformLocation(lit_program, "u_view");
+    lit_projection = gl().glGetUniformLocation(lit_program, "u_projection");
+    lit_key = gl().glGetUniformLocation(lit_program, "u_key");
+    lit_fill = gl().glGetUniformLocation(lit_program, "u_fill");
+    lit_alpha = gl().glGetUniformLocation(lit_program, "u_alpha");
+    line_view = gl().glGetUniformLocation(line_program, "u_view");
+    line_projection = gl().glGetUniformLocation(line_program, "u_projection");
+    return {};
+  }
+
+  // The scene's static and moving geometry, and the (empty) body and overlay buffers.
+  void upload_scene(const Scene& scene) {
+    const detail::StaticScene geometry = detail::build_static_scene(scene);
+    planes = make_lit_mesh(geometry.plane_triangles, GL_STATIC_DRAW);
+    solids = make_lit_mesh(geometry.solid_triangles, GL_STATIC_DRAW);
+    for (const Obstacle& o : scene.obstacles)
+      if (o.motion.moving()) moving.push_back(o);
+    detail::build_moving_triangles(moving, 0.0, mover_vertices);
+    movers = make_lit_mesh(mover_vertices, GL_STREAM_DRAW);
+    grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
+    bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
+    body = make_lit_mesh({}, GL_STREAM_DRAW);
+    gl().glGenBuffers(1, &body.ebo);
+    gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);  // recorded in the body's VAO
+    overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
+  }
+
+  // The milestones' sprite program and their point buffer; empty when it links.
+  std::vector<Diagnostic> link_sprites() {
+    Result<GLuint> sprite = link_program(kSpriteVertexShader, kSpriteFragmentShader, "sprite");
+    if (!sprite.ok()) return sprite.diagnostics();
+    sprite_program = sprite.value();
+    sprite_view = gl().glGetUniformLocation(sprite_program, "u_view");
+    sprite_projection = gl().glGetUniformLocation(sprite_program, "u_projection");
+    sprite_half_height = gl().glGetUniformLocation(sprite_program, "u_half_height");
+    sprite_colour = gl().glGetUniformLocation(sprite_program, "u_colour");
+    sprite_key = gl().glGetUniformLocation(sprite_program, "u_key");
+    sprite_fill = gl().glGetUniformLocation(sprite_program, "u_fill");
+    Mesh& points = milestones;
+    gl().glGenVertexArrays(1, &points.vao);
+    gl().glGenBuffers(1, &points.vbo);
+    gl().glBindVertexArray(points.vao);
+    gl().glBindBuffer(GL_ARRAY_BUFFER, points.vbo);
+    gl().glEnableVertexAttribArray(0);
+    gl().glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    return {};
+  }
+
+  // The active milestone's sphere: position = normal on the unit sphere; offset and scale come in
+  // through the constant attribute 3.
+  void make_active_sphere() {
+    const detail::UnitSphere unit = detail::make_unit_sphere(8, 12);
+    Mesh& ms = sphere;
+    gl().glGenVertexArrays(1, &ms.vao);
+    gl().glGenBuffers(1, &ms.vbo);
+    gl().glGenBuffers(1, &ms.ebo);
+    gl().glBindVertexArray(ms.vao);
+    gl().glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
+    gl().glBufferData(GL_ARRAY_BUFFER,
+                      static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
+                      unit.positions.data(), GL_STATIC_DRAW);
+    gl().glEnableVertexAttribArray(0);
+    gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    gl().glEnableVertexAttribArray(1);
+    gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
+    gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                      static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
+                      unit.indices.data(), GL_STATIC_DRAW);
+    ms.index_count = count_of(unit.indices.size());
+    gl().glBindVertexArray(0);
+  }
+
+  void clear_frame() const {
     const Rgb& bg = options.background;
     gl().glViewport(0, 0, context->width(), context->height());
     gl().glClearColor(bg.r, bg.g, bg.b, 1.0F);
@@ -474,11 +571,10 @@ struct Renderer::Impl {
     gl().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl().glEnable(GL_DEPTH_TEST);
     gl().glDepthFunc(GL_LEQUAL);
+  }
 
-    upload_body(view);
-    const bool with_overlay = overlay != nullptr && options.draw_overlay;
-    if (with_overlay) upload_overlay(*overlay);
-
+  // Planes, the opaque obstacles, the body and the overlay's active milestone (when `overlay`).
+  void draw_surfaces(const RoadmapOverlay* overlay) const {
     gl().glUseProgram(lit_program);
     set_matrices(lit_view, lit_projection);
     gl().glUniform3fv(lit_key, 1, kKeyLight);
@@ -498,7 +594,7 @@ struct Renderer::Impl {
       gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
       gl().glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
     }
-    if (with_overlay && overlay->active) {
+    if (overlay != nullptr && overlay->active) {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
       gl().glBindVertexArray(sphere.vao);
       const Vec3& a = *overlay->active;
@@ -507,20 +603,24 @@ struct Renderer::Impl {
       gl().glVertexAttrib3f(2, Palette::kActive.r, Palette::kActive.g, Palette::kActive.b);
       gl().glDrawElements(GL_TRIANGLES, sphere.index_count, GL_UNSIGNED_INT, nullptr);
     }
-    if (with_overlay && milestones.vertex_count > 0) {
-      gl().glUseProgram(sprite_program);
-      set_matrices(sprite_view, sprite_projection);
-      gl().glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
-      gl().glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
-                       Palette::kMilestone.b);
-      gl().glUniform3fv(sprite_key, 1, kKeyLight);
-      gl().glUniform3fv(sprite_fill, 1, kFillLight);
-      gl().glEnable(GL_PROGRAM_POINT_SIZE);
-      gl().glBindVertexArray(milestones.vao);
-      gl().glDrawArrays(GL_POINTS, 0, milestones.vertex_count);
-      gl().glDisable(GL_PROGRAM_POINT_SIZE);
-    }
+  }
 
+  void draw_milestone_sprites() const {
+    gl().glUseProgram(sprite_program);
+    set_matrices(sprite_view, sprite_projection);
+    gl().glUniform1f(sprite_half_height, 0.5F * static_cast<float>(context->height()));
+    gl().glUniform3f(sprite_colour, Palette::kMilestone.r, Palette::kMilestone.g,
+                     Palette::kMilestone.b);
+    gl().glUniform3fv(sprite_key, 1, kKeyLight);
+    gl().glUniform3fv(sprite_fill, 1, kFillLight);
+    gl().glEnable(GL_PROGRAM_POINT_SIZE);
+    gl().glBindVertexArray(milestones.vao);
+    gl().glDrawArrays(GL_POINTS, 0, milestones.vertex_count);
+    gl().glDisable(GL_PROGRAM_POINT_SIZE);
+  }
+
+  // Grid, bounds and (with the overlay) the roadmap's links, the path and the active segment.
+  void draw_line_layers(bool with_overlay) const {
     gl().glUseProgram(line_program);
     set_matrices(line_view, line_projection);
     gl().glEnable(GL_BLEND);
@@ -539,21 +639,34 @@ struct Renderer::Impl {
       gl().glEnable(GL_DEPTH_TEST);
     }
     gl().glDisable(GL_BLEND);
-    if (options.translucent_obstacles) {
-      // Last, blended and without writing depth: the body, milestones and lines behind a wall show
-      // through it, and the wall still reads as a wall.
-      gl().glUseProgram(lit_program);
-      set_matrices(lit_view, lit_projection);
-      gl().glEnable(GL_BLEND);
-      gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-      gl().glDepthMask(GL_FALSE);
-      gl().glUniform1f(lit_alpha, kTranslucentAlpha);
-      draw_lit(solids);
-      draw_lit(movers);
-      gl().glUniform1f(lit_alpha, 1.0F);
-      gl().glDepthMask(GL_TRUE);
-      gl().glDisable(GL_BLEND);
-    }
+  }
+
+  // Last, blended and without writing depth: the body, milestones and lines behind a wall show
+  // through it, and the wall still reads as a wall.
+  void draw_translucent_obstacles() const {
+    gl().glUseProgram(lit_program);
+    set_matrices(lit_view, lit_projection);
+    gl().glEnable(GL_BLEND);
+    gl().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    gl().glDepthMask(GL_FALSE);
+    gl().glUniform1f(lit_alpha, kTranslucentAlpha);
+    draw_lit(solids);
+    draw_lit(movers);
+    gl().glUniform1f(lit_alpha, 1.0F);
+    gl().glDepthMask(GL_TRUE);
+    gl().glDisable(GL_BLEND);
+  }
+
+  void draw(const BodyView& view, const RoadmapOverlay* overlay) {
+    follow_body(view);
+    clear_frame();
+    upload_body(view);
+    const bool with_overlay = overlay != nullptr && options.draw_overlay;
+    if (with_overlay) upload_overlay(*overlay);
+    draw_surfaces(with_overlay ? overlay : nullptr);
+    if (with_overlay && milestones.vertex_count > 0) draw_milestone_sprites();
+    draw_line_layers(with_overlay);
+    if (options.translucent_obstacles) draw_translucent_obstacles();
     gl().glBindVertexArray(0);
   }
 };
@@ -563,95 +676,24 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   impl->context = &context;
   impl->options = options;
   const double aspect = static_cast<double>(context.width()) / context.height();
-  // A camera that cannot show anything is an error here, never a blank picture.
-  if (options.camera) {
-    if (std::optional<std::string> problem = camera_problem(*options.camera)) {
-      return make_error(SourceLocation{scene.source_path, 0, 0}, "render.camera", *problem);
-    }
-    impl->camera = *options.camera;
-  } else {
-    Result<Camera> camera = checked_scene_camera(scene, aspect);
-    if (!camera.ok()) return Result<Renderer>::failure(camera.diagnostics());
-    impl->camera = camera.value();
-    impl->follow = scene.render.camera.follow;
-  }
+  if (std::vector<Diagnostic> problems = impl->place_camera(scene, aspect); !problems.empty())
+    return Result<Renderer>::failure(std::move(problems));
   impl->strain_limit = scene.constraints.max_spring_strain;
   impl->scene_box = scene.world.bounds;
   const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
   impl->milestone_radius =
       options.milestone_radius > 0.0 ? options.milestone_radius : 0.008 * diagonal;
   impl->overlay_radius = options.overlay_radius == 0.0 ? 0.06 * diagonal : options.overlay_radius;
-
-  Result<GLuint> lit = link_program(kLitVertexShader, kLitFragmentShader, "lit");
-  if (!lit.ok()) return Result<Renderer>::failure(lit.diagnostics());
-  impl->lit_program = lit.value();
-  Result<GLuint> line = link_program(kLineVertexShader, kLineFragmentShader, "line");
-  if (!line.ok()) return Result<Renderer>::failure(line.diagnostics());
-  impl->line_program = line.value();
-  impl->lit_view = gl().glGetUniformLocation(impl->lit_program, "u_view");
-  impl->lit_projection = gl().glGetUniformLocation(impl->lit_program, "u_projection");
-  impl->lit_key = gl().glGetUniformLocation(impl->lit_program, "u_key");
-  impl->lit_fill = gl().glGetUniformLocation(impl->lit_program, "u_fill");
-  impl->lit_alpha = gl().glGetUniformLocation(impl->lit_program, "u_alpha");
-  impl->line_view = gl().glGetUniformLocation(impl->line_program, "u_view");
-  impl->line_projection = gl().glGetUniformLocation(impl->line_program, "u_projection");
+  if (std::vector<Diagnostic> problems = impl->link_lit_and_line(); !problems.empty())
+    return Result<Renderer>::failure(std::move(problems));
 
   GLfloat widths[2] = {1.0F, 1.0F};
   gl().glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, widths);
   impl->max_line_width = std::max(widths[1], 1.0F);
-
-  const detail::StaticScene geometry = detail::build_static_scene(scene);
-  impl->planes = make_lit_mesh(geometry.plane_triangles, GL_STATIC_DRAW);
-  impl->solids = make_lit_mesh(geometry.solid_triangles, GL_STATIC_DRAW);
-  for (const Obstacle& o : scene.obstacles)
-    if (o.motion.moving()) impl->moving.push_back(o);
-  detail::build_moving_triangles(impl->moving, 0.0, impl->mover_vertices);
-  impl->movers = make_lit_mesh(impl->mover_vertices, GL_STREAM_DRAW);
-  impl->grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
-  impl->bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
-  impl->body = make_lit_mesh({}, GL_STREAM_DRAW);
-  gl().glGenBuffers(1, &impl->body.ebo);
-  gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl->body.ebo);  // recorded in the body's VAO
-  impl->overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
-
-  Result<GLuint> sprite = link_program(kSpriteVertexShader, kSpriteFragmentShader, "sprite");
-  if (!sprite.ok()) return Result<Renderer>::failure(sprite.diagnostics());
-  impl->sprite_program = sprite.value();
-  impl->sprite_view = gl().glGetUniformLocation(impl->sprite_program, "u_view");
-  impl->sprite_projection = gl().glGetUniformLocation(impl->sprite_program, "u_projection");
-  impl->sprite_half_height = gl().glGetUniformLocation(impl->sprite_program, "u_half_height");
-  impl->sprite_colour = gl().glGetUniformLocation(impl->sprite_program, "u_colour");
-  impl->sprite_key = gl().glGetUniformLocation(impl->sprite_program, "u_key");
-  impl->sprite_fill = gl().glGetUniformLocation(impl->sprite_program, "u_fill");
-  Mesh& points = impl->milestones;
-  gl().glGenVertexArrays(1, &points.vao);
-  gl().glGenBuffers(1, &points.vbo);
-  gl().glBindVertexArray(points.vao);
-  gl().glBindBuffer(GL_ARRAY_BUFFER, points.vbo);
-  gl().glEnableVertexAttribArray(0);
-  gl().glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-
-  // The active milestone's sphere: position = normal on the unit sphere; offset and scale come in
-  // through the constant attribute 3.
-  const detail::UnitSphere unit = detail::make_unit_sphere(8, 12);
-  Mesh& ms = impl->sphere;
-  gl().glGenVertexArrays(1, &ms.vao);
-  gl().glGenBuffers(1, &ms.vbo);
-  gl().glGenBuffers(1, &ms.ebo);
-  gl().glBindVertexArray(ms.vao);
-  gl().glBindBuffer(GL_ARRAY_BUFFER, ms.vbo);
-  gl().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.positions.size() * sizeof(float)),
-                    unit.positions.data(), GL_STATIC_DRAW);
-  gl().glEnableVertexAttribArray(0);
-  gl().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  gl().glEnableVertexAttribArray(1);
-  gl().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ms.ebo);
-  gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                    static_cast<GLsizeiptr>(unit.indices.size() * sizeof(std::uint32_t)),
-                    unit.indices.data(), GL_STATIC_DRAW);
-  ms.index_count = count_of(unit.indices.size());
-  gl().glBindVertexArray(0);
+  impl->upload_scene(scene);
+  if (std::vector<Diagnostic> problems = impl->link_sprites(); !problems.empty())
+    return Result<Renderer>::failure(std::move(problems));
+  impl->make_active_sphere();
 
   const GLenum error = gl().glGetError();
   if (error != GL_NO_ERROR) {

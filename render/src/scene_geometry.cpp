@@ -181,10 +181,12 @@ double grid_spacing(double extent, int target_lines) {
   return 10.0 * decade;
 }
 
-StaticScene build_static_scene(const Scene& scene) {
-  StaticScene out;
+namespace {
+
+// The static obstacles' triangles into `out`; returns the first plane facing up (the floor), if
+// any.
+const Obstacle* add_static_obstacles(const Scene& scene, const Vec3& up, StaticScene& out) {
   const Aabb& bounds = scene.world.bounds;
-  const Vec3 up = scene_up(scene);
   const UnitSphere sphere = make_unit_sphere(24, 48);
   const Obstacle* floor = nullptr;
   for (const Obstacle& o : scene.obstacles) {
@@ -206,7 +208,13 @@ StaticScene build_static_scene(const Scene& scene) {
     }
   }
 
-  // Ground grid: on the floor plane, or across the bottom face of the bounds.
+  return floor;
+}
+
+// Lines at integer multiples of a round spacing across the bounds (counted, not accumulated, so
+// none drifts), on the floor plane or, without one, across the bottom face of the bounds.
+void add_ground_grid(const Aabb& bounds, const Vec3& up, const Obstacle* floor,
+                     std::vector<LineVertex>& lines) {
   const Vec3 centre = 0.5 * (bounds.min + bounds.max);
   const double diagonal = std::max(norm(bounds.max - bounds.min), 1e-3);
   Vec3 grid_origin = centre - box_half_width(bounds, up) * up;
@@ -232,22 +240,23 @@ StaticScene build_static_scene(const Scene& scene) {
   const double hi1 = dot(centre, t1) + half1;
   const double lo2 = dot(centre, t2) - half2;
   const double hi2 = dot(centre, t2) + half2;
-  // Lines at integer multiples of the spacing (counted, not accumulated, so none drifts).
   constexpr float kGridAlpha = 0.6F;
   for (auto i = static_cast<long>(std::ceil(lo1 / spacing));
        static_cast<double>(i) * spacing <= hi1 + 1e-9 * spacing; ++i) {
     const double s = static_cast<double>(i) * spacing;
-    add_segment(out.grid_lines, base + s * t1 + lo2 * t2, base + s * t1 + hi2 * t2, Palette::kGrid,
+    add_segment(lines, base + s * t1 + lo2 * t2, base + s * t1 + hi2 * t2, Palette::kGrid,
                 kGridAlpha);
   }
   for (auto i = static_cast<long>(std::ceil(lo2 / spacing));
        static_cast<double>(i) * spacing <= hi2 + 1e-9 * spacing; ++i) {
     const double s = static_cast<double>(i) * spacing;
-    add_segment(out.grid_lines, base + lo1 * t1 + s * t2, base + hi1 * t1 + s * t2, Palette::kGrid,
+    add_segment(lines, base + lo1 * t1 + s * t2, base + hi1 * t1 + s * t2, Palette::kGrid,
                 kGridAlpha);
   }
+}
 
-  // Bounds: the 12 edges of the box, faint.
+// The 12 edges of the bounds, faint.
+void add_bounds_edges(const Aabb& bounds, std::vector<LineVertex>& lines) {
   for (int i = 0; i < 8; ++i) {
     for (int axis = 0; axis < 3; ++axis) {
       if ((i & (1 << axis)) != 0) continue;
@@ -257,9 +266,19 @@ StaticScene build_static_scene(const Scene& scene) {
                     (c & 2) != 0 ? bounds.max.y : bounds.min.y,
                     (c & 4) != 0 ? bounds.max.z : bounds.min.z};
       };
-      add_segment(out.bounds_lines, corner(i), corner(j), Palette::kBounds, 0.35F);
+      add_segment(lines, corner(i), corner(j), Palette::kBounds, 0.35F);
     }
   }
+}
+
+}  // namespace
+
+StaticScene build_static_scene(const Scene& scene) {
+  StaticScene out;
+  const Vec3 up = scene_up(scene);
+  const Obstacle* floor = add_static_obstacles(scene, up, out);
+  add_ground_grid(scene.world.bounds, up, floor, out.grid_lines);
+  add_bounds_edges(scene.world.bounds, out.bounds_lines);
   return out;
 }
 

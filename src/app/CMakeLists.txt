@@ -3,12 +3,6 @@ add_library(softplan_app STATIC
   cli_support.cpp
   command_validate.cpp
   command_bench.cpp
-  bench_suite.cpp
-  bench_implicit.cpp
-  bench_kinodynamic.cpp
-  bench_sweep.cpp
-  bench_view.cpp
-  planning_matrix.cpp
   run_frames.cpp
   command_render.cpp
   run_outputs.cpp
@@ -33,7 +27,7 @@ configure_file(view/view_page_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/view_page_
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS view/index.html)
 target_link_libraries(softplan_app PUBLIC softplan_scene CLI11::CLI11 PRIVATE softplan_warnings)
 target_include_directories(softplan_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
-target_link_libraries(softplan_app PRIVATE softplan_render)
+target_link_libraries(softplan_app PRIVATE softplan_render softplan_bench_harness)
 target_link_libraries(softplan_app PUBLIC softplan_run softplan_sweep)
 target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_json)
 

@@ -28,6 +28,17 @@ std::string given_text(const std::string& text) {
 
 }  // namespace
 
+void on_command(CLI::App& cmd, CommandContext& context,
+                std::function<int(std::vector<std::string> given)> command) {
+  cmd.callback([&cmd, &context, command = std::move(command)] {
+    std::vector<std::string> given;
+    for (const CLI::Option* option : cmd.get_options()) {
+      if (option->count() > 0) given.push_back(option->get_name());
+    }
+    context.exit_code = command(std::move(given));
+  });
+}
+
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
   for (const Diagnostic& d : diagnostics) std::fprintf(stderr, "%s\n", d.to_string().c_str());
 }

@@ -3,6 +3,7 @@
 // each command's handler returns to main(), and the validators of numeric flags.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +86,11 @@ std::optional<Scene> load_logged_scene(const std::string& logged, const std::str
 struct CommandContext {
   int exit_code = to_int(ExitCode::kSuccess);
 };
+
+// Sets `cmd`'s callback: it lists the flags given on the command line (their names, for the
+// "has no effect" notices), runs `command` with them and keeps its exit code in `context`.
+void on_command(CLI::App& cmd, CommandContext& context,
+                std::function<int(std::vector<std::string> given)> command);
 
 void register_validate_command(CLI::App& app, CommandContext& context);
 void register_render_command(CLI::App& app, CommandContext& context);

@@ -87,24 +87,8 @@ std::optional<Diagnostic> check_run_dir(const std::string& run_dir) {
                         "--frames`, which holds frames.bin)");
 }
 
-int run_render(const RenderArgs& args) {
-  namespace fs = std::filesystem;
-  if (std::optional<Diagnostic> bad = check_run_dir(args.run_dir)) {
-    return fail(ExitCode::kBadInput, {*bad});
-  }
-  const std::string log_path = (fs::path(args.run_dir) / render::kFrameLogFileName).string();
-  Result<render::FrameLogReader> log = render::FrameLogReader::open(log_path);
-  if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
-  const render::FrameLogHeader& header = log->header();
-
-  std::optional<Scene> loaded = load_logged_scene(header.scene_path, args.scene_path, "render");
-  if (!loaded) return to_int(ExitCode::kBadInput);
-  Scene& scene = *loaded;
-  // Colours follow the limit the run was made with, even if the scene file changed since.
-  scene.constraints.max_spring_strain = header.strain_limit;
-  if (args.width > 0) scene.render.width = args.width;
-  if (args.height > 0) scene.render.height = args.height;
-  CameraSettings& camera = scene.render.camera;
+// --camera, --target, --fov and --auto-camera over the scene's camera.
+void apply_camera_flags(const RenderArgs& args, CameraSettings& camera) {
   if (!args.camera.empty()) {
     camera.position = to_vec3(args.camera);
     camera.automatic = false;
@@ -124,27 +108,97 @@ int run_render(const RenderArgs& args) {
       }
     }
   }
-  // The camera is checked before the first frame: one at its target or anything not finite is
-  // bad input, not a blank picture.
+}
+
+// The camera is checked before the first frame: one at its target or anything not finite is
+// bad input, not a blank picture. Empty when it can show the scene.
+std::vector<Diagnostic> camera_errors(const RenderArgs& args, const Scene& scene) {
   Result<render::Camera> checked = render::checked_scene_camera(
       scene, static_cast<double>(scene.render.width) / scene.render.height);
-  if (!checked.ok()) {
-    std::vector<Diagnostic> errors = checked.diagnostics();
-    if (args.has("--camera") || args.has("--target")) {
-      for (Diagnostic& d : errors) d.message += " (from --camera/--target)";
+  if (checked.ok()) return {};
+  std::vector<Diagnostic> errors = checked.diagnostics();
+  if (args.has("--camera") || args.has("--target")) {
+    for (Diagnostic& d : errors) d.message += " (from --camera/--target)";
+  }
+  return errors;
+}
+
+render::RenderOptions render_options(const RenderArgs& args) {
+  render::RenderOptions options;
+  options.draw_overlay = args.roadmap;
+  options.draw_grid = !args.no_grid;
+  options.translucent_obstacles = args.translucent;
+  options.draw_bounds = !args.no_bounds;
+  return options;
+}
+
+// A lower frame rate than the log's takes the first logged frame at or after each k / fps; a
+// higher one cannot invent frames and is capped.
+double output_fps(const RenderArgs& args, double log_fps) {
+  double fps = log_fps;
+  if (args.fps > 0.0 && args.fps < log_fps) fps = args.fps;
+  if (args.fps > log_fps) {
+    std::fprintf(stderr,
+                 "softplan render: notice: --fps %g is above the log's %g frames/s; using %g\n",
+                 args.fps, log_fps, log_fps);
+  }
+  return fps;
+}
+
+// Every logged frame into the recorder, until the log ends or the recorder's worker fails
+// (finish() says why); the diagnostics of a malformed record.
+std::vector<Diagnostic> replay(render::FrameLogReader& log, render::FrameRecorder& recorder) {
+  render::LoggedFrame frame;
+  while (true) {
+    Result<bool> next = log.next(frame);
+    if (!next.ok()) return next.diagnostics();
+    if (!next.value()) return {};
+    if (!recorder.record(frame.time, frame.positions, frame.node_strain, frame.overlay.get(),
+                         frame.status ? &*frame.status : nullptr)) {
+      return {};
     }
+  }
+}
+
+void print_render_notices(const render::RecordingSummary& summary, bool truncated,
+                          const std::string& log_path) {
+  if (!summary.note.empty())
+    std::fprintf(stderr, "softplan render: notice: %s\n", summary.note.c_str());
+  if (truncated) {
+    std::fprintf(stderr,
+                 "softplan render: notice: %s ends in a partial record (the run was cut "
+                 "short); rendered the complete frames\n",
+                 log_path.c_str());
+  }
+}
+
+int run_render(const RenderArgs& args) {
+  namespace fs = std::filesystem;
+  if (std::optional<Diagnostic> bad = check_run_dir(args.run_dir)) {
+    return fail(ExitCode::kBadInput, {*bad});
+  }
+  const std::string log_path = (fs::path(args.run_dir) / render::kFrameLogFileName).string();
+  Result<render::FrameLogReader> log = render::FrameLogReader::open(log_path);
+  if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
+  const render::FrameLogHeader& header = log->header();
+
+  std::optional<Scene> loaded = load_logged_scene(header.scene_path, args.scene_path, "render");
+  if (!loaded) return to_int(ExitCode::kBadInput);
+  Scene& scene = *loaded;
+  // Colours follow the limit the run was made with, even if the scene file changed since.
+  scene.constraints.max_spring_strain = header.strain_limit;
+  if (args.width > 0) scene.render.width = args.width;
+  if (args.height > 0) scene.render.height = args.height;
+  apply_camera_flags(args, scene.render.camera);
+  if (std::vector<Diagnostic> errors = camera_errors(args, scene); !errors.empty()) {
     return fail(ExitCode::kBadInput, errors);
   }
 
   Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(
       scene.render.width, scene.render.height, *render::kGlBackends.parse(args.gl));
   if (!gl.ok()) return fail(ExitCode::kInternalError, gl.diagnostics());
-  render::RenderOptions options;
-  options.draw_overlay = args.roadmap;
-  options.draw_grid = !args.no_grid;
-  options.translucent_obstacles = args.translucent;
-  options.draw_bounds = !args.no_bounds;
-  Result<render::Renderer> renderer = render::Renderer::create(*gl.value(), scene, options);
+  Result<render::Renderer> renderer =
+      render::Renderer::create(*gl.value(), scene, render_options(args));
   if (!renderer.ok()) {
     return fail(renderer_failure_code(renderer.diagnostics()), renderer.diagnostics());
   }
@@ -163,19 +217,11 @@ int run_render(const RenderArgs& args) {
     return to_int(folder == FolderStatus::kRefused ? ExitCode::kBadInput
                                                    : ExitCode::kInternalError);
   }
+  const double fps = output_fps(args, header.fps);
   render::RecorderOptions recorder_options;
   recorder_options.output_dir = out_dir;
   recorder_options.png_subdir = "";
   recorder_options.write_log = false;
-  // A lower frame rate than the log's takes the first logged frame at or after each k / fps; a
-  // higher one cannot invent frames and is capped.
-  double fps = header.fps;
-  if (args.fps > 0.0 && args.fps < header.fps) fps = args.fps;
-  if (args.fps > header.fps) {
-    std::fprintf(stderr,
-                 "softplan render: notice: --fps %g is above the log's %g frames/s; using %g\n",
-                 args.fps, header.fps, header.fps);
-  }
   recorder_options.fps = fps;
   recorder_options.annotate = !args.no_hud;
   Result<std::unique_ptr<render::FrameRecorder>> recorder = render::FrameRecorder::create(
@@ -183,28 +229,14 @@ int run_render(const RenderArgs& args) {
   if (!recorder.ok()) return fail(ExitCode::kInternalError, recorder.diagnostics());
 
   const auto start = std::chrono::steady_clock::now();
-  render::LoggedFrame frame;
-  while (true) {
-    Result<bool> next = log->next(frame);
-    if (!next.ok()) return fail(ExitCode::kBadInput, next.diagnostics());
-    if (!next.value()) break;
-    if (!recorder.value()->record(frame.time, frame.positions, frame.node_strain,
-                                  frame.overlay.get(), frame.status ? &*frame.status : nullptr)) {
-      break;  // the worker failed; finish() says why
-    }
+  if (std::vector<Diagnostic> bad = replay(log.value(), *recorder.value()); !bad.empty()) {
+    return fail(ExitCode::kBadInput, bad);
   }
   Result<render::RecordingSummary> summary = recorder.value()->finish();
   if (!summary.ok()) return fail(ExitCode::kInternalError, summary.diagnostics());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!summary->note.empty())
-    std::fprintf(stderr, "softplan render: notice: %s\n", summary->note.c_str());
-  if (log->truncated()) {
-    std::fprintf(stderr,
-                 "softplan render: notice: %s ends in a partial record (the run was cut "
-                 "short); rendered the complete frames\n",
-                 log_path.c_str());
-  }
+  print_render_notices(summary.value(), log->truncated(), log_path);
   std::printf("rendered %zu frames (%dx%d) to %s in %.2f s (%.1f frames/s)\n", summary->png_files,
               scene.render.width, scene.render.height, out_dir.c_str(), seconds,
               seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
@@ -257,12 +289,9 @@ void register_render_command(CLI::App& app, CommandContext& context) {
                 "Leave out the strain colour bar and the heads-up line (time, V/V0, strain, "
                 "replans, segment)");
   add_gl_option(*cmd, args->gl);
-  cmd->callback([args, cmd, &context] {
-    args->given.clear();
-    for (const CLI::Option* option : cmd->get_options()) {
-      if (option->count() > 0) args->given.push_back(option->get_name());
-    }
-    context.exit_code = run_render(*args);
+  on_command(*cmd, context, [args](std::vector<std::string> given) {
+    args->given = std::move(given);
+    return run_render(*args);
   });
 }
 

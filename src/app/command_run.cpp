@@ -150,6 +150,33 @@ std::vector<std::string> run_outputs(const RunArgs& args) {
   return names;
 }
 
+// The run's folder: --out, or runs/<scene file stem>.
+std::string run_folder(const RunArgs& args) {
+  return args.out_dir.empty()
+             ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem())
+                   .string()
+             : args.out_dir;
+}
+
+run::PlanningOptions planning_options(const RunArgs& args) {
+  run::PlanningOptions options;
+  options.return_mode = *run::kReturnModes.parse(args.return_mode);
+  options.block_radius = args.block_radius;
+  options.roadmap_cache_dir = args.roadmap_cache;
+  return options;
+}
+
+// The warnings the run found after the first `known` (printed before it started), and what the
+// roadmap cache has to say.
+void print_late_warnings(const run::RunResult& result, std::size_t known) {
+  for (std::size_t k = known; k < result.warnings.size(); ++k) {
+    std::fprintf(stderr, "softplan: warning: %s\n", result.warnings[k].c_str());
+  }
+  if (result.planning && !result.planning->trace.cache_note.empty())
+    std::fprintf(stderr, "softplan: roadmap cache %s: %s\n", result.planning->trace.cache.c_str(),
+                 result.planning->trace.cache_note.c_str());
+}
+
 int run_command(const RunArgs& args) {
   Result<Scene> scene = load_scene(args.scene_path);
   print_diagnostics(scene.diagnostics());
@@ -172,10 +199,7 @@ int run_command(const RunArgs& args) {
     }
   }
 
-  const std::string out_dir =
-      args.out_dir.empty()
-          ? (std::filesystem::path("runs") / std::filesystem::path(args.scene_path).stem()).string()
-          : args.out_dir;
+  const std::string out_dir = run_folder(args);
   // The folder is this run's alone from here on; an earlier run's files go to previous/, and a
   // folder holding anything softplan did not write is refused (bad input).
   RunDirectory directory;
@@ -208,10 +232,7 @@ int run_command(const RunArgs& args) {
     observers.push_back(&progress.emplace(task->goal));
   }
 
-  run::PlanningOptions options;
-  options.return_mode = *run::kReturnModes.parse(args.return_mode);
-  options.block_radius = args.block_radius;
-  options.roadmap_cache_dir = args.roadmap_cache;
+  const run::PlanningOptions options = planning_options(args);
   run::RunResult result;
   std::string error;
   const InterruptGuard interrupt;
@@ -222,12 +243,7 @@ int run_command(const RunArgs& args) {
   }
   print_summary(result, out_dir);
   print_ending(result);
-  for (std::size_t k = context->warnings().size(); k < result.warnings.size(); ++k) {
-    std::fprintf(stderr, "softplan: warning: %s\n", result.warnings[k].c_str());
-  }
-  if (result.planning && !result.planning->trace.cache_note.empty())
-    std::fprintf(stderr, "softplan: roadmap cache %s: %s\n", result.planning->trace.cache.c_str(),
-                 result.planning->trace.cache_note.c_str());
+  print_late_warnings(result, context->warnings().size());
   return strict_exit(args.strict, result.warnings,
                      finish_frames(frames.get(), result.exit_status()));
 }
@@ -300,12 +316,9 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
                 "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "
                 "stop it before it starts");
-  cmd->callback([args, cmd, &context] {
-    args->given.clear();
-    for (const CLI::Option* option : cmd->get_options()) {
-      if (option->count() > 0) args->given.push_back(option->get_name());
-    }
-    context.exit_code = run_command(*args);
+  on_command(*cmd, context, [args](std::vector<std::string> given) {
+    args->given = std::move(given);
+    return run_command(*args);
   });
 }
 

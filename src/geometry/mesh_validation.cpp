@@ -50,6 +50,8 @@ void check_basic(const TriMesh& mesh, const std::string& name, std::vector<Diagn
   }
 }
 
+constexpr std::size_t kMaxReported = 5;  // of each kind: enough to locate, not a flood
+
 std::int32_t find_root(std::vector<std::int32_t>& parent, std::int32_t v) {
   while (parent[v] != v) v = parent[v] = parent[parent[v]];
   return v;
@@ -108,6 +110,96 @@ void check_vertex_fans(const TriMesh& mesh, const SourceLocation& where, std::si
   }
 }
 
+// Duplicate faces: the same vertex set, whatever the winding.
+void check_duplicate_faces(const TriMesh& mesh, const SourceLocation& where,
+                           std::vector<Diagnostic>& errors) {
+  std::vector<std::pair<Face, std::size_t>> sorted;
+  sorted.reserve(mesh.faces.size());
+  for (std::size_t fi = 0; fi < mesh.faces.size(); ++fi) {
+    Face f = mesh.faces[fi];
+    std::sort(f.begin(), f.end());
+    sorted.emplace_back(f, fi);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  std::size_t reported = 0;
+  for (std::size_t i = 1; i < sorted.size() && reported < kMaxReported; ++i) {
+    if (sorted[i].first == sorted[i - 1].first) {
+      errors.push_back(make_error(where, "",
+                                  "faces " + std::to_string(sorted[i - 1].second) + " and " +
+                                      std::to_string(sorted[i].second) + " are duplicates"));
+      ++reported;
+    }
+  }
+}
+
+// Closed 2-manifold with consistent winding: each undirected edge has exactly two faces, which
+// traverse it in opposite directions.
+void check_edges(const TriMesh& mesh, const SourceLocation& where,
+                 std::vector<Diagnostic>& errors) {
+  struct Directed {
+    Edge edge;     // sorted
+    bool forward;  // traversed from edge[0] to edge[1]
+  };
+  std::vector<Directed> half;
+  half.reserve(mesh.faces.size() * 3);
+  for (const Face& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t a = f[k];
+      const std::int32_t b = f[(k + 1) % 3];
+      half.push_back({{std::min(a, b), std::max(a, b)}, a < b});
+    }
+  std::sort(half.begin(), half.end(), [](const Directed& l, const Directed& r) {
+    return l.edge != r.edge ? l.edge < r.edge : l.forward < r.forward;
+  });
+  std::size_t open = 0, nonmanifold = 0, flipped = 0;
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i + 1;
+    while (j < half.size() && half[j].edge == half[i].edge) ++j;
+    const std::size_t count = j - i;
+    const std::string e = edge_name(half[i].edge[0], half[i].edge[1]);
+    if (count == 1 && open++ < kMaxReported) {
+      errors.push_back(make_error(where, "", "edge " + e + " has only one face: the mesh is open"));
+    } else if (count > 2 && nonmanifold++ < kMaxReported) {
+      errors.push_back(make_error(
+          where, "",
+          "edge " + e + " is shared by " + std::to_string(count) + " faces (not a 2-manifold)"));
+    } else if (count == 2 && half[i].forward == half[i + 1].forward && flipped++ < kMaxReported) {
+      errors.push_back(make_error(
+          where, "", "the two faces at edge " + e + " have inconsistent winding (one is flipped)"));
+    }
+    i = j;
+  }
+  if (errors.empty()) check_vertex_fans(mesh, where, kMaxReported, errors);
+}
+
+// Every vertex used, one connected component.
+void check_connected(const TriMesh& mesh, const SourceLocation& where,
+                     std::vector<Diagnostic>& errors) {
+  const auto nv = static_cast<std::int32_t>(mesh.vertices.size());
+  std::vector<std::int32_t> parent(nv);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> used(nv, 0);
+  for (const Face& f : mesh.faces) {
+    for (std::int32_t v : f) used[v] = 1;
+    parent[find_root(parent, f[1])] = find_root(parent, f[0]);
+    parent[find_root(parent, f[2])] = find_root(parent, f[0]);
+  }
+  std::size_t unused = 0;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    if (!used[v] && unused++ < kMaxReported)
+      errors.push_back(
+          make_error(where, "", "vertex " + std::to_string(v) + " is used by no face"));
+  }
+  std::int32_t components = 0;
+  for (std::int32_t v = 0; v < nv; ++v)
+    if (used[v] && find_root(parent, v) == v) ++components;
+  if (components > 1) {
+    errors.push_back(make_error(where, "",
+                                "mesh has " + std::to_string(components) +
+                                    " connected components; a soft body must be one piece"));
+  }
+}
+
 }  // namespace
 
 Result<TriMesh> validate_soft_body_mesh(TriMesh mesh, const std::string& name) {
@@ -115,96 +207,9 @@ Result<TriMesh> validate_soft_body_mesh(TriMesh mesh, const std::string& name) {
   const SourceLocation where{name, 0, 0};
   check_basic(mesh, name, errors);
   if (!errors.empty()) return Result<TriMesh>::failure(std::move(errors));
-  constexpr std::size_t kMaxReported = 5;  // of each kind: enough to locate, not a flood
-
-  // Duplicate faces: the same vertex set, whatever the winding.
-  {
-    std::vector<std::pair<Face, std::size_t>> sorted;
-    sorted.reserve(mesh.faces.size());
-    for (std::size_t fi = 0; fi < mesh.faces.size(); ++fi) {
-      Face f = mesh.faces[fi];
-      std::sort(f.begin(), f.end());
-      sorted.emplace_back(f, fi);
-    }
-    std::sort(sorted.begin(), sorted.end());
-    std::size_t reported = 0;
-    for (std::size_t i = 1; i < sorted.size() && reported < kMaxReported; ++i) {
-      if (sorted[i].first == sorted[i - 1].first) {
-        errors.push_back(make_error(where, "",
-                                    "faces " + std::to_string(sorted[i - 1].second) + " and " +
-                                        std::to_string(sorted[i].second) + " are duplicates"));
-        ++reported;
-      }
-    }
-  }
-
-  // Closed 2-manifold with consistent winding: each undirected edge has exactly two faces, which
-  // traverse it in opposite directions.
-  {
-    struct Directed {
-      Edge edge;     // sorted
-      bool forward;  // traversed from edge[0] to edge[1]
-    };
-    std::vector<Directed> half;
-    half.reserve(mesh.faces.size() * 3);
-    for (const Face& f : mesh.faces)
-      for (int k = 0; k < 3; ++k) {
-        const std::int32_t a = f[k];
-        const std::int32_t b = f[(k + 1) % 3];
-        half.push_back({{std::min(a, b), std::max(a, b)}, a < b});
-      }
-    std::sort(half.begin(), half.end(), [](const Directed& l, const Directed& r) {
-      return l.edge != r.edge ? l.edge < r.edge : l.forward < r.forward;
-    });
-    std::size_t open = 0, nonmanifold = 0, flipped = 0;
-    for (std::size_t i = 0; i < half.size();) {
-      std::size_t j = i + 1;
-      while (j < half.size() && half[j].edge == half[i].edge) ++j;
-      const std::size_t count = j - i;
-      const std::string e = edge_name(half[i].edge[0], half[i].edge[1]);
-      if (count == 1 && open++ < kMaxReported) {
-        errors.push_back(
-            make_error(where, "", "edge " + e + " has only one face: the mesh is open"));
-      } else if (count > 2 && nonmanifold++ < kMaxReported) {
-        errors.push_back(make_error(
-            where, "",
-            "edge " + e + " is shared by " + std::to_string(count) + " faces (not a 2-manifold)"));
-      } else if (count == 2 && half[i].forward == half[i + 1].forward && flipped++ < kMaxReported) {
-        errors.push_back(make_error(
-            where, "",
-            "the two faces at edge " + e + " have inconsistent winding (one is flipped)"));
-      }
-      i = j;
-    }
-    if (errors.empty()) check_vertex_fans(mesh, where, kMaxReported, errors);
-  }
-
-  // Every vertex used, one connected component.
-  {
-    const auto nv = static_cast<std::int32_t>(mesh.vertices.size());
-    std::vector<std::int32_t> parent(nv);
-    std::iota(parent.begin(), parent.end(), 0);
-    std::vector<char> used(nv, 0);
-    for (const Face& f : mesh.faces) {
-      for (std::int32_t v : f) used[v] = 1;
-      parent[find_root(parent, f[1])] = find_root(parent, f[0]);
-      parent[find_root(parent, f[2])] = find_root(parent, f[0]);
-    }
-    std::size_t unused = 0;
-    for (std::int32_t v = 0; v < nv; ++v) {
-      if (!used[v] && unused++ < kMaxReported)
-        errors.push_back(
-            make_error(where, "", "vertex " + std::to_string(v) + " is used by no face"));
-    }
-    std::int32_t components = 0;
-    for (std::int32_t v = 0; v < nv; ++v)
-      if (used[v] && find_root(parent, v) == v) ++components;
-    if (components > 1) {
-      errors.push_back(make_error(where, "",
-                                  "mesh has " + std::to_string(components) +
-                                      " connected components; a soft body must be one piece"));
-    }
-  }
+  check_duplicate_faces(mesh, where, errors);
+  check_edges(mesh, where, errors);
+  check_connected(mesh, where, errors);
   if (!errors.empty()) return Result<TriMesh>::failure(std::move(errors));
 
   const double volume = signed_volume(mesh);

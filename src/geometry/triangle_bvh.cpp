@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace softplan {
 namespace {
@@ -104,14 +105,10 @@ Record make_record(std::span<const Vec3> vertices, const Face& f, std::size_t in
   return rec;
 }
 
-// Partitions records [t.begin, t.end) and returns the split point, with at least 2 triangles on
-// each side so that every leaf holds >= 2 and #nodes <= #F - 1 fits an int32 node id. Fills the
-// children's bounds.
-std::size_t split(std::vector<Record>& records, const Task& t, Task& left, Task& right) {
-  const std::size_t count = t.end - t.begin;
-  assert(count > TriangleBvh::kMaxLeafSize);
+// The axis along which the node's centroids spread most, and that spread (`extent`).
+std::size_t widest_axis(const Task& t, double& extent) {
   std::size_t axis = 0;
-  double extent = -1.0;
+  extent = -1.0;
   for (std::size_t a = 0; a < 3; ++a) {
     const double e =
         static_cast<double>(t.centroids.hi[a]) - static_cast<double>(t.centroids.lo[a]);
@@ -120,73 +117,111 @@ std::size_t split(std::vector<Record>& records, const Task& t, Task& left, Task&
       axis = a;
     }
   }
+  return axis;
+}
+
+// The bin of a record's centroid along one axis (kBins bins over the centroids' extent).
+struct Binning {
+  std::size_t axis;
+  double origin;
+  double scale;
+  // Through int: a double -> size_t conversion costs a branch for the unsigned range.
+  [[nodiscard]] std::size_t operator()(const Record& r) const {
+    const double c = static_cast<double>(r.centroid(axis));
+    return static_cast<std::size_t>(std::min(static_cast<int>((c - origin) * scale), kLastBin));
+  }
+};
+
+// Per bin: how many records, the bounds of their boxes and of their centroids.
+struct Bins {
+  std::array<std::size_t, kBins> count{};
+  std::array<FloatBox, kBins> box{};
+  std::array<FloatBox, kBins> centroids{};
+};
+
+// The bin after which the surface-area heuristic splits best, with at least 2 triangles on each
+// side; kBins when no split leaves that.
+std::size_t best_bin_split(const Bins& bins) {
+  // Right-to-left sweep: right_area[i] and right_count[i] describe bins i..15.
+  std::array<double, kBins> right_area{};
+  std::array<std::size_t, kBins> right_count{};
+  FloatBox acc;
+  std::size_t acc_count = 0;
+  for (std::size_t i = kBins; i-- > 1;) {
+    acc.grow(bins.box[i]);
+    acc_count += bins.count[i];
+    right_area[i] = acc_count > 0 ? acc.half_area() : 0.0;
+    right_count[i] = acc_count;
+  }
+  std::size_t best = kBins;  // split after bin `best`; kBins: none valid
+  double best_cost = std::numeric_limits<double>::infinity();
+  FloatBox left_acc;
+  std::size_t left_count = 0;
+  for (std::size_t i = 0; i + 1 < kBins; ++i) {
+    left_acc.grow(bins.box[i]);
+    left_count += bins.count[i];
+    const std::size_t rc = right_count[i + 1];
+    if (left_count < 2 || rc < 2) continue;
+    const double cost =
+        left_acc.half_area() * leaf_blocks(left_count) + right_area[i + 1] * leaf_blocks(rc);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = i;
+    }
+  }
+  return best;
+}
+
+using RecordIt = std::vector<Record>::iterator;
+
+// The binned SAH split of [first, last): the split point, or nothing when no bin boundary leaves
+// 2 triangles on each side. Fills the children's bounds.
+std::optional<std::size_t> binned_split(RecordIt first, RecordIt last, const Task& t,
+                                        const Binning& bin_of, Task& left, Task& right) {
+  Bins bins;
+  for (auto it = first; it != last; ++it) {
+    const std::size_t b = bin_of(*it);
+    ++bins.count[b];
+    bins.box[b].grow(it->box);
+    bins.centroids[b].grow(it->centroid());
+  }
+  const std::size_t best = best_bin_split(bins);
+  if (best >= kBins) return std::nullopt;
+  // Branch-free Lomuto partition: the side of a record is a coin flip to the branch
+  // predictor, and std::partition's mispredictions cost more than this loop's extra moves.
+  auto mid = first;
+  for (auto it = first; it != last; ++it) {
+    const Record r = *it;
+    *it = *mid;
+    *mid = r;
+    mid += static_cast<std::ptrdiff_t>(bin_of(r) <= best);
+  }
+  for (std::size_t i = 0; i < kBins; ++i) {
+    if (bins.count[i] == 0) continue;
+    Task& side = i <= best ? left : right;
+    side.box.grow(bins.box[i]);
+    side.centroids.grow(bins.centroids[i].lo);
+    side.centroids.grow(bins.centroids[i].hi);
+  }
+  const auto split_at = t.begin + static_cast<std::size_t>(mid - first);
+  assert(split_at - t.begin >= 2 && t.end - split_at >= 2);
+  return split_at;
+}
+
+// Partitions records [t.begin, t.end) and returns the split point, with at least 2 triangles on
+// each side so that every leaf holds >= 2 and #nodes <= #F - 1 fits an int32 node id. Fills the
+// children's bounds.
+std::size_t split(std::vector<Record>& records, const Task& t, Task& left, Task& right) {
+  const std::size_t count = t.end - t.begin;
+  assert(count > TriangleBvh::kMaxLeafSize);
+  double extent = -1.0;
+  const std::size_t axis = widest_axis(t, extent);
   const auto first = records.begin() + static_cast<std::ptrdiff_t>(t.begin);
   const auto last = records.begin() + static_cast<std::ptrdiff_t>(t.end);
   if (extent > 0.0 && t.depth < kMedianDepth) {
-    const double origin = static_cast<double>(t.centroids.lo[axis]);
-    const double scale = static_cast<double>(kBins) / extent;
-    // Through int: a double -> size_t conversion costs a branch for the unsigned range.
-    const auto bin_of = [&](const Record& r) {
-      const double c = static_cast<double>(r.centroid(axis));
-      return static_cast<std::size_t>(std::min(static_cast<int>((c - origin) * scale), kLastBin));
-    };
-    std::array<std::size_t, kBins> bin_count{};
-    std::array<FloatBox, kBins> bin_box{};
-    std::array<FloatBox, kBins> bin_centroids{};
-    for (auto it = first; it != last; ++it) {
-      const std::size_t b = bin_of(*it);
-      ++bin_count[b];
-      bin_box[b].grow(it->box);
-      bin_centroids[b].grow(it->centroid());
-    }
-    // Right-to-left sweep: right_area[i] and right_count[i] describe bins i..15.
-    std::array<double, kBins> right_area{};
-    std::array<std::size_t, kBins> right_count{};
-    FloatBox acc;
-    std::size_t acc_count = 0;
-    for (std::size_t i = kBins; i-- > 1;) {
-      acc.grow(bin_box[i]);
-      acc_count += bin_count[i];
-      right_area[i] = acc_count > 0 ? acc.half_area() : 0.0;
-      right_count[i] = acc_count;
-    }
-    std::size_t best = kBins;  // split after bin `best`; kBins: none valid
-    double best_cost = std::numeric_limits<double>::infinity();
-    FloatBox left_acc;
-    std::size_t left_count = 0;
-    for (std::size_t i = 0; i + 1 < kBins; ++i) {
-      left_acc.grow(bin_box[i]);
-      left_count += bin_count[i];
-      const std::size_t rc = right_count[i + 1];
-      if (left_count < 2 || rc < 2) continue;
-      const double cost =
-          left_acc.half_area() * leaf_blocks(left_count) + right_area[i + 1] * leaf_blocks(rc);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = i;
-      }
-    }
-    if (best < kBins) {
-      // Branch-free Lomuto partition: the side of a record is a coin flip to the branch
-      // predictor, and std::partition's mispredictions cost more than this loop's extra moves.
-      auto mid = first;
-      for (auto it = first; it != last; ++it) {
-        const Record r = *it;
-        *it = *mid;
-        *mid = r;
-        mid += static_cast<std::ptrdiff_t>(bin_of(r) <= best);
-      }
-      for (std::size_t i = 0; i < kBins; ++i) {
-        if (bin_count[i] == 0) continue;
-        Task& side = i <= best ? left : right;
-        side.box.grow(bin_box[i]);
-        side.centroids.grow(bin_centroids[i].lo);
-        side.centroids.grow(bin_centroids[i].hi);
-      }
-      const auto split_at = t.begin + static_cast<std::size_t>(mid - first);
-      assert(split_at - t.begin >= 2 && t.end - split_at >= 2);
-      return split_at;
-    }
+    const Binning bin_of{axis, static_cast<double>(t.centroids.lo[axis]),
+                         static_cast<double>(kBins) / extent};
+    if (const auto at = binned_split(first, last, t, bin_of, left, right)) return *at;
   }
   // Median split: when the centroids coincide (any order is as good, keep it), when no binned
   // split leaves two triangles per side, and near the depth limit.

@@ -38,7 +38,7 @@ constexpr std::array<std::string_view, 15> kAllObstacleKeys{
     "type",         "name",   "friction",    "normal", "offset", "point", "center", "half_extents",
     "rotation_deg", "radius", "translation", "path",   "scale",  "sides", "motion"};
 
-// Bounds of the expanded scene (issue 17, "input bounds"; docs/scene-format.md). YAML aliases let
+// Bounds of the expanded scene (docs/scene-format.md, "input bounds"). YAML aliases let
 // a few bytes name one obstacle many times, so these count obstacles after expansion.
 constexpr std::size_t kMaxObstacles = 1'000'000;
 

@@ -99,6 +99,132 @@ void entry_from_surface(const ObstacleField& field, std::span<const ObstacleHit>
   }
 }
 
+// Only a solid mesh part's triangles can hold a node inside (a sheet's distance is unsigned,
+// a box's depth is its analytic one).
+bool is_solid_mesh_face(const ObstacleField& field, std::int32_t t) {
+  const auto o = static_cast<std::size_t>(field.mesh_face_obstacle()[static_cast<std::size_t>(t)]);
+  return field.obstacles()[o].kind == ObstacleKind::kMesh && !field.face_is_two_sided(t);
+}
+
+// lo, hi of each of `triangles`, in order.
+void triangle_bounds(const ObstacleField& field, std::span<const std::int32_t> triangles,
+                     std::vector<Vec3>& bounds) {
+  const std::vector<Vec3>& vertices = field.mesh_vertices();
+  const std::vector<Face>& faces = field.mesh_faces();
+  for (const std::int32_t t : triangles) {
+    const Face& f = faces[static_cast<std::size_t>(t)];
+    const Vec3& a = vertices[static_cast<std::size_t>(f[0])];
+    const Vec3& b = vertices[static_cast<std::size_t>(f[1])];
+    const Vec3& c = vertices[static_cast<std::size_t>(f[2])];
+    bounds.push_back(component_min(a, component_min(b, c)));
+    bounds.push_back(component_max(a, component_max(b, c)));
+  }
+}
+
+// What every node's measurement in one step shares: the surfaces near the body's swept box.
+struct StaticQuery {
+  const ObstacleField& field;
+  const FieldCandidates& candidates;
+  std::span<const Vec3> bounds;  // lo, hi per candidate triangle (direct only)
+  Vec3 reach;
+  double margin;
+  bool direct;      // few enough candidates to test each node against them one by one
+  bool solid_near;  // a solid mesh part's triangle is among them
+};
+
+// The depth of p1 inside the obstacles by their contacts; `triangles` becomes the node's
+// candidates: those whose bounds reach its segment and p1 ± 2·margin.
+double contact_depth(const StaticQuery& q, const Vec3& p0, const Vec3& p1,
+                     PenetrationScratch& scratch, std::span<const std::int32_t>& triangles) {
+  const std::span<const std::int32_t> no_triangles;
+  std::vector<ObstacleHit>& hits = scratch.hits;
+  std::vector<std::int32_t>& near = scratch.near;
+  triangles = no_triangles;
+  bool solid = q.solid_near;
+  if (q.direct && !q.candidates.triangles.empty()) {
+    const Vec3 node_lo = component_min(p0, p1 - q.reach);
+    const Vec3 node_hi = component_max(p0, p1 + q.reach);
+    near.clear();
+    solid = false;
+    for (std::size_t k = 0; k < q.candidates.triangles.size(); ++k) {
+      if (!boxes_overlap(node_lo, node_hi, q.bounds[2 * k], q.bounds[2 * k + 1])) continue;
+      near.push_back(q.candidates.triangles[k]);
+      solid = solid || is_solid_mesh_face(q.field, q.candidates.triangles[k]);
+    }
+    triangles = near;
+  }
+  hits.clear();
+  if (!solid) {
+    q.field.contacts_among(p1, 0.0, q.candidates.analytic, no_triangles, hits);
+  } else if (q.direct) {
+    q.field.contacts_among(p1, q.margin, q.candidates.analytic, triangles, hits);
+  } else {
+    q.field.contacts(p1, q.margin, hits);
+  }
+  // `!(a <= b)` so that a NaN depth is reported rather than hidden.
+  double depth = 0.0;
+  for (const ObstacleHit& hit : hits) {
+    if (!(-hit.signed_distance <= depth)) depth = -hit.signed_distance;
+  }
+  return depth;
+}
+
+// The step p0 → p1 swept against the node's candidates: true when it passed through an
+// obstacle (its depth raised to the distance travelled past the entry); a node that entered one
+// and stayed inside has `entry` set, and its depth raised to the mesh surface's distance.
+bool swept_entry(const StaticQuery& q, std::span<const std::int32_t> triangles, const Vec3& p0,
+                 const Vec3& p1, ObstacleEntry& entry, double& depth, PenetrationReading& out) {
+  if (p0 == p1) return false;
+  const ObstacleField& field = q.field;
+  const std::optional<ObstacleField::SweepHit> entered =
+      q.direct ? field.sweep_among(p0, p1, q.candidates.analytic, triangles) : field.sweep(p0, p1);
+  if (!entered) return false;
+  const Vec3 entry_point = p0 + (p1 - p0) * entered->t;
+  // The normal faces p0's side: the end point is behind the entry face by -behind.
+  const double behind = dot(entered->normal, p1 - entry_point);
+  if (!(behind < -kTunnelSlack)) return false;
+  const double travelled = norm(p1 - entry_point);
+  if (!field.inside(entered->obstacle, p1)) {
+    if (out.tunnelled.empty()) out.tunnelled_through = entered->obstacle;
+    depth = std::max(depth, travelled);
+    entry.obstacle = -1;
+    return true;
+  }
+  entry = {entered->obstacle, entry_point, entered->normal, p1};
+  if (field.obstacles()[static_cast<std::size_t>(entered->obstacle)].kind == ObstacleKind::kMesh) {
+    // Entered a solid mesh part this step and still inside: its surface is within the
+    // distance back to the entry point, deeper than contacts() may reach.
+    const std::optional<ObstacleHit> nearest = field.nearest(p1, travelled * (1.0 + 1e-9) + 1e-12);
+    if (nearest && nearest->signed_distance < 0.0)
+      depth = std::max(depth, -nearest->signed_distance);
+  }
+  return false;
+}
+
+// One node's step: its depth and whether it tunnelled, into `out`.
+void node_penetration(const StaticQuery& q, std::size_t i, const Vec3& p0, const Vec3& p1,
+                      PenetrationReading& out, PenetrationScratch& scratch) {
+  ObstacleEntry& entry = scratch.entries[i];
+  if (entry.obstacle >= 0 && !(entry.last == p0)) entry.obstacle = -1;  // not its last step
+  entry.last = p1;
+  std::span<const std::int32_t> triangles;
+  double depth = contact_depth(q, p0, p1, scratch, triangles);
+  bool tunnelled = swept_entry(q, triangles, p0, p1, entry, depth, out);
+  if (!tunnelled && entry.obstacle < 0)
+    entry_from_surface(q.field, scratch.hits, p0, p1, scratch, entry);
+  if (!tunnelled && left_through_far_side(q.field, entry, p0, p1)) {
+    tunnelled = true;
+    if (out.tunnelled.empty()) out.tunnelled_through = entry.obstacle;
+    depth = std::max(depth, norm(p1 - entry.point));
+    entry.obstacle = -1;
+  }
+  if (tunnelled) out.tunnelled.push_back(static_cast<std::int32_t>(i));
+  if (!(depth <= out.max_penetration)) {
+    out.max_penetration = depth;
+    out.deepest_node = static_cast<std::int32_t>(i);
+  }
+}
+
 // The static obstacles' part of measure_penetration (out was cleared by the caller).
 void static_penetration(const ObstacleField& field, std::span<const Vec3> before,
                         std::span<const Vec3> after, double margin, PenetrationReading& out,
@@ -120,113 +246,15 @@ void static_penetration(const ObstacleField& field, std::span<const Vec3> before
     for (std::size_t i = 0; i < n; ++i) scratch.entries[i].last = after[i];
     return;
   }
-
-  // Only a solid mesh part's triangles can hold a node inside (a sheet's distance is unsigned,
-  // a box's depth is its analytic one): without one near, the depth needs no triangle at all.
-  const std::vector<Vec3>& vertices = field.mesh_vertices();
-  const std::vector<Face>& faces = field.mesh_faces();
-  const std::vector<Obstacle>& obstacles = field.obstacles();
-  auto solid_mesh_face = [&](std::int32_t t) {
-    const auto o =
-        static_cast<std::size_t>(field.mesh_face_obstacle()[static_cast<std::size_t>(t)]);
-    return obstacles[o].kind == ObstacleKind::kMesh && !field.face_is_two_sided(t);
-  };
-  const bool solid_near =
-      std::any_of(candidates.triangles.begin(), candidates.triangles.end(), solid_mesh_face);
+  // Without a solid mesh part near, the depth needs no triangle at all.
+  const bool solid_near = std::any_of(candidates.triangles.begin(), candidates.triangles.end(),
+                                      [&](std::int32_t t) { return is_solid_mesh_face(field, t); });
   const bool direct = candidates.triangles.size() <= kDirectTriangles;
-  std::vector<Vec3>& bounds = scratch.bounds;  // lo, hi per candidate triangle (direct only)
+  std::vector<Vec3>& bounds = scratch.bounds;
   bounds.clear();
-  if (direct) {
-    for (const std::int32_t t : candidates.triangles) {
-      const Face& f = faces[static_cast<std::size_t>(t)];
-      const Vec3& a = vertices[static_cast<std::size_t>(f[0])];
-      const Vec3& b = vertices[static_cast<std::size_t>(f[1])];
-      const Vec3& c = vertices[static_cast<std::size_t>(f[2])];
-      bounds.push_back(component_min(a, component_min(b, c)));
-      bounds.push_back(component_max(a, component_max(b, c)));
-    }
-  }
-  const std::span<const std::int32_t> no_triangles;
-
-  std::vector<ObstacleHit>& hits = scratch.hits;
-  std::vector<std::int32_t>& near = scratch.near;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& p0 = before[i];
-    const Vec3& p1 = after[i];
-    ObstacleEntry& entry = scratch.entries[i];
-    if (entry.obstacle >= 0 && !(entry.last == p0)) entry.obstacle = -1;  // not its last step
-    entry.last = p1;
-    // This node's candidates: the triangles whose bounds reach its segment and p1 ± 2·margin.
-    std::span<const std::int32_t> triangles = no_triangles;
-    bool solid = solid_near;
-    if (direct && !candidates.triangles.empty()) {
-      const Vec3 node_lo = component_min(p0, p1 - reach);
-      const Vec3 node_hi = component_max(p0, p1 + reach);
-      near.clear();
-      solid = false;
-      for (std::size_t k = 0; k < candidates.triangles.size(); ++k) {
-        if (!boxes_overlap(node_lo, node_hi, bounds[2 * k], bounds[2 * k + 1])) continue;
-        near.push_back(candidates.triangles[k]);
-        solid = solid || solid_mesh_face(candidates.triangles[k]);
-      }
-      triangles = near;
-    }
-    hits.clear();
-    if (!solid) {
-      field.contacts_among(p1, 0.0, candidates.analytic, no_triangles, hits);
-    } else if (direct) {
-      field.contacts_among(p1, margin, candidates.analytic, triangles, hits);
-    } else {
-      field.contacts(p1, margin, hits);
-    }
-    // `!(a <= b)` so that a NaN depth is reported rather than hidden.
-    double depth = 0.0;
-    for (const ObstacleHit& hit : hits) {
-      if (!(-hit.signed_distance <= depth)) depth = -hit.signed_distance;
-    }
-    bool tunnelled = false;
-    if (p0 != p1) {
-      const std::optional<ObstacleField::SweepHit> entered =
-          direct ? field.sweep_among(p0, p1, candidates.analytic, triangles) : field.sweep(p0, p1);
-      if (entered) {
-        const Vec3 entry_point = p0 + (p1 - p0) * entered->t;
-        // The normal faces p0's side: the end point is behind the entry face by -behind.
-        const double behind = dot(entered->normal, p1 - entry_point);
-        if (behind < -kTunnelSlack) {
-          const double travelled = norm(p1 - entry_point);
-          if (!field.inside(entered->obstacle, p1)) {
-            tunnelled = true;
-            if (out.tunnelled.empty()) out.tunnelled_through = entered->obstacle;
-            depth = std::max(depth, travelled);
-            entry.obstacle = -1;
-          } else {
-            entry = {entered->obstacle, entry_point, entered->normal, p1};
-            if (obstacles[static_cast<std::size_t>(entered->obstacle)].kind ==
-                ObstacleKind::kMesh) {
-              // Entered a solid mesh part this step and still inside: its surface is within the
-              // distance back to the entry point, deeper than contacts() may reach.
-              const std::optional<ObstacleHit> nearest =
-                  field.nearest(p1, travelled * (1.0 + 1e-9) + 1e-12);
-              if (nearest && nearest->signed_distance < 0.0)
-                depth = std::max(depth, -nearest->signed_distance);
-            }
-          }
-        }
-      }
-    }
-    if (!tunnelled && entry.obstacle < 0) entry_from_surface(field, hits, p0, p1, scratch, entry);
-    if (!tunnelled && left_through_far_side(field, entry, p0, p1)) {
-      tunnelled = true;
-      if (out.tunnelled.empty()) out.tunnelled_through = entry.obstacle;
-      depth = std::max(depth, norm(p1 - entry.point));
-      entry.obstacle = -1;
-    }
-    if (tunnelled) out.tunnelled.push_back(static_cast<std::int32_t>(i));
-    if (!(depth <= out.max_penetration)) {
-      out.max_penetration = depth;
-      out.deepest_node = static_cast<std::int32_t>(i);
-    }
-  }
+  if (direct) triangle_bounds(field, candidates.triangles, bounds);
+  const StaticQuery query{field, candidates, bounds, reach, margin, direct, solid_near};
+  for (std::size_t i = 0; i < n; ++i) node_penetration(query, i, before[i], after[i], out, scratch);
 }
 
 // The moving obstacles' part: every node's step in each obstacle's frame (MovingObstacles).

@@ -10,22 +10,34 @@ std::array<std::int32_t, 2> ordered(std::int32_t a, std::int32_t b) {
   return a < b ? std::array<std::int32_t, 2>{a, b} : std::array<std::int32_t, 2>{b, a};
 }
 
+// Every node pair a spring, bending spring or face edge couples, once, as (i, j) with i < j.
+std::vector<std::array<std::int32_t, 2>> coupled_pairs(const SoftBodyModel& model) {
+  std::vector<std::array<std::int32_t, 2>> pairs;
+  for (const Spring& s : model.springs) pairs.push_back(ordered(s.i, s.j));
+  for (const Spring& s : model.bending_springs) pairs.push_back(ordered(s.i, s.j));
+  for (const Face& f : model.faces) {
+    for (int k = 0; k < 3; ++k) pairs.push_back(ordered(f[k], f[(k + 1) % 3]));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [](const std::array<std::int32_t, 2>& p) { return p[0] == p[1]; }),
+              pairs.end());
+  return pairs;
+}
+
 }  // namespace
 
 BlockHessian::BlockHessian(const SoftBodyModel& model) {
   const auto n = static_cast<std::int32_t>(model.node_count());
-  for (const Spring& s : model.springs) pairs_.push_back(ordered(s.i, s.j));
-  for (const Spring& s : model.bending_springs) pairs_.push_back(ordered(s.i, s.j));
-  for (const Face& f : model.faces) {
-    for (int k = 0; k < 3; ++k) pairs_.push_back(ordered(f[k], f[(k + 1) % 3]));
-  }
-  std::sort(pairs_.begin(), pairs_.end());
-  pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
-  pairs_.erase(std::remove_if(pairs_.begin(), pairs_.end(),
-                              [](const std::array<std::int32_t, 2>& p) { return p[0] == p[1]; }),
-               pairs_.end());
+  pairs_ = coupled_pairs(model);
+  build_adjacency(n);
+  build_pattern(n);
+  map_model_pairs(model);
+}
 
-  // Adjacency (both directions) for pair_index.
+// Adjacency (both directions) for pair_index.
+void BlockHessian::build_adjacency(std::int32_t n) {
   neighbour_start_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const auto& p : pairs_) {
     ++neighbour_start_[static_cast<std::size_t>(p[0]) + 1];
@@ -44,7 +56,9 @@ BlockHessian::BlockHessian(const SoftBodyModel& model) {
       neighbour_pairs_[at] = static_cast<std::int32_t>(p);
     }
   }
+}
 
+void BlockHessian::build_pattern(std::int32_t n) {
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(9 * (static_cast<std::size_t>(n) + 2 * pairs_.size()));
   const auto add_block_pattern = [&](std::int32_t row, std::int32_t column) {
@@ -61,18 +75,6 @@ BlockHessian::BlockHessian(const SoftBodyModel& model) {
   matrix_.setFromTriplets(entries.begin(), entries.end());
   matrix_.makeCompressed();
 
-  const auto offsets_of = [&](std::int32_t row, std::int32_t column) {
-    BlockOffsets at{};
-    for (int c = 0; c < 3; ++c) {
-      const int col = 3 * column + c;
-      const int* begin = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[col];
-      const int* end = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[col + 1];
-      const int* found = std::lower_bound(begin, end, 3 * row);
-      assert(found != end && *found == 3 * row);
-      at[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(found - matrix_.innerIndexPtr());
-    }
-    return at;
-  };
   diagonal_.resize(static_cast<std::size_t>(n));
   for (std::int32_t i = 0; i < n; ++i) diagonal_[static_cast<std::size_t>(i)] = offsets_of(i, i);
   upper_.resize(pairs_.size());
@@ -81,7 +83,22 @@ BlockHessian::BlockHessian(const SoftBodyModel& model) {
     upper_[p] = offsets_of(pairs_[p][0], pairs_[p][1]);
     lower_[p] = offsets_of(pairs_[p][1], pairs_[p][0]);
   }
+}
 
+BlockHessian::BlockOffsets BlockHessian::offsets_of(std::int32_t row, std::int32_t column) const {
+  BlockOffsets at{};
+  for (int c = 0; c < 3; ++c) {
+    const int col = 3 * column + c;
+    const int* begin = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[col];
+    const int* end = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[col + 1];
+    const int* found = std::lower_bound(begin, end, 3 * row);
+    assert(found != end && *found == 3 * row);
+    at[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(found - matrix_.innerIndexPtr());
+  }
+  return at;
+}
+
+void BlockHessian::map_model_pairs(const SoftBodyModel& model) {
   for (const Spring& s : model.springs) spring_pairs_.push_back(pair_index(s.i, s.j));
   for (const Spring& s : model.bending_springs) bending_pairs_.push_back(pair_index(s.i, s.j));
   face_pairs_.resize(model.faces.size());

@@ -59,6 +59,12 @@ class BlockHessian {
   using BlockOffsets = std::array<std::int32_t, 3>;
   void add_block(const BlockOffsets& at, const Block3& b, double sign);
   [[nodiscard]] std::int32_t pair_index(std::int32_t a, std::int32_t b) const;
+  // The construction's stages, in order: the adjacency of pairs_, the matrix's pattern with the
+  // value offsets of its blocks, and each spring's and face edge's pair.
+  void build_adjacency(std::int32_t n);
+  void build_pattern(std::int32_t n);
+  [[nodiscard]] BlockOffsets offsets_of(std::int32_t row, std::int32_t column) const;
+  void map_model_pairs(const SoftBodyModel& model);
 
   Eigen::SparseMatrix<double> matrix_;
   std::vector<std::array<std::int32_t, 2>> pairs_;  // (i, j) with i < j

@@ -122,7 +122,16 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
     }
   }
   phi += dt * dt * (potential - work);
-  // Damping along the step's start axes: ½ dt Σ c (û·(Δx_i − Δx_j))².
+  add_damping(p, with_gradient, phi);
+  if (with_gradient && p.driven_node >= 0) {
+    set_at(trial_gradient_, static_cast<std::size_t>(p.driven_node), Vec3{});
+  }
+  return phi;
+}
+
+// Damping along the step's start axes: ½ dt Σ c (û·(Δx_i − Δx_j))².
+void ImplicitEulerSolver::add_damping(const Problem& p, bool with_gradient, double& phi) {
+  const double dt = p.dt;
   const auto damping = [&](const std::vector<Spring>& springs, std::size_t axis_offset) {
     for (std::size_t s = 0; s < springs.size(); ++s) {
       const Spring& spring = springs[s];
@@ -137,12 +146,8 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
       set_at(trial_gradient_, spring.j, vec_at(trial_gradient_, spring.j) - g);
     }
   };
-  damping(model.springs, 0);
-  damping(model.bending_springs, model.springs.size());
-  if (with_gradient && p.driven_node >= 0) {
-    set_at(trial_gradient_, static_cast<std::size_t>(p.driven_node), Vec3{});
-  }
-  return phi;
+  damping(p.model.springs, 0);
+  damping(p.model.bending_springs, p.model.springs.size());
 }
 
 void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
@@ -220,6 +225,112 @@ double ImplicitEulerSolver::velocity_residual(const Problem& p) const {
   return worst;
 }
 
+void ImplicitEulerSolver::set_axes(const Problem& p) {
+  const auto axes_of = [&](const std::vector<Spring>& springs, std::size_t offset) {
+    for (std::size_t s = 0; s < springs.size(); ++s) {
+      const Vec3 d = p.x0[springs[s].i] - p.x0[springs[s].j];
+      const double length = norm(d);
+      axes_[offset + s] = length > 0.0 ? d * (1.0 / length) : Vec3{};
+    }
+  };
+  axes_of(p.model.springs, 0);
+  axes_of(p.model.bending_springs, p.model.springs.size());
+}
+
+LinearSolveStats ImplicitEulerSolver::newton_direction(const Problem& p, ImplicitStepStats& stats) {
+  const SoftBodyModel& model = p.model;
+  const ImplicitSettings& settings = p.settings;
+  const std::size_t n = model.node_count();
+  const double dt = p.dt;
+  double sigma = 0.0;
+  if (model.gas_amount != 0.0) {
+    volume_gradient(positions_, model.faces, volume_gradient_);
+    for (std::size_t i = 0; i < n; ++i) set_at(volume_gradient_flat_, i, volume_gradient_[i]);
+    if (p.driven_node >= 0)
+      set_at(volume_gradient_flat_, static_cast<std::size_t>(p.driven_node), {});
+    sigma = dt * dt * model.gas_amount / (volume_ * volume_);
+  }
+  assemble(p, x_, volume_hessian_);
+  rhs_ = -gradient_;
+  LinearSolveStats solve =
+      linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
+                    settings.linear_tolerance, settings.linear_iterations, delta_);
+  if (!solve.definite && volume_hessian_) {
+    // −P ∂²V/∂x² made the system indefinite: drop it (the rest is definite) and solve again.
+    stats.linear_iterations += solve.iterations;
+    stats.factorizations += solve.refactored ? 1 : 0;
+    volume_hessian_ = false;
+    linear_.invalidate();
+    assemble(p, x_, volume_hessian_);
+    solve = linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
+                          settings.linear_tolerance, settings.linear_iterations, delta_);
+  }
+  stats.linear_iterations += solve.iterations;
+  stats.factorizations += solve.refactored ? 1 : 0;
+  stats.linear_residual = std::max(stats.linear_residual, solve.residual);
+  return solve;
+}
+
+bool ImplicitEulerSolver::line_search(const Problem& p, double slope, double& phi) {
+  // Backtracking on Φ when the force is its gradient and the decrease the step promises is
+  // above Φ's rounding; else (the valence rule, the ellipsoid volume, or the last iterations of
+  // a converging solve, where Φ no longer resolves the change) on ‖∇Φ‖.
+  const bool on_energy = p.conservative && -slope > kEnergyResolution * std::abs(phi);
+  const double merit = on_energy ? phi : gradient_.squaredNorm();
+  double alpha = 1.0;
+  for (int k = 0; k < kLineSearchSteps; ++k, alpha *= 0.5) {
+    trial_ = x_ + alpha * delta_;
+    const double trial_phi = evaluate(p, trial_, true);
+    if (!std::isfinite(trial_phi)) continue;
+    const double trial_merit = on_energy ? trial_phi : trial_gradient_.squaredNorm();
+    const double allowed = on_energy ? merit + kArmijo * alpha * slope : merit;
+    if (trial_merit <= allowed) {
+      x_.swap(trial_);
+      gradient_.swap(trial_gradient_);
+      phi = trial_phi;
+      return true;
+    }
+  }
+  return false;
+}
+
+void ImplicitEulerSolver::finish_step(const Problem& p, bool converged, const Vec3& driven_velocity,
+                                      std::span<Vec3> x1, std::span<Vec3> v1) {
+  const SoftBodyModel& model = p.model;
+  const std::size_t n = model.node_count();
+  const double dt = p.dt;
+  const std::span<const Vec3> x0 = p.x0;
+  const std::span<const Vec3> v0 = p.v0;
+  // evaluate() leaves positions_ at its last argument; the iterate is x_.
+  for (std::size_t i = 0; i < n; ++i) {
+    x1[i] = vec_at(x_, i);
+    v1[i] = (x1[i] - x0[i]) * (1.0 / dt);
+    if (converged) previous_acceleration_[i] = (v1[i] - v0[i]) * (1.0 / dt);
+  }
+  has_previous_acceleration_ = has_previous_acceleration_ || converged;
+  if (p.driven_node >= 0) {
+    const auto d = static_cast<std::size_t>(p.driven_node);
+    v1[d] = driven_velocity;
+    x1[d] = x0[d] + driven_velocity * dt;
+  } else if (p.conservative && repulsion_terms_.empty() && p.planes.empty()) {
+    // Internal forces sum to zero, so the exact step changes the momentum by
+    // dt (M g + Σ f − drag P1): put the solver's small error in it back uniformly (a translation,
+    // which changes no internal force).
+    Vec3 p0{}, p1{}, applied = p.settings.gravity * model.total_mass;
+    for (std::size_t i = 0; i < n; ++i) {
+      p0 += v0[i] * model.masses[i];
+      p1 += v1[i] * model.masses[i];
+      if (!p.external.empty()) applied += p.external[i];
+    }
+    const Vec3 exact = (p0 + applied * dt) * (1.0 / (1.0 + dt * p.settings.drag));
+    const Vec3 shift = (exact - p1) * (1.0 / model.total_mass);
+    for (std::size_t i = 0; i < n; ++i) {
+      v1[i] += shift;
+      x1[i] = x0[i] + v1[i] * dt;
+    }
+  }
+}
+
 ImplicitStepStats ImplicitEulerSolver::step(
     const SoftBodyModel& model, const ImplicitSettings& settings, double dt,
     std::span<const Vec3> x0, std::span<const Vec3> v0, std::span<const Vec3> external,
@@ -237,15 +348,7 @@ ImplicitStepStats ImplicitEulerSolver::step(
             driven_node,
             model.pressure_distribution == PressureDistribution::kThirds &&
                 model.volume_method == VolumeMethod::kExact};
-  const auto axes_of = [&](const std::vector<Spring>& springs, std::size_t offset) {
-    for (std::size_t s = 0; s < springs.size(); ++s) {
-      const Vec3 d = x0[springs[s].i] - x0[springs[s].j];
-      const double length = norm(d);
-      axes_[offset + s] = length > 0.0 ? d * (1.0 / length) : Vec3{};
-    }
-  };
-  axes_of(model.springs, 0);
-  axes_of(model.bending_springs, model.springs.size());
+  set_axes(p);
 
   // Start at x0 + dt·v0 + dt²·a with a = g/(1 + dt·drag), gravity's exact uniform part
   // (translations are in the null space of every internal force, so a body in free flight starts
@@ -288,85 +391,12 @@ ImplicitStepStats ImplicitEulerSolver::step(
     if (!std::isfinite(stats.residual) || stats.newton_iterations >= settings.newton_iterations)
       break;
     ++stats.newton_iterations;
-    double sigma = 0.0;
-    if (model.gas_amount != 0.0) {
-      volume_gradient(positions_, model.faces, volume_gradient_);
-      for (std::size_t i = 0; i < n; ++i) set_at(volume_gradient_flat_, i, volume_gradient_[i]);
-      if (driven_node >= 0)
-        set_at(volume_gradient_flat_, static_cast<std::size_t>(driven_node), {});
-      sigma = dt * dt * model.gas_amount / (volume_ * volume_);
-    }
-    assemble(p, x_, volume_hessian_);
-    rhs_ = -gradient_;
-    LinearSolveStats solve =
-        linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
-                      settings.linear_tolerance, settings.linear_iterations, delta_);
-    if (!solve.definite && volume_hessian_) {
-      // −P ∂²V/∂x² made the system indefinite: drop it (the rest is definite) and solve again.
-      stats.linear_iterations += solve.iterations;
-      stats.factorizations += solve.refactored ? 1 : 0;
-      volume_hessian_ = false;
-      linear_.invalidate();
-      assemble(p, x_, volume_hessian_);
-      solve = linear_.solve(hessian_.matrix(), sigma, volume_gradient_flat_, rhs_,
-                            settings.linear_tolerance, settings.linear_iterations, delta_);
-    }
-    stats.linear_iterations += solve.iterations;
-    stats.factorizations += solve.refactored ? 1 : 0;
-    stats.linear_residual = std::max(stats.linear_residual, solve.residual);
+    const LinearSolveStats solve = newton_direction(p, stats);
     const double slope = gradient_.dot(delta_);
     if (!solve.definite || !(slope < 0.0)) break;  // no descent direction: unconverged
-    // Backtracking on Φ when the force is its gradient and the decrease the step promises is
-    // above Φ's rounding; else (the valence rule, the ellipsoid volume, or the last iterations of
-    // a converging solve, where Φ no longer resolves the change) on ‖∇Φ‖.
-    const bool on_energy = p.conservative && -slope > kEnergyResolution * std::abs(phi);
-    const double merit = on_energy ? phi : gradient_.squaredNorm();
-    double alpha = 1.0;
-    bool accepted = false;
-    for (int k = 0; k < kLineSearchSteps; ++k, alpha *= 0.5) {
-      trial_ = x_ + alpha * delta_;
-      const double trial_phi = evaluate(p, trial_, true);
-      if (!std::isfinite(trial_phi)) continue;
-      const double trial_merit = on_energy ? trial_phi : trial_gradient_.squaredNorm();
-      const double allowed = on_energy ? merit + kArmijo * alpha * slope : merit;
-      if (trial_merit <= allowed) {
-        x_.swap(trial_);
-        gradient_.swap(trial_gradient_);
-        phi = trial_phi;
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) break;
+    if (!line_search(p, slope, phi)) break;
   }
-  // evaluate() leaves positions_ at its last argument; the iterate is x_.
-  for (std::size_t i = 0; i < n; ++i) {
-    x1[i] = vec_at(x_, i);
-    v1[i] = (x1[i] - x0[i]) * (1.0 / dt);
-    if (stats.converged) previous_acceleration_[i] = (v1[i] - v0[i]) * (1.0 / dt);
-  }
-  has_previous_acceleration_ = has_previous_acceleration_ || stats.converged;
-  if (driven_node >= 0) {
-    const auto d = static_cast<std::size_t>(driven_node);
-    v1[d] = driven_velocity;
-    x1[d] = x0[d] + driven_velocity * dt;
-  } else if (p.conservative && repulsion_terms_.empty() && planes.empty()) {
-    // Internal forces sum to zero, so the exact step changes the momentum by
-    // dt (M g + Σ f − drag P1): put the solver's small error in it back uniformly (a translation,
-    // which changes no internal force).
-    Vec3 p0{}, p1{}, applied = settings.gravity * model.total_mass;
-    for (std::size_t i = 0; i < n; ++i) {
-      p0 += v0[i] * model.masses[i];
-      p1 += v1[i] * model.masses[i];
-      if (!external.empty()) applied += external[i];
-    }
-    const Vec3 exact = (p0 + applied * dt) * (1.0 / (1.0 + dt * settings.drag));
-    const Vec3 shift = (exact - p1) * (1.0 / model.total_mass);
-    for (std::size_t i = 0; i < n; ++i) {
-      v1[i] += shift;
-      x1[i] = x0[i] + v1[i] * dt;
-    }
-  }
+  finish_step(p, stats.converged, driven_velocity, x1, v1);
   return stats;
 }
 

@@ -75,6 +75,17 @@ class ImplicitEulerSolver {
   double evaluate(const Problem& problem, const Eigen::VectorXd& x, bool gradient);
   void assemble(const Problem& problem, const Eigen::VectorXd& x, bool volume_hessian);
   [[nodiscard]] double velocity_residual(const Problem& problem) const;
+  // Adds the springs' damping along the step's start axes to `phi` (and its gradient).
+  void add_damping(const Problem& problem, bool gradient, double& phi);
+  // axes_: every spring's unit axis at the step's start.
+  void set_axes(const Problem& problem);
+  // One Newton system at x_ solved into delta_; its counts go into `stats`.
+  LinearSolveStats newton_direction(const Problem& problem, ImplicitStepStats& stats);
+  // Backtracking from x_ along delta_; true when a point was accepted (x_, gradient_, `phi`).
+  bool line_search(const Problem& problem, double slope, double& phi);
+  // x1, v1 from the last iterate, the driven node's prescribed motion and the momentum fix.
+  void finish_step(const Problem& problem, bool converged, const Vec3& driven_velocity,
+                   std::span<Vec3> x1, std::span<Vec3> v1);
 
   // −P ∂²V/∂x² is in the Jacobian until a solve finds it indefinite; then it stays out for the
   // rest of the run (or until reset()): trying it again every step would cost a second

@@ -284,15 +284,7 @@ int NativeSimulator::planned_substeps(double dt) {
   return static_cast<int>(std::clamp(needed, 1.0, static_cast<double>(kMaxAutoSubsteps)));
 }
 
-bool NativeSimulator::advance(double h, std::int64_t step_number) {
-  std::array<Clock::time_point, kStageCount + 1> marks;
-  const Driven driven_at_start = driven_;
-  if (driven_.node >= 0) {
-    // The kinematic node starts the step where its trajectory says.
-    state_.positions[driven_.node] = driven_.position;
-    state_.velocities[driven_.node] = driven_.velocity;
-    volume_valid_ = false;
-  }
+ContactCounts NativeSimulator::add_step_forces(StageMarks& marks) {
   const std::span<const Vec3> x = state_.positions;
   const std::span<const Vec3> v = state_.velocities;
   // Backward Euler evaluates its own forces at its iterates: the force stages have nothing to do.
@@ -331,22 +323,39 @@ bool NativeSimulator::advance(double h, std::int64_t step_number) {
     if (!volume_valid_) cached_volume_ = model_volume(model_, x);
     add_pressure_forces(model_, model_.gas_amount / cached_volume_, x, forces_);
   }
+  return repulsion;
+}
 
-  marks[kIntegrate] = Clock::now();
+bool NativeSimulator::integrate(double h, std::int64_t step_number) {
   switch (settings_.integrator) {
     case Integrator::kSemiImplicitEuler:
       integrate_semi_implicit(h);
-      break;
+      return true;
     case Integrator::kRk4:
       integrate_rk4(h);
-      break;
+      return true;
     case Integrator::kImplicitEuler:
-      if (!integrate_implicit(h, step_number)) {
-        driven_ = driven_at_start;
-        volume_valid_ = false;
-        return false;
-      }
-      break;
+      return integrate_implicit(h, step_number);
+  }
+  return true;
+}
+
+bool NativeSimulator::advance(double h, std::int64_t step_number) {
+  StageMarks marks;
+  const Driven driven_at_start = driven_;
+  if (driven_.node >= 0) {
+    // The kinematic node starts the step where its trajectory says.
+    state_.positions[driven_.node] = driven_.position;
+    state_.velocities[driven_.node] = driven_.velocity;
+    volume_valid_ = false;
+  }
+  const ContactCounts repulsion = add_step_forces(marks);
+
+  marks[kIntegrate] = Clock::now();
+  if (!integrate(h, step_number)) {
+    driven_ = driven_at_start;
+    volume_valid_ = false;
+    return false;
   }
   if (driven_.node >= 0) driven_.position = next_positions_[driven_.node];
   // next_* now hold the integrated state; make it current and keep the start of the step.

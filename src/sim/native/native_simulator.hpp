@@ -8,6 +8,7 @@
 // backward Euler evaluate further forces inside the `integrate` stage. Nothing allocates per step.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -127,6 +128,13 @@ class NativeSimulator final : public Simulator {
   // One step of h through every stage; false (status_ set, the state rolled back to its start)
   // on trouble.
   bool advance(double h, std::int64_t step_number);
+  // When each stage of a step began (and, last, when the step ended).
+  using StageMarks = std::array<std::chrono::steady_clock::time_point, kStageCount + 1>;
+  // advance()'s force stages, from clearing the forces to the pressure, each marked in `marks`;
+  // returns the repulsion's contacts (none in contact mode).
+  ContactCounts add_step_forces(StageMarks& marks);
+  // advance()'s integrator stage into next_*; false when the implicit solve failed.
+  bool integrate(double h, std::int64_t step_number);
   // Sub-steps the current stable-step estimate asks of a step of dt (dt: auto; else 1).
   int planned_substeps(double dt);
   // Whether the failure just seen may be retried in twice the sub-steps (`substeps` now).
