@@ -1,4 +1,4 @@
-#include "app/bench_suite.hpp"
+#include "harness/bench_suite.hpp"
 
 #include <malloc.h>
 
@@ -18,13 +18,13 @@
 #include <utility>
 #include <vector>
 
-#include "app/bench_implicit.hpp"
-#include "app/bench_kinodynamic.hpp"
-#include "app/bench_sweep.hpp"
-#include "app/bench_view.hpp"
-#include "app/planning_matrix.hpp"
-#include "app/run_directory.hpp"
 #include "app/shell_command.hpp"
+#include "harness/bench_implicit.hpp"
+#include "harness/bench_kinodynamic.hpp"
+#include "harness/bench_sweep.hpp"
+#include "harness/bench_view.hpp"
+#include "harness/planning_matrix.hpp"
+#include "base/output_file.hpp"
 #include "geometry/generators.hpp"
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
@@ -44,7 +44,10 @@
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
+
+using app::shell_quoted;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -916,4 +919,4 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   return report;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

@@ -1,4 +1,4 @@
-#include "app/bench_kinodynamic.hpp"
+#include "harness/bench_kinodynamic.hpp"
 
 #include <chrono>
 #include <memory>
@@ -13,7 +13,7 @@
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -102,4 +102,4 @@ void bench_kinodynamic(bool quick, const std::function<void(BenchRow)>& add) {
   propagation_rows(add);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench

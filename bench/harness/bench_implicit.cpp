@@ -1,4 +1,4 @@
-#include "app/bench_implicit.hpp"
+#include "harness/bench_implicit.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +16,7 @@
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 
-namespace softplan::app {
+namespace softplan::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -229,4 +229,4 @@ void bench_implicit(bool quick, double budget, const std::function<void(BenchRow
   rigid_ball(add);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::bench
