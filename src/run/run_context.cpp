@@ -147,7 +147,7 @@ Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides
   context.field_ = std::make_shared<const ObstacleField>(s.obstacles);
   context.moving_ = std::make_shared<const MovingObstacles>(s.obstacles);
   Result<std::unique_ptr<Simulator>> sim =
-      make_simulator(s.simulation.backend, s, context.model_, context.field_);
+      make_simulator(s.simulation.backend, s, context.model_, context.field_, context.moving_);
   notices.insert(notices.end(), sim.diagnostics().begin(), sim.diagnostics().end());
   if (!sim.ok()) return Result<RunContext>::failure(std::move(notices));
   context.sim_ = std::move(sim).value();

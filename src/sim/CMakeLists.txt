@@ -7,6 +7,7 @@ add_library(softplan_sim_core STATIC
   body_goal.cpp
   body_forces.cpp
   measured_step.cpp
+  unstable_status.cpp
 )
 target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

@@ -5,6 +5,7 @@
 
 #include "sim/bullet/bullet_factory.hpp"
 #include "sim/native/native_factory.hpp"
+#include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/sim/simulator.hpp"
 
 namespace softplan {
@@ -12,7 +13,8 @@ namespace {
 
 using Maker = Result<std::unique_ptr<Simulator>> (*)(const Scene&,
                                                      std::shared_ptr<const SoftBodyModel>,
-                                                     std::shared_ptr<const ObstacleField>);
+                                                     std::shared_ptr<const ObstacleField>,
+                                                     std::shared_ptr<const MovingObstacles>);
 
 struct BackendEntry {
   std::string_view name;
@@ -53,9 +55,11 @@ std::optional<Diagnostic> check_backend_name(std::string_view backend, const Sou
 
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   std::shared_ptr<const SoftBodyModel> model,
-                                                  std::shared_ptr<const ObstacleField> field) {
+                                                  std::shared_ptr<const ObstacleField> field,
+                                                  std::shared_ptr<const MovingObstacles> moving) {
   for (const BackendEntry& entry : kBackends) {
-    if (entry.name == backend) return entry.make(scene, std::move(model), std::move(field));
+    if (entry.name == backend)
+      return entry.make(scene, std::move(model), std::move(field), std::move(moving));
   }
   return *check_backend_name(backend, scene.simulation.backend_location, "simulation.backend");
 }
@@ -63,7 +67,8 @@ Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, cons
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   SoftBodyModel model) {
   return make_simulator(backend, scene, std::make_shared<const SoftBodyModel>(std::move(model)),
-                        std::make_shared<const ObstacleField>(scene.obstacles));
+                        std::make_shared<const ObstacleField>(scene.obstacles),
+                        std::make_shared<const MovingObstacles>(scene.obstacles));
 }
 
 Result<std::unique_ptr<Simulator>> make_scene_simulator(std::string_view backend,

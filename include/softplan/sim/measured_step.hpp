@@ -25,6 +25,10 @@ struct StepScratch {
   PenetrationScratch penetration;
 };
 
+// measure_material of the simulator's current positions, measured once per state: the
+// backend's own reading when it made one (Simulator::material_reading).
+[[nodiscard]] MaterialReading current_material(const Simulator& sim);
+
 // Steps `sim` by dt (its external forces already set) and measures the new state into
 // `reading`. False when the step failed (sim.status() says why); `reading` is then untouched.
 bool measured_step(Simulator& sim, double dt, const StepWatch& watch, MaterialReading& reading,

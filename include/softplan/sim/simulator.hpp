@@ -18,6 +18,9 @@
 
 namespace softplan {
 
+struct MaterialReading;  // material_monitor.hpp
+class MovingObstacles;   // scene/moving_obstacles.hpp
+
 // Whether a snapshot fits a simulator; `message` says why not.
 struct SnapshotCheck {
   std::string message;  // empty when it fits
@@ -64,6 +67,9 @@ class Simulator {
 
   [[nodiscard]] virtual const StepStats& last_stats() const = 0;
   [[nodiscard]] virtual const SimStatus& status() const = 0;
+  // measure_material of the current positions when the backend made it anyway (Bullet judges a
+  // step's volume by it), else null; measured_step then measures itself.
+  [[nodiscard]] virtual const MaterialReading* material_reading() const { return nullptr; }
 };
 
 // The backends this build knows, by name ("native", "bullet").
@@ -75,13 +81,14 @@ std::span<const std::string_view> simulator_backend_names();
                                                            const SourceLocation& where,
                                                            const std::string& key);
 
-// Makes a backend by name for the scene (its simulation settings) and the shared, constant model
-// and obstacle field (built once per run and shared with the planner and the monitor). An
-// unknown name is an error listing the known ones.
+// Makes a backend by name for the scene (its simulation settings) and the shared, constant model,
+// obstacle field and moving obstacles (built once per run and shared with the planner and the
+// monitor). An unknown name is an error listing the known ones.
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   std::shared_ptr<const SoftBodyModel> model,
-                                                  std::shared_ptr<const ObstacleField> field);
-// The same, building the field from scene.obstacles (tests, benchmarks).
+                                                  std::shared_ptr<const ObstacleField> field,
+                                                  std::shared_ptr<const MovingObstacles> moving);
+// The same, building the field and the moving obstacles from scene.obstacles (tests, benchmarks).
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   SoftBodyModel model);
 

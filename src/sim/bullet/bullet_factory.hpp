@@ -8,10 +8,13 @@
 
 namespace softplan {
 
-// `model` and `field` are the run's shared constant model and obstacle field.
+// `model` and `field` are the run's shared constant model and obstacle field. The moving
+// obstacles are Bullet rigid bodies of the backend's own (built from scene.obstacles), so the
+// run's shared set is not used.
 Result<std::unique_ptr<Simulator>> make_bullet_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> model,
-    std::shared_ptr<const ObstacleField> field);
+    std::shared_ptr<const ObstacleField> field,
+    std::shared_ptr<const MovingObstacles> moving = nullptr);
 
 // The same with a model of its own and the scene's obstacles (tests, benchmarks).
 inline Result<std::unique_ptr<Simulator>> make_bullet_simulator(const Scene& scene,

@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -33,6 +32,7 @@
 #include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
+#include "sim/unstable_status.hpp"
 #include "softplan/geometry/measures.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/sim/material_monitor.hpp"
@@ -316,8 +316,19 @@ class BulletSimulator final : public Simulator {
     return check;
   }
 
-  [[nodiscard]] const StepStats& last_stats() const override { return stats_; }
+  // The deepest node is searched for only when the stats are read: the run measures its own
+  // (measured_step's swept penetration) and reads no other field that needs it.
+  [[nodiscard]] const StepStats& last_stats() const override {
+    if (penetration_pending_) {
+      stats_.max_penetration = max_penetration();
+      penetration_pending_ = false;
+    }
+    return stats_;
+  }
   [[nodiscard]] const SimStatus& status() const override { return status_; }
+  // The reading update_stats judged the step by: measured_step takes it instead of measuring
+  // the same positions again.
+  [[nodiscard]] const MaterialReading* material_reading() const override { return &reading_; }
 
  private:
   // A world point in Bullet's frame, and back (local_frame.hpp).
@@ -627,7 +638,8 @@ class BulletSimulator final : public Simulator {
   void update_stats(std::chrono::steady_clock::duration solve_time, std::int32_t contacts) {
     const auto start = std::chrono::steady_clock::now();
     StepStats stats;
-    const MaterialReading reading = measure_material(model_, positions_);
+    reading_ = measure_material(model_, positions_);
+    const MaterialReading& reading = reading_;
     stats.volume = reading.volume;
     stats.volume_ratio = reading.volume_ratio;
     stats.max_spring_strain = reading.max_spring_strain;
@@ -640,7 +652,7 @@ class BulletSimulator final : public Simulator {
     stats.kinetic_energy = kinetic;
     stats.contact_count = contacts;
     stats.edge_contact_count = 0;
-    stats.max_penetration = max_penetration();
+    penetration_pending_ = true;
     const auto end = std::chrono::steady_clock::now();
     const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
     stats.stages = {{kStageSolve, seconds(solve_time)}, {kStageMonitor, seconds(end - start)}};
@@ -696,22 +708,12 @@ class BulletSimulator final : public Simulator {
     return true;
   }
 
-  static std::string format(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-  }
+  static std::string format(double value) { return status_number(value); }
 
   void flag_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
                      double value, const std::string& what) {
-    status_.code = SimStatusCode::kUnstable;
-    status_.step = step_number;
-    status_.node = node;
-    status_.quantity = std::move(quantity);
-    status_.value = value;
-    status_.message = "step " + std::to_string(step_number) +
-                      (node >= 0 ? ", node " + std::to_string(node) : std::string()) + ": " + what +
-                      " (Bullet backend)";
+    status_ = unstable_status(step_number, node, std::move(quantity), value,
+                              what + " (Bullet backend)");
   }
 
   // The node state a step may have to be undone to (preallocated: no allocation per step).
@@ -781,7 +783,9 @@ class BulletSimulator final : public Simulator {
   Vec3 drive_velocity_;
   double time_ = 0.0;
   std::int64_t step_count_ = 0;
-  StepStats stats_;
+  mutable StepStats stats_;  // max_penetration filled in when read (last_stats)
+  mutable bool penetration_pending_ = false;
+  MaterialReading reading_;  // of positions_
   SimStatus status_;
   struct Mover {
     btRigidBody* body;  // owned by statics_
@@ -795,7 +799,7 @@ class BulletSimulator final : public Simulator {
 
 Result<std::unique_ptr<Simulator>> make_bullet_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
-    std::shared_ptr<const ObstacleField> field) {
+    std::shared_ptr<const ObstacleField> field, std::shared_ptr<const MovingObstacles> /*moving*/) {
   const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();

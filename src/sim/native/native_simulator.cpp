@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
+#include "sim/unstable_status.hpp"
 #include "softplan/sim/stable_step.hpp"
 
 namespace softplan {
@@ -30,11 +30,7 @@ struct SnapshotExtra final : SnapshotPayload {
   std::vector<Vec3> external;
 };
 
-std::string format_number(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+std::string format_number(double value) { return status_number(value); }
 
 }  // namespace
 
@@ -59,8 +55,6 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.dt_auto = sim.dt_auto;
   s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
-  auto moving = std::make_shared<const MovingObstacles>(scene.obstacles);
-  if (!moving->empty()) s.moving = std::move(moving);
   return s;
 }
 
@@ -575,21 +569,14 @@ void NativeSimulator::refresh_stats() {
 
 void NativeSimulator::mark_unstable(std::int64_t step_number, std::int32_t node,
                                     std::string quantity, double value, std::string message) {
-  status_.code = SimStatusCode::kUnstable;
-  status_.step = step_number;
-  status_.node = node;
-  status_.quantity = std::move(quantity);
-  status_.value = value;
-  status_.message = "step " + std::to_string(step_number) +
-                    (node >= 0 ? ", node " + std::to_string(node) : std::string()) + ": " +
-                    std::move(message);
+  status_ = unstable_status(step_number, node, std::move(quantity), value, message);
 }
 
 }  // namespace native
 
 Result<std::unique_ptr<Simulator>> make_native_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
-    std::shared_ptr<const ObstacleField> field) {
+    std::shared_ptr<const ObstacleField> field, std::shared_ptr<const MovingObstacles> moving) {
   const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();
@@ -605,7 +592,8 @@ Result<std::unique_ptr<Simulator>> make_native_simulator(
   if (model.gas_amount != 0.0 && !(model.rest_volume > 0.0)) {
     return make_error(where, "body.mesh", "a pressurised body needs a positive rest volume");
   }
-  const native::NativeSettings settings = native::NativeSettings::from_scene(scene);
+  native::NativeSettings settings = native::NativeSettings::from_scene(scene);
+  settings.moving = std::move(moving);
   return std::unique_ptr<Simulator>(std::make_unique<native::NativeSimulator>(
       std::move(shared_model), settings, std::move(field)));
 }

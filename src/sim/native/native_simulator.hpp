@@ -40,7 +40,8 @@ struct NativeSettings {
   bool dt_auto = false;
   SimulationSettings simulation;  // for the re-estimate (damping, drag, contact stiffness)
   Vec3 initial_velocity;          // m/s, every node
-  // The scene's moving obstacles (null when none move), on the simulator's clock.
+  // The scene's moving obstacles (null or empty when none move), on the simulator's clock: the
+  // run's one set, shared with its monitor (make_native_simulator sets it).
   std::shared_ptr<const MovingObstacles> moving;
 
   static NativeSettings from_scene(const Scene& scene);
