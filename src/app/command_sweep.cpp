@@ -12,18 +12,34 @@
 
 #include "app/cli_support.hpp"
 #include "app/interrupt_guard.hpp"
-#include "app/process_pool.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_outputs.hpp"
-#include "app/slurm_script.hpp"
-#include "app/sweep_outputs.hpp"
-#include "app/sweep_runner.hpp"
 #include "softplan/sweep/sweep_plan.hpp"
 #include "softplan/sweep/sweep_results.hpp"
 #include "softplan/sweep/sweep_spec.hpp"
+#include "sweep/process_pool.hpp"
+#include "sweep/slurm_script.hpp"
+#include "sweep/sweep_outputs.hpp"
+#include "sweep/sweep_runner.hpp"
 
 namespace softplan::app {
 namespace {
+
+using sweep::available_cores;
+using sweep::check_slurm_partition;
+using sweep::check_slurm_time;
+using sweep::execute_runs;
+using sweep::print_sweep_summary;
+using sweep::sbatch_script;
+using sweep::shell_quoted;
+using sweep::SlurmJob;
+using sweep::SlurmOptions;
+using sweep::submit_sbatch;
+using sweep::SweepOutputOptions;
+using sweep::SweepRunCounts;
+using sweep::SweepRunOptions;
+using sweep::this_executable;
+using sweep::write_sweep_outputs;
 
 struct SweepArgs {
   std::string spec_path;

@@ -1,5 +1,7 @@
 # run: the run layer between plan/follow and the CLI (docs/architecture.md): a run context, the
-# free and planning drivers, step records for observers, the in-memory result and its report.
+# free and planning drivers, step records for observers, the in-memory result and its report,
+# and the run folder they are written into (its lock, manifest and atomic files), which `run`,
+# `compare`, `view` and a sweep's runs share.
 add_library(softplan_run STATIC
   run_context.cpp
   run_result.cpp
@@ -8,6 +10,9 @@ add_library(softplan_run STATIC
   planning_run.cpp
   kinodynamic_run.cpp
   report_json.cpp
+  output_folder.cpp
+  run_directory.cpp
+  run_outputs.cpp
 )
 target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim
   PRIVATE softplan_warnings nlohmann_json::nlohmann_json)

@@ -8,23 +8,12 @@ softplan_add_test(app_frames_tests SOURCES run_frames_cli_test.cpp
   LIBS nlohmann_json::nlohmann_json softplan_render)
 add_dependencies(app_frames_tests softplan)
 
-# The run directory's files (trajectory.csv, report.json) written from records and results.
-softplan_add_test(app_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_app)
-
-# The run folder: its lock, earlier outputs moved aside, a user's files refused, no write through
-# a link, atomic files, write errors with reasons.
-softplan_add_test(app_run_directory_tests SOURCES run_directory_test.cpp output_folder_test.cpp
-  LIBS softplan_app)
-
 # The validators of numeric flags (cli_support.hpp): finite numbers in range, whole numbers.
 softplan_add_test(app_cli_support_tests SOURCES cli_support_test.cpp LIBS softplan_app)
 
 # `softplan render` with a frames.bin that is a FIFO, a device, a folder or too large (issue 17).
 softplan_add_test(app_render_input_tests SOURCES render_input_cli_test.cpp LIBS softplan_base)
 add_dependencies(app_render_input_tests softplan)
-
-# The worker pool of `softplan sweep`: exit codes, crashes, deadlines, concurrency, logs.
-softplan_add_test(app_process_pool_tests SOURCES process_pool_test.cpp LIBS softplan_app)
 
 # `softplan sweep` on the built CLI: the folder, resuming, kill deadlines, SIGTERM, collect.
 softplan_add_test(app_sweep_cli_tests SOURCES sweep_cli_test.cpp LIBS nlohmann_json::nlohmann_json)

@@ -20,3 +20,11 @@ softplan_add_test(narrow_passage_tests SOURCES narrow_passage_test.cpp LIBS soft
 if(SOFTPLAN_SANITIZE)
   target_compile_definitions(narrow_passage_tests PRIVATE SOFTPLAN_STAT_SEEDS=3)
 endif()
+
+# The run directory's files (trajectory.csv, report.json) written from records and results.
+softplan_add_test(run_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_run)
+
+# The run folder: its lock, earlier outputs moved aside, a user's files refused, no write through
+# a link, atomic files, write errors with reasons.
+softplan_add_test(run_directory_tests SOURCES run_directory_test.cpp output_folder_test.cpp
+  LIBS softplan_run)

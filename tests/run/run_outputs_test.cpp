@@ -1,6 +1,6 @@
 // The run directory's trajectory.csv from records: columns, exact numbers.
 
-#include "app/run_outputs.hpp"
+#include "run/run_outputs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -77,4 +77,4 @@ TEST(WriteTextFile, NamesTheFileWhenTheFolderCannotBeMade) {
 }
 
 }  // namespace
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -1,6 +1,6 @@
 // Running a sweep's runs on the process pool (sweep_runner.hpp).
 
-#include "app/sweep_runner.hpp"
+#include "sweep/sweep_runner.hpp"
 
 #include <unistd.h>
 
@@ -13,16 +13,16 @@
 #include <filesystem>
 #include <map>
 
-#include "app/process_pool.hpp"
-#include "app/run_directory.hpp"
-#include "app/run_outputs.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sweep/run_inputs.hpp"
 #include "softplan/sweep/run_status.hpp"
 #include "softplan/sweep/sweep_results.hpp"
+#include "sweep/process_pool.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -134,8 +134,8 @@ void print_all(const std::vector<Diagnostic>& diagnostics) {
 
 // The run's folder, owned by this process: an earlier attempt's files (its log and status too)
 // moved to previous/, then this attempt's log opened. False with the reason on stderr.
-bool claim_folder(const std::string& folder, RunDirectory& directory) {
-  std::vector<std::string> outputs = run_output_names();
+bool claim_folder(const std::string& folder, run::RunDirectory& directory) {
+  std::vector<std::string> outputs = run::run_output_names();
   outputs.insert(outputs.end(), {kRunLogName, kInputsName, sweep::kRunStatusFileName});
   std::string error;
   if (!directory.claim(folder, outputs, error)) {
@@ -167,7 +167,7 @@ Result<Scene> planned_scene(const sweep::PlannedRun& run, const sweep::RunInputs
 
 int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
                 const std::string& folder, const std::atomic<int>* interrupt) {
-  RunDirectory directory;
+  run::RunDirectory directory;
   if (!claim_folder(folder, directory)) return to_int(ExitCode::kInternalError);
   const sweep::RunInputs inputs = sweep::run_inputs(run, limits);
   Result<Scene> scene = planned_scene(run, inputs);
@@ -185,7 +185,7 @@ int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
   }
   if (interrupt != nullptr) context->set_interrupt(interrupt);
   run::RunResult result;
-  if (!run_into_directory(context.value(), {}, folder, {}, result, error)) {
+  if (!run::run_into_directory(context.value(), {}, folder, {}, result, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
@@ -267,4 +267,4 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
   return counts;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

@@ -14,7 +14,7 @@
 #include <optional>
 #include <string>
 
-namespace softplan::app {
+namespace softplan::sweep {
 
 struct PoolJob {
   std::function<int()> body;  // runs in the child; its return value is the exit status
@@ -57,4 +57,4 @@ int available_cores();
 // owns its folder.
 bool redirect_output(const std::string& path);
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

@@ -2,7 +2,7 @@
 // write: the lock, earlier outputs moved aside, a user's files refused, no write through a link,
 // files that appear only when complete, write errors that say why.
 
-#include "app/run_directory.hpp"
+#include "run/run_directory.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -19,11 +19,11 @@
 #include <string>
 #include <vector>
 
-#include "app/output_folder.hpp"
-#include "app/run_outputs.hpp"
+#include "run/output_folder.hpp"
+#include "run/run_outputs.hpp"
 #include "softplan/base/output_file.hpp"
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -384,4 +384,4 @@ TEST(TrajectoryFile, ExistsUnderItsNameOnlyWhenClosed) {
 }
 
 }  // namespace
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -1,6 +1,6 @@
 // What softplan wrote into a folder (output_folder.hpp).
 
-#include "app/output_folder.hpp"
+#include "run/output_folder.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -14,7 +14,7 @@
 
 #include "softplan/base/output_file.hpp"
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -215,4 +215,4 @@ FolderStatus claim_output_folder(const std::string& dir, bool chosen,
   return FolderStatus::kOk;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -7,9 +7,9 @@
 #include <optional>
 #include <string>
 
-#include "app/shell_command.hpp"
+#include "sweep/shell_command.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 
 struct SlurmOptions {
   std::string partition;  // "" : the cluster's default
@@ -37,4 +37,4 @@ std::string check_slurm_partition(const std::string& partition);
 // Runs `sbatch --parsable SCRIPT`; the job id, or nullopt with `error` (sbatch's own message).
 std::optional<std::string> submit_sbatch(const std::string& script_path, std::string& error);
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

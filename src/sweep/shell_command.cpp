@@ -1,6 +1,6 @@
 // Shell command lines (shell_command.hpp).
 
-#include "app/shell_command.hpp"
+#include "sweep/shell_command.hpp"
 
 #include <sys/wait.h>
 
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
-namespace softplan::app {
+namespace softplan::sweep {
 
 std::string shell_quoted(const std::string& text) {
   std::string out = "'";
@@ -41,4 +41,4 @@ ShellResult run_shell(const std::string& command) {
   return result;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

@@ -1,6 +1,6 @@
 // The fork-based worker pool (process_pool.hpp).
 
-#include "app/process_pool.hpp"
+#include "sweep/process_pool.hpp"
 
 #include <fcntl.h>
 #include <sched.h>
@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -170,4 +170,4 @@ PoolSummary run_pool(std::size_t count, int workers, const PoolCallbacks& callba
   return summary;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

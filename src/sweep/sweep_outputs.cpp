@@ -1,6 +1,6 @@
 // The aggregated files of a sweep (sweep_outputs.hpp).
 
-#include "app/sweep_outputs.hpp"
+#include "sweep/sweep_outputs.hpp"
 
 #include <unistd.h>
 
@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/run_directory.hpp"
-#include "app/shell_command.hpp"
+#include "run/run_directory.hpp"
 #include "softplan/sweep/ompl_log.hpp"
+#include "sweep/shell_command.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 std::string host_name() {
@@ -160,4 +160,4 @@ void print_sweep_summary(const sweep::SweepPlan& plan, const sweep::SweepResults
               sweep::summary_markdown(sweep::summarize(results)).c_str(), dir.c_str());
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

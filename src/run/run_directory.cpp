@@ -1,4 +1,4 @@
-#include "app/run_directory.hpp"
+#include "run/run_directory.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <system_error>
 
-#include "app/output_folder.hpp"
+#include "run/output_folder.hpp"
 #include "softplan/sim/simulator.hpp"
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -199,4 +199,4 @@ bool RunDirectory::claim(const std::string& dir, const std::vector<std::string>&
   return write_output_manifest(dir, std::set<std::string>(outputs.begin(), outputs.end()), error);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -1,4 +1,4 @@
-#include "app/run_outputs.hpp"
+#include "run/run_outputs.hpp"
 
 #include <unistd.h>
 
@@ -11,13 +11,13 @@
 #include <system_error>
 #include <vector>
 
-#include "app/run_directory.hpp"
+#include "run/run_directory.hpp"
 #include "softplan/base/number_text.hpp"
 #include "softplan/base/output_file.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 // Empty cell for a non-finite value; simulators never hand out non-finite states.
@@ -124,4 +124,4 @@ bool run_into_directory(run::RunContext& context, const run::PlanningOptions& op
   return write_text_file(dir, kReportFileName, run::report_json(result), error);
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -1,7 +1,7 @@
 // What softplan wrote into a folder, and nothing else, is softplan's: manifests, foreign entries,
 // the folders of `view` and `render --out`, removing only what is listed.
 
-#include "app/output_folder.hpp"
+#include "run/output_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 
 #include "softplan/base/output_file.hpp"
 
-namespace softplan::app {
+namespace softplan::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -137,4 +137,4 @@ TEST(OutputFolder, ATornLastLineListsNothing) {
 }
 
 }  // namespace
-}  // namespace softplan::app
+}  // namespace softplan::run

@@ -10,7 +10,7 @@
 
 #include "softplan/sweep/sweep_results.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 
 struct SweepOutputOptions {
   bool plots = true;
@@ -26,4 +26,4 @@ bool write_sweep_outputs(const sweep::SweepPlan& plan, const std::string& dir,
 void print_sweep_summary(const sweep::SweepPlan& plan, const sweep::SweepResults& results,
                          const std::string& dir);
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

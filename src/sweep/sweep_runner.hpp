@@ -11,7 +11,7 @@
 
 #include "softplan/sweep/sweep_plan.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 
 inline constexpr const char* kRunLogName = "log.txt";
 inline constexpr const char* kInputsName = "inputs.json";
@@ -38,4 +38,4 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
 int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
                 const std::string& folder, const std::atomic<int>* interrupt);
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

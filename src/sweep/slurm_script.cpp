@@ -1,13 +1,13 @@
 // The sbatch array script of a sweep and its submission (slurm_script.hpp).
 
-#include "app/slurm_script.hpp"
+#include "sweep/slurm_script.hpp"
 
 #include <cctype>
 #include <cstdio>
 
 #include "softplan/base/version.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 bool all_digits(const std::string& s) {
@@ -95,4 +95,4 @@ std::optional<std::string> submit_sbatch(const std::string& script_path, std::st
   return id.substr(0, id.find(';'));
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep

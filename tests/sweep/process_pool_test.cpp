@@ -2,7 +2,7 @@
 // back per job, a job past its deadline is killed, at most `workers` run at once, the interrupt
 // flag stops new jobs, and a job's output lands in its log.
 
-#include "app/process_pool.hpp"
+#include "sweep/process_pool.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 std::filesystem::path scratch(const std::string& name) {
@@ -172,4 +172,4 @@ TEST(ProcessPool, AJobsOutputGoesToItsLog) {
 }
 
 }  // namespace
-}  // namespace softplan::app
+}  // namespace softplan::sweep

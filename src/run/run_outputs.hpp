@@ -1,0 +1,55 @@
+#pragma once
+// The files of a run directory, written from the run layer's records and result:
+//   trajectory.csv  one row per StepRecord: time, centroid_x/y/z, volume_ratio, max_strain,
+//                   contacts, kinetic_energy, and for planning runs segment_from, segment_to,
+//                   returning;
+//   report.json     run::report_json(result) (docs/report.schema.json).
+// Numbers are written in the shortest form that reads back to the same double.
+
+#include <cstdio>
+#include <string>
+
+#include "softplan/run/run.hpp"
+
+namespace softplan::run {
+
+inline constexpr const char* kReportFileName = "report.json";
+inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
+
+// Creates `dir` (and its parents). False with `error` set on failure.
+bool ensure_directory(const std::string& dir, std::string& error);
+
+// Writes `text` to DIR/NAME through DIR/NAME.partial and a rename. False with `error` set on
+// failure (naming the file and the reason).
+bool write_text_file(const std::string& dir, const std::string& name, const std::string& text,
+                     std::string& error);
+
+class TrajectoryFile final : public run::RunObserver {
+ public:
+  TrajectoryFile() = default;
+  ~TrajectoryFile() override;
+
+  // Opens (truncates) DIR/trajectory.csv.partial and writes the header; `planning` adds the
+  // segment columns.
+  bool open(const std::string& dir, bool planning, std::string& error);
+  void on_step(const run::StepRecord& record) override;
+  // Flushes, closes and renames the file to DIR/trajectory.csv; false (the error naming the file
+  // and the OS's reason) if any write failed.
+  bool close(std::string& error);
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::string partial_;
+  std::string failure_;  // the first write error's reason
+  bool planning_ = false;
+  bool failed_ = false;
+};
+
+// trajectory.csv while the run goes, then report.json: the files `run` and `compare` leave in a
+// run directory. Returns false with `error` set when a file cannot be written.
+bool run_into_directory(run::RunContext& context, const run::PlanningOptions& options,
+                        const std::string& dir, run::Observers extra_observers,
+                        run::RunResult& result, std::string& error);
+
+}  // namespace softplan::run
