@@ -29,6 +29,13 @@ if(NOT SOFTPLAN_SANITIZE)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
 endif()
 
+# What the installed files must not hold: the build machine's source or build folder, references
+# to an issue tracker (each finding listed as FILE:LINE).
+add_test(NAME package_installed_files
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/installed_files_test.sh ${CMAKE_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_files)
+set_tests_properties(package_installed_files PROPERTIES LABELS package TIMEOUT 600)
+
 # The Python bindings (pytest, Debian's interpreter and packages).
 if(SOFTPLAN_BUILD_PYTHON)
   add_test(NAME python_bindings

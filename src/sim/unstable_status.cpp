@@ -11,8 +11,8 @@ std::string status_number(double value) {
   return text;
 }
 
-SimStatus unstable_status(std::int64_t step, std::int32_t node, std::string quantity,
-                          double value, const std::string& what) {
+SimStatus unstable_status(std::int64_t step, std::int32_t node, std::string quantity, double value,
+                          const std::string& what) {
   SimStatus status;
   status.code = SimStatusCode::kUnstable;
   status.step = step;

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "softplan/geometry/mesh_import.hpp"
@@ -17,7 +18,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   constexpr std::array<const char*, 4> kExtensions{".obj", ".stl", ".off", ".ply"};
-  const std::string path = "/tmp/softplan_fuzz_" + std::to_string(getpid()) +
+  // The system's temporary folder (TMPDIR, else /tmp): a fuzzing machine may keep /tmp small.
+  static const std::string kDir = std::filesystem::temp_directory_path().string();
+  const std::string path = kDir + "/softplan_fuzz_" + std::to_string(getpid()) +
                            kExtensions[static_cast<std::size_t>(data[0]) % kExtensions.size()];
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return 0;

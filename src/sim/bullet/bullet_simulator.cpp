@@ -712,8 +712,8 @@ class BulletSimulator final : public Simulator {
 
   void flag_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
                      double value, const std::string& what) {
-    status_ = unstable_status(step_number, node, std::move(quantity), value,
-                              what + " (Bullet backend)");
+    status_ =
+        unstable_status(step_number, node, std::move(quantity), value, what + " (Bullet backend)");
   }
 
   // The node state a step may have to be undone to (preallocated: no allocation per step).
