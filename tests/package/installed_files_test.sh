@@ -2,7 +2,8 @@
 # Installs the build into a fresh prefix and searches every installed file, and the strings of
 # the installed `softplan` binary, for what must not ship: (a) the build machine's source or build
 # folder (an installed program must not depend on where it was built), (b) references to an issue
-# tracker that is not part of the package ("issue 12", "issue #12", "Issue 12's", any case).
+# tracker that is not part of the package ("issue 12", "issue #12", "Issue 12's", "issues 12",
+# any case).
 # Every finding is listed as FILE:LINE: TEXT (a binary file: FILE: STRING), then the test fails.
 # Usage: installed_files_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -11,11 +12,12 @@ source=$(cd "$2" && pwd -P)
 work=$3
 rm -rf "$work"
 mkdir -p "$work"
+work=$(cd "$work" && pwd -P)
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 test -x "$prefix/bin/softplan"
 
-tracker='issue[[:space:]]*#?[0-9]+'
+tracker='issues?[[:space:]]*#?[0-9]+'
 findings="$work/findings.txt"
 : > "$findings"
 
