@@ -26,6 +26,7 @@ namespace softplan::app {
 namespace {
 
 using sweep::available_cores;
+using sweep::check_out_dir;
 using sweep::check_slurm_partition;
 using sweep::check_slurm_time;
 using sweep::execute_runs;
@@ -39,6 +40,7 @@ using sweep::SweepOutputOptions;
 using sweep::SweepRunCounts;
 using sweep::SweepRunOptions;
 using sweep::this_executable;
+using sweep::write_plan;
 using sweep::write_sweep_outputs;
 
 struct SweepArgs {
@@ -62,27 +64,9 @@ std::string sweep_dir(const SweepArgs& args, const sweep::SweepPlan& plan) {
 // Slurm refuses array indices past MaxArraySize - 1; 1001 is its default.
 constexpr std::size_t kMaxArrayTasks = 1000;
 
-// A folder a sweep may write into: absent, empty, or a sweep's own (it has sweep.json); the
-// tables it writes would replace a stranger's files of the same names.
-std::string check_out_dir(const std::string& dir) {
-  std::error_code ec;
-  if (!std::filesystem::exists(dir, ec)) return "";
-  if (!std::filesystem::is_directory(dir, ec)) return dir + " exists and is not a folder";
-  if (std::filesystem::exists(std::filesystem::path(dir) / sweep::kPlanFileName, ec)) return "";
-  if (std::filesystem::is_empty(dir, ec)) return "";
-  return dir + " holds files but is not a sweep's folder (no " + std::string(sweep::kPlanFileName) +
-         "); give another --out";
-}
-
 int exit_for(const SweepRunCounts& counts) {
   if (counts.stopped || counts.interrupted > 0) return to_int(ExitCode::kInterrupted);
   return counts.unfinished > 0 ? to_int(ExitCode::kInternalError) : to_int(ExitCode::kSuccess);
-}
-
-bool write_plan(const sweep::SweepPlan& plan, const std::string& dir, std::string& error) {
-  return ensure_directory(dir, error) &&
-         write_file_atomically((std::filesystem::path(dir) / sweep::kPlanFileName).string(),
-                               sweep::plan_json(plan), error);
 }
 
 int aggregate(const sweep::SweepPlan& plan, const std::string& dir, bool plots) {

@@ -165,6 +165,22 @@ Result<Scene> planned_scene(const sweep::PlannedRun& run, const sweep::RunInputs
 
 }  // namespace
 
+std::string check_out_dir(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec)) return "";
+  if (!std::filesystem::is_directory(dir, ec)) return dir + " exists and is not a folder";
+  if (std::filesystem::exists(std::filesystem::path(dir) / kPlanFileName, ec)) return "";
+  if (std::filesystem::is_empty(dir, ec)) return "";
+  return dir + " holds files but is not a sweep's folder (no " + std::string(kPlanFileName) +
+         "); give another --out";
+}
+
+bool write_plan(const SweepPlan& plan, const std::string& dir, std::string& error) {
+  return run::ensure_directory(dir, error) &&
+         write_file_atomically((std::filesystem::path(dir) / kPlanFileName).string(),
+                               plan_json(plan), error);
+}
+
 int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
                 const std::string& folder, const std::atomic<int>* interrupt) {
   run::RunDirectory directory;

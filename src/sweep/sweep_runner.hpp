@@ -30,6 +30,14 @@ struct SweepRunCounts {
   bool stopped = false;  // the interrupt flag was set
 };
 
+// "" when `dir` is a folder a sweep may write into: absent, empty, or a sweep's own (it has
+// sweep.json), else why not (the tables it writes would replace a stranger's files of the same
+// names); the message ends asking for another --out.
+[[nodiscard]] std::string check_out_dir(const std::string& dir);
+
+// DIR/sweep.json (the plan), DIR made first. False with `error` naming the file and the reason.
+bool write_plan(const SweepPlan& plan, const std::string& dir, std::string& error);
+
 SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
                             const std::vector<const sweep::PlannedRun*>& runs,
                             const std::string& dir, const SweepRunOptions& options);
