@@ -799,7 +799,10 @@ class BulletSimulator final : public Simulator {
 
 Result<std::unique_ptr<Simulator>> make_bullet_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
-    std::shared_ptr<const ObstacleField> field, std::shared_ptr<const MovingObstacles> /*moving*/) {
+    std::shared_ptr<const ObstacleField> field,
+    // The factory's signature: Bullet moves rigid bodies of its own (movers_).
+    // NOLINTNEXTLINE(performance-unnecessary-value-param)
+    std::shared_ptr<const MovingObstacles> /*moving*/) {
   const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();

@@ -568,7 +568,8 @@ void NativeSimulator::refresh_stats() {
 }
 
 void NativeSimulator::mark_unstable(std::int64_t step_number, std::int32_t node,
-                                    std::string quantity, double value, std::string message) {
+                                    std::string quantity, double value,
+                                    const std::string& message) {
   status_ = unstable_status(step_number, node, std::move(quantity), value, message);
 }
 

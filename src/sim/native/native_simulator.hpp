@@ -136,7 +136,7 @@ class NativeSimulator final : public Simulator {
   bool guard(std::int64_t step_number);
   void refresh_stats();
   void mark_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
-                     double value, std::string message);
+                     double value, const std::string& message);
 
   std::shared_ptr<const SoftBodyModel> shared_model_;  // the run's constant model, not a copy
   const SoftBodyModel& model_;
