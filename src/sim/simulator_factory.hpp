@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
@@ -24,13 +25,14 @@ std::span<const std::string_view> simulator_backend_names();
                                                            const SourceLocation& where,
                                                            const std::string& key);
 
-// Makes a backend by name for the scene (its simulation settings) and the shared, constant model
-// and obstacle field (built once per run and shared with the planner and the monitor). An
-// unknown name is an error listing the known ones.
+// Makes a backend by name for the scene (its simulation settings) and the shared, constant model,
+// obstacle field and moving obstacles (built once per run and shared with the planner and the
+// monitor). An unknown name is an error listing the known ones.
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   std::shared_ptr<const SoftBodyModel> model,
-                                                  std::shared_ptr<const ObstacleField> field);
-// The same, building the field from scene.obstacles (tests, benchmarks).
+                                                  std::shared_ptr<const ObstacleField> field,
+                                                  std::shared_ptr<const MovingObstacles> moving);
+// The same, building the field and the moving obstacles from scene.obstacles (tests, benchmarks).
 Result<std::unique_ptr<Simulator>> make_simulator(std::string_view backend, const Scene& scene,
                                                   SoftBodyModel model);
 

@@ -18,6 +18,8 @@ namespace softplan {
 
 /// The body model a simulator steps (opaque here: built and owned by the run).
 struct SoftBodyModel;
+/// A material reading of the body (opaque here: the run's monitor reads it).
+struct MaterialReading;
 
 /// Whether a snapshot fits a simulator; `message` says why not.
 struct SnapshotCheck {
@@ -73,6 +75,9 @@ class Simulator {
   [[nodiscard]] virtual const StepStats& last_stats() const = 0;
   /// kOk, or the instability detected and where; stays unstable until restore().
   [[nodiscard]] virtual const SimStatus& status() const = 0;
+  // measure_material of the current positions when the backend made it anyway (Bullet judges a
+  // step's volume by it), else null; measured_step then measures itself.
+  [[nodiscard]] virtual const MaterialReading* material_reading() const { return nullptr; }
 };
 
 }  // namespace softplan

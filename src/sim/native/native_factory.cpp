@@ -13,7 +13,7 @@ namespace softplan {
 
 Result<std::unique_ptr<Simulator>> make_native_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
-    std::shared_ptr<const ObstacleField> field) {
+    std::shared_ptr<const ObstacleField> field, std::shared_ptr<const MovingObstacles> moving) {
   const SoftBodyModel& model = *shared_model;
   const SourceLocation where{scene.source_path, 0, 0};
   const std::size_t n = model.node_count();
@@ -29,7 +29,8 @@ Result<std::unique_ptr<Simulator>> make_native_simulator(
   if (model.gas_amount != 0.0 && !(model.rest_volume > 0.0)) {
     return make_error(where, "body.mesh", "a pressurised body needs a positive rest volume");
   }
-  const native::NativeSettings settings = native::NativeSettings::from_scene(scene);
+  native::NativeSettings settings = native::NativeSettings::from_scene(scene);
+  settings.moving = std::move(moving);
   return std::unique_ptr<Simulator>(std::make_unique<native::NativeSimulator>(
       std::move(shared_model), settings, std::move(field)));
 }

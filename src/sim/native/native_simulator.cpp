@@ -3,18 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
+#include "sim/unstable_status.hpp"
 #include "sim/native/stable_step.hpp"
-#include "scene/moving_obstacles.hpp"
-#include "scene/obstacle_field.hpp"
-#include "sim/snapshot_check.hpp"
-#include "sim/soft_body_model.hpp"
-#include "softplan/scene/scene.hpp"
 
 namespace softplan {
 namespace native {
@@ -35,11 +30,7 @@ struct SnapshotExtra final : SnapshotPayload {
   std::vector<Vec3> external;
 };
 
-std::string format_number(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+std::string format_number(double value) { return status_number(value); }
 
 }  // namespace
 
@@ -64,8 +55,6 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.dt_auto = sim.dt_auto;
   s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
-  auto moving = std::make_shared<const MovingObstacles>(scene.obstacles);
-  if (!moving->empty()) s.moving = std::move(moving);
   return s;
 }
 
@@ -588,15 +577,9 @@ void NativeSimulator::refresh_stats() {
 }
 
 void NativeSimulator::mark_unstable(std::int64_t step_number, std::int32_t node,
-                                    std::string quantity, double value, std::string message) {
-  status_.code = SimStatusCode::kUnstable;
-  status_.step = step_number;
-  status_.node = node;
-  status_.quantity = std::move(quantity);
-  status_.value = value;
-  status_.message = "step " + std::to_string(step_number) +
-                    (node >= 0 ? ", node " + std::to_string(node) : std::string()) + ": " +
-                    std::move(message);
+                                    std::string quantity, double value,
+                                    const std::string& message) {
+  status_ = unstable_status(step_number, node, std::move(quantity), value, message);
 }
 
 }  // namespace native

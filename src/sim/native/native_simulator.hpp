@@ -44,7 +44,8 @@ struct NativeSettings {
   bool dt_auto = false;
   SimulationSettings simulation;  // for the re-estimate (damping, drag, contact stiffness)
   Vec3 initial_velocity;          // m/s, every node
-  // The scene's moving obstacles (null when none move), on the simulator's clock.
+  // The scene's moving obstacles (null or empty when none move), on the simulator's clock: the
+  // run's one set, shared with its monitor (make_native_simulator sets it).
   std::shared_ptr<const MovingObstacles> moving;
 
   static NativeSettings from_scene(const Scene& scene);
@@ -146,7 +147,7 @@ class NativeSimulator final : public Simulator {
   bool guard(std::int64_t step_number);
   void refresh_stats();
   void mark_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
-                     double value, std::string message);
+                     double value, const std::string& message);
 
   std::shared_ptr<const SoftBodyModel> shared_model_;  // the run's constant model, not a copy
   const SoftBodyModel& model_;

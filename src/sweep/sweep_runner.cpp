@@ -1,6 +1,6 @@
 // Running a sweep's runs on the process pool (sweep_runner.hpp).
 
-#include "app/sweep_runner.hpp"
+#include "sweep/sweep_runner.hpp"
 
 #include <unistd.h>
 
@@ -13,18 +13,16 @@
 #include <filesystem>
 #include <map>
 
-#include "app/process_pool.hpp"
-#include "app/run_directory.hpp"
-#include "app/run_outputs.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "sweep/run_inputs.hpp"
 #include "sweep/run_status.hpp"
 #include "sweep/sweep_results.hpp"
-#include "softplan/base/result.hpp"
-#include "softplan/scene/scene.hpp"
+#include "sweep/process_pool.hpp"
 
-namespace softplan::app {
+namespace softplan::sweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -136,8 +134,8 @@ void print_all(const std::vector<Diagnostic>& diagnostics) {
 
 // The run's folder, owned by this process: an earlier attempt's files (its log and status too)
 // moved to previous/, then this attempt's log opened. False with the reason on stderr.
-bool claim_folder(const std::string& folder, RunDirectory& directory) {
-  std::vector<std::string> outputs = run_output_names();
+bool claim_folder(const std::string& folder, run::RunDirectory& directory) {
+  std::vector<std::string> outputs = run::run_output_names();
   outputs.insert(outputs.end(), {kRunLogName, kInputsName, sweep::kRunStatusFileName});
   std::string error;
   if (!directory.claim(folder, outputs, error)) {
@@ -167,9 +165,25 @@ Result<Scene> planned_scene(const sweep::PlannedRun& run, const sweep::RunInputs
 
 }  // namespace
 
+std::string check_out_dir(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec)) return "";
+  if (!std::filesystem::is_directory(dir, ec)) return dir + " exists and is not a folder";
+  if (std::filesystem::exists(std::filesystem::path(dir) / kPlanFileName, ec)) return "";
+  if (std::filesystem::is_empty(dir, ec)) return "";
+  return dir + " holds files but is not a sweep's folder (no " + std::string(kPlanFileName) +
+         "); give another --out";
+}
+
+bool write_plan(const SweepPlan& plan, const std::string& dir, std::string& error) {
+  return run::ensure_directory(dir, error) &&
+         write_file_atomically((std::filesystem::path(dir) / kPlanFileName).string(),
+                               plan_json(plan), error);
+}
+
 int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
                 const std::string& folder, const std::atomic<int>* interrupt) {
-  RunDirectory directory;
+  run::RunDirectory directory;
   if (!claim_folder(folder, directory)) return to_int(ExitCode::kInternalError);
   const sweep::RunInputs inputs = sweep::run_inputs(run, limits);
   Result<Scene> scene = planned_scene(run, inputs);
@@ -187,7 +201,7 @@ int run_planned(const sweep::PlannedRun& run, const sweep::SweepLimits& limits,
   }
   if (interrupt != nullptr) context->set_interrupt(interrupt);
   run::RunResult result;
-  if (!run_into_directory(context.value(), {}, folder, {}, result, error)) {
+  if (!run::run_into_directory(context.value(), {}, folder, {}, result, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
@@ -269,4 +283,4 @@ SweepRunCounts execute_runs(const sweep::SweepPlan& plan,
   return counts;
 }
 
-}  // namespace softplan::app
+}  // namespace softplan::sweep
