@@ -1,4 +1,5 @@
 #include "harness/bench_kinodynamic.hpp"
+#include "harness/data_directory.hpp"
 
 #include <chrono>
 #include <memory>
@@ -72,7 +73,7 @@ void snapshot_rows(const std::string& backend, int level,
 // One KPIECE plan on the ledge scene (its 162-node body): propagations per second of wall time
 // and the share of them a restore started (a continued chain needs none).
 void propagation_rows(const std::function<void(BenchRow)>& add) {
-  Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/ledge.yaml");
+  Result<Scene> scene = load_scene(data_directory() + "/scenes/ledge.yaml");
   if (!scene.ok()) return;
   scene->planner.kind = PlannerKind::kKpiece;
   Result<run::RunContext> context = run::RunContext::create(std::move(scene).value());

@@ -1,4 +1,5 @@
 #include "harness/bench_suite.hpp"
+#include "harness/data_directory.hpp"
 
 #include <malloc.h>
 
@@ -18,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/shell_command.hpp"
+#include "sweep/shell_command.hpp"
 #include "harness/bench_implicit.hpp"
 #include "harness/bench_kinodynamic.hpp"
 #include "harness/bench_sweep.hpp"
@@ -46,7 +47,7 @@
 
 namespace softplan::bench {
 
-using app::shell_quoted;
+using sweep::shell_quoted;
 
 namespace {
 
@@ -392,7 +393,7 @@ void contact_cost(Bench& bench) {
     bench.add({"ratio", "native", "contact query, largest/smallest mesh",
                static_cast<double>(sizes.back()), largest / smallest, "x", "target <= 1.5"});
   }
-  const std::string clutter = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/clutter_floor.yaml";
+  const std::string clutter = data_directory() + "/scenes/clutter_floor.yaml";
   Result<Scene> scene = load_scene(clutter);
   if (!scene) {
     bench.add({"contact", "native", "clutter floor", 0, 0, "", "scene does not load"});
@@ -470,7 +471,7 @@ void monitor_cost(Bench& bench) {
   for (const Case& c : cases) {
     const std::string config = c.scene + ", " + c.config;
     Result<Scene> loaded =
-        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + c.scene + ".yaml");
+        load_scene(data_directory() + "/scenes/" + c.scene + ".yaml");
     Result<Scene> scene = loaded ? resolve_scene_dt(loaded.value()) : loaded;  // dt: auto
     std::string error = scene ? "" : "does not load";
     std::unique_ptr<Simulator> sim = scene ? make_sim("native", scene.value(), error) : nullptr;
@@ -568,7 +569,7 @@ void mesh_scene_rates(Bench& bench) {
   const char* names[2] = {"narrow_gap", "plate_hole"};
   for (int k = 0; k < 2; ++k) {
     Result<Scene> scene =
-        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + names[k] + ".yaml");
+        load_scene(data_directory() + "/scenes/" + names[k] + ".yaml");
     Result<run::RunContext> context =
         scene ? run::RunContext::create(scene.value()) : Result<run::RunContext>::failure({});
     if (!context) {
@@ -590,7 +591,7 @@ void mesh_scene_rates(Bench& bench) {
 
 void planner(Bench& bench) {
   std::printf("planner (scenes/jumble.yaml)\n");
-  Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/jumble.yaml");
+  Result<Scene> scene = load_scene(data_directory() + "/scenes/jumble.yaml");
   if (!scene) {
     bench.add({"planner", "-", "error", 0, 0, "", scene.diagnostics().front().to_string()});
     return;
@@ -628,7 +629,7 @@ void narrow_passages(Bench& bench) {
   const int seeds = bench.options().quick ? 3 : 20;
   for (const char* name : {"plate_hole", "plate_hole_sealed", "bug_trap", "office_maze"}) {
     Result<Scene> scene =
-        load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name + ".yaml");
+        load_scene(data_directory() + "/scenes/" + name + ".yaml");
     if (!scene) {
       bench.add({"passage", "-", name, 0, 0, "", "does not load"});
       continue;
@@ -740,7 +741,7 @@ void end_to_end(Bench& bench) {
     bench.add({"e2e", "native", "error", 0, 0, "", "cannot find this executable"});
     return;
   }
-  const std::string scene = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml";
+  const std::string scene = data_directory() + "/scenes/narrow_gap.yaml";
   for (const bool frames : {false, true}) {
     const std::filesystem::path out =
         std::filesystem::path(bench.options().out_dir) / (frames ? "e2e_frames" : "e2e");
@@ -760,7 +761,7 @@ void end_to_end(Bench& bench) {
 // the process, the scene load and the files.
 void run_api(Bench& bench) {
   std::printf("end to end: run::run_scene(narrow_gap) in process\n");
-  Result<Scene> scene = load_scene(std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml");
+  Result<Scene> scene = load_scene(data_directory() + "/scenes/narrow_gap.yaml");
   const Clock::time_point start = Clock::now();
   Result<run::RunContext> context =
       scene ? run::RunContext::create(scene.value()) : Result<run::RunContext>::failure({});

@@ -1,6 +1,7 @@
 // The sweep section of `softplan bench` (bench_sweep.hpp).
 
 #include "harness/bench_sweep.hpp"
+#include "harness/data_directory.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,20 +10,20 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/shell_command.hpp"
+#include "sweep/shell_command.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_results.hpp"
 
 namespace softplan::bench {
 
-using app::shell_quoted;
-using app::this_executable;
+using sweep::shell_quoted;
+using sweep::this_executable;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string scene(const char* name) { return std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/" + name; }
+std::string scene(const char* name) { return data_directory() + "/scenes/" + name; }
 
 std::filesystem::path write_spec(const std::filesystem::path& dir, const std::string& name,
                                  const std::string& body) {

@@ -1,6 +1,7 @@
 // The view section of `softplan bench` (bench_view.hpp).
 
 #include "harness/bench_view.hpp"
+#include "harness/data_directory.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,13 +9,13 @@
 #include <filesystem>
 #include <string>
 
-#include "app/shell_command.hpp"
+#include "sweep/shell_command.hpp"
 
 namespace softplan::bench {
 
-using app::run_shell;
-using app::shell_quoted;
-using app::this_executable;
+using sweep::run_shell;
+using sweep::shell_quoted;
+using sweep::this_executable;
 
 namespace {
 
@@ -48,7 +49,7 @@ void bench_view(const std::string& out_dir, const std::function<void(BenchRow)>&
   std::printf("view: softplan run narrow_gap --frames, softplan view, headless Chromium\n");
   const std::filesystem::path run = std::filesystem::path(out_dir) / "view_narrow_gap";
   const std::string self = shell_quoted(this_executable());
-  const std::string scene = std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml";
+  const std::string scene = data_directory() + "/scenes/narrow_gap.yaml";
   std::filesystem::remove_all(run);
   if (std::system((self + " run " + shell_quoted(scene) + " --out " + shell_quoted(run.string()) +
                    " --frames > /dev/null 2>&1")

@@ -10,7 +10,6 @@ add_library(softplan_app STATIC
   interrupt_guard.cpp
   command_compare.cpp
   command_sweep.cpp
-  data_directory.cpp
   command_view.cpp
   view_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp
@@ -27,14 +26,3 @@ target_link_libraries(softplan_app PUBLIC softplan_sim nlohmann_json::nlohmann_j
 
 add_executable(softplan main.cpp)
 target_link_libraries(softplan PRIVATE softplan_app softplan_warnings)
-# The shipped scenes are found beside the binary (data_directory.hpp), never at a path of the
-# machine that built it: BINDIR/../share/softplan as installed, and the build tree links its
-# share/softplan/scenes to the source's scenes/.
-file(RELATIVE_PATH SOFTPLAN_BIN_TO_DATA "/${CMAKE_INSTALL_BINDIR}"
-  "/${CMAKE_INSTALL_DATADIR}/softplan")
-file(MAKE_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${SOFTPLAN_BIN_TO_DATA})
-file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scenes
-  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${SOFTPLAN_BIN_TO_DATA}/scenes SYMBOLIC)
-target_compile_definitions(softplan_app PRIVATE SOFTPLAN_BIN_TO_DATA="${SOFTPLAN_BIN_TO_DATA}")
-target_compile_options(softplan_app PRIVATE
-  -include ${CMAKE_CURRENT_SOURCE_DIR}/data_directory.hpp)

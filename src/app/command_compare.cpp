@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "app/output_folder.hpp"
-#include "app/run_directory.hpp"
-#include "app/run_outputs.hpp"
+#include "run/output_folder.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
 #include "softplan/base/version.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
@@ -30,6 +30,13 @@
 #include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
+using run::FolderStatus;
+using run::RunDirectory;
+using run::claim_output_folder;
+using run::kReportFileName;
+using run::kTrajectoryFileName;
+using run::run_into_directory;
+using run::write_text_file;
 namespace {
 
 // Bumped on any change of compare.json's keys or their meaning.

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "app/output_folder.hpp"
+#include "run/output_folder.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/render/frame_recorder.hpp"
@@ -24,6 +24,8 @@
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
+using run::FolderStatus;
+using run::claim_output_folder;
 namespace {
 
 constexpr const char* kRenderVideoName = "video.mp4";

@@ -19,9 +19,9 @@
 #include "app/cli_support.hpp"
 #include "app/interrupt_guard.hpp"
 #include "app/progress_line.hpp"
-#include "app/run_directory.hpp"
+#include "run/run_directory.hpp"
 #include "app/run_frames.hpp"
-#include "app/run_outputs.hpp"
+#include "run/run_outputs.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
@@ -32,6 +32,10 @@
 #include "softplan/scene/scene.hpp"
 
 namespace softplan::app {
+using run::RunDirectory;
+using run::kReportFileName;
+using run::kTrajectoryFileName;
+using run::run_into_directory;
 namespace {
 
 struct RunArgs {

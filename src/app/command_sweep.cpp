@@ -12,8 +12,8 @@
 
 #include "app/cli_support.hpp"
 #include "app/interrupt_guard.hpp"
-#include "app/run_directory.hpp"
-#include "app/run_outputs.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_results.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -23,6 +23,8 @@
 #include "sweep/sweep_runner.hpp"
 
 namespace softplan::app {
+using run::RunDirectory;
+using run::ensure_directory;
 namespace {
 
 using sweep::available_cores;

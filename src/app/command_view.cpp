@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
-#include "app/output_folder.hpp"
-#include "app/run_directory.hpp"
-#include "app/run_outputs.hpp"
+#include "run/output_folder.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
 #include "app/view_page.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
@@ -30,6 +30,9 @@
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
+using run::FolderStatus;
+using run::RunDirectory;
+using run::claim_output_folder;
 namespace {
 
 namespace fs = std::filesystem;
