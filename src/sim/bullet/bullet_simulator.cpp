@@ -32,6 +32,7 @@
 #include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
+#include "sim/snapshot_check.hpp"
 #include "sim/unstable_status.hpp"
 #include "geometry/measures.hpp"
 #include "scene/obstacle_field.hpp"
