@@ -7,6 +7,7 @@
 #include "app/bench_suite.hpp"
 #include "app/cli_support.hpp"
 #include "app/planning_matrix.hpp"
+#include "softplan/plan/planner_registry.hpp"
 #include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
@@ -25,10 +26,11 @@ int print_planning_matrix(const std::vector<std::string>& scenes, int seeds) {
       return to_int(ExitCode::kBadInput);
     }
     for (const auto& planner : kPlannerKinds.entries()) {
-      if (is_kinodynamic(planner.value)) continue;  // no point-robot roadmap to measure
+      const PlannerTraits& traits = builtin_planner(planner.value).traits;
+      if (traits.kinodynamic) continue;  // no point-robot roadmap to measure
       for (const auto& sampler : kSamplerKinds.entries()) {
-        if (planner.value == PlannerKind::kRrtConnect && sampler.value != SamplerKind::kUniform)
-          continue;  // RRTConnect draws its own states
+        if (!traits.multi_query && sampler.value != SamplerKind::kUniform)
+          continue;  // grows no roadmap: its search draws its own states
         const PlanningCell c = plan_cell(scene.value(), planner.value, sampler.value, seeds);
         std::printf("| %s | %s | %s | %d/%d | %.3f | %.3f | %.0f |\n", c.scene.c_str(),
                     std::string(planner.name).c_str(), std::string(sampler.name).c_str(),

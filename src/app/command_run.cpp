@@ -22,6 +22,8 @@
 #include "app/run_directory.hpp"
 #include "app/run_frames.hpp"
 #include "app/run_outputs.hpp"
+#include "softplan/follow/follower.hpp"
+#include "softplan/plan/planner_registry.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
@@ -30,6 +32,14 @@
 
 namespace softplan::app {
 namespace {
+
+// The names of a table of parts (planners, followers): a flag's choices.
+template <class Entry>
+std::vector<std::string> part_names(std::span<const Entry> entries) {
+  std::vector<std::string> out;
+  for (const Entry& e : entries) out.emplace_back(e.name);
+  return out;
+}
 
 struct RunArgs {
   std::string scene_path;
@@ -252,10 +262,10 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   };
   cmd->add_option("--planner", args->planner,
                   "Planner for scenes with a task (default: planner.type)")
-      ->check(CLI::IsMember(names(kPlannerKinds.names())));
+      ->check(CLI::IsMember(part_names(builtin_planners())));
   cmd->add_option("--follower", args->follower,
                   "Path follower for scenes with a task (default: follower.type)")
-      ->check(CLI::IsMember(names(kFollowerKinds.names())));
+      ->check(CLI::IsMember(part_names(builtin_followers())));
   cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)")
       ->transform(whole_number(0, std::numeric_limits<unsigned>::max()));
   cmd->add_option("--return", args->return_mode,

@@ -51,10 +51,35 @@ Vec3 line_pull(const FollowerSettings& s, const SegmentFrame& f, const BodyView&
   return -body.total_mass * (k * f.off_line + 2.0 * std::sqrt(k) * v_perp);
 }
 
-class DragFollower final : public Follower {
+// What every follower keeps: its settings and its kind (a registry id); the force followers
+// also the current segment (SegmentFollower).
+template <FollowerKind Kind>
+class FollowerPart : public Follower {
  public:
-  explicit DragFollower(const FollowerSettings& s) : settings_(s) {}
-  [[nodiscard]] FollowerKind kind() const override { return FollowerKind::kDrag; }
+  explicit FollowerPart(const FollowerSettings& s) : settings_(s) {}
+  [[nodiscard]] FollowerKind kind() const override { return Kind; }
+
+ protected:
+  FollowerSettings settings_;
+};
+
+// A follower that only pushes: it remembers the segment and drives nothing.
+template <FollowerKind Kind>
+class SegmentFollower : public FollowerPart<Kind> {
+ public:
+  using FollowerPart<Kind>::FollowerPart;
+  void begin_segment(Simulator& /*sim*/, const PathSegment& segment) override {
+    segment_ = segment;
+  }
+  void end_segment(Simulator& /*sim*/) override {}
+
+ protected:
+  PathSegment segment_;
+};
+
+class DragFollower final : public FollowerPart<FollowerKind::kDrag> {
+ public:
+  using FollowerPart::FollowerPart;
 
   // The driven node is the one leading along the segment; its target runs from where it is to
   // `to` plus the node's offset from the centroid, so that the centroid ends near `to`.
@@ -101,20 +126,15 @@ class DragFollower final : public Follower {
   void end_segment(Simulator& sim) override { sim.release_driven_node(); }
 
  private:
-  FollowerSettings settings_;
   std::int32_t node_ = 0;
   Vec3 start_;
   Vec3 end_;
   double travelled_ = 0.0;
 };
 
-class SoftConstraintFollower final : public Follower {
+class SoftConstraintFollower final : public SegmentFollower<FollowerKind::kSoftConstraint> {
  public:
-  explicit SoftConstraintFollower(const FollowerSettings& s) : settings_(s) {}
-  [[nodiscard]] FollowerKind kind() const override { return FollowerKind::kSoftConstraint; }
-  void begin_segment(Simulator& /*sim*/, const PathSegment& segment) override {
-    segment_ = segment;
-  }
+  using SegmentFollower::SegmentFollower;
 
   // Along the segment: track the set speed (slowing to stop at the goal), the push saturating at
   // `force` N when the body stands still. Across: line_pull().
@@ -136,20 +156,11 @@ class SoftConstraintFollower final : public Follower {
   [[nodiscard]] bool segment_done(const BodyView& body) const override {
     return arrived(segment_, body, settings_.activation_radius);
   }
-  void end_segment(Simulator& /*sim*/) override {}
-
- private:
-  FollowerSettings settings_;
-  PathSegment segment_;
 };
 
-class AttractorFollower final : public Follower {
+class AttractorFollower final : public SegmentFollower<FollowerKind::kAttractor> {
  public:
-  explicit AttractorFollower(const FollowerSettings& s) : settings_(s) {}
-  [[nodiscard]] FollowerKind kind() const override { return FollowerKind::kAttractor; }
-  void begin_segment(Simulator& /*sim*/, const PathSegment& segment) override {
-    segment_ = segment;
-  }
+  using SegmentFollower::SegmentFollower;
 
   // The original report's attractor: a fixed force of `force` N in total, each node pulled
   // toward the attractor point (so a body that encloses the attractor is squeezed toward it).
@@ -166,27 +177,18 @@ class AttractorFollower final : public Follower {
   [[nodiscard]] bool segment_done(const BodyView& body) const override {
     return norm(body.centroid - segment_.to) <= settings_.activation_radius;
   }
-  void end_segment(Simulator& /*sim*/) override {}
-
- private:
-  FollowerSettings settings_;
-  PathSegment segment_;
 };
 
 // The original report's proposal: attraction toward the next milestone plus the constraint's
 // pull back to the segment; the attraction is a PI speed controller — it weakens as the body
 // moves at the set speed (and near the goal) and grows, up to kMaxBoost × force, while the body
 // is held back (pushing it through a squeeze).
-class HybridFollower final : public Follower {
+class HybridFollower final : public SegmentFollower<FollowerKind::kHybrid> {
  public:
   static constexpr double kMaxBoost = 4.0;
   static constexpr double kIntegralTime = 0.5;  // s
 
-  explicit HybridFollower(const FollowerSettings& s) : settings_(s) {}
-  [[nodiscard]] FollowerKind kind() const override { return FollowerKind::kHybrid; }
-  void begin_segment(Simulator& /*sim*/, const PathSegment& segment) override {
-    segment_ = segment;
-  }
+  using SegmentFollower::SegmentFollower;
 
   void compute(Simulator& /*sim*/, const BodyView& body, double dt,
                std::span<Vec3> forces) override {
@@ -208,28 +210,36 @@ class HybridFollower final : public Follower {
   [[nodiscard]] bool segment_done(const BodyView& body) const override {
     return arrived(segment_, body, settings_.activation_radius);
   }
-  void end_segment(Simulator& /*sim*/) override {}
 
  private:
-  FollowerSettings settings_;
-  PathSegment segment_;
   double integral_ = 0.0;
+};
+
+template <class F>
+std::unique_ptr<Follower> make(const FollowerSettings& settings) {
+  return std::make_unique<F>(settings);
+}
+
+// Registration: one line per follower, in kFollowerKindNames' order (tests/follow checks both).
+constexpr FollowerEntry kBuiltinFollowers[] = {
+    {"drag", FollowerKind::kDrag, {.drives_node = true}, &make<DragFollower>},
+    {"soft_constraint", FollowerKind::kSoftConstraint, {}, &make<SoftConstraintFollower>},
+    {"attractor", FollowerKind::kAttractor, {.pulls_each_node = true}, &make<AttractorFollower>},
+    {"hybrid", FollowerKind::kHybrid, {}, &make<HybridFollower>},
 };
 
 }  // namespace
 
+std::span<const FollowerEntry> builtin_followers() { return kBuiltinFollowers; }
+
+const FollowerEntry& builtin_follower(FollowerKind id) {
+  for (const FollowerEntry& e : kBuiltinFollowers)
+    if (e.id == id) return e;
+  return kBuiltinFollowers[std::size(kBuiltinFollowers) - 1];  // hybrid, the default
+}
+
 std::unique_ptr<Follower> make_follower(const FollowerSettings& settings) {
-  switch (settings.kind) {
-    case FollowerKind::kDrag:
-      return std::make_unique<DragFollower>(settings);
-    case FollowerKind::kSoftConstraint:
-      return std::make_unique<SoftConstraintFollower>(settings);
-    case FollowerKind::kAttractor:
-      return std::make_unique<AttractorFollower>(settings);
-    case FollowerKind::kHybrid:
-      break;
-  }
-  return std::make_unique<HybridFollower>(settings);
+  return builtin_follower(settings.kind).make(settings);
 }
 
 }  // namespace softplan

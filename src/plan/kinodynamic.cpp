@@ -415,25 +415,50 @@ class SeededKpiece final : public oc::KPIECE1 {
   }
 };
 
+using ControlPlannerMaker = ob::PlannerPtr (*)(const KinodynamicProblem& problem,
+                                               const oc::SpaceInformationPtr& si,
+                                               double body_radius, detail::RunSeeds& seeds);
+
+ob::PlannerPtr make_rrt(const KinodynamicProblem& problem, const oc::SpaceInformationPtr& si,
+                        double /*body_radius*/, detail::RunSeeds& seeds) {
+  auto rrt = std::make_shared<SeededRrt>(si, seeds);
+  rrt->setGoalBias(problem.settings.goal_bias);
+  return rrt;
+}
+
+ob::PlannerPtr make_sst(const KinodynamicProblem& problem, const oc::SpaceInformationPtr& si,
+                        double body_radius, detail::RunSeeds& seeds) {
+  auto sst = std::make_shared<SeededSst>(si, seeds);
+  sst->setGoalBias(problem.settings.goal_bias);
+  // A witness per ~half a body radius; OMPL's defaults (0.2, 0.1) assume unit scales.
+  sst->setSelectionRadius(0.5 * body_radius);
+  sst->setPruningRadius(0.25 * body_radius);
+  return sst;
+}
+
+ob::PlannerPtr make_kpiece(const KinodynamicProblem& /*problem*/, const oc::SpaceInformationPtr& si,
+                           double /*body_radius*/, detail::RunSeeds& seeds) {
+  return std::make_shared<SeededKpiece>(si, seeds);
+}
+
+// The kinodynamic planners' OMPL side; each is also an entry of the planner registry
+// (planner_registry.cpp, traits.kinodynamic). OMPL types stay here, so the makers are a table of
+// their own.
+struct ControlPlanner {
+  PlannerKind id;
+  ControlPlannerMaker make;
+};
+constexpr ControlPlanner kControlPlanners[] = {
+    {PlannerKind::kKinodynamicRrt, &make_rrt},
+    {PlannerKind::kSst, &make_sst},
+    {PlannerKind::kKpiece, &make_kpiece},
+};
+
 ob::PlannerPtr make_planner(const KinodynamicProblem& problem, const oc::SpaceInformationPtr& si,
                             double body_radius, detail::RunSeeds& seeds) {
-  switch (problem.kind) {
-    case PlannerKind::kSst: {
-      auto sst = std::make_shared<SeededSst>(si, seeds);
-      sst->setGoalBias(problem.settings.goal_bias);
-      // A witness per ~half a body radius; OMPL's defaults (0.2, 0.1) assume unit scales.
-      sst->setSelectionRadius(0.5 * body_radius);
-      sst->setPruningRadius(0.25 * body_radius);
-      return sst;
-    }
-    case PlannerKind::kKpiece:
-      return std::make_shared<SeededKpiece>(si, seeds);
-    default: {
-      auto rrt = std::make_shared<SeededRrt>(si, seeds);
-      rrt->setGoalBias(problem.settings.goal_bias);
-      return rrt;
-    }
-  }
+  for (const ControlPlanner& p : kControlPlanners)
+    if (p.id == problem.kind) return p.make(problem, si, body_radius, seeds);
+  return make_rrt(problem, si, body_radius, seeds);
 }
 
 // The solution (exact or the closest state) as control steps.
@@ -473,17 +498,15 @@ double KinodynamicPlan::duration(double dt) const {
   return static_cast<double>(steps) * sim_steps_per_step * dt;
 }
 
-KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& sim,
-                                 const PlanningStop& stop) {
-  const auto t0 = std::chrono::steady_clock::now();
-  detail::setup_ompl_logging();
-  const auto seeds = std::make_shared<detail::RunSeeds>(problem.seed);
-  const KinodynamicSettings& k = problem.settings;
-  KinodynamicPlan plan;
-  plan.sim_steps_per_step = sim_steps_per_step(k, problem.dt);
-  const double step_seconds = plan.sim_steps_per_step * problem.dt;
-  const double body_radius = std::max(sim.model().bounding_radius, 1e-3);
+namespace {
 
+// The plan's state space: the centroid inside the bounds, the mean velocity within max_speed
+// (or the start's, when faster), and with moving obstacles the clock from now to max_time.
+std::shared_ptr<BodyStateSpace> make_state_space(const KinodynamicProblem& problem,
+                                                 const Simulator& sim, double step_seconds,
+                                                 double body_radius,
+                                                 const std::shared_ptr<detail::RunSeeds>& seeds) {
+  const KinodynamicSettings& k = problem.settings;
   const bool timed = problem.moving != nullptr && !problem.moving->empty();
   const double start_time = sim.time();
   const double horizon = std::max(problem.max_time - start_time, step_seconds);
@@ -497,9 +520,8 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     bounds.setLow(6, start_time);
     bounds.setHigh(6, problem.max_time);
   }
-  const Aabb& b = problem.bounds;
-  const Vec3 lo = b.min;
-  const Vec3 hi = b.max;
+  const Vec3 lo = problem.bounds.min;
+  const Vec3 hi = problem.bounds.max;
   // OMPL drops a start outside the state bounds: a body thrown faster than max_speed widens them.
   const Vec3 v0 = mean_velocity(sim.model(), sim.velocities());
   const double speed_bound =
@@ -511,14 +533,19 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     bounds.setHigh(i + 3, speed_bound);
   }
   space->setBounds(bounds);
+  return space;
+}
 
-  const ControlLayout layout{k.max_force, k.squeeze_force,
-                             problem.goal.orientation.enabled ? k.max_torque : 0.0};
+// The control space of `layout`: the force within max_force, the squeeze in [0, squeeze], the
+// torque within its limit.
+std::shared_ptr<BodyControlSpace> make_control_space(
+    const std::shared_ptr<BodyStateSpace>& space, const ControlLayout& layout, double max_force,
+    const std::shared_ptr<detail::RunSeeds>& seeds) {
   auto controls = std::make_shared<BodyControlSpace>(space, layout.dimension());
   ob::RealVectorBounds control_bounds(layout.dimension());
   for (unsigned i = 0; i < layout.dimension(); ++i) {
     const bool squeeze_dim = layout.squeeze > 0.0 && i == 3;
-    const double limit = i < 3 ? k.max_force : squeeze_dim ? layout.squeeze : layout.torque;
+    const double limit = i < 3 ? max_force : squeeze_dim ? layout.squeeze : layout.torque;
     control_bounds.setLow(i, squeeze_dim ? 0.0 : -limit);
     control_bounds.setHigh(i, limit);
   }
@@ -526,6 +553,85 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
   controls->setControlSamplerAllocator([seeds](const oc::ControlSpace* s) {
     return std::make_shared<SeededControlSampler>(s, seeds->next(detail::RngRole::kControlSampler));
   });
+  return controls;
+}
+
+// The simulator's current state as the plan's start (its snapshot stored); the start's goal cost
+// is the plan's until a path says otherwise.
+void set_start_state(oc::SimpleSetup& setup, const std::shared_ptr<BodyStateSpace>& space,
+                     const KinodynamicProblem& problem, Simulator& sim, double body_radius,
+                     SnapshotTally& tally, PropagationCounters& counters, KinodynamicPlan& plan) {
+  const bool timed = problem.moving != nullptr && !problem.moving->empty();
+  ob::ScopedState<BodyStateSpace> start(space);
+  auto* s = start.get();
+  const SoftBodyModel& model = sim.model();
+  const Vec3 c = mass_centroid(model, sim.positions());
+  const Vec3 v0 = mean_velocity(model, sim.velocities());
+  const double values[7] = {c.x, c.y, c.z, v0.x, v0.y, v0.z, sim.time()};
+  std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
+  const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
+  s->at_goal = reading.reached();
+  s->goal_distance = goal_cost(reading, problem.goal, body_radius);
+  plan.goal_distance = s->goal_distance;
+  s->snapshot = std::make_shared<const StoredSnapshot>(sim.snapshot(), tally);
+  counters.at_snapshot = s->snapshot->id;
+  setup.setStartState(start);
+}
+
+// Runs the planner until the first exact solution, the propagation budget or the stop; the
+// plan's end, controls, goal distance and tree size from what it found.
+void solve(oc::SimpleSetup& setup, const KinodynamicProblem& problem, const PlanningStop& stop,
+           const PropagationCounters& counters, double step_seconds, const ControlLayout& layout,
+           KinodynamicPlan& plan) {
+  const std::int64_t budget = problem.settings.max_propagations;
+  StopReason stopped = StopReason::kNone;
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (counters.propagations >= budget) return true;
+    stopped = stop.due();
+    return stopped != StopReason::kNone;
+  });
+  // The first exact solution ends planning: SST would go on improving it until the budget ran
+  // out, and a run wants the sequence, not the best one.
+  const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
+      ptc, ob::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
+
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    plan.end = KinodynamicEnd::kSolved;
+  } else {
+    plan.end = stopped == StopReason::kInterrupted ? KinodynamicEnd::kInterrupted
+               : stopped == StopReason::kDeadline  ? KinodynamicEnd::kDeadline
+                                                   : KinodynamicEnd::kBudget;
+  }
+  if (setup.haveSolutionPath()) {
+    oc::PathControl& path = setup.getSolutionPath();
+    read_solution(path, step_seconds, layout, plan);
+    const auto* last = path.getStates().back()->as<BodyState>();
+    plan.goal_distance = last->goal_distance;
+  }
+  oc::PlannerData data(setup.getSpaceInformation());
+  setup.getPlannerData(data);
+  plan.tree_states = data.numVertices();
+}
+
+}  // namespace
+
+KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& sim,
+                                 const PlanningStop& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  detail::setup_ompl_logging();
+  const auto seeds = std::make_shared<detail::RunSeeds>(problem.seed);
+  const KinodynamicSettings& k = problem.settings;
+  KinodynamicPlan plan;
+  plan.sim_steps_per_step = sim_steps_per_step(k, problem.dt);
+  const double step_seconds = plan.sim_steps_per_step * problem.dt;
+  const double body_radius = std::max(sim.model().bounding_radius, 1e-3);
+  const double start_time = sim.time();
+  const double horizon = std::max(problem.max_time - start_time, step_seconds);
+
+  auto space = make_state_space(problem, sim, step_seconds, body_radius, seeds);
+  const ControlLayout layout{k.max_force, k.squeeze_force,
+                             problem.goal.orientation.enabled ? k.max_torque : 0.0};
+  auto controls = make_control_space(space, layout, k.max_force, seeds);
 
   // Declared before the setup: the states it frees on destruction release their snapshots.
   SnapshotTally tally;
@@ -543,22 +649,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     si->setDirectedControlSamplerAllocator([samples](const oc::SpaceInformation* s) {
       return std::make_shared<oc::SimpleDirectedControlSampler>(s, samples);
     });
-
-    {
-      ob::ScopedState<BodyStateSpace> start(space);
-      auto* s = start.get();
-      const SoftBodyModel& model = sim.model();
-      const Vec3 c = mass_centroid(model, sim.positions());
-      const double values[7] = {c.x, c.y, c.z, v0.x, v0.y, v0.z, sim.time()};
-      std::copy(std::begin(values), std::begin(values) + (timed ? 7 : 6), s->values);
-      const GoalReading reading = measure_goal(problem.goal, model, sim.positions(), c);
-      s->at_goal = reading.reached();
-      s->goal_distance = goal_cost(reading, problem.goal, body_radius);
-      plan.goal_distance = s->goal_distance;  // until a path says otherwise
-      s->snapshot = std::make_shared<const StoredSnapshot>(sim.snapshot(), tally);
-      counters.at_snapshot = s->snapshot->id;
-      setup.setStartState(start);
-    }
+    set_start_state(setup, space, problem, sim, body_radius, tally, counters, plan);
     setup.setGoal(std::make_shared<BodyGoalRegion>(si, problem.goal, start_time + 0.5 * horizon));
     setup.setPlanner(make_planner(problem, si, body_radius, *seeds));
     // What SST optimises (and would otherwise warn that it picked): the length of the state path.
@@ -567,35 +658,7 @@ KinodynamicPlan plan_kinodynamic(const KinodynamicProblem& problem, Simulator& s
     auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
     objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
     setup.setOptimizationObjective(objective);
-
-    const std::int64_t budget = k.max_propagations;
-    StopReason stopped = StopReason::kNone;
-    const ob::PlannerTerminationCondition ptc([&] {
-      if (counters.propagations >= budget) return true;
-      stopped = stop.due();
-      return stopped != StopReason::kNone;
-    });
-    // The first exact solution ends planning: SST would go on improving it until the budget ran
-    // out, and a run wants the sequence, not the best one.
-    const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
-        ptc, ob::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
-
-    if (status == ob::PlannerStatus::EXACT_SOLUTION) {
-      plan.end = KinodynamicEnd::kSolved;
-    } else {
-      plan.end = stopped == StopReason::kInterrupted ? KinodynamicEnd::kInterrupted
-                 : stopped == StopReason::kDeadline  ? KinodynamicEnd::kDeadline
-                                                     : KinodynamicEnd::kBudget;
-    }
-    if (setup.haveSolutionPath()) {
-      oc::PathControl& path = setup.getSolutionPath();
-      read_solution(path, step_seconds, layout, plan);
-      const auto* last = path.getStates().back()->as<BodyState>();
-      plan.goal_distance = last->goal_distance;
-    }
-    oc::PlannerData data(si);
-    setup.getPlannerData(data);
-    plan.tree_states = data.numVertices();
+    solve(setup, problem, stop, counters, step_seconds, layout, plan);
   }
   // What is still allocated now leaked inside OMPL (SST's witnesses).
   space->free_leaked();

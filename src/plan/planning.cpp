@@ -7,9 +7,10 @@
 #include "softplan/scene/obstacle_field.hpp"
 
 namespace softplan {
-RoadmapConfig roadmap_config(const Scene& scene) {
+RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners) {
   RoadmapConfig config;
   config.kind = scene.planner.kind;
+  config.planners = planners;
   config.sampler = scene.planner.sampler;
   // Narrow passages are about as wide as the clearance band they lie between (docs/planning.md,
   // "Samplers": the spread measured best on the shipped scenes).
@@ -27,9 +28,10 @@ RoadmapConfig roadmap_config(const Scene& scene) {
   return config;
 }
 
-Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field) {
+Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field,
+                           const PlannerRegistry& planners) {
   const double clearance = scene.planner.clearance;
-  RoadmapConfig config = roadmap_config(scene);
+  RoadmapConfig config = roadmap_config(scene, planners);
   // How far beyond the planner clearance the max_clearance sampler looks for a better sample.
   const double horizon = clearance + norm(scene.world.bounds.max - scene.world.bounds.min);
   config.clearance = [&field, horizon](const Vec3& p) {
@@ -58,7 +60,8 @@ PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_
       return query;
     }
     if (stopped()) return query;
-    if (roadmap.config().kind == PlannerKind::kRrtConnect) {
+    // A planner that does not grow a roadmap has nothing more to try.
+    if (!roadmap.planner().traits.multi_query) {
       query.end = QueryEnd::kPlannerGaveUp;
       return query;
     }

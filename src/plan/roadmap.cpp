@@ -218,15 +218,25 @@ using Vertex = RoadmapPrm::Vertex;
 
 // RRTConnect with its generator and both trees' nearest-neighbour structures seeded from the plan
 // (its samplers come from the space: ompl_rng.hpp). setup() gives the trees their distance.
+// Its three seeds are drawn when the roadmap is made (RrtSeeds), right after PRM's, so that the
+// planner made at the first query gets the same ones whatever the roadmap did meanwhile (a
+// reseed restarts the streams).
+struct RrtSeeds {
+  explicit RrtSeeds(detail::RunSeeds& seeds)
+      : planner(seeds.next(detail::RngRole::kPlanner)),
+        start_tree(seeds.next(detail::RngRole::kNearestNeighbors)),
+        goal_tree(seeds.next(detail::RngRole::kNearestNeighbors)) {}
+  std::uint_fast32_t planner;
+  std::uint_fast32_t start_tree;
+  std::uint_fast32_t goal_tree;
+};
+
 class SeededRrtConnect final : public og::RRTConnect {
  public:
-  SeededRrtConnect(const ob::SpaceInformationPtr& si, detail::RunSeeds& seeds)
-      : og::RRTConnect(si) {
-    rng_.setLocalSeed(seeds.next(detail::RngRole::kPlanner));
-    tStart_ = std::make_shared<detail::SeededGnat<Motion*>>(
-        seeds.next(detail::RngRole::kNearestNeighbors));
-    tGoal_ = std::make_shared<detail::SeededGnat<Motion*>>(
-        seeds.next(detail::RngRole::kNearestNeighbors));
+  SeededRrtConnect(const ob::SpaceInformationPtr& si, const RrtSeeds& seeds) : og::RRTConnect(si) {
+    rng_.setLocalSeed(seeds.planner);
+    tStart_ = std::make_shared<detail::SeededGnat<Motion*>>(seeds.start_tree);
+    tGoal_ = std::make_shared<detail::SeededGnat<Motion*>>(seeds.goal_tree);
   }
 };
 
@@ -270,6 +280,7 @@ ob::ValidStateSamplerPtr make_valid_sampler(const RoadmapConfig& config,
 
 struct Roadmap::Impl {
   RoadmapConfig config;
+  const PlannerEntry* planner = nullptr;  // config.planners.at(config.kind)
   CheckContext context;
   // Shared with the space's sampler allocator; this plan's alone (ompl_rng.hpp).
   std::shared_ptr<detail::RunSeeds> seeds;
@@ -277,13 +288,15 @@ struct Roadmap::Impl {
   ob::SpaceInformationPtr si;
   ob::ProblemDefinitionPtr pdef;
   std::shared_ptr<RoadmapPrm> prm;
-  std::shared_ptr<SeededRrtConnect> rrt;
+  std::shared_ptr<SeededRrtConnect> rrt;  // made at the first rrt_connect_path
+  std::optional<RrtSeeds> rrt_seeds;
   ob::ValidStateSamplerPtr sampler;
   RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
   std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
 
-  Impl(const RoadmapConfig& cfg, PointValidity validity) : config(cfg) {
+  Impl(const RoadmapConfig& cfg, PointValidity validity)
+      : config(cfg), planner(&cfg.planners.at(cfg.kind)) {
     context.validity = std::move(validity);
     context.clearance = cfg.clearance;
     context.bounds = cfg.bounds;
@@ -312,19 +325,16 @@ struct Roadmap::Impl {
     objective->setCostThreshold(objective->infiniteCost());
     pdef->setOptimizationObjective(objective);
 
-    prm = std::make_shared<RoadmapPrm>(si, cfg.kind == PlannerKind::kPrmStar, *seeds);
+    const bool star = planner->traits.connection == RoadmapConnection::kStar;
+    prm = std::make_shared<RoadmapPrm>(si, star, *seeds);
     prm->setProblemDefinition(pdef);
-    if (cfg.kind != PlannerKind::kPrmStar)
-      prm->setMaxNearestNeighbors(static_cast<unsigned>(std::max(1, cfg.k_nearest)));
+    if (!star) prm->setMaxNearestNeighbors(static_cast<unsigned>(std::max(1, cfg.k_nearest)));
     if (!prm->isSetup()) prm->setup();
-    if (cfg.kind == PlannerKind::kRrtConnect) {
-      rrt = std::make_shared<SeededRrtConnect>(si, *seeds);
-      if (cfg.rrt_range > 0.0) rrt->setRange(cfg.rrt_range);
-    }
+    rrt_seeds.emplace(*seeds);
     sampler = make_valid_sampler(cfg, si.get());
   }
 
-  [[nodiscard]] bool lazy() const { return config.kind == PlannerKind::kLazyPrm; }
+  [[nodiscard]] bool lazy() const { return planner->traits.lazy_edges; }
   [[nodiscard]] MilestoneId count() const {
     return static_cast<MilestoneId>(boost::num_vertices(prm->graph()));
   }
@@ -428,6 +438,10 @@ struct Roadmap::Impl {
     pdef->clearSolutionPaths();
     pdef->setStartAndGoalStates(prm->state(static_cast<Vertex>(from)),
                                 prm->state(static_cast<Vertex>(to)), 1e-9);
+    if (!rrt) {
+      rrt = std::make_shared<SeededRrtConnect>(si, *rrt_seeds);
+      if (config.rrt_range > 0.0) rrt->setRange(config.rrt_range);
+    }
     rrt->clear();
     rrt->setProblemDefinition(pdef);
     int iterations = 0;
@@ -487,6 +501,7 @@ Roadmap::Roadmap(Roadmap&&) noexcept = default;
 Roadmap& Roadmap::operator=(Roadmap&&) noexcept = default;
 
 const RoadmapConfig& Roadmap::config() const { return impl_->config; }
+const PlannerEntry& Roadmap::planner() const { return *impl_->planner; }
 
 StopReason PlanningStop::due() const {
   if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed) != 0)
@@ -498,7 +513,7 @@ StopReason PlanningStop::due() const {
 }
 
 int Roadmap::grow(int count, const PlanningStop& stop) {
-  if (count <= 0 || impl_->config.kind == PlannerKind::kRrtConnect) return 0;
+  if (count <= 0 || !impl_->planner->traits.multi_query) return 0;
   // Each sampler call makes up to getNrAttempts() raw attempts.
   const std::int64_t max_calls =
       (1000LL * count + 10000) / std::max(1U, impl_->sampler->getNrAttempts()) + 1;
@@ -583,7 +598,7 @@ Result<MilestoneId> Roadmap::attach(const Vec3& p) {
     return make_error({}, "", "position is not clear of the obstacles by the planner clearance");
   ob::State* s = impl_->si->allocState();
   set_state(s, p);
-  if (impl_->config.kind == PlannerKind::kRrtConnect)
+  if (impl_->planner->traits.connection == RoadmapConnection::kNone)
     return static_cast<MilestoneId>(impl_->prm->add_unconnected(s));
   return impl_->add_connected(s);
 }
@@ -596,10 +611,16 @@ std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to
     path = impl_->astar(from, to);
     if (path.empty() || !impl_->lazy() || impl_->validate_lazy(path)) break;
   }
-  if (path.empty() && impl_->config.kind == PlannerKind::kRrtConnect)
-    path = impl_->rrt_query(from, to, stop);
+  if (path.empty() && impl_->planner->search != nullptr)
+    path = impl_->planner->search(*this, from, to, stop);
   if (impl_->config.shortcut) path = impl_->shortcut(path);
   return path;
+}
+
+std::vector<MilestoneId> Roadmap::rrt_connect_path(MilestoneId from, MilestoneId to,
+                                                   const PlanningStop& stop) {
+  if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
+  return impl_->rrt_query(from, to, stop);
 }
 
 bool Roadmap::remove_edge(MilestoneId a, MilestoneId b) {

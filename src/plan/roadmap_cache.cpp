@@ -339,7 +339,7 @@ std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field) {
   const RoadmapConfig config = roadmap_config(scene);
   std::string k = std::string(kFormat) + "\n";
   k += "ompl " + std::to_string(OMPL_VERSION_VALUE) + "\n";
-  k += "planner " + std::string(kPlannerKinds.name(config.kind)) + "\n";
+  k += "planner " + std::string(config.planners.at(config.kind).name) + "\n";
   k += "sampler " + std::string(kSamplerKinds.name(config.sampler)) + " " +
        hexfloat(config.sampler_std_dev) + "\n";
   k += "k_nearest " + std::to_string(config.k_nearest) + "\n";

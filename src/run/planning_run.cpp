@@ -97,7 +97,7 @@ class PlanningLoop {
         result_(start_result(context)),
         report_(result_.planning.emplace()),
         recorder_(context, observers, result_.stats),
-        roadmap_(make_scene_roadmap(scene_, context.obstacles())),
+        roadmap_(make_scene_roadmap(scene_, context.obstacles(), context.planners())),
         follower_(make_follower(scene_.follower)),
         goal_(goal_spec(task_)) {
     report_.planner = scene_.planner.kind;
@@ -163,7 +163,7 @@ class PlanningLoop {
   // so that later growth is the same either way.
   void initial_roadmap() {
     const bool cacheable =
-        !options_.roadmap_cache_dir.empty() && scene_.planner.kind != PlannerKind::kRrtConnect;
+        !options_.roadmap_cache_dir.empty() && roadmap_.planner().traits.multi_query;
     std::optional<RoadmapCacheEntry> entry;
     if (cacheable) {
       entry = roadmap_cache_entry(options_.roadmap_cache_dir, scene_, context_.obstacles());
@@ -676,7 +676,7 @@ class PlanningLoop {
 }  // namespace
 
 RunResult run_planning(RunContext& context, const PlanningOptions& options, Observers observers) {
-  if (is_kinodynamic(context.scene().planner.kind)) return run_kinodynamic(context, observers);
+  if (context.planner().traits.kinodynamic) return run_kinodynamic(context, observers);
   return PlanningLoop(context, options, observers).run();
 }
 

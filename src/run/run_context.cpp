@@ -33,10 +33,10 @@ std::string gigabytes(double bytes) {
 
 }  // namespace
 
-double roadmap_bytes_estimate(const PlannerSettings& planner) {
+double roadmap_bytes_estimate(const PlannerSettings& planner, const PlannerRegistry& planners) {
   const double n = planner.max_milestones;
   // PRM* connects to k = e(1 + 1/3) ln n neighbours (OMPL's PRM*).
-  const double k = planner.kind == PlannerKind::kPrmStar
+  const double k = planners.at(planner.kind).traits.connection == RoadmapConnection::kStar
                        ? std::ceil(std::exp(1.0) * (4.0 / 3.0) * std::log(std::max(n, 2.0)))
                        : static_cast<double>(planner.k_nearest);
   // Measured with OMPL 1.5 PRM on plate_hole, 20 000 milestones: 441 B at k = 2, 1 285 B at
@@ -52,12 +52,12 @@ double snapshot_store_bytes_estimate(const Scene& scene) {
   return scene.planner.kinodynamic.max_propagations * (nodes * 2.0 * 48.0 + 200.0);
 }
 
-std::vector<Diagnostic> check_bounded_work(const Scene& scene) {
+std::vector<Diagnostic> check_bounded_work(const Scene& scene, const PlannerRegistry& planners) {
   std::vector<Diagnostic> out;
   if (!scene.task) return out;
   const SourceLocation where{scene.source_path, 0, 0};
   const double have = physical_memory_bytes();
-  if (is_kinodynamic(scene.planner.kind)) {
+  if (planners.at(scene.planner.kind).traits.kinodynamic) {
     const double store = snapshot_store_bytes_estimate(scene);
     if (have > 0.0 && store > 0.8 * have)
       out.push_back(make_error(
@@ -67,7 +67,7 @@ std::vector<Diagnostic> check_bounded_work(const Scene& scene) {
               gigabytes(store) + " of snapshots; this machine has " + gigabytes(have)));
     return out;  // no roadmap is grown
   }
-  const double need = roadmap_bytes_estimate(scene.planner);
+  const double need = roadmap_bytes_estimate(scene.planner, planners);
   if (have > 0.0 && need > 0.8 * have) {
     out.push_back(make_error(where, "planner.max_milestones",
                              std::to_string(scene.planner.max_milestones) +
@@ -126,14 +126,19 @@ std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& ba
   return diagnostics;
 }
 
-Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides) {
+Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides,
+                                      const PlannerRegistry& planners) {
   RunContext context;
   context.scene_ = apply_overrides(std::move(scene), overrides);
+  context.planners_ = planners;
   const Scene& s = context.scene_;
   if (std::optional<Diagnostic> bad =
           check_backend(s, overrides.backend.empty() ? "" : "--backend"))
     return *bad;
-  if (std::vector<Diagnostic> unbounded = check_bounded_work(s); !unbounded.empty())
+  if (planners.find(s.planner.kind) == nullptr)
+    return make_error(SourceLocation{s.source_path, 0, 0}, "planner.type",
+                      "the planner is not in the run's planner registry");
+  if (std::vector<Diagnostic> unbounded = check_bounded_work(s, planners); !unbounded.empty())
     return Result<RunContext>::failure(std::move(unbounded));
   Result<SoftBodyModel> model = build_soft_body_model(s);
   if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());

@@ -103,7 +103,7 @@ void StepRecorder::finish(RunResult& result) {
         " steps did not converge at first (the implicit solve) and were retried from their "
         "start in smaller sub-steps");
   }
-  if (stats_.substepped_steps > 0 && result.backend == "bullet") {
+  if (stats_.substepped_steps > 0 && backend_traits(result.backend).substeps_thin_obstacles) {
     result.warnings.push_back(
         "simulation.dt: " + std::to_string(stats_.substepped_steps) + " of " +
         std::to_string(stats_.steps) + " steps were split into sub-steps (up to " +

@@ -227,7 +227,8 @@ void forward_mesh_diagnostics(DiagnosticSink& sink, const std::vector<Diagnostic
 
 class SceneParser {
  public:
-  SceneParser(DiagnosticSink& sink, Scene& scene) : sink_(sink), scene_(scene) {}
+  SceneParser(DiagnosticSink& sink, Scene& scene, const LoadOptions& options)
+      : sink_(sink), scene_(scene), options_(options) {}
 
   void parse(const YAML::Node& root) {
     MapReader top(sink_, root, "", kTopKeys);
@@ -888,7 +889,7 @@ class SceneParser {
 
   void read_planner(const MapReader& p) {
     PlannerSettings& s = scene_.planner;
-    p.read_enum("type", s.kind, kPlannerKinds);
+    p.read_enum("type", s.kind, options_.planners);
     p.read_enum("sampler", s.sampler, kSamplerKinds);
     p.read_number("sampler_std_dev", s.sampler_std_dev, NumberRule::non_negative());
     p.read_number("clearance", s.clearance, NumberRule::non_negative());
@@ -1183,6 +1184,7 @@ class SceneParser {
   SourceLocation task_goal_;
   SourceLocation body_position_where_;
   std::string body_position_key_;
+  const LoadOptions& options_;
 };
 
 }  // namespace
@@ -1190,7 +1192,7 @@ class SceneParser {
 namespace scene_detail {
 
 Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& source_name,
-                              const TreeEdit& edit) {
+                              const TreeEdit& edit, const LoadOptions& options) {
   std::vector<Diagnostic> diagnostics;
   DiagnosticSink sink(source_name, diagnostics);
   Scene scene;
@@ -1210,7 +1212,7 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
       sink.error(SourceLocation{source_name, 0, 0}, "",
                  "the scene is empty; a scene file starts with `softplan: 1`");
     } else {
-      SceneParser parser(sink, scene);
+      SceneParser parser(sink, scene, options);
       parser.parse(root);
     }
   } catch (const YAML::Exception& e) {
@@ -1226,8 +1228,9 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
 
 }  // namespace scene_detail
 
-Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
-  return scene_detail::load_scene_tree(yaml_text, source_name, {});
+Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name,
+                                     const LoadOptions& options) {
+  return scene_detail::load_scene_tree(yaml_text, source_name, {}, options);
 }
 
 Result<std::string> read_scene_file(const std::string& path) {
@@ -1265,10 +1268,10 @@ Result<std::string> read_scene_file(const std::string& path) {
   }
 }
 
-Result<Scene> load_scene(const std::string& path) {
+Result<Scene> load_scene(const std::string& path, const LoadOptions& options) {
   Result<std::string> text = read_scene_file(path);
   if (!text.ok()) return Result<Scene>::failure(text.diagnostics());
-  return load_scene_from_string(text.value(), path);
+  return load_scene_from_string(text.value(), path, options);
 }
 
 }  // namespace softplan

@@ -20,6 +20,7 @@
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::scene_detail {
 
@@ -169,6 +170,6 @@ bool read_vec3_node(DiagnosticSink& sink, const YAML::Node& node, const std::str
 // again (that would lose which scalars were quoted, and the locations of the file's values).
 using TreeEdit = std::function<void(YAML::Node& root, std::vector<Diagnostic>& problems)>;
 Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& source_name,
-                              const TreeEdit& edit);
+                              const TreeEdit& edit, const LoadOptions& options = {});
 
 }  // namespace softplan::scene_detail

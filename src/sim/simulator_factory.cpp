@@ -20,12 +20,21 @@ struct BackendEntry {
 };
 
 // Registration: a new backend is its library (src/sim/<name>/, linked in src/sim/CMakeLists.txt)
-// plus one line here. The scene loader accepts any name; check_backend_name (run by `validate`
-// and by every run before anything is built) is the one place that judges it, against this list.
+// plus one line here and one in kBackendParts (simulator.hpp, its traits). The scene loader
+// accepts any name; check_backend_name (run by `validate` and by every run before anything is
+// built) is the one place that judges it, against this list.
 constexpr std::array<BackendEntry, 2> kBackends{{
     {"native", &make_native_simulator},
     {"bullet", &make_bullet_simulator},
 }};
+
+constexpr bool same_names_as_parts() {
+  if (kBackends.size() != std::size(kBackendParts)) return false;
+  for (std::size_t i = 0; i < kBackends.size(); ++i)
+    if (kBackends[i].name != kBackendParts[i].name) return false;
+  return true;
+}
+static_assert(same_names_as_parts(), "kBackends and kBackendParts list different backends");
 
 constexpr auto kBackendNames = [] {
   std::array<std::string_view, kBackends.size()> names{};

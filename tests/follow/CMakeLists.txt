@@ -1,4 +1,5 @@
 softplan_add_test(follow_tests
   SOURCES
+    follower_registry_test.cpp
     follower_test.cpp
   LIBS softplan_follow)

@@ -6,6 +6,10 @@ softplan_add_test(plan_tests
     scene_roadmap_test.cpp
   LIBS softplan_plan)
 
+# The planner registry, and a planner registered from the test tree (straight_line_planner.hpp)
+# loaded and run end to end.
+softplan_add_test(planner_registry_tests SOURCES planner_registry_test.cpp LIBS softplan_run)
+
 # `softplan run` end to end (runs the built CLI).
 softplan_add_test(run_cli_tests SOURCES run_cli_test.cpp LIBS softplan_base nlohmann_json::nlohmann_json)
 add_dependencies(run_cli_tests softplan)

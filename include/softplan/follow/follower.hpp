@@ -65,6 +65,24 @@ class Follower {
   virtual void end_segment(Simulator& sim) = 0;
 };
 
+// The followers as parts: one constant table (src/follow/followers.cpp), name -> factory and
+// what the follower does to the body. A follower is its class plus one entry there (and its
+// name in kFollowerKindNames, which the loader reads).
+struct FollowerTraits {
+  bool drives_node = false;      // moves one node kinematically (Simulator::drive_node)
+  bool pulls_each_node = false;  // pulls every node toward the target (deforms the body)
+};
+struct FollowerEntry {
+  std::string_view name;  // follower.type, as the scene file spells it
+  FollowerKind id;
+  FollowerTraits traits;
+  std::unique_ptr<Follower> (*make)(const FollowerSettings& settings);
+};
+[[nodiscard]] std::span<const FollowerEntry> builtin_followers();
+// The entry of `id` (hybrid for an id the table does not hold).
+[[nodiscard]] const FollowerEntry& builtin_follower(FollowerKind id);
+
+// The follower of settings.kind (builtin_follower(kind).make).
 std::unique_ptr<Follower> make_follower(const FollowerSettings& settings);
 
 // Ends a follower that makes no progress: progress is a distance that should shrink (to the

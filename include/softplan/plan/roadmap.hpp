@@ -38,6 +38,7 @@
 #include "softplan/base/result.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
+#include "softplan/plan/planner_registry.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {
@@ -96,6 +97,7 @@ struct RoadmapGraph {
 
 struct RoadmapConfig {
   PlannerKind kind = PlannerKind::kPrm;
+  PlannerRegistry planners;              // where `kind` is looked up (its traits and search)
   Aabb bounds{{-5, -5, -5}, {5, 5, 5}};  // m, sampling region
   SamplerKind sampler = SamplerKind::kUniform;
   PointClearance clearance;  // used by SamplerKind::kMaxClearance
@@ -115,7 +117,7 @@ struct RoadmapConfig {
   double rrt_range = 0.0;
 };
 
-RoadmapConfig roadmap_config(const Scene& scene);
+RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners = {});
 
 class Roadmap {
  public:
@@ -127,6 +129,8 @@ class Roadmap {
   Roadmap& operator=(const Roadmap&) = delete;
 
   [[nodiscard]] const RoadmapConfig& config() const;
+  // The entry of config.kind in config.planners.
+  [[nodiscard]] const PlannerEntry& planner() const;
 
   // Samples until `count` more milestones are added (config.sampler, only valid states),
   // connecting each by the kind's strategy. Gives up after about 1000·count + 10000 raw samples
@@ -162,6 +166,12 @@ class Roadmap {
   std::vector<MilestoneId> shortest_path(MilestoneId from, MilestoneId to,
                                          const PlanningStop& stop = {});
 
+  // OMPL RRTConnect between two milestones, its path inserted as a chain of new milestones (the
+  // rrt_connect planner's search); empty when it finds none within config.rrt_max_iterations or
+  // `stop`, or when its only path is a removed edge.
+  std::vector<MilestoneId> rrt_connect_path(MilestoneId from, MilestoneId to,
+                                            const PlanningStop& stop = {});
+
   // Removes the edge a–b (either order). It is never re-created (a shortcut or a new milestone
   // cannot add it back). False when there was no such edge.
   bool remove_edge(MilestoneId a, MilestoneId b);
@@ -194,7 +204,8 @@ class Roadmap {
 
 // A roadmap for the scene: validity = inside world.bounds and ObstacleField::is_clear(p,
 // planner.clearance). `field` must outlive the roadmap.
-Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field);
+Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field,
+                           const PlannerRegistry& planners = {});
 
 // Why find_path returned.
 enum class QueryEnd {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "softplan/base/result.hpp"
+#include "softplan/plan/planner_registry.hpp"
 #include "softplan/scene/moving_obstacles.hpp"
 #include "softplan/scene/obstacle_field.hpp"
 #include "softplan/scene/scene.hpp"
@@ -37,11 +38,13 @@ struct RunOverrides {
 // memory (roadmap_bytes_estimate), a motion resolution that makes one edge check test more
 // than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
 inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
-[[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner);  // bytes
+[[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner,
+                                            const PlannerRegistry& planners = {});  // bytes
 // The kinodynamic planners' snapshot store at planner.kinodynamic.max_propagations (bytes); a
 // kinodynamic scene grows no roadmap, and is refused when this does not fit.
 [[nodiscard]] double snapshot_store_bytes_estimate(const Scene& scene);
-[[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene);
+[[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene,
+                                                         const PlannerRegistry& planners = {});
 
 // Every check a run makes on a scene before it builds anything: check_bounded_work, the backend
 // name (located at simulation.backend, or at `backend_key` for a name from elsewhere) and the body
@@ -63,11 +66,16 @@ struct RunClock {
 class RunContext {
  public:
   // Builds the model, the field and the simulator for `scene` with `overrides`. Errors: an
-  // unknown backend, a body the backend cannot take. Notices (a flipped mesh, Bullet's mapping)
-  // come with the value.
-  static Result<RunContext> create(Scene scene, const RunOverrides& overrides = {});
+  // unknown backend, a planner.type `planners` does not hold, a body the backend cannot take.
+  // Notices (a flipped mesh, Bullet's mapping) come with the value. `planners` (its table) must
+  // outlive the context.
+  static Result<RunContext> create(Scene scene, const RunOverrides& overrides = {},
+                                   const PlannerRegistry& planners = {});
 
   [[nodiscard]] const Scene& scene() const { return scene_; }
+  // Where the run looks planners up, and the entry of scene().planner.kind in it.
+  [[nodiscard]] const PlannerRegistry& planners() const { return planners_; }
+  [[nodiscard]] const PlannerEntry& planner() const { return planners_.at(scene_.planner.kind); }
   [[nodiscard]] const SoftBodyModel& model() const { return *model_; }
   [[nodiscard]] const std::shared_ptr<const SoftBodyModel>& shared_model() const { return model_; }
   [[nodiscard]] const ObstacleField& obstacles() const { return *field_; }
@@ -110,6 +118,7 @@ class RunContext {
   RunContext() = default;
 
   Scene scene_;
+  PlannerRegistry planners_;
   std::shared_ptr<const SoftBodyModel> model_;
   std::shared_ptr<const ObstacleField> field_;
   std::shared_ptr<const MovingObstacles> moving_;

@@ -8,13 +8,23 @@
 
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_enums.hpp"
 
 namespace softplan {
 
-Result<Scene> load_scene(const std::string& path);
+// What a caller may change about how a file is read. `planners`: the planner.type names the
+// loader accepts (and lists in its error), the built-in ones by default; a caller with planners
+// of its own passes PlannerRegistry::names() of its registry (plan/planner_registry.hpp). The
+// table must outlive the call.
+struct LoadOptions {
+  EnumTable<PlannerKind> planners = kPlannerKinds;
+};
+
+Result<Scene> load_scene(const std::string& path, const LoadOptions& options = {});
 
 // Same, from text already in memory; `source_name` is used in messages and to resolve OBJ paths.
-Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name);
+Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name,
+                                     const LoadOptions& options = {});
 
 // The text of a scene file (the checks of load_scene: a regular, readable file).
 Result<std::string> read_scene_file(const std::string& path);

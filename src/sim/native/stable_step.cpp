@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/native/force_kernels.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {
@@ -132,8 +133,9 @@ StableStepEstimate estimate_stable_step(const SoftBodyModel& model,
   e.damping_rate = lambda * damping_per_stiffness + simulation.drag;
   e.semi_implicit_dt = semi_implicit_limit(e.omega_max, e.damping_rate);
   // Bullet steps its links like semi-implicit Euler whatever `integrator` says.
-  const Integrator integrator =
-      simulation.backend == "bullet" ? Integrator::kSemiImplicitEuler : simulation.integrator;
+  const Integrator integrator = backend_traits(simulation.backend).honours_integrator
+                                    ? simulation.integrator
+                                    : Integrator::kSemiImplicitEuler;
   switch (integrator) {
     case Integrator::kSemiImplicitEuler:
       e.stable_dt = e.semi_implicit_dt;
