@@ -49,7 +49,7 @@ struct ControlStep {
 };
 
 struct KinodynamicProblem {
-  PlannerKind kind = PlannerKind::kKinodynamicRrt;  // is_kinodynamic(kind)
+  PlannerKind kind = PlannerKind::kKinodynamicRrt;  // traits.kinodynamic in the registry
   KinodynamicSettings settings;                     // max_force resolved (> 0)
   const ObstacleField* obstacles = nullptr;         // for the penetration measure; may be null
   const MovingObstacles* moving = nullptr;          // the same for the moving ones; may be null

@@ -38,7 +38,7 @@ struct PlanningOptions {
 
 RunResult run_free(RunContext& context, Observers observers = {});
 
-// context.scene().task must be set. A kinodynamic planner.type (is_kinodynamic) runs
+// context.scene().task must be set. A kinodynamic planner.type (context.planner().traits) runs
 // run_kinodynamic instead.
 RunResult run_planning(RunContext& context, const PlanningOptions& options = {},
                        Observers observers = {});

@@ -107,13 +107,10 @@ struct TaskSettings {
   GoalOrientation goal_orientation;
 };
 
-// kKinodynamicRrt, kSst, kKpiece plan with the simulator itself (OMPL's control planners,
-// docs/planning.md "Physics in the loop"); the others plan a point-robot roadmap first.
+// The built-in planners' ids; what each one is (kinodynamic, multi-query, …) is its entry in the
+// planner registry (plan/planner_registry.hpp), which may also hold a caller's planners under
+// ids past these.
 enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt, kSst, kKpiece };
-[[nodiscard]] constexpr bool is_kinodynamic(PlannerKind kind) {
-  return kind == PlannerKind::kKinodynamicRrt || kind == PlannerKind::kSst ||
-         kind == PlannerKind::kKpiece;
-}
 
 // `planner.kinodynamic`: the control space, the propagation step and the budget of the
 // kinodynamic planners. A control is a force pattern held for a whole number of propagation
