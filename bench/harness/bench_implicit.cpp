@@ -7,7 +7,7 @@
 #include <string>
 
 #include "geometry/generators.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "sim/material_monitor.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "sim/soft_body_model.hpp"

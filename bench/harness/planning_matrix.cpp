@@ -5,9 +5,10 @@
 #include <cstdio>
 
 #include "softplan/base/exit_codes.hpp"
+#include "plan/planner_registry.hpp"
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::bench {
@@ -70,10 +71,11 @@ int print_planning_matrix(const std::vector<std::string>& scenes, int seeds) {
       return to_int(ExitCode::kBadInput);
     }
     for (const auto& planner : kPlannerKinds.entries()) {
-      if (is_kinodynamic(planner.value)) continue;  // no point-robot roadmap to measure
+      const PlannerTraits& traits = builtin_planner(planner.value).traits;
+      if (traits.kinodynamic) continue;  // no point-robot roadmap to measure
       for (const auto& sampler : kSamplerKinds.entries()) {
-        if (planner.value == PlannerKind::kRrtConnect && sampler.value != SamplerKind::kUniform)
-          continue;  // RRTConnect draws its own states
+        if (!traits.multi_query && sampler.value != SamplerKind::kUniform)
+          continue;  // grows no roadmap: its search draws its own states
         const PlanningCell c = plan_cell(scene.value(), planner.value, sampler.value, seeds);
         std::printf("| %s | %s | %s | %d/%d | %.3f | %.3f | %.0f |\n", c.scene.c_str(),
                     std::string(planner.name).c_str(), std::string(sampler.name).c_str(),

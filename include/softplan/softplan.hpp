@@ -16,6 +16,5 @@
 #include "softplan/run/run_result.hpp"
 #include "softplan/run/step_record.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"

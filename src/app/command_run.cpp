@@ -22,10 +22,12 @@
 #include "run/run_directory.hpp"
 #include "app/run_frames.hpp"
 #include "run/run_outputs.hpp"
+#include "follow/follower.hpp"
+#include "plan/planner_registry.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
@@ -37,6 +39,14 @@ using run::kReportFileName;
 using run::kTrajectoryFileName;
 using run::run_into_directory;
 namespace {
+
+// The names of a table of parts (planners, followers): a flag's choices.
+template <class Entry>
+std::vector<std::string> part_names(std::span<const Entry> entries) {
+  std::vector<std::string> out;
+  for (const Entry& e : entries) out.emplace_back(e.name);
+  return out;
+}
 
 struct RunArgs {
   std::string scene_path;
@@ -276,10 +286,10 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   };
   cmd->add_option("--planner", args->planner,
                   "Planner for scenes with a task (default: planner.type)")
-      ->check(CLI::IsMember(names(kPlannerKinds.names())));
+      ->check(CLI::IsMember(part_names(builtin_planners())));
   cmd->add_option("--follower", args->follower,
                   "Path follower for scenes with a task (default: follower.type)")
-      ->check(CLI::IsMember(names(kFollowerKinds.names())));
+      ->check(CLI::IsMember(part_names(builtin_followers())));
   cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)")
       ->transform(whole_number(0, std::numeric_limits<unsigned>::max()));
   cmd->add_option("--return", args->return_mode,

@@ -37,7 +37,7 @@ void add_control_forces(const SoftBodyModel& model, std::span<const Vec3> positi
                         const BodyControl& control, std::span<Vec3> forces);
 
 struct KinodynamicProblem {
-  PlannerKind kind = PlannerKind::kKinodynamicRrt;  // is_kinodynamic(kind)
+  PlannerKind kind = PlannerKind::kKinodynamicRrt;  // traits.kinodynamic in the registry
   KinodynamicSettings settings;                     // max_force resolved (> 0)
   const ObstacleField* obstacles = nullptr;         // for the penetration measure; may be null
   const MovingObstacles* moving = nullptr;          // the same for the moving ones; may be null

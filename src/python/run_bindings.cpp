@@ -13,7 +13,7 @@
 #include "python/bindings.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
 
 namespace softplan::python {

@@ -5,7 +5,7 @@
 #include "python/bindings.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "softplan/run/run_context.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 

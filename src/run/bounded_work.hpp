@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "plan/planner_registry.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/scene/scene.hpp"
 
@@ -13,7 +14,8 @@ namespace softplan::run {
 inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
 // The memory a roadmap of planner.max_milestones milestones takes: 300 B plus 110 B per
 // neighbour (k_nearest, or PRM*'s own k) each, as measured with OMPL 1.5.
-[[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner);  // bytes
+[[nodiscard]] double roadmap_bytes_estimate(const PlannerSettings& planner,
+                                            const PlannerRegistry& planners = {});  // bytes
 // The kinodynamic planners' snapshot store at planner.kinodynamic.max_propagations (bytes); a
 // kinodynamic scene grows no roadmap, and is refused when this does not fit.
 [[nodiscard]] double snapshot_store_bytes_estimate(const Scene& scene);
@@ -23,6 +25,7 @@ inline constexpr double kMaxStatesPerEdgeCheck = 1e7;
 // than kMaxStatesPerEdgeCheck states. Errors located at the scene file.
 // A store or roadmap is refused above 80% of the physical memory; a scene without a task
 // (nothing is planned) gets no diagnostics.
-[[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene);
+[[nodiscard]] std::vector<Diagnostic> check_bounded_work(const Scene& scene,
+                                                         const PlannerRegistry& planners = {});
 
 }  // namespace softplan::run

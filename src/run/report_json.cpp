@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "softplan/base/version.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::run {
 namespace {

@@ -1,4 +1,5 @@
 #include "softplan/run/run_context.hpp"
+#include "plan/planner_registry.hpp"
 #include "run/bounded_work.hpp"
 #include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
@@ -68,13 +69,22 @@ std::vector<Diagnostic> check_runnable(const Scene& scene, const std::string& ba
 }
 
 Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides) {
+  return create(std::move(scene), overrides, PlannerRegistry{});
+}
+
+Result<RunContext> RunContext::create(Scene scene, const RunOverrides& overrides,
+                                      const PlannerRegistry& planners) {
   RunContext context;
   context.scene_ = apply_overrides(std::move(scene), overrides);
+  context.planners_ = std::make_shared<const PlannerRegistry>(planners);
   const Scene& s = context.scene_;
   if (std::optional<Diagnostic> bad =
           check_backend(s, overrides.backend.empty() ? "" : "--backend"))
     return *bad;
-  if (std::vector<Diagnostic> unbounded = check_bounded_work(s); !unbounded.empty())
+  if (planners.find(s.planner.kind) == nullptr)
+    return make_error(SourceLocation{s.source_path, 0, 0}, "planner.type",
+                      "the planner is not in the run's planner registry");
+  if (std::vector<Diagnostic> unbounded = check_bounded_work(s, planners); !unbounded.empty())
     return Result<RunContext>::failure(std::move(unbounded));
   Result<SoftBodyModel> model = build_soft_body_model(s);
   if (!model.ok()) return Result<RunContext>::failure(model.diagnostics());

@@ -1,4 +1,5 @@
 #include "softplan/run/run_result.hpp"
+#include "run/report_names.hpp"
 
 #include "run/start_result.hpp"
 #include "sim/native/stable_step.hpp"
@@ -77,5 +78,7 @@ RunResult start_result(const RunContext& context) {
   result.warnings = context.warnings();
   return result;
 }
+
+std::string_view outcome_name(RunOutcome outcome) { return kRunOutcomes.name(outcome); }
 
 }  // namespace softplan::run

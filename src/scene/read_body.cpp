@@ -11,7 +11,7 @@
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/mesh_validation.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::scene_detail {
 namespace {

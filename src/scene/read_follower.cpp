@@ -2,7 +2,7 @@
 #include <string_view>
 
 #include "scene/scene_reading.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::scene_detail {
 namespace {

@@ -14,7 +14,7 @@
 #include "softplan/geometry/mat3.hpp"
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::scene_detail {
 namespace {

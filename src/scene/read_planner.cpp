@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "scene/scene_reading.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::scene_detail {
 namespace {
@@ -58,7 +58,7 @@ void read_kinodynamic(const MapReader& k, KinodynamicSettings& s) {
 void read_planner(SceneReading& ctx, const MapReader& top) {
   const MapReader p = top.child("planner", kPlannerKeys);
   PlannerSettings& s = ctx.scene.planner;
-  p.read_enum("type", s.kind, kPlannerKinds);
+  p.read_enum("type", s.kind, ctx.planner_names);
   p.read_enum("sampler", s.sampler, kSamplerKinds);
   p.read_number("sampler_std_dev", s.sampler_std_dev, NumberRule::non_negative());
   p.read_number("clearance", s.clearance, NumberRule::non_negative());

@@ -5,7 +5,7 @@
 
 #include "scene/scene_reading.hpp"
 #include "scene/goal_region.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::scene_detail {
 namespace {

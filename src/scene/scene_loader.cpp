@@ -54,8 +54,9 @@ void read_version(SceneReading& ctx, const MapReader& top) {
 }
 
 // Every section in this order: the body reads the task's start, the placement checks all.
-void parse_scene(DiagnosticSink& sink, Scene& scene, const YAML::Node& root) {
-  SceneReading ctx(sink, scene);
+void parse_scene(DiagnosticSink& sink, Scene& scene, const YAML::Node& root,
+                 const LoadOptions& options) {
+  SceneReading ctx(sink, scene, options.planners != nullptr ? *options.planners : kPlannerKinds);
   MapReader top(sink, root, "", kTopKeys);
   if (!top.is_map()) return;
   read_version(ctx, top);
@@ -78,7 +79,7 @@ void parse_scene(DiagnosticSink& sink, Scene& scene, const YAML::Node& root) {
 namespace scene_detail {
 
 Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& source_name,
-                              const TreeEdit& edit) {
+                              const TreeEdit& edit, const LoadOptions& options) {
   std::vector<Diagnostic> diagnostics;
   DiagnosticSink sink(source_name, diagnostics);
   Scene scene;
@@ -98,7 +99,7 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
       sink.error(SourceLocation{source_name, 0, 0}, "",
                  "the scene is empty; a scene file starts with `softplan: 1`");
     } else {
-      parse_scene(sink, scene, root);
+      parse_scene(sink, scene, root, options);
     }
   } catch (const YAML::Exception& e) {
     sink.error(sink.at(e.mark), "", "YAML syntax error: " + e.msg);
@@ -113,8 +114,9 @@ Result<Scene> load_scene_tree(const std::string& yaml_text, const std::string& s
 
 }  // namespace scene_detail
 
-Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
-  return scene_detail::load_scene_tree(yaml_text, source_name, {});
+Result<Scene> load_scene_from_string(const std::string& yaml_text, const std::string& source_name,
+                                     const LoadOptions& options) {
+  return scene_detail::load_scene_tree(yaml_text, source_name, {}, options);
 }
 
 Result<std::string> read_scene_file(const std::string& path) {
@@ -152,10 +154,10 @@ Result<std::string> read_scene_file(const std::string& path) {
   }
 }
 
-Result<Scene> load_scene(const std::string& path) {
+Result<Scene> load_scene(const std::string& path, const LoadOptions& options) {
   Result<std::string> text = read_scene_file(path);
   if (!text.ok()) return Result<Scene>::failure(text.diagnostics());
-  return load_scene_from_string(text.value(), path);
+  return load_scene_from_string(text.value(), path, options);
 }
 
 }  // namespace softplan

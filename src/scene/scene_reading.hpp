@@ -41,10 +41,12 @@ struct BuiltObstacleMesh {
 
 // One load's state, passed to every reader in the order scene_loader.cpp calls them.
 struct SceneReading {
-  SceneReading(DiagnosticSink& diagnostics, Scene& target) : sink(diagnostics), scene(target) {}
+  SceneReading(DiagnosticSink& diagnostics, Scene& target, const EnumTable<PlannerKind>& names)
+      : sink(diagnostics), scene(target), planner_names(names) {}
 
   DiagnosticSink& sink;
   Scene& scene;
+  const EnumTable<PlannerKind>& planner_names;  // planner.type: LoadOptions::planners
   std::unordered_map<std::string, std::size_t> obstacle_names;  // name -> first obstacle's index
   std::unordered_map<std::string, ImportedMesh> imported;       // by resolved path
   std::unordered_map<std::string, BuiltObstacleMesh> built;     // by file, transform and sides

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "softplan/scene/enum_table.hpp"
+#include "scene/enum_table.hpp"
 
 namespace softplan::sweep {
 

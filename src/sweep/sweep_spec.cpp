@@ -14,7 +14,7 @@
 #include <string_view>
 
 #include "scene/yaml_reader.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/scene/scene_loader.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"

@@ -11,7 +11,7 @@
 
 #include "follow/spring_cloud_simulator.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {

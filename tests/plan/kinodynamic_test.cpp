@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "geometry/generators.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 #include "sim/soft_body_model.hpp"

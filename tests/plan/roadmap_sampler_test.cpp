@@ -15,7 +15,7 @@
 
 #include "plan/roadmap_test_support.hpp"
 #include "plan/roadmap.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {

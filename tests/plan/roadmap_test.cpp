@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "plan/roadmap_test_support.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {

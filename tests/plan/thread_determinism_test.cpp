@@ -20,7 +20,7 @@
 #include "geometry/generators.hpp"
 #include "plan/kinodynamic.hpp"
 #include "plan/roadmap.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"

@@ -13,7 +13,7 @@
 
 #include "softplan/run/report_json.hpp"
 #include "run/report_names.hpp"
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan::run {
 namespace {

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "softplan/scene/scene_enums.hpp"
+#include "scene/scene_enums.hpp"
 #include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 

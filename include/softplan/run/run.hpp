@@ -47,8 +47,8 @@ struct PlanningOptions {
 RunResult run_free(RunContext& context, Observers observers = {});
 
 /// The deformable-PRM loop (see the file comment).
-/// context.scene().task must be set. A kinodynamic planner.type (is_kinodynamic) runs
-/// run_kinodynamic instead. Outcome kSuccess or a failure of the taxonomy (RunOutcome).
+/// context.scene().task must be set. A kinodynamic planner.type (its registry entry's traits)
+/// runs run_kinodynamic instead. Outcome kSuccess or a failure of the taxonomy (RunOutcome).
 RunResult run_planning(RunContext& context, const PlanningOptions& options = {},
                        Observers observers = {});
 

@@ -17,6 +17,7 @@
 namespace softplan {
 class MovingObstacles;
 class ObstacleField;
+class PlannerRegistry;
 struct StableStepEstimate;
 }  // namespace softplan
 
@@ -60,13 +61,19 @@ struct RunClock {
 /// interrupt flag (see the file comment). Movable, not copyable; a run drives it.
 class RunContext {
  public:
-  /// Builds the model, the field and the simulator for `scene` with `overrides`. Errors: an
-  /// unknown backend, a body the backend cannot take. Notices (a flipped mesh, Bullet's mapping)
-  /// come with the value.
+  /// Builds the model, the field and the simulator for `scene` with `overrides`, looking the
+  /// planner up among the built-in ones. Errors: an unknown backend, an unknown planner.type, a
+  /// body the backend cannot take. Notices (a flipped mesh, Bullet's mapping) come with the value.
   static Result<RunContext> create(Scene scene, const RunOverrides& overrides = {});
+  /// The same with the planners of `planners` (built-in and a caller's own; it must outlive the
+  /// context).
+  static Result<RunContext> create(Scene scene, const RunOverrides& overrides,
+                                   const PlannerRegistry& planners);
 
   /// The scene with the overrides applied (and `dt: auto` resolved into simulation.dt).
   [[nodiscard]] const Scene& scene() const { return scene_; }
+  /// Where the run looks planners up (the built-in ones unless create() was given others).
+  [[nodiscard]] const PlannerRegistry& planners() const { return *planners_; }
   /// The constant body model (springs, masses, rest shape) built once from scene().body.
   [[nodiscard]] const SoftBodyModel& model() const { return *model_; }
   /// The same model as a shared pointer, for what outlives or shares it (planners, monitors).
@@ -113,6 +120,7 @@ class RunContext {
   RunContext() = default;
 
   Scene scene_;
+  std::shared_ptr<const PlannerRegistry> planners_;
   std::shared_ptr<const SoftBodyModel> model_;
   std::shared_ptr<const ObstacleField> field_;
   std::shared_ptr<const MovingObstacles> moving_;

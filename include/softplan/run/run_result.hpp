@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "softplan/base/exit_codes.hpp"
 #include "softplan/plan/plan_records.hpp"
-#include "softplan/scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/goal_reading.hpp"
 #include "softplan/sim/step_stats.hpp"
@@ -33,19 +33,12 @@ enum class RunOutcome {
                    ///< obstacle on the way (RunStats::tunnelled_nodes)
 };
 
-/// The report's spellings of RunOutcome (report.json "outcome").
-inline constexpr EnumName<RunOutcome> kRunOutcomeNames[] = {
-    {"completed", RunOutcome::kCompleted},        {"success", RunOutcome::kSuccess},
-    {"no_safe_path", RunOutcome::kNoSafePath},    {"roadmap_budget", RunOutcome::kRoadmapBudget},
-    {"replan_budget", RunOutcome::kReplanBudget}, {"unstable", RunOutcome::kUnstable},
-    {"time_budget", RunOutcome::kTimeBudget},     {"interrupted", RunOutcome::kInterrupted},
-    {"bad_input", RunOutcome::kBadInput},         {"tunnelled", RunOutcome::kTunnelled}};
-/// RunOutcome <-> name, over kRunOutcomeNames.
-inline constexpr EnumTable<RunOutcome> kRunOutcomes{kRunOutcomeNames};
 
 /// The process exit code of an outcome: kCompleted and kSuccess 0, each failure its own
 /// (ExitCode; kInterrupted 130 — RunResult::exit_status names the signal).
 [[nodiscard]] ExitCode exit_code(RunOutcome outcome);
+/// The report's name of `outcome` (report.json: outcome), e.g. "success", "no_safe_path".
+[[nodiscard]] std::string_view outcome_name(RunOutcome outcome);
 
 /// How the body gets back to the last valid milestone after a broken segment.
 enum class ReturnMode {
@@ -53,11 +46,6 @@ enum class ReturnMode {
              ///< to restoring the milestone's snapshot
   kRestore,  ///< restore the simulator snapshot taken when the body arrived at the milestone
 };
-/// The spellings of ReturnMode (the CLI's return option, report.json "return_mode").
-inline constexpr EnumName<ReturnMode> kReturnModeNames[] = {{"drive", ReturnMode::kDrive},
-                                                            {"restore", ReturnMode::kRestore}};
-/// ReturnMode <-> name, over kReturnModeNames.
-inline constexpr EnumTable<ReturnMode> kReturnModes{kReturnModeNames};
 
 /// Extremes and final values over every recorded state (the initial one and each step).
 struct RunStats {
@@ -98,14 +86,6 @@ enum class BrokenConstraint {
   kStall,            ///< the follower stalled (follower.stall_time, stall_distance)
   kTunnelled,        ///< body nodes passed through an obstacle in one step
 };
-/// The report's name of each BrokenConstraint.
-inline constexpr EnumName<BrokenConstraint> kBrokenConstraintNames[] = {
-    {"max_spring_strain", BrokenConstraint::kMaxSpringStrain},
-    {"min_volume_ratio", BrokenConstraint::kMinVolumeRatio},
-    {"stall", BrokenConstraint::kStall},
-    {"tunnelled", BrokenConstraint::kTunnelled}};
-/// Lookup of kBrokenConstraintNames.
-inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstraintNames};
 
 /// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
 /// broke, where, and what was taken out of the roadmap.
@@ -136,13 +116,6 @@ enum class RoadmapCacheState {
   kStale,     ///< an entry whose key no longer matches: grown again
   kUnusable,  ///< an entry that could not be read: grown again
 };
-/// The report's name of each RoadmapCacheState.
-inline constexpr EnumName<RoadmapCacheState> kRoadmapCacheStateNames[] = {
-    {"off", RoadmapCacheState::kOff},       {"hit", RoadmapCacheState::kHit},
-    {"miss", RoadmapCacheState::kMiss},     {"stale", RoadmapCacheState::kStale},
-    {"unusable", RoadmapCacheState::kUnusable}};
-/// Lookup of kRoadmapCacheStateNames.
-inline constexpr EnumTable<RoadmapCacheState> kRoadmapCacheStates{kRoadmapCacheStateNames};
 
 /// What the point-robot planner tried (report.json: planner_trace).
 struct PlannerTrace {
@@ -167,18 +140,6 @@ enum class BudgetSetting {
   kMaxTime,           ///< simulation.max_time
   kMaxWallSeconds,    ///< simulation.max_wall_seconds
 };
-/// The report's name of each BudgetSetting: its scene key ("" for none).
-inline constexpr EnumName<BudgetSetting> kBudgetSettingNames[] = {
-    {"", BudgetSetting::kNone},
-    {"planner.max_milestones", BudgetSetting::kMaxMilestones},
-    {"planner.max_seconds", BudgetSetting::kMaxSeconds},
-    {"planner.rrt_max_iterations", BudgetSetting::kRrtMaxIterations},
-    {"planner.max_replans", BudgetSetting::kMaxReplans},
-    {"planner.kinodynamic.max_propagations", BudgetSetting::kMaxPropagations},
-    {"simulation.max_time", BudgetSetting::kMaxTime},
-    {"simulation.max_wall_seconds", BudgetSetting::kMaxWallSeconds}};
-/// Lookup of kBudgetSettingNames.
-inline constexpr EnumTable<BudgetSetting> kBudgetSettings{kBudgetSettingNames};
 
 /// Why a run that did not succeed ended, with the counts behind the verdict. The outcome, the
 /// replans, the routes found and the roadmap's size are the RunResult's and PlanningReport's.
@@ -219,14 +180,6 @@ struct KinodynamicTrace {
   bool replay_matched = true;
 };
 
-/// The report's spellings of KinodynamicEnd (report.json planning.kinodynamic "end").
-inline constexpr EnumName<KinodynamicEnd> kKinodynamicEndNames[] = {
-    {"solved", KinodynamicEnd::kSolved},
-    {"max_propagations", KinodynamicEnd::kBudget},
-    {"deadline", KinodynamicEnd::kDeadline},
-    {"interrupted", KinodynamicEnd::kInterrupted}};
-/// KinodynamicEnd <-> name, over kKinodynamicEndNames.
-inline constexpr EnumTable<KinodynamicEnd> kKinodynamicEnds{kKinodynamicEndNames};
 
 /// What the point-robot loop did about moving obstacles (report.json: planning "moving_obstacles").
 struct MovingObstacleTrace {

@@ -183,8 +183,8 @@ struct TaskSettings {
   GoalOrientation goal_orientation;  ///< task.goal_orientation; enabled false: none
 };
 
-/// kKinodynamicRrt, kSst, kKpiece plan with the simulator itself (OMPL's control planners,
-/// docs/planning.md "Physics in the loop"); the others plan a point-robot roadmap first.
+/// The built-in planners' ids; what each one is (kinodynamic, multi-query, ...) is its entry in
+/// the planner registry, which may also hold a caller's planners under ids past these.
 enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt, kSst, kKpiece };
 /// @var PlannerKind::kPrm
 /// `prm` (default): OMPL's PRM roadmap for the point robot.
@@ -206,13 +206,6 @@ enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt,
 //
 /// @var PlannerKind::kKpiece
 /// `kpiece`: OMPL's KPIECE1 (control) with the simulator in the loop.
-//
-/// Whether `kind` plans with the simulator itself (kKinodynamicRrt, kSst, kKpiece): run_planning
-/// then runs run_kinodynamic.
-[[nodiscard]] constexpr bool is_kinodynamic(PlannerKind kind) {
-  return kind == PlannerKind::kKinodynamicRrt || kind == PlannerKind::kSst ||
-         kind == PlannerKind::kKpiece;
-}
 
 /// `planner.kinodynamic`: the control space, the propagation step and the budget of the
 /// kinodynamic planners. A control is a force pattern held for a whole number of propagation

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "softplan/base/result.hpp"
-#include "softplan/scene/enum_table.hpp"
+#include "scene/enum_table.hpp"
 
 namespace softplan::render {
 

@@ -3,7 +3,7 @@
 /// The name tables of the scene's enumerations (enum_table.hpp): the scene-file spelling of each
 /// value. Adding a value is one row here (plus its implementation in its layer).
 
-#include "softplan/scene/enum_table.hpp"
+#include "scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {
