@@ -1,4 +1,4 @@
-// Native backend step speed (issue 3: ≥ 30 M vertex-steps/s for the semi-implicit step of a
+// Native backend step speed (target: ≥ 30 M vertex-steps/s for the semi-implicit step of a
 // 10 242-vertex icosphere, no contact, one thread; linear in vertex count).
 //   build/bin/bench_native --benchmark_filter=NativeStep
 // items_per_second is vertex-steps per second; the stage counters are the share of step time.

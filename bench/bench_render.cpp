@@ -1,4 +1,4 @@
-// Renderer speed (issue 6 target: ≥ 60 frames/s at 640×480 for a ~10 k-triangle scene including
+// Renderer speed (target: ≥ 60 frames/s at 640×480 for a ~10 k-triangle scene including
 // PNG encoding on the worker thread). Run: build/bin/bench_render
 //   BM_Draw            draw + glFinish only (the simulation thread's cost per frame)
 //   BM_EncodePng       one 640×480 frame through libpng at the renderer's settings

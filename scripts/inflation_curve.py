@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Settled inflation V/V0 of the pressurized icosphere on the native and Bullet backends.
 
-Issue 14, part 6: how far Bullet's settled zero-gravity inflation departs from native's as the
+How far Bullet's settled zero-gravity inflation departs from native's as the
 pressure rises to V/V0 ~ 3, and whether one constant scale factor on Bullet's pressure (kPR),
 found by a calibration run at setup, would close the gap. Standard library only.
 

@@ -146,7 +146,7 @@ SCENES = {
         start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
         bounds=((-2.0, -1.0, -1.0), (2.0, 1.0, 1.0)), clearance=0.1,
         route=[(-1.2, 0.0, 0.0), (1.2, 0.0, 0.0)]),
-    # The plate_hole variants of issue 13's narrow-passage targets: the same plate, start, goal
+    # The plate_hole variants of the narrow-passage targets: the same plate, start, goal
     # and clearance, another ball (or the hole closed).
     "plate_hole_fits": dict(
         start=(-1.2, 0.0, 0.0), goal=(1.2, 0.0, 0.0),
@@ -766,14 +766,14 @@ def scene_files():
     files["plate_hole_fits.yaml"] = scene_text(
         "plate_hole_fits",
         ["plate_hole.yaml with a ball that fits the hole: rest diameter 0.30 m against the",
-         "0.36 m square hole. Issue 13's first narrow-passage target: 20 of 20 seeds reach the",
+         "0.36 m square hole. The first narrow-passage target: 20 of 20 seeds reach the",
          "goal (the straight start-goal segment is itself valid for the point robot)."],
         plate, (0.0, 0.0, 0.0), "", "20.0",
         body_text(0.15, "rest diameter 0.30 m (the hole: 0.36 m)"))
     files["plate_hole_squeeze.yaml"] = scene_text(
         "plate_hole_squeeze",
         ["plate_hole.yaml with a ball 20% larger than the hole: rest diameter 0.432 m",
-         "against the 0.36 m square hole, so it must flatten to pass. Issue 13's target: 20 of",
+         "against the 0.36 m square hole, so it must flatten to pass. The target: 20 of",
          "20 seeds reach the goal on the native backend."],
         plate, (0.0, 0.0, 0.0), "", "20.0",
         body_text(0.216, "rest diameter 0.432 m = 1.2 x the 0.36 m hole"))

@@ -411,7 +411,7 @@ void contact_cost(Bench& bench) {
 }
 
 // Seconds per step of `sim`: alone, with the blind depth-only measure the run layer had before
-// issue 14 (max_penetration) and with the penetration monitor (measure_penetration, after a copy
+// the depth-only measure (max_penetration) and with the penetration monitor (measure_penetration, after a copy
 // of the positions before the step). Blocks of `block` steps of the three alternate on the same
 // simulator, at least `min_blocks` rounds and `budget` seconds; each figure is its mode's fastest
 // block, the one least disturbed by other work on the machine.
@@ -493,7 +493,7 @@ void monitor_cost(Bench& bench) {
                              (sim->status().ok() ? "" : ", went unstable");
     bench.add({"monitor", "native", config + ": step", n, step_us, "us/step", note});
     char deepest[64];
-    std::snprintf(deepest, sizeof deepest, "depth only (before issue 14), max %.3g m", t.deepest);
+    std::snprintf(deepest, sizeof deepest, "depth only (before the penetration monitor), max %.3g m", t.deepest);
     bench.add({"monitor", "native", config + ": + max_penetration", n, old_us, "us/step", deepest});
     bench.add({"monitor", "native", config + ": + measure_penetration", n, new_us, "us/step",
                "swept segments"});
@@ -622,7 +622,7 @@ void planner(Bench& bench) {
   }
 }
 
-// Planning seconds per narrow-passage scene (issue 13): the first query of a run with each
+// Planning seconds per narrow-passage scene: the first query of a run with each
 // scene's own planner, sampler and budgets, point robot only, over seeds 1..N.
 void narrow_passages(Bench& bench) {
   std::printf("planning per scene (point robot, the scene's own settings)\n");

@@ -34,7 +34,7 @@ int strict_exit(bool strict, const std::vector<std::string>& warnings, int code)
 // The exit-code table as text, for --help and the README.
 std::string exit_code_help();
 
-// ---- numeric flags (issue 17): checked like scene keys ----
+// ---- numeric flags: checked like scene keys ----
 // Every floating-point flag takes a finite number within its bounds (CLI11's own PositiveNumber
 // and Range let NaN through, and strtold reads "inf" and "1e400"); every integer flag a whole
 // number in decimal within its range (CLI11 alone would read "010" as octal 8 and say only

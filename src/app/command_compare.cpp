@@ -28,6 +28,7 @@
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::app {
 using run::FolderStatus;

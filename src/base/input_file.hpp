@@ -1,5 +1,5 @@
 #pragma once
-// What every file softplan reads must be before it is read (issue 17, "input bounds"): a
+// What every file softplan reads must be before it is read ("input bounds"): a
 // regular file (a FIFO would block forever, a device such as /dev/zero never ends, a directory
 // is no file) no larger than the limit for its kind. The limits are generous for real inputs
 // and overridable through the environment (docs/reliability.md, "Input limits"):

@@ -13,7 +13,7 @@ namespace softplan {
 
 // The temporary beside a file being replaced: NAME.partial.
 inline constexpr const char* kPartialSuffix = ".partial";
-// The list of what softplan wrote into a folder, one name a line (app/output_folder.hpp).
+// The list of what softplan wrote into a folder, one name a line (run/output_folder.hpp).
 inline constexpr const char* kOutputManifestName = ".softplan-outputs";
 
 // Creates `path` as a new, empty regular file open for writing (O_CLOEXEC) and returns its

@@ -2,7 +2,7 @@
 // The PLY format checked before Assimp reads it. Assimp's PLY reader trusts its input: a header
 // line with a stray byte sent it into an endless loop (found by fuzz_obj), and a binary body
 // shorter than its header says, or a face index past the vertex list, is read out of bounds
-// (Assimp issues #4306, #5310, #5729). So every PLY file is held to the format here first:
+// (reported against Assimp more than once). So every PLY file is held to the format here first:
 // the header word for word, and for the binary encodings the whole body, row by row.
 
 #include <optional>

@@ -5,6 +5,7 @@
 #include "plan/planner_registry.hpp"
 
 #include "plan/roadmap.hpp"
+#include "scene/enum_table.hpp"
 
 namespace softplan {
 namespace {

@@ -5,6 +5,7 @@
 
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
+#include "plan/planner_registry.hpp"
 
 namespace softplan {
 RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners) {

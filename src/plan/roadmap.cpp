@@ -34,6 +34,7 @@
 
 #include "plan/ompl_log.hpp"
 #include "plan/ompl_rng.hpp"
+#include "plan/planner_registry.hpp"
 
 namespace softplan {
 namespace {

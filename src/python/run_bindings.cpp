@@ -15,6 +15,7 @@
 #include "softplan/run/run.hpp"
 #include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::python {
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "softplan/scene/scene.hpp"
+#include "plan/planner_registry.hpp"
 
 namespace softplan::run {
 namespace {

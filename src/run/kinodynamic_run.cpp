@@ -17,6 +17,7 @@
 #include "sim/measured_step.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/scene/scene.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::run {
 namespace {

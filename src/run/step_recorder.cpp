@@ -1,4 +1,5 @@
 #include "run/step_recorder.hpp"
+#include "sim/backend_parts.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -18,6 +18,7 @@
 #include "scene/scene_reading.hpp"
 #include "scene/yaml_reader.hpp"
 #include "base/input_file.hpp"
+#include "scene/scene_enums.hpp"
 
 namespace softplan {
 namespace {

@@ -20,6 +20,7 @@
 #include "softplan/base/result.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "softplan/scene/scene.hpp"
+#include "scene/enum_table.hpp"
 
 namespace softplan::scene_detail {
 

@@ -11,6 +11,7 @@
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "sim/backend_parts.hpp"
 
 namespace softplan {
 namespace {

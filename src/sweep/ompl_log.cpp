@@ -14,6 +14,7 @@
 
 #include "softplan/base/version.hpp"
 #include "softplan/run/run_result.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

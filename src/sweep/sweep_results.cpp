@@ -14,6 +14,7 @@
 #include "base/number_text.hpp"
 #include "softplan/run/run_result.hpp"
 #include "sweep/json_file.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

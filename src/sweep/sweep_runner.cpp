@@ -21,6 +21,7 @@
 #include "sweep/run_status.hpp"
 #include "sweep/sweep_results.hpp"
 #include "sweep/process_pool.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

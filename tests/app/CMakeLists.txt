@@ -11,7 +11,7 @@ add_dependencies(app_frames_tests softplan)
 # The validators of numeric flags (cli_support.hpp): finite numbers in range, whole numbers.
 softplan_add_test(app_cli_support_tests SOURCES cli_support_test.cpp LIBS softplan_app)
 
-# `softplan render` with a frames.bin that is a FIFO, a device, a folder or too large (issue 17).
+# `softplan render` with a frames.bin that is a FIFO, a device, a folder or too large.
 softplan_add_test(app_render_input_tests SOURCES render_input_cli_test.cpp LIBS softplan_base)
 add_dependencies(app_render_input_tests softplan)
 

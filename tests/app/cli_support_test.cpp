@@ -1,4 +1,4 @@
-// The validators of numeric flags (src/app/cli_support.hpp, issue 17): a floating-point flag takes
+// The validators of numeric flags (src/app/cli_support.hpp): a floating-point flag takes
 // a finite number within its bounds, an integer flag a whole decimal number within its range; the
 // message says what was expected and what came. Through CLI11 as well: the error names the flag.
 

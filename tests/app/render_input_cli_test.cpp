@@ -1,4 +1,4 @@
-// `softplan render RUN_DIR` with a frames.bin that is no frame log (issue 17): a FIFO, a link to
+// `softplan render RUN_DIR` with a frames.bin that is no frame log: a FIFO, a link to
 // /dev/zero or /dev/urandom, a folder, a file over SOFTPLAN_MAX_FRAME_LOG_BYTES. Each is exit 2
 // with a message naming the file, within seconds (never blocking on the FIFO, never reading the
 // endless device), and nothing is written.

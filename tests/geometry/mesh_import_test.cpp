@@ -551,7 +551,7 @@ TEST(MeshImport, OffWithoutFaces) {
   EXPECT_EQ(d.where.file, path);
 }
 
-// ---- input bounds (issue 17): files that are no regular file, indices that would wrap -------
+// ---- input bounds: files that are no regular file, indices that would wrap -------
 
 TEST(MeshImport, FifoIsRefusedWithoutOpeningIt) {
   for (const std::string name : {"fifo.obj", "fifo.stl", "fifo.ply", "fifo.xyz"}) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "softplan/softplan.hpp"
+#include "run/report_names.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

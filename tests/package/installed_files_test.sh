@@ -2,8 +2,8 @@
 # Installs the build into a fresh prefix and searches every installed file, and the strings of
 # the installed `softplan` binary, for what must not ship: (a) the build machine's source or build
 # folder (an installed program must not depend on where it was built), (b) references to an issue
-# tracker that is not part of the package ("issue 12", "issue #12", "Issue 12's", "issues 12",
-# any case).
+# tracker that is not part of the package (the word issue or issues, an optional #, a number; any
+# case). The files git tracks in SOURCE_DIR are searched for (b) as well.
 # Every finding is listed as FILE:LINE: TEXT (a binary file: FILE: STRING), then the test fails.
 # Usage: installed_files_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -45,6 +45,11 @@ search "tracker reference" -iE "$tracker"
 # among the installed files above.
 strings -a -n 6 "$prefix/bin/softplan" | grep -F -e "$source" -e "$build" |
   sed "s|^|build path: bin/softplan (strings): |" >> "$findings" || true
+# The source tree: every file git tracks (skipped outside a git checkout).
+if git -C "$source" rev-parse --git-dir > /dev/null 2>&1; then
+  git -C "$source" grep -n -I -i -E "$tracker" -- . | sed "s|^|tracker reference: source: |" \
+    >> "$findings" || true
+fi
 sort -u -o "$findings" "$findings"
 
 if [ -s "$findings" ]; then

@@ -1,4 +1,4 @@
-# Reliability (issue 8): run-level bad input through the CLI, floating-point exceptions trapped
+# Reliability: run-level bad input through the CLI, floating-point exceptions trapped
 # in the native backend, determinism (golden hashes, two runs in one process), and the shipped
 # scenes' regression outcomes (tests/regression/). docs/reliability.md explains each.
 softplan_add_test(reliability_cli_tests SOURCES run_cases_test.cpp

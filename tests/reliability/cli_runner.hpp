@@ -82,7 +82,7 @@ inline void find_hidden_nan(const nlohmann::json& j, const std::string& where,
   }
 }
 
-// The columns every trajectory.csv starts with (src/app/run_outputs.hpp); they must always hold a
+// The columns every trajectory.csv starts with (src/run/run_outputs.hpp); they must always hold a
 // finite number. Columns after them (the planner's) may be empty but never non-finite.
 inline constexpr int kTrajectoryCoreColumns = 8;
 

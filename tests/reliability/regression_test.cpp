@@ -144,7 +144,7 @@ INSTANTIATE_TEST_SUITE_P(Expected, ShippedSceneOutcome, ::testing::ValuesIn(expe
                            return name;
                          });
 
-// Every shipped scene has recorded outcomes, with the four key quantities of issue 8.
+// Every shipped scene has recorded outcomes, with the four key quantities.
 TEST(ExpectedOutcomes, CoverEveryShippedSceneAndTheKeyQuantities) {
   const nlohmann::json expected = read_expected();
   ASSERT_FALSE(expected.is_discarded());

@@ -1,4 +1,4 @@
-// The camera checks of issue 17: a camera that cannot show a picture (at its target, looking
+// The camera checks: a camera that cannot show a picture (at its target, looking
 // along its up vector, not finite, beyond single precision) is a located error at render.camera,
 // from camera_problem / checked_scene_camera and from Renderer::create, never a blank frame.
 

@@ -1,4 +1,4 @@
-// The frame log reader against bad input (issue 17): what is not a regular file (a FIFO, a
+// The frame log reader against bad input: what is not a regular file (a FIFO, a
 // device, a folder), a file over the frame-log limit, and headers or records whose counts claim
 // more than the file holds are located errors or a cut-short log, never a read that blocks, never
 // an allocation the file cannot back.

@@ -16,7 +16,7 @@ softplan_add_test(run_far_from_origin_tests SOURCES far_from_origin_test.cpp
 softplan_add_test(run_cli_parity_tests SOURCES run_api_matches_cli_test.cpp LIBS softplan_run)
 add_dependencies(run_cli_parity_tests softplan)
 
-# Issue 13's narrow-passage targets over fixed seeds (20 on the release build, 3 sanitized).
+# The narrow-passage targets over fixed seeds (20 on the release build, 3 sanitized).
 softplan_add_test(narrow_passage_tests SOURCES narrow_passage_test.cpp LIBS softplan_run)
 if(SOFTPLAN_SANITIZE)
   target_compile_definitions(narrow_passage_tests PRIVATE SOFTPLAN_STAT_SEEDS=3)

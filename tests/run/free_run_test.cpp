@@ -96,7 +96,7 @@ TEST(FreeRun, RecoveryHalvesTheStepFromTheLastCheckpoint) {
   EXPECT_NE(r.warnings.back().find("recovery_halvings"), std::string::npos);
 }
 
-// Issue 14: a body thrown through a 2 cm slab without swept contacts tunnels. The run is not
+// A body thrown through a 2 cm slab without swept contacts tunnels. The run is not
 // `completed`: it ends `tunnelled` (exit 8), every node counted once, the penetration honest.
 TEST(FreeRun, ABodyThroughAnObstacleEndsTunnelledNotCompleted) {
   RunContext context = make_context(test::slab_throw_scene(50.0, /*continuous_contacts=*/false));

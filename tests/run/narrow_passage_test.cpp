@@ -1,4 +1,4 @@
-// Issue 13's narrow-passage targets, statistically over fixed seeds 1..N (N = 20 on the release
+// The narrow-passage targets, statistically over fixed seeds 1..N (N = 20 on the release
 // build, 3 under the sanitizers, where the same code paths matter and the statistics do not):
 // the shipped scenes with their 642-node balls, native backend, each scene's own settings.
 //   plate_hole_fits     a ball that fits the hole          every seed reaches the goal
@@ -15,6 +15,7 @@
 
 #include "run/run_test_support.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "run/report_names.hpp"
 
 #ifndef SOFTPLAN_STAT_SEEDS
 #define SOFTPLAN_STAT_SEEDS 20

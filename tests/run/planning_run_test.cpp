@@ -143,7 +143,7 @@ TEST(PlanningRunTest, StartInsideAnObstacleIsBadInput) {
   EXPECT_NE(r.run.message.find("task.goal"), std::string::npos);
 }
 
-// Issue 14: a step in which a node tunnelled fails the segment like a broken limit. The ball
+// A step in which a node tunnelled fails the segment like a broken limit. The ball
 // starts flying down at 50 m/s at a 4 mm floor slab (no swept contacts), off the planned path:
 // it goes through in the first steps of the first segment.
 TEST(PlanningRunTest, ATunnelledStepIsAFailedEdge) {
@@ -176,7 +176,7 @@ TEST(PlanningRunTest, ATunnelledStepIsAFailedEdge) {
   EXPECT_TRUE(seen);
 }
 
-// --- issue 13: failure taxonomy, stalls, budgets, the cache --------------------------------------
+// --- failure taxonomy, stalls, budgets, the cache --------------------------------------
 
 // plate_hole_too_big with limits no squeeze can break: the ball is pushed into the hole until
 // the follower stalls, and a stall is a failed edge like a broken limit.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "softplan/base/version.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::run {
 namespace {

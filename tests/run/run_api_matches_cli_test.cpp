@@ -16,6 +16,7 @@
 #include "softplan/run/report_json.hpp"
 #include "support/cli.hpp"
 #include "support/json_schema.hpp"
+#include "run/report_names.hpp"
 
 namespace softplan::run {
 namespace {

@@ -42,7 +42,7 @@ inline Scene drop_scene(double dt, double max_time) {
 }
 
 // A 162-node ball of radius 0.17 m thrown at `speed` (m/s, along +x) at a 2 cm slab 0.5 m ahead
-// (the tunnelling probe of issue 14), no gravity, dt 1/600 s, for 0.05 s.
+// (the tunnelling probe), no gravity, dt 1/600 s, for 0.05 s.
 inline Scene slab_throw_scene(double speed, bool continuous_contacts) {
   Scene scene;
   scene.source_path = "<test slab throw>";

@@ -562,7 +562,7 @@ TEST(ObstacleField, MixedSizeSoupStaysLinearInMemory) {
   const ObstacleField field({o});
   const double per_triangle =
       static_cast<double>(field.memory_bytes()) / static_cast<double>(soup.faces.size());
-  EXPECT_LE(per_triangle, 300.0) << "bytes per triangle (issue 12 target)";
+  EXPECT_LE(per_triangle, 300.0) << "bytes per triangle (target)";
   // A point just above the top large sheet finds it; one far from all finds nothing.
   const auto hit = field.nearest({0.3, -0.995, 0.2}, 0.01);
   ASSERT_TRUE(hit);

@@ -741,7 +741,7 @@ TEST(Strict, DamagedShippedScenesAreHandled) {
   EXPECT_GT(failures, 0u);  // some damage must be caught (a cut-off version key at least)
 }
 
-// --- input bounds (issue 17) ------------------------------------------------------------------
+// --- input bounds ------------------------------------------------------------------
 // Files that are no regular file, scenes expanded by YAML aliases, tags, overflowing numbers: each
 // is a located error, returned promptly. (The cases that fit in a file are in bad/cases.txt.)
 

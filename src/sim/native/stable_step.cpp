@@ -8,6 +8,7 @@
 
 #include "sim/native/force_kernels.hpp"
 #include "softplan/sim/simulator.hpp"
+#include "sim/backend_parts.hpp"
 
 namespace softplan {
 namespace {

@@ -1,4 +1,4 @@
-# Issue 14's tunnelling probe on the native backend with its swept contacts off: a ball thrown at
+# The tunnelling probe on the native backend with its swept contacts off: a ball thrown at
 # 50 m/s (dt 1/600 s: 8 cm a step) through a 2 cm slab. Every node passes through; the free run
 # must not end `completed` but `tunnelled` (exit 8), with tunnelled_nodes in the report.
 softplan: 1

@@ -1,4 +1,4 @@
-// The throw probe of issue 14: a 642-node ball thrown at 2 m/s at a 1 m plate, 2 cm thick, as a
+// The throw probe: a 642-node ball thrown at 2 m/s at a 1 m plate, 2 cm thick, as a
 // box, as a closed 12-triangle mesh of the same box and as an open two-triangle sheet in its
 // front face. Bullet's own triangle-mesh collision crushed the ball (min V/V0 0.17 against a
 // mesh, 0.85 against the box); the mesh contacts of mesh_contacts.hpp must make the three plates

@@ -1,5 +1,5 @@
 #pragma once
-// What a frame says besides the picture (issue 20, "readable frames"): a strain colour bar with
+// What a frame says besides the picture ("readable frames"): a strain colour bar with
 // its scale — fixed to the scene's strain limit, so that 0.09 of a 0.5 limit reads as low — and
 // a marker at the body's largest strain; and a heads-up line: simulated time, V/V0, max strain,
 // replans, the segment being followed. Drawn on the CPU into the finished Image (after GL), text

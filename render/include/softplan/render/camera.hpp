@@ -36,7 +36,7 @@ Camera frame_box(const Aabb& box, const Vec3& direction, const Vec3& up, double 
 // configured position's direction when one is given).
 Camera scene_camera(const Scene& scene, double aspect);
 
-// Why `camera` cannot render a picture (issue 17), or nullopt when it can: a position, target or
+// Why `camera` cannot render a picture, or nullopt when it can: a position, target or
 // up vector that is not finite, a position equal to its target (no view direction), a zero up
 // vector, a field of view outside (0, 180), clip planes that are not 0 < near < far, or
 // coordinates beyond the single precision of the view matrix. The sentence names the values. An

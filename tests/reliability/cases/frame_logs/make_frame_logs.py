@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the frame logs of tests/reliability/run_cases.txt (`softplan render` bad input, issue 17).
+"""Writes the frame logs of tests/reliability/run_cases.txt (`softplan render` bad input).
 
 Each folder holds one frames.bin in the format of render/include/softplan/render/frame_log.hpp:
 "SPFRAMES", u32 version, u32 n + n bytes scene path, f64 fps, f64 strain limit, u32 #V, u32 #F,
