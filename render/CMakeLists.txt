@@ -9,6 +9,7 @@ add_library(softplan_render STATIC
   src/gl_api.cpp
   src/gltf_export.cpp
   src/gl_context.cpp
+  src/gl_backends.cpp
   src/osmesa_context.cpp
   src/egl_context.cpp
   src/image.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gl_api.hpp"
+#include "egl_context.hpp"
 #include "gl_backends.hpp"
 
 namespace softplan::render::detail {

@@ -1,6 +1,7 @@
 #pragma once
-// The GlContext implementations behind create_offscreen_context (gl_context.hpp), and what they
-// share.
+// What the GlContext implementations behind create_offscreen_context (gl_context.hpp) share:
+// the size limit, the error they report, the renderer string (osmesa_context.hpp,
+// egl_context.hpp make the contexts).
 
 #include <memory>
 #include <string>
@@ -22,9 +23,5 @@ inline Diagnostic context_error(std::string message) {
 
 // "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6" of the current context.
 std::string renderer_description(const GlApi& api);
-
-// Each makes a context of the size (already checked), current on the calling thread.
-Result<std::unique_ptr<GlContext>> create_osmesa_context(int width, int height);
-Result<std::unique_ptr<GlContext>> create_egl_context(int width, int height);
 
 }  // namespace softplan::render::detail

@@ -4,17 +4,12 @@
 
 #include <malloc.h>
 
+#include "egl_context.hpp"
 #include "gl_backends.hpp"
+#include "osmesa_context.hpp"
 
 namespace softplan::render {
 namespace detail {
-
-std::string renderer_description(const GlApi& api) {
-  const auto* renderer = reinterpret_cast<const char*>(api.glGetString(GL_RENDERER));
-  const auto* version = reinterpret_cast<const char*>(api.glGetString(GL_VERSION));
-  return std::string(renderer != nullptr ? renderer : "?") + ", " +
-         (version != nullptr ? version : "?");
-}
 
 }  // namespace detail
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gl_api.hpp"
+#include "osmesa_context.hpp"
 #include "gl_backends.hpp"
 
 namespace softplan::render::detail {

@@ -68,7 +68,7 @@ class Follower {
   virtual void end_segment(Simulator& sim) = 0;
 };
 
-// The followers as parts: one constant table (src/follow/followers.cpp), name -> factory and
+// The followers as parts: one constant table (src/follow/follower.cpp), name -> factory and
 // what the follower does to the body. A follower is its class plus one entry there (and its
 // name in kFollowerKindNames, which the loader reads).
 struct FollowerTraits {

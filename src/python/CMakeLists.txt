@@ -13,6 +13,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 # NO_EXTRAS: no LTO (slow links, and the module runs the same object code as the CLI).
 pybind11_add_module(softplan_python MODULE NO_EXTRAS
   module.cpp
+  bindings.cpp
   scene_bindings.cpp
   simulator_bindings.cpp
   run_bindings.cpp

@@ -7,6 +7,7 @@ add_library(softplan_run STATIC
   run_context.cpp
   bounded_work.cpp
   run_result.cpp
+  start_result.cpp
   step_recorder.cpp
   free_run.cpp
   planning_run.cpp

@@ -59,26 +59,6 @@ double PlanningReport::path_length() const {
   return length;
 }
 
-RunResult start_result(const RunContext& context) {
-  const Scene& scene = context.scene();
-  RunResult result;
-  result.scene_path = scene.source_path;
-  result.scene_name = scene.name;
-  result.backend = std::string(context.simulator().backend_name());
-  result.integrator = scene.simulation.integrator;
-  result.dt = scene.simulation.dt;
-  result.dt_auto = scene.simulation.dt_auto;
-  result.stats.final_dt = scene.simulation.dt;
-  if (const StableStepEstimate* e = context.stable_step()) {
-    result.stable_dt = e->stable_dt;
-    result.omega_max = e->omega_max;
-  }
-  result.nodes = context.model().node_count();
-  result.seed = context.seed();
-  result.warnings = context.warnings();
-  return result;
-}
-
 std::string_view outcome_name(RunOutcome outcome) { return kRunOutcomes.name(outcome); }
 
 }  // namespace softplan::run

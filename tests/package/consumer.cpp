@@ -5,7 +5,6 @@
 #include <cstdio>
 
 #include "softplan/softplan.hpp"
-#include "run/report_names.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -26,7 +25,7 @@ int main(int argc, char** argv) {
   softplan::run::RunObserver* observers[] = {&count};
   const softplan::run::RunResult result = softplan::run::run_scene(context.value(), {}, observers);
   std::printf("%s: %s after %lld steps (%lld records), report of %zu bytes\n", argv[1],
-              std::string(softplan::run::kRunOutcomes.name(result.outcome)).c_str(),
+              std::string(softplan::run::outcome_name(result.outcome)).c_str(),
               static_cast<long long>(result.stats.steps), records,
               softplan::run::report_json(result).size());
   return result.success() && records == result.stats.steps + 1 ? 0 : 1;

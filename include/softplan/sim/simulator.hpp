@@ -75,8 +75,8 @@ class Simulator {
   [[nodiscard]] virtual const StepStats& last_stats() const = 0;
   /// kOk, or the instability detected and where; stays unstable until restore().
   [[nodiscard]] virtual const SimStatus& status() const = 0;
-  // measure_material of the current positions when the backend made it anyway (Bullet judges a
-  // step's volume by it), else null; measured_step then measures itself.
+  /// The material reading of the current positions when the backend made it anyway (Bullet
+  /// judges a step's volume by it), else null; the run's monitor then measures itself.
   [[nodiscard]] virtual const MaterialReading* material_reading() const { return nullptr; }
 };
 
