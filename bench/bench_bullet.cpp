@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "sim/bullet/bullet_simulator.hpp"
-#include "sim/bullet/bullet_parameters.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

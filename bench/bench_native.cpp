@@ -10,11 +10,11 @@
 #include <memory>
 #include <vector>
 
-#include "sim/native/native_factory.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "sim/native/native_factory.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

@@ -9,12 +9,12 @@
 #include "geometry/generators.hpp"
 #include "scene/scene_enums.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "sim/soft_body_model.hpp"
 #include "sim/native/stable_step.hpp"
 #include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::bench {
 namespace {

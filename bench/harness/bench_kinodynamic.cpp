@@ -1,19 +1,19 @@
 #include "harness/bench_kinodynamic.hpp"
-#include "harness/data_directory.hpp"
 
 #include <chrono>
 #include <memory>
 #include <string>
 
 #include "geometry/generators.hpp"
+#include "harness/data_directory.hpp"
 #include "plan/kinodynamic.hpp"
-#include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "run/report_names.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
-#include "run/report_names.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::bench {
 namespace {

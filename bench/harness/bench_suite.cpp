@@ -1,5 +1,4 @@
 #include "harness/bench_suite.hpp"
-#include "harness/data_directory.hpp"
 
 #include <malloc.h>
 
@@ -19,31 +18,32 @@
 #include <utility>
 #include <vector>
 
-#include "sweep/shell_command.hpp"
-#include "harness/bench_implicit.hpp"
-#include "harness/bench_kinodynamic.hpp"
-#include "harness/bench_sweep.hpp"
-#include "harness/bench_view.hpp"
-#include "harness/planning_matrix.hpp"
 #include "base/output_file.hpp"
 #include "geometry/generators.hpp"
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
+#include "harness/bench_implicit.hpp"
+#include "harness/bench_kinodynamic.hpp"
+#include "harness/bench_sweep.hpp"
+#include "harness/bench_view.hpp"
+#include "harness/data_directory.hpp"
+#include "harness/planning_matrix.hpp"
 #include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/material_monitor.hpp"
+#include "sim/native/stable_step.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/render/annotation.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
 #include "softplan/run/run.hpp"
-#include "scene/obstacle_field.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "sim/native/stable_step.hpp"
-#include "sweep/sweep_results.hpp"
-#include "sim/simulator_factory.hpp"
-#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
+#include "sweep/shell_command.hpp"
+#include "sweep/sweep_results.hpp"
 
 namespace softplan::bench {
 
@@ -411,10 +411,10 @@ void contact_cost(Bench& bench) {
 }
 
 // Seconds per step of `sim`: alone, with the blind depth-only measure the run layer had before
-// the depth-only measure (max_penetration) and with the penetration monitor (measure_penetration, after a copy
-// of the positions before the step). Blocks of `block` steps of the three alternate on the same
-// simulator, at least `min_blocks` rounds and `budget` seconds; each figure is its mode's fastest
-// block, the one least disturbed by other work on the machine.
+// the depth-only measure (max_penetration) and with the penetration monitor (measure_penetration,
+// after a copy of the positions before the step). Blocks of `block` steps of the three alternate on
+// the same simulator, at least `min_blocks` rounds and `budget` seconds; each figure is its mode's
+// fastest block, the one least disturbed by other work on the machine.
 struct MonitorTiming {
   double seconds[3] = {1e300, 1e300, 1e300};
   double deepest = 0.0;       // m, max_penetration's largest reading
@@ -470,8 +470,7 @@ void monitor_cost(Bench& bench) {
       {"clutter_floor", "resting on a mesh floor", 2.0, 50, 10, 3 * bench.budget()}};
   for (const Case& c : cases) {
     const std::string config = c.scene + ", " + c.config;
-    Result<Scene> loaded =
-        load_scene(data_directory() + "/scenes/" + c.scene + ".yaml");
+    Result<Scene> loaded = load_scene(data_directory() + "/scenes/" + c.scene + ".yaml");
     Result<Scene> scene = loaded ? resolve_scene_dt(loaded.value()) : loaded;  // dt: auto
     std::string error = scene ? "" : "does not load";
     std::unique_ptr<Simulator> sim = scene ? make_sim("native", scene.value(), error) : nullptr;
@@ -493,7 +492,8 @@ void monitor_cost(Bench& bench) {
                              (sim->status().ok() ? "" : ", went unstable");
     bench.add({"monitor", "native", config + ": step", n, step_us, "us/step", note});
     char deepest[64];
-    std::snprintf(deepest, sizeof deepest, "depth only (before the penetration monitor), max %.3g m", t.deepest);
+    std::snprintf(deepest, sizeof deepest,
+                  "depth only (before the penetration monitor), max %.3g m", t.deepest);
     bench.add({"monitor", "native", config + ": + max_penetration", n, old_us, "us/step", deepest});
     bench.add({"monitor", "native", config + ": + measure_penetration", n, new_us, "us/step",
                "swept segments"});
@@ -568,8 +568,7 @@ void mesh_scene_rates(Bench& bench) {
   double rates[2] = {0.0, 0.0};
   const char* names[2] = {"narrow_gap", "plate_hole"};
   for (int k = 0; k < 2; ++k) {
-    Result<Scene> scene =
-        load_scene(data_directory() + "/scenes/" + names[k] + ".yaml");
+    Result<Scene> scene = load_scene(data_directory() + "/scenes/" + names[k] + ".yaml");
     Result<run::RunContext> context =
         scene ? run::RunContext::create(scene.value()) : Result<run::RunContext>::failure({});
     if (!context) {
@@ -628,8 +627,7 @@ void narrow_passages(Bench& bench) {
   std::printf("planning per scene (point robot, the scene's own settings)\n");
   const int seeds = bench.options().quick ? 3 : 20;
   for (const char* name : {"plate_hole", "plate_hole_sealed", "bug_trap", "office_maze"}) {
-    Result<Scene> scene =
-        load_scene(data_directory() + "/scenes/" + name + ".yaml");
+    Result<Scene> scene = load_scene(data_directory() + "/scenes/" + name + ".yaml");
     if (!scene) {
       bench.add({"passage", "-", name, 0, 0, "", "does not load"});
       continue;

@@ -1,7 +1,6 @@
 // The sweep section of `softplan bench` (bench_sweep.hpp).
 
 #include "harness/bench_sweep.hpp"
-#include "harness/data_directory.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "harness/data_directory.hpp"
 #include "sweep/shell_command.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_results.hpp"

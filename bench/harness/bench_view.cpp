@@ -1,7 +1,6 @@
 // The view section of `softplan bench` (bench_view.hpp).
 
 #include "harness/bench_view.hpp"
-#include "harness/data_directory.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "harness/data_directory.hpp"
 #include "sweep/shell_command.hpp"
 
 namespace softplan::bench {

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cstdio>
 
-#include "softplan/base/exit_codes.hpp"
 #include "plan/planner_registry.hpp"
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
 #include "scene/scene_enums.hpp"
+#include "softplan/base/exit_codes.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::bench {

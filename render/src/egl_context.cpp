@@ -2,6 +2,8 @@
 // llvmpipe where there is no GPU) with an OpenGL 3.3 core context that draws into a framebuffer
 // object of its own, read back with glReadPixels. The path that outlives OSMesa (Mesa >= 25.1).
 
+#include "egl_context.hpp"
+
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
@@ -12,7 +14,6 @@
 #include <vector>
 
 #include "gl_api.hpp"
-#include "egl_context.hpp"
 #include "gl_backends.hpp"
 
 namespace softplan::render::detail {

@@ -9,9 +9,7 @@
 #include "osmesa_context.hpp"
 
 namespace softplan::render {
-namespace detail {
-
-}  // namespace detail
+namespace detail {}  // namespace detail
 
 Result<std::unique_ptr<GlContext>> create_offscreen_context(int width, int height,
                                                             GlBackend backend) {

@@ -1,5 +1,7 @@
 // PNG encoding and decoding with libpng's simplified error handling through setjmp.
 
+#include "softplan/render/image.hpp"
+
 #include <png.h>
 
 #include <cerrno>
@@ -9,9 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "file_bytes.hpp"
 #include "base/output_file.hpp"
-#include "softplan/render/image.hpp"
+#include "file_bytes.hpp"
 
 namespace softplan::render {
 namespace {

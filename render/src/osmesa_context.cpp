@@ -2,6 +2,8 @@
 // whose Mesa no longer ships libOSMesa still builds and runs softplan (on the EGL backend). See
 // docs/rendering.md for the measured pitfalls this code avoids.
 
+#include "osmesa_context.hpp"
+
 #include <dlfcn.h>
 #include <malloc.h>
 
@@ -12,7 +14,6 @@
 #include <vector>
 
 #include "gl_api.hpp"
-#include "osmesa_context.hpp"
 #include "gl_backends.hpp"
 
 namespace softplan::render::detail {

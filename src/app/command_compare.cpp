@@ -20,23 +20,23 @@
 
 #include "app/cli_support.hpp"
 #include "run/output_folder.hpp"
+#include "run/report_names.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
-#include "softplan/base/version.hpp"
-#include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/base/version.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
-#include "run/report_names.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
-using run::FolderStatus;
-using run::RunDirectory;
 using run::claim_output_folder;
+using run::FolderStatus;
 using run::kReportFileName;
 using run::kTrajectoryFileName;
 using run::run_into_directory;
+using run::RunDirectory;
 using run::write_text_file;
 namespace {
 

@@ -24,8 +24,8 @@
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
-using run::FolderStatus;
 using run::claim_output_folder;
+using run::FolderStatus;
 namespace {
 
 constexpr const char* kRenderVideoName = "video.mp4";

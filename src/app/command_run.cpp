@@ -19,26 +19,26 @@
 #include "app/cli_support.hpp"
 #include "app/interrupt_guard.hpp"
 #include "app/progress_line.hpp"
-#include "run/run_directory.hpp"
 #include "app/run_frames.hpp"
-#include "run/run_outputs.hpp"
 #include "follow/follower.hpp"
 #include "plan/planner_registry.hpp"
+#include "run/report_names.hpp"
+#include "run/run_directory.hpp"
+#include "run/run_outputs.hpp"
+#include "scene/scene_enums.hpp"
+#include "sim/simulator_factory.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
-#include "scene/scene_enums.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "sim/simulator_factory.hpp"
-#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
-#include "run/report_names.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
-using run::RunDirectory;
 using run::kReportFileName;
 using run::kTrajectoryFileName;
 using run::run_into_directory;
+using run::RunDirectory;
 namespace {
 
 // The names of a table of parts (planners, followers): a flag's choices.

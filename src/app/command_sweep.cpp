@@ -14,17 +14,17 @@
 #include "app/interrupt_guard.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
-#include "sweep/sweep_plan.hpp"
-#include "sweep/sweep_results.hpp"
-#include "sweep/sweep_spec.hpp"
 #include "sweep/process_pool.hpp"
 #include "sweep/slurm_script.hpp"
 #include "sweep/sweep_outputs.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_results.hpp"
 #include "sweep/sweep_runner.hpp"
+#include "sweep/sweep_spec.hpp"
 
 namespace softplan::app {
-using run::RunDirectory;
 using run::ensure_directory;
+using run::RunDirectory;
 namespace {
 
 using sweep::available_cores;

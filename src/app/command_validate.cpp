@@ -11,11 +11,11 @@
 
 #include "app/cli_support.hpp"
 #include "geometry/mesh_repair.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/run/run_context.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
 namespace {

@@ -20,19 +20,19 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/view_page.hpp"
 #include "run/output_folder.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
-#include "app/view_page.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
 #include "softplan/render/gltf_export.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::app {
+using run::claim_output_folder;
 using run::FolderStatus;
 using run::RunDirectory;
-using run::claim_output_folder;
 namespace {
 
 namespace fs = std::filesystem;

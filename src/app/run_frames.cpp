@@ -1,11 +1,11 @@
 #include "app/run_frames.hpp"
-#include "plan/roadmap.hpp"
-#include "sim/soft_body_model.hpp"
 
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 
+#include "plan/roadmap.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/render/colormap.hpp"
 #include "softplan/render/video.hpp"
 

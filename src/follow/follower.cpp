@@ -3,11 +3,11 @@
 // follower itself never stretches a spring. Only the original report's attractor pulls each node
 // toward the attractor point, as that report describes (and with the implosion it reports).
 
+#include "follow/follower.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-
-#include "follow/follower.hpp"
 
 namespace softplan {
 namespace {

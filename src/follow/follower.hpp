@@ -17,13 +17,13 @@
 #include <string_view>
 #include <vector>
 
-#include "softplan/scene/scene.hpp"
-#include "sim/body_goal.hpp"
-#include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
+#include "sim/body_goal.hpp"
+#include "sim/material_monitor.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 

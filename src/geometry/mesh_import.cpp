@@ -14,15 +14,15 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_file.hpp"
 #include "geometry/collada_check.hpp"
 #include "geometry/gltf_check.hpp"
 #include "geometry/mesh_references.hpp"
 #include "geometry/mesh_text_check.hpp"
+#include "geometry/obj_io.hpp"
 #include "geometry/obj_mtllib_check.hpp"
 #include "geometry/ply_check.hpp"
 #include "geometry/stl_check.hpp"
-#include "base/input_file.hpp"
-#include "geometry/obj_io.hpp"
 
 namespace softplan {
 namespace {

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <optional>
 
-#include "geometry/mesh_text_check.hpp"
 #include "base/input_file.hpp"
 #include "geometry/mesh_import.hpp"
+#include "geometry/mesh_text_check.hpp"
 
 namespace softplan {
 

@@ -21,14 +21,14 @@
 #include <vector>
 
 #include "plan/roadmap.hpp"
+#include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
-#include "softplan/plan/plan_records.hpp"
-#include "softplan/scene/scene.hpp"
 #include "sim/body_goal.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "scene/moving_obstacles.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/plan/plan_records.hpp"
+#include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <optional>
 
+#include "plan/planner_registry.hpp"
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
-#include "plan/planner_registry.hpp"
 
 namespace softplan {
 RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners) {

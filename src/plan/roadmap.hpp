@@ -35,13 +35,13 @@
 #include <string_view>
 #include <vector>
 
+#include "plan/planner_registry.hpp"
+#include "scene/obstacle_field.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/plan/plan_records.hpp"
-#include "plan/planner_registry.hpp"
 #include "softplan/scene/scene.hpp"
-#include "scene/obstacle_field.hpp"
 
 namespace softplan {
 

@@ -20,9 +20,9 @@
 #include <optional>
 #include <string>
 
-#include "softplan/base/result.hpp"
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {

@@ -11,11 +11,11 @@
 #include <optional>
 
 #include "python/bindings.hpp"
-#include "softplan/run/report_json.hpp"
-#include "softplan/run/run.hpp"
+#include "run/report_names.hpp"
 #include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
-#include "run/report_names.hpp"
+#include "softplan/run/report_json.hpp"
+#include "softplan/run/run.hpp"
 
 namespace softplan::python {
 namespace {

@@ -2,11 +2,11 @@
 
 #include <pybind11/stl.h>
 
-#include "python/bindings.hpp"
 #include "geometry/mesh_repair.hpp"
-#include "softplan/run/run_context.hpp"
+#include "python/bindings.hpp"
 #include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan::python {

@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "python/bindings.hpp"
-#include "softplan/run/run_context.hpp"
 #include "sim/material_monitor.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run_context.hpp"
 
 namespace softplan::python {
 namespace {

@@ -1,16 +1,15 @@
 #include "run/bounded_work.hpp"
 
-#include <algorithm>
-
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "softplan/scene/scene.hpp"
 #include "plan/planner_registry.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
 namespace {

@@ -8,16 +8,16 @@
 #include <cstdio>
 #include <string>
 
+#include "plan/kinodynamic.hpp"
+#include "run/report_names.hpp"
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
-#include "plan/kinodynamic.hpp"
 #include "run/step_watch.hpp"
 #include "sim/body_goal.hpp"
-#include "softplan/run/run.hpp"
 #include "sim/measured_step.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
-#include "run/report_names.hpp"
 
 namespace softplan::run {
 namespace {

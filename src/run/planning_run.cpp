@@ -9,19 +9,19 @@
 #include <cstdio>
 #include <map>
 
+#include "follow/follower.hpp"
+#include "plan/roadmap.hpp"
+#include "plan/roadmap_cache.hpp"
 #include "run/start_result.hpp"
 #include "run/step_recorder.hpp"
-#include "follow/follower.hpp"
-#include "plan/roadmap_cache.hpp"
 #include "run/step_watch.hpp"
-#include "softplan/run/run.hpp"
+#include "scene/moving_obstacles.hpp"
 #include "scene/scene_enums.hpp"
 #include "sim/body_forces.hpp"
-#include "plan/roadmap.hpp"
-#include "scene/moving_obstacles.hpp"
 #include "sim/measured_step.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan::run {
@@ -685,7 +685,8 @@ class PlanningLoop {
 }  // namespace
 
 RunResult run_planning(RunContext& context, const PlanningOptions& options, Observers observers) {
-  if (context.planners().at(context.scene().planner.kind).traits.kinodynamic) return run_kinodynamic(context, observers);
+  if (context.planners().at(context.scene().planner.kind).traits.kinodynamic)
+    return run_kinodynamic(context, observers);
   return PlanningLoop(context, options, observers).run();
 }
 

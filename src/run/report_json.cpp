@@ -1,13 +1,13 @@
 // report.json (docs/report.schema.json): one key per fact, nulls for non-finite numbers.
 
 #include "softplan/run/report_json.hpp"
-#include "run/report_names.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "softplan/base/version.hpp"
+#include "run/report_names.hpp"
 #include "scene/scene_enums.hpp"
+#include "softplan/base/version.hpp"
 
 namespace softplan::run {
 namespace {

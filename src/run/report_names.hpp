@@ -34,8 +34,10 @@ inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstrain
 
 // The report's name of each RoadmapCacheState.
 inline constexpr EnumName<RoadmapCacheState> kRoadmapCacheStateNames[] = {
-    {"off", RoadmapCacheState::kOff},       {"hit", RoadmapCacheState::kHit},
-    {"miss", RoadmapCacheState::kMiss},     {"stale", RoadmapCacheState::kStale},
+    {"off", RoadmapCacheState::kOff},
+    {"hit", RoadmapCacheState::kHit},
+    {"miss", RoadmapCacheState::kMiss},
+    {"stale", RoadmapCacheState::kStale},
     {"unusable", RoadmapCacheState::kUnusable}};
 // Lookup of kRoadmapCacheStateNames.
 inline constexpr EnumTable<RoadmapCacheState> kRoadmapCacheStates{kRoadmapCacheStateNames};

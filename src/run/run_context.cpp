@@ -1,4 +1,11 @@
 #include "softplan/run/run_context.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "plan/planner_registry.hpp"
 #include "run/bounded_work.hpp"
 #include "scene/moving_obstacles.hpp"
@@ -8,12 +15,6 @@
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
-
-#include <unistd.h>
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
 
 namespace softplan::run {
 namespace {

@@ -11,8 +11,8 @@
 #include <system_error>
 
 #include "run/output_folder.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::run {
 namespace {

@@ -11,9 +11,9 @@
 #include <system_error>
 #include <vector>
 
-#include "run/run_directory.hpp"
 #include "base/number_text.hpp"
 #include "base/output_file.hpp"
+#include "run/run_directory.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
 

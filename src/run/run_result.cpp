@@ -1,6 +1,6 @@
 #include "softplan/run/run_result.hpp"
-#include "run/report_names.hpp"
 
+#include "run/report_names.hpp"
 #include "run/start_result.hpp"
 #include "sim/native/stable_step.hpp"
 #include "softplan/scene/scene.hpp"

@@ -1,9 +1,10 @@
 #include "run/step_recorder.hpp"
-#include "sim/backend_parts.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <span>
+
+#include "sim/backend_parts.hpp"
 
 namespace softplan::run {
 

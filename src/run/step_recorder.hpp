@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/material_monitor.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/run/run_observer.hpp"
-#include "sim/material_monitor.hpp"
 
 namespace softplan::run {
 

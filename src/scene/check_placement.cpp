@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_reading.hpp"
 #include "scene/goal_region.hpp"
 #include "scene/obstacle_field.hpp"
+#include "scene/scene_reading.hpp"
 
 namespace softplan::scene_detail {
 namespace {

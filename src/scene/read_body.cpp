@@ -5,13 +5,13 @@
 #include <string>
 #include <string_view>
 
-#include "scene/scene_reading.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/geometry/mat3.hpp"
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/mesh_validation.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
+#include "softplan/geometry/mat3.hpp"
 
 namespace softplan::scene_detail {
 namespace {

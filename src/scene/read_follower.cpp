@@ -1,8 +1,8 @@
 // Part of the scene loader (scene_loader.cpp, scene_reading.hpp): the `follower` section.
 #include <string_view>
 
-#include "scene/scene_reading.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
 
 namespace softplan::scene_detail {
 namespace {

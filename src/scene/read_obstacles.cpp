@@ -10,11 +10,11 @@
 #include <string>
 #include <string_view>
 
-#include "scene/scene_reading.hpp"
-#include "softplan/geometry/mat3.hpp"
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
+#include "softplan/geometry/mat3.hpp"
 
 namespace softplan::scene_detail {
 namespace {

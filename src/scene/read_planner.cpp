@@ -3,8 +3,8 @@
 #include <string>
 #include <string_view>
 
-#include "scene/scene_reading.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
 
 namespace softplan::scene_detail {
 namespace {

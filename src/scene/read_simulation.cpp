@@ -4,13 +4,13 @@
 #include <string>
 #include <string_view>
 
-#include "scene/scene_reading.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
 
 namespace softplan::scene_detail {
 namespace {
 
-constexpr std::array<std::string_view, 22> kSimulationKeys{"backend",
+constexpr std::array<std::string_view, 21> kSimulationKeys{"backend",
                                                            "dt",
                                                            "dt_safety",
                                                            "newton_iterations",

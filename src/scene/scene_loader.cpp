@@ -15,10 +15,10 @@
 #include <string_view>
 #include <vector>
 
-#include "scene/scene_reading.hpp"
-#include "scene/yaml_reader.hpp"
 #include "base/input_file.hpp"
 #include "scene/scene_enums.hpp"
+#include "scene/scene_reading.hpp"
+#include "scene/yaml_reader.hpp"
 
 namespace softplan {
 namespace {

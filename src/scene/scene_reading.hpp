@@ -15,12 +15,12 @@
 #include <unordered_map>
 #include <vector>
 
+#include "geometry/mesh_repair.hpp"
+#include "scene/enum_table.hpp"
 #include "scene/yaml_reader.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/base/result.hpp"
-#include "geometry/mesh_repair.hpp"
 #include "softplan/scene/scene.hpp"
-#include "scene/enum_table.hpp"
 
 namespace softplan::scene_detail {
 

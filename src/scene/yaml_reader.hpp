@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "scene/did_you_mean.hpp"
+#include "scene/enum_table.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/geometry/vec3.hpp"
-#include "scene/enum_table.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/scene/scene_loader.hpp"
 

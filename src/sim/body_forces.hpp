@@ -6,8 +6,8 @@
 
 #include <span>
 
-#include "softplan/geometry/vec3.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/geometry/vec3.hpp"
 
 namespace softplan {
 

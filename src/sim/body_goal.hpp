@@ -7,9 +7,9 @@
 #include <span>
 
 #include "scene/goal_region.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/goal_reading.hpp"
-#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 

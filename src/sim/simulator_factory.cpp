@@ -3,15 +3,15 @@
 #include <array>
 #include <string>
 
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/backend_parts.hpp"
 #include "sim/bullet/bullet_simulator.hpp"
 #include "sim/native/native_factory.hpp"
-#include "scene/moving_obstacles.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "scene/obstacle_field.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
-#include "sim/backend_parts.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

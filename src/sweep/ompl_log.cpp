@@ -12,9 +12,9 @@
 #include <set>
 #include <sstream>
 
+#include "run/report_names.hpp"
 #include "softplan/base/version.hpp"
 #include "softplan/run/run_result.hpp"
-#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

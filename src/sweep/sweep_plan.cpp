@@ -9,12 +9,12 @@
 #include <set>
 #include <sstream>
 
-#include "softplan/run/run_context.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "sweep/run_inputs.hpp"
-#include "sweep/json_file.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "sweep/json_file.hpp"
+#include "sweep/run_inputs.hpp"
 
 namespace softplan::sweep {
 namespace {

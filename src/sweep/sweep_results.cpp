@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "base/number_text.hpp"
+#include "run/report_names.hpp"
 #include "softplan/run/run_result.hpp"
 #include "sweep/json_file.hpp"
-#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

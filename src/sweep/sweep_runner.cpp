@@ -13,15 +13,15 @@
 #include <filesystem>
 #include <map>
 
+#include "run/report_names.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
+#include "sweep/process_pool.hpp"
 #include "sweep/run_inputs.hpp"
 #include "sweep/run_status.hpp"
 #include "sweep/sweep_results.hpp"
-#include "sweep/process_pool.hpp"
-#include "run/report_names.hpp"
 
 namespace softplan::sweep {
 namespace {

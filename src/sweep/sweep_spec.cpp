@@ -13,12 +13,12 @@
 #include <set>
 #include <string_view>
 
-#include "scene/yaml_reader.hpp"
 #include "scene/scene_enums.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "scene/yaml_reader.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::sweep {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "softplan/sim/simulator.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::testing {
 

@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "geometry/mesh_import_helpers.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/mesh_import.hpp"
+#include "geometry/mesh_import_helpers.hpp"
 #include "geometry/mesh_repair.hpp"
 
 namespace softplan {

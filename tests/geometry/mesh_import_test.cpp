@@ -26,8 +26,8 @@
 #include <tuple>
 #include <vector>
 
-#include "geometry/mesh_import_helpers.hpp"
 #include "geometry/measures.hpp"
+#include "geometry/mesh_import_helpers.hpp"
 #include "geometry/mesh_repair.hpp"
 
 namespace softplan {

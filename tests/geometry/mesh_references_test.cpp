@@ -14,8 +14,8 @@
 #include <system_error>
 #include <vector>
 
-#include "geometry/mesh_import_helpers.hpp"
 #include "geometry/mesh_import.hpp"
+#include "geometry/mesh_import_helpers.hpp"
 
 namespace softplan {
 namespace {

@@ -11,11 +11,11 @@
 
 #include "geometry/generators.hpp"
 #include "scene/scene_enums.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

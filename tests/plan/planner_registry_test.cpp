@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "plan/straight_line_planner.hpp"
-#include "softplan/run/run.hpp"
 #include "scene/scene_enums.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan {

@@ -21,8 +21,8 @@
 #include <utility>
 #include <vector>
 
-#include "plan/roadmap_test_support.hpp"
 #include "plan/roadmap.hpp"
+#include "plan/roadmap_test_support.hpp"
 #include "scene/obstacle_field.hpp"
 #include "scene/scene_enums.hpp"
 

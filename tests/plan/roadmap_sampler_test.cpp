@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "plan/roadmap_test_support.hpp"
 #include "plan/roadmap.hpp"
+#include "plan/roadmap_test_support.hpp"
 #include "scene/scene_enums.hpp"
 
 namespace softplan {

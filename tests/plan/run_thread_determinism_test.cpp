@@ -13,11 +13,11 @@
 #include <thread>
 #include <vector>
 
+#include "softplan/base/result.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::run {
 namespace {

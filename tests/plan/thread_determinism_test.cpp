@@ -16,15 +16,15 @@
 #include <thread>
 #include <vector>
 
-#include "plan/roadmap_test_support.hpp"
 #include "geometry/generators.hpp"
 #include "plan/kinodynamic.hpp"
 #include "plan/roadmap.hpp"
+#include "plan/roadmap_test_support.hpp"
 #include "scene/scene_enums.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

@@ -28,14 +28,14 @@
 #include <vector>
 
 #include "reliability/cli_runner.hpp"
-#include "softplan/scene/scene_loader.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "sim/soft_body_model.hpp"
 #include "sim/native/stable_step.hpp"
-#include "support/state_hash.hpp"
 #include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
+#include "support/state_hash.hpp"
 
 namespace softplan::reliability {
 namespace {

@@ -20,14 +20,14 @@
 #include <vector>
 
 #include "geometry/generators.hpp"
-#include "softplan/geometry/mat3.hpp"
-#include "softplan/scene/scene_loader.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "sim/soft_body_model.hpp"
 #include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/geometry/mat3.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

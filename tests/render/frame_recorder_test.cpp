@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "render/gl_test_support.hpp"
 #include "geometry/generators.hpp"
+#include "render/gl_test_support.hpp"
 
 namespace softplan::render {
 namespace {

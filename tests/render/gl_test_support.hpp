@@ -12,11 +12,11 @@
 #include <string>
 
 #include "geometry/generators.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/image.hpp"
 #include "softplan/render/renderer.hpp"
 #include "softplan/scene/scene.hpp"
-#include "softplan/base/result.hpp"
 
 namespace softplan::render::testing {
 

@@ -7,8 +7,8 @@
 
 #include <cstring>
 
-#include "scene_geometry.hpp"
 #include "geometry/generators.hpp"
+#include "scene_geometry.hpp"
 #include "softplan/render/gltf_export.hpp"
 
 namespace softplan::render {

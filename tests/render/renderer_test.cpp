@@ -10,8 +10,8 @@
 #include <numbers>
 #include <vector>
 
-#include "render/gl_test_support.hpp"
 #include "geometry/generators.hpp"
+#include "render/gl_test_support.hpp"
 
 namespace softplan::render {
 namespace {

@@ -12,8 +12,8 @@
 #include <fstream>
 #include <string>
 
-#include "run/run_test_support.hpp"
 #include "geometry/measures.hpp"
+#include "run/run_test_support.hpp"
 #include "sim/soft_body_model.hpp"
 
 namespace softplan::run::test {

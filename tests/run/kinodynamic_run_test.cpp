@@ -7,8 +7,8 @@
 
 #include "plan/kinodynamic.hpp"
 #include "run/run_test_support.hpp"
-#include "softplan/run/report_json.hpp"
 #include "scene/scene_enums.hpp"
+#include "softplan/run/report_json.hpp"
 
 namespace softplan::run {
 namespace {

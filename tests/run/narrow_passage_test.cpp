@@ -13,9 +13,9 @@
 
 #include <string>
 
+#include "run/report_names.hpp"
 #include "run/run_test_support.hpp"
 #include "softplan/scene/scene_loader.hpp"
-#include "run/report_names.hpp"
 
 #ifndef SOFTPLAN_STAT_SEEDS
 #define SOFTPLAN_STAT_SEEDS 20

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "softplan/base/version.hpp"
 #include "run/report_names.hpp"
+#include "softplan/base/version.hpp"
 
 namespace softplan::run {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "softplan/run/report_json.hpp"
 #include "run/report_names.hpp"
 #include "scene/scene_enums.hpp"
+#include "softplan/run/report_json.hpp"
 
 namespace softplan::run {
 namespace {

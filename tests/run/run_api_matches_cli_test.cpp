@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "run/report_names.hpp"
 #include "run/run_test_support.hpp"
 #include "softplan/run/report_json.hpp"
 #include "support/cli.hpp"
 #include "support/json_schema.hpp"
-#include "run/report_names.hpp"
 
 namespace softplan::run {
 namespace {

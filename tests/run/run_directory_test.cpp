@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "base/output_file.hpp"
 #include "run/output_folder.hpp"
 #include "run/run_outputs.hpp"
-#include "base/output_file.hpp"
 
 namespace softplan::run {
 namespace {

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "geometry/generators.hpp"
-#include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::run::test {
 

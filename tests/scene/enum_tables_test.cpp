@@ -9,8 +9,8 @@
 #include <string>
 
 #include "scene/scene_enums.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

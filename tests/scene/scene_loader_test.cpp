@@ -23,10 +23,10 @@
 #include <thread>
 #include <vector>
 
-#include "scene/bad_cases.hpp"
-#include "scene/did_you_mean.hpp"
 #include "geometry/generators.hpp"
 #include "geometry/measures.hpp"
+#include "scene/bad_cases.hpp"
+#include "scene/did_you_mean.hpp"
 #include "scene/obstacle_field.hpp"
 
 namespace softplan {

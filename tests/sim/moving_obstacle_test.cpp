@@ -11,15 +11,15 @@
 #include <string>
 
 #include "geometry/generators.hpp"
-#include "sim/material_monitor.hpp"
-#include "sim/measured_step.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
+#include "sim/material_monitor.hpp"
+#include "sim/measured_step.hpp"
 #include "sim/simulator_factory.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <vector>
 
-#include "sim_test_support.hpp"
 #include "geometry/closest_point.hpp"
+#include "sim_test_support.hpp"
 #include "softplan/geometry/mat3.hpp"
 
 namespace softplan::test {

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "sim_test_support.hpp"
 #include "geometry/closest_point.hpp"
+#include "sim_test_support.hpp"
 
 namespace softplan::test {
 namespace {

@@ -12,8 +12,8 @@
 #include <limits>
 #include <string>
 
-#include "sim_test_support.hpp"
 #include "geometry/measures.hpp"
+#include "sim_test_support.hpp"
 
 namespace softplan::test {
 namespace {

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <vector>
 
-#include "sim_test_support.hpp"
 #include "geometry/measures.hpp"
+#include "sim_test_support.hpp"
 
 namespace softplan::test {
 namespace {

@@ -8,13 +8,13 @@
 #include <random>
 #include <span>
 
-#include "sim/native/native_factory.hpp"
 #include "geometry/generators.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "sim/native/native_factory.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::test {
 

@@ -6,11 +6,11 @@
 #include <string>
 
 #include "geometry/generators.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/simulator_factory.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

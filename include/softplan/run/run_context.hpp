@@ -37,9 +37,9 @@ struct RunOverrides {
 /// The scene with the overrides applied.
 [[nodiscard]] Scene apply_overrides(Scene scene, const RunOverrides& overrides);
 
-/// Every check a run makes on a scene before it builds anything: the work it implies (bounded), the backend
-/// name (located at simulation.backend, or at `backend_key` for a name from elsewhere) and the body
-/// model. The one validation path of `validate` and `run`.
+/// Every check a run makes on a scene before it builds anything: the work it implies (bounded), the
+/// backend name (located at simulation.backend, or at `backend_key` for a name from elsewhere) and
+/// the body model. The one validation path of `validate` and `run`.
 [[nodiscard]] std::vector<Diagnostic> check_runnable(const Scene& scene,
                                                      const std::string& backend_key = {});
 

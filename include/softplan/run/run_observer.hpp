@@ -14,8 +14,8 @@ namespace softplan::run {
 /// drivers call it on the simulation thread, in order.
 class RunObserver {
  public:
-  virtual ~RunObserver() = default;  ///< destroys the derived observer
-  RunObserver() = default;           ///< for the derived observers' constructors
+  virtual ~RunObserver() = default;                     ///< destroys the derived observer
+  RunObserver() = default;                              ///< for the derived observers' constructors
   RunObserver(const RunObserver&) = delete;             ///< not copyable
   RunObserver& operator=(const RunObserver&) = delete;  ///< not copyable
 

@@ -33,7 +33,6 @@ enum class RunOutcome {
                    ///< obstacle on the way (RunStats::tunnelled_nodes)
 };
 
-
 /// The process exit code of an outcome: kCompleted and kSuccess 0, each failure its own
 /// (ExitCode; kInterrupted 130 — RunResult::exit_status names the signal).
 [[nodiscard]] ExitCode exit_code(RunOutcome outcome);
@@ -53,8 +52,8 @@ struct RunStats {
   double sim_seconds = 0.0;   ///< the run clock: cumulative, a snapshot restore does not rewind it
                               ///< (s, RunClock::time at the end)
   double wall_seconds = 0.0;  ///< s, wall time of the whole run, planning included
-  double min_volume_ratio = 1.0;   ///< the smallest V / V0 of any recorded state
-  double max_spring_strain = 0.0;  ///< the largest (L − L0)/L0 of any spring in any state
+  double min_volume_ratio = 1.0;      ///< the smallest V / V0 of any recorded state
+  double max_spring_strain = 0.0;     ///< the largest (L − L0)/L0 of any spring in any state
   double max_penetration = 0.0;       ///< m (material_monitor's measure_penetration, every step)
   std::int32_t tunnelled_nodes = 0;   ///< distinct nodes that tunnelled at least once in the run
   double first_tunnel_time = -1.0;    ///< s, run clock of the first step with one; -1: none
@@ -67,14 +66,14 @@ struct RunStats {
   /// The implicit integrator's solver, over all steps (zero for the explicit ones).
   /// @{
   std::int32_t max_newton_iterations = 0;  ///< the most Newton iterations of one step
-  std::int64_t newton_iterations = 0;  ///< summed
-                                       ///< (Newton iterations over all steps)
-  std::int64_t linear_iterations = 0;  ///< summed
-                                       ///< (conjugate-gradient iterations over all steps)
+  std::int64_t newton_iterations = 0;      ///< summed
+                                           ///< (Newton iterations over all steps)
+  std::int64_t linear_iterations = 0;      ///< summed
+                                           ///< (conjugate-gradient iterations over all steps)
   std::int32_t max_linear_iterations = 0;  ///< the most CG iterations of one step
-  double max_solver_residual = 0.0;  ///< m/s, the largest final velocity residual of a step
+  double max_solver_residual = 0.0;        ///< m/s, the largest final velocity residual of a step
   /// @}
-  double final_volume_ratio = 1.0;  ///< V / V0 of the last recorded state
+  double final_volume_ratio = 1.0;    ///< V / V0 of the last recorded state
   double final_kinetic_energy = 0.0;  ///< J, of the last recorded state
   Vec3 final_centroid;                ///< m, mass-weighted centroid of the last recorded state
 };
@@ -90,8 +89,8 @@ enum class BrokenConstraint {
 /// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
 /// broke, where, and what was taken out of the roadmap.
 struct RemovedEdge {
-  MilestoneId a = -1;  ///< the segment's start milestone
-  MilestoneId b = -1;  ///< the segment's end milestone
+  MilestoneId a = -1;            ///< the segment's start milestone
+  MilestoneId b = -1;            ///< the segment's end milestone
   MilestoneId returned_to = -1;  ///< where the body went back to: a, or an earlier milestone on
                                  ///< its way when `a` lies within one body radius of `where`
   Vec3 from;                     ///< m, milestone a's position
@@ -120,7 +119,7 @@ enum class RoadmapCacheState {
 /// What the point-robot planner tried (report.json: planner_trace).
 struct PlannerTrace {
   SamplerKind sampler = SamplerKind::kUniform;  ///< planner.sampler used
-  RoadmapCounters counters;  ///< sampler calls, milestones grown, edge checks, RRT queries
+  RoadmapCounters counters;        ///< sampler calls, milestones grown, edge checks, RRT queries
   int rounds = 0;                  ///< growth rounds while start and goal were unconnected
   int searches = 0;                ///< shortest-path searches
   int routes_found = 0;            ///< paths planned (the first and every replan's)
@@ -145,8 +144,8 @@ enum class BudgetSetting {
 /// replans, the routes found and the roadmap's size are the RunResult's and PlanningReport's.
 struct FailureReport {
   BudgetSetting budget = BudgetSetting::kNone;  ///< the setting that ran out, if one did
-  std::string hint;  ///< what the user might change
-  int max_replans = 0;  ///< planner.max_replans
+  std::string hint;                             ///< what the user might change
+  int max_replans = 0;                          ///< planner.max_replans
   /// Failed segments for max_spring_strain; like the three below, it counts every failed-segment
   /// record of that constraint (RemovedEdge), also those that left the edge in place.
   int removed_strain = 0;
@@ -164,22 +163,21 @@ struct FailureReport {
 /// the run replayed.
 struct KinodynamicTrace {
   std::vector<ControlStep> controls;  ///< as replayed, from the start
-  int sim_steps_per_step = 1;  ///< simulator steps in one propagation step (≥ 1)
-  double step_duration = 0.0;  ///< s, one propagation step (sim_steps_per_step · dt)
+  int sim_steps_per_step = 1;         ///< simulator steps in one propagation step (≥ 1)
+  double step_duration = 0.0;         ///< s, one propagation step (sim_steps_per_step · dt)
   KinodynamicEnd end = KinodynamicEnd::kBudget;  ///< why planning stopped (solved, budget, ...)
-  double plan_goal_distance = 0.0;  ///< m, the planner's goal cost at the plan's end
-  std::int64_t propagations = 0;  ///< propagation steps run (each restores or continues)
+  double plan_goal_distance = 0.0;               ///< m, the planner's goal cost at the plan's end
+  std::int64_t propagations = 0;          ///< propagation steps run (each restores or continues)
   std::int64_t invalid_propagations = 0;  ///< ... that ended at a broken limit
-  std::int64_t restores = 0;  ///< snapshot restores (a continued chain needs none)
-  std::int64_t planning_sim_steps = 0;  ///< simulator steps taken while planning
-  std::size_t tree_states = 0;          ///< states the planner kept
-  std::size_t peak_snapshots = 0;       ///< snapshots alive at once, at most
-  std::size_t snapshot_bytes = 0;  ///< bytes of one snapshot's state arrays (positions +
-                                   ///< velocities)
+  std::int64_t restores = 0;              ///< snapshot restores (a continued chain needs none)
+  std::int64_t planning_sim_steps = 0;    ///< simulator steps taken while planning
+  std::size_t tree_states = 0;            ///< states the planner kept
+  std::size_t peak_snapshots = 0;         ///< snapshots alive at once, at most
+  std::size_t snapshot_bytes = 0;         ///< bytes of one snapshot's state arrays (positions +
+                                          ///< velocities)
   /// The replay ended where the plan did: the same goal verdict, no limit broken on the way.
   bool replay_matched = true;
 };
-
 
 /// What the point-robot loop did about moving obstacles (report.json: planning "moving_obstacles").
 struct MovingObstacleTrace {
@@ -197,12 +195,12 @@ struct PlanningReport {
   ReturnMode return_mode = ReturnMode::kDrive;    ///< PlanningOptions::return_mode used
   TaskSettings task;                              ///< the scene's task: start, goal and test
   ConstraintSettings limits;                      ///< the material limits segments were held to
-  std::vector<MilestoneId> path;  ///< the last planned path (milestone ids)
-  std::vector<Vec3> path_positions;  ///< m, the positions of `path`'s milestones, in order
-  std::vector<MilestoneId> visited;  ///< milestones the body arrived at, in order
+  std::vector<MilestoneId> path;                  ///< the last planned path (milestone ids)
+  std::vector<Vec3> path_positions;        ///< m, the positions of `path`'s milestones, in order
+  std::vector<MilestoneId> visited;        ///< milestones the body arrived at, in order
   std::vector<RemovedEdge> removed_edges;  ///< every failed segment, in order
-  int replans = 0;  ///< failed segments that led to a replan (at most planner.max_replans)
-  int returns_restored = 0;       ///< drive-back returns that fell back to a snapshot
+  int replans = 0;           ///< failed segments that led to a replan (at most planner.max_replans)
+  int returns_restored = 0;  ///< drive-back returns that fell back to a snapshot
   /// m, final centroid to the goal (goal region: farthest node out)
   double distance_to_goal = 0.0;
   /// The final body against the whole goal test (measure_goal): with a goal region, how far the
@@ -210,10 +208,10 @@ struct PlanningReport {
   GoalReading final_goal;
   std::optional<KinodynamicTrace> kinodynamic;  ///< kinodynamic planners only
   std::optional<MovingObstacleTrace> moving;    ///< scenes with moving obstacles (point robot)
-  std::size_t milestones = 0;     ///< milestones in the roadmap at the end
-  std::size_t roadmap_edges = 0;  ///< edges in the roadmap at the end
-  double plan_seconds = 0.0;  ///< wall time in roadmap growth and queries, s
-  PlannerTrace trace;         ///< what the point-robot planner tried
+  std::size_t milestones = 0;                   ///< milestones in the roadmap at the end
+  std::size_t roadmap_edges = 0;                ///< edges in the roadmap at the end
+  double plan_seconds = 0.0;                    ///< wall time in roadmap growth and queries, s
+  PlannerTrace trace;                           ///< what the point-robot planner tried
   /// @name Final roadmap
   /// The roadmap as the run left it (for plots and the Python API; not in report.json).
   /// @{
@@ -227,24 +225,24 @@ struct PlanningReport {
 /// Everything one run produced, in memory (see the file comment); report_json() writes it out.
 struct RunResult {
   RunOutcome outcome = RunOutcome::kCompleted;  ///< how the run ended (exit code: exit_status())
-  std::string message;  ///< one sentence: why it ended
-  std::string scene_path;  ///< the scene file (Scene::source_path)
-  std::string scene_name;  ///< the scene's name (Scene::name)
-  std::string backend;     ///< the simulator backend that ran ("native", "bullet")
+  std::string message;                          ///< one sentence: why it ended
+  std::string scene_path;                       ///< the scene file (Scene::source_path)
+  std::string scene_name;                       ///< the scene's name (Scene::name)
+  std::string backend;  ///< the simulator backend that ran ("native", "bullet")
   Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator used
-  double dt = 0.0;  ///< s
+  double dt = 0.0;                                         ///< s
                     ///< (the time step used at the start: simulation.dt, or dt: auto's value)
   /// @name dt: auto
   /// `dt: auto`: the estimate dt came from (stable_dt: the integrator's limit, infinity for
   /// backward Euler; omega_max: the fastest mode, rad/s).
   /// @{
-  bool dt_auto = false;     ///< whether the scene asked for `dt: auto`
-  double stable_dt = 0.0;   ///< s, the integrator's estimated stability limit (infinity: none)
-  double omega_max = 0.0;   ///< rad/s, the body's fastest mode
+  bool dt_auto = false;    ///< whether the scene asked for `dt: auto`
+  double stable_dt = 0.0;  ///< s, the integrator's estimated stability limit (infinity: none)
+  double omega_max = 0.0;  ///< rad/s, the body's fastest mode
   /// @}
-  std::size_t nodes = 0;  ///< the body's node count #V
-  unsigned seed = 1;  ///< planner.seed (= simulation.seed)
-  RunStats stats;     ///< extremes and final values over every recorded state
+  std::size_t nodes = 0;                   ///< the body's node count #V
+  unsigned seed = 1;                       ///< planner.seed (= simulation.seed)
+  RunStats stats;                          ///< extremes and final values over every recorded state
   std::optional<SimStatus> instability;    ///< when kUnstable: step, node, quantity
   std::optional<PlanningReport> planning;  ///< scenes with a task
   std::optional<FailureReport> failure;    ///< planning runs that did not succeed

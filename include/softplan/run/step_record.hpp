@@ -28,11 +28,11 @@ struct PlanView {
 /// One recorded state of a run (see the file comment), in SI units; valid during the observer's
 /// call only (sim and plan point into the run).
 struct StepRecord {
-  std::int64_t index = 0;  ///< 0 = the initial state, then one per step
-  double time = 0.0;       ///< s, the run clock (cumulative across snapshot restores)
-  Vec3 centroid;           ///< m, mass-weighted
-  double volume_ratio = 1.0;       ///< V / V0 of the body now
-  double max_spring_strain = 0.0;  ///< max over structural springs of (L − L0)/L0
+  std::int64_t index = 0;            ///< 0 = the initial state, then one per step
+  double time = 0.0;                 ///< s, the run clock (cumulative across snapshot restores)
+  Vec3 centroid;                     ///< m, mass-weighted
+  double volume_ratio = 1.0;         ///< V / V0 of the body now
+  double max_spring_strain = 0.0;    ///< max over structural springs of (L − L0)/L0
   std::int32_t contacts = 0;         ///< vertex + edge contacts of the last step
   double kinetic_energy = 0.0;       ///< J, the whole body's
   double max_penetration = 0.0;      ///< m, the step's honest penetration (measure_penetration):
@@ -45,8 +45,8 @@ struct StepRecord {
   MilestoneId segment_from = -1;  ///< the segment's start milestone; -1: none
   MilestoneId segment_to = -1;    ///< the segment's end milestone; -1: none
   /// @}
-  bool returning = false;  ///< driving back to a milestone after a broken segment
-  int replans = 0;         ///< replans so far in the run (failed segments)
+  bool returning = false;          ///< driving back to a milestone after a broken segment
+  int replans = 0;                 ///< replans so far in the run (failed segments)
   const Simulator* sim = nullptr;  ///< the body at this state (positions for frames)
   PlanView plan;                   ///< roadmap == nullptr in free runs and in record 0
 };

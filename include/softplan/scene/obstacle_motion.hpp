@@ -39,7 +39,7 @@ struct ObstacleMotion {
   /// @name kOscillate
   /// kOscillate: offset(t) = amplitude · sin(2π t / period + phase).
   /// @{
-  Vec3 amplitude;  ///< motion.amplitude, m: the largest offset along each axis (required)
+  Vec3 amplitude;          ///< motion.amplitude, m: the largest offset along each axis (required)
   double period = 1.0;     ///< motion.period, s > 0 (required for oscillate)
   double phase_deg = 0.0;  ///< motion.phase_deg, degrees: the phase at t = 0
   /// @}

@@ -20,9 +20,8 @@ namespace softplan {
 
 /// The scene file's `world` map: the bounds and gravity.
 struct WorldSettings {
-  Aabb bounds{{-5, -5, -5},
-              {5, 5, 5}};         ///< m; the planner samples inside, the body must start inside
-                                  ///< (world.bounds; max > min, within ±1e9 m)
+  Aabb bounds{{-5, -5, -5}, {5, 5, 5}};  ///< m; the planner samples inside, the body must start
+                                         ///< inside (world.bounds; max > min, within ±1e9 m)
   Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s², world.gravity: the gravitational acceleration
 };
 
@@ -44,7 +43,7 @@ enum class ObstacleKind { kPlane, kBox, kSphere, kMesh };
 /// are used.
 struct Obstacle {
   ObstacleKind kind = ObstacleKind::kBox;  ///< obstacles[i].type (required in the file)
-  std::string name;       ///< from the file, or "obstacles[i]"
+  std::string name;                        ///< from the file, or "obstacles[i]"
   double friction = 0.5;  ///< Coulomb coefficient; a contact uses the product with the body's
                           ///< (body.friction); obstacles[i].friction, ≥ 0
   /// @name kPlane
@@ -121,8 +120,8 @@ struct BodySettings {
   double mass = 1.0;          ///< total, kg, spread evenly over the nodes
   double stiffness = 1000.0;  ///< structural spring constant, N/m
   double damping = 0.05;      ///< spring damping along the axis, N·s/m
-  double bending_stiffness = 0.0;  ///< N/m; 0 = no bending springs
-  double gas_amount = 10.0;        ///< nRT, J (= Pa·m³): P = nRT / V
+  double bending_stiffness = 0.0;                     ///< N/m; 0 = no bending springs
+  double gas_amount = 10.0;                           ///< nRT, J (= Pa·m³): P = nRT / V
   VolumeMethod volume_method = VolumeMethod::kExact;  ///< body.volume_method: exact or ellipsoid
   /// body.pressure_distribution: thirds or valence.
   PressureDistribution pressure_distribution = PressureDistribution::kThirds;
@@ -152,9 +151,9 @@ enum class GoalRegionKind { kNone, kBox, kSphere };
 /// The `task.goal_region` map: a region every node must end inside, instead of the point test.
 struct GoalRegion {
   GoalRegionKind kind = GoalRegionKind::kNone;  ///< goal_region.type; kNone: no region
-  Vec3 center;                       ///< m, goal_region.center (required)
-  Vec3 half_extents{0.5, 0.5, 0.5};  ///< kBox, m (axis-aligned)
-  double radius = 0.5;               ///< kSphere, m (goal_region.radius > 0)
+  Vec3 center;                                  ///< m, goal_region.center (required)
+  Vec3 half_extents{0.5, 0.5, 0.5};             ///< kBox, m (axis-aligned)
+  double radius = 0.5;                          ///< kSphere, m (goal_region.radius > 0)
 };
 
 /// `task.goal_orientation`: a body axis (in the rest mesh's frame) that must point along a world
@@ -162,11 +161,11 @@ struct GoalRegion {
 /// nodes onto the rest mesh (body_rotation, geometry/measures.hpp). `symmetric`: the axis and its
 /// opposite count the same (an ellipsoid has no front).
 struct GoalOrientation {
-  bool enabled = false;     ///< whether the task has a goal_orientation map (false: no test)
-  Vec3 body_axis{1, 0, 0};  ///< unit, rest frame
-                            ///< (goal_orientation.body_axis, normalised; required)
-  Vec3 direction{1, 0, 0};  ///< unit, world
-                            ///< (goal_orientation.direction body_axis must point along)
+  bool enabled = false;         ///< whether the task has a goal_orientation map (false: no test)
+  Vec3 body_axis{1, 0, 0};      ///< unit, rest frame
+                                ///< (goal_orientation.body_axis, normalised; required)
+  Vec3 direction{1, 0, 0};      ///< unit, world
+                                ///< (goal_orientation.direction body_axis must point along)
   double tolerance_deg = 15.0;  ///< degrees, the largest angle off `direction`, in (0, 180]
   bool symmetric = true;        ///< whether body_axis and its opposite count the same
 };
@@ -179,8 +178,8 @@ struct TaskSettings {
   double goal_tolerance = 0.1;  ///< m
                                 ///< (task.goal_tolerance > 0: the goal is reached within it)
   GoalTest goal_test = GoalTest::kCentroid;  ///< task.goal_test: centroid or any_node
-  GoalRegion goal_region;  ///< kind kNone: the goal test above alone
-  GoalOrientation goal_orientation;  ///< task.goal_orientation; enabled false: none
+  GoalRegion goal_region;                    ///< kind kNone: the goal test above alone
+  GoalOrientation goal_orientation;          ///< task.goal_orientation; enabled false: none
 };
 
 /// The built-in planners' ids; what each one is (kinodynamic, multi-query, ...) is its entry in
@@ -213,12 +212,12 @@ enum class PlannerKind { kPrm, kLazyPrm, kPrmStar, kRrtConnect, kKinodynamicRrt,
 /// (N, compressing the body across the force direction) and, with a goal orientation, a torque
 /// (N·m).
 struct KinodynamicSettings {
-  double max_force = 0.0;       ///< N, total; 0: follower.force
-  double squeeze_force = 0.0;   ///< N; 0: no squeeze control
-  double max_torque = 0.0;      ///< N·m; 0: no torque control (used with task.goal_orientation)
-  double step_duration = 0.05;  ///< s, one propagation step (whole simulation steps)
-  int min_steps = 1;            ///< a control lasts min_steps..max_steps propagation steps
-  int max_steps = 10;           ///< the longest a control lasts, propagation steps, in [1, 10⁵]
+  double max_force = 0.0;        ///< N, total; 0: follower.force
+  double squeeze_force = 0.0;    ///< N; 0: no squeeze control
+  double max_torque = 0.0;       ///< N·m; 0: no torque control (used with task.goal_orientation)
+  double step_duration = 0.05;   ///< s, one propagation step (whole simulation steps)
+  int min_steps = 1;             ///< a control lasts min_steps..max_steps propagation steps
+  int max_steps = 10;            ///< the longest a control lasts, propagation steps, in [1, 10⁵]
   int max_propagations = 20000;  ///< propagation steps in one plan (deterministic budget)
   double goal_bias = 0.05;       ///< chance of steering toward the goal (kinodynamic_rrt, sst)
   int control_samples = 1;       ///< controls tried per extension, the closest kept
@@ -264,21 +263,21 @@ struct PlannerSettings {
   /// m, gaussian / bridge_test: spread of a sample pair; 0: derived from the clearance
   /// (roadmap_config).
   double sampler_std_dev = 0.0;
-  double clearance = 0.1;  ///< m, the point robot keeps this distance from obstacles
+  double clearance = 0.1;        ///< m, the point robot keeps this distance from obstacles
   int initial_milestones = 500;  ///< roadmap size built first, in [2, 10⁸] (what the cache keeps)
-  int max_milestones = 5000;  ///< growth budget when start and goal are not connected
-  double max_seconds = 0.0;   ///< s of planning wall time in one run; 0: no limit (deterministic)
-  int growth_step = 250;      ///< milestones added per round while start and goal are unconnected
-  int k_nearest = 10;         ///< prm, lazy_prm (prm_star chooses its own k):
-                              ///< neighbours each milestone tries to connect to, in [1, 1000]
+  int max_milestones = 5000;     ///< growth budget when start and goal are not connected
+  double max_seconds = 0.0;  ///< s of planning wall time in one run; 0: no limit (deterministic)
+  int growth_step = 250;     ///< milestones added per round while start and goal are unconnected
+  int k_nearest = 10;        ///< prm, lazy_prm (prm_star chooses its own k):
+                             ///< neighbours each milestone tries to connect to, in [1, 1000]
   double motion_resolution = 0.02;  ///< m, step of the straight-line edge check
-  bool shortcut = false;      ///< whether the found path is shortcut (planner.shortcut)
-  int max_replans = 20;       ///< failed segments allowed (broken limit or stall), in [0, 10⁶]
+  bool shortcut = false;            ///< whether the found path is shortcut (planner.shortcut)
+  int max_replans = 20;  ///< failed segments allowed (broken limit or stall), in [0, 10⁶]
   /// A failed segment removes its edge after `edge_attempts` failures; a place (a ball of the
   /// body's radius around where it failed) is blocked after `passage_attempts` failures in it,
   /// so a passage is tried along other edges before it is sealed (docs/planning.md).
-  int edge_attempts = 1;     ///< failures of one edge before it is removed, in [1, 1000]
-  int passage_attempts = 3;  ///< failures within one body radius before the place is sealed
+  int edge_attempts = 1;             ///< failures of one edge before it is removed, in [1, 1000]
+  int passage_attempts = 3;          ///< failures within one body radius before the place is sealed
   double rrt_range = 0.0;            ///< m, RRTConnect's longest extension; 0: OMPL's default
   int rrt_max_iterations = 200'000;  ///< per RRTConnect query
   KinodynamicSettings kinodynamic;  ///< planner.kinodynamic: controls and budget (kinodynamic only)
@@ -308,12 +307,12 @@ enum class FollowerKind { kDrag, kSoftConstraint, kAttractor, kHybrid };
 /// The scene file's `follower` map: how the body is driven along the path.
 struct FollowerSettings {
   FollowerKind kind = FollowerKind::kHybrid;  ///< follower.type
-  double speed = 0.5;                  ///< m/s, drag speed / desired speed along the path
-  double force = 20.0;                 ///< N, total attraction (spread over the nodes)
-  double constraint_stiffness = 20.0;  ///< N/m per kg, pull back toward the segment
-  double activation_radius = 0.15;     ///< m, next milestone activates within this distance
-  double stall_time = 3.0;             ///< s without progress ends the follower
-  double stall_distance = 0.01;        ///< m, progress below this over stall_time is a stall
+  double speed = 0.5;                         ///< m/s, drag speed / desired speed along the path
+  double force = 20.0;                        ///< N, total attraction (spread over the nodes)
+  double constraint_stiffness = 20.0;         ///< N/m per kg, pull back toward the segment
+  double activation_radius = 0.15;            ///< m, next milestone activates within this distance
+  double stall_time = 3.0;                    ///< s without progress ends the follower
+  double stall_distance = 0.01;               ///< m, progress below this over stall_time is a stall
 };
 
 /// The time integrator: `simulation.integrator` (docs/simulator.md, "Integrators").
@@ -366,7 +365,7 @@ struct SimulationSettings {
   SourceLocation dt_location;       ///< where `dt: auto` was written (errors of its resolution)
   double dt_safety = 0.7;           ///< dt: auto takes this fraction of the estimated stable step
   Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator
-  double max_time = 5.0;          ///< s of simulated time
+  double max_time = 5.0;                                   ///< s of simulated time
   double max_wall_seconds = 0.0;  ///< s of wall time for the whole run; 0: no limit
   double drag = 0.0;  ///< 1/s, global velocity drag −drag·m·v (does not move equilibria)
   ContactMode contact_mode = ContactMode::kContact;  ///< simulation.contact_mode
@@ -396,7 +395,7 @@ struct SimulationSettings {
 
 /// How the Bullet backend applies the gas pressure (docs/backends.md, "Pressure").
 enum class BulletPressure {
-  kKpr,     ///< Bullet's own btSoftBody kPR: n̂_i·A_i·nRT/V per node (normals and areas per node)
+  kKpr,  ///< Bullet's own btSoftBody kPR: n̂_i·A_i·nRT/V per node (normals and areas per node)
   kThirds,  ///< the exact volume gradient, P·A_f·n̂_f/3 to each corner of each face, via addForce
 };
 
@@ -438,8 +437,8 @@ struct Scene {
                             ///< (load_scene's path, or source_name; mesh paths resolve from it)
   std::string name;         ///< the scene's `name` (default: the file stem), used in outputs
   WorldSettings world;      ///< `world`: bounds and gravity
-  std::vector<Obstacle> obstacles;  ///< `obstacles`, in file order (empty by default)
-  BodySettings body;                ///< `body`: the soft body
+  std::vector<Obstacle> obstacles;   ///< `obstacles`, in file order (empty by default)
+  BodySettings body;                 ///< `body`: the soft body
   std::optional<TaskSettings> task;  ///< the drop scenes have none
   PlannerSettings planner;           ///< `planner`: the roadmap planner
   FollowerSettings follower;         ///< `follower`: how the body is driven along the path

@@ -34,8 +34,8 @@ struct SnapshotCheck {
 /// exception.
 class Simulator {
  public:
-  virtual ~Simulator() = default;  ///< releases the backend's resources
-  Simulator() = default;           ///< for the backends' constructors
+  virtual ~Simulator() = default;                   ///< releases the backend's resources
+  Simulator() = default;                            ///< for the backends' constructors
   Simulator(const Simulator&) = delete;             ///< not copyable (use snapshot())
   Simulator& operator=(const Simulator&) = delete;  ///< not copyable (use restore())
 

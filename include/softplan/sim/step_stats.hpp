@@ -60,11 +60,11 @@ enum class SimStatusCode { kOk, kUnstable };
 /// and refuses further steps until restore().
 struct SimStatus {
   SimStatusCode code = SimStatusCode::kOk;  ///< kOk, or kUnstable once a guard has tripped
-  std::int64_t step = 0;   ///< the step in which it was detected
-  std::int32_t node = -1;  ///< the worst node, -1 if not node-specific
-  std::string quantity;    ///< "position", "velocity", "speed", "volume_ratio", "energy"
-  double value = 0.0;      ///< the offending value (may be NaN/inf)
-  std::string message;     ///< one human-readable sentence
+  std::int64_t step = 0;                    ///< the step in which it was detected
+  std::int32_t node = -1;                   ///< the worst node, -1 if not node-specific
+  std::string quantity;  ///< "position", "velocity", "speed", "volume_ratio", "energy"
+  double value = 0.0;    ///< the offending value (may be NaN/inf)
+  std::string message;   ///< one human-readable sentence
 
   /// Whether the simulator is stable (code is kOk).
   [[nodiscard]] bool ok() const { return code == SimStatusCode::kOk; }

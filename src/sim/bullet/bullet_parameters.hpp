@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "softplan/scene/scene.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene.hpp"
 
 namespace softplan::bullet {
 

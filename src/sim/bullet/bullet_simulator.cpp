@@ -27,16 +27,16 @@
 #include <tuple>
 #include <vector>
 
-#include "sim/bullet/bullet_simulator.hpp"
+#include "geometry/measures.hpp"
+#include "scene/obstacle_field.hpp"
 #include "sim/bullet/bullet_parameters.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
+#include "sim/material_monitor.hpp"
 #include "sim/snapshot_check.hpp"
 #include "sim/unstable_status.hpp"
-#include "geometry/measures.hpp"
-#include "scene/obstacle_field.hpp"
-#include "sim/material_monitor.hpp"
 
 namespace softplan {
 namespace {

@@ -3,12 +3,12 @@
 
 #include <memory>
 
-#include "softplan/base/result.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
 #include "sim/soft_body_model.hpp"
+#include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 

@@ -20,10 +20,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "sim/bullet/bullet_parameters.hpp"
 #include "geometry/generators.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/topology.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
 
 namespace {
 

@@ -22,8 +22,8 @@
 #include <optional>
 #include <vector>
 
-#include "sim/bullet/local_frame.hpp"
 #include "scene/obstacle_field.hpp"
+#include "sim/bullet/local_frame.hpp"
 
 namespace softplan::bullet {
 

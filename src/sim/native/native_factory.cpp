@@ -3,8 +3,8 @@
 #include <memory>
 #include <utility>
 
-#include "sim/native/native_simulator.hpp"
 #include "scene/obstacle_field.hpp"
+#include "sim/native/native_simulator.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"

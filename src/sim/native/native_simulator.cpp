@@ -8,9 +8,9 @@
 
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
+#include "sim/native/stable_step.hpp"
 #include "sim/snapshot_check.hpp"
 #include "sim/unstable_status.hpp"
-#include "sim/native/stable_step.hpp"
 
 namespace softplan {
 namespace native {

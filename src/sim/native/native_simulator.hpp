@@ -14,14 +14,14 @@
 #include <string_view>
 #include <vector>
 
+#include "scene/moving_obstacles.hpp"
+#include "scene/obstacle_field.hpp"
 #include "sim/native/contacts.hpp"
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/implicit_euler.hpp"
-#include "scene/obstacle_field.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "scene/moving_obstacles.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::native {
 

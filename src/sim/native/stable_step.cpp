@@ -6,9 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include "sim/backend_parts.hpp"
 #include "sim/native/force_kernels.hpp"
 #include "softplan/sim/simulator.hpp"
-#include "sim/backend_parts.hpp"
 
 namespace softplan {
 namespace {

@@ -18,10 +18,10 @@
 #include <span>
 #include <vector>
 
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
-#include "sim/soft_body_model.hpp"
 
 namespace softplan {
 

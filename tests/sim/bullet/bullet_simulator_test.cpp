@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "geometry/measures.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "softplan/geometry/mat3.hpp"
-#include "geometry/measures.hpp"
 
 namespace softplan {
 namespace {

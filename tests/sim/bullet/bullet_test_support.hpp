@@ -6,13 +6,13 @@
 #include <memory>
 #include <utility>
 
-#include "sim/bullet/bullet_simulator.hpp"
 #include "geometry/generators.hpp"
+#include "sim/bullet/bullet_simulator.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::testing {
 

@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <vector>
 
+#include "geometry/generators.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/bullet/local_frame.hpp"
-#include "geometry/generators.hpp"
 
 namespace softplan {
 namespace {

@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "bullet_test_support.hpp"
-#include "sim/bullet/bullet_parameters.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::testing {
 namespace {

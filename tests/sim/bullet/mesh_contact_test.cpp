@@ -12,12 +12,12 @@
 #include <string>
 
 #include "bullet_test_support.hpp"
-#include "sim/bullet/bullet_parameters.hpp"
 #include "geometry/generators.hpp"
-#include "softplan/sim/simulator.hpp"
+#include "sim/bullet/bullet_parameters.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::testing {
 namespace {

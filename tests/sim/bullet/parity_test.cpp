@@ -9,16 +9,16 @@
 #include <string>
 #include <utility>
 
-#include "softplan/run/run.hpp"
-#include "softplan/scene/scene_loader.hpp"
+#include "run/report_names.hpp"
 #include "sim/material_monitor.hpp"
-#include "softplan/sim/simulator.hpp"
-#include "sim/soft_body_model.hpp"
 #include "sim/native/stable_step.hpp"
 #include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
+#include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
-#include "run/report_names.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan {
 namespace {

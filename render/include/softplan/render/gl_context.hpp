@@ -13,8 +13,8 @@
 #include <span>
 #include <string>
 
-#include "softplan/base/result.hpp"
 #include "scene/enum_table.hpp"
+#include "softplan/base/result.hpp"
 
 namespace softplan::render {
 
