@@ -7,6 +7,7 @@
 
 #include "run/report_names.hpp"
 #include "scene/scene_enums.hpp"
+#include "sim/backend_parts.hpp"
 #include "softplan/base/version.hpp"
 
 namespace softplan::run {
@@ -162,9 +163,11 @@ void add_planning(const PlanningReport& p, json& j) {
   }
 }
 
-// The implicit integrator's Newton and linear-solver work; null for the explicit integrators.
+// The implicit integrator's Newton and linear-solver work; null for the explicit integrators and
+// for a backend that steps its own way whatever simulation.integrator says.
 json solver_json(const RunResult& r) {
-  if (r.integrator != Integrator::kImplicitEuler || r.backend != "native") return nullptr;
+  if (r.integrator != Integrator::kImplicitEuler || !backend_traits(r.backend).honours_integrator)
+    return nullptr;
   const RunStats& s = r.stats;
   const double steps = s.steps > 0 ? static_cast<double>(s.steps) : 1.0;
   json j;
