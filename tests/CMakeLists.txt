@@ -31,6 +31,13 @@ if(NOT SOFTPLAN_SANITIZE)
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/installed_headers_test.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_BINARY_DIR}/package_headers)
   set_tests_properties(package_installed_headers PROPERTIES LABELS package TIMEOUT 600)
+  # What the installed files must not hold: the build machine's source or build folder,
+  # references to an issue tracker (each finding listed as FILE:LINE). A sanitized build's
+  # libraries name their source files for the sanitizer's reports, so it is a release check.
+  add_test(NAME package_installed_files
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/installed_files_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_files)
+  set_tests_properties(package_installed_files PROPERTIES LABELS package TIMEOUT 600)
 endif()
 
 # The API reference of the installed headers: every public name documented (docs/Doxyfile,
@@ -46,13 +53,6 @@ set_tests_properties(api_reference_doxygen PROPERTIES LABELS style TIMEOUT 300)
 add_test(NAME header_per_source
   COMMAND ${SOFTPLAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/header_sources.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(header_per_source PROPERTIES LABELS style)
-
-# What the installed files must not hold: the build machine's source or build folder, references
-# to an issue tracker (each finding listed as FILE:LINE).
-add_test(NAME package_installed_files
-  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/installed_files_test.sh ${CMAKE_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_files)
-set_tests_properties(package_installed_files PROPERTIES LABELS package TIMEOUT 600)
 
 # The Python bindings (pytest, Debian's interpreter and packages).
 if(SOFTPLAN_BUILD_PYTHON)

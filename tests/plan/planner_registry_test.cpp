@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -158,12 +157,19 @@ TEST(PlannerRegistry, ExtendingSectionNamesFilesThatExist) {
   ASSERT_NE(begin, std::string::npos);
   const std::size_t end = doc.find("\n## ", begin + 1);
   const std::string section = doc.substr(begin, end == std::string::npos ? end : end - begin);
-  const std::regex path(R"(`((?:src|include|tests|docs|scripts)/[A-Za-z0-9_./<>-]+)`)");
+  // Every `path` in backticks under one of the tree's folders. (No std::regex: GCC 12 warns
+  // inside <regex> under the sanitizer build's optimisation, and warnings are errors.)
   int named = 0;
-  for (auto it = std::sregex_iterator(section.begin(), section.end(), path);
-       it != std::sregex_iterator(); ++it) {
-    const std::string file = (*it)[1].str();
-    if (file.find('<') != std::string::npos) continue;  // a pattern (src/sim/<name>/)
+  for (std::size_t open = section.find('`'); open != std::string::npos;
+       open = section.find('`', open + 1)) {
+    const std::size_t close = section.find('`', open + 1);
+    if (close == std::string::npos) break;
+    const std::string file = section.substr(open + 1, close - open - 1);
+    open = close;
+    const bool in_tree = file.starts_with("src/") || file.starts_with("include/") ||
+                         file.starts_with("tests/") || file.starts_with("docs/") ||
+                         file.starts_with("scripts/");
+    if (!in_tree || file.find_first_of(" <") != std::string::npos) continue;  // src/sim/<name>/
     ++named;
     EXPECT_TRUE(
         std::ifstream(std::string(SOFTPLAN_SOURCE_DIR) + "/" + file).good() ||
