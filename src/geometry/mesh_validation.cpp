@@ -72,15 +72,16 @@ void check_vertex_fans(const TriMesh& mesh, const SourceLocation& where, std::si
     std::int32_t corner_lo;  // corner of edge[0] in this face
     std::int32_t corner_hi;  // corner of edge[1]
   };
-  std::vector<EdgeCorner> entries(corners);
+  // Appended in corner order (entry 3f + k is corner k of face f).
+  std::vector<EdgeCorner> entries;
+  entries.reserve(corners);
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const std::int32_t a = mesh.faces[f][k];
       const std::int32_t b = mesh.faces[f][(k + 1) % 3];
       const auto ca = static_cast<std::int32_t>(3 * f) + k;
       const auto cb = static_cast<std::int32_t>(3 * f) + (k + 1) % 3;
-      entries[static_cast<std::size_t>(ca)] =
-          a < b ? EdgeCorner{{a, b}, ca, cb} : EdgeCorner{{b, a}, cb, ca};
+      entries.push_back(a < b ? EdgeCorner{{a, b}, ca, cb} : EdgeCorner{{b, a}, cb, ca});
     }
   }
   std::sort(entries.begin(), entries.end(),
