@@ -22,7 +22,7 @@ namespace softplan {
 struct WorldSettings {
   Aabb bounds{{-5, -5, -5}, {5, 5, 5}};  ///< m; the planner samples inside, the body must start
                                          ///< inside (world.bounds; max > min, within ±1e9 m)
-  Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s², world.gravity: the gravitational acceleration
+  Vec3 gravity{0.0, -9.81, 0.0};         ///< m/s², world.gravity: the gravitational acceleration
 };
 
 /// An obstacle's shape: `obstacles[i].type` (`plane`, `box`, `sphere`, `mesh`).
