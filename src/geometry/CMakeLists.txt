@@ -6,6 +6,9 @@ add_library(softplan_geometry STATIC
   obj_io.cpp
   mesh_import.cpp
   mesh_text_check.cpp
+  text_scanner.cpp
+  off_io.cpp
+  polygon_triangulation.cpp
   ply_check.cpp
   stl_check.cpp
   obj_mtllib_check.cpp

@@ -21,6 +21,7 @@
 #include "geometry/mesh_text_check.hpp"
 #include "geometry/obj_io.hpp"
 #include "geometry/obj_mtllib_check.hpp"
+#include "geometry/off_io.hpp"
 #include "geometry/ply_check.hpp"
 #include "geometry/stl_check.hpp"
 
@@ -187,7 +188,6 @@ std::optional<Diagnostic> append_placement(TriMesh& out, const Placement& placed
 // (OBJ files are checked by load_obj.)
 std::optional<Diagnostic> check_text(const std::string& path, const std::string& ext) {
   using detail::TextMeshFormat;
-  if (ext == ".off") return detail::check_mesh_numbers(path, TextMeshFormat::kOff);
   if (ext == ".stl" && detail::is_ascii_stl(path)) {
     return detail::check_mesh_numbers(path, TextMeshFormat::kStlAscii);
   }
@@ -310,6 +310,7 @@ Result<TriMesh> import_mesh(const std::string& path) {
   const detail::MeshFolder folder(path);
   if (auto bad = check_before_reading(path, ext, folder)) return *bad;
   if (ext == ".obj") return load_obj(path);
+  if (ext == ".off") return read_off(path);
   return import_with_assimp(path, folder, where);
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Mesh files in, one entry point for obstacles and bodies, the format chosen by the extension:
 //   .obj             tinyobjloader, double precision (coordinates as written)
-//   .stl .ply .off   Assimp (ASCII and binary STL/PLY), single precision as the formats store
+//   .off             read_off (off_io.hpp), double precision, checked as it is read
+//   .stl .ply        Assimp (ASCII and binary), single precision as the formats store
 //   .dae             Assimp; COLLADA <unit> and <up_axis> become node transforms, applied
 //   .gltf .glb       Assimp; node transforms applied
 // Positions only; polygons are triangulated; every mesh of a multi-mesh file is placed by its

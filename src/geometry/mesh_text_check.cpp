@@ -1,114 +1,18 @@
 #include "geometry/mesh_text_check.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
+#include "geometry/text_scanner.hpp"
+
 namespace softplan::detail {
 namespace {
-
-// Coordinates beyond this (m, before the scene's scale) are taken for garbage: their squares
-// would still be finite, but no planning scene spans 10^15 m.
-constexpr double kMaxCoordinate = 1e15;
-// Vertex indices are 32-bit signed (Face): an index beyond this would wrap.
-constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
-
-struct Token {
-  std::string_view text;
-  int column = 0;  // 1-based
-};
-
-std::vector<Token> split(std::string_view line) {
-  std::vector<Token> tokens;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    if (i >= line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    tokens.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
-  }
-  return tokens;
-}
-
-// The whole token must be a decimal number; a word, "nan", "inf" or an overflow is refused.
-std::optional<std::string> bad_number(std::string_view text, double& value) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
-  const auto [end, error] = std::from_chars(first, last, value);
-  if (error == std::errc::result_out_of_range && end == last) {
-    // Out of range is an overflow, or an underflow (1e-400), which is a fine coordinate: 0.
-    const std::string copy(first, last);
-    value = std::strtod(copy.c_str(), nullptr);
-    if (std::abs(value) >= 1.0) return "overflows a double";
-    return std::nullopt;
-  }
-  if (error != std::errc() || end != last) return "is not a number";
-  if (!std::isfinite(value)) return "is not finite";
-  if (std::abs(value) > kMaxCoordinate) return "exceeds 1e15 in magnitude";
-  return std::nullopt;
-}
-
-class Scanner {
- public:
-  explicit Scanner(const std::string& path) : path_(path), in_(path) {}
-  [[nodiscard]] bool open() const { return static_cast<bool>(in_); }
-  bool next_line() {
-    if (!std::getline(in_, line_)) return false;
-    ++line_number_;
-    tokens_ = split(line_);
-    return true;
-  }
-  [[nodiscard]] const std::vector<Token>& tokens() const { return tokens_; }
-  [[nodiscard]] int line_number() const { return line_number_; }
-
-  Diagnostic error_at(int column, const std::string& message) const {
-    return make_error({path_, line_number_, column}, "", message);
-  }
-  // Checks tokens [first, first + count) as numbers; fewer tokens than count is an error too.
-  std::optional<Diagnostic> numbers(std::size_t first, std::size_t count, const char* what,
-                                    double* out = nullptr) const {
-    if (tokens_.size() < first + count) {
-      return error_at(0, std::string(what) + " needs " + std::to_string(count) + " numbers, has " +
-                             std::to_string(tokens_.size() > first ? tokens_.size() - first : 0));
-    }
-    for (std::size_t k = first; k < first + count; ++k) {
-      double value = 0.0;
-      if (auto why = bad_number(tokens_[k].text, value)) {
-        return error_at(tokens_[k].column,
-                        std::string(what) + ": '" + std::string(tokens_[k].text) + "' " + *why);
-      }
-      if (out != nullptr) out[k - first] = value;
-    }
-    return std::nullopt;
-  }
-
- private:
-  std::string path_;
-  std::ifstream in_;
-  std::string line_;
-  std::vector<Token> tokens_;
-  int line_number_ = 0;
-};
-
-// A whole token as a 64-bit integer; `overflow` is set when it is all digits but too long.
-std::optional<std::int64_t> parse_index(std::string_view text, bool& overflow) {
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  overflow = error == std::errc::result_out_of_range && end == text.data() + text.size();
-  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
 
 // One OBJ face corner: v, v/vt, v//vn or v/vt/vn, each index a non-zero integer (negative =
 // relative to the end of the list so far) within 32 bits and among those defined above it.
@@ -212,84 +116,6 @@ std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
     }
   }
   if (vertices >= 0 && vertices != 3) return facet_size(vertices, 0);
-  return std::nullopt;
-}
-
-// Reads the next line that is neither empty nor a comment.
-bool next_content_line(Scanner& s) {
-  while (s.next_line()) {
-    if (!s.tokens().empty() && s.tokens()[0].text[0] != '#') return true;
-  }
-  return false;
-}
-
-std::string format_count(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.0f", v);
-  return buffer;
-}
-
-// Tokens [first, first + count), already checked as numbers, as vertex indices: integers in
-// [0, vertices) (OFF and PLY count from 0).
-std::optional<Diagnostic> check_indices(const Scanner& s, std::size_t first, std::size_t count,
-                                        std::size_t vertices) {
-  const auto& t = s.tokens();
-  for (std::size_t k = first; k < first + count && k < t.size(); ++k) {
-    std::string_view text = t[k].text;
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-    bool overflow = false;
-    const std::optional<std::int64_t> index = parse_index(text, overflow);
-    if (!index) {
-      return s.error_at(t[k].column,
-                        "face: '" + std::string(t[k].text) + "' is not a vertex index" +
-                            (overflow ? " (beyond the 64-bit range)" : " (an integer)"));
-    }
-    if (*index < 0 || static_cast<std::uint64_t>(*index) >= vertices) {
-      return s.error_at(t[k].column, "face uses vertex " + std::to_string(*index) + " but " +
-                                         std::to_string(vertices) +
-                                         " vertices are defined (indices count from 0)");
-    }
-  }
-  return std::nullopt;
-}
-
-std::optional<Diagnostic> check_off(Scanner& s) {
-  if (!next_content_line(s)) return s.error_at(0, "empty OFF file");
-  std::size_t first = 0;
-  if (s.tokens()[0].text == "OFF") {
-    if (s.tokens().size() == 1 && !next_content_line(s)) {
-      return s.error_at(0, "OFF file ends before its counts");
-    }
-    first = s.tokens()[0].text == "OFF" ? 1 : 0;
-  }
-  double counts[3] = {0, 0, 0};
-  if (auto bad = s.numbers(first, 2, "OFF counts", counts)) return bad;
-  if (counts[0] < 0 || counts[1] < 0 || counts[0] != std::floor(counts[0]) ||
-      counts[1] != std::floor(counts[1])) {
-    return s.error_at(0, "OFF counts must be non-negative integers");
-  }
-  if (counts[0] > static_cast<double>(kMaxIndex)) {
-    return s.error_at(
-        0, "OFF vertex count " + format_count(counts[0]) + " is beyond the 32-bit index range");
-  }
-  const auto vertices = static_cast<std::size_t>(counts[0]);
-  const auto faces = static_cast<std::size_t>(counts[1]);
-  for (std::size_t v = 0; v < vertices; ++v) {
-    if (!next_content_line(s)) return s.error_at(0, "OFF file ends inside its vertex list");
-    if (auto bad = s.numbers(0, 3, "vertex")) return bad;
-  }
-  for (std::size_t f = 0; f < faces; ++f) {
-    if (!next_content_line(s)) return s.error_at(0, "OFF file ends inside its face list");
-    double n = 0.0;
-    if (auto bad = s.numbers(0, 1, "face size", &n)) return bad;
-    if (n < 3 || n != std::floor(n)) {
-      return s.error_at(s.tokens()[0].column, "face has " + std::string(s.tokens()[0].text) +
-                                                  " vertices; a face needs at least 3");
-    }
-    if (auto bad = s.numbers(1, static_cast<std::size_t>(n), "face")) return bad;
-    // The parser clamps an index out of range to the last vertex: a wrong face, silently.
-    if (auto bad = check_indices(s, 1, static_cast<std::size_t>(n), vertices)) return bad;
-  }
   return std::nullopt;
 }
 
@@ -408,13 +234,12 @@ std::string first_bytes(const std::string& path, std::size_t n) {
 std::optional<Diagnostic> check_mesh_numbers(const std::string& path, TextMeshFormat format) {
   Scanner scanner(path);
   if (!scanner.open()) return make_error({path, 0, 0}, "", "cannot open mesh file");
+  if (auto bad = check_text_bytes(path)) return bad;
   switch (format) {
     case TextMeshFormat::kObj:
       return check_obj(scanner);
     case TextMeshFormat::kStlAscii:
       return check_stl_ascii(scanner);
-    case TextMeshFormat::kOff:
-      return check_off(scanner);
     case TextMeshFormat::kPlyAscii:
       return check_ply_ascii(scanner);
   }

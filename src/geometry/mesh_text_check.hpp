@@ -11,14 +11,14 @@
 
 namespace softplan::detail {
 
-enum class TextMeshFormat { kObj, kStlAscii, kOff, kPlyAscii };
+enum class TextMeshFormat { kObj, kStlAscii, kPlyAscii };
 
-// nullopt when every checked field is a finite number in range and every face has at least three
-// vertices; otherwise the first problem, located at path:line:column.
+// nullopt when the file holds no control bytes (check_text_bytes), every checked field is a finite
+// number in range and every face has at least three vertices; otherwise the first problem, located
+// at path:line:column. (OFF files are read by read_off, which checks as it reads.)
 // Checked: OBJ `v` coordinates and `f` index fields (vertex, texture and normal indices non-zero
 // integers within 32 bits, among those defined above); ASCII STL `facet normal` and `vertex`
-// triples, exactly three vertices a facet; OFF counts, coordinates, face sizes and vertex indices
-// (integers in [0, vertex count), which the parser would clamp); ASCII PLY vertex coordinates,
+// triples, exactly three vertices a facet; ASCII PLY vertex coordinates,
 // face sizes and vertex indices (which the parser would wrap or truncate).
 std::optional<Diagnostic> check_mesh_numbers(const std::string& path, TextMeshFormat format);
 

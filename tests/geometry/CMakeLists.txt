@@ -6,6 +6,8 @@ softplan_add_test(geometry_tests
     topology_test.cpp
     obj_io_test.cpp
     mesh_import_test.cpp
+    off_io_test.cpp
+    polygon_triangulation_test.cpp
     gltf_check_test.cpp
     collada_check_test.cpp
     mesh_references_test.cpp
