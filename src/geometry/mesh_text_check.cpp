@@ -89,6 +89,32 @@ std::optional<Diagnostic> check_obj(Scanner& s) {
   return std::nullopt;
 }
 
+// The words an ASCII STL line may start with, and how many tokens such a line has (0: any, for
+// the solid's name). Assimp's reader scans tokens, not lines: it skips a word it does not know
+// and reads a number-shaped word as 0, so an unknown or extra word would shift what it reads.
+struct StlLine {
+  std::string_view keyword;
+  std::size_t tokens;
+};
+constexpr StlLine kStlLines[] = {{"solid", 0},   {"facet", 5},    {"outer", 2},   {"vertex", 4},
+                                 {"endloop", 1}, {"endfacet", 1}, {"endsolid", 0}};
+
+std::optional<Diagnostic> check_stl_line_shape(const Scanner& s) {
+  const auto& t = s.tokens();
+  for (const StlLine& line : kStlLines) {
+    if (t[0].text != line.keyword) continue;
+    if (line.tokens != 0 && t.size() != line.tokens) {
+      return s.error_at(t[0].column, "'" + std::string(line.keyword) + "' line has " +
+                                         std::to_string(t.size()) + " fields; expected " +
+                                         std::to_string(line.tokens));
+    }
+    return std::nullopt;
+  }
+  return s.error_at(t[0].column, "unexpected '" + std::string(t[0].text) +
+                                     "' in an ASCII STL file (expected solid, facet normal, outer "
+                                     "loop, vertex, endloop, endfacet or endsolid)");
+}
+
 // Every facet holds exactly three vertices: the parser reads the vertices as one list, so a facet
 // with four would shift every triangle after it.
 std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
@@ -100,12 +126,14 @@ std::optional<Diagnostic> check_stl_ascii(Scanner& s) {
   while (s.next_line()) {
     const auto& t = s.tokens();
     if (t.empty()) continue;
+    if (auto bad = check_stl_line_shape(s)) return bad;
     if (t[0].text == "facet") {
       if (vertices >= 0 && vertices != 3) return facet_size(vertices, t[0].column);
-      if (t.size() < 2 || t[1].text != "normal")
-        return s.error_at(t[0].column, "expected 'facet normal'");
+      if (t[1].text != "normal") return s.error_at(t[0].column, "expected 'facet normal'");
       if (auto bad = s.numbers(2, 3, "facet normal")) return bad;
       vertices = 0;
+    } else if (t[0].text == "outer" && t[1].text != "loop") {
+      return s.error_at(t[0].column, "expected 'outer loop'");
     } else if (t[0].text == "vertex") {
       if (auto bad = s.numbers(1, 3, "vertex")) return bad;
       if (vertices < 0) return s.error_at(t[0].column, "vertex outside a facet");

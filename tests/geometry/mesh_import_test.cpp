@@ -633,6 +633,26 @@ TEST(MeshImport, AsciiStlFacetWithoutThreeVertices) {
                   "facet has 4 vertices; an STL facet needs exactly 3");
 }
 
+TEST(MeshImport, AsciiStlLineThatIsNoStlIsLocated) {
+  // Found by fuzz_obj: Assimp skipped the unknown first word, read "vertex 5 q 0" as a fourth
+  // vertex (q as 0) and leaked its face list when it then gave up on the facet.
+  const std::string path =
+      write_file("stray_word.stl",
+                 "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 0 0 0\n"
+                 "\xe8   vertex 5 q 0\n   vertex 1 1 0\n  endloop\n endfacet\nendsolid s\n");
+  expect_error_at(import_mesh(path), path, 6, 1, "unexpected '\xe8' in an ASCII STL file");
+  const std::string extra =
+      write_file("extra_field.stl",
+                 "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0 endloop\nvertex 1 0 0\n"
+                 "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n");
+  expect_error_at(import_mesh(extra), extra, 4, 1, "'vertex' line has 5 fields; expected 4");
+  const std::string outer =
+      write_file("outer.stl",
+                 "solid s\nfacet normal 0 0 1\nouter space\nvertex 0 0 0\nvertex 1 0 0\n"
+                 "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n");
+  expect_error_at(import_mesh(outer), outer, 3, 1, "expected 'outer loop'");
+}
+
 TEST(MeshImport, IndentedAsciiStlIsCheckedToo) {
   // Assimp skips blanks before `solid`: such a file is ASCII, and its words are errors at their
   // line and column.
