@@ -22,6 +22,7 @@
 #include "app/run_frames.hpp"
 #include "follow/follower.hpp"
 #include "plan/planner_registry.hpp"
+#include "run/node_record.hpp"
 #include "run/report_names.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
@@ -63,6 +64,8 @@ struct RunArgs {
   bool strict = false;
   std::string gl = "auto";
   FrameOptions frame_options;
+  std::int64_t record_nodes = 0;  // --record-nodes N: every N-th step into DIR/nodes.bin; 0: none
+  bool record_velocities = false;
   std::vector<std::string> given;  // the flags on the command line (for the notices below)
 
   [[nodiscard]] bool has(const std::string& flag) const {
@@ -91,6 +94,8 @@ void print_ignored_flags(const RunArgs& args, const Scene& scene) {
       }
     }
   }
+  if (args.record_nodes == 0 && args.has("--record-velocities"))
+    print_flag_notice("run", "--record-velocities", "has no effect without --record-nodes; ignored");
 }
 
 // The camera `--frames` will render with, checked before the first frame: a camera at its target
@@ -160,11 +165,22 @@ int finish_frames(RunFrames* frames, int code) {
   return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
 }
 
+// With --record-nodes: DIR/nodes.bin renamed into place once complete; a write failure after the
+// run is reported and turns a success into an internal error, as for the frames.
+int finish_nodes(run::NodeFile* nodes, int code) {
+  if (nodes == nullptr) return code;
+  std::string error;
+  if (nodes->close(error)) return code;
+  std::fprintf(stderr, "softplan: %s\n", error.c_str());
+  return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
+}
+
 // What this run writes into its folder (listed there as softplan's before it is written).
 std::vector<std::string> run_outputs(const RunArgs& args) {
   std::vector<std::string> names{kReportFileName, kTrajectoryFileName};
   if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
   if (args.frames && args.frame_options.video) names.emplace_back(kRunVideoName);
+  if (args.record_nodes > 0) names.emplace_back(run::kNodesFileName);
   return names;
 }
 
@@ -242,6 +258,17 @@ int run_command(const RunArgs& args) {
     frames = std::move(made).value();
     observers.push_back(frames.get());
   }
+  std::optional<run::NodeFile> nodes;
+  if (args.record_nodes > 0) {
+    nodes.emplace(args.record_nodes, args.record_velocities);
+    std::string error;
+    if (!nodes->open(out_dir, context->model().masses, context->model().faces, error)) {
+      std::fprintf(stderr, "softplan: %s\n", error.c_str());
+      return to_int(ExitCode::kInternalError);
+    }
+    observers.push_back(&*nodes);
+  }
+  run::NodeFile* node_file = nodes ? &*nodes : nullptr;
   const std::optional<TaskSettings>& task = context->scene().task;
   std::optional<ProgressLine> progress;
   ProgressLog progress_log;  // not a terminal: a plain line every 5 s
@@ -258,13 +285,13 @@ int run_command(const RunArgs& args) {
   context->set_interrupt(interrupt.flag());
   if (!run_into_directory(context.value(), options, out_dir, observers, result, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
-    return finish_frames(frames.get(), to_int(ExitCode::kInternalError));
+    return finish_nodes(node_file, finish_frames(frames.get(), to_int(ExitCode::kInternalError)));
   }
   print_summary(result, out_dir);
   print_ending(result);
   print_late_warnings(result, context->warnings().size());
   return strict_exit(args.strict, result.warnings,
-                     finish_frames(frames.get(), result.exit_status()));
+                     finish_nodes(node_file, finish_frames(frames.get(), result.exit_status())));
 }
 
 }  // namespace
@@ -331,6 +358,12 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   cmd->add_flag("!--no-hud", args->frame_options.hud,
                 "With --frames: leave out the strain colour bar and the heads-up line");
   add_gl_option(*cmd, args->gl, "With --frames: ");
+  cmd->add_option("--record-nodes", args->record_nodes,
+                  "Write the body's node positions at step 0 and every N-th step (and the last) "
+                  "to DIR/nodes.bin (float64; docs/outputs.md; softplan.read_nodes reads it)")
+      ->transform(whole_number(1, std::numeric_limits<std::int32_t>::max()));
+  cmd->add_flag("--record-velocities", args->record_velocities,
+                "With --record-nodes: the node velocities too");
   cmd->add_flag("--strict", args->strict,
                 "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
                 "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "

@@ -17,8 +17,9 @@ pybind11_add_module(softplan_python MODULE NO_EXTRAS
   scene_bindings.cpp
   simulator_bindings.cpp
   run_bindings.cpp
+  render_bindings.cpp
 )
-target_link_libraries(softplan_python PRIVATE softplan_run softplan_warnings)
+target_link_libraries(softplan_python PRIVATE softplan_run softplan_render softplan_warnings)
 target_include_directories(softplan_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set(_package_dir ${CMAKE_BINARY_DIR}/python/softplan)
 set_target_properties(softplan_python PROPERTIES

@@ -11,6 +11,10 @@
 #include "softplan/scene/scene.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
+namespace softplan {
+struct SoftBodyModel;
+}  // namespace softplan
+
 namespace softplan::python {
 
 namespace py = pybind11;
@@ -33,5 +37,12 @@ py::array_t<double> vec3_array(std::span<const Vec3> values);
 void bind_scene(py::module_& m);
 void bind_simulator(py::module_& m);
 void bind_run(py::module_& m);
+void bind_render(py::module_& m);
+
+// softplan.render of a body state (render_bindings.cpp): an (H, W, 3) uint8 picture drawn as
+// `softplan run --frames --no-hud` draws a frame; camera: None or the dict softplan.render takes.
+py::array_t<std::uint8_t> render_state(const Scene& scene, const SoftBodyModel& model,
+                                       std::span<const Vec3> positions, double time, int width,
+                                       int height, const py::object& camera);
 
 }  // namespace softplan::python

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_softplan, m) {
   softplan::python::bind_scene(m);
   softplan::python::bind_simulator(m);
   softplan::python::bind_run(m);
+  softplan::python::bind_render(m);
 }

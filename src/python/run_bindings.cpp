@@ -11,7 +11,9 @@
 #include <optional>
 
 #include "python/bindings.hpp"
+#include "run/node_record.hpp"
 #include "run/report_names.hpp"
+#include "sim/soft_body_model.hpp"
 #include "scene/scene_enums.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/run/report_json.hpp"
@@ -131,6 +133,53 @@ py::object roadmap_dict(const run::RunResult& result) {
   return d;
 }
 
+// record= "nodes" | "nodes_and_velocities": the body's state every `every` steps (node_record.hpp).
+std::optional<run::NodeMemory> node_memory(const std::optional<std::string>& record,
+                                           std::int64_t every) {
+  if (every < 1) throw py::value_error("every must be a whole number >= 1");
+  if (!record) return std::nullopt;
+  if (*record != "nodes" && *record != "nodes_and_velocities")
+    throw py::value_error("unknown record `" + *record +
+                          "`; expected None, \"nodes\" or \"nodes_and_velocities\"");
+  return std::optional<run::NodeMemory>(std::in_place, every, *record == "nodes_and_velocities");
+}
+
+// The most bytes the record can take: the steps simulation.max_time / dt allows (recovery halvings
+// of dt can add steps beyond it), sampled every `every` steps, plus step 0 and the last.
+double record_bytes_bound(const run::RunContext& context, const run::NodeMemory& memory) {
+  const SimulationSettings& sim = context.scene().simulation;
+  const double steps = std::ceil(sim.max_time / sim.dt);
+  const double kept = std::floor(steps / static_cast<double>(memory.every())) + 2.0;
+  return kept * static_cast<double>(context.model().node_count()) * 24.0 *
+         (memory.velocities() ? 2.0 : 1.0);
+}
+
+py::object nodes_dict(const run::NodeMemory* memory, const run::RunContext& context) {
+  if (memory == nullptr) return py::none();
+  const std::size_t n = context.model().node_count();
+  const auto t = static_cast<py::ssize_t>(memory->steps.size());
+  const auto nodes = static_cast<py::ssize_t>(n);
+  auto cube = [&](const std::vector<double>& values) {
+    py::array_t<double> out({t, nodes, py::ssize_t{3}});
+    std::copy(values.begin(), values.end(), out.mutable_data());
+    return out;
+  };
+  const std::vector<Face>& faces = context.model().faces;
+  py::array_t<std::int32_t> face_array({static_cast<py::ssize_t>(faces.size()), py::ssize_t{3}});
+  std::int32_t* f = face_array.mutable_data();
+  for (const Face& face : faces)
+    for (const std::int32_t i : face) *f++ = i;
+  py::dict d;
+  d["steps"] = column(memory->steps);
+  d["times"] = column(memory->times);
+  d["positions"] = cube(memory->position_values);
+  d["velocities"] = memory->velocities() ? py::object(cube(memory->velocity_values)) : py::none();
+  d["faces"] = face_array;
+  d["masses"] = column(context.model().masses);
+  d["every"] = memory->every();
+  return d;
+}
+
 template <class E>
 std::optional<E> parse_option(const EnumTable<E>& table, const std::optional<std::string>& name,
                               const char* what) {
@@ -146,7 +195,10 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
                    const std::optional<std::string>& planner,
                    const std::optional<std::string>& follower, std::optional<unsigned> seed,
                    const std::string& return_mode, const py::object& on_step,
-                   std::optional<double> max_wall_seconds, const std::string& roadmap_cache) {
+                   std::optional<double> max_wall_seconds, const std::string& roadmap_cache,
+                   const std::optional<std::string>& record, std::int64_t every,
+                   double max_record_bytes) {
+  std::optional<run::NodeMemory> memory = node_memory(record, every);
   run::RunOverrides overrides;
   overrides.backend = backend;
   overrides.planner = parse_option(kPlannerKinds, planner, "planner");
@@ -160,9 +212,18 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
   options.roadmap_cache_dir = roadmap_cache;
   Result<run::RunContext> context = run::RunContext::create(scene.scene, overrides);
   if (!context.ok()) raise_scene_error(context.diagnostics());
+  if (memory && record_bytes_bound(context.value(), *memory) > max_record_bytes) {
+    const auto bytes = static_cast<long long>(record_bytes_bound(context.value(), *memory));
+    throw py::value_error("record would take up to " + std::to_string(bytes) +
+                          " bytes (simulation.max_time / dt steps, every " +
+                          std::to_string(every) + "), more than max_record_bytes = " +
+                          std::to_string(static_cast<long long>(max_record_bytes)) +
+                          "; record every more steps, or raise max_record_bytes");
+  }
   Collector collector(on_step);
   context->set_interrupt(collector.interrupt());
-  run::RunObserver* observers[] = {&collector};
+  std::vector<run::RunObserver*> observers{&collector};
+  if (memory) observers.push_back(&*memory);
   run::RunResult result;
   {
     py::gil_scoped_release release;
@@ -173,6 +234,7 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
   out["report_json"] = run::report_json(result);
   out["trajectory"] = trajectory_dict(collector);
   out["roadmap"] = roadmap_dict(result);
+  out["nodes"] = nodes_dict(memory ? &*memory : nullptr, context.value());
   return out;
 }
 
@@ -183,7 +245,8 @@ void bind_run(py::module_& m) {
         py::arg("planner") = py::none(), py::arg("follower") = py::none(),
         py::arg("seed") = py::none(), py::arg("return_mode") = "drive",
         py::arg("on_step") = py::none(), py::arg("max_wall_seconds") = py::none(),
-        py::arg("roadmap_cache") = "");
+        py::arg("roadmap_cache") = "", py::arg("record") = py::none(), py::arg("every") = 1,
+        py::arg("max_record_bytes") = 2.0 * 1024 * 1024 * 1024);
 }
 
 }  // namespace softplan::python

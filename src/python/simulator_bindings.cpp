@@ -168,6 +168,13 @@ void bind_simulator(py::module_& m) {
                              [](const PySimulator& s) { return status_dict(s.sim().status()); })
       .def("set_external_forces", &set_external_forces, py::arg("forces"),
            "Per-node forces (N), shape (node_count, 3), applied during the next step only.")
+      .def(
+          "_render",
+          [](const PySimulator& s, int width, int height, const py::object& camera) {
+            return render_state(s.context->scene(), s.sim().model(), s.sim().positions(),
+                                s.sim().time(), width, height, camera);
+          },
+          py::arg("width"), py::arg("height"), py::arg("camera") = py::none())
       .def("snapshot", [](const PySimulator& s) { return PySnapshot{s.sim().snapshot()}; })
       .def("restore", &restore, py::arg("snapshot"),
            "Restore a snapshot of this backend and body model; ValueError otherwise.");

@@ -16,6 +16,7 @@ add_library(softplan_run STATIC
   output_folder.cpp
   run_directory.cpp
   run_outputs.cpp
+  node_record.cpp
 )
 target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim
   PRIVATE softplan_warnings nlohmann_json::nlohmann_json)

@@ -19,6 +19,7 @@ from ._softplan import SceneError, Simulator, Snapshot
 
 __version__ = _softplan.__version__
 __all__ = ["load_scene", "Scene", "SceneError", "Simulator", "Snapshot", "run", "RunResult"]
+__all__ += ["NodeRecord", "read_nodes", "render"]  # the body's state and images (below)
 
 Scene = _softplan.Scene
 
@@ -40,6 +41,150 @@ def _with_overrides(self, overrides):
 
 
 Scene.with_overrides = _with_overrides
+
+
+# ---- The body's state and images: NodeRecord, read_nodes, render (docs/python.md) ----------------
+import struct as _struct
+
+import numpy as _np
+
+# record= refuses a run whose record could exceed this (simulation.max_time / dt steps).
+_DEFAULT_MAX_RECORD_BYTES = 2 * 1024 ** 3
+
+
+class NodeRecord:
+    """The body's nodes at step 0, every `every`-th step and the run's last step:
+    .times (T,) s, .steps (T,) int64 record index, .positions (T, n, 3) m, .velocities
+    (T, n, 3) m/s or None, .faces (F, 3) int32 surface triangles, .masses (n,) kg (the
+    lumped node masses: the trajectory's centroid is the mass-weighted mean), .every."""
+
+    def __init__(self, times, steps, positions, velocities, faces, masses, every, scene=None):
+        self.times = times
+        self.steps = steps
+        self.positions = positions
+        self.velocities = velocities
+        self.faces = faces
+        self.masses = masses
+        self.every = every
+        self._scene = scene  # what softplan.render draws the record in (None: read from a file)
+
+    def __len__(self):
+        return len(self.times)
+
+    def __repr__(self):
+        n = self.positions.shape[1] if self.positions.ndim == 3 else 0
+        return (f"<softplan.NodeRecord {len(self)} states of {n} nodes, every {self.every} "
+                f"steps{', with velocities' if self.velocities is not None else ''}>")
+
+
+def _check_every(every):
+    if isinstance(every, bool) or not isinstance(every, (int, _np.integer)) or every < 1:
+        raise ValueError(f"every must be a whole number >= 1, got {every!r}")
+    return int(every)
+
+
+def _with_nodes(result, raw, scene):
+    nodes = raw.get("nodes")
+    if nodes is not None:
+        result.nodes = NodeRecord(nodes["times"], nodes["steps"], nodes["positions"],
+                                  nodes["velocities"], nodes["faces"], nodes["masses"],
+                                  nodes["every"], scene)
+    return result
+
+
+_NODES_MAGIC = b"SPNODES\0"
+_NODES_HEADER = _struct.Struct("<8sIIIIq")  # magic, version, flags, #V, #F, every
+
+
+def read_nodes(path):
+    """Reads RUN_DIR/nodes.bin (`softplan run --record-nodes N`) into a NodeRecord.
+    FileNotFoundError for a missing file; ValueError naming the file and the byte offset for a
+    file that is not a node record, is cut short or holds inconsistent values."""
+    path = str(path)
+    with open(path, "rb") as f:
+        data = f.read()
+
+    def bad(offset, why):
+        return ValueError(f"{path}: byte {offset}: {why}")
+
+    if len(data) < _NODES_HEADER.size:
+        raise bad(len(data), f"the file ends inside the {_NODES_HEADER.size}-byte header")
+    magic, version, flags, n, nf, every = _NODES_HEADER.unpack_from(data, 0)
+    if magic != _NODES_MAGIC:
+        raise bad(0, "not a softplan node record (no SPNODES magic)")
+    if version != 1:
+        raise bad(8, f"version {version}; this reader knows version 1")
+    if flags & ~1:
+        raise bad(12, f"unknown flags {flags:#x}")
+    if every < 1:
+        raise bad(24, f"every = {every}, expected >= 1")
+    offset = _NODES_HEADER.size
+    header_end = offset + 8 * n + 12 * nf
+    if header_end > len(data):
+        raise bad(len(data), f"the file ends inside the header ({n} masses, {nf} faces need "
+                             f"{header_end} bytes)")
+    masses = _np.frombuffer(data, "<f8", n, offset).astype(_np.float64)
+    faces_offset = offset + 8 * n
+    faces = _np.frombuffer(data, "<u4", 3 * nf, faces_offset).reshape(nf, 3)
+    if nf and int(faces.max()) >= n:
+        k = int(_np.argmax(faces.reshape(-1) >= n))
+        raise bad(faces_offset + 4 * k, f"face index {int(faces.reshape(-1)[k])} >= #V = {n}")
+    velocities = bool(flags & 1)
+    record = 16 + 24 * n * (2 if velocities else 1)
+    body = len(data) - header_end
+    count, rest = divmod(body, record)
+    if rest:
+        raise bad(header_end + count * record,
+                  f"the file ends inside record {count} ({rest} of its {record} bytes)")
+    layout = [("step", "<i8"), ("time", "<f8"), ("x", "<f8", (n, 3))]
+    if velocities:
+        layout.append(("v", "<f8", (n, 3)))
+    records = _np.frombuffer(data, _np.dtype(layout), count, header_end)
+    steps = records["step"].astype(_np.int64)
+    times = records["time"].astype(_np.float64)
+    positions = _np.ascontiguousarray(records["x"], dtype=_np.float64)
+    for k in range(count):
+        at = header_end + k * record
+        if steps[k] < 0 or (k > 0 and steps[k] <= steps[k - 1]):
+            raise bad(at, f"record {k}: step {int(steps[k])} does not follow the one before")
+        if not _np.isfinite(times[k]):
+            raise bad(at + 8, f"record {k}: time is not finite")
+    if not _np.isfinite(positions).all():
+        k = int(_np.argmax(~_np.isfinite(positions).reshape(count, -1).all(axis=1)))
+        raise bad(header_end + k * record + 16, f"record {k}: a position is not finite")
+    v = _np.ascontiguousarray(records["v"], dtype=_np.float64) if velocities else None
+    return NodeRecord(times, steps, positions, v, faces.astype(_np.int32), masses, every)
+
+
+def render(state, width=640, height=480, camera=None, frame=-1):
+    """A picture of the body in its scene, (height, width, 3) uint8, drawn headless by the
+    renderer of `softplan run --frames` (as with --no-hud: no colour bar or heads-up line).
+    state: a Scene (its initial state), a Simulator (its current state) or a RunResult run with
+    record= (frame indexes result.nodes). camera: None (the scene's camera, as the CLI) or
+    {"eye": [x, y, z], "target": [x, y, z], "up": [x, y, z], "fov_deg": f} (up and fov_deg
+    optional: against gravity, the scene's field of view). The GIL is released while it draws."""
+    if isinstance(width, bool) or isinstance(height, bool) or not all(
+            isinstance(v, (int, _np.integer)) for v in (width, height)):
+        raise ValueError("width and height must be whole numbers in [1, 16384]")
+    if isinstance(state, Scene):
+        state = Simulator(state)
+    if isinstance(state, Simulator):
+        return state._render(int(width), int(height), camera)
+    if isinstance(state, RunResult):
+        nodes = state.nodes
+        if nodes is None:
+            raise ValueError("the run recorded no nodes: run it with record=\"nodes\"")
+        if nodes._scene is None:
+            raise ValueError("this RunResult does not know its scene")
+        if isinstance(frame, bool) or not isinstance(frame, (int, _np.integer)):
+            raise ValueError(f"frame must be a whole number, got {frame!r}")
+        if not -len(nodes) <= frame < len(nodes):
+            raise ValueError(f"frame {frame} is outside the record's {len(nodes)} states")
+        return _softplan._render_positions(nodes._scene, nodes.positions[frame],
+                                           float(nodes.times[frame]), int(width), int(height),
+                                           camera, nodes.positions[0])
+    raise ValueError(f"render takes a Scene, a Simulator or a RunResult, not {type(state).__name__}")
+# ---- end of the body's state and images -----------------------------------------------------------
 
 
 class RunResult:
@@ -70,12 +215,19 @@ class RunResult:
 
 
 def run(scene, backend=None, planner=None, follower=None, seed=None, return_mode="drive",
-        on_step=None, max_wall_seconds=None, roadmap_cache=None):
+        on_step=None, max_wall_seconds=None, roadmap_cache=None, record=None, every=1,
+        max_record_bytes=_DEFAULT_MAX_RECORD_BYTES):
     """Runs a scene as `softplan run` does (the same trajectory, bit for bit) and returns a
     RunResult. on_step(record) is called with a dict per recorded state (time, centroid,
     volume_ratio, max_spring_strain, contacts, segment_from, ...); an exception it raises (or
     Ctrl-C) stops the run at its next step and is raised when the run returns.
     max_wall_seconds overrides simulation.max_wall_seconds (outcome "time_budget" when it runs
     out); roadmap_cache is a folder for `--roadmap-cache`'s initial roadmaps."""
-    return RunResult(_softplan._run(scene, backend or "", planner, follower, seed, return_mode,
-                                    on_step, max_wall_seconds, roadmap_cache or ""))
+    every = _check_every(every)
+    raw = _softplan._run(scene, backend or "", planner, follower, seed, return_mode, on_step,
+                         max_wall_seconds, roadmap_cache or "", record, every,
+                         float(max_record_bytes))
+    return _with_nodes(RunResult(raw), raw, scene)
+
+
+RunResult.nodes = None  # a NodeRecord when run with record= (see the block above)
