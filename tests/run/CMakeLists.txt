@@ -25,6 +25,9 @@ endif()
 # The run directory's files (trajectory.csv, report.json) written from records and results.
 softplan_add_test(run_outputs_tests SOURCES run_outputs_test.cpp LIBS softplan_run)
 
+# nodes.bin (run --record-nodes) and the in-memory record of softplan.run(record=...).
+softplan_add_test(node_record_tests SOURCES node_record_test.cpp LIBS softplan_run)
+
 # The run folder: its lock, earlier outputs moved aside, a user's files refused, no write through
 # a link, atomic files, write errors with reasons.
 softplan_add_test(run_directory_tests SOURCES run_directory_test.cpp output_folder_test.cpp
