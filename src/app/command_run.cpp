@@ -95,7 +95,8 @@ void print_ignored_flags(const RunArgs& args, const Scene& scene) {
     }
   }
   if (args.record_nodes == 0 && args.has("--record-velocities"))
-    print_flag_notice("run", "--record-velocities", "has no effect without --record-nodes; ignored");
+    print_flag_notice("run", "--record-velocities",
+                      "has no effect without --record-nodes; ignored");
 }
 
 // The camera `--frames` will render with, checked before the first frame: a camera at its target
@@ -163,6 +164,18 @@ int finish_frames(RunFrames* frames, int code) {
   }
   print_diagnostics(done.diagnostics());
   return code == to_int(ExitCode::kSuccess) ? to_int(ExitCode::kInternalError) : code;
+}
+
+// --record-nodes: DIR/nodes.bin.partial made before the run; false (the error printed) when it
+// cannot be.
+bool open_nodes(const RunArgs& args, const run::RunContext& context, const std::string& out_dir,
+                std::optional<run::NodeFile>& nodes) {
+  if (args.record_nodes == 0) return true;
+  nodes.emplace(args.record_nodes, args.record_velocities);
+  std::string error;
+  if (nodes->open(out_dir, context.model().masses, context.model().faces, error)) return true;
+  std::fprintf(stderr, "softplan: %s\n", error.c_str());
+  return false;
 }
 
 // With --record-nodes: DIR/nodes.bin renamed into place once complete; a write failure after the
@@ -259,16 +272,9 @@ int run_command(const RunArgs& args) {
     observers.push_back(frames.get());
   }
   std::optional<run::NodeFile> nodes;
-  if (args.record_nodes > 0) {
-    nodes.emplace(args.record_nodes, args.record_velocities);
-    std::string error;
-    if (!nodes->open(out_dir, context->model().masses, context->model().faces, error)) {
-      std::fprintf(stderr, "softplan: %s\n", error.c_str());
-      return to_int(ExitCode::kInternalError);
-    }
-    observers.push_back(&*nodes);
-  }
+  if (!open_nodes(args, context.value(), out_dir, nodes)) return to_int(ExitCode::kInternalError);
   run::NodeFile* node_file = nodes ? &*nodes : nullptr;
+  if (node_file != nullptr) observers.push_back(node_file);
   const std::optional<TaskSettings>& task = context->scene().task;
   std::optional<ProgressLine> progress;
   ProgressLog progress_log;  // not a terminal: a plain line every 5 s

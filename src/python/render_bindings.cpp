@@ -135,7 +135,8 @@ void check_size(int width, int height) {
 py::array_t<std::uint8_t> finish(const Drawn& drawn) {
   if (!drawn.errors.empty()) {
     std::string message;
-    for (const Diagnostic& d : drawn.errors) message += (message.empty() ? "" : "\n") + d.to_string();
+    for (const Diagnostic& d : drawn.errors)
+      message += (message.empty() ? "" : "\n") + d.to_string();
     throw std::runtime_error("cannot render: " + message);
   }
   return rgb_array(drawn.image);

@@ -13,8 +13,8 @@
 #include "python/bindings.hpp"
 #include "run/node_record.hpp"
 #include "run/report_names.hpp"
-#include "sim/soft_body_model.hpp"
 #include "scene/scene_enums.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/run/report_json.hpp"
 #include "softplan/run/run.hpp"
@@ -172,6 +172,7 @@ py::object nodes_dict(const run::NodeMemory* memory, const run::RunContext& cont
   py::dict d;
   d["steps"] = column(memory->steps);
   d["times"] = column(memory->times);
+  d["world_times"] = column(memory->world_times);
   d["positions"] = cube(memory->position_values);
   d["velocities"] = memory->velocities() ? py::object(cube(memory->velocity_values)) : py::none();
   d["faces"] = face_array;
@@ -215,8 +216,8 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
   if (memory && record_bytes_bound(context.value(), *memory) > max_record_bytes) {
     const auto bytes = static_cast<long long>(record_bytes_bound(context.value(), *memory));
     throw py::value_error("record would take up to " + std::to_string(bytes) +
-                          " bytes (simulation.max_time / dt steps, every " +
-                          std::to_string(every) + "), more than max_record_bytes = " +
+                          " bytes (simulation.max_time / dt steps, every " + std::to_string(every) +
+                          "), more than max_record_bytes = " +
                           std::to_string(static_cast<long long>(max_record_bytes)) +
                           "; record every more steps, or raise max_record_bytes");
   }

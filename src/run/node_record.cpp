@@ -48,6 +48,7 @@ void NodeSampler::on_step(const StepRecord& record) {
   if (record.sim == nullptr) return;
   const Simulator& sim = *record.sim;
   if (record.index % every_ == 0) {
+    world_time_ = sim.time();
     keep(record.index, record.time, sim.positions(),
          velocities_ ? sim.velocities() : std::span<const Vec3>());
     last_kept_ = record.index;
@@ -57,6 +58,7 @@ void NodeSampler::on_step(const StepRecord& record) {
   // Copied now: the record (and the simulator's state) is gone when the run finishes.
   pending_step_ = record.index;
   pending_time_ = record.time;
+  pending_world_time_ = sim.time();
   const std::span<const Vec3> x = sim.positions();
   pending_positions_.assign(x.begin(), x.end());
   if (velocities_) {
@@ -67,6 +69,7 @@ void NodeSampler::on_step(const StepRecord& record) {
 
 void NodeSampler::on_finish(const RunResult& /*result*/) {
   if (pending_step_ > last_kept_) {
+    world_time_ = pending_world_time_;
     keep(pending_step_, pending_time_, pending_positions_, pending_velocities_);
     last_kept_ = pending_step_;
   }
@@ -77,6 +80,7 @@ void NodeMemory::keep(std::int64_t step, double time, std::span<const Vec3> x,
                       std::span<const Vec3> v) {
   steps.push_back(step);
   times.push_back(time);
+  world_times.push_back(world_time());
   for (const Vec3& p : x) position_values.insert(position_values.end(), {p.x, p.y, p.z});
   for (const Vec3& p : v) velocity_values.insert(velocity_values.end(), {p.x, p.y, p.z});
 }

@@ -48,14 +48,18 @@ class NodeSampler : public RunObserver {
  protected:
   virtual void keep(std::int64_t step, double time, std::span<const Vec3> positions,
                     std::span<const Vec3> velocities) = 0;
+  // The simulator's clock at the state being kept.
+  [[nodiscard]] double world_time() const { return world_time_; }
 
  private:
+  double world_time_ = 0.0;
   std::int64_t every_ = 1;
   bool velocities_ = false;
   std::int64_t last_kept_ = -1;
   // The latest record not kept: the run's last one is kept at on_finish.
   std::int64_t pending_step_ = -1;
   double pending_time_ = 0.0;
+  double pending_world_time_ = 0.0;
   std::vector<Vec3> pending_positions_;
   std::vector<Vec3> pending_velocities_;
 };
@@ -66,6 +70,8 @@ class NodeMemory final : public NodeSampler {
   using NodeSampler::NodeSampler;
   std::vector<std::int64_t> steps;
   std::vector<double> times;
+  std::vector<double>
+      world_times;  // the simulator's clock (moving obstacles): a restore rewinds it
   std::vector<double> position_values;  // T × #V × 3
   std::vector<double> velocity_values;  // T × #V × 3, or empty
 

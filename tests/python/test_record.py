@@ -11,7 +11,8 @@ import softplan
 
 @pytest.fixture
 def short_drop(scenes, tmp_path):
-    """drop_low_pressure cut to 0.3 s of simulated time (about 155 steps): a file the CLI can run."""
+    """drop_low_pressure cut to 0.3 s of simulated time (about 155 steps), as a file for the
+    CLI."""
     text = (scenes / "drop_low_pressure.yaml").read_text()
     assert "max_time: 3.0" in text
     path = tmp_path / "short_drop.yaml"

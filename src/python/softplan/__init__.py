@@ -43,7 +43,7 @@ def _with_overrides(self, overrides):
 Scene.with_overrides = _with_overrides
 
 
-# ---- The body's state and images: NodeRecord, read_nodes, render (docs/python.md) ----------------
+# ---- The body's state and images: NodeRecord, read_nodes, render (docs/python.md) ---------------
 import struct as _struct
 
 import numpy as _np
@@ -67,6 +67,7 @@ class NodeRecord:
         self.masses = masses
         self.every = every
         self._scene = scene  # what softplan.render draws the record in (None: read from a file)
+        self._world_times = times  # the simulator's clock (moving obstacles); a restore rewinds it
 
     def __len__(self):
         return len(self.times)
@@ -89,6 +90,7 @@ def _with_nodes(result, raw, scene):
         result.nodes = NodeRecord(nodes["times"], nodes["steps"], nodes["positions"],
                                   nodes["velocities"], nodes["faces"], nodes["masses"],
                                   nodes["every"], scene)
+        result.nodes._world_times = nodes["world_times"]
     return result
 
 
@@ -180,11 +182,12 @@ def render(state, width=640, height=480, camera=None, frame=-1):
             raise ValueError(f"frame must be a whole number, got {frame!r}")
         if not -len(nodes) <= frame < len(nodes):
             raise ValueError(f"frame {frame} is outside the record's {len(nodes)} states")
-        return _softplan._render_positions(nodes._scene, nodes.positions[frame],
-                                           float(nodes.times[frame]), int(width), int(height),
-                                           camera, nodes.positions[0])
-    raise ValueError(f"render takes a Scene, a Simulator or a RunResult, not {type(state).__name__}")
-# ---- end of the body's state and images -----------------------------------------------------------
+        time = float(nodes._world_times[frame])
+        return _softplan._render_positions(nodes._scene, nodes.positions[frame], time,
+                                           int(width), int(height), camera, nodes.positions[0])
+    raise ValueError(
+        f"render takes a Scene, a Simulator or a RunResult, not {type(state).__name__}")
+# ---- end of the body's state and images ----------------------------------------------------------
 
 
 class RunResult:
