@@ -101,6 +101,26 @@ def test_record_arguments_are_checked(short_drop):
         softplan.run(scene, record="nodes", max_record_bytes=1e6)
 
 
+def test_cli_flag_is_checked_and_moved_aside(short_drop, cli, tmp_path):
+    out = tmp_path / "run"
+    done = subprocess.run([cli, "run", str(short_drop), "--out", str(out), "--record-nodes", "0"],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 2 and "--record-nodes" in done.stderr
+    assert not (out / "nodes.bin").exists()
+    done = cli_run(cli, short_drop, out, "--record-velocities")
+    assert "--record-velocities: has no effect without --record-nodes" in done.stderr
+    assert not (out / "nodes.bin").exists()
+    cli_run(cli, short_drop, out, "--record-nodes", "50")
+    first = softplan.read_nodes(out / "nodes.bin")
+    assert list(first.steps[:4]) == [0, 50, 100, 150] and len(first.steps) == 5
+    assert 150 < first.steps[-1] < 200  # the last step (0.3 s at dt ≈ 1.9 ms)
+    # A run without the flag moves the earlier run's nodes.bin aside with its other files.
+    cli_run(cli, short_drop, out)
+    assert not (out / "nodes.bin").exists()
+    moved = softplan.read_nodes(out / "previous" / "nodes.bin")
+    assert np.array_equal(moved.positions, first.positions)
+
+
 def write_nodes(path, n=4, faces=((0, 1, 2), (0, 2, 3)), records=3, velocities=False):
     header = struct.pack("<8sIIIIq", b"SPNODES\0", 1, 1 if velocities else 0, n, len(faces), 2)
     header += struct.pack(f"<{n}d", *([0.25] * n))
