@@ -24,10 +24,14 @@ set(_package_dir ${CMAKE_BINARY_DIR}/python/softplan)
 set_target_properties(softplan_python PROPERTIES
   OUTPUT_NAME _softplan
   LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
-# The pure-Python part is copied beside the module at build time.
-add_custom_command(TARGET softplan_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/softplan/__init__.py
-          ${_package_dir}/__init__.py)
+# The pure-Python part, its type stubs and the PEP 561 marker are copied beside the module at
+# build time.
+set(_package_files __init__.py _errors.py __init__.pyi _softplan.pyi py.typed)
+foreach(_file IN LISTS _package_files)
+  add_custom_command(TARGET softplan_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/softplan/${_file}
+            ${_package_dir}/${_file})
+endforeach()
 
 # site-packages relative to the interpreter's prefix (Debian: local/lib/python3.X/dist-packages),
 # placed under CMAKE_INSTALL_PREFIX.
@@ -38,4 +42,5 @@ execute_process(
 set(SOFTPLAN_PYTHON_INSTALL_DIR ${_site} CACHE STRING
     "Where `cmake --install` puts the softplan Python package, relative to the prefix")
 install(TARGETS softplan_python LIBRARY DESTINATION ${SOFTPLAN_PYTHON_INSTALL_DIR}/softplan)
-install(FILES softplan/__init__.py DESTINATION ${SOFTPLAN_PYTHON_INSTALL_DIR}/softplan)
+list(TRANSFORM _package_files PREPEND softplan/)
+install(FILES ${_package_files} DESTINATION ${SOFTPLAN_PYTHON_INSTALL_DIR}/softplan)

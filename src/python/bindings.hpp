@@ -18,6 +18,9 @@ namespace py = pybind11;
 // A loaded scene and what it was loaded from, so that overrides re-validate the whole file.
 struct PyScene {
   std::string path;
+  // The scene file's absolute path when it was loaded: a pickled scene resolves relative mesh
+  // paths against it wherever (and from whichever working folder) it is unpickled.
+  std::string absolute_path;
   std::string text;
   std::vector<SceneOverride> overrides;
   Scene scene;
@@ -27,7 +30,9 @@ struct PyScene {
 // #V by 3 (or any list of points), a NumPy copy.
 py::array_t<double> vec3_array(std::span<const Vec3> values);
 
-// Raises softplan.SceneError carrying the located messages.
+// Raises softplan.SceneError carrying the located messages; SceneFileNotFoundError or
+// SceneIsADirectoryError (also a FileNotFoundError / IsADirectoryError) when an error is about a
+// scene or mesh file that is missing or a folder.
 [[noreturn]] void raise_scene_error(const std::vector<Diagnostic>& diagnostics);
 
 void bind_scene(py::module_& m);

@@ -1,6 +1,12 @@
-// softplan.load_scene, softplan.Scene, softplan.SceneError.
+// softplan.load_scene, softplan.Scene (pickled as its text, overrides and folder) and the scene
+// exceptions (defined in softplan/_errors.py).
 
 #include <pybind11/stl.h>
+
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
 
 #include "geometry/mesh_repair.hpp"
 #include "python/bindings.hpp"
@@ -12,9 +18,17 @@
 namespace softplan::python {
 namespace {
 
-// The exception type, created once per process with the module (an interpreter-lifetime object:
-// deliberately never released, so no destructor runs after Python has shut down).
+namespace fs = std::filesystem;
+
+// The exception types of softplan._errors, looked up once per process with the module
+// (interpreter-lifetime objects: deliberately never released, so no destructor runs after Python
+// has shut down).
 PyObject* g_scene_error = nullptr;
+PyObject* g_file_not_found = nullptr;
+PyObject* g_is_a_directory = nullptr;
+
+// What a pickled Scene holds; a different version is refused rather than misread.
+constexpr int kPickleVersion = 1;
 
 py::tuple vec3(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
 
@@ -25,23 +39,65 @@ std::vector<std::string> texts(const std::vector<Diagnostic>& diagnostics, Sever
   return out;
 }
 
+// The file an error is about when that file is missing or a folder: the scene file (the error's
+// own file) or a mesh file (the loader's message starts with the mesh's path). The loader's words
+// pick the candidates; the file system confirms them, so no other message is mistaken for one.
+struct FileProblem {
+  PyObject* type = nullptr;
+  std::string path;
+};
+
+FileProblem file_problem(const Diagnostic& d) {
+  std::vector<std::pair<std::string, std::string>> candidates = {{d.where.file, d.message}};
+  const std::size_t colon = d.message.find(": ");
+  if (colon != std::string::npos)
+    candidates.emplace_back(d.message.substr(0, colon), d.message.substr(colon + 2));
+  for (const auto& [path, rest] : candidates) {
+    if (path.empty() || !(rest.starts_with("cannot open ") || rest.starts_with("is a directory")))
+      continue;
+    std::error_code ec;
+    const fs::file_type type = fs::status(path, ec).type();
+    if (type == fs::file_type::not_found) return {g_file_not_found, path};
+    if (type == fs::file_type::directory) return {g_is_a_directory, path};
+  }
+  return {};
+}
+
+std::string absolute_of(const std::string& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  return ec ? path : absolute.lexically_normal().string();
+}
+
+// The name a scene is (re)loaded under: the path as given while it still means the same file
+// (messages and reports keep the user's spelling), else the absolute one (another working folder).
+std::string source_name(const std::string& path, const std::string& absolute_path) {
+  return absolute_of(path) == absolute_path ? path : absolute_path;
+}
+
 // Loads `text` with the overrides and every check a run makes; raises SceneError on errors.
-PyScene load(std::string path, std::string text, std::vector<SceneOverride> overrides) {
-  Result<Scene> scene = load_scene_with_overrides(text, path, overrides);
+PyScene load(const std::string& path, std::string absolute_path, std::string text,
+             std::vector<SceneOverride> overrides) {
+  const std::string source = source_name(path, absolute_path);
+  Result<Scene> scene = load_scene_with_overrides(text, source, overrides);
   std::vector<Diagnostic> diagnostics = scene.diagnostics();
   if (scene.ok()) {
     const std::vector<Diagnostic> run_checks = run::check_runnable(scene.value());
     diagnostics.insert(diagnostics.end(), run_checks.begin(), run_checks.end());
   }
   if (!scene.ok() || has_errors(diagnostics)) raise_scene_error(diagnostics);
-  return PyScene{std::move(path), std::move(text), std::move(overrides), std::move(scene).value(),
+  return PyScene{source,
+                 std::move(absolute_path),
+                 std::move(text),
+                 std::move(overrides),
+                 std::move(scene).value(),
                  texts(diagnostics, Severity::kNotice)};
 }
 
 PyScene load_file(const std::string& path) {
   Result<std::string> text = read_scene_file(path);
   if (!text.ok()) raise_scene_error(text.diagnostics());
-  return load(path, std::move(text).value(), {});
+  return load(path, absolute_of(path), std::move(text).value(), {});
 }
 
 // A new scene: this one's overrides, then `more` (each (key, YAML text)).
@@ -49,7 +105,72 @@ PyScene with_overrides(const PyScene& self,
                        const std::vector<std::pair<std::string, std::string>>& more) {
   std::vector<SceneOverride> all = self.overrides;
   for (const auto& [key, value] : more) all.push_back({key, value});
-  return load(self.path, self.text, std::move(all));
+  return load(self.path, self.absolute_path, self.text, std::move(all));
+}
+
+std::vector<std::pair<std::string, std::string>> override_pairs(const PyScene& s) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const SceneOverride& o : s.overrides) out.emplace_back(o.key, o.yaml_value);
+  return out;
+}
+
+// FNV-1a 64 over every mesh the scene read (the body's and the obstacles'): what the text alone
+// does not fix, so an unpickled scene can tell that a mesh file changed in between.
+class Fingerprint {
+ public:
+  void add(std::uint64_t word) {
+    for (int byte = 0; byte < 8; ++byte) {
+      hash_ = (hash_ ^ ((word >> (8 * byte)) & 0xffU)) * 0x100000001b3ULL;
+    }
+  }
+  void add(const TriMesh& mesh) {
+    add(mesh.vertices.size());
+    for (const Vec3& v : mesh.vertices)
+      for (const double x : {v.x, v.y, v.z}) add(std::bit_cast<std::uint64_t>(x));
+    add(mesh.faces.size());
+    for (const Face& f : mesh.faces)
+      for (const std::int32_t i : f) add(static_cast<std::uint32_t>(i));
+  }
+  [[nodiscard]] std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::uint64_t geometry_fingerprint(const Scene& s) {
+  Fingerprint f;
+  f.add(s.body.mesh);
+  for (const Obstacle& o : s.obstacles) f.add(o.mesh);
+  return f.value();
+}
+
+bool same_scene(const PyScene& a, const PyScene& b) {
+  return a.absolute_path == b.absolute_path && a.text == b.text &&
+         override_pairs(a) == override_pairs(b) &&
+         geometry_fingerprint(a.scene) == geometry_fingerprint(b.scene);
+}
+
+py::tuple pickled(const PyScene& s) {
+  return py::make_tuple(kPickleVersion, s.path, s.absolute_path, py::bytes(s.text),
+                        override_pairs(s), geometry_fingerprint(s.scene));
+}
+
+// The scene again from its text, overrides and folder, its meshes re-read; a mesh that changed
+// since is an error, never a silently different scene.
+PyScene unpickled(const py::tuple& state) {
+  if (state.size() != 6 || !py::isinstance<py::int_>(state[0]) ||
+      state[0].cast<int>() != kPickleVersion)
+    throw py::value_error("not a pickled softplan.Scene of this softplan version");
+  std::vector<SceneOverride> overrides;
+  for (const auto& [key, value] : state[4].cast<std::vector<std::pair<std::string, std::string>>>())
+    overrides.push_back({key, value});
+  PyScene s = load(state[1].cast<std::string>(), state[2].cast<std::string>(),
+                   state[3].cast<std::string>(), std::move(overrides));
+  if (geometry_fingerprint(s.scene) != state[5].cast<std::uint64_t>())
+    raise_scene_error({make_error(SourceLocation{s.path, 0, 0}, "",
+                                  "a mesh file changed since this scene was pickled (an "
+                                  "unpickled scene re-reads its meshes)")});
+  return s;
 }
 
 py::dict task_dict(const Scene& s) {
@@ -174,26 +295,47 @@ void raise_scene_error(const std::vector<Diagnostic>& diagnostics) {
   const std::vector<std::string> errors = texts(diagnostics, Severity::kError);
   std::string message;
   for (const std::string& e : errors) message += (message.empty() ? "" : "\n") + e;
-  py::object error = py::reinterpret_borrow<py::object>(g_scene_error)(message);
-  error.attr("diagnostics") = errors;
-  PyErr_SetObject(g_scene_error, error.ptr());
+  FileProblem problem;
+  for (const Diagnostic& d : diagnostics)
+    if (d.severity == Severity::kError && problem.type == nullptr) problem = file_problem(d);
+  py::object error;
+  if (problem.type != nullptr) {
+    error = py::reinterpret_borrow<py::object>(problem.type)(message, errors, problem.path);
+  } else {
+    error = py::reinterpret_borrow<py::object>(g_scene_error)(message, errors);
+  }
+  PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(error.ptr())), error.ptr());
   throw py::error_already_set();
 }
 
+// long: one chained definition of the Scene class, a line or two per documented property
 void bind_scene(py::module_& m) {
-  g_scene_error = PyErr_NewExceptionWithDoc(
-      "softplan._softplan.SceneError",
-      "A scene (or an override) is invalid; .diagnostics lists the located messages.",
-      PyExc_ValueError, nullptr);
+  const py::module_ errors = py::module_::import("softplan._errors");
+  g_scene_error = py::object(errors.attr("SceneError")).release().ptr();
+  g_file_not_found = py::object(errors.attr("SceneFileNotFoundError")).release().ptr();
+  g_is_a_directory = py::object(errors.attr("SceneIsADirectoryError")).release().ptr();
   m.attr("SceneError") = py::handle(g_scene_error);
+  m.attr("SceneFileNotFoundError") = py::handle(g_file_not_found);
+  m.attr("SceneIsADirectoryError") = py::handle(g_is_a_directory);
 
   py::class_<PyScene>(m, "Scene",
-                      "A validated scene (load_scene); read-only, overrides give new scenes.")
-      .def_property_readonly("path", [](const PyScene& s) { return s.path; })
-      .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
-      .def_property_readonly("has_task", [](const PyScene& s) { return s.scene.task.has_value(); })
-      .def_property_readonly("task", [](const PyScene& s) { return task_dict(s.scene); })
-      .def_property_readonly("backend", [](const PyScene& s) { return s.scene.simulation.backend; })
+                      "A validated scene (load_scene); read-only, overrides give new scenes. It "
+                      "pickles as its YAML text, overrides and folder (docs/python.md).")
+      .def_property_readonly(
+          "path", [](const PyScene& s) { return s.path; },
+          "The scene file as given to load_scene (absolute once unpickled in another folder).")
+      .def_property_readonly(
+          "name", [](const PyScene& s) { return s.scene.name; },
+          "The scene's name (default: the file's stem), used in outputs.")
+      .def_property_readonly(
+          "has_task", [](const PyScene& s) { return s.scene.task.has_value(); },
+          "Whether the scene has a task (a planning run) or not (a free run).")
+      .def_property_readonly(
+          "task", [](const PyScene& s) { return task_dict(s.scene); },
+          "start, goal (m), goal_tolerance (m) and goal_test; {} for a free scene.")
+      .def_property_readonly(
+          "backend", [](const PyScene& s) { return s.scene.simulation.backend; },
+          "simulation.backend: the simulator a run uses unless told otherwise.")
       .def_property_readonly(
           "dt",
           [](const PyScene& s) -> py::object {
@@ -201,38 +343,60 @@ void bind_scene(py::module_& m) {
             return py::float_(s.scene.simulation.dt);
           },
           "simulation.dt in s, or \"auto\" (resolved by Simulator.dt once the body is built)")
-      .def_property_readonly("max_time",
-                             [](const PyScene& s) { return s.scene.simulation.max_time; })
-      .def_property_readonly("integrator",
-                             [](const PyScene& s) {
-                               return std::string(kIntegrators.name(s.scene.simulation.integrator));
-                             })
+      .def_property_readonly(
+          "max_time", [](const PyScene& s) { return s.scene.simulation.max_time; },
+          "simulation.max_time: the simulated seconds a run may take, s.")
+      .def_property_readonly(
+          "integrator",
+          [](const PyScene& s) {
+            return std::string(kIntegrators.name(s.scene.simulation.integrator));
+          },
+          "simulation.integrator's name.")
       .def_property_readonly(
           "planner",
-          [](const PyScene& s) { return std::string(kPlannerKinds.name(s.scene.planner.kind)); })
+          [](const PyScene& s) { return std::string(kPlannerKinds.name(s.scene.planner.kind)); },
+          "planner.type's name.")
       .def_property_readonly(
           "follower",
-          [](const PyScene& s) { return std::string(kFollowerKinds.name(s.scene.follower.kind)); })
-      .def_property_readonly("seed", [](const PyScene& s) { return s.scene.planner.seed; })
-      .def_property_readonly("body_nodes",
-                             [](const PyScene& s) { return s.scene.body.mesh.vertices.size(); })
-      .def_property_readonly("body_stiffness",
-                             [](const PyScene& s) { return s.scene.body.stiffness; })
-      .def_property_readonly("gas_amount", [](const PyScene& s) { return s.scene.body.gas_amount; })
-      .def_property_readonly("obstacles", [](const PyScene& s) { return obstacle_dicts(s.scene); })
-      .def_property_readonly("limits", [](const PyScene& s) { return limits_dict(s.scene); })
-      .def_property_readonly("overrides",
-                             [](const PyScene& s) {
-                               std::vector<std::pair<std::string, std::string>> out;
-                               for (const SceneOverride& o : s.overrides)
-                                 out.emplace_back(o.key, o.yaml_value);
-                               return out;
-                             })
-      .def_property_readonly("notices", [](const PyScene& s) { return s.notices; })
+          [](const PyScene& s) { return std::string(kFollowerKinds.name(s.scene.follower.kind)); },
+          "follower.type's name.")
+      .def_property_readonly(
+          "seed", [](const PyScene& s) { return s.scene.planner.seed; },
+          "planner.seed: the planner's random seed.")
+      .def_property_readonly(
+          "body_nodes", [](const PyScene& s) { return s.scene.body.mesh.vertices.size(); },
+          "The number of nodes of the body's rest mesh.")
+      .def_property_readonly(
+          "body_stiffness", [](const PyScene& s) { return s.scene.body.stiffness; },
+          "body.stiffness, N/m.")
+      .def_property_readonly(
+          "gas_amount", [](const PyScene& s) { return s.scene.body.gas_amount; },
+          "body.gas_amount (n·R·T of the enclosed gas), J.")
+      .def_property_readonly(
+          "obstacles", [](const PyScene& s) { return obstacle_dicts(s.scene); },
+          "One dict per obstacle: name, type; a mesh adds path, sides, triangles, solids, sheets "
+          "and repairs.")
+      .def_property_readonly(
+          "limits", [](const PyScene& s) { return limits_dict(s.scene); },
+          "The constraints: max_spring_strain and min_volume_ratio.")
+      .def_property_readonly("overrides", &override_pairs,
+                             "The overrides applied so far, as (key, YAML text) pairs, in order.")
+      .def_property_readonly(
+          "notices", [](const PyScene& s) { return s.notices; },
+          "The loader's notices (\"file:line:col: notice: ...\"), e.g. mesh repairs.")
       .def_property_readonly(
           "settings", [](const PyScene& s) { return settings_dict(s.scene); },
           "Every setting under its scene-file key (defaults filled in), as nested dicts.")
       .def("_with_overrides", &with_overrides, py::arg("overrides"))
+      .def("__eq__", &same_scene, py::is_operator(),
+           "Equal: the same text, overrides and folder, and meshes of the same geometry.")
+      .def(
+          "__hash__",
+          [](const PyScene& s) {
+            return std::hash<std::string>{}(s.absolute_path + '\n' + s.text);
+          },
+          "A hash consistent with ==.")
+      .def(py::pickle(&pickled, &unpickled))
       .def("__repr__", [](const PyScene& s) {
         return "<softplan.Scene " + s.scene.name + " (" + s.path + ")>";
       });

@@ -3,8 +3,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <memory>
+#include <stdexcept>
 
 #include "python/bindings.hpp"
 #include "sim/material_monitor.hpp"
@@ -14,10 +16,37 @@
 namespace softplan::python {
 namespace {
 
+// step() releases the GIL, so another Python thread could reach the same simulator meanwhile:
+// while `stepping` is set every other call raises RuntimeError instead of racing the step.
 struct PySimulator {
   std::unique_ptr<run::RunContext> context;
-  Simulator& sim() { return context->simulator(); }
-  [[nodiscard]] const Simulator& sim() const { return context->simulator(); }
+  std::unique_ptr<std::atomic<bool>> stepping = std::make_unique<std::atomic<bool>>(false);
+
+  void check_idle() const {
+    if (stepping->load())
+      throw std::runtime_error(
+          "this Simulator is stepping in another thread; give each thread a Simulator of its own");
+  }
+  Simulator& sim() {
+    check_idle();
+    return context->simulator();
+  }
+  [[nodiscard]] const Simulator& sim() const {
+    check_idle();
+    return context->simulator();
+  }
+};
+
+// Clears the flag when a step ends, after the GIL is back (its release is destroyed first).
+class SteppingGuard {
+ public:
+  explicit SteppingGuard(std::atomic<bool>& flag) : flag_(flag) {}
+  SteppingGuard(const SteppingGuard&) = delete;
+  SteppingGuard& operator=(const SteppingGuard&) = delete;
+  ~SteppingGuard() { flag_.store(false); }
+
+ private:
+  std::atomic<bool>& flag_;
 };
 
 struct PySnapshot {
@@ -71,9 +100,12 @@ std::int64_t step(PySimulator& self, std::int64_t n, std::optional<double> dt) {
   if (n < 0) throw py::value_error("n must be >= 0");
   const double h = dt.value_or(self.context->scene().simulation.dt);
   if (!(h > 0.0) || !std::isfinite(h)) throw py::value_error("dt must be a positive finite number");
+  Simulator& sim = self.sim();
+  if (self.stepping->exchange(true)) self.check_idle();
+  const SteppingGuard guard(*self.stepping);
   py::gil_scoped_release release;
   std::int64_t taken = 0;
-  while (taken < n && self.sim().step(h).ok()) ++taken;
+  while (taken < n && sim.step(h).ok()) ++taken;
   return taken;
 }
 
@@ -112,30 +144,45 @@ double time_steps_in_cpp(const PyScene& scene, const std::string& backend, std::
 
 void bind_simulator(py::module_& m) {
   py::class_<PySnapshot>(m, "Snapshot", "A simulator state, tagged with its backend and model.")
-      .def_property_readonly("backend", [](const PySnapshot& s) { return s.snapshot.backend; })
-      .def_property_readonly("time", [](const PySnapshot& s) { return s.snapshot.state.time; })
-      .def_property_readonly("step_count",
-                             [](const PySnapshot& s) { return s.snapshot.state.step; });
+      .def_property_readonly(
+          "backend", [](const PySnapshot& s) { return s.snapshot.backend; },
+          "The backend whose state this is.")
+      .def_property_readonly(
+          "time", [](const PySnapshot& s) { return s.snapshot.state.time; },
+          "The simulated time of the state, s.")
+      .def_property_readonly(
+          "step_count", [](const PySnapshot& s) { return s.snapshot.state.step; },
+          "The steps taken up to the state.");
 
-  py::class_<PySimulator>(m, "Simulator", "A scene's soft body on one backend (SI units).")
-      .def(py::init(&make), py::arg("scene"), py::arg("backend") = "")
+  py::class_<PySimulator>(m, "Simulator",
+                          "A scene's soft body on one backend (SI units). One thread at a time: "
+                          "a call while another thread steps it raises RuntimeError.")
+      .def(py::init(&make), py::arg("scene"), py::arg("backend") = "",
+           "The scene's body on `backend` (default: the scene's simulation.backend); SceneError "
+           "for an unknown backend.")
       .def("step", &step, py::arg("n") = 1, py::arg("dt") = py::none(),
            "Advance n steps (dt: the scene's by default) with the GIL released; stops early when "
            "the simulation goes unstable (see .status). Returns the steps taken.")
       .def_property_readonly(
-          "backend", [](const PySimulator& s) { return std::string(s.sim().backend_name()); })
-      .def_property_readonly("node_count",
-                             [](const PySimulator& s) { return s.sim().model().node_count(); })
-      .def_property_readonly("time", [](const PySimulator& s) { return s.sim().time(); })
+          "backend", [](const PySimulator& s) { return std::string(s.sim().backend_name()); },
+          "The backend's name.")
+      .def_property_readonly(
+          "node_count", [](const PySimulator& s) { return s.sim().model().node_count(); },
+          "The body's number of nodes N.")
+      .def_property_readonly(
+          "time", [](const PySimulator& s) { return s.sim().time(); }, "The simulated time, s.")
       .def_property_readonly(
           "dt", [](const PySimulator& s) { return s.context->scene().simulation.dt; },
           "The step step() takes by default (s): simulation.dt, with dt: auto resolved")
-      .def_property_readonly("step_count",
-                             [](const PySimulator& s) { return s.sim().step_count(); })
-      .def_property_readonly("positions",
-                             [](const PySimulator& s) { return vec3_array(s.sim().positions()); })
-      .def_property_readonly("velocities",
-                             [](const PySimulator& s) { return vec3_array(s.sim().velocities()); })
+      .def_property_readonly(
+          "step_count", [](const PySimulator& s) { return s.sim().step_count(); },
+          "The steps taken so far.")
+      .def_property_readonly(
+          "positions", [](const PySimulator& s) { return vec3_array(s.sim().positions()); },
+          "The node positions, (N, 3) float64, m (a copy).")
+      .def_property_readonly(
+          "velocities", [](const PySimulator& s) { return vec3_array(s.sim().velocities()); },
+          "The node velocities, (N, 3) float64, m/s (a copy).")
       .def_property_readonly(
           "faces",
           [](const PySimulator& s) {
@@ -146,29 +193,38 @@ void bind_simulator(py::module_& m) {
               for (int k = 0; k < 3; ++k)
                 a(static_cast<py::ssize_t>(f), k) = faces[f][static_cast<std::size_t>(k)];
             return out;
-          })
-      .def_property_readonly("centroid",
-                             [](const PySimulator& s) {
-                               const Vec3 c = mass_centroid(s.sim().model(), s.sim().positions());
-                               return py::make_tuple(c.x, c.y, c.z);
-                             })
-      .def_property_readonly("material",
-                             [](const PySimulator& s) {
-                               const MaterialReading r =
-                                   measure_material(s.sim().model(), s.sim().positions());
-                               py::dict d;
-                               d["max_spring_strain"] = r.max_spring_strain;
-                               d["volume"] = r.volume;
-                               d["volume_ratio"] = r.volume_ratio;
-                               return d;
-                             })
-      .def_property_readonly("stats",
-                             [](const PySimulator& s) { return stats_dict(s.sim().last_stats()); })
-      .def_property_readonly("status",
-                             [](const PySimulator& s) { return status_dict(s.sim().status()); })
+          },
+          "The surface triangles, (F, 3) int32 node indices, counter-clockwise from outside.")
+      .def_property_readonly(
+          "centroid",
+          [](const PySimulator& s) {
+            const Vec3 c = mass_centroid(s.sim().model(), s.sim().positions());
+            return py::make_tuple(c.x, c.y, c.z);
+          },
+          "The body's centre of mass (x, y, z), m.")
+      .def_property_readonly(
+          "material",
+          [](const PySimulator& s) {
+            const MaterialReading r = measure_material(s.sim().model(), s.sim().positions());
+            py::dict d;
+            d["max_spring_strain"] = r.max_spring_strain;
+            d["volume"] = r.volume;
+            d["volume_ratio"] = r.volume_ratio;
+            return d;
+          },
+          "max_spring_strain, volume (m^3) and volume_ratio of the current shape.")
+      .def_property_readonly(
+          "stats", [](const PySimulator& s) { return stats_dict(s.sim().last_stats()); },
+          "The last step's figures: volume, pressure, contacts, solver iterations, stage "
+          "seconds, ...")
+      .def_property_readonly(
+          "status", [](const PySimulator& s) { return status_dict(s.sim().status()); },
+          "ok, and for an unstable step: step, node, quantity, value and message.")
       .def("set_external_forces", &set_external_forces, py::arg("forces"),
            "Per-node forces (N), shape (node_count, 3), applied during the next step only.")
-      .def("snapshot", [](const PySimulator& s) { return PySnapshot{s.sim().snapshot()}; })
+      .def(
+          "snapshot", [](const PySimulator& s) { return PySnapshot{s.sim().snapshot()}; },
+          "The current state, for restore().")
       .def("restore", &restore, py::arg("snapshot"),
            "Restore a snapshot of this backend and body model; ValueError otherwise.");
 
