@@ -57,7 +57,15 @@ set_tests_properties(header_per_source PROPERTIES LABELS style)
 # The Python bindings (pytest, Debian's interpreter and packages).
 if(SOFTPLAN_BUILD_PYTHON)
   add_test(NAME python_bindings
-    COMMAND ${SOFTPLAN_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+    COMMAND ${SOFTPLAN_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+            --ignore=${PROJECT_SOURCE_DIR}/tests/python/test_docs_typing.py)
   set_tests_properties(python_bindings PROPERTIES LABELS python TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOFTPLAN_CLI=$<TARGET_FILE:softplan>;SOFTPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # mypy --strict on docs/python.md's examples with the package's stubs: a test of its own, so
+  # that its ~10 s (a cold mypy) run beside the binding tests.
+  add_test(NAME python_docs_typing
+    COMMAND ${SOFTPLAN_PYTHON} -m pytest -q -p no:cacheprovider
+            ${PROJECT_SOURCE_DIR}/tests/python/test_docs_typing.py)
+  set_tests_properties(python_docs_typing PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOFTPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

@@ -24,14 +24,19 @@ set(_package_dir ${CMAKE_BINARY_DIR}/python/softplan)
 set_target_properties(softplan_python PROPERTIES
   OUTPUT_NAME _softplan
   LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
-# The pure-Python part, its type stubs and the PEP 561 marker are copied beside the module at
-# build time.
+# The pure-Python part, its type stubs and the PEP 561 marker are copied beside the module
+# whenever they change (a target of their own: editing one relinks nothing).
 set(_package_files __init__.py _errors.py __init__.pyi _softplan.pyi py.typed)
+set(_package_copies)
 foreach(_file IN LISTS _package_files)
-  add_custom_command(TARGET softplan_python POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/softplan/${_file}
-            ${_package_dir}/${_file})
+  add_custom_command(OUTPUT ${_package_dir}/${_file}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/softplan/${_file}
+            ${_package_dir}/${_file}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/softplan/${_file})
+  list(APPEND _package_copies ${_package_dir}/${_file})
 endforeach()
+add_custom_target(softplan_python_files ALL DEPENDS ${_package_copies})
+add_dependencies(softplan_python softplan_python_files)
 
 # site-packages relative to the interpreter's prefix (Debian: local/lib/python3.X/dist-packages),
 # placed under CMAKE_INSTALL_PREFIX.

@@ -142,6 +142,7 @@ double time_steps_in_cpp(const PyScene& scene, const std::string& backend, std::
 
 }  // namespace
 
+// long: one chained definition of the Simulator class, a line or two per documented property
 void bind_simulator(py::module_& m) {
   py::class_<PySnapshot>(m, "Snapshot", "A simulator state, tagged with its backend and model.")
       .def_property_readonly(
