@@ -158,7 +158,12 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
   run::PlanningOptions options;
   options.return_mode = *parse_option(run::kReturnModes, return_mode, "return mode");
   options.roadmap_cache_dir = roadmap_cache;
-  Result<run::RunContext> context = run::RunContext::create(scene.scene, overrides);
+  // Building the body and the backend's world is part of the run: other threads go on meanwhile
+  // (the Scene is read-only, so sharing it needs no lock).
+  Result<run::RunContext> context = [&] {
+    const py::gil_scoped_release release;
+    return run::RunContext::create(scene.scene, overrides);
+  }();
   if (!context.ok()) raise_scene_error(context.diagnostics());
   Collector collector(on_step);
   context->set_interrupt(collector.interrupt());
