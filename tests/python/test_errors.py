@@ -4,6 +4,7 @@ import inspect
 import pathlib
 import pickle
 
+import numpy as np
 import pytest
 
 import softplan
@@ -145,6 +146,12 @@ def test_an_unknown_backend_is_a_located_scene_error(scenes, call):
     assert isinstance(caught.value, ValueError) and not isinstance(caught.value, OSError)
     (message,) = caught.value.diagnostics
     assert "physx" in message and "native" in message and "bullet" in message
+
+
+def test_numpy_values_are_accepted_as_override_values(scenes):
+    scene = softplan.load_scene(scenes / "narrow_gap.yaml")
+    edited = scene.with_overrides({"planner.seed": np.int64(7), "task.goal": np.array([1.0, 0, 0])})
+    assert edited.seed == 7 and edited.task["goal"] == (1.0, 0.0, 0.0)
 
 
 def test_path_like_scene_paths_are_accepted(scenes):

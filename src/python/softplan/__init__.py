@@ -50,6 +50,13 @@ def load_scene(path):
     return _softplan._load_scene(_os.fspath(path))
 
 
+def _plain(value):
+    """NumPy scalars and arrays as the Python numbers and lists JSON writes (a sweep's values)."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
+
+
 def _with_overrides(self, overrides):
     """A new Scene with keys set as if the file said so: {"body.stiffness": 500,
     "task.goal": [1.2, 0, 0], "obstacles.0.friction": 0.2}. Values are validated exactly as in
@@ -58,7 +65,7 @@ def _with_overrides(self, overrides):
         raise TypeError(f"overrides must be a mapping, not {type(overrides).__name__}")
     for key in overrides:
         _check_type("an override key", key, (str,), "a str")
-    pairs = [(key, _json.dumps(value)) for key, value in overrides.items()]
+    pairs = [(key, _json.dumps(value, default=_plain)) for key, value in overrides.items()]
     return self._with_overrides(pairs)
 
 
