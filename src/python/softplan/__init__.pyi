@@ -17,7 +17,7 @@ from ._softplan import Snapshot as Snapshot
 __version__: str
 __all__: List[str]
 
-StepRecord = Dict[str, Any]
+_StepRecord = Dict[str, Any]
 
 def load_scene(path: Union[str, os.PathLike[str]]) -> Scene: ...
 
@@ -49,7 +49,7 @@ def run(
     follower: Optional[str] = None,
     seed: Optional[int] = None,
     return_mode: str = "drive",
-    on_step: Optional[Callable[[StepRecord], object]] = None,
+    on_step: Optional[Callable[[_StepRecord], object]] = None,
     max_wall_seconds: Optional[float] = None,
     roadmap_cache: Union[str, os.PathLike[str], None] = None,
     *,

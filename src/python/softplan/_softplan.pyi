@@ -12,7 +12,7 @@ from ._errors import SceneIsADirectoryError as SceneIsADirectoryError
 
 __version__: str
 
-Vec3 = Tuple[float, float, float]
+_Vec3 = Tuple[float, float, float]
 
 class Scene:
     @property
@@ -88,7 +88,7 @@ class Simulator:
     @property
     def faces(self) -> NDArray[np.int32]: ...
     @property
-    def centroid(self) -> Vec3: ...
+    def centroid(self) -> _Vec3: ...
     @property
     def material(self) -> Dict[str, float]: ...
     @property
