@@ -91,8 +91,11 @@ def test_positions_agree_with_trajectory_and_frames(short_drop, cli, tmp_path):
 def test_record_arguments_are_checked(short_drop):
     scene = softplan.load_scene(short_drop)
     assert softplan.run(scene).nodes is None
-    for every in (0, -3, 1.5, True, "2"):
+    for every in (0, -3):
         with pytest.raises(ValueError, match="every"):
+            softplan.run(scene, record="nodes", every=every)
+    for every in (1.5, True, "2"):
+        with pytest.raises(TypeError, match="every"):
             softplan.run(scene, record="nodes", every=every)
     with pytest.raises(ValueError, match="record"):
         softplan.run(scene, record="pixels")
