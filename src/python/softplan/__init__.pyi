@@ -27,6 +27,9 @@ class NodeRecord:
     positions: NDArray[np.float64]
     velocities: Optional[NDArray[np.float64]]
     faces: NDArray[np.int32]
+    masses: NDArray[np.float64]
+    every: int
+    def __len__(self) -> int: ...
 
 class RunResult:
     report_json: str
@@ -55,6 +58,7 @@ def run(
     *,
     record: Optional[Literal["nodes", "nodes_and_velocities"]] = None,
     every: int = 1,
+    max_record_bytes: float = ...,
 ) -> RunResult: ...
 def read_nodes(path: Union[str, os.PathLike[str]]) -> NodeRecord: ...
 def render(
