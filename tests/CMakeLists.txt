@@ -61,3 +61,24 @@ if(SOFTPLAN_BUILD_PYTHON)
   set_tests_properties(python_bindings PROPERTIES LABELS python TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOFTPLAN_CLI=$<TARGET_FILE:softplan>;SOFTPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# One version (CMakeLists.txt's project VERSION) everywhere it is shown, and the Python package
+# as a pip user gets it: `pip install .` and `python3 -m build` (a fresh venv each, offline). The
+# pip builds compile with 2 jobs; SOFTPLAN_WERROR is passed on so that their flags match this
+# build's and ccache reuses its objects. The sdist step and pip both write
+# src/python/softplan.egg-info, hence the lock.
+if(NOT SOFTPLAN_SANITIZE)
+  add_test(NAME package_version
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/version_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/package_version
+            $<$<BOOL:${SOFTPLAN_BUILD_PYTHON}>:${SOFTPLAN_PYTHON}>)
+  set_tests_properties(package_version PROPERTIES LABELS package TIMEOUT 120)
+  foreach(_test pip_install build_sdist_wheel)
+    add_test(NAME package_${_test}
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/${_test}_test.sh ${PROJECT_SOURCE_DIR}
+              ${CMAKE_BINARY_DIR}/package_${_test})
+    set_tests_properties(package_${_test} PROPERTIES LABELS "package;python" TIMEOUT 1800
+      PROCESSORS 2 RESOURCE_LOCK softplan_egg_info
+      ENVIRONMENT "SOFTPLAN_CMAKE_ARGS=-DSOFTPLAN_WERROR=$<BOOL:${SOFTPLAN_WERROR}>")
+  endforeach()
+endif()

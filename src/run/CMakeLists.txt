@@ -16,7 +16,22 @@ add_library(softplan_run STATIC
   output_folder.cpp
   run_directory.cpp
   run_outputs.cpp
+  build_facts.cpp
 )
 target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim
   PRIVATE softplan_warnings nlohmann_json::nlohmann_json)
 target_include_directories(softplan_run PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# report.json's "build" object (build_facts.cpp): the library versions come from their headers,
+# the source revision from a file generated at every build (cmake/SourceRevision.cmake) that
+# changes only when the revision does.
+target_link_libraries(softplan_run PRIVATE softplan_ompl PkgConfig::BULLET assimp::assimp)
+set(_revision_source ${CMAKE_CURRENT_BINARY_DIR}/generated/source_revision.cpp)
+add_custom_target(softplan_source_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTEMPLATE=${PROJECT_SOURCE_DIR}/cmake/source_revision.cpp.in -DOUTPUT=${_revision_source}
+          -P ${PROJECT_SOURCE_DIR}/cmake/SourceRevision.cmake
+  BYPRODUCTS ${_revision_source}
+  VERBATIM)
+target_sources(softplan_run PRIVATE ${_revision_source})
+add_dependencies(softplan_run softplan_source_revision)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "run/build_facts.hpp"
 #include "run/report_names.hpp"
 #include "scene/scene_enums.hpp"
 #include "sim/backend_parts.hpp"
@@ -14,6 +15,15 @@ namespace softplan::run {
 namespace {
 
 using nlohmann::json;
+
+// What the run's program was built from and with; softplan's own version is softplan_version.
+json build_json() {
+  const BuildFacts facts = build_facts();
+  return {{"revision", facts.revision},
+          {"ompl", facts.ompl},
+          {"bullet", facts.bullet},
+          {"assimp", facts.assimp}};
+}
 
 json finite_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
@@ -185,6 +195,7 @@ std::string report_json(const RunResult& r) {
   json j;
   j["schema_version"] = kReportSchemaVersion;
   j["softplan_version"] = std::string(softplan_version());
+  j["build"] = build_json();
   j["kind"] = kReportKinds.name(r.planning ? ReportKind::kPlanning : ReportKind::kFree);
   j["outcome"] = kRunOutcomes.name(r.outcome);
   j["success"] = r.success();

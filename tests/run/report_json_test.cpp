@@ -36,6 +36,18 @@ TEST(ReportJson, CarriesSchemaAndSoftplanVersions) {
   EXPECT_FALSE(j.contains("planner"));
 }
 
+// The build facts come from the libraries' headers and the build's revision file: dotted numbers
+// of Debian 12's OMPL 1.5, Bullet 3.x and Assimp 5.x, and a revision that is never empty.
+TEST(ReportJson, CarriesTheBuildFacts) {
+  const nlohmann::json b = nlohmann::json::parse(report_json(RunResult{}))["build"];
+  ASSERT_TRUE(b.is_object());
+  EXPECT_EQ(b.size(), 4u) << b.dump();  // softplan's own version is softplan_version, once
+  EXPECT_EQ(b["ompl"].get<std::string>().rfind("1.5.", 0), 0u) << b.dump();
+  EXPECT_EQ(b["bullet"].get<std::string>().rfind("3.", 0), 0u) << b.dump();
+  EXPECT_EQ(b["assimp"].get<std::string>().rfind("5.", 0), 0u) << b.dump();
+  EXPECT_FALSE(b["revision"].get<std::string>().empty());
+}
+
 TEST(ReportJson, PlanningReportHasEachFactOnce) {
   const std::string text = report_json(planning_result());
   const nlohmann::json j = nlohmann::json::parse(text);
