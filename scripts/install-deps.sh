@@ -18,6 +18,7 @@ packages=(
   ffmpeg
   python3 python3-jsonschema python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
   python3-mypy
+  python3-venv python3-setuptools python3-wheel python3-build git
 )
 
 missing=()
