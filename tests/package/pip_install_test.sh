@@ -52,9 +52,11 @@ print(f"pip_install_test: {module.parent}: softplan {softplan.__version__},"
 PY
 
 show=$("$py" -m pip show softplan)
-echo "$show" | grep -qx "Version: $version" || { echo "$show"; echo "pip_install_test: pip show: no Version: $version"; exit 1; }
-echo "$show" | grep -qx "License: MIT" || { echo "$show"; echo "pip_install_test: pip show: no License: MIT"; exit 1; }
-"$py" -m pip show -f softplan | grep -qE 'softplan/_softplan\..*\.so$' ||
+grep -qx "Version: $version" <<< "$show" || { echo "$show"; echo "pip_install_test: pip show: no Version: $version"; exit 1; }
+grep -qx "License: MIT" <<< "$show" || { echo "$show"; echo "pip_install_test: pip show: no License: MIT"; exit 1; }
+# The listing is read whole first: grep -q stops at its first match and would break pip's pipe.
+files=$("$py" -m pip show -f softplan)
+grep -qE 'softplan/_softplan\..*\.so$' <<< "$files" ||
   { echo "pip_install_test: the extension module is not among the installed files"; exit 1; }
 
 "$py" -m pip uninstall -y softplan > "$work/pip-uninstall.log"
