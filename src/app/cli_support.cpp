@@ -8,6 +8,7 @@
 #include <limits>
 #include <string_view>
 
+#include "plan/planner_registry.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/scene/scene_loader.hpp"
 
@@ -70,6 +71,70 @@ std::string exit_code_help() {
          "  8  tunnelled: body nodes passed through an obstacle in a free run (tunnelled_nodes)\n"
          "  130  interrupted: SIGINT (the report is complete up to the interruption)\n"
          "  143  interrupted: SIGTERM (the report is complete up to the interruption)\n";
+}
+
+namespace {
+
+class PlainFlagFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_name(const CLI::Option* option, bool is_positional) const override {
+    std::string name = CLI::Formatter::make_option_name(option, is_positional);
+    // "--no-hud{false}": the braces hold the value the flag stores, never something to type.
+    for (std::size_t open = name.find('{'); open != std::string::npos; open = name.find('{')) {
+      const std::size_t close = name.find('}', open);
+      if (close == std::string::npos) break;
+      name.erase(open, close - open + 1);
+    }
+    return name;
+  }
+};
+
+void point_below(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->footer("Exit codes: see `softplan --help`.");
+    point_below(*sub);
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<CLI::Formatter> help_formatter() { return std::make_shared<PlainFlagFormatter>(); }
+
+void point_to_exit_codes(CLI::App& app) {
+  app.footer(exit_code_help());
+  point_below(app);
+}
+
+void add_verbosity_flags(CLI::App& cmd, Verbosity& verbosity, const std::string& quiet_keeps) {
+  CLI::Option* quiet =
+      cmd.add_flag("-q,--quiet", verbosity.quiet,
+                   "Errors and warnings only: no progress, summaries or notices" +
+                       (quiet_keeps.empty() ? std::string(" (the exit code says how it ended)")
+                                            : "; " + quiet_keeps + " still prints"));
+  cmd.add_flag("-v,--verbose", verbosity.verbose,
+               "Also how long each stage took (on stderr)")
+      ->excludes(quiet);
+}
+
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const Verbosity& verbosity) {
+  for (const Diagnostic& d : diagnostics) {
+    if (verbosity.quiet && d.severity == Severity::kNotice) continue;
+    std::fprintf(stderr, "%s\n", d.to_string().c_str());
+  }
+}
+
+StageClock::StageClock(std::string command, const Verbosity& verbosity)
+    : command_(std::move(command)),
+      verbose_(verbosity.verbose),
+      last_(std::chrono::steady_clock::now()) {}
+
+void StageClock::stage(const std::string& name) {
+  const auto now = std::chrono::steady_clock::now();
+  if (verbose_) {
+    std::fprintf(stderr, "softplan %s: %s: %.3f s\n", command_.c_str(), name.c_str(),
+                 std::chrono::duration<double>(now - last_).count());
+  }
+  last_ = now;
 }
 
 // ---- numeric flags ----
@@ -141,6 +206,18 @@ CLI::Validator finite_number(const NumberBounds& bounds) {
 CLI::Validator whole_number(std::int64_t min, std::int64_t max) {
   return {[min, max](std::string& text) { return check_whole_number(text, min, max); },
           "whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]"};
+}
+
+void add_planner_option(CLI::App& cmd, std::string& planner) {
+  std::vector<std::string> names;
+  for (const PlannerEntry& e : builtin_planners()) names.emplace_back(e.name);
+  cmd.add_option("--planner", planner, "Planner for scenes with a task (default: planner.type)")
+      ->check(CLI::IsMember(names));
+}
+
+void add_seed_option(CLI::App& cmd, std::optional<unsigned>& seed) {
+  cmd.add_option("--seed", seed, "Planner seed (default: planner.seed)")
+      ->transform(whole_number(0, std::numeric_limits<unsigned>::max()));
 }
 
 void add_gl_option(CLI::App& cmd, std::string& value, const std::string& when) {

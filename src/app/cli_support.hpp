@@ -2,8 +2,10 @@
 // Shared pieces of the CLI commands: printing diagnostics, the exit-code table, the CommandOutcome
 // each command's handler returns to main(), and the validators of numeric flags.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 
 namespace CLI {
 class App;
+class Formatter;
 class Validator;
 }  // namespace CLI
 
@@ -33,6 +36,38 @@ int strict_exit(bool strict, const std::vector<std::string>& warnings, int code)
 
 // The exit-code table as text, for --help and the README.
 std::string exit_code_help();
+
+// The help formatter of every command: flags read as plain flags (CLI11 alone writes a negated
+// flag's default into its name: `--no-hud{false}`).
+std::shared_ptr<CLI::Formatter> help_formatter();
+
+// The exit-code table is the top-level help's footer; every sub-command (and theirs) points to it
+// in one line instead of repeating it. Called once every command is registered.
+void point_to_exit_codes(CLI::App& app);
+
+// `-q/--quiet` and `-v/--verbose`, worded alike on every command that prints progress.
+struct Verbosity {
+  bool quiet = false;    // errors and warnings only: no progress, summaries or notices
+  bool verbose = false;  // also how long each stage took (stderr)
+};
+// `quiet_keeps`: what --quiet still prints on this command, for its help ("" = nothing on stdout).
+void add_verbosity_flags(CLI::App& cmd, Verbosity& verbosity, const std::string& quiet_keeps = {});
+
+// print_diagnostics, without the notices under --quiet.
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const Verbosity& verbosity);
+
+// With --verbose: "softplan COMMAND: STAGE: 0.123 s" on stderr, the time since the previous
+// stage (or since the clock was made).
+class StageClock {
+ public:
+  StageClock(std::string command, const Verbosity& verbosity);
+  void stage(const std::string& name);
+
+ private:
+  std::string command_;
+  bool verbose_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 // ---- numeric flags: checked like scene keys ----
 // Every floating-point flag takes a finite number within its bounds (CLI11's own PositiveNumber
@@ -72,6 +107,11 @@ std::string check_whole_number(std::string& text, std::int64_t min, std::int64_t
 // rewritten text and read "010" as 8).
 CLI::Validator finite_number(const NumberBounds& bounds = NumberBounds::any());
 CLI::Validator whole_number(std::int64_t min, std::int64_t max);
+
+// `--planner NAME` (the built-in planners) and `--seed N` (planner.seed and simulation.seed), the
+// same on `run` and `compare`; "" and no seed: the scene's own.
+void add_planner_option(CLI::App& cmd, std::string& planner);
+void add_seed_option(CLI::App& cmd, std::optional<unsigned>& seed);
 
 // `--gl osmesa|egl|auto` (render::kGlBackends) on `cmd`; `when` prefixes the help ("With
 // --frames: ").

@@ -1,8 +1,10 @@
-// `softplan compare SCENE [--backends native,bullet] [--out DIR]`: runs one scene on each backend
+// `softplan compare SCENE [--backends native,bullet] [--seed N] [--planner P] [--frames]
+// [--out DIR]`: runs one scene on each backend
 // through the run layer and prints a side-by-side table (outcome, simulated and wall time, steps
 // per second, final and minimum V/V0, max spring strain, max penetration; path length and replans
 // for a planning scene), and writes the same to DIR/compare.json (docs/compare.schema.json). Each
-// backend's run directory (report.json, trajectory.csv) is DIR/<backend>/. A backend that goes
+// backend's run directory (report.json, trajectory.csv; frames/ and frames.bin with --frames) is
+// DIR/<backend>/, the same as `softplan run --backend B --out DIR/B` writes. A backend that goes
 // unstable is a column that says so, not a crash; bad input exits 2 with the located error.
 
 #include <CLI/CLI.hpp>
@@ -19,13 +21,17 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/run_frames.hpp"
+#include "plan/planner_registry.hpp"
 #include "run/output_folder.hpp"
 #include "run/report_names.hpp"
 #include "run/run_directory.hpp"
 #include "run/run_outputs.hpp"
+#include "scene/scene_enums.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/base/version.hpp"
+#include "softplan/render/frame_log.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/scene/scene_loader.hpp"
@@ -49,9 +55,23 @@ constexpr const char* kCompareFileName = "compare.json";
 struct CompareArgs {
   std::string scene_path;
   std::string backends = "native,bullet";
-  std::string out_dir = "out/compare";
+  std::string out_dir;  // "" = runs/compare/<scene file stem>
   bool strict = false;
+  // The same meaning as on `run`: the scene's own when not given.
+  std::optional<unsigned> seed;
+  std::string planner;
+  bool frames = false;
+  std::string gl = "auto";
+  Verbosity verbosity;
 };
+
+// The comparison's folder: --out, or runs/compare/<scene file stem>.
+std::string compare_folder(const CompareArgs& args) {
+  if (!args.out_dir.empty()) return args.out_dir;
+  return (std::filesystem::path("runs") / "compare" /
+          std::filesystem::path(args.scene_path).stem())
+      .string();
+}
 
 // One column of the table: a backend's run.
 struct BackendColumn {
@@ -208,26 +228,67 @@ std::vector<Diagnostic> check_backends(const std::vector<std::string>& backends,
 }
 
 // One backend's run into DIR/<backend>/; the exit code when it could not be made.
-std::optional<int> run_backend(const Scene& scene, const std::string& name,
-                               const std::string& out_dir, BackendColumn& column) {
-  column.backend = name;
+// What DIR/<backend>/ holds: what `run` writes there with the same flags.
+std::vector<std::string> backend_outputs(const CompareArgs& args) {
+  std::vector<std::string> names{kReportFileName, kTrajectoryFileName};
+  if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
+  return names;
+}
+
+// A frame-writing failure: the scene's camera is bad input; anything else is the environment's.
+int frames_failure(const std::vector<Diagnostic>& diagnostics) {
+  print_diagnostics(diagnostics);
+  const bool camera = std::any_of(diagnostics.begin(), diagnostics.end(), [](const Diagnostic& d) {
+    return d.severity == Severity::kError && d.key.rfind("render.camera", 0) == 0;
+  });
+  return to_int(camera ? ExitCode::kBadInput : ExitCode::kInternalError);
+}
+
+run::RunOverrides backend_overrides(const CompareArgs& args, const std::string& name) {
   run::RunOverrides overrides;
   overrides.backend = name;
-  Result<run::RunContext> context = run::RunContext::create(scene, overrides);
-  print_diagnostics(context.diagnostics());
+  overrides.seed = args.seed;
+  if (!args.planner.empty()) overrides.planner = kPlannerKinds.parse(args.planner);
+  return overrides;
+}
+
+std::optional<int> run_backend(const Scene& scene, const CompareArgs& args,
+                               const std::string& name, const std::string& out_dir,
+                               BackendColumn& column) {
+  column.backend = name;
+  Result<run::RunContext> context =
+      run::RunContext::create(scene, backend_overrides(args, name));
+  print_diagnostics(context.diagnostics(), args.verbosity);
   if (!context.ok()) return to_int(ExitCode::kBadInput);
   std::string error;
   const std::string dir = (std::filesystem::path(out_dir) / name).string();
   // A folder of softplan's own inside the comparison's, with its own manifest.
-  const FolderStatus sub =
-      claim_output_folder(dir, /*chosen=*/false, {kReportFileName, kTrajectoryFileName}, error);
+  const FolderStatus sub = claim_output_folder(dir, /*chosen=*/false, backend_outputs(args), error);
   if (sub != FolderStatus::kOk) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(sub == FolderStatus::kRefused ? ExitCode::kBadInput : ExitCode::kInternalError);
   }
-  if (!run_into_directory(context.value(), {}, dir, {}, column.result, error)) {
+  std::unique_ptr<RunFrames> frames;
+  std::vector<run::RunObserver*> observers;
+  if (args.frames) {
+    FrameOptions options;
+    options.gl = *render::kGlBackends.parse(args.gl);
+    Result<std::unique_ptr<RunFrames>> made = RunFrames::create(context.value(), dir, options);
+    if (!made) return frames_failure(made.diagnostics());
+    frames = std::move(made).value();
+    observers.push_back(frames.get());
+  }
+  StageClock clock("compare", args.verbosity);
+  if (!run_into_directory(context.value(), {}, dir, observers, column.result, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
+  }
+  clock.stage(name + ": run");
+  if (frames) {
+    Result<std::string> done = frames->finish();
+    if (!done) return frames_failure(done.diagnostics());
+    if (!args.verbosity.quiet) std::printf("%s frames: %s\n", name.c_str(), done->c_str());
+    clock.stage(name + ": finish the frames");
   }
   if (column.result.outcome == run::RunOutcome::kBadInput) {
     // The task's start or goal is not clear of the obstacles: the scene is at fault.
@@ -240,9 +301,14 @@ std::optional<int> run_backend(const Scene& scene, const std::string& name,
 
 int run_compare(const CompareArgs& args) {
   Result<Scene> loaded = load_scene(args.scene_path);
-  print_diagnostics(loaded.diagnostics());
+  print_diagnostics(loaded.diagnostics(), args.verbosity);
   if (!loaded.ok()) return to_int(ExitCode::kBadInput);
   const Scene& scene = loaded.value();
+  if (!scene.task && !args.planner.empty()) {
+    print_flag_notice("compare", "--planner",
+                      "has no effect on a scene without a task (a free run); ignored");
+  }
+  const std::string out_dir = compare_folder(args);
 
   const std::vector<std::string> backends = split_backends(args.backends);
   const std::vector<Diagnostic> errors = check_backends(backends, scene);
@@ -257,28 +323,29 @@ int run_compare(const CompareArgs& args) {
   std::string claim_error;
   std::vector<std::string> outputs{kCompareFileName};
   outputs.insert(outputs.end(), backends.begin(), backends.end());
-  if (!directory.claim(args.out_dir, outputs, claim_error)) {
+  if (!directory.claim(out_dir, outputs, claim_error)) {
     std::fprintf(stderr, "softplan: %s\n", claim_error.c_str());
     return to_int(directory.refused() ? ExitCode::kBadInput : ExitCode::kInternalError);
   }
   std::vector<BackendColumn> columns;
   for (const std::string& name : backends) {
     BackendColumn column;
-    if (const std::optional<int> failed = run_backend(scene, name, args.out_dir, column))
+    if (const std::optional<int> failed = run_backend(scene, args, name, out_dir, column))
       return *failed;
     columns.push_back(std::move(column));
   }
 
-  print_table(scene, columns);
+  if (!args.verbosity.quiet) print_table(scene, columns);
   std::string error;
   const std::string text =
       to_json(scene, columns).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  if (!write_text_file(args.out_dir, kCompareFileName, text, error)) {
+  if (!write_text_file(out_dir, kCompareFileName, text, error)) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
-  std::printf("wrote %s\n",
-              (std::filesystem::path(args.out_dir) / kCompareFileName).string().c_str());
+  if (!args.verbosity.quiet) {
+    std::printf("wrote %s\n", (std::filesystem::path(out_dir) / kCompareFileName).string().c_str());
+  }
   std::vector<std::string> warnings;
   for (const BackendColumn& c : columns) {
     for (const std::string& w : c.result.warnings) warnings.push_back(c.backend + ": " + w);
@@ -294,9 +361,18 @@ void register_compare_command(CLI::App& app, CommandContext& context) {
       "compare", "Run one scene on each backend and print the results side by side");
   cmd->add_option("scene", args->scene_path, "Scene YAML file")->required();
   cmd->add_option("--backends", args->backends, "Comma-separated backends (default native,bullet)");
-  cmd->add_option("--out", args->out_dir, "Folder for compare.json (default out/compare)");
+  cmd->add_option("--out", args->out_dir,
+                  "Folder for compare.json and each backend's run folder DIR/<backend>/ "
+                  "(default: runs/compare/<scene name>)");
+  add_seed_option(*cmd, args->seed);
+  add_planner_option(*cmd, args->planner);
+  cmd->add_flag("--frames", args->frames,
+                "Render each backend's run as `softplan run --frames` does: DIR/<backend>/frames/ "
+                "and DIR/<backend>/frames.bin");
+  add_gl_option(*cmd, args->gl, "With --frames: ");
   cmd->add_flag("--strict", args->strict,
                 "Exit 2 when any backend's run had warnings (compare.json lists them)");
+  add_verbosity_flags(*cmd, args->verbosity);
   cmd->callback([args, &context] { context.exit_code = run_compare(*args); });
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/cli_support.hpp"
+#include "app/run_frames.hpp"
 #include "run/output_folder.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/frame_log.hpp"
@@ -28,7 +29,9 @@ using run::claim_output_folder;
 using run::FolderStatus;
 namespace {
 
-constexpr const char* kRenderVideoName = "video.mp4";
+// The video has the name `run --frames --video` gives it (a folder an earlier version wrote lists
+// its video.mp4 in its manifest, so it is still softplan's and is accepted as it is).
+constexpr const char* kRenderVideoName = kRunVideoName;
 
 struct RenderArgs {
   std::string run_dir;
@@ -48,6 +51,7 @@ struct RenderArgs {
   bool no_hud = false;
   bool translucent = false;
   std::string gl = "auto";
+  Verbosity verbosity;
   std::vector<std::string> given;  // the flags on the command line
 
   [[nodiscard]] bool has(const std::string& flag) const {
@@ -238,16 +242,26 @@ int run_render(const RenderArgs& args) {
   if (!summary.ok()) return fail(ExitCode::kInternalError, summary.diagnostics());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  print_render_notices(summary.value(), log->truncated(), log_path);
-  std::printf("rendered %zu frames (%dx%d) to %s in %.2f s (%.1f frames/s)\n", summary->png_files,
+  if (args.verbosity.verbose) {
+    std::fprintf(stderr, "softplan render: draw and write the frames: %.3f s\n", seconds);
+  }
+  if (!args.verbosity.quiet) print_render_notices(summary.value(), log->truncated(), log_path);
+  if (!args.verbosity.quiet) {
+    std::printf("rendered %zu frames (%dx%d) to %s in %.2f s (%.1f frames/s)\n", summary->png_files,
               scene.render.width, scene.render.height, out_dir.c_str(), seconds,
-              seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
+                seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
+  }
 
   if (args.video) {
     const std::string mp4 = (fs::path(out_dir) / kRenderVideoName).string();
     Result<std::string> video = render::encode_video(out_dir, fps, mp4);
     if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
-    std::printf("wrote %s\n", video->c_str());
+    if (args.verbosity.verbose) {
+      const double total =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "softplan render: encode the video: %.3f s\n", total - seconds);
+    }
+    if (!args.verbosity.quiet) std::printf("wrote %s\n", video->c_str());
   }
   return to_int(ExitCode::kSuccess);
 }
@@ -283,7 +297,7 @@ void register_render_command(CLI::App& app, CommandContext& context) {
                 "Draw the roadmap, planned path, active milestone and removed edges");
   cmd->add_flag("--no-grid", args->no_grid, "Leave out the ground grid");
   cmd->add_flag("--no-bounds", args->no_bounds, "Leave out the world bounds box");
-  cmd->add_flag("--video", args->video, "Also write OUT/video.mp4 with ffmpeg (when on PATH)");
+  cmd->add_flag("--video", args->video, "Also write OUT/run.mp4 with ffmpeg (when on PATH)");
   cmd->add_flag("--translucent", args->translucent,
                 "Draw obstacles at 35 % opacity over the body (a wall in front of it hides "
                 "nothing)");
@@ -291,6 +305,7 @@ void register_render_command(CLI::App& app, CommandContext& context) {
                 "Leave out the strain colour bar and the heads-up line (time, V/V0, strain, "
                 "replans, segment)");
   add_gl_option(*cmd, args->gl);
+  add_verbosity_flags(*cmd, args->verbosity);
   on_command(*cmd, context, [args](std::vector<std::string> given) {
     args->given = std::move(given);
     return run_render(*args);

@@ -63,6 +63,7 @@ struct RunArgs {
   bool strict = false;
   std::string gl = "auto";
   FrameOptions frame_options;
+  Verbosity verbosity;
   std::vector<std::string> given;  // the flags on the command line (for the notices below)
 
   [[nodiscard]] bool has(const std::string& flag) const {
@@ -149,11 +150,11 @@ void print_ending(const run::RunResult& r) {
 
 // The run's own exit code stands; a frame-writing failure after it is reported and turns a
 // success into an internal error (the requested output is missing).
-int finish_frames(RunFrames* frames, int code) {
+int finish_frames(RunFrames* frames, int code, bool quiet = false) {
   if (frames == nullptr) return code;
   Result<std::string> done = frames->finish();
   if (done) {
-    std::printf("frames: %s\n", done.value().c_str());
+    if (!quiet) std::printf("frames: %s\n", done.value().c_str());
     return code;
   }
   print_diagnostics(done.diagnostics());
@@ -197,15 +198,18 @@ void print_late_warnings(const run::RunResult& result, std::size_t known) {
 }
 
 int run_command(const RunArgs& args) {
+  StageClock clock("run", args.verbosity);
   Result<Scene> scene = load_scene(args.scene_path);
-  print_diagnostics(scene.diagnostics());
+  clock.stage("load the scene");
+  print_diagnostics(scene.diagnostics(), args.verbosity);
   if (!scene.ok()) return to_int(ExitCode::kBadInput);
   print_ignored_flags(args, scene.value());
   run::RunOverrides overrides = args.overrides;
   if (!args.planner.empty()) overrides.planner = kPlannerKinds.parse(args.planner);
   if (!args.follower.empty()) overrides.follower = kFollowerKinds.parse(args.follower);
   Result<run::RunContext> context = run::RunContext::create(std::move(scene).value(), overrides);
-  print_diagnostics(context.diagnostics());
+  clock.stage("set up the simulator");
+  print_diagnostics(context.diagnostics(), args.verbosity);
   if (!context.ok()) return to_int(ExitCode::kBadInput);
   // The warnings printed above are known before the run: strict refuses to start it.
   if (args.strict && !context->warnings().empty()) {
@@ -245,7 +249,9 @@ int run_command(const RunArgs& args) {
   const std::optional<TaskSettings>& task = context->scene().task;
   std::optional<ProgressLine> progress;
   ProgressLog progress_log;  // not a terminal: a plain line every 5 s
-  if (isatty(fileno(stderr)) == 0) {
+  if (args.verbosity.quiet) {
+    // No progress at all.
+  } else if (isatty(fileno(stderr)) == 0) {
     observers.push_back(&progress_log);
   } else if (task) {
     observers.push_back(&progress.emplace(task->goal));
@@ -260,11 +266,13 @@ int run_command(const RunArgs& args) {
     std::fprintf(stderr, "softplan: %s\n", error.c_str());
     return finish_frames(frames.get(), to_int(ExitCode::kInternalError));
   }
-  print_summary(result, out_dir);
+  clock.stage("run");
+  if (!args.verbosity.quiet) print_summary(result, out_dir);
   print_ending(result);
   print_late_warnings(result, context->warnings().size());
-  return strict_exit(args.strict, result.warnings,
-                     finish_frames(frames.get(), result.exit_status()));
+  const int code = finish_frames(frames.get(), result.exit_status(), args.verbosity.quiet);
+  if (frames) clock.stage("finish the frames");
+  return strict_exit(args.strict, result.warnings, code);
 }
 
 }  // namespace
@@ -285,14 +293,11 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   auto names = [](const std::vector<std::string_view>& list) {
     return std::vector<std::string>(list.begin(), list.end());
   };
-  cmd->add_option("--planner", args->planner,
-                  "Planner for scenes with a task (default: planner.type)")
-      ->check(CLI::IsMember(part_names(builtin_planners())));
+  add_planner_option(*cmd, args->planner);
   cmd->add_option("--follower", args->follower,
                   "Path follower for scenes with a task (default: follower.type)")
       ->check(CLI::IsMember(part_names(builtin_followers())));
-  cmd->add_option("--seed", args->overrides.seed, "Planner seed (default: planner.seed)")
-      ->transform(whole_number(0, std::numeric_limits<unsigned>::max()));
+  add_seed_option(*cmd, args->overrides.seed);
   cmd->add_option("--return", args->return_mode,
                   "After a broken segment: drive the body back to the last valid milestone, or "
                   "restore the snapshot taken there")
@@ -335,6 +340,7 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                 "Exit 2 when the run would be only approximate (its warnings: a backend's capped "
                 "stiffness, inflation beyond Bullet's calibration, sub-stepping); setup warnings "
                 "stop it before it starts");
+  add_verbosity_flags(*cmd, args->verbosity);
   on_command(*cmd, context, [args](std::vector<std::string> given) {
     args->given = std::move(given);
     return run_command(*args);

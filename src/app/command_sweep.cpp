@@ -47,10 +47,10 @@ using sweep::write_sweep_outputs;
 
 struct SweepArgs {
   std::string spec_path;
-  std::string out_dir;  // "" = sweeps/<spec name>
+  std::string out_dir;  // "" = runs/sweep/<spec name>
   int jobs = 0;         // 0 = every core
   bool plots = true;
-  bool quiet = false;
+  Verbosity verbosity;
   bool slurm = false;
   bool dry_run = false;
   SlurmOptions slurm_options;
@@ -59,8 +59,9 @@ struct SweepArgs {
 };
 
 std::string sweep_dir(const SweepArgs& args, const sweep::SweepPlan& plan) {
-  return args.out_dir.empty() ? (std::filesystem::path("sweeps") / plan.name).string()
-                              : args.out_dir;
+  return args.out_dir.empty()
+             ? (std::filesystem::path("runs") / "sweep" / plan.name).string()
+             : args.out_dir;
 }
 
 // Slurm refuses array indices past MaxArraySize - 1; 1001 is its default.
@@ -103,7 +104,7 @@ int run_array_task(const SweepArgs& args, const sweep::SweepPlan& plan, const st
     return to_int(ExitCode::kBadInput);
   }
   const InterruptGuard interrupt;
-  SweepRunOptions options{args.jobs > 0 ? args.jobs : 1, args.quiet, interrupt.flag()};
+  SweepRunOptions options{args.jobs > 0 ? args.jobs : 1, args.verbosity.quiet, interrupt.flag()};
   const SweepRunCounts counts =
       execute_runs(plan, sweep::chunk_runs(plan, task, chunk), dir, options);
   std::printf("array task %d: %zu runs finished, %zu already done, %zu failed\n", args.array_task,
@@ -179,8 +180,9 @@ int run_local(const SweepArgs& args, const sweep::SweepPlan& plan, const std::st
     std::fprintf(stderr, "softplan sweep: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
+  StageClock clock("sweep", args.verbosity);
   const InterruptGuard interrupt;
-  SweepRunOptions options{args.jobs > 0 ? args.jobs : available_cores(), args.quiet,
+  SweepRunOptions options{args.jobs > 0 ? args.jobs : available_cores(), args.verbosity.quiet,
                           interrupt.flag()};
   const SweepRunCounts counts = execute_runs(
       plan,
@@ -190,9 +192,11 @@ int run_local(const SweepArgs& args, const sweep::SweepPlan& plan, const std::st
         return all;
       }(),
       dir, options);
+  clock.stage("runs");
   if (counts.skipped > 0)
     std::printf("%zu of %zu runs were already finished (kept)\n", counts.skipped, plan.runs.size());
   const int aggregated = aggregate(plan, dir, args.plots);
+  clock.stage("tables and plots");
   const int code = exit_for(counts);
   return code != to_int(ExitCode::kSuccess) ? code : aggregated;
 }
@@ -205,10 +209,10 @@ int sweep_command(const SweepArgs& args) {
     return to_int(ExitCode::kBadInput);
   }
   Result<sweep::SweepSpec> spec = sweep::load_sweep_spec(args.spec_path);
-  print_diagnostics(spec.diagnostics());
+  print_diagnostics(spec.diagnostics(), args.verbosity);
   if (!spec.ok()) return to_int(ExitCode::kBadInput);
   Result<sweep::SweepPlan> plan = sweep::plan_sweep(spec.value());
-  print_diagnostics(plan.diagnostics());
+  print_diagnostics(plan.diagnostics(), args.verbosity);
   if (!plan.ok()) return to_int(ExitCode::kBadInput);
   const std::string dir = sweep_dir(args, plan.value());
   if (args.array_task >= 0) return run_array_task(args, plan.value(), dir);
@@ -270,11 +274,12 @@ void register_sweep_command(CLI::App& app, CommandContext& context) {
       "Run a sweep spec's runs (scenes x backends x planners x ... x seeds) on local processes or "
       "a Slurm cluster; writes DIR/sweep.csv, summary.md, ompl/*.log and plots/");
   cmd->add_option("spec", args->spec_path, "Sweep spec YAML file (docs/sweeps.md)");
-  cmd->add_option("--out", args->out_dir, "Output folder (default: sweeps/<spec name>)");
+  cmd->add_option("--out", args->out_dir, "Output folder (default: runs/sweep/<spec name>)");
   cmd->add_option("-j,--jobs", args->jobs, "Runs at once (default: every core)")
       ->transform(whole_number(1, 4096));
   cmd->add_flag("!--no-plots", args->plots, "Skip the gnuplot PNGs");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
+  // The result table is what a sweep is run for (and what scripts read from its stdout).
+  add_verbosity_flags(*cmd, args->verbosity, "the final summary table");
   add_slurm_options(cmd, *args);
   CLI::App* collect = cmd->add_subcommand(
       "collect", "Aggregate a sweep's folder (also a partial one) into its tables and logs");

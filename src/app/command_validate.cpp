@@ -34,39 +34,77 @@ std::vector<Diagnostic> camera_notices(const Scene& scene) {
   return notices;
 }
 
+// The loader's notice of what each mesh obstacle was repaired into: the summary line below says it
+// with the triangle count, so validate prints it there once instead of twice.
+bool restated_by_summary(const Diagnostic& d, const Scene& scene) {
+  if (d.severity != Severity::kNotice) return false;
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
+    const Obstacle& o = scene.obstacles[k];
+    if (o.kind != ObstacleKind::kMesh) continue;
+    const std::string repairs = describe_repairs(o.mesh_repairs);
+    if (d.key == "obstacles[" + std::to_string(k) + "].path" && d.message.size() >= repairs.size() &&
+        d.message.compare(d.message.size() - repairs.size(), repairs.size(), repairs) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<Diagnostic> without_restated(const Result<Scene>& scene) {
+  if (!scene.ok()) return scene.diagnostics();
+  std::vector<Diagnostic> kept;
+  for (const Diagnostic& d : scene.diagnostics()) {
+    if (!restated_by_summary(d, scene.value())) kept.push_back(d);
+  }
+  return kept;
+}
+
+void print_summary(const std::string& path, const Scene& scene) {
+  std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
+              scene.obstacles.size(), scene.body.mesh.vertices.size(),
+              scene.task ? ", with task" : "");
+  // What each mesh obstacle turned out to be, and what was repaired on the way.
+  for (const Obstacle& o : scene.obstacles) {
+    if (o.kind != ObstacleKind::kMesh) continue;
+    std::printf("  %s (%s): %zu triangles; %s\n", o.name.c_str(), o.mesh_path.c_str(),
+                o.mesh.faces.size(), describe_repairs(o.mesh_repairs).c_str());
+  }
+}
+
+// One scene file: true when it is valid.
+bool validate_file(const std::string& path, const Verbosity& verbosity) {
+  StageClock clock("validate", verbosity);
+  Result<Scene> scene = load_scene(path);
+  clock.stage(path + ": load");
+  print_diagnostics(without_restated(scene), verbosity);
+  if (!scene.ok()) {
+    std::printf("%s: INVALID\n", path.c_str());
+    return false;
+  }
+  const std::vector<Diagnostic> problems = run::check_runnable(scene.value());
+  clock.stage(path + ": runnability checks");
+  print_diagnostics(problems, verbosity);
+  if (has_errors(problems)) {
+    std::printf("%s: INVALID\n", path.c_str());
+    return false;
+  }
+  print_diagnostics(camera_notices(scene.value()), verbosity);
+  if (!verbosity.quiet) print_summary(path, scene.value());
+  return true;
+}
+
 }  // namespace
 
 void register_validate_command(CLI::App& app, CommandContext& context) {
   auto files = std::make_shared<std::vector<std::string>>();
+  auto verbosity = std::make_shared<Verbosity>();
   CLI::App* cmd = app.add_subcommand("validate", "Check scene files; exit 2 if any is invalid");
   cmd->add_option("scenes", *files, "Scene YAML files")->required();
-  cmd->callback([files, &context] {
+  add_verbosity_flags(*cmd, *verbosity);
+  cmd->callback([files, verbosity, &context] {
     int invalid = 0;
     for (const std::string& path : *files) {
-      Result<Scene> scene = load_scene(path);
-      print_diagnostics(scene.diagnostics());
-      if (scene.ok()) {
-        const std::vector<Diagnostic> problems = run::check_runnable(scene.value());
-        print_diagnostics(problems);
-        if (has_errors(problems)) {
-          ++invalid;
-          std::printf("%s: INVALID\n", path.c_str());
-          continue;
-        }
-        print_diagnostics(camera_notices(scene.value()));
-        std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
-                    scene->obstacles.size(), scene->body.mesh.vertices.size(),
-                    scene->task ? ", with task" : "");
-        // What each mesh obstacle turned out to be, and what was repaired on the way.
-        for (const Obstacle& o : scene->obstacles) {
-          if (o.kind != ObstacleKind::kMesh) continue;
-          std::printf("  %s (%s): %zu triangles; %s\n", o.name.c_str(), o.mesh_path.c_str(),
-                      o.mesh.faces.size(), describe_repairs(o.mesh_repairs).c_str());
-        }
-      } else {
-        ++invalid;
-        std::printf("%s: INVALID\n", path.c_str());
-      }
+      if (!validate_file(path, *verbosity)) ++invalid;
     }
     if (invalid > 0) context.exit_code = to_int(ExitCode::kBadInput);
   });

@@ -42,6 +42,7 @@ struct ViewArgs {
   std::string scene_path;  // default: the path the log records
   int width = 0;           // the camera's aspect; 0: the scene's render size
   int height = 0;
+  Verbosity verbosity;
 };
 
 int fail(ExitCode code, const std::vector<Diagnostic>& diagnostics) {
@@ -130,6 +131,7 @@ std::vector<std::string> view_outputs() {
 }
 
 int view_command(const ViewArgs& args) {
+  StageClock clock("view", args.verbosity);
   Result<LoadedLog> log = read_log(args.run_dir);
   if (!log.ok()) return fail(ExitCode::kBadInput, log.diagnostics());
   std::optional<Scene> scene = load_logged_scene(log->header.scene_path, args.scene_path, "view");
@@ -148,6 +150,7 @@ int view_command(const ViewArgs& args) {
       *scene, log->header, log->frames, log->overlay.get(), camera.value(), aspect);
   if (!glb.ok())
     return fail(ExitCode::kBadInput, glb.diagnostics());  // the log holds what glTF cannot
+  clock.stage("read the frame log and build run.glb");
   // What was left out of it (non-finite overlay points): about the log, not the scene.
   for (Diagnostic& d : glb.diagnostics())
     d.where = SourceLocation{(fs::path(args.run_dir) / render::kFrameLogFileName).string(), 0, 0};
@@ -180,6 +183,8 @@ int view_command(const ViewArgs& args) {
     std::fprintf(stderr, "softplan view: %s\n", error.c_str());
     return to_int(ExitCode::kInternalError);
   }
+  clock.stage("write view/");
+  if (args.verbosity.quiet) return to_int(ExitCode::kSuccess);
   std::printf(
       "view: %s (%zu frames, run.glb %.1f MB; open it in a browser, or run.glb in "
       "Blender)\n",
@@ -205,6 +210,7 @@ void register_view_command(CLI::App& app, CommandContext& context) {
       ->transform(whole_number(1, 16384));
   cmd->add_option("--height", args->height, "Aspect of the initial view: height")
       ->transform(whole_number(1, 16384));
+  add_verbosity_flags(*cmd, args->verbosity);
   cmd->callback([args, &context] { context.exit_code = view_command(*args); });
 }
 

@@ -29,7 +29,7 @@ bool reject_unknown_command(const CLI::App& app, int argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace softplan;
   CLI::App app{"softplan — motion planning for physically simulated soft bodies"};
-  app.footer(app::exit_code_help());
+  app.formatter(app::help_formatter());
   app.require_subcommand(1);
   app.set_version_flag("--version", "softplan " + std::string(softplan_version()));
   app::CommandContext context;
@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   app::register_compare_command(app, context);
   app::register_sweep_command(app, context);
   app::register_view_command(app, context);
+  app::point_to_exit_codes(app);
   if (reject_unknown_command(app, argc, argv)) return to_int(ExitCode::kBadInput);
   try {
     app.parse(argc, argv);

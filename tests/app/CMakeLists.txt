@@ -35,3 +35,8 @@ set_tests_properties(app_sweep_slurm PROPERTIES LABELS "sweep;slurm" TIMEOUT 900
 # `softplan view`: the replay page in headless Chromium and its GLB.
 softplan_add_test(app_view_cli_tests SOURCES view_cli_test.cpp LIBS softplan_render)
 add_dependencies(app_view_cli_tests softplan)
+
+# What every command shares: help text, the exit-code pointer, -q/-v, default folders, the video
+# name, validate's mesh summaries.
+softplan_add_test(app_cli_conventions_tests SOURCES cli_conventions_test.cpp LIBS softplan_base)
+add_dependencies(app_cli_conventions_tests softplan)

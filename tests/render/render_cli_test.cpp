@@ -132,7 +132,7 @@ TEST_F(RenderCommand, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("ffmpeg was not found on PATH"), std::string::npos) << run.output;
   EXPECT_TRUE(fs::exists(out / frame_file_name(2)));
-  EXPECT_FALSE(fs::exists(out / "video.mp4"));
+  EXPECT_FALSE(fs::exists(out / "run.mp4"));
 }
 
 TEST(RenderCommandInput, MissingLogOrSceneIsBadInput) {

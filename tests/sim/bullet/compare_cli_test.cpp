@@ -198,5 +198,68 @@ TEST_F(CompareCli, PlanningSceneReportsPathLengthAndReplans) {
   }
 }
 
+// --seed, --planner and --frames mean what they mean on `run`: each backend's row and run folder
+// are what `softplan run --backend B` with the same flags gives.
+TEST_F(CompareCli, SeedPlannerAndFramesAreRunsOwn) {
+  // narrow_gap with a 162-node body and a short time limit: a planning run of a few seconds.
+  const std::string scene = edited_scene("narrow_gap.yaml", {{"level: 3", "level: 2"}});
+  const std::string flags = " --seed 11 --planner rrt_connect";
+  const CommandResult r = run_cli("compare " + shell_quote(scene) + flags + " --frames" + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = read_compare_json();
+  ASSERT_EQ(j["backends"].size(), 2u);
+  for (const nlohmann::json& row : j["backends"]) {
+    const std::string backend = row["backend"].get<std::string>();
+    const fs::path alone = dir_ / ("run_" + backend);
+    const CommandResult single = run_cli("run " + shell_quote(scene) + " --backend " + backend +
+                                         flags + " --out " + shell_quote(alone.string()));
+    ASSERT_EQ(single.exit_code, 0) << single.output;
+    std::ifstream in(alone / "report.json");
+    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+    ASSERT_TRUE(report.is_object());
+    EXPECT_EQ(report["seed"], 11);
+    EXPECT_EQ(report["planner"], "rrt_connect");
+    for (const char* key : {"outcome", "steps", "replans", "path_length", "final_volume_ratio",
+                            "min_volume_ratio", "max_spring_strain", "max_penetration",
+                            "simulated_seconds", "tunnelled_nodes"}) {
+      EXPECT_EQ(row[key], report[key]) << backend << ": " << key;
+    }
+    // The backend's own report in the comparison says the same seed and planner.
+    std::ifstream own_in(dir_ / "out" / backend / "report.json");
+    const nlohmann::json own = nlohmann::json::parse(own_in, nullptr, false);
+    EXPECT_EQ(own["seed"], 11) << backend;
+    EXPECT_EQ(own["planner"], "rrt_connect") << backend;
+    EXPECT_EQ(own["steps"], report["steps"]) << backend;
+    // --frames: each backend's frames and frame log in its own folder.
+    EXPECT_TRUE(fs::exists(dir_ / "out" / backend / "frames.bin")) << backend;
+    EXPECT_TRUE(fs::exists(dir_ / "out" / backend / "frames" / "frame_00000.png")) << backend;
+    EXPECT_NE(r.output.find(backend + " frames: "), std::string::npos) << r.output;
+  }
+  // A different planner reaches both runs: the other planner's rows differ or the report says so.
+  const CommandResult prm =
+      run_cli("compare " + shell_quote(scene) + " --seed 11 --planner prm" + out_arg());
+  ASSERT_EQ(prm.exit_code, 0) << prm.output;
+  for (const char* backend : {"native", "bullet"}) {
+    std::ifstream in(dir_ / "out" / backend / "report.json");
+    const nlohmann::json own = nlohmann::json::parse(in, nullptr, false);
+    EXPECT_EQ(own["planner"], "prm") << backend;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / backend / "frames.bin")) << backend;
+  }
+}
+
+TEST_F(CompareCli, PlannerOnAFreeRunIsANotice) {
+  const std::string scene =
+      edited_scene("drop_low_pressure.yaml", {{"max_time: 3.0", "max_time: 0.05"}});
+  const CommandResult r = run_cli("compare " + shell_quote(scene) +
+                                  " --backends native --planner prm --seed 3" + out_arg());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("notice: --planner: has no effect on a scene without a task"),
+            std::string::npos)
+      << r.output;
+  const CommandResult typo =
+      run_cli("compare " + shell_quote(scene) + " --planner prn" + out_arg());
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+}
+
 }  // namespace
 }  // namespace softplan
