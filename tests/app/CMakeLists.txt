@@ -40,3 +40,9 @@ add_dependencies(app_view_cli_tests softplan)
 # name, validate's mesh summaries.
 softplan_add_test(app_cli_conventions_tests SOURCES cli_conventions_test.cpp LIBS softplan_base)
 add_dependencies(app_cli_conventions_tests softplan)
+
+# The README's Commands block, run as written in a scratch folder (all but `bench`).
+add_test(NAME app_readme_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.sh $<TARGET_FILE:softplan>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(app_readme_commands PROPERTIES LABELS app TIMEOUT 300)
