@@ -111,8 +111,7 @@ void add_verbosity_flags(CLI::App& cmd, Verbosity& verbosity, const std::string&
                    "Errors and warnings only: no progress, summaries or notices" +
                        (quiet_keeps.empty() ? std::string(" (the exit code says how it ended)")
                                             : "; " + quiet_keeps + " still prints"));
-  cmd.add_flag("-v,--verbose", verbosity.verbose,
-               "Also how long each stage took (on stderr)")
+  cmd.add_flag("-v,--verbose", verbosity.verbose, "Also how long each stage took (on stderr)")
       ->excludes(quiet);
 }
 

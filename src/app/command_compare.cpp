@@ -68,8 +68,7 @@ struct CompareArgs {
 // The comparison's folder: --out, or runs/compare/<scene file stem>.
 std::string compare_folder(const CompareArgs& args) {
   if (!args.out_dir.empty()) return args.out_dir;
-  return (std::filesystem::path("runs") / "compare" /
-          std::filesystem::path(args.scene_path).stem())
+  return (std::filesystem::path("runs") / "compare" / std::filesystem::path(args.scene_path).stem())
       .string();
 }
 
@@ -252,12 +251,10 @@ run::RunOverrides backend_overrides(const CompareArgs& args, const std::string& 
   return overrides;
 }
 
-std::optional<int> run_backend(const Scene& scene, const CompareArgs& args,
-                               const std::string& name, const std::string& out_dir,
-                               BackendColumn& column) {
+std::optional<int> run_backend(const Scene& scene, const CompareArgs& args, const std::string& name,
+                               const std::string& out_dir, BackendColumn& column) {
   column.backend = name;
-  Result<run::RunContext> context =
-      run::RunContext::create(scene, backend_overrides(args, name));
+  Result<run::RunContext> context = run::RunContext::create(scene, backend_overrides(args, name));
   print_diagnostics(context.diagnostics(), args.verbosity);
   if (!context.ok()) return to_int(ExitCode::kBadInput);
   std::string error;

@@ -178,6 +178,17 @@ void print_render_notices(const render::RecordingSummary& summary, bool truncate
   }
 }
 
+// --video: OUT/run.mp4 from the PNGs just written.
+int write_video(const RenderArgs& args, const std::string& out_dir, double fps) {
+  StageClock clock("render", args.verbosity);
+  const std::string mp4 = (std::filesystem::path(out_dir) / kRenderVideoName).string();
+  Result<std::string> video = render::encode_video(out_dir, fps, mp4);
+  if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
+  clock.stage("encode the video");
+  if (!args.verbosity.quiet) std::printf("wrote %s\n", video->c_str());
+  return to_int(ExitCode::kSuccess);
+}
+
 int run_render(const RenderArgs& args) {
   namespace fs = std::filesystem;
   if (std::optional<Diagnostic> bad = check_run_dir(args.run_dir)) {
@@ -245,24 +256,14 @@ int run_render(const RenderArgs& args) {
   if (args.verbosity.verbose) {
     std::fprintf(stderr, "softplan render: draw and write the frames: %.3f s\n", seconds);
   }
-  if (!args.verbosity.quiet) print_render_notices(summary.value(), log->truncated(), log_path);
   if (!args.verbosity.quiet) {
+    print_render_notices(summary.value(), log->truncated(), log_path);
     std::printf("rendered %zu frames (%dx%d) to %s in %.2f s (%.1f frames/s)\n", summary->png_files,
-              scene.render.width, scene.render.height, out_dir.c_str(), seconds,
+                scene.render.width, scene.render.height, out_dir.c_str(), seconds,
                 seconds > 0.0 ? static_cast<double>(summary->png_files) / seconds : 0.0);
   }
 
-  if (args.video) {
-    const std::string mp4 = (fs::path(out_dir) / kRenderVideoName).string();
-    Result<std::string> video = render::encode_video(out_dir, fps, mp4);
-    if (!video.ok()) return fail(ExitCode::kInternalError, video.diagnostics());
-    if (args.verbosity.verbose) {
-      const double total =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "softplan render: encode the video: %.3f s\n", total - seconds);
-    }
-    if (!args.verbosity.quiet) std::printf("wrote %s\n", video->c_str());
-  }
+  if (args.video) return write_video(args, out_dir, fps);
   return to_int(ExitCode::kSuccess);
 }
 

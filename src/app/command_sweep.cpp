@@ -59,9 +59,8 @@ struct SweepArgs {
 };
 
 std::string sweep_dir(const SweepArgs& args, const sweep::SweepPlan& plan) {
-  return args.out_dir.empty()
-             ? (std::filesystem::path("runs") / "sweep" / plan.name).string()
-             : args.out_dir;
+  return args.out_dir.empty() ? (std::filesystem::path("runs") / "sweep" / plan.name).string()
+                              : args.out_dir;
 }
 
 // Slurm refuses array indices past MaxArraySize - 1; 1001 is its default.

@@ -42,7 +42,8 @@ bool restated_by_summary(const Diagnostic& d, const Scene& scene) {
     const Obstacle& o = scene.obstacles[k];
     if (o.kind != ObstacleKind::kMesh) continue;
     const std::string repairs = describe_repairs(o.mesh_repairs);
-    if (d.key == "obstacles[" + std::to_string(k) + "].path" && d.message.size() >= repairs.size() &&
+    if (d.key == "obstacles[" + std::to_string(k) + "].path" &&
+        d.message.size() >= repairs.size() &&
         d.message.compare(d.message.size() - repairs.size(), repairs.size(), repairs) == 0) {
       return true;
     }
@@ -60,9 +61,8 @@ std::vector<Diagnostic> without_restated(const Result<Scene>& scene) {
 }
 
 void print_summary(const std::string& path, const Scene& scene) {
-  std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(),
-              scene.obstacles.size(), scene.body.mesh.vertices.size(),
-              scene.task ? ", with task" : "");
+  std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(), scene.obstacles.size(),
+              scene.body.mesh.vertices.size(), scene.task ? ", with task" : "");
   // What each mesh obstacle turned out to be, and what was repaired on the way.
   for (const Obstacle& o : scene.obstacles) {
     if (o.kind != ObstacleKind::kMesh) continue;

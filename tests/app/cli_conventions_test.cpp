@@ -43,8 +43,7 @@ CommandResult stderr_of(const fs::path& dir, const std::string& args) {
 
 std::size_t occurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
-    ++n;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
 }
 
@@ -93,11 +92,10 @@ TEST(CliHelp, TheExitCodeTableIsTheTopLevelsAndEachCommandPointsToIt) {
   const CommandResult top = run_cli("--help");
   ASSERT_EQ(top.exit_code, 0);
   // Every code of exit_codes.hpp, once, as a row of the table.
-  for (const ExitCode code :
-       {ExitCode::kSuccess, ExitCode::kInternalError, ExitCode::kBadInput, ExitCode::kNoSafePath,
-        ExitCode::kReplanBudget, ExitCode::kUnstable, ExitCode::kTimeBudget,
-        ExitCode::kRoadmapBudget, ExitCode::kTunnelled, ExitCode::kInterrupted,
-        ExitCode::kTerminated}) {
+  for (const ExitCode code : {ExitCode::kSuccess, ExitCode::kInternalError, ExitCode::kBadInput,
+                              ExitCode::kNoSafePath, ExitCode::kReplanBudget, ExitCode::kUnstable,
+                              ExitCode::kTimeBudget, ExitCode::kRoadmapBudget, ExitCode::kTunnelled,
+                              ExitCode::kInterrupted, ExitCode::kTerminated}) {
     EXPECT_EQ(occurrences(top.output, "\n  " + std::to_string(to_int(code)) + "  "), 1u)
         << to_int(code) << "\n"
         << top.output;
@@ -111,8 +109,8 @@ TEST(CliHelp, TheExitCodeTableIsTheTopLevelsAndEachCommandPointsToIt) {
 }
 
 TEST_F(CliConventions, ValidatePrintsEachMeshSummaryOnce) {
-  const CommandResult r = run_cli("validate " + shell_quote(source("scenes/bug_trap.yaml")) +
-                                  " " + shell_quote(source("scenes/clutter_floor.yaml")));
+  const CommandResult r = run_cli("validate " + shell_quote(source("scenes/bug_trap.yaml")) + " " +
+                                  shell_quote(source("scenes/clutter_floor.yaml")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // bug_trap's one mesh: its repairs ("1 solid, ... welded ...") are said once, on its line.
   EXPECT_EQ(occurrences(r.output, "1 solid, 0 two-sided sheets"), 1u) << r.output;
@@ -135,14 +133,13 @@ TEST_F(CliConventions, QuietSilencesStdoutButNotErrorsAndVerboseTimesStages) {
   ASSERT_EQ(stdout_of(dir_, "run short.yaml --frames -q --out r").output, "");
   ASSERT_TRUE(fs::exists(dir_ / "r" / "frames.bin"));
   std::ofstream(dir_ / "spec.yaml") << "softplan_sweep: 1\nscenes: [short.yaml]\n";
-  const std::vector<std::string> good{
-      "validate scenes/bug_trap.yaml",
-      "run short.yaml --out r2",
-      "compare short.yaml --backends native",
-      "render r --out again",
-      "view r",
-      "sweep spec.yaml -j 1 --no-plots",
-      "bench --quick --section ratios --no-plots"};
+  const std::vector<std::string> good{"validate scenes/bug_trap.yaml",
+                                      "run short.yaml --out r2",
+                                      "compare short.yaml --backends native",
+                                      "render r --out again",
+                                      "view r",
+                                      "sweep spec.yaml -j 1 --no-plots",
+                                      "bench --quick --section ratios --no-plots"};
   for (const std::string& args : good) {
     const CommandResult loud = stdout_of(dir_, args);
     ASSERT_EQ(loud.exit_code, 0) << args;
@@ -170,9 +167,8 @@ TEST_F(CliConventions, QuietSilencesStdoutButNotErrorsAndVerboseTimesStages) {
     EXPECT_EQ(run_cli(args + " -q -v").exit_code, 2) << args;
   }
   // The errors still come, on stderr, with the exit code.
-  const std::vector<std::string> bad{
-      "validate none.yaml", "run none.yaml", "compare none.yaml", "render none", "view none",
-      "sweep none.yaml"};
+  const std::vector<std::string> bad{"validate none.yaml", "run none.yaml", "compare none.yaml",
+                                     "render none",        "view none",     "sweep none.yaml"};
   for (const std::string& args : bad) {
     const CommandResult quiet = stderr_of(dir_, args + " -q");
     EXPECT_EQ(quiet.exit_code, 2) << args;
@@ -183,12 +179,9 @@ TEST_F(CliConventions, QuietSilencesStdoutButNotErrorsAndVerboseTimesStages) {
 TEST_F(CliConventions, EveryDefaultFolderIsUnderRuns) {
   ASSERT_EQ(stdout_of(dir_, "run short.yaml -q").exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "runs" / "short" / "report.json"));
-  ASSERT_EQ(stdout_of(dir_, "compare short.yaml --backends native -q")
-                .exit_code,
-            0);
+  ASSERT_EQ(stdout_of(dir_, "compare short.yaml --backends native -q").exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "runs" / "compare" / "short" / "compare.json"));
-  EXPECT_TRUE(
-      fs::exists(dir_ / "runs" / "compare" / "short" / "native" / "report.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "runs" / "compare" / "short" / "native" / "report.json"));
   std::ofstream(dir_ / "tiny.yaml") << "softplan_sweep: 1\nscenes: [short.yaml]\n";
   ASSERT_EQ(stdout_of(dir_, "sweep tiny.yaml -j 1 --no-plots -q").exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "runs" / "sweep" / "tiny" / "sweep.csv"));
@@ -198,9 +191,7 @@ TEST_F(CliConventions, EveryDefaultFolderIsUnderRuns) {
 }
 
 TEST_F(CliConventions, RenderWritesRunMp4AndAcceptsAFolderWithAnEarlierVideoMp4) {
-  ASSERT_EQ(stdout_of(dir_, "run short.yaml --frames --video -q --out r")
-                .exit_code,
-            0);
+  ASSERT_EQ(stdout_of(dir_, "run short.yaml --frames --video -q --out r").exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "r" / "run.mp4"));
   const CommandResult render = run_cli("render " + shell_quote((dir_ / "r").string()) + " --video");
   ASSERT_EQ(render.exit_code, 0) << render.output;
@@ -220,8 +211,7 @@ TEST_F(CliConventions, RenderWritesRunMp4AndAcceptsAFolderWithAnEarlierVideoMp4)
   EXPECT_EQ(again.exit_code, 0) << again.output;
   EXPECT_TRUE(fs::exists(frames / "run.mp4")) << again.output;
   // And a run into that folder accepts it too (its earlier files go to previous/).
-  const CommandResult rerun =
-      stdout_of(dir_, "run short.yaml --frames -q --out r");
+  const CommandResult rerun = stdout_of(dir_, "run short.yaml --frames -q --out r");
   EXPECT_EQ(rerun.exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "r" / "frames.bin"));
 }

@@ -204,7 +204,8 @@ TEST_F(CompareCli, SeedPlannerAndFramesAreRunsOwn) {
   // narrow_gap with a 162-node body and a short time limit: a planning run of a few seconds.
   const std::string scene = edited_scene("narrow_gap.yaml", {{"level: 3", "level: 2"}});
   const std::string flags = " --seed 11 --planner rrt_connect";
-  const CommandResult r = run_cli("compare " + shell_quote(scene) + flags + " --frames" + out_arg());
+  const CommandResult r =
+      run_cli("compare " + shell_quote(scene) + flags + " --frames" + out_arg());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = read_compare_json();
   ASSERT_EQ(j["backends"].size(), 2u);
@@ -219,9 +220,9 @@ TEST_F(CompareCli, SeedPlannerAndFramesAreRunsOwn) {
     ASSERT_TRUE(report.is_object());
     EXPECT_EQ(report["seed"], 11);
     EXPECT_EQ(report["planner"], "rrt_connect");
-    for (const char* key : {"outcome", "steps", "replans", "path_length", "final_volume_ratio",
-                            "min_volume_ratio", "max_spring_strain", "max_penetration",
-                            "simulated_seconds", "tunnelled_nodes"}) {
+    for (const char* key :
+         {"outcome", "steps", "replans", "path_length", "final_volume_ratio", "min_volume_ratio",
+          "max_spring_strain", "max_penetration", "simulated_seconds", "tunnelled_nodes"}) {
       EXPECT_EQ(row[key], report[key]) << backend << ": " << key;
     }
     // The backend's own report in the comparison says the same seed and planner.
