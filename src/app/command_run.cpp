@@ -203,7 +203,7 @@ int run_command(const RunArgs& args) {
   clock.stage("load the scene");
   print_diagnostics(scene.diagnostics(), args.verbosity);
   if (!scene.ok()) return to_int(ExitCode::kBadInput);
-  print_ignored_flags(args, scene.value());
+  if (!args.verbosity.quiet) print_ignored_flags(args, scene.value());
   run::RunOverrides overrides = args.overrides;
   if (!args.planner.empty()) overrides.planner = kPlannerKinds.parse(args.planner);
   if (!args.follower.empty()) overrides.follower = kFollowerKinds.parse(args.follower);

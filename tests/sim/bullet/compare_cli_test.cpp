@@ -236,7 +236,8 @@ TEST_F(CompareCli, SeedPlannerAndFramesAreRunsOwn) {
     EXPECT_TRUE(fs::exists(dir_ / "out" / backend / "frames" / "frame_00000.png")) << backend;
     EXPECT_NE(r.output.find(backend + " frames: "), std::string::npos) << r.output;
   }
-  // A different planner reaches both runs: the other planner's rows differ or the report says so.
+  // Another planner reaches both backends' runs too (each report names it), and without --frames
+  // no frame log is written.
   const CommandResult prm =
       run_cli("compare " + shell_quote(scene) + " --seed 11 --planner prm" + out_arg());
   ASSERT_EQ(prm.exit_code, 0) << prm.output;
