@@ -226,6 +226,22 @@ void print_late_warnings(const run::RunResult& result, std::size_t known) {
                  result.planning->trace.cache_note.c_str());
 }
 
+// The frame recorder of --frames into `frames`; the exit code when it cannot be made.
+std::optional<int> open_frames(const RunArgs& args, run::RunContext& context,
+                               const std::string& out_dir, std::unique_ptr<RunFrames>& frames) {
+  if (!args.frames) return std::nullopt;
+  FrameOptions frame_options = args.frame_options;
+  frame_options.gl = *render::kGlBackends.parse(args.gl);
+  Result<std::unique_ptr<RunFrames>> made = RunFrames::create(context, out_dir, frame_options);
+  print_diagnostics(made.diagnostics());
+  if (!made) {
+    return to_int(is_camera_error(made.diagnostics()) ? ExitCode::kBadInput
+                                                      : ExitCode::kInternalError);
+  }
+  frames = std::move(made).value();
+  return std::nullopt;
+}
+
 int run_command(const RunArgs& args) {
   StageClock clock("run", args.verbosity);
   Result<Scene> scene = load_scene(args.scene_path);
@@ -262,19 +278,10 @@ int run_command(const RunArgs& args) {
   }
   std::vector<run::RunObserver*> observers;
   std::unique_ptr<RunFrames> frames;
-  if (args.frames) {
-    FrameOptions frame_options = args.frame_options;
-    frame_options.gl = *render::kGlBackends.parse(args.gl);
-    Result<std::unique_ptr<RunFrames>> made =
-        RunFrames::create(context.value(), out_dir, frame_options);
-    print_diagnostics(made.diagnostics());
-    if (!made) {
-      return to_int(is_camera_error(made.diagnostics()) ? ExitCode::kBadInput
-                                                        : ExitCode::kInternalError);
-    }
-    frames = std::move(made).value();
-    observers.push_back(frames.get());
+  if (const std::optional<int> failed = open_frames(args, context.value(), out_dir, frames)) {
+    return *failed;
   }
+  if (frames) observers.push_back(frames.get());
   std::optional<run::NodeFile> nodes;
   if (!open_nodes(args, context.value(), out_dir, nodes)) return to_int(ExitCode::kInternalError);
   run::NodeFile* node_file = nodes ? &*nodes : nullptr;
