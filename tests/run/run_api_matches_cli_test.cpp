@@ -3,6 +3,7 @@
 // wall-clock timings.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -75,7 +76,10 @@ void expect_api_matches_cli(const std::string& scene_name, ReturnMode mode) {
   options.return_mode = mode;
   const RunResult result = run_planning(context, options, observers);
 
-  const fs::path out = fs::temp_directory_path() / ("softplan_api_cli_" + scene_name);
+  // Per process and mode: ctest runs the cases of this file (and other checkouts) side by side.
+  const fs::path out = fs::temp_directory_path() /
+                       ("softplan_api_cli_" + scene_name + "_" +
+                        std::string(kReturnModes.name(mode)) + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const test_support::CommandResult cli =
       run_cli("run " + shell_quote(path) + " --return " + std::string(kReturnModes.name(mode)) +
