@@ -13,6 +13,7 @@ add_library(softplan_geometry STATIC
   stl_check.cpp
   obj_mtllib_check.cpp
   collada_check.cpp
+  collada_geometry_check.cpp
   glb_check.cpp
   json_depth_check.cpp
   text_position.cpp

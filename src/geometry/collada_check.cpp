@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/collada_geometry_check.hpp"
 #include "geometry/text_position.hpp"
 
 namespace softplan::detail {
@@ -40,10 +41,9 @@ struct Graph {
 };
 
 struct Tag {
-  std::string_view name;  // without a namespace prefix
+  XmlStartTag xml;
   std::string id;
   std::string url;
-  bool self_closing = false;
 };
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -56,14 +56,14 @@ std::size_t read_tag(std::string_view text, std::size_t at, Tag& tag) {
   if (const std::size_t colon = name.rfind(':'); colon != std::string_view::npos) {
     name.remove_prefix(colon + 1);
   }
-  tag.name = name;
+  tag.xml.name = name;
   for (;;) {
     while (i < text.size() && is_space(text[i])) ++i;
     if (i >= text.size()) return kNone;
-    if (text[i] == '>') return i + 1;
+    if (text[i] == '>') return tag.xml.end = i + 1;
     if (text.substr(i, 2) == "/>") {
-      tag.self_closing = true;
-      return i + 2;
+      tag.xml.self_closing = true;
+      return tag.xml.end = i + 2;
     }
     const std::size_t name_start = i;
     while (i < text.size() && text[i] != '=' && !is_space(text[i]) && text[i] != '>') ++i;
@@ -78,6 +78,7 @@ std::size_t read_tag(std::string_view text, std::size_t at, Tag& tag) {
     const std::string_view value = text.substr(i + 1, close - i - 1);
     if (attribute == "id") tag.id = value;
     if (attribute == "url") tag.url = value;
+    tag.xml.attributes.push_back({attribute, value});
     i = close + 1;
   }
 }
@@ -107,7 +108,13 @@ std::size_t skip_markup(std::string_view text, std::size_t lt) {
 
 class Scanner {
  public:
-  Scanner(const std::string& path, std::string_view text) : path_(path), text_(text) {}
+  Scanner(const std::string& path, std::string_view text, ColladaGeometry& geometry)
+      : path_(path), text_(text), geometry_(geometry) {}
+
+  [[nodiscard]] Diagnostic error(std::size_t offset, const std::string& message) const {
+    const TextPosition at = position_of(text_, offset);
+    return make_error({path_, at.line, at.column}, "", "COLLADA: " + message);
+  }
 
   std::optional<Diagnostic> scan(Graph& graph) {
     std::size_t pos = 0;
@@ -121,37 +128,36 @@ class Scanner {
         if (pos == std::string_view::npos) return error(lt, "this end tag never ends");
         if (open_.empty()) return error(lt, "an end tag without a start tag");
         close();
+        geometry_.close();
         continue;
       }
       Tag tag;
+      tag.xml.offset = lt;
       pos = read_tag(text_, lt + 1, tag);
       if (pos == kNone) return error(lt, "a malformed tag");
       if (auto bad = open(graph, tag, lt)) return bad;
+      if (auto bad = geometry_.open(tag.xml)) return error(bad->offset, bad->message);
     }
     return std::nullopt;
   }
 
  private:
-  [[nodiscard]] Diagnostic error(std::size_t offset, const std::string& message) const {
-    const TextPosition at = position_of(text_, offset);
-    return make_error({path_, at.line, at.column}, "", "COLLADA: " + message);
-  }
-
   std::optional<Diagnostic> open(Graph& graph, const Tag& tag, std::size_t offset) {
     const std::size_t owner = vertices_.empty() ? kNone : vertices_.back();
     std::size_t vertex = kNone;
-    if (tag.name == "node" || tag.name == "visual_scene") {
+    const std::string_view name = tag.xml.name;
+    if (name == "node" || name == "visual_scene") {
       vertex = graph.vertices.size();
-      graph.vertices.push_back({tag.id, offset, tag.name == "visual_scene", {}, {}});
-      if (owner != kNone && tag.name == "node") graph.vertices[owner].contained.push_back(vertex);
-    } else if (tag.name == "instance_node" || tag.name == "instance_visual_scene") {
-      const bool scene = tag.name == "instance_visual_scene";
+      graph.vertices.push_back({tag.id, offset, name == "visual_scene", {}, {}});
+      if (owner != kNone && name == "node") graph.vertices[owner].contained.push_back(vertex);
+    } else if (name == "instance_node" || name == "instance_visual_scene") {
+      const bool scene = name == "instance_visual_scene";
       if (!scene && owner != kNone) {
         graph.vertices[owner].references.push_back(graph.references.size());
       }
       graph.references.push_back({tag.url, offset, scene ? kNone : owner, kNone});
     }
-    if (tag.self_closing) return std::nullopt;
+    if (tag.xml.self_closing) return std::nullopt;
     if (open_.size() >= kMaxXmlDepth) {
       return error(offset, "elements nest deeper than " + std::to_string(kMaxXmlDepth));
     }
@@ -167,6 +173,7 @@ class Scanner {
 
   const std::string& path_;
   std::string_view text_;
+  ColladaGeometry& geometry_;
   std::vector<std::size_t> open_;      // per open element: its vertex, or kNone
   std::vector<std::size_t> vertices_;  // the open vertices, innermost last
 };
@@ -304,8 +311,12 @@ std::optional<Diagnostic> check_collada(const std::string& path) {
   in.read(text.data(), static_cast<std::streamsize>(size));
   text.resize(static_cast<std::size_t>(in.gcount()));
   Graph graph;
-  if (auto bad = Scanner(path, text).scan(graph)) return bad;
-  return GraphChecker(path, text, graph).check();
+  ColladaGeometry geometry(text);
+  Scanner scanner(path, text, geometry);
+  if (auto bad = scanner.scan(graph)) return bad;
+  if (auto bad = GraphChecker(path, text, graph).check()) return bad;
+  if (auto bad = geometry.check()) return scanner.error(bad->offset, bad->message);
+  return std::nullopt;
 }
 
 }  // namespace softplan::detail

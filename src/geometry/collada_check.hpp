@@ -22,7 +22,8 @@ inline constexpr std::size_t kMaxNodePlacements = 100000;
 // nullopt when the COLLADA file at `path` nests at most kMaxXmlDepth elements, every
 // instance_node / instance_visual_scene URL is '#id' naming a node / visual scene of the file,
 // no node instantiates itself through any chain of references, and the scenes expand to at most
-// kMaxNodePlacements nodes; otherwise the first problem, at line:column.
+// kMaxNodePlacements nodes, and the geometry data fits together (collada_geometry_check.hpp);
+// otherwise the first problem, at line:column.
 std::optional<Diagnostic> check_collada(const std::string& path);
 
 }  // namespace softplan::detail
