@@ -267,18 +267,18 @@ std::optional<XmlProblem> ColladaGeometry::open_vcount(const XmlStartTag& tag) {
   const std::string_view content = content_of(text_, tag);
   auto visit = [&](std::string_view token, std::size_t at) -> std::optional<XmlProblem> {
     const auto v = parse_count(token);
-    const std::string where = " at position " + std::to_string(values);
     ++values;
+    if (v && *v >= 3) {
+      p.vcount_sum = std::min(p.vcount_sum + *v, kSaturated);
+      return std::nullopt;
+    }
+    const std::string where = " at position " + std::to_string(values - 1);
     if (!v) {
       return XmlProblem{
           at, "<vcount> value " + quoted(token) + where + " is not a non-negative integer"};
     }
-    if (*v < 3) {
-      return XmlProblem{at, "<vcount> value " + std::to_string(*v) + where +
-                                ": a polygon needs at least 3 vertices"};
-    }
-    p.vcount_sum = std::min(p.vcount_sum + *v, kSaturated);
-    return std::nullopt;
+    return XmlProblem{at, "<vcount> value " + std::to_string(*v) + where +
+                              ": a polygon needs at least 3 vertices"};
   };
   if (auto bad = for_each_token(text_, tag.end, tag.end + content.size(), visit)) return bad;
   if (values != p.count) {
@@ -294,8 +294,9 @@ std::optional<XmlProblem> ColladaGeometry::check() const {
     if (auto bad = check_accessor(a)) return bad;
   }
   if (auto bad = check_position_sources()) return bad;
+  VertexLimits vertex_limits;  // each <vertices> is read by many primitive elements
   for (const ColladaPrimitives& p : primitives_) {
-    if (auto bad = check_primitives(p)) return bad;
+    if (auto bad = check_primitives(p, vertex_limits)) return bad;
   }
   return std::nullopt;
 }
@@ -351,7 +352,8 @@ std::optional<XmlProblem> ColladaGeometry::check_position_sources() const {
   return std::nullopt;
 }
 
-std::optional<XmlProblem> ColladaGeometry::check_primitives(const ColladaPrimitives& p) const {
+std::optional<XmlProblem> ColladaGeometry::check_primitives(const ColladaPrimitives& p,
+                                                            VertexLimits& vertex_limits) const {
   if (p.count == 0) return std::nullopt;  // Assimp reads no index of it
   const std::string element = "<" + std::string(p.kind) + ">";
   std::uint64_t slots = 1;
@@ -368,23 +370,19 @@ std::optional<XmlProblem> ColladaGeometry::check_primitives(const ColladaPrimiti
   if (p.kind == "polylist" && !p.has_vcount) {
     return XmlProblem{p.offset, element + " has no <vcount>"};
   }
+  std::vector<ColladaIndexLimit> limits(slots);
+  if (auto bad = slot_limits(p, vertex_limits, limits)) return bad;
   for (const ColladaIndexList& list : p.lists) {
     const std::uint64_t n = count_tokens(text_, list.begin, list.end);
     if (auto why = length_problem(p, slots, n)) return XmlProblem{list.offset, *why};
-    if (auto bad = check_indices(p, list, slots)) return bad;
+    if (auto bad = check_indices(list, limits)) return bad;
   }
   return std::nullopt;
 }
 
-std::optional<XmlProblem> ColladaGeometry::add_limits(
-    const ColladaInput& input, std::vector<ColladaIndexLimit>& limits) const {
-  std::vector<ColladaInput> read{input};
-  if (input.semantic == "VERTEX") {
-    const auto found = vertices_.find(id_of(input.source));
-    if (found == vertices_.end()) return std::nullopt;  // Assimp refuses it itself
-    read = found->second;
-  }
-  for (const ColladaInput& channel : read) {
+std::optional<XmlProblem> ColladaGeometry::channel_limit(const std::vector<ColladaInput>& channels,
+                                                         ColladaIndexLimit& limit) const {
+  for (const ColladaInput& channel : channels) {
     const ColladaAccessor* accessor = accessor_of(channel.source);
     if (accessor == nullptr) continue;  // Assimp refuses an unresolved input itself
     const auto array = arrays_.find(id_of(accessor->array));
@@ -393,32 +391,52 @@ std::optional<XmlProblem> ColladaGeometry::add_limits(
                                             quoted(id_of(accessor->array)) +
                                             ", which is not a float_array"};
     }
-    ColladaIndexLimit& limit = limits[input.index_offset];
     if (accessor->count < limit.count) {
-      limit = {accessor->count, id_of(channel.source), input.semantic};
+      limit.count = accessor->count;
+      limit.source = id_of(channel.source);
     }
   }
   return std::nullopt;
 }
 
-std::optional<XmlProblem> ColladaGeometry::check_indices(const ColladaPrimitives& p,
-                                                         const ColladaIndexList& list,
-                                                         std::uint64_t slots) const {
-  std::vector<ColladaIndexLimit> limits(slots);
+std::optional<XmlProblem> ColladaGeometry::slot_limits(
+    const ColladaPrimitives& p, VertexLimits& vertex_limits,
+    std::vector<ColladaIndexLimit>& limits) const {
   for (const ColladaInput& input : p.inputs) {
-    if (auto bad = add_limits(input, limits)) return bad;
+    ColladaIndexLimit limit;
+    limit.semantic = input.semantic;
+    if (input.semantic == "VERTEX") {
+      const auto cached = vertex_limits.find(id_of(input.source));
+      if (cached != vertex_limits.end()) {
+        limit = cached->second;
+      } else {
+        const auto found = vertices_.find(id_of(input.source));
+        if (found == vertices_.end()) continue;  // Assimp refuses it itself
+        if (auto bad = channel_limit(found->second, limit)) return bad;
+        vertex_limits.emplace(id_of(input.source), limit);
+      }
+    } else if (auto bad = channel_limit({input}, limit)) {
+      return bad;
+    }
+    ColladaIndexLimit& slot = limits[input.index_offset];
+    if (limit.count < slot.count) slot = limit;
   }
+  return std::nullopt;
+}
+
+std::optional<XmlProblem> ColladaGeometry::check_indices(
+    const ColladaIndexList& list, const std::vector<ColladaIndexLimit>& limits) const {
   std::uint64_t position = 0;
   auto visit = [&](std::string_view token, std::size_t at) -> std::optional<XmlProblem> {
     const auto index = parse_count(token);
-    const ColladaIndexLimit& limit = limits[position % slots];
-    const std::string where = " at position " + std::to_string(position);
+    const ColladaIndexLimit& limit = limits[position % limits.size()];
     ++position;
+    if (index && *index < limit.count) return std::nullopt;
+    const std::string where = " at position " + std::to_string(position - 1);
     if (!index) {
       return XmlProblem{at,
                         "<p> value " + quoted(token) + where + " is not a non-negative integer"};
     }
-    if (*index < limit.count) return std::nullopt;
     const bool vertex = limit.semantic == "VERTEX";
     return XmlProblem{at, "<p> index " + std::string(token) + where + " is beyond the " +
                               std::to_string(limit.count) + (vertex ? " vertices" : " values") +

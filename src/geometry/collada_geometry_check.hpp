@@ -119,12 +119,16 @@ class ColladaGeometry {
   std::optional<XmlProblem> open_vcount(const XmlStartTag& tag);
   [[nodiscard]] std::optional<XmlProblem> check_accessor(const ColladaAccessor& a) const;
   [[nodiscard]] std::optional<XmlProblem> check_position_sources() const;
-  [[nodiscard]] std::optional<XmlProblem> check_primitives(const ColladaPrimitives& p) const;
-  [[nodiscard]] std::optional<XmlProblem> check_indices(const ColladaPrimitives& p,
-                                                        const ColladaIndexList& list,
-                                                        std::uint64_t slots) const;
-  [[nodiscard]] std::optional<XmlProblem> add_limits(const ColladaInput& input,
-                                                     std::vector<ColladaIndexLimit>& limits) const;
+  using VertexLimits = std::unordered_map<std::string_view, ColladaIndexLimit>;
+  [[nodiscard]] std::optional<XmlProblem> check_primitives(const ColladaPrimitives& p,
+                                                           VertexLimits& vertex_limits) const;
+  [[nodiscard]] std::optional<XmlProblem> slot_limits(const ColladaPrimitives& p,
+                                                      VertexLimits& vertex_limits,
+                                                      std::vector<ColladaIndexLimit>& limits) const;
+  [[nodiscard]] std::optional<XmlProblem> channel_limit(const std::vector<ColladaInput>& channels,
+                                                        ColladaIndexLimit& limit) const;
+  [[nodiscard]] std::optional<XmlProblem> check_indices(
+      const ColladaIndexList& list, const std::vector<ColladaIndexLimit>& limits) const;
   [[nodiscard]] const ColladaAccessor* accessor_of(std::string_view source_url) const;
   void leave(Kind kind);
 
