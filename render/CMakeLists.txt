@@ -16,6 +16,7 @@ add_library(softplan_render STATIC
   src/renderer.cpp
   src/scene_geometry.cpp
   src/video.cpp
+  src/vtk_export.cpp
 )
 target_include_directories(softplan_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -11,6 +11,7 @@ add_library(softplan_app STATIC
   command_compare.cpp
   command_sweep.cpp
   command_view.cpp
+  command_export.cpp
   view_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/view_page_data.cpp
 )

@@ -99,5 +99,6 @@ void register_bench_command(CLI::App& app, CommandContext& context);
 void register_compare_command(CLI::App& app, CommandContext& context);
 void register_sweep_command(CLI::App& app, CommandContext& context);
 void register_view_command(CLI::App& app, CommandContext& context);
+void register_export_command(CLI::App& app, CommandContext& context);
 
 }  // namespace softplan::app

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   app::register_compare_command(app, context);
   app::register_sweep_command(app, context);
   app::register_view_command(app, context);
+  app::register_export_command(app, context);
   if (reject_unknown_command(app, argc, argv)) return to_int(ExitCode::kBadInput);
   try {
     app.parse(argc, argv);
