@@ -35,3 +35,8 @@ set_tests_properties(app_sweep_slurm PROPERTIES LABELS "sweep;slurm" TIMEOUT 900
 # `softplan view`: the replay page in headless Chromium and its GLB.
 softplan_add_test(app_view_cli_tests SOURCES view_cli_test.cpp LIBS softplan_render)
 add_dependencies(app_view_cli_tests softplan)
+
+# `softplan export --format vtk`, read back by VTK's own XML reader (python3-vtk9).
+softplan_add_test(app_export_cli_tests SOURCES export_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render)
+add_dependencies(app_export_cli_tests softplan)
