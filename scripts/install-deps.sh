@@ -17,6 +17,7 @@ packages=(
   libjs-three libtinygltf-dev chromium
   ffmpeg
   python3 python3-jsonschema python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
+  python3-vtk9
 )
 
 missing=()
