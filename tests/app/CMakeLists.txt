@@ -40,3 +40,8 @@ add_dependencies(app_view_cli_tests softplan)
 softplan_add_test(app_export_cli_tests SOURCES export_cli_test.cpp
   LIBS nlohmann_json::nlohmann_json softplan_render)
 add_dependencies(app_export_cli_tests softplan)
+
+# The GLB of `softplan view` imported by Assimp and checked against the glTF validator's rules.
+softplan_add_test(app_view_glb_tests SOURCES view_glb_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render assimp::assimp)
+add_dependencies(app_view_glb_tests softplan)
