@@ -74,8 +74,7 @@ void open_piece(std::string& out, std::size_t points, std::size_t polys,
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
       "  <PolyData>\n" +
-      field_data + "    <Piece NumberOfPoints=\"" +
-      std::to_string(points) +
+      field_data + "    <Piece NumberOfPoints=\"" + std::to_string(points) +
       "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" +
       std::to_string(polys) + "\">\n";
 }

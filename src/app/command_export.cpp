@@ -218,8 +218,8 @@ int write_export(const ExportArgs& args, const Scene& scene, const LogSummary& s
 
 int export_command(const ExportArgs& args) {
   if (args.format != kFormats) {
-    return fail(ExitCode::kBadInput, "--format: unknown format `" + args.format +
-                                         "`; expected one of: " + kFormats);
+    return fail(ExitCode::kBadInput,
+                "--format: unknown format `" + args.format + "`; expected one of: " + kFormats);
   }
   if (std::optional<std::string> bad = check_run_dir(args.run_dir))
     return fail(ExitCode::kBadInput, *bad);
@@ -234,8 +234,7 @@ int export_command(const ExportArgs& args) {
   if (summary->frames == 0)
     return fail(ExitCode::kBadInput,
                 log_path + " holds no complete frame (the run ended before its first)");
-  std::optional<Scene> scene =
-      load_logged_scene(summary->scene_path, args.scene_path, "export");
+  std::optional<Scene> scene = load_logged_scene(summary->scene_path, args.scene_path, "export");
   if (!scene) return to_int(ExitCode::kBadInput);
   return write_export(args, *scene, summary.value(), log_path);
 }
@@ -250,8 +249,7 @@ void register_export_command(CLI::App& app, CommandContext& context) {
       "vtk, a ParaView time series (run.pvd, one .vtp per frame, obstacles.vtp)");
   cmd->add_option("run_dir", args->run_dir, "A run folder made with `softplan run --frames`")
       ->required();
-  cmd->add_option("--format", args->format, std::string("Output format: ") + kFormats)
-      ->required();
+  cmd->add_option("--format", args->format, std::string("Output format: ") + kFormats)->required();
   cmd->add_option("--output", args->out_dir, "Folder for the files (default RUN_DIR/vtk)");
   cmd->add_option("--scene", args->scene_path,
                   "The run's scene, for the obstacles (default: the path its log records)");

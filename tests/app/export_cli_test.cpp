@@ -183,8 +183,7 @@ TEST_F(ExportCommand, ARunWithoutFramesIsToldToUseThem) {
   fs::create_directories(plain);
   const auto result = run_cli("export " + shell_quote(plain.string()) + " --format vtk");
   EXPECT_EQ(result.exit_code, 2) << result.output;
-  EXPECT_NE(result.output.find("has no frames.bin: make the run with --frames"),
-            std::string::npos)
+  EXPECT_NE(result.output.find("has no frames.bin: make the run with --frames"), std::string::npos)
       << result.output;
   EXPECT_FALSE(fs::exists(plain / "vtk"));
 }

@@ -6,13 +6,13 @@
 // the buffer and every accessor inside its view and aligned, POSITION min/max present and equal to
 // the data, indices within the vertex count, unit normals and rotation, increasing key times.
 
+#include <assimp/anim.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
-#include <assimp/anim.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -282,7 +282,8 @@ void check_bounds(const Glb& glb, int index, std::vector<std::string>& problems)
 // The views an accessor used as `target` (34962 vertex data, 34963 indices, 0 neither) declare.
 void check_view_target(const Glb& glb, int accessor, int target,
                        std::vector<std::string>& problems) {
-  const json& view = glb.gltf["bufferViews"][glb.gltf["accessors"][accessor]["bufferView"].get<int>()];
+  const json& view =
+      glb.gltf["bufferViews"][glb.gltf["accessors"][accessor]["bufferView"].get<int>()];
   const int declared = view.value("target", 0);
   if (declared != 0 && declared != target)
     problems.push_back("accessor " + std::to_string(accessor) + ": buffer view target " +
