@@ -290,7 +290,6 @@ void check_view_target(const Glb& glb, int accessor, int target,
                        std::to_string(declared) + ", used as " + std::to_string(target));
 }
 
-// long: one primitive's rules, attribute by attribute, kept together as the validator lists them
 void check_primitive(const Glb& glb, const json& mesh, const json& prim,
                      std::vector<std::string>& problems) {
   const std::string name = "mesh " + mesh.value("name", std::string("?"));
