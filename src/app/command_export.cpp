@@ -77,7 +77,15 @@ Result<LogSummary> summarize_log(const std::string& path) {
   for (;;) {
     Result<bool> next = log->next(frame);
     if (!next.ok()) return Result<LogSummary>::failure(next.diagnostics());
-    if (!next.value()) return summary;
+    if (!next.value()) {
+      if (log->truncated()) {
+        std::fprintf(stderr,
+                     "softplan export: notice: %s ends in a partial record (the run was cut "
+                     "short); exported the complete frames\n",
+                     path.c_str());
+      }
+      return summary;
+    }
     std::vector<Diagnostic> bad = render::check_exportable(frame, path);
     if (!bad.empty()) return Result<LogSummary>::failure(std::move(bad));
     if (summary.frames++ == 0) {

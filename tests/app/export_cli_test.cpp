@@ -188,6 +188,20 @@ TEST_F(ExportCommand, ARunWithoutFramesIsToldToUseThem) {
   EXPECT_FALSE(fs::exists(plain / "vtk"));
 }
 
+TEST_F(ExportCommand, ALogCutShortExportsItsCompleteFrames) {
+  const fs::path cut = dir_ / "cut";
+  fs::create_directories(cut);
+  const fs::path log = cut / render::kFrameLogFileName;
+  fs::copy_file(run_ / render::kFrameLogFileName, log);
+  fs::resize_file(log, fs::file_size(log) - 10);  // into the last frame's record
+  const auto result = run_cli("export " + shell_quote(cut.string()) + " --format vtk");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("ends in a partial record"), std::string::npos) << result.output;
+  const std::size_t kept = log_.frames.size() - 1;
+  EXPECT_TRUE(fs::exists(cut / "vtk" / ("body_0000" + std::to_string(kept - 1) + ".vtp")));
+  EXPECT_FALSE(fs::exists(cut / "vtk" / ("body_0000" + std::to_string(kept) + ".vtp")));
+}
+
 TEST_F(ExportCommand, AnUnknownFormatListsTheFormats) {
   const auto result = run_cli("export " + shell_quote(run_.string()) + " --format obj");
   EXPECT_EQ(result.exit_code, 2) << result.output;
