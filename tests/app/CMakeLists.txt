@@ -46,3 +46,13 @@ add_test(NAME app_readme_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.sh $<TARGET_FILE:softplan>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(app_readme_commands PROPERTIES LABELS app TIMEOUT 300)
+
+# `softplan export --format vtk`, read back by VTK's own XML reader (python3-vtk9).
+softplan_add_test(app_export_cli_tests SOURCES export_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render)
+add_dependencies(app_export_cli_tests softplan)
+
+# The GLB of `softplan view` imported by Assimp and checked against the glTF validator's rules.
+softplan_add_test(app_view_glb_tests SOURCES view_glb_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render assimp::assimp)
+add_dependencies(app_view_glb_tests softplan)
