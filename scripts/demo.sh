@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds softplan and runs the flagship demo: a pressurized ball whose rest
 # diameter exceeds the gap between two slabs squeezes through it to the goal (scenes/narrow_gap.yaml).
-# Output: out/narrow_gap/{report.json,trajectory.csv,frames/*.png,frames.bin}.
+# Output: runs/narrow_gap/{report.json,trajectory.csv,frames/*.png,frames.bin}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache hits across clones: paths under the checkout are hashed relative to it.
@@ -11,4 +11,4 @@ bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release
 build/bin/softplan validate scenes/*.yaml
-build/bin/softplan run scenes/narrow_gap.yaml --out out/narrow_gap --frames
+build/bin/softplan run scenes/narrow_gap.yaml --out runs/narrow_gap --frames
