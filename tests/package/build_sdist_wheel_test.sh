@@ -5,13 +5,10 @@
 # the wheel the extension, the Python files and the licence. The wheel is then installed into a
 # fresh venv and runs a shipped scene. Usage: build_sdist_wheel_test.sh SOURCE_DIR WORK_DIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/package_common.sh"
 source=$(cd "$1" && pwd -P)
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-work=$(cd "$work" && pwd -P)
-version=$(sed -nE 's/^project\(softplan VERSION ([0-9]+\.[0-9]+\.[0-9]+).*/\1/p' \
-  "$source/CMakeLists.txt")
+work=$(fresh_work_dir "$2")
+version=$(project_version "$source")
 export CCACHE_STATSLOG="$work/ccache-stats.log"
 
 start=$SECONDS

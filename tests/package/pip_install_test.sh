@@ -7,13 +7,10 @@
 # build's objects when the flags match (SOFTPLAN_CMAKE_ARGS, e.g. -DSOFTPLAN_WERROR=ON as the ci
 # preset has). Usage: pip_install_test.sh SOURCE_DIR WORK_DIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/package_common.sh"
 source=$(cd "$1" && pwd -P)
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-work=$(cd "$work" && pwd -P)
-version=$(sed -nE 's/^project\(softplan VERSION ([0-9]+\.[0-9]+\.[0-9]+).*/\1/p' \
-  "$source/CMakeLists.txt")
+work=$(fresh_work_dir "$2")
+version=$(project_version "$source")
 
 /usr/bin/python3 -m venv --system-site-packages "$work/venv"
 py="$work/venv/bin/python"

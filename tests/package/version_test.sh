@@ -5,12 +5,11 @@
 # the version dynamic and holds no number) and, with PYTHON given, softplan.__version__ of the
 # build tree's package. Usage: version_test.sh BUILD_DIR SOURCE_DIR WORK_DIR [PYTHON]
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/package_common.sh"
 build=$1
 source=$2
-work=$3
+work=$(fresh_work_dir "$3")
 python=${4:-}
-rm -rf "$work"
-mkdir -p "$work"
 failed=0
 check() {  # check WHAT ACTUAL
   if [ "$2" = "$version" ]; then
@@ -21,8 +20,7 @@ check() {  # check WHAT ACTUAL
   fi
 }
 
-version=$(sed -nE 's/^project\(softplan VERSION ([0-9]+\.[0-9]+\.[0-9]+).*/\1/p' \
-  "$source/CMakeLists.txt")
+version=$(project_version "$source")
 [ -n "$version" ] || { echo "version_test: no project(softplan VERSION ...)"; exit 1; }
 
 check "softplan --version" "$("$build/bin/softplan" --version | sed -n 's/^softplan //p')"
