@@ -32,6 +32,7 @@ struct ExportArgs {
   std::string format;
   std::string out_dir;     // default RUN_DIR/vtk
   std::string scene_path;  // default: the path the log records
+  Verbosity verbosity;
 };
 
 int fail(ExitCode code, const std::vector<Diagnostic>& diagnostics) {
@@ -78,13 +79,13 @@ Result<LogSummary> summarize_log(const std::string& path) {
     Result<bool> next = log->next(frame);
     if (!next.ok()) return Result<LogSummary>::failure(next.diagnostics());
     if (!next.value()) {
+      std::vector<Diagnostic> notices;
       if (log->truncated()) {
-        std::fprintf(stderr,
-                     "softplan export: notice: %s ends in a partial record (the run was cut "
-                     "short); exported the complete frames\n",
-                     path.c_str());
+        notices.push_back(make_notice({path, 0, 0}, "",
+                                      "ends in a partial record (the run was cut short); "
+                                      "exported the complete frames"));
       }
-      return summary;
+      return Result<LogSummary>(std::move(summary), std::move(notices));
     }
     std::vector<Diagnostic> bad = render::check_exportable(frame, path);
     if (!bad.empty()) return Result<LogSummary>::failure(std::move(bad));
@@ -217,6 +218,7 @@ int write_export(const ExportArgs& args, const Scene& scene, const LogSummary& s
                             error) &&
       remove_stale_frames(out, names, error);
   if (!written) return fail(ExitCode::kInternalError, error);
+  if (args.verbosity.quiet) return to_int(ExitCode::kSuccess);
   std::printf(
       "export: %s (%zu frames, %.1f MB in all; open run.pvd and obstacles.vtp in ParaView)\n",
       (out / "run.pvd").string().c_str(), summary.frames,
@@ -237,14 +239,19 @@ int export_command(const ExportArgs& args) {
   if (!run_lock.lock(args.run_dir, error))
     return fail(run_lock.refused() ? ExitCode::kBadInput : ExitCode::kInternalError, error);
   const std::string log_path = (fs::path(args.run_dir) / render::kFrameLogFileName).string();
+  StageClock clock("export", args.verbosity);
   Result<LogSummary> summary = summarize_log(log_path);
   if (!summary.ok()) return fail(ExitCode::kBadInput, summary.diagnostics());
+  print_diagnostics(summary.diagnostics(), args.verbosity);
+  clock.stage("read the frame log");
   if (summary->frames == 0)
     return fail(ExitCode::kBadInput,
                 log_path + " holds no complete frame (the run ended before its first)");
   std::optional<Scene> scene = load_logged_scene(summary->scene_path, args.scene_path, "export");
   if (!scene) return to_int(ExitCode::kBadInput);
-  return write_export(args, *scene, summary.value(), log_path);
+  const int code = write_export(args, *scene, summary.value(), log_path);
+  clock.stage("write the export");
+  return code;
 }
 
 }  // namespace
@@ -261,6 +268,7 @@ void register_export_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--output", args->out_dir, "Folder for the files (default RUN_DIR/vtk)");
   cmd->add_option("--scene", args->scene_path,
                   "The run's scene, for the obstacles (default: the path its log records)");
+  add_verbosity_flags(*cmd, args->verbosity);
   cmd->callback([args, &context] { context.exit_code = export_command(*args); });
 }
 

@@ -22,8 +22,8 @@ using test_support::run_cli;
 using test_support::run_shell;
 using test_support::shell_quote;
 
-const std::vector<std::string> kCommands{"validate", "render", "run",  "bench",
-                                         "compare",  "sweep",  "view", "sweep collect"};
+const std::vector<std::string> kCommands{"validate", "render", "run",           "bench", "compare",
+                                         "sweep",    "view",   "sweep collect", "export"};
 
 std::string source(const std::string& relative) {
   return std::string(SOFTPLAN_SOURCE_DIR) + "/" + relative;
@@ -138,6 +138,7 @@ TEST_F(CliConventions, QuietSilencesStdoutButNotErrorsAndVerboseTimesStages) {
                                       "compare short.yaml --backends native",
                                       "render r --out again",
                                       "view r",
+                                      "export r --format vtk",
                                       "sweep spec.yaml -j 1 --no-plots",
                                       "bench --quick --section ratios --no-plots"};
   for (const std::string& args : good) {
@@ -167,8 +168,9 @@ TEST_F(CliConventions, QuietSilencesStdoutButNotErrorsAndVerboseTimesStages) {
     EXPECT_EQ(run_cli(args + " -q -v").exit_code, 2) << args;
   }
   // The errors still come, on stderr, with the exit code.
-  const std::vector<std::string> bad{"validate none.yaml", "run none.yaml", "compare none.yaml",
-                                     "render none",        "view none",     "sweep none.yaml"};
+  const std::vector<std::string> bad{
+      "validate none.yaml", "run none.yaml",   "compare none.yaml",       "render none",
+      "view none",          "sweep none.yaml", "export none --format vtk"};
   for (const std::string& args : bad) {
     const CommandResult quiet = stderr_of(dir_, args + " -q");
     EXPECT_EQ(quiet.exit_code, 2) << args;
