@@ -71,4 +71,26 @@ TriMesh make_box(const Vec3& h) {
   return m;
 }
 
+TriMesh make_sheet(double width, double height, int resolution) {
+  TriMesh m;
+  const int n = resolution;
+  const int row = n + 1;
+  m.vertices.reserve(static_cast<std::size_t>(row) * static_cast<std::size_t>(row));
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      m.vertices.push_back({width * (static_cast<double>(i) / n - 0.5),
+                            height * (static_cast<double>(j) / n - 0.5), 0.0});
+    }
+  }
+  m.faces.reserve(2 * static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::int32_t a = j * row + i;
+      m.faces.push_back({a, a + 1, a + row + 1});
+      m.faces.push_back({a, a + row + 1, a + row});
+    }
+  }
+  return m;
+}
+
 }  // namespace softplan

@@ -1,6 +1,6 @@
 #pragma once
-// Mesh generators. All meshes are closed, outward-wound (CCW seen from outside), centred at the
-// origin, in metres.
+// Mesh generators. All meshes but the sheet are closed, outward-wound (CCW seen from outside);
+// all are centred at the origin, in metres.
 
 #include <cstddef>
 
@@ -24,5 +24,10 @@ TriMesh make_ellipsoid(int level, const Vec3& radii);
 
 // Axis-aligned box with the given half extents: 8 vertices, 12 triangles.
 TriMesh make_box(const Vec3& half_extents);
+
+// An open rectangle in the x–y plane (z = 0), width along x, height along y, both > 0: a grid of
+// (resolution + 1)² vertices, row by row from (−w/2, −h/2), and resolution² quads of two
+// triangles each, wound CCW seen from +z. resolution in [1, 256].
+TriMesh make_sheet(double width, double height, int resolution);
 
 }  // namespace softplan

@@ -85,6 +85,52 @@ Result<SoftBodyModel> build_soft_body_model(const Scene& scene) {
   return model;
 }
 
+namespace {
+
+bool inside_box(const Vec3& p, const AnchorBox& box) {
+  return p.x >= box.min.x && p.x <= box.max.x && p.y >= box.min.y && p.y <= box.max.y &&
+         p.z >= box.min.z && p.z <= box.max.z;
+}
+
+// Pins the rest nodes inside any anchor box: inverse mass 0, the lumped mass kept.
+void pin_anchored_nodes(const std::vector<AnchorBox>& anchors, SoftBodyModel& model) {
+  if (anchors.empty()) return;
+  model.pinned.assign(model.node_count(), 0);
+  for (std::size_t i = 0; i < model.node_count(); ++i) {
+    for (const AnchorBox& box : anchors) {
+      if (!inside_box(model.rest_positions[i], box)) continue;
+      model.pinned[i] = 1;
+      model.inverse_masses[i] = 0.0;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+Result<SoftBodyModel> build_soft_obstacle_model(const Scene& scene, std::size_t index) {
+  const SoftObstacle& obstacle = scene.soft_obstacles.at(index);
+  const BodySettings& body = obstacle.body;
+  const std::string key = "soft_obstacles[" + std::to_string(index) + "]";
+  if (body.mesh.vertices.empty() || body.mesh.faces.empty()) {
+    return make_error(obstacle.location, key + ".mesh", "the soft obstacle's mesh is empty");
+  }
+  if (!(body.mass > 0.0) || !std::isfinite(body.mass)) {
+    return make_error(obstacle.location, key + ".mass", "must be a positive finite mass in kg");
+  }
+  TriMesh mesh = body.mesh;
+  for (Vec3& v : mesh.vertices) v = obstacle.rotation * v;
+  translate_mesh(mesh, body.position);
+  SoftBodyModel model = build_soft_body_model(mesh, body);
+  if (model.gas_amount != 0.0 && !(model.rest_volume > 0.0)) {
+    return make_error(obstacle.location, key + ".mesh",
+                      "a pressurised soft obstacle needs a closed mesh of positive volume (" +
+                          std::to_string(model.rest_volume) + " m^3)");
+  }
+  pin_anchored_nodes(obstacle.anchors, model);
+  return model;
+}
+
 }  // namespace softplan
 
 namespace softplan {
@@ -133,6 +179,8 @@ std::uint64_t model_fingerprint(const SoftBodyModel& model) {
   h.add_all(model.springs);
   h.add_all(model.bending_springs);
   h.add_all(model.masses);
+  h.add_all(model.inverse_masses);
+  h.add_all(model.pinned);
   h.add(model.gas_amount);
   h.add(model.rest_volume);
   h.add(static_cast<int>(model.volume_method));

@@ -26,7 +26,10 @@ struct SoftBodyModel {
   std::vector<Spring> springs;          // structural, one per unique mesh edge
   std::vector<Spring> bending_springs;  // across each interior edge; empty when bending is off
   std::vector<double> masses;           // #V, kg (lumped)
-  std::vector<double> inverse_masses;   // #V
+  std::vector<double> inverse_masses;   // #V; 0 for a pinned node
+  // #V flags, 1 = pinned (an anchored node of a soft obstacle: it never moves, its inverse mass is
+  // 0, its lumped mass stays in `masses`); empty when no node is pinned.
+  std::vector<std::uint8_t> pinned;
   std::vector<std::int32_t> incident_face_count;  // #V
   double total_mass = 0.0;                        // kg
   double rest_volume = 0.0;                       // m³, by the model's volume method at rest
@@ -46,6 +49,11 @@ struct SoftBodyModel {
 
 // Builds the model from scene.body (its validated mesh, moved to body.position).
 Result<SoftBodyModel> build_soft_body_model(const Scene& scene);
+
+// The model of scene.soft_obstacles[index]: its rest mesh turned by its rotation about the
+// centroid, placed at its position, the nodes inside its anchor boxes pinned. Errors are located
+// at the obstacle's item in the file.
+Result<SoftBodyModel> build_soft_obstacle_model(const Scene& scene, std::size_t index);
 
 // Same from an explicit mesh (centred anywhere) for tests and benchmarks: the mesh is used as is.
 SoftBodyModel build_soft_body_model(const TriMesh& rest_mesh, const BodySettings& body);

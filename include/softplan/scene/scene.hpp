@@ -77,7 +77,7 @@ struct Obstacle {
 };
 
 /// Where the body's rest mesh comes from: `body.mesh.type`.
-enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile };
+enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile, kSheet };
 /// @var BodyMeshKind::kIcosphere
 /// `icosphere` (default): a subdivided icosahedron of 10·4^level + 2 nodes.
 //
@@ -89,6 +89,10 @@ enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile };
 //
 /// @var BodyMeshKind::kFile
 /// `file`: a mesh file in any supported format, scaled uniformly.
+//
+/// @var BodyMeshKind::kSheet
+/// `sheet` (soft obstacles only, with gas_amount 0): an open rectangle `size` [w, h] in the local
+/// x–y plane, `resolution` × `resolution` quads of two triangles each (a cloth, a curtain).
 //
 /// How the body's volume V is computed: `body.volume_method`.
 enum class VolumeMethod { kExact, kBoundingEllipsoid };
@@ -114,6 +118,9 @@ struct BodySettings {
   Vec3 radii{0.5, 0.5, 0.5};  ///< ellipsoid, m: body.mesh.radii, the semi-axes, all > 0
   std::string mesh_path;      ///< obj / file (resolved relative to the scene file): body.mesh.path
   double mesh_scale = 1.0;    ///< obj / file: body.mesh.scale, uniform, > 0
+  double sheet_width = 1.0;   ///< sheet, m: size[0], along local x, > 0
+  double sheet_height = 1.0;  ///< sheet, m: size[1], along local y, > 0
+  int sheet_resolution = 8;   ///< sheet: quads along each side, in [1, 256]
   TriMesh mesh;               ///< the validated rest mesh, centred at the origin (vertex centroid)
   Vec3 position;              ///< initial centroid, m (task.start when there is a task)
   Vec3 velocity;              ///< initial velocity of every node, m/s
@@ -127,6 +134,34 @@ struct BodySettings {
   PressureDistribution pressure_distribution = PressureDistribution::kThirds;
   double friction = 0.5;     ///< Coulomb coefficient
   double restitution = 0.0;  ///< normal velocity kept after a contact, [0, 1]
+};
+
+/// One box of a soft obstacle's `anchors` list, in world coordinates: rest nodes inside it
+/// (min ≤ x ≤ max on every axis) are pinned in place.
+struct AnchorBox {
+  Vec3 min;  ///< m, `min`
+  Vec3 max;  ///< m, `max` (≥ min on every axis)
+};
+
+/// A soft obstacle's `limits`: the damage it may take. An unset limit cannot be broken (no
+/// `limits` at all: the obstacle cannot be damaged).
+struct SoftObstacleLimits {
+  std::optional<double> max_spring_strain;  ///< (L − L0)/L0 above this breaks the segment, > 0
+  std::optional<double> min_volume_ratio;   ///< V/V0 below this breaks the segment, in (0, 1)
+};
+
+/// One element of the scene's `soft_obstacles` list: a soft body simulated with the robot (every
+/// key of `body`), placed at `position`, turned by `rotation_deg` about its rest centroid, pinned
+/// by `anchors` and judged by `limits`.
+struct SoftObstacle {
+  std::string name;         ///< `name`, required, unique among all obstacles (rigid and soft)
+  BodySettings body;        ///< every `body` key; body.mesh is the rest mesh centred at the origin,
+                            ///< body.position the placed centroid (`position`), velocity zero
+  Vec3 rotation_deg;        ///< degrees, `rotation_deg` (x, then y, then z), default 0
+  Mat3 rotation;            ///< from rotation_deg: rest frame -> world, about the centroid
+  std::vector<AnchorBox> anchors;  ///< `anchors`, world coordinates; empty: nothing pinned
+  SoftObstacleLimits limits;       ///< `limits`; unset: the obstacle cannot be damaged
+  SourceLocation location;         ///< where the item starts in the file (located errors)
 };
 
 /// What must come within task.goal_tolerance of the goal: `task.goal_test`.
@@ -255,6 +290,16 @@ enum class MovingObstaclePolicy { kWait, kReplan };
 /// `replan`: take the edge out for planner.wait_time and plan around it.
 //
 
+/// How the point-robot planner treats soft obstacles: `planner.soft_obstacles`
+/// (docs/planning.md, "Deformation cost").
+enum class SoftObstaclePolicy { kCost, kAvoid };
+/// @var SoftObstaclePolicy::kCost
+/// `cost` (default): a soft obstacle's volume is free space at a cost (planner.soft_cost).
+//
+/// @var SoftObstaclePolicy::kAvoid
+/// `avoid`: soft obstacles are planned around as if rigid.
+//
+
 /// The scene file's `planner` map: the point-robot roadmap (or the kinodynamic planner), its
 /// budgets and how failed segments are handled. The point robot is the body's centroid.
 struct PlannerSettings {
@@ -284,6 +329,11 @@ struct PlannerSettings {
   /// planner.moving_obstacles: what the point-robot loop does about a moving obstacle in the way.
   MovingObstaclePolicy moving_obstacles = MovingObstaclePolicy::kWait;
   double wait_time = 5.0;  ///< s: the longest wait, and how long an edge stays out (kReplan)
+  /// planner.soft_obstacles: whether soft obstacles are crossed at a cost or avoided.
+  SoftObstaclePolicy soft_obstacles = SoftObstaclePolicy::kCost;
+  /// planner.soft_cost, ≥ 0: an edge costs its length plus this × the estimated deformation
+  /// energy (J) of passing there; 0: soft obstacles are free space to the planner.
+  double soft_cost = 1.0;
   unsigned seed = 1;       ///< planner.seed, in [0, 2³²−1]: same scene + seed = same result
 };
 
@@ -438,6 +488,8 @@ struct Scene {
   std::string name;         ///< the scene's `name` (default: the file stem), used in outputs
   WorldSettings world;      ///< `world`: bounds and gravity
   std::vector<Obstacle> obstacles;   ///< `obstacles`, in file order (empty by default)
+  /// `soft_obstacles`, in file order (empty by default): simulated with the body
+  std::vector<SoftObstacle> soft_obstacles;
   BodySettings body;                 ///< `body`: the soft body
   std::optional<TaskSettings> task;  ///< the drop scenes have none
   PlannerSettings planner;           ///< `planner`: the roadmap planner
