@@ -64,6 +64,8 @@ Names body_mesh_keys(BodyMeshKind kind) {
     case BodyMeshKind::kObj:
     case BodyMeshKind::kFile:
       return kObjMeshKeys;
+    case BodyMeshKind::kSheet:
+      break;  // soft obstacles only (not in the body's type table)
   }
   return {};
 }
@@ -115,6 +117,8 @@ bool build_body_mesh(SceneReading& ctx, const MapReader& m, BodySettings& body, 
     case BodyMeshKind::kObj:
     case BodyMeshKind::kFile:
       return read_file_body_mesh(ctx, m, body, mesh);
+    case BodyMeshKind::kSheet:
+      break;  // soft obstacles only (not in the body's type table)
   }
   return false;
 }
