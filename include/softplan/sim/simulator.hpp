@@ -79,12 +79,11 @@ class Simulator {
   /// judges a step's volume by it), else null; the run's monitor then measures itself.
   [[nodiscard]] virtual const MaterialReading* material_reading() const { return nullptr; }
 
-  /// @name Soft obstacles
-  /// The scene's soft obstacles (scene.soft_obstacles, in file order), simulated in the same step
-  /// as the body, in contact with it and with each other; snapshot() and restore() cover them
-  /// too. A scene without soft obstacles has none (count 0).
-  /// @{
-  /// How many soft obstacles this simulator steps beside the body.
+  // Soft obstacles: the scene's soft obstacles (scene.soft_obstacles, in file order), simulated in
+  // the same step as the body, in contact with it and with each other; snapshot() and restore()
+  // cover them too. A scene without soft obstacles has none.
+
+  /// How many soft obstacles this simulator steps beside the body (0 without any).
   [[nodiscard]] virtual std::size_t soft_obstacle_count() const { return 0; }
   /// Obstacle i's constant model (null when i ≥ soft_obstacle_count()).
   [[nodiscard]] virtual const SoftBodyModel* soft_obstacle_model(std::size_t /*i*/) const {
@@ -98,7 +97,6 @@ class Simulator {
   [[nodiscard]] virtual std::span<const Vec3> soft_obstacle_velocities(std::size_t /*i*/) const {
     return {};
   }
-  /// @}
 };
 
 }  // namespace softplan
