@@ -1,6 +1,7 @@
 #include "geometry/triangle_bvh.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -31,6 +32,21 @@ float round_down(double x) {
 float round_up(double x) {
   const double c = std::isnan(x) ? kCoordLimit : std::clamp(x, -kCoordLimit, kCoordLimit);
   return std::nextafter(static_cast<float>(c), kInf);
+}
+
+// round_down / round_up of a non-NaN coordinate by bit steps instead of libm's nextafter (the
+// same values: one float step outward from the nearest float of the clamped value), for refit(),
+// which runs every simulation step.
+float step_down(float f) {
+  if (f == 0.0f) return -std::numeric_limits<float>::denorm_min();
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>(f > 0.0f ? bits - 1U : bits + 1U);
+}
+float fast_round_down(double x) {
+  return step_down(static_cast<float>(std::clamp(x, -kCoordLimit, kCoordLimit)));
+}
+float fast_round_up(double x) {
+  return -step_down(-static_cast<float>(std::clamp(x, -kCoordLimit, kCoordLimit)));
 }
 
 // Plain comparisons (one minss/maxss each); all operands are finite or the empty box's infinities.
@@ -306,6 +322,57 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> vertices, std::span<const Face> f
   }
   nodes_.shrink_to_fit();
   assert(depth_ <= kMaxDepth);
+}
+
+void TriangleBvh::refit(std::span<const Aabb> triangle_boxes) {
+  assert(triangle_boxes.size() == order_.size());
+  const auto float_box = [&](std::int32_t triangle) {
+    const Aabb& b = triangle_boxes[static_cast<std::size_t>(triangle)];
+    FloatBox f;
+    const std::array<double, 3> lo{b.min.x, b.min.y, b.min.z};
+    const std::array<double, 3> hi{b.max.x, b.max.y, b.max.z};
+    for (std::size_t a = 0; a < 3; ++a) {
+      const bool nan = std::isnan(lo[a] + hi[a]);
+      f.lo[a] = nan ? round_down(std::nan("")) : fast_round_down(lo[a]);
+      f.hi[a] = nan ? round_up(std::nan("")) : fast_round_up(hi[a]);
+    }
+    return f;
+  };
+  std::array<FloatBox, kMaxLeafSize> leaf_boxes;
+  // Children always follow their parent in nodes_, so one backward pass sees them first.
+  for (std::size_t k = nodes_.size(); k-- > 0;) {
+    Node& node = nodes_[k];
+    FloatBox box;
+    if (node.count == 0) {
+      for (const std::int32_t child : {node.first, node.first + 1}) {
+        const Node& c = nodes_[static_cast<std::size_t>(child)];
+        box.grow(FloatBox{c.lo, c.hi});
+      }
+      node.lo = box.lo;
+      node.hi = box.hi;
+      continue;
+    }
+    const auto begin = static_cast<std::size_t>(node.first);
+    const std::size_t end = begin + static_cast<std::size_t>(node.count);
+    for (std::size_t i = begin; i < end; ++i) {
+      leaf_boxes[i - begin] = float_box(order_[i]);
+      box.grow(leaf_boxes[i - begin]);
+    }
+    node.lo = box.lo;
+    node.hi = box.hi;
+    const LeafFrame frame = leaf_frame(node);
+    for (std::size_t i = begin; i < end; ++i) {
+      const FloatBox& b = leaf_boxes[i - begin];
+      QuantBox& q = boxes_[i];
+      for (int a = 0; a < 3; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        const double lo = std::floor(frame.local(a, static_cast<double>(b.lo[ua]))) - 1.0;
+        const double hi = std::ceil(frame.local(a, static_cast<double>(b.hi[ua]))) + 1.0;
+        q[ua] = static_cast<std::uint16_t>(std::clamp(lo, 0.0, kQuantMax));
+        q[ua + 3] = static_cast<std::uint16_t>(std::clamp(hi, 0.0, kQuantMax));
+      }
+    }
+  }
 }
 
 std::size_t TriangleBvh::memory_bytes() const {

@@ -57,6 +57,14 @@ class TriangleBvh {
   template <class Visit>
   void for_each_on_segment(const Vec3& p0, const Vec3& p1, Visit&& visit) const;
 
+  // Moves the tree to new triangle bounds without rebuilding it: the same topology, every node's
+  // box and every quantised triangle box recomputed bottom-up from `triangle_boxes` (#F boxes,
+  // indexed like the faces given to the constructor; m). For a deforming mesh, refitted each step
+  // with its triangles' swept bounds: linear time, and queries stay exact (no false negatives)
+  // though a tree refitted far from its built shape prunes less. A box with a NaN coordinate
+  // spans the float range on that axis, as in the constructor.
+  void refit(std::span<const Aabb> triangle_boxes);
+
   [[nodiscard]] bool empty() const { return order_.empty(); }
   [[nodiscard]] std::size_t triangle_count() const { return order_.size(); }
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }

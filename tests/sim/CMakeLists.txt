@@ -12,6 +12,10 @@ softplan_add_test(sim_native_tests
     sheet_contact_test.cpp
   LIBS softplan_sim_native Eigen3::Eigen)
 
+# The native soft world: several bodies, soft-soft contact, pinned nodes, world snapshots.
+softplan_add_test(sim_native_world_tests SOURCES native_soft_world_test.cpp
+  LIBS softplan_sim_native Eigen3::Eigen)
+
 # Typed snapshots on both backends (through the factory).
 softplan_add_test(sim_snapshot_tests SOURCES snapshot_test.cpp LIBS softplan_sim)
 

@@ -45,6 +45,9 @@ struct StepStats {
   std::int32_t retries = 0;   ///< native: retries after an unconverged implicit solve (at most 4)
   /// @}
   std::vector<StageTime> stages;  ///< in execution order
+  /// Native, with soft obstacles: the body's nodes in contact with a soft obstacle's surface this
+  /// step (also counted in contact_count).
+  std::int32_t soft_contact_count = 0;
 };
 
 /// Whether a simulator can go on (SimStatus::code).

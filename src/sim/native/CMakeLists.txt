@@ -7,6 +7,8 @@ add_library(softplan_sim_native STATIC
   stable_step.cpp
   contacts.cpp
   native_simulator.cpp
+  soft_contacts.cpp
+  native_world.cpp
   native_factory.cpp
 )
 target_link_libraries(softplan_sim_native PUBLIC softplan_sim_core

@@ -30,6 +30,10 @@ void respond_relative(Vec3& v, const Vec3& n, double restitution, double frictio
   v = relative + u;
 }
 
+// Below this the body edge's end weights (w_a² + w_b², one end pinned) would turn a small
+// correction into a jump of the free end.
+constexpr double kMinEdgeWeight = 1e-4;
+
 bool boxes_overlap(const Vec3& lo, const Vec3& hi, const Aabb& box) {
   return lo.x <= box.max.x && hi.x >= box.min.x && lo.y <= box.max.y && hi.y >= box.min.y &&
          lo.z <= box.max.z && hi.z >= box.min.z;
@@ -183,7 +187,7 @@ void ContactResolver::resolve_moving(std::span<const Vec3> start_positions,
   if (!moving_->may_reach(lo - reach, hi + reach, t0, t1)) return;
   const double restitution = model_->restitution;
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    if (static_cast<std::int32_t>(i) == driven_node) continue;
+    if (static_cast<std::int32_t>(i) == driven_node || is_pinned(i)) continue;
     Vec3& x = positions[i];
     Vec3& v = velocities[i];
     const Vec3& x0 = start_positions[i];
@@ -226,7 +230,7 @@ ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
   const double r = 3.0 * settings_.margin;
   const Vec3 reach{r, r, r};
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    if (static_cast<std::int32_t>(i) == driven_node) continue;
+    if (static_cast<std::int32_t>(i) == driven_node || is_pinned(i)) continue;
     const Vec3& x0 = start_positions[i];
     Vec3& x = positions[i];
     const Candidates& c =
@@ -258,6 +262,9 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
   for (std::size_t s = 0; s < model_->springs.size(); ++s) {
     const Spring& spring = model_->springs[s];
     if (spring.i == driven_node || spring.j == driven_node) continue;
+    if (is_pinned(static_cast<std::size_t>(spring.i)) &&
+        is_pinned(static_cast<std::size_t>(spring.j)))
+      continue;
     const Vec3& a = positions[static_cast<std::size_t>(spring.i)];
     const Vec3& b = positions[static_cast<std::size_t>(spring.j)];
     const Vec3& a0 = start_positions[static_cast<std::size_t>(spring.i)];
@@ -340,8 +347,10 @@ bool ContactResolver::resolve_edge_pair(const Spring& spring, std::int32_t trian
     if (!(separation < margin)) continue;
     // Move the closest point by (margin − separation) along the normal with the least
     // weighted motion of the end points: Δx_a = w_a·δ/(w_a² + w_b²), w = (1 − s, s).
-    const double wa = 1.0 - now.s;
-    const double wb = now.s;
+    // A pinned end does not move: the other end takes the whole correction.
+    const double wa = is_pinned(static_cast<std::size_t>(spring.i)) ? 0.0 : 1.0 - now.s;
+    const double wb = is_pinned(static_cast<std::size_t>(spring.j)) ? 0.0 : now.s;
+    if (!(wa * wa + wb * wb > kMinEdgeWeight)) continue;
     const double scale = (margin - separation) / (wa * wa + wb * wb);
     a += normal * (wa * scale);
     b += normal * (wb * scale);
@@ -376,7 +385,7 @@ ContactCounts ContactResolver::add_repulsion(std::span<const Vec3> positions,
   const double margin = settings_.margin;
   const auto n = static_cast<std::int32_t>(positions.size());
   for (std::int32_t i = 0; i < n; ++i) {
-    if (i == driven_node) continue;
+    if (i == driven_node || is_pinned(static_cast<std::size_t>(i))) continue;
     hits_.clear();
     field_->contacts(positions[i], margin, hits_);
     if (moving_ != nullptr) {
@@ -408,7 +417,7 @@ void ContactResolver::contact_planes(std::span<const Vec3> x0, std::span<const V
   const double fall = dt * dt * norm(gravity);
   const auto n = static_cast<std::int32_t>(x0.size());
   for (std::int32_t i = 0; i < n; ++i) {
-    if (i == driven_node) continue;
+    if (i == driven_node || is_pinned(static_cast<std::size_t>(i))) continue;
     const double reach = 2.0 * margin + dt * norm(v0[i]) + fall;
     hits_.clear();
     field_->contacts(x0[i], reach, hits_);

@@ -148,6 +148,10 @@ class ContactResolver {
                          std::span<const Vec3> start_positions, std::span<Vec3> positions,
                          std::span<Vec3> velocities, const Vec3& lo, const Vec3& hi);
   [[nodiscard]] double combined_friction(std::int32_t obstacle) const;
+  // A pinned node (an anchored node of a soft obstacle) is never moved by a contact.
+  [[nodiscard]] bool is_pinned(std::size_t node) const {
+    return !model_->pinned.empty() && model_->pinned[node] != 0;
+  }
 
   const ObstacleField* field_;
   const MovingObstacles* moving_;  // null or empty: no moving obstacles

@@ -46,6 +46,8 @@ struct ImplicitEulerSolver::Problem {
   std::int32_t driven_node = -1;
   // The force is the gradient of U (the thirds rule on the exact volume): line search on Φ.
   bool conservative = true;
+  // Some node is pinned (model.pinned): its unknowns are held at x0 like the driven node's.
+  bool pinned = false;
 };
 
 ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner)
@@ -125,6 +127,11 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
   add_damping(p, with_gradient, phi);
   if (with_gradient && p.driven_node >= 0) {
     set_at(trial_gradient_, static_cast<std::size_t>(p.driven_node), Vec3{});
+  }
+  if (with_gradient && p.pinned) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (model.pinned[i] != 0) set_at(trial_gradient_, i, Vec3{});
+    }
   }
   return phi;
 }
@@ -214,6 +221,12 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
   if (p.driven_node >= 0) {
     hessian_.pin(p.driven_node, model.masses[static_cast<std::size_t>(p.driven_node)] * inertia);
   }
+  if (p.pinned) {
+    for (std::size_t i = 0; i < model.node_count(); ++i) {
+      if (model.pinned[i] != 0)
+        hessian_.pin(static_cast<std::int32_t>(i), model.masses[i] * inertia);
+    }
+  }
 }
 
 double ImplicitEulerSolver::velocity_residual(const Problem& p) const {
@@ -248,6 +261,11 @@ LinearSolveStats ImplicitEulerSolver::newton_direction(const Problem& p, Implici
     for (std::size_t i = 0; i < n; ++i) set_at(volume_gradient_flat_, i, volume_gradient_[i]);
     if (p.driven_node >= 0)
       set_at(volume_gradient_flat_, static_cast<std::size_t>(p.driven_node), {});
+    if (p.pinned) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (model.pinned[i] != 0) set_at(volume_gradient_flat_, i, {});
+      }
+    }
     sigma = dt * dt * model.gas_amount / (volume_ * volume_);
   }
   assemble(p, x_, volume_hessian_);
@@ -312,7 +330,7 @@ void ImplicitEulerSolver::finish_step(const Problem& p, bool converged, const Ve
     const auto d = static_cast<std::size_t>(p.driven_node);
     v1[d] = driven_velocity;
     x1[d] = x0[d] + driven_velocity * dt;
-  } else if (p.conservative && repulsion_terms_.empty() && p.planes.empty()) {
+  } else if (p.conservative && repulsion_terms_.empty() && p.planes.empty() && !p.pinned) {
     // Internal forces sum to zero, so the exact step changes the momentum by
     // dt (M g + Σ f − drag P1): put the solver's small error in it back uniformly (a translation,
     // which changes no internal force).
@@ -327,6 +345,13 @@ void ImplicitEulerSolver::finish_step(const Problem& p, bool converged, const Ve
     for (std::size_t i = 0; i < n; ++i) {
       v1[i] += shift;
       x1[i] = x0[i] + v1[i] * dt;
+    }
+  }
+  if (p.pinned) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (model.pinned[i] == 0) continue;
+      x1[i] = x0[i];
+      v1[i] = Vec3{};
     }
   }
 }
@@ -347,7 +372,9 @@ ImplicitStepStats ImplicitEulerSolver::step(
             planes,
             driven_node,
             model.pressure_distribution == PressureDistribution::kThirds &&
-                model.volume_method == VolumeMethod::kExact};
+                model.volume_method == VolumeMethod::kExact,
+            std::any_of(model.pinned.begin(), model.pinned.end(),
+                        [](std::uint8_t flag) { return flag != 0; })};
   set_axes(p);
 
   // Start at x0 + dt·v0 + dt²·a with a = g/(1 + dt·drag), gravity's exact uniform part
@@ -367,6 +394,11 @@ ImplicitStepStats ImplicitEulerSolver::step(
     if (driven_node >= 0) {
       const auto d = static_cast<std::size_t>(driven_node);
       set_at(x_, d, x0[d] + driven_velocity * dt);
+    }
+    if (p.pinned) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (model.pinned[i] != 0) set_at(x_, i, x0[i]);
+      }
     }
     repulsion_terms_.clear();
     const double value = evaluate(p, x_, true);

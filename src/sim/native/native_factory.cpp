@@ -1,15 +1,43 @@
 #include "sim/native/native_factory.hpp"
 
 #include <memory>
+#include <string>
+#include <vector>
 #include <utility>
 
 #include "scene/obstacle_field.hpp"
 #include "sim/native/native_simulator.hpp"
+#include "sim/native/native_world.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/scene/scene.hpp"
 
 namespace softplan {
+namespace {
+
+// The robot beside one native simulator per soft obstacle, all with the scene's settings; each
+// obstacle starts at rest (or at its body.velocity) with its own model.
+Result<std::unique_ptr<Simulator>> make_native_world(const Scene& scene,
+                                                     std::shared_ptr<const SoftBodyModel> robot,
+                                                     const native::NativeSettings& settings,
+                                                     std::shared_ptr<const ObstacleField> field) {
+  std::vector<std::unique_ptr<native::NativeSimulator>> obstacles;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < scene.soft_obstacles.size(); ++i) {
+    Result<SoftBodyModel> model = build_soft_obstacle_model(scene, i);
+    if (!model.ok()) return Result<std::unique_ptr<Simulator>>::failure(model.diagnostics());
+    native::NativeSettings own = settings;
+    own.initial_velocity = scene.soft_obstacles[i].body.velocity;
+    obstacles.push_back(std::make_unique<native::NativeSimulator>(
+        std::make_shared<const SoftBodyModel>(std::move(model).value()), own, field));
+    names.push_back(scene.soft_obstacles[i].name);
+  }
+  auto body = std::make_unique<native::NativeSimulator>(std::move(robot), settings, field);
+  return std::unique_ptr<Simulator>(std::make_unique<native::NativeWorld>(
+      std::move(body), std::move(obstacles), std::move(names), settings.contacts.margin));
+}
+
+}  // namespace
 
 Result<std::unique_ptr<Simulator>> make_native_simulator(
     const Scene& scene, std::shared_ptr<const SoftBodyModel> shared_model,
@@ -31,8 +59,11 @@ Result<std::unique_ptr<Simulator>> make_native_simulator(
   }
   native::NativeSettings settings = native::NativeSettings::from_scene(scene);
   settings.moving = std::move(moving);
-  return std::unique_ptr<Simulator>(std::make_unique<native::NativeSimulator>(
-      std::move(shared_model), settings, std::move(field)));
+  if (scene.soft_obstacles.empty()) {
+    return std::unique_ptr<Simulator>(std::make_unique<native::NativeSimulator>(
+        std::move(shared_model), settings, std::move(field)));
+  }
+  return make_native_world(scene, std::move(shared_model), settings, std::move(field));
 }
 
 }  // namespace softplan

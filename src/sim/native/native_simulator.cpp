@@ -8,6 +8,7 @@
 
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
+#include "sim/native/native_world.hpp"
 #include "sim/native/stable_step.hpp"
 #include "sim/snapshot_check.hpp"
 #include "sim/unstable_status.hpp"
@@ -104,6 +105,9 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
   const std::size_t n = model_.node_count();
   state_.positions = model_.rest_positions;
   state_.velocities.assign(n, settings_.initial_velocity);
+  for (std::size_t i = 0; i < model_.pinned.size(); ++i) {
+    if (model_.pinned[i] != 0) state_.velocities[i] = Vec3{};
+  }
   next_positions_.resize(n);
   next_velocities_.resize(n);
   forces_.resize(n);
@@ -153,6 +157,10 @@ SimSnapshot NativeSimulator::snapshot() const {
 }
 
 SnapshotCheck NativeSimulator::restore(const SimSnapshot& snapshot) {
+  if (dynamic_cast<const WorldSnapshotPayload*>(snapshot.backend_data.get()) != nullptr) {
+    return {"a snapshot of a world with soft obstacles cannot restore into a simulator of the body "
+            "alone"};
+  }
   SnapshotCheck check =
       check_snapshot(snapshot, backend_name(), model_fingerprint_, model_.node_count());
   if (!check.ok()) return check;
@@ -352,6 +360,7 @@ bool NativeSimulator::advance(double h, std::int64_t step_number) {
     volume_valid_ = false;
     return false;
   }
+  if (!model_.pinned.empty()) hold_pinned();
   if (driven_.node >= 0) driven_.position = next_positions_[driven_.node];
   // next_* now hold the integrated state; make it current and keep the start of the step.
   std::swap(state_.positions, next_positions_);
@@ -550,6 +559,29 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   // callers that judge strain with the material monitor do not pay for it twice.
   strain_pending_ = true;
   return true;
+}
+
+void NativeSimulator::hold_pinned() {
+  for (std::size_t i = 0; i < model_.pinned.size(); ++i) {
+    if (model_.pinned[i] == 0) continue;
+    next_positions_[i] = state_.positions[i];
+    next_velocities_[i] = Vec3{};
+  }
+}
+
+void NativeSimulator::coupled_changed() {
+  const double volume = model_volume(model_, state_.positions);
+  cached_volume_ = volume;
+  volume_valid_ = true;
+  stats_.volume = volume;
+  stats_.volume_ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
+  stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
+  double kinetic = 0.0;
+  for (std::size_t i = 0; i < state_.velocities.size(); ++i) {
+    kinetic += model_.masses[i] * squared_norm(state_.velocities[i]);
+  }
+  stats_.kinetic_energy = 0.5 * kinetic;
+  strain_pending_ = true;
 }
 
 void NativeSimulator::refresh_stats() {

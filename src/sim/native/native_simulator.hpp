@@ -89,6 +89,17 @@ class NativeSimulator final : public Simulator {
   [[nodiscard]] const SimStatus& status() const override { return status_; }
 
   [[nodiscard]] const NativeSettings& settings() const { return settings_; }
+  [[nodiscard]] std::uint64_t fingerprint() const { return model_fingerprint_; }
+
+  // @name The soft world's coupling (NativeWorld): after a step it corrects the state in place
+  // through these and then calls coupled_changed(), which brings the step's stats (volume,
+  // pressure, energy, strain) to the corrected state.
+  // @{
+  [[nodiscard]] std::span<Vec3> coupled_positions() { return state_.positions; }
+  [[nodiscard]] std::span<Vec3> coupled_velocities() { return state_.velocities; }
+  void coupled_changed();
+  [[nodiscard]] std::int32_t driven_node() const { return driven_.node; }
+  // @}
 
  private:
   enum Stage : int {
@@ -146,6 +157,8 @@ class NativeSimulator final : public Simulator {
   // Checks the integrated state in next_*; fills stats_. False (and status_ set) on trouble.
   bool guard(std::int64_t step_number);
   void refresh_stats();
+  // Puts the pinned nodes of the integrated state (next_*) back where they started, at rest.
+  void hold_pinned();
   void mark_unstable(std::int64_t step_number, std::int32_t node, std::string quantity,
                      double value, const std::string& message);
 
