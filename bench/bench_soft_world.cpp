@@ -2,11 +2,13 @@
 // of 642, 2 562 or 10 242 nodes (level 3, 4, 5), against the robot alone in free flight.
 //   build/bin/bench_soft_world
 // items_per_second is steps per second; "soft_contacts_us" the soft-soft contact stage per step,
-// "soft_contacts" the robot's nodes in contact (the last step).
+// "soft_share" its share of the step's wall time, "soft_contacts" the robot's nodes in contact (the
+// last step).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <string_view>
@@ -74,6 +76,7 @@ void run(benchmark::State& state, World& w, int warm_steps) {
     w.sim->step(kDt);
   }
   double soft = 0.0;
+  const auto started = std::chrono::steady_clock::now();
   for (auto _ : state) {
     w.sim->set_external_forces(w.push);
     if (!w.sim->step(kDt).ok()) {
@@ -82,7 +85,12 @@ void run(benchmark::State& state, World& w, int warm_steps) {
     }
     soft += stage_seconds(w.sim->last_stats(), "soft_contacts");
   }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   state.SetItemsProcessed(state.iterations());
+  // The stage's share of the wall time: on a loaded machine times the CPU time per step, it
+  // estimates the stage's CPU time better than its wall time does.
+  state.counters["soft_share"] = wall > 0.0 ? soft / wall : 0.0;
   state.counters["soft_contacts_us"] =
       1e6 * soft / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
   state.counters["soft_contacts"] = w.sim->last_stats().soft_contact_count;

@@ -30,6 +30,11 @@ void grow_box(Aabb& box, const Aabb& other) {
   box.max = component_max(box.max, other.max);
 }
 
+bool contains(const Aabb& outer, const Aabb& inner) {
+  return inner.min.x >= outer.min.x && inner.min.y >= outer.min.y && inner.min.z >= outer.min.z &&
+         inner.max.x <= outer.max.x && inner.max.y <= outer.max.y && inner.max.z <= outer.max.z;
+}
+
 bool overlap(const Aabb& a, const Aabb& b) {
   return a.min.x <= b.max.x && a.max.x >= b.min.x && a.min.y <= b.max.y && a.max.y >= b.min.y &&
          a.min.z <= b.max.z && a.max.z >= b.min.z;
@@ -109,7 +114,7 @@ bool is_closed_surface(const std::vector<Face>& faces) {
 }
 
 SoftContactStage::SoftContactStage(std::span<const SoftBodyModel* const> models, double margin)
-    : margin_(margin) {
+    : margin_(margin), skin_(margin) {
   bodies_.resize(models.size());
   for (std::size_t b = 0; b < models.size(); ++b) {
     const SoftBodyModel& model = *models[b];
@@ -117,6 +122,7 @@ SoftContactStage::SoftContactStage(std::span<const SoftBodyModel* const> models,
     body.bvh = TriangleBvh(model.rest_positions, model.faces);
     body.boxes.resize(model.faces.size());
     body.node_boxes.resize(model.node_count());
+    body.fitted_boxes.resize(model.node_count());
     body.closed = is_closed_surface(model.faces);
     body.touched.assign(model.node_count(), 0);
   }
@@ -130,12 +136,25 @@ void SoftContactStage::sweep_bounds(const SoftBodyView& view, Body& body) const 
   }
 }
 
-void SoftContactStage::refit(const SoftBodyView& view, Body& body) {
+void SoftContactStage::refit(const SoftBodyView& view, Body& body) const {
+  // The tree still holds while every node's swept box lies inside the box it was fitted to.
+  if (body.fitted) {
+    bool inside = true;
+    for (std::size_t i = 0; i < body.node_boxes.size() && inside; ++i) {
+      inside = contains(body.fitted_boxes[i], body.node_boxes[i]);
+    }
+    if (inside) return;
+  }
+  const Vec3 skin{skin_, skin_, skin_};
+  for (std::size_t i = 0; i < body.node_boxes.size(); ++i) {
+    body.fitted_boxes[i] = {body.node_boxes[i].min - skin, body.node_boxes[i].max + skin};
+  }
+  body.fitted = true;
   const std::vector<Face>& faces = view.model->faces;
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    const Aabb& a = body.node_boxes[static_cast<std::size_t>(faces[f][0])];
-    const Aabb& b = body.node_boxes[static_cast<std::size_t>(faces[f][1])];
-    const Aabb& c = body.node_boxes[static_cast<std::size_t>(faces[f][2])];
+    const Aabb& a = body.fitted_boxes[static_cast<std::size_t>(faces[f][0])];
+    const Aabb& b = body.fitted_boxes[static_cast<std::size_t>(faces[f][1])];
+    const Aabb& c = body.fitted_boxes[static_cast<std::size_t>(faces[f][2])];
     body.boxes[f] = {component_min(a.min, component_min(b.min, c.min)),
                      component_max(a.max, component_max(b.max, c.max))};
   }
@@ -184,7 +203,16 @@ void SoftContactStage::detect(std::span<const SoftBodyView> bodies, std::size_t 
     // along its own path or by less than the margin.
     const Aabb& box = body_a.node_boxes[i];
     if (!overlap(box, body_b.bounds)) continue;
+    const std::vector<Face>& faces = bodies[b].model->faces;
     body_b.bvh.for_each_candidate(box.min, box.max, [&](std::int32_t t) {
+      // The tree's boxes carry a skin: the triangle's own swept box first, before any geometry.
+      const Face& f = faces[static_cast<std::size_t>(t)];
+      const Aabb& c0 = body_b.node_boxes[static_cast<std::size_t>(f[0])];
+      const Aabb& c1 = body_b.node_boxes[static_cast<std::size_t>(f[1])];
+      const Aabb& c2 = body_b.node_boxes[static_cast<std::size_t>(f[2])];
+      const Aabb triangle{component_min(c0.min, component_min(c1.min, c2.min)),
+                          component_max(c0.max, component_max(c1.max, c2.max))};
+      if (!overlap(box, triangle)) return;
       if (!resolve_node(va, i, bodies[b], body_b, t, largest)) return;
       pairs_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b),
                         static_cast<std::uint32_t>(i), t});

@@ -3,7 +3,7 @@
 // no self-contact), the native world's `soft_contacts` stage (docs/simulator.md, "Soft worlds").
 // After every body has taken its step, each node of one body is tested against the triangles of
 // every other body, found through that body's TriangleBvh refitted to its triangles' swept bounds
-// over the step:
+// over the step (grown by a skin, so that a refit is needed only every few steps):
 //   - the test: the node's signed distance to the triangle's plane at the step's start (the
 //     start triangle) and at its end (the end triangle). The node keeps the side it started on
 //     (a closed body's outside); it is in contact when it ends closer than the contact margin on
@@ -57,8 +57,12 @@ class SoftContactStage {
 
   struct Body {
     TriangleBvh bvh;
-    std::vector<Aabb> node_boxes;       // #V swept node bounds grown by the margin
-    std::vector<Aabb> boxes;            // #F swept triangle bounds grown by the margin
+    std::vector<Aabb> node_boxes;  // #V swept node bounds grown by the margin
+    // #V: the node boxes the tree was last fitted to (node_boxes grown by the skin); `fitted`
+    // once it has been.
+    std::vector<Aabb> fitted_boxes;
+    bool fitted = false;
+    std::vector<Aabb> boxes;            // #F triangle boxes of the fit
     Aabb bounds;                        // of all of them
     bool closed = false;                // every edge has two faces: "outside" is the normals' side
     std::vector<std::uint8_t> touched;  // #V, this resolve()
@@ -77,12 +81,14 @@ class SoftContactStage {
   };
   // The nodes' swept boxes and the body's bounds.
   void sweep_bounds(const SoftBodyView& view, Body& body) const;
-  // The triangles' swept boxes (from the nodes') and the tree refitted to them.
-  static void refit(const SoftBodyView& view, Body& body);
+  // The tree refitted to the nodes' swept boxes grown by a skin, unless every node is still
+  // inside the box of the last fit (Verlet-list style: a refit every few steps, not every step).
+  void refit(const SoftBodyView& view, Body& body) const;
   // Every node of body a against the triangles of body b: resolves and lists the pairs in contact.
   void detect(std::span<const SoftBodyView> bodies, std::size_t a, std::size_t b, double& largest);
 
   double margin_ = 0.0;
+  double skin_ = 0.0;  // m, how far a node may move before the tree is refitted
   std::vector<Body> bodies_;
   std::vector<Pair> pairs_;  // this resolve()'s, in the order found
 };
