@@ -2,8 +2,8 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 #include <utility>
+#include <vector>
 
 #include "scene/obstacle_field.hpp"
 #include "sim/native/native_simulator.hpp"
@@ -32,7 +32,8 @@ Result<std::unique_ptr<Simulator>> make_native_world(const Scene& scene,
         std::make_shared<const SoftBodyModel>(std::move(model).value()), own, field));
     names.push_back(scene.soft_obstacles[i].name);
   }
-  auto body = std::make_unique<native::NativeSimulator>(std::move(robot), settings, field);
+  auto body =
+      std::make_unique<native::NativeSimulator>(std::move(robot), settings, std::move(field));
   return std::unique_ptr<Simulator>(std::make_unique<native::NativeWorld>(
       std::move(body), std::move(obstacles), std::move(names), settings.contacts.margin));
 }

@@ -158,8 +158,9 @@ SimSnapshot NativeSimulator::snapshot() const {
 
 SnapshotCheck NativeSimulator::restore(const SimSnapshot& snapshot) {
   if (dynamic_cast<const WorldSnapshotPayload*>(snapshot.backend_data.get()) != nullptr) {
-    return {"a snapshot of a world with soft obstacles cannot restore into a simulator of the body "
-            "alone"};
+    return {
+        "a snapshot of a world with soft obstacles cannot restore into a simulator of the body "
+        "alone"};
   }
   SnapshotCheck check =
       check_snapshot(snapshot, backend_name(), model_fingerprint_, model_.node_count());

@@ -28,8 +28,8 @@ struct WorldSnapshotPayload final : SnapshotPayload {
 
 class NativeWorld final : public Simulator {
  public:
-  // `body` (the robot) and every element of `obstacles` are built; `names` are the obstacles' names (for
-  // messages); `margin` is the contact margin of the soft contacts (m).
+  // `body` (the robot) and every element of `obstacles` are built; `names` are the obstacles' names
+  // (for messages); `margin` is the contact margin of the soft contacts (m).
   NativeWorld(std::unique_ptr<NativeSimulator> body,
               std::vector<std::unique_ptr<NativeSimulator>> obstacles,
               std::vector<std::string> names, double margin);
