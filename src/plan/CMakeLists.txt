@@ -7,5 +7,6 @@ add_library(softplan_plan STATIC
   roadmap_cache.cpp
   kinodynamic.cpp
   planner_registry.cpp
+  deformation_cost.cpp
 )
 target_link_libraries(softplan_plan PUBLIC softplan_scene softplan_sim_core PRIVATE softplan_ompl softplan_warnings)

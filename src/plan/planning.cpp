@@ -1,8 +1,11 @@
 // Scene glue and the growing query; no OMPL here.
 
 #include <algorithm>
+#include <memory>
 #include <optional>
+#include <utility>
 
+#include "plan/deformation_cost.hpp"
 #include "plan/planner_registry.hpp"
 #include "plan/roadmap.hpp"
 #include "scene/obstacle_field.hpp"
@@ -29,6 +32,34 @@ RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners
   return config;
 }
 
+namespace {
+
+// The scene's soft obstacles in the roadmap (make_scene_roadmap): planned around (avoid) or
+// weighed (cost). The estimate is shared by the roadmap's closures, so the roadmap owns it.
+Roadmap make_soft_scene_roadmap(const Scene& scene, const ObstacleField& field,
+                                RoadmapConfig config, double horizon) {
+  const double clearance = scene.planner.clearance;
+  auto soft = std::make_shared<const DeformationEstimate>(scene);
+  if (scene.planner.soft_obstacles == SoftObstaclePolicy::kAvoid) {
+    config.clearance = [&field, soft, horizon](const Vec3& p) {
+      const std::optional<ObstacleHit> hit = field.nearest(p, horizon);
+      return std::min(hit ? hit->signed_distance : horizon, soft->distance(p, horizon));
+    };
+    return Roadmap(config, [&field, soft, clearance](const Vec3& p) {
+      return field.is_clear(p, clearance) && soft->is_clear(p, clearance);
+    });
+  }
+  const double resolution = scene.planner.motion_resolution;
+  config.edge_energy = [soft, resolution](const Vec3& p, const Vec3& q) {
+    return soft->edge_energy(p, q, resolution);
+  };
+  config.soft_cost = scene.planner.soft_cost;
+  return Roadmap(config,
+                 [&field, clearance](const Vec3& p) { return field.is_clear(p, clearance); });
+}
+
+}  // namespace
+
 Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field,
                            const PlannerRegistry& planners) {
   const double clearance = scene.planner.clearance;
@@ -39,6 +70,8 @@ Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field,
     const std::optional<ObstacleHit> hit = field.nearest(p, horizon);
     return hit ? hit->signed_distance : horizon;
   };
+  if (!scene.soft_obstacles.empty())
+    return make_soft_scene_roadmap(scene, field, std::move(config), horizon);
   return Roadmap(config,
                  [&field, clearance](const Vec3& p) { return field.is_clear(p, clearance); });
 }

@@ -163,6 +163,31 @@ class BlockingMotionValidator : public ob::MotionValidator {
   const CheckContext* context_;
 };
 
+// Path length plus the deformation cost (RoadmapConfig::edge_energy, soft_cost): PRM weighs every
+// edge it adds by the objective's motionCost, and add_edge below does too, so every edge of the
+// graph (grown, attached, imported, restored, an RRTConnect chain) carries this weight. The
+// heuristic stays the straight-line distance, a lower bound of this cost.
+class DeformationObjective final : public ob::PathLengthOptimizationObjective {
+ public:
+  DeformationObjective(const ob::SpaceInformationPtr& si,
+                       std::function<double(const Vec3&, const Vec3&)> energy, double soft_cost)
+      : ob::PathLengthOptimizationObjective(si), energy_(std::move(energy)), soft_cost_(soft_cost) {
+    description_ = "Path length plus deformation cost";
+  }
+  [[nodiscard]] ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    return ob::Cost(si_->distance(s1, s2) + soft_cost_ * energy_(to_vec(s1), to_vec(s2)));
+  }
+
+ private:
+  std::function<double(const Vec3&, const Vec3&)> energy_;
+  double soft_cost_;
+};
+
+// Whether the config weighs deformation at all (else the roadmap is the length-only one).
+bool weighs_deformation(const RoadmapConfig& config) {
+  return config.edge_energy && config.soft_cost > 0.0 && std::isfinite(config.soft_cost);
+}
+
 // R³ without OMPL's default projection: PRM and RRTConnect use none, and OMPL's default for
 // three or more dimensions is a random one, drawn from its process-wide seed sequence at every
 // setup (ompl_rng.hpp).
@@ -322,7 +347,10 @@ struct Roadmap::Impl {
     si->setup();
 
     pdef = std::make_shared<ob::ProblemDefinition>(si);
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    const ob::OptimizationObjectivePtr objective =
+        weighs_deformation(cfg)
+            ? std::make_shared<DeformationObjective>(si, cfg.edge_energy, cfg.soft_cost)
+            : std::make_shared<ob::PathLengthOptimizationObjective>(si);
     objective->setCostThreshold(objective->infiniteCost());
     pdef->setOptimizationObjective(objective);
 
@@ -380,7 +408,8 @@ struct Roadmap::Impl {
     return ok;
   }
 
-  // A* over the graph, Euclidean edge weights and the straight-line heuristic (admissible).
+  // A* over the graph's edge weights (length, plus the deformation cost when weighed) and the
+  // straight-line heuristic (admissible: no weight is below its edge's length).
   // Ties break on the lower vertex id, so the result is deterministic.
   [[nodiscard]] std::vector<MilestoneId> astar(MilestoneId from, MilestoneId to) const {
     const auto& g = prm->graph();
@@ -472,6 +501,23 @@ struct Roadmap::Impl {
     return path;
   }
 
+  [[nodiscard]] double motion_cost(const Vec3& p, const Vec3& q) const {
+    const double length = norm(q - p);
+    if (!weighs_deformation(config)) return length;
+    return length + config.soft_cost * config.edge_energy(p, q);
+  }
+
+  // With a deformation cost, a straight jump may cross a soft obstacle the path went round: it
+  // is taken only when it costs no more than the stretch path[i..j] it replaces.
+  [[nodiscard]] bool jump_pays(const std::vector<MilestoneId>& path, std::size_t i,
+                               std::size_t j) const {
+    if (!weighs_deformation(config)) return true;
+    double along = 0.0;
+    for (std::size_t k = i; k < j; ++k)
+      along += motion_cost(position(path[k]), position(path[k + 1]));
+    return motion_cost(position(path[i]), position(path[j])) <= along;
+  }
+
   // Greedy: from each kept milestone jump to the farthest later one reachable in a straight
   // valid line (that edge is added to the roadmap, a removed one never).
   std::vector<MilestoneId> shortcut(const std::vector<MilestoneId>& path) {
@@ -482,7 +528,7 @@ struct Roadmap::Impl {
       std::size_t next = i + 1;
       for (std::size_t j = path.size() - 1; j > i + 1; --j) {
         if (removed.count(edge_key(path[i], path[j])) != 0) continue;
-        if (motion_valid(position(path[i]), position(path[j]))) {
+        if (motion_valid(position(path[i]), position(path[j])) && jump_pays(path, i, j)) {
           next = j;
           break;
         }
@@ -654,6 +700,16 @@ int Roadmap::block_region(const Vec3& center, double radius) {
 }
 
 bool Roadmap::motion_valid(const Vec3& p, const Vec3& q) const { return impl_->motion_valid(p, q); }
+
+double Roadmap::motion_cost(const Vec3& p, const Vec3& q) const { return impl_->motion_cost(p, q); }
+
+double Roadmap::path_energy(std::span<const MilestoneId> path) const {
+  if (!impl_->config.edge_energy) return 0.0;
+  double e = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    e += impl_->config.edge_energy(milestone(path[i]), milestone(path[i + 1]));
+  return e;
+}
 
 std::size_t Roadmap::milestone_count() const { return static_cast<std::size_t>(impl_->count()); }
 std::size_t Roadmap::edge_count() const { return boost::num_edges(impl_->prm->graph()); }

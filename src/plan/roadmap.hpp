@@ -102,6 +102,12 @@ struct RoadmapConfig {
   // longest extension of its trees (m; 0: OMPL's default, 20% of the bounds' diagonal).
   int rrt_max_iterations = 200'000;
   double rrt_range = 0.0;
+  // Soft obstacles (docs/planning.md, "Deformation cost"): the estimated deformation energy (J)
+  // of moving straight from p to q. With soft_cost > 0 an edge weighs its length plus
+  // soft_cost × that energy, and every search is least-cost; null or soft_cost 0: length alone
+  // (then the roadmap is exactly the one without soft obstacles).
+  std::function<double(const Vec3& p, const Vec3& q)> edge_energy;
+  double soft_cost = 0.0;  // m per J
 };
 
 RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners = {});
@@ -145,11 +151,13 @@ class Roadmap {
   // sampled one. An error when p is outside the bounds or invalid.
   Result<MilestoneId> attach(const Vec3& p);
 
-  // Shortest (Euclidean length, A* with the straight-line heuristic) milestone sequence from
-  // `from` to `to`, both included; empty when `to` is unreachable. kLazyPrm validates the edges
-  // of the candidate and drops invalid ones; kRrtConnect falls back to an RRTConnect query.
+  // Shortest (edge weights: Euclidean length, plus the deformation cost when config.soft_cost
+  // weighs one; A* with the straight-line heuristic, admissible either way) milestone sequence
+  // from `from` to `to`, both included; empty when `to` is unreachable. kLazyPrm validates the
+  // edges of the candidate and drops invalid ones; kRrtConnect falls back to an RRTConnect query.
   // With config.shortcut the result is greedily shortcut: consecutive milestones of the result
-  // are joined by straight valid edges (added to the graph), never re-adding a removed edge.
+  // are joined by straight valid edges (added to the graph), never re-adding a removed edge, and
+  // with a deformation cost never one that costs more than the stretch of path it replaces.
   std::vector<MilestoneId> shortest_path(MilestoneId from, MilestoneId to,
                                          const PlanningStop& stop = {});
 
@@ -176,6 +184,12 @@ class Roadmap {
   // blocked regions included).
   [[nodiscard]] bool motion_valid(const Vec3& p, const Vec3& q) const;
 
+  // The weight of a straight move p -> q: its length, plus config.soft_cost × its energy when the
+  // roadmap weighs deformation (what every edge's weight is).
+  [[nodiscard]] double motion_cost(const Vec3& p, const Vec3& q) const;
+  // J: config.edge_energy summed over the path's consecutive milestones (0 without it).
+  [[nodiscard]] double path_energy(std::span<const MilestoneId> path) const;
+
   [[nodiscard]] std::size_t milestone_count() const;
   [[nodiscard]] std::size_t edge_count() const;
   [[nodiscard]] Vec3 milestone(MilestoneId id) const;
@@ -190,7 +204,10 @@ class Roadmap {
 };
 
 // A roadmap for the scene: validity = inside world.bounds and ObstacleField::is_clear(p,
-// planner.clearance). `field` must outlive the roadmap.
+// planner.clearance). `field` must outlive the roadmap. A scene with soft obstacles adds them
+// (DeformationEstimate, deformation_cost.hpp, owned by the roadmap): `planner.soft_obstacles:
+// avoid` keeps the clearance from their rest meshes too; `cost` leaves their volume free and
+// weighs each edge by planner.soft_cost × its estimated deformation energy.
 Roadmap make_scene_roadmap(const Scene& scene, const ObstacleField& field,
                            const PlannerRegistry& planners = {});
 

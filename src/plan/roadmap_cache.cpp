@@ -26,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "plan/deformation_cost.hpp"
 #include "scene/scene_enums.hpp"
 
 namespace softplan {
@@ -333,6 +334,25 @@ std::optional<std::size_t> first_outside(const RoadmapGraph& graph, const Aabb& 
   return std::nullopt;
 }
 
+// What the soft obstacles change: the validity (avoid) or every edge's weight (cost: the
+// estimate's inputs, deformation_cost.hpp). Weights are recomputed when a cached graph is
+// imported, but a key that names them keeps a cache entry from ever standing for another cost.
+std::string soft_obstacles_key(const Scene& scene) {
+  const bool avoid = scene.planner.soft_obstacles == SoftObstaclePolicy::kAvoid;
+  Fnv h;
+  for (const SoftObstacle& o : scene.soft_obstacles) {
+    const TriMesh mesh = placed_soft_obstacle_mesh(o);
+    for (const Vec3& v : mesh.vertices) h.vec(v);
+    for (const Face& f : mesh.faces) h.bytes(f.data(), sizeof(Face));
+    h.number(o.body.stiffness);
+    h.number(o.body.gas_amount);
+  }
+  return std::string("soft_obstacles ") + (avoid ? "avoid" : "cost") + " " +
+         std::to_string(scene.soft_obstacles.size()) + " soft_cost " +
+         hexfloat(scene.planner.soft_cost) + " body_radius " +
+         hexfloat(planning_body_radius(scene)) + " fnv1a64 " + hex(h.value()) + "\n";
+}
+
 }  // namespace
 
 std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field) {
@@ -350,6 +370,8 @@ std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field) {
   k += "bounds " + hexvec(config.bounds.min) + " " + hexvec(config.bounds.max) + "\n";
   k += "obstacles " + std::to_string(field.obstacles().size()) + " triangles " +
        std::to_string(field.mesh_faces().size()) + " fnv1a64 " + hex(field_hash(field)) + "\n";
+  // Only scenes with soft obstacles have this line, so every other key is what it always was.
+  if (!scene.soft_obstacles.empty()) k += soft_obstacles_key(scene);
   return k;
 }
 

@@ -37,7 +37,9 @@ struct RoadmapCacheEntry {
 // What the initial roadmap of `scene` depends on, as text: the cache format, OMPL's version,
 // planner type, sampler and its spread, k, motion resolution, initial milestones, seed,
 // clearance, the bounds (every number as a hexadecimal float) and a hash of the obstacle field
-// as the planner sees it (every obstacle's parameters, every mesh vertex, face and side).
+// as the planner sees it (every obstacle's parameters, every mesh vertex, face and side); with
+// soft obstacles also their policy, planner.soft_cost, the body radius and a hash of each placed
+// rest mesh, stiffness and gas amount (what the edge weights depend on).
 std::string roadmap_cache_key(const Scene& scene, const ObstacleField& field);
 
 RoadmapCacheEntry roadmap_cache_entry(const std::string& dir, const Scene& scene,

@@ -6,6 +6,14 @@ softplan_add_test(plan_tests
     scene_roadmap_test.cpp
   LIBS softplan_plan)
 
+# The deformation-cost estimate and the least-cost routes over soft obstacles (statistical over
+# fixed seeds).
+softplan_add_test(deformation_cost_tests SOURCES deformation_cost_test.cpp LIBS softplan_plan)
+# The estimate against the simulated elastic energy of a soft obstacle the body passes (skips on a
+# backend without soft obstacles; SOFTPLAN_DEFORMATION_SCENE measures a scene's planned path).
+softplan_add_test(deformation_measure_tests
+  SOURCES deformation_measure_test.cpp LIBS softplan_plan softplan_sim)
+
 # The planner registry, and a planner registered from the test tree (straight_line_planner.hpp)
 # loaded and run end to end.
 softplan_add_test(planner_registry_tests SOURCES planner_registry_test.cpp LIBS softplan_run)

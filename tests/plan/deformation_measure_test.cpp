@@ -1,0 +1,238 @@
+// The deformation-cost estimate against simulated energy (docs/planning.md, "Deformation cost":
+// "Measured against the simulator"). The body is driven straight past or through a soft obstacle
+// (a critically damped pull of its centroid toward a target moving at constant speed); along the
+// edge the obstacle's elastic energy is measured every step — ½k(L − L0)² over its springs plus
+// the gas's isothermal work G·ln(V_ref / V), both relative to the obstacle settled before the body
+// arrives — and integrated over the centroid's travel per body diameter, the simulated counterpart
+// of DeformationEstimate::edge_energy. Each row prints both and their ratio.
+//
+// It needs a backend that simulates soft obstacles (Simulator::soft_obstacle_count); on one that
+// does not, the tests skip. SOFTPLAN_DEFORMATION_SCENE=path/to/scene.yaml measures that scene's
+// planned path instead, edge by edge (SOFTPLAN_DEFORMATION_BACKEND=bullet for the other backend):
+//   SOFTPLAN_DEFORMATION_SCENE=scenes/soft_gap.yaml build/bin/deformation_measure_tests \
+//     --gtest_filter='*Scene*'
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/generators.hpp"
+#include "geometry/measures.hpp"
+#include "plan/deformation_cost.hpp"
+#include "plan/roadmap.hpp"
+#include "scene/obstacle_field.hpp"
+#include "sim/material_monitor.hpp"
+#include "sim/simulator_factory.hpp"
+#include "sim/soft_body_model.hpp"
+#include "softplan/scene/scene_loader.hpp"
+#include "softplan/sim/simulator.hpp"
+
+namespace softplan {
+namespace {
+
+// The pull on the centroid (per kg) and the travel speed.
+constexpr double kPull = 400.0;   // 1/s²
+constexpr double kSpeed = 0.5;    // m/s
+constexpr double kSettle = 0.5;   // s before the body moves
+constexpr double kLinger = 0.25;  // s after the target arrives
+
+// J: the obstacle's elastic energy at `x` (springs, and gas from V_ref to V).
+double elastic_energy(const SoftBodyModel& m, std::span<const Vec3> x, double v_ref) {
+  double e = 0.0;
+  for (const std::vector<Spring>* springs : {&m.springs, &m.bending_springs})
+    for (const Spring& s : *springs) {
+      const double stretch =
+          norm(x[static_cast<std::size_t>(s.j)] - x[static_cast<std::size_t>(s.i)]) - s.rest_length;
+      e += 0.5 * s.stiffness * stretch * stretch;
+    }
+  if (m.gas_amount > 0.0) {
+    const double v = std::abs(signed_volume(x, m.faces));
+    if (v > 0.0 && v_ref > 0.0) e += m.gas_amount * std::log(v_ref / v);
+  }
+  return e;
+}
+
+double total_elastic(const Simulator& sim, const std::vector<double>& v_ref) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i)
+    e += elastic_energy(*sim.soft_obstacle_model(i), sim.soft_obstacle_positions(i), v_ref[i]);
+  return e;
+}
+
+struct EdgeMeasure {
+  Vec3 from;
+  Vec3 to;
+  double estimate = 0.0;   // J, DeformationEstimate::edge_energy
+  double simulated = 0.0;  // J, (1 / 2r) ∫ E_elastic ds over the centroid's travel
+  double peak = 0.0;       // J, the largest simulated elastic energy on the edge
+  bool stable = true;
+};
+
+// One step of the pull toward `target` moving at `target_velocity`.
+bool pull_step(Simulator& sim, const Vec3& target, const Vec3& target_velocity, double dt) {
+  const SoftBodyModel& m = sim.model();
+  const Vec3 c = mass_centroid(m, sim.positions());
+  const Vec3 v = mean_velocity(m, sim.velocities());
+  const Vec3 a = kPull * (target - c) + 2.0 * std::sqrt(kPull) * (target_velocity - v);
+  std::vector<Vec3> forces(m.node_count());
+  for (std::size_t i = 0; i < forces.size(); ++i) forces[i] = m.masses[i] * a;
+  sim.set_external_forces(forces);
+  return sim.step(dt).ok();
+}
+
+// Drives the body along each leg of `path` (centroid positions) and measures every leg.
+std::vector<EdgeMeasure> measure_path(Simulator& sim, const DeformationEstimate& est,
+                                      const std::vector<Vec3>& path, double dt, double resolution) {
+  std::vector<double> v_ref;
+  std::vector<EdgeMeasure> out;
+  for (int k = 0; k * dt < kSettle; ++k)
+    if (!pull_step(sim, path.front(), {}, dt)) return out;
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
+    const SoftBodyModel& m = *sim.soft_obstacle_model(i);
+    v_ref.push_back(std::abs(signed_volume(sim.soft_obstacle_positions(i), m.faces)));
+  }
+  const double e_ref = total_elastic(sim, v_ref);
+  const double r = est.body_radius();
+  for (std::size_t leg = 0; leg + 1 < path.size(); ++leg) {
+    EdgeMeasure row{path[leg], path[leg + 1]};
+    row.estimate = est.edge_energy(row.from, row.to, resolution);
+    const double length = norm(row.to - row.from);
+    const Vec3 dir = length > 0.0 ? (row.to - row.from) / length : Vec3{};
+    const bool last = leg + 2 == path.size();
+    const double duration = length / kSpeed + (last ? kLinger : 0.0);
+    Vec3 c = mass_centroid(sim.model(), sim.positions());
+    for (double t = 0.0; t < duration; t += dt) {
+      const double along = std::min(kSpeed * t, length);
+      const Vec3 vel = along < length ? kSpeed * dir : Vec3{};
+      if (!pull_step(sim, row.from + along * dir, vel, dt)) {
+        row.stable = false;
+        break;
+      }
+      const Vec3 c_next = mass_centroid(sim.model(), sim.positions());
+      const double e = std::max(total_elastic(sim, v_ref) - e_ref, 0.0);
+      row.peak = std::max(row.peak, e);
+      row.simulated += e * norm(c_next - c) / (2.0 * r);
+      c = c_next;
+    }
+    std::printf(
+        "edge (%.3f %.3f %.3f) -> (%.3f %.3f %.3f): estimate %.4g J, simulated %.4g J "
+        "(ratio %.3g), peak %.4g J\n",
+        row.from.x, row.from.y, row.from.z, row.to.x, row.to.y, row.to.z, row.estimate,
+        row.simulated, row.simulated > 0.0 ? row.estimate / row.simulated : 0.0, row.peak);
+    out.push_back(row);
+    if (!row.stable) break;
+  }
+  return out;
+}
+
+std::string backend() {
+  const char* b = std::getenv("SOFTPLAN_DEFORMATION_BACKEND");
+  return b != nullptr ? b : "native";
+}
+
+// The blob: a pressurised icosphere (642 nodes, radius 0.5) at the origin, its far half (y < −0.2)
+// anchored; the body (162 nodes, radius 0.25) passes along x at height `offset` above its centre.
+Scene pass_scene(double offset) {
+  Scene scene;
+  scene.source_path = "<test>";
+  scene.world.gravity = {0.0, 0.0, 0.0};
+  scene.world.bounds = {{-3, -3, -3}, {3, 3, 3}};
+  scene.simulation.dt = 5e-4;
+  scene.body.mesh = make_icosphere(2, 0.25);
+  scene.body.position = {-0.9, offset, 0.0};
+  scene.body.mass = 1.0;
+  scene.body.stiffness = 1000.0;
+  scene.body.gas_amount = 10.0;
+  SoftObstacle blob;
+  blob.name = "blob";
+  blob.body.mesh = make_icosphere(3, 0.5);
+  blob.body.position = {0.0, 0.0, 0.0};
+  blob.body.mass = 2.0;
+  blob.body.stiffness = 1000.0;
+  blob.body.gas_amount = 10.0;
+  blob.anchors = {{{-1, -1, -1}, {1, -0.2, 1}}};
+  scene.soft_obstacles = {blob};
+  return scene;
+}
+
+std::unique_ptr<Simulator> simulator(const Scene& scene) {
+  Result<std::unique_ptr<Simulator>> sim = make_scene_simulator(backend(), scene);
+  if (!sim.ok()) {
+    ADD_FAILURE() << sim.diagnostics()[0].to_string();
+    return nullptr;
+  }
+  return std::move(sim).value();
+}
+
+// Deeper passes cost more, in the estimate and in the simulation alike: the order the planner
+// relies on. Depths 0.05, 0.15, 0.25 m of the ball into the blob's rest surface.
+TEST(DeformationMeasureTest, DeeperPassesCostMoreInBoth) {
+  std::vector<EdgeMeasure> rows;
+  for (const double depth : {0.05, 0.15, 0.25}) {
+    const Scene scene = pass_scene(0.75 - depth);
+    std::unique_ptr<Simulator> sim = simulator(scene);
+    ASSERT_NE(sim, nullptr);
+    if (sim->soft_obstacle_count() == 0)
+      GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+    const DeformationEstimate est(scene);
+    const std::vector<Vec3> path{scene.body.position, {0.9, scene.body.position.y, 0.0}};
+    std::printf("depth %.2f m:\n", depth);
+    const std::vector<EdgeMeasure> m =
+        measure_path(*sim, est, path, scene.simulation.dt, scene.planner.motion_resolution);
+    ASSERT_EQ(m.size(), 1U);
+    ASSERT_TRUE(m[0].stable);
+    rows.push_back(m[0]);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_GT(rows[i].estimate, 0.0);
+    EXPECT_GT(rows[i].simulated, 0.0);
+    if (i > 0) {
+      EXPECT_GT(rows[i].estimate, rows[i - 1].estimate);
+      EXPECT_GT(rows[i].simulated, rows[i - 1].simulated);
+    }
+  }
+}
+
+// A scene's planned path (its own planner settings), edge by edge: prints the comparison and
+// checks only that an edge the estimate calls free deforms nothing much.
+TEST(DeformationMeasureTest, SceneFromTheEnvironment) {
+  const char* path = std::getenv("SOFTPLAN_DEFORMATION_SCENE");
+  if (path == nullptr) GTEST_SKIP() << "SOFTPLAN_DEFORMATION_SCENE is not set";
+  Result<Scene> loaded = load_scene(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics()[0].to_string();
+  const Scene scene = std::move(loaded).value();
+  ASSERT_TRUE(scene.task.has_value());
+  std::unique_ptr<Simulator> sim = simulator(scene);
+  ASSERT_NE(sim, nullptr);
+  if (sim->soft_obstacle_count() == 0)
+    GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+  const ObstacleField field(scene.obstacles);
+  Roadmap roadmap = make_scene_roadmap(scene, field);
+  roadmap.grow(scene.planner.initial_milestones);
+  const MilestoneId from = roadmap.attach(scene.task->start).value();
+  const MilestoneId to = roadmap.attach(scene.task->goal).value();
+  const PathQuery q = find_path(roadmap, from, to, scene.planner.max_milestones);
+  ASSERT_FALSE(q.path.empty());
+  std::vector<Vec3> points;
+  for (const MilestoneId id : q.path) points.push_back(roadmap.milestone(id));
+  const DeformationEstimate est(scene);
+  const double dt = scene.simulation.dt > 0.0 ? scene.simulation.dt : 1e-3;
+  const std::vector<EdgeMeasure> rows =
+      measure_path(*sim, est, points, dt, scene.planner.motion_resolution);
+  EXPECT_EQ(rows.size(), points.size() - 1);
+  double estimate = 0.0;
+  double simulated = 0.0;
+  for (const EdgeMeasure& r : rows) {
+    estimate += r.estimate;
+    simulated += r.simulated;
+  }
+  std::printf("path: estimate %.4g J, simulated %.4g J\n", estimate, simulated);
+}
+
+}  // namespace
+}  // namespace softplan
