@@ -243,6 +243,8 @@ class PlanningLoop {
     report_.path = query.path;
     report_.path_positions.clear();
     for (MilestoneId id : query.path) report_.path_positions.push_back(roadmap_.milestone(id));
+    if (!scene_.soft_obstacles.empty())
+      report_.planned_deformation_energy = roadmap_.path_energy(query.path);
 
     for (std::size_t i = 0; i + 1 < query.path.size(); ++i) {
       const MilestoneId a = query.path[i];

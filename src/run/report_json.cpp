@@ -147,6 +147,8 @@ void add_planning(const PlanningReport& p, json& j) {
     path.push_back({{"milestone", p.path[i]}, {"position", vec3_json(p.path_positions[i])}});
   j["path"] = std::move(path);
   j["path_length"] = finite_or_null(p.path_length());
+  if (p.planned_deformation_energy)
+    j["planned_deformation_energy"] = finite_or_null(*p.planned_deformation_energy);
   j["visited_milestones"] = p.visited;
   json removed = json::array();
   for (const RemovedEdge& e : p.removed_edges) removed.push_back(removed_edge_json(e));

@@ -9,8 +9,8 @@
 // It needs a backend that simulates soft obstacles (Simulator::soft_obstacle_count); on one that
 // does not, the tests skip. SOFTPLAN_DEFORMATION_SCENE=path/to/scene.yaml measures that scene's
 // planned path instead, edge by edge (SOFTPLAN_DEFORMATION_BACKEND=bullet for the other backend):
-//   SOFTPLAN_DEFORMATION_SCENE=scenes/soft_gap.yaml build/bin/deformation_measure_tests \
-//     --gtest_filter='*Scene*'
+//   SOFTPLAN_DEFORMATION_SCENE=scenes/soft_gap.yaml build/bin/deformation_measure_tests
+//     --gtest_filter='*Scene*'   (one command line)
 
 #include <gtest/gtest.h>
 
@@ -60,7 +60,8 @@ double elastic_energy(const SoftBodyModel& m, std::span<const Vec3> x, double v_
 double total_elastic(const Simulator& sim, const std::vector<double>& v_ref) {
   double e = 0.0;
   for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i)
-    e += elastic_energy(*sim.soft_obstacle_model(i), sim.soft_obstacle_positions(i), v_ref[i]);
+    if (const SoftBodyModel* m = sim.soft_obstacle_model(i); m != nullptr)
+      e += elastic_energy(*m, sim.soft_obstacle_positions(i), v_ref[i]);
   return e;
 }
 
@@ -93,8 +94,9 @@ std::vector<EdgeMeasure> measure_path(Simulator& sim, const DeformationEstimate&
   for (int k = 0; k * dt < kSettle; ++k)
     if (!pull_step(sim, path.front(), {}, dt)) return out;
   for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
-    const SoftBodyModel& m = *sim.soft_obstacle_model(i);
-    v_ref.push_back(std::abs(signed_volume(sim.soft_obstacle_positions(i), m.faces)));
+    const SoftBodyModel* m = sim.soft_obstacle_model(i);
+    v_ref.push_back(m != nullptr ? std::abs(signed_volume(sim.soft_obstacle_positions(i), m->faces))
+                                 : 0.0);
   }
   const double e_ref = total_elastic(sim, v_ref);
   const double r = est.body_radius();

@@ -176,5 +176,15 @@ TEST(RunOutcomes, AnInterruptedRunExitsWith128PlusItsSignal) {
   EXPECT_EQ(r.exit_status(), 6);
 }
 
+// The path's deformation estimate is a key only in scenes with soft obstacles (the loop sets it
+// there), so every other report keeps its keys.
+TEST(ReportJson, PlannedDeformationEnergyOnlyWhenSet) {
+  RunResult r = planning_result();
+  EXPECT_FALSE(nlohmann::json::parse(report_json(r)).contains("planned_deformation_energy"));
+  r.planning->planned_deformation_energy = 12.5;
+  EXPECT_DOUBLE_EQ(
+      nlohmann::json::parse(report_json(r))["planned_deformation_energy"].get<double>(), 12.5);
+}
+
 }  // namespace
 }  // namespace softplan::run

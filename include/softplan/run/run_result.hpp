@@ -218,6 +218,9 @@ struct PlanningReport {
   std::vector<Vec3> final_milestones;    ///< #milestones, indexed by MilestoneId, m
   std::vector<RoadmapEdge> final_edges;  ///< sorted by (a, b); removed edges are gone
   /// @}
+  /// J, the deformation-cost estimate summed over the last planned path (docs/planning.md,
+  /// "Deformation cost"); only in scenes with soft obstacles.
+  std::optional<double> planned_deformation_energy;
 
   [[nodiscard]] double path_length() const;  ///< m, the last path's polyline
 };
