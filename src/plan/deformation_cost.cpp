@@ -128,9 +128,11 @@ double DeformationEstimate::edge_energy(const Vec3& p, const Vec3& q, double res
   const double h = length / n;
   double sum = 0.0;
   for (std::size_t i = 0; i < materials_.size(); ++i) {
-    if (segment_point_distance(p, q, bounds_[i].center) > bounds_[i].radius + radius_) continue;
+    const double reach = bounds_[i].radius + radius_;
+    if (segment_point_distance(p, q, bounds_[i].center) > reach) continue;
     for (int k = 0; k < n; ++k) {
       const Vec3 c = p + ((k + 0.5) / n) * (q - p);
+      if (squared_norm(c - bounds_[i].center) > reach * reach) continue;  // no triangle query
       sum += indentation_energy(depth(i, c), radius_, materials_[i]);
     }
   }
