@@ -41,36 +41,47 @@ constexpr double kSpeed = 0.5;    // m/s
 constexpr double kSettle = 0.5;   // s before the body moves
 constexpr double kLinger = 0.25;  // s after the target arrives
 
-// J: the obstacle's elastic energy at `x` (springs, and gas from V_ref to V).
-double elastic_energy(const SoftBodyModel& m, std::span<const Vec3> x, double v_ref) {
-  double e = 0.0;
+// J: the obstacle's elastic energy at `x`: its springs, and its gas from V_ref to V.
+struct Elastic {
+  double springs = 0.0;
+  double gas = 0.0;
+  [[nodiscard]] double total() const { return springs + gas; }
+};
+
+Elastic elastic_energy(const SoftBodyModel& m, std::span<const Vec3> x, double v_ref) {
+  Elastic e;
   for (const std::vector<Spring>* springs : {&m.springs, &m.bending_springs})
     for (const Spring& s : *springs) {
       const double stretch =
           norm(x[static_cast<std::size_t>(s.j)] - x[static_cast<std::size_t>(s.i)]) - s.rest_length;
-      e += 0.5 * s.stiffness * stretch * stretch;
+      e.springs += 0.5 * s.stiffness * stretch * stretch;
     }
   if (m.gas_amount > 0.0) {
     const double v = std::abs(signed_volume(x, m.faces));
-    if (v > 0.0 && v_ref > 0.0) e += m.gas_amount * std::log(v_ref / v);
+    if (v > 0.0 && v_ref > 0.0) e.gas += m.gas_amount * std::log(v_ref / v);
   }
   return e;
 }
 
-double total_elastic(const Simulator& sim, const std::vector<double>& v_ref) {
-  double e = 0.0;
+Elastic total_elastic(const Simulator& sim, const std::vector<double>& v_ref) {
+  Elastic e;
   for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i)
-    if (const SoftBodyModel* m = sim.soft_obstacle_model(i); m != nullptr)
-      e += elastic_energy(*m, sim.soft_obstacle_positions(i), v_ref[i]);
+    if (const SoftBodyModel* m = sim.soft_obstacle_model(i); m != nullptr) {
+      const Elastic one = elastic_energy(*m, sim.soft_obstacle_positions(i), v_ref[i]);
+      e.springs += one.springs;
+      e.gas += one.gas;
+    }
   return e;
 }
 
 struct EdgeMeasure {
   Vec3 from;
   Vec3 to;
-  double estimate = 0.0;   // J, DeformationEstimate::edge_energy
-  double simulated = 0.0;  // J, (1 / 2r) ∫ E_elastic ds over the centroid's travel
-  double peak = 0.0;       // J, the largest simulated elastic energy on the edge
+  double estimate = 0.0;       // J, DeformationEstimate::edge_energy
+  double estimate_gas = 0.0;   // J, its gas term alone
+  double simulated = 0.0;      // J, (1 / 2r) ∫ E_elastic ds over the centroid's travel
+  double simulated_gas = 0.0;  // J, the gas's part of it
+  double peak = 0.0;           // J, the largest simulated elastic energy on the edge
   bool stable = true;
 };
 
@@ -86,9 +97,23 @@ bool pull_step(Simulator& sim, const Vec3& target, const Vec3& target_velocity, 
   return sim.step(dt).ok();
 }
 
+void print_row(const EdgeMeasure& row) {
+  std::printf(
+      "edge (%.3f %.3f %.3f) -> (%.3f %.3f %.3f): estimate %.4g J (gas %.4g), simulated %.4g J "
+      "(gas %.4g), ratio %.3g, peak %.4g J\n",
+      row.from.x, row.from.y, row.from.z, row.to.x, row.to.y, row.to.z, row.estimate,
+      row.estimate_gas, row.simulated, row.simulated_gas,
+      row.simulated > 0.0 ? row.estimate / row.simulated : 0.0, row.peak);
+}
+
 // Drives the body along each leg of `path` (centroid positions) and measures every leg.
-std::vector<EdgeMeasure> measure_path(Simulator& sim, const DeformationEstimate& est,
-                                      const std::vector<Vec3>& path, double dt, double resolution) {
+std::vector<EdgeMeasure> measure_path(Simulator& sim, const Scene& scene,
+                                      const std::vector<Vec3>& path, double dt) {
+  const DeformationEstimate est(scene);
+  Scene gas_only = scene;
+  for (SoftObstacle& o : gas_only.soft_obstacles) o.body.stiffness = 0.0;
+  const DeformationEstimate est_gas(gas_only);
+  const double resolution = scene.planner.motion_resolution;
   std::vector<double> v_ref;
   std::vector<EdgeMeasure> out;
   for (int k = 0; k * dt < kSettle; ++k)
@@ -98,11 +123,12 @@ std::vector<EdgeMeasure> measure_path(Simulator& sim, const DeformationEstimate&
     v_ref.push_back(m != nullptr ? std::abs(signed_volume(sim.soft_obstacle_positions(i), m->faces))
                                  : 0.0);
   }
-  const double e_ref = total_elastic(sim, v_ref);
+  const Elastic e_ref = total_elastic(sim, v_ref);
   const double r = est.body_radius();
   for (std::size_t leg = 0; leg + 1 < path.size(); ++leg) {
     EdgeMeasure row{path[leg], path[leg + 1]};
     row.estimate = est.edge_energy(row.from, row.to, resolution);
+    row.estimate_gas = est_gas.edge_energy(row.from, row.to, resolution);
     const double length = norm(row.to - row.from);
     const Vec3 dir = length > 0.0 ? (row.to - row.from) / length : Vec3{};
     const bool last = leg + 2 == path.size();
@@ -116,16 +142,15 @@ std::vector<EdgeMeasure> measure_path(Simulator& sim, const DeformationEstimate&
         break;
       }
       const Vec3 c_next = mass_centroid(sim.model(), sim.positions());
-      const double e = std::max(total_elastic(sim, v_ref) - e_ref, 0.0);
+      const Elastic now = total_elastic(sim, v_ref);
+      const double e = std::max(now.total() - e_ref.total(), 0.0);
+      const double travel = norm(c_next - c) / (2.0 * r);
       row.peak = std::max(row.peak, e);
-      row.simulated += e * norm(c_next - c) / (2.0 * r);
+      row.simulated += e * travel;
+      row.simulated_gas += (now.gas - e_ref.gas) * travel;
       c = c_next;
     }
-    std::printf(
-        "edge (%.3f %.3f %.3f) -> (%.3f %.3f %.3f): estimate %.4g J, simulated %.4g J "
-        "(ratio %.3g), peak %.4g J\n",
-        row.from.x, row.from.y, row.from.z, row.to.x, row.to.y, row.to.z, row.estimate,
-        row.simulated, row.simulated > 0.0 ? row.estimate / row.simulated : 0.0, row.peak);
+    print_row(row);
     out.push_back(row);
     if (!row.stable) break;
   }
@@ -181,11 +206,9 @@ TEST(DeformationMeasureTest, DeeperPassesCostMoreInBoth) {
     ASSERT_NE(sim, nullptr);
     if (sim->soft_obstacle_count() == 0)
       GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
-    const DeformationEstimate est(scene);
     const std::vector<Vec3> path{scene.body.position, {0.9, scene.body.position.y, 0.0}};
     std::printf("depth %.2f m:\n", depth);
-    const std::vector<EdgeMeasure> m =
-        measure_path(*sim, est, path, scene.simulation.dt, scene.planner.motion_resolution);
+    const std::vector<EdgeMeasure> m = measure_path(*sim, scene, path, scene.simulation.dt);
     ASSERT_EQ(m.size(), 1U);
     ASSERT_TRUE(m[0].stable);
     rows.push_back(m[0]);
@@ -222,10 +245,8 @@ TEST(DeformationMeasureTest, SceneFromTheEnvironment) {
   ASSERT_FALSE(q.path.empty());
   std::vector<Vec3> points;
   for (const MilestoneId id : q.path) points.push_back(roadmap.milestone(id));
-  const DeformationEstimate est(scene);
   const double dt = scene.simulation.dt > 0.0 ? scene.simulation.dt : 1e-3;
-  const std::vector<EdgeMeasure> rows =
-      measure_path(*sim, est, points, dt, scene.planner.motion_resolution);
+  const std::vector<EdgeMeasure> rows = measure_path(*sim, scene, points, dt);
   EXPECT_EQ(rows.size(), points.size() - 1);
   double estimate = 0.0;
   double simulated = 0.0;
