@@ -41,7 +41,6 @@ double membrane_energy(double depth, double radius, double stiffness) {
 // The gas term: an isothermal gas of nRT = G pushed from V0 to V0 − ΔV stores G·ln(V0 / (V0 − ΔV)),
 // ΔV the ball's cap of height δ ≤ 2r inside the obstacle.
 double gas_energy(double depth, double radius, const SoftMaterial& m) {
-  if (!(m.gas_amount > 0.0) || !(m.rest_volume > 0.0)) return 0.0;
   const double d = std::min(depth, 2.0 * radius);
   const double cap_volume = std::numbers::pi * d * d * (3.0 * radius - d) / 3.0;
   const double fraction = std::min(cap_volume / m.rest_volume, kMaxVolumeFraction);
@@ -50,11 +49,19 @@ double gas_energy(double depth, double radius, const SoftMaterial& m) {
 
 }  // namespace
 
+bool pressurised(const SoftMaterial& material) {
+  return material.gas_amount > 0.0 && material.rest_volume > 0.0;
+}
+
 double indentation_energy(double depth, double radius, const SoftMaterial& material) {
   if (!(depth > 0.0) || !(radius > 0.0) || !std::isfinite(depth) || !std::isfinite(radius))
     return 0.0;
+  // A closed membrane can be dented without stretching (the dent turns the cap inside out); the
+  // gas pays. Measured: the springs carry under a sixth of a pressurised blob's energy, sometimes
+  // less than at rest (docs/planning.md, "Deformation cost").
+  if (pressurised(material)) return gas_energy(depth, radius, material);
   const double k = std::isfinite(material.stiffness) ? std::max(material.stiffness, 0.0) : 0.0;
-  return membrane_energy(depth, radius, k) + gas_energy(depth, radius, material);
+  return membrane_energy(depth, radius, k);
 }
 
 TriMesh placed_soft_obstacle_mesh(const SoftObstacle& obstacle) {

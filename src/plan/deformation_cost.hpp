@@ -28,10 +28,14 @@ struct SoftMaterial {
   double rest_volume = 0.0;  // m³, closed obstacles with gas
 };
 
+// Whether the obstacle holds gas (a closed mesh with gas_amount > 0).
+[[nodiscard]] bool pressurised(const SoftMaterial& material);
+
 // J: the elastic energy of an obstacle of `material` indented to `depth` (m) by a ball of radius
-// `radius` (m): the membrane stretched over the contact cap plus the gas compressed by the cap's
-// volume (docs/planning.md, "Deformation cost"). 0 for depth ≤ 0; non-decreasing in depth and in
-// stiffness; finite for any finite input.
+// `radius` (m) (docs/planning.md, "Deformation cost"): a pressurised obstacle's gas compressed by
+// the ball's cap inside it; without gas, the membrane stretched over the contact cap. 0 for
+// depth ≤ 0; non-decreasing in depth and in stiffness (which a pressurised obstacle's estimate
+// does not depend on); finite for any finite input.
 [[nodiscard]] double indentation_energy(double depth, double radius, const SoftMaterial& material);
 
 // The rest mesh of scene.soft_obstacles[index] where the simulator puts it: turned by its

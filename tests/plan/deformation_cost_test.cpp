@@ -53,35 +53,48 @@ TEST(IndentationEnergyTest, ZeroWithoutOverlap) {
   EXPECT_EQ(indentation_energy(std::nan(""), kBodyRadius, m), 0.0);
 }
 
-// At δ = r the membrane term is √3·k·(1/2)²·2πr² and the gas's cap is half the ball; at δ = 2r
-// the gas holds the whole ball.
+// At δ = r the membrane term of a sheet (no gas) is √3·k·(1/2)²·2πr²; a pressurised obstacle's
+// energy is its gas's, G·ln(V₀ / (V₀ − ΔV)) with ΔV half the ball at δ = r and all of it at 2r.
 TEST(IndentationEnergyTest, MatchesTheFormulaAtHalfAndFullDepth) {
   const double k = 1000.0;
   const double r = kBodyRadius;
   const double membrane = std::numbers::sqrt3 * k * 0.25 * 2.0 * std::numbers::pi * r * r;
   EXPECT_NEAR(indentation_energy(r, r, {k, 0.0, 0.0}), membrane, 1e-9 * membrane);
+  EXPECT_NEAR(indentation_energy(2.0 * r, r, {k, 0.0, 0.0}), membrane, 1e-9 * membrane);
   const double g = 10.0;
   const double v0 = 2.0;
   const double half_ball = 2.0 / 3.0 * std::numbers::pi * r * r * r;
-  EXPECT_NEAR(indentation_energy(r, r, {0.0, g, v0}), g * std::log(v0 / (v0 - half_ball)), 1e-12);
-  const double ball = 2.0 * half_ball;
-  EXPECT_NEAR(indentation_energy(2.0 * r, r, {k, g, v0}), membrane + g * std::log(v0 / (v0 - ball)),
-              1e-9 * membrane);
+  EXPECT_NEAR(indentation_energy(r, r, {k, g, v0}), g * std::log(v0 / (v0 - half_ball)), 1e-12);
+  EXPECT_NEAR(indentation_energy(2.0 * r, r, {k, g, v0}), g * std::log(v0 / (v0 - 2.0 * half_ball)),
+              1e-12);
+  // Gas in an open mesh (no volume) is no gas: the membrane answers.
+  EXPECT_NEAR(indentation_energy(r, r, {k, g, 0.0}), membrane, 1e-9 * membrane);
 }
 
 TEST(IndentationEnergyTest, MonotoneInDepthAndStiffness) {
-  const SoftMaterial soft{500.0, 10.0, 1.0};
-  const SoftMaterial stiff{2000.0, 10.0, 1.0};
-  double last = 0.0;
+  const SoftMaterial soft_sheet{500.0, 0.0, 0.0};
+  const SoftMaterial stiff_sheet{2000.0, 0.0, 0.0};
+  const SoftMaterial blob{500.0, 10.0, 1.0};
+  const SoftMaterial stiff_blob{2000.0, 10.0, 1.0};
+  double last_sheet = 0.0;
+  double last_blob = 0.0;
   for (int i = 1; i <= 100; ++i) {
     const double depth = 2.0 * kBodyRadius * i / 100.0;
-    const double e = indentation_energy(depth, kBodyRadius, soft);
-    EXPECT_GT(e, last) << "depth " << depth;  // strictly: the gas term grows to 2r
-    EXPECT_GT(indentation_energy(depth, kBodyRadius, stiff), e) << "depth " << depth;
-    last = e;
+    const double sheet = indentation_energy(depth, kBodyRadius, soft_sheet);
+    const double gas = indentation_energy(depth, kBodyRadius, blob);
+    // The membrane grows strictly up to r and is held there; the gas grows strictly up to 2r.
+    if (depth <= kBodyRadius)
+      EXPECT_GT(sheet, last_sheet) << "depth " << depth;
+    else
+      EXPECT_EQ(sheet, last_sheet) << "depth " << depth;
+    EXPECT_GT(gas, last_blob) << "depth " << depth;
+    EXPECT_NEAR(indentation_energy(depth, kBodyRadius, stiff_sheet), 4.0 * sheet, 1e-9 * sheet);
+    EXPECT_EQ(indentation_energy(depth, kBodyRadius, stiff_blob), gas);  // the gas pays
+    last_sheet = sheet;
+    last_blob = gas;
   }
   // Past 2r nothing more is displaced.
-  EXPECT_EQ(indentation_energy(3.0 * kBodyRadius, kBodyRadius, soft), last);
+  EXPECT_EQ(indentation_energy(3.0 * kBodyRadius, kBodyRadius, blob), last_blob);
 }
 
 TEST(DeformationEstimateTest, ZeroOutsideTheBodyRadius) {
@@ -279,20 +292,23 @@ TEST(DeformationRouteTest, FreeSoftObstacleTakesTheShortRoute) {
   EXPECT_GT(t.energy_through, 0.0);  // reported, though not weighed
 }
 
-// The default soft_cost 1 m/J against hundreds of joules: the long way round (at least 9 of 10).
+// soft_cost 10 m/J against about a joule through the blob: the long way round (at least 9 of 10).
 TEST(DeformationRouteTest, CostlySoftObstacleTakesTheLongRoute) {
   for (const PlannerKind kind : {PlannerKind::kPrm, PlannerKind::kLazyPrm, PlannerKind::kPrmStar}) {
-    const Tally t = tally(route_scene(1.0, SoftObstaclePolicy::kCost, kind));
+    const Tally t = tally(route_scene(10.0, SoftObstaclePolicy::kCost, kind));
     EXPECT_GE(t.over, 9) << static_cast<int>(kind);
   }
 }
 
-// A trade, not a ban: the detour adds about 2.5 m and the blob costs about 490 J, so the
-// crossover is near 0.005 m/J; at 0.001 the short way still wins, at 0.02 the long one.
+// A trade, not a ban: the detour adds about 2.5 m and the way through costs about 1.3 J, so the
+// route turns near 2 m/J. At the default 1 m/J the short way still wins, but across the blob's
+// shallower side (less energy than the unweighed path); at 5 m/J the long way.
 TEST(DeformationRouteTest, TheRouteTurnsAtTheCrossoverCost) {
-  const Tally cheap = tally(route_scene(0.001, SoftObstaclePolicy::kCost, PlannerKind::kPrm));
+  const Tally free = tally(route_scene(0.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm));
+  const Tally cheap = tally(route_scene(1.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm));
   EXPECT_GE(cheap.through, 9);
-  const Tally dear = tally(route_scene(0.02, SoftObstaclePolicy::kCost, PlannerKind::kPrm));
+  EXPECT_LT(cheap.energy_through, free.energy_through);
+  const Tally dear = tally(route_scene(5.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm));
   EXPECT_GE(dear.over, 9);
 }
 
@@ -322,7 +338,7 @@ TEST(DeformationRouteTest, CostPolicyKeepsTheRoadmapOfTheRigidScene) {
 // graph (the cache's path) answers with the same least-cost path, and an edge taken out and put
 // back weighs what it did.
 TEST(DeformationRouteTest, ImportedAndRestoredEdgesKeepTheirWeights) {
-  const Scene scene = route_scene(1.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm);
+  const Scene scene = route_scene(10.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm);
   const ObstacleField field(scene.obstacles);
   Roadmap grown = make_scene_roadmap(scene, field);
   grown.grow(scene.planner.initial_milestones);
@@ -346,7 +362,7 @@ TEST(DeformationRouteTest, ImportedAndRestoredEdgesKeepTheirWeights) {
 
 // The shortcut never trades the detour for a straight line through the blob.
 TEST(DeformationRouteTest, ShortcutKeepsTheCheapRoute) {
-  Scene scene = route_scene(1.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm);
+  Scene scene = route_scene(10.0, SoftObstaclePolicy::kCost, PlannerKind::kPrm);
   scene.planner.shortcut = true;
   const Tally t = tally(scene);
   EXPECT_GE(t.over, 9);
