@@ -223,6 +223,55 @@ TEST(DeformationMeasureTest, DeeperPassesCostMoreInBoth) {
   }
 }
 
+// A drum: a 2.4 m square sheet (25 × 25 nodes, no gas) anchored along its border; the body comes
+// down onto it at x = −0.6 to `depth` below the sheet's rest plane and then moves along x to 0.6
+// (the second edge is the measured one).
+Scene drum_scene(double depth) {
+  Scene scene = pass_scene(0.0);
+  scene.body.position = {-0.6, 0.0, 0.6};
+  SoftObstacle drum;
+  drum.name = "drum";
+  drum.body.mesh_kind = BodyMeshKind::kSheet;
+  drum.body.mesh = make_sheet(2.4, 2.4, 24);
+  drum.body.position = {0.0, 0.0, 0.0};
+  drum.body.mass = 0.5;
+  drum.body.stiffness = 500.0;
+  drum.body.gas_amount = 0.0;
+  drum.anchors = {{{-2, -2, -1}, {-1.15, 2, 1}},
+                  {{1.15, -2, -1}, {2, 2, 1}},
+                  {{-2, -2, -1}, {2, -1.15, 1}},
+                  {{-2, 1.15, -1}, {2, 2, 1}}};
+  scene.soft_obstacles = {drum};
+  (void)depth;
+  return scene;
+}
+
+TEST(DeformationMeasureTest, DrumDeeperPassesCostMoreInBoth) {
+  std::vector<EdgeMeasure> rows;
+  for (const double depth : {0.05, 0.15, 0.25}) {
+    const Scene scene = drum_scene(depth);
+    std::unique_ptr<Simulator> sim = simulator(scene);
+    ASSERT_NE(sim, nullptr);
+    if (sim->soft_obstacle_count() == 0)
+      GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+    const double z = 0.25 - depth;
+    const std::vector<Vec3> path{scene.body.position, {-0.6, 0.0, z}, {0.6, 0.0, z}};
+    std::printf("drum, depth %.2f m:\n", depth);
+    const std::vector<EdgeMeasure> m = measure_path(*sim, scene, path, scene.simulation.dt);
+    ASSERT_EQ(m.size(), 2U);
+    ASSERT_TRUE(m[1].stable);
+    rows.push_back(m[1]);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_GT(rows[i].estimate, 0.0);
+    EXPECT_GT(rows[i].simulated, 0.0);
+    if (i > 0) {
+      EXPECT_GT(rows[i].estimate, rows[i - 1].estimate);
+      EXPECT_GT(rows[i].simulated, rows[i - 1].simulated);
+    }
+  }
+}
+
 // A scene's planned path (its own planner settings), edge by edge: prints the comparison and
 // checks only that an edge the estimate calls free deforms nothing much.
 TEST(DeformationMeasureTest, SceneFromTheEnvironment) {
