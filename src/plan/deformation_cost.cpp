@@ -30,12 +30,13 @@ double segment_point_distance(const Vec3& p, const Vec3& q, const Vec3& c) {
 // The membrane term: a triangular network of springs k is, for small strains, an isotropic sheet
 // storing √3·k·ε² per unit area under an equibiaxial strain ε (whatever its mesh resolution).
 // Pressed onto a ball of radius r to depth δ ≤ r, the flat disc of the contact (radius² 2rδ − δ²)
-// becomes the ball's cap (area 2πrδ): area strain δ / (2r − δ), linear strain half that.
+// becomes the ball's cap (area 2πrδ): area strain δ / (2r − δ), linear strain half that. An upper
+// bound, scaled by the measured kMembraneCalibration.
 double membrane_energy(double depth, double radius, double stiffness) {
   const double d = std::min(depth, radius);
   const double strain = 0.5 * d / (2.0 * radius - d);
   const double cap_area = 2.0 * std::numbers::pi * radius * d;
-  return std::numbers::sqrt3 * stiffness * strain * strain * cap_area;
+  return kMembraneCalibration * std::numbers::sqrt3 * stiffness * strain * strain * cap_area;
 }
 
 // The gas term: an isothermal gas of nRT = G pushed from V0 to V0 − ΔV stores G·ln(V0 / (V0 − ΔV)),

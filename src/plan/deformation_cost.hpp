@@ -28,6 +28,12 @@ struct SoftMaterial {
   double rest_volume = 0.0;  // m³, closed obstacles with gas
 };
 
+// The membrane term's scale: a sheet pressed by a ball does not wrap the ball's cap as the term
+// assumes, it sags over a much wider area at a much smaller strain. Measured on an anchored drum
+// (docs/planning.md, "Deformation cost"): the unscaled term was 35–200 times the simulated
+// energy at depths 0.05–0.25 m; scaled by this it is 0.35–2 times.
+inline constexpr double kMembraneCalibration = 0.01;
+
 // Whether the obstacle holds gas (a closed mesh with gas_amount > 0).
 [[nodiscard]] bool pressurised(const SoftMaterial& material);
 

@@ -53,12 +53,13 @@ TEST(IndentationEnergyTest, ZeroWithoutOverlap) {
   EXPECT_EQ(indentation_energy(std::nan(""), kBodyRadius, m), 0.0);
 }
 
-// At δ = r the membrane term of a sheet (no gas) is √3·k·(1/2)²·2πr²; a pressurised obstacle's
+// At δ = r the membrane term of a sheet (no gas) is c·√3·k·(1/2)²·2πr²; a pressurised obstacle's
 // energy is its gas's, G·ln(V₀ / (V₀ − ΔV)) with ΔV half the ball at δ = r and all of it at 2r.
 TEST(IndentationEnergyTest, MatchesTheFormulaAtHalfAndFullDepth) {
   const double k = 1000.0;
   const double r = kBodyRadius;
-  const double membrane = std::numbers::sqrt3 * k * 0.25 * 2.0 * std::numbers::pi * r * r;
+  const double membrane =
+      kMembraneCalibration * std::numbers::sqrt3 * k * 0.25 * 2.0 * std::numbers::pi * r * r;
   EXPECT_NEAR(indentation_energy(r, r, {k, 0.0, 0.0}), membrane, 1e-9 * membrane);
   EXPECT_NEAR(indentation_energy(2.0 * r, r, {k, 0.0, 0.0}), membrane, 1e-9 * membrane);
   const double g = 10.0;
