@@ -223,10 +223,10 @@ TEST(DeformationMeasureTest, DeeperPassesCostMoreInBoth) {
   }
 }
 
-// A drum: a 2.4 m square sheet (25 × 25 nodes, no gas) anchored along its border; the body comes
-// down onto it at x = −0.6 to `depth` below the sheet's rest plane and then moves along x to 0.6
-// (the second edge is the measured one).
-Scene drum_scene(double depth) {
+// A drum: a 2.4 m square sheet (25 × 25 nodes, no gas) anchored along its border, the body above
+// it at (−0.6, 0, 0.6). The test lowers the body onto it to a depth below the sheet's rest plane
+// and then moves it along x to 0.6 (the second edge is the measured one).
+Scene drum_scene() {
   Scene scene = pass_scene(0.0);
   scene.body.position = {-0.6, 0.0, 0.6};
   SoftObstacle drum;
@@ -242,14 +242,13 @@ Scene drum_scene(double depth) {
                   {{-2, -2, -1}, {2, -1.15, 1}},
                   {{-2, 1.15, -1}, {2, 2, 1}}};
   scene.soft_obstacles = {drum};
-  (void)depth;
   return scene;
 }
 
 TEST(DeformationMeasureTest, DrumDeeperPassesCostMoreInBoth) {
   std::vector<EdgeMeasure> rows;
   for (const double depth : {0.05, 0.15, 0.25}) {
-    const Scene scene = drum_scene(depth);
+    const Scene scene = drum_scene();
     std::unique_ptr<Simulator> sim = simulator(scene);
     ASSERT_NE(sim, nullptr);
     if (sim->soft_obstacle_count() == 0)
