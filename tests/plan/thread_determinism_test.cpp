@@ -20,6 +20,7 @@
 #include "plan/kinodynamic.hpp"
 #include "plan/roadmap.hpp"
 #include "plan/roadmap_test_support.hpp"
+#include "scene/obstacle_field.hpp"
 #include "scene/scene_enums.hpp"
 #include "sim/simulator_factory.hpp"
 #include "softplan/base/result.hpp"
@@ -203,6 +204,57 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(kPlannerKinds.name(param_info.param.kind)) + "_" +
              std::string(kSamplerKinds.name(param_info.param.sampler));
     });
+
+// --- soft obstacles ----------------------------------------------------------------------------
+
+// A scene with a soft blob on the straight line (deformation_cost.hpp): its estimate is shared by
+// the roadmap's closures, so concurrent plans must still be the sequential ones, weighed (cost)
+// or planned around (avoid).
+RoadmapRun plan_soft_scene(SoftObstaclePolicy policy, unsigned seed) {
+  Scene scene;
+  scene.world.bounds = {{-1, -1, -1}, {1, 1, 1}};
+  scene.body.mesh = make_icosphere(1, 0.1);
+  SoftObstacle blob;
+  blob.name = "blob";
+  blob.body.mesh = make_icosphere(2, 0.3);
+  blob.body.gas_amount = 10.0;
+  scene.soft_obstacles = {blob};
+  scene.planner.soft_obstacles = policy;
+  scene.planner.soft_cost = 10.0;
+  scene.planner.clearance = 0.05;
+  scene.planner.seed = seed;
+  const ObstacleField field(scene.obstacles);
+  Roadmap roadmap = make_scene_roadmap(scene, field);
+  roadmap.grow(150);
+  const MilestoneId start = roadmap.attach({-0.8, 0.0, 0.0}).value();
+  const MilestoneId goal = roadmap.attach({0.8, 0.0, 0.0}).value();
+  RoadmapRun run;
+  run.path = find_path(roadmap, start, goal, 400, 100).path;
+  run.graph = roadmap.graph();
+  return run;
+}
+
+TEST(SoftRoadmapThreadTest, ConcurrentPlansEqualSequentialOnes) {
+  for (const SoftObstaclePolicy policy : {SoftObstaclePolicy::kCost, SoftObstaclePolicy::kAvoid}) {
+    using Runs = std::vector<RoadmapRun>;
+    const std::function<Runs(int)> job = [policy](int i) {
+      Runs runs;
+      for (int k = 0; k < kPlansPerJob; ++k) runs.push_back(plan_soft_scene(policy, seed_of(i, k)));
+      return runs;
+    };
+    const std::function<void(const Runs&, const Runs&, int)> same = [](const Runs& a, const Runs& b,
+                                                                       int i) {
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        SCOPED_TRACE("job " + std::to_string(i) + ", plan " + std::to_string(k));
+        test::expect_same_graph(a[k].graph, b[k].graph);
+        EXPECT_EQ(a[k].path, b[k].path);
+        EXPECT_GE(a[k].path.size(), 3U);  // round the blob, never straight through it
+      }
+    };
+    expect_threads_match_sequence(job, same);
+  }
+}
 
 // --- kinodynamic planners ---------------------------------------------------------------------
 
