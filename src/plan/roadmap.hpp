@@ -23,6 +23,10 @@
 // every run, in any thread (see `seed` below); a PlanningStop (a wall-clock deadline, an
 // interrupt flag) can end it early, which is the one non-deterministic exit.
 //
+// An edge weighs its length; with soft obstacles weighed (RoadmapConfig::edge_energy and
+// soft_cost, make_scene_roadmap) its length plus their estimated deformation cost, and every
+// search is least-cost over those weights.
+//
 // Removing edges never rebuilds the roadmap. OMPL headers stay in src/plan.
 
 #include <atomic>
