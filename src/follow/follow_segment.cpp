@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "follow/follower.hpp"
+#include "follow/soft_world_watch.hpp"
 #include "sim/body_forces.hpp"
 #include "sim/measured_step.hpp"
 
@@ -71,6 +72,13 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
   const StepWatch watch{limits.obstacles, limits.moving, limits.penetration_margin};
   StepScratch scratch;
   result.reading = measure_material(sim.model(), sim.positions());
+  SoftWorldWatch world(limits.soft_obstacles, limits.penetration_margin);
+  SoftWorldWatch* const soft = SoftWorldWatch::applies(sim) ? &world : nullptr;
+  if (soft != nullptr) {
+    world.measure(sim, result.reading, false);
+    world.hold_from(result.reading.soft_obstacles);
+  }
+  MaterialViolation world_violation = MaterialViolation::kNone;
   for (;;) {
     const BodyView body = view(sim);
     if (goal_reached(goal, sim.model(), body.positions, body.centroid)) {
@@ -106,7 +114,8 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
                                     body.centroid, limits.assist_force),
                  forces);
     sim.set_external_forces(forces);
-    const bool stepped = measured_step(sim, dt, watch, result.reading, scratch);
+    const bool stepped =
+        watched_step(sim, dt, watch, soft, result.reading, scratch, world_violation);
     ++result.steps;
     if (!stepped) {
       result.outcome = SegmentOutcome::kUnstable;
@@ -115,6 +124,7 @@ SegmentResult follow_segment(Simulator& sim, Follower& follower, const PathSegme
     if (observer) observer(sim, result.reading);
     if (limits.check_material) {
       result.violation = check_material(result.reading, limits.material);
+      if (result.violation == MaterialViolation::kNone) result.violation = world_violation;
     } else if (!result.reading.penetration.tunnelled.empty()) {
       result.violation = MaterialViolation::kTunnelled;
     }

@@ -127,6 +127,10 @@ struct FollowLimits {
   const ObstacleField* obstacles = nullptr;
   const MovingObstacles* moving = nullptr;  // with `obstacles`: judged in their frames too
   double penetration_margin = 0.0;          // m
+  // The scene's soft obstacles, whose limits judge the simulator's (SoftWorldWatch) while
+  // check_material is on; a node that crossed a soft surface is a violation (kTunnelled) either
+  // way. Ignored for a simulator without soft obstacles.
+  std::span<const SoftObstacle> soft_obstacles;
   double max_time = 5.0;                    // s, absolute simulated time at which following stops
   double stall_time = 3.0;                  // s
   double stall_distance = 0.01;             // m

@@ -15,6 +15,7 @@
 #include "run/step_watch.hpp"
 #include "sim/body_goal.hpp"
 #include "sim/measured_step.hpp"
+#include "follow/soft_world_watch.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"
@@ -159,6 +160,7 @@ class KinodynamicRun {
     std::vector<Vec3> forces(model.node_count());
     const StepWatch watch = step_watch(context_);
     StepScratch scratch;
+    SoftWorldWatch world(scene_.soft_obstacles, watch.margin);
     report_.path_positions = {centroid()};
     for (const ControlStep& control : trace.controls) {
       const std::int64_t steps =
@@ -172,14 +174,16 @@ class KinodynamicRun {
         add_control_forces(model, sim_.positions(), control.control, forces);
         sim_.set_external_forces(forces);
         MaterialReading reading;
-        if (!measured_step(sim_, dt, watch, reading, scratch)) {
+        MaterialViolation world_violation = MaterialViolation::kNone;
+        if (!watched_step(sim_, dt, watch, &world, reading, scratch, world_violation)) {
           replay.failed = true;
           replay.why = sim_.status().message;
           return replay;
         }
         context_.clock().advance(dt);
         recorder_.record(reading);
-        if (check_material(reading, limits) != MaterialViolation::kNone) {
+        if (check_material(reading, limits) != MaterialViolation::kNone ||
+            world_violation != MaterialViolation::kNone) {
           replay.failed = true;
           replay.why = "material limit at step " + std::to_string(sim_.step_count());
           return replay;

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "follow/follower.hpp"
+#include "follow/soft_world_watch.hpp"
 #include "plan/roadmap.hpp"
 #include "plan/roadmap_cache.hpp"
 #include "run/start_result.hpp"
@@ -45,6 +46,10 @@ BrokenConstraint failure_name(SegmentOutcome outcome, MaterialViolation v) {
       return BrokenConstraint::kMaxSpringStrain;
     case MaterialViolation::kTunnelled:
       return BrokenConstraint::kTunnelled;
+    case MaterialViolation::kSoftObstacleStrain:
+      return BrokenConstraint::kSoftObstacleStrain;
+    case MaterialViolation::kSoftObstacleVolume:
+      return BrokenConstraint::kSoftObstacleVolume;
     case MaterialViolation::kVolumeLoss:
     case MaterialViolation::kNone:
       break;
@@ -123,6 +128,7 @@ class PlanningLoop {
     limits_.obstacles = watch.obstacles;
     limits_.moving = watch.moving;
     limits_.penetration_margin = watch.margin;
+    limits_.soft_obstacles = scene_.soft_obstacles;
     limits_.stop = [this] { return stop_.due() != StopReason::kNone; };
     dt_ = scene_.simulation.dt;
   }
@@ -376,6 +382,7 @@ class PlanningLoop {
     std::vector<Vec3> forces(model.node_count());
     const StepWatch watch = step_watch(context_);
     StepScratch scratch;
+    SoftWorldWatch world(scene_.soft_obstacles, watch.margin);
     const PlanView plan{&roadmap_, &report_.path, &report_.removed_edges};
     // At least one step, whatever `seconds` is: every caller loops until the clock has moved.
     do {
@@ -388,12 +395,14 @@ class PlanningLoop {
                         forces);
       sim_.set_external_forces(forces);
       MaterialReading reading;
-      if (!measured_step(sim_, dt_, watch, reading, scratch))
+      MaterialViolation world_violation = MaterialViolation::kNone;
+      if (!watched_step(sim_, dt_, watch, &world, reading, scratch, world_violation))
         return unstable("simulation unstable while waiting: ");
       context_.clock().advance(dt_);
       report_.moving->wait_seconds += dt_;
       recorder_.record(reading, {current_, current_, false, report_.replans}, plan);
-      if (check_material(reading, limits_.material) != MaterialViolation::kNone)
+      if (check_material(reading, limits_.material) != MaterialViolation::kNone ||
+          world_violation != MaterialViolation::kNone)
         return Ending{RunOutcome::kNoSafePath,
                       "a moving obstacle broke a material limit while the body waited at "
                       "milestone " +
@@ -462,7 +471,7 @@ class PlanningLoop {
                     "planner.max_replans (" + std::to_string(scene_.planner.max_replans) +
                         ") segments failed",
                     BudgetSetting::kMaxReplans};
-    return go_back(back_to, r.centroid);
+    return go_back(back_to, r.centroid, damaged_world(r));
   }
 
   RemovedEdge describe_failure(MilestoneId a, MilestoneId b, const PathSegment& segment,
@@ -479,6 +488,9 @@ class PlanningLoop {
     } else if (r.violation == MaterialViolation::kTunnelled) {
       failed.value = static_cast<double>(r.reading.penetration.tunnelled.size());
       failed.limit = 0.0;
+    } else if (r.violation == MaterialViolation::kSoftObstacleStrain ||
+               r.violation == MaterialViolation::kSoftObstacleVolume) {
+      describe_world_damage(r, failed);
     } else {
       const bool strain = r.violation == MaterialViolation::kSpringStrain;
       failed.value = strain ? r.reading.max_spring_strain : r.reading.volume_ratio;
@@ -488,6 +500,20 @@ class PlanningLoop {
     failed.where = r.centroid;
     failed.sim_time = context_.clock().time;
     return failed;
+  }
+
+  // A soft obstacle that broke its limits: which, its reading and its limit.
+  void describe_world_damage(const SegmentResult& r, RemovedEdge& failed) const {
+    const auto i = static_cast<std::size_t>(r.reading.broken_obstacle);
+    if (r.reading.broken_obstacle < 0 || i >= r.reading.soft_obstacles.size()) return;
+    const SoftObstacleReading& reading = r.reading.soft_obstacles[i];
+    const bool strain = r.violation == MaterialViolation::kSoftObstacleStrain;
+    failed.value = strain ? reading.max_spring_strain : reading.volume_ratio;
+    if (i >= scene_.soft_obstacles.size()) return;
+    const SoftObstacle& obstacle = scene_.soft_obstacles[i];
+    failed.soft_obstacle = obstacle.name;
+    failed.limit = (strain ? obstacle.limits.max_spring_strain : obstacle.limits.min_volume_ratio)
+                       .value_or(0.0);
   }
 
   FailurePlace& place_of(const Vec3& where, double body_radius) {
@@ -511,11 +537,19 @@ class PlanningLoop {
     failed.edges_blocked += roadmap_.block_region(place.center, radius);
   }
 
+  // A segment that broke a soft obstacle's limits: the world, not only the body, is rewound.
+  [[nodiscard]] static bool damaged_world(const SegmentResult& r) {
+    return r.violation == MaterialViolation::kSoftObstacleStrain ||
+           r.violation == MaterialViolation::kSoftObstacleVolume;
+  }
+
   // Back along the chain to chain_[back_to], milestone by milestone, material checks off; or
-  // the snapshot taken there (restore mode, or a stalled drive).
-  std::optional<Ending> go_back(std::size_t back_to, const Vec3& failed_at) {
+  // the snapshot taken there (restore mode, a stalled drive, or `rewind`: a failure that damaged
+  // a soft obstacle, whose damage driving back would leave in the world for the next segment
+  // to be blamed for).
+  std::optional<Ending> go_back(std::size_t back_to, const Vec3& failed_at, bool rewind) {
     const MilestoneId target = chain_[back_to];
-    bool restore = options_.return_mode == ReturnMode::kRestore;
+    bool restore = options_.return_mode == ReturnMode::kRestore || rewind;
     Vec3 from = failed_at;
     for (std::size_t k = chain_.size(); !restore && k-- > back_to;) {
       limits_.check_material = false;
@@ -604,6 +638,12 @@ class PlanningLoop {
       if (e.constraint == BrokenConstraint::kMaxSpringStrain) ++f.removed_strain;
       if (e.constraint == BrokenConstraint::kMinVolumeRatio) ++f.removed_volume;
       if (e.constraint == BrokenConstraint::kTunnelled) ++f.removed_tunnelled;
+      if (e.constraint == BrokenConstraint::kSoftObstacleStrain) ++f.removed_soft_obstacle_strain;
+      if (e.constraint == BrokenConstraint::kSoftObstacleVolume) ++f.removed_soft_obstacle_volume;
+      if (!e.soft_obstacle.empty() &&
+          std::find(f.damaged_soft_obstacles.begin(), f.damaged_soft_obstacles.end(),
+                    e.soft_obstacle) == f.damaged_soft_obstacles.end())
+        f.damaged_soft_obstacles.push_back(e.soft_obstacle);
       if (e.block_radius > 0.0) ++f.regions_blocked;
     }
     f.max_milestones = scene_.planner.max_milestones;

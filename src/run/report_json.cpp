@@ -54,7 +54,19 @@ json removed_edge_json(const RemovedEdge& e) {
           {"block_radius", finite_or_null(e.block_radius)},
           {"edge_removed", e.edge_removed},
           {"failures_here", e.failures_here},
-          {"edges_blocked", e.edges_blocked}};
+          {"edges_blocked", e.edges_blocked},
+          {"soft_obstacle", e.soft_obstacle.empty() ? json(nullptr) : json(e.soft_obstacle)}};
+}
+
+json soft_obstacles_json(const std::vector<SoftObstacleStats>& obstacles) {
+  json out = json::array();
+  for (const SoftObstacleStats& o : obstacles)
+    out.push_back({{"name", o.name},
+                   {"max_spring_strain", finite_or_null(o.max_spring_strain)},
+                   {"min_volume_ratio", finite_or_null(o.min_volume_ratio)},
+                   {"max_displacement", finite_or_null(o.max_displacement)},
+                   {"energy_absorbed", finite_or_null(o.energy_absorbed)}});
+  return out;
 }
 
 json planner_json(const PlanningReport& p) {
@@ -82,7 +94,8 @@ json failure_json(const FailureReport& f) {
           {"max_replans", f.max_replans},
           {"failures_by_constraint", std::move(by_constraint)},
           {"regions_blocked", f.regions_blocked},
-          {"max_milestones", f.max_milestones}};
+          {"max_milestones", f.max_milestones},
+          {"damaged_soft_obstacles", f.damaged_soft_obstacles}};
 }
 
 json control_json(const ControlStep& c, double step_duration) {
@@ -232,6 +245,7 @@ std::string report_json(const RunResult& r) {
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);
   j["instability"] = instability_json(r.instability);
+  j["soft_obstacles"] = soft_obstacles_json(r.stats.soft_obstacles);  // [] in a rigid world
   if (r.planning) {
     add_planning(*r.planning, j);
     if (r.failure) j["failure"] = failure_json(*r.failure);  // only a run that did not succeed

@@ -28,7 +28,9 @@ inline constexpr EnumName<BrokenConstraint> kBrokenConstraintNames[] = {
     {"max_spring_strain", BrokenConstraint::kMaxSpringStrain},
     {"min_volume_ratio", BrokenConstraint::kMinVolumeRatio},
     {"stall", BrokenConstraint::kStall},
-    {"tunnelled", BrokenConstraint::kTunnelled}};
+    {"tunnelled", BrokenConstraint::kTunnelled},
+    {"soft_obstacle_strain", BrokenConstraint::kSoftObstacleStrain},
+    {"soft_obstacle_volume", BrokenConstraint::kSoftObstacleVolume}};
 // Lookup of kBrokenConstraintNames.
 inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstraintNames};
 

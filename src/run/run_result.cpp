@@ -48,6 +48,10 @@ int FailureReport::failures_for(BrokenConstraint c) const {
       return removed_stall;
     case BrokenConstraint::kTunnelled:
       return removed_tunnelled;
+    case BrokenConstraint::kSoftObstacleStrain:
+      return removed_soft_obstacle_strain;
+    case BrokenConstraint::kSoftObstacleVolume:
+      return removed_soft_obstacle_volume;
   }
   return 0;
 }

@@ -47,6 +47,7 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
       flag = 1;
     }
   }
+  world_extremes(reading);
   stats_.steps = r.index;
   if (last.substeps > 1) {
     ++stats_.substepped_steps;
@@ -78,10 +79,46 @@ void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
   measure_penetration(context_.obstacles(), one_step ? std::span<const Vec3>(previous_) : now, now,
                       context_.scene().simulation.contact_margin, reading.penetration, scratch_,
                       moving);
+  if (SoftWorldWatch::applies(sim)) world_.measure(sim, reading, one_step);
   previous_.assign(now.begin(), now.end());
   previous_step_ = sim.step_count();
   previous_time_ = sim.time();
   record(reading, segment, plan);
+}
+
+void StepRecorder::world_extremes(const MaterialReading& reading) {
+  const Simulator& sim = context_.simulator();
+  const std::size_t count = sim.soft_obstacle_count();
+  if (count == 0) return;
+  std::span<const SoftObstacleReading> readings = reading.soft_obstacles;
+  if (readings.size() != count) {  // a reading of the body alone: the world measured here
+    world_readings_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const SoftBodyModel* model = sim.soft_obstacle_model(i);
+      world_readings_[i] = model != nullptr
+                               ? measure_soft_obstacle(*model, sim.soft_obstacle_positions(i))
+                               : SoftObstacleReading{};
+    }
+    readings = world_readings_;
+  }
+  std::vector<SoftObstacleStats>& stats = stats_.soft_obstacles;
+  if (stats.size() != count) {
+    const std::vector<SoftObstacle>& scene = context_.scene().soft_obstacles;
+    stats.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      stats[i].name = i < scene.size() ? scene[i].name : "soft_obstacle_" + std::to_string(i);
+      stats[i].max_spring_strain = readings[i].max_spring_strain;
+      stats[i].min_volume_ratio = readings[i].volume_ratio;
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    SoftObstacleStats& s = stats[i];
+    const SoftObstacleReading& now = readings[i];
+    s.max_spring_strain = std::max(s.max_spring_strain, now.max_spring_strain);
+    s.min_volume_ratio = std::min(s.min_volume_ratio, now.volume_ratio);
+    s.max_displacement = std::max(s.max_displacement, now.max_displacement);
+    s.energy_absorbed = std::max(s.energy_absorbed, now.elastic_energy);
+  }
 }
 
 void StepRecorder::planning(std::size_t milestones) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "follow/soft_world_watch.hpp"
 #include "sim/material_monitor.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/run/run_observer.hpp"
@@ -22,7 +23,10 @@ struct SegmentInfo {
 class StepRecorder {
  public:
   StepRecorder(RunContext& context, Observers observers, RunStats& stats)
-      : context_(context), observers_(observers), stats_(stats) {}
+      : context_(context),
+        observers_(observers),
+        stats_(stats),
+        world_(context.scene().soft_obstacles, context.scene().simulation.contact_margin) {}
 
   // Records the simulator's current state at the run clock; `reading` is the material monitor's
   // measure of these positions, its penetration that of the step just taken (measured once by
@@ -49,6 +53,12 @@ class StepRecorder {
   double previous_time_ = 0.0;           // the simulator's clock then (s)
   std::vector<std::uint8_t> tunnelled_;  // per node: tunnelled at least once in the run
   PenetrationScratch scratch_;
+  // The soft obstacles (a world with any): measured here when the reading does not hold them.
+  SoftWorldWatch world_;
+  std::vector<SoftObstacleReading> world_readings_;
+
+  // Each soft obstacle's extremes (RunStats::soft_obstacles) with this state's readings.
+  void world_extremes(const MaterialReading& reading);
 };
 
 }  // namespace softplan::run

@@ -8,6 +8,7 @@ add_library(softplan_sim_core STATIC
   body_forces.cpp
   measured_step.cpp
   unstable_status.cpp
+  soft_penetration.cpp
 )
 target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

@@ -33,6 +33,65 @@ MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec
   return reading;
 }
 
+bool is_closed_surface(std::span<const Face> faces) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * faces.size());
+  for (const Face& f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      auto a = static_cast<std::uint32_t>(f[k]);
+      auto b = static_cast<std::uint32_t>(f[(k + 1) % 3]);
+      if (a > b) std::swap(a, b);
+      edges.push_back((static_cast<std::uint64_t>(a) << 32U) | b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
+  return !edges.empty();
+}
+
+namespace {
+double spring_energy(std::span<const Spring> springs, std::span<const Vec3> positions) {
+  double energy = 0.0;
+  for (const Spring& s : springs) {
+    const double stretch = norm(positions[s.i] - positions[s.j]) - s.rest_length;
+    energy += 0.5 * s.stiffness * stretch * stretch;
+  }
+  return energy;
+}
+}  // namespace
+
+SoftObstacleReading measure_soft_obstacle(const SoftBodyModel& model,
+                                          std::span<const Vec3> positions) {
+  SoftObstacleReading out;
+  if (positions.size() != model.node_count()) return out;
+  const MaterialReading material = measure_material(model, positions);
+  out.max_spring_strain = material.max_spring_strain;
+  const bool closed = model.rest_volume > 0.0 && is_closed_surface(model.faces);
+  out.volume_ratio = closed ? material.volume_ratio : 1.0;
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    out.max_displacement =
+        std::max(out.max_displacement, norm(positions[i] - model.rest_positions[i]));
+  out.elastic_energy =
+      spring_energy(model.springs, positions) + spring_energy(model.bending_springs, positions);
+  if (closed && model.gas_amount > 0.0 && material.volume > 0.0)
+    out.elastic_energy += model.gas_amount * std::log(model.rest_volume / material.volume);
+  return out;
+}
+
+MaterialViolation check_soft_obstacle(const SoftObstacleReading& reading,
+                                      const SoftObstacleLimits& limits) {
+  if (limits.max_spring_strain && !(reading.max_spring_strain <= *limits.max_spring_strain))
+    return MaterialViolation::kSoftObstacleStrain;
+  if (limits.min_volume_ratio && !(reading.volume_ratio >= *limits.min_volume_ratio))
+    return MaterialViolation::kSoftObstacleVolume;
+  return MaterialViolation::kNone;
+}
+
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits) {
   if (!reading.penetration.tunnelled.empty()) return MaterialViolation::kTunnelled;
   if (!(reading.max_spring_strain <= limits.max_spring_strain)) {

@@ -20,6 +20,18 @@ struct PenetrationReading {
   std::int32_t tunnelled_through = -1;  // the obstacle the first of them went through
 };
 
+// One soft obstacle's state (measure_soft_obstacle below), judged by its own limits.
+struct SoftObstacleReading {
+  double max_spring_strain = 0.0;  // max over structural springs of (L − L0)/L0 (tension > 0)
+  double volume_ratio = 1.0;       // V / V0; 1 for an open mesh (a sheet encloses nothing)
+  double max_displacement = 0.0;   // m, the farthest node from its rest position
+  // J, the elastic energy the obstacle holds now: Σ ½ k (L − L0)² over its structural and
+  // bending springs plus the gas's isothermal work nRT ln(V0 / V) (0 without a gas). Read from
+  // positions only, the same for every backend; the energy damping and friction dissipated is
+  // not in it (no backend-independent measure of it exists).
+  double elastic_energy = 0.0;
+};
+
 struct MaterialReading {
   double max_spring_strain = 0.0;  // max over structural springs of (L − L0)/L0 (tension > 0)
   std::int32_t worst_spring = -1;  // index into model.springs
@@ -28,6 +40,11 @@ struct MaterialReading {
   // The step against the obstacles. measure_material leaves it empty; whoever has the step's
   // segments fills it (follow_segment with FollowLimits::obstacles, the run's step recorder).
   PenetrationReading penetration;
+  // The soft obstacles' readings, in Simulator order (empty in a world without any, and from
+  // measure_material: the follow layer's soft-world watch fills them).
+  std::vector<SoftObstacleReading> soft_obstacles;
+  // The first obstacle whose limits the step broke (check_soft_obstacles), -1: none.
+  std::int32_t broken_obstacle = -1;
 };
 
 MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec3> positions);
@@ -38,11 +55,32 @@ struct MaterialLimits {
 };
 
 // kTunnelled: a node passed through an obstacle in the step (reading.penetration.tunnelled).
-enum class MaterialViolation { kNone, kSpringStrain, kVolumeLoss, kTunnelled };
+// kSoftObstacleStrain / kSoftObstacleVolume: a soft obstacle broke its own limits
+// (reading.broken_obstacle says which).
+enum class MaterialViolation {
+  kNone,
+  kSpringStrain,
+  kVolumeLoss,
+  kTunnelled,
+  kSoftObstacleStrain,
+  kSoftObstacleVolume
+};
 
 // The first limit the reading breaks: tunnelling first (a body through a wall makes its strain
 // and volume meaningless), then strain, then volume.
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits);
+
+// The soft obstacle `model` at `positions` (SoftObstacleReading's definitions). An open mesh
+// (an edge with one face: a sheet) has volume ratio 1 and no gas energy.
+SoftObstacleReading measure_soft_obstacle(const SoftBodyModel& model,
+                                          std::span<const Vec3> positions);
+// Whether every edge of `faces` is shared by exactly two faces (an enclosed volume).
+[[nodiscard]] bool is_closed_surface(std::span<const Face> faces);
+
+// The limit a soft obstacle's reading breaks: kSoftObstacleStrain, then kSoftObstacleVolume; an
+// unset limit cannot be broken (kNone).
+MaterialViolation check_soft_obstacle(const SoftObstacleReading& reading,
+                                      const SoftObstacleLimits& limits);
 
 // The honest penetration of one step, from each node's step segment: `before` and `after` are
 // the positions before and after the step (#V each; the same span twice for a state without a

@@ -3,7 +3,14 @@
 // contacts, no gravity), semi-implicit Euler, with the driven-node semantics of the native
 // backend. Small enough to reason about: a mass-proportional external force translates it
 // rigidly (every node gets the same acceleration), so follower logic can be tested exactly.
+//
+// Soft obstacles (add_soft_obstacle): more spring clouds stepped beside the body, pinned nodes
+// held. Their only contact with the body is a kinematic push: after each step, an obstacle node
+// closer than `push_radius` to the body's centroid is moved out radially to that distance (its
+// velocity zeroed), so a body that passes through an obstacle deforms it and the run layer's
+// world monitor can be tested without a real backend. Snapshots cover every body.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +33,28 @@ class SpringCloudSimulator final : public Simulator {
   // Global velocity drag (1/s): force −drag·m·v on every node, the damping a scene's contacts
   // and friction would otherwise provide.
   double drag = 0.0;
+  // m: the body's reach into the soft obstacles (0: no contact).
+  double push_radius = 0.0;
+
+  // Adds a soft obstacle stepped like the body (its own springs, its pinned nodes held).
+  void add_soft_obstacle(SoftBodyModel model) {
+    Cloud cloud;
+    cloud.positions = model.rest_positions;
+    cloud.velocities.assign(model.node_count(), Vec3{});
+    cloud.model = std::make_shared<const SoftBodyModel>(std::move(model));
+    clouds_.push_back(std::move(cloud));
+  }
+  [[nodiscard]] std::size_t soft_obstacle_count() const override { return clouds_.size(); }
+  [[nodiscard]] const SoftBodyModel* soft_obstacle_model(std::size_t i) const override {
+    return i < clouds_.size() ? clouds_[i].model.get() : nullptr;
+  }
+  [[nodiscard]] std::span<const Vec3> soft_obstacle_positions(std::size_t i) const override {
+    return i < clouds_.size() ? std::span<const Vec3>(clouds_[i].positions) : std::span<const Vec3>{};
+  }
+  [[nodiscard]] std::span<const Vec3> soft_obstacle_velocities(std::size_t i) const override {
+    return i < clouds_.size() ? std::span<const Vec3>(clouds_[i].velocities)
+                              : std::span<const Vec3>{};
+  }
 
   [[nodiscard]] std::string_view backend_name() const override { return "spring_cloud"; }
   [[nodiscard]] const SoftBodyModel& model() const override { return model_; }
@@ -55,6 +84,7 @@ class SpringCloudSimulator final : public Simulator {
       state_.positions[i] += state_.velocities[i] * dt;
     }
     if (driven_ >= 0) driven_target_ = state_.positions[driven_];
+    for (Cloud& cloud : clouds_) step_cloud(cloud, dt);
     std::fill(external_.begin(), external_.end(), Vec3{});
     state_.time += dt;
     ++state_.step;
@@ -81,10 +111,23 @@ class SpringCloudSimulator final : public Simulator {
   }
   void release_driven_node() override { driven_ = -1; }
   [[nodiscard]] SimSnapshot snapshot() const override {
-    return {std::string(backend_name()), 0, state_, nullptr};
+    std::shared_ptr<const SnapshotPayload> payload;
+    if (!clouds_.empty()) {
+      auto world = std::make_shared<WorldPayload>();
+      for (const Cloud& c : clouds_) world->states.push_back({c.positions, c.velocities});
+      payload = std::move(world);
+    }
+    return {std::string(backend_name()), 0, state_, std::move(payload)};
   }
   [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override {
     if (snapshot.backend != backend_name()) return {"not a spring-cloud snapshot"};
+    const auto* world = dynamic_cast<const WorldPayload*>(snapshot.backend_data.get());
+    if ((world != nullptr ? world->states.size() : 0) != clouds_.size())
+      return {"the snapshot's soft obstacles are not this simulator's"};
+    for (std::size_t i = 0; i < clouds_.size(); ++i) {
+      clouds_[i].positions = world->states[i].positions;
+      clouds_[i].velocities = world->states[i].velocities;
+    }
     state_ = snapshot.state;
     status_ = SimStatus{};
     driven_ = -1;
@@ -96,6 +139,54 @@ class SpringCloudSimulator final : public Simulator {
   [[nodiscard]] std::int32_t driven_node() const { return driven_; }
 
  private:
+  struct Cloud {
+    std::shared_ptr<const SoftBodyModel> model;
+    std::vector<Vec3> positions;
+    std::vector<Vec3> velocities;
+  };
+  struct CloudState {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> velocities;
+  };
+  struct WorldPayload final : SnapshotPayload {
+    std::vector<CloudState> states;
+  };
+
+  // Springs and drag, semi-implicit Euler, pinned nodes held; then the body's push.
+  void step_cloud(Cloud& cloud, double dt) {
+    const SoftBodyModel& m = *cloud.model;
+    std::vector<Vec3> f(m.node_count());
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = -cloud.velocities[i] * (drag * m.masses[i]);
+    for (const Spring& s : m.springs) {
+      const Vec3 d = cloud.positions[s.i] - cloud.positions[s.j];
+      const double length = norm(d);
+      if (!(length > 0.0)) continue;
+      const Vec3 u = d / length;
+      const double rel = dot(cloud.velocities[s.i] - cloud.velocities[s.j], u);
+      const Vec3 fs = -(s.stiffness * (length - s.rest_length) + s.damping * rel) * u;
+      f[s.i] += fs;
+      f[s.j] -= fs;
+    }
+    const Vec3 centre = mass_centroid_of_body();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      cloud.velocities[i] += f[i] * (m.inverse_masses[i] * dt);
+      cloud.positions[i] += cloud.velocities[i] * dt;
+      const bool pinned = !m.pinned.empty() && m.pinned[i] != 0;
+      const Vec3 out = cloud.positions[i] - centre;
+      const double r = norm(out);
+      if (pinned || !(push_radius > 0.0) || !(r < push_radius) || !(r > 0.0)) continue;
+      cloud.positions[i] = centre + out * (push_radius / r);
+      cloud.velocities[i] = Vec3{};
+    }
+  }
+  [[nodiscard]] Vec3 mass_centroid_of_body() const {
+    Vec3 sum;
+    for (std::size_t i = 0; i < state_.positions.size(); ++i)
+      sum += state_.positions[i] * model_.masses[i];
+    return model_.total_mass > 0.0 ? sum / model_.total_mass : Vec3{};
+  }
+
+  std::vector<Cloud> clouds_;
   SoftBodyModel model_;
   SimState state_;
   std::vector<Vec3> forces_;

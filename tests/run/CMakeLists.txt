@@ -32,3 +32,7 @@ softplan_add_test(node_record_tests SOURCES node_record_test.cpp LIBS softplan_r
 # a link, atomic files, write errors with reasons.
 softplan_add_test(run_directory_tests SOURCES run_directory_test.cpp output_folder_test.cpp
   LIBS softplan_run)
+
+# A soft world on the spring-cloud test double: obstacle limits fail segments by name, report.json.
+softplan_add_test(run_soft_world_tests SOURCES soft_world_run_test.cpp
+  LIBS softplan_run nlohmann_json::nlohmann_json)

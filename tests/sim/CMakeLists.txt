@@ -20,3 +20,7 @@ softplan_add_test(sim_goal_tests SOURCES body_goal_test.cpp LIBS softplan_sim_co
 
 # Moving obstacles on both backends (relative-frame contacts, kinematic bodies, the monitor).
 softplan_add_test(sim_moving_tests SOURCES moving_obstacle_test.cpp LIBS softplan_sim)
+
+# Crossings of soft surfaces and the soft obstacles' readings (sim core, hand-made geometry).
+softplan_add_test(sim_soft_penetration_tests SOURCES soft_penetration_test.cpp
+  LIBS softplan_sim_core)

@@ -86,6 +86,9 @@ class RunContext {
   [[nodiscard]] Simulator& simulator() { return *sim_; }
   /// The run's simulator, read-only.
   [[nodiscard]] const Simulator& simulator() const { return *sim_; }
+  /// Replaces the run's simulator with the caller's own (a test double, an embedder's backend):
+  /// it must step this context's model() and the scene's soft obstacles in file order.
+  void replace_simulator(std::unique_ptr<Simulator> sim) { sim_ = std::move(sim); }
   /// The run's cumulative clock, advanced by the drivers with every step.
   [[nodiscard]] RunClock& clock() { return clock_; }
   /// The run's cumulative clock, read-only.

@@ -46,6 +46,17 @@ enum class ReturnMode {
   kRestore,  ///< restore the simulator snapshot taken when the body arrived at the milestone
 };
 
+/// One soft obstacle's extremes over every recorded state (report.json: soft_obstacles[]).
+struct SoftObstacleStats {
+  std::string name;                ///< the obstacle's `name`
+  double max_spring_strain = 0.0;  ///< the largest (L − L0)/L0 of any of its springs
+  double min_volume_ratio = 1.0;   ///< the smallest V / V0 (1 for a sheet: it encloses nothing)
+  double max_displacement = 0.0;   ///< m, the farthest any node got from its rest position
+  /// J, the largest elastic energy it held at any recorded state: Σ ½ k (L − L0)² over its
+  /// springs (bending included) plus its gas's isothermal work nRT ln(V0 / V).
+  double energy_absorbed = 0.0;
+};
+
 /// Extremes and final values over every recorded state (the initial one and each step).
 struct RunStats {
   std::int64_t steps = 0;     ///< simulator steps taken in the run (RunClock::steps)
@@ -76,6 +87,9 @@ struct RunStats {
   double final_volume_ratio = 1.0;    ///< V / V0 of the last recorded state
   double final_kinetic_energy = 0.0;  ///< J, of the last recorded state
   Vec3 final_centroid;                ///< m, mass-weighted centroid of the last recorded state
+  /// Each soft obstacle over the run (report.json: soft_obstacles), in scene order; empty in a
+  /// world without soft obstacles.
+  std::vector<SoftObstacleStats> soft_obstacles;
 };
 
 /// What broke a segment (report.json: removed_edges[].constraint).
@@ -84,6 +98,8 @@ enum class BrokenConstraint {
   kMinVolumeRatio,   ///< constraints.min_volume_ratio
   kStall,            ///< the follower stalled (follower.stall_time, stall_distance)
   kTunnelled,        ///< body nodes passed through an obstacle in one step
+  kSoftObstacleStrain,  ///< a soft obstacle's limits.max_spring_strain (RemovedEdge::soft_obstacle)
+  kSoftObstacleVolume,  ///< a soft obstacle's limits.min_volume_ratio (RemovedEdge::soft_obstacle)
 };
 
 /// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
@@ -105,6 +121,7 @@ struct RemovedEdge {
   double sim_time = 0.0;      ///< s, run clock at the violation
   double block_radius = 0.0;  ///< m, ball blocked around `where` (0: the place is not sealed yet)
   int edges_blocked = 0;      ///< edges removed with it (the failing one included)
+  std::string soft_obstacle;  ///< the soft obstacle that broke its limits ("" for the body's own)
 };
 
 /// What became of planner.initial_milestones and the roadmap cache (planner_trace.cache).
@@ -154,6 +171,10 @@ struct FailureReport {
   int removed_tunnelled = 0;  ///< ... for a step in which a node tunnelled
   int regions_blocked = 0;    ///< failures that sealed a place (RemovedEdge::block_radius > 0)
   int max_milestones = 0;     ///< planner.max_milestones
+  int removed_soft_obstacle_strain = 0;  ///< ... for a soft obstacle's max_spring_strain
+  int removed_soft_obstacle_volume = 0;  ///< ... for a soft obstacle's min_volume_ratio
+  /// The soft obstacles a failed segment damaged (broke their limits), in order of first damage.
+  std::vector<std::string> damaged_soft_obstacles;
 
   /// The failed segments that broke `c` (one of the counts above).
   [[nodiscard]] int failures_for(BrokenConstraint c) const;
