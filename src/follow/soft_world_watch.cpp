@@ -14,10 +14,12 @@ void SoftWorldWatch::remember(const Simulator& sim) {
     }
   }
   const std::span<const Vec3> robot = sim.positions();
+  continues_ = remembered_ && std::equal(robot.begin(), robot.end(), robot_.begin(), robot_.end());
   robot_.assign(robot.begin(), robot.end());
   bodies_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     const std::span<const Vec3> x = sim.soft_obstacle_positions(i);
+    continues_ = continues_ && std::equal(x.begin(), x.end(), bodies_[i].begin(), bodies_[i].end());
     bodies_[i].assign(x.begin(), x.end());
   }
   remembered_ = true;
@@ -30,6 +32,9 @@ MaterialViolation SoftWorldWatch::measure(const Simulator& sim, MaterialReading&
   reading.broken_obstacle = -1;
   MaterialViolation violation = MaterialViolation::kNone;
   const bool crossings = stepped && remembered_ && bodies_.size() == count;
+  scratch_.resize(count);
+  if (!stepped)  // a state without its step: who was inside what is not known from here
+    for (SoftPenetrationScratch& s : scratch_) s.entries.clear();
   for (std::size_t i = 0; i < count; ++i) {
     const SoftBodyModel* model = sim.soft_obstacle_model(i);
     const std::span<const Vec3> x = sim.soft_obstacle_positions(i);
@@ -47,10 +52,11 @@ MaterialViolation SoftWorldWatch::measure(const Simulator& sim, MaterialReading&
     if (crossings && bodies_[i].size() == x.size()) {
       const SoftSurfaceStep surface{model->faces, bodies_[i], x, closed_[i] != 0};
       measure_soft_penetration(surface, robot_, sim.positions(), slack_, reading.penetration,
-                               scratch_);
+                               scratch_[i], continues_);
     }
   }
   remember(sim);
+  continues_ = true;  // what the next step starts from is what was just measured
   return violation;
 }
 

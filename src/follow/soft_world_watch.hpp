@@ -27,7 +27,8 @@ class SoftWorldWatch {
   // Whether `sim` has anything to watch.
   [[nodiscard]] static bool applies(const Simulator& sim) { return sim.soft_obstacle_count() > 0; }
 
-  // Remembers the world as it is: the start of the next step.
+  // Remembers the world as it is: the start of the next step (a world moved since the last
+  // measure(), by a restore, forgets which robot nodes were inside or behind a soft surface).
   void remember(const Simulator& sim);
 
   // Measures the world now into reading.soft_obstacles and judges it by the limits
@@ -48,10 +49,11 @@ class SoftWorldWatch {
   std::vector<SoftObstacleLimits> held_;  // hold_from's limits; empty: the obstacles' own
   double slack_ = 0.0;
   bool remembered_ = false;
-  std::vector<Vec3> robot_;                // the robot's positions remembered
-  std::vector<std::vector<Vec3>> bodies_;  // each obstacle's positions remembered
-  std::vector<std::uint8_t> closed_;       // per obstacle: its surface encloses a volume
-  SoftPenetrationScratch scratch_;
+  std::vector<Vec3> robot_;                      // the robot's positions remembered
+  std::vector<std::vector<Vec3>> bodies_;        // each obstacle's positions remembered
+  std::vector<std::uint8_t> closed_;             // per obstacle: its surface encloses a volume
+  std::vector<SoftPenetrationScratch> scratch_;  // per obstacle: its remembered entries
+  bool continues_ = false;  // the remembered state is where the last measure() left the world
 };
 
 // measured_step, then (when `world` is not null and the simulator has soft obstacles) the soft

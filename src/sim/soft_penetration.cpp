@@ -89,32 +89,84 @@ double gather_candidates(const SoftSurfaceStep& surface, const Vec3& lo, const V
   return extent;
 }
 
-// Whether node i crossed any candidate; its deepest |d1| over them goes to `depth`.
-bool node_crossed_surface(const SoftSurfaceStep& surface,
-                          std::span<const SoftPenetrationScratch::Candidate> candidates,
-                          double extent, const Vec3& p0, const Vec3& p1, double slack,
-                          double& depth) {
+struct TriangleStep {
+  Vec3 t0[3];
+  Vec3 t1[3];
+};
+
+TriangleStep triangle_step(const SoftSurfaceStep& surface, std::int32_t face_index) {
+  const Face& face = surface.faces[static_cast<std::size_t>(face_index)];
+  TriangleStep t;
+  for (int k = 0; k < 3; ++k) {
+    t.t0[k] = surface.before[static_cast<std::size_t>(face[k])];
+    t.t1[k] = surface.after[static_cast<std::size_t>(face[k])];
+  }
+  return t;
+}
+
+// The signed distances of the node from the triangle's plane at the step's ends, and whether it
+// changed side through the triangle (soft_penetration.hpp: "crossed", before any slack).
+bool side_change(const Vec3& p0, const Vec3& p1, const TriangleStep& t, bool closed, double& d0,
+                 double& d1) {
+  Vec3 n0;
+  Vec3 n1;
+  if (!unit_normal(t.t0, n0) || !unit_normal(t.t1, n1)) return false;
+  d0 = dot(n0, p0 - t.t0[0]);
+  d1 = dot(n1, p1 - t.t1[0]);
+  // A sheet's node that starts exactly in its plane has no side yet: it crosses nothing there
+  // (a closed surface's node there is outside: it may enter).
+  const bool down = (d0 > 0.0 || (d0 == 0.0 && closed)) && d1 < -kTunnelSlack;
+  const bool up = d0 < 0.0 && d1 > kTunnelSlack;
+  if (!down && !up) return false;
+  const double s = d0 / (d0 - d1);
+  return projects_inside(lerp(p0, p1, s), lerp(t.t0[0], t.t1[0], s), lerp(t.t0[1], t.t1[1], s),
+                         lerp(t.t0[2], t.t1[2], s));
+}
+
+// How far the node ended behind the entry's face (m, > 0: on the far side from where it came).
+double depth_behind(const SoftSurfaceStep& surface, const SoftSurfaceEntry& entry, const Vec3& p1) {
+  const TriangleStep t = triangle_step(surface, entry.face);
+  Vec3 n1;
+  if (!unit_normal(t.t1, n1)) return 0.0;
+  return -entry.side * dot(n1, p1 - t.t1[0]);
+}
+
+// The node's crossings among the candidates: the first that enters (a closed surface: inward;
+// a sheet: either way), with the side it came from; and whether it left a closed volume.
+struct NodeCrossings {
+  std::int32_t entered = -1;  // face
+  double side = 1.0;
+  double time = 2.0;  // the entering crossing's t*
+  bool left = false;
+};
+
+NodeCrossings node_crossings(const SoftSurfaceStep& surface,
+                             std::span<const SoftPenetrationScratch::Candidate> candidates,
+                             double extent, const Vec3& p0, const Vec3& p1) {
+  NodeCrossings out;
   const Vec3 lo = component_min(p0, p1);
   const Vec3 hi = component_max(p0, p1);
   // Candidates with lo.x in [lo.x − extent, hi.x] are the only ones whose x range can meet.
   auto first = std::lower_bound(candidates.begin(), candidates.end(), lo.x - extent,
                                 [](const auto& c, double x) { return c.lo.x < x; });
-  bool crossed = false;
-  depth = 0.0;
   for (auto it = first; it != candidates.end() && it->lo.x <= hi.x; ++it) {
     if (!boxes_meet(it->lo, it->hi, lo, hi)) continue;
-    const Face& face = surface.faces[static_cast<std::size_t>(it->face)];
-    const Vec3 t0[3] = {surface.before[static_cast<std::size_t>(face[0])],
-                        surface.before[static_cast<std::size_t>(face[1])],
-                        surface.before[static_cast<std::size_t>(face[2])]};
-    const Vec3 t1[3] = {surface.after[static_cast<std::size_t>(face[0])],
-                        surface.after[static_cast<std::size_t>(face[1])],
-                        surface.after[static_cast<std::size_t>(face[2])]};
-    double d = 0.0;
-    crossed = node_crossed_triangle(p0, p1, t0, t1, !surface.closed, slack, d) || crossed;
-    depth = std::max(depth, d);
+    double d0 = 0.0;
+    double d1 = 0.0;
+    if (!side_change(p0, p1, triangle_step(surface, it->face), surface.closed, d0, d1)) continue;
+    const bool inward = d1 < 0.0;
+    if (surface.closed && !inward) {
+      out.left = true;
+      continue;
+    }
+    const double t = d0 / (d0 - d1);
+    if (t < out.time) {
+      out.time = t;
+      out.entered = it->face;
+      out.side = inward ? 1.0 : -1.0;
+    }
   }
-  return crossed;
+  return out;
 }
 
 }  // namespace
@@ -122,43 +174,49 @@ bool node_crossed_surface(const SoftSurfaceStep& surface,
 bool node_crossed_triangle(const Vec3& p0, const Vec3& p1, const Vec3 (&t0)[3], const Vec3 (&t1)[3],
                            bool two_sided, double slack, double& depth) {
   depth = 0.0;
-  Vec3 n0;
-  Vec3 n1;
-  if (!unit_normal(t0, n0) || !unit_normal(t1, n1)) return false;
-  const double d0 = dot(n0, p0 - t0[0]);
-  const double d1 = dot(n1, p1 - t1[0]);
-  const bool inward = d0 >= 0.0 && d1 < 0.0;
-  const bool outward = two_sided && d0 <= 0.0 && d1 > 0.0;
-  if (!inward && !outward) return false;
-  const double t = d0 / (d0 - d1);
-  const Vec3 q = lerp(p0, p1, t);
-  if (!projects_inside(q, lerp(t0[0], t1[0], t), lerp(t0[1], t1[1], t), lerp(t0[2], t1[2], t)))
-    return false;
+  TriangleStep t;
+  for (int k = 0; k < 3; ++k) {
+    t.t0[k] = t0[k];
+    t.t1[k] = t1[k];
+  }
+  double d0 = 0.0;
+  double d1 = 0.0;
+  if (!side_change(p0, p1, t, !two_sided, d0, d1) || (!two_sided && d1 > 0.0)) return false;
   depth = std::abs(d1);
-  return depth > slack;
+  return depth > std::max(slack, kTunnelSlack);
 }
 
 void measure_soft_penetration(const SoftSurfaceStep& surface, std::span<const Vec3> before,
                               std::span<const Vec3> after, double slack, PenetrationReading& out,
-                              SoftPenetrationScratch& scratch) {
+                              SoftPenetrationScratch& scratch, bool continues) {
   const std::size_t n = std::min(before.size(), after.size());
+  if (!continues || scratch.entries.size() != n) scratch.entries.assign(n, {});
   if (n == 0 || surface.faces.empty() || surface.before.size() != surface.after.size()) return;
   slack = std::max(slack, kTunnelSlack);
   Vec3 lo;
   Vec3 hi;
   swept_box(before.first(n), after.first(n), slack, lo, hi);
   const double extent = gather_candidates(surface, lo, hi, slack, scratch.candidates);
-  if (scratch.candidates.empty()) return;
   scratch.tunnelled.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    double depth = 0.0;
-    if (node_crossed_surface(surface, scratch.candidates, extent, before[i], after[i], slack,
-                             depth))
-      scratch.tunnelled.push_back(static_cast<std::int32_t>(i));
+    SoftSurfaceEntry& entry = scratch.entries[i];
+    NodeCrossings crossings;
+    if (!scratch.candidates.empty())
+      crossings = node_crossings(surface, scratch.candidates, extent, before[i], after[i]);
+    if (entry.face < 0 && crossings.entered >= 0)
+      entry = {crossings.entered, crossings.side, false};
+    if (entry.face < 0) continue;
+    const double depth = depth_behind(surface, entry, after[i]);
     if (depth > out.max_penetration) {
       out.max_penetration = depth;
       out.deepest_node = static_cast<std::int32_t>(i);
     }
+    if (!entry.counted && depth > slack) {
+      entry.counted = true;
+      scratch.tunnelled.push_back(static_cast<std::int32_t>(i));
+    }
+    // Back on its own side, or out of the volume: the next crossing is a new entry.
+    if (depth <= 0.0 || crossings.left) entry = {};
   }
   if (scratch.tunnelled.empty()) return;
   const std::size_t had = out.tunnelled.size();

@@ -49,7 +49,8 @@ class SpringCloudSimulator final : public Simulator {
     return i < clouds_.size() ? clouds_[i].model.get() : nullptr;
   }
   [[nodiscard]] std::span<const Vec3> soft_obstacle_positions(std::size_t i) const override {
-    return i < clouds_.size() ? std::span<const Vec3>(clouds_[i].positions) : std::span<const Vec3>{};
+    return i < clouds_.size() ? std::span<const Vec3>(clouds_[i].positions)
+                              : std::span<const Vec3>{};
   }
   [[nodiscard]] std::span<const Vec3> soft_obstacle_velocities(std::size_t i) const override {
     return i < clouds_.size() ? std::span<const Vec3>(clouds_[i].velocities)
@@ -122,11 +123,14 @@ class SpringCloudSimulator final : public Simulator {
   [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override {
     if (snapshot.backend != backend_name()) return {"not a spring-cloud snapshot"};
     const auto* world = dynamic_cast<const WorldPayload*>(snapshot.backend_data.get());
-    if ((world != nullptr ? world->states.size() : 0) != clouds_.size())
-      return {"the snapshot's soft obstacles are not this simulator's"};
-    for (std::size_t i = 0; i < clouds_.size(); ++i) {
-      clouds_[i].positions = world->states[i].positions;
-      clouds_[i].velocities = world->states[i].velocities;
+    if (world == nullptr && !clouds_.empty()) return {"the snapshot has no soft obstacles"};
+    if (world != nullptr) {
+      if (world->states.size() != clouds_.size())
+        return {"the snapshot's soft obstacles are not this simulator's"};
+      for (std::size_t i = 0; i < clouds_.size(); ++i) {
+        clouds_[i].positions = world->states[i].positions;
+        clouds_[i].velocities = world->states[i].velocities;
+      }
     }
     state_ = snapshot.state;
     status_ = SimStatus{};

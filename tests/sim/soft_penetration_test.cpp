@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -70,8 +71,12 @@ TEST(SoftPenetrationTest, ANodeSlidingAlongOrRestingOnATriangleCrossesNothing) {
   // Sliding in the plane, and within the slack below it.
   EXPECT_FALSE(node_crossed_triangle({-0.5, 0, 0}, {0.5, 0, 0}, t, t, true, kSlack, depth));
   EXPECT_FALSE(
-      node_crossed_triangle({-0.5, 0, 0}, {0.5, 0, -0.5 * kSlack}, t, t, true, kSlack, depth));
+      node_crossed_triangle({-0.5, 0, 1e-5}, {0.5, 0, -0.5 * kSlack}, t, t, true, kSlack, depth));
   EXPECT_DOUBLE_EQ(depth, 0.5 * kSlack);  // a shallow crossing is a penetration, not a tunnel
+  // A sheet's node that starts in its plane has no side to leave.
+  EXPECT_FALSE(node_crossed_triangle({0, 0, 0}, {0, 0, -0.1}, t, t, true, kSlack, depth));
+  // A closed surface's node there is outside: going in is entering.
+  EXPECT_TRUE(node_crossed_triangle({0, 0, 0}, {0, 0, -0.1}, t, t, false, kSlack, depth));
   // Resting on it, and resting just under it (a penalty contact's sag): no side changes.
   EXPECT_FALSE(node_crossed_triangle({0, 0, 1e-4}, {0, 0, 1e-4}, t, t, true, kSlack, depth));
   EXPECT_FALSE(node_crossed_triangle({0, 0, -1e-4}, {0, 0, -1e-4}, t, t, true, kSlack, depth));
@@ -94,7 +99,7 @@ TEST(SoftPenetrationTest, ASheetStepCountsTheNodesThatPassedThrough) {
   PenetrationReading out;
   out.tunnelled = {1, 7};  // as if the rigid monitor had found these
   SoftPenetrationScratch scratch;
-  measure_soft_penetration(surface, before, after, kSlack, out, scratch);
+  measure_soft_penetration(surface, before, after, kSlack, out, scratch, false);
   EXPECT_EQ(out.tunnelled, (std::vector<std::int32_t>{0, 1, 7}));
   EXPECT_DOUBLE_EQ(out.max_penetration, 0.05);
   EXPECT_EQ(out.deepest_node, 0);
@@ -110,9 +115,45 @@ TEST(SoftPenetrationTest, AClosedObstacleCountsInwardCrossingsOnly) {
   const std::vector<Vec3> after = {{0.3, 0.01, 0.02}, {-0.9, 0.01, 0.02}, {0.9, 0.01, 0.02}};
   PenetrationReading out;
   SoftPenetrationScratch scratch;
-  measure_soft_penetration(surface, before, after, kSlack, out, scratch);
+  measure_soft_penetration(surface, before, after, kSlack, out, scratch, false);
   EXPECT_EQ(out.tunnelled, (std::vector<std::int32_t>{0, 1}));
   EXPECT_GT(out.max_penetration, 1.0);  // node 1: ~1.4 m past the entry face's plane
+}
+
+// A node that sinks through a sheet 0.1 mm a step (less than the 1 mm slack in any one step) is
+// remembered from the step it crossed and counted once, in the step it is 1 mm through; one
+// that dips 0.5 mm and comes back is never counted; a restore (continues = false) forgets.
+TEST(SoftPenetrationTest, ASlowSinkThroughASheetIsCountedOnce) {
+  const TriMesh sheet = make_sheet(1.0, 1.0, 2);
+  const SoftSurfaceStep surface{sheet.faces, sheet.vertices, sheet.vertices, false};
+  SoftPenetrationScratch scratch;
+  int counted_at = -1;
+  int counts = 0;
+  // Node 1's height after step k: from +0.2 mm down 0.1 mm a step to −0.5 mm, back to +0.2 mm.
+  const auto dip = [](int k) {
+    return k < 7 ? 2e-4 - 1e-4 * (k + 1) : std::min(2e-4, -5e-4 + 1e-4 * (k - 6));
+  };
+  for (int k = 0; k < 30; ++k) {
+    const std::vector<Vec3> before = {{0.1, 0.1, 0.00105 - 1e-4 * k},
+                                      {0.2, 0.2, k == 0 ? 2e-4 : dip(k - 1)}};
+    const std::vector<Vec3> after = {{0.1, 0.1, 0.00105 - 1e-4 * (k + 1)}, {0.2, 0.2, dip(k)}};
+    PenetrationReading out;
+    measure_soft_penetration(surface, before, after, kSlack, out, scratch, k > 0);
+    for (const std::int32_t node : out.tunnelled) {
+      EXPECT_EQ(node, 0);
+      counted_at = k;
+      ++counts;
+    }
+  }
+  EXPECT_EQ(counts, 1);
+  EXPECT_EQ(counted_at, 20);  // z = 1.05 mm − 2.1 mm = −1.05 mm: more than 1 mm through
+  // From a restored state the entry is forgotten: a node found deep behind the sheet is not a
+  // crossing of this step.
+  PenetrationReading out;
+  const std::vector<Vec3> deep = {{0.1, 0.1, -0.01}, {0.2, 0.2, 0.0}};
+  measure_soft_penetration(surface, deep, deep, kSlack, out, scratch, false);
+  EXPECT_TRUE(out.tunnelled.empty());
+  EXPECT_EQ(out.max_penetration, 0.0);
 }
 
 TEST(SoftPenetrationTest, AnOpenSheetIsNotAClosedSurface) {
