@@ -16,6 +16,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,8 +49,8 @@ namespace {
 
 // Bumped on any change of compare.json's keys or their meaning.
 // 2: the outcome names of the failure taxonomy; 3: `tunnelled`, the swept max_penetration,
-// tunnelled_nodes and warnings per backend.
-constexpr int kCompareSchemaVersion = 3;
+// tunnelled_nodes and warnings per backend; 4: soft_obstacles per backend.
+constexpr int kCompareSchemaVersion = 4;
 constexpr const char* kCompareFileName = "compare.json";
 
 struct CompareArgs {
@@ -113,9 +114,34 @@ std::string number(double value, int decimals) {
   return text;
 }
 
+// One backend's cells of the soft-obstacle rows (four per obstacle, in `rows`): "-" for an
+// obstacle the backend did not report.
+template <class Row>
+void add_world_cells(const std::vector<run::SoftObstacleStats>& stats, std::size_t count,
+                     std::span<Row> rows) {
+  for (std::size_t i = 0; i < count && 4 * i + 3 < rows.size(); ++i) {
+    const bool known = i < stats.size();
+    rows[4 * i].cells.push_back(known ? number(stats[i].max_spring_strain, 4) : "-");
+    rows[4 * i + 1].cells.push_back(known ? number(stats[i].min_volume_ratio, 4) : "-");
+    rows[4 * i + 2].cells.push_back(known ? number(stats[i].max_displacement, 4) : "-");
+    rows[4 * i + 3].cells.push_back(known ? number(stats[i].energy_absorbed, 4) : "-");
+  }
+}
+
+nlohmann::json soft_obstacles_json(const std::vector<run::SoftObstacleStats>& stats) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const run::SoftObstacleStats& o : stats)
+    out.push_back({{"name", o.name},
+                   {"max_spring_strain", finite_or_null(o.max_spring_strain)},
+                   {"min_volume_ratio", finite_or_null(o.min_volume_ratio)},
+                   {"max_displacement", finite_or_null(o.max_displacement)},
+                   {"energy_absorbed", finite_or_null(o.energy_absorbed)}});
+  return out;
+}
+
 void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) {
   struct Row {
-    const char* label;
+    std::string label;
     std::vector<std::string> cells;
   };
   std::vector<Row> rows = {{"outcome", {}},           {"simulated time (s)", {}},
@@ -127,7 +153,17 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
     rows.push_back({"path length (m)", {}});
     rows.push_back({"replans", {}});
   }
+  // Per soft obstacle (scene order), four rows: the same for every backend's column.
+  const std::size_t world_rows = rows.size();
+  for (const SoftObstacle& o : scene.soft_obstacles) {
+    rows.push_back({o.name + " max strain", {}});
+    rows.push_back({o.name + " min V/V0", {}});
+    rows.push_back({o.name + " max displacement (m)", {}});
+    rows.push_back({o.name + " energy (J)", {}});
+  }
   for (const BackendColumn& c : columns) {
+    add_world_cells(c.result.stats.soft_obstacles, scene.soft_obstacles.size(),
+                    std::span<Row>(rows).subspan(world_rows));
     std::size_t r = 0;
     const run::RunStats& s = c.result.stats;
     rows[r++].cells.push_back(c.outcome());
@@ -144,7 +180,7 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
     }
   }
   std::size_t label_width = 0;
-  for (const Row& row : rows) label_width = std::max(label_width, std::string(row.label).size());
+  for (const Row& row : rows) label_width = std::max(label_width, row.label.size());
   std::vector<std::size_t> widths;
   for (std::size_t k = 0; k < columns.size(); ++k) {
     std::size_t w = columns[k].backend.size();
@@ -158,7 +194,7 @@ void print_table(const Scene& scene, const std::vector<BackendColumn>& columns) 
   }
   std::printf("\n");
   for (const Row& row : rows) {
-    std::printf("%-*s", static_cast<int>(label_width), row.label);
+    std::printf("%-*s", static_cast<int>(label_width), row.label.c_str());
     for (std::size_t k = 0; k < row.cells.size(); ++k) {
       std::printf("  %*s", static_cast<int>(widths[k]), row.cells[k].c_str());
     }
@@ -187,7 +223,8 @@ nlohmann::json to_json(const Scene& scene, const std::vector<BackendColumn>& col
                         {"max_spring_strain", finite_or_null(s.max_spring_strain)},
                         {"max_penetration", finite_or_null(s.max_penetration)},
                         {"tunnelled_nodes", s.tunnelled_nodes},
-                        {"warnings", c.result.warnings}};
+                        {"warnings", c.result.warnings},
+                        {"soft_obstacles", soft_obstacles_json(s.soft_obstacles)}};
     if (c.result.planning) {
       b["path_length"] = finite_or_null(c.result.planning->path_length());
       b["replans"] = c.result.planning->replans;
@@ -229,7 +266,8 @@ std::vector<Diagnostic> check_backends(const std::vector<std::string>& backends,
 // One backend's run into DIR/<backend>/; the exit code when it could not be made.
 // What DIR/<backend>/ holds: what `run` writes there with the same flags.
 std::vector<std::string> backend_outputs(const CompareArgs& args) {
-  std::vector<std::string> names{kReportFileName, kTrajectoryFileName};
+  std::vector<std::string> names{kReportFileName, kTrajectoryFileName,
+                                 run::kSoftObstaclesFileName};
   if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
   return names;
 }

@@ -36,7 +36,8 @@ std::string holder_pid(int fd) {
 std::vector<std::string> run_output_names() {
   std::vector<std::string> names{"report.json", "trajectory.csv", "compare.json", "frames.bin",
                                  "frames",      "run.mp4",        "view"};
-  names.emplace_back("nodes.bin");  // run --record-nodes
+  names.emplace_back("nodes.bin");           // run --record-nodes
+  names.emplace_back("soft_obstacles.csv");  // worlds with soft obstacles
   for (const std::string_view backend : simulator_backend_names()) names.emplace_back(backend);
   return names;
 }

@@ -3,11 +3,15 @@
 //   trajectory.csv  one row per StepRecord: time, centroid_x/y/z, volume_ratio, max_strain,
 //                   contacts, kinetic_energy, and for planning runs segment_from, segment_to,
 //                   returning;
+//   soft_obstacles.csv  worlds with soft obstacles only: one row per soft obstacle per
+//                   StepRecord (time, obstacle, centroid_x/y/z, volume_ratio, max_strain,
+//                   max_displacement, elastic_energy);
 //   report.json     run::report_json(result) (docs/report.schema.json).
 // Numbers are written in the shortest form that reads back to the same double.
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "softplan/run/run.hpp"
 
@@ -15,6 +19,7 @@ namespace softplan::run {
 
 inline constexpr const char* kReportFileName = "report.json";
 inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
+inline constexpr const char* kSoftObstaclesFileName = "soft_obstacles.csv";
 
 // Creates `dir` (and its parents). False with `error` set on failure.
 bool ensure_directory(const std::string& dir, std::string& error);
@@ -43,6 +48,30 @@ class TrajectoryFile final : public run::RunObserver {
   std::string partial_;
   std::string failure_;  // the first write error's reason
   bool planning_ = false;
+  bool failed_ = false;
+};
+
+// soft_obstacles.csv (see the file comment), written like trajectory.csv.
+class SoftObstaclesFile final : public run::RunObserver {
+ public:
+  SoftObstaclesFile() = default;
+  ~SoftObstaclesFile() override;
+  SoftObstaclesFile(const SoftObstaclesFile&) = delete;
+  SoftObstaclesFile& operator=(const SoftObstaclesFile&) = delete;
+
+  // Opens DIR/soft_obstacles.csv.partial and writes the header; `names`: the obstacles' names in
+  // scene order (the `obstacle` column, quoted when a name needs it).
+  bool open(const std::string& dir, std::vector<std::string> names, std::string& error);
+  void on_step(const run::StepRecord& record) override;
+  // Closes and renames it to DIR/soft_obstacles.csv; false (naming the file) if a write failed.
+  bool close(std::string& error);
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::string partial_;
+  std::string failure_;
+  std::vector<std::string> names_;  // as CSV cells
   bool failed_ = false;
 };
 

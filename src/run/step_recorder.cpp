@@ -48,6 +48,7 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
     }
   }
   world_extremes(reading);
+  r.soft_obstacles = world_states_;
   stats_.steps = r.index;
   if (last.substeps > 1) {
     ++stats_.substepped_steps;
@@ -111,9 +112,15 @@ void StepRecorder::world_extremes(const MaterialReading& reading) {
       stats[i].min_volume_ratio = readings[i].volume_ratio;
     }
   }
+  world_states_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     SoftObstacleStats& s = stats[i];
     const SoftObstacleReading& now = readings[i];
+    const SoftBodyModel* model = sim.soft_obstacle_model(i);
+    world_states_[i] = {model != nullptr ? mass_centroid(*model, sim.soft_obstacle_positions(i))
+                                         : Vec3{},
+                        now.volume_ratio, now.max_spring_strain, now.max_displacement,
+                        now.elastic_energy};
     s.max_spring_strain = std::max(s.max_spring_strain, now.max_spring_strain);
     s.min_volume_ratio = std::min(s.min_volume_ratio, now.volume_ratio);
     s.max_displacement = std::max(s.max_displacement, now.max_displacement);

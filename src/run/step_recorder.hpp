@@ -56,8 +56,10 @@ class StepRecorder {
   // The soft obstacles (a world with any): measured here when the reading does not hold them.
   SoftWorldWatch world_;
   std::vector<SoftObstacleReading> world_readings_;
+  std::vector<SoftObstacleState> world_states_;  // StepRecord::soft_obstacles of the last record
 
   // Each soft obstacle's extremes (RunStats::soft_obstacles) with this state's readings.
+  // Also fills world_states_.
   void world_extremes(const MaterialReading& reading);
 };
 

@@ -124,7 +124,7 @@ void expect_complete(const EnumTable<E>& table, int value_count) {
 }
 
 TEST(ReportSchemaEnums, ReportTablesNameEveryValueOnce) {
-  expect_complete(kBrokenConstraints, 4);
+  expect_complete(kBrokenConstraints, 6);
   expect_complete(kRoadmapCacheStates, 5);
   expect_complete(kBudgetSettings, 8);
   expect_complete(kReportKinds, 2);

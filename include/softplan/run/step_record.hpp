@@ -5,6 +5,7 @@
 /// state before the first step.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "softplan/plan/plan_records.hpp"
@@ -23,6 +24,16 @@ struct PlanView {
   const std::vector<MilestoneId>* path = nullptr;           ///< the current planned path
   const std::vector<RemovedEdge>* removed_edges = nullptr;  ///< so far
                                                             ///< (the failed segments)
+};
+
+/// One soft obstacle at a recorded state (StepRecord::soft_obstacles), measured from its node
+/// positions like the body (the same for every backend).
+struct SoftObstacleState {
+  Vec3 centroid;                   ///< m, mass-weighted
+  double volume_ratio = 1.0;       ///< V / V0 (1 for a sheet: it encloses nothing)
+  double max_spring_strain = 0.0;  ///< max over its structural springs of (L − L0)/L0
+  double max_displacement = 0.0;   ///< m, its farthest node from its rest position
+  double elastic_energy = 0.0;     ///< J, Σ ½ k (L − L0)² over its springs + gas work nRT ln(V0/V)
 };
 
 /// One recorded state of a run (see the file comment), in SI units; valid during the observer's
@@ -49,6 +60,9 @@ struct StepRecord {
   int replans = 0;                 ///< replans so far in the run (failed segments)
   const Simulator* sim = nullptr;  ///< the body at this state (positions for frames)
   PlanView plan;                   ///< roadmap == nullptr in free runs and in record 0
+  /// Each soft obstacle now, in scene order (Simulator::soft_obstacle_positions for its nodes);
+  /// empty in a world without soft obstacles.
+  std::span<const SoftObstacleState> soft_obstacles;
 };
 
 }  // namespace softplan::run
