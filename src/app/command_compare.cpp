@@ -266,8 +266,7 @@ std::vector<Diagnostic> check_backends(const std::vector<std::string>& backends,
 // One backend's run into DIR/<backend>/; the exit code when it could not be made.
 // What DIR/<backend>/ holds: what `run` writes there with the same flags.
 std::vector<std::string> backend_outputs(const CompareArgs& args) {
-  std::vector<std::string> names{kReportFileName, kTrajectoryFileName,
-                                 run::kSoftObstaclesFileName};
+  std::vector<std::string> names{kReportFileName, kTrajectoryFileName, run::kSoftObstaclesFileName};
   if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
   return names;
 }

@@ -191,8 +191,7 @@ int finish_nodes(run::NodeFile* nodes, int code) {
 
 // What this run writes into its folder (listed there as softplan's before it is written).
 std::vector<std::string> run_outputs(const RunArgs& args) {
-  std::vector<std::string> names{kReportFileName, kTrajectoryFileName,
-                                 run::kSoftObstaclesFileName};
+  std::vector<std::string> names{kReportFileName, kTrajectoryFileName, run::kSoftObstaclesFileName};
   if (args.frames) names.insert(names.end(), {"frames", render::kFrameLogFileName});
   if (args.frames && args.frame_options.video) names.emplace_back(kRunVideoName);
   if (args.record_nodes > 0) names.emplace_back(run::kNodesFileName);

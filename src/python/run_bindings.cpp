@@ -181,6 +181,19 @@ py::object nodes_dict(const run::NodeMemory* memory, const run::RunContext& cont
   return d;
 }
 
+// Each soft obstacle's node positions as the run left them, by name (scene order).
+py::dict final_world(const run::RunContext& context) {
+  py::dict d;
+  const Simulator& sim = context.simulator();
+  const std::vector<SoftObstacle>& obstacles = context.scene().soft_obstacles;
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
+    const std::string name =
+        i < obstacles.size() ? obstacles[i].name : "soft_obstacle_" + std::to_string(i);
+    d[py::str(name)] = vec3_array(sim.soft_obstacle_positions(i));
+  }
+  return d;
+}
+
 template <class E>
 std::optional<E> parse_option(const EnumTable<E>& table, const std::optional<std::string>& name,
                               const char* what) {
@@ -241,6 +254,7 @@ py::dict run_scene(const PyScene& scene, const std::string& backend,
   out["trajectory"] = trajectory_dict(collector);
   out["roadmap"] = roadmap_dict(result);
   out["nodes"] = nodes_dict(memory ? &*memory : nullptr, context.value());
+  out["soft_obstacle_positions"] = final_world(context.value());
   return out;
 }
 

@@ -10,6 +10,7 @@
 
 #include "python/bindings.hpp"
 #include "sim/material_monitor.hpp"
+#include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/run/run_context.hpp"
 
@@ -52,6 +53,44 @@ class SteppingGuard {
 struct PySnapshot {
   SimSnapshot snapshot;
 };
+
+std::string soft_obstacle_name(const Scene& scene, std::size_t i) {
+  return i < scene.soft_obstacles.size() ? scene.soft_obstacles[i].name
+                                         : "soft_obstacle_" + std::to_string(i);
+}
+
+// An obstacle by its index (negative from the end, as Python's) or by its name.
+std::size_t soft_obstacle_index(const PySimulator& s, const py::object& which) {
+  const std::size_t count = s.sim().soft_obstacle_count();
+  if (py::isinstance<py::str>(which)) {
+    const auto name = which.cast<std::string>();
+    for (std::size_t i = 0; i < count; ++i)
+      if (soft_obstacle_name(s.context->scene(), i) == name) return i;
+    throw py::key_error("no soft obstacle named `" + name + "`");
+  }
+  if (py::isinstance<py::bool_>(which) || !py::isinstance<py::int_>(which))
+    throw py::type_error("a soft obstacle is an int index or a str name");
+  auto i = which.cast<long long>();
+  if (i < 0) i += static_cast<long long>(count);
+  if (i < 0 || i >= static_cast<long long>(count))
+    throw py::index_error("soft obstacle index " + std::to_string(which.cast<long long>()) +
+                          " out of range (" + std::to_string(count) + " soft obstacles)");
+  return static_cast<std::size_t>(i);
+}
+
+py::array_t<double> soft_obstacle_positions(const PySimulator& s, const py::object& which) {
+  return vec3_array(s.sim().soft_obstacle_positions(soft_obstacle_index(s, which)));
+}
+
+py::array_t<std::int32_t> soft_obstacle_faces(const PySimulator& s, const py::object& which) {
+  const SoftBodyModel* model = s.sim().soft_obstacle_model(soft_obstacle_index(s, which));
+  const std::size_t n = model != nullptr ? model->faces.size() : 0;
+  py::array_t<std::int32_t> out({static_cast<py::ssize_t>(n), py::ssize_t{3}});
+  std::int32_t* f = out.mutable_data();
+  for (std::size_t k = 0; k < n; ++k)
+    for (const std::int32_t v : model->faces[k]) *f++ = v;
+  return out;
+}
 
 PySimulator make(const PyScene& scene, const std::string& backend) {
   run::RunOverrides overrides;
@@ -221,6 +260,20 @@ void bind_simulator(py::module_& m) {
       .def_property_readonly(
           "status", [](const PySimulator& s) { return status_dict(s.sim().status()); },
           "ok, and for an unstable step: step, node, quantity, value and message.")
+      .def_property_readonly(
+          "soft_obstacle_names",
+          [](const PySimulator& s) {
+            std::vector<std::string> names;
+            for (std::size_t i = 0; i < s.sim().soft_obstacle_count(); ++i)
+              names.push_back(soft_obstacle_name(s.context->scene(), i));
+            return names;
+          },
+          "The soft obstacles' names, in the scene's order (the index of soft_obstacle_positions).")
+      .def("soft_obstacle_positions", &soft_obstacle_positions, py::arg("i"),
+           "Soft obstacle i's node positions, (N_i, 3) float64, m (a copy); i is an index into "
+           "soft_obstacle_names or a name. IndexError / KeyError for an obstacle there is not.")
+      .def("soft_obstacle_faces", &soft_obstacle_faces, py::arg("i"),
+           "Soft obstacle i's surface triangles, (F_i, 3) int32 indices of its nodes.")
       .def("set_external_forces", &set_external_forces, py::arg("forces"),
            "Per-node forces (N), shape (node_count, 3), applied during the next step only.")
       .def(

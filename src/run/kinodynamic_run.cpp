@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "follow/soft_world_watch.hpp"
 #include "plan/kinodynamic.hpp"
 #include "run/report_names.hpp"
 #include "run/start_result.hpp"
@@ -15,7 +16,6 @@
 #include "run/step_watch.hpp"
 #include "sim/body_goal.hpp"
 #include "sim/measured_step.hpp"
-#include "follow/soft_world_watch.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/run/run.hpp"
 #include "softplan/scene/scene.hpp"

@@ -186,8 +186,8 @@ void SoftObstaclesFile::on_step(const run::StepRecord& r) {
     write_number(file_, r.time);
     std::fputc(',', file_);
     std::fputs(i < names_.size() ? names_[i].c_str() : std::to_string(i).c_str(), file_);
-    const double values[] = {o.centroid.x,       o.centroid.y,      o.centroid.z,
-                             o.volume_ratio,     o.max_spring_strain, o.max_displacement,
+    const double values[] = {o.centroid.x,    o.centroid.y,        o.centroid.z,
+                             o.volume_ratio,  o.max_spring_strain, o.max_displacement,
                              o.elastic_energy};
     for (const double v : values) {
       std::fputc(',', file_);

@@ -117,10 +117,9 @@ void StepRecorder::world_extremes(const MaterialReading& reading) {
     SoftObstacleStats& s = stats[i];
     const SoftObstacleReading& now = readings[i];
     const SoftBodyModel* model = sim.soft_obstacle_model(i);
-    world_states_[i] = {model != nullptr ? mass_centroid(*model, sim.soft_obstacle_positions(i))
-                                         : Vec3{},
-                        now.volume_ratio, now.max_spring_strain, now.max_displacement,
-                        now.elastic_energy};
+    world_states_[i] = {
+        model != nullptr ? mass_centroid(*model, sim.soft_obstacle_positions(i)) : Vec3{},
+        now.volume_ratio, now.max_spring_strain, now.max_displacement, now.elastic_energy};
     s.max_spring_strain = std::max(s.max_spring_strain, now.max_spring_strain);
     s.min_volume_ratio = std::min(s.min_volume_ratio, now.volume_ratio);
     s.max_displacement = std::max(s.max_displacement, now.max_displacement);

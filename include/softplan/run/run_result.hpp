@@ -94,10 +94,10 @@ struct RunStats {
 
 /// What broke a segment (report.json: removed_edges[].constraint).
 enum class BrokenConstraint {
-  kMaxSpringStrain,  ///< constraints.max_spring_strain
-  kMinVolumeRatio,   ///< constraints.min_volume_ratio
-  kStall,            ///< the follower stalled (follower.stall_time, stall_distance)
-  kTunnelled,        ///< body nodes passed through an obstacle in one step
+  kMaxSpringStrain,     ///< constraints.max_spring_strain
+  kMinVolumeRatio,      ///< constraints.min_volume_ratio
+  kStall,               ///< the follower stalled (follower.stall_time, stall_distance)
+  kTunnelled,           ///< body nodes passed through an obstacle in one step
   kSoftObstacleStrain,  ///< a soft obstacle's limits.max_spring_strain (RemovedEdge::soft_obstacle)
   kSoftObstacleVolume,  ///< a soft obstacle's limits.min_volume_ratio (RemovedEdge::soft_obstacle)
 };

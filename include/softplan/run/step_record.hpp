@@ -33,7 +33,7 @@ struct SoftObstacleState {
   double volume_ratio = 1.0;       ///< V / V0 (1 for a sheet: it encloses nothing)
   double max_spring_strain = 0.0;  ///< max over its structural springs of (L − L0)/L0
   double max_displacement = 0.0;   ///< m, its farthest node from its rest position
-  double elastic_energy = 0.0;     ///< J, Σ ½ k (L − L0)² over its springs + gas work nRT ln(V0/V)
+  double elastic_energy = 0.0;  ///< J, Σ ½ k (L − L0)² over its springs + gas work nRT ln(V0/V)
 };
 
 /// One recorded state of a run (see the file comment), in SI units; valid during the observer's

@@ -232,6 +232,8 @@ class RunResult:
         self.report = _json.loads(self.report_json)
         self.trajectory = raw["trajectory"]
         self.roadmap = raw["roadmap"]
+        # name -> (N_i, 3) float64: each soft obstacle's nodes as the run left them ({} if none)
+        self.soft_obstacle_positions = dict(raw.get("soft_obstacle_positions", {}))
 
     @property
     def outcome(self):
@@ -247,6 +249,12 @@ class RunResult:
     def exit_code(self):
         """report["exit_code"]: the code `softplan run` would exit with."""
         return self.report["exit_code"]
+
+    @property
+    def soft_obstacles(self):
+        """report["soft_obstacles"]: per soft obstacle (scene order) its name, max_spring_strain,
+        min_volume_ratio, max_displacement (m) and energy_absorbed (J); [] in a rigid world."""
+        return self.report["soft_obstacles"]
 
     def __repr__(self):
         return f"<softplan.RunResult {self.outcome}: {self.report['message']}>"

@@ -37,6 +37,7 @@ class RunResult:
     trajectory: Dict[str, NDArray[Any]]
     roadmap: Optional[Dict[str, NDArray[Any]]]
     nodes: Optional[NodeRecord]
+    soft_obstacle_positions: Dict[str, NDArray[np.float64]]
     def __init__(self, raw: Mapping[str, Any]) -> None: ...
     @property
     def outcome(self) -> str: ...
@@ -44,6 +45,8 @@ class RunResult:
     def success(self) -> bool: ...
     @property
     def exit_code(self) -> int: ...
+    @property
+    def soft_obstacles(self) -> List[Dict[str, Any]]: ...
 
 def run(
     scene: Scene,
