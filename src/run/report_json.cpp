@@ -41,21 +41,23 @@ json instability_json(const std::optional<SimStatus>& status) {
 }
 
 json removed_edge_json(const RemovedEdge& e) {
-  return {{"from_milestone", e.a},
-          {"to_milestone", e.b},
-          {"from", vec3_json(e.from)},
-          {"to", vec3_json(e.to)},
-          {"constraint", kBrokenConstraints.name(e.constraint)},
-          {"value", finite_or_null(e.value)},
-          {"limit", finite_or_null(e.limit)},
-          {"where", vec3_json(e.where)},
-          {"sim_time", finite_or_null(e.sim_time)},
-          {"returned_to_milestone", e.returned_to},
-          {"block_radius", finite_or_null(e.block_radius)},
-          {"edge_removed", e.edge_removed},
-          {"failures_here", e.failures_here},
-          {"edges_blocked", e.edges_blocked},
-          {"soft_obstacle", e.soft_obstacle.empty() ? json(nullptr) : json(e.soft_obstacle)}};
+  json j = {{"from_milestone", e.a},
+            {"to_milestone", e.b},
+            {"from", vec3_json(e.from)},
+            {"to", vec3_json(e.to)},
+            {"constraint", kBrokenConstraints.name(e.constraint)},
+            {"value", finite_or_null(e.value)},
+            {"limit", finite_or_null(e.limit)},
+            {"where", vec3_json(e.where)},
+            {"sim_time", finite_or_null(e.sim_time)},
+            {"returned_to_milestone", e.returned_to},
+            {"block_radius", finite_or_null(e.block_radius)},
+            {"edge_removed", e.edge_removed},
+            {"failures_here", e.failures_here},
+            {"edges_blocked", e.edges_blocked}};
+  // Only a failure that damaged a soft obstacle names it (a report holds no null but a few).
+  if (!e.soft_obstacle.empty()) j["soft_obstacle"] = e.soft_obstacle;
+  return j;
 }
 
 json soft_obstacles_json(const std::vector<SoftObstacleStats>& obstacles) {

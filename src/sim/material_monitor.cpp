@@ -55,11 +55,18 @@ bool is_closed_surface(std::span<const Face> faces) {
 }
 
 namespace {
-double spring_energy(std::span<const Spring> springs, std::span<const Vec3> positions) {
+// Σ ½ k (L − L0)² over `springs`; with `strain`, also the largest (L − L0)/L0 (one pass, one
+// square root per spring).
+double spring_energy(std::span<const Spring> springs, std::span<const Vec3> positions,
+                     double* strain) {
   double energy = 0.0;
   for (const Spring& s : springs) {
-    const double stretch = norm(positions[s.i] - positions[s.j]) - s.rest_length;
+    const double length = norm(positions[s.i] - positions[s.j]);
+    const double stretch = length - s.rest_length;
     energy += 0.5 * s.stiffness * stretch * stretch;
+    // `!(a <= b)` so that a NaN strain is reported rather than hidden.
+    if (strain != nullptr && s.rest_length > 0.0 && !(stretch / s.rest_length <= *strain))
+      *strain = stretch / s.rest_length;
   }
   return energy;
 }
@@ -69,17 +76,25 @@ SoftObstacleReading measure_soft_obstacle(const SoftBodyModel& model,
                                           std::span<const Vec3> positions) {
   SoftObstacleReading out;
   if (positions.size() != model.node_count()) return out;
-  const MaterialReading material = measure_material(model, positions);
-  out.max_spring_strain = material.max_spring_strain;
-  const bool closed = model.rest_volume > 0.0 && is_closed_surface(model.faces);
-  out.volume_ratio = closed ? material.volume_ratio : 1.0;
+  double strain = -1.0;  // any real strain is > -1
+  out.elastic_energy = spring_energy(model.springs, positions, &strain) +
+                       spring_energy(model.bending_springs, positions, nullptr);
+  out.max_spring_strain = strain > -1.0 || std::isnan(strain) ? strain : 0.0;
+  // One structural spring per mesh edge: a closed surface has exactly 3F/2 edges, an open one
+  // (its boundary edges have one face) more; O(1) where is_closed_surface sorts every edge.
+  const bool closed = model.rest_volume > 0.0 && 3 * model.faces.size() == 2 * model.springs.size();
+  if (closed) {
+    const double volume = model.volume_method == VolumeMethod::kExact
+                              ? signed_volume(positions, model.faces)
+                              : bounding_ellipsoid_volume(positions);
+    out.volume_ratio = volume / model.rest_volume;
+    if (model.gas_amount > 0.0 && volume > 0.0)
+      out.elastic_energy += model.gas_amount * std::log(model.rest_volume / volume);
+  }
+  double farthest = 0.0;  // squared
   for (std::size_t i = 0; i < positions.size(); ++i)
-    out.max_displacement =
-        std::max(out.max_displacement, norm(positions[i] - model.rest_positions[i]));
-  out.elastic_energy =
-      spring_energy(model.springs, positions) + spring_energy(model.bending_springs, positions);
-  if (closed && model.gas_amount > 0.0 && material.volume > 0.0)
-    out.elastic_energy += model.gas_amount * std::log(model.rest_volume / material.volume);
+    farthest = std::max(farthest, squared_norm(positions[i] - model.rest_positions[i]));
+  out.max_displacement = std::sqrt(farthest);
   return out;
 }
 

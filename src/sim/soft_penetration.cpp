@@ -191,12 +191,20 @@ void measure_soft_penetration(const SoftSurfaceStep& surface, std::span<const Ve
                               SoftPenetrationScratch& scratch, bool continues) {
   const std::size_t n = std::min(before.size(), after.size());
   if (!continues || scratch.entries.size() != n) scratch.entries.assign(n, {});
-  if (n == 0 || surface.faces.empty() || surface.before.size() != surface.after.size()) return;
+  if (n == 0 || surface.faces.empty() || surface.before.empty() ||
+      surface.before.size() != surface.after.size())
+    return;
   slack = std::max(slack, kTunnelSlack);
   Vec3 lo;
   Vec3 hi;
   swept_box(before.first(n), after.first(n), slack, lo, hi);
-  const double extent = gather_candidates(surface, lo, hi, slack, scratch.candidates);
+  // The obstacle's own swept box first: one pass over its nodes for an obstacle far away.
+  Vec3 body_lo;
+  Vec3 body_hi;
+  swept_box(surface.before, surface.after, slack, body_lo, body_hi);
+  const bool near = boxes_meet(lo, hi, body_lo, body_hi);
+  const double extent = near ? gather_candidates(surface, lo, hi, slack, scratch.candidates) : 0.0;
+  if (!near) scratch.candidates.clear();
   scratch.tunnelled.clear();
   for (std::size_t i = 0; i < n; ++i) {
     SoftSurfaceEntry& entry = scratch.entries[i];

@@ -103,8 +103,8 @@ TEST(ReportJson, FailedPlanningRunKeepsEachFactInOnePlace) {
                                                                     {"soft_obstacle_strain", 0},
                                                                     {"soft_obstacle_volume", 0}}));
   EXPECT_EQ(j["failure"]["damaged_soft_obstacles"], nlohmann::json::array());
-  EXPECT_EQ(j["removed_edges"][0]["soft_obstacle"], nullptr);  // the body's own failure
-  EXPECT_EQ(j["soft_obstacles"], nlohmann::json::array());     // a rigid world
+  EXPECT_FALSE(j["removed_edges"][0].contains("soft_obstacle"));  // the body's own failure
+  EXPECT_EQ(j["soft_obstacles"], nlohmann::json::array());        // a rigid world
   // The keys of schema version 5 that repeated these (docs/report-keys.md).
   for (const char* gone : {"type", "milestones", "edges"})
     EXPECT_FALSE(j["planner_trace"].contains(gone)) << gone;
