@@ -166,7 +166,7 @@ SoftObstaclesFile::~SoftObstaclesFile() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
-bool SoftObstaclesFile::open(const std::string& dir, std::vector<std::string> names,
+bool SoftObstaclesFile::open(const std::string& dir, const std::vector<std::string>& names,
                              std::string& error) {
   file_ = open_partial(dir, kSoftObstaclesFileName, path_, partial_, error);
   if (file_ == nullptr) return false;
@@ -218,7 +218,7 @@ bool run_into_directory(run::RunContext& context, const run::PlanningOptions& op
   if (soft) {
     std::vector<std::string> names;
     for (const SoftObstacle& o : context.scene().soft_obstacles) names.push_back(o.name);
-    if (!world.open(dir, std::move(names), error)) return false;
+    if (!world.open(dir, names, error)) return false;
     observers.push_back(&world);
   }
   observers.insert(observers.end(), extra_observers.begin(), extra_observers.end());

@@ -61,7 +61,7 @@ class SoftObstaclesFile final : public run::RunObserver {
 
   // Opens DIR/soft_obstacles.csv.partial and writes the header; `names`: the obstacles' names in
   // scene order (the `obstacle` column, quoted when a name needs it).
-  bool open(const std::string& dir, std::vector<std::string> names, std::string& error);
+  bool open(const std::string& dir, const std::vector<std::string>& names, std::string& error);
   void on_step(const run::StepRecord& record) override;
   // Closes and renames it to DIR/soft_obstacles.csv; false (naming the file) if a write failed.
   bool close(std::string& error);

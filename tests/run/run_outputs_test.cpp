@@ -49,6 +49,34 @@ TEST(TrajectoryFile, PlanningColumnsAndExactNumbers) {
   fs::remove_all(dir);
 }
 
+// soft_obstacles.csv: a row per obstacle per record, in scene order, names quoted when needed.
+TEST(SoftObstaclesFile, OneRowPerObstaclePerRecord) {
+  const fs::path dir = fs::temp_directory_path() / "softplan_outputs_test_soft";
+  fs::remove_all(dir);
+  SoftObstaclesFile file;
+  std::string error;
+  ASSERT_TRUE(file.open(dir.string(), {"curtain", "blob, left"}, error)) << error;
+  const std::vector<SoftObstacleState> states = {{{1.0, 2.0, 3.0}, 1.0, 0.25, 0.5, 0.125},
+                                                 {{0.0, 0.0, 0.0}, 0.75, 0.0, 0.0, 2.0}};
+  run::StepRecord r;
+  r.time = 0.5;
+  r.soft_obstacles = states;
+  file.on_step(r);
+  r.time = 0.75;
+  file.on_step(r);
+  ASSERT_TRUE(file.close(error)) << error;
+  EXPECT_FALSE(fs::exists(dir / (std::string(kSoftObstaclesFileName) + ".partial")));
+  const std::vector<std::string> rows = lines_of(dir / kSoftObstaclesFileName);
+  ASSERT_EQ(rows.size(), 5U);
+  EXPECT_EQ(rows[0],
+            "time,obstacle,centroid_x,centroid_y,centroid_z,volume_ratio,max_strain,"
+            "max_displacement,elastic_energy");
+  EXPECT_EQ(rows[1], "0.5,curtain,1,2,3,1,0.25,0.5,0.125");
+  EXPECT_EQ(rows[2], "0.5,\"blob, left\",0,0,0,0.75,0,0,2");
+  EXPECT_EQ(rows[3], "0.75,curtain,1,2,3,1,0.25,0.5,0.125");
+  fs::remove_all(dir);
+}
+
 TEST(TrajectoryFile, FreeRunHasNoSegmentColumns) {
   const fs::path dir = fs::temp_directory_path() / "softplan_outputs_test_free";
   fs::remove_all(dir);
