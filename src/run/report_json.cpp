@@ -41,20 +41,34 @@ json instability_json(const std::optional<SimStatus>& status) {
 }
 
 json removed_edge_json(const RemovedEdge& e) {
-  return {{"from_milestone", e.a},
-          {"to_milestone", e.b},
-          {"from", vec3_json(e.from)},
-          {"to", vec3_json(e.to)},
-          {"constraint", kBrokenConstraints.name(e.constraint)},
-          {"value", finite_or_null(e.value)},
-          {"limit", finite_or_null(e.limit)},
-          {"where", vec3_json(e.where)},
-          {"sim_time", finite_or_null(e.sim_time)},
-          {"returned_to_milestone", e.returned_to},
-          {"block_radius", finite_or_null(e.block_radius)},
-          {"edge_removed", e.edge_removed},
-          {"failures_here", e.failures_here},
-          {"edges_blocked", e.edges_blocked}};
+  json j = {{"from_milestone", e.a},
+            {"to_milestone", e.b},
+            {"from", vec3_json(e.from)},
+            {"to", vec3_json(e.to)},
+            {"constraint", kBrokenConstraints.name(e.constraint)},
+            {"value", finite_or_null(e.value)},
+            {"limit", finite_or_null(e.limit)},
+            {"where", vec3_json(e.where)},
+            {"sim_time", finite_or_null(e.sim_time)},
+            {"returned_to_milestone", e.returned_to},
+            {"block_radius", finite_or_null(e.block_radius)},
+            {"edge_removed", e.edge_removed},
+            {"failures_here", e.failures_here},
+            {"edges_blocked", e.edges_blocked}};
+  // Only a failure that damaged a soft obstacle names it (a report holds no null but a few).
+  if (!e.soft_obstacle.empty()) j["soft_obstacle"] = e.soft_obstacle;
+  return j;
+}
+
+json soft_obstacles_json(const std::vector<SoftObstacleStats>& obstacles) {
+  json out = json::array();
+  for (const SoftObstacleStats& o : obstacles)
+    out.push_back({{"name", o.name},
+                   {"max_spring_strain", finite_or_null(o.max_spring_strain)},
+                   {"min_volume_ratio", finite_or_null(o.min_volume_ratio)},
+                   {"max_displacement", finite_or_null(o.max_displacement)},
+                   {"energy_absorbed", finite_or_null(o.energy_absorbed)}});
+  return out;
 }
 
 json planner_json(const PlanningReport& p) {
@@ -82,7 +96,8 @@ json failure_json(const FailureReport& f) {
           {"max_replans", f.max_replans},
           {"failures_by_constraint", std::move(by_constraint)},
           {"regions_blocked", f.regions_blocked},
-          {"max_milestones", f.max_milestones}};
+          {"max_milestones", f.max_milestones},
+          {"damaged_soft_obstacles", f.damaged_soft_obstacles}};
 }
 
 json control_json(const ControlStep& c, double step_duration) {
@@ -234,6 +249,7 @@ std::string report_json(const RunResult& r) {
   j["final_kinetic_energy"] = finite_or_null(r.stats.final_kinetic_energy);
   j["final_centroid"] = vec3_json(r.stats.final_centroid);
   j["instability"] = instability_json(r.instability);
+  j["soft_obstacles"] = soft_obstacles_json(r.stats.soft_obstacles);  // [] in a rigid world
   if (r.planning) {
     add_planning(*r.planning, j);
     if (r.failure) j["failure"] = failure_json(*r.failure);  // only a run that did not succeed
