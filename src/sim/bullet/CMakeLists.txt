@@ -5,6 +5,7 @@ add_library(softplan_sim_bullet STATIC
   bullet_simulator.cpp
   impact_contacts.cpp
   mesh_contacts.cpp
+  soft_contacts.cpp
 )
 target_link_libraries(softplan_sim_bullet PUBLIC softplan_sim_core
   PRIVATE softplan_warnings PkgConfig::BULLET)

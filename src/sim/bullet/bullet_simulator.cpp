@@ -34,6 +34,7 @@
 #include "sim/bullet/impact_contacts.hpp"
 #include "sim/bullet/local_frame.hpp"
 #include "sim/bullet/mesh_contacts.hpp"
+#include "sim/bullet/soft_contacts.hpp"
 #include "sim/material_monitor.hpp"
 #include "sim/snapshot_check.hpp"
 #include "sim/unstable_status.hpp"
@@ -75,16 +76,33 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
   explicit OrderedSoftBodySolver(btSoftBody** body) : body_(body) {}
   void set_mesh_contacts(const bullet::MeshContacts* contacts) { mesh_contacts_ = contacts; }
   void set_impact_speed(double speed) { impact_speed_ = speed; }
+  // A soft obstacle solved with the body: the same rigid-contact treatment, its own threshold.
+  void add_obstacle(btSoftBody* body, double impact_speed) {
+    obstacles_.push_back({body, impact_speed, {}});
+  }
   void solveConstraints(btScalar solverdt) override {
     if (*body_ != nullptr) {
       if (mesh_contacts_ != nullptr) mesh_contacts_->add_contacts(**body_);
       sort_contacts(**body_);
       bullet::soften_impacts(**body_, impact_speed_, impacts_);
     }
-    btDefaultSoftBodySolver::solveConstraints(solverdt);
+    if (obstacles_.empty()) {
+      btDefaultSoftBodySolver::solveConstraints(solverdt);
+      return;
+    }
+    solve_world(solverdt);
   }
   // The contacts of the last solve that soften_impacts changed (indices into m_rcontacts).
   [[nodiscard]] std::span<const int> impacts() const { return impacts_; }
+  [[nodiscard]] std::span<const int> obstacle_impacts(std::size_t i) const {
+    return obstacles_[i].impacts;
+  }
+  // Every soft body of the world, the robot first (Bullet's solve order: the order added).
+  [[nodiscard]] std::span<btSoftBody* const> world_bodies() const { return world_bodies_; }
+  // How many node–face contacts the robot's nodes made in the last solve.
+  [[nodiscard]] int robot_soft_contacts() const {
+    return *body_ != nullptr ? (*body_)->m_scontacts.size() : 0;
+  }
 
  private:
   // By node, then obstacle (its index, kept in the rigid body's user index: pointers differ from
@@ -103,10 +121,35 @@ class OrderedSoftBodySolver final : public btDefaultSoftBodySolver {
         });
   }
 
+  // The soft world's solve: each obstacle's rigid contacts as the robot's, the node–face contacts
+  // in an order of the state alone, and velocities refreshed once every body has been solved
+  // (soft_contacts.hpp says why).
+  void solve_world(btScalar solverdt) {
+    for (SolvedObstacle& o : obstacles_) {
+      if (mesh_contacts_ != nullptr) mesh_contacts_->add_contacts(*o.body);
+      sort_contacts(*o.body);
+      bullet::soften_impacts(*o.body, o.impact_speed, o.impacts);
+    }
+    world_bodies_.clear();
+    world_bodies_.push_back(*body_);
+    for (const SolvedObstacle& o : obstacles_) world_bodies_.push_back(o.body);
+    bullet::sort_soft_contacts(world_bodies_);
+    btDefaultSoftBodySolver::solveConstraints(solverdt);
+    bullet::refresh_velocities(world_bodies_);
+  }
+
+  struct SolvedObstacle {
+    btSoftBody* body;
+    double impact_speed;  // m/s
+    std::vector<int> impacts;
+  };
+
   btSoftBody** body_;
   const bullet::MeshContacts* mesh_contacts_ = nullptr;
   double impact_speed_ = 0.0;  // m/s
   std::vector<int> impacts_;
+  std::vector<SolvedObstacle> obstacles_;
+  std::vector<btSoftBody*> world_bodies_;
 };
 
 // What a snapshot keeps besides SimState: Bullet's previous positions and pressure normals, and
@@ -119,17 +162,47 @@ struct BulletSnapshotData final : SnapshotPayload {
   Vec3 drive_position;
   Vec3 drive_velocity;
   std::vector<Vec3> pending_forces;
+  // One per soft obstacle, in scene order: the same per node, plus the velocities (SimState
+  // holds the robot's only); empty for a scene without soft obstacles.
+  struct Obstacle {
+    std::uint64_t fingerprint = 0;
+    std::vector<btVector3> current, previous, normals, velocities;
+    bullet::TreeVolumes trees;
+  };
+  std::vector<Obstacle> obstacles;
+  bullet::TreeVolumes robot_trees;  // the robot's leaves (soft_contacts.hpp); in a soft world only
 };
 
+// The snapshot fingerprint of a soft world: the robot's model and each obstacle's, in order (a
+// scene without soft obstacles keeps the robot's own, as before).
+std::uint64_t world_fingerprint(std::uint64_t robot, std::span<const std::uint64_t> obstacles) {
+  std::uint64_t h = robot;
+  for (const std::uint64_t f : obstacles) h = (h ^ f) * 0x100000001b3ULL;
+  return h;
+}
+
 constexpr double kBoxMargin = 0.005;  // m
+
+// One node as a step may have to be undone to.
+struct NodeState {
+  btVector3 x, v, q, n;
+};
 
 constexpr std::string_view kStageSolve = "bullet_step";
 constexpr std::string_view kStageMonitor = "monitor";
 
 class BulletSimulator final : public Simulator {
  public:
+  // One soft obstacle: its constant model and the Bullet parameters mapped from it.
+  struct ObstacleSetup {
+    std::shared_ptr<const SoftBodyModel> model;
+    bullet::BulletParameters params;
+    Vec3 velocity;  // m/s, of every free node at t = 0
+  };
+
   BulletSimulator(const Scene& scene, std::shared_ptr<const SoftBodyModel> model,
-                  std::shared_ptr<const ObstacleField> field, bullet::BulletParameters params)
+                  std::shared_ptr<const ObstacleField> field, bullet::BulletParameters params,
+                  std::vector<ObstacleSetup> soft = {})
       : shared_model_(std::move(model)),
         model_(*shared_model_),
         model_fingerprint_(model_fingerprint(model_)),
@@ -140,6 +213,7 @@ class BulletSimulator final : public Simulator {
         frame_(bullet::LocalFrame::for_bounds(scene.world.bounds)) {
     build_world(scene);
     build_body(scene);
+    build_obstacles(std::move(soft));
     read_back();
     update_stats(std::chrono::steady_clock::duration{}, 0);
   }
@@ -147,6 +221,11 @@ class BulletSimulator final : public Simulator {
   ~BulletSimulator() override {
     // Bullet's teardown order: soft body, rigid bodies, shapes, world, solvers, broadphase,
     // dispatcher, configuration.
+    for (SoftObstacleBody& o : soft_) {
+      world_->removeSoftBody(o.body);
+      delete o.body;
+      o.body = nullptr;
+    }
     if (body_ != nullptr) {
       world_->removeSoftBody(body_);
       delete body_;
@@ -184,7 +263,7 @@ class BulletSimulator final : public Simulator {
     int most_contacts = 0;  // over the sub-steps: the impact may fall in any of them
     for (int k = 0; k < substeps; ++k) {
       if (thirds_pressure_) {
-        add_thirds_pressure();
+        add_thirds_pressure(*body_, model_);
       } else {
         // kPR from the current face areas (Bullet keeps the rest areas otherwise), so that the
         // force is P·A like the native backend's.
@@ -202,12 +281,18 @@ class BulletSimulator final : public Simulator {
         n.m_x = in_frame(drive_position_ + drive_velocity_ * (h * k));
         n.m_v = to_bt(drive_velocity_);
       }
+      if (!soft_.empty()) add_obstacle_pressure();
       place_movers(time_ + h * k, h);
       world_->stepSimulation(h, 0, h);
       world_->getWorldInfo().m_sparsesdf.GarbageCollect();
       most_contacts = std::max(most_contacts, body_->m_rcontacts.size());
       bullet::land_impacts(*body_, soft_solver_->impacts());
       if (!mesh_contacts_->empty()) mesh_contacts_->undo_crossings(*body_, h);
+      if (!soft_.empty()) {
+        most_contacts = std::max(most_contacts,
+                                 body_->m_rcontacts.size() + soft_solver_->robot_soft_contacts());
+        finish_obstacle_substep(h);
+      }
     }
     if (driven_node_ >= 0) {
       // Exactly on the trajectory, whatever gravity or kDP did to it inside Bullet.
@@ -274,6 +359,8 @@ class BulletSimulator final : public Simulator {
     data->drive_position = drive_position_;
     data->drive_velocity = drive_velocity_;
     data->pending_forces = pending_forces_;
+    for (const SoftObstacleBody& o : soft_) data->obstacles.push_back(obstacle_snapshot(o));
+    if (!soft_.empty()) data->robot_trees = bullet::save_tree_volumes(*body_);
     SimSnapshot snap;
     snap.backend = std::string(backend_name());
     snap.model_fingerprint = model_fingerprint_;
@@ -287,12 +374,23 @@ class BulletSimulator final : public Simulator {
 
   [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snap) override {
     const std::size_t n = model_.node_count();
+    const auto* data = dynamic_cast<const BulletSnapshotData*>(snap.backend_data.get());
+    if (data != nullptr && data->obstacles.size() != soft_.size()) {
+      return {"the snapshot holds " + std::to_string(data->obstacles.size()) +
+              " soft obstacle(s), this simulator steps " + std::to_string(soft_.size())};
+    }
     SnapshotCheck check = check_snapshot(snap, backend_name(), model_fingerprint_, n);
     if (!check.ok()) return check;
-    const auto* data = dynamic_cast<const BulletSnapshotData*>(snap.backend_data.get());
     if (data == nullptr || data->current.size() != n || data->previous.size() != n ||
         data->normals.size() != n || data->pending_forces.size() > n)
       return {"the snapshot's bullet payload is missing or malformed"};
+    if (!soft_.empty() && !bullet::tree_volumes_fit(*body_, data->robot_trees))
+      return {"the snapshot's bullet payload is missing or malformed"};
+    for (std::size_t k = 0; k < soft_.size(); ++k) {
+      if (!obstacle_fits(data->obstacles[k], soft_[k]))
+        return {"the snapshot's soft obstacle " + std::to_string(k) +
+                " is of another model or malformed"};
+    }
     for (std::size_t i = 0; i < n; ++i) {
       btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
       node.m_x = local_position(snap.state.positions[i], data->current[i]);
@@ -303,6 +401,14 @@ class BulletSimulator final : public Simulator {
     }
     body_->updateBounds();
     body_->m_rcontacts.resize(0);
+    for (std::size_t k = 0; k < soft_.size(); ++k) {
+      restore_obstacle(data->obstacles[k], soft_[k]);
+    }
+    if (!soft_.empty()) {
+      bullet::restore_tree_volumes(*body_, data->robot_trees);
+      body_->updateBounds();
+      body_->m_scontacts.resize(0);
+    }
     time_ = snap.state.time;
     step_count_ = snap.state.step;
     pending_forces_.clear();
@@ -331,7 +437,59 @@ class BulletSimulator final : public Simulator {
   // the same positions again.
   [[nodiscard]] const MaterialReading* material_reading() const override { return &reading_; }
 
+  [[nodiscard]] std::size_t soft_obstacle_count() const override { return soft_.size(); }
+  [[nodiscard]] const SoftBodyModel* soft_obstacle_model(std::size_t i) const override {
+    return i < soft_.size() ? soft_[i].model.get() : nullptr;
+  }
+  [[nodiscard]] std::span<const Vec3> soft_obstacle_positions(std::size_t i) const override {
+    return i < soft_.size() ? std::span<const Vec3>(soft_[i].positions) : std::span<const Vec3>{};
+  }
+  [[nodiscard]] std::span<const Vec3> soft_obstacle_velocities(std::size_t i) const override {
+    return i < soft_.size() ? std::span<const Vec3>(soft_[i].velocities) : std::span<const Vec3>{};
+  }
+
  private:
+  struct SoftObstacleBody;
+
+  // An obstacle's nodes as Bullet holds them (its frame): restored, they continue bit-exactly.
+  static BulletSnapshotData::Obstacle obstacle_snapshot(const SoftObstacleBody& o) {
+    BulletSnapshotData::Obstacle saved;
+    saved.fingerprint = o.fingerprint;
+    const int n = o.body->m_nodes.size();
+    for (int i = 0; i < n; ++i) {
+      const btSoftBody::Node& node = o.body->m_nodes[i];
+      saved.current.push_back(node.m_x);
+      saved.previous.push_back(node.m_q);
+      saved.normals.push_back(node.m_n);
+      saved.velocities.push_back(node.m_v);
+    }
+    saved.trees = bullet::save_tree_volumes(*o.body);
+    return saved;
+  }
+
+  static bool obstacle_fits(const BulletSnapshotData::Obstacle& saved, const SoftObstacleBody& o) {
+    const std::size_t n = o.model->node_count();
+    return saved.fingerprint == o.fingerprint && saved.current.size() == n &&
+           saved.previous.size() == n && saved.normals.size() == n &&
+           saved.velocities.size() == n && bullet::tree_volumes_fit(*o.body, saved.trees);
+  }
+
+  static void restore_obstacle(const BulletSnapshotData::Obstacle& saved, SoftObstacleBody& o) {
+    for (int i = 0; i < o.body->m_nodes.size(); ++i) {
+      btSoftBody::Node& node = o.body->m_nodes[i];
+      const auto k = static_cast<std::size_t>(i);
+      node.m_x = saved.current[k];
+      node.m_v = saved.velocities[k];
+      node.m_f.setZero();
+      node.m_q = saved.previous[k];
+      node.m_n = saved.normals[k];
+    }
+    bullet::restore_tree_volumes(*o.body, saved.trees);
+    o.body->updateBounds();
+    o.body->m_rcontacts.resize(0);
+    o.body->m_scontacts.resize(0);
+  }
+
   // A world point in Bullet's frame, and back (local_frame.hpp).
   [[nodiscard]] btVector3 in_frame(const Vec3& world) const {
     return to_bt(frame_.to_local(world));
@@ -357,6 +515,9 @@ class BulletSimulator final : public Simulator {
     if (!std::isfinite(max_travel_)) return 1;
     double fastest = 0.0;
     for (const Vec3& v : velocities_) fastest = std::max(fastest, norm(v));
+    for (const SoftObstacleBody& o : soft_) {
+      for (const Vec3& v : o.velocities) fastest = std::max(fastest, norm(v));
+    }
     // A moving obstacle closes on a node at up to its own speed over the step as well.
     double mover = 0.0;
     for (const Mover& m : movers_) {
@@ -390,6 +551,15 @@ class BulletSimulator final : public Simulator {
     body_->m_cfg.piterations = mapped.links.iterations;
     body_->m_cfg.kDP = mapped.damping;
     body_->updateLinkConstants();
+    for (SoftObstacleBody& o : soft_) {
+      bullet::BulletParameters own = o.params;
+      if (substeps > 1) {
+        SimulationSettings sub = settings_;
+        sub.dt = dt / substeps;
+        own = bullet::map_parameters(sub, *o.model);
+      }
+      apply_mapping(*o.body, own);
+    }
     applied_substeps_ = substeps;
     applied_dt_ = dt;
   }
@@ -398,21 +568,21 @@ class BulletSimulator final : public Simulator {
   // P·∂V/∂x_i of the enclosed volume (docs/simulator.md, "Pressure"). Over a closed surface the
   // face area vectors sum to zero and V is invariant under rotation, so the forces carry no net
   // force or torque: momentum is conserved to rounding, which kPR's per-node normals are not.
-  void add_thirds_pressure() {
-    const btSoftBody::tNodeArray& nodes = body_->m_nodes;
+  static void add_thirds_pressure(btSoftBody& body, const SoftBodyModel& model) {
+    const btSoftBody::tNodeArray& nodes = body.m_nodes;
     double six_volume = 0.0;
-    for (const Face& f : model_.faces) {
+    for (const Face& f : model.faces) {
       const btVector3& a = nodes[f[0]].m_x;
       six_volume += a.dot((nodes[f[1]].m_x - a).cross(nodes[f[2]].m_x - a));
     }
     if (!(std::fabs(six_volume) > 0.0)) return;
     // P/6 per face corner of (b − a)×(c − a) = P·A·n̂/3; the sign follows the winding, so an
     // inward-wound model still pushes outward.
-    const double scale = model_.gas_amount / (six_volume / 6.0) / 6.0;
-    for (const Face& f : model_.faces) {
+    const double scale = model.gas_amount / (six_volume / 6.0) / 6.0;
+    for (const Face& f : model.faces) {
       const btVector3& a = nodes[f[0]].m_x;
       const btVector3 share = (nodes[f[1]].m_x - a).cross(nodes[f[2]].m_x - a) * scale;
-      for (const std::int32_t corner : f) body_->addForce(share, corner);
+      for (const std::int32_t corner : f) body.addForce(share, corner);
     }
   }
 
@@ -539,74 +709,92 @@ class BulletSimulator final : public Simulator {
     }
   }
 
-  void build_body(const Scene& scene) {
-    const std::size_t n = model_.node_count();
+  // A btSoftBody of `model` in the world, with the mapped parameters: links from the springs,
+  // faces, pressure, contacts with the rigid obstacles, pinned nodes of zero mass, every free
+  // node starting at `velocity`.
+  // long: one Bullet body is set up in one place, in the order its constants depend on
+  btSoftBody* add_soft_body(const SoftBodyModel& model, const bullet::BulletParameters& params,
+                            const Vec3& velocity) {
+    const std::size_t n = model.node_count();
     std::vector<btVector3> x(n);
     std::vector<btScalar> m(n);
     for (std::size_t i = 0; i < n; ++i) {
-      x[i] = in_frame(model_.rest_positions[i]);
-      m[i] = model_.masses[i];
+      x[i] = in_frame(model.rest_positions[i]);
+      m[i] = model.masses[i];
     }
-    body_ = new btSoftBody(&world_->getWorldInfo(), static_cast<int>(n), x.data(), m.data());
-    btSoftBody::Material* structural = body_->m_materials[0];
-    structural->m_kLST = params_.links.link_stiffness;
+    auto* body = new btSoftBody(&world_->getWorldInfo(), static_cast<int>(n), x.data(), m.data());
+    btSoftBody::Material* structural = body->m_materials[0];
+    structural->m_kLST = params.links.link_stiffness;
     structural->m_kAST = 0;
     structural->m_kVST = 0;
     // Bullet's pressure points along its face normals: faces must be wound so that the volume is
     // positive (an inward mesh collapses). The model promises outward faces; check anyway.
-    const bool flip = signed_volume(model_.rest_positions, model_.faces) < 0.0;
-    for (const Spring& s : model_.springs) body_->appendLink(s.i, s.j, structural, false);
-    if (!model_.bending_springs.empty() && params_.bending_link_stiffness > 0.0) {
-      btSoftBody::Material* bending = body_->appendMaterial();
-      bending->m_kLST = params_.bending_link_stiffness;
+    const bool flip = signed_volume(model.rest_positions, model.faces) < 0.0;
+    for (const Spring& s : model.springs) body->appendLink(s.i, s.j, structural, false);
+    if (!model.bending_springs.empty() && params.bending_link_stiffness > 0.0) {
+      btSoftBody::Material* bending = body->appendMaterial();
+      bending->m_kLST = params.bending_link_stiffness;
       bending->m_kAST = 0;
       bending->m_kVST = 0;
-      for (const Spring& s : model_.bending_springs) body_->appendLink(s.i, s.j, bending, false);
+      for (const Spring& s : model.bending_springs) body->appendLink(s.i, s.j, bending, false);
     }
-    for (const Face& f : model_.faces) {
+    for (const Face& f : model.faces) {
       if (flip) {
-        body_->appendFace(f[0], f[2], f[1], structural);
+        body->appendFace(f[0], f[2], f[1], structural);
       } else {
-        body_->appendFace(f[0], f[1], f[2], structural);
+        body->appendFace(f[0], f[1], f[2], structural);
       }
     }
-    btSoftBody::Config& cfg = body_->m_cfg;
-    cfg.piterations = params_.links.iterations;
+    btSoftBody::Config& cfg = body->m_cfg;
+    cfg.piterations = params.links.iterations;
     cfg.viterations = 0;
     cfg.diterations = 0;
     cfg.citerations = 0;
-    cfg.kDP = params_.damping;
+    cfg.kDP = params.damping;
     // Both laws are Matyka's nRT/V; `thirds` applies it itself (add_thirds_pressure).
-    thirds_pressure_ = scene.bullet.pressure == BulletPressure::kThirds;
-    cfg.kPR = thirds_pressure_ ? 0.0 : params_.pressure;
+    cfg.kPR = thirds_pressure_ ? 0.0 : params.pressure;
     cfg.kVC = 0;
-    cfg.kDF = params_.body_friction;
+    cfg.kDF = params.body_friction;
     cfg.kMT = 0;
     cfg.kCHR = 1;
     cfg.kKHR = 1;
     cfg.collisions = btSoftBody::fCollision::SDF_RS;
-    body_->getCollisionShape()->setMargin(params_.collision_margin);
-    body_->setActivationState(DISABLE_DEACTIVATION);
+    body->getCollisionShape()->setMargin(params.collision_margin);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    // Anchored nodes: zero mass is Bullet's fixed node (gravity, forces, links and contacts
+    // leave it where it is).
+    for (std::size_t i = 0; i < model.pinned.size(); ++i) {
+      if (model.pinned[i] != 0) body->setMass(static_cast<int>(i), 0);
+    }
 
     // Freeze the constants now (rest lengths from the model, not from wherever the body is when
     // Bullet would capture them lazily) so that a restored state continues the same physics.
-    body_->updateConstants();
-    body_->m_bUpdateRtCst = false;
-    for (int i = 0; i < body_->m_links.size(); ++i) {
-      btSoftBody::Link& link = body_->m_links[i];
+    body->updateConstants();
+    body->m_bUpdateRtCst = false;
+    for (int i = 0; i < body->m_links.size(); ++i) {
+      btSoftBody::Link& link = body->m_links[i];
       const std::size_t s = static_cast<std::size_t>(i);
-      const Spring& spring = s < model_.springs.size()
-                                 ? model_.springs[s]
-                                 : model_.bending_springs[s - model_.springs.size()];
+      const Spring& spring = s < model.springs.size()
+                                 ? model.springs[s]
+                                 : model.bending_springs[s - model.springs.size()];
       link.m_rl = spring.rest_length;
       link.m_c1 = spring.rest_length * spring.rest_length;
     }
     // Normals are otherwise zero until the end of the first step: no pressure in step 1.
-    body_->updateNormals();
-    for (std::size_t i = 0; i < n; ++i)
-      body_->m_nodes[static_cast<int>(i)].m_v = to_bt(scene.body.velocity);
-    world_->addSoftBody(body_);
+    body->updateNormals();
+    for (std::size_t i = 0; i < n; ++i) {
+      btSoftBody::Node& node = body->m_nodes[static_cast<int>(i)];
+      if (model.pinned.empty() || model.pinned[i] == 0) node.m_v = to_bt(velocity);
+    }
+    world_->addSoftBody(body);
+    return body;
+  }
 
+  void build_body(const Scene& scene) {
+    const std::size_t n = model_.node_count();
+    // One pressure law for every body of the scene.
+    thirds_pressure_ = scene.bullet.pressure == BulletPressure::kThirds;
+    body_ = add_soft_body(model_, params_, scene.body.velocity);
     node_links_.assign(n, {});
     for (int i = 0; i < body_->m_links.size(); ++i) {
       const btSoftBody::Link& link = body_->m_links[i];
@@ -615,6 +803,62 @@ class BulletSimulator final : public Simulator {
     }
     positions_.resize(n);
     velocities_.resize(n);
+  }
+
+  // The soft obstacles, each a body of its own in the same world, in contact with the robot and
+  // with each other through VF_SS (soft_contacts.hpp); a scene without them builds nothing.
+  void build_obstacles(std::vector<ObstacleSetup> setups) {
+    if (setups.empty()) return;
+    const double gravity = norm(settings_gravity_);
+    std::vector<std::uint64_t> fingerprints;
+    for (ObstacleSetup& setup : setups) {
+      SoftObstacleBody o;
+      o.model = std::move(setup.model);
+      o.params = std::move(setup.params);
+      o.fingerprint = model_fingerprint(*o.model);
+      o.body = add_soft_body(*o.model, o.params, setup.velocity);
+      bullet::enable_soft_contacts(*o.body);
+      soft_solver_->add_obstacle(
+          o.body, bullet::impact_speed(gravity, o.model->bounding_radius, o.model->gas_amount,
+                                       o.model->total_mass));
+      o.positions.resize(o.model->node_count());
+      o.velocities.resize(o.model->node_count());
+      fingerprints.push_back(o.fingerprint);
+      soft_.push_back(std::move(o));
+    }
+    bullet::enable_soft_contacts(*body_);
+    model_fingerprint_ = world_fingerprint(model_fingerprint_, fingerprints);
+  }
+
+  // Each soft obstacle's pressure for the coming (sub-)step, by the scene's law; a sheet (no
+  // gas) has none.
+  void add_obstacle_pressure() {
+    for (SoftObstacleBody& o : soft_) {
+      if (o.model->gas_amount == 0.0) continue;
+      if (thirds_pressure_) {
+        add_thirds_pressure(*o.body, *o.model);
+      } else {
+        o.body->updateArea();
+      }
+    }
+  }
+
+  // After Bullet's (sub-)step: the obstacles' impacts landed and mesh crossings undone, as the
+  // robot's.
+  void finish_obstacle_substep(double h) {
+    for (std::size_t i = 0; i < soft_.size(); ++i) {
+      bullet::land_impacts(*soft_[i].body, soft_solver_->obstacle_impacts(i));
+      if (!mesh_contacts_->empty()) mesh_contacts_->undo_crossings(*soft_[i].body, h);
+    }
+  }
+
+  // A body's links and damping for a step length's mapping (use_parameters_for).
+  static void apply_mapping(btSoftBody& body, const bullet::BulletParameters& mapped) {
+    body.m_materials[0]->m_kLST = mapped.links.link_stiffness;
+    if (body.m_materials.size() > 1) body.m_materials[1]->m_kLST = mapped.bending_link_stiffness;
+    body.m_cfg.piterations = mapped.links.iterations;
+    body.m_cfg.kDP = mapped.damping;
+    body.updateLinkConstants();
   }
 
   void set_inverse_mass(std::int32_t node, double inverse_mass) {
@@ -633,6 +877,13 @@ class BulletSimulator final : public Simulator {
       const btSoftBody::Node& node = body_->m_nodes[static_cast<int>(i)];
       positions_[i] = in_world(node.m_x);
       velocities_[i] = from_bt(node.m_v);
+    }
+    for (SoftObstacleBody& o : soft_) {
+      for (std::size_t i = 0; i < o.positions.size(); ++i) {
+        const btSoftBody::Node& node = o.body->m_nodes[static_cast<int>(i)];
+        o.positions[i] = in_world(node.m_x);
+        o.velocities[i] = from_bt(node.m_v);
+      }
     }
   }
 
@@ -693,6 +944,7 @@ class BulletSimulator final : public Simulator {
         worst = node;
       }
     }
+    if (!soft_.empty() && !obstacles_stable(step_number)) return false;
     if (fastest > settings_.max_speed) {
       flag_unstable(step_number, worst, "speed", fastest,
                     "node speed " + format(fastest) + " m/s exceeds simulation.max_speed " +
@@ -705,6 +957,32 @@ class BulletSimulator final : public Simulator {
                     "volume ratio V/V0 = " + format(ratio) + " is outside (0, " +
                         format(settings_.max_volume_ratio) + "]");
       return false;
+    }
+    return true;
+  }
+
+  // The soft obstacles' nodes: finite and within simulation.max_speed (the node index is the
+  // obstacle's own; the message names the obstacle). False when unstable.
+  bool obstacles_stable(std::int64_t step_number) {
+    for (std::size_t k = 0; k < soft_.size(); ++k) {
+      const SoftObstacleBody& o = soft_[k];
+      const std::string which = " of soft obstacle " + std::to_string(k);
+      for (std::size_t i = 0; i < o.positions.size(); ++i) {
+        const auto node = static_cast<std::int32_t>(i);
+        if (!is_finite(o.positions[i]) || !is_finite(o.velocities[i])) {
+          flag_unstable(step_number, node, "position", norm(o.positions[i]),
+                        "non-finite state" + which);
+          return false;
+        }
+        const double speed = norm(o.velocities[i]);
+        if (speed > settings_.max_speed) {
+          flag_unstable(step_number, node, "speed", speed,
+                        "node speed " + format(speed) + " m/s" + which +
+                            " exceeds simulation.max_speed " + format(settings_.max_speed) +
+                            " m/s");
+          return false;
+        }
+      }
     }
     return true;
   }
@@ -725,6 +1003,30 @@ class BulletSimulator final : public Simulator {
       const btSoftBody::Node& node = body_->m_nodes[i];
       rollback_[static_cast<std::size_t>(i)] = {node.m_x, node.m_v, node.m_q, node.m_n};
     }
+    for (SoftObstacleBody& o : soft_) save_nodes(*o.body, o.rollback);
+  }
+
+  static void save_nodes(const btSoftBody& body, std::vector<NodeState>& saved) {
+    saved.resize(static_cast<std::size_t>(body.m_nodes.size()));
+    for (int i = 0; i < body.m_nodes.size(); ++i) {
+      const btSoftBody::Node& node = body.m_nodes[i];
+      saved[static_cast<std::size_t>(i)] = {node.m_x, node.m_v, node.m_q, node.m_n};
+    }
+  }
+
+  static void load_nodes(btSoftBody& body, const std::vector<NodeState>& saved) {
+    for (int i = 0; i < body.m_nodes.size(); ++i) {
+      btSoftBody::Node& node = body.m_nodes[i];
+      const NodeState& state = saved[static_cast<std::size_t>(i)];
+      node.m_x = state.x;
+      node.m_v = state.v;
+      node.m_q = state.q;
+      node.m_n = state.n;
+      node.m_f.setZero();
+    }
+    body.updateBounds();
+    body.m_rcontacts.resize(0);
+    body.m_scontacts.resize(0);
   }
 
   void undo_step() {
@@ -740,6 +1042,7 @@ class BulletSimulator final : public Simulator {
     }
     body_->updateBounds();
     body_->m_rcontacts.resize(0);
+    for (SoftObstacleBody& o : soft_) load_nodes(*o.body, o.rollback);
     read_back();
     const StepStats failed = stats_;
     update_stats(std::chrono::steady_clock::duration{}, 0);
@@ -772,10 +1075,18 @@ class BulletSimulator final : public Simulator {
   btSoftBody* body_ = nullptr;  // owned; deleted in the destructor after leaving the world
   std::vector<std::vector<int>> node_links_;  // #V lists of link indices
 
-  struct NodeState {
-    btVector3 x, v, q, n;
-  };
   std::vector<NodeState> rollback_;  // #V, the state before the current step
+  // A soft obstacle as the simulator steps it (the robot's counterparts: model_, body_, ...).
+  struct SoftObstacleBody {
+    std::shared_ptr<const SoftBodyModel> model;
+    std::uint64_t fingerprint = 0;  // model_fingerprint(*model)
+    bullet::BulletParameters params;
+    btSoftBody* body = nullptr;  // owned; deleted in the destructor after leaving the world
+    std::vector<Vec3> positions;
+    std::vector<Vec3> velocities;
+    std::vector<NodeState> rollback;
+  };
+  std::vector<SoftObstacleBody> soft_;  // scene order; empty: the single-body path
   std::vector<Vec3> positions_;
   std::vector<Vec3> velocities_;
   std::vector<Vec3> pending_forces_;
@@ -795,6 +1106,36 @@ class BulletSimulator final : public Simulator {
   };
   std::vector<Mover> movers_;
 };
+
+// Each soft obstacle's model (build_soft_obstacle_model) and the parameters mapped from it as
+// for the robot; what Bullet does only roughly for an obstacle is added to `notices`, named.
+Result<std::vector<BulletSimulator::ObstacleSetup>> soft_obstacle_setups(
+    const Scene& scene, std::vector<Diagnostic>& notices) {
+  std::vector<BulletSimulator::ObstacleSetup> setups;
+  for (std::size_t i = 0; i < scene.soft_obstacles.size(); ++i) {
+    const SoftObstacle& obstacle = scene.soft_obstacles[i];
+    const std::string key = "soft_obstacles[" + std::to_string(i) + "]";
+    Result<SoftBodyModel> built = build_soft_obstacle_model(scene, i);
+    if (!built.ok())
+      return Result<std::vector<BulletSimulator::ObstacleSetup>>::failure(built.diagnostics());
+    const SoftBodyModel& model = built.value();
+    if (model.node_count() < 3 || model.faces.empty() || model.masses.size() != model.node_count())
+      return make_error(obstacle.location, key + ".mesh",
+                        "the Bullet backend needs a mesh with faces and node masses");
+    for (const double mass : model.masses) {
+      if (!(mass > 0.0))
+        return make_error(obstacle.location, key + ".mass", "every node needs a positive mass");
+    }
+    bullet::BulletParameters params = bullet::map_parameters(scene.simulation, model);
+    for (const std::string& text : params.notices) {
+      notices.push_back(make_warning(obstacle.location, key,
+                                     "bullet: soft obstacle `" + obstacle.name + "`: " + text));
+    }
+    setups.push_back({std::make_shared<const SoftBodyModel>(std::move(built).value()),
+                      std::move(params), obstacle.body.velocity});
+  }
+  return setups;
+}
 
 }  // namespace
 
@@ -833,8 +1174,10 @@ Result<std::unique_ptr<Simulator>> make_bullet_simulator(
   for (const std::string& text : params.notices) {
     notices.push_back(make_warning(where, "simulation.backend", "bullet: " + text));
   }
+  Result<std::vector<BulletSimulator::ObstacleSetup>> soft = soft_obstacle_setups(scene, notices);
+  if (!soft.ok()) return Result<std::unique_ptr<Simulator>>::failure(soft.diagnostics());
   std::unique_ptr<Simulator> sim = std::make_unique<BulletSimulator>(
-      scene, std::move(shared_model), std::move(field), std::move(params));
+      scene, std::move(shared_model), std::move(field), std::move(params), std::move(soft).value());
   return Result<std::unique_ptr<Simulator>>(std::move(sim), std::move(notices));
 }
 

@@ -1,5 +1,5 @@
 softplan_add_test(sim_bullet_tests SOURCES bullet_parameters_test.cpp bullet_simulator_test.cpp
-                      bullet_pressure_test.cpp impact_test.cpp far_origin_test.cpp LIBS
+                      bullet_pressure_test.cpp impact_test.cpp far_origin_test.cpp soft_world_test.cpp LIBS
                       softplan_sim_bullet)
 
 # Both backends through the factory on the shipped scenes (the narrow-gap check runs the
