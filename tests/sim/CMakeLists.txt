@@ -20,3 +20,7 @@ softplan_add_test(sim_goal_tests SOURCES body_goal_test.cpp LIBS softplan_sim_co
 
 # Moving obstacles on both backends (relative-frame contacts, kinematic bodies, the monitor).
 softplan_add_test(sim_moving_tests SOURCES moving_obstacle_test.cpp LIBS softplan_sim)
+
+# Soft worlds on both backends through the factory (the same scenes, compared), and the Bullet
+# side alone against its measured figures.
+softplan_add_test(sim_soft_parity_tests SOURCES soft_parity_test.cpp LIBS softplan_sim)
