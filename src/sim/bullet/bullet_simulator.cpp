@@ -712,7 +712,6 @@ class BulletSimulator final : public Simulator {
   // A btSoftBody of `model` in the world, with the mapped parameters: links from the springs,
   // faces, pressure, contacts with the rigid obstacles, pinned nodes of zero mass, every free
   // node starting at `velocity`.
-  // long: one Bullet body is set up in one place, in the order its constants depend on
   btSoftBody* add_soft_body(const SoftBodyModel& model, const bullet::BulletParameters& params,
                             const Vec3& velocity) {
     const std::size_t n = model.node_count();
