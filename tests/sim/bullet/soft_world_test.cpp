@@ -111,6 +111,32 @@ TEST_P(HeadOn, CollisionExchangesMomentum) {
 INSTANTIATE_TEST_SUITE_P(BulletSoftWorld, HeadOn,
                          ::testing::Values(BulletPressure::kKpr, BulletPressure::kThirds));
 
+// Obstacle against obstacle: the same exchange as robot against obstacle, the robot far away.
+TEST(BulletSoftWorld, ObstaclesCollideWithEachOther) {
+  Scene scene = soft_world::head_on_scene("bullet");
+  scene.bullet.pressure = BulletPressure::kThirds;
+  scene.soft_obstacles[0].body.position = {0.35, 2, 0};
+  SoftObstacle first = scene.soft_obstacles[0];
+  first.name = "first_ball";
+  first.body.position = {-0.35, 2, 0};
+  first.body.velocity = {1, 0, 0};
+  scene.soft_obstacles.insert(scene.soft_obstacles.begin(), first);
+  scene.body.velocity = {0, 0, 0};
+  const auto sim = make_world(scene);
+  ASSERT_NE(sim, nullptr);
+  ASSERT_EQ(sim->soft_obstacle_count(), 2U);
+  const Vec3 p0 = total_momentum(*sim);
+  for (int i = 0; i < 600; ++i) ASSERT_TRUE(sim->step(scene.simulation.dt).ok());
+  const Vec3 a = centroid_velocity(obstacle_model(*sim, 0), sim->soft_obstacle_velocities(0));
+  const Vec3 b = centroid_velocity(obstacle_model(*sim, 1), sim->soft_obstacle_velocities(1));
+  EXPECT_LT(norm(total_momentum(*sim) - p0) / 2.0, kThirdsMomentumTolerance);
+  // The same rebound as the robot's head-on; the robot, at rest 2 m away, is untouched (its own
+  // pressure forces cancel to rounding).
+  EXPECT_NEAR(-a.x, kThirdsRebound, kReboundTolerance);
+  EXPECT_NEAR(b.x, kThirdsRebound, kReboundTolerance);
+  EXPECT_LT(norm(centroid_velocity(sim->model(), sim->velocities())), 1e-12);
+}
+
 TEST(BulletSoftWorld, PinnedNodesStayPut) {
   const Scene scene = soft_world::pillow_scene("bullet");
   const auto sim = make_world(scene);
