@@ -24,18 +24,21 @@ namespace {
 using soft_world::centroid_velocity;
 using soft_world::obstacle_model;
 
-// Ball centroid height on the pillow after 2 s, m. Bullet measured 0.6265 m (the pillow's top at
-// rest is at 0.405 m, the ball's radius 0.25 m: it sinks 0.03 m into the pillow). The two
+// Measured with both backends (native from the merged soft world, implicit Euler on the pillow
+// and the curtain; Bullet at dt 1/600 s):
+// Ball centroid height on the pillow after 2 s: native 0.6244 m, Bullet 0.6265 m (the pillow's
+// top at rest is at 0.405 m, the ball's radius 0.25 m: it sinks ~0.03 m into the pillow). The
 // backends reach the pillow's stiffness differently (Bullet's links are calibrated springs,
-// docs/backends.md), which moves the rest height by a few millimetres per percent of stiffness.
+// docs/backends.md), which moves the rest height by millimetres.
 constexpr double kBulletPillowHeight = 0.6265;   // m
-constexpr double kPillowHeightTolerance = 0.03;  // m, between the backends (and Bullet's own)
+constexpr double kPillowHeightTolerance = 0.01;  // m, between the backends (measured 2.1 mm)
 // Head-on (bullet.pressure: thirds, which conserves momentum on Bullet; native ignores the key):
-// Bullet measured an exchange of 1.714 kg·m/s and rebounds of 0.714 m/s each.
+// exchanged momentum native 1.636, Bullet 1.714 kg·m/s; rebounds native 0.636, Bullet 0.714 m/s
+// each.
 constexpr double kBulletExchange = 1.714;      // kg·m/s
 constexpr double kBulletRebound = 0.714;       // m/s
-constexpr double kExchangeTolerance = 0.15;    // kg·m/s, between the backends
-constexpr double kReboundTolerance = 0.15;     // m/s, between the backends
+constexpr double kExchangeTolerance = 0.15;    // kg·m/s, between the backends (measured 0.078)
+constexpr double kReboundTolerance = 0.15;     // m/s, between the backends (measured 0.078)
 constexpr double kBulletHalfTolerance = 0.01;  // Bullet against its own measured figures
 // Curtain: the ball's centroid must end this far behind the curtain's plane (z = 0), m: more
 // than its radius, so that the whole ball went through.
@@ -55,6 +58,7 @@ struct Outcome {
   double rebound_a = 0.0;  // head-on: the robot's speed back along −x, m/s
   double rebound_b = 0.0;  // head-on: the other ball's along +x, m/s
   int crossings = 0;       // curtain: robot nodes that crossed the sheet within a step
+  std::string why;         // the status message when it went unstable
 };
 
 Outcome run_pillow(const std::string& backend) {
@@ -65,6 +69,7 @@ Outcome run_pillow(const std::string& backend) {
   out.stepped_obstacles = sim->soft_obstacle_count() == scene.soft_obstacles.size();
   if (!out.stepped_obstacles) return out;
   for (int i = 0; i < 1200 && out.stable; ++i) out.stable = sim->step(scene.simulation.dt).ok();
+  out.why = sim->status().message;
   out.value = mass_centroid(sim->model(), sim->positions()).y;
   return out;
 }
@@ -78,6 +83,7 @@ Outcome run_head_on(const std::string& backend) {
   out.stepped_obstacles = sim->soft_obstacle_count() == scene.soft_obstacles.size();
   if (!out.stepped_obstacles) return out;
   for (int i = 0; i < 600 && out.stable; ++i) out.stable = sim->step(scene.simulation.dt).ok();
+  out.why = sim->status().message;
   const Vec3 a = centroid_velocity(sim->model(), sim->velocities());
   const Vec3 b = centroid_velocity(obstacle_model(*sim, 0), sim->soft_obstacle_velocities(0));
   out.value = 1.0 - a.x;  // the robot's 1 kg came in at +1 m/s
@@ -99,6 +105,7 @@ Outcome run_curtain(const std::string& backend) {
     out.crossings += watch.step(*sim, scene.simulation.dt);
     out.stable = sim->status().ok();
   }
+  out.why = sim->status().message;
   out.value = mass_centroid(sim->model(), sim->positions()).z;
   return out;
 }
@@ -106,7 +113,7 @@ Outcome run_curtain(const std::string& backend) {
 void expect_stepped(const Outcome& out, const std::string& backend) {
   ASSERT_TRUE(out.stepped_obstacles)
       << backend << " steps no soft obstacles: the parity test needs both backends' soft worlds";
-  ASSERT_TRUE(out.stable) << backend << " went unstable";
+  ASSERT_TRUE(out.stable) << backend << " went unstable: " << out.why;
 }
 
 TEST(SoftParity, BallRestsOnThePillowAtTheSameHeight) {

@@ -71,6 +71,9 @@ inline Scene pillow_scene(const std::string& backend) {
   Scene scene = base_scene(backend);
   scene.world.gravity = {0, -9.81, 0};
   scene.simulation.drag = 6.0;  // settles within the tests' two seconds
+  // The pillow's light, stiff nodes need more than explicit integration at this dt on native
+  // (semi-implicit Euler blew up in 8 steps); Bullet ignores the key (a notice).
+  scene.simulation.integrator = Integrator::kImplicitEuler;
   Obstacle floor;
   floor.kind = ObstacleKind::kPlane;
   floor.normal = {0, 1, 0};
@@ -100,6 +103,9 @@ inline Scene curtain_scene(const std::string& backend) {
   Scene scene = base_scene(backend);
   scene.world.gravity = {0, -9.81, 0};
   scene.simulation.drag = 0.5;
+  // As for the pillow: the cloth's nodes are too light for explicit integration at this dt on
+  // native (it blew up in 15 steps); Bullet ignores the key.
+  scene.simulation.integrator = Integrator::kImplicitEuler;
   Obstacle floor;
   floor.kind = ObstacleKind::kPlane;
   floor.normal = {0, 1, 0};
