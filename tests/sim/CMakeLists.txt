@@ -28,3 +28,6 @@ softplan_add_test(sim_moving_tests SOURCES moving_obstacle_test.cpp LIBS softpla
 # Crossings of soft surfaces and the soft obstacles' readings (sim core, hand-made geometry).
 softplan_add_test(sim_soft_penetration_tests SOURCES soft_penetration_test.cpp
   LIBS softplan_sim_core)
+# Soft worlds on both backends through the factory (the same scenes, compared), and the Bullet
+# side alone against its measured figures.
+softplan_add_test(sim_soft_parity_tests SOURCES soft_parity_test.cpp LIBS softplan_sim)
