@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iterator>
+#include <limits>
 #include <utility>
 
 #include "base/input_file.hpp"
@@ -22,7 +23,8 @@ static_assert(std::endian::native == std::endian::little,
               "the frame log is written in the host's byte order, which must be little-endian");
 
 constexpr char kMagic[8] = {'S', 'P', 'F', 'R', 'A', 'M', 'E', 'S'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kFirstVersion = 1;  // no soft obstacles
 constexpr std::uint8_t kFrameTag = 'F';
 constexpr std::uint8_t kOverlayTag = 'O';
 constexpr std::uint8_t kStatusTag = 'S';
@@ -31,6 +33,7 @@ constexpr std::uint32_t kStatusPayload = kStatusPayloadV1 + 8;  // + f64 world t
 // Sanity limits a corrupt header could otherwise turn into huge allocations.
 constexpr std::uint32_t kMaxNodes = 50'000'000;
 constexpr std::uint32_t kMaxPathBytes = 1 << 16;
+constexpr std::uint32_t kMaxSoftObstacles = 1 << 16;
 
 Diagnostic log_error(const std::string& path, std::string message) {
   return make_error(SourceLocation{path, 0, 0}, "", std::move(message));
@@ -59,6 +62,42 @@ void append_edges(std::vector<std::uint8_t>& out, const std::vector<Edge>& edges
   for (const Edge& e : edges) {
     append(out, static_cast<std::uint32_t>(e[0]));
     append(out, static_cast<std::uint32_t>(e[1]));
+  }
+}
+
+void append_faces(std::vector<std::uint8_t>& out, const std::vector<Face>& faces) {
+  append_u32(out, faces.size());
+  for (const Face& f : faces) {
+    for (const std::int32_t i : f) append(out, static_cast<std::uint32_t>(i));
+  }
+}
+
+// Why a soft obstacle's faces cannot be logged (an index outside its nodes, a name too long).
+std::optional<std::string> body_face_problem(const LoggedBody& body) {
+  if (body.name.size() > kMaxPathBytes) return "soft obstacle name too long";
+  for (const Face& f : body.faces) {
+    for (const std::int32_t i : f) {
+      if (i < 0 || static_cast<std::uint32_t>(i) >= body.node_count) {
+        return "soft obstacle " + body.name + ": face index " + std::to_string(i) +
+               " is outside its " + std::to_string(body.node_count) + " nodes";
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// Bytes of a frame record's payload: time, then 16 bytes a node of every body.
+std::uint64_t frame_payload_bytes(const FrameLogHeader& h) {
+  std::uint64_t nodes = h.node_count;
+  for (const LoggedBody& body : h.soft_obstacles) nodes += body.node_count;
+  return 8 + 16 * nodes;
+}
+
+void append_state(std::vector<std::uint8_t>& out, std::span<const Vec3> positions,
+                  std::span<const double> node_strain) {
+  for (const Vec3& p : positions) append_vec3f(out, p);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    append(out, static_cast<float>(node_strain.empty() ? 0.0 : node_strain[i]));
   }
 }
 
@@ -179,16 +218,27 @@ FrameStatus read_status(Cursor& body, std::uint32_t payload) {
   return status;
 }
 
-// A frame record's payload: its time, n positions and n strains.
-void read_frame(Cursor& body, std::size_t n, LoggedFrame& frame) {
-  body.read(frame.time);
-  frame.positions.resize(n);
-  for (Vec3& p : frame.positions) body.read_vec3f(p);
-  frame.node_strain.resize(n);
-  for (double& s : frame.node_strain) {
+// n positions and n strains of one body.
+void read_state(Cursor& body, std::size_t n, std::vector<Vec3>& positions,
+                std::vector<double>& node_strain) {
+  positions.resize(n);
+  for (Vec3& p : positions) body.read_vec3f(p);
+  node_strain.resize(n);
+  for (double& s : node_strain) {
     float v = 0.0F;
     body.read(v);
     s = v;
+  }
+}
+
+// A frame record's payload: its time, then every body's positions and strains.
+void read_frame(Cursor& body, const FrameLogHeader& h, LoggedFrame& frame) {
+  body.read(frame.time);
+  read_state(body, h.node_count, frame.positions, frame.node_strain);
+  frame.soft_obstacles.resize(h.soft_obstacles.size());
+  for (std::size_t k = 0; k < h.soft_obstacles.size(); ++k) {
+    read_state(body, h.soft_obstacles[k].node_count, frame.soft_obstacles[k].positions,
+               frame.soft_obstacles[k].node_strain);
   }
 }
 
@@ -226,6 +276,13 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
       }
     }
   }
+  for (const LoggedBody& body : header.soft_obstacles) {
+    if (std::optional<std::string> bad = body_face_problem(body)) return log_error(path, *bad);
+  }
+  if (header.soft_obstacles.size() > kMaxSoftObstacles)
+    return log_error(path, "too many soft obstacles");
+  if (frame_payload_bytes(header) > std::numeric_limits<std::uint32_t>::max())
+    return log_error(path, "the bodies have too many nodes for one frame record");
   if (header.scene_path.size() > kMaxPathBytes) return log_error(path, "scene path too long");
   // Written in place (a cut-short log still replays), but always as a new file: a link planted
   // at its name is refused, never followed (softplan/base/output_file.hpp).
@@ -246,10 +303,15 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
   append(out, writer.header_.fps);
   append(out, writer.header_.strain_limit);
   append(out, writer.header_.node_count);
-  append_u32(out, writer.header_.faces.size());
-  for (const Face& f : writer.header_.faces) {
-    for (const std::int32_t i : f) append(out, static_cast<std::uint32_t>(i));
+  append_faces(out, writer.header_.faces);
+  append_u32(out, writer.header_.soft_obstacles.size());
+  for (const LoggedBody& body : writer.header_.soft_obstacles) {
+    append_u32(out, body.name.size());
+    append_bytes(out, body.name.data(), body.name.size());
+    append(out, body.node_count);
+    append_faces(out, body.faces);
   }
+  writer.header_.version = kVersion;
   writer.put(out.data(), out.size());
   if (!writer.error_.empty()) return log_error(path, writer.error_);
   return writer;
@@ -337,25 +399,51 @@ void FrameLogWriter::write_status(const FrameStatus& status) {
 }
 
 bool FrameLogWriter::write_frame(double time, std::span<const Vec3> positions,
-                                 std::span<const double> node_strain) {
-  const std::size_t n = header_.node_count;
-  if (positions.size() != n || (!node_strain.empty() && node_strain.size() != n)) {
-    fail("frame at t = " + std::to_string(time) + " s has " + std::to_string(positions.size()) +
-         " positions and " + std::to_string(node_strain.size()) + " strains for " +
-         std::to_string(n) + " nodes");
-    return false;
-  }
+                                 std::span<const double> node_strain,
+                                 std::span<const BodyState> soft_obstacles) {
+  if (!check_frame_sizes(time, positions, node_strain, soft_obstacles)) return false;
+  const std::uint64_t payload = frame_payload_bytes(header_);
   buffer_.clear();
-  buffer_.reserve(5 + 8 + 16 * n);
+  buffer_.reserve(5 + payload);
   append(buffer_, kFrameTag);
-  append_u32(buffer_, 8 + 16 * n);
+  append_u32(buffer_, payload);
   append(buffer_, time);
-  for (const Vec3& p : positions) append_vec3f(buffer_, p);
-  for (std::size_t i = 0; i < n; ++i) {
-    append(buffer_, static_cast<float>(node_strain.empty() ? 0.0 : node_strain[i]));
+  append_state(buffer_, positions, node_strain);
+  for (const BodyState& body : soft_obstacles) {
+    append_state(buffer_, body.positions, body.node_strain);
   }
   put(buffer_.data(), buffer_.size());
   return error_.empty();
+}
+
+bool FrameLogWriter::check_frame_sizes(double time, std::span<const Vec3> positions,
+                                       std::span<const double> node_strain,
+                                       std::span<const BodyState> soft_obstacles) {
+  const auto wrong = [](std::size_t nodes, std::span<const Vec3> x, std::span<const double> s) {
+    return x.size() != nodes || (!s.empty() && s.size() != nodes);
+  };
+  const std::string at = "frame at t = " + std::to_string(time) + " s has ";
+  if (wrong(header_.node_count, positions, node_strain)) {
+    fail(at + std::to_string(positions.size()) + " positions and " +
+         std::to_string(node_strain.size()) + " strains for " + std::to_string(header_.node_count) +
+         " nodes");
+    return false;
+  }
+  if (soft_obstacles.size() != header_.soft_obstacles.size()) {
+    fail(at + std::to_string(soft_obstacles.size()) + " soft obstacles for " +
+         std::to_string(header_.soft_obstacles.size()));
+    return false;
+  }
+  for (std::size_t k = 0; k < soft_obstacles.size(); ++k) {
+    const LoggedBody& body = header_.soft_obstacles[k];
+    if (wrong(body.node_count, soft_obstacles[k].positions, soft_obstacles[k].node_strain)) {
+      fail(at + std::to_string(soft_obstacles[k].positions.size()) +
+           " positions for soft obstacle " + body.name + "'s " + std::to_string(body.node_count) +
+           " nodes");
+      return false;
+    }
+  }
+  return true;
 }
 
 Result<std::size_t> FrameLogWriter::close() {
@@ -410,10 +498,12 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   if (!reader.read_exact(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
     return log_error(path, "not a softplan frame log (bad magic)");
   }
-  if (!reader.read_exact(&version, sizeof version) || version != kVersion) {
+  if (!reader.read_exact(&version, sizeof version) || version < kFirstVersion ||
+      version > kVersion) {
     return log_error(path, "frame log version " + std::to_string(version) +
-                               " is not supported (this build reads version 1)");
+                               " is not supported (this build reads versions 1 and 2)");
   }
+  reader.header_.version = version;
   FrameLogHeader& h = reader.header_;
   const auto cut_short = [&path] { return log_error(path, "frame log header is cut short"); };
   std::uint32_t path_bytes = 0;
@@ -449,7 +539,49 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   }
   if (std::optional<Diagnostic> bad = faces_from_indices(path, indices, h)) return *bad;
   if (std::optional<Diagnostic> bad = check_rates(path, h)) return *bad;
+  if (version >= 2) {
+    if (std::optional<Diagnostic> bad = reader.read_soft_obstacles()) return *bad;
+  }
   return reader;
+}
+
+std::optional<Diagnostic> FrameLogReader::read_soft_obstacles() {
+  const auto cut_short = [this] { return log_error(path_, "frame log header is cut short"); };
+  std::uint32_t count = 0;
+  if (!read_exact(&count, sizeof count)) return cut_short();
+  // Each obstacle takes at least 12 bytes (name length, #V, #F): judged before allocating.
+  if (count > kMaxSoftObstacles || std::uint64_t{count} * 12 > remaining()) {
+    return log_error(path_,
+                     "frame log header is corrupt: " + std::to_string(count) + " soft obstacles");
+  }
+  header_.soft_obstacles.resize(count);
+  for (LoggedBody& body : header_.soft_obstacles) {
+    std::uint32_t name_bytes = 0;
+    if (!read_exact(&name_bytes, sizeof name_bytes)) return cut_short();
+    if (name_bytes > kMaxPathBytes || name_bytes > remaining()) {
+      return log_error(path_, "frame log header is corrupt: a soft obstacle name of " +
+                                  std::to_string(name_bytes) + " bytes");
+    }
+    body.name.resize(name_bytes);
+    std::uint32_t face_count = 0;
+    if (!read_exact(body.name.data(), name_bytes) ||
+        !read_exact(&body.node_count, sizeof body.node_count) ||
+        !read_exact(&face_count, sizeof face_count)) {
+      return cut_short();
+    }
+    if (body.node_count > kMaxNodes || std::uint64_t{face_count} * 12 > remaining()) {
+      return log_error(path_, "frame log header is corrupt or cut short: soft obstacle " +
+                                  body.name + " claims " + std::to_string(body.node_count) +
+                                  " nodes and " + std::to_string(face_count) + " faces");
+    }
+    std::vector<std::uint32_t> indices(std::size_t{face_count} * 3);
+    if (!read_exact(indices.data(), indices.size() * sizeof(std::uint32_t))) return cut_short();
+    FrameLogHeader faces_only;
+    faces_only.node_count = body.node_count;
+    if (std::optional<Diagnostic> bad = faces_from_indices(path_, indices, faces_only)) return bad;
+    body.faces = std::move(faces_only.faces);
+  }
+  return std::nullopt;
 }
 
 Result<bool> FrameLogReader::next(LoggedFrame& frame) {
@@ -487,7 +619,7 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
       }
       continue;
     }
-    if (tag == kFrameTag && payload != 8 + 16 * std::uint64_t{header_.node_count}) {
+    if (tag == kFrameTag && payload != frame_payload_bytes(header_)) {
       return malformed("frame");
     }
     record_.resize(payload);
@@ -497,7 +629,7 @@ Result<bool> FrameLogReader::next(LoggedFrame& frame) {
     }
     Cursor body(record_.data(), record_.size());
     if (tag == kFrameTag) {
-      read_frame(body, header_.node_count, frame);
+      read_frame(body, header_, frame);
       frame.overlay = overlay_;
       frame.status = pending_status_;
       pending_status_.reset();

@@ -41,6 +41,7 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
   rec->fps_ = fps;
   rec->node_count_ = node_count;
   rec->faces_.assign(faces.begin(), faces.end());
+  rec->soft_obstacles_ = options.soft_obstacles;
   std::error_code ec;
   const std::filesystem::path dir(options.output_dir.empty() ? "." : options.output_dir);
   std::filesystem::create_directories(dir, ec);
@@ -66,6 +67,7 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
     header.strain_limit = scene.constraints.max_spring_strain;
     header.node_count = static_cast<std::uint32_t>(node_count);
     header.faces.assign(faces.begin(), faces.end());
+    header.soft_obstacles = options.soft_obstacles;
     const std::string log_path = (dir / kFrameLogFileName).string();
     Result<FrameLogWriter> writer = FrameLogWriter::create(log_path, std::move(header));
     if (!writer.ok()) return Result<std::unique_ptr<FrameRecorder>>::failure(writer.diagnostics());
@@ -86,17 +88,18 @@ bool FrameRecorder::wants(double time) const {
 
 bool FrameRecorder::record(double time, std::span<const Vec3> positions,
                            std::span<const double> node_strain, const RoadmapOverlay* overlay,
-                           const FrameStatus* status) {
+                           const FrameStatus* status, std::span<const BodyState> soft_obstacles) {
   if (!wants(time)) {
     std::lock_guard lock(mutex_);
     return error_.empty();
   }
-  return record_now(time, positions, node_strain, overlay, status);
+  return record_now(time, positions, node_strain, overlay, status, soft_obstacles);
 }
 
 bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
                                std::span<const double> node_strain, const RoadmapOverlay* overlay,
-                               const FrameStatus* status) {
+                               const FrameStatus* status,
+                               std::span<const BodyState> soft_obstacles) {
   if (finished_) return false;
   Job job;
   job.index = next_index_;
@@ -114,6 +117,13 @@ bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
   if (log_) {
     job.positions.assign(positions.begin(), positions.end());
     job.node_strain.assign(node_strain.begin(), node_strain.end());
+    job.soft_obstacles.resize(soft_obstacles.size());
+    for (std::size_t k = 0; k < soft_obstacles.size(); ++k) {
+      job.soft_obstacles[k].positions.assign(soft_obstacles[k].positions.begin(),
+                                             soft_obstacles[k].positions.end());
+      job.soft_obstacles[k].node_strain.assign(soft_obstacles[k].node_strain.begin(),
+                                               soft_obstacles[k].node_strain.end());
+    }
     // The overlay is copied only when it changed (the log writes it only then).
     const bool changed = overlay == nullptr
                              ? last_overlay_ != nullptr
@@ -133,6 +143,7 @@ bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
   }
   if (renderer_ != nullptr) {
     renderer_->set_time(job.status.world_time >= 0.0 ? job.status.world_time : time);
+    set_renderer_soft_obstacles(soft_obstacles);
     renderer_->render_into(BodyView{positions, faces_, node_strain}, overlay, job.image);
   }
   std::unique_lock lock(mutex_);
@@ -140,6 +151,16 @@ bool FrameRecorder::record_now(double time, std::span<const Vec3> positions,
   queue_.push_back(std::move(job));
   queue_changed_.notify_all();
   return error_.empty();
+}
+
+void FrameRecorder::set_renderer_soft_obstacles(std::span<const BodyState> states) {
+  if (soft_obstacles_.empty() && states.empty()) return;  // a world without them: no uploads
+  soft_views_.clear();
+  for (std::size_t k = 0; k < states.size() && k < soft_obstacles_.size(); ++k) {
+    soft_views_.push_back(
+        BodyView{states[k].positions, soft_obstacles_[k].faces, states[k].node_strain});
+  }
+  renderer_->set_soft_obstacles(soft_views_);
 }
 
 void FrameRecorder::worker_loop() {
@@ -166,7 +187,11 @@ void FrameRecorder::run_job(Job& job) {
   if (log_) {
     log_->write_overlay(job.overlay.get());
     if (job.status_given) log_->write_status(job.status);
-    if (!log_->write_frame(job.time, job.positions, job.node_strain)) {
+    std::vector<BodyState> states;
+    states.reserve(job.soft_obstacles.size());
+    for (const LoggedBodyState& b : job.soft_obstacles)
+      states.push_back({b.positions, b.node_strain});
+    if (!log_->write_frame(job.time, job.positions, job.node_strain, states)) {
       failure = "the frame log could not be written";
     }
   }
@@ -243,6 +268,7 @@ Result<std::unique_ptr<RunRecording>> RunRecording::start(const Scene& scene,
   recorder_options.output_dir = run_dir;
   recorder_options.write_png = pngs;
   recorder_options.annotate = options.annotate;
+  recorder_options.soft_obstacles = options.soft_obstacles;
   Result<std::unique_ptr<FrameRecorder>> recorder = FrameRecorder::create(
       scene, faces, node_count, rec->renderer_ ? &*rec->renderer_ : nullptr, recorder_options);
   if (!recorder.ok()) return Out::failure(recorder.diagnostics());

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "scene_geometry.hpp"
@@ -155,19 +157,33 @@ std::vector<float> body_normals(std::span<const Vec3> x, std::span<const Face> f
   return flat(n);
 }
 
-void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& header,
-              std::span<const LoggedFrame> frames, double limit) {
+// What add_animated_body needs of one body: its name, faces, node count and, per frame, its
+// positions and strains.
+struct AnimatedBody {
+  std::string name;
+  std::span<const Face> faces;
+  std::size_t node_count = 0;
+  std::function<const std::vector<Vec3>&(const LoggedFrame&)> positions;
+  std::function<const std::vector<double>&(const LoggedFrame&)> strain;
+};
+
+// A body as a mesh and node of that name: the first frame's shape, one morph target per frame, the
+// strain colours of each frame in the mesh's extras, and a STEP weights channel in the "run"
+// animation (made by the first body).
+void add_animated_body(GltfBuilder& b, tinygltf::Model& model, const AnimatedBody& body,
+                       std::span<const LoggedFrame> frames, double limit, int& times_id) {
   const LoggedFrame& first = frames.front();
-  const std::size_t n = header.node_count;
+  const std::vector<Vec3>& x0 = body.positions(first);
+  const std::size_t n = body.node_count;
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.attributes["POSITION"] = b.vec3(flat(first.positions), TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["POSITION"] = b.vec3(flat(x0), TINYGLTF_TARGET_ARRAY_BUFFER, true);
   prim.attributes["NORMAL"] =
-      b.vec3(body_normals(first.positions, header.faces), TINYGLTF_TARGET_ARRAY_BUFFER, false);
-  prim.attributes["COLOR_0"] = b.colours(strain_colours(first.node_strain, n, limit));
+      b.vec3(body_normals(x0, body.faces), TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  prim.attributes["COLOR_0"] = b.colours(strain_colours(body.strain(first), n, limit));
   prim.material = b.matte();
   std::vector<std::uint32_t> indices;
-  for (const Face& f : header.faces)
+  for (const Face& f : body.faces)
     for (const int v : f) indices.push_back(static_cast<std::uint32_t>(v));
   prim.indices =
       b.accessor(indices.data(), indices.size() * 4, indices.size(), TINYGLTF_TYPE_SCALAR,
@@ -175,26 +191,27 @@ void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& head
   tinygltf::Value::Array colour_ids;
   std::vector<float> times;
   for (const LoggedFrame& frame : frames) {
+    const std::vector<Vec3>& x = body.positions(frame);
     std::vector<Vec3> d(n);
-    for (std::size_t i = 0; i < n; ++i) d[i] = frame.positions[i] - first.positions[i];
+    for (std::size_t i = 0; i < n; ++i) d[i] = x[i] - x0[i];
     prim.targets.push_back({{"POSITION", b.vec3(flat(d), TINYGLTF_TARGET_ARRAY_BUFFER, true)}});
-    colour_ids.emplace_back(b.colours(strain_colours(frame.node_strain, n, limit)));
+    colour_ids.emplace_back(b.colours(strain_colours(body.strain(frame), n, limit)));
     times.push_back(static_cast<float>(frame.time));
   }
   tinygltf::Mesh mesh;
-  mesh.name = "body";
+  mesh.name = body.name;
   mesh.primitives.push_back(prim);
   mesh.weights.assign(frames.size(), 0.0);
   mesh.weights[0] = 1.0;
-  const int times_id = b.scalars(times);
+  if (times_id < 0) times_id = b.scalars(times);
   tinygltf::Value::Object extras;
   extras["softplan_frame_colors"] = tinygltf::Value(colour_ids);
   extras["softplan_frame_times"] = tinygltf::Value(times_id);
   mesh.extras = tinygltf::Value(extras);
   tinygltf::Node node;
-  node.name = "body";
+  node.name = body.name;
   node.mesh = b.mesh(mesh);
-  const int body = b.node(node);
+  const int index = b.node(node);
   // The weights animation: at frame k's time, weight 1 on target k and 0 elsewhere.
   std::vector<float> weights(frames.size() * frames.size(), 0.0F);
   for (std::size_t k = 0; k < frames.size(); ++k) weights[k * frames.size() + k] = 1.0F;
@@ -203,15 +220,43 @@ void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& head
   sampler.output = b.accessor(weights.data(), weights.size() * 4, weights.size(),
                               TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT, 0);
   sampler.interpolation = "STEP";
-  tinygltf::Animation animation;
-  animation.name = "run";
+  if (model.animations.empty()) {
+    model.animations.emplace_back();
+    model.animations.back().name = "run";
+  }
+  tinygltf::Animation& animation = model.animations.front();
   animation.samplers.push_back(sampler);
   tinygltf::AnimationChannel channel;
-  channel.sampler = 0;
-  channel.target_node = body;
+  channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+  channel.target_node = index;
   channel.target_path = "weights";
   animation.channels.push_back(channel);
-  model.animations.push_back(animation);
+}
+
+void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& header,
+              std::span<const LoggedFrame> frames, double limit) {
+  int times_id = -1;
+  AnimatedBody robot;
+  robot.name = "body";
+  robot.faces = header.faces;
+  robot.node_count = header.node_count;
+  robot.positions = [](const LoggedFrame& f) -> const std::vector<Vec3>& { return f.positions; };
+  robot.strain = [](const LoggedFrame& f) -> const std::vector<double>& { return f.node_strain; };
+  add_animated_body(b, model, robot, frames, limit, times_id);
+  // Each soft obstacle its own animated mesh, on the body's colour map and limit.
+  for (std::size_t k = 0; k < header.soft_obstacles.size(); ++k) {
+    AnimatedBody obstacle;
+    obstacle.name = soft_obstacle_node_name(header.soft_obstacles[k].name);
+    obstacle.faces = header.soft_obstacles[k].faces;
+    obstacle.node_count = header.soft_obstacles[k].node_count;
+    obstacle.positions = [k](const LoggedFrame& f) -> const std::vector<Vec3>& {
+      return f.soft_obstacles[k].positions;
+    };
+    obstacle.strain = [k](const LoggedFrame& f) -> const std::vector<double>& {
+      return f.soft_obstacles[k].node_strain;
+    };
+    add_animated_body(b, model, obstacle, frames, limit, times_id);
+  }
 }
 
 void add_lines(GltfBuilder& b, const std::string& name, const std::vector<Vec3>& points,
@@ -240,6 +285,16 @@ void add_lines(GltfBuilder& b, const std::string& name, const std::vector<Vec3>&
 bool representable(double v) { return std::abs(v) <= double{std::numeric_limits<float>::max()}; }
 bool representable(const Vec3& p) {
   return representable(p.x) && representable(p.y) && representable(p.z);
+}
+
+bool matches_soft_obstacles(const FrameLogHeader& header, const LoggedFrame& f) {
+  if (f.soft_obstacles.size() != header.soft_obstacles.size()) return false;
+  for (std::size_t k = 0; k < f.soft_obstacles.size(); ++k) {
+    const std::size_t n = header.soft_obstacles[k].node_count;
+    if (f.soft_obstacles[k].positions.size() != n || f.soft_obstacles[k].node_strain.size() != n)
+      return false;
+  }
+  return true;
 }
 
 // The overlay as the GLB may draw it: links and path segments that touch a point glTF cannot
@@ -460,6 +515,8 @@ void add_camera(GltfBuilder& b, tinygltf::Model& model, const Camera& camera, do
 
 }  // namespace
 
+std::string soft_obstacle_node_name(const std::string& name) { return "soft obstacle " + name; }
+
 std::vector<std::size_t> sample_frames(std::size_t total, std::size_t count) {
   std::vector<std::size_t> out;
   if (total == 0 || count == 0) return out;
@@ -481,8 +538,15 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
   for (const LoggedFrame& f : frames) {
     if (f.positions.size() != header.node_count || f.node_strain.size() != header.node_count)
       return make_error(where, "", "a frame does not match the body's node count");
-    const bool finite = std::all_of(f.positions.begin(), f.positions.end(),
-                                    [](const Vec3& p) { return representable(p); });
+    if (!matches_soft_obstacles(header, f))
+      return make_error(where, "", "a frame does not match the soft obstacles' node counts");
+    const auto finite_points = [](const std::vector<Vec3>& x) {
+      return std::all_of(x.begin(), x.end(), [](const Vec3& p) { return representable(p); });
+    };
+    const bool finite =
+        finite_points(f.positions) &&
+        std::all_of(f.soft_obstacles.begin(), f.soft_obstacles.end(),
+                    [&](const LoggedBodyState& s) { return finite_points(s.positions); });
     if (!finite || !representable(f.time))
       return make_error(where, "",
                         "the frame at t = " + std::to_string(f.time) +

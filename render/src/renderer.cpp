@@ -317,7 +317,9 @@ struct Renderer::Impl {
   GLsizei active_vertices = 0;
   double overlay_radius = -1.0;  // m; < 0: draw the whole roadmap
   float max_line_width = 1.0F;
-  std::vector<Face> body_faces;  // the faces in the index buffer
+  std::vector<Face> body_faces;               // the faces in the index buffer
+  std::vector<Mesh> soft_meshes;              // one per soft obstacle (set_soft_obstacles)
+  std::vector<std::vector<Face>> soft_faces;  // the faces in each one's index buffer
   std::vector<LitVertex> body_vertices;
   std::vector<LineVertex> line_scratch;
   std::vector<float> instance_scratch;
@@ -326,6 +328,7 @@ struct Renderer::Impl {
     for (Mesh* m :
          {&planes, &solids, &movers, &grid, &bounds, &body, &milestones, &sphere, &overlay_lines})
       destroy(*m);
+    for (Mesh& m : soft_meshes) destroy(m);
     if (lit_program != 0) gl().glDeleteProgram(lit_program);
     if (line_program != 0) gl().glDeleteProgram(line_program);
     if (sprite_program != 0) gl().glDeleteProgram(sprite_program);
@@ -339,16 +342,18 @@ struct Renderer::Impl {
     gl().glUniformMatrix4fv(projection_location, 1, GL_FALSE, projection.data());
   }
 
-  void upload_body(const BodyView& view) {
+  // A body's vertices (streamed each frame) and, when its faces changed, its index buffer.
+  void upload_lit_body(const BodyView& view, Mesh& mesh, std::vector<Face>& cached_faces) {
     detail::build_body_vertices(view.positions, view.faces, view.node_strain, strain_limit,
                                 body_vertices);
-    gl().glBindVertexArray(body.vao);
-    upload(body.vbo, body_vertices, GL_STREAM_DRAW);
-    body.vertex_count = count_of(body_vertices.size());
-    const bool same_faces = body_faces.size() == view.faces.size() &&
-                            std::equal(body_faces.begin(), body_faces.end(), view.faces.begin());
+    gl().glBindVertexArray(mesh.vao);
+    upload(mesh.vbo, body_vertices, GL_STREAM_DRAW);
+    mesh.vertex_count = count_of(body_vertices.size());
+    const bool same_faces =
+        cached_faces.size() == view.faces.size() &&
+        std::equal(cached_faces.begin(), cached_faces.end(), view.faces.begin());
     if (!same_faces) {
-      body_faces.clear();
+      cached_faces.clear();
       const std::size_t n = view.positions.size();
       // Faces with an out-of-range index are dropped rather than read out of bounds.
       std::vector<std::uint32_t> indices;
@@ -361,14 +366,45 @@ struct Renderer::Impl {
         }
         for (const std::int32_t i : f) indices.push_back(static_cast<std::uint32_t>(i));
       }
-      body_faces.assign(view.faces.begin(), view.faces.end());
-      gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);
+      cached_faces.assign(view.faces.begin(), view.faces.end());
+      gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.ebo);
       gl().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                         static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
                         indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
-      body.index_count = count_of(indices.size());
+      mesh.index_count = count_of(indices.size());
     }
-    if (body.vertex_count == 0) body.index_count = 0;
+    if (mesh.vertex_count == 0) mesh.index_count = 0;
+  }
+
+  void upload_body(const BodyView& view) { upload_lit_body(view, body, body_faces); }
+
+  // A body mesh with its own index buffer (recorded in its vertex array).
+  static Mesh make_body_mesh() {
+    Mesh m = make_lit_mesh({}, GL_STREAM_DRAW);
+    gl().glGenBuffers(1, &m.ebo);
+    gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
+    return m;
+  }
+
+  void upload_soft_obstacles(std::span<const BodyView> views) {
+    while (soft_meshes.size() < views.size()) {
+      soft_meshes.push_back(make_body_mesh());
+      soft_faces.emplace_back();
+    }
+    for (std::size_t k = 0; k < soft_meshes.size(); ++k) {
+      if (k < views.size()) {
+        upload_lit_body(views[k], soft_meshes[k], soft_faces[k]);
+      } else {
+        soft_meshes[k].index_count = 0;  // fewer bodies than before: the rest are not drawn
+      }
+    }
+  }
+
+  static void draw_indexed(const Mesh& mesh) {
+    if (mesh.index_count == 0) return;
+    gl().glBindVertexArray(mesh.vao);
+    gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
+    gl().glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
   }
 
   void upload_overlay(const RoadmapOverlay& overlay) {
@@ -511,9 +547,7 @@ struct Renderer::Impl {
     movers = make_lit_mesh(mover_vertices, GL_STREAM_DRAW);
     grid = make_line_mesh(geometry.grid_lines, GL_STATIC_DRAW);
     bounds = make_line_mesh(geometry.bounds_lines, GL_STATIC_DRAW);
-    body = make_lit_mesh({}, GL_STREAM_DRAW);
-    gl().glGenBuffers(1, &body.ebo);
-    gl().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, body.ebo);  // recorded in the body's VAO
+    body = make_body_mesh();
     overlay_lines = make_line_mesh({}, GL_STREAM_DRAW);
   }
 
@@ -589,11 +623,10 @@ struct Renderer::Impl {
       draw_lit(solids);
       draw_lit(movers);
     }
-    if (body.index_count > 0) {
-      gl().glBindVertexArray(body.vao);
-      gl().glVertexAttrib4f(3, 0.0F, 0.0F, 0.0F, 1.0F);
-      gl().glDrawElements(GL_TRIANGLES, body.index_count, GL_UNSIGNED_INT, nullptr);
-    }
+    draw_indexed(body);
+    // Soft obstacles are bodies too (strain-coloured, lit from both sides: a sheet reads the same
+    // from either face), never translucent: they are what the robot pushes through.
+    for (const Mesh& m : soft_meshes) draw_indexed(m);
     if (overlay != nullptr && overlay->active) {
       // The active milestone: a real sphere, twice a milestone's size, yellow.
       gl().glBindVertexArray(sphere.vao);
@@ -723,6 +756,10 @@ Image Renderer::render(const BodyView& body, const RoadmapOverlay* overlay) {
   Image image;
   render_into(body, overlay, image);
   return image;
+}
+
+void Renderer::set_soft_obstacles(std::span<const BodyView> bodies) {
+  impl_->upload_soft_obstacles(bodies);
 }
 
 void Renderer::set_time(double time) {

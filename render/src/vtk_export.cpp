@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "scene_geometry.hpp"
@@ -195,14 +196,53 @@ std::string vtk_collection(std::span<const VtkDataSet> datasets) {
   return out;
 }
 
+LoggedFrame soft_obstacle_frame(const LoggedFrame& frame, std::size_t k) {
+  LoggedFrame out;
+  out.time = frame.time;
+  if (k < frame.soft_obstacles.size()) {
+    out.positions = frame.soft_obstacles[k].positions;
+    out.node_strain = frame.soft_obstacles[k].node_strain;
+  }
+  return out;
+}
+
+std::string soft_obstacle_file(std::size_t k, std::size_t index) {
+  char name[48];
+  std::snprintf(name, sizeof name, "soft_obstacle_%zu_%05zu.vtp", k, index);
+  return name;
+}
+
+std::string soft_obstacle_collection_file(std::size_t k) {
+  return "soft_obstacle_" + std::to_string(k) + ".pvd";
+}
+
+std::string vtk_collection(std::span<const VtkDataSet> datasets, const std::string& comment) {
+  std::string text = vtk_collection(datasets);
+  if (comment.empty()) return text;
+  // A comment may hold anything but "--" (and must not end in '-').
+  std::string safe;
+  for (const char c : comment) {
+    if (c == '-' && !safe.empty() && safe.back() == '-') safe += ' ';
+    safe += c;
+  }
+  const std::size_t after_declaration = text.find('\n') + 1;
+  text.insert(after_declaration, "<!-- " + safe + " -->\n");
+  return text;
+}
+
 std::vector<Diagnostic> check_exportable(const LoggedFrame& frame, const std::string& log_path) {
+  const auto finite_state = [](const std::vector<Vec3>& x, const std::vector<double>& s) {
+    return std::all_of(x.begin(), x.end(),
+                       [](const Vec3& p) {
+                         return finite_float(p.x) && finite_float(p.y) && finite_float(p.z);
+                       }) &&
+           std::all_of(s.begin(), s.end(), finite_float);
+  };
   const bool finite =
-      finite_float(frame.time) &&
-      std::all_of(frame.positions.begin(), frame.positions.end(),
-                  [](const Vec3& p) {
-                    return finite_float(p.x) && finite_float(p.y) && finite_float(p.z);
-                  }) &&
-      std::all_of(frame.node_strain.begin(), frame.node_strain.end(), finite_float);
+      finite_float(frame.time) && finite_state(frame.positions, frame.node_strain) &&
+      std::all_of(
+          frame.soft_obstacles.begin(), frame.soft_obstacles.end(),
+          [&](const LoggedBodyState& b) { return finite_state(b.positions, b.node_strain); });
   if (finite) return {};
   return {make_error(SourceLocation{log_path, 0, 0}, "",
                      "the frame at t = " + std::to_string(frame.time) +

@@ -1,12 +1,15 @@
 // `softplan export RUN_DIR --format vtk [--output DIR]`: the run's frame log as files other tools
 // open (docs/export.md). For now one format, a ParaView time series (vtk_export.hpp) in
-// RUN_DIR/vtk/: run.pvd, body_NNNNN.vtp per frame, obstacles.vtp.
+// RUN_DIR/vtk/: run.pvd, body_NNNNN.vtp per frame, obstacles.vtp, and per soft obstacle K
+// soft_obstacle_K.pvd with soft_obstacle_K_NNNNN.vtp per frame.
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,9 +54,18 @@ std::string body_file(std::size_t index) {
   return name;
 }
 
-// A file name this command writes per frame (body_ and five or more digits, .vtp).
+// A file name this command writes per frame (body_ or soft_obstacle_K_, five or more digits,
+// .vtp).
 bool is_body_file(const std::string& name) {
-  const std::string prefix = "body_";
+  std::string prefix = "body_";
+  const std::string obstacle = "soft_obstacle_";
+  if (name.compare(0, obstacle.size(), obstacle) == 0) {
+    const std::size_t bar = name.find('_', obstacle.size());
+    if (bar == std::string::npos || bar == obstacle.size()) return false;
+    const std::string k = name.substr(obstacle.size(), bar - obstacle.size());
+    if (k.find_first_not_of("0123456789") != std::string::npos) return false;
+    prefix = name.substr(0, bar + 1);
+  }
   const std::string suffix = ".vtp";
   if (name.size() < prefix.size() + 5 + suffix.size()) return false;
   if (name.compare(0, prefix.size(), prefix) != 0) return false;
@@ -66,7 +78,8 @@ bool is_body_file(const std::string& name) {
 struct LogSummary {
   std::size_t frames = 0;
   double first_world_time = 0.0;
-  std::string scene_path;  // as the log records it
+  std::string scene_path;                          // as the log records it
+  std::vector<render::LoggedBody> soft_obstacles;  // as the log records them
 };
 
 Result<LogSummary> summarize_log(const std::string& path) {
@@ -74,6 +87,7 @@ Result<LogSummary> summarize_log(const std::string& path) {
   if (!log.ok()) return Result<LogSummary>::failure(log.diagnostics());
   LogSummary summary;
   summary.scene_path = log->header().scene_path;
+  summary.soft_obstacles = log->header().soft_obstacles;
   render::LoggedFrame frame;
   for (;;) {
     Result<bool> next = log->next(frame);
@@ -110,47 +124,109 @@ std::optional<std::string> check_run_dir(const std::string& run_dir) {
   return std::nullopt;
 }
 
-// Writes body_NNNNN.vtp for every frame of the log, its velocity from the frames on either side;
-// the collection's entries, or the first error (`error` set for a write failure).
-Result<std::vector<render::VtkDataSet>> write_body_frames(const std::string& log_path,
-                                                          std::size_t count, const fs::path& out,
-                                                          std::string& error) {
-  using Frames = Result<std::vector<render::VtkDataSet>>;
+// The collections' entries: the body's and each soft obstacle's.
+struct ExportedSeries {
+  std::vector<render::VtkDataSet> body;
+  std::vector<std::vector<render::VtkDataSet>> soft_obstacles;
+};
+
+// One body's file of one frame, its velocity from the frames on either side (null at the ends).
+std::optional<Diagnostic> write_frame_file(const std::string& log_path, std::span<const Face> faces,
+                                           const render::LoggedFrame* before,
+                                           const render::LoggedFrame& at,
+                                           const render::LoggedFrame* after, const fs::path& file,
+                                           std::string& error) {
+  Result<std::vector<Vec3>> v = render::frame_velocities(before, at, after);
+  if (!v.ok()) {
+    Diagnostic d = v.diagnostics().front();
+    d.where = SourceLocation{log_path, 0, 0};
+    return d;
+  }
+  // Made again at will from the log: no sync per frame (as for PNG frames).
+  if (!write_file_atomically(file.string(), render::body_polydata(faces, at, v.value()), error,
+                             Durability::kProcess)) {
+    return make_error(SourceLocation{file.string(), 0, 0}, "", error);
+  }
+  return std::nullopt;
+}
+
+// Each soft obstacle's file of frame k (soft_obstacle_J_NNNNN.vtp), added to its series.
+std::optional<Diagnostic> write_obstacle_files(const std::string& log_path,
+                                               const render::FrameLogHeader& header, std::size_t k,
+                                               const render::LoggedFrame* before,
+                                               const render::LoggedFrame& at,
+                                               const render::LoggedFrame* after,
+                                               const fs::path& out, ExportedSeries& series,
+                                               std::string& error) {
+  for (std::size_t j = 0; j < header.soft_obstacles.size(); ++j) {
+    const render::LoggedFrame b =
+        before ? render::soft_obstacle_frame(*before, j) : render::LoggedFrame{};
+    const render::LoggedFrame a = render::soft_obstacle_frame(at, j);
+    const render::LoggedFrame c =
+        after ? render::soft_obstacle_frame(*after, j) : render::LoggedFrame{};
+    const std::string name = render::soft_obstacle_file(j, k);
+    if (std::optional<Diagnostic> bad =
+            write_frame_file(log_path, header.soft_obstacles[j].faces, before ? &b : nullptr, a,
+                             after ? &c : nullptr, out / name, error)) {
+      return bad;
+    }
+    series.soft_obstacles[j].push_back({at.time, name});
+  }
+  return std::nullopt;
+}
+
+// Writes body_NNNNN.vtp (and each soft obstacle's file) for every frame of the log; the
+// collections' entries, or the first error (`error` set for a write failure).
+Result<ExportedSeries> write_body_frames(const std::string& log_path, std::size_t count,
+                                         const fs::path& out, std::string& error) {
+  using Frames = Result<ExportedSeries>;
   Result<render::FrameLogReader> log = render::FrameLogReader::open(log_path);
   if (!log.ok()) return Frames::failure(log.diagnostics());
-  const std::vector<Face>& faces = log->header().faces;
+  const render::FrameLogHeader& header = log->header();
   render::LoggedFrame before;
   render::LoggedFrame at;
   render::LoggedFrame after;
-  std::vector<render::VtkDataSet> datasets;
+  ExportedSeries series;
+  series.soft_obstacles.resize(header.soft_obstacles.size());
   Result<bool> next = log->next(at);
-  bool has_after = false;
   for (std::size_t k = 0; next.ok() && next.value() && k < count; ++k) {
     next = k + 1 < count ? log->next(after) : Result<bool>(false);
     if (!next.ok()) break;
-    has_after = next.value();
-    Result<std::vector<Vec3>> v =
-        render::frame_velocities(k > 0 ? &before : nullptr, at, has_after ? &after : nullptr);
-    if (!v.ok()) {
-      for (Diagnostic& d : v.diagnostics()) d.where = SourceLocation{log_path, 0, 0};
-      return Frames::failure(v.diagnostics());
-    }
+    const render::LoggedFrame* prev = k > 0 ? &before : nullptr;
+    const render::LoggedFrame* following = next.value() ? &after : nullptr;
     const std::string name = body_file(k);
-    // Made again at will from the log: no sync per frame (as for PNG frames).
-    if (!write_file_atomically((out / name).string(), render::body_polydata(faces, at, v.value()),
-                               error, Durability::kProcess)) {
-      return make_error(SourceLocation{(out / name).string(), 0, 0}, "", error);
+    if (std::optional<Diagnostic> bad =
+            write_frame_file(log_path, header.faces, prev, at, following, out / name, error)) {
+      return *bad;
     }
-    datasets.push_back({at.time, name});
+    if (std::optional<Diagnostic> bad =
+            write_obstacle_files(log_path, header, k, prev, at, following, out, series, error)) {
+      return *bad;
+    }
+    series.body.push_back({at.time, name});
     std::swap(before, at);
     std::swap(at, after);
   }
   if (!next.ok()) return Frames::failure(next.diagnostics());
-  if (datasets.size() != count)
+  if (series.body.size() != count)
     return make_error(SourceLocation{log_path, 0, 0}, "",
-                      "the log changed while it was read (" + std::to_string(datasets.size()) +
+                      "the log changed while it was read (" + std::to_string(series.body.size()) +
                           " frames, " + std::to_string(count) + " before)");
-  return datasets;
+  return series;
+}
+
+// Each soft obstacle's collection, soft_obstacle_K.pvd, naming it.
+bool write_obstacle_collections(const fs::path& out, const LogSummary& summary,
+                                const ExportedSeries& series, std::string& error) {
+  for (std::size_t j = 0; j < series.soft_obstacles.size(); ++j) {
+    const std::string comment =
+        "softplan soft obstacle " + std::to_string(j) + ": " + summary.soft_obstacles[j].name;
+    if (!write_file_atomically((out / render::soft_obstacle_collection_file(j)).string(),
+                               render::vtk_collection(series.soft_obstacles[j], comment), error)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 // The frames a longer export left in `dir` beyond this one's: listed in its manifest, so
@@ -204,18 +280,23 @@ int write_export(const ExportArgs& args, const Scene& scene, const LogSummary& s
       args.out_dir.empty() ? fs::path(args.run_dir) / "vtk" : fs::path(args.out_dir);
   std::vector<std::string> names{"run.pvd", "obstacles.vtp"};
   for (std::size_t k = 0; k < summary.frames; ++k) names.push_back(body_file(k));
+  for (std::size_t j = 0; j < summary.soft_obstacles.size(); ++j) {
+    names.push_back(render::soft_obstacle_collection_file(j));
+    for (std::size_t k = 0; k < summary.frames; ++k)
+      names.push_back(render::soft_obstacle_file(j, k));
+  }
   if (const int code = claim(args, out, names); code != 0) return code;
   std::string error;
-  Result<std::vector<render::VtkDataSet>> frames =
-      write_body_frames(log_path, summary.frames, out, error);
+  Result<ExportedSeries> frames = write_body_frames(log_path, summary.frames, out, error);
   if (!frames.ok())
     return fail(error.empty() ? ExitCode::kBadInput : ExitCode::kInternalError,
                 frames.diagnostics());
   const bool written =
       write_file_atomically((out / "obstacles.vtp").string(),
                             render::obstacles_polydata(scene, summary.first_world_time), error) &&
-      write_file_atomically((out / "run.pvd").string(), render::vtk_collection(frames.value()),
+      write_file_atomically((out / "run.pvd").string(), render::vtk_collection(frames->body),
                             error) &&
+      write_obstacle_collections(out, summary, frames.value(), error) &&
       remove_stale_frames(out, names, error);
   if (!written) return fail(ExitCode::kInternalError, error);
   if (args.verbosity.quiet) return to_int(ExitCode::kSuccess);
@@ -223,6 +304,10 @@ int write_export(const ExportArgs& args, const Scene& scene, const LogSummary& s
       "export: %s (%zu frames, %.1f MB in all; open run.pvd and obstacles.vtp in ParaView)\n",
       (out / "run.pvd").string().c_str(), summary.frames,
       static_cast<double>(folder_bytes(out, names)) / 1e6);
+  for (std::size_t j = 0; j < summary.soft_obstacles.size(); ++j) {
+    std::printf("export: soft obstacle %s: %s\n", summary.soft_obstacles[j].name.c_str(),
+                (out / render::soft_obstacle_collection_file(j)).string().c_str());
+  }
   return to_int(ExitCode::kSuccess);
 }
 

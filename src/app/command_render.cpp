@@ -155,12 +155,16 @@ double output_fps(const RenderArgs& args, double log_fps) {
 // (finish() says why); the diagnostics of a malformed record.
 std::vector<Diagnostic> replay(render::FrameLogReader& log, render::FrameRecorder& recorder) {
   render::LoggedFrame frame;
+  std::vector<render::BodyState> obstacles;
   while (true) {
     Result<bool> next = log.next(frame);
     if (!next.ok()) return next.diagnostics();
     if (!next.value()) return {};
+    obstacles.clear();
+    for (const render::LoggedBodyState& b : frame.soft_obstacles)
+      obstacles.push_back({b.positions, b.node_strain});
     if (!recorder.record(frame.time, frame.positions, frame.node_strain, frame.overlay.get(),
-                         frame.status ? &*frame.status : nullptr)) {
+                         frame.status ? &*frame.status : nullptr, obstacles)) {
       return {};
     }
   }
@@ -241,6 +245,7 @@ int run_render(const RenderArgs& args) {
   recorder_options.write_log = false;
   recorder_options.fps = fps;
   recorder_options.annotate = !args.no_hud;
+  recorder_options.soft_obstacles = header.soft_obstacles;
   Result<std::unique_ptr<render::FrameRecorder>> recorder = render::FrameRecorder::create(
       scene, header.faces, header.node_count, &renderer.value(), recorder_options);
   if (!recorder.ok()) return fail(ExitCode::kInternalError, recorder.diagnostics());

@@ -31,23 +31,63 @@ render::RoadmapOverlay roadmap_overlay(const run::StepRecord& record) {
   return overlay;
 }
 
+// The soft obstacles as the simulator holds them: the scene's names, each model's faces.
+std::vector<render::LoggedBody> soft_obstacle_meshes(const Scene& scene, const Simulator& sim) {
+  std::vector<render::LoggedBody> bodies;
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
+    const SoftBodyModel* model = sim.soft_obstacle_model(i);
+    render::LoggedBody body;
+    body.name = i < scene.soft_obstacles.size() ? scene.soft_obstacles[i].name
+                                                : "soft obstacle " + std::to_string(i);
+    if (model != nullptr) {
+      body.node_count = static_cast<std::uint32_t>(model->node_count());
+      body.faces = model->faces;
+    }
+    bodies.push_back(std::move(body));
+  }
+  return bodies;
+}
+
 }  // namespace
+
+std::vector<double> node_strain_of(const SoftBodyModel& model, std::span<const Vec3> x) {
+  std::vector<Edge> edges;
+  std::vector<double> strain;
+  edges.reserve(model.springs.size());
+  strain.reserve(model.springs.size());
+  for (const Spring& s : model.springs) {
+    if (s.i < 0 || s.j < 0 || static_cast<std::size_t>(s.i) >= x.size() ||
+        static_cast<std::size_t>(s.j) >= x.size()) {
+      continue;
+    }
+    edges.push_back({s.i, s.j});
+    strain.push_back((norm(x[s.i] - x[s.j]) - s.rest_length) / s.rest_length);
+  }
+  return render::node_strain_from_springs(edges, strain, x.size());
+}
 
 Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& context,
                                                      const std::string& out_dir,
                                                      const FrameOptions& options) {
+  return create(context.scene(), context.model(), context.simulator(), out_dir, options);
+}
+
+Result<std::unique_ptr<RunFrames>> RunFrames::create(const Scene& scene, const SoftBodyModel& model,
+                                                     const Simulator& sim,
+                                                     const std::string& out_dir,
+                                                     const FrameOptions& options) {
   using Out = Result<std::unique_ptr<RunFrames>>;
-  Scene framed = context.scene();
+  Scene framed = scene;
   if (options.width > 0) framed.render.width = options.width;
   if (options.height > 0) framed.render.height = options.height;
   if (options.fps > 0.0) framed.render.fps = options.fps;
-  const SoftBodyModel& model = context.model();
   std::unique_ptr<RunFrames> frames(new RunFrames());
   render::RecordingOptions recording_options;
   recording_options.render.draw_overlay = options.roadmap;
   recording_options.render.translucent_obstacles = options.translucent;
   recording_options.gl = options.gl;
   recording_options.annotate = options.hud;
+  recording_options.soft_obstacles = soft_obstacle_meshes(scene, sim);
   Result<std::unique_ptr<render::RunRecording>> recording = render::RunRecording::start(
       framed, model.faces, model.node_count(), out_dir, /*pngs=*/true, recording_options);
   if (!recording) return Out::failure(recording.diagnostics());
@@ -55,8 +95,8 @@ Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& cont
   frames->out_dir_ = out_dir;
   frames->fps_ = framed.render.fps;
   frames->video_ = options.video;
-  frames->wait_for_plan_ = context.scene().task.has_value();
-  frames->context_ = &context;
+  frames->wait_for_plan_ = scene.task.has_value();
+  frames->sim_ = &sim;
   for (const Spring& s : model.springs) frames->springs_.push_back({s.i, s.j});
   frames->spring_strain_.resize(model.springs.size());
   return frames;
@@ -95,15 +135,25 @@ void RunFrames::record_frame(const run::StepRecord& record, const render::Roadma
     status.segment_to = record.segment_to;
     status.returning = record.returning;
   }
-  failed_ = !recording_->recorder().record(record.time, x, node_strain, overlay, &status);
+  // Each soft obstacle's strain from its own springs, on the same colour map.
+  std::vector<std::vector<double>> obstacle_strain(sim.soft_obstacle_count());
+  std::vector<render::BodyState> obstacles;
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
+    const std::span<const Vec3> xi = sim.soft_obstacle_positions(i);
+    if (const SoftBodyModel* model = sim.soft_obstacle_model(i); model != nullptr)
+      obstacle_strain[i] = node_strain_of(*model, xi);
+    obstacles.push_back({xi, obstacle_strain[i]});
+  }
+  failed_ =
+      !recording_->recorder().record(record.time, x, node_strain, overlay, &status, obstacles);
 }
 
 Result<std::string> RunFrames::finish() {
-  if (!taken_ && !failed_ && context_ != nullptr) {
+  if (!taken_ && !failed_ && sim_ != nullptr) {
     // A planning run that ended before its first plan (no route, bad start): one frame of the
     // body as it is, so that the run still has a picture.
     run::StepRecord record;
-    record.sim = &context_->simulator();
+    record.sim = sim_;
     record.volume_ratio = std::numeric_limits<double>::quiet_NaN();
     record.max_spring_strain = std::numeric_limits<double>::quiet_NaN();
     record_frame(record, nullptr);

@@ -5,6 +5,7 @@
 // there); PNG encoding and file writing run on the recorder's worker thread (RunRecording).
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "softplan/render/frame_recorder.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/run/run_observer.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::app {
 
@@ -29,6 +31,10 @@ struct FrameOptions {
   bool translucent = false;  // obstacles at 35 % opacity over the body (--translucent)
 };
 
+// A body's node strain (render::node_strain_from_springs) from its springs at positions x (#V of
+// the model): what the frames colour a soft obstacle by.
+std::vector<double> node_strain_of(const SoftBodyModel& model, std::span<const Vec3> x);
+
 // An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot
 // restore does not rewind) reaches the next multiple of 1/fps, so a run of T simulated seconds
 // has floor(T·fps) + 1 frames whatever the planner did. In a planning run the first frame waits for
@@ -40,6 +46,11 @@ class RunFrames final : public run::RunObserver {
   // no GL context, a shader failure, the output folder cannot be made.
   static Result<std::unique_ptr<RunFrames>> create(const run::RunContext& context,
                                                    const std::string& out_dir,
+                                                   const FrameOptions& options);
+  // The same for a body `model` stepped by `sim` in `scene` (its soft obstacles from `sim`), both
+  // outliving the frames: what the run's context hands the first.
+  static Result<std::unique_ptr<RunFrames>> create(const Scene& scene, const SoftBodyModel& model,
+                                                   const Simulator& sim, const std::string& out_dir,
                                                    const FrameOptions& options);
 
   // Takes a frame when its time has come; planning records carry the roadmap overlay.
@@ -60,9 +71,9 @@ class RunFrames final : public run::RunObserver {
   std::vector<Edge> springs_;
   std::vector<double> spring_strain_;
   bool failed_ = false;
-  bool wait_for_plan_ = false;  // a planning run: frames start with the first roadmap
-  bool taken_ = false;          // a frame has been recorded
-  const run::RunContext* context_ = nullptr;
+  bool wait_for_plan_ = false;      // a planning run: frames start with the first roadmap
+  bool taken_ = false;              // a frame has been recorded
+  const Simulator* sim_ = nullptr;  // the run's, for the one frame of a run that never planned
 };
 
 }  // namespace softplan::app

@@ -13,6 +13,7 @@
 
 namespace softplan {
 struct SoftBodyModel;
+class Simulator;
 }  // namespace softplan
 
 namespace softplan::python {
@@ -49,5 +50,14 @@ void bind_render(py::module_& m);
 py::array_t<std::uint8_t> render_state(const Scene& scene, const SoftBodyModel& model,
                                        std::span<const Vec3> positions, double time, int width,
                                        int height, const py::object& camera);
+
+// One soft obstacle of a state: its model and node positions (#V of the model).
+struct SoftObstacleState {
+  const SoftBodyModel* model = nullptr;
+  std::span<const Vec3> positions;
+};
+// The same of a simulator's current state: the robot and every soft obstacle.
+py::array_t<std::uint8_t> render_simulator(const Scene& scene, const Simulator& sim, int width,
+                                           int height, const py::object& camera);
 
 }  // namespace softplan::python

@@ -1,4 +1,5 @@
-// softplan.render: a picture of the body in its scene as a NumPy (H, W, 3) uint8 array, drawn by
+// softplan.render: a picture of the body (and of the soft obstacles of a simulator's state) in its
+// scene as a NumPy (H, W, 3) uint8 array, drawn by
 // the renderer of `softplan run --frames` the way it draws a frame (RunFrames: node strain from
 // the springs, the obstacles where they are at the state's time, no roadmap overlay, no heads-up
 // annotation), with the GIL released while it draws.
@@ -18,6 +19,7 @@
 #include "softplan/render/colormap.hpp"
 #include "softplan/render/gl_context.hpp"
 #include "softplan/render/renderer.hpp"
+#include "softplan/sim/simulator.hpp"
 
 namespace softplan::python {
 namespace {
@@ -61,10 +63,26 @@ std::vector<double> node_strain(const SoftBodyModel& model, std::span<const Vec3
   springs.reserve(model.springs.size());
   strain.reserve(model.springs.size());
   for (const Spring& s : model.springs) {
+    if (static_cast<std::size_t>(s.i) >= x.size() || static_cast<std::size_t>(s.j) >= x.size())
+      continue;  // a state that does not match its model draws at rest colour, never out of bounds
     springs.push_back({s.i, s.j});
     strain.push_back((norm(x[s.i] - x[s.j]) - s.rest_length) / s.rest_length);
   }
-  return render::node_strain_from_springs(springs, strain, model.node_count());
+  return render::node_strain_from_springs(springs, strain, x.size());
+}
+
+// The soft obstacles of a simulator's state, strain-coloured from their own springs, as the
+// frames draw them; `strains` holds what the views point into.
+std::vector<render::BodyView> soft_obstacle_views(std::span<const SoftObstacleState> states,
+                                                  std::vector<std::vector<double>>& strains) {
+  std::vector<render::BodyView> views;
+  strains.assign(states.size(), {});
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (states[k].model == nullptr) continue;
+    strains[k] = node_strain(*states[k].model, states[k].positions);
+    views.push_back({states[k].positions, states[k].model->faces, strains[k]});
+  }
+  return views;
 }
 
 std::vector<Vec3> points(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
@@ -89,7 +107,8 @@ struct Drawn {
 // The picture, or the renderer's errors. `first`: the state a following camera starts from.
 Drawn draw(const Scene& scene, const SoftBodyModel& model, std::span<const Vec3> x,
            std::span<const Vec3> first, double time, int width, int height,
-           const std::optional<render::Camera>& camera) {
+           const std::optional<render::Camera>& camera,
+           std::span<const SoftObstacleState> soft_obstacles = {}) {
   Drawn out;
   Result<std::unique_ptr<render::GlContext>> gl = render::create_offscreen_context(width, height);
   if (!gl.ok()) {
@@ -109,6 +128,10 @@ Drawn draw(const Scene& scene, const SoftBodyModel& model, std::span<const Vec3>
     renderer->render_into(render::BodyView{first, model.faces, strain0}, nullptr, out.image);
   }
   const std::vector<double> strain = node_strain(model, x);
+  std::vector<std::vector<double>> obstacle_strains;
+  const std::vector<render::BodyView> obstacles =
+      soft_obstacle_views(soft_obstacles, obstacle_strains);
+  if (!obstacles.empty()) renderer->set_soft_obstacles(obstacles);
   renderer->set_time(time);
   renderer->render_into(render::BodyView{x, model.faces, strain}, nullptr, out.image);
   return out;
@@ -176,6 +199,22 @@ py::array_t<std::uint8_t> render_state(const Scene& scene, const SoftBodyModel& 
   {
     py::gil_scoped_release release;
     drawn = draw(scene, model, positions, {}, time, width, height, view);
+  }
+  return finish(drawn);
+}
+
+py::array_t<std::uint8_t> render_simulator(const Scene& scene, const Simulator& sim, int width,
+                                           int height, const py::object& camera) {
+  check_size(width, height);
+  const std::optional<render::Camera> view = parse_camera(scene, camera);
+  std::vector<SoftObstacleState> obstacles;
+  for (std::size_t k = 0; k < sim.soft_obstacle_count(); ++k)
+    obstacles.push_back({sim.soft_obstacle_model(k), sim.soft_obstacle_positions(k)});
+  Drawn drawn;
+  {
+    py::gil_scoped_release release;
+    drawn =
+        draw(scene, sim.model(), sim.positions(), {}, sim.time(), width, height, view, obstacles);
   }
   return finish(drawn);
 }

@@ -226,8 +226,7 @@ void bind_simulator(py::module_& m) {
       .def(
           "_render",
           [](const PySimulator& s, int width, int height, const py::object& camera) {
-            return render_state(s.context->scene(), s.sim().model(), s.sim().positions(),
-                                s.sim().time(), width, height, camera);
+            return render_simulator(s.context->scene(), s.sim(), width, height, camera);
           },
           py::arg("width"), py::arg("height"), py::arg("camera") = py::none())
       .def(

@@ -56,3 +56,13 @@ add_dependencies(app_export_cli_tests softplan)
 softplan_add_test(app_view_glb_tests SOURCES view_glb_test.cpp
   LIBS nlohmann_json::nlohmann_json softplan_render assimp::assimp)
 add_dependencies(app_view_glb_tests softplan)
+
+# What render, view (run.glb, read by Assimp) and export (read by python3-vtk9) make of a run's
+# soft obstacles, from a frame log written by the test.
+softplan_add_test(app_soft_obstacle_outputs_tests SOURCES soft_obstacle_outputs_test.cpp
+  LIBS nlohmann_json::nlohmann_json softplan_render softplan_geometry assimp::assimp)
+add_dependencies(app_soft_obstacle_outputs_tests softplan)
+
+# `run --frames` (RunFrames) with a test-double simulator holding soft obstacles.
+softplan_add_test(app_soft_obstacle_frames_tests SOURCES soft_obstacle_frames_test.cpp
+  LIBS softplan_app softplan_render)

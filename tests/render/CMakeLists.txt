@@ -14,6 +14,7 @@ softplan_add_test(render_tests
     annotation_test.cpp
     gltf_moving_test.cpp
     gltf_export_test.cpp
+    soft_obstacles_test.cpp
   LIBS softplan_render TinyGLTF::TinyGLTF)
 # The renderer's GL-free internals (scene_geometry.hpp) are tested directly.
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)

@@ -2,10 +2,13 @@
 // The frame log: what a run writes so that `softplan render RUN_DIR` can draw its frames again —
 // with another camera, size or overlay — without simulating again. One file, RUN_DIR/frames.bin:
 //
-//   header   "SPFRAMES" (8 bytes), u32 version (= 1), u32 n + n bytes: the scene file's path,
-//            f64 fps, f64 strain limit, u32 #V, u32 #F, #F × 3 u32 faces
+//   header   "SPFRAMES" (8 bytes), u32 version (= 2), u32 n + n bytes: the scene file's path,
+//            f64 fps, f64 strain limit, u32 #V, u32 #F, #F × 3 u32 faces (the robot's), then
+//            u32 K soft obstacles (scene order), each: u32 n + n bytes name, u32 #V_k, u32 #F_k,
+//            #F_k × 3 u32 faces (indices into that obstacle's nodes)
 //   records  u8 tag, u32 payload bytes, payload — so a reader can skip tags it does not know:
-//     'F' frame:   f64 time (s), #V × 3 f32 positions (m), #V f32 node strain
+//     'F' frame:   f64 time (s), #V × 3 f32 positions (m), #V f32 node strain, then for each soft
+//                  obstacle k: #V_k × 3 f32 positions, #V_k f32 node strain (its own springs')
 //     'O' overlay: u32 M, M × 3 f32 milestones; u32 L, L × 2 u32 links; u32 R, R × 2 u32 removed
 //                  links; u32 P, P × 3 f32 path; u8 has_active, 3 f32 active. It applies to every
 //                  later frame until the next 'O' (written only when the overlay changes).
@@ -15,9 +18,11 @@
 //                  line shows (annotation.hpp) for the next frame only. Logs written before it
 //                  existed have none: their frames' status is unknown, and older readers skip it.
 //
-// All little-endian. Positions are stored as float32: 0.1 µm resolution at 1 m, far below a
-// pixel, for 16 bytes per node per frame (a 642-node body at 30 frames/s: 0.3 MB per simulated
-// second). A log cut short by a crash reads up to its last complete record.
+// Version 1 (written before soft obstacles) is version 2 without the K list and the obstacles'
+// part of each frame; it is still read (K = 0). All little-endian. Positions are stored as float32:
+// 0.1 µm resolution at 1 m, far below a pixel, for 16 bytes per node per frame (a 642-node body at
+// 30 frames/s: 0.3 MB per simulated second). A log cut short by a crash reads up to its last
+// complete record.
 
 #include <cstdint>
 #include <cstdio>
@@ -36,18 +41,36 @@ namespace softplan::render {
 
 inline constexpr const char* kFrameLogFileName = "frames.bin";
 
+// The constant part of one soft obstacle: its name (the scene's) and its mesh.
+struct LoggedBody {
+  std::string name;
+  std::uint32_t node_count = 0;
+  std::vector<Face> faces;  // #F_k by 3, indices into the obstacle's own nodes
+
+  friend bool operator==(const LoggedBody&, const LoggedBody&) = default;
+};
+
 struct FrameLogHeader {
   std::string scene_path;     // as given to the run (made absolute by the writer)
   double fps = 30.0;          // frames per simulated second
   double strain_limit = 0.5;  // the scene's constraints.max_spring_strain
   std::uint32_t node_count = 0;
-  std::vector<Face> faces;  // #F by 3, the body's
+  std::vector<Face> faces;                 // #F by 3, the body's (the robot)
+  std::vector<LoggedBody> soft_obstacles;  // scene order; empty in a version-1 log
+  std::uint32_t version = 0;               // as read (the writer always writes the newest)
+};
+
+// One soft obstacle at one frame.
+struct LoggedBodyState {
+  std::vector<Vec3> positions;      // #V_k
+  std::vector<double> node_strain;  // #V_k
 };
 
 struct LoggedFrame {
   double time = 0.0;                              // simulated s
   std::vector<Vec3> positions;                    // #V
   std::vector<double> node_strain;                // #V
+  std::vector<LoggedBodyState> soft_obstacles;    // one per header.soft_obstacles
   std::shared_ptr<const RoadmapOverlay> overlay;  // the latest overlay, or null
   std::optional<FrameStatus> status;              // the 'S' record just before it, if any
 };
@@ -68,10 +91,12 @@ class FrameLogWriter {
   void write_overlay(const RoadmapOverlay* overlay);
   // An 'S' record for the frame written next.
   void write_status(const FrameStatus& status);
-  // positions: #V (= header.node_count); node_strain: #V, or empty for all zero. A wrong size is
-  // an error (the log stays readable up to the previous frame).
+  // positions: #V (= header.node_count); node_strain: #V, or empty for all zero; soft_obstacles:
+  // one per header.soft_obstacles, each with its #V_k positions and #V_k strains (or none). A
+  // wrong size is an error (the log stays readable up to the previous frame).
   bool write_frame(double time, std::span<const Vec3> positions,
-                   std::span<const double> node_strain);
+                   std::span<const double> node_strain,
+                   std::span<const BodyState> soft_obstacles = {});
   // Flushes and closes; the first write error if any happened.
   Result<std::size_t> close();
 
@@ -81,6 +106,9 @@ class FrameLogWriter {
   FrameLogWriter(std::FILE* file, std::string path, FrameLogHeader header);
   void put(const void* data, std::size_t bytes);
   void fail(std::string message);
+  bool check_frame_sizes(double time, std::span<const Vec3> positions,
+                         std::span<const double> node_strain,
+                         std::span<const BodyState> soft_obstacles);
 
   std::FILE* file_ = nullptr;
   std::string path_;
@@ -119,6 +147,8 @@ class FrameLogReader {
   // Reads exactly `bytes` at the current offset; false when the file ends first.
   bool read_exact(void* data, std::size_t bytes);
   bool skip(std::size_t bytes);
+  // Version 2's list of soft obstacles, after the robot's faces; an error when corrupt.
+  std::optional<Diagnostic> read_soft_obstacles();
   [[nodiscard]] std::uint64_t remaining() const { return file_size_ - offset_; }
 
   std::string path_;

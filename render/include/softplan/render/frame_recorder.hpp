@@ -52,6 +52,9 @@ struct RecorderOptions {
   std::size_t queue_capacity = 8;     // frames waiting for the worker (≈ 1.2 MB each at 640×480)
   bool annotate = true;               // the colour bar and heads-up line on each PNG
   std::string font_path;              // "" = default_font_path()
+  // The soft obstacles' names and faces (scene order), constant over the run; each record() then
+  // passes their states in this order.
+  std::vector<LoggedBody> soft_obstacles;
 };
 
 struct RecordingSummary {
@@ -85,12 +88,15 @@ class FrameRecorder {
   // overlay: the roadmap picture now, or null. Returns false once the worker has failed (disk
   // full, …): the run can go on, finish() reports the error.
   // status: what the heads-up line says (and the log keeps); null: only the largest node strain,
-  // taken from node_strain.
+  // taken from node_strain. soft_obstacles: one state per RecorderOptions::soft_obstacles (drawn
+  // and logged with the body), or empty when there are none.
   bool record(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
-              const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr);
+              const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr,
+              std::span<const BodyState> soft_obstacles = {});
   // Takes a frame unconditionally (replaying a log, whose frames are already at the frame rate).
   bool record_now(double time, std::span<const Vec3> positions, std::span<const double> node_strain,
-                  const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr);
+                  const RoadmapOverlay* overlay = nullptr, const FrameStatus* status = nullptr,
+                  std::span<const BodyState> soft_obstacles = {});
 
   // Waits for every queued frame to be written, closes the files, stops the worker. Idempotent.
   Result<RecordingSummary> finish();
@@ -103,6 +109,7 @@ class FrameRecorder {
     double time = 0.0;
     std::vector<Vec3> positions;
     std::vector<double> node_strain;
+    std::vector<LoggedBodyState> soft_obstacles;
     std::shared_ptr<const RoadmapOverlay> overlay;  // written to the log (may be null)
     FrameStatus status;
     bool status_given = false;  // logged only when the caller gave it
@@ -112,13 +119,17 @@ class FrameRecorder {
   FrameRecorder() = default;
   void worker_loop();
   void run_job(Job& job);
+  // The frame's soft obstacles, with the faces given at create(), to the renderer.
+  void set_renderer_soft_obstacles(std::span<const BodyState> states);
 
   Renderer* renderer_ = nullptr;
   RecorderOptions options_;
   double fps_ = 30.0;
   std::size_t node_count_ = 0;
   std::vector<Face> faces_;
-  std::size_t next_index_ = 0;  // the next frame's number
+  std::vector<LoggedBody> soft_obstacles_;  // their faces, for the renderer
+  std::vector<BodyView> soft_views_;        // scratch: each frame's soft obstacles for the renderer
+  std::size_t next_index_ = 0;              // the next frame's number
   std::optional<FrameLogWriter> log_;
   std::string png_dir_;
   std::shared_ptr<const RoadmapOverlay> last_overlay_;
@@ -146,9 +157,10 @@ class FrameRecorder {
 // pngs = false writes only the frame log (no GL context is made). The context is made current on
 // the calling thread, which must be the one that calls record().
 struct RecordingOptions {
-  RenderOptions render;             // the picture
-  GlBackend gl = GlBackend::kAuto;  // the context that draws it
-  bool annotate = true;             // RecorderOptions::annotate
+  RenderOptions render;                    // the picture
+  GlBackend gl = GlBackend::kAuto;         // the context that draws it
+  bool annotate = true;                    // RecorderOptions::annotate
+  std::vector<LoggedBody> soft_obstacles;  // RecorderOptions::soft_obstacles
 };
 
 class RunRecording {

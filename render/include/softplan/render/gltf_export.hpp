@@ -6,6 +6,9 @@
 //   - each frame's strain colours as accessors listed in the body mesh's `extras`
 //     (`softplan_frame_colors`, with `softplan_frame_times`): glTF has no animated vertex colours,
 //     the viewer page swaps them itself;
+//   - each soft obstacle the same way as the body: its own mesh and node, named
+//     "soft obstacle NAME" (soft_obstacle_node_name), with its own morph targets, per-frame strain
+//     colours in the mesh's extras and a weights channel in the same animation;
 //   - the obstacles (one mesh, vertex-coloured, as the renderer draws them); each moving obstacle
 //     its own node (named "obstacles" too) with a translation per frame, as a STEP translation
 //     channel and in the node's extras (`softplan_frame_translations`); the world bounds, and
@@ -16,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "softplan/base/result.hpp"
@@ -34,6 +38,9 @@ Result<std::vector<std::uint8_t>> export_run_glb(const Scene& scene, const Frame
                                                  std::span<const LoggedFrame> frames,
                                                  const RoadmapOverlay* overlay,
                                                  const Camera& camera, double aspect);
+
+// The name of soft obstacle `name`'s mesh and node in the GLB: "soft obstacle NAME".
+[[nodiscard]] std::string soft_obstacle_node_name(const std::string& name);
 
 // The indices of `count` frames sampled evenly from `total` (all of them when total <= count),
 // first and last included.

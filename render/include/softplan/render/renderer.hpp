@@ -9,8 +9,8 @@
 //   Image img = r->render(BodyView{positions, faces, node_strain}, &overlay);
 //
 // The static scene (obstacles, grid, bounds) is uploaded once by create(); render() re-uploads
-// only the body's vertices and the overlay. All calls must come from the thread on which the
-// context is current.
+// only the body's vertices and the overlay; set_soft_obstacles() the soft obstacles'. All calls
+// must come from the thread on which the context is current.
 
 #include <cstdint>
 #include <memory>
@@ -34,6 +34,12 @@ struct BodyView {
   std::span<const Face> faces;          // #F by 3, outward (CCW from outside)
   std::span<const double> node_strain;  // #V spring strain per node (node_strain_from_springs),
                                         // or empty: drawn at rest colour
+};
+
+// A body's state without its (constant) faces: what is recorded and logged each frame.
+struct BodyState {
+  std::span<const Vec3> positions;      // #V by 3, m
+  std::span<const double> node_strain;  // #V, or empty: drawn at rest colour
 };
 
 // The planner's picture (the original report's screenshots): what the follower is doing on the
@@ -92,6 +98,11 @@ class Renderer {
   Image render(const BodyView& body, const RoadmapOverlay* overlay = nullptr);
   // Same, into `out` (resized as needed), so a caller can reuse one buffer per frame.
   void render_into(const BodyView& body, const RoadmapOverlay* overlay, Image& out);
+
+  // The soft obstacles (scene order), drawn as given here from the next render on — each coloured
+  // by its own node strain on the body's colour map and limit, lit from both sides; none until
+  // called. The buffers are kept and refilled, so calling it every frame costs an upload.
+  void set_soft_obstacles(std::span<const BodyView> bodies);
 
   // The moving obstacles (Obstacle::motion) are drawn where they are at `time` (s, the
   // simulator's clock) from the next render on; at 0 until called.

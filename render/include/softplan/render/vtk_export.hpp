@@ -6,7 +6,10 @@
 //     of the logged positions), field data `TimeValue` (simulated s);
 //   - the obstacles once, as triangle meshes, cell data `obstacle` (the index in the scene's
 //     obstacle list);
-//   - a Collection (.pvd) listing the frames with timestep = simulated time.
+//   - a Collection (.pvd) listing the frames with timestep = simulated time;
+//   - each soft obstacle k (scene order) as a series of its own, written like the body's:
+//     soft_obstacle_K_NNNNN.vtp per frame (its surface, its own `strain` and `velocity`) and the
+//     collection soft_obstacle_K.pvd (which names the obstacle in a comment).
 // Numbers are written as the shortest decimal that reads back to the same float (or double).
 
 #include <span>
@@ -46,8 +49,18 @@ struct VtkDataSet {
 // The VTK Collection (.pvd) listing `datasets`.
 std::string vtk_collection(std::span<const VtkDataSet> datasets);
 
-// The error for a frame whose positions, strain or time are not finite (or beyond float range);
-// empty when the frame can be written. Located at `log_path`.
+// Soft obstacle k of `frame` as a frame of its own (its time, positions and strain; empty when the
+// frame has no obstacle k), for frame_velocities and body_polydata.
+LoggedFrame soft_obstacle_frame(const LoggedFrame& frame, std::size_t k);
+// "soft_obstacle_2_00042.vtp": obstacle k's file of frame `index`; "soft_obstacle_2.pvd" its
+// collection.
+std::string soft_obstacle_file(std::size_t k, std::size_t index);
+std::string soft_obstacle_collection_file(std::size_t k);
+// The collection with `comment` (made safe for XML) after the declaration.
+std::string vtk_collection(std::span<const VtkDataSet> datasets, const std::string& comment);
+
+// The error for a frame whose positions, strain or time (any body's) are not finite (or beyond
+// float range); empty when the frame can be written. Located at `log_path`.
 std::vector<Diagnostic> check_exportable(const LoggedFrame& frame, const std::string& log_path);
 
 }  // namespace softplan::render
