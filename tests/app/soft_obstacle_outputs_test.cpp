@@ -174,12 +174,28 @@ TEST_F(SoftObstacleOutputs, ViewsGlbHoldsOneAnimatedMeshPerBody) {
   ASSERT_TRUE(last->HasPositions());
   const std::vector<Vec3> x = blob_at(b, kFrames - 1);
   EXPECT_NEAR(last->mVertices[3].y, x[3].y, 1e-6);
-  // The page lists each body (index.html builds a checkbox per soft obstacle from the GLB).
-  std::ifstream page(with_ / "view" / "index.html");
-  std::ostringstream text;
-  text << page.rdbuf();
-  const std::string html = text.str();
-  EXPECT_NE(html.find("softs.push"), std::string::npos);
+}
+
+// The page in headless Chromium (as tests/app/view_cli_test.cpp runs it): ready without a script
+// error, three animated bodies, each soft obstacle listed by name in the controls.
+TEST_F(SoftObstacleOutputs, ThePageAnimatesAndListsEveryBody) {
+  const auto r = run_cli("view " + shell_quote(with_.string()) + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path page = with_ / "view" / "index.html";
+  const std::string dom =
+      test_support::run_shell(
+          "timeout 120 chromium --headless --no-sandbox --use-angle=swiftshader "
+          "--enable-unsafe-swiftshader --window-size=320,240 --virtual-time-budget=5000 "
+          "--user-data-dir=" +
+          shell_quote((dir_ / "profile").string()) + " --dump-dom " +
+          shell_quote("file://" + page.string() + "#t=0.25") + " 2>/dev/null")
+          .output;
+  EXPECT_NE(dom.find("data-state=\"ready\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("data-errors=\"0\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("data-bodies=\"3\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("data-frame=\"2\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("soft obstacle blob"), std::string::npos);
+  EXPECT_NE(dom.find("soft obstacle curtain"), std::string::npos);
 }
 
 TEST_F(SoftObstacleOutputs, ExportWritesASeriesPerObstacleThatVtkReads) {
