@@ -297,21 +297,26 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
   FrameLogWriter writer(file, path, std::move(header));
   std::vector<std::uint8_t>& out = writer.buffer_;
   append_bytes(out, kMagic, sizeof kMagic);
-  append(out, kVersion);
+  // A world without soft obstacles is logged as version 1, byte for byte as before them, so that
+  // every reader of that layout keeps reading it.
+  const std::uint32_t version = writer.header_.soft_obstacles.empty() ? kFirstVersion : kVersion;
+  append(out, version);
   append_u32(out, writer.header_.scene_path.size());
   append_bytes(out, writer.header_.scene_path.data(), writer.header_.scene_path.size());
   append(out, writer.header_.fps);
   append(out, writer.header_.strain_limit);
   append(out, writer.header_.node_count);
   append_faces(out, writer.header_.faces);
-  append_u32(out, writer.header_.soft_obstacles.size());
-  for (const LoggedBody& body : writer.header_.soft_obstacles) {
-    append_u32(out, body.name.size());
-    append_bytes(out, body.name.data(), body.name.size());
-    append(out, body.node_count);
-    append_faces(out, body.faces);
+  if (version >= 2) {
+    append_u32(out, writer.header_.soft_obstacles.size());
+    for (const LoggedBody& body : writer.header_.soft_obstacles) {
+      append_u32(out, body.name.size());
+      append_bytes(out, body.name.data(), body.name.size());
+      append(out, body.node_count);
+      append_faces(out, body.faces);
+    }
   }
-  writer.header_.version = kVersion;
+  writer.header_.version = version;
   writer.put(out.data(), out.size());
   if (!writer.error_.empty()) return log_error(path, writer.error_);
   return writer;

@@ -247,7 +247,7 @@ world:
   bounds: {min: [-1, -1, -1], max: [1, 1, 1]}
   gravity: [0, -9.81, 0]
 obstacles:
-  - {type: plane, name: ground, normal: [0, 1, 0], offset: -0.5}
+  - {type: plane, name: ground, normal: [0, 1, 0], offset: -0.8}
 body:
   mesh: {type: icosphere, level: 1, radius: 0.12}
   position: [0, 0.1, 0]

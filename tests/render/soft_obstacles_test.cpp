@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -131,11 +132,13 @@ TEST(SoftObstacleFrameLog, EveryBodyRoundTripsBitExactlyAsFloat32) {
     ASSERT_EQ(frame.soft_obstacles[0].positions.size(), xb.size());
     ASSERT_EQ(frame.soft_obstacles[1].positions.size(), xs.size());
     for (std::size_t i = 0; i < xb.size(); ++i) {
-      EXPECT_TRUE(stored_as_float(frame.soft_obstacles[0].positions[i], xb[i])) << "blob node " << i;
+      EXPECT_TRUE(stored_as_float(frame.soft_obstacles[0].positions[i], xb[i]))
+          << "blob node " << i;
       EXPECT_EQ(frame.soft_obstacles[0].node_strain[i], static_cast<float>(sb[i]));
     }
     for (std::size_t i = 0; i < xs.size(); ++i) {
-      EXPECT_TRUE(stored_as_float(frame.soft_obstacles[1].positions[i], xs[i])) << "sheet node " << i;
+      EXPECT_TRUE(stored_as_float(frame.soft_obstacles[1].positions[i], xs[i]))
+          << "sheet node " << i;
       EXPECT_EQ(frame.soft_obstacles[1].node_strain[i], 0.0);
     }
     const std::vector<Vec3> xr = moved(w.robot, t, 0.0);
@@ -247,20 +250,44 @@ TEST(SoftObstacleFrameLog, AVersionThreeLogIsRefusedByName) {
             std::string::npos);
 }
 
+TEST(SoftObstacleFrameLog, AWorldWithoutSoftObstaclesIsStillLoggedAsVersionOneByteForByte) {
+  const fs::path dir = scratch("still_version_one");
+  const std::string path = (dir / kFrameLogFileName).string();
+  FrameLogHeader h;
+  h.scene_path = "/old/scene.yaml";
+  h.fps = 25.0;
+  h.strain_limit = 0.3;
+  h.node_count = 3;
+  h.faces = {{0, 1, 2}};
+  {
+    Result<FrameLogWriter> writer = FrameLogWriter::create(path, h);
+    ASSERT_TRUE(writer.ok());
+    const std::vector<Vec3> x{{0, 1, 2}, {3, 4, 5}, {6, 7, 8.5}};
+    const std::vector<double> strain{0.1F, 0.2F, 0.3F};
+    ASSERT_TRUE(writer->write_frame(0.04, x, strain));
+    ASSERT_TRUE(writer->close().ok());
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::vector<std::uint8_t> old = version_one_log();
+  ASSERT_EQ(bytes.size(), old.size());
+  EXPECT_EQ(std::memcmp(bytes.data(), old.data(), old.size()), 0);
+}
+
 TEST(SoftObstacleFrameLog, AHeaderClaimingMoreObstaclesThanTheFileHoldsIsCorrupt) {
   const World w;
   const fs::path dir = scratch("corrupt_count");
   const std::string path = (dir / kFrameLogFileName).string();
+  const FrameLogHeader h = w.header();
   {
-    FrameLogHeader h = w.header();
-    h.soft_obstacles.clear();
     Result<FrameLogWriter> writer = FrameLogWriter::create(path, h);
     ASSERT_TRUE(writer.ok());
     ASSERT_TRUE(writer->close().ok());
   }
-  // The last four bytes of a header without obstacles are their count: claim four billion.
+  // The obstacle count follows the robot's faces: magic, version, path, fps, limit, #V, #F, faces.
+  const std::size_t at = 8 + 4 + 4 + h.scene_path.size() + 8 + 8 + 4 + 4 + 12 * h.faces.size();
   std::fstream file(path, std::ios::binary | std::ios::in | std::ios::out);
-  file.seekp(-4, std::ios::end);
+  file.seekp(static_cast<std::streamoff>(at));
   const std::uint32_t huge = 4'000'000'000U;
   file.write(reinterpret_cast<const char*>(&huge), 4);
   file.close();

@@ -18,8 +18,9 @@
 //                  line shows (annotation.hpp) for the next frame only. Logs written before it
 //                  existed have none: their frames' status is unknown, and older readers skip it.
 //
-// Version 1 (written before soft obstacles) is version 2 without the K list and the obstacles'
-// part of each frame; it is still read (K = 0). All little-endian. Positions are stored as float32:
+// Version 1 is version 2 without the K list and the obstacles' part of each frame: what a world
+// without soft obstacles is still written as (byte for byte as before them), and read as K = 0.
+// All little-endian. Positions are stored as float32:
 // 0.1 µm resolution at 1 m, far below a pixel, for 16 bytes per node per frame (a 642-node body at
 // 30 frames/s: 0.3 MB per simulated second). A log cut short by a crash reads up to its last
 // complete record.
