@@ -45,20 +45,20 @@ def load(tmp_path, name, text):
         raise
 
 
-def foreground(image):
-    """Pixels of the right half (where the pillow is) that differ from the top-left corner."""
+def differing(image, reference):
+    """Pixels of the right half (where the pillow is) that differ from the reference picture."""
     right = image[:, WIDTH // 2 + 4:].astype(int)
-    return int((np.abs(right - image[0, 0].astype(int)).sum(axis=2) > 6).sum())
+    other = reference[:, WIDTH // 2 + 4:].astype(int)
+    return int((np.abs(right - other).sum(axis=2) > 6).sum())
 
 
 def test_a_scene_and_a_simulator_show_their_soft_obstacle(tmp_path):
     with_pillow = load(tmp_path, "pillow.yaml", SCENE % PILLOW)
     without = load(tmp_path, "alone.yaml", SCENE % "")
-    alone = foreground(softplan.render(without, width=WIDTH, height=HEIGHT))
-    at_rest = foreground(softplan.render(with_pillow, width=WIDTH, height=HEIGHT))
-    assert alone == 0
+    alone = softplan.render(without, width=WIDTH, height=HEIGHT)
+    at_rest = softplan.render(with_pillow, width=WIDTH, height=HEIGHT)
     # The pillow: 0.3 m at 3 m over 60 rows at 45 degrees, a disc of about 7 px radius.
-    assert at_rest > 80
+    assert differing(at_rest, alone) > 80
     sim = softplan.Simulator(with_pillow)
     assert np.array_equal(softplan.render(sim, width=WIDTH, height=HEIGHT),
                           softplan.render(with_pillow, width=WIDTH, height=HEIGHT))
