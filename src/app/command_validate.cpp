@@ -4,6 +4,8 @@
 // `softplan run --frames` and `softplan render` refuse it.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -11,6 +13,8 @@
 
 #include "app/cli_support.hpp"
 #include "geometry/mesh_repair.hpp"
+#include "scene/scene_enums.hpp"
+#include "scene/soft_obstacle_placement.hpp"
 #include "softplan/base/result.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/run/run_context.hpp"
@@ -60,9 +64,25 @@ std::vector<Diagnostic> without_restated(const Result<Scene>& scene) {
   return kept;
 }
 
+// "  soft obstacles: 2 (curtain: sheet, 81 nodes, 9 pinned; blob: icosphere, 642 nodes)".
+std::string soft_obstacles_line(const Scene& scene) {
+  std::string items;
+  for (const SoftObstacle& o : scene.soft_obstacles) {
+    if (!items.empty()) items += "; ";
+    items += o.name + ": " + std::string(kSoftObstacleMeshKinds.name(o.body.mesh_kind)) + ", " +
+             std::to_string(o.body.mesh.vertices.size()) + " nodes";
+    const std::vector<std::uint8_t> pinned =
+        anchored_nodes(placed_rest_mesh(o).vertices, o.anchors);
+    if (!o.anchors.empty())
+      items += ", " + std::to_string(std::count(pinned.begin(), pinned.end(), 1)) + " pinned";
+  }
+  return "  soft obstacles: " + std::to_string(scene.soft_obstacles.size()) + " (" + items + ")";
+}
+
 void print_summary(const std::string& path, const Scene& scene) {
   std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(), scene.obstacles.size(),
               scene.body.mesh.vertices.size(), scene.task ? ", with task" : "");
+  if (!scene.soft_obstacles.empty()) std::printf("%s\n", soft_obstacles_line(scene).c_str());
   // What each mesh obstacle turned out to be, and what was repaired on the way.
   for (const Obstacle& o : scene.obstacles) {
     if (o.kind != ObstacleKind::kMesh) continue;

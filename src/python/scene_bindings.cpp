@@ -141,6 +141,7 @@ std::uint64_t geometry_fingerprint(const Scene& s) {
   Fingerprint f;
   f.add(s.body.mesh);
   for (const Obstacle& o : s.obstacles) f.add(o.mesh);
+  for (const SoftObstacle& o : s.soft_obstacles) f.add(o.body.mesh);
   return f.value();
 }
 
@@ -181,6 +182,20 @@ py::dict task_dict(const Scene& s) {
   d["goal_tolerance"] = s.task->goal_tolerance;
   d["goal_test"] = std::string(kGoalTests.name(s.task->goal_test));
   return d;
+}
+
+// Each soft obstacle's name, mesh type, node count and position (docs/scene-format.md).
+std::vector<py::dict> soft_obstacle_dicts(const Scene& s) {
+  std::vector<py::dict> out;
+  for (const SoftObstacle& o : s.soft_obstacles) {
+    py::dict d;
+    d["name"] = o.name;
+    d["type"] = std::string(kSoftObstacleMeshKinds.name(o.body.mesh_kind));
+    d["nodes"] = o.body.mesh.vertices.size();
+    d["position"] = vec3(o.body.position);
+    out.push_back(std::move(d));
+  }
+  return out;
 }
 
 // Each obstacle's name and type; a mesh also says what it turned out to be
@@ -239,6 +254,8 @@ py::dict settings_dict(const Scene& s) {
   planner["shortcut"] = p.shortcut;
   planner["max_replans"] = p.max_replans;
   planner["seed"] = p.seed;
+  planner["soft_cost"] = p.soft_cost;
+  planner["soft_obstacles"] = std::string(kSoftObstaclePolicies.name(p.soft_obstacles));
   const FollowerSettings& f = s.follower;
   follower["type"] = std::string(kFollowerKinds.name(f.kind));
   follower["speed"] = f.speed;
@@ -376,6 +393,10 @@ void bind_scene(py::module_& m) {
           "obstacles", [](const PyScene& s) { return obstacle_dicts(s.scene); },
           "One dict per obstacle: name, type; a mesh adds path, sides, triangles, solids, sheets "
           "and repairs.")
+      .def_property_readonly(
+          "soft_obstacles", [](const PyScene& s) { return soft_obstacle_dicts(s.scene); },
+          "One dict per soft obstacle (soft_obstacles, in file order): name, type (the mesh "
+          "type), nodes and position.")
       .def_property_readonly(
           "limits", [](const PyScene& s) { return limits_dict(s.scene); },
           "The constraints: max_spring_strain and min_volume_ratio.")

@@ -11,6 +11,9 @@ add_library(softplan_scene STATIC
   read_obstacle_motion.cpp
   read_task.cpp
   read_body.cpp
+  read_soft_obstacles.cpp
+  soft_obstacle_placement.cpp
+  rest_overlap.cpp
   read_planner.cpp
   read_follower.cpp
   read_simulation.cpp

@@ -8,7 +8,9 @@
 
 #include "scene/goal_region.hpp"
 #include "scene/obstacle_field.hpp"
+#include "scene/rest_overlap.hpp"
 #include "scene/scene_reading.hpp"
+#include "scene/soft_obstacle_placement.hpp"
 
 namespace softplan::scene_detail {
 namespace {
@@ -82,6 +84,42 @@ void check_planner_clearance(SceneReading& ctx, const ObstacleField& field, cons
                      " m) of " + which + ": the planner cannot start or end there");
 }
 
+// Each soft obstacle's placed rest mesh inside the bounds, like the body's, and clear of the
+// body at its start (rest_overlap.hpp): a simulation that started with the two interpenetrating
+// would push them apart in its first step, or tunnel. The body's check needs its mesh and a start
+// inside the bounds (`body_placed`).
+void check_soft_obstacles(SceneReading& ctx, const std::string& bounds_text, bool body_placed) {
+  const Aabb& bounds = ctx.scene.world.bounds;
+  TriMesh body;
+  if (body_placed) {
+    body = ctx.scene.body.mesh;
+    translate_mesh(body, ctx.scene.body.position);
+  }
+  for (std::size_t i = 0; i < ctx.scene.soft_obstacles.size(); ++i) {
+    const SoftObstacle& obstacle = ctx.scene.soft_obstacles[i];
+    const SourceLocation& where = ctx.soft_obstacle_position_where[i];
+    const std::string key = ctx.soft_obstacle_keys[i] + ".position";
+    const TriMesh placed = placed_rest_mesh(obstacle);
+    const Aabb span = bounding_box(placed.vertices);
+    if (!contains(bounds, span.min) || !contains(bounds, span.max)) {
+      ctx.sink.error(where, key,
+                     "soft obstacle `" + obstacle.name + "` at " +
+                         vec_text(obstacle.body.position) + " spans [" + vec_text(span.min) + ", " +
+                         vec_text(span.max) + "], which does not fit inside " + bounds_text);
+    }
+    if (!body_placed) continue;
+    const std::string name = "soft obstacle `" + obstacle.name + "`";
+    if (const auto why = rest_mesh_overlap(body, "the body", placed, name,
+                                           ctx.scene.simulation.contact_margin)) {
+      ctx.sink.error(where, key,
+                     name + " overlaps the body at its start (" + ctx.body_position_key + " " +
+                         vec_text(ctx.scene.body.position) + "): " + *why +
+                         " (simulation.contact_margin " +
+                         format_number(ctx.scene.simulation.contact_margin) + " m)");
+    }
+  }
+}
+
 }  // namespace
 
 // Start, goal and body against the world bounds and the obstacles.
@@ -116,6 +154,9 @@ void check_placement(SceneReading& ctx) {
   if (ctx.scene.task && ctx.task_region_ok && ctx.body_mesh_ok) check_region_holds_body(ctx);
   // A start outside the bounds is reported once, not again as a body that does not fit.
   const bool position_ok = ctx.scene.task ? ctx.task_start_ok && start_inside : true;
+  // A task.goal inside a soft obstacle is allowed (the field above holds the rigid obstacles
+  // only): the planner may cross a soft obstacle at a cost, and end in one.
+  check_soft_obstacles(ctx, bounds_text, ctx.body_mesh_ok && position_ok);
   if (ctx.body_mesh_ok && position_ok) {
     const Aabb body = bounding_box(ctx.scene.body.mesh.vertices);
     const Vec3 lo = body.min + ctx.scene.body.position;

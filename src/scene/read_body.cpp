@@ -1,6 +1,9 @@
 // Part of the scene loader (scene_loader.cpp, scene_reading.hpp): the `body` section and its mesh
-// (generated or from a file).
+// (generated or from a file), and the keys a soft obstacle shares with it
+// (read_soft_obstacles.cpp).
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,6 +29,7 @@ constexpr std::array<std::string_view, 5> kBodyMeshMisplaced{"type", "level", "r
                                                              "path"};
 
 const std::vector<std::string_view> kBodyMeshTypes = kBodyMeshKinds.names();
+const std::vector<std::string_view> kSoftMeshTypes = kSoftObstacleMeshKinds.names();
 
 constexpr std::array<std::string_view, 3> kIcosphereKeys{"type", "level", "radius"};
 
@@ -36,23 +40,75 @@ constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
 constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
                                                            "radii", "path",  "scale"};
 
-constexpr int kMaxIcosphereLevel = 8;  // make_icosphere's range
+constexpr std::array<std::string_view, 3> kSheetKeys{"type", "size", "resolution"};
 
-// The index in kBodyMeshTypes of `body.mesh.type`: icosphere when the map names none, nothing
+// A soft obstacle's mesh may also be a sheet.
+constexpr std::array<std::string_view, 8> kAllSoftMeshKeys{"type", "level", "radius", "radii",
+                                                           "path", "scale", "size",   "resolution"};
+
+constexpr int kMaxIcosphereLevel = 8;     // make_icosphere's range
+constexpr int kMaxSheetResolution = 256;  // make_sheet's range
+
+// What differs between the robot's mesh and a soft obstacle's: the types allowed and all their
+// keys (the others are "misplaced", not unknown).
+struct MeshChoices {
+  const std::vector<std::string_view>& types;
+  const EnumTable<BodyMeshKind>& table;
+  Names all_keys;
+};
+
+MeshChoices mesh_choices(BodyRole role) {
+  if (role == BodyRole::kRobot) return {kBodyMeshTypes, kBodyMeshKinds, kAllBodyMeshKeys};
+  return {kSoftMeshTypes, kSoftObstacleMeshKinds, kAllSoftMeshKeys};
+}
+
+// The index in `types` of the mesh map's `type`: icosphere when the map names none, nothing
 // when the type is not one of them.
-std::optional<std::size_t> body_mesh_type(const YAML::Node& node) {
+std::optional<std::size_t> body_mesh_type(const YAML::Node& node,
+                                          const std::vector<std::string_view>& types) {
   std::optional<std::size_t> type_index = 0;
   if (node.IsMap() && node["type"].IsDefined()) {
     type_index.reset();
     if (node["type"].IsScalar()) {
-      const auto it =
-          std::find(kBodyMeshTypes.begin(), kBodyMeshTypes.end(), node["type"].Scalar());
-      if (it != kBodyMeshTypes.end()) {
-        type_index = static_cast<std::size_t>(it - kBodyMeshTypes.begin());
+      const auto it = std::find(types.begin(), types.end(), node["type"].Scalar());
+      if (it != types.end()) {
+        type_index = static_cast<std::size_t>(it - types.begin());
       }
     }
   }
   return type_index;
+}
+
+bool names_sheet(const YAML::Node& node) {
+  return node.IsMap() && node["type"].IsDefined() && node["type"].IsScalar() &&
+         node["type"].Scalar() == "sheet";
+}
+
+// `size: [w, h]`, both > 0 (m); false when absent or invalid (reported).
+bool read_sheet_size(const MapReader& m, BodySettings& body) {
+  if (!m.has("size")) return false;
+  const YAML::Node node = m.value("size");
+  const std::string key = m.key_path("size");
+  DiagnosticSink& sink = m.sink();
+  if (!node.IsSequence() || node.size() != 2) {
+    sink.error(m.location_of("size"), key,
+               "expected a list of 2 numbers [width, height], got " + describe_node(node));
+    return false;
+  }
+  std::array<double, 2> size{};
+  bool ok = true;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const YAML::Node element = node[i];
+    if (!parse_double(element, size[i]) || !std::isfinite(size[i]) || !(size[i] > 0.0)) {
+      sink.error(sink.at(element), key + "[" + std::to_string(i) + "]",
+                 "expected a finite number > 0, got " + describe_node(element));
+      ok = false;
+    }
+  }
+  if (!ok) return false;
+  body.sheet_width = size[0];
+  body.sheet_height = size[1];
+  return true;
 }
 
 Names body_mesh_keys(BodyMeshKind kind) {
@@ -65,7 +121,7 @@ Names body_mesh_keys(BodyMeshKind kind) {
     case BodyMeshKind::kFile:
       return kObjMeshKeys;
     case BodyMeshKind::kSheet:
-      break;  // soft obstacles only (not in the body's type table)
+      return kSheetKeys;  // soft obstacles only (not in the body's type table)
   }
   return {};
 }
@@ -117,39 +173,72 @@ bool build_body_mesh(SceneReading& ctx, const MapReader& m, BodySettings& body, 
     case BodyMeshKind::kObj:
     case BodyMeshKind::kFile:
       return read_file_body_mesh(ctx, m, body, mesh);
-    case BodyMeshKind::kSheet:
-      break;  // soft obstacles only (not in the body's type table)
+    case BodyMeshKind::kSheet:  // soft obstacles only (not in the body's type table)
+      read_sheet_size(m, body);
+      m.read_int("resolution", body.sheet_resolution, 1, kMaxSheetResolution);
+      if (ctx.sink.error_count() != errors_before) return false;
+      mesh = make_sheet(body.sheet_width, body.sheet_height, body.sheet_resolution);
+      return true;
   }
   return false;
 }
 
-void read_body_mesh(SceneReading& ctx, const MapReader& b) {
-  BodySettings& body = ctx.scene.body;
+}  // namespace
+
+bool read_body_mesh(SceneReading& ctx, const MapReader& b, BodySettings& body, BodyRole role) {
   const YAML::Node node = b.value("mesh");
-  const std::optional<std::size_t> type_index = body_mesh_type(node);
-  if (!type_index) {
-    const MapReader m = b.child("mesh", kAllBodyMeshKeys);
-    std::size_t ignored = 0;
-    m.read_choice("type", kBodyMeshTypes, ignored);
-    return;
+  if (role == BodyRole::kRobot && names_sheet(node)) {
+    const MapReader m = b.child("mesh", kAllSoftMeshKeys);
+    m.error("type",
+            "mesh type `sheet` is for soft obstacles only (an open sheet holds no gas); the "
+            "body's mesh is one of " +
+                join_names(kBodyMeshTypes));
+    return false;
   }
-  body.mesh_kind = kBodyMeshKinds.entries()[*type_index].value;
+  const MeshChoices choices = mesh_choices(role);
+  const std::optional<std::size_t> type_index = body_mesh_type(node, choices.types);
+  if (!type_index) {
+    const MapReader m = b.child("mesh", choices.all_keys);
+    std::size_t ignored = 0;
+    m.read_choice("type", choices.types, ignored);
+    return false;
+  }
+  body.mesh_kind = choices.table.entries()[*type_index].value;
   const Names allowed = body_mesh_keys(body.mesh_kind);
-  const std::string type_name(kBodyMeshTypes[*type_index]);
-  const MapReader m = b.child("mesh", allowed, kAllBodyMeshKeys,
+  const std::string type_name(choices.types[*type_index]);
+  const MapReader m = b.child("mesh", allowed, choices.all_keys,
                               "does not apply to mesh type " + type_name +
                                   " (its keys: " + scene_detail::join_names(allowed) + ")");
   const bool absent = node.IsNull() && node.Mark().is_null();
-  if (!absent && !m.is_map()) return;  // reported by the reader
+  if (!absent && !m.is_map()) return false;  // reported by the reader
   TriMesh mesh;
-  if (!build_body_mesh(ctx, m, body, mesh)) return;
+  if (!build_body_mesh(ctx, m, body, mesh)) return false;
   // The rest mesh is stored centred; BodySettings::position places its vertex centroid.
   translate_mesh(mesh, -vertex_centroid(mesh.vertices));
   body.mesh = std::move(mesh);
-  ctx.body_mesh_ok = true;
+  return true;
 }
 
-}  // namespace
+void read_body_material(const MapReader& b, BodySettings& body) {
+  b.read_number("mass", body.mass, NumberRule::positive());
+  b.read_number("stiffness", body.stiffness, NumberRule::non_negative());
+  b.read_number("damping", body.damping, NumberRule::non_negative());
+  b.read_number("bending_stiffness", body.bending_stiffness, NumberRule::non_negative());
+  // A sheet is open: it encloses no volume for a gas to fill, so its default is none.
+  const bool sheet = body.mesh_kind == BodyMeshKind::kSheet;
+  if (sheet) body.gas_amount = 0.0;
+  if (b.read_number("gas_amount", body.gas_amount, NumberRule::non_negative()) && sheet &&
+      body.gas_amount != 0.0) {
+    b.error("gas_amount",
+            "a sheet is an open mesh and holds no gas: mesh type sheet needs "
+            "gas_amount 0 (its default), got " +
+                format_number(body.gas_amount));
+  }
+  b.read_enum("volume_method", body.volume_method, kVolumeMethods);
+  b.read_enum("pressure_distribution", body.pressure_distribution, kPressureDistributions);
+  b.read_number("friction", body.friction, NumberRule::non_negative());
+  b.read_number("restitution", body.restitution, NumberRule::closed(0.0, 1.0));
+}
 
 void read_body(SceneReading& ctx, const MapReader& top) {
   const MapReader b =
@@ -157,7 +246,7 @@ void read_body(SceneReading& ctx, const MapReader& top) {
                 "belongs in the `body.mesh` map (`mesh: {type: icosphere, level: 3, "
                 "radius: 0.5}`)");
   BodySettings& body = ctx.scene.body;
-  read_body_mesh(ctx, b);
+  ctx.body_mesh_ok = read_body_mesh(ctx, b, body, BodyRole::kRobot);
   if (b.has("position")) {
     if (ctx.scene.task) {
       ctx.sink.error(b.key_location_of("position"), "body.position",
@@ -171,15 +260,7 @@ void read_body(SceneReading& ctx, const MapReader& top) {
   ctx.body_position_where = ctx.scene.task ? ctx.task_start : b.location_of("position");
   ctx.body_position_key = ctx.scene.task ? "task.start" : "body.position";
   b.read_vec3("velocity", body.velocity);
-  b.read_number("mass", body.mass, NumberRule::positive());
-  b.read_number("stiffness", body.stiffness, NumberRule::non_negative());
-  b.read_number("damping", body.damping, NumberRule::non_negative());
-  b.read_number("bending_stiffness", body.bending_stiffness, NumberRule::non_negative());
-  b.read_number("gas_amount", body.gas_amount, NumberRule::non_negative());
-  b.read_enum("volume_method", body.volume_method, kVolumeMethods);
-  b.read_enum("pressure_distribution", body.pressure_distribution, kPressureDistributions);
-  b.read_number("friction", body.friction, NumberRule::non_negative());
-  b.read_number("restitution", body.restitution, NumberRule::closed(0.0, 1.0));
+  read_body_material(b, body);
 }
 
 }  // namespace softplan::scene_detail

@@ -13,7 +13,7 @@ constexpr std::array<std::string_view, 10> kKinodynamicKeys{
     "max_force", "squeeze_force",    "max_torque", "step_duration",   "min_steps",
     "max_steps", "max_propagations", "goal_bias",  "control_samples", "max_speed"};
 
-constexpr std::array<std::string_view, 20> kPlannerKeys{"type",
+constexpr std::array<std::string_view, 22> kPlannerKeys{"type",
                                                         "kinodynamic",
                                                         "moving_obstacles",
                                                         "wait_time",
@@ -32,7 +32,9 @@ constexpr std::array<std::string_view, 20> kPlannerKeys{"type",
                                                         "rrt_range",
                                                         "rrt_max_iterations",
                                                         "seed",
-                                                        "growth_step"};
+                                                        "growth_step",
+                                                        "soft_cost",
+                                                        "soft_obstacles"};
 
 constexpr int kMaxCount = 100'000'000;
 
@@ -86,6 +88,12 @@ void read_planner(SceneReading& ctx, const MapReader& top) {
   p.read_enum("moving_obstacles", s.moving_obstacles, kMovingObstaclePolicies);
   p.read_number("wait_time", s.wait_time, NumberRule::positive());
   p.read_unsigned("seed", s.seed);
+  p.read_enum("soft_obstacles", s.soft_obstacles, kSoftObstaclePolicies);
+  if (p.read_number("soft_cost", s.soft_cost, NumberRule::non_negative()) &&
+      s.soft_obstacles == SoftObstaclePolicy::kAvoid)
+    p.sink().notice(p.location_of("soft_cost"), p.key_path("soft_cost"),
+                    "planner.soft_cost has no effect with planner.soft_obstacles: avoid (soft "
+                    "obstacles are then planned around as if rigid)");
 }
 
 }  // namespace softplan::scene_detail

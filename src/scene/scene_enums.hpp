@@ -25,6 +25,17 @@ inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
 /// BodyMeshKind <-> name, over the rows above (body.mesh.type).
 inline constexpr EnumTable<BodyMeshKind> kBodyMeshKinds{kBodyMeshKindNames};
 
+/// The scene-file spellings of a soft obstacle's mesh kinds: the values of
+/// soft_obstacles[i].mesh.type (the body's, and the open `sheet`).
+inline constexpr EnumName<BodyMeshKind> kSoftObstacleMeshKindNames[] = {
+    {"icosphere", BodyMeshKind::kIcosphere},
+    {"ellipsoid", BodyMeshKind::kEllipsoid},
+    {"obj", BodyMeshKind::kObj},
+    {"file", BodyMeshKind::kFile},
+    {"sheet", BodyMeshKind::kSheet}};
+/// BodyMeshKind <-> name, over the rows above (soft_obstacles[i].mesh.type).
+inline constexpr EnumTable<BodyMeshKind> kSoftObstacleMeshKinds{kSoftObstacleMeshKindNames};
+
 /// The scene-file spellings of MeshSides: the values of obstacles[i].sides (mesh obstacles).
 inline constexpr EnumName<MeshSides> kMeshSidesNames[] = {
     {"auto", MeshSides::kAuto}, {"solid", MeshSides::kSolid}, {"two_sided", MeshSides::kTwoSided}};
@@ -74,6 +85,12 @@ inline constexpr EnumName<MovingObstaclePolicy> kMovingObstaclePolicyNames[] = {
 /// MovingObstaclePolicy <-> name, over the rows above (planner.moving_obstacles).
 inline constexpr EnumTable<MovingObstaclePolicy> kMovingObstaclePolicies{
     kMovingObstaclePolicyNames};
+
+/// The scene-file spellings of SoftObstaclePolicy: the values of planner.soft_obstacles.
+inline constexpr EnumName<SoftObstaclePolicy> kSoftObstaclePolicyNames[] = {
+    {"cost", SoftObstaclePolicy::kCost}, {"avoid", SoftObstaclePolicy::kAvoid}};
+/// SoftObstaclePolicy <-> name, over the rows above (planner.soft_obstacles).
+inline constexpr EnumTable<SoftObstaclePolicy> kSoftObstaclePolicies{kSoftObstaclePolicyNames};
 
 /// The scene-file spellings of SamplerKind: the values of planner.sampler.
 inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {

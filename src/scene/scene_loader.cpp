@@ -28,9 +28,9 @@ using scene_detail::MapReader;
 using scene_detail::SceneReading;
 
 constexpr int kFormatVersion = 1;
-constexpr std::array<std::string_view, 12> kTopKeys{
-    "softplan", "name",     "world",      "obstacles", "body",        "task",
-    "planner",  "follower", "simulation", "bullet",    "constraints", "render"};
+constexpr std::array<std::string_view, 13> kTopKeys{
+    "softplan", "name",       "world",  "obstacles",   "body",   "task",          "planner",
+    "follower", "simulation", "bullet", "constraints", "render", "soft_obstacles"};
 
 // The format version: `softplan: 1` comes first.
 void read_version(SceneReading& ctx, const MapReader& top) {
@@ -66,6 +66,7 @@ void parse_scene(DiagnosticSink& sink, Scene& scene, const YAML::Node& root,
   scene_detail::read_obstacles(ctx, top);
   scene_detail::read_task(ctx, top);
   scene_detail::read_body(ctx, top);
+  scene_detail::read_soft_obstacles(ctx, top);
   scene_detail::read_planner(ctx, top);
   scene_detail::read_follower(ctx, top);
   scene_detail::read_simulation(ctx, top);

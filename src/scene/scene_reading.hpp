@@ -1,11 +1,12 @@
 #pragma once
 // The scene loader's readers, one per top-level section of a scene file (read_world.cpp,
 // read_obstacles.cpp with read_obstacle_motion.cpp, read_task.cpp, read_body.cpp,
-// read_planner.cpp, read_follower.cpp, read_simulation.cpp, read_constraints.cpp,
-// read_render.cpp), the placement checks made once all are read (check_placement.cpp), and what
-// they share (scene_reading.cpp): the sink, the scene being filled, one import per mesh file, and
-// what one section leaves for a later one. Each reader reports every problem it finds and goes
-// on, so that one load lists all of a file's mistakes. Internal to the scene layer.
+// read_soft_obstacles.cpp, read_planner.cpp, read_follower.cpp, read_simulation.cpp,
+// read_constraints.cpp, read_render.cpp), the placement checks made once all are read
+// (check_placement.cpp), and what they share (scene_reading.cpp): the sink, the scene being filled,
+// one import per mesh file, and what one section leaves for a later one. Each reader reports every
+// problem it finds and goes on, so that one load lists all of a file's mistakes. Internal to the
+// scene layer.
 
 #include <cstddef>
 #include <optional>
@@ -65,7 +66,19 @@ struct SceneReading {
   SourceLocation task_goal;
   SourceLocation body_position_where;
   std::string body_position_key;
+  // Soft obstacles: names (-> the first one's index in the file), whether any item failed, and
+  // where each read item's `position` is, parallel to scene.soft_obstacles (placement checks).
+  std::unordered_map<std::string, std::size_t> soft_obstacle_names;
+  bool soft_obstacle_errors = false;
+  std::vector<SourceLocation> soft_obstacle_position_where;
+  std::vector<std::string> soft_obstacle_keys;  // "soft_obstacles[i]", parallel as above
+  std::size_t soft_obstacle_nodes = 0;          // of every soft obstacle built so far
+  bool soft_node_limit_reported = false;
 };
+
+// What a BodySettings is read for: the robot (`body`) or a soft obstacle (soft_obstacles[i]),
+// which may also be a `sheet` and must then hold no gas.
+enum class BodyRole { kRobot, kSoftObstacle };
 
 // ---- shared by the readers (scene_reading.cpp) ----
 std::string vec_text(const Vec3& v);
@@ -90,6 +103,14 @@ void read_motion(SceneReading& ctx, const MapReader& o, ObstacleMotion& motion);
 void read_task(SceneReading& ctx, const MapReader& top);
 // After the task: a task's start is the body's position.
 void read_body(SceneReading& ctx, const MapReader& top);
+// The keys `body` and a soft obstacle share, from the map `b`, with the same rules, defaults and
+// messages for both (read_body.cpp): `mesh` (built, validated and centred at the origin; true
+// when body.mesh was set) and the material keys mass ... restitution (after the mesh: a sheet
+// has its own gas default).
+bool read_body_mesh(SceneReading& ctx, const MapReader& b, BodySettings& body, BodyRole role);
+void read_body_material(const MapReader& b, BodySettings& body);
+// After the obstacles (names are unique among rigid and soft ones).
+void read_soft_obstacles(SceneReading& ctx, const MapReader& top);
 void read_planner(SceneReading& ctx, const MapReader& top);
 void read_follower(SceneReading& ctx, const MapReader& top);
 void read_simulation(SceneReading& ctx, const MapReader& top);

@@ -10,6 +10,7 @@
 
 #include "geometry/measures.hpp"
 #include "geometry/topology.hpp"
+#include "scene/soft_obstacle_placement.hpp"
 
 namespace softplan {
 namespace {
@@ -87,22 +88,12 @@ Result<SoftBodyModel> build_soft_body_model(const Scene& scene) {
 
 namespace {
 
-bool inside_box(const Vec3& p, const AnchorBox& box) {
-  return p.x >= box.min.x && p.x <= box.max.x && p.y >= box.min.y && p.y <= box.max.y &&
-         p.z >= box.min.z && p.z <= box.max.z;
-}
-
-// Pins the rest nodes inside any anchor box: inverse mass 0, the lumped mass kept.
+// Pins the rest nodes inside any anchor box (the loader's rule, soft_obstacle_placement.hpp):
+// inverse mass 0, the lumped mass kept.
 void pin_anchored_nodes(const std::vector<AnchorBox>& anchors, SoftBodyModel& model) {
-  if (anchors.empty()) return;
-  model.pinned.assign(model.node_count(), 0);
-  for (std::size_t i = 0; i < model.node_count(); ++i) {
-    for (const AnchorBox& box : anchors) {
-      if (!inside_box(model.rest_positions[i], box)) continue;
-      model.pinned[i] = 1;
-      model.inverse_masses[i] = 0.0;
-      break;
-    }
+  model.pinned = anchored_nodes(model.rest_positions, anchors);
+  for (std::size_t i = 0; i < model.pinned.size(); ++i) {
+    if (model.pinned[i] != 0) model.inverse_masses[i] = 0.0;
   }
 }
 
@@ -118,9 +109,7 @@ Result<SoftBodyModel> build_soft_obstacle_model(const Scene& scene, std::size_t 
   if (!(body.mass > 0.0) || !std::isfinite(body.mass)) {
     return make_error(obstacle.location, key + ".mass", "must be a positive finite mass in kg");
   }
-  TriMesh mesh = body.mesh;
-  for (Vec3& v : mesh.vertices) v = obstacle.rotation * v;
-  translate_mesh(mesh, body.position);
+  const TriMesh mesh = placed_rest_mesh(obstacle);
   SoftBodyModel model = build_soft_body_model(mesh, body);
   if (model.gas_amount != 0.0 && !(model.rest_volume > 0.0)) {
     return make_error(obstacle.location, key + ".mesh",

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <numbers>
+#include <utility>
 
 #include "geometry/measures.hpp"
 #include "geometry/topology.hpp"
@@ -68,6 +72,72 @@ TEST(Box, IsClosedOutwardAndHasTheRightVolume) {
   EXPECT_NEAR(surface_area(m), 2 * (1 * 2 + 2 * 3 + 1 * 3), 1e-12);
   const MeshTopology t = build_topology(m);
   EXPECT_EQ(t.edges.size(), 18u);
+}
+
+// A sheet of N×N quads: (N+1)² vertices, 2N² triangles, area w·h, every triangle wound CCW seen
+// from +z (normal +z), in the plane z = 0, centred at the origin.
+TEST(Sheet, CountsAreaWindingAndPlacement) {
+  for (const int n : {1, 2, 8, 37}) {
+    const double w = 1.5;
+    const double h = 0.4;
+    const TriMesh m = make_sheet(w, h, n);
+    const auto row = static_cast<std::size_t>(n + 1);
+    EXPECT_EQ(m.vertices.size(), row * row) << n;
+    EXPECT_EQ(m.faces.size(), 2u * static_cast<std::size_t>(n * n)) << n;
+    EXPECT_NEAR(surface_area(m), w * h, 1e-12) << n;
+    for (const Face& f : m.faces) {
+      const Vec3 normal = triangle_normal(m.vertices[static_cast<std::size_t>(f[0])],
+                                          m.vertices[static_cast<std::size_t>(f[1])],
+                                          m.vertices[static_cast<std::size_t>(f[2])]);
+      EXPECT_NEAR(normal.z, 1.0, 1e-12);
+    }
+    const Aabb box = bounding_box(m.vertices);
+    EXPECT_DOUBLE_EQ(box.min.x, -w / 2);
+    EXPECT_DOUBLE_EQ(box.max.x, w / 2);
+    EXPECT_DOUBLE_EQ(box.min.y, -h / 2);
+    EXPECT_DOUBLE_EQ(box.max.y, h / 2);
+    EXPECT_EQ(box.min.z, 0.0);
+    EXPECT_EQ(box.max.z, 0.0);
+    EXPECT_NEAR(norm(vertex_centroid(m.vertices)), 0.0, 1e-15);
+    // Row by row from (−w/2, −h/2): vertex i + j·(N+1) is at column i, row j.
+    EXPECT_DOUBLE_EQ(m.vertices[1].x, -w / 2 + w / n);
+    EXPECT_DOUBLE_EQ(m.vertices[row].y, -h / 2 + h / n);
+  }
+}
+
+// The sheet is open: the 4N edges of its rim have one face each, every other edge two; it has no
+// volume (a soft obstacle sheet holds no gas).
+TEST(Sheet, IsOpenAlongItsRimOnly) {
+  const int n = 5;
+  const TriMesh m = make_sheet(2.0, 1.0, n);
+  std::map<std::pair<std::int32_t, std::int32_t>, int> faces_of_edge;
+  for (const Face& f : m.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t a = f[static_cast<std::size_t>(k)];
+      const std::int32_t b = f[static_cast<std::size_t>((k + 1) % 3)];
+      ++faces_of_edge[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  std::size_t rim = 0;
+  for (const auto& [edge, count] : faces_of_edge) {
+    EXPECT_TRUE(count == 1 || count == 2);
+    if (count == 1) {
+      ++rim;
+      // Both ends on the rectangle's boundary.
+      for (const std::int32_t v : {edge.first, edge.second}) {
+        const Vec3& p = m.vertices[static_cast<std::size_t>(v)];
+        EXPECT_TRUE(std::abs(std::abs(p.x) - 1.0) < 1e-12 || std::abs(std::abs(p.y) - 0.5) < 1e-12);
+      }
+    }
+  }
+  EXPECT_EQ(rim, 4u * n);
+  // Euler: V − E + F = 1 for a disc.
+  const MeshTopology t = build_topology(m);
+  EXPECT_EQ(t.edges.size(), faces_of_edge.size());
+  EXPECT_EQ(static_cast<long>(m.vertices.size()) - static_cast<long>(t.edges.size()) +
+                static_cast<long>(m.faces.size()),
+            1);
+  EXPECT_EQ(signed_volume(m), 0.0);
 }
 
 }  // namespace

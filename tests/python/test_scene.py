@@ -92,7 +92,7 @@ def test_missing_file_raises(tmp_path):
 # loader's own key lists (its "allowed keys" message) hold no key that settings neither gives nor
 # names below as left out on purpose.
 NOT_IN_SETTINGS = {
-    "": {"softplan", "obstacles", "bullet"},
+    "": {"softplan", "obstacles", "bullet", "soft_obstacles"},
     "body": {"mesh"},
     "task": {"goal_region", "goal_orientation"},
     "planner": {"kinodynamic", "moving_obstacles", "wait_time", "sampler", "sampler_std_dev",
