@@ -16,7 +16,8 @@
 namespace softplan::scene_detail {
 namespace {
 
-constexpr std::array<std::string_view, 15> kSoftObstacleKeys{"name",
+// `velocity` is the body's: it is named here only to be refused with a reason.
+constexpr std::array<std::string_view, 16> kSoftObstacleKeys{"name",
                                                              "position",
                                                              "rotation_deg",
                                                              "anchors",
@@ -30,7 +31,8 @@ constexpr std::array<std::string_view, 15> kSoftObstacleKeys{"name",
                                                              "volume_method",
                                                              "pressure_distribution",
                                                              "friction",
-                                                             "restitution"};
+                                                             "restitution",
+                                                             "velocity"};
 
 // Mesh keys written directly under the item get a pointed message instead of a suggestion.
 constexpr std::array<std::string_view, 7> kSoftMeshMisplaced{"type", "level", "radius",    "radii",
@@ -162,6 +164,9 @@ void read_soft_obstacle(SceneReading& ctx, const YAML::Node& node, std::size_t i
   read_anchors(o, obstacle.anchors);
   read_limits(o, obstacle.limits);
   read_body_material(o, obstacle.body);
+  if (o.has("velocity")) {
+    o.error("velocity", "a soft obstacle starts at rest: `velocity` is a key of `body` only");
+  }
   if (mesh_ok && !within_node_limit(ctx, o, obstacle)) return;
   if (mesh_ok && position_ok && ctx.sink.error_count() == errors_before) {
     check_anchors_pin(o, obstacle);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -63,6 +64,40 @@ TEST(ValidateCliScenes, OneBadFileAmongGoodOnesFailsTheRunAndEveryFileIsReported
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("narrow_gap.yaml: valid"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("negative_mass.yaml: INVALID"), std::string::npos) << r.output;
+}
+
+// The summary gives one line for the soft obstacles when there are any: each one's name, mesh
+// type, nodes and (with anchors) how many of them are pinned.
+TEST(ValidateCliScenes, SoftObstaclesGetOneSummaryLine) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("softplan_validate_soft_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::FILE* out = std::fopen(file.c_str(), "w");
+    ASSERT_NE(out, nullptr);
+    std::fputs(R"(softplan: 1
+body: {mesh: {level: 2, radius: 0.25}}
+soft_obstacles:
+  - {name: blob, position: [2, 0, 0], mesh: {level: 2, radius: 0.3}}
+  - name: curtain
+    mesh: {type: sheet, size: [1, 1], resolution: 4}
+    position: [-2, 0, 0]
+    anchors: [{min: [-3, 0.45, -1], max: [-1, 0.55, 1]}]
+)",
+               out);
+    std::fclose(out);
+  }
+  const CommandResult r = run_validate({file.string()});
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(": valid (0 obstacles, 162 body nodes)\n  soft obstacles: 2 (blob: "
+                          "icosphere, 162 nodes; curtain: sheet, 25 nodes, 5 pinned)\n"),
+            std::string::npos)
+      << r.output;
+  // Without soft obstacles the summary is what it was.
+  const CommandResult plain =
+      run_validate({std::string(SOFTPLAN_SOURCE_DIR) + "/scenes/narrow_gap.yaml"});
+  EXPECT_EQ(plain.output.find("soft obstacles"), std::string::npos) << plain.output;
 }
 
 }  // namespace

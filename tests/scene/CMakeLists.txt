@@ -5,3 +5,7 @@ softplan_add_test(scene_tests SOURCES scene_loader_test.cpp scene_overrides_test
 
 # The enumerations' name tables against the scene format reference (and the backend registry).
 softplan_add_test(scene_enum_tests SOURCES enum_tables_test.cpp LIBS softplan_sim)
+
+# A scene with soft obstacles read back into what the simulators build (build_soft_obstacle_model).
+softplan_add_test(scene_soft_obstacle_tests SOURCES soft_obstacle_round_trip_test.cpp
+  LIBS softplan_sim_core)

@@ -64,12 +64,22 @@ TEST(EnumTables, EachMatchesItsEnumAndTheReference) {
   expect_consistent(kContactModes, 2, "contact_mode");
   expect_consistent(kBulletPressures, 2, "pressure");
   expect_consistent(kLinearSolvers, 4, "linear_solver");
+  expect_consistent(kSoftObstaclePolicies, 2, "soft_obstacles");
 }
 
 TEST(EnumTables, BodyMeshTypesAreTheReferenceRows) {
   const std::string doc = scene_format_doc();
   for (const EnumName<BodyMeshKind>& e : kBodyMeshKinds.entries())
     EXPECT_NE(doc.find("| `" + std::string(e.name) + "`"), std::string::npos) << e.name;
+  // A soft obstacle's types are the body's, in the same order, and the sheet.
+  ASSERT_EQ(kSoftObstacleMeshKinds.entries().size(), kBodyMeshKinds.entries().size() + 1);
+  for (std::size_t i = 0; i < kBodyMeshKinds.entries().size(); ++i) {
+    EXPECT_EQ(kSoftObstacleMeshKinds.entries()[i].name, kBodyMeshKinds.entries()[i].name);
+    EXPECT_EQ(kSoftObstacleMeshKinds.entries()[i].value, kBodyMeshKinds.entries()[i].value);
+  }
+  EXPECT_EQ(kSoftObstacleMeshKinds.parse("sheet"), BodyMeshKind::kSheet);
+  EXPECT_FALSE(kBodyMeshKinds.parse("sheet").has_value());
+  EXPECT_NE(doc.find("| `sheet` |"), std::string::npos);
 }
 
 TEST(EnumTables, BackendRegistryIsTheReferenceRow) {
