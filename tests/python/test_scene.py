@@ -17,6 +17,26 @@ def test_load_reads_the_settings(scenes):
     assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5}
 
 
+def test_soft_obstacles_are_listed_like_the_obstacles(tmp_path):
+    path = tmp_path / "soft.yaml"
+    path.write_text(
+        "softplan: 1\n"
+        "body: {mesh: {level: 2, radius: 0.25}}\n"
+        "planner: {soft_cost: 2}\n"
+        "soft_obstacles:\n"
+        "  - {name: blob, position: [2, 0, 0], mesh: {level: 1, radius: 0.3}}\n"
+        "  - {name: curtain, position: [-2, 0, 0], mesh: {type: sheet, resolution: 3}}\n")
+    scene = softplan.load_scene(path)
+    assert [o["name"] for o in scene.soft_obstacles] == ["blob", "curtain"]
+    assert [o["type"] for o in scene.soft_obstacles] == ["icosphere", "sheet"]
+    assert [o["nodes"] for o in scene.soft_obstacles] == [42, 16]
+    assert scene.soft_obstacles[1]["position"] == (-2.0, 0.0, 0.0)
+    assert scene.settings["planner"]["soft_cost"] == 2.0
+    assert scene.settings["planner"]["soft_obstacles"] == "cost"
+    assert softplan.load_scene(path.parent / "soft.yaml").soft_obstacles == scene.soft_obstacles
+    assert scene.obstacles == []
+
+
 def test_mesh_obstacles_say_what_they_turned_out_to_be(scenes):
     # plate_hole.dae is a double-sided soup: one sheet, one side of each pair kept.
     (plate,) = softplan.load_scene(scenes / "plate_hole.yaml").obstacles
