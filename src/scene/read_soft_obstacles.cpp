@@ -96,8 +96,9 @@ void read_anchors(const MapReader& o, std::vector<AnchorBox>& anchors) {
   }
 }
 
-// `limits`: the damage the obstacle may take; an absent limit cannot be broken.
-void read_limits(const MapReader& o, SoftObstacleLimits& limits) {
+// `limits`: the damage the obstacle may take; an absent limit cannot be broken. A sheet encloses
+// no volume, so a volume ratio means nothing for it.
+void read_limits(const MapReader& o, bool sheet, SoftObstacleLimits& limits) {
   const MapReader l = o.child("limits", kLimitKeys);
   double strain = 0.0;
   if (l.read_number("max_spring_strain", strain, NumberRule::positive())) {
@@ -106,6 +107,11 @@ void read_limits(const MapReader& o, SoftObstacleLimits& limits) {
   double ratio = 0.0;
   if (l.read_number("min_volume_ratio", ratio, NumberRule::open(0.0, 1.0))) {
     limits.min_volume_ratio = ratio;
+    if (sheet) {
+      l.error("min_volume_ratio",
+              "a sheet encloses no volume, so min_volume_ratio cannot apply to it (limit its "
+              "max_spring_strain)");
+    }
   }
 }
 
@@ -162,7 +168,7 @@ void read_soft_obstacle(SceneReading& ctx, const YAML::Node& node, std::size_t i
     obstacle.rotation = rotation_from_euler_deg(obstacle.rotation_deg);
   }
   read_anchors(o, obstacle.anchors);
-  read_limits(o, obstacle.limits);
+  read_limits(o, obstacle.body.mesh_kind == BodyMeshKind::kSheet, obstacle.limits);
   read_body_material(o, obstacle.body);
   if (o.has("velocity")) {
     o.error("velocity", "a soft obstacle starts at rest: `velocity` is a key of `body` only");

@@ -43,7 +43,7 @@ soft_obstacles:
     mass: 0.5
     stiffness: 400
     gas_amount: 6
-    limits: {max_spring_strain: 0.25}
+    limits: {max_spring_strain: 0.25, min_volume_ratio: 0.6}
   - name: curtain
     mesh: {type: sheet, size: [1.2, 1.6], resolution: 6}
     position: [0, 0.8, 0]
@@ -53,7 +53,7 @@ soft_obstacles:
     bending_stiffness: 5
     anchors:
       - {min: [-0.1, 1.55, -0.7], max: [0.1, 1.65, 0.7]}
-    limits: {max_spring_strain: 0.4, min_volume_ratio: 0.1}
+    limits: {max_spring_strain: 0.4}
 planner: {soft_cost: 3, soft_obstacles: cost}
 )";
 
@@ -87,7 +87,7 @@ TEST(SoftObstacleRoundTrip, TheFileIsTheSceneTheSimulatorsBuild) {
   EXPECT_EQ(ball.body.stiffness, 400.0);
   EXPECT_EQ(ball.body.gas_amount, 6.0);
   EXPECT_EQ(ball.limits.max_spring_strain, 0.25);
-  EXPECT_FALSE(ball.limits.min_volume_ratio.has_value());
+  EXPECT_EQ(ball.limits.min_volume_ratio, 0.6);
   EXPECT_TRUE(ball.anchors.empty());
 
   const SoftObstacle& curtain = scene.soft_obstacles[1];
@@ -98,7 +98,8 @@ TEST(SoftObstacleRoundTrip, TheFileIsTheSceneTheSimulatorsBuild) {
   EXPECT_EQ(curtain.body.bending_stiffness, 5.0);
   EXPECT_EQ(curtain.rotation_deg, (Vec3{0, 90, 0}));
   ASSERT_EQ(curtain.anchors.size(), 1u);
-  EXPECT_EQ(curtain.limits.min_volume_ratio, 0.1);
+  EXPECT_EQ(curtain.limits.max_spring_strain, 0.4);
+  EXPECT_FALSE(curtain.limits.min_volume_ratio.has_value());
 
   for (std::size_t i = 0; i < scene.soft_obstacles.size(); ++i) {
     const SoftObstacle& o = scene.soft_obstacles[i];

@@ -261,15 +261,21 @@ TEST(SoftObstacles, AnchorsAndLimitsAreRead) {
     anchors:
       - {min: [1.9, 0.45, -1.1], max: [2.1, 0.55, 1.1]}
       - {min: [1.9, -0.55, -1.1], max: [2.1, -0.45, -0.9]}
-    limits: {max_spring_strain: 0.2, min_volume_ratio: 0.5}
+    limits: {max_spring_strain: 0.2}
+  - name: cushion
+    position: [-2, 0, 0]
+    limits: {max_spring_strain: 0.3, min_volume_ratio: 0.5}
 )");
   ASSERT_TRUE(r.ok()) << all_messages(r.diagnostics());
+  const SoftObstacle& cushion = r->soft_obstacles.at(1);
+  EXPECT_EQ(cushion.limits.max_spring_strain, 0.3);
+  EXPECT_EQ(cushion.limits.min_volume_ratio, 0.5);
   const SoftObstacle& o = r->soft_obstacles.at(0);
   ASSERT_EQ(o.anchors.size(), 2u);
   EXPECT_EQ(o.anchors[0].min, (Vec3{1.9, 0.45, -1.1}));
   EXPECT_EQ(o.anchors[1].max, (Vec3{2.1, -0.45, -0.9}));
   EXPECT_EQ(o.limits.max_spring_strain, 0.2);
-  EXPECT_EQ(o.limits.min_volume_ratio, 0.5);
+  EXPECT_FALSE(o.limits.min_volume_ratio.has_value());
   // The top row of the turned sheet (5 nodes, now along z) and one bottom corner.
   const std::vector<std::uint8_t> pinned = anchored_nodes(placed_rest_mesh(o).vertices, o.anchors);
   EXPECT_EQ(std::count(pinned.begin(), pinned.end(), 1), 6);
@@ -355,6 +361,9 @@ TEST(SoftObstacles, SheetErrors) {
                7, 35, "expected a finite number > 0, got 0");
   expect_error(item + "    mesh: {type: sheet, size: [1, 1, 1]}\n", "soft_obstacles[0].mesh.size",
                7, 31, "expected a list of 2 numbers [width, height]");
+  expect_error(item + "    mesh: {type: sheet}\n    limits: {min_volume_ratio: 0.5}\n",
+               "soft_obstacles[0].limits.min_volume_ratio", 8, 32,
+               "a sheet encloses no volume, so min_volume_ratio cannot apply to it");
   expect_error(item + "    mesh: {type: sheet, radius: 1}\n", "soft_obstacles[0].mesh.radius", 7,
                25, "does not apply to mesh type sheet (its keys: type, size, resolution)");
 }

@@ -5,3 +5,4 @@ soft_obstacles:
     mesh: {type: sheet, size: [1, 2]}
     position: [0, 0, 0]
     gas_amount: 5
+    limits: {max_spring_strain: 0.5, min_volume_ratio: 0.9}
