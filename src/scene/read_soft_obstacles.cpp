@@ -188,7 +188,6 @@ void read_soft_obstacles(SceneReading& ctx, const MapReader& top) {
   if (!list.IsSequence()) {
     top.error("soft_obstacles", "expected a list of soft obstacles (`- name: curtain ...`), got " +
                                     describe_node(list));
-    ctx.soft_obstacle_errors = true;
     return;
   }
   const std::size_t count = list.size();
@@ -196,7 +195,6 @@ void read_soft_obstacles(SceneReading& ctx, const MapReader& top) {
     top.error("soft_obstacles", "the scene has " + std::to_string(count) +
                                     " soft obstacles, more than the limit of " +
                                     std::to_string(kMaxSoftObstacles));
-    ctx.soft_obstacle_errors = true;
     return;
   }
   for (std::size_t i = 0; i < count; ++i) {
@@ -208,7 +206,6 @@ void read_soft_obstacles(SceneReading& ctx, const MapReader& top) {
       ctx.scene.soft_obstacles.push_back(std::move(obstacle));
       ctx.soft_obstacle_keys.push_back(soft_path(i));
     } else {
-      ctx.soft_obstacle_errors = true;
       ctx.soft_obstacle_position_where.resize(placed_before);
     }
   }

@@ -66,10 +66,9 @@ struct SceneReading {
   SourceLocation task_goal;
   SourceLocation body_position_where;
   std::string body_position_key;
-  // Soft obstacles: names (-> the first one's index in the file), whether any item failed, and
-  // where each read item's `position` is, parallel to scene.soft_obstacles (placement checks).
+  // Soft obstacles: names (-> the first one's index in the file), and where each item read
+  // without error has its `position`, parallel to scene.soft_obstacles (placement checks).
   std::unordered_map<std::string, std::size_t> soft_obstacle_names;
-  bool soft_obstacle_errors = false;
   std::vector<SourceLocation> soft_obstacle_position_where;
   std::vector<std::string> soft_obstacle_keys;  // "soft_obstacles[i]", parallel as above
   std::size_t soft_obstacle_nodes = 0;          // of every soft obstacle built so far
