@@ -32,9 +32,14 @@ double segment_point_distance(const Vec3& p, const Vec3& q, const Vec3& c) {
 // Pressed onto a ball of radius r to depth δ ≤ r, the flat disc of the contact (radius² 2rδ − δ²)
 // becomes the ball's cap (area 2πrδ): area strain δ / (2r − δ), linear strain half that. An upper
 // bound, scaled by the measured kMembraneCalibration.
+double membrane_strain(double depth, double radius) {
+  const double d = std::min(depth, radius);
+  return 0.5 * d / (2.0 * radius - d);
+}
+
 double membrane_energy(double depth, double radius, double stiffness) {
   const double d = std::min(depth, radius);
-  const double strain = 0.5 * d / (2.0 * radius - d);
+  const double strain = membrane_strain(depth, radius);
   const double cap_area = 2.0 * std::numbers::pi * radius * d;
   return kMembraneCalibration * std::numbers::sqrt3 * stiffness * strain * strain * cap_area;
 }
@@ -103,6 +108,7 @@ DeformationEstimate::DeformationEstimate(const std::vector<SoftObstacle>& obstac
     material.gas_amount = o.body.gas_amount;
     material.rest_volume = std::abs(signed_volume(mesh.mesh));
     materials_.push_back(material);
+    limits_.push_back(o.limits);
     bounds_.push_back(bound);
     fields_.emplace_back(std::vector<Obstacle>{std::move(mesh)});
   }
@@ -117,6 +123,24 @@ double DeformationEstimate::depth(std::size_t i, const Vec3& c) const {
   else if (field.inside_mesh_solid(c))
     d = 2.0 * radius_;  // deeper than the ball: the whole ball is inside
   return std::clamp(d, 0.0, 2.0 * radius_);
+}
+
+bool DeformationEstimate::within_limits(const Vec3& c) const {
+  for (std::size_t i = 0; i < materials_.size(); ++i) {
+    const SoftObstacleLimits& limits = limits_[i];
+    if (!limits.max_spring_strain && !limits.min_volume_ratio) continue;
+    if (norm(c - bounds_[i].center) > bounds_[i].radius + radius_) continue;
+    const double d = depth(i, c);
+    if (!(d > 0.0)) continue;
+    const double strain = std::sqrt(kMembraneCalibration) * membrane_strain(d, radius_);
+    if (limits.max_spring_strain && strain > *limits.max_spring_strain) return false;
+    if (limits.min_volume_ratio && materials_[i].rest_volume > 0.0) {
+      const double cap = std::min(d, 2.0 * radius_);
+      const double cap_volume = std::numbers::pi * cap * cap * (3.0 * radius_ - cap) / 3.0;
+      if (1.0 - cap_volume / materials_[i].rest_volume < *limits.min_volume_ratio) return false;
+    }
+  }
+  return true;
 }
 
 double DeformationEstimate::point_energy(const Vec3& c) const {

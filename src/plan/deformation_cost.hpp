@@ -70,6 +70,13 @@ class DeformationEstimate {
 
   // m: how deep the body centred at c overlaps obstacle `i`, in [0, 2r].
   [[nodiscard]] double depth(std::size_t i, const Vec3& c) const;
+  // Whether the body centred at c is predicted to keep every soft obstacle within its `limits`:
+  // the membrane strain of the indentation (the energy model's, scaled by √kMembraneCalibration as
+  // its energy is by kMembraneCalibration) at most max_spring_strain, and V/V0 after the ball's
+  // cap is pushed in at least min_volume_ratio. True for an obstacle without limits. The planner
+  // treats a point that fails it as an obstacle: a route that would damage the world is not
+  // planned (docs/planning.md, "Deformation cost").
+  [[nodiscard]] bool within_limits(const Vec3& c) const;
   // J: indentation_energy summed over the obstacles at c.
   [[nodiscard]] double point_energy(const Vec3& c) const;
   // J: the energy of moving the body's centre straight from p to q: (1 / 2r) ∫ point_energy ds by
@@ -83,6 +90,7 @@ class DeformationEstimate {
     double radius = 0.0;
   };
   std::vector<SoftMaterial> materials_;
+  std::vector<SoftObstacleLimits> limits_;  // per obstacle: its `limits`
   std::vector<Bound> bounds_;          // per obstacle: a sphere around its placed rest mesh
   std::vector<ObstacleField> fields_;  // per obstacle: its placed rest mesh, a kMesh obstacle
   double radius_ = 0.0;

@@ -54,8 +54,9 @@ Roadmap make_soft_scene_roadmap(const Scene& scene, const ObstacleField& field,
     return soft->edge_energy(p, q, resolution);
   };
   config.soft_cost = scene.planner.soft_cost;
-  return Roadmap(config,
-                 [&field, clearance](const Vec3& p) { return field.is_clear(p, clearance); });
+  return Roadmap(config, [&field, soft, clearance](const Vec3& p) {
+    return field.is_clear(p, clearance) && soft->within_limits(p);
+  });
 }
 
 }  // namespace

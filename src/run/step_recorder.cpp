@@ -111,6 +111,7 @@ void StepRecorder::world_extremes(const MaterialReading& reading) {
       stats[i].max_spring_strain = readings[i].max_spring_strain;
       stats[i].min_volume_ratio = readings[i].volume_ratio;
     }
+    energy_floor_.assign(count, 0.0);
   }
   world_states_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -123,7 +124,11 @@ void StepRecorder::world_extremes(const MaterialReading& reading) {
     s.max_spring_strain = std::max(s.max_spring_strain, now.max_spring_strain);
     s.min_volume_ratio = std::min(s.min_volume_ratio, now.volume_ratio);
     s.max_displacement = std::max(s.max_displacement, now.max_displacement);
-    s.energy_absorbed = std::max(s.energy_absorbed, now.elastic_energy);
+    // A pressurised obstacle placed at its rest shape swells to its equilibrium first, which
+    // lowers its energy below the rest shape's 0: what a contact puts in is the rise above the
+    // lowest energy held before it.
+    energy_floor_[i] = std::min(energy_floor_[i], now.elastic_energy);
+    s.energy_absorbed = std::max(s.energy_absorbed, now.elastic_energy - energy_floor_[i]);
   }
 }
 

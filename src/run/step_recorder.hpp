@@ -57,6 +57,9 @@ class StepRecorder {
   SoftWorldWatch world_;
   std::vector<SoftObstacleReading> world_readings_;
   std::vector<SoftObstacleState> world_states_;  // StepRecord::soft_obstacles of the last record
+  // Per obstacle, the lowest elastic energy it has held so far (J): energy_absorbed is the largest
+  // rise above it.
+  std::vector<double> energy_floor_;
 
   // Each soft obstacle's extremes (RunStats::soft_obstacles) with this state's readings.
   // Also fills world_states_.

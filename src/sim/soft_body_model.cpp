@@ -116,6 +116,9 @@ Result<SoftBodyModel> build_soft_obstacle_model(const Scene& scene, std::size_t 
                       "a pressurised soft obstacle needs a closed mesh of positive volume (" +
                           std::to_string(model.rest_volume) + " m^3)");
   }
+  // An open mesh (a sheet: some edge has one face, so 2E > 3F) encloses nothing; the signed
+  // volume of its rotated rest shape is round-off, and a volume ratio against it is meaningless.
+  if (2 * model.springs.size() != 3 * model.faces.size()) model.rest_volume = 0.0;
   pin_anchored_nodes(obstacle.anchors, model);
   return model;
 }

@@ -158,6 +158,34 @@ TEST(DeformationEstimateTest, SheetDepthIsAtMostTheRadius) {
   EXPECT_GT(est.edge_energy({0, 0, -1}, {0, 0, 1}, 0.02), 0.0);
 }
 
+// A point is within an obstacle's limits while the predicted membrane strain,
+// √kMembraneCalibration · δ / (2 (2r − δ)), stays under max_spring_strain: on the sheet itself
+// (δ = r) that is √0.01 · 0.5 = 0.05, so a limit of 0.02 blocks it and 0.1 does not; the crossover
+// for 0.02 lies at δ / (2r − δ) = 0.4, i.e. δ = 0.8r / 1.4 (a centre 0.43 r from the sheet).
+TEST(DeformationEstimateTest, LimitsBlockWhereThePredictedStrainBreaksThem) {
+  SoftObstacle fragile = curtain({0, 0, 0}, 1.0, 1.0);
+  const DeformationEstimate unlimited({fragile}, kBodyRadius);
+  EXPECT_TRUE(unlimited.within_limits({0, 0, 0}));
+  fragile.limits.max_spring_strain = 0.02;
+  const DeformationEstimate est({fragile}, kBodyRadius);
+  EXPECT_FALSE(est.within_limits({0, 0, 0}));
+  const double crossover = kBodyRadius - 0.8 * kBodyRadius / 1.4;
+  EXPECT_FALSE(est.within_limits({0, 0, crossover - 1e-3}));
+  EXPECT_TRUE(est.within_limits({0, 0, crossover + 1e-3}));
+  EXPECT_TRUE(est.within_limits({0, 0, 0.3}));  // no overlap at all
+  fragile.limits.max_spring_strain = 0.1;
+  EXPECT_TRUE(DeformationEstimate({fragile}, kBodyRadius).within_limits({0, 0, 0}));
+}
+
+// The volume limit of a closed obstacle: V/V0 after the ball's cap (height δ) is pushed in.
+TEST(DeformationEstimateTest, VolumeLimitBlocksADeepIndentation) {
+  SoftObstacle soft = blob({0, 0, 0}, 0.5, 200.0, 5.0);
+  soft.limits.min_volume_ratio = 0.9;
+  const DeformationEstimate est({soft}, kBodyRadius);
+  EXPECT_TRUE(est.within_limits({0.74, 0, 0}));  // a 1 cm dent: V/V0 ≈ 0.9999
+  EXPECT_FALSE(est.within_limits({0.3, 0, 0}));  // a 45 cm dent: V/V0 ≈ 0.88
+}
+
 // Rotation about the centroid, then the move to body.position (as the simulator places it).
 TEST(DeformationEstimateTest, PlacesTheRestMeshLikeTheSimulator) {
   SoftObstacle sheet = curtain({1, 2, 3}, 2.0, 0.5);

@@ -52,8 +52,9 @@ struct SoftObstacleStats {
   double max_spring_strain = 0.0;  ///< the largest (L − L0)/L0 of any of its springs
   double min_volume_ratio = 1.0;   ///< the smallest V / V0 (1 for a sheet: it encloses nothing)
   double max_displacement = 0.0;   ///< m, the farthest any node got from its rest position
-  /// J, the largest elastic energy it held at any recorded state: Σ ½ k (L − L0)² over its
-  /// springs (bending included) plus its gas's isothermal work nRT ln(V0 / V).
+  /// J, the largest rise of its elastic energy above the lowest it had held before: the energy
+  /// E = Σ ½ k (L − L0)² over its springs (bending included) plus its gas's isothermal work
+  /// nRT ln(V0 / V) (docs/outputs.md).
   double energy_absorbed = 0.0;
 };
 
