@@ -6,6 +6,7 @@ add_library(softplan_bench_harness STATIC
   bench_implicit.cpp
   bench_kinodynamic.cpp
   bench_sweep.cpp
+  bench_soft.cpp
   bench_view.cpp
   planning_matrix.cpp
   data_directory.cpp

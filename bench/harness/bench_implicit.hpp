@@ -1,6 +1,6 @@
 #pragma once
 // `softplan bench`, section "implicit" (docs/performance.md, "Implicit Euler"): backward Euler
-// against the explicit integrators and Bullet at the stiffness the issue-18 targets name, per
+// against the explicit integrators and Bullet at the stiffness of the implicit-speed targets, per
 // linear solver, and the stiff-ball volume check.
 
 #include <functional>

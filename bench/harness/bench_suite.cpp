@@ -25,6 +25,7 @@
 #include "harness/bench_implicit.hpp"
 #include "harness/bench_kinodynamic.hpp"
 #include "harness/bench_sweep.hpp"
+#include "harness/bench_soft.hpp"
 #include "harness/bench_view.hpp"
 #include "harness/data_directory.hpp"
 #include "harness/planning_matrix.hpp"
@@ -851,6 +852,11 @@ void kinodynamic_section(Bench& bench) {
   bench_kinodynamic(bench.options().quick, [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void soft_section(Bench& bench) {
+  bench_soft(bench.options().quick, bench.budget(),
+             [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 void implicit_section(Bench& bench) {
   bench_implicit(bench.options().quick, bench.budget(),
                  [&](BenchRow row) { bench.add(std::move(row)); });
@@ -866,7 +872,8 @@ const std::vector<Section>& sections() {
       {"planner", planner},           {"narrow_passages", narrow_passages},
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
-      {"view", view_section},         {"kinodynamic", kinodynamic_section}};
+      {"view", view_section},         {"kinodynamic", kinodynamic_section},
+      {"soft", soft_section}};
   return all;
 }
 

@@ -238,10 +238,8 @@ TEST_F(SoftObstacleOutputs, ExportOfARunWithoutObstaclesWritesNoObstacleFiles) {
   EXPECT_FALSE(fs::exists(without_ / "vtk" / "soft_obstacle_0.pvd"));
 }
 
-// End to end on a real backend: a ball dropped onto an anchored soft pillow, run with --frames.
-// It needs the scene reader's `soft_obstacles:` and a backend that steps them; until both are in
-// the build, the scene is refused for that key and the test says so and skips. Once they are, it
-// must log and draw the pillow.
+// End to end on a real backend: a ball dropped onto an anchored soft pillow, run with --frames:
+// the frame log, the replay's GLB and the frames show the pillow.
 constexpr const char* kPillowScene = R"(softplan: 1
 world:
   bounds: {min: [-1, -1, -1], max: [1, 1, 1]}
@@ -275,9 +273,6 @@ TEST(SoftObstacleRun, ARunWithFramesLogsAndDrawsItsSoftObstacle) {
   const fs::path run = dir / "run";
   const auto r = run_cli("run " + shell_quote(scene.string()) + " --out " +
                          shell_quote(run.string()) + " --frames");
-  if (r.exit_code == 2 && r.output.find("soft_obstacles") != std::string::npos) {
-    GTEST_SKIP() << "this build's scene reader does not take soft_obstacles yet: " << r.output;
-  }
   ASSERT_EQ(r.exit_code, 0) << r.output;
   Result<render::FrameLogReader> log =
       render::FrameLogReader::open((run / render::kFrameLogFileName).string());

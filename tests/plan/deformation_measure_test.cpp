@@ -205,7 +205,7 @@ TEST(DeformationMeasureTest, DeeperPassesCostMoreInBoth) {
     std::unique_ptr<Simulator> sim = simulator(scene);
     ASSERT_NE(sim, nullptr);
     if (sim->soft_obstacle_count() == 0)
-      GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+      FAIL() << "the " << backend() << " backend does not simulate soft obstacles";
     const std::vector<Vec3> path{scene.body.position, {0.9, scene.body.position.y, 0.0}};
     std::printf("depth %.2f m:\n", depth);
     const std::vector<EdgeMeasure> m = measure_path(*sim, scene, path, scene.simulation.dt);
@@ -252,7 +252,7 @@ TEST(DeformationMeasureTest, DrumDeeperPassesCostMoreInBoth) {
     std::unique_ptr<Simulator> sim = simulator(scene);
     ASSERT_NE(sim, nullptr);
     if (sim->soft_obstacle_count() == 0)
-      GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+      FAIL() << "the " << backend() << " backend does not simulate soft obstacles";
     const double z = 0.25 - depth;
     const std::vector<Vec3> path{scene.body.position, {-0.6, 0.0, z}, {0.6, 0.0, z}};
     std::printf("drum, depth %.2f m:\n", depth);
@@ -283,7 +283,7 @@ TEST(DeformationMeasureTest, SceneFromTheEnvironment) {
   std::unique_ptr<Simulator> sim = simulator(scene);
   ASSERT_NE(sim, nullptr);
   if (sim->soft_obstacle_count() == 0)
-    GTEST_SKIP() << "the " << backend() << " backend does not simulate soft obstacles";
+    FAIL() << "the " << backend() << " backend does not simulate soft obstacles";
   const ObstacleField field(scene.obstacles);
   Roadmap roadmap = make_scene_roadmap(scene, field);
   roadmap.grow(scene.planner.initial_milestones);

@@ -1,10 +1,6 @@
 """softplan.render draws the soft obstacles of a Scene (at rest) and of a Simulator (where they
-are now) as the frames of `softplan run --frames` do.
-
-It needs the scene reader's `soft_obstacles:` and a backend that steps them: until both are in the
-build the scene is refused for that key and the test skips, saying so."""
+are now) as the frames of `softplan run --frames` do."""
 import numpy as np
-import pytest
 
 import softplan
 
@@ -37,12 +33,7 @@ PILLOW = """soft_obstacles:
 def load(tmp_path, name, text):
     path = tmp_path / name
     path.write_text(text)
-    try:
-        return softplan.load_scene(path)
-    except softplan.SceneError as error:
-        if "soft_obstacles" in str(error):
-            pytest.skip(f"this build's scene reader does not take soft_obstacles yet: {error}")
-        raise
+    return softplan.load_scene(path)
 
 
 def differing(image, reference):

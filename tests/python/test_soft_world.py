@@ -1,8 +1,6 @@
 """A soft world from Python: each soft obstacle's name and node positions on a Simulator and at
 the end of a run (RunResult.soft_obstacle_positions), and report.json's soft_obstacles through
-RunResult.soft_obstacles. The rigid-world checks run today; the soft-world ones need the scene
-reader's `soft_obstacles` and a backend that steps them, and skip (saying so) until both are
-there."""
+RunResult.soft_obstacles, in a rigid world and in a soft one."""
 import numpy as np
 import pytest
 
@@ -44,13 +42,7 @@ def pillow_scene(scenes, tmp_path):
     text = (scenes / "drop_low_pressure.yaml").read_text() + PILLOW
     path = tmp_path / "drop_on_pillow.yaml"
     path.write_text(text)
-    try:
-        scene = softplan.load_scene(path)
-    except softplan.SceneError as error:
-        pytest.skip(f"the scene reader does not take soft_obstacles yet: {error}")
-    if not softplan.Simulator(scene).soft_obstacle_names:
-        pytest.skip("the backend does not step soft obstacles yet")
-    return scene
+    return softplan.load_scene(path)
 
 
 def test_a_simulator_shows_each_soft_obstacle(pillow_scene):

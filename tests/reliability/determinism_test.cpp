@@ -60,7 +60,11 @@ const char* const kShippedScenes[] = {"drop_low_pressure",
                                       "plate_hole_sealed",
                                       "ledge",
                                       "slow_gap",
-                                      "sliding_door"};
+                                      "sliding_door",
+                                      "curtain_door",
+                                      "soft_gap",
+                                      "fragile_shortcut",
+                                      "two_balls"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }

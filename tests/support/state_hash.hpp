@@ -1,5 +1,6 @@
 #pragma once
-// FNV-1a (64 bit) over the bytes of a simulator's positions then velocities: any change of any bit
+// FNV-1a (64 bit) over the bytes of a simulator's positions then velocities, then each soft
+// obstacle's (a world without soft obstacles hashes as the body alone): any change of any bit
 // shows. Used by the golden-hash and determinism tests.
 
 #include <cstdint>
@@ -20,6 +21,10 @@ inline std::uint64_t state_hash(const Simulator& sim) {
   };
   mix(sim.positions());
   mix(sim.velocities());
+  for (std::size_t i = 0; i < sim.soft_obstacle_count(); ++i) {
+    mix(sim.soft_obstacle_positions(i));
+    mix(sim.soft_obstacle_velocities(i));
+  }
   return h;
 }
 
