@@ -64,14 +64,15 @@ double stage_seconds(const StepStats& stats, std::string_view name) {
 
 PushTiming time_push(const std::string& backend, int obstacle_level, double budget) {
   PushTiming t;
-  Result<std::unique_ptr<Simulator>> made = make_scene_simulator(backend, push_scene(obstacle_level));
+  Result<std::unique_ptr<Simulator>> made =
+      make_scene_simulator(backend, push_scene(obstacle_level));
   if (!made) {
     t.error = made.diagnostics().front().to_string();
     return t;
   }
   Simulator& sim = *made.value();
-  const std::vector<Vec3> push(sim.positions().size(),
-                               Vec3{kPushForce / static_cast<double>(sim.positions().size()), 0, 0});
+  const std::vector<Vec3> push(
+      sim.positions().size(), Vec3{kPushForce / static_cast<double>(sim.positions().size()), 0, 0});
   const auto step = [&] {
     sim.set_external_forces(push);
     return sim.step(kDt).ok();

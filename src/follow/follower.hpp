@@ -131,9 +131,9 @@ struct FollowLimits {
   // check_material is on; a node that crossed a soft surface is a violation (kTunnelled) either
   // way. Ignored for a simulator without soft obstacles.
   std::span<const SoftObstacle> soft_obstacles;
-  double max_time = 5.0;                    // s, absolute simulated time at which following stops
-  double stall_time = 3.0;                  // s
-  double stall_distance = 0.01;             // m
+  double max_time = 5.0;          // s, absolute simulated time at which following stops
+  double stall_time = 3.0;        // s
+  double stall_distance = 0.01;   // m
   double arrive_tolerance = 0.0;  // m; > 0: a segment also ends when the centroid is this close
                                   // to `to` (used when driving back to a milestone)
   std::function<bool()> stop;     // polled before every step; true ends the segment (kStopped)

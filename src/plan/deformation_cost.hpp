@@ -91,8 +91,8 @@ class DeformationEstimate {
   };
   std::vector<SoftMaterial> materials_;
   std::vector<SoftObstacleLimits> limits_;  // per obstacle: its `limits`
-  std::vector<Bound> bounds_;          // per obstacle: a sphere around its placed rest mesh
-  std::vector<ObstacleField> fields_;  // per obstacle: its placed rest mesh, a kMesh obstacle
+  std::vector<Bound> bounds_;               // per obstacle: a sphere around its placed rest mesh
+  std::vector<ObstacleField> fields_;       // per obstacle: its placed rest mesh, a kMesh obstacle
   double radius_ = 0.0;
 };
 

@@ -154,11 +154,11 @@ struct SoftObstacleLimits {
 /// key of `body`), placed at `position`, turned by `rotation_deg` about its rest centroid, pinned
 /// by `anchors` and judged by `limits`.
 struct SoftObstacle {
-  std::string name;         ///< `name`, required, unique among all obstacles (rigid and soft)
-  BodySettings body;        ///< every `body` key; body.mesh is the rest mesh centred at the origin,
-                            ///< body.position the placed centroid (`position`), velocity zero
-  Vec3 rotation_deg;        ///< degrees, `rotation_deg` (x, then y, then z), default 0
-  Mat3 rotation;            ///< from rotation_deg: rest frame -> world, about the centroid
+  std::string name;   ///< `name`, required, unique among all obstacles (rigid and soft)
+  BodySettings body;  ///< every `body` key; body.mesh is the rest mesh centred at the origin,
+                      ///< body.position the placed centroid (`position`), velocity zero
+  Vec3 rotation_deg;  ///< degrees, `rotation_deg` (x, then y, then z), default 0
+  Mat3 rotation;      ///< from rotation_deg: rest frame -> world, about the centroid
   std::vector<AnchorBox> anchors;  ///< `anchors`, world coordinates; empty: nothing pinned
   SoftObstacleLimits limits;       ///< `limits`; unset: the obstacle cannot be damaged
   SourceLocation location;         ///< where the item starts in the file (located errors)
@@ -334,7 +334,7 @@ struct PlannerSettings {
   /// planner.soft_cost, ≥ 0: an edge costs its length plus this × the estimated deformation
   /// energy (J) of passing there; 0: soft obstacles are free space to the planner.
   double soft_cost = 1.0;
-  unsigned seed = 1;       ///< planner.seed, in [0, 2³²−1]: same scene + seed = same result
+  unsigned seed = 1;  ///< planner.seed, in [0, 2³²−1]: same scene + seed = same result
 };
 
 /// How the body is driven along the planned path: `follower.type` (docs/followers.md).
@@ -487,7 +487,7 @@ struct Scene {
                             ///< (load_scene's path, or source_name; mesh paths resolve from it)
   std::string name;         ///< the scene's `name` (default: the file stem), used in outputs
   WorldSettings world;      ///< `world`: bounds and gravity
-  std::vector<Obstacle> obstacles;   ///< `obstacles`, in file order (empty by default)
+  std::vector<Obstacle> obstacles;  ///< `obstacles`, in file order (empty by default)
   /// `soft_obstacles`, in file order (empty by default): simulated with the body
   std::vector<SoftObstacle> soft_obstacles;
   BodySettings body;                 ///< `body`: the soft body
