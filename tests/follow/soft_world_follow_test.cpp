@@ -118,7 +118,8 @@ TEST(SoftWorldFollowTest, ABodyThroughASoftSheetTunnelled) {
     testing::SpringCloudSimulator sim(ball());
     sim.drag = 2.0;
     sim.add_soft_obstacle(curtain());
-    FollowLimits limits = loose_limits(named("curtain"));
+    const std::vector<SoftObstacle> obstacles = named("curtain");  // FollowLimits keeps a span
+    FollowLimits limits = loose_limits(obstacles);
     limits.check_material = checks;
     const SegmentResult r = straight_through(sim, limits);
     EXPECT_EQ(r.outcome, SegmentOutcome::kViolated) << checks;
