@@ -126,4 +126,22 @@ SurfacePoint closest_point_on_box(const Vec3& p, const OrientedBox& box) {
   return out;
 }
 
+bool plane_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                       std::array<double, 3>& w) {
+  const Vec3 e0 = b - a;
+  const Vec3 e1 = c - a;
+  const Vec3 d = p - a;
+  const double d00 = dot(e0, e0);
+  const double d01 = dot(e0, e1);
+  const double d11 = dot(e1, e1);
+  const double d20 = dot(d, e0);
+  const double d21 = dot(d, e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 0.0)) return false;
+  const double v = (d11 * d20 - d01 * d21) / det;
+  const double u = (d00 * d21 - d01 * d20) / det;
+  w = {1.0 - v - u, v, u};
+  return true;
+}
+
 }  // namespace softplan

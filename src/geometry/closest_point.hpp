@@ -2,6 +2,7 @@
 // Exact closest-point and intersection queries between primitives (Ericson, Real-Time Collision
 // Detection, ch. 5). Used by contacts and by the planner's clearance checks.
 
+#include <array>
 #include <optional>
 
 #include "softplan/geometry/mat3.hpp"
@@ -11,6 +12,12 @@ namespace softplan {
 
 // Closest point to p on triangle (a, b, c).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Barycentric weights (of a, b, c) of p's projection onto the plane of the triangle (a, b, c):
+// they sum to 1 and are all ≥ 0 exactly when the projection lies inside it. False (w untouched)
+// for a degenerate triangle.
+bool plane_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                       std::array<double, 3>& w);
 
 struct SegmentPair {
   double s = 0.0;  // parameter on the first segment, [0, 1]

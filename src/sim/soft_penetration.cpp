@@ -3,7 +3,10 @@
 #include "sim/soft_penetration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "geometry/closest_point.hpp"
 
 namespace softplan {
 namespace {
@@ -22,20 +25,10 @@ bool unit_normal(const Vec3 (&t)[3], Vec3& n) {
 // Whether q, projected onto the triangle's plane, lies inside it (barycentric coordinates
 // ≥ −kSoftBarycentricSlack).
 bool projects_inside(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e0 = b - a;
-  const Vec3 e1 = c - a;
-  const Vec3 w = q - a;
-  const double d00 = dot(e0, e0);
-  const double d01 = dot(e0, e1);
-  const double d11 = dot(e1, e1);
-  const double d20 = dot(w, e0);
-  const double d21 = dot(w, e1);
-  const double det = d00 * d11 - d01 * d01;
-  if (!(det > 0.0)) return false;
-  const double v = (d11 * d20 - d01 * d21) / det;
-  const double u = (d00 * d21 - d01 * d20) / det;
-  return v >= -kSoftBarycentricSlack && u >= -kSoftBarycentricSlack &&
-         1.0 - u - v >= -kSoftBarycentricSlack;
+  std::array<double, 3> w{};
+  if (!plane_barycentric(q, a, b, c, w)) return false;
+  return w[1] >= -kSoftBarycentricSlack && w[2] >= -kSoftBarycentricSlack &&
+         w[0] >= -kSoftBarycentricSlack;
 }
 
 void grow(Vec3& lo, Vec3& hi, const Vec3& p) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 namespace softplan {
@@ -85,6 +86,21 @@ TEST(Rotation, EulerOrderIsXThenYThenZ) {
   EXPECT_NEAR(v.x, 1.0, 1e-15);
   EXPECT_NEAR(v.y, 0.0, 1e-15);
   EXPECT_NEAR(v.z, 0.0, 1e-15);
+}
+
+// The weights reproduce the projection (Σ w_i · corner_i = p minus its normal offset), sum to 1,
+// are all ≥ 0 inside the triangle and not outside; a degenerate triangle is refused.
+TEST(PlaneBarycentric, WeightsOfTheProjectionOntoTheTrianglePlane) {
+  const Vec3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
+  std::array<double, 3> w{};
+  ASSERT_TRUE(plane_barycentric({0.25, 0.5, 0.7}, a, b, c, w));
+  EXPECT_NEAR(w[0], 0.25, 1e-15);
+  EXPECT_NEAR(w[1], 0.25, 1e-15);
+  EXPECT_NEAR(w[2], 0.5, 1e-15);
+  ASSERT_TRUE(plane_barycentric({1.0, 1.0, -0.3}, a, b, c, w));
+  EXPECT_LT(w[0], 0.0);  // beyond the hypotenuse
+  EXPECT_NEAR(w[0] + w[1] + w[2], 1.0, 1e-15);
+  EXPECT_FALSE(plane_barycentric({0, 0, 1}, a, b, {2, 0, 0}, w));  // collinear corners
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "geometry/closest_point.hpp"
+
 namespace softplan::native {
 namespace {
 
@@ -38,25 +40,6 @@ bool contains(const Aabb& outer, const Aabb& inner) {
 bool overlap(const Aabb& a, const Aabb& b) {
   return a.min.x <= b.max.x && a.max.x >= b.min.x && a.min.y <= b.max.y && a.max.y >= b.min.y &&
          a.min.z <= b.max.z && a.max.z >= b.min.z;
-}
-
-// Barycentric weights of p's projection on the plane of (a, b, c); false for a degenerate one.
-bool barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
-                 std::array<double, 3>& w) {
-  const Vec3 e0 = b - a;
-  const Vec3 e1 = c - a;
-  const Vec3 d = p - a;
-  const double d00 = dot(e0, e0);
-  const double d01 = dot(e0, e1);
-  const double d11 = dot(e1, e1);
-  const double d20 = dot(d, e0);
-  const double d21 = dot(d, e1);
-  const double det = d00 * d11 - d01 * d01;
-  if (!(det > 0.0)) return false;
-  const double v = (d11 * d20 - d01 * d21) / det;
-  const double u = (d00 * d21 - d01 * d20) / det;
-  w = {1.0 - v - u, v, u};
-  return true;
 }
 
 // Whether the weights lie on the triangle; clamps them onto it, summing to 1.
@@ -250,7 +233,7 @@ bool SoftContactStage::resolve_node(const SoftBodyView& a, std::size_t node, con
   m.normal = n1 * side;
   if (s1 >= 0.0 || s0 < 0.0) {
     // In front at the end (or already just behind at the start): the end projection.
-    if (!barycentric(p1, b.positions[c[0]], b.positions[c[1]], b.positions[c[2]], m.weights))
+    if (!plane_barycentric(p1, b.positions[c[0]], b.positions[c[1]], b.positions[c[2]], m.weights))
       return false;
   } else {
     // Crossed the plane: where, with the corners interpolated to the same moment.
@@ -260,7 +243,7 @@ bool SoftContactStage::resolve_node(const SoftBodyView& a, std::size_t node, con
     for (std::size_t k = 0; k < 3; ++k) {
       corner[k] = b.start[c[k]] + (b.positions[c[k]] - b.start[c[k]]) * tau;
     }
-    if (!barycentric(p, corner[0], corner[1], corner[2], m.weights)) return false;
+    if (!plane_barycentric(p, corner[0], corner[1], corner[2], m.weights)) return false;
   }
   if (!on_triangle(m.weights)) return false;
   const std::array<double, 3>& w = m.weights;
