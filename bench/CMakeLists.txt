@@ -14,3 +14,4 @@ softplan_add_benchmark(bench_bullet SOURCES bench_bullet.cpp LIBS softplan_sim_b
 softplan_add_benchmark(bench_plan SOURCES bench_plan.cpp LIBS softplan_plan)
 target_compile_definitions(bench_plan PRIVATE SOFTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 softplan_add_benchmark(bench_soft_world SOURCES bench_soft_world.cpp LIBS softplan_sim_native)
+softplan_add_benchmark(bench_fem SOURCES bench_fem.cpp LIBS softplan_sim_native Eigen3::Eigen)

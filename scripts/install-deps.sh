@@ -20,6 +20,8 @@ packages=(
   python3-mypy
   python3-venv python3-setuptools python3-wheel python3-build git
   python3-vtk9
+  # The TetGen command (0.6 MB), run by the tet-mesh tests; gmsh is large and stays optional.
+  tetgen
 )
 
 missing=()

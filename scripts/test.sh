@@ -4,14 +4,24 @@
 # SOFTPLAN_TIDY=0 skips); then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
 # clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then the thread-determinism
 # tests under ThreadSanitizer (SOFTPLAN_TSAN=0 skips); then runs the suite again under
-# AddressSanitizer + UndefinedBehaviorSanitizer.
+# AddressSanitizer + UndefinedBehaviorSanitizer. The sanitizer presets build at -O1 -g1 (line
+# tables for the reports' stack traces), which compiles in about 60% of -O2 -g's time.
 # Usage: scripts/test.sh [--no-asan]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache hits across clones: paths under the checkout are hashed relative to it.
 export CCACHE_BASEDIR="$PWD"
 
+# Each stage's wall time goes to stderr: the budget is ~45 minutes on a cold 2-core machine
+# (docs/reliability.md, "CI time"), and a CI log then says where it went.
+stage_start=$SECONDS
+stage_done() {
+  echo "test.sh: $1 took $((SECONDS - stage_start)) s" >&2
+  stage_start=$SECONDS
+}
+
 bash scripts/install-deps.sh
+stage_done "installing dependencies"
 
 run_suite() {
   local preset=$1
@@ -21,12 +31,15 @@ run_suite() {
 }
 
 run_suite ci
+stage_done "the Release build and suite"
 if [ "${SOFTPLAN_TIDY:-1}" != "0" ]; then
   bash scripts/tidy.sh build
+  stage_done "clang-tidy"
 fi
 fuzz_seconds=${SOFTPLAN_FUZZ_SECONDS:-30}
 if [ "$fuzz_seconds" != "0" ]; then
   bash scripts/fuzz.sh "$fuzz_seconds"
+  stage_done "fuzzing"
 fi
 # ThreadSanitizer over the thread-determinism tests only (tests/plan/thread_determinism_test.cpp:
 # runs in threads equal runs in sequence); OMPL and Boost are not instrumented (tests/tsan.supp).
@@ -36,6 +49,7 @@ if [ "${SOFTPLAN_TSAN:-1}" != "0" ]; then
   cmake --build --preset tsan
   TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:suppressions=$PWD/tests/tsan.supp} \
     build-tsan/bin/thread_determinism_tests
+  stage_done "ThreadSanitizer"
 fi
 if [ "${1:-}" != "--no-asan" ]; then
   # halt_on_error keeps a first report from being buried; detect_leaks stays on.
@@ -43,4 +57,5 @@ if [ "${1:-}" != "--no-asan" ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}
   run_suite ci-asan
+  stage_done "the ASan+UBSan build and suite"
 fi

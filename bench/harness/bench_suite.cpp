@@ -26,6 +26,7 @@
 #include "harness/bench_kinodynamic.hpp"
 #include "harness/bench_soft.hpp"
 #include "harness/bench_sweep.hpp"
+#include "harness/bench_tet.hpp"
 #include "harness/bench_view.hpp"
 #include "harness/data_directory.hpp"
 #include "harness/planning_matrix.hpp"
@@ -862,6 +863,11 @@ void implicit_section(Bench& bench) {
                  [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void tet_section(Bench& bench) {
+  bench_tet(bench.options().quick, bench.budget(),
+            [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
   static const std::vector<Section> all{
@@ -873,7 +879,7 @@ const std::vector<Section>& sections() {
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
-      {"soft", soft_section}};
+      {"soft", soft_section},         {"tet", tet_section}};
   return all;
 }
 

@@ -160,8 +160,8 @@ ColourBarBox colour_bar_box(int image_width, int image_height) {
   return box;
 }
 
-void draw_colour_bar(Image& image, double strain_limit, double current_strain,
-                     const TextFace* text) {
+void draw_colour_bar(Image& image, double strain_limit, double current_strain, const TextFace* text,
+                     StrainMeasure measure) {
   const ColourBarBox box = colour_bar_box(image.width, image.height);
   const int bottom = box.y_top + box.height;  // one past the last row
   // A white border so the bar reads on any background.
@@ -188,16 +188,18 @@ void draw_colour_bar(Image& image, double strain_limit, double current_strain,
   tick(0.0, "0");
   tick(0.5, short_number(0.5 * strain_limit));
   tick(1.0, short_number(strain_limit));
-  const std::string title = "strain";
+  const std::string title = strain_title(measure);
   text->draw(image, box.x + box.width / 2 - text->advance(title) / 2,
              box.y_top - text->descent() - 4, title, kInk);
 }
 
-std::string hud_text(double time, const FrameStatus& status, double strain_limit) {
+std::string hud_text(double time, const FrameStatus& status, double strain_limit,
+                     StrainMeasure measure) {
   std::string line = "t " + fixed(time, 2) + " s";
   if (std::isfinite(status.volume_ratio)) line += "   V/V0 " + fixed(status.volume_ratio, 3);
   if (std::isfinite(status.max_strain))
-    line += "   strain " + fixed(status.max_strain, 3) + " / " + short_number(strain_limit);
+    line += std::string("   ") + strain_title(measure) + " " + fixed(status.max_strain, 3) + " / " +
+            short_number(strain_limit);
   if (status.replans >= 0) line += "   replans " + std::to_string(status.replans);
   if (status.segment_from >= 0 && status.segment_to >= 0)
     line += std::string(status.returning ? "   returning " : "   segment ") +
@@ -206,16 +208,17 @@ std::string hud_text(double time, const FrameStatus& status, double strain_limit
 }
 
 void draw_hud(Image& image, double time, const FrameStatus& status, double strain_limit,
-              const TextFace& text) {
-  const std::string line = hud_text(time, status, strain_limit);
+              const TextFace& text, StrainMeasure measure) {
+  const std::string line = hud_text(time, status, strain_limit, measure);
   const int margin = std::max(3, text.ascent() / 3);
   const int band = text.ascent() + text.descent() + 2 * margin;
   fill(image, 0, 0, std::min(image.width, text.advance(line) + 3 * margin), band, kPaper, 0.75F);
   text.draw(image, margin, margin + text.ascent(), line, kInk);
 }
 
-FrameAnnotator::FrameAnnotator(double strain_limit, int image_height, const std::string& font_path)
-    : strain_limit_(strain_limit > 0.0 ? strain_limit : 1.0) {
+FrameAnnotator::FrameAnnotator(double strain_limit, int image_height, const std::string& font_path,
+                               StrainMeasure measure)
+    : strain_limit_(strain_limit > 0.0 ? strain_limit : 1.0), measure_(measure) {
   Result<TextFace> face = TextFace::load(std::max(11, image_height / 32), font_path);
   if (face.ok()) {
     text_ = std::make_unique<TextFace>(std::move(face).value());
@@ -225,8 +228,8 @@ FrameAnnotator::FrameAnnotator(double strain_limit, int image_height, const std:
 }
 
 void FrameAnnotator::annotate(Image& image, double time, const FrameStatus& status) const {
-  draw_colour_bar(image, strain_limit_, status.max_strain, text_.get());
-  if (text_) draw_hud(image, time, status, strain_limit_, *text_);
+  draw_colour_bar(image, strain_limit_, status.max_strain, text_.get(), measure_);
+  if (text_) draw_hud(image, time, status, strain_limit_, *text_, measure_);
 }
 
 }  // namespace softplan::render

@@ -56,4 +56,37 @@ std::vector<double> node_strain_from_springs(std::span<const Edge> springs,
   return node;
 }
 
+StrainMeasure strain_measure_of(const Scene& scene) {
+  return scene.body.material ? StrainMeasure::kPrincipal : StrainMeasure::kSpring;
+}
+
+double strain_limit_of(const Scene& scene) {
+  return strain_measure_of(scene) == StrainMeasure::kPrincipal
+             ? scene.constraints.max_principal_strain
+             : scene.constraints.max_spring_strain;
+}
+
+const char* strain_title(StrainMeasure measure) {
+  return measure == StrainMeasure::kPrincipal ? "principal strain" : "strain";
+}
+
+std::vector<double> node_strain_from_faces(std::span<const Face> faces,
+                                           std::span<const double> face_strain,
+                                           std::size_t node_count) {
+  std::vector<double> node(node_count, 0.0);
+  std::vector<bool> touched(node_count, false);
+  const std::size_t n = std::min(faces.size(), face_strain.size());
+  for (std::size_t f = 0; f < n; ++f) {
+    for (const std::int32_t v : faces[f]) {
+      if (v < 0 || static_cast<std::size_t>(v) >= node_count) continue;
+      const auto i = static_cast<std::size_t>(v);
+      // A NaN stays visible: std::max would drop it in favour of a finite neighbour.
+      const bool worse = !touched[i] || std::isnan(face_strain[f]) || face_strain[f] > node[i];
+      if (worse && !std::isnan(node[i])) node[i] = face_strain[f];
+      touched[i] = true;
+    }
+  }
+  return node;
+}
+
 }  // namespace softplan::render

@@ -23,8 +23,9 @@ static_assert(std::endian::native == std::endian::little,
               "the frame log is written in the host's byte order, which must be little-endian");
 
 constexpr char kMagic[8] = {'S', 'P', 'F', 'R', 'A', 'M', 'E', 'S'};
-constexpr std::uint32_t kVersion = 2;
-constexpr std::uint32_t kFirstVersion = 1;  // no soft obstacles
+constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kFirstVersion = 1;      // no soft obstacles
+constexpr std::uint32_t kObstaclesVersion = 2;  // soft obstacles, spring strain
 constexpr std::uint8_t kFrameTag = 'F';
 constexpr std::uint8_t kOverlayTag = 'O';
 constexpr std::uint8_t kStatusTag = 'S';
@@ -299,7 +300,12 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
   append_bytes(out, kMagic, sizeof kMagic);
   // A world without soft obstacles is logged as version 1, byte for byte as before them, so that
   // every reader of that layout keeps reading it.
-  const std::uint32_t version = writer.header_.soft_obstacles.empty() ? kFirstVersion : kVersion;
+  // Likewise a pressure body is logged as version 2 at most: only a volumetric body's principal
+  // strain needs version 3.
+  const bool principal = writer.header_.strain_measure == StrainMeasure::kPrincipal;
+  const std::uint32_t version = principal                               ? kVersion
+                                : writer.header_.soft_obstacles.empty() ? kFirstVersion
+                                                                        : kObstaclesVersion;
   append(out, version);
   append_u32(out, writer.header_.scene_path.size());
   append_bytes(out, writer.header_.scene_path.data(), writer.header_.scene_path.size());
@@ -316,6 +322,7 @@ Result<FrameLogWriter> FrameLogWriter::create(const std::string& path, FrameLogH
       append_faces(out, body.faces);
     }
   }
+  if (version >= 3) append(out, static_cast<std::uint8_t>(writer.header_.strain_measure));
   writer.header_.version = version;
   writer.put(out.data(), out.size());
   if (!writer.error_.empty()) return log_error(path, writer.error_);
@@ -506,7 +513,7 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   if (!reader.read_exact(&version, sizeof version) || version < kFirstVersion ||
       version > kVersion) {
     return log_error(path, "frame log version " + std::to_string(version) +
-                               " is not supported (this build reads versions 1 and 2)");
+                               " is not supported (this build reads versions 1 to 3)");
   }
   reader.header_.version = version;
   FrameLogHeader& h = reader.header_;
@@ -546,6 +553,15 @@ Result<FrameLogReader> FrameLogReader::open(const std::string& path) {
   if (std::optional<Diagnostic> bad = check_rates(path, h)) return *bad;
   if (version >= 2) {
     if (std::optional<Diagnostic> bad = reader.read_soft_obstacles()) return *bad;
+  }
+  if (version >= 3) {
+    std::uint8_t measure = 0;
+    if (!reader.read_exact(&measure, sizeof measure)) return cut_short();
+    if (measure > static_cast<std::uint8_t>(StrainMeasure::kPrincipal)) {
+      return log_error(path, "frame log header is corrupt: strain measure " +
+                                 std::to_string(measure) + " (0 spring, 1 principal)");
+    }
+    h.strain_measure = static_cast<StrainMeasure>(measure);
   }
   return reader;
 }

@@ -55,8 +55,9 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
     rec->png_dir_ = png_dir.string();
     rec->summary_.png_dir = rec->png_dir_;
     if (options.annotate) {
-      rec->annotator_ = std::make_unique<FrameAnnotator>(
-          scene.constraints.max_spring_strain, rec->renderer_->height(), options.font_path);
+      rec->annotator_ =
+          std::make_unique<FrameAnnotator>(strain_limit_of(scene), rec->renderer_->height(),
+                                           options.font_path, strain_measure_of(scene));
       rec->summary_.note = rec->annotator_->note();
     }
   }
@@ -64,7 +65,8 @@ Result<std::unique_ptr<FrameRecorder>> FrameRecorder::create(const Scene& scene,
     FrameLogHeader header;
     header.scene_path = scene.source_path;
     header.fps = fps;
-    header.strain_limit = scene.constraints.max_spring_strain;
+    header.strain_limit = strain_limit_of(scene);
+    header.strain_measure = strain_measure_of(scene);
     header.node_count = static_cast<std::uint32_t>(node_count);
     header.faces.assign(faces.begin(), faces.end());
     header.soft_obstacles = options.soft_obstacles;

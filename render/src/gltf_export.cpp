@@ -243,6 +243,17 @@ void add_body(GltfBuilder& b, tinygltf::Model& model, const FrameLogHeader& head
   robot.positions = [](const LoggedFrame& f) -> const std::vector<Vec3>& { return f.positions; };
   robot.strain = [](const LoggedFrame& f) -> const std::vector<double>& { return f.node_strain; };
   add_animated_body(b, model, robot, frames, limit, times_id);
+  if (header.strain_measure == StrainMeasure::kPrincipal) {
+    // A volumetric body: COLOR_0 is per vertex, each boundary node at the largest principal strain
+    // of the elements its faces bound; the extras say so for the page and other readers.
+    for (tinygltf::Mesh& mesh : model.meshes) {
+      if (mesh.name != robot.name) continue;
+      tinygltf::Value::Object extras = mesh.extras.Get<tinygltf::Value::Object>();
+      extras["softplan_strain_measure"] =
+          tinygltf::Value(std::string(strain_title(header.strain_measure)));
+      mesh.extras = tinygltf::Value(extras);
+    }
+  }
   // Each soft obstacle its own animated mesh, on the body's colour map and limit.
   for (std::size_t k = 0; k < header.soft_obstacles.size(); ++k) {
     AnimatedBody obstacle;

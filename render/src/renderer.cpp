@@ -15,6 +15,7 @@
 
 #include "gl_api.hpp"
 #include "scene_geometry.hpp"
+#include "softplan/render/colormap.hpp"
 
 namespace softplan::render {
 
@@ -711,7 +712,7 @@ Result<Renderer> Renderer::create(GlContext& context, const Scene& scene, Render
   const double aspect = static_cast<double>(context.width()) / context.height();
   if (std::vector<Diagnostic> problems = impl->place_camera(scene, aspect); !problems.empty())
     return Result<Renderer>::failure(std::move(problems));
-  impl->strain_limit = scene.constraints.max_spring_strain;
+  impl->strain_limit = strain_limit_of(scene);
   impl->scene_box = scene.world.bounds;
   const double diagonal = norm(scene.world.bounds.max - scene.world.bounds.min);
   impl->milestone_radius =

@@ -193,6 +193,16 @@ int write_video(const RenderArgs& args, const std::string& out_dir, double fps) 
   return to_int(ExitCode::kSuccess);
 }
 
+// Colours follow the limit the run was made with, even if the scene file changed since: the
+// spring strain limit, or a volumetric body's principal strain limit.
+void apply_logged_limit(const render::FrameLogHeader& header, Scene& scene) {
+  if (header.strain_measure == render::StrainMeasure::kPrincipal) {
+    scene.constraints.max_principal_strain = header.strain_limit;
+  } else {
+    scene.constraints.max_spring_strain = header.strain_limit;
+  }
+}
+
 int run_render(const RenderArgs& args) {
   namespace fs = std::filesystem;
   if (std::optional<Diagnostic> bad = check_run_dir(args.run_dir)) {
@@ -206,8 +216,7 @@ int run_render(const RenderArgs& args) {
   std::optional<Scene> loaded = load_logged_scene(header.scene_path, args.scene_path, "render");
   if (!loaded) return to_int(ExitCode::kBadInput);
   Scene& scene = *loaded;
-  // Colours follow the limit the run was made with, even if the scene file changed since.
-  scene.constraints.max_spring_strain = header.strain_limit;
+  apply_logged_limit(header, scene);
   if (args.width > 0) scene.render.width = args.width;
   if (args.height > 0) scene.render.height = args.height;
   apply_camera_flags(args, scene.render.camera);

@@ -79,9 +79,22 @@ std::string soft_obstacles_line(const Scene& scene) {
   return "  soft obstacles: " + std::to_string(scene.soft_obstacles.size()) + " (" + items + ")";
 }
 
+// ", volumetric: 1296 tets, neo_hookean, E 3e+04 Pa, nu 0.45, density 1000 kg/m^3" for a
+// volumetric body; nothing for a pressure body (its line is as it always was).
+std::string volumetric_text(const BodySettings& body) {
+  if (!body.material) return {};
+  const MaterialSettings& m = *body.material;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ", volumetric: %zu tets, %s, E %g Pa, nu %g, density %g kg/m^3",
+                body.tet_mesh.tets.size(), std::string(kElasticModels.name(m.model)).c_str(),
+                m.youngs_modulus, m.poisson_ratio, m.density);
+  return buf;
+}
+
 void print_summary(const std::string& path, const Scene& scene) {
-  std::printf("%s: valid (%zu obstacles, %zu body nodes%s)\n", path.c_str(), scene.obstacles.size(),
-              scene.body.mesh.vertices.size(), scene.task ? ", with task" : "");
+  std::printf("%s: valid (%zu obstacles, %zu body nodes%s%s)\n", path.c_str(),
+              scene.obstacles.size(), scene.body.mesh.vertices.size(),
+              volumetric_text(scene.body).c_str(), scene.task ? ", with task" : "");
   if (!scene.soft_obstacles.empty()) std::printf("%s\n", soft_obstacles_line(scene).c_str());
   // What each mesh obstacle turned out to be, and what was repaired on the way.
   for (const Obstacle& o : scene.obstacles) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "plan/roadmap.hpp"
+#include "run/surface_strain.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/render/colormap.hpp"
 #include "softplan/render/video.hpp"
@@ -66,6 +67,14 @@ std::vector<double> node_strain_of(const SoftBodyModel& model, std::span<const V
   return render::node_strain_from_springs(edges, strain, x.size());
 }
 
+std::vector<double> volumetric_node_strain(const SoftBodyModel& model, std::span<const Vec3> x,
+                                           double& max_strain) {
+  const run::SurfaceStrain strain = run::surface_strain(model, x);
+  max_strain = strain.element.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                      : strain.reading.max_principal_strain;
+  return render::node_strain_from_faces(model.faces, strain.face, model.node_count());
+}
+
 Result<std::unique_ptr<RunFrames>> RunFrames::create(const run::RunContext& context,
                                                      const std::string& out_dir,
                                                      const FrameOptions& options) {
@@ -114,20 +123,25 @@ void RunFrames::on_step(const run::StepRecord& record) {
 }
 
 void RunFrames::record_frame(const run::StepRecord& record, const render::RoadmapOverlay* overlay) {
-  // Strain (L − L0)/L0 per spring, the measure the material monitor judges.
   const Simulator& sim = *record.sim;
   const std::span<const Vec3> x = sim.positions();
-  const std::vector<Spring>& springs = sim.model().springs;
-  for (std::size_t k = 0; k < springs.size(); ++k) {
-    spring_strain_[k] =
-        (norm(x[springs[k].i] - x[springs[k].j]) - springs[k].rest_length) / springs[k].rest_length;
-  }
-  const std::vector<double> node_strain =
-      render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
-  taken_ = true;
   render::FrameStatus status;
   status.volume_ratio = record.volume_ratio;
   status.max_strain = record.max_spring_strain;
+  std::vector<double> node_strain;
+  if (sim.model().volumetric()) {
+    node_strain = volumetric_node_strain(sim.model(), x, status.max_strain);
+  } else {
+    // Strain (L − L0)/L0 per spring, the measure the material monitor judges.
+    const std::vector<Spring>& springs = sim.model().springs;
+    for (std::size_t k = 0; k < springs.size(); ++k) {
+      spring_strain_[k] = (norm(x[springs[k].i] - x[springs[k].j]) - springs[k].rest_length) /
+                          springs[k].rest_length;
+    }
+    node_strain =
+        render::node_strain_from_springs(springs_, spring_strain_, sim.model().node_count());
+  }
+  taken_ = true;
   if (record.sim != nullptr) status.world_time = record.sim->time();
   if (record.plan.roadmap != nullptr) {  // a planning run, once it has planned
     status.replans = record.replans;

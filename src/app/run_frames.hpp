@@ -35,6 +35,13 @@ struct FrameOptions {
 // the model): what the frames colour a soft obstacle by.
 std::vector<double> node_strain_of(const SoftBodyModel& model, std::span<const Vec3> x);
 
+// A volumetric body's node strain at positions x: each element's max principal strain on the
+// boundary faces it bounds (run::surface_strain), each node the largest of its faces'
+// (render::node_strain_from_faces). `max_strain` becomes the largest element strain (what the
+// heads-up line and the colour bar's marker show; NaN when x does not match the model).
+std::vector<double> volumetric_node_strain(const SoftBodyModel& model, std::span<const Vec3> x,
+                                           double& max_strain);
+
 // An observer of the run: a frame is due when the run clock (StepRecord::time, which a snapshot
 // restore does not rewind) reaches the next multiple of 1/fps, so a run of T simulated seconds
 // has floor(T·fps) + 1 frames whatever the planner did. In a planning run the first frame waits for

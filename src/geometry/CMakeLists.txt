@@ -28,6 +28,15 @@ add_library(softplan_geometry STATIC
   closest_point.cpp
   triangle_bvh.cpp
   body_rotation.cpp
+  tet_topology.cpp
+  tet_generators.cpp
+  tet_io.cpp
+  tet_io_text.cpp
+  tet_io_tetgen.cpp
+  tet_io_msh.cpp
+  tet_io_vtk.cpp
+  tet_io_vtu.cpp
+  tet_validation.cpp
 )
 target_link_libraries(softplan_geometry PUBLIC softplan_base
   PRIVATE softplan_warnings tinyobjloader::tinyobjloader_double assimp::assimp Eigen3::Eigen

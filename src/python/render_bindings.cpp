@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "python/bindings.hpp"
+#include "run/surface_strain.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/render/camera.hpp"
 #include "softplan/render/colormap.hpp"
@@ -56,8 +57,13 @@ std::optional<render::Camera> parse_camera(const Scene& scene, const py::object&
   return out;
 }
 
-// Node strain per node from the springs: RunFrames::record_frame's measure.
+// Node strain per node from the springs, or for a volumetric body from its elements' principal
+// strain on the boundary faces: RunFrames::record_frame's measure.
 std::vector<double> node_strain(const SoftBodyModel& model, std::span<const Vec3> x) {
+  if (model.volumetric()) {
+    const run::SurfaceStrain strain = run::surface_strain(model, x);
+    return render::node_strain_from_faces(model.faces, strain.face, x.size());
+  }
   std::vector<Edge> springs;
   std::vector<double> strain;
   springs.reserve(model.springs.size());

@@ -223,7 +223,20 @@ py::dict limits_dict(const Scene& s) {
   py::dict d;
   d["max_spring_strain"] = s.constraints.max_spring_strain;
   d["min_volume_ratio"] = s.constraints.min_volume_ratio;
+  d["max_principal_strain"] = s.constraints.max_principal_strain;
+  d["min_element_volume_ratio"] = s.constraints.min_element_volume_ratio;
   return d;
+}
+
+// A volumetric body's `body.material` under its file keys.
+py::dict material_dict(const MaterialSettings& material) {
+  py::dict m;
+  m["model"] = std::string(kElasticModels.name(material.model));
+  m["youngs_modulus"] = material.youngs_modulus;
+  m["poisson_ratio"] = material.poisson_ratio;
+  m["density"] = material.density;
+  m["damping"] = material.damping;
+  return m;
 }
 
 // The scene's settings under their file keys (defaults filled in), SI units.
@@ -244,6 +257,7 @@ py::dict settings_dict(const Scene& s) {
   body["pressure_distribution"] = std::string(kPressureDistributions.name(b.pressure_distribution));
   body["friction"] = b.friction;
   body["restitution"] = b.restitution;
+  if (b.material) body["material"] = material_dict(*b.material);  // a volumetric body's only
   const PlannerSettings& p = s.planner;
   planner["type"] = std::string(kPlannerKinds.name(p.kind));
   planner["clearance"] = p.clearance;
@@ -399,7 +413,8 @@ void bind_scene(py::module_& m) {
           "type), nodes and position.")
       .def_property_readonly(
           "limits", [](const PyScene& s) { return limits_dict(s.scene); },
-          "The constraints: max_spring_strain and min_volume_ratio.")
+          "The constraints: max_spring_strain, min_volume_ratio, max_principal_strain and "
+          "min_element_volume_ratio (the last two apply to volumetric bodies).")
       .def_property_readonly("overrides", &override_pairs,
                              "The overrides applied so far, as (key, YAML text) pairs, in order.")
       .def_property_readonly(

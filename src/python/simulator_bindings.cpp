@@ -3,12 +3,14 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <stdexcept>
 
 #include "python/bindings.hpp"
+#include "run/surface_strain.hpp"
 #include "sim/material_monitor.hpp"
 #include "sim/soft_body_model.hpp"
 #include "softplan/base/result.hpp"
@@ -179,6 +181,20 @@ double time_steps_in_cpp(const PyScene& scene, const std::string& backend, std::
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+py::array_t<double> double_array(const std::vector<double>& values) {
+  py::array_t<double> out(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
+}
+
+// The element each surface triangle bounds, (F,) int32; empty for a pressure body.
+py::array_t<std::int32_t> face_tets(const PySimulator& s) {
+  const std::vector<std::int32_t>& tets = s.sim().model().face_tets;
+  py::array_t<std::int32_t> out(static_cast<py::ssize_t>(tets.size()));
+  std::copy(tets.begin(), tets.end(), out.mutable_data());
+  return out;
+}
+
 }  // namespace
 
 // long: one chained definition of the Simulator class, a line or two per documented property
@@ -234,7 +250,25 @@ void bind_simulator(py::module_& m) {
                 a(static_cast<py::ssize_t>(f), k) = faces[f][static_cast<std::size_t>(k)];
             return out;
           },
-          "The surface triangles, (F, 3) int32 node indices, counter-clockwise from outside.")
+          "The surface triangles, (F, 3) int32 node indices, counter-clockwise from outside "
+          "(a volumetric body: its boundary faces).")
+      .def_property_readonly("face_tets", &face_tets,
+                             "A volumetric body's element each surface triangle bounds, (F,) "
+                             "int32 (empty for a pressure body).")
+      .def_property_readonly(
+          "element_strain",
+          [](const PySimulator& s) {
+            return double_array(run::surface_strain(s.sim().model(), s.sim().positions()).element);
+          },
+          "A volumetric body's max principal strain max |sigma - 1| per element, (T,) float64, "
+          "as the strain limit judges it (empty for a pressure body).")
+      .def_property_readonly(
+          "face_strain",
+          [](const PySimulator& s) {
+            return double_array(run::surface_strain(s.sim().model(), s.sim().positions()).face);
+          },
+          "The strain each surface triangle is coloured by, (F,) float64: its element's "
+          "element_strain (empty for a pressure body).")
       .def_property_readonly(
           "centroid",
           [](const PySimulator& s) {

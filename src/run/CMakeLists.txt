@@ -18,6 +18,7 @@ add_library(softplan_run STATIC
   run_outputs.cpp
   node_record.cpp
   build_facts.cpp
+  surface_strain.cpp
 )
 target_link_libraries(softplan_run PUBLIC softplan_plan softplan_follow softplan_sim
   PRIVATE softplan_warnings nlohmann_json::nlohmann_json)

@@ -41,7 +41,7 @@ KinodynamicProblem make_problem(const RunContext& context) {
   p.obstacles = watch.obstacles;
   p.moving = watch.moving;
   p.goal = goal_spec(*scene.task);
-  p.limits = {scene.constraints.max_spring_strain, scene.constraints.min_volume_ratio};
+  p.limits = material_limits(scene.constraints);
   p.penetration_margin = watch.margin;
   p.bounds = scene.world.bounds;
   p.dt = scene.simulation.dt;
@@ -154,8 +154,7 @@ class KinodynamicRun {
     Replay replay;
     const SoftBodyModel& model = sim_.model();
     const double dt = scene_.simulation.dt;
-    const MaterialLimits limits{scene_.constraints.max_spring_strain,
-                                scene_.constraints.min_volume_ratio};
+    const MaterialLimits limits = material_limits(scene_.constraints);
     const auto deadline = context_.wall_deadline(t0_);
     std::vector<Vec3> forces(model.node_count());
     const StepWatch watch = step_watch(context_);

@@ -50,6 +50,10 @@ BrokenConstraint failure_name(SegmentOutcome outcome, MaterialViolation v) {
       return BrokenConstraint::kSoftObstacleStrain;
     case MaterialViolation::kSoftObstacleVolume:
       return BrokenConstraint::kSoftObstacleVolume;
+    case MaterialViolation::kPrincipalStrain:
+      return BrokenConstraint::kMaxPrincipalStrain;
+    case MaterialViolation::kElementVolume:
+      return BrokenConstraint::kMinElementVolumeRatio;
     case MaterialViolation::kVolumeLoss:
     case MaterialViolation::kNone:
       break;
@@ -120,7 +124,7 @@ class PlanningLoop {
     report_.trace.sampler = scene_.planner.sampler;
     if (!context.moving_obstacles().empty())
       report_.moving = MovingObstacleTrace{scene_.planner.moving_obstacles};
-    limits_.material = {scene_.constraints.max_spring_strain, scene_.constraints.min_volume_ratio};
+    limits_.material = material_limits(scene_.constraints);
     limits_.stall_time = scene_.follower.stall_time;
     limits_.assist_force = scene_.follower.force;
     limits_.stall_distance = scene_.follower.stall_distance;
@@ -493,6 +497,12 @@ class PlanningLoop {
     } else if (r.violation == MaterialViolation::kSoftObstacleStrain ||
                r.violation == MaterialViolation::kSoftObstacleVolume) {
       describe_world_damage(r, failed);
+    } else if (r.violation == MaterialViolation::kPrincipalStrain) {
+      failed.value = r.reading.max_principal_strain;
+      failed.limit = limits_.material.max_principal_strain;
+    } else if (r.violation == MaterialViolation::kElementVolume) {
+      failed.value = r.reading.min_element_volume_ratio;
+      failed.limit = limits_.material.min_element_volume_ratio;
     } else {
       const bool strain = r.violation == MaterialViolation::kSpringStrain;
       failed.value = strain ? r.reading.max_spring_strain : r.reading.volume_ratio;
@@ -642,6 +652,8 @@ class PlanningLoop {
       if (e.constraint == BrokenConstraint::kTunnelled) ++f.removed_tunnelled;
       if (e.constraint == BrokenConstraint::kSoftObstacleStrain) ++f.removed_soft_obstacle_strain;
       if (e.constraint == BrokenConstraint::kSoftObstacleVolume) ++f.removed_soft_obstacle_volume;
+      if (e.constraint == BrokenConstraint::kMaxPrincipalStrain) ++f.removed_principal_strain;
+      if (e.constraint == BrokenConstraint::kMinElementVolumeRatio) ++f.removed_element_volume;
       if (!e.soft_obstacle.empty() &&
           std::find(f.damaged_soft_obstacles.begin(), f.damaged_soft_obstacles.end(),
                     e.soft_obstacle) == f.damaged_soft_obstacles.end())

@@ -206,6 +206,25 @@ json solver_json(const RunResult& r) {
   return j;
 }
 
+// A volumetric body's worst element: its value and where (element, its centroid, the run clock).
+json element_extreme_json(const RunStats::ElementExtreme& e) {
+  return {{"value", finite_or_null(e.value)},
+          {"where",
+           {{"element", e.element},
+            {"position", vec3_json(e.where)},
+            {"time", finite_or_null(e.time)}}}};
+}
+
+// What kind of body ran; a volumetric body's element extremes beside it.
+json body_json(const RunResult& r) {
+  if (r.elements == 0)
+    return {{"kind", kReportBodyKinds.name(ReportBodyKind::kPressure)}, {"elements", 0}};
+  return {{"kind", kReportBodyKinds.name(ReportBodyKind::kVolumetric)},
+          {"elements", r.elements},
+          {"max_principal_strain", element_extreme_json(r.stats.max_principal_strain)},
+          {"min_element_volume_ratio", element_extreme_json(r.stats.min_element_volume_ratio)}};
+}
+
 }  // namespace
 
 std::string report_json(const RunResult& r) {
@@ -232,6 +251,7 @@ std::string report_json(const RunResult& r) {
   j["stable_dt"] = r.dt_auto ? finite_or_null(r.stable_dt) : json(nullptr);
   j["omega_max"] = r.dt_auto ? finite_or_null(r.omega_max) : json(nullptr);
   j["nodes"] = r.nodes;
+  j["body"] = body_json(r);
   j["simulated_seconds"] = finite_or_null(r.stats.sim_seconds);
   j["wall_seconds"] = finite_or_null(r.stats.wall_seconds);
   j["final_volume_ratio"] = finite_or_null(r.stats.final_volume_ratio);
@@ -252,6 +272,11 @@ std::string report_json(const RunResult& r) {
   j["soft_obstacles"] = soft_obstacles_json(r.stats.soft_obstacles);  // [] in a rigid world
   if (r.planning) {
     add_planning(*r.planning, j);
+    if (r.elements > 0) {  // a pressure body has no elements to limit
+      j["limits"]["max_principal_strain"] = finite_or_null(r.planning->limits.max_principal_strain);
+      j["limits"]["min_element_volume_ratio"] =
+          finite_or_null(r.planning->limits.min_element_volume_ratio);
+    }
     if (r.failure) j["failure"] = failure_json(*r.failure);  // only a run that did not succeed
   }
   // Names come from files and may hold any bytes: invalid UTF-8 is replaced, never thrown.

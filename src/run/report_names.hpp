@@ -30,7 +30,9 @@ inline constexpr EnumName<BrokenConstraint> kBrokenConstraintNames[] = {
     {"stall", BrokenConstraint::kStall},
     {"tunnelled", BrokenConstraint::kTunnelled},
     {"soft_obstacle_strain", BrokenConstraint::kSoftObstacleStrain},
-    {"soft_obstacle_volume", BrokenConstraint::kSoftObstacleVolume}};
+    {"soft_obstacle_volume", BrokenConstraint::kSoftObstacleVolume},
+    {"max_principal_strain", BrokenConstraint::kMaxPrincipalStrain},
+    {"min_element_volume_ratio", BrokenConstraint::kMinElementVolumeRatio}};
 // Lookup of kBrokenConstraintNames.
 inline constexpr EnumTable<BrokenConstraint> kBrokenConstraints{kBrokenConstraintNames};
 
@@ -78,5 +80,11 @@ enum class ReportStatus { kOk, kUnstable };
 inline constexpr EnumName<ReportStatus> kReportStatusNames[] = {
     {"ok", ReportStatus::kOk}, {"unstable", ReportStatus::kUnstable}};
 inline constexpr EnumTable<ReportStatus> kReportStatuses{kReportStatusNames};
+
+// report.json `body.kind`: a pressurised surface or a solid of tetrahedra.
+enum class ReportBodyKind { kPressure, kVolumetric };
+inline constexpr EnumName<ReportBodyKind> kReportBodyKindNames[] = {
+    {"pressure", ReportBodyKind::kPressure}, {"volumetric", ReportBodyKind::kVolumetric}};
+inline constexpr EnumTable<ReportBodyKind> kReportBodyKinds{kReportBodyKindNames};
 
 }  // namespace softplan::run

@@ -52,6 +52,10 @@ int FailureReport::failures_for(BrokenConstraint c) const {
       return removed_soft_obstacle_strain;
     case BrokenConstraint::kSoftObstacleVolume:
       return removed_soft_obstacle_volume;
+    case BrokenConstraint::kMaxPrincipalStrain:
+      return removed_principal_strain;
+    case BrokenConstraint::kMinElementVolumeRatio:
+      return removed_element_volume;
   }
   return 0;
 }

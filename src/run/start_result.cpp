@@ -23,6 +23,7 @@ RunResult start_result(const RunContext& context) {
     result.omega_max = e->omega_max;
   }
   result.nodes = context.model().node_count();
+  result.elements = context.model().tets.size();
   result.seed = context.seed();
   result.warnings = context.warnings();
   return result;

@@ -48,6 +48,7 @@ void StepRecorder::record(const MaterialReading& reading, const SegmentInfo& seg
     }
   }
   world_extremes(reading);
+  if (sim.model().volumetric()) element_extremes(reading);
   r.soft_obstacles = world_states_;
   stats_.steps = r.index;
   if (last.substeps > 1) {
@@ -85,6 +86,37 @@ void StepRecorder::record(const SegmentInfo& segment, const PlanView& plan) {
   previous_step_ = sim.step_count();
   previous_time_ = sim.time();
   record(reading, segment, plan);
+}
+
+namespace {
+
+// The centroid of `element`'s four corners now (m).
+Vec3 element_centroid(const Simulator& sim, std::int32_t element) {
+  const std::span<const Vec3> x = sim.positions();
+  Vec3 sum;
+  for (const std::int32_t v : sim.model().tets[static_cast<std::size_t>(element)])
+    sum = sum + x[static_cast<std::size_t>(v)];
+  return sum * 0.25;
+}
+
+}  // namespace
+
+void StepRecorder::element_extremes(const MaterialReading& reading) {
+  const Simulator& sim = context_.simulator();
+  const double t = context_.clock().time;
+  RunStats::ElementExtreme& strain = stats_.max_principal_strain;
+  // `!(a <= b)` so that a NaN reading is kept rather than hidden.
+  if (reading.worst_element >= 0 &&
+      (strain.element < 0 || !(reading.max_principal_strain <= strain.value))) {
+    strain = {reading.max_principal_strain, reading.worst_element,
+              element_centroid(sim, reading.worst_element), t};
+  }
+  RunStats::ElementExtreme& volume = stats_.min_element_volume_ratio;
+  if (reading.smallest_element >= 0 &&
+      (volume.element < 0 || !(reading.min_element_volume_ratio >= volume.value))) {
+    volume = {reading.min_element_volume_ratio, reading.smallest_element,
+              element_centroid(sim, reading.smallest_element), t};
+  }
 }
 
 void StepRecorder::world_extremes(const MaterialReading& reading) {

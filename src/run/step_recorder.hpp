@@ -64,6 +64,9 @@ class StepRecorder {
   // Each soft obstacle's extremes (RunStats::soft_obstacles) with this state's readings.
   // Also fills world_states_.
   void world_extremes(const MaterialReading& reading);
+  // A volumetric body's worst elements (RunStats::max_principal_strain, min_element_volume_ratio)
+  // with this state's reading (the first reading sets them).
+  void element_extremes(const MaterialReading& reading);
 };
 
 }  // namespace softplan::run

@@ -11,6 +11,7 @@ add_library(softplan_scene STATIC
   read_obstacle_motion.cpp
   read_task.cpp
   read_body.cpp
+  read_solid_body.cpp
   read_soft_obstacles.cpp
   soft_obstacle_placement.cpp
   rest_overlap.cpp

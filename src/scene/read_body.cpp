@@ -12,6 +12,7 @@
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/mesh_validation.hpp"
+#include "geometry/tet_topology.hpp"
 #include "scene/scene_enums.hpp"
 #include "scene/scene_reading.hpp"
 #include "softplan/geometry/mat3.hpp"
@@ -19,14 +20,14 @@
 namespace softplan::scene_detail {
 namespace {
 
-constexpr std::array<std::string_view, 12> kBodyKeys{
+constexpr std::array<std::string_view, 13> kBodyKeys{
     "mesh",     "position",          "velocity",   "mass",          "stiffness",
     "damping",  "bending_stiffness", "gas_amount", "volume_method", "pressure_distribution",
-    "friction", "restitution"};
+    "friction", "restitution",       "material"};
 
 // Mesh keys written directly under `body` get a pointed message instead of a suggestion.
-constexpr std::array<std::string_view, 5> kBodyMeshMisplaced{"type", "level", "radius", "radii",
-                                                             "path"};
+constexpr std::array<std::string_view, 7> kBodyMeshMisplaced{"type", "level", "radius",    "radii",
+                                                             "path", "size",  "resolution"};
 
 const std::vector<std::string_view> kBodyMeshTypes = kBodyMeshKinds.names();
 const std::vector<std::string_view> kSoftMeshTypes = kSoftObstacleMeshKinds.names();
@@ -37,8 +38,12 @@ constexpr std::array<std::string_view, 3> kEllipsoidKeys{"type", "level", "radii
 
 constexpr std::array<std::string_view, 3> kObjMeshKeys{"type", "path", "scale"};
 
-constexpr std::array<std::string_view, 6> kAllBodyMeshKeys{"type",  "level", "radius",
-                                                           "radii", "path",  "scale"};
+constexpr std::array<std::string_view, 8> kAllBodyMeshKeys{"type", "level", "radius", "radii",
+                                                           "path", "scale", "size",   "resolution"};
+
+constexpr std::array<std::string_view, 3> kTetBoxKeys{"type", "size", "resolution"};
+
+constexpr std::array<std::string_view, 3> kTetBallKeys{"type", "radius", "level"};
 
 constexpr std::array<std::string_view, 3> kSheetKeys{"type", "size", "resolution"};
 
@@ -122,6 +127,12 @@ Names body_mesh_keys(BodyMeshKind kind) {
       return kObjMeshKeys;
     case BodyMeshKind::kSheet:
       return kSheetKeys;  // soft obstacles only (not in the body's type table)
+    case BodyMeshKind::kTetFile:
+      return kObjMeshKeys;
+    case BodyMeshKind::kTetBox:
+      return kTetBoxKeys;
+    case BodyMeshKind::kTetBall:
+      return kTetBallKeys;
   }
   return {};
 }
@@ -179,8 +190,37 @@ bool build_body_mesh(SceneReading& ctx, const MapReader& m, BodySettings& body, 
       if (ctx.sink.error_count() != errors_before) return false;
       mesh = make_sheet(body.sheet_width, body.sheet_height, body.sheet_resolution);
       return true;
+    case BodyMeshKind::kTetFile:  // volumetric: read_tet_body_mesh
+    case BodyMeshKind::kTetBox:
+    case BodyMeshKind::kTetBall:
+      break;
   }
   return false;
+}
+
+bool is_volumetric(BodyMeshKind kind) {
+  return kind == BodyMeshKind::kTetFile || kind == BodyMeshKind::kTetBox ||
+         kind == BodyMeshKind::kTetBall;
+}
+
+// A soft obstacle's mesh map naming a tetrahedral type: the name of that type, else nothing.
+std::optional<std::string_view> names_tet_type(const YAML::Node& node) {
+  if (!node.IsMap() || !node["type"].IsDefined() || !node["type"].IsScalar()) return std::nullopt;
+  const std::optional<BodyMeshKind> kind = kBodyMeshKinds.parse(node["type"].Scalar());
+  if (!kind || !is_volumetric(*kind)) return std::nullopt;
+  return kBodyMeshKinds.name(*kind);
+}
+
+// A volumetric body's tetrahedra, centred at their vertex centroid like every rest mesh, and its
+// surface: the boundary over the same vertices (for contact, placement checks and rendering).
+bool read_tet_body_mesh(SceneReading& ctx, const MapReader& m, BodySettings& body) {
+  TetMesh tets;
+  if (!build_tet_body_mesh(ctx, m, body, tets)) return false;
+  const Vec3 centre = vertex_centroid(tets.vertices);
+  for (Vec3& v : tets.vertices) v = v - centre;
+  body.mesh = tet_surface_mesh(tets);
+  body.tet_mesh = std::move(tets);
+  return true;
 }
 
 }  // namespace
@@ -194,6 +234,15 @@ bool read_body_mesh(SceneReading& ctx, const MapReader& b, BodySettings& body, B
             "body's mesh is one of " +
                 join_names(kBodyMeshTypes));
     return false;
+  }
+  if (role == BodyRole::kSoftObstacle) {
+    if (const std::optional<std::string_view> tet = names_tet_type(node)) {
+      const MapReader m = b.child("mesh", kAllSoftMeshKeys);
+      m.error("type", "mesh type `" + std::string(*tet) +
+                          "` is volumetric: a soft obstacle is a pressurised surface (one of " +
+                          join_names(kSoftMeshTypes) + "); only the body may be volumetric");
+      return false;
+    }
   }
   const MeshChoices choices = mesh_choices(role);
   const std::optional<std::size_t> type_index = body_mesh_type(node, choices.types);
@@ -211,6 +260,7 @@ bool read_body_mesh(SceneReading& ctx, const MapReader& b, BodySettings& body, B
                                   " (its keys: " + scene_detail::join_names(allowed) + ")");
   const bool absent = node.IsNull() && node.Mark().is_null();
   if (!absent && !m.is_map()) return false;  // reported by the reader
+  if (is_volumetric(body.mesh_kind)) return read_tet_body_mesh(ctx, m, body);
   TriMesh mesh;
   if (!build_body_mesh(ctx, m, body, mesh)) return false;
   // The rest mesh is stored centred; BodySettings::position places its vertex centroid.
@@ -260,7 +310,17 @@ void read_body(SceneReading& ctx, const MapReader& top) {
   ctx.body_position_where = ctx.scene.task ? ctx.task_start : b.location_of("position");
   ctx.body_position_key = ctx.scene.task ? "task.start" : "body.position";
   b.read_vec3("velocity", body.velocity);
-  read_body_material(b, body);
+  if (!is_volumetric(body.mesh_kind)) {
+    // A mesh that failed to read leaves the kind unknown: `material` is judged only beside one
+    // that was read.
+    if (ctx.body_mesh_ok) refuse_material(b, body);
+    read_body_material(b, body);
+    return;
+  }
+  read_solid_material(b, body);
+  // Informative only (the model lumps ρV/4 per corner): the total the density gives.
+  if (body.material && ctx.body_mesh_ok)
+    body.mass = body.material->density * tet_mesh_volume(body.tet_mesh);
 }
 
 }  // namespace softplan::scene_detail

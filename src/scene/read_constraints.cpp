@@ -7,7 +7,8 @@
 namespace softplan::scene_detail {
 namespace {
 
-constexpr std::array<std::string_view, 2> kConstraintKeys{"max_spring_strain", "min_volume_ratio"};
+constexpr std::array<std::string_view, 4> kConstraintKeys{
+    "max_spring_strain", "min_volume_ratio", "max_principal_strain", "min_element_volume_ratio"};
 
 }  // namespace
 
@@ -16,6 +17,9 @@ void read_constraints(SceneReading& ctx, const MapReader& top) {
   ConstraintSettings& s = ctx.scene.constraints;
   c.read_number("max_spring_strain", s.max_spring_strain, NumberRule::positive());
   c.read_number("min_volume_ratio", s.min_volume_ratio, NumberRule::open_closed(0.0, 1.0));
+  // Volumetric bodies' limits (a pressure body has no elements to break them).
+  c.read_number("max_principal_strain", s.max_principal_strain, NumberRule::positive());
+  c.read_number("min_element_volume_ratio", s.min_element_volume_ratio, NumberRule::open(0.0, 1.0));
 }
 
 }  // namespace softplan::scene_detail

@@ -21,12 +21,16 @@ inline constexpr EnumName<BodyMeshKind> kBodyMeshKindNames[] = {
     {"icosphere", BodyMeshKind::kIcosphere},
     {"ellipsoid", BodyMeshKind::kEllipsoid},
     {"obj", BodyMeshKind::kObj},
-    {"file", BodyMeshKind::kFile}};
+    {"file", BodyMeshKind::kFile},
+    {"tet_file", BodyMeshKind::kTetFile},
+    {"tet_box", BodyMeshKind::kTetBox},
+    {"tet_ball", BodyMeshKind::kTetBall}};
 /// BodyMeshKind <-> name, over the rows above (body.mesh.type).
 inline constexpr EnumTable<BodyMeshKind> kBodyMeshKinds{kBodyMeshKindNames};
 
 /// The scene-file spellings of a soft obstacle's mesh kinds: the values of
-/// soft_obstacles[i].mesh.type (the body's, and the open `sheet`).
+/// soft_obstacles[i].mesh.type (the body's surface types, and the open `sheet`; a soft obstacle
+/// is never volumetric).
 inline constexpr EnumName<BodyMeshKind> kSoftObstacleMeshKindNames[] = {
     {"icosphere", BodyMeshKind::kIcosphere},
     {"ellipsoid", BodyMeshKind::kEllipsoid},
@@ -139,5 +143,11 @@ inline constexpr EnumName<ContactMode> kContactModeNames[] = {
     {"contact", ContactMode::kContact}, {"repulsion", ContactMode::kRepulsion}};
 /// ContactMode <-> name, over the rows above (simulation.contact_mode).
 inline constexpr EnumTable<ContactMode> kContactModes{kContactModeNames};
+
+/// The scene-file spellings of ElasticModel: the values of body.material.model.
+inline constexpr EnumName<ElasticModel> kElasticModelNames[] = {
+    {"corotated", ElasticModel::kCorotated}, {"neo_hookean", ElasticModel::kNeoHookean}};
+/// ElasticModel <-> name, over the rows above (body.material.model).
+inline constexpr EnumTable<ElasticModel> kElasticModels{kElasticModelNames};
 
 }  // namespace softplan

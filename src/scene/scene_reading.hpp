@@ -108,6 +108,13 @@ void read_body(SceneReading& ctx, const MapReader& top);
 // has its own gas default).
 bool read_body_mesh(SceneReading& ctx, const MapReader& b, BodySettings& body, BodyRole role);
 void read_body_material(const MapReader& b, BodySettings& body);
+// A volumetric body (read_solid_body.cpp): its tetrahedra from the mesh map `m` (of type
+// body.mesh_kind, a tet kind; false after an error), uncentred; and, from the body map `b`,
+// `material` (required), friction and restitution, refusing the pressure body's keys.
+bool build_tet_body_mesh(SceneReading& ctx, const MapReader& m, BodySettings& body, TetMesh& out);
+void read_solid_material(const MapReader& b, BodySettings& body);
+// A pressure body's map `b` naming `material`: the located error saying it is for solids.
+void refuse_material(const MapReader& b, const BodySettings& body);
 // After the obstacles (names are unique among rigid and soft ones).
 void read_soft_obstacles(SceneReading& ctx, const MapReader& top);
 void read_planner(SceneReading& ctx, const MapReader& top);

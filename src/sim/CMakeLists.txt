@@ -9,8 +9,9 @@ add_library(softplan_sim_core STATIC
   measured_step.cpp
   unstable_status.cpp
   soft_penetration.cpp
+  element_strain.cpp
 )
-target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings)
+target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings Eigen3::Eigen)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 
 add_subdirectory(native)

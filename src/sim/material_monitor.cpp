@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/measures.hpp"
+#include "sim/element_strain.hpp"
 
 namespace softplan {
 
@@ -30,6 +31,13 @@ MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec
                        ? signed_volume(positions, model.faces)
                        : bounding_ellipsoid_volume(positions);
   reading.volume_ratio = model.rest_volume != 0.0 ? reading.volume / model.rest_volume : 0.0;
+  if (model.volumetric()) {
+    const ElementReading elements = measure_elements(model, positions);
+    reading.max_principal_strain = elements.max_principal_strain;
+    reading.worst_element = elements.worst_element;
+    reading.min_element_volume_ratio = elements.min_volume_ratio;
+    reading.smallest_element = elements.smallest_element;
+  }
   return reading;
 }
 
@@ -113,6 +121,14 @@ MaterialViolation check_material(const MaterialReading& reading, const MaterialL
     return MaterialViolation::kSpringStrain;
   }
   if (!(reading.volume_ratio >= limits.min_volume_ratio)) return MaterialViolation::kVolumeLoss;
+  if (reading.smallest_element >= 0 &&
+      !(reading.min_element_volume_ratio >= limits.min_element_volume_ratio)) {
+    return MaterialViolation::kElementVolume;
+  }
+  if (reading.worst_element >= 0 &&
+      !(reading.max_principal_strain <= limits.max_principal_strain)) {
+    return MaterialViolation::kPrincipalStrain;
+  }
   return MaterialViolation::kNone;
 }
 

@@ -45,6 +45,12 @@ struct MaterialReading {
   std::vector<SoftObstacleReading> soft_obstacles;
   // The first obstacle whose limits the step broke (check_soft_obstacles), -1: none.
   std::int32_t broken_obstacle = -1;
+  // A volumetric body's elements (measure_elements, sim/element_strain.hpp); the defaults (0, 1,
+  // -1) for a pressure body.
+  double max_principal_strain = 0.0;      // max over elements of |σ − 1|
+  std::int32_t worst_element = -1;        // index into model.tets
+  double min_element_volume_ratio = 1.0;  // min over elements of det F = V/V0
+  std::int32_t smallest_element = -1;     // index into model.tets
 };
 
 MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec3> positions);
@@ -52,6 +58,8 @@ MaterialReading measure_material(const SoftBodyModel& model, std::span<const Vec
 struct MaterialLimits {
   double max_spring_strain = 0.5;
   double min_volume_ratio = 0.5;
+  double max_principal_strain = 0.5;      // volumetric bodies only
+  double min_element_volume_ratio = 0.2;  // volumetric bodies only
 };
 
 // kTunnelled: a node passed through an obstacle in the step (reading.penetration.tunnelled).
@@ -63,11 +71,14 @@ enum class MaterialViolation {
   kVolumeLoss,
   kTunnelled,
   kSoftObstacleStrain,
-  kSoftObstacleVolume
+  kSoftObstacleVolume,
+  kPrincipalStrain,  // a volumetric body's element past max_principal_strain
+  kElementVolume     // a volumetric body's element below min_element_volume_ratio (or inverted)
 };
 
 // The first limit the reading breaks: tunnelling first (a body through a wall makes its strain
-// and volume meaningless), then strain, then volume.
+// and volume meaningless), then strain, then volume, then (volumetric bodies) an element's volume
+// ratio (an inverted element makes its strain meaningless), then principal strain.
 MaterialViolation check_material(const MaterialReading& reading, const MaterialLimits& limits);
 
 // The soft obstacle `model` at `positions` (SoftObstacleReading's definitions). An open mesh

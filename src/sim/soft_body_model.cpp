@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "geometry/measures.hpp"
+#include "geometry/tet_topology.hpp"
 #include "geometry/topology.hpp"
 #include "scene/soft_obstacle_placement.hpp"
 
@@ -30,7 +31,81 @@ std::vector<Spring> make_springs(const std::vector<Edge>& pairs, const std::vect
   return springs;
 }
 
+// The inverse of a 3×3 matrix by its adjugate; the caller has checked det ≠ 0.
+Mat3 inverse(const Mat3& m) {
+  const Vec3& a = m.rows[0];
+  const Vec3& b = m.rows[1];
+  const Vec3& c = m.rows[2];
+  const double det = dot(a, cross(b, c));
+  // Columns of the inverse are the cross products of the rows, over det (Cramer's rule).
+  const Vec3 c0 = cross(b, c) / det;
+  const Vec3 c1 = cross(c, a) / det;
+  const Vec3 c2 = cross(a, b) / det;
+  return Mat3{{Vec3{c0.x, c1.x, c2.x}, Vec3{c0.y, c1.y, c2.y}, Vec3{c0.z, c1.z, c2.z}}};
+}
+
+// Dm = [x1 − x0, x2 − x0, x3 − x0] as columns (Sifakis & Barbič 2012, "FEM simulation of 3D
+// deformable solids", §4.1).
+Mat3 shape_matrix(const std::vector<Vec3>& x, const Tet& t) {
+  const Vec3 e1 = x[static_cast<std::size_t>(t[1])] - x[static_cast<std::size_t>(t[0])];
+  const Vec3 e2 = x[static_cast<std::size_t>(t[2])] - x[static_cast<std::size_t>(t[0])];
+  const Vec3 e3 = x[static_cast<std::size_t>(t[3])] - x[static_cast<std::size_t>(t[0])];
+  return Mat3{{Vec3{e1.x, e2.x, e3.x}, Vec3{e1.y, e2.y, e3.y}, Vec3{e1.z, e2.z, e3.z}}};
+}
+
 }  // namespace
+
+SoftBodyModel build_volumetric_model(const TetMesh& rest, const BodySettings& body) {
+  const MaterialSettings material = body.material.value_or(MaterialSettings{});
+  SoftBodyModel model;
+  model.rest_positions = rest.vertices;
+  const TetBoundary boundary = tet_boundary(rest);
+  model.faces = boundary.faces;
+  model.face_tets = boundary.face_tets;
+  model.tets = rest.tets;
+  const std::size_t n = model.rest_positions.size();
+  model.masses.assign(n, 0.0);
+  model.rest_shape_inverse.reserve(rest.tets.size());
+  model.rest_tet_volumes.reserve(rest.tets.size());
+  for (const Tet& t : rest.tets) {
+    const Mat3 dm = shape_matrix(model.rest_positions, t);
+    const double volume =
+        dot(dm.transposed().rows[0], cross(dm.transposed().rows[1], dm.transposed().rows[2])) / 6.0;
+    model.rest_tet_volumes.push_back(volume);
+    model.rest_shape_inverse.push_back(inverse(dm));
+    // Lumped mass: a quarter of each element's ρV to each of its corners.
+    for (const std::int32_t v : t)
+      model.masses[static_cast<std::size_t>(v)] += material.density * volume / 4.0;
+  }
+  model.inverse_masses.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    model.inverse_masses[i] = model.masses[i] > 0.0 ? 1.0 / model.masses[i] : 0.0;
+    model.total_mass += model.masses[i];
+  }
+  model.incident_face_count.assign(n, 0);
+  for (const Face& f : model.faces) {
+    for (const std::int32_t v : f) ++model.incident_face_count[static_cast<std::size_t>(v)];
+  }
+  model.gas_amount = 0.0;
+  model.volume_method = VolumeMethod::kExact;
+  model.friction = body.friction;
+  model.restitution = body.restitution;
+  model.rest_volume = signed_volume(model.rest_positions, model.faces);
+  model.elastic_model = material.model;
+  model.youngs_modulus = material.youngs_modulus;
+  model.poisson_ratio = material.poisson_ratio;
+  model.density = material.density;
+  model.elastic_damping = material.damping;
+  const double e = material.youngs_modulus;
+  const double nu = material.poisson_ratio;
+  model.lame_mu = e / (2.0 * (1.0 + nu));
+  model.lame_lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  const Vec3 centre = vertex_centroid(model.rest_positions);
+  for (const Vec3& p : model.rest_positions) {
+    model.bounding_radius = std::max(model.bounding_radius, norm(p - centre));
+  }
+  return model;
+}
 
 SoftBodyModel build_soft_body_model(const TriMesh& rest_mesh, const BodySettings& body) {
   SoftBodyModel model;
@@ -74,6 +149,14 @@ Result<SoftBodyModel> build_soft_body_model(const Scene& scene) {
   }
   if (!(body.stiffness >= 0.0) || !std::isfinite(body.stiffness)) {
     return make_error(where, "body.stiffness", "must be a finite stiffness >= 0 N/m");
+  }
+  if (body.material.has_value()) {
+    if (body.tet_mesh.tets.empty()) {
+      return make_error(where, "body.mesh", "a body with a material needs a tetrahedral mesh");
+    }
+    TetMesh tets = body.tet_mesh;
+    for (Vec3& p : tets.vertices) p = p + body.position;
+    return build_volumetric_model(tets, body);
   }
   TriMesh mesh = body.mesh;
   translate_mesh(mesh, body.position);
@@ -179,6 +262,18 @@ std::uint64_t model_fingerprint(const SoftBodyModel& model) {
   h.add(static_cast<int>(model.pressure_distribution));
   h.add(model.friction);
   h.add(model.restitution);
+  // Volumetric bodies only, so a pressure body's fingerprint is what it always was.
+  if (model.volumetric()) {
+    h.add(model.tets.size());
+    for (const Tet& t : model.tets) h.add(t);
+    h.add_all(model.rest_tet_volumes);
+    h.add_all(model.face_tets);
+    h.add(static_cast<int>(model.elastic_model));
+    h.add(model.lame_mu);
+    h.add(model.lame_lambda);
+    h.add(model.density);
+    h.add(model.elastic_damping);
+  }
   return h.value();
 }
 

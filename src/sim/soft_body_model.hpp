@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "softplan/base/result.hpp"
+#include "softplan/geometry/mat3.hpp"
+#include "softplan/geometry/tet_mesh.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/scene/scene.hpp"
 
@@ -40,6 +42,23 @@ struct SoftBodyModel {
   double restitution = 0.0;
   double bounding_radius = 0.0;  // m, max distance of a rest node from the rest centroid
 
+  // A volumetric (FEM) body: linear tetrahedra over the same nodes (faces are then the boundary
+  // of the tets, face_tets the element each face bounds). All empty for a pressure body, which
+  // has no elastic elements (springs and gas only); a volumetric body has no springs and no gas.
+  std::vector<Tet> tets;                 // #T, positively oriented at rest
+  std::vector<Mat3> rest_shape_inverse;  // #T, Dm⁻¹, Dm = [x1 − x0, x2 − x0, x3 − x0] at rest
+  std::vector<double> rest_tet_volumes;  // #T, m³, > 0
+  std::vector<std::int32_t> face_tets;   // #F, the tet each boundary face belongs to
+  ElasticModel elastic_model = ElasticModel::kCorotated;
+  double lame_mu = 0.0;          // Pa, μ = E / (2(1 + ν))
+  double lame_lambda = 0.0;      // Pa, λ = E ν / ((1 + ν)(1 − 2ν))
+  double youngs_modulus = 0.0;   // Pa, E (kept for the backends' own mappings)
+  double poisson_ratio = 0.0;    // ν
+  double density = 0.0;          // kg/m³
+  double elastic_damping = 0.0;  // s, MaterialSettings::damping (Kelvin–Voigt)
+
+  [[nodiscard]] bool volumetric() const { return !tets.empty(); }
+
   [[nodiscard]] std::size_t node_count() const { return rest_positions.size(); }
 };
 
@@ -54,6 +73,12 @@ Result<SoftBodyModel> build_soft_body_model(const Scene& scene);
 // centroid, placed at its position, the nodes inside its anchor boxes pinned. Errors are located
 // at the obstacle's item in the file.
 Result<SoftBodyModel> build_soft_obstacle_model(const Scene& scene, std::size_t index);
+
+// A volumetric body's model from its rest tets (placed where they are) and body.material (the
+// defaults when unset): the boundary faces, lumped masses ρV/4 per corner, Dm⁻¹ and rest volumes
+// per tet, the Lamé parameters; no springs, no gas. The mesh must be valid (positively oriented
+// tets of positive volume): the scene loader checks it. For tests and benchmarks too.
+SoftBodyModel build_volumetric_model(const TetMesh& rest, const BodySettings& body);
 
 // Same from an explicit mesh (centred anywhere) for tests and benchmarks: the mesh is used as is.
 SoftBodyModel build_soft_body_model(const TriMesh& rest_mesh, const BodySettings& body);

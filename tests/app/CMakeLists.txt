@@ -66,3 +66,8 @@ add_dependencies(app_soft_obstacle_outputs_tests softplan)
 # `run --frames` (RunFrames) with a test-double simulator holding soft obstacles.
 softplan_add_test(app_soft_obstacle_frames_tests SOURCES soft_obstacle_frames_test.cpp
   LIBS softplan_app softplan_render)
+
+# `run --frames` (RunFrames) colouring a volumetric body by its elements' principal strain, with a
+# test-double simulator holding a stretched tet_box.
+softplan_add_test(app_volumetric_frames_tests SOURCES volumetric_frames_test.cpp
+  LIBS softplan_app softplan_render)

@@ -15,4 +15,8 @@ softplan_add_test(geometry_tests
     closest_point_test.cpp
     triangle_bvh_test.cpp
     body_rotation_test.cpp
+    tet_generators_test.cpp
+    tet_topology_test.cpp
+    tet_validation_test.cpp
+    tet_io_test.cpp
   LIBS softplan_geometry)

@@ -8,7 +8,7 @@ set -euo pipefail
 build=$1
 work=$2
 max_headers=${3:-25}
-max_lines=${4:-2000}
+max_lines=${4:-2100}
 rm -rf "$work"
 mkdir -p "$work"
 prefix="$work/prefix"

@@ -14,7 +14,8 @@ def test_load_reads_the_settings(scenes):
     assert scene.planner == "prm"
     assert scene.body_nodes == 642
     assert [o["type"] for o in scene.obstacles] == ["box", "box"]
-    assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5}
+    assert scene.limits == {"max_spring_strain": 0.5, "min_volume_ratio": 0.5,
+                            "max_principal_strain": 0.5, "min_element_volume_ratio": 0.2}
 
 
 def test_soft_obstacles_are_listed_like_the_obstacles(tmp_path):
@@ -113,7 +114,8 @@ def test_missing_file_raises(tmp_path):
 # names below as left out on purpose.
 NOT_IN_SETTINGS = {
     "": {"softplan", "obstacles", "bullet", "soft_obstacles"},
-    "body": {"mesh"},
+    # material: a volumetric body's only (settings has it for one: test_volumetric_scenes.py).
+    "body": {"mesh", "material"},
     "task": {"goal_region", "goal_orientation"},
     "planner": {"kinodynamic", "moving_obstacles", "wait_time", "sampler", "sampler_std_dev",
                 "max_seconds", "edge_attempts", "passage_attempts", "rrt_range",

@@ -64,7 +64,10 @@ const char* const kShippedScenes[] = {"drop_low_pressure",
                                       "curtain_door",
                                       "soft_gap",
                                       "fragile_shortcut",
-                                      "two_balls"};
+                                      "two_balls",
+                                      "jelly_slot",
+                                      "stiff_block",
+                                      "gmsh_jelly"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }

@@ -101,6 +101,11 @@ TEST(Hud, SaysWhatIsKnownAndLeavesOutTheRest) {
   free_run.max_strain = 0.2;
   EXPECT_EQ(hud_text(0.0, free_run, 0.4), "t 0.00 s   V/V0 1.000   strain 0.200 / 0.4");
   EXPECT_EQ(hud_text(1.25, FrameStatus{}, 0.4), "t 1.25 s");
+  // A volumetric body's line names its measure.
+  EXPECT_EQ(hud_text(0.0, free_run, 0.4, StrainMeasure::kPrincipal),
+            "t 0.00 s   V/V0 1.000   principal strain 0.200 / 0.4");
+  EXPECT_STREQ(strain_title(StrainMeasure::kPrincipal), "principal strain");
+  EXPECT_STREQ(strain_title(StrainMeasure::kSpring), "strain");
 }
 
 TEST(FrameAnnotator, WithoutAFontTheBarIsStillDrawnAndTheNoteSaysWhy) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "render/gl_test_support.hpp"
 
 namespace softplan::render {
@@ -60,6 +63,24 @@ TEST(Colormap, NodeStrainIsTheWorstIncidentSpring) {
   const std::vector<double> only_compressed =
       node_strain_from_springs(std::vector<Edge>{{0, 1}}, std::vector<double>{-0.2}, 2);
   EXPECT_DOUBLE_EQ(only_compressed[0], -0.2);
+}
+
+TEST(Colormap, NodeStrainFromFacesIsTheWorstIncidentFace) {
+  // Two triangles sharing the edge 1-2, a third reaching past the nodes, node 4 on none.
+  const std::vector<Face> faces{{0, 1, 2}, {1, 3, 2}, {2, 3, 9}};
+  const std::vector<double> strain{0.1, 0.4, 0.2};
+  const std::vector<double> node = node_strain_from_faces(faces, strain, 5);
+  ASSERT_EQ(node.size(), 5U);
+  EXPECT_DOUBLE_EQ(node[0], 0.1);
+  EXPECT_DOUBLE_EQ(node[1], 0.4);
+  EXPECT_DOUBLE_EQ(node[2], 0.4);
+  EXPECT_DOUBLE_EQ(node[3], 0.4);
+  EXPECT_DOUBLE_EQ(node[4], 0.0);  // an interior node: on no face
+  // A NaN (a blown-up element) stays visible whatever its neighbours say.
+  const std::vector<double> blown{std::nan(""), 0.4, 0.2};
+  const std::vector<double> nan_node = node_strain_from_faces(faces, blown, 5);
+  EXPECT_TRUE(std::isnan(nan_node[0]) && std::isnan(nan_node[1]) && std::isnan(nan_node[2]));
+  EXPECT_DOUBLE_EQ(nan_node[3], 0.4);
 }
 
 }  // namespace

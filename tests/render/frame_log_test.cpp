@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include "geometry/generators.hpp"
 
@@ -193,6 +195,79 @@ TEST(FrameLog, BadFilesAndBadFramesAreLocatedErrors) {
   const std::vector<Vec3> too_few(5);
   EXPECT_FALSE(writer->write_frame(0.0, too_few, {}));
   EXPECT_FALSE(writer->close().ok());  // the error is kept and reported
+  std::filesystem::remove_all(dir);
+}
+
+// A volumetric body's log (version 3) keeps what its node strain measures; a pressure body's is
+// still version 1 (no soft obstacles), byte for byte the layout older readers know.
+TEST(FrameLog, PrincipalStrainLogsAreVersion3AndRoundTrip) {
+  const auto dir = temp_dir("principal");
+  const TriMesh mesh = make_icosphere(1, 0.5);
+  const std::string spring_path = (dir / "spring.bin").string();
+  {
+    Result<FrameLogWriter> writer = FrameLogWriter::create(spring_path, header_for(mesh));
+    ASSERT_TRUE(writer.ok());
+    EXPECT_EQ(writer->header().version, 1U);
+    ASSERT_TRUE(writer->close().ok());
+  }
+  Result<FrameLogReader> spring = FrameLogReader::open(spring_path);
+  ASSERT_TRUE(spring.ok());
+  EXPECT_EQ(spring->header().version, 1U);
+  EXPECT_EQ(spring->header().strain_measure, StrainMeasure::kSpring);
+
+  const std::string path = (dir / kFrameLogFileName).string();
+  FrameLogHeader header = header_for(mesh);
+  header.strain_measure = StrainMeasure::kPrincipal;
+  std::vector<double> strain(mesh.vertices.size());
+  for (std::size_t i = 0; i < strain.size(); ++i) strain[i] = 0.002 * static_cast<double>(i);
+  {
+    Result<FrameLogWriter> writer = FrameLogWriter::create(path, header);
+    ASSERT_TRUE(writer.ok());
+    ASSERT_TRUE(writer->write_frame(0.5, mesh.vertices, strain));
+    ASSERT_TRUE(writer->close().ok());
+  }
+  Result<FrameLogReader> log = FrameLogReader::open(path);
+  ASSERT_TRUE(log.ok()) << log.diagnostics().front().to_string();
+  EXPECT_EQ(log->header().version, 3U);
+  EXPECT_EQ(log->header().strain_measure, StrainMeasure::kPrincipal);
+  EXPECT_DOUBLE_EQ(log->header().strain_limit, 0.4);
+  EXPECT_EQ(log->header().faces, mesh.faces);
+  EXPECT_TRUE(log->header().soft_obstacles.empty());
+  LoggedFrame frame;
+  ASSERT_TRUE(log->next(frame).value());
+  ASSERT_EQ(frame.node_strain.size(), strain.size());
+  for (std::size_t i = 0; i < strain.size(); ++i)
+    EXPECT_NEAR(frame.node_strain[i], strain[i], kFloatTolerance);
+  EXPECT_FALSE(log->next(frame).value());
+
+  // The measure byte ends the header: magic, version, path (as written: absolute), fps, limit,
+  // #V, #F, faces, K.
+  const std::size_t measure_at =
+      8 + 4 + 4 + log->header().scene_path.size() + 8 + 8 + 4 + 4 + 12 * mesh.faces.size() + 4;
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream all;
+    all << in.rdbuf();
+    bytes = all.str();
+  }
+  ASSERT_GT(bytes.size(), measure_at);
+  ASSERT_EQ(bytes[measure_at], 1);
+  const std::string corrupt_path = (dir / "corrupt.bin").string();
+  std::string corrupt = bytes;
+  corrupt[measure_at] = 7;
+  std::ofstream(corrupt_path, std::ios::binary) << corrupt;
+  Result<FrameLogReader> bad = FrameLogReader::open(corrupt_path);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.diagnostics().front().where.file, corrupt_path);
+  EXPECT_NE(bad.diagnostics().front().message.find("strain measure 7"), std::string::npos)
+      << bad.diagnostics().front().message;
+  const std::string short_path = (dir / "short.bin").string();
+  std::ofstream(short_path, std::ios::binary) << bytes.substr(0, measure_at);
+  Result<FrameLogReader> cut = FrameLogReader::open(short_path);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.diagnostics().front().message.find("cut short"), std::string::npos)
+      << cut.diagnostics().front().message;
   std::filesystem::remove_all(dir);
 }
 

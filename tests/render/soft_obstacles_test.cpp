@@ -236,17 +236,17 @@ TEST(SoftObstacleFrameLog, AVersionOneLogStillReadsWithNoSoftObstacles) {
   EXPECT_FALSE(reader->next(frame).value());
 }
 
-TEST(SoftObstacleFrameLog, AVersionThreeLogIsRefusedByName) {
+TEST(SoftObstacleFrameLog, AVersionFourLogIsRefusedByName) {
   std::vector<std::uint8_t> bytes = version_one_log();
-  const std::uint32_t three = 3;
-  std::memcpy(bytes.data() + 8, &three, 4);
-  const fs::path path = scratch("version_three") / kFrameLogFileName;
+  const std::uint32_t four = 4;  // newer than this build (3: a volumetric body)
+  std::memcpy(bytes.data() + 8, &four, 4);
+  const fs::path path = scratch("version_four") / kFrameLogFileName;
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
   const Result<FrameLogReader> reader = FrameLogReader::open(path.string());
   ASSERT_FALSE(reader.ok());
-  EXPECT_NE(reader.diagnostics().front().message.find("version 3 is not supported"),
+  EXPECT_NE(reader.diagnostics().front().message.find("version 4 is not supported"),
             std::string::npos);
 }
 

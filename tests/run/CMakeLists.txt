@@ -36,3 +36,7 @@ softplan_add_test(run_directory_tests SOURCES run_directory_test.cpp output_fold
 # A soft world on the spring-cloud test double: obstacle limits fail segments by name, report.json.
 softplan_add_test(run_soft_world_tests SOURCES soft_world_run_test.cpp
   LIBS softplan_run nlohmann_json::nlohmann_json)
+
+# A volumetric body on the native FEM: the element limits fail segments, report.json's body.
+softplan_add_test(run_volumetric_tests SOURCES volumetric_run_test.cpp
+  LIBS softplan_run nlohmann_json::nlohmann_json)

@@ -96,12 +96,15 @@ TEST(ReportJson, FailedPlanningRunKeepsEachFactInOnePlace) {
   EXPECT_EQ(j["removed_edges"][0]["constraint"], "tunnelled");
   EXPECT_EQ(j["removed_edges"][0]["edges_blocked"], 4);
   EXPECT_EQ(j["failure"]["budget"], "planner.max_replans");
-  EXPECT_EQ(j["failure"]["failures_by_constraint"], nlohmann::json({{"max_spring_strain", 0},
-                                                                    {"min_volume_ratio", 0},
-                                                                    {"stall", 0},
-                                                                    {"tunnelled", 2},
-                                                                    {"soft_obstacle_strain", 0},
-                                                                    {"soft_obstacle_volume", 0}}));
+  EXPECT_EQ(j["failure"]["failures_by_constraint"],
+            nlohmann::json({{"max_spring_strain", 0},
+                            {"min_volume_ratio", 0},
+                            {"stall", 0},
+                            {"tunnelled", 2},
+                            {"soft_obstacle_strain", 0},
+                            {"soft_obstacle_volume", 0},
+                            {"max_principal_strain", 0},
+                            {"min_element_volume_ratio", 0}}));
   EXPECT_EQ(j["failure"]["damaged_soft_obstacles"], nlohmann::json::array());
   EXPECT_FALSE(j["removed_edges"][0].contains("soft_obstacle"));  // the body's own failure
   EXPECT_EQ(j["soft_obstacles"], nlohmann::json::array());        // a rigid world

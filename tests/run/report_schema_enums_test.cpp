@@ -67,6 +67,7 @@ std::map<std::string, json> report_tables() {
       {"/$defs/planner_trace/properties/cache", names_of(kRoadmapCacheStates)},
       {"/$defs/failure/properties/budget", names_of(kBudgetSettings)},
       {"/properties/kind", names_of(kReportKinds)},
+      {"/properties/body/properties/kind", names_of(kReportBodyKinds)},
       {"/properties/outcome", names_of(kRunOutcomes)},
       {"/properties/exit_code", exit_statuses()},
       {"/properties/status", names_of(kReportStatuses)},
@@ -124,11 +125,12 @@ void expect_complete(const EnumTable<E>& table, int value_count) {
 }
 
 TEST(ReportSchemaEnums, ReportTablesNameEveryValueOnce) {
-  expect_complete(kBrokenConstraints, 6);
+  expect_complete(kBrokenConstraints, 8);
   expect_complete(kRoadmapCacheStates, 5);
   expect_complete(kBudgetSettings, 8);
   expect_complete(kReportKinds, 2);
   expect_complete(kReportStatuses, 2);
+  expect_complete(kReportBodyKinds, 2);
   expect_complete(kReturnModes, 2);
   expect_complete(kKinodynamicEnds, 4);
 }

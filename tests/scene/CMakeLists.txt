@@ -1,6 +1,6 @@
 # The strict loader (shipped scenes, the bad-scene manifest bad/cases.txt) and the ObstacleField.
 softplan_add_test(scene_tests SOURCES scene_loader_test.cpp scene_overrides_test.cpp obstacle_field_test.cpp
-  obstacle_motion_test.cpp soft_obstacles_test.cpp
+  obstacle_motion_test.cpp soft_obstacles_test.cpp volumetric_body_test.cpp
   LIBS softplan_scene)
 
 # The enumerations' name tables against the scene format reference (and the backend registry).

@@ -65,20 +65,28 @@ TEST(EnumTables, EachMatchesItsEnumAndTheReference) {
   expect_consistent(kBulletPressures, 2, "pressure");
   expect_consistent(kLinearSolvers, 4, "linear_solver");
   expect_consistent(kSoftObstaclePolicies, 2, "soft_obstacles");
+  expect_consistent(kElasticModels, 2, "model");
 }
 
 TEST(EnumTables, BodyMeshTypesAreTheReferenceRows) {
   const std::string doc = scene_format_doc();
   for (const EnumName<BodyMeshKind>& e : kBodyMeshKinds.entries())
     EXPECT_NE(doc.find("| `" + std::string(e.name) + "`"), std::string::npos) << e.name;
-  // A soft obstacle's types are the body's, in the same order, and the sheet.
-  ASSERT_EQ(kSoftObstacleMeshKinds.entries().size(), kBodyMeshKinds.entries().size() + 1);
-  for (std::size_t i = 0; i < kBodyMeshKinds.entries().size(); ++i) {
+  // A soft obstacle's types are the body's surface types (the tetrahedral ones are the body's
+  // only), in the same order, and the sheet.
+  constexpr std::size_t kVolumetricKinds = 3;
+  ASSERT_EQ(kSoftObstacleMeshKinds.entries().size() + kVolumetricKinds,
+            kBodyMeshKinds.entries().size() + 1);
+  for (std::size_t i = 0; i + kVolumetricKinds < kBodyMeshKinds.entries().size(); ++i) {
     EXPECT_EQ(kSoftObstacleMeshKinds.entries()[i].name, kBodyMeshKinds.entries()[i].name);
     EXPECT_EQ(kSoftObstacleMeshKinds.entries()[i].value, kBodyMeshKinds.entries()[i].value);
   }
   EXPECT_EQ(kSoftObstacleMeshKinds.parse("sheet"), BodyMeshKind::kSheet);
   EXPECT_FALSE(kBodyMeshKinds.parse("sheet").has_value());
+  for (const std::string_view tet : {"tet_file", "tet_box", "tet_ball"}) {
+    EXPECT_TRUE(kBodyMeshKinds.parse(tet).has_value()) << tet;
+    EXPECT_FALSE(kSoftObstacleMeshKinds.parse(tet).has_value()) << tet;
+  }
   EXPECT_NE(doc.find("| `sheet` |"), std::string::npos);
 }
 

@@ -161,7 +161,9 @@ TEST(SoftObstacles, TheSharedReaderKeepsTheBodysMessages) {
   EXPECT_NE(soft_misplaced.message.find("belongs in the item's `mesh` map"), std::string::npos);
 
   const Diagnostic unknown_type = only_error("softplan: 1\nbody: {mesh: {type: cube}}\n");
-  EXPECT_EQ(unknown_type.message, "expected one of icosphere, ellipsoid, obj, file, got cube");
+  EXPECT_EQ(
+      unknown_type.message,
+      "expected one of icosphere, ellipsoid, obj, file, tet_file, tet_box, tet_ball, got cube");
   const Diagnostic soft_type =
       only_error(kHead + "soft_obstacles: [{name: a, position: [2, 0, 0], mesh: {type: cube}}]\n");
   EXPECT_EQ(soft_type.message, "expected one of icosphere, ellipsoid, obj, file, sheet, got cube");

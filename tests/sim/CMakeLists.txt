@@ -31,3 +31,8 @@ softplan_add_test(sim_soft_penetration_tests SOURCES soft_penetration_test.cpp
 # Soft worlds on both backends through the factory (the same scenes, compared), and the Bullet
 # side alone against its measured figures.
 softplan_add_test(sim_soft_parity_tests SOURCES soft_parity_test.cpp LIBS softplan_sim)
+
+# Volumetric bodies on the native backend: the FEM kernels, the integrators with tets, and the
+# analytic checks (cantilever, compressed block).
+softplan_add_test(sim_fem_tests SOURCES elastic_kernels_test.cpp fem_analytic_test.cpp
+  LIBS softplan_sim_native Eigen3::Eigen)

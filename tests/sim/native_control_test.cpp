@@ -99,7 +99,7 @@ TEST(Control, StepStatsMatchTheMaterialMonitor) {
       kinetic += 0.5 * sim->model().masses[i] * squared_norm(sim->velocities()[i]);
     }
     EXPECT_NEAR(stats.kinetic_energy, kinetic, 1e-12);
-    ASSERT_EQ(stats.stages.size(), 9U);
+    ASSERT_EQ(stats.stages.size(), 10U);
     EXPECT_EQ(stats.stages.front().name, "clear_forces");
     EXPECT_EQ(stats.stages.back().name, "guard");
   }

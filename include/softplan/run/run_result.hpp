@@ -91,6 +91,15 @@ struct RunStats {
   /// Each soft obstacle over the run (report.json: soft_obstacles), in scene order; empty in a
   /// world without soft obstacles.
   std::vector<SoftObstacleStats> soft_obstacles;
+  /// A volumetric body's worst element over the run (report.json: body).
+  struct ElementExtreme {
+    double value = 0.0;         ///< the extreme (|σ − 1|, or V/V0)
+    std::int32_t element = -1;  ///< index into the body's tets; -1: none (a pressure body)
+    Vec3 where;                 ///< m, the element's centroid then
+    double time = 0.0;          ///< s, the run clock then
+  };
+  ElementExtreme max_principal_strain;  ///< the largest |σ − 1|, any element and state
+  ElementExtreme min_element_volume_ratio{1.0, -1, {}, 0.0};  ///< the smallest element det F
 };
 
 /// What broke a segment (report.json: removed_edges[].constraint).
@@ -101,6 +110,8 @@ enum class BrokenConstraint {
   kTunnelled,           ///< body nodes passed through an obstacle in one step
   kSoftObstacleStrain,  ///< a soft obstacle's limits.max_spring_strain (RemovedEdge::soft_obstacle)
   kSoftObstacleVolume,  ///< a soft obstacle's limits.min_volume_ratio (RemovedEdge::soft_obstacle)
+  kMaxPrincipalStrain,  ///< constraints.max_principal_strain (a volumetric body's elements)
+  kMinElementVolumeRatio,  ///< constraints.min_element_volume_ratio (an element's det F)
 };
 
 /// One failed segment of a planning run (report.json: planning.removed_edges): the constraint it
@@ -174,6 +185,8 @@ struct FailureReport {
   int max_milestones = 0;     ///< planner.max_milestones
   int removed_soft_obstacle_strain = 0;  ///< ... for a soft obstacle's max_spring_strain
   int removed_soft_obstacle_volume = 0;  ///< ... for a soft obstacle's min_volume_ratio
+  int removed_principal_strain = 0;      ///< ... for max_principal_strain (volumetric bodies)
+  int removed_element_volume = 0;        ///< ... for min_element_volume_ratio (volumetric bodies)
   /// The soft obstacles a failed segment damaged (broke their limits), in order of first damage.
   std::vector<std::string> damaged_soft_obstacles;
 
@@ -266,6 +279,7 @@ struct RunResult {
   double omega_max = 0.0;  ///< rad/s, the body's fastest mode
   /// @}
   std::size_t nodes = 0;                   ///< the body's node count #V
+  std::size_t elements = 0;                ///< a volumetric body's tets (0: a pressure body)
   unsigned seed = 1;                       ///< planner.seed (= simulation.seed)
   RunStats stats;                          ///< extremes and final values over every recorded state
   std::optional<SimStatus> instability;    ///< when kUnstable: step, node, quantity

@@ -12,6 +12,7 @@
 #include "softplan/base/diagnostic.hpp"
 #include "softplan/geometry/mat3.hpp"
 #include "softplan/geometry/mesh_parts.hpp"
+#include "softplan/geometry/tet_mesh.hpp"
 #include "softplan/geometry/tri_mesh.hpp"
 #include "softplan/geometry/vec3.hpp"
 #include "softplan/scene/obstacle_motion.hpp"
@@ -77,7 +78,16 @@ struct Obstacle {
 };
 
 /// Where the body's rest mesh comes from: `body.mesh.type`.
-enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile, kSheet };
+enum class BodyMeshKind {
+  kIcosphere,
+  kEllipsoid,
+  kObj,
+  kFile,
+  kSheet,
+  kTetFile,
+  kTetBox,
+  kTetBall
+};
 /// @var BodyMeshKind::kIcosphere
 /// `icosphere` (default): a subdivided icosahedron of 10·4^level + 2 nodes.
 //
@@ -93,6 +103,16 @@ enum class BodyMeshKind { kIcosphere, kEllipsoid, kObj, kFile, kSheet };
 /// @var BodyMeshKind::kSheet
 /// `sheet` (soft obstacles only, with gas_amount 0): an open rectangle `size` [w, h] in the local
 /// x–y plane, `resolution` × `resolution` quads of two triangles each (a cloth, a curtain).
+//
+/// @var BodyMeshKind::kTetFile
+/// `tet_file`: a tet mesh file (.node/.ele, .msh, .vtk, .vtu): a volumetric body
+/// (docs/tet-meshes.md).
+//
+/// @var BodyMeshKind::kTetBox
+/// `tet_box`: a box of tets, `size`, `resolution` cells along its longest side (volumetric).
+//
+/// @var BodyMeshKind::kTetBall
+/// `tet_ball`: a ball of tets, `radius`, refined by `level` (volumetric).
 //
 /// How the body's volume V is computed: `body.volume_method`.
 enum class VolumeMethod { kExact, kBoundingEllipsoid };
@@ -110,7 +130,24 @@ enum class PressureDistribution { kThirds, kValence };
 /// @var PressureDistribution::kValence
 /// `valence`: by vertex valence, the original report's rule (does not conserve momentum).
 
-/// The scene file's `body` map: the pressurised soft body's rest mesh, material and gas.
+/// The constitutive law of a volumetric body's tetrahedra: `body.material.model`.
+enum class ElasticModel { kCorotated, kNeoHookean };
+/// @var ElasticModel::kCorotated
+/// `corotated` (default): linear elasticity in each element's rotated frame (Müller & Gross 2004).
+//
+/// @var ElasticModel::kNeoHookean
+/// `neo_hookean`: stable Neo-Hookean (Smith, de Goes & Kim 2018), defined through inversion.
+
+/// A volumetric body's `body.material`; its mass comes from the density.
+struct MaterialSettings {
+  ElasticModel model = ElasticModel::kCorotated;  ///< body.material.model
+  double youngs_modulus = 1e5;                    ///< E, Pa, > 0
+  double poisson_ratio = 0.3;                     ///< ν, in [0, 0.5)
+  double density = 1000.0;                        ///< ρ, kg/m³, > 0
+  double damping = 0.0;  ///< s, ≥ 0: Kelvin–Voigt time (stress of the strain rate); 0 = none
+};
+
+/// The scene file's `body` map: a pressurised surface (springs and gas) or a volumetric body.
 struct BodySettings {
   BodyMeshKind mesh_kind = BodyMeshKind::kIcosphere;  ///< body.mesh.type
   int subdivision_level = 3;  ///< icosphere / ellipsoid: body.mesh.level, in [0, 8]
@@ -121,14 +158,19 @@ struct BodySettings {
   double sheet_width = 1.0;   ///< sheet, m: size[0], along local x, > 0
   double sheet_height = 1.0;  ///< sheet, m: size[1], along local y, > 0
   int sheet_resolution = 8;   ///< sheet: quads along each side, in [1, 256]
-  TriMesh mesh;               ///< the validated rest mesh, centred at the origin (vertex centroid)
-  Vec3 position;              ///< initial centroid, m (task.start when there is a task)
-  Vec3 velocity;              ///< initial velocity of every node, m/s
-  double mass = 1.0;          ///< total, kg, spread evenly over the nodes
-  double stiffness = 1000.0;  ///< structural spring constant, N/m
-  double damping = 0.05;      ///< spring damping along the axis, N·s/m
-  double bending_stiffness = 0.0;                     ///< N/m; 0 = no bending springs
-  double gas_amount = 10.0;                           ///< nRT, J (= Pa·m³): P = nRT / V
+  Vec3 tet_size{1.0, 1.0, 1.0};  ///< tet_box, m: body.mesh.size, all > 0
+  int tet_resolution = 4;        ///< tet_box: body.mesh.resolution, cells along the longest side
+  int tet_level = 2;             ///< tet_ball: body.mesh.level, the refinement
+  TriMesh mesh;      ///< the rest surface, centred at the vertex centroid (tet_mesh's boundary)
+  TetMesh tet_mesh;  ///< a volumetric body's rest tets over mesh's vertices; empty otherwise
+  std::optional<MaterialSettings> material;  ///< `body.material`: set for volumetric bodies only
+  Vec3 position;                   ///< initial centroid, m (task.start when there is a task)
+  Vec3 velocity;                   ///< initial velocity of every node, m/s
+  double mass = 1.0;               ///< total, kg, spread evenly over the nodes
+  double stiffness = 1000.0;       ///< structural spring constant, N/m
+  double damping = 0.05;           ///< spring damping along the axis, N·s/m
+  double bending_stiffness = 0.0;  ///< N/m; 0 = no bending springs
+  double gas_amount = 10.0;        ///< nRT, J (= Pa·m³): P = nRT / V
   VolumeMethod volume_method = VolumeMethod::kExact;  ///< body.volume_method: exact or ellipsoid
   /// body.pressure_distribution: thirds or valence.
   PressureDistribution pressure_distribution = PressureDistribution::kThirds;
@@ -457,8 +499,10 @@ struct BulletSettings {
 /// The scene file's `constraints` map: the material limits every path segment must respect; a
 /// step beyond one breaks the segment (its edge is removed and the planner replans).
 struct ConstraintSettings {
-  double max_spring_strain = 0.5;  ///< (L − L0)/L0 above this breaks the segment
-  double min_volume_ratio = 0.5;   ///< V/V0 below this breaks the segment
+  double max_spring_strain = 0.5;         ///< (L − L0)/L0 above this breaks the segment
+  double min_volume_ratio = 0.5;          ///< V/V0 below this breaks the segment
+  double max_principal_strain = 0.5;      ///< an element's max |σ − 1| above this breaks it
+  double min_element_volume_ratio = 0.2;  ///< an element's det F below this breaks it, (0, 1)
 };
 
 /// The `render.camera` setting: `auto`, `follow` or an explicit view.

@@ -256,6 +256,13 @@ class RunResult:
         min_volume_ratio, max_displacement (m) and energy_absorbed (J); [] in a rigid world."""
         return self.report["soft_obstacles"]
 
+    @property
+    def body(self):
+        """report["body"]: the body's kind ("pressure" or "volumetric") and element count; for a
+        volumetric body also max_principal_strain and min_element_volume_ratio, each
+        {value, where: {element, position (m), time (s)}}: its worst element over the run."""
+        return self.report["body"]
+
     def __repr__(self):
         return f"<softplan.RunResult {self.outcome}: {self.report['message']}>"
 

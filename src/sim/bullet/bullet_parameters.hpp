@@ -30,6 +30,8 @@ struct LinkCalibration {
 // Largest kLST the mapping uses; larger values jitter on coarse meshes (kLST = 1 on a 162-node
 // mesh oscillates by ±2.5% of the radius: docs/backends.md, "Reference figures of raw Bullet").
 inline constexpr double kMaxLinkStiffness = 0.8;
+// Smallest kLST a tet link gets (Bullet divides by it).
+inline constexpr double kMinLinkStiffness = 1e-9;
 // Largest a·kLST the mapping uses: the fit above was measured up to 0.5.
 inline constexpr double kMaxCompounding = 0.5;
 // Cap on position iterations; a spring stiffer than this can express saturates (reported).
@@ -84,7 +86,51 @@ struct BulletParameters {
   double collision_margin = 0.005;      // m, the soft body's collision shape margin
   double node_mass = 0.0;               // kg, mean node mass used by the mapping
   std::vector<std::string> notices;     // what this scene asks for that Bullet does only roughly
+  // A volumetric body's links: one per unique tet edge (tet_edge_springs), each with its own kLST
+  // (its own Bullet material); `links` then holds the mapping of the most demanding link (the
+  // iteration count every link shares). Empty for a pressure body.
+  std::vector<Spring> tet_links;
+  std::vector<double> tet_link_stiffness;  // kLST per entry of tet_links
+  double links_target = 0.0;               // N/m, the stiffness `links` was asked for
+  // Pa: the bulk stiffness κ the backend adds per tet as an explicit force (−κ (J − 1) ∂V/∂x, J =
+  // V/V0), the λ − μ that central links cannot give (tet_volume_stiffness); 0 for a pressure body.
+  double volume_stiffness = 0.0;
+  bool volume_capped = false;           // κ was capped by the step's stability (ν is then lower)
+  double volume_stiffness_asked = 0.0;  // Pa, κ before the cap
+  double poisson_reached = 0.0;         // ν of the fitted links and κ (tet_elastic_split)
 };
+
+// A volumetric body's tet edges as springs, i < j, sorted: k_e = E · Σ_{t ∋ e} V_t / L_e² (Van
+// Gelder's stiffness for tetrahedra; docs/backends.md, "Volumetric bodies on Bullet", shows that a
+// network of such springs whose edge directions are spread evenly has Young's modulus E and
+// Poisson's ratio 1/4 under a uniform strain). Rest lengths from the model's rest positions.
+std::vector<Spring> tet_edge_springs(const SoftBodyModel& model);
+
+// The share of E·ΣV/L² the tet links get, and the bulk stiffness κ added per tet, for the
+// model's E and ν. Central links are a Cauchy solid (for evenly spread edge directions λ = μ =
+// 2E/5, ν = 1/4); a lattice mesh's links are anisotropic (a tet_box's contract sideways with ν ≈
+// 0.03). So both numbers are fitted to the links' own affine (Cauchy–Born) stiffness
+// C = (1/V) Σ k_e L_e² n⊗n⊗n⊗n plus κ·(I⊗I): the uniaxial response along x, y and z, averaged,
+// gets Young's modulus E and Poisson's ratio ν (docs/backends.md, "Volumetric bodies on
+// Bullet"). A ν below the links' own keeps κ = 0 and E (`poisson_reached` says what it is).
+struct TetElasticSplit {
+  double link_scale = 1.0;
+  double volume_stiffness = 0.0;  // Pa
+  double poisson_reached = 0.0;   // the fitted stiffness's mean ν along the axes
+};
+TetElasticSplit tet_elastic_split(const SoftBodyModel& model, const std::vector<Spring>& links);
+
+// The largest volume stiffness (Pa) an explicit step of dt keeps stable on `model`'s tets: per
+// tet, ω² ≤ κ/V0 · Σ_j w_j |∂V/∂x_j|² with dt·ω at most kVolumeStepLimit (several tets share a
+// node and the links stiffen it too, hence the margin below symplectic Euler's 2; measured stable
+// on tet_box blocks at 1). Infinite when no tet has a free node.
+double max_volume_stiffness(const SoftBodyModel& model, double dt);
+inline constexpr double kVolumeStepLimit = 1.0;
+
+// The Bullet mass of a link between nodes of inverse masses wa and wb: Bullet's link correction
+// uses (wa + wb), which is that of two equal nodes of mass 2 / (wa + wb) (the calibration's node
+// mass). 0 when both nodes are fixed.
+double link_node_mass(double inverse_mass_a, double inverse_mass_b);
 
 // Every Bullet parameter for the simulation settings (their dt) and model. Pure function.
 BulletParameters map_parameters(const SimulationSettings& settings, const SoftBodyModel& model);

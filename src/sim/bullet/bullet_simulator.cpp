@@ -262,7 +262,10 @@ class BulletSimulator final : public Simulator {
     const double h = dt / substeps;
     int most_contacts = 0;  // over the sub-steps: the impact may fall in any of them
     for (int k = 0; k < substeps; ++k) {
-      if (thirds_pressure_) {
+      if (model_.volumetric()) {
+        // No gas: the tet links and the volume force hold the body.
+        add_tet_volume_forces(*body_, model_, volume_stiffness_);
+      } else if (thirds_pressure_) {
         add_thirds_pressure(*body_, model_);
       } else {
         // kPR from the current face areas (Bullet keeps the rest areas otherwise), so that the
@@ -544,13 +547,8 @@ class BulletSimulator final : public Simulator {
       sub.dt = dt / substeps;
       mapped = bullet::map_parameters(sub, model_);
     }
-    body_->m_materials[0]->m_kLST = mapped.links.link_stiffness;
-    if (body_->m_materials.size() > 1) {
-      body_->m_materials[1]->m_kLST = mapped.bending_link_stiffness;
-    }
-    body_->m_cfg.piterations = mapped.links.iterations;
-    body_->m_cfg.kDP = mapped.damping;
-    body_->updateLinkConstants();
+    apply_mapping(*body_, mapped);
+    volume_stiffness_ = mapped.volume_stiffness;
     for (SoftObstacleBody& o : soft_) {
       bullet::BulletParameters own = o.params;
       if (substeps > 1) {
@@ -583,6 +581,31 @@ class BulletSimulator final : public Simulator {
       const btVector3& a = nodes[f[0]].m_x;
       const btVector3 share = (nodes[f[1]].m_x - a).cross(nodes[f[2]].m_x - a) * scale;
       for (const std::int32_t corner : f) body.addForce(share, corner);
+    }
+  }
+
+  // A tet body's bulk stiffness κ (bullet_parameters.hpp, tet_elastic_split): per tet the force
+  // −κ (J − 1) ∂V/∂x_i, J = V/V0, the gradient of ½ κ V0 (J − 1)². Each tet's forces sum to
+  // zero and carry no torque (V is invariant under rigid motion), so momentum is kept; read from
+  // Bullet's positions alone, so a restored snapshot continues bit-exactly.
+  static void add_tet_volume_forces(btSoftBody& body, const SoftBodyModel& model, double kappa) {
+    if (!(kappa > 0.0)) return;
+    const btSoftBody::tNodeArray& nodes = body.m_nodes;
+    for (std::size_t t = 0; t < model.tets.size(); ++t) {
+      const Tet& tet = model.tets[t];
+      const btVector3& a = nodes[tet[0]].m_x;
+      const btVector3 b = nodes[tet[1]].m_x - a;
+      const btVector3 c = nodes[tet[2]].m_x - a;
+      const btVector3 d = nodes[tet[3]].m_x - a;
+      const btVector3 gb = c.cross(d) / 6.0;
+      const btVector3 gc = d.cross(b) / 6.0;
+      const btVector3 gd = b.cross(c) / 6.0;
+      const double rest = model.rest_tet_volumes[t];
+      const double scale = -kappa * (b.dot(gb) / rest - 1.0);
+      body.addForce(-(gb + gc + gd) * scale, tet[0]);
+      body.addForce(gb * scale, tet[1]);
+      body.addForce(gc * scale, tet[2]);
+      body.addForce(gd * scale, tet[3]);
     }
   }
 
@@ -729,6 +752,7 @@ class BulletSimulator final : public Simulator {
     // Bullet's pressure points along its face normals: faces must be wound so that the volume is
     // positive (an inward mesh collapses). The model promises outward faces; check anyway.
     const bool flip = signed_volume(model.rest_positions, model.faces) < 0.0;
+    if (model.volumetric()) add_tet_links(*body, model, params);
     for (const Spring& s : model.springs) body->appendLink(s.i, s.j, structural, false);
     if (!model.bending_springs.empty() && params.bending_link_stiffness > 0.0) {
       btSoftBody::Material* bending = body->appendMaterial();
@@ -773,7 +797,8 @@ class BulletSimulator final : public Simulator {
     for (int i = 0; i < body->m_links.size(); ++i) {
       btSoftBody::Link& link = body->m_links[i];
       const std::size_t s = static_cast<std::size_t>(i);
-      const Spring& spring = s < model.springs.size()
+      const Spring& spring = model.volumetric() ? params.tet_links[s]
+                             : s < model.springs.size()
                                  ? model.springs[s]
                                  : model.bending_springs[s - model.springs.size()];
       link.m_rl = spring.rest_length;
@@ -789,8 +814,24 @@ class BulletSimulator final : public Simulator {
     return body;
   }
 
+  // A tet body's elements and links: one link per tet edge, each with a material of its own
+  // (its kLST from its stiffness and node masses: bullet_parameters.hpp), and the tetras, which
+  // the classic solver carries for the body's topology only (it solves no tetra constraint).
+  static void add_tet_links(btSoftBody& body, const SoftBodyModel& model,
+                            const bullet::BulletParameters& params) {
+    for (std::size_t e = 0; e < params.tet_links.size(); ++e) {
+      btSoftBody::Material* own = body.appendMaterial();
+      own->m_kLST = params.tet_link_stiffness[e];
+      own->m_kAST = 0;
+      own->m_kVST = 0;
+      body.appendLink(params.tet_links[e].i, params.tet_links[e].j, own, false);
+    }
+    for (const Tet& t : model.tets) body.appendTetra(t[0], t[1], t[2], t[3], body.m_materials[0]);
+  }
+
   void build_body(const Scene& scene) {
     const std::size_t n = model_.node_count();
+    volume_stiffness_ = params_.volume_stiffness;
     // One pressure law for every body of the scene.
     thirds_pressure_ = scene.bullet.pressure == BulletPressure::kThirds;
     body_ = add_soft_body(model_, params_, scene.body.velocity);
@@ -852,9 +893,16 @@ class BulletSimulator final : public Simulator {
   }
 
   // A body's links and damping for a step length's mapping (use_parameters_for).
+  // A tet body's links each hold a material of their own (add_tet_links).
   static void apply_mapping(btSoftBody& body, const bullet::BulletParameters& mapped) {
-    body.m_materials[0]->m_kLST = mapped.links.link_stiffness;
-    if (body.m_materials.size() > 1) body.m_materials[1]->m_kLST = mapped.bending_link_stiffness;
+    if (!mapped.tet_links.empty()) {
+      for (int i = 0; i < body.m_links.size(); ++i) {
+        body.m_links[i].m_material->m_kLST = mapped.tet_link_stiffness[static_cast<std::size_t>(i)];
+      }
+    } else {
+      body.m_materials[0]->m_kLST = mapped.links.link_stiffness;
+      if (body.m_materials.size() > 1) body.m_materials[1]->m_kLST = mapped.bending_link_stiffness;
+    }
     body.m_cfg.piterations = mapped.links.iterations;
     body.m_cfg.kDP = mapped.damping;
     body.updateLinkConstants();
@@ -1067,7 +1115,8 @@ class BulletSimulator final : public Simulator {
   Vec3 settings_gravity_;                                        // m/s², the world's
   double max_travel_ = std::numeric_limits<double>::infinity();  // m per sub-step
   bool thirds_pressure_ = false;
-  int applied_substeps_ = 1;  // the sub-step count whose link mapping the body holds
+  double volume_stiffness_ = 0.0;  // Pa, a tet body's κ for the current (sub-)step length
+  int applied_substeps_ = 1;       // the sub-step count whose link mapping the body holds
   double applied_dt_ = 0.0;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> statics_;

@@ -1,6 +1,7 @@
 # The native pressure soft-body backend (docs/simulator.md).
 add_library(softplan_sim_native STATIC
   force_kernels.cpp
+  elastic_kernels.cpp
   block_hessian.cpp
   linear_solver.cpp
   implicit_euler.cpp

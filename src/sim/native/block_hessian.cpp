@@ -10,13 +10,17 @@ std::array<std::int32_t, 2> ordered(std::int32_t a, std::int32_t b) {
   return a < b ? std::array<std::int32_t, 2>{a, b} : std::array<std::int32_t, 2>{b, a};
 }
 
-// Every node pair a spring, bending spring or face edge couples, once, as (i, j) with i < j.
+// Every node pair a spring, bending spring, face edge or tet edge couples, once, as (i, j) with i <
+// j.
 std::vector<std::array<std::int32_t, 2>> coupled_pairs(const SoftBodyModel& model) {
   std::vector<std::array<std::int32_t, 2>> pairs;
   for (const Spring& s : model.springs) pairs.push_back(ordered(s.i, s.j));
   for (const Spring& s : model.bending_springs) pairs.push_back(ordered(s.i, s.j));
   for (const Face& f : model.faces) {
     for (int k = 0; k < 3; ++k) pairs.push_back(ordered(f[k], f[(k + 1) % 3]));
+  }
+  for (const Tet& t : model.tets) {
+    for (const auto& [a, b] : kTetEdges) pairs.push_back(ordered(t[a], t[b]));
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
@@ -108,6 +112,14 @@ void BlockHessian::map_model_pairs(const SoftBodyModel& model) {
       const std::int32_t b = model.faces[f][(k + 1) % 3];
       const std::int32_t pair = pair_index(a, b);
       face_pairs_[f][static_cast<std::size_t>(k)] = {pair, pair >= 0 && pairs_[pair][0] == a};
+    }
+  }
+  tet_pairs_.resize(model.tets.size());
+  for (std::size_t t = 0; t < model.tets.size(); ++t) {
+    for (std::size_t e = 0; e < kTetEdges.size(); ++e) {
+      const std::int32_t a = model.tets[t][kTetEdges[e][0]];
+      const std::int32_t pair = pair_index(a, model.tets[t][kTetEdges[e][1]]);
+      tet_pairs_[t][e] = {pair, pair >= 0 && pairs_[pair][0] == a};
     }
   }
 }

@@ -1,10 +1,11 @@
 #pragma once
 // BlockHessian: a symmetric 3#V by 3#V sparse matrix (Eigen, compressed column storage, both
 // triangles stored) with a 3×3 block on the diagonal and on every node pair the body couples:
-// structural springs, bending springs and the corner pairs of every face (which the pressure
-// Hessian couples; they are structural-spring pairs on a closed mesh). The pattern is built once
-// per model; assembly writes values in place through precomputed offsets, so it never allocates
-// and the symbolic factorisation of a direct solver stays valid for the whole run.
+// structural springs, bending springs, the corner pairs of every face (which the pressure
+// Hessian couples; they are structural-spring pairs on a closed mesh) and the six edges of every
+// tetrahedron of a volumetric body (its element stiffness couples all four corners). The pattern is
+// built once per model; assembly writes values in place through precomputed offsets, so it never
+// allocates and the symbolic factorisation of a direct solver stays valid for the whole run.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -17,6 +18,10 @@
 namespace softplan::native {
 
 using Block3 = Eigen::Matrix3d;
+
+// A tet's six corner pairs (local corner indices), in the order of BlockHessian::tet_pairs.
+inline constexpr std::array<std::array<std::size_t, 2>, 6> kTetEdges{
+    {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
 
 class BlockHessian {
  public:
@@ -43,6 +48,11 @@ class BlockHessian {
   };
   [[nodiscard]] const std::array<FacePair, 3>& face_pairs(std::size_t f) const {
     return face_pairs_[f];
+  }
+  // The pairs of tet t's corners in kTetEdges order (forward: the first local corner is the
+  // pair's first node).
+  [[nodiscard]] const std::array<FacePair, 6>& tet_pairs(std::size_t t) const {
+    return tet_pairs_[t];
   }
   [[nodiscard]] const std::array<std::int32_t, 2>& pair_nodes(std::int32_t pair) const {
     return pairs_[static_cast<std::size_t>(pair)];
@@ -74,6 +84,7 @@ class BlockHessian {
   std::vector<std::int32_t> spring_pairs_;
   std::vector<std::int32_t> bending_pairs_;
   std::vector<std::array<FacePair, 3>> face_pairs_;
+  std::vector<std::array<FacePair, 6>> tet_pairs_;
   // Adjacency for pair_index at construction: per node its neighbours and pair ids, sorted.
   std::vector<std::int32_t> neighbour_start_;
   std::vector<std::int32_t> neighbours_;

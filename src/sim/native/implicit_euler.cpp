@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/native/elastic_kernels.hpp"
 #include "sim/native/force_kernels.hpp"
 
 namespace softplan::native {
@@ -58,6 +59,10 @@ ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditio
   forces_.resize(n);
   previous_acceleration_.resize(n);
   volume_gradient_.resize(n);
+  if (model.volumetric() && model.elastic_damping > 0.0) {
+    rates_.resize(n);
+    damping_forces_.resize(n);
+  }
   const auto size = static_cast<Eigen::Index>(3 * n);
   for (Eigen::VectorXd* v :
        {&gradient_, &trial_gradient_, &x_, &trial_, &delta_, &volume_gradient_flat_, &rhs_}) {
@@ -87,6 +92,7 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
   };
   elastic(model.springs);
   elastic(model.bending_springs);
+  if (model.volumetric()) potential += add_elastic_forces(model, positions_, {}, forces_).energy;
   if (model.gas_amount != 0.0) {
     volume_ = model_volume(model, positions_);
     if (!(volume_ > 0.0)) return std::numeric_limits<double>::infinity();
@@ -155,6 +161,54 @@ void ImplicitEulerSolver::add_damping(const Problem& p, bool with_gradient, doub
   };
   damping(p.model.springs, 0);
   damping(p.model.bending_springs, p.model.springs.size());
+  if (p.model.volumetric() && p.model.elastic_damping > 0.0)
+    add_element_damping(p, with_gradient, phi);
+}
+
+// Kelvin–Voigt damping with F frozen at x0: f_d = −C Δx/dt (C = −∂f_d/∂v), so its dissipation
+// potential ½ dt ΔxᵀCΔx = −½ dt² Δx·f_d has the gradient −dt² f_d.
+void ImplicitEulerSolver::add_element_damping(const Problem& p, bool with_gradient, double& phi) {
+  const std::size_t n = p.model.node_count();
+  for (std::size_t i = 0; i < n; ++i) {
+    rates_[i] = (positions_[i] - p.x0[i]) * (1.0 / p.dt);
+    damping_forces_[i] = Vec3{};
+  }
+  add_elastic_damping_forces(p.model, p.x0, rates_, damping_forces_);
+  const double scale = p.dt * p.dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    phi -= 0.5 * scale * dot(positions_[i] - p.x0[i], damping_forces_[i]);
+    if (with_gradient)
+      set_at(trial_gradient_, i, vec_at(trial_gradient_, i) - damping_forces_[i] * scale);
+  }
+}
+
+// dt² K(x) + dt C(x0) of every element, scattered into its corners' blocks.
+void ImplicitEulerSolver::assemble_elements(const Problem& p) {
+  const SoftBodyModel& model = p.model;
+  const double dt = p.dt;
+  const bool damped = model.elastic_damping > 0.0;
+  ElementMatrix k;
+  ElementMatrix c;
+  for (std::size_t t = 0; t < model.tets.size(); ++t) {
+    element_stiffness(model, positions_, t, k);
+    k *= dt * dt;
+    if (damped) {
+      element_damping(model, p.x0, t, c);
+      k += dt * c;
+    }
+    const Tet& tet = model.tets[t];
+    for (std::size_t a = 0; a < 4; ++a) {
+      const auto at = static_cast<Eigen::Index>(3 * a);
+      hessian_.add_diagonal(tet[a], k.block<3, 3>(at, at));
+    }
+    const std::array<BlockHessian::FacePair, 6>& pairs = hessian_.tet_pairs(t);
+    for (std::size_t e = 0; e < kTetEdges.size(); ++e) {
+      if (pairs[e].pair < 0) continue;
+      const auto row = static_cast<Eigen::Index>(3 * kTetEdges[e][0]);
+      const auto column = static_cast<Eigen::Index>(3 * kTetEdges[e][1]);
+      hessian_.add_off_diagonal(pairs[e].pair, pairs[e].forward, k.block<3, 3>(row, column));
+    }
+  }
 }
 
 void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
@@ -192,6 +246,7 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
   };
   springs_of(model.springs, 0, false);
   springs_of(model.bending_springs, model.springs.size(), true);
+  if (model.volumetric()) assemble_elements(p);
   // The gas law's −P ∂²V/∂x²: per face, ∂²V/∂x_a∂x_b = −(1/6)[x_c]× for each corner pair (a, b)
   // with c the third corner.
   if (model.gas_amount != 0.0 && volume_hessian) {

@@ -4,12 +4,15 @@
 // minimises, in units of dt²·J,
 //   Φ(x) = ½ Σ m_i |x_i − y_i|² + ½ dt·drag Σ m_i |x_i − x0_i|²
 //          + dt² [U(x) − Σ (f_i + m_i g)·x_i] + ½ dt Σ_s c_s (û_s·(Δx_i − Δx_j))²,
-// U = springs' ½k(L − L0)² + gas −nRT ln V + the repulsion field's ½k(margin − d)², f the
+// U = springs' ½k(L − L0)² + gas −nRT ln V + a volumetric body's Σ V0 Ψ(F) (its elements'
+// Kelvin–Voigt damping is a dissipation potential like the springs', with F frozen at x0:
+// sim/native/elastic_kernels.hpp) + the repulsion field's ½k(margin − d)², f the
 // followers' external forces, Δx = x − x0 and û_s each spring's axis at x0 (the damping is
 // linear in the velocity with the axes of the step's start, as in Baraff & Witkin 1998). ∇Φ = 0
 // is exactly M(v1 − v0) = dt·F(x, v1). Each Newton iteration solves H δ = −∇Φ with
 //   H = (1 + dt·drag) M + dt² K(x) + dt D,
 // K the springs' stiffness with the transverse term clamped for compressed springs (definite), the
+// elements' definite stiffness (corotated R K0 Rᵀ, Neo-Hookean projected), the
 // gas law's Jacobian (its rank-one part nRT/V² ∇V∇Vᵀ applied exactly, its P ∂²V/∂x² part kept
 // while the factor stays definite), and the repulsion's k n̂n̂ᵀ; then a backtracking line search
 // on Φ. For the original report's valence rule or ellipsoid volume the force is not a gradient:
@@ -77,6 +80,10 @@ class ImplicitEulerSolver {
   [[nodiscard]] double velocity_residual(const Problem& problem) const;
   // Adds the springs' damping along the step's start axes to `phi` (and its gradient).
   void add_damping(const Problem& problem, bool gradient, double& phi);
+  // A volumetric body's Kelvin–Voigt damping (F at the step's start) into `phi` and its gradient.
+  void add_element_damping(const Problem& problem, bool gradient, double& phi);
+  // The elements' blocks of H at positions_.
+  void assemble_elements(const Problem& problem);
   // axes_: every spring's unit axis at the step's start.
   void set_axes(const Problem& problem);
   // One Newton system at x_ solved into delta_; its counts go into `stats`.
@@ -97,6 +104,8 @@ class ImplicitEulerSolver {
   std::vector<Vec3> positions_;  // #V scratch: x as Vec3
   std::vector<Vec3> forces_;     // #V scratch
   std::vector<Vec3> volume_gradient_;
+  std::vector<Vec3> rates_;                  // #V scratch: Δx/dt for the element damping
+  std::vector<Vec3> damping_forces_;         // #V scratch
   std::vector<Vec3> previous_acceleration_;  // #V, m/s²: the last converged step's (v1 − v0)/dt
   bool has_previous_acceleration_ = false;
   std::vector<ContactResolver::RepulsionTerm> repulsion_terms_;

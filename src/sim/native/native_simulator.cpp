@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "sim/native/elastic_kernels.hpp"
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/native_factory.hpp"
 #include "sim/native/native_world.hpp"
@@ -69,6 +70,9 @@ double implicit_stiffness_ratio(const SoftBodyModel& model, double dt) {
     }
   }
   double ratio = 0.0;
+  // A tet's node: its diagonal block's bound V0 (λ + 2μ)|b|² per element, doubled like the
+  // springs' Σ k for the off-diagonal blocks.
+  if (model.volumetric()) add_node_stiffness_bound(model, stiffness);
   for (std::size_t i = 0; i < stiffness.size(); ++i) {
     ratio = std::max(ratio, 2.0 * dt * dt * stiffness[i] * model.inverse_masses[i]);
   }
@@ -86,7 +90,11 @@ Preconditioner preconditioner_for(LinearSolverKind kind, const SoftBodyModel& mo
     case LinearSolverKind::kAuto:
       break;
   }
-  const bool stiff = implicit_stiffness_ratio(model, dt) > kJacobiMaxStiffnessRatio;
+  // A volumetric body: a 3-D lattice's factor fills in far more than a surface mesh's, so Jacobi
+  // CG stays the faster to a higher ratio (docs/simulator.md, "Volumetric bodies (FEM)").
+  const double ratio_limit =
+      model.volumetric() ? kJacobiMaxStiffnessRatioVolumetric : kJacobiMaxStiffnessRatio;
+  const bool stiff = implicit_stiffness_ratio(model, dt) > ratio_limit;
   return stiff && model.node_count() <= kCholeskyMaxNodes ? Preconditioner::kCholesky
                                                           : Preconditioner::kJacobi;
 }
@@ -200,6 +208,7 @@ void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const V
     const double volume = model_volume(model_, x);
     add_pressure_forces(model_, model_.gas_amount / volume, x, forces);
   }
+  if (model_.volumetric()) add_elastic_forces(model_, x, v, forces);
 }
 
 const SimStatus& NativeSimulator::step(double dt) {
@@ -327,6 +336,9 @@ ContactCounts NativeSimulator::add_step_forces(StageMarks& marks) {
     if (!volume_valid_) cached_volume_ = model_volume(model_, x);
     add_pressure_forces(model_, model_.gas_amount / cached_volume_, x, forces_);
   }
+
+  marks[kElastic] = Clock::now();
+  if (model_.volumetric() && explicit_forces) add_elastic_forces(model_, x, v, forces_);
   return repulsion;
 }
 
@@ -550,6 +562,7 @@ bool NativeSimulator::guard(std::int64_t step_number) {
                       format_number(settings_.max_volume_ratio) + "]");
     return false;
   }
+  if (model_.volumetric() && !elements_healthy(step_number)) return false;
   cached_volume_ = volume;
   volume_valid_ = true;
   stats_.volume = volume;
@@ -560,6 +573,21 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   // callers that judge strain with the material monitor do not pay for it twice.
   strain_pending_ = true;
   return true;
+}
+
+bool NativeSimulator::elements_healthy(std::int64_t step_number) {
+  // An inverted (or flat) element: the corotated force would push it back through, the
+  // Neo-Hookean one stays finite, but either way the mesh no longer describes a body.
+  const ElasticPass pass = smallest_volume_ratio(model_, state_.positions);
+  if (pass.min_volume_ratio > kMinElementVolumeRatio) return true;
+  const std::int32_t node = pass.smallest_element >= 0
+                                ? model_.tets[static_cast<std::size_t>(pass.smallest_element)][0]
+                                : -1;
+  mark_unstable(step_number, node, "element_volume_ratio", pass.min_volume_ratio,
+                "element " + std::to_string(pass.smallest_element) +
+                    " is inverted or flat: det F = " + format_number(pass.min_volume_ratio) +
+                    " (V/V0 of the element)");
+  return false;
 }
 
 void NativeSimulator::hold_pinned() {

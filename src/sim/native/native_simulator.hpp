@@ -2,8 +2,10 @@
 // The native backend: a data-oriented pressure soft body (Matyka 2003; docs/simulator.md). State
 // is a handful of flat #V arrays; one step is a fixed list of named stages, each timed into
 // StepStats:
-//   clear_forces → external → gravity → springs → bending → pressure → integrate → contacts →
-//   guard.
+//   clear_forces → external → gravity → springs → bending → pressure → elastic → integrate →
+//   contacts → guard.
+// `elastic` is a volumetric body's FEM forces (sim/native/elastic_kernels.hpp); it does nothing for
+// a pressure body, and springs and pressure do nothing for a volumetric one (no springs, no gas).
 // Integrators: semi-implicit (symplectic) Euler, classic RK4, linearised backward Euler. RK4 and
 // backward Euler evaluate further forces inside the `integrate` stage. Nothing allocates per step.
 
@@ -57,9 +59,12 @@ struct NativeSettings {
 // stiff (the ratio below at most kJacobiMaxStiffnessRatio: it then converges in tens of
 // iterations, each far cheaper than a factorisation), else the kept Cholesky factor up to
 // kCholeskyMaxNodes nodes (above that its fill and factorisation time grow too large); figures in
-// docs/performance.md, "Implicit Euler".
+// docs/performance.md, "Implicit Euler". A volumetric body keeps Jacobi CG up to the higher ratio
+// kJacobiMaxStiffnessRatioVolumetric (its tet lattice's factor fills in far more; figures in
+// docs/simulator.md, "Volumetric bodies (FEM)").
 inline constexpr std::size_t kCholeskyMaxNodes = 4000;
 inline constexpr double kJacobiMaxStiffnessRatio = 2000.0;
+inline constexpr double kJacobiMaxStiffnessRatioVolumetric = 1e4;
 // max over nodes of dt²·(2 Σ k of its springs)/m: how far the stiffness outweighs the inertia in
 // the system matrix (its Gershgorin bound relative to the mass).
 [[nodiscard]] double implicit_stiffness_ratio(const SoftBodyModel& model, double dt);
@@ -109,14 +114,15 @@ class NativeSimulator final : public Simulator {
     kSprings,
     kBending,
     kPressure,
+    kElastic,
     kIntegrate,
     kContacts,
     kGuard,
     kStageCount
   };
   static constexpr std::array<std::string_view, kStageCount> kStageNames{
-      "clear_forces", "external",  "gravity",  "springs", "bending",
-      "pressure",     "integrate", "contacts", "guard"};
+      "clear_forces", "external", "gravity",   "springs",  "bending",
+      "pressure",     "elastic",  "integrate", "contacts", "guard"};
 
   static constexpr int kMaxSubsteps = 1024;        // per step, retries included
   static constexpr int kMaxAutoSubsteps = 64;      // dt: auto's re-estimate alone
@@ -156,6 +162,10 @@ class NativeSimulator final : public Simulator {
   [[nodiscard]] bool may_retry(int substeps, int retries) const;
   // Checks the integrated state in next_*; fills stats_. False (and status_ set) on trouble.
   bool guard(std::int64_t step_number);
+  // A volumetric body's elements at the integrated state: false (status_ set) when one has
+  // det F ≤ kMinElementVolumeRatio.
+  bool elements_healthy(std::int64_t step_number);
+  static constexpr double kMinElementVolumeRatio = 0.0;
   void refresh_stats();
   // Puts the pinned nodes of the integrated state (next_*) back where they started, at rest.
   void hold_pinned();

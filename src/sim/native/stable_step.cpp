@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/backend_parts.hpp"
+#include "sim/native/elastic_kernels.hpp"
 #include "sim/native/force_kernels.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -35,6 +36,8 @@ void stiffness_product(const SoftBodyModel& model, std::span<const Vec3> x,
   };
   springs_of(model.springs);
   springs_of(model.bending_springs);
+  // A volumetric body's elements, linearised about their current rotation (R K0 Rᵀ).
+  if (model.volumetric()) native::add_stiffness_product(model, x, p, out);
   if (model.gas_amount == 0.0) return;
   // ∇²(−nRT ln V) p = (nRT/V²) ∇V (∇V·p) − P ∂²V/∂x² p.
   double gp = 0.0;
@@ -131,6 +134,9 @@ StableStepEstimate estimate_stable_step(const SoftBodyModel& model,
   };
   ratio_of(model.springs);
   ratio_of(model.bending_springs);
+  // Kelvin–Voigt: the damping force is β K v, so c/k = β for every element mode.
+  if (model.volumetric())
+    damping_per_stiffness = std::max(damping_per_stiffness, model.elastic_damping);
   e.damping_rate = lambda * damping_per_stiffness + simulation.drag;
   e.semi_implicit_dt = semi_implicit_limit(e.omega_max, e.damping_rate);
   // Bullet steps its links like semi-implicit Euler whatever `integrator` says.

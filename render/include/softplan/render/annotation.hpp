@@ -72,26 +72,31 @@ struct ColourBarBox {
 
 // The bar, bottom (rest) to top (the limit), its ticks at 0, limit/2 and the limit with labels
 // (when `text` is given), and a marker at `current_strain` (skipped when NaN).
-void draw_colour_bar(Image& image, double strain_limit, double current_strain,
-                     const TextFace* text);
+// The title says what is measured: "strain", or "principal strain" for a volumetric body.
+void draw_colour_bar(Image& image, double strain_limit, double current_strain, const TextFace* text,
+                     StrainMeasure measure = StrainMeasure::kSpring);
 
 // "t 3.90 s   V/V0 0.916   strain 0.075 / 0.5   replans 0   segment 3 → 4" on a light band at
-// the top of the image; the parts that are unknown are left out.
-[[nodiscard]] std::string hud_text(double time, const FrameStatus& status, double strain_limit);
+// the top of the image ("principal strain 0.075 / 0.5" for a volumetric body); the parts that are
+// unknown are left out.
+[[nodiscard]] std::string hud_text(double time, const FrameStatus& status, double strain_limit,
+                                   StrainMeasure measure = StrainMeasure::kSpring);
 void draw_hud(Image& image, double time, const FrameStatus& status, double strain_limit,
-              const TextFace& text);
+              const TextFace& text, StrainMeasure measure = StrainMeasure::kSpring);
 
 // Both, with a font sized to the image (a line is about 1/32 of its height, at least 11 px).
 // Made once per recording; annotate() is what the recorder's worker calls on every frame.
 class FrameAnnotator {
  public:
   // The font may fail to load: then only the bar (without labels) is drawn, and note() says why.
-  FrameAnnotator(double strain_limit, int image_height, const std::string& font_path = {});
+  FrameAnnotator(double strain_limit, int image_height, const std::string& font_path = {},
+                 StrainMeasure measure = StrainMeasure::kSpring);
   void annotate(Image& image, double time, const FrameStatus& status) const;
   [[nodiscard]] const std::string& note() const { return note_; }
 
  private:
   double strain_limit_;
+  StrainMeasure measure_ = StrainMeasure::kSpring;
   std::unique_ptr<TextFace> text_;
   std::string note_;
 };

@@ -2,10 +2,11 @@
 // The frame log: what a run writes so that `softplan render RUN_DIR` can draw its frames again —
 // with another camera, size or overlay — without simulating again. One file, RUN_DIR/frames.bin:
 //
-//   header   "SPFRAMES" (8 bytes), u32 version (= 2), u32 n + n bytes: the scene file's path,
+//   header   "SPFRAMES" (8 bytes), u32 version (= 3), u32 n + n bytes: the scene file's path,
 //            f64 fps, f64 strain limit, u32 #V, u32 #F, #F × 3 u32 faces (the robot's), then
 //            u32 K soft obstacles (scene order), each: u32 n + n bytes name, u32 #V_k, u32 #F_k,
-//            #F_k × 3 u32 faces (indices into that obstacle's nodes)
+//            #F_k × 3 u32 faces (indices into that obstacle's nodes), then u8 strain measure
+//            (StrainMeasure: 0 spring strain, 1 a volumetric body's max principal strain)
 //   records  u8 tag, u32 payload bytes, payload — so a reader can skip tags it does not know:
 //     'F' frame:   f64 time (s), #V × 3 f32 positions (m), #V f32 node strain, then for each soft
 //                  obstacle k: #V_k × 3 f32 positions, #V_k f32 node strain (its own springs')
@@ -20,6 +21,10 @@
 //
 // Version 1 is version 2 without the K list and the obstacles' part of each frame: what a world
 // without soft obstacles is still written as (byte for byte as before them), and read as K = 0.
+// Version 2 is version 3 without the strain measure byte: what a pressure body (spring strain) is
+// still written as, and read as kSpring. A volumetric body's node strain is its boundary faces'
+// element strain mapped to their corners (node_strain_from_faces), so frames keep one value per
+// node in every version.
 // All little-endian. Positions are stored as float32:
 // 0.1 µm resolution at 1 m, far below a pixel, for 16 bytes per node per frame (a 642-node body at
 // 30 frames/s: 0.3 MB per simulated second). A log cut short by a crash reads up to its last
@@ -54,11 +59,12 @@ struct LoggedBody {
 struct FrameLogHeader {
   std::string scene_path;     // as given to the run (made absolute by the writer)
   double fps = 30.0;          // frames per simulated second
-  double strain_limit = 0.5;  // the scene's constraints.max_spring_strain
+  double strain_limit = 0.5;  // max_spring_strain, or max_principal_strain (strain_limit_of)
   std::uint32_t node_count = 0;
-  std::vector<Face> faces;                 // #F by 3, the body's (the robot)
-  std::vector<LoggedBody> soft_obstacles;  // scene order; empty in a version-1 log
-  std::uint32_t version = 0;               // as read (the writer always writes the newest)
+  std::vector<Face> faces;                                // #F by 3, the body's (the robot)
+  std::vector<LoggedBody> soft_obstacles;                 // scene order; empty in a version-1 log
+  StrainMeasure strain_measure = StrainMeasure::kSpring;  // what node strain measures
+  std::uint32_t version = 0;  // as read (the writer writes the oldest that holds the header)
 };
 
 // One soft obstacle at one frame.
