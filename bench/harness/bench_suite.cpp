@@ -126,9 +126,11 @@ class Bench {
   explicit Bench(const BenchOptions& options) : options_(options) {}
 
   void add(BenchRow row) {
-    std::printf("  %-10s %-7s %-30s %12.6g %14.6g %-12s %s\n", row.section.c_str(),
+    const std::string target =
+        row.target.empty() ? "" : "[target " + row.target + ": " + target_mark(row) + "] ";
+    std::printf("  %-10s %-7s %-30s %12.6g %14.6g %-12s %s%s\n", row.section.c_str(),
                 row.backend.c_str(), row.config.c_str(), row.x, row.value, row.unit.c_str(),
-                row.note.c_str());
+                target.c_str(), row.note.c_str());
     std::fflush(stdout);
     rows_.push_back(std::move(row));
   }
@@ -788,10 +790,11 @@ void write_bench_file(const std::filesystem::path& path, const std::string& text
 
 void write_csv(const std::vector<BenchRow>& rows, const std::filesystem::path& path) {
   std::ostringstream out;
-  out << "section,backend,config,x,value,unit,note\n";
+  out << "section,backend,config,x,value,unit,note,target,target_mark\n";
   for (const BenchRow& r : rows) {
     out << r.section << ',' << r.backend << ',' << sweep::csv_field(r.config) << ',' << r.x << ','
-        << r.value << ',' << r.unit << ',' << sweep::csv_field(r.note) << '\n';
+        << r.value << ',' << r.unit << ',' << sweep::csv_field(r.note) << ','
+        << sweep::csv_field(r.target) << ',' << target_mark(r) << '\n';
   }
   write_bench_file(path, out.str());
 }
@@ -884,6 +887,17 @@ const std::vector<Section>& sections() {
 }
 
 }  // namespace
+
+BenchRow with_target(BenchRow row, std::string text, bool met) {
+  row.target = std::move(text);
+  row.target_met = met;
+  return row;
+}
+
+std::string target_mark(const BenchRow& row) {
+  if (row.target.empty()) return "";
+  return row.target_met ? "met" : "missed";
+}
 
 Obstacle bench_box_floor() {
   Obstacle ground;

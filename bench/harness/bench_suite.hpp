@@ -35,7 +35,17 @@ struct BenchRow {
   double value = 0.0;
   std::string unit;
   std::string note;
+  std::string target{};  // the figure a row must reach ("≥ 0.8", "≤ 0.5 s"); empty: none
+  bool target_met{false};
 };
+
+// A row's target: `text` says what it must reach, `met` whether this run's value did. The table
+// and bench.csv print it beside the value with a met / missed mark (docs/performance.md,
+// "Targets").
+BenchRow with_target(BenchRow row, std::string text, bool met);
+
+// "met", "missed" or "" (no target).
+[[nodiscard]] std::string target_mark(const BenchRow& row);
 
 // Runs every section, prints the table to stdout, writes DIR/bench.csv (and plots). Returns the
 // rows; an empty `error` means success.

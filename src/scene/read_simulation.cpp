@@ -10,7 +10,7 @@
 namespace softplan::scene_detail {
 namespace {
 
-constexpr std::array<std::string_view, 21> kSimulationKeys{"backend",
+constexpr std::array<std::string_view, 22> kSimulationKeys{"backend",
                                                            "dt",
                                                            "dt_safety",
                                                            "newton_iterations",
@@ -30,7 +30,8 @@ constexpr std::array<std::string_view, 21> kSimulationKeys{"backend",
                                                            "max_volume_ratio",
                                                            "cg_iterations",
                                                            "cg_tolerance",
-                                                           "seed"};
+                                                           "seed",
+                                                           "threads"};
 
 constexpr std::array<std::string_view, 1> kBulletKeys{"pressure"};
 
@@ -108,6 +109,17 @@ void read_simulation(SceneReading& ctx, const MapReader& top) {
   m.read_int("cg_iterations", s.cg_iterations, 1, 1'000'000);
   m.read_number("cg_tolerance", s.cg_tolerance, NumberRule::open(0.0, 1.0));
   m.read_unsigned("seed", s.seed);
+  // `threads: auto` (0) or a count.
+  if (m.has("threads") && m.value("threads").IsScalar() && m.value("threads").Scalar() == "auto") {
+    s.threads = 0;
+  } else if (m.has("threads") && m.value("threads").IsScalar() &&
+             !is_number_text(m.value("threads").Scalar())) {
+    m.error("threads", "expected `auto` or a whole number of threads in [1, " +
+                           std::to_string(kMaxSimulationThreads) + "], got `" +
+                           m.value("threads").Scalar() + "`");
+  } else {
+    m.read_int("threads", s.threads, 1, kMaxSimulationThreads);
+  }
 }
 
 void read_bullet(SceneReading& ctx, const MapReader& top) {

@@ -10,8 +10,10 @@ add_library(softplan_sim_core STATIC
   unstable_status.cpp
   soft_penetration.cpp
   element_strain.cpp
+  worker_pool.cpp
 )
-target_link_libraries(softplan_sim_core PUBLIC softplan_scene PRIVATE softplan_warnings Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(softplan_sim_core PUBLIC softplan_scene Threads::Threads PRIVATE softplan_warnings Eigen3::Eigen)
 target_include_directories(softplan_sim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 
 add_subdirectory(native)

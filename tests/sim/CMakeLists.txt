@@ -19,8 +19,10 @@ softplan_add_test(sim_native_world_tests SOURCES native_soft_world_test.cpp
 # Typed snapshots on both backends (through the factory).
 softplan_add_test(sim_snapshot_tests SOURCES snapshot_test.cpp LIBS softplan_sim)
 
-# The goal test and the whole-body force patterns (sim core, backend-free).
-softplan_add_test(sim_goal_tests SOURCES body_goal_test.cpp LIBS softplan_sim_core)
+# The goal test, the whole-body force patterns and the step's worker pool (sim core,
+# backend-free).
+softplan_add_test(sim_goal_tests SOURCES body_goal_test.cpp worker_pool_test.cpp
+  LIBS softplan_sim_core)
 
 # Moving obstacles on both backends (relative-frame contacts, kinematic bodies, the monitor).
 softplan_add_test(sim_moving_tests SOURCES moving_obstacle_test.cpp LIBS softplan_sim)

@@ -483,7 +483,14 @@ struct SimulationSettings {
   /// unconverged implicit solve is retried inside the step regardless (StepStats::retries).
   int recovery_halvings = 0;
   unsigned seed = 1;  ///< simulation.seed, in [0, 2³²−1]: seed of any randomness in the simulator
+  /// simulation.threads: worker threads of one step, in [1, kMaxSimulationThreads], or 0 for
+  /// `auto` (the simulator picks; 1 where threads do not pay). Results are bit-identical at any
+  /// count (docs/performance.md, "Threads").
+  int threads = 0;
 };
+
+/// The largest `simulation.threads` a scene may ask for.
+inline constexpr int kMaxSimulationThreads = 256;
 
 /// How the Bullet backend applies the gas pressure (docs/backends.md, "Pressure").
 enum class BulletPressure {

@@ -58,6 +58,7 @@ NativeSettings NativeSettings::from_scene(const Scene& scene) {
   s.dt_auto = sim.dt_auto;
   s.simulation = sim;
   s.initial_velocity = scene.body.velocity;
+  s.threads = sim.threads;
   return s;
 }
 
@@ -111,6 +112,7 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
       springs_(SpringArrays::from(model_.springs)),
       bending_springs_(SpringArrays::from(model_.bending_springs)) {
   const std::size_t n = model_.node_count();
+  pool_ = std::make_unique<WorkerPool>(resolve_threads(settings_.threads, n));
   state_.positions = model_.rest_positions;
   state_.velocities.assign(n, settings_.initial_velocity);
   for (std::size_t i = 0; i < model_.pinned.size(); ++i) {

@@ -22,6 +22,7 @@
 #include "sim/native/force_kernels.hpp"
 #include "sim/native/implicit_euler.hpp"
 #include "sim/soft_body_model.hpp"
+#include "sim/worker_pool.hpp"
 #include "softplan/scene/scene.hpp"
 #include "softplan/sim/simulator.hpp"
 
@@ -46,6 +47,9 @@ struct NativeSettings {
   bool dt_auto = false;
   SimulationSettings simulation;  // for the re-estimate (damping, drag, contact stiffness)
   Vec3 initial_velocity;          // m/s, every node
+  // simulation.threads: 0 (auto) or a count; the simulator resolves it for its body's size
+  // (resolve_threads) and owns the pool its stages share.
+  int threads = 0;
   // The scene's moving obstacles (null or empty when none move), on the simulator's clock: the
   // run's one set, shared with its monitor (make_native_simulator sets it).
   std::shared_ptr<const MovingObstacles> moving;
@@ -178,6 +182,9 @@ class NativeSimulator final : public Simulator {
   NativeSettings settings_;
   std::shared_ptr<const ObstacleField> field_;  // the run's one field; the resolver points into it
   ContactResolver contacts_;
+  // The step's threads (settings_.threads resolved); every parallel stage splits its work into
+  // fixed blocks, so the result does not depend on the count (sim/worker_pool.hpp).
+  std::unique_ptr<WorkerPool> pool_;
   double substep_time_ = 0.0;  // s, the clock at the start of the sub-step advance() takes
   std::unique_ptr<ImplicitEulerSolver> implicit_;  // the implicit integrator only
   SpringArrays springs_;                           // model_.springs as flat arrays
