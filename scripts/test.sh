@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds softplan (Release, warnings as errors) and runs the whole test
-# suite; then runs clang-tidy with the checks of .clang-tidy as errors (scripts/tidy.sh,
-# SOFTPLAN_TIDY=0 skips); then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
+# suite; then (only with SOFTPLAN_TIDY=1: it takes ~35 minutes on two cores, see
+# docs/reliability.md, "CI time") runs clang-tidy with the checks of .clang-tidy as errors
+# (scripts/tidy.sh); then fuzzes the scene loader and the OBJ reader for a bounded time (scripts/fuzz.sh,
 # clang-14, SOFTPLAN_FUZZ_SECONDS per target, default 30, 0 skips); then the thread-determinism
 # tests under ThreadSanitizer (SOFTPLAN_TSAN=0 skips); then runs the suite again under
 # AddressSanitizer + UndefinedBehaviorSanitizer. The sanitizer presets build at -O1 -g1 (line
@@ -32,7 +33,7 @@ run_suite() {
 
 run_suite ci
 stage_done "the Release build and suite"
-if [ "${SOFTPLAN_TIDY:-1}" != "0" ]; then
+if [ "${SOFTPLAN_TIDY:-0}" = "1" ]; then
   bash scripts/tidy.sh build
   stage_done "clang-tidy"
 fi
