@@ -304,6 +304,9 @@ py::dict settings_dict(const Scene& s) {
   simulation["cg_iterations"] = m.cg_iterations;
   simulation["cg_tolerance"] = m.cg_tolerance;
   simulation["seed"] = m.seed;
+  // As the file writes it: `auto` or a count.
+  simulation["threads"] =
+      m.threads == 0 ? py::object(py::str("auto")) : py::object(py::int_(m.threads));
   render["width"] = s.render.width;
   render["height"] = s.render.height;
   render["fps"] = s.render.fps;
