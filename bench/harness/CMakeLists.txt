@@ -4,6 +4,7 @@
 add_library(softplan_bench_harness STATIC
   bench_suite.cpp
   bench_implicit.cpp
+  bench_kernels.cpp
   bench_kinodynamic.cpp
   bench_sweep.cpp
   bench_soft.cpp

@@ -23,6 +23,7 @@
 #include "geometry/mesh_import.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "harness/bench_implicit.hpp"
+#include "harness/bench_kernels.hpp"
 #include "harness/bench_kinodynamic.hpp"
 #include "harness/bench_soft.hpp"
 #include "harness/bench_sweep.hpp"
@@ -871,6 +872,11 @@ void tet_section(Bench& bench) {
             [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void kernels_section(Bench& bench) {
+  bench_kernels(bench.options().quick, bench.budget(),
+                [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
   static const std::vector<Section> all{
@@ -882,7 +888,8 @@ const std::vector<Section>& sections() {
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
-      {"soft", soft_section},         {"tet", tet_section}};
+      {"soft", soft_section},         {"tet", tet_section},
+      {"kernels", kernels_section}};
   return all;
 }
 

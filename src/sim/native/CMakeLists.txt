@@ -14,3 +14,6 @@ add_library(softplan_sim_native STATIC
 )
 target_link_libraries(softplan_sim_native PUBLIC softplan_sim_core
   PRIVATE softplan_warnings Eigen3::Eigen)
+# The force kernels' per-spring and per-face passes vectorise their square roots only when sqrt
+# need not set errno (its argument is a squared length, never negative; results are unchanged).
+set_source_files_properties(force_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

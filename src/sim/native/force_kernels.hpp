@@ -2,10 +2,12 @@
 // Stateless force kernels of the native backend over flat arrays (docs/simulator.md). Every
 // function *adds* into `forces` (#V by 3, N); positions (m) and velocities (m/s) are #V by 3.
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "sim/soft_body_model.hpp"
+#include "sim/worker_pool.hpp"
 
 namespace softplan::native {
 
@@ -54,5 +56,60 @@ void add_gravity_and_drag(std::span<const double> masses, const Vec3& gravity, d
 // Overwrites `gradient`.
 void volume_gradient(std::span<const Vec3> positions, std::span<const Face> faces,
                      std::span<Vec3> gradient);
+
+// @name The step's vectorised, threaded kernels (docs/performance.md, "SIMD and threaded kernels")
+// Structure-of-arrays passes that give the scalar kernels above bit for bit: a per-spring
+// (per-face) pass computes each spring's force into its own slot, with no shared writes, so it
+// vectorises (IEEE sqrt and division are exact in any lane) and splits into fixed blocks; a
+// per-node pass then adds each node's incident forces in ascending spring (face) order, which is
+// the order the scalar scatter adds them in. Blocks are kForceBlock items, whatever the thread
+// count.
+// @{
+inline constexpr std::size_t kForceBlock = 1024;
+
+// Points as one array per coordinate: the passes load them with vector gathers.
+struct NodeColumns {
+  std::vector<double> x, y, z;
+  void assign(std::span<const Vec3> points, WorkerPool* pool);
+};
+
+// add_spring_forces over the columns of x and v, bit-identical to it.
+class SpringKernel {
+ public:
+  SpringKernel(std::span<const Spring> springs, std::size_t nodes);
+  [[nodiscard]] const SpringArrays& arrays() const { return arrays_; }
+  void add_forces(const NodeColumns& x, const NodeColumns& v, std::span<Vec3> forces,
+                  WorkerPool* pool);
+
+ private:
+  void node_pass(std::size_t begin, std::size_t end, Vec3* f) const;
+
+  SpringArrays arrays_;
+  std::vector<std::int32_t> first_, second_;  // each spring's nodes i, j
+  std::vector<double> fx_, fy_, fz_;          // F_j of each spring (F_i = −F_j), N
+  std::vector<std::uint8_t> active_;          // L² > 0: the scalar loop skips the others
+  // Per node, its entries in ascending spring order (CSR over node_begin_): entry e adds F of
+  // spring entry_spring_[e] (the node is its j) when entry_run_[e] is 0, else subtracts the sum
+  // of the entry_run_[e] consecutive springs from it on whose i the node is, summed from zero
+  // first (the scalar loop's run of springs sharing i).
+  std::vector<std::int32_t> node_begin_, entry_spring_, entry_run_;
+};
+
+// model_volume and add_pressure_forces, bit-identical to them.
+class PressureKernel {
+ public:
+  explicit PressureKernel(const SoftBodyModel& model);
+  [[nodiscard]] double volume(const SoftBodyModel& model, std::span<const Vec3> positions,
+                              WorkerPool* pool);
+  void add_forces(const SoftBodyModel& model, double pressure, const NodeColumns& x,
+                  std::span<Vec3> forces, WorkerPool* pool);
+
+ private:
+  std::vector<std::int32_t> a_, b_, c_;  // face corners
+  std::vector<double> sx_, sy_, sz_;     // per face: its share (thirds) or its force (valence), N
+  std::vector<double> terms_;            // per face: 6 × its volume term about the origin node
+  std::vector<std::int32_t> node_begin_, node_faces_;  // incident faces per node, ascending
+};
+// @}
 
 }  // namespace softplan::native

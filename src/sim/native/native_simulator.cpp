@@ -35,6 +35,15 @@ struct SnapshotExtra final : SnapshotPayload {
 
 std::string format_number(double value) { return status_number(value); }
 
+// Σ m_i |v_i|², in node order (the guard's sum before it moved to last_stats()).
+double twice_kinetic(std::span<const double> masses, std::span<const Vec3> velocities) {
+  double kinetic = 0.0;
+  for (std::size_t i = 0; i < velocities.size(); ++i) {
+    kinetic += masses[i] * squared_norm(velocities[i]);
+  }
+  return kinetic;
+}
+
 }  // namespace
 
 NativeSettings NativeSettings::from_scene(const Scene& scene) {
@@ -109,8 +118,9 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
       settings_(settings),
       field_(std::move(field)),
       contacts_(*field_, model_, settings.contacts, settings.moving.get()),
-      springs_(SpringArrays::from(model_.springs)),
-      bending_springs_(SpringArrays::from(model_.bending_springs)) {
+      springs_(model_.springs, model_.node_count()),
+      bending_springs_(model_.bending_springs, model_.node_count()),
+      pressure_(model_) {
   const std::size_t n = model_.node_count();
   pool_ = std::make_unique<WorkerPool>(resolve_threads(settings_.threads, n));
   state_.positions = model_.rest_positions;
@@ -135,8 +145,12 @@ NativeSimulator::NativeSimulator(std::shared_ptr<const SoftBodyModel> model,
 
 const StepStats& NativeSimulator::last_stats() const {
   if (strain_pending_) {
-    stats_.max_spring_strain = max_spring_strain(springs_, state_.positions);
+    stats_.max_spring_strain = max_spring_strain(springs_.arrays(), state_.positions);
     strain_pending_ = false;
+  }
+  if (kinetic_pending_) {
+    stats_.kinetic_energy = 0.5 * twice_kinetic(model_.masses, state_.velocities);
+    kinetic_pending_ = false;
   }
   return stats_;
 }
@@ -204,11 +218,14 @@ void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const V
     contacts_.add_repulsion(x, forces, driven_.node);
   }
   add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces);
-  add_spring_forces(springs_, x, v, forces);
-  add_spring_forces(bending_springs_, x, v, forces);
+  WorkerPool* pool = pool_.get();
+  x_columns_.assign(x, pool);
+  v_columns_.assign(v, pool);
+  springs_.add_forces(x_columns_, v_columns_, forces, pool);
+  bending_springs_.add_forces(x_columns_, v_columns_, forces, pool);
   if (model_.gas_amount != 0.0) {
-    const double volume = model_volume(model_, x);
-    add_pressure_forces(model_, model_.gas_amount / volume, x, forces);
+    const double volume = pressure_.volume(model_, x, pool);
+    pressure_.add_forces(model_, model_.gas_amount / volume, x_columns_, forces, pool);
   }
   if (model_.volumetric()) add_elastic_forces(model_, x, v, forces);
 }
@@ -313,9 +330,13 @@ ContactCounts NativeSimulator::add_step_forces(StageMarks& marks) {
   if (!forces_start_at_gravity) std::fill(forces_.begin(), forces_.end(), Vec3{});
 
   marks[kExternal] = Clock::now();
+  WorkerPool* pool = pool_.get();
+  const std::size_t n = forces_.size();
   ContactCounts repulsion;
   if (external_pending_ && explicit_forces) {
-    for (std::size_t i = 0; i < forces_.size(); ++i) forces_[i] += external_[i];
+    parallel_blocks(pool, n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) forces_[i] += external_[i];
+    });
   }
   if (settings_.contact_mode == ContactMode::kRepulsion) {
     repulsion = contacts_.add_repulsion(x, forces_, driven_.node);
@@ -323,20 +344,31 @@ ContactCounts NativeSimulator::add_step_forces(StageMarks& marks) {
 
   marks[kGravity] = Clock::now();
   if (explicit_forces) {
-    add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces_,
-                         forces_start_at_gravity);
+    parallel_blocks(pool, n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+      const std::size_t size = end - begin;
+      add_gravity_and_drag(std::span<const double>(model_.masses).subspan(begin, size),
+                           settings_.gravity, settings_.drag, v.subspan(begin, size),
+                           std::span<Vec3>(forces_).subspan(begin, size), forces_start_at_gravity);
+    });
   }
 
   marks[kSprings] = Clock::now();
-  if (explicit_forces) add_spring_forces(springs_, x, v, forces_);
+  // The passes read x and v as columns (their vector gathers), converted once for all of them.
+  const bool pressurised = model_.gas_amount != 0.0;
+  if (explicit_forces &&
+      (springs_.arrays().size() > 0 || bending_springs_.arrays().size() > 0 || pressurised)) {
+    x_columns_.assign(x, pool);
+    v_columns_.assign(v, pool);
+  }
+  if (explicit_forces) springs_.add_forces(x_columns_, v_columns_, forces_, pool);
 
   marks[kBending] = Clock::now();
-  if (explicit_forces) add_spring_forces(bending_springs_, x, v, forces_);
+  if (explicit_forces) bending_springs_.add_forces(x_columns_, v_columns_, forces_, pool);
 
   marks[kPressure] = Clock::now();
-  if (model_.gas_amount != 0.0 && explicit_forces) {
-    if (!volume_valid_) cached_volume_ = model_volume(model_, x);
-    add_pressure_forces(model_, model_.gas_amount / cached_volume_, x, forces_);
+  if (pressurised && explicit_forces) {
+    if (!volume_valid_) cached_volume_ = pressure_.volume(model_, x, pool);
+    pressure_.add_forces(model_, model_.gas_amount / cached_volume_, x_columns_, forces_, pool);
   }
 
   marks[kElastic] = Clock::now();
@@ -419,11 +451,13 @@ void NativeSimulator::integrate_semi_implicit(double dt) {
   const double* inv_m = model_.inverse_masses.data();
   Vec3* x1 = next_positions_.data();
   Vec3* v1 = next_velocities_.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 vi = v[i] + f[i] * (dt * inv_m[i]);
-    v1[i] = vi;
-    x1[i] = x[i] + vi * dt;
-  }
+  parallel_blocks(pool_.get(), n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 vi = v[i] + f[i] * (dt * inv_m[i]);
+      v1[i] = vi;
+      x1[i] = x[i] + vi * dt;
+    }
+  });
   if (driven_.node >= 0) {
     v1[driven_.node] = driven_.velocity;
     x1[driven_.node] = x[driven_.node] + driven_.velocity * dt;
@@ -512,22 +546,36 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   const std::size_t n = state_.positions.size();
   const Vec3* x = state_.positions.data();
   const Vec3* v = state_.velocities.data();
-  const double* m = model_.masses.data();
-  double kinetic = 0.0;
+  // Per block: Σ|v|² and Σ coordinates (finite exactly when every value is, short of overflow)
+  // and the block's fastest node (its first, as the scalar scan found it); combined in block order.
+  guard_partials_.resize(block_count(n, kForceBlock));
+  parallel_blocks(pool_.get(), n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+    GuardPartial p;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double speed_sq = dot(v[i], v[i]);
+      p.speed_sum += speed_sq;
+      p.position_sum += (x[i].x + x[i].y) + x[i].z;
+      if (!(speed_sq <= p.max_speed_sq)) {  // also catches NaN
+        p.max_speed_sq = speed_sq;
+        p.fastest = static_cast<std::int32_t>(i);
+      }
+    }
+    guard_partials_[begin / kForceBlock] = p;
+  });
+  double speed_check = 0.0;
+  double position_check = 0.0;
   double max_speed_sq = 0.0;
-  double position_check = 0.0;  // finite exactly when every coordinate is (short of overflow)
   std::int32_t fastest = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double speed_sq = dot(v[i], v[i]);
-    kinetic += m[i] * speed_sq;
-    position_check += (x[i].x + x[i].y) + x[i].z;
-    if (!(speed_sq <= max_speed_sq)) {  // also catches NaN
-      max_speed_sq = speed_sq;
-      fastest = static_cast<std::int32_t>(i);
+  for (const GuardPartial& p : guard_partials_) {
+    speed_check += p.speed_sum;
+    position_check += p.position_sum;
+    if (!(p.max_speed_sq <= max_speed_sq)) {
+      max_speed_sq = p.max_speed_sq;
+      fastest = p.fastest;
     }
   }
   // Non-finite values are rare: look for the culprit only when a sum says there is one.
-  if (!std::isfinite(kinetic) || !std::isfinite(max_speed_sq)) {
+  if (!std::isfinite(speed_check) || !std::isfinite(max_speed_sq)) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!is_finite(v[i])) {
         mark_unstable(step_number, static_cast<std::int32_t>(i), "velocity", norm(v[i]),
@@ -553,8 +601,8 @@ bool NativeSimulator::guard(std::int64_t step_number) {
       }
     }
   }
-  // The cached volume must equal what the pressure stage would compute: the same function.
-  const double volume = model_volume(model_, state_.positions);
+  // The cached volume must equal what the pressure stage would compute: the same kernel.
+  const double volume = pressure_.volume(model_, state_.positions, pool_.get());
   const double ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
   // A pressurised body turned inside out (V ≤ 0) would be sucked flat by negative pressure.
   const bool inverted = model_.gas_amount != 0.0 && !(ratio > 0.0);
@@ -570,10 +618,10 @@ bool NativeSimulator::guard(std::int64_t step_number) {
   stats_.volume = volume;
   stats_.volume_ratio = ratio;
   stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
-  stats_.kinetic_energy = 0.5 * kinetic;
-  // The max strain costs a pass over the springs; it is computed when last_stats() is read, so
-  // callers that judge strain with the material monitor do not pay for it twice.
+  // The max strain and the kinetic energy cost a pass each; they are computed when last_stats() is
+  // read, so callers that judge strain with the material monitor do not pay for it twice.
   strain_pending_ = true;
+  kinetic_pending_ = true;
   return true;
 }
 
@@ -607,11 +655,8 @@ void NativeSimulator::coupled_changed() {
   stats_.volume = volume;
   stats_.volume_ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
   stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
-  double kinetic = 0.0;
-  for (std::size_t i = 0; i < state_.velocities.size(); ++i) {
-    kinetic += model_.masses[i] * squared_norm(state_.velocities[i]);
-  }
-  stats_.kinetic_energy = 0.5 * kinetic;
+  stats_.kinetic_energy = 0.5 * twice_kinetic(model_.masses, state_.velocities);
+  kinetic_pending_ = false;
   strain_pending_ = true;
 }
 
@@ -621,12 +666,9 @@ void NativeSimulator::refresh_stats() {
   stats_.volume = volume;
   stats_.volume_ratio = model_.rest_volume != 0.0 ? volume / model_.rest_volume : 0.0;
   stats_.pressure = volume != 0.0 ? model_.gas_amount / volume : 0.0;
-  double kinetic = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    kinetic += model_.masses[i] * squared_norm(state_.velocities[i]);
-  }
-  stats_.kinetic_energy = 0.5 * kinetic;
-  stats_.max_spring_strain = max_spring_strain(springs_, x);
+  stats_.kinetic_energy = 0.5 * twice_kinetic(model_.masses, state_.velocities);
+  kinetic_pending_ = false;
+  stats_.max_spring_strain = max_spring_strain(springs_.arrays(), x);
   strain_pending_ = false;
   stats_.contact_count = 0;
   stats_.edge_contact_count = 0;

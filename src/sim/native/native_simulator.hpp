@@ -92,8 +92,8 @@ class NativeSimulator final : public Simulator {
   void release_driven_node() override;
   [[nodiscard]] SimSnapshot snapshot() const override;
   [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override;
-  // The stats of the last step; max_spring_strain is evaluated here, on first read after a step
-  // (the same value as eager evaluation; not safe for concurrent readers).
+  // The stats of the last step; max_spring_strain and kinetic_energy are evaluated here, on first
+  // read after a step (the same values as eager evaluation; not safe for concurrent readers).
   [[nodiscard]] const StepStats& last_stats() const override;
   [[nodiscard]] const SimStatus& status() const override { return status_; }
 
@@ -187,8 +187,19 @@ class NativeSimulator final : public Simulator {
   std::unique_ptr<WorkerPool> pool_;
   double substep_time_ = 0.0;  // s, the clock at the start of the sub-step advance() takes
   std::unique_ptr<ImplicitEulerSolver> implicit_;  // the implicit integrator only
-  SpringArrays springs_;                           // model_.springs as flat arrays
-  SpringArrays bending_springs_;                   // model_.bending_springs as flat arrays
+  SpringKernel springs_;                           // model_.springs' kernel
+  SpringKernel bending_springs_;                   // model_.bending_springs' kernel
+  PressureKernel pressure_;                        // model_.faces' volume and pressure kernel
+  NodeColumns x_columns_, v_columns_;              // the force stages' x and v as columns
+  // The guard's per-block partials (sums of |v|² and of the coordinates, the fastest node),
+  // combined in block order.
+  struct GuardPartial {
+    double speed_sum = 0.0;
+    double position_sum = 0.0;
+    double max_speed_sq = 0.0;
+    std::int32_t fastest = -1;
+  };
+  std::vector<GuardPartial> guard_partials_;
   SimState state_;
   // The integrator writes next_*; after the step they are swapped with state_, so next_* hold the
   // start-of-step state (continuous contacts sweep from it; the guard rolls back to it).
@@ -218,7 +229,8 @@ class NativeSimulator final : public Simulator {
   std::vector<ContactResolver::ContactPlane>
       contact_planes_;  // implicit, contact mode  // the last failure was an unconverged solve
   mutable StepStats stats_;
-  mutable bool strain_pending_ = false;  // stats_.max_spring_strain is not yet of this state
+  mutable bool strain_pending_ = false;   // stats_.max_spring_strain is not yet of this state
+  mutable bool kinetic_pending_ = false;  // stats_.kinetic_energy is not yet of this state
   SimStatus status_;
 };
 
