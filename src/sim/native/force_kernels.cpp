@@ -216,7 +216,6 @@ struct SpringColumns {
   double* __restrict fx;
   double* __restrict fy;
   double* __restrict fz;
-  std::uint8_t* __restrict active;
 };
 
 inline void spring_item(const SpringColumns& c, std::size_t s, double k, double damping) {
@@ -232,10 +231,13 @@ inline void spring_item(const SpringColumns& c, std::size_t s, double k, double 
       (c.vx[i] - c.vx[j]) * dx + (c.vy[i] - c.vy[j]) * dy + (c.vz[i] - c.vz[j]) * dz;
   const double magnitude = k * (length - c.rest[s]) + damping * relative * inverse_length;
   const double scale = magnitude * inverse_length;
-  c.fx[s] = dx * scale;
-  c.fy[s] = dy * scale;
-  c.fz[s] = dz * scale;
-  c.active[s] = length_sq > 0.0 ? 1 : 0;
+  // The scalar loop skips a spring without length (coincident or NaN ends). −0 stands in for its
+  // force: x + (−0) = x for every x, and a run's sum, started at +0, is never −0, so subtracting
+  // −0 from it changes nothing either: the per-node pass needs no branch.
+  const bool active = length_sq > 0.0;
+  c.fx[s] = active ? dx * scale : -0.0;
+  c.fy[s] = active ? dy * scale : -0.0;
+  c.fz[s] = active ? dz * scale : -0.0;
 }
 
 SOFTPLAN_VECTOR_CLONES
@@ -350,46 +352,61 @@ SpringKernel::SpringKernel(std::span<const Spring> springs, std::size_t nodes)
   fx_.resize(count);
   fy_.resize(count);
   fz_.resize(count);
-  active_.resize(count);
-  // One entry per j end, one per run of consecutive springs sharing i (the scalar loop's runs).
-  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> per_node(nodes);
-  std::vector<std::size_t> open_run(nodes, 0);  // the entry of node i's current run
+  // Each node's entries in ascending spring order, cut into segments: the j ends up to a run of
+  // consecutive springs sharing i (the scalar loop's runs), then that run; the last segment may
+  // have no run.
+  struct Segment {
+    std::vector<std::int32_t> j_ends;
+    std::int32_t run_start = 0;
+    std::int32_t run_length = 0;
+  };
+  std::vector<std::vector<Segment>> per_node(nodes);
   for (std::size_t s = 0; s < count; ++s) {
     const auto i = static_cast<std::size_t>(first_[s]);
     const auto spring = static_cast<std::int32_t>(s);
     if (s > 0 && first_[s - 1] == first_[s]) {
-      ++per_node[i][open_run[i]].second;
+      ++per_node[i].back().run_length;  // the open run is the node's last segment
     } else {
-      open_run[i] = per_node[i].size();
-      per_node[i].push_back({spring, 1});
+      if (per_node[i].empty() || per_node[i].back().run_length > 0) per_node[i].emplace_back();
+      per_node[i].back().run_start = spring;
+      per_node[i].back().run_length = 1;
     }
-    per_node[static_cast<std::size_t>(second_[s])].push_back({spring, 0});
+    if (second_[s] == first_[s]) continue;  // no length, hence no force, ever
+    std::vector<Segment>& js = per_node[static_cast<std::size_t>(second_[s])];
+    if (js.empty() || js.back().run_length > 0) js.emplace_back();
+    js.back().j_ends.push_back(spring);
   }
-  node_begin_.assign(nodes + 1, 0);
+  segment_begin_.assign(nodes + 1, 0);
+  j_begin_.push_back(0);
   for (std::size_t n = 0; n < nodes; ++n) {
-    node_begin_[n + 1] = node_begin_[n] + static_cast<std::int32_t>(per_node[n].size());
-    for (const auto& [spring, run] : per_node[n]) {
-      entry_spring_.push_back(spring);
-      entry_run_.push_back(run);
+    segment_begin_[n + 1] = segment_begin_[n] + static_cast<std::int32_t>(per_node[n].size());
+    for (const Segment& g : per_node[n]) {
+      j_ends_.insert(j_ends_.end(), g.j_ends.begin(), g.j_ends.end());
+      j_begin_.push_back(static_cast<std::int32_t>(j_ends_.size()));
+      run_start_.push_back(g.run_start);
+      run_length_.push_back(g.run_length);
     }
   }
 }
 
 void SpringKernel::node_pass(std::size_t begin, std::size_t end, Vec3* f) const {
+  const double* fx = fx_.data();
+  const double* fy = fy_.data();
+  const double* fz = fz_.data();
   for (std::size_t n = begin; n < end; ++n) {
     Vec3 sum = f[n];
-    for (auto e = static_cast<std::size_t>(node_begin_[n]);
-         e < static_cast<std::size_t>(node_begin_[n + 1]); ++e) {
-      const auto s = static_cast<std::size_t>(entry_spring_[e]);
-      const std::int32_t run = entry_run_[e];
-      if (run == 0) {
-        if (active_[s] != 0) sum += Vec3{fx_[s], fy_[s], fz_[s]};
-        continue;
+    for (auto g = static_cast<std::size_t>(segment_begin_[n]);
+         g < static_cast<std::size_t>(segment_begin_[n + 1]); ++g) {
+      for (auto e = static_cast<std::size_t>(j_begin_[g]);
+           e < static_cast<std::size_t>(j_begin_[g + 1]); ++e) {
+        const auto s = static_cast<std::size_t>(j_ends_[e]);
+        sum += Vec3{fx[s], fy[s], fz[s]};
       }
+      const auto start = static_cast<std::size_t>(run_start_[g]);
+      const auto length = static_cast<std::size_t>(run_length_[g]);
+      if (length == 0) continue;
       Vec3 run_force;
-      for (std::size_t r = s; r < s + static_cast<std::size_t>(run); ++r) {
-        if (active_[r] != 0) run_force -= Vec3{fx_[r], fy_[r], fz_[r]};
-      }
+      for (std::size_t s = start; s < start + length; ++s) run_force -= Vec3{fx[s], fy[s], fz[s]};
       sum += run_force;
     }
     f[n] = sum;
@@ -403,8 +420,7 @@ void SpringKernel::add_forces(const NodeColumns& x, const NodeColumns& v, std::s
   const SpringColumns c{first_.data(), second_.data(), arrays_.rest_lengths.data(),
                         x.x.data(),    x.y.data(),     x.z.data(),
                         v.x.data(),    v.y.data(),     v.z.data(),
-                        fx_.data(),    fy_.data(),     fz_.data(),
-                        active_.data()};
+                        fx_.data(),    fy_.data(),     fz_.data()};
   parallel_blocks(pool, count, kForceBlock, [&](std::size_t begin, std::size_t end) {
     if (arrays_.uniform()) {
       uniform_spring_pass(c, begin, end, arrays_.uniform_stiffness, arrays_.uniform_damping);
@@ -461,14 +477,25 @@ void PressureKernel::add_forces(const SoftBodyModel& model, double pressure, con
   });
   Vec3* f = forces.data();
   const std::int32_t* valence = model.incident_face_count.data();
+  const double* sx = sx_.data();
+  const double* sy = sy_.data();
+  const double* sz = sz_.data();
   parallel_blocks(pool, forces.size(), kForceBlock, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 sum = f[i];
-      for (auto e = static_cast<std::size_t>(node_begin_[i]);
-           e < static_cast<std::size_t>(node_begin_[i + 1]); ++e) {
-        const auto k = static_cast<std::size_t>(node_faces_[e]);
-        const Vec3 share{sx_[k], sy_[k], sz_[k]};
-        sum += thirds ? share : share / static_cast<double>(valence[i]);
+      const auto first = static_cast<std::size_t>(node_begin_[i]);
+      const auto last = static_cast<std::size_t>(node_begin_[i + 1]);
+      if (thirds) {
+        for (std::size_t e = first; e < last; ++e) {
+          const auto k = static_cast<std::size_t>(node_faces_[e]);
+          sum += Vec3{sx[k], sy[k], sz[k]};
+        }
+      } else {
+        const auto v = static_cast<double>(valence[i]);
+        for (std::size_t e = first; e < last; ++e) {
+          const auto k = static_cast<std::size_t>(node_faces_[e]);
+          sum += Vec3{sx[k], sy[k], sz[k]} / v;
+        }
       }
       f[i] = sum;
     }

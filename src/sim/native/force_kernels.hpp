@@ -86,13 +86,12 @@ class SpringKernel {
 
   SpringArrays arrays_;
   std::vector<std::int32_t> first_, second_;  // each spring's nodes i, j
-  std::vector<double> fx_, fy_, fz_;          // F_j of each spring (F_i = −F_j), N
-  std::vector<std::uint8_t> active_;          // L² > 0: the scalar loop skips the others
-  // Per node, its entries in ascending spring order (CSR over node_begin_): entry e adds F of
-  // spring entry_spring_[e] (the node is its j) when entry_run_[e] is 0, else subtracts the sum
-  // of the entry_run_[e] consecutive springs from it on whose i the node is, summed from zero
-  // first (the scalar loop's run of springs sharing i).
-  std::vector<std::int32_t> node_begin_, entry_spring_, entry_run_;
+  std::vector<double> fx_, fy_, fz_;          // F_j of each spring (F_i = −F_j), N; −0 if none
+  // Per node, its springs in ascending order as segments (CSR over segment_begin_): segment g
+  // adds F of the springs j_ends_[j_begin_[g] .. j_begin_[g + 1]) (the node is their j), then
+  // subtracts the sum, started at zero, of the run_length_[g] springs from run_start_[g] (the
+  // node is their i: the scalar loop's run of consecutive springs sharing i).
+  std::vector<std::int32_t> segment_begin_, j_begin_, j_ends_, run_start_, run_length_;
 };
 
 // model_volume and add_pressure_forces, bit-identical to them.

@@ -219,13 +219,25 @@ void NativeSimulator::evaluate_forces(std::span<const Vec3> x, std::span<const V
   }
   add_gravity_and_drag(model_.masses, settings_.gravity, settings_.drag, v, forces);
   WorkerPool* pool = pool_.get();
-  x_columns_.assign(x, pool);
-  v_columns_.assign(v, pool);
-  springs_.add_forces(x_columns_, v_columns_, forces, pool);
-  bending_springs_.add_forces(x_columns_, v_columns_, forces, pool);
+  const bool columns = pool->threads() > 1;  // as add_spring_stages
+  if (columns) {
+    x_columns_.assign(x, pool);
+    v_columns_.assign(v, pool);
+  }
+  for (SpringKernel* kernel : {&springs_, &bending_springs_}) {
+    if (columns) {
+      kernel->add_forces(x_columns_, v_columns_, forces, pool);
+    } else {
+      add_spring_forces(kernel->arrays(), x, v, forces);
+    }
+  }
   if (model_.gas_amount != 0.0) {
-    const double volume = pressure_.volume(model_, x, pool);
-    pressure_.add_forces(model_, model_.gas_amount / volume, x_columns_, forces, pool);
+    const double pressure = model_.gas_amount / pressure_.volume(model_, x, pool);
+    if (columns) {
+      pressure_.add_forces(model_, pressure, x_columns_, forces, pool);
+    } else {
+      add_pressure_forces(model_, pressure, x, forces);
+    }
   }
   if (model_.volumetric()) add_elastic_forces(model_, x, v, forces);
 }
@@ -353,27 +365,48 @@ ContactCounts NativeSimulator::add_step_forces(StageMarks& marks) {
   }
 
   marks[kSprings] = Clock::now();
-  // The passes read x and v as columns (their vector gathers), converted once for all of them.
+  if (explicit_forces) {
+    add_spring_stages(x, v, marks);
+  } else {
+    marks[kBending] = marks[kPressure] = marks[kElastic] = Clock::now();
+  }
+  return repulsion;
+}
+
+void NativeSimulator::add_spring_stages(std::span<const Vec3> x, std::span<const Vec3> v,
+                                        StageMarks& marks) {
+  WorkerPool* pool = pool_.get();
   const bool pressurised = model_.gas_amount != 0.0;
-  if (explicit_forces &&
-      (springs_.arrays().size() > 0 || bending_springs_.arrays().size() > 0 || pressurised)) {
+  // On one thread the scalar scatter is the faster (docs/performance.md, "SIMD and threaded
+  // kernels": the per-node gather costs more than the vector passes save); on several, the
+  // structure-of-arrays passes split into blocks. Both give the same bits.
+  const bool columns = pool->threads() > 1;
+  if (columns) {
     x_columns_.assign(x, pool);
     v_columns_.assign(v, pool);
   }
-  if (explicit_forces) springs_.add_forces(x_columns_, v_columns_, forces_, pool);
-
-  marks[kBending] = Clock::now();
-  if (explicit_forces) bending_springs_.add_forces(x_columns_, v_columns_, forces_, pool);
+  for (SpringKernel* kernel : {&springs_, &bending_springs_}) {
+    if (kernel == &bending_springs_) marks[kBending] = Clock::now();
+    if (columns) {
+      kernel->add_forces(x_columns_, v_columns_, forces_, pool);
+    } else {
+      add_spring_forces(kernel->arrays(), x, v, forces_);
+    }
+  }
 
   marks[kPressure] = Clock::now();
-  if (pressurised && explicit_forces) {
+  if (pressurised) {
     if (!volume_valid_) cached_volume_ = pressure_.volume(model_, x, pool);
-    pressure_.add_forces(model_, model_.gas_amount / cached_volume_, x_columns_, forces_, pool);
+    const double pressure = model_.gas_amount / cached_volume_;
+    if (columns) {
+      pressure_.add_forces(model_, pressure, x_columns_, forces_, pool);
+    } else {
+      add_pressure_forces(model_, pressure, x, forces_);
+    }
   }
 
   marks[kElastic] = Clock::now();
-  if (model_.volumetric() && explicit_forces) add_elastic_forces(model_, x, v, forces_);
-  return repulsion;
+  if (model_.volumetric()) add_elastic_forces(model_, x, v, forces_);
 }
 
 bool NativeSimulator::integrate(double h, std::int64_t step_number) {

@@ -158,6 +158,8 @@ class NativeSimulator final : public Simulator {
   // advance()'s force stages, from clearing the forces to the pressure, each marked in `marks`;
   // returns the repulsion's contacts (none in contact mode).
   ContactCounts add_step_forces(StageMarks& marks);
+  // add_step_forces' springs, bending, pressure and elastic stages (explicit integrators only).
+  void add_spring_stages(std::span<const Vec3> x, std::span<const Vec3> v, StageMarks& marks);
   // advance()'s integrator stage into next_*; false when the implicit solve failed.
   bool integrate(double h, std::int64_t step_number);
   // Sub-steps the current stable-step estimate asks of a step of dt (dt: auto; else 1).
