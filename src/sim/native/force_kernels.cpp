@@ -454,7 +454,9 @@ PressureKernel::PressureKernel(const SoftBodyModel& model) {
 
 double PressureKernel::volume(const SoftBodyModel& model, std::span<const Vec3> positions,
                               WorkerPool* pool) {
-  if (model.volume_method != VolumeMethod::kExact) return model_volume(model, positions);
+  // One thread: the scalar sum, which interleaves the same terms without storing them.
+  const bool single = pool == nullptr || pool->threads() == 1;
+  if (single || model.volume_method != VolumeMethod::kExact) return model_volume(model, positions);
   const std::size_t n = model.faces.size();
   if (n == 0) return 0.0;
   const Vec3* x = positions.data();

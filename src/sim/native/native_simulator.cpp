@@ -484,7 +484,8 @@ void NativeSimulator::integrate_semi_implicit(double dt) {
   const double* inv_m = model_.inverse_masses.data();
   Vec3* x1 = next_positions_.data();
   Vec3* v1 = next_velocities_.data();
-  parallel_blocks(pool_.get(), n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+  // The pointers by value: stores through x1 and v1 cannot then alias them (a tighter loop).
+  parallel_blocks(pool_.get(), n, kForceBlock, [=](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 vi = v[i] + f[i] * (dt * inv_m[i]);
       v1[i] = vi;
