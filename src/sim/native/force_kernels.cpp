@@ -195,7 +195,10 @@ namespace {
 // The per-item passes are built twice, for AVX2 and the baseline, and the loader picks one at
 // start-up (GCC function multi-versioning): 4 lanes where the CPU has them, 2 elsewhere, the same
 // IEEE operations in both (-ffp-contract=off: no fused multiply-add), hence the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under the sanitizers: their runtimes are not up yet when the loader runs the clones'
+// resolver (ThreadSanitizer crashes there).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__) && !defined(__SANITIZE_ADDRESS__)
 #define SOFTPLAN_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define SOFTPLAN_VECTOR_CLONES
