@@ -188,3 +188,323 @@ void volume_gradient(std::span<const Vec3> positions, std::span<const Face> face
 }
 
 }  // namespace softplan::native
+
+namespace softplan::native {
+namespace {
+
+// The per-item passes are built twice, for AVX2 and the baseline, and the loader picks one at
+// start-up (GCC function multi-versioning): 4 lanes where the CPU has them, 2 elsewhere, the same
+// IEEE operations in both (-ffp-contract=off: no fused multiply-add), hence the same bits.
+// Not under the sanitizers: their runtimes are not up yet when the loader runs the clones'
+// resolver (ThreadSanitizer crashes there).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__) && !defined(__SANITIZE_ADDRESS__)
+#define SOFTPLAN_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SOFTPLAN_VECTOR_CLONES
+#endif
+
+// The body of spring_loop per spring, in the same operation order: d = x_i − x_j,
+// magnitude = k (L − L0) + c (v_i − v_j)·d / L, F_j = d · (magnitude / L).
+struct SpringColumns {
+  const std::int32_t* __restrict i;
+  const std::int32_t* __restrict j;
+  const double* __restrict rest;
+  const double* __restrict x;
+  const double* __restrict y;
+  const double* __restrict z;
+  const double* __restrict vx;
+  const double* __restrict vy;
+  const double* __restrict vz;
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict fz;
+};
+
+inline void spring_item(const SpringColumns& c, std::size_t s, double k, double damping) {
+  const std::int32_t i = c.i[s];
+  const std::int32_t j = c.j[s];
+  const double dx = c.x[i] - c.x[j];
+  const double dy = c.y[i] - c.y[j];
+  const double dz = c.z[i] - c.z[j];
+  const double length_sq = dx * dx + dy * dy + dz * dz;
+  const double length = std::sqrt(length_sq);
+  const double inverse_length = 1.0 / length;
+  const double relative =
+      (c.vx[i] - c.vx[j]) * dx + (c.vy[i] - c.vy[j]) * dy + (c.vz[i] - c.vz[j]) * dz;
+  const double magnitude = k * (length - c.rest[s]) + damping * relative * inverse_length;
+  const double scale = magnitude * inverse_length;
+  // The scalar loop skips a spring without length (coincident or NaN ends). −0 stands in for its
+  // force: x + (−0) = x for every x, and a run's sum, started at +0, is never −0, so subtracting
+  // −0 from it changes nothing either: the per-node pass needs no branch.
+  const bool active = length_sq > 0.0;
+  c.fx[s] = active ? dx * scale : -0.0;
+  c.fy[s] = active ? dy * scale : -0.0;
+  c.fz[s] = active ? dz * scale : -0.0;
+}
+
+SOFTPLAN_VECTOR_CLONES
+void uniform_spring_pass(SpringColumns c, std::size_t begin, std::size_t end, double k,
+                         double damping) {
+  for (std::size_t s = begin; s < end; ++s) spring_item(c, s, k, damping);
+}
+
+SOFTPLAN_VECTOR_CLONES
+void spring_pass(SpringColumns c, std::size_t begin, std::size_t end, const double* __restrict k,
+                 const double* __restrict damping) {
+  for (std::size_t s = begin; s < end; ++s) spring_item(c, s, k[s], damping[s]);
+}
+
+struct FaceColumns {
+  const std::int32_t* __restrict a;
+  const std::int32_t* __restrict b;
+  const std::int32_t* __restrict c;
+  const double* __restrict x;
+  const double* __restrict y;
+  const double* __restrict z;
+  double* __restrict sx;
+  double* __restrict sy;
+  double* __restrict sz;
+};
+
+// cross(x_b − x_a, x_c − x_a) · scale, component by component as cross() computes it. The
+// passes take their columns by value: a local copy no store can alias, so the loop vectorises.
+SOFTPLAN_VECTOR_CLONES
+void face_pass(FaceColumns f, std::size_t begin, std::size_t end, double scale) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::int32_t a = f.a[k];
+    const std::int32_t b = f.b[k];
+    const std::int32_t c = f.c[k];
+    const double ux = f.x[b] - f.x[a];
+    const double uy = f.y[b] - f.y[a];
+    const double uz = f.z[b] - f.z[a];
+    const double wx = f.x[c] - f.x[a];
+    const double wy = f.y[c] - f.y[a];
+    const double wz = f.z[c] - f.z[a];
+    f.sx[k] = (uy * wz - uz * wy) * scale;
+    f.sy[k] = (uz * wx - ux * wz) * scale;
+    f.sz[k] = (ux * wy - uy * wx) * scale;
+  }
+}
+
+// exact_volume's term of face k: (x_a − o) · ((x_b − o) × (x_c − o)).
+void volume_terms(const Vec3* x, const Face* faces, const Vec3& o, double* terms, std::size_t begin,
+                  std::size_t end) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const Face& face = faces[k];
+    terms[k] = dot(x[face[0]] - o, cross(x[face[1]] - o, x[face[2]] - o));
+  }
+}
+
+// exact_volume's fixed order: four interleaved partial sums, the tail into the first.
+double sum_volume_terms(const double* terms, std::size_t n) {
+  double sum[4] = {0.0, 0.0, 0.0, 0.0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    for (std::size_t lane = 0; lane < 4; ++lane) sum[lane] += terms[k + lane];
+  }
+  for (; k < n; ++k) sum[0] += terms[k];
+  return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / 6.0;
+}
+
+// Incidence lists in CSR form: for each node the items (ascending) that name it.
+template <typename Corners>
+void build_incidence(std::size_t nodes, std::size_t items, const Corners& corners,
+                     std::vector<std::int32_t>& begin, std::vector<std::int32_t>& list) {
+  begin.assign(nodes + 1, 0);
+  for (std::size_t k = 0; k < items; ++k) {
+    for (const std::int32_t n : corners(k)) ++begin[static_cast<std::size_t>(n) + 1];
+  }
+  for (std::size_t n = 0; n < nodes; ++n) begin[n + 1] += begin[n];
+  list.resize(static_cast<std::size_t>(begin[nodes]));
+  std::vector<std::int32_t> fill(nodes, 0);  // the next free slot of each node's list
+  for (std::size_t n = 0; n < nodes; ++n) fill[n] = begin[n];
+  for (std::size_t k = 0; k < items; ++k) {
+    for (const std::int32_t n : corners(k)) {
+      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(n)]++)] =
+          static_cast<std::int32_t>(k);
+    }
+  }
+}
+
+}  // namespace
+
+void NodeColumns::assign(std::span<const Vec3> points, WorkerPool* pool) {
+  x.resize(points.size());
+  y.resize(points.size());
+  z.resize(points.size());
+  const Vec3* p = points.data();
+  parallel_blocks(pool, points.size(), kForceBlock, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      x[i] = p[i].x;
+      y[i] = p[i].y;
+      z[i] = p[i].z;
+    }
+  });
+}
+
+SpringKernel::SpringKernel(std::span<const Spring> springs, std::size_t nodes)
+    : arrays_(SpringArrays::from(springs)) {
+  const std::size_t count = springs.size();
+  first_.resize(count);
+  second_.resize(count);
+  for (std::size_t s = 0; s < count; ++s) {
+    first_[s] = springs[s].i;
+    second_[s] = springs[s].j;
+  }
+  fx_.resize(count);
+  fy_.resize(count);
+  fz_.resize(count);
+  // Each node's entries in ascending spring order, cut into segments: the j ends up to a run of
+  // consecutive springs sharing i (the scalar loop's runs), then that run; the last segment may
+  // have no run.
+  struct Segment {
+    std::vector<std::int32_t> j_ends;
+    std::int32_t run_start = 0;
+    std::int32_t run_length = 0;
+  };
+  std::vector<std::vector<Segment>> per_node(nodes);
+  for (std::size_t s = 0; s < count; ++s) {
+    const auto i = static_cast<std::size_t>(first_[s]);
+    const auto spring = static_cast<std::int32_t>(s);
+    if (s > 0 && first_[s - 1] == first_[s]) {
+      ++per_node[i].back().run_length;  // the open run is the node's last segment
+    } else {
+      if (per_node[i].empty() || per_node[i].back().run_length > 0) per_node[i].emplace_back();
+      per_node[i].back().run_start = spring;
+      per_node[i].back().run_length = 1;
+    }
+    if (second_[s] == first_[s]) continue;  // no length, hence no force, ever
+    std::vector<Segment>& js = per_node[static_cast<std::size_t>(second_[s])];
+    if (js.empty() || js.back().run_length > 0) js.emplace_back();
+    js.back().j_ends.push_back(spring);
+  }
+  segment_begin_.assign(nodes + 1, 0);
+  j_begin_.push_back(0);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    segment_begin_[n + 1] = segment_begin_[n] + static_cast<std::int32_t>(per_node[n].size());
+    for (const Segment& g : per_node[n]) {
+      j_ends_.insert(j_ends_.end(), g.j_ends.begin(), g.j_ends.end());
+      j_begin_.push_back(static_cast<std::int32_t>(j_ends_.size()));
+      run_start_.push_back(g.run_start);
+      run_length_.push_back(g.run_length);
+    }
+  }
+}
+
+void SpringKernel::node_pass(std::size_t begin, std::size_t end, Vec3* f) const {
+  const double* fx = fx_.data();
+  const double* fy = fy_.data();
+  const double* fz = fz_.data();
+  for (std::size_t n = begin; n < end; ++n) {
+    Vec3 sum = f[n];
+    for (auto g = static_cast<std::size_t>(segment_begin_[n]);
+         g < static_cast<std::size_t>(segment_begin_[n + 1]); ++g) {
+      for (auto e = static_cast<std::size_t>(j_begin_[g]);
+           e < static_cast<std::size_t>(j_begin_[g + 1]); ++e) {
+        const auto s = static_cast<std::size_t>(j_ends_[e]);
+        sum += Vec3{fx[s], fy[s], fz[s]};
+      }
+      const auto start = static_cast<std::size_t>(run_start_[g]);
+      const auto length = static_cast<std::size_t>(run_length_[g]);
+      if (length == 0) continue;
+      Vec3 run_force;
+      for (std::size_t s = start; s < start + length; ++s) run_force -= Vec3{fx[s], fy[s], fz[s]};
+      sum += run_force;
+    }
+    f[n] = sum;
+  }
+}
+
+void SpringKernel::add_forces(const NodeColumns& x, const NodeColumns& v, std::span<Vec3> forces,
+                              WorkerPool* pool) {
+  const std::size_t count = first_.size();
+  if (count == 0) return;
+  const SpringColumns c{first_.data(), second_.data(), arrays_.rest_lengths.data(),
+                        x.x.data(),    x.y.data(),     x.z.data(),
+                        v.x.data(),    v.y.data(),     v.z.data(),
+                        fx_.data(),    fy_.data(),     fz_.data()};
+  parallel_blocks(pool, count, kForceBlock, [&](std::size_t begin, std::size_t end) {
+    if (arrays_.uniform()) {
+      uniform_spring_pass(c, begin, end, arrays_.uniform_stiffness, arrays_.uniform_damping);
+    } else {
+      spring_pass(c, begin, end, arrays_.stiffness.data(), arrays_.damping.data());
+    }
+  });
+  Vec3* f = forces.data();
+  parallel_blocks(pool, forces.size(), kForceBlock,
+                  [&](std::size_t begin, std::size_t end) { node_pass(begin, end, f); });
+}
+
+PressureKernel::PressureKernel(const SoftBodyModel& model) {
+  const std::size_t count = model.faces.size();
+  a_.reserve(count);
+  b_.reserve(count);
+  c_.reserve(count);
+  for (const Face& face : model.faces) {
+    a_.push_back(face[0]);
+    b_.push_back(face[1]);
+    c_.push_back(face[2]);
+  }
+  sx_.assign(count, 0.0);
+  sy_.assign(count, 0.0);
+  sz_.assign(count, 0.0);
+  terms_.assign(count, 0.0);
+  build_incidence(
+      model.node_count(), count, [&](std::size_t k) { return model.faces[k]; }, node_begin_,
+      node_faces_);
+}
+
+double PressureKernel::volume(const SoftBodyModel& model, std::span<const Vec3> positions,
+                              WorkerPool* pool) {
+  // One thread: the scalar sum, which interleaves the same terms without storing them.
+  const bool single = pool == nullptr || pool->threads() == 1;
+  if (single || model.volume_method != VolumeMethod::kExact) return model_volume(model, positions);
+  const std::size_t n = model.faces.size();
+  if (n == 0) return 0.0;
+  const Vec3* x = positions.data();
+  const Face* faces = model.faces.data();
+  const Vec3 o = x[faces[0][0]];
+  parallel_blocks(pool, n, kForceBlock, [&](std::size_t begin, std::size_t end) {
+    volume_terms(x, faces, o, terms_.data(), begin, end);
+  });
+  return sum_volume_terms(terms_.data(), n);
+}
+
+void PressureKernel::add_forces(const SoftBodyModel& model, double pressure, const NodeColumns& x,
+                                std::span<Vec3> forces, WorkerPool* pool) {
+  const bool thirds = model.pressure_distribution == PressureDistribution::kThirds;
+  const double scale = thirds ? pressure / 6.0 : pressure / 2.0;
+  const FaceColumns columns{a_.data(),  b_.data(),  c_.data(),  x.x.data(), x.y.data(),
+                            x.z.data(), sx_.data(), sy_.data(), sz_.data()};
+  parallel_blocks(pool, a_.size(), kForceBlock, [&](std::size_t begin, std::size_t end) {
+    face_pass(columns, begin, end, scale);
+  });
+  Vec3* f = forces.data();
+  const std::int32_t* valence = model.incident_face_count.data();
+  const double* sx = sx_.data();
+  const double* sy = sy_.data();
+  const double* sz = sz_.data();
+  parallel_blocks(pool, forces.size(), kForceBlock, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 sum = f[i];
+      const auto first = static_cast<std::size_t>(node_begin_[i]);
+      const auto last = static_cast<std::size_t>(node_begin_[i + 1]);
+      if (thirds) {
+        for (std::size_t e = first; e < last; ++e) {
+          const auto k = static_cast<std::size_t>(node_faces_[e]);
+          sum += Vec3{sx[k], sy[k], sz[k]};
+        }
+      } else {
+        const auto v = static_cast<double>(valence[i]);
+        for (std::size_t e = first; e < last; ++e) {
+          const auto k = static_cast<std::size_t>(node_faces_[e]);
+          sum += Vec3{sx[k], sy[k], sz[k]} / v;
+        }
+      }
+      f[i] = sum;
+    }
+  });
+}
+
+}  // namespace softplan::native
