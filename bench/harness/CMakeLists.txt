@@ -7,6 +7,7 @@ add_library(softplan_bench_harness STATIC
   bench_kinodynamic.cpp
   bench_sweep.cpp
   bench_soft.cpp
+  bench_step.cpp
   bench_tet.cpp
   bench_view.cpp
   planning_matrix.cpp

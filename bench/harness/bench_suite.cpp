@@ -25,6 +25,7 @@
 #include "harness/bench_implicit.hpp"
 #include "harness/bench_kinodynamic.hpp"
 #include "harness/bench_soft.hpp"
+#include "harness/bench_step.hpp"
 #include "harness/bench_sweep.hpp"
 #include "harness/bench_tet.hpp"
 #include "harness/bench_view.hpp"
@@ -184,6 +185,9 @@ void step_scaling(Bench& bench) {
     bench.add({"step", "native", integrator == Integrator::kRk4 ? "free rk4" : "free implicit", n,
                n / t.seconds_per_step, "vertex-steps/s", t.stable ? "" : "went unstable"});
   }
+  // Resting on box and mesh floors against free flight, interleaved, with the targets.
+  bench_step_contact(bench.options().quick, bench.budget(),
+                     [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
 // Ratio native / bullet per vertex count, from the rows just measured.
@@ -204,8 +208,8 @@ void step_ratios(Bench& bench) {
     for (const BenchRow& b : bench.rows()) {
       if (b.section == "step" && b.backend == "native" && b.config == "free" && b.x == a.x &&
           b.value > 0) {
-        ratios.push_back(
-            {"ratio", "native", "resting/free", a.x, a.value / b.value, "x", "target >= 0.5"});
+        ratios.push_back({"ratio", "native", "resting/free", a.x, a.value / b.value, "x",
+                          "not interleaved; targets: resting box / free"});
       }
     }
   }

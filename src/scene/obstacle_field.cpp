@@ -320,8 +320,27 @@ void ObstacleField::contacts_among(const Vec3& p, double margin,
                                    std::vector<ObstacleHit>& out) const {
   collect_contacts(
       p, margin, analytic,
-      [&](double /*radius*/, auto&& visit) {
-        for (const std::int32_t t : triangles) visit(t);
+      [&](double radius, auto&& visit) {
+        // The direct query's exact box test on p ± radius (for_each_triangle_in): a candidate
+        // outside it is farther than the radius and would be rejected after its closest-point
+        // computation anyway, so the same triangles reach the kernel, in the same order.
+        const Vec3 r{radius, radius, radius};
+        const Vec3 lo = p - r;
+        const Vec3 hi = p + r;
+        for (const std::int32_t t : triangles) {
+          if (!is_mesh_face(t)) continue;
+          const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
+          const Vec3& a = mesh_vertices_[static_cast<std::size_t>(f[0])];
+          const Vec3& b = mesh_vertices_[static_cast<std::size_t>(f[1])];
+          const Vec3& c = mesh_vertices_[static_cast<std::size_t>(f[2])];
+          const Vec3 tmin = component_min(a, component_min(b, c));
+          const Vec3 tmax = component_max(a, component_max(b, c));
+          if (tmin.x > hi.x || tmax.x < lo.x || tmin.y > hi.y || tmax.y < lo.y || tmin.z > hi.z ||
+              tmax.z < lo.z) {
+            continue;
+          }
+          visit(t);
+        }
       },
       out);
 }

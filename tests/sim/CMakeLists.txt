@@ -10,6 +10,7 @@ softplan_add_test(sim_native_tests
     native_edge_test.cpp
     native_control_test.cpp
     sheet_contact_test.cpp
+    native_contact_threads_test.cpp
   LIBS softplan_sim_native Eigen3::Eigen)
 
 # The native soft world: several bodies, soft-soft contact, pinned nodes, world snapshots.

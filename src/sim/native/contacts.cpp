@@ -34,6 +34,9 @@ void respond_relative(Vec3& v, const Vec3& n, double restitution, double frictio
 // correction into a jump of the free end.
 constexpr double kMinEdgeWeight = 1e-4;
 
+// How much wider than half a skin an empty candidate list's box is tried (see rebuild).
+constexpr double kEmptyGrowth = 16.0;
+
 bool boxes_overlap(const Vec3& lo, const Vec3& hi, const Aabb& box) {
   return lo.x <= box.max.x && hi.x >= box.min.x && lo.y <= box.max.y && hi.y >= box.min.y &&
          lo.z <= box.max.z && hi.z >= box.min.z;
@@ -110,28 +113,44 @@ double ContactResolver::combined_friction(std::int32_t obstacle) const {
 
 const ContactResolver::Candidates& ContactResolver::rebuild(ListSet& set, std::size_t k,
                                                             const Vec3& lo, const Vec3& hi,
-                                                            bool triangles_only) {
+                                                            bool triangles_only,
+                                                            FieldCandidates& gathered) {
   const Vec3 grow{half_skin_, half_skin_, half_skin_};
   Aabb& box = set.boxes[k];
   box = {lo - grow, hi + grow};
-  field_->gather(box.min, box.max, gathered_);
+  field_->gather(box.min, box.max, gathered);
   Candidates& c = set.candidates[k];
-  const std::size_t analytic = triangles_only ? 0 : gathered_.analytic.size();
-  c.overflow = analytic + gathered_.triangles.size() > static_cast<std::size_t>(kCapacity);
-  if (c.overflow) {
+  const std::size_t analytic = triangles_only ? 0 : gathered.analytic.size();
+  const std::size_t total = analytic + gathered.triangles.size();
+  c.overflow = total > static_cast<std::size_t>(kCapacity);
+  if (c.overflow || total == 0) {
     c.analytic = 0;
     c.total = 0;
+    // Nothing within reach: most of a body far from every obstacle. An empty list stays valid
+    // over any box the field has nothing in, so try one kEmptyGrowth times wider: a node that
+    // swings by more than half a skin (a breathing ball's top) then keeps its list far longer.
+    // Only where the wider box misses every triangle's bounds (the hierarchy's root rejects it
+    // at once): near a mesh the wider gather would cost more than the rebuilds it saves.
+    const Vec3 wide = grow * kEmptyGrowth;
+    if (!c.overflow && !boxes_overlap(lo - wide, hi + wide, mesh_bounds_)) {
+      field_->gather(lo - wide, hi + wide, gathered);
+      if ((triangles_only || gathered.analytic.empty()) && gathered.triangles.empty()) {
+        box = {lo - wide, hi + wide};
+      }
+    }
     return c;
   }
-  std::copy_n(gathered_.analytic.begin(), analytic, c.items);
-  std::copy(gathered_.triangles.begin(), gathered_.triangles.end(), c.items + analytic);
+  std::copy_n(gathered.analytic.begin(), analytic, c.items);
+  std::copy(gathered.triangles.begin(), gathered.triangles.end(), c.items + analytic);
   c.analytic = static_cast<std::int8_t>(analytic);
-  c.total = static_cast<std::int8_t>(analytic + gathered_.triangles.size());
+  c.total = static_cast<std::int8_t>(total);
   return c;
 }
 
 void ContactResolver::resolve_node(const Candidates& c, const Vec3& x0, Vec3& x, Vec3& v,
-                                   ContactCounts& counts) {
+                                   Scratch& scratch) const {
+  ContactCounts& counts = scratch.counts;
+  std::vector<ObstacleHit>& hits = scratch.hits;
   const double margin = settings_.margin;
   const double restitution = model_->restitution;
   if (settings_.continuous) {
@@ -148,14 +167,14 @@ void ContactResolver::resolve_node(const Candidates& c, const Vec3& x0, Vec3& x,
       }
     }
   }
-  hits_.clear();
+  hits.clear();
   if (c.overflow) {
-    field_->contacts(x, margin, hits_);
+    field_->contacts(x, margin, hits);
   } else {
-    field_->contacts_among(x, margin, c.analytic_span(), c.triangle_span(), hits_);
+    field_->contacts_among(x, margin, c.analytic_span(), c.triangle_span(), hits);
   }
   bool touched = false;
-  for (const ObstacleHit& hit : hits_) {
+  for (const ObstacleHit& hit : hits) {
     if (!(hit.signed_distance < margin)) continue;
     x += hit.normal * (margin - hit.signed_distance);
     respond(v, hit.normal, restitution, combined_friction(hit.obstacle));
@@ -165,7 +184,7 @@ void ContactResolver::resolve_node(const Candidates& c, const Vec3& x0, Vec3& x,
   ++counts.vertex_contacts;
   // Residual depth behind each contact's tangent plane after all projections (several
   // obstacles may push against each other).
-  for (const ObstacleHit& hit : hits_) {
+  for (const ObstacleHit& hit : hits) {
     const double depth = -dot(x - hit.point, hit.normal);
     counts.max_penetration = std::max(counts.max_penetration, depth);
   }
@@ -220,28 +239,47 @@ void ContactResolver::resolve_moving(std::span<const Vec3> start_positions,
 
 ContactCounts ContactResolver::resolve(std::span<const Vec3> start_positions,
                                        std::span<Vec3> positions, std::span<Vec3> velocities,
-                                       std::int32_t driven_node, double t0, double t1) {
+                                       std::int32_t driven_node, double t0, double t1,
+                                       WorkerPool* pool) {
   ContactCounts counts;
   if (moving_ != nullptr)
     resolve_moving(start_positions, positions, velocities, driven_node, t0, t1, counts);
   if (!has_obstacles()) return counts;
-  // Everything a node's queries can reach: the swept segment, a sweep correction of up to one
-  // margin off it, and the contact search radius of two margins around that.
-  const double r = 3.0 * settings_.margin;
-  const Vec3 reach{r, r, r};
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    if (static_cast<std::int32_t>(i) == driven_node || is_pinned(i)) continue;
-    const Vec3& x0 = start_positions[i];
-    Vec3& x = positions[i];
-    const Candidates& c =
-        covering(node_lists_, i, component_min(x0, x) - reach, component_max(x0, x) + reach, false);
-    if (!c.overflow && c.total == 0) continue;  // nothing within reach: the common case
-    resolve_node(c, x0, x, velocities[i], counts);
+  const std::size_t blocks = block_count(positions.size(), kNodeBlock);
+  if (block_scratch_.size() < blocks) block_scratch_.resize(blocks);
+  parallel_blocks(pool, positions.size(), kNodeBlock, [&](std::size_t begin, std::size_t end) {
+    Scratch& scratch = block_scratch_[begin / kNodeBlock];
+    scratch.counts = ContactCounts{};
+    resolve_nodes(begin, end, start_positions, positions, velocities, driven_node, scratch);
+  });
+  for (std::size_t b = 0; b < blocks; ++b) {  // in block order
+    const ContactCounts& partial = block_scratch_[b].counts;
+    counts.vertex_contacts += partial.vertex_contacts;
+    counts.max_penetration = std::max(counts.max_penetration, partial.max_penetration);
   }
   if (settings_.edge_contacts && !obstacle_edges_.empty()) {
     resolve_edges(start_positions, positions, velocities, driven_node, counts);
   }
   return counts;
+}
+
+void ContactResolver::resolve_nodes(std::size_t begin, std::size_t end,
+                                    std::span<const Vec3> start_positions,
+                                    std::span<Vec3> positions, std::span<Vec3> velocities,
+                                    std::int32_t driven_node, Scratch& scratch) {
+  // Everything a node's queries can reach: the swept segment, a sweep correction of up to one
+  // margin off it, and the contact search radius of two margins around that.
+  const double r = 3.0 * settings_.margin;
+  const Vec3 reach{r, r, r};
+  for (std::size_t i = begin; i < end; ++i) {
+    if (static_cast<std::int32_t>(i) == driven_node || is_pinned(i)) continue;
+    const Vec3& x0 = start_positions[i];
+    Vec3& x = positions[i];
+    const Candidates& c = covering(node_lists_, i, component_min(x0, x) - reach,
+                                   component_max(x0, x) + reach, false, scratch.gathered);
+    if (!c.overflow && c.total == 0) continue;  // nothing within reach: the common case
+    resolve_node(c, x0, x, velocities[i], scratch);
+  }
 }
 
 void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
@@ -272,7 +310,7 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     const Vec3 lo = component_min(component_min(a, b), component_min(a0, b0)) - margin_vec;
     const Vec3 hi = component_max(component_max(a, b), component_max(a0, b0)) + margin_vec;
     if (!boxes_overlap(lo, hi, mesh_bounds_)) continue;
-    const Candidates& c = covering(spring_lists_, s, lo, hi, true);
+    const Candidates& c = covering(spring_lists_, s, lo, hi, true, gathered_);
     if (!c.overflow && c.total == 0) continue;
     if (++stamp_ == 0) {  // wrapped: clear the stamps once every 2^32 edges
       std::fill(edge_stamp_.begin(), edge_stamp_.end(), 0U);

@@ -19,6 +19,10 @@
 // from every obstacle then costs one distance check per step. The lists hold exactly what a
 // direct query could need, so the answers are those of querying the field every step.
 // All scratch memory is owned here and reused: no allocation per step once warm.
+// Threads: the vertex contacts run over fixed blocks of nodes (parallel_blocks), each node's
+// resolution independent of every other's and each block with its own scratch and its own counts,
+// combined in block order: the result is bit-identical at any thread count. The moving obstacles'
+// and the edge-edge passes stay serial (neighbouring springs share nodes).
 
 #include <cstdint>
 #include <span>
@@ -27,6 +31,7 @@
 #include "scene/moving_obstacles.hpp"
 #include "scene/obstacle_field.hpp"
 #include "sim/soft_body_model.hpp"
+#include "sim/worker_pool.hpp"
 
 namespace softplan::native {
 
@@ -55,9 +60,10 @@ class ContactResolver {
   // Projection response after integration: start_positions are the positions before the step
   // (#V), positions/velocities the integrated ones, corrected in place. `driven_node` (or -1) is
   // kinematic and left alone. The step runs from t0 to t1 (s, the moving obstacles' clock).
+  // `pool` (may be null: serial) runs the vertex contacts' node blocks.
   ContactCounts resolve(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                         std::span<Vec3> velocities, std::int32_t driven_node, double t0 = 0.0,
-                        double t1 = 0.0);
+                        double t1 = 0.0, WorkerPool* pool = nullptr);
 
   // One active repulsion term: node `node` within the margin of an obstacle with outward normal
   // `normal` (its potential ½ k (margin − d)², stiffness k n̂n̂ᵀ).
@@ -96,7 +102,7 @@ class ContactResolver {
  private:
   // A fixed-capacity candidate list: analytic obstacles first, then triangles. `overflow` means
   // more than fit: the owner queries the field directly instead.
-  static constexpr int kCapacity = 12;
+  static constexpr int kCapacity = 24;
   struct Candidates {
     std::int32_t items[kCapacity];
     std::int8_t analytic = 0;
@@ -121,21 +127,34 @@ class ContactResolver {
     }
   };
 
+  // Scratch of one block of the vertex pass (and of the serial passes: block 0's).
+  struct Scratch {
+    std::vector<ObstacleHit> hits;
+    FieldCandidates gathered;
+    ContactCounts counts;
+  };
+  // Nodes per block of the vertex pass: fixed, so the blocks do not depend on the thread count.
+  static constexpr std::size_t kNodeBlock = 1024;
+
   // The candidates of list `k` of `set`, for queries within [lo, hi]: reused when the list's box
-  // contains that, else gathered again over it grown by half a skin.
+  // contains that, else gathered again over it grown by half a skin (into `gathered`).
   const Candidates& covering(ListSet& set, std::size_t k, const Vec3& lo, const Vec3& hi,
-                             bool triangles_only) {
+                             bool triangles_only, FieldCandidates& gathered) {
     const Aabb& box = set.boxes[k];
     if (lo.x >= box.min.x && lo.y >= box.min.y && lo.z >= box.min.z && hi.x <= box.max.x &&
         hi.y <= box.max.y && hi.z <= box.max.z) {
       return set.candidates[k];
     }
-    return rebuild(set, k, lo, hi, triangles_only);
+    return rebuild(set, k, lo, hi, triangles_only, gathered);
   }
   const Candidates& rebuild(ListSet& set, std::size_t k, const Vec3& lo, const Vec3& hi,
-                            bool triangles_only);
+                            bool triangles_only, FieldCandidates& gathered);
+  // The vertex contacts of nodes [begin, end) into `scratch.counts`.
+  void resolve_nodes(std::size_t begin, std::size_t end, std::span<const Vec3> start_positions,
+                     std::span<Vec3> positions, std::span<Vec3> velocities,
+                     std::int32_t driven_node, Scratch& scratch);
   void resolve_node(const Candidates& candidates, const Vec3& x0, Vec3& x, Vec3& v,
-                    ContactCounts& counts);
+                    Scratch& scratch) const;
   // The moving obstacles against every node but the driven one, over the step t0 → t1.
   void resolve_moving(std::span<const Vec3> start_positions, std::span<Vec3> positions,
                       std::span<Vec3> velocities, std::int32_t driven_node, double t0, double t1,
@@ -171,6 +190,7 @@ class ContactResolver {
   ListSet node_lists_;
   ListSet spring_lists_;
   FieldCandidates gathered_;
+  std::vector<Scratch> block_scratch_;  // one per node block, sized on the first resolve
 };
 
 }  // namespace softplan::native

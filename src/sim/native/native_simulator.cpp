@@ -385,7 +385,7 @@ bool NativeSimulator::advance(double h, std::int64_t step_number) {
   ContactCounts counts = repulsion;
   if (settings_.contact_mode == ContactMode::kContact) {
     counts = contacts_.resolve(next_positions_, state_.positions, state_.velocities, driven_.node,
-                               substep_time_, substep_time_ + h);
+                               substep_time_, substep_time_ + h, pool_.get());
   }
   stats_.contact_count = counts.vertex_contacts;
   stats_.edge_contact_count = counts.edge_contacts;
