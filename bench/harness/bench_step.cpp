@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,8 +16,6 @@
 
 namespace softplan::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 constexpr double kDt = 1.0 / 600.0;  // s, as the "step" section
 constexpr double kRadius = 0.5;      // m
@@ -74,13 +72,21 @@ Scene step_scene(int level, Floor floor) {
   return s;
 }
 
-// Seconds of `steps` steps of `sim`; negative when a step failed.
+// This thread's CPU time (s). The rows run one thread per simulator, so on a shared machine the
+// CPU time of the step is the figure (wall time adds whatever else ran on the core meanwhile).
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// CPU seconds of `steps` steps of `sim`; negative when a step failed.
 double time_block(Simulator& sim, double dt, int steps) {
-  const Clock::time_point start = Clock::now();
+  const double start = thread_seconds();
   for (int i = 0; i < steps; ++i) {
     if (!sim.step(dt).ok()) return -1.0;
   }
-  return std::chrono::duration<double>(Clock::now() - start).count();
+  return thread_seconds() - start;
 }
 
 double median(std::vector<double> v) {
@@ -176,10 +182,11 @@ void resting_rows(int level, double budget, const std::function<void(BenchRow)>&
   }
   const double box = t.median_over_first[1];
   const double mesh = t.median_over_first[2];
-  add(with_target({"ratio", "native", "resting box / free", n, box, "x", "median of blocks"},
-                  "≥ 0.8", box >= kBoxTarget));
+  add(with_target(
+      {"ratio", "native", "resting box / free", n, box, "x", "median of blocks, thread CPU time"},
+      "≥ 0.8", box >= kBoxTarget));
   add(with_target({"ratio", "native", "resting mesh / free", n, mesh, "x",
-                   "median of blocks, 100 k-triangle floor"},
+                   "median of blocks, thread CPU time, 100 k-triangle floor"},
                   "≥ 0.6", mesh >= kMeshTarget));
 }
 

@@ -296,7 +296,7 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     body_lo = component_min(body_lo, component_min(positions[i], start_positions[i]));
     body_hi = component_max(body_hi, component_max(positions[i], start_positions[i]));
   }
-  if (!feature_edge_within(body_lo - margin_vec, body_hi + margin_vec)) return;
+  if (!feature_edge_near(body_lo - margin_vec, body_hi + margin_vec)) return;
   for (std::size_t s = 0; s < model_->springs.size(); ++s) {
     const Spring& spring = model_->springs[s];
     if (spring.i == driven_node || spring.j == driven_node) continue;
@@ -329,6 +329,25 @@ void ContactResolver::resolve_edges(std::span<const Vec3> start_positions,
     }
     if (registered) ++counts.edge_contacts;
   }
+}
+
+bool ContactResolver::feature_edge_near(const Vec3& lo, const Vec3& hi) {
+  const Aabb& box = edge_free_box_;
+  if (lo.x >= box.min.x && lo.y >= box.min.y && lo.z >= box.min.z && hi.x <= box.max.x &&
+      hi.y <= box.max.y && hi.z <= box.max.z) {
+    return false;  // inside a box known to hold no feature edge
+  }
+  // Try a box a skin wider (one query over a few more triangles): while the body stays inside
+  // it, later steps skip the query. Not where the last try found an edge (the body is near one).
+  if (!edge_near_last_) {
+    const Vec3 grow{2.0 * half_skin_, 2.0 * half_skin_, 2.0 * half_skin_};
+    if (!feature_edge_within(lo - grow, hi + grow)) {
+      edge_free_box_ = {lo - grow, hi + grow};
+      return false;
+    }
+  }
+  edge_near_last_ = feature_edge_within(lo, hi);
+  return edge_near_last_;
 }
 
 bool ContactResolver::feature_edge_within(const Vec3& lo, const Vec3& hi) const {

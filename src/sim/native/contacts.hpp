@@ -163,6 +163,9 @@ class ContactResolver {
                      std::span<Vec3> velocities, std::int32_t driven_node, ContactCounts& counts);
   // Whether any obstacle feature edge's bounds overlap [lo, hi].
   [[nodiscard]] bool feature_edge_within(const Vec3& lo, const Vec3& hi) const;
+  // The same answer, skipping the query while [lo, hi] stays inside a box found free of feature
+  // edges (a body resting on a large floor, far from its rim).
+  [[nodiscard]] bool feature_edge_near(const Vec3& lo, const Vec3& hi);
   bool resolve_edge_pair(const Spring& spring, std::int32_t triangle,
                          std::span<const Vec3> start_positions, std::span<Vec3> positions,
                          std::span<Vec3> velocities, const Vec3& lo, const Vec3& hi);
@@ -186,6 +189,8 @@ class ContactResolver {
   std::vector<std::uint32_t> edge_stamp_;
   std::uint32_t stamp_ = 0;
   Aabb mesh_bounds_;
+  Aabb edge_free_box_{{1, 1, 1}, {-1, -1, -1}};  // holds no feature edge; empty until found
+  bool edge_near_last_ = false;                  // the last exact query found a feature edge
   double half_skin_ = 0.0;
   ListSet node_lists_;
   ListSet spring_lists_;
