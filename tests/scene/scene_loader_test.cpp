@@ -458,6 +458,7 @@ simulation:
   cg_iterations: 40
   cg_tolerance: 1e-6
   seed: 9
+  threads: 3
 constraints: {max_spring_strain: 0.3, min_volume_ratio: 0.7}
 render:
   camera: {position: [1, 2, 3], target: [0, 0, 0], fov_deg: 60}
@@ -521,6 +522,7 @@ render:
   EXPECT_EQ(s.simulation.cg_iterations, 40);
   EXPECT_EQ(s.simulation.cg_tolerance, 1e-6);
   EXPECT_EQ(s.simulation.seed, 9u);
+  EXPECT_EQ(s.simulation.threads, 3);
   EXPECT_EQ(s.constraints.max_spring_strain, 0.3);
   EXPECT_EQ(s.constraints.min_volume_ratio, 0.7);
   EXPECT_FALSE(s.render.camera.automatic);
@@ -529,6 +531,22 @@ render:
   EXPECT_EQ(s.render.width, 320);
   EXPECT_EQ(s.render.height, 200);
   EXPECT_EQ(s.render.fps, 24.0);
+}
+
+TEST(Values, ThreadsAreAutoByDefaultOrACount) {
+  // `auto` and an absent key are both 0 (the simulator resolves it for the body's size).
+  const Result<Scene> absent = load_text("softplan: 1\n");
+  ASSERT_TRUE(absent.ok()) << all_messages(absent.diagnostics());
+  EXPECT_EQ(absent->simulation.threads, 0);
+  const Result<Scene> automatic = load_text("softplan: 1\nsimulation: {threads: auto}\n");
+  ASSERT_TRUE(automatic.ok()) << all_messages(automatic.diagnostics());
+  EXPECT_EQ(automatic->simulation.threads, 0);
+  const Result<Scene> one = load_text("softplan: 1\nsimulation: {threads: 1}\n");
+  ASSERT_TRUE(one.ok()) << all_messages(one.diagnostics());
+  EXPECT_EQ(one->simulation.threads, 1);
+  const Result<Scene> most = load_text("softplan: 1\nsimulation: {threads: 256}\n");
+  ASSERT_TRUE(most.ok()) << all_messages(most.diagnostics());
+  EXPECT_EQ(most->simulation.threads, kMaxSimulationThreads);
 }
 
 TEST(Values, EnumSpellingsMapOneToOne) {

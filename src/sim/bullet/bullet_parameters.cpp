@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 namespace softplan::bullet {
@@ -65,6 +66,11 @@ void add_integration_notices(const SimulationSettings& sim, BulletParameters& p)
   if (sim.contact_mode == ContactMode::kRepulsion) {
     p.notices.emplace_back(
         "simulation.contact_mode: Bullet resolves contacts by projection, not by repulsion");
+  }
+  // `auto` asks for nothing in particular; a count above 1 is a request Bullet cannot honour.
+  if (sim.threads > 1) {
+    p.notices.emplace_back("simulation.threads " + std::to_string(sim.threads) +
+                           ": Bullet steps on one thread (the result is the same)");
   }
 }
 

@@ -96,6 +96,22 @@ TEST(MapParameters, CarriesPressureFrictionMarginAndNotices) {
   EXPECT_EQ(p.notices.size(), 2u);
 }
 
+TEST(MapParameters, AThreadCountAboveOneIsSaidAutoAndOneAreNot) {
+  // Bullet steps on one thread: `auto` (0) and 1 are what it does; 4 is a request it cannot keep.
+  Scene scene = testing::empty_scene(2);
+  const SoftBodyModel model = testing::model_for(scene);
+  for (const int threads : {0, 1}) {
+    scene.simulation.threads = threads;
+    EXPECT_TRUE(map_parameters(scene, model).notices.empty()) << threads;
+  }
+  scene.simulation.threads = 4;
+  const BulletParameters p = map_parameters(scene, model);
+  ASSERT_EQ(p.notices.size(), 1u);
+  EXPECT_NE(p.notices[0].find("simulation.threads 4: Bullet steps on one thread"),
+            std::string::npos)
+      << p.notices[0];
+}
+
 TEST(MapParameters, InflationBeyondTheCalibratedRangeIsSaid) {
   // 162 nodes, k 1000 N/m: uniform scaling gives s(s − 1) = 3 nRT / (k Σ L0²).
   Scene scene = testing::empty_scene(2);

@@ -1,0 +1,3 @@
+softplan: 1
+simulation:
+  threads: 0
