@@ -242,6 +242,7 @@ std::string report_json(const RunResult& r) {
   j["scene_name"] = r.scene_name;
   j["backend"] = r.backend;
   j["integrator"] = kIntegrators.name(r.integrator);
+  j["threads"] = r.threads;  // simulation.threads resolved (auto: 1 below 2 500 nodes)
   j["seed"] = r.seed;
   j["steps"] = r.stats.steps;
   j["dt"] = finite_or_null(r.dt);

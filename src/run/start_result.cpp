@@ -15,6 +15,7 @@ RunResult start_result(const RunContext& context) {
   result.scene_name = scene.name;
   result.backend = std::string(context.simulator().backend_name());
   result.integrator = scene.simulation.integrator;
+  result.threads = context.simulator().threads();
   result.dt = scene.simulation.dt;
   result.dt_auto = scene.simulation.dt_auto;
   result.stats.final_dt = scene.simulation.dt;

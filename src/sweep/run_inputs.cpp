@@ -3,10 +3,30 @@
 #include "sweep/run_inputs.hpp"
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 
 #include "softplan/scene/scene_loader.hpp"
 
 namespace softplan::sweep {
+
+namespace {
+
+// Whether the scene's own text sets simulation.threads (`auto` included). A text that is not YAML
+// sets nothing here: the loader reports what is wrong with it.
+bool scene_sets_threads(const std::string& scene_text) {
+  try {
+    const YAML::Node top = YAML::Load(scene_text);
+    if (!top.IsMap()) return false;
+    const YAML::Node simulation = top["simulation"];
+    return simulation.IsMap() && simulation["threads"].IsDefined();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace
 
 std::string axis_scene_key(const std::string& axis_key) {
   if (axis_key == "backend") return "simulation.backend";
@@ -36,10 +56,23 @@ run::RunOverrides run_overrides(const RunInputs& inputs) {
   return overrides;
 }
 
-Result<Scene> load_run_scene(const std::string& scene_text, const RunInputs& inputs) {
+std::vector<SceneOverride> run_scene_overrides(const std::string& scene_text,
+                                               const RunInputs& inputs) {
   std::vector<SceneOverride> overrides;
   for (const auto& [key, value] : inputs.axis_values)
     overrides.push_back(SceneOverride{axis_scene_key(key), value});
+  // A sweep runs `-j N` runs at once: each takes one thread unless its scene or the spec asks for
+  // more, so that the runs, not one run's threads, fill the cores (the result is the same).
+  const bool spec_sets = std::any_of(overrides.begin(), overrides.end(), [](const auto& o) {
+    return o.key == kThreadsKey;
+  });
+  if (!spec_sets && !scene_sets_threads(scene_text))
+    overrides.insert(overrides.begin(), SceneOverride{std::string(kThreadsKey), "1"});
+  return overrides;
+}
+
+Result<Scene> load_run_scene(const std::string& scene_text, const RunInputs& inputs) {
+  const std::vector<SceneOverride> overrides = run_scene_overrides(scene_text, inputs);
   Result<Scene> scene = load_scene_with_overrides(scene_text, inputs.scene_path, overrides);
   if (!scene.ok()) return scene;
   std::vector<Diagnostic> notices = scene.diagnostics();

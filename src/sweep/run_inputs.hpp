@@ -8,12 +8,14 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "softplan/base/result.hpp"
 #include "softplan/run/run_context.hpp"
 #include "softplan/scene/scene.hpp"
+#include "softplan/scene/scene_loader.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_spec.hpp"
 
@@ -29,6 +31,14 @@ struct RunInputs {
 // The scene key an axis sets ("simulation.backend" for "backend"; an override's own key).
 [[nodiscard]] std::string axis_scene_key(const Axis& axis);
 [[nodiscard]] std::string axis_scene_key(const std::string& axis_key);
+
+// The key a sweep sets to 1 in every run whose scene and spec leave it unset (run_scene_overrides).
+inline constexpr std::string_view kThreadsKey = "simulation.threads";
+
+// The overrides a run's scene loads with: the axis values, and `simulation.threads: 1` first
+// when neither `scene_text` nor an axis sets simulation.threads.
+[[nodiscard]] std::vector<SceneOverride> run_scene_overrides(const std::string& scene_text,
+                                                             const RunInputs& inputs);
 
 // The inputs of a planned run.
 [[nodiscard]] RunInputs run_inputs(const PlannedRun& run, const SweepLimits& limits);

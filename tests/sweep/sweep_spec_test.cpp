@@ -257,6 +257,35 @@ TEST(RunInputs, AnOverrideValueMustBeOneYamlDocument) {
   }
 }
 
+// `-j N` and simulation.threads compose: a sweep's run takes 1 thread unless its scene or the spec
+// says otherwise (`auto` included), so N runs at once use N cores.
+TEST(RunInputs, ARunTakesOneThreadUnlessTheSceneOrTheSpecSaysOtherwise) {
+  std::ifstream in(kScenes + "/no_path.yaml");
+  std::stringstream read;
+  read << in.rdbuf();
+  const std::string text = read.str();
+  ASSERT_EQ(text.find("threads"), std::string::npos) << "the case needs a scene without the key";
+  RunInputs inputs;
+  inputs.scene_path = kScenes + "/no_path.yaml";
+  const Result<Scene> plain = load_run_scene(text, inputs);
+  ASSERT_TRUE(plain.ok()) << plain.diagnostics().front().to_string();
+  EXPECT_EQ(plain->simulation.threads, 1);
+  for (const auto& [value, expected] : {std::pair<std::string, int>{"auto", 0}, {"3", 3}}) {
+    inputs.axis_values = {{"simulation.threads", value}};
+    const Result<Scene> spec = load_run_scene(text, inputs);
+    ASSERT_TRUE(spec.ok()) << spec.diagnostics().front().to_string();
+    EXPECT_EQ(spec->simulation.threads, expected) << value;
+  }
+  inputs.axis_values = {};
+  for (const auto& [value, expected] : {std::pair<std::string, int>{"auto", 0}, {"2", 2}}) {
+    const std::string own = text + "\nsimulation: {threads: " + value + "}\n";
+    ASSERT_EQ(text.find("\nsimulation:"), std::string::npos) << "a second simulation map";
+    const Result<Scene> scene = load_run_scene(own, inputs);
+    ASSERT_TRUE(scene.ok()) << scene.diagnostics().front().to_string();
+    EXPECT_EQ(scene->simulation.threads, expected) << value;
+  }
+}
+
 TEST(SweepPlan, OrderIsSceneThenAxesThenSeeds) {
   const Result<SweepSpec> spec = load(
       "scenes: [../narrow_gap.yaml, ../no_path.yaml]\nplanners: [prm, rrt_connect]\n"

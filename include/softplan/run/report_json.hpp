@@ -13,7 +13,8 @@ namespace softplan::run {
 /// max_penetration (material_monitor's measure_penetration), the tunnelled outcome and constraint.
 /// 6: one fact per key (docs/report-keys.md maps each removed or renamed key to its replacement).
 /// 7: "build", the source revision and the OMPL, Bullet and Assimp versions of the program.
-inline constexpr int kReportSchemaVersion = 9;
+/// 10: "threads", the threads one step used.
+inline constexpr int kReportSchemaVersion = 10;
 
 /// The report as pretty-printed JSON text (2-space indent, trailing newline).
 [[nodiscard]] std::string report_json(const RunResult& result);

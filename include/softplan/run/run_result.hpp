@@ -268,6 +268,7 @@ struct RunResult {
   std::string scene_name;                       ///< the scene's name (Scene::name)
   std::string backend;  ///< the simulator backend that ran ("native", "bullet")
   Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator used
+  int threads = 1;  ///< the threads one step used (simulation.threads resolved; Simulator::threads)
   double dt = 0.0;                                         ///< s
                     ///< (the time step used at the start: simulation.dt, or dt: auto's value)
   /// @name dt: auto

@@ -78,6 +78,9 @@ class Simulator {
   /// The material reading of the current positions when the backend made it anyway (Bullet
   /// judges a step's volume by it), else null; the run's monitor then measures itself.
   [[nodiscard]] virtual const MaterialReading* material_reading() const { return nullptr; }
+  /// The threads one step uses (simulation.threads resolved for this body; 1 on a backend that
+  /// steps on one thread). The result does not depend on it (docs/performance.md, "Threads").
+  [[nodiscard]] virtual int threads() const { return 1; }
 
   // Soft obstacles: the scene's soft obstacles (scene.soft_obstacles, in file order), simulated in
   // the same step as the body, in contact with it and with each other; snapshot() and restore()

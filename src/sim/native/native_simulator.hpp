@@ -96,6 +96,7 @@ class NativeSimulator final : public Simulator {
   // (the same value as eager evaluation; not safe for concurrent readers).
   [[nodiscard]] const StepStats& last_stats() const override;
   [[nodiscard]] const SimStatus& status() const override { return status_; }
+  [[nodiscard]] int threads() const override { return pool_->threads(); }
 
   [[nodiscard]] const NativeSettings& settings() const { return settings_; }
   [[nodiscard]] std::uint64_t fingerprint() const { return model_fingerprint_; }

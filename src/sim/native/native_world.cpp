@@ -1,5 +1,6 @@
 #include "sim/native/native_world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -41,10 +42,15 @@ std::uint64_t world_fingerprint(std::uint64_t robot, std::span<const std::uint64
 
 NativeWorld::NativeWorld(std::unique_ptr<NativeSimulator> body,
                          std::vector<std::unique_ptr<NativeSimulator>> obstacles,
-                         std::vector<std::string> names, double margin)
+                         std::vector<std::string> names, double margin, int threads)
     : names_(std::move(names)), soft_contacts_(models_of(body, obstacles), margin) {
   bodies_.push_back(std::move(body));
   for (auto& o : obstacles) bodies_.push_back(std::move(o));
+  std::size_t nodes = 0;
+  for (const auto& b : bodies_) nodes += b->model().node_count();
+  // No more threads than bodies: one body is never split across this pool (its own stages are).
+  const int wanted = resolve_threads(threads, nodes);
+  pool_ = std::make_unique<WorkerPool>(std::min(wanted, static_cast<int>(bodies_.size())));
   std::vector<std::uint64_t> fingerprints;
   for (std::size_t b = 1; b < bodies_.size(); ++b) {
     fingerprints.push_back(bodies_[b]->fingerprint());
@@ -74,6 +80,12 @@ const NativeSimulator* NativeWorld::soft_obstacle(std::size_t i) const {
   return i + 1 < bodies_.size() ? bodies_[i + 1].get() : nullptr;
 }
 
+int NativeWorld::threads() const {
+  int most = pool_->threads();
+  for (const auto& b : bodies_) most = std::max(most, b->threads());
+  return most;
+}
+
 const StepStats& NativeWorld::last_stats() const {
   // The robot evaluates its strain on first read; so does the world, through it.
   stats_.max_spring_strain = robot().last_stats().max_spring_strain;
@@ -81,12 +93,15 @@ const StepStats& NativeWorld::last_stats() const {
 }
 
 bool NativeWorld::step_bodies(double dt) {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+  // One block per body: it writes only that body's state and start. Every body steps, even after
+  // another became unstable, so that which bodies moved never depends on the thread count.
+  pool_->run(bodies_.size(), [&](std::size_t b) {
     const std::span<const Vec3> x = bodies_[b]->positions();
     std::copy(x.begin(), x.end(), starts_[b].begin());
-  }
+    bodies_[b]->step(dt);
+  });
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const SimStatus& s = bodies_[b]->step(dt);
+    const SimStatus& s = bodies_[b]->status();
     if (s.ok()) continue;
     status_ = s;
     if (b > 0) {

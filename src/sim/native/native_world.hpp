@@ -3,7 +3,10 @@
 // (docs/simulator.md, "Soft worlds"). Each body is a NativeSimulator of its own (the same dt,
 // integrator, gravity, drag, rigid obstacles and contacts, its own pressure, springs, bending,
 // pinned nodes and dt: auto sub-steps); after all of them have stepped, the `soft_contacts` stage
-// couples them (SoftContactStage). The Simulator interface speaks of the robot (body 0); the
+// couples them (SoftContactStage). The bodies step at the same time over the world's own pool
+// (simulation.threads resolved for all their nodes together): each writes only its own state, and
+// the first body in order that became unstable is the world's status, so the result is the same
+// at any thread count. The Simulator interface speaks of the robot (body 0); the
 // obstacles are reached through soft_obstacle_*. A scene without soft obstacles never builds a
 // world: the single-body simulator and its results stay as they were.
 
@@ -13,6 +16,7 @@
 
 #include "sim/native/native_simulator.hpp"
 #include "sim/native/soft_contacts.hpp"
+#include "sim/worker_pool.hpp"
 
 namespace softplan::native {
 
@@ -29,10 +33,11 @@ struct WorldSnapshotPayload final : SnapshotPayload {
 class NativeWorld final : public Simulator {
  public:
   // `body` (the robot) and every element of `obstacles` are built; `names` are the obstacles' names
-  // (for messages); `margin` is the contact margin of the soft contacts (m).
+  // (for messages); `margin` is the contact margin of the soft contacts (m); `threads` is
+  // simulation.threads (0: auto, resolved for the bodies' nodes together).
   NativeWorld(std::unique_ptr<NativeSimulator> body,
               std::vector<std::unique_ptr<NativeSimulator>> obstacles,
-              std::vector<std::string> names, double margin);
+              std::vector<std::string> names, double margin, int threads);
 
   [[nodiscard]] std::string_view backend_name() const override { return "native"; }
   [[nodiscard]] const SoftBodyModel& model() const override { return robot().model(); }
@@ -52,6 +57,8 @@ class NativeWorld final : public Simulator {
   [[nodiscard]] SnapshotCheck restore(const SimSnapshot& snapshot) override;
   [[nodiscard]] const StepStats& last_stats() const override;
   [[nodiscard]] const SimStatus& status() const override { return status_; }
+  // The most threads a step uses: the bodies stepped at once, or one body's own stages.
+  [[nodiscard]] int threads() const override;
 
   [[nodiscard]] std::size_t soft_obstacle_count() const override { return bodies_.size() - 1; }
   [[nodiscard]] const SoftBodyModel* soft_obstacle_model(std::size_t i) const override;
@@ -72,6 +79,7 @@ class NativeWorld final : public Simulator {
   void collect_stats(double soft_seconds);
 
   std::vector<std::unique_ptr<NativeSimulator>> bodies_;  // the robot first
+  std::unique_ptr<WorkerPool> pool_;                      // steps the bodies at once
   std::vector<std::string> names_;                        // the obstacles'
   std::uint64_t fingerprint_ = 0;
   SoftContactStage soft_contacts_;
