@@ -2,10 +2,10 @@
 
 #include "sweep/run_inputs.hpp"
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "softplan/scene/scene_loader.hpp"
 
@@ -63,9 +63,8 @@ std::vector<SceneOverride> run_scene_overrides(const std::string& scene_text,
     overrides.push_back(SceneOverride{axis_scene_key(key), value});
   // A sweep runs `-j N` runs at once: each takes one thread unless its scene or the spec asks for
   // more, so that the runs, not one run's threads, fill the cores (the result is the same).
-  const bool spec_sets = std::any_of(overrides.begin(), overrides.end(), [](const auto& o) {
-    return o.key == kThreadsKey;
-  });
+  const bool spec_sets = std::any_of(overrides.begin(), overrides.end(),
+                                     [](const auto& o) { return o.key == kThreadsKey; });
   if (!spec_sets && !scene_sets_threads(scene_text))
     overrides.insert(overrides.begin(), SceneOverride{std::string(kThreadsKey), "1"});
   return overrides;

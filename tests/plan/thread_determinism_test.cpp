@@ -2,7 +2,9 @@
 // exactly what the same K plans give one after another (milestone bits, edges, paths, controls).
 // Each planner kind and each sampler; the kinodynamic planners on a tiny budget. The runs start
 // together (a latch) and the batch is repeated, so that a shared seed sequence shows up as a
-// mismatch. This binary is also the one the ThreadSanitizer step of scripts/test.sh runs.
+// mismatch. A simulator's own threads (simulation.threads 2, a 10 242-node body on a floor) inside
+// concurrent runs too. This binary is also the one the ThreadSanitizer step of scripts/test.sh
+// runs.
 
 #include <gtest/gtest.h>
 
@@ -353,6 +355,74 @@ TEST_P(KinodynamicThreadTest, SeedsGiveDistinctPlans) {
   ASSERT_FALSE(plans[0].controls.empty());
   ASSERT_FALSE(plans[1].controls.empty());
   EXPECT_FALSE(same_bits(plans[0].controls[0].control.force, plans[1].controls[0].control.force));
+}
+
+// --- a simulator's own threads ----------------------------------------------------------------
+
+constexpr int kBodySteps = 12;
+constexpr double kBodyDt = 1e-4;  // s, well inside the stable step of 10 242 nodes at k = 300
+
+// A 10 242-node ball (icosphere level 5) just touching a box floor under gravity, thrown sideways
+// at a speed of its own per job: its steps have forces, contacts and friction to split.
+Scene floor_scene(int job, int threads) {
+  Scene scene = free_scene();
+  scene.body.mesh = make_icosphere(5, 0.2);
+  scene.body.velocity = {0.1 * (job + 1), 0.0, -0.05};
+  scene.world.gravity = {0, 0, -9.81};
+  Obstacle floor;
+  floor.kind = ObstacleKind::kBox;
+  floor.name = "floor";
+  floor.center = {0.0, 0.0, -0.7};
+  floor.half_extents = {1.0, 1.0, 0.5};  // top at z = -0.2, the ball's bottom
+  scene.obstacles.push_back(floor);
+  scene.simulation.dt = kBodyDt;
+  scene.simulation.threads = threads;
+  return scene;
+}
+
+struct BodyState {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> velocities;
+  int threads = 0;
+};
+
+BodyState step_body(int job, int threads) {
+  Result<std::unique_ptr<Simulator>> made =
+      make_scene_simulator("native", floor_scene(job, threads));
+  EXPECT_TRUE(made.ok());
+  if (!made.ok()) return {};
+  Simulator& sim = *made.value();
+  for (int n = 0; n < kBodySteps; ++n) EXPECT_TRUE(sim.step(kBodyDt).ok()) << n;
+  return {{sim.positions().begin(), sim.positions().end()},
+          {sim.velocities().begin(), sim.velocities().end()},
+          sim.threads()};
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+// Each run steps its body on 2 threads of its own while the other runs do the same: the states
+// are those of the same runs one after another, and those of 1 thread.
+TEST(SimulatorThreadTest, TwoThreadBodiesInConcurrentRunsEqualSequentialAndOneThread) {
+  const std::function<BodyState(int)> job = [](int i) { return step_body(i, 2); };
+  const std::function<void(const BodyState&, const BodyState&, int)> same =
+      [](const BodyState& a, const BodyState& b, int i) {
+        SCOPED_TRACE("job " + std::to_string(i));
+        ASSERT_EQ(a.positions.size(), 10242u);
+        EXPECT_EQ(a.threads, 2);
+        EXPECT_EQ(b.threads, 2);
+        EXPECT_TRUE(same_bits(a.positions, b.positions));
+        EXPECT_TRUE(same_bits(a.velocities, b.velocities));
+      };
+  expect_threads_match_sequence(job, same);
+  const BodyState two = step_body(1, 2);
+  const BodyState one = step_body(1, 1);
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_TRUE(same_bits(one.positions, two.positions));
+  EXPECT_TRUE(same_bits(one.velocities, two.velocities));
+  // The jobs differ (the equality above compares something).
+  EXPECT_FALSE(same_bits(step_body(0, 2).positions, two.positions));
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, KinodynamicThreadTest,

@@ -1,6 +1,7 @@
 // Determinism of the shipped scenes: for each one, two runs in one process are bitwise equal on
 // both backends (native and bullet, made through make_simulator), the native state after a fixed
-// run matches its golden hash in tests/regression/golden_hashes.txt, and two separate
+// run matches its golden hash in tests/regression/golden_hashes.txt at simulation.threads 1 and 2
+// (the same hash: a step's result does not depend on its thread count), and two separate
 // `softplan run` processes write byte-identical trajectories.
 //
 // The fixed run: a drop scene (no task) is stepped to its simulation.max_time; a planning scene
@@ -25,6 +26,7 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "reliability/cli_runner.hpp"
@@ -82,8 +84,10 @@ struct FixedRun {
   std::string status;  // "ok" or the instability message
 };
 
-// The fixed run of `name` on `backend`; `max_steps` caps it (0: the scene's own length).
-FixedRun fixed_run(const std::string& name, const std::string& backend, int max_steps) {
+// The fixed run of `name` on `backend`; `max_steps` caps it (0: the scene's own length); `threads`
+// replaces simulation.threads when positive (0: the scene's own).
+FixedRun fixed_run(const std::string& name, const std::string& backend, int max_steps,
+                   int threads = 0) {
   FixedRun run;
   Result<Scene> loaded = load_scene(scene_file(name));
   EXPECT_TRUE(loaded.ok()) << name;
@@ -91,6 +95,7 @@ FixedRun fixed_run(const std::string& name, const std::string& backend, int max_
   Result<Scene> scene = resolve_scene_dt(loaded.value());  // dt: auto, as a run resolves it
   EXPECT_TRUE(scene.ok()) << name;
   if (!scene.ok()) return run;
+  if (threads > 0) scene.value().simulation.threads = threads;
   Result<SoftBodyModel> model = build_soft_body_model(scene.value());
   EXPECT_TRUE(model.ok()) << name;
   if (!model.ok()) return run;
@@ -174,19 +179,25 @@ void update_golden(const std::string& name, const FixedRun& run) {
   }
 }
 
-class Golden : public ::testing::TestWithParam<const char*> {};
+// (scene, simulation.threads): every scene at 1 and at 2 threads, against the one golden hash.
+using GoldenParam = std::tuple<const char*, int>;
+class Golden : public ::testing::TestWithParam<GoldenParam> {};
 
 TEST_P(Golden, NativeTwoRunsAreBitwiseEqualAndMatchTheGoldenHash) {
-  const std::string name = GetParam();
-  const FixedRun a = fixed_run(name, "native", 0);
-  const FixedRun b = fixed_run(name, "native", 0);
+  const std::string name = std::get<0>(GetParam());
+  const int threads = std::get<1>(GetParam());
+  const FixedRun a = fixed_run(name, "native", 0, threads);
   ASSERT_FALSE(a.positions.empty());
   EXPECT_EQ(a.status, "ok");  // the fixed run is a stable one
-  EXPECT_TRUE(bitwise_equal(a.positions, b.positions));
-  EXPECT_TRUE(bitwise_equal(a.velocities, b.velocities));
-  std::printf("%s: %lld steps, state hash 0x%016llx\n", name.c_str(),
+  if (threads == 1) {         // two runs in one process; at 2 threads the golden hash says the same
+    const FixedRun b = fixed_run(name, "native", 0, threads);
+    EXPECT_TRUE(bitwise_equal(a.positions, b.positions));
+    EXPECT_TRUE(bitwise_equal(a.velocities, b.velocities));
+  }
+  std::printf("%s, %d threads: %lld steps, state hash 0x%016llx\n", name.c_str(), threads,
               static_cast<long long>(a.steps), static_cast<unsigned long long>(a.hash));
   if (updating_golden()) {
+    if (threads != 1) GTEST_SKIP() << "SOFTPLAN_UPDATE_GOLDEN=1: written from the 1-thread run";
     update_golden(name, a);
     GTEST_SKIP() << "SOFTPLAN_UPDATE_GOLDEN=1: wrote " << golden_file();
   }
@@ -199,9 +210,12 @@ TEST_P(Golden, NativeTwoRunsAreBitwiseEqualAndMatchTheGoldenHash) {
       << " with SOFTPLAN_UPDATE_GOLDEN=1 and say why in the commit";
 }
 
-INSTANTIATE_TEST_SUITE_P(ShippedScenes, Golden, ::testing::ValuesIn(kShippedScenes),
-                         [](const ::testing::TestParamInfo<const char*>& param_info) {
-                           return std::string(param_info.param);
+INSTANTIATE_TEST_SUITE_P(ShippedScenes, Golden,
+                         ::testing::Combine(::testing::ValuesIn(kShippedScenes),
+                                            ::testing::Values(1, 2)),
+                         [](const ::testing::TestParamInfo<GoldenParam>& param_info) {
+                           return std::string(std::get<0>(param_info.param)) + "_threads" +
+                                  std::to_string(std::get<1>(param_info.param));
                          });
 
 class BulletTwoRuns : public ::testing::TestWithParam<const char*> {};

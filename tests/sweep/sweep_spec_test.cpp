@@ -278,8 +278,10 @@ TEST(RunInputs, ARunTakesOneThreadUnlessTheSceneOrTheSpecSaysOtherwise) {
   }
   inputs.axis_values = {};
   for (const auto& [value, expected] : {std::pair<std::string, int>{"auto", 0}, {"2", 2}}) {
-    const std::string own = text + "\nsimulation: {threads: " + value + "}\n";
-    ASSERT_EQ(text.find("\nsimulation:"), std::string::npos) << "a second simulation map";
+    std::string own = text;
+    const std::size_t at = own.find("\nsimulation:\n");
+    ASSERT_NE(at, std::string::npos) << "the case needs the scene's simulation map";
+    own.insert(at + std::string("\nsimulation:\n").size(), "  threads: " + value + "\n");
     const Result<Scene> scene = load_run_scene(own, inputs);
     ASSERT_TRUE(scene.ok()) << scene.diagnostics().front().to_string();
     EXPECT_EQ(scene->simulation.threads, expected) << value;

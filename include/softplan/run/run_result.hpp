@@ -269,7 +269,7 @@ struct RunResult {
   std::string backend;  ///< the simulator backend that ran ("native", "bullet")
   Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator used
   int threads = 1;  ///< the threads one step used (simulation.threads resolved; Simulator::threads)
-  double dt = 0.0;                                         ///< s
+  double dt = 0.0;  ///< s
                     ///< (the time step used at the start: simulation.dt, or dt: auto's value)
   /// @name dt: auto
   /// `dt: auto`: the estimate dt came from (stable_dt: the integrator's limit, infinity for

@@ -34,9 +34,9 @@ Result<std::unique_ptr<Simulator>> make_native_world(const Scene& scene,
   }
   auto body =
       std::make_unique<native::NativeSimulator>(std::move(robot), settings, std::move(field));
-  return std::unique_ptr<Simulator>(std::make_unique<native::NativeWorld>(
-      std::move(body), std::move(obstacles), std::move(names), settings.contacts.margin,
-      settings.threads));
+  return std::unique_ptr<Simulator>(
+      std::make_unique<native::NativeWorld>(std::move(body), std::move(obstacles), std::move(names),
+                                            settings.contacts.margin, settings.threads));
 }
 
 }  // namespace
