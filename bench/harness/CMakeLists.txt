@@ -8,6 +8,7 @@ add_library(softplan_bench_harness STATIC
   bench_sweep.cpp
   bench_soft.cpp
   bench_tet.cpp
+  bench_threads.cpp
   bench_view.cpp
   planning_matrix.cpp
   data_directory.cpp

@@ -27,6 +27,7 @@
 #include "harness/bench_soft.hpp"
 #include "harness/bench_sweep.hpp"
 #include "harness/bench_tet.hpp"
+#include "harness/bench_threads.hpp"
 #include "harness/bench_view.hpp"
 #include "harness/data_directory.hpp"
 #include "harness/planning_matrix.hpp"
@@ -871,6 +872,11 @@ void tet_section(Bench& bench) {
             [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void threads_section(Bench& bench) {
+  bench_threads(bench.options().quick, bench.budget(),
+                [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
   static const std::vector<Section> all{
@@ -882,7 +888,8 @@ const std::vector<Section>& sections() {
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
-      {"soft", soft_section},         {"tet", tet_section}};
+      {"soft", soft_section},         {"tet", tet_section},
+      {"threads", threads_section}};
   return all;
 }
 

@@ -268,8 +268,7 @@ struct RunResult {
   std::string scene_name;                       ///< the scene's name (Scene::name)
   std::string backend;  ///< the simulator backend that ran ("native", "bullet")
   Integrator integrator = Integrator::kSemiImplicitEuler;  ///< simulation.integrator used
-  int threads = 1;  ///< the threads one step used (simulation.threads resolved; Simulator::threads)
-  double dt = 0.0;  ///< s
+  double dt = 0.0;                                         ///< s
                     ///< (the time step used at the start: simulation.dt, or dt: auto's value)
   /// @name dt: auto
   /// `dt: auto`: the estimate dt came from (stable_dt: the integrator's limit, infinity for
@@ -282,6 +281,7 @@ struct RunResult {
   std::size_t nodes = 0;                   ///< the body's node count #V
   std::size_t elements = 0;                ///< a volumetric body's tets (0: a pressure body)
   unsigned seed = 1;                       ///< planner.seed (= simulation.seed)
+  int threads = 1;                         ///< the threads one step used (Simulator::threads)
   RunStats stats;                          ///< extremes and final values over every recorded state
   std::optional<SimStatus> instability;    ///< when kUnstable: step, node, quantity
   std::optional<PlanningReport> planning;  ///< scenes with a task
