@@ -304,6 +304,11 @@ py::dict settings_dict(const Scene& s) {
   simulation["cg_iterations"] = m.cg_iterations;
   simulation["cg_tolerance"] = m.cg_tolerance;
   simulation["seed"] = m.seed;
+  if (m.threads == 0) {  // as the file spells it
+    simulation["threads"] = "auto";
+  } else {
+    simulation["threads"] = m.threads;
+  }
   render["width"] = s.render.width;
   render["height"] = s.render.height;
   render["fps"] = s.render.fps;

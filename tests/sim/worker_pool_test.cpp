@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <numeric>
 #include <vector>
 
@@ -58,9 +60,43 @@ TEST(WorkerPool, BlockRangesCoverTheCountExactly) {
   EXPECT_EQ(last.end, 65U);
 }
 
+// A soft world steps each body on its pool, and each body's stages use that body's own pool:
+// pools nest, and every inner block still runs exactly once.
+TEST(WorkerPool, NestedPoolsRunEveryInnerBlockOnce) {
+  constexpr std::size_t kBodies = 3;
+  constexpr std::size_t kBlocks = 41;
+  WorkerPool outer(2);
+  std::vector<std::unique_ptr<WorkerPool>> inner;
+  for (std::size_t b = 0; b < kBodies; ++b) inner.push_back(std::make_unique<WorkerPool>(2));
+  std::vector<std::vector<std::atomic<int>>> calls(kBodies);
+  for (auto& c : calls) c = std::vector<std::atomic<int>>(kBlocks);
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    outer.run(kBodies, [&](std::size_t b) {
+      inner[b]->run(kBlocks, [&](std::size_t k) { calls[b][k].fetch_add(1); });
+    });
+  }
+  for (const auto& body : calls)
+    for (const std::atomic<int>& c : body) ASSERT_EQ(c.load(), 20);
+}
+
+// One thread (or no pool) is the serial loop: blocks in order, on the calling thread.
+TEST(WorkerPool, OneThreadRunsTheBlocksInOrder) {
+  WorkerPool pool(1);
+  for (WorkerPool* p : {static_cast<WorkerPool*>(nullptr), &pool}) {
+    std::vector<std::size_t> begins;
+    parallel_blocks(p, 1000, 300, [&](std::size_t begin, std::size_t end) {
+      EXPECT_EQ(end, std::min<std::size_t>(begin + 300, 1000));
+      begins.push_back(begin);
+    });
+    EXPECT_EQ(begins, (std::vector<std::size_t>{0, 300, 600, 900}));
+  }
+}
+
 TEST(WorkerPool, AutoPicksOneThreadForSmallBodiesAndKeepsARequest) {
   EXPECT_EQ(resolve_threads(0, 642), 1);
+  EXPECT_EQ(resolve_threads(0, kAutoThreadsMinNodes - 1), 1);
   EXPECT_EQ(resolve_threads(3, 642), 3);
+  EXPECT_EQ(resolve_threads(1, 100'000), 1);  // a request is kept whatever the size
   EXPECT_GE(resolve_threads(0, 10'242), 1);
   EXPECT_LE(resolve_threads(0, 10'242), kMaxAutoThreads);
 }
