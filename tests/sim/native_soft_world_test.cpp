@@ -9,8 +9,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/measures.hpp"
@@ -346,6 +348,48 @@ TEST(NativeSoftWorld, SnapshotRestoresEveryBodyBitExactly) {
   const SnapshotCheck into_single = single->restore(sim->snapshot());
   EXPECT_FALSE(into_single.ok());
   EXPECT_NE(into_single.message.find("soft obstacles"), std::string::npos) << into_single.message;
+}
+
+// Three bodies (the head-on pair, in contact from about step 250, and a third ball at rest beside
+// them) stepped at once over the
+// world's pool: the states are the same, bit for bit, at 1, 2 and 3 threads, and the world says
+// how many it used.
+TEST(NativeSoftWorld, BodiesSteppedAtOnceAreBitIdenticalAtAnyThreadCount) {
+  HeadOn setup;
+  setup.scene.soft_obstacles.push_back(
+      soft_obstacle(setup.scene, "third", make_icosphere(2, HeadOn::kRadius), {0.0, 0.3, 0.0}));
+  const auto run = [&](int threads) {
+    Scene scene = setup.scene;
+    scene.simulation.threads = threads;
+    auto sim = make_world(scene, setup.robot);
+    EXPECT_TRUE(sim);
+    if (!sim) return std::pair<std::vector<Vec3>, int>{};
+    int contact_steps = 0;
+    for (int s = 0; s < 400; ++s) {
+      EXPECT_TRUE(sim->step(scene.simulation.dt).ok()) << s;
+      contact_steps += sim->last_stats().soft_contact_count > 0 ? 1 : 0;
+    }
+    EXPECT_GT(contact_steps, 10);  // the coupling ran between the parallel steps
+    std::vector<Vec3> out(sim->positions().begin(), sim->positions().end());
+    for (std::size_t o = 0; o < sim->soft_obstacle_count(); ++o) {
+      out.insert(out.end(), sim->soft_obstacle_positions(o).begin(),
+                 sim->soft_obstacle_positions(o).end());
+      out.insert(out.end(), sim->soft_obstacle_velocities(o).begin(),
+                 sim->soft_obstacle_velocities(o).end());
+    }
+    return std::pair<std::vector<Vec3>, int>{out, sim->threads()};
+  };
+  const auto [one, one_threads] = run(1);
+  ASSERT_EQ(one.size(), 162U * 5U);
+  EXPECT_EQ(one_threads, 1);
+  for (const int threads : {2, 3}) {
+    const auto [many, used] = run(threads);
+    EXPECT_EQ(used, threads);
+    ASSERT_EQ(many.size(), one.size());
+    EXPECT_EQ(std::memcmp(many.data(), one.data(), one.size() * sizeof(Vec3)), 0) << threads;
+  }
+  // auto: 486 nodes in all, below the threshold where threads pay.
+  EXPECT_EQ(run(0).second, 1);
 }
 
 // A tree refitted to moved triangles answers box queries exactly like brute force over them.
