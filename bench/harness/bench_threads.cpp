@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRadius = 0.5;  // m, as the other sections' bodies
 constexpr double kMass = 1.0;    // kg
 constexpr double kDt = 1.0 / 600.0;
-constexpr int kRepeats = 3;  // interleaved pairs; the median ratio is reported
+constexpr int kRepeats = 5;  // interleaved pairs; the median ratio is reported
 
 // The step section's ball (k = 0.1 m_node / dt², so semi-implicit Euler is stable at any size),
 // in free flight without gravity or landed on the box floor, at `threads`.
@@ -35,6 +35,7 @@ Scene threads_scene(int level, bool floor, Integrator integrator, int threads) {
   s.body.mass = kMass;
   const double node_mass = kMass / static_cast<double>(s.body.mesh.vertices.size());
   s.body.stiffness = 0.1 * node_mass / (kDt * kDt);
+  s.body.damping = 0.0;  // a spring damper this fast would need a smaller dt
   s.body.gas_amount = 10.0;
   s.simulation.dt = kDt;
   s.simulation.integrator = integrator;
@@ -107,8 +108,16 @@ Pair compare(const Scene& base_scene, const Scene& other_scene, int warmup, doub
   std::vector<double> others;
   std::vector<double> ratios;
   for (int r = 0; r < kRepeats; ++r) {
-    const double b = seconds_per_step(*base.sim, budget);
-    const double o = seconds_per_step(*other.sim, budget);
+    // Alternately first: a load that rises or falls during a pair does not favour one side.
+    double b = 0.0;
+    double o = 0.0;
+    if (r % 2 == 0) {
+      b = seconds_per_step(*base.sim, budget);
+      o = seconds_per_step(*other.sim, budget);
+    } else {
+      o = seconds_per_step(*other.sim, budget);
+      b = seconds_per_step(*base.sim, budget);
+    }
     if (b <= 0.0 || o <= 0.0) {
       p.error = "unstable while timed";
       return p;
