@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
 #include "geometry/generators.hpp"
+#include "harness/bench_suite.hpp"
 #include "scene/scene_enums.hpp"
 #include "sim/material_monitor.hpp"
 #include "sim/native/stable_step.hpp"
@@ -137,7 +139,7 @@ void soft_ball(bool quick, double budget, const std::function<void(BenchRow)>& a
                     : "went unstable: " + r.error});
       if (solver == LinearSolverKind::kAuto && semi.sim_per_wall > 0.0) {
         add({"implicit", "native", "implicit/semi_implicit " + where + ", k 1e3", 642,
-             r.sim_per_wall / semi.sim_per_wall, "x", "target >= 5"});
+             r.sim_per_wall / semi.sim_per_wall, "x", "timed over the budget (targets below)"});
       }
     }
   }
@@ -220,10 +222,122 @@ void rigid_ball(const std::function<void(BenchRow)>& add) {
   add({"implicit", "native", "k 1e6 dt 1e-2: cg/step", 642, linear * per, "", ""});
 }
 
+// Steps `scene` at dt: `warmup` steps untimed, then `steps` steps timed (a fixed simulated span,
+// not a wall budget, so that a landing's transient or a start's factorisation is all counted).
+Rate measure_span(const Scene& scene, double dt, int warmup, int steps) {
+  Rate r;
+  Result<std::unique_ptr<Simulator>> made = make_scene_simulator("native", scene);
+  if (!made) {
+    r.error = made.diagnostics().front().to_string();
+    r.stable = false;
+    return r;
+  }
+  Simulator& sim = *made.value();
+  for (int i = 0; i < warmup && sim.status().ok(); ++i) sim.step(dt);
+  double linear = 0.0;
+  double newton = 0.0;
+  int taken = 0;
+  const Clock::time_point start = Clock::now();
+  for (; taken < steps; ++taken) {
+    if (!sim.step(dt).ok()) {
+      r.stable = false;
+      r.error = sim.status().message;
+      break;
+    }
+    linear += sim.last_stats().solver_iterations;
+    newton += sim.last_stats().newton_iterations;
+    r.retried += sim.last_stats().retries > 0 ? 1 : 0;
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  if (taken > 0 && elapsed > 0.0) {
+    r.sim_per_wall = taken * dt / elapsed;
+    r.linear_per_step = linear / taken;
+    r.newton_per_step = newton / taken;
+  }
+  return r;
+}
+
+// The speed targets at 642 nodes, k 1e3: implicit (auto, dt 0.045 s) over semi-implicit (0.9 of
+// its estimated stable step), simulated s per wall s, each over the same simulated span: a free
+// body from rest over 20 s (semi-implicit timed over its first 2 s with --quick: its step costs
+// the same throughout), a body resting on the box floor (after 3 s), and the landing (timed from
+// the drop, 2 mm above the floor, over 2 s: the transient lasts ~1.5 s at this dt).
+void speed_targets(bool quick, const std::function<void(BenchRow)>& add) {
+  struct Case {
+    const char* name;
+    bool floor;
+    double warmup;  // s, simulated before the timing starts
+    double span;    // s, simulated while timed
+    double semi_span;
+    double target;  // implicit / semi-implicit
+  };
+  const double implicit_dt = 0.045;
+  for (const Case c :
+       {Case{"free from rest over 20 s", false, 0.0, 20.0, quick ? 2.0 : 20.0, 5.0},
+        Case{"resting on floor", true, 3.0, quick ? 2.0 : 5.0, quick ? 2.0 : 5.0, 3.0},
+        Case{"through a landing", true, 0.0, 2.0, 2.0, 1.0}}) {
+    const Scene base = ball_scene(3, 1000.0, 10.0, c.floor);
+    Result<SoftBodyModel> model = build_soft_body_model(base);
+    if (!model) continue;
+    std::vector<Vec3> mode(model->node_count());
+    const double semi_dt =
+        0.9 * estimate_stable_step(model.value(), base.simulation, model->rest_positions, mode, 60)
+                  .semi_implicit_dt;
+    const auto steps_of = [](double seconds, double dt) {
+      return static_cast<int>(std::lround(seconds / dt));
+    };
+    const Rate semi =
+        measure_span(with_solver(base, Integrator::kSemiImplicitEuler, LinearSolverKind::kAuto),
+                     semi_dt, steps_of(c.warmup, semi_dt), steps_of(c.semi_span, semi_dt));
+    const Rate implicit =
+        measure_span(with_solver(base, Integrator::kImplicitEuler, LinearSolverKind::kAuto),
+                     implicit_dt, steps_of(c.warmup, implicit_dt), steps_of(c.span, implicit_dt));
+    const double ratio = semi.sim_per_wall > 0.0 ? implicit.sim_per_wall / semi.sim_per_wall : 0.0;
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "semi %.3g, implicit %.3g sim s / wall s; newton/step %.2f, cg/step %.1f, "
+                  "retried steps %d%s",
+                  semi.sim_per_wall, implicit.sim_per_wall, implicit.newton_per_step,
+                  implicit.linear_per_step, implicit.retried, implicit.stable ? "" : ", unstable");
+    char target[80];
+    std::snprintf(target, sizeof target, ">= %.0fx semi-implicit", c.target);
+    add(with_target(
+        {"implicit", "native", std::string("implicit/semi_implicit ") + c.name + ", k 1e3, target",
+         642, ratio, "x", note},
+        target, implicit.stable && ratio >= c.target));
+  }
+}
+
+// The implicit step at 2 threads over 1 (k 1e5, dt 1e-2, Jacobi-PCG: the CG kernels and the
+// spring blocks of the Hessian run on the pool), 10 242 nodes (2 562 with --quick; the target is
+// stated for 10 242). Both runs end bit-identical (tests/sim/native_implicit_test.cpp).
+void thread_target(bool quick, const std::function<void(BenchRow)>& add) {
+  const int level = quick ? 4 : 5;
+  // Jacobi forced: `auto` picks it at 10 242 nodes, the kept Cholesky factor (whose triangular
+  // solves are serial) at 2 562.
+  Scene base = with_solver(ball_scene(level, 1e5, 10.0, false), Integrator::kImplicitEuler,
+                           LinearSolverKind::kJacobi);
+  const double nodes = static_cast<double>(base.body.mesh.vertices.size());
+  const int steps = quick ? 6 : 12;
+  base.simulation.threads = 1;
+  const Rate one = measure_span(base, 1e-2, 2, steps);
+  base.simulation.threads = 2;
+  const Rate two = measure_span(base, 1e-2, 2, steps);
+  const double ratio = one.sim_per_wall > 0.0 ? two.sim_per_wall / one.sim_per_wall : 0.0;
+  add(with_target(
+      {"implicit", "native", "implicit 2 threads / 1, k 1e5, dt 1e-2, target", nodes, ratio, "x",
+       "1 thread " + std::to_string(one.sim_per_wall) + ", 2 threads " +
+           std::to_string(two.sim_per_wall) + " sim s / wall s; cg/step " +
+           std::to_string(two.linear_per_step)},
+      ">= 1.6x at 10242 nodes", one.stable && two.stable && ratio >= 1.6));
+}
+
 }  // namespace
 
 void bench_implicit(bool quick, double budget, const std::function<void(BenchRow)>& add) {
   std::printf("implicit Euler (Newton on Eigen) against the explicit integrators and Bullet\n");
+  speed_targets(quick, add);
+  thread_target(quick, add);
   soft_ball(quick, budget, add);
   stiff_ball(quick, budget, add);
   rigid_ball(add);

@@ -240,8 +240,108 @@ TEST(ImplicitNewton, ADroppedBallRestsOnTheFloorAtALargeStep) {
   double lowest = 1e9;
   for (const Vec3& p : sim->positions()) lowest = std::min(lowest, p.y);
   EXPECT_GT(lowest, -1e-3);  // never more than 1 mm into the floor
-  EXPECT_LT(sim->last_stats().kinetic_energy, 1e-3);
+  // Measured 4e-10 J after these 2.7 s (the landing's transient is over by 1.5 s).
+  EXPECT_LT(sim->last_stats().kinetic_energy, 1e-6);
   EXPECT_GT(sim->last_stats().volume_ratio, 0.9);
+}
+
+Scene floor_scene(int threads) {
+  Scene scene = empty_scene();
+  scene.world.gravity = {0.0, -9.81, 0.0};
+  scene.simulation.integrator = Integrator::kImplicitEuler;
+  scene.simulation.threads = threads;
+  Obstacle floor;
+  floor.kind = ObstacleKind::kBox;
+  floor.name = "floor";
+  floor.center = {0, -0.5, 0};
+  floor.half_extents = {4.5, 0.5, 4.5};
+  scene.obstacles.push_back(floor);
+  return scene;
+}
+
+// The body's mechanical energy: kinetic, gravity's (height above the floor), the springs' and
+// the gas's (−nRT ln V/V0), J.
+double mechanical_energy(const Simulator& sim, const Scene& scene) {
+  const SoftBodyModel& model = sim.model();
+  double energy = 0.0;
+  for (std::size_t i = 0; i < model.node_count(); ++i) {
+    const Vec3& v = sim.velocities()[i];
+    energy += model.masses[i] * (0.5 * dot(v, v) - dot(scene.world.gravity, sim.positions()[i]));
+  }
+  std::vector<Spring> springs = model.springs;
+  springs.insert(springs.end(), model.bending_springs.begin(), model.bending_springs.end());
+  for (const Spring& s : springs) {
+    const double stretch = norm(sim.positions()[s.i] - sim.positions()[s.j]) - s.rest_length;
+    energy += 0.5 * s.stiffness * stretch * stretch;
+  }
+  const double volume = native::exact_volume(sim.positions(), model.faces);
+  return energy - model.gas_amount * std::log(volume / model.rest_volume);
+}
+
+// A body resting on the floor at 0.045 s: no node leaves the contact margin's band above the floor
+// (none goes into it, none is held more than the margin above it) and the energy never grows.
+TEST(ImplicitNewton, ARestingBodyStaysInTheMarginAndLosesEnergy) {
+  const Scene scene = floor_scene(1);
+  auto sim = make_native(scene, icosphere_model(scene, 3, 0.5, {0, 0.502, 0}));
+  const double dt = 0.045;
+  for (int step = 0; step < 40; ++step) ASSERT_TRUE(sim->step(dt).ok()) << sim->status().message;
+  const double margin = scene.simulation.contact_margin;
+  double previous = mechanical_energy(*sim, scene);
+  const double start = previous;
+  for (int step = 0; step < 40; ++step) {
+    ASSERT_TRUE(sim->step(dt).ok()) << sim->status().message;
+    double lowest = 1e9;
+    for (const Vec3& p : sim->positions()) lowest = std::min(lowest, p.y);
+    EXPECT_GE(lowest, 0.0) << "step " << step;            // not into the floor
+    EXPECT_LE(lowest, margin + 1e-9) << "step " << step;  // still resting on it
+    EXPECT_LE(sim->last_stats().max_penetration, 0.0);
+    const double energy = mechanical_energy(*sim, scene);
+    // Backward Euler only dissipates; the contact pass's projection moves nodes by < 1e-9 m at
+    // rest: 1e-9 J of slack (the energy is ~5 J, its rounding ~1e-15 J).
+    EXPECT_LE(energy, previous + 1e-9) << "step " << step;
+    previous = energy;
+  }
+  EXPECT_LE(previous, start);
+}
+
+// The implicit step on the pool (the Hessian's spring blocks, the CG kernels) is bit-identical at
+// 1, 2 and 3 threads: a weightless 2 562-node body inflating and drifting (6 CG blocks, 4 spring
+// blocks) with Jacobi-PCG and with the kept Cholesky factor, and a 642-node body landing on the
+// floor (2 CG blocks).
+TEST(ImplicitNewton, BitIdenticalAtAnyThreadCount) {
+  struct Case {
+    int level;
+    bool floor;
+    LinearSolverKind solver;
+    double dt;
+  };
+  for (const Case c : {Case{4, false, LinearSolverKind::kJacobi, 0.02},
+                       Case{4, false, LinearSolverKind::kCholesky, 0.02},
+                       Case{3, true, LinearSolverKind::kAuto, 0.045}}) {
+    std::vector<std::vector<Vec3>> ends;
+    for (const int threads : {1, 2, 3}) {
+      Scene scene = floor_scene(threads);
+      if (!c.floor) {
+        scene.obstacles.clear();
+        scene.world.gravity = {0.0, 0.0, 0.0};
+        scene.body.velocity = {0.3, 0.0, -0.2};
+      }
+      scene.simulation.linear_solver = c.solver;
+      auto sim = make_native(scene, icosphere_model(scene, c.level, 0.5, {0, 0.502, 0}));
+      for (int step = 0; step < 4; ++step)
+        ASSERT_TRUE(sim->step(c.dt).ok()) << sim->status().message;
+      EXPECT_GT(sim->last_stats().solver_iterations, 0);
+      if (c.floor) {
+        EXPECT_GT(sim->last_stats().contact_count, 0);
+      }
+      ends.emplace_back(sim->positions().begin(), sim->positions().end());
+      ends.emplace_back(sim->velocities().begin(), sim->velocities().end());
+    }
+    for (std::size_t k = 2; k < ends.size(); ++k) {
+      for (std::size_t i = 0; i < ends[k].size(); ++i)
+        ASSERT_EQ(ends[k][i], ends[k % 2][i]) << "run " << k / 2 << " node " << i;
+    }
+  }
 }
 
 }  // namespace

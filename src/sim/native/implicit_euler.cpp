@@ -51,10 +51,12 @@ struct ImplicitEulerSolver::Problem {
   bool pinned = false;
 };
 
-ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner)
-    : hessian_(model), linear_(preconditioner, hessian_.matrix()) {
+ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner,
+                                         WorkerPool* pool)
+    : pool_(pool), hessian_(model), linear_(preconditioner, hessian_.matrix(), pool) {
   const std::size_t n = model.node_count();
   axes_.resize(model.springs.size() + model.bending_springs.size());
+  spring_blocks_.resize(axes_.size());
   positions_.resize(n);
   forces_.resize(n);
   previous_acceleration_.resize(n);
@@ -211,6 +213,43 @@ void ImplicitEulerSolver::assemble_elements(const Problem& p) {
   }
 }
 
+// Springs: dt² k [ûûᵀ + max(0, 1 − L0/L)(I − ûûᵀ)] + dt c û0û0ᵀ. The blocks are computed in
+// parallel (each writes its own slot) and added in spring order, so H is the same at any thread
+// count.
+void ImplicitEulerSolver::assemble_springs(const Problem& p) {
+  constexpr std::size_t kSpringBlock = 2048;
+  const double dt = p.dt;
+  const std::size_t structural = p.model.springs.size();
+  const auto block_of = [&](const Spring& spring, std::size_t s) {
+    const Vec3 d = positions_[spring.i] - positions_[spring.j];
+    const double length = norm(d);
+    Block3 k = Block3::Zero();
+    if (length > 0.0) {
+      const Eigen::Vector3d u = eigen(d * (1.0 / length));
+      const double transverse = std::max(0.0, 1.0 - spring.rest_length / length);
+      const Block3 axial = u * u.transpose();
+      k = (axial + transverse * (Block3::Identity() - axial)) * (dt * dt * spring.stiffness);
+    }
+    if (spring.damping != 0.0) {
+      const Eigen::Vector3d u0 = eigen(axes_[s]);
+      k += (u0 * u0.transpose()) * (dt * spring.damping);
+    }
+    return k;
+  };
+  parallel_blocks(
+      pool_, spring_blocks_.size(), kSpringBlock, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t s = begin; s < end; ++s) {
+          const Spring& spring =
+              s < structural ? p.model.springs[s] : p.model.bending_springs[s - structural];
+          spring_blocks_[s] = block_of(spring, s);
+        }
+      });
+  for (std::size_t s = 0; s < structural; ++s)
+    hessian_.add_coupling(hessian_.spring_pair(s), spring_blocks_[s]);
+  for (std::size_t s = structural; s < spring_blocks_.size(); ++s)
+    hessian_.add_coupling(hessian_.bending_pair(s - structural), spring_blocks_[s]);
+}
+
 void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
                                    bool volume_hessian) {
   const SoftBodyModel& model = p.model;
@@ -223,29 +262,7 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
     hessian_.add_diagonal(static_cast<std::int32_t>(i),
                           Block3::Identity() * (model.masses[i] * inertia));
   }
-  // Springs: dt² k [ûûᵀ + max(0, 1 − L0/L)(I − ûûᵀ)] + dt c û0û0ᵀ.
-  const auto springs_of = [&](const std::vector<Spring>& springs, std::size_t axis_offset,
-                              bool bending) {
-    for (std::size_t s = 0; s < springs.size(); ++s) {
-      const Spring& spring = springs[s];
-      const Vec3 d = positions_[spring.i] - positions_[spring.j];
-      const double length = norm(d);
-      Block3 k = Block3::Zero();
-      if (length > 0.0) {
-        const Eigen::Vector3d u = eigen(d * (1.0 / length));
-        const double transverse = std::max(0.0, 1.0 - spring.rest_length / length);
-        const Block3 axial = u * u.transpose();
-        k = (axial + transverse * (Block3::Identity() - axial)) * (dt * dt * spring.stiffness);
-      }
-      if (spring.damping != 0.0) {
-        const Eigen::Vector3d u0 = eigen(axes_[axis_offset + s]);
-        k += (u0 * u0.transpose()) * (dt * spring.damping);
-      }
-      hessian_.add_coupling(bending ? hessian_.bending_pair(s) : hessian_.spring_pair(s), k);
-    }
-  };
-  springs_of(model.springs, 0, false);
-  springs_of(model.bending_springs, model.springs.size(), true);
+  assemble_springs(p);
   if (model.volumetric()) assemble_elements(p);
   // The gas law's −P ∂²V/∂x²: per face, ∂²V/∂x_a∂x_b = −(1/6)[x_c]× for each corner pair (a, b)
   // with c the third corner.

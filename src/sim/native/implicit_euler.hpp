@@ -31,6 +31,7 @@
 #include "sim/native/contacts.hpp"
 #include "sim/native/linear_solver.hpp"
 #include "sim/soft_body_model.hpp"
+#include "sim/worker_pool.hpp"
 
 namespace softplan::native {
 
@@ -54,7 +55,10 @@ struct ImplicitStepStats {
 
 class ImplicitEulerSolver {
  public:
-  ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner);
+  // `pool` (or null: serial) runs the Hessian's spring blocks and the CG kernels over fixed
+  // blocks (bit-identical at any thread count); it must outlive the solver.
+  ImplicitEulerSolver(const SoftBodyModel& model, Preconditioner preconditioner,
+                      WorkerPool* pool = nullptr);
 
   // One step from (x0, v0) into (x1, v1). `external` (#V, N, or empty) acts over the whole step;
   // `repulsion` (or null) is the contact-free field; `planes` the obstacles the step can reach,
@@ -82,6 +86,9 @@ class ImplicitEulerSolver {
   void add_damping(const Problem& problem, bool gradient, double& phi);
   // A volumetric body's Kelvin–Voigt damping (F at the step's start) into `phi` and its gradient.
   void add_element_damping(const Problem& problem, bool gradient, double& phi);
+  // Every spring's and bending spring's 3×3 block of H at positions_ into spring_blocks_ (over
+  // fixed blocks of springs on pool_), then scattered in spring order.
+  void assemble_springs(const Problem& problem);
   // The elements' blocks of H at positions_.
   void assemble_elements(const Problem& problem);
   // axes_: every spring's unit axis at the step's start.
@@ -98,11 +105,13 @@ class ImplicitEulerSolver {
   // rest of the run (or until reset()): trying it again every step would cost a second
   // factorisation each time.
   bool volume_hessian_ = true;
+  WorkerPool* pool_ = nullptr;
   BlockHessian hessian_;
   LinearSolver linear_;
-  std::vector<Vec3> axes_;       // #S + #B: spring axes at x0 (the damping's)
-  std::vector<Vec3> positions_;  // #V scratch: x as Vec3
-  std::vector<Vec3> forces_;     // #V scratch
+  std::vector<Vec3> axes_;             // #S + #B: spring axes at x0 (the damping's)
+  std::vector<Block3> spring_blocks_;  // #S + #B: each spring's block of H
+  std::vector<Vec3> positions_;        // #V scratch: x as Vec3
+  std::vector<Vec3> forces_;           // #V scratch
   std::vector<Vec3> volume_gradient_;
   std::vector<Vec3> rates_;                  // #V scratch: Δx/dt for the element damping
   std::vector<Vec3> damping_forces_;         // #V scratch

@@ -11,13 +11,22 @@
 //     A exactly (CG then ends in two iterations, the rank-one term being the only difference); a
 //     factor of an older matrix is a very good preconditioner of a slowly changing one, and it is
 //     refreshed when a solve needs more than kRefreshIterations iterations or is not definite.
+// The CG loop's matrix-vector products, vector updates and dot products run over fixed blocks of
+// kBlock unknowns (parallel_blocks on the simulator's pool), every reduction a per-block partial
+// summed in block order: the result is bit-identical at any thread count. The matrix-vector
+// product gathers each column (the matrix stores both triangles and is symmetric, so column c
+// dotted with p is row c of A p): a block writes only its own rows.
 
 #include <Eigen/Core>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
+
+#include "sim/worker_pool.hpp"
 
 namespace softplan::native {
 
@@ -35,8 +44,12 @@ class LinearSolver {
  public:
   // A fresh factor is kept while solves with it take at most this many iterations.
   static constexpr int kRefreshIterations = 12;
+  // Unknowns per block of the CG kernels (fixed: the partition never depends on the threads).
+  static constexpr std::size_t kBlock = 1536;
 
-  LinearSolver(Preconditioner preconditioner, const Eigen::SparseMatrix<double>& pattern);
+  // `pool` (or null: serial) runs the CG kernels' blocks; it must outlive the solver.
+  LinearSolver(Preconditioner preconditioner, const Eigen::SparseMatrix<double>& pattern,
+               WorkerPool* pool = nullptr);
 
   // Solves from x = 0. `matrix_changed`: A differs from the matrix of the last solve (the
   // Jacobi and incomplete-Cholesky preconditioners are then recomputed; a Cholesky factor is kept
@@ -53,6 +66,10 @@ class LinearSolver {
  private:
   void prepare(const Eigen::SparseMatrix<double>& matrix, double sigma, const Eigen::VectorXd& u);
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
+  // Σ over the fixed blocks of [0, n) of part(begin, end), in block order (two sums at once:
+  // part adds into its two arguments).
+  template <typename Part>
+  std::array<double, 2> blocked_sums(std::size_t n, const Part& part);
   LinearSolveStats iterate(const Eigen::SparseMatrix<double>& matrix, double sigma,
                            const Eigen::VectorXd& u, const Eigen::VectorXd& b, double tolerance,
                            int max_iterations, Eigen::VectorXd& x);
@@ -65,8 +82,11 @@ class LinearSolver {
       ldlt_;
   bool factor_valid_ = false;
   std::int64_t factorizations_ = 0;
-  // CG scratch, sized once.
+  WorkerPool* pool_ = nullptr;
+  // CG scratch, sized once; partials_: two per block.
   Eigen::VectorXd r_, z_, p_, q_;
+  std::vector<double> partials_;
+  Eigen::SparseMatrix<double> compressed_;  // a copy of an uncompressed matrix argument
 };
 
 }  // namespace softplan::native

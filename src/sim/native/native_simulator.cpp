@@ -483,7 +483,7 @@ bool NativeSimulator::integrate_implicit(double dt, std::int64_t step_number) {
   if (!implicit_) {
     // Built at the first step: the automatic choice depends on dt.
     implicit_ = std::make_unique<ImplicitEulerSolver>(
-        model_, preconditioner_for(settings_.linear_solver, model_, dt));
+        model_, preconditioner_for(settings_.linear_solver, model_, dt), pool_.get());
   }
   if (settings_.contact_mode == ContactMode::kContact) {
     contacts_.contact_planes(state_.positions, state_.velocities, dt, settings_.gravity,
