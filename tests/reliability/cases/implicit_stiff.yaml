@@ -1,7 +1,7 @@
 # explode_dt.yaml's stiff body at its 0.01 s step with backward Euler: 160x semi-implicit
-# Euler's limit. Newton converges every step, 3 of them after a halved step (the count is
-# sensitive to rounding: 1 to 3 for starts within 1e-3 m of this one); report.json has the
-# solver's counts.
+# Euler's limit. Newton converges every step without a halved step (the count is sensitive to
+# rounding: 0 to 3 for starts within 1e-3 m of this one, and it was 3 before the CG kernels'
+# blocked reductions); report.json has the solver's counts.
 softplan: 1
 world:
   bounds: {min: [-2, -0.5, -2], max: [2, 3, 2]}
