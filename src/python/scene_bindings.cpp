@@ -239,6 +239,12 @@ py::dict material_dict(const MaterialSettings& material) {
   return m;
 }
 
+// simulation.threads as the file spells it: "auto" (0) or the count.
+py::object threads_value(int threads) {
+  if (threads == 0) return py::str("auto");
+  return py::int_(threads);
+}
+
 // The scene's settings under their file keys (defaults filled in), SI units.
 py::dict settings_dict(const Scene& s) {
   py::dict world, body, planner, follower, simulation, render;
@@ -304,11 +310,7 @@ py::dict settings_dict(const Scene& s) {
   simulation["cg_iterations"] = m.cg_iterations;
   simulation["cg_tolerance"] = m.cg_tolerance;
   simulation["seed"] = m.seed;
-  if (m.threads == 0) {  // as the file spells it
-    simulation["threads"] = "auto";
-  } else {
-    simulation["threads"] = m.threads;
-  }
+  simulation["threads"] = threads_value(m.threads);
   render["width"] = s.render.width;
   render["height"] = s.render.height;
   render["fps"] = s.render.fps;
