@@ -162,6 +162,25 @@ TEST(RunContext, UnknownBackendIsALocatedError) {
             "of: native, bullet");
 }
 
+// report.json's `threads` is what the simulator resolved: auto is 1 on this 162-node body, a count
+// is kept, and Bullet steps on one thread whatever is asked; the trajectory is the same.
+TEST(FreeRun, ReportsTheThreadsTheStepUsed) {
+  const auto run_at = [](int threads, const std::string& backend) {
+    Scene scene = drop_scene(1e-3, 0.05);
+    scene.simulation.threads = threads;
+    scene.simulation.backend = backend;
+    RunContext context = make_context(scene);
+    return run_free(context);
+  };
+  const RunResult automatic = run_at(0, "native");
+  const RunResult two = run_at(2, "native");
+  EXPECT_EQ(automatic.threads, 1);
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(nlohmann::json::parse(report_json(two))["threads"], 2);
+  EXPECT_EQ(two.stats.final_centroid, automatic.stats.final_centroid);
+  EXPECT_EQ(run_at(2, "bullet").threads, 1);
+}
+
 // One model and one field per run, shared by the simulator (not copied).
 TEST(RunContext, SimulatorSharesTheContextsModel) {
   RunContext context = make_context(drop_scene(1e-3, 0.01));
