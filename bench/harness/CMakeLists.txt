@@ -10,6 +10,7 @@ add_library(softplan_bench_harness STATIC
   bench_soft.cpp
   bench_step.cpp
   bench_tet.cpp
+  bench_threads.cpp
   bench_view.cpp
   planning_matrix.cpp
   data_directory.cpp

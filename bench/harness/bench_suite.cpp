@@ -29,6 +29,7 @@
 #include "harness/bench_step.hpp"
 #include "harness/bench_sweep.hpp"
 #include "harness/bench_tet.hpp"
+#include "harness/bench_threads.hpp"
 #include "harness/bench_view.hpp"
 #include "harness/data_directory.hpp"
 #include "harness/planning_matrix.hpp"
@@ -876,6 +877,11 @@ void tet_section(Bench& bench) {
             [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void threads_section(Bench& bench) {
+  bench_threads(bench.options().quick, bench.budget(),
+                [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 void kernels_section(Bench& bench) {
   bench_kernels(bench.options().quick, bench.budget(),
                 [&](BenchRow row) { bench.add(std::move(row)); });
@@ -893,7 +899,7 @@ const std::vector<Section>& sections() {
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
       {"soft", soft_section},         {"tet", tet_section},
-      {"kernels", kernels_section}};
+      {"threads", threads_section},   {"kernels", kernels_section}};
   return all;
 }
 

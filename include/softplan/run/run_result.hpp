@@ -281,6 +281,7 @@ struct RunResult {
   std::size_t nodes = 0;                   ///< the body's node count #V
   std::size_t elements = 0;                ///< a volumetric body's tets (0: a pressure body)
   unsigned seed = 1;                       ///< planner.seed (= simulation.seed)
+  int threads = 1;                         ///< the threads one step used (Simulator::threads)
   RunStats stats;                          ///< extremes and final values over every recorded state
   std::optional<SimStatus> instability;    ///< when kUnstable: step, node, quantity
   std::optional<PlanningReport> planning;  ///< scenes with a task
