@@ -139,7 +139,8 @@ void soft_ball(bool quick, double budget, const std::function<void(BenchRow)>& a
                     : "went unstable: " + r.error});
       if (solver == LinearSolverKind::kAuto && semi.sim_per_wall > 0.0) {
         add({"implicit", "native", "implicit/semi_implicit " + where + ", k 1e3", 642,
-             r.sim_per_wall / semi.sim_per_wall, "x", "timed over the budget (targets below)"});
+             r.sim_per_wall / semi.sim_per_wall, "x",
+             "over a wall budget; the target rows time a simulated span"});
       }
     }
   }
