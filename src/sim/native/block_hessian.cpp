@@ -168,42 +168,6 @@ void BlockHessian::add_off_diagonal(std::int32_t pair, bool forward, const Block
   add_block(lower_[static_cast<std::size_t>(pair)], upper.transpose(), 1.0);
 }
 
-namespace {
-
-Block3 read_block(const double* values, const std::array<std::int32_t, 3>& at) {
-  Block3 b;
-  for (int c = 0; c < 3; ++c) {
-    for (int r = 0; r < 3; ++r) b(r, c) = values[at[static_cast<std::size_t>(c)] + r];
-  }
-  return b;
-}
-void write_block(double* values, const std::array<std::int32_t, 3>& at, const Block3& b) {
-  for (int c = 0; c < 3; ++c) {
-    for (int r = 0; r < 3; ++r) values[at[static_cast<std::size_t>(c)] + r] = b(r, c);
-  }
-}
-
-}  // namespace
-
-void BlockHessian::filter(std::int32_t node, const Eigen::Vector3d& normal, double diagonal) {
-  double* values = matrix_.valuePtr();
-  const Block3 along = normal * normal.transpose();
-  const Block3 s = Block3::Identity() - along;
-  const BlockOffsets& d = diagonal_[static_cast<std::size_t>(node)];
-  write_block(values, d, s * read_block(values, d) * s + along * diagonal);
-  const auto begin = neighbour_start_[static_cast<std::size_t>(node)];
-  const auto end = neighbour_start_[static_cast<std::size_t>(node) + 1];
-  for (std::int32_t k = begin; k < end; ++k) {
-    const auto pair = static_cast<std::size_t>(neighbour_pairs_[static_cast<std::size_t>(k)]);
-    const bool node_first = pairs_[pair][0] == node;
-    // The block in the node's rows (neighbour's columns) and its transpose.
-    const BlockOffsets& row = node_first ? upper_[pair] : lower_[pair];
-    const BlockOffsets& column = node_first ? lower_[pair] : upper_[pair];
-    write_block(values, row, s * read_block(values, row));
-    write_block(values, column, read_block(values, column) * s);
-  }
-}
-
 void BlockHessian::pin(std::int32_t node, double diagonal) {
   // Every column of the node's three: zero it; every row of them: zero it in each column that
   // holds it (the node's neighbours' columns).

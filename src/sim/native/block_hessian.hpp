@@ -62,10 +62,6 @@ class BlockHessian {
   // Zeroes row and column block of `node` and puts `diagonal`·I on its diagonal block (a driven
   // node: its motion is prescribed, so its unknowns decouple).
   void pin(std::int32_t node, double diagonal);
-  // The filter S = I − n̂n̂ᵀ of a node whose normal velocity is constrained (Baraff & Witkin 1998):
-  // its row blocks become S·B, its column blocks B·S, and its diagonal block
-  // S·B·S + `diagonal`·n̂n̂ᵀ, so the normal unknown decouples and the matrix stays definite.
-  void filter(std::int32_t node, const Eigen::Vector3d& normal, double diagonal);
 
  private:
   // Value offsets of a 3×3 block: the first of its three rows in each of its three columns (the

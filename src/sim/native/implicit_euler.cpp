@@ -61,10 +61,6 @@ ImplicitEulerSolver::ImplicitEulerSolver(const SoftBodyModel& model, Preconditio
   forces_.resize(n);
   previous_acceleration_.resize(n);
   volume_gradient_.resize(n);
-  constraint_plane_.assign(n, -1);
-  released_.assign(n, 0);
-  normal_force_.assign(n, 0.0);
-  trial_normal_force_.assign(n, 0.0);
   if (model.volumetric() && model.elastic_damping > 0.0) {
     rates_.resize(n);
     damping_forces_.resize(n);
@@ -110,15 +106,12 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
     p.repulsion->add_repulsion(positions_, forces_, p.driven_node, &repulsion_terms_, &potential);
   }
   // The contact planes' penalty, scaled so that dt²·k_c = kContactPenalty·m_i.
-  for (std::size_t k = 0; k < p.planes.size(); ++k) {
-    const ContactResolver::ContactPlane& plane = p.planes[k];
-    if (constraint_plane_[static_cast<std::size_t>(plane.node)] == static_cast<std::int32_t>(k))
-      continue;  // held on the plane by the constraint instead
+  for (const ContactResolver::ContactPlane& plane : p.planes) {
     const double gap = plane.offset - dot(plane.normal, positions_[plane.node]);
     if (!(gap > 0.0)) continue;
-    const double stiffness = kContactPenalty * model.masses[plane.node] / (dt * dt);
-    potential += 0.5 * stiffness * gap * gap;
-    forces_[plane.node] += plane.normal * (stiffness * gap);
+    const double k = kContactPenalty * model.masses[plane.node] / (dt * dt);
+    potential += 0.5 * k * gap * gap;
+    forces_[plane.node] += plane.normal * (k * gap);
   }
   // Inertia, drag, the constant forces' work (from x0, to keep the sum small) and U.
   double phi = 0.0;
@@ -146,16 +139,6 @@ double ImplicitEulerSolver::evaluate(const Problem& p, const Eigen::VectorXd& x,
   if (with_gradient && p.pinned) {
     for (std::size_t i = 0; i < n; ++i) {
       if (model.pinned[i] != 0) set_at(trial_gradient_, i, Vec3{});
-    }
-  }
-  if (with_gradient && !p.planes.empty()) {
-    // The filter S on a constrained node's gradient; its normal part is the constraint force.
-    for (std::size_t i = 0; i < n; ++i) {
-      if (constraint_plane_[i] < 0) continue;
-      const Vec3 normal = p.planes[static_cast<std::size_t>(constraint_plane_[i])].normal;
-      const Vec3 g = vec_at(trial_gradient_, i);
-      trial_normal_force_[i] = dot(normal, g);
-      set_at(trial_gradient_, i, g - normal * trial_normal_force_[i]);
     }
   }
   return phi;
@@ -301,10 +284,7 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
     const Eigen::Vector3d normal = eigen(term.normal);
     hessian_.add_diagonal(term.node, (normal * normal.transpose()) * repulsion_scale);
   }
-  for (std::size_t k = 0; k < p.planes.size(); ++k) {
-    const ContactResolver::ContactPlane& plane = p.planes[k];
-    if (constraint_plane_[static_cast<std::size_t>(plane.node)] == static_cast<std::int32_t>(k))
-      continue;
+  for (const ContactResolver::ContactPlane& plane : p.planes) {
     if (!(plane.offset - dot(plane.normal, positions_[plane.node]) > 0.0)) continue;
     const Eigen::Vector3d normal = eigen(plane.normal);
     hessian_.add_diagonal(
@@ -318,11 +298,6 @@ void ImplicitEulerSolver::assemble(const Problem& p, const Eigen::VectorXd& x,
       if (model.pinned[i] != 0)
         hessian_.pin(static_cast<std::int32_t>(i), model.masses[i] * inertia);
     }
-  }
-  for (std::size_t i = 0; i < model.node_count(); ++i) {
-    if (constraint_plane_[i] < 0) continue;
-    const Vec3 normal = p.planes[static_cast<std::size_t>(constraint_plane_[i])].normal;
-    hessian_.filter(static_cast<std::int32_t>(i), eigen(normal), model.masses[i] * inertia);
   }
 }
 
@@ -363,12 +338,6 @@ LinearSolveStats ImplicitEulerSolver::newton_direction(const Problem& p, Implici
         if (model.pinned[i] != 0) set_at(volume_gradient_flat_, i, {});
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (constraint_plane_[i] < 0) continue;
-      const Vec3 normal = p.planes[static_cast<std::size_t>(constraint_plane_[i])].normal;
-      const Vec3 u = vec_at(volume_gradient_flat_, i);
-      set_at(volume_gradient_flat_, i, u - normal * dot(normal, u));
-    }
     sigma = dt * dt * model.gas_amount / (volume_ * volume_);
   }
   assemble(p, x_, volume_hessian_);
@@ -389,14 +358,6 @@ LinearSolveStats ImplicitEulerSolver::newton_direction(const Problem& p, Implici
   stats.linear_iterations += solve.iterations;
   stats.factorizations += solve.refactored ? 1 : 0;
   stats.linear_residual = std::max(stats.linear_residual, solve.residual);
-  // The filter on the direction too: an inexact solve preconditioned by the factor of another
-  // active set leaves a small normal part, which would move a constrained node off its plane.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (constraint_plane_[i] < 0) continue;
-    const Vec3 normal = p.planes[static_cast<std::size_t>(constraint_plane_[i])].normal;
-    const Vec3 d = vec_at(delta_, i);
-    set_at(delta_, i, d - normal * dot(normal, d));
-  }
   return solve;
 }
 
@@ -416,47 +377,11 @@ bool ImplicitEulerSolver::line_search(const Problem& p, double slope, double& ph
     if (trial_merit <= allowed) {
       x_.swap(trial_);
       gradient_.swap(trial_gradient_);
-      normal_force_.swap(trial_normal_force_);
       phi = trial_phi;
       return true;
     }
   }
   return false;
-}
-
-bool ImplicitEulerSolver::activate_crossing(const Problem& p) {
-  bool changed = false;
-  for (std::size_t k = 0; k < p.planes.size(); ++k) {
-    const ContactResolver::ContactPlane& plane = p.planes[k];
-    const auto i = static_cast<std::size_t>(plane.node);
-    if (constraint_plane_[i] >= 0 || released_[i] != 0) continue;
-    if (!p.model.pinned.empty() && p.model.pinned[i] != 0) continue;
-    const Vec3 x = vec_at(x_, i);
-    const double gap = plane.offset - dot(plane.normal, x);
-    if (!(gap > 0.0)) continue;
-    set_at(x_, i, x + plane.normal * gap);
-    constraint_plane_[i] = static_cast<std::int32_t>(k);
-    changed = true;
-  }
-  return changed;
-}
-
-bool ImplicitEulerSolver::release_pulling(const Problem& p) {
-  bool changed = false;
-  for (std::size_t i = 0; i < p.model.node_count(); ++i) {
-    if (constraint_plane_[i] < 0 || !(normal_force_[i] < 0.0)) continue;
-    constraint_plane_[i] = -1;
-    released_[i] = 1;
-    changed = true;
-  }
-  return changed;
-}
-
-double ImplicitEulerSolver::reevaluate(const Problem& p) {
-  const double phi = evaluate(p, x_, true);
-  gradient_.swap(trial_gradient_);
-  normal_force_.swap(trial_normal_force_);
-  return phi;
 }
 
 void ImplicitEulerSolver::finish_step(const Problem& p, bool converged, const Vec3& driven_velocity,
@@ -548,10 +473,10 @@ ImplicitStepStats ImplicitEulerSolver::step(
       }
     }
     repulsion_terms_.clear();
-    return reevaluate(p);
+    const double value = evaluate(p, x_, true);
+    gradient_.swap(trial_gradient_);
+    return value;
   };
-  std::fill(constraint_plane_.begin(), constraint_plane_.end(), -1);
-  std::fill(released_.begin(), released_.end(), std::uint8_t{0});
   ImplicitStepStats stats;
   double phi = start_at(false);
   if (!planes.empty() && has_previous_acceleration_) {
@@ -560,16 +485,10 @@ ImplicitStepStats ImplicitEulerSolver::step(
     // Back to gravity's guess, evaluated again: evaluate() keeps the point's volume and terms.
     if (!(velocity_residual(p) < gravity_residual)) phi = start_at(false);
   }
-  if (activate_crossing(p)) phi = reevaluate(p);
   for (;;) {
     stats.residual =
         std::isfinite(phi) ? velocity_residual(p) : std::numeric_limits<double>::infinity();
     if (stats.residual <= settings.newton_tolerance) {
-      // Converged on this active set: done unless a constrained node pulls away.
-      if (release_pulling(p)) {
-        phi = reevaluate(p);
-        continue;
-      }
       stats.converged = true;
       break;
     }
@@ -580,7 +499,6 @@ ImplicitStepStats ImplicitEulerSolver::step(
     const double slope = gradient_.dot(delta_);
     if (!solve.definite || !(slope < 0.0)) break;  // no descent direction: unconverged
     if (!line_search(p, slope, phi)) break;
-    if (activate_crossing(p)) phi = reevaluate(p);
   }
   finish_step(p, stats.converged, driven_velocity, x1, v1);
   return stats;

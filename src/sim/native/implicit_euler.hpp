@@ -97,14 +97,6 @@ class ImplicitEulerSolver {
   LinearSolveStats newton_direction(const Problem& problem, ImplicitStepStats& stats);
   // Backtracking from x_ along delta_; true when a point was accepted (x_, gradient_, `phi`).
   bool line_search(const Problem& problem, double slope, double& phi);
-  // The contact constraints (Baraff & Witkin 1998; docs/simulator.md, "Contact inside the
-  // solve"): a node whose iterate crosses its plane (and was not released this step) is projected
-  // onto it and its normal unknown held there; one whose constraint force n̂·∇Φ turns negative
-  // (the body pulls away) is released, once a step, to the penalty. True when the set changed.
-  bool activate_crossing(const Problem& problem);
-  bool release_pulling(const Problem& problem);
-  // Φ and ∇Φ at x_ again after the active set changed.
-  double reevaluate(const Problem& problem);
   // x1, v1 from the last iterate, the driven node's prescribed motion and the momentum fix.
   void finish_step(const Problem& problem, bool converged, const Vec3& driven_velocity,
                    std::span<Vec3> x1, std::span<Vec3> v1);
@@ -126,11 +118,6 @@ class ImplicitEulerSolver {
   std::vector<Vec3> previous_acceleration_;  // #V, m/s²: the last converged step's (v1 − v0)/dt
   bool has_previous_acceleration_ = false;
   std::vector<ContactResolver::RepulsionTerm> repulsion_terms_;
-  // #V: the plane (index into the step's planes) constraining each node, or −1; the nodes
-  // released this step; the constraint force n̂·∇Φ of the gradient_ (trial_gradient_) point.
-  std::vector<std::int32_t> constraint_plane_;
-  std::vector<std::uint8_t> released_;
-  std::vector<double> normal_force_, trial_normal_force_;
   Eigen::VectorXd gradient_, trial_gradient_, x_, trial_, delta_, volume_gradient_flat_, rhs_;
   double pressure_ = 0.0;  // Pa at the last evaluation
   double volume_ = 0.0;    // m³ at the last evaluation
