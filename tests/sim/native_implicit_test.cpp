@@ -304,6 +304,37 @@ TEST(ImplicitNewton, ARestingBodyStaysInTheMarginAndLosesEnergy) {
   EXPECT_LE(previous, start);
 }
 
+// A body dropped 0.2 m onto the floor at 0.045 s lands (the contact planes in the solve, then the
+// contact pass) and comes to rest with every node inside the margin's band above the floor; the
+// contact forces are along the floor's normal and the friction opposes sliding, so no momentum
+// along the floor's tangent appears: the body starts with none and is symmetric about the normal.
+TEST(ImplicitNewton, ALandingComesToRestInTheMarginWithoutTangentialMomentum) {
+  const Scene scene = floor_scene(1);
+  auto sim = make_native(scene, icosphere_model(scene, 3, 0.5, {0, 0.7, 0}));
+  const SoftBodyModel& model = sim->model();
+  const double dt = 0.045;
+  const double margin = scene.simulation.contact_margin;
+  // The scale tangential momentum is measured against: the weight's impulse over the run.
+  const int steps = 80;
+  const double impulse = model.total_mass * 9.81 * dt * steps;
+  double worst_tangential = 0.0;
+  for (int step = 0; step < steps; ++step) {
+    ASSERT_TRUE(sim->step(dt).ok()) << "step " << step << ": " << sim->status().message;
+    Vec3 momentum{};
+    for (std::size_t i = 0; i < model.node_count(); ++i)
+      momentum += sim->velocities()[i] * model.masses[i];
+    worst_tangential = std::max(worst_tangential, std::hypot(momentum.x, momentum.z));
+  }
+  double lowest = 1e9;
+  for (const Vec3& p : sim->positions()) lowest = std::min(lowest, p.y);
+  EXPECT_GE(lowest, 0.0);
+  EXPECT_LE(lowest, margin + 1e-9);
+  EXPECT_LE(sim->last_stats().max_penetration, 0.0);
+  EXPECT_LT(sim->last_stats().kinetic_energy, 1e-6);  // at rest after 3.6 s
+  // Measured 3e-11 kg·m/s (rounding) against an impulse of 35 kg·m/s.
+  EXPECT_LE(worst_tangential, 1e-9 * impulse);
+}
+
 // The implicit step on the pool (the Hessian's spring blocks, the CG kernels) is bit-identical at
 // 1, 2 and 3 threads: a weightless 2 562-node body inflating and drifting (6 CG blocks, 4 spring
 // blocks) with Jacobi-PCG and with the kept Cholesky factor, and a 642-node body landing on the
