@@ -5,6 +5,7 @@ add_library(softplan_bench_harness STATIC
   bench_suite.cpp
   bench_implicit.cpp
   bench_kinodynamic.cpp
+  bench_narrow.cpp
   bench_sweep.cpp
   bench_soft.cpp
   bench_tet.cpp

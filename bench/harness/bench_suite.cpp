@@ -24,6 +24,7 @@
 #include "geometry/mesh_repair.hpp"
 #include "harness/bench_implicit.hpp"
 #include "harness/bench_kinodynamic.hpp"
+#include "harness/bench_narrow.hpp"
 #include "harness/bench_soft.hpp"
 #include "harness/bench_sweep.hpp"
 #include "harness/bench_tet.hpp"
@@ -882,7 +883,8 @@ const std::vector<Section>& sections() {
       {"renderer", renderer},         {"end_to_end", end_to_end},
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
-      {"soft", soft_section},         {"tet", tet_section}};
+      {"soft", soft_section},         {"tet", tet_section},
+      {"narrow", [](Bench& b) { bench_narrow(b.options().quick, [&](BenchRow r) { b.add(r); }); }}};
   return all;
 }
 

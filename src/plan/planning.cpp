@@ -27,7 +27,13 @@ RoadmapConfig roadmap_config(const Scene& scene, const PlannerRegistry& planners
   config.bounds = scene.world.bounds;
   config.k_nearest = scene.planner.k_nearest;
   config.motion_resolution = scene.planner.motion_resolution;
-  config.shortcut = scene.planner.shortcut;
+  // auto (unset): a tree planner's path is a chain of random tree states, up to 2.3 times longer
+  // than the roadmap's in large environments, so it is shortcut; a roadmap's shortest path keeps
+  // the scene's choice (docs/planning.md, "The default planner").
+  const PlannerTraits& traits = planners.at(scene.planner.kind).traits;
+  const bool tree_planner = !traits.kinodynamic && traits.connection == RoadmapConnection::kNone;
+  config.shortcut = scene.planner.shortcut.value_or(tree_planner);
+  config.tree_seed = scene.planner.tree_seed;
   config.seed = scene.planner.seed;
   return config;
 }
@@ -81,6 +87,7 @@ PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_
                     int growth_step, const PlanningStop& stop) {
   PathQuery query;
   const int step = growth_step > 0 ? growth_step : 250;
+  bool seed_tried = false;
   const auto stopped = [&] {
     const StopReason why = stop.due();
     if (why == StopReason::kNone) return false;
@@ -95,6 +102,13 @@ PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_
       return query;
     }
     if (stopped()) return query;
+    // The tree seed, tried once per query (and once per target: Roadmap::tree_seed_path).
+    if (roadmap.config().tree_seed && roadmap.planner().traits.multi_query && !seed_tried) {
+      seed_tried = true;
+      query.tree_seeded = !roadmap.tree_seed_path(from, to, stop).empty();
+      if (query.tree_seeded) continue;
+      if (stopped()) return query;
+    }
     // A planner that does not grow a roadmap has nothing more to try.
     if (!roadmap.planner().traits.multi_query) {
       query.end = QueryEnd::kPlannerGaveUp;

@@ -320,6 +320,7 @@ struct Roadmap::Impl {
   RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
   std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
+  std::set<MilestoneId> seeded_targets;         // tree_seed_path's targets so far
 
   Impl(const RoadmapConfig& cfg, PointValidity validity)
       : config(cfg), planner(&cfg.planners.at(cfg.kind)) {
@@ -461,7 +462,11 @@ struct Roadmap::Impl {
     return true;
   }
 
-  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to, const PlanningStop& stop) {
+  // RRTConnect from `from` to `to`; its inner states become milestones, each connected by the
+  // kind's strategy when `connect_states` (the tree seed of a roadmap) or not at all (the
+  // rrt_connect planner's chain), and joined by the solution's own (valid) segments.
+  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to, const PlanningStop& stop,
+                                     bool connect_states = false) {
     ++counters.rrt_queries;
     pdef->clearStartStates();
     pdef->clearGoal();
@@ -492,13 +497,21 @@ struct Roadmap::Impl {
     if (states.size() == 2 && removed.count(edge_key(from, to)) != 0) return {};
     std::vector<MilestoneId> path{from};
     for (std::size_t i = 1; i + 1 < states.size(); ++i) {
-      const MilestoneId id = add_unconnected(to_vec(states[i]));
-      add_checked_edge(path.back(), id);
+      const MilestoneId id = connect_states ? add_connected(si->cloneState(states[i]))
+                                            : add_unconnected(to_vec(states[i]));
+      add_valid_edge(path.back(), id);
       path.push_back(id);
     }
-    add_checked_edge(path.back(), to);
+    add_valid_edge(path.back(), to);
     path.push_back(to);
     return path;
+  }
+
+  // An edge known to be valid (a segment of an RRTConnect solution): checked, even where a lazy
+  // connection put it in unchecked.
+  void add_valid_edge(MilestoneId a, MilestoneId b) {
+    unchecked.erase(edge_key(a, b));
+    add_checked_edge(a, b);
   }
 
   [[nodiscard]] double motion_cost(const Vec3& p, const Vec3& q) const {
@@ -668,6 +681,14 @@ std::vector<MilestoneId> Roadmap::rrt_connect_path(MilestoneId from, MilestoneId
                                                    const PlanningStop& stop) {
   if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
   return impl_->rrt_query(from, to, stop);
+}
+
+std::vector<MilestoneId> Roadmap::tree_seed_path(MilestoneId from, MilestoneId to,
+                                                 const PlanningStop& stop) {
+  if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
+  if (!impl_->seeded_targets.insert(to).second) return {};
+  const bool connect = impl_->planner->traits.connection != RoadmapConnection::kNone;
+  return impl_->rrt_query(from, to, stop, connect);
 }
 
 bool Roadmap::remove_edge(MilestoneId a, MilestoneId b) {

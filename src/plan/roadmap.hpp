@@ -98,6 +98,10 @@ struct RoadmapConfig {
   int k_nearest = 10;               // kPrm / kLazyPrm connections per new milestone
   double motion_resolution = 0.02;  // m, step of the straight-line edge check
   bool shortcut = false;  // shortest paths are shortcut to a subsequence of their milestones
+  // A multi-query roadmap's find_path runs one RRTConnect query (tree_seed_path) the first time
+  // its graph cannot join a pair with a given target, before growing (docs/planning.md, "The
+  // default planner").
+  bool tree_seed = false;
   // The roadmap's own randomness: every sampler, nearest-neighbour structure and planner of this
   // roadmap gets a seed derived from this one (OMPL's process-wide seed is not used), so the same
   // seed gives the same roadmap whatever other roadmaps or threads do meanwhile.
@@ -171,6 +175,15 @@ class Roadmap {
   std::vector<MilestoneId> rrt_connect_path(MilestoneId from, MilestoneId to,
                                             const PlanningStop& stop = {});
 
+  // The tree seed of a narrow passage: RRTConnect between two milestones (rrt_connect_path's
+  // query, the same seeds), its path's states added as milestones connected by the kind's own
+  // strategy (k nearest, PRM*), so the roadmap grows around the path and later queries and
+  // replans search the graph as before. At most once per target milestone `to` (a run's replans
+  // all aim at its goal: only its first query is seeded); empty when already seeded for `to`,
+  // or when RRTConnect finds nothing within config.rrt_max_iterations or `stop`.
+  std::vector<MilestoneId> tree_seed_path(MilestoneId from, MilestoneId to,
+                                          const PlanningStop& stop = {});
+
   // Removes the edge a–b (either order). It is never re-created (a shortcut or a new milestone
   // cannot add it back). False when there was no such edge.
   bool remove_edge(MilestoneId a, MilestoneId b);
@@ -231,10 +244,12 @@ struct PathQuery {
   int milestones_added = 0;  // by growth during this query
   int searches = 0;          // shortest-path searches run
   int rounds = 0;            // growth rounds run
+  bool tree_seeded = false;  // an RRTConnect path was added first (RoadmapConfig::tree_seed)
 };
 
 // The query of the original report's loop, grown in rounds: the shortest path from `from` to
-// `to`; while there is none, grows `growth_step` more milestones and searches again, until the
+// `to`; with config.tree_seed, when there is none, first the tree seed (tree_seed_path); while
+// there is still none, grows `growth_step` more milestones and searches again, until the
 // roadmap holds `max_milestones` or `stop` is due (then the path is empty and `end` says why).
 PathQuery find_path(Roadmap& roadmap, MilestoneId from, MilestoneId to, int max_milestones,
                     int growth_step = 250, const PlanningStop& stop = {});

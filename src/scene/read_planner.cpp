@@ -13,7 +13,7 @@ constexpr std::array<std::string_view, 10> kKinodynamicKeys{
     "max_force", "squeeze_force",    "max_torque", "step_duration",   "min_steps",
     "max_steps", "max_propagations", "goal_bias",  "control_samples", "max_speed"};
 
-constexpr std::array<std::string_view, 22> kPlannerKeys{"type",
+constexpr std::array<std::string_view, 23> kPlannerKeys{"type",
                                                         "kinodynamic",
                                                         "moving_obstacles",
                                                         "wait_time",
@@ -34,7 +34,8 @@ constexpr std::array<std::string_view, 22> kPlannerKeys{"type",
                                                         "seed",
                                                         "growth_step",
                                                         "soft_cost",
-                                                        "soft_obstacles"};
+                                                        "soft_obstacles",
+                                                        "tree_seed"};
 
 constexpr int kMaxCount = 100'000'000;
 
@@ -53,6 +54,17 @@ void read_kinodynamic(const MapReader& k, KinodynamicSettings& s) {
   k.read_number("goal_bias", s.goal_bias, NumberRule::closed(0.0, 1.0));
   k.read_int("control_samples", s.control_samples, 1, 1000);
   k.read_number("max_speed", s.max_speed, NumberRule::positive());
+}
+
+// planner.shortcut: true, false or auto (unset: decided by the planner kind, roadmap_config).
+void read_shortcut(const MapReader& p, PlannerSettings& s) {
+  const YAML::Node value = p.value("shortcut");
+  if (value && value.IsScalar() && value.Scalar() == "auto") {
+    s.shortcut.reset();
+    return;
+  }
+  bool on = false;
+  if (p.read_bool("shortcut", on)) s.shortcut = on;
 }
 
 }  // namespace
@@ -78,7 +90,8 @@ void read_planner(SceneReading& ctx, const MapReader& top) {
                     "planner.k_nearest has no effect with prm_star (it connects to "
                     "k = e(1 + 1/3) log n neighbours)");
   p.read_number("motion_resolution", s.motion_resolution, NumberRule::positive());
-  p.read_bool("shortcut", s.shortcut);
+  read_shortcut(p, s);
+  p.read_bool("tree_seed", s.tree_seed);
   p.read_int("max_replans", s.max_replans, 0, 1'000'000);
   p.read_int("edge_attempts", s.edge_attempts, 1, 1000);
   p.read_int("passage_attempts", s.passage_attempts, 1, 1000);

@@ -1,5 +1,6 @@
 softplan_add_test(plan_tests
   SOURCES
+    default_planner_test.cpp
     roadmap_cache_test.cpp
     roadmap_sampler_test.cpp
     roadmap_test.cpp

@@ -358,7 +358,13 @@ struct PlannerSettings {
   int k_nearest = 10;        ///< prm, lazy_prm (prm_star chooses its own k):
                              ///< neighbours each milestone tries to connect to, in [1, 1000]
   double motion_resolution = 0.02;  ///< m, step of the straight-line edge check
-  bool shortcut = false;            ///< whether the found path is shortcut (planner.shortcut)
+  /// planner.shortcut: whether the found path is shortcut; unset (`auto`, the default): yes for a
+  /// tree planner (rrt_connect), no for a roadmap (docs/planning.md, "The default planner").
+  std::optional<bool> shortcut;
+  /// planner.tree_seed (default true): when the roadmap of a roadmap planner cannot answer a
+  /// run's first query, one RRTConnect query joins start and goal and its path goes into the
+  /// roadmap before any growth round (docs/planning.md, "The default planner").
+  bool tree_seed = true;
   int max_replans = 20;  ///< failed segments allowed (broken limit or stall), in [0, 10⁶]
   /// A failed segment removes its edge after `edge_attempts` failures; a place (a ball of the
   /// body's radius around where it failed) is blocked after `passage_attempts` failures in it,
