@@ -1,11 +1,15 @@
 #include "harness/bench_narrow.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "harness/data_directory.hpp"
@@ -44,31 +48,60 @@ const Candidate kCandidates[] = {
 };
 
 struct Timing {
-  double median = 0.0;  // s; infinite when half the seeds or more never connected
-  double p95 = 0.0;     // s, nearest rank; infinite when a seed in the top 5% never connected
+  double median = 0.0;       // s of CPU; infinite when half the seeds or more never connected
+  double p95 = 0.0;          // s of CPU, nearest rank; infinite when a top-5% seed never connected
+  double wall_median = 0.0;  // s of wall time, the same seeds
+  double wall_p95 = 0.0;
   int connected = 0;
   int seeds = 0;
 };
 
-// Seconds of the first query of a run for one seed; infinity when it never connects.
-double first_query_seconds(const Scene& scene, const ObstacleField& field) {
+// s of CPU time of this thread: on a shared machine the planner's own cost, which is its wall
+// time on an idle core (planning is single-threaded).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Seconds {
+  double cpu = 0.0;   // infinite when the query never connects
+  double wall = 0.0;  // likewise
+};
+
+// The first query of a run for one seed.
+Seconds first_query_seconds(const Scene& scene, const ObstacleField& field) {
+  const double c0 = thread_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   Roadmap roadmap = make_scene_roadmap(scene, field);
   roadmap.grow(scene.planner.initial_milestones);
   roadmap.reseed(scene.planner.seed);
   const Result<MilestoneId> from = roadmap.attach(scene.task->start);
   const Result<MilestoneId> to = roadmap.attach(scene.task->goal);
-  if (!from || !to) return std::numeric_limits<double>::infinity();
+  constexpr double kMiss = std::numeric_limits<double>::infinity();
+  if (!from || !to) return {kMiss, kMiss};
   roadmap.connect(from.value(), to.value());
   const PathQuery q = find_path(roadmap, from.value(), to.value(), scene.planner.max_milestones,
                                 scene.planner.growth_step);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return q.path.empty() ? std::numeric_limits<double>::infinity() : s;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = thread_cpu_seconds() - c0;
+  if (q.path.empty()) return {kMiss, kMiss};
+  return {cpu, wall};
+}
+
+// Median and nearest-rank 95th percentile of `s` (sorted here).
+std::pair<double, double> median_p95(std::vector<double> s) {
+  std::sort(s.begin(), s.end());
+  const std::size_t n = s.size();
+  const double median = n % 2 == 1 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
+  return {median, s[std::max<std::size_t>(rank, 1) - 1]};
 }
 
 Timing time_candidate(const Scene& base, const Candidate& c, int seeds) {
   const ObstacleField field(base.obstacles);
-  std::vector<double> s;
+  std::vector<double> cpu;
+  std::vector<double> wall;
   Timing t;
   t.seeds = seeds;
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -78,28 +111,33 @@ Timing time_candidate(const Scene& base, const Candidate& c, int seeds) {
     c.apply(p);
     p.seed = static_cast<unsigned>(seed);
     scene.planner = p;
-    s.push_back(first_query_seconds(scene, field));
-    t.connected += std::isfinite(s.back()) ? 1 : 0;
+    const Seconds one = first_query_seconds(scene, field);
+    cpu.push_back(one.cpu);
+    wall.push_back(one.wall);
+    t.connected += std::isfinite(one.cpu) ? 1 : 0;
   }
-  std::sort(s.begin(), s.end());
-  const std::size_t n = s.size();
-  t.median = n % 2 == 1 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
-  t.p95 = s[std::max<std::size_t>(rank, 1) - 1];
+  std::tie(t.median, t.p95) = median_p95(cpu);
+  std::tie(t.wall_median, t.wall_p95) = median_p95(wall);
   return t;
 }
 
 void add_rows(const std::string& scene, const Candidate& c, const Timing& t, bool targeted,
               const std::function<void(BenchRow)>& add) {
-  const std::string note = std::to_string(t.connected) + "/" + std::to_string(t.seeds) +
-                           " seeds connected" + (t.seeds < 20 ? " (quick: fewer seeds)" : "");
-  BenchRow median{"narrow", "-", scene + " " + c.name + " median", static_cast<double>(t.seeds),
-                  std::isfinite(t.median) ? t.median : -1.0, "s wall", note};
-  BenchRow p95{"narrow", "-", scene + " " + c.name + " p95", static_cast<double>(t.seeds),
-               std::isfinite(t.p95) ? t.p95 : -1.0, "s wall", "-1: a miss in the top 5%"};
+  const auto shown = [](double s) { return std::isfinite(s) ? s : -1.0; };  // -1: a miss
+  const auto wall = [&](double s) {
+    char text[64];
+    std::snprintf(text, sizeof text, "wall %.3f s", shown(s));
+    return std::string(text);
+  };
+  const std::string seeds = std::to_string(t.connected) + "/" + std::to_string(t.seeds) +
+                            " seeds connected" + (t.seeds < 20 ? " (quick: fewer seeds)" : "");
+  BenchRow median{"narrow",        "-",     scene + " " + c.name + " median",  t.seeds + 0.0,
+                  shown(t.median), "s cpu", seeds + ", " + wall(t.wall_median)};
+  BenchRow p95{"narrow",     "-",     scene + " " + c.name + " p95",    t.seeds + 0.0,
+               shown(t.p95), "s cpu", wall(t.wall_p95) + "; -1: a miss"};
   if (targeted) {
-    median = with_target(std::move(median), "≤ 0.5 s median over 20 seeds",
-                         t.median <= kMedianTarget);
+    median =
+        with_target(std::move(median), "≤ 0.5 s median over 20 seeds", t.median <= kMedianTarget);
     p95 = with_target(std::move(p95), "≤ 2 s p95 over 20 seeds", t.p95 <= kP95Target);
   }
   add(std::move(median));

@@ -872,6 +872,10 @@ void tet_section(Bench& bench) {
             [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void narrow_section(Bench& bench) {
+  bench_narrow(bench.options().quick, [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
   static const std::vector<Section> all{
@@ -884,7 +888,7 @@ const std::vector<Section>& sections() {
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
       {"soft", soft_section},         {"tet", tet_section},
-      {"narrow", [](Bench& b) { bench_narrow(b.options().quick, [&](BenchRow r) { b.add(r); }); }}};
+      {"narrow", narrow_section}};
   return all;
 }
 

@@ -320,7 +320,8 @@ struct Roadmap::Impl {
   RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
   std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
-  std::set<MilestoneId> seeded_targets;         // tree_seed_path's targets so far
+  // Targets tree_seed_path has seeded, or shortest_path has answered: no tree seed for them.
+  std::set<MilestoneId> seeded_targets;
 
   Impl(const RoadmapConfig& cfg, PointValidity validity)
       : config(cfg), planner(&cfg.planners.at(cfg.kind)) {
@@ -674,6 +675,8 @@ std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to
   if (path.empty() && impl_->planner->search != nullptr)
     path = impl_->planner->search(*this, from, to, stop);
   if (impl_->config.shortcut) path = impl_->shortcut(path);
+  // A target the roadmap has answered is no first query any more: its replans are the roadmap's.
+  if (!path.empty()) impl_->seeded_targets.insert(to);
   return path;
 }
 

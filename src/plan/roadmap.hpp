@@ -178,9 +178,9 @@ class Roadmap {
   // The tree seed of a narrow passage: RRTConnect between two milestones (rrt_connect_path's
   // query, the same seeds), its path's states added as milestones connected by the kind's own
   // strategy (k nearest, PRM*), so the roadmap grows around the path and later queries and
-  // replans search the graph as before. At most once per target milestone `to` (a run's replans
-  // all aim at its goal: only its first query is seeded); empty when already seeded for `to`,
-  // or when RRTConnect finds nothing within config.rrt_max_iterations or `stop`.
+  // replans search the graph as before. Only for a first query: empty when `to` was seeded or
+  // answered by shortest_path before (a run's replans all aim at its goal, so they are never
+  // seeded), or when RRTConnect finds nothing within config.rrt_max_iterations or `stop`.
   std::vector<MilestoneId> tree_seed_path(MilestoneId from, MilestoneId to,
                                           const PlanningStop& stop = {});
 

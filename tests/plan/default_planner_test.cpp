@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 
 #include "plan/roadmap.hpp"
@@ -131,6 +132,22 @@ TEST(DefaultPlannerTest, ASeededRoadmapReplansAfterARemovedEdge) {
   EXPECT_FALSE(roadmap.has_edge(chain[0], chain[1]));
 }
 
+// A target the roadmap has answered gets no tree seed: the loop's replans (the same goal) search
+// the roadmap only, as before the tree seed existed.
+TEST(DefaultPlannerTest, AnAnsweredTargetIsNeverSeeded) {
+  const Scene scene = default_planner_scene("bug_trap.yaml", 1);
+  const ObstacleField field(scene.obstacles);
+  Roadmap roadmap = make_scene_roadmap(scene, field);
+  roadmap.grow(3000);
+  const MilestoneId s = roadmap.attach(scene.task->start).value();
+  const MilestoneId g = roadmap.attach(scene.task->goal).value();
+  ASSERT_FALSE(roadmap.shortest_path(s, g).empty());
+  const std::size_t before = roadmap.milestone_count();
+  EXPECT_TRUE(roadmap.tree_seed_path(s, g).empty());
+  EXPECT_EQ(roadmap.milestone_count(), before);
+  EXPECT_EQ(roadmap.counters().rrt_queries, 0);
+}
+
 // planner.shortcut auto: on for the tree planner, off for the roadmaps; an explicit value wins.
 TEST(DefaultPlannerTest, ShortcutAutoIsOnForTreePlannersOnly) {
   Scene scene = default_planner_scene("bug_trap.yaml", 1);
@@ -142,6 +159,23 @@ TEST(DefaultPlannerTest, ShortcutAutoIsOnForTreePlannersOnly) {
   scene.planner.kind = PlannerKind::kPrm;
   scene.planner.shortcut = true;
   EXPECT_TRUE(roadmap_config(scene).shortcut);
+}
+
+// The keys as the scene file spells them: shortcut true | false | auto, tree_seed a boolean.
+TEST(DefaultPlannerTest, TheKeysParse) {
+  const auto planner = [](const std::string& map) {
+    const Result<Scene> r = load_scene_from_string("softplan: 1\nplanner: " + map + "\n", "t");
+    EXPECT_TRUE(r.ok()) << map;
+    return r.ok() ? r->planner : PlannerSettings{};
+  };
+  EXPECT_FALSE(planner("{clearance: 0.1}").shortcut.has_value());
+  EXPECT_FALSE(planner("{shortcut: auto}").shortcut.has_value());
+  EXPECT_EQ(planner("{shortcut: true}").shortcut, std::optional<bool>(true));
+  EXPECT_EQ(planner("{shortcut: false}").shortcut, std::optional<bool>(false));
+  EXPECT_TRUE(planner("{clearance: 0.1}").tree_seed);
+  EXPECT_FALSE(planner("{tree_seed: false}").tree_seed);
+  EXPECT_FALSE(load_scene_from_string("softplan: 1\nplanner: {shortcut: sometimes}\n", "t").ok());
+  EXPECT_FALSE(load_scene_from_string("softplan: 1\nplanner: {tree_seed: 2}\n", "t").ok());
 }
 
 }  // namespace

@@ -67,7 +67,8 @@ const char* const kShippedScenes[] = {"drop_low_pressure",
                                       "two_balls",
                                       "jelly_slot",
                                       "stiff_block",
-                                      "gmsh_jelly"};
+                                      "gmsh_jelly",
+                                      "long_tunnel_trap"};
 
 std::string scene_file(const std::string& name) { return source_path("scenes/" + name + ".yaml"); }
 std::string golden_file() { return source_path("tests/regression/golden_hashes.txt"); }

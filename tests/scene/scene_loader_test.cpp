@@ -496,7 +496,7 @@ render:
   EXPECT_EQ(s.planner.max_milestones, 200);
   EXPECT_EQ(s.planner.k_nearest, 7);
   EXPECT_EQ(s.planner.motion_resolution, 0.01);
-  EXPECT_TRUE(s.planner.shortcut);
+  EXPECT_EQ(s.planner.shortcut, std::optional<bool>(true));
   EXPECT_EQ(s.planner.max_replans, 3);
   EXPECT_EQ(s.planner.seed, 4294967295u);
   EXPECT_EQ(s.follower.kind, FollowerKind::kSoftConstraint);
@@ -1055,7 +1055,7 @@ TEST(Strict, TaggedScalarsAreWhatTheTagSays) {
   EXPECT_EQ(r->body.mass, 2.0);
   EXPECT_EQ(r->body.stiffness, 300.0);
   EXPECT_EQ(r->render.width, 320);
-  EXPECT_FALSE(r->planner.shortcut);
+  EXPECT_EQ(r->planner.shortcut, std::optional<bool>(false));  // given: not auto
 }
 
 TEST(Strict, IntegerOverflowIsAnErrorForEveryIntegerKey) {
