@@ -266,6 +266,10 @@ class SeededRrtConnect final : public og::RRTConnect {
   }
 };
 
+// The tree seed's share of planner.rrt_max_iterations (1/4: 50 000 of the default 200 000;
+// the traps' seeds took at most 18 300, seeds 1-20, docs/planning.md "The default planner").
+constexpr int kSeedShare = 4;
+
 std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32U) |
@@ -481,7 +485,10 @@ struct Roadmap::Impl {
     rrt->clear();
     rrt->setProblemDefinition(pdef);
     int iterations = 0;
-    const int limit = std::max(1, config.rrt_max_iterations);
+    // The tree seed gets a quarter of the budget: it is a shortcut to a connection growth would
+    // also find, and where there is none (a sealed passage) the growth rounds still follow.
+    const int limit = std::max(
+        1, connect_states ? config.rrt_max_iterations / kSeedShare : config.rrt_max_iterations);
     // Bounded by iterations (evaluations of the condition), not time: deterministic unless the
     // stop ends it first.
     const ob::PlannerTerminationCondition ptc(

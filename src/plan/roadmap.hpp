@@ -180,7 +180,8 @@ class Roadmap {
   // strategy (k nearest, PRM*), so the roadmap grows around the path and later queries and
   // replans search the graph as before. Only for a first query: empty when `to` was seeded or
   // answered by shortest_path before (a run's replans all aim at its goal, so they are never
-  // seeded), or when RRTConnect finds nothing within config.rrt_max_iterations or `stop`.
+  // seeded), or when RRTConnect finds nothing within a quarter of config.rrt_max_iterations or
+  // `stop`.
   std::vector<MilestoneId> tree_seed_path(MilestoneId from, MilestoneId to,
                                           const PlanningStop& stop = {});
 
