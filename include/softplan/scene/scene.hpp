@@ -358,12 +358,9 @@ struct PlannerSettings {
   int k_nearest = 10;        ///< prm, lazy_prm (prm_star chooses its own k):
                              ///< neighbours each milestone tries to connect to, in [1, 1000]
   double motion_resolution = 0.02;  ///< m, step of the straight-line edge check
-  /// planner.shortcut: whether the found path is shortcut; unset (`auto`, the default): yes for a
-  /// tree planner (rrt_connect), no for a roadmap (docs/planning.md, "The default planner").
+  /// planner.shortcut: shortcut the found path; unset (auto): for rrt_connect only (planning.md)
   std::optional<bool> shortcut;
-  /// planner.tree_seed (default true): when the roadmap of a roadmap planner cannot answer a
-  /// run's first query, one RRTConnect query joins start and goal and its path goes into the
-  /// roadmap before any growth round (docs/planning.md, "The default planner").
+  /// planner.tree_seed: an unanswered first query is joined by RRTConnect first (planning.md)
   bool tree_seed = true;
   int max_replans = 20;  ///< failed segments allowed (broken limit or stall), in [0, 10⁶]
   /// A failed segment removes its edge after `edge_attempts` failures; a place (a ball of the
