@@ -6,6 +6,7 @@ add_library(softplan_bench_harness STATIC
   bench_implicit.cpp
   bench_kernels.cpp
   bench_kinodynamic.cpp
+  bench_narrow.cpp
   bench_sweep.cpp
   bench_soft.cpp
   bench_step.cpp

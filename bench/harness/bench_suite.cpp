@@ -25,6 +25,7 @@
 #include "harness/bench_implicit.hpp"
 #include "harness/bench_kernels.hpp"
 #include "harness/bench_kinodynamic.hpp"
+#include "harness/bench_narrow.hpp"
 #include "harness/bench_soft.hpp"
 #include "harness/bench_step.hpp"
 #include "harness/bench_sweep.hpp"
@@ -887,6 +888,10 @@ void kernels_section(Bench& bench) {
                 [&](BenchRow row) { bench.add(std::move(row)); });
 }
 
+void narrow_section(Bench& bench) {
+  bench_narrow(bench.options().quick, [&](BenchRow row) { bench.add(std::move(row)); });
+}
+
 using Section = std::pair<std::string, void (*)(Bench&)>;
 const std::vector<Section>& sections() {
   static const std::vector<Section> all{
@@ -899,7 +904,8 @@ const std::vector<Section>& sections() {
       {"run_api", run_api},           {"sweep", sweep_section},
       {"view", view_section},         {"kinodynamic", kinodynamic_section},
       {"soft", soft_section},         {"tet", tet_section},
-      {"threads", threads_section},   {"kernels", kernels_section}};
+      {"threads", threads_section},   {"kernels", kernels_section},
+      {"narrow", narrow_section}};
   return all;
 }
 

@@ -266,6 +266,10 @@ class SeededRrtConnect final : public og::RRTConnect {
   }
 };
 
+// The tree seed's share of planner.rrt_max_iterations (1/4: 50 000 of the default 200 000;
+// the traps' seeds took at most 18 300, seeds 1-20, docs/planning.md "The default planner").
+constexpr int kSeedShare = 4;
+
 std::uint64_t edge_key(MilestoneId a, MilestoneId b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32U) |
@@ -320,6 +324,8 @@ struct Roadmap::Impl {
   RoadmapCounters counters;
   std::set<std::uint64_t> removed;              // edges that must never come back
   std::unordered_set<std::uint64_t> unchecked;  // kLazyPrm: edges not validated yet
+  // Targets tree_seed_path has seeded, or shortest_path has answered: no tree seed for them.
+  std::set<MilestoneId> seeded_targets;
 
   Impl(const RoadmapConfig& cfg, PointValidity validity)
       : config(cfg), planner(&cfg.planners.at(cfg.kind)) {
@@ -461,7 +467,11 @@ struct Roadmap::Impl {
     return true;
   }
 
-  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to, const PlanningStop& stop) {
+  // RRTConnect from `from` to `to`; its inner states become milestones, each connected by the
+  // kind's strategy when `connect_states` (the tree seed of a roadmap) or not at all (the
+  // rrt_connect planner's chain), and joined by the solution's own (valid) segments.
+  std::vector<MilestoneId> rrt_query(MilestoneId from, MilestoneId to, const PlanningStop& stop,
+                                     bool connect_states = false) {
     ++counters.rrt_queries;
     pdef->clearStartStates();
     pdef->clearGoal();
@@ -475,7 +485,10 @@ struct Roadmap::Impl {
     rrt->clear();
     rrt->setProblemDefinition(pdef);
     int iterations = 0;
-    const int limit = std::max(1, config.rrt_max_iterations);
+    // The tree seed gets a quarter of the budget: it is a shortcut to a connection growth would
+    // also find, and where there is none (a sealed passage) the growth rounds still follow.
+    const int limit = std::max(
+        1, connect_states ? config.rrt_max_iterations / kSeedShare : config.rrt_max_iterations);
     // Bounded by iterations (evaluations of the condition), not time: deterministic unless the
     // stop ends it first.
     const ob::PlannerTerminationCondition ptc(
@@ -492,13 +505,21 @@ struct Roadmap::Impl {
     if (states.size() == 2 && removed.count(edge_key(from, to)) != 0) return {};
     std::vector<MilestoneId> path{from};
     for (std::size_t i = 1; i + 1 < states.size(); ++i) {
-      const MilestoneId id = add_unconnected(to_vec(states[i]));
-      add_checked_edge(path.back(), id);
+      const MilestoneId id = connect_states ? add_connected(si->cloneState(states[i]))
+                                            : add_unconnected(to_vec(states[i]));
+      add_valid_edge(path.back(), id);
       path.push_back(id);
     }
-    add_checked_edge(path.back(), to);
+    add_valid_edge(path.back(), to);
     path.push_back(to);
     return path;
+  }
+
+  // An edge known to be valid (a segment of an RRTConnect solution): checked, even where a lazy
+  // connection put it in unchecked.
+  void add_valid_edge(MilestoneId a, MilestoneId b) {
+    unchecked.erase(edge_key(a, b));
+    add_checked_edge(a, b);
   }
 
   [[nodiscard]] double motion_cost(const Vec3& p, const Vec3& q) const {
@@ -661,6 +682,8 @@ std::vector<MilestoneId> Roadmap::shortest_path(MilestoneId from, MilestoneId to
   if (path.empty() && impl_->planner->search != nullptr)
     path = impl_->planner->search(*this, from, to, stop);
   if (impl_->config.shortcut) path = impl_->shortcut(path);
+  // A target the roadmap has answered is no first query any more: its replans are the roadmap's.
+  if (!path.empty()) impl_->seeded_targets.insert(to);
   return path;
 }
 
@@ -668,6 +691,14 @@ std::vector<MilestoneId> Roadmap::rrt_connect_path(MilestoneId from, MilestoneId
                                                    const PlanningStop& stop) {
   if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
   return impl_->rrt_query(from, to, stop);
+}
+
+std::vector<MilestoneId> Roadmap::tree_seed_path(MilestoneId from, MilestoneId to,
+                                                 const PlanningStop& stop) {
+  if (!impl_->valid_id(from) || !impl_->valid_id(to)) return {};
+  if (!impl_->seeded_targets.insert(to).second) return {};
+  const bool connect = impl_->planner->traits.connection != RoadmapConnection::kNone;
+  return impl_->rrt_query(from, to, stop, connect);
 }
 
 bool Roadmap::remove_edge(MilestoneId a, MilestoneId b) {

@@ -358,7 +358,10 @@ struct PlannerSettings {
   int k_nearest = 10;        ///< prm, lazy_prm (prm_star chooses its own k):
                              ///< neighbours each milestone tries to connect to, in [1, 1000]
   double motion_resolution = 0.02;  ///< m, step of the straight-line edge check
-  bool shortcut = false;            ///< whether the found path is shortcut (planner.shortcut)
+  /// planner.shortcut: shortcut the found path; unset (auto): for rrt_connect only (planning.md)
+  std::optional<bool> shortcut;
+  /// planner.tree_seed: an unanswered first query is joined by RRTConnect first (planning.md)
+  bool tree_seed = true;
   int max_replans = 20;  ///< failed segments allowed (broken limit or stall), in [0, 10⁶]
   /// A failed segment removes its edge after `edge_attempts` failures; a place (a ball of the
   /// body's radius around where it failed) is blocked after `passage_attempts` failures in it,
