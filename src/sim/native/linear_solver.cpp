@@ -94,6 +94,7 @@ std::array<double, 2> LinearSolver::blocked_sums(std::size_t n, const Part& part
 
 // Preconditioned CG on A + σuuᵀ. Per iteration three passes over the blocks: q = A p with p·q and
 // u·p; the x, r (and Jacobi's z) updates with r·r (and r·z); p = z + βp.
+// long: the three fused block passes and their ordered reductions stay in one loop body.
 LinearSolveStats LinearSolver::iterate(const Eigen::SparseMatrix<double>& matrix, double sigma,
                                        const Eigen::VectorXd& u, const Eigen::VectorXd& b,
                                        double tolerance, int max_iterations, Eigen::VectorXd& x) {

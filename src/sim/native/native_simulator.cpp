@@ -576,6 +576,7 @@ bool NativeSimulator::integrate_implicit(double dt, std::int64_t step_number) {
   return false;
 }
 
+// long: one block pass with its reduction in block order, then each check with its own message.
 bool NativeSimulator::guard(std::int64_t step_number) {
   const std::size_t n = state_.positions.size();
   const Vec3* x = state_.positions.data();
