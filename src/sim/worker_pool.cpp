@@ -77,11 +77,6 @@ void parallel_blocks(WorkerPool* pool, std::size_t count, std::size_t block_size
   });
 }
 
-int resolve_threads(int requested, std::size_t nodes) {
-  if (requested > 0) return requested;
-  if (nodes < kAutoThreadsMinNodes) return 1;
-  const unsigned hardware = std::thread::hardware_concurrency();
-  return std::clamp(static_cast<int>(hardware), 1, kMaxAutoThreads);
-}
+int resolve_threads(int requested, std::size_t /*nodes*/) { return requested > 0 ? requested : 1; }
 
 }  // namespace softplan

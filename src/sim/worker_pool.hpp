@@ -64,10 +64,9 @@ void parallel_blocks(WorkerPool* pool, std::size_t count, std::size_t block_size
                      const std::function<void(std::size_t, std::size_t)>& body);
 
 // simulation.threads resolved for a body of `nodes` nodes: a positive request is kept; 0 (`auto`)
-// gives 1 below kAutoThreadsMinNodes nodes (where a step is too short for threads to pay) and
-// otherwise the hardware's threads, at most kMaxAutoThreads.
-inline constexpr std::size_t kAutoThreadsMinNodes = 2500;
-inline constexpr int kMaxAutoThreads = 8;
+// gives 1. Measured on a quiet 2-core machine (docs/performance.md, "Threads"), a second thread
+// made a 10 242-node step 2x slower free and 1.6x slower resting, the fork-join of every parallel
+// stage costing more than the halved work saves, so `auto` does not use threads until that changes.
 [[nodiscard]] int resolve_threads(int requested, std::size_t nodes);
 
 }  // namespace softplan

@@ -92,13 +92,13 @@ TEST(WorkerPool, OneThreadRunsTheBlocksInOrder) {
   }
 }
 
-TEST(WorkerPool, AutoPicksOneThreadForSmallBodiesAndKeepsARequest) {
-  EXPECT_EQ(resolve_threads(0, 642), 1);
-  EXPECT_EQ(resolve_threads(0, kAutoThreadsMinNodes - 1), 1);
+TEST(WorkerPool, AutoPicksOneThreadAndARequestIsKept) {
+  // auto: one thread at every size, where threads were measured not to pay.
+  EXPECT_EQ(resolve_threads(0, 162), 1);
+  EXPECT_EQ(resolve_threads(0, 10'242), 1);
+  EXPECT_EQ(resolve_threads(0, 163'842), 1);
   EXPECT_EQ(resolve_threads(3, 642), 3);
   EXPECT_EQ(resolve_threads(1, 100'000), 1);  // a request is kept whatever the size
-  EXPECT_GE(resolve_threads(0, 10'242), 1);
-  EXPECT_LE(resolve_threads(0, 10'242), kMaxAutoThreads);
 }
 
 }  // namespace
