@@ -271,7 +271,10 @@ py::dict settings_dict(const Scene& s) {
   planner["max_milestones"] = p.max_milestones;
   planner["k_nearest"] = p.k_nearest;
   planner["motion_resolution"] = p.motion_resolution;
-  planner["shortcut"] = p.shortcut;
+  // As the file writes it: `auto` (unset) or a boolean.
+  planner["shortcut"] =
+      p.shortcut ? py::object(py::bool_(*p.shortcut)) : py::object(py::str("auto"));
+  planner["tree_seed"] = p.tree_seed;
   planner["max_replans"] = p.max_replans;
   planner["seed"] = p.seed;
   planner["soft_cost"] = p.soft_cost;
