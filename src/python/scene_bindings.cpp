@@ -245,9 +245,29 @@ py::object threads_value(int threads) {
   return py::int_(threads);
 }
 
+// The planner's settings under their file keys.
+py::dict planner_dict(const PlannerSettings& p) {
+  py::dict planner;
+  planner["type"] = std::string(kPlannerKinds.name(p.kind));
+  planner["clearance"] = p.clearance;
+  planner["initial_milestones"] = p.initial_milestones;
+  planner["max_milestones"] = p.max_milestones;
+  planner["k_nearest"] = p.k_nearest;
+  planner["motion_resolution"] = p.motion_resolution;
+  // As the file writes it: `auto` (unset) or a boolean.
+  planner["shortcut"] =
+      p.shortcut ? py::object(py::bool_(*p.shortcut)) : py::object(py::str("auto"));
+  planner["tree_seed"] = p.tree_seed;
+  planner["max_replans"] = p.max_replans;
+  planner["seed"] = p.seed;
+  planner["soft_cost"] = p.soft_cost;
+  planner["soft_obstacles"] = std::string(kSoftObstaclePolicies.name(p.soft_obstacles));
+  return planner;
+}
+
 // The scene's settings under their file keys (defaults filled in), SI units.
 py::dict settings_dict(const Scene& s) {
-  py::dict world, body, planner, follower, simulation, render;
+  py::dict world, body, follower, simulation, render;
   world["bounds"] = py::dict(py::arg("min") = vec3(s.world.bounds.min),
                              py::arg("max") = vec3(s.world.bounds.max));
   world["gravity"] = vec3(s.world.gravity);
@@ -264,21 +284,6 @@ py::dict settings_dict(const Scene& s) {
   body["friction"] = b.friction;
   body["restitution"] = b.restitution;
   if (b.material) body["material"] = material_dict(*b.material);  // a volumetric body's only
-  const PlannerSettings& p = s.planner;
-  planner["type"] = std::string(kPlannerKinds.name(p.kind));
-  planner["clearance"] = p.clearance;
-  planner["initial_milestones"] = p.initial_milestones;
-  planner["max_milestones"] = p.max_milestones;
-  planner["k_nearest"] = p.k_nearest;
-  planner["motion_resolution"] = p.motion_resolution;
-  // As the file writes it: `auto` (unset) or a boolean.
-  planner["shortcut"] =
-      p.shortcut ? py::object(py::bool_(*p.shortcut)) : py::object(py::str("auto"));
-  planner["tree_seed"] = p.tree_seed;
-  planner["max_replans"] = p.max_replans;
-  planner["seed"] = p.seed;
-  planner["soft_cost"] = p.soft_cost;
-  planner["soft_obstacles"] = std::string(kSoftObstaclePolicies.name(p.soft_obstacles));
   const FollowerSettings& f = s.follower;
   follower["type"] = std::string(kFollowerKinds.name(f.kind));
   follower["speed"] = f.speed;
@@ -322,7 +327,7 @@ py::dict settings_dict(const Scene& s) {
   d["world"] = world;
   d["body"] = body;
   d["task"] = task_dict(s);
-  d["planner"] = planner;
+  d["planner"] = planner_dict(s.planner);
   d["follower"] = follower;
   d["simulation"] = simulation;
   d["constraints"] = limits_dict(s);
