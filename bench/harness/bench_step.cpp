@@ -27,26 +27,6 @@ constexpr double kMeshTarget = 0.6;
 
 enum class Floor { kNone, kBox, kMesh };
 
-// A flat grid of about `triangles` triangles, 8 × 8 m, top face y = 0 (CCW seen from +y).
-Obstacle mesh_floor(int triangles) {
-  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / 2.0))));
-  Obstacle o;
-  o.kind = ObstacleKind::kMesh;
-  o.name = "mesh_floor";
-  const double half = 4.0;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      o.mesh.vertices.push_back({-half + 2 * half * i / n, 0.0, -half + 2 * half * j / n});
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const std::int32_t a = j * (n + 1) + i;
-      const std::int32_t c = a + (n + 1);
-      o.mesh.faces.push_back({a, c, a + 1});
-      o.mesh.faces.push_back({a + 1, c, c + 1});
-    }
-  return o;
-}
-
 // The "step" section's ball (stiffness scaled so semi-implicit Euler is stable at kDt whatever
 // the node count), free without gravity or resting 2 mm above a floor.
 Scene step_scene(int level, Floor floor) {
@@ -67,7 +47,8 @@ Scene step_scene(int level, Floor floor) {
     s.world.gravity = {0, 0, 0};
     return s;
   }
-  s.obstacles.push_back(floor == Floor::kBox ? bench_box_floor() : mesh_floor(kMeshTriangles));
+  s.obstacles.push_back(floor == Floor::kBox ? bench_box_floor()
+                                             : bench_mesh_floor(kMeshTriangles));
   s.body.position = {0, kRadius + 0.002, 0};
   return s;
 }

@@ -311,8 +311,9 @@ void stable_dt(Bench& bench) {
   }
 }
 
-// A flat floor of about `triangles` triangles (a square grid, two per cell) under a resting ball.
-Obstacle floor_mesh(int triangles) {
+}  // namespace
+
+Obstacle bench_mesh_floor(int triangles) {
   const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / 2.0))));
   Obstacle o;
   o.kind = ObstacleKind::kMesh;
@@ -332,6 +333,8 @@ Obstacle floor_mesh(int triangles) {
     }
   return o;
 }
+
+namespace {
 
 // Resident set size of this process (bytes), from /proc/self/statm; 0 where unreadable. Free
 // heap is handed back to the system first, so a growth measured across an allocation is that
@@ -379,7 +382,7 @@ void contact_cost(Bench& bench) {
   double largest = 0.0;
   for (const int triangles : sizes) {
     const double rss_before = resident_bytes();
-    const std::vector<Obstacle> obstacles{floor_mesh(triangles)};
+    const std::vector<Obstacle> obstacles{bench_mesh_floor(triangles)};
     const auto faces = static_cast<double>(obstacles[0].mesh.faces.size());
     for (const Broadphase mode : {Broadphase::kBvh, Broadphase::kBruteForce}) {
       const bool brute = mode == Broadphase::kBruteForce;

@@ -22,6 +22,10 @@ struct BenchOptions {
 // The floor every benchmark body rests on: a 9 × 1 × 9 m box whose top face is y = 0.
 [[nodiscard]] Obstacle bench_box_floor();
 
+// A flat 8 × 8 m floor of about `triangles` triangles (a square grid, two per cell, CCW seen from
+// +y), top face y = 0: the mesh floor the contact figures rest on.
+[[nodiscard]] Obstacle bench_mesh_floor(int triangles);
+
 // The sections `--section` takes, in the order they run.
 [[nodiscard]] const std::vector<std::string>& bench_section_names();
 

@@ -121,6 +121,19 @@ bool ray_crosses(const Vec3& origin, const Vec3& dir, const Vec3& a, const Vec3&
   return true;
 }
 
+// Whether triangle f's bounding box meets the box [lo, hi] (touching counts): the exact test both
+// broadphases apply after their conservative ones.
+bool triangle_bounds_meet(const std::vector<Vec3>& vertices, const Face& f, const Vec3& lo,
+                          const Vec3& hi) {
+  const Vec3& a = vertices[static_cast<std::size_t>(f[0])];
+  const Vec3& b = vertices[static_cast<std::size_t>(f[1])];
+  const Vec3& c = vertices[static_cast<std::size_t>(f[2])];
+  const Vec3 tmin = component_min(a, component_min(b, c));
+  const Vec3 tmax = component_max(a, component_max(b, c));
+  return !(tmin.x > hi.x || tmax.x < lo.x || tmin.y > hi.y || tmax.y < lo.y || tmin.z > hi.z ||
+           tmax.z < lo.z);
+}
+
 }  // namespace
 
 ObstacleField::ObstacleField(const std::vector<Obstacle>& obstacles, Broadphase broadphase)
@@ -197,17 +210,8 @@ void ObstacleField::for_each_triangle_in(const Vec3& lo, const Vec3& hi, Visit&&
   // The exact double-precision box test after the hierarchy's conservative one, so both
   // broadphases hand the kernels the same triangles.
   auto exact = [&](std::int32_t t) {
-    const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
-    const Vec3& a = mesh_vertices_[static_cast<std::size_t>(f[0])];
-    const Vec3& b = mesh_vertices_[static_cast<std::size_t>(f[1])];
-    const Vec3& c = mesh_vertices_[static_cast<std::size_t>(f[2])];
-    const Vec3 tmin = component_min(a, component_min(b, c));
-    const Vec3 tmax = component_max(a, component_max(b, c));
-    if (tmin.x > hi.x || tmax.x < lo.x || tmin.y > hi.y || tmax.y < lo.y || tmin.z > hi.z ||
-        tmax.z < lo.z) {
-      return;
-    }
-    visit(t);
+    if (triangle_bounds_meet(mesh_vertices_, mesh_faces_[static_cast<std::size_t>(t)], lo, hi))
+      visit(t);
   };
   if (broadphase_ == Broadphase::kBvh) {
     bvh_.for_each_candidate(lo, hi, exact);
@@ -329,17 +333,9 @@ void ObstacleField::contacts_among(const Vec3& p, double margin,
         const Vec3 hi = p + r;
         for (const std::int32_t t : triangles) {
           if (!is_mesh_face(t)) continue;
-          const Face& f = mesh_faces_[static_cast<std::size_t>(t)];
-          const Vec3& a = mesh_vertices_[static_cast<std::size_t>(f[0])];
-          const Vec3& b = mesh_vertices_[static_cast<std::size_t>(f[1])];
-          const Vec3& c = mesh_vertices_[static_cast<std::size_t>(f[2])];
-          const Vec3 tmin = component_min(a, component_min(b, c));
-          const Vec3 tmax = component_max(a, component_max(b, c));
-          if (tmin.x > hi.x || tmax.x < lo.x || tmin.y > hi.y || tmax.y < lo.y || tmin.z > hi.z ||
-              tmax.z < lo.z) {
-            continue;
-          }
-          visit(t);
+          if (triangle_bounds_meet(mesh_vertices_, mesh_faces_[static_cast<std::size_t>(t)], lo,
+                                   hi))
+            visit(t);
         }
       },
       out);
